@@ -1,0 +1,27 @@
+# Debian's SuiteSparse 5.12 ships no CMake config: find CHOLMOD and the libraries it needs.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
+find_library(CHOLMOD_LIBRARY cholmod)
+find_library(SUITESPARSE_CONFIG_LIBRARY suitesparseconfig)
+find_library(AMD_LIBRARY amd)
+find_library(COLAMD_LIBRARY colamd)
+find_library(CAMD_LIBRARY camd)
+find_library(CCOLAMD_LIBRARY ccolamd)
+include(FindPackageHandleStandardArgs)
+find_package_handle_standard_args(CHOLMOD REQUIRED_VARS CHOLMOD_LIBRARY CHOLMOD_INCLUDE_DIR
+  SUITESPARSE_CONFIG_LIBRARY AMD_LIBRARY COLAMD_LIBRARY)
+if(CHOLMOD_FOUND AND NOT TARGET CHOLMOD::CHOLMOD)
+  add_library(CHOLMOD::CHOLMOD UNKNOWN IMPORTED)
+  set(_deps ${AMD_LIBRARY} ${COLAMD_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY})
+  if(CAMD_LIBRARY)
+    list(APPEND _deps ${CAMD_LIBRARY})
+  endif()
+  if(CCOLAMD_LIBRARY)
+    list(APPEND _deps ${CCOLAMD_LIBRARY})
+  endif()
+  set_target_properties(CHOLMOD::CHOLMOD PROPERTIES
+    IMPORTED_LOCATION ${CHOLMOD_LIBRARY}
+    INTERFACE_INCLUDE_DIRECTORIES ${CHOLMOD_INCLUDE_DIR}
+    INTERFACE_LINK_LIBRARIES "${_deps}")
+endif()
+mark_as_advanced(CHOLMOD_INCLUDE_DIR CHOLMOD_LIBRARY SUITESPARSE_CONFIG_LIBRARY AMD_LIBRARY
+  COLAMD_LIBRARY CAMD_LIBRARY CCOLAMD_LIBRARY)
