@@ -1,0 +1,148 @@
+// The case-file schema, schema = 1. Every accepted key, its unit, range and default.
+#include "io/case.hpp"
+
+namespace ryudo::io {
+
+namespace {
+constexpr double inf = 1e300;
+
+KeySpec S(std::string p, std::string def, std::vector<std::string> choices, std::string d, bool req = false) {
+  KeySpec k{std::move(p), KeyType::String};
+  k.default_text = std::move(def);
+  k.choices = std::move(choices);
+  k.description = std::move(d);
+  k.required = req;
+  return k;
+}
+KeySpec F(std::string p, std::string unit, double lo, double hi, std::string def, std::string d,
+          double plo = -inf, double phi = inf, std::string hint = "", bool req = false) {
+  KeySpec k{std::move(p), KeyType::Float, std::move(unit), lo, hi, plo, phi, std::move(hint), req,
+            std::move(def)};
+  k.description = std::move(d);
+  return k;
+}
+KeySpec I(std::string p, double lo, double hi, std::string def, std::string d, bool req = false) {
+  KeySpec k{std::move(p), KeyType::Int, "-", lo, hi};
+  k.default_text = std::move(def);
+  k.description = std::move(d);
+  k.required = req;
+  return k;
+}
+KeySpec B(std::string p, std::string def, std::string d) {
+  KeySpec k{std::move(p), KeyType::Bool};
+  k.default_text = std::move(def);
+  k.description = std::move(d);
+  return k;
+}
+KeySpec A(std::string p, KeyType t, std::string unit, std::string def, std::string d) {
+  KeySpec k{std::move(p), t, std::move(unit)};
+  k.default_text = std::move(def);
+  k.description = std::move(d);
+  return k;
+}
+
+std::vector<KeySpec> build() {
+  const std::string kpa = "given in kPa?", mpa = "given in MPa?", knm3 = "given in kN/m³?";
+  return {
+      I("schema", 1, 1, "", "case-file schema version; must be 1", true),
+      // run
+      S("run.name", "folder name", {}, "case name; results go to OUT/<name>/"),
+      I("run.seed", 0, 2147483647, "1", "seed of the packing generator (runs are reproducible)"),
+      I("run.threads", 0, 256, "0", "OpenMP threads (0 = all cores); --threads overrides"),
+      F("run.dt_s", "s", 0, 1, "auto", "time step; auto = dt_safety·√(m_min/k_max); above dt_crit is an error"),
+      F("run.dt_safety", "-", 1e-3, 0.5, "0.2", "safety factor f_s of the automatic time step"),
+      F("run.gravity_m_per_s2", "m/s²", 0, 100, "9.81", "gravity", 1, 30, "not in m/s²?"),
+      // geometry
+      S("geometry.kind", "", {"box", "gmsh"}, "a rectangular box, or regions from a gmsh .geo file", true),
+      F("geometry.width_m", "m", 0, 1e4, "", "box: width", 1e-2, 5e3, "given in cm or mm?"),
+      F("geometry.height_m", "m", 0, 1e4, "", "box: height", 1e-2, 5e3, "given in cm or mm?"),
+      S("geometry.file", "", {}, "gmsh: the .geo file (relative to the case folder or ${RYUDO_SHARED}/...)"),
+      A("geometry.walls", KeyType::StringArray, "", "[]",
+        "gmsh: names of the physical curves that are walls (the base first, then sides, sheet piles)"),
+      S("geometry.base", "", {}, "gmsh: name of the physical curve that is the base (shaken)"),
+      A("geometry.water_table", KeyType::PointArray, "m", "none",
+        "water table as a polyline [[x, y], ...] (x increasing); below it discs get buoyant weight"),
+      F("geometry.water_level_m", "m", -1e4, 1e4, "none", "a horizontal water table at this elevation"),
+      S("geometry.water_table_curve", "", {}, "gmsh: physical curve that is the water table"),
+      // materials.*
+      S("materials.*.group", "", {}, "gmsh physical surface this material fills ('box' for a box case)", true),
+      S("materials.*.law", "linear", {"linear", "hooke_bench", "iwan_sand", "iwan_clay", "iwan_dry", "bonded"},
+        "contact law (one registry)"),
+      F("materials.*.unit_weight_N_per_m3", "N/m³", 0, 1e6, "", "saturated unit weight γ_t", 5e3, 3e4, knm3, true),
+      F("materials.*.radius_m", "m", 0, 100, "", "mean disc radius R̄", 1e-3, 5, "given in cm?", true),
+      A("materials.*.radius_range", KeyType::FloatArray, "-", "[0.833, 1.167]",
+        "radii uniform in R̄·[lo, hi]"),
+      F("materials.*.porosity", "-", 0.05, 0.6, "0.16", "target 2-D porosity of the packing"),
+      F("materials.*.kn_N_per_m", "N/m", 0, 1e14, "", "normal contact stiffness K_n (per metre of thickness)",
+        1e4, 1e12, "given in MN/m?", true),
+      F("materials.*.ks_N_per_m", "N/m", 0, 1e14, "= kn", "tangential stiffness K_s", 1e4, 1e12, "given in MN/m?"),
+      F("materials.*.friction_deg", "deg", 0, 89, "30", "contact friction angle (μ = tan φ_μ)"),
+      F("materials.*.damping_ratio", "-", 0, 1, "0", "contact viscous damping ratio ζ (normal)"),
+      F("materials.*.G_Pa", "Pa", 0, 1e12, "", "small-strain shear modulus G (Iwan laws)", 1e5, 1e10, mpa),
+      F("materials.*.K_Pa", "Pa", 0, 1e12, "", "bulk modulus K (Iwan laws; eq. 8)", 1e5, 1e11, mpa),
+      F("materials.*.K_pp_Pa", "Pa", 0, 1e12, "= K_Pa", "modulus of eq. 8 when it differs from K", 1e5, 1e11, mpa),
+      F("materials.*.tau_max_Pa", "Pa", 0, 1e10, "", "shear strength τ_max of the Iwan backbone", 1e2, 1e8, kpa),
+      F("materials.*.sigma_ini_Pa", "Pa", 0, 1e10, "", "initial effective confining stress σ_ini", 1e2, 1e8, kpa),
+      F("materials.*.alpha", "-", 0, 10, "", "negative-dilatancy constant α (eq. 9)"),
+      F("materials.*.beta", "-", 0, 10, "", "positive-dilatancy constant β (eq. 10)"),
+      S("materials.*.iwan", "closed", {"closed", "discrete"}, "Iwan model: closed-form hyperbolic Masing or M elements"),
+      I("materials.*.iwan_elements", 2, 50, "50", "M, number of Iwan elements (discrete)"),
+      S("materials.*.m_v", "oedometric", {"oedometric", "bulk"}, "m_v = 1/(K+4G/3) or 1/K (eq. 9)"),
+      S("materials.*.energy", "unscaled", {"unscaled", "scaled"}, "energies from the unscaled Iwan T, or scaled by r"),
+      B("materials.*.negative_u", "false", "allow u < 0 (dilation) down to −σ_ini"),
+      S("materials.*.clay_area", "tributary", {"tributary", "paper"}, "clay S = F_b0/σ_ini, or the paper's S = 1"),
+      F("materials.*.phi_deg", "deg", 0, 89, "", "friction angle φ for the circular-slip method"),
+      F("materials.*.c_Pa", "Pa", 0, 1e9, "0", "cohesion c for the circular-slip method", 0, 1e7, kpa),
+      F("materials.*.R_L20", "-", 0, 5, "", "liquefaction resistance ratio at 20 cycles"),
+      F("materials.*.bond_tensile_Pa", "Pa", 0, 1e300, "inf", "bonded law: tensile strength", 0, 1e300, kpa),
+      F("materials.*.bond_shear_Pa", "Pa", 0, 1e300, "inf", "bonded law: shear strength", 0, 1e300, kpa),
+      I("materials.*.priority", 0, 1000, "0", "where regions overlap, the higher priority wins"),
+      // walls
+      F("walls.kn_N_per_m", "N/m", 0, 1e14, "largest material kn", "disc–wall normal stiffness", 1e4, 1e12, "given in MN/m?"),
+      F("walls.ks_N_per_m", "N/m", 0, 1e14, "= walls.kn", "disc–wall tangential stiffness", 1e4, 1e12, "given in MN/m?"),
+      F("walls.friction_deg", "deg", 0, 89, "0", "disc–wall friction angle (sides frictionless by default)"),
+      F("walls.base_friction_deg", "deg", 0, 89, "= walls.friction_deg", "friction angle of the base wall"),
+      // stages
+      B("stages.pack.enabled", "true", "pack by radius expansion"),
+      B("stages.pack.frictionless", "true", "pack without friction (friction is switched on afterwards)"),
+      F("stages.pack.tolerance", "-", 1e-6, 0.1, "0.005", "porosity tolerance of the radius expansion"),
+      B("stages.settle.enabled", "true", "settle under gravity and buoyancy"),
+      F("stages.settle.tolerance", "-", 1e-8, 0.5, "1e-3", "mean |unbalanced force| / mean |contact force| to stop"),
+      F("stages.settle.t_max_s", "s", 0, 1e4, "10", "time cap (reaching it is an error)"),
+      F("stages.settle.local_damping", "-", 0, 1, "0.7", "local non-viscous damping coefficient"),
+      B("stages.shake.enabled", "true", "shake the base"),
+      F("stages.shake.duration_s", "s", 0, 1e4, "motion length", "shaking time"),
+      F("stages.shake.local_damping", "-", 0, 1, "0", "local damping while shaking"),
+      S("stages.shake.rough_base", "fixed", {"none", "fixed", "bonded"}, "lowest disc layer fixed to the base"),
+      // motion
+      S("motion.kind", "sine", {"sine", "file"}, "base motion: a sine or a recorded accelerogram"),
+      F("motion.amplitude_m_per_s2", "m/s²", 0, 100, "1.0", "sine: acceleration amplitude", 0, 30, "given in gal?"),
+      F("motion.frequency_Hz", "Hz", 0, 1000, "1.0", "sine: frequency"),
+      F("motion.cycles", "-", 0, 1e6, "none", "sine: number of cycles (default: the shake duration)"),
+      S("motion.file", "", {}, "file: accelerogram (relative to the case folder or ${RYUDO_SHARED}/...)"),
+      S("motion.format", "auto", {"auto", "at2", "eqsig", "deepsoil", "csv", "fixed"}, "file format"),
+      S("motion.units", "auto", {"auto", "m/s2", "gal", "g"}, "units of the values in the file"),
+      F("motion.window_s", "s", 0, 1e5, "25", "length of the window taken (0 = whole record)"),
+      F("motion.window_start_s", "s", -1, 1e5, "-1", "window start (−1 = the window of maximum Arias intensity)"),
+      F("motion.scale_to_pga_m_per_s2", "m/s²", 0, 100, "0", "scale to this peak (0 = no scaling)", 0, 30, "given in gal?"),
+      F("motion.scale", "-", 0, 1e3, "1", "scale factor (when no target peak)"),
+      I("motion.polarity", -1, 1, "1", "+1 as recorded (positive toward +x, the land side), −1 flipped"),
+      S("motion.baseline", "cubic", {"cubic", "none"}, "baseline correction"),
+      B("motion.stand_in", "false", "the record stands in for the paper's (flagged in the results)"),
+      S("motion.stand_in_for", "", {}, "what the record stands in for"),
+      // outputs
+      F("outputs.vtu_interval_s", "s", 0, 1e6, "1.0", "interval of particle snapshots (0 = stage ends only)"),
+      F("outputs.history_interval_s", "s", 0, 1e6, "0.01", "interval of history.csv rows"),
+      A("outputs.crest", KeyType::FloatArray, "m", "none", "crest window [x_min, x_max] for the crest settlement"),
+      F("outputs.H_m", "m", 0, 1e3, "none", "embankment height H (settlement/H, Table 4)"),
+      F("outputs.checkpoint_interval_s", "s", 0, 1e6, "0", "checkpoint every this much simulated time (0 = stage ends)"),
+  };
+}
+}  // namespace
+
+const std::vector<KeySpec>& case_schema() {
+  static const std::vector<KeySpec> s = build();
+  return s;
+}
+
+}  // namespace ryudo::io

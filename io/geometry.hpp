@@ -1,0 +1,38 @@
+#pragma once
+// Geometry from gmsh .geo files (gmsh C++ API): physical surfaces become regions (polygons with
+// holes), physical curves become polylines (walls, base, water table, pile axes).
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/vec2.hpp"
+
+namespace ryudo::io {
+
+using Polyline = std::vector<Vec2>;
+
+struct Region {
+  std::string name;
+  std::vector<Polyline> loops;  // closed loops (first point not repeated); even-odd rule
+  bool contains(Vec2 p) const;
+  double area() const;
+};
+
+struct Geometry {
+  std::filesystem::path file;
+  std::vector<Region> regions;                  // physical surfaces, in tag order
+  std::map<std::string, std::vector<Polyline>> curves;  // physical curves: one polyline per curve entity
+  Vec2 lo{1e300, 1e300}, hi{-1e300, -1e300};    // bounding box of all regions
+  const Region* region(const std::string& name) const;
+  std::vector<std::string> region_names() const;
+};
+
+// Loads a .geo (or .msh/.brep) file. Throws InputError naming the file when gmsh cannot read it or it
+// has no physical surface. Curved edges are sampled with `samples_per_curve` segments.
+Geometry load_geometry(const std::filesystem::path& file, int samples_per_curve = 16);
+
+// A rectangle [0, w] × [0, h] as one region named `name`.
+Geometry box_geometry(double width, double height, const std::string& name = "box");
+
+}  // namespace ryudo::io
