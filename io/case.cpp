@@ -201,7 +201,8 @@ struct Validator {
           const std::string& name = p[segs.size() - 1];
           if (std::find(sib.begin(), sib.end(), name) != sib.end()) continue;
           sib.push_back(name);
-          size_t d = edit_distance(name, segs.back());
+          size_t d = std::min(edit_distance(name, segs.back()),
+                              edit_distance(name.substr(0, segs.back().size()), segs.back()));
           if (d < bestd) { bestd = d; best = name; }
         }
         std::string expected;

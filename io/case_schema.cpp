@@ -94,8 +94,8 @@ std::vector<KeySpec> build() {
       F("materials.*.phi_deg", "deg", 0, 89, "", "friction angle φ for the circular-slip method"),
       F("materials.*.c_Pa", "Pa", 0, 1e9, "0", "cohesion c for the circular-slip method", 0, 1e7, kpa),
       F("materials.*.R_L20", "-", 0, 5, "", "liquefaction resistance ratio at 20 cycles"),
-      F("materials.*.bond_tensile_Pa", "Pa", 0, 1e300, "inf", "bonded law: tensile strength", 0, 1e300, kpa),
-      F("materials.*.bond_shear_Pa", "Pa", 0, 1e300, "inf", "bonded law: shear strength", 0, 1e300, kpa),
+      F("materials.*.bond_tensile_Pa", "Pa", 0, 1e300, "unbreakable", "bonded law: tensile strength", 0, 1e300, kpa),
+      F("materials.*.bond_shear_Pa", "Pa", 0, 1e300, "unbreakable", "bonded law: shear strength", 0, 1e300, kpa),
       I("materials.*.priority", 0, 1000, "0", "where regions overlap, the higher priority wins"),
       // walls
       F("walls.kn_N_per_m", "N/m", 0, 1e14, "largest material kn", "disc–wall normal stiffness", 1e4, 1e12, "given in MN/m?"),

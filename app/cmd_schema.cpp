@@ -1,0 +1,22 @@
+// ryudo schema: prints the case-file schema (the table in docs/case-format.md) or checks a case file.
+#include <fmt/format.h>
+
+#include "app/commands.hpp"
+#include "io/case.hpp"
+
+namespace {
+std::string check_file;
+ryudo::app::CommandRegistrar reg("schema", [](CLI::App& root) {
+  auto* sub = root.add_subcommand("schema", "print the case-file schema as a Markdown table, or check a case file");
+  sub->add_option("--check", check_file, "validate this case file and exit (0 valid, 2 invalid)");
+  return []() -> int {
+    if (!check_file.empty()) {
+      auto c = ryudo::io::CaseFile::load(check_file);
+      fmt::print("{}: valid (schema 1, {} material(s))\n", check_file, c.table_names("materials").size());
+      return 0;
+    }
+    fmt::print("{}", ryudo::io::schema_markdown());
+    return 0;
+  };
+});
+}  // namespace

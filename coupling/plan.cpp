@@ -1,0 +1,149 @@
+#include "coupling/plan.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/error.hpp"
+#include "core/memory.hpp"
+
+namespace ryudo::coupling {
+
+double Plan::water_at(double x) const {
+  if (water_table.empty()) return -std::numeric_limits<double>::infinity();
+  if (x <= water_table.front().x) return water_table.front().y;
+  if (x >= water_table.back().x) return water_table.back().y;
+  for (size_t i = 1; i < water_table.size(); ++i)
+    if (x <= water_table[i].x) {
+      const Vec2 a = water_table[i - 1], b = water_table[i];
+      return a.y + (b.y - a.y) * (x - a.x) / (b.x - a.x);
+    }
+  return water_table.back().y;
+}
+
+Plan make_plan(const io::CaseFile& cs) {
+  Plan p;
+  p.cs = &cs;
+  const std::string kind = cs.str("geometry.kind");
+  if (kind == "box") {
+    p.geometry = io::box_geometry(cs.num("geometry.width_m"), cs.num("geometry.height_m"));
+  } else {
+    try {
+      p.geometry = io::load_geometry(cs.file("geometry.file"));
+    } catch (const InputError& e) {
+      cs.fail("geometry.file", e.what(), "a gmsh .geo file with one physical surface per material group");
+    }
+    for (const auto& w : cs.strs("geometry.walls"))
+      if (!p.geometry.curves.count(w)) {
+        std::string have;
+        for (auto& [n, c] : p.geometry.curves) have += (have.empty() ? "" : ", ") + n;
+        cs.fail("geometry.walls", "physical curve '" + w + "' is not in " + p.geometry.file.string(),
+                "one of: " + (have.empty() ? std::string("(no physical curves)") : have));
+      }
+    if (cs.has("geometry.base") && !p.geometry.curves.count(cs.str("geometry.base")))
+      cs.fail("geometry.base", "physical curve '" + cs.str("geometry.base") + "' is not in " + p.geometry.file.string(),
+              "the name of a physical curve");
+  }
+  p.gravity = cs.num("run.gravity_m_per_s2");
+  for (const auto& name : cs.table_names("materials")) {
+    const std::string k = "materials." + name + ".";
+    MaterialPlan m;
+    m.name = name;
+    m.group = cs.str(k + "group");
+    m.law = cs.str(k + "law");
+    m.region = p.geometry.region(m.group);
+    if (!m.region) {
+      std::string have;
+      for (auto& n : p.geometry.region_names()) have += (have.empty() ? "" : ", ") + n;
+      cs.fail(k + "group", "no physical surface named '" + m.group + "' in the geometry",
+              "one of: " + have);
+    }
+    m.unit_weight = cs.num(k + "unit_weight_N_per_m3");
+    m.density_bulk = m.unit_weight / p.gravity;
+    m.radius = cs.num(k + "radius_m");
+    auto rr = cs.nums(k + "radius_range");
+    m.r_lo = rr[0];
+    m.r_hi = rr[1];
+    m.porosity = cs.num(k + "porosity");
+    m.kn = cs.num(k + "kn_N_per_m");
+    m.ks = cs.has(k + "ks_N_per_m") ? cs.num(k + "ks_N_per_m") : m.kn;
+    m.friction_rad = cs.num(k + "friction_deg") * M_PI / 180.0;
+    m.damping_ratio = cs.num(k + "damping_ratio");
+    m.priority = cs.integer(k + "priority");
+    const double a = m.r_lo * m.radius, b = m.r_hi * m.radius;
+    const double er2 = (a * a + a * b + b * b) / 3.0;  // E[R²] for R uniform in [a, b]
+    m.est_discs = m.region->area() * (1 - m.porosity) / (M_PI * er2);
+    const double rho_d = m.density_bulk / (1 - m.porosity);
+    m.m_min = rho_d * M_PI * a * a;
+    p.est_discs += m.est_discs;
+    p.kmax = std::max({p.kmax, m.kn, m.ks});
+    p.m_min = p.m_min == 0 ? m.m_min : std::min(p.m_min, m.m_min);
+    p.materials.push_back(m);
+  }
+  if (cs.has("walls.kn_N_per_m")) p.kmax = std::max(p.kmax, cs.num("walls.kn_N_per_m"));
+  if (cs.has("geometry.water_table")) p.water_table = cs.points("geometry.water_table");
+  else if (cs.has("geometry.water_level_m"))
+    p.water_table = {{p.geometry.lo.x, cs.num("geometry.water_level_m")}, {p.geometry.hi.x, cs.num("geometry.water_level_m")}};
+  else if (cs.has("geometry.water_table_curve")) {
+    auto it = p.geometry.curves.find(cs.str("geometry.water_table_curve"));
+    if (it == p.geometry.curves.end())
+      cs.fail("geometry.water_table_curve", "no physical curve named '" + cs.str("geometry.water_table_curve") + "'",
+              "the name of a physical curve in the geometry");
+    for (auto& c : it->second) p.water_table.insert(p.water_table.end(), c.begin(), c.end());
+    std::sort(p.water_table.begin(), p.water_table.end(), [](Vec2 a, Vec2 b) { return a.x < b.x; });
+  }
+  if (!p.water_table.empty()) {
+    bool above_everywhere = true;
+    for (auto w : p.water_table) above_everywhere = above_everywhere && w.y > p.geometry.hi.y + 1e-9;
+    if (above_everywhere)
+      cs.fail(cs.has("geometry.water_table") ? "geometry.water_table" : "geometry.water_level_m",
+              fmt::format("the water table lies above the model's top (y = {:g} m) everywhere", p.geometry.hi.y),
+              "a water table at or below the ground surface somewhere");
+  }
+  // time step: mass-spring estimate for the stiffest contact and the lightest disc (two-disc
+  // contact: m* = m/2, so ω = √(2k/m); dt_crit = 2/ω = √(2 m / k))
+  p.dt_crit = std::sqrt(p.m_min / p.kmax);
+  p.dt_safety = cs.num("run.dt_safety");
+  p.dt = cs.has("run.dt_s") ? cs.num("run.dt_s") : p.dt_safety * p.dt_crit;
+  if (cs.has("run.dt_s") && p.dt > p.dt_crit)
+    cs.fail("run.dt_s", fmt::format("dt = {:.4g} s exceeds dt_crit = √(m_min/k_max) = {:.4g} s (unstable)", p.dt, p.dt_crit),
+            fmt::format("dt ≤ {:.4g} s, or leave it out for the automatic {:.4g} s", p.dt_crit, p.dt_safety * p.dt_crit));
+  p.settle_t_max = cs.num("stages.settle.t_max_s");
+  p.shake_duration = cs.has("stages.shake.duration_s") ? cs.num("stages.shake.duration_s")
+                     : cs.str("motion.kind") == "file" ? cs.num("motion.window_s") : 10.0;
+  p.est_contacts = 2.2 * p.est_discs;
+  p.est_memory_bytes = p.est_discs * 400.0 + p.est_contacts * 600.0 + 64e6;
+  const double phys = static_cast<double>(physical_memory_bytes());
+  if (phys > 0 && p.est_memory_bytes > 0.8 * phys)
+    throw InputError(cs.path().string(), "", fmt::format("the case needs about {:.1f} GiB, more than 80 % of this machine's {:.1f} GiB",
+                                                          p.est_memory_bytes / 1073741824.0, phys / 1073741824.0),
+                     "a smaller model (larger radii or a smaller section)");
+  return p;
+}
+
+std::string Plan::summary() const {
+  std::string s;
+  s += fmt::format("geometry: {} region(s), x [{:.3f}, {:.3f}] m, y [{:.3f}, {:.3f}] m\n", geometry.regions.size(),
+                   geometry.lo.x, geometry.hi.x, geometry.lo.y, geometry.hi.y);
+  for (const auto& m : materials)
+    s += fmt::format("material {:<14} group {:<14} law {:<10} γ_t {:.1f} kN/m³  R̄ {:.3f} m  n {:.3f}  "
+                     "area {:.2f} m²  ≈ {:.0f} discs\n",
+                     m.name, m.group, m.law, m.unit_weight / 1e3, m.radius, m.porosity, m.region->area(), m.est_discs);
+  s += fmt::format("discs ≈ {:.0f}, contacts ≈ {:.0f}\n", est_discs, est_contacts);
+  s += fmt::format("dt = {:.4g} s, dt_crit = {:.4g} s, dt/dt_crit = {:.3f} (k_max {:.4g} N/m, m_min {:.4g} kg/m)\n", dt,
+                   dt_crit, dt / dt_crit, kmax, m_min);
+  s += fmt::format("water table: {}\n", water_table.empty() ? std::string("none (dry)")
+                                                            : fmt::format("{} point(s)", water_table.size()));
+  const double steps = (settle_t_max + shake_duration) / dt;
+  s += fmt::format("steps: shake {:.0f} (+ settle ≤ {:.0f}); memory ≈ {:.0f} MiB\n", shake_duration / dt,
+                   settle_t_max / dt, est_memory_bytes / 1048576.0);
+  // run-time estimate: a measured single-core rate of the DEM loop, ~2e7 contact updates/s
+  const double rate = 2.0e7;
+  s += fmt::format("run time ≈ {:.0f} s (shake) to {:.0f} s (with a full settle) at ~{:.0e} contact updates/s\n",
+                   shake_duration / dt * est_contacts / rate, steps * est_contacts / rate, rate);
+  return s;
+}
+
+}  // namespace ryudo::coupling

@@ -1,0 +1,41 @@
+#pragma once
+// A run plan: the case file resolved against its geometry before any disc exists. Everything that
+// can be checked before the run is checked here (exit 2), so `ryudo info` and `ryudo run` refuse
+// the same inputs with the same messages.
+#include <string>
+#include <vector>
+
+#include "io/case.hpp"
+#include "io/geometry.hpp"
+
+namespace ryudo::coupling {
+
+struct MaterialPlan {
+  std::string name, group, law;
+  const io::Region* region = nullptr;
+  double unit_weight = 0, density_bulk = 0;  // γ_t (N/m³), ρ_t (kg/m³)
+  double radius = 0, r_lo = 0.833, r_hi = 1.167, porosity = 0.16;
+  double kn = 0, ks = 0, friction_rad = 0, damping_ratio = 0;
+  long priority = 0;
+  double est_discs = 0;     // area (1 − n) / (π E[R²])
+  double m_min = 0;         // lightest disc (kg per m), ρ_d π R_min²
+};
+
+struct Plan {
+  const io::CaseFile* cs = nullptr;
+  io::Geometry geometry;
+  std::vector<MaterialPlan> materials;
+  std::vector<Vec2> water_table;  // empty: dry
+  double gravity = 9.81;
+  double est_discs = 0;
+  double kmax = 0, m_min = 0, dt_crit = 0, dt = 0, dt_safety = 0.2;
+  double shake_duration = 0, settle_t_max = 0;
+  double est_contacts = 0, est_memory_bytes = 0;
+  std::string summary() const;  // human-readable, for `ryudo info`
+  // Water-table elevation at x (−inf when dry).
+  double water_at(double x) const;
+};
+
+Plan make_plan(const io::CaseFile& cs);
+
+}  // namespace ryudo::coupling

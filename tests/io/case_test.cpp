@@ -1,0 +1,148 @@
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <sstream>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "io/case.hpp"
+#include "tests/test_util.hpp"
+
+using namespace ryudo;
+
+TEST_CASE("every malformed case file exits 2 with a message naming the file and the key") {
+  const auto dir = test::source("tests/bad_inputs/cases");
+  std::ifstream in(dir / "EXPECT");
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    const auto tab = line.find('\t');
+    REQUIRE(tab != std::string::npos);
+    const std::string file = line.substr(0, tab), expect = line.substr(tab + 1);
+    const auto r = test::run_ryudo("info \"" + (dir / file).string() + "\"");
+    INFO(file << "\n" << r.output);
+    CHECK(r.rc == 2);
+    CHECK(r.output.find(file) != std::string::npos);
+    CHECK(r.output.find(expect) != std::string::npos);
+    CHECK(r.output.find("terminate") == std::string::npos);
+    ++n;
+  }
+  CHECK(n >= 25);
+}
+
+TEST_CASE("the demo case and a two-layer gmsh case are valid") {
+  auto r = test::run_ryudo("info " + test::source("cases/demo/case.toml").string());
+  INFO(r.output);
+  CHECK(r.rc == 0);
+  CHECK(r.output.find("dt/dt_crit = 0.200") != std::string::npos);
+  r = test::run_ryudo("info " + test::source("tests/io/two_layer_ok.toml").string());
+  INFO(r.output);
+  CHECK(r.rc == 0);
+  CHECK(r.output.find("2 region(s)") != std::string::npos);
+}
+
+TEST_CASE("--set overrides are validated and echoed in the resolved case") {
+  const auto demo = test::source("cases/demo/case.toml");
+  auto c = io::CaseFile::load(demo, {"motion.amplitude_m_per_s2=3.5", "run.name=other"});
+  CHECK(c.num("motion.amplitude_m_per_s2") == 3.5);
+  CHECK(c.name() == "other");
+  const std::string res = c.resolved_toml();
+  CHECK(res.find("# override: --set motion.amplitude_m_per_s2=3.5") != std::string::npos);
+  CHECK(res.find("amplitude_m_per_s2 = 3.5") != std::string::npos);
+  CHECK(res.find("dt_safety = 0.2") != std::string::npos);  // a default filled in
+  CHECK_THROWS_AS(io::CaseFile::load(demo, {"motion.amplitude=3"}), InputError);
+  CHECK_THROWS_AS(io::CaseFile::load(demo, {"run.seed=-4"}), InputError);
+  CHECK_THROWS_AS(io::CaseFile::load(demo, {"novalue"}), InputError);
+  // the resolved case is itself a valid case with the same values
+  auto c2 = io::CaseFile::parse(res, "resolved.toml");
+  CHECK(c2.num("motion.amplitude_m_per_s2") == 3.5);
+  CHECK(c2.num("stages.settle.local_damping") == c.num("stages.settle.local_damping"));
+}
+
+static std::string sample_value(const io::KeySpec& k) {
+  switch (k.type) {
+    case io::KeyType::String: return k.choices.empty() ? "\"x\"" : "\"" + k.choices.front() + "\"";
+    case io::KeyType::Int: return std::to_string(static_cast<long long>(k.min > -1e299 ? k.min : 0));
+    case io::KeyType::Float: {
+      double lo = std::max(k.min, k.plaus_min), hi = std::min(k.max, k.plaus_max);
+      if (hi > 1e299) hi = lo + 1;
+      std::ostringstream s;
+      s.precision(17);
+      s << (lo + hi) / 2;
+      std::string v = s.str();
+      return v.find_first_of(".e") == std::string::npos ? v + ".0" : v;
+    }
+    case io::KeyType::Bool: return "true";
+    case io::KeyType::FloatArray: return "[0.9, 1.1]";
+    case io::KeyType::PointArray: return "[[0.0, 1.0], [1.0, 1.0]]";
+    case io::KeyType::StringArray: return "[\"a\"]";
+    case io::KeyType::Table: return "{}";
+  }
+  return "";
+}
+
+TEST_CASE("every key of the schema is accepted with a valid value, and a misspelt one is refused") {
+  const std::string base = R"(schema = 1
+[geometry]
+kind = "box"
+width_m = 10.0
+height_m = 2.0
+[materials.m]
+group = "box"
+unit_weight_N_per_m3 = 19000.0
+radius_m = 0.2
+kn_N_per_m = 2e8
+)";
+  int accepted = 0;
+  for (const auto& k : io::case_schema()) {
+    std::string path = k.path;
+    for (size_t p; (p = path.find('*')) != std::string::npos;) path.replace(p, 1, "m");
+    const auto dot = path.rfind('.');
+    const std::string table = dot == std::string::npos ? "" : path.substr(0, dot);
+    const std::string leaf = path.substr(dot == std::string::npos ? 0 : dot + 1);
+    if (path == "schema" || path == "geometry.kind") continue;
+    // strip the key from the base if it is there, then set it in its own table section
+    std::string text = base;
+    std::string body = "[" + table + "]\n" + leaf + " = " + sample_value(k) + "\n";
+    if (table == "geometry" || table == "materials.m") {
+      const std::string hdr = "[" + table + "]\n";
+      const auto at = text.find(hdr) + hdr.size();
+      // remove an existing line of this key
+      const auto kpos = text.find("\n" + leaf + " = ", at - 1);
+      if (kpos != std::string::npos) text.erase(kpos + 1, text.find('\n', kpos + 1) - kpos);
+      text.insert(at, leaf + " = " + sample_value(k) + "\n");
+    } else {
+      text += body;
+    }
+    INFO(k.path << "\n" << text);
+    io::CaseFile c = io::CaseFile::parse(base, "schema_probe.toml");
+    try {
+      c = io::CaseFile::parse(text, "schema_probe.toml");
+      ++accepted;
+    } catch (const InputError& e) {
+      // keys whose sample value is valid but that need another file (geometry.file, motion.file) are
+      // refused for the missing file, not the key
+      const std::string msg = e.what();
+      const bool needs_file = msg.find("does not exist") != std::string::npos ||
+                              msg.find("missing (geometry.kind") != std::string::npos;
+      if (!needs_file) FAIL(msg);
+    }
+    // a misspelt key in the same place is refused
+    std::string bad = text;
+    bad.replace(bad.find(leaf + " = "), leaf.size(), leaf + "_x");
+    CHECK_THROWS_AS(io::CaseFile::parse(bad, "schema_probe.toml"), InputError);
+  }
+  CHECK(accepted > 60);
+}
+
+TEST_CASE("docs/case-format.md holds the schema table the code accepts") {
+  const std::string doc = read_file(test::source("docs/case-format.md"));
+  const std::string begin = "<!-- schema:begin -->\n", end = "<!-- schema:end -->";
+  const auto a = doc.find(begin), b = doc.find(end);
+  REQUIRE(a != std::string::npos);
+  REQUIRE(b != std::string::npos);
+  const std::string table = doc.substr(a + begin.size(), b - a - begin.size());
+  INFO("regenerate with: build/ryudo schema > table, and paste it between the markers");
+  CHECK(table == io::schema_markdown());
+}
