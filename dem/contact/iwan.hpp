@@ -1,0 +1,334 @@
+#pragma once
+// Iwan parallel (spring–slider) shear models on the hyperbolic skeleton, as pure contact-law pieces.
+//
+// Equations (theory.md §1; paper eq. (1)):
+//   skeleton        f(γ) = G0 γ / (1 + |γ|/γ_r),   γ_r = τ_max / G0                    [Pa]
+//   Masing branch   T(γ) = T_0 + 2 f((γ − γ_0)/2) after a reversal at (γ_0, T_0)
+//   energies        W = ∫ T dγ (shear work), W_d (slider slip work, ≥ 0, non-decreasing),
+//                   E_e = W − W_d (stored elastic energy); all per unit volume [J/m³ = Pa]
+//
+// Two models, same interface (Params constant and validated once; State trivially copyable and
+// fixed size; a pure `step(params, committed, kinematics, dt) -> Result` that returns the trial
+// state, which the caller commits):
+//   * IwanClosed      exact closed-form hyperbolic Masing model with a turning-point stack
+//                     (theory.md §1.5); O(1) per step, one log1p per step. Stack: fixed inline
+//                     array of kTurningPoints points; on overflow the innermost pair is dropped and
+//                     counted in State::drops.
+//   * IwanDiscreteT<Cap>  M ≤ Cap Jenkins elements (linear spring G_i in series with a Coulomb
+//                     slider τ_y,i) fitted to the hyperbola by interpolation at log-spaced
+//                     breakpoints (theory.md §1.2, eq. (1) Δτ = ΔG·γ). IwanDiscrete = Cap 50.
+//
+// Kinematics: the engineering shear-strain increment Δγ of the step (theory.md eq. (7):
+// Δγ = Δu^s / d_c). The models are rate independent; `dt` is accepted for the common contract.
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <type_traits>
+
+#include "core/error.hpp"
+
+namespace ryudo::dem::contact {
+
+// The hyperbolic skeleton and its integrals (theory.md §1.5), x = |a|/γ_r, c = G0 γ_r²:
+//   f(a) = G0 a/(1+x),  F(a) = ∫₀^a f = c[x − ln(1+x)],  D(a) = 2F − a f = c[2x − 2ln(1+x) − x²/(1+x)].
+struct Hyperbola {
+  double G0 = 0;       // small-strain shear modulus [Pa]
+  double tau_max = 0;  // asymptotic strength [Pa]
+  double gamma_r = 0;  // reference strain τ_max/G0 [-]
+  double c = 0;        // G0 γ_r² [Pa]
+
+  static Hyperbola make(double G0, double tau_max) {
+    if (!(G0 > 0) || !std::isfinite(G0))
+      throw InputError("", "iwan.G0", "G0 = " + std::to_string(G0) + " Pa", "a finite value > 0");
+    if (!(tau_max > 0) || !std::isfinite(tau_max))
+      throw InputError("", "iwan.tau_max", "tau_max = " + std::to_string(tau_max) + " Pa",
+                       "a finite value > 0");
+    Hyperbola h;
+    h.G0 = G0;
+    h.tau_max = tau_max;
+    h.gamma_r = tau_max / G0;
+    h.c = G0 * h.gamma_r * h.gamma_r;
+    return h;
+  }
+  double f(double a) const { return G0 * a / (1.0 + std::fabs(a) / gamma_r); }
+  // Inverse of the skeleton for |T| < τ_max.
+  double f_inverse(double T) const { return T / (G0 * (1.0 - std::fabs(T) / tau_max)); }
+
+  struct Eval {
+    double f, F, D;
+  };
+  // f(a), F(a), D(|a|) with one log1p.
+  Eval eval(double a) const {
+    const double x = std::fabs(a) / gamma_r;
+    const double l = std::log1p(x);
+    const double q = x / (1.0 + x);
+    return {G0 * a / (1.0 + x), c * (x - l), c * (2.0 * x - 2.0 * l - x * q)};
+  }
+  // Hysteretic damping of a symmetric Masing loop of amplitude γ_a (theory.md §1.3).
+  static double masing_damping(double x) {
+    constexpr double pi = 3.14159265358979323846;
+    return (4.0 / pi) * (1.0 + 1.0 / x) * (1.0 - std::log1p(x) / x) - 2.0 / pi;
+  }
+};
+
+struct IwanKinematics {
+  double dgamma = 0;  // engineering shear-strain increment of this step [-]
+};
+
+// ---------------------------------------------------------------------------------------------
+// Closed-form hyperbolic Masing model with a turning-point stack (theory.md §1.5).
+struct IwanClosed {
+  static constexpr int kTurningPoints = 32;
+  static constexpr const char* name = "closed";
+
+  using Params = Hyperbola;
+
+  struct TurningPoint {
+    double gamma, T;
+  };
+  struct State {
+    double gamma = 0;     // current strain
+    double T = 0;         // current Iwan stress [Pa]
+    double W = 0;         // cumulative shear work [J/m³]
+    double Wd = 0;        // cumulative dissipated energy [J/m³]
+    double F_branch = 0;  // F(a) at the current position on the current branch (cache)
+    double D_branch = 0;  // D(|a|) likewise
+    std::int32_t n = 0;   // turning points on the stack
+    std::int32_t dir = 0; // direction of the last step: +1, −1, 0 (none yet)
+    std::uint32_t drops = 0;  // turning-point pairs dropped on stack overflow
+    TurningPoint stack[kTurningPoints];
+    double stored_energy() const { return W - Wd; }
+  };
+  using Kinematics = IwanKinematics;
+  struct Result {
+    double T;    // Iwan stress after the step [Pa]
+    double dW;   // shear work increment [J/m³]
+    double dWd;  // dissipated energy increment [J/m³], ≥ 0
+    State trial;
+  };
+
+  // Branch stress at strain g for the current stack.
+  static double branch_stress(const Params& p, const State& s, double g) {
+    if (s.n == 0) return p.f(g);
+    const TurningPoint& top = s.stack[s.n - 1];
+    return top.T + 2.0 * p.f(0.5 * (g - top.gamma));
+  }
+
+  // Moves the state along the current branch to strain g2 (no closure in between).
+  static void advance(const Params& p, State& s, double g2, double& dW, double& dWd) {
+    if (s.n == 0) {  // skeleton (|γ| increases along it)
+      const Hyperbola::Eval e = p.eval(g2);
+      dW += e.F - s.F_branch;
+      dWd += e.D - s.D_branch;
+      s.T = e.f;
+      s.F_branch = e.F;
+      s.D_branch = e.D;
+    } else {  // Masing branch: ΔW = T_0 Δγ + 4ΔF(a), ΔW_d = 2ΔD(|a|), a = (γ − γ_0)/2
+      const TurningPoint& top = s.stack[s.n - 1];
+      const Hyperbola::Eval e = p.eval(0.5 * (g2 - top.gamma));
+      dW += top.T * (g2 - s.gamma) + 4.0 * (e.F - s.F_branch);
+      dWd += 2.0 * (e.D - s.D_branch);
+      s.T = top.T + 2.0 * e.f;
+      s.F_branch = e.F;
+      s.D_branch = e.D;
+    }
+    s.gamma = g2;
+  }
+
+  static void refresh_branch_cache(const Params& p, State& s) {
+    const double a = s.n == 0 ? s.gamma : 0.5 * (s.gamma - s.stack[s.n - 1].gamma);
+    const Hyperbola::Eval e = p.eval(a);
+    s.F_branch = e.F;
+    s.D_branch = e.D;
+    s.T = s.n == 0 ? e.f : s.stack[s.n - 1].T + 2.0 * e.f;
+  }
+
+  static Result step(const Params& p, const State& committed, const Kinematics& k, double /*dt*/ = 0) {
+    Result r{committed.T, 0.0, 0.0, committed};
+    State& s = r.trial;
+    const double dg = k.dgamma;
+    if (dg == 0.0) return r;
+    const int d = dg > 0 ? 1 : -1;
+    if (s.dir != 0 && d != s.dir) {  // reversal: push the current point
+      if (s.n == kTurningPoints) {   // full: drop the innermost unclosed pair
+        s.n -= 2;
+        ++s.drops;
+      }
+      s.stack[s.n++] = {s.gamma, s.T};
+      s.F_branch = 0.0;
+      s.D_branch = 0.0;
+    }
+    s.dir = d;
+    const double target = s.gamma + dg;
+    double dW = 0.0, dWd = 0.0;
+    for (;;) {
+      if (s.n > 0) {
+        // Closure strain: the mirror point on the skeleton for the first reversal, else the
+        // previous reversal point (Masing memory rules 3 and 4).
+        const double gc = s.n == 1 ? -s.stack[0].gamma : s.stack[s.n - 2].gamma;
+        if (d * (target - gc) > 0.0 && d * (gc - s.gamma) >= 0.0) {
+          advance(p, s, gc, dW, dWd);
+          s.n -= s.n == 1 ? 1 : 2;
+          refresh_branch_cache(p, s);
+          continue;
+        }
+      }
+      advance(p, s, target, dW, dWd);
+      break;
+    }
+    s.W += dW;
+    s.Wd += dWd;
+    r.T = s.T;
+    r.dW = dW;
+    r.dWd = dWd;
+    return r;
+  }
+
+  // Virgin state at strain g0 on the skeleton with zero energies (a static initial shear).
+  static State virgin_at(const Params& p, double g0) {
+    State s;
+    if (g0 != 0.0) s = step(p, s, {g0}).trial;
+    s.W = s.Wd = 0.0;
+    return s;
+  }
+};
+
+// ---------------------------------------------------------------------------------------------
+// Discrete Iwan model: M ≤ Cap Jenkins elements in parallel (theory.md §1.1–1.2).
+enum class IwanScaling {
+  none,       // interpolate the hyperbola at the breakpoints (recommended)
+  exact_G0,   // multiply all G_i, τ_y,i by (1 + γ_1/γ_r) so that Σ G_i = G0 exactly
+  tau_max,    // multiply all G_i, τ_y,i so that Σ τ_y,i = τ_max
+};
+
+template <int Cap>
+struct IwanDiscreteT {
+  static_assert(Cap >= 2, "at least two elements");
+  static constexpr int kCapacity = Cap;
+  static constexpr const char* name = "discrete";
+
+  struct Params {
+    Hyperbola skeleton;  // the target backbone
+    int M = 0;
+    double G[Cap] = {};      // element spring moduli [Pa]
+    double tau_y[Cap] = {};  // element slider strengths [Pa]
+
+    // Breakpoints γ_j log-spaced from g1_over_gr·γ_r to gM_over_gr·γ_r; interpolation of the
+    // hyperbola: S_j = [f(γ_j) − f(γ_{j−1})]/(γ_j − γ_{j−1}), G_j = S_j − S_{j+1}, τ_y,j = G_j γ_j.
+    static Params make(double G0, double tau_max, int M = Cap < 50 ? Cap : 50, double g1_over_gr = 1e-2,
+                       double gM_over_gr = 1e2, IwanScaling scaling = IwanScaling::none) {
+      Params p;
+      p.skeleton = Hyperbola::make(G0, tau_max);
+      if (M < 2 || M > Cap)
+        throw InputError("", "iwan_elements", "M = " + std::to_string(M),
+                         "2 ≤ M ≤ " + std::to_string(Cap));
+      if (!(g1_over_gr > 0) || !(gM_over_gr > g1_over_gr))
+        throw InputError("", "iwan breakpoints",
+                         "γ_1/γ_r = " + std::to_string(g1_over_gr) + ", γ_M/γ_r = " + std::to_string(gM_over_gr),
+                         "0 < γ_1 < γ_M");
+      p.M = M;
+      const double gr = p.skeleton.gamma_r;
+      double g[Cap], S[Cap + 1];
+      const double q = std::pow(gM_over_gr / g1_over_gr, 1.0 / (M - 1));
+      for (int j = 0; j < M; ++j) g[j] = gr * g1_over_gr * std::pow(q, j);
+      g[M - 1] = gr * gM_over_gr;
+      double g_prev = 0.0, f_prev = 0.0;
+      for (int j = 0; j < M; ++j) {
+        const double fj = p.skeleton.f(g[j]);
+        S[j] = (fj - f_prev) / (g[j] - g_prev);
+        g_prev = g[j];
+        f_prev = fj;
+      }
+      S[M] = 0.0;
+      double sum_ty = 0.0;
+      for (int j = 0; j < M; ++j) {
+        p.G[j] = S[j] - S[j + 1];
+        p.tau_y[j] = p.G[j] * g[j];
+        sum_ty += p.tau_y[j];
+      }
+      double scale = 1.0;
+      if (scaling == IwanScaling::exact_G0) scale = 1.0 + g1_over_gr;
+      if (scaling == IwanScaling::tau_max) scale = tau_max / sum_ty;
+      for (int j = 0; j < M; ++j) {
+        p.G[j] *= scale;
+        p.tau_y[j] *= scale;
+      }
+      return p;
+    }
+    double small_strain_modulus() const {
+      double s = 0;
+      for (int j = 0; j < M; ++j) s += G[j];
+      return s;
+    }
+    double strength() const {
+      double s = 0;
+      for (int j = 0; j < M; ++j) s += tau_y[j];
+      return s;
+    }
+  };
+
+  struct State {
+    double tau[Cap] = {};  // element stresses τ_i [Pa]
+    double gamma = 0;      // current strain
+    double T = 0;          // Σ τ_i [Pa]
+    double W = 0;          // cumulative shear work, integrated element by element [J/m³]
+    double Wd = 0;         // cumulative slider slip work [J/m³]
+    std::uint32_t drops = 0;  // always 0 (same fields as the closed form's State for reporting)
+    double stored_energy_elements(const Params& p) const {
+      double e = 0;
+      for (int i = 0; i < p.M; ++i) e += tau[i] * tau[i] / (2.0 * p.G[i]);
+      return e;
+    }
+    double stored_energy() const { return W - Wd; }
+  };
+  using Kinematics = IwanKinematics;
+  struct Result {
+    double T, dW, dWd;
+    State trial;
+  };
+
+  // Exact for any step (the strain changes monotonically within it).
+  static Result step(const Params& p, const State& committed, const Kinematics& k, double /*dt*/ = 0) {
+    Result r{committed.T, 0.0, 0.0, committed};
+    State& s = r.trial;
+    const double dg = k.dgamma;
+    if (dg == 0.0) return r;
+    double T = 0.0, dW = 0.0, dWd = 0.0;
+    for (int i = 0; i < p.M; ++i) {
+      const double Gi = p.G[i], ty = p.tau_y[i], t0 = s.tau[i];
+      const double trial = t0 + Gi * dg;
+      if (std::fabs(trial) > ty) {
+        const double slip = (std::fabs(trial) - ty) / Gi;  // slider travel this step
+        dWd += ty * slip;
+        dW += (ty * ty - t0 * t0) / (2.0 * Gi) + ty * slip;  // elastic part, then sliding at τ_y
+        s.tau[i] = trial > 0 ? ty : -ty;
+      } else {
+        dW += 0.5 * (t0 + trial) * dg;
+        s.tau[i] = trial;
+      }
+      T += s.tau[i];
+    }
+    s.gamma += dg;
+    s.T = T;
+    s.W += dW;
+    s.Wd += dWd;
+    r.T = T;
+    r.dW = dW;
+    r.dWd = dWd;
+    return r;
+  }
+
+  static State virgin_at(const Params& p, double g0) {
+    State s;
+    if (g0 != 0.0) s = step(p, s, {g0}).trial;
+    s.W = s.Wd = 0.0;
+    return s;
+  }
+};
+
+using IwanDiscrete = IwanDiscreteT<50>;
+
+static_assert(std::is_trivially_copyable_v<IwanClosed::State>);
+static_assert(std::is_trivially_copyable_v<IwanDiscrete::State>);
+
+}  // namespace ryudo::dem::contact

@@ -1,0 +1,264 @@
+#pragma once
+// Energy-based excess pore pressure and the effective-stress shear force of a contact
+// (paper eqs. (2)–(11); theory.md §2.1–§2.4; the options are described in docs/effective-stress.md).
+//
+//   (3)  F_b = F_b0 − F_s                 effective normal force
+//   (5)  F^s = (F_b/σ_ini) T = A_c r T    sand shear force, A_c = F_b0/σ_ini [m], r = 1 − u/σ_ini
+//   (8)–(10)  u = K_pp [ √(2 m_v α W_d) − β E_e/σ_ini ],  clamped       excess pore pressure [Pa]
+//   (11) F^s = S T                        clay (no pore pressure), S = A_c (default) or 1 m (paper)
+//   dry / unsaturated sand: F^s = A_c T, u ≡ 0
+// The total normal force F^n = K_n u^n (the DEM's linear normal spring) is what moves the discs;
+// only the shear force is reduced by the pore pressure (eqs. (2)–(4) reduce to F^n = K_n u^n).
+//
+// Contract with the DEM core: `EffectiveStressShear<Iwan>` has Params (constant, validated once by
+// `make`), State (trivially copyable, fixed size) and a pure `step(params, committed, kinematics,
+// dt) -> Result{shear force, trial state, energy increments}`; the loop commits the trial state.
+// Units: forces per metre of thickness [N/m], stresses and energies per volume [Pa = J/m³].
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <type_traits>
+
+#include "core/error.hpp"
+#include "dem/contact/iwan.hpp"
+
+namespace ryudo::dem::contact {
+
+// Case-file names are given beside each option (materials.<name>.<key>).
+enum class PoreLaw { sand, clay, dry };                  // law = "iwan_sand" | "iwan_clay" | "iwan_dry"
+enum class MvChoice { oedometric, bulk };                // m_v = "oedometric" (1/(K+4G/3)) | "bulk" (1/K)
+enum class EnergyChoice { unscaled, scaled };            // energy = "unscaled" | "scaled" (by r_prev)
+enum class ClayArea { tributary, paper };                // clay_area = "tributary" (S = A_c) | "paper" (S = 1 m)
+enum class SigmaIniSource { layer, local };              // sigma_ini_source = "layer" | "local"
+enum class NewContactRule { inherit, virgin };           // new_contact = "inherit" | "virgin"
+enum class InitialShear { static_shear, virgin };        // initial_shear = "static" | "virgin"
+
+inline const char* to_string(PoreLaw v) { return v == PoreLaw::sand ? "sand" : v == PoreLaw::clay ? "clay" : "dry"; }
+inline const char* to_string(MvChoice v) { return v == MvChoice::oedometric ? "oedometric" : "bulk"; }
+inline const char* to_string(EnergyChoice v) { return v == EnergyChoice::unscaled ? "unscaled" : "scaled"; }
+inline const char* to_string(ClayArea v) { return v == ClayArea::tributary ? "tributary" : "paper"; }
+
+struct PoreParams {
+  PoreLaw law = PoreLaw::sand;
+  double sigma_ini = 0;  // σ_ini, initial effective confining stress of the layer [Pa]
+  double G0 = 0;         // small-strain shear modulus (for m_v) [Pa]
+  double K = 0;          // bulk modulus (for m_v) [Pa]
+  double K_pp = 0;       // modulus of eq. (8) [Pa] (choice 5; default K)
+  double alpha = 0;      // eq. (9) contractive energy fraction [-]
+  double beta = 0;       // eq. (10) dilative factor [-]
+  MvChoice mv_choice = MvChoice::oedometric;  // choice 1
+  EnergyChoice energy = EnergyChoice::unscaled;  // choice 3
+  bool negative_u = false;  // choice 4: allow u down to −σ_ini (else u ≥ 0)
+  double r_min = 0.0;       // choice 4: u ≤ (1 − r_min) σ_ini
+  ClayArea clay_area = ClayArea::tributary;  // choice 10
+  bool shear_cap = true;    // choice 9: |F^s| ≤ F^n tan φ_max with the total normal force
+  double tan_phi_max = 0;   // choice 9: tan φ_max (0 in make() → τ_max/σ_ini)
+  double mv = 0;            // derived: m_v [1/Pa]
+
+  // Validates and derives m_v. tau_max is the Iwan strength (for the default tan φ_max).
+  static PoreParams make(PoreParams p, double tau_max) {
+    auto bad = [](const char* key, double v, const char* expected) {
+      throw InputError("", key, std::string(key) + " = " + std::to_string(v), expected);
+    };
+    if (!(p.sigma_ini > 0) || !std::isfinite(p.sigma_ini)) bad("sigma_ini_Pa", p.sigma_ini, "> 0");
+    if (p.K_pp == 0) p.K_pp = p.K;
+    if (p.law == PoreLaw::sand) {
+      if (!(p.G0 > 0)) bad("G_Pa", p.G0, "> 0");
+      if (!(p.K > 0)) bad("K_Pa", p.K, "> 0");
+      if (!(p.K_pp > 0)) bad("K_pp_Pa", p.K_pp, "> 0");
+      if (!(p.alpha >= 0) || !std::isfinite(p.alpha)) bad("alpha", p.alpha, "≥ 0");
+      if (!(p.beta >= 0) || !std::isfinite(p.beta)) bad("beta", p.beta, "≥ 0");
+      p.mv = p.mv_choice == MvChoice::oedometric ? 1.0 / (p.K + 4.0 * p.G0 / 3.0) : 1.0 / p.K;
+    }
+    if (!(p.r_min >= 0 && p.r_min < 1)) bad("r_min", p.r_min, "0 ≤ r_min < 1");
+    if (p.tan_phi_max == 0) p.tan_phi_max = tau_max / p.sigma_ini;
+    if (!(p.tan_phi_max > 0)) bad("tan_phi_max", p.tan_phi_max, "> 0");
+    return p;
+  }
+  // PEC = σ_ini²/(2 α K_pp² m_v): u_n/σ_ini = √(W_d/PEC) (the GMP form, theory.md §2.1).
+  double pec() const { return sigma_ini * sigma_ini / (2.0 * alpha * K_pp * K_pp * mv); }
+};
+
+// Per-contact pore-law state.
+struct PoreState {
+  double W = 0;          // shear work as the pore law counts it [J/m³] (choice 3)
+  double Wd = 0;         // dissipated energy as the pore law counts it [J/m³]
+  double u = 0;          // shear-induced excess pore pressure [Pa], clamped
+  double Fb0 = 0;        // initial effective normal force F_b0 [N/m]
+  double sigma_ini = 0;  // σ_ini of this contact [Pa] (the layer's, or local: choice 6)
+  double area() const { return Fb0 / sigma_ini; }  // A_c [m]
+  double ratio() const { return u / sigma_ini; }   // U_c/σ_ini (§2.5)
+};
+
+struct PoreUpdate {
+  double u;      // clamped excess pore pressure [Pa]
+  double u_raw;  // before clamping
+  double eps_n;  // eq. (9) contractive strain √(2 m_v α W_d) ≥ 0
+  double eps_p;  // eq. (10) dilative strain −β E_e/σ_ini ≤ 0
+  PoreState trial;
+};
+
+// eqs. (8)–(10) for one step, given the Iwan energy increments of the step.
+inline PoreUpdate pore_step(const PoreParams& p, const PoreState& committed, double dW, double dWd) {
+  PoreUpdate r{0, 0, 0, 0, committed};
+  PoreState& s = r.trial;
+  if (p.law != PoreLaw::sand) {
+    s.W += dW;
+    s.Wd += dWd;
+    s.u = 0;
+    return r;
+  }
+  const double sig = s.sigma_ini;
+  if (p.energy == EnergyChoice::scaled) {  // dW ← r_prev dW, dW_d ← r_prev dW_d (choice 3)
+    const double r_prev = 1.0 - committed.u / sig;
+    s.W += r_prev * dW;
+    s.Wd += r_prev * dWd;
+  } else {
+    s.W += dW;
+    s.Wd += dWd;
+  }
+  const double Ee = s.W - s.Wd;
+  r.eps_n = std::sqrt(2.0 * p.mv * p.alpha * std::max(s.Wd, 0.0));  // eq. (9)
+  r.eps_p = -p.beta * Ee / sig;                                      // eq. (10), F_b0 read as σ_ini
+  r.u_raw = p.K_pp * (r.eps_n + r.eps_p);                            // eq. (8)
+  const double u_hi = (1.0 - p.r_min) * sig;
+  const double u_lo = p.negative_u ? -sig : 0.0;
+  r.u = std::clamp(r.u_raw, u_lo, u_hi);
+  s.u = r.u;
+  return r;
+}
+
+// Cumulative dissipated energy that produces pore pressure u with E_e = 0 (inverse of eq. (9)).
+inline double dissipated_energy_for(const PoreParams& p, double u) {
+  if (p.law != PoreLaw::sand || !(p.alpha > 0) || u <= 0) return 0.0;
+  const double en = u / p.K_pp;
+  return en * en / (2.0 * p.mv * p.alpha);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The composed shear law: Iwan shear (closed form or discrete) × sand/clay/dry pore law.
+template <class Iwan>
+struct EffectiveStressShear {
+  struct Params {
+    typename Iwan::Params iwan;
+    PoreParams pore;
+  };
+  struct State {
+    typename Iwan::State iwan;
+    PoreState pore;
+  };
+  struct Kinematics {
+    double dgamma = 0;  // Δγ = Δu^s/d_c (eq. (7); d_c = centre distance, 2R for a wall: choice 7)
+    double Fn = 0;      // total normal force F^n = K_n u^n of this step [N/m] (eq. (4))
+    double dc = 0;      // strain length d_c [m] (only for the work in J/m)
+  };
+  struct Result {
+    double Fs;          // shear force [N/m] along the contact tangent (sign of Δγ's axis)
+    double T;           // Iwan stress [Pa]
+    double u;           // excess pore pressure [Pa]
+    double r;           // F_b/F_b0 = 1 − u/σ_ini
+    double dW, dWd;     // energy increments of the pore law's accounting [J/m³]
+    double dWd_J_per_m; // slider work of this contact, A_c d_c dW_d [J/m]
+    bool capped;        // the shear cap (choice 9) limited F^s
+    State trial;
+  };
+
+  static double area_factor(const Params& p, const State& s) {
+    if (p.pore.law == PoreLaw::clay && p.pore.clay_area == ClayArea::paper) return 1.0;  // S = 1 m
+    return s.pore.area();
+  }
+
+  static Result step(const Params& p, const State& committed, const Kinematics& k, double dt = 0) {
+    const auto ir = Iwan::step(p.iwan, committed.iwan, {k.dgamma}, dt);
+    const PoreUpdate pu = pore_step(p.pore, committed.pore, ir.dW, ir.dWd);
+    Result r;
+    r.trial.iwan = ir.trial;
+    r.trial.pore = pu.trial;
+    r.T = ir.T;
+    r.u = pu.u;
+    r.r = 1.0 - pu.u / committed.pore.sigma_ini;
+    r.dW = pu.trial.W - committed.pore.W;
+    r.dWd = pu.trial.Wd - committed.pore.Wd;
+    const double S = area_factor(p, r.trial);
+    double Fs = p.pore.law == PoreLaw::sand ? S * r.r * ir.T : S * ir.T;  // eq. (5) / (11)
+    r.capped = false;
+    if (p.pore.shear_cap) {
+      const double cap = std::max(k.Fn, 0.0) * p.pore.tan_phi_max;
+      if (std::fabs(Fs) > cap) {
+        Fs = std::copysign(cap, Fs);
+        r.capped = true;
+      }
+    }
+    r.Fs = Fs;
+    r.dWd_J_per_m = committed.pore.area() * k.dc * r.dWd;
+    return r;
+  }
+
+  // Initial state at the end of the static stage (theory.md §2.3): F_b0 = F^n, A_c = F_b0/σ_ini;
+  // with InitialShear::static_shear the Iwan starts at T_0 = F^s_0/A_c by a virgin loading to
+  // f⁻¹(T_0) (|T_0| capped at 0.99 τ_max), then the energies are zeroed.
+  static State initial(const Params& p, double Fb0, double Fs0, double sigma_ini_contact,
+                       InitialShear mode = InitialShear::static_shear) {
+    if (!(sigma_ini_contact > 0))
+      throw InputError("", "contact sigma_ini", "σ_ini = " + std::to_string(sigma_ini_contact) + " Pa", "> 0");
+    State s{};
+    s.pore.Fb0 = Fb0;
+    s.pore.sigma_ini = sigma_ini_contact;
+    if (mode == InitialShear::static_shear && Fb0 > 0 && Fs0 != 0) {
+      const Hyperbola& h = skeleton(p);
+      double T0 = Fs0 / s.pore.area();
+      T0 = std::clamp(T0, -0.99 * h.tau_max, 0.99 * h.tau_max);
+      s.iwan = Iwan::virgin_at(p.iwan, h.f_inverse(T0));
+    }
+    return s;
+  }
+
+  // A contact formed during flow (choice 8): F_b0 := F^n at formation; with `inherit`, u is the
+  // mean of the two discs' u/σ_ini times σ_ini, with W_d from the inverse of eq. (9) and E_e = 0;
+  // the Iwan state is virgin.
+  static State formed(const Params& p, double Fn, double ru_mean, double sigma_ini_contact,
+                      NewContactRule rule = NewContactRule::inherit) {
+    State s = initial(p, Fn, 0.0, sigma_ini_contact, InitialShear::virgin);
+    if (rule == NewContactRule::inherit && p.pore.law == PoreLaw::sand) {
+      const double u = std::clamp(ru_mean, p.pore.negative_u ? -1.0 : 0.0, 1.0 - p.pore.r_min) *
+                       sigma_ini_contact;
+      const double wd = dissipated_energy_for(p.pore, u);
+      s.pore.W = s.pore.Wd = wd;
+      s.pore.u = u > 0 ? u : 0.0;
+    }
+    return s;
+  }
+
+  static const Hyperbola& skeleton(const Params& p) {
+    if constexpr (std::is_same_v<typename Iwan::Params, Hyperbola>)
+      return p.iwan;
+    else
+      return p.iwan.skeleton;
+  }
+};
+
+using SandClosed = EffectiveStressShear<IwanClosed>;
+using SandDiscrete = EffectiveStressShear<IwanDiscrete>;
+
+static_assert(std::is_trivially_copyable_v<SandClosed::State>);
+static_assert(std::is_trivially_copyable_v<SandDiscrete::State>);
+
+// Per-disc (or per-specimen) excess pore-pressure ratio, F_b0-weighted (theory.md §2.5):
+// U/σ_ini = Σ F_s,c / Σ F_b0,c with F_s,c = (u_c/σ_ini,c) F_b0,c. No contacts: `empty` (1.0 floating).
+struct RatioAccumulator {
+  double sum_Fs = 0, sum_Fb0 = 0;
+  void add(const PoreState& s) {
+    sum_Fs += s.ratio() * s.Fb0;
+    sum_Fb0 += s.Fb0;
+  }
+  double ratio(double empty = 1.0) const { return sum_Fb0 > 0 ? sum_Fs / sum_Fb0 : empty; }
+};
+
+// Liquefaction criteria (theory.md §2.5): U/σ_ini ≥ 0.95, or double-amplitude strain ≥ 5 %.
+inline constexpr double kLiquefiedRatio = 0.95;
+inline constexpr double kLiquefiedDoubleAmplitude = 0.05;
+inline bool liquefied(double ratio, double double_amplitude_strain = 0.0) {
+  return ratio >= kLiquefiedRatio || double_amplitude_strain >= kLiquefiedDoubleAmplitude;
+}
+
+}  // namespace ryudo::dem::contact
