@@ -1,0 +1,99 @@
+#pragma once
+// Checkpoint container: a versioned binary file of named sections, each with its length and a
+// CRC-32, closed by an end marker and a CRC of the whole file. A truncated or corrupted file is
+// refused before anything is loaded (InputError, exit 2); a file from another format version or
+// another contact-law table is refused with a message saying which.
+//
+// Layout (little-endian):
+//   "RYUDOCKP" | u32 format | str program_version | str law_table | u32 sections
+//   per section: str name | u64 bytes | bytes | u32 crc32(bytes)
+//   "END!" | u32 crc32(everything before)
+// str = u32 length + bytes.
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+namespace ryudo::io {
+
+inline constexpr std::uint32_t kCheckpointFormat = 1;
+
+std::uint32_t crc32(const void* data, std::size_t n, std::uint32_t crc = 0);
+
+// A growing byte buffer with typed appends (one section's payload).
+class ByteWriter {
+ public:
+  template <class T>
+  void put(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    const auto* p = reinterpret_cast<const char*>(&v);
+    buf_.insert(buf_.end(), p, p + sizeof(T));
+  }
+  template <class T>
+  void put_vector(const std::vector<T>& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    put<std::uint64_t>(v.size());
+    const auto* p = reinterpret_cast<const char*>(v.data());
+    buf_.insert(buf_.end(), p, p + v.size() * sizeof(T));
+  }
+  void put_string(const std::string& s) {
+    put<std::uint32_t>(static_cast<std::uint32_t>(s.size()));
+    buf_.insert(buf_.end(), s.begin(), s.end());
+  }
+  const std::string& bytes() const { return buf_; }
+
+ private:
+  std::string buf_;
+};
+
+// Reads what a ByteWriter wrote; every read is bounds-checked (InputError on overrun).
+class ByteReader {
+ public:
+  ByteReader(const std::string& bytes, std::string context) : b_(bytes), ctx_(std::move(context)) {}
+  template <class T>
+  T get() {
+    static_assert(std::is_trivially_copyable_v<T>);
+    need(sizeof(T));
+    T v;
+    std::memcpy(&v, b_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    return v;
+  }
+  template <class T>
+  std::vector<T> get_vector(std::uint64_t max_count = (1ull << 34)) {
+    const auto n = get<std::uint64_t>();
+    if (n > max_count || n * sizeof(T) > b_.size() - pos_) fail("array length " + std::to_string(n) + " exceeds the data");
+    std::vector<T> v(n);
+    if (n) std::memcpy(v.data(), b_.data() + pos_, n * sizeof(T));
+    pos_ += n * sizeof(T);
+    return v;
+  }
+  std::string get_string();
+  bool done() const { return pos_ == b_.size(); }
+  [[noreturn]] void fail(const std::string& what) const;
+
+ private:
+  void need(std::size_t n) const {
+    if (n > b_.size() - pos_) fail("unexpected end of data");
+  }
+  const std::string& b_;
+  std::string ctx_;
+  std::size_t pos_ = 0;
+};
+
+struct Checkpoint {
+  std::string program_version;
+  std::string law_table;                       // the contact-law registry's signature
+  std::map<std::string, std::string> sections; // name → payload
+};
+
+// Writes atomically (temporary name, fsync, rename).
+void write_checkpoint(const std::filesystem::path& path, const Checkpoint& cp);
+// Reads and verifies everything first. `expected_law_table` non-empty: a different table is refused.
+Checkpoint read_checkpoint(const std::filesystem::path& path, const std::string& expected_law_table = "");
+Checkpoint parse_checkpoint(const std::string& bytes, const std::string& name, const std::string& expected_law_table = "");
+
+}  // namespace ryudo::io
