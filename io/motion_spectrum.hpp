@@ -4,6 +4,7 @@
 //   ü + 2ζω u̇ + ω² u = −a_g(t),   [u, u̇]_{i+1} = A [u, u̇]_i + B [a_i, a_{i+1}]
 // The published spectrum is the pseudo-spectral acceleration PSA = ω² S_d (S_d = max|u|); the peak
 // absolute acceleration S_a = max|ü + a_g| = max|2ζω u̇ + ω² u| is a separate quantity.
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -46,5 +47,8 @@ std::vector<double> log_periods(double t_min_s = 0.01, double t_max_s = 10.0, in
 // (comment lines first, each starting with '#').
 std::string spectrum_csv(const std::vector<SpectrumPoint>& s, double damping,
                          const std::string& comment_lines = "");
+
+// The Python figure script for spectra: <source tree>/tools/fig_spectra.py.
+std::filesystem::path fig_spectra_script();
 
 }  // namespace ryudo::io
