@@ -1,0 +1,143 @@
+#pragma once
+// Contact laws of the DEM core. Each law is a struct with
+//   Params  constant, validated once (validate() throws ryudo::InputError naming the key);
+//   Coef    per-contact constants precomputed from Params and the effective mass m* at list build;
+//   State   trivially copyable per-contact history; flipped() gives the state seen from (j, i);
+//   eval()  a pure, branch-free update: committed state + kinematics -> force and trial state.
+// The core commits the trial state once per step. Laws are dispatched per contact group (one
+// contact array per law kind, the kernel a template argument), never by a virtual call per contact.
+//
+// Kinematics (2-D, disc i against disc j or a wall): n = unit normal from j to i, delta = overlap
+// (> 0 in contact), vn = (v_i - v_j)·n (> 0 separating), (vtx, vty) = tangential relative velocity
+// of the contact point of i with respect to j (translation and rotation, LAMMPS convention).
+// Output: fn = normal force on i along +n (repulsive > 0), (ftx, fty) = tangential force on i.
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace ryudo::dem {
+
+enum class LawKind : std::uint8_t { linear = 0, hooke_bench = 1 };
+inline constexpr int kLawKinds = 2;
+
+// Linear normal spring with no tension, linear tangential spring with a Coulomb slider, optional
+// viscous contact damping given as critical-damping ratios (c = 2 zeta sqrt(m* k)). The normal
+// force is max(0, kn delta - cn vn); the slider caps |ft| at mu fn; the tangential dashpot acts
+// only while the contact sticks.
+struct LinearLaw {
+  struct Params {
+    double kn = 0, kt = 0, mu = 0, zeta_n = 0, zeta_t = 0;
+    void validate(const std::string& where) const;
+    double k_max() const { return kn > kt ? kn : kt; }
+  };
+  struct Coef {
+    double kn, kt, mu, cn, ct, inv_kt;
+  };
+  struct State {
+    double sx = 0, sy = 0;  // tangential spring elongation (m)
+    State flipped() const { return {-sx, -sy}; }
+    State masked(bool keep) const { return {keep ? sx : 0.0, keep ? sy : 0.0}; }
+    bool active() const { return sx != 0.0 || sy != 0.0; }
+  };
+  static Coef coef(const Params& p, double meff) {
+    const double sm = std::sqrt(meff);
+    return {p.kn, p.kt, p.mu, 2.0 * p.zeta_n * std::sqrt(p.kn) * sm, 2.0 * p.zeta_t * std::sqrt(p.kt) * sm,
+            p.kt > 0 ? 1.0 / p.kt : 0.0};
+  }
+  static inline void eval(const Coef& c, State& s, double nx, double ny, double delta, double vn,
+                          double vtx, double vty, double dt, double& fn, double& ftx, double& fty) {
+    double f = c.kn * delta - c.cn * vn;
+    f = f > 0.0 ? f : 0.0;
+    double sx = s.sx + vtx * dt, sy = s.sy + vty * dt;
+    const double rs = sx * nx + sy * ny;
+    sx -= rs * nx;
+    sy -= rs * ny;
+    double tx = -c.kt * sx, ty = -c.kt * sy;
+    const double fs = std::sqrt(tx * tx + ty * ty);
+    const double fc = c.mu * f;
+    const bool slip = fs > fc;
+    const double ratio = slip ? fc / fs : 1.0;
+    tx = slip ? tx * ratio : tx - c.ct * vtx;
+    ty = slip ? ty * ratio : ty - c.ct * vty;
+    sx = slip ? sx * ratio : sx;
+    sy = slip ? sy * ratio : sy;
+    s.sx = sx;
+    s.sy = sy;
+    fn = f;
+    ftx = tx;
+    fty = ty;
+  }
+};
+
+// LAMMPS pair/fix gran/hooke/history (dampflag 1), mirrored term by term: normal force
+// kn delta - m* gamma_n vn (the dashpot may pull), shear history incremented by v_t dt and
+// projected on the tangent plane, tangential force -(kt s + m* gamma_t v_t), Coulomb cap
+// mu |normal force including damping|, history rescaled as LAMMPS does on slip.
+struct HookeBenchLaw {
+  struct Params {
+    double kn = 0, kt = 0, mu = 0, gamma_n = 0, gamma_t = 0;
+    void validate(const std::string& where) const;
+    double k_max() const { return kn > kt ? kn : kt; }
+  };
+  struct Coef {
+    double kn, kt, mu, dn, dt_, dt_over_kt;  // dn = m* gamma_n, dt_ = m* gamma_t, dt_/kt
+  };
+  struct State {
+    double sx = 0, sy = 0;
+    State flipped() const { return {-sx, -sy}; }
+    State masked(bool keep) const { return {keep ? sx : 0.0, keep ? sy : 0.0}; }
+    bool active() const { return sx != 0.0 || sy != 0.0; }
+  };
+  static Coef coef(const Params& p, double meff) {
+    const double d = meff * p.gamma_t;
+    return {p.kn, p.kt, p.mu, meff * p.gamma_n, d, p.kt > 0 ? d / p.kt : 0.0};
+  }
+  static inline void eval(const Coef& c, State& s, double nx, double ny, double delta, double vn,
+                          double vtx, double vty, double dt, double& fn, double& ftx, double& fty) {
+    const double f = c.kn * delta - c.dn * vn;
+    double sx = s.sx + vtx * dt, sy = s.sy + vty * dt;
+    const double rs = sx * nx + sy * ny;
+    sx -= rs * nx;
+    sy -= rs * ny;
+    double tx = -(c.kt * sx + c.dt_ * vtx), ty = -(c.kt * sy + c.dt_ * vty);
+    const double fs = std::sqrt(tx * tx + ty * ty);
+    const double fc = c.mu * std::fabs(f);
+    const bool slip = fs > fc;
+    const double ratio = slip ? fc / fs : 1.0;
+    const double ax = c.dt_over_kt * vtx, ay = c.dt_over_kt * vty;
+    sx = slip ? ratio * (sx + ax) - ax : sx;
+    sy = slip ? ratio * (sy + ay) - ay : sy;
+    tx = slip ? tx * ratio : tx;
+    ty = slip ? ty * ratio : ty;
+    s.sx = sx;
+    s.sy = sy;
+    fn = f;
+    ftx = tx;
+    fty = ty;
+  }
+};
+
+using LawParams = std::variant<LinearLaw::Params, HookeBenchLaw::Params>;
+
+inline LawKind kind_of(const LawParams& p) { return static_cast<LawKind>(p.index()); }
+double k_max(const LawParams& p);
+void validate(const LawParams& p, const std::string& where);
+
+// The registry: one row per law name a case file may use.
+struct LawInfo {
+  const char* name;
+  bool available;             // false: reserved name, law not in this build yet
+  std::vector<const char*> keys;  // parameter names (SI), in order
+  const char* summary;
+};
+const std::vector<LawInfo>& law_registry();
+// Builds a law from its name and key/value pairs (SI). Unknown name or key, a missing required key
+// or a value out of range -> ryudo::InputError naming `file` and `where`.
+LawParams make_law(const std::string& name, const std::map<std::string, double>& values,
+                   const std::string& file = "", const std::string& where = "law");
+const char* law_name(LawKind k);
+
+}  // namespace ryudo::dem

@@ -1,0 +1,1231 @@
+// The DEM core: storage, neighbour list with skin and Morton renumbering, contact groups per law,
+// the kick-drift-kick step (serial scatter, or parallel gather in one OpenMP region per step()).
+#include "dem/model.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <map>
+#include <optional>
+#include <tuple>
+#include <utility>
+
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "core/timer.hpp"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace ryudo::dem {
+namespace {
+
+constexpr int kBlock = 64;  // pairs per block: fixed, so any thread split computes the same blocks
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+inline std::uint64_t key_of(int a, int b) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
+}
+
+inline std::uint32_t spread_bits(std::uint32_t v) {
+  v &= 0x0000ffff;
+  v = (v | (v << 8)) & 0x00ff00ff;
+  v = (v | (v << 4)) & 0x0f0f0f0f;
+  v = (v | (v << 2)) & 0x33333333;
+  v = (v | (v << 1)) & 0x55555555;
+  return v;
+}
+inline std::uint32_t morton(std::uint32_t cx, std::uint32_t cy) { return spread_bits(cx) | (spread_bits(cy) << 1); }
+
+template <class Law>
+struct Saved {
+  std::uint64_t key;
+  typename Law::State st;
+  double fb0;
+};
+
+// One contact array per law kind.
+template <class Law>
+struct Group {
+  using Params = typename Law::Params;
+  using Coef = typename Law::Coef;
+  using State = typename Law::State;
+  std::vector<Params> params;  // table indexed by the material-pair entry
+  // disc-disc candidate pairs
+  std::vector<int> pi, pj;
+  std::vector<Coef> coef;
+  std::vector<State> st;
+  std::vector<double> fn, ft, fb0;
+  // disc-wall candidates
+  std::vector<int> wi, ww;
+  std::vector<Coef> wcoef;
+  std::vector<State> wst;
+  std::vector<double> wfn, wft, wfb0;
+  // carried state across rebuilds
+  std::vector<Saved<Law>> saved, wsaved;
+  void clear_lists() {
+    pi.clear(); pj.clear(); coef.clear(); st.clear(); fn.clear(); ft.clear(); fb0.clear();
+    wi.clear(); ww.clear(); wcoef.clear(); wst.clear(); wfn.clear(); wft.clear(); wfb0.clear();
+  }
+};
+
+template <class Law>
+const Saved<Law>* find_saved(const std::vector<Saved<Law>>& v, std::uint64_t key) {
+  auto it = std::lower_bound(v.begin(), v.end(), key, [](const Saved<Law>& s, std::uint64_t k) { return s.key < k; });
+  return (it != v.end() && it->key == key) ? &*it : nullptr;
+}
+
+struct LawRef {
+  int kind = -1;
+  int index = -1;
+};
+
+}  // namespace
+
+struct Model::Impl {
+  Group<LinearLaw> g_linear;
+  Group<HookeBenchLaw> g_hooke;
+  template <class F>
+  void for_groups(F&& f) { f(g_linear); f(g_hooke); }
+  template <class F>
+  void for_groups(F&& f) const { f(g_linear); f(g_hooke); }
+
+  std::map<std::pair<int, int>, LawParams> laws;
+  std::optional<LawParams> default_law;
+  std::vector<LawRef> table;  // nmat x nmat
+  int nmat = 0;
+  bool laws_dirty = true, list_dirty = true, forces_valid = false, dt_ready = false;
+  // grid
+  std::vector<int> cell_begin, cell_end;
+  std::vector<std::pair<std::uint32_t, int>> order;
+  // CSR for the parallel gather: entries are (global pair index << 1) | role (0: as i, 1: as j)
+  std::vector<int> csr_begin, csr, wcsr_begin, wcsr;
+  std::vector<double> pfx, pfy, pti, ptj, wfx, wfy, wtq, wpow;
+  std::vector<double> thread_max;
+  std::vector<Vec2> wall_disp_since;  // per group, since the last rebuild
+  double max_overlap_excess = -kInf;
+  int offenders = 0;
+
+  LawRef law_for(int a, int b) const { return table[static_cast<std::size_t>(a) * nmat + b]; }
+};
+
+// ---------------------------------------------------------------------------------------------
+Model::Model() : impl_(std::make_unique<Impl>()) {}
+Model::~Model() = default;
+Model::Model(const Model& o)
+    : impl_(std::make_unique<Impl>(*o.impl_)), x_(o.x_), y_(o.y_), vx_(o.vx_), vy_(o.vy_), w_(o.w_), r_(o.r_),
+      m_(o.m_), invm_(o.invm_), invI_(o.invI_), fx_(o.fx_), fy_(o.fy_), tq_(o.tq_), ux_(o.ux_), uy_(o.uy_),
+      gscale_(o.gscale_), x0_(o.x0_), y0_(o.y0_), mat_(o.mat_), region_(o.region_), id_(o.id_),
+      follow_(o.follow_), flags_(o.flags_), slot_of_id_(o.slot_of_id_), walls_(o.walls_), wall_v_(o.wall_v_),
+      wall_disp_(o.wall_disp_), gravity_(o.gravity_), alpha_(o.alpha_), skin_(o.skin_), dt_(o.dt_),
+      user_dt_(o.user_dt_), fs_(o.fs_), overlap_limit_(o.overlap_limit_), time_(o.time_),
+      boundary_work_(o.boundary_work_), steps_(o.steps_), rebuilds_(o.rebuilds_), threads_(o.threads_),
+      pre_force_(o.pre_force_), post_step_(o.post_step_), times_(o.times_) {}
+Model& Model::operator=(const Model& o) {
+  if (this != &o) {
+    Model tmp(o);
+    *this = std::move(tmp);
+  }
+  return *this;
+}
+Model::Model(Model&&) noexcept = default;
+Model& Model::operator=(Model&&) noexcept = default;
+
+// ---- building ---------------------------------------------------------------------------------
+int Model::add_disc(const Disc& d) {
+  if (!(d.r > 0) || !std::isfinite(d.r))
+    throw InputError("", "disc", fmt::format("radius {} m", d.r), "a radius > 0 m");
+  if (!(d.density > 0) || !std::isfinite(d.density))
+    throw InputError("", "disc", fmt::format("density {} kg/m^3", d.density), "a density > 0 kg/m^3");
+  if (!std::isfinite(d.x) || !std::isfinite(d.y))
+    throw InputError("", "disc", fmt::format("position ({}, {})", d.x, d.y), "finite coordinates (m)");
+  if (d.material < 0 || d.material > 4095)
+    throw InputError("", "disc", fmt::format("material {}", d.material), "a material id in [0, 4095]");
+  const int id = static_cast<int>(slot_of_id_.size());
+  const double m = d.density * M_PI * d.r * d.r;
+  x_.push_back(d.x); y_.push_back(d.y); vx_.push_back(d.vx); vy_.push_back(d.vy); w_.push_back(d.omega);
+  r_.push_back(d.r); m_.push_back(m); invm_.push_back(1.0 / m); invI_.push_back(2.0 / (m * d.r * d.r));
+  fx_.push_back(0); fy_.push_back(0); tq_.push_back(0); ux_.push_back(0); uy_.push_back(0);
+  gscale_.push_back(d.gravity_scale); x0_.push_back(d.x); y0_.push_back(d.y);
+  mat_.push_back(d.material); region_.push_back(d.region); id_.push_back(id); follow_.push_back(-1);
+  flags_.push_back(d.flags);
+  slot_of_id_.push_back(x_.size() - 1);
+  impl_->list_dirty = true; impl_->forces_valid = false; impl_->dt_ready = false; impl_->laws_dirty = true;
+  return id;
+}
+
+int Model::add_wall(const Wall& w) {
+  if (!std::isfinite(w.a.x) || !std::isfinite(w.a.y) || !std::isfinite(w.b.x) || !std::isfinite(w.b.y) ||
+      norm(w.b - w.a) <= 0)
+    throw InputError("", "wall", fmt::format("segment ({}, {})-({}, {})", w.a.x, w.a.y, w.b.x, w.b.y),
+                     "two distinct finite end points (m)");
+  if (w.group < 0 || w.group > 1023)
+    throw InputError("", "wall", fmt::format("group {}", w.group), "a wall group id in [0, 1023]");
+  if (w.material < 0 || w.material > 4095)
+    throw InputError("", "wall", fmt::format("material {}", w.material), "a material id in [0, 4095]");
+  walls_.push_back(w);
+  if (static_cast<int>(wall_v_.size()) <= w.group) {
+    wall_v_.resize(w.group + 1, Vec2{});
+    wall_disp_.resize(w.group + 1, Vec2{});
+    impl_->wall_disp_since.resize(w.group + 1, Vec2{});
+  }
+  impl_->list_dirty = true; impl_->forces_valid = false; impl_->laws_dirty = true;
+  return static_cast<int>(walls_.size()) - 1;
+}
+
+void Model::set_law(int a, int b, const LawParams& p) {
+  validate(p, fmt::format("law[{},{}]", a, b));
+  if (a < 0 || b < 0) throw InputError("", "law", fmt::format("material pair ({}, {})", a, b), "ids >= 0");
+  impl_->laws[{std::min(a, b), std::max(a, b)}] = p;
+  impl_->laws_dirty = true; impl_->list_dirty = true; impl_->forces_valid = false; impl_->dt_ready = false;
+}
+void Model::set_default_law(const LawParams& p) {
+  validate(p, "law[default]");
+  impl_->default_law = p;
+  impl_->laws_dirty = true; impl_->list_dirty = true; impl_->forces_valid = false; impl_->dt_ready = false;
+}
+void Model::set_gravity_scale(int id, double s) {
+  gscale_[slot_of_id_.at(id)] = s;
+  impl_->forces_valid = false;
+}
+void Model::set_local_damping(double a) {
+  if (!(a >= 0 && a < 1)) throw InputError("", "local_damping", fmt::format("{}", a), "a value in [0, 1)");
+  alpha_ = a;
+  impl_->forces_valid = false;
+}
+void Model::set_skin(double s) {
+  if (!(s > 0)) throw InputError("", "skin", fmt::format("{} m", s), "a skin > 0 m");
+  skin_ = s;
+  impl_->list_dirty = true;
+}
+void Model::set_threads(int n) {
+  if (n < 1) throw InputError("", "threads", fmt::format("{}", n), "at least 1");
+  threads_ = n;
+  impl_->list_dirty = true;
+}
+void Model::set_dt_factor(double fs) {
+  if (!(fs > 0 && fs <= 1)) throw InputError("", "dt_factor", fmt::format("{}", fs), "a factor in (0, 1]");
+  fs_ = fs;
+  user_dt_ = 0;
+  impl_->dt_ready = false;
+}
+void Model::set_dt(double dt) {
+  if (!(dt > 0) || !std::isfinite(dt)) throw InputError("", "dt", fmt::format("{} s", dt), "a time step > 0 s");
+  user_dt_ = dt;
+  impl_->dt_ready = false;
+}
+void Model::set_overlap_limit(double f) {
+  if (!(f > 0)) throw InputError("", "overlap_limit", fmt::format("{}", f), "a fraction > 0");
+  overlap_limit_ = f;
+}
+void Model::set_disc_radius(int id, double r, bool keep_density) {
+  const std::size_t s = slot_of_id_.at(id);
+  if (!(r > 0)) throw InputError("", fmt::format("disc {}", id), fmt::format("radius {} m", r), "> 0 m");
+  const double rho = m_[s] / (M_PI * r_[s] * r_[s]);
+  r_[s] = r;
+  if (keep_density) m_[s] = rho * M_PI * r * r;
+  invm_[s] = 1.0 / m_[s];
+  invI_[s] = 2.0 / (m_[s] * r * r);
+  impl_->list_dirty = true; impl_->forces_valid = false; impl_->dt_ready = false;
+}
+void Model::set_disc_density(int id, double rho) {
+  const std::size_t s = slot_of_id_.at(id);
+  if (!(rho > 0)) throw InputError("", fmt::format("disc {}", id), fmt::format("density {}", rho), "> 0 kg/m^3");
+  m_[s] = rho * M_PI * r_[s] * r_[s];
+  invm_[s] = 1.0 / m_[s];
+  invI_[s] = 2.0 / (m_[s] * r_[s] * r_[s]);
+  impl_->list_dirty = true;  // per-contact effective masses
+  impl_->forces_valid = false; impl_->dt_ready = false;
+}
+void Model::set_disc_flags(int id, std::uint8_t f) {
+  flags_[slot_of_id_.at(id)] = f;
+  impl_->forces_valid = false; impl_->dt_ready = false;
+}
+void Model::set_disc_velocity(int id, Vec2 v, double omega) {
+  const std::size_t s = slot_of_id_.at(id);
+  vx_[s] = v.x; vy_[s] = v.y; w_[s] = omega;
+  impl_->forces_valid = false;
+}
+void Model::set_disc_position(int id, Vec2 p) {
+  const std::size_t s = slot_of_id_.at(id);
+  x_[s] = p.x; y_[s] = p.y;
+  impl_->list_dirty = true; impl_->forces_valid = false;
+}
+void Model::set_disc_follow_group(int id, int group) {
+  const std::size_t s = slot_of_id_.at(id);
+  flags_[s] |= kFixed | kNoRotation;
+  follow_[s] = group;
+  if (group >= 0 && group >= static_cast<int>(wall_v_.size())) {
+    wall_v_.resize(group + 1, Vec2{});
+    wall_disp_.resize(group + 1, Vec2{});
+    impl_->wall_disp_since.resize(group + 1, Vec2{});
+  }
+  impl_->forces_valid = false; impl_->dt_ready = false;
+}
+int Model::fix_lowest_layer(int group, double thickness) {
+  double ymin = kInf;
+  for (const auto& w : walls_)
+    if (w.group == group) ymin = std::min({ymin, w.a.y, w.b.y});
+  if (!std::isfinite(ymin))
+    throw InputError("", "fix_lowest_layer", fmt::format("wall group {} has no walls", group), "an existing group");
+  int n = 0;
+  for (std::size_t s = 0; s < x_.size(); ++s)
+    if (y_[s] - r_[s] <= ymin + thickness) {
+      set_disc_follow_group(id_[s], group);
+      ++n;
+    }
+  return n;
+}
+void Model::remove_discs(const std::vector<int>& ids) {
+  std::vector<char> kill(x_.size(), 0);
+  for (int id : ids) kill[slot_of_id_.at(id)] = 1;
+  std::size_t k = 0;
+  auto keep = [&](auto& v) {
+    std::size_t o = 0;
+    for (std::size_t s = 0; s < v.size(); ++s)
+      if (!kill[s]) v[o++] = v[s];
+    v.resize(o);
+  };
+  keep(x_); keep(y_); keep(vx_); keep(vy_); keep(w_); keep(r_); keep(m_); keep(invm_); keep(invI_); keep(fx_);
+  keep(fy_); keep(tq_); keep(ux_); keep(uy_); keep(gscale_); keep(x0_); keep(y0_); keep(mat_); keep(region_);
+  keep(follow_); keep(flags_);
+  for (int id : ids) slot_of_id_[id] = std::numeric_limits<std::size_t>::max();
+  keep(id_);
+  for (std::size_t s = 0; s < id_.size(); ++s) slot_of_id_[id_[s]] = s;
+  (void)k;
+  impl_->for_groups([](auto& g) { g.clear_lists(); g.saved.clear(); g.wsaved.clear(); });
+  impl_->list_dirty = true; impl_->forces_valid = false; impl_->dt_ready = false;
+}
+
+void Model::set_wall_group_velocity(int group, Vec2 v) {
+  if (group < 0) throw InputError("", "wall group", fmt::format("{}", group), "a group id >= 0");
+  if (group >= static_cast<int>(wall_v_.size())) {
+    wall_v_.resize(group + 1, Vec2{});
+    wall_disp_.resize(group + 1, Vec2{});
+    impl_->wall_disp_since.resize(group + 1, Vec2{});
+  }
+  wall_v_[group] = v;
+}
+Vec2 Model::wall_group_velocity(int group) const {
+  return group >= 0 && group < static_cast<int>(wall_v_.size()) ? wall_v_[group] : Vec2{};
+}
+Vec2 Model::wall_group_displacement(int group) const {
+  return group >= 0 && group < static_cast<int>(wall_disp_.size()) ? wall_disp_[group] : Vec2{};
+}
+
+Disc Model::disc(int id) const {
+  const std::size_t s = slot_of_id_.at(id);
+  Disc d;
+  d.x = x_[s]; d.y = y_[s]; d.r = r_[s]; d.density = m_[s] / (M_PI * r_[s] * r_[s]);
+  d.material = mat_[s]; d.region = region_[s]; d.flags = flags_[s]; d.vx = vx_[s]; d.vy = vy_[s];
+  d.omega = w_[s]; d.gravity_scale = gscale_[s];
+  return d;
+}
+
+// ---- time step ----------------------------------------------------------------------------------
+double Model::critical_dt() const {
+  double mmin = kInf;
+  for (std::size_t s = 0; s < m_.size(); ++s)
+    if (!(flags_[s] & kFixed)) mmin = std::min(mmin, m_[s]);
+  double kmax = 0;
+  for (const auto& [k, p] : impl_->laws) kmax = std::max(kmax, k_max(p));
+  if (impl_->default_law) kmax = std::max(kmax, k_max(*impl_->default_law));
+  if (!(kmax > 0) || !std::isfinite(mmin)) return kInf;
+  return std::sqrt(mmin / kmax);
+}
+
+double Model::dt() {
+  if (impl_->dt_ready) return dt_;
+  const double crit = critical_dt();
+  if (user_dt_ > 0) {
+    if (user_dt_ > crit)
+      throw InputError("", "dt", fmt::format("dt = {:.6g} s is above dt_crit = sqrt(m_min/k_max) = {:.6g} s", user_dt_, crit),
+                       fmt::format("dt <= {:.6g} s (auto: {} x dt_crit)", crit, fs_));
+    dt_ = user_dt_;
+  } else {
+    if (!std::isfinite(crit))
+      throw InputError("", "dt", "no free disc or no contact law to derive dt_crit from", "discs and a law");
+    dt_ = fs_ * crit;
+  }
+  impl_->dt_ready = true;
+  log::info("dem: dt = {:.4g} s, dt/dt_crit = {:.3f} (dt_crit = sqrt(m_min/k_max) = {:.4g} s)", dt_, dt_ / crit, crit);
+  return dt_;
+}
+
+// ---- internals ----------------------------------------------------------------------------------
+namespace {
+
+struct Kin {
+  double nx, ny, delta, vn, vtx, vty;
+  bool touch;
+};
+
+inline Kin pair_kin(const double* x, const double* y, const double* vx, const double* vy, const double* w,
+                    const double* r, int i, int j) {
+  Kin k;
+  const double dx = x[i] - x[j], dy = y[i] - y[j];
+  const double rsq = dx * dx + dy * dy;
+  const double radsum = r[i] + r[j];
+  k.touch = rsq < radsum * radsum;
+  const double rr = std::sqrt(rsq);
+  const double rinv = 1.0 / rr;
+  k.nx = dx * rinv;
+  k.ny = dy * rinv;
+  k.delta = radsum - rr;
+  const double dvx = vx[i] - vx[j], dvy = vy[i] - vy[j];
+  k.vn = dvx * k.nx + dvy * k.ny;
+  const double W = r[i] * w[i] + r[j] * w[j];
+  k.vtx = (dvx - k.vn * k.nx) + k.ny * W;
+  k.vty = (dvy - k.vn * k.ny) - k.nx * W;
+  return k;
+}
+
+inline bool wall_geom(const Wall& wl, double cx, double cy, double& dx, double& dy, double& dist) {
+  const double ex = wl.b.x - wl.a.x, ey = wl.b.y - wl.a.y;
+  double t = ((cx - wl.a.x) * ex + (cy - wl.a.y) * ey) / (ex * ex + ey * ey);
+  t = t < 0 ? 0 : (t > 1 ? 1 : t);
+  dx = cx - (wl.a.x + t * ex);
+  dy = cy - (wl.a.y + t * ey);
+  dist = std::sqrt(dx * dx + dy * dy);
+  return true;
+}
+
+}  // namespace
+
+namespace detail {
+
+// The pair pass over pairs [b, e) of one group: forces into out arrays (indexed p - b + o),
+// committed state when `commit`. Returns the largest overlap excess (delta - limit * R_min).
+template <class Law, bool Commit>
+inline double pair_pass(Group<Law>& g, const double* __restrict x, const double* __restrict y,
+                        const double* __restrict vx, const double* __restrict vy, const double* __restrict w,
+                        const double* __restrict r, double dt, double lim, int b, int e,
+                        double* __restrict ofx, double* __restrict ofy, double* __restrict oti, double* __restrict otj) {
+  const int* __restrict I = g.pi.data();
+  const int* __restrict J = g.pj.data();
+  const typename Law::Coef* __restrict C = g.coef.data();
+  typename Law::State* __restrict S = g.st.data();
+  double* __restrict FN = g.fn.data();
+  double* __restrict FT = g.ft.data();
+  double ov = -kInf;
+#pragma omp simd reduction(max : ov)
+  for (int p = b; p < e; ++p) {
+    const int i = I[p], j = J[p];
+    const Kin k = pair_kin(x, y, vx, vy, w, r, i, j);
+    typename Law::State s = S[p];
+    double fn, ftx, fty;
+    Law::eval(C[p], s, k.nx, k.ny, k.delta, k.vn, k.vtx, k.vty, dt, fn, ftx, fty);
+    fn = k.touch ? fn : 0.0;
+    ftx = k.touch ? ftx : 0.0;
+    fty = k.touch ? fty : 0.0;
+    if constexpr (Commit) S[p] = s.masked(k.touch);
+    const int o = p - b;
+    ofx[o] = fn * k.nx + ftx;
+    ofy[o] = fn * k.ny + fty;
+    const double tor = k.nx * fty - k.ny * ftx;
+    oti[o] = r[i] * tor;
+    otj[o] = r[j] * tor;
+    FN[p] = fn;
+    FT[p] = fty * k.nx - ftx * k.ny;
+    const double rmin = r[i] < r[j] ? r[i] : r[j];
+    const double ex = k.touch ? k.delta - lim * rmin : -kInf;
+    ov = ov > ex ? ov : ex;
+  }
+  return ov;
+}
+
+template <class Law, bool Commit>
+inline double wall_pass(Group<Law>& g, const std::vector<Wall>& walls, const std::vector<Vec2>& wall_v,
+                        const double* x, const double* y, const double* vx, const double* vy, const double* w,
+                        const double* r, const double* m, double dt, double lim, int b, int e, double* ofx,
+                        double* ofy, double* otq, double* opow) {
+  double ov = -kInf;
+  for (int p = b; p < e; ++p) {
+    const int i = g.wi[p];
+    const Wall& wl = walls[g.ww[p]];
+    double dx, dy, dist;
+    wall_geom(wl, x[i], y[i], dx, dy, dist);
+    const bool touch = dist < r[i];
+    const double rinv = 1.0 / dist;
+    const double nx = dx * rinv, ny = dy * rinv;
+    const double delta = r[i] - dist;
+    const Vec2 vw = wall_v[wl.group];
+    const double dvx = vx[i] - vw.x, dvy = vy[i] - vw.y;
+    const double vn = dvx * nx + dvy * ny;
+    const double W = r[i] * w[i];
+    const double vtx = (dvx - vn * nx) + ny * W, vty = (dvy - vn * ny) - nx * W;
+    typename Law::State s = g.wst[p];
+    double fn = 0, ftx = 0, fty = 0;
+    if (touch) Law::eval(g.wcoef[p], s, nx, ny, delta, vn, vtx, vty, dt, fn, ftx, fty);
+    if constexpr (Commit) g.wst[p] = s.masked(touch);
+    const int o = p - b;
+    ofx[o] = fn * nx + ftx;
+    ofy[o] = fn * ny + fty;
+    otq[o] = r[i] * (nx * fty - ny * ftx);
+    opow[o] = ofx[o] * vw.x + ofy[o] * vw.y;
+    g.wfn[p] = fn;
+    g.wft[p] = fty * nx - ftx * ny;
+    if (touch) ov = std::max(ov, delta - lim * r[i]);
+    (void)m;
+  }
+  return ov;
+}
+
+}  // namespace detail
+
+// Everything the step needs, as free functions over the model's arrays (friend access via Impl).
+struct StepKernels {
+  Model& M;
+  Model::Impl& I;
+  StepKernels(Model& m, Model::Impl& i) : M(m), I(i) {}
+
+  void build_law_table() {
+    auto& im = I;
+    int nmat = 0;
+    for (int m : M.mat_) nmat = std::max(nmat, m + 1);
+    for (const auto& w : M.walls_) nmat = std::max(nmat, w.material + 1);
+    for (const auto& [k, p] : im.laws) nmat = std::max(nmat, k.second + 1);
+    im.nmat = nmat;
+    im.table.assign(static_cast<std::size_t>(nmat) * nmat, LawRef{});
+    im.for_groups([](auto& g) { g.params.clear(); });
+    auto add = [&](const LawParams& lp) {
+      LawRef ref;
+      ref.kind = static_cast<int>(lp.index());
+      std::visit(
+          [&](const auto& p) {
+            using P = std::decay_t<decltype(p)>;
+            if constexpr (std::is_same_v<P, LinearLaw::Params>) {
+              ref.index = static_cast<int>(im.g_linear.params.size());
+              im.g_linear.params.push_back(p);
+            } else {
+              ref.index = static_cast<int>(im.g_hooke.params.size());
+              im.g_hooke.params.push_back(p);
+            }
+          },
+          lp);
+      return ref;
+    };
+    std::optional<LawRef> dflt;
+    if (im.default_law) dflt = add(*im.default_law);
+    for (int a = 0; a < nmat; ++a)
+      for (int b = a; b < nmat; ++b) {
+        auto it = im.laws.find({a, b});
+        LawRef ref;
+        if (it != im.laws.end()) ref = add(it->second);
+        else if (dflt) ref = *dflt;
+        im.table[static_cast<std::size_t>(a) * nmat + b] = ref;
+        im.table[static_cast<std::size_t>(b) * nmat + a] = ref;
+      }
+    im.laws_dirty = false;
+  }
+
+  LawRef law(int a, int b) const {
+    LawRef ref = I.law_for(a, b);
+    if (ref.kind < 0)
+      throw InputError("", "contact law", fmt::format("material pair ({}, {}) has no contact law", a, b),
+                       "set_law(a, b, ...) or set_default_law(...)");
+    return ref;
+  }
+
+  void save_states() {
+    I.for_groups([&](auto& g) {
+      using L = typename std::decay_t<decltype(g)>::Params;
+      (void)sizeof(L);
+      g.saved.clear();
+      for (std::size_t p = 0; p < g.pi.size(); ++p) {
+        if (!g.st[p].active() && g.fb0[p] == 0.0) continue;
+        int a = M.id_[g.pi[p]], b = M.id_[g.pj[p]];
+        auto st = g.st[p];
+        if (a > b) { std::swap(a, b); st = st.flipped(); }
+        g.saved.push_back({key_of(a, b), st, g.fb0[p]});
+      }
+      std::sort(g.saved.begin(), g.saved.end(), [](const auto& u, const auto& v) { return u.key < v.key; });
+      g.wsaved.clear();
+      for (std::size_t p = 0; p < g.wi.size(); ++p) {
+        if (!g.wst[p].active() && g.wfb0[p] == 0.0) continue;
+        g.wsaved.push_back({key_of(M.id_[g.wi[p]], g.ww[p]), g.wst[p], g.wfb0[p]});
+      }
+      std::sort(g.wsaved.begin(), g.wsaved.end(), [](const auto& u, const auto& v) { return u.key < v.key; });
+    });
+  }
+
+  void reorder_and_grid(double cell) {
+    const std::size_t n = M.x_.size();
+    double xmin = kInf, ymin = kInf, xmax = -kInf, ymax = -kInf;
+    for (std::size_t s = 0; s < n; ++s) {
+      xmin = std::min(xmin, M.x_[s]); xmax = std::max(xmax, M.x_[s]);
+      ymin = std::min(ymin, M.y_[s]); ymax = std::max(ymax, M.y_[s]);
+    }
+    if (!std::isfinite(xmin + xmax + ymin + ymax))
+      throw UnstableError(fmt::format("dem: non-finite disc position at step {}, t = {:.6g} s", M.steps_, M.time_));
+    // keep the grid at most ~4 cells per disc
+    double h = cell;
+    while (((xmax - xmin) / h + 1) * ((ymax - ymin) / h + 1) > 4.0 * n + 1024) h *= 1.5;
+    const int ncx = static_cast<int>((xmax - xmin) / h) + 1, ncy = static_cast<int>((ymax - ymin) / h) + 1;
+    grid_ = {xmin, ymin, h, ncx, ncy};
+    auto& ord = I.order;
+    ord.resize(n);
+    for (std::size_t s = 0; s < n; ++s) {
+      const auto cx = static_cast<std::uint32_t>((M.x_[s] - xmin) / h), cy = static_cast<std::uint32_t>((M.y_[s] - ymin) / h);
+      ord[s] = {morton(cx, cy), static_cast<int>(s)};
+    }
+    std::stable_sort(ord.begin(), ord.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    // permute every per-disc array
+    std::vector<std::size_t> perm(n);
+    for (std::size_t k = 0; k < n; ++k) perm[k] = static_cast<std::size_t>(ord[k].second);
+    auto apply = [&](auto& v) {
+      using T = typename std::decay_t<decltype(v)>::value_type;
+      tmp_bytes_.resize(n * sizeof(T));
+      T* t = reinterpret_cast<T*>(tmp_bytes_.data());
+      for (std::size_t k = 0; k < n; ++k) t[k] = v[perm[k]];
+      std::copy(t, t + n, v.begin());
+    };
+    apply(M.x_); apply(M.y_); apply(M.vx_); apply(M.vy_); apply(M.w_); apply(M.r_); apply(M.m_); apply(M.invm_);
+    apply(M.invI_); apply(M.fx_); apply(M.fy_); apply(M.tq_); apply(M.ux_); apply(M.uy_); apply(M.gscale_);
+    apply(M.mat_); apply(M.region_); apply(M.id_); apply(M.follow_); apply(M.flags_);
+    for (std::size_t s = 0; s < n; ++s) M.slot_of_id_[M.id_[s]] = s;
+    I.cell_begin.assign(static_cast<std::size_t>(ncx) * ncy, 0);
+    I.cell_end.assign(static_cast<std::size_t>(ncx) * ncy, 0);
+    for (std::size_t s = 0; s < n; ++s) {
+      const int c = cell_of(M.x_[s], M.y_[s]);
+      if (s == 0 || cell_of(M.x_[s - 1], M.y_[s - 1]) != c) I.cell_begin[c] = static_cast<int>(s);
+      I.cell_end[c] = static_cast<int>(s) + 1;
+    }
+  }
+
+  struct Grid { double x0, y0, h; int nx, ny; } grid_{};
+  std::vector<unsigned char> tmp_bytes_;
+  int cell_of(double x, double y) const {
+    int cx = static_cast<int>((x - grid_.x0) / grid_.h), cy = static_cast<int>((y - grid_.y0) / grid_.h);
+    cx = std::clamp(cx, 0, grid_.nx - 1);
+    cy = std::clamp(cy, 0, grid_.ny - 1);
+    return cy * grid_.nx + cx;
+  }
+
+  template <class G>
+  void push_pair(G& g, int i, int j, const LawRef& ref) {
+    const double meff = M.m_[i] * M.m_[j] / (M.m_[i] + M.m_[j]);
+    g.pi.push_back(i);
+    g.pj.push_back(j);
+    g.coef.push_back(std::decay_t<decltype(g.coef[0])>{});
+    using Law = std::conditional_t<std::is_same_v<G, Group<LinearLaw>>, LinearLaw, HookeBenchLaw>;
+    g.coef.back() = Law::coef(g.params[ref.index], meff);
+    int a = M.id_[i], b = M.id_[j];
+    bool flip = a > b;
+    if (flip) std::swap(a, b);
+    const auto* sv = find_saved(g.saved, key_of(a, b));
+    typename Law::State st{};
+    double fb0 = 0;
+    if (sv) { st = flip ? sv->st.flipped() : sv->st; fb0 = sv->fb0; }
+    g.st.push_back(st);
+    g.fn.push_back(0); g.ft.push_back(0); g.fb0.push_back(fb0);
+  }
+  template <class G>
+  void push_wall(G& g, int i, int wk, const LawRef& ref) {
+    using Law = std::conditional_t<std::is_same_v<G, Group<LinearLaw>>, LinearLaw, HookeBenchLaw>;
+    g.wi.push_back(i);
+    g.ww.push_back(wk);
+    g.wcoef.push_back(Law::coef(g.params[ref.index], M.m_[i]));
+    const auto* sv = find_saved(g.wsaved, key_of(M.id_[i], wk));
+    g.wst.push_back(sv ? sv->st : typename Law::State{});
+    g.wfn.push_back(0); g.wft.push_back(0); g.wfb0.push_back(sv ? sv->fb0 : 0.0);
+  }
+
+  void rebuild() {
+    Stopwatch sw;
+    if (I.laws_dirty) build_law_table();
+    const std::size_t n = M.x_.size();
+    double rmax = 0, rmin = kInf;
+    for (double r : M.r_) { rmax = std::max(rmax, r); rmin = std::min(rmin, r); }
+    if (M.skin_ <= 0) M.skin_ = n ? 0.3 * rmin : 0.1;
+    const double skin = M.skin_;
+    save_states();
+    I.for_groups([](auto& g) { g.clear_lists(); });
+    if (n) reorder_and_grid(2 * rmax + skin);
+    // disc-disc candidates: half list, j > i, within R_i + R_j + skin
+    for (std::size_t s = 0; s < n; ++s) {
+      const int i = static_cast<int>(s);
+      const double xi = M.x_[s], yi = M.y_[s], ri = M.r_[s];
+      int cx = static_cast<int>((xi - grid_.x0) / grid_.h), cy = static_cast<int>((yi - grid_.y0) / grid_.h);
+      cx = std::clamp(cx, 0, grid_.nx - 1); cy = std::clamp(cy, 0, grid_.ny - 1);
+      for (int ny = std::max(0, cy - 1); ny <= std::min(grid_.ny - 1, cy + 1); ++ny)
+        for (int nx = std::max(0, cx - 1); nx <= std::min(grid_.nx - 1, cx + 1); ++nx) {
+          const int c = ny * grid_.nx + nx;
+          for (int j = std::max(I.cell_begin[c], i + 1); j < I.cell_end[c]; ++j) {
+            const double dx = xi - M.x_[j], dy = yi - M.y_[j], cut = ri + M.r_[j] + skin;
+            if (dx * dx + dy * dy >= cut * cut) continue;
+            if ((M.flags_[s] & kFixed) && (M.flags_[j] & kFixed)) continue;
+            const LawRef ref = law(M.mat_[s], M.mat_[j]);
+            if (ref.kind == 0) push_pair(I.g_linear, i, j, ref);
+            else push_pair(I.g_hooke, i, j, ref);
+          }
+        }
+    }
+    // disc-wall candidates
+    for (std::size_t wk = 0; wk < M.walls_.size(); ++wk) {
+      const Wall& wl = M.walls_[wk];
+      const double bx0 = std::min(wl.a.x, wl.b.x) - rmax - skin, bx1 = std::max(wl.a.x, wl.b.x) + rmax + skin;
+      const double by0 = std::min(wl.a.y, wl.b.y) - rmax - skin, by1 = std::max(wl.a.y, wl.b.y) + rmax + skin;
+      for (std::size_t s = 0; s < n; ++s) {
+        if (M.x_[s] < bx0 || M.x_[s] > bx1 || M.y_[s] < by0 || M.y_[s] > by1) continue;
+        if (M.flags_[s] & kFixed) continue;
+        double dx, dy, dist;
+        wall_geom(wl, M.x_[s], M.y_[s], dx, dy, dist);
+        if (dist >= M.r_[s] + skin) continue;
+        const LawRef ref = law(M.mat_[s], wl.material);
+        if (ref.kind == 0) push_wall(I.g_linear, static_cast<int>(s), static_cast<int>(wk), ref);
+        else push_wall(I.g_hooke, static_cast<int>(s), static_cast<int>(wk), ref);
+      }
+    }
+    // wall contacts in disc order (deterministic, local)
+    I.for_groups([&](auto& g) { sort_walls(g); });
+    for (std::size_t s = 0; s < n; ++s) { M.x0_[s] = M.x_[s]; M.y0_[s] = M.y_[s]; }
+    for (auto& d : I.wall_disp_since) d = Vec2{};
+    size_arrays();
+    if (M.threads_ > 1) build_csr();
+    I.list_dirty = false;
+    ++M.rebuilds_;
+    M.times_.rebuild += sw.seconds();
+  }
+
+  template <class G>
+  void sort_walls(G& g) {
+    const std::size_t k = g.wi.size();
+    std::vector<std::size_t> idx(k);
+    for (std::size_t a = 0; a < k; ++a) idx[a] = a;
+    std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return g.wi[a] < g.wi[b]; });
+    auto perm = [&](auto& v) {
+      auto c = v;
+      for (std::size_t a = 0; a < k; ++a) v[a] = c[idx[a]];
+    };
+    perm(g.wi); perm(g.ww); perm(g.wcoef); perm(g.wst); perm(g.wfn); perm(g.wft); perm(g.wfb0);
+  }
+
+  std::size_t total_pairs() const { return I.g_linear.pi.size() + I.g_hooke.pi.size(); }
+  std::size_t total_walls() const { return I.g_linear.wi.size() + I.g_hooke.wi.size(); }
+
+  void size_arrays() {
+    const std::size_t np = total_pairs(), nw = total_walls();
+    I.pfx.resize(np); I.pfy.resize(np); I.pti.resize(np); I.ptj.resize(np);
+    I.wfx.resize(nw); I.wfy.resize(nw); I.wtq.resize(nw); I.wpow.resize(nw);
+  }
+
+  void build_csr() {
+    const std::size_t n = M.x_.size();
+    I.csr_begin.assign(n + 1, 0);
+    I.wcsr_begin.assign(n + 1, 0);
+    auto count = [&](const auto& g) {
+      for (std::size_t p = 0; p < g.pi.size(); ++p) { ++I.csr_begin[g.pi[p] + 1]; ++I.csr_begin[g.pj[p] + 1]; }
+      for (std::size_t p = 0; p < g.wi.size(); ++p) ++I.wcsr_begin[g.wi[p] + 1];
+    };
+    count(I.g_linear); count(I.g_hooke);
+    for (std::size_t s = 0; s < n; ++s) { I.csr_begin[s + 1] += I.csr_begin[s]; I.wcsr_begin[s + 1] += I.wcsr_begin[s]; }
+    I.csr.resize(I.csr_begin[n]);
+    I.wcsr.resize(I.wcsr_begin[n]);
+    std::vector<int> fill(I.csr_begin.begin(), I.csr_begin.end() - 1), wfill(I.wcsr_begin.begin(), I.wcsr_begin.end() - 1);
+    int off = 0, woff = 0;
+    auto put = [&](const auto& g) {
+      for (std::size_t p = 0; p < g.pi.size(); ++p) {
+        const int gp = off + static_cast<int>(p);
+        I.csr[fill[g.pi[p]]++] = gp << 1;
+        I.csr[fill[g.pj[p]]++] = (gp << 1) | 1;
+      }
+      for (std::size_t p = 0; p < g.wi.size(); ++p) I.wcsr[wfill[g.wi[p]]++] = woff + static_cast<int>(p);
+      off += static_cast<int>(g.pi.size());
+      woff += static_cast<int>(g.wi.size());
+    };
+    put(I.g_linear); put(I.g_hooke);
+  }
+};
+
+}  // namespace ryudo::dem
+
+namespace ryudo::dem {
+
+namespace {
+
+template <class Law>
+inline void scatter_block(Group<Law>& g, int b, int e, const double* bfx, const double* bfy, const double* bti,
+                          const double* btj, double* fx, double* fy, double* tq) {
+  for (int p = b; p < e; ++p) {
+    const int o = p - b, i = g.pi[p], j = g.pj[p];
+    fx[i] += bfx[o]; fy[i] += bfy[o]; tq[i] -= bti[o];
+    fx[j] -= bfx[o]; fy[j] -= bfy[o]; tq[j] -= btj[o];
+  }
+}
+
+inline double sgn(double v) { return (v > 0) - (v < 0); }
+
+}  // namespace
+
+struct StepRunner : StepKernels {
+  StepRunner(Model& m, Model::Impl& i) : StepKernels(m, i) {}
+  double dt = 0, dtf = 0;
+  double overlap_excess = -kInf;
+  bool positions_finite = true;
+
+  // first half kick + drift over [lo, hi); returns max squared displacement since rebuild
+  double kick_drift(std::size_t lo, std::size_t hi, bool& finite) {
+    double md = 0, acc = 0;
+    double* __restrict x = M.x_.data(); double* __restrict y = M.y_.data();
+    double* __restrict vx = M.vx_.data(); double* __restrict vy = M.vy_.data(); double* __restrict w = M.w_.data();
+    const double* __restrict fx = M.fx_.data(); const double* __restrict fy = M.fy_.data(); const double* __restrict tq = M.tq_.data();
+    const double* __restrict im = M.invm_.data(); const double* __restrict iI = M.invI_.data();
+    const double* __restrict x0 = M.x0_.data(); const double* __restrict y0 = M.y0_.data();
+    const std::uint8_t* __restrict fl = M.flags_.data();
+    for (std::size_t s = lo; s < hi; ++s) {
+      if (fl[s] & kFixed) {
+        const int g = M.follow_[s];
+        const Vec2 v = g >= 0 ? M.wall_v_[g] : Vec2{};
+        vx[s] = v.x; vy[s] = v.y; w[s] = 0;
+      } else {
+        const double a = dtf * im[s];
+        vx[s] += a * fx[s];
+        vy[s] += a * fy[s];
+        w[s] = (fl[s] & kNoRotation) ? 0.0 : w[s] + dtf * iI[s] * tq[s];
+      }
+      x[s] += dt * vx[s];
+      y[s] += dt * vy[s];
+      const double dx = x[s] - x0[s], dy = y[s] - y0[s];
+      const double d2 = dx * dx + dy * dy;
+      md = md > d2 ? md : d2;
+      acc += d2 + w[s];
+    }
+    finite = std::isfinite(acc);
+    return md;
+  }
+
+  // totals -> unbalanced, local damping, second half kick (if kick) over [lo, hi)
+  void finalize(std::size_t lo, std::size_t hi, bool kick) {
+    double* __restrict fx = M.fx_.data(); double* __restrict fy = M.fy_.data(); double* __restrict tq = M.tq_.data();
+    double* __restrict ux = M.ux_.data(); double* __restrict uy = M.uy_.data();
+    double* __restrict vx = M.vx_.data(); double* __restrict vy = M.vy_.data(); double* __restrict w = M.w_.data();
+    const double* __restrict m = M.m_.data(); const double* __restrict gs = M.gscale_.data();
+    const double* __restrict im = M.invm_.data(); const double* __restrict iI = M.invI_.data();
+    const std::uint8_t* __restrict fl = M.flags_.data();
+    const double gx = M.gravity_.x, gy = M.gravity_.y, al = M.alpha_;
+    for (std::size_t s = lo; s < hi; ++s) {
+      const double tx = fx[s] + m[s] * gs[s] * gx, ty = fy[s] + m[s] * gs[s] * gy;
+      ux[s] = tx; uy[s] = ty;
+      double dx = tx, dy = ty, dq = tq[s];
+      if (al > 0) {
+        dx -= al * std::fabs(tx) * sgn(vx[s]);
+        dy -= al * std::fabs(ty) * sgn(vy[s]);
+        dq -= al * std::fabs(dq) * sgn(w[s]);
+      }
+      fx[s] = dx; fy[s] = dy; tq[s] = dq;
+      if (kick && !(fl[s] & kFixed)) {
+        const double a = dtf * im[s];
+        vx[s] += a * dx;
+        vy[s] += a * dy;
+        w[s] = (fl[s] & kNoRotation) ? 0.0 : w[s] + dtf * iI[s] * dq;
+      }
+    }
+  }
+
+  template <class Law, bool Commit>
+  double group_pairs_serial(Group<Law>& g, double lim) {
+    alignas(64) double bfx[kBlock], bfy[kBlock], bti[kBlock], btj[kBlock];
+    const int np = static_cast<int>(g.pi.size());
+    double ov = -kInf;
+    for (int b = 0; b < np; b += kBlock) {
+      const int e = std::min(np, b + kBlock);
+      ov = std::max(ov, detail::pair_pass<Law, Commit>(g, M.x_.data(), M.y_.data(), M.vx_.data(), M.vy_.data(),
+                                                       M.w_.data(), M.r_.data(), dt, lim, b, e, bfx, bfy, bti, btj));
+      scatter_block(g, b, e, bfx, bfy, bti, btj, M.fx_.data(), M.fy_.data(), M.tq_.data());
+    }
+    return ov;
+  }
+
+  template <class Law, bool Commit>
+  double group_walls_serial(Group<Law>& g, double lim, double& power) {
+    alignas(64) double bfx[kBlock], bfy[kBlock], btq[kBlock], bpw[kBlock];
+    const int np = static_cast<int>(g.wi.size());
+    double ov = -kInf;
+    for (int b = 0; b < np; b += kBlock) {
+      const int e = std::min(np, b + kBlock);
+      ov = std::max(ov, detail::wall_pass<Law, Commit>(g, M.walls_, M.wall_v_, M.x_.data(), M.y_.data(), M.vx_.data(),
+                                                       M.vy_.data(), M.w_.data(), M.r_.data(), M.m_.data(), dt, lim,
+                                                       b, e, bfx, bfy, btq, bpw));
+      for (int p = b; p < e; ++p) {
+        const int o = p - b, i = g.wi[p];
+        M.fx_[i] += bfx[o]; M.fy_[i] += bfy[o]; M.tq_[i] -= btq[o];
+        power += bpw[o];
+      }
+    }
+    return ov;
+  }
+
+  // serial force evaluation; kick: second half kick; Commit: commit contact states
+  template <bool Commit>
+  void forces_serial(bool kick) {
+    Stopwatch sw;
+    const std::size_t n = M.x_.size();
+    std::fill(M.fx_.begin(), M.fx_.end(), 0.0);
+    std::fill(M.fy_.begin(), M.fy_.end(), 0.0);
+    std::fill(M.tq_.begin(), M.tq_.end(), 0.0);
+    const double lim = M.overlap_limit_;
+    double ov = group_pairs_serial<LinearLaw, Commit>(I.g_linear, lim);
+    ov = std::max(ov, group_pairs_serial<HookeBenchLaw, Commit>(I.g_hooke, lim));
+    double power = 0;
+    ov = std::max(ov, group_walls_serial<LinearLaw, Commit>(I.g_linear, lim, power));
+    ov = std::max(ov, group_walls_serial<HookeBenchLaw, Commit>(I.g_hooke, lim, power));
+    if (Commit) M.boundary_work_ += power * dt;
+    overlap_excess = ov;
+    M.times_.pairs += sw.seconds();
+    Stopwatch s2;
+    finalize(0, n, kick);
+    M.times_.integrate += s2.seconds();
+  }
+
+  void move_walls() {
+    for (auto& wl : M.walls_) {
+      const Vec2 v = M.wall_v_[wl.group];
+      wl.a += dt * v;
+      wl.b += dt * v;
+    }
+    for (std::size_t g = 0; g < M.wall_v_.size(); ++g) {
+      M.wall_disp_[g] += dt * M.wall_v_[g];
+      I.wall_disp_since[g] += dt * M.wall_v_[g];
+    }
+  }
+
+  double wall_move_since() const {
+    double m = 0;
+    for (const auto& d : I.wall_disp_since) m = std::max(m, norm(d));
+    return m;
+  }
+
+  [[noreturn]] void throw_nonfinite() {
+    for (std::size_t s = 0; s < M.x_.size(); ++s)
+      if (!std::isfinite(M.x_[s]) || !std::isfinite(M.y_[s]) || !std::isfinite(M.vx_[s]) || !std::isfinite(M.w_[s]))
+        throw UnstableError(fmt::format("dem: step {}, t = {:.6g} s: disc {} has a non-finite position or velocity "
+                                        "(x = {}, y = {}, vx = {}, omega = {}); dt = {:.4g} s",
+                                        M.steps_, M.time_, M.id_[s], M.x_[s], M.y_[s], M.vx_[s], M.w_[s], dt));
+    throw UnstableError(fmt::format("dem: step {}, t = {:.6g} s: non-finite state", M.steps_, M.time_));
+  }
+
+  [[noreturn]] void throw_overlap() {
+    const double lim = M.overlap_limit_;
+    std::string what = "a contact";
+    auto scan = [&](const auto& g) {
+      for (std::size_t p = 0; p < g.pi.size(); ++p) {
+        const int i = g.pi[p], j = g.pj[p];
+        const double d = M.r_[i] + M.r_[j] - std::hypot(M.x_[i] - M.x_[j], M.y_[i] - M.y_[j]);
+        if (d > lim * std::min(M.r_[i], M.r_[j])) {
+          what = fmt::format("discs {} and {} at ({:.4g}, {:.4g}) overlap by {:.4g} m = {:.3f} R_min", M.id_[i],
+                             M.id_[j], M.x_[i], M.y_[i], d, d / std::min(M.r_[i], M.r_[j]));
+          return true;
+        }
+      }
+      for (std::size_t p = 0; p < g.wi.size(); ++p) {
+        const int i = g.wi[p];
+        double dx, dy, dist;
+        wall_geom(M.walls_[g.ww[p]], M.x_[i], M.y_[i], dx, dy, dist);
+        if (M.r_[i] - dist > lim * M.r_[i]) {
+          what = fmt::format("disc {} at ({:.4g}, {:.4g}) overlaps wall {} by {:.4g} m = {:.3f} R", M.id_[i], M.x_[i],
+                             M.y_[i], g.ww[p], M.r_[i] - dist, (M.r_[i] - dist) / M.r_[i]);
+          return true;
+        }
+      }
+      return false;
+    };
+    if (!scan(I.g_linear)) scan(I.g_hooke);
+    throw UnstableError(fmt::format("dem: step {}, t = {:.6g} s: {} (limit {} R_min); dt = {:.4g} s, dt/dt_crit = {:.3f}",
+                                    M.steps_, M.time_, what, lim, dt, dt / M.critical_dt()));
+  }
+
+  void prepare() {
+    dt = M.dt();
+    dtf = 0.5 * dt;
+    if (I.laws_dirty || I.list_dirty) rebuild();
+    if (!I.forces_valid) {
+      forces_serial<false>(false);
+      I.forces_valid = true;
+    }
+  }
+
+  void serial_step() {
+    Stopwatch sw;
+    bool finite = true;
+    const double md = kick_drift(0, M.x_.size(), finite);
+    if (!finite) throw_nonfinite();
+    move_walls();
+    M.time_ += dt;
+    M.times_.integrate += sw.seconds();
+    if (M.pre_force_) M.pre_force_(M);
+    if (I.laws_dirty || I.list_dirty || std::sqrt(md) + wall_move_since() > 0.5 * M.skin_) rebuild();
+    forces_serial<true>(true);
+    ++M.steps_;
+    if (overlap_excess > 0) throw_overlap();
+    if (M.post_step_) M.post_step_(M);
+  }
+
+#ifdef _OPENMP
+  void parallel_steps(long nsteps) {
+    const int nt = M.threads_;
+    std::vector<double> tmax(static_cast<std::size_t>(nt) * 8, 0.0), tov(static_cast<std::size_t>(nt) * 8, -kInf);
+    std::vector<char> tfin(static_cast<std::size_t>(nt) * 64, 1);
+    std::exception_ptr err;
+    bool stop = false;
+    const std::size_t n = M.x_.size();
+    const int nchunks = static_cast<int>((n + kBlock - 1) / kBlock);
+#pragma omp parallel num_threads(nt)
+    {
+      const int tid = omp_get_thread_num();
+      for (long step = 0; step < nsteps; ++step) {
+        double md = 0;
+        bool fin = true;
+#pragma omp for schedule(static)
+        for (int c = 0; c < nchunks; ++c) {
+          bool f = true;
+          md = std::max(md, kick_drift(static_cast<std::size_t>(c) * kBlock, std::min(n, static_cast<std::size_t>(c + 1) * kBlock), f));
+          fin = fin && f;
+        }
+        tmax[tid * 8] = md;
+        tfin[tid * 64] = fin;
+#pragma omp barrier
+#pragma omp single
+        {
+          try {
+            double m = 0;
+            bool f = true;
+            for (int t = 0; t < nt; ++t) { m = std::max(m, tmax[t * 8]); f = f && tfin[t * 64]; }
+            if (!f) throw_nonfinite();
+            move_walls();
+            M.time_ += dt;
+            if (M.pre_force_) M.pre_force_(M);
+            if (I.laws_dirty || I.list_dirty || std::sqrt(m) + wall_move_since() > 0.5 * M.skin_) rebuild();
+          } catch (...) {
+            err = std::current_exception();
+            stop = true;
+          }
+        }
+        if (stop) break;
+        // pair blocks over both groups, one block index space
+        const int nl = static_cast<int>(I.g_linear.pi.size()), nh = static_cast<int>(I.g_hooke.pi.size());
+        const int bl = (nl + kBlock - 1) / kBlock, bh = (nh + kBlock - 1) / kBlock;
+        double ov = -kInf;
+        const double lim = M.overlap_limit_;
+#pragma omp for schedule(static)
+        for (int kb = 0; kb < bl + bh; ++kb) {
+          if (kb < bl) {
+            const int b = kb * kBlock, e = std::min(nl, b + kBlock);
+            ov = std::max(ov, detail::pair_pass<LinearLaw, true>(I.g_linear, M.x_.data(), M.y_.data(), M.vx_.data(),
+                                                                 M.vy_.data(), M.w_.data(), M.r_.data(), dt, lim, b, e,
+                                                                 I.pfx.data() + b, I.pfy.data() + b, I.pti.data() + b,
+                                                                 I.ptj.data() + b));
+          } else {
+            const int b = (kb - bl) * kBlock, e = std::min(nh, b + kBlock), o = nl + b;
+            ov = std::max(ov, detail::pair_pass<HookeBenchLaw, true>(I.g_hooke, M.x_.data(), M.y_.data(), M.vx_.data(),
+                                                                     M.vy_.data(), M.w_.data(), M.r_.data(), dt, lim, b,
+                                                                     e, I.pfx.data() + o, I.pfy.data() + o,
+                                                                     I.pti.data() + o, I.ptj.data() + o));
+          }
+        }
+        const int wl = static_cast<int>(I.g_linear.wi.size()), wh = static_cast<int>(I.g_hooke.wi.size());
+        const int cwl = (wl + kBlock - 1) / kBlock, cwh = (wh + kBlock - 1) / kBlock;
+#pragma omp for schedule(static)
+        for (int kb = 0; kb < cwl + cwh; ++kb) {
+          if (kb < cwl) {
+            const int b = kb * kBlock, e = std::min(wl, b + kBlock);
+            ov = std::max(ov, detail::wall_pass<LinearLaw, true>(I.g_linear, M.walls_, M.wall_v_, M.x_.data(), M.y_.data(),
+                                                                 M.vx_.data(), M.vy_.data(), M.w_.data(), M.r_.data(),
+                                                                 M.m_.data(), dt, lim, b, e, I.wfx.data() + b,
+                                                                 I.wfy.data() + b, I.wtq.data() + b, I.wpow.data() + b));
+          } else {
+            const int b = (kb - cwl) * kBlock, e = std::min(wh, b + kBlock), o = wl + b;
+            ov = std::max(ov, detail::wall_pass<HookeBenchLaw, true>(I.g_hooke, M.walls_, M.wall_v_, M.x_.data(),
+                                                                     M.y_.data(), M.vx_.data(), M.vy_.data(), M.w_.data(),
+                                                                     M.r_.data(), M.m_.data(), dt, lim, b, e,
+                                                                     I.wfx.data() + o, I.wfy.data() + o,
+                                                                     I.wtq.data() + o, I.wpow.data() + o));
+          }
+        }
+        tov[tid * 8] = ov;
+        // gather in the serial scatter's order, then damping and the second half kick
+#pragma omp for schedule(static)
+        for (int c = 0; c < nchunks; ++c) {
+          const std::size_t lo = static_cast<std::size_t>(c) * kBlock, hi = std::min(n, lo + kBlock);
+          for (std::size_t s = lo; s < hi; ++s) {
+            double fx = 0, fy = 0, tq = 0;
+            for (int k = I.csr_begin[s]; k < I.csr_begin[s + 1]; ++k) {
+              const int e = I.csr[k], gp = e >> 1;
+              if (e & 1) { fx -= I.pfx[gp]; fy -= I.pfy[gp]; tq -= I.ptj[gp]; }
+              else { fx += I.pfx[gp]; fy += I.pfy[gp]; tq -= I.pti[gp]; }
+            }
+            for (int k = I.wcsr_begin[s]; k < I.wcsr_begin[s + 1]; ++k) {
+              const int e = I.wcsr[k];
+              fx += I.wfx[e]; fy += I.wfy[e]; tq -= I.wtq[e];
+            }
+            M.fx_[s] = fx; M.fy_[s] = fy; M.tq_[s] = tq;
+          }
+          finalize(lo, hi, true);
+        }
+#pragma omp single
+        {
+          try {
+            double power = 0;
+            for (double p : I.wpow) power += p;
+            M.boundary_work_ += power * dt;
+            double o = -kInf;
+            for (int t = 0; t < nt; ++t) o = std::max(o, tov[t * 8]);
+            ++M.steps_;
+            if (o > 0) throw_overlap();
+            if (M.post_step_) M.post_step_(M);
+          } catch (...) {
+            err = std::current_exception();
+            stop = true;
+          }
+        }
+        if (stop) break;
+      }
+    }
+    if (err) std::rethrow_exception(err);
+  }
+#endif
+};
+
+void Model::step(long n) {
+  StepRunner R(*this, *impl_);
+  R.prepare();
+#ifdef _OPENMP
+  if (threads_ > 1 && n > 0) {
+    if (impl_->csr_begin.size() != x_.size() + 1) R.build_csr();
+    R.parallel_steps(n);
+    return;
+  }
+#endif
+  for (long k = 0; k < n; ++k) R.serial_step();
+}
+
+long Model::run_until(double t_end, const std::function<bool(Model&)>& per_step) {
+  long k = 0;
+  const double h = dt();
+  if (!per_step) {
+    const double remaining = t_end - time_;
+    if (remaining <= 0.5 * h) return 0;
+    const long n = static_cast<long>(std::floor(remaining / h + 0.5));
+    step(n);
+    return n;
+  }
+  while (time_ < t_end - 0.5 * h) {
+    step(1);
+    ++k;
+    if (!per_step(*this)) break;
+  }
+  return k;
+}
+
+void Model::update_forces() {
+  StepRunner R(*this, *impl_);
+  R.prepare();
+}
+
+void Model::store_fb0() {
+  update_forces();
+  impl_->for_groups([](auto& g) {
+    for (std::size_t p = 0; p < g.pi.size(); ++p) g.fb0[p] = g.fn[p];
+    for (std::size_t p = 0; p < g.wi.size(); ++p) g.wfb0[p] = g.wfn[p];
+  });
+}
+
+void Model::clear_contact_state() {
+  impl_->for_groups([](auto& g) {
+    for (auto& s : g.st) s = {};
+    for (auto& s : g.wst) s = {};
+    std::fill(g.fb0.begin(), g.fb0.end(), 0.0);
+    std::fill(g.wfb0.begin(), g.wfb0.end(), 0.0);
+    g.saved.clear();
+    g.wsaved.clear();
+  });
+  impl_->forces_valid = false;
+}
+
+std::vector<ContactRecord> Model::contacts() const {
+  std::vector<ContactRecord> out;
+  const_cast<Model*>(this)->update_forces();
+  impl_->for_groups([&](const auto& g) {
+    for (std::size_t p = 0; p < g.pi.size(); ++p) {
+      const int i = g.pi[p], j = g.pj[p];
+      const double dx = x_[i] - x_[j], dy = y_[i] - y_[j], d = std::sqrt(dx * dx + dy * dy);
+      if (!(d < r_[i] + r_[j])) continue;
+      ContactRecord c;
+      c.id_i = id_[i]; c.id_j = id_[j];
+      c.nx = dx / d; c.ny = dy / d;
+      c.overlap = r_[i] + r_[j] - d;
+      const double arm = r_[i] - 0.5 * c.overlap;
+      c.cx = x_[i] - arm * c.nx; c.cy = y_[i] - arm * c.ny;
+      c.fn = g.fn[p]; c.ft = g.ft[p]; c.fb0 = g.fb0[p];
+      out.push_back(c);
+    }
+    for (std::size_t p = 0; p < g.wi.size(); ++p) {
+      const int i = g.wi[p];
+      double dx, dy, dist;
+      wall_geom(walls_[g.ww[p]], x_[i], y_[i], dx, dy, dist);
+      if (!(dist < r_[i])) continue;
+      ContactRecord c;
+      c.id_i = id_[i]; c.id_j = -1 - g.ww[p];
+      c.nx = dx / dist; c.ny = dy / dist;
+      c.overlap = r_[i] - dist;
+      c.cx = x_[i] - dist * c.nx; c.cy = y_[i] - dist * c.ny;
+      c.fn = g.wfn[p]; c.ft = g.wft[p]; c.fb0 = g.wfb0[p];
+      out.push_back(c);
+    }
+  });
+  return out;
+}
+
+std::size_t Model::contact_count(bool include_walls) const {
+  std::size_t n = 0;
+  impl_->for_groups([&](const auto& g) {
+    for (std::size_t p = 0; p < g.pi.size(); ++p) {
+      const int i = g.pi[p], j = g.pj[p];
+      const double dx = x_[i] - x_[j], dy = y_[i] - y_[j], rs = r_[i] + r_[j];
+      n += dx * dx + dy * dy < rs * rs;
+    }
+    if (include_walls)
+      for (std::size_t p = 0; p < g.wi.size(); ++p) {
+        const int i = g.wi[p];
+        double dx, dy, dist;
+        wall_geom(walls_[g.ww[p]], x_[i], y_[i], dx, dy, dist);
+        n += dist < r_[i];
+      }
+  });
+  return n;
+}
+
+double Model::translational_kinetic_energy() const {
+  double e = 0;
+  for (std::size_t s = 0; s < x_.size(); ++s) e += 0.5 * m_[s] * (vx_[s] * vx_[s] + vy_[s] * vy_[s]);
+  return e;
+}
+
+double Model::kinetic_energy() const {
+  double e = translational_kinetic_energy();
+  for (std::size_t s = 0; s < x_.size(); ++s) e += 0.5 * (1.0 / invI_[s]) * w_[s] * w_[s];
+  return e;
+}
+
+double Model::unbalanced_ratio() const {
+  double su = 0, sc = 0;
+  std::size_t nu = 0, nc = 0;
+  for (std::size_t s = 0; s < x_.size(); ++s)
+    if (!(flags_[s] & kFixed)) { su += std::hypot(ux_[s], uy_[s]); ++nu; }
+  impl_->for_groups([&](const auto& g) {
+    for (std::size_t p = 0; p < g.pi.size(); ++p)
+      if (g.fn[p] != 0.0 || g.ft[p] != 0.0) { sc += std::hypot(g.fn[p], g.ft[p]); ++nc; }
+    for (std::size_t p = 0; p < g.wi.size(); ++p)
+      if (g.wfn[p] != 0.0 || g.wft[p] != 0.0) { sc += std::hypot(g.wfn[p], g.wft[p]); ++nc; }
+  });
+  if (nu == 0) return 0;
+  if (nc == 0 || sc == 0) return kInf;
+  return (su / nu) / (sc / nc);
+}
+
+}  // namespace ryudo::dem

@@ -1,0 +1,187 @@
+#pragma once
+// ryudo::dem::Model — the DEM core: discs (structure of arrays), segment walls, contact laws per
+// material pair, a cell-grid Verlet list with skin, the central-difference (velocity-Verlet
+// kick-drift-kick) integrator with local non-viscous damping, and OpenMP over contacts with a
+// deterministic reduction (any thread count gives bit-identical results).
+//
+// Usage (all SI: m, kg, s, N per metre of thickness):
+//   Model m;
+//   m.add_disc({x, y, R, rho_d, material, region});     // returns a stable disc id
+//   m.add_wall({{x0, y0}, {x1, y1}, material, group});  // returns a wall index
+//   m.set_default_law(LinearLaw::Params{kn, kt, mu});   // or set_law(mat_a, mat_b, ...)
+//   m.set_gravity({0, -9.81}); m.set_local_damping(0.7);
+//   m.step(1000);  or  m.run_until(t_end);
+// Disc storage is reordered for locality at each neighbour-list rebuild: index the arrays by
+// slot, map slot <-> stable id with id(slot) / slot(id).
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/vec2.hpp"
+#include "dem/laws.hpp"
+
+namespace ryudo::dem {
+
+struct StepKernels;
+struct StepRunner;
+
+// Disc flags.
+inline constexpr std::uint8_t kFixed = 1;       // velocity prescribed: zero, or its follow group's
+inline constexpr std::uint8_t kNoRotation = 2;  // omega held at zero
+
+struct Disc {
+  double x = 0, y = 0, r = 0;
+  double density = 0;  // kg/m^3 (disc density rho_d; m = rho_d pi R^2 per metre)
+  int material = 0;
+  int region = 0;
+  std::uint8_t flags = 0;
+  double vx = 0, vy = 0, omega = 0;
+  double gravity_scale = 1.0;  // buoyancy: (gamma_t - gamma_w)/gamma_t below the water table
+};
+
+struct Wall {
+  Vec2 a, b;          // end points (m)
+  int material = 0;
+  int group = 0;      // walls of one group share a prescribed velocity
+};
+
+// One contact as seen from outside (VTU output, measures).
+struct ContactRecord {
+  int id_i = -1;       // disc id
+  int id_j = -1;       // disc id, or -1 - wall index for a disc-wall contact
+  double nx = 0, ny = 0;   // unit normal from j to i
+  double cx = 0, cy = 0;   // contact point (m)
+  double fn = 0;       // normal force on i along n (N/m), > 0 compressive
+  double ft = 0;       // tangential force on i along perp(n) (N/m)
+  double fb0 = 0;      // normal force stored at the end of settling (the paper's F_b0), 0 if none
+  double overlap = 0;  // m
+};
+
+struct StepTimes {   // wall-clock seconds spent per phase (cumulative)
+  double pairs = 0, rebuild = 0, integrate = 0, other = 0;
+};
+
+class Model {
+ public:
+  Model();
+  ~Model();
+  Model(const Model&);
+  Model& operator=(const Model&);
+  Model(Model&&) noexcept;
+  Model& operator=(Model&&) noexcept;
+
+  // ---- building -----------------------------------------------------------------------------
+  int add_disc(const Disc& d);                   // throws InputError on R <= 0, density <= 0
+  int add_wall(const Wall& w);
+  void set_law(int material_a, int material_b, const LawParams& p);  // symmetric
+  void set_default_law(const LawParams& p);      // for every pair without its own law
+  void set_gravity(Vec2 g) { gravity_ = g; }
+  Vec2 gravity() const { return gravity_; }
+  void set_gravity_scale(int id, double s);
+  void set_local_damping(double alpha);          // 0 <= alpha < 1
+  double local_damping() const { return alpha_; }
+  void set_skin(double skin);                    // Verlet skin (m); default 0.3 R_min
+  void set_threads(int n);                       // OpenMP threads for step(); default 1
+  int threads() const { return threads_; }
+  // Time step: auto dt = fs sqrt(m_min/k_max) (fs = 0.2 default), or a user dt (InputError if
+  // above dt_crit). Evaluated when the first step runs (or on dt()), printed with dt/dt_crit.
+  void set_dt_factor(double fs);
+  void set_dt(double dt);
+  double dt();
+  double critical_dt() const;                    // sqrt(m_min / k_max) over free discs, laws in use
+  void set_overlap_limit(double fraction);       // overlap > fraction * R_min of the pair: unstable (default 0.5)
+  void set_disc_radius(int id, double r, bool keep_density = true);
+  void set_disc_density(int id, double rho);
+  void set_disc_flags(int id, std::uint8_t flags);
+  void set_disc_velocity(int id, Vec2 v, double omega = 0);
+  void set_disc_position(int id, Vec2 p);
+  // Prescribed-velocity discs following a wall group (a rough base): flags kFixed, velocity =
+  // the group's velocity every step. group = -1: held still.
+  void set_disc_follow_group(int id, int group);
+  // Flags every disc whose lowest point lies within `thickness` above min_y of group `group`'s
+  // walls to follow that group (the lowest layer fixed to the base). Returns how many.
+  int fix_lowest_layer(int group, double thickness);
+  void remove_discs(const std::vector<int>& ids);  // renumbers nothing: ids of the rest stay
+
+  // ---- walls in motion ----------------------------------------------------------------------
+  void set_wall_group_velocity(int group, Vec2 v);
+  Vec2 wall_group_velocity(int group) const;
+  Vec2 wall_group_displacement(int group) const;  // since construction
+  // Called every step after the drift and before forces, at the new time(); may set gravity, wall
+  // velocities (used for this step's contact forces and the next drift) or anything cheap.
+  void set_pre_force_hook(std::function<void(Model&)> f) { pre_force_ = std::move(f); }
+  // Called after every completed step.
+  void set_post_step_hook(std::function<void(Model&)> f) { post_step_ = std::move(f); }
+
+  // ---- running ------------------------------------------------------------------------------
+  void step(long n = 1);
+  // Steps until time() >= t_end (to within dt/2); the callback (if any) runs after each step and
+  // may return false to stop early. Returns steps taken.
+  long run_until(double t_end, const std::function<bool(Model&)>& per_step = {});
+  double time() const { return time_; }
+  void set_time(double t) { time_ = t; }
+  long steps_done() const { return steps_; }
+  long rebuilds() const { return rebuilds_; }
+  void store_fb0();                              // F_b0 := current normal force of each contact
+  void clear_contact_state();                    // forget all contact histories (and F_b0)
+
+  // ---- reading ------------------------------------------------------------------------------
+  std::size_t size() const { return x_.size(); }
+  std::size_t wall_count() const { return walls_.size(); }
+  const Wall& wall(int k) const { return walls_[k]; }
+  int id(std::size_t slot) const { return id_[slot]; }
+  std::size_t slot(int id) const { return slot_of_id_[id]; }
+  const std::vector<double>& x() const { return x_; }
+  const std::vector<double>& y() const { return y_; }
+  const std::vector<double>& vx() const { return vx_; }
+  const std::vector<double>& vy() const { return vy_; }
+  const std::vector<double>& omega() const { return w_; }
+  const std::vector<double>& radius() const { return r_; }
+  const std::vector<double>& mass() const { return m_; }
+  const std::vector<int>& material() const { return mat_; }
+  const std::vector<int>& region() const { return region_; }
+  const std::vector<std::uint8_t>& flags() const { return flags_; }
+  const std::vector<double>& gravity_scale() const { return gscale_; }
+  // Total force on each disc at the last force evaluation, before local damping (N/m).
+  const std::vector<double>& unbalanced_fx() const { return ux_; }
+  const std::vector<double>& unbalanced_fy() const { return uy_; }
+  Disc disc(int id) const;                       // by stable id
+
+  std::vector<ContactRecord> contacts() const;   // every touching contact (disc-disc, disc-wall)
+  std::size_t contact_count(bool include_walls = false) const;
+  double kinetic_energy() const;                 // translational + rotational (J/m)
+  double translational_kinetic_energy() const;
+  double boundary_work() const { return boundary_work_; }  // work of moving walls on discs (J/m)
+  // mean |unbalanced force| over free discs / mean |contact force| over contacts
+  double unbalanced_ratio() const;
+  const StepTimes& step_times() const { return times_; }
+  // Forces consistent with the current positions (evaluates them if the model changed).
+  void update_forces();
+
+ private:
+  struct Impl;
+  friend struct Impl;
+  friend struct StepKernels;
+  friend struct StepRunner;
+  std::unique_ptr<Impl> impl_;
+
+  // disc arrays (slot order)
+  std::vector<double> x_, y_, vx_, vy_, w_, r_, m_, invm_, invI_, fx_, fy_, tq_, ux_, uy_, gscale_, x0_, y0_;
+  std::vector<int> mat_, region_, id_, follow_;
+  std::vector<std::uint8_t> flags_;
+  std::vector<std::size_t> slot_of_id_;
+  std::vector<Wall> walls_;
+  std::vector<Vec2> wall_v_, wall_disp_;  // per group
+  Vec2 gravity_{0, 0};
+  double alpha_ = 0, skin_ = -1, dt_ = 0, user_dt_ = 0, fs_ = 0.2, overlap_limit_ = 0.5;
+  double time_ = 0, boundary_work_ = 0;
+  long steps_ = 0, rebuilds_ = 0;
+  int threads_ = 1;
+  std::function<void(Model&)> pre_force_, post_step_;
+  StepTimes times_;
+};
+
+}  // namespace ryudo::dem

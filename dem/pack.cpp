@@ -1,0 +1,284 @@
+#include "dem/pack.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "core/error.hpp"
+#include "core/log.hpp"
+
+namespace ryudo::dem {
+
+double polygon_area(const std::vector<Vec2>& p) {
+  double a = 0;
+  for (std::size_t k = 0; k < p.size(); ++k) a += cross(p[k], p[(k + 1) % p.size()]);
+  return std::fabs(0.5 * a);
+}
+
+bool point_in_polygon(const std::vector<Vec2>& p, Vec2 q) {
+  bool in = false;
+  for (std::size_t k = 0, l = p.size() - 1; k < p.size(); l = k++) {
+    if ((p[k].y > q.y) != (p[l].y > q.y) &&
+        q.x < (p[l].x - p[k].x) * (q.y - p[k].y) / (p[l].y - p[k].y) + p[k].x)
+      in = !in;
+  }
+  return in;
+}
+
+namespace {
+double seg_dist(Vec2 a, Vec2 b, Vec2 q) {
+  const Vec2 e = b - a;
+  double t = dot(q - a, e) / dot(e, e);
+  t = std::clamp(t, 0.0, 1.0);
+  return norm(q - (a + t * e));
+}
+
+// A bucket grid over the discs of a model, for coverage queries.
+struct Buckets {
+  double x0 = 0, y0 = 0, h = 1;
+  int nx = 1, ny = 1;
+  std::vector<int> start, items;
+  explicit Buckets(const Model& m) {
+    const auto &x = m.x(), &y = m.y(), &r = m.radius();
+    double rmax = 0, xmin = 1e300, ymin = 1e300, xmax = -1e300, ymax = -1e300;
+    for (std::size_t s = 0; s < x.size(); ++s) {
+      rmax = std::max(rmax, r[s]);
+      xmin = std::min(xmin, x[s]); xmax = std::max(xmax, x[s]);
+      ymin = std::min(ymin, y[s]); ymax = std::max(ymax, y[s]);
+    }
+    if (x.empty()) return;
+    h = 2 * rmax;
+    x0 = xmin; y0 = ymin;
+    nx = static_cast<int>((xmax - xmin) / h) + 1;
+    ny = static_cast<int>((ymax - ymin) / h) + 1;
+    start.assign(static_cast<std::size_t>(nx) * ny + 1, 0);
+    std::vector<int> cell(x.size());
+    for (std::size_t s = 0; s < x.size(); ++s) {
+      cell[s] = cid(x[s], y[s]);
+      ++start[cell[s] + 1];
+    }
+    for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+    items.resize(x.size());
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (std::size_t s = 0; s < x.size(); ++s) items[fill[cell[s]]++] = static_cast<int>(s);
+  }
+  int cid(double x, double y) const {
+    const int cx = std::clamp(static_cast<int>((x - x0) / h), 0, nx - 1);
+    const int cy = std::clamp(static_cast<int>((y - y0) / h), 0, ny - 1);
+    return cy * nx + cx;
+  }
+  bool covered(const Model& m, double px, double py) const {
+    if (start.empty()) return false;
+    const int cx = static_cast<int>(std::floor((px - x0) / h)), cy = static_cast<int>(std::floor((py - y0) / h));
+    const auto &x = m.x(), &y = m.y(), &r = m.radius();
+    for (int j = std::max(0, cy - 1); j <= std::min(ny - 1, cy + 1); ++j)
+      for (int i = std::max(0, cx - 1); i <= std::min(nx - 1, cx + 1); ++i) {
+        const int c = j * nx + i;
+        for (int k = start[c]; k < start[c + 1]; ++k) {
+          const int s = items[k];
+          const double dx = px - x[s], dy = py - y[s];
+          if (dx * dx + dy * dy < r[s] * r[s]) return true;
+        }
+      }
+    return false;
+  }
+};
+}  // namespace
+
+double distance_to_polygon_boundary(const std::vector<Vec2>& p, Vec2 q) {
+  double d = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < p.size(); ++k) d = std::min(d, seg_dist(p[k], p[(k + 1) % p.size()], q));
+  return d;
+}
+
+double measured_porosity(const Model& model, const std::vector<Vec2>& window, double margin, double h) {
+  if (h <= 0) {
+    double rmin = 1e300;
+    for (double r : model.radius()) rmin = std::min(rmin, r);
+    h = rmin / 6;
+  }
+  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+  for (auto v : window) { xmin = std::min(xmin, v.x); xmax = std::max(xmax, v.x); ymin = std::min(ymin, v.y); ymax = std::max(ymax, v.y); }
+  Buckets b(model);
+  long in = 0, solid = 0;
+  for (double py = ymin + 0.5 * h; py < ymax; py += h)
+    for (double px = xmin + 0.5 * h; px < xmax; px += h) {
+      const Vec2 q{px, py};
+      if (!point_in_polygon(window, q)) continue;
+      if (margin > 0 && distance_to_polygon_boundary(window, q) < margin) continue;
+      ++in;
+      solid += b.covered(model, px, py);
+    }
+  if (in == 0) return std::numeric_limits<double>::quiet_NaN();
+  return 1.0 - static_cast<double>(solid) / static_cast<double>(in);
+}
+
+PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, const PackParams& pp) {
+  if (regions.empty()) throw InputError("", "pack", "no region to pack", "at least one polygon region");
+  if (!(pp.r_lo > 0 && pp.r_hi >= pp.r_lo))
+    throw InputError("", "pack.radius_range", fmt::format("[{}, {}]", pp.r_lo, pp.r_hi), "0 < r_lo <= r_hi");
+  double rmax_all = 0, rmin_all = 1e300;
+  for (const auto& rg : regions) {
+    const std::string where = fmt::format("pack.region[{}]", rg.id);
+    if (rg.polygon.size() < 3 || !(polygon_area(rg.polygon) > 0))
+      throw InputError("", where, fmt::format("polygon with {} vertices and area {} m^2", rg.polygon.size(),
+                                              rg.polygon.size() >= 3 ? polygon_area(rg.polygon) : 0.0),
+                       "at least 3 vertices enclosing an area > 0");
+    if (!(rg.porosity > 0.08 && rg.porosity < 0.6))
+      throw InputError("", where + ".porosity", fmt::format("{}", rg.porosity), "a 2-D porosity in (0.08, 0.6)");
+    if (!(rg.r_mean > 0)) throw InputError("", where + ".r_mean", fmt::format("{} m", rg.r_mean), "> 0 m");
+    if (!(rg.rho_t > 0)) throw InputError("", where + ".rho_t", fmt::format("{} kg/m^3", rg.rho_t), "> 0 kg/m^3");
+    rmax_all = std::max(rmax_all, rg.r_mean * pp.r_hi);
+    rmin_all = std::min(rmin_all, rg.r_mean * pp.r_lo);
+  }
+  // outer boundary: edges not shared by two regions
+  struct Edge { Vec2 a, b; };
+  std::vector<Edge> edges;
+  for (const auto& rg : regions)
+    for (std::size_t k = 0; k < rg.polygon.size(); ++k) edges.push_back({rg.polygon[k], rg.polygon[(k + 1) % rg.polygon.size()]});
+  const double tol = 1e-9 * (1 + rmax_all);
+  auto same = [&](Vec2 p, Vec2 q) { return norm(p - q) < tol; };
+  Model tmp;
+  std::vector<Vec2> outer_pts;
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    bool shared = false;
+    for (std::size_t f = 0; f < edges.size() && !shared; ++f)
+      if (f != e && ((same(edges[e].a, edges[f].b) && same(edges[e].b, edges[f].a)) ||
+                     (same(edges[e].a, edges[f].a) && same(edges[e].b, edges[f].b))))
+        shared = true;
+    if (!shared && norm(edges[e].b - edges[e].a) > 0) tmp.add_wall({edges[e].a, edges[e].b, 0, 0});
+  }
+  std::mt19937_64 rng(pp.seed);
+  auto uni = [&]() { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  std::vector<double> rfinal;
+  std::vector<int> reg_of;  // index into regions, by creation
+  double mean_density = 0;
+  for (std::size_t k = 0; k < regions.size(); ++k) {
+    const auto& rg = regions[k];
+    const double a = rg.r_mean * pp.r_lo, b = rg.r_mean * pp.r_hi;
+    const double er2 = (a * a + a * b + b * b) / 3.0;
+    const double area = polygon_area(rg.polygon);
+    const long n = std::lround((1.0 - rg.porosity) * area / (M_PI * er2));
+    double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+    for (auto v : rg.polygon) { xmin = std::min(xmin, v.x); xmax = std::max(xmax, v.x); ymin = std::min(ymin, v.y); ymax = std::max(ymax, v.y); }
+    for (long d = 0; d < n; ++d) {
+      const double r = a + (b - a) * uni();
+      Vec2 q;
+      for (int tries = 0;; ++tries) {
+        q = {xmin + (xmax - xmin) * uni(), ymin + (ymax - ymin) * uni()};
+        if (point_in_polygon(rg.polygon, q) && distance_to_polygon_boundary(rg.polygon, q) > pp.initial_scale * r) break;
+        if (tries > 100000)
+          throw InputError("", fmt::format("pack.region[{}]", rg.id), "no room for a disc inside the polygon",
+                           "a region wider than a disc diameter");
+      }
+      tmp.add_disc({q.x, q.y, r * pp.initial_scale, rg.rho_t});
+      rfinal.push_back(r);
+      reg_of.push_back(static_cast<int>(k));
+    }
+    mean_density += rg.rho_t;
+  }
+  mean_density /= regions.size();
+  const double kn = pp.kn > 0 ? pp.kn : 1e8;
+  tmp.set_default_law(LinearLaw::Params{kn, 0.0, 0.0, 0.3, 0.0});
+  tmp.set_local_damping(0.7);
+  tmp.set_threads(pp.threads);
+  tmp.set_skin(0.3 * rmin_all);
+  const int nd = static_cast<int>(rfinal.size());
+  std::vector<double> factor(regions.size(), 1.0);
+  auto set_scale = [&](double s) {
+    for (int d = 0; d < nd; ++d) tmp.set_disc_radius(d, rfinal[d] * s * factor[reg_of[d]]);
+  };
+  auto calm = [&]() {
+    for (int d = 0; d < nd; ++d) tmp.set_disc_velocity(d, {0, 0}, 0);
+  };
+  PackResult res;
+  const int stages = 20;
+  // the time step is fixed from the final (largest) radii so it stays valid throughout
+  set_scale(1.0);
+  const double dt = tmp.dt();
+  set_scale(pp.initial_scale);
+  // steps per stage: a few oscillation periods of the lightest disc
+  const double period = 2 * M_PI * tmp.critical_dt();
+  const long per_stage = std::max(100L, std::lround(4 * period / dt));
+  for (int st = 1; st <= stages; ++st) {
+    set_scale(pp.initial_scale + (1.0 - pp.initial_scale) * st / stages);
+    tmp.step(per_stage);
+    res.steps += per_stage;
+    calm();
+  }
+  auto relax = [&](long steps) {
+    for (int k = 0; k < 4; ++k) {
+      tmp.step(steps / 4);
+      res.steps += steps / 4;
+      calm();
+    }
+  };
+  relax(10 * per_stage);
+  auto measure = [&](std::size_t k) {
+    double n = measured_porosity(tmp, regions[k].polygon, 2 * rmax_all);
+    if (!std::isfinite(n)) n = measured_porosity(tmp, regions[k].polygon, 0);
+    return n;
+  };
+  std::vector<double> nk(regions.size());
+  for (int it = 0; it < pp.max_rescales; ++it) {
+    bool ok = true;
+    for (std::size_t k = 0; k < regions.size(); ++k) {
+      nk[k] = measure(k);
+      if (std::fabs(nk[k] - regions[k].porosity) > pp.tolerance) ok = false;
+    }
+    if (ok) break;
+    for (std::size_t k = 0; k < regions.size(); ++k)
+      factor[k] *= std::sqrt((1 - regions[k].porosity) / (1 - nk[k]));
+    set_scale(1.0);
+    relax(6 * per_stage);
+  }
+  for (std::size_t k = 0; k < regions.size(); ++k) nk[k] = measure(k);
+  // copy into the model, tagging by the centre's region
+  std::vector<std::size_t> count(regions.size(), 0);
+  for (int d = 0; d < nd; ++d) {
+    const std::size_t s = tmp.slot(d);
+    const Vec2 q{tmp.x()[s], tmp.y()[s]};
+    int k = -1;
+    for (std::size_t r = 0; r < regions.size() && k < 0; ++r)
+      if (point_in_polygon(regions[r].polygon, q)) k = static_cast<int>(r);
+    if (k < 0) {
+      double best = 1e300;
+      for (std::size_t r = 0; r < regions.size(); ++r) {
+        const double dd = distance_to_polygon_boundary(regions[r].polygon, q);
+        if (dd < best) { best = dd; k = static_cast<int>(r); }
+      }
+    }
+    const auto& rg = regions[k];
+    Disc disc;
+    disc.x = q.x; disc.y = q.y; disc.r = tmp.radius()[s];
+    disc.density = rg.rho_t / (1.0 - nk[k]);
+    disc.material = rg.material;
+    disc.region = rg.id;
+    res.disc_ids.push_back(model.add_disc(disc));
+    ++count[k];
+  }
+  for (std::size_t k = 0; k < regions.size(); ++k) {
+    PackRegionResult r;
+    r.id = regions[k].id;
+    r.discs = count[k];
+    r.area = polygon_area(regions[k].polygon);
+    r.porosity_target = regions[k].porosity;
+    r.porosity = nk[k];
+    r.rho_d = regions[k].rho_t / (1.0 - nk[k]);
+    res.regions.push_back(r);
+    log::info("dem: pack region {}: {} discs, porosity {:.4f} (target {:.4f}, measured >= 2 R_max from the "
+              "boundary), rho_d = {:.1f} kg/m^3", r.id, r.discs, r.porosity, r.porosity_target, r.rho_d);
+  }
+  (void)mean_density;
+  return res;
+}
+
+PackResult pack_box(Model& model, double x0, double y0, double x1, double y1, PackRegion region, const PackParams& p) {
+  region.polygon = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+  return pack_regions(model, {region}, p);
+}
+
+}  // namespace ryudo::dem

@@ -1,0 +1,66 @@
+#pragma once
+// Packing by radius expansion to a target porosity inside a box or inside polygon regions.
+// Seeded and deterministic. Discs are created with reduced radii at random positions, grown in
+// stages while a frictionless, gravity-free relaxation with strong local damping removes the
+// overlaps, and finally rescaled until the porosity measured away from the outer boundary meets the
+// target. Each disc is tagged with the region its centre lies in; density per region
+// rho_d = rho_t / (1 - n_achieved).
+#include <cstdint>
+#include <vector>
+
+#include "core/vec2.hpp"
+#include "dem/model.hpp"
+
+namespace ryudo::dem {
+
+struct PackRegion {
+  int id = 0;                    // region id stored on each disc
+  std::vector<Vec2> polygon;     // vertices (m), either orientation, not self-intersecting
+  int material = 0;              // material id of its discs
+  double rho_t = 2000.0;         // bulk (saturated) density kg/m^3; rho_d = rho_t/(1 - n_achieved)
+  double r_mean = 0.3;           // mean radius R (m); radii uniform in R [r_lo, r_hi]
+  double porosity = 0.16;        // target 2-D porosity
+};
+
+struct PackParams {
+  double r_lo = 0.833, r_hi = 1.167;  // radius range as factors of r_mean
+  std::uint64_t seed = 1;
+  double kn = 0;                  // packing stiffness N/m per metre (0: 1e3 * rho_t * g * r_mean-ish default)
+  double tolerance = 0.003;       // |n_achieved - target| to stop the rescaling
+  int max_rescales = 8;
+  double initial_scale = 0.6;     // radii start at this fraction of their final size
+  int threads = 1;
+};
+
+struct PackRegionResult {
+  int id = 0;
+  std::size_t discs = 0;
+  double area = 0;                // polygon area (m^2)
+  double porosity_target = 0, porosity = 0;  // achieved, measured >= 2 R_max from the outer boundary
+  double rho_d = 0;               // disc density used (kg/m^3)
+};
+
+struct PackResult {
+  std::vector<PackRegionResult> regions;
+  std::vector<int> disc_ids;      // ids in `model` of the discs added
+  long steps = 0;
+};
+
+// Adds packed discs to `model` (which may already hold walls; its own walls are not used for
+// packing: the outer boundary of the union of the regions is). Throws InputError on a degenerate
+// polygon or target porosity outside (0.08, 0.6).
+PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, const PackParams& params = {});
+// A box [x0, x1] x [y0, y1] as one region.
+PackResult pack_box(Model& model, double x0, double y0, double x1, double y1, PackRegion region,
+                    const PackParams& params = {});
+
+// Geometry helpers (also used by measures).
+double polygon_area(const std::vector<Vec2>& poly);  // absolute area
+bool point_in_polygon(const std::vector<Vec2>& poly, Vec2 p);
+double distance_to_polygon_boundary(const std::vector<Vec2>& poly, Vec2 p);
+
+// Porosity by point sampling (grid spacing h, default R_min/6) over the points of `window` (a
+// polygon) that lie at least `margin` from its boundary.
+double measured_porosity(const Model& model, const std::vector<Vec2>& window, double margin, double h = 0);
+
+}  // namespace ryudo::dem
