@@ -1,0 +1,207 @@
+// ryudo element: the single-contact (0-D) cyclic simple-shear driver of theory.md §2.6.
+//
+//   ryudo element                                  stress-controlled, CSR 0.14 0.20 0.21 0.30, Table 1/2
+//   ryudo element --csr 0.2 --reversal fixed-step  the literal fixed-step variant
+//   ryudo element --control strain --path 1,-1,1,0.5,10.5   strain path in units of γ_r
+//   ryudo element --material out/params/x.toml --name sand_3 --csr 0.24
+// Results in <out>/element/<run>/: summary.csv (one row per CSR), cycles_<csr>.csv (state at each
+// reversal), history_<csr>.csv (every accepted step), or strain.csv for a strain path.
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "app/commands.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "verification/element/element_driver.hpp"
+
+namespace {
+using namespace ryudo::verification::element;
+using namespace ryudo::dem::contact;
+
+struct Opts {
+  std::string control = "stress", reversal = "exact", iwan = "closed", mv = "oedometric", energy = "unscaled";
+  std::string criterion = "ru", path = "1,-1,1,0.5,10.5", material, name, run = "table2", out;
+  std::vector<double> csr = {0.14, 0.20, 0.21, 0.30};
+  int elements = 50, max_cycles = 2000;
+  double steps = 40;
+  bool negative_u = false, no_history = false;
+  Material m;
+};
+Opts o;
+
+std::string tag(double csr) { return fmt::format("csr{:.3f}", csr); }
+
+std::string sample_header() {
+  return "step,half_cycle,gamma,T_Pa,rT_Pa,ru,W_J_per_m3,Wd_J_per_m3,Ee_J_per_m3,eps_n,eps_p,u_raw_Pa\n";
+}
+std::string sample_row(const Sample& s) {
+  return fmt::format("{},{},{:.10e},{:.10e},{:.10e},{:.10e},{:.10e},{:.10e},{:.10e},{:.10e},{:.10e},{:.10e}\n", s.step,
+                     s.half_cycle, s.gamma, s.T, s.rT, s.ru, s.W, s.Wd, s.Ee, s.eps_n, s.eps_p, s.u_raw);
+}
+
+void load_material(const std::string& file, const std::string& name, Material& m) {
+  toml::table t;
+  try {
+    t = toml::parse_file(file);
+  } catch (const toml::parse_error& e) {
+    throw ryudo::InputError(file, fmt::format("line {}", e.source().begin.line), std::string(e.description()), "valid TOML");
+  }
+  const toml::table* mats = t["materials"].as_table();
+  if (!mats || mats->empty()) throw ryudo::InputError(file, "materials", "no [materials.*] tables", "[materials.<name>]");
+  const toml::table* mt = nullptr;
+  std::string names;
+  for (auto&& [k, v] : *mats) {
+    names += " " + std::string(k.str());
+    if ((name.empty() && !mt) || k.str() == name) mt = v.as_table();
+  }
+  if (!mt) throw ryudo::InputError(file, "materials." + name, "no such material", "one of:" + names);
+  auto get = [&](const char* key, double& dst, bool required) {
+    const toml::node* n = mt->get(key);
+    if (!n) {
+      if (required) throw ryudo::InputError(file, fmt::format("materials.{}.{}", name, key), "missing", "a number");
+      return;
+    }
+    auto v = n->value<double>();
+    if (!v)
+      throw ryudo::InputError(file, fmt::format("materials.{}.{} (line {})", name, key, n->source().begin.line),
+                              "not a number", "a number");
+    dst = *v;
+  };
+  get("G_Pa", m.G0, true);
+  get("K_Pa", m.K, true);
+  get("tau_max_Pa", m.tau_max, true);
+  get("sigma_ini_Pa", m.sigma_ini, true);
+  get("K_pp_Pa", m.K_pp, false);
+  get("alpha", m.alpha, false);
+  get("beta", m.beta, false);
+}
+
+std::vector<double> parse_list(const std::string& s) {
+  std::vector<double> v;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      std::size_t pos = 0;
+      v.push_back(std::stod(item, &pos));
+      if (pos != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw ryudo::InputError("", "--path", "'" + item + "'", "comma-separated numbers (strains in units of γ_r)");
+    }
+  }
+  if (v.empty()) throw ryudo::InputError("", "--path", "an empty list", "comma-separated numbers");
+  return v;
+}
+
+ryudo::app::CommandRegistrar reg("element", [](CLI::App& root) {
+  auto* sub = root.add_subcommand("element", "single-contact (0-D) cyclic simple shear, strain or stress controlled");
+  sub->add_option("--control", o.control, "stress | strain")->check(CLI::IsMember({"stress", "strain"}));
+  sub->add_option("--csr", o.csr, "stress control: cyclic stress ratios τ_d/σ_ini");
+  sub->add_option("--reversal", o.reversal, "exact (reversal located where r·T = τ_d) | fixed-step (literal)")
+      ->check(CLI::IsMember({"exact", "fixed-step"}));
+  sub->add_option("--path", o.path, "strain control: reversal strains in units of γ_r, comma-separated");
+  sub->add_option("--iwan", o.iwan, "closed | discrete")->check(CLI::IsMember({"closed", "discrete"}));
+  sub->add_option("--iwan-elements", o.elements, "discrete: M (2–50)")->check(CLI::Range(2, 50));
+  sub->add_option("--m-v", o.mv, "oedometric (1/(K+4G/3)) | bulk (1/K)")->check(CLI::IsMember({"oedometric", "bulk"}));
+  sub->add_option("--energy", o.energy, "unscaled (Iwan T energies) | scaled (by r of the previous step)")
+      ->check(CLI::IsMember({"unscaled", "scaled"}));
+  sub->add_flag("--negative-u", o.negative_u, "allow u < 0 down to −σ_ini");
+  sub->add_option("--criterion", o.criterion, "ru (u/σ_ini ≥ 0.95) | ru_or_da (or double amplitude ≥ 5 %)")
+      ->check(CLI::IsMember({"ru", "ru_or_da"}));
+  sub->add_option("--steps-per-gamma-r", o.steps, "strain step Δγ = γ_r / this")->check(CLI::PositiveNumber);
+  sub->add_option("--max-cycles", o.max_cycles, "stop after this many cycles")->check(CLI::PositiveNumber);
+  sub->add_option("--sigma-ini-Pa", o.m.sigma_ini, "σ_ini (default Table 2: 98.0e3)");
+  sub->add_option("--G-Pa", o.m.G0, "G0 (default 73.6e6)");
+  sub->add_option("--tau-max-Pa", o.m.tau_max, "τ_max (default 59.0e3)");
+  sub->add_option("--K-Pa", o.m.K, "K for m_v (default Table 1: 98.133e6)");
+  sub->add_option("--K-pp-Pa", o.m.K_pp, "K of eq. (8) (default = K)");
+  sub->add_option("--alpha", o.m.alpha, "α (default 0.14)");
+  sub->add_option("--beta", o.m.beta, "β (default 1.02)");
+  sub->add_option("--material", o.material, "read G_Pa, K_Pa, tau_max_Pa, sigma_ini_Pa, alpha, beta from [materials.<name>]");
+  sub->add_option("--name", o.name, "the material name in --material (default: the first)");
+  sub->add_option("--run", o.run, "run name: results go to <out>/element/<run>/");
+  sub->add_flag("--no-history", o.no_history, "do not write history_<csr>.csv");
+  sub->add_option("--out", o.out, "output root (default: $RYUDO_OUT or ./out)");
+  return []() -> int {
+    if (!o.material.empty()) {
+      load_material(o.material, o.name, o.m);
+      if (o.run == "table2") o.run = o.name.empty() ? "material" : o.name;
+    }
+    Options opt;
+    opt.iwan = o.iwan == "closed" ? IwanKind::closed : IwanKind::discrete;
+    opt.elements = o.elements;
+    opt.mv = o.mv == "oedometric" ? MvChoice::oedometric : MvChoice::bulk;
+    opt.energy = o.energy == "unscaled" ? EnergyChoice::unscaled : EnergyChoice::scaled;
+    opt.negative_u = o.negative_u;
+    opt.reversal = o.reversal == "exact" ? Reversal::exact : Reversal::fixed_step;
+    opt.steps_per_gamma_r = o.steps;
+    opt.da_criterion = o.criterion == "ru_or_da";
+    opt.max_half_cycles = 2 * o.max_cycles;
+    opt.record_history = !o.no_history;
+    (void)pore_params(o.m, opt);  // validates the material (InputError → exit 2)
+    (void)ryudo::dem::contact::Hyperbola::make(o.m.G0, o.m.tau_max);
+    const std::filesystem::path dir =
+        std::filesystem::path(o.out.empty() ? ryudo::app::default_out_dir() : o.out) / "element" / o.run;
+    const double gr = o.m.tau_max / o.m.G0;
+    fmt::print("element: σ_ini = {:.6g} Pa, G0 = {:.6g} Pa, τ_max = {:.6g} Pa, K = {:.6g} Pa, α = {}, β = {}; "
+               "iwan {}, m_v {}, energy {}, reversal {}, Δγ = γ_r/{}\n",
+               o.m.sigma_ini, o.m.G0, o.m.tau_max, o.m.K, o.m.alpha, o.m.beta, o.iwan, o.mv, o.energy, o.reversal,
+               o.steps);
+    if (o.control == "strain") {
+      auto pts = parse_list(o.path);
+      for (double& p : pts) p *= gr;
+      const auto r = run_strain_path(o.m, opt, pts, gr / o.steps);
+      std::string csv = sample_header();
+      for (const auto& s : r.samples) csv += sample_row(s);
+      ryudo::write_file_atomic(dir / "strain.csv", csv);
+      std::string legs = sample_header();
+      fmt::print("{:>10} {:>14} {:>14} {:>14} {:>14}\n", "γ/γ_r", "T_Pa", "W_d_J_per_m3", "E_e_J_per_m3", "u_raw_Pa");
+      for (const auto& s : r.ends) {
+        legs += sample_row(s);
+        fmt::print("{:>10.4g} {:>14.8g} {:>14.8g} {:>14.8g} {:>14.8g}\n", s.gamma / gr, s.T, s.Wd, s.Ee, s.u_raw);
+      }
+      ryudo::write_file_atomic(dir / "legs.csv", legs);
+      ryudo::log::info("element: strain path, {} steps -> {}", r.samples.size() - 1, dir.string());
+      return 0;
+    }
+    std::string summary = "csr,liquefied,criterion,N_L,half_cycles,steps,max_double_amplitude,turning_point_drops";
+    for (int k = 1; k <= 6; ++k) summary += fmt::format(",ru_end_cycle_{}", k);
+    summary += "\n";
+    fmt::print("{:>6} {:>6} {:>11} {:>8} {:>10}  u/σ_ini at the end of cycles 1–6\n", "CSR", "N_L", "criterion",
+               "steps", "max DA");
+    for (double csr : o.csr) {
+      if (!(csr > 0 && csr < o.m.tau_max / o.m.sigma_ini))
+        throw ryudo::InputError("", "--csr", fmt::format("{}", csr),
+                                fmt::format("0 < CSR < τ_max/σ_ini = {:.4g}", o.m.tau_max / o.m.sigma_ini));
+      const auto r = run_stress_controlled(o.m, opt, csr);
+      std::string ends;
+      summary += fmt::format("{},{},{},{},{},{},{:.6e},{}", csr, r.liquefied ? 1 : 0, r.criterion,
+                             r.liquefied ? fmt::format("{}", r.N_L) : "", r.half_cycles, r.steps,
+                             r.max_double_amplitude, r.drops);
+      for (int k = 0; k < 6; ++k) {
+        const bool has = k < static_cast<int>(r.ru_end_of_cycle.size());
+        summary += has ? fmt::format(",{:.8f}", r.ru_end_of_cycle[k]) : ",";
+        if (has) ends += fmt::format(" {:.5f}", r.ru_end_of_cycle[k]);
+      }
+      summary += "\n";
+      fmt::print("{:>6.3f} {:>6} {:>11} {:>8} {:>10.3e} {}\n", csr, r.liquefied ? fmt::format("{}", r.N_L) : "-",
+                 r.liquefied ? r.criterion : "none", r.steps, r.max_double_amplitude, ends);
+      std::string cyc = sample_header();
+      for (const auto& s : r.reversals) cyc += sample_row(s);
+      ryudo::write_file_atomic(dir / ("cycles_" + tag(csr) + ".csv"), cyc);
+      if (opt.record_history) {
+        std::string h = sample_header();
+        for (const auto& s : r.history) h += sample_row(s);
+        ryudo::write_file_atomic(dir / ("history_" + tag(csr) + ".csv"), h);
+      }
+    }
+    ryudo::write_file_atomic(dir / "summary.csv", summary);
+    ryudo::log::info("element: results in {}", dir.string());
+    return 0;
+  };
+});
+}  // namespace
