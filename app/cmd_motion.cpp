@@ -73,6 +73,8 @@ int process() {
              p.window_rule, p.window_start_s, p.window_length_s, 100 * p.window_arias_fraction);
   fmt::print("baseline      {} (taper {:g} s); after the cubic fit: end v = {:.3e} m/s, end d = {:.3e} m\n",
              p.baseline, p.taper_s, p.residual_end_velocity_after_fit_m_per_s, p.residual_end_displacement_after_fit_m);
+  if (p.baseline == "cubic")
+    fmt::print("end closure   peak correction {:.3e} m/s2 (v(T) = d(T) = 0)\n", p.end_closure_peak_m_per_s2);
   fmt::print("scale         {} x {:.6g}, polarity {:+d}\n", p.scale_rule, p.scale_factor, p.polarity);
   fmt::print("result        PGA {:.6g} m/s2 ({:.5g} gal) at {:.3f} s, PGV {:.4g} m/s, PGD {:.4g} m\n",
              p.pga_signed_m_per_s2, p.pga_signed_m_per_s2 * 100, p.t_pga_s, p.pgv_m_per_s, p.pgd_m);
