@@ -268,6 +268,12 @@ TEST_CASE("ryudo motion info / process and ryudo spectrum", "[motion][cli]") {
   CHECK_THAT(read_file(js), Catch::Contains("\"stand_in\": true"));
   const auto back = io::read_motion(csv);
   CHECK(io::motion_stats(back.acc, back.dt).pga_m_per_s2 == Approx(7.17).epsilon(1e-9));
+  // polarity flip from the command line
+  const auto csvf = (out_dir() / "kobe_717_flipped.csv").string();
+  REQUIRE(run_ryudo("motion process '" + kobe + "' --scale-to-pga-gal 717 --polarity -1 -o '" + csvf + "'").rc == 0);
+  const auto flipped = io::read_motion(csvf);
+  REQUIRE(flipped.acc.size() == back.acc.size());
+  for (size_t i = 0; i < back.acc.size(); i += 101) CHECK(flipped.acc[i] == Approx(-back.acc[i]).margin(1e-9));
   // resampled output
   const auto csv2 = (out_dir() / "kobe_dt1e-3.csv").string();
   r = run_ryudo("motion process '" + kobe + "' --dt 0.001 -o '" + csv2 + "'");
