@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "core/memory.hpp"
+#include "coupling/stages.hpp"
 
 namespace ryudo::coupling {
 
@@ -33,7 +34,7 @@ Plan make_plan(const io::CaseFile& cs) {
     try {
       p.geometry = io::load_geometry(cs.file("geometry.file"));
     } catch (const InputError& e) {
-      cs.fail("geometry.file", e.what(), "a gmsh .geo file with one physical surface per material group");
+      cs.fail("geometry.file", e.what(), "");
     }
     for (const auto& w : cs.strs("geometry.walls"))
       if (!p.geometry.curves.count(w)) {
@@ -113,6 +114,10 @@ Plan make_plan(const io::CaseFile& cs) {
   p.settle_t_max = cs.num("stages.settle.t_max_s");
   p.shake_duration = cs.has("stages.shake.duration_s") ? cs.num("stages.shake.duration_s")
                      : cs.str("motion.kind") == "file" ? cs.num("motion.window_s") : 10.0;
+  if (cs.str("motion.kind") == "file") {
+    const BaseMotion bm = motion_from_file(cs, p.shake_duration);
+    p.motion_description = bm.description;
+  }
   p.est_contacts = 2.2 * p.est_discs;
   p.est_memory_bytes = p.est_discs * 400.0 + p.est_contacts * 600.0 + 64e6;
   const double phys = static_cast<double>(physical_memory_bytes());
@@ -134,6 +139,7 @@ std::string Plan::summary() const {
   s += fmt::format("discs ≈ {:.0f}, contacts ≈ {:.0f}\n", est_discs, est_contacts);
   s += fmt::format("dt = {:.4g} s, dt_crit = {:.4g} s, dt/dt_crit = {:.3f} (k_max {:.4g} N/m, m_min {:.4g} kg/m)\n", dt,
                    dt_crit, dt / dt_crit, kmax, m_min);
+  if (!motion_description.empty()) s += "motion: " + motion_description + "\n";
   s += fmt::format("water table: {}\n", water_table.empty() ? std::string("none (dry)")
                                                             : fmt::format("{} point(s)", water_table.size()));
   const double steps = (settle_t_max + shake_duration) / dt;

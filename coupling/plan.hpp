@@ -31,6 +31,7 @@ struct Plan {
   double kmax = 0, m_min = 0, dt_crit = 0, dt = 0, dt_safety = 0.2;
   double shake_duration = 0, settle_t_max = 0;
   double est_contacts = 0, est_memory_bytes = 0;
+  std::string motion_description;  // a file motion, read and processed while planning
   std::string summary() const;  // human-readable, for `ryudo info`
   // Water-table elevation at x (−inf when dry).
   double water_at(double x) const;

@@ -209,7 +209,10 @@ struct Validator {
         if (!best.empty() && bestd <= 3) expected = "did you mean '" + best + "'? ";
         std::string list;
         for (auto& s : sib) list += (list.empty() ? "" : ", ") + s;
-        expected += sib.empty() ? "no key here" : "one of: " + list;
+        if (sib.size() == 1 && sib[0] == "*")
+          expected += "a table [" + join(segs, segs.size() - 1) + ".NAME] (found a value)";
+        else
+          expected += sib.empty() ? "no key here" : "one of: " + list;
         fail(key, &v, "unknown key", expected);
       }
       segs.pop_back();

@@ -51,7 +51,7 @@ std::vector<KeySpec> build() {
       I("run.threads", 0, 256, "0", "OpenMP threads (0 = all cores); --threads overrides"),
       F("run.dt_s", "s", 0, 1, "auto", "time step; auto = dt_safety·√(m_min/k_max); above dt_crit is an error"),
       F("run.dt_safety", "-", 1e-3, 0.5, "0.2", "safety factor f_s of the automatic time step"),
-      F("run.gravity_m_per_s2", "m/s²", 0, 100, "9.81", "gravity", 1, 30, "not in m/s²?"),
+      F("run.gravity_m_per_s2", "m/s²", 0, 1000, "9.81", "gravity", 5, 30, "given in g or in gal?"),
       // geometry
       S("geometry.kind", "", {"box", "gmsh"}, "a rectangular box, or regions from a gmsh .geo file", true),
       F("geometry.width_m", "m", 0, 1e4, "", "box: width", 1e-2, 5e3, "given in cm or mm?"),
@@ -116,7 +116,7 @@ std::vector<KeySpec> build() {
       S("stages.shake.rough_base", "fixed", {"none", "fixed", "bonded"}, "lowest disc layer fixed to the base"),
       // motion
       S("motion.kind", "sine", {"sine", "file"}, "base motion: a sine or a recorded accelerogram"),
-      F("motion.amplitude_m_per_s2", "m/s²", 0, 100, "1.0", "sine: acceleration amplitude", 0, 30, "given in gal?"),
+      F("motion.amplitude_m_per_s2", "m/s²", 0, 1e5, "1.0", "sine: acceleration amplitude", 0, 30, "given in gal?"),
       F("motion.frequency_Hz", "Hz", 0, 1000, "1.0", "sine: frequency"),
       F("motion.cycles", "-", 0, 1e6, "none", "sine: number of cycles (default: the shake duration)"),
       S("motion.file", "", {}, "file: accelerogram (relative to the case folder or ${RYUDO_SHARED}/...)"),
@@ -124,7 +124,7 @@ std::vector<KeySpec> build() {
       S("motion.units", "auto", {"auto", "m/s2", "gal", "g"}, "units of the values in the file"),
       F("motion.window_s", "s", 0, 1e5, "25", "length of the window taken (0 = whole record)"),
       F("motion.window_start_s", "s", -1, 1e5, "-1", "window start (−1 = the window of maximum Arias intensity)"),
-      F("motion.scale_to_pga_m_per_s2", "m/s²", 0, 100, "0", "scale to this peak (0 = no scaling)", 0, 30, "given in gal?"),
+      F("motion.scale_to_pga_m_per_s2", "m/s²", 0, 1e5, "0", "scale to this peak (0 = no scaling)", 0, 30, "given in gal?"),
       F("motion.scale", "-", 0, 1e3, "1", "scale factor (when no target peak)"),
       I("motion.polarity", -1, 1, "1", "+1 as recorded (positive toward +x, the land side), −1 flipped"),
       S("motion.baseline", "cubic", {"cubic", "none"}, "baseline correction"),

@@ -1,0 +1,220 @@
+#include "coupling/stages.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "io/motion.hpp"
+#include "dem/pack.hpp"
+#include "dem/settle.hpp"
+
+namespace ryudo::coupling {
+
+namespace {
+constexpr double kGammaW = 9810.0;  // unit weight of water (N/m³)
+
+dem::LawParams pair_law(const MaterialPlan& a, const MaterialPlan& b) {
+  // springs of the two materials in series, scaled so that equal materials keep their K_n
+  const double kn = 2 * a.kn * b.kn / (a.kn + b.kn), ks = 2 * a.ks * b.ks / (a.ks + b.ks);
+  const double mu = std::tan(std::min(a.friction_rad, b.friction_rad));
+  const double z = 0.5 * (a.damping_ratio + b.damping_ratio);
+  return dem::LinearLaw::Params{kn, ks, mu, z, 0.0};
+}
+}  // namespace
+
+Built build_model(const Plan& plan, int threads) {
+  Built b;
+  const auto& cs = *plan.cs;
+  dem::Model& m = b.model;
+  m.set_threads(threads);
+  const int nm = static_cast<int>(plan.materials.size());
+  for (int i = 0; i < nm; ++i)
+    for (int j = i; j < nm; ++j) {
+      const auto& A = plan.materials[i];
+      const auto& B = plan.materials[j];
+      if (A.law == "hooke_bench" || B.law == "hooke_bench") {
+        m.set_law(i, j, dem::HookeBenchLaw::Params{A.kn, A.ks, std::tan(A.friction_rad), 0.0, 0.0});
+      } else {
+        m.set_law(i, j, pair_law(A, B));
+      }
+    }
+  // walls: side walls (material nm) and base (nm + 1)
+  double kmax = 0;
+  for (auto& mt : plan.materials) kmax = std::max(kmax, mt.kn);
+  const double kw = cs.has("walls.kn_N_per_m") ? cs.num("walls.kn_N_per_m") : kmax;
+  const double ksw = cs.has("walls.ks_N_per_m") ? cs.num("walls.ks_N_per_m") : kw;
+  const double fw = cs.num("walls.friction_deg") * M_PI / 180;
+  const double fb = cs.has("walls.base_friction_deg") ? cs.num("walls.base_friction_deg") * M_PI / 180 : fw;
+  b.wall_material = nm;
+  b.base_material = nm + 1;
+  for (int i = 0; i < nm; ++i) {
+    const double z = plan.materials[i].damping_ratio;
+    m.set_law(i, nm, dem::LinearLaw::Params{kw, ksw, std::tan(fw), z, 0.0});
+    m.set_law(i, nm + 1, dem::LinearLaw::Params{kw, ksw, std::tan(fb), z, 0.0});
+  }
+  // wall segments: group 0 = base, 1 = the other walls; both follow the base motion
+  const std::string kind = cs.str("geometry.kind");
+  auto add_polyline = [&](const io::Polyline& p, int mat, int group) {
+    for (size_t k = 1; k < p.size(); ++k) m.add_wall({p[k - 1], p[k], mat, group});
+  };
+  if (kind == "box") {
+    add_polyline(plan.geometry.curves.at("base")[0], nm + 1, 0);
+    add_polyline(plan.geometry.curves.at("left")[0], nm, 1);
+    add_polyline(plan.geometry.curves.at("right")[0], nm, 1);
+  } else {
+    auto walls = cs.strs("geometry.walls");
+    const std::string base = cs.has("geometry.base") ? cs.str("geometry.base") : (walls.empty() ? "" : walls[0]);
+    if (base.empty()) cs.fail("geometry.base", "no base curve", "geometry.base or geometry.walls naming the base");
+    for (auto& c : plan.geometry.curves.at(base)) add_polyline(c, nm + 1, 0);
+    for (auto& w : walls)
+      if (w != base)
+        for (auto& c : plan.geometry.curves.at(w)) add_polyline(c, nm, 1);
+  }
+  b.base_group = 0;
+  b.moving_groups = {0, 1};
+  b.r_min = 1e300;
+  for (auto& mt : plan.materials) {
+    b.r_max = std::max(b.r_max, mt.r_hi * mt.radius);
+    b.r_min = std::min(b.r_min, mt.r_lo * mt.radius);
+  }
+  if (cs.has("run.dt_s")) m.set_dt(cs.num("run.dt_s")); else m.set_dt_factor(cs.num("run.dt_safety"));
+  return b;
+}
+
+PackReport pack_stage(Built& b, const Plan& plan) {
+  const auto& cs = *plan.cs;
+  std::vector<dem::PackRegion> regions;
+  for (size_t k = 0; k < plan.materials.size(); ++k) {
+    const auto& mt = plan.materials[k];
+    for (const auto& loop : mt.region->loops) {
+      dem::PackRegion r;
+      r.id = static_cast<int>(k);
+      r.material = static_cast<int>(k);
+      r.polygon = loop;
+      r.rho_t = mt.density_bulk;
+      r.r_mean = mt.radius;
+      r.porosity = mt.porosity;
+      regions.push_back(r);
+      break;  // holes are not packed around (outer loop only)
+    }
+  }
+  dem::PackParams pp;
+  pp.r_lo = plan.materials[0].r_lo;
+  pp.r_hi = plan.materials[0].r_hi;
+  pp.seed = static_cast<std::uint64_t>(cs.integer("run.seed"));
+  pp.tolerance = cs.num("stages.pack.tolerance");
+  pp.threads = b.model.threads();
+  for (const auto& mt : plan.materials) pp.kn = std::max(pp.kn, mt.kn);
+  dem::PackResult res = dem::pack_regions(b.model, regions, pp);
+  PackReport r;
+  double num = 0, den = 0;
+  for (const auto& rr : res.regions) {
+    log::info("packed region {} ({}): {} discs, porosity {:.4f} (target {:.4f}), ρ_d {:.1f} kg/m³", rr.id,
+              plan.materials[rr.id].name, rr.discs, rr.porosity, rr.porosity_target, rr.rho_d);
+    num += rr.porosity * rr.area;
+    den += rr.area;
+  }
+  r.porosity = den > 0 ? num / den : 0;
+  r.discs = static_cast<long>(res.disc_ids.size());
+  return r;
+}
+
+SettleReport settle_stage(Built& b, const Plan& plan) {
+  const auto& cs = *plan.cs;
+  dem::Model& m = b.model;
+  std::map<int, double> rho_t;
+  for (size_t k = 0; k < plan.materials.size(); ++k) rho_t[static_cast<int>(k)] = plan.materials[k].density_bulk;
+  const int wet = dem::apply_buoyancy(m, [&](double x) { return plan.water_at(x); }, rho_t, kGammaW / plan.gravity);
+  log::info("buoyancy: {} of {} discs below the water table", wet, m.size());
+  m.set_gravity({0.0, -plan.gravity});
+  dem::SettleParams sp;
+  sp.tolerance = cs.num("stages.settle.tolerance");
+  sp.t_max = cs.num("stages.settle.t_max_s");
+  sp.local_damping = cs.num("stages.settle.local_damping");
+  dem::SettleResult res;
+  try {
+    res = dem::settle(m, sp);
+  } catch (const Error& e) {
+    throw Error(e.code(), cs.path().string() + ": stages.settle: " + e.what() +
+                              " (raise stages.settle.t_max_s or the local damping, or loosen the tolerance)");
+  }
+  SettleReport r;
+  r.ratio = res.ratio;
+  r.time = res.time;
+  // K0 in the free field: the middle third in x, below the top 4 R_max
+  const double w = plan.geometry.hi.x - plan.geometry.lo.x;
+  auto bands = dem::stress_profile(m, 4 * 2 * b.r_max, plan.geometry.lo.x + w / 3, plan.geometry.hi.x - w / 3);
+  double sxx = 0, syy = 0;
+  for (size_t k = 0; k + 1 < bands.size(); ++k) {
+    sxx += bands[k].sxx;
+    syy += bands[k].syy;
+  }
+  r.K0 = syy != 0 ? sxx / syy : NAN;
+  r.bands = std::move(bands);
+  log::info("settled: unbalanced ratio {:.3g} after {:.3f} s, K0 = {:.3f}", r.ratio, r.time, r.K0);
+  m.set_local_damping(cs.num("stages.shake.local_damping"));
+  return r;
+}
+
+ShakeSetup shake_setup(Built& b, const Plan& plan) {
+  ShakeSetup s;
+  const std::string rough = plan.cs->str("stages.shake.rough_base");
+  if (rough != "none") s.fixed_discs = b.model.fix_lowest_layer(b.base_group, 2.0 * b.r_max);
+  log::info("rough base: {} disc(s) of the lowest layer follow the base", s.fixed_discs);
+  return s;
+}
+
+BaseMotion motion_from_file(const io::CaseFile& cs, double duration) {
+  io::MotionSpec spec;
+  spec.file = cs.file("motion.file");
+  spec.format = cs.str("motion.format");
+  spec.units = cs.str("motion.units");
+  spec.window_s = cs.num("motion.window_s");
+  spec.window_start_s = cs.num("motion.window_start_s");
+  spec.scale_to_pga_m_per_s2 = cs.num("motion.scale_to_pga_m_per_s2");
+  spec.scale = cs.num("motion.scale");
+  spec.polarity = static_cast<int>(cs.integer("motion.polarity"));
+  if (spec.polarity == 0) cs.fail("motion.polarity", "found 0", "+1 or -1");
+  spec.baseline = cs.str("motion.baseline");
+  io::ProcessedMotion pm;
+  try {
+    pm = io::process_motion(spec);
+  } catch (const InputError& e) {
+    cs.fail("motion.file", e.what(), "");
+  }
+  pm.provenance.stand_in = cs.flag("motion.stand_in");
+  pm.provenance.stand_in_for = cs.str("motion.stand_in_for");
+  BaseMotion bm;
+  bm.dt = pm.dt;
+  bm.acc = pm.acc;
+  bm.vel = pm.vel;
+  bm.disp = pm.disp;
+  const auto& p = pm.provenance;
+  bm.description = fmt::format("{} ({}), window {:.2f}–{:.2f} s ({}), scale {:.4g} ({}), polarity {:+d}, PGA {:.4g} m/s²{}",
+                               p.file, p.component, p.window_start_s, p.window_start_s + p.window_length_s, p.window_rule,
+                               p.scale_factor, p.scale_rule, p.polarity, p.pga_m_per_s2,
+                               p.stand_in ? " — stand-in for " + p.stand_in_for : "");
+  bm.provenance_json = io::to_json(p);
+  if (bm.duration() + 1e-9 < duration)
+    log::warn("the motion lasts {:.3f} s, less than the shake duration {:.3f} s: the base rests afterwards", bm.duration(), duration);
+  return bm;
+}
+
+BaseMotion make_motion(const io::CaseFile& cs, double duration, double dt) {
+  const std::string kind = cs.str("motion.kind");
+  if (kind == "sine") {
+    double dur = duration;
+    if (cs.has("motion.cycles")) dur = std::min(dur, cs.num("motion.cycles") / cs.num("motion.frequency_Hz"));
+    BaseMotion bm = sine_motion(cs.num("motion.amplitude_m_per_s2") * cs.num("motion.polarity"),
+                                cs.num("motion.frequency_Hz"), dur, std::min(dt, 1e-3));
+    return bm;
+  }
+  return motion_from_file(cs, duration);
+}
+
+}  // namespace ryudo::coupling
+

@@ -1,0 +1,41 @@
+#pragma once
+// The stages of a run, each a function of the model and the plan: build, pack, settle, shake.
+#include <vector>
+
+#include "coupling/base_motion.hpp"
+#include "coupling/plan.hpp"
+#include "dem/model.hpp"
+#include "dem/settle.hpp"
+
+namespace ryudo::coupling {
+
+struct Built {
+  dem::Model model;
+  int wall_material = 0, base_material = 0;   // material ids of the side walls and the base
+  int base_group = 0;                          // wall group of the base
+  std::vector<int> moving_groups;              // wall groups that follow the base motion
+  double r_max = 0, r_min = 0;
+};
+
+struct PackReport {
+  double porosity = 0;  // measured away from the walls
+  long discs = 0;
+};
+
+struct SettleReport {
+  double ratio = 0, time = 0, K0 = 0;
+  std::vector<dem::StressBand> bands;  // free-field σ' profile (middle third in x)
+};
+
+struct ShakeSetup {
+  int fixed_discs = 0;
+};
+
+Built build_model(const Plan& plan, int threads);
+PackReport pack_stage(Built& b, const Plan& plan);
+SettleReport settle_stage(Built& b, const Plan& plan);
+ShakeSetup shake_setup(Built& b, const Plan& plan);
+BaseMotion make_motion(const io::CaseFile& cs, double duration, double dt);
+BaseMotion motion_from_file(const io::CaseFile& cs, double duration);
+
+}  // namespace ryudo::coupling

@@ -1,0 +1,3 @@
+Point(1) = {0, 0, 0};
+Line(1) = {1, 2;
+Physical Surface("x") = {1};
