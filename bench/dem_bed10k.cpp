@@ -5,6 +5,7 @@
 // mean kinetic energy of the timed phase (sampled every 100 steps and at the thermo steps).
 // usage: bench_dem_bed10k [--steps N] [--threads T] [--law hooke_bench|linear] [--bed FILE]
 //                         [--thermo FILE]   (FILE: one "step ke contacts" line per sample)
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "core/timer.hpp"
+#include "dem/bench_setup.hpp"
 #include "dem/model.hpp"
 #include "io/paths.hpp"
 
@@ -42,23 +44,11 @@ int main(int argc, char** argv) {
   std::getline(in, line);
   double W = 60.0;
   if (auto k = line.find("W="); k != std::string::npos) W = std::stod(line.substr(k + 2));
-  dem::Model m;
+  std::vector<std::array<double, 3>> discs;
   double x, y, r;
-  while (in >> x >> y >> r) m.add_disc({x, y, r, 2650.0});
-  const double H = 200.0;
-  m.add_wall({{0, -1}, {0, H}, 0, 0});
-  m.add_wall({{W, -1}, {W, H}, 0, 0});
-  m.add_wall({{-1, 0}, {W + 1, 0}, 0, 0});
-  if (law == "hooke_bench") m.set_default_law(dem::HookeBenchLaw::Params{4.0e8, 4.0e8, 0.5, 400.0, 200.0});
-  else {
-    // no-tension linear law with the same stiffness; damping ratios giving the same dashpot for two
-    // mean discs (zeta = gamma sqrt(m*)/(2 sqrt(k)), m* of two 0.30 m discs)
-    const double meff = 0.5 * 2650.0 * M_PI * 0.09;
-    m.set_default_law(dem::LinearLaw::Params{4.0e8, 4.0e8, 0.5, 400.0 * std::sqrt(meff) / (2 * std::sqrt(4.0e8)),
-                                             200.0 * std::sqrt(meff) / (2 * std::sqrt(4.0e8))});
-  }
-  m.set_dt(1.0e-4);
-  m.set_skin(0.1);
+  while (in >> x >> y >> r) discs.push_back({x, y, r});
+  dem::Model m;
+  dem::bench::setup_bed(m, discs, W, law);
   m.set_threads(threads);
   m.set_gravity({0, -9.81});
   const long n = static_cast<long>(m.size());
@@ -69,11 +59,7 @@ int main(int argc, char** argv) {
   m.update_forces();
   sample(0);
   for (long s = 0; s < neq; s += 100) { m.step(std::min(100L, neq - s)); sample(s + std::min(100L, neq - s)); }
-  const double t0 = m.time();
-  m.set_pre_force_hook([t0](dem::Model& mm) {
-    const double t = mm.time() - t0;
-    mm.set_gravity({0.15 * 9.81 * std::sin(2.0 * M_PI * 0.5 * t), -9.81});
-  });
+  dem::bench::start_shaking(m);
   double ke_sum = 0, c_sum = 0;
   long samples = 0;
   Stopwatch sw;

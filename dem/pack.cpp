@@ -184,6 +184,7 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
   const double kn = pp.kn > 0 ? pp.kn : 1e8;
   tmp.set_default_law(LinearLaw::Params{kn, 0.0, 0.0, 0.3, 0.0});
   tmp.set_local_damping(0.7);
+  tmp.set_overlap_limit(10.0);  // random initial placement overlaps freely
   tmp.set_threads(pp.threads);
   tmp.set_skin(0.3 * rmin_all);
   const int nd = static_cast<int>(rfinal.size());
