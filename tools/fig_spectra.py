@@ -91,7 +91,7 @@ def main():
     if args.fig22:
         args.csv, labels = fig22(args.ryudo, args.out)
         args.gal = True
-        args.title = args.title or "Input motions of the dike cases (stand-ins; cf. paper Figure 22), 5 % damping"
+        args.title = args.title or "Dike-case inputs (stand-ins; cf. paper Fig. 22), 5 % damping"
     if not args.csv:
         ap.error("no spectrum CSV given (or use --fig22)")
     g = 9.80665
@@ -109,7 +109,7 @@ def main():
     ax.set_xlabel("period T (s)")
     ax.set_ylabel(f"pseudo-spectral acceleration ({unit})")
     d = ", ".join(f"{float(x) * 100:g} %" if x != "?" else x for x in sorted(damping))
-    ax.set_title(args.title or f"response spectra, damping {d}")
+    ax.set_title(args.title or f"response spectra, damping {d}", fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
