@@ -1,0 +1,94 @@
+// The `ryudo pile-check` and `ryudo verify chang|beam|steel` commands, run as the user runs them.
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "core/atomic_file.hpp"
+
+namespace fs = std::filesystem;
+
+static const fs::path kDir = "test_out/beam/cli";
+static const char* kHeader = "time_s,depth_m,w_m,theta_rad,N_N_per_m,M_Nm_per_m,V_N_per_m\n";
+
+static int run(const std::string& args, std::string* err = nullptr, const std::string& env = "") {
+  const fs::path e = kDir / "stderr.txt";
+  const std::string cmd = env + std::string(RYUDO_BINARY) + " " + args + " > " + (kDir / "stdout.txt").string() + " 2> " + e.string();
+  const int rc = std::system(cmd.c_str());
+  if (err) *err = ryudo::read_file(e);
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+static std::string write(const std::string& name, const std::string& text) {
+  ryudo::write_file_atomic(kDir / name, text);
+  return (kDir / name).string();
+}
+
+TEST_CASE("pile-check prints the utilisation and exits 0 or 1") {
+  fs::create_directories(kDir);
+  const auto p = write("ok.csv", std::string(kHeader) + "0,0,0,0,0,0,0\n25,5,0.1,0.01,0,2.0e6,0\n25,6,0.1,0.01,-1e5,1.5e6,0\n");
+  CHECK(run("pile-check " + p + " --grade SKY400 --seismic --A 5.79e-2 --Z 1.138e-2") == 0);
+  const std::string out = ryudo::read_file(kDir / "stdout.txt");
+  CHECK(out.find("175.7469") != std::string::npos);
+  CHECK(out.find("0.8369") != std::string::npos);  // 175.7469 / 210
+  CHECK(run("pile-check " + p + " --grade SKY400 --A 5.79e-2 --Z 1.138e-2") == 1);  // normal: 140
+  const auto csv = (kDir / "table.csv").string();
+  CHECK(run("pile-check " + p + " --grade all --seismic --sky490-280 --A 5.79e-2 --Z 1.138e-2 --csv " + csv) == 0);
+  const std::string t = ryudo::read_file(csv);
+  CHECK(t.find("SKY490,JIS A 5530,seismic,175746924") != std::string::npos);
+  CHECK(t.find(",280000000,") != std::string::npos);
+  // section from a case file
+  const auto c = write("case.toml", "[[piles]]\nsection = \"table6\"\n[[piles]]\nD_m = 1.0\nt_m = 0.0152\nspacing_m = 1.0\n");
+  CHECK(run("pile-check " + p + " --grade SKY490 --case " + c) == 0);
+  // piles[1]: D = 1.0 m, t = 15.2 mm at 1 m: Z = 1.140e-2, σ = 175.4 N/mm² > 140 (SKY400 normal)
+  CHECK(run("pile-check " + p + " --grade SKY400 --case " + c + " --pile 1") == 1);
+  CHECK(run("pile-check " + p + " --grade SKY490 --case " + c + " --pile 1") == 0);
+  CHECK(run("pile-check " + p + " --grade SKY490 --case " + c + " --pile 2") == 2);
+}
+
+TEST_CASE("pile-check bad input exits 2 with a message naming the problem") {
+  fs::create_directories(kDir);
+  std::string err;
+  const auto good = write("good.csv", std::string(kHeader) + "0,1,0,0,0,1e5,0\n");
+  const auto miss = write("missing.csv", "time_s,depth_m,w_m,theta_rad,N_N_per_m,V_N_per_m\n0,1,0,0,0,0\n");
+  CHECK(run("pile-check " + miss + " --A 0.05 --Z 0.01", &err) == 2);
+  CHECK(err.find("missing column 'M_Nm_per_m'") != std::string::npos);
+  CHECK(err.find("missing.csv") != std::string::npos);
+  CHECK(run("pile-check " + good + " --D 1.0 --t -0.01", &err) == 2);
+  CHECK(err.find("--t") != std::string::npos);
+  CHECK(err.find("-0.01") != std::string::npos);
+  CHECK(run("pile-check " + good + " --grade SKY999 --A 0.05 --Z 0.01", &err) == 2);
+  CHECK(err.find("SKY999") != std::string::npos);
+  const auto nan = write("text.csv", std::string(kHeader) + "0,1,0,0,abc,1e5,0\n");
+  CHECK(run("pile-check " + nan + " --A 0.05 --Z 0.01", &err) == 2);
+  CHECK(err.find("line 2 column N_N_per_m") != std::string::npos);
+  CHECK(run("pile-check " + good, &err) == 2);  // no section
+  CHECK(run("pile-check " + good + " --A 0.05", &err) == 2);
+  CHECK(run("pile-check " + (kDir / "absent.csv").string() + " --A 0.05 --Z 0.01", &err) == 2);
+  const auto badcase = write("bad.toml", "[[piles]]\nD_m = 1.0\nt_m = -0.02\n");
+  CHECK(run("pile-check " + good + " --case " + badcase, &err) == 2);
+  CHECK(err.find("bad.toml") != std::string::npos);
+}
+
+TEST_CASE("verify chang, beam and steel exit 0 and write their rows") {
+  const fs::path out = kDir / "verify";
+  fs::remove_all(out);
+  // RYUDO_OUT also receives the depth profiles that tools/fig_chang.py plots
+  CHECK(run("verify chang", nullptr, "RYUDO_OUT=" + out.string() + " ") == 0);
+  CHECK(fs::exists(out / "verification" / "chang" / "profile_B=0.30m_L10_free_h0.csv"));
+  CHECK(run("verify steel --out " + out.string()) == 0);
+  const std::string s = ryudo::read_file(out / "verification" / "summary.csv");
+  CHECK(s.rfind("case,quantity,measured,reference,rel_error,tolerance,status\n", 0) == 0);
+  CHECK(s.find("chang/fe B=0.30m L=10m n=80") != std::string::npos);
+  CHECK(s.find("steel/table6 SKY490") != std::string::npos);
+  CHECK(s.find(",FAIL") == std::string::npos);
+  // running one case again replaces its rows, it does not append
+  const size_t n1 = std::count(s.begin(), s.end(), '\n');
+  CHECK(run("verify steel --out " + out.string()) == 0);
+  const std::string s2 = ryudo::read_file(out / "verification" / "summary.csv");
+  CHECK(static_cast<size_t>(std::count(s2.begin(), s2.end(), '\n')) == n1);
+}
