@@ -1,0 +1,504 @@
+// ryudo slip: the circular-slip (limit equilibrium) method on a dike section — Fs(kh) with the
+// seismic coefficient and Fs(Δu) with excess pore pressure, the critical circles, and the
+// Table 4 classes beside the DEM result.
+//
+// Sample runs:
+//   ryudo slip cases/nakagawa_existing/case.toml --kh 0.18 --method bishop
+//   ryudo slip --builtin yodogawa_damaged
+//   ryudo slip --section my_section.toml --du out/nakagawa_existing
+//   ryudo slip --builtin nakagawa_existing --write-section nakagawa.toml
+// Results go to OUT/<name>/slip/ (slip.json, report.md, section.csv, centres_kh.csv,
+// centres_du.csv, slices_kh.csv, slices_du.csv); `python3 tools/fig_slip.py OUT/<name>/slip`
+// draws the section with the critical circles and the Fs contour of centres.
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "app/commands.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "io/case.hpp"
+#include "io/geometry.hpp"
+#include "io/json.hpp"
+#include "ryudo/version.hpp"
+#include "slip/circular.hpp"
+#include "verification/slip/sections.hpp"
+#include "verification/table4.hpp"
+
+namespace fs = std::filesystem;
+using namespace ryudo;
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kDeg = M_PI / 180;
+
+struct Opts {
+  std::string case_file, section_file, builtin, du_dir, method = "fellenius", out, write_section, rule = "interval";
+  double kh = 0.18, min_depth = 1.0, crest_x = kNaN, H = kNaN, settlement = kNaN;
+  int slices = 100;
+  bool no_crest = false;
+  std::vector<double> circle;
+};
+Opts opts;
+
+// Everything the command needs besides the section itself.
+struct Setup {
+  slip::Section section;
+  std::string name;
+  double H = kNaN, crest_x = kNaN;
+  slip::SearchOptions search;
+};
+
+// ---- the section file (TOML) -----------------------------------------------------------------
+std::vector<Vec2> points(const toml::node* n, const std::string& file, const std::string& key) {
+  std::vector<Vec2> out;
+  if (!n) return out;
+  const auto* arr = n->as_array();
+  if (!arr) throw InputError(file, key, "not an array", "[[x, y], ...] in m");
+  for (size_t i = 0; i < arr->size(); ++i) {
+    const auto* p = (*arr)[i].as_array();
+    if (!p || p->size() != 2 || !(*p)[0].value<double>() || !(*p)[1].value<double>())
+      throw InputError(file, fmt::format("{}[{}]", key, i), "not a pair of numbers", "[x, y] in m");
+    out.push_back({*(*p)[0].value<double>(), *(*p)[1].value<double>()});
+  }
+  return out;
+}
+
+void check_keys(const toml::table& t, const std::set<std::string>& allowed, const std::string& file,
+                const std::string& where) {
+  for (auto&& [k, v] : t)
+    if (!allowed.count(std::string(k.str()))) {
+      std::string list;
+      for (auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      throw InputError(file, (where.empty() ? "" : where + ".") + std::string(k.str()) +
+                                 fmt::format(" (line {})", v.source().begin.line),
+                       "unknown key", "one of " + list);
+    }
+}
+
+double num(const toml::table& t, const std::string& key, const std::string& file, const std::string& where,
+           double fallback) {
+  const toml::node* n = t.get(key);
+  if (!n) return fallback;
+  auto v = n->value<double>();
+  if (!v) throw InputError(file, where + key, "not a number", "a number");
+  return *v;
+}
+
+Setup read_section_file(const fs::path& path) {
+  const std::string file = path.string();
+  toml::table t;
+  try {
+    t = toml::parse_file(file);
+  } catch (const toml::parse_error& e) {
+    throw InputError(file, fmt::format("line {}", e.source().begin.line), std::string(e.description()),
+                     "a TOML section file (docs/slip.md)");
+  }
+  check_keys(t, {"name", "unit_weight_water_N_per_m3", "kh_liquefaction", "water_table", "river_water", "H_m",
+                 "crest_x_m", "layers", "barriers", "search"},
+             file, "");
+  Setup s;
+  s.section.name = file;
+  s.name = t["name"].value_or(path.stem().string());
+  s.section.unit_weight_water = num(t, "unit_weight_water_N_per_m3", file, "", 9.81e3);
+  s.section.kh_liquefaction = num(t, "kh_liquefaction", file, "", 0.18);
+  s.section.water_table = points(t.get("water_table"), file, "water_table");
+  s.section.river_water = points(t.get("river_water"), file, "river_water");
+  s.H = num(t, "H_m", file, "", kNaN);
+  s.crest_x = num(t, "crest_x_m", file, "", kNaN);
+  const auto* layers = t.get_as<toml::array>("layers");
+  if (!layers) throw InputError(file, "layers", "missing", "[[layers]] tables with polygon and strength");
+  for (size_t i = 0; i < layers->size(); ++i) {
+    const auto* lt = (*layers)[i].as_table();
+    const std::string w = fmt::format("layers[{}].", i);
+    if (!lt) throw InputError(file, w, "not a table", "[[layers]]");
+    check_keys(*lt, {"name", "polygon", "unit_weight_N_per_m3", "phi_deg", "c_Pa", "du_ratio", "R_L20"}, file,
+               fmt::format("layers[{}]", i));
+    slip::Layer L;
+    L.name = (*lt)["name"].value_or(fmt::format("layer{}", i));
+    L.polygon = points(lt->get("polygon"), file, w + "polygon");
+    L.unit_weight = num(*lt, "unit_weight_N_per_m3", file, w, kNaN);
+    L.phi = num(*lt, "phi_deg", file, w, kNaN) * kDeg;
+    L.c = num(*lt, "c_Pa", file, w, kNaN);
+    if (std::isnan(L.phi) && !std::isnan(L.c)) L.phi = 0;  // c only: φ = 0
+    if (std::isnan(L.c) && !std::isnan(L.phi)) L.c = 0;    // φ only: c = 0
+    L.du_ratio = num(*lt, "du_ratio", file, w, -1);
+    L.R_L = num(*lt, "R_L20", file, w, 0);
+    s.section.layers.push_back(std::move(L));
+  }
+  if (const auto* bars = t.get_as<toml::array>("barriers"))
+    for (size_t i = 0; i < bars->size(); ++i) {
+      const auto* bt = (*bars)[i].as_table();
+      if (!bt) throw InputError(file, fmt::format("barriers[{}]", i), "not a table", "[[barriers]]");
+      check_keys(*bt, {"name", "line"}, file, fmt::format("barriers[{}]", i));
+      s.section.barriers.push_back({(*bt)["name"].value_or(fmt::format("barrier{}", i)),
+                                    points(bt->get("line"), file, fmt::format("barriers[{}].line", i))});
+    }
+  if (const auto* st = t.get_as<toml::table>("search")) {
+    check_keys(*st, {"xc_min_m", "xc_max_m", "yc_min_m", "yc_max_m", "yt_min_m", "yt_max_m", "nx", "ny", "nt"}, file,
+               "search");
+    auto& so = s.search;
+    so.xc_min = num(*st, "xc_min_m", file, "search.", kNaN);
+    so.xc_max = num(*st, "xc_max_m", file, "search.", kNaN);
+    so.yc_min = num(*st, "yc_min_m", file, "search.", kNaN);
+    so.yc_max = num(*st, "yc_max_m", file, "search.", kNaN);
+    so.yt_min = num(*st, "yt_min_m", file, "search.", kNaN);
+    so.yt_max = num(*st, "yt_max_m", file, "search.", kNaN);
+    so.nx = static_cast<int>(num(*st, "nx", file, "search.", so.nx));
+    so.ny = static_cast<int>(num(*st, "ny", file, "search.", so.ny));
+    so.nt = static_cast<int>(num(*st, "nt", file, "search.", so.nt));
+  }
+  return s;
+}
+
+std::string pts_toml(const std::vector<Vec2>& p) {
+  std::string s = "[";
+  for (size_t i = 0; i < p.size(); ++i) s += fmt::format("{}[{:.9g}, {:.9g}]", i ? ", " : "", p[i].x, p[i].y);
+  return s + "]";
+}
+
+std::string section_toml(const Setup& s) {
+  std::string t = fmt::format("# ryudo slip section file (docs/slip.md); SI units, angles in degrees\n");
+  t += fmt::format("name = \"{}\"\nunit_weight_water_N_per_m3 = {:.9g}\nkh_liquefaction = {:.9g}\n", s.name,
+                   s.section.unit_weight_water, s.section.kh_liquefaction);
+  if (!s.section.water_table.empty()) t += "water_table = " + pts_toml(s.section.water_table) + "\n";
+  if (!s.section.river_water.empty()) t += "river_water = " + pts_toml(s.section.river_water) + "\n";
+  if (std::isfinite(s.H)) t += fmt::format("H_m = {:.9g}\n", s.H);
+  if (std::isfinite(s.crest_x)) t += fmt::format("crest_x_m = {:.9g}\n", s.crest_x);
+  for (const auto& L : s.section.layers) {
+    t += fmt::format("\n[[layers]]\nname = \"{}\"\npolygon = {}\nunit_weight_N_per_m3 = {:.9g}\nphi_deg = {:.9g}\n"
+                     "c_Pa = {:.9g}\n",
+                     L.name, pts_toml(L.polygon), L.unit_weight, L.phi / kDeg, L.c);
+    if (L.du_ratio >= 0) t += fmt::format("du_ratio = {:.9g}\n", L.du_ratio);
+    if (L.R_L > 0) t += fmt::format("R_L20 = {:.9g}\n", L.R_L);
+  }
+  for (const auto& b : s.section.barriers) t += fmt::format("\n[[barriers]]\nname = \"{}\"\nline = {}\n", b.name, pts_toml(b.line));
+  const auto& so = s.search;
+  t += "\n[search]\n";
+  for (auto [k, v] : {std::pair{"xc_min_m", so.xc_min}, {"xc_max_m", so.xc_max}, {"yc_min_m", so.yc_min},
+                      {"yc_max_m", so.yc_max}, {"yt_min_m", so.yt_min}, {"yt_max_m", so.yt_max}})
+    if (std::isfinite(v)) t += fmt::format("{} = {:.9g}\n", k, v);
+  t += fmt::format("nx = {}\nny = {}\nnt = {}\n", so.nx, so.ny, so.nt);
+  return t;
+}
+
+// ---- the case file (the same case and geometry as the DEM run) --------------------------------
+Setup from_case(const fs::path& path) {
+  const io::CaseFile cf = io::CaseFile::load(path);
+  Setup s;
+  s.name = cf.name();
+  s.section.name = path.string();
+  io::Geometry g = cf.str("geometry.kind") == "box"
+                       ? io::box_geometry(cf.num("geometry.width_m"), cf.num("geometry.height_m"))
+                       : io::load_geometry(cf.file("geometry.file"));
+  for (const auto& m : cf.table_names("materials")) {
+    const std::string k = "materials." + m;
+    const std::string group = cf.str(k + ".group");
+    const io::Region* r = g.region(group);
+    if (!r) cf.fail(k + ".group", "no physical surface '" + group + "' in the geometry", "one of the geometry's regions");
+    if (!cf.has(k + ".phi_deg") && !cf.has(k + ".c_Pa"))
+      cf.fail(k, "a layer without strength (no phi_deg, no c_Pa)",
+              "phi_deg and c_Pa for the circular-slip method (docs/case-format.md)");
+    if (!cf.has(k + ".phi_deg"))
+      cf.fail(k + ".phi_deg", "missing", "the friction angle for the circular-slip method (0 for a clay with c_Pa)");
+    for (size_t li = 0; li < r->loops.size(); ++li) {
+      if (li > 0) break;  // further loops are holes of the first
+      slip::Layer L;
+      L.name = m;
+      L.polygon = r->loops[0];
+      for (size_t h = 1; h < r->loops.size(); ++h) L.holes.push_back(r->loops[h]);
+      L.unit_weight = cf.num(k + ".unit_weight_N_per_m3");
+      L.phi = cf.num(k + ".phi_deg") * kDeg;
+      L.c = cf.num(k + ".c_Pa", 0.0);
+      L.R_L = cf.num(k + ".R_L20", 0.0);
+      s.section.layers.push_back(std::move(L));
+    }
+  }
+  if (cf.has("geometry.water_table")) {
+    s.section.water_table = cf.points("geometry.water_table");
+  } else if (cf.has("geometry.water_level_m")) {
+    const double y = cf.num("geometry.water_level_m");
+    s.section.water_table = {{g.lo.x, y}, {g.hi.x, y}};
+  } else if (cf.has("geometry.water_table_curve")) {
+    const std::string c = cf.str("geometry.water_table_curve");
+    auto it = g.curves.find(c);
+    if (it == g.curves.end() || it->second.empty())
+      cf.fail("geometry.water_table_curve", "no physical curve '" + c + "'", "a physical curve of the geometry");
+    auto w = it->second.front();
+    if (w.size() > 1 && w.front().x > w.back().x) std::reverse(w.begin(), w.end());
+    s.section.water_table = w;
+  }
+  if (cf.has("outputs.H_m")) s.H = cf.num("outputs.H_m");
+  if (cf.has("outputs.crest")) {
+    auto c = cf.nums("outputs.crest");
+    if (c.size() == 2) s.crest_x = 0.5 * (c[0] + c[1]);
+  }
+  return s;
+}
+
+// ---- Δu from a finished DEM run ---------------------------------------------------------------
+// RUN_DIR/slip_du_points.csv: `x_m,y_m,u_ratio` — each disc at its position at the start of
+// shaking with its U/σ_ini at the end of the run (tools/fig_slip.py du-from-run RUN_DIR writes it
+// from the last particle snapshot). Δu at a slice base = (mean u_ratio of the discs within
+// 1.5 m, else of the nearest disc) × σ'_v.
+struct Points {
+  std::vector<Vec2> p;
+  std::vector<double> ru;
+  double cell = 1.5, x0 = 0, y0 = 0;
+  int nx = 0, ny = 0;
+  std::vector<std::vector<int>> grid;
+  double at(Vec2 q) const {
+    const int ci = static_cast<int>(std::floor((q.x - x0) / cell)), cj = static_cast<int>(std::floor((q.y - y0) / cell));
+    double sum = 0, best = 1e300, best_ru = 0;
+    int n = 0;
+    for (int ring = 1; ring <= 4 && n == 0; ++ring)
+      for (int j = cj - ring; j <= cj + ring; ++j)
+        for (int i = ci - ring; i <= ci + ring; ++i) {
+          if (i < 0 || j < 0 || i >= nx || j >= ny) continue;
+          for (int k : grid[static_cast<size_t>(j) * nx + i]) {
+            const double d = norm(p[k] - q);
+            if (d <= cell) { sum += ru[k]; ++n; }
+            if (d < best) { best = d; best_ru = ru[k]; }
+          }
+        }
+    return n ? sum / n : best_ru;
+  }
+};
+
+std::shared_ptr<Points> read_du_points(const fs::path& dir) {
+  const fs::path f = dir / "slip_du_points.csv";
+  if (!fs::exists(f))
+    throw InputError(f.string(), "", "file not found",
+                     "x_m,y_m,u_ratio per disc; write it with: python3 tools/fig_slip.py du-from-run " + dir.string());
+  std::ifstream in(f);
+  std::string line;
+  std::getline(in, line);
+  if (line.rfind("x_m,y_m,u_ratio", 0) != 0)
+    throw InputError(f.string(), "line 1", "header '" + line + "'", "x_m,y_m,u_ratio");
+  auto P = std::make_shared<Points>();
+  int ln = 1;
+  double xmin = 1e300, ymin = 1e300, xmax = -1e300, ymax = -1e300;
+  while (std::getline(in, line)) {
+    ++ln;
+    if (line.empty()) continue;
+    double x, y, r;
+    if (std::sscanf(line.c_str(), "%lf,%lf,%lf", &x, &y, &r) != 3 || !std::isfinite(r))
+      throw InputError(f.string(), fmt::format("line {}", ln), "'" + line + "'", "three numbers x_m,y_m,u_ratio");
+    P->p.push_back({x, y});
+    P->ru.push_back(r);
+    xmin = std::min(xmin, x), xmax = std::max(xmax, x), ymin = std::min(ymin, y), ymax = std::max(ymax, y);
+  }
+  if (P->p.empty()) throw InputError(f.string(), "", "no discs", "one row per disc");
+  P->x0 = xmin;
+  P->y0 = ymin;
+  P->nx = static_cast<int>((xmax - xmin) / P->cell) + 1;
+  P->ny = static_cast<int>((ymax - ymin) / P->cell) + 1;
+  P->grid.assign(static_cast<size_t>(P->nx) * P->ny, {});
+  for (size_t k = 0; k < P->p.size(); ++k) {
+    const int i = static_cast<int>((P->p[k].x - xmin) / P->cell), j = static_cast<int>((P->p[k].y - ymin) / P->cell);
+    P->grid[static_cast<size_t>(j) * P->nx + i].push_back(static_cast<int>(k));
+  }
+  return P;
+}
+
+double json_number(const std::string& text, const std::string& key) {
+  std::smatch m;
+  const std::regex re("\"" + key + "\"\\s*:\\s*(-?[0-9.eE+-]+)");
+  if (std::regex_search(text, m, re)) return std::stod(m[1]);
+  return kNaN;
+}
+
+// ---- outputs --------------------------------------------------------------------------------
+std::string section_csv(const slip::Section& s) {
+  std::string t = "kind,name,loop,x_m,y_m\n";
+  for (const auto& L : s.layers) {
+    for (auto v : L.polygon) t += fmt::format("layer,{},0,{:.9g},{:.9g}\n", L.name, v.x, v.y);
+    for (size_t h = 0; h < L.holes.size(); ++h)
+      for (auto v : L.holes[h]) t += fmt::format("layer,{},{},{:.9g},{:.9g}\n", L.name, h + 1, v.x, v.y);
+  }
+  for (auto v : s.river_water) t += fmt::format("river_water,water,0,{:.9g},{:.9g}\n", v.x, v.y);
+  for (auto v : s.water_table) t += fmt::format("water_table,water_table,0,{:.9g},{:.9g}\n", v.x, v.y);
+  for (const auto& b : s.barriers)
+    for (auto v : b.line) t += fmt::format("barrier,{},0,{:.9g},{:.9g}\n", b.name, v.x, v.y);
+  return t;
+}
+
+std::string centres_csv(const slip::SearchResult& r) {
+  std::string t = "xc_m,yc_m,fs_min\n";
+  for (size_t j = 0; j < r.ys.size(); ++j)
+    for (size_t i = 0; i < r.xs.size(); ++i) {
+      const double f = r.fs_grid[j * r.xs.size() + i];
+      t += fmt::format("{:.9g},{:.9g},{}\n", r.xs[i], r.ys[j], std::isfinite(f) ? fmt::format("{:.9g}", f) : "");
+    }
+  return t;
+}
+
+std::string slices_csv(const slip::Result& r, const slip::Section& s) {
+  std::string t = fmt::format("# circle xc_m={:.9g} yc_m={:.9g} R_m={:.9g} Fs={:.9g} direction={}\n", r.circle.xc,
+                              r.circle.yc, r.circle.R, r.Fs, r.direction > 0 ? "toward -x" : "toward +x");
+  t += "x_m,b_m,y_base_m,y_top_m,alpha_rad,W_N_per_m,u_Pa,du_Pa,sigma_v_eff_Pa,F_L,c_Pa,phi_rad,layer\n";
+  for (const auto& q : r.slices)
+    t += fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{:.9g},{:.9g},{}\n", q.x, q.b,
+                     q.y_base, q.y_top, q.alpha, q.W, q.u, q.du, q.sigma_v_eff,
+                     std::isfinite(q.F_L) ? fmt::format("{:.6g}", q.F_L) : "", q.c, q.phi,
+                     q.layer >= 0 ? s.layers[q.layer].name : "water");
+  return t;
+}
+
+void circle_json(io::JsonObject& j, const std::string& tag, const slip::Result& r) {
+  const std::string p = "fs_" + tag + "_";
+  j.set("fs_" + tag, r.Fs);
+  j.set(p + "xc_m", r.circle.xc);
+  j.set(p + "yc_m", r.circle.yc);
+  j.set(p + "R_m", r.circle.R);
+  j.set(p + "x_entry_m", r.x_entry);
+  j.set(p + "x_exit_m", r.x_exit);
+  j.set(p + "direction", r.direction > 0 ? "toward -x (river side)" : "toward +x (land side)");
+}
+
+int run() {
+  const int sources = !opts.case_file.empty() + !opts.section_file.empty() + !opts.builtin.empty();
+  if (sources != 1)
+    throw InputError("", "ryudo slip", fmt::format("{} section sources", sources),
+                     "exactly one of CASE.toml, --section FILE, --builtin NAME");
+  if (!(opts.kh >= 0 && opts.kh <= 1))
+    throw InputError("", "--kh", fmt::format("{}", opts.kh), "a horizontal seismic coefficient in [0, 1]");
+  const slip::Method method = slip::method_from_string(opts.method);
+  const auto rule = verification::table4::rule_from_string(opts.rule);
+  Setup st;
+  if (!opts.case_file.empty()) st = from_case(opts.case_file);
+  else if (!opts.section_file.empty()) st = read_section_file(opts.section_file);
+  else {
+    auto d = verification::slipref::dike(opts.builtin);
+    st.section = d.section;
+    st.name = d.name;
+    st.H = d.H;
+    st.crest_x = d.crest_x;
+    st.search = d.search;
+  }
+  if (std::isfinite(opts.H)) st.H = opts.H;
+  if (std::isfinite(opts.crest_x)) st.crest_x = opts.crest_x;
+  if (opts.no_crest) st.crest_x = kNaN;
+  if (!opts.write_section.empty()) {
+    slip::validate(st.section);
+    write_file_atomic(opts.write_section, section_toml(st));
+    log::info("slip: section '{}' written to {}", st.name, opts.write_section);
+    return 0;
+  }
+  double settlement = opts.settlement;
+  if (!opts.du_dir.empty()) {
+    auto P = read_du_points(opts.du_dir);
+    st.section.excess_pressure = [P](Vec2 q, const slip::Layer&, double sv) { return std::max(0.0, P->at(q)) * sv; };
+    const fs::path sj = fs::path(opts.du_dir) / "summary.json";
+    if (fs::exists(sj)) {
+      const std::string text = read_file(sj);
+      if (std::isnan(settlement)) settlement = json_number(text, "crest_settlement_m");
+      if (std::isnan(st.H)) st.H = json_number(text, "H_m");
+    }
+  }
+  slip::Analyzer a(st.section);
+  slip::Options okh, odu;
+  okh.method = odu.method = method;
+  okh.kh = opts.kh;
+  okh.slices = odu.slices = opts.slices;
+  okh.min_depth = odu.min_depth = opts.min_depth;
+  odu.excess_pressure = true;
+  okh.through_x = odu.through_x = st.crest_x;
+  slip::validate(okh);
+  const fs::path out = fs::path(opts.out.empty() ? app::default_out_dir() : opts.out) / st.name / "slip";
+  io::JsonObject j;
+  j.set("version", kVersion);
+  j.set("section", st.name);
+  j.set("method", slip::to_string(method));
+  j.set("kh", opts.kh);
+  j.set("kh_liquefaction", st.section.kh_liquefaction);
+  j.set("min_depth_m", opts.min_depth);
+  j.set("slices", opts.slices);
+  j.set("du_source", !opts.du_dir.empty() ? "DEM run " + opts.du_dir : "L_u from F_L or per-layer du_ratio");
+  if (std::isfinite(st.crest_x)) j.set("through_x_m", st.crest_x);
+  std::string md = fmt::format("# Circular slip: {}\n\nmethod {}, k_h = {:g}, minimum slip depth {:g} m{}\n\n", st.name,
+                               slip::to_string(method), opts.kh, opts.min_depth,
+                               std::isfinite(st.crest_x) ? fmt::format(", circles through x = {:g} m (crest)", st.crest_x)
+                                                         : std::string());
+  md += "| quantity | Fs | x_c (m) | y_c (m) | R (m) | entry–exit (m) | expected settlement (Table 4) |\n|---|---|---|---|---|---|---|\n";
+  double fs_kh = kNaN, fs_du = kNaN;
+  if (opts.circle.size() == 3) {
+    const slip::Circle c{opts.circle[0], opts.circle[1], opts.circle[2]};
+    for (auto [label, o, tag] : {std::tuple{"Fs(kh)", okh, "kh"}, std::tuple{"Fs(du)", odu, "du"}}) {
+      auto r = a.evaluate_or_throw(c, o);
+      circle_json(j, tag, r);
+      write_file_atomic(out / fmt::format("slices_{}.csv", tag), slices_csv(r, st.section));
+      (std::string(tag) == "kh" ? fs_kh : fs_du) = r.Fs;
+      log::info("slip: {} = {:.4f} on the given circle", label, r.Fs);
+    }
+  } else if (!opts.circle.empty()) {
+    throw InputError("", "--circle", fmt::format("{} numbers", opts.circle.size()), "xc,yc,R in m");
+  } else {
+    for (auto [label, o, tag] : {std::tuple{"Fs(kh)", okh, "kh"}, std::tuple{"Fs(du)", odu, "du"}}) {
+      auto r = slip::search(a, o, st.search);
+      const auto& c = r.critical;
+      circle_json(j, tag, c);
+      j.set(std::string("fs_") + tag + "_circles_tried", r.circles_tried);
+      const auto cls = verification::table4::from_fs(
+          std::string(tag) == "kh" ? verification::table4::Method::kh : verification::table4::Method::du, c.Fs);
+      md += fmt::format("| {} | {:.3f} | {:.2f} | {:.2f} | {:.2f} | {:.2f}–{:.2f} | {} ({}) |\n", label, c.Fs, c.circle.xc,
+                        c.circle.yc, c.circle.R, c.x_entry, c.x_exit, cls.settlement_text, cls.fs_text);
+      write_file_atomic(out / fmt::format("centres_{}.csv", tag), centres_csv(r));
+      write_file_atomic(out / fmt::format("slices_{}.csv", tag), slices_csv(c, st.section));
+      (std::string(tag) == "kh" ? fs_kh : fs_du) = c.Fs;
+      log::info("slip: {} = {:.4f}, critical circle ({:.2f}, {:.2f}) m, R = {:.2f} m, {} circles", label, c.Fs,
+                c.circle.xc, c.circle.yc, c.circle.R, r.circles_tried);
+    }
+  }
+  verification::table4::add_safety_factors(j, fs_kh, fs_du);
+  if (std::isfinite(st.H)) j.set("H_m", st.H);
+  if (std::isfinite(settlement)) {
+    j.set("crest_settlement_m", settlement);
+    if (std::isfinite(st.H) && st.H > 0) {
+      const double sh = settlement / st.H;
+      j.set("crest_settlement_over_H", sh);
+      verification::table4::add_settlement(j, sh, rule);
+      const auto c = verification::table4::from_settlement(verification::table4::Method::du, sh, rule);
+      md += fmt::format("\nDEM crest settlement {:.3f} m = {:.3f} H ⇒ {} ({} rule)\n", settlement, sh, c.fs_text,
+                        verification::table4::to_string(rule));
+    }
+  }
+  md += "\n" + verification::table4::rule_text(verification::table4::Method::du, rule) + "\n";
+  write_file_atomic(out / "section.csv", section_csv(st.section));
+  write_file_atomic(out / "slip.json", j.dump());
+  write_file_atomic(out / "report.md", md);
+  fmt::print("{}", md);
+  log::info("slip: results in {}", out.string());
+  return 0;
+}
+
+app::CommandRegistrar reg("slip", [](CLI::App& root) {
+  auto* sub = root.add_subcommand("slip", "circular-slip safety factors Fs(kh) and Fs(du) with Table 4 classes");
+  sub->add_option("case", opts.case_file, "case file (the same case and geometry as the DEM run)");
+  sub->add_option("--section", opts.section_file, "a section file (TOML, docs/slip.md) instead of a case");
+  sub->add_option("--builtin", opts.builtin, "a built-in section: yodogawa_damaged, yodogawa_undamaged, nakagawa_existing");
+  sub->add_option("--kh", opts.kh, "horizontal seismic coefficient for Fs(kh), in [0, 1] (default 0.18)");
+  sub->add_option("--method", opts.method, "fellenius (modified, default) or bishop (simplified, iterated)");
+  sub->add_option("--du", opts.du_dir, "take du from a finished DEM run folder (slip_du_points.csv)");
+  sub->add_option("--min-depth", opts.min_depth, "minimum slip depth in m (default 1)");
+  sub->add_option("--slices", opts.slices, "slices per circle (default 100)");
+  sub->add_option("--through-x", opts.crest_x, "only circles whose slip mass reaches under this x (m); default: the crest");
+  sub->add_flag("--all-circles", opts.no_crest, "do not require the circle to pass under the crest");
+  sub->add_option("--circle", opts.circle, "evaluate one circle: xc yc R (m) instead of searching")->expected(3);
+  sub->add_option("--H", opts.H, "embankment height H in m (Table 4)");
+  sub->add_option("--settlement", opts.settlement, "a DEM crest settlement in m (Table 4 class it implies)");
+  sub->add_option("--rule", opts.rule, "Table 4 inverse rule: interval (default) or nearest");
+  sub->add_option("--write-section", opts.write_section, "write the section as a section file and stop");
+  sub->add_option("--out", opts.out, "output root (default: $RYUDO_OUT or ./out)");
+  return []() -> int { return run(); };
+});
+}  // namespace
