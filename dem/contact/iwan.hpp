@@ -8,12 +8,13 @@
 //                   E_e = W − W_d (stored elastic energy); all per unit volume [J/m³ = Pa]
 //
 // Two models, same interface (Params constant and validated once; State trivially copyable and
-// fixed size; a pure `step(params, committed, kinematics, dt) -> Result` that returns the trial
-// state, which the caller commits):
+// fixed size; a pure `step(params, committed, kinematics, dt) -> Result{T, dW, dWd, trial}`, and
+// `commit(State&, const Trial&)` that the loop calls once per step; `advanced()` = step + commit):
 //   * IwanClosed      exact closed-form hyperbolic Masing model with a turning-point stack
 //                     (theory.md §1.5); O(1) per step, one log1p per step. Stack: fixed inline
 //                     array of kTurningPoints points; on overflow the innermost pair is dropped and
-//                     counted in State::drops.
+//                     counted in State::drops. Its Trial is a delta (scalars + at most one new
+//                     turning point), committed with `commit(state, trial)`.
 //   * IwanDiscreteT<Cap>  M ≤ Cap Jenkins elements (linear spring G_i in series with a Coulomb
 //                     slider τ_y,i) fitted to the hyperbola by interpolation at log-spaced
 //                     breakpoints (theory.md §1.2, eq. (1) Δτ = ΔG·γ). IwanDiscrete = Cap 50.
@@ -36,6 +37,7 @@ struct Hyperbola {
   double tau_max = 0;  // asymptotic strength [Pa]
   double gamma_r = 0;  // reference strain τ_max/G0 [-]
   double c = 0;        // G0 γ_r² [Pa]
+  double inv_gamma_r = 0;  // 1/γ_r
 
   static Hyperbola make(double G0, double tau_max) {
     if (!(G0 > 0) || !std::isfinite(G0))
@@ -48,6 +50,7 @@ struct Hyperbola {
     h.tau_max = tau_max;
     h.gamma_r = tau_max / G0;
     h.c = G0 * h.gamma_r * h.gamma_r;
+    h.inv_gamma_r = 1.0 / h.gamma_r;
     return h;
   }
   double f(double a) const { return G0 * a / (1.0 + std::fabs(a) / gamma_r); }
@@ -59,10 +62,10 @@ struct Hyperbola {
   };
   // f(a), F(a), D(|a|) with one log1p.
   Eval eval(double a) const {
-    const double x = std::fabs(a) / gamma_r;
+    const double x = std::fabs(a) * inv_gamma_r;
     const double l = std::log1p(x);
-    const double q = x / (1.0 + x);
-    return {G0 * a / (1.0 + x), c * (x - l), c * (2.0 * x - 2.0 * l - x * q)};
+    const double inv = 1.0 / (1.0 + x);
+    return {G0 * a * inv, c * (x - l), c * (2.0 * x - 2.0 * l - x * x * inv)};
   }
   // Hysteretic damping of a symmetric Masing loop of amplitude γ_a (theory.md §1.3).
   static double masing_damping(double x) {
@@ -100,12 +103,35 @@ struct IwanClosed {
     double stored_energy() const { return W - Wd; }
   };
   using Kinematics = IwanKinematics;
+  // The trial state as a delta on the committed one: the scalars, and at most one turning point
+  // pushed this step (every other stack entry of the trial is a committed entry). This keeps a
+  // step's memory traffic O(1) instead of copying the whole stack.
+  struct Trial {
+    double gamma, T, W, Wd, F_branch, D_branch;
+    std::int32_t n, dir;
+    std::uint32_t drops;
+    std::int32_t new_index;  // stack index of the point pushed this step, −1 if none
+    TurningPoint new_point;
+  };
   struct Result {
     double T;    // Iwan stress after the step [Pa]
     double dW;   // shear work increment [J/m³]
     double dWd;  // dissipated energy increment [J/m³], ≥ 0
-    State trial;
+    Trial trial;
   };
+
+  static void commit(State& s, const Trial& t) {
+    s.gamma = t.gamma;
+    s.T = t.T;
+    s.W = t.W;
+    s.Wd = t.Wd;
+    s.F_branch = t.F_branch;
+    s.D_branch = t.D_branch;
+    s.n = t.n;
+    s.dir = t.dir;
+    s.drops = t.drops;
+    if (t.new_index >= 0) s.stack[t.new_index] = t.new_point;
+  }
 
   // Branch stress at strain g for the current stack.
   static double branch_stress(const Params& p, const State& s, double g) {
@@ -114,80 +140,88 @@ struct IwanClosed {
     return top.T + 2.0 * p.f(0.5 * (g - top.gamma));
   }
 
-  // Moves the state along the current branch to strain g2 (no closure in between).
-  static void advance(const Params& p, State& s, double g2, double& dW, double& dWd) {
-    if (s.n == 0) {  // skeleton (|γ| increases along it)
+  // Moves the trial along the branch that starts at `top` (nullptr: the skeleton, along which |γ|
+  // increases) to strain g2, with no closure in between.
+  static void advance(const Params& p, Trial& t, const TurningPoint* top, double g2, double& dW, double& dWd) {
+    if (!top) {
       const Hyperbola::Eval e = p.eval(g2);
-      dW += e.F - s.F_branch;
-      dWd += e.D - s.D_branch;
-      s.T = e.f;
-      s.F_branch = e.F;
-      s.D_branch = e.D;
+      dW += e.F - t.F_branch;
+      dWd += e.D - t.D_branch;
+      t.T = e.f;
+      t.F_branch = e.F;
+      t.D_branch = e.D;
     } else {  // Masing branch: ΔW = T_0 Δγ + 4ΔF(a), ΔW_d = 2ΔD(|a|), a = (γ − γ_0)/2
-      const TurningPoint& top = s.stack[s.n - 1];
-      const Hyperbola::Eval e = p.eval(0.5 * (g2 - top.gamma));
-      dW += top.T * (g2 - s.gamma) + 4.0 * (e.F - s.F_branch);
-      dWd += 2.0 * (e.D - s.D_branch);
-      s.T = top.T + 2.0 * e.f;
-      s.F_branch = e.F;
-      s.D_branch = e.D;
+      const Hyperbola::Eval e = p.eval(0.5 * (g2 - top->gamma));
+      dW += top->T * (g2 - t.gamma) + 4.0 * (e.F - t.F_branch);
+      dWd += 2.0 * (e.D - t.D_branch);
+      t.T = top->T + 2.0 * e.f;
+      t.F_branch = e.F;
+      t.D_branch = e.D;
     }
-    s.gamma = g2;
+    t.gamma = g2;
   }
 
-  static void refresh_branch_cache(const Params& p, State& s) {
-    const double a = s.n == 0 ? s.gamma : 0.5 * (s.gamma - s.stack[s.n - 1].gamma);
-    const Hyperbola::Eval e = p.eval(a);
-    s.F_branch = e.F;
-    s.D_branch = e.D;
-    s.T = s.n == 0 ? e.f : s.stack[s.n - 1].T + 2.0 * e.f;
-  }
-
-  static Result step(const Params& p, const State& committed, const Kinematics& k, double /*dt*/ = 0) {
-    Result r{committed.T, 0.0, 0.0, committed};
-    State& s = r.trial;
+  static Result step(const Params& p, const State& s, const Kinematics& k, double /*dt*/ = 0) {
+    Result r{s.T, 0.0, 0.0, {s.gamma, s.T, s.W, s.Wd, s.F_branch, s.D_branch, s.n, s.dir, s.drops, -1, {0.0, 0.0}}};
+    Trial& t = r.trial;
     const double dg = k.dgamma;
     if (dg == 0.0) return r;
+    auto point = [&](int i) -> const TurningPoint* { return i == t.new_index ? &t.new_point : &s.stack[i]; };
     const int d = dg > 0 ? 1 : -1;
-    if (s.dir != 0 && d != s.dir) {  // reversal: push the current point
-      if (s.n == kTurningPoints) {   // full: drop the innermost unclosed pair
-        s.n -= 2;
-        ++s.drops;
+    if (t.dir != 0 && d != t.dir) {  // reversal: push the current point
+      if (t.n == kTurningPoints) {   // full: drop the innermost unclosed pair
+        t.n -= 2;
+        ++t.drops;
       }
-      s.stack[s.n++] = {s.gamma, s.T};
-      s.F_branch = 0.0;
-      s.D_branch = 0.0;
+      t.new_index = t.n++;
+      t.new_point = {t.gamma, t.T};
+      t.F_branch = 0.0;
+      t.D_branch = 0.0;
     }
-    s.dir = d;
-    const double target = s.gamma + dg;
+    t.dir = d;
+    const double target = t.gamma + dg;
     double dW = 0.0, dWd = 0.0;
     for (;;) {
-      if (s.n > 0) {
+      if (t.n > 0) {
         // Closure strain: the mirror point on the skeleton for the first reversal, else the
-        // previous reversal point (Masing memory rules 3 and 4).
-        const double gc = s.n == 1 ? -s.stack[0].gamma : s.stack[s.n - 2].gamma;
-        if (d * (target - gc) > 0.0 && d * (gc - s.gamma) >= 0.0) {
-          advance(p, s, gc, dW, dWd);
-          s.n -= s.n == 1 ? 1 : 2;
-          refresh_branch_cache(p, s);
+        // previous reversal point (Masing memory rules 3 and 4). A loop that returns exactly to
+        // its closure strain is popped there (`>=`), so a periodic strain history keeps a bounded
+        // stack; T and the energies are the same as with theory.md's strict `>`.
+        const double gc = t.n == 1 ? -point(0)->gamma : point(t.n - 2)->gamma;
+        if (d * (target - gc) >= 0.0 && d * (gc - t.gamma) >= 0.0) {
+          advance(p, t, point(t.n - 1), gc, dW, dWd);
+          t.n -= t.n == 1 ? 1 : 2;
+          if (t.new_index >= t.n) t.new_index = -1;
+          // Re-enter the continuing branch at γc.
+          const TurningPoint* top = t.n > 0 ? point(t.n - 1) : nullptr;
+          const Hyperbola::Eval e = p.eval(top ? 0.5 * (t.gamma - top->gamma) : t.gamma);
+          t.F_branch = e.F;
+          t.D_branch = e.D;
+          t.T = top ? top->T + 2.0 * e.f : e.f;
           continue;
         }
       }
-      advance(p, s, target, dW, dWd);
+      advance(p, t, t.n > 0 ? point(t.n - 1) : nullptr, target, dW, dWd);
       break;
     }
-    s.W += dW;
-    s.Wd += dWd;
-    r.T = s.T;
+    t.W += dW;
+    t.Wd += dWd;
+    r.T = t.T;
     r.dW = dW;
     r.dWd = dWd;
     return r;
   }
 
+  // step + commit (for drivers and tests).
+  static State advanced(const Params& p, State s, const Kinematics& k) {
+    commit(s, step(p, s, k).trial);
+    return s;
+  }
+
   // Virgin state at strain g0 on the skeleton with zero energies (a static initial shear).
   static State virgin_at(const Params& p, double g0) {
     State s;
-    if (g0 != 0.0) s = step(p, s, {g0}).trial;
+    if (g0 != 0.0) s = advanced(p, s, {g0});
     s.W = s.Wd = 0.0;
     return s;
   }
@@ -282,10 +316,13 @@ struct IwanDiscreteT {
     double stored_energy() const { return W - Wd; }
   };
   using Kinematics = IwanKinematics;
+  using Trial = State;  // every element may change: the trial is a whole state
   struct Result {
     double T, dW, dWd;
-    State trial;
+    Trial trial;
   };
+  static void commit(State& s, const Trial& t) { s = t; }
+  static State advanced(const Params& p, const State& s, const Kinematics& k) { return step(p, s, k).trial; }
 
   // Exact for any step (the strain changes monotonically within it).
   static Result step(const Params& p, const State& committed, const Kinematics& k, double /*dt*/ = 0) {
@@ -320,7 +357,7 @@ struct IwanDiscreteT {
 
   static State virgin_at(const Params& p, double g0) {
     State s;
-    if (g0 != 0.0) s = step(p, s, {g0}).trial;
+    if (g0 != 0.0) s = advanced(p, s, {g0});
     s.W = s.Wd = 0.0;
     return s;
   }

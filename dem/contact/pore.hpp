@@ -12,7 +12,8 @@
 //
 // Contract with the DEM core: `EffectiveStressShear<Iwan>` has Params (constant, validated once by
 // `make`), State (trivially copyable, fixed size) and a pure `step(params, committed, kinematics,
-// dt) -> Result{shear force, trial state, energy increments}`; the loop commits the trial state.
+// dt) -> Result{shear force, trial state, energy increments}`; the loop commits the trial with
+// `commit(state, trial)` once per step (`advanced()` = step + commit, for drivers and tests).
 // Units: forces per metre of thickness [N/m], stresses and energies per volume [Pa = J/m³].
 #include <algorithm>
 #include <cmath>
@@ -147,6 +148,10 @@ struct EffectiveStressShear {
     typename Iwan::State iwan;
     PoreState pore;
   };
+  struct Trial {
+    typename Iwan::Trial iwan;
+    PoreState pore;
+  };
   struct Kinematics {
     double dgamma = 0;  // Δγ = Δu^s/d_c (eq. (7); d_c = centre distance, 2R for a wall: choice 7)
     double Fn = 0;      // total normal force F^n = K_n u^n of this step [N/m] (eq. (4))
@@ -160,8 +165,17 @@ struct EffectiveStressShear {
     double dW, dWd;     // energy increments of the pore law's accounting [J/m³]
     double dWd_J_per_m; // slider work of this contact, A_c d_c dW_d [J/m]
     bool capped;        // the shear cap (choice 9) limited F^s
-    State trial;
+    Trial trial;
   };
+
+  static void commit(State& s, const Trial& t) {
+    Iwan::commit(s.iwan, t.iwan);
+    s.pore = t.pore;
+  }
+  static State advanced(const Params& p, State s, const Kinematics& k, double dt = 0) {
+    commit(s, step(p, s, k, dt).trial);
+    return s;
+  }
 
   static double area_factor(const Params& p, const State& s) {
     if (p.pore.law == PoreLaw::clay && p.pore.clay_area == ClayArea::paper) return 1.0;  // S = 1 m
@@ -174,12 +188,13 @@ struct EffectiveStressShear {
     Result r;
     r.trial.iwan = ir.trial;
     r.trial.pore = pu.trial;
+    const double A_c = committed.pore.area();
     r.T = ir.T;
     r.u = pu.u;
     r.r = 1.0 - pu.u / committed.pore.sigma_ini;
     r.dW = pu.trial.W - committed.pore.W;
     r.dWd = pu.trial.Wd - committed.pore.Wd;
-    const double S = area_factor(p, r.trial);
+    const double S = p.pore.law == PoreLaw::clay && p.pore.clay_area == ClayArea::paper ? 1.0 : A_c;
     double Fs = p.pore.law == PoreLaw::sand ? S * r.r * ir.T : S * ir.T;  // eq. (5) / (11)
     r.capped = false;
     if (p.pore.shear_cap) {
@@ -190,7 +205,7 @@ struct EffectiveStressShear {
       }
     }
     r.Fs = Fs;
-    r.dWd_J_per_m = committed.pore.area() * k.dc * r.dWd;
+    r.dWd_J_per_m = A_c * k.dc * r.dWd;
     return r;
   }
 

@@ -23,7 +23,7 @@ typename M::State drive(const typename M::Params& p, typename M::State s, double
   const long n = std::max<long>(1, std::lround(std::ceil(std::fabs(to - from) / dg - 1e-9)));
   for (long k = 1; k <= n; ++k) {
     const double g = k == n ? to : from + (to - from) * double(k) / double(n);
-    s = M::step(p, s, {g - s.gamma}).trial;
+    s = M::advanced(p, s, {g - s.gamma});
   }
   return s;
 }
@@ -90,7 +90,7 @@ TEST_CASE("closed form: W equals ∫T dγ (Simpson) and W_d never decreases", "[
       // Simpson over [g, g+h] with the stress at the midpoint from a half step (pure: no commit).
       const double Ta = s.T;
       const double Tm = IwanClosed::step(p, s, {0.5 * h}).T;
-      s = IwanClosed::step(p, s, {h}).trial;
+      s = IwanClosed::advanced(p, s, {h});
       W_num += h / 6.0 * (Ta + 4.0 * Tm + s.T);
       monotone = monotone && s.Wd >= wd_prev - 1e-18;
       wd_prev = s.Wd;
@@ -124,7 +124,7 @@ TEST_CASE("closed form: stack overflow drops the innermost pair and counts it", 
   // Decreasing nested amplitudes: every reversal stays open.
   for (int k = 0; k < 40; ++k) {
     const double amp = gr * 10.0 * std::pow(0.9, k);
-    s = IwanClosed::step(p, s, {(k % 2 ? -1 : 1) * amp - s.gamma}).trial;
+    s = IwanClosed::advanced(p, s, {(k % 2 ? -1 : 1) * amp - s.gamma});
   }
   CHECK(s.n <= IwanClosed::kTurningPoints);
   CHECK(s.drops > 0);
@@ -146,7 +146,7 @@ TEST_CASE("discrete model: fit properties of theory.md §1.2", "[iwan][discrete]
   // Interpolation: the virgin curve passes through the skeleton at every breakpoint.
   const double gr = p.skeleton.gamma_r;
   const double g10 = 1e-2 * gr * std::pow(1e4, 10.0 / 49.0);
-  auto s = IwanDiscrete::step(p, {}, {g10}).trial;
+  auto s = IwanDiscrete::advanced(p, {}, {g10});
   CHECK(rel(s.T, p.skeleton.f(g10)) < 1e-10);
 }
 

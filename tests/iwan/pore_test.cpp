@@ -53,7 +53,7 @@ TEST_CASE("sand: F^s = A_c r T and u from eq. (8); clay: S T; dry: A_c T", "[por
       const double target = (k / 40) % 2 ? -2 * gr : 2 * gr;
       const double dg = (target - S.iwan.gamma) / (40 - k % 40);
       auto R = SandClosed::step(P, S, {dg, Fb0, 0.6}, 1e-4);
-      S = R.trial;
+      SandClosed::commit(S, R.trial);
       if (law == PoreLaw::sand) {
         const double Ee = S.pore.W - S.pore.Wd;
         const double u = std::clamp(K * (std::sqrt(2 * P.pore.mv * 0.14 * S.pore.Wd) - 1.02 * Ee / SIG), 0.0, SIG);

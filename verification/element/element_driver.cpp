@@ -85,7 +85,7 @@ StressResult stress_controlled(const Material& m, const Options& o, double csr) 
     auto R = c.trial(d * dg);
     // Check 1: liquefaction in the trial state.
     if (R.u / c.sigma >= o.ru_liquefied) {
-      c.S = R.trial;
+      Contact<Iwan>::Law::commit(c.S, R.trial);
       res.liquefied = true;
       res.criterion = "ru";
       res.N_L = 0.5 * (h + 1);
@@ -106,7 +106,7 @@ StressResult stress_controlled(const Material& m, const Options& o, double csr) 
         }
         R = c.trial(hi * d * dg);
       }
-      c.S = R.trial;
+      Contact<Iwan>::Law::commit(c.S, R.trial);
       ++h;
       const Sample x = c.sample(c.S, step, h);
       res.reversals.push_back(x);
@@ -124,7 +124,7 @@ StressResult stress_controlled(const Material& m, const Options& o, double csr) 
       d = -d;
       continue;
     }
-    c.S = R.trial;
+    Contact<Iwan>::Law::commit(c.S, R.trial);
     if (o.record_history) res.history.push_back(c.sample(c.S, step, h));
   }
   res.half_cycles = h;
@@ -147,7 +147,7 @@ StrainResult strain_path(const Material& m, const Options& o, const std::vector<
     for (long k = 1; k <= n; ++k) {
       const double g = k == n ? target : start + span * static_cast<double>(k) / static_cast<double>(n);
       const auto R = c.trial(g - c.S.iwan.gamma);
-      c.S = R.trial;
+      Contact<Iwan>::Law::commit(c.S, R.trial);
       res.samples.push_back(c.sample(c.S, ++step, leg));
     }
     ++leg;

@@ -45,8 +45,8 @@ IwanComparison compare_discrete_closed(double G0, double tau_max, int M, double 
     const long n = std::max<long>(1, std::lround(std::ceil(std::fabs(to - from) / dg - 1e-9)));
     for (long k = 1; k <= n; ++k) {
       const double g = k == n ? to : from + (to - from) * double(k) / double(n);
-      sc = IwanClosed::step(pc, sc, {g - sc.gamma}).trial;
-      sd = D::step(pd, sd, {g - sd.gamma}).trial;
+      sc = IwanClosed::advanced(pc, sc, {g - sc.gamma});
+      sd = D::advanced(pd, sd, {g - sd.gamma});
       if (std::fabs(g) <= 20.0 * gr * (1 + 1e-12))
         out.max_T_err = std::max(out.max_T_err, std::fabs(sd.T - sc.T) / tau_max);
     }
@@ -62,7 +62,7 @@ IwanComparison compare_discrete_closed(double G0, double tau_max, int M, double 
     const long n = 37;
     for (long k = 1; k <= n; ++k) {
       const double g = k == n ? to : from + (to - from) * double(k) / double(n);
-      model_state = Mdl::step(params, model_state, {g - model_state.gamma}).trial;
+      model_state = Mdl::advanced(params, model_state, {g - model_state.gamma});
     }
   };
   {

@@ -42,7 +42,7 @@ void closed_form_rows(Report& rep) {
     const int n = 40 * static_cast<int>(std::ceil(std::fabs(to - from) / gr));
     for (int k = 1; k <= n; ++k) {
       const double g = k == n ? to : from + (to - from) * k / n;
-      s = IwanClosed::step(p, s, {g - s.gamma}).trial;
+      s = IwanClosed::advanced(p, s, {g - s.gamma});
     }
     rep.check(c, fmt::format("T_kPa after {} γr", L.name), s.T / 1e3, L.T, 1e-6);
     rep.check(c, fmt::format("W_d_kPa after {} γr", L.name), s.Wd / 1e3, L.Wd, 1e-6);
@@ -65,7 +65,7 @@ void closed_form_rows(Report& rep) {
   IwanDiscrete::State sd;
   auto go = [&](double to) {
     const double from = sd.gamma;
-    for (int k = 1; k <= 400; ++k) sd = IwanDiscrete::step(pd, sd, {from + (to - from) * k / 400 - sd.gamma}).trial;
+    for (int k = 1; k <= 400; ++k) sd = IwanDiscrete::advanced(pd, sd, {from + (to - from) * k / 400 - sd.gamma});
   };
   go(gr);
   const double w0 = sd.Wd, Ta = sd.T;
