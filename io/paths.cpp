@@ -19,11 +19,12 @@ std::filesystem::path shared_root() {
                        "the path of the shared data folder (holding data/ and bench/)");
     return p;
   }
-  for (fs::path p : {fs::path(RYUDO_SOURCE_ROOT) / ".." / "shared", fs::current_path() / ".." / "shared"})
+  for (fs::path p : {fs::path(RYUDO_SOURCE_ROOT) / ".." / "shared", fs::current_path() / ".." / "shared",
+                     fs::path(RYUDO_SOURCE_ROOT) / "shared"})
     if (fs::is_directory(p / "data")) return fs::weakly_canonical(p);
   throw InputError("", "RYUDO_SHARED",
-                   "the shared data folder was not found (RYUDO_SHARED is unset and no 'shared' folder "
-                   "lies beside the checkout)",
+                   "the shared data folder was not found (RYUDO_SHARED is unset, no 'shared' folder "
+                   "lies beside the checkout and the checkout's own shared/ copy is missing)",
                    "RYUDO_SHARED=/path/to/shared");
 }
 
