@@ -446,6 +446,12 @@ int run() {
     for (auto [label, o, tag] : {std::tuple{"Fs(kh)", okh, "kh"}, std::tuple{"Fs(du)", odu, "du"}}) {
       auto r = slip::search(a, o, st.search);
       const auto& c = r.critical;
+      if (!c.valid) {
+        log::warn("slip: {}: {}; the section does not slide (Fs = inf)", label, c.reason);
+        j.set_null("fs_" + std::string(tag));
+        md += fmt::format("| {} | inf | – | – | – | – | 0 ({}) |\n", label, c.reason);
+        continue;
+      }
       circle_json(j, tag, c);
       j.set(std::string("fs_") + tag + "_circles_tried", r.circles_tried);
       const auto cls = verification::table4::from_fs(

@@ -546,10 +546,11 @@ SearchResult search(const Analyzer& a, const Options& o, const SearchOptions& so
       out.fs_grid[static_cast<size_t>(j) * so.nx + i] = best.fs;
       if (std::isfinite(best.fs)) cands.push_back(best);
     }
-  if (cands.empty())
-    throw InputError(a.section().name, "search",
-                     fmt::format("none of {} trial circles is valid", out.circles_tried),
-                     "a centre box and tangent levels that give circles through the section");
+  if (cands.empty()) {
+    out.critical.valid = false;
+    out.critical.reason = fmt::format("none of {} trial circles gives a slip mass that drives", out.circles_tried);
+    return out;
+  }
   std::sort(cands.begin(), cands.end(), [](auto& p, auto& q) { return p.fs < q.fs; });
   std::vector<Cand> starts;
   for (const auto& c : cands) {

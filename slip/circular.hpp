@@ -130,6 +130,8 @@ struct SearchResult {
   std::vector<double> xs, ys, fs_grid;
 };
 
+// When no trial circle is valid (e.g. level ground without k_h), critical.valid is false and
+// critical.reason says so. A bad box or grid throws InputError.
 SearchResult search(const Analyzer& a, const Options& o, const SearchOptions& so = {});
 
 }  // namespace ryudo::slip
