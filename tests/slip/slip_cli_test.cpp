@@ -134,3 +134,38 @@ TEST_CASE("ryudo slip: bad input exits 2 and says what is wrong", "[slip][cli][e
     CHECK(r.rc == 2);
   }
 }
+
+TEST_CASE("ryudo slip --du RUN_DIR: excess pore pressure from a DEM run", "[slip][cli][du]") {
+  // A synthetic run folder: discs on a 0.5 m lattice with U/σ_ini = r, and a summary.json.
+  auto make_run = [](const fs::path& dir, double r) {
+    fs::create_directories(dir);
+    std::ofstream f(dir / "slip_du_points.csv");
+    f << "x_m,y_m,u_ratio\n";
+    for (int i = 0; i <= 200; ++i)
+      for (int j = 0; j <= 70; ++j) f << 0.5 * i << ',' << 0.5 * j << ',' << r << '\n';
+    std::ofstream(dir / "summary.json") << "{\n  \"crest_settlement_m\": 3.29,\n  \"H_m\": 7.0\n}\n";
+  };
+  make_run(kOut / "run0", 0.0);
+  make_run(kOut / "run5", 0.5);
+  auto base = ryudo("-q slip --builtin nakagawa_existing --kh 0 --out " + (kOut / "kh0").string());
+  auto r0 = ryudo("-q slip --builtin nakagawa_existing --du " + (kOut / "run0").string() + " --out " + (kOut / "du0").string());
+  auto r5 = ryudo("-q slip --builtin nakagawa_existing --du " + (kOut / "run5").string() + " --out " + (kOut / "du5").string());
+  INFO(base.output << r0.output << r5.output);
+  REQUIRE(base.rc == 0);
+  REQUIRE(r0.rc == 0);
+  REQUIRE(r5.rc == 0);
+  const std::string jb = slurp(kOut / "kh0" / "nakagawa_existing" / "slip" / "slip.json");
+  const std::string j0 = slurp(kOut / "du0" / "nakagawa_existing" / "slip" / "slip.json");
+  const std::string j5 = slurp(kOut / "du5" / "nakagawa_existing" / "slip" / "slip.json");
+  // U/σ_ini = 0 everywhere: Fs(Δu) is the static Fs (k_h = 0)
+  CHECK(json_number(j0, "fs_du") == Approx(json_number(jb, "fs_kh")).epsilon(1e-9));
+  CHECK(json_number(j5, "fs_du") < json_number(j0, "fs_du"));
+  // the run's settlement 3.29 m = 0.47 H: the paper's 0.6 < Fs(Δu) <= 0.8
+  CHECK(json_number(j5, "crest_settlement_over_H") == Approx(0.47));
+  CHECK_THAT(j5, Catch::Contains("\"table4_fs_du_class\": \"0.6 < Fs <= 0.8\""));
+  // a run folder without the points file is bad input that says how to make it
+  fs::create_directories(kOut / "empty_run");
+  auto e = ryudo("slip --builtin nakagawa_existing --du " + (kOut / "empty_run").string());
+  CHECK(e.rc == 2);
+  CHECK_THAT(e.output, Catch::Contains("du-from-run"));
+}
