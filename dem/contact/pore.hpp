@@ -144,13 +144,15 @@ struct EffectiveStressShear {
     typename Iwan::Params iwan;
     PoreParams pore;
   };
+  // The pore state first, then the Iwan state (whose turning-point stack comes last), so that a
+  // step touches the leading cache lines only.
   struct State {
-    typename Iwan::State iwan;
     PoreState pore;
+    typename Iwan::State iwan;
   };
   struct Trial {
-    typename Iwan::Trial iwan;
     PoreState pore;
+    typename Iwan::Trial iwan;
   };
   struct Kinematics {
     double dgamma = 0;  // Δγ = Δu^s/d_c (eq. (7); d_c = centre distance, 2R for a wall: choice 7)
