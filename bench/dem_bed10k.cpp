@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -64,6 +65,7 @@ int main(int argc, char** argv) {
   long samples = 0;
   Stopwatch sw;
   double loop = 0;
+  const std::clock_t c0 = std::clock();
   const long chunk = 100;
   for (long s = 0; s < steps; s += chunk) {
     const long k = std::min(chunk, steps - s);
@@ -75,9 +77,11 @@ int main(int argc, char** argv) {
     ke_sum += ke; c_sum += nc; ++samples;
     sample(neq + s + k);
   }
+  const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   if (th) std::fclose(th);
   std::printf("ryudo: %.3f s for %ld steps of %ld discs = %.2f M particle-steps/s (law %s, %d thread%s)\n", loop,
               steps, n, n * steps / loop / 1e6, law.c_str(), threads, threads > 1 ? "s" : "");
+  std::printf("ryudo_cpu: %.3f s CPU time = %.2f M particle-steps per CPU-second\n", cpu, n * steps / cpu / 1e6);
   std::printf("ryudo_physics: mean_ke_J %.6g mean_contacts %.1f samples %ld rebuilds %ld\n", ke_sum / samples,
               c_sum / samples, samples, m.rebuilds());
   const auto& t = m.step_times();

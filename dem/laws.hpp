@@ -59,7 +59,8 @@ struct LinearLaw {
     const double fs = std::sqrt(tx * tx + ty * ty);
     const double fc = c.mu * f;
     const bool slip = fs > fc;
-    const double ratio = slip ? fc / fs : 1.0;
+    const double q = fc / fs;  // evaluated unconditionally: keeps the kernel branch-free
+    const double ratio = slip ? q : 1.0;
     tx = slip ? tx * ratio : tx - c.ct * vtx;
     ty = slip ? ty * ratio : ty - c.ct * vty;
     sx = slip ? sx * ratio : sx;
@@ -106,7 +107,8 @@ struct HookeBenchLaw {
     const double fs = std::sqrt(tx * tx + ty * ty);
     const double fc = c.mu * std::fabs(f);
     const bool slip = fs > fc;
-    const double ratio = slip ? fc / fs : 1.0;
+    const double q = fc / fs;  // evaluated unconditionally: keeps the kernel branch-free
+    const double ratio = slip ? q : 1.0;
     const double ax = c.dt_over_kt * vtx, ay = c.dt_over_kt * vty;
     sx = slip ? ratio * (sx + ax) - ax : sx;
     sy = slip ? ratio * (sy + ay) - ay : sy;

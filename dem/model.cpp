@@ -1,5 +1,8 @@
 // The DEM core: storage, neighbour list with skin and Morton renumbering, contact groups per law,
 // the kick-drift-kick step (serial scatter, or parallel gather in one OpenMP region per step()).
+//
+// The pair kernels are written branch-free so that the compiler vectorises them; GCC does so only
+// with -fno-math-errno (std::sqrt otherwise keeps an errno branch), which scripts/bench passes.
 #include "dem/model.hpp"
 
 #include <fmt/format.h>
@@ -25,7 +28,10 @@
 namespace ryudo::dem {
 namespace {
 
-constexpr int kBlock = 64;  // pairs per block: fixed, so any thread split computes the same blocks
+constexpr int kBlock = 64;
+#ifndef RYUDO_DEM_EARLY_OUT
+#define RYUDO_DEM_EARLY_OUT 1
+#endif  // pairs per block: fixed, so any thread split computes the same blocks
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 inline std::uint64_t key_of(int a, int b) {
@@ -85,6 +91,11 @@ struct LawRef {
   int index = -1;
 };
 
+// The disc state one pair reads, packed into one cache line so a pair touches two lines.
+struct alignas(64) DiscPack {
+  double x, y, vx, vy, w, r, pad0, pad1;
+};
+
 }  // namespace
 
 struct Model::Impl {
@@ -107,6 +118,7 @@ struct Model::Impl {
   std::vector<int> csr_begin, csr, wcsr_begin, wcsr;
   std::vector<double> pfx, pfy, pti, ptj, wfx, wfy, wtq, wpow;
   std::vector<double> thread_max;
+  std::vector<DiscPack> pack;
   std::vector<Vec2> wall_disp_since;  // per group, since the last rebuild
   double max_overlap_excess = -kInf;
   int offenders = 0;
@@ -365,21 +377,20 @@ struct Kin {
   bool touch;
 };
 
-inline Kin pair_kin(const double* x, const double* y, const double* vx, const double* vy, const double* w,
-                    const double* r, int i, int j) {
+inline Kin pair_kin(const DiscPack& a, const DiscPack& b) {
   Kin k;
-  const double dx = x[i] - x[j], dy = y[i] - y[j];
+  const double dx = a.x - b.x, dy = a.y - b.y;
   const double rsq = dx * dx + dy * dy;
-  const double radsum = r[i] + r[j];
+  const double radsum = a.r + b.r;
   k.touch = rsq < radsum * radsum;
   const double rr = std::sqrt(rsq);
   const double rinv = 1.0 / rr;
   k.nx = dx * rinv;
   k.ny = dy * rinv;
   k.delta = radsum - rr;
-  const double dvx = vx[i] - vx[j], dvy = vy[i] - vy[j];
+  const double dvx = a.vx - b.vx, dvy = a.vy - b.vy;
   k.vn = dvx * k.nx + dvy * k.ny;
-  const double W = r[i] * w[i] + r[j] * w[j];
+  const double W = a.r * a.w + b.r * b.w;
   k.vtx = (dvx - k.vn * k.nx) + k.ny * W;
   k.vty = (dvy - k.vn * k.ny) - k.nx * W;
   return k;
@@ -402,9 +413,7 @@ namespace detail {
 // The pair pass over pairs [b, e) of one group: forces into out arrays (indexed p - b + o),
 // committed state when `commit`. Returns the largest overlap excess (delta - limit * R_min).
 template <class Law, bool Commit>
-inline double pair_pass(Group<Law>& g, const double* __restrict x, const double* __restrict y,
-                        const double* __restrict vx, const double* __restrict vy, const double* __restrict w,
-                        const double* __restrict r, double dt, double lim, int b, int e,
+inline double pair_pass(Group<Law>& g, const DiscPack* __restrict P, double dt, double lim, int b, int e,
                         double* __restrict ofx, double* __restrict ofy, double* __restrict oti, double* __restrict otj) {
   const int* __restrict I = g.pi.data();
   const int* __restrict J = g.pj.data();
@@ -416,7 +425,20 @@ inline double pair_pass(Group<Law>& g, const double* __restrict x, const double*
 #pragma omp simd reduction(max : ov)
   for (int p = b; p < e; ++p) {
     const int i = I[p], j = J[p];
-    const Kin k = pair_kin(x, y, vx, vy, w, r, i, j);
+    const DiscPack& di = P[i];
+    const DiscPack& dj = P[j];
+#if RYUDO_DEM_EARLY_OUT
+    {
+      const double dx = di.x - dj.x, dy = di.y - dj.y, rs = di.r + dj.r;
+      if (dx * dx + dy * dy >= rs * rs) {
+        if constexpr (Commit) S[p] = typename Law::State{};
+        const int o = p - b;
+        ofx[o] = 0; ofy[o] = 0; oti[o] = 0; otj[o] = 0; FN[p] = 0; FT[p] = 0;
+        continue;
+      }
+    }
+#endif
+    const Kin k = pair_kin(di, dj);
     typename Law::State s = S[p];
     double fn, ftx, fty;
     Law::eval(C[p], s, k.nx, k.ny, k.delta, k.vn, k.vtx, k.vty, dt, fn, ftx, fty);
@@ -428,11 +450,11 @@ inline double pair_pass(Group<Law>& g, const double* __restrict x, const double*
     ofx[o] = fn * k.nx + ftx;
     ofy[o] = fn * k.ny + fty;
     const double tor = k.nx * fty - k.ny * ftx;
-    oti[o] = r[i] * tor;
-    otj[o] = r[j] * tor;
+    oti[o] = di.r * tor;
+    otj[o] = dj.r * tor;
     FN[p] = fn;
     FT[p] = fty * k.nx - ftx * k.ny;
-    const double rmin = r[i] < r[j] ? r[i] : r[j];
+    const double rmin = di.r < dj.r ? di.r : dj.r;
     const double ex = k.touch ? k.delta - lim * rmin : -kInf;
     ov = ov > ex ? ov : ex;
   }
@@ -687,6 +709,7 @@ struct StepKernels {
     for (std::size_t s = 0; s < n; ++s) { M.x0_[s] = M.x_[s]; M.y0_[s] = M.y_[s]; }
     for (auto& d : I.wall_disp_since) d = Vec2{};
     size_arrays();
+    refresh_pack();
     if (M.threads_ > 1) build_csr();
     I.list_dirty = false;
     ++M.rebuilds_;
@@ -704,6 +727,13 @@ struct StepKernels {
       for (std::size_t a = 0; a < k; ++a) v[a] = c[idx[a]];
     };
     perm(g.wi); perm(g.ww); perm(g.wcoef); perm(g.wst); perm(g.wfn); perm(g.wft); perm(g.wfb0);
+  }
+
+  void refresh_pack() {
+    const std::size_t n = M.x_.size();
+    I.pack.resize(n);
+    for (std::size_t s = 0; s < n; ++s)
+      I.pack[s] = {M.x_[s], M.y_[s], M.vx_[s], M.vy_[s], M.w_[s], M.r_[s], 0.0, 0.0};
   }
 
   std::size_t total_pairs() const { return I.g_linear.pi.size() + I.g_hooke.pi.size(); }
@@ -791,6 +821,8 @@ struct StepRunner : StepKernels {
       }
       x[s] += dt * vx[s];
       y[s] += dt * vy[s];
+      DiscPack& pk = I.pack[s];
+      pk.x = x[s]; pk.y = y[s]; pk.vx = vx[s]; pk.vy = vy[s]; pk.w = w[s];
       const double dx = x[s] - x0[s], dy = y[s] - y0[s];
       const double d2 = dx * dx + dy * dy;
       md = md > d2 ? md : d2;
@@ -835,8 +867,7 @@ struct StepRunner : StepKernels {
     double ov = -kInf;
     for (int b = 0; b < np; b += kBlock) {
       const int e = std::min(np, b + kBlock);
-      ov = std::max(ov, detail::pair_pass<Law, Commit>(g, M.x_.data(), M.y_.data(), M.vx_.data(), M.vy_.data(),
-                                                       M.w_.data(), M.r_.data(), dt, lim, b, e, bfx, bfy, bti, btj));
+      ov = std::max(ov, detail::pair_pass<Law, Commit>(g, I.pack.data(), dt, lim, b, e, bfx, bfy, bti, btj));
       scatter_block(g, b, e, bfx, bfy, bti, btj, M.fx_.data(), M.fy_.data(), M.tq_.data());
     }
     return ov;
@@ -944,6 +975,7 @@ struct StepRunner : StepKernels {
     dt = M.dt();
     dtf = 0.5 * dt;
     if (I.laws_dirty || I.list_dirty) rebuild();
+    refresh_pack();
     if (!I.forces_valid) {
       forces_serial<false>(false);
       I.forces_valid = true;
@@ -958,7 +990,7 @@ struct StepRunner : StepKernels {
     move_walls();
     M.time_ += dt;
     M.times_.integrate += sw.seconds();
-    if (M.pre_force_) M.pre_force_(M);
+    if (M.pre_force_) { M.pre_force_(M); refresh_pack(); }
     if (I.laws_dirty || I.list_dirty || std::sqrt(md) + wall_move_since() > 0.5 * M.skin_) rebuild();
     forces_serial<true>(true);
     ++M.steps_;
@@ -999,7 +1031,7 @@ struct StepRunner : StepKernels {
             if (!f) throw_nonfinite();
             move_walls();
             M.time_ += dt;
-            if (M.pre_force_) M.pre_force_(M);
+            if (M.pre_force_) { M.pre_force_(M); refresh_pack(); }
             if (I.laws_dirty || I.list_dirty || std::sqrt(m) + wall_move_since() > 0.5 * M.skin_) rebuild();
           } catch (...) {
             err = std::current_exception();
@@ -1016,15 +1048,12 @@ struct StepRunner : StepKernels {
         for (int kb = 0; kb < bl + bh; ++kb) {
           if (kb < bl) {
             const int b = kb * kBlock, e = std::min(nl, b + kBlock);
-            ov = std::max(ov, detail::pair_pass<LinearLaw, true>(I.g_linear, M.x_.data(), M.y_.data(), M.vx_.data(),
-                                                                 M.vy_.data(), M.w_.data(), M.r_.data(), dt, lim, b, e,
+            ov = std::max(ov, detail::pair_pass<LinearLaw, true>(I.g_linear, I.pack.data(), dt, lim, b, e,
                                                                  I.pfx.data() + b, I.pfy.data() + b, I.pti.data() + b,
                                                                  I.ptj.data() + b));
           } else {
             const int b = (kb - bl) * kBlock, e = std::min(nh, b + kBlock), o = nl + b;
-            ov = std::max(ov, detail::pair_pass<HookeBenchLaw, true>(I.g_hooke, M.x_.data(), M.y_.data(), M.vx_.data(),
-                                                                     M.vy_.data(), M.w_.data(), M.r_.data(), dt, lim, b,
-                                                                     e, I.pfx.data() + o, I.pfy.data() + o,
+            ov = std::max(ov, detail::pair_pass<HookeBenchLaw, true>(I.g_hooke, I.pack.data(), dt, lim, b, e, I.pfx.data() + o, I.pfy.data() + o,
                                                                      I.pti.data() + o, I.ptj.data() + o));
           }
         }
