@@ -197,3 +197,27 @@ TEST_CASE("Hermite interpolation of the deflection between nodes and the Chang F
     CHECK_THAT(ps.rotation, WithinRel(an.theta(s), 1e-3));
   }
 }
+
+TEST_CASE("Newmark follows a prescribed support motion (rigid translation once damped out)") {
+  Beam b(straight_nodes({0, 0}, {5, 0}, 10), {kSteelE * 5.79e-2, kSteelE * 5.69e-3, 455.});
+  b.fix(0, Dof::X);
+  b.fix(0, Dof::Y);
+  b.fix(0, Dof::R);
+  NewmarkOptions o;
+  o.dt = 1e-3;
+  o.rayleigh_mass = 40;
+  o.rayleigh_stiffness = 1e-3;
+  Newmark nm(b, o);
+  const int n = 3000;
+  for (int k = 1; k <= n; ++k) {
+    // a smooth ramp of the support to 0.01 m over the first 0.5 s, then held
+    const double t = std::min(1.0, k * o.dt / 0.5);
+    b.set_prescribed(0, Dof::Y, 0.01 * (t * t * (3 - 2 * t)));
+    nm.step(Vec::Zero(b.num_dofs()));
+  }
+  for (size_t i = 0; i < b.num_nodes(); ++i) {
+    CHECK(nm.u()[Beam::dof(i, Dof::Y)] == Approx(0.01).epsilon(1e-6));
+    CHECK(std::fabs(nm.u()[Beam::dof(i, Dof::R)]) < 1e-8);
+  }
+  CHECK_THROWS_AS(b.set_prescribed(3, Dof::Y, 0.0), InputError);  // not a fixed DOF
+}

@@ -8,6 +8,13 @@
 #include <filesystem>
 #include <string>
 
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "beam/beam.hpp"
+#include "beam/profile_csv.hpp"
+#include "beam/section.hpp"
 #include "core/atomic_file.hpp"
 
 namespace fs = std::filesystem;
@@ -50,6 +57,28 @@ TEST_CASE("pile-check prints the utilisation and exits 0 or 1") {
   CHECK(run("pile-check " + p + " --grade SKY490 --case " + c + " --pile 2") == 2);
 }
 
+TEST_CASE("a profile written by the beam module is read back by pile-check") {
+  using namespace ryudo::beam;
+  fs::create_directories(kDir);
+  // Table 6 pile, 18 m, on springs, 300 kN/m at the head: free head, h = 0
+  Beam b(straight_nodes({0, 0}, {0, -18}, 36), {kSteelE * 5.79e-2, kSteelE * 5.69e-3, 455});
+  b.set_lateral_springs([](double) { return 2e7; });
+  b.fix(36, Dof::Y);
+  b.set_load(0, Dof::X, 3e5);
+  b.set_load(0, Dof::Y, -1e5);  // compression 100 kN/m
+  const Profile p = recover(b, solve_static(b));
+  std::string csv = std::string(kProfileCsvHeader) + "\n";
+  append_profile_csv(csv, 25.0, p);
+  const auto path = write("beam_profile.csv", csv);
+  const auto out = (kDir / "beam_profile_check.csv").string();
+  CHECK(run("pile-check " + path + " --grade SKY400 --seismic --A 5.79e-2 --Z 1.138e-2 --csv " + out) == 0);
+  double smax = 0;
+  for (size_t i = 0; i < p.s.size(); ++i) smax = std::max(smax, std::fabs(p.N[i]) / 5.79e-2 + std::fabs(p.M[i]) / 1.138e-2);
+  const std::string t = ryudo::read_file(out);
+  CHECK(t.find(fmt::format(",{:.9g},", smax)) != std::string::npos);
+  CHECK(std::fabs(p.N.front() + 1e5) < 1e-6 * 1e5);  // compression at the head
+}
+
 TEST_CASE("pile-check bad input exits 2 with a message naming the problem") {
   fs::create_directories(kDir);
   std::string err;
@@ -80,6 +109,10 @@ TEST_CASE("verify chang, beam and steel exit 0 and write their rows") {
   // RYUDO_OUT also receives the depth profiles that tools/fig_chang.py plots
   CHECK(run("verify chang", nullptr, "RYUDO_OUT=" + out.string() + " ") == 0);
   CHECK(fs::exists(out / "verification" / "chang" / "profile_B=0.30m_L10_free_h0.csv"));
+  // the Figure-17-like plot from those profiles
+  const std::string py = std::string("/usr/bin/python3 ") + RYUDO_SOURCE_DIR + "/tools/fig_chang.py --out " + out.string();
+  CHECK(std::system((py + " > " + (kDir / "fig.txt").string() + " 2>&1").c_str()) == 0);
+  CHECK(fs::exists(out / "verification" / "chang" / "fig_chang.png"));
   CHECK(run("verify steel --out " + out.string()) == 0);
   const std::string s = ryudo::read_file(out / "verification" / "summary.csv");
   CHECK(s.rfind("case,quantity,measured,reference,rel_error,tolerance,status\n", 0) == 0);

@@ -300,6 +300,8 @@ VerifyRegistrar reg("chang", "Chang's equation (GSL) vs beam FE, Table 5 pile, B
                     [](Report& r) {
                       analytic_rows(r);
                       jra_rows(r);
+                      r.info("chang/reading " + bname(0.30), "B [m]: pile diameter 2R of the pile discs (per pile)", 0.30);
+                      r.info("chang/reading " + bname(1.0), "B [m]: per-metre wall (second case)", 1.0);
                       for (double B : {0.30, 1.0}) {
                         if (B == 1.0) wall_rows(r);
                         finite_vs_long_rows(r, B);
