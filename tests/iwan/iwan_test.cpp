@@ -11,6 +11,7 @@
 
 using namespace ryudo::dem::contact;
 using ryudo::verification::element::compare_discrete_closed;
+using ryudo::verification::element::compare_on_path;
 
 namespace {
 constexpr double G0 = 73.6e6, TMAX = 59.0e3;
@@ -182,4 +183,34 @@ TEST_CASE("discrete vs closed form over the §1.2 history (M = 50 and M = 200)",
   const auto c200 = compare_discrete_closed<200>(G0, TMAX, 200, 1e-3, 1e3);
   CHECK(c200.max_T_err < 6e-4);
   CHECK(c50.max_T_err / c200.max_T_err > 4.0);  // the error falls as M grows
+}
+
+TEST_CASE("discrete vs closed form over the other histories of §1.6", "[iwan][compare]") {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  std::vector<double> nested;  // random nested inner loops inside a ±8 γ_r envelope
+  double lo = -8, hi = 8;
+  for (int k = 0; k < 40; ++k) {
+    const double t = lo + (hi - lo) * U(rng);
+    nested.push_back(t);
+    if (k % 2) lo = t; else hi = t;
+    if (hi - lo < 0.5) { lo = -8; hi = 8; }
+  }
+  struct H { const char* name; std::vector<double> path; };
+  const H hs[] = {
+      {"monotonic to 20 γr", {20.0}},
+      {"cycles at 0.1 γr", {0.1, -0.1, 0.1, -0.1, 0.1}},
+      {"cycles at 1 γr", {1, -1, 1, -1, 1}},
+      {"cycles at 10 γr", {10, -10, 10, -10, 10}},
+      {"random nested", nested},
+      {"crossing the largest past strain", {2, -1, 1.5, -3, 4, -0.5, 6, -6}},
+  };
+  for (const auto& h : hs) {
+    const auto c = compare_on_path<50>(G0, TMAX, 50, 1e-2, 1e2, h.path);
+    INFO(h.name << ": T " << c.max_T_err << " Wd " << c.max_Wd_err << " Ee " << c.max_Ee_err);
+    CHECK(c.max_T_err < 4e-3);
+    CHECK(c.max_Wd_err < 0.03);
+    CHECK(c.max_Ee_err < 0.03);
+    CHECK(c.identity_err < 1e-12);
+  }
 }

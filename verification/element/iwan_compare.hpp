@@ -20,10 +20,11 @@ struct IwanComparison {
   double strength_ratio = 0;  // Σ τ_y / τ_max
 };
 
+// Any path of reversal strains (in units of γ_r), T sampled every γ_r/100 where |γ| ≤ 20 γ_r.
 template <int Cap>
-IwanComparison compare_discrete_closed(double G0, double tau_max, int M, double g1_over_gr,
-                                       double gM_over_gr,
-                                       dem::contact::IwanScaling scaling = dem::contact::IwanScaling::none) {
+IwanComparison compare_on_path(double G0, double tau_max, int M, double g1_over_gr, double gM_over_gr,
+                               const std::vector<double>& targets_over_gr,
+                               dem::contact::IwanScaling scaling = dem::contact::IwanScaling::none) {
   using namespace dem::contact;
   using D = IwanDiscreteT<Cap>;
   const auto pc = Hyperbola::make(G0, tau_max);
@@ -33,12 +34,8 @@ IwanComparison compare_discrete_closed(double G0, double tau_max, int M, double 
   out.strength_ratio = pd.strength() / tau_max;
   IwanClosed::State sc;
   typename D::State sd;
-  const double amps[] = {0.3, 0.5, 1, 2, 5, 10, 20, 50};
   std::vector<double> targets;
-  for (double a : amps) {
-    targets.push_back(+a * gr);
-    targets.push_back(-a * gr);
-  }
+  for (double t : targets_over_gr) targets.push_back(t * gr);
   const double dg = gr / 100.0;
   for (double to : targets) {
     const double from = sc.gamma;
@@ -87,6 +84,19 @@ IwanComparison compare_discrete_closed(double G0, double tau_max, int M, double 
     for (int i = 0; i < pd.M; ++i) out.rule4_err = std::max(out.rule4_err, std::fabs(a.tau[i] - b.tau[i]) / tau_max);
   }
   return out;
+}
+
+// The §1.2 reference history: ±0.3, ±0.5, ±1, ±2, ±5, ±10, ±20, ±50 γ_r.
+template <int Cap>
+IwanComparison compare_discrete_closed(double G0, double tau_max, int M, double g1_over_gr,
+                                       double gM_over_gr,
+                                       dem::contact::IwanScaling scaling = dem::contact::IwanScaling::none) {
+  std::vector<double> t;
+  for (double a : {0.3, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0}) {
+    t.push_back(+a);
+    t.push_back(-a);
+  }
+  return compare_on_path<Cap>(G0, tau_max, M, g1_over_gr, gM_over_gr, t, scaling);
 }
 
 }  // namespace ryudo::verification::element

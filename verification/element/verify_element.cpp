@@ -1,7 +1,9 @@
 // ryudo verify element: the Iwan models and the 0-D effective-stress element test against the
 // [UT] numbers of theory.md §1.3, §1.5, §1.6, §2.1 and §2.6 (Table 1/2 values).
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -92,6 +94,23 @@ void comparison_rows(Report& rep) {
   rep.check(c, "M=200 max rel err W_d vs §1.2 table", b.max_Wd_err, 5.92e-4, 0.011e-4 / 5.92e-4);
   rep.check(c, "M=200 max rel err E_e vs §1.2 table", b.max_Ee_err, 4.96e-4, 0.011e-4 / 4.96e-4);
   rep.info(c, "T error ratio M=50 / M=200 (ref: §1.2 table ratio)", a.max_T_err / b.max_T_err, 2.39e-3 / 3.09e-4);
+  // The other histories of §1.6 (M = 50): T within the history-independent 4e-3, energies 3 %.
+  struct H {
+    const char* name;
+    std::vector<double> path;
+  };
+  const H hs[] = {{"monotonic to 20 γr", {20.0}},
+                  {"cycles at 0.1 γr", {0.1, -0.1, 0.1, -0.1, 0.1}},
+                  {"cycles at 1 γr", {1, -1, 1, -1, 1}},
+                  {"cycles at 10 γr", {10, -10, 10, -10, 10}},
+                  {"nested 8,-6,4,-2,1,-0.5,3,-7,8", {8, -6, 4, -2, 1, -0.5, 3, -7, 8}},
+                  {"crossing the largest past strain", {2, -1, 1.5, -3, 4, -0.5, 6, -6}}};
+  for (const auto& h : hs) {
+    const auto r = compare_on_path<50>(G0, TMAX, 50, 1e-2, 1e2, h.path);
+    rep.check_true(c, fmt::format("M=50 {}: max|ΔT|/τmax < 4e-3", h.name), r.max_T_err < 4e-3, r.max_T_err, 4e-3);
+    rep.check_true(c, fmt::format("M=50 {}: W_d, E_e rel err < 3 %", h.name),
+                   r.max_Wd_err < 0.03 && r.max_Ee_err < 0.03, std::max(r.max_Wd_err, r.max_Ee_err), 0.03);
+  }
 }
 
 void pore_rows(Report& rep) {
