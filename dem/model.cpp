@@ -136,7 +136,7 @@ Model::Model(const Model& o)
       follow_(o.follow_), flags_(o.flags_), slot_of_id_(o.slot_of_id_), walls_(o.walls_), wall_v_(o.wall_v_),
       wall_disp_(o.wall_disp_), gravity_(o.gravity_), alpha_(o.alpha_), skin_(o.skin_), dt_(o.dt_),
       user_dt_(o.user_dt_), fs_(o.fs_), overlap_limit_(o.overlap_limit_), time_(o.time_),
-      boundary_work_(o.boundary_work_), steps_(o.steps_), rebuilds_(o.rebuilds_), threads_(o.threads_),
+      boundary_work_(o.boundary_work_), steps_(o.steps_), rebuilds_(o.rebuilds_), threads_(o.threads_), quiet_(o.quiet_),
       pre_force_(o.pre_force_), post_step_(o.post_step_), times_(o.times_) {}
 Model& Model::operator=(const Model& o) {
   if (this != &o) {
@@ -365,7 +365,7 @@ double Model::dt() {
     dt_ = fs_ * crit;
   }
   impl_->dt_ready = true;
-  log::info("dem: dt = {:.4g} s, dt/dt_crit = {:.3f} (dt_crit = sqrt(m_min/k_max) = {:.4g} s)", dt_, dt_ / crit, crit);
+  if (!quiet_) log::info("dem: dt = {:.4g} s, dt/dt_crit = {:.3f} (dt_crit = sqrt(m_min/k_max) = {:.4g} s)", dt_, dt_ / crit, crit);
   return dt_;
 }
 

@@ -92,6 +92,7 @@ class Model {
   void set_dt(double dt);
   double dt();
   double critical_dt() const;                    // sqrt(m_min / k_max) over free discs, laws in use
+  void set_quiet(bool q) { quiet_ = q; }        // no dt line in the log (internal models)
   void set_overlap_limit(double fraction);       // overlap > fraction * R_min of the pair: unstable (default 0.5)
   void set_disc_radius(int id, double r, bool keep_density = true);
   void set_disc_density(int id, double rho);
@@ -180,6 +181,7 @@ class Model {
   double time_ = 0, boundary_work_ = 0;
   long steps_ = 0, rebuilds_ = 0;
   int threads_ = 1;
+  bool quiet_ = false;
   std::function<void(Model&)> pre_force_, post_step_;
   StepTimes times_;
 };

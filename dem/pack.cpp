@@ -183,6 +183,7 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
   mean_density /= regions.size();
   const double kn = pp.kn > 0 ? pp.kn : 1e8;
   tmp.set_default_law(LinearLaw::Params{kn, 0.0, 0.0, 0.3, 0.0});
+  tmp.set_quiet(true);
   tmp.set_local_damping(0.7);
   tmp.set_overlap_limit(10.0);  // random initial placement overlaps freely
   tmp.set_threads(pp.threads);
