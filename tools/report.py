@@ -222,8 +222,16 @@ def area_fractions(s, case, window, threshold=0.8):
     # riverbed: the settled surface more than 1 m below the water table, away from the side walls
     bed = tops < wl(xs) - 1.0
     if bed.any():
-        xb = xs[bed]
-        strips["riverbed"] = (float(xb.min()), float(xb.max()))
+        # the longest run of consecutive bed bins (a stray low bin, e.g. at a side wall, is not the river)
+        best, start = (0, 0, -1), None
+        for k, flag in enumerate(list(bed) + [False]):
+            if flag and start is None:
+                start = k
+            elif not flag and start is not None:
+                if k - start > best[0]:
+                    best = (k - start, start, k - 1)
+                start = None
+        strips["riverbed"] = (float(xs[best[1]]), float(xs[best[2]]))
     for name, (a, b) in strips.items():
         sel = wet & (s.x0 >= a) & (s.x0 <= b)
         tot = float(area[sel].sum())

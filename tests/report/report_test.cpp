@@ -55,7 +55,7 @@ struct Disc {
 };
 
 // Sand: a grid of r = 0.1 m discs over x ∈ [0, 10] m, top y = 2 m, except a river channel x < 1.6 m with
-// its top at 0.8 m; embankment (material 0) on x ∈ [2, 8] m, y ∈ [2, 3] m. Water table y = 2 m.
+// its top at 0.8 m, and one column at the right wall with its top at 0.8 m; embankment (material 0) on x ∈ [2, 8] m, y ∈ [2, 3] m. Water table y = 2 m.
 // Settlement 0.5 m for x0 ∈ [4, 6] m, 0.2 m elsewhere; dx = +0.3 m everywhere; U/σ_ini = 1 for the sand
 // below y = 1 m under x ∈ [2.4, 7.6] m (half of the wet rows there), 0 elsewhere.
 std::vector<Disc> synthetic_discs() {
@@ -65,7 +65,8 @@ std::vector<Disc> synthetic_discs() {
     for (int j = 0; j < 15; ++j) {
       const double x = r + 2 * r * i, y = r + 2 * r * j;
       const bool river = x < 1.6;
-      const bool sand = y < 2.0 && !(river && y > 0.8);
+      const bool notch = x > 9.8 && y > 0.8;  // one low column at the right wall: not a riverbed
+      const bool sand = y < 2.0 && !(river && y > 0.8) && !notch;
       const bool emb = !sand && y > 2.0 && x > 2.0 && x < 8.0;
       if (!sand && !emb) continue;
       Disc c{x, y, 0.3, (x >= 4.0 && x <= 6.0) ? -0.5 : -0.2, 0.0, emb ? 0 : 1};
