@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -157,4 +158,20 @@ TEST_CASE("ryudo verify element and params pass", "[verify][cli]") {
   const std::string csv = ryudo::read_file(out / "verification/summary.csv");
   CHECK(csv.find("element/driver_exact,N_L exact default CSR 0.14 [abs],62.5,62.5") != std::string::npos);
   CHECK(csv.find("params/table8_sand_3") != std::string::npos);
+}
+
+TEST_CASE("tools/fig_element.py draws the loops and u/σ_ini vs N of a run", "[element][cli][tools]") {
+  const auto r = run_ryudo("element --csr 0.3 --run fig --out " + out.string());
+  REQUIRE(r.rc == 0);
+  const fs::path png = out / "element/fig/png";
+  fs::remove_all(png);
+  const std::string cmd = "/usr/bin/python3 \"" + src("tools/fig_element.py") + "\" " + (out / "element/fig").string() +
+                          " > /dev/null 2>&1";
+  CHECK(std::system(cmd.c_str()) == 0);
+  CHECK(fs::exists(png / "loops_csr0.300.png"));
+  CHECK(fs::exists(png / "ru_vs_N.png"));
+  CHECK(fs::exists(png / "sigma_eff_vs_N.png"));
+  // A folder without results is refused with a message.
+  const std::string bad = "/usr/bin/python3 \"" + src("tools/fig_element.py") + "\" " + out.string() + " > /dev/null 2>&1";
+  CHECK(std::system(bad.c_str()) != 0);
 }
