@@ -150,6 +150,9 @@ Section section_from_case(const std::string& path, int k) {
   if (A && Z) return section_AZ(*A, *Z, ctx);
   if (A && I && D) return per_metre_values(*A, *I, *D, 0, ctx);
   if (D && t) {
+    if (!(*t > 0) || *t > *D / 2)
+      throw InputError(path, key_where("t_m"), fmt::format("wall thickness {:g} m (D_m = {:g} m)", *t, *D),
+                       "0 < t_m ≤ D_m/2, in metres");
     const Section p = pipe_section(*D, *t, ctx);
     return per_metre(p, sp ? *sp : 1.0, ctx);
   }

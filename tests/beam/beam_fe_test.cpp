@@ -31,7 +31,7 @@ TEST_CASE("uniform consistent Winkler matrix is (k l/420) x the consistent-mass 
   Beam b({{0, 0}, {l, 0}}, {1e9, 1e6, 0});
   b.set_lateral_springs(0, k, k);
   Beam b0({{0, 0}, {l, 0}}, {1e9, 1e6, 0});
-  const auto d = b.local_stiffness(0) - b0.local_stiffness(0);
+  const Eigen::Matrix<double, 6, 6> d = b.local_stiffness(0) - b0.local_stiffness(0);
   const double c = k * l / 420;
   CHECK_THAT(d(1, 1), WithinRel(156 * c, 1e-13));
   CHECK_THAT(d(1, 2), WithinRel(22 * l * c, 1e-13));

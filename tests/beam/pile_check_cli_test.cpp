@@ -101,6 +101,7 @@ TEST_CASE("pile-check bad input exits 2 with a message naming the problem") {
   const auto badcase = write("bad.toml", "[[piles]]\nD_m = 1.0\nt_m = -0.02\n");
   CHECK(run("pile-check " + good + " --case " + badcase, &err) == 2);
   CHECK(err.find("bad.toml") != std::string::npos);
+  CHECK(err.find("piles[0].t_m (line 3)") != std::string::npos);
 }
 
 TEST_CASE("verify chang, beam and steel exit 0 and write their rows") {
