@@ -81,6 +81,6 @@ Physical Surface("No2_sand") = {6};
 Physical Surface("No1_embankment") = {7};
 Physical Curve("base") = {1};
 Physical Curve("left") = {4, 7, 10, 13, 17, 30};
-Physical Curve("right") = {2, 5, 8, 11, 18, 31};
+Physical Curve("right") = {2, 5, 8, 11, 14, 18, 31};
 Physical Curve("free_surface") = {16, 23, 22, 26, 25, 24, 19};
 Physical Curve("wetted_river") = {16, 23};
