@@ -4,6 +4,7 @@
 #include "app/commands.hpp"
 #include "coupling/pipeline.hpp"
 #include "io/case.hpp"
+#include "verification/table4.hpp"
 
 namespace {
 struct Opts {
@@ -25,6 +26,14 @@ ryudo::app::CommandRegistrar reg("run", [](CLI::App& root) {
     opt.out_root = o.out.empty() ? ryudo::app::default_out_dir() : o.out;
     opt.threads = o.threads;
     opt.t_end = o.t_end;
+    opt.on_summary = [](ryudo::io::JsonObject& j) {
+      for (const auto& [k, v] : j.items())
+        if (k == "crest_settlement_over_H")
+          if (const double* r = std::get_if<double>(&v)) {
+            ryudo::verification::table4::add_settlement(j, *r);
+            return;
+          }
+    };
     return ryudo::coupling::run_case(cs, opt);
   };
 });

@@ -15,6 +15,7 @@
 #include "core/memory.hpp"
 #include "core/timer.hpp"
 #include "coupling/base_motion.hpp"
+#include "coupling/extension.hpp"
 #include "coupling/plan.hpp"
 #include "coupling/stages.hpp"
 #include "dem/model.hpp"
@@ -138,6 +139,15 @@ int run_case(const io::CaseFile& cs, const RunOptions& opt) {
     snaps.write(m, {}, {}, {});
   }
 
+  // structures beside the soil (piles): installed on the settled ground
+  auto exts = make_extensions(plan);
+  for (auto& e : exts) {
+    log::info("install: {}", e->name());
+    e->install(b, plan);
+  }
+  if (cs.flag("stages.load.enabled"))
+    for (auto& e : exts) e->load_stage(b, plan, dir);
+
   // reference positions for displacements (by stable id)
   std::vector<double> x0(m.size()), y0(m.size());
   for (size_t s = 0; s < m.size(); ++s) {
@@ -194,6 +204,7 @@ int run_case(const io::CaseFile& cs, const RunOptions& opt) {
     m.set_pre_force_hook([&](dem::Model& mm) {
       const double t = mm.time() - t0;
       for (int g : b.moving_groups) mm.set_wall_group_velocity(g, {motion.vel_at(t), 0.0});
+      for (auto& e : exts) e->pre_force(b, t);
     });
     auto record = [&](double t) {
       crest_measure();
@@ -204,12 +215,14 @@ int run_case(const io::CaseFile& cs, const RunOptions& opt) {
     record(0);
     long steps = m.run_until(t0 + duration, [&](dem::Model& mm) {
       const double t = mm.time() - t0;
+      for (auto& e : exts) e->post_step(b, t);
       if (t + 1e-12 >= next_h) {
         record(t);
         next_h += hint;
       }
       if (t + 1e-12 >= next_v) {
         snaps.write(mm, x0, y0, {});
+        for (auto& e : exts) e->record(b, t, dir);
         hist.flush();
         next_v += vint;
       }
@@ -224,6 +237,7 @@ int run_case(const io::CaseFile& cs, const RunOptions& opt) {
     sum.set("base_residual_vel_m_per_s", motion.vel.empty() ? 0.0 : motion.vel.back());
   }
   hist.flush();
+  for (auto& e : exts) e->finish(b, dir, sum);
   crest_measure();
   sum.set("discs", static_cast<long>(m.size()));
   sum.set("contacts", static_cast<long>(m.contact_count(true)));
@@ -240,6 +254,7 @@ int run_case(const io::CaseFile& cs, const RunOptions& opt) {
   sum.set("wall_time_s", wall.seconds());
   sum.set("threads", threads);
   sum.set("peak_rss_bytes", static_cast<long>(peak_rss_bytes()));
+  if (opt.on_summary) opt.on_summary(sum);
   write_file_atomic(dir / "summary.json", sum.dump());
   log::info("results in {}  ({:.1f} s wall, {} discs, {} thread(s))", dir.string(), wall.seconds(), m.size(), threads);
   log::close_file();

@@ -91,6 +91,13 @@ std::vector<KeySpec> build() {
       S("materials.*.energy", "unscaled", {"unscaled", "scaled"}, "energies from the unscaled Iwan T, or scaled by r"),
       B("materials.*.negative_u", "false", "allow u < 0 (dilation) down to −σ_ini"),
       S("materials.*.clay_area", "tributary", {"tributary", "paper"}, "clay S = F_b0/σ_ini, or the paper's S = 1"),
+      F("materials.*.r_min", "-", 0, 1, "0", "floor of the effective-stress ratio r = F_b/F_b0 (u ≤ (1 − r_min)σ_ini)"),
+      S("materials.*.sigma_ini_source", "layer", {"layer", "local"}, "σ_ini per contact: the layer value, or the disc's settled mean stress"),
+      S("materials.*.strain_length", "centre_distance", {"centre_distance", "diameter"}, "length d_c of eq. 7: centre distance, or 2R"),
+      S("materials.*.new_contact", "inherit", {"inherit", "virgin"}, "contacts formed while shaking inherit the discs' u, or start at u = 0"),
+      B("materials.*.shear_cap", "true", "cap |F^s| ≤ F^n tan φ_max with the total normal force"),
+      F("materials.*.tan_phi_max", "-", 0, 10, "τ_max/σ_ini", "tan φ_max of the shear cap"),
+      S("materials.*.initial_shear", "static", {"static", "virgin"}, "Iwan starts at the settled shear force, or virgin"),
       F("materials.*.phi_deg", "deg", 0, 89, "", "friction angle φ for the circular-slip method"),
       F("materials.*.c_Pa", "Pa", 0, 1e9, "0", "cohesion c for the circular-slip method", 0, 1e7, kpa),
       F("materials.*.R_L20", "-", 0, 5, "", "liquefaction resistance ratio at 20 cycles"),
@@ -130,6 +137,41 @@ std::vector<KeySpec> build() {
       S("motion.baseline", "cubic", {"cubic", "none"}, "baseline correction"),
       B("motion.stand_in", "false", "the record stands in for the paper's (flagged in the results)"),
       S("motion.stand_in_for", "", {}, "what the record stands in for"),
+      // piles.* (Euler–Bernoulli beams on a polyline, carrying proxy discs in the soil)
+      A("piles.*.axis", KeyType::PointArray, "m", "", "pile axis polyline [[x, y], ...] from the head down"),
+      F("piles.*.proxy_radius_m", "m", 0, 10, "", "radius of the proxy discs on the axis", 1e-3, 3, "given in cm?"),
+      F("piles.*.E_Pa", "Pa", 0, 1e13, "2.06e11", "elastic modulus of the pile", 1e8, 1e12, mpa),
+      F("piles.*.I_m4_per_m", "m⁴/m", 0, 10, "", "second moment of area per metre of wall"),
+      F("piles.*.A_m2_per_m", "m²/m", 0, 100, "", "cross-section area per metre of wall"),
+      F("piles.*.Z_m3_per_m", "m³/m", 0, 100, "", "section modulus per metre of wall (steel check)"),
+      F("piles.*.D_m", "m", 0, 20, "", "steel pipe: outer diameter (with t_m and spacing_m instead of I, A, Z)", 0.05, 5, "given in cm?"),
+      F("piles.*.t_m", "m", 0, 1, "", "steel pipe: wall thickness", 1e-3, 0.2, "given in mm?"),
+      F("piles.*.spacing_m", "m", 0, 100, "", "steel pipe: centre-to-centre spacing along the dike"),
+      F("piles.*.density_kg_per_m3", "kg/m³", 0, 1e5, "7850", "density of the pile material"),
+      S("piles.*.grade", "SKY400", {"SKY400", "SKY490", "SKK400", "SKK490"}, "steel grade for the stress check"),
+      I("piles.*.elements", 1, 100000, "0", "beam elements (0 = one per proxy disc)"),
+      S("piles.*.head", "free", {"free", "fixed"}, "head rotation"),
+      S("piles.*.tip", "free", {"free", "pinned", "fixed"}, "tip support"),
+      F("piles.*.head_load_N_per_m", "N/m", -1e12, 1e12, "0", "horizontal head load (+x), per metre of wall"),
+      F("piles.*.load_height_m", "m", 0, 100, "0", "height of the head load above the ground"),
+      // stages.load: a quasi-static head load (the single-pile case)
+      B("stages.load.enabled", "false", "apply the pile head loads slowly and hold them to equilibrium"),
+      F("stages.load.ramp_s", "s", 0, 1e4, "1.0", "time to ramp the head load from 0 to its value"),
+      F("stages.load.t_max_s", "s", 0, 1e4, "10", "time cap of the hold (reaching it is an error)"),
+      F("stages.load.tolerance", "-", 1e-8, 0.5, "1e-3", "unbalanced ratio to stop the hold"),
+      F("stages.load.local_damping", "-", 0, 1, "0.7", "local damping while loading"),
+      // modifiers.*: region modifiers (stiffness scaling, bonding)
+      S("modifiers.*.kind", "", {"scale_stiffness", "bond"}, "what the modifier does", true),
+      S("modifiers.*.group", "", {}, "gmsh physical surface it applies to (or use pile/band keys)"),
+      S("modifiers.*.pile", "", {}, "the pile whose axis the band surrounds"),
+      F("modifiers.*.band_m", "m", 0, 1e3, "", "half-width of the band around the pile axis (centre distance)"),
+      F("modifiers.*.depth_m", "m", 0, 1e4, "", "band depth below the pile head (default: the pile length)"),
+      F("modifiers.*.factor", "-", 0, 1e6, "1", "scale_stiffness: factor on K_n and K_s"),
+      F("modifiers.*.bond_tensile_Pa", "Pa", 0, 1e300, "unbreakable", "bond: tensile strength", 0, 1e300, kpa),
+      F("modifiers.*.bond_shear_Pa", "Pa", 0, 1e300, "unbreakable", "bond: shear strength", 0, 1e300, kpa),
+      F("modifiers.*.bond_kn_N_per_m", "N/m", 0, 1e14, "= material kn", "bond: normal stiffness", 1e4, 1e12, "given in MN/m?"),
+      F("modifiers.*.bond_ks_N_per_m", "N/m", 0, 1e14, "= bond kn", "bond: shear stiffness", 1e4, 1e12, "given in MN/m?"),
+      B("modifiers.*.include_pile", "true", "bond: also bond the soil discs touching the pile proxies"),
       // outputs
       F("outputs.vtu_interval_s", "s", 0, 1e6, "1.0", "interval of particle snapshots (0 = stage ends only)"),
       F("outputs.history_interval_s", "s", 0, 1e6, "0.01", "interval of history.csv rows"),
@@ -141,7 +183,12 @@ std::vector<KeySpec> build() {
 }  // namespace
 
 const std::vector<KeySpec>& case_schema() {
-  static const std::vector<KeySpec> s = build();
+  static const std::vector<KeySpec> s = [] {
+    auto v = build();
+    for (auto& k : v)
+      if (k.path == "piles.*.axis" || k.path == "piles.*.proxy_radius_m") k.required = true;
+    return v;
+  }();
   return s;
 }
 

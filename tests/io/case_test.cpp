@@ -105,6 +105,14 @@ kn_N_per_m = 2e8
     // strip the key from the base if it is there, then set it in its own table section
     std::string text = base;
     std::string body = "[" + table + "]\n" + leaf + " = " + sample_value(k) + "\n";
+    // required siblings of a user-named table (piles.NAME, modifiers.NAME)
+    if (table.rfind("piles.", 0) == 0 || table.rfind("modifiers.", 0) == 0)
+      for (const auto& o : io::case_schema()) {
+        std::string op = o.path;
+        for (size_t q; (q = op.find('*')) != std::string::npos;) op.replace(q, 1, "m");
+        if (o.required && op != path && op.rfind(table + ".", 0) == 0)
+          body += op.substr(table.size() + 1) + " = " + sample_value(o) + "\n";
+      }
     if (table == "geometry" || table == "materials.m") {
       const std::string hdr = "[" + table + "]\n";
       const auto at = text.find(hdr) + hdr.size();
