@@ -1,6 +1,8 @@
 // ryudo verify [NAME]: runs every verification case, or one; rows go to out/verification/summary.csv.
 #include <fmt/format.h>
 
+#include <cstdlib>
+
 #include "app/commands.hpp"
 #include "core/error.hpp"
 #include "verification/report.hpp"
@@ -26,6 +28,7 @@ ryudo::app::CommandRegistrar reg("verify", [](CLI::App& root) {
       return 0;
     }
     const std::string out = opts.out.empty() ? ryudo::app::default_out_dir() : opts.out;
+    ::setenv("RYUDO_OUT", out.c_str(), 1);  // cases that write figures' data follow --out
     int failures = 0, ran = 0;
     for (auto& c : cases) {
       if (!opts.name.empty() && c.name != opts.name) continue;

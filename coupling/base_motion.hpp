@@ -11,6 +11,11 @@ struct BaseMotion {
   std::vector<double> acc, vel, disp;  // m/s², m/s, m on the grid t = k dt
   std::string description;       // provenance, one line
   std::string provenance_json;   // for a file motion: io::to_json of its provenance
+  // provenance fields for summary.json
+  std::string file;              // "" for a sine
+  double window_start_s = 0, scale = 1;
+  int polarity = 1;
+  bool stand_in = false;
   double duration() const { return acc.empty() ? 0 : dt * static_cast<double>(acc.size() - 1); }
   double pga() const;
   double acc_at(double t) const { return interp(acc, t); }

@@ -194,6 +194,11 @@ int run_case(const io::CaseFile& cs, const RunOptions& opt) {
     sum.set("shake_duration_s", duration);
     sum.set("base_pga_m_per_s2", motion.pga());
     sum.set("motion", motion.description);
+    if (!motion.file.empty()) sum.set("motion_file", motion.file);
+    sum.set("motion_window_start_s", motion.window_start_s);
+    sum.set("motion_scale", motion.scale);
+    sum.set("motion_polarity", motion.polarity);
+    sum.set("motion_stand_in", motion.stand_in);
     ShakeSetup sh = shake_setup(b, plan);
     sum.set("rough_base_discs", sh.fixed_discs);
     const double t0 = m.time();

@@ -199,6 +199,11 @@ BaseMotion motion_from_file(const io::CaseFile& cs, double duration) {
                                p.scale_factor, p.scale_rule, p.polarity, p.pga_m_per_s2,
                                p.stand_in ? " — stand-in for " + p.stand_in_for : "");
   bm.provenance_json = io::to_json(p);
+  bm.file = p.file;
+  bm.window_start_s = p.window_start_s;
+  bm.scale = p.scale_factor;
+  bm.polarity = p.polarity;
+  bm.stand_in = p.stand_in;
   if (bm.duration() + 1e-9 < duration)
     log::warn("the motion lasts {:.3f} s, less than the shake duration {:.3f} s: the base rests afterwards", bm.duration(), duration);
   return bm;
@@ -211,6 +216,7 @@ BaseMotion make_motion(const io::CaseFile& cs, double duration, double dt) {
     if (cs.has("motion.cycles")) dur = std::min(dur, cs.num("motion.cycles") / cs.num("motion.frequency_Hz"));
     BaseMotion bm = sine_motion(cs.num("motion.amplitude_m_per_s2") * cs.num("motion.polarity"),
                                 cs.num("motion.frequency_Hz"), dur, std::min(dt, 1e-3));
+    bm.polarity = static_cast<int>(cs.integer("motion.polarity"));
     return bm;
   }
   return motion_from_file(cs, duration);
