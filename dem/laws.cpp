@@ -14,6 +14,72 @@ void require(bool ok, const std::string& where, const char* key, double v, const
     throw InputError("", where + "." + key, fmt::format("{} = {}", key, v), expected);
 }
 
+template <class Get>
+LawParams make_iwan(const std::string& name, Get& get, const std::map<std::string, std::string>& options,
+                    const std::string& file, const std::string& where) {
+  using namespace contact;
+  auto opt = [&](const char* key, std::initializer_list<const char*> allowed, const char* dflt) {
+    std::string v = dflt;
+    if (auto it = options.find(key); it != options.end()) v = it->second;
+    std::string list;
+    for (const char* a : allowed) {
+      if (v == a) return v;
+      list += (list.empty() ? "" : ", ") + std::string(a);
+    }
+    throw InputError(file, where + "." + key, "\"" + v + "\"", "one of " + list);
+  };
+  for (const auto& [k, v] : options) {
+    static const char* known[] = {"iwan", "m_v", "energy", "negative_u", "clay_area", "shear_cap"};
+    bool ok = false;
+    for (const char* q : known) ok = ok || k == q;
+    if (!ok)
+      throw InputError(file, where + "." + k, "unknown option for law " + name,
+                       "one of iwan, m_v, energy, negative_u, clay_area, shear_cap");
+  }
+  PoreParams pp;
+  pp.law = name == "iwan_sand" ? PoreLaw::sand : name == "iwan_clay" ? PoreLaw::clay : PoreLaw::dry;
+  const bool sand = pp.law == PoreLaw::sand;
+  pp.sigma_ini = get("sigma_ini_Pa", true, 0);
+  pp.G0 = get("G_Pa", true, 0);
+  pp.K = get("K_Pa", sand, 0);
+  pp.alpha = get("alpha", sand, 0);
+  pp.beta = get("beta", sand, 0);
+  pp.r_min = get("r_min", false, 0);
+  pp.tan_phi_max = get("tan_phi_max", false, 0);
+  pp.mv_choice = opt("m_v", {"oedometric", "bulk"}, "oedometric") == "bulk" ? MvChoice::bulk : MvChoice::oedometric;
+  pp.energy = opt("energy", {"unscaled", "scaled"}, "unscaled") == "scaled" ? EnergyChoice::scaled : EnergyChoice::unscaled;
+  pp.negative_u = opt("negative_u", {"false", "true"}, "false") == "true";
+  pp.clay_area = opt("clay_area", {"tributary", "paper"}, "tributary") == "paper" ? ClayArea::paper : ClayArea::tributary;
+  pp.shear_cap = opt("shear_cap", {"true", "false"}, "true") == "true";
+  const double tau_max = get("tau_max_Pa", true, 0);
+  require(pp.G0 > 0, where, "G_Pa", pp.G0, "a shear modulus > 0 Pa");
+  require(tau_max > 0, where, "tau_max_Pa", tau_max, "a shear strength > 0 Pa");
+  pp = PoreParams::make(pp, tau_max);
+  const double kn = get("kn_N_per_m", true, 0);
+  const double kt = get("kt_N_per_m", false, kn);
+  const double phi = get("friction_deg", true, 0);
+  require(phi >= 0 && phi < 90, where, "friction_deg", phi, "a friction angle in [0, 90) degrees");
+  const double mu = std::tan(phi * M_PI / 180.0);
+  const std::string kind = opt("iwan", {"closed", "discrete"}, "closed");
+  if (kind == "closed") {
+    IwanClosedLaw::Params p;
+    p.es.iwan = Hyperbola::make(pp.G0, tau_max);
+    p.es.pore = pp;
+    p.kn = kn; p.kt = kt; p.mu = mu;
+    p.validate(where);
+    return p;
+  }
+  const double m = get("iwan_elements", false, 50);
+  require(m == std::floor(m) && m >= 2 && m <= IwanDiscrete::kCapacity, where, "iwan_elements", m,
+          "an integer number of elements in [2, 50]");
+  IwanDiscreteLaw::Params p;
+  p.es.iwan = IwanDiscrete::Params::make(pp.G0, tau_max, static_cast<int>(m));
+  p.es.pore = pp;
+  p.kn = kn; p.kt = kt; p.mu = mu;
+  p.validate(where);
+  return p;
+}
+
 }  // namespace
 
 void LinearLaw::Params::validate(const std::string& where) const {
@@ -32,6 +98,16 @@ void HookeBenchLaw::Params::validate(const std::string& where) const {
   require(gamma_t >= 0, where, "gamma_t", gamma_t, "a tangential damping rate >= 0 1/s");
 }
 
+template <class IwanT>
+void EffectiveStressLaw<IwanT>::Params::validate(const std::string& where) const {
+  require(kn > 0, where, "kn_N_per_m", kn, "a normal stiffness > 0 N/m per metre");
+  require(kt >= 0, where, "kt_N_per_m", kt, "a tangential stiffness >= 0 N/m per metre");
+  require(mu >= 0, where, "friction_deg", mu, "a friction angle in [0, 90) degrees");
+  require(es.pore.sigma_ini > 0, where, "sigma_ini_Pa", es.pore.sigma_ini, "> 0 Pa");
+}
+template struct EffectiveStressLaw<contact::IwanClosed>;
+template struct EffectiveStressLaw<contact::IwanDiscrete>;
+
 double k_max(const LawParams& p) {
   return std::visit([](const auto& q) { return q.k_max(); }, p);
 }
@@ -41,15 +117,18 @@ void validate(const LawParams& p, const std::string& where) {
 }
 
 const std::vector<LawInfo>& law_registry() {
+  static const std::vector<const char*> kIwanKeys = {"kn_N_per_m", "kt_N_per_m", "friction_deg", "G_Pa", "K_Pa",
+                                                     "tau_max_Pa", "sigma_ini_Pa", "alpha", "beta",
+                                                     "iwan_elements", "r_min", "tan_phi_max"};
   // name            available  keys (SI)                                  summary
   static const std::vector<LawInfo> table = {
       {"linear",      true,  {"kn", "kt", "mu", "zeta_n", "zeta_t"},
        "linear normal spring (no tension) + tangential spring with Coulomb slider, optional damping ratios"},
       {"hooke_bench", true,  {"kn", "kt", "mu", "gamma_n", "gamma_t"},
        "LAMMPS gran/hooke/history mirrored exactly (dashpot may pull; Coulomb cap on damped normal force)"},
-      {"iwan_sand",   false, {}, "Iwan shear x sand pore-pressure law (not in this build yet)"},
-      {"iwan_clay",   false, {}, "Iwan shear x clay pore-pressure law (not in this build yet)"},
-      {"iwan_dry",    false, {}, "Iwan shear, no pore pressure (not in this build yet)"},
+      {"iwan_sand",   true,  kIwanKeys, "linear normal spring + Iwan shear x sand pore-pressure law (eqs. 5, 8-10)"},
+      {"iwan_clay",   true,  kIwanKeys, "linear normal spring + Iwan shear, clay (no pore pressure, eq. 11)"},
+      {"iwan_dry",    true,  kIwanKeys, "linear normal spring + Iwan shear, no pore pressure (F^s = A_c T)"},
       {"bonded",      false, {}, "bonded contact (not in this build yet)"},
   };
   return table;
@@ -59,12 +138,20 @@ const char* law_name(LawKind k) {
   switch (k) {
     case LawKind::linear: return "linear";
     case LawKind::hooke_bench: return "hooke_bench";
+    case LawKind::iwan_closed: return "iwan (closed form)";
+    case LawKind::iwan_discrete: return "iwan (discrete)";
   }
   return "?";
 }
 
 LawParams make_law(const std::string& name, const std::map<std::string, double>& values,
                    const std::string& file, const std::string& where) {
+  return make_law(name, values, {}, file, where);
+}
+
+LawParams make_law(const std::string& name, const std::map<std::string, double>& values,
+                   const std::map<std::string, std::string>& options, const std::string& file,
+                   const std::string& where) {
   const LawInfo* info = nullptr;
   std::string names;
   for (const auto& row : law_registry()) {
@@ -75,7 +162,7 @@ LawParams make_law(const std::string& name, const std::map<std::string, double>&
   if (!info) throw InputError(file, where, "unknown contact law \"" + name + "\"", "one of " + names);
   if (!info->available)
     throw InputError(file, where, "contact law \"" + name + "\" is not available in this build",
-                     "linear or hooke_bench");
+                     "linear, hooke_bench, iwan_sand, iwan_clay or iwan_dry");
   for (const auto& [k, v] : values) {
     bool known = false;
     for (const char* key : info->keys) known = known || k == key;
@@ -100,7 +187,11 @@ LawParams make_law(const std::string& name, const std::map<std::string, double>&
                           get("zeta_t", false, 0)};
       p.validate(where);
       out = p;
+    } else if (name == "iwan_sand" || name == "iwan_clay" || name == "iwan_dry") {
+      out = make_iwan(name, get, options, file, where);
     } else {
+      if (!options.empty())
+        throw InputError(file, where + "." + options.begin()->first, "string option for law " + name, "no options");
       HookeBenchLaw::Params p{get("kn", true, 0), get("kt", true, 0), get("mu", true, 0),
                               get("gamma_n", false, 0), get("gamma_t", false, 0)};
       p.validate(where);

@@ -18,10 +18,12 @@
 #include <variant>
 #include <vector>
 
+#include "dem/laws_iwan.hpp"
+
 namespace ryudo::dem {
 
-enum class LawKind : std::uint8_t { linear = 0, hooke_bench = 1 };
-inline constexpr int kLawKinds = 2;
+enum class LawKind : std::uint8_t { linear = 0, hooke_bench = 1, iwan_closed = 2, iwan_discrete = 3 };
+inline constexpr int kLawKinds = 4;
 
 // Linear normal spring with no tension, linear tangential spring with a Coulomb slider, optional
 // viscous contact damping given as critical-damping ratios (c = 2 zeta sqrt(m* k)). The normal
@@ -122,7 +124,7 @@ struct HookeBenchLaw {
   }
 };
 
-using LawParams = std::variant<LinearLaw::Params, HookeBenchLaw::Params>;
+using LawParams = std::variant<LinearLaw::Params, HookeBenchLaw::Params, IwanClosedLaw::Params, IwanDiscreteLaw::Params>;
 
 inline LawKind kind_of(const LawParams& p) { return static_cast<LawKind>(p.index()); }
 double k_max(const LawParams& p);
@@ -140,6 +142,14 @@ const std::vector<LawInfo>& law_registry();
 // or a value out of range -> ryudo::InputError naming `file` and `where`.
 LawParams make_law(const std::string& name, const std::map<std::string, double>& values,
                    const std::string& file = "", const std::string& where = "law");
+// The same with string options (the effective-stress laws: iwan = "closed"|"discrete", m_v =
+// "oedometric"|"bulk", energy = "unscaled"|"scaled", negative_u = "true"|"false", clay_area =
+// "tributary"|"paper", shear_cap = "true"|"false"). Numeric keys of iwan_*: kn_N_per_m, kt_N_per_m
+// (static stage, default kn), friction_deg (static stage), G_Pa, K_Pa, tau_max_Pa, sigma_ini_Pa,
+// alpha, beta, iwan_elements, r_min, tan_phi_max (0: tau_max/sigma_ini).
+LawParams make_law(const std::string& name, const std::map<std::string, double>& values,
+                   const std::map<std::string, std::string>& options, const std::string& file = "",
+                   const std::string& where = "law");
 const char* law_name(LawKind k);
 
 }  // namespace ryudo::dem

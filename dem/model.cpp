@@ -58,6 +58,7 @@ struct Saved {
 // One contact array per law kind.
 template <class Law>
 struct Group {
+  using LawT = Law;
   using Params = typename Law::Params;
   using Coef = typename Law::Coef;
   using State = typename Law::State;
@@ -101,10 +102,18 @@ struct alignas(64) DiscPack {
 struct Model::Impl {
   Group<LinearLaw> g_linear;
   Group<HookeBenchLaw> g_hooke;
+  Group<IwanClosedLaw> g_iwc;
+  Group<IwanDiscreteLaw> g_iwd;
   template <class F>
-  void for_groups(F&& f) { f(g_linear); f(g_hooke); }
+  void for_groups(F&& f) { f(g_linear); f(g_hooke); f(g_iwc); f(g_iwd); }
   template <class F>
-  void for_groups(F&& f) const { f(g_linear); f(g_hooke); }
+  void for_groups(F&& f) const { f(g_linear); f(g_hooke); f(g_iwc); f(g_iwd); }
+  template <class F>
+  void for_es_groups(F&& f) { f(g_iwc); f(g_iwd); }
+  template <class F>
+  void for_es_groups(F&& f) const { f(g_iwc); f(g_iwd); }
+  bool shaking = false;          // store_fb0() called: effective-stress laws active
+  std::vector<double> disc_ru;   // per stable id: u/sigma_ini at the last list build (formed())
 
   std::map<std::pair<int, int>, LawParams> laws;
   std::optional<LawParams> default_law;
@@ -410,11 +419,91 @@ inline bool wall_geom(const Wall& wl, double cx, double cy, double& dx, double& 
 
 namespace detail {
 
+// Effective-stress groups: the same pass, one contact at a time (the Iwan step is not vectorised).
+template <class Law, bool Commit>
+inline double pair_pass_es(Group<Law>& g, const DiscPack* __restrict P, double dt, double lim, int b, int e,
+                           double* __restrict ofx, double* __restrict ofy, double* __restrict oti,
+                           double* __restrict otj) {
+  double ov = -kInf;
+  const auto* params = g.params.data();
+  for (int p = b; p < e; ++p) {
+    const int i = g.pi[p], j = g.pj[p];
+    const DiscPack& di = P[i];
+    const DiscPack& dj = P[j];
+    const int o = p - b;
+    auto& S = g.st[p];
+    const double dx = di.x - dj.x, dy = di.y - dj.y, rs = di.r + dj.r;
+    if (dx * dx + dy * dy >= rs * rs) {  // lost (or not yet formed): history deleted
+      if constexpr (Commit) if (S.active()) S = typename Law::State{};
+      ofx[o] = 0; ofy[o] = 0; oti[o] = 0; otj[o] = 0; g.fn[p] = 0; g.ft[p] = 0;
+      continue;
+    }
+    const Kin k = pair_kin(di, dj);
+    const auto& C = g.coef[p];
+    double fn, ftx, fty;
+    Law::eval(params[C.law], C, S, Commit, k.nx, k.ny, k.delta, k.vtx, k.vty, dt, rs - k.delta, fn, ftx, fty);
+    ofx[o] = fn * k.nx + ftx;
+    ofy[o] = fn * k.ny + fty;
+    const double tor = k.nx * fty - k.ny * ftx;
+    oti[o] = di.r * tor;
+    otj[o] = dj.r * tor;
+    g.fn[p] = fn;
+    g.ft[p] = fty * k.nx - ftx * k.ny;
+    const double rmin = di.r < dj.r ? di.r : dj.r;
+    ov = std::max(ov, k.delta - lim * rmin);
+  }
+  return ov;
+}
+
+template <class Law, bool Commit>
+inline double wall_pass_es(Group<Law>& g, const std::vector<Wall>& walls, const std::vector<Vec2>& wall_v,
+                           const double* x, const double* y, const double* vx, const double* vy, const double* w,
+                           const double* r, double dt, double lim, int b, int e, double* ofx, double* ofy,
+                           double* otq, double* opow) {
+  double ov = -kInf;
+  const auto* params = g.params.data();
+  for (int p = b; p < e; ++p) {
+    const int i = g.wi[p];
+    const Wall& wl = walls[g.ww[p]];
+    double dx, dy, dist;
+    wall_geom(wl, x[i], y[i], dx, dy, dist);
+    const int o = p - b;
+    auto& S = g.wst[p];
+    if (!(dist < r[i])) {
+      if constexpr (Commit) if (S.active()) S = typename Law::State{};
+      ofx[o] = 0; ofy[o] = 0; otq[o] = 0; opow[o] = 0; g.wfn[p] = 0; g.wft[p] = 0;
+      continue;
+    }
+    const double rinv = 1.0 / dist;
+    const double nx = dx * rinv, ny = dy * rinv;
+    const double delta = r[i] - dist;
+    const Vec2 vw = wall_v[wl.group];
+    const double dvx = vx[i] - vw.x, dvy = vy[i] - vw.y;
+    const double vn = dvx * nx + dvy * ny;
+    const double W = r[i] * w[i];
+    const double vtx = (dvx - vn * nx) + ny * W, vty = (dvy - vn * ny) - nx * W;
+    const auto& C = g.wcoef[p];
+    double fn, ftx, fty;
+    Law::eval(params[C.law], C, S, Commit, nx, ny, delta, vtx, vty, dt, 2.0 * r[i], fn, ftx, fty);
+    ofx[o] = fn * nx + ftx;
+    ofy[o] = fn * ny + fty;
+    otq[o] = r[i] * (nx * fty - ny * ftx);
+    opow[o] = ofx[o] * vw.x + ofy[o] * vw.y;
+    g.wfn[p] = fn;
+    g.wft[p] = fty * nx - ftx * ny;
+    ov = std::max(ov, delta - lim * r[i]);
+  }
+  return ov;
+}
+
 // The pair pass over pairs [b, e) of one group: forces into out arrays (indexed p - b + o),
 // committed state when `commit`. Returns the largest overlap excess (delta - limit * R_min).
 template <class Law, bool Commit>
 inline double pair_pass(Group<Law>& g, const DiscPack* __restrict P, double dt, double lim, int b, int e,
                         double* __restrict ofx, double* __restrict ofy, double* __restrict oti, double* __restrict otj) {
+  if constexpr (is_effective_stress<Law>::value) {
+    return pair_pass_es<Law, Commit>(g, P, dt, lim, b, e, ofx, ofy, oti, otj);
+  } else {
   const int* __restrict I = g.pi.data();
   const int* __restrict J = g.pj.data();
   const typename Law::Coef* __restrict C = g.coef.data();
@@ -459,6 +548,7 @@ inline double pair_pass(Group<Law>& g, const DiscPack* __restrict P, double dt, 
     ov = ov > ex ? ov : ex;
   }
   return ov;
+  }
 }
 
 template <class Law, bool Commit>
@@ -466,6 +556,10 @@ inline double wall_pass(Group<Law>& g, const std::vector<Wall>& walls, const std
                         const double* x, const double* y, const double* vx, const double* vy, const double* w,
                         const double* r, const double* m, double dt, double lim, int b, int e, double* ofx,
                         double* ofy, double* otq, double* opow) {
+  if constexpr (is_effective_stress<Law>::value) {
+    (void)m;
+    return wall_pass_es<Law, Commit>(g, walls, wall_v, x, y, vx, vy, w, r, dt, lim, b, e, ofx, ofy, otq, opow);
+  } else {
   double ov = -kInf;
   for (int p = b; p < e; ++p) {
     const int i = g.wi[p];
@@ -496,6 +590,7 @@ inline double wall_pass(Group<Law>& g, const std::vector<Wall>& walls, const std
     (void)m;
   }
   return ov;
+  }
 }
 
 }  // namespace detail
@@ -524,9 +619,15 @@ struct StepKernels {
             if constexpr (std::is_same_v<P, LinearLaw::Params>) {
               ref.index = static_cast<int>(im.g_linear.params.size());
               im.g_linear.params.push_back(p);
-            } else {
+            } else if constexpr (std::is_same_v<P, HookeBenchLaw::Params>) {
               ref.index = static_cast<int>(im.g_hooke.params.size());
               im.g_hooke.params.push_back(p);
+            } else if constexpr (std::is_same_v<P, IwanClosedLaw::Params>) {
+              ref.index = static_cast<int>(im.g_iwc.params.size());
+              im.g_iwc.params.push_back(p);
+            } else {
+              ref.index = static_cast<int>(im.g_iwd.params.size());
+              im.g_iwd.params.push_back(p);
             }
           },
           lp);
@@ -635,8 +736,14 @@ struct StepKernels {
     g.pi.push_back(i);
     g.pj.push_back(j);
     g.coef.push_back(std::decay_t<decltype(g.coef[0])>{});
-    using Law = std::conditional_t<std::is_same_v<G, Group<LinearLaw>>, LinearLaw, HookeBenchLaw>;
+    using Law = typename G::LawT;
     g.coef.back() = Law::coef(g.params[ref.index], meff);
+    if constexpr (is_effective_stress<Law>::value) {
+      auto& c = g.coef.back();
+      c.law = ref.index;
+      c.shaking = I.shaking;
+      c.ru_mean = I.shaking ? 0.5 * (I.disc_ru[M.id_[i]] + I.disc_ru[M.id_[j]]) : 0.0;
+    }
     int a = M.id_[i], b = M.id_[j];
     bool flip = a > b;
     if (flip) std::swap(a, b);
@@ -649,10 +756,16 @@ struct StepKernels {
   }
   template <class G>
   void push_wall(G& g, int i, int wk, const LawRef& ref) {
-    using Law = std::conditional_t<std::is_same_v<G, Group<LinearLaw>>, LinearLaw, HookeBenchLaw>;
+    using Law = typename G::LawT;
     g.wi.push_back(i);
     g.ww.push_back(wk);
     g.wcoef.push_back(Law::coef(g.params[ref.index], M.m_[i]));
+    if constexpr (is_effective_stress<Law>::value) {
+      auto& c = g.wcoef.back();
+      c.law = ref.index;
+      c.shaking = I.shaking;
+      c.ru_mean = I.shaking ? I.disc_ru[M.id_[i]] : 0.0;
+    }
     const auto* sv = find_saved(g.wsaved, key_of(M.id_[i], wk));
     g.wst.push_back(sv ? sv->st : typename Law::State{});
     g.wfn.push_back(0); g.wft.push_back(0); g.wfb0.push_back(sv ? sv->fb0 : 0.0);
@@ -666,6 +779,7 @@ struct StepKernels {
     for (double r : M.r_) { rmax = std::max(rmax, r); rmin = std::min(rmin, r); }
     if (M.skin_ <= 0) M.skin_ = n ? 0.3 * rmin : 0.1;
     const double skin = M.skin_;
+    if (I.shaking) per_disc_ratio(I.disc_ru);
     save_states();
     I.for_groups([](auto& g) { g.clear_lists(); });
     if (n) reorder_and_grid(2 * rmax + skin);
@@ -684,7 +798,9 @@ struct StepKernels {
             if ((M.flags_[s] & kFixed) && (M.flags_[j] & kFixed)) continue;
             const LawRef ref = law(M.mat_[s], M.mat_[j]);
             if (ref.kind == 0) push_pair(I.g_linear, i, j, ref);
-            else push_pair(I.g_hooke, i, j, ref);
+            else if (ref.kind == 1) push_pair(I.g_hooke, i, j, ref);
+            else if (ref.kind == 2) push_pair(I.g_iwc, i, j, ref);
+            else push_pair(I.g_iwd, i, j, ref);
           }
         }
     }
@@ -701,7 +817,9 @@ struct StepKernels {
         if (dist >= M.r_[s] + skin) continue;
         const LawRef ref = law(M.mat_[s], wl.material);
         if (ref.kind == 0) push_wall(I.g_linear, static_cast<int>(s), static_cast<int>(wk), ref);
-        else push_wall(I.g_hooke, static_cast<int>(s), static_cast<int>(wk), ref);
+        else if (ref.kind == 1) push_wall(I.g_hooke, static_cast<int>(s), static_cast<int>(wk), ref);
+        else if (ref.kind == 2) push_wall(I.g_iwc, static_cast<int>(s), static_cast<int>(wk), ref);
+        else push_wall(I.g_iwd, static_cast<int>(s), static_cast<int>(wk), ref);
       }
     }
     // wall contacts in disc order (deterministic, local)
@@ -736,8 +854,37 @@ struct StepKernels {
       I.pack[s] = {M.x_[s], M.y_[s], M.vx_[s], M.vy_[s], M.w_[s], M.r_[s], 0.0, 0.0};
   }
 
-  std::size_t total_pairs() const { return I.g_linear.pi.size() + I.g_hooke.pi.size(); }
-  std::size_t total_walls() const { return I.g_linear.wi.size() + I.g_hooke.wi.size(); }
+  std::size_t total_pairs() const {
+    return I.g_linear.pi.size() + I.g_hooke.pi.size() + I.g_iwc.pi.size() + I.g_iwd.pi.size();
+  }
+  std::size_t total_walls() const {
+    return I.g_linear.wi.size() + I.g_hooke.wi.size() + I.g_iwc.wi.size() + I.g_iwd.wi.size();
+  }
+
+  // Per stable id: F_b0-weighted mean u/sigma_ini over the disc's effective-stress contacts
+  // (theory.md §2.5), 0 for discs without such contacts.
+  void per_disc_ratio(std::vector<double>& out) const {
+    const std::size_t nid = M.slot_of_id_.size();
+    std::vector<double> num(nid, 0.0), den(nid, 0.0);
+    I.for_es_groups([&](const auto& g) {
+      for (std::size_t p = 0; p < g.pi.size(); ++p) {
+        const auto& st = g.st[p];
+        if (st.mode == 0) continue;
+        const double w = st.es.pore.Fb0, v = st.es.pore.ratio() * w;
+        const int a = M.id_[g.pi[p]], b = M.id_[g.pj[p]];
+        num[a] += v; den[a] += w; num[b] += v; den[b] += w;
+      }
+      for (std::size_t p = 0; p < g.wi.size(); ++p) {
+        const auto& st = g.wst[p];
+        if (st.mode == 0) continue;
+        const double w = st.es.pore.Fb0;
+        const int a = M.id_[g.wi[p]];
+        num[a] += st.es.pore.ratio() * w; den[a] += w;
+      }
+    });
+    out.assign(nid, 0.0);
+    for (std::size_t k = 0; k < nid; ++k) out[k] = den[k] > 0 ? num[k] / den[k] : 0.0;
+  }
 
   void size_arrays() {
     const std::size_t np = total_pairs(), nw = total_walls();
@@ -753,7 +900,7 @@ struct StepKernels {
       for (std::size_t p = 0; p < g.pi.size(); ++p) { ++I.csr_begin[g.pi[p] + 1]; ++I.csr_begin[g.pj[p] + 1]; }
       for (std::size_t p = 0; p < g.wi.size(); ++p) ++I.wcsr_begin[g.wi[p] + 1];
     };
-    count(I.g_linear); count(I.g_hooke);
+    count(I.g_linear); count(I.g_hooke); count(I.g_iwc); count(I.g_iwd);
     for (std::size_t s = 0; s < n; ++s) { I.csr_begin[s + 1] += I.csr_begin[s]; I.wcsr_begin[s + 1] += I.wcsr_begin[s]; }
     I.csr.resize(I.csr_begin[n]);
     I.wcsr.resize(I.wcsr_begin[n]);
@@ -769,7 +916,7 @@ struct StepKernels {
       off += static_cast<int>(g.pi.size());
       woff += static_cast<int>(g.wi.size());
     };
-    put(I.g_linear); put(I.g_hooke);
+    put(I.g_linear); put(I.g_hooke); put(I.g_iwc); put(I.g_iwd);
   }
 };
 
@@ -903,9 +1050,13 @@ struct StepRunner : StepKernels {
     const double lim = M.overlap_limit_;
     double ov = group_pairs_serial<LinearLaw, Commit>(I.g_linear, lim);
     ov = std::max(ov, group_pairs_serial<HookeBenchLaw, Commit>(I.g_hooke, lim));
+    ov = std::max(ov, group_pairs_serial<IwanClosedLaw, Commit>(I.g_iwc, lim));
+    ov = std::max(ov, group_pairs_serial<IwanDiscreteLaw, Commit>(I.g_iwd, lim));
     double power = 0;
     ov = std::max(ov, group_walls_serial<LinearLaw, Commit>(I.g_linear, lim, power));
     ov = std::max(ov, group_walls_serial<HookeBenchLaw, Commit>(I.g_hooke, lim, power));
+    ov = std::max(ov, group_walls_serial<IwanClosedLaw, Commit>(I.g_iwc, lim, power));
+    ov = std::max(ov, group_walls_serial<IwanDiscreteLaw, Commit>(I.g_iwd, lim, power));
     if (Commit) M.boundary_work_ += power * dt;
     overlap_excess = ov;
     M.times_.pairs += sw.seconds();
@@ -966,7 +1117,7 @@ struct StepRunner : StepKernels {
       }
       return false;
     };
-    if (!scan(I.g_linear)) scan(I.g_hooke);
+    if (!scan(I.g_linear) && !scan(I.g_hooke) && !scan(I.g_iwc)) scan(I.g_iwd);
     throw UnstableError(fmt::format("dem: step {}, t = {:.6g} s: {} (limit {} R_min); dt = {:.4g} s, dt/dt_crit = {:.3f}",
                                     M.steps_, M.time_, what, lim, dt, dt / M.critical_dt()));
   }
@@ -1039,42 +1190,47 @@ struct StepRunner : StepKernels {
           }
         }
         if (stop) break;
-        // pair blocks over both groups, one block index space
-        const int nl = static_cast<int>(I.g_linear.pi.size()), nh = static_cast<int>(I.g_hooke.pi.size());
-        const int bl = (nl + kBlock - 1) / kBlock, bh = (nh + kBlock - 1) / kBlock;
+        // pair blocks over all groups, one block index space (fixed blocks: any thread split
+        // computes the same blocks)
+        const int np0 = static_cast<int>(I.g_linear.pi.size()), np1 = static_cast<int>(I.g_hooke.pi.size());
+        const int np2 = static_cast<int>(I.g_iwc.pi.size()), np3 = static_cast<int>(I.g_iwd.pi.size());
+        const int pb0 = (np0 + kBlock - 1) / kBlock, pb1 = pb0 + (np1 + kBlock - 1) / kBlock;
+        const int pb2 = pb1 + (np2 + kBlock - 1) / kBlock, pb3 = pb2 + (np3 + kBlock - 1) / kBlock;
         double ov = -kInf;
         const double lim = M.overlap_limit_;
+        auto pairs = [&](auto& g, int kb, int off) {
+          using Law = typename std::decay_t<decltype(g)>::LawT;
+          const int npg = static_cast<int>(g.pi.size());
+          const int b = kb * kBlock, e = std::min(npg, b + kBlock), o = off + b;
+          ov = std::max(ov, detail::pair_pass<Law, true>(g, I.pack.data(), dt, lim, b, e, I.pfx.data() + o,
+                                                         I.pfy.data() + o, I.pti.data() + o, I.ptj.data() + o));
+        };
 #pragma omp for schedule(static)
-        for (int kb = 0; kb < bl + bh; ++kb) {
-          if (kb < bl) {
-            const int b = kb * kBlock, e = std::min(nl, b + kBlock);
-            ov = std::max(ov, detail::pair_pass<LinearLaw, true>(I.g_linear, I.pack.data(), dt, lim, b, e,
-                                                                 I.pfx.data() + b, I.pfy.data() + b, I.pti.data() + b,
-                                                                 I.ptj.data() + b));
-          } else {
-            const int b = (kb - bl) * kBlock, e = std::min(nh, b + kBlock), o = nl + b;
-            ov = std::max(ov, detail::pair_pass<HookeBenchLaw, true>(I.g_hooke, I.pack.data(), dt, lim, b, e, I.pfx.data() + o, I.pfy.data() + o,
-                                                                     I.pti.data() + o, I.ptj.data() + o));
-          }
+        for (int kb = 0; kb < pb3; ++kb) {
+          if (kb < pb0) pairs(I.g_linear, kb, 0);
+          else if (kb < pb1) pairs(I.g_hooke, kb - pb0, np0);
+          else if (kb < pb2) pairs(I.g_iwc, kb - pb1, np0 + np1);
+          else pairs(I.g_iwd, kb - pb2, np0 + np1 + np2);
         }
-        const int wl = static_cast<int>(I.g_linear.wi.size()), wh = static_cast<int>(I.g_hooke.wi.size());
-        const int cwl = (wl + kBlock - 1) / kBlock, cwh = (wh + kBlock - 1) / kBlock;
+        const int nw0 = static_cast<int>(I.g_linear.wi.size()), nw1 = static_cast<int>(I.g_hooke.wi.size());
+        const int nw2 = static_cast<int>(I.g_iwc.wi.size()), nw3 = static_cast<int>(I.g_iwd.wi.size());
+        const int wb0 = (nw0 + kBlock - 1) / kBlock, wb1 = wb0 + (nw1 + kBlock - 1) / kBlock;
+        const int wb2 = wb1 + (nw2 + kBlock - 1) / kBlock, wb3 = wb2 + (nw3 + kBlock - 1) / kBlock;
+        auto walls = [&](auto& g, int kb, int off) {
+          using Law = typename std::decay_t<decltype(g)>::LawT;
+          const int nwg = static_cast<int>(g.wi.size());
+          const int b = kb * kBlock, e = std::min(nwg, b + kBlock), o = off + b;
+          ov = std::max(ov, detail::wall_pass<Law, true>(g, M.walls_, M.wall_v_, M.x_.data(), M.y_.data(),
+                                                         M.vx_.data(), M.vy_.data(), M.w_.data(), M.r_.data(),
+                                                         M.m_.data(), dt, lim, b, e, I.wfx.data() + o,
+                                                         I.wfy.data() + o, I.wtq.data() + o, I.wpow.data() + o));
+        };
 #pragma omp for schedule(static)
-        for (int kb = 0; kb < cwl + cwh; ++kb) {
-          if (kb < cwl) {
-            const int b = kb * kBlock, e = std::min(wl, b + kBlock);
-            ov = std::max(ov, detail::wall_pass<LinearLaw, true>(I.g_linear, M.walls_, M.wall_v_, M.x_.data(), M.y_.data(),
-                                                                 M.vx_.data(), M.vy_.data(), M.w_.data(), M.r_.data(),
-                                                                 M.m_.data(), dt, lim, b, e, I.wfx.data() + b,
-                                                                 I.wfy.data() + b, I.wtq.data() + b, I.wpow.data() + b));
-          } else {
-            const int b = (kb - cwl) * kBlock, e = std::min(wh, b + kBlock), o = wl + b;
-            ov = std::max(ov, detail::wall_pass<HookeBenchLaw, true>(I.g_hooke, M.walls_, M.wall_v_, M.x_.data(),
-                                                                     M.y_.data(), M.vx_.data(), M.vy_.data(), M.w_.data(),
-                                                                     M.r_.data(), M.m_.data(), dt, lim, b, e,
-                                                                     I.wfx.data() + o, I.wfy.data() + o,
-                                                                     I.wtq.data() + o, I.wpow.data() + o));
-          }
+        for (int kb = 0; kb < wb3; ++kb) {
+          if (kb < wb0) walls(I.g_linear, kb, 0);
+          else if (kb < wb1) walls(I.g_hooke, kb - wb0, nw0);
+          else if (kb < wb2) walls(I.g_iwc, kb - wb1, nw0 + nw1);
+          else walls(I.g_iwd, kb - wb2, nw0 + nw1 + nw2);
         }
         tov[tid * 8] = ov;
         // gather in the serial scatter's order, then damping and the second half kick
@@ -1162,6 +1318,60 @@ void Model::store_fb0() {
     for (std::size_t p = 0; p < g.pi.size(); ++p) g.fb0[p] = g.fn[p];
     for (std::size_t p = 0; p < g.wi.size(); ++p) g.wfb0[p] = g.wfn[p];
   });
+  // effective-stress contacts: initial(...) from F_b0 = F^n and the static shear (the force on
+  // disc i is -F^s t, so F^s_0 = -ft); every contact of these groups leaves the static stage
+  impl_->for_es_groups([](auto& g) {
+    using Law = typename std::decay_t<decltype(g)>::LawT;
+    auto init = [&](auto& st, auto& c, double fn, double ft) {
+      c.shaking = 1;
+      const auto& P = g.params[c.law];
+      if (fn > 0) {
+        st.es = Law::Shear::initial(P.es, fn, -ft, P.es.pore.sigma_ini);
+        st.mode = 1;
+      } else {
+        st = typename Law::State{};
+      }
+    };
+    for (std::size_t p = 0; p < g.pi.size(); ++p) init(g.st[p], g.coef[p], g.fn[p], g.ft[p]);
+    for (std::size_t p = 0; p < g.wi.size(); ++p) init(g.wst[p], g.wcoef[p], g.wfn[p], g.wft[p]);
+  });
+  impl_->shaking = true;
+  impl_->disc_ru.assign(slot_of_id_.size(), 0.0);
+  impl_->forces_valid = false;
+}
+
+std::vector<double> Model::u_ratio_by_id() const {
+  std::vector<double> out;
+  StepKernels K(const_cast<Model&>(*this), *impl_);
+  K.per_disc_ratio(out);
+  return out;
+}
+
+EffectiveStressSummary Model::effective_stress_summary() const {
+  EffectiveStressSummary s;
+  const std::vector<double> ru = u_ratio_by_id();
+  std::vector<char> has(slot_of_id_.size(), 0);
+  impl_->for_es_groups([&](const auto& g) {
+    auto one = [&](const auto& st, int a, int b) {
+      if (st.mode == 0) return;
+      ++s.contacts;
+      s.drops += st.es.iwan.drops;
+      s.max_contact_ratio = std::max(s.max_contact_ratio, st.es.pore.ratio());
+      has[a] = 1;
+      if (b >= 0) has[b] = 1;
+    };
+    for (std::size_t p = 0; p < g.pi.size(); ++p) one(g.st[p], id_[g.pi[p]], id_[g.pj[p]]);
+    for (std::size_t p = 0; p < g.wi.size(); ++p) one(g.wst[p], id_[g.wi[p]], -1);
+  });
+  double sum = 0;
+  for (std::size_t k = 0; k < ru.size(); ++k)
+    if (has[k]) {
+      ++s.discs;
+      sum += ru[k];
+      s.max_ratio = std::max(s.max_ratio, ru[k]);
+    }
+  s.mean_ratio = s.discs ? sum / s.discs : 0.0;
+  return s;
 }
 
 void Model::clear_contact_state() {
@@ -1173,6 +1383,11 @@ void Model::clear_contact_state() {
     g.saved.clear();
     g.wsaved.clear();
   });
+  impl_->for_es_groups([](auto& g) {
+    for (auto& c : g.coef) c.shaking = 0;
+    for (auto& c : g.wcoef) c.shaking = 0;
+  });
+  impl_->shaking = false;
   impl_->forces_valid = false;
 }
 

@@ -60,6 +60,16 @@ struct ContactRecord {
   double overlap = 0;  // m
 };
 
+// Effective-stress contacts (iwan_sand/clay/dry) over the model, after store_fb0().
+struct EffectiveStressSummary {
+  std::size_t contacts = 0;      // effective-stress contacts with a state
+  std::size_t discs = 0;         // discs with at least one of them
+  double mean_ratio = 0;         // mean over those discs of U/sigma_ini (F_b0-weighted per disc)
+  double max_ratio = 0;          // max over those discs
+  double max_contact_ratio = 0;  // max u/sigma_ini over the contacts
+  unsigned long drops = 0;       // turning-point pairs dropped on stack overflow (closed form), summed
+};
+
 struct StepTimes {   // wall-clock seconds spent per phase (cumulative)
   double pairs = 0, rebuild = 0, integrate = 0, other = 0;
 };
@@ -128,6 +138,9 @@ class Model {
   long rebuilds() const { return rebuilds_; }
   void store_fb0();                              // F_b0 := current normal force of each contact
   void clear_contact_state();                    // forget all contact histories (and F_b0)
+  // For the effective-stress laws store_fb0() also ends the static stage: each touching contact
+  // gets EffectiveStressShear::initial(F_b0 = F^n, static shear, sigma_ini); contacts formed
+  // later get formed(F^n, mean u/sigma_ini of the two discs at the last list build).
 
   // ---- reading ------------------------------------------------------------------------------
   std::size_t size() const { return x_.size(); }
@@ -151,6 +164,10 @@ class Model {
   const std::vector<double>& unbalanced_fy() const { return uy_; }
   Disc disc(int id) const;                       // by stable id
 
+  // Per disc (indexed by stable id): U/sigma_ini, the F_b0-weighted mean of u/sigma_ini over the
+  // disc's effective-stress contacts (theory.md §2.5); 0 for discs without such contacts.
+  std::vector<double> u_ratio_by_id() const;
+  EffectiveStressSummary effective_stress_summary() const;
   std::vector<ContactRecord> contacts() const;   // every touching contact (disc-disc, disc-wall)
   std::size_t contact_count(bool include_walls = false) const;
   double kinetic_energy() const;                 // translational + rotational (J/m)

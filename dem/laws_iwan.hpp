@@ -1,0 +1,102 @@
+#pragma once
+// Effective-stress contact laws (iwan_sand, iwan_clay, iwan_dry) for the DEM contact loop.
+// Normal force: the linear no-tension spring F^n = max(0, K_n delta). Shear force:
+//   before Model::store_fb0() (static stage): the linear tangential spring k_t with a Coulomb
+//     slider mu = tan(friction_deg), exactly as LinearLaw without damping;
+//   after store_fb0(): contact::EffectiveStressShear<Iwan> (docs/effective-stress.md) driven by
+//     dgamma = du^s / d_c, du^s = v_t . t dt along t = perp(n) = (-n_y, n_x), d_c = centre
+//     distance (2R for a wall contact); the force on disc i is -F^s t.
+// The shear scalar along perp(n) is the same seen from (i, j) and (j, i) (both n and t flip), so
+// flipping a state negates only the static-stage spring vector.
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <type_traits>
+
+#include "dem/contact/pore.hpp"
+
+namespace ryudo::dem {
+
+template <class IwanT>
+struct EffectiveStressLaw {
+  using Iwan = IwanT;
+  using Shear = contact::EffectiveStressShear<IwanT>;
+  static constexpr bool kEffectiveStress = true;
+  struct Params {
+    typename Shear::Params es;
+    double kn = 0, kt = 0, mu = 0;  // static stage (mu = tan friction_deg)
+    void validate(const std::string& where) const;
+    double k_max() const { return kn > kt ? kn : kt; }
+  };
+  struct Coef {
+    int law = 0;            // index into the group's Params table
+    std::int32_t shaking = 0;  // 1 after store_fb0()
+    double kn = 0, kt = 0, mu = 0;
+    double ru_mean = 0;     // mean u/sigma_ini of the two discs at the last list build (formed())
+  };
+  struct State {
+    double sx = 0, sy = 0;  // static-stage tangential spring elongation (m)
+    std::int32_t mode = 0;  // 0: static stage or not yet formed; 1: effective-stress state valid
+    typename Shear::State es{};
+    State flipped() const {
+      State s = *this;
+      s.sx = -sx;
+      s.sy = -sy;
+      return s;
+    }
+    bool active() const { return mode != 0 || sx != 0.0 || sy != 0.0; }
+  };
+  static Coef coef(const Params& p, double /*meff*/) { return {0, 0, p.kn, p.kt, p.mu, 0.0}; }
+
+  // One contact update. `s` is the committed state; with `commit` it is replaced by the new one.
+  // dc: strain length (m). Outputs as LinearLaw::eval. Returns the u/sigma_ini of the contact.
+  static inline void eval(const Params& P, const Coef& c, State& s, bool commit, double nx, double ny,
+                          double delta, double vtx, double vty, double dt, double dc, double& fn, double& ftx,
+                          double& fty) {
+    double f = c.kn * delta;
+    f = f > 0.0 ? f : 0.0;
+    if (!c.shaking) {
+      double sx = s.sx + vtx * dt, sy = s.sy + vty * dt;
+      const double rs = sx * nx + sy * ny;
+      sx -= rs * nx;
+      sy -= rs * ny;
+      double tx = -c.kt * sx, ty = -c.kt * sy;
+      const double fs = std::sqrt(tx * tx + ty * ty);
+      const double fc = c.mu * f;
+      if (fs > fc) {
+        const double q = fc / fs;
+        tx *= q; ty *= q; sx *= q; sy *= q;
+      }
+      if (commit) { s.sx = sx; s.sy = sy; }
+      fn = f; ftx = tx; fty = ty;
+      return;
+    }
+    const double tx = -ny, ty = nx;
+    const double dgamma = (vtx * tx + vty * ty) * dt / dc;
+    if (s.mode == 0) {
+      // formed while shaking: F_b0 = F^n now, u from the discs' mean ratio, virgin Iwan
+      typename Shear::State fresh = Shear::formed(P.es, f, c.ru_mean, P.es.pore.sigma_ini);
+      const auto r = Shear::step(P.es, fresh, {dgamma, f, dc}, dt);
+      if (commit) {
+        s.es = fresh;
+        Shear::commit(s.es, r.trial);
+        s.mode = 1;
+      }
+      fn = f; ftx = -r.Fs * tx; fty = -r.Fs * ty;
+      return;
+    }
+    const auto r = Shear::step(P.es, s.es, {dgamma, f, dc}, dt);
+    if (commit) Shear::commit(s.es, r.trial);
+    fn = f; ftx = -r.Fs * tx; fty = -r.Fs * ty;
+  }
+};
+
+using IwanClosedLaw = EffectiveStressLaw<contact::IwanClosed>;
+using IwanDiscreteLaw = EffectiveStressLaw<contact::IwanDiscrete>;
+
+template <class L, class = void>
+struct is_effective_stress : std::false_type {};
+template <class L>
+struct is_effective_stress<L, std::void_t<decltype(L::kEffectiveStress)>> : std::true_type {};
+
+}  // namespace ryudo::dem
