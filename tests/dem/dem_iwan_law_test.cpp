@@ -125,11 +125,15 @@ TEST_CASE("settled box: iwan_sand settles as the linear law; no shaking keeps u 
 }
 
 // Known open problem (docs/dem.md): after store_fb0() a fully settled box (kinetic energy
-// ~1e-21 J/m, the shear forces continuous to 2e-4 N/m) still rearranges and some contacts reach
-// u/sigma_ini = 1 without shaking. Kept as a measured, reported check until the cause is found.
+// ~1e-21 J/m) stays put with iwan_dry (max |dx| ~1e-13 m) but rearranges with iwan_sand (mm,
+// some contacts reach u/sigma_ini = 1) without shaking: eq. (9) u ~ sqrt(W_d) has an infinite
+// slope at W_d = 0, so rounding-level dissipation gives u/sigma_ini ~ 3e-8 in the first steps
+// (shear force change 2e-4 N/m), which lowers the shear strength and feeds further slip.
+// Kept as a measured, reported check until an elastic threshold or another remedy is decided.
 TEST_CASE("settled box: no shaking keeps u = 0 after store_fb0", "[dem][iwan][!mayfail]") {
+ for (const char* law : {"iwan_dry", "iwan_sand"}) {
   Model b = packed_box();
-  b.set_default_law(make_law("iwan_sand", kSand));
+  b.set_default_law(make_law(law, kSand));
   b.step(12000);
   const auto before = b.contacts();
   b.store_fb0();
@@ -140,12 +144,18 @@ TEST_CASE("settled box: no shaking keeps u = 0 after store_fb0", "[dem][iwan][!m
     ftmax = std::max(ftmax, std::fabs(before[k].ft));
   }
   std::printf("store_fb0: max |ft change| %.3e N/m (max |ft| %.3e N/m)\n", dft, ftmax);
+  std::vector<double> x0(b.size());
+  for (std::size_t k = 0; k < b.size(); ++k) x0[b.id(k)] = b.x()[k];
   b.step(3000);
+  double mx = 0;
+  for (std::size_t k = 0; k < b.size(); ++k) mx = std::max(mx, std::fabs(b.x()[k] - x0[b.id(k)]));
+  std::printf("%s: max |dx| after store_fb0 %.3e m\n", law, mx);
   const auto s = b.effective_stress_summary();
   std::printf("after store_fb0, 3000 steps without shaking: %zu contacts, mean U/sigma_ini %.3e max %.3e "
               "(contact max %.3e) reference 0\n", s.contacts, s.mean_ratio, s.max_ratio, s.max_contact_ratio);
   CHECK(s.contacts > b.size());
   CHECK(s.max_contact_ratio < 1e-3);
+ }
 }
 
 TEST_CASE("iwan_sand: 1 and 2 threads bit-identical while shaking; cost per contact update", "[dem][iwan]") {
