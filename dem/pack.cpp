@@ -237,6 +237,47 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
     set_scale(1.0);
     relax(6 * per_stage);
   }
+  // Stress relief: the rescaling to the target porosity near random close packing locks in large
+  // overlaps. A servo on the radius factor of each region shrinks its discs by half the excess
+  // mean overlap (a uniform shrink by e removes 2 e of every contact overlap), relaxing with zeroed
+  // velocities between adjustments, until the mean disc-disc overlap is below
+  // mean_overlap * R_mean and the largest below max_overlap * R_mean (or max_relief iterations).
+  std::vector<double> ovl_mean(regions.size(), 0), ovl_max(regions.size(), 0);
+  auto overlaps = [&]() {
+    std::vector<double> sum(regions.size(), 0);
+    std::vector<long> cnt(regions.size(), 0);
+    std::fill(ovl_max.begin(), ovl_max.end(), 0.0);
+    for (const auto& c : tmp.contacts()) {
+      if (c.id_j < 0 || c.overlap <= 0) continue;
+      const int k = reg_of[c.id_i];
+      sum[k] += c.overlap;
+      ++cnt[k];
+      ovl_max[k] = std::max(ovl_max[k], c.overlap);
+    }
+    for (std::size_t k = 0; k < regions.size(); ++k) ovl_mean[k] = cnt[k] ? sum[k] / cnt[k] : 0.0;
+  };
+  if (pp.mean_overlap > 0 || pp.max_overlap > 0) {
+    for (int it = 0; it < pp.max_relief; ++it) {
+      overlaps();
+      bool ok = true;
+      for (std::size_t k = 0; k < regions.size(); ++k) {
+        const double R = regions[k].r_mean;
+        const bool mean_ok = !(pp.mean_overlap > 0) || ovl_mean[k] <= pp.mean_overlap * R;
+        const bool max_ok = !(pp.max_overlap > 0) || ovl_max[k] <= pp.max_overlap * R;
+        if (mean_ok && max_ok) continue;
+        ok = false;
+        // aim at half the allowed mean; a max-only miss shrinks by a fraction of its excess
+        double shrink = 0;
+        if (!mean_ok) shrink = 0.5 * (ovl_mean[k] - 0.5 * pp.mean_overlap * R);
+        if (!max_ok) shrink = std::max(shrink, 0.25 * (ovl_max[k] - 0.5 * pp.max_overlap * R));
+        factor[k] *= 1.0 - shrink / R;
+      }
+      if (ok) break;
+      set_scale(1.0);
+      relax(2 * per_stage);
+    }
+  }
+  overlaps();  // reported in every case
   for (std::size_t k = 0; k < regions.size(); ++k) nk[k] = measure(k);
   // copy into the model, tagging by the centre's region
   std::vector<std::size_t> count(regions.size(), 0);
@@ -270,9 +311,12 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
     r.porosity_target = regions[k].porosity;
     r.porosity = nk[k];
     r.rho_d = regions[k].rho_t / (1.0 - nk[k]);
+    r.overlap_mean = ovl_mean[k] / regions[k].r_mean;
+    r.overlap_max = ovl_max[k] / regions[k].r_mean;
     res.regions.push_back(r);
     log::info("dem: pack region {}: {} discs, porosity {:.4f} (target {:.4f}, measured >= 2 R_max from the "
-              "boundary), rho_d = {:.1f} kg/m^3", r.id, r.discs, r.porosity, r.porosity_target, r.rho_d);
+              "boundary), rho_d = {:.1f} kg/m^3, overlap/R mean {:.2e} max {:.2e}", r.id, r.discs, r.porosity,
+              r.porosity_target, r.rho_d, r.overlap_mean, r.overlap_max);
   }
   (void)mean_density;
   return res;

@@ -3,7 +3,9 @@
 // Seeded and deterministic. Discs are created with reduced radii at random positions, grown in
 // stages while a frictionless, gravity-free relaxation with strong local damping removes the
 // overlaps, and finally rescaled until the porosity measured away from the outer boundary meets the
-// target. Each disc is tagged with the region its centre lies in; density per region
+// target, then (PackParams::mean_overlap / max_overlap > 0) shrunk by a servo on each region's radius
+// factor until the contact overlaps are small fractions of R (stress relief; the porosity reached
+// is reported). Each disc is tagged with the region its centre lies in; density per region
 // rho_d = rho_t / (1 - n_achieved).
 #include <cstdint>
 #include <vector>
@@ -30,6 +32,13 @@ struct PackParams {
   int max_rescales = 8;
   double initial_scale = 0.6;     // radii start at this fraction of their final size
   int threads = 1;
+  // Stress relief after the rescaling (0 disables a bound): the radius factor of each region is
+  // reduced until the mean disc-disc overlap <= mean_overlap * R_mean and the largest
+  // <= max_overlap * R_mean, so the packed assembly is nearly stress-free. The porosity then
+  // achieved may exceed the target; it is reported, not forced.
+  double mean_overlap = 0;         // e.g. 2e-4
+  double max_overlap = 0;          // e.g. 5e-3
+  int max_relief = 30;            // servo iterations at most
 };
 
 struct PackRegionResult {
@@ -38,6 +47,7 @@ struct PackRegionResult {
   double area = 0;                // polygon area (m^2)
   double porosity_target = 0, porosity = 0;  // achieved, measured >= 2 R_max from the outer boundary
   double rho_d = 0;               // disc density used (kg/m^3)
+  double overlap_mean = 0, overlap_max = 0;  // disc-disc overlaps at the end, as fractions of r_mean
 };
 
 struct PackResult {
