@@ -1,10 +1,745 @@
 #include "coupling/piles.hpp"
 
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "beam/profile_csv.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "coupling/stages.hpp"
+
 namespace ryudo::coupling {
+
+using beam::Beam;
+using beam::Dof;
+
+namespace {
+
+constexpr double kAbsorbedRadius = 1e-4;  // m: a soil disc absorbed into a proxy
+
+double arc_length(const std::vector<Vec2>& p) {
+  double L = 0;
+  for (size_t k = 1; k < p.size(); ++k) L += norm(p[k] - p[k - 1]);
+  return L;
+}
+Vec2 point_at(const std::vector<Vec2>& p, double s) {
+  for (size_t k = 1; k < p.size(); ++k) {
+    const double l = norm(p[k] - p[k - 1]);
+    if (s <= l || k + 1 == p.size()) return p[k - 1] + (p[k] - p[k - 1]) * (std::clamp(s, 0.0, l) / l);
+    s -= l;
+  }
+  return p.back();
+}
+// Arc position of the projection of q on the polyline and the distance to it.
+std::pair<double, double> project(const std::vector<Vec2>& p, Vec2 q) {
+  double best = std::numeric_limits<double>::infinity(), sbest = 0, acc = 0;
+  for (size_t k = 1; k < p.size(); ++k) {
+    const Vec2 d = p[k] - p[k - 1];
+    const double l = norm(d);
+    const double t = std::clamp(dot(q - p[k - 1], d) / (l * l), 0.0, 1.0);
+    const double dist = norm(q - (p[k - 1] + d * t));
+    if (dist < best) {
+      best = dist;
+      sbest = acc + t * l;
+    }
+    acc += l;
+  }
+  return {sbest, best};
+}
+
+struct Modifier {
+  std::string name, kind, group, pile;
+  double band = 0, depth = -1, factor = 1;
+  bool include_pile = true;
+};
+
+}  // namespace
+
+// ---- PileModel ---------------------------------------------------------------------------------
+
+PileModel::PileModel(PileSpec spec) : spec_(std::move(spec)) {
+  const double L = arc_length(spec_.axis);
+  const double R = spec_.proxy_radius;
+  const int n_el = spec_.elements > 0 ? spec_.elements : std::max(1, static_cast<int>(std::floor(L / (2 * R))));
+  std::vector<Vec2> nodes;
+  for (int k = 0; k <= n_el; ++k) nodes.push_back(point_at(spec_.axis, L * k / n_el));
+  beam::ElementProps pr;
+  pr.EI = spec_.E * spec_.I;
+  pr.EA = spec_.E * (spec_.A > 0 ? spec_.A : 2 * R);  // no A given: a solid wall of the proxy width
+  pr.rhoA = spec_.density * (spec_.A > 0 ? spec_.A : 2 * R);
+  beam_ = std::make_unique<Beam>(nodes, pr);
+  const size_t tip = beam_->num_nodes() - 1;
+  if (spec_.tip == "free") {
+    // axial support only (end bearing): the lateral response is that of a free-tip pile
+    const Vec2 t = beam_->tangent(beam_->num_elements() - 1);
+    beam_->fix(tip, std::fabs(t.y) >= std::fabs(t.x) ? Dof::Y : Dof::X);
+  } else {
+    beam_->fix(tip, Dof::X);
+    beam_->fix(tip, Dof::Y);
+    if (spec_.tip == "fixed") beam_->fix(tip, Dof::R);
+  }
+  if (spec_.head_fixed) beam_->fix(0, Dof::R);
+  u_ = beam::Vec::Zero(beam_->num_dofs());
+  f_soil_ = f_head_ = f_prev_ = u_;
+}
+
+Vec2 PileModel::target(const Attached& a, const beam::Vec& u) const {
+  const auto ps = beam_->point_state(u, a.s);
+  return a.x0 + ps.displacement + perp(a.offset) * ps.rotation;
+}
+
+int PileModel::install(dem::Model& m, int proxy_material, double rho, int first_group) {
+  const double L = beam_->total_length();
+  const double R = spec_.proxy_radius;
+  const int n_gap = std::max(1, static_cast<int>(std::floor(L / (2 * R))));  // spacing L/n_gap ≥ 2R
+  int g = first_group;
+  for (int k = 0; k <= n_gap; ++k) {
+    const double s = L * k / n_gap;
+    const Vec2 p = point_at(spec_.axis, s);
+    dem::Disc d;
+    d.x = p.x;
+    d.y = p.y;
+    d.r = R;
+    d.density = rho;
+    d.material = proxy_material;
+    d.gravity_scale = 0.0;  // the proxy's force is the soil's only
+    const int id = m.add_disc(d);
+    m.set_disc_follow_group(id, g);
+    m.set_wall_group_velocity(g, {0, 0});
+    att_.push_back({id, g, s, {0, 0}, p, true});
+    ++g;
+  }
+  // soil discs overlapping a proxy are absorbed
+  std::vector<int> over;
+  for (size_t sl = 0; sl < m.size(); ++sl) {
+    if (m.flags()[sl] & dem::kFixed) continue;
+    const Vec2 q{m.x()[sl], m.y()[sl]};
+    for (const auto& a : att_)
+      if (norm(q - a.x0) < R + m.radius()[sl]) {
+        over.push_back(m.id(sl));
+        break;
+      }
+  }
+  for (int id : over) absorb(m, id);
+  return g;
+}
+
+void PileModel::absorb(dem::Model& m, int id) {
+  // into the nearest proxy: a point inside it, following it, no weight
+  const size_t sl = m.slot(id);
+  const Vec2 q{m.x()[sl], m.y()[sl]};
+  const Attached* best = nullptr;
+  double bd = 1e300;
+  for (const auto& a : att_)
+    if (a.proxy) {
+      const Vec2 c{m.x()[m.slot(a.id)], m.y()[m.slot(a.id)]};
+      if (norm(q - c) < bd) {
+        bd = norm(q - c);
+        best = &a;
+      }
+    }
+  const size_t ps = m.slot(best->id);
+  m.set_disc_radius(id, kAbsorbedRadius);
+  m.set_disc_position(id, {m.x()[ps], m.y()[ps]});
+  m.set_gravity_scale(id, 0.0);
+  m.set_disc_velocity(id, {0, 0});
+  m.set_disc_follow_group(id, best->group);
+  absorbed_.push_back(id);
+}
+
+bool PileModel::glue(dem::Model& m, int id, int group) {
+  for (const auto& a : att_)
+    if (a.id == id) return false;
+  const size_t sl = m.slot(id);
+  const Vec2 q{m.x()[sl], m.y()[sl]};
+  auto [s, dist] = project(spec_.axis, q);
+  (void)dist;
+  const Vec2 p = point_at(spec_.axis, s);
+  m.set_disc_velocity(id, {0, 0});
+  m.set_disc_follow_group(id, group);
+  m.set_wall_group_velocity(group, {0, 0});
+  att_.push_back({id, group, s, q - p, q, false});
+  return true;
+}
+
+std::vector<int> PileModel::proxy_ids() const {
+  std::vector<int> v;
+  for (const auto& a : att_)
+    if (a.proxy) v.push_back(a.id);
+  return v;
+}
+
+void PileModel::start(double dt, double rhoA_min, double a_M, double a_K) {
+  dt_ = dt;
+  a_M_ = a_M;
+  for (size_t e = 0; e < beam_->num_elements(); ++e) {
+    auto p = beam_->props(e);
+    p.rhoA = std::max(p.rhoA, rhoA_min);
+    beam_->set_props(e, p);
+  }
+  beam_->set_mass_kind(beam::MatrixKind::Lumped);
+  beam::NewmarkOptions o;
+  o.dt = dt;
+  o.rayleigh_mass = a_M;
+  o.rayleigh_stiffness = a_K;
+  nm_ = std::make_unique<beam::Newmark>(*beam_, o);
+  K_ = beam_->stiffness();
+  C_ = a_M * beam_->mass() + a_K * K_;
+  const beam::Vec z = beam::Vec::Zero(beam_->num_dofs());
+  nm_->initialize(u_, z, f_prev_);
+  en_ = {};
+  strain0_ = nm_->strain_energy();
+}
+
+void PileModel::post_step(dem::Model& m, double head_load) {
+  if (!nm_) throw Error(ExitCode::bad_input, "pile " + spec_.name + ": post_step before start");
+  // soil forces on the attached discs → consistent nodal loads
+  beam_->clear_loads();
+  for (const auto& a : att_) {
+    const size_t sl = m.slot(a.id);
+    const Vec2 F{m.unbalanced_fx()[sl], m.unbalanced_fy()[sl]};
+    // moment about the axis point: (current offset) × F
+    const auto ps = beam_->point_state(u_, a.s);
+    const Vec2 off = a.offset + perp(a.offset) * ps.rotation;
+    beam_->add_point_load(a.s, F, cross(off, F));
+  }
+  const beam::Vec f_soil = beam_->loads();
+  beam::Vec f_head = beam::Vec::Zero(beam_->num_dofs());
+  f_head[Beam::dof(0, Dof::X)] = head_load;
+  beam_->add_load(0, Dof::X, head_load);
+  const beam::Vec f = f_soil + f_head;
+  const beam::Vec u_old = u_, v_old = nm_->v();
+  nm_->step(f);
+  u_ = nm_->u();
+  const beam::Vec du = u_ - u_old;
+  en_.head_work += 0.5 * (f_head_ + f_head).dot(du);
+  en_.soil_work_on_beam += 0.5 * (f_soil_ + f_soil).dot(du);
+  const beam::Vec vbar = 0.5 * (v_old + nm_->v());
+  // C = a_M M + a_K K over the free DOFs (prescribed velocities are zero)
+  beam::Vec vf = vbar;
+  for (int i = 0; i < beam_->num_dofs(); ++i)
+    if (beam_->is_fixed(i)) vf[i] = 0;
+  en_.beam_damping += dt_ * vf.dot(C_ * vf);
+  en_.strain = nm_->strain_energy() - strain0_;
+  en_.kinetic = nm_->kinetic_energy();
+  f_soil_ = f_soil;
+  f_head_ = f_head;
+  f_prev_ = f;
+  // attached discs: velocity that brings each to the beam's position at the next drift
+  for (const auto& a : att_) {
+    const size_t sl = m.slot(a.id);
+    const Vec2 c{m.x()[sl], m.y()[sl]};
+    m.set_wall_group_velocity(a.group, (target(a, u_) - c) / dt_);
+  }
+}
+
+double PileModel::equilibrium_residual() const {
+  const beam::Vec r = f_prev_ - K_ * u_;
+  double s = 0;
+  for (int i = 0; i < beam_->num_dofs(); ++i)
+    if (!beam_->is_fixed(i)) s += r[i] * r[i];
+  const double F = std::fabs(f_head_[Beam::dof(0, Dof::X)]);
+  return std::sqrt(s) / (F > 0 ? F : 1.0);
+}
+
+static Vec2 node_normal(const Beam& b, size_t k) {
+  const size_t ne = b.num_elements();
+  Vec2 n = k == 0 ? b.normal(0) : k == ne ? b.normal(ne - 1) : (b.normal(k - 1) + b.normal(k)) * 0.5;
+  return n / norm(n);
+}
+
+std::vector<double> PileModel::soil_reaction() const {
+  std::vector<double> p(beam_->num_nodes());
+  const size_t ne = beam_->num_elements();
+  for (size_t k = 0; k < p.size(); ++k) {
+    const Vec2 n = node_normal(*beam_, k);
+    const double fl = f_soil_[Beam::dof(k, Dof::X)] * n.x + f_soil_[Beam::dof(k, Dof::Y)] * n.y;
+    const double trib = 0.5 * ((k > 0 ? beam_->length(k - 1) : 0.0) + (k < ne ? beam_->length(k) : 0.0));
+    p[k] = -fl / trib;
+  }
+  return p;
+}
+
+std::vector<double> PileModel::node_deflection() const {
+  std::vector<double> w(beam_->num_nodes());
+  for (size_t k = 0; k < w.size(); ++k) {
+    const Vec2 n = node_normal(*beam_, k);
+    w[k] = u_[Beam::dof(k, Dof::X)] * n.x + u_[Beam::dof(k, Dof::Y)] * n.y;
+  }
+  return w;
+}
+
+// ---- case input ---------------------------------------------------------------------------------
+
+std::vector<PileSpec> read_piles(const Plan& plan) {
+  const auto& cs = *plan.cs;
+  std::vector<PileSpec> v;
+  for (const auto& name : cs.table_names("piles")) {
+    const std::string k = "piles." + name + ".";
+    PileSpec p;
+    p.name = name;
+    p.axis = cs.points(k + "axis");
+    if (p.axis.size() < 2) cs.fail(k + "axis", fmt::format("{} point(s)", p.axis.size()), "at least two points [[x, y], ...]");
+    if (!(arc_length(p.axis) > 0)) cs.fail(k + "axis", "a polyline of zero length", "distinct points");
+    p.proxy_radius = cs.num(k + "proxy_radius_m");
+    if (!(p.proxy_radius > 0)) cs.fail(k + "proxy_radius_m", fmt::format("{} m", p.proxy_radius), "a radius > 0 m");
+    const auto& g = plan.geometry;
+    for (const auto& q : p.axis)
+      if (q.x < g.lo.x || q.x > g.hi.x || q.y < g.lo.y)
+        cs.fail(k + "axis", fmt::format("point ({}, {}) outside the soil's extent x ∈ [{}, {}], y ≥ {}", q.x, q.y, g.lo.x, g.hi.x, g.lo.y),
+                "an axis inside the ground");
+    const Vec2 tip = p.axis.back();
+    bool in_soil = false;
+    for (const auto& mt : plan.materials)
+      if (mt.region && mt.region->contains(tip)) in_soil = true;
+    if (!in_soil)
+      cs.fail(k + "axis", fmt::format("the tip ({}, {}) lies in no soil region", tip.x, tip.y), "a pile tip inside the soil");
+    p.E = cs.num(k + "E_Pa");
+    const bool pipe = cs.has(k + "D_m");
+    if (pipe) {
+      const double D = cs.num(k + "D_m"), t = cs.num(k + "t_m"), sp = cs.num(k + "spacing_m", 1.0);
+      const double Di = D - 2 * t;
+      p.I = M_PI * (std::pow(D, 4) - std::pow(Di, 4)) / 64 / sp;
+      p.A = M_PI * (D * D - Di * Di) / 4 / sp;
+      p.Z = p.I * sp / (D / 2) / sp;
+    }
+    if (cs.has(k + "I_m4_per_m")) p.I = cs.num(k + "I_m4_per_m");
+    if (cs.has(k + "A_m2_per_m")) p.A = cs.num(k + "A_m2_per_m");
+    if (cs.has(k + "Z_m3_per_m")) p.Z = cs.num(k + "Z_m3_per_m");
+    if (!(p.I > 0)) cs.fail(k + "I_m4_per_m", "no second moment of area", "I_m4_per_m > 0 (or D_m, t_m)");
+    p.density = cs.num(k + "density_kg_per_m3");
+    p.elements = static_cast<int>(cs.integer(k + "elements"));
+    p.head_fixed = cs.str(k + "head") == "fixed";
+    p.tip = cs.str(k + "tip");
+    p.head_load = cs.num(k + "head_load_N_per_m");
+    p.grade = cs.str(k + "grade");
+    v.push_back(p);
+  }
+  return v;
+}
+
+// ---- the run extension ------------------------------------------------------------------------
+
+namespace {
+
+class Piles final : public RunExtension {
+ public:
+  explicit Piles(const Plan& plan) : cs_(*plan.cs) {
+    for (auto& s : read_piles(plan)) piles_.emplace_back(std::make_unique<PileModel>(s));
+    for (const auto& name : cs_.table_names("modifiers")) {
+      const std::string k = "modifiers." + name + ".";
+      Modifier md;
+      md.name = name;
+      md.kind = cs_.str(k + "kind");
+      md.group = cs_.str(k + "group");
+      md.pile = cs_.str(k + "pile");
+      if (md.pile.empty() && md.group.empty())
+        cs_.fail(k + "pile", "neither pile nor group", "the pile whose axis the band surrounds, or a gmsh physical surface");
+      if (!md.pile.empty() && pile_index(md.pile) < 0)
+        cs_.fail(k + "pile", "\"" + md.pile + "\": no such pile", "one of the [piles.*] tables");
+      if (!md.group.empty() && !plan.geometry.region(md.group)) {
+        std::string names;
+        for (auto& n : plan.geometry.region_names()) names += (names.empty() ? "" : ", ") + n;
+        cs_.fail(k + "group", "\"" + md.group + "\": no such region", "a physical surface of the geometry (" + names + ")");
+      }
+      md.band = cs_.num(k + "band_m", 0.0);
+      md.depth = cs_.num(k + "depth_m", -1.0);
+      md.factor = cs_.num(k + "factor");
+      md.include_pile = cs_.flag(k + "include_pile");
+      if (md.kind == "bond") {
+        const double tt = cs_.num(k + "bond_tensile_Pa", INFINITY), ts = cs_.num(k + "bond_shear_Pa", INFINITY);
+        if (std::isfinite(tt) || std::isfinite(ts))
+          cs_.fail(k + (std::isfinite(tt) ? "bond_tensile_Pa" : "bond_shear_Pa"), "a finite bond strength",
+                   "no strength (unbreakable): breakable bonds need the bonded contact law in dem/, not built yet");
+        if (md.band == 0 && !md.include_pile && md.group.empty())
+          cs_.fail(k + "band_m", "a bond of nothing (band 0, include_pile false)", "band_m > 0 or include_pile = true");
+      }
+      mods_.push_back(md);
+    }
+    for (const auto& name : cs_.table_names("modifiers")) regions_.push_back(nullptr), (void)name;
+    for (size_t i = 0; i < mods_.size(); ++i)
+      if (!mods_[i].group.empty()) regions_[i] = plan.geometry.region(mods_[i].group);
+  }
+  const char* name() const override { return "piles"; }
+
+  int pile_index(const std::string& n) const {
+    for (size_t i = 0; i < piles_.size(); ++i)
+      if (piles_[i]->spec().name == n) return static_cast<int>(i);
+    return -1;
+  }
+
+  void install(Built& b, const Plan& plan) override {
+    dem::Model& m = b.model;
+    const int nm = static_cast<int>(plan.materials.size());
+    proxy_mat_ = nm + 2;
+    // laws: proxy–soil = the soil's own law; proxy–walls = the soil–wall law
+    const auto& cs = cs_;
+    double kmax = 0;
+    for (auto& mt : plan.materials) kmax = std::max(kmax, mt.kn);
+    kw_ = cs.has("walls.kn_N_per_m") ? cs.num("walls.kn_N_per_m") : kmax;
+    ksw_ = cs.has("walls.ks_N_per_m") ? cs.num("walls.ks_N_per_m") : kw_;
+    const double fw = cs.num("walls.friction_deg") * M_PI / 180;
+    mats_ = plan.materials;
+    for (int i = 0; i < nm; ++i) {
+      const auto& A = plan.materials[i];
+      law(m, i, proxy_mat_, dem::LinearLaw::Params{A.kn, A.ks, std::tan(A.friction_rad), A.damping_ratio, 0.0});
+    }
+    law(m, proxy_mat_, proxy_mat_, dem::LinearLaw::Params{mats_[0].kn, mats_[0].ks, 0.0, 0.0, 0.0});
+    law(m, proxy_mat_, nm, dem::LinearLaw::Params{kw_, ksw_, std::tan(fw), 0.0, 0.0});
+    law(m, proxy_mat_, nm + 1, dem::LinearLaw::Params{kw_, ksw_, std::tan(fw), 0.0, 0.0});
+    // proxy density: the soil's disc density (the proxies are fixed; it enters no dt)
+    double rho = 0;
+    for (size_t s = 0; s < m.size(); ++s) rho = std::max(rho, m.mass()[s] / (M_PI * m.radius()[s] * m.radius()[s]));
+    rho_soil_ = rho;
+    int group = 16;
+    double rmax = 0;
+    for (size_t s = 0; s < m.size(); ++s) rmax = std::max(rmax, m.radius()[s]);
+    for (size_t p = 0; p < piles_.size(); ++p) {
+      auto& P = *piles_[p];
+      const std::string k = "piles." + P.spec().name + ".axis";
+      // soil along the axis: the ground surface where the axis enters it
+      double s_ground = -1;
+      int near = 0;
+      for (size_t s = 0; s < m.size(); ++s) {
+        if (m.flags()[s] & dem::kFixed) continue;
+        auto [sa, d] = project(P.spec().axis, {m.x()[s], m.y()[s]});
+        if (d < P.spec().proxy_radius + m.radius()[s]) {
+          ++near;
+          if (s_ground < 0 || sa < s_ground) s_ground = sa;
+        }
+      }
+      if (near == 0)
+        cs.fail(k, "no soil disc along the pile axis", "an axis through the settled soil");
+      group = P.install(m, proxy_mat_, rho, group);
+      // the ground crossing: the highest soil point along the axis (centre + r of discs near it)
+      double top = -1e300;
+      const Vec2 head = P.spec().axis.front();
+      for (size_t s = 0; s < m.size(); ++s) {
+        if (m.flags()[s] & dem::kFixed) continue;
+        auto [sa, d] = project(P.spec().axis, {m.x()[s], m.y()[s]});
+        if (d < P.spec().proxy_radius + 2 * m.radius()[s]) top = std::max(top, m.y()[s] + m.radius()[s]);
+        (void)sa;
+      }
+      P.set_ground_arc(std::max(0.0, head.y - top));
+      log::info("pile {}: {} proxies (R = {} m), {} beam elements, {} soil disc(s) absorbed, ground {:.3f} m below the head",
+                P.spec().name, P.proxy_ids().size(), P.spec().proxy_radius, P.beam().num_elements(), P.absorbed_ids().size(),
+                P.ground_arc());
+    }
+    // region modifiers
+    int next_mat = proxy_mat_ + 1;
+    for (size_t i = 0; i < mods_.size(); ++i) {
+      const auto& md = mods_[i];
+      const int pi = md.pile.empty() ? 0 : pile_index(md.pile);
+      auto& P = *piles_[pi];
+      auto selected = [&](size_t s) {
+        if (m.flags()[s] & dem::kFixed) return false;
+        const Vec2 q{m.x()[s], m.y()[s]};
+        if (regions_[i]) return regions_[i]->contains(q);
+        auto [sa, d] = project(P.spec().axis, q);
+        const double depth = md.depth >= 0 ? md.depth : P.beam().total_length();
+        return sa <= depth + 1e-12 && d <= md.band;
+      };
+      std::vector<int> ids;
+      for (size_t s = 0; s < m.size(); ++s)
+        if (selected(s)) ids.push_back(m.id(s));
+      if (md.kind == "bond" && md.include_pile) {
+        for (size_t s = 0; s < m.size(); ++s) {
+          if (m.flags()[s] & dem::kFixed) continue;
+          const Vec2 q{m.x()[s], m.y()[s]};
+          for (int pid : P.proxy_ids()) {
+            const size_t ps = m.slot(pid);
+            if (norm(q - Vec2{m.x()[ps], m.y()[ps]}) < m.radius()[ps] + m.radius()[s] + 0.05 * m.radius()[s]) {
+              ids.push_back(m.id(s));
+              break;
+            }
+          }
+        }
+        std::sort(ids.begin(), ids.end());
+        ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+      }
+      if (ids.empty())
+        cs.fail("modifiers." + md.name, "a region with no soil disc in it", "a band or region that holds discs");
+      if (md.kind == "bond") {
+        int n = 0;
+        for (int id : ids)
+          if (P.glue(m, id, group)) ++group, ++n;
+        if (group > 1023) cs.fail("modifiers." + md.name, fmt::format("{} glued discs", n), "fewer than ~1000 glued discs");
+        log::info("modifier {}: {} disc(s) bonded to pile {} (unbreakable: glued to its cross-section)", md.name, n, P.spec().name);
+      } else {
+        // scale_stiffness: the discs are replaced by copies of a new material with f·K_n, f·K_s
+        const int mat = next_mat++;
+        std::map<int, int> count;
+        for (int id : ids) count[m.disc(id).material]++;
+        const int src = count.begin()->first;
+        const auto& A = plan.materials[src];
+        const double f = md.factor;
+        for (int j = 0; j < nm; ++j) {
+          const auto& B = plan.materials[j];
+          const double kn = 2 * f * A.kn * B.kn / (f * A.kn + B.kn), ks = 2 * f * A.ks * B.ks / (f * A.ks + B.ks);
+          law(m, mat, j, dem::LinearLaw::Params{kn, ks, std::tan(std::min(A.friction_rad, B.friction_rad)),
+                                                   0.5 * (A.damping_ratio + B.damping_ratio), 0.0});
+        }
+        for (int j = proxy_mat_ + 1; j < mat; ++j)
+          law(m, mat, j, dem::LinearLaw::Params{f * A.kn, f * A.ks, std::tan(A.friction_rad), A.damping_ratio, 0.0});
+        law(m, mat, mat, dem::LinearLaw::Params{f * A.kn, f * A.ks, std::tan(A.friction_rad), A.damping_ratio, 0.0});
+        law(m, mat, proxy_mat_, dem::LinearLaw::Params{f * A.kn, f * A.ks, std::tan(A.friction_rad), A.damping_ratio, 0.0});
+        law(m, mat, nm, dem::LinearLaw::Params{kw_, ksw_, std::tan(fw), A.damping_ratio, 0.0});
+        law(m, mat, nm + 1, dem::LinearLaw::Params{kw_, ksw_, std::tan(fw), A.damping_ratio, 0.0});
+        for (int id : ids) {
+          dem::Disc d = m.disc(id);
+          d.material = mat;
+          d.vx = d.vy = d.omega = 0;
+          m.add_disc(d);
+          P.absorb(m, id);
+        }
+        log::info("modifier {}: {} disc(s) near pile {} get K_n, K_s × {} (material {})", md.name, ids.size(), P.spec().name, f, mat);
+        scaled_.push_back({mat, f});
+      }
+    }
+  }
+
+  void start_all(dem::Model& m) {
+    if (started_) return;
+    started_ = true;
+    const double dt = m.dt();
+    // quasi-static mass scaling: a node carries at least the mass of a soil disc of the proxy size
+    for (auto& P : piles_) {
+      const double R = P->spec().proxy_radius;
+      const double rhoA_min = rho_soil_ * M_PI * R * R / (2 * R);
+      P->start(dt, rhoA_min, kMassDamping, kStiffnessDamping * dt);
+      log::info("pile {}: Newmark with the DEM step dt = {:.4g} s (1 beam step per DEM step), lumped mass ≥ {:.1f} kg/m, a_M = {} 1/s",
+                P->spec().name, dt, rhoA_min, kMassDamping);
+    }
+  }
+
+  static constexpr double kMassDamping = 50.0;      // a_M, 1/s
+  static constexpr double kStiffnessDamping = 2.0;  // a_K / dt: damps the modes above ~1/dt (axial, high bending)
+
+  void load_stage(Built& b, const Plan& plan, const std::filesystem::path& dir) override {
+    dem::Model& m = b.model;
+    const double ramp = cs_.num("stages.load.ramp_s"), t_max = cs_.num("stages.load.t_max_s");
+    const double tol = cs_.num("stages.load.tolerance");
+    m.set_local_damping(cs_.num("stages.load.local_damping"));
+    start_all(m);
+    const double dt = m.dt();
+    const double alpha = m.local_damping();
+    // seat: the soil closes around the proxies with no load
+    double t = 0;
+    long n = 0;
+    const long check = std::max<long>(1, static_cast<long>(0.01 / dt));
+    while (t < 0.5 * t_max) {
+      m.step(1);
+      for (auto& P : piles_) P->post_step(m, 0.0);
+      t += dt;
+      if (++n % check == 0 && t > 0.1 && m.unbalanced_ratio() < tol) break;
+    }
+    log::info("load stage: seated in {:.3f} s (unbalanced ratio {:.3g})", t, m.unbalanced_ratio());
+    for (auto& P : piles_) P->start(dt, 0, kMassDamping, kStiffnessDamping * dt);
+    const SoilState s0 = soil_state(m);
+    double damp_work = 0;
+    // ramp, then hold
+    double tl = 0, next_py = 0;
+    const double py_dt = std::max(ramp, dt) / 10;
+    for (size_t p = 0; p < piles_.size(); ++p) py_[p].clear(), prof_[p].clear();
+    bool done = false;
+    n = 0;
+    while (!done) {
+      const double lf = ramp > 0 ? std::min(1.0, tl / ramp) : 1.0;
+      m.step(1);
+      tl += dt;
+      for (auto& P : piles_) P->post_step(m, lf * P->spec().head_load);
+      // local damping work (translational, free discs): Σ α |F_i| |v_i| dt
+      {
+        const auto& fl = m.flags();
+        double pw = 0;
+        for (size_t s = 0; s < m.size(); ++s)
+          if (!(fl[s] & dem::kFixed))
+            pw += std::fabs(m.unbalanced_fx()[s]) * std::fabs(m.vx()[s]) + std::fabs(m.unbalanced_fy()[s]) * std::fabs(m.vy()[s]);
+        damp_work += alpha * pw * dt;
+      }
+      if (tl + 1e-12 >= next_py) {
+        sample(tl);
+        next_py += py_dt;
+      }
+      if (++n % check == 0 && tl >= ramp) {
+        double beq = 0;
+        for (auto& P : piles_) beq = std::max(beq, P->equilibrium_residual());
+        if (n % (100 * check) == 0)
+          log::info("load stage: t = {:.2f} s, unbalanced ratio {:.3g}, beam residual {:.3g}, head dx {:.5g} m", tl,
+                    m.unbalanced_ratio(), beq, piles_[0]->head_dx());
+        if (m.unbalanced_ratio() < tol && beq < tol) done = true;
+        if (!done && tl > t_max)
+          throw UnstableError(fmt::format("{}: stages.load: no equilibrium after {:.2f} s (unbalanced ratio {:.3g}, beam residual {:.3g}; tolerance {:.3g})",
+                                          cs_.path().string(), tl, m.unbalanced_ratio(), beq, tol));
+      }
+    }
+    sample(tl);
+    load_time_ = tl;
+    const SoilState s1 = soil_state(m);
+    // energy balance of the coupled system
+    for (size_t p = 0; p < piles_.size(); ++p) {
+      const auto& P = *piles_[p];
+      const auto& e = P.energy();
+      EnergyRow r;
+      r.head = e.head_work;
+      r.strain = e.strain;
+      r.kin = e.kinetic;
+      r.beam_damp = e.beam_damping;
+      r.into_soil = -e.soil_work_on_beam;
+      en_.push_back(r);
+    }
+    soil_elastic_ = s1.elastic - s0.elastic;
+    soil_kinetic_ = s1.kinetic - s0.kinetic;
+    soil_gravity_ = s1.gravity_pe - s0.gravity_pe;
+    soil_damp_ = damp_work;
+    equil_ = 0;
+    for (auto& P : piles_) equil_ = std::max(equil_, P->equilibrium_residual());
+    write_outputs(dir);
+    log::info("load stage: {:.3f} s to equilibrium (unbalanced ratio {:.3g}, beam residual {:.3g})", tl, m.unbalanced_ratio(), equil_);
+  }
+
+  void restart_from_current(PileModel&) {}
+
+  void post_step(Built& b, double t) override {
+    start_all(b.model);
+    const bool loaded = cs_.flag("stages.load.enabled");
+    for (auto& P : piles_) P->post_step(b.model, loaded ? P->spec().head_load : 0.0);
+  }
+
+  void record(Built& b, double t, const std::filesystem::path& dir) override {
+    sample(load_time_ + t);
+    write_outputs(dir);
+  }
+
+  void finish(Built& b, const std::filesystem::path& dir, io::JsonObject& sum) override {
+    write_outputs(dir);
+    const auto& P = *piles_[0];
+    const auto prof = beam::recover(P.beam(), P.u());
+    double mmax = 0, xmax = 0, nmax = 0;
+    for (size_t k = 0; k < prof.s.size(); ++k) {
+      if (std::fabs(prof.M[k]) > std::fabs(mmax)) mmax = prof.M[k], xmax = prof.s[k] - P.ground_arc();
+      nmax = std::max(nmax, std::fabs(prof.N[k]));
+    }
+    sum.set("pile_top_dx_m", P.head_dx());
+    sum.set("pile_M_max_Nm_per_m", mmax);
+    sum.set("pile_M_max_depth_m", xmax);
+    sum.set("pile_ground_below_head_m", P.ground_arc());
+    if (P.spec().Z > 0) {
+      const double sig = std::fabs(mmax) / P.spec().Z + (P.spec().A > 0 ? nmax / P.spec().A : 0.0);
+      sum.set("pile_sigma_max_Pa", sig);
+    }
+    sum.set("pile_equilibrium_residual", equil_);
+    if (!en_.empty()) {
+      const auto& e = en_[0];
+      sum.set("pile_energy_head_work_J", e.head);
+      sum.set("pile_energy_strain_J", e.strain);
+      sum.set("pile_energy_beam_kinetic_J", e.kin);
+      sum.set("pile_energy_beam_damping_J", e.beam_damp);
+      sum.set("pile_energy_into_soil_J", e.into_soil);
+      const double beam_res = e.head - e.strain - e.kin - e.beam_damp - e.into_soil;
+      sum.set("pile_energy_beam_balance_rel", e.head != 0 ? beam_res / e.head : 0.0);
+      sum.set("soil_energy_elastic_change_J", soil_elastic_);
+      sum.set("soil_energy_kinetic_change_J", soil_kinetic_);
+      sum.set("soil_energy_gravity_pe_change_J", soil_gravity_);
+      sum.set("soil_energy_local_damping_J", soil_damp_);
+      const double soil_res = e.into_soil - soil_elastic_ - soil_kinetic_ - soil_gravity_ - soil_damp_;
+      sum.set("soil_energy_untracked_J", soil_res);
+      sum.set("pile_energy_coupled_balance_rel", e.head != 0 ? soil_res / e.head : 0.0);
+    }
+    sum.set("pile_load_time_s", load_time_);
+  }
+
+ private:
+  struct EnergyRow { double head = 0, strain = 0, kin = 0, beam_damp = 0, into_soil = 0; };
+  struct SoilState { double elastic = 0, kinetic = 0, gravity_pe = 0; };
+
+  // law stiffnesses of a contact (kn, ks) from the material ids
+  std::pair<double, double> stiff(int a, int b) const {
+    const int nm = static_cast<int>(mats_.size());
+    if (a > b) std::swap(a, b);
+    auto it = laws_.find({a, b});
+    if (it != laws_.end()) return it->second;
+    if (b >= nm) return {kw_, ksw_};
+    const auto& A = mats_[a];
+    const auto& B = mats_[b];
+    return {2 * A.kn * B.kn / (A.kn + B.kn), 2 * A.ks * B.ks / (A.ks + B.ks)};
+  }
+  void law(dem::Model& m, int a, int b, const dem::LinearLaw::Params& p) {
+    m.set_law(a, b, p);
+    laws_[{std::min(a, b), std::max(a, b)}] = {p.kn, p.kt};
+  }
+
+  SoilState soil_state(dem::Model& m) const {
+    SoilState st;
+    m.update_forces();
+    for (const auto& c : m.contacts()) {
+      const int ma = m.material()[m.slot(c.id_i)];
+      const int mb = c.id_j >= 0 ? m.material()[m.slot(c.id_j)] : static_cast<int>(mats_.size());
+      auto [kn, ks] = stiff(ma, mb);
+      st.elastic += 0.5 * c.fn * c.fn / kn + (ks > 0 ? 0.5 * c.ft * c.ft / ks : 0.0);
+    }
+    const auto g = m.gravity();
+    for (size_t s = 0; s < m.size(); ++s) {
+      if (m.flags()[s] & dem::kFixed) continue;
+      st.kinetic += 0.5 * m.mass()[s] * (m.vx()[s] * m.vx()[s] + m.vy()[s] * m.vy()[s]);
+      st.gravity_pe -= m.mass()[s] * m.gravity_scale()[s] * (g.x * m.x()[s] + g.y * m.y()[s]);
+    }
+    return st;
+  }
+
+  void sample(double t) {
+    for (size_t p = 0; p < piles_.size(); ++p) {
+      const auto& P = *piles_[p];
+      const auto prof = beam::recover(P.beam(), P.u());
+      beam::append_profile_csv(prof_[p], t, prof, P.ground_arc());
+      const auto pr = P.soil_reaction();
+      const auto w = P.node_deflection();
+      for (size_t k = 0; k < pr.size(); ++k)
+        py_[p] += fmt::format("{:.9g},{:.9g},{:.9g},{:.9g}\n", t, P.beam().arc(k) - P.ground_arc(), w[k], pr[k]);
+    }
+  }
+
+  void write_outputs(const std::filesystem::path& dir) {
+    for (size_t p = 0; p < piles_.size(); ++p) {
+      write_file_atomic(dir / fmt::format("pile_{}.csv", p), std::string(beam::kProfileCsvHeader) + "\n" + prof_[p]);
+      write_file_atomic(dir / fmt::format("pile_{}_py.csv", p), "time_s,depth_m,y_m,p_N_per_m_per_m\n" + py_[p]);
+      if (p < en_.size()) {
+        const auto& e = en_[p];
+        write_file_atomic(dir / fmt::format("pile_{}_energy.csv", p),
+                          fmt::format("quantity,J_per_m\nhead_work,{:.9g}\nbeam_strain,{:.9g}\nbeam_kinetic,{:.9g}\nbeam_damping,{:.9g}\n"
+                                      "into_soil,{:.9g}\nsoil_elastic_change,{:.9g}\nsoil_kinetic_change,{:.9g}\nsoil_gravity_pe_change,{:.9g}\n"
+                                      "soil_local_damping_translational,{:.9g}\nsoil_untracked,{:.9g}\n",
+                                      e.head, e.strain, e.kin, e.beam_damp, e.into_soil, soil_elastic_, soil_kinetic_, soil_gravity_,
+                                      soil_damp_, e.into_soil - soil_elastic_ - soil_kinetic_ - soil_gravity_ - soil_damp_));
+      }
+    }
+  }
+
+  const io::CaseFile& cs_;
+  std::vector<std::unique_ptr<PileModel>> piles_;
+  std::vector<Modifier> mods_;
+  std::vector<const io::Region*> regions_;
+  std::vector<MaterialPlan> mats_;
+  std::vector<std::pair<int, double>> scaled_;
+  std::map<std::pair<int, int>, std::pair<double, double>> laws_;
+  std::vector<EnergyRow> en_;
+  std::map<size_t, std::string> py_, prof_;
+  int proxy_mat_ = 0;
+  double kw_ = 0, ksw_ = 0, rho_soil_ = 0, load_time_ = 0, equil_ = 0;
+  double soil_elastic_ = 0, soil_kinetic_ = 0, soil_gravity_ = 0, soil_damp_ = 0;
+  bool started_ = false;
+};
+
+}  // namespace
 
 std::unique_ptr<RunExtension> make_piles(const Plan& plan) {
   if (plan.cs->table_names("piles").empty()) return nullptr;
-  plan.cs->fail("piles", "piles are not built in this version yet", "a case without [piles.*]");
+  return std::make_unique<Piles>(plan);
 }
 
 }  // namespace ryudo::coupling

@@ -1,12 +1,107 @@
 #pragma once
-// Piles in the DEM soil: Euler–Bernoulli beams carrying proxy discs (see docs and theory §5.3).
+// Piles in the DEM soil: Euler–Bernoulli beams carrying proxy discs (theory §5.3–5.4, docs/piles.md).
+//
+// A pile is a beam (beam::Beam) on the axis polyline. A row of proxy discs sits on the axis; each
+// is a fixed disc whose velocity follows the beam (its own follow group, so the core's kick keeps
+// it), and whose unbalanced force (soil contacts only, no weight) becomes a consistent point load
+// on the beam. Soil discs "glued" by a bond modifier follow the beam's cross-section rigidly
+// (displacement + rotation × offset) and hand their force and moment about the axis to the beam.
+// The beam is advanced by implicit Newmark (factored once) with the DEM time step, lumped and
+// mass-scaled (quasi-static use), with mass-proportional damping; every work term is tracked.
 #include <memory>
+#include <string>
+#include <vector>
 
+#include "beam/beam.hpp"
 #include "coupling/extension.hpp"
+#include "dem/model.hpp"
 
 namespace ryudo::coupling {
 
-// nullptr when the case has no [piles.*] table.
+struct PileSpec {
+  std::string name;
+  std::vector<Vec2> axis;        // head first
+  double proxy_radius = 0;       // m
+  double E = 0, I = 0, A = 0, Z = 0, density = 7850;
+  int elements = 0;              // 0: one element per proxy spacing
+  bool head_fixed = false;       // head rotation held
+  std::string tip = "free";      // free (axial support only), pinned, fixed
+  double head_load = 0;          // N/m, +x, at the head node
+  std::string grade = "SKY400";
+};
+
+// One attached disc (a proxy or a glued soil disc).
+struct Attached {
+  int id = -1, group = -1;
+  double s = 0;       // arc position of its projection on the axis
+  Vec2 offset{};      // centre − axis point, in the installed configuration
+  Vec2 x0{};          // installed centre
+  bool proxy = true;
+};
+
+struct PileEnergy {
+  double head_work = 0;       // ∫ F_head · du_head
+  double soil_work_on_beam = 0;  // ∫ f_soil · du (negative: the pile pushes the soil)
+  double beam_damping = 0;    // ∫ vᵀ C v dt
+  double strain = 0, kinetic = 0;  // beam, current
+  double beam_residual() const { return head_work + soil_work_on_beam - strain - kinetic - beam_damping; }
+};
+
+class PileModel {
+ public:
+  explicit PileModel(PileSpec spec);
+  const PileSpec& spec() const { return spec_; }
+  beam::Beam& beam() { return *beam_; }
+  const beam::Beam& beam() const { return *beam_; }
+
+  // Adds the proxy discs (material `proxy_material`, density rho) with follow groups from
+  // `first_group`; returns the next free group. Soil discs overlapping a proxy are absorbed
+  // (shrunk to a point inside the proxy, following it: the core cannot remove discs mid-run
+  // without renumbering the pipeline's id-indexed arrays).
+  int install(dem::Model& m, int proxy_material, double rho, int first_group);
+  // Glue disc `id` to the beam's cross-section (rigid follow); returns false if already attached.
+  bool glue(dem::Model& m, int id, int group);
+  const std::vector<Attached>& attached() const { return att_; }
+  std::vector<int> proxy_ids() const;
+  std::vector<int> absorbed_ids() const { return absorbed_; }
+  void absorb(dem::Model& m, int id);
+
+  // Builds the Newmark integrator for the DEM step dt. a_M: mass-proportional damping (1/s).
+  void start(double dt, double rhoA_min, double a_M, double a_K = 0);
+  // After each DEM step: soil forces → loads, one Newmark step, attached velocities for the next drift.
+  void post_step(dem::Model& m, double head_load);
+  // |f − K u| over the free DOFs / |F_head| (0 load: / 1 N): the beam's static equilibrium residual.
+  double equilibrium_residual() const;
+
+  const beam::Vec& u() const { return u_; }
+  const beam::Vec& soil_loads() const { return f_soil_; }
+  const PileEnergy& energy() const { return en_; }
+  double ground_arc() const { return s_ground_; }  // arc length of the ground surface crossing
+  void set_ground_arc(double s) { s_ground_ = s; }
+  double head_dx() const { return u_[beam::Beam::dof(0, beam::Dof::X)]; }
+  // Soil reaction per unit length at node k along the local normal (N/m per m), resisting +w: p = −f·n / trib.
+  std::vector<double> soil_reaction() const;
+  std::vector<double> node_deflection() const;  // w at nodes (along the local normal)
+  double dt() const { return dt_; }
+
+ private:
+  PileSpec spec_;
+  std::unique_ptr<beam::Beam> beam_;
+  std::unique_ptr<beam::Newmark> nm_;
+  beam::SpMat K_, C_;
+  std::vector<Attached> att_;
+  std::vector<int> absorbed_;
+  beam::Vec u_, f_soil_, f_head_, f_prev_;
+  PileEnergy en_;
+  double dt_ = 0, a_M_ = 0, s_ground_ = 0, strain0_ = 0;
+  Vec2 target(const Attached& a, const beam::Vec& u) const;
+};
+
+// Piles of a case (nullptr when the case has no [piles.*] table). Input errors (a polyline
+// outside the soil, R ≤ 0, a modifier naming a missing pile or region) throw InputError (exit 2).
 std::unique_ptr<RunExtension> make_piles(const Plan& plan);
+
+// The pile specs of a case, validated against the plan's geometry.
+std::vector<PileSpec> read_piles(const Plan& plan);
 
 }  // namespace ryudo::coupling
