@@ -73,6 +73,7 @@ PileModel::PileModel(PileSpec spec) : spec_(std::move(spec)) {
   pr.EA = spec_.E * (spec_.A > 0 ? spec_.A : 2 * R);  // no A given: a solid wall of the proxy width
   pr.rhoA = spec_.density * (spec_.A > 0 ? spec_.A : 2 * R);
   beam_ = std::make_unique<Beam>(nodes, pr);
+  rhoA0_ = pr.rhoA;
   const size_t tip = beam_->num_nodes() - 1;
   if (spec_.tip == "free") {
     // axial support only (end bearing): the lateral response is that of a free-tip pile
@@ -89,8 +90,9 @@ PileModel::PileModel(PileSpec spec) : spec_(std::move(spec)) {
 }
 
 Vec2 PileModel::target(const Attached& a, const beam::Vec& u) const {
+  // proxies sit on the axis; glued discs follow the axis point in translation only (see docs/piles.md)
   const auto ps = beam_->point_state(u, a.s);
-  return a.x0 + ps.displacement + perp(a.offset) * ps.rotation;
+  return a.x0 + ps.displacement;
 }
 
 int PileModel::install(dem::Model& m, int proxy_material, double rho, int first_group) {
@@ -163,7 +165,7 @@ bool PileModel::glue(dem::Model& m, int id, int group) {
   m.set_disc_velocity(id, {0, 0});
   m.set_disc_follow_group(id, group);
   m.set_wall_group_velocity(group, {0, 0});
-  att_.push_back({id, group, s, q - p, q, false});
+  att_.push_back({id, group, s, q - p, q, false, m.mass()[sl]});
   return true;
 }
 
@@ -177,9 +179,13 @@ std::vector<int> PileModel::proxy_ids() const {
 void PileModel::start(double dt, double rhoA_min, double a_M, double a_K) {
   dt_ = dt;
   a_M_ = a_M;
+  if (rhoA_min > 0) rhoA_min_ = rhoA_min;
+  std::vector<double> glued(beam_->num_elements(), 0.0);
+  for (const auto& a : att_)
+    if (!a.proxy) glued[beam_->locate(a.s).first] += a.mass;
   for (size_t e = 0; e < beam_->num_elements(); ++e) {
     auto p = beam_->props(e);
-    p.rhoA = std::max(p.rhoA, rhoA_min);
+    p.rhoA = std::max(rhoA0_, rhoA_min_) + glued[e] / beam_->length(e);  // glued discs ride on the beam
     beam_->set_props(e, p);
   }
   beam_->set_mass_kind(beam::MatrixKind::Lumped);
@@ -204,9 +210,7 @@ void PileModel::post_step(dem::Model& m, double head_load) {
     const size_t sl = m.slot(a.id);
     const Vec2 F{m.unbalanced_fx()[sl], m.unbalanced_fy()[sl]};
     // moment about the axis point: (current offset) × F
-    const auto ps = beam_->point_state(u_, a.s);
-    const Vec2 off = a.offset + perp(a.offset) * ps.rotation;
-    beam_->add_point_load(a.s, F, cross(off, F));
+    beam_->add_point_load(a.s, F, 0.0);
   }
   const beam::Vec f_soil = beam_->loads();
   beam::Vec f_head = beam::Vec::Zero(beam_->num_dofs());
@@ -430,6 +434,7 @@ class Piles final : public RunExtension {
                 P.spec().name, P.proxy_ids().size(), P.spec().proxy_radius, P.beam().num_elements(), P.absorbed_ids().size(),
                 P.ground_arc());
     }
+    seat(m);
     // region modifiers
     int next_mat = proxy_mat_ + 1;
     for (size_t i = 0; i < mods_.size(); ++i) {
@@ -520,14 +525,13 @@ class Piles final : public RunExtension {
   static constexpr double kMassDamping = 50.0;      // a_M, 1/s
   static constexpr double kStiffnessDamping = 2.0;  // a_K / dt: damps the modes above ~1/dt (axial, high bending)
 
-  void load_stage(Built& b, const Plan& plan, const std::filesystem::path& dir) override {
-    dem::Model& m = b.model;
-    const double ramp = cs_.num("stages.load.ramp_s"), t_max = cs_.num("stages.load.t_max_s");
-    const double tol = cs_.num("stages.load.tolerance");
+  // The soil closes around the proxies with no load (before the modifiers pick the touching discs).
+  void seat(dem::Model& m) {
+    const double t_max = cs_.num("stages.load.t_max_s"), tol = cs_.num("stages.load.tolerance");
+    const double alpha0 = m.local_damping();
     m.set_local_damping(cs_.num("stages.load.local_damping"));
     start_all(m);
     const double dt = m.dt();
-    const double alpha = m.local_damping();
     // seat: the soil closes around the proxies with no load
     double t = 0;
     long n = 0;
@@ -539,6 +543,20 @@ class Piles final : public RunExtension {
       if (++n % check == 0 && t > 0.1 && m.unbalanced_ratio() < tol) break;
     }
     log::info("load stage: seated in {:.3f} s (unbalanced ratio {:.3g})", t, m.unbalanced_ratio());
+    m.set_local_damping(alpha0);
+    started_ = false;
+  }
+
+  void load_stage(Built& b, const Plan& plan, const std::filesystem::path& dir) override {
+    dem::Model& m = b.model;
+    const double ramp = cs_.num("stages.load.ramp_s"), t_max = cs_.num("stages.load.t_max_s");
+    const double tol = cs_.num("stages.load.tolerance");
+    m.set_local_damping(cs_.num("stages.load.local_damping"));
+    start_all(m);
+    const double dt = m.dt();
+    const double alpha = m.local_damping();
+    const long check = std::max<long>(1, static_cast<long>(0.01 / dt));
+    long n = 0;
     for (auto& P : piles_) P->start(dt, 0, kMassDamping, kStiffnessDamping * dt);
     const SoilState s0 = soil_state(m);
     double damp_work = 0;

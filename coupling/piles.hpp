@@ -37,6 +37,7 @@ struct Attached {
   Vec2 offset{};      // centre − axis point, in the installed configuration
   Vec2 x0{};          // installed centre
   bool proxy = true;
+  double mass = 0;    // kg/m (glued discs: carried by the beam's mass)
 };
 
 struct PileEnergy {
@@ -94,6 +95,7 @@ class PileModel {
   beam::Vec u_, f_soil_, f_head_, f_prev_;
   PileEnergy en_;
   double dt_ = 0, a_M_ = 0, s_ground_ = 0, strain0_ = 0;
+  double rhoA0_ = 0, rhoA_min_ = 0;
   Vec2 target(const Attached& a, const beam::Vec& u) const;
 };
 
