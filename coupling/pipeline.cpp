@@ -149,7 +149,9 @@ int run_case(const io::CaseFile& cs, const RunOptions& opt) {
     for (auto& e : exts) e->load_stage(b, plan, dir);
 
   // reference positions for displacements (by stable id)
-  std::vector<double> x0(m.size()), y0(m.size());
+  int max_id = -1;
+  for (size_t s = 0; s < m.size(); ++s) max_id = std::max(max_id, m.id(s));
+  std::vector<double> x0(max_id + 1, 0.0), y0(max_id + 1, 0.0);
   for (size_t s = 0; s < m.size(); ++s) {
     x0[m.id(s)] = m.x()[s];
     y0[m.id(s)] = m.y()[s];
@@ -213,9 +215,11 @@ int run_case(const io::CaseFile& cs, const RunOptions& opt) {
     });
     auto record = [&](double t) {
       crest_measure();
-      hist.row(fmt::format("{:.6f},shake,{:.6g},{:.6g},{},{:.9g},{:.9g},{:.9g},{},{},{},0,0", t, m.kinetic_energy(),
+      const auto es = m.effective_stress_summary();
+      hist.row(fmt::format("{:.6f},shake,{:.6g},{:.6g},{},{:.9g},{:.9g},{:.9g},{},{},{},{:.6g},{:.6g}", t, m.kinetic_energy(),
                            m.unbalanced_ratio(), m.contact_count(true), motion.disp_at(t), motion.vel_at(t),
-                           motion.acc_at(t), opt_num(crest_max), opt_num(crest_mean), opt_num(crest_dx)));
+                           motion.acc_at(t), opt_num(crest_max), opt_num(crest_mean), opt_num(crest_dx), es.max_ratio,
+                           es.mean_ratio));
     };
     record(0);
     long steps = m.run_until(t0 + duration, [&](dem::Model& mm) {
@@ -226,7 +230,7 @@ int run_case(const io::CaseFile& cs, const RunOptions& opt) {
         next_h += hint;
       }
       if (t + 1e-12 >= next_v) {
-        snaps.write(mm, x0, y0, {});
+        snaps.write(mm, x0, y0, mm.u_ratio_by_id());
         for (auto& e : exts) e->record(b, t, dir);
         hist.flush();
         next_v += vint;
@@ -237,7 +241,7 @@ int run_case(const io::CaseFile& cs, const RunOptions& opt) {
     prog.finish(m.time() - t0, steps);
     m.set_pre_force_hook({});
     record(m.time() - t0);
-    snaps.write(m, x0, y0, {});
+    snaps.write(m, x0, y0, m.u_ratio_by_id());
     sum.set("base_residual_disp_m", motion.disp.empty() ? 0.0 : motion.disp.back());
     sum.set("base_residual_vel_m_per_s", motion.vel.empty() ? 0.0 : motion.vel.back());
   }
@@ -256,6 +260,31 @@ int run_case(const io::CaseFile& cs, const RunOptions& opt) {
     }
   }
   sum.set("kinetic_energy_J_per_m", m.kinetic_energy());
+  {
+    const auto es = m.effective_stress_summary();
+    if (es.contacts > 0) {
+      const auto ur = m.u_ratio_by_id();
+      double area = 0, a08 = 0, a095 = 0;
+      for (size_t s = 0; s < m.size(); ++s) {
+        if (m.material()[s] >= static_cast<int>(plan.materials.size()) ||
+            plan.materials[m.material()[s]].law != "iwan_sand")
+          continue;
+        const double ai = M_PI * m.radius()[s] * m.radius()[s];
+        const double u = ur[m.id(s)];
+        area += ai;
+        a08 += u >= 0.8 ? ai : 0;
+        a095 += u >= 0.95 ? ai : 0;
+      }
+      sum.set("u_ratio_max", es.max_ratio);
+      sum.set("u_ratio_mean", es.mean_ratio);
+      sum.set("u_ratio_contact_max", es.max_contact_ratio);
+      if (area > 0) {
+        sum.set("ru_ge_0p8_area", a08 / area);
+        sum.set("liquefied_ge_0p95", a095 / area);
+      }
+      sum.set("iwan_stack_drops", static_cast<long>(es.drops));
+    }
+  }
   sum.set("wall_time_s", wall.seconds());
   sum.set("threads", threads);
   sum.set("peak_rss_bytes", static_cast<long>(peak_rss_bytes()));

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include "core/error.hpp"
 #include "core/log.hpp"
@@ -32,11 +33,36 @@ Built build_model(const Plan& plan, int threads) {
   dem::Model& m = b.model;
   m.set_threads(threads);
   const int nm = static_cast<int>(plan.materials.size());
+  // effective-stress laws, one per material, from its case keys
+  std::vector<std::optional<dem::LawParams>> es(nm);
+  std::vector<double> tau(nm, 1e300);
+  for (int i = 0; i < nm; ++i) {
+    const auto& mt = plan.materials[i];
+    if (mt.law.rfind("iwan_", 0) != 0) continue;
+    const std::string k = "materials." + mt.name + ".";
+    std::map<std::string, double> v;
+    for (const char* key : {"kn_N_per_m", "friction_deg", "G_Pa", "K_Pa", "tau_max_Pa", "sigma_ini_Pa", "alpha",
+                            "beta", "iwan_elements", "r_min", "tan_phi_max"})
+      if (cs.has(k + key)) v[key] = cs.num(k + key);
+    if (!cs.has(k + "friction_deg")) v["friction_deg"] = cs.num(k + "friction_deg");
+    if (cs.has(k + "ks_N_per_m")) v["kt_N_per_m"] = cs.num(k + "ks_N_per_m");
+    if (mt.law == "iwan_sand" && cs.has(k + "K_pp_Pa")) v["K_Pa"] = cs.num(k + "K_pp_Pa");
+    std::map<std::string, std::string> o;
+    for (const char* key : {"iwan", "m_v", "energy", "clay_area"}) o[key] = cs.str(k + key);
+    o["negative_u"] = cs.flag(k + "negative_u") ? "true" : "false";
+    o["shear_cap"] = cs.flag(k + "shear_cap") ? "true" : "false";
+    es[i] = dem::make_law(mt.law, v, o, cs.path().string(), "materials." + mt.name);
+    tau[i] = v.count("tau_max_Pa") ? v["tau_max_Pa"] : 1e300;
+  }
   for (int i = 0; i < nm; ++i)
     for (int j = i; j < nm; ++j) {
       const auto& A = plan.materials[i];
       const auto& B = plan.materials[j];
-      if (A.law == "hooke_bench" || B.law == "hooke_bench") {
+      if (es[i] || es[j]) {
+        // between two layers the weaker (smaller τ_max) effective-stress law governs
+        const int w = !es[j] ? i : !es[i] ? j : (tau[i] <= tau[j] ? i : j);
+        m.set_law(i, j, *es[w]);
+      } else if (A.law == "hooke_bench" || B.law == "hooke_bench") {
         m.set_law(i, j, dem::HookeBenchLaw::Params{A.kn, A.ks, std::tan(A.friction_rad), 0.0, 0.0});
       } else {
         m.set_law(i, j, pair_law(A, B));
@@ -107,14 +133,17 @@ PackReport pack_stage(Built& b, const Plan& plan) {
   pp.r_hi = plan.materials[0].r_hi;
   pp.seed = static_cast<std::uint64_t>(cs.integer("run.seed"));
   pp.tolerance = cs.num("stages.pack.tolerance");
+  pp.mean_overlap = cs.num("stages.pack.mean_overlap");
+  pp.max_overlap = cs.num("stages.pack.max_overlap");
   pp.threads = b.model.threads();
   for (const auto& mt : plan.materials) pp.kn = std::max(pp.kn, mt.kn);
   dem::PackResult res = dem::pack_regions(b.model, regions, pp);
   PackReport r;
   double num = 0, den = 0;
   for (const auto& rr : res.regions) {
-    log::info("packed region {} ({}): {} discs, porosity {:.4f} (target {:.4f}), ρ_d {:.1f} kg/m³", rr.id,
-              plan.materials[rr.id].name, rr.discs, rr.porosity, rr.porosity_target, rr.rho_d);
+    log::info("packed region {} ({}): {} discs, porosity {:.4f} (target {:.4f}), overlap/R̄ mean {:.2e} max {:.2e}, ρ_d {:.1f} kg/m³",
+              rr.id, plan.materials[rr.id].name, rr.discs, rr.porosity, rr.porosity_target, rr.overlap_mean,
+              rr.overlap_max, rr.rho_d);
     num += rr.porosity * rr.area;
     den += rr.area;
   }
