@@ -14,28 +14,14 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "tests/test_util.hpp"
 #include "verification/params/layer_params.hpp"
 
 using namespace ryudo::verification::params;
 namespace fs = std::filesystem;
 
 namespace {
-struct Run {
-  int rc = -1;
-  std::string output;
-};
-Run run_ryudo(const std::string& args) {
-  Run r;
-  const std::string cmd = std::string("\"") + RYUDO_BINARY + "\" " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int st = pclose(p);
-  r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using ryudo::test::run_ryudo;
 const fs::path out = "test_out/iwan";
 std::string src(const std::string& rel) { return (fs::path(RYUDO_SOURCE_DIR) / rel).string(); }
 }  // namespace

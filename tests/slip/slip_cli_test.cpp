@@ -12,26 +12,13 @@
 #include <sstream>
 #include <string>
 
+#include "tests/test_util.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
-struct Run {
-  int rc = -1;
-  std::string output;
-};
-
-Run ryudo(const std::string& args) {
-  Run r;
-  const std::string cmd = std::string("\"") + RYUDO_BINARY + "\" " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int st = pclose(p);
-  r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using ryudo::test::Run;
+using ryudo::test::run_ryudo;
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);
@@ -54,13 +41,13 @@ TEST_CASE("ryudo slip: built-in section, written section file and re-read give t
   fs::remove_all(kOut);
   fs::create_directories(kOut);
   const std::string sec = (kOut / "nakagawa.toml").string();
-  auto w = ryudo("slip --builtin nakagawa_existing --write-section " + sec);
+  auto w = run_ryudo("slip --builtin nakagawa_existing --write-section " + sec);
   REQUIRE(w.rc == 0);
   REQUIRE(fs::exists(sec));
-  auto a = ryudo("-q slip --builtin nakagawa_existing --out " + (kOut / "a").string());
+  auto a = run_ryudo("-q slip --builtin nakagawa_existing --out " + (kOut / "a").string());
   INFO(a.output);
   REQUIRE(a.rc == 0);
-  auto b = ryudo("-q slip --section " + sec + " --out " + (kOut / "b").string());
+  auto b = run_ryudo("-q slip --section " + sec + " --out " + (kOut / "b").string());
   INFO(b.output);
   REQUIRE(b.rc == 0);
   const std::string ja = slurp(kOut / "a" / "nakagawa_existing" / "slip" / "slip.json");
@@ -77,7 +64,7 @@ TEST_CASE("ryudo slip: built-in section, written section file and re-read give t
 
 TEST_CASE("ryudo slip CASE.toml: the case's gmsh geometry and materials", "[slip][cli]") {
   const std::string out = (kOut / "case").string();
-  auto r = ryudo("slip " + kSrc + "/tests/slip/dike_case.toml --method bishop --settlement 1.5 --out " + out);
+  auto r = run_ryudo("slip " + kSrc + "/tests/slip/dike_case.toml --method bishop --settlement 1.5 --out " + out);
   INFO(r.output);
   REQUIRE(r.rc == 0);
   const std::string j = slurp(fs::path(out) / "slip_small_dike" / "slip" / "slip.json");
@@ -93,12 +80,12 @@ TEST_CASE("ryudo slip CASE.toml: the case's gmsh geometry and materials", "[slip
 TEST_CASE("ryudo slip: bad input exits 2 and says what is wrong", "[slip][cli][errors]") {
   fs::create_directories(kOut);
   SECTION("kh outside [0, 1]") {
-    auto r = ryudo("slip --builtin nakagawa_existing --kh 1.5 --out " + kOut.string());
+    auto r = run_ryudo("slip --builtin nakagawa_existing --kh 1.5 --out " + kOut.string());
     CHECK(r.rc == 2);
     CHECK_THAT(r.output, Catch::Contains("[0, 1]"));
   }
   SECTION("a circle that leaves the section") {
-    auto r = ryudo("slip --builtin nakagawa_existing --circle 50 60 80 --out " + kOut.string());
+    auto r = run_ryudo("slip --builtin nakagawa_existing --circle 50 60 80 --out " + kOut.string());
     CHECK(r.rc == 2);
     CHECK_THAT(r.output, Catch::Contains("leaves the section"));
   }
@@ -109,7 +96,7 @@ TEST_CASE("ryudo slip: bad input exits 2 and says what is wrong", "[slip][cli][e
     fs::create_directories(dir);
     fs::copy_file(kSrc + "/tests/slip/dike.geo", dir / "dike.geo", fs::copy_options::overwrite_existing);
     std::ofstream(dir / "case.toml") << text;
-    auto r = ryudo("slip " + (dir / "case.toml").string() + " --out " + kOut.string());
+    auto r = run_ryudo("slip " + (dir / "case.toml").string() + " --out " + kOut.string());
     CHECK(r.rc == 2);
     CHECK_THAT(r.output, Catch::Contains("materials.fill"));
     CHECK_THAT(r.output, Catch::Contains("without strength"));
@@ -118,19 +105,19 @@ TEST_CASE("ryudo slip: bad input exits 2 and says what is wrong", "[slip][cli][e
     const fs::path f = kOut / "bad_section.toml";
     std::ofstream(f) << "name = \"bad\"\n[[layers]]\nname = \"fill\"\npolygon = [[0,0],[10,0],[10,2],[0,2]]\n"
                         "unit_weight_N_per_m3 = 18000.0\n";
-    auto r = ryudo("slip --section " + f.string() + " --out " + kOut.string());
+    auto r = run_ryudo("slip --section " + f.string() + " --out " + kOut.string());
     CHECK(r.rc == 2);
     CHECK_THAT(r.output, Catch::Contains("without strength"));
   }
   SECTION("an unknown key in a section file") {
     const fs::path f = kOut / "bad_key.toml";
     std::ofstream(f) << "name = \"bad\"\nwater_levle = 3.0\n";
-    auto r = ryudo("slip --section " + f.string() + " --out " + kOut.string());
+    auto r = run_ryudo("slip --section " + f.string() + " --out " + kOut.string());
     CHECK(r.rc == 2);
     CHECK_THAT(r.output, Catch::Contains("water_levle"));
   }
   SECTION("two section sources") {
-    auto r = ryudo("slip --builtin nakagawa_existing --section x.toml");
+    auto r = run_ryudo("slip --builtin nakagawa_existing --section x.toml");
     CHECK(r.rc == 2);
   }
 }
@@ -147,9 +134,9 @@ TEST_CASE("ryudo slip --du RUN_DIR: excess pore pressure from a DEM run", "[slip
   };
   make_run(kOut / "run0", 0.0);
   make_run(kOut / "run5", 0.5);
-  auto base = ryudo("-q slip --builtin nakagawa_existing --kh 0 --out " + (kOut / "kh0").string());
-  auto r0 = ryudo("-q slip --builtin nakagawa_existing --du " + (kOut / "run0").string() + " --out " + (kOut / "du0").string());
-  auto r5 = ryudo("-q slip --builtin nakagawa_existing --du " + (kOut / "run5").string() + " --out " + (kOut / "du5").string());
+  auto base = run_ryudo("-q slip --builtin nakagawa_existing --kh 0 --out " + (kOut / "kh0").string());
+  auto r0 = run_ryudo("-q slip --builtin nakagawa_existing --du " + (kOut / "run0").string() + " --out " + (kOut / "du0").string());
+  auto r5 = run_ryudo("-q slip --builtin nakagawa_existing --du " + (kOut / "run5").string() + " --out " + (kOut / "du5").string());
   INFO(base.output << r0.output << r5.output);
   REQUIRE(base.rc == 0);
   REQUIRE(r0.rc == 0);
@@ -165,7 +152,7 @@ TEST_CASE("ryudo slip --du RUN_DIR: excess pore pressure from a DEM run", "[slip
   CHECK_THAT(j5, Catch::Contains("\"table4_fs_du_class\": \"0.6 < Fs <= 0.8\""));
   // a run folder without the points file is bad input that says how to make it
   fs::create_directories(kOut / "empty_run");
-  auto e = ryudo("slip --builtin nakagawa_existing --du " + (kOut / "empty_run").string());
+  auto e = run_ryudo("slip --builtin nakagawa_existing --du " + (kOut / "empty_run").string());
   CHECK(e.rc == 2);
   CHECK_THAT(e.output, Catch::Contains("du-from-run"));
 }

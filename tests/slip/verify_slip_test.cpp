@@ -11,20 +11,15 @@
 #include <sstream>
 #include <string>
 
+#include "tests/test_util.hpp"
+
 TEST_CASE("ryudo verify slip passes and writes its rows", "[slip][verify]") {
   const std::string out = "test_out/verify_slip";
   std::filesystem::remove_all(out);
-  const std::string cmd = std::string("\"") + RYUDO_BINARY + "\" verify slip --out " + out + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p);
-  std::string text;
-  std::array<char, 4096> buf{};
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) text.append(buf.data(), n);
-  const int st = pclose(p);
+  const auto r = ryudo::test::run_ryudo("verify slip --out " + out);
+  const std::string& text = r.output;
   INFO(text);
-  REQUIRE(WIFEXITED(st));
-  CHECK(WEXITSTATUS(st) == 0);
+  CHECK(r.rc == 0);
   std::ifstream in(out + "/verification/summary.csv");
   std::stringstream s;
   s << in.rdbuf();
