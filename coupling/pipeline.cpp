@@ -30,7 +30,10 @@ namespace {
 // Disc snapshots as VTU + the PVD series.
 class Snapshots {
  public:
-  Snapshots(const std::filesystem::path& dir, int nmat) : dir_(dir), pvd_(dir / "particles.pvd") {}
+  // `porosity`: the assembly's porosity, for the disc's cell area πR²/(1−n) of the mean stress
+  Snapshots(const std::filesystem::path& dir, double porosity)
+      : dir_(dir), pvd_(dir / "particles.pvd"), solid_fraction_(1.0 - porosity) {}
+  void set_porosity(double n) { solid_fraction_ = 1.0 - n; }
   void write(const dem::Model& m, const std::vector<double>& x_ref, const std::vector<double>& y_ref,
              const std::vector<double>& u_ratio) {
     const size_t n = m.size();
@@ -49,7 +52,7 @@ class Snapshots {
       ids[s] = id;
       if (!u_ratio.empty()) ur[s] = u_ratio[id];
     }
-    // mean stress per disc (Love–Weber over the disc's cell area πR²/(1−n) ≈ πR²/0.84), compression +
+    // mean stress per disc (Love–Weber over the disc's cell area πR²/(1−n)), compression +
     for (const auto& c : m.contacts()) {
       const size_t si = m.slot(c.id_i);
       sig[si] += c.fn * m.radius()[si];
@@ -58,7 +61,7 @@ class Snapshots {
         sig[sj] += c.fn * m.radius()[sj];
       }
     }
-    for (size_t s = 0; s < n; ++s) sig[s] /= 2.0 * M_PI * r[s] * r[s] / 0.84;
+    for (size_t s = 0; s < n; ++s) sig[s] /= 2.0 * M_PI * r[s] * r[s] / solid_fraction_;
     const std::string rel = fmt::format("vtu/particles_{:05d}.vtu", count_++);
     io::write_vtu(dir_ / rel, m.x(), m.y(),
                   {{"radius_m", 1, r}, {"velocity_m_per_s", 3, vel}, {"displacement_m", 3, disp},
@@ -71,6 +74,7 @@ class Snapshots {
   std::filesystem::path dir_;
   io::PvdSeries pvd_;
   int count_ = 0;
+  double solid_fraction_;
 };
 
 // history.csv, kept in memory and rewritten atomically at each flush.
@@ -112,7 +116,7 @@ int run_case(const io::CaseFile& cs, const RunOptions& opt) {
   Built b = build_model(plan, threads);
   dem::Model& m = b.model;
   log::info("{}", plan.summary());
-  Snapshots snaps(dir, static_cast<int>(plan.materials.size()));
+  Snapshots snaps(dir, plan.materials.front().porosity);
   History hist(dir / "history.csv");
   io::JsonObject sum;
   sum.set("version", kVersion);
@@ -121,6 +125,7 @@ int run_case(const io::CaseFile& cs, const RunOptions& opt) {
 
   if (cs.flag("stages.pack.enabled")) {
     PackReport pr = pack_stage(b, plan);
+    snaps.set_porosity(pr.porosity);
     sum.set("porosity_achieved", pr.porosity);
     snaps.write(m, {}, {}, {});
   }
