@@ -1,0 +1,126 @@
+#pragma once
+// Internals of ryudo::dem::Model shared by its translation units (model.cpp and the state
+// serialization): the contact groups, one per law kind, and Model::Impl. Not a public header.
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "dem/model.hpp"
+
+namespace ryudo::dem {
+namespace detail {
+
+constexpr int kBlock = 64;
+#ifndef RYUDO_DEM_EARLY_OUT
+#define RYUDO_DEM_EARLY_OUT 1
+#endif  // pairs per block: fixed, so any thread split computes the same blocks
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+inline std::uint64_t key_of(int a, int b) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
+}
+
+inline std::uint32_t spread_bits(std::uint32_t v) {
+  v &= 0x0000ffff;
+  v = (v | (v << 8)) & 0x00ff00ff;
+  v = (v | (v << 4)) & 0x0f0f0f0f;
+  v = (v | (v << 2)) & 0x33333333;
+  v = (v | (v << 1)) & 0x55555555;
+  return v;
+}
+inline std::uint32_t morton(std::uint32_t cx, std::uint32_t cy) { return spread_bits(cx) | (spread_bits(cy) << 1); }
+
+template <class Law>
+struct Saved {
+  std::uint64_t key;
+  typename Law::State st;
+  double fb0;
+};
+
+// One contact array per law kind.
+template <class Law>
+struct Group {
+  using LawT = Law;
+  using Params = typename Law::Params;
+  using Coef = typename Law::Coef;
+  using State = typename Law::State;
+  std::vector<Params> params;  // table indexed by the material-pair entry
+  // disc-disc candidate pairs
+  std::vector<int> pi, pj;
+  std::vector<Coef> coef;
+  std::vector<State> st;
+  std::vector<double> fn, ft, fb0;
+  // disc-wall candidates
+  std::vector<int> wi, ww;
+  std::vector<Coef> wcoef;
+  std::vector<State> wst;
+  std::vector<double> wfn, wft, wfb0;
+  // carried state across rebuilds
+  std::vector<Saved<Law>> saved, wsaved;
+  void clear_lists() {
+    pi.clear(); pj.clear(); coef.clear(); st.clear(); fn.clear(); ft.clear(); fb0.clear();
+    wi.clear(); ww.clear(); wcoef.clear(); wst.clear(); wfn.clear(); wft.clear(); wfb0.clear();
+  }
+};
+
+template <class Law>
+const Saved<Law>* find_saved(const std::vector<Saved<Law>>& v, std::uint64_t key) {
+  auto it = std::lower_bound(v.begin(), v.end(), key, [](const Saved<Law>& s, std::uint64_t k) { return s.key < k; });
+  return (it != v.end() && it->key == key) ? &*it : nullptr;
+}
+
+struct LawRef {
+  int kind = -1;
+  int index = -1;
+};
+
+// The disc state one pair reads, packed into one cache line so a pair touches two lines.
+struct alignas(64) DiscPack {
+  double x, y, vx, vy, w, r, pad0, pad1;
+};
+
+}  // namespace detail
+
+using namespace detail;
+
+struct Model::Impl {
+  Group<LinearLaw> g_linear;
+  Group<HookeBenchLaw> g_hooke;
+  Group<IwanClosedLaw> g_iwc;
+  Group<IwanDiscreteLaw> g_iwd;
+  template <class F>
+  void for_groups(F&& f) { f(g_linear); f(g_hooke); f(g_iwc); f(g_iwd); }
+  template <class F>
+  void for_groups(F&& f) const { f(g_linear); f(g_hooke); f(g_iwc); f(g_iwd); }
+  template <class F>
+  void for_es_groups(F&& f) { f(g_iwc); f(g_iwd); }
+  template <class F>
+  void for_es_groups(F&& f) const { f(g_iwc); f(g_iwd); }
+  bool shaking = false;          // store_fb0() called: effective-stress laws active
+  std::vector<double> disc_ru;   // per stable id: u/sigma_ini at the last list build (formed())
+
+  std::map<std::pair<int, int>, LawParams> laws;
+  std::optional<LawParams> default_law;
+  std::vector<LawRef> table;  // nmat x nmat
+  int nmat = 0;
+  bool laws_dirty = true, list_dirty = true, forces_valid = false, dt_ready = false;
+  // grid
+  std::vector<int> cell_begin, cell_end;
+  std::vector<std::pair<std::uint32_t, int>> order;
+  // CSR for the parallel gather: entries are (global pair index << 1) | role (0: as i, 1: as j)
+  std::vector<int> csr_begin, csr, wcsr_begin, wcsr;
+  std::vector<double> pfx, pfy, pti, ptj, wfx, wfy, wtq, wpow;
+  std::vector<double> thread_max;
+  std::vector<DiscPack> pack;
+  std::vector<Vec2> wall_disp_since;  // per group, since the last rebuild
+  double max_overlap_excess = -kInf;
+  int offenders = 0;
+
+  LawRef law_for(int a, int b) const { return table[static_cast<std::size_t>(a) * nmat + b]; }
+};
+
+}  // namespace ryudo::dem
