@@ -1,0 +1,187 @@
+#!/usr/bin/python3
+"""Writes the Naka-gawa case files from one table (so the four models and two inputs cannot drift):
+cases/nakagawa_{existing,pile,dmm_pile,dmm_pile_landside}/case.toml (Yodo-gawa input) and case_kobe.toml
+(Kobe input), plus the reduced cases used by the tests. Every assumption: cases/nakagawa_common/README.md.
+Run: /usr/bin/python3 cases/nakagawa_common/make_cases.py
+"""
+import math
+import os
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+CASES = os.path.dirname(HERE)
+GAMMA_W = 9810.0
+NU = 0.45        # Table 8: K with ν = 0.45
+N_POR = 0.16     # Table 8: K_n with n = 0.16
+
+# Table 8 (tables.md): N, γt kN/m³, φ°, c kPa, σ'v kPa, G MPa, K MPa, τf kPa, R_L20, α, β, K_n MN/m
+T8 = {
+    1: dict(name="Embankment-A", N=3, gt=16.7, phi=30.0, c=None, sv=48.4, G=31.92, K=308.59, tf=28.0, RL=None, a=None, b=None, Kn=319.91),
+    2: dict(name="Embankment-B", N=3, gt=18.6, phi=30.0, c=None, sv=109.1, G=35.68, K=344.89, tf=63.0, RL=0.19, a=0.07, b=0.21, Kn=357.56),
+    3: dict(name="Sand", N=9, gt=18.6, phi=35.4, c=None, sv=154.1, G=71.12, K=687.51, tf=109.5, RL=0.24, a=0.07, b=0.19, Kn=712.77),
+    4: dict(name="Clay", N=3, gt=16.2, phi=None, c=52.0, sv=198.9, G=30.98, K=299.47, tf=52.0, RL=None, a=None, b=None, Kn=310.47),
+    5: dict(name="Clay", N=2, gt=16.2, phi=None, c=65.7, sv=223.1, G=24.01, K=232.13, tf=65.7, RL=None, a=None, b=None, Kn=240.67),
+    6: dict(name="Clay", N=2, gt=16.2, phi=None, c=89.3, sv=247.4, G=24.01, K=232.13, tf=89.3, RL=None, a=None, b=None, Kn=240.67),
+    7: dict(name="Clay", N=4, gt=16.2, phi=None, c=112.8, sv=271.6, G=37.12, K=358.85, tf=112.8, RL=None, a=None, b=None, Kn=372.01),
+    8: dict(name="Clay", N=5, gt=16.2, phi=None, c=143.2, sv=293.9, G=42.70, K=412.80, tf=143.2, RL=None, a=None, b=None, Kn=427.95),
+}
+# Table 7: improved ground (DMM). strength kPa, area ratio. Land side: rows 4/5 (50 %, 147.2 kPa).
+DMM_STRENGTH_100 = 294.3e3   # Pa, the fully treated column (area ratio 100 %)
+T7 = {3: (1.00, 294.3e3), 4: (0.50, 147.2e3), 5: (0.50, 147.2e3)}
+E_PER_QU = 1000.0            # decisions.md F: small-strain E ≈ 1000·q_u of the treated soil
+
+# Table 6: steel pipe pile (per metre of dike)
+PILE = dict(L=18.0, D=1.0, E=2.06e11, I=5.69e-3, A=5.79e-2)
+
+# pieces of geometry.geo → (Table 8 layer, zone) ; zone: None, "dmm" (river side), "land"
+PIECES = {
+    "L8_clay": (8, None), "L7_clay": (7, None), "L6_clay": (6, None),
+    "L5_clay_river": (5, None), "DMM_L5": (5, "dmm"), "L5_clay": (5, None), "LAND_L5": (5, "land"), "L5_clay_land": (5, None),
+    "L4_clay_river": (4, None), "DMM_L4": (4, "dmm"), "L4_clay": (4, None), "LAND_L4": (4, "land"), "L4_clay_land": (4, None),
+    "L3_sand_river": (3, None), "DMM_L3": (3, "dmm"), "L3_sand": (3, None), "LAND_L3": (3, "land"), "L3_sand_land": (3, None),
+    "L2_embB": (2, None), "LAND_L2": (2, "land"), "L2_embB_land": (2, None),
+    "L1_embA": (1, None),
+}
+
+def elastic_E(G):
+    return 2 * G * (1 + NU)
+
+def moduli_from_E(E):
+    G = E / (2 * (1 + NU))
+    K = E / (3 * (1 - 2 * NU))
+    Kn = math.pi / 4 * (1 + N_POR) * (K + 4 * G / 3)   # Table 8's K_n formula
+    return G, K, Kn
+
+def improved(layer, zone):
+    """DMM material in Table 8 layer `layer`: strength and area ratio from Table 7; stiffness area-weighted
+    between the treated column (E = 1000·q_u with q_u = 294.3 kPa) and the untreated layer."""
+    ratio, strength = T7[layer] if zone == "dmm" else (0.50, 147.2e3)   # land side: Table 7 rows 4/5
+    E_treated = E_PER_QU * DMM_STRENGTH_100
+    E = ratio * E_treated + (1 - ratio) * elastic_E(T8[layer]["G"] * 1e6)
+    G, K, Kn = moduli_from_E(E)
+    return dict(ratio=ratio, strength=strength, E=E, G=G, K=K, Kn=Kn)
+
+def fmt(v):
+    s = f"{v:.6g}".replace("e+0", "e").replace("e+", "e")
+    return s if ("." in s or "e" in s) else s + ".0"
+
+def material(piece, model):
+    layer, zone = PIECES[piece]
+    t = T8[layer]
+    treated = zone == "dmm" and model in ("dmm_pile", "dmm_pile_landside") or zone == "land" and model == "dmm_pile_landside"
+    lines = [f"[materials.{piece}]", f'group = "{piece}"']
+    if treated:
+        d = improved(layer, zone)
+        lines[0] += f"   # Table 7: improved ground in layer {layer} ({'river side' if zone == 'dmm' else 'land side'}), area ratio {d['ratio']:.0%}, strength {d['strength'] / 1e3:.1f} kPa"
+        lines += [
+            'law = "iwan_clay"          # non-liquefiable, strength S·T independent of the pore pressure (README: DMM)',
+            f"unit_weight_N_per_m3 = {fmt(t['gt'] * 1e3)}",
+            "radius_m = 0.30", f"porosity = {N_POR}",
+            f"kn_N_per_m = {fmt(d['Kn'])}         # (π/4)(1+n)(K+4G/3), E = {d['E'] / 1e6:.1f} MPa (area-weighted), ν = {NU}",
+            f"G_Pa = {fmt(d['G'])}", f"K_Pa = {fmt(d['K'])}",
+            f"tau_max_Pa = {fmt(d['strength'])}",
+            f"sigma_ini_Pa = {fmt(t['sv'] * 1e3)}",
+            "phi_deg = 0.0", f"c_Pa = {fmt(d['strength'])}",
+        ]
+        return "\n".join(lines)
+    lines[0] += f"   # Table 8 No. {layer} {t['name']} (N = {t['N']})"
+    if layer == 1:
+        law = 'iwan_dry"           # above the water table: no pore pressure'
+    elif t["RL"] is not None:
+        law = 'iwan_sand"'
+    else:
+        law = 'iwan_clay"'
+    lines += [f'law = "{law}', f"unit_weight_N_per_m3 = {fmt(t['gt'] * 1e3)}", "radius_m = 0.30", f"porosity = {N_POR}",
+              f"kn_N_per_m = {fmt(t['Kn'] * 1e6)}", f"G_Pa = {fmt(t['G'] * 1e6)}", f"K_Pa = {fmt(t['K'] * 1e6)}",
+              f"tau_max_Pa = {fmt(t['tf'] * 1e3)}", f"sigma_ini_Pa = {fmt(t['sv'] * 1e3)}"]
+    if t["RL"] is not None:
+        lines += [f"alpha = {t['a']}", f"beta = {t['b']}", f"R_L20 = {t['RL']}"]
+    if t["phi"] is not None:
+        lines += [f"phi_deg = {t['phi']}"]
+    else:
+        lines += ["phi_deg = 0.0", f"c_Pa = {fmt(t['c'] * 1e3)}"]
+    return "\n".join(lines)
+
+MOTIONS = {
+    "yodo": dict(suffix="", text='''[motion]
+kind = "file"
+file = "${RYUDO_SHARED}/data/ground_motions/eqsig_test_motion/test_motion_dt0p01.txt"
+format = "eqsig"
+units = "m/s2"
+window_s = 25.0             # the 25 s window of maximum Arias intensity
+window_start_s = -1.0
+scale_to_pga_m_per_s2 = 1.38
+polarity = 1                # +x = toward the land side
+baseline = "cubic"
+stand_in = true
+stand_in_for = "the paper's Yodo-gawa record at G.L. -30 m near Takami (1995 Hyogoken-Nambu, 25 s, peak about -138 gal)"'''),
+    "kobe": dict(suffix="_kobe", text='''[motion]
+kind = "file"
+file = "${RYUDO_SHARED}/data/ground_motions/kobe_1995/NIS090.AT2"
+format = "at2"
+units = "g"
+window_s = 25.0             # the 25 s window of maximum Arias intensity
+window_start_s = -1.0
+scale_to_pga_m_per_s2 = 7.17
+polarity = 1                # +x = toward the land side
+baseline = "cubic"
+stand_in = true
+stand_in_for = "the paper's Kobe Port Island G.L. -83 m record (1995 Hyogoken-Nambu, peak about 717 gal)"'''),
+}
+
+MODELS = {
+    "existing": "(a) existing: thin sheet piles in front of the revetment only",
+    "pile": "(b) steel pipe pile (Table 6) at the river-side toe, behind the sheet pile",
+    "dmm_pile": "(c) improved ground (DMM, Table 7) on the river side with the steel pipe pile",
+    "dmm_pile_landside": "(d) (c) plus improved ground on the land side (Figure 24, Table 7 rows 4-5)",
+}
+
+def pile_block():
+    Z = PILE["I"] / (PILE["D"] / 2)
+    x, head, tip = 26.5, 27.4, 27.4 - PILE["L"]
+    return f'''[piles.pipe]   # Table 6: L = {PILE["L"]} m, D = {PILE["D"]} m, EI = {PILE["E"] * PILE["I"] / 1e6:.4g} MN·m²/m, A = {PILE["A"]} m²/m
+axis = [[{x}, {head}], [{x}, {tip:.1f}]]   # A.P. 0.0 to A.P. -18.0, 1.5 m behind the sheet pile (decisions.md F)
+proxy_radius_m = {PILE["D"] / 2}
+E_Pa = {fmt(PILE["E"])}
+I_m4_per_m = {PILE["I"]}
+A_m2_per_m = {PILE["A"]}
+Z_m3_per_m = {Z:.6g}         # I/(D/2)
+grade = "SKY400"            # SKY400 and SKY490 are both checked (summary.json)
+head = "free"
+tip = "free"'''
+
+def case_text(model, motion, reduced=False):
+    m = MOTIONS[motion]
+    name = f"nakagawa_{model}{m['suffix']}"
+    out = [f"# Naka-gawa river dike {MODELS[model]}.",
+           f"# Written by cases/nakagawa_common/make_cases.py (edit that, not this file). Section: sections.md §4;",
+           "# ground: Table 8; improved ground: Table 7; pile: Table 6. Every assumption: cases/nakagawa_common/README.md.",
+           "schema = 1", "", "[run]", f'name = "{name}"', "seed = 1", "",
+           "[geometry]", 'kind = "gmsh"', 'file = "../nakagawa_common/geometry.geo"',
+           'walls = ["base", "left", "right", "sheet_pile"]   # the existing sheet pile as a wall (README)',
+           'base = "base"',
+           "# river level = water table under the crest = top of Embankment-B (A.P. +1.2); land side at the ground (A.P. 0.0)",
+           "water_table = [[0.0, 28.6], [45.0, 28.6], [59.0, 27.4], [100.0, 27.4]]", ""]
+    for piece in PIECES:
+        out += [material(piece, model), ""]
+    out += ["[stages.settle]", "tolerance = 1e-3", "t_max_s = 30.0", "",
+            "[stages.shake]", 'rough_base = "fixed"        # the lowest disc layer follows the base (decisions.md E)', ""]
+    out += [m["text"], ""]
+    if model != "existing":
+        out += [pile_block(), ""]
+    out += ["[outputs]", "vtu_interval_s = 1.0", "history_interval_s = 0.01",
+            "crest = [39.0, 45.0]        # the crest (6 m wide, centre x = 42)",
+            "H_m = 7.0                   # crest minus land-side ground (decisions.md F), not the 8.6 m embankment column", ""]
+    return name, "\n".join(out)
+
+def write(path, text):
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path + ".tmp", "w") as f:
+        f.write(text)
+    os.replace(path + ".tmp", path)
+
+if __name__ == "__main__":
+    for model in MODELS:
+        for motion, m in MOTIONS.items():
+            name, text = case_text(model, motion)
+            write(os.path.join(CASES, f"nakagawa_{model}", f"case{m['suffix']}.toml"), text)
+            print("wrote", name)
