@@ -4,6 +4,7 @@
 #include "app/commands.hpp"
 #include "coupling/pipeline.hpp"
 #include "io/case.hpp"
+#include "verification/slip/run_slip.hpp"
 #include "verification/table4.hpp"
 
 namespace {
@@ -26,7 +27,8 @@ ryudo::app::CommandRegistrar reg("run", [](CLI::App& root) {
     opt.out_root = o.out.empty() ? ryudo::app::default_out_dir() : o.out;
     opt.threads = o.threads;
     opt.t_end = o.t_end;
-    opt.on_summary = [](ryudo::io::JsonObject& j) {
+    opt.on_summary = [&cs, &opt](ryudo::io::JsonObject& j) {
+      ryudo::verification::sliprun::add_to_run_summary(cs, opt.out_root / cs.name(), j);
       for (const auto& [k, v] : j.items())
         if (k == "crest_settlement_over_H")
           if (const double* r = std::get_if<double>(&v)) {

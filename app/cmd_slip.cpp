@@ -31,6 +31,7 @@
 #include "io/json.hpp"
 #include "ryudo/version.hpp"
 #include "slip/circular.hpp"
+#include "verification/slip/run_slip.hpp"
 #include "verification/slip/sections.hpp"
 #include "verification/table4.hpp"
 
@@ -47,6 +48,7 @@ struct Opts {
   int slices = 100;
   bool no_crest = false;
   std::vector<double> circle;
+  std::vector<std::string> set;
 };
 Opts opts;
 
@@ -193,121 +195,15 @@ std::string section_toml(const Setup& s) {
 
 // ---- the case file (the same case and geometry as the DEM run) --------------------------------
 Setup from_case(const fs::path& path) {
-  const io::CaseFile cf = io::CaseFile::load(path);
+  const io::CaseFile cf = io::CaseFile::load(path, opts.set);
+  auto c = verification::sliprun::from_case(cf);
   Setup s;
-  s.name = cf.name();
-  s.section.name = path.string();
-  io::Geometry g = cf.str("geometry.kind") == "box"
-                       ? io::box_geometry(cf.num("geometry.width_m"), cf.num("geometry.height_m"))
-                       : io::load_geometry(cf.file("geometry.file"));
-  for (const auto& m : cf.table_names("materials")) {
-    const std::string k = "materials." + m;
-    const std::string group = cf.str(k + ".group");
-    const io::Region* r = g.region(group);
-    if (!r) cf.fail(k + ".group", "no physical surface '" + group + "' in the geometry", "one of the geometry's regions");
-    if (!cf.has(k + ".phi_deg") && !cf.has(k + ".c_Pa"))
-      cf.fail(k, "a layer without strength (no phi_deg, no c_Pa)",
-              "phi_deg and c_Pa for the circular-slip method (docs/case-format.md)");
-    if (!cf.has(k + ".phi_deg"))
-      cf.fail(k + ".phi_deg", "missing", "the friction angle for the circular-slip method (0 for a clay with c_Pa)");
-    for (size_t li = 0; li < r->loops.size(); ++li) {
-      if (li > 0) break;  // further loops are holes of the first
-      slip::Layer L;
-      L.name = m;
-      L.polygon = r->loops[0];
-      for (size_t h = 1; h < r->loops.size(); ++h) L.holes.push_back(r->loops[h]);
-      L.unit_weight = cf.num(k + ".unit_weight_N_per_m3");
-      L.phi = cf.num(k + ".phi_deg") * kDeg;
-      L.c = cf.num(k + ".c_Pa", 0.0);
-      L.R_L = cf.num(k + ".R_L20", 0.0);
-      s.section.layers.push_back(std::move(L));
-    }
-  }
-  if (cf.has("geometry.water_table")) {
-    s.section.water_table = cf.points("geometry.water_table");
-  } else if (cf.has("geometry.water_level_m")) {
-    const double y = cf.num("geometry.water_level_m");
-    s.section.water_table = {{g.lo.x, y}, {g.hi.x, y}};
-  } else if (cf.has("geometry.water_table_curve")) {
-    const std::string c = cf.str("geometry.water_table_curve");
-    auto it = g.curves.find(c);
-    if (it == g.curves.end() || it->second.empty())
-      cf.fail("geometry.water_table_curve", "no physical curve '" + c + "'", "a physical curve of the geometry");
-    auto w = it->second.front();
-    if (w.size() > 1 && w.front().x > w.back().x) std::reverse(w.begin(), w.end());
-    s.section.water_table = w;
-  }
-  if (cf.has("outputs.H_m")) s.H = cf.num("outputs.H_m");
-  if (cf.has("outputs.crest")) {
-    auto c = cf.nums("outputs.crest");
-    if (c.size() == 2) s.crest_x = 0.5 * (c[0] + c[1]);
-  }
+  s.section = std::move(c.section);
+  s.name = c.name;
+  s.H = c.H;
+  s.crest_x = c.crest_x;
+  s.search = c.search;
   return s;
-}
-
-// ---- Δu from a finished DEM run ---------------------------------------------------------------
-// RUN_DIR/slip_du_points.csv: `x_m,y_m,u_ratio` — each disc at its position at the start of
-// shaking with its U/σ_ini at the end of the run (tools/fig_slip.py du-from-run RUN_DIR writes it
-// from the last particle snapshot). Δu at a slice base = (mean u_ratio of the discs within
-// 1.5 m, else of the nearest disc) × σ'_v.
-struct Points {
-  std::vector<Vec2> p;
-  std::vector<double> ru;
-  double cell = 1.5, x0 = 0, y0 = 0;
-  int nx = 0, ny = 0;
-  std::vector<std::vector<int>> grid;
-  double at(Vec2 q) const {
-    const int ci = static_cast<int>(std::floor((q.x - x0) / cell)), cj = static_cast<int>(std::floor((q.y - y0) / cell));
-    double sum = 0, best = 1e300, best_ru = 0;
-    int n = 0;
-    for (int ring = 1; ring <= 4 && n == 0; ++ring)
-      for (int j = cj - ring; j <= cj + ring; ++j)
-        for (int i = ci - ring; i <= ci + ring; ++i) {
-          if (i < 0 || j < 0 || i >= nx || j >= ny) continue;
-          for (int k : grid[static_cast<size_t>(j) * nx + i]) {
-            const double d = norm(p[k] - q);
-            if (d <= cell) { sum += ru[k]; ++n; }
-            if (d < best) { best = d; best_ru = ru[k]; }
-          }
-        }
-    return n ? sum / n : best_ru;
-  }
-};
-
-std::shared_ptr<Points> read_du_points(const fs::path& dir) {
-  const fs::path f = dir / "slip_du_points.csv";
-  if (!fs::exists(f))
-    throw InputError(f.string(), "", "file not found",
-                     "x_m,y_m,u_ratio per disc; write it with: python3 tools/fig_slip.py du-from-run " + dir.string());
-  std::ifstream in(f);
-  std::string line;
-  std::getline(in, line);
-  if (line.rfind("x_m,y_m,u_ratio", 0) != 0)
-    throw InputError(f.string(), "line 1", "header '" + line + "'", "x_m,y_m,u_ratio");
-  auto P = std::make_shared<Points>();
-  int ln = 1;
-  double xmin = 1e300, ymin = 1e300, xmax = -1e300, ymax = -1e300;
-  while (std::getline(in, line)) {
-    ++ln;
-    if (line.empty()) continue;
-    double x, y, r;
-    if (std::sscanf(line.c_str(), "%lf,%lf,%lf", &x, &y, &r) != 3 || !std::isfinite(r))
-      throw InputError(f.string(), fmt::format("line {}", ln), "'" + line + "'", "three numbers x_m,y_m,u_ratio");
-    P->p.push_back({x, y});
-    P->ru.push_back(r);
-    xmin = std::min(xmin, x), xmax = std::max(xmax, x), ymin = std::min(ymin, y), ymax = std::max(ymax, y);
-  }
-  if (P->p.empty()) throw InputError(f.string(), "", "no discs", "one row per disc");
-  P->x0 = xmin;
-  P->y0 = ymin;
-  P->nx = static_cast<int>((xmax - xmin) / P->cell) + 1;
-  P->ny = static_cast<int>((ymax - ymin) / P->cell) + 1;
-  P->grid.assign(static_cast<size_t>(P->nx) * P->ny, {});
-  for (size_t k = 0; k < P->p.size(); ++k) {
-    const int i = static_cast<int>((P->p[k].x - xmin) / P->cell), j = static_cast<int>((P->p[k].y - ymin) / P->cell);
-    P->grid[static_cast<size_t>(j) * P->nx + i].push_back(static_cast<int>(k));
-  }
-  return P;
 }
 
 double json_number(const std::string& text, const std::string& key) {
@@ -396,7 +292,8 @@ int run() {
   }
   double settlement = opts.settlement;
   if (!opts.du_dir.empty()) {
-    auto P = read_du_points(opts.du_dir);
+    auto P = verification::sliprun::du_points_from_run(opts.du_dir);
+    log::info("slip: du from {} ({} discs)", P->source, P->p.size());
     st.section.excess_pressure = [P](Vec2 q, const slip::Layer&, double sv) { return std::max(0.0, P->at(q)) * sv; };
     const fs::path sj = fs::path(opts.du_dir) / "summary.json";
     if (fs::exists(sj)) {
@@ -494,7 +391,9 @@ app::CommandRegistrar reg("slip", [](CLI::App& root) {
   sub->add_option("--builtin", opts.builtin, "a built-in section: yodogawa_damaged, yodogawa_undamaged, nakagawa_existing");
   sub->add_option("--kh", opts.kh, "horizontal seismic coefficient for Fs(kh), in [0, 1] (default 0.18)");
   sub->add_option("--method", opts.method, "fellenius (modified, default) or bishop (simplified, iterated)");
-  sub->add_option("--du", opts.du_dir, "take du from a finished DEM run folder (slip_du_points.csv)");
+  sub->add_option("--du", opts.du_dir,
+                  "take du from a finished DEM run folder (its last particle snapshot, or slip_du_points.csv)");
+  sub->add_option("--set", opts.set, "override a case key: --set key=value (repeatable; with CASE.toml)");
   sub->add_option("--min-depth", opts.min_depth, "minimum slip depth in m (default 1)");
   sub->add_option("--slices", opts.slices, "slices per circle (default 100)");
   sub->add_option("--through-x", opts.crest_x, "only circles whose slip mass reaches under this x (m); default: the crest");

@@ -180,6 +180,9 @@ std::vector<KeySpec> build() {
       A("outputs.crest", KeyType::FloatArray, "m", "none", "crest window [x_min, x_max] for the crest settlement"),
       F("outputs.H_m", "m", 0, 1e3, "none", "embankment height H (settlement/H, Table 4)"),
       F("outputs.checkpoint_interval_s", "s", 0, 1e6, "0", "checkpoint every this much simulated time (0 = stage ends)"),
+      B("outputs.slip", "true", "circular slip at the end of a dike run (crest and H given): Fs(kh), Fs(du) in summary.json"),
+      S("outputs.slip_method", "fellenius", {"fellenius", "bishop"}, "circular-slip method of the end-of-run slip block"),
+      F("outputs.slip_kh", "-", 0, 1, "0.18", "horizontal seismic coefficient of the end-of-run Fs(kh)"),
   };
 }
 }  // namespace

@@ -70,10 +70,11 @@ def figure(folder, png):
     layers, wt, barriers, water = read_section(os.path.join(folder, "section.csv"))
     meta = json.load(open(os.path.join(folder, "slip.json")))
     panels = [t for t in ("kh", "du") if os.path.exists(os.path.join(folder, f"slices_{t}.csv"))]
-    fig, axes = plt.subplots(len(panels), 1, figsize=(11, 4.2 * len(panels)), squeeze=False)
+    # side by side: a dike section with its centre grid is about as tall as it is wide
+    fig, axes = plt.subplots(1, len(panels), figsize=(7.2 * len(panels), 7.4), squeeze=False)
     cmap = plt.get_cmap("tab20")
     names = sorted({n for n, _ in layers})
-    for ax, tag in zip(axes[:, 0], panels):
+    for ax, tag in zip(axes[0, :], panels):
         for (name, loop), pts in layers.items():
             ax.add_patch(Polygon(pts, closed=True, fc="white" if loop else cmap(names.index(name) % 20),
                                  ec="k", lw=0.5, alpha=0.6, label=name if loop == 0 else None))
@@ -98,8 +99,9 @@ def figure(folder, png):
         ax.plot(xe, yc - np.sqrt(np.maximum(R * R - (xe - xc) ** 2, 0)), "r-", lw=2)
         ax.plot([xc], [yc], "r+", ms=10)
         label = "Fs(kh = %g)" % meta.get("kh", float("nan")) if tag == "kh" else "Fs(du)"
-        ax.set_title(f"{meta.get('section', '')}: {label} = {fs:.3f} ({meta.get('method', '')}), "
-                     f"circle ({xc:.1f}, {yc:.1f}) m, R = {R:.1f} m")
+        ax.set_title(f"{meta.get('section', '')}: {label} = {fs:.3f} ({meta.get('method', '')})\n"
+                     f"critical circle ({xc:.1f}, {yc:.1f}) m, R = {R:.1f} m; contours: min Fs per centre",
+                     fontsize=10)
         ax.set_aspect("equal")
         ax.autoscale()
         ax.set_xlabel("x (m)")
