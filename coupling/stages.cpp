@@ -42,7 +42,7 @@ Built build_model(const Plan& plan, int threads) {
     const std::string k = "materials." + mt.name + ".";
     std::map<std::string, double> v;
     for (const char* key : {"kn_N_per_m", "friction_deg", "G_Pa", "K_Pa", "tau_max_Pa", "sigma_ini_Pa", "alpha",
-                            "beta", "iwan_elements", "r_min", "tan_phi_max"})
+                            "beta", "iwan_elements", "r_min", "tan_phi_max", "gamma_tv"})
       if (cs.has(k + key)) v[key] = cs.num(k + key);
     if (!cs.has(k + "friction_deg")) v["friction_deg"] = cs.num(k + "friction_deg");
     if (cs.has(k + "ks_N_per_m")) v["kt_N_per_m"] = cs.num(k + "ks_N_per_m");

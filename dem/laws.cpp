@@ -46,6 +46,7 @@ LawParams make_iwan(const std::string& name, Get& get, const std::map<std::strin
   pp.beta = get("beta", sand, 0);
   pp.r_min = get("r_min", false, 0);
   pp.tan_phi_max = get("tan_phi_max", false, 0);
+  pp.gamma_tv = get("gamma_tv", false, kDefaultGammaTv);
   pp.mv_choice = opt("m_v", {"oedometric", "bulk"}, "oedometric") == "bulk" ? MvChoice::bulk : MvChoice::oedometric;
   pp.energy = opt("energy", {"unscaled", "scaled"}, "unscaled") == "scaled" ? EnergyChoice::scaled : EnergyChoice::unscaled;
   pp.negative_u = opt("negative_u", {"false", "true"}, "false") == "true";
@@ -119,7 +120,7 @@ void validate(const LawParams& p, const std::string& where) {
 const std::vector<LawInfo>& law_registry() {
   static const std::vector<const char*> kIwanKeys = {"kn_N_per_m", "kt_N_per_m", "friction_deg", "G_Pa", "K_Pa",
                                                      "tau_max_Pa", "sigma_ini_Pa", "alpha", "beta",
-                                                     "iwan_elements", "r_min", "tan_phi_max"};
+                                                     "iwan_elements", "r_min", "tan_phi_max", "gamma_tv"};
   // name            available  keys (SI)                                  summary
   static const std::vector<LawInfo> table = {
       {"linear",      true,  {"kn", "kt", "mu", "zeta_n", "zeta_t"},

@@ -97,6 +97,7 @@ std::vector<KeySpec> build() {
       S("materials.*.new_contact", "inherit", {"inherit", "virgin"}, "contacts formed while shaking inherit the discs' u, or start at u = 0"),
       B("materials.*.shear_cap", "true", "cap |F^s| ≤ F^n tan φ_max with the total normal force"),
       F("materials.*.tan_phi_max", "-", 0, 10, "τ_max/σ_ini", "tan φ_max of the shear cap"),
+      F("materials.*.gamma_tv", "-", 0, 0.1, "1e-4", "volumetric threshold shear strain γ_tv: no pore pressure until a contact's strain moves γ_tv from its settled state (0 = the paper's law)"),
       S("materials.*.initial_shear", "static", {"static", "virgin"}, "Iwan starts at the settled shear force, or virgin"),
       F("materials.*.phi_deg", "deg", 0, 89, "", "friction angle φ for the circular-slip method"),
       F("materials.*.c_Pa", "Pa", 0, 1e9, "0", "cohesion c for the circular-slip method", 0, 1e7, kpa),

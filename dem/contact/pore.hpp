@@ -7,6 +7,12 @@
 //   (8)–(10)  u = K_pp [ √(2 m_v α W_d) − β E_e/σ_ini ],  clamped       excess pore pressure [Pa]
 //   (11) F^s = S T                        clay (no pore pressure), S = A_c (default) or 1 m (paper)
 //   dry / unsaturated sand: F^s = A_c T, u ≡ 0
+// Volumetric threshold shear strain γ_tv (`gamma_tv`, default 1e-4; 0 = the paper's law as
+// written): a contact builds no (positive) pore pressure until its shear strain has moved γ_tv away from its
+// state at the end of the static stage (Dobry's threshold strain, Vucetic 1994: cyclic amplitudes
+// below γ_tv cause no volume change). Slider work before that does not enter eq. (9); E_e stays
+// the Iwan stored energy. Without it eq. (9)'s infinite slope at W_d = 0 turns round-off shear
+// increments (~1e-15) of a settled, unshaken assembly into u (docs/effective-stress.md §1.1).
 // The total normal force F^n = K_n u^n (the DEM's linear normal spring) is what moves the discs;
 // only the shear force is reduced by the pore pressure (eqs. (2)–(4) reduce to F^n = K_n u^n).
 //
@@ -17,6 +23,7 @@
 // Units: forces per metre of thickness [N/m], stresses and energies per volume [Pa = J/m³].
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <type_traits>
 
@@ -39,6 +46,8 @@ inline const char* to_string(MvChoice v) { return v == MvChoice::oedometric ? "o
 inline const char* to_string(EnergyChoice v) { return v == EnergyChoice::unscaled ? "unscaled" : "scaled"; }
 inline const char* to_string(ClayArea v) { return v == ClayArea::tributary ? "tributary" : "paper"; }
 
+inline constexpr double kDefaultGammaTv = 1e-4;  // materials.*.gamma_tv default
+
 struct PoreParams {
   PoreLaw law = PoreLaw::sand;
   double sigma_ini = 0;  // σ_ini, initial effective confining stress of the layer [Pa]
@@ -54,6 +63,7 @@ struct PoreParams {
   ClayArea clay_area = ClayArea::tributary;  // choice 10
   bool shear_cap = true;    // choice 9: |F^s| ≤ F^n tan φ_max with the total normal force
   double tan_phi_max = 0;   // choice 9: tan φ_max (0 in make() → τ_max/σ_ini)
+  double gamma_tv = kDefaultGammaTv;  // volumetric threshold shear strain [-] (0: none)
   double mv = 0;            // derived: m_v [1/Pa]
 
   // Validates and derives m_v. tau_max is the Iwan strength (for the default tan φ_max).
@@ -72,6 +82,7 @@ struct PoreParams {
       p.mv = p.mv_choice == MvChoice::oedometric ? 1.0 / (p.K + 4.0 * p.G0 / 3.0) : 1.0 / p.K;
     }
     if (!(p.r_min >= 0 && p.r_min < 1)) bad("r_min", p.r_min, "0 ≤ r_min < 1");
+    if (!(p.gamma_tv >= 0 && p.gamma_tv < 0.1)) bad("gamma_tv", p.gamma_tv, "0 ≤ γ_tv < 0.1 (a strain, e.g. 1e-4)");
     if (p.tan_phi_max == 0) p.tan_phi_max = tau_max / p.sigma_ini;
     if (!(p.tan_phi_max > 0)) bad("tan_phi_max", p.tan_phi_max, "> 0");
     return p;
@@ -87,6 +98,8 @@ struct PoreState {
   double u = 0;          // shear-induced excess pore pressure [Pa], clamped
   double Fb0 = 0;        // initial effective normal force F_b0 [N/m]
   double sigma_ini = 0;  // σ_ini of this contact [Pa] (the layer's, or local: choice 6)
+  double gamma_ref = 0;  // Iwan strain at the end of the static stage (threshold γ_tv measured from it)
+  std::int32_t active = 0;  // 1 once |γ − gamma_ref| ≥ γ_tv: slider work counts for eq. (9)
   double area() const { return Fb0 / sigma_ini; }  // A_c [m]
   double ratio() const { return u / sigma_ini; }   // U_c/σ_ini (§2.5)
 };
@@ -186,7 +199,23 @@ struct EffectiveStressShear {
 
   static Result step(const Params& p, const State& committed, const Kinematics& k, double dt = 0) {
     const auto ir = Iwan::step(p.iwan, committed.iwan, {k.dgamma}, dt);
-    const PoreUpdate pu = pore_step(p.pore, committed.pore, ir.dW, ir.dWd);
+    PoreUpdate pu;
+    if (committed.pore.active || p.pore.law != PoreLaw::sand) {
+      pu = pore_step(p.pore, committed.pore, ir.dW, ir.dWd);
+    } else {
+      // below the threshold strain: the part of this step's slider work beyond |γ − γ_ref| = γ_tv
+      // counts (the step is monotonic in γ; linear share), the rest is stored-energy neutral
+      const double e1 = std::fabs(committed.iwan.gamma - committed.pore.gamma_ref);
+      const double e2 = std::fabs(ir.trial.gamma - committed.pore.gamma_ref);
+      double share = 0.0;
+      if (e2 >= p.pore.gamma_tv) share = e2 > e1 ? std::min(1.0, (e2 - p.pore.gamma_tv) / (e2 - e1)) : 1.0;
+      const double dWd = share * ir.dWd;
+      pu = pore_step(p.pore, committed.pore, ir.dW - (ir.dWd - dWd), dWd);
+      pu.trial.active = e2 >= p.pore.gamma_tv ? 1 : 0;
+      // nor through eq. (10): E_e counts from the static state (energies zeroed there), so
+      // unloading a statically sheared contact makes it negative and −βE_e/σ_ini positive
+      if (!pu.trial.active && pu.u > 0) pu.u = pu.trial.u = 0.0;
+    }
     Result r;
     r.trial.iwan = ir.trial;
     r.trial.pore = pu.trial;
@@ -227,6 +256,8 @@ struct EffectiveStressShear {
       T0 = std::clamp(T0, -0.99 * h.tau_max, 0.99 * h.tau_max);
       s.iwan = Iwan::virgin_at(p.iwan, h.f_inverse(T0));
     }
+    s.pore.gamma_ref = s.iwan.gamma;
+    s.pore.active = p.pore.gamma_tv > 0 ? 0 : 1;
     return s;
   }
 
@@ -242,6 +273,7 @@ struct EffectiveStressShear {
       const double wd = dissipated_energy_for(p.pore, u);
       s.pore.W = s.pore.Wd = wd;
       s.pore.u = u > 0 ? u : 0.0;
+      if (u > 0) s.pore.active = 1;  // inherited pore pressure: already past the threshold
     }
     return s;
   }

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <map>
+#include <vector>
 
 #include "core/error.hpp"
 #include "dem/model.hpp"
@@ -124,38 +126,61 @@ TEST_CASE("settled box: iwan_sand settles as the linear law; no shaking keeps u 
   CHECK(differ == 0);
 }
 
-// Known open problem (docs/dem.md): after store_fb0() a fully settled box (kinetic energy
-// ~1e-21 J/m) stays put with iwan_dry (max |dx| ~1e-13 m) but rearranges with iwan_sand (mm,
-// some contacts reach u/sigma_ini = 1) without shaking: eq. (9) u ~ sqrt(W_d) has an infinite
-// slope at W_d = 0, so rounding-level dissipation gives u/sigma_ini ~ 3e-8 in the first steps
-// (shear force change 2e-4 N/m), which lowers the shear strength and feeds further slip.
-// Kept as a measured, reported check until an elastic threshold or another remedy is decided.
-TEST_CASE("settled box: no shaking keeps u = 0 after store_fb0", "[dem][iwan][!mayfail]") {
- for (const char* law : {"iwan_dry", "iwan_sand"}) {
+// The start-up defect of eq. (9) and its remedy (docs/effective-stress.md §1.1). After store_fb0()
+// a fully settled box (kinetic energy ~1e-21 J/m) sees only round-off shear increments (~1e-15 per
+// step; iwan_dry: cumulative |Δγ| ~1e-12 in 3000 steps). With the paper's law (gamma_tv = 0) eq. (9)
+// u ~ sqrt(W_d) turns them into u/σ_ini ~ 1e-7 in the first step, which lowers the shear force and
+// feeds slip: the box collapses (u/σ_ini → 1). With the volumetric threshold strain (default
+// gamma_tv = 1e-4) no contact builds pore pressure; shaking the same box still builds it.
+namespace {
+struct StaticRun {
+  double max_contact_ratio, mean_ratio, max_dx;
+  std::size_t contacts, discs;
+};
+StaticRun settle_then_wait(const char* law, const std::map<std::string, double>& values, long wait_steps,
+                           double shake_velocity = 0.0) {
   Model b = packed_box();
-  b.set_default_law(make_law(law, kSand));
+  b.set_default_law(make_law(law, values));
   b.step(12000);
-  const auto before = b.contacts();
   b.store_fb0();
-  const auto after = b.contacts();
-  double dft = 0, ftmax = 0;
-  for (std::size_t k = 0; k < before.size() && k < after.size(); ++k) {
-    dft = std::max(dft, std::fabs(after[k].ft - before[k].ft));
-    ftmax = std::max(ftmax, std::fabs(before[k].ft));
-  }
-  std::printf("store_fb0: max |ft change| %.3e N/m (max |ft| %.3e N/m)\n", dft, ftmax);
   std::vector<double> x0(b.size());
   for (std::size_t k = 0; k < b.size(); ++k) x0[b.id(k)] = b.x()[k];
-  b.step(3000);
+  if (shake_velocity > 0) {
+    b.fix_lowest_layer(0, 0.05);
+    b.set_local_damping(0.0);
+    const double t0 = b.time();
+    b.set_pre_force_hook([t0, shake_velocity](Model& mm) {
+      mm.set_wall_group_velocity(0, {shake_velocity * std::sin(2 * M_PI * 3.0 * (mm.time() - t0)), 0});
+    });
+  }
+  b.step(wait_steps);
   double mx = 0;
   for (std::size_t k = 0; k < b.size(); ++k) mx = std::max(mx, std::fabs(b.x()[k] - x0[b.id(k)]));
-  std::printf("%s: max |dx| after store_fb0 %.3e m\n", law, mx);
   const auto s = b.effective_stress_summary();
-  std::printf("after store_fb0, 3000 steps without shaking: %zu contacts, mean U/sigma_ini %.3e max %.3e "
-              "(contact max %.3e) reference 0\n", s.contacts, s.mean_ratio, s.max_ratio, s.max_contact_ratio);
-  CHECK(s.contacts > b.size());
-  CHECK(s.max_contact_ratio < 1e-3);
- }
+  return {s.max_contact_ratio, s.mean_ratio, mx, s.contacts, b.size()};
+}
+}  // namespace
+
+TEST_CASE("settled box: no shaking keeps u ~ 0 after store_fb0 (threshold gamma_tv); shaking builds u",
+          "[dem][iwan]") {
+  for (const char* law : {"iwan_dry", "iwan_sand"}) {
+    const auto r = settle_then_wait(law, kSand, 3000);
+    std::printf("%s, default gamma_tv, 3000 steps without shaking: %zu contacts, max |dx| %.3e m, mean U/sigma_ini "
+                "%.3e, contact max %.3e (bound 1e-6)\n", law, r.contacts, r.max_dx, r.mean_ratio, r.max_contact_ratio);
+    CHECK(r.contacts > r.discs);
+    CHECK(r.max_contact_ratio < 1e-6);
+    CHECK(r.max_dx < 1e-9);
+  }
+  auto paper = kSand;
+  paper["gamma_tv"] = 0.0;
+  const auto d = settle_then_wait("iwan_sand", paper, 3000);
+  std::printf("iwan_sand, gamma_tv = 0 (the paper's law), 3000 steps without shaking: max |dx| %.3e m, mean U/sigma_ini "
+              "%.3e, contact max %.3e (the start-up defect)\n", d.max_dx, d.mean_ratio, d.max_contact_ratio);
+  CHECK(d.max_contact_ratio > 1e-2);  // the defect the threshold removes (measured: 1.0)
+  const auto s = settle_then_wait("iwan_sand", kSand, 3000, 0.3);
+  std::printf("iwan_sand, default gamma_tv, shaken base 0.3 m/s at 3 Hz, 3000 steps: mean U/sigma_ini %.3e, contact "
+              "max %.3e (must build u)\n", s.mean_ratio, s.max_contact_ratio);
+  CHECK(s.mean_ratio > 1e-3);
 }
 
 TEST_CASE("iwan_sand: 1 and 2 threads bit-identical while shaking; cost per contact update", "[dem][iwan]") {

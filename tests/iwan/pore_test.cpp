@@ -1,7 +1,9 @@
 // The pore-pressure laws and the composed effective-stress shear law (dem/contact/pore.hpp).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "dem/contact/pore.hpp"
 
@@ -168,4 +170,58 @@ TEST_CASE("the discrete and closed laws have fixed-size, trivially copyable stat
   STATIC_REQUIRE(std::is_trivially_copyable_v<SandDiscrete::State>);
   CHECK(sizeof(IwanClosed::State) <= 600);
   CHECK(sizeof(IwanDiscrete::State) <= 55 * 8);
+}
+
+TEST_CASE("volumetric threshold γ_tv: no u below it, the paper's law above it, E_e untouched", "[pore][threshold]") {
+  const double gr = TMAX / G0;
+  const double Fb0 = SIG, Fs0 = 0.5 * TMAX;  // static shear T_0 = 0.5 τ_max: on the skeleton at γ_r
+  auto cycles = [&](double gamma_tv, double amplitude, double dg, int n) {
+    PoreParams pp = sand();
+    pp.gamma_tv = gamma_tv;
+    auto P = law_params(PoreParams::make(pp, TMAX));
+    auto S = SandClosed::initial(P, Fb0, Fs0, SIG);
+    const double g0 = S.iwan.gamma;
+    CHECK(S.pore.gamma_ref == g0);
+    CHECK(S.pore.active == (gamma_tv > 0 ? 0 : 1));
+    double max_e_err = 0;
+    for (int c = 0; c < n; ++c)
+      for (double target : {g0 + amplitude, g0 - amplitude}) {
+        while (std::fabs(S.iwan.gamma - target) > 1e-18) {
+          const double step = std::clamp(target - S.iwan.gamma, -dg, dg);
+          S = SandClosed::advanced(P, S, {step, Fb0, 0.6});
+          max_e_err = std::max(max_e_err, std::fabs((S.pore.W - S.pore.Wd) - S.iwan.stored_energy()));
+        }
+      }
+    CHECK(max_e_err < 1e-9);  // J/m³: E_e of the pore law is the Iwan stored energy
+    return S;
+  };
+  // Round-off increments at a statically sheared contact: the paper's law builds u at once.
+  for (double tv : {0.0, 1e-4}) {
+    PoreParams pp = sand();
+    pp.gamma_tv = tv;
+    auto P = law_params(PoreParams::make(pp, TMAX));
+    auto S = SandClosed::initial(P, Fb0, Fs0, SIG);
+    for (int k = 0; k < 1000; ++k) S = SandClosed::advanced(P, S, {k % 3 ? 1e-15 : -0.5e-15, Fb0, 0.6});
+    std::printf("γ_tv = %g: 1000 round-off steps (±1e-15) at T_0 = 0.5 τ_max: u/σ_ini measured %.3e\n", tv,
+                S.pore.ratio());
+    if (tv == 0) CHECK(S.pore.ratio() > 1e-8);
+    else CHECK(S.pore.ratio() == 0.0);
+  }
+  // Cycles of amplitude 0.5 γ_tv: none with the threshold, some without; 2 γ_tv: both build u.
+  const auto below = cycles(1e-4, 0.5e-4, gr / 400, 20), below0 = cycles(0.0, 0.5e-4, gr / 400, 20);
+  const auto above = cycles(1e-4, 2e-4, gr / 400, 20), above0 = cycles(0.0, 2e-4, gr / 400, 20);
+  std::printf("20 cycles at 0.5e-4: u/σ_ini %.3e (γ_tv = 1e-4), %.3e (γ_tv = 0); at 2e-4: %.4e, %.4e\n",
+              below.pore.ratio(), below0.pore.ratio(), above.pore.ratio(), above0.pore.ratio());
+  CHECK(below.pore.ratio() == 0.0);
+  CHECK(below.pore.Wd == 0.0);
+  CHECK(below0.pore.ratio() > 1e-3);
+  CHECK(above.pore.ratio() > 0.0);
+  CHECK(above.pore.ratio() < above0.pore.ratio());
+  CHECK(above.pore.active == 1);
+  // The share of the crossing step: the counted W_d converges with the step.
+  const auto coarse = cycles(1e-4, 2e-4, gr / 10, 3), fine = cycles(1e-4, 2e-4, gr / 4000, 3);
+  CHECK(coarse.pore.Wd == Approx(fine.pore.Wd).epsilon(2e-2));
+  PoreParams bad = sand();
+  bad.gamma_tv = -1e-4;
+  CHECK_THROWS_AS(PoreParams::make(bad, TMAX), ryudo::InputError);
 }

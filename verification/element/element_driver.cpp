@@ -18,6 +18,7 @@ PoreParams pore_params(const Material& m, const Options& o) {
   p.mv_choice = o.mv;
   p.energy = o.energy;
   p.negative_u = o.negative_u;
+  p.gamma_tv = o.gamma_tv;
   p.shear_cap = false;  // one contact at constant F^n: r·T is the specimen stress
   return PoreParams::make(p, m.tau_max);
 }

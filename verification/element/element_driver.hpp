@@ -36,6 +36,10 @@ struct Options {
   dem::contact::MvChoice mv = dem::contact::MvChoice::oedometric;
   dem::contact::EnergyChoice energy = dem::contact::EnergyChoice::unscaled;
   bool negative_u = false;         // u ≥ 0 by default (does not change the §2.6 results)
+  // Volumetric threshold shear strain (dem/contact/pore.hpp). 0 here: Options{} is the driver of
+  // theory.md §2.6 whose [UT] references are the paper's law without a threshold; the commands
+  // (ryudo element, ryudo calibrate) pass the case-file default dem::contact::kDefaultGammaTv.
+  double gamma_tv = 0.0;
   Reversal reversal = Reversal::exact;
   double steps_per_gamma_r = 40;   // Δγ = γ_r / steps_per_gamma_r
   double ru_liquefied = 0.95;

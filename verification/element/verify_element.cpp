@@ -192,6 +192,21 @@ void driver_rows(Report& rep) {
     const auto r = run_stress_controlled({}, o, 0.20);
     rep.check_abs("element/driver_exact", fmt::format("N_L CSR 0.20 at Δγ = γr/{:.0f}", spg), r.N_L, 21.0, 0.0);
   }
+  // The volumetric threshold γ_tv (case default; the rows above are the paper's law, γ_tv = 0):
+  // how far it moves the [UT] quantities. Counts are unchanged; cycle ends move by a few 1e-4.
+  {
+    Options o;
+    o.gamma_tv = kDefaultGammaTv;
+    const auto rd = run_stress_controlled({}, o, 0.20);
+    const double ref[] = {0.03073, 0.06792, 0.09761, 0.12407, 0.14878, 0.17251};
+    for (int k = 0; k < 6 && k < static_cast<int>(rd.ru_end_of_cycle.size()); ++k)
+      rep.info("element/threshold", fmt::format("u/σini end of cycle {} CSR 0.20, γ_tv = {:g} (ref: γ_tv = 0 [UT])", k + 1,
+                                                kDefaultGammaTv),
+               rd.ru_end_of_cycle[k], ref[k]);
+    for (int i = 0; i < 4; ++i)
+      rep.info("element/threshold", fmt::format("N_L CSR {:.2f}, γ_tv = {:g} (ref: γ_tv = 0 [UT])", csr[i], kDefaultGammaTv),
+               run_stress_controlled({}, o, csr[i]).N_L, cols[0].N[i]);
+  }
   // α, β sensitivity at CSR 0.21.
   const double alpha[] = {0.07, 0.10, 0.14, 0.20};
   const double b102[] = {36, 25.5, 18.5, 13}, b0[] = {17, 12, 8.5, 6};
