@@ -52,9 +52,24 @@ def read_spectrum(path):
     return meta, col
 
 
+def shared_root():
+    """The shared data folder, found as ryudo finds it (io/paths.cpp): $RYUDO_SHARED, else the folder `shared`
+    beside the checkout, else the checkout's own copy `shared/`."""
+    env = os.environ.get("RYUDO_SHARED")
+    if env:
+        if not os.path.isdir(env):
+            sys.exit(f"fig_spectra: RYUDO_SHARED = {env!r} is not a folder; expected the shared data folder")
+        return env
+    repo = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    for cand in (os.path.join(repo, "..", "shared"), os.path.join(repo, "shared")):
+        if os.path.isdir(os.path.join(cand, "data")):
+            return os.path.normpath(cand)
+    sys.exit("fig_spectra: the shared data folder was not found (RYUDO_SHARED is unset, no 'shared' folder beside "
+             f"the checkout {repo} and no copy in its shared/); set RYUDO_SHARED=/path/to/shared")
+
+
 def fig22(ryudo, out_png):
-    shared = os.environ.get("RYUDO_SHARED") or os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
-                                                             "shared")
+    shared = shared_root()
     gm = os.path.join(shared, "data", "ground_motions")
     outdir = os.path.dirname(os.path.abspath(out_png))
     os.makedirs(outdir, exist_ok=True)

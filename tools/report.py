@@ -392,6 +392,36 @@ def fig_crest(h, centre_series, summary, path):
     plt.close(fig)
 
 
+def fig_horizontal(h, toe_series, path):
+    """Horizontal crest displacement (history.csv) and toe displacements (snapshots), +x toward the land."""
+    m = shake_rows(h)
+    fig, ax = plt.subplots(figsize=(9, 4.2))
+    drawn = False
+    if m is not None and "crest_dx_m" in h and np.isfinite(h["crest_dx_m"][m]).any():
+        ax.plot(h["time_s"][m], h["crest_dx_m"][m], color="#2c3e50", lw=1.3, label="crest (mean dx of the crest discs)")
+        drawn = True
+    styles = {"river": ("#1f77b4", "s", "river-side toe"), "land": ("#d35400", "^", "land-side toe")}
+    for side, pts in toe_series.items():
+        if pts:
+            t, dx = zip(*pts)
+            c, mk, lab = styles[side]
+            ax.plot(t, dx, marker=mk, ms=4, lw=0.9, color=c, label=f"{lab} (surface discs within 1 m, snapshots)")
+            drawn = True
+    if not drawn:
+        ax.text(0.5, 0.5, "no crest window or embankment material in this case", ha="center", va="center",
+                transform=ax.transAxes)
+    ax.axhline(0.0, color="k", lw=0.6)
+    ax.set_xlabel("time of shaking t (s)")
+    ax.set_ylabel("horizontal displacement dx (m)\n(+ toward the land, − toward the river)")
+    ax.set_title("Horizontal displacement of the crest and the toes")
+    ax.grid(alpha=0.3)
+    if drawn:
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=DPI, bbox_inches="tight")
+    plt.close(fig)
+
+
 def fig_base_motion(h, path):
     m = shake_rows(h)
     fig, axs = plt.subplots(3, 1, figsize=(9, 6.4), sharex=True)
@@ -506,6 +536,15 @@ KNOWN = {
     "crest_dx_m": "mean horizontal displacement of the crest discs (+x = land side)",
     "H_m": "embankment height", "crest_settlement_over_H": "crest settlement / H",
     "table4_fs_du_class": "the Fs(Δu) range the settlement implies (Table 4)", "table4_rule": "rule used",
+    "table4_fs_kh_class": "the Fs(kh) range the settlement implies (Table 4)",
+    "slip_method": "circular-slip method of the end-of-run slip search", "slip_kh": "seismic coefficient of Fs(kh)",
+    "slip_fs_kh": "circular slip Fs with the seismic coefficient (critical circle through the crest)",
+    "slip_fs_du": "circular slip Fs with Δu = U/σ_ini of this run × σ'v at the slice bases",
+    "slip_fs_du_FL": "circular slip Fs with Δu from F_L (L_u = F_L^-7)",
+    "table4_settlement_from_fs_kh_over_H": "settlement class Fs(kh) predicts (×H)",
+    "table4_settlement_from_fs_du_over_H": "settlement class Fs(Δu) of this run predicts (×H)",
+    "table4_settlement_from_fs_du_FL_over_H": "settlement class Fs(Δu) from F_L predicts (×H)",
+    "slip_wall_time_s": "wall time of the end-of-run slip search",
     "pile_top_dx_m": "pile-head horizontal displacement", "pile_sigma_max_Pa": "largest pile bending stress",
     "u_ratio_max": "largest U/σ_ini of a disc", "ru_ge_0p8_area": "area with U/σ_ini ≥ 0.8",
     "liquefied_ge_0p95": "area or fraction with U/σ_ini ≥ 0.95",
@@ -541,8 +580,23 @@ def fmt_value(v):
     return str(v).replace("|", "\\|")
 
 
+def shared_root():
+    """The shared data folder as ryudo finds it (io/paths.cpp): $RYUDO_SHARED, else the folder `shared` beside
+    the checkout, else the checkout's own copy `shared/` (None when none exists)."""
+    env = os.environ.get("RYUDO_SHARED")
+    if env:
+        return pathlib.Path(env)
+    repo = pathlib.Path(__file__).resolve().parent.parent
+    for cand in (repo.parent / "shared", repo / "shared"):
+        if (cand / "data").is_dir():
+            return cand
+    return None
+
+
 def resolve_shared(path):
-    root = os.environ.get("RYUDO_SHARED") or str(pathlib.Path(__file__).resolve().parent.parent.parent / "shared")
+    root = shared_root()
+    if root is None:
+        return pathlib.Path(path)
     for pre in ("${RYUDO_SHARED}/", "shared:"):
         if path.startswith(pre):
             return pathlib.Path(root) / path[len(pre):]
@@ -563,9 +617,6 @@ def provenance_lines(summary, case, out):
             if k in mo:
                 lines.append(f"- case `motion.{k}` = {fmt_value(mo[k])}")
         f = resolve_shared(str(mo.get("file", "")))
-        if not f.is_absolute() and (out / "resolved.toml").exists():
-            cp = case.get("run", {})
-            del cp
         prov = f.parent / "PROVENANCE.md"
         if prov.exists():
             text = prov.read_text().strip()
@@ -584,7 +635,58 @@ def provenance_lines(summary, case, out):
     return lines
 
 
-def write_report(out, summary, case, derived, figures, notes):
+def slip_lines(summary, centre_mean):
+    """The circular-slip safety factors of the run's summary beside its DEM crest settlement (Table 4)."""
+    if "slip_fs_kh" not in summary and "slip_skipped" not in summary and "slip_error" not in summary:
+        return []
+    L = ["## Circular slip beside the DEM (Table 4)", ""]
+    if "slip_skipped" in summary or "slip_error" in summary:
+        L += [f"Not computed: {summary.get('slip_skipped') or summary.get('slip_error')}.", ""]
+        return L
+    H = summary.get("H_m")
+    method = summary.get("slip_method", "?")
+    L.append(f"`ryudo run` ran the circular-slip search on the case's section at the end of the run ({method}, "
+             f"circles whose slip mass reaches under the crest centre x = {fmt_value(summary.get('slip_through_x_m'))} m, "
+             f"minimum slip depth {fmt_value(summary.get('slip_min_depth_m'))} m; docs/slip.md).")
+    L += ["", "| quantity | value | critical circle (x_c, y_c, R) m, sliding | Table 4 |", "|---|---|---|---|"]
+
+    def circle(p):
+        if summary.get(p) is None:
+            return "none (no circle slides)"
+        side = "river" if "river" in str(summary.get(p + "_direction", "")) else "land"
+        return (f"({summary.get(p + '_xc_m', math.nan):.1f}, {summary.get(p + '_yc_m', math.nan):.1f}, "
+                f"{summary.get(p + '_R_m', math.nan):.1f}), toward the {side}")
+
+    def expected(key):
+        v = summary.get(key)
+        if v is None:
+            return "–"
+        return f"expected settlement {v:g}H" + (f" = {v * H:.2f} m" if H else "")
+
+    rows = [(f"Fs(k_h = {fmt_value(summary.get('slip_kh'))})", "slip_fs_kh", "table4_settlement_from_fs_kh_over_H"),
+            ("Fs(Δu), Δu = U/σ_ini of this run × σ'_v", "slip_fs_du", "table4_settlement_from_fs_du_over_H"),
+            ("Fs(Δu), Δu from F_L (L_u = F_L^−7, k_h = 0.18)", "slip_fs_du_FL", "table4_settlement_from_fs_du_FL_over_H")]
+    for lab, key, cls in rows:
+        if key not in summary:
+            continue
+        v = summary[key]
+        L.append(f"| {lab} | {'inf' if v is None else f'{v:.3f}'} | {circle(key)} | {expected(cls)} |")
+    sm = summary.get("crest_settlement_m")
+    if sm is not None:
+        sh = summary.get("crest_settlement_over_H")
+        L.append(f"| DEM crest settlement, maximum over the crest discs | {sm:.3f} m"
+                 + (f" = {sh:.3f}H" if sh is not None else "") + " | | "
+                 + f"implies Fs(Δu): {summary.get('table4_fs_du_class', '–')}; Fs(kh): {summary.get('table4_fs_kh_class', '–')} |")
+    if centre_mean is not None:
+        L.append(f"| DEM crest settlement, 2 m crest-centre mean | {centre_mean:.3f} m"
+                 + (f" = {centre_mean / H:.3f}H" if H else "") + " | | (information; Table 4 uses the maximum) |")
+    if summary.get("table4_rule"):
+        L += ["", f"Rule (settlement → Fs class): {summary['table4_rule']}"]
+    L.append("")
+    return L
+
+
+def write_report(out, summary, case, derived, figures, notes, centre_mean=None):
     L = [f"# Report: {summary.get('case', out.name)}", ""]
     L.append(f"Run folder `{out}`; ryudo {summary.get('version', '?')}. Generated by `tools/report.py`; "
              "every figure below is computed from the run's files (definitions: docs/report.md).")
@@ -601,6 +703,7 @@ def write_report(out, summary, case, derived, figures, notes):
     for name, val, unit, defn in derived:
         L.append(f"| {name} | {fmt_value(val)} | {unit} | {defn} |")
     L.append("")
+    L += slip_lines(summary, centre_mean)
     L += ["## Motion provenance", ""] + provenance_lines(summary, case, out) + [""]
     L += ["## Figures", ""]
     for f, cap in figures:
@@ -669,18 +772,22 @@ def main(argv):
                 if diff > 1e-6 * max(1.0, abs(float(summary["crest_settlement_m"]))):
                     notes.append(f"the crest maximum from the last snapshot differs from summary.json by {diff:.3g} m "
                                  "(the snapshot and the summary are not from the same instant)")
-            # centre mean at every shaking snapshot (displacements are zero before shaking)
-            t0 = series[-1][0] - t_shake_end
-            for t, f in series:
-                if t < t0 - 1e-9:
-                    continue
-                try:
-                    sn = s if f == f_last else Snapshot(f)
-                except RunFolderError:
-                    continue
-                cr, ce = crest_sets(sn, window)
-                if ce is not None and ce.any():
-                    centre_series.append((t - t0, float(np.mean(-sn.dy[ce]))))
+    # centre mean and toe dx at every shaking snapshot (displacements are zero before shaking)
+    toe_series = {"river": [], "land": []}
+    t0 = series[-1][0] - t_shake_end
+    for t, f in series:
+        if t < t0 - 1e-9:
+            continue
+        try:
+            sn = s if f == f_last else Snapshot(f)
+        except RunFolderError:
+            continue
+        if window is not None:
+            cr, ce = crest_sets(sn, window)
+            if ce is not None and ce.any():
+                centre_series.append((t - t0, float(np.mean(-sn.dy[ce]))))
+        for side, v in (toes(sn, case) or {}).items():
+            toe_series[side].append((t - t0, v[1]))
     tz = toes(s, case)
     if tz:
         for side, (xt, dx, sv, n) in tz.items():
@@ -702,20 +809,23 @@ def main(argv):
     figures = [("deformed_u_ratio.png", "Deformed section, U/σ_ini in the classes 0.2/0.4/0.6/0.8"),
                ("displacement.png", "Displacement magnitude since the end of settling"),
                ("crest_settlement.png", "Crest settlement history"),
+               ("horizontal_displacement.png", "Horizontal displacement of the crest and the toes"),
                ("base_motion.png", "Base motion: acceleration, velocity, displacement"),
                ("base_spectrum.png", "Base motion: 5 % pseudo-acceleration spectrum"),
                ("u_ratio_history.png", "U/σ_ini history (maximum and mean over discs)")]
     save_atomic(fig_u_ratio, png / figures[0][0], s, case, t_shake_end)
     save_atomic(fig_displacement, png / figures[1][0], s, case, t_shake_end)
     save_atomic(fig_crest, png / figures[2][0], hist, centre_series, summary)
-    save_atomic(fig_base_motion, png / figures[3][0], hist)
+    save_atomic(fig_horizontal, png / figures[3][0], hist, toe_series)
+    save_atomic(fig_base_motion, png / figures[4][0], hist)
     spec = base_spectrum(hist)
     if spec is not None:
         k = int(np.argmax(spec[2]))
         derived.append(("base PSA (5 %), maximum", float(spec[2][k]), "m/s²", f"at T = {spec[1][k]:.3g} s"))
-    save_atomic(fig_spectrum, png / figures[4][0], spec)
-    save_atomic(fig_u_history, png / figures[5][0], hist)
-    write_report(out, summary, case, derived, figures, notes)
+    save_atomic(fig_spectrum, png / figures[5][0], spec)
+    save_atomic(fig_u_history, png / figures[6][0], hist)
+    centre_mean = next((v for n, v, _, _ in derived if n == "crest settlement, 2 m centre mean"), None)
+    write_report(out, summary, case, derived, figures, notes, centre_mean)
     print(f"report: {out / 'report.md'} and {len(figures)} figures in {png}")
     return 0
 

@@ -38,6 +38,7 @@ bool is_png(const fs::path& p) {
 }
 
 const std::vector<std::string> kFigures = {"deformed_u_ratio.png", "displacement.png",  "crest_settlement.png",
+                                           "horizontal_displacement.png",
                                            "base_motion.png",      "base_spectrum.png", "u_ratio_history.png"};
 
 // Keys of a flat JSON object (the summary.json `ryudo run` writes).
@@ -115,7 +116,17 @@ void write_synthetic(const fs::path& dir) {
                                std::to_string(discs.size()) +
                                ", \"crest_settlement_m\": 0.5, \"H_m\": 1.0, \"shake_duration_s\": 1.0, "
                                "\"base_pga_m_per_s2\": 1.0, \"motion\": \"sine 1 m/s² at 2 Hz for 1 s\", "
-                               "\"wall_time_s\": 0.1}\n");
+                               "\"wall_time_s\": 0.1, \"crest_settlement_over_H\": 0.5, "
+                               "\"slip_method\": \"fellenius\", \"slip_kh\": 0.18, \"slip_min_depth_m\": 1, "
+                               "\"slip_through_x_m\": 5.0, \"slip_fs_kh\": 0.85, \"slip_fs_kh_xc_m\": 4.5, "
+                               "\"slip_fs_kh_yc_m\": 9.3, \"slip_fs_kh_R_m\": 7.8, "
+                               "\"slip_fs_kh_direction\": \"toward -x (river side)\", \"slip_fs_du\": 0.7, "
+                               "\"slip_fs_du_xc_m\": 5.5, \"slip_fs_du_yc_m\": 8.0, \"slip_fs_du_R_m\": 7.0, "
+                               "\"slip_fs_du_direction\": \"toward +x (land side)\", "
+                               "\"table4_settlement_from_fs_kh_over_H\": 0.25, "
+                               "\"table4_settlement_from_fs_du_over_H\": 0.5, "
+                               "\"table4_fs_du_class\": \"0.6 < Fs <= 0.8\", \"table4_fs_kh_class\": \"Fs <= 0.8\", "
+                               "\"table4_rule\": \"interval rule\"}\n");
   ryudo::write_file_atomic(dir / "resolved.toml",
                            "schema = 1\n[geometry]\nkind = \"box\"\nwater_level_m = 2.0\n"
                            "[materials.embankment]\ngroup = \"emb\"\n[materials.sand]\ngroup = \"sand\"\n"
@@ -155,6 +166,15 @@ TEST_CASE("report: figures computed from a synthetic run folder match the values
   const double psa = derived_value(md, "base PSA (5 %), maximum");
   CHECK(psa > 2.0);
   CHECK(psa < 10.0);
+  // the circular-slip block beside the DEM settlement (Table 4), from the summary's own numbers
+  CHECK_THAT(md, Catch::Contains("## Circular slip beside the DEM (Table 4)"));
+  CHECK_THAT(md, Catch::Contains("| Fs(k_h = 0.18) | 0.850 | (4.5, 9.3, 7.8), toward the river | expected settlement "
+                                 "0.25H = 0.25 m |"));
+  CHECK_THAT(md, Catch::Contains("| 0.700 | (5.5, 8.0, 7.0), toward the land | expected settlement 0.5H = 0.50 m |"));
+  CHECK_THAT(md, Catch::Contains("| DEM crest settlement, maximum over the crest discs | 0.500 m = 0.500H | | implies "
+                                 "Fs(Δu): 0.6 < Fs <= 0.8; Fs(kh): Fs <= 0.8 |"));
+  CHECK_THAT(md, Catch::Contains("| DEM crest settlement, 2 m crest-centre mean | 0.500 m = 0.500H |"));
+  CHECK_THAT(md, Catch::Contains("Rule (settlement → Fs class): interval rule"));
   // every summary.json key is in the summary table
   for (const auto& k : json_keys(ryudo::read_file(dir / "summary.json"))) {
     INFO(k);
