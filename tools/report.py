@@ -12,9 +12,10 @@ Definitions (docs/report.md):
   centre mean      mean settlement of the crest discs within 1 m of the window's centre (a 2 m window);
   toes             the river-side (left) and land-side (right) ends of the embankment material's settled discs
                    at the ground surface; toe dx = mean horizontal displacement of surface discs within 1 m;
-  area fractions   disc area with U/σ_ini ≥ 0.8 over the disc area below the water table, in the vertical
-                   strip under the crest window and in the strip under the riverbed (where the settled ground
-                   surface lies more than 1 m below the water table).
+  area fractions   disc area with U/σ_ini ≥ 0.8 over the disc area below the water table (of the iwan_sand
+                   layers when the case has any), in the vertical strip under the crest window and in the
+                   strip under the riverbed (where the settled ground surface lies more than 1 m below the
+                   water table).
 """
 import csv
 import json
@@ -214,6 +215,11 @@ def area_fractions(s, case, window, threshold=0.8):
     lo, hi = float(np.min(s.x0)), float(np.max(s.x0)) + 1e-9
     xs, tops = surface_profile(s.x0, s.y0 + s.r, lo, hi, 2 * rmax)
     wet = s.y0 < wl(s.x0)
+    # the liquefiable layers (law iwan_sand) when the case names any, as ru_ge_0p8_area of summary.json
+    mats = case.get("materials", {})
+    sand = [i for i, n in enumerate(mats) if isinstance(mats[n], dict) and mats[n].get("law") == "iwan_sand"]
+    if sand:
+        wet = wet & np.isin(s.material, sand)
     area = math.pi * s.r ** 2
     res = {}
     strips = {}
@@ -798,7 +804,10 @@ def main(argv):
     if af:
         for name, (a, b, frac, n) in af.items():
             derived.append((f"area fraction U/σ_ini ≥ 0.8 under the {name}", frac, "–",
-                            f"{n} discs below the water table with x ∈ [{a:.2f}, {b:.2f}] m"))
+                            f"{n} discs below the water table with x ∈ [{a:.2f}, {b:.2f}] m"
+                            + (" in the iwan_sand layers" if any(
+                                isinstance(v, dict) and v.get("law") == "iwan_sand"
+                                for v in case.get("materials", {}).values()) else "")))
     derived.append(("largest U/σ_ini of a disc", float(np.max(s.u)) if s.n else 0.0, "–", "last snapshot"))
     if s.n and float(np.max(np.abs(s.u))) == 0.0:
         notes.append("U/σ_ini is zero everywhere: the contact law of this run has no pore pressure (e.g. the "
