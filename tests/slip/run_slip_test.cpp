@@ -82,6 +82,7 @@ TEST_CASE("run slip: Δu points from the last snapshot sit at the settled positi
   } catch (const InputError& e) {
     CHECK_THAT(std::string(e.what()), Catch::Contains("b.vtu"));
   }
+  fs::remove_all(dir);  // the truncated file must not reach tools/check_outputs.py (scripts/test)
   // no snapshot at all: says how to make the points file
   fs::create_directories(kOut / "nothing");
   CHECK_THROWS_WITH(verification::sliprun::du_points_from_run(kOut / "nothing"), Catch::Contains("du-from-run"));
