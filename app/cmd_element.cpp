@@ -16,6 +16,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "coupling/simple_shear.hpp"
 #include "verification/element/element_driver.hpp"
 
 namespace {
@@ -29,6 +30,10 @@ struct Opts {
   int elements = 50, max_cycles = 2000;
   double steps = 40;
   bool negative_u = false, no_history = false;
+  double gamma_tv = kDefaultGammaTv;
+  std::string dem, dem_test = "all";
+  std::vector<double> radii;
+  int threads = 1;
   Material m;
 };
 Opts o;
@@ -97,6 +102,86 @@ std::vector<double> parse_list(const std::string& s) {
   return v;
 }
 
+// The DEM simple shear test of a specimen file, for each radius: monotonic (drained: the law's
+// iwan_dry twin) and cyclic stress-controlled tests; the 0-D driver's N_L beside each.
+int run_dem(CLI::App& sub) {
+  using namespace ryudo::coupling;
+  SimpleShearCase c = read_simple_shear_case(o.dem);
+  if (sub.count("--csr")) c.csr = o.csr;
+  if (sub.count("--max-cycles")) c.max_cycles = o.max_cycles;
+  if (!o.radii.empty()) c.radii = o.radii;
+  c.spec.threads = o.threads;
+  const std::string run = sub.count("--run") ? o.run : "dem_" + std::filesystem::path(o.dem).parent_path().filename().string();
+  const std::filesystem::path dir =
+      std::filesystem::path(o.out.empty() ? ryudo::app::default_out_dir() : o.out) / "element" / run;
+  // the 0-D driver with the same material
+  Material m0;
+  auto val = [&](const char* k, double d) { return c.spec.values.count(k) ? c.spec.values.at(k) : d; };
+  m0.sigma_ini = val("sigma_ini_Pa", c.spec.sigma_v);
+  m0.G0 = val("G_Pa", m0.G0);
+  m0.tau_max = val("tau_max_Pa", m0.tau_max);
+  m0.K = val("K_Pa", m0.K);
+  m0.K_pp = val("K_pp_Pa", 0);
+  m0.alpha = val("alpha", 0);
+  m0.beta = val("beta", 0);
+  Options op0;
+  op0.gamma_tv = val("gamma_tv", kDefaultGammaTv);
+  std::string summary =
+      "radius_m,test,csr,discs,porosity,liquefied,criterion,N_L,N_L_0D,half_cycles,max_double_amplitude,G_Pa,"
+      "tau_peak_Pa,K_oed_Pa,sim_s,wall_s";
+  for (int k = 1; k <= 6; ++k) summary += fmt::format(",ru_end_cycle_{}", k);
+  summary += "\n";
+  auto write_samples = [&](const std::string& name, const std::vector<ShearSample>& v) {
+    std::string csv = "t_s,gamma,tau_Pa,sigma_v_Pa,ru,height_m,half_cycle\n";
+    for (const auto& x : v)
+      csv += fmt::format("{:.6f},{:.8e},{:.6e},{:.6e},{:.6e},{:.6f},{}\n", x.t, x.gamma, x.tau, x.sigma_v, x.ru, x.height,
+                         x.half_cycle);
+    ryudo::write_file_atomic(dir / name, csv);
+  };
+  for (double R : c.radii) {
+    SimpleShearSpec spec = c.spec;
+    spec.radius = R;
+    const std::string rt = fmt::format("R{:.3f}", R);
+    if (o.dem_test != "cyclic") {
+      SimpleShearSpec dry = spec;
+      dry.law = "iwan_dry";
+      Specimen S = build_specimen(dry);
+      const auto r = run_monotonic(S, c.monotonic_gamma, c.monotonic_rate);
+      fmt::print("DEM monotonic R = {} m: {} discs, porosity {:.4f}, K_oed {:.4g} Pa, G {:.4g} Pa, τ_peak {:.4g} Pa at γ = "
+                 "{:.3e}; wall {:.1f} s (build {:.1f} s)\n",
+                 R, S.discs, S.porosity, S.K_oed_Pa, r.G_Pa, r.tau_peak_Pa, r.gamma_at_peak, r.wall_s, S.wall_s);
+      summary += fmt::format("{},monotonic,,{},{:.5f},,,,,,,{:.6e},{:.6e},{:.6e},{:.4f},{:.2f},,,,,,\n", R, S.discs,
+                             S.porosity, r.G_Pa, r.tau_peak_Pa, S.K_oed_Pa, S.model.time(), r.wall_s + S.wall_s);
+      write_samples("dem_monotonic_" + rt + ".csv", r.samples);
+    }
+    if (o.dem_test == "monotonic") continue;
+    Specimen base = build_specimen(spec);
+    for (double csr : c.csr) {
+      Specimen S = base;
+      const auto r = run_cyclic(S, csr, c.frequency, c.max_cycles);
+      const auto r0 = run_stress_controlled(m0, op0, csr);
+      std::string ends;
+      for (double x : r.ru_end_of_cycle) ends += fmt::format(" {:.4f}", x);
+      fmt::print("DEM cyclic R = {} m, CSR {:.3f}: {} discs, N_L {} ({}), 0-D N_L {}; {} half cycles, {:.2f} s simulated, "
+                 "wall {:.1f} s; U/σ_ini at cycle ends:{}\n",
+                 R, csr, S.discs, r.liquefied ? fmt::format("{}", r.N_L) : "-", r.liquefied ? r.criterion : "none",
+                 r0.liquefied ? fmt::format("{}", r0.N_L) : "-", r.half_cycles, r.sim_s, r.wall_s, ends.substr(0, 60));
+      summary += fmt::format("{},cyclic,{},{},{:.5f},{},{},{},{},{},{:.6e},,,{:.6e},{:.4f},{:.2f}", R, csr, S.discs,
+                             S.porosity, r.liquefied ? 1 : 0, r.criterion, r.liquefied ? fmt::format("{}", r.N_L) : "",
+                             r0.liquefied ? fmt::format("{}", r0.N_L) : "", r.half_cycles, r.max_double_amplitude,
+                             S.K_oed_Pa, r.sim_s, r.wall_s + base.wall_s);
+      for (int k = 0; k < 6; ++k)
+        summary += k < static_cast<int>(r.ru_end_of_cycle.size()) ? fmt::format(",{:.6f}", r.ru_end_of_cycle[k]) : ",";
+      summary += "\n";
+      write_samples(fmt::format("dem_cyclic_{}_csr{:.3f}.csv", rt, csr), r.samples);
+      write_samples(fmt::format("dem_reversals_{}_csr{:.3f}.csv", rt, csr), r.reversals);
+    }
+  }
+  ryudo::write_file_atomic(dir / "dem_summary.csv", summary);
+  ryudo::log::info("element --dem: results in {}", dir.string());
+  return 0;
+}
+
 ryudo::app::CommandRegistrar reg("element", [](CLI::App& root) {
   auto* sub = root.add_subcommand("element", "single-contact (0-D) cyclic simple shear, strain or stress controlled");
   sub->add_option("--control", o.control, "stress | strain")->check(CLI::IsMember({"stress", "strain"}));
@@ -126,7 +211,14 @@ ryudo::app::CommandRegistrar reg("element", [](CLI::App& root) {
   sub->add_option("--run", o.run, "run name: results go to <out>/element/<run>/");
   sub->add_flag("--no-history", o.no_history, "do not write history_<csr>.csv");
   sub->add_option("--out", o.out, "output root (default: $RYUDO_OUT or ./out)");
-  return []() -> int {
+  sub->add_option("--gamma-tv", o.gamma_tv, "volumetric threshold shear strain (default 1e-4; 0 = the paper's law)")
+      ->check(CLI::Range(0.0, 0.1));
+  sub->add_option("--dem", o.dem, "DEM simple shear: a specimen file (cases/cyclic_simple_shear/specimen.toml)");
+  sub->add_option("--dem-test", o.dem_test, "DEM: monotonic | cyclic | all")->check(CLI::IsMember({"monotonic", "cyclic", "all"}));
+  sub->add_option("--radius", o.radii, "DEM: disc radii R̄ [m] (default: the file's test.radii_m)");
+  sub->add_option("--threads", o.threads, "DEM: OpenMP threads")->check(CLI::PositiveNumber);
+  return [sub]() -> int {
+    if (!o.dem.empty()) return run_dem(*sub);
     if (!o.material.empty()) {
       load_material(o.material, o.name, o.m);
       if (o.run == "table2") o.run = o.name.empty() ? "material" : o.name;
@@ -137,6 +229,7 @@ ryudo::app::CommandRegistrar reg("element", [](CLI::App& root) {
     opt.mv = o.mv == "oedometric" ? MvChoice::oedometric : MvChoice::bulk;
     opt.energy = o.energy == "unscaled" ? EnergyChoice::unscaled : EnergyChoice::scaled;
     opt.negative_u = o.negative_u;
+    opt.gamma_tv = o.gamma_tv;
     opt.reversal = o.reversal == "exact" ? Reversal::exact : Reversal::fixed_step;
     opt.steps_per_gamma_r = o.steps;
     opt.da_criterion = o.criterion == "ru_or_da";
@@ -148,9 +241,9 @@ ryudo::app::CommandRegistrar reg("element", [](CLI::App& root) {
         std::filesystem::path(o.out.empty() ? ryudo::app::default_out_dir() : o.out) / "element" / o.run;
     const double gr = o.m.tau_max / o.m.G0;
     fmt::print("element: σ_ini = {:.6g} Pa, G0 = {:.6g} Pa, τ_max = {:.6g} Pa, K = {:.6g} Pa, α = {}, β = {}; "
-               "iwan {}, m_v {}, energy {}, reversal {}, Δγ = γ_r/{}\n",
+               "iwan {}, m_v {}, energy {}, reversal {}, Δγ = γ_r/{}, γ_tv = {:g}\n",
                o.m.sigma_ini, o.m.G0, o.m.tau_max, o.m.K, o.m.alpha, o.m.beta, o.iwan, o.mv, o.energy, o.reversal,
-               o.steps);
+               o.steps, o.gamma_tv);
     if (o.control == "strain") {
       auto pts = parse_list(o.path);
       for (double& p : pts) p *= gr;

@@ -1,0 +1,430 @@
+#include "coupling/simple_shear.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "core/error.hpp"
+#include "dem/contact/pore.hpp"
+#include "dem/pack.hpp"
+
+namespace ryudo::coupling {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kWallMaterial = 1;
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double value(const SimpleShearSpec& s, const char* key) {
+  auto it = s.values.find(key);
+  if (it == s.values.end()) throw InputError(s.source, std::string("material.") + key, "missing", "a value for the law");
+  return it->second;
+}
+
+// Platen servo gain [m/s per Pa]: 0.3/(ρ V_p) with V_p from the chain relation of K_n
+// (theory.md §3.3: K_n = (π/4)(1+n) M), so one step's platen motion changes σ_v by at most ~0.3 of the error.
+double servo_gain(const SimpleShearSpec& s) {
+  const double rho = s.unit_weight / 9.81;
+  const double M = 4.0 * value(s, "kn_N_per_m") / (kPi * (1.0 + s.porosity));
+  return 0.3 / (rho * std::sqrt(M / rho));
+}
+
+void set_velocities(Specimen& S, double gdot, double vy) {
+  dem::Model& m = S.model;
+  m.set_wall_group_velocity(1, {gdot * S.height(), vy});
+  for (int k = 0; k < S.segments; ++k) m.set_wall_group_velocity(2 + k, {gdot * std::max(0.0, S.seg_y[k] - S.y_base), 0.0});
+}
+
+// One step of simple shear at γ̇ with the platen servo on σ_v.
+void shear_step(Specimen& S, double gdot, double gain) {
+  const double err = S.spec.sigma_v - S.sigma_v_now();
+  const double vy = std::clamp(-gain * err, -S.spec.platen_speed_max, S.spec.platen_speed_max);
+  set_velocities(S, gdot, vy);
+  const double dt = S.model.dt();
+  S.model.step(1);
+  S.gamma += gdot * dt;
+}
+
+ShearSample sample(const Specimen& S, int h, bool with_ratio) {
+  ShearSample x;
+  x.t = S.model.time();
+  x.gamma = S.gamma;
+  x.tau = S.tau();
+  x.sigma_v = S.sigma_v_now();
+  x.ru = with_ratio ? S.ratio() : 0.0;
+  x.height = S.height();
+  x.half_cycle = h;
+  return x;
+}
+
+}  // namespace
+
+double Specimen::height() const { return y_platen0 + model.wall_group_displacement(1).y - y_base; }
+
+double Specimen::tau() const {
+  double f = 0;
+  for (int id : platen) f += model.unbalanced_fx()[model.slot(id)];
+  return -f / spec.width;
+}
+
+double Specimen::sigma_v_now() const {
+  double f = 0;
+  for (int id : platen) f += model.unbalanced_fy()[model.slot(id)];
+  return f / spec.width;
+}
+
+double Specimen::ratio() const {
+  const std::vector<double> ru = model.u_ratio_by_id();
+  std::vector<double> w(ru.size(), 0.0);
+  for (const auto& c : model.contacts()) {
+    if (c.id_j < 0 || !(c.fb0 > 0)) continue;  // walls carry the linear law
+    w[c.id_i] += c.fb0;
+    w[c.id_j] += c.fb0;
+  }
+  double num = 0, den = 0;
+  for (std::size_t d = 0; d < ru.size(); ++d) {
+    num += ru[d] * w[d];
+    den += w[d];
+  }
+  return den > 0 ? num / den : 0.0;
+}
+
+Specimen build_specimen(const SimpleShearSpec& spec) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto bad = [&](const char* key, double v, const std::string& expected) {
+    throw InputError(spec.source, key, fmt::format("{} = {}", key, v), expected);
+  };
+  if (!(spec.width > 0) || !(spec.height > 0)) bad("specimen.width_m", spec.width, "width and height > 0 m");
+  if (!(spec.radius > 0) || spec.radius > std::min(spec.width, spec.height) / 6)
+    bad("specimen.radius_m", spec.radius, "0 < R̄ ≤ min(width, height)/6 (given in cm?)");
+  if (!(spec.porosity > 0.08 && spec.porosity < 0.6)) bad("specimen.porosity", spec.porosity, "0.08 < n < 0.6");
+  if (!(spec.sigma_v > 0)) bad("specimen.sigma_v_Pa", spec.sigma_v, "> 0 Pa");
+  if (!(spec.unit_weight > 5e3 && spec.unit_weight < 3e4))
+    bad("specimen.unit_weight_N_per_m3", spec.unit_weight, "5e3–3e4 N/m³ (given in kN/m³?)");
+
+  Specimen S;
+  S.spec = spec;
+  dem::Model& m = S.model;
+  m.set_quiet(true);
+  m.set_threads(spec.threads);
+  const double kn = value(spec, "kn_N_per_m");
+  const dem::LawParams law = dem::make_law(spec.law, spec.values, spec.options, spec.source, "material");
+  dem::PackRegion reg;
+  reg.id = 1;
+  reg.material = 0;
+  reg.rho_t = spec.unit_weight / 9.81;
+  reg.r_mean = spec.radius;
+  reg.porosity = spec.porosity;
+  reg.polygon = {{0, 0}, {spec.width, 0}, {spec.width, spec.height}, {0, spec.height}};
+  dem::PackParams pp;
+  pp.seed = spec.seed;
+  pp.kn = kn;
+  pp.threads = spec.threads;
+  pp.mean_overlap = spec.pack_mean_overlap;  // stress relief: consolidation starts from a low stress
+  pp.max_overlap = spec.pack_max_overlap;
+  const auto pr = dem::pack_regions(m, {reg}, pp);
+  S.porosity = pr.regions.at(0).porosity;
+  S.discs = m.size();
+  m.set_law(0, 0, law);
+  m.set_law(0, kWallMaterial, dem::LinearLaw::Params{kn, kn, 0.0, 0.0, 0.0});  // frictionless walls
+
+  // layers: base (group 0, still) and platen (group 1)
+  double ymin = std::numeric_limits<double>::infinity(), ymax = -ymin;
+  for (std::size_t s = 0; s < m.size(); ++s) {
+    ymin = std::min(ymin, m.y()[s] - m.radius()[s]);
+    ymax = std::max(ymax, m.y()[s] + m.radius()[s]);
+  }
+  const double R = spec.radius;
+  double yb = 0, yt = 0;
+  for (std::size_t s = 0; s < m.size(); ++s) {
+    const int id = m.id(s);
+    if (m.y()[s] - m.radius()[s] <= ymin + 0.5 * R) {
+      S.base.push_back(id);
+      yb += m.y()[s];
+    } else if (m.y()[s] + m.radius()[s] >= ymax - 0.5 * R) {
+      S.platen.push_back(id);
+      yt += m.y()[s];
+    }
+  }
+  if (S.base.size() < 3 || S.platen.size() < 3)
+    bad("specimen.radius_m", spec.radius, "a specimen several discs wide (base/platen layers too thin)");
+  S.y_base = yb / S.base.size();
+  S.y_platen0 = yt / S.platen.size();
+  for (int id : S.base) m.set_disc_follow_group(id, 0);
+  for (int id : S.platen) m.set_disc_follow_group(id, 1);
+  // walls: base (group 0), top (group 1, just above the platen layer), laminar side segments
+  const double x0 = -R, x1 = spec.width + R;
+  m.add_wall({{x0, ymin}, {x1, ymin}, kWallMaterial, 0});
+  m.add_wall({{x1, ymax + 0.05 * R}, {x0, ymax + 0.05 * R}, kWallMaterial, 1});
+  S.segments = std::max(4, static_cast<int>(std::lround((ymax - ymin) / (2.0 * R))));
+  const double hseg = (ymax + 0.05 * R - ymin) / S.segments;
+  for (int k = 0; k < S.segments; ++k) {
+    const double ya = ymin + k * hseg, yc = ya + hseg;
+    m.add_wall({{0.0, yc}, {0.0, ya}, kWallMaterial, 2 + k});
+    m.add_wall({{spec.width, ya}, {spec.width, yc}, kWallMaterial, 2 + k});
+    S.seg_y.push_back(0.5 * (ya + yc));
+  }
+  m.set_gravity({0, 0});
+  m.set_local_damping(spec.damping_consolidation);
+
+  // consolidation: the target ramps from the packed σ_v to spec.sigma_v over 0.3 s, then is held
+  m.step(1);
+  S.sigma_v0 = S.sigma_v_now();
+  const double gain = servo_gain(spec), ramp = 0.3, H0 = S.height();
+  const double dt = m.dt();
+  std::vector<double> es, ss;
+  const long max_steps = static_cast<long>(spec.max_consolidation_s / dt) + 1;
+  long k = 0;
+  for (; k < max_steps; ++k) {
+    const double t = k * dt;
+    const double target = t < ramp ? S.sigma_v0 + (spec.sigma_v - S.sigma_v0) * t / ramp : spec.sigma_v;
+    const double sv = S.sigma_v_now();
+    const double vy = std::clamp(-gain * (target - sv), -spec.platen_speed_max, spec.platen_speed_max);
+    // the platen floats horizontally while consolidating (τ → 0): no shear locked in
+    const double vx = std::clamp(-gain * S.tau(), -spec.platen_speed_max, spec.platen_speed_max);
+    set_velocities(S, 0.0, vy);
+    m.set_wall_group_velocity(1, {vx, vy});
+    m.step(1);
+    if (t < ramp && k % 10 == 0) {
+      es.push_back((H0 - S.height()) / H0);
+      ss.push_back(sv);
+    }
+    if (t >= ramp && k % 50 == 0 && std::fabs(sv / spec.sigma_v - 1.0) < spec.consolidation_tolerance &&
+        std::fabs(S.tau()) < spec.consolidation_tolerance * spec.sigma_v &&
+        m.unbalanced_ratio() < spec.consolidation_tolerance)
+      break;
+  }
+  if (k >= max_steps)
+    throw InputError(spec.source, "specimen.sigma_v_Pa",
+                     fmt::format("consolidation to {:.4g} Pa did not converge in {} s (σ_v = {:.4g} Pa, unbalanced {:.2e})",
+                                 spec.sigma_v, spec.max_consolidation_s, S.sigma_v_now(), m.unbalanced_ratio()),
+                     "a specimen that consolidates (check K_n, R̄, porosity)");
+  S.consolidation_s = k * dt;
+  S.consolidation_eps_v = (H0 - S.height()) / H0;
+  // constrained modulus: least-squares slope of σ_v on ε_v over the upper 80 % of the ramp
+  {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int n = 0;
+    for (std::size_t i = 0; i < es.size(); ++i) {
+      if (ss[i] < S.sigma_v0 + 0.2 * (spec.sigma_v - S.sigma_v0)) continue;
+      sx += es[i]; sy += ss[i]; sxx += es[i] * es[i]; sxy += es[i] * ss[i];
+      ++n;
+    }
+    const double den = n * sxx - sx * sx;
+    S.K_oed_Pa = n > 2 && den > 0 ? (n * sxy - sx * sy) / den : 0.0;
+  }
+  set_velocities(S, 0.0, 0.0);
+  m.store_fb0();
+  m.set_local_damping(spec.damping_shear);
+  S.gamma = 0;
+  S.wall_s = seconds_since(t0);
+  return S;
+}
+
+MonotonicResult run_monotonic(Specimen& S, double gamma_max, double rate, int sample_every) {
+  const auto t0 = std::chrono::steady_clock::now();
+  MonotonicResult r;
+  const double gain = servo_gain(S.spec);
+  const bool with_ratio = S.spec.law == "iwan_sand";
+  const double g_start = S.gamma, tau0 = S.tau();
+  r.samples.push_back(sample(S, 0, with_ratio));
+  for (long k = 1; S.gamma - g_start < gamma_max; ++k) {
+    shear_step(S, rate, gain);
+    if (k % sample_every == 0) r.samples.push_back(sample(S, 0, with_ratio));
+  }
+  for (const auto& x : r.samples)
+    if (x.tau > r.tau_peak_Pa) {
+      r.tau_peak_Pa = x.tau;
+      r.gamma_at_peak = x.gamma - g_start;
+    }
+  // G: least squares through the origin of (τ − τ_0) on γ for τ − τ_0 ≤ 0.3 (τ_peak − τ_0) before the peak
+  double sxy = 0, sxx = 0;
+  for (const auto& x : r.samples) {
+    const double g = x.gamma - g_start, t = x.tau - tau0;
+    if (g > r.gamma_at_peak || t > 0.3 * (r.tau_peak_Pa - tau0)) break;
+    sxy += g * t;
+    sxx += g * g;
+  }
+  r.G_Pa = sxx > 0 ? sxy / sxx : 0.0;
+  r.wall_s = seconds_since(t0);
+  return r;
+}
+
+double run_hold(Specimen& S, double duration_s) {
+  const double gain = servo_gain(S.spec);
+  const long n = static_cast<long>(duration_s / S.model.dt());
+  for (long k = 0; k < n; ++k) shear_step(S, 0.0, gain);
+  return S.ratio();
+}
+
+CyclicResult run_cyclic(Specimen& S, double csr, double frequency, int max_cycles, int sample_every) {
+  const auto t0 = std::chrono::steady_clock::now();
+  CyclicResult r;
+  r.csr = csr;
+  r.frequency = frequency;
+  const double sigma_ini = S.spec.values.count("sigma_ini_Pa") ? S.spec.values.at("sigma_ini_Pa") : S.spec.sigma_v;
+  const double tau_d = csr * sigma_ini;
+  const double G = value(S.spec, "G_Pa"), tmax = value(S.spec, "tau_max_Pa");
+  if (!(tau_d > 0 && tau_d < tmax))
+    throw InputError(S.spec.source, "test.csr", fmt::format("{}", csr), fmt::format("0 < CSR < τ_max/σ_ini = {:.4g}", tmax / sigma_ini));
+  const double gain = servo_gain(S.spec);
+  const double dt = S.model.dt();
+  const double rate_max = S.spec.platen_speed_max / S.height();
+  // first quarter cycle: the skeleton strain of τ_d in 1/(4f)
+  double rate = std::min(rate_max, 4.0 * frequency * tau_d / (G * (1.0 - tau_d / tmax)));
+  // τ filtered over 1/(50 f) against the assembly's high-frequency noise
+  const double a = std::min(1.0, dt * 50.0 * frequency);
+  double tau_f = S.tau();
+  int d = +1, h = 0;
+  double g_last = S.gamma, t_start = S.model.time();
+  const long max_steps = static_cast<long>(10.0 * max_cycles / frequency / dt);
+  r.samples.push_back(sample(S, 0, true));
+  long k = 0;
+  for (; k < max_steps && h < 2 * max_cycles; ++k) {
+    shear_step(S, d * rate, gain);
+    tau_f += a * (S.tau() - tau_f);
+    if ((k + 1) % sample_every == 0) {
+      ShearSample x = sample(S, h, true);
+      x.tau = tau_f;
+      r.samples.push_back(x);
+      if (x.ru >= dem::contact::kLiquefiedRatio) {
+        r.liquefied = true;
+        r.criterion = "ru";
+        r.N_L = 0.5 * (h + 1);
+        break;
+      }
+    }
+    const double da = std::fabs(S.gamma - g_last);
+    if (da >= dem::contact::kLiquefiedDoubleAmplitude) {  // the strain runs away within the half cycle
+      r.liquefied = true;
+      r.criterion = "double_amplitude";
+      r.N_L = 0.5 * (h + 1);
+      r.max_double_amplitude = std::max(r.max_double_amplitude, da);
+      break;
+    }
+    if (d * tau_f >= tau_d) {
+      ++h;
+      ShearSample x = sample(S, h, true);
+      x.tau = tau_f;
+      r.reversals.push_back(x);
+      if (h % 2 == 0) r.ru_end_of_cycle.push_back(x.ru);
+      r.max_double_amplitude = std::max(r.max_double_amplitude, da);
+      if (x.ru >= dem::contact::kLiquefiedRatio) {
+        r.liquefied = true;
+        r.criterion = "ru";
+        r.N_L = 0.5 * h;
+        break;
+      }
+      g_last = S.gamma;
+      d = -d;
+      if (h >= 2) rate = std::min(rate_max, 2.0 * frequency * da);  // a half cycle in 1/(2f)
+    }
+  }
+  r.half_cycles = h;
+  r.steps = k;
+  r.sim_s = S.model.time() - t_start;
+  r.wall_s = seconds_since(t0);
+  return r;
+}
+
+}  // namespace ryudo::coupling
+
+#include <toml++/toml.h>
+
+namespace ryudo::coupling {
+
+SimpleShearCase read_simple_shear_case(const std::string& path) {
+  toml::table t;
+  try {
+    t = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw InputError(path, fmt::format("line {}", e.source().begin.line), std::string(e.description()), "valid TOML");
+  }
+  SimpleShearCase c;
+  c.spec.source = path;
+  auto table = [&](const char* name) -> const toml::table& {
+    const toml::table* tb = t[name].as_table();
+    if (!tb) throw InputError(path, name, "missing table", std::string("[") + name + "]");
+    return *tb;
+  };
+  auto num = [&](const toml::table& tb, const std::string& where, const std::string& key, bool required, double dflt) {
+    const toml::node* n = tb.get(key);
+    if (!n) {
+      if (required) throw InputError(path, where + "." + key, "missing", "a number");
+      return dflt;
+    }
+    auto v = n->value<double>();
+    if (!v) throw InputError(path, fmt::format("{}.{} (line {})", where, key, n->source().begin.line), "not a number", "a number");
+    return *v;
+  };
+  auto list = [&](const toml::table& tb, const std::string& where, const std::string& key, std::vector<double> dflt) {
+    const toml::node* n = tb.get(key);
+    if (!n) return dflt;
+    const toml::array* a = n->as_array();
+    std::vector<double> out;
+    if (a)
+      for (const auto& e : *a)
+        if (auto v = e.value<double>()) out.push_back(*v);
+    if (!a || out.size() != a->size() || out.empty())
+      throw InputError(path, fmt::format("{}.{} (line {})", where, key, n->source().begin.line), "not a list of numbers",
+                       "e.g. [0.14, 0.20]");
+    return out;
+  };
+  const auto& sp = table("specimen");
+  for (auto&& [k, v] : sp) {
+    static const char* known[] = {"width_m", "height_m", "radius_m", "porosity", "unit_weight_N_per_m3", "sigma_v_Pa",
+                                  "seed", "damping_shear", "damping_consolidation", "threads",
+                                  "pack_mean_overlap", "pack_max_overlap"};
+    bool ok = false;
+    for (const char* q : known) ok = ok || k.str() == q;
+    if (!ok)
+      throw InputError(path, fmt::format("specimen.{} (line {})", k.str(), v.source().begin.line), "unknown key",
+                       "one of width_m, height_m, radius_m, porosity, unit_weight_N_per_m3, sigma_v_Pa, seed, "
+                       "damping_shear, damping_consolidation, threads, pack_mean_overlap, pack_max_overlap");
+  }
+  SimpleShearSpec& s = c.spec;
+  s.width = num(sp, "specimen", "width_m", true, 0);
+  s.height = num(sp, "specimen", "height_m", true, 0);
+  s.radius = num(sp, "specimen", "radius_m", true, 0);
+  s.porosity = num(sp, "specimen", "porosity", false, 0.16);
+  s.unit_weight = num(sp, "specimen", "unit_weight_N_per_m3", true, 0);
+  s.sigma_v = num(sp, "specimen", "sigma_v_Pa", true, 0);
+  s.seed = static_cast<std::uint64_t>(num(sp, "specimen", "seed", false, 1));
+  s.damping_shear = num(sp, "specimen", "damping_shear", false, s.damping_shear);
+  s.damping_consolidation = num(sp, "specimen", "damping_consolidation", false, s.damping_consolidation);
+  s.threads = static_cast<int>(num(sp, "specimen", "threads", false, 1));
+  s.pack_mean_overlap = num(sp, "specimen", "pack_mean_overlap", false, s.pack_mean_overlap);
+  s.pack_max_overlap = num(sp, "specimen", "pack_max_overlap", false, s.pack_max_overlap);
+  const auto& mt = table("material");
+  s.law = mt["law"].value_or(std::string("iwan_sand"));
+  for (auto&& [k, v] : mt) {
+    const std::string key(k.str());
+    if (key == "law") continue;
+    if (auto d = v.value<double>()) s.values[key] = *d;
+    else if (auto str = v.value<std::string>()) s.options[key] = *str;
+    else if (auto b = v.value<bool>()) s.options[key] = *b ? "true" : "false";
+    else throw InputError(path, fmt::format("material.{} (line {})", key, v.source().begin.line), "not a number, string or boolean", "a law key");
+  }
+  (void)dem::make_law(s.law, s.values, s.options, path, "material");  // validates the law keys now
+  if (const toml::table* ts = t["test"].as_table()) {
+    c.frequency = num(*ts, "test", "frequency_Hz", false, c.frequency);
+    c.csr = list(*ts, "test", "csr", c.csr);
+    c.radii = list(*ts, "test", "radii_m", {s.radius});
+    c.max_cycles = static_cast<int>(num(*ts, "test", "max_cycles", false, c.max_cycles));
+    c.monotonic_gamma = num(*ts, "test", "monotonic_gamma", false, c.monotonic_gamma);
+    c.monotonic_rate = num(*ts, "test", "monotonic_rate_per_s", false, c.monotonic_rate);
+    if (!(c.frequency > 0)) throw InputError(path, "test.frequency_Hz", fmt::format("{}", c.frequency), "> 0 Hz");
+    if (c.max_cycles < 1) throw InputError(path, "test.max_cycles", fmt::format("{}", c.max_cycles), "≥ 1");
+  } else {
+    c.radii = {s.radius};
+  }
+  return c;
+}
+
+}  // namespace ryudo::coupling
