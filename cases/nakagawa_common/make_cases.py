@@ -149,9 +149,32 @@ grade = "SKY400"            # SKY400 and SKY490 are both checked (summary.json)
 head = "free"
 tip = "free"'''
 
+# DMM bonds (dem::Model::bond_pairs through a bond modifier of the pile extension): shear strength = the
+# Table 7 strength, tensile = 0.15 × it (decisions.md F), bond normal stiffness 0.1 × the zone's K_n (the
+# bonds carry the cohesion and tension; the contact law keeps the zone's stiffness). Homogenised.
+DMM_BONDS = False
+BOND_TENSILE_FRACTION = 0.15
+BOND_STIFFNESS_FRACTION = 0.1
+
+def dmm_bond_blocks(model):
+    out = []
+    for piece, (layer, zone) in PIECES.items():
+        treated = zone == "dmm" and model in ("dmm_pile", "dmm_pile_landside") or zone == "land" and model == "dmm_pile_landside"
+        if not treated:
+            continue
+        d = improved(layer, zone)
+        out += [f"[modifiers.bond_{piece}]   # improved ground as a homogenised bonded zone (README: DMM)",
+                'kind = "bond"', f'group = "{piece}"', "include_pile = false",
+                f"bond_shear_Pa = {fmt(d['strength'])}",
+                f"bond_tensile_Pa = {fmt(BOND_TENSILE_FRACTION * d['strength'])}",
+                f"bond_kn_N_per_m = {fmt(BOND_STIFFNESS_FRACTION * d['Kn'])}", ""]
+    return out
+
+REDUCED_R = 0.75   # m: the reduced cases (tests) use discs 2.5× larger (≈ 1 300 discs) and a short shake
+
 def case_text(model, motion, reduced=False):
     m = MOTIONS[motion]
-    name = f"nakagawa_{model}{m['suffix']}"
+    name = f"nakagawa_{model}{m['suffix']}" + ("_reduced" if reduced else "")
     out = [f"# Naka-gawa river dike {MODELS[model]}.",
            f"# Written by cases/nakagawa_common/make_cases.py (edit that, not this file). Section: sections.md §4;",
            "# ground: Table 8; improved ground: Table 7; pile: Table 6. Every assumption: cases/nakagawa_common/README.md.",
@@ -162,13 +185,22 @@ def case_text(model, motion, reduced=False):
            "# river level = water table under the crest = top of Embankment-B (A.P. +1.2); land side at the ground (A.P. 0.0)",
            "water_table = [[0.0, 28.6], [45.0, 28.6], [59.0, 27.4], [100.0, 27.4]]", ""]
     for piece in PIECES:
-        out += [material(piece, model), ""]
-    out += ["[stages.settle]", "tolerance = 1e-3", "t_max_s = 30.0", "",
-            "[stages.shake]", 'rough_base = "fixed"        # the lowest disc layer follows the base (decisions.md E)', ""]
+        mt = material(piece, model)
+        if reduced:
+            mt = mt.replace("radius_m = 0.30", f"radius_m = {REDUCED_R}")
+        out += [mt, ""]
+    if reduced:
+        out += ["[stages.settle]", "tolerance = 2e-2             # reduced: a short settle (not an equilibrium state)", "t_max_s = 6.0", "",
+                "[stages.shake]", 'rough_base = "fixed"', "duration_s = 0.5", ""]
+    else:
+        out += ["[stages.settle]", "tolerance = 1e-3", "t_max_s = 30.0", "",
+                "[stages.shake]", 'rough_base = "fixed"        # the lowest disc layer follows the base (decisions.md E)', ""]
     out += [m["text"], ""]
     if model != "existing":
         out += [pile_block(), ""]
-    out += ["[outputs]", "vtu_interval_s = 1.0", "history_interval_s = 0.01",
+    if DMM_BONDS:
+        out += dmm_bond_blocks(model)
+    out += ["[outputs]", f"vtu_interval_s = {0.25 if reduced else 1.0}", "history_interval_s = 0.01",
             "crest = [39.0, 45.0]        # the crest (6 m wide, centre x = 42)",
             "H_m = 7.0                   # crest minus land-side ground (decisions.md F), not the 8.6 m embankment column", ""]
     return name, "\n".join(out)
@@ -185,3 +217,8 @@ if __name__ == "__main__":
             name, text = case_text(model, motion)
             write(os.path.join(CASES, f"nakagawa_{model}", f"case{m['suffix']}.toml"), text)
             print("wrote", name)
+    for model in ("existing", "dmm_pile"):   # the reduced (a) and (c) that scripts/test runs end to end
+        name, text = case_text(model, "yodo", reduced=True)
+        text = text.replace('file = "../nakagawa_common/geometry.geo"', 'file = "geometry.geo"')
+        write(os.path.join(HERE, f"reduced_{model}.toml"), text.replace("# Naka-gawa river dike", "# REDUCED (tests): Naka-gawa river dike", 1))
+        print("wrote", name)

@@ -58,6 +58,12 @@ curves = {
                      (CREST[1], Y["crest"]), (TOE_L, Y["ground"]), (W, Y["ground"])],
 }
 
+# Points private to one surface: the sheet pile (x = 25 below the riverbed) must be an edge that the two
+# sides do not share, or the packer (which walls in only the unshared edges) would pack discs across it.
+# The left pieces get extra vertices on x = 25 that the right pieces do not, so no edge matches there.
+PRIVATE = {"DMM_L3": [(TOE_R, 0.5 * (Y["l4"] + Y["bed"]))], "DMM_L4": [(TOE_R, Y["ground"] - 10.0)]}
+private_pts = {(round(p[0], 6), round(p[1], 6)) for v in PRIVATE.values() for p in v}
+
 pts = []
 def pid(p):
     p = (round(p[0], 6), round(p[1], 6))
@@ -70,6 +76,9 @@ for _, poly in surfaces:
 for c in curves.values():
     for p in c:
         pid(p)
+for v in PRIVATE.values():
+    for p in v:
+        pid(p)
 
 def on_segment(p, a, b):
     cross = (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0])
@@ -79,14 +88,17 @@ def on_segment(p, a, b):
     t = ((p[0] - a[0]) * (b[0] - a[0]) + (p[1] - a[1]) * (b[1] - a[1])) / L2
     return t if 1e-9 < t < 1 - 1e-9 else None
 
-def refine(path, closed):
-    """Insert every known point lying on an edge (T-junctions), in order along the edge."""
+def refine(path, closed, own=None):
+    """Insert every known point lying on an edge (T-junctions), in order along the edge; private points
+    only into their own surface (own = its name) and into curves (own = None)."""
     out = []
     n = len(path)
+    mine = {(round(p[0], 6), round(p[1], 6)) for p in PRIVATE.get(own, [])}
+    usable = [q for q in pts if q not in private_pts or own is None or q in mine]
     for k in range(n if closed else n - 1):
         a, b = path[k], path[(k + 1) % n]
         out.append(a)
-        mids = sorted((t, q) for q in pts if (t := on_segment(q, a, b)) is not None)
+        mids = sorted((t, q) for q in usable if (t := on_segment(q, a, b)) is not None)
         out += [q for _, q in mids]
     if not closed:
         out.append(path[-1])
@@ -108,7 +120,7 @@ def area(poly):
 surf_loops = []
 for name, poly in surfaces:
     assert area(poly) > 0, name
-    ids = [pid(p) for p in refine(poly, True)]
+    ids = [pid(p) for p in refine(poly, True, name)]
     surf_loops.append((name, [line(ids[k], ids[(k + 1) % len(ids)]) for k in range(len(ids))], area(poly)))
 curve_lines = {}
 for name, c in curves.items():
