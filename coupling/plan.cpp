@@ -72,6 +72,7 @@ Plan make_plan(const io::CaseFile& cs) {
     m.ks = cs.has(k + "ks_N_per_m") ? cs.num(k + "ks_N_per_m") : m.kn;
     m.friction_rad = cs.num(k + "friction_deg") * M_PI / 180.0;
     m.damping_ratio = cs.num(k + "damping_ratio");
+    m.rolling_friction = cs.num(k + "rolling_friction");
     m.priority = cs.integer(k + "priority");
     const double a = m.r_lo * m.radius, b = m.r_hi * m.radius;
     const double er2 = (a * a + a * b + b * b) / 3.0;  // E[R²] for R uniform in [a, b]

@@ -16,6 +16,7 @@ struct MaterialPlan {
   double unit_weight = 0, density_bulk = 0;  // γ_t (N/m³), ρ_t (kg/m³)
   double radius = 0, r_lo = 0.833, r_hi = 1.167, porosity = 0.16;
   double kn = 0, ks = 0, friction_rad = 0, damping_ratio = 0;
+  double rolling_friction = 0;  // μ_r (materials.*.rolling_friction)
   long priority = 0;
   double est_discs = 0;     // area (1 − n) / (π E[R²])
   double m_min = 0;         // lightest disc (kg per m), ρ_d π R_min²

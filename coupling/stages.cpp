@@ -82,6 +82,15 @@ Built build_model(const Plan& plan, int threads) {
     m.set_law(i, nm, dem::LinearLaw::Params{kw, ksw, std::tan(fw), z, 0.0});
     m.set_law(i, nm + 1, dem::LinearLaw::Params{kw, ksw, std::tan(fb), z, 0.0});
   }
+  // rolling resistance (docs/dem.md): between two materials the smaller mu_r, at walls
+  // walls.rolling_friction or the disc's own
+  for (int i = 0; i < nm; ++i) {
+    for (int j = i; j < nm; ++j)
+      m.set_rolling_friction(i, j, std::min(plan.materials[i].rolling_friction, plan.materials[j].rolling_friction));
+    const double rw = cs.has("walls.rolling_friction") ? cs.num("walls.rolling_friction") : plan.materials[i].rolling_friction;
+    m.set_rolling_friction(i, nm, rw);
+    m.set_rolling_friction(i, nm + 1, rw);
+  }
   // wall segments: group 0 = base, 1 = the other walls; both follow the base motion
   const std::string kind = cs.str("geometry.kind");
   auto add_polyline = [&](const io::Polyline& p, int mat, int group) {
@@ -185,6 +194,28 @@ SettleReport settle_stage(Built& b, const Plan& plan) {
   r.K0 = syy != 0 ? sxx / syy : NAN;
   r.bands = std::move(bands);
   log::info("settled: unbalanced ratio {:.3g} after {:.3f} s, K0 = {:.3f}", r.ratio, r.time, r.K0);
+  // bonded materials (materials.*.law = "bonded", docs/dem.md): every pair of two discs of the
+  // material within 1 % of R̄ of touching is bonded now, in the settled ground (F_b0 already stored)
+  for (size_t k = 0; k < plan.materials.size(); ++k) {
+    const auto& mt = plan.materials[k];
+    if (mt.law != "bonded") continue;
+    const std::string key = "materials." + mt.name + ".";
+    const double kbn = cs.has(key + "bond_kn_N_per_m") ? cs.num(key + "bond_kn_N_per_m") : mt.kn;
+    const double kbs = cs.has(key + "bond_ks_N_per_m") ? cs.num(key + "bond_ks_N_per_m") : kbn;
+    dem::BondParams bp;
+    bp.kn_per_area = dem::bond_stiffness_per_area(kbn, mt.radius);
+    bp.ks_per_area = dem::bond_stiffness_per_area(kbs, mt.radius);
+    if (cs.has(key + "bond_tensile_Pa")) bp.tensile_Pa = cs.num(key + "bond_tensile_Pa");
+    if (cs.has(key + "bond_shear_Pa")) bp.shear_Pa = cs.num(key + "bond_shear_Pa");
+    if (!(bp.tensile_Pa > 0)) cs.fail(key + "bond_tensile_Pa", "0", "a tensile strength > 0 Pa (leave it out: unbreakable)");
+    if (!(bp.shear_Pa > 0)) cs.fail(key + "bond_shear_Pa", "0", "a shear strength > 0 Pa (leave it out: unbreakable)");
+    const int mat = static_cast<int>(k);
+    const dem::Model& cm = m;
+    const int n = m.bond_pairs([&](int a, int c) { return cm.disc(a).material == mat && cm.disc(c).material == mat; }, bp,
+                               0.01 * mt.radius);
+    log::info("bonded material {}: {} bonds (k̄_n {:.4g} Pa/m, k̄_s {:.4g} Pa/m, σ_t {:.4g} Pa, τ_s {:.4g} Pa)", mt.name, n,
+              bp.kn_per_area, bp.ks_per_area, bp.tensile_Pa, bp.shear_Pa);
+  }
   m.set_local_damping(cs.num("stages.shake.local_damping"));
   return r;
 }

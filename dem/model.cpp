@@ -34,7 +34,7 @@ Model::~Model() = default;
 Model::Model(const Model& o)
     : impl_(std::make_unique<Impl>(*o.impl_)), x_(o.x_), y_(o.y_), vx_(o.vx_), vy_(o.vy_), w_(o.w_), r_(o.r_),
       m_(o.m_), invm_(o.invm_), invI_(o.invI_), fx_(o.fx_), fy_(o.fy_), tq_(o.tq_), ux_(o.ux_), uy_(o.uy_),
-      gscale_(o.gscale_), x0_(o.x0_), y0_(o.y0_), mat_(o.mat_), region_(o.region_), id_(o.id_),
+      gscale_(o.gscale_), x0_(o.x0_), y0_(o.y0_), uq_(o.uq_), mat_(o.mat_), region_(o.region_), id_(o.id_),
       follow_(o.follow_), flags_(o.flags_), slot_of_id_(o.slot_of_id_), walls_(o.walls_), wall_v_(o.wall_v_),
       wall_disp_(o.wall_disp_), gravity_(o.gravity_), alpha_(o.alpha_), skin_(o.skin_), dt_(o.dt_),
       user_dt_(o.user_dt_), fs_(o.fs_), overlap_limit_(o.overlap_limit_), time_(o.time_),
@@ -65,7 +65,7 @@ int Model::add_disc(const Disc& d) {
   x_.push_back(d.x); y_.push_back(d.y); vx_.push_back(d.vx); vy_.push_back(d.vy); w_.push_back(d.omega);
   r_.push_back(d.r); m_.push_back(m); invm_.push_back(1.0 / m); invI_.push_back(2.0 / (m * d.r * d.r));
   fx_.push_back(0); fy_.push_back(0); tq_.push_back(0); ux_.push_back(0); uy_.push_back(0);
-  gscale_.push_back(d.gravity_scale); x0_.push_back(d.x); y0_.push_back(d.y);
+  gscale_.push_back(d.gravity_scale); x0_.push_back(d.x); y0_.push_back(d.y); uq_.push_back(0);
   mat_.push_back(d.material); region_.push_back(d.region); id_.push_back(id); follow_.push_back(-1);
   flags_.push_back(d.flags);
   slot_of_id_.push_back(x_.size() - 1);
@@ -102,6 +102,20 @@ void Model::set_default_law(const LawParams& p) {
   validate(p, "law[default]");
   impl_->default_law = p;
   impl_->laws_dirty = true; impl_->list_dirty = true; impl_->forces_valid = false; impl_->dt_ready = false;
+}
+void Model::set_rolling_friction(int a, int b, double mu_r) {
+  if (a < 0 || b < 0) throw InputError("", "rolling_friction", fmt::format("material pair ({}, {})", a, b), "ids >= 0");
+  if (!(mu_r >= 0) || !std::isfinite(mu_r))
+    throw InputError("", fmt::format("rolling_friction[{},{}]", a, b), fmt::format("mu_r = {}", mu_r),
+                     "a rolling friction coefficient >= 0");
+  impl_->rolling[{std::min(a, b), std::max(a, b)}] = mu_r;
+  impl_->laws_dirty = true; impl_->list_dirty = true; impl_->forces_valid = false;
+}
+void Model::set_default_rolling_friction(double mu_r) {
+  if (!(mu_r >= 0) || !std::isfinite(mu_r))
+    throw InputError("", "rolling_friction[default]", fmt::format("mu_r = {}", mu_r), "a rolling friction coefficient >= 0");
+  impl_->default_rolling = mu_r;
+  impl_->laws_dirty = true; impl_->list_dirty = true; impl_->forces_valid = false;
 }
 void Model::set_gravity_scale(int id, double s) {
   gscale_[slot_of_id_.at(id)] = s;
@@ -160,6 +174,13 @@ void Model::set_disc_flags(int id, std::uint8_t f) {
   flags_[slot_of_id_.at(id)] = f;
   impl_->forces_valid = false; impl_->dt_ready = false;
 }
+void Model::set_disc_material(int id, int material) {
+  if (material < 0 || material > 4095)
+    throw InputError("", fmt::format("disc {}", id), fmt::format("material {}", material), "a material id in [0, 4095]");
+  mat_[slot_of_id_.at(id)] = material;
+  impl_->laws_dirty = true; impl_->list_dirty = true; impl_->forces_valid = false; impl_->dt_ready = false;
+}
+void Model::set_energy_tracking(bool on) { impl_->energy_on = on; }
 void Model::set_disc_velocity(int id, Vec2 v, double omega) {
   const std::size_t s = slot_of_id_.at(id);
   vx_[s] = v.x; vy_[s] = v.y; w_[s] = omega;
@@ -207,13 +228,114 @@ void Model::remove_discs(const std::vector<int>& ids) {
   };
   keep(x_); keep(y_); keep(vx_); keep(vy_); keep(w_); keep(r_); keep(m_); keep(invm_); keep(invI_); keep(fx_);
   keep(fy_); keep(tq_); keep(ux_); keep(uy_); keep(gscale_); keep(x0_); keep(y0_); keep(mat_); keep(region_);
-  keep(follow_); keep(flags_);
+  keep(follow_); keep(flags_); keep(uq_);
   for (int id : ids) slot_of_id_[id] = std::numeric_limits<std::size_t>::max();
   keep(id_);
   for (std::size_t s = 0; s < id_.size(); ++s) slot_of_id_[id_[s]] = s;
   (void)k;
   impl_->for_groups([](auto& g) { g.clear_lists(); g.saved.clear(); g.wsaved.clear(); });
+  {  // bonds of removed discs go (the others keep their order and state)
+    Bonds& B = impl_->bonds;
+    const auto gone = [&](int id) { return slot_of_id_[id] == std::numeric_limits<std::size_t>::max(); };
+    std::size_t o = 0;
+    for (std::size_t k = 0; k < B.size(); ++k) {
+      if (gone(B.id_i[k]) || gone(B.id_j[k])) continue;
+      auto mv = [&](auto& v) { v[o] = v[k]; };
+      mv(B.id_i); mv(B.id_j); mv(B.kn); mv(B.ks); mv(B.km); mv(B.area); mv(B.inertia); mv(B.rb); mv(B.tensile);
+      mv(B.shear); mv(B.fn); mv(B.fs); mv(B.mom); mv(B.e_break); mv(B.broken);
+      ++o;
+    }
+    auto cut = [&](auto& v) { v.resize(o); };
+    cut(B.id_i); cut(B.id_j); cut(B.kn); cut(B.ks); cut(B.km); cut(B.area); cut(B.inertia); cut(B.rb); cut(B.tensile);
+    cut(B.shear); cut(B.fn); cut(B.fs); cut(B.mom); cut(B.e_break); cut(B.broken);
+    B.keys.clear();
+    for (std::size_t k = 0; k < o; ++k) B.keys.push_back(key_of(B.id_i[k], B.id_j[k]));
+    std::sort(B.keys.begin(), B.keys.end());
+  }
   impl_->list_dirty = true; impl_->forces_valid = false; impl_->dt_ready = false;
+}
+
+int Model::bond_pairs(const std::function<bool(int, int)>& which, const BondParams& p, double gap_m) {
+  auto bad = [](const char* key, double v, const char* expected) {
+    throw InputError("", std::string("bond.") + key, fmt::format("{} = {}", key, v), expected);
+  };
+  if (!(p.kn_per_area > 0) || !std::isfinite(p.kn_per_area)) bad("kn_per_area", p.kn_per_area, "a stiffness per area > 0 Pa/m");
+  if (!(p.ks_per_area >= 0) || !std::isfinite(p.ks_per_area)) bad("ks_per_area", p.ks_per_area, "a stiffness per area >= 0 Pa/m");
+  if (!(p.tensile_Pa > 0)) bad("tensile_Pa", p.tensile_Pa, "a tensile strength > 0 Pa (infinity: unbreakable)");
+  if (!(p.shear_Pa > 0)) bad("shear_Pa", p.shear_Pa, "a shear strength > 0 Pa (infinity: unbreakable)");
+  if (!(p.radius_factor > 0) || !std::isfinite(p.radius_factor)) bad("radius_factor", p.radius_factor, "a factor > 0");
+  if (!(gap_m >= 0) || !std::isfinite(gap_m)) bad("gap_m", gap_m, "a gap >= 0 m");
+  Bonds& B = impl_->bonds;
+  const std::size_t n = x_.size();
+  if (n < 2) return 0;
+  // candidate pairs from a cell grid of size 2 R_max + gap, by stable id
+  double rmax = 0, xmin = kInf, ymin = kInf;
+  for (std::size_t s = 0; s < n; ++s) { rmax = std::max(rmax, r_[s]); xmin = std::min(xmin, x_[s]); ymin = std::min(ymin, y_[s]); }
+  const double h = 2 * rmax + gap_m;
+  std::map<std::pair<long, long>, std::vector<int>> cells;  // set-up only
+  for (std::size_t s = 0; s < n; ++s)
+    cells[{static_cast<long>((x_[s] - xmin) / h), static_cast<long>((y_[s] - ymin) / h)}].push_back(static_cast<int>(s));
+  std::vector<std::pair<int, int>> found;
+  for (const auto& [c, list] : cells)
+    for (long dy = -1; dy <= 1; ++dy)
+      for (long dx = -1; dx <= 1; ++dx) {
+        auto it = cells.find({c.first + dx, c.second + dy});
+        if (it == cells.end()) continue;
+        for (int a : list)
+          for (int b : it->second) {
+            const int ia = id_[a], ib = id_[b];
+            if (ia >= ib) continue;
+            const double d = std::hypot(x_[a] - x_[b], y_[a] - y_[b]);
+            if (d - r_[a] - r_[b] > gap_m) continue;
+            found.push_back({ia, ib});
+          }
+      }
+  std::sort(found.begin(), found.end());
+  found.erase(std::unique(found.begin(), found.end()), found.end());
+  int added = 0;
+  for (const auto& [ia, ib] : found) {
+    const std::uint64_t key = key_of(ia, ib);
+    if (std::binary_search(B.keys.begin(), B.keys.end(), key)) continue;
+    if (!which(ia, ib)) continue;
+    const std::size_t a = slot_of_id_[ia], b = slot_of_id_[ib];
+    const double rb = p.radius_factor * std::min(r_[a], r_[b]);
+    const double area = 2.0 * rb, inertia = 8.0 * rb * rb * rb / 12.0;
+    B.id_i.push_back(ia); B.id_j.push_back(ib);
+    B.si.push_back(static_cast<int>(a)); B.sj.push_back(static_cast<int>(b));
+    B.kn.push_back(p.kn_per_area * area); B.ks.push_back(p.ks_per_area * area); B.km.push_back(p.kn_per_area * inertia);
+    B.area.push_back(area); B.inertia.push_back(inertia); B.rb.push_back(rb);
+    B.tensile.push_back(p.tensile_Pa); B.shear.push_back(p.shear_Pa);
+    B.fn.push_back(0); B.fs.push_back(0); B.mom.push_back(0); B.e_break.push_back(0); B.broken.push_back(0);
+    ++added;
+  }
+  B.keys.clear();
+  for (std::size_t k = 0; k < B.size(); ++k) B.keys.push_back(key_of(B.id_i[k], B.id_j[k]));
+  std::sort(B.keys.begin(), B.keys.end());
+  impl_->list_dirty = true; impl_->forces_valid = false; impl_->dt_ready = false;
+  return added;
+}
+
+std::size_t Model::bond_count(bool intact_only) const {
+  const Bonds& B = impl_->bonds;
+  if (!intact_only) return B.size();
+  std::size_t k = 0;
+  for (auto b : B.broken) k += !b;
+  return k;
+}
+std::size_t Model::bonds_broken() const { return bond_count(false) - bond_count(true); }
+
+std::vector<BondRecord> Model::bonds() const {
+  const Bonds& B = impl_->bonds;
+  std::vector<BondRecord> out(B.size());
+  for (std::size_t k = 0; k < B.size(); ++k) {
+    BondRecord& r = out[k];
+    r.id_i = B.id_i[k]; r.id_j = B.id_j[k]; r.intact = !B.broken[k];
+    r.fn = B.fn[k]; r.fs = B.fs[k]; r.moment = B.mom[k];
+    r.sigma = -B.fn[k] / B.area[k] + std::fabs(B.mom[k]) * B.rb[k] / B.inertia[k];
+    r.tau = std::fabs(B.fs[k]) / B.area[k];
+    r.area = B.area[k]; r.rb = B.rb[k];
+  }
+  return out;
 }
 
 void Model::set_wall_group_velocity(int group, Vec2 v) {
@@ -249,6 +371,16 @@ double Model::critical_dt() const {
   double kmax = 0;
   for (const auto& [k, p] : impl_->laws) kmax = std::max(kmax, k_max(p));
   if (impl_->default_law) kmax = std::max(kmax, k_max(*impl_->default_law));
+  // bonds act in parallel with the contact law: add the stiffest intact bond, its moment spring as
+  // the translational stiffness with the same frequency on the lightest disc it joins (2 k_m / R^2)
+  const Bonds& B = impl_->bonds;
+  double kb = 0;
+  for (std::size_t k = 0; k < B.size(); ++k) {
+    if (B.broken[k]) continue;
+    const double r = std::min(r_[slot_of_id_[B.id_i[k]]], r_[slot_of_id_[B.id_j[k]]]);
+    kb = std::max({kb, B.kn[k], B.ks[k], 2.0 * B.km[k] / (r * r)});
+  }
+  kmax += kb;
   if (!(kmax > 0) || !std::isfinite(mmin)) return kInf;
   return std::sqrt(mmin / kmax);
 }
@@ -312,12 +444,21 @@ inline bool wall_geom(const Wall& wl, double cx, double cy, double& dx, double& 
 
 namespace detail {
 
+// Rolling spring with a plastic cap: M_r <- M_r - k_r (w_i - w_j) dt, |M_r| <= cap * max(F_n, 0).
+inline double rolling_moment(double mr0, double kr, double cap, double fn, double dw, double dt) {
+  const double c = cap * (fn > 0.0 ? fn : 0.0);
+  double mr = mr0 - kr * dw * dt;
+  mr = mr > c ? c : mr;
+  mr = mr < -c ? -c : mr;
+  return mr;
+}
+
 // Effective-stress groups: the same pass, one contact at a time (the Iwan step is not vectorised).
 template <class Law, bool Commit>
 inline double pair_pass_es(Group<Law>& g, const DiscPack* __restrict P, double dt, double lim, int b, int e,
                            double* __restrict ofx, double* __restrict ofy, double* __restrict oti,
-                           double* __restrict otj) {
-  double ov = -kInf;
+                           double* __restrict otj, double* e3) {
+  double ov = -kInf, er = 0;
   const auto* params = g.params.data();
   for (int p = b; p < e; ++p) {
     const int i = g.pi[p], j = g.pj[p];
@@ -328,6 +469,7 @@ inline double pair_pass_es(Group<Law>& g, const DiscPack* __restrict P, double d
     const double dx = di.x - dj.x, dy = di.y - dj.y, rs = di.r + dj.r;
     if (dx * dx + dy * dy >= rs * rs) {  // lost (or not yet formed): history deleted
       if constexpr (Commit) if (S.active()) S = typename Law::State{};
+      if constexpr (Commit) if (g.rolling) g.mr[p] = 0.0;
       ofx[o] = 0; ofy[o] = 0; oti[o] = 0; otj[o] = 0; g.fn[p] = 0; g.ft[p] = 0;
       continue;
     }
@@ -340,11 +482,19 @@ inline double pair_pass_es(Group<Law>& g, const DiscPack* __restrict P, double d
     const double tor = k.nx * fty - k.ny * ftx;
     oti[o] = di.r * tor;
     otj[o] = dj.r * tor;
+    if (g.rolling) {
+      const double mr = rolling_moment(g.mr[p], g.rkr[p], g.rcap[p], fn, di.w - dj.w, dt);
+      if (e3 && g.rkr[p] > 0) er += std::fabs(mr) * std::fabs(g.mr[p] - g.rkr[p] * (di.w - dj.w) * dt - mr) / g.rkr[p];
+      if constexpr (Commit) g.mr[p] = mr;
+      oti[o] -= mr;
+      otj[o] += mr;
+    }
     g.fn[p] = fn;
     g.ft[p] = fty * k.nx - ftx * k.ny;
     const double rmin = di.r < dj.r ? di.r : dj.r;
     ov = std::max(ov, k.delta - lim * rmin);
   }
+  if (e3) { e3[0] = 0; e3[1] = 0; e3[2] = er; }
   return ov;
 }
 
@@ -352,8 +502,8 @@ template <class Law, bool Commit>
 inline double wall_pass_es(Group<Law>& g, const std::vector<Wall>& walls, const std::vector<Vec2>& wall_v,
                            const double* x, const double* y, const double* vx, const double* vy, const double* w,
                            const double* r, double dt, double lim, int b, int e, double* ofx, double* ofy,
-                           double* otq, double* opow) {
-  double ov = -kInf;
+                           double* otq, double* opow, double* e3) {
+  double ov = -kInf, er = 0;
   const auto* params = g.params.data();
   for (int p = b; p < e; ++p) {
     const int i = g.wi[p];
@@ -364,6 +514,7 @@ inline double wall_pass_es(Group<Law>& g, const std::vector<Wall>& walls, const 
     auto& S = g.wst[p];
     if (!(dist < r[i])) {
       if constexpr (Commit) if (S.active()) S = typename Law::State{};
+      if constexpr (Commit) if (g.rolling) g.wmr[p] = 0.0;
       ofx[o] = 0; ofy[o] = 0; otq[o] = 0; opow[o] = 0; g.wfn[p] = 0; g.wft[p] = 0;
       continue;
     }
@@ -381,30 +532,38 @@ inline double wall_pass_es(Group<Law>& g, const std::vector<Wall>& walls, const 
     ofx[o] = fn * nx + ftx;
     ofy[o] = fn * ny + fty;
     otq[o] = r[i] * (nx * fty - ny * ftx);
+    if (g.rolling) {
+      const double mr = rolling_moment(g.wmr[p], g.wrkr[p], g.wrcap[p], fn, w[i], dt);
+      if (e3 && g.wrkr[p] > 0) er += std::fabs(mr) * std::fabs(g.wmr[p] - g.wrkr[p] * w[i] * dt - mr) / g.wrkr[p];
+      if constexpr (Commit) g.wmr[p] = mr;
+      otq[o] -= mr;
+    }
     opow[o] = ofx[o] * vw.x + ofy[o] * vw.y;
     g.wfn[p] = fn;
     g.wft[p] = fty * nx - ftx * ny;
     ov = std::max(ov, delta - lim * r[i]);
   }
+  if (e3) { e3[0] = 0; e3[1] = 0; e3[2] = er; }
   return ov;
 }
 
 // The pair pass over pairs [b, e) of one group: forces into out arrays (indexed p - b + o),
 // committed state when `commit`. Returns the largest overlap excess (delta - limit * R_min).
-template <class Law, bool Commit>
-inline double pair_pass(Group<Law>& g, const DiscPack* __restrict P, double dt, double lim, int b, int e,
-                        double* __restrict ofx, double* __restrict ofy, double* __restrict oti, double* __restrict otj) {
-  if constexpr (is_effective_stress<Law>::value) {
-    return pair_pass_es<Law, Commit>(g, P, dt, lim, b, e, ofx, ofy, oti, otj);
-  } else {
+template <class Law, bool Commit, bool Roll, bool En>
+inline double pair_pass_v(Group<Law>& g, const DiscPack* __restrict P, double dt, double lim, int b, int e,
+                          double* __restrict ofx, double* __restrict ofy, double* __restrict oti, double* __restrict otj,
+                          double* e3) {
   const int* __restrict I = g.pi.data();
   const int* __restrict J = g.pj.data();
   const typename Law::Coef* __restrict C = g.coef.data();
   typename Law::State* __restrict S = g.st.data();
   double* __restrict FN = g.fn.data();
   double* __restrict FT = g.ft.data();
-  double ov = -kInf;
-#pragma omp simd reduction(max : ov)
+  double* __restrict MR = g.mr.data();
+  const double* __restrict RK = g.rkr.data();
+  const double* __restrict RC = g.rcap.data();
+  double ov = -kInf, es = 0, ed = 0, er = 0;
+#pragma omp simd reduction(max : ov) reduction(+ : es, ed, er)
   for (int p = b; p < e; ++p) {
     const int i = I[p], j = J[p];
     const DiscPack& di = P[i];
@@ -414,6 +573,7 @@ inline double pair_pass(Group<Law>& g, const DiscPack* __restrict P, double dt, 
       const double dx = di.x - dj.x, dy = di.y - dj.y, rs = di.r + dj.r;
       if (dx * dx + dy * dy >= rs * rs) {
         if constexpr (Commit) S[p] = typename Law::State{};
+        if constexpr (Commit && Roll) MR[p] = 0.0;
         const int o = p - b;
         ofx[o] = 0; ofy[o] = 0; oti[o] = 0; otj[o] = 0; FN[p] = 0; FT[p] = 0;
         continue;
@@ -424,6 +584,18 @@ inline double pair_pass(Group<Law>& g, const DiscPack* __restrict P, double dt, 
     typename Law::State s = S[p];
     double fn, ftx, fty;
     Law::eval(C[p], s, k.nx, k.ny, k.delta, k.vn, k.vtx, k.vty, dt, fn, ftx, fty);
+    if constexpr (En && std::is_same_v<Law, LinearLaw>) {
+      // slider: k_t s_new . (s_trial - s_new); dashpots: -(f_n - k_n delta) v_n dt, c_t |v_t|^2 dt while sticking
+      const auto& c = C[p];
+      double qx = S[p].sx + k.vtx * dt, qy = S[p].sy + k.vty * dt;
+      const double rq = qx * k.nx + qy * k.ny;
+      qx -= rq * k.nx;
+      qy -= rq * k.ny;
+      const double dsx = qx - s.sx, dsy = qy - s.sy;
+      const bool stick = dsx == 0.0 && dsy == 0.0;
+      es += k.touch ? c.kt * (s.sx * dsx + s.sy * dsy) : 0.0;
+      ed += k.touch ? -(fn - c.kn * k.delta) * k.vn * dt + (stick ? c.ct * (k.vtx * k.vtx + k.vty * k.vty) * dt : 0.0) : 0.0;
+    }
     fn = k.touch ? fn : 0.0;
     ftx = k.touch ? ftx : 0.0;
     fty = k.touch ? fty : 0.0;
@@ -434,13 +606,41 @@ inline double pair_pass(Group<Law>& g, const DiscPack* __restrict P, double dt, 
     const double tor = k.nx * fty - k.ny * ftx;
     oti[o] = di.r * tor;
     otj[o] = dj.r * tor;
+    if constexpr (Roll) {
+      double mr = rolling_moment(MR[p], RK[p], RC[p], fn, di.w - dj.w, dt);
+      mr = k.touch ? mr : 0.0;
+      if constexpr (En) {
+        const double tr = MR[p] - RK[p] * (di.w - dj.w) * dt;
+        er += RK[p] > 0.0 ? std::fabs(mr) * std::fabs(tr - mr) / (RK[p] > 0.0 ? RK[p] : 1.0) : 0.0;
+      }
+      if constexpr (Commit) MR[p] = mr;
+      oti[o] -= mr;  // the scatter subtracts oti from tq[i]: +M_r on i
+      otj[o] += mr;  // and otj from tq[j]: -M_r on j
+    }
     FN[p] = fn;
     FT[p] = fty * k.nx - ftx * k.ny;
     const double rmin = di.r < dj.r ? di.r : dj.r;
     const double ex = k.touch ? k.delta - lim * rmin : -kInf;
     ov = ov > ex ? ov : ex;
   }
+  if constexpr (En) { e3[0] = es; e3[1] = ed; e3[2] = er; }
   return ov;
+}
+
+// e3: nullptr, or three sums for this block (slider, dashpot, rolling dissipation, J/m) when the
+// energy is tracked.
+template <class Law, bool Commit>
+inline double pair_pass(Group<Law>& g, const DiscPack* __restrict P, double dt, double lim, int b, int e,
+                        double* __restrict ofx, double* __restrict ofy, double* __restrict oti, double* __restrict otj,
+                        double* e3 = nullptr) {
+  if constexpr (is_effective_stress<Law>::value) {
+    return pair_pass_es<Law, Commit>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3);
+  } else {
+    if (e3)
+      return g.rolling ? pair_pass_v<Law, Commit, true, true>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3)
+                       : pair_pass_v<Law, Commit, false, true>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3);
+    return g.rolling ? pair_pass_v<Law, Commit, true, false>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3)
+                     : pair_pass_v<Law, Commit, false, false>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3);
   }
 }
 
@@ -448,12 +648,12 @@ template <class Law, bool Commit>
 inline double wall_pass(Group<Law>& g, const std::vector<Wall>& walls, const std::vector<Vec2>& wall_v,
                         const double* x, const double* y, const double* vx, const double* vy, const double* w,
                         const double* r, const double* m, double dt, double lim, int b, int e, double* ofx,
-                        double* ofy, double* otq, double* opow) {
+                        double* ofy, double* otq, double* opow, double* e3 = nullptr) {
   if constexpr (is_effective_stress<Law>::value) {
     (void)m;
-    return wall_pass_es<Law, Commit>(g, walls, wall_v, x, y, vx, vy, w, r, dt, lim, b, e, ofx, ofy, otq, opow);
+    return wall_pass_es<Law, Commit>(g, walls, wall_v, x, y, vx, vy, w, r, dt, lim, b, e, ofx, ofy, otq, opow, e3);
   } else {
-  double ov = -kInf;
+  double ov = -kInf, es = 0, ed = 0, er = 0;
   for (int p = b; p < e; ++p) {
     const int i = g.wi[p];
     const Wall& wl = walls[g.ww[p]];
@@ -471,17 +671,35 @@ inline double wall_pass(Group<Law>& g, const std::vector<Wall>& walls, const std
     typename Law::State s = g.wst[p];
     double fn = 0, ftx = 0, fty = 0;
     if (touch) Law::eval(g.wcoef[p], s, nx, ny, delta, vn, vtx, vty, dt, fn, ftx, fty);
+    if constexpr (std::is_same_v<Law, LinearLaw>)
+      if (e3 && touch) {
+        const auto& c = g.wcoef[p];
+        double qx = g.wst[p].sx + vtx * dt, qy = g.wst[p].sy + vty * dt;
+        const double rq = qx * nx + qy * ny;
+        qx -= rq * nx;
+        qy -= rq * ny;
+        const double dsx = qx - s.sx, dsy = qy - s.sy;
+        es += c.kt * (s.sx * dsx + s.sy * dsy);
+        ed += -(fn - c.kn * delta) * vn * dt + (dsx == 0.0 && dsy == 0.0 ? c.ct * (vtx * vtx + vty * vty) * dt : 0.0);
+      }
     if constexpr (Commit) g.wst[p] = s.masked(touch);
     const int o = p - b;
     ofx[o] = fn * nx + ftx;
     ofy[o] = fn * ny + fty;
     otq[o] = r[i] * (nx * fty - ny * ftx);
+    if (g.rolling) {
+      const double mr = touch ? rolling_moment(g.wmr[p], g.wrkr[p], g.wrcap[p], fn, w[i], dt) : 0.0;
+      if (e3 && touch && g.wrkr[p] > 0) er += std::fabs(mr) * std::fabs(g.wmr[p] - g.wrkr[p] * w[i] * dt - mr) / g.wrkr[p];
+      if constexpr (Commit) g.wmr[p] = mr;
+      otq[o] -= mr;
+    }
     opow[o] = ofx[o] * vw.x + ofy[o] * vw.y;
     g.wfn[p] = fn;
     g.wft[p] = fty * nx - ftx * ny;
     if (touch) ov = std::max(ov, delta - lim * r[i]);
     (void)m;
   }
+  if (e3) { e3[0] = es; e3[1] = ed; e3[2] = er; }
   return ov;
   }
 }
@@ -500,6 +718,7 @@ struct StepKernels {
     for (int m : M.mat_) nmat = std::max(nmat, m + 1);
     for (const auto& w : M.walls_) nmat = std::max(nmat, w.material + 1);
     for (const auto& [k, p] : im.laws) nmat = std::max(nmat, k.second + 1);
+    for (const auto& [k, v] : im.rolling) nmat = std::max(nmat, k.second + 1);
     im.nmat = nmat;
     im.table.assign(static_cast<std::size_t>(nmat) * nmat, LawRef{});
     im.for_groups([](auto& g) { g.params.clear(); });
@@ -528,14 +747,22 @@ struct StepKernels {
     };
     std::optional<LawRef> dflt;
     if (im.default_law) dflt = add(*im.default_law);
+    im.roll_table.assign(static_cast<std::size_t>(nmat) * nmat, 0.0);
+    im.kt_table.assign(static_cast<std::size_t>(nmat) * nmat, 0.0);
+    auto kt_of = [](const LawParams& lp) { return std::visit([](const auto& q) { return q.kt; }, lp); };
     for (int a = 0; a < nmat; ++a)
       for (int b = a; b < nmat; ++b) {
         auto it = im.laws.find({a, b});
         LawRef ref;
-        if (it != im.laws.end()) ref = add(it->second);
-        else if (dflt) ref = *dflt;
+        double kt = 0;
+        if (it != im.laws.end()) { ref = add(it->second); kt = kt_of(it->second); }
+        else if (dflt) { ref = *dflt; kt = kt_of(*im.default_law); }
         im.table[static_cast<std::size_t>(a) * nmat + b] = ref;
         im.table[static_cast<std::size_t>(b) * nmat + a] = ref;
+        auto rt = im.rolling.find({a, b});
+        const double mu_r = rt != im.rolling.end() ? rt->second : im.default_rolling;
+        im.roll_table[static_cast<std::size_t>(a) * nmat + b] = im.roll_table[static_cast<std::size_t>(b) * nmat + a] = mu_r;
+        im.kt_table[static_cast<std::size_t>(a) * nmat + b] = im.kt_table[static_cast<std::size_t>(b) * nmat + a] = kt;
       }
     im.laws_dirty = false;
   }
@@ -554,17 +781,20 @@ struct StepKernels {
       (void)sizeof(L);
       g.saved.clear();
       for (std::size_t p = 0; p < g.pi.size(); ++p) {
-        if (!g.st[p].active() && g.fb0[p] == 0.0) continue;
+        const double mr = g.rolling ? g.mr[p] : 0.0;
+        if (!g.st[p].active() && g.fb0[p] == 0.0 && mr == 0.0) continue;
         int a = M.id_[g.pi[p]], b = M.id_[g.pj[p]];
         auto st = g.st[p];
-        if (a > b) { std::swap(a, b); st = st.flipped(); }
-        g.saved.push_back({key_of(a, b), st, g.fb0[p]});
+        const bool flip = a > b;
+        if (flip) { std::swap(a, b); st = st.flipped(); }
+        g.saved.push_back({key_of(a, b), st, g.fb0[p], flip ? -mr : mr});
       }
       std::sort(g.saved.begin(), g.saved.end(), [](const auto& u, const auto& v) { return u.key < v.key; });
       g.wsaved.clear();
       for (std::size_t p = 0; p < g.wi.size(); ++p) {
-        if (!g.wst[p].active() && g.wfb0[p] == 0.0) continue;
-        g.wsaved.push_back({key_of(M.id_[g.wi[p]], g.ww[p]), g.wst[p], g.wfb0[p]});
+        const double mr = g.rolling ? g.wmr[p] : 0.0;
+        if (!g.wst[p].active() && g.wfb0[p] == 0.0 && mr == 0.0) continue;
+        g.wsaved.push_back({key_of(M.id_[g.wi[p]], g.ww[p]), g.wst[p], g.wfb0[p], mr});
       }
       std::sort(g.wsaved.begin(), g.wsaved.end(), [](const auto& u, const auto& v) { return u.key < v.key; });
     });
@@ -603,7 +833,7 @@ struct StepKernels {
     };
     apply(M.x_); apply(M.y_); apply(M.vx_); apply(M.vy_); apply(M.w_); apply(M.r_); apply(M.m_); apply(M.invm_);
     apply(M.invI_); apply(M.fx_); apply(M.fy_); apply(M.tq_); apply(M.ux_); apply(M.uy_); apply(M.gscale_);
-    apply(M.mat_); apply(M.region_); apply(M.id_); apply(M.follow_); apply(M.flags_);
+    apply(M.mat_); apply(M.region_); apply(M.id_); apply(M.follow_); apply(M.flags_); apply(M.uq_);
     for (std::size_t s = 0; s < n; ++s) M.slot_of_id_[M.id_[s]] = s;
     I.cell_begin.assign(static_cast<std::size_t>(ncx) * ncy, 0);
     I.cell_end.assign(static_cast<std::size_t>(ncx) * ncy, 0);
@@ -642,10 +872,16 @@ struct StepKernels {
     if (flip) std::swap(a, b);
     const auto* sv = find_saved(g.saved, key_of(a, b));
     typename Law::State st{};
-    double fb0 = 0;
-    if (sv) { st = flip ? sv->st.flipped() : sv->st; fb0 = sv->fb0; }
+    double fb0 = 0, mr = 0;
+    if (sv) { st = flip ? sv->st.flipped() : sv->st; fb0 = sv->fb0; mr = flip ? -sv->mr : sv->mr; }
     g.st.push_back(st);
     g.fn.push_back(0); g.ft.push_back(0); g.fb0.push_back(fb0);
+    const double mu_r = I.mu_r_for(M.mat_[i], M.mat_[j]);
+    const double rbar = M.r_[i] * M.r_[j] / (M.r_[i] + M.r_[j]);
+    g.rkr.push_back(mu_r > 0 ? I.kt_for(M.mat_[i], M.mat_[j]) * rbar * rbar : 0.0);
+    g.rcap.push_back(mu_r * rbar);
+    g.mr.push_back(mu_r > 0 ? mr : 0.0);
+    g.rolling = g.rolling || mu_r > 0;
   }
   template <class G>
   void push_wall(G& g, int i, int wk, const LawRef& ref) {
@@ -662,6 +898,12 @@ struct StepKernels {
     const auto* sv = find_saved(g.wsaved, key_of(M.id_[i], wk));
     g.wst.push_back(sv ? sv->st : typename Law::State{});
     g.wfn.push_back(0); g.wft.push_back(0); g.wfb0.push_back(sv ? sv->fb0 : 0.0);
+    const double mu_r = I.mu_r_for(M.mat_[i], M.walls_[wk].material);
+    const double rbar = M.r_[i];
+    g.wrkr.push_back(mu_r > 0 ? I.kt_for(M.mat_[i], M.walls_[wk].material) * rbar * rbar : 0.0);
+    g.wrcap.push_back(mu_r * rbar);
+    g.wmr.push_back(mu_r > 0 && sv ? sv->mr : 0.0);
+    g.rolling = g.rolling || mu_r > 0;
   }
 
   void rebuild() {
@@ -674,7 +916,7 @@ struct StepKernels {
     const double skin = M.skin_;
     if (I.shaking) per_disc_ratio(I.disc_ru);
     save_states();
-    I.for_groups([](auto& g) { g.clear_lists(); });
+    I.for_groups([](auto& g) { g.clear_lists(); g.rolling = false; });
     if (n) reorder_and_grid(2 * rmax + skin);
     // disc-disc candidates: half list, j > i, within R_i + R_j + skin
     for (std::size_t s = 0; s < n; ++s) {
@@ -719,6 +961,13 @@ struct StepKernels {
     I.for_groups([&](auto& g) { sort_walls(g); });
     for (std::size_t s = 0; s < n; ++s) { M.x0_[s] = M.x_[s]; M.y0_[s] = M.y_[s]; }
     for (auto& d : I.wall_disp_since) d = Vec2{};
+    {
+      Bonds& B = I.bonds;
+      for (std::size_t k = 0; k < B.size(); ++k) {
+        B.si[k] = static_cast<int>(M.slot_of_id_[B.id_i[k]]);
+        B.sj[k] = static_cast<int>(M.slot_of_id_[B.id_j[k]]);
+      }
+    }
     size_arrays();
     refresh_pack();
     if (M.threads_ > 1) build_csr();
@@ -738,6 +987,7 @@ struct StepKernels {
       for (std::size_t a = 0; a < k; ++a) v[a] = c[idx[a]];
     };
     perm(g.wi); perm(g.ww); perm(g.wcoef); perm(g.wst); perm(g.wfn); perm(g.wft); perm(g.wfb0);
+    perm(g.wrkr); perm(g.wrcap); perm(g.wmr);
   }
 
   void refresh_pack() {
@@ -783,6 +1033,8 @@ struct StepKernels {
     const std::size_t np = total_pairs(), nw = total_walls();
     I.pfx.resize(np); I.pfy.resize(np); I.pti.resize(np); I.ptj.resize(np);
     I.wfx.resize(nw); I.wfy.resize(nw); I.wtq.resize(nw); I.wpow.resize(nw);
+    const std::size_t nb = I.bonds.size();
+    I.bonds.ofx.resize(nb); I.bonds.ofy.resize(nb); I.bonds.oti.resize(nb); I.bonds.otj.resize(nb);
   }
 
   void build_csr() {
@@ -810,6 +1062,16 @@ struct StepKernels {
       woff += static_cast<int>(g.wi.size());
     };
     put(I.g_linear); put(I.g_hooke); put(I.g_iwc); put(I.g_iwd);
+    Bonds& B = I.bonds;
+    B.csr_begin.assign(n + 1, 0);
+    for (std::size_t k = 0; k < B.size(); ++k) { ++B.csr_begin[B.si[k] + 1]; ++B.csr_begin[B.sj[k] + 1]; }
+    for (std::size_t s = 0; s < n; ++s) B.csr_begin[s + 1] += B.csr_begin[s];
+    B.csr.resize(B.csr_begin[n]);
+    std::vector<int> bfill(B.csr_begin.begin(), B.csr_begin.end() - 1);
+    for (std::size_t k = 0; k < B.size(); ++k) {
+      B.csr[bfill[B.si[k]]++] = static_cast<int>(k) << 1;
+      B.csr[bfill[B.sj[k]]++] = (static_cast<int>(k) << 1) | 1;
+    }
   }
 };
 
@@ -872,10 +1134,63 @@ struct StepRunner : StepKernels {
     return md;
   }
 
+  // Bonds [lo, hi): forces from the committed state plus this step's increments (half-step
+  // velocities), into the bonds' output slots; with Commit the state is stored and a bond whose
+  // stress reaches a strength breaks (for good; no force from the step it breaks in).
+  template <bool Commit>
+  void bond_pass(std::size_t lo, std::size_t hi) {
+    Bonds& B = I.bonds;
+    const DiscPack* __restrict P = I.pack.data();
+    for (std::size_t k = lo; k < hi; ++k) {
+      if (B.broken[k]) { B.ofx[k] = 0; B.ofy[k] = 0; B.oti[k] = 0; B.otj[k] = 0; continue; }
+      const DiscPack& a = P[B.si[k]];
+      const DiscPack& b = P[B.sj[k]];
+      const double dx = a.x - b.x, dy = a.y - b.y, d = std::sqrt(dx * dx + dy * dy);
+      const double nx = dx / d, ny = dy / d, tx = -ny, ty = nx;
+      const double gap_half = 0.5 * (a.r + b.r - d);  // arms to the bond's centre: a_i + a_j = d
+      const double ai = a.r - gap_half, aj = b.r - gap_half;
+      const double dvx = a.vx - b.vx, dvy = a.vy - b.vy;
+      const double vn = dvx * nx + dvy * ny;
+      const double vt = dvx * tx + dvy * ty - (ai * a.w + aj * b.w);
+      const double fn = B.fn[k] - B.kn[k] * vn * dt;
+      const double fs = B.fs[k] - B.ks[k] * vt * dt;
+      const double mo = B.mom[k] - B.km[k] * (a.w - b.w) * dt;
+      if constexpr (Commit) {
+        const double sigma = -fn / B.area[k] + std::fabs(mo) * B.rb[k] / B.inertia[k];
+        const double tau = std::fabs(fs) / B.area[k];
+        if (sigma >= B.tensile[k] || tau >= B.shear[k]) {
+          B.broken[k] = 1;
+          B.e_break[k] = 0.5 * fn * fn / B.kn[k] + (B.ks[k] > 0 ? 0.5 * fs * fs / B.ks[k] : 0.0) + 0.5 * mo * mo / B.km[k];
+          B.fn[k] = 0; B.fs[k] = 0; B.mom[k] = 0;
+          B.ofx[k] = 0; B.ofy[k] = 0; B.oti[k] = 0; B.otj[k] = 0;
+          continue;
+        }
+        B.fn[k] = fn; B.fs[k] = fs; B.mom[k] = mo;
+      }
+      B.ofx[k] = fn * nx + fs * tx;
+      B.ofy[k] = fn * ny + fs * ty;
+      B.oti[k] = -ai * fs + mo;  // torque added to i: (-a_i n) x (fs t) + M
+      B.otj[k] = -aj * fs - mo;  // to j: (a_j n) x (-fs t) - M
+    }
+  }
+
+  void bond_scatter() {
+    const Bonds& B = I.bonds;
+    for (std::size_t k = 0; k < B.size(); ++k) {
+      const int i = B.si[k], j = B.sj[k];
+      M.fx_[i] += B.ofx[k]; M.fy_[i] += B.ofy[k]; M.tq_[i] += B.oti[k];
+      M.fx_[j] -= B.ofx[k]; M.fy_[j] -= B.ofy[k]; M.tq_[j] += B.otj[k];
+    }
+  }
+
   // totals -> unbalanced, local damping, second half kick (if kick) over [lo, hi)
-  void finalize(std::size_t lo, std::size_t hi, bool kick) {
+  // Returns the local-damping work of [lo, hi) in this step when the energy is tracked (the applied
+  // damping force times the full-step velocity, dt), else 0.
+  double finalize(std::size_t lo, std::size_t hi, bool kick) {
+    const bool en = kick && I.energy_on && M.alpha_ > 0;
+    double ework = 0;
     double* __restrict fx = M.fx_.data(); double* __restrict fy = M.fy_.data(); double* __restrict tq = M.tq_.data();
-    double* __restrict ux = M.ux_.data(); double* __restrict uy = M.uy_.data();
+    double* __restrict ux = M.ux_.data(); double* __restrict uy = M.uy_.data(); double* __restrict uq = M.uq_.data();
     double* __restrict vx = M.vx_.data(); double* __restrict vy = M.vy_.data(); double* __restrict w = M.w_.data();
     const double* __restrict m = M.m_.data(); const double* __restrict gs = M.gscale_.data();
     const double* __restrict im = M.invm_.data(); const double* __restrict iI = M.invI_.data();
@@ -883,7 +1198,7 @@ struct StepRunner : StepKernels {
     const double gx = M.gravity_.x, gy = M.gravity_.y, al = M.alpha_;
     for (std::size_t s = lo; s < hi; ++s) {
       const double tx = fx[s] + m[s] * gs[s] * gx, ty = fy[s] + m[s] * gs[s] * gy;
-      ux[s] = tx; uy[s] = ty;
+      ux[s] = tx; uy[s] = ty; uq[s] = tq[s];
       double dx = tx, dy = ty, dq = tq[s];
       if (al > 0) {
         dx -= al * std::fabs(tx) * sgn(vx[s]);
@@ -896,8 +1211,16 @@ struct StepRunner : StepKernels {
         vx[s] += a * dx;
         vy[s] += a * dy;
         w[s] = (fl[s] & kNoRotation) ? 0.0 : w[s] + dtf * iI[s] * dq;
+        if (en) ework -= ((dx - tx) * vx[s] + (dy - ty) * vy[s] + (dq - uq[s]) * w[s]) * dt;
       }
     }
+    return ework;
+  }
+
+  void add_energy(const double* e3) {
+    I.e_slider += e3[0];
+    I.e_dashpot += e3[1];
+    I.e_rolling += e3[2];
   }
 
   template <class Law, bool Commit>
@@ -905,10 +1228,13 @@ struct StepRunner : StepKernels {
     alignas(64) double bfx[kBlock], bfy[kBlock], bti[kBlock], btj[kBlock];
     const int np = static_cast<int>(g.pi.size());
     double ov = -kInf;
+    double e3[3];
+    const bool en = Commit && I.energy_on;
     for (int b = 0; b < np; b += kBlock) {
       const int e = std::min(np, b + kBlock);
-      ov = std::max(ov, detail::pair_pass<Law, Commit>(g, I.pack.data(), dt, lim, b, e, bfx, bfy, bti, btj));
+      ov = std::max(ov, detail::pair_pass<Law, Commit>(g, I.pack.data(), dt, lim, b, e, bfx, bfy, bti, btj, en ? e3 : nullptr));
       scatter_block(g, b, e, bfx, bfy, bti, btj, M.fx_.data(), M.fy_.data(), M.tq_.data());
+      if (en) add_energy(e3);
     }
     return ov;
   }
@@ -917,12 +1243,15 @@ struct StepRunner : StepKernels {
   double group_walls_serial(Group<Law>& g, double lim, double& power) {
     alignas(64) double bfx[kBlock], bfy[kBlock], btq[kBlock], bpw[kBlock];
     const int np = static_cast<int>(g.wi.size());
+    double e3[3];
+    const bool en = Commit && I.energy_on;
     double ov = -kInf;
     for (int b = 0; b < np; b += kBlock) {
       const int e = std::min(np, b + kBlock);
       ov = std::max(ov, detail::wall_pass<Law, Commit>(g, M.walls_, M.wall_v_, M.x_.data(), M.y_.data(), M.vx_.data(),
                                                        M.vy_.data(), M.w_.data(), M.r_.data(), M.m_.data(), dt, lim,
-                                                       b, e, bfx, bfy, btq, bpw));
+                                                       b, e, bfx, bfy, btq, bpw, en ? e3 : nullptr));
+      if (en) add_energy(e3);
       for (int p = b; p < e; ++p) {
         const int o = p - b, i = g.wi[p];
         M.fx_[i] += bfx[o]; M.fy_[i] += bfy[o]; M.tq_[i] -= btq[o];
@@ -951,10 +1280,18 @@ struct StepRunner : StepKernels {
     ov = std::max(ov, group_walls_serial<IwanClosedLaw, Commit>(I.g_iwc, lim, power));
     ov = std::max(ov, group_walls_serial<IwanDiscreteLaw, Commit>(I.g_iwd, lim, power));
     if (Commit) M.boundary_work_ += power * dt;
+    if (!I.bonds.id_i.empty()) {
+      bond_pass<Commit>(0, I.bonds.size());
+      bond_scatter();
+    }
     overlap_excess = ov;
     M.times_.pairs += sw.seconds();
     Stopwatch s2;
-    finalize(0, n, kick);
+    if (Commit && kick && I.energy_on && M.alpha_ > 0) {  // chunks of kBlock discs, as the parallel step sums them
+      for (std::size_t lo = 0; lo < n; lo += kBlock) I.e_damp += finalize(lo, std::min(n, lo + kBlock), kick);
+    } else {
+      finalize(0, n, kick);
+    }
     M.times_.integrate += s2.seconds();
   }
 
@@ -1077,6 +1414,16 @@ struct StepRunner : StepKernels {
             M.time_ += dt;
             if (M.pre_force_) { M.pre_force_(M); refresh_pack(); }
             if (I.laws_dirty || I.list_dirty || std::sqrt(m) + wall_move_since() > 0.5 * M.skin_) rebuild();
+            if (I.energy_on) {
+              std::size_t nbk = 0, nwk = 0;
+              I.for_groups([&](const auto& g) {
+                nbk += (g.pi.size() + kBlock - 1) / kBlock;
+                nwk += (g.wi.size() + kBlock - 1) / kBlock;
+              });
+              I.eblk.resize(3 * nbk);
+              I.wblk.resize(3 * nwk);
+              I.dchunk.assign(static_cast<std::size_t>(nchunks), 0.0);
+            }
           } catch (...) {
             err = std::current_exception();
             stop = true;
@@ -1091,15 +1438,18 @@ struct StepRunner : StepKernels {
         const int pb2 = pb1 + (np2 + kBlock - 1) / kBlock, pb3 = pb2 + (np3 + kBlock - 1) / kBlock;
         double ov = -kInf;
         const double lim = M.overlap_limit_;
+        int gkb = 0;
         auto pairs = [&](auto& g, int kb, int off) {
           using Law = typename std::decay_t<decltype(g)>::LawT;
           const int npg = static_cast<int>(g.pi.size());
           const int b = kb * kBlock, e = std::min(npg, b + kBlock), o = off + b;
           ov = std::max(ov, detail::pair_pass<Law, true>(g, I.pack.data(), dt, lim, b, e, I.pfx.data() + o,
-                                                         I.pfy.data() + o, I.pti.data() + o, I.ptj.data() + o));
+                                                         I.pfy.data() + o, I.pti.data() + o, I.ptj.data() + o,
+                                                         I.energy_on ? I.eblk.data() + 3 * gkb : nullptr));
         };
 #pragma omp for schedule(static)
         for (int kb = 0; kb < pb3; ++kb) {
+          gkb = kb;
           if (kb < pb0) pairs(I.g_linear, kb, 0);
           else if (kb < pb1) pairs(I.g_hooke, kb - pb0, np0);
           else if (kb < pb2) pairs(I.g_iwc, kb - pb1, np0 + np1);
@@ -1116,15 +1466,22 @@ struct StepRunner : StepKernels {
           ov = std::max(ov, detail::wall_pass<Law, true>(g, M.walls_, M.wall_v_, M.x_.data(), M.y_.data(),
                                                          M.vx_.data(), M.vy_.data(), M.w_.data(), M.r_.data(),
                                                          M.m_.data(), dt, lim, b, e, I.wfx.data() + o,
-                                                         I.wfy.data() + o, I.wtq.data() + o, I.wpow.data() + o));
+                                                         I.wfy.data() + o, I.wtq.data() + o, I.wpow.data() + o,
+                                                         I.energy_on ? I.wblk.data() + 3 * gkb : nullptr));
         };
 #pragma omp for schedule(static)
         for (int kb = 0; kb < wb3; ++kb) {
+          gkb = kb;
           if (kb < wb0) walls(I.g_linear, kb, 0);
           else if (kb < wb1) walls(I.g_hooke, kb - wb0, nw0);
           else if (kb < wb2) walls(I.g_iwc, kb - wb1, nw0 + nw1);
           else walls(I.g_iwd, kb - wb2, nw0 + nw1 + nw2);
         }
+        const int nbond = static_cast<int>(I.bonds.size());
+        const int bb = (nbond + kBlock - 1) / kBlock;
+#pragma omp for schedule(static)
+        for (int kb = 0; kb < bb; ++kb)
+          bond_pass<true>(static_cast<std::size_t>(kb) * kBlock, std::min<std::size_t>(nbond, static_cast<std::size_t>(kb + 1) * kBlock));
         tov[tid * 8] = ov;
         // gather in the serial scatter's order, then damping and the second half kick
 #pragma omp for schedule(static)
@@ -1141,9 +1498,16 @@ struct StepRunner : StepKernels {
               const int e = I.wcsr[k];
               fx += I.wfx[e]; fy += I.wfy[e]; tq -= I.wtq[e];
             }
+            if (nbond)
+              for (int k = I.bonds.csr_begin[s]; k < I.bonds.csr_begin[s + 1]; ++k) {
+                const int e = I.bonds.csr[k], b = e >> 1;
+                if (e & 1) { fx -= I.bonds.ofx[b]; fy -= I.bonds.ofy[b]; tq += I.bonds.otj[b]; }
+                else { fx += I.bonds.ofx[b]; fy += I.bonds.ofy[b]; tq += I.bonds.oti[b]; }
+              }
             M.fx_[s] = fx; M.fy_[s] = fy; M.tq_[s] = tq;
           }
-          finalize(lo, hi, true);
+          const double ew = finalize(lo, hi, true);
+          if (I.energy_on) I.dchunk[c] = ew;
         }
 #pragma omp single
         {
@@ -1151,6 +1515,11 @@ struct StepRunner : StepKernels {
             double power = 0;
             for (double p : I.wpow) power += p;
             M.boundary_work_ += power * dt;
+            if (I.energy_on) {  // in the serial step's order: pair blocks, wall blocks, disc chunks
+              for (std::size_t k = 0; k < I.eblk.size(); k += 3) add_energy(&I.eblk[k]);
+              for (std::size_t k = 0; k < I.wblk.size(); k += 3) add_energy(&I.wblk[k]);
+              if (M.alpha_ > 0) for (double d : I.dchunk) I.e_damp += d;
+            }
             double o = -kInf;
             for (int t = 0; t < nt; ++t) o = std::max(o, tov[t * 8]);
             ++M.steps_;
@@ -1271,6 +1640,8 @@ void Model::clear_contact_state() {
   impl_->for_groups([](auto& g) {
     for (auto& s : g.st) s = {};
     for (auto& s : g.wst) s = {};
+    std::fill(g.mr.begin(), g.mr.end(), 0.0);
+    std::fill(g.wmr.begin(), g.wmr.end(), 0.0);
     std::fill(g.fb0.begin(), g.fb0.end(), 0.0);
     std::fill(g.wfb0.begin(), g.wfb0.end(), 0.0);
     g.saved.clear();
@@ -1299,6 +1670,7 @@ std::vector<ContactRecord> Model::contacts() const {
       const double arm = r_[i] - 0.5 * c.overlap;
       c.cx = x_[i] - arm * c.nx; c.cy = y_[i] - arm * c.ny;
       c.fn = g.fn[p]; c.ft = g.ft[p]; c.fb0 = g.fb0[p];
+      c.mr = g.rolling ? g.mr[p] : 0.0;
       out.push_back(c);
     }
     for (std::size_t p = 0; p < g.wi.size(); ++p) {
@@ -1312,6 +1684,7 @@ std::vector<ContactRecord> Model::contacts() const {
       c.overlap = r_[i] - dist;
       c.cx = x_[i] - dist * c.nx; c.cy = y_[i] - dist * c.ny;
       c.fn = g.wfn[p]; c.ft = g.wft[p]; c.fb0 = g.wfb0[p];
+      c.mr = g.rolling ? g.wmr[p] : 0.0;
       out.push_back(c);
     }
   });
@@ -1346,6 +1719,45 @@ double Model::translational_kinetic_energy() const {
 double Model::kinetic_energy() const {
   double e = translational_kinetic_energy();
   for (std::size_t s = 0; s < x_.size(); ++s) e += 0.5 * (1.0 / invI_[s]) * w_[s] * w_[s];
+  return e;
+}
+
+EnergyTerms Model::energy() const {
+  EnergyTerms e;
+  e.slider = impl_->e_slider;
+  e.dashpot = impl_->e_dashpot;
+  e.rolling = impl_->e_rolling;
+  e.local_damping = impl_->e_damp;
+  e.kinetic = kinetic_energy();
+  const Bonds& B = impl_->bonds;
+  for (std::size_t k = 0; k < B.size(); ++k) {
+    if (B.broken[k]) { e.bond_broken += B.e_break[k]; continue; }
+    e.bond_strain += 0.5 * B.fn[k] * B.fn[k] / B.kn[k] + (B.ks[k] > 0 ? 0.5 * B.fs[k] * B.fs[k] / B.ks[k] : 0.0) +
+                     0.5 * B.mom[k] * B.mom[k] / B.km[k];
+  }
+  impl_->for_groups([&](const auto& g) {
+    using Law = typename std::decay_t<decltype(g)>::LawT;
+    auto spring = [&](const auto& c, const auto& st, double delta) {
+      double v = delta > 0 ? 0.5 * c.kn * delta * delta : 0.0;
+      if constexpr (!is_effective_stress<Law>::value) v += 0.5 * c.kt * (st.sx * st.sx + st.sy * st.sy);
+      return v;
+    };
+    for (std::size_t p = 0; p < g.pi.size(); ++p) {
+      const int i = g.pi[p], j = g.pj[p];
+      const double d = r_[i] + r_[j] - std::hypot(x_[i] - x_[j], y_[i] - y_[j]);
+      if (d <= 0) continue;
+      e.contact_strain += spring(g.coef[p], g.st[p], d);
+      if (g.rolling && g.rkr[p] > 0) e.contact_strain += 0.5 * g.mr[p] * g.mr[p] / g.rkr[p];
+    }
+    for (std::size_t p = 0; p < g.wi.size(); ++p) {
+      const int i = g.wi[p];
+      double dx, dy, dist;
+      wall_geom(walls_[g.ww[p]], x_[i], y_[i], dx, dy, dist);
+      if (!(dist < r_[i])) continue;
+      e.contact_strain += spring(g.wcoef[p], g.wst[p], r_[i] - dist);
+      if (g.rolling && g.wrkr[p] > 0) e.contact_strain += 0.5 * g.wmr[p] * g.wmr[p] / g.wrkr[p];
+    }
+  });
   return e;
 }
 

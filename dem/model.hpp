@@ -58,6 +58,7 @@ struct ContactRecord {
   double ft = 0;       // tangential force on i along perp(n) (N/m)
   double fb0 = 0;      // normal force stored at the end of settling (the paper's F_b0), 0 if none
   double overlap = 0;  // m
+  double mr = 0;       // rolling moment on i (N m/m; -mr on j), 0 without rolling resistance
 };
 
 // Effective-stress contacts (iwan_sand/clay/dry) over the model, after store_fb0().
@@ -68,6 +69,46 @@ struct EffectiveStressSummary {
   double max_ratio = 0;          // max over those discs
   double max_contact_ratio = 0;  // max u/sigma_ini over the contacts
   unsigned long drops = 0;       // turning-point pairs dropped on stack overflow (closed form), summed
+};
+
+// Bonds (parallel-bond-like, in parallel with the contact law of the pair): stiffness per unit
+// bond area and strengths. Per bond: Rb = radius_factor * min(R_i, R_j), A = 2 Rb x 1 m,
+// I = (2 Rb)^3 / 12 per metre; incrementally dF_n = kn_per_area A du_n (tension too),
+// dF_s = -ks_per_area A du_s, dM = -kn_per_area I dtheta; breaks for good when
+// sigma = -F_n/A + |M| Rb / I >= tensile_Pa (F_n < 0 in tension) or tau = |F_s| / A >= shear_Pa.
+struct BondParams {
+  double kn_per_area = 0, ks_per_area = 0;  // Pa/m (stiffness per unit bond area)
+  double tensile_Pa = std::numeric_limits<double>::infinity(), shear_Pa = std::numeric_limits<double>::infinity();
+  double radius_factor = 1.0;
+};
+// kbar (Pa/m) that makes a bond between two discs of radius r_mean as stiff as a contact of
+// stiffness k_contact (N/m per metre): kbar = k_contact / A, A = 2 radius_factor r_mean. A bond
+// with this kbar in parallel with that contact doubles the pair's stiffness; for other radii the
+// bond stiffness kbar A scales with min(R_i, R_j) / r_mean.
+inline double bond_stiffness_per_area(double k_contact, double r_mean, double radius_factor = 1.0) {
+  return k_contact / (2.0 * radius_factor * r_mean);
+}
+struct BondRecord {
+  int id_i = -1, id_j = -1;   // disc ids
+  bool intact = true;
+  double fn = 0;              // normal force on i along n (from j to i), compression > 0, tension < 0 (N/m)
+  double fs = 0;              // shear force on i along perp(n) (N/m)
+  double moment = 0;          // moment on i (N m/m)
+  double sigma = 0, tau = 0;  // -fn/A + |M| Rb/I and |fs|/A (Pa)
+  double area = 0, rb = 0;    // A (m^2 per metre) and Rb (m)
+};
+
+// Energy accounting (J per metre), with Model::set_energy_tracking(true): cumulative dissipation
+// since tracking was switched on, and the stored energies now.
+struct EnergyTerms {
+  double slider = 0;          // dissipated by Coulomb sliders (linear law; static stage not counted for iwan_*)
+  double dashpot = 0;         // dissipated by contact viscous dashpots (linear law; incl. the no-tension clip)
+  double rolling = 0;         // dissipated by the rolling-resistance cap
+  double local_damping = 0;   // removed by local non-viscous damping
+  double bond_broken = 0;     // strain energy released by bonds at breakage
+  double contact_strain = 0;  // now: normal + tangential springs (linear, hooke_bench; normal only for iwan_*) + rolling springs
+  double bond_strain = 0;     // now: intact bonds, F_n^2/2k_n + F_s^2/2k_s + M^2/2k_m
+  double kinetic = 0;         // now
 };
 
 struct StepTimes {   // wall-clock seconds spent per phase (cumulative)
@@ -88,6 +129,15 @@ class Model {
   int add_wall(const Wall& w);
   void set_law(int material_a, int material_b, const LawParams& p);  // symmetric
   void set_default_law(const LawParams& p);      // for every pair without its own law
+  // Rolling resistance per material pair (symmetric; a wall's material pairs like a disc's):
+  // a linear rolling spring with a plastic cap (PFC rrlinear type, Ai et al. 2011 type A), in
+  // parallel with the pair's contact law. Relative rotation increment dtheta = (w_i - w_j) dt
+  // (w_j = 0 for a wall), M_r <- M_r - k_r dtheta, k_r = k_t Rbar^2 (k_t: the law's tangential
+  // stiffness; Rbar = R_i R_j / (R_i + R_j), R_i for a wall), |M_r| <= mu_r Rbar F_n; torque M_r on
+  // i, -M_r on j; committed with the contact state and carried across list rebuilds. mu_r >= 0
+  // (dimensionless); 0 (the default) leaves the contact exactly as without rolling resistance.
+  void set_rolling_friction(int material_a, int material_b, double mu_r);
+  void set_default_rolling_friction(double mu_r);  // for every pair without its own value
   void set_gravity(Vec2 g) { gravity_ = g; }
   Vec2 gravity() const { return gravity_; }
   void set_gravity_scale(int id, double s);
@@ -107,6 +157,7 @@ class Model {
   void set_disc_radius(int id, double r, bool keep_density = true);
   void set_disc_density(int id, double rho);
   void set_disc_flags(int id, std::uint8_t flags);
+  void set_disc_material(int id, int material);  // the pair laws and rolling friction follow at once
   void set_disc_velocity(int id, Vec2 v, double omega = 0);
   void set_disc_position(int id, Vec2 p);
   // Prescribed-velocity discs following a wall group (a rough base): flags kFixed, velocity =
@@ -115,7 +166,11 @@ class Model {
   // Flags every disc whose lowest point lies within `thickness` above min_y of group `group`'s
   // walls to follow that group (the lowest layer fixed to the base). Returns how many.
   int fix_lowest_layer(int group, double thickness);
-  void remove_discs(const std::vector<int>& ids);  // renumbers nothing: ids of the rest stay
+  void remove_discs(const std::vector<int>& ids);  // renumbers nothing: ids of the rest stay; their bonds go
+  // Bonds every disc-disc pair whose gap (centre distance - R_i - R_j) <= gap_m and for which
+  // which(id_i, id_j) is true (id_i < id_j); pairs already bonded (intact or broken) are skipped.
+  // The bond starts unloaded in the current configuration. Returns the number of new bonds.
+  int bond_pairs(const std::function<bool(int, int)>& which, const BondParams& p, double gap_m = 0.0);
 
   // ---- walls in motion ----------------------------------------------------------------------
   void set_wall_group_velocity(int group, Vec2 v);
@@ -162,6 +217,7 @@ class Model {
   // Total force on each disc at the last force evaluation, before local damping (N/m).
   const std::vector<double>& unbalanced_fx() const { return ux_; }
   const std::vector<double>& unbalanced_fy() const { return uy_; }
+  const std::vector<double>& unbalanced_torque() const { return uq_; }  // N m/m, before local damping
   Disc disc(int id) const;                       // by stable id
 
   // Per disc (indexed by stable id): U/sigma_ini, the F_b0-weighted mean of u/sigma_ini over the
@@ -169,6 +225,9 @@ class Model {
   std::vector<double> u_ratio_by_id() const;
   EffectiveStressSummary effective_stress_summary() const;
   std::vector<ContactRecord> contacts() const;   // every touching contact (disc-disc, disc-wall)
+  std::size_t bond_count(bool intact_only = true) const;
+  std::size_t bonds_broken() const;
+  std::vector<BondRecord> bonds() const;         // every bond, in creation order (forces as committed)
   std::size_t contact_count(bool include_walls = false) const;
   double kinetic_energy() const;                 // translational + rotational (J/m)
   double translational_kinetic_energy() const;
@@ -176,6 +235,10 @@ class Model {
   // mean |unbalanced force| over free discs / mean |contact force| over contacts
   double unbalanced_ratio() const;
   const StepTimes& step_times() const { return times_; }
+  // Energy accounting: when on, each step adds the slider, dashpot, rolling-cap and local-damping
+  // dissipation (deterministic: the same for any thread count); off by default (no cost).
+  void set_energy_tracking(bool on);
+  EnergyTerms energy() const;
   // Forces consistent with the current positions (evaluates them if the model changed).
   void update_forces();
 
@@ -187,7 +250,7 @@ class Model {
   std::unique_ptr<Impl> impl_;
 
   // disc arrays (slot order)
-  std::vector<double> x_, y_, vx_, vy_, w_, r_, m_, invm_, invI_, fx_, fy_, tq_, ux_, uy_, gscale_, x0_, y0_;
+  std::vector<double> x_, y_, vx_, vy_, w_, r_, m_, invm_, invI_, fx_, fy_, tq_, ux_, uy_, gscale_, x0_, y0_, uq_;
   std::vector<int> mat_, region_, id_, follow_;
   std::vector<std::uint8_t> flags_;
   std::vector<std::size_t> slot_of_id_;

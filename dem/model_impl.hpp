@@ -39,6 +39,7 @@ struct Saved {
   std::uint64_t key;
   typename Law::State st;
   double fb0;
+  double mr;  // rolling moment on the lower-id disc (0 without rolling resistance)
 };
 
 // One contact array per law kind.
@@ -59,11 +60,18 @@ struct Group {
   std::vector<Coef> wcoef;
   std::vector<State> wst;
   std::vector<double> wfn, wft, wfb0;
+  // rolling resistance, parallel to pi / wi: k_r = k_t Rbar^2 (N m/rad per metre), cap factor
+  // mu_r Rbar (m; |M_r| <= cap * F_n), and the state M_r (N m/m, the moment on disc i; committed
+  // with the contact state, carried across rebuilds in Saved::mr)
+  bool rolling = false;  // some contact of this group has mu_r > 0 (else the passes skip it)
+  std::vector<double> rkr, rcap, mr;
+  std::vector<double> wrkr, wrcap, wmr;
   // carried state across rebuilds
   std::vector<Saved<Law>> saved, wsaved;
   void clear_lists() {
     pi.clear(); pj.clear(); coef.clear(); st.clear(); fn.clear(); ft.clear(); fb0.clear();
     wi.clear(); ww.clear(); wcoef.clear(); wst.clear(); wfn.clear(); wft.clear(); wfb0.clear();
+    rkr.clear(); rcap.clear(); mr.clear(); wrkr.clear(); wrcap.clear(); wmr.clear();
   }
 };
 
@@ -72,6 +80,25 @@ const Saved<Law>* find_saved(const std::vector<Saved<Law>>& v, std::uint64_t key
   auto it = std::lower_bound(v.begin(), v.end(), key, [](const Saved<Law>& s, std::uint64_t k) { return s.key < k; });
   return (it != v.end() && it->key == key) ? &*it : nullptr;
 }
+
+// Bonds (Model::bond_pairs): their own arrays, in creation order (never reordered), between stable
+// disc ids; slots refreshed at every neighbour-list rebuild. State per bond: fn (normal force on i
+// along n, compression > 0, tension < 0), fs (shear force on i along perp(n)), mom (moment on i),
+// broken, e_break (strain energy released when it broke).
+struct Bonds {
+  std::vector<int> id_i, id_j;               // stable disc ids, id_i < id_j
+  std::vector<int> si, sj;                   // slots (refreshed at each rebuild)
+  std::vector<double> kn, ks, km;            // kbar_n A, kbar_s A (N/m per metre), kbar_n I (N m/rad per metre)
+  std::vector<double> area, inertia, rb;     // A = 2 Rb (m^2 per metre), I = (2 Rb)^3 / 12 (m^4 per metre), Rb (m)
+  std::vector<double> tensile, shear;        // strengths (Pa); infinity: unbreakable
+  std::vector<double> fn, fs, mom, e_break;  // state (committed each step)
+  std::vector<std::uint8_t> broken;
+  std::vector<std::uint64_t> keys;           // sorted key_of(id_i, id_j) of every bond (intact or not)
+  // per-step outputs: force on i (on j: minus), torque added to i and to j
+  std::vector<double> ofx, ofy, oti, otj;
+  std::vector<int> csr_begin, csr;           // per-disc gather for threads: (bond << 1) | role
+  std::size_t size() const { return id_i.size(); }
+};
 
 struct LawRef {
   int kind = -1;
@@ -100,12 +127,23 @@ struct Model::Impl {
   void for_es_groups(F&& f) { f(g_iwc); f(g_iwd); }
   template <class F>
   void for_es_groups(F&& f) const { f(g_iwc); f(g_iwd); }
+  Bonds bonds;
+  // energy accounting (set_energy_tracking): cumulative J/m, and per-block partial sums for the
+  // deterministic reduction of the parallel step (3 per pair/wall block: slider, dashpot, rolling;
+  // 1 per disc chunk: local damping)
+  bool energy_on = false;
+  double e_slider = 0, e_dashpot = 0, e_rolling = 0, e_damp = 0;
+  std::vector<double> eblk, wblk, dchunk;
   bool shaking = false;          // store_fb0() called: effective-stress laws active
   std::vector<double> disc_ru;   // per stable id: u/sigma_ini at the last list build (formed())
 
   std::map<std::pair<int, int>, LawParams> laws;
   std::optional<LawParams> default_law;
   std::vector<LawRef> table;  // nmat x nmat
+  std::map<std::pair<int, int>, double> rolling;  // mu_r per material pair (set_rolling_friction)
+  double default_rolling = 0;
+  std::vector<double> roll_table;  // nmat x nmat: mu_r
+  std::vector<double> kt_table;    // nmat x nmat: tangential stiffness of the pair's law (k_r = k_t Rbar^2)
   int nmat = 0;
   bool laws_dirty = true, list_dirty = true, forces_valid = false, dt_ready = false;
   // grid
@@ -121,6 +159,8 @@ struct Model::Impl {
   int offenders = 0;
 
   LawRef law_for(int a, int b) const { return table[static_cast<std::size_t>(a) * nmat + b]; }
+  double mu_r_for(int a, int b) const { return roll_table[static_cast<std::size_t>(a) * nmat + b]; }
+  double kt_for(int a, int b) const { return kt_table[static_cast<std::size_t>(a) * nmat + b]; }
 };
 
 }  // namespace ryudo::dem

@@ -105,11 +105,15 @@ std::vector<KeySpec> build() {
       F("materials.*.bond_tensile_Pa", "Pa", 0, 1e300, "unbreakable", "bonded law: tensile strength", 0, 1e300, kpa),
       F("materials.*.bond_shear_Pa", "Pa", 0, 1e300, "unbreakable", "bonded law: shear strength", 0, 1e300, kpa),
       I("materials.*.priority", 0, 1000, "0", "where regions overlap, the higher priority wins"),
+      F("materials.*.rolling_friction", "-", 0, 10, "0", "rolling friction μ_r: rolling spring k_t R̄² capped at μ_r R̄ F_n (pair: the smaller)"),
+      F("materials.*.bond_kn_N_per_m", "N/m", 0, 1e14, "= kn", "bonded law: bond normal stiffness k̄_n A for two discs of radius R̄ (k̄_n = this / 2R̄)", 1e4, 1e12, "given in MN/m?"),
+      F("materials.*.bond_ks_N_per_m", "N/m", 0, 1e14, "= bond_kn", "bonded law: bond shear stiffness k̄_s A for two discs of radius R̄", 1e4, 1e12, "given in MN/m?"),
       // walls
       F("walls.kn_N_per_m", "N/m", 0, 1e14, "largest material kn", "disc–wall normal stiffness", 1e4, 1e12, "given in MN/m?"),
       F("walls.ks_N_per_m", "N/m", 0, 1e14, "= walls.kn", "disc–wall tangential stiffness", 1e4, 1e12, "given in MN/m?"),
       F("walls.friction_deg", "deg", 0, 89, "0", "disc–wall friction angle (sides frictionless by default)"),
       F("walls.base_friction_deg", "deg", 0, 89, "= walls.friction_deg", "friction angle of the base wall"),
+      F("walls.rolling_friction", "-", 0, 10, "= the disc's material", "disc–wall rolling friction μ_r"),
       // stages
       B("stages.pack.enabled", "true", "pack by radius expansion"),
       B("stages.pack.frictionless", "true", "pack without friction (friction is switched on afterwards)"),
