@@ -242,6 +242,17 @@ class Model {
   // Forces consistent with the current positions (evaluates them if the model changed).
   void update_forces();
 
+  // ---- state (checkpoints; dem/model_state.cpp) ---------------------------------------------
+  // Everything that decides the future trajectory as bytes: N steps straight equal N/2 steps,
+  // write_state, read_state into a fresh Model, N/2 steps, bit for bit. read_state replaces this
+  // model's state but keeps its thread count (set it before reading: set_threads forces a list
+  // rebuild), quiet flag and hooks; on corrupt or incompatible data it throws InputError naming
+  // `context` and leaves the model unchanged.
+  std::string write_state() const;
+  void read_state(const std::string& bytes, const std::string& context);
+  // The contact-law table's signature (kinds and record sizes) a state is tied to.
+  static std::string state_signature();
+
  private:
   struct Impl;
   friend struct Impl;
