@@ -5,6 +5,7 @@
 // mean kinetic energy of the timed phase (sampled every 100 steps and at the thermo steps).
 // usage: bench_dem_bed10k [--steps N] [--threads T] [--law hooke_bench|linear] [--bed FILE]
 //                         [--thermo FILE]   (FILE: one "step ke contacts" line per sample)
+//                         [--rolling MU_R]  (rolling resistance on every pair; 0 = none, the default)
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -27,6 +28,7 @@ int main(int argc, char** argv) {
   int threads = 1;
   std::string law = "hooke_bench", thermo;
   std::string bed;
+  double mu_r = 0;
   for (int a = 1; a < argc; ++a) {
     std::string s = argv[a];
     auto next = [&]() { return std::string(a + 1 < argc ? argv[++a] : ""); };
@@ -36,6 +38,7 @@ int main(int argc, char** argv) {
     else if (s == "--law") law = next();
     else if (s == "--bed") bed = next();
     else if (s == "--thermo") thermo = next();
+    else if (s == "--rolling") mu_r = std::stod(next());
     else { std::fprintf(stderr, "unknown option %s\n", s.c_str()); return 2; }
   }
   if (bed.empty()) bed = (io::shared_root() / "bench" / "bed10k.txt").string();
@@ -52,6 +55,7 @@ int main(int argc, char** argv) {
   dem::bench::setup_bed(m, discs, W, law);
   m.set_threads(threads);
   m.set_gravity({0, -9.81});
+  if (mu_r > 0) m.set_default_rolling_friction(mu_r);
   const long n = static_cast<long>(m.size());
   std::FILE* th = thermo.empty() ? nullptr : std::fopen(thermo.c_str(), "w");
   auto sample = [&](long step) {

@@ -130,7 +130,7 @@ const std::vector<LawInfo>& law_registry() {
       {"iwan_sand",   true,  kIwanKeys, "linear normal spring + Iwan shear x sand pore-pressure law (eqs. 5, 8-10)"},
       {"iwan_clay",   true,  kIwanKeys, "linear normal spring + Iwan shear, clay (no pore pressure, eq. 11)"},
       {"iwan_dry",    true,  kIwanKeys, "linear normal spring + Iwan shear, no pore pressure (F^s = A_c T)"},
-      {"bonded",      false, {}, "bonded contact (not in this build yet)"},
+      {"bonded",      false, {}, "a material setting, not a contact law: linear contacts + bonds (Model::bond_pairs) made at the end of settling"},
   };
   return table;
 }
