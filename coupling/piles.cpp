@@ -8,6 +8,8 @@
 #include <map>
 
 #include "beam/profile_csv.hpp"
+#include "beam/section.hpp"
+#include "beam/steel.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
@@ -55,6 +57,7 @@ std::pair<double, double> project(const std::vector<Vec2>& p, Vec2 q) {
 struct Modifier {
   std::string name, kind, group, pile;
   double band = 0, depth = -1, factor = 1;
+  double tensile = INFINITY, shear = INFINITY, bond_kn = -1, bond_ks = -1;  // bond: strengths (Pa), stiffness (N/m; < 0: the material's)
   bool include_pile = true;
 };
 
@@ -334,6 +337,7 @@ namespace {
 class Piles final : public RunExtension {
  public:
   explicit Piles(const Plan& plan) : cs_(*plan.cs) {
+    if (cs_.num("outputs.history_interval_s") > 0) track_dt_ = cs_.num("outputs.history_interval_s");
     for (auto& s : read_piles(plan)) piles_.emplace_back(std::make_unique<PileModel>(s));
     for (const auto& name : cs_.table_names("modifiers")) {
       const std::string k = "modifiers." + name + ".";
@@ -356,10 +360,12 @@ class Piles final : public RunExtension {
       md.factor = cs_.num(k + "factor");
       md.include_pile = cs_.flag(k + "include_pile");
       if (md.kind == "bond") {
-        const double tt = cs_.num(k + "bond_tensile_Pa", INFINITY), ts = cs_.num(k + "bond_shear_Pa", INFINITY);
-        if (std::isfinite(tt) || std::isfinite(ts))
-          cs_.fail(k + (std::isfinite(tt) ? "bond_tensile_Pa" : "bond_shear_Pa"), "a finite bond strength",
-                   "no strength (unbreakable): breakable bonds need the bonded contact law in dem/, not built yet");
+        md.tensile = cs_.has(k + "bond_tensile_Pa") ? cs_.num(k + "bond_tensile_Pa") : INFINITY;
+        md.shear = cs_.has(k + "bond_shear_Pa") ? cs_.num(k + "bond_shear_Pa") : INFINITY;
+        for (auto [key, v] : {std::pair{"bond_tensile_Pa", md.tensile}, std::pair{"bond_shear_Pa", md.shear}})
+          if (!(v > 0)) cs_.fail(k + key, fmt::format("{} Pa", v), "a bond strength > 0 Pa (leave it out: unbreakable)");
+        md.bond_kn = cs_.has(k + "bond_kn_N_per_m") ? cs_.num(k + "bond_kn_N_per_m") : -1;
+        md.bond_ks = cs_.has(k + "bond_ks_N_per_m") ? cs_.num(k + "bond_ks_N_per_m") : -1;
         if (md.band == 0 && !md.include_pile && md.group.empty())
           cs_.fail(k + "band_m", "a bond of nothing (band 0, include_pile false)", "band_m > 0 or include_pile = true");
       }
@@ -470,11 +476,29 @@ class Piles final : public RunExtension {
       if (ids.empty())
         cs.fail("modifiers." + md.name, "a region with no soil disc in it", "a band or region that holds discs");
       if (md.kind == "bond") {
-        int n = 0;
-        for (int id : ids)
-          if (P.glue(m, id, group)) ++group, ++n;
-        if (group > 1023) cs.fail("modifiers." + md.name, fmt::format("{} glued discs", n), "fewer than ~1000 glued discs");
-        log::info("modifier {}: {} disc(s) bonded to pile {} (unbreakable: glued to its cross-section)", md.name, n, P.spec().name);
+        // bonds (dem::Model::bond_pairs) between the selected soil discs, and with the pile's proxies when
+        // include_pile; stiffness per bond area so that a bond is as stiff as the host material's contact
+        int max_id = 0;
+        for (size_t s = 0; s < m.size(); ++s) max_id = std::max(max_id, m.id(s));
+        std::vector<char> in(max_id + 1, 0), proxy(max_id + 1, 0);
+        for (int id : ids) in[id] = 1;
+        if (md.include_pile)
+          for (int pid : P.proxy_ids()) in[pid] = proxy[pid] = 1;
+        std::map<int, int> count;
+        for (int id : ids) count[m.disc(id).material]++;
+        const auto& host = plan.materials[std::max_element(count.begin(), count.end(), [](auto& a, auto& b) { return a.second < b.second; })->first];
+        const double kn_c = md.bond_kn > 0 ? md.bond_kn : host.kn, ks_c = md.bond_ks > 0 ? md.bond_ks : kn_c;
+        dem::BondParams bp;
+        bp.kn_per_area = dem::bond_stiffness_per_area(kn_c, host.radius);
+        bp.ks_per_area = dem::bond_stiffness_per_area(ks_c, host.radius);
+        bp.tensile_Pa = md.tensile;
+        bp.shear_Pa = md.shear;
+        const int n = m.bond_pairs([&](int a, int b) { return in[a] && in[b] && !(proxy[a] && proxy[b]); }, bp,
+                                   kBondGap * host.radius);
+        log::info("modifier {}: {} bond(s) among {} disc(s){} (k̄_n {:.4g} Pa/m, tensile {:.4g} Pa, shear {:.4g} Pa)", md.name, n,
+                  ids.size(), md.include_pile ? fmt::format(" and the {} proxies of pile {}", P.proxy_ids().size(), P.spec().name) : "",
+                  bp.kn_per_area, bp.tensile_Pa, bp.shear_Pa);
+        bonds_made_ += n;
       } else {
         // scale_stiffness: the discs are replaced by copies of a new material with f·K_n, f·K_s
         const int mat = next_mat++;
@@ -523,6 +547,7 @@ class Piles final : public RunExtension {
   }
 
   static constexpr double kMassDamping = 50.0;      // a_M, 1/s
+  static constexpr double kBondGap = 0.05;          // pairs within 0.05 R̄ of touching are bonded
   static constexpr double kStiffnessDamping = 2.0;  // a_K / dt: damps the modes above ~1/dt (axial, high bending)
 
   // The soil closes around the proxies with no load (before the modifiers pick the touching discs).
@@ -558,6 +583,7 @@ class Piles final : public RunExtension {
     const long check = std::max<long>(1, static_cast<long>(0.01 / dt));
     long n = 0;
     for (auto& P : piles_) P->start(dt, 0, kMassDamping, kStiffnessDamping * dt);
+    dx0_ = piles_[0]->head_dx();  // the load stage's displacement is measured from the seated state
     const SoilState s0 = soil_state(m);
     double damp_work = 0;
     // ramp, then hold
@@ -625,16 +651,24 @@ class Piles final : public RunExtension {
 
   void post_step(Built& b, double t) override {
     start_all(b.model);
+    if (std::isnan(dx0_)) dx0_ = piles_[0]->head_dx();  // no load stage: from the start of the shake
     const bool loaded = cs_.flag("stages.load.enabled");
     for (auto& P : piles_) P->post_step(b.model, loaded ? P->spec().head_load : 0.0);
+    t_last_ = t;
+    if (t + 1e-12 >= next_track_) {
+      track(load_time_ + t);
+      next_track_ = t + track_dt_;
+    }
   }
 
   void record(Built& b, double t, const std::filesystem::path& dir) override {
     sample(load_time_ + t);
+    track(load_time_ + t);
     write_outputs(dir);
   }
 
   void finish(Built& b, const std::filesystem::path& dir, io::JsonObject& sum) override {
+    track(load_time_ + t_last_);
     write_outputs(dir);
     const auto& P = *piles_[0];
     const auto prof = beam::recover(P.beam(), P.u());
@@ -643,14 +677,35 @@ class Piles final : public RunExtension {
       if (std::fabs(prof.M[k]) > std::fabs(mmax)) mmax = prof.M[k], xmax = prof.s[k] - P.ground_arc();
       nmax = std::max(nmax, std::fabs(prof.N[k]));
     }
-    sum.set("pile_top_dx_m", P.head_dx());
+    // head displacement in the stage after install (load or shake); the drift while seating apart
+    const double dx0 = std::isnan(dx0_) ? 0.0 : dx0_;
+    sum.set("pile_top_dx_m", P.head_dx() - dx0);
+    sum.set("pile_top_dx_seat_m", dx0);
     sum.set("pile_M_max_Nm_per_m", mmax);
     sum.set("pile_M_max_depth_m", xmax);
     sum.set("pile_ground_below_head_m", P.ground_arc());
     if (P.spec().Z > 0) {
       const double sig = std::fabs(mmax) / P.spec().Z + (P.spec().A > 0 ? nmax / P.spec().A : 0.0);
-      sum.set("pile_sigma_max_Pa", sig);
+      sum.set("pile_sigma_end_Pa", sig);
+      // the steel check over every sampled time and depth (σ = |N|/A + |M|/Z, beam/steel)
+      const auto& st = stress_[0];
+      sum.set("pile_sigma_max_Pa", st.max.sigma);
+      sum.set("pile_sigma_max_time_s", st.max.time);
+      sum.set("pile_sigma_max_depth_m", st.max.depth);
+      sum.set("pile_sigma_max_M_Nm_per_m", st.max.M);
+      sum.set("pile_sigma_max_N_N_per_m", st.max.N);
+      sum.set("pile_M_abs_max_Nm_per_m", st.m_abs_max);
+      sum.set("pile_stress_samples", static_cast<long>(st.samples));
+      for (auto g : {beam::Grade::SKY400, beam::Grade::SKY490})
+        for (auto c : {beam::LoadCase::Normal, beam::LoadCase::Seismic}) {
+          const auto r = beam::check(st.max, g, c);
+          const std::string tag = fmt::format("{}_{}", beam::to_string(g), c == beam::LoadCase::Normal ? "normal" : "seismic");
+          sum.set("utilisation." + tag, r.utilisation);
+          sum.set("pile_check." + tag, r.passes ? "pass" : r.yielded ? "yield" : "fail");
+        }
+      sum.set("pile_grade", P.spec().grade);
     }
+    sum.set("pile_top_dx_max_m", stress_[0].dx_max);
     sum.set("pile_equilibrium_residual", equil_);
     if (!en_.empty()) {
       const auto& e = en_[0];
@@ -670,6 +725,10 @@ class Piles final : public RunExtension {
       sum.set("pile_energy_coupled_balance_rel", e.head != 0 ? soil_res / e.head : 0.0);
     }
     sum.set("pile_load_time_s", load_time_);
+    if (bonds_made_ > 0) {
+      sum.set("bonds", static_cast<long>(b.model.bond_count(false)));
+      sum.set("bonds_broken", static_cast<long>(b.model.bonds_broken()));
+    }
   }
 
  private:
@@ -710,6 +769,44 @@ class Piles final : public RunExtension {
     return st;
   }
 
+  // Pile stress over depth at one time: running maximum and one row of pile_k_stress.csv.
+  struct StressTrack {
+    beam::StressMax max;
+    double m_abs_max = 0, dx_max = 0, last_t = -1;
+    size_t samples = 0;
+    std::string rows;
+  };
+  void track(double t) {
+    if (stress_.size() != piles_.size()) stress_.resize(piles_.size());
+    for (size_t p = 0; p < piles_.size(); ++p) {
+      const auto& P = *piles_[p];
+      auto& st = stress_[p];
+      if (t <= st.last_t) continue;
+      st.last_t = t;
+      st.dx_max = std::max(st.dx_max, std::fabs(P.head_dx() - (std::isnan(dx0_) || p > 0 ? 0.0 : dx0_)));
+      if (!(P.spec().Z > 0)) continue;
+      const auto prof = beam::recover(P.beam(), P.u());
+      beam::Section sec;
+      sec.A = P.spec().A;
+      sec.Z = P.spec().Z;
+      beam::StressMax now;
+      now.sigma = -1;
+      for (size_t k = 0; k < prof.s.size(); ++k) {
+        const double sig = (sec.A > 0 ? std::fabs(prof.N[k]) / sec.A : 0.0) + std::fabs(prof.M[k]) / sec.Z;
+        st.m_abs_max = std::max(st.m_abs_max, std::fabs(prof.M[k]));
+        if (sig > now.sigma) now = {sig, t, prof.s[k] - P.ground_arc(), prof.N[k], prof.M[k], k, 0};
+      }
+      ++st.samples;
+      if (now.sigma > st.max.sigma) st.max = now;
+      st.rows += fmt::format("{:.6f},{:.9g},{:.6g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g},{:.9g}\n", t, now.sigma, now.depth, now.M, now.N,
+                             now.sigma / beam::allowable_stress(beam::Grade::SKY400, beam::LoadCase::Normal),
+                             now.sigma / beam::allowable_stress(beam::Grade::SKY400, beam::LoadCase::Seismic),
+                             now.sigma / beam::allowable_stress(beam::Grade::SKY490, beam::LoadCase::Normal),
+                             now.sigma / beam::allowable_stress(beam::Grade::SKY490, beam::LoadCase::Seismic),
+                             P.head_dx() - (std::isnan(dx0_) || p > 0 ? 0.0 : dx0_));
+    }
+  }
+
   void sample(double t) {
     for (size_t p = 0; p < piles_.size(); ++p) {
       const auto& P = *piles_[p];
@@ -726,6 +823,10 @@ class Piles final : public RunExtension {
     for (size_t p = 0; p < piles_.size(); ++p) {
       write_file_atomic(dir / fmt::format("pile_{}.csv", p), std::string(beam::kProfileCsvHeader) + "\n" + prof_[p]);
       write_file_atomic(dir / fmt::format("pile_{}_py.csv", p), "time_s,depth_m,y_m,p_N_per_m_per_m\n" + py_[p]);
+      if (p < stress_.size() && piles_[p]->spec().Z > 0)
+        write_file_atomic(dir / fmt::format("pile_{}_stress.csv", p),
+                          "time_s,sigma_max_Pa,depth_m,M_Nm_per_m,N_N_per_m,util_SKY400_normal,util_SKY400_seismic,"
+                          "util_SKY490_normal,util_SKY490_seismic,head_dx_m\n" + stress_[p].rows);
       if (p < en_.size()) {
         const auto& e = en_[p];
         write_file_atomic(dir / fmt::format("pile_{}_energy.csv", p),
@@ -746,8 +847,12 @@ class Piles final : public RunExtension {
   std::vector<std::pair<int, double>> scaled_;
   std::map<std::pair<int, int>, std::pair<double, double>> laws_;
   std::vector<EnergyRow> en_;
+  std::vector<StressTrack> stress_;
+  double next_track_ = 0, track_dt_ = 0.01, t_last_ = 0;
   std::map<size_t, std::string> py_, prof_;
   int proxy_mat_ = 0;
+  long bonds_made_ = 0;
+  double dx0_ = NAN;  // head dx of pile 0 when the stage after install starts
   double kw_ = 0, ksw_ = 0, rho_soil_ = 0, load_time_ = 0, equil_ = 0;
   double soil_elastic_ = 0, soil_kinetic_ = 0, soil_gravity_ = 0, soil_damp_ = 0;
   bool started_ = false;

@@ -1,0 +1,109 @@
+// Naka-gawa countermeasure cases: the geometry holds the sections.md §4 areas, every full case checks
+// with `ryudo info` (more than 8 000 discs), and the reduced (a) existing and (c) DMM + pile cases run
+// end to end (pack, settle, 0.5 s of shaking) with the pile stress check in summary.json and a
+// `ryudo compare` table over both.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "beam/steel.hpp"
+#include "io/geometry.hpp"
+#include "../test_util.hpp"
+
+using namespace ryudo;
+
+namespace {
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+bool has_key(const std::string& json, const std::string& k) { return json.find("\"" + k + "\"") != std::string::npos; }
+double key(const std::string& json, const std::string& k) {
+  const auto i = json.find("\"" + k + "\"");
+  REQUIRE(i != std::string::npos);
+  return std::stod(json.substr(json.find(':', i) + 1));
+}
+}  // namespace
+
+TEST_CASE("Naka-gawa geometry: sections.md §4 areas, every piece of the four models") {
+  const auto g = io::load_geometry(test::source("cases/nakagawa_common/geometry.geo"));
+  double total = 0;
+  for (const auto& r : g.regions) total += r.area();
+  CHECK(total == Approx(2770.0).epsilon(1e-9));  // sections.md §4.3 total
+  CHECK(g.regions.size() == 22);
+  // Table 7 zones (sections.md §4.4-4.5)
+  CHECK(g.region("DMM_L3")->area() == Approx(36.8));
+  CHECK(g.region("DMM_L4")->area() == Approx(30.4));
+  CHECK(g.region("DMM_L5")->area() == Approx(30.4));
+  CHECK(g.region("LAND_L2")->area() == Approx(12.8));
+  CHECK(g.region("LAND_L3")->area() == Approx(59.2));
+  // the embankment above the water table (Emb-A) and the sheet pile from A.P. 0.0 to A.P. -10.0
+  CHECK(g.region("L1_embA")->area() == Approx(102.08));
+  REQUIRE(g.curves.count("sheet_pile"));
+  double ymin = 1e9, ymax = -1e9;
+  for (const auto& c : g.curves.at("sheet_pile"))
+    for (auto p : c) ymin = std::min(ymin, p.y), ymax = std::max(ymax, p.y);
+  CHECK(ymax - ymin == Approx(10.0));
+}
+
+TEST_CASE("Naka-gawa full cases are valid and hold more than 8 000 discs") {
+  for (const char* m : {"existing", "pile", "dmm_pile", "dmm_pile_landside"})
+    for (const char* f : {"case.toml", "case_kobe.toml"}) {
+      const auto c = test::source(std::string("cases/nakagawa_") + m + "/" + f).string();
+      auto r = test::run_ryudo("info " + c);
+      INFO(c << "\n" << r.output);
+      REQUIRE(r.rc == 0);
+      const auto i = r.output.find("discs ≈ ");
+      REQUIRE(i != std::string::npos);
+      CHECK(std::stol(r.output.substr(i + std::string("discs ≈ ").size())) > 8000);
+    }
+}
+
+TEST_CASE("reduced Naka-gawa (a) and (c) end to end: settlement/H, Table 4 class, pile stress check, compare") {
+  const auto a = test::source("cases/nakagawa_common/reduced_existing.toml").string();
+  const auto c = test::source("cases/nakagawa_common/reduced_dmm_pile.toml").string();
+  auto ra = test::run_ryudo("run " + a + " --threads 1 --out naka_t");
+  INFO(ra.output);
+  REQUIRE(ra.rc == 0);
+  auto rc = test::run_ryudo("run " + c + " --threads 1 --out naka_t");
+  INFO(rc.output);
+  REQUIRE(rc.rc == 0);
+  const auto sa = slurp("naka_t/nakagawa_existing_reduced/summary.json");
+  const auto sc = slurp("naka_t/nakagawa_dmm_pile_reduced/summary.json");
+  for (const auto* s : {&sa, &sc}) {
+    CHECK(key(*s, "H_m") == 7.0);
+    CHECK(std::isfinite(key(*s, "crest_settlement_over_H")));
+    CHECK(has_key(*s, "table4_fs_du_class"));
+  }
+  CHECK_FALSE(has_key(sa, "pile_top_dx_m"));
+  // (c): the steel check of the pipe pile over time and depth, against the allowables of beam/steel
+  const double sig = key(sc, "pile_sigma_max_Pa");
+  CHECK(sig > 0);
+  CHECK(key(sc, "utilisation.SKY400_seismic") ==
+        Approx(sig / beam::allowable_stress(beam::Grade::SKY400, beam::LoadCase::Seismic)).epsilon(1e-9));
+  CHECK(key(sc, "utilisation.SKY490_normal") ==
+        Approx(sig / beam::allowable_stress(beam::Grade::SKY490, beam::LoadCase::Normal)).epsilon(1e-9));
+  CHECK(key(sc, "pile_stress_samples") >= 40);  // every 0.01 s of the 0.5 s shake
+  const auto st = slurp("naka_t/nakagawa_dmm_pile_reduced/pile_0_stress.csv");
+  CHECK(st.rfind("time_s,sigma_max_Pa,depth_m", 0) == 0);
+  CHECK(std::count(st.begin(), st.end(), '\n') >= 41);
+  CHECK(key(sc, "pile_top_dx_max_m") >= std::fabs(key(sc, "pile_top_dx_m")));
+  // ryudo compare: one row per run, the table and the figure written
+  auto rcmp = test::run_ryudo("compare naka_t/nakagawa_existing_reduced naka_t/nakagawa_dmm_pile_reduced -o naka_t/cmp");
+  INFO(rcmp.output);
+  REQUIRE(rcmp.rc == 0);
+  const auto md = slurp("naka_t/cmp.md");
+  CHECK(md.find("| nakagawa_existing_reduced |") != std::string::npos);
+  CHECK(md.find("| nakagawa_dmm_pile_reduced |") != std::string::npos);
+  CHECK(std::filesystem::file_size("naka_t/cmp.png") > 1000);
+  // a folder that is not a run folder
+  auto bad = test::run_ryudo("compare naka_t");
+  CHECK(bad.rc == 2);
+  CHECK(bad.output.find("summary.json") != std::string::npos);
+}
