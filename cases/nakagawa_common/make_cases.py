@@ -64,6 +64,8 @@ def fmt(v):
     s = f"{v:.6g}".replace("e+0", "e").replace("e+", "e")
     return s if ("." in s or "e" in s) else s + ".0"
 
+ROLLING_FRICTION = 0.2   # docs/dem.md: the recommended μ_r for the dike soils (round discs; a deviation from the paper)
+
 def material(piece, model):
     layer, zone = PIECES[piece]
     t = T8[layer]
@@ -75,7 +77,7 @@ def material(piece, model):
         lines += [
             'law = "iwan_clay"          # non-liquefiable, strength S·T independent of the pore pressure (README: DMM)',
             f"unit_weight_N_per_m3 = {fmt(t['gt'] * 1e3)}",
-            "radius_m = 0.30", f"porosity = {N_POR}",
+            "radius_m = 0.30", f"porosity = {N_POR}", f"rolling_friction = {ROLLING_FRICTION}",
             f"kn_N_per_m = {fmt(d['Kn'])}         # (π/4)(1+n)(K+4G/3), E = {d['E'] / 1e6:.1f} MPa (area-weighted), ν = {NU}",
             f"G_Pa = {fmt(d['G'])}", f"K_Pa = {fmt(d['K'])}",
             f"tau_max_Pa = {fmt(d['strength'])}",
@@ -91,6 +93,7 @@ def material(piece, model):
     else:
         law = 'iwan_clay"'
     lines += [f'law = "{law}', f"unit_weight_N_per_m3 = {fmt(t['gt'] * 1e3)}", "radius_m = 0.30", f"porosity = {N_POR}",
+              f"rolling_friction = {ROLLING_FRICTION}",
               f"kn_N_per_m = {fmt(t['Kn'] * 1e6)}", f"G_Pa = {fmt(t['G'] * 1e6)}", f"K_Pa = {fmt(t['K'] * 1e6)}",
               f"tau_max_Pa = {fmt(t['tf'] * 1e3)}", f"sigma_ini_Pa = {fmt(t['sv'] * 1e3)}"]
     if t["RL"] is not None:
@@ -152,7 +155,7 @@ tip = "free"'''
 # DMM bonds (dem::Model::bond_pairs through a bond modifier of the pile extension): shear strength = the
 # Table 7 strength, tensile = 0.15 × it (decisions.md F), bond normal stiffness 0.1 × the zone's K_n (the
 # bonds carry the cohesion and tension; the contact law keeps the zone's stiffness). Homogenised.
-DMM_BONDS = False
+DMM_BONDS = True
 BOND_TENSILE_FRACTION = 0.15
 BOND_STIFFNESS_FRACTION = 0.1
 
