@@ -1,4 +1,4 @@
-// ryudo run CASE.toml [--threads N] [--out DIR] [--t-end S] [--set key=value ...]
+// ryudo run CASE.toml [--threads N] [--out DIR] [--t-end S] [--set key=value ...] [--from CHECKPOINT]
 #include <fmt/format.h>
 
 #include "app/commands.hpp"
@@ -9,7 +9,7 @@
 
 namespace {
 struct Opts {
-  std::string file, out;
+  std::string file, out, from;
   int threads = 0;
   double t_end = -1;
   std::vector<std::string> set;
@@ -21,12 +21,15 @@ ryudo::app::CommandRegistrar reg("run", [](CLI::App& root) {
   sub->add_option("--out", o.out, "output root (default: $RYUDO_OUT or ./out)");
   sub->add_option("--t-end", o.t_end, "shake only this many seconds (a shortened run)")->check(CLI::PositiveNumber);
   sub->add_option("--set", o.set, "override a case key: --set key=value (repeatable; echoed in resolved.toml)");
+  sub->add_option("--from", o.from,
+                  "start from the settled state of another run (its checkpoint_settle.bin): settle once, shake many");
   return []() -> int {
     auto cs = ryudo::io::CaseFile::load(o.file, o.set);
     ryudo::coupling::RunOptions opt;
     opt.out_root = o.out.empty() ? ryudo::app::default_out_dir() : o.out;
     opt.threads = o.threads;
     opt.t_end = o.t_end;
+    opt.from = o.from;
     opt.on_summary = [&cs, &opt](ryudo::io::JsonObject& j) {
       ryudo::verification::sliprun::add_to_run_summary(cs, opt.out_root / cs.name(), j);
       for (const auto& [k, v] : j.items())

@@ -4,6 +4,7 @@
 // time step (never per contact).
 #include <filesystem>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "coupling/plan.hpp"
@@ -28,6 +29,11 @@ class RunExtension {
   // At each output time and at the end.
   virtual void record(Built& b, double t, const std::filesystem::path& out_dir) {}
   virtual void finish(Built& b, const std::filesystem::path& out_dir, io::JsonObject& summary) {}
+  // Checkpoints: the structure's state as bytes, and back (after the model's state is restored,
+  // instead of install). false: this extension cannot be checkpointed (no checkpoint is written
+  // while it is installed).
+  virtual bool save_state(const Built& b, std::string& out) const { return false; }
+  virtual bool load_state(Built& b, const Plan& plan, const std::string& in) { return false; }
 };
 
 // The extensions a plan asks for (piles when the case has [piles.*] tables).

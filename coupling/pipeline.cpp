@@ -5,8 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
+#include <cstdlib>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <sstream>
 
 #include "core/atomic_file.hpp"
@@ -19,6 +22,7 @@
 #include "coupling/plan.hpp"
 #include "coupling/stages.hpp"
 #include "dem/model.hpp"
+#include "io/checkpoint.hpp"
 #include "io/json.hpp"
 #include "io/vtu.hpp"
 #include "ryudo/version.hpp"
@@ -68,6 +72,45 @@ class Snapshots {
                    {"omega_rad_per_s", 1, om}, {"u_ratio", 1, ur}, {"sigma_mean_Pa", 1, sig}},
                   {{"material", mat}, {"region", reg}, {"id", ids}});
     pvd_.add(m.time(), rel);
+    entries_.emplace_back(m.time(), rel);
+  }
+  // checkpoint state
+  void save(io::ByteWriter& w) const {
+    w.put<std::int32_t>(count_);
+    w.put<double>(solid_fraction_);
+    w.put<std::uint64_t>(entries_.size());
+    for (const auto& [t, f] : entries_) {
+      w.put<double>(t);
+      w.put_string(f);
+    }
+  }
+  void load(io::ByteReader& r) {
+    count_ = r.get<std::int32_t>();
+    solid_fraction_ = r.get<double>();
+    const auto n = r.get<std::uint64_t>();
+    if (n > 10000000 || count_ < 0) r.fail("snapshot count");
+    entries_.clear();
+    pvd_ = io::PvdSeries(dir_ / "particles.pvd");
+    for (std::uint64_t k = 0; k < n; ++k) {
+      const double t = r.get<double>();
+      const std::string f = r.get_string();
+      entries_.emplace_back(t, f);
+    }
+  }
+  // a new series (a branched run), keeping the porosity
+  void restart() {
+    count_ = 0;
+    entries_.clear();
+  }
+  // rewrites the PVD from the entries (resume) and removes snapshots written after the checkpoint
+  void restore_files() {
+    for (const auto& [t, f] : entries_) pvd_.add(t, f);
+    if (entries_.empty()) std::filesystem::remove(dir_ / "particles.pvd");
+    for (auto& e : std::filesystem::directory_iterator(dir_ / "vtu")) {
+      const std::string fn = e.path().filename().string();
+      int k = -1;
+      if (std::sscanf(fn.c_str(), "particles_%d.vtu", &k) == 1 && k >= count_) std::filesystem::remove(e.path());
+    }
   }
 
  private:
@@ -75,18 +118,20 @@ class Snapshots {
   io::PvdSeries pvd_;
   int count_ = 0;
   double solid_fraction_;
+  std::vector<std::pair<double, std::string>> entries_;
 };
+
+const char* kHistoryHeader =
+    "time_s,stage,kinetic_energy_J_per_m,unbalanced_ratio,contacts,base_disp_x_m,base_vel_x_m_per_s,"
+    "base_acc_x_m_per_s2,crest_settlement_max_m,crest_settlement_mean_m,crest_dx_m,u_ratio_max,u_ratio_mean\n";
 
 // history.csv, kept in memory and rewritten atomically at each flush.
 class History {
  public:
-  explicit History(std::filesystem::path p) : path_(std::move(p)) {
-    text_ =
-        "time_s,stage,kinetic_energy_J_per_m,unbalanced_ratio,contacts,base_disp_x_m,base_vel_x_m_per_s,"
-        "base_acc_x_m_per_s2,crest_settlement_max_m,crest_settlement_mean_m,crest_dx_m,u_ratio_max,u_ratio_mean\n";
-  }
+  explicit History(std::filesystem::path p) : path_(std::move(p)), text_(kHistoryHeader) {}
   void row(const std::string& line) { text_ += line + "\n"; }
   void flush() { write_file_atomic(path_, text_); }
+  std::string& text() { return text_; }
 
  private:
   std::filesystem::path path_;
@@ -95,16 +140,184 @@ class History {
 
 std::string opt_num(double v) { return std::isfinite(v) ? fmt::format("{:.9g}", v) : ""; }
 
-}  // namespace
+// ---- run state carried by checkpoints ---------------------------------------------------------
+enum Stage : std::int32_t { kStart = 0, kPacked = 1, kSettled = 2, kShaking = 3, kShaken = 4 };
+const char* stage_name(std::int32_t s) {
+  switch (s) {
+    case kPacked: return "pack";
+    case kSettled: return "settle";
+    case kShaking: return "shake (in progress)";
+    case kShaken: return "shake";
+    default: return "start";
+  }
+}
 
-int run_case(const io::CaseFile& cs, const RunOptions& opt) {
+struct Cursor {
+  std::int32_t stage = kStart;
+  std::vector<double> x0, y0;  // reference positions by id (displacements, crest)
+  std::vector<int> crest_ids;
+  // shake
+  double t0 = 0, duration = 0, next_h = 0, next_v = 0, next_cp = 0;
+  long steps0 = 0;
+  std::uint32_t motion_crc = 0;
+  // instability bookkeeping (shake)
+  double e0 = 0, bw0 = 0, w_fixed = 0, floor = 0;
+  // checkpoints
+  std::int32_t written = 0;
+  std::vector<std::string> periodic;  // file names of the periodic checkpoints kept (oldest first)
+};
+
+void put_json(io::ByteWriter& w, const io::JsonObject& j) {
+  w.put<std::uint64_t>(j.items().size());
+  for (const auto& [k, v] : j.items()) {
+    w.put_string(k);
+    w.put<std::uint8_t>(static_cast<std::uint8_t>(v.index()));
+    if (const double* d = std::get_if<double>(&v)) w.put(*d);
+    else if (const long long* l = std::get_if<long long>(&v)) w.put(*l);
+    else if (const bool* b = std::get_if<bool>(&v)) w.put<std::uint8_t>(*b);
+    else if (const std::string* s = std::get_if<std::string>(&v)) w.put_string(*s);
+  }
+}
+
+io::JsonObject get_json(io::ByteReader& r) {
+  io::JsonObject j;
+  const auto n = r.get<std::uint64_t>();
+  if (n > 100000) r.fail("summary item count");
+  for (std::uint64_t k = 0; k < n; ++k) {
+    const std::string key = r.get_string();
+    switch (r.get<std::uint8_t>()) {
+      case 0: j.set(key, r.get<double>()); break;
+      case 1: j.set(key, r.get<long long>()); break;
+      case 2: j.set(key, r.get<std::uint8_t>() != 0); break;
+      case 3: j.set(key, r.get_string()); break;
+      case 4: j.set_null(key); break;
+      default: r.fail("summary value type");
+    }
+  }
+  return j;
+}
+
+void put_cursor(io::ByteWriter& w, const Cursor& c) {
+  w.put(c.stage);
+  w.put_vector(c.x0); w.put_vector(c.y0); w.put_vector(c.crest_ids);
+  w.put(c.t0); w.put(c.duration); w.put(c.next_h); w.put(c.next_v); w.put(c.next_cp); w.put(c.steps0);
+  w.put(c.motion_crc);
+  w.put(c.e0); w.put(c.bw0); w.put(c.w_fixed); w.put(c.floor);
+  w.put(c.written);
+  w.put<std::uint64_t>(c.periodic.size());
+  for (const auto& p : c.periodic) w.put_string(p);
+}
+
+Cursor get_cursor(io::ByteReader& r) {
+  Cursor c;
+  c.stage = r.get<std::int32_t>();
+  if (c.stage < kStart || c.stage > kShaken) r.fail("stage");
+  c.x0 = r.get_vector<double>(); c.y0 = r.get_vector<double>(); c.crest_ids = r.get_vector<int>();
+  if (c.x0.size() != c.y0.size()) r.fail("reference positions");
+  c.t0 = r.get<double>(); c.duration = r.get<double>(); c.next_h = r.get<double>(); c.next_v = r.get<double>();
+  c.next_cp = r.get<double>(); c.steps0 = r.get<long>();
+  c.motion_crc = r.get<std::uint32_t>();
+  c.e0 = r.get<double>(); c.bw0 = r.get<double>(); c.w_fixed = r.get<double>(); c.floor = r.get<double>();
+  c.written = r.get<std::int32_t>();
+  const auto n = r.get<std::uint64_t>();
+  if (n > 16) r.fail("periodic checkpoint list");
+  for (std::uint64_t k = 0; k < n; ++k) c.periodic.push_back(r.get_string());
+  return c;
+}
+
+// A checkpoint as read back.
+struct Loaded {
+  std::filesystem::path path;
+  std::string case_path, case_text;
+  std::vector<std::string> overrides;
+  std::string model;
+  Cursor cur;
+  io::JsonObject summary;
+  std::string history;
+  std::string snapshots;  // Snapshots::save bytes
+  std::map<std::string, std::string> extensions;
+};
+
+Loaded load_checkpoint(const std::filesystem::path& p) {
+  const io::Checkpoint cp = io::read_checkpoint(p, dem::Model::state_signature());
+  auto section = [&](const char* s) -> const std::string& {
+    auto it = cp.sections.find(s);
+    if (it == cp.sections.end())
+      throw InputError(p.string(), "", fmt::format("the checkpoint has no '{}' section", s), "a run checkpoint of ryudo");
+    return it->second;
+  };
+  if (cp.program_version != kVersion)
+    throw InputError(p.string(), "", fmt::format("the checkpoint was written by ryudo {}", cp.program_version),
+                     fmt::format("a checkpoint of ryudo {} (this program)", kVersion));
+  Loaded L;
+  L.path = p;
+  {
+    io::ByteReader r(section("case"), p.string());
+    L.case_path = r.get_string();
+    L.case_text = r.get_string();
+    const auto n = r.get<std::uint64_t>();
+    if (n > 10000) r.fail("override count");
+    for (std::uint64_t k = 0; k < n; ++k) L.overrides.push_back(r.get_string());
+    if (!r.done()) r.fail("trailing bytes in 'case'");
+  }
+  L.model = section("model");
+  {
+    io::ByteReader r(section("run"), p.string());
+    L.cur = get_cursor(r);
+    L.summary = get_json(r);
+    L.history = r.get_string();
+    L.snapshots = r.get_string();
+    if (!r.done()) r.fail("trailing bytes in 'run'");
+  }
+  for (const auto& [k, v] : cp.sections)
+    if (k.rfind("ext.", 0) == 0) L.extensions[k.substr(4)] = v;
+  return L;
+}
+
+// The resolved case as dotted key = value lines (defaults filled in), for comparing two cases.
+std::map<std::string, std::string> flatten(const io::CaseFile& cs) {
+  std::map<std::string, std::string> out;
+  const toml::table t = toml::parse(cs.resolved_toml());
+  std::function<void(const toml::table&, const std::string&)> walk = [&](const toml::table& tb, const std::string& pre) {
+    for (const auto& [k, v] : tb) {
+      const std::string key = pre.empty() ? std::string(k.str()) : pre + "." + std::string(k.str());
+      if (const auto* sub = v.as_table()) walk(*sub, key);
+      else {
+        std::ostringstream s;
+        v.visit([&](const auto& n) { s << n; });
+        out[key] = s.str();
+      }
+    }
+  };
+  walk(t, "");
+  return out;
+}
+
+// Keys a branched run (run --from) may change: what comes after the settled state.
+bool branch_may_differ(const std::string& k) {
+  for (const char* p : {"run.name", "run.threads", "motion.", "stages.shake.", "stages.load.", "outputs.", "piles",
+                        "modifiers"})
+    if (k.rfind(p, 0) == 0) return true;
+  return false;
+}
+
+enum class Mode { fresh, resume, branch };
+
+int run_impl(const io::CaseFile& cs, const RunOptions& opt, const Loaded* from, Mode mode) {
   Stopwatch wall;
   Plan plan = make_plan(cs);
   const std::string name = cs.name();
-  const auto dir = opt.out_root / name;
+  const auto dir = mode == Mode::resume ? from->path.parent_path() : opt.out_root / name;
   std::filesystem::create_directories(dir / "vtu");
-  for (auto& e : std::filesystem::directory_iterator(dir / "vtu")) std::filesystem::remove(e.path());
-  std::filesystem::remove(dir / "run.log");
+  if (mode != Mode::resume) {
+    for (auto& e : std::filesystem::directory_iterator(dir / "vtu")) std::filesystem::remove(e.path());
+    for (auto& e : std::filesystem::directory_iterator(dir))
+      if (e.path().filename().string().rfind("checkpoint_", 0) == 0 && e.path() != opt.from)
+        std::filesystem::remove(e.path());
+    for (const char* f : {"run.log", "summary.json", "history.csv", "particles.pvd"}) std::filesystem::remove(dir / f);
+  } else {
+    std::filesystem::remove(dir / "summary.json");  // a finished run's summary is written again at the end
+  }
   log::open_file(dir / "run.log");
   write_file_atomic(dir / "resolved.toml", cs.resolved_toml());
   int threads = opt.threads > 0 ? opt.threads : static_cast<int>(cs.integer("run.threads"));
@@ -112,157 +325,371 @@ int run_case(const io::CaseFile& cs, const RunOptions& opt) {
   log::info("ryudo {} — case {} ({}), {} thread(s)", kVersion, name, cs.path().string(), threads);
   for (const auto& o : cs.overrides()) log::info("override: --set {}", o);
 
-  // ---- build, pack, settle -------------------------------------------------------------------
+  // ---- build, or restore ---------------------------------------------------------------------
   Built b = build_model(plan, threads);
   dem::Model& m = b.model;
   log::info("{}", plan.summary());
   Snapshots snaps(dir, plan.materials.front().porosity);
   History hist(dir / "history.csv");
   io::JsonObject sum;
+  Cursor cur;
+  if (from) {
+    m.read_state(from->model, from->path.string());
+    cur = from->cur;
+    io::ByteReader sr(from->snapshots, from->path.string());
+    snaps.load(sr);
+    if (mode == Mode::resume) {
+      sum = from->summary;
+      hist.text() = from->history;
+      snaps.restore_files();
+      log::info("resumed from {} (stage {}, t = {:.6g} s, step {})", from->path.string(), stage_name(cur.stage),
+                m.time(), m.steps_done());
+    } else {
+      // branch: the settled state of the other run; its pack/settle results, a fresh output series
+      for (const auto& [k, v] : from->summary.items())
+        if (k == "porosity_achieved" || k.rfind("settle_", 0) == 0 || k == "K0") {
+          if (const double* d = std::get_if<double>(&v)) sum.set(k, *d);
+        }
+      std::istringstream hs(from->history);
+      std::string line;
+      std::getline(hs, line);
+      while (std::getline(hs, line))
+        if (line.find(",settle,") != std::string::npos) hist.row(line);
+      snaps.restart();
+      cur.written = 0;
+      cur.periodic.clear();
+      log::info("branched from {} (settled at t = {:.6g} s, step {})", from->path.string(), m.time(), m.steps_done());
+    }
+  }
   sum.set("version", kVersion);
   sum.set("case", name);
   sum.set("schema", 1);
 
-  if (cs.flag("stages.pack.enabled")) {
-    PackReport pr = pack_stage(b, plan);
-    snaps.set_porosity(pr.porosity);
-    sum.set("porosity_achieved", pr.porosity);
-    snaps.write(m, {}, {}, {});
-  }
-  sum.set("dt_s", m.dt());
-  sum.set("dt_crit_s", m.critical_dt());
-  sum.set("dt_over_dt_crit", m.dt() / m.critical_dt());
-  log::info("dt = {:.4g} s, dt_crit = {:.4g} s, dt/dt_crit = {:.3f}", m.dt(), m.critical_dt(), m.dt() / m.critical_dt());
-
-  if (cs.flag("stages.settle.enabled")) {
-    SettleReport sr = settle_stage(b, plan);
-    sum.set("settle_unbalanced_ratio", sr.ratio);
-    sum.set("settle_time_s", sr.time);
-    sum.set("K0", sr.K0);
-    hist.row(fmt::format("{:.6f},settle,{:.6g},{:.6g},{},0,0,0,,,,0,0", m.time(), m.kinetic_energy(), sr.ratio,
-                         m.contact_count(true)));
-    snaps.write(m, {}, {}, {});
-  }
-
-  // structures beside the soil (piles): installed on the settled ground
   auto exts = make_extensions(plan);
-  for (auto& e : exts) {
-    log::info("install: {}", e->name());
-    e->install(b, plan);
-  }
-  if (cs.flag("stages.load.enabled"))
-    for (auto& e : exts) e->load_stage(b, plan, dir);
-
-  // reference positions for displacements (by stable id)
-  int max_id = -1;
-  for (size_t s = 0; s < m.size(); ++s) max_id = std::max(max_id, m.id(s));
-  std::vector<double> x0(max_id + 1, 0.0), y0(max_id + 1, 0.0);
-  for (size_t s = 0; s < m.size(); ++s) {
-    x0[m.id(s)] = m.x()[s];
-    y0[m.id(s)] = m.y()[s];
-  }
-  // crest discs: start within the crest window and in the top 2R of it
-  std::vector<int> crest_ids;
-  if (cs.has("outputs.crest")) {
-    auto w = cs.nums("outputs.crest");
-    if (w.size() != 2 || !(w[0] < w[1])) cs.fail("outputs.crest", "not [x_min, x_max]", "[x_min, x_max] with x_min < x_max");
-    double top = -1e300, rmax = 0;
-    for (size_t s = 0; s < m.size(); ++s)
-      if (m.x()[s] >= w[0] && m.x()[s] <= w[1]) {
-        top = std::max(top, m.y()[s] + m.radius()[s]);
-        rmax = std::max(rmax, m.radius()[s]);
-      }
-    for (size_t s = 0; s < m.size(); ++s)
-      if (m.x()[s] >= w[0] && m.x()[s] <= w[1] && m.y()[s] + m.radius()[s] >= top - 2 * rmax) crest_ids.push_back(m.id(s));
-    if (crest_ids.empty()) cs.fail("outputs.crest", "no disc lies in the crest window", "a window over the crest");
-  }
-  double crest_max = NAN, crest_mean = NAN, crest_dx = NAN;
-  auto crest_measure = [&]() {
-    if (crest_ids.empty()) return;
-    double mx = -1e300, sum_s = 0, sum_dx = 0;
-    for (int id : crest_ids) {
-      const size_t s = m.slot(id);
-      const double settle = y0[id] - m.y()[s];
-      mx = std::max(mx, settle);
-      sum_s += settle;
-      sum_dx += m.x()[s] - x0[id];
+  std::string last_checkpoint;
+  const char* kill_env = std::getenv(kKillAfterCheckpointEnv);
+  const int kill_after = kill_env ? std::atoi(kill_env) : 0;
+  // A checkpoint: case, model, run cursor, summary, history, snapshots, extension states.
+  auto checkpoint = [&](const std::string& file) {
+    io::Checkpoint cp;
+    cp.program_version = kVersion;
+    cp.law_table = dem::Model::state_signature();
+    {
+      io::ByteWriter w;
+      w.put_string(cs.path().string());
+      w.put_string(read_file(cs.path()));
+      w.put<std::uint64_t>(cs.overrides().size());
+      for (const auto& o : cs.overrides()) w.put_string(o);
+      cp.sections["case"] = w.bytes();
     }
-    crest_max = mx;
-    crest_mean = sum_s / crest_ids.size();
-    crest_dx = sum_dx / crest_ids.size();
+    cp.sections["model"] = m.write_state();
+    ++cur.written;
+    {
+      io::ByteWriter w;
+      put_cursor(w, cur);
+      put_json(w, sum);
+      w.put_string(hist.text());
+      io::ByteWriter sw;
+      snaps.save(sw);
+      w.put_string(sw.bytes());
+      cp.sections["run"] = w.bytes();
+    }
+    for (const auto& e : exts) {
+      std::string st;
+      if (!e->save_state(b, st)) {
+        log::warn("checkpoint {} not written: the {} extension cannot save its state yet", file, e->name());
+        --cur.written;
+        return;
+      }
+      cp.sections[std::string("ext.") + e->name()] = st;
+    }
+    io::write_checkpoint(dir / file, cp);
+    last_checkpoint = (dir / file).string();
+    log::info("checkpoint: {} (stage {}, t = {:.6g} s, step {})", last_checkpoint, stage_name(cur.stage), m.time(),
+              m.steps_done());
+    if (kill_after > 0 && cur.written >= kill_after) std::raise(SIGKILL);
+  };
+  auto unstable = [&](const Error& e) {
+    hist.flush();
+    const std::string cp = last_checkpoint.empty() ? (from ? from->path.string() : std::string()) : last_checkpoint;
+    return UnstableError(std::string(e.what()) + (cp.empty() ? "; no checkpoint written yet"
+                                                             : "; last good checkpoint: " + cp +
+                                                                   " (ryudo resume " + cp + ")"));
   };
 
-  // ---- shake -----------------------------------------------------------------------------------
-  if (cs.flag("stages.shake.enabled")) {
-    double duration = plan.shake_duration;
-    if (opt.t_end > 0) duration = std::min(duration, opt.t_end);
-    BaseMotion motion = make_motion(cs, duration, m.dt());
-    log::info("motion: {}", motion.description);
-    sum.set("shake_duration_s", duration);
-    sum.set("base_pga_m_per_s2", motion.pga());
-    sum.set("motion", motion.description);
-    if (!motion.file.empty()) sum.set("motion_file", motion.file);
-    sum.set("motion_window_start_s", motion.window_start_s);
-    sum.set("motion_scale", motion.scale);
-    sum.set("motion_polarity", motion.polarity);
-    sum.set("motion_stand_in", motion.stand_in);
-    ShakeSetup sh = shake_setup(b, plan);
-    sum.set("rough_base_discs", sh.fixed_discs);
-    const double t0 = m.time();
-    const double hint = cs.num("outputs.history_interval_s"), vint = cs.num("outputs.vtu_interval_s");
-    double next_h = 0, next_v = vint > 0 ? vint : 1e300;
-    log::Progress prog("shake", duration);
-    const long steps0 = m.steps_done();
-    m.set_pre_force_hook([&](dem::Model& mm) {
-      const double t = mm.time() - t0;
-      for (int g : b.moving_groups) mm.set_wall_group_velocity(g, {motion.vel_at(t), 0.0});
-      for (auto& e : exts) e->pre_force(b, t);
-    });
-    auto record = [&](double t) {
-      crest_measure();
-      const auto es = m.effective_stress_summary();
-      hist.row(fmt::format("{:.6f},shake,{:.6g},{:.6g},{},{:.9g},{:.9g},{:.9g},{},{},{},{:.6g},{:.6g}", t, m.kinetic_energy(),
-                           m.unbalanced_ratio(), m.contact_count(true), motion.disp_at(t), motion.vel_at(t),
-                           motion.acc_at(t), opt_num(crest_max), opt_num(crest_mean), opt_num(crest_dx), es.max_ratio,
-                           es.mean_ratio));
-    };
-    record(0);
-    long steps = m.run_until(t0 + duration, [&](dem::Model& mm) {
-      const double t = mm.time() - t0;
-      for (auto& e : exts) e->post_step(b, t);
-      if (t + 1e-12 >= next_h) {
-        record(t);
-        next_h += hint;
+  try {
+    if (cur.stage < kPacked) {
+      if (cs.flag("stages.pack.enabled")) {
+        PackReport pr = pack_stage(b, plan);
+        snaps.set_porosity(pr.porosity);
+        sum.set("porosity_achieved", pr.porosity);
+        snaps.write(m, {}, {}, {});
       }
-      if (t + 1e-12 >= next_v) {
-        snaps.write(mm, x0, y0, mm.u_ratio_by_id());
-        for (auto& e : exts) e->record(b, t, dir);
-        hist.flush();
-        next_v += vint;
-      }
-      prog.update(t, mm.steps_done() - steps0);
-      return true;
-    });
-    prog.finish(m.time() - t0, steps);
-    m.set_pre_force_hook({});
-    record(m.time() - t0);
-    snaps.write(m, x0, y0, m.u_ratio_by_id());
-    sum.set("base_residual_disp_m", motion.disp.empty() ? 0.0 : motion.disp.back());
-    sum.set("base_residual_vel_m_per_s", motion.vel.empty() ? 0.0 : motion.vel.back());
-  }
-  hist.flush();
-  for (auto& e : exts) e->finish(b, dir, sum);
-  crest_measure();
-  sum.set("discs", static_cast<long>(m.size()));
-  sum.set("contacts", static_cast<long>(m.contact_count(true)));
-  if (std::isfinite(crest_max)) {
-    sum.set("crest_settlement_m", crest_max);
-    sum.set("crest_settlement_mean_m", crest_mean);
-    sum.set("crest_dx_m", crest_dx);
-    if (cs.has("outputs.H_m")) {
-      sum.set("H_m", cs.num("outputs.H_m"));
-      sum.set("crest_settlement_over_H", crest_max / cs.num("outputs.H_m"));
+      cur.stage = kPacked;
+      checkpoint("checkpoint_pack.bin");
     }
+    sum.set("dt_s", m.dt());
+    sum.set("dt_crit_s", m.critical_dt());
+    sum.set("dt_over_dt_crit", m.dt() / m.critical_dt());
+    log::info("dt = {:.4g} s, dt_crit = {:.4g} s, dt/dt_crit = {:.3f}", m.dt(), m.critical_dt(), m.dt() / m.critical_dt());
+
+    if (cur.stage < kSettled) {
+      if (cs.flag("stages.settle.enabled")) {
+        SettleReport sr = settle_stage(b, plan);
+        sum.set("settle_unbalanced_ratio", sr.ratio);
+        sum.set("settle_time_s", sr.time);
+        sum.set("K0", sr.K0);
+        hist.row(fmt::format("{:.6f},settle,{:.6g},{:.6g},{},0,0,0,,,,0,0", m.time(), m.kinetic_energy(), sr.ratio,
+                             m.contact_count(true)));
+        snaps.write(m, {}, {}, {});
+      }
+      cur.stage = kSettled;
+      checkpoint("checkpoint_settle.bin");
+    } else if (mode == Mode::branch) {
+      m.set_local_damping(cs.num("stages.shake.local_damping"));
+      snaps.write(m, {}, {}, {});
+    }
+
+    // structures beside the soil (piles): installed on the settled ground
+    if (cur.stage < kShaking) {
+      for (auto& e : exts) {
+        log::info("install: {}", e->name());
+        e->install(b, plan);
+      }
+      if (cs.flag("stages.load.enabled"))
+        for (auto& e : exts) e->load_stage(b, plan, dir);
+      // reference positions for displacements (by stable id)
+      int max_id = -1;
+      for (size_t s = 0; s < m.size(); ++s) max_id = std::max(max_id, m.id(s));
+      cur.x0.assign(max_id + 1, 0.0);
+      cur.y0.assign(max_id + 1, 0.0);
+      for (size_t s = 0; s < m.size(); ++s) {
+        cur.x0[m.id(s)] = m.x()[s];
+        cur.y0[m.id(s)] = m.y()[s];
+      }
+      // crest discs: start within the crest window and in the top 2R of it
+      cur.crest_ids.clear();
+      if (cs.has("outputs.crest")) {
+        auto w = cs.nums("outputs.crest");
+        if (w.size() != 2 || !(w[0] < w[1])) cs.fail("outputs.crest", "not [x_min, x_max]", "[x_min, x_max] with x_min < x_max");
+        double top = -1e300, rmax = 0;
+        for (size_t s = 0; s < m.size(); ++s)
+          if (m.x()[s] >= w[0] && m.x()[s] <= w[1]) {
+            top = std::max(top, m.y()[s] + m.radius()[s]);
+            rmax = std::max(rmax, m.radius()[s]);
+          }
+        for (size_t s = 0; s < m.size(); ++s)
+          if (m.x()[s] >= w[0] && m.x()[s] <= w[1] && m.y()[s] + m.radius()[s] >= top - 2 * rmax)
+            cur.crest_ids.push_back(m.id(s));
+        if (cur.crest_ids.empty()) cs.fail("outputs.crest", "no disc lies in the crest window", "a window over the crest");
+      }
+    } else {
+      for (auto& e : exts) {
+        auto it = from->extensions.find(e->name());
+        if (it == from->extensions.end() || !e->load_state(b, plan, it->second))
+          throw InputError(from->path.string(), "", fmt::format("the checkpoint holds no state of the {} extension", e->name()),
+                           "a checkpoint written by a run of this case");
+      }
+    }
+    const std::vector<double>& x0 = cur.x0;
+    const std::vector<double>& y0 = cur.y0;
+    double crest_max = NAN, crest_mean = NAN, crest_dx = NAN;
+    auto crest_measure = [&]() {
+      if (cur.crest_ids.empty()) return;
+      double mx = -1e300, sum_s = 0, sum_dx = 0;
+      for (int id : cur.crest_ids) {
+        const size_t s = m.slot(id);
+        const double settle = y0[id] - m.y()[s];
+        mx = std::max(mx, settle);
+        sum_s += settle;
+        sum_dx += m.x()[s] - x0[id];
+      }
+      crest_max = mx;
+      crest_mean = sum_s / cur.crest_ids.size();
+      crest_dx = sum_dx / cur.crest_ids.size();
+    };
+
+    // ---- shake -----------------------------------------------------------------------------------
+    if (cs.flag("stages.shake.enabled") && cur.stage < kShaken) {
+      const bool started = cur.stage == kShaking;
+      if (!started) {
+        cur.duration = plan.shake_duration;
+        if (opt.t_end > 0) cur.duration = std::min(cur.duration, opt.t_end);
+      }
+      const double duration = cur.duration;
+      BaseMotion motion = make_motion(cs, duration, m.dt());
+      const std::uint32_t mcrc = io::crc32(motion.vel.data(), motion.vel.size() * sizeof(double));
+      if (started && mcrc != cur.motion_crc)
+        throw InputError(from->path.string(), "motion",
+                         "the base motion rebuilt from the case differs from the one the run started with",
+                         "the same motion file and motion keys as when the checkpoint was written");
+      cur.motion_crc = mcrc;
+      log::info("motion: {}", motion.description);
+      if (!started) {
+        sum.set("shake_duration_s", duration);
+        sum.set("base_pga_m_per_s2", motion.pga());
+        sum.set("motion", motion.description);
+        if (!motion.file.empty()) sum.set("motion_file", motion.file);
+        sum.set("motion_window_start_s", motion.window_start_s);
+        sum.set("motion_scale", motion.scale);
+        sum.set("motion_polarity", motion.polarity);
+        sum.set("motion_stand_in", motion.stand_in);
+        ShakeSetup sh = shake_setup(b, plan);
+        sum.set("rough_base_discs", sh.fixed_discs);
+        cur.t0 = m.time();
+        cur.next_h = 0;
+        const double vint0 = cs.num("outputs.vtu_interval_s");
+        cur.next_v = vint0 > 0 ? vint0 : 1e300;
+        const double cint0 = cs.num("outputs.checkpoint_interval_s");
+        cur.next_cp = cint0 > 0 ? cint0 : 1e300;
+        cur.steps0 = m.steps_done();
+      }
+      const double t0 = cur.t0;
+      const double hint = cs.num("outputs.history_interval_s"), vint = cs.num("outputs.vtu_interval_s");
+      const double cint = cs.num("outputs.checkpoint_interval_s");
+      log::Progress prog("shake", duration);
+
+      // instability checks (decisions.md H): discs leaving the domain; kinetic energy of the free
+      // discs above 10 x (energy at the start + boundary work + work of prescribed discs +
+      // released potential energy); non-finite state and excessive overlap are the model's.
+      std::vector<int> fixed_ids;
+      for (size_t s = 0; s < m.size(); ++s)
+        if (m.flags()[s] & dem::kFixed) fixed_ids.push_back(m.id(s));
+      std::sort(fixed_ids.begin(), fixed_ids.end());
+      const Vec2 g = m.gravity();
+      auto free_energy = [&](double& ke, double& pe_released) {
+        ke = 0;
+        pe_released = 0;
+        for (size_t s = 0; s < m.size(); ++s) {
+          if (m.flags()[s] & dem::kFixed) continue;
+          const double ms = m.mass()[s];
+          ke += 0.5 * ms * (m.vx()[s] * m.vx()[s] + m.vy()[s] * m.vy()[s]) +
+                0.25 * ms * m.radius()[s] * m.radius()[s] * m.omega()[s] * m.omega()[s];
+          const int id = m.id(s);
+          pe_released -= ms * m.gravity_scale()[s] * (g.x * (cur.x0[id] - m.x()[s]) + g.y * (cur.y0[id] - m.y()[s]));
+        }
+      };
+      if (!started) {
+        double ke, pe;
+        free_energy(ke, pe);
+        double el = 0, wsum = 0;
+        for (const auto& c : m.contacts()) el += 0.5 * std::max(0.0, c.fn) * c.overlap;
+        for (size_t s = 0; s < m.size(); ++s)
+          if (!(m.flags()[s] & dem::kFixed)) wsum += m.mass()[s] * norm(g) * m.radius()[s];
+        cur.e0 = ke + el;
+        cur.bw0 = m.boundary_work();
+        cur.w_fixed = 0;
+        cur.floor = 1e-6 * wsum;
+      }
+      const double xlo = plan.geometry.lo.x, xhi = plan.geometry.hi.x, ylo = plan.geometry.lo.y, yhi = plan.geometry.hi.y;
+      const double span = std::max(xhi - xlo, yhi - ylo);
+      auto check = [&](double t) {
+        for (size_t s = 0; s < m.size(); ++s) {
+          const double x = m.x()[s], y = m.y()[s];
+          if (x < xlo - 0.5 * span || x > xhi + 0.5 * span || y < ylo - 0.5 * span || y > yhi + span)
+            throw UnstableError(fmt::format(
+                "shake: step {}, t = {:.6g} s: disc {} left the domain: at ({:.6g}, {:.6g}) m, velocity ({:.4g}, {:.4g}) "
+                "m/s; the model spans [{:.4g}, {:.4g}] x [{:.4g}, {:.4g}] m; dt = {:.4g} s, dt/dt_crit = {:.3f}",
+                m.steps_done(), t, m.id(s), x, y, m.vx()[s], m.vy()[s], xlo, xhi, ylo, yhi, m.dt(),
+                m.dt() / m.critical_dt()));
+        }
+        double ke, pe;
+        free_energy(ke, pe);
+        const double avail = cur.e0 + (m.boundary_work() - cur.bw0) + cur.w_fixed + pe;
+        if (ke > 10.0 * std::max(avail, 0.0) + cur.floor) {
+          size_t worst = 0;
+          double vmax = -1;
+          for (size_t s = 0; s < m.size(); ++s) {
+            const double v = std::hypot(m.vx()[s], m.vy()[s]);
+            if (!(m.flags()[s] & dem::kFixed) && v > vmax) { vmax = v; worst = s; }
+          }
+          throw UnstableError(fmt::format(
+              "shake: step {}, t = {:.6g} s: kinetic energy {:.4g} J/m exceeds 10 x the energy put in ({:.4g} J/m: "
+              "start {:.4g}, walls {:.4g}, prescribed discs {:.4g}, gravity {:.4g}); fastest disc {} at ({:.6g}, {:.6g}) m, "
+              "{:.4g} m/s; dt = {:.4g} s, dt/dt_crit = {:.3f}",
+              m.steps_done(), t, ke, avail, cur.e0, m.boundary_work() - cur.bw0, cur.w_fixed, pe, m.id(worst),
+              m.x()[worst], m.y()[worst], vmax, m.dt(), m.dt() / m.critical_dt()));
+        }
+      };
+
+      m.set_pre_force_hook([&](dem::Model& mm) {
+        const double t = mm.time() - t0;
+        for (int gr : b.moving_groups) mm.set_wall_group_velocity(gr, {motion.vel_at(t), 0.0});
+        for (auto& e : exts) e->pre_force(b, t);
+      });
+      auto record = [&](double t) {
+        crest_measure();
+        const auto es = m.effective_stress_summary();
+        hist.row(fmt::format("{:.6f},shake,{:.6g},{:.6g},{},{:.9g},{:.9g},{:.9g},{},{},{},{:.6g},{:.6g}", t,
+                             m.kinetic_energy(), m.unbalanced_ratio(), m.contact_count(true), motion.disp_at(t),
+                             motion.vel_at(t), motion.acc_at(t), opt_num(crest_max), opt_num(crest_mean),
+                             opt_num(crest_dx), es.max_ratio, es.mean_ratio));
+      };
+      if (!started) {
+        record(0);
+        cur.stage = kShaking;
+      }
+      const double dt = m.dt();
+      long steps = m.run_until(t0 + duration, [&](dem::Model& mm) {
+        const double t = mm.time() - t0;
+        for (auto& e : exts) e->post_step(b, t);
+        if (opt.test_shake_hook) opt.test_shake_hook(mm);
+        for (int id : fixed_ids) {
+          const size_t s = mm.slot(id);
+          const double ms = mm.mass()[s] * mm.gravity_scale()[s];
+          cur.w_fixed -= ((mm.unbalanced_fx()[s] - ms * g.x) * mm.vx()[s] + (mm.unbalanced_fy()[s] - ms * g.y) * mm.vy()[s]) * dt;
+        }
+        if ((mm.steps_done() - cur.steps0) % 10 == 0) check(t);
+        if (t + 1e-12 >= cur.next_h) {
+          record(t);
+          cur.next_h += hint;
+        }
+        if (t + 1e-12 >= cur.next_v) {
+          snaps.write(mm, x0, y0, mm.u_ratio_by_id());
+          for (auto& e : exts) e->record(b, t, dir);
+          hist.flush();
+          cur.next_v += vint;
+        }
+        if (t + 1e-12 >= cur.next_cp && t < duration - 0.5 * dt) {
+          cur.next_cp += cint;
+          const std::string f = fmt::format("checkpoint_shake_{:05d}.bin", cur.written);
+          cur.periodic.push_back(f);
+          while (cur.periodic.size() > 2) {
+            std::filesystem::remove(dir / cur.periodic.front());
+            cur.periodic.erase(cur.periodic.begin());
+          }
+          checkpoint(f);
+        }
+        prog.update(t, mm.steps_done() - cur.steps0);
+        return true;
+      });
+      check(m.time() - t0);
+      prog.finish(m.time() - t0, steps);
+      m.set_pre_force_hook({});
+      record(m.time() - t0);
+      snaps.write(m, x0, y0, m.u_ratio_by_id());
+      sum.set("base_residual_disp_m", motion.disp.empty() ? 0.0 : motion.disp.back());
+      sum.set("base_residual_vel_m_per_s", motion.vel.empty() ? 0.0 : motion.vel.back());
+      cur.stage = kShaken;
+      checkpoint("checkpoint_shake.bin");
+    }
+    hist.flush();
+    for (auto& e : exts) e->finish(b, dir, sum);
+    crest_measure();
+    sum.set("discs", static_cast<long>(m.size()));
+    sum.set("contacts", static_cast<long>(m.contact_count(true)));
+    if (std::isfinite(crest_max)) {
+      sum.set("crest_settlement_m", crest_max);
+      sum.set("crest_settlement_mean_m", crest_mean);
+      sum.set("crest_dx_m", crest_dx);
+      if (cs.has("outputs.H_m")) {
+        sum.set("H_m", cs.num("outputs.H_m"));
+        sum.set("crest_settlement_over_H", crest_max / cs.num("outputs.H_m"));
+      }
+    }
+  } catch (const Error& e) {
+    if (e.code() != ExitCode::unstable) throw;
+    throw unstable(e);
   }
   sum.set("kinetic_energy_J_per_m", m.kinetic_energy());
   {
@@ -290,14 +717,57 @@ int run_case(const io::CaseFile& cs, const RunOptions& opt) {
       sum.set("iwan_stack_drops", static_cast<long>(es.drops));
     }
   }
+  if (mode == Mode::resume) sum.set("resumed_from", from->path.string());
+  if (mode == Mode::branch) sum.set("branched_from", from->path.string());
   sum.set("wall_time_s", wall.seconds());
   sum.set("threads", threads);
   sum.set("peak_rss_bytes", static_cast<long>(peak_rss_bytes()));
+  if (opt.on_case_summary) opt.on_case_summary(cs, dir, sum);
   if (opt.on_summary) opt.on_summary(sum);
   write_file_atomic(dir / "summary.json", sum.dump());
   log::info("results in {}  ({:.1f} s wall, {} discs, {} thread(s))", dir.string(), wall.seconds(), m.size(), threads);
   log::close_file();
   return 0;
+}
+
+}  // namespace
+
+int run_case(const io::CaseFile& cs, const RunOptions& opt) {
+  if (opt.from.empty()) return run_impl(cs, opt, nullptr, Mode::fresh);
+  const Loaded L = load_checkpoint(opt.from);
+  if (std::filesystem::exists(opt.out_root / cs.name()) &&
+      std::filesystem::equivalent(opt.from.parent_path(), opt.out_root / cs.name()))
+    throw InputError(opt.from.string(), "", "the branched run would write into the folder of the run it starts from",
+                     "another run.name (--set run.name=...) or --out for the branched run");
+  if (L.cur.stage != kSettled)
+    throw InputError(opt.from.string(), "", fmt::format("the checkpoint is at the end of stage '{}'", stage_name(L.cur.stage)),
+                     "a checkpoint at the end of settling (checkpoint_settle.bin) to branch from");
+  const io::CaseFile other = io::CaseFile::parse(L.case_text, L.case_path, L.overrides);
+  const auto a = flatten(other), b = flatten(cs);
+  std::vector<std::string> diff;
+  for (const auto& [k, v] : a)
+    if (!branch_may_differ(k) && (!b.count(k) || b.at(k) != v)) diff.push_back(k + " (" + v + " there)");
+  for (const auto& [k, v] : b)
+    if (!branch_may_differ(k) && !a.count(k)) diff.push_back(k + " (absent there)");
+  if (!diff.empty()) {
+    std::string list;
+    for (size_t k = 0; k < diff.size() && k < 8; ++k) list += (k ? ", " : "") + diff[k];
+    if (diff.size() > 8) list += fmt::format(" and {} more", diff.size() - 8);
+    throw InputError(cs.path().string(), "",
+                     fmt::format("the case differs from the one settled in {} in keys that decide the settled state: {}",
+                                 opt.from.string(), list),
+                     "the same geometry, materials, packing and settling (only run.name, run.threads, motion, "
+                     "stages.shake/load, outputs, piles and modifiers may change)");
+  }
+  return run_impl(cs, opt, &L, Mode::branch);
+}
+
+int resume_run(const std::filesystem::path& checkpoint, const RunOptions& opt) {
+  const Loaded L = load_checkpoint(checkpoint);
+  const io::CaseFile cs = io::CaseFile::parse(L.case_text, L.case_path, L.overrides);
+  RunOptions o = opt;
+  o.t_end = -1;
+  return run_impl(cs, o, &L, Mode::resume);
 }
 
 }  // namespace ryudo::coupling

@@ -1,13 +1,16 @@
 #pragma once
-// The run loop of `ryudo run`: pack → settle → shake, with recorders and the output contract of
-// docs/outputs.md.
+// The run loop of `ryudo run`: pack → settle → shake, with recorders, checkpoints, the instability
+// checks and the output contract of docs/outputs.md.
 #include <filesystem>
-#include <string>
-
 #include <functional>
+#include <string>
 
 #include "io/case.hpp"
 #include "io/json.hpp"
+
+namespace ryudo::dem {
+class Model;
+}
 
 namespace ryudo::coupling {
 
@@ -17,10 +20,27 @@ struct RunOptions {
   double t_end = -1;     // > 0: shake only this long (a shortened run)
   // Called with the summary before it is written (the app adds the Table 4 class here).
   std::function<void(io::JsonObject&)> on_summary;
+  // The same with the case and the output folder (used by `ryudo resume`, whose case comes from
+  // the checkpoint); called before on_summary.
+  std::function<void(const io::CaseFile&, const std::filesystem::path&, io::JsonObject&)> on_case_summary;
+  // `ryudo run CASE --from CHECKPOINT`: start from the settled state of another run (settle once,
+  // shake many); refused when the geometry, materials, packing or settling differ.
+  std::filesystem::path from;
+  // Tests only: called after every shake step, before the instability checks.
+  std::function<void(dem::Model&)> test_shake_hook;
 };
 
 // Runs the case; returns the process exit code. Throws ryudo::Error for bad input (2) and
-// instability (3).
+// instability (3, naming the last good checkpoint).
 int run_case(const io::CaseFile& cs, const RunOptions& opt);
+
+// `ryudo resume CHECKPOINT`: continues the run the checkpoint belongs to, in the folder the
+// checkpoint lies in, to the same final outputs as an uninterrupted run (threads from opt, the
+// rest from the checkpoint). A corrupt, truncated or incompatible checkpoint is refused (2).
+int resume_run(const std::filesystem::path& checkpoint, const RunOptions& opt);
+
+// Environment variable (tests): after writing this many checkpoints the process kills itself
+// with SIGKILL, as `kill -9` right after a checkpoint would.
+inline constexpr const char* kKillAfterCheckpointEnv = "RYUDO_TEST_KILL_AFTER_CHECKPOINT";
 
 }  // namespace ryudo::coupling
