@@ -33,6 +33,7 @@ struct Opts {
   double gamma_tv = kDefaultGammaTv;
   std::string dem, dem_test = "all";
   std::vector<double> radii;
+  double frequency = 0;
   int threads = 1;
   Material m;
 };
@@ -110,6 +111,7 @@ int run_dem(CLI::App& sub) {
   if (sub.count("--csr")) c.csr = o.csr;
   if (sub.count("--max-cycles")) c.max_cycles = o.max_cycles;
   if (!o.radii.empty()) c.radii = o.radii;
+  if (o.frequency > 0) c.frequency = o.frequency;
   c.spec.threads = o.threads;
   const std::string run = sub.count("--run") ? o.run : "dem_" + std::filesystem::path(o.dem).parent_path().filename().string();
   const std::filesystem::path dir =
@@ -217,6 +219,8 @@ ryudo::app::CommandRegistrar reg("element", [](CLI::App& root) {
   sub->add_option("--dem-test", o.dem_test, "DEM: monotonic | cyclic | all")->check(CLI::IsMember({"monotonic", "cyclic", "all"}));
   sub->add_option("--radius", o.radii, "DEM: disc radii R̄ [m] (default: the file's test.radii_m)");
   sub->add_option("--threads", o.threads, "DEM: OpenMP threads")->check(CLI::PositiveNumber);
+  sub->add_option("--frequency", o.frequency, "DEM: loading frequency [Hz] (default: the file's test.frequency_Hz)")
+      ->check(CLI::PositiveNumber);
   return [sub]() -> int {
     if (!o.dem.empty()) return run_dem(*sub);
     if (!o.material.empty()) {

@@ -234,8 +234,11 @@ MonotonicResult run_monotonic(Specimen& S, double gamma_max, double rate, int sa
   const bool with_ratio = S.spec.law == "iwan_sand";
   const double g_start = S.gamma, tau0 = S.tau();
   r.samples.push_back(sample(S, 0, with_ratio));
+  const double t0s = S.model.time();
   for (long k = 1; S.gamma - g_start < gamma_max; ++k) {
-    shear_step(S, rate, gain);
+    // the rate ramps up over the first second (a sudden platen velocity v sends a shear wave of
+    // stress ρ V_s v through the specimen)
+    shear_step(S, rate * std::min(1.0, (S.model.time() - t0s) / 1.0 + 1e-3), gain);
     if (k % sample_every == 0) r.samples.push_back(sample(S, 0, with_ratio));
   }
   for (const auto& x : r.samples)

@@ -41,8 +41,8 @@ struct SimpleShearSpec {
   double damping_consolidation = 0.7;  // local damping while consolidating
   double damping_shear = 0.2;          // local damping while shearing (quasi-static test)
   double pack_mean_overlap = 0, pack_max_overlap = 0;  // packing stress relief (fractions of R̄; 0: none, n honoured)
-  double consolidation_tolerance = 2e-3;  // |σ_v/target − 1|, |τ|/σ_v, unbalanced ratio to end consolidation
-  double max_consolidation_s = 5.0;    // simulated-time cap of the consolidation (error if reached)
+  double consolidation_tolerance = 5e-3;  // |σ_v/target − 1|, |τ|/σ_v, unbalanced ratio to end consolidation
+  double max_consolidation_s = 20.0;   // simulated-time cap of the consolidation (error if reached)
   double platen_speed_max = 0.5;       // |platen velocity| cap [m/s]
   int threads = 1;
   std::string source = "specimen";     // for messages (file name)
