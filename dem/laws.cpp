@@ -29,12 +29,12 @@ LawParams make_iwan(const std::string& name, Get& get, const std::map<std::strin
     throw InputError(file, where + "." + key, "\"" + v + "\"", "one of " + list);
   };
   for (const auto& [k, v] : options) {
-    static const char* known[] = {"iwan", "m_v", "energy", "negative_u", "clay_area", "shear_cap"};
+    static const char* known[] = {"iwan", "m_v", "energy", "negative_u", "clay_area", "shear_cap", "contact_area"};
     bool ok = false;
     for (const char* q : known) ok = ok || k == q;
     if (!ok)
       throw InputError(file, where + "." + k, "unknown option for law " + name,
-                       "one of iwan, m_v, energy, negative_u, clay_area, shear_cap");
+                       "one of iwan, m_v, energy, negative_u, clay_area, shear_cap, contact_area");
   }
   PoreParams pp;
   pp.law = name == "iwan_sand" ? PoreLaw::sand : name == "iwan_clay" ? PoreLaw::clay : PoreLaw::dry;
@@ -52,6 +52,8 @@ LawParams make_iwan(const std::string& name, Get& get, const std::map<std::strin
   pp.negative_u = opt("negative_u", {"false", "true"}, "false") == "true";
   pp.clay_area = opt("clay_area", {"tributary", "paper"}, "tributary") == "paper" ? ClayArea::paper : ClayArea::tributary;
   pp.shear_cap = opt("shear_cap", {"true", "false"}, "true") == "true";
+  pp.contact_area = opt("contact_area", {"initial", "current"}, "initial") == "current" ? ContactArea::current
+                                                                                     : ContactArea::initial;
   const double tau_max = get("tau_max_Pa", true, 0);
   require(pp.G0 > 0, where, "G_Pa", pp.G0, "a shear modulus > 0 Pa");
   require(tau_max > 0, where, "tau_max_Pa", tau_max, "a shear strength > 0 Pa");

@@ -99,6 +99,7 @@ std::vector<KeySpec> build() {
       F("materials.*.tan_phi_max", "-", 0, 10, "τ_max/σ_ini", "tan φ_max of the shear cap"),
       F("materials.*.gamma_tv", "-", 0, 0.1, "1e-4", "volumetric threshold shear strain γ_tv: no pore pressure until a contact's strain moves γ_tv from its settled state (0 = the paper's law)"),
       S("materials.*.initial_shear", "static", {"static", "virgin"}, "Iwan starts at the settled shear force, or virgin"),
+      S("materials.*.contact_area", "initial", {"initial", "current"}, "tributary area A_c of eq. 5: F_b0/σ_ini frozen at the end of settling (or at formation), or F^n/σ_ini from the current normal force (docs/effective-stress.md, Contact area)"),
       F("materials.*.phi_deg", "deg", 0, 89, "", "friction angle φ for the circular-slip method"),
       F("materials.*.c_Pa", "Pa", 0, 1e9, "0", "cohesion c for the circular-slip method", 0, 1e7, kpa),
       F("materials.*.R_L20", "-", 0, 5, "", "liquefaction resistance ratio at 20 cycles"),

@@ -40,11 +40,13 @@ enum class ClayArea { tributary, paper };                // clay_area = "tributa
 enum class SigmaIniSource { layer, local };              // sigma_ini_source = "layer" | "local"
 enum class NewContactRule { inherit, virgin };           // new_contact = "inherit" | "virgin"
 enum class InitialShear { static_shear, virgin };        // initial_shear = "static" | "virgin"
+enum class ContactArea { initial, current };             // contact_area = "initial" | "current"
 
 inline const char* to_string(PoreLaw v) { return v == PoreLaw::sand ? "sand" : v == PoreLaw::clay ? "clay" : "dry"; }
 inline const char* to_string(MvChoice v) { return v == MvChoice::oedometric ? "oedometric" : "bulk"; }
 inline const char* to_string(EnergyChoice v) { return v == EnergyChoice::unscaled ? "unscaled" : "scaled"; }
 inline const char* to_string(ClayArea v) { return v == ClayArea::tributary ? "tributary" : "paper"; }
+inline const char* to_string(ContactArea v) { return v == ContactArea::initial ? "initial" : "current"; }
 
 inline constexpr double kDefaultGammaTv = 1e-4;  // materials.*.gamma_tv default
 
@@ -61,6 +63,11 @@ struct PoreParams {
   bool negative_u = false;  // choice 4: allow u down to −σ_ini (else u ≥ 0)
   double r_min = 0.0;       // choice 4: u ≤ (1 − r_min) σ_ini
   ClayArea clay_area = ClayArea::tributary;  // choice 10
+  // Tributary area of eq. (5) (docs/effective-stress.md "Contact area"): `initial` A_c = F_b0/σ_ini
+  // frozen at the end of the static stage (F_b0 = F^n at formation for a contact formed later);
+  // `current` A_c = F^n/σ_ini from this step's total normal force (F_b = r F^n), so a contact's
+  // shear capacity follows its normal force as Coulomb friction does. Equal while F^n = F_b0.
+  ContactArea contact_area = ContactArea::initial;
   bool shear_cap = true;    // choice 9: |F^s| ≤ F^n tan φ_max with the total normal force
   double tan_phi_max = 0;   // choice 9: tan φ_max (0 in make() → τ_max/σ_ini)
   double gamma_tv = kDefaultGammaTv;  // volumetric threshold shear strain [-] (0: none)
@@ -192,9 +199,10 @@ struct EffectiveStressShear {
     return s;
   }
 
-  static double area_factor(const Params& p, const State& s) {
+  // S of eq. (5)/(11) at normal force Fn (contact_area = current) or F_b0 (initial).
+  static double area_factor(const Params& p, const State& s, double Fn) {
     if (p.pore.law == PoreLaw::clay && p.pore.clay_area == ClayArea::paper) return 1.0;  // S = 1 m
-    return s.pore.area();
+    return p.pore.contact_area == ContactArea::current ? std::max(Fn, 0.0) / s.pore.sigma_ini : s.pore.area();
   }
 
   static Result step(const Params& p, const State& committed, const Kinematics& k, double dt = 0) {
@@ -219,7 +227,9 @@ struct EffectiveStressShear {
     Result r;
     r.trial.iwan = ir.trial;
     r.trial.pore = pu.trial;
-    const double A_c = committed.pore.area();
+    const double A_c = p.pore.contact_area == ContactArea::current
+                           ? std::max(k.Fn, 0.0) / committed.pore.sigma_ini
+                           : committed.pore.area();
     r.T = ir.T;
     r.u = pu.u;
     r.r = 1.0 - pu.u / committed.pore.sigma_ini;

@@ -1,0 +1,132 @@
+// A small dry embankment (a trapezoidal heap of ~300 discs on a rough base, rolling resistance
+// 0.2) settled, then left with the base at rest: with the linear law it stands; with iwan_dry and
+// contact_area = "initial" (A_c = F_b0/σ_ini frozen at the end of settling, F_b0 = F^n at formation
+// for a contact formed later) shear capacity drains from the contacts that carry the load after
+// any rearrangement and the heap flows; with contact_area = "current" (A_c = F^n/σ_ini) it comes to
+// rest after a one-off adjustment (docs/effective-stress.md, "Contact area"). Printed: contacts
+// formed after store_fb0(), the share of contacts with F_b0 < 0.2 F^n, and the mobilised shear
+// Σ|F^s| / Σ F^n tan φ at the end of the wait.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "dem/model.hpp"
+#include "dem/pack.hpp"
+
+using namespace ryudo;
+using namespace ryudo::dem;
+
+namespace {
+
+constexpr double kKn = 5e7;
+constexpr double kPhiDeg = 35.0;
+// σ_ini about the mid-height vertical stress of a 2 m heap; τ_max = σ_ini tan φ
+const std::map<std::string, double> kDry = {{"kn_N_per_m", kKn}, {"friction_deg", kPhiDeg}, {"G_Pa", 2e7},
+                                            {"tau_max_Pa", 20e3 * 0.7002075382}, {"sigma_ini_Pa", 20e3}};
+
+struct FlowRun {
+  double settle_ratio;      // unbalanced ratio at the end of settling
+  double crest_half;        // max downward displacement of the discs starting in the top 2R, half-way [m]
+  double crest_settlement;  // the same at the end of the wait [m]
+  double max_disp;          // max displacement of any disc [m]
+  std::size_t contacts_0, formed;  // touching contacts at store_fb0; contacts at the end not among them
+  double weak_share;        // share of the end contacts with F_b0 < 0.2 F^n
+  double capacity_ratio;    // Σ|F^s| / Σ F^n tan φ over the end contacts
+};
+
+FlowRun heap(const LawParams& law, double wait_s) {
+  Model m;
+  m.set_quiet(true);
+  PackRegion a;
+  a.id = 1; a.material = 0; a.rho_t = 1900; a.r_mean = 0.1; a.porosity = 0.18;
+  a.polygon = {{0, 0}, {7, 0}, {4.5, 1.6}, {2.5, 1.6}};  // slopes 1:1.56 (32.6°)
+  PackParams pp;
+  pp.seed = 3;
+  pp.kn = kKn;
+  pp.max_rescales = 2;
+  pack_regions(m, {a}, pp);
+  m.add_wall({{-2, 0}, {9, 0}, 0, 0});
+  m.set_default_law(law);
+  m.set_default_rolling_friction(0.2);
+  m.set_gravity({0, -9.81});
+  m.set_local_damping(0.7);
+  m.step(static_cast<long>(4.0 / m.dt()));
+  FlowRun r{};
+  r.settle_ratio = m.unbalanced_ratio();
+  m.store_fb0();
+  m.set_local_damping(0.0);
+  m.fix_lowest_layer(0, 0.2);
+  const auto c0 = m.contacts();
+  r.contacts_0 = c0.size();
+  std::vector<double> x0(m.size()), y0(m.size());
+  double ytop = -1e300;
+  for (std::size_t k = 0; k < m.size(); ++k) {
+    x0[m.id(k)] = m.x()[k];
+    y0[m.id(k)] = m.y()[k];
+    ytop = std::max(ytop, m.y()[k]);
+  }
+  auto crest = [&] {
+    double c = 0;
+    for (std::size_t k = 0; k < m.size(); ++k)
+      if (y0[m.id(k)] > ytop - 0.2) c = std::max(c, y0[m.id(k)] - m.y()[k]);
+    return c;
+  };
+  const long half = static_cast<long>(0.5 * wait_s / m.dt());
+  m.step(half);
+  r.crest_half = crest();
+  m.step(half);
+  for (std::size_t k = 0; k < m.size(); ++k) {
+    const int id = m.id(k);
+    const double dx = m.x()[k] - x0[id], dy = m.y()[k] - y0[id];
+    r.max_disp = std::max(r.max_disp, std::hypot(dx, dy));
+    if (y0[id] > ytop - 0.2) r.crest_settlement = std::max(r.crest_settlement, -dy);
+  }
+  std::map<std::pair<int, int>, int> before;
+  for (const auto& c : c0) before[{c.id_i, c.id_j}] = 1;
+  const auto c1 = m.contacts();
+  std::size_t weak = 0;
+  double fs = 0, cap = 0;
+  for (const auto& c : c1) {
+    if (!before.count({c.id_i, c.id_j}) && !before.count({c.id_j, c.id_i})) ++r.formed;
+    if (c.fn > 0 && c.fb0 < 0.2 * c.fn) ++weak;
+    fs += std::fabs(c.ft);
+    cap += std::max(c.fn, 0.0) * std::tan(kPhiDeg * M_PI / 180.0);
+  }
+  r.weak_share = c1.empty() ? 0 : static_cast<double>(weak) / c1.size();
+  r.capacity_ratio = cap > 0 ? fs / cap : 0;
+  return r;
+}
+
+void print(const char* what, const FlowRun& r) {
+  std::printf("heap, %s: settled to %.2e; crest settlement %.4f m half-way, %.4f m after the wait, max |u| %.4f m; contacts %zu at "
+              "F_b0, %zu formed later, share with F_b0 < 0.2 F^n %.3f, sum|F^s|/sum F^n tan(phi) %.3f\n",
+              what, r.settle_ratio, r.crest_half, r.crest_settlement, r.max_disp, r.contacts_0, r.formed, r.weak_share,
+              r.capacity_ratio);
+}
+
+}  // namespace
+
+TEST_CASE("dry heap at rest after settling: linear and iwan_dry with contact_area = current stop; initial flows",
+          "[dem][iwan][flow]") {
+  const double wait = 3.0;
+  const auto lin = heap(LinearLaw::Params{kKn, kKn, std::tan(kPhiDeg * M_PI / 180.0), 0.0, 0.0}, wait);
+  print("linear", lin);
+  const auto ini = heap(make_law("iwan_dry", kDry, {{"contact_area", "initial"}}), wait);
+  print("iwan_dry, contact_area = initial", ini);
+  const auto cur = heap(make_law("iwan_dry", kDry, {{"contact_area", "current"}}), wait);
+  print("iwan_dry, contact_area = current", cur);
+
+  // measured (seed 3, 186 discs): linear 1.8 mm / 1.8 mm; initial 0.42 m / 0.82 m (still flowing);
+  // current 0.107 m / 0.110 m (a one-off adjustment of the softer Iwan contacts, then at rest)
+  CHECK(lin.crest_settlement < 0.01);
+  CHECK(lin.crest_settlement - lin.crest_half < 0.002);
+  CHECK(ini.crest_settlement > 0.4);  // the defect: the heap flows with the base at rest
+  CHECK(ini.crest_settlement - ini.crest_half > 0.2);
+  CHECK(cur.crest_settlement < 0.2);  // the fix: it stops
+  CHECK(cur.crest_settlement - cur.crest_half < 0.01);
+}
