@@ -1,0 +1,97 @@
+// Hostile inputs kept as regression tests: every input a fuzz run found crashing
+// (tests/bad_inputs/fuzz/<target>/, copied there by scripts/fuzz) goes through the same entry point
+// as its fuzz target and must come out as ryudo::InputError or a clean parse; the hand-made bad
+// checkpoints (tests/bad_inputs/checkpoints/, EXPECT) are refused by `ryudo resume` with exit 2
+// and the expected message.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "dem/model.hpp"
+#include "io/case.hpp"
+#include "io/checkpoint.hpp"
+#include "io/motion.hpp"
+#include "tests/test_util.hpp"
+
+using namespace ryudo;
+namespace fs = std::filesystem;
+
+namespace {
+
+// The fuzz targets' bodies (tests/fuzz/fuzz_*.cpp), returning "" or the InputError message.
+std::string feed(const std::string& target, const std::string& in) {
+  try {
+    if (target == "case") {
+      auto cs = io::CaseFile::parse(in, "/nonexistent/fuzz/case.toml");
+      (void)cs.resolved_toml();
+    } else if (target == "motion") {
+      if (in.empty()) return "";
+      static const char* kFormats[] = {"auto", "at2", "eqsig", "deepsoil", "csv"};
+      (void)io::parse_motion(in.substr(1), "fuzz.dat", kFormats[static_cast<unsigned char>(in[0]) % 5]);
+    } else if (target == "checkpoint") {
+      if (in.empty()) return "";
+      const std::string b = in.substr(1);
+      if (in[0] & 1) {
+        auto cp = io::parse_checkpoint(b, "fuzz.bin", dem::Model::state_signature());
+        if (cp.sections.count("model")) dem::Model().read_state(cp.sections.at("model"), "fuzz.bin");
+      } else {
+        dem::Model m;
+        m.read_state(b, "fuzz.bin");
+      }
+    }
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("inputs found by fuzzing are refused cleanly (InputError), never crash", "[reliability][fuzz]") {
+  int n = 0;
+  for (const char* t : {"case", "motion", "checkpoint"}) {
+    const fs::path d = test::source(std::string("tests/bad_inputs/fuzz/") + t);
+    if (!fs::exists(d)) continue;
+    for (auto& e : fs::directory_iterator(d)) {
+      if (!e.is_regular_file() || e.path().filename().string()[0] == '.') continue;
+      INFO(e.path().string());
+      CHECK_NOTHROW(feed(t, read_file(e.path())));
+      ++n;
+    }
+  }
+  std::printf("fuzz regression inputs replayed: %d\n", n);
+  // the entry points themselves refuse simple garbage with InputError
+  CHECK(!feed("checkpoint", std::string("\x00garbage", 8)).empty());
+  CHECK(!feed("checkpoint", std::string("\x01garbage", 8)).empty());
+  CHECK(!feed("motion", std::string("\x01not a motion", 13)).empty());
+  CHECK(!feed("case", "schema = [").empty());
+}
+
+TEST_CASE("hand-made bad checkpoints: ryudo resume exits 2 with a message naming the problem", "[reliability][fuzz]") {
+  std::ifstream ex(test::source("tests/bad_inputs/checkpoints/EXPECT"));
+  std::string line;
+  int tried = 0, ok = 0;
+  while (std::getline(ex, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    std::string file, rest;
+    ls >> file;
+    std::getline(ls, rest);
+    rest.erase(0, rest.find_first_not_of(' '));
+    const auto path = test::source("tests/bad_inputs/checkpoints/" + file).string();
+    auto r = test::run_ryudo("resume " + path);
+    INFO(file << ": " << r.output);
+    ++tried;
+    CHECK(r.rc == 2);
+    CHECK(r.output.find(rest) != std::string::npos);
+    CHECK(r.output.find(file) != std::string::npos);
+    ok += r.rc == 2 && r.output.find(rest) != std::string::npos;
+  }
+  std::printf("bad checkpoints: %d tried, %d refused with the expected message\n", tried, ok);
+  CHECK(tried >= 7);
+  CHECK(ok == tried);
+}
