@@ -585,6 +585,8 @@ class Piles final : public RunExtension {
     for (auto& P : piles_) P->start(dt, 0, kMassDamping, kStiffnessDamping * dt);
     dx0_ = piles_[0]->head_dx();  // the load stage's displacement is measured from the seated state
     const SoilState s0 = soil_state(m);
+    m.set_energy_tracking(true);  // dem's cumulative dissipation terms (slider, dashpot, rolling, damping, bonds)
+    const dem::EnergyTerms e0 = m.energy();
     double damp_work = 0;
     // ramp, then hold
     double tl = 0, next_py = 0;
@@ -637,10 +639,16 @@ class Piles final : public RunExtension {
       r.into_soil = -e.soil_work_on_beam;
       en_.push_back(r);
     }
-    soil_elastic_ = s1.elastic - s0.elastic;
-    soil_kinetic_ = s1.kinetic - s0.kinetic;
+    const dem::EnergyTerms e1 = m.energy();
+    soil_elastic_ = (e1.contact_strain + e1.bond_strain) - (e0.contact_strain + e0.bond_strain);
+    soil_kinetic_ = e1.kinetic - e0.kinetic;
     soil_gravity_ = s1.gravity_pe - s0.gravity_pe;
-    soil_damp_ = damp_work;
+    soil_damp_ = e1.local_damping - e0.local_damping;
+    soil_slider_ = e1.slider - e0.slider;
+    soil_dashpot_ = e1.dashpot - e0.dashpot;
+    soil_rolling_ = e1.rolling - e0.rolling;
+    soil_bond_broken_ = e1.bond_broken - e0.bond_broken;
+    soil_damp_estimate_ = damp_work;
     equil_ = 0;
     for (auto& P : piles_) equil_ = std::max(equil_, P->equilibrium_residual());
     write_outputs(dir);
@@ -720,7 +728,12 @@ class Piles final : public RunExtension {
       sum.set("soil_energy_kinetic_change_J", soil_kinetic_);
       sum.set("soil_energy_gravity_pe_change_J", soil_gravity_);
       sum.set("soil_energy_local_damping_J", soil_damp_);
-      const double soil_res = e.into_soil - soil_elastic_ - soil_kinetic_ - soil_gravity_ - soil_damp_;
+      sum.set("soil_energy_slider_J", soil_slider_);
+      sum.set("soil_energy_dashpot_J", soil_dashpot_);
+      sum.set("soil_energy_rolling_J", soil_rolling_);
+      sum.set("soil_energy_bond_broken_J", soil_bond_broken_);
+      sum.set("soil_energy_local_damping_translational_estimate_J", soil_damp_estimate_);
+      const double soil_res = soil_residual(e.into_soil);
       sum.set("soil_energy_untracked_J", soil_res);
       sum.set("pile_energy_coupled_balance_rel", e.head != 0 ? soil_res / e.head : 0.0);
     }
@@ -832,9 +845,9 @@ class Piles final : public RunExtension {
         write_file_atomic(dir / fmt::format("pile_{}_energy.csv", p),
                           fmt::format("quantity,J_per_m\nhead_work,{:.9g}\nbeam_strain,{:.9g}\nbeam_kinetic,{:.9g}\nbeam_damping,{:.9g}\n"
                                       "into_soil,{:.9g}\nsoil_elastic_change,{:.9g}\nsoil_kinetic_change,{:.9g}\nsoil_gravity_pe_change,{:.9g}\n"
-                                      "soil_local_damping_translational,{:.9g}\nsoil_untracked,{:.9g}\n",
+                                      "soil_local_damping,{:.9g}\nsoil_untracked,{:.9g}\n",
                                       e.head, e.strain, e.kin, e.beam_damp, e.into_soil, soil_elastic_, soil_kinetic_, soil_gravity_,
-                                      soil_damp_, e.into_soil - soil_elastic_ - soil_kinetic_ - soil_gravity_ - soil_damp_));
+                                      soil_damp_, soil_residual(e.into_soil)));
       }
     }
   }
@@ -855,6 +868,12 @@ class Piles final : public RunExtension {
   double dx0_ = NAN;  // head dx of pile 0 when the stage after install starts
   double kw_ = 0, ksw_ = 0, rho_soil_ = 0, load_time_ = 0, equil_ = 0;
   double soil_elastic_ = 0, soil_kinetic_ = 0, soil_gravity_ = 0, soil_damp_ = 0;
+  double soil_slider_ = 0, soil_dashpot_ = 0, soil_rolling_ = 0, soil_bond_broken_ = 0, soil_damp_estimate_ = 0;
+  // work into the soil − (stored + kinetic + potential + every dissipation dem tracks)
+  double soil_residual(double into_soil) const {
+    return into_soil - soil_elastic_ - soil_kinetic_ - soil_gravity_ - soil_damp_ - soil_slider_ - soil_dashpot_ - soil_rolling_ -
+           soil_bond_broken_;
+  }
   bool started_ = false;
 };
 

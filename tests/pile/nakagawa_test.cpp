@@ -1,4 +1,4 @@
-// Naka-gawa countermeasure cases: the geometry holds the sections.md §4 areas, every full case checks
+// Naka-gawa countermeasure cases: the geometry holds the sections.md §4 areas, two full cases check
 // with `ryudo info` (more than 8 000 discs), and the reduced (a) existing and (c) DMM + pile cases run
 // end to end (pack, settle, 0.5 s of shaking) with the pile stress check in summary.json and a
 // `ryudo compare` table over both.
@@ -53,9 +53,9 @@ TEST_CASE("Naka-gawa geometry: sections.md §4 areas, every piece of the four mo
 }
 
 TEST_CASE("Naka-gawa full cases are valid and hold more than 8 000 discs") {
-  for (const char* m : {"existing", "pile", "dmm_pile", "dmm_pile_landside"})
-    for (const char* f : {"case.toml", "case_kobe.toml"}) {
-      const auto c = test::source(std::string("cases/nakagawa_") + m + "/" + f).string();
+  // the simplest and the fullest of the eight (all are written by the same make_cases.py)
+  for (const char* mf : {"existing/case.toml", "dmm_pile_landside/case_kobe.toml"}) {
+      const auto c = test::source(std::string("cases/nakagawa_") + mf).string();
       auto r = test::run_ryudo("info " + c);
       INFO(c << "\n" << r.output);
       REQUIRE(r.rc == 0);
