@@ -1,5 +1,8 @@
 #include "coupling/plan.hpp"
 
+#include <initializer_list>
+#include <utility>
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -54,6 +57,14 @@ Plan make_plan(const io::CaseFile& cs) {
     m.name = name;
     m.group = cs.str(k + "group");
     m.law = cs.str(k + "law");
+    // options in the schema whose alternatives the DEM contact loop does not compute yet: only the
+    // default is accepted, so a case never asks for a choice that would be silently ignored
+    for (const auto& [key, def] : std::initializer_list<std::pair<const char*, const char*>>{
+             {"initial_shear", "static"}, {"new_contact", "inherit"}, {"sigma_ini_source", "layer"},
+             {"strain_length", "centre_distance"}})
+      if (cs.str(k + key) != def)
+        cs.fail(k + key, "found \"" + cs.str(k + key) + "\" (not implemented in the DEM contact loop yet)",
+                std::string("\"") + def + "\", the only value this version computes");
     m.region = p.geometry.region(m.group);
     if (!m.region) {
       std::string have;
