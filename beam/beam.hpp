@@ -90,6 +90,7 @@ class Beam {
   void add_point_load(double s, Vec2 force, double moment = 0.0);
   // Consistent nodal loads of the point loads inside element e (element frame).
   const Eigen::Matrix<double, 6, 1>& element_loads(size_t e) const { return elem_load_[e]; }
+  void set_element_loads(size_t e, const Eigen::Matrix<double, 6, 1>& f) { elem_load_[e] = f; }  // checkpoints
   const Vec& loads() const { return load_; }
   Vec& loads() { return load_; }
 

@@ -14,6 +14,7 @@
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "coupling/stages.hpp"
+#include "coupling/piles_state.hpp"
 
 namespace ryudo::coupling {
 
@@ -182,6 +183,7 @@ std::vector<int> PileModel::proxy_ids() const {
 void PileModel::start(double dt, double rhoA_min, double a_M, double a_K) {
   dt_ = dt;
   a_M_ = a_M;
+  a_K_ = a_K;
   if (rhoA_min > 0) rhoA_min_ = rhoA_min;
   std::vector<double> glued(beam_->num_elements(), 0.0);
   for (const auto& a : att_)
@@ -376,6 +378,22 @@ class Piles final : public RunExtension {
       if (!mods_[i].group.empty()) regions_[i] = plan.geometry.region(mods_[i].group);
   }
   const char* name() const override { return "piles"; }
+  // Checkpoints (coupling/piles_state.hpp): every member the rest of the run reads (a new one goes here
+  // too); mats_ is the plan's; mods_, regions_ come from the case.
+  auto state_tie() {
+    return std::tie(piles_, scaled_, laws_, en_, stress_, next_track_, track_dt_, t_last_, py_, prof_, proxy_mat_, bonds_made_,
+                    dx0_, kw_, ksw_, rho_soil_, load_time_, equil_, soil_elastic_, soil_kinetic_, soil_gravity_, soil_damp_,
+                    soil_slider_, soil_dashpot_, soil_rolling_, soil_bond_broken_, soil_damp_estimate_, started_);
+  }
+  bool save_state(const Built&, std::string& out) const override {
+    out = pile_state::save(const_cast<Piles*>(this)->state_tie());
+    return true;
+  }
+  bool load_state(Built&, const Plan& plan, const std::string& in) override {
+    mats_ = plan.materials;
+    pile_state::load(state_tie(), in, "checkpoint section ext.piles");
+    return true;
+  }
 
   int pile_index(const std::string& n) const {
     for (size_t i = 0; i < piles_.size(); ++i)
@@ -788,6 +806,7 @@ class Piles final : public RunExtension {
     double m_abs_max = 0, dx_max = 0, last_t = -1;
     size_t samples = 0;
     std::string rows;
+    auto tie() { return std::tie(max, m_abs_max, dx_max, last_t, samples, rows); }  // checkpoints
   };
   void track(double t) {
     if (stress_.size() != piles_.size()) stress_.resize(piles_.size());

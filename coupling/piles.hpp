@@ -16,6 +16,11 @@
 #include "coupling/extension.hpp"
 #include "dem/model.hpp"
 
+namespace ryudo::io {
+class ByteWriter;
+class ByteReader;
+}  // namespace ryudo::io
+
 namespace ryudo::coupling {
 
 struct PileSpec {
@@ -85,6 +90,11 @@ class PileModel {
   std::vector<double> node_deflection() const;  // w at nodes (along the local normal)
   double dt() const { return dt_; }
 
+  // Checkpoints (coupling/piles_state.cpp): everything post_step and the outputs read; read_state
+  // into a model built from the same spec rebuilds the Newmark integrator (start) bit for bit.
+  void write_state(io::ByteWriter& w) const;
+  void read_state(io::ByteReader& r);
+
  private:
   PileSpec spec_;
   std::unique_ptr<beam::Beam> beam_;
@@ -94,7 +104,7 @@ class PileModel {
   std::vector<int> absorbed_;
   beam::Vec u_, f_soil_, f_head_, f_prev_;
   PileEnergy en_;
-  double dt_ = 0, a_M_ = 0, s_ground_ = 0, strain0_ = 0;
+  double dt_ = 0, a_M_ = 0, a_K_ = 0, s_ground_ = 0, strain0_ = 0;
   double rhoA0_ = 0, rhoA_min_ = 0;
   Vec2 target(const Attached& a, const beam::Vec& u) const;
 };

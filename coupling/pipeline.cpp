@@ -428,9 +428,11 @@ int run_impl(const io::CaseFile& cs, const RunOptions& opt, const Loaded* from, 
       cur.stage = kPacked;
       checkpoint("checkpoint_pack.bin");
     }
-    sum.set("dt_s", m.dt());
-    sum.set("dt_crit_s", m.critical_dt());
-    sum.set("dt_over_dt_crit", m.dt() / m.critical_dt());
+    if (cur.stage < kShaking) {  // resumed past install: the run's own figures (install may change dt: pile bonds)
+      sum.set("dt_s", m.dt());
+      sum.set("dt_crit_s", m.critical_dt());
+      sum.set("dt_over_dt_crit", m.dt() / m.critical_dt());
+    }
     log::info("dt = {:.4g} s, dt_crit = {:.4g} s, dt/dt_crit = {:.3f}", m.dt(), m.critical_dt(), m.dt() / m.critical_dt());
 
     if (cur.stage < kSettled) {

@@ -73,6 +73,7 @@ class ByteReader {
   }
   std::string get_string();
   bool done() const { return pos_ == b_.size(); }
+  std::size_t left() const { return b_.size() - pos_; }  // bytes not read yet
   [[noreturn]] void fail(const std::string& what) const;
 
  private:
