@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -43,7 +44,9 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kDeg = M_PI / 180;
 
 struct Opts {
-  std::string case_file, section_file, builtin, du_dir, method = "fellenius", out, write_section, rule = "interval";
+  std::string case_file, section_file, builtin, du_dir, method = "fellenius", out, write_section, rule = "interval",
+      structures = "walls";
+  std::vector<std::string> cut;
   double kh = 0.18, min_depth = 1.0, crest_x = kNaN, H = kNaN, settlement = kNaN;
   int slices = 100;
   bool no_crest = false;
@@ -223,8 +226,20 @@ std::string section_csv(const slip::Section& s) {
   }
   for (auto v : s.river_water) t += fmt::format("river_water,water,0,{:.9g},{:.9g}\n", v.x, v.y);
   for (auto v : s.water_table) t += fmt::format("water_table,water_table,0,{:.9g},{:.9g}\n", v.x, v.y);
-  for (const auto& b : s.barriers)
-    for (auto v : b.line) t += fmt::format("barrier,{},0,{:.9g},{:.9g}\n", b.name, v.x, v.y);
+  for (size_t k = 0; k < s.barriers.size(); ++k)  // loop: one polyline each (a wall may have several)
+    for (auto v : s.barriers[k].line) t += fmt::format("barrier,{},{},{:.9g},{:.9g}\n", s.barriers[k].name, k, v.x, v.y);
+  for (size_t k = 0; k < s.structures.size(); ++k)
+    for (auto v : s.structures[k].line)
+      t += fmt::format("structure,{},{},{:.9g},{:.9g}\n", s.structures[k].name, k, v.x, v.y);
+  return t;
+}
+
+// The layers' properties (for the figure's legend): name, γ, φ, c, R_L20, improved ground.
+std::string layers_csv(const slip::Section& s) {
+  std::string t = "name,unit_weight_N_per_m3,phi_deg,c_Pa,R_L20,improved\n";
+  for (const auto& L : s.layers)
+    t += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{}\n", L.name, L.unit_weight, L.phi / kDeg, L.c, L.R_L,
+                     std::find(s.improved.begin(), s.improved.end(), L.name) != s.improved.end() ? 1 : 0);
   return t;
 }
 
@@ -261,6 +276,51 @@ void circle_json(io::JsonObject& j, const std::string& tag, const slip::Result& 
   j.set(p + "direction", r.direction > 0 ? "toward -x (river side)" : "toward +x (land side)");
 }
 
+std::string unique_names(const std::vector<slip::Barrier>& v) {
+  std::vector<std::string> seen;
+  std::string n;
+  for (const auto& b : v)
+    if (std::find(seen.begin(), seen.end(), b.name) == seen.end()) {
+      seen.push_back(b.name);
+      n += (n.empty() ? "" : ", ") + b.name;
+    }
+  return n;
+}
+
+// The rule for countermeasures, printed with every result (docs/slip.md, "Countermeasures").
+std::string structures_note(const slip::Section& s) {
+  std::string t;
+  if (!s.improved.empty()) {
+    std::string n;
+    for (const auto& m : s.improved) n += (n.empty() ? "" : ", ") + m;
+    t += fmt::format("Improved ground ({}) counts with its own strength (c, φ of the material) where a slip surface "
+                     "cuts it.\n",
+                     n);
+  }
+  if (!s.structures.empty())
+    t += fmt::format("NOTE: {} NOT COUNTED: a slip surface may cross it and gets no resisting force from it "
+                     "(--structures barrier: no circle may cross it, the other bound).\n",
+                     unique_names(s.structures));
+  if (!s.barriers.empty())
+    t += fmt::format("Barriers (no slip surface may cross them): {}.\n", unique_names(s.barriers));
+  return t.empty() ? t : t + "\n";
+}
+
+// "Fs(kh): slip surface in ...; crosses ..." with the same in slip.json.
+std::string where_text(io::JsonObject& j, const std::string& label, const std::string& tag, const slip::Result& r,
+                       const slip::Section& s) {
+  const auto cuts = slip::layer_cuts(r, s);
+  const auto xs = slip::crossings(r, s.structures);
+  bool improved = false;
+  for (const auto& c : cuts) improved = improved || c.improved;
+  j.set("fs_" + tag + "_cuts", slip::cuts_text(cuts));
+  j.set("fs_" + tag + "_cuts_improved_ground", improved);
+  j.set("fs_" + tag + "_crosses_uncounted", slip::crossings_text(xs));
+  std::string t = fmt::format("{} slip surface: {}", label, slip::cuts_text(cuts));
+  if (!s.structures.empty()) t += fmt::format("; crosses (not counted): {}", slip::crossings_text(xs));
+  return t + "\n";
+}
+
 int run() {
   const int sources = !opts.case_file.empty() + !opts.section_file.empty() + !opts.builtin.empty();
   if (sources != 1)
@@ -281,6 +341,9 @@ int run() {
     st.crest_x = d.crest_x;
     st.search = d.search;
   }
+  if (opts.structures != "walls" && opts.structures != "ignore" && opts.structures != "barrier")
+    throw InputError("", "--structures", "'" + opts.structures + "'", "walls (default), ignore or barrier");
+  slip::apply_structures(st.section, opts.structures);
   if (std::isfinite(opts.H)) st.H = opts.H;
   if (std::isfinite(opts.crest_x)) st.crest_x = opts.crest_x;
   if (opts.no_crest) st.crest_x = kNaN;
@@ -310,7 +373,9 @@ int run() {
   okh.min_depth = odu.min_depth = opts.min_depth;
   odu.excess_pressure = true;
   okh.through_x = odu.through_x = st.crest_x;
+  okh.must_cut = odu.must_cut = opts.cut;
   slip::validate(okh);
+  a.check_layers(okh);
   const fs::path out = fs::path(opts.out.empty() ? app::default_out_dir() : opts.out) / st.name / "slip";
   io::JsonObject j;
   j.set("version", kVersion);
@@ -326,13 +391,23 @@ int run() {
                                slip::to_string(method), opts.kh, opts.min_depth,
                                std::isfinite(st.crest_x) ? fmt::format(", circles through x = {:g} m (crest)", st.crest_x)
                                                          : std::string());
+  if (!opts.cut.empty()) {
+    std::string c;
+    for (const auto& p : opts.cut) c += (c.empty() ? "" : ", ") + p;
+    md += fmt::format("Only circles whose slip surface cuts {} (--cut).\n\n", c);
+    j.set("must_cut", c);
+  }
+  md += structures_note(st.section);
+  j.set("structures", opts.structures);
   md += "| quantity | Fs | x_c (m) | y_c (m) | R (m) | entry–exit (m) | expected settlement (Table 4) |\n|---|---|---|---|---|---|---|\n";
+  std::string where;  // what each critical slip surface cuts and crosses
   double fs_kh = kNaN, fs_du = kNaN;
   if (opts.circle.size() == 3) {
     const slip::Circle c{opts.circle[0], opts.circle[1], opts.circle[2]};
     for (auto [label, o, tag] : {std::tuple{"Fs(kh)", okh, "kh"}, std::tuple{"Fs(du)", odu, "du"}}) {
       auto r = a.evaluate_or_throw(c, o);
       circle_json(j, tag, r);
+      where += where_text(j, label, tag, r, st.section);
       write_file_atomic(out / fmt::format("slices_{}.csv", tag), slices_csv(r, st.section));
       (std::string(tag) == "kh" ? fs_kh : fs_du) = r.Fs;
       log::info("slip: {} = {:.4f} on the given circle", label, r.Fs);
@@ -350,6 +425,7 @@ int run() {
         continue;
       }
       circle_json(j, tag, c);
+      where += where_text(j, label, tag, c, st.section);
       j.set(std::string("fs_") + tag + "_circles_tried", r.circles_tried);
       const auto cls = verification::table4::from_fs(
           std::string(tag) == "kh" ? verification::table4::Method::kh : verification::table4::Method::du, c.Fs);
@@ -362,6 +438,7 @@ int run() {
                 c.circle.xc, c.circle.yc, c.circle.R, r.circles_tried);
     }
   }
+  md += "\n" + where;
   verification::table4::add_safety_factors(j, fs_kh, fs_du);
   if (std::isfinite(st.H)) j.set("H_m", st.H);
   if (std::isfinite(settlement)) {
@@ -377,6 +454,7 @@ int run() {
   }
   md += "\n" + verification::table4::rule_text(verification::table4::Method::du, rule) + "\n";
   write_file_atomic(out / "section.csv", section_csv(st.section));
+  write_file_atomic(out / "layers.csv", layers_csv(st.section));
   write_file_atomic(out / "slip.json", j.dump());
   write_file_atomic(out / "report.md", md);
   fmt::print("{}", md);
@@ -399,6 +477,11 @@ app::CommandRegistrar reg("slip", [](CLI::App& root) {
   sub->add_option("--through-x", opts.crest_x, "only circles whose slip mass reaches under this x (m); default: the crest");
   sub->add_flag("--all-circles", opts.no_crest, "do not require the circle to pass under the crest");
   sub->add_option("--circle", opts.circle, "evaluate one circle: xc yc R (m) instead of searching")->expected(3);
+  sub->add_option("--cut", opts.cut,
+                  "only circles whose slip surface cuts this layer (repeatable; NAME* matches by prefix, e.g. DMM_*)");
+  sub->add_option("--structures", opts.structures,
+                  "walls (default: inner walls such as the sheet pile are never crossed, piles are crossed and not counted), "
+                  "ignore (nothing counted) or barrier (nothing crossed)");
   sub->add_option("--H", opts.H, "embankment height H in m (Table 4)");
   sub->add_option("--settlement", opts.settlement, "a DEM crest settlement in m (Table 4 class it implies)");
   sub->add_option("--rule", opts.rule, "Table 4 inverse rule: interval (default) or nearest");

@@ -37,7 +37,75 @@ void intervals(const std::vector<Vec2>& p, const std::vector<std::vector<Vec2>>*
   out.clear();
   for (size_t i = 0; i + 1 < ys.size(); i += 2) out.push_back({ys[i], ys[i + 1]});
 }
+// Where the lower arc of c between x = xe and xx crosses the polyline of `bar` (the first crossing).
+bool arc_crosses(const Circle& c, const Barrier& bar, double xe, double xx, Vec2& at) {
+  for (size_t k = 0; k + 1 < bar.line.size(); ++k) {
+    const Vec2 p = bar.line[k], d = bar.line[k + 1] - p, f = p - Vec2{c.xc, c.yc};
+    const double A = dot(d, d), B = 2 * dot(f, d), C = dot(f, f) - c.R * c.R, disc = B * B - 4 * A * C;
+    if (A == 0 || disc < 0) continue;
+    for (double sg : {-1.0, 1.0}) {
+      const double t = (-B + sg * std::sqrt(disc)) / (2 * A);
+      const Vec2 q = p + t * d;
+      if (t >= 0 && t <= 1 && q.y <= c.yc && q.x > xe && q.x < xx) {
+        at = q;
+        return true;
+      }
+    }
+  }
+  return false;
+}
 }  // namespace
+
+bool layer_matches(const std::string& p, const std::string& name) {
+  if (!p.empty() && p.back() == '*') return name.compare(0, p.size() - 1, p, 0, p.size() - 1) == 0;
+  return p == name;
+}
+
+std::vector<LayerCut> layer_cuts(const Result& r, const Section& s) {
+  std::vector<LayerCut> out;
+  for (const auto& q : r.slices) {
+    const std::string name = q.layer >= 0 ? s.layers[q.layer].name : "water";
+    const double l = q.b / std::max(1e-12, std::cos(q.alpha));
+    if (out.empty() || out.back().layer != name) {
+      LayerCut lc;
+      lc.layer = name;
+      lc.c = q.c;
+      lc.phi = q.phi;
+      lc.improved = std::find(s.improved.begin(), s.improved.end(), name) != s.improved.end();
+      out.push_back(lc);
+    }
+    out.back().length += l;
+  }
+  return out;
+}
+
+std::vector<Crossing> crossings(const Result& r, const std::vector<Barrier>& lines) {
+  std::vector<Crossing> out;
+  if (!r.valid) return out;
+  for (const auto& b : lines) {
+    bool seen = false;  // one structure may be several polylines of the same name
+    for (const auto& o : out) seen = seen || o.name == b.name;
+    if (Vec2 q; !seen && arc_crosses(r.circle, b, r.x_entry, r.x_exit, q)) out.push_back({b.name, q});
+  }
+  return out;
+}
+
+std::string cuts_text(const std::vector<LayerCut>& cuts) {
+  std::string t;
+  for (const auto& k : cuts) {
+    t += t.empty() ? "" : ", ";
+    t += k.improved ? fmt::format("{} (improved ground, c = {:.1f} kPa, φ = {:.1f}°) {:.1f} m", k.layer, k.c / 1e3,
+                                  k.phi * 180 / M_PI, k.length)
+                    : fmt::format("{} {:.1f} m", k.layer, k.length);
+  }
+  return t;
+}
+
+std::string crossings_text(const std::vector<Crossing>& x) {
+  std::string t;
+  for (const auto& k : x) t += fmt::format("{}{} at ({:.2f}, {:.2f}) m", t.empty() ? "" : ", ", k.name, k.at.x, k.at.y);
+  return t.empty() ? "none" : t;
+}
 
 const char* to_string(Method m) { return m == Method::bishop ? "bishop" : "fellenius"; }
 
@@ -339,17 +407,8 @@ Result Analyzer::evaluate_span(const Circle& c, const Options& o, double xe, dou
   if (std::isfinite(o.through_x) && !(xe < o.through_x && o.through_x < xx))
     return reject(fmt::format("the slip mass ({:.3f}..{:.3f} m) does not reach x = {:.3f} m", xe, xx, o.through_x));
   for (const auto& bar : s_.barriers)
-    for (size_t k = 0; k + 1 < bar.line.size(); ++k) {
-      const Vec2 p = bar.line[k], d = bar.line[k + 1] - p, f = p - Vec2{c.xc, c.yc};
-      const double A = dot(d, d), B = 2 * dot(f, d), C = dot(f, f) - c.R * c.R, disc = B * B - 4 * A * C;
-      if (A == 0 || disc < 0) continue;
-      for (double sg : {-1.0, 1.0}) {
-        const double t = (-B + sg * std::sqrt(disc)) / (2 * A);
-        const Vec2 q = p + t * d;
-        if (t >= 0 && t <= 1 && q.y <= c.yc && q.x > xe && q.x < xx)
-          return reject(fmt::format("the slip surface crosses '{}' at ({:.3f}, {:.3f}) m", bar.name, q.x, q.y));
-      }
-    }
+    if (Vec2 q; arc_crosses(c, bar, xe, xx, q))
+      return reject(fmt::format("the slip surface crosses '{}' at ({:.3f}, {:.3f}) m", bar.name, q.x, q.y));
   r.x_entry = xe;
   r.x_exit = xx;
   const int n = o.slices;
@@ -374,6 +433,13 @@ Result Analyzer::evaluate_span(const Circle& c, const Options& o, double xe, dou
     return reject(fmt::format("the circle leaves the section through its base at x = {:.3f} m", c.xc));
   if (depth < o.min_depth)
     return reject(fmt::format("slip depth {:.3f} m is below the minimum {:.3f} m", depth, o.min_depth));
+  if (!o.must_cut.empty()) {
+    bool cut = false;
+    for (const auto& q : r.slices)
+      if (q.layer >= 0)
+        for (const auto& p : o.must_cut) cut = cut || layer_matches(p, s_.layers[q.layer].name);
+    if (!cut) return reject("the slip surface does not cut the required layers");
+  }
   // Excess pore pressure at the slice bases (section.hpp, order 1–4).
   for (auto& q : r.slices) {
     q.du = 0;
@@ -421,8 +487,21 @@ Result Analyzer::evaluate_span(const Circle& c, const Options& o, double xe, dou
   return r;
 }
 
+void Analyzer::check_layers(const Options& o) const {
+  for (const auto& p : o.must_cut) {
+    bool any = false;
+    for (const auto& L : s_.layers) any = any || layer_matches(p, L.name);
+    if (!any) {
+      std::string names;
+      for (const auto& L : s_.layers) names += (names.empty() ? "" : ", ") + L.name;
+      throw InputError(s_.name, "cut", "no layer named '" + p + "'", "one of the section's layers: " + names);
+    }
+  }
+}
+
 Result Analyzer::evaluate_or_throw(const Circle& c, const Options& o) const {
   validate(o);
+  check_layers(o);
   Result r = evaluate(c, o);
   if (!r.valid)
     throw InputError(s_.name, fmt::format("circle (x_c = {} m, y_c = {} m, R = {} m)", c.xc, c.yc, c.R),
@@ -513,6 +592,7 @@ Cand nelder_mead(const Analyzer& a, const Options& o, Cand start, std::array<dou
 
 SearchResult search(const Analyzer& a, const Options& o, const SearchOptions& so) {
   validate(o);
+  a.check_layers(o);
   SearchResult out;
   const double H = a.y_max() - a.y_min();
   auto pick = [](double v, double d) { return std::isnan(v) ? d : v; };

@@ -45,11 +45,17 @@ struct Options {
   // When finite: only slip masses that reach under this abscissa count (e.g. the crest centre,
   // so that the circle involves the crest whose settlement Table 4 classifies).
   double through_x = std::numeric_limits<double>::quiet_NaN();
+  // When not empty: only circles whose slip surface cuts at least one of these layers count
+  // (layer names; a name ending in '*' matches by prefix). E.g. {"DMM_*"}: the best circle forced
+  // through the improved ground.
+  std::vector<std::string> must_cut;
   int max_iterations = 100;   // Bishop
   double tolerance = 1e-9;    // Bishop, relative change of Fs
 };
 // Throws InputError for k_h outside [0, 1], slices < 4, a negative minimum depth.
 void validate(const Options& o);
+// Whether layer `name` matches the pattern p (exact, or by prefix when p ends in '*').
+bool layer_matches(const std::string& p, const std::string& name);
 
 struct Slice {
   double x = 0, b = 0, y_base = 0, y_top = 0;  // m
@@ -96,6 +102,8 @@ class Analyzer {
   // The same, but an invalid circle is bad input: throws InputError naming the circle and why
   // (e.g. the circle leaves the section).
   Result evaluate_or_throw(const Circle& c, const Options& o) const;
+  // Throws InputError when a pattern of Options::must_cut matches no layer.
+  void check_layers(const Options& o) const;
 
  private:
   struct Seg { double xa, xb, ya, yb; };  // top or bottom piece, linear on [xa, xb]
@@ -108,6 +116,24 @@ class Analyzer {
   double fs_for(const std::vector<Slice>& sl, const Circle& c, const Options& o, int s,
                 Result& r) const;
 };
+
+// Where a slip surface runs: base length per layer (m, in the order met from the entry), and
+// the section's structures (piles, sheet piles; Section::structures) the arc crosses.
+struct LayerCut {
+  std::string layer;  // "water" for free water
+  double length = 0;  // m of slip surface
+  double c = 0, phi = 0;
+  bool improved = false;
+};
+std::vector<LayerCut> layer_cuts(const Result& r, const Section& s);
+struct Crossing {
+  std::string name;
+  Vec2 at;
+};
+std::vector<Crossing> crossings(const Result& r, const std::vector<Barrier>& lines);
+// "L2_embB 12.1 m, DMM_L3 (improved, c = 294 kPa) 3.0 m, ..." and "sheet_pile at (25.00, 23.95) m, ..."
+std::string cuts_text(const std::vector<LayerCut>& cuts);
+std::string crossings_text(const std::vector<Crossing>& x);
 
 // Grid search for the critical circle: centres (x, y) × tangent levels (lowest point of the
 // circle), then Nelder–Mead refinement from the best grid circles.

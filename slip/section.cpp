@@ -75,4 +75,14 @@ void validate(const Section& s) {
     throw InputError(s.name, "kh_liquefaction", fmt::format("{}", s.kh_liquefaction), "k_h in [0, 1]");
 }
 
+void apply_structures(Section& s, const std::string& mode) {
+  if (mode != "walls" && mode != "ignore" && mode != "barrier")
+    throw InputError(s.name, "structures", "'" + mode + "'", "walls (default), ignore or barrier");
+  if (mode == "ignore") return;
+  std::vector<Barrier> keep;
+  for (auto& b : s.structures)
+    (mode == "barrier" || b.wall ? s.barriers : keep).push_back(std::move(b));
+  s.structures = std::move(keep);
+}
+
 }  // namespace ryudo::slip

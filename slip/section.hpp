@@ -41,7 +41,15 @@ using ExcessPressureFn = std::function<double(Vec2 base, const Layer& layer, dou
 struct Barrier {
   std::string name;
   std::vector<Vec2> line;  // polyline, m
+  bool wall = false;       // a rigid wall of the DEM section (not a beam): see apply_structures
 };
+
+// Which structures a slip surface may cross (docs/slip.md, "Countermeasures"):
+//   "walls" (default): walls (Barrier::wall, e.g. the sheet pile, a rigid wall in the DEM) are
+//            barriers; piles stay Section::structures (crossed, not counted, reported);
+//   "ignore": every structure may be crossed and counts for nothing (the lower bound);
+//   "barrier": no structure may be crossed (the upper bound: a pile of unlimited strength).
+// apply_structures(section, mode) moves the structures accordingly (declared below).
 
 struct Section {
   std::string name;    // used in messages (a file name or a case name)
@@ -55,11 +63,21 @@ struct Section {
   double kh_liquefaction = 0.18;        // k_h used for F_L (decisions.md G)
   ExcessPressureFn excess_pressure;     // optional
   std::vector<Barrier> barriers;        // optional
+  // Structures the slip does not count (a pile, a sheet pile): circles may cross them and get no
+  // resisting force from them; a result names the ones its slip surface crosses (crossings()).
+  // Moving them into `barriers` gives the other bound (no circle may cross them).
+  std::vector<Barrier> structures;
+  // Layers that are ground improvement (e.g. DMM): counted with their own c, φ like any layer;
+  // listed so that a result can say whether its slip surface cuts the improved ground.
+  std::vector<std::string> improved;
 };
 
 // Throws ryudo::InputError naming the section, the layer and what is wrong (a layer without
 // strength or unit weight, a degenerate polygon, a water table not increasing in x, ...).
 void validate(const Section& s);
+
+// Moves s.structures into s.barriers by `mode` (see Barrier); throws InputError for another mode.
+void apply_structures(Section& s, const std::string& mode);
 
 // Signed area (m², positive counter-clockwise).
 double signed_area(const std::vector<Vec2>& poly);

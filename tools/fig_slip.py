@@ -2,8 +2,11 @@
 """Figures and inputs for `ryudo slip` (docs/slip.md).
 
   fig_slip.py OUT/<name>/slip [--png FILE]
-      The section (layers, water table, sheet piles) with the critical circles of Fs(kh) and
-      Fs(du), and the Fs contour of the searched centres (the minimum over radii at each centre).
+      The section (one colour per material, improved ground hatched; the water table; walls that
+      no circle may cross as solid black lines, piles that circles cross without resistance as
+      dotted lines) with the critical circles of Fs(kh) and Fs(du), what their slip surfaces cut,
+      their Table 4 classes, and the Fs contour of the searched centres (the lowest Fs over the
+      radii at each centre).
       Writes OUT/<name>/slip/slip.png unless --png is given.
   fig_slip.py du-from-run RUN_DIR
       Writes RUN_DIR/slip_du_points.csv (x_m,y_m,u_ratio) from the last particle snapshot of a
@@ -22,7 +25,7 @@ import numpy as np
 
 
 def read_section(path):
-    layers, water_table, barriers, water = {}, [], {}, []
+    layers, water_table, lines, water = {}, [], {}, []
     with open(path) as f:
         for row in csv.DictReader(f):
             p = (float(row["x_m"]), float(row["y_m"]))
@@ -30,11 +33,34 @@ def read_section(path):
                 layers.setdefault((row["name"], int(row["loop"])), []).append(p)
             elif row["kind"] == "water_table":
                 water_table.append(p)
-            elif row["kind"] == "barrier":
-                barriers.setdefault(row["name"], []).append(p)
+            elif row["kind"] in ("barrier", "structure"):   # one polyline per (name, loop)
+                lines.setdefault((row["kind"], row["name"], int(row["loop"])), []).append(p)
             elif row["kind"] == "river_water":
                 water.append(p)
-    return layers, water_table, barriers, water
+    return layers, water_table, lines, water
+
+
+def read_layers(path):
+    """name -> (gamma, phi_deg, c_Pa, R_L20, improved) from layers.csv (absent in older outputs)."""
+    out = {}
+    if os.path.exists(path):
+        with open(path) as f:
+            for row in csv.DictReader(f):
+                out[row["name"]] = (float(row["unit_weight_N_per_m3"]), float(row["phi_deg"]), float(row["c_Pa"]),
+                                    float(row["R_L20"]), row["improved"] == "1")
+    return out
+
+
+def material_label(props):
+    g, phi, c, rl, improved = props
+    if improved:
+        return f"improved ground, c = {c / 1e3:.1f} kPa"
+    parts = [f"phi = {phi:.1f} deg" if phi > 0 else f"c = {c / 1e3:.1f} kPa"]
+    if phi > 0 and c > 0:
+        parts.append(f"c = {c / 1e3:.1f} kPa")
+    if rl > 0:
+        parts.append(f"R_L20 = {rl:g} (liquefiable)")
+    return ", ".join(parts) + f", {g / 1e3:.1f} kN/m3"
 
 
 def read_centres(path):
@@ -65,49 +91,93 @@ def figure(folder, png):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from matplotlib.patches import Polygon
+    from matplotlib.patches import Patch, Polygon
 
-    layers, wt, barriers, water = read_section(os.path.join(folder, "section.csv"))
+    layers, wt, lines, water = read_section(os.path.join(folder, "section.csv"))
+    props = read_layers(os.path.join(folder, "layers.csv"))
     meta = json.load(open(os.path.join(folder, "slip.json")))
     panels = [t for t in ("kh", "du") if os.path.exists(os.path.join(folder, f"slices_{t}.csv"))]
-    # side by side: a dike section with its centre grid is about as tall as it is wide
-    fig, axes = plt.subplots(1, len(panels), figsize=(7.2 * len(panels), 7.4), squeeze=False)
-    cmap = plt.get_cmap("tab20")
-    names = sorted({n for n, _ in layers})
+    # one colour per material (pieces of a layer with the same strength share it), improved ground hatched
+    mats = []
+    for name, _ in layers:
+        key = props.get(name, (0, 0, 0, 0, False)) if props else (name,)
+        if key not in mats:
+            mats.append(key)
+    allp = np.array([p for pts in layers.values() for p in pts])
+    x0, x1 = allp[:, 0].min(), allp[:, 0].max()
+    y0 = allp[:, 1].min()
+    y1 = y0
+    for tag in panels:
+        cen = os.path.join(folder, f"centres_{tag}.csv")
+        if os.path.exists(cen):
+            _, uy, g = read_centres(cen)
+            rows = np.where(np.isfinite(g).any(axis=1))[0]
+            if len(rows):
+                y1 = max(y1, uy[rows.max()])
+    y1 = max(y1, allp[:, 1].max()) + 1.0
+    h = 7.0 * (y1 - y0) / (x1 - x0) + 2.6
+    fig, axes = plt.subplots(1, len(panels), figsize=(7.4 * len(panels), h), squeeze=False)
+    cmap = plt.get_cmap("tab10")
+    handles = {}
     for ax, tag in zip(axes[0, :], panels):
         for (name, loop), pts in layers.items():
-            ax.add_patch(Polygon(pts, closed=True, fc="white" if loop else cmap(names.index(name) % 20),
-                                 ec="k", lw=0.5, alpha=0.6, label=name if loop == 0 else None))
+            key = props.get(name, (0, 0, 0, 0, False)) if props else (name,)
+            k = mats.index(key)
+            improved = props and key[4]
+            fc = "white" if loop else ("0.75" if improved else cmap(k % 10))
+            ax.add_patch(Polygon(pts, closed=True, fc=fc, ec="k", lw=0.4, alpha=0.55, hatch="xx" if improved else None))
+            if loop == 0 and key not in handles:
+                handles[key] = Patch(fc=fc, ec="k", lw=0.4, alpha=0.55, hatch="xx" if improved else None,
+                                     label=material_label(key) if props else name)
         if water:
             ax.add_patch(Polygon(water, closed=True, fc="lightblue", ec="none", alpha=0.5))
         if wt:
             w = np.array(wt)
-            ax.plot(w[:, 0], w[:, 1], "b--", lw=1, label="water table")
-        for name, pts in barriers.items():
+            (hw,) = ax.plot(w[:, 0], w[:, 1], "b--", lw=1, label="water table")
+            handles["wt"] = hw
+        for (kind, name, _), pts in lines.items():
             b = np.array(pts)
-            ax.plot(b[:, 0], b[:, 1], "k-", lw=2.5, label=name)
+            if kind == "barrier":
+                (hl,) = ax.plot(b[:, 0], b[:, 1], "k-", lw=2.5, label=f"{name}: never crossed")
+            else:
+                (hl,) = ax.plot(b[:, 0], b[:, 1], color="0.3", ls=":", lw=2.0, label=f"{name}: crossed, NOT counted")
+            handles[(kind, name)] = hl
         cen = os.path.join(folder, f"centres_{tag}.csv")
         if os.path.exists(cen):
             ux, uy, g = read_centres(cen)
             fmin = np.nanmin(g)
-            levels = np.linspace(fmin, min(np.nanmax(g), fmin + 1.5), 12)
+            levels = np.linspace(fmin, min(np.nanmax(g), fmin + 1.0), 9)
             if np.isfinite(fmin) and levels[-1] > levels[0]:
-                cs = ax.contour(ux, uy, np.clip(g, None, levels[-1]), levels=levels, cmap="viridis", linewidths=0.8)
-                ax.clabel(cs, fmt="%.2f", fontsize=6)
+                cs = ax.contour(ux, uy, np.clip(g, None, levels[-1]), levels=levels, cmap="viridis_r", linewidths=0.8)
+                ax.clabel(cs, cs.levels[::2], fmt="%.2f", fontsize=7)
         xc, yc, R, fs, x, b = read_circle(os.path.join(folder, f"slices_{tag}.csv"))
-        xe = np.linspace(x.min() - 0.5 * b[0], x.max() + 0.5 * b[0], 200)
-        ax.plot(xe, yc - np.sqrt(np.maximum(R * R - (xe - xc) ** 2, 0)), "r-", lw=2)
-        ax.plot([xc], [yc], "r+", ms=10)
-        label = "Fs(kh = %g)" % meta.get("kh", float("nan")) if tag == "kh" else "Fs(du)"
-        ax.set_title(f"{meta.get('section', '')}: {label} = {fs:.3f} ({meta.get('method', '')})\n"
-                     f"critical circle ({xc:.1f}, {yc:.1f}) m, R = {R:.1f} m; contours: min Fs per centre",
-                     fontsize=10)
+        xe = np.linspace(x.min() - 0.5 * b[0], x.max() + 0.5 * b[0], 300)
+        ax.plot(xe, yc - np.sqrt(np.maximum(R * R - (xe - xc) ** 2, 0)), "r-", lw=2.2)
+        ax.plot([xc], [yc], "r+", ms=12, mew=2)
+        if "through_x_m" in meta:
+            ax.axvline(meta["through_x_m"], color="r", lw=0.6, ls="-.", alpha=0.6)
+        if tag == "kh":
+            label = "Fs(kh = %g)" % meta.get("kh", float("nan"))
+        else:
+            src = meta.get("du_source", "")
+            label = "Fs(du from the DEM run)" if src.startswith("DEM") else "Fs(du from F_L)"
+        cls = meta.get(f"table4_settlement_from_fs_{tag}_over_H")
+        cls_txt = "" if cls is None else f"; Table 4: {'0' if cls == 0 else '%gH' % cls}"
+        ax.set_title(f"{meta.get('section', '')}: {label} = {fs:.3f} ({meta.get('method', '')}){cls_txt}\n"
+                     f"critical circle (+) centre ({xc:.1f}, {yc:.1f}) m, R = {R:.1f} m"
+                     + (f", through x = {meta['through_x_m']:g} m" if "through_x_m" in meta else "")
+                     + "\ncontours: lowest Fs of the circles about each centre", fontsize=9)
+        cuts = meta.get(f"fs_{tag}_cuts")
+        if cuts:
+            ax.text(0.01, 0.99, "slip surface: " + cuts.replace(", ", "\n"), transform=ax.transAxes, fontsize=6,
+                    va="top", ha="left", bbox=dict(fc="white", ec="0.7", alpha=0.8))
+        ax.set_xlim(x0, x1)
+        ax.set_ylim(y0, y1)
         ax.set_aspect("equal")
-        ax.autoscale()
         ax.set_xlabel("x (m)")
         ax.set_ylabel("y (m)")
-        ax.legend(fontsize=6, loc="lower right", ncol=3)
-    fig.tight_layout()
+    fig.legend(handles=list(handles.values()), loc="lower center", ncol=3, fontsize=7, frameon=False)
+    fig.tight_layout(rect=(0, min(0.4, 0.16 + 0.02 * len(handles)), 1, 1))
     png = png or os.path.join(folder, "slip.png")
     tmp = png + ".tmp.png"
     fig.savefig(tmp, dpi=130)

@@ -84,6 +84,33 @@ CaseSection from_case(const io::CaseFile& cf) {
     if (w.size() > 1 && w.front().x > w.back().x) std::reverse(w.begin(), w.end());
     s.section.water_table = w;
   }
+  // Countermeasures (docs/slip.md, "Countermeasures"). Improved ground: a material whose group a
+  // bond modifier covers (the DMM zones) is a layer like any other, counted with its c and φ; it is
+  // listed so the results can say whether a slip surface cuts it. Piles (piles.*.axis) and walls
+  // inside the section (geometry.walls other than its outline, e.g. the sheet pile) are structures:
+  // ignored by the slip (no resisting force) and reported where a critical circle crosses them.
+  std::map<std::string, bool> bonded_groups;
+  for (const auto& m : cf.table_names("modifiers"))
+    if (cf.has("modifiers." + m + ".kind") && cf.str("modifiers." + m + ".kind") == "bond" &&
+        cf.has("modifiers." + m + ".group"))
+      bonded_groups[cf.str("modifiers." + m + ".group")] = true;
+  for (const auto& m : cf.table_names("materials"))
+    if (bonded_groups.count(cf.str("materials." + m + ".group"))) s.section.improved.push_back(m);
+  if (cf.has("geometry.walls")) {
+    const double eps = 1e-6 * std::max(1.0, g.hi.x - g.lo.x);
+    for (const auto& w : cf.strs("geometry.walls")) {
+      if (cf.has("geometry.base") && w == cf.str("geometry.base")) continue;
+      auto it = g.curves.find(w);
+      if (it == g.curves.end()) continue;
+      for (const auto& line : it->second) {
+        bool inside = false;
+        for (auto v : line) inside = inside || (v.x > g.lo.x + eps && v.x < g.hi.x - eps && v.y > g.lo.y + eps);
+        if (inside && line.size() >= 2) s.section.structures.push_back({"wall " + w, line, true});
+      }
+    }
+  }
+  for (const auto& p : cf.table_names("piles"))
+    if (cf.has("piles." + p + ".axis")) s.section.structures.push_back({"pile " + p, cf.points("piles." + p + ".axis"), false});
   if (cf.has("outputs.H_m")) s.H = cf.num("outputs.H_m");
   if (cf.has("outputs.crest")) {
     auto c = cf.nums("outputs.crest");
@@ -255,6 +282,7 @@ void add_block(const io::CaseFile& cf, const fs::path& run_dir, io::JsonObject& 
     return skip(m + " has no phi_deg (and c_Pa) for the circular-slip method");
   const auto t0 = std::chrono::steady_clock::now();
   CaseSection cs = from_case(cf);
+  slip::apply_structures(cs.section, "walls");  // as `ryudo slip` does by default (docs/slip.md)
   const std::string mname = cf.has("outputs.slip_method") ? cf.str("outputs.slip_method") : "fellenius";
   const slip::Method method = slip::method_from_string(mname);
   const double kh = cf.has("outputs.slip_kh") ? cf.num("outputs.slip_kh") : 0.18;
@@ -269,6 +297,19 @@ void add_block(const io::CaseFile& cf, const fs::path& run_dir, io::JsonObject& 
   j.set("slip_kh", kh);
   j.set("slip_min_depth_m", okh.min_depth);
   j.set("slip_through_x_m", cs.crest_x);
+  {
+    std::string b, n, im;
+    for (const auto& x : cs.section.barriers)
+      if (b.find(x.name) == std::string::npos) b += (b.empty() ? "" : ", ") + x.name;
+    for (const auto& x : cs.section.structures)
+      if (n.find(x.name) == std::string::npos) n += (n.empty() ? "" : ", ") + x.name;
+    for (const auto& m : cs.section.improved) im += (im.empty() ? "" : ", ") + m;
+    j.set("slip_structures",
+          "barriers (never crossed): " + (b.empty() ? std::string("none") + "" : b) +
+              "; crossed and not counted: " + (n.empty() ? std::string("none") : n) +
+              "; improved ground counted with its c, phi: " + (im.empty() ? std::string("none") : im));
+    if (!n.empty()) log::info("slip: {} not counted (a slip surface may cross it with no resisting force)", n);
+  }
   double fs[3] = {kNaN, kNaN, kNaN};
   const char* keys[3] = {"slip_fs_kh", "slip_fs_du", "slip_fs_du_FL"};
   std::shared_ptr<DuPoints> P = du_points_from_run(run_dir);
@@ -283,6 +324,9 @@ void add_block(const io::CaseFile& cf, const fs::path& run_dir, io::JsonObject& 
       continue;
     }
     circle_keys(j, keys[pass], r.critical);
+    j.set(std::string(keys[pass]) + "_cuts", slip::cuts_text(slip::layer_cuts(r.critical, a.section())));
+    j.set(std::string(keys[pass]) + "_crosses_uncounted",
+          slip::crossings_text(slip::crossings(r.critical, a.section().structures)));
     fs[pass] = r.critical.Fs;
   }
   table4::add_safety_factors(j, fs[0], fs[1]);
