@@ -410,6 +410,10 @@ int run() {
       where += where_text(j, label, tag, r, st.section);
       write_file_atomic(out / fmt::format("slices_{}.csv", tag), slices_csv(r, st.section));
       (std::string(tag) == "kh" ? fs_kh : fs_du) = r.Fs;
+      const auto cls = verification::table4::from_fs(
+          std::string(tag) == "kh" ? verification::table4::Method::kh : verification::table4::Method::du, r.Fs);
+      md += fmt::format("| {} | {:.3f} | {:.2f} | {:.2f} | {:.2f} | {:.2f}–{:.2f} | {} ({}) |\n", label, r.Fs, r.circle.xc,
+                        r.circle.yc, r.circle.R, r.x_entry, r.x_exit, cls.settlement_text, cls.fs_text);
       log::info("slip: {} = {:.4f} on the given circle", label, r.Fs);
     }
   } else if (!opts.circle.empty()) {

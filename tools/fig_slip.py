@@ -115,8 +115,13 @@ def figure(folder, png):
             if len(rows):
                 y1 = max(y1, uy[rows.max()])
     y1 = max(y1, allp[:, 1].max()) + 1.0
-    h = 7.0 * (y1 - y0) / (x1 - x0) + 2.6
+    nkeys = len(mats) + 1 + len(lines)
+    rows = -(-nkeys // 3)
+    ax_h = 6.4 * (y1 - y0) / (x1 - x0)          # inches of axes for a 7.4 in wide panel
+    top_in, bottom_in = 0.75, 0.55 + 0.17 * rows + 0.1
+    h = ax_h + top_in + bottom_in
     fig, axes = plt.subplots(1, len(panels), figsize=(7.4 * len(panels), h), squeeze=False)
+    fig.subplots_adjust(left=0.06, right=0.99, wspace=0.12, top=1 - top_in / h, bottom=bottom_in / h)
     cmap = plt.get_cmap("tab10")
     handles = {}
     for ax, tag in zip(axes[0, :], panels):
@@ -124,7 +129,8 @@ def figure(folder, png):
             key = props.get(name, (0, 0, 0, 0, False)) if props else (name,)
             k = mats.index(key)
             improved = props and key[4]
-            fc = "white" if loop else ("0.75" if improved else cmap(k % 10))
+            shade = str(0.55 + 0.3 * min(1.0, 147.2e3 / max(key[2], 1.0))) if improved else None  # stronger: darker
+            fc = "white" if loop else (shade if improved else cmap(k % 10))
             ax.add_patch(Polygon(pts, closed=True, fc=fc, ec="k", lw=0.4, alpha=0.55, hatch="xx" if improved else None))
             if loop == 0 and key not in handles:
                 handles[key] = Patch(fc=fc, ec="k", lw=0.4, alpha=0.55, hatch="xx" if improved else None,
@@ -166,7 +172,7 @@ def figure(folder, png):
         ax.set_title(f"{meta.get('section', '')}: {label} = {fs:.3f} ({meta.get('method', '')}){cls_txt}\n"
                      f"critical circle (+) centre ({xc:.1f}, {yc:.1f}) m, R = {R:.1f} m"
                      + (f", through x = {meta['through_x_m']:g} m" if "through_x_m" in meta else "")
-                     + "\ncontours: lowest Fs of the circles about each centre", fontsize=9)
+                     + "; contours: lowest Fs per centre", fontsize=8.5)
         cuts = meta.get(f"fs_{tag}_cuts")
         if cuts:
             ax.text(0.01, 0.99, "slip surface: " + cuts.replace(", ", "\n"), transform=ax.transAxes, fontsize=6,
@@ -176,8 +182,17 @@ def figure(folder, png):
         ax.set_aspect("equal")
         ax.set_xlabel("x (m)")
         ax.set_ylabel("y (m)")
+    names_of = {}
+    for name, loop in layers:
+        if loop == 0:
+            key = props.get(name, (0, 0, 0, 0, False)) if props else (name,)
+            names_of.setdefault(key, []).append(name)
+    for key, hnd in handles.items():
+        if key in names_of and props:
+            n = names_of[key]
+            who = ", ".join(n[:2]) + (f" +{len(n) - 2}" if len(n) > 2 else "")
+            hnd.set_label(f"{who}: {material_label(key)}")
     fig.legend(handles=list(handles.values()), loc="lower center", ncol=3, fontsize=7, frameon=False)
-    fig.tight_layout(rect=(0, min(0.4, 0.16 + 0.02 * len(handles)), 1, 1))
     png = png or os.path.join(folder, "slip.png")
     tmp = png + ".tmp.png"
     fig.savefig(tmp, dpi=130)
