@@ -327,6 +327,7 @@ std::vector<PileSpec> read_piles(const Plan& plan) {
     p.tip = cs.str(k + "tip");
     p.head_load = cs.num(k + "head_load_N_per_m");
     p.grade = cs.str(k + "grade");
+    p.trench_fill_radius = cs.num(k + "trench_fill_radius");
     v.push_back(p);
   }
   return v;
@@ -335,6 +336,149 @@ std::vector<PileSpec> read_piles(const Plan& plan) {
 // ---- the run extension ------------------------------------------------------------------------
 
 namespace {
+
+// How the soil meets the pile: per proxy and side (±n, n the axis normal, +x for a pile drawn
+// downwards), the gap from the proxy's surface to the nearest soil disc surface on that side
+// (< 0: overlap, a contact). Measured after seating; in summary.json and the log.
+struct Cover {
+  int proxies = 0, touching_front = 0, touching_back = 0;  // proxies with a soil contact on +n / −n
+  double gap_front_mean = 0, gap_back_mean = 0, gap_front_max = 0, gap_back_max = 0;  // m, gaps ≥ 0 only count
+};
+Cover soil_cover(const dem::Model& m, const PileModel& P) {
+  Cover c;
+  const auto ids = P.proxy_ids();
+  const double R = P.spec().proxy_radius;
+  for (int pid : ids) {
+    const size_t ps = m.slot(pid);
+    const Vec2 cp{m.x()[ps], m.y()[ps]};
+    auto [sa, d0] = project(P.spec().axis, cp);
+    (void)d0;
+    if (sa < P.ground_arc()) continue;  // above the ground surface
+    const size_t e = P.beam().locate(std::min(sa, P.beam().total_length() - 1e-9)).first;
+    const Vec2 n = P.beam().normal(e);
+    double g[2] = {INFINITY, INFINITY};
+    for (size_t s = 0; s < m.size(); ++s) {
+      if (m.flags()[s] & dem::kFixed) continue;
+      const Vec2 q{m.x()[s], m.y()[s]};
+      const double side = dot(q - cp, n);
+      const double gap = norm(q - cp) - m.radius()[s] - R;
+      double& gs = g[side >= 0 ? 0 : 1];
+      gs = std::min(gs, gap);
+    }
+    ++c.proxies;
+    for (int k = 0; k < 2; ++k) {
+      const bool touch = g[k] <= 0;
+      (k == 0 ? c.touching_front : c.touching_back) += touch;
+      const double gp = std::max(0.0, g[k]);
+      (k == 0 ? c.gap_front_mean : c.gap_back_mean) += gp;
+      double& mx = k == 0 ? c.gap_front_max : c.gap_back_max;
+      mx = std::max(mx, gp);
+    }
+  }
+  if (c.proxies > 0) c.gap_front_mean /= c.proxies, c.gap_back_mean /= c.proxies;
+  return c;
+}
+
+// Fills the slot that absorbing the overlapping discs leaves along a pile (install) with soil
+// discs, so the pile is wished in place in the ground rather than standing in a slot (without it
+// 8 of 33 proxies of the single pile touch the soil after seating, mean gap 0.12 m): the largest
+// disc (radius ≤ r_hi R̄) that fits without overlap between the proxies, the soil discs and the
+// walls is added, then the next, until no disc of `trench_fill_radius` R̄ fits (candidate centres
+// on a grid of 0.02 R̄). Smaller discs than the soil's r_lo R̄ lower the DEM step (dt ∝ r). Only centres within R_p + 3 r_hi R̄
+// of the axis and whose disc lies below the ground surface (arc s − r ≥ s_ground) are tried. A new
+// disc copies the material, region and gravity scale of the nearest soil disc. Returns the count.
+int fill_trench(dem::Model& m, const PileModel& P, const std::vector<MaterialPlan>& mats) {
+  const double Rp = P.spec().proxy_radius;
+  const auto& axis = P.spec().axis;
+  // the soil material of the discs nearest the axis (the most common within 2 R_p + 2 R of it)
+  std::map<int, int> count;
+  for (size_t s = 0; s < m.size(); ++s) {
+    if (m.flags()[s] & dem::kFixed) continue;
+    const int mt = m.material()[s];
+    if (mt < 0 || mt >= static_cast<int>(mats.size())) continue;
+    if (project(axis, {m.x()[s], m.y()[s]}).second < 2 * Rp + 2 * mats[mt].radius) count[mt]++;
+  }
+  if (count.empty()) return 0;
+  const auto& mat = mats[std::max_element(count.begin(), count.end(), [](auto& a, auto& b) { return a.second < b.second; })->first];
+  const double r_lo = P.spec().trench_fill_radius * mat.radius, r_hi = mat.r_hi * mat.radius;
+  if (!(r_lo > 0)) return 0;
+  const double reach = Rp + 3 * r_hi, h = 0.02 * mat.radius;
+  // obstacles near the axis: soil discs and proxies (centre, radius), and the walls
+  struct Obs { Vec2 c; double r; };
+  std::vector<Obs> obs;
+  for (size_t s = 0; s < m.size(); ++s) {
+    const Vec2 q{m.x()[s], m.y()[s]};
+    if (m.radius()[s] <= 2 * kAbsorbedRadius) continue;  // absorbed points inside the proxies
+    if (project(axis, q).second < reach + 2 * r_hi + m.radius()[s]) obs.push_back({q, m.radius()[s]});
+  }
+  // candidate centres
+  Vec2 lo{1e300, 1e300}, hi{-1e300, -1e300};
+  for (const auto& q : axis) lo = {std::min(lo.x, q.x), std::min(lo.y, q.y)}, hi = {std::max(hi.x, q.x), std::max(hi.y, q.y)};
+  std::vector<Vec2> cand;
+  std::vector<double> room;
+  const long nx = static_cast<long>(std::ceil((hi.x - lo.x + 2 * reach) / h)), ny = static_cast<long>(std::ceil((hi.y - lo.y + 2 * reach) / h));
+  for (long i = 0; i <= nx; ++i)
+    for (long j = 0; j <= ny; ++j) {
+      const Vec2 q{lo.x - reach + i * h, lo.y - reach + j * h};
+      auto [sa, d] = project(axis, q);
+      if (d > reach || sa - r_lo < P.ground_arc()) continue;
+      cand.push_back(q);
+    }
+  auto clearance = [&](Vec2 q, const std::vector<Obs>& ob, size_t from) {
+    double r = INFINITY;
+    for (size_t k = from; k < ob.size(); ++k) r = std::min(r, norm(q - ob[k].c) - ob[k].r);
+    return r;
+  };
+  auto wall_clearance = [&](Vec2 q) {
+    double r = INFINITY;
+    for (size_t w = 0; w < m.wall_count(); ++w) {
+      const auto& W = m.wall(static_cast<int>(w));
+      const Vec2 d = W.b - W.a;
+      const double t = std::clamp(dot(q - W.a, d) / dot(d, d), 0.0, 1.0);
+      r = std::min(r, norm(q - (W.a + d * t)));
+    }
+    return r;
+  };
+  room.resize(cand.size());
+  for (size_t k = 0; k < cand.size(); ++k) {
+    const auto [sa, d] = project(axis, cand[k]);
+    (void)d;
+    // the disc also stays below the ground surface: s − r ≥ s_ground
+    room[k] = std::min({r_hi, clearance(cand[k], obs, 0), wall_clearance(cand[k]), sa - P.ground_arc()});
+  }
+  // the nearest soil disc's properties for a new disc
+  auto nearest_soil = [&](Vec2 q) {
+    size_t best = 0;
+    double bd = INFINITY;
+    for (size_t s = 0; s < m.size(); ++s) {
+      if ((m.flags()[s] & dem::kFixed) || m.material()[s] >= static_cast<int>(mats.size())) continue;
+      const double dd = norm(Vec2{m.x()[s], m.y()[s]} - q);
+      if (dd < bd) bd = dd, best = s;
+    }
+    return m.disc(m.id(best));
+  };
+  int added = 0;
+  for (;;) {
+    size_t kb = cand.size();
+    for (size_t k = 0; k < cand.size(); ++k)
+      if (room[k] >= r_lo && (kb == cand.size() || room[k] > room[kb])) kb = k;
+    if (kb == cand.size()) break;
+    const Vec2 q = cand[kb];
+    const double r = room[kb];
+    dem::Disc d = nearest_soil(q);
+    d.x = q.x;
+    d.y = q.y;
+    d.r = r;
+    d.vx = d.vy = d.omega = 0;
+    d.flags = 0;
+    m.add_disc(d);
+    ++added;
+    obs.push_back({q, r});
+    for (size_t k = 0; k < cand.size(); ++k)
+      if (room[k] >= r_lo) room[k] = std::min(room[k], norm(cand[k] - q) - r);
+  }
+  return added;
+}
 
 class Piles final : public RunExtension {
  public:
@@ -383,7 +527,7 @@ class Piles final : public RunExtension {
   auto state_tie() {
     return std::tie(piles_, scaled_, laws_, en_, stress_, next_track_, track_dt_, t_last_, py_, prof_, proxy_mat_, bonds_made_,
                     dx0_, kw_, ksw_, rho_soil_, load_time_, equil_, soil_elastic_, soil_kinetic_, soil_gravity_, soil_damp_,
-                    soil_slider_, soil_dashpot_, soil_rolling_, soil_bond_broken_, soil_damp_estimate_, started_);
+                    soil_slider_, soil_dashpot_, soil_rolling_, soil_bond_broken_, soil_damp_estimate_, started_, cover_, filled_);
   }
   bool save_state(const Built&, std::string& out) const override {
     out = pile_state::save(const_cast<Piles*>(this)->state_tie());
@@ -454,11 +598,22 @@ class Piles final : public RunExtension {
         (void)sa;
       }
       P.set_ground_arc(std::max(0.0, head.y - top));
-      log::info("pile {}: {} proxies (R = {} m), {} beam elements, {} soil disc(s) absorbed, ground {:.3f} m below the head",
-                P.spec().name, P.proxy_ids().size(), P.spec().proxy_radius, P.beam().num_elements(), P.absorbed_ids().size(),
+      const int filled = fill_trench(m, P, mats_);
+      filled_ += filled;
+      log::info("pile {}: {} proxies (R = {} m), {} beam elements, {} soil disc(s) absorbed, {} added in the trench, ground {:.3f} m "
+                "below the head",
+                P.spec().name, P.proxy_ids().size(), P.spec().proxy_radius, P.beam().num_elements(), P.absorbed_ids().size(), filled,
                 P.ground_arc());
     }
     seat(m);
+    for (auto& P : piles_) {
+      cover_.push_back(soil_cover(m, *P));
+      const auto& c = cover_.back();
+      log::info("pile {}: after seating {} of {} proxies below ground touch the soil in front (+n), {} behind; gap to the soil "
+                "mean {:.3f} / {:.3f} m, max {:.3f} / {:.3f} m (front / back)",
+                P->spec().name, c.touching_front, c.proxies, c.touching_back, c.gap_front_mean, c.gap_back_mean, c.gap_front_max,
+                c.gap_back_max);
+    }
     // region modifiers
     int next_mat = proxy_mat_ + 1;
     for (size_t i = 0; i < mods_.size(); ++i) {
@@ -610,6 +765,9 @@ class Piles final : public RunExtension {
     double tl = 0, next_py = 0;
     const double py_dt = std::max(ramp, dt) / 10;
     for (size_t p = 0; p < piles_.size(); ++p) py_[p].clear(), prof_[p].clear();
+    // the seated state (no head load yet) as the first rows: the load's own response is the change from it
+    sample(0.0);
+    next_py = py_dt;
     bool done = false;
     n = 0;
     while (!done) {
@@ -756,6 +914,15 @@ class Piles final : public RunExtension {
       sum.set("pile_energy_coupled_balance_rel", e.head != 0 ? soil_res / e.head : 0.0);
     }
     sum.set("pile_load_time_s", load_time_);
+    if (!cover_.empty()) {
+      const auto& c = cover_[0];
+      sum.set("pile_proxies_below_ground", static_cast<long>(c.proxies));
+      sum.set("pile_trench_discs_added", filled_);
+      sum.set("pile_proxies_touching_front", static_cast<long>(c.touching_front));
+      sum.set("pile_proxies_touching_back", static_cast<long>(c.touching_back));
+      sum.set("pile_soil_gap_front_mean_m", c.gap_front_mean);
+      sum.set("pile_soil_gap_back_mean_m", c.gap_back_mean);
+    }
     if (bonds_made_ > 0) {
       sum.set("bonds", static_cast<long>(b.model.bond_count(false)));
       sum.set("bonds_broken", static_cast<long>(b.model.bonds_broken()));
@@ -880,6 +1047,8 @@ class Piles final : public RunExtension {
   std::map<std::pair<int, int>, std::pair<double, double>> laws_;
   std::vector<EnergyRow> en_;
   std::vector<StressTrack> stress_;
+  std::vector<Cover> cover_;  // soil contact along each pile after seating
+  long filled_ = 0;           // soil discs added in the trenches at install
   double next_track_ = 0, track_dt_ = 0.01, t_last_ = 0;
   std::map<size_t, std::string> py_, prof_;
   int proxy_mat_ = 0;

@@ -33,6 +33,7 @@ struct PileSpec {
   std::string tip = "free";      // free (axial support only), pinned, fixed
   double head_load = 0;          // N/m, +x, at the head node
   std::string grade = "SKY400";
+  double trench_fill_radius = 0.3;  // smallest fill disc / R̄ of the soil (0: the slot stays open)
 };
 
 // One attached disc (a proxy or a glued soil disc).

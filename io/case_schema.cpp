@@ -167,6 +167,7 @@ std::vector<KeySpec> build() {
       F("stages.load.ramp_s", "s", 0, 1e4, "1.0", "time to ramp the head load from 0 to its value"),
       F("stages.load.t_max_s", "s", 0, 1e4, "10", "time cap of the hold (reaching it is an error)"),
       F("stages.load.tolerance", "-", 1e-8, 0.5, "1e-3", "unbalanced ratio to stop the hold"),
+      F("piles.*.trench_fill_radius", "-", 0, 1.167, "0.3", "smallest disc radius / R̄ that fills the slot left by the discs absorbed at install (0: no fill)"),
       F("stages.load.local_damping", "-", 0, 1, "0.7", "local damping while loading"),
       // modifiers.*: region modifiers (stiffness scaling, bonding)
       S("modifiers.*.kind", "", {"scale_stiffness", "bond"}, "what the modifier does", true),

@@ -3,10 +3,13 @@
 (pile_0.csv, last output time) against Chang's long free-headed pile with (a) k_h from the Japan Road
 Association formula (E0 = 100 MN/m^2, alpha = 1, B = D = 0.30 m) and (b) the k_h that fits the DEM head
 deflection. Prints the table of M_max, its depth and the head deflection with relative differences.
+As `ryudo verify pile-dem`: the load's response (last profile minus the seated first rows of
+pile_0.csv) and Chang's pile with the head h = pile_ground_below_head_m (summary.json) above the
+ground; here Chang is the long pile (closed forms of theory.md 4.2), the verifier uses the finite one.
 
 usage: tools/fig_pile.py OUT_ROOT [figure.png]   (OUT_ROOT holds single_pile_case1..5/)
 """
-import csv, math, sys, os
+import csv, json, math, sys, os
 
 EI = 2.06e11 * 1.49e-4   # N m^2 per m (Table 5)
 H = 1.0e5                # N per m
@@ -26,24 +29,38 @@ def jra_kh(E0=1.0e8, alpha=1.0, D=0.30):
     return kh
 
 
-def chang(kh):
+def chang(kh, h=0.0):
+    """long free-head pile, load H at height h: beta, head deflection, M_max, its depth"""
     beta = (kh * B / (4 * EI)) ** 0.25
-    y0 = H / (2 * EI * beta ** 3)
-    xm = math.pi / (4 * beta)
-    Mm = H / beta * math.exp(-beta * xm) * math.sin(beta * xm)
-    return beta, y0, Mm, xm
+    bh = beta * h
+    y_head = H * ((1 + bh) ** 3 + 0.5) / (3 * EI * beta ** 3)
+    a = math.atan(1 / (1 + 2 * bh))
+    xm = a / beta
+    Mm = H / (2 * beta) * math.sqrt((1 + 2 * bh) ** 2 + 1) * math.exp(-a)
+    return beta, y_head, Mm, xm
 
 
-def kh_from_y0(y0):
-    beta = (H / (2 * EI * y0)) ** (1 / 3)
-    return 4 * EI * beta ** 4 / B
+def kh_from_y0(y0, h=0.0):
+    lo, hi = math.log(1e3), math.log(1e11)
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if chang(math.exp(mid), h)[1] > y0:
+            lo = mid
+        else:
+            hi = mid
+    return math.exp(0.5 * (lo + hi))
 
 
 def read_last(path):
+    """depth, w, M of the load's response: last profile minus the first (seated) one"""
     rows = list(csv.DictReader(open(path)))
-    t = rows[-1]["time_s"]
-    rows = [r for r in rows if r["time_s"] == t]
-    return [float(r["depth_m"]) for r in rows], [float(r["w_m"]) for r in rows], [float(r["M_Nm_per_m"]) for r in rows]
+    t0, t1 = rows[0]["time_s"], rows[-1]["time_s"]
+    r0 = [r for r in rows if r["time_s"] == t0]
+    r1 = [r for r in rows if r["time_s"] == t1]
+    d = [float(r["depth_m"]) for r in r1]
+    w = [float(a["w_m"]) - float(b["w_m"]) for a, b in zip(r1, r0)]
+    M = [float(a["M_Nm_per_m"]) - float(b["M_Nm_per_m"]) for a, b in zip(r1, r0)]
+    return d, w, M
 
 
 def main():
@@ -60,10 +77,12 @@ def main():
             print(f"case{c} | (no run)")
             continue
         d, w, M = read_last(p)
+        sj = os.path.join(root, f"single_pile_case{c}", "summary.json")
+        h = json.load(open(sj)).get("pile_ground_below_head_m", 0.0) if os.path.exists(sj) else 0.0
         k = max(range(len(M)), key=lambda i: abs(M[i]))
         y0, Mm, xm = w[0], M[k], d[k]
-        khb = kh_from_y0(y0)
-        bb, _, Mb, xb = chang(khb)
+        khb = kh_from_y0(y0, h)
+        bb, _, Mb, xb = chang(khb, h)
         rel = lambda a, b: (a - b) / b
         print(f"case{c} | {y0:.4g} | {Mm:.4g} | {xm:.3f} | {rel(y0, y0a):+.3f} | {rel(Mm, Ma):+.3f} | {rel(xm, xa):+.3f} | "
               f"{khb:.4g} | {rel(Mm, Mb):+.3f} | {rel(xm, xb):+.3f}")

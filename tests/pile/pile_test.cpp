@@ -71,10 +71,34 @@ TEST_CASE("reduced single pile: p-y curves, beam energy, thread independence") {
   CHECK(key(s1, "pile_M_max_Nm_per_m") == key(s2, "pile_M_max_Nm_per_m"));
   CHECK(key(s1, "pile_top_dx_m") > 0);
   CHECK(std::fabs(key(s1, "pile_energy_beam_balance_rel")) < 1e-6);
+  // the coupled balance (head work = beam strain + beam damping + soil strain, kinetic, gravity and every
+  // dissipation dem tracks) closes within 2 % of the head work at equilibrium (issue 6)
+  CHECK(std::fabs(key(s1, "pile_energy_coupled_balance_rel")) < 0.02);
   CHECK(key(s1, "pile_equilibrium_residual") < 1e-3);
   const auto py = slurp("pile_t1/single_pile_reduced/pile_0_py.csv");
   CHECK(py.rfind("time_s,depth_m,y_m,p_N_per_m_per_m", 0) == 0);
   CHECK(std::count(py.begin(), py.end(), '\n') > 20);
+}
+
+TEST_CASE("the slot left by the absorbed discs is filled: the soil touches the pile after seating") {
+  // Without the fill the reduced pile stands in a slot (measured: 2 of 13 proxies touch the soil in
+  // front, mean gap 0.17 m); with it 8 of 13, mean gap 0.008 m.
+  const auto c = test::source("cases/single_pile/reduced.toml").string();
+  auto r = test::run_ryudo("run " + c + " --threads 1 --out pile_fill0 --set piles.pile.trench_fill_radius=0");
+  INFO(r.output);
+  REQUIRE(r.rc == 0);
+  const auto s0 = slurp("pile_fill0/single_pile_reduced/summary.json");
+  auto r1 = test::run_ryudo("run " + c + " --threads 1 --out pile_fill1");
+  REQUIRE(r1.rc == 0);
+  const auto s1 = slurp("pile_fill1/single_pile_reduced/summary.json");
+  CHECK(key(s0, "pile_trench_discs_added") == 0);
+  CHECK(key(s1, "pile_trench_discs_added") > 0);
+  const double n = key(s1, "pile_proxies_below_ground");
+  CHECK(key(s1, "pile_proxies_touching_front") >= 0.5 * n);
+  CHECK(key(s1, "pile_proxies_touching_back") >= 0.5 * n);
+  CHECK(key(s1, "pile_soil_gap_front_mean_m") < 0.03);
+  CHECK(key(s0, "pile_proxies_touching_front") < key(s1, "pile_proxies_touching_front"));
+  CHECK(key(s0, "pile_soil_gap_front_mean_m") > 0.1);
 }
 
 TEST_CASE("bad pile inputs exit 2 with a message") {

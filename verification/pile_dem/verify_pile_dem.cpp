@@ -1,7 +1,11 @@
 // ryudo verify pile-dem: the five single-pile cases (cases/single_pile/case1..5.toml) run through the
 // pipeline, their beam profiles against Chang's equation for the 10 m free-tip pile with (a) k_h from
 // the JRA formula (E0 = 100 MN/m², α = 1, B = D = 0.30 m) and (b) the k_h whose head deflection
-// equals the DEM's. About 5 s per case on one core.
+// equals the DEM's. What is compared is the response to the head load: the profile at equilibrium
+// minus the seated profile (the first rows of pile_0.csv, written before the load starts; seating
+// alone moves the head by a few mm and leaves moments in the pile). Chang's pile is the model's:
+// the head (load point) pile_ground_below_head_m above the ground surface of the settled discs
+// (h, measured at install), L − h below it; depths from that surface. About 10 s per case on one core.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -22,9 +26,10 @@ namespace {
 struct Prof {
   std::vector<double> d, w, M;
 };
-Prof last_profile(const std::filesystem::path& p) {
+// The first (seated, t = 0) and the last (equilibrium) profile of a pile_k.csv.
+std::pair<Prof, Prof> first_last_profile(const std::filesystem::path& p) {
   std::ifstream f(p);
-  std::string line, last_t;
+  std::string line;
   std::getline(f, line);
   std::vector<std::vector<double>> rows;
   while (std::getline(f, line)) {
@@ -34,22 +39,31 @@ Prof last_profile(const std::filesystem::path& p) {
     while (std::getline(ss, c, ',')) v.push_back(std::stod(c));
     rows.push_back(v);
   }
-  Prof pr;
+  std::pair<Prof, Prof> pr;
   if (rows.empty()) return pr;
-  const double t = rows.back()[0];
-  for (auto& r : rows)
-    if (r[0] == t) pr.d.push_back(r[1]), pr.w.push_back(r[2]), pr.M.push_back(r[5]);
+  for (auto [t, out] : {std::pair{rows.front()[0], &pr.first}, std::pair{rows.back()[0], &pr.second}})
+    for (auto& r : rows)
+      if (r[0] == t) out->d.push_back(r[1]), out->w.push_back(r[2]), out->M.push_back(r[5]);
   return pr;
+}
+double summary_number(const std::filesystem::path& p, const std::string& key) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string s = ss.str();
+  const auto i = s.find("\"" + key + "\"");
+  if (i == std::string::npos) return NAN;
+  return std::stod(s.substr(s.find(':', i) + 1));
 }
 
 void run(Report& rep) {
   const double EI = 2.06e11 * 1.49e-4, H = 1e5, B = 0.30, L = 10.0;
   const auto out = std::filesystem::path("out") / "verification" / "pile_dem";
   const auto jra = chang::jra_kh(1e8, 1.0, EI, B, 0.30);
-  auto pile = [&](double kh) {
+  auto pile = [&](double kh, double h) {
     chang::Pile p;
-    p.EI = EI; p.kh = kh; p.B = B; p.H = H; p.h = 0; p.head = chang::Head::Free;
-    return chang::FinitePile(p, L, chang::Tip::Free);
+    p.EI = EI; p.kh = kh; p.B = B; p.H = H; p.h = h; p.head = chang::Head::Free;
+    return chang::FinitePile(p, L - h, chang::Tip::Free);
   };
   double dM4 = NAN, dM5 = NAN;
   for (int c = 1; c <= 5; ++c) {
@@ -60,13 +74,28 @@ void run(Report& rep) {
     o.out_root = out;
     o.threads = 1;
     coupling::run_case(cs, o);
-    const Prof pr = last_profile(out / cs.name() / "pile_0.csv");
-    size_t k = 0;
-    for (size_t i = 0; i < pr.M.size(); ++i)
-      if (std::fabs(pr.M[i]) > std::fabs(pr.M[k])) k = i;
-    const double y0 = pr.w.front(), Mm = pr.M[k], xm = pr.d[k];
+    const auto [seat, end] = first_last_profile(out / cs.name() / "pile_0.csv");
+    const double h = summary_number(out / cs.name() / "summary.json", "pile_ground_below_head_m");
     const std::string cn = fmt::format("pile-dem/case{}", c);
-    const auto a = pile(jra.kh);
+    if (end.M.empty() || seat.M.size() != end.M.size() || !(h >= 0)) {
+      rep.check_true(cn, "pile_0.csv with a seated and an equilibrium profile, summary.json ground level", false, 0.0, 1.0);
+      continue;
+    }
+    // the load's response: equilibrium − seated
+    std::vector<double> w(end.w.size()), M(end.M.size());
+    for (size_t i = 0; i < w.size(); ++i) w[i] = end.w[i] - seat.w[i], M[i] = end.M[i] - seat.M[i];
+    size_t k = 0, kt = 0;
+    for (size_t i = 0; i < M.size(); ++i) {
+      if (std::fabs(M[i]) > std::fabs(M[k])) k = i;
+      if (std::fabs(end.M[i]) > std::fabs(end.M[kt])) kt = i;
+    }
+    const double y0 = w.front(), Mm = M[k], xm = end.d[k];
+    rep.info(cn, "head above the ground surface h (m)", h);
+    rep.info(cn, "head drift while seating (m)", seat.w.front());
+    rep.info(cn, "beam node spacing (m), the resolution of the depth of M_max", end.d.size() > 1 ? end.d[1] - end.d[0] : NAN);
+    rep.info(cn, "M_max incl. the seated moments (N m/m)", end.M[kt]);
+    rep.info(cn, "depth of M_max incl. the seated moments (m)", end.d[kt]);
+    const auto a = pile(jra.kh, h);
     const auto ea = a.max_abs_moment();
     rep.info(cn, "k_h JRA (N/m3)", jra.kh);
     rep.info(cn, "head deflection vs Chang JRA (m)", y0, a.y_head());
@@ -76,10 +105,10 @@ void run(Report& rep) {
     double lo = std::log(1e3), hi = std::log(1e11);
     for (int it = 0; it < 200; ++it) {
       const double mid = 0.5 * (lo + hi);
-      (pile(std::exp(mid)).y_head() > y0 ? lo : hi) = mid;
+      (pile(std::exp(mid), h).y_head() > y0 ? lo : hi) = mid;
     }
     const double khb = std::exp(0.5 * (lo + hi));
-    const auto b = pile(khb);
+    const auto b = pile(khb, h);
     const auto eb = b.max_abs_moment();
     rep.info(cn, "k_h fitted to the head deflection (N/m3)", khb);
     const bool strict = c == 3 || c == 5;
