@@ -162,12 +162,12 @@ std::vector<KeySpec> build() {
       S("piles.*.tip", "free", {"free", "pinned", "fixed"}, "tip support"),
       F("piles.*.head_load_N_per_m", "N/m", -1e12, 1e12, "0", "horizontal head load (+x), per metre of wall"),
       F("piles.*.load_height_m", "m", 0, 100, "0", "height of the head load above the ground"),
+      F("piles.*.trench_fill_radius", "-", 0, 1.167, "0.3", "smallest disc radius / R̄ that fills the slot left by the discs absorbed at install (0: no fill)"),
       // stages.load: a quasi-static head load (the single-pile case)
       B("stages.load.enabled", "false", "apply the pile head loads slowly and hold them to equilibrium"),
       F("stages.load.ramp_s", "s", 0, 1e4, "1.0", "time to ramp the head load from 0 to its value"),
       F("stages.load.t_max_s", "s", 0, 1e4, "10", "time cap of the hold (reaching it is an error)"),
       F("stages.load.tolerance", "-", 1e-8, 0.5, "1e-3", "unbalanced ratio to stop the hold"),
-      F("piles.*.trench_fill_radius", "-", 0, 1.167, "0.3", "smallest disc radius / R̄ that fills the slot left by the discs absorbed at install (0: no fill)"),
       F("stages.load.local_damping", "-", 0, 1, "0.7", "local damping while loading"),
       // modifiers.*: region modifiers (stiffness scaling, bonding)
       S("modifiers.*.kind", "", {"scale_stiffness", "bond"}, "what the modifier does", true),
