@@ -84,6 +84,17 @@ TEST_CASE("ryudo slip: bad input exits 2 and says what is wrong", "[slip][cli][e
     CHECK(r.rc == 2);
     CHECK_THAT(r.output, Catch::Contains("[0, 1]"));
   }
+  SECTION("kh below 0 (case file)") {
+    auto r = run_ryudo("slip " + kSrc + "/tests/slip/dike_case.toml --kh -0.1 --out " + kOut.string());
+    CHECK(r.rc == 2);
+    CHECK_THAT(r.output, Catch::Contains("--kh"));
+    CHECK_THAT(r.output, Catch::Contains("[0, 1]"));
+  }
+  SECTION("a circle that leaves the section through its base (case file)") {
+    auto r = run_ryudo("slip " + kSrc + "/tests/slip/dike_case.toml --circle 20 12 14 --out " + kOut.string());
+    CHECK(r.rc == 2);
+    CHECK_THAT(r.output, Catch::Contains("leaves the section through its base"));
+  }
   SECTION("a circle that leaves the section") {
     auto r = run_ryudo("slip --builtin nakagawa_existing --circle 50 60 80 --out " + kOut.string());
     CHECK(r.rc == 2);

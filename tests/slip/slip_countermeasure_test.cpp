@@ -11,8 +11,11 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "io/case.hpp"
+#include "io/json.hpp"
 #include "slip/circular.hpp"
 #include "tests/test_util.hpp"
+#include "verification/slip/run_slip.hpp"
 
 using namespace ryudo;
 using namespace ryudo::slip;
@@ -167,4 +170,29 @@ TEST_CASE("ryudo slip on the Naka-gawa (c) case: the rule is printed, the DMM zo
   auto bad2 = run_ryudo("slip " + c + " --structures sometimes --out " + out.string());
   CHECK(bad2.rc == 2);
   CHECK_THAT(bad2.output, Catch::Contains("--structures"));
+}
+
+TEST_CASE("end of a dike run: the summary names the countermeasure rule, as ryudo slip does", "[slip][countermeasure][run]") {
+  const auto cf = io::CaseFile::load(ryudo::test::source("cases/nakagawa_dmm_pile/case.toml"));
+  const fs::path dir = fs::path("test_out") / "slip_countermeasure_run";
+  fs::create_directories(dir);
+  {
+    std::ofstream f(dir / "slip_du_points.csv");  // a run with no excess pore pressure
+    f << "x_m,y_m,u_ratio\n";
+    for (int i = 0; i <= 100; ++i)
+      for (int k = 0; k <= 35; ++k) f << i << ',' << k << ",0\n";
+  }
+  io::JsonObject j;
+  verification::sliprun::add_to_run_summary(cf, dir, j);
+  const std::string t = j.dump();
+  INFO(t);
+  CHECK_THAT(t, Catch::Contains("barriers (never crossed): wall sheet_pile"));
+  CHECK_THAT(t, Catch::Contains("crossed and not counted: pile pipe"));
+  CHECK_THAT(t, Catch::Contains("improved ground counted with its c, phi: DMM_L5, DMM_L4, DMM_L3"));
+  CHECK_THAT(t, Catch::Contains("\"slip_fs_kh_cuts\""));
+  // the same section and rule as `ryudo slip CASE.toml` (Fellenius): the land-side circle, 0.832
+  std::smatch m;
+  REQUIRE(std::regex_search(t, m, std::regex("\"slip_fs_kh\"\\s*:\\s*([0-9.eE+-]+)")));
+  const double fs = std::stod(m[1]);
+  CHECK(fs == Approx(0.8319).margin(5e-4));
 }
