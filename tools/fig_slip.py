@@ -18,6 +18,7 @@ import csv
 import json
 import math
 import os
+import re
 import sys
 import xml.etree.ElementTree as ET
 
@@ -122,7 +123,9 @@ def figure(folder, png):
     h = ax_h + top_in + bottom_in
     fig, axes = plt.subplots(1, len(panels), figsize=(7.4 * len(panels), h), squeeze=False)
     fig.subplots_adjust(left=0.06, right=0.99, wspace=0.12, top=1 - top_in / h, bottom=bottom_in / h)
-    cmap = plt.get_cmap("tab10")
+    plain = [m for m in mats if not (props and m[4])]
+    cmap = plt.get_cmap("tab10" if len(plain) <= 10 else "tab20")
+    ncol = 10 if len(plain) <= 10 else 20
     handles = {}
     for ax, tag in zip(axes[0, :], panels):
         for (name, loop), pts in layers.items():
@@ -130,7 +133,7 @@ def figure(folder, png):
             k = mats.index(key)
             improved = props and key[4]
             shade = str(0.55 + 0.3 * min(1.0, 147.2e3 / max(key[2], 1.0))) if improved else None  # stronger: darker
-            fc = "white" if loop else (shade if improved else cmap(k % 10))
+            fc = "white" if loop else (shade if improved else cmap(plain.index(key) % ncol))
             ax.add_patch(Polygon(pts, closed=True, fc=fc, ec="k", lw=0.4, alpha=0.55, hatch="xx" if improved else None))
             if loop == 0 and key not in handles:
                 handles[key] = Patch(fc=fc, ec="k", lw=0.4, alpha=0.55, hatch="xx" if improved else None,
@@ -173,6 +176,9 @@ def figure(folder, png):
                      f"critical circle (+) centre ({xc:.1f}, {yc:.1f}) m, R = {R:.1f} m"
                      + (f", through x = {meta['through_x_m']:g} m" if "through_x_m" in meta else "")
                      + "; contours: lowest Fs per centre", fontsize=8.5)
+        for mx, my in re.findall(r"at \(([-0-9.]+), ([-0-9.]+)\)", meta.get(f"fs_{tag}_crosses_uncounted", "")):
+            (hx,) = ax.plot([float(mx)], [float(my)], "mX", ms=9, label="slip surface crosses an uncounted pile")
+            handles["cross"] = hx
         cuts = meta.get(f"fs_{tag}_cuts")
         if cuts:
             ax.text(0.01, 0.99, "slip surface: " + cuts.replace(", ", "\n"), transform=ax.transAxes, fontsize=6,
