@@ -109,7 +109,7 @@ Setup read_section_file(const fs::path& path) {
                      "a TOML section file (docs/slip.md)");
   }
   check_keys(t, {"name", "unit_weight_water_N_per_m3", "kh_liquefaction", "water_table", "river_water", "H_m",
-                 "crest_x_m", "layers", "barriers", "search"},
+                 "crest_x_m", "layers", "barriers", "structures", "improved", "search"},
              file, "");
   Setup s;
   s.section.name = file;
@@ -148,6 +148,20 @@ Setup read_section_file(const fs::path& path) {
       s.section.barriers.push_back({(*bt)["name"].value_or(fmt::format("barrier{}", i)),
                                     points(bt->get("line"), file, fmt::format("barriers[{}].line", i))});
     }
+  if (const auto* bars = t.get_as<toml::array>("structures"))  // piles: crossed and not counted
+    for (size_t i = 0; i < bars->size(); ++i) {
+      const auto* bt = (*bars)[i].as_table();
+      if (!bt) throw InputError(file, fmt::format("structures[{}]", i), "not a table", "[[structures]]");
+      check_keys(*bt, {"name", "line"}, file, fmt::format("structures[{}]", i));
+      s.section.structures.push_back({(*bt)["name"].value_or(fmt::format("structure{}", i)),
+                                      points(bt->get("line"), file, fmt::format("structures[{}].line", i)), false});
+    }
+  if (const auto* im = t.get_as<toml::array>("improved"))
+    for (size_t i = 0; i < im->size(); ++i) {
+      auto v = (*im)[i].value<std::string>();
+      if (!v) throw InputError(file, fmt::format("improved[{}]", i), "not a string", "a layer name");
+      s.section.improved.push_back(*v);
+    }
   if (const auto* st = t.get_as<toml::table>("search")) {
     check_keys(*st, {"xc_min_m", "xc_max_m", "yc_min_m", "yc_max_m", "yt_min_m", "yt_max_m", "nx", "ny", "nt"}, file,
                "search");
@@ -179,6 +193,11 @@ std::string section_toml(const Setup& s) {
   if (!s.section.river_water.empty()) t += "river_water = " + pts_toml(s.section.river_water) + "\n";
   if (std::isfinite(s.H)) t += fmt::format("H_m = {:.9g}\n", s.H);
   if (std::isfinite(s.crest_x)) t += fmt::format("crest_x_m = {:.9g}\n", s.crest_x);
+  if (!s.section.improved.empty()) {
+    t += "improved = [";
+    for (size_t i = 0; i < s.section.improved.size(); ++i) t += fmt::format("{}\"{}\"", i ? ", " : "", s.section.improved[i]);
+    t += "]   # ground improvement: counted with its c, phi; named where a slip surface cuts it\n";
+  }
   for (const auto& L : s.section.layers) {
     t += fmt::format("\n[[layers]]\nname = \"{}\"\npolygon = {}\nunit_weight_N_per_m3 = {:.9g}\nphi_deg = {:.9g}\n"
                      "c_Pa = {:.9g}\n",
@@ -187,6 +206,8 @@ std::string section_toml(const Setup& s) {
     if (L.R_L > 0) t += fmt::format("R_L20 = {:.9g}\n", L.R_L);
   }
   for (const auto& b : s.section.barriers) t += fmt::format("\n[[barriers]]\nname = \"{}\"\nline = {}\n", b.name, pts_toml(b.line));
+  for (const auto& b : s.section.structures)
+    t += fmt::format("\n[[structures]]\nname = \"{}\"\nline = {}\n", b.name, pts_toml(b.line));
   const auto& so = s.search;
   t += "\n[search]\n";
   for (auto [k, v] : {std::pair{"xc_min_m", so.xc_min}, {"xc_max_m", so.xc_max}, {"yc_min_m", so.yc_min},
