@@ -11,6 +11,8 @@
 // Not written: the Newmark clock (nothing reads it).
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "coupling/piles.hpp"
 #include "coupling/piles_state.hpp"
 #include "io/checkpoint.hpp"
@@ -90,7 +92,8 @@ void PileModel::read_state(io::ByteReader& r) {
     a.x0.y = r.get<double>();
     a.proxy = r.get<std::uint8_t>() != 0;
     a.mass = r.get<double>();
-    if (a.id < 0 || a.group < 0) r.fail(fmt::format("pile {}: attached disc {} (group {})", spec_.name, a.id, a.group));
+    if (a.id < 0 || a.group < 0 || !std::isfinite(a.s) || !std::isfinite(a.mass) || !(a.mass >= 0))
+      r.fail(fmt::format("pile {}: attached disc {} (group {}, arc {} m, mass {} kg/m)", spec_.name, a.id, a.group, a.s, a.mass));
     att.push_back(a);
   }
   std::vector<int> absorbed = r.get_vector<int>();
@@ -104,6 +107,8 @@ void PileModel::read_state(io::ByteReader& r) {
   for (double* x : {&en.head_work, &en.soil_work_on_beam, &en.beam_damping, &en.strain, &en.kinetic}) *x = r.get<double>();
   double dt, a_M, a_K, s_ground, strain0, rhoA0, rhoA_min;
   for (double* x : {&dt, &a_M, &a_K, &s_ground, &strain0, &rhoA0, &rhoA_min}) *x = r.get<double>();
+  for (double x : {dt, a_M, a_K, rhoA_min})
+    if (!std::isfinite(x) || x < 0) r.fail(fmt::format("pile {}: Newmark parameter {} (dt, a_M, a_K, ρA_min ≥ 0)", spec_.name, x));
   if (rhoA0 != rhoA0_) r.fail(fmt::format("pile {}: ρA {} kg/m in the checkpoint, {} kg/m in the case", spec_.name, rhoA0, rhoA0_));
   const bool started = r.get<std::uint8_t>() != 0;
   beam::Vec v, a;

@@ -11,6 +11,9 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "coupling/extension.hpp"
+#include "coupling/plan.hpp"
+#include "coupling/stages.hpp"
 #include "dem/model.hpp"
 #include "io/case.hpp"
 #include "io/checkpoint.hpp"
@@ -21,6 +24,18 @@ using namespace ryudo;
 namespace fs = std::filesystem;
 
 namespace {
+
+// The piles extension of the reduced pile case (tests/fuzz/fuzz_checkpoint.cpp reads into it).
+void load_piles(const std::string& bytes) {
+  struct PileCase {
+    io::CaseFile cs = io::CaseFile::load(test::source("tests/reliability/pile_resume.toml"));
+    coupling::Plan plan = coupling::make_plan(cs);
+    std::vector<std::unique_ptr<coupling::RunExtension>> ext = coupling::make_extensions(plan);
+    coupling::Built b;
+  };
+  static PileCase* pc = new PileCase;
+  pc->ext.at(0)->load_state(pc->b, pc->plan, bytes);
+}
 
 // The fuzz targets' bodies (tests/fuzz/fuzz_*.cpp), returning "" or the InputError message.
 std::string feed(const std::string& target, const std::string& in) {
@@ -38,6 +53,9 @@ std::string feed(const std::string& target, const std::string& in) {
       if (in[0] & 1) {
         auto cp = io::parse_checkpoint(b, "fuzz.bin", dem::Model::state_signature());
         if (cp.sections.count("model")) dem::Model().read_state(cp.sections.at("model"), "fuzz.bin");
+        if (cp.sections.count("ext.piles")) load_piles(cp.sections.at("ext.piles"));
+      } else if (in[0] & 2) {
+        load_piles(b);
       } else {
         dem::Model m;
         m.read_state(b, "fuzz.bin");
@@ -67,6 +85,7 @@ TEST_CASE("inputs found by fuzzing are refused cleanly (InputError), never crash
   // the entry points themselves refuse simple garbage with InputError
   CHECK(!feed("checkpoint", std::string("\x00garbage", 8)).empty());
   CHECK(!feed("checkpoint", std::string("\x01garbage", 8)).empty());
+  CHECK(!feed("checkpoint", std::string("\x02garbage", 8)).empty());
   CHECK(!feed("motion", std::string("\x01not a motion", 13)).empty());
   CHECK(!feed("case", "schema = [").empty());
 }
@@ -94,4 +113,38 @@ TEST_CASE("hand-made bad checkpoints: ryudo resume exits 2 with a message naming
   std::printf("bad checkpoints: %d tried, %d refused with the expected message\n", tried, ok);
   CHECK(tried >= 7);
   CHECK(ok == tried);
+}
+
+TEST_CASE("the piles state of a real checkpoint reads back; cut or altered, it is refused (InputError), never crashes",
+          "[reliability][fuzz]") {
+  auto run = test::run_ryudo("run " + test::source("tests/reliability/pile_resume.toml").string() + " --out test_out/piles_state");
+  INFO(run.output);
+  REQUIRE(run.rc == 0);
+  const auto cp = io::read_checkpoint("test_out/piles_state/pile_resume/checkpoint_shake.bin");
+  REQUIRE(cp.sections.count("ext.piles"));
+  const std::string whole = "\x02" + cp.sections.at("ext.piles");  // first byte 0x02: the piles state (fuzz_checkpoint)
+  CHECK(feed("checkpoint", whole).empty());
+  int refused = 0, tried = 0;
+  for (size_t cut : {size_t{1}, size_t{9}, whole.size() / 3, whole.size() / 2, whole.size() - 1}) {
+    ++tried;
+    refused += !feed("checkpoint", whole.substr(0, cut)).empty();
+  }
+  std::string longer = whole + "x";
+  ++tried;
+  refused += feed("checkpoint", longer).find("trailing bytes") != std::string::npos;
+  std::printf("piles state: %d cut or lengthened copies tried, %d refused\n", tried, refused);
+  CHECK(refused == tried);
+}
+
+TEST_CASE("a case whose estimated memory exceeds the machine's is refused up front by info and run, with the estimate",
+          "[reliability][memory]") {
+  const auto huge = test::source("tests/bad_inputs/cases/huge_count.toml").string();
+  for (const std::string cmd : {"info " + huge, "run " + huge + " --out test_out/huge_memory"}) {
+    auto r = test::run_ryudo(cmd);
+    INFO(cmd << "\n" << r.output);
+    CHECK(r.rc == 2);
+    CHECK(r.output.find("the case needs about") != std::string::npos);
+    CHECK(r.output.find("GiB, more than 80 % of this machine's") != std::string::npos);
+  }
+  CHECK(!fs::exists("test_out/huge_memory/demo"));  // refused before anything is written
 }

@@ -90,14 +90,17 @@ TEST_CASE("a coupled pile run killed after a checkpoint and resumed ends with th
   const auto ss = summary(straight / "summary.json");
   REQUIRE(ss.count("pile_top_dx_m"));
   CHECK(ss.at("pile_stress_samples") != "0");
-  // checkpoints: 1 pack, 2 settle, 3 and 4 the periodic ones at 0.1 and 0.2 s of shaking, 5 the end
+  CHECK(std::stod(ss.at("peak_rss_bytes")) > 1e6);  // peak memory is reported
+  // checkpoints: 1 pack, 2 settle (before install), 3 and 4 the periodic ones at 0.1 and 0.2 s of
+  // shaking, 5 the end
   struct Kill {
     int after, run_threads, resume_threads;
     const char* cp;
   };
   int passed = 0, tried = 0;
-  for (const Kill k : {Kill{3, 1, 1, "checkpoint_shake_00002.bin"}, Kill{4, 1, 2, "checkpoint_shake_00003.bin"},
-                       Kill{4, 2, 1, "checkpoint_shake_00003.bin"}, Kill{5, 2, 2, "checkpoint_shake.bin"}}) {
+  for (const Kill k : {Kill{2, 1, 2, "checkpoint_settle.bin"}, Kill{3, 1, 1, "checkpoint_shake_00002.bin"},
+                       Kill{4, 1, 2, "checkpoint_shake_00003.bin"}, Kill{4, 2, 1, "checkpoint_shake_00003.bin"},
+                       Kill{5, 2, 2, "checkpoint_shake.bin"}}) {
     const std::string out = fmt::format("test_out/pres_kill{}_{}{}", k.after, k.run_threads, k.resume_threads);
     auto r = run_killed(fmt::format("run {} --out {} --threads {}", kCase, out, k.run_threads), k.after);
     INFO(r.output);
