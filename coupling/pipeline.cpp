@@ -441,6 +441,10 @@ int run_impl(const io::CaseFile& cs, const RunOptions& opt, const Loaded* from, 
         sum.set("settle_unbalanced_ratio", sr.ratio);
         sum.set("settle_time_s", sr.time);
         sum.set("K0", sr.K0);
+        if (sr.iwan_ratio >= 0) {
+          sum.set("iwan_equilibrium_unbalanced_ratio", sr.iwan_ratio);
+          sum.set("iwan_equilibrium_time_s", sr.iwan_time);
+        }
         hist.row(fmt::format("{:.6f},settle,{:.6g},{:.6g},{},0,0,0,,,,0,0", m.time(), m.kinetic_energy(), sr.ratio,
                              m.contact_count(true)));
         snaps.write(m, {}, {}, {});

@@ -42,13 +42,13 @@ Built build_model(const Plan& plan, int threads) {
     const std::string k = "materials." + mt.name + ".";
     std::map<std::string, double> v;
     for (const char* key : {"kn_N_per_m", "friction_deg", "G_Pa", "K_Pa", "tau_max_Pa", "sigma_ini_Pa", "alpha",
-                            "beta", "iwan_elements", "r_min", "tan_phi_max", "gamma_tv"})
+                            "beta", "iwan_elements", "r_min", "tan_phi_max", "gamma_tv", "contact_G_factor"})
       if (cs.has(k + key)) v[key] = cs.num(k + key);
     if (!cs.has(k + "friction_deg")) v["friction_deg"] = cs.num(k + "friction_deg");
     if (cs.has(k + "ks_N_per_m")) v["kt_N_per_m"] = cs.num(k + "ks_N_per_m");
     if (mt.law == "iwan_sand" && cs.has(k + "K_pp_Pa")) v["K_Pa"] = cs.num(k + "K_pp_Pa");
     std::map<std::string, std::string> o;
-    for (const char* key : {"iwan", "m_v", "energy", "clay_area", "contact_area"}) o[key] = cs.str(k + key);
+    for (const char* key : {"iwan", "m_v", "energy", "clay_area", "contact_area", "shear_update"}) o[key] = cs.str(k + key);
     o["negative_u"] = cs.flag(k + "negative_u") ? "true" : "false";
     o["shear_cap"] = cs.flag(k + "shear_cap") ? "true" : "false";
     es[i] = dem::make_law(mt.law, v, o, cs.path().string(), "materials." + mt.name);
@@ -215,6 +215,33 @@ SettleReport settle_stage(Built& b, const Plan& plan) {
                                0.01 * mt.radius);
     log::info("bonded material {}: {} bonds (k̄_n {:.4g} Pa/m, k̄_s {:.4g} Pa/m, σ_t {:.4g} Pa, τ_s {:.4g} Pa)", mt.name, n,
               bp.kn_per_area, bp.ks_per_area, bp.tensile_Pa, bp.shear_Pa);
+  }
+  // Iwan equilibrium (docs/effective-stress.md §9): the static stage ended with the linear
+  // tangential springs; the effective-stress shear (softer, hyperbolic) takes over from their force
+  // but not in equilibrium with it. Settle again with the Iwan shear active and the sand drained
+  // (u = 0), then store F_b0 and restart every effective-stress contact from its settled Iwan force
+  // with zero energies, so the shake starts from rest under the law it shakes with.
+  bool any_iwan = false;
+  for (const auto& mt : plan.materials) any_iwan = any_iwan || mt.law.rfind("iwan_", 0) == 0;
+  if (any_iwan && cs.flag("stages.settle.iwan_equilibrium")) {
+    dem::SettleParams ip = sp;
+    ip.t_max = cs.num("stages.settle.iwan_t_max_s");
+    ip.min_time = cs.num("stages.settle.iwan_min_time_s");
+    ip.store_fb0 = false;
+    m.set_drained(true);
+    dem::SettleResult ir;
+    try {
+      ir = dem::settle(m, ip);
+    } catch (const Error& e) {
+      m.set_drained(false);
+      throw Error(e.code(), cs.path().string() + ": stages.settle.iwan_equilibrium: " + e.what() +
+                                " (raise stages.settle.iwan_t_max_s, or the section cannot stand under the effective-stress shear)");
+    }
+    m.set_drained(false);
+    m.store_fb0();
+    r.iwan_ratio = ir.ratio;
+    r.iwan_time = ir.time;
+    log::info("Iwan equilibrium: unbalanced ratio {:.3g} after {:.3f} s (drained), F_b0 stored again", ir.ratio, ir.time);
   }
   m.set_local_damping(cs.num("stages.shake.local_damping"));
   return r;

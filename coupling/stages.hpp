@@ -24,6 +24,7 @@ struct PackReport {
 
 struct SettleReport {
   double ratio = 0, time = 0, K0 = 0;
+  double iwan_ratio = -1, iwan_time = 0;  // the Iwan equilibrium (stages.settle.iwan_equilibrium), -1: not run
   std::vector<dem::StressBand> bands;  // free-field σ' profile (middle third in x)
 };
 

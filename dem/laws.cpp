@@ -29,12 +29,13 @@ LawParams make_iwan(const std::string& name, Get& get, const std::map<std::strin
     throw InputError(file, where + "." + key, "\"" + v + "\"", "one of " + list);
   };
   for (const auto& [k, v] : options) {
-    static const char* known[] = {"iwan", "m_v", "energy", "negative_u", "clay_area", "shear_cap", "contact_area"};
+    static const char* known[] = {"iwan", "m_v", "energy", "negative_u", "clay_area", "shear_cap", "contact_area",
+                                  "shear_update"};
     bool ok = false;
     for (const char* q : known) ok = ok || k == q;
     if (!ok)
       throw InputError(file, where + "." + k, "unknown option for law " + name,
-                       "one of iwan, m_v, energy, negative_u, clay_area, shear_cap, contact_area");
+                       "one of iwan, m_v, energy, negative_u, clay_area, shear_cap, contact_area, shear_update");
   }
   PoreParams pp;
   pp.law = name == "iwan_sand" ? PoreLaw::sand : name == "iwan_clay" ? PoreLaw::clay : PoreLaw::dry;
@@ -52,12 +53,18 @@ LawParams make_iwan(const std::string& name, Get& get, const std::map<std::strin
   pp.negative_u = opt("negative_u", {"false", "true"}, "false") == "true";
   pp.clay_area = opt("clay_area", {"tributary", "paper"}, "tributary") == "paper" ? ClayArea::paper : ClayArea::tributary;
   pp.shear_cap = opt("shear_cap", {"true", "false"}, "true") == "true";
-  pp.contact_area = opt("contact_area", {"initial", "current"}, "initial") == "current" ? ContactArea::current
+  pp.contact_area = opt("contact_area", {"initial", "current"}, "current") == "current" ? ContactArea::current
                                                                                      : ContactArea::initial;
+  pp.shear_update = opt("shear_update", {"total", "incremental"}, "incremental") == "incremental" ? ShearUpdate::incremental
+                                                                                           : ShearUpdate::total;
   const double tau_max = get("tau_max_Pa", true, 0);
   require(pp.G0 > 0, where, "G_Pa", pp.G0, "a shear modulus > 0 Pa");
   require(tau_max > 0, where, "tau_max_Pa", tau_max, "a shear strength > 0 Pa");
   pp = PoreParams::make(pp, tau_max);
+  // contact-level Iwan modulus: contact_G_factor × G (docs/effective-stress.md §9: the assembly's G is
+  // a fraction of the contact's; m_v of eq. (9) keeps the layer's G)
+  const double gk = get("contact_G_factor", false, 1.0);
+  require(gk > 0, where, "contact_G_factor", gk, "a factor > 0 on G for the contact's Iwan modulus");
   const double kn = get("kn_N_per_m", true, 0);
   const double kt = get("kt_N_per_m", false, kn);
   const double phi = get("friction_deg", true, 0);
@@ -66,7 +73,7 @@ LawParams make_iwan(const std::string& name, Get& get, const std::map<std::strin
   const std::string kind = opt("iwan", {"closed", "discrete"}, "closed");
   if (kind == "closed") {
     IwanClosedLaw::Params p;
-    p.es.iwan = Hyperbola::make(pp.G0, tau_max);
+    p.es.iwan = Hyperbola::make(gk * pp.G0, tau_max);
     p.es.pore = pp;
     p.kn = kn; p.kt = kt; p.mu = mu;
     p.validate(where);
@@ -76,7 +83,7 @@ LawParams make_iwan(const std::string& name, Get& get, const std::map<std::strin
   require(m == std::floor(m) && m >= 2 && m <= IwanDiscrete::kCapacity, where, "iwan_elements", m,
           "an integer number of elements in [2, 50]");
   IwanDiscreteLaw::Params p;
-  p.es.iwan = IwanDiscrete::Params::make(pp.G0, tau_max, static_cast<int>(m));
+  p.es.iwan = IwanDiscrete::Params::make(gk * pp.G0, tau_max, static_cast<int>(m));
   p.es.pore = pp;
   p.kn = kn; p.kt = kt; p.mu = mu;
   p.validate(where);
@@ -122,7 +129,7 @@ void validate(const LawParams& p, const std::string& where) {
 const std::vector<LawInfo>& law_registry() {
   static const std::vector<const char*> kIwanKeys = {"kn_N_per_m", "kt_N_per_m", "friction_deg", "G_Pa", "K_Pa",
                                                      "tau_max_Pa", "sigma_ini_Pa", "alpha", "beta",
-                                                     "iwan_elements", "r_min", "tan_phi_max", "gamma_tv"};
+                                                     "iwan_elements", "r_min", "tan_phi_max", "gamma_tv", "contact_G_factor"};
   // name            available  keys (SI)                                  summary
   static const std::vector<LawInfo> table = {
       {"linear",      true,  {"kn", "kt", "mu", "zeta_n", "zeta_t"},

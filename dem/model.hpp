@@ -193,6 +193,11 @@ class Model {
   long rebuilds() const { return rebuilds_; }
   void store_fb0();                              // F_b0 := current normal force of each contact
   void clear_contact_state();                    // forget all contact histories (and F_b0)
+  // Drained effective-stress contacts: while on, iwan_sand contacts use the dry law (u = 0, F^s =
+  // A_c T) and keep no pore pressure; off restores them. Used to bring the assembly to equilibrium
+  // under the Iwan shear before shaking (dem/model_es.cpp, docs/effective-stress.md §9).
+  void set_drained(bool on);
+  bool drained() const;
   // For the effective-stress laws store_fb0() also ends the static stage: each touching contact
   // gets EffectiveStressShear::initial(F_b0 = F^n, static shear, sigma_ini); contacts formed
   // later get formed(F^n, mean u/sigma_ini of the two discs at the last list build).

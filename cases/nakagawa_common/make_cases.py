@@ -197,7 +197,8 @@ def case_text(model, motion, reduced=False):
                 "[stages.shake]", 'rough_base = "fixed"', "duration_s = 0.5", ""]
     else:
         out += ["[stages.settle]", "tolerance = 1e-3", "t_max_s = 30.0", "",
-                "[stages.shake]", 'rough_base = "fixed"        # the lowest disc layer follows the base (decisions.md E)', ""]
+                "[stages.shake]", 'rough_base = "fixed"        # the lowest disc layer follows the base (decisions.md E)',
+                'local_damping = 0.157       # ≈ 5 % small-strain damping (D = α_L/π): Masing loops give none at small strain (docs/effective-stress.md §9)', ""]
     out += [m["text"], ""]
     if model != "existing":
         out += [pile_block(), ""]

@@ -41,12 +41,14 @@ enum class SigmaIniSource { layer, local };              // sigma_ini_source = "
 enum class NewContactRule { inherit, virgin };           // new_contact = "inherit" | "virgin"
 enum class InitialShear { static_shear, virgin };        // initial_shear = "static" | "virgin"
 enum class ContactArea { initial, current };             // contact_area = "initial" | "current"
+enum class ShearUpdate { total, incremental };           // shear_update = "total" | "incremental"
 
 inline const char* to_string(PoreLaw v) { return v == PoreLaw::sand ? "sand" : v == PoreLaw::clay ? "clay" : "dry"; }
 inline const char* to_string(MvChoice v) { return v == MvChoice::oedometric ? "oedometric" : "bulk"; }
 inline const char* to_string(EnergyChoice v) { return v == EnergyChoice::unscaled ? "unscaled" : "scaled"; }
 inline const char* to_string(ClayArea v) { return v == ClayArea::tributary ? "tributary" : "paper"; }
 inline const char* to_string(ContactArea v) { return v == ContactArea::initial ? "initial" : "current"; }
+inline const char* to_string(ShearUpdate v) { return v == ShearUpdate::total ? "total" : "incremental"; }
 
 inline constexpr double kDefaultGammaTv = 1e-4;  // materials.*.gamma_tv default
 
@@ -67,11 +69,19 @@ struct PoreParams {
   // frozen at the end of the static stage (F_b0 = F^n at formation for a contact formed later);
   // `current` A_c = F^n/σ_ini from this step's total normal force (F_b = r F^n), so a contact's
   // shear capacity follows its normal force as Coulomb friction does. Equal while F^n = F_b0.
-  ContactArea contact_area = ContactArea::initial;
+  ContactArea contact_area = ContactArea::current;
+  // How the contact force follows eq. (5) (docs/effective-stress.md §9): `total` F^s = S r T each
+  // step (the paper's form); `incremental` F^s ← F^s r/r_prev + S r ΔT, then limited to S r τ_max
+  // (and the shear cap) with the excess slipping. Equal to `total` while S is constant and no limit
+  // binds; with a varying S (contact_area = current, or the cap) the total form can return more
+  // work than it took (a contact stretched at a low normal force and released at a high one), which
+  // pumps energy into a settled assembly.
+  ShearUpdate shear_update = ShearUpdate::incremental;
   bool shear_cap = true;    // choice 9: |F^s| ≤ F^n tan φ_max with the total normal force
   double tan_phi_max = 0;   // choice 9: tan φ_max (0 in make() → τ_max/σ_ini)
   double gamma_tv = kDefaultGammaTv;  // volumetric threshold shear strain [-] (0: none)
   double mv = 0;            // derived: m_v [1/Pa]
+  bool drained_sand = false;  // Model::set_drained(true) turned this sand law into the dry law for now
 
   // Validates and derives m_v. tau_max is the Iwan strength (for the default tan φ_max).
   static PoreParams make(PoreParams p, double tau_max) {
@@ -107,6 +117,7 @@ struct PoreState {
   double sigma_ini = 0;  // σ_ini of this contact [Pa] (the layer's, or local: choice 6)
   double gamma_ref = 0;  // Iwan strain at the end of the static stage (threshold γ_tv measured from it)
   std::int32_t active = 0;  // 1 once |γ − gamma_ref| ≥ γ_tv: slider work counts for eq. (9)
+  double Fs = 0;         // the contact's shear force at the last commit [N/m] (shear_update = incremental)
   double area() const { return Fb0 / sigma_ini; }  // A_c [m]
   double ratio() const { return u / sigma_ini; }   // U_c/σ_ini (§2.5)
 };
@@ -236,15 +247,31 @@ struct EffectiveStressShear {
     r.dW = pu.trial.W - committed.pore.W;
     r.dWd = pu.trial.Wd - committed.pore.Wd;
     const double S = p.pore.law == PoreLaw::clay && p.pore.clay_area == ClayArea::paper ? 1.0 : A_c;
-    double Fs = p.pore.law == PoreLaw::sand ? S * r.r * ir.T : S * ir.T;  // eq. (5) / (11)
+    const bool sand = p.pore.law == PoreLaw::sand;
+    double Fs;
     r.capped = false;
-    if (p.pore.shear_cap) {
-      const double cap = std::max(k.Fn, 0.0) * p.pore.tan_phi_max;
-      if (std::fabs(Fs) > cap) {
-        Fs = std::copysign(cap, Fs);
+    if (p.pore.shear_update == ShearUpdate::total) {
+      Fs = sand ? S * r.r * ir.T : S * ir.T;  // eq. (5) / (11)
+      if (p.pore.shear_cap) {
+        const double cap = std::max(k.Fn, 0.0) * p.pore.tan_phi_max;
+        if (std::fabs(Fs) > cap) {
+          Fs = std::copysign(cap, Fs);
+          r.capped = true;
+        }
+      }
+    } else {
+      const double r_old = sand ? 1.0 - committed.pore.u / committed.pore.sigma_ini : 1.0;
+      const double r_new = sand ? r.r : 1.0;
+      Fs = (r_old > 0.0 ? committed.pore.Fs * (r_new / r_old) : 0.0) + S * r_new * (ir.T - committed.iwan.T);
+      double lim = S * r_new * skeleton(p).tau_max;
+      if (p.pore.shear_cap) lim = std::min(lim, std::max(k.Fn, 0.0) * p.pore.tan_phi_max);
+      lim = std::max(lim, 0.0);
+      if (std::fabs(Fs) > lim) {
+        Fs = std::copysign(lim, Fs);
         r.capped = true;
       }
     }
+    r.trial.pore.Fs = Fs;
     r.Fs = Fs;
     r.dWd_J_per_m = A_c * k.dc * r.dWd;
     return r;
@@ -265,6 +292,7 @@ struct EffectiveStressShear {
       double T0 = Fs0 / s.pore.area();
       T0 = std::clamp(T0, -0.99 * h.tau_max, 0.99 * h.tau_max);
       s.iwan = Iwan::virgin_at(p.iwan, h.f_inverse(T0));
+      s.pore.Fs = s.pore.area() * s.iwan.T;  // the shear force the Iwan state carries (= Fs0 unless clamped)
     }
     s.pore.gamma_ref = s.iwan.gamma;
     s.pore.active = p.pore.gamma_tv > 0 ? 0 : 1;

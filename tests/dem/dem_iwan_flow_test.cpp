@@ -39,7 +39,10 @@ struct FlowRun {
   double capacity_ratio;    // Σ|F^s| / Σ F^n tan φ over the end contacts
 };
 
-FlowRun heap(const LawParams& law, double wait_s) {
+// equilibrate_s > 0: after store_fb0(), settle again for this long with the Iwan shear active
+// (drained) and local damping, then store F_b0 again (the stage stages.settle.iwan_equilibrium).
+FlowRun heap(const LawParams& law, double wait_s, double equilibrate_s = 0.0, double* u_after_drained = nullptr,
+             double wait_damping = 0.0) {
   Model m;
   m.set_quiet(true);
   PackRegion a;
@@ -59,7 +62,14 @@ FlowRun heap(const LawParams& law, double wait_s) {
   FlowRun r{};
   r.settle_ratio = m.unbalanced_ratio();
   m.store_fb0();
-  m.set_local_damping(0.0);
+  if (equilibrate_s > 0) {
+    m.set_drained(true);
+    m.step(static_cast<long>(equilibrate_s / m.dt()));
+    if (u_after_drained) *u_after_drained = m.effective_stress_summary().max_contact_ratio;
+    m.set_drained(false);
+    m.store_fb0();
+  }
+  m.set_local_damping(wait_damping);
   m.fix_lowest_layer(0, 0.2);
   const auto c0 = m.contacts();
   r.contacts_0 = c0.size();
@@ -116,9 +126,10 @@ TEST_CASE("dry heap at rest after settling: linear and iwan_dry with contact_are
   const double wait = 3.0;
   const auto lin = heap(LinearLaw::Params{kKn, kKn, std::tan(kPhiDeg * M_PI / 180.0), 0.0, 0.0}, wait);
   print("linear", lin);
-  const auto ini = heap(make_law("iwan_dry", kDry, {{"contact_area", "initial"}}), wait);
+  // the diagnosis of docs/effective-stress.md §8 was made with the paper's total form of eq. (5)
+  const auto ini = heap(make_law("iwan_dry", kDry, {{"contact_area", "initial"}, {"shear_update", "total"}}), wait);
   print("iwan_dry, contact_area = initial", ini);
-  const auto cur = heap(make_law("iwan_dry", kDry, {{"contact_area", "current"}}), wait);
+  const auto cur = heap(make_law("iwan_dry", kDry, {{"contact_area", "current"}, {"shear_update", "total"}}), wait);
   print("iwan_dry, contact_area = current", cur);
 
   // measured (seed 3, 186 discs): linear 1.8 mm / 1.8 mm; initial 0.42 m / 0.82 m (still flowing);
@@ -129,4 +140,69 @@ TEST_CASE("dry heap at rest after settling: linear and iwan_dry with contact_are
   CHECK(ini.crest_settlement - ini.crest_half > 0.2);
   CHECK(cur.crest_settlement < 0.2);  // the fix: it stops
   CHECK(cur.crest_settlement - cur.crest_half < 0.01);
+}
+
+TEST_CASE("dry heap: the defaults (current area, incremental eq. 5) after an Iwan equilibrium stand at rest", "[dem][iwan][flow]") {
+  const double wait = 3.0;
+  const auto a = heap(make_law("iwan_dry", kDry, std::map<std::string, std::string>{}), wait, 2.0);
+  print("iwan_dry defaults, Iwan equilibrium, no damping in the wait", a);
+  const auto b = heap(make_law("iwan_dry", kDry, std::map<std::string, std::string>{}), wait, 2.0, nullptr, 0.157);
+  print("iwan_dry defaults, Iwan equilibrium, local damping 0.157 in the wait", b);
+  const auto t = heap(make_law("iwan_dry", kDry, {{"shear_update", "total"}}), wait, 2.0, nullptr, 0.157);
+  print("iwan_dry, total eq. 5, Iwan equilibrium, local damping 0.157 in the wait", t);
+  // measured (seed 3): a one-off adjustment in the first half, then at rest: 0.058 m undamped, 0.030 m with
+  // local damping 0.157 (against 0.82 m and still flowing with the paper's initial area above)
+  CHECK(a.crest_settlement - a.crest_half < 0.002);
+  CHECK(b.crest_settlement < 0.05);
+  CHECK(b.crest_settlement - b.crest_half < 0.002);
+}
+
+TEST_CASE("set_drained: iwan_sand builds no pore pressure while drained and is itself again after", "[dem][iwan][flow]") {
+  std::map<std::string, double> sand = kDry;
+  sand["K_Pa"] = 1e8;
+  sand["alpha"] = 0.5;
+  sand["beta"] = 0.5;
+  sand["gamma_tv"] = 0.0;  // the paper's law: any slider work would build u
+  double u_drained = -1;
+  const auto r = heap(make_law("iwan_sand", sand, {{"contact_area", "current"}}), 1.0, 2.0, &u_drained);
+  print("iwan_sand (gamma_tv = 0), contact_area = current, after the Iwan equilibrium", r);
+  std::printf("largest contact u/sigma_ini at the end of the drained stage: %.3g\n", u_drained);
+  CHECK(u_drained == 0.0);
+  // and a model never drained steps bit-identically to one drained and restored before any step
+  auto build = [&](bool toggle) {
+    Model m;
+    m.set_quiet(true);
+    PackRegion a;
+    a.id = 1; a.material = 0; a.rho_t = 1900; a.r_mean = 0.1; a.porosity = 0.18;
+    a.polygon = {{0, 0}, {2, 0}, {2, 1}, {0, 1}};
+    PackParams pp;
+    pp.seed = 5;
+    pp.kn = kKn;
+    pp.max_rescales = 2;
+    pack_regions(m, {a}, pp);
+    m.add_wall({{-1, 0}, {3, 0}, 0, 0});
+    m.set_default_law(make_law("iwan_sand", sand, std::map<std::string, std::string>{}));
+    m.set_gravity({0, -9.81});
+    m.step(2000);
+    m.store_fb0();
+    if (toggle) {
+      m.set_drained(true);
+      CHECK(m.drained());
+      m.set_drained(false);
+    }
+    CHECK_FALSE(m.drained());
+    m.set_gravity({2.0, -9.81});  // shear it
+    m.step(2000);
+    std::vector<double> out(m.x());
+    out.insert(out.end(), m.y().begin(), m.y().end());
+    out.push_back(m.effective_stress_summary().max_contact_ratio);
+    return out;
+  };
+  const auto a = build(false), b = build(true);
+  REQUIRE(a.size() == b.size());
+  std::size_t diff = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) diff += a[k] != b[k];
+  std::printf("never drained vs drained and restored: %zu differing values of %zu (u/sigma_ini max %.3g)\n", diff, a.size(), a.back());
+  CHECK(diff == 0);
+  CHECK(a.back() > 0.0);  // the shear did build pore pressure
 }

@@ -79,7 +79,12 @@ TEST_CASE("sand: F^s = A_c r T and u from eq. (8); clay: S T; dry: A_c T", "[por
 }
 
 TEST_CASE("shear cap |F^s| ≤ F^n tan φ_max with the total normal force", "[pore]") {
-  auto P = law_params(sand());
+  // the cap matters with the paper's frozen area and total eq. (5) (with contact_area = current,
+  // S r τ_max = r F^n tan φ already)
+  PoreParams pc = sand();
+  pc.contact_area = ContactArea::initial;
+  pc.shear_update = ShearUpdate::total;
+  auto P = law_params(PoreParams::make(pc, TMAX));
   const double Fb0 = SIG;
   auto S = SandClosed::initial(P, Fb0, 0.0, SIG, InitialShear::virgin);
   const double gr = TMAX / G0;
@@ -88,7 +93,7 @@ TEST_CASE("shear cap |F^s| ≤ F^n tan φ_max with the total normal force", "[po
   CHECK(std::fabs(R.Fs) == Approx(0.1 * Fb0 * TMAX / SIG));
   R = SandClosed::step(P, S, {3 * gr, -1.0, 0.6});  // open: no shear
   CHECK(R.Fs == 0.0);
-  PoreParams nc = sand();
+  PoreParams nc = pc;
   nc.shear_cap = false;
   auto Pn = law_params(PoreParams::make(nc, TMAX));
   R = SandClosed::step(Pn, S, {3 * gr, 0.1 * Fb0, 0.6});
