@@ -11,7 +11,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <exception>
+#include <type_traits>
 #include <limits>
 #include <map>
 #include <optional>
@@ -184,12 +186,12 @@ void Model::set_energy_tracking(bool on) { impl_->energy_on = on; }
 void Model::set_disc_velocity(int id, Vec2 v, double omega) {
   const std::size_t s = slot_of_id_.at(id);
   vx_[s] = v.x; vy_[s] = v.y; w_[s] = omega;
-  impl_->forces_valid = false;
+  impl_->forces_valid = false; impl_->pack_dirty = true;
 }
 void Model::set_disc_position(int id, Vec2 p) {
   const std::size_t s = slot_of_id_.at(id);
   x_[s] = p.x; y_[s] = p.y;
-  impl_->list_dirty = true; impl_->forces_valid = false;
+  impl_->list_dirty = true; impl_->forces_valid = false; impl_->pack_dirty = true;
 }
 void Model::set_disc_follow_group(int id, int group) {
   const std::size_t s = slot_of_id_.at(id);
@@ -547,100 +549,189 @@ inline double wall_pass_es(Group<Law>& g, const std::vector<Wall>& walls, const 
   return ov;
 }
 
-// The pair pass over pairs [b, e) of one group: forces into out arrays (indexed p - b + o),
-// committed state when `commit`. Returns the largest overlap excess (delta - limit * R_min).
-template <class Law, bool Commit, bool Roll, bool En>
-inline double pair_pass_v(Group<Law>& g, const DiscPack* __restrict P, double dt, double lim, int b, int e,
-                          double* __restrict ofx, double* __restrict ofy, double* __restrict oti, double* __restrict otj,
-                          double* e3) {
+// The compacted pair pass of the linear and bench laws over candidates [b, e) of one block:
+//  1. scalar and branch-free: the touching test (the same expression as the early exit it
+//     replaces), the touching candidates' kinematic inputs, coefficients, states and rolling
+//     springs copied into structure-of-arrays scratch (a slot per touching pair, in pair order);
+//     candidates not touching get their history deleted and zero force;
+//  2. the kinematics, the law and the forces over the touching pairs only, branch-free on
+//     contiguous arrays, so the compiler vectorises it (with -fno-math-errno);
+//  3. scalar: states and forces stored, the energy terms summed in pair order, and the forces
+//     either scattered to the discs (Scatter) or written to the block's output slots (zero for
+//     candidates not touching; the threaded gather reads them).
+// Arithmetic is term for term the old one-pass kernel's, and a non-touching candidate's zero
+// contribution is skipped in the scatter (x + 0 == x for every sum that starts at +0), so forces,
+// states and energies are bit-identical.
+template <class Law>
+struct PairScratch {
+  using Coef = typename Law::Coef;
+  using State = typename Law::State;
+  // both are plain structs of doubles (read and written field by field through double*)
+  static_assert(std::is_trivially_copyable_v<Coef> && sizeof(Coef) % sizeof(double) == 0 && alignof(Coef) == alignof(double));
+  static_assert(std::is_trivially_copyable_v<State> && sizeof(State) % sizeof(double) == 0 && alignof(State) == alignof(double));
+  static constexpr int NC = sizeof(Coef) / sizeof(double), NS = sizeof(State) / sizeof(double);
+};
+
+template <class Law, bool Commit, bool Roll, bool En, bool Scatter>
+[[gnu::flatten]] inline double pair_pass_c(Group<Law>& g, const DiscPack* __restrict P, double dt, double lim, int b,
+                                           int e, double* __restrict ofx, double* __restrict ofy,
+                                           double* __restrict oti, double* __restrict otj, double* __restrict fx,
+                                           double* __restrict fy, double* __restrict tq, double* e3) {
+  using Coef = typename Law::Coef;
+  using State = typename Law::State;
+  using Scr = PairScratch<Law>;
+  constexpr int NC = Scr::NC, NS = Scr::NS;
+  alignas(64) int T_idx[kBlock];
+  alignas(64) double T_dx[kBlock], T_dy[kBlock], T_rs[kBlock], T_dvx[kBlock], T_dvy[kBlock], T_W[kBlock], T_ri[kBlock],
+      T_rj[kBlock];
+  alignas(64) double T_c[NC][kBlock], T_s0[NS][kBlock], T_s1[NS][kBlock];
+  alignas(64) double T_dw[kBlock], T_mr0[kBlock], T_rk[kBlock], T_rc[kBlock], T_mr1[kBlock];
+  alignas(64) double T_ofx[kBlock], T_ofy[kBlock], T_oti[kBlock], T_otj[kBlock], T_fn[kBlock], T_ft[kBlock];
+  alignas(64) double T_es[kBlock], T_ed[kBlock], T_er[kBlock];
   const int* __restrict I = g.pi.data();
   const int* __restrict J = g.pj.data();
-  const typename Law::Coef* __restrict C = g.coef.data();
-  typename Law::State* __restrict S = g.st.data();
+  const Coef* __restrict C = g.coef.data();
+  State* __restrict S = g.st.data();
   double* __restrict FN = g.fn.data();
   double* __restrict FT = g.ft.data();
   double* __restrict MR = g.mr.data();
   const double* __restrict RK = g.rkr.data();
   const double* __restrict RC = g.rcap.data();
-  double ov = -kInf, es = 0, ed = 0, er = 0;
-#pragma omp simd reduction(max : ov) reduction(+ : es, ed, er)
+  // 1. touching test and compaction
+  int nt = 0;
   for (int p = b; p < e; ++p) {
-    const int i = I[p], j = J[p];
-    const DiscPack& di = P[i];
-    const DiscPack& dj = P[j];
-#if RYUDO_DEM_EARLY_OUT
-    {
-      const double dx = di.x - dj.x, dy = di.y - dj.y, rs = di.r + dj.r;
-      if (dx * dx + dy * dy >= rs * rs) {
-        if constexpr (Commit) S[p] = typename Law::State{};
-        if constexpr (Commit && Roll) MR[p] = 0.0;
-        const int o = p - b;
-        ofx[o] = 0; ofy[o] = 0; oti[o] = 0; otj[o] = 0; FN[p] = 0; FT[p] = 0;
-        continue;
-      }
-    }
-#endif
-    const Kin k = pair_kin(di, dj);
-    typename Law::State s = S[p];
+    const DiscPack& di = P[I[p]];
+    const DiscPack& dj = P[J[p]];
+    const double dx = di.x - dj.x, dy = di.y - dj.y, rs = di.r + dj.r;
+    const bool touch = !(dx * dx + dy * dy >= rs * rs);
+    T_idx[nt] = p;
+    T_dx[nt] = dx; T_dy[nt] = dy; T_rs[nt] = rs;
+    T_dvx[nt] = di.vx - dj.vx; T_dvy[nt] = di.vy - dj.vy;
+    T_W[nt] = di.r * di.w + dj.r * dj.w;
+    T_ri[nt] = di.r; T_rj[nt] = dj.r;
+    const double* cv = reinterpret_cast<const double*>(&C[p]);
+    const double* sv = reinterpret_cast<const double*>(&S[p]);
+#pragma GCC unroll 16
+    for (int f = 0; f < NC; ++f) T_c[f][nt] = cv[f];
+#pragma GCC unroll 16
+    for (int f = 0; f < NS; ++f) T_s0[f][nt] = sv[f];
+    if constexpr (Roll) { T_dw[nt] = di.w - dj.w; T_mr0[nt] = MR[p]; T_rk[nt] = RK[p]; T_rc[nt] = RC[p]; }
+    nt += touch;
+    if constexpr (Commit) S[p] = State{};
+    if constexpr (Commit && Roll) MR[p] = 0.0;
+    FN[p] = 0; FT[p] = 0;
+  }
+  // 2. the touching pairs
+  alignas(64) double exc[kBlock];
+  for (int k = 0; k < nt; ++k) {
+    const double dx = T_dx[k], dy = T_dy[k];
+    const double rsq = dx * dx + dy * dy;
+    const double radsum = T_rs[k];
+    const double rr = std::sqrt(rsq);
+    const double rinv = 1.0 / rr;
+    const double nx = dx * rinv, ny = dy * rinv;
+    const double delta = radsum - rr;
+    const double dvx = T_dvx[k], dvy = T_dvy[k];
+    const double vn = dvx * nx + dvy * ny;
+    const double W = T_W[k];
+    const double vtx = (dvx - vn * nx) + ny * W;
+    const double vty = (dvy - vn * ny) - nx * W;
+    Coef c;
+    State s;
+    double* cv = reinterpret_cast<double*>(&c);
+    double* sv = reinterpret_cast<double*>(&s);
+#pragma GCC unroll 16
+    for (int f = 0; f < NC; ++f) cv[f] = T_c[f][k];
+#pragma GCC unroll 16
+    for (int f = 0; f < NS; ++f) sv[f] = T_s0[f][k];
     double fn, ftx, fty;
-    Law::eval(C[p], s, k.nx, k.ny, k.delta, k.vn, k.vtx, k.vty, dt, fn, ftx, fty);
+    Law::eval(c, s, nx, ny, delta, vn, vtx, vty, dt, fn, ftx, fty);
     if constexpr (En && std::is_same_v<Law, LinearLaw>) {
       // slider: k_t s_new . (s_trial - s_new); dashpots: -(f_n - k_n delta) v_n dt, c_t |v_t|^2 dt while sticking
-      const auto& c = C[p];
-      double qx = S[p].sx + k.vtx * dt, qy = S[p].sy + k.vty * dt;
-      const double rq = qx * k.nx + qy * k.ny;
-      qx -= rq * k.nx;
-      qy -= rq * k.ny;
+      double qx = T_s0[0][k] + vtx * dt, qy = T_s0[1][k] + vty * dt;
+      const double rq = qx * nx + qy * ny;
+      qx -= rq * nx;
+      qy -= rq * ny;
       const double dsx = qx - s.sx, dsy = qy - s.sy;
       const bool stick = dsx == 0.0 && dsy == 0.0;
-      es += k.touch ? c.kt * (s.sx * dsx + s.sy * dsy) : 0.0;
-      ed += k.touch ? -(fn - c.kn * k.delta) * k.vn * dt + (stick ? c.ct * (k.vtx * k.vtx + k.vty * k.vty) * dt : 0.0) : 0.0;
+      T_es[k] = c.kt * (s.sx * dsx + s.sy * dsy);
+      T_ed[k] = -(fn - c.kn * delta) * vn * dt + (stick ? c.ct * (vtx * vtx + vty * vty) * dt : 0.0);
     }
-    fn = k.touch ? fn : 0.0;
-    ftx = k.touch ? ftx : 0.0;
-    fty = k.touch ? fty : 0.0;
-    if constexpr (Commit) S[p] = s.masked(k.touch);
-    const int o = p - b;
-    ofx[o] = fn * k.nx + ftx;
-    ofy[o] = fn * k.ny + fty;
-    const double tor = k.nx * fty - k.ny * ftx;
-    oti[o] = di.r * tor;
-    otj[o] = dj.r * tor;
+#pragma GCC unroll 16
+    for (int f = 0; f < NS; ++f) T_s1[f][k] = sv[f];
+    double ti = T_ri[k] * (nx * fty - ny * ftx);
+    double tj = T_rj[k] * (nx * fty - ny * ftx);
+    T_ofx[k] = fn * nx + ftx;
+    T_ofy[k] = fn * ny + fty;
     if constexpr (Roll) {
-      double mr = rolling_moment(MR[p], RK[p], RC[p], fn, di.w - dj.w, dt);
-      mr = k.touch ? mr : 0.0;
+      const double mr = rolling_moment(T_mr0[k], T_rk[k], T_rc[k], fn, T_dw[k], dt);
       if constexpr (En) {
-        const double tr = MR[p] - RK[p] * (di.w - dj.w) * dt;
-        er += RK[p] > 0.0 ? std::fabs(mr) * std::fabs(tr - mr) / (RK[p] > 0.0 ? RK[p] : 1.0) : 0.0;
+        const double tr = T_mr0[k] - T_rk[k] * T_dw[k] * dt;
+        T_er[k] = T_rk[k] > 0.0 ? std::fabs(mr) * std::fabs(tr - mr) / (T_rk[k] > 0.0 ? T_rk[k] : 1.0) : 0.0;
       }
-      if constexpr (Commit) MR[p] = mr;
-      oti[o] -= mr;  // the scatter subtracts oti from tq[i]: +M_r on i
-      otj[o] += mr;  // and otj from tq[j]: -M_r on j
+      T_mr1[k] = mr;
+      ti -= mr;  // the scatter subtracts oti from tq[i]: +M_r on i
+      tj += mr;  // and otj from tq[j]: -M_r on j
     }
-    FN[p] = fn;
-    FT[p] = fty * k.nx - ftx * k.ny;
-    const double rmin = di.r < dj.r ? di.r : dj.r;
-    const double ex = k.touch ? k.delta - lim * rmin : -kInf;
-    ov = ov > ex ? ov : ex;
+    T_oti[k] = ti;
+    T_otj[k] = tj;
+    T_fn[k] = fn;
+    T_ft[k] = fty * nx - ftx * ny;
+    const double rmin = T_ri[k] < T_rj[k] ? T_ri[k] : T_rj[k];
+    exc[k] = delta - lim * rmin;
+  }
+  double ov = -kInf;
+  for (int k = 0; k < nt; ++k) ov = ov > exc[k] ? ov : exc[k];
+  // 3. store, sum, scatter
+  if constexpr (!Scatter) {
+    for (int o = 0; o < e - b; ++o) { ofx[o] = 0; ofy[o] = 0; oti[o] = 0; otj[o] = 0; }
+  }
+  double es = 0, ed = 0, er = 0;
+  for (int k = 0; k < nt; ++k) {
+    const int p = T_idx[k];
+    if constexpr (Commit) {
+      double* sv = reinterpret_cast<double*>(&S[p]);
+#pragma GCC unroll 16
+      for (int f = 0; f < NS; ++f) sv[f] = T_s1[f][k];
+    }
+    if constexpr (Commit && Roll) MR[p] = T_mr1[k];
+    FN[p] = T_fn[k];
+    FT[p] = T_ft[k];
+    if constexpr (En) {
+      if constexpr (std::is_same_v<Law, LinearLaw>) { es += T_es[k]; ed += T_ed[k]; }
+      if constexpr (Roll) er += T_er[k];
+    }
+    if constexpr (Scatter) {
+      const int i = I[p], j = J[p];
+      fx[i] += T_ofx[k]; fy[i] += T_ofy[k]; tq[i] -= T_oti[k];
+      fx[j] -= T_ofx[k]; fy[j] -= T_ofy[k]; tq[j] -= T_otj[k];
+    } else {
+      const int o = p - b;
+      ofx[o] = T_ofx[k]; ofy[o] = T_ofy[k]; oti[o] = T_oti[k]; otj[o] = T_otj[k];
+    }
   }
   if constexpr (En) { e3[0] = es; e3[1] = ed; e3[2] = er; }
   return ov;
 }
 
 // e3: nullptr, or three sums for this block (slider, dashpot, rolling dissipation, J/m) when the
-// energy is tracked.
+// energy is tracked. Forces into the block's output slots (ofx...), or, with fx != nullptr
+// (linear and bench laws only), scattered to the discs' totals.
 template <class Law, bool Commit>
 inline double pair_pass(Group<Law>& g, const DiscPack* __restrict P, double dt, double lim, int b, int e,
                         double* __restrict ofx, double* __restrict ofy, double* __restrict oti, double* __restrict otj,
-                        double* e3 = nullptr) {
+                        double* e3 = nullptr, double* fx = nullptr, double* fy = nullptr, double* tq = nullptr) {
   if constexpr (is_effective_stress<Law>::value) {
     return pair_pass_es<Law, Commit>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3);
   } else {
-    if (e3)
-      return g.rolling ? pair_pass_v<Law, Commit, true, true>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3)
-                       : pair_pass_v<Law, Commit, false, true>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3);
-    return g.rolling ? pair_pass_v<Law, Commit, true, false>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3)
-                     : pair_pass_v<Law, Commit, false, false>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3);
+#define RYUDO_PASS(R, E, SC) pair_pass_c<Law, Commit, R, E, SC>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, fx, fy, tq, e3)
+    if (fx) {
+      if (e3) return g.rolling ? RYUDO_PASS(true, true, true) : RYUDO_PASS(false, true, true);
+      return g.rolling ? RYUDO_PASS(true, false, true) : RYUDO_PASS(false, false, true);
+    }
+    if (e3) return g.rolling ? RYUDO_PASS(true, true, false) : RYUDO_PASS(false, true, false);
+    return g.rolling ? RYUDO_PASS(true, false, false) : RYUDO_PASS(false, false, false);
+#undef RYUDO_PASS
   }
 }
 
@@ -995,6 +1086,7 @@ struct StepKernels {
     I.pack.resize(n);
     for (std::size_t s = 0; s < n; ++s)
       I.pack[s] = {M.x_[s], M.y_[s], M.vx_[s], M.vy_[s], M.w_[s], M.r_[s], 0.0, 0.0};
+    I.pack_dirty = false;
   }
 
   std::size_t total_pairs() const {
@@ -1232,8 +1324,13 @@ struct StepRunner : StepKernels {
     const bool en = Commit && I.energy_on;
     for (int b = 0; b < np; b += kBlock) {
       const int e = std::min(np, b + kBlock);
-      ov = std::max(ov, detail::pair_pass<Law, Commit>(g, I.pack.data(), dt, lim, b, e, bfx, bfy, bti, btj, en ? e3 : nullptr));
-      scatter_block(g, b, e, bfx, bfy, bti, btj, M.fx_.data(), M.fy_.data(), M.tq_.data());
+      if constexpr (is_effective_stress<Law>::value) {
+        ov = std::max(ov, detail::pair_pass<Law, Commit>(g, I.pack.data(), dt, lim, b, e, bfx, bfy, bti, btj, en ? e3 : nullptr));
+        scatter_block(g, b, e, bfx, bfy, bti, btj, M.fx_.data(), M.fy_.data(), M.tq_.data());
+      } else {
+        ov = std::max(ov, detail::pair_pass<Law, Commit>(g, I.pack.data(), dt, lim, b, e, bfx, bfy, bti, btj,
+                                                          en ? e3 : nullptr, M.fx_.data(), M.fy_.data(), M.tq_.data()));
+      }
       if (en) add_energy(e3);
     }
     return ov;
@@ -1371,7 +1468,7 @@ struct StepRunner : StepKernels {
     move_walls();
     M.time_ += dt;
     M.times_.integrate += sw.seconds();
-    if (M.pre_force_) { M.pre_force_(M); refresh_pack(); }
+    if (M.pre_force_) { M.pre_force_(M); if (I.pack_dirty) refresh_pack(); }
     if (I.laws_dirty || I.list_dirty || std::sqrt(md) + wall_move_since() > 0.5 * M.skin_) rebuild();
     forces_serial<true>(true);
     ++M.steps_;
@@ -1394,7 +1491,7 @@ struct StepRunner : StepKernels {
       for (long step = 0; step < nsteps; ++step) {
         double md = 0;
         bool fin = true;
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
         for (int c = 0; c < nchunks; ++c) {
           bool f = true;
           md = std::max(md, kick_drift(static_cast<std::size_t>(c) * kBlock, std::min(n, static_cast<std::size_t>(c + 1) * kBlock), f));
@@ -1412,7 +1509,7 @@ struct StepRunner : StepKernels {
             if (!f) throw_nonfinite();
             move_walls();
             M.time_ += dt;
-            if (M.pre_force_) { M.pre_force_(M); refresh_pack(); }
+            if (M.pre_force_) { M.pre_force_(M); if (I.pack_dirty) refresh_pack(); }
             if (I.laws_dirty || I.list_dirty || std::sqrt(m) + wall_move_since() > 0.5 * M.skin_) rebuild();
             if (I.energy_on) {
               std::size_t nbk = 0, nwk = 0;
@@ -1447,7 +1544,9 @@ struct StepRunner : StepKernels {
                                                          I.pfy.data() + o, I.pti.data() + o, I.ptj.data() + o,
                                                          I.energy_on ? I.eblk.data() + 3 * gkb : nullptr));
         };
-#pragma omp for schedule(static)
+        // pairs, walls and bonds write disjoint outputs: no barrier between them (nowait), one
+        // after the bonds before the gather reads them all
+#pragma omp for schedule(static) nowait
         for (int kb = 0; kb < pb3; ++kb) {
           gkb = kb;
           if (kb < pb0) pairs(I.g_linear, kb, 0);
@@ -1469,7 +1568,7 @@ struct StepRunner : StepKernels {
                                                          I.wfy.data() + o, I.wtq.data() + o, I.wpow.data() + o,
                                                          I.energy_on ? I.wblk.data() + 3 * gkb : nullptr));
         };
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
         for (int kb = 0; kb < wb3; ++kb) {
           gkb = kb;
           if (kb < wb0) walls(I.g_linear, kb, 0);

@@ -14,10 +14,7 @@
 namespace ryudo::dem {
 namespace detail {
 
-constexpr int kBlock = 64;
-#ifndef RYUDO_DEM_EARLY_OUT
-#define RYUDO_DEM_EARLY_OUT 1
-#endif  // pairs per block: fixed, so any thread split computes the same blocks
+constexpr int kBlock = 64;  // pairs per block: fixed, so any thread split computes the same blocks
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 inline std::uint64_t key_of(int a, int b) {
@@ -146,6 +143,8 @@ struct Model::Impl {
   std::vector<double> kt_table;    // nmat x nmat: tangential stiffness of the pair's law (k_r = k_t Rbar^2)
   int nmat = 0;
   bool laws_dirty = true, list_dirty = true, forces_valid = false, dt_ready = false;
+  // a disc's position or velocity set from outside the step (a hook): the packed copies are stale
+  bool pack_dirty = true;
   // grid
   std::vector<int> cell_begin, cell_end;
   std::vector<std::pair<std::uint32_t, int>> order;
