@@ -5,7 +5,8 @@
 // (beam displacements, Newmark velocities and accelerations, beam loads, attached and absorbed
 // discs, energies; the Newmark factorisation is rebuilt by PileModel::start, bit for bit).
 //
-// Supported member types: arithmetic and other trivially copyable values (no pointers), strings,
+// Supported member types: bool (one byte, 0 or 1), arithmetic and other trivially copyable values
+// without bool members (no pointers), strings,
 // vectors, maps, pairs, std::unique_ptr<PileModel>, and structs that expose `auto tie()`.
 // Every count is checked against the bytes left before anything is allocated (InputError).
 #include <algorithm>
@@ -39,6 +40,7 @@ template <class A, class B> void put(io::ByteWriter& w, std::pair<A, B>& p);
 template <class T> void put(io::ByteWriter& w, std::vector<T>& v);
 template <class K, class V> void put(io::ByteWriter& w, std::map<K, V>& m);
 inline void put(io::ByteWriter& w, std::string& s);
+inline void put(io::ByteWriter& w, bool& b);
 inline void put(io::ByteWriter& w, std::unique_ptr<PileModel>& p);
 template <class T> void get(io::ByteReader& r, T& v);
 template <class... Ts> void get(io::ByteReader& r, std::tuple<Ts...>& t);
@@ -46,6 +48,7 @@ template <class A, class B> void get(io::ByteReader& r, std::pair<A, B>& p);
 template <class T> void get(io::ByteReader& r, std::vector<T>& v);
 template <class K, class V> void get(io::ByteReader& r, std::map<K, V>& m);
 inline void get(io::ByteReader& r, std::string& s);
+inline void get(io::ByteReader& r, bool& b);
 inline void get(io::ByteReader& r, std::unique_ptr<PileModel>& p);
 inline void get(io::ByteReader& r, std::vector<std::unique_ptr<PileModel>>& v);
 
@@ -74,6 +77,7 @@ void put(io::ByteWriter& w, std::map<K, V>& m) {
   }
 }
 inline void put(io::ByteWriter& w, std::string& s) { w.put_string(s); }
+inline void put(io::ByteWriter& w, bool& b) { w.put<std::uint8_t>(b ? 1 : 0); }
 inline void put(io::ByteWriter& w, std::unique_ptr<PileModel>& p) { p->write_state(w); }
 template <class T>
 void put(io::ByteWriter& w, T& v) {
@@ -126,6 +130,12 @@ void get(io::ByteReader& r, std::map<K, V>& m) {
   }
 }
 inline void get(io::ByteReader& r, std::string& s) { s = r.get_string(); }
+// a byte 0 or 1 (copying any other byte into a bool is undefined: found by fuzzing)
+inline void get(io::ByteReader& r, bool& b) {
+  const auto v = r.get<std::uint8_t>();
+  if (v > 1) r.fail("piles state: a flag of value " + std::to_string(v));
+  b = v != 0;
+}
 inline void get(io::ByteReader& r, std::unique_ptr<PileModel>& p) { p->read_state(r); }
 // The piles are the case's (built from its specs): read into them, the count must agree.
 inline void get(io::ByteReader& r, std::vector<std::unique_ptr<PileModel>>& v) {
