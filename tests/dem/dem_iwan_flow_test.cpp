@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -29,6 +30,19 @@ constexpr double kPhiDeg = 35.0;
 const std::map<std::string, double> kDry = {{"kn_N_per_m", kKn}, {"friction_deg", kPhiDeg}, {"G_Pa", 2e7},
                                             {"tau_max_Pa", 20e3 * 0.7002075382}, {"sigma_ini_Pa", 20e3}};
 
+// Discs of R̄ = 0.1 m, ρ_t = 1900 kg/m³ packed to n = 0.18 inside `polygon` (quiet model).
+void packed(Model& m, std::vector<Vec2> polygon, std::uint64_t seed) {
+  m.set_quiet(true);
+  PackRegion a;
+  a.id = 1; a.material = 0; a.rho_t = 1900; a.r_mean = 0.1; a.porosity = 0.18;
+  a.polygon = std::move(polygon);
+  PackParams pp;
+  pp.seed = seed;
+  pp.kn = kKn;
+  pp.max_rescales = 2;
+  pack_regions(m, {a}, pp);
+}
+
 struct FlowRun {
   double settle_ratio;      // unbalanced ratio at the end of settling
   double crest_half;        // max downward displacement of the discs starting in the top 2R, half-way [m]
@@ -44,15 +58,7 @@ struct FlowRun {
 FlowRun heap(const LawParams& law, double wait_s, double equilibrate_s = 0.0, double* u_after_drained = nullptr,
              double wait_damping = 0.0) {
   Model m;
-  m.set_quiet(true);
-  PackRegion a;
-  a.id = 1; a.material = 0; a.rho_t = 1900; a.r_mean = 0.1; a.porosity = 0.18;
-  a.polygon = {{0, 0}, {7, 0}, {4.5, 1.6}, {2.5, 1.6}};  // slopes 1:1.56 (32.6°)
-  PackParams pp;
-  pp.seed = 3;
-  pp.kn = kKn;
-  pp.max_rescales = 2;
-  pack_regions(m, {a}, pp);
+  packed(m, {{0, 0}, {7, 0}, {4.5, 1.6}, {2.5, 1.6}}, 3);  // slopes 1:1.56 (32.6°)
   m.add_wall({{-2, 0}, {9, 0}, 0, 0});
   m.set_default_law(law);
   m.set_default_rolling_friction(0.2);
@@ -171,15 +177,7 @@ TEST_CASE("set_drained: iwan_sand builds no pore pressure while drained and is i
   // and a model never drained steps bit-identically to one drained and restored before any step
   auto build = [&](bool toggle) {
     Model m;
-    m.set_quiet(true);
-    PackRegion a;
-    a.id = 1; a.material = 0; a.rho_t = 1900; a.r_mean = 0.1; a.porosity = 0.18;
-    a.polygon = {{0, 0}, {2, 0}, {2, 1}, {0, 1}};
-    PackParams pp;
-    pp.seed = 5;
-    pp.kn = kKn;
-    pp.max_rescales = 2;
-    pack_regions(m, {a}, pp);
+    packed(m, {{0, 0}, {2, 0}, {2, 1}, {0, 1}}, 5);
     m.add_wall({{-1, 0}, {3, 0}, 0, 0});
     m.set_default_law(make_law("iwan_sand", sand, std::map<std::string, std::string>{}));
     m.set_gravity({0, -9.81});

@@ -13,67 +13,17 @@
 
 #include "core/atomic_file.hpp"
 #include "coupling/pipeline.hpp"
-#include "tests/test_util.hpp"
+#include "tests/reliability/resume_util.hpp"
 
 using namespace ryudo;
+using test::compare_runs;
+using test::run_killed;
+using test::summary;
 namespace fs = std::filesystem;
 
 namespace {
 
 const std::string kCase = test::source("tests/reliability/pile_resume.toml").string();
-
-std::map<std::string, std::string> summary(const fs::path& p) {
-  std::map<std::string, std::string> m;
-  const std::string s = read_file(p);
-  std::regex kv("\"([^\"]+)\"\\s*:\\s*(\"[^\"]*\"|[^,}\\n]+)");
-  for (auto it = std::sregex_iterator(s.begin(), s.end(), kv); it != std::sregex_iterator(); ++it)
-    m[(*it)[1]] = (*it)[2];
-  return m;
-}
-
-// Every output file byte for byte (history, PVD, VTUs, pile CSVs), the summary field by field
-// except the cost and provenance fields. Returns the number of differences.
-int compare_runs(const fs::path& a, const fs::path& b, int& files) {
-  int d = 0;
-  files = 0;
-  std::vector<fs::path> names;
-  for (auto& e : fs::directory_iterator(a)) {
-    const std::string f = e.path().filename().string();
-    if (e.is_regular_file() && (f.rfind("pile_", 0) == 0 || f == "history.csv" || f == "particles.pvd")) names.push_back(f);
-  }
-  for (auto& e : fs::directory_iterator(a / "vtu")) names.push_back(fs::path("vtu") / e.path().filename());
-  int nb = 0;
-  for (auto& e : fs::directory_iterator(b / "vtu")) (void)e, ++nb;
-  for (const auto& f : names) {
-    ++files;
-    if (!fs::exists(b / f) || read_file(a / f) != read_file(b / f)) {
-      ++d;
-      UNSCOPED_INFO(f.string() << " differs");
-    }
-  }
-  int na = 0;
-  for (auto& e : fs::directory_iterator(a / "vtu")) (void)e, ++na;
-  d += na != nb;
-  auto sa = summary(a / "summary.json"), sb = summary(b / "summary.json");
-  for (const char* k : {"wall_time_s", "peak_rss_bytes", "threads", "resumed_from"}) {
-    sa.erase(k);
-    sb.erase(k);
-  }
-  for (const auto& [k, v] : sa)
-    if (!sb.count(k) || sb[k] != v) {
-      ++d;
-      UNSCOPED_INFO("summary " << k << ": " << v << " vs " << (sb.count(k) ? sb[k] : "absent"));
-    }
-  d += sa.size() != sb.size();
-  return d;
-}
-
-test::Run run_killed(const std::string& args, int after) {
-  setenv(coupling::kKillAfterCheckpointEnv, std::to_string(after).c_str(), 1);
-  auto r = test::run_ryudo(args);
-  unsetenv(coupling::kKillAfterCheckpointEnv);
-  return r;
-}
 
 }  // namespace
 
@@ -112,7 +62,8 @@ TEST_CASE("a coupled pile run killed after a checkpoint and resumed ends with th
     INFO(q.output);
     REQUIRE(q.rc == 0);
     int files = 0;
-    const int d = compare_runs(straight, fs::path(out) / "pile_resume", files);
+    const int d = compare_runs(straight, fs::path(out) / "pile_resume", files,
+                                 [](const std::string& f) { return f.rfind("pile_", 0) == 0; });
     std::printf("pile resume after checkpoint %d (%s; run %d thread(s), resume %d): %d files compared, differences measured %d "
                 "reference 0\n",
                 k.after, k.cp, k.run_threads, k.resume_threads, files, d);

@@ -11,71 +11,18 @@
 
 #include "core/atomic_file.hpp"
 #include "coupling/pipeline.hpp"
-#include "tests/test_util.hpp"
+#include "tests/reliability/resume_util.hpp"
 
 using namespace ryudo;
+using test::compare_runs;
+using test::run_killed;
+using test::summary;
 namespace fs = std::filesystem;
 
 namespace {
 
 const std::string kTiny = test::source("tests/coupling/tiny.toml").string();
 const std::string kCp = " --set outputs.checkpoint_interval_s=0.1";
-
-// summary.json as key -> raw value text (flat object)
-std::map<std::string, std::string> summary(const fs::path& p) {
-  std::map<std::string, std::string> m;
-  const std::string s = read_file(p);
-  std::regex kv("\"([^\"]+)\"\\s*:\\s*(\"[^\"]*\"|[^,}\\n]+)");
-  for (auto it = std::sregex_iterator(s.begin(), s.end(), kv); it != std::sregex_iterator(); ++it)
-    m[(*it)[1]] = (*it)[2];
-  return m;
-}
-
-// Compares two finished runs: history.csv, every VTU and the PVD byte for byte, the summary field
-// by field except the cost and provenance fields. Returns the number of differences.
-int compare_runs(const fs::path& a, const fs::path& b, int& files) {
-  int d = 0;
-  files = 0;
-  for (const char* f : {"history.csv", "particles.pvd"}) {
-    ++files;
-    if (read_file(a / f) != read_file(b / f)) {
-      ++d;
-      UNSCOPED_INFO(f << " differs");
-    }
-  }
-  for (auto& e : fs::directory_iterator(a / "vtu")) {
-    ++files;
-    const auto other = b / "vtu" / e.path().filename();
-    if (!fs::exists(other) || read_file(e.path()) != read_file(other)) {
-      ++d;
-      UNSCOPED_INFO(e.path().filename().string() << " differs");
-    }
-  }
-  int nb = 0;
-  for (auto& e : fs::directory_iterator(b / "vtu")) (void)e, ++nb;
-  int na = 0;
-  for (auto& e : fs::directory_iterator(a / "vtu")) (void)e, ++na;
-  d += na != nb;
-  auto sa = summary(a / "summary.json"), sb = summary(b / "summary.json");
-  for (const char* k : {"wall_time_s", "peak_rss_bytes", "threads", "resumed_from"}) {
-    sa.erase(k);
-    sb.erase(k);
-  }
-  for (const auto& [k, v] : sa)
-    if (!sb.count(k) || sb[k] != v) {
-      ++d;
-      UNSCOPED_INFO("summary " << k << ": " << v << " vs " << (sb.count(k) ? sb[k] : "absent"));
-    }
-  d += sa.size() != sb.size();
-  return d;
-}
-
-test::Run run_killed(const std::string& args, int after) {
-  setenv(coupling::kKillAfterCheckpointEnv, std::to_string(after).c_str(), 1);
-  auto r = test::run_ryudo(args);
-  unsetenv(coupling::kKillAfterCheckpointEnv);
-  return r;
-}
 
 }  // namespace
 
