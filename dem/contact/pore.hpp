@@ -71,8 +71,9 @@ struct PoreParams {
   // shear capacity follows its normal force as Coulomb friction does. Equal while F^n = F_b0.
   ContactArea contact_area = ContactArea::current;
   // How the contact force follows eq. (5) (docs/effective-stress.md §9): `total` F^s = S r T each
-  // step (the paper's form); `incremental` F^s ← F^s r/r_prev + S r ΔT, then limited to S r τ_max
-  // (and the shear cap) with the excess slipping. Equal to `total` while S is constant and no limit
+  // step (the paper's form); `incremental` F^s ← F^s r/r_prev + S r ΔT, then kept within
+  // S r (τ_max − |T|) of S r T (so within ±S r τ_max, and equal to S r T once T saturates) and under
+  // the shear cap, the excess slipping (§9.2). Equal to `total` while S is constant and no limit
   // binds; with a varying S (contact_area = current, or the cap) the total form can return more
   // work than it took (a contact stretched at a low normal force and released at a high one), which
   // pumps energy into a settled assembly.
@@ -263,12 +264,23 @@ struct EffectiveStressShear {
       const double r_old = sand ? 1.0 - committed.pore.u / committed.pore.sigma_ini : 1.0;
       const double r_new = sand ? r.r : 1.0;
       Fs = (r_old > 0.0 ? committed.pore.Fs * (r_new / r_old) : 0.0) + S * r_new * (ir.T - committed.iwan.T);
-      double lim = S * r_new * skeleton(p).tau_max;
-      if (p.pore.shear_cap) lim = std::min(lim, std::max(k.Fn, 0.0) * p.pore.tan_phi_max);
-      lim = std::max(lim, 0.0);
-      if (std::fabs(Fs) > lim) {
-        Fs = std::copysign(lim, Fs);
+      // F^s/(S r) stays within τ_max − |T| of T (docs/effective-stress.md §9.2): free near T = 0,
+      // forced to S r T as T saturates, so a sliding contact's force always opposes its slip; for
+      // T ≥ 0 the band is [2T − τ_max, τ_max] ⊂ [−τ_max, τ_max] (the old limit S r τ_max).
+      const double tau_max = skeleton(p).tau_max;
+      const double Sr = std::max(S * r_new, 0.0);
+      const double band = std::max(tau_max - std::fabs(ir.T), 0.0);
+      const double lo = Sr * (ir.T - band), hi = Sr * (ir.T + band);
+      if (Fs < lo || Fs > hi) {
+        Fs = std::clamp(Fs, lo, hi);
         r.capped = true;
+      }
+      if (p.pore.shear_cap) {
+        const double lim = std::max(k.Fn, 0.0) * p.pore.tan_phi_max;
+        if (std::fabs(Fs) > lim) {
+          Fs = std::copysign(lim, Fs);
+          r.capped = true;
+        }
       }
     }
     r.trial.pore.Fs = Fs;

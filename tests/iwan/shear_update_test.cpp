@@ -83,3 +83,34 @@ TEST_CASE("shear_update: over a closed normal-shear cycle the total form with S 
       CHECK(w.work >= 0.0);
   }
 }
+
+// The sequence that let the incremental form push a slip (docs/effective-stress.md §9.1–9.2): a
+// contact loaded at a low normal force, reversed at a high one (F^s = S_lo ΔT_1 − S_hi ΔT_2 < 0 at
+// T ≈ 0), the normal force dropped again, then sheared forward until T saturates. Without the band
+// F^s stays negative while the contact slides forward (its force drives the slip); with it F^s has
+// T's sign and equals S r T once T saturates.
+TEST_CASE("shear_update: a sliding contact's force opposes its slip after the area changed between loading and reversal",
+          "[iwan][shear_update]") {
+  const auto p = params("iwan_dry", "current", "incremental");
+  const double lo = 1e4, hi = 4e4, sigma = 1e5, tau_max = 6e4;
+  Walk w{Shear::initial(p, lo, 0.0, sigma)};
+  w.go(p, 2e-5, lo, 100);  // forward at F^n = lo: T well up the backbone
+  const double T1 = w.s.iwan.T;
+  int n_back = 0;
+  while (w.s.iwan.T > 0.0 && n_back < 100000) {  // back at F^n = hi until T crosses zero
+    w.go(p, -2e-6, hi, 1);
+    ++n_back;
+  }
+  const double Fs_back = w.Fs, T_back = w.s.iwan.T;
+  w.go(p, 0.0, lo, 1);
+  w.go(p, 2e-5, lo, 10000);  // forward at lo far beyond the reference strain: T saturates
+  const double T = w.s.iwan.T, S = lo / sigma;
+  std::printf("loaded to T = %.4g Pa at F^n = %.3g, reversed at %.3g until T = %.3g Pa (F^s = %.4g N/m), forward again at %.3g: "
+              "T/tau_max = %.5f, F^s = %.5g N/m, S T = %.5g N/m (F^s must have T's sign and lie within S (tau_max - |T|) of S T)\n",
+              T1, lo, hi, T_back, Fs_back, lo, T / tau_max, w.Fs, S * T);
+  CHECK(T1 > 0.5 * tau_max);
+  CHECK(Fs_back < 0.0);  // the high-area reversal did overshoot
+  CHECK(T > 0.98 * tau_max);
+  CHECK(w.Fs > 0.0);
+  CHECK(std::fabs(w.Fs - S * T) <= S * (tau_max - std::fabs(T)) * (1 + 1e-12) + 1e-9);
+}
