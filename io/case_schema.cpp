@@ -100,7 +100,7 @@ std::vector<KeySpec> build() {
       F("materials.*.gamma_tv", "-", 0, 0.1, "1e-4", "volumetric threshold shear strain γ_tv: no pore pressure until a contact's strain moves γ_tv from its settled state (0 = the paper's law)"),
       S("materials.*.initial_shear", "static", {"static", "virgin"}, "Iwan starts at the settled shear force, or virgin"),
       F("materials.*.contact_G_factor", "-", 0, 1e4, "1", "Iwan modulus at a contact = this × G_Pa, so the assembly reproduces the layer's G (calibrated by the DEM simple shear test, docs/effective-stress.md §9; 1 = the paper's law)"),
-      S("materials.*.shear_update", "incremental", {"total", "incremental"}, "eq. 5 each step as F^s = S r T (the paper), or incrementally F^s += S r ΔT with the excess over S r τ_max slipping (passive when S varies; docs/effective-stress.md §9)"),
+      S("materials.*.shear_update", "incremental", {"total", "incremental"}, "eq. 5 each step as F^s = S r T (the paper), or incrementally F^s += S r ΔT kept within S r (τ_max − |T|) of S r T, the excess slipping (passive when S varies, and a sliding contact resists its slip; docs/effective-stress.md §9, §9.2)"),
       S("materials.*.contact_area", "current", {"initial", "current"}, "tributary area A_c of eq. 5: F_b0/σ_ini frozen at the end of settling (or at formation), or F^n/σ_ini from the current normal force (docs/effective-stress.md, Contact area)"),
       F("materials.*.phi_deg", "deg", 0, 89, "", "friction angle φ for the circular-slip method"),
       F("materials.*.c_Pa", "Pa", 0, 1e9, "0", "cohesion c for the circular-slip method", 0, 1e7, kpa),
