@@ -654,7 +654,10 @@ def slip_lines(summary, centre_mean):
     L.append(f"`ryudo run` ran the circular-slip search on the case's section at the end of the run ({method}, "
              f"circles whose slip mass reaches under the crest centre x = {fmt_value(summary.get('slip_through_x_m'))} m, "
              f"minimum slip depth {fmt_value(summary.get('slip_min_depth_m'))} m; docs/slip.md).")
-    L += ["", "| quantity | value | critical circle (x_c, y_c, R) m, sliding | Table 4 |", "|---|---|---|---|"]
+    if summary.get("slip_structures"):
+        L += ["", f"Countermeasures in the slip search: {summary['slip_structures']}."]
+    L += ["", "| quantity | value | critical circle (x_c, y_c, R) m, sliding | slip surface cuts | Table 4 |",
+          "|---|---|---|---|---|"]
 
     def circle(p):
         if summary.get(p) is None:
@@ -676,16 +679,20 @@ def slip_lines(summary, centre_mean):
         if key not in summary:
             continue
         v = summary[key]
-        L.append(f"| {lab} | {'inf' if v is None else f'{v:.3f}'} | {circle(key)} | {expected(cls)} |")
+        cuts = summary.get(key + "_cuts") or "–"
+        unc = summary.get(key + "_crosses_uncounted")
+        if unc and unc != "none":
+            cuts += f"; crosses, not counted: {unc}"
+        L.append(f"| {lab} | {'inf' if v is None else f'{v:.3f}'} | {circle(key)} | {cuts} | {expected(cls)} |")
     sm = summary.get("crest_settlement_m")
     if sm is not None:
         sh = summary.get("crest_settlement_over_H")
         L.append(f"| DEM crest settlement, maximum over the crest discs | {sm:.3f} m"
-                 + (f" = {sh:.3f}H" if sh is not None else "") + " | | "
+                 + (f" = {sh:.3f}H" if sh is not None else "") + " | | | "
                  + f"implies Fs(Δu): {summary.get('table4_fs_du_class', '–')}; Fs(kh): {summary.get('table4_fs_kh_class', '–')} |")
     if centre_mean is not None:
         L.append(f"| DEM crest settlement, 2 m crest-centre mean | {centre_mean:.3f} m"
-                 + (f" = {centre_mean / H:.3f}H" if H else "") + " | | (information; Table 4 uses the maximum) |")
+                 + (f" = {centre_mean / H:.3f}H" if H else "") + " | | | (information; Table 4 uses the maximum) |")
     if summary.get("table4_rule"):
         L += ["", f"Rule (settlement → Fs class): {summary['table4_rule']}"]
     L.append("")
