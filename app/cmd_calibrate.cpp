@@ -11,11 +11,14 @@
 #include <toml++/toml.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 
 #include "app/commands.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "coupling/simple_shear.hpp"
 #include "verification/element/calibrate.hpp"
 
 namespace {
@@ -26,6 +29,11 @@ struct Opts {
   std::string material, name, out, mv = "oedometric", energy = "unscaled";
   double R_L20 = 0, R_L5 = 0, N20 = 20, N5 = 5, gamma_tv = -1, beta_max = 3.0;
   bool fix_beta = false, quiet = false;
+  // --dem: finish in the DEM element test (docs/effective-stress.md §7.1)
+  std::string dem, dem_stage = "all", write;
+  double radius = 0, tol_G = 0.10, tol_tau = 0.10, mu_r_max = 1.0, N_tol = 2.0, kappa = 0, mu_r = -1;
+  int max_runs = 8, dem_cycles = 40, threads = 1;
+  std::vector<double> check_csr;
 };
 Opts o;
 
@@ -84,6 +92,157 @@ Material load(const std::string& file, std::string& name, Opts& opt) {
   return m;
 }
 
+// The DEM stages: the specimen file's geometry and test; the material from the specimen file
+// (Table 2) or, with --material, from the layer (its law keys, σ_v = σ_ini, γ_t).
+int run_dem(const Material& m, const std::string& name, double alpha0, double beta, double gamma_tv) {
+  using namespace ryudo::coupling;
+  SimpleShearCase c = read_simple_shear_case(o.dem);
+  c.spec.threads = o.threads;
+  c.max_cycles = o.dem_cycles;
+  if (o.radius > 0) c.spec.radius = o.radius;
+  std::string src = o.dem;
+  if (!o.material.empty()) {
+    toml::table t = toml::parse_file(o.material);
+    const toml::table* mt = t["materials"][name].as_table();
+    auto& v = c.spec.values;
+    v.clear();
+    c.spec.options.clear();
+    for (auto&& [k, n] : *mt) {
+      const std::string key(k.str());
+      static const char* keys[] = {"kn_N_per_m", "kt_N_per_m", "friction_deg", "contact_G_factor", "tan_phi_max", "r_min",
+                                   "iwan_elements"};
+      for (const char* q : keys)
+        if (key == q && n.value<double>()) v[key] = *n.value<double>();
+      if ((key == "iwan" || key == "m_v" || key == "energy" || key == "contact_area" || key == "shear_update" ||
+           key == "negative_u" || key == "shear_cap") && n.value<std::string>())
+        c.spec.options[key] = *n.value<std::string>();
+    }
+    if (!v.count("kn_N_per_m"))
+      throw ryudo::InputError(o.material, "materials." + name + ".kn_N_per_m", "missing", "the layer's K_n (ryudo params)");
+    if (!v.count("friction_deg")) v["friction_deg"] = 30.0;  // the case schema's default
+    c.spec.rolling_friction = (*mt)["rolling_friction"].value_or(0.0);
+    c.spec.unit_weight = (*mt)["unit_weight_N_per_m3"].value_or(c.spec.unit_weight);
+    c.spec.sigma_v = m.sigma_ini;
+    v["G_Pa"] = m.G0;
+    v["K_Pa"] = m.K;
+    if (m.K_pp > 0) v["K_pp_Pa"] = m.K_pp;
+    v["tau_max_Pa"] = m.tau_max;
+    v["sigma_ini_Pa"] = m.sigma_ini;
+    src = o.material + " [materials." + name + "] in " + o.dem;
+  }
+  c.spec.values["beta"] = beta;
+  c.spec.values["alpha"] = alpha0;
+  c.spec.values["gamma_tv"] = gamma_tv;
+  if (o.kappa > 0) c.spec.values["contact_G_factor"] = o.kappa;
+  if (o.mu_r >= 0) c.spec.rolling_friction = o.mu_r;
+  const double kappa_in = c.spec.values.count("contact_G_factor") ? c.spec.values.at("contact_G_factor") : 1.0;
+  fmt::print("calibrate --dem {}: {} m × {} m, R̄ = {} m, n = {}, σ_v = {:.6g} Pa, K_n = {:.4g} N/m, static friction {}°, "
+             "κ = {:g}, μ_r = {:g}, γ_tv = {:g}, {} Hz, cycle cap {}\n",
+             src, c.spec.width, c.spec.height, c.spec.radius, c.spec.porosity, c.spec.sigma_v, c.spec.values.at("kn_N_per_m"),
+             c.spec.values.at("friction_deg"), kappa_in, c.spec.rolling_friction, gamma_tv, c.frequency, c.max_cycles);
+  int rc = 0;
+  std::string snip_extra;
+  if (o.dem_stage != "alpha") {
+    fmt::print("micro–macro (drained monotonic, iwan_dry, {:g} /s to γ = {:g}; G fitted over γ in [{:g}, {:g}]):\n",
+               c.monotonic_rate, c.monotonic_gamma, c.g_fit_lo, c.g_fit_hi);
+    fmt::print("{:>4} {:>8} {:>7} {:>11} {:>9} {:>11} {:>11} {:>10} {:>10} {:>7}\n", "run", "κ", "μ_r", "G_Pa", "± se", "G_target",
+               "τ_peak_Pa", "γ_peak", "K_oed_Pa", "wall_s");
+    int k = 0;
+    const auto mm = calibrate_micro_macro(c, o.tol_G, o.tol_tau, o.max_runs, o.mu_r_max, [&](const MicroMacroStep& s) {
+      fmt::print("{:>4} {:>8.4g} {:>7.4g} {:>11.4g} {:>9.2g} {:>11.4g} {:>11.4g} {:>10.3e} {:>10.4g} {:>7.1f}{}\n", ++k, s.kappa,
+                 s.mu_r, s.G_Pa, s.G_se_Pa, s.G_target_Pa, s.tau_peak_Pa, s.gamma_at_peak, s.K_oed_Pa, s.wall_s,
+                 s.fit_ok ? "" : "  (fit not ok)");
+      std::fflush(stdout);
+    });
+    fmt::print("{:<28} {:>12} {:>12} {:>8} {:>10} {}\n", "quantity", "measured", "target", "error", "tolerance", "status");
+    if (!mm.steps.empty()) {
+      const auto& s = mm.steps.back();
+      const double eG = s.G_Pa / s.G_target_Pa - 1, eT = s.tau_peak_Pa / mm.tau_target_Pa - 1, eM = s.K_oed_Pa / mm.M_target_Pa - 1;
+      fmt::print("{:<28} {:>12.4g} {:>12.4g} {:>+8.3f} {:>10g} {}\n", "G (window fit) [Pa]", s.G_Pa, s.G_target_Pa, eG, o.tol_G,
+                 std::fabs(eG) <= o.tol_G ? "PASS" : "FAIL");
+      fmt::print("{:<28} {:>12.4g} {:>12.4g} {:>+8.3f} {:>10g} {}\n", "tau_peak [Pa]", s.tau_peak_Pa, mm.tau_target_Pa, eT,
+                 o.tol_tau, std::fabs(eT) <= o.tol_tau ? "PASS" : "FAIL");
+      fmt::print("{:<28} {:>12.4g} {:>12.4g} {:>+8.3f} {:>10} {}\n", "K_oed vs K+4G/3 [Pa]", s.K_oed_Pa, mm.M_target_Pa, eM, "-",
+                 "INFO (K_n kept)");
+    }
+    if (!mm.message.empty()) fmt::print("calibrate --dem: micro–macro: {}\n", mm.message);
+    fmt::print("micro–macro result: contact_G_factor = {:.5g}, rolling_friction = {:.4g} ({})\n", mm.kappa, mm.mu_r,
+               mm.ok ? "PASS" : "FAIL");
+    if (!mm.ok) rc = 1;
+    c.spec.values["contact_G_factor"] = mm.kappa;
+    c.spec.rolling_friction = mm.mu_r;
+    snip_extra = fmt::format("# micro–macro: contact_G_factor = {:.5g}, rolling_friction = {:.4g} ({})\n", mm.kappa, mm.mu_r,
+                             mm.ok ? "PASS" : "FAIL");
+    if (o.dem_stage == "micro") return rc;
+  }
+  const double kappa = c.spec.values.count("contact_G_factor") ? c.spec.values.at("contact_G_factor") : 1.0;
+  fmt::print("α in DEM: cyclic CSR {:g} at {:g} Hz, target N_L = {:g} ± {:g}, β = {:g}, κ = {:g}, μ_r = {:g}, from the 0-D α = {:.5g}\n",
+             o.R_L20, c.frequency, o.N20, o.N_tol, beta, kappa, c.spec.rolling_friction, alpha0);
+  fmt::print("{:>4} {:>10} {:>7} {:>17} {:>7} {:>8} {:>8}\n", "run", "α", "N_L", "criterion", "half", "sim_s", "wall_s");
+  int k = 0;
+  const auto ad = calibrate_alpha_dem(c, o.R_L20, o.N20, o.N_tol, alpha0, o.max_runs, [&](const AlphaDemStep& s) {
+    fmt::print("{:>4} {:>10.5g} {:>7} {:>17} {:>7} {:>8.2f} {:>8.1f}\n", ++k, s.alpha,
+               s.N_L < 0 ? std::string("none") : fmt::format("{:g}", s.N_L), s.criterion, s.half_cycles, s.sim_s, s.wall_s);
+    std::fflush(stdout);
+  });
+  fmt::print("{:<28} {:>10} {:>10} {:>8} {:>10} {}\n", "quantity", "measured", "target", "error", "tolerance", "status");
+  fmt::print("{:<28} {:>10g} {:>10g} {:>+8g} {:>10g} {}\n", fmt::format("DEM N_L at CSR {:g}", o.R_L20), ad.N_L, o.N20,
+             ad.N_L - o.N20, o.N_tol, ad.ok ? "PASS" : "FAIL");
+  if (!ad.message.empty()) fmt::print("calibrate --dem: {}\n", ad.message);
+  if (!ad.ok) rc = 1;
+  std::string checks;
+  if (!o.check_csr.empty()) {
+    SimpleShearSpec s = c.spec;
+    s.values["alpha"] = ad.alpha;
+    Specimen base = build_specimen(s);
+    double prev = -1, prev_csr = 0;
+    for (double csr : o.check_csr) {
+      Specimen S = base;
+      const auto cy = run_cyclic(S, csr, c.frequency, c.max_cycles);
+      const std::string N = cy.liquefied ? fmt::format("{:g}", cy.N_L) : fmt::format("> {}", c.max_cycles);
+      fmt::print("check: α = {:.5g}, CSR {:g}: N_L {} ({}), {:.2f} s simulated, wall {:.1f} s\n", ad.alpha, csr, N,
+                 cy.liquefied ? cy.criterion : "none", cy.sim_s, cy.wall_s);
+      checks += fmt::format("# check: N_L({:g}) = {}\n", csr, N);
+      const double Nn = cy.liquefied ? cy.N_L : 1e9;
+      if (prev > 0 && csr > prev_csr)
+        fmt::print("check: CSR {:g} liquefies in fewer cycles than CSR {:g}: {} ({} vs {})\n", csr, prev_csr,
+                   Nn < prev ? "PASS" : "FAIL", N, prev >= 1e9 ? "none" : fmt::format("{:g}", prev));
+      prev = Nn;
+      prev_csr = csr;
+    }
+  }
+  std::string snip = fmt::format(
+      "# ryudo calibrate --dem{}: DEM cyclic simple shear ({} m x {} m, R = {} m, {} Hz), beta from the 0-D fit\n"
+      "# N_L({:g}) = {:g} (target {:g} +- {:g}); status {}; contact_G_factor {:g}, rolling_friction {:g} in the specimen\n{}{}"
+      "[materials.{}]\nalpha = {:.5g}\nbeta = {:.5g}\n",
+      o.material.empty() ? "" : " from " + o.material, c.spec.width, c.spec.height, c.spec.radius, c.frequency, o.R_L20, ad.N_L,
+      o.N20, o.N_tol, ad.ok ? "PASS" : "FAIL", kappa, c.spec.rolling_friction, snip_extra, checks, name, ad.alpha, beta);
+  const auto path = std::filesystem::path(o.out.empty() ? ryudo::app::default_out_dir() : o.out) / "calibrate" /
+                    (name + "_dem.toml");
+  ryudo::write_file_atomic(path, snip);
+  if (!o.write.empty()) {
+    std::string old;
+    if (std::filesystem::exists(o.write)) {
+      std::ifstream in(o.write);
+      old.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+      // replace this material's block if present
+      const auto at = old.find("[materials." + name + "]");
+      if (at != std::string::npos) {
+        auto start = old.rfind("# ryudo calibrate --dem", at);
+        if (start == std::string::npos) start = at;
+        auto end = old.find("# ryudo calibrate --dem", at);
+        old.erase(start, end == std::string::npos ? std::string::npos : end - start);
+      }
+      if (!old.empty() && old.back() != '\n') old += "\n";
+    }
+    ryudo::write_file_atomic(o.write, old + snip);
+    ryudo::log::info("calibrate --dem: {}", o.write);
+  }
+  fmt::print("--set materials.{0}.alpha={1:.5g} --set materials.{0}.beta={2:.5g}\n", name, ad.alpha, beta);
+  ryudo::log::info("calibrate --dem: {}", path.string());
+  return rc;
+}
+
 ryudo::app::CommandRegistrar reg("calibrate", [](CLI::App& root) {
   auto* sub = root.add_subcommand("calibrate", "fit α (and β) so the 0-D element test liquefies at N = 20 at R_L20");
   sub->add_option("--material", o.material, "a case or params file with [materials.<name>] (default: Table 1/2)");
@@ -97,6 +256,21 @@ ryudo::app::CommandRegistrar reg("calibrate", [](CLI::App& root) {
   sub->add_option("--gamma-tv", o.gamma_tv, "volumetric threshold strain (default: the material's, else 1e-4)");
   sub->add_option("--out", o.out, "output root (default: $RYUDO_OUT or ./out)");
   sub->add_flag("--quiet", o.quiet, "do not print every driver run");
+  sub->add_option("--dem", o.dem, "finish in the DEM element test of this specimen file (cases/cyclic_simple_shear/specimen.toml)");
+  sub->add_option("--dem-stage", o.dem_stage, "DEM: micro (κ, μ_r only) | alpha (α only) | all")
+      ->check(CLI::IsMember({"micro", "alpha", "all"}));
+  sub->add_option("--radius", o.radius, "DEM: disc radius R̄ [m] (default: the specimen's)");
+  sub->add_option("--tol-G", o.tol_G, "DEM micro–macro: relative tolerance on G (default 0.10)");
+  sub->add_option("--tol-tau", o.tol_tau, "DEM micro–macro: relative tolerance on τ_peak/τ_max (default 0.10)");
+  sub->add_option("--mu-r-max", o.mu_r_max, "DEM micro–macro: largest rolling friction tried (default 1)");
+  sub->add_option("--kappa", o.kappa, "DEM α stage: contact_G_factor (default: the material's, else 1)");
+  sub->add_option("--rolling-friction", o.mu_r, "DEM α stage: rolling friction μ_r (default: the material's)");
+  sub->add_option("--N-tol", o.N_tol, "DEM α: tolerance on N_L in cycles (default 2)");
+  sub->add_option("--max-runs", o.max_runs, "DEM: runs per stage (default 8)");
+  sub->add_option("--dem-max-cycles", o.dem_cycles, "DEM: cycle cap of a cyclic run (default 40)");
+  sub->add_option("--check-csr", o.check_csr, "DEM: after the α fit, N_L at these CSR too (e.g. 0.14 0.20)");
+  sub->add_option("--threads", o.threads, "DEM: OpenMP threads")->check(CLI::PositiveNumber);
+  sub->add_option("--write", o.write, "DEM: also write the TOML snippet here (e.g. cases/yodogawa_damaged/calibrated_dem.toml; appended per material)");
   return []() -> int {
     Material m;
     std::string name = o.name;
@@ -157,7 +331,8 @@ ryudo::app::CommandRegistrar reg("calibrate", [](CLI::App& root) {
     ryudo::write_file_atomic(path, snip);
     fmt::print("--set materials.{0}.alpha={1:.6g} --set materials.{0}.beta={2:.6g}\n", name, r.alpha, r.beta);
     ryudo::log::info("calibrate: {}", path.string());
-    return r.ok ? 0 : 1;
+    if (o.dem.empty()) return r.ok ? 0 : 1;
+    return run_dem(m, name, r.alpha > 0 ? r.alpha : m.alpha, r.beta, opt.gamma_tv);
   };
 });
 }  // namespace

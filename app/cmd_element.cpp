@@ -148,10 +148,14 @@ int run_dem(CLI::App& sub) {
       SimpleShearSpec dry = spec;
       dry.law = "iwan_dry";
       Specimen S = build_specimen(dry);
-      const auto r = run_monotonic(S, c.monotonic_gamma, c.monotonic_rate);
-      fmt::print("DEM monotonic R = {} m: {} discs, porosity {:.4f}, K_oed {:.4g} Pa, G {:.4g} Pa, τ_peak {:.4g} Pa at γ = "
-                 "{:.3e}; wall {:.1f} s (build {:.1f} s)\n",
-                 R, S.discs, S.porosity, S.K_oed_Pa, r.G_Pa, r.tau_peak_Pa, r.gamma_at_peak, r.wall_s, S.wall_s);
+      const auto r = run_monotonic(S, c.monotonic_gamma, c.monotonic_rate, 20, c.g_fit_lo, c.g_fit_hi);
+      const double Gt = backbone_window_modulus(r.samples, r.samples.front().gamma, c.g_fit_lo, c.g_fit_hi, m0.G0, m0.tau_max);
+      fmt::print("DEM monotonic R = {} m: {} discs, porosity {:.4f}, K_oed {:.4g} Pa, G {:.4g} ± {:.2g} Pa over γ in [{:g}, {:g}] "
+                 "({} points{}; the backbone's {:.4g} Pa), τ_peak {:.4g} Pa at γ = {:.3e} (τ_max {:.4g} Pa); "
+                 "Iwan equilibrium unbalanced {:.2e}; wall {:.1f} s (build {:.1f} s)\n",
+                 R, S.discs, S.porosity, S.K_oed_Pa, r.fit.G_Pa, r.fit.se_Pa, c.g_fit_lo, c.g_fit_hi, r.fit.points,
+                 r.fit.ok ? "" : ": NOT OK, " + r.fit.why, Gt, r.tau_peak_Pa, r.gamma_at_peak, m0.tau_max,
+                 S.iwan_equilibrium_ratio, r.wall_s, S.wall_s);
       summary += fmt::format("{},monotonic,,{},{:.5f},,,,,,,{:.6e},{:.6e},{:.6e},{:.4f},{:.2f},,,,,,\n", R, S.discs,
                              S.porosity, r.G_Pa, r.tau_peak_Pa, S.K_oed_Pa, S.model.time(), r.wall_s + S.wall_s);
       write_samples("dem_monotonic_" + rt + ".csv", r.samples);

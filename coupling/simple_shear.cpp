@@ -105,6 +105,10 @@ Specimen build_specimen(const SimpleShearSpec& spec) {
     bad("specimen.radius_m", spec.radius, "0 < R̄ ≤ min(width, height)/6 (given in cm?)");
   if (!(spec.porosity > 0.08 && spec.porosity < 0.6)) bad("specimen.porosity", spec.porosity, "0.08 < n < 0.6");
   if (!(spec.sigma_v > 0)) bad("specimen.sigma_v_Pa", spec.sigma_v, "> 0 Pa");
+  if (!(spec.rolling_friction >= 0 && spec.rolling_friction < 2))
+    bad("material.rolling_friction", spec.rolling_friction, "a rolling friction coefficient μ_r in [0, 2)");
+  if (!(spec.iwan_equilibrium_s >= 0 && spec.iwan_equilibrium_s < 20))
+    bad("specimen.iwan_equilibrium_s", spec.iwan_equilibrium_s, "a hold of 0–20 s (0: off)");
   if (!(spec.unit_weight > 5e3 && spec.unit_weight < 3e4))
     bad("specimen.unit_weight_N_per_m3", spec.unit_weight, "5e3–3e4 N/m³ (given in kN/m³?)");
 
@@ -133,6 +137,7 @@ Specimen build_specimen(const SimpleShearSpec& spec) {
   S.discs = m.size();
   m.set_law(0, 0, law);
   m.set_law(0, kWallMaterial, dem::LinearLaw::Params{kn, kn, 0.0, 0.0, 0.0});  // frictionless walls
+  if (spec.rolling_friction > 0) m.set_rolling_friction(0, 0, spec.rolling_friction);  // disc–disc only
 
   // layers: base (group 0, still) and platen (group 1)
   double ymin = std::numeric_limits<double>::infinity(), ymax = -ymin;
@@ -221,18 +226,77 @@ Specimen build_specimen(const SimpleShearSpec& spec) {
   }
   set_velocities(S, 0.0, 0.0);
   m.store_fb0();
+  if (spec.iwan_equilibrium_s > 0) {
+    // the Iwan shear takes over from the static springs' force, not in equilibrium with it: hold
+    // drained with the servo on (consolidation damping), then restart every contact from its settled force
+    m.set_drained(true);
+    const long n = static_cast<long>(spec.iwan_equilibrium_s / dt);
+    for (long j = 0; j < n; ++j) {
+      const double vy = std::clamp(-gain * (spec.sigma_v - S.sigma_v_now()), -spec.platen_speed_max, spec.platen_speed_max);
+      const double vx = std::clamp(-gain * S.tau(), -spec.platen_speed_max, spec.platen_speed_max);
+      set_velocities(S, 0.0, vy);
+      m.set_wall_group_velocity(1, {vx, vy});
+      m.step(1);
+    }
+    set_velocities(S, 0.0, 0.0);
+    S.iwan_equilibrium_ratio = m.unbalanced_ratio();
+    m.set_drained(false);
+    m.store_fb0();
+  }
   m.set_local_damping(spec.damping_shear);
   S.gamma = 0;
   S.wall_s = seconds_since(t0);
   return S;
 }
 
-MonotonicResult run_monotonic(Specimen& S, double gamma_max, double rate, int sample_every) {
+ModulusFit fit_modulus(const std::vector<ShearSample>& v, double gamma0, double lo, double hi, double max_rel_se) {
+  ModulusFit f;
+  f.lo = lo;
+  f.hi = hi;
+  double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
+  int n = 0;
+  for (const auto& x : v) {
+    const double g = x.gamma - gamma0;
+    if (g < lo || g > hi) continue;
+    sx += g; sy += x.tau; sxx += g * g; sxy += g * x.tau; syy += x.tau * x.tau;
+    ++n;
+  }
+  f.points = n;
+  const double sgg = sxx - sx * sx / std::max(n, 1), sgt = sxy - sx * sy / std::max(n, 1), stt = syy - sy * sy / std::max(n, 1);
+  if (n < 8 || !(sgg > 0)) {
+    f.why = fmt::format("{} samples in the strain window [{:g}, {:g}] (need ≥ 8)", n, lo, hi);
+    return f;
+  }
+  f.G_Pa = sgt / sgg;
+  f.intercept_Pa = (sy - f.G_Pa * sx) / n;
+  const double rss = std::max(0.0, stt - f.G_Pa * sgt);
+  f.se_Pa = std::sqrt(rss / (n - 2) / sgg);
+  if (!(f.G_Pa > 0)) f.why = fmt::format("G = {:.4g} Pa ≤ 0 over [{:g}, {:g}]", f.G_Pa, lo, hi);
+  else if (!(f.se_Pa <= max_rel_se * f.G_Pa))
+    f.why = fmt::format("noisy: G = {:.4g} ± {:.2g} Pa over [{:g}, {:g}] (standard error > {:g} G)", f.G_Pa, f.se_Pa, lo,
+                        hi, max_rel_se);
+  f.ok = f.why.empty();
+  return f;
+}
+
+double backbone_window_modulus(const std::vector<ShearSample>& v, double gamma0, double lo, double hi, double G0,
+                               double tau_max) {
+  std::vector<ShearSample> b = v;
+  const double gr = tau_max / G0;
+  for (auto& x : b) {
+    const double g = x.gamma - gamma0;
+    x.tau = G0 * g / (1.0 + std::fabs(g) / gr);
+  }
+  return fit_modulus(b, gamma0, lo, hi, 1.0).G_Pa;
+}
+
+MonotonicResult run_monotonic(Specimen& S, double gamma_max, double rate, int sample_every, double g_fit_lo,
+                              double g_fit_hi) {
   const auto t0 = std::chrono::steady_clock::now();
   MonotonicResult r;
   const double gain = servo_gain(S.spec);
   const bool with_ratio = S.spec.law == "iwan_sand";
-  const double g_start = S.gamma, tau0 = S.tau();
+  const double g_start = S.gamma;
   r.samples.push_back(sample(S, 0, with_ratio));
   const double t0s = S.model.time();
   for (long k = 1; S.gamma - g_start < gamma_max; ++k) {
@@ -246,15 +310,8 @@ MonotonicResult run_monotonic(Specimen& S, double gamma_max, double rate, int sa
       r.tau_peak_Pa = x.tau;
       r.gamma_at_peak = x.gamma - g_start;
     }
-  // G: least squares through the origin of (τ − τ_0) on γ for τ − τ_0 ≤ 0.3 (τ_peak − τ_0) before the peak
-  double sxy = 0, sxx = 0;
-  for (const auto& x : r.samples) {
-    const double g = x.gamma - g_start, t = x.tau - tau0;
-    if (g > r.gamma_at_peak || t > 0.3 * (r.tau_peak_Pa - tau0)) break;
-    sxy += g * t;
-    sxx += g * g;
-  }
-  r.G_Pa = sxx > 0 ? sxy / sxx : 0.0;
+  r.fit = fit_modulus(r.samples, g_start, g_fit_lo, g_fit_hi);
+  r.G_Pa = r.fit.ok ? r.fit.G_Pa : 0.0;
   r.wall_s = seconds_since(t0);
   return r;
 }
@@ -383,13 +440,14 @@ SimpleShearCase read_simple_shear_case(const std::string& path) {
   for (auto&& [k, v] : sp) {
     static const char* known[] = {"width_m", "height_m", "radius_m", "porosity", "unit_weight_N_per_m3", "sigma_v_Pa",
                                   "seed", "damping_shear", "damping_consolidation", "threads",
-                                  "pack_mean_overlap", "pack_max_overlap"};
+                                  "pack_mean_overlap", "pack_max_overlap", "iwan_equilibrium_s"};
     bool ok = false;
     for (const char* q : known) ok = ok || k.str() == q;
     if (!ok)
       throw InputError(path, fmt::format("specimen.{} (line {})", k.str(), v.source().begin.line), "unknown key",
                        "one of width_m, height_m, radius_m, porosity, unit_weight_N_per_m3, sigma_v_Pa, seed, "
-                       "damping_shear, damping_consolidation, threads, pack_mean_overlap, pack_max_overlap");
+                       "damping_shear, damping_consolidation, threads, pack_mean_overlap, pack_max_overlap, "
+                       "iwan_equilibrium_s");
   }
   SimpleShearSpec& s = c.spec;
   s.width = num(sp, "specimen", "width_m", true, 0);
@@ -404,11 +462,18 @@ SimpleShearCase read_simple_shear_case(const std::string& path) {
   s.threads = static_cast<int>(num(sp, "specimen", "threads", false, 1));
   s.pack_mean_overlap = num(sp, "specimen", "pack_mean_overlap", false, s.pack_mean_overlap);
   s.pack_max_overlap = num(sp, "specimen", "pack_max_overlap", false, s.pack_max_overlap);
+  s.iwan_equilibrium_s = num(sp, "specimen", "iwan_equilibrium_s", false, s.iwan_equilibrium_s);
   const auto& mt = table("material");
   s.law = mt["law"].value_or(std::string("iwan_sand"));
   for (auto&& [k, v] : mt) {
     const std::string key(k.str());
     if (key == "law") continue;
+    if (key == "rolling_friction") {  // a Model setting, not a law key
+      auto d = v.value<double>();
+      if (!d) throw InputError(path, fmt::format("material.rolling_friction (line {})", v.source().begin.line), "not a number", "μ_r ≥ 0");
+      s.rolling_friction = *d;
+      continue;
+    }
     if (auto d = v.value<double>()) s.values[key] = *d;
     else if (auto str = v.value<std::string>()) s.options[key] = *str;
     else if (auto b = v.value<bool>()) s.options[key] = *b ? "true" : "false";
@@ -422,12 +487,144 @@ SimpleShearCase read_simple_shear_case(const std::string& path) {
     c.max_cycles = static_cast<int>(num(*ts, "test", "max_cycles", false, c.max_cycles));
     c.monotonic_gamma = num(*ts, "test", "monotonic_gamma", false, c.monotonic_gamma);
     c.monotonic_rate = num(*ts, "test", "monotonic_rate_per_s", false, c.monotonic_rate);
+    const auto w = list(*ts, "test", "g_fit_window", {c.g_fit_lo, c.g_fit_hi});
+    if (w.size() != 2 || !(w[0] >= 0 && w[1] > w[0]))
+      throw InputError(path, "test.g_fit_window", fmt::format("{} values", w.size()), "[lo, hi] strains, 0 ≤ lo < hi");
+    c.g_fit_lo = w[0];
+    c.g_fit_hi = w[1];
     if (!(c.frequency > 0)) throw InputError(path, "test.frequency_Hz", fmt::format("{}", c.frequency), "> 0 Hz");
     if (c.max_cycles < 1) throw InputError(path, "test.max_cycles", fmt::format("{}", c.max_cycles), "≥ 1");
   } else {
     c.radii = {s.radius};
   }
   return c;
+}
+
+}  // namespace ryudo::coupling
+
+namespace ryudo::coupling {
+
+MicroMacroResult calibrate_micro_macro(const SimpleShearCase& c, double tol_G, double tol_tau, int max_iter,
+                                       double mu_r_max, const std::function<void(const MicroMacroStep&)>& on_step) {
+  MicroMacroResult r;
+  const double G0 = value(c.spec, "G_Pa"), tmax = value(c.spec, "tau_max_Pa");
+  const double K = c.spec.values.count("K_Pa") ? c.spec.values.at("K_Pa") : 0.0;
+  r.tau_target_Pa = tmax;
+  r.M_target_Pa = K + 4.0 * G0 / 3.0;
+  double kappa = c.spec.values.count("contact_G_factor") ? c.spec.values.at("contact_G_factor") : 1.0;
+  double mu = c.spec.rolling_friction;
+  double p = 0.8;  // d ln G / d ln κ (first guess: G 6.6 → 42.6 MPa for κ 1 → 10, docs/effective-stress.md §9)
+  // τ_peak(μ_r) bracket: below target at mu_lo, above at mu_hi (−1: not yet)
+  double mu_lo = -1, t_lo = 0, mu_hi = -1, t_hi = 0;
+  for (int it = 0; it < max_iter; ++it) {
+    SimpleShearSpec s = c.spec;
+    s.law = "iwan_dry";
+    s.values["contact_G_factor"] = kappa;
+    s.rolling_friction = mu;
+    const auto t0 = std::chrono::steady_clock::now();
+    Specimen S = build_specimen(s);
+    const auto m = run_monotonic(S, c.monotonic_gamma, c.monotonic_rate, 20, c.g_fit_lo, c.g_fit_hi);
+    MicroMacroStep st;
+    st.kappa = kappa;
+    st.mu_r = mu;
+    st.G_Pa = m.fit.G_Pa;
+    st.G_se_Pa = m.fit.se_Pa;
+    st.fit_ok = m.fit.ok;
+    st.G_target_Pa = backbone_window_modulus(m.samples, m.samples.front().gamma, c.g_fit_lo, c.g_fit_hi, G0, tmax);
+    st.tau_peak_Pa = m.tau_peak_Pa;
+    st.gamma_at_peak = m.gamma_at_peak;
+    st.K_oed_Pa = S.K_oed_Pa;
+    st.wall_s = seconds_since(t0);
+    r.steps.push_back(st);
+    if (on_step) on_step(st);
+    if (!st.fit_ok) {
+      r.message = "the G fit is not usable (" + m.fit.why + ")";
+      break;
+    }
+    const double eG = st.G_Pa / st.G_target_Pa - 1.0, eT = st.tau_peak_Pa / tmax - 1.0;
+    r.kappa = kappa;
+    r.mu_r = mu;
+    if (std::fabs(eG) <= tol_G && std::fabs(eT) <= tol_tau) {
+      r.ok = true;
+      break;
+    }
+    // κ: log–log secant (slope from the last two runs when κ moved, clamped)
+    if (r.steps.size() >= 2) {
+      const auto& a = r.steps[r.steps.size() - 2];
+      if (std::fabs(std::log(st.kappa / a.kappa)) > 1e-3 && a.G_Pa > 0)
+        p = std::clamp(std::log(st.G_Pa / a.G_Pa) / std::log(st.kappa / a.kappa), 0.2, 1.5);
+    }
+    if (std::fabs(eG) > tol_G) kappa *= std::clamp(std::pow(st.G_target_Pa / st.G_Pa, 1.0 / p), 0.1, 10.0);
+    // μ_r: bracket, then secant inside it
+    if (std::fabs(eT) > tol_tau) {
+      if (st.tau_peak_Pa < tmax) { mu_lo = mu; t_lo = st.tau_peak_Pa; }
+      else { mu_hi = mu; t_hi = st.tau_peak_Pa; }
+      if (mu_lo >= 0 && mu_hi >= 0) {
+        const double w = (tmax - t_lo) / std::max(t_hi - t_lo, 1e-9);
+        mu = mu_lo + std::clamp(w, 0.1, 0.9) * (mu_hi - mu_lo);
+      } else if (mu_hi < 0) {
+        if (mu >= mu_r_max) {
+          r.message = fmt::format("τ_peak {:.4g} Pa < τ_max {:.4g} Pa at the largest rolling friction μ_r = {:g}",
+                                  st.tau_peak_Pa, tmax, mu);
+          break;
+        }
+        mu = std::min(mu_r_max, mu <= 0 ? 0.1 : 2.0 * mu);
+      } else {
+        mu = 0.5 * mu;
+      }
+    }
+  }
+  if (!r.ok && r.message.empty()) r.message = fmt::format("not within tolerance after {} runs", max_iter);
+  return r;
+}
+
+AlphaDemResult calibrate_alpha_dem(const SimpleShearCase& c, double csr, double N_target, double tol, double alpha0,
+                                   int max_iter, const std::function<void(const AlphaDemStep&)>& on_step) {
+  AlphaDemResult r;
+  double a = alpha0;
+  double a_lo = -1, N_lo = 0, a_hi = -1, N_hi = 0;  // a_lo: N > target (α too small); a_hi: N < target
+  double best = std::numeric_limits<double>::infinity();
+  for (int it = 0; it < max_iter; ++it) {
+    SimpleShearSpec s = c.spec;
+    s.values["alpha"] = a;
+    const auto t0 = std::chrono::steady_clock::now();
+    Specimen S = build_specimen(s);
+    const auto cy = run_cyclic(S, csr, c.frequency, c.max_cycles);
+    AlphaDemStep st;
+    st.alpha = a;
+    st.N_L = cy.liquefied ? cy.N_L : -1;
+    st.criterion = cy.liquefied ? cy.criterion : "none";
+    st.half_cycles = cy.half_cycles;
+    st.sim_s = cy.sim_s;
+    st.wall_s = seconds_since(t0);
+    r.steps.push_back(st);
+    if (on_step) on_step(st);
+    const double N = cy.liquefied ? cy.N_L : std::numeric_limits<double>::infinity();
+    if (std::fabs(N - N_target) < best) {
+      best = std::fabs(N - N_target);
+      r.alpha = a;
+      r.N_L = st.N_L;
+    }
+    if (std::fabs(N - N_target) <= tol) {
+      r.ok = true;
+      break;
+    }
+    if (N > N_target) { a_lo = a; N_lo = N; }
+    else { a_hi = a; N_hi = N; }
+    if (a_lo > 0 && a_hi > 0) {
+      // log–log interpolation between the bracket ends (geometric midpoint if the low end never liquefied)
+      double w = 0.5;
+      if (std::isfinite(N_lo) && N_hi > 0) w = std::log(N_lo / N_target) / std::log(N_lo / N_hi);
+      a = std::exp(std::log(a_lo) + std::clamp(w, 0.15, 0.85) * (std::log(a_hi) - std::log(a_lo)));
+    } else if (std::isfinite(N)) {
+      a *= std::clamp(N / N_target, 0.25, 4.0);  // N_L ∝ 1/α to first order (0-D)
+    } else {
+      a *= 3.0;
+    }
+  }
+  if (!r.ok) r.message = fmt::format("N_L = {:g} ± {:g} not reached in {} runs (closest: α = {:.4g}, N_L = {:g})", N_target, tol,
+                                     max_iter, r.alpha, r.N_L);
+  return r;
 }
 
 }  // namespace ryudo::coupling

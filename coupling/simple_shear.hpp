@@ -44,6 +44,11 @@ struct SimpleShearSpec {
   double consolidation_tolerance = 5e-3;  // |σ_v/target − 1|, |τ|/σ_v, unbalanced ratio to end consolidation
   double max_consolidation_s = 20.0;   // simulated-time cap of the consolidation (error if reached)
   double platen_speed_max = 0.5;       // |platen velocity| cap [m/s]
+  double rolling_friction = 0;         // μ_r of the disc–disc contacts (dem/model.hpp rolling resistance; 0: none)
+  // Iwan equilibrium (docs/effective-stress.md §9, as stages.settle.iwan_equilibrium of the dike cases):
+  // after consolidation, hold this long [s] under the Iwan shear, drained (u ≡ 0), servo on, then
+  // store F_b0 again (every contact restarts from its settled Iwan force). 0: off.
+  double iwan_equilibrium_s = 0.5;
   int threads = 1;
   std::string source = "specimen";     // for messages (file name)
 };
@@ -64,6 +69,7 @@ struct Specimen {
   std::size_t discs = 0;
   double sigma_v0 = 0;            // after the packing, before consolidation [Pa]
   double consolidation_s = 0, consolidation_eps_v = 0;  // simulated time, vertical strain
+  double iwan_equilibrium_ratio = 0;  // unbalanced ratio at the end of the Iwan equilibrium hold
   double K_oed_Pa = 0;            // Δσ_v/Δε_v over the consolidation (ε_x = 0: constrained modulus)
   double gamma = 0;               // accumulated shear strain
   double wall_s = 0;              // wall time of the build
@@ -76,14 +82,34 @@ struct Specimen {
 // Packs, consolidates, stores F_b0. Throws InputError on bad spec values (naming spec.source).
 Specimen build_specimen(const SimpleShearSpec& spec);
 
+// The small-strain modulus of a τ–γ record (docs/effective-stress.md §7.1): least squares of
+// τ = a + G (γ − γ_0) over the samples with γ − γ_0 in [lo, hi] (a stated strain window, taken
+// after the platen servo has settled; the intercept absorbs a residual τ_0). `se` is the standard
+// error of G; the fit is `ok` only with ≥ 8 points, G > 0 and se ≤ max_rel_se·G (else `why`).
+struct ModulusFit {
+  double G_Pa = 0, intercept_Pa = 0, se_Pa = 0, lo = 0, hi = 0;
+  int points = 0;
+  bool ok = false;
+  std::string why;
+};
+ModulusFit fit_modulus(const std::vector<ShearSample>& samples, double gamma0, double lo, double hi,
+                       double max_rel_se = 0.1);
+// The same fit of the hyperbolic backbone G0 γ/(1 + γ/γ_r) at the record's own strains: the value a
+// specimen that followed the layer's backbone exactly would give (the target of the calibration).
+double backbone_window_modulus(const std::vector<ShearSample>& samples, double gamma0, double lo, double hi,
+                               double G0, double tau_max);
+constexpr double kGFitLo = 1e-5, kGFitHi = 1e-4;  // default strain window of the G fit
+
 struct MonotonicResult {
   std::vector<ShearSample> samples;
-  double G_Pa = 0;       // secant τ/γ at τ = 0.2 τ_peak... fitted over τ ≤ 0.3 τ_peak (least squares through 0)
+  double G_Pa = 0;       // fit_modulus over [kGFitLo, kGFitHi] (0 when the fit is not ok)
+  ModulusFit fit;
   double tau_peak_Pa = 0;
   double gamma_at_peak = 0;
   double wall_s = 0;
 };
-MonotonicResult run_monotonic(Specimen& s, double gamma_max, double rate, int sample_every = 20);
+MonotonicResult run_monotonic(Specimen& s, double gamma_max, double rate, int sample_every = 20,
+                              double g_fit_lo = kGFitLo, double g_fit_hi = kGFitHi);
 
 struct CyclicResult {
   double csr = 0, frequency = 0;
@@ -113,7 +139,49 @@ struct SimpleShearCase {
   std::vector<double> csr = {0.14, 0.20};
   std::vector<double> radii = {0.30};
   int max_cycles = 100;
+  double g_fit_lo = kGFitLo, g_fit_hi = kGFitHi;  // test.g_fit_window = [lo, hi]
   double monotonic_gamma = 0.05, monotonic_rate = 0.02;
 };
 SimpleShearCase read_simple_shear_case(const std::string& path);
+}  // namespace ryudo::coupling
+
+#include <functional>
+
+namespace ryudo::coupling {
+// ---- DEM calibration (ryudo calibrate --dem; docs/effective-stress.md §7.1) --------------------
+// Micro–macro (the paper's Figure 6 adjustment loop, theory.md §3.3 step 5, for this law): the
+// contact Iwan modulus factor κ (`contact_G_factor`) and the disc–disc rolling friction μ_r so that
+// the drained monotonic test of the specimen gives the layer's G (the backbone's fit over the same
+// strain window) and τ_peak = τ_max. K_n is kept: the consolidation's constrained modulus K_oed is
+// reported against K + 4G/3. κ by a log–log secant on G(κ), μ_r by a secant/bisection on τ_peak(μ_r).
+struct MicroMacroStep {
+  double kappa = 0, mu_r = 0, G_Pa = 0, G_se_Pa = 0, G_target_Pa = 0, tau_peak_Pa = 0, gamma_at_peak = 0,
+         K_oed_Pa = 0, wall_s = 0;
+  bool fit_ok = false;
+};
+struct MicroMacroResult {
+  bool ok = false;
+  double kappa = 1, mu_r = 0;
+  double tau_target_Pa = 0, M_target_Pa = 0;
+  std::vector<MicroMacroStep> steps;
+  std::string message;
+};
+MicroMacroResult calibrate_micro_macro(const SimpleShearCase& c, double tol_G, double tol_tau, int max_iter,
+                                       double mu_r_max, const std::function<void(const MicroMacroStep&)>& on_step);
+
+// α in DEM: the stress-controlled cyclic test at `csr` liquefies at N_target ± tol cycles. N_L falls
+// with α; from α0 (the 0-D fit) by a log–log secant inside a bracket, a fresh specimen per run.
+struct AlphaDemStep {
+  double alpha = 0, N_L = -1, wall_s = 0, sim_s = 0;
+  int half_cycles = 0;
+  std::string criterion;
+};
+struct AlphaDemResult {
+  bool ok = false;
+  double alpha = 0, N_L = -1;
+  std::vector<AlphaDemStep> steps;
+  std::string message;
+};
+AlphaDemResult calibrate_alpha_dem(const SimpleShearCase& c, double csr, double N_target, double tol, double alpha0,
+                                   int max_iter, const std::function<void(const AlphaDemStep&)>& on_step);
 }  // namespace ryudo::coupling
