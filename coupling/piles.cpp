@@ -211,11 +211,13 @@ void PileModel::post_step(dem::Model& m, double head_load) {
   if (!nm_) throw Error(ExitCode::bad_input, "pile " + spec_.name + ": post_step before start");
   // soil forces on the attached discs → consistent nodal loads
   beam_->clear_loads();
+  // A proxy passes its force and its torque about its centre (contact shear × arm, rolling and
+  // bond moments), the proxy turning with the beam (below), so the torque's work on the beam
+  // (M dθ) is the work the soil receives from the proxy's spin. Glued discs: force only.
   for (const auto& a : att_) {
     const size_t sl = m.slot(a.id);
     const Vec2 F{m.unbalanced_fx()[sl], m.unbalanced_fy()[sl]};
-    // moment about the axis point: (current offset) × F
-    beam_->add_point_load(a.s, F, 0.0);
+    beam_->add_point_load(a.s, F, a.proxy ? m.unbalanced_torque()[sl] : 0.0);
   }
   const beam::Vec f_soil = beam_->loads();
   beam::Vec f_head = beam::Vec::Zero(beam_->num_dofs());
@@ -239,11 +241,14 @@ void PileModel::post_step(dem::Model& m, double head_load) {
   f_soil_ = f_soil;
   f_head_ = f_head;
   f_prev_ = f;
-  // attached discs: velocity that brings each to the beam's position at the next drift
+  // attached discs: velocity that brings each to the beam's position at the next drift; a proxy
+  // also turns at the beam's rotation rate at its arc position, ω = (θ(u_{n+1}) − θ(u_n))/dt, so its
+  // angle Σ ω dt is the beam's θ there (dem has no disc angle: only ω enters the contact kinematics)
   for (const auto& a : att_) {
     const size_t sl = m.slot(a.id);
     const Vec2 c{m.x()[sl], m.y()[sl]};
     m.set_wall_group_velocity(a.group, (target(a, u_) - c) / dt_);
+    if (a.proxy) m.set_disc_spin(a.id, (beam_->point_state(u_, a.s).rotation - beam_->point_state(u_old, a.s).rotation) / dt_);
   }
 }
 
@@ -272,6 +277,16 @@ std::vector<double> PileModel::soil_reaction() const {
     p[k] = -fl / trib;
   }
   return p;
+}
+
+std::vector<double> PileModel::soil_moment() const {
+  std::vector<double> q(beam_->num_nodes());
+  const size_t ne = beam_->num_elements();
+  for (size_t k = 0; k < q.size(); ++k) {
+    const double trib = 0.5 * ((k > 0 ? beam_->length(k - 1) : 0.0) + (k < ne ? beam_->length(k) : 0.0));
+    q[k] = f_soil_[Beam::dof(k, Dof::R)] / trib;
+  }
+  return q;
 }
 
 std::vector<double> PileModel::node_deflection() const {
@@ -1012,16 +1027,17 @@ class Piles final : public RunExtension {
       const auto prof = beam::recover(P.beam(), P.u());
       beam::append_profile_csv(prof_[p], t, prof, P.ground_arc());
       const auto pr = P.soil_reaction();
+      const auto mq = P.soil_moment();
       const auto w = P.node_deflection();
       for (size_t k = 0; k < pr.size(); ++k)
-        py_[p] += fmt::format("{:.9g},{:.9g},{:.9g},{:.9g}\n", t, P.beam().arc(k) - P.ground_arc(), w[k], pr[k]);
+        py_[p] += fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", t, P.beam().arc(k) - P.ground_arc(), w[k], pr[k], mq[k]);
     }
   }
 
   void write_outputs(const std::filesystem::path& dir) {
     for (size_t p = 0; p < piles_.size(); ++p) {
       write_file_atomic(dir / fmt::format("pile_{}.csv", p), std::string(beam::kProfileCsvHeader) + "\n" + prof_[p]);
-      write_file_atomic(dir / fmt::format("pile_{}_py.csv", p), "time_s,depth_m,y_m,p_N_per_m_per_m\n" + py_[p]);
+      write_file_atomic(dir / fmt::format("pile_{}_py.csv", p), "time_s,depth_m,y_m,p_N_per_m_per_m,m_soil_Nm_per_m_per_m\n" + py_[p]);
       if (p < stress_.size() && piles_[p]->spec().Z > 0)
         write_file_atomic(dir / fmt::format("pile_{}_stress.csv", p),
                           "time_s,sigma_max_Pa,depth_m,M_Nm_per_m,N_N_per_m,util_SKY400_normal,util_SKY400_seismic,"

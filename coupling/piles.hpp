@@ -3,9 +3,10 @@
 //
 // A pile is a beam (beam::Beam) on the axis polyline. A row of proxy discs sits on the axis; each
 // is a fixed disc whose velocity follows the beam (its own follow group, so the core's kick keeps
-// it), and whose unbalanced force (soil contacts only, no weight) becomes a consistent point load
-// on the beam. Soil discs "glued" by a bond modifier follow the beam's cross-section rigidly
-// (displacement + rotation × offset) and hand their force and moment about the axis to the beam.
+// it) and which turns with the beam's rotation at its arc position (dem::Model::set_disc_spin); its
+// unbalanced force and its torque about its centre (soil contacts and bonds only, no weight) become a
+// consistent point load and point moment on the beam. Glued discs (PileModel::glue, no case uses it
+// now) follow the axis point in translation only and pass their force only.
 // The beam is advanced by implicit Newmark (factored once) with the DEM time step, lumped and
 // mass-scaled (quasi-static use), with mass-proportional damping; every work term is tracked.
 #include <memory>
@@ -88,6 +89,9 @@ class PileModel {
   double head_dx() const { return u_[beam::Beam::dof(0, beam::Dof::X)]; }
   // Soil reaction per unit length at node k along the local normal (N/m per m), resisting +w: p = −f·n / trib.
   std::vector<double> soil_reaction() const;
+  // Soil moment per unit length at node k (N m/m per m, counter-clockwise): the proxies' torque about
+  // their centres as nodal moment loads / trib — the part of the soil's action a Winkler bed has not.
+  std::vector<double> soil_moment() const;
   std::vector<double> node_deflection() const;  // w at nodes (along the local normal)
   double dt() const { return dt_; }
 

@@ -458,9 +458,18 @@ int run_impl(const io::CaseFile& cs, const RunOptions& opt, const Loaded* from, 
 
     // structures beside the soil (piles): installed on the settled ground
     if (cur.stage < kShaking) {
+      const double dt_before_install = m.dt();
       for (auto& e : exts) {
         log::info("install: {}", e->name());
         e->install(b, plan);
+      }
+      if (!exts.empty()) {  // install may lower dt (pile trench fill discs, bonds): dt_s is the one used from here on
+        sum.set("dt_before_install_s", dt_before_install);
+        sum.set("dt_s", m.dt());
+        sum.set("dt_crit_s", m.critical_dt());
+        sum.set("dt_over_dt_crit", m.dt() / m.critical_dt());
+        log::info("after install: dt = {:.4g} s (was {:.4g} s), dt/dt_crit = {:.3f}", m.dt(), dt_before_install,
+                  m.dt() / m.critical_dt());
       }
       if (cs.flag("stages.load.enabled"))
         for (auto& e : exts) e->load_stage(b, plan, dir);
@@ -542,6 +551,7 @@ int run_impl(const io::CaseFile& cs, const RunOptions& opt, const Loaded* from, 
         sum.set("motion_stand_in", motion.stand_in);
         ShakeSetup sh = shake_setup(b, plan);
         sum.set("rough_base_discs", sh.fixed_discs);
+        sum.set("dt_shake_s", m.dt());  // the step used while shaking (after install and the rough base)
         cur.t0 = m.time();
         cur.next_h = 0;
         const double vint0 = cs.num("outputs.vtu_interval_s");

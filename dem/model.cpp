@@ -204,6 +204,11 @@ void Model::set_disc_follow_group(int id, int group) {
   }
   impl_->forces_valid = false; impl_->dt_ready = false;
 }
+void Model::set_disc_spin(int id, double omega) {
+  const std::size_t s = slot_of_id_.at(id);
+  flags_[s] |= kSpin;
+  w_[s] = omega;  // the next kick_drift keeps it and writes the pack
+}
 int Model::fix_lowest_layer(int group, double thickness) {
   double ymin = kInf;
   for (const auto& w : walls_)
@@ -1206,7 +1211,7 @@ struct StepRunner : StepKernels {
       if (fl[s] & kFixed) {
         const int g = M.follow_[s];
         const Vec2 v = g >= 0 ? M.wall_v_[g] : Vec2{};
-        vx[s] = v.x; vy[s] = v.y; w[s] = 0;
+        vx[s] = v.x; vy[s] = v.y; w[s] = (fl[s] & kSpin) ? w[s] : 0.0;
       } else {
         const double a = dtf * im[s];
         vx[s] += a * fx[s];

@@ -31,6 +31,7 @@ struct StepRunner;
 // Disc flags.
 inline constexpr std::uint8_t kFixed = 1;       // velocity prescribed: zero, or its follow group's
 inline constexpr std::uint8_t kNoRotation = 2;  // omega held at zero
+inline constexpr std::uint8_t kSpin = 4;        // with kFixed: omega prescribed (set_disc_spin), kept by the kick
 
 struct Disc {
   double x = 0, y = 0, r = 0;
@@ -163,6 +164,10 @@ class Model {
   // Prescribed-velocity discs following a wall group (a rough base): flags kFixed, velocity =
   // the group's velocity every step. group = -1: held still.
   void set_disc_follow_group(int id, int group);
+  // A fixed disc that turns: angular velocity omega (rad/s, counter-clockwise) from the next drift on,
+  // kept by the kick until set again (flag kSpin); the contact and bond kinematics see it. Used by the
+  // pile proxies (coupling/piles.cpp) to turn with the beam. Cheap: no force re-evaluation.
+  void set_disc_spin(int id, double omega);
   // Flags every disc whose lowest point lies within `thickness` above min_y of group `group`'s
   // walls to follow that group (the lowest layer fixed to the base). Returns how many.
   int fix_lowest_layer(int group, double thickness);

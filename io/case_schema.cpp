@@ -166,7 +166,8 @@ std::vector<KeySpec> build() {
       S("piles.*.head", "free", {"free", "fixed"}, "head rotation"),
       S("piles.*.tip", "free", {"free", "pinned", "fixed"}, "tip support"),
       F("piles.*.head_load_N_per_m", "N/m", -1e12, 1e12, "0", "horizontal head load (+x), per metre of wall"),
-      F("piles.*.load_height_m", "m", 0, 100, "0", "height of the head load above the ground"),
+      // (no piles.*.load_height_m: the head load acts at the head node, the axis's first point, so its height
+      // above the ground is set by the axis and the settled surface, reported as pile_ground_below_head_m)
       F("piles.*.trench_fill_radius", "-", 0, 1.167, "0.3", "smallest disc radius / R̄ that fills the slot left by the discs absorbed at install (0: no fill)"),
       // stages.load: a quasi-static head load (the single-pile case)
       B("stages.load.enabled", "false", "apply the pile head loads slowly and hold them to equilibrium"),

@@ -116,3 +116,79 @@ TEST_CASE("bad pile inputs exit 2 with a message") {
   CHECK(e.rc == 2);
   CHECK(e.output.find("nowhere") != std::string::npos);
 }
+
+TEST_CASE("a fixed disc with a prescribed spin keeps it and its surface drags the disc it touches") {
+  // Disc A (fixed, R = 0.1) at the origin, disc B (free, R = 0.1) on top of it, overlap 1e-5 m, no
+  // gravity. A turns counter-clockwise at ω: its top moves in −x, so after one step the tangential
+  // spring pushes B by −k_t ω a dt (a ≈ R, the arm to the contact point) and A feels the opposite torque.
+  // Without set_disc_spin the kick zeroes a fixed disc's ω (no drag): this test then fails.
+  auto make = [](bool spin, double w) {
+    dem::Model m;
+    m.set_quiet(true);
+    m.set_default_law(dem::LinearLaw::Params{1e7, 1e7, 10.0, 0, 0});
+    m.set_dt(1e-6);
+    const int a = m.add_disc({0, 0, 0.1, 2000, 0, 0});
+    m.add_disc({0, 0.2 - 1e-5, 0.1, 2000, 0, 0});
+    m.set_disc_follow_group(a, -1);
+    if (spin) m.set_disc_spin(a, w);
+    else m.set_disc_velocity(a, {0, 0}, w);
+    m.step(1);
+    return m;
+  };
+  const double w = 2.0, kt = 1e7, dt = 1e-6, arm = 0.1 - 0.5e-5;
+  auto m = make(true, w);
+  const size_t sa = m.slot(0), sb = m.slot(1);
+  CHECK(m.omega()[sa] == w);
+  CHECK(m.unbalanced_fx()[sb] == Approx(-kt * w * arm * dt).epsilon(1e-3));
+  CHECK(m.unbalanced_torque()[sa] == Approx(-kt * w * arm * arm * dt).epsilon(2e-3));
+  auto m0 = make(false, w);
+  CHECK(m0.omega()[m0.slot(0)] == 0.0);
+  // (the uncommitted force evaluation before the first kick still sees the ω set by set_disc_velocity:
+  // B starts with 1.6e-8 m/s, 4.8e-7 N of the 2 N drag)
+  CHECK(std::fabs(m0.unbalanced_fx()[m0.slot(1)]) < 1e-5 * kt * w * arm * dt);
+}
+
+TEST_CASE("proxies turn with the beam, and their torque reaches the beam as a nodal moment") {
+  // A cantilever (fixed tip, head load) with one heavy free disc touching the middle proxy. The
+  // integrated proxy spin Σ ω dt equals the beam's rotation at the proxy's arc position (to one step:
+  // ω for the next drift is set by post_step), and the proxy's unbalanced torque is the beam's nodal
+  // moment load at its node (the proxies sit on the nodes).
+  coupling::PileSpec s;
+  s.name = "p";
+  s.axis = {{0, 3}, {0, 0}};
+  s.proxy_radius = 0.15;
+  s.E = 2.06e11;
+  s.I = 1.49e-4;
+  s.tip = "fixed";
+  coupling::PileModel P(s);
+  dem::Model m;
+  m.set_quiet(true);
+  const double dt = 1e-5;
+  m.set_dt(dt);
+  P.install(m, 0, 2000, 16);
+  m.set_default_law(dem::LinearLaw::Params{1e8, 1e8, 10.0, 0, 0});
+  const auto ids = P.proxy_ids();
+  const size_t k = ids.size() / 2;
+  const Vec2 c{m.x()[m.slot(ids[k])], m.y()[m.slot(ids[k])]};
+  m.add_disc({c.x + 0.3 - 1e-4, c.y, 0.15, 1e6, 0, 0});  // beside proxy k, touching; heavy, no gravity
+  P.start(dt, 500, 12.0, 2 * dt);
+  std::vector<double> ang(ids.size(), 0.0);
+  for (int n = 0; n < 3000; ++n) {
+    m.step(1);
+    for (size_t j = 0; j < ids.size(); ++j) ang[j] += m.omega()[m.slot(ids[j])] * dt;
+    P.post_step(m, 1e5);
+  }
+  double th_max = 0;
+  for (size_t j = 0; j < ids.size(); ++j) {
+    const auto& a = P.attached()[j];
+    REQUIRE(a.id == ids[j]);
+    const double th = P.beam().point_state(P.u(), a.s).rotation;
+    th_max = std::max(th_max, std::fabs(th));
+    CHECK(ang[j] + m.omega()[m.slot(ids[j])] * dt == Approx(th).margin(1e-12 + 1e-9 * std::fabs(th)));
+  }
+  CHECK(th_max > 1e-4);  // the beam did turn
+  // the torque of the soil disc's contact on proxy k is the nodal moment at node k
+  const double tq = m.unbalanced_torque()[m.slot(ids[k])];
+  CHECK(std::fabs(tq) > 0);
+  CHECK(P.soil_loads()[beam::Beam::dof(k, beam::Dof::R)] == Approx(tq).epsilon(1e-12));
+}
