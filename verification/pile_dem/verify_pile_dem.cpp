@@ -46,6 +46,29 @@ std::pair<Prof, Prof> first_last_profile(const std::filesystem::path& p) {
       if (r[0] == t) out->d.push_back(r[1]), out->w.push_back(r[2]), out->M.push_back(r[5]);
   return pr;
 }
+// pile_k_py.csv at its first (seated) and last (equilibrium) time: depth, p (N/m per m), m_soil (N m/m per m).
+struct Py {
+  std::vector<double> d, p, m;
+};
+std::pair<Py, Py> first_last_py(const std::filesystem::path& path) {
+  std::ifstream f(path);
+  std::string line;
+  std::getline(f, line);
+  std::vector<std::vector<double>> rows;
+  while (std::getline(f, line)) {
+    std::vector<double> v;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) v.push_back(std::stod(c));
+    if (v.size() >= 5) rows.push_back(v);
+  }
+  std::pair<Py, Py> pr;
+  if (rows.empty()) return pr;
+  for (auto [t, out] : {std::pair{rows.front()[0], &pr.first}, std::pair{rows.back()[0], &pr.second}})
+    for (auto& r : rows)
+      if (r[0] == t) out->d.push_back(r[1]), out->p.push_back(r[3]), out->m.push_back(r[4]);
+  return pr;
+}
 double summary_number(const std::filesystem::path& p, const std::string& key) {
   std::ifstream f(p);
   std::stringstream ss;
@@ -118,6 +141,40 @@ void run(Report& rep) {
     } else {
       rep.info(cn, "M_max vs Chang fitted k_h (N m/m)", Mm, eb.M);
       rep.info(cn, "depth of M_max vs Chang fitted k_h (m)", xm, eb.x);
+    }
+    // What a Winkler beam (Chang) leaves out: the DEM's soil also puts a moment on the turning pile
+    // (the proxies' torque, m_soil). Statics from the free head with the load's nodal reactions: the
+    // moment of the head load and the lateral reactions alone, and with the soil moments (≈ the beam's M).
+    const auto [py0, py1] = first_last_py(out / cs.name() / "pile_0_py.csv");
+    if (py1.d.size() == py0.d.size() && py1.d.size() > 2) {
+      const auto& z = py1.d;
+      const size_t n = z.size();
+      std::vector<double> trib(n), dp(n), dm(n);
+      for (size_t i = 0; i < n; ++i) {
+        trib[i] = 0.5 * ((i > 0 ? z[i] - z[i - 1] : 0.0) + (i + 1 < n ? z[i + 1] - z[i] : 0.0));
+        dp[i] = (py1.p[i] - py0.p[i]) * trib[i];
+        dm[i] = (py1.m[i] - py0.m[i]) * trib[i];
+      }
+      double ml = 0, zl = 0, mw = 0, zw = 0, m3 = 0, r_top = 0;
+      for (size_t k = 0; k < n; ++k) {
+        double lat = H * (z[k] - z[0]), with = 0;
+        for (size_t i = 0; i < k; ++i) lat -= dp[i] * (z[k] - z[i]), with += dm[i];
+        with = lat - with - 0.5 * dm[k];
+        if (std::fabs(lat) > std::fabs(ml)) ml = lat, zl = z[k];
+        if (std::fabs(with) > std::fabs(mw)) mw = with, zw = z[k];
+        if (z[k] < 3.0) m3 += dm[k];
+        if (z[k] < eb.x) r_top += dp[k];
+      }
+      rep.info(cn, "M_max of the head load and lateral reactions alone vs Chang fitted (N m/m)", ml, eb.M);
+      rep.info(cn, "its depth vs Chang fitted (m)", zl, eb.x);
+      rep.info(cn, "M_max with the soil moments too (statics; the beam's M_max above) (N m/m)", mw, Mm);
+      rep.info(cn, "its depth (m)", zw, xm);
+      rep.info(cn, "soil moment on the pile in the top 3 m (N m/m)", m3);
+      // Chang's reaction above its own depth of M_max: k_h B ∫ y dz
+      double rc = 0;
+      const int N = 400;
+      for (int i = 0; i < N; ++i) rc += khb * B * b.y((i + 0.5) * eb.x / N) * eb.x / N;
+      rep.info(cn, "lateral reaction above Chang's depth of M_max vs Chang (N/m)", r_top, rc);
     }
     if (c == 4) dM4 = std::fabs(Mm - eb.M) / std::fabs(eb.M);
     if (c == 5) dM5 = std::fabs(Mm - eb.M) / std::fabs(eb.M);
