@@ -68,7 +68,8 @@ def main():
     fig = sys.argv[2] if len(sys.argv) > 2 else None
     kh_a = jra_kh()
     ba, y0a, Ma, xa = chang(kh_a)
-    print(f"Chang (a) JRA: k_h = {kh_a:.4g} N/m^3, beta = {ba:.4g} 1/m, y0 = {y0a:.4g} m, M_max = {Ma:.4g} N m/m at {xa:.3f} m")
+    print(f"Chang (a) JRA: k_h = {kh_a:.4g} N/m^3, beta = {ba:.4g} 1/m, y0 = {y0a:.4g} m, M_max = {Ma:.4g} N m/m at {xa:.3f} m (h = 0; "
+          "each case's row uses its own h)")
     print("case | y0 DEM (m) | M_max DEM (N m/m) | depth (m) | y0 vs (a) | M_max vs (a) | depth vs (a) | k_h fit (N/m^3) | M_max vs (b) | depth vs (b)")
     data = {}
     for c in range(1, 6):
@@ -81,6 +82,7 @@ def main():
         h = json.load(open(sj)).get("pile_ground_below_head_m", 0.0) if os.path.exists(sj) else 0.0
         k = max(range(len(M)), key=lambda i: abs(M[i]))
         y0, Mm, xm = w[0], M[k], d[k]
+        ba, y0a, Ma, xa = chang(kh_a, h)  # (a) with the case's head height too, as the verifier
         khb = kh_from_y0(y0, h)
         bb, _, Mb, xb = chang(khb, h)
         rel = lambda a, b: (a - b) / b
