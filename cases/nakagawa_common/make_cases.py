@@ -138,7 +138,14 @@ MODELS = {
     "dmm_pile_landside": "(d) (c) plus improved ground on the land side (Figure 24, Table 7 rows 4-5)",
 }
 
-def pile_block():
+# Trench fill at install (piles.*.trench_fill_radius, docs/piles.md "The slot around the pile"): the
+# smallest fill disc is 0.5 R̄ instead of the default 0.3 R̄. dt ∝ the smallest radius: with 0.3 the full
+# cases drop from dt = 1.40e-4 s to 5.35e-5 s (2.6× the steps of the existing model, measured on
+# nakagawa_pile at 12b6718); with 0.5 the step is 0.6 × (1.67× the steps). docs/piles.md, single pile: 0.5 R̄
+# leaves a mean proxy–soil gap of 0.048 / 0.023 m (front/back) against 0.012 / 0.015 m with 0.3 R̄.
+TRENCH_FILL_RADIUS = 0.5
+
+def pile_block(reduced=False):
     Z = PILE["I"] / (PILE["D"] / 2)
     x, head, tip = 26.5, 27.4, 27.4 - PILE["L"]
     return f'''[piles.pipe]   # Table 6: L = {PILE["L"]} m, D = {PILE["D"]} m, EI = {PILE["E"] * PILE["I"] / 1e6:.4g} MN·m²/m, A = {PILE["A"]} m²/m
@@ -150,7 +157,8 @@ A_m2_per_m = {PILE["A"]}
 Z_m3_per_m = {Z:.6g}         # I/(D/2)
 grade = "SKY400"            # SKY400 and SKY490 are both checked (summary.json)
 head = "free"
-tip = "free"'''
+tip = "free"''' + ("" if reduced else f"""
+trench_fill_radius = {TRENCH_FILL_RADIUS}   # smallest fill disc / R̄ (default 0.3): 1.67× the steps instead of 2.6× (make_cases.py)""")
 
 # DMM bonds (dem::Model::bond_pairs through a bond modifier of the pile extension): shear strength = the
 # Table 7 strength, tensile = 0.15 × it (decisions.md F), bond normal stiffness 0.1 × the zone's K_n (the
@@ -201,7 +209,7 @@ def case_text(model, motion, reduced=False):
                 'local_damping = 0.157       # ≈ 5 % small-strain damping (D = α_L/π): Masing loops give none at small strain (docs/effective-stress.md §9)', ""]
     out += [m["text"], ""]
     if model != "existing":
-        out += [pile_block(), ""]
+        out += [pile_block(reduced), ""]
     if DMM_BONDS:
         out += dmm_bond_blocks(model)
     out += ["[outputs]", f"vtu_interval_s = {0.25 if reduced else 1.0}", "history_interval_s = 0.01",
