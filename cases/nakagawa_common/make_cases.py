@@ -3,9 +3,17 @@
 cases/nakagawa_{existing,pile,dmm_pile,dmm_pile_landside}/case.toml (Yodo-gawa input) and case_kobe.toml
 (Kobe input), plus the reduced cases used by the tests. Every assumption: cases/nakagawa_common/README.md.
 Run: /usr/bin/python3 cases/nakagawa_common/make_cases.py
+Layouts of the improved ground (width, depth, area ratio; land side; with or without the pipe pile):
+     /usr/bin/python3 cases/nakagawa_common/make_cases.py layout NAME [--width W] [--depth D] [--ratio R,...]
+         [--land-width W] [--land-depth D] [--land-ratio R,...] [--no-river] [--no-pile] [--reduced]
+writes cases/nakagawa_layouts/NAME/{case.toml, case_kobe.toml, geometry.geo}; bad values exit 2.
 """
+import argparse
 import math
 import os
+import re
+import subprocess
+import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 CASES = os.path.dirname(HERE)
@@ -51,10 +59,38 @@ def moduli_from_E(E):
     Kn = math.pi / 4 * (1 + N_POR) * (K + 4 * G / 3)   # Table 8's K_n formula
     return G, K, Kn
 
-def improved(layer, zone):
-    """DMM material in Table 8 layer `layer`: strength and area ratio from Table 7; stiffness area-weighted
-    between the treated column (E = 1000·q_u with q_u = 294.3 kPa) and the untreated layer."""
-    ratio, strength = T7[layer] if zone == "dmm" else (0.50, 147.2e3)   # land side: Table 7 rows 4/5
+def strength_of(ratio, layer, zone):
+    """Homogenised strength of a zone with area ratio `ratio`: Table 7's printed value where the ratio is Table
+    7's for that layer (147.2 kPa at 50 %, 294.3 kPa at 100 %), else ratio × 294.3 kPa (Table 7's 147.2 kPa is
+    0.5 × 294.3 = 147.15 rounded: the printed composite is the area-weighted column strength)."""
+    r7, s7 = T7.get(layer, (0.50, 147.2e3)) if zone == "dmm" else (0.50, 147.2e3)
+    if abs(ratio - r7) < 1e-12:
+        return s7
+    if abs(ratio - 0.5) < 1e-12:
+        return 147.2e3
+    if abs(ratio - 1.0) < 1e-12:
+        return DMM_STRENGTH_100
+    return ratio * DMM_STRENGTH_100
+
+# LAYOUT: None for the four paper models; else the improved zones of one layout (make_cases.py layout ...):
+# dict(river={layer: ratio}, land={layer: ratio}, pile=bool, ...). Set by main() before writing a layout.
+LAYOUT = None
+
+def treatment(piece, model):
+    """(area ratio, strength) of an improved piece, or None where the piece is untreated soil."""
+    layer, zone = PIECES[piece]
+    if LAYOUT is not None:
+        zones = {"dmm": LAYOUT["river"], "land": LAYOUT["land"]}.get(zone, {})
+        return (zones[layer], strength_of(zones[layer], layer, zone)) if layer in zones else None
+    if zone == "dmm" and model in ("dmm_pile", "dmm_pile_landside"):
+        return T7[layer]
+    if zone == "land" and model == "dmm_pile_landside":
+        return (0.50, 147.2e3)   # land side: Table 7 rows 4/5
+    return None
+
+def improved(layer, ratio, strength):
+    """DMM material in Table 8 layer `layer` with area ratio `ratio` and (homogenised) strength; stiffness
+    area-weighted between the treated column (E = 1000·q_u with q_u = 294.3 kPa) and the untreated layer."""
     E_treated = E_PER_QU * DMM_STRENGTH_100
     E = ratio * E_treated + (1 - ratio) * elastic_E(T8[layer]["G"] * 1e6)
     G, K, Kn = moduli_from_E(E)
@@ -69,11 +105,11 @@ ROLLING_FRICTION = 0.2   # docs/dem.md: the recommended μ_r for the dike soils 
 def material(piece, model):
     layer, zone = PIECES[piece]
     t = T8[layer]
-    treated = zone == "dmm" and model in ("dmm_pile", "dmm_pile_landside") or zone == "land" and model == "dmm_pile_landside"
+    tr = treatment(piece, model)
     lines = [f"[materials.{piece}]", f'group = "{piece}"']
-    if treated:
-        d = improved(layer, zone)
-        lines[0] += f"   # Table 7: improved ground in layer {layer} ({'river side' if zone == 'dmm' else 'land side'}), area ratio {d['ratio']:.0%}, strength {d['strength'] / 1e3:.1f} kPa"
+    if tr is not None:
+        d = improved(layer, *tr)
+        lines[0] += f"   # {'Table 7' if LAYOUT is None else 'layout'}: improved ground in layer {layer} ({'river side' if zone == 'dmm' else 'land side'}), area ratio {d['ratio']:.0%}, strength {d['strength'] / 1e3:.1f} kPa"
         lines += [
             'law = "iwan_clay"          # non-liquefiable, strength S·T independent of the pore pressure (README: DMM)',
             f"unit_weight_N_per_m3 = {fmt(t['gt'] * 1e3)}",
@@ -170,10 +206,10 @@ BOND_STIFFNESS_FRACTION = 0.1
 def dmm_bond_blocks(model):
     out = []
     for piece, (layer, zone) in PIECES.items():
-        treated = zone == "dmm" and model in ("dmm_pile", "dmm_pile_landside") or zone == "land" and model == "dmm_pile_landside"
-        if not treated:
+        tr = treatment(piece, model)
+        if tr is None:
             continue
-        d = improved(layer, zone)
+        d = improved(layer, *tr)
         out += [f"[modifiers.bond_{piece}]   # improved ground as a homogenised bonded zone (README: DMM)",
                 'kind = "bond"', f'group = "{piece}"', "include_pile = false",
                 f"bond_shear_Pa = {fmt(d['strength'])}",
@@ -186,7 +222,7 @@ REDUCED_R = 0.75   # m: the reduced cases (tests) use discs 2.5× larger (≈ 1 
 def case_text(model, motion, reduced=False):
     m = MOTIONS[motion]
     name = f"nakagawa_{model}{m['suffix']}" + ("_reduced" if reduced else "")
-    out = [f"# Naka-gawa river dike {MODELS[model]}.",
+    out = [f"# Naka-gawa river dike {MODELS[model] if model in MODELS else LAYOUT['text']}.",
            f"# Written by cases/nakagawa_common/make_cases.py (edit that, not this file). Section: sections.md §4;",
            "# ground: Table 8; improved ground: Table 7; pile: Table 6. Every assumption: cases/nakagawa_common/README.md.",
            "schema = 1", "", "[run]", f'name = "{name}"', "seed = 1", "",
@@ -208,7 +244,7 @@ def case_text(model, motion, reduced=False):
                 "[stages.shake]", 'rough_base = "fixed"        # the lowest disc layer follows the base (decisions.md E)',
                 'local_damping = 0.157       # ≈ 5 % small-strain damping (D = α_L/π): Masing loops give none at small strain (docs/effective-stress.md §9)', ""]
     out += [m["text"], ""]
-    if model != "existing":
+    if (model != "existing") if LAYOUT is None else LAYOUT["pile"]:
         out += [pile_block(reduced), ""]
     if DMM_BONDS:
         out += dmm_bond_blocks(model)
@@ -223,7 +259,94 @@ def write(path, text):
         f.write(text)
     os.replace(path + ".tmp", path)
 
+# Layouts (issue #9 item 6): depth of an improved zone by the Table 8 layers it treats (the geometry's pieces
+# are cut at the layer boundaries only). River side: from the riverbed A.P. -4.4; land side: from the
+# land-side ground A.P. 0.0 (Emb-B fill under the land, then sand 3, clays 4 and 5).
+RIVER_DEPTHS = {4.6: [3], 8.4: [3, 4], 12.2: [3, 4, 5]}
+LAND_DEPTHS = {1.6: [2], 9.0: [2, 3], 12.8: [2, 3, 4], 16.6: [2, 3, 4, 5]}
+
+def layout_error(option, value, expected):
+    print(f"error: make_cases.py layout: {option} = {value!r}: expected {expected}", file=sys.stderr)
+    sys.exit(2)
+
+def layers_for(option, depth, table):
+    for d, layers in table.items():
+        if abs(depth - d) < 1e-6:
+            return layers
+    layout_error(option, depth, "one of " + ", ".join(f"{d:g}" for d in table) + " m (the zone ends on a Table 8 layer boundary)")
+
+def ratios_for(option, text, layers, default):
+    if text is None:
+        return {L: default(L) for L in layers}
+    try:
+        vals = [float(v) for v in text.split(",")]
+    except ValueError:
+        layout_error(option, text, "comma-separated area ratios in (0, 1]")
+    if len(vals) == 1:
+        vals = vals * len(layers)
+    if len(vals) != len(layers) or not all(0 < v <= 1 for v in vals):
+        layout_error(option, text, f"one area ratio in (0, 1], or {len(layers)} (one per treated layer {layers}), each in (0, 1]")
+    return dict(zip(layers, vals))
+
+def write_layout(argv):
+    """make_cases.py layout NAME [options]: one improved-ground layout as cases/nakagawa_layouts/NAME/
+    (case.toml with the Yodo-gawa input, case_kobe.toml with the Kobe input, geometry.geo)."""
+    global LAYOUT
+    ap = argparse.ArgumentParser(prog="make_cases.py layout", description=write_layout.__doc__)
+    ap.add_argument("name", help="layout name (letters, digits, _ and -): run name nakagawa_layout_NAME[_kobe]")
+    ap.add_argument("--width", type=float, default=8.0, help="river-side zone width (m), x = 25 - W .. 25 (default 8)")
+    ap.add_argument("--depth", type=float, default=12.2, help="river-side zone depth below the riverbed (m): 4.6, 8.4 or 12.2 (default, Table 7)")
+    ap.add_argument("--ratio", default=None, help="river-side area ratios, one or one per treated layer from the top (default Table 7: 1.0,0.5,0.5)")
+    ap.add_argument("--land-width", type=float, default=0.0, help="land-side zone width (m) centred on the land-side toe x = 59 (default 0: none)")
+    ap.add_argument("--land-depth", type=float, default=16.6, help="land-side zone depth below A.P. 0.0 (m): 1.6, 9.0, 12.8 or 16.6 (default, Figure 24)")
+    ap.add_argument("--land-ratio", default=None, help="land-side area ratios (default Table 7 rows 4/5: 0.5)")
+    ap.add_argument("--no-river", action="store_true", help="no river-side zone (e.g. land side only)")
+    ap.add_argument("--no-pile", action="store_true", help="without the steel pipe pile (Table 6)")
+    ap.add_argument("--reduced", action="store_true", help="R = 0.75 m and a 0.5 s shake (a quick check, not a result)")
+    a = ap.parse_args(argv)
+    if not re.fullmatch(r"[A-Za-z0-9_\-]+", a.name):
+        layout_error("NAME", a.name, "letters, digits, _ and - only")
+    if not (0.6 <= a.width <= 24.0):
+        layout_error("--width", a.width, "0.6 to 24 m (between x = 1 and the sheet pile x = 25)")
+    if a.land_width != 0.0 and not (0.6 <= a.land_width <= 28.0):
+        layout_error("--land-width", a.land_width, "0 (none) or 0.6 to 28 m (centred on the land-side toe x = 59)")
+    river = {} if a.no_river else ratios_for("--ratio", a.ratio, layers_for("--depth", a.depth, RIVER_DEPTHS), lambda L: T7[L][0])
+    land = {} if a.land_width == 0.0 else ratios_for("--land-ratio", a.land_ratio, layers_for("--land-depth", a.land_depth, LAND_DEPTHS), lambda L: 0.5)
+    desc = []
+    if river:
+        desc.append(f"river-side improved ground x = {25 - a.width:g}-25 m, {a.depth:g} m below the riverbed, area ratio "
+                    + "/".join(f"{river[L]:.0%}" for L in sorted(river)) + " in layers " + ",".join(map(str, sorted(river))))
+    if land:
+        desc.append(f"land-side improved ground x = {59 - a.land_width / 2:g}-{59 + a.land_width / 2:g} m, {a.land_depth:g} m below A.P. 0.0, "
+                    "area ratio " + "/".join(f"{land[L]:.0%}" for L in sorted(land)) + " in layers " + ",".join(map(str, sorted(land))))
+    desc.append("steel pipe pile (Table 6)" if not a.no_pile else "no pipe pile")
+    LAYOUT = dict(river=river, land=land, pile=not a.no_pile, text=f"layout {a.name}: " + "; ".join(desc))
+    folder = os.path.join(CASES, "nakagawa_layouts", a.name)
+    os.makedirs(folder, exist_ok=True)
+    geo = os.path.join(folder, "geometry.geo")
+    land_w = a.land_width if a.land_width else 8.0   # no land zone: the pieces stay where the paper models have them
+    r = subprocess.run([sys.executable, os.path.join(HERE, "make_geometry.py"), "--dmm-width", f"{a.width:g}",
+                        "--land-width", f"{land_w:g}", "-o", geo], capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.stderr.write(r.stderr)
+        sys.exit(r.returncode)
+    for motion, m in MOTIONS.items():
+        name, text = case_text(f"layout_{a.name}", motion, reduced=a.reduced)
+        text = text.replace('file = "../nakagawa_common/geometry.geo"', 'file = "geometry.geo"')
+        if a.reduced:
+            text = text.replace("# Naka-gawa river dike", "# REDUCED (a quick check): Naka-gawa river dike", 1)
+        write(os.path.join(folder, f"case{m['suffix']}.toml"), text)
+        print("wrote", os.path.relpath(os.path.join(folder, f"case{m['suffix']}.toml"), os.path.dirname(CASES)), f"({name})")
+    print(LAYOUT["text"])
+
 if __name__ == "__main__":
+    if len(sys.argv) > 1 and sys.argv[1] == "layout":
+        write_layout(sys.argv[2:])
+        sys.exit(0)
+    if len(sys.argv) > 1:
+        print(f"error: make_cases.py: unknown argument {sys.argv[1]!r}: expected no argument (the eight cases) or "
+              "'layout NAME [options]' (make_cases.py layout -h)", file=sys.stderr)
+        sys.exit(2)
     for model in MODELS:
         for motion, m in MOTIONS.items():
             name, text = case_text(model, motion)

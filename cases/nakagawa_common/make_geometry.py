@@ -7,14 +7,31 @@ Each layer is cut at x = 17, 25, 55 and 63 m where the improved zones (Table 7) 
 uses the same surfaces and only the materials given to them differ. One plane surface per physical
 surface (the packer fills the first loop of a physical surface only).
 Run: /usr/bin/python3 cases/nakagawa_common/make_geometry.py  (rewrites geometry.geo beside it)
+Layouts (make_cases.py layout ...): --dmm-width W (river-side zone x = 25 - W to 25, default 8 m),
+--land-width W (land-side zone centred on the land-side toe x = 59, default 8 m), -o PATH (default
+geometry.geo beside this script). Bad values exit 2 naming the option.
 """
+import argparse
 import os
+import sys
+
+_ap = argparse.ArgumentParser(description="writes the Naka-gawa geometry (sections.md §4)")
+_ap.add_argument("--dmm-width", type=float, default=8.0, help="river-side improved zone width (m), x = 25 - W .. 25")
+_ap.add_argument("--land-width", type=float, default=8.0, help="land-side improved zone width (m), centred on x = 59")
+_ap.add_argument("-o", "--out", default=None, help="output .geo path (default: geometry.geo beside this script)")
+ARGS = _ap.parse_args()
+if not (0.6 <= ARGS.dmm_width <= 24.0):   # at least 2 R̄ wide; leaves >= 1 m of untreated ground at the left wall
+    print(f"error: --dmm-width {ARGS.dmm_width}: expected 0.6 to 24 m (the zone lies between x = 1 and the sheet pile x = 25)", file=sys.stderr)
+    sys.exit(2)
+if not (0.6 <= ARGS.land_width <= 28.0):  # stays between the crest's land-side edge x = 45 and the right wall x = 100
+    print(f"error: --land-width {ARGS.land_width}: expected 0.6 to 28 m (centred on the land-side toe x = 59)", file=sys.stderr)
+    sys.exit(2)
 
 # levels (m): sections.md §4.1
 Y = dict(base=0.0, l8=3.2, l7=7.0, l6=10.8, l5=14.6, l4=18.4, bed=23.0, l3=25.8, ground=27.4, wt=28.6, crest=34.4)
 W = 100.0
-XD0, XD1 = 17.0, 25.0      # river-side DMM zone (width 8 m, sections.md §4.2)
-XL0, XL1 = 55.0, 63.0      # land-side improvement (8 m about the land-side toe x = 59)
+XD0, XD1 = 25.0 - ARGS.dmm_width, 25.0   # river-side DMM zone (default width 8 m: x = 17-25, sections.md §4.2)
+XL0, XL1 = 59.0 - ARGS.land_width / 2, 59.0 + ARGS.land_width / 2   # land-side improvement (default 8 m about the toe x = 59)
 TOE_R, TOE_L = 25.0, 59.0  # embankment toes (river side at the sheet pile)
 CREST = (39.0, 45.0)       # crest 6 m, slopes 1:2
 X28_R, X28_L = 27.4, 56.6  # slopes at the water table level y = 28.6
@@ -142,7 +159,10 @@ for s, (name, _, _) in enumerate(surf_loops, start=1):
     out.append(f'Physical Surface("{name}") = {{{s}}};')
 for name, ls in curve_lines.items():
     out.append(f'Physical Curve("{name}") = {{{", ".join(map(str, ls))}}};')
-with open(os.path.join(here, "geometry.geo.tmp"), "w") as f:
+target = ARGS.out or os.path.join(here, "geometry.geo")
+if ARGS.dmm_width != 8.0 or ARGS.land_width != 8.0:
+    out.insert(1, f"// Layout: river-side improved zone x = {XD0:g}-{XD1:g} m, land-side zone x = {XL0:g}-{XL1:g} m.")
+with open(target + ".tmp", "w") as f:
     f.write("\n".join(out) + "\n")
-os.replace(os.path.join(here, "geometry.geo.tmp"), os.path.join(here, "geometry.geo"))
+os.replace(target + ".tmp", target)
 print(f"{len(surf_loops)} surfaces, {len(lines)} lines, {len(pts)} points, area {sum(a for *_, a in surf_loops):.2f} m²")
