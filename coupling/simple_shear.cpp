@@ -342,7 +342,7 @@ CyclicResult run_cyclic(Specimen& S, double csr, double frequency, int max_cycle
   const double a = std::min(1.0, dt * 50.0 * frequency);
   double tau_f = S.tau();
   int d = +1, h = 0;
-  double g_last = S.gamma, t_start = S.model.time();
+  double g_last = S.gamma, t_start = S.model.time(), t_rev = t_start, da_prev = 0;
   const long max_steps = static_cast<long>(10.0 * max_cycles / frequency / dt);
   r.samples.push_back(sample(S, 0, true));
   long k = 0;
@@ -368,7 +368,10 @@ CyclicResult run_cyclic(Specimen& S, double csr, double frequency, int max_cycle
       r.max_double_amplitude = std::max(r.max_double_amplitude, da);
       break;
     }
-    if (d * tau_f >= tau_d) {
+    // a reversal needs τ_d reached and at least 1/(10 f) spent in the half cycle: a stress spike right
+    // after a reversal (a dynamic event) must not end the half cycle (its tiny travel would set the
+    // next half cycle's rate near zero and stall the test)
+    if (d * tau_f >= tau_d && S.model.time() - t_rev >= 0.1 / frequency) {
       ++h;
       ShearSample x = sample(S, h, true);
       x.tau = tau_f;
@@ -383,7 +386,11 @@ CyclicResult run_cyclic(Specimen& S, double csr, double frequency, int max_cycle
       }
       g_last = S.gamma;
       d = -d;
-      if (h >= 2) rate = std::min(rate_max, 2.0 * frequency * da);  // a half cycle in 1/(2f)
+      // a half cycle in 1/(2f) at the larger travel of the last two half cycles (one short half cycle
+      // does not slow the next)
+      if (h >= 2) rate = std::min(rate_max, 2.0 * frequency * std::max(da, da_prev));
+      da_prev = da;
+      t_rev = S.model.time();
     }
   }
   r.half_cycles = h;
