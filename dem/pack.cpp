@@ -317,6 +317,14 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
     log::info("dem: pack region {}: {} discs, porosity {:.4f} (target {:.4f}, measured >= 2 R_max from the "
               "boundary), rho_d = {:.1f} kg/m^3, overlap/R mean {:.2e} max {:.2e}", r.id, r.discs, r.porosity,
               r.porosity_target, r.rho_d, r.overlap_mean, r.overlap_max);
+    const double p_tolerance_note = std::max(0.01, 2 * pp.tolerance);
+    if (std::fabs(r.porosity - r.porosity_target) > p_tolerance_note)
+      log::warn("dem: pack region {}: porosity {:.4f} misses the target {:.4f} by more than {:.3f}{}", r.id, r.porosity,
+                r.porosity_target, p_tolerance_note,
+                (pp.mean_overlap > 0 || pp.max_overlap > 0)
+                    ? " (the overlap relief shrank the discs: a target below the random close packing of these radii "
+                      "is reached only with locked-in overlaps; the disc density uses the porosity achieved)"
+                    : " (the rescaling did not converge; the disc density uses the porosity achieved)");
   }
   (void)mean_density;
   return res;
