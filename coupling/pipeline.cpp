@@ -314,7 +314,12 @@ int run_impl(const io::CaseFile& cs, const RunOptions& opt, const Loaded* from, 
     for (auto& e : std::filesystem::directory_iterator(dir))
       if (e.path().filename().string().rfind("checkpoint_", 0) == 0 && e.path() != opt.from)
         std::filesystem::remove(e.path());
-    for (const char* f : {"run.log", "summary.json", "history.csv", "particles.pvd"}) std::filesystem::remove(dir / f);
+    for (const char* f : {"run.log", "summary.json", "history.csv", "particles.pvd", "report.md"})
+      std::filesystem::remove(dir / f);
+    // what an earlier run or its report left (pile profiles, figures) would pass for this run's
+    std::filesystem::remove_all(dir / "png");
+    for (auto& e : std::filesystem::directory_iterator(dir))
+      if (e.is_regular_file() && e.path().filename().string().rfind("pile_", 0) == 0) std::filesystem::remove(e.path());
   } else {
     std::filesystem::remove(dir / "summary.json");  // a finished run's summary is written again at the end
   }
