@@ -31,7 +31,7 @@ struct Opts {
   bool fix_beta = false, quiet = false;
   // --dem: finish in the DEM element test (docs/effective-stress.md §7.1)
   std::string dem, dem_stage = "all", write;
-  double radius = 0, tol_G = 0.10, tol_tau = 0.10, mu_r_max = 1.0, N_tol = 2.0, kappa = 0, mu_r = -1;
+  double alpha_start = 0, radius = 0, tol_G = 0.10, tol_tau = 0.10, mu_r_max = 1.0, N_tol = 2.0, kappa = 0, mu_r = -1;
   int max_runs = 8, dem_cycles = 40, threads = 1;
   std::vector<double> check_csr;
 };
@@ -114,7 +114,7 @@ int run_dem(const Material& m, const std::string& name, double alpha0, double be
       for (const char* q : keys)
         if (key == q && n.value<double>()) v[key] = *n.value<double>();
       if ((key == "iwan" || key == "m_v" || key == "energy" || key == "contact_area" || key == "shear_update" ||
-           key == "negative_u" || key == "shear_cap") && n.value<std::string>())
+           key == "negative_u" || key == "shear_cap" || key == "eq10_energy") && n.value<std::string>())
         c.spec.options[key] = *n.value<std::string>();
     }
     if (!v.count("kn_N_per_m"))
@@ -176,7 +176,7 @@ int run_dem(const Material& m, const std::string& name, double alpha0, double be
     if (o.dem_stage == "micro") return rc;
   }
   const double kappa = c.spec.values.count("contact_G_factor") ? c.spec.values.at("contact_G_factor") : 1.0;
-  fmt::print("α in DEM: cyclic CSR {:g} at {:g} Hz, target N_L = {:g} ± {:g}, β = {:g}, κ = {:g}, μ_r = {:g}, from the 0-D α = {:.5g}\n",
+  fmt::print("α in DEM: cyclic CSR {:g} at {:g} Hz, target N_L = {:g} ± {:g}, β = {:g}, κ = {:g}, μ_r = {:g}, starting at α = {:.5g}\n",
              o.R_L20, c.frequency, o.N20, o.N_tol, beta, kappa, c.spec.rolling_friction, alpha0);
   fmt::print("{:>4} {:>10} {:>7} {:>17} {:>7} {:>8} {:>8}\n", "run", "α", "N_L", "criterion", "half", "sim_s", "wall_s");
   int k = 0;
@@ -214,9 +214,11 @@ int run_dem(const Material& m, const std::string& name, double alpha0, double be
   std::string snip = fmt::format(
       "# ryudo calibrate --dem{}: DEM cyclic simple shear ({} m x {} m, R = {} m, {} Hz), beta from the 0-D fit\n"
       "# N_L({:g}) = {:g} (target {:g} +- {:g}); status {}; contact_G_factor {:g}, rolling_friction {:g} in the specimen\n{}{}"
-      "[materials.{}]\nalpha = {:.5g}\nbeta = {:.5g}\n",
+      "# alpha holds with these contact parameters only (the DEM specimen's): keep them together\n"
+      "[materials.{}]\nalpha = {:.5g}\nbeta = {:.5g}\ncontact_G_factor = {:.5g}\nrolling_friction = {:.4g}\n",
       o.material.empty() ? "" : " from " + o.material, c.spec.width, c.spec.height, c.spec.radius, c.frequency, o.R_L20, ad.N_L,
-      o.N20, o.N_tol, ad.ok ? "PASS" : "FAIL", kappa, c.spec.rolling_friction, snip_extra, checks, name, ad.alpha, beta);
+      o.N20, o.N_tol, ad.ok ? "PASS" : "FAIL", kappa, c.spec.rolling_friction, snip_extra, checks, name, ad.alpha, beta, kappa,
+      c.spec.rolling_friction);
   const auto path = std::filesystem::path(o.out.empty() ? ryudo::app::default_out_dir() : o.out) / "calibrate" /
                     (name + "_dem.toml");
   ryudo::write_file_atomic(path, snip);
@@ -238,7 +240,9 @@ int run_dem(const Material& m, const std::string& name, double alpha0, double be
     ryudo::write_file_atomic(o.write, old + snip);
     ryudo::log::info("calibrate --dem: {}", o.write);
   }
-  fmt::print("--set materials.{0}.alpha={1:.5g} --set materials.{0}.beta={2:.5g}\n", name, ad.alpha, beta);
+  fmt::print("--set materials.{0}.alpha={1:.5g} --set materials.{0}.beta={2:.5g} --set materials.{0}.contact_G_factor={3:.5g} "
+             "--set materials.{0}.rolling_friction={4:.4g}\n",
+             name, ad.alpha, beta, kappa, c.spec.rolling_friction);
   ryudo::log::info("calibrate --dem: {}", path.string());
   return rc;
 }
@@ -265,6 +269,7 @@ ryudo::app::CommandRegistrar reg("calibrate", [](CLI::App& root) {
   sub->add_option("--mu-r-max", o.mu_r_max, "DEM micro–macro: largest rolling friction tried (default 1)");
   sub->add_option("--kappa", o.kappa, "DEM α stage: contact_G_factor (default: the material's, else 1)");
   sub->add_option("--rolling-friction", o.mu_r, "DEM α stage: rolling friction μ_r (default: the material's)");
+  sub->add_option("--alpha-start", o.alpha_start, "DEM α stage: start here instead of the 0-D α");
   sub->add_option("--N-tol", o.N_tol, "DEM α: tolerance on N_L in cycles (default 2)");
   sub->add_option("--max-runs", o.max_runs, "DEM: runs per stage (default 8)");
   sub->add_option("--dem-max-cycles", o.dem_cycles, "DEM: cycle cap of a cyclic run (default 40)");
@@ -332,7 +337,7 @@ ryudo::app::CommandRegistrar reg("calibrate", [](CLI::App& root) {
     fmt::print("--set materials.{0}.alpha={1:.6g} --set materials.{0}.beta={2:.6g}\n", name, r.alpha, r.beta);
     ryudo::log::info("calibrate: {}", path.string());
     if (o.dem.empty()) return r.ok ? 0 : 1;
-    return run_dem(m, name, r.alpha > 0 ? r.alpha : m.alpha, r.beta, opt.gamma_tv);
+    return run_dem(m, name, o.alpha_start > 0 ? o.alpha_start : r.alpha > 0 ? r.alpha : m.alpha, r.beta, opt.gamma_tv);
   };
 });
 }  // namespace

@@ -523,6 +523,8 @@ MicroMacroResult calibrate_micro_macro(const SimpleShearCase& c, double tol_G, d
   double p = 0.8;  // d ln G / d ln κ (first guess: G 6.6 → 42.6 MPa for κ 1 → 10, docs/effective-stress.md §9)
   // τ_peak(μ_r) bracket: below target at mu_lo, above at mu_hi (−1: not yet)
   double mu_lo = -1, t_lo = 0, mu_hi = -1, t_hi = 0;
+  r.kappa = kappa;
+  r.mu_r = mu;
   for (int it = 0; it < max_iter; ++it) {
     SimpleShearSpec s = c.spec;
     s.law = "iwan_dry";
@@ -544,24 +546,25 @@ MicroMacroResult calibrate_micro_macro(const SimpleShearCase& c, double tol_G, d
     st.wall_s = seconds_since(t0);
     r.steps.push_back(st);
     if (on_step) on_step(st);
-    if (!st.fit_ok) {
-      r.message = "the G fit is not usable (" + m.fit.why + ")";
-      break;
-    }
-    const double eG = st.G_Pa / st.G_target_Pa - 1.0, eT = st.tau_peak_Pa / tmax - 1.0;
+    // an unusable G fit (the assembly barely resists in the window: G ≈ 0 within its noise) counts as
+    // G far below the target: κ × 10, no slope update
+    const double eG = st.fit_ok ? st.G_Pa / st.G_target_Pa - 1.0 : -1.0, eT = st.tau_peak_Pa / tmax - 1.0;
     r.kappa = kappa;
     r.mu_r = mu;
-    if (std::fabs(eG) <= tol_G && std::fabs(eT) <= tol_tau) {
+    if (!st.fit_ok) r.message = "the G fit is not usable (" + m.fit.why + ")";
+    if (st.fit_ok && std::fabs(eG) <= tol_G && std::fabs(eT) <= tol_tau) {
+      r.message.clear();
       r.ok = true;
       break;
     }
     // κ: log–log secant (slope from the last two runs when κ moved, clamped)
-    if (r.steps.size() >= 2) {
+    if (r.steps.size() >= 2 && st.fit_ok) {
       const auto& a = r.steps[r.steps.size() - 2];
-      if (std::fabs(std::log(st.kappa / a.kappa)) > 1e-3 && a.G_Pa > 0)
+      if (std::fabs(std::log(st.kappa / a.kappa)) > 1e-3 && a.fit_ok && a.G_Pa > 0)
         p = std::clamp(std::log(st.G_Pa / a.G_Pa) / std::log(st.kappa / a.kappa), 0.2, 1.5);
     }
-    if (std::fabs(eG) > tol_G) kappa *= std::clamp(std::pow(st.G_target_Pa / st.G_Pa, 1.0 / p), 0.1, 10.0);
+    if (!st.fit_ok) kappa *= 10.0;
+    else if (std::fabs(eG) > tol_G) kappa *= std::clamp(std::pow(st.G_target_Pa / st.G_Pa, 1.0 / p), 0.1, 10.0);
     // μ_r: bracket, then secant inside it
     if (std::fabs(eT) > tol_tau) {
       if (st.tau_peak_Pa < tmax) { mu_lo = mu; t_lo = st.tau_peak_Pa; }
@@ -581,7 +584,15 @@ MicroMacroResult calibrate_micro_macro(const SimpleShearCase& c, double tol_G, d
       }
     }
   }
-  if (!r.ok && r.message.empty()) r.message = fmt::format("not within tolerance after {} runs", max_iter);
+  if (!r.ok && !r.steps.empty()) {  // the closest run (largest error relative to its tolerance)
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& st : r.steps) {
+      if (!st.fit_ok) continue;
+      const double e = std::max(std::fabs(st.G_Pa / st.G_target_Pa - 1) / tol_G, std::fabs(st.tau_peak_Pa / tmax - 1) / tol_tau);
+      if (e < best) { best = e; r.kappa = st.kappa; r.mu_r = st.mu_r; }
+    }
+  }
+  if (!r.ok) r.message = fmt::format("not within tolerance after {} runs{}{}", max_iter, r.message.empty() ? "" : "; last: ", r.message);
   return r;
 }
 

@@ -48,7 +48,7 @@ Built build_model(const Plan& plan, int threads) {
     if (cs.has(k + "ks_N_per_m")) v["kt_N_per_m"] = cs.num(k + "ks_N_per_m");
     if (mt.law == "iwan_sand" && cs.has(k + "K_pp_Pa")) v["K_Pa"] = cs.num(k + "K_pp_Pa");
     std::map<std::string, std::string> o;
-    for (const char* key : {"iwan", "m_v", "energy", "clay_area", "contact_area", "shear_update"}) o[key] = cs.str(k + key);
+    for (const char* key : {"iwan", "m_v", "energy", "clay_area", "contact_area", "shear_update", "eq10_energy"}) o[key] = cs.str(k + key);
     o["negative_u"] = cs.flag(k + "negative_u") ? "true" : "false";
     o["shear_cap"] = cs.flag(k + "shear_cap") ? "true" : "false";
     es[i] = dem::make_law(mt.law, v, o, cs.path().string(), "materials." + mt.name);

@@ -30,12 +30,12 @@ LawParams make_iwan(const std::string& name, Get& get, const std::map<std::strin
   };
   for (const auto& [k, v] : options) {
     static const char* known[] = {"iwan", "m_v", "energy", "negative_u", "clay_area", "shear_cap", "contact_area",
-                                  "shear_update"};
+                                  "shear_update", "eq10_energy"};
     bool ok = false;
     for (const char* q : known) ok = ok || k == q;
     if (!ok)
       throw InputError(file, where + "." + k, "unknown option for law " + name,
-                       "one of iwan, m_v, energy, negative_u, clay_area, shear_cap, contact_area, shear_update");
+                       "one of iwan, m_v, energy, negative_u, clay_area, shear_cap, contact_area, shear_update, eq10_energy");
   }
   PoreParams pp;
   pp.law = name == "iwan_sand" ? PoreLaw::sand : name == "iwan_clay" ? PoreLaw::clay : PoreLaw::dry;
@@ -57,6 +57,7 @@ LawParams make_iwan(const std::string& name, Get& get, const std::map<std::strin
                                                                                      : ContactArea::initial;
   pp.shear_update = opt("shear_update", {"total", "incremental"}, "incremental") == "incremental" ? ShearUpdate::incremental
                                                                                            : ShearUpdate::total;
+  pp.ee_nonnegative = opt("eq10_energy", {"relative", "nonnegative"}, "relative") == "nonnegative";
   const double tau_max = get("tau_max_Pa", true, 0);
   require(pp.G0 > 0, where, "G_Pa", pp.G0, "a shear modulus > 0 Pa");
   require(tau_max > 0, where, "tau_max_Pa", tau_max, "a shear strength > 0 Pa");

@@ -102,6 +102,7 @@ std::vector<KeySpec> build() {
       F("materials.*.contact_G_factor", "-", 0, 1e4, "1", "Iwan modulus at a contact = this × G_Pa, so the assembly reproduces the layer's G (calibrated by the DEM simple shear test, docs/effective-stress.md §9; 1 = the paper's law)"),
       S("materials.*.shear_update", "incremental", {"total", "incremental"}, "eq. 5 each step as F^s = S r T (the paper), or incrementally F^s += S r ΔT kept within S r (τ_max − |T|) of S r T, the excess slipping (passive when S varies, and a sliding contact resists its slip; docs/effective-stress.md §9, §9.2)"),
       S("materials.*.contact_area", "current", {"initial", "current"}, "tributary area A_c of eq. 5: F_b0/σ_ini frozen at the end of settling (or at formation), or F^n/σ_ini from the current normal force (docs/effective-stress.md, Contact area)"),
+      S("materials.*.eq10_energy", "relative", {"relative", "nonnegative"}, "E_e in eq. 10: as counted from the static state (can be < 0 after unloading a statically sheared contact, then −βE_e/σ_ini raises u), or max(E_e, 0) (the paper's stored energy Σ τ_i²/2G_i ≥ 0: the dilative term never raises u; docs/effective-stress.md §7.2)"),
       F("materials.*.phi_deg", "deg", 0, 89, "", "friction angle φ for the circular-slip method"),
       F("materials.*.c_Pa", "Pa", 0, 1e9, "0", "cohesion c for the circular-slip method", 0, 1e7, kpa),
       F("materials.*.R_L20", "-", 0, 5, "", "liquefaction resistance ratio at 20 cycles"),

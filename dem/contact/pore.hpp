@@ -81,6 +81,10 @@ struct PoreParams {
   bool shear_cap = true;    // choice 9: |F^s| ≤ F^n tan φ_max with the total normal force
   double tan_phi_max = 0;   // choice 9: tan φ_max (0 in make() → τ_max/σ_ini)
   double gamma_tv = kDefaultGammaTv;  // volumetric threshold shear strain [-] (0: none)
+  // eq. (10) with E_e < 0 (docs/effective-stress.md §7.2): E_e counts from the static state, so
+  // unloading a statically sheared contact makes it negative. false ("relative"): −βE_e/σ_ini as
+  // computed (then positive); true ("nonnegative"): max(E_e, 0), the dilative term never raises u.
+  bool ee_nonnegative = false;
   double mv = 0;            // derived: m_v [1/Pa]
   bool drained_sand = false;  // Model::set_drained(true) turned this sand law into the dry law for now
 
@@ -152,7 +156,7 @@ inline PoreUpdate pore_step(const PoreParams& p, const PoreState& committed, dou
   }
   const double Ee = s.W - s.Wd;
   r.eps_n = std::sqrt(2.0 * p.mv * p.alpha * std::max(s.Wd, 0.0));  // eq. (9)
-  r.eps_p = -p.beta * Ee / sig;                                      // eq. (10), F_b0 read as σ_ini
+  r.eps_p = -p.beta * (p.ee_nonnegative ? std::max(Ee, 0.0) : Ee) / sig;  // eq. (10), F_b0 read as σ_ini
   r.u_raw = p.K_pp * (r.eps_n + r.eps_p);                            // eq. (8)
   const double u_hi = (1.0 - p.r_min) * sig;
   const double u_lo = p.negative_u ? -sig : 0.0;
