@@ -62,6 +62,30 @@ struct Modifier {
   bool include_pile = true;
 };
 
+// The proxies' laws: proxy–soil k = k's own law, proxy–proxy frictionless, proxy–walls the soil–wall law.
+struct LawRow {
+  int a, b;
+  dem::LinearLaw::Params p;
+};
+std::vector<LawRow> proxy_laws(const Plan& plan) {
+  const auto& cs = *plan.cs;
+  const int nm = static_cast<int>(plan.materials.size()), pm = nm + 2;
+  double kmax = 0;
+  for (auto& mt : plan.materials) kmax = std::max(kmax, mt.kn);
+  const double kw = cs.has("walls.kn_N_per_m") ? cs.num("walls.kn_N_per_m") : kmax;
+  const double ksw = cs.has("walls.ks_N_per_m") ? cs.num("walls.ks_N_per_m") : kw;
+  const double fw = cs.num("walls.friction_deg") * M_PI / 180;
+  std::vector<LawRow> v;
+  for (int i = 0; i < nm; ++i) {
+    const auto& A = plan.materials[i];
+    v.push_back({i, pm, dem::LinearLaw::Params{A.kn, A.ks, std::tan(A.friction_rad), A.damping_ratio, 0.0}});
+  }
+  v.push_back({pm, pm, dem::LinearLaw::Params{plan.materials[0].kn, plan.materials[0].ks, 0.0, 0.0, 0.0}});
+  v.push_back({pm, nm, dem::LinearLaw::Params{kw, ksw, std::tan(fw), 0.0, 0.0}});
+  v.push_back({pm, nm + 1, dem::LinearLaw::Params{kw, ksw, std::tan(fw), 0.0, 0.0}});
+  return v;
+}
+
 }  // namespace
 
 // ---- PileModel ---------------------------------------------------------------------------------
@@ -99,14 +123,40 @@ Vec2 PileModel::target(const Attached& a, const beam::Vec& u) const {
   return a.x0 + ps.displacement;
 }
 
-int PileModel::install(dem::Model& m, int proxy_material, double rho, int first_group) {
+std::vector<std::pair<double, Vec2>> PileModel::proxy_points() const {
   const double L = beam_->total_length();
-  const double R = spec_.proxy_radius;
-  const int n_gap = std::max(1, static_cast<int>(std::floor(L / (2 * R))));  // spacing L/n_gap ≥ 2R
-  int g = first_group;
+  const int n_gap = std::max(1, static_cast<int>(std::floor(L / (2 * spec_.proxy_radius))));  // spacing L/n_gap ≥ 2R
+  std::vector<std::pair<double, Vec2>> v;
   for (int k = 0; k <= n_gap; ++k) {
     const double s = L * k / n_gap;
-    const Vec2 p = point_at(spec_.axis, s);
+    v.push_back({s, point_at(spec_.axis, s)});
+  }
+  return v;
+}
+
+int PileModel::install(dem::Model& m, int proxy_material, double rho, int first_group) {
+  const double R = spec_.proxy_radius;
+  int g = first_group;
+  if (spec_.install == "packed") {
+    // the fixed discs the soil was packed and settled around (prepare_packing)
+    for (const auto& [s, p] : proxy_points()) {
+      int id = -1;
+      for (size_t sl = 0; sl < m.size() && id < 0; ++sl)
+        if ((m.flags()[sl] & dem::kFixed) && m.material()[sl] == proxy_material && m.radius()[sl] == R &&
+            norm(Vec2{m.x()[sl], m.y()[sl]} - p) < 1e-9 * (1 + R))
+          id = m.id(sl);
+      if (id < 0)
+        throw Error(ExitCode::bad_input, fmt::format("piles.{}.install = \"packed\" but no proxy disc at ({}, {}) from the packing (a run branched from a packing without it?)", spec_.name, p.x, p.y));
+      m.set_gravity_scale(id, 0.0);
+      m.set_disc_velocity(id, {0, 0});
+      m.set_disc_follow_group(id, g);
+      m.set_wall_group_velocity(g, {0, 0});
+      att_.push_back({id, g, s, {0, 0}, p, true});
+      ++g;
+    }
+    return g;
+  }
+  for (const auto& [s, p] : proxy_points()) {
     dem::Disc d;
     d.x = p.x;
     d.y = p.y;
@@ -343,9 +393,39 @@ std::vector<PileSpec> read_piles(const Plan& plan) {
     p.head_load = cs.num(k + "head_load_N_per_m");
     p.grade = cs.str(k + "grade");
     p.trench_fill_radius = cs.num(k + "trench_fill_radius");
+    p.install = cs.str(k + "install");
     v.push_back(p);
   }
   return v;
+}
+
+void prepare_packing(dem::Model& m, const Plan& plan, dem::PackParams& pp) {
+  if (plan.cs->table_names("piles").empty()) return;
+  const auto specs = read_piles(plan);
+  const int nm = static_cast<int>(plan.materials.size());
+  bool any = false;
+  for (const auto& sp : specs) {
+    PileModel P(sp);
+    const auto pts = P.proxy_points();
+    if (sp.install != "packed") continue;
+    any = true;
+    // the disc density of the soil it stands in (the proxies are fixed: it enters no dt)
+    const auto& mt = plan.materials[0];
+    for (const auto& [s, p] : pts) {
+      (void)s;
+      dem::Disc d;
+      d.x = p.x;
+      d.y = p.y;
+      d.r = sp.proxy_radius;
+      d.density = mt.density_bulk / (1.0 - mt.porosity);
+      d.material = nm + 2;
+      d.gravity_scale = 0.0;
+      d.flags = dem::kFixed | dem::kNoRotation;
+      pp.fixed.push_back(d);
+    }
+  }
+  if (any)
+    for (const auto& r : proxy_laws(plan)) m.set_law(r.a, r.b, r.p);
 }
 
 // ---- the run extension ------------------------------------------------------------------------
@@ -572,13 +652,7 @@ class Piles final : public RunExtension {
     ksw_ = cs.has("walls.ks_N_per_m") ? cs.num("walls.ks_N_per_m") : kw_;
     const double fw = cs.num("walls.friction_deg") * M_PI / 180;
     mats_ = plan.materials;
-    for (int i = 0; i < nm; ++i) {
-      const auto& A = plan.materials[i];
-      law(m, i, proxy_mat_, dem::LinearLaw::Params{A.kn, A.ks, std::tan(A.friction_rad), A.damping_ratio, 0.0});
-    }
-    law(m, proxy_mat_, proxy_mat_, dem::LinearLaw::Params{mats_[0].kn, mats_[0].ks, 0.0, 0.0, 0.0});
-    law(m, proxy_mat_, nm, dem::LinearLaw::Params{kw_, ksw_, std::tan(fw), 0.0, 0.0});
-    law(m, proxy_mat_, nm + 1, dem::LinearLaw::Params{kw_, ksw_, std::tan(fw), 0.0, 0.0});
+    for (const auto& r : proxy_laws(plan)) law(m, r.a, r.b, r.p);
     // proxy density: the soil's disc density (the proxies are fixed; it enters no dt)
     double rho = 0;
     for (size_t s = 0; s < m.size(); ++s) rho = std::max(rho, m.mass()[s] / (M_PI * m.radius()[s] * m.radius()[s]));
@@ -613,12 +687,19 @@ class Piles final : public RunExtension {
         (void)sa;
       }
       P.set_ground_arc(std::max(0.0, head.y - top));
-      const int filled = fill_trench(m, P, mats_);
+      const int filled = P.spec().install == "packed" ? 0 : fill_trench(m, P, mats_);  // packed: no slot to fill
       filled_ += filled;
       log::info("pile {}: {} proxies (R = {} m), {} beam elements, {} soil disc(s) absorbed, {} added in the trench, ground {:.3f} m "
                 "below the head",
                 P.spec().name, P.proxy_ids().size(), P.spec().proxy_radius, P.beam().num_elements(), P.absorbed_ids().size(), filled,
                 P.ground_arc());
+    }
+    for (auto& P : piles_) {
+      const auto c = soil_cover(m, *P);
+      log::info("pile {}: installed ({}), before seating {} of {} proxies below ground touch the soil in front (+n), {} behind; gap "
+                "to the soil mean {:.3f} / {:.3f} m, max {:.3f} / {:.3f} m (front / back)",
+                P->spec().name, P->spec().install, c.touching_front, c.proxies, c.touching_back, c.gap_front_mean, c.gap_back_mean,
+                c.gap_front_max, c.gap_back_max);
     }
     seat(m);
     for (auto& P : piles_) {

@@ -16,6 +16,7 @@
 #include "beam/beam.hpp"
 #include "coupling/extension.hpp"
 #include "dem/model.hpp"
+#include "dem/pack.hpp"
 
 namespace ryudo::io {
 class ByteWriter;
@@ -34,7 +35,11 @@ struct PileSpec {
   std::string tip = "free";      // free (axial support only), pinned, fixed
   double head_load = 0;          // N/m, +x, at the head node
   std::string grade = "SKY400";
-  double trench_fill_radius = 0.3;  // smallest fill disc / R̄ of the soil (0: the slot stays open)
+  double trench_fill_radius = 0.3;  // smallest fill disc / R̄ of the soil (0: the slot stays open); install = "slot" only
+  // "packed": the proxies are fixed discs while the soil is packed (radius expansion) and settled, so the
+  // soil is packed around the pile and no disc is absorbed; "slot": the proxies are placed in the settled
+  // soil, the overlapping discs absorbed and the slot filled (trench_fill_radius)
+  std::string install = "slot";
 };
 
 // One attached disc (a proxy or a glued soil disc).
@@ -66,7 +71,11 @@ class PileModel {
   // `first_group`; returns the next free group. Soil discs overlapping a proxy are absorbed
   // (shrunk to a point inside the proxy, following it: the core cannot remove discs mid-run
   // without renumbering the pipeline's id-indexed arrays).
+  // With install = "packed" the proxies are the fixed discs prepare_packing placed (material
+  // `proxy_material` at the proxy points); none is absorbed.
   int install(dem::Model& m, int proxy_material, double rho, int first_group);
+  // The proxies' arc positions and centres on the axis (spacing L/⌊L/2R⌋ ≥ 2R), head first.
+  std::vector<std::pair<double, Vec2>> proxy_points() const;
   // Glue disc `id` to the beam's cross-section (rigid follow); returns false if already attached.
   bool glue(dem::Model& m, int id, int group);
   const std::vector<Attached>& attached() const { return att_; }
@@ -120,5 +129,11 @@ std::unique_ptr<RunExtension> make_piles(const Plan& plan);
 
 // The pile specs of a case, validated against the plan's geometry.
 std::vector<PileSpec> read_piles(const Plan& plan);
+
+// Piles with install = "packed": their proxies as fixed discs for the packing (dem::PackParams::fixed,
+// material nmat + 2, follow groups from 16 as PileModel::install gives them) and the proxy–soil laws set
+// in `m`, so the soil is packed and settled around them; PileModel::install takes those discs as its
+// proxies. No pile of that kind: nothing changes. Called by coupling/stages.cpp pack_stage.
+void prepare_packing(dem::Model& m, const Plan& plan, dem::PackParams& pp);
 
 }  // namespace ryudo::coupling

@@ -11,6 +11,7 @@
 #include "core/log.hpp"
 #include "io/motion.hpp"
 #include "dem/pack.hpp"
+#include "coupling/piles.hpp"
 #include "dem/settle.hpp"
 
 namespace ryudo::coupling {
@@ -146,6 +147,7 @@ PackReport pack_stage(Built& b, const Plan& plan) {
   pp.max_overlap = cs.num("stages.pack.max_overlap");
   pp.threads = b.model.threads();
   for (const auto& mt : plan.materials) pp.kn = std::max(pp.kn, mt.kn);
+  prepare_packing(b.model, plan, pp);  // piles with install = "packed": the soil is packed around their proxies
   dem::PackResult res = dem::pack_regions(b.model, regions, pp);
   PackReport r;
   double num = 0, den = 0;

@@ -153,6 +153,11 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
   }
   std::mt19937_64 rng(pp.seed);
   auto uni = [&]() { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  auto clear_of_fixed = [&](Vec2 q, double r) {
+    for (const auto& f : pp.fixed)
+      if (norm(q - Vec2{f.x, f.y}) < f.r + r) return false;
+    return true;
+  };
   std::vector<double> rfinal;
   std::vector<int> reg_of;  // index into regions, by creation
   double mean_density = 0;
@@ -160,7 +165,9 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
     const auto& rg = regions[k];
     const double a = rg.r_mean * pp.r_lo, b = rg.r_mean * pp.r_hi;
     const double er2 = (a * a + a * b + b * b) / 3.0;
-    const double area = polygon_area(rg.polygon);
+    double area = polygon_area(rg.polygon);
+    for (const auto& f : pp.fixed)  // the fixed discs' area is not the soil's (centre inside: the whole disc)
+      if (point_in_polygon(rg.polygon, {f.x, f.y})) area -= M_PI * f.r * f.r;
     const long n = std::lround((1.0 - rg.porosity) * area / (M_PI * er2));
     double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
     for (auto v : rg.polygon) { xmin = std::min(xmin, v.x); xmax = std::max(xmax, v.x); ymin = std::min(ymin, v.y); ymax = std::max(ymax, v.y); }
@@ -169,7 +176,9 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
       Vec2 q;
       for (int tries = 0;; ++tries) {
         q = {xmin + (xmax - xmin) * uni(), ymin + (ymax - ymin) * uni()};
-        if (point_in_polygon(rg.polygon, q) && distance_to_polygon_boundary(rg.polygon, q) > pp.initial_scale * r) break;
+        if (point_in_polygon(rg.polygon, q) && distance_to_polygon_boundary(rg.polygon, q) > pp.initial_scale * r &&
+            clear_of_fixed(q, pp.initial_scale * r))
+          break;
         if (tries > 100000)
           throw InputError("", fmt::format("pack.region[{}]", rg.id), "no room for a disc inside the polygon",
                            "a region wider than a disc diameter");
@@ -181,6 +190,14 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
     mean_density += rg.rho_t;
   }
   mean_density /= regions.size();
+  const int nd = static_cast<int>(rfinal.size());
+  // fixed discs after the soil discs (ids nd, nd + 1, ...): velocity zero, never scaled
+  for (const auto& f : pp.fixed) {
+    Disc d = f;
+    d.vx = d.vy = d.omega = 0;
+    d.flags = kFixed | kNoRotation;
+    tmp.add_disc(d);
+  }
   const double kn = pp.kn > 0 ? pp.kn : 1e8;
   tmp.set_default_law(LinearLaw::Params{kn, 0.0, 0.0, 0.3, 0.0});
   tmp.set_quiet(true);
@@ -188,7 +205,6 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
   tmp.set_overlap_limit(10.0);  // random initial placement overlaps freely
   tmp.set_threads(pp.threads);
   tmp.set_skin(0.3 * rmin_all);
-  const int nd = static_cast<int>(rfinal.size());
   std::vector<double> factor(regions.size(), 1.0);
   auto set_scale = [&](double s) {
     for (int d = 0; d < nd; ++d) tmp.set_disc_radius(d, rfinal[d] * s * factor[reg_of[d]]);
@@ -219,10 +235,24 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
     }
   };
   relax(10 * per_stage);
+  // with fixed discs: the soil's porosity in the area the fixed discs leave, on the grid of the soil's
+  // smallest radius (solid_all = soil + fixed; n = 1 - soil / (window - fixed))
+  Model fixed_only;
+  for (const auto& f : pp.fixed) fixed_only.add_disc(f);
   auto measure = [&](std::size_t k) {
-    double n = measured_porosity(tmp, regions[k].polygon, 2 * rmax_all);
-    if (!std::isfinite(n)) n = measured_porosity(tmp, regions[k].polygon, 0);
-    return n;
+    if (pp.fixed.empty()) {
+      double n = measured_porosity(tmp, regions[k].polygon, 2 * rmax_all);
+      if (!std::isfinite(n)) n = measured_porosity(tmp, regions[k].polygon, 0);
+      return n;
+    }
+    double rmin = 1e300;
+    for (int d = 0; d < nd; ++d) rmin = std::min(rmin, tmp.radius()[tmp.slot(d)]);
+    const double h = rmin / 6;
+    double margin = 2 * rmax_all;
+    double n = measured_porosity(tmp, regions[k].polygon, margin, h);
+    if (!std::isfinite(n)) margin = 0, n = measured_porosity(tmp, regions[k].polygon, 0, h);
+    const double f = 1.0 - measured_porosity(fixed_only, regions[k].polygon, margin, h);
+    return f < 1.0 ? 1.0 - (1.0 - n - f) / (1.0 - f) : n;
   };
   std::vector<double> nk(regions.size());
   for (int it = 0; it < pp.max_rescales; ++it) {
@@ -249,7 +279,8 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
     std::fill(ovl_max.begin(), ovl_max.end(), 0.0);
     for (const auto& c : tmp.contacts()) {
       if (c.id_j < 0 || c.overlap <= 0) continue;
-      const int k = reg_of[c.id_i];
+      if (c.id_i >= nd && c.id_j >= nd) continue;  // two fixed discs
+      const int k = reg_of[c.id_i < nd ? c.id_i : c.id_j];  // a soil–fixed contact counts for the soil disc
       sum[k] += c.overlap;
       ++cnt[k];
       ovl_max[k] = std::max(ovl_max[k], c.overlap);
@@ -303,6 +334,7 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
     res.disc_ids.push_back(model.add_disc(disc));
     ++count[k];
   }
+  for (const auto& f : pp.fixed) res.fixed_ids.push_back(model.add_disc(f));
   for (std::size_t k = 0; k < regions.size(); ++k) {
     PackRegionResult r;
     r.id = regions[k].id;

@@ -39,6 +39,11 @@ struct PackParams {
   double mean_overlap = 0;         // e.g. 2e-4
   double max_overlap = 0;          // e.g. 5e-3
   int max_relief = 30;            // servo iterations at most
+  // Fixed discs present during the packing (pile proxies, coupling/piles.cpp install = "packed"): not
+  // scaled and not moved, the soil is grown around them, their area is left out of the disc count and
+  // of the measured porosity, no initial centre is placed inside one; they are added to `model` after
+  // the soil discs, as given (PackResult::fixed_ids). Empty (the default): packing bit for bit as before.
+  std::vector<Disc> fixed;
 };
 
 struct PackRegionResult {
@@ -53,6 +58,7 @@ struct PackRegionResult {
 struct PackResult {
   std::vector<PackRegionResult> regions;
   std::vector<int> disc_ids;      // ids in `model` of the discs added
+  std::vector<int> fixed_ids;     // ids in `model` of PackParams::fixed, in order
   long steps = 0;
 };
 
