@@ -40,6 +40,9 @@ class Snapshots {
   void set_porosity(double n) { solid_fraction_ = 1.0 - n; }
   void write(const dem::Model& m, const std::vector<double>& x_ref, const std::vector<double>& y_ref,
              const std::vector<double>& u_ratio) {
+    // contacts() first: it brings the forces up to date, which may rebuild the neighbour lists and
+    // reorder the disc slots; every per-slot field below is then read in the final order
+    const auto contacts = m.contacts();
     const size_t n = m.size();
     std::vector<double> r(n), vel(3 * n), disp(3 * n), om(n), sig(n, 0.0), ur(n, 0.0);
     std::vector<int32_t> mat(n), reg(n), ids(n);
@@ -57,7 +60,7 @@ class Snapshots {
       if (!u_ratio.empty()) ur[s] = u_ratio[id];
     }
     // mean stress per disc (Love–Weber over the disc's cell area πR²/(1−n)), compression +
-    for (const auto& c : m.contacts()) {
+    for (const auto& c : contacts) {
       const size_t si = m.slot(c.id_i);
       sig[si] += c.fn * m.radius()[si];
       if (c.id_j >= 0) {
