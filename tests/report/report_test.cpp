@@ -168,10 +168,10 @@ TEST_CASE("report: figures computed from a synthetic run folder match the values
   CHECK(psa < 10.0);
   // the circular-slip block beside the DEM settlement (Table 4), from the summary's own numbers
   CHECK_THAT(md, Catch::Contains("## Circular slip beside the DEM (Table 4)"));
-  CHECK_THAT(md, Catch::Contains("| Fs(k_h = 0.18) | 0.850 | (4.5, 9.3, 7.8), toward the river | expected settlement "
+  CHECK_THAT(md, Catch::Contains("| Fs(k_h = 0.18) | 0.850 | (4.5, 9.3, 7.8), toward the river | – | expected settlement "
                                  "0.25H = 0.25 m |"));
-  CHECK_THAT(md, Catch::Contains("| 0.700 | (5.5, 8.0, 7.0), toward the land | expected settlement 0.5H = 0.50 m |"));
-  CHECK_THAT(md, Catch::Contains("| DEM crest settlement, maximum over the crest discs | 0.500 m = 0.500H | | implies "
+  CHECK_THAT(md, Catch::Contains("| 0.700 | (5.5, 8.0, 7.0), toward the land | – | expected settlement 0.5H = 0.50 m |"));
+  CHECK_THAT(md, Catch::Contains("| DEM crest settlement, maximum over the crest discs | 0.500 m = 0.500H | | | implies "
                                  "Fs(Δu): 0.6 < Fs <= 0.8; Fs(kh): Fs <= 0.8 |"));
   CHECK_THAT(md, Catch::Contains("| DEM crest settlement, 2 m crest-centre mean | 0.500 m = 0.500H |"));
   CHECK_THAT(md, Catch::Contains("Rule (settlement → Fs class): interval rule"));
