@@ -117,7 +117,10 @@ TEST_CASE("hand-made bad checkpoints: ryudo resume exits 2 with a message naming
 
 TEST_CASE("the piles state of a real checkpoint reads back; cut or altered, it is refused (InputError), never crashes",
           "[reliability][fuzz]") {
-  auto run = test::run_ryudo("run " + test::source("tests/reliability/pile_resume.toml").string() + " --out test_out/piles_state");
+  // any real pile state will do: a short, loosely settled run (it also runs under the sanitizers)
+  auto run = test::run_ryudo("run " + test::source("tests/reliability/pile_resume.toml").string() +
+                             " --out test_out/piles_state --set stages.settle.tolerance=1e-2 --set stages.load.tolerance=1e-2"
+                             " --set stages.shake.duration_s=0.05");
   INFO(run.output);
   REQUIRE(run.rc == 0);
   const auto cp = io::read_checkpoint("test_out/piles_state/pile_resume/checkpoint_shake.bin");
