@@ -26,8 +26,8 @@ namespace {
 struct Prof {
   std::vector<double> d, w, M;
 };
-// The first (seated, t = 0) and the last (equilibrium) profile of a pile_k.csv.
-std::pair<Prof, Prof> first_last_profile(const std::filesystem::path& p) {
+// The numeric rows of a CSV file after its header line (rows shorter than min_cols are skipped).
+std::vector<std::vector<double>> csv_rows(const std::filesystem::path& p, std::size_t min_cols = 0) {
   std::ifstream f(p);
   std::string line;
   std::getline(f, line);
@@ -37,8 +37,13 @@ std::pair<Prof, Prof> first_last_profile(const std::filesystem::path& p) {
     std::stringstream ss(line);
     std::string c;
     while (std::getline(ss, c, ',')) v.push_back(std::stod(c));
-    rows.push_back(v);
+    if (v.size() >= min_cols) rows.push_back(v);
   }
+  return rows;
+}
+// The first (seated, t = 0) and the last (equilibrium) profile of a pile_k.csv.
+std::pair<Prof, Prof> first_last_profile(const std::filesystem::path& p) {
+  const auto rows = csv_rows(p);
   std::pair<Prof, Prof> pr;
   if (rows.empty()) return pr;
   for (auto [t, out] : {std::pair{rows.front()[0], &pr.first}, std::pair{rows.back()[0], &pr.second}})
@@ -51,17 +56,7 @@ struct Py {
   std::vector<double> d, p, m;
 };
 std::pair<Py, Py> first_last_py(const std::filesystem::path& path) {
-  std::ifstream f(path);
-  std::string line;
-  std::getline(f, line);
-  std::vector<std::vector<double>> rows;
-  while (std::getline(f, line)) {
-    std::vector<double> v;
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) v.push_back(std::stod(c));
-    if (v.size() >= 5) rows.push_back(v);
-  }
+  const auto rows = csv_rows(path, 5);
   std::pair<Py, Py> pr;
   if (rows.empty()) return pr;
   for (auto [t, out] : {std::pair{rows.front()[0], &pr.first}, std::pair{rows.back()[0], &pr.second}})
