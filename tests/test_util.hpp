@@ -5,6 +5,9 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 
 namespace ryudo::test {
@@ -28,5 +31,20 @@ inline Run run_ryudo(const std::string& args) {
 }
 
 inline std::filesystem::path source(const std::string& rel) { return std::filesystem::path(RYUDO_SOURCE_DIR) / rel; }
+
+// The whole file as a string (empty if it cannot be read).
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// The number after "key": in a flat JSON text; throws (the test fails) when the key is absent.
+inline double json_key(const std::string& json, const std::string& k) {
+  const auto i = json.find("\"" + k + "\"");
+  if (i == std::string::npos) throw std::runtime_error("key \"" + k + "\" not in the JSON");
+  return std::stod(json.substr(json.find(':', i) + 1));
+}
 
 }  // namespace ryudo::test

@@ -17,18 +17,7 @@
 using namespace ryudo;
 
 namespace {
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
 bool has_key(const std::string& json, const std::string& k) { return json.find("\"" + k + "\"") != std::string::npos; }
-double key(const std::string& json, const std::string& k) {
-  const auto i = json.find("\"" + k + "\"");
-  REQUIRE(i != std::string::npos);
-  return std::stod(json.substr(json.find(':', i) + 1));
-}
 }  // namespace
 
 TEST_CASE("Naka-gawa geometry: sections.md §4 areas, every piece of the four models") {
@@ -74,31 +63,31 @@ TEST_CASE("reduced Naka-gawa (a) and (c) end to end: settlement/H, Table 4 class
   auto rc = test::run_ryudo("run " + c + " --threads 1 --out naka_t");
   INFO(rc.output);
   REQUIRE(rc.rc == 0);
-  const auto sa = slurp("naka_t/nakagawa_existing_reduced/summary.json");
-  const auto sc = slurp("naka_t/nakagawa_dmm_pile_reduced/summary.json");
+  const auto sa = test::slurp("naka_t/nakagawa_existing_reduced/summary.json");
+  const auto sc = test::slurp("naka_t/nakagawa_dmm_pile_reduced/summary.json");
   for (const auto* s : {&sa, &sc}) {
-    CHECK(key(*s, "H_m") == 7.0);
-    CHECK(std::isfinite(key(*s, "crest_settlement_over_H")));
+    CHECK(test::json_key(*s, "H_m") == 7.0);
+    CHECK(std::isfinite(test::json_key(*s, "crest_settlement_over_H")));
     CHECK(has_key(*s, "table4_fs_du_class"));
   }
   CHECK_FALSE(has_key(sa, "pile_top_dx_m"));
   // (c): the steel check of the pipe pile over time and depth, against the allowables of beam/steel
-  const double sig = key(sc, "pile_sigma_max_Pa");
+  const double sig = test::json_key(sc, "pile_sigma_max_Pa");
   CHECK(sig > 0);
-  CHECK(key(sc, "utilisation.SKY400_seismic") ==
+  CHECK(test::json_key(sc, "utilisation.SKY400_seismic") ==
         Approx(sig / beam::allowable_stress(beam::Grade::SKY400, beam::LoadCase::Seismic)).epsilon(1e-9));
-  CHECK(key(sc, "utilisation.SKY490_normal") ==
+  CHECK(test::json_key(sc, "utilisation.SKY490_normal") ==
         Approx(sig / beam::allowable_stress(beam::Grade::SKY490, beam::LoadCase::Normal)).epsilon(1e-9));
-  CHECK(key(sc, "pile_stress_samples") >= 40);  // every 0.01 s of the 0.5 s shake
-  const auto st = slurp("naka_t/nakagawa_dmm_pile_reduced/pile_0_stress.csv");
+  CHECK(test::json_key(sc, "pile_stress_samples") >= 40);  // every 0.01 s of the 0.5 s shake
+  const auto st = test::slurp("naka_t/nakagawa_dmm_pile_reduced/pile_0_stress.csv");
   CHECK(st.rfind("time_s,sigma_max_Pa,depth_m", 0) == 0);
   CHECK(std::count(st.begin(), st.end(), '\n') >= 41);
-  CHECK(key(sc, "pile_top_dx_max_m") >= std::fabs(key(sc, "pile_top_dx_m")));
+  CHECK(test::json_key(sc, "pile_top_dx_max_m") >= std::fabs(test::json_key(sc, "pile_top_dx_m")));
   // ryudo compare: one row per run, the table and the figure written
   auto rcmp = test::run_ryudo("compare naka_t/nakagawa_existing_reduced naka_t/nakagawa_dmm_pile_reduced -o naka_t/cmp");
   INFO(rcmp.output);
   REQUIRE(rcmp.rc == 0);
-  const auto md = slurp("naka_t/cmp.md");
+  const auto md = test::slurp("naka_t/cmp.md");
   CHECK(md.find("| nakagawa_existing_reduced |") != std::string::npos);
   CHECK(md.find("| nakagawa_dmm_pile_reduced |") != std::string::npos);
   CHECK(std::filesystem::file_size("naka_t/cmp.png") > 1000);

@@ -15,17 +15,6 @@
 using namespace ryudo;
 
 namespace {
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-double key(const std::string& json, const std::string& k) {
-  const auto i = json.find("\"" + k + "\"");
-  REQUIRE(i != std::string::npos);
-  return std::stod(json.substr(json.find(':', i) + 1));
-}
 dem::PackRegion box_region() {
   dem::PackRegion rg;
   rg.polygon = {{0, 0}, {4, 0}, {4, 3}, {0, 3}};
@@ -83,10 +72,10 @@ TEST_CASE("install = packed: no disc absorbed, no slot filled, the soil around t
   REQUIRE(r.rc == 0);
   CHECK(r.output.find("0 soil disc(s) absorbed, 0 added in the trench") != std::string::npos);
   CHECK(r.output.find("installed (packed)") != std::string::npos);
-  const auto s = slurp("pile_packed/single_pile_reduced/summary.json");
-  CHECK(key(s, "pile_trench_discs_added") == 0);
-  CHECK(std::fabs(key(s, "pile_energy_coupled_balance_rel")) < 0.02);
-  CHECK(key(s, "pile_equilibrium_residual") < 1e-3);
+  const auto s = test::slurp("pile_packed/single_pile_reduced/summary.json");
+  CHECK(test::json_key(s, "pile_trench_discs_added") == 0);
+  CHECK(std::fabs(test::json_key(s, "pile_energy_coupled_balance_rel")) < 0.02);
+  CHECK(test::json_key(s, "pile_equilibrium_residual") < 1e-3);
   auto bad = test::run_ryudo("run " + c + " --threads 1 --out pile_packed_bad --set piles.pile.install=driven");
   CHECK(bad.rc == 2);
   CHECK(bad.output.find("piles.pile.install") != std::string::npos);

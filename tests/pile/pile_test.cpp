@@ -14,20 +14,6 @@
 
 using namespace ryudo;
 
-namespace {
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-double key(const std::string& json, const std::string& k) {
-  const auto i = json.find("\"" + k + "\"");
-  REQUIRE(i != std::string::npos);
-  return std::stod(json.substr(json.find(':', i) + 1));
-}
-}  // namespace
-
 TEST_CASE("fixed-tip pile without soil reproduces the beam-only cantilever") {
   coupling::PileSpec s;
   s.name = "p";
@@ -66,16 +52,16 @@ TEST_CASE("reduced single pile: p-y curves, beam energy, thread independence") {
   REQUIRE(r1.rc == 0);
   auto r2 = test::run_ryudo("run " + c + " --threads 2 --out pile_t2");
   REQUIRE(r2.rc == 0);
-  const auto s1 = slurp("pile_t1/single_pile_reduced/summary.json"), s2 = slurp("pile_t2/single_pile_reduced/summary.json");
-  CHECK(key(s1, "pile_top_dx_m") == key(s2, "pile_top_dx_m"));
-  CHECK(key(s1, "pile_M_max_Nm_per_m") == key(s2, "pile_M_max_Nm_per_m"));
-  CHECK(key(s1, "pile_top_dx_m") > 0);
-  CHECK(std::fabs(key(s1, "pile_energy_beam_balance_rel")) < 1e-6);
+  const auto s1 = test::slurp("pile_t1/single_pile_reduced/summary.json"), s2 = test::slurp("pile_t2/single_pile_reduced/summary.json");
+  CHECK(test::json_key(s1, "pile_top_dx_m") == test::json_key(s2, "pile_top_dx_m"));
+  CHECK(test::json_key(s1, "pile_M_max_Nm_per_m") == test::json_key(s2, "pile_M_max_Nm_per_m"));
+  CHECK(test::json_key(s1, "pile_top_dx_m") > 0);
+  CHECK(std::fabs(test::json_key(s1, "pile_energy_beam_balance_rel")) < 1e-6);
   // the coupled balance (head work = beam strain + beam damping + soil strain, kinetic, gravity and every
   // dissipation dem tracks) closes within 2 % of the head work at equilibrium (issue 6)
-  CHECK(std::fabs(key(s1, "pile_energy_coupled_balance_rel")) < 0.02);
-  CHECK(key(s1, "pile_equilibrium_residual") < 1e-3);
-  const auto py = slurp("pile_t1/single_pile_reduced/pile_0_py.csv");
+  CHECK(std::fabs(test::json_key(s1, "pile_energy_coupled_balance_rel")) < 0.02);
+  CHECK(test::json_key(s1, "pile_equilibrium_residual") < 1e-3);
+  const auto py = test::slurp("pile_t1/single_pile_reduced/pile_0_py.csv");
   CHECK(py.rfind("time_s,depth_m,y_m,p_N_per_m_per_m", 0) == 0);
   CHECK(std::count(py.begin(), py.end(), '\n') > 20);
 }
@@ -87,18 +73,18 @@ TEST_CASE("the slot left by the absorbed discs is filled: the soil touches the p
   auto r = test::run_ryudo("run " + c + " --threads 1 --out pile_fill0 --set piles.pile.trench_fill_radius=0");
   INFO(r.output);
   REQUIRE(r.rc == 0);
-  const auto s0 = slurp("pile_fill0/single_pile_reduced/summary.json");
+  const auto s0 = test::slurp("pile_fill0/single_pile_reduced/summary.json");
   auto r1 = test::run_ryudo("run " + c + " --threads 1 --out pile_fill1");
   REQUIRE(r1.rc == 0);
-  const auto s1 = slurp("pile_fill1/single_pile_reduced/summary.json");
-  CHECK(key(s0, "pile_trench_discs_added") == 0);
-  CHECK(key(s1, "pile_trench_discs_added") > 0);
-  const double n = key(s1, "pile_proxies_below_ground");
-  CHECK(key(s1, "pile_proxies_touching_front") >= 0.5 * n);
-  CHECK(key(s1, "pile_proxies_touching_back") >= 0.5 * n);
-  CHECK(key(s1, "pile_soil_gap_front_mean_m") < 0.03);
-  CHECK(key(s0, "pile_proxies_touching_front") < key(s1, "pile_proxies_touching_front"));
-  CHECK(key(s0, "pile_soil_gap_front_mean_m") > 0.1);
+  const auto s1 = test::slurp("pile_fill1/single_pile_reduced/summary.json");
+  CHECK(test::json_key(s0, "pile_trench_discs_added") == 0);
+  CHECK(test::json_key(s1, "pile_trench_discs_added") > 0);
+  const double n = test::json_key(s1, "pile_proxies_below_ground");
+  CHECK(test::json_key(s1, "pile_proxies_touching_front") >= 0.5 * n);
+  CHECK(test::json_key(s1, "pile_proxies_touching_back") >= 0.5 * n);
+  CHECK(test::json_key(s1, "pile_soil_gap_front_mean_m") < 0.03);
+  CHECK(test::json_key(s0, "pile_proxies_touching_front") < test::json_key(s1, "pile_proxies_touching_front"));
+  CHECK(test::json_key(s0, "pile_soil_gap_front_mean_m") > 0.1);
 }
 
 TEST_CASE("bad pile inputs exit 2 with a message") {

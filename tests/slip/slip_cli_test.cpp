@@ -20,12 +20,6 @@ namespace {
 using ryudo::test::Run;
 using ryudo::test::run_ryudo;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 double json_number(const std::string& text, const std::string& key) {
   std::smatch m;
@@ -50,8 +44,8 @@ TEST_CASE("ryudo slip: built-in section, written section file and re-read give t
   auto b = run_ryudo("-q slip --section " + sec + " --out " + (kOut / "b").string());
   INFO(b.output);
   REQUIRE(b.rc == 0);
-  const std::string ja = slurp(kOut / "a" / "nakagawa_existing" / "slip" / "slip.json");
-  const std::string jb = slurp(kOut / "b" / "nakagawa_existing" / "slip" / "slip.json");
+  const std::string ja = ryudo::test::slurp(kOut / "a" / "nakagawa_existing" / "slip" / "slip.json");
+  const std::string jb = ryudo::test::slurp(kOut / "b" / "nakagawa_existing" / "slip" / "slip.json");
   for (const char* k : {"fs_kh", "fs_du", "fs_kh_xc_m", "fs_du_R_m"}) {
     INFO(k);
     CHECK(json_number(jb, k) == Approx(json_number(ja, k)).epsilon(1e-9));
@@ -67,7 +61,7 @@ TEST_CASE("ryudo slip CASE.toml: the case's gmsh geometry and materials", "[slip
   auto r = run_ryudo("slip " + kSrc + "/tests/slip/dike_case.toml --method bishop --settlement 1.5 --out " + out);
   INFO(r.output);
   REQUIRE(r.rc == 0);
-  const std::string j = slurp(fs::path(out) / "slip_small_dike" / "slip" / "slip.json");
+  const std::string j = ryudo::test::slurp(fs::path(out) / "slip_small_dike" / "slip" / "slip.json");
   CHECK(json_number(j, "fs_kh") > 0);
   CHECK(json_number(j, "H_m") == 3.0);
   CHECK(json_number(j, "crest_settlement_over_H") == Approx(0.5));
@@ -101,7 +95,7 @@ TEST_CASE("ryudo slip: bad input exits 2 and says what is wrong", "[slip][cli][e
     CHECK_THAT(r.output, Catch::Contains("leaves the section"));
   }
   SECTION("a layer without strength (case file)") {
-    std::string text = slurp(kSrc + "/tests/slip/dike_case.toml");
+    std::string text = ryudo::test::slurp(kSrc + "/tests/slip/dike_case.toml");
     text = std::regex_replace(text, std::regex("phi_deg = 30.0\nc_Pa = 5000.0\n"), "");
     const fs::path dir = kOut / "nostrength";
     fs::create_directories(dir);
@@ -152,9 +146,9 @@ TEST_CASE("ryudo slip --du RUN_DIR: excess pore pressure from a DEM run", "[slip
   REQUIRE(base.rc == 0);
   REQUIRE(r0.rc == 0);
   REQUIRE(r5.rc == 0);
-  const std::string jb = slurp(kOut / "kh0" / "nakagawa_existing" / "slip" / "slip.json");
-  const std::string j0 = slurp(kOut / "du0" / "nakagawa_existing" / "slip" / "slip.json");
-  const std::string j5 = slurp(kOut / "du5" / "nakagawa_existing" / "slip" / "slip.json");
+  const std::string jb = ryudo::test::slurp(kOut / "kh0" / "nakagawa_existing" / "slip" / "slip.json");
+  const std::string j0 = ryudo::test::slurp(kOut / "du0" / "nakagawa_existing" / "slip" / "slip.json");
+  const std::string j5 = ryudo::test::slurp(kOut / "du5" / "nakagawa_existing" / "slip" / "slip.json");
   // U/σ_ini = 0 everywhere: Fs(Δu) is the static Fs (k_h = 0)
   CHECK(json_number(j0, "fs_du") == Approx(json_number(jb, "fs_kh")).epsilon(1e-9));
   CHECK(json_number(j5, "fs_du") < json_number(j0, "fs_du"));

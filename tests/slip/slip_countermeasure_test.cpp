@@ -62,12 +62,6 @@ bool cuts(const Result& r, const Section& s, const std::string& name, bool* impr
   return false;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 }  // namespace
 
 TEST_CASE("improved ground counts with its strength; --cut forces circles through it", "[slip][countermeasure]") {
@@ -157,11 +151,11 @@ TEST_CASE("ryudo slip on the Naka-gawa (c) case: the rule is printed, the DMM zo
   CHECK_THAT(r.output, Catch::Contains("Improved ground (DMM_L5, DMM_L4, DMM_L3) counts"));
   CHECK_THAT(r.output, Catch::Contains("pile pipe NOT COUNTED"));
   CHECK_THAT(r.output, Catch::Contains("Barriers (no slip surface may cross them): wall sheet_pile"));
-  const std::string jf = slurp(out / "free" / "nakagawa_dmm_pile" / "slip" / "slip.json");
+  const std::string jf = ryudo::test::slurp(out / "free" / "nakagawa_dmm_pile" / "slip" / "slip.json");
   auto f = run_ryudo("-q slip " + c + " --cut 'DMM_*' --out " + (out / "forced").string());
   INFO(f.output);
   REQUIRE(f.rc == 0);
-  const std::string jc = slurp(out / "forced" / "nakagawa_dmm_pile" / "slip" / "slip.json");
+  const std::string jc = ryudo::test::slurp(out / "forced" / "nakagawa_dmm_pile" / "slip" / "slip.json");
   CHECK_THAT(jc, Catch::Contains("\"fs_kh_cuts_improved_ground\": true"));
   CHECK(num(jc, "fs_kh") > num(jf, "fs_kh") + 0.1);
   auto bad = run_ryudo("slip " + c + " --cut DMM_L9 --out " + out.string());
