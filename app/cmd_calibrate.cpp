@@ -30,9 +30,9 @@ struct Opts {
   double R_L20 = 0, R_L5 = 0, N20 = 20, N5 = 5, gamma_tv = -1, beta_max = 3.0;
   bool fix_beta = false, quiet = false;
   // --dem: finish in the DEM element test (docs/effective-stress.md §7.1)
-  std::string dem, dem_stage = "all", write;
+  std::string dem, dem_stage = "all", write, write_specimen;
   double alpha_start = 0, radius = 0, tol_G = 0.10, tol_tau = 0.10, mu_r_max = 1.0, N_tol = 2.0, kappa = 0, mu_r = -1;
-  int max_runs = 8, dem_cycles = 40, threads = 1;
+  int max_runs = 8, dem_cycles = 40, threads = 1, seeds = 1;
   std::vector<double> check_csr;
 };
 Opts o;
@@ -171,54 +171,113 @@ int run_dem(const Material& m, const std::string& name, double alpha0, double be
     if (!mm.ok) rc = 1;
     c.spec.values["contact_G_factor"] = mm.kappa;
     c.spec.rolling_friction = mm.mu_r;
-    snip_extra = fmt::format("# micro–macro: contact_G_factor = {:.5g}, rolling_friction = {:.4g} ({})\n", mm.kappa, mm.mu_r,
-                             mm.ok ? "PASS" : "FAIL");
+    snip_extra = fmt::format("# micro–macro: contact_G_factor = {}, rolling_friction = {} ({})\n", exact_number(mm.kappa),
+                             exact_number(mm.mu_r), mm.ok ? "PASS" : "FAIL");
     if (o.dem_stage == "micro") return rc;
   }
   const double kappa = c.spec.values.count("contact_G_factor") ? c.spec.values.at("contact_G_factor") : 1.0;
-  fmt::print("α in DEM: cyclic CSR {:g} at {:g} Hz, target N_L = {:g} ± {:g}, β = {:g}, κ = {:g}, μ_r = {:g}, starting at α = {:.5g}\n",
-             o.R_L20, c.frequency, o.N20, o.N_tol, beta, kappa, c.spec.rolling_friction, alpha0);
-  fmt::print("{:>4} {:>10} {:>7} {:>17} {:>7} {:>8} {:>8}\n", "run", "α", "N_L", "criterion", "half", "sim_s", "wall_s");
+  const std::string seed_list =
+      o.seeds == 1 ? fmt::format("seed {}", c.spec.seed)
+                   : fmt::format("seeds {}–{} (mean N_L; a seed not liquefied in {} cycles counts at the cap)", c.spec.seed,
+                                 c.spec.seed + o.seeds - 1, c.max_cycles);
+  fmt::print("α in DEM: cyclic CSR {:g} at {:g} Hz, target N_L = {:g} ± {:g}, β = {:g}, κ = {:g}, μ_r = {:g}, starting at α = {:.5g}; {}\n",
+             o.R_L20, c.frequency, o.N20, o.N_tol, beta, kappa, c.spec.rolling_friction, alpha0, seed_list);
+  fmt::print("{:>4} {:>10} {:>7} {:>17} {:>7} {:>8} {:>8}{}\n", "run", "α", "N_L", "criterion", "half", "sim_s", "wall_s",
+             o.seeds > 1 ? "  N_L per seed; sd, se" : "");
   int k = 0;
-  const auto ad = calibrate_alpha_dem(c, o.R_L20, o.N20, o.N_tol, alpha0, o.max_runs, [&](const AlphaDemStep& s) {
-    fmt::print("{:>4} {:>10.5g} {:>7} {:>17} {:>7} {:>8.2f} {:>8.1f}\n", ++k, s.alpha,
-               s.N_L < 0 ? std::string("none") : fmt::format("{:g}", s.N_L), s.criterion, s.half_cycles, s.sim_s, s.wall_s);
-    std::fflush(stdout);
-  });
+  auto seed_line = [&](const std::vector<CyclicResult>& runs, const SeedStats& st) {
+    std::string per;
+    for (const auto& x : runs) per += x.liquefied ? fmt::format(" {:g}", x.N_L) : fmt::format(" >{}", c.max_cycles);
+    return fmt::format(" [{} ]; sd {:.3g}, se {:.3g}{}", per, st.sd, st.se,
+                       st.censored ? fmt::format(", {} censored at {}: mean is a lower bound", st.censored, c.max_cycles) : "");
+  };
+  const auto ad = calibrate_alpha_dem(
+      c, o.R_L20, o.N20, o.N_tol, alpha0, o.max_runs,
+      [&](const AlphaDemStep& s) {
+        fmt::print("{:>4} {:>10.5g} {:>7} {:>17} {:>7} {:>8.2f} {:>8.1f}{}\n", ++k, s.alpha,
+                   s.N_L < 0 ? std::string("none")
+                             : fmt::format("{}{:g}", s.stats.lower_bound ? "≥" : "", o.seeds == 1 ? s.N_L : std::round(s.N_L * 100) / 100),
+                   s.criterion, s.half_cycles, s.sim_s, s.wall_s, o.seeds > 1 ? seed_line(s.runs, s.stats) : "");
+        std::fflush(stdout);
+      },
+      o.seeds);
+  fmt::print("α = {} (full precision)\n", exact_number(ad.alpha));
   fmt::print("{:<28} {:>10} {:>10} {:>8} {:>10} {}\n", "quantity", "measured", "target", "error", "tolerance", "status");
-  fmt::print("{:<28} {:>10g} {:>10g} {:>+8g} {:>10g} {}\n", fmt::format("DEM N_L at CSR {:g}", o.R_L20), ad.N_L, o.N20,
-             ad.N_L - o.N20, o.N_tol, ad.ok ? "PASS" : "FAIL");
+  fmt::print("{:<28} {:>10.4g} {:>10g} {:>+8.3g} {:>10g} {}\n",
+             fmt::format("DEM N_L at CSR {:g}{}", o.R_L20, o.seeds > 1 ? fmt::format(" (mean of {})", o.seeds) : ""), ad.N_L,
+             o.N20, ad.N_L - o.N20, o.N_tol, ad.ok ? "PASS" : "FAIL");
+  if (o.seeds > 1)
+    for (const auto& s : ad.steps)
+      if (s.alpha == ad.alpha) {
+        fmt::print("{:<28} {:>10.4g} {:>10} {:>8} {:>10} {}\n", "  standard error of the mean", s.stats.se, "-", "-", "-", "INFO");
+        fmt::print("{:<28} {:>10.4g} {:>10} {:>8} {:>10} {}\n", "  seed standard deviation", s.stats.sd, "-", "-", "-", "INFO");
+        break;
+      }
   if (!ad.message.empty()) fmt::print("calibrate --dem: {}\n", ad.message);
   if (!ad.ok) rc = 1;
   std::string checks;
+  if (o.seeds > 1)
+    for (const auto& s : ad.steps)
+      if (s.alpha == ad.alpha) {
+        checks += fmt::format("# N_L({:g}) per seed {}–{}:{}\n", o.R_L20, c.spec.seed, c.spec.seed + o.seeds - 1,
+                              seed_line(s.runs, s.stats));
+        break;
+      }
   if (!o.check_csr.empty()) {
     SimpleShearSpec s = c.spec;
     s.values["alpha"] = ad.alpha;
-    Specimen base = build_specimen(s);
     double prev = -1, prev_csr = 0;
+    bool prev_censored = false;
     for (double csr : o.check_csr) {
-      Specimen S = base;
-      const auto cy = run_cyclic(S, csr, c.frequency, c.max_cycles);
-      const std::string N = cy.liquefied ? fmt::format("{:g}", cy.N_L) : fmt::format("> {}", c.max_cycles);
-      fmt::print("check: α = {:.5g}, CSR {:g}: N_L {} ({}), {:.2f} s simulated, wall {:.1f} s\n", ad.alpha, csr, N,
-                 cy.liquefied ? cy.criterion : "none", cy.sim_s, cy.wall_s);
-      checks += fmt::format("# check: N_L({:g}) = {}\n", csr, N);
-      const double Nn = cy.liquefied ? cy.N_L : 1e9;
+      if (o.seeds == 1) {
+        Specimen S = build_specimen(s);
+        const auto cy = run_cyclic(S, csr, c.frequency, c.max_cycles);
+        const std::string N = cy.liquefied ? fmt::format("{:g}", cy.N_L) : fmt::format("> {}", c.max_cycles);
+        fmt::print("check: α = {:.5g}, CSR {:g}: N_L {} ({}), {:.2f} s simulated, wall {:.1f} s\n", ad.alpha, csr, N,
+                   cy.liquefied ? cy.criterion : "none", cy.sim_s, cy.wall_s);
+        checks += fmt::format("# check: N_L({:g}) = {}\n", csr, N);
+        const double Nn = cy.liquefied ? cy.N_L : 1e9;
+        if (prev > 0 && csr > prev_csr)
+          fmt::print("check: CSR {:g} liquefies in fewer cycles than CSR {:g}: {} ({} vs {})\n", csr, prev_csr,
+                     Nn < prev ? "PASS" : "FAIL", N, prev >= 1e9 ? "none" : fmt::format("{:g}", prev));
+        prev = Nn;
+        prev_csr = csr;
+        continue;
+      }
+      const auto cs = run_cyclic_seeds(s, o.seeds, csr, c.frequency, c.max_cycles, [&](std::uint64_t seed, const CyclicResult& cy) {
+        fmt::print("check: α = {:.5g}, CSR {:g}, seed {}: N_L {} ({}), {:.2f} s simulated, wall {:.1f} s\n", ad.alpha, csr, seed,
+                   cy.liquefied ? fmt::format("{:g}", cy.N_L) : fmt::format("> {}", c.max_cycles),
+                   cy.liquefied ? cy.criterion : "none", cy.sim_s, cy.wall_s);
+        std::fflush(stdout);
+      });
+      const bool any = cs.stats.liquefied() > 0;
+      const std::string N = any ? fmt::format("{}{:.4g}", cs.stats.lower_bound ? "≥ " : "", cs.stats.mean)
+                                : fmt::format("> {}", c.max_cycles);
+      fmt::print("check: α = {:.5g}, CSR {:g}: mean N_L {} over {} seeds;{} ({:.0f} s wall)\n", ad.alpha, csr, N, o.seeds,
+                 seed_line(cs.runs, cs.stats), cs.wall_s);
+      checks += fmt::format("# check: mean N_L({:g}) = {} over seeds {}–{}:{}\n", csr, N, c.spec.seed,
+                            c.spec.seed + o.seeds - 1, seed_line(cs.runs, cs.stats));
+      const double Nn = any ? cs.stats.mean : 1e9;
+      // the higher CSR's mean must be a true mean (no censored seed) and below the lower CSR's (a lower bound suffices there)
       if (prev > 0 && csr > prev_csr)
-        fmt::print("check: CSR {:g} liquefies in fewer cycles than CSR {:g}: {} ({} vs {})\n", csr, prev_csr,
-                   Nn < prev ? "PASS" : "FAIL", N, prev >= 1e9 ? "none" : fmt::format("{:g}", prev));
+        fmt::print("check: CSR {:g} liquefies in fewer cycles than CSR {:g} (seed means): {} ({} vs {}{})\n", csr, prev_csr,
+                   Nn < prev && cs.stats.censored == 0 ? "PASS" : "FAIL", N, prev_censored ? "≥ " : "",
+                   prev >= 1e9 ? "none" : fmt::format("{:.4g}", prev));
       prev = Nn;
       prev_csr = csr;
+      prev_censored = cs.stats.censored > 0;
     }
   }
   std::string snip = fmt::format(
       "# ryudo calibrate --dem{}: DEM cyclic simple shear ({} m x {} m, R = {} m, {} Hz), beta from the 0-D fit\n"
-      "# N_L({:g}) = {:g} (target {:g} +- {:g}); status {}; contact_G_factor {:g}, rolling_friction {:g} in the specimen\n{}{}"
+      "# {}N_L({:g}) = {:.4g} (target {:g} +- {:g}); status {}; contact_G_factor {:g}, rolling_friction {:g} in the specimen\n{}{}"
       "# alpha holds with these contact parameters only (the DEM specimen's): keep them together\n"
-      "[materials.{}]\nalpha = {:.5g}\nbeta = {:.5g}\ncontact_G_factor = {:.5g}\nrolling_friction = {:.4g}\n",
-      o.material.empty() ? "" : " from " + o.material, c.spec.width, c.spec.height, c.spec.radius, c.frequency, o.R_L20, ad.N_L,
-      o.N20, o.N_tol, ad.ok ? "PASS" : "FAIL", kappa, c.spec.rolling_friction, snip_extra, checks, name, ad.alpha, beta, kappa,
-      c.spec.rolling_friction);
+      "# the numbers below are written to round-trip precision (a file reproduces its run bit for bit)\n"
+      "[materials.{}]\nalpha = {}\nbeta = {}\ncontact_G_factor = {}\nrolling_friction = {}\n",
+      o.material.empty() ? "" : " from " + o.material, c.spec.width, c.spec.height, c.spec.radius, c.frequency,
+      o.seeds > 1 ? fmt::format("mean over {} seeds ", o.seeds) : "", o.R_L20, ad.N_L, o.N20, o.N_tol, ad.ok ? "PASS" : "FAIL",
+      kappa, c.spec.rolling_friction, snip_extra, checks, name, exact_number(ad.alpha), exact_number(beta),
+      exact_number(kappa), exact_number(c.spec.rolling_friction));
   const auto path = std::filesystem::path(o.out.empty() ? ryudo::app::default_out_dir() : o.out) / "calibrate" /
                     (name + "_dem.toml");
   ryudo::write_file_atomic(path, snip);
@@ -240,9 +299,22 @@ int run_dem(const Material& m, const std::string& name, double alpha0, double be
     ryudo::write_file_atomic(o.write, old + snip);
     ryudo::log::info("calibrate --dem: {}", o.write);
   }
-  fmt::print("--set materials.{0}.alpha={1:.5g} --set materials.{0}.beta={2:.5g} --set materials.{0}.contact_G_factor={3:.5g} "
-             "--set materials.{0}.rolling_friction={4:.4g}\n",
-             name, ad.alpha, beta, kappa, c.spec.rolling_friction);
+  if (!o.write_specimen.empty()) {
+    // the specimen file (o.dem) with the calibrated [material] keys: `ryudo element --dem` on it
+    // reruns the calibrated point exactly (the same seed, the same doubles)
+    std::ifstream in(o.dem);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::vector<std::pair<std::string, double>> kv = {{"alpha", ad.alpha},
+                                                      {"beta", beta},
+                                                      {"contact_G_factor", kappa},
+                                                      {"rolling_friction", c.spec.rolling_friction},
+                                                      {"gamma_tv", gamma_tv}};
+    ryudo::write_file_atomic(o.write_specimen, set_material_keys(text, kv, o.dem));
+    ryudo::log::info("calibrate --dem: specimen {}", o.write_specimen);
+  }
+  fmt::print("--set materials.{0}.alpha={1} --set materials.{0}.beta={2} --set materials.{0}.contact_G_factor={3} "
+             "--set materials.{0}.rolling_friction={4}\n",
+             name, exact_number(ad.alpha), exact_number(beta), exact_number(kappa), exact_number(c.spec.rolling_friction));
   ryudo::log::info("calibrate --dem: {}", path.string());
   return rc;
 }
@@ -275,6 +347,13 @@ ryudo::app::CommandRegistrar reg("calibrate", [](CLI::App& root) {
   sub->add_option("--dem-max-cycles", o.dem_cycles, "DEM: cycle cap of a cyclic run (default 40)");
   sub->add_option("--check-csr", o.check_csr, "DEM: after the α fit, N_L at these CSR too (e.g. 0.14 0.20)");
   sub->add_option("--threads", o.threads, "DEM: OpenMP threads")->check(CLI::PositiveNumber);
+  sub->add_option("--seeds", o.seeds,
+                  "DEM α: packing seeds per α (seed, seed+1, …; the mean N_L is fitted; a seed not liquefied within "
+                  "--dem-max-cycles counts at the cap; default 1)")
+      ->check(CLI::Range(1, 100));
+  sub->add_option("--write-specimen", o.write_specimen,
+                  "DEM: write the --dem specimen file with the calibrated alpha, beta, contact_G_factor, rolling_friction, "
+                  "gamma_tv (round-trip precision) to this path");
   sub->add_option("--write", o.write, "DEM: also write the TOML snippet here (e.g. cases/yodogawa_damaged/calibrated_dem.toml; appended per material)");
   return []() -> int {
     Material m;
@@ -326,15 +405,16 @@ ryudo::app::CommandRegistrar reg("calibrate", [](CLI::App& root) {
                  o.N20, r.alpha_lo, r.alpha_hi, r.beta, r.beta);
     std::string snip = fmt::format(
         "# ryudo calibrate{}: 0-D element driver (exact reversal, m_v {}, energy {}, gamma_tv {:g})\n"
-        "# N_L({:g}) = {:g} (target {:g}){}; status {}\n[materials.{}]\nalpha = {:.6g}\nbeta = {:.6g}\n",
+        "# N_L({:g}) = {:g} (target {:g}){}; status {}\n[materials.{}]\nalpha = {}\nbeta = {}\n",
         o.material.empty() ? "" : " from " + o.material, o.mv, o.energy, opt.gamma_tv, o.R_L20,
         r.N_at.empty() ? NAN : r.N_at[0], o.N20,
         joint && r.N_at.size() > 1 ? fmt::format(", N_L({:g}) = {:g} (target {:g})", o.R_L5, r.N_at[1], o.N5) : "",
-        r.ok ? "PASS" : "FAIL", name, r.alpha, r.beta);
+        r.ok ? "PASS" : "FAIL", name, ryudo::coupling::exact_number(r.alpha), ryudo::coupling::exact_number(r.beta));
     const auto path = std::filesystem::path(o.out.empty() ? ryudo::app::default_out_dir() : o.out) / "calibrate" /
                       (name + ".toml");
     ryudo::write_file_atomic(path, snip);
-    fmt::print("--set materials.{0}.alpha={1:.6g} --set materials.{0}.beta={2:.6g}\n", name, r.alpha, r.beta);
+    fmt::print("--set materials.{0}.alpha={1} --set materials.{0}.beta={2}\n", name, ryudo::coupling::exact_number(r.alpha),
+               ryudo::coupling::exact_number(r.beta));
     ryudo::log::info("calibrate: {}", path.string());
     if (o.dem.empty()) return r.ok ? 0 : 1;
     return run_dem(m, name, o.alpha_start > 0 ? o.alpha_start : r.alpha > 0 ? r.alpha : m.alpha, r.beta, opt.gamma_tv);

@@ -34,7 +34,7 @@ struct Opts {
   std::string dem, dem_test = "all";
   std::vector<double> radii;
   double frequency = 0;
-  int threads = 1;
+  int threads = 1, seeds = 1;
   Material m;
 };
 Opts o;
@@ -132,7 +132,15 @@ int run_dem(CLI::App& sub) {
       "radius_m,test,csr,discs,porosity,liquefied,criterion,N_L,N_L_0D,half_cycles,max_double_amplitude,G_Pa,"
       "tau_peak_Pa,K_oed_Pa,sim_s,wall_s";
   for (int k = 1; k <= 6; ++k) summary += fmt::format(",ru_end_cycle_{}", k);
-  summary += "\n";
+  summary += ",seed\n";
+  // K > 1: dem_seeds.csv, one row per radius and test (seed statistics); a seed that does not liquefy
+  // within max_cycles enters N_L at the cap (censored; the mean is then a lower bound)
+  std::string seeds_csv =
+      "radius_m,test,csr,seeds,first_seed,liquefied,censored,mean,sd,se,median,min,max,quantity\n";
+  auto stats_row = [&](double R, const char* test, const std::string& csr, const SeedStats& st, const char* q) {
+    seeds_csv += fmt::format("{},{},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{}\n", R, test, csr, st.n,
+                             c.spec.seed, st.liquefied(), st.censored, st.mean, st.sd, st.se, st.median, st.min, st.max, q);
+  };
   auto write_samples = [&](const std::string& name, const std::vector<ShearSample>& v) {
     std::string csv = "t_s,gamma,tau_Pa,sigma_v_Pa,ru,height_m,half_cycle\n";
     for (const auto& x : v)
@@ -140,49 +148,93 @@ int run_dem(CLI::App& sub) {
                          x.half_cycle);
     ryudo::write_file_atomic(dir / name, csv);
   };
+  const int K = o.seeds;
+  // the first seed's records under the usual names (tools/fig_element_dem.py), the others in seed<k>/
+  auto seed_dir = [&](std::uint64_t seed) { return seed == c.spec.seed ? std::string() : fmt::format("seed{}/", seed); };
+  auto seed_tag = [&](std::uint64_t seed) { return K > 1 ? fmt::format(" seed {}", seed) : std::string(); };
   for (double R : c.radii) {
-    SimpleShearSpec spec = c.spec;
-    spec.radius = R;
     const std::string rt = fmt::format("R{:.3f}", R);
     if (o.dem_test != "cyclic") {
-      SimpleShearSpec dry = spec;
-      dry.law = "iwan_dry";
-      Specimen S = build_specimen(dry);
-      const auto r = run_monotonic(S, c.monotonic_gamma, c.monotonic_rate, 20, c.g_fit_lo, c.g_fit_hi);
-      const double Gt = backbone_window_modulus(r.samples, r.samples.front().gamma, c.g_fit_lo, c.g_fit_hi, m0.G0, m0.tau_max);
-      fmt::print("DEM monotonic R = {} m: {} discs, porosity {:.4f}, K_oed {:.4g} Pa, G {:.4g} ± {:.2g} Pa over γ in [{:g}, {:g}] "
-                 "({} points{}; the backbone's {:.4g} Pa), τ_peak {:.4g} Pa at γ = {:.3e} (τ_max {:.4g} Pa); "
-                 "Iwan equilibrium unbalanced {:.2e}; wall {:.1f} s (build {:.1f} s)\n",
-                 R, S.discs, S.porosity, S.K_oed_Pa, r.fit.G_Pa, r.fit.se_Pa, c.g_fit_lo, c.g_fit_hi, r.fit.points,
-                 r.fit.ok ? "" : ": NOT OK, " + r.fit.why, Gt, r.tau_peak_Pa, r.gamma_at_peak, m0.tau_max,
-                 S.iwan_equilibrium_ratio, r.wall_s, S.wall_s);
-      summary += fmt::format("{},monotonic,,{},{:.5f},,,,,,,{:.6e},{:.6e},{:.6e},{:.4f},{:.2f},,,,,,\n", R, S.discs,
-                             S.porosity, r.G_Pa, r.tau_peak_Pa, S.K_oed_Pa, S.model.time(), r.wall_s + S.wall_s);
-      write_samples("dem_monotonic_" + rt + ".csv", r.samples);
+      std::vector<double> Gs, Ts;
+      for (int i = 0; i < K; ++i) {
+        SimpleShearSpec dry = c.spec;
+        dry.radius = R;
+        dry.seed = c.spec.seed + static_cast<std::uint64_t>(i);
+        dry.law = "iwan_dry";
+        Specimen S = build_specimen(dry);
+        const auto r = run_monotonic(S, c.monotonic_gamma, c.monotonic_rate, 20, c.g_fit_lo, c.g_fit_hi);
+        const double Gt = backbone_window_modulus(r.samples, r.samples.front().gamma, c.g_fit_lo, c.g_fit_hi, m0.G0, m0.tau_max);
+        fmt::print("DEM monotonic R = {} m{}: {} discs, porosity {:.4f}, K_oed {:.4g} Pa, G {:.4g} ± {:.2g} Pa over γ in [{:g}, {:g}] "
+                   "({} points{}; the backbone's {:.4g} Pa), τ_peak {:.4g} Pa at γ = {:.3e} (τ_max {:.4g} Pa); "
+                   "Iwan equilibrium unbalanced {:.2e}; wall {:.1f} s (build {:.1f} s)\n",
+                   R, seed_tag(dry.seed), S.discs, S.porosity, S.K_oed_Pa, r.fit.G_Pa, r.fit.se_Pa, c.g_fit_lo, c.g_fit_hi,
+                   r.fit.points, r.fit.ok ? "" : ": NOT OK, " + r.fit.why, Gt, r.tau_peak_Pa, r.gamma_at_peak, m0.tau_max,
+                   S.iwan_equilibrium_ratio, r.wall_s, S.wall_s);
+        std::fflush(stdout);
+        summary += fmt::format("{},monotonic,,{},{:.5f},,,,,,,{:.6e},{:.6e},{:.6e},{:.4f},{:.2f},,,,,,,{}\n", R, S.discs,
+                               S.porosity, r.G_Pa, r.tau_peak_Pa, S.K_oed_Pa, S.model.time(), r.wall_s + S.wall_s, dry.seed);
+        write_samples(seed_dir(dry.seed) + "dem_monotonic_" + rt + ".csv", r.samples);
+        if (r.fit.ok) Gs.push_back(r.G_Pa);
+        Ts.push_back(r.tau_peak_Pa);
+      }
+      if (K > 1) {
+        const SeedStats g = sample_stats(Gs), t = sample_stats(Ts);
+        fmt::print("DEM monotonic R = {} m, {} seeds: G mean {:.4g} Pa (sd {:.2g}, se {:.2g}; {} usable fits), τ_peak mean {:.4g} Pa "
+                   "(sd {:.2g}, se {:.2g})\n",
+                   R, K, g.mean, g.sd, g.se, g.n, t.mean, t.sd, t.se);
+        stats_row(R, "monotonic", "", g, "G_Pa");
+        stats_row(R, "monotonic", "", t, "tau_peak_Pa");
+      }
     }
     if (o.dem_test == "monotonic") continue;
-    Specimen base = build_specimen(spec);
-    for (double csr : c.csr) {
-      Specimen S = base;
-      const auto r = run_cyclic(S, csr, c.frequency, c.max_cycles);
-      const auto r0 = run_stress_controlled(m0, op0, csr);
-      std::string ends;
-      for (double x : r.ru_end_of_cycle) ends += fmt::format(" {:.4f}", x);
-      fmt::print("DEM cyclic R = {} m, CSR {:.3f}: {} discs, N_L {} ({}), 0-D N_L {}; {} half cycles, {:.2f} s simulated, "
-                 "wall {:.1f} s; U/σ_ini at cycle ends:{}\n",
-                 R, csr, S.discs, r.liquefied ? fmt::format("{}", r.N_L) : "-", r.liquefied ? r.criterion : "none",
-                 r0.liquefied ? fmt::format("{}", r0.N_L) : "-", r.half_cycles, r.sim_s, r.wall_s, ends.substr(0, 60));
-      summary += fmt::format("{},cyclic,{},{},{:.5f},{},{},{},{},{},{:.6e},,,{:.6e},{:.4f},{:.2f}", R, csr, S.discs,
-                             S.porosity, r.liquefied ? 1 : 0, r.criterion, r.liquefied ? fmt::format("{}", r.N_L) : "",
-                             r0.liquefied ? fmt::format("{}", r0.N_L) : "", r.half_cycles, r.max_double_amplitude,
-                             S.K_oed_Pa, r.sim_s, r.wall_s + base.wall_s);
-      for (int k = 0; k < 6; ++k)
-        summary += k < static_cast<int>(r.ru_end_of_cycle.size()) ? fmt::format(",{:.6f}", r.ru_end_of_cycle[k]) : ",";
-      summary += "\n";
-      write_samples(fmt::format("dem_cyclic_{}_csr{:.3f}.csv", rt, csr), r.samples);
-      write_samples(fmt::format("dem_reversals_{}_csr{:.3f}.csv", rt, csr), r.reversals);
+    std::vector<std::vector<double>> N(c.csr.size());
+    std::vector<std::vector<bool>> L(c.csr.size());
+    for (int i = 0; i < K; ++i) {
+      SimpleShearSpec spec = c.spec;
+      spec.radius = R;
+      spec.seed = c.spec.seed + static_cast<std::uint64_t>(i);
+      Specimen base = build_specimen(spec);
+      for (std::size_t q = 0; q < c.csr.size(); ++q) {
+        const double csr = c.csr[q];
+        Specimen S = base;
+        const auto r = run_cyclic(S, csr, c.frequency, c.max_cycles);
+        const auto r0 = run_stress_controlled(m0, op0, csr);
+        N[q].push_back(r.N_L);
+        L[q].push_back(r.liquefied);
+        std::string ends;
+        for (double x : r.ru_end_of_cycle) ends += fmt::format(" {:.4f}", x);
+        fmt::print("DEM cyclic R = {} m{}, CSR {:.3f}: {} discs, N_L {} ({}), 0-D N_L {}; {} half cycles, {:.2f} s simulated, "
+                   "wall {:.1f} s; U/σ_ini at cycle ends:{}\n",
+                   R, seed_tag(spec.seed), csr, S.discs, r.liquefied ? fmt::format("{}", r.N_L) : "-",
+                   r.liquefied ? r.criterion : "none", r0.liquefied ? fmt::format("{}", r0.N_L) : "-", r.half_cycles, r.sim_s,
+                   r.wall_s, ends.substr(0, 60));
+        std::fflush(stdout);
+        summary += fmt::format("{},cyclic,{},{},{:.5f},{},{},{},{},{},{:.6e},,,{:.6e},{:.4f},{:.2f}", R, csr, S.discs,
+                               S.porosity, r.liquefied ? 1 : 0, r.criterion, r.liquefied ? fmt::format("{}", r.N_L) : "",
+                               r0.liquefied ? fmt::format("{}", r0.N_L) : "", r.half_cycles, r.max_double_amplitude,
+                               S.K_oed_Pa, r.sim_s, r.wall_s + base.wall_s);
+        for (int k = 0; k < 6; ++k)
+          summary += k < static_cast<int>(r.ru_end_of_cycle.size()) ? fmt::format(",{:.6f}", r.ru_end_of_cycle[k]) : ",";
+        summary += fmt::format(",{}\n", spec.seed);
+        write_samples(seed_dir(spec.seed) + fmt::format("dem_cyclic_{}_csr{:.3f}.csv", rt, csr), r.samples);
+        write_samples(seed_dir(spec.seed) + fmt::format("dem_reversals_{}_csr{:.3f}.csv", rt, csr), r.reversals);
+      }
     }
+    if (K > 1)
+      for (std::size_t q = 0; q < c.csr.size(); ++q) {
+        const SeedStats st = seed_stats(N[q], L[q], c.max_cycles);
+        std::string per;
+        for (std::size_t i = 0; i < N[q].size(); ++i)
+          per += L[q][i] ? fmt::format(" {:g}", N[q][i]) : fmt::format(" >{}", c.max_cycles);
+        fmt::print("DEM cyclic R = {} m, CSR {:.3f}, seeds {}–{}: N_L [{} ]; mean {}{:.4g}, sd {:.3g}, se {:.3g}, median {:g}{}\n", R,
+                   c.csr[q], c.spec.seed, c.spec.seed + K - 1, per, st.lower_bound ? "≥ " : "", st.mean, st.sd, st.se, st.median,
+                   st.censored ? fmt::format(" ({} of {} did not liquefy in {} cycles: counted at the cap)", st.censored, K,
+                                             c.max_cycles)
+                               : "");
+        stats_row(R, "cyclic", fmt::format("{}", c.csr[q]), st, "N_L");
+      }
   }
+  if (K > 1) ryudo::write_file_atomic(dir / "dem_seeds.csv", seeds_csv);
   ryudo::write_file_atomic(dir / "dem_summary.csv", summary);
   ryudo::log::info("element --dem: results in {}", dir.string());
   return 0;
@@ -223,6 +275,10 @@ ryudo::app::CommandRegistrar reg("element", [](CLI::App& root) {
   sub->add_option("--dem-test", o.dem_test, "DEM: monotonic | cyclic | all")->check(CLI::IsMember({"monotonic", "cyclic", "all"}));
   sub->add_option("--radius", o.radii, "DEM: disc radii R̄ [m] (default: the file's test.radii_m)");
   sub->add_option("--threads", o.threads, "DEM: OpenMP threads")->check(CLI::PositiveNumber);
+  sub->add_option("--seeds", o.seeds,
+                  "DEM: packing seeds per test (specimen.seed, +1, …): N_L, G, τ_peak per seed and their mean, sd, se "
+                  "(a seed not liquefied within max_cycles counts at the cap; default 1)")
+      ->check(CLI::Range(1, 100));
   sub->add_option("--frequency", o.frequency, "DEM: loading frequency [Hz] (default: the file's test.frequency_Hz)")
       ->check(CLI::PositiveNumber);
   return [sub]() -> int {

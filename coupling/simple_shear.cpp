@@ -597,7 +597,8 @@ MicroMacroResult calibrate_micro_macro(const SimpleShearCase& c, double tol_G, d
 }
 
 AlphaDemResult calibrate_alpha_dem(const SimpleShearCase& c, double csr, double N_target, double tol, double alpha0,
-                                   int max_iter, const std::function<void(const AlphaDemStep&)>& on_step) {
+                                   int max_iter, const std::function<void(const AlphaDemStep&)>& on_step, int seeds) {
+  if (seeds < 1) throw InputError(c.spec.source, "--seeds", fmt::format("{}", seeds), "≥ 1 packing seeds");
   AlphaDemResult r;
   double a = alpha0;
   double a_lo = -1, N_lo = 0, a_hi = -1, N_hi = 0;  // a_lo: N > target (α too small); a_hi: N < target
@@ -606,25 +607,34 @@ AlphaDemResult calibrate_alpha_dem(const SimpleShearCase& c, double csr, double 
     SimpleShearSpec s = c.spec;
     s.values["alpha"] = a;
     const auto t0 = std::chrono::steady_clock::now();
-    Specimen S = build_specimen(s);
-    const auto cy = run_cyclic(S, csr, c.frequency, c.max_cycles);
+    const auto cs = run_cyclic_seeds(s, seeds, csr, c.frequency, c.max_cycles);
     AlphaDemStep st;
     st.alpha = a;
-    st.N_L = cy.liquefied ? cy.N_L : -1;
-    st.criterion = cy.liquefied ? cy.criterion : "none";
-    st.half_cycles = cy.half_cycles;
-    st.sim_s = cy.sim_s;
+    st.stats = cs.stats;
+    st.runs = cs.runs;
+    // every seed censored: no mean, N = ∞ (as a single specimen that did not liquefy)
+    const bool any = cs.stats.liquefied() > 0;
+    st.N_L = any ? cs.stats.mean : -1;
+    st.criterion = seeds == 1 ? (any ? cs.runs[0].criterion : "none")
+                              : fmt::format("{} of {} liquefied", cs.stats.liquefied(), seeds);
+    for (const auto& x : cs.runs) {
+      st.half_cycles += x.half_cycles;
+      st.sim_s += x.sim_s;
+    }
     st.wall_s = seconds_since(t0);
     r.steps.push_back(st);
     if (on_step) on_step(st);
-    const double N = cy.liquefied ? cy.N_L : std::numeric_limits<double>::infinity();
+    const double N = any ? cs.stats.mean : std::numeric_limits<double>::infinity();
     if (std::fabs(N - N_target) < best) {
       best = std::fabs(N - N_target);
       r.alpha = a;
       r.N_L = st.N_L;
     }
-    if (std::fabs(N - N_target) <= tol) {
+    // a mean with a censored seed is a lower bound: it brackets, it does not pass
+    if (std::fabs(N - N_target) <= tol && cs.stats.censored == 0) {
       r.ok = true;
+      r.alpha = a;
+      r.N_L = st.N_L;
       break;
     }
     if (N > N_target) { a_lo = a; N_lo = N; }
@@ -643,6 +653,146 @@ AlphaDemResult calibrate_alpha_dem(const SimpleShearCase& c, double csr, double 
   if (!r.ok) r.message = fmt::format("N_L = {:g} ± {:g} not reached in {} runs (closest: α = {:.4g}, N_L = {:g})", N_target, tol,
                                      max_iter, r.alpha, r.N_L);
   return r;
+}
+
+}  // namespace ryudo::coupling
+
+namespace ryudo::coupling {
+
+SeedStats sample_stats(const std::vector<double>& x) {
+  SeedStats st;
+  st.n = static_cast<int>(x.size());
+  if (x.empty()) return st;
+  double sum = 0;
+  for (double v : x) sum += v;
+  st.mean = sum / st.n;
+  double ss = 0;
+  for (double v : x) ss += (v - st.mean) * (v - st.mean);
+  st.sd = st.n > 1 ? std::sqrt(ss / (st.n - 1)) : 0.0;
+  st.se = st.sd / std::sqrt(static_cast<double>(st.n));
+  std::vector<double> s = x;
+  std::sort(s.begin(), s.end());
+  st.min = s.front();
+  st.max = s.back();
+  st.median = st.n % 2 ? s[st.n / 2] : 0.5 * (s[st.n / 2 - 1] + s[st.n / 2]);
+  return st;
+}
+
+SeedStats seed_stats(const std::vector<double>& N, const std::vector<bool>& liquefied, double cap) {
+  if (N.size() != liquefied.size())
+    throw std::invalid_argument(fmt::format("seed_stats: {} N_L values, {} flags", N.size(), liquefied.size()));
+  std::vector<double> x;
+  int censored = 0;
+  for (std::size_t i = 0; i < N.size(); ++i) {
+    if (liquefied[i]) {
+      x.push_back(N[i]);
+    } else {
+      x.push_back(cap);
+      ++censored;
+    }
+  }
+  SeedStats st = sample_stats(x);
+  st.censored = censored;
+  st.lower_bound = censored > 0;
+  return st;
+}
+
+CyclicSeedsResult run_cyclic_seeds(const SimpleShearSpec& spec, int K, double csr, double frequency, int max_cycles,
+                                   const std::function<void(std::uint64_t, const CyclicResult&)>& on_run,
+                                   bool keep_samples) {
+  if (K < 1) throw InputError(spec.source, "--seeds", fmt::format("{}", K), "≥ 1 packing seeds");
+  const auto t0 = std::chrono::steady_clock::now();
+  CyclicSeedsResult out;
+  std::vector<double> N;
+  std::vector<bool> liq;
+  for (int i = 0; i < K; ++i) {
+    SimpleShearSpec s = spec;
+    s.seed = spec.seed + static_cast<std::uint64_t>(i);
+    Specimen S = build_specimen(s);
+    CyclicResult cy = run_cyclic(S, csr, frequency, max_cycles);
+    if (!keep_samples) {
+      cy.samples.clear();
+      cy.samples.shrink_to_fit();
+    }
+    if (on_run) on_run(s.seed, cy);
+    N.push_back(cy.N_L);
+    liq.push_back(cy.liquefied);
+    out.seeds.push_back(s.seed);
+    out.discs.push_back(S.discs);
+    out.runs.push_back(std::move(cy));
+  }
+  out.stats = seed_stats(N, liq, max_cycles);
+  out.wall_s = seconds_since(t0);
+  return out;
+}
+
+std::string exact_number(double x) {
+  std::string s = fmt::format("{}", x);
+  if (std::isfinite(x) && s.find_first_of(".eE") == std::string::npos) s += ".0";
+  return s;
+}
+
+std::string set_material_keys(const std::string& text, const std::vector<std::pair<std::string, double>>& kv,
+                              const std::string& source) {
+  std::vector<std::string> lines;
+  {
+    std::size_t p = 0;
+    while (p < text.size()) {
+      const std::size_t e = text.find('\n', p);
+      lines.push_back(text.substr(p, e == std::string::npos ? std::string::npos : e - p));
+      p = e == std::string::npos ? text.size() : e + 1;
+    }
+  }
+  auto trim_left = [](const std::string& s) { return s.substr(std::min(s.size(), s.find_first_not_of(" \t"))); };
+  auto header = [&](const std::string& l) {
+    const std::string t = trim_left(l);
+    if (t.empty() || t[0] != '[') return std::string();
+    const auto e = t.find(']');
+    return e == std::string::npos ? std::string() : t.substr(0, e + 1);
+  };
+  std::size_t begin = lines.size(), end = lines.size();
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const std::string h = header(lines[i]);
+    if (h.empty()) continue;
+    if (begin == lines.size()) {
+      if (h == "[material]") begin = i;
+    } else {
+      end = i;
+      break;
+    }
+  }
+  if (begin == lines.size()) throw InputError(source, "material", "no [material] table", "a specimen file with [material]");
+  std::vector<bool> done(kv.size(), false);
+  std::size_t last_key = begin;  // the last key line of the table (new keys go after it)
+  for (std::size_t i = begin + 1; i < end; ++i) {
+    const std::string t = trim_left(lines[i]);
+    if (t.empty() || t[0] == '#') continue;
+    last_key = i;
+    const auto eq = t.find('=');
+    if (eq == std::string::npos) continue;
+    std::string key = t.substr(0, eq);
+    key.erase(key.find_last_not_of(" \t") + 1);
+    for (std::size_t j = 0; j < kv.size(); ++j) {
+      if (key != kv[j].first) continue;
+      // keep the trailing comment (a '#' after the value; the values here are numbers, so no '#' in strings)
+      const std::string indent = lines[i].substr(0, lines[i].size() - t.size());
+      const auto hash = t.find('#', eq);
+      std::string line = indent + key + " = " + exact_number(kv[j].second);
+      if (hash != std::string::npos) {
+        const std::size_t col = indent.size() + hash;  // the comment's column in the old line
+        line += std::string(line.size() + 2 <= col ? col - line.size() : 2, ' ') + t.substr(hash);
+      }
+      lines[i] = line;
+      done[j] = true;
+    }
+  }
+  std::vector<std::string> add;
+  for (std::size_t j = 0; j < kv.size(); ++j)
+    if (!done[j]) add.push_back(kv[j].first + " = " + exact_number(kv[j].second));
+  lines.insert(lines.begin() + static_cast<std::ptrdiff_t>(last_key) + 1, add.begin(), add.end());
+  std::string out;
+  for (const auto& l : lines) out += l + "\n";
+  return out;
 }
 
 }  // namespace ryudo::coupling

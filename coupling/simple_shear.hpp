@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dem/model.hpp"
@@ -148,6 +149,47 @@ SimpleShearCase read_simple_shear_case(const std::string& path);
 #include <functional>
 
 namespace ryudo::coupling {
+// ---- Seed averaging (docs/effective-stress.md §7.4) ----------------------------------------------
+// One 424-disc assembly is one sample of a chaotic system (κ changed by 3e-5 moved N_L by 4 cycles):
+// the element test is run with K packing seeds (seed, seed + 1, …) and N_L averaged. A seed that does
+// not liquefy within the cycle cap enters the statistics AT THE CAP and is counted in `censored`:
+// the mean is then a lower bound (`lower_bound`), printed as "≥". All seeds censored: no mean (n_liquefied 0).
+struct SeedStats {
+  int n = 0, censored = 0;
+  double mean = 0, sd = 0, se = 0, median = 0, min = 0, max = 0;  // sd: sample standard deviation (n − 1); se = sd/√n
+  bool lower_bound = false;
+  int liquefied() const { return n - censored; }
+};
+// N[i]: the N_L of seed i when liquefied[i]; otherwise N[i] is ignored and `cap` is used.
+SeedStats seed_stats(const std::vector<double>& N, const std::vector<bool>& liquefied, double cap);
+// The same statistics of a plain sample (G, τ_peak per seed): no censoring.
+SeedStats sample_stats(const std::vector<double>& x);
+
+struct CyclicSeedsResult {
+  std::vector<std::uint64_t> seeds;
+  std::vector<CyclicResult> runs;  // samples and reversals kept only when keep_samples
+  std::vector<std::size_t> discs;
+  SeedStats stats;
+  double wall_s = 0;               // builds and runs
+};
+// The cyclic test of `spec` with seeds spec.seed … spec.seed + K − 1, a fresh specimen per seed;
+// on_run after each seed.
+CyclicSeedsResult run_cyclic_seeds(const SimpleShearSpec& spec, int K, double csr, double frequency, int max_cycles,
+                                   const std::function<void(std::uint64_t, const CyclicResult&)>& on_run = {},
+                                   bool keep_samples = false);
+
+// ---- Writing calibrated numbers (round trip) ----------------------------------------------------
+// The shortest decimal text that parses back to the same double (fmt "{}"), always a TOML float
+// (".0" added to an integral value), so a written file reproduces the run that produced it bit for bit.
+std::string exact_number(double x);
+// A specimen file's text with [material] keys set to these values (exact_number): a key already in
+// the table has its value replaced in place (its trailing comment kept), a missing key is added at
+// the end of the table. Throws InputError (naming `source`) when there is no [material] table.
+std::string set_material_keys(const std::string& toml_text, const std::vector<std::pair<std::string, double>>& kv,
+                              const std::string& source);
+}  // namespace ryudo::coupling
+
+namespace ryudo::coupling {
 // ---- DEM calibration (ryudo calibrate --dem; docs/effective-stress.md §7.1) --------------------
 // Micro–macro (the paper's Figure 6 adjustment loop, theory.md §3.3 step 5, for this law): the
 // contact Iwan modulus factor κ (`contact_G_factor`) and the disc–disc rolling friction μ_r so that
@@ -172,9 +214,11 @@ MicroMacroResult calibrate_micro_macro(const SimpleShearCase& c, double tol_G, d
 // α in DEM: the stress-controlled cyclic test at `csr` liquefies at N_target ± tol cycles. N_L falls
 // with α; from α0 (the 0-D fit) by a log–log secant inside a bracket, a fresh specimen per run.
 struct AlphaDemStep {
-  double alpha = 0, N_L = -1, wall_s = 0, sim_s = 0;
+  double alpha = 0, N_L = -1, wall_s = 0, sim_s = 0;  // N_L: the seed mean (−1: no seed liquefied)
   int half_cycles = 0;
   std::string criterion;
+  std::vector<CyclicResult> runs;  // one per seed (samples dropped)
+  SeedStats stats;
 };
 struct AlphaDemResult {
   bool ok = false;
@@ -182,6 +226,10 @@ struct AlphaDemResult {
   std::vector<AlphaDemStep> steps;
   std::string message;
 };
+// With seeds > 1 every α is run with the packing seeds spec.seed, spec.seed + 1, … and the secant
+// works on the seed mean of N_L (seed_stats: a seed that does not liquefy enters at the cap; a run
+// with such a seed can bracket but not pass). seeds = 1 is the single-specimen loop, bit for bit.
 AlphaDemResult calibrate_alpha_dem(const SimpleShearCase& c, double csr, double N_target, double tol, double alpha0,
-                                   int max_iter, const std::function<void(const AlphaDemStep&)>& on_step);
+                                   int max_iter, const std::function<void(const AlphaDemStep&)>& on_step,
+                                   int seeds = 1);
 }  // namespace ryudo::coupling
