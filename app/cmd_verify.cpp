@@ -11,6 +11,7 @@ namespace {
 struct Opts {
   std::string name, out;
   bool list = false;
+  int seeds = 0;
 };
 Opts opts;
 
@@ -19,6 +20,8 @@ ryudo::app::CommandRegistrar reg("verify", [](CLI::App& root) {
   sub->add_option("name", opts.name, "verification case name (default: all)");
   sub->add_option("--out", opts.out, "output root (default: $RYUDO_OUT or ./out)");
   sub->add_flag("--list", opts.list, "list the verification cases");
+  sub->add_option("--seeds", opts.seeds, "packing seeds per DEM case (pile-dem: the case file's seed and the next K-1; default 5)")
+      ->check(CLI::Range(1, 100));
   return []() -> int {
     using namespace ryudo::verification;
     auto& cases = registry();
@@ -28,7 +31,8 @@ ryudo::app::CommandRegistrar reg("verify", [](CLI::App& root) {
       return 0;
     }
     const std::string out = opts.out.empty() ? ryudo::app::default_out_dir() : opts.out;
-    ::setenv("RYUDO_OUT", out.c_str(), 1);  // cases that write figures' data follow --out
+    ::setenv("RYUDO_OUT", out.c_str(), 1);
+    if (opts.seeds > 0) ::setenv("RYUDO_VERIFY_SEEDS", std::to_string(opts.seeds).c_str(), 1);  // cases that write figures' data follow --out
     int failures = 0, ran = 0;
     for (auto& c : cases) {
       if (!opts.name.empty() && c.name != opts.name) continue;

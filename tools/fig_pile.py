@@ -7,9 +7,13 @@ As `ryudo verify pile-dem`: the load's response (last profile minus the seated f
 pile_0.csv) and Chang's pile with the head h = pile_ground_below_head_m (summary.json) above the
 ground; here Chang is the long pile (closed forms of theory.md 4.2), the verifier uses the finite one.
 
+With the other packing seeds of `ryudo verify pile-dem` (single_pile_caseN_seedS/ beside
+single_pile_caseN/), each seed's profile is drawn thin and the seed mean thick, and the table gets a
+"mean" row per case (the mean over seeds of each seed's ratio to its own Chang, as the verifier).
+
 usage: tools/fig_pile.py OUT_ROOT [figure.png]   (OUT_ROOT holds single_pile_case1..5/)
 """
-import csv, json, math, sys, os
+import csv, glob, json, math, sys, os
 
 EI = 2.06e11 * 1.49e-4   # N m^2 per m (Table 5)
 H = 1.0e5                # N per m
@@ -72,23 +76,36 @@ def main():
           "each case's row uses its own h)")
     print("case | y0 DEM (m) | M_max DEM (N m/m) | depth (m) | y0 vs (a) | M_max vs (a) | depth vs (a) | k_h fit (N/m^3) | M_max vs (b) | depth vs (b)")
     data = {}
+    rel = lambda a, b: (a - b) / b
     for c in range(1, 6):
-        p = os.path.join(root, f"single_pile_case{c}", "pile_0.csv")
-        if not os.path.exists(p):
-            print(f"case{c} | (no run)")
+        dirs = [os.path.join(root, f"single_pile_case{c}")]
+        dirs += sorted(glob.glob(os.path.join(root, f"single_pile_case{c}_seed*")), key=lambda q: int(q.rsplit("seed", 1)[1]))
+        runs, ratios = [], []
+        for i, dd in enumerate(dirs):
+            p = os.path.join(dd, "pile_0.csv")
+            if not os.path.exists(p):
+                if i == 0:
+                    print(f"case{c} | (no run)")
+                continue
+            d, w, M = read_last(p)
+            sj = os.path.join(dd, "summary.json")
+            h = json.load(open(sj)).get("pile_ground_below_head_m", 0.0) if os.path.exists(sj) else 0.0
+            k = max(range(len(M)), key=lambda i: abs(M[i]))
+            y0, Mm, xm = w[0], M[k], d[k]
+            ba, y0a, Ma, xa = chang(kh_a, h)  # (a) with the case's head height too, as the verifier
+            khb = kh_from_y0(y0, h)
+            bb, _, Mb, xb = chang(khb, h)
+            tag = "" if i == 0 else "/" + os.path.basename(dd).rsplit("_", 1)[1]
+            print(f"case{c}{tag} | {y0:.4g} | {Mm:.4g} | {xm:.3f} | {rel(y0, y0a):+.3f} | {rel(Mm, Ma):+.3f} | {rel(xm, xa):+.3f} | "
+                  f"{khb:.4g} | {rel(Mm, Mb):+.3f} | {rel(xm, xb):+.3f}")
+            runs.append((d, w, M))
+            ratios.append((rel(Mm, Mb), rel(xm, xb)))
+        if not runs:
             continue
-        d, w, M = read_last(p)
-        sj = os.path.join(root, f"single_pile_case{c}", "summary.json")
-        h = json.load(open(sj)).get("pile_ground_below_head_m", 0.0) if os.path.exists(sj) else 0.0
-        k = max(range(len(M)), key=lambda i: abs(M[i]))
-        y0, Mm, xm = w[0], M[k], d[k]
-        ba, y0a, Ma, xa = chang(kh_a, h)  # (a) with the case's head height too, as the verifier
-        khb = kh_from_y0(y0, h)
-        bb, _, Mb, xb = chang(khb, h)
-        rel = lambda a, b: (a - b) / b
-        print(f"case{c} | {y0:.4g} | {Mm:.4g} | {xm:.3f} | {rel(y0, y0a):+.3f} | {rel(Mm, Ma):+.3f} | {rel(xm, xa):+.3f} | "
-              f"{khb:.4g} | {rel(Mm, Mb):+.3f} | {rel(xm, xb):+.3f}")
-        data[c] = (d, w, M, khb)
+        if len(runs) > 1:
+            n = len(ratios)
+            print(f"case{c}/mean of {n} seeds (node values, long pile) | | | | | | | | {sum(r[0] for r in ratios) / n:+.3f} | {sum(r[1] for r in ratios) / n:+.3f}")
+        data[c] = runs
     if fig and data:
         import matplotlib
         matplotlib.use("Agg")
@@ -96,9 +113,17 @@ def main():
         import numpy as np
         f, ax = plt.subplots(1, 2, figsize=(9, 6), sharey=True)
         x = np.linspace(0, 10, 400)
-        for c, (d, w, M, khb) in data.items():
-            ax[0].plot(M, d, marker=".", label=f"Case {c}")
-            ax[1].plot(w, d, marker=".", label=f"Case {c}")
+        for c, runs in data.items():
+            col = f"C{c - 1}"
+            if len(runs) > 1:
+                for d, w, M in runs:
+                    ax[0].plot(M, d, color=col, lw=0.5, alpha=0.35)
+                    ax[1].plot(w, d, color=col, lw=0.5, alpha=0.35)
+            m = min(len(r[0]) for r in runs)
+            mean = lambda j: [sum(r[j][i] for r in runs) / len(runs) for i in range(m)]
+            lab = f"Case {c}" + (f" (mean of {len(runs)} seeds)" if len(runs) > 1 else "")
+            ax[0].plot(mean(2), mean(0), color=col, marker=".", label=lab)
+            ax[1].plot(mean(1), mean(0), color=col, marker=".", label=lab)
         for kh, ls, lab in ((kh_a, "k--", "Chang, JRA k_h"),):
             be = (kh * B / (4 * EI)) ** 0.25
             ax[0].plot(H / be * np.exp(-be * x) * np.sin(be * x), x, ls, label=lab)

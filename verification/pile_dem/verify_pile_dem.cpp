@@ -8,6 +8,7 @@
 // (h, measured at install), L − h below it; depths from that surface. About 10 s per case on one core.
 #include <fmt/format.h>
 
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -15,9 +16,11 @@
 #include <string>
 #include <vector>
 
+#include "core/error.hpp"
 #include "coupling/pipeline.hpp"
 #include "io/case.hpp"
 #include "verification/chang/chang.hpp"
+#include "verification/pile_dem/peak.hpp"
 #include "verification/report.hpp"
 
 namespace ryudo::verification {
@@ -78,6 +81,17 @@ double summary_number(const std::filesystem::path& p, const std::string& key) {
   return std::stod(s.substr(s.find(':', i) + 1));
 }
 
+// Packing seeds per case: RYUDO_VERIFY_SEEDS (ryudo verify --seeds K), default 5.
+int seed_count() {
+  const char* e = std::getenv("RYUDO_VERIFY_SEEDS");
+  if (!e || !*e) return 5;
+  char* end = nullptr;
+  const long k = std::strtol(e, &end, 10);
+  if (*end || k < 1 || k > 100)
+    throw InputError("", "RYUDO_VERIFY_SEEDS", fmt::format("\"{}\"", e), "a whole number of seeds from 1 to 100 (ryudo verify --seeds K)");
+  return static_cast<int>(k);
+}
+
 void run(Report& rep) {
   const double EI = 2.06e11 * 1.49e-4, H = 1e5, B = 0.30, L = 10.0;
   const auto out = std::filesystem::path("out") / "verification" / "pile_dem";
@@ -87,105 +101,160 @@ void run(Report& rep) {
     p.EI = EI; p.kh = kh; p.B = B; p.H = H; p.h = h; p.head = chang::Head::Free;
     return chang::FinitePile(p, L - h, chang::Tip::Free);
   };
-  double dM4 = NAN, dM5 = NAN;
-  for (int c = 1; c <= 5; ++c) {
-    const char* root = std::getenv("RYUDO_ROOT");  // the repository (default: the working directory)
-    const auto file = std::filesystem::path(root ? root : ".") / "cases" / "single_pile" / fmt::format("case{}.toml", c);
-    auto cs = io::CaseFile::load(file);
-    coupling::RunOptions o;
-    o.out_root = out;
-    o.threads = 1;
-    coupling::run_case(cs, o);
-    const auto [seat, end] = first_last_profile(out / cs.name() / "pile_0.csv");
-    const double h = summary_number(out / cs.name() / "summary.json", "pile_ground_below_head_m");
-    const std::string cn = fmt::format("pile-dem/case{}", c);
-    if (end.M.empty() || seat.M.size() != end.M.size() || !(h >= 0)) {
-      rep.check_true(cn, "pile_0.csv with a seated and an equilibrium profile, summary.json ground level", false, 0.0, 1.0);
-      continue;
-    }
-    // the load's response: equilibrium − seated
-    std::vector<double> w(end.w.size()), M(end.M.size());
-    for (size_t i = 0; i < w.size(); ++i) w[i] = end.w[i] - seat.w[i], M[i] = end.M[i] - seat.M[i];
-    size_t k = 0, kt = 0;
-    for (size_t i = 0; i < M.size(); ++i) {
-      if (std::fabs(M[i]) > std::fabs(M[k])) k = i;
-      if (std::fabs(end.M[i]) > std::fabs(end.M[kt])) kt = i;
-    }
-    const double y0 = w.front(), Mm = M[k], xm = end.d[k];
-    rep.info(cn, "head above the ground surface h (m)", h);
-    rep.info(cn, "head drift while seating (m)", seat.w.front());
-    rep.info(cn, "beam node spacing (m), the resolution of the depth of M_max", end.d.size() > 1 ? end.d[1] - end.d[0] : NAN);
-    rep.info(cn, "M_max incl. the seated moments (N m/m)", end.M[kt]);
-    rep.info(cn, "depth of M_max incl. the seated moments (m)", end.d[kt]);
-    const auto a = pile(jra.kh, h);
-    const auto ea = a.max_abs_moment();
-    rep.info(cn, "k_h JRA (N/m3)", jra.kh);
-    rep.info(cn, "head deflection vs Chang JRA (m)", y0, a.y_head());
-    rep.info(cn, "M_max vs Chang JRA (N m/m)", Mm, ea.M);
-    rep.info(cn, "depth of M_max vs Chang JRA (m)", xm, ea.x);
-    // (b) k_h fitted to the DEM head deflection (bisection in log k_h)
+  // k_h whose Chang head deflection equals y0 (bisection in log k_h)
+  auto fit_kh = [&](double y0, double h) {
     double lo = std::log(1e3), hi = std::log(1e11);
     for (int it = 0; it < 200; ++it) {
       const double mid = 0.5 * (lo + hi);
       (pile(std::exp(mid), h).y_head() > y0 ? lo : hi) = mid;
     }
-    const double khb = std::exp(0.5 * (lo + hi));
-    const auto b = pile(khb, h);
-    const auto eb = b.max_abs_moment();
-    rep.info(cn, "k_h fitted to the head deflection (N/m3)", khb);
+    return std::exp(0.5 * (lo + hi));
+  };
+  const int K = seed_count();
+  rep.info("pile-dem", "packing seeds per case (ryudo verify --seeds K)", K);
+  double dM4 = NAN, dM5 = NAN;
+  for (int c = 1; c <= 5; ++c) {
+    const char* root = std::getenv("RYUDO_ROOT");  // the repository (default: the working directory)
+    const auto file = std::filesystem::path(root ? root : ".") / "cases" / "single_pile" / fmt::format("case{}.toml", c);
+    const std::string cn = fmt::format("pile-dem/case{}", c);
     const bool strict = c == 3 || c == 5;
-    if (strict) {
-      rep.check(cn, "M_max vs Chang fitted k_h (N m/m)", Mm, eb.M, 0.15);
-      rep.check(cn, "depth of M_max vs Chang fitted k_h (m)", xm, eb.x, 0.15);
-    } else {
+    // per seed: the DEM figures and their ratios to Chang (b) with the seed's own h and fitted k_h
+    std::vector<double> y0s, Ms, zs, Mbs, zbs, rMs, rzs, rMn, rzn, hs, khs, ras;
+    for (int j = 0; j < K; ++j) {
+      const long seed0 = io::CaseFile::load(file).integer("run.seed");
+      std::vector<std::string> ov;
+      if (j > 0) {
+        ov.push_back(fmt::format("run.seed={}", seed0 + j));
+        ov.push_back(fmt::format("run.name=\"{}_seed{}\"", io::CaseFile::load(file).name(), seed0 + j));
+      }
+      auto cs = io::CaseFile::load(file, ov);
+      coupling::RunOptions o;
+      o.out_root = out;
+      o.threads = 1;
+      coupling::run_case(cs, o);
+      const auto [seat, end] = first_last_profile(out / cs.name() / "pile_0.csv");
+      const double h = summary_number(out / cs.name() / "summary.json", "pile_ground_below_head_m");
+      const std::string sn = fmt::format("{}/seed{}", cn, seed0 + j);
+      if (end.M.empty() || seat.M.size() != end.M.size() || !(h >= 0)) {
+        rep.check_true(sn, "pile_0.csv with a seated and an equilibrium profile, summary.json ground level", false, 0.0, 1.0);
+        continue;
+      }
+      // the load's response: equilibrium − seated
+      std::vector<double> w(end.w.size()), M(end.M.size());
+      for (size_t i = 0; i < w.size(); ++i) w[i] = end.w[i] - seat.w[i], M[i] = end.M[i] - seat.M[i];
+      const Peak pk = peak_of(end.d, M);
+      size_t kt = 0;
+      for (size_t i = 0; i < M.size(); ++i)
+        if (std::fabs(end.M[i]) > std::fabs(end.M[kt])) kt = i;
+      const double y0 = w.front(), Mm = pk.M, xm = pk.z;
+      const double khb = fit_kh(y0, h);
+      const auto b = pile(khb, h);
+      const auto eb = b.max_abs_moment();
+      const auto a = pile(jra.kh, h);
+      const auto ea = a.max_abs_moment();
+      y0s.push_back(y0), Ms.push_back(Mm), zs.push_back(xm), Mbs.push_back(eb.M), zbs.push_back(eb.x), hs.push_back(h), khs.push_back(khb);
+      rMs.push_back(Mm / eb.M - 1), rzs.push_back(xm / eb.x - 1);
+      rMn.push_back(pk.M_node / eb.M - 1), rzn.push_back(pk.z_node / eb.x - 1);
+      ras.push_back(y0 / a.y_head());
+      rep.info(sn, "head above the ground surface h (m)", h);
+      rep.info(sn, "head deflection vs Chang JRA (m)", y0, a.y_head());
+      rep.info(sn, "k_h fitted to the head deflection (N/m3)", khb);
+      rep.info(sn, "M_max vs Chang fitted k_h (N m/m)", Mm, eb.M);
+      rep.info(sn, "depth of M_max vs Chang fitted k_h (m)", xm, eb.x);
+      rep.info(sn, "M_max at the node vs Chang fitted k_h (N m/m)", pk.M_node, eb.M);
+      rep.info(sn, "depth of the node of M_max vs Chang fitted k_h (m)", pk.z_node, eb.x);
+      if (j > 0) continue;
+      // the first seed (the case file's): the whole breakdown
+      rep.info(cn, "head above the ground surface h (m)", h);
+      rep.info(cn, "head drift while seating (m)", seat.w.front());
+      rep.info(cn, "beam node spacing (m), the resolution of the depth of M_max at the nodes", end.d.size() > 1 ? end.d[1] - end.d[0] : NAN);
+      rep.info(cn, "M_max incl. the seated moments (N m/m)", end.M[kt]);
+      rep.info(cn, "depth of M_max incl. the seated moments (m)", end.d[kt]);
+      rep.info(cn, "k_h JRA (N/m3)", jra.kh);
+      rep.info(cn, "head deflection vs Chang JRA (m)", y0, a.y_head());
+      rep.info(cn, "M_max vs Chang JRA (N m/m)", Mm, ea.M);
+      rep.info(cn, "depth of M_max vs Chang JRA (m)", xm, ea.x);
+      rep.info(cn, "k_h fitted to the head deflection (N/m3)", khb);
       rep.info(cn, "M_max vs Chang fitted k_h (N m/m)", Mm, eb.M);
       rep.info(cn, "depth of M_max vs Chang fitted k_h (m)", xm, eb.x);
-    }
-    // What a Winkler beam (Chang) leaves out: the DEM's soil also puts a moment on the turning pile
-    // (the proxies' torque, m_soil). Statics from the free head with the load's nodal reactions: the
-    // moment of the head load and the lateral reactions alone, and with the soil moments (≈ the beam's M).
-    const auto [py0, py1] = first_last_py(out / cs.name() / "pile_0_py.csv");
-    if (py1.d.size() == py0.d.size() && py1.d.size() > 2) {
-      const auto& z = py1.d;
-      const size_t n = z.size();
-      std::vector<double> trib(n), dp(n), dm(n), dr(n), ds(n);
-      for (size_t i = 0; i < n; ++i) {
-        trib[i] = 0.5 * ((i > 0 ? z[i] - z[i - 1] : 0.0) + (i + 1 < n ? z[i + 1] - z[i] : 0.0));
-        dp[i] = (py1.p[i] - py0.p[i]) * trib[i];
-        dm[i] = (py1.m[i] - py0.m[i]) * trib[i];
-        dr[i] = (py1.rot[i] - py0.rot[i]) * trib[i];
-        ds[i] = (py1.sh[i] - py0.sh[i]) * trib[i];
+      // What a Winkler beam (Chang) leaves out: the DEM's soil also puts a moment on the turning pile
+      // (the proxies' torque, m_soil). Statics from the free head with the load's nodal reactions: the
+      // moment of the head load and the lateral reactions alone, and with the soil moments (≈ the beam's M).
+      const auto [py0, py1] = first_last_py(out / cs.name() / "pile_0_py.csv");
+      if (py1.d.size() == py0.d.size() && py1.d.size() > 2) {
+        const auto& z = py1.d;
+        const size_t n = z.size();
+        std::vector<double> trib(n), dp(n), dm(n), dr(n), ds(n);
+        for (size_t i = 0; i < n; ++i) {
+          trib[i] = 0.5 * ((i > 0 ? z[i] - z[i - 1] : 0.0) + (i + 1 < n ? z[i + 1] - z[i] : 0.0));
+          dp[i] = (py1.p[i] - py0.p[i]) * trib[i];
+          dm[i] = (py1.m[i] - py0.m[i]) * trib[i];
+          dr[i] = (py1.rot[i] - py0.rot[i]) * trib[i];
+          ds[i] = (py1.sh[i] - py0.sh[i]) * trib[i];
+        }
+        std::vector<double> lat(n), with(n);
+        double m3 = 0, r3 = 0, s3 = 0, r_top = 0;
+        for (size_t k = 0; k < n; ++k) {
+          double l = H * (z[k] - z[0]), wm = 0;
+          for (size_t i = 0; i < k; ++i) l -= dp[i] * (z[k] - z[i]), wm += dm[i];
+          lat[k] = l, with[k] = l - wm - 0.5 * dm[k];
+          if (z[k] < 3.0) m3 += dm[k], r3 += dr[k], s3 += ds[k];
+          if (z[k] < eb.x) r_top += dp[k];
+        }
+        const Peak pl = peak_of(z, lat), pw = peak_of(z, with);
+        rep.info(cn, "M_max of the head load and lateral reactions alone vs Chang fitted (N m/m)", pl.M, eb.M);
+        rep.info(cn, "its depth vs Chang fitted (m)", pl.z, eb.x);
+        rep.info(cn, "M_max with the soil moments too (statics; the beam's M_max above) (N m/m)", pw.M, Mm);
+        rep.info(cn, "its depth (m)", pw.z, xm);
+        rep.info(cn, "soil moment on the pile in the top 3 m (N m/m)", m3);
+        // its parts: the bonds' moments (relative rotation, k̄_n I Δθ), the bonds' shear × arm, and the
+        // contacts' (shear × arm, rolling: the rest)
+        rep.info(cn, "  of it: bond moments (relative rotation) (N m/m)", r3);
+        rep.info(cn, "  of it: bond shear x arm (N m/m)", s3);
+        rep.info(cn, "  of it: contacts (shear x arm, rolling) (N m/m)", m3 - r3 - s3);
+        // Chang's reaction above its own depth of M_max: k_h B ∫ y dz
+        double rc = 0;
+        const int N = 400;
+        for (int i = 0; i < N; ++i) rc += khb * B * b.y((i + 0.5) * eb.x / N) * eb.x / N;
+        rep.info(cn, "lateral reaction above Chang's depth of M_max vs Chang (N/m)", r_top, rc);
       }
-      double ml = 0, zl = 0, mw = 0, zw = 0, m3 = 0, r3 = 0, s3 = 0, r_top = 0;
-      for (size_t k = 0; k < n; ++k) {
-        double lat = H * (z[k] - z[0]), with = 0;
-        for (size_t i = 0; i < k; ++i) lat -= dp[i] * (z[k] - z[i]), with += dm[i];
-        with = lat - with - 0.5 * dm[k];
-        if (std::fabs(lat) > std::fabs(ml)) ml = lat, zl = z[k];
-        if (std::fabs(with) > std::fabs(mw)) mw = with, zw = z[k];
-        if (z[k] < 3.0) m3 += dm[k], r3 += dr[k], s3 += ds[k];
-        if (z[k] < eb.x) r_top += dp[k];
-      }
-      rep.info(cn, "M_max of the head load and lateral reactions alone vs Chang fitted (N m/m)", ml, eb.M);
-      rep.info(cn, "its depth vs Chang fitted (m)", zl, eb.x);
-      rep.info(cn, "M_max with the soil moments too (statics; the beam's M_max above) (N m/m)", mw, Mm);
-      rep.info(cn, "its depth (m)", zw, xm);
-      rep.info(cn, "soil moment on the pile in the top 3 m (N m/m)", m3);
-      // its parts: the bonds' moments (relative rotation, k̄_n I Δθ), the bonds' shear × arm, and the
-      // contacts' (shear × arm, rolling: the rest)
-      rep.info(cn, "  of it: bond moments (relative rotation) (N m/m)", r3);
-      rep.info(cn, "  of it: bond shear x arm (N m/m)", s3);
-      rep.info(cn, "  of it: contacts (shear x arm, rolling) (N m/m)", m3 - r3 - s3);
-      // Chang's reaction above its own depth of M_max: k_h B ∫ y dz
-      double rc = 0;
-      const int N = 400;
-      for (int i = 0; i < N; ++i) rc += khb * B * b.y((i + 0.5) * eb.x / N) * eb.x / N;
-      rep.info(cn, "lateral reaction above Chang's depth of M_max vs Chang (N/m)", r_top, rc);
     }
-    if (c == 4) dM4 = std::fabs(Mm - eb.M) / std::fabs(eb.M);
-    if (c == 5) dM5 = std::fabs(Mm - eb.M) / std::fabs(eb.M);
+    if (y0s.empty()) continue;
+    // over the seeds: mean, standard deviation and standard error of the mean
+    auto stats = [](const std::vector<double>& v) {
+      double m = 0, q = 0;
+      for (double x : v) m += x;
+      m /= v.size();
+      for (double x : v) q += (x - m) * (x - m);
+      const double sd = v.size() > 1 ? std::sqrt(q / (v.size() - 1)) : NAN;
+      return std::array<double, 3>{m, sd, sd / std::sqrt(static_cast<double>(v.size()))};
+    };
+    const std::string an = fmt::format("{}/seeds", cn);
+    const auto sy = stats(y0s), sh = stats(hs), sM = stats(Ms), sz = stats(zs), sMb = stats(Mbs), szb = stats(zbs);
+    const auto rM = stats(rMs), rz = stats(rzs), rMN = stats(rMn), rzN = stats(rzn), ra = stats(ras);
+    rep.info(an, "seeds run", static_cast<double>(y0s.size()));
+    rep.info(an, "h mean (m) [sd in reference]", sh[0], sh[1]);
+    rep.info(an, "head deflection mean (m) [sd in reference]", sy[0], sy[1]);
+    rep.info(an, "head deflection / Chang JRA, mean [sd in reference]", ra[0], ra[1]);
+    rep.info(an, "M_max mean (N m/m) vs Chang fitted mean", sM[0], sMb[0]);
+    rep.info(an, "M_max sd over seeds (N m/m)", sM[1]);
+    rep.info(an, "depth of M_max mean (m) vs Chang fitted mean", sz[0], szb[0]);
+    rep.info(an, "depth of M_max sd over seeds (m)", sz[1]);
+    rep.info(an, "M_max / Chang fitted - 1: standard error of the mean", rM[2]);
+    rep.info(an, "depth / Chang fitted - 1: standard error of the mean", rz[2]);
+    rep.info(an, "at the nodes: M_max / Chang fitted, seed mean", 1 + rMN[0], 1.0);
+    rep.info(an, "at the nodes: depth / Chang fitted, seed mean", 1 + rzN[0], 1.0);
+    if (strict) {
+      rep.check(an, "M_max / Chang fitted k_h, seed mean", 1 + rM[0], 1.0, 0.15);
+      rep.check(an, "depth of M_max / Chang fitted k_h, seed mean", 1 + rz[0], 1.0, 0.15);
+    } else {
+      rep.info(an, "M_max / Chang fitted k_h, seed mean", 1 + rM[0], 1.0);
+      rep.info(an, "depth of M_max / Chang fitted k_h, seed mean", 1 + rz[0], 1.0);
+    }
+    if (c == 4) dM4 = std::fabs(rM[0]);
+    if (c == 5) dM5 = std::fabs(rM[0]);
   }
-  rep.info("pile-dem/case4-vs-case5", "|ΔM_max| case 4 vs case 5 (fitted; paper: case 4 larger)", dM4, dM5);
+  rep.info("pile-dem/case4-vs-case5", "|ΔM_max| case 4 vs case 5 (fitted, seed mean; paper: case 4 larger)", dM4, dM5);
 }
 
 VerifyRegistrar reg("pile-dem", "single pile in DEM soil (Table 5, Cases 1-5) vs Chang's equation", run);
