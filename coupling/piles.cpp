@@ -61,7 +61,8 @@ struct Modifier {
   double band = 0, depth = -1, factor = 1;
   double tensile = INFINITY, shear = INFINITY, bond_kn = -1, bond_ks = -1;  // bond: strengths (Pa), stiffness (N/m; < 0: the material's)
   bool include_pile = true;
-  bool pile_bond_pinned = false;  // bond: soil–proxy bonds without a bond moment (pile_bond = "pinned")
+  bool pile_bond_pinned = false;  // bond: soil–proxy bonds without a bond moment (pile_bond = "pinned" or "normal")
+  bool pile_bond_normal = false;  // bond: soil–proxy bonds with neither moment nor shear (pile_bond = "normal")
 };
 
 // The proxies' laws: proxy–soil k = k's own law, proxy–proxy frictionless, proxy–walls the soil–wall law.
@@ -69,6 +70,22 @@ struct LawRow {
   int a, b;
   dem::LinearLaw::Params p;
 };
+// piles.*.interface_friction_deg: the soil–proxy friction angle in degrees, or −1 (unset: the soil's own).
+// One proxy material serves every pile, so every pile that sets it must give the same value.
+double interface_friction_deg(const io::CaseFile& cs) {
+  double fi = -1;
+  std::string fi_pile;
+  for (const auto& name : cs.table_names("piles")) {
+    const std::string key = "piles." + name + ".interface_friction_deg";
+    if (!cs.has(key)) continue;
+    const double f = cs.num(key);
+    if (fi >= 0 && f != fi)
+      cs.fail(key, fmt::format("{} deg (piles.{} has {} deg)", f, fi_pile, fi), "the same interface friction for every pile of the case");
+    fi = f, fi_pile = name;
+  }
+  return fi;
+}
+
 std::vector<LawRow> proxy_laws(const Plan& plan) {
   const auto& cs = *plan.cs;
   const int nm = static_cast<int>(plan.materials.size()), pm = nm + 2;
@@ -77,10 +94,12 @@ std::vector<LawRow> proxy_laws(const Plan& plan) {
   const double kw = cs.has("walls.kn_N_per_m") ? cs.num("walls.kn_N_per_m") : kmax;
   const double ksw = cs.has("walls.ks_N_per_m") ? cs.num("walls.ks_N_per_m") : kw;
   const double fw = cs.num("walls.friction_deg") * M_PI / 180;
+  const double fi = interface_friction_deg(cs);
   std::vector<LawRow> v;
   for (int i = 0; i < nm; ++i) {
     const auto& A = plan.materials[i];
-    v.push_back({i, pm, dem::LinearLaw::Params{A.kn, A.ks, std::tan(A.friction_rad), A.damping_ratio, 0.0}});
+    const double mu = fi >= 0 ? std::tan(fi * M_PI / 180) : std::tan(A.friction_rad);
+    v.push_back({i, pm, dem::LinearLaw::Params{A.kn, A.ks, mu, A.damping_ratio, 0.0}});
   }
   v.push_back({pm, pm, dem::LinearLaw::Params{plan.materials[0].kn, plan.materials[0].ks, 0.0, 0.0, 0.0}});
   v.push_back({pm, nm, dem::LinearLaw::Params{kw, ksw, std::tan(fw), 0.0, 0.0}});
@@ -640,7 +659,8 @@ class Piles final : public RunExtension {
           if (!(v > 0)) cs_.fail(k + key, fmt::format("{} Pa", v), "a bond strength > 0 Pa (leave it out: unbreakable)");
         md.bond_kn = cs_.has(k + "bond_kn_N_per_m") ? cs_.num(k + "bond_kn_N_per_m") : -1;
         md.bond_ks = cs_.has(k + "bond_ks_N_per_m") ? cs_.num(k + "bond_ks_N_per_m") : -1;
-        md.pile_bond_pinned = cs_.str(k + "pile_bond") == "pinned";
+        md.pile_bond_pinned = cs_.str(k + "pile_bond") != "parallel";
+        md.pile_bond_normal = cs_.str(k + "pile_bond") == "normal";
         if (md.band == 0 && !md.include_pile && md.group.empty())
           cs_.fail(k + "band_m", "a bond of nothing (band 0, include_pile false)", "band_m > 0 or include_pile = true");
       }
@@ -803,6 +823,7 @@ class Piles final : public RunExtension {
           n = m.bond_pairs([&](int a, int b) { return in[a] && in[b] && !proxy[a] && !proxy[b]; }, bp, kBondGap * host.radius);
           dem::BondParams bq = bp;
           bq.moment_factor = 0.0;
+          if (md.pile_bond_normal) bq.ks_per_area = 0.0;  // a smooth tie: normal force only
           n_pile = m.bond_pairs([&](int a, int b) { return in[a] && in[b] && proxy[a] != proxy[b]; }, bq, kBondGap * host.radius);
           n += n_pile;
         } else {
@@ -811,7 +832,9 @@ class Piles final : public RunExtension {
         log::info("modifier {}: {} bond(s) among {} disc(s){} (k̄_n {:.4g} Pa/m, tensile {:.4g} Pa, shear {:.4g} Pa){}", md.name, n,
                   ids.size(), md.include_pile ? fmt::format(" and the {} proxies of pile {}", P.proxy_ids().size(), P.spec().name) : "",
                   bp.kn_per_area, bp.tensile_Pa, bp.shear_Pa,
-                  md.pile_bond_pinned && md.include_pile ? fmt::format("; {} soil–proxy bond(s) pinned (no bond moment)", n_pile) : "");
+                  md.pile_bond_pinned && md.include_pile
+                      ? fmt::format("; {} soil–proxy bond(s) {}", n_pile, md.pile_bond_normal ? "normal only (no shear, no moment)" : "pinned (no bond moment)")
+                      : "");
         bonds_made_ += n;
       } else {
         // scale_stiffness: the discs are replaced by copies of a new material with f·K_n, f·K_s
@@ -830,7 +853,8 @@ class Piles final : public RunExtension {
         for (int j = proxy_mat_ + 1; j < mat; ++j)
           law(m, mat, j, dem::LinearLaw::Params{f * A.kn, f * A.ks, std::tan(A.friction_rad), A.damping_ratio, 0.0});
         law(m, mat, mat, dem::LinearLaw::Params{f * A.kn, f * A.ks, std::tan(A.friction_rad), A.damping_ratio, 0.0});
-        law(m, mat, proxy_mat_, dem::LinearLaw::Params{f * A.kn, f * A.ks, std::tan(A.friction_rad), A.damping_ratio, 0.0});
+        const double fi = interface_friction_deg(cs);
+        law(m, mat, proxy_mat_, dem::LinearLaw::Params{f * A.kn, f * A.ks, fi >= 0 ? std::tan(fi * M_PI / 180) : std::tan(A.friction_rad), A.damping_ratio, 0.0});
         law(m, mat, nm, dem::LinearLaw::Params{kw_, ksw_, std::tan(fw), A.damping_ratio, 0.0});
         law(m, mat, nm + 1, dem::LinearLaw::Params{kw_, ksw_, std::tan(fw), A.damping_ratio, 0.0});
         for (int id : ids) {

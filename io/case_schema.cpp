@@ -172,6 +172,7 @@ std::vector<KeySpec> build() {
       // above the ground is set by the axis and the settled surface, reported as pile_ground_below_head_m)
       F("piles.*.trench_fill_radius", "-", 0, 1.167, "0.3", "smallest disc radius / R̄ that fills the slot left by the discs absorbed at install (0: no fill)"),
       S("piles.*.install", "slot", {"slot", "packed"}, "slot: the proxies are placed in the settled soil, the discs overlapping them absorbed and the slot filled (trench_fill_radius); packed: the proxies are fixed discs while the soil is packed and settled around them (docs/piles.md)"),
+      F("piles.*.interface_friction_deg", "deg", 0, 90, "= soil friction", "friction angle of the soil–pile contacts (the proxies'; every pile of a case the same); 0: a smooth pile face"),
       // stages.load: a quasi-static head load (the single-pile case)
       B("stages.load.enabled", "false", "apply the pile head loads slowly and hold them to equilibrium"),
       F("stages.load.ramp_s", "s", 0, 1e4, "1.0", "time to ramp the head load from 0 to its value"),
@@ -190,7 +191,7 @@ std::vector<KeySpec> build() {
       F("modifiers.*.bond_kn_N_per_m", "N/m", 0, 1e14, "= material kn", "bond: normal stiffness", 1e4, 1e12, "given in MN/m?"),
       F("modifiers.*.bond_ks_N_per_m", "N/m", 0, 1e14, "= bond kn", "bond: shear stiffness", 1e4, 1e12, "given in MN/m?"),
       B("modifiers.*.include_pile", "true", "bond: also bond the soil discs touching the pile proxies"),
-      S("modifiers.*.pile_bond", "parallel", {"parallel", "pinned"}, "bond: soil–proxy bonds as parallel bonds (with a bond moment from the relative rotation) or pinned (normal and shear force only)"),
+      S("modifiers.*.pile_bond", "parallel", {"parallel", "pinned", "normal"}, "bond: soil–proxy bonds as parallel bonds (with a bond moment from the relative rotation), pinned (normal and shear force only) or normal (normal force only: a smooth tie)"),
       // outputs
       F("outputs.vtu_interval_s", "s", 0, 1e6, "1.0", "interval of particle snapshots (0 = stage ends only)"),
       F("outputs.history_interval_s", "s", 0, 1e6, "0.01", "interval of history.csv rows"),

@@ -123,3 +123,29 @@ TEST_CASE("reduced single pile with pinned pile bonds: no bond moment on the pil
   CHECK(bad.rc == 2);
   CHECK(bad.output.find("modifiers.band.pile_bond") != std::string::npos);
 }
+
+TEST_CASE("reduced single pile, smooth face: no soil moment on the pile") {
+  const auto c = test::source("cases/single_pile/reduced.toml").string();
+  auto r = test::run_ryudo("run " + c + " --threads 1 --out pile_smooth --set 'modifiers.band.pile_bond=\"normal\"' --set piles.pile.interface_friction_deg=0");
+  INFO(r.output);
+  REQUIRE(r.rc == 0);
+  CHECK(r.output.find("normal only (no shear, no moment)") != std::string::npos);
+  std::string header;
+  const auto rows = test::csv_rows(test::slurp("pile_smooth/single_pile_reduced/pile_0_py.csv"), &header);
+  REQUIRE(rows.size() > 10);
+  double m_soil = 0, p = 0;
+  for (const auto& v : rows) m_soil += std::fabs(v[4]), p += std::fabs(v[3]);
+  // no shear at the face (no bond shear, no contact friction), no bond moment, no rolling: only the
+  // round-off of a normal force's arm (the rough face of the parallel-bond run above: Σ|m_soil| / Σ|p| = 0.039 m)
+  CHECK(p > 1e4);  // the lateral reaction is still there
+  CHECK(m_soil < 1e-12 * p);
+  const auto s = test::slurp("pile_smooth/single_pile_reduced/summary.json");
+  CHECK(std::fabs(test::json_key(s, "pile_energy_coupled_balance_rel")) < 0.02);
+  // two piles with different interface friction share one proxy material: refused, naming the key
+  auto two = test::run_ryudo("run " + c + " --out pile_smooth_two --set piles.pile.interface_friction_deg=0 "
+                             "--set 'piles.other.axis=[[8.0, 6.0], [8.0, 3.0]]' --set piles.other.proxy_radius_m=0.15 "
+                             "--set piles.other.I_m4_per_m=1.49e-4 --set piles.other.interface_friction_deg=20");
+  INFO(two.output);
+  CHECK(two.rc == 2);
+  CHECK(two.output.find("interface_friction_deg") != std::string::npos);
+}
