@@ -5,7 +5,10 @@
 // minus the seated profile (the first rows of pile_0.csv, written before the load starts; seating
 // alone moves the head by a few mm and leaves moments in the pile). Chang's pile is the model's:
 // the head (load point) pile_ground_below_head_m above the ground surface of the settled discs
-// (h, measured at install), L − h below it; depths from that surface. About 10 s per case on one core.
+// (h, measured at install), L − h below it; depths from that surface. Every case runs with K packing
+// seeds (RYUDO_VERIFY_SEEDS, `ryudo verify --seeds K`, default 5), each seed against its own Chang (its h,
+// its fitted k_h); the checks are on the seed mean of DEM / Chang. About 10 s per case and seed on one
+// core (Case 2 about 60 s).
 #include <fmt/format.h>
 
 #include <array>
