@@ -88,7 +88,7 @@ TEST_CASE("set_material_keys: a written specimen file reads back the exact calib
   CHECK(bits(c.spec.values.at("beta")) == bits(beta));
   CHECK(bits(c.spec.values.at("contact_G_factor")) == bits(kappa));
   CHECK(bits(c.spec.rolling_friction) == bits(mu));
-  CHECK(bits(c.spec.values.at("gamma_tv")) == bits(gtv));  // added (not in the file)
+  CHECK(bits(c.spec.values.at("gamma_tv")) == bits(gtv));  // added by an earlier --write-specimen, replaced
   // everything else is the original file's
   CHECK(c.spec.values.at("tau_max_Pa") == orig.spec.values.at("tau_max_Pa"));
   CHECK(c.spec.values.at("kn_N_per_m") == orig.spec.values.at("kn_N_per_m"));
