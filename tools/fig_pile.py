@@ -9,7 +9,8 @@ ground; here Chang is the long pile (closed forms of theory.md 4.2), the verifie
 
 With the other packing seeds of `ryudo verify pile-dem` (single_pile_caseN_seedS/ beside
 single_pile_caseN/), each seed's profile is drawn thin and the seed mean thick, and the table gets a
-"mean" row per case (the mean over seeds of each seed's ratio to its own Chang, as the verifier).
+"mean" row per case (the mean over seeds of each seed's ratio to its own Chang, as the verifier),
+and each case gets its Chang (b) curve, dotted, for the seed means of the fitted k_h and h.
 
 usage: tools/fig_pile.py OUT_ROOT [figure.png]   (OUT_ROOT holds single_pile_case1..5/)
 """
@@ -98,7 +99,7 @@ def main():
             tag = "" if i == 0 else "/" + os.path.basename(dd).rsplit("_", 1)[1]
             print(f"case{c}{tag} | {y0:.4g} | {Mm:.4g} | {xm:.3f} | {rel(y0, y0a):+.3f} | {rel(Mm, Ma):+.3f} | {rel(xm, xa):+.3f} | "
                   f"{khb:.4g} | {rel(Mm, Mb):+.3f} | {rel(xm, xb):+.3f}")
-            runs.append((d, w, M))
+            runs.append((d, w, M, khb, h))
             ratios.append((rel(Mm, Mb), rel(xm, xb)))
         if not runs:
             continue
@@ -116,7 +117,7 @@ def main():
         for c, runs in data.items():
             col = f"C{c - 1}"
             if len(runs) > 1:
-                for d, w, M in runs:
+                for d, w, M, _, _ in runs:
                     ax[0].plot(M, d, color=col, lw=0.5, alpha=0.35)
                     ax[1].plot(w, d, color=col, lw=0.5, alpha=0.35)
             m = min(len(r[0]) for r in runs)
@@ -124,12 +125,24 @@ def main():
             lab = f"Case {c}" + (f" (mean of {len(runs)} seeds)" if len(runs) > 1 else "")
             ax[0].plot(mean(2), mean(0), color=col, marker=".", label=lab)
             ax[1].plot(mean(1), mean(0), color=col, marker=".", label=lab)
+            # Chang (b) for the mean of the seeds' fitted k_h and h (long pile, load at h above ground)
+            kb = sum(r[3] for r in runs) / len(runs)
+            hb = sum(r[4] for r in runs) / len(runs)
+            be = (kb * B / (4 * EI)) ** 0.25
+            bh = be * hb
+            # long free-head pile with H at height h: y = H/(2 EI be^3) e^{-bx}[(1 + bh) cos bx - bh sin bx]
+            yb = H / (2 * EI * be ** 3) * np.exp(-be * x) * ((1 + bh) * np.cos(be * x) - bh * np.sin(be * x))
+            Mb = H / be * np.exp(-be * x) * (bh * np.cos(be * x) + (1 + bh) * np.sin(be * x))
+            ax[0].plot(Mb, x, color=col, ls=":", lw=1.2)
+            ax[1].plot(yb, x, color=col, ls=":", lw=1.2)
         for kh, ls, lab in ((kh_a, "k--", "Chang, JRA k_h"),):
             be = (kh * B / (4 * EI)) ** 0.25
             ax[0].plot(H / be * np.exp(-be * x) * np.sin(be * x), x, ls, label=lab)
             ax[1].plot(H / (2 * EI * be ** 3) * np.exp(-be * x) * np.cos(be * x), x, ls, label=lab)
         ax[0].set_xlabel("M (N m/m)"); ax[1].set_xlabel("y (m)"); ax[0].set_ylabel("depth (m)")
         ax[0].invert_yaxis(); ax[0].legend(fontsize=8); ax[0].grid(True); ax[1].grid(True)
+        ax[1].plot([], [], "k:", label="Chang, k_h fitted to each case's head deflection")
+        ax[1].legend(fontsize=8, loc="lower right")
         f.suptitle("Single pile, F = 1e5 N/m: DEM-beam (ryudo) and Chang")
         f.savefig(fig, dpi=120)
         print("figure:", fig)
