@@ -31,8 +31,8 @@ ryudo::app::CommandRegistrar reg("verify", [](CLI::App& root) {
       return 0;
     }
     const std::string out = opts.out.empty() ? ryudo::app::default_out_dir() : opts.out;
-    ::setenv("RYUDO_OUT", out.c_str(), 1);
-    if (opts.seeds > 0) ::setenv("RYUDO_VERIFY_SEEDS", std::to_string(opts.seeds).c_str(), 1);  // cases that write figures' data follow --out
+    ::setenv("RYUDO_OUT", out.c_str(), 1);  // cases that write figures' data follow --out
+    if (opts.seeds > 0) ::setenv("RYUDO_VERIFY_SEEDS", std::to_string(opts.seeds).c_str(), 1);  // DEM cases: packing seeds
     int failures = 0, ran = 0;
     for (auto& c : cases) {
       if (!opts.name.empty() && c.name != opts.name) continue;

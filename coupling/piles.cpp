@@ -71,19 +71,31 @@ struct LawRow {
   dem::LinearLaw::Params p;
 };
 // piles.*.interface_friction_deg: the soil–proxy friction angle in degrees, or −1 (unset: the soil's own).
-// One proxy material serves every pile, so every pile that sets it must give the same value.
+// One proxy material serves every pile, so the piles of a case either all leave it out or all give the
+// same value; anything else is refused (read_piles calls this before the soil is packed).
 double interface_friction_deg(const io::CaseFile& cs) {
   double fi = -1;
-  std::string fi_pile;
+  std::string first, unset;
   for (const auto& name : cs.table_names("piles")) {
     const std::string key = "piles." + name + ".interface_friction_deg";
-    if (!cs.has(key)) continue;
+    if (!cs.has(key)) {
+      if (unset.empty()) unset = name;
+      continue;
+    }
     const double f = cs.num(key);
     if (fi >= 0 && f != fi)
-      cs.fail(key, fmt::format("{} deg (piles.{} has {} deg)", f, fi_pile, fi), "the same interface friction for every pile of the case");
-    fi = f, fi_pile = name;
+      cs.fail(key, fmt::format("{} deg (piles.{} has {} deg)", f, first, fi), "the same interface friction for every pile of the case");
+    if (fi < 0) fi = f, first = name;
   }
+  if (fi >= 0 && !unset.empty())
+    cs.fail("piles." + first + ".interface_friction_deg", fmt::format("{} deg, but piles.{} leaves it out", fi, unset),
+            "the same interface friction for every pile of the case (one proxy material): set it on every pile or on none");
   return fi;
+}
+// The friction coefficient of soil material A against the proxies.
+double proxy_mu(const io::CaseFile& cs, const MaterialPlan& A) {
+  const double fi = interface_friction_deg(cs);
+  return fi >= 0 ? std::tan(fi * M_PI / 180) : std::tan(A.friction_rad);
 }
 
 std::vector<LawRow> proxy_laws(const Plan& plan) {
@@ -94,12 +106,10 @@ std::vector<LawRow> proxy_laws(const Plan& plan) {
   const double kw = cs.has("walls.kn_N_per_m") ? cs.num("walls.kn_N_per_m") : kmax;
   const double ksw = cs.has("walls.ks_N_per_m") ? cs.num("walls.ks_N_per_m") : kw;
   const double fw = cs.num("walls.friction_deg") * M_PI / 180;
-  const double fi = interface_friction_deg(cs);
   std::vector<LawRow> v;
   for (int i = 0; i < nm; ++i) {
     const auto& A = plan.materials[i];
-    const double mu = fi >= 0 ? std::tan(fi * M_PI / 180) : std::tan(A.friction_rad);
-    v.push_back({i, pm, dem::LinearLaw::Params{A.kn, A.ks, mu, A.damping_ratio, 0.0}});
+    v.push_back({i, pm, dem::LinearLaw::Params{A.kn, A.ks, proxy_mu(cs, A), A.damping_ratio, 0.0}});
   }
   v.push_back({pm, pm, dem::LinearLaw::Params{plan.materials[0].kn, plan.materials[0].ks, 0.0, 0.0, 0.0}});
   v.push_back({pm, nm, dem::LinearLaw::Params{kw, ksw, std::tan(fw), 0.0, 0.0}});
@@ -404,6 +414,7 @@ std::vector<double> PileModel::node_deflection() const {
 
 std::vector<PileSpec> read_piles(const Plan& plan) {
   const auto& cs = *plan.cs;
+  (void)interface_friction_deg(cs);  // refused here, before the soil is packed, when the piles disagree
   std::vector<PileSpec> v;
   for (const auto& name : cs.table_names("piles")) {
     const std::string k = "piles." + name + ".";
@@ -853,8 +864,7 @@ class Piles final : public RunExtension {
         for (int j = proxy_mat_ + 1; j < mat; ++j)
           law(m, mat, j, dem::LinearLaw::Params{f * A.kn, f * A.ks, std::tan(A.friction_rad), A.damping_ratio, 0.0});
         law(m, mat, mat, dem::LinearLaw::Params{f * A.kn, f * A.ks, std::tan(A.friction_rad), A.damping_ratio, 0.0});
-        const double fi = interface_friction_deg(cs);
-        law(m, mat, proxy_mat_, dem::LinearLaw::Params{f * A.kn, f * A.ks, fi >= 0 ? std::tan(fi * M_PI / 180) : std::tan(A.friction_rad), A.damping_ratio, 0.0});
+        law(m, mat, proxy_mat_, dem::LinearLaw::Params{f * A.kn, f * A.ks, proxy_mu(cs, A), A.damping_ratio, 0.0});
         law(m, mat, nm, dem::LinearLaw::Params{kw_, ksw_, std::tan(fw), A.damping_ratio, 0.0});
         law(m, mat, nm + 1, dem::LinearLaw::Params{kw_, ksw_, std::tan(fw), A.damping_ratio, 0.0});
         for (int id : ids) {

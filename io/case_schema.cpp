@@ -172,7 +172,7 @@ std::vector<KeySpec> build() {
       // above the ground is set by the axis and the settled surface, reported as pile_ground_below_head_m)
       F("piles.*.trench_fill_radius", "-", 0, 1.167, "0.3", "smallest disc radius / R̄ that fills the slot left by the discs absorbed at install (0: no fill)"),
       S("piles.*.install", "slot", {"slot", "packed"}, "slot: the proxies are placed in the settled soil, the discs overlapping them absorbed and the slot filled (trench_fill_radius); packed: the proxies are fixed discs while the soil is packed and settled around them (docs/piles.md)"),
-      F("piles.*.interface_friction_deg", "deg", 0, 90, "= soil friction", "friction angle of the soil–pile contacts (the proxies'; every pile of a case the same); 0: a smooth pile face"),
+      F("piles.*.interface_friction_deg", "deg", 0, 89, "= soil friction", "friction angle of the soil–pile contacts (the proxies'; on every pile of a case or on none, the same); 0: a smooth pile face"),
       // stages.load: a quasi-static head load (the single-pile case)
       B("stages.load.enabled", "false", "apply the pile head loads slowly and hold them to equilibrium"),
       F("stages.load.ramp_s", "s", 0, 1e4, "1.0", "time to ramp the head load from 0 to its value"),

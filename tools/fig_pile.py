@@ -7,14 +7,15 @@ As `ryudo verify pile-dem`: the load's response (last profile minus the seated f
 pile_0.csv) and Chang's pile with the head h = pile_ground_below_head_m (summary.json) above the
 ground; here Chang is the long pile (closed forms of theory.md 4.2), the verifier uses the finite one.
 
-With the other packing seeds of `ryudo verify pile-dem` (single_pile_caseN_seedS/ beside
-single_pile_caseN/), each seed's profile is drawn thin and the seed mean thick, and the table gets a
-"mean" row per case (the mean over seeds of each seed's ratio to its own Chang, as the verifier),
+With the packing seeds of the last `ryudo verify pile-dem` (OUT_ROOT/runs.csv lists its folders), each
+seed's profile is drawn thin and the seed mean thick, and the table gets a "mean" row per case (the mean
+over seeds of each seed's ratio to its own Chang; here at the nodes and with the long pile, so it differs
+a little from the verifier's rows),
 and each case gets its Chang (b) curve, dotted, for the seed means of the fitted k_h and h.
 
 usage: tools/fig_pile.py OUT_ROOT [figure.png]   (OUT_ROOT holds single_pile_case1..5/)
 """
-import csv, glob, json, math, sys, os
+import csv, json, math, sys, os
 
 EI = 2.06e11 * 1.49e-4   # N m^2 per m (Table 5)
 H = 1.0e5                # N per m
@@ -79,8 +80,12 @@ def main():
     data = {}
     rel = lambda a, b: (a - b) / b
     for c in range(1, 6):
+        # the seeds of the last `ryudo verify pile-dem` (runs.csv: case,seed,folder), else the case's own run
         dirs = [os.path.join(root, f"single_pile_case{c}")]
-        dirs += sorted(glob.glob(os.path.join(root, f"single_pile_case{c}_seed*")), key=lambda q: int(q.rsplit("seed", 1)[1]))
+        manifest = os.path.join(root, "runs.csv")
+        if os.path.exists(manifest):
+            listed = [os.path.join(root, r["folder"]) for r in csv.DictReader(open(manifest)) if r["case"] == str(c)]
+            dirs = listed or dirs
         runs, ratios = [], []
         for i, dd in enumerate(dirs):
             p = os.path.join(dd, "pile_0.csv")
@@ -96,7 +101,7 @@ def main():
             ba, y0a, Ma, xa = chang(kh_a, h)  # (a) with the case's head height too, as the verifier
             khb = kh_from_y0(y0, h)
             bb, _, Mb, xb = chang(khb, h)
-            tag = "" if i == 0 else "/" + os.path.basename(dd).rsplit("_", 1)[1]
+            tag = "" if i == 0 else "/" + os.path.basename(dd).rsplit("_", 1)[-1]
             print(f"case{c}{tag} | {y0:.4g} | {Mm:.4g} | {xm:.3f} | {rel(y0, y0a):+.3f} | {rel(Mm, Ma):+.3f} | {rel(xm, xa):+.3f} | "
                   f"{khb:.4g} | {rel(Mm, Mb):+.3f} | {rel(xm, xb):+.3f}")
             runs.append((d, w, M, khb, h))

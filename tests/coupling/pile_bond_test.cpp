@@ -126,26 +126,50 @@ TEST_CASE("reduced single pile with pinned pile bonds: no bond moment on the pil
 
 TEST_CASE("reduced single pile, smooth face: no soil moment on the pile") {
   const auto c = test::source("cases/single_pile/reduced.toml").string();
-  auto r = test::run_ryudo("run " + c + " --threads 1 --out pile_smooth --set 'modifiers.band.pile_bond=\"normal\"' --set piles.pile.interface_friction_deg=0");
-  INFO(r.output);
-  REQUIRE(r.rc == 0);
-  CHECK(r.output.find("normal only (no shear, no moment)") != std::string::npos);
-  std::string header;
-  const auto rows = test::csv_rows(test::slurp("pile_smooth/single_pile_reduced/pile_0_py.csv"), &header);
-  REQUIRE(rows.size() > 10);
-  double m_soil = 0, p = 0;
-  for (const auto& v : rows) m_soil += std::fabs(v[4]), p += std::fabs(v[3]);
-  // no shear at the face (no bond shear, no contact friction), no bond moment, no rolling: only the
-  // round-off of a normal force's arm (the rough face of the parallel-bond run above: Σ|m_soil| / Σ|p| = 0.039 m)
-  CHECK(p > 1e4);  // the lateral reaction is still there
-  CHECK(m_soil < 1e-12 * p);
+  // Σ over pile_0_py.csv of |p|, |m_soil| and its parts: bond moments, bond shear × arm, contacts (the rest)
+  struct Sums { double p = 0, m = 0, rot = 0, shear = 0, contacts = 0; };
+  auto run = [&](const std::string& out, const std::string& sets) {
+    auto r = test::run_ryudo("run " + c + " --threads 1 --out " + out + " " + sets);
+    INFO(r.output);
+    REQUIRE(r.rc == 0);
+    std::string header;
+    const auto rows = test::csv_rows(test::slurp(out + "/single_pile_reduced/pile_0_py.csv"), &header);
+    REQUIRE(rows.size() > 10);
+    Sums s;
+    for (const auto& v : rows)
+      s.p += std::fabs(v[3]), s.m += std::fabs(v[4]), s.rot += std::fabs(v[5]), s.shear += std::fabs(v[6]),
+          s.contacts += std::fabs(v[4] - v[5] - v[6]);
+    return std::pair{s, r.output};
+  };
+  // friction 0 alone: the contacts pass no shear, the (parallel) bonds still do
+  const auto [f0, f0_log] = run("pile_smooth_f0", "--set piles.pile.interface_friction_deg=0");
+  CHECK(f0.p > 1e4);
+  CHECK(f0.contacts < 1e-9 * f0.p);
+  CHECK(f0.rot > 0);
+  CHECK(f0.shear > 0);
+  // pile_bond = normal alone: the bonds pass neither shear nor moment, the rough contacts still do
+  const auto [bn, bn_log] = run("pile_smooth_bn", "--set 'modifiers.band.pile_bond=\"normal\"'");
+  CHECK(bn_log.find("normal only (no shear, no moment)") != std::string::npos);
+  CHECK(bn.rot == 0.0);
+  CHECK(bn.shear == 0.0);
+  CHECK(bn.contacts > 1e-3 * bn.p);
+  // both: no shear at the face, no bond moment, no rolling; only the round-off of a normal force's arm
+  // remains (the rough face of the parallel-bond run above: Σ|m_soil| / Σ|p| = 0.039 m)
+  const auto [both, both_log] = run("pile_smooth", "--set 'modifiers.band.pile_bond=\"normal\"' --set piles.pile.interface_friction_deg=0");
+  CHECK(both.p > 1e4);  // the lateral reaction is still there
+  CHECK(both.m < 1e-12 * both.p);
   const auto s = test::slurp("pile_smooth/single_pile_reduced/summary.json");
   CHECK(std::fabs(test::json_key(s, "pile_energy_coupled_balance_rel")) < 0.02);
-  // two piles with different interface friction share one proxy material: refused, naming the key
-  auto two = test::run_ryudo("run " + c + " --out pile_smooth_two --set piles.pile.interface_friction_deg=0 "
-                             "--set 'piles.other.axis=[[8.0, 6.0], [8.0, 3.0]]' --set piles.other.proxy_radius_m=0.15 "
-                             "--set piles.other.I_m4_per_m=1.49e-4 --set piles.other.interface_friction_deg=20");
-  INFO(two.output);
-  CHECK(two.rc == 2);
-  CHECK(two.output.find("interface_friction_deg") != std::string::npos);
+  // one proxy material serves every pile: different values, or a value on one pile only, are refused
+  // before the soil is packed
+  const std::string other = "--set 'piles.other.axis=[[8.0, 6.0], [8.0, 3.0]]' --set piles.other.proxy_radius_m=0.15 "
+                            "--set piles.other.I_m4_per_m=1.49e-4";
+  for (const std::string& sets : {std::string("--set piles.pile.interface_friction_deg=0 --set piles.other.interface_friction_deg=20"),
+                                  std::string("--set piles.pile.interface_friction_deg=0")}) {
+    auto two = test::run_ryudo("run " + c + " --out pile_smooth_two " + other + " " + sets);
+    INFO(two.output);
+    CHECK(two.rc == 2);
+    CHECK(two.output.find("the same interface friction for every pile of the case") != std::string::npos);
+    CHECK(two.output.find("packed region") == std::string::npos);
+  }
 }

@@ -9,7 +9,7 @@ namespace ryudo::verification {
 
 // The maximum of |M| over the beam nodes, and the vertex of the parabola through it and its two
 // neighbours (the depth of M_max between nodes: the nodes are 0.303 m apart, a third of Chang's
-// depth of M_max in Case 5, so the node alone resolves that depth to ±17 %).
+// depth of M_max in Case 5 with seed 11, 0.90 m, so the node alone resolves that depth to ±17 %).
 struct Peak {
   size_t k = 0;
   double M_node = 0, z_node = 0, M = 0, z = 0;

@@ -11,7 +11,6 @@
 // core (Case 2 about 60 s).
 #include <fmt/format.h>
 
-#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -20,7 +19,9 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/atomic_file.hpp"
 #include "coupling/pipeline.hpp"
+#include "coupling/simple_shear.hpp"
 #include "io/case.hpp"
 #include "verification/chang/chang.hpp"
 #include "verification/pile_dem/peak.hpp"
@@ -116,6 +117,8 @@ void run(Report& rep) {
   const int K = seed_count();
   rep.info("pile-dem", "packing seeds per case (ryudo verify --seeds K)", K);
   double dM4 = NAN, dM5 = NAN;
+  // the run folders of this verify, for tools/fig_pile.py (older seed folders may lie beside them)
+  std::string manifest = "case,seed,folder\n";
   for (int c = 1; c <= 5; ++c) {
     const char* root = std::getenv("RYUDO_ROOT");  // the repository (default: the working directory)
     const auto file = std::filesystem::path(root ? root : ".") / "cases" / "single_pile" / fmt::format("case{}.toml", c);
@@ -123,18 +126,20 @@ void run(Report& rep) {
     const bool strict = c == 3 || c == 5;
     // per seed: the DEM figures and their ratios to Chang (b) with the seed's own h and fitted k_h
     std::vector<double> y0s, Ms, zs, Mbs, zbs, rMs, rzs, rMn, rzn, hs, khs, ras;
+    const auto base = io::CaseFile::load(file);
+    const long seed0 = base.integer("run.seed");
     for (int j = 0; j < K; ++j) {
-      const long seed0 = io::CaseFile::load(file).integer("run.seed");
       std::vector<std::string> ov;
       if (j > 0) {
         ov.push_back(fmt::format("run.seed={}", seed0 + j));
-        ov.push_back(fmt::format("run.name=\"{}_seed{}\"", io::CaseFile::load(file).name(), seed0 + j));
+        ov.push_back(fmt::format("run.name=\"{}_seed{}\"", base.name(), seed0 + j));
       }
-      auto cs = io::CaseFile::load(file, ov);
+      const auto cs = j == 0 ? base : io::CaseFile::load(file, ov);
       coupling::RunOptions o;
       o.out_root = out;
       o.threads = 1;
       coupling::run_case(cs, o);
+      manifest += fmt::format("{},{},{}\n", c, seed0 + j, cs.name());
       const auto [seat, end] = first_last_profile(out / cs.name() / "pile_0.csv");
       const double h = summary_number(out / cs.name() / "summary.json", "pile_ground_below_head_m");
       const std::string sn = fmt::format("{}/seed{}", cn, seed0 + j);
@@ -223,40 +228,37 @@ void run(Report& rep) {
       }
     }
     if (y0s.empty()) continue;
-    // over the seeds: mean, standard deviation and standard error of the mean
-    auto stats = [](const std::vector<double>& v) {
-      double m = 0, q = 0;
-      for (double x : v) m += x;
-      m /= v.size();
-      for (double x : v) q += (x - m) * (x - m);
-      const double sd = v.size() > 1 ? std::sqrt(q / (v.size() - 1)) : NAN;
-      return std::array<double, 3>{m, sd, sd / std::sqrt(static_cast<double>(v.size()))};
-    };
+    // over the seeds: mean, sample standard deviation (n − 1) and standard error of the mean
     const std::string an = fmt::format("{}/seeds", cn);
-    const auto sy = stats(y0s), sh = stats(hs), sM = stats(Ms), sz = stats(zs), sMb = stats(Mbs), szb = stats(zbs);
-    const auto rM = stats(rMs), rz = stats(rzs), rMN = stats(rMn), rzN = stats(rzn), ra = stats(ras);
+    using coupling::sample_stats;
+    const auto sy = sample_stats(y0s), sh = sample_stats(hs), sM = sample_stats(Ms), sz = sample_stats(zs);
+    const auto sMb = sample_stats(Mbs), szb = sample_stats(zbs);
+    const auto rM = sample_stats(rMs), rz = sample_stats(rzs), rMN = sample_stats(rMn), rzN = sample_stats(rzn), ra = sample_stats(ras);
     rep.info(an, "seeds run", static_cast<double>(y0s.size()));
-    rep.info(an, "h mean (m) [sd in reference]", sh[0], sh[1]);
-    rep.info(an, "head deflection mean (m) [sd in reference]", sy[0], sy[1]);
-    rep.info(an, "head deflection / Chang JRA, mean [sd in reference]", ra[0], ra[1]);
-    rep.info(an, "M_max mean (N m/m) vs Chang fitted mean", sM[0], sMb[0]);
-    rep.info(an, "M_max sd over seeds (N m/m)", sM[1]);
-    rep.info(an, "depth of M_max mean (m) vs Chang fitted mean", sz[0], szb[0]);
-    rep.info(an, "depth of M_max sd over seeds (m)", sz[1]);
-    rep.info(an, "M_max / Chang fitted - 1: standard error of the mean", rM[2]);
-    rep.info(an, "depth / Chang fitted - 1: standard error of the mean", rz[2]);
-    rep.info(an, "at the nodes: M_max / Chang fitted, seed mean", 1 + rMN[0], 1.0);
-    rep.info(an, "at the nodes: depth / Chang fitted, seed mean", 1 + rzN[0], 1.0);
+    rep.info(an, "h mean (m)", sh.mean);
+    rep.info(an, "h sd over seeds (m)", sh.sd);
+    rep.info(an, "head deflection mean (m)", sy.mean);
+    rep.info(an, "head deflection sd over seeds (m)", sy.sd);
+    rep.info(an, "head deflection / Chang JRA, seed mean", ra.mean);
+    rep.info(an, "M_max mean (N m/m) vs Chang fitted mean", sM.mean, sMb.mean);
+    rep.info(an, "M_max sd over seeds (N m/m)", sM.sd);
+    rep.info(an, "depth of M_max mean (m) vs Chang fitted mean", sz.mean, szb.mean);
+    rep.info(an, "depth of M_max sd over seeds (m)", sz.sd);
+    rep.info(an, "M_max / Chang fitted - 1: standard error of the mean", rM.se);
+    rep.info(an, "depth / Chang fitted - 1: standard error of the mean", rz.se);
+    rep.info(an, "at the nodes: M_max / Chang fitted, seed mean", 1 + rMN.mean, 1.0);
+    rep.info(an, "at the nodes: depth / Chang fitted, seed mean", 1 + rzN.mean, 1.0);
     if (strict) {
-      rep.check(an, "M_max / Chang fitted k_h, seed mean", 1 + rM[0], 1.0, 0.15);
-      rep.check(an, "depth of M_max / Chang fitted k_h, seed mean", 1 + rz[0], 1.0, 0.15);
+      rep.check(an, "M_max / Chang fitted k_h, seed mean", 1 + rM.mean, 1.0, 0.15);
+      rep.check(an, "depth of M_max / Chang fitted k_h, seed mean", 1 + rz.mean, 1.0, 0.15);
     } else {
-      rep.info(an, "M_max / Chang fitted k_h, seed mean", 1 + rM[0], 1.0);
-      rep.info(an, "depth of M_max / Chang fitted k_h, seed mean", 1 + rz[0], 1.0);
+      rep.info(an, "M_max / Chang fitted k_h, seed mean", 1 + rM.mean, 1.0);
+      rep.info(an, "depth of M_max / Chang fitted k_h, seed mean", 1 + rz.mean, 1.0);
     }
-    if (c == 4) dM4 = std::fabs(rM[0]);
-    if (c == 5) dM5 = std::fabs(rM[0]);
+    if (c == 4) dM4 = std::fabs(rM.mean);
+    if (c == 5) dM5 = std::fabs(rM.mean);
   }
+  write_file_atomic(out / "runs.csv", manifest);
   rep.info("pile-dem/case4-vs-case5", "|ΔM_max| case 4 vs case 5 (fitted, seed mean; paper: case 4 larger)", dM4, dM5);
 }
 
