@@ -143,8 +143,9 @@ int run_dem(const Material& m, const std::string& name, double alpha0, double be
   int rc = 0;
   std::string snip_extra;
   if (o.dem_stage != "alpha") {
-    fmt::print("micro–macro (drained monotonic, iwan_dry, {:g} /s to γ = {:g}; G fitted over γ in [{:g}, {:g}]):\n",
-               c.monotonic_rate, c.monotonic_gamma, c.g_fit_lo, c.g_fit_hi);
+    fmt::print("micro–macro (drained monotonic, iwan_dry, {:g} /s to γ = {:g}; G fitted over γ in [{:g}, {:g}]{}):\n",
+               c.monotonic_rate, c.monotonic_gamma, c.g_fit_lo, c.g_fit_hi,
+               o.seeds > 1 ? fmt::format("; means over seeds {}–{}, ± se of the mean", c.spec.seed, c.spec.seed + o.seeds - 1) : "");
     fmt::print("{:>4} {:>8} {:>7} {:>11} {:>9} {:>11} {:>11} {:>10} {:>10} {:>7}\n", "run", "κ", "μ_r", "G_Pa", "± se", "G_target",
                "τ_peak_Pa", "γ_peak", "K_oed_Pa", "wall_s");
     int k = 0;
@@ -153,7 +154,7 @@ int run_dem(const Material& m, const std::string& name, double alpha0, double be
                  s.mu_r, s.G_Pa, s.G_se_Pa, s.G_target_Pa, s.tau_peak_Pa, s.gamma_at_peak, s.K_oed_Pa, s.wall_s,
                  s.fit_ok ? "" : "  (fit not ok)");
       std::fflush(stdout);
-    });
+    }, o.seeds);
     fmt::print("{:<28} {:>12} {:>12} {:>8} {:>10} {}\n", "quantity", "measured", "target", "error", "tolerance", "status");
     if (!mm.steps.empty()) {
       const auto& s = mm.steps.back();
@@ -166,8 +167,8 @@ int run_dem(const Material& m, const std::string& name, double alpha0, double be
                  "INFO (K_n kept)");
     }
     if (!mm.message.empty()) fmt::print("calibrate --dem: micro–macro: {}\n", mm.message);
-    fmt::print("micro–macro result: contact_G_factor = {:.5g}, rolling_friction = {:.4g} ({})\n", mm.kappa, mm.mu_r,
-               mm.ok ? "PASS" : "FAIL");
+    fmt::print("micro–macro result: contact_G_factor = {}, rolling_friction = {} ({})\n", exact_number(mm.kappa),
+               exact_number(mm.mu_r), mm.ok ? "PASS" : "FAIL");
     if (!mm.ok) rc = 1;
     c.spec.values["contact_G_factor"] = mm.kappa;
     c.spec.rolling_friction = mm.mu_r;
@@ -270,13 +271,13 @@ int run_dem(const Material& m, const std::string& name, double alpha0, double be
   }
   std::string snip = fmt::format(
       "# ryudo calibrate --dem{}: DEM cyclic simple shear ({} m x {} m, R = {} m, {} Hz), beta from the 0-D fit\n"
-      "# {}N_L({:g}) = {:.4g} (target {:g} +- {:g}); status {}; contact_G_factor {:g}, rolling_friction {:g} in the specimen\n{}{}"
+      "# {}N_L({:g}) = {:.4g} (target {:g} +- {:g}); status {}; contact_G_factor {}, rolling_friction {} in the specimen\n{}{}"
       "# alpha holds with these contact parameters only (the DEM specimen's): keep them together\n"
       "# the numbers below are written to round-trip precision (a file reproduces its run bit for bit)\n"
       "[materials.{}]\nalpha = {}\nbeta = {}\ncontact_G_factor = {}\nrolling_friction = {}\n",
       o.material.empty() ? "" : " from " + o.material, c.spec.width, c.spec.height, c.spec.radius, c.frequency,
       o.seeds > 1 ? fmt::format("mean over {} seeds ", o.seeds) : "", o.R_L20, ad.N_L, o.N20, o.N_tol, ad.ok ? "PASS" : "FAIL",
-      kappa, c.spec.rolling_friction, snip_extra, checks, name, exact_number(ad.alpha), exact_number(beta),
+      exact_number(kappa), exact_number(c.spec.rolling_friction), snip_extra, checks, name, exact_number(ad.alpha), exact_number(beta),
       exact_number(kappa), exact_number(c.spec.rolling_friction));
   const auto path = std::filesystem::path(o.out.empty() ? ryudo::app::default_out_dir() : o.out) / "calibrate" /
                     (name + "_dem.toml");
@@ -348,8 +349,8 @@ ryudo::app::CommandRegistrar reg("calibrate", [](CLI::App& root) {
   sub->add_option("--check-csr", o.check_csr, "DEM: after the α fit, N_L at these CSR too (e.g. 0.14 0.20)");
   sub->add_option("--threads", o.threads, "DEM: OpenMP threads")->check(CLI::PositiveNumber);
   sub->add_option("--seeds", o.seeds,
-                  "DEM α: packing seeds per α (seed, seed+1, …; the mean N_L is fitted; a seed not liquefied within "
-                  "--dem-max-cycles counts at the cap; default 1)")
+                  "DEM: packing seeds per run (seed, seed+1, …): the micro–macro loop fits the seed means of G and τ_peak, "
+                  "the α loop the mean N_L (a seed not liquefied within --dem-max-cycles counts at the cap); default 1")
       ->check(CLI::Range(1, 100));
   sub->add_option("--write-specimen", o.write_specimen,
                   "DEM: write the --dem specimen file with the calibrated alpha, beta, contact_G_factor, rolling_friction, "

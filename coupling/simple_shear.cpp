@@ -512,7 +512,9 @@ SimpleShearCase read_simple_shear_case(const std::string& path) {
 namespace ryudo::coupling {
 
 MicroMacroResult calibrate_micro_macro(const SimpleShearCase& c, double tol_G, double tol_tau, int max_iter,
-                                       double mu_r_max, const std::function<void(const MicroMacroStep&)>& on_step) {
+                                       double mu_r_max, const std::function<void(const MicroMacroStep&)>& on_step,
+                                       int seeds) {
+  if (seeds < 1) throw InputError(c.spec.source, "--seeds", fmt::format("{}", seeds), "≥ 1 packing seeds");
   MicroMacroResult r;
   const double G0 = value(c.spec, "G_Pa"), tmax = value(c.spec, "tau_max_Pa");
   const double K = c.spec.values.count("K_Pa") ? c.spec.values.at("K_Pa") : 0.0;
@@ -531,18 +533,43 @@ MicroMacroResult calibrate_micro_macro(const SimpleShearCase& c, double tol_G, d
     s.values["contact_G_factor"] = kappa;
     s.rolling_friction = mu;
     const auto t0 = std::chrono::steady_clock::now();
-    Specimen S = build_specimen(s);
-    const auto m = run_monotonic(S, c.monotonic_gamma, c.monotonic_rate, 20, c.g_fit_lo, c.g_fit_hi);
     MicroMacroStep st;
     st.kappa = kappa;
     st.mu_r = mu;
-    st.G_Pa = m.fit.G_Pa;
-    st.G_se_Pa = m.fit.se_Pa;
-    st.fit_ok = m.fit.ok;
-    st.G_target_Pa = backbone_window_modulus(m.samples, m.samples.front().gamma, c.g_fit_lo, c.g_fit_hi, G0, tmax);
-    st.tau_peak_Pa = m.tau_peak_Pa;
-    st.gamma_at_peak = m.gamma_at_peak;
-    st.K_oed_Pa = S.K_oed_Pa;
+    ModulusFit last_fit;
+    std::vector<double> Gs, Gt, tp, gp, ko;
+    for (int i = 0; i < seeds; ++i) {
+      SimpleShearSpec si = s;
+      si.seed = s.seed + static_cast<std::uint64_t>(i);
+      Specimen S = build_specimen(si);
+      const auto m = run_monotonic(S, c.monotonic_gamma, c.monotonic_rate, 20, c.g_fit_lo, c.g_fit_hi);
+      const double target = backbone_window_modulus(m.samples, m.samples.front().gamma, c.g_fit_lo, c.g_fit_hi, G0, tmax);
+      if (seeds == 1) {  // the single-specimen loop as before
+        st.G_Pa = m.fit.G_Pa;
+        st.G_se_Pa = m.fit.se_Pa;
+        st.fit_ok = m.fit.ok;
+        st.G_target_Pa = target;
+        st.tau_peak_Pa = m.tau_peak_Pa;
+        st.gamma_at_peak = m.gamma_at_peak;
+        st.K_oed_Pa = S.K_oed_Pa;
+      }
+      if (m.fit.ok) Gs.push_back(m.fit.G_Pa);
+      else last_fit = m.fit;
+      Gt.push_back(target);
+      tp.push_back(m.tau_peak_Pa);
+      gp.push_back(m.gamma_at_peak);
+      ko.push_back(S.K_oed_Pa);
+    }
+    if (seeds > 1) {
+      const SeedStats g = sample_stats(Gs);
+      st.G_Pa = g.mean;
+      st.G_se_Pa = g.se;
+      st.fit_ok = 2 * g.n >= seeds && g.mean > 0;
+      st.G_target_Pa = sample_stats(Gt).mean;
+      st.tau_peak_Pa = sample_stats(tp).mean;
+      st.gamma_at_peak = sample_stats(gp).mean;
+      st.K_oed_Pa = sample_stats(ko).mean;
+    }
     st.wall_s = seconds_since(t0);
     r.steps.push_back(st);
     if (on_step) on_step(st);
@@ -551,7 +578,7 @@ MicroMacroResult calibrate_micro_macro(const SimpleShearCase& c, double tol_G, d
     const double eG = st.fit_ok ? st.G_Pa / st.G_target_Pa - 1.0 : -1.0, eT = st.tau_peak_Pa / tmax - 1.0;
     r.kappa = kappa;
     r.mu_r = mu;
-    if (!st.fit_ok) r.message = "the G fit is not usable (" + m.fit.why + ")";
+    if (!st.fit_ok) r.message = "the G fit is not usable (" + last_fit.why + ")";
     if (st.fit_ok && std::fabs(eG) <= tol_G && std::fabs(eT) <= tol_tau) {
       r.message.clear();
       r.ok = true;

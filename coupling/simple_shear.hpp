@@ -208,8 +208,12 @@ struct MicroMacroResult {
   std::vector<MicroMacroStep> steps;
   std::string message;
 };
+// seeds > 1: every (κ, μ_r) is run with seeds spec.seed … spec.seed + K − 1 and the loop works on the seed
+// means of G (usable fits only; the step's fit is usable when at least half the seeds' are), of its target
+// and of τ_peak; G_se_Pa is then the standard error of the mean G. seeds = 1: the single-specimen loop.
 MicroMacroResult calibrate_micro_macro(const SimpleShearCase& c, double tol_G, double tol_tau, int max_iter,
-                                       double mu_r_max, const std::function<void(const MicroMacroStep&)>& on_step);
+                                       double mu_r_max, const std::function<void(const MicroMacroStep&)>& on_step,
+                                       int seeds = 1);
 
 // α in DEM: the stress-controlled cyclic test at `csr` liquefies at N_target ± tol cycles. N_L falls
 // with α; from α0 (the 0-D fit) by a log–log secant inside a bracket, a fresh specimen per run.

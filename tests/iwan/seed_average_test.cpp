@@ -114,3 +114,30 @@ TEST_CASE("calibrate_alpha_dem with seeds: every seed is the single-specimen run
     FAIL("the reduced specimen no longer gives seed 1 N_L > 1 and seed 2 N_L <= 1 at alpha 200: pick other seeds");
   }
 }
+
+TEST_CASE("calibrate_micro_macro with seeds: the step's G and tau_peak are the seed means", "[seed_average]") {
+  SimpleShearCase c = reduced(0.14);
+  c.monotonic_gamma = 0.002;
+  c.monotonic_rate = 0.002;
+  std::vector<double> G, T;
+  for (std::uint64_t seed : {1u, 2u}) {
+    SimpleShearSpec s = c.spec;
+    s.seed = seed;
+    s.law = "iwan_dry";
+    s.values["contact_G_factor"] = 1.0;
+    Specimen S = build_specimen(s);
+    const auto m = run_monotonic(S, c.monotonic_gamma, c.monotonic_rate, 20, c.g_fit_lo, c.g_fit_hi);
+    REQUIRE(m.fit.ok);
+    G.push_back(m.fit.G_Pa);
+    T.push_back(m.tau_peak_Pa);
+  }
+  std::vector<MicroMacroStep> steps;
+  (void)calibrate_micro_macro(c, 0.1, 0.1, 1, 1.0, [&](const MicroMacroStep& s) { steps.push_back(s); }, 2);
+  REQUIRE(steps.size() == 1);
+  std::printf("micro-macro, 2 seeds: G %.6g Pa (reference mean %.6g of %.6g, %.6g), tau_peak %.6g Pa (reference %.6g)\n",
+              steps[0].G_Pa, 0.5 * (G[0] + G[1]), G[0], G[1], steps[0].tau_peak_Pa, 0.5 * (T[0] + T[1]));
+  CHECK(steps[0].fit_ok);
+  CHECK(steps[0].G_Pa == Approx(0.5 * (G[0] + G[1])).epsilon(1e-14));
+  CHECK(steps[0].tau_peak_Pa == Approx(0.5 * (T[0] + T[1])).epsilon(1e-14));
+  CHECK(steps[0].G_se_Pa == Approx(std::fabs(G[0] - G[1]) / 2).epsilon(1e-12));  // sd/√2 of two values
+}
