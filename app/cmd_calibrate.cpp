@@ -97,6 +97,12 @@ Material load(const std::string& file, std::string& name, Opts& opt) {
 int run_dem(const Material& m, const std::string& name, double alpha0, double beta, double gamma_tv) {
   using namespace ryudo::coupling;
   SimpleShearCase c = read_simple_shear_case(o.dem);
+  // --write-specimen writes the specimen file's [material] keys: a layer from --material has other keys
+  // (its K_n, G, K, τ_max, friction, options) that the specimen file would not carry
+  if (!o.write_specimen.empty() && !o.material.empty())
+    throw ryudo::InputError("", "--write-specimen", "given with --material " + o.material,
+                            "--write-specimen for the specimen file's own material only (the layer's keys are not written; use --write)");
+  const int file_cycles = c.max_cycles;
   c.spec.threads = o.threads;
   c.max_cycles = o.dem_cycles;
   if (o.radius > 0) c.spec.radius = o.radius;
@@ -300,17 +306,22 @@ int run_dem(const Material& m, const std::string& name, double alpha0, double be
     ryudo::write_file_atomic(o.write, old + snip);
     ryudo::log::info("calibrate --dem: {}", o.write);
   }
-  if (!o.write_specimen.empty()) {
-    // the specimen file (o.dem) with the calibrated [material] keys: `ryudo element --dem` on it
-    // reruns the calibrated point exactly (the same seed, the same doubles)
-    std::ifstream in(o.dem);
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!o.write_specimen.empty() && rc != 0) {
+    ryudo::log::warn("calibrate --dem: {} not written: the calibration did not pass", o.write_specimen);
+  } else if (!o.write_specimen.empty()) {
+    // the specimen file (o.dem) with the calibrated [material] keys, the radius and a cycle cap no lower
+    // than the calibration's: `ryudo element --dem` on it reruns the calibrated point exactly (the same
+    // seeds, the same doubles)
+    std::string text = ryudo::read_file(o.dem);
     std::vector<std::pair<std::string, double>> kv = {{"alpha", ad.alpha},
                                                       {"beta", beta},
                                                       {"contact_G_factor", kappa},
                                                       {"rolling_friction", c.spec.rolling_friction},
                                                       {"gamma_tv", gamma_tv}};
-    ryudo::write_file_atomic(o.write_specimen, set_material_keys(text, kv, o.dem));
+    text = set_material_keys(text, kv, o.dem);
+    if (o.radius > 0) text = set_table_keys(text, "specimen", {{"radius_m", exact_number(o.radius)}}, o.dem);
+    if (o.dem_cycles > file_cycles) text = set_table_keys(text, "test", {{"max_cycles", std::to_string(o.dem_cycles)}}, o.dem);
+    ryudo::write_file_atomic(o.write_specimen, text);
     ryudo::log::info("calibrate --dem: specimen {}", o.write_specimen);
   }
   fmt::print("--set materials.{0}.alpha={1} --set materials.{0}.beta={2} --set materials.{0}.contact_G_factor={3} "

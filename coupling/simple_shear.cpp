@@ -627,6 +627,8 @@ AlphaDemResult calibrate_alpha_dem(const SimpleShearCase& c, double csr, double 
                                    int max_iter, const std::function<void(const AlphaDemStep&)>& on_step, int seeds) {
   if (seeds < 1) throw InputError(c.spec.source, "--seeds", fmt::format("{}", seeds), "≥ 1 packing seeds");
   AlphaDemResult r;
+  r.alpha = alpha0;  // until a run with every seed liquefied is closer
+  r.N_L = -1;
   double a = alpha0;
   double a_lo = -1, N_lo = 0, a_hi = -1, N_hi = 0;  // a_lo: N > target (α too small); a_hi: N < target
   double best = std::numeric_limits<double>::infinity();
@@ -652,10 +654,18 @@ AlphaDemResult calibrate_alpha_dem(const SimpleShearCase& c, double csr, double 
     r.steps.push_back(st);
     if (on_step) on_step(st);
     const double N = any ? cs.stats.mean : std::numeric_limits<double>::infinity();
-    if (std::fabs(N - N_target) < best) {
+    if (std::fabs(N - N_target) < best && cs.stats.censored == 0) {  // the closest point: uncensored means only
       best = std::fabs(N - N_target);
       r.alpha = a;
       r.N_L = st.N_L;
+    }
+    // a censored mean at or below the target: the true mean may lie on either side (a bracket end
+    // taken from it could send α the wrong way), so stop and ask for a larger cycle cap
+    if (any && cs.stats.censored > 0 && N <= N_target + tol) {
+      r.message = fmt::format("at α = {:.6g}, {} of {} seeds did not liquefy within {} cycles: the mean N_L ≥ {:g} is a lower bound that "
+                              "cannot be placed against the target {:g} ± {:g}; raise --dem-max-cycles",
+                              a, cs.stats.censored, seeds, c.max_cycles, N, N_target, tol);
+      return r;
     }
     // a mean with a censored seed is a lower bound: it brackets, it does not pass
     if (std::fabs(N - N_target) <= tol && cs.stats.censored == 0) {
@@ -677,8 +687,11 @@ AlphaDemResult calibrate_alpha_dem(const SimpleShearCase& c, double csr, double 
       a *= 3.0;
     }
   }
-  if (!r.ok) r.message = fmt::format("N_L = {:g} ± {:g} not reached in {} runs (closest: α = {:.4g}, N_L = {:g})", N_target, tol,
-                                     max_iter, r.alpha, r.N_L);
+  if (!r.ok)
+    r.message = best < std::numeric_limits<double>::infinity()
+                    ? fmt::format("N_L = {:g} ± {:g} not reached in {} runs (closest uncensored: α = {:.4g}, N_L = {:g})", N_target, tol,
+                                  max_iter, r.alpha, r.N_L)
+                    : fmt::format("N_L = {:g} ± {:g} not reached in {} runs (no run with every seed liquefied)", N_target, tol, max_iter);
   return r;
 }
 
@@ -761,6 +774,13 @@ std::string exact_number(double x) {
 
 std::string set_material_keys(const std::string& text, const std::vector<std::pair<std::string, double>>& kv,
                               const std::string& source) {
+  std::vector<std::pair<std::string, std::string>> kt;
+  for (const auto& [k, v] : kv) kt.push_back({k, exact_number(v)});
+  return set_table_keys(text, "material", kt, source);
+}
+
+std::string set_table_keys(const std::string& text, const std::string& table,
+                           const std::vector<std::pair<std::string, std::string>>& kv, const std::string& source) {
   std::vector<std::string> lines;
   {
     std::size_t p = 0;
@@ -782,13 +802,14 @@ std::string set_material_keys(const std::string& text, const std::vector<std::pa
     const std::string h = header(lines[i]);
     if (h.empty()) continue;
     if (begin == lines.size()) {
-      if (h == "[material]") begin = i;
+      if (h == "[" + table + "]") begin = i;
     } else {
       end = i;
       break;
     }
   }
-  if (begin == lines.size()) throw InputError(source, "material", "no [material] table", "a specimen file with [material]");
+  if (begin == lines.size())
+    throw InputError(source, table, "no [" + table + "] table", "a specimen file with [" + table + "]");
   std::vector<bool> done(kv.size(), false);
   std::size_t last_key = begin;  // the last key line of the table (new keys go after it)
   for (std::size_t i = begin + 1; i < end; ++i) {
@@ -804,7 +825,7 @@ std::string set_material_keys(const std::string& text, const std::vector<std::pa
       // keep the trailing comment (a '#' after the value; the values here are numbers, so no '#' in strings)
       const std::string indent = lines[i].substr(0, lines[i].size() - t.size());
       const auto hash = t.find('#', eq);
-      std::string line = indent + key + " = " + exact_number(kv[j].second);
+      std::string line = indent + key + " = " + kv[j].second;
       if (hash != std::string::npos) {
         const std::size_t col = indent.size() + hash;  // the comment's column in the old line
         line += std::string(line.size() + 2 <= col ? col - line.size() : 2, ' ') + t.substr(hash);
@@ -815,7 +836,7 @@ std::string set_material_keys(const std::string& text, const std::vector<std::pa
   }
   std::vector<std::string> add;
   for (std::size_t j = 0; j < kv.size(); ++j)
-    if (!done[j]) add.push_back(kv[j].first + " = " + exact_number(kv[j].second));
+    if (!done[j]) add.push_back(kv[j].first + " = " + kv[j].second);
   lines.insert(lines.begin() + static_cast<std::ptrdiff_t>(last_key) + 1, add.begin(), add.end());
   std::string out;
   for (const auto& l : lines) out += l + "\n";

@@ -187,6 +187,9 @@ std::string exact_number(double x);
 // the end of the table. Throws InputError (naming `source`) when there is no [material] table.
 std::string set_material_keys(const std::string& toml_text, const std::vector<std::pair<std::string, double>>& kv,
                               const std::string& source);
+// The same for any top-level table and values already written as TOML text (an integer key, say).
+std::string set_table_keys(const std::string& toml_text, const std::string& table,
+                           const std::vector<std::pair<std::string, std::string>>& kv, const std::string& source);
 }  // namespace ryudo::coupling
 
 namespace ryudo::coupling {

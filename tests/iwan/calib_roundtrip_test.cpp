@@ -128,3 +128,35 @@ TEST_CASE("ryudo calibrate writes alpha and beta that parse back to the calibrat
   CHECK(bits(b_set) == bits(ref.beta));
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("set_table_keys: one table's keys set or added, a same-named key elsewhere and the comments untouched", "[calib_roundtrip]") {
+  const std::string in =
+      "# a specimen\n[specimen]\nradius_m = 0.30   # R\nalpha = 9.0\n\n[material]\nalpha = 0.1\n\n[test]\nmax_cycles = 100  # cap\n";
+  auto out = set_table_keys(in, "test", {{"max_cycles", "120"}, {"frequency_Hz", "2.0"}}, "x.toml");
+  CHECK(out.find("max_cycles = 120") != std::string::npos);
+  CHECK(out.find("# cap") != std::string::npos);
+  CHECK(out.find("frequency_Hz = 2.0") != std::string::npos);
+  CHECK(out.find("max_cycles = 100") == std::string::npos);
+  out = set_material_keys(out, {{"alpha", 0.25}}, "x.toml");
+  CHECK(out.find("[material]\nalpha = 0.25\n") != std::string::npos);
+  CHECK(out.find("alpha = 9.0") != std::string::npos);  // [specimen].alpha is another key
+  out = set_table_keys(out, "specimen", {{"radius_m", exact_number(0.15)}}, "x.toml");
+  CHECK(out.find("radius_m = 0.15") != std::string::npos);
+  CHECK(out.find("# R") != std::string::npos);
+  CHECK(out.rfind("# a specimen", 0) == 0);
+  const auto t = toml::parse(out);
+  CHECK(t["test"]["max_cycles"].value<int64_t>() == 120);
+  CHECK(t["specimen"]["radius_m"].value<double>() == 0.15);
+  CHECK_THROWS_AS(set_table_keys(in, "nosuch", {{"a", "1"}}, "x.toml"), ryudo::InputError);
+}
+
+TEST_CASE("calibrate --dem --write-specimen with --material is refused before any DEM run", "[calib_roundtrip]") {
+  const auto r = ryudo::test::run_ryudo("calibrate --dem " + ryudo::test::source("cases/cyclic_simple_shear/specimen.toml").string() +
+                                 " --material " + ryudo::test::source("cases/yodogawa_damaged/case.toml").string() +
+                                 " --name No2_sand --write-specimen written_specimen.toml --out calib_ws");
+  INFO(r.output);
+  CHECK(r.rc == 2);
+  CHECK(r.output.find("--write-specimen: given with --material") != std::string::npos);
+  CHECK(r.output.find("calibrate --dem cases") == std::string::npos);  // no DEM stage started
+  CHECK_FALSE(std::filesystem::exists("written_specimen.toml"));
+}

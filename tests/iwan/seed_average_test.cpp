@@ -99,8 +99,11 @@ TEST_CASE("calibrate_alpha_dem with seeds: every seed is the single-specimen run
   if (direct[0].liquefied && direct[0].N_L > 1 && direct[1].liquefied && direct[1].N_L <= 1) {
     c.max_cycles = 1;
     std::vector<AlphaDemStep> s1;
-    const auto ac = calibrate_alpha_dem(c, csr, 1.0, 0.5, alpha, 1, [&](const AlphaDemStep& s) { s1.push_back(s); }, 2);
+    // three runs allowed: the censored mean (1, at or below the target's top 1.5) cannot be placed against the
+    // target, so the calibrator stops after the first instead of taking it as a bracket end
+    const auto ac = calibrate_alpha_dem(c, csr, 1.0, 0.5, alpha, 3, [&](const AlphaDemStep& s) { s1.push_back(s); }, 2);
     REQUIRE(s1.size() == 1);
+    CHECK(ac.message.find("raise --dem-max-cycles") != std::string::npos);
     std::printf("cap 1 cycle: N_L per seed %s %g / %s %g, mean %g (lower bound %d, censored %d), target 1 +- 0.5: ok %d "
                 "(reference: not ok)\n",
                 s1[0].runs[0].liquefied ? "" : ">", s1[0].runs[0].liquefied ? s1[0].runs[0].N_L : 1.0,
