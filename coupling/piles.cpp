@@ -92,11 +92,8 @@ double interface_friction_deg(const io::CaseFile& cs) {
             "the same interface friction for every pile of the case (one proxy material): set it on every pile or on none");
   return fi;
 }
-// The friction coefficient of soil material A against the proxies.
-double proxy_mu(const io::CaseFile& cs, const MaterialPlan& A) {
-  const double fi = interface_friction_deg(cs);
-  return fi >= 0 ? std::tan(fi * M_PI / 180) : std::tan(A.friction_rad);
-}
+// The friction coefficient of soil material A against the proxies (fi: interface_friction_deg's value).
+double proxy_mu(double fi, const MaterialPlan& A) { return fi >= 0 ? std::tan(fi * M_PI / 180) : std::tan(A.friction_rad); }
 
 std::vector<LawRow> proxy_laws(const Plan& plan) {
   const auto& cs = *plan.cs;
@@ -106,10 +103,11 @@ std::vector<LawRow> proxy_laws(const Plan& plan) {
   const double kw = cs.has("walls.kn_N_per_m") ? cs.num("walls.kn_N_per_m") : kmax;
   const double ksw = cs.has("walls.ks_N_per_m") ? cs.num("walls.ks_N_per_m") : kw;
   const double fw = cs.num("walls.friction_deg") * M_PI / 180;
+  const double fi = interface_friction_deg(cs);
   std::vector<LawRow> v;
   for (int i = 0; i < nm; ++i) {
     const auto& A = plan.materials[i];
-    v.push_back({i, pm, dem::LinearLaw::Params{A.kn, A.ks, proxy_mu(cs, A), A.damping_ratio, 0.0}});
+    v.push_back({i, pm, dem::LinearLaw::Params{A.kn, A.ks, proxy_mu(fi, A), A.damping_ratio, 0.0}});
   }
   v.push_back({pm, pm, dem::LinearLaw::Params{plan.materials[0].kn, plan.materials[0].ks, 0.0, 0.0, 0.0}});
   v.push_back({pm, nm, dem::LinearLaw::Params{kw, ksw, std::tan(fw), 0.0, 0.0}});
@@ -864,7 +862,7 @@ class Piles final : public RunExtension {
         for (int j = proxy_mat_ + 1; j < mat; ++j)
           law(m, mat, j, dem::LinearLaw::Params{f * A.kn, f * A.ks, std::tan(A.friction_rad), A.damping_ratio, 0.0});
         law(m, mat, mat, dem::LinearLaw::Params{f * A.kn, f * A.ks, std::tan(A.friction_rad), A.damping_ratio, 0.0});
-        law(m, mat, proxy_mat_, dem::LinearLaw::Params{f * A.kn, f * A.ks, proxy_mu(cs, A), A.damping_ratio, 0.0});
+        law(m, mat, proxy_mat_, dem::LinearLaw::Params{f * A.kn, f * A.ks, proxy_mu(interface_friction_deg(cs), A), A.damping_ratio, 0.0});
         law(m, mat, nm, dem::LinearLaw::Params{kw_, ksw_, std::tan(fw), A.damping_ratio, 0.0});
         law(m, mat, nm + 1, dem::LinearLaw::Params{kw_, ksw_, std::tan(fw), A.damping_ratio, 0.0});
         for (int id : ids) {

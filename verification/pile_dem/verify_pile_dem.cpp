@@ -125,7 +125,7 @@ void run(Report& rep) {
     const std::string cn = fmt::format("pile-dem/case{}", c);
     const bool strict = c == 3 || c == 5;
     // per seed: the DEM figures and their ratios to Chang (b) with the seed's own h and fitted k_h
-    std::vector<double> y0s, Ms, zs, Mbs, zbs, rMs, rzs, rMn, rzn, hs, khs, ras;
+    std::vector<double> y0s, Ms, zs, Mbs, zbs, rMs, rzs, rMn, rzn, hs, ras;
     const auto base = io::CaseFile::load(file);
     const long seed0 = base.integer("run.seed");
     for (int j = 0; j < K; ++j) {
@@ -160,7 +160,7 @@ void run(Report& rep) {
       const auto eb = b.max_abs_moment();
       const auto a = pile(jra.kh, h);
       const auto ea = a.max_abs_moment();
-      y0s.push_back(y0), Ms.push_back(Mm), zs.push_back(xm), Mbs.push_back(eb.M), zbs.push_back(eb.x), hs.push_back(h), khs.push_back(khb);
+      y0s.push_back(y0), Ms.push_back(Mm), zs.push_back(xm), Mbs.push_back(eb.M), zbs.push_back(eb.x), hs.push_back(h);
       rMs.push_back(Mm / eb.M - 1), rzs.push_back(xm / eb.x - 1);
       rMn.push_back(pk.M_node / eb.M - 1), rzn.push_back(pk.z_node / eb.x - 1);
       ras.push_back(y0 / a.y_head());
@@ -172,19 +172,14 @@ void run(Report& rep) {
       rep.info(sn, "M_max at the node vs Chang fitted k_h (N m/m)", pk.M_node, eb.M);
       rep.info(sn, "depth of the node of M_max vs Chang fitted k_h (m)", pk.z_node, eb.x);
       if (j > 0) continue;
-      // the first seed (the case file's): the whole breakdown
-      rep.info(cn, "head above the ground surface h (m)", h);
+      // the first seed (the case file's): the breakdown (its h, y0, k_h and M_max rows are the seed's above)
       rep.info(cn, "head drift while seating (m)", seat.w.front());
       rep.info(cn, "beam node spacing (m), the resolution of the depth of M_max at the nodes", end.d.size() > 1 ? end.d[1] - end.d[0] : NAN);
       rep.info(cn, "M_max incl. the seated moments (N m/m)", end.M[kt]);
       rep.info(cn, "depth of M_max incl. the seated moments (m)", end.d[kt]);
       rep.info(cn, "k_h JRA (N/m3)", jra.kh);
-      rep.info(cn, "head deflection vs Chang JRA (m)", y0, a.y_head());
       rep.info(cn, "M_max vs Chang JRA (N m/m)", Mm, ea.M);
       rep.info(cn, "depth of M_max vs Chang JRA (m)", xm, ea.x);
-      rep.info(cn, "k_h fitted to the head deflection (N/m3)", khb);
-      rep.info(cn, "M_max vs Chang fitted k_h (N m/m)", Mm, eb.M);
-      rep.info(cn, "depth of M_max vs Chang fitted k_h (m)", xm, eb.x);
       // What a Winkler beam (Chang) leaves out: the DEM's soil also puts a moment on the turning pile
       // (the proxies' torque, m_soil). Statics from the free head with the load's nodal reactions: the
       // moment of the head load and the lateral reactions alone, and with the soil moments (≈ the beam's M).
