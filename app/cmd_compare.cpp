@@ -1,36 +1,406 @@
-// ryudo compare RUN_DIR... [-o OUT]: one table (OUT.md) and one figure (OUT.png) across runs — the
-// countermeasure study — by /usr/bin/python3 tools/compare.py, found as app/python_tool.hpp describes.
+// ryudo compare RUN_DIR|SWEEP_DIR... [-o OUT] [--reference GROUP]: one table (OUT.md) and one figure
+// (OUT.png) across runs — the countermeasure study — by /usr/bin/python3 tools/compare.py, found as
+// app/python_tool.hpp describes; and the seed statistics of every comparison (OUT_seeds.csv,
+// OUT_diff.csv, OUT_seeds.md, the intervals in OUT_seeds.png).
+//
+// Seed statistics: the runs are grouped by everything but the seed (their resolved.toml without
+// run.name, run.seed, run.threads, run.parallel_min_discs); per group and metric the mean, the
+// sample sd, the standard error sd/√n and the 95 % Student-t interval mean ± t(0.975, n−1)·se; per
+// group against the reference group (the first, or --reference) the difference with its 95 %
+// interval: paired by seed where every common seed's two runs start from the same settled state
+// (one branched from the other's checkpoint_settle.bin, or both from the same), else Welch's
+// unpaired interval; whether the interval excludes 0 (the difference is larger than the packing
+// scatter explains) and how many seeds per group a difference of the size seen would need.
+#include <gsl/gsl_cdf.h>
+#include <toml++/toml.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <functional>
+#include <map>
+#include <optional>
+#include <regex>
+#include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "app/commands.hpp"
 #include "app/python_tool.hpp"
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "io/sweep.hpp"
 
 namespace {
 namespace fs = std::filesystem;
+using ryudo::io::FlatValue;
 
 struct Opts {
   std::vector<std::string> dirs;
-  std::string out;
+  std::string out, reference;
   std::string python = "/usr/bin/python3";
 } o;
+
+struct Rec {
+  fs::path dir;
+  std::string name, group_key, group;
+  std::optional<long> seed;
+  std::string settle_id;
+  std::map<std::string, FlatValue> s;
+};
+
+// The metrics first reported, in this order; then every other numeric summary key that varies.
+const std::vector<std::string> kPrimary = {
+    "crest_settlement_m", "crest_settlement_over_H", "crest_settlement_mean_m", "crest_dx_m", "pile_top_dx_m",
+    "pile_sigma_max_Pa", "utilisation.SKY400_normal", "utilisation.SKY400_seismic", "utilisation.SKY490_normal",
+    "utilisation.SKY490_seismic", "ru_ge_0p8_area", "liquefied_ge_0p95", "u_ratio_max", "u_ratio_mean", "slip_fs_kh",
+    "slip_fs_du", "slip_fs_du_FL", "improved_area_m2", "improved_tau_ratio_max", "improved_tau_ratio_mean"};
+// Set-up, cost and provenance keys: not results.
+bool skipped_key(const std::string& k) {
+  static const std::set<std::string> skip = {"version", "schema", "wall_time_s", "threads", "threads_used", "peak_rss_bytes", "dt_s",
+                                             "dt_crit_s", "dt_over_dt_crit", "dt_shake_s", "dt_before_install_s", "motion_scale",
+                                             "motion_polarity", "motion_window_start_s", "shake_duration_s", "H_m", "slip_kh",
+                                             "slip_min_depth_m", "slip_through_x_m", "slip_wall_time_s", "base_pga_m_per_s2",
+                                             "base_residual_disp_m", "base_residual_vel_m_per_s", "rough_base_discs"};
+  if (skip.count(k)) return true;
+  for (const char* suf : {"_xc_m", "_yc_m", "_R_m", "_x_entry_m", "_x_exit_m", "_wall_time_s"})
+    if (k.size() > std::strlen(suf) && k.compare(k.size() - std::strlen(suf), std::strlen(suf), suf) == 0) return true;
+  return false;
+}
+const std::vector<std::string> kClasses = {"table4_fs_du_class", "table4_fs_kh_class"};
+
+std::optional<double> num(const Rec& r, const std::string& k) {
+  auto it = r.s.find(k);
+  if (it == r.s.end()) return std::nullopt;
+  if (const double* d = std::get_if<double>(&it->second); d && std::isfinite(*d)) return *d;
+  if (const bool* b = std::get_if<bool>(&it->second)) return *b ? 1.0 : 0.0;
+  return std::nullopt;
+}
+
+std::map<std::string, std::string> flat_toml(const fs::path& p) {
+  std::map<std::string, std::string> out;
+  toml::table t;
+  try {
+    t = toml::parse_file(p.string());
+  } catch (const toml::parse_error& e) {
+    throw ryudo::InputError(p.string(), fmt::format("line {}", e.source().begin.line), std::string(e.description()), "the resolved.toml ryudo run writes");
+  }
+  std::function<void(const toml::table&, const std::string&)> walk = [&](const toml::table& tb, const std::string& pre) {
+    for (const auto& [k, v] : tb) {
+      const std::string key = pre.empty() ? std::string(k.str()) : pre + "." + std::string(k.str());
+      if (const auto* sub = v.as_table()) walk(*sub, key);
+      else if (const auto* s = v.as_string()) out[key] = s->get();
+      else {
+        std::ostringstream ss;
+        v.visit([&](const auto& n) { ss << n; });
+        out[key] = ss.str();
+      }
+    }
+  };
+  walk(t, "");
+  return out;
+}
+
+Rec read_rec(const fs::path& dir) {
+  Rec r;
+  r.dir = dir;
+  r.s = ryudo::io::read_flat_json(dir / "summary.json");
+  auto cit = r.s.find("case");
+  r.name = cit != r.s.end() && std::holds_alternative<std::string>(cit->second) ? std::get<std::string>(cit->second) : dir.filename().string();
+  if (fs::exists(dir / "resolved.toml")) {
+    auto f = flat_toml(dir / "resolved.toml");
+    if (f.count("run.seed")) r.seed = std::stol(f["run.seed"]);
+    for (const char* k : {"run.name", "run.seed", "run.threads", "run.parallel_min_discs"}) f.erase(k);
+    for (const auto& [k, v] : f) r.group_key += k + "=" + v + "\n";
+  } else {
+    r.group_key = "case:" + r.name;
+  }
+  std::string g, settle_key;
+  if (fs::exists(dir / "sweep_row.json")) {
+    try {
+      auto j = ryudo::io::read_flat_json(dir / "sweep_row.json");
+      if (auto it = j.find("group"); it != j.end() && std::holds_alternative<std::string>(it->second)) g = std::get<std::string>(it->second);
+      if (auto it = j.find("settle_key"); it != j.end() && std::holds_alternative<std::string>(it->second))
+        settle_key = std::get<std::string>(it->second);
+    } catch (const ryudo::InputError&) {
+    }
+  }
+  if (g.empty()) g = std::regex_replace(r.name, std::regex("[-_]s(eed)?[0-9]+$"), "");
+  r.group = g;
+  // the settled state the run shook: a sweep row's settle key (the hash of every input that decides it:
+  // equal keys, equal settled states, runs being reproducible), else the checkpoint it branched from, else its own
+  if (!settle_key.empty()) {
+    r.settle_id = "key:" + settle_key;
+    return r;
+  }
+  std::error_code ec;
+  auto bit = r.s.find("branched_from");
+  const fs::path settle = bit != r.s.end() && std::holds_alternative<std::string>(bit->second) ? fs::path(std::get<std::string>(bit->second))
+                                                                                               : dir / "checkpoint_settle.bin";
+  const fs::path c = fs::weakly_canonical(settle, ec);
+  r.settle_id = ec ? settle.lexically_normal().string() : c.string();
+  return r;
+}
+
+std::vector<fs::path> expand(const std::string& a) {
+  const fs::path d(a);
+  if (fs::exists(d / "summary.json")) return {d};
+  std::vector<fs::path> out;
+  if (fs::is_directory(d) && fs::exists(d / "manifest.toml"))  // a sweep folder: its finished rows
+    for (auto& e : fs::directory_iterator(d))
+      if (e.is_directory() && fs::exists(e.path() / "summary.json")) out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  if (out.empty())
+    throw ryudo::InputError(a, "summary.json",
+                            fs::exists(d / "manifest.toml") ? "a sweep folder without any finished run (summary.json)"
+                                                            : "no summary.json in the folder",
+                            "a run folder OUT/<name>/ written by `ryudo run`, or a sweep folder OUT/<sweep>/ holding such folders");
+  if (fs::exists(d / "manifest.toml")) {
+    // the sweep's unfinished rows
+    int rows = 0;
+    try {
+      auto t = toml::parse_file((d / "manifest.toml").string());
+      rows = static_cast<int>(t["rows"].value_or(0));
+    } catch (...) {
+    }
+    if (rows > static_cast<int>(out.size()))
+      fmt::print(stderr, "compare: {}: {} of the sweep's {} rows have finished (summary.json); the others are left out\n", a, out.size(), rows);
+  }
+  return out;
+}
+
+double t975(double df) { return gsl_cdf_tdist_Pinv(0.975, df); }
+
+struct Stat {
+  int n = 0;
+  double mean = NAN, sd = NAN, se = NAN, t = NAN, lo = NAN, hi = NAN;
+};
+Stat stat_of(const std::vector<double>& v) {
+  Stat s;
+  s.n = static_cast<int>(v.size());
+  if (s.n == 0) return s;
+  double m = 0;
+  for (double x : v) m += x;
+  s.mean = m / s.n;
+  if (s.n < 2) return s;
+  double q = 0;
+  for (double x : v) q += (x - s.mean) * (x - s.mean);
+  s.sd = std::sqrt(q / (s.n - 1));
+  s.se = s.sd / std::sqrt(static_cast<double>(s.n));
+  s.t = t975(s.n - 1);
+  s.lo = s.mean - s.t * s.se;
+  s.hi = s.mean + s.t * s.se;
+  return s;
+}
+
+std::string g6(double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : ""; }
+std::string csvq(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string o = "\"";
+  for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return o + "\"";
+}
+
+// The smallest number of seeds n ≥ 2 at which t(0.975, df(n))·sd(n)/√n falls below |d|.
+std::string seeds_needed(double d, const std::function<double(int)>& half_width) {
+  if (!(std::fabs(d) > 0)) return "";
+  for (int n = 2; n <= 100000; n = n < 50 ? n + 1 : n + n / 10)
+    if (half_width(n) < std::fabs(d)) return std::to_string(n);
+  return ">100000";
+}
+
+int seed_statistics(const std::vector<Rec>& runs, const std::string& prefix) {
+  // groups in order of first appearance
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<const Rec*>> groups;
+  std::map<std::string, std::string> label_of;
+  std::map<std::string, int> label_count;
+  for (const auto& r : runs) {
+    if (!groups.count(r.group_key)) {
+      order.push_back(r.group_key);
+      std::string l = r.group;
+      if (label_count[l]++) l += fmt::format("#{}", label_count[r.group]);
+      label_of[r.group_key] = l;
+    }
+    groups[r.group_key].push_back(&r);
+  }
+  // metrics: the primary ones present, then the other numeric keys that vary between runs
+  std::vector<std::string> metrics;
+  std::set<std::string> all;
+  for (const auto& r : runs)
+    for (const auto& [k, v] : r.s)
+      if (num(r, k)) all.insert(k);
+  for (const auto& k : kPrimary)
+    if (all.count(k)) metrics.push_back(k);
+  std::vector<std::string> constant;
+  for (const auto& k : all) {
+    if (std::find(kPrimary.begin(), kPrimary.end(), k) != kPrimary.end() || skipped_key(k)) continue;
+    if (k.rfind("piles.", 0) == 0 || k.rfind("utilisation.", 0) == 0) {
+      metrics.push_back(k);
+      continue;
+    }
+    std::set<double> vals;
+    for (const auto& r : runs)
+      if (auto v = num(r, k)) vals.insert(*v);
+    if (vals.size() > 1) metrics.push_back(k);
+    else constant.push_back(k);
+  }
+  std::string ref = order.front();
+  if (!o.reference.empty()) {
+    auto it = std::find_if(order.begin(), order.end(), [&](const std::string& g) { return label_of[g] == o.reference; });
+    if (it == order.end()) {
+      std::string have;
+      for (auto& g : order) have += (have.empty() ? "" : ", ") + label_of[g];
+      throw ryudo::InputError("", "--reference", "no group named '" + o.reference + "'", "one of: " + have);
+    }
+    ref = *it;
+  }
+
+  std::string csv = "group,metric,n,mean,sd,se,t975,ci95_lo,ci95_hi,seeds,values\n";
+  std::string md;
+  md += "## Seed statistics\n\n";
+  md += "Runs grouped by everything but the packing seed (their resolved case without run.name, run.seed, run.threads); per group\n"
+        "the mean, the sample sd, se = sd/√n and the 95 % Student-t interval mean ± t(0.975, n−1)·se (with 3 seeds t = 4.30, so the\n"
+        "interval is ±2.48 sd).\n\n";
+  md += "| group | seeds | metric | n | mean | sd | se | 95 % interval |\n|---|---|---|---|---|---|---|---|\n";
+  std::map<std::pair<std::string, std::string>, Stat> st;
+  for (const auto& g : order) {
+    std::string seeds;
+    for (const Rec* r : groups[g]) seeds += (seeds.empty() ? "" : ";") + (r->seed ? std::to_string(*r->seed) : std::string("?"));
+    for (const auto& m : metrics) {
+      std::vector<double> v;
+      std::string vs;
+      for (const Rec* r : groups[g])
+        if (auto x = num(*r, m)) {
+          v.push_back(*x);
+          vs += (vs.empty() ? "" : ";") + fmt::format("{:.10g}", *x);
+        }
+      if (v.empty()) continue;
+      const Stat s = stat_of(v);
+      st[{g, m}] = s;
+      csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", csvq(label_of[g]), csvq(m), s.n, g6(s.mean), g6(s.sd), g6(s.se), g6(s.t),
+                         g6(s.lo), g6(s.hi), seeds, vs);
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |\n", label_of[g], seeds, m, s.n, g6(s.mean), s.n > 1 ? g6(s.sd) : "–",
+                        s.n > 1 ? g6(s.se) : "–", s.n > 1 ? fmt::format("[{}, {}]", g6(s.lo), g6(s.hi)) : "one seed: no interval");
+    }
+  }
+  // classes: tallies
+  std::string cls;
+  for (const auto& k : kClasses) {
+    bool any = false;
+    for (const auto& r : runs) any |= r.s.count(k) && std::holds_alternative<std::string>(r.s.at(k));
+    if (!any) continue;
+    for (const auto& g : order) {
+      std::map<std::string, int> tally;
+      for (const Rec* r : groups[g])
+        if (auto it = r->s.find(k); it != r->s.end() && std::holds_alternative<std::string>(it->second)) ++tally[std::get<std::string>(it->second)];
+      std::string t;
+      for (const auto& [c, n] : tally) t += (t.empty() ? "" : "; ") + fmt::format("{}: {} of {}", c, n, groups[g].size());
+      cls += fmt::format("| {} | {} | {} |\n", label_of[g], k, t);
+    }
+  }
+  if (!cls.empty()) md += "\n| group | class | runs per class |\n|---|---|---|\n" + cls;
+  if (!constant.empty()) {
+    md += "\nThe same in every run (left out):";
+    for (const auto& k : constant) md += " " + k;
+    md += "\n";
+  }
+
+  // differences against the reference group
+  std::string dcsv = "group,reference,metric,pairing,n,n_ref,difference,se,df,t975,ci95_lo,ci95_hi,exceeds_scatter,seeds_needed\n";
+  std::string dmd;
+  for (const auto& g : order) {
+    if (g == ref) continue;
+    // paired: every common seed has one run in each group, and the two start from the same settled state
+    std::map<long, const Rec*> a, b;
+    bool dup = false;
+    for (const Rec* r : groups[ref])
+      if (r->seed) dup |= !a.emplace(*r->seed, r).second;
+    for (const Rec* r : groups[g])
+      if (r->seed) dup |= !b.emplace(*r->seed, r).second;
+    std::vector<long> common;
+    for (const auto& [s, r] : a)
+      if (b.count(s)) common.push_back(s);
+    bool paired = !dup && common.size() >= 2 && common.size() == groups[g].size() && common.size() == groups[ref].size();
+    for (long s : common) paired = paired && a[s]->settle_id == b[s]->settle_id;
+    for (const auto& m : metrics) {
+      double diff = NAN, se = NAN, df = NAN, t = NAN;
+      int n = 0, nr = 0;
+      std::string needed;
+      if (paired) {
+        std::vector<double> d;
+        for (long s : common) {
+          auto x = num(*b[s], m), y = num(*a[s], m);
+          if (x && y) d.push_back(*x - *y);
+        }
+        if (d.size() < 2) continue;
+        const Stat sd = stat_of(d);
+        diff = sd.mean, se = sd.se, df = sd.n - 1, t = sd.t, n = nr = sd.n;
+        needed = seeds_needed(diff, [&](int k) { return t975(k - 1) * sd.sd / std::sqrt(static_cast<double>(k)); });
+      } else {
+        if (!st.count({g, m}) || !st.count({ref, m})) continue;
+        const Stat& sb = st[{g, m}];
+        const Stat& sa = st[{ref, m}];
+        if (sa.n < 2 || sb.n < 2) continue;
+        const double va = sa.sd * sa.sd / sa.n, vb = sb.sd * sb.sd / sb.n;
+        diff = sb.mean - sa.mean, se = std::sqrt(va + vb), n = sb.n, nr = sa.n;
+        df = va + vb > 0 ? (va + vb) * (va + vb) / (va * va / (sa.n - 1) + vb * vb / (sb.n - 1)) : sa.n + sb.n - 2;
+        t = t975(df);
+        const double s2 = sa.sd * sa.sd + sb.sd * sb.sd, s4 = std::pow(sa.sd, 4) + std::pow(sb.sd, 4);
+        needed = seeds_needed(diff, [&](int k) {
+          const double dfk = s4 > 0 ? s2 * s2 * (k - 1) / s4 : 2.0 * k - 2;
+          return t975(dfk) * std::sqrt(s2 / k);
+        });
+      }
+      const double lo = diff - t * se, hi = diff + t * se;
+      const bool exceeds = lo > 0 || hi < 0;
+      dcsv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csvq(label_of[g]), csvq(label_of[ref]), csvq(m),
+                          paired ? "paired" : "welch", n, nr, g6(diff), g6(se), g6(df), g6(t), g6(lo), g6(hi), exceeds ? "yes" : "no", needed);
+      dmd += fmt::format("| {} − {} | {} | {} | {} | [{}, {}] | {} | {} |\n", label_of[g], label_of[ref], m,
+                         paired ? fmt::format("paired, {} seeds", n) : fmt::format("Welch, {} + {} seeds, df {:.3g}", n, nr, df), g6(diff),
+                         g6(lo), g6(hi), exceeds ? "**yes**" : "no", needed.empty() ? "–" : needed);
+    }
+  }
+  if (!dmd.empty()) {
+    md += "\n### Differences against " + label_of[ref] +
+          "\n\nPaired by seed where both runs of every seed start from the same settled state (one branched from the other's\n"
+          "checkpoint_settle.bin, or both from the same), else Welch's unpaired interval. *Exceeds scatter*: the 95 % interval\n"
+          "excludes 0. *Seeds needed*: the fewest seeds per group at which a difference of the size seen would have a 95 %\n"
+          "interval excluding 0, with the sd seen.\n\n"
+          "| difference | metric | pairing | difference | 95 % interval | exceeds scatter | seeds needed |\n"
+          "|---|---|---|---|---|---|---|\n" + dmd;
+  }
+  ryudo::write_file_atomic(prefix + "_seeds.csv", csv);
+  ryudo::write_file_atomic(prefix + "_diff.csv", dcsv);
+  ryudo::write_file_atomic(prefix + "_seeds.md", md);
+  return 0;
+}
 
 ryudo::app::CommandRegistrar reg("compare", [](CLI::App& root) {
   auto* sub = root.add_subcommand(
       "compare", "one table (OUT.md) and one figure (OUT.png) across run folders: settlement/H, pile top, pile stress vs "
-                 "SKY400/SKY490, Table 4 class, liquefied area");
-  sub->add_option("run_dirs", o.dirs, "run folders OUT/<name>/ written by `ryudo run` (each holds summary.json)")->required();
+                 "SKY400/SKY490, Table 4 class, liquefied area; with the seed statistics (OUT_seeds.*) of every group of runs");
+  sub->add_option("run_dirs", o.dirs, "run folders OUT/<name>/ written by `ryudo run` (each holds summary.json), or sweep folders OUT/<sweep>/")
+      ->required();
   sub->add_option("-o,--output", o.out, "output path without extension (default: <parent of the first run>/compare)");
+  sub->add_option("--reference", o.reference, "the group the differences are taken against (default: the first group)");
   return []() -> int {
+    std::vector<std::string> args;
+    std::vector<Rec> runs;
     for (const auto& d : o.dirs)
-      if (!fs::exists(fs::path(d) / "summary.json"))
-        throw ryudo::InputError(d, "summary.json", "no summary.json in the folder", "a run folder OUT/<name>/ written by `ryudo run`");
-    std::vector<std::string> args = o.dirs;
-    if (!o.out.empty()) args.insert(args.end(), {"-o", o.out});
+      for (const auto& p : expand(d)) {
+        args.push_back(p.string());
+        runs.push_back(read_rec(p));
+      }
+    const std::string out = o.out.empty() ? (fs::absolute(runs.front().dir).parent_path() / "compare").string() : o.out;
+    seed_statistics(runs, out);
+    args.insert(args.end(), {"-o", out, "--seeds", out});
     return ryudo::app::run_python(o.python, ryudo::app::find_tool_script("compare.py"), args,
                                   "/usr/bin/python3 with matplotlib and meshio");
   };

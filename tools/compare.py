@@ -8,6 +8,10 @@ Columns: model, input, H, crest settlement and settlement/H (beside the paper's)
 displacement (beside the paper's), the largest pile stress σ = |N|/A + |M|/Z over time and depth with
 its utilisation against the SKY400 and SKY490 seismic allowables, the Table 4 class the settlement
 implies, the area fraction with U/σ_ini ≥ 0.8 (all sand, and per sand layer), wall time.
+With `--seeds PREFIX` (what `ryudo compare` passes): the seed statistics `ryudo compare` computed
+(PREFIX_seeds.csv, PREFIX_diff.csv, PREFIX_seeds.md: per group of runs that differ only in the packing seed,
+mean, sd, se and the 95 % Student-t interval; the differences between groups) are appended to OUT.md and
+drawn in PREFIX_seeds.png: per metric, every run's value and each group's mean with its 95 % interval.
 Exit codes: 0 ok, 2 a folder is not a run folder (no readable summary.json).
 """
 import json
@@ -257,12 +261,76 @@ def figure(runs, png):
     atomic_write(png, buf.getvalue(), "wb")
 
 
+SEED_METRICS = ["crest_settlement_over_H", "crest_settlement_m", "pile_top_dx_m", "pile_sigma_max_Pa", "utilisation.SKY400_seismic",
+                "utilisation.SKY490_seismic", "ru_ge_0p8_area", "liquefied_ge_0p95", "slip_fs_du", "u_ratio_max"]
+
+
+def read_seed_stats(csv_path):
+    import csv
+    with open(csv_path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def seed_figure(rows, png):
+    """Per metric (up to 8, SEED_METRICS first): each group's runs (dots) and mean with its 95 % interval (bar)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import io
+
+    groups = []
+    for r in rows:
+        if r["group"] not in groups:
+            groups.append(r["group"])
+    have = []
+    for r in rows:
+        if r["metric"] not in have:
+            have.append(r["metric"])
+    metrics = [m for m in SEED_METRICS if m in have] + [m for m in have if m not in SEED_METRICS]
+    metrics = metrics[:8]
+    if not metrics:
+        return False
+    ncol = min(4, len(metrics))
+    nrow = (len(metrics) + ncol - 1) // ncol
+    fig, axes = plt.subplots(nrow, ncol, figsize=(max(3.2 * ncol, 1.1 * len(groups) * ncol), 3.4 * nrow), squeeze=False)
+    for k, m in enumerate(metrics):
+        ax = axes[k // ncol][k % ncol]
+        for i, g in enumerate(groups):
+            r = next((x for x in rows if x["group"] == g and x["metric"] == m), None)
+            if r is None:
+                continue
+            vals = [float(v) for v in r["values"].split(";") if v]
+            ax.plot([i + 0.12] * len(vals), vals, "o", ms=3, color="0.45", zorder=2)
+            mean = float(r["mean"])
+            if r["ci95_lo"] and r["ci95_hi"]:
+                lo, hi = float(r["ci95_lo"]), float(r["ci95_hi"])
+                ax.errorbar([i], [mean], yerr=[[mean - lo], [hi - mean]], fmt="s", color="#3f6fb5", capsize=4, ms=5, zorder=3)
+            else:
+                ax.plot([i], [mean], "s", color="#b5793f", ms=5, zorder=3)
+        ax.set_title(m, fontsize=8)
+        ax.set_xticks(range(len(groups)))
+        ax.set_xticklabels(groups, fontsize=6, rotation=30, ha="right")
+        ax.grid(axis="y", alpha=0.3)
+    for k in range(len(metrics), nrow * ncol):
+        axes[k // ncol][k % ncol].axis("off")
+    fig.suptitle("seed scatter: runs (dots), group mean and 95 % Student-t interval (blue; orange: one seed, no interval)", fontsize=9)
+    fig.tight_layout()
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=120)
+    plt.close(fig)
+    atomic_write(png, buf.getvalue(), "wb")
+    return True
+
+
 def main(argv):
-    args, out = [], None
+    args, out, seeds = [], None, None
     it = iter(argv)
     for a in it:
         if a in ("-o", "--out"):
             out = next(it, None)
+        elif a == "--seeds":
+            seeds = next(it, None)
         elif a in ("-h", "--help"):
             print(__doc__)
             return 0
@@ -280,13 +348,23 @@ def main(argv):
     runs.sort(key=lambda r: (r["input"] != "Yodo-gawa", order.get(r["model"], 99), r["name"]))
     out = pathlib.Path(out) if out else pathlib.Path(args[0]).resolve().parent / "compare"
     md = table(runs)
+    if seeds:
+        md += "\n" + pathlib.Path(f"{seeds}_seeds.md").read_text()
     atomic_write(f"{out}.md", "# Countermeasure comparison\n\n" + md)
     try:
         figure(runs, f"{out}.png")
     except ImportError as e:
         print(f"warning: no figure ({e})", file=sys.stderr)
+    wrote = [f"{out}.md", f"{out}.png"]
+    if seeds:
+        try:
+            if seed_figure(read_seed_stats(f"{seeds}_seeds.csv"), f"{seeds}_seeds.png"):
+                wrote.append(f"{seeds}_seeds.png")
+        except ImportError as e:
+            print(f"warning: no seed figure ({e})", file=sys.stderr)
+        wrote += [f"{seeds}_seeds.csv", f"{seeds}_diff.csv"]
     print(md, end="")
-    print(f"wrote {out}.md and {out}.png")
+    print("wrote " + ", ".join(wrote))
     return 0
 
 
