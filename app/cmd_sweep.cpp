@@ -474,6 +474,7 @@ int cmd_plan() {
     std::string ov;
     for (const auto& s : r.overrides)
       if (s.rfind("run.name=", 0) != 0) ov += (ov.empty() ? "" : " ") + s;
+    if (ov.size() > 110) ov = ov.substr(0, 100) + " … (manifest.toml)";
     fmt::print("{:>5}  {:<40} {:>9} {:>10.0f}  {}\n", r.index, r.name, r.branch_of < 0 ? std::string("settles") : std::to_string(r.branch_of),
                costs[i].shake_s + (r.branch_of < 0 ? costs[i].settle_s : 0.0), ov);
   }

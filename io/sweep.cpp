@@ -439,7 +439,8 @@ Sweep Sweep::load(const fs::path& path) {
                        "motion.*, stages.shake.*, stages.load.*, outputs.*, piles, modifiers");
             }
           if (vt.get("case")) v.case_file = R.case_path(vp + "case", where, R.string(vt, vp, "case"));
-          if (v.set.empty() && v.case_file.empty()) R.fail(vp + "set", where, "a variant with neither set nor case", "set = [...] or case = \"...\"");
+          if (!vt.get("set") && !vt.get("case"))
+            R.fail(vp + "set", where, "a variant with neither set nor case", "set = [...] (set = [] for the base case as it is) or case = \"...\"");
           ax.variants.push_back(std::move(v));
         }
       }

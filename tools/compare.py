@@ -54,8 +54,11 @@ def atomic_write(path, data, mode="w"):
 
 
 def model_of(name):
-    """nakagawa_<model>[_kobe][_reduced][_rigid|_u2] → model; other names are their own model."""
-    n = re.sub(r"^nakagawa_", "", name)
+    """nakagawa_<model>[_kobe][_reduced][_rigid|_u2], or a sweep row <model>-<yodo|kobe>-s<seed> → model; other
+    names are their own model."""
+    n = re.sub(r"-s\d+$", "", name)      # a sweep row's seed (ryudo sweep: <base>-<labels>-s<seed>)
+    n = re.sub(r"-(yodo|kobe)$", "_\\1", n)  # the input axis of the Naka-gawa sweeps
+    n = re.sub(r"^nakagawa_", "", n)
     n = re.sub(r"_(rigid|u2)$", "", n)   # the sheet-pile form (make_cases.py --sheet-pile)
     n = re.sub(r"_reduced$", "", n)
     n = re.sub(r"_(kobe|yodo)$", "", n)
