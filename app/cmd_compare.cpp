@@ -3,8 +3,9 @@
 // app/python_tool.hpp describes; and the seed statistics of every comparison (OUT_seeds.csv,
 // OUT_diff.csv, OUT_seeds.md, the intervals in OUT_seeds.png).
 //
-// Seed statistics: the runs are grouped by everything but the seed (their resolved.toml without
-// run.name, run.seed, run.threads, run.parallel_min_discs); per group and metric the mean, the
+// Seed statistics: the runs are grouped by everything but the seed (a sweep row by its sweep's group;
+// another run by its case file and its resolved.toml without run.name, run.seed, run.threads,
+// run.parallel_min_discs); per group and metric the mean, the
 // sample sd, the standard error sd/√n and the 95 % Student-t interval mean ± t(0.975, n−1)·se; per
 // group against the reference group (the first, or --reference) the difference with its 95 %
 // interval: paired by seed where every common seed's two runs start from the same settled state
@@ -114,6 +115,10 @@ Rec read_rec(const fs::path& dir) {
   auto cit = r.s.find("case");
   r.name = cit != r.s.end() && std::holds_alternative<std::string>(cit->second) ? std::get<std::string>(cit->second) : dir.filename().string();
   if (fs::exists(dir / "resolved.toml")) {
+    // the case file it came from (two layouts may name the same relative geometry file) and every key but the seed's
+    std::smatch m;
+    const std::string text = ryudo::read_file(dir / "resolved.toml");
+    if (std::regex_search(text, m, std::regex("^# source: (.*)$", std::regex::multiline))) r.group_key = "source=" + m[1].str() + "\n";
     auto f = flat_toml(dir / "resolved.toml");
     if (f.count("run.seed")) r.seed = std::stol(f["run.seed"]);
     for (const char* k : {"run.name", "run.seed", "run.threads", "run.parallel_min_discs"}) f.erase(k);
@@ -131,7 +136,14 @@ Rec read_rec(const fs::path& dir) {
     } catch (const ryudo::InputError&) {
     }
   }
-  if (g.empty()) g = std::regex_replace(r.name, std::regex("[-_]s(eed)?[0-9]+$"), "");
+  if (!g.empty()) {
+    // a sweep row: its sweep's group (the rows that differ only in the seed), within its sweep folder
+    std::error_code ec;
+    const fs::path sweep = fs::weakly_canonical(fs::absolute(dir).parent_path(), ec);
+    r.group_key = "sweep=" + sweep.string() + "\ngroup=" + g + "\n";
+  } else {
+    g = std::regex_replace(r.name, std::regex("[-_]s(eed)?[0-9]+$"), "");
+  }
   r.group = g;
   // the settled state the run shook: a sweep row's settle key (the hash of every input that decides it:
   // equal keys, equal settled states, runs being reproducible), else the checkpoint it branched from, else its own
@@ -200,6 +212,7 @@ Stat stat_of(const std::vector<double>& v) {
 }
 
 std::string g6(double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : ""; }
+std::string g10(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : ""; }  // the CSV files
 std::string csvq(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
   std::string o = "\"";
@@ -284,8 +297,8 @@ int seed_statistics(const std::vector<Rec>& runs, const std::string& prefix) {
       if (v.empty()) continue;
       const Stat s = stat_of(v);
       st[{g, m}] = s;
-      csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", csvq(label_of[g]), csvq(m), s.n, g6(s.mean), g6(s.sd), g6(s.se), g6(s.t),
-                         g6(s.lo), g6(s.hi), seeds, vs);
+      csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", csvq(label_of[g]), csvq(m), s.n, g10(s.mean), g10(s.sd), g10(s.se),
+                         g10(s.t), g10(s.lo), g10(s.hi), seeds, vs);
       md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |\n", label_of[g], seeds, m, s.n, g6(s.mean), s.n > 1 ? g6(s.sd) : "–",
                         s.n > 1 ? g6(s.se) : "–", s.n > 1 ? fmt::format("[{}, {}]", g6(s.lo), g6(s.hi)) : "one seed: no interval");
     }
@@ -361,7 +374,8 @@ int seed_statistics(const std::vector<Rec>& runs, const std::string& prefix) {
       const double lo = diff - t * se, hi = diff + t * se;
       const bool exceeds = lo > 0 || hi < 0;
       dcsv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csvq(label_of[g]), csvq(label_of[ref]), csvq(m),
-                          paired ? "paired" : "welch", n, nr, g6(diff), g6(se), g6(df), g6(t), g6(lo), g6(hi), exceeds ? "yes" : "no", needed);
+                          paired ? "paired" : "welch", n, nr, g10(diff), g10(se), g10(df), g10(t), g10(lo), g10(hi), exceeds ? "yes" : "no",
+                          needed);
       dmd += fmt::format("| {} − {} | {} | {} | {} | [{}, {}] | {} | {} |\n", label_of[g], label_of[ref], m,
                          paired ? fmt::format("paired, {} seeds", n) : fmt::format("Welch, {} + {} seeds, df {:.3g}", n, nr, df), g6(diff),
                          g6(lo), g6(hi), exceeds ? "**yes**" : "no", needed.empty() ? "–" : needed);
