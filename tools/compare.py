@@ -222,7 +222,7 @@ def figure(runs, png):
 
     labels = [f"{r['model']}\n{r['input']}" for r in runs]
     x = list(range(len(runs)))
-    fig, ax = plt.subplots(1, 3, figsize=(max(9, 1.6 * len(runs) * 1.5), 4.2))
+    fig, ax = plt.subplots(1, 3, figsize=(min(40, max(9, 1.6 * len(runs) * 1.5)), 4.2))  # capped: a sweep has many runs
     vals = [r["s"].get("crest_settlement_over_H", float("nan")) for r in runs]
     ax[0].bar(x, vals, color="#3f6fb5", label="ryudo")
     for i, r in enumerate(runs):
@@ -296,7 +296,7 @@ def seed_figure(rows, png):
         return False
     ncol = min(4, len(metrics))
     nrow = (len(metrics) + ncol - 1) // ncol
-    fig, axes = plt.subplots(nrow, ncol, figsize=(max(3.2 * ncol, 1.1 * len(groups) * ncol), 3.4 * nrow), squeeze=False)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(min(40, max(3.2 * ncol, 1.1 * len(groups) * ncol)), 3.4 * nrow), squeeze=False)
     for k, m in enumerate(metrics):
         ax = axes[k // ncol][k % ncol]
         for i, g in enumerate(groups):
