@@ -1,8 +1,11 @@
 // ryudo schema: prints the case-file schema (the table in docs/case-format.md) or checks a case file.
 #include <fmt/format.h>
 
+#include "core/error.hpp"
+
 #include "app/commands.hpp"
 #include "io/case.hpp"
+#include "io/geometry.hpp"
 
 namespace {
 std::string check_file;
@@ -12,6 +15,14 @@ ryudo::app::CommandRegistrar reg("schema", [](CLI::App& root) {
   return []() -> int {
     if (!check_file.empty()) {
       auto c = ryudo::io::CaseFile::load(check_file);
+      // the geometry file too, through the .geo whitelist reader (nothing in it can run)
+      if (c.str("geometry.kind") == "gmsh") {
+        try {
+          (void)ryudo::io::load_geometry(c.file("geometry.file"));
+        } catch (const ryudo::InputError& e) {
+          c.fail("geometry.file", e.what(), "");
+        }
+      }
       fmt::print("{}: valid (schema 1, {} material(s))\n", check_file, c.table_names("materials").size());
       return 0;
     }

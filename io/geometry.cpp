@@ -1,5 +1,6 @@
 #include "io/geometry.hpp"
 
+#include <fmt/format.h>
 #include <gmsh.h>
 
 #include <algorithm>
@@ -7,6 +8,7 @@
 #include <mutex>
 
 #include "core/error.hpp"
+#include "io/paths.hpp"
 
 namespace ryudo::io {
 
@@ -67,25 +69,39 @@ double dist(Vec2 a, Vec2 b) { return norm(a - b); }
 }  // namespace
 
 Geometry load_geometry(const std::filesystem::path& file, int samples) {
-  if (!std::filesystem::exists(file))
-    throw InputError(file.string(), "", "the geometry file does not exist", "a gmsh .geo file");
+  const std::string text = read_input_file(file, "geometry file", kMaxGeoBytes, "a gmsh .geo file");
+  return build_geometry(parse_geo(text, file.string()), file, samples);
+}
+
+Geometry build_geometry(const GeoScript& geo, const std::filesystem::path& file, int samples) {
   std::lock_guard<std::mutex> lock(g_gmsh);
   Geometry g;
   g.file = file;
-  gmsh::initialize();
+  // no configuration files: ~/.gmshrc and ~/.gmsh-options are scripts in gmsh's language
+  gmsh::initialize(0, nullptr, false);
   gmsh::option::setNumber("General.Terminal", 0);
   gmsh::option::setNumber("General.Verbosity", 0);
   struct Finalize {
     ~Finalize() { gmsh::finalize(); }
   } fin;
+  // The entities as gmsh's parser would make them from the same statements (the built-in kernel, in
+  // file order; a named physical group takes the largest physical tag so far + 1), so the regions and
+  // curves are those gmsh::open gave (tests/io/geo_script_test.cpp compares them bit for bit).
   try {
-    gmsh::open(file.string());
+    for (const auto& p : geo.points) gmsh::model::geo::addPoint(p.x, p.y, p.z, p.size > 0 ? p.size : 0, p.tag);
+    for (const auto& l : geo.lines) gmsh::model::geo::addLine(l.start, l.end, l.tag);
+    for (const auto& c : geo.loops) gmsh::model::geo::addCurveLoop(c.curves, c.tag);
+    for (const auto& s : geo.surfaces) gmsh::model::geo::addPlaneSurface(s.loops, s.tag);
+    gmsh::model::geo::synchronize();
+    for (const auto& ph : geo.physicals) {
+      gmsh::model::addPhysicalGroup(ph.dim, ph.entities, ph.tag);
+      if (!ph.name.empty()) gmsh::model::setPhysicalName(ph.dim, ph.tag, ph.name);
+    }
   } catch (const std::exception& e) {
-    throw InputError(file.string(), "", std::string("gmsh cannot read it: ") + e.what(), "a valid gmsh .geo file");
+    throw InputError(file.string(), "", std::string("gmsh cannot build the geometry: ") + e.what(), "a valid geometry");
   } catch (...) {
-    throw InputError(file.string(), "", "gmsh cannot read it", "a valid gmsh .geo file");
+    throw InputError(file.string(), "", "gmsh cannot build the geometry", "a valid geometry");
   }
-  std::vector<std::string> errs;
   gmsh::vectorpair groups;
   gmsh::model::getPhysicalGroups(groups, 2);
   for (auto [dim, tag] : groups) {
@@ -115,6 +131,23 @@ Geometry load_geometry(const std::filesystem::path& file, int samples) {
         if (dist(loop.front(), loop.back()) <= 1e-9 * (1 + norm(loop.front()))) loop.pop_back();
         r.loops.push_back(loop);
       }
+    }
+    double zero_loop = -1;  // a loop enclosing no area (collinear points, a line there and back)
+    for (const auto& l : r.loops) {
+      double a = 0, ext = 0;
+      for (size_t i = 0, n = l.size(); i < n; ++i) {
+        a += cross(l[i], l[(i + 1) % n]);
+        ext = std::max(ext, norm(l[i] - l[0]));
+      }
+      if (!(std::fabs(a) / 2 > 1e-12 * ext * ext)) zero_loop = std::fabs(a) / 2;
+    }
+    if (r.loops.empty() || zero_loop >= 0) {
+      int line = 0;
+      for (const auto& ph : geo.physicals)
+        if (ph.dim == 2 && ph.tag == tag) line = ph.line;
+      throw InputError(file.string(), "line " + std::to_string(line),
+                       fmt::format("Physical Surface \"{}\" has a loop enclosing no area ({:g} m²)", r.name, std::max(zero_loop, 0.0)),
+                       "surfaces whose outer loop encloses a positive area");
     }
     for (auto& l : r.loops)
       for (auto p : l) {

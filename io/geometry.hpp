@@ -1,5 +1,5 @@
 #pragma once
-// Geometry from gmsh .geo files (gmsh C++ API): physical surfaces become regions (polygons with
+// Geometry from gmsh .geo files (a whitelist reader, then gmsh's C++ API): physical surfaces become regions (polygons with
 // holes), physical curves become polylines (walls, base, water table, pile axes).
 #include <filesystem>
 #include <map>
@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/vec2.hpp"
+#include "io/geo_script.hpp"
 
 namespace ryudo::io {
 
@@ -28,9 +29,12 @@ struct Geometry {
   std::vector<std::string> region_names() const;
 };
 
-// Loads a .geo (or .msh/.brep) file. Throws InputError naming the file when gmsh cannot read it or it
-// has no physical surface. Curved edges are sampled with `samples_per_curve` segments.
+// Loads a .geo file of the subset io/geo_script.hpp reads (gmsh's parser never sees it: nothing in it
+// can run). Throws InputError naming the file (and the line) when it is not a regular file, too large,
+// outside the subset, or has no physical surface. Curved edges are sampled with `samples_per_curve` segments.
 Geometry load_geometry(const std::filesystem::path& file, int samples_per_curve = 16);
+// The geometry from parsed entities, built through gmsh's API (`file` only names it in messages).
+Geometry build_geometry(const GeoScript& geo, const std::filesystem::path& file, int samples_per_curve = 16);
 
 // A rectangle [0, w] × [0, h] as one region named `name`.
 Geometry box_geometry(double width, double height, const std::string& name = "box");

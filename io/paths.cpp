@@ -1,6 +1,10 @@
 #include "io/paths.hpp"
 
+#include <fmt/format.h>
+
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 
 #include "core/error.hpp"
 
@@ -38,6 +42,32 @@ std::filesystem::path resolve_path(const std::string& text, const std::filesyste
   if (text.rfind(k2, 0) == 0) return shared_root() / text.substr(k2.size());
   std::filesystem::path p(text);
   return p.is_absolute() ? p : base_dir / p;
+}
+
+std::string read_input_file(const std::filesystem::path& file, const std::string& what, std::uintmax_t max_bytes,
+                            const std::string& expected) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const auto st = fs::status(file, ec);
+  if (ec || !fs::exists(st)) throw InputError(file.string(), "", "the " + what + " does not exist", expected);
+  if (fs::is_directory(st)) throw InputError(file.string(), "", "is a folder, not a " + what, expected);
+  if (!fs::is_regular_file(st))
+    throw InputError(file.string(), "", std::string("is not a regular file (") +
+                                            (fs::is_fifo(st) ? "a FIFO" : fs::is_character_file(st) || fs::is_block_file(st) ? "a device" :
+                                             fs::is_socket(st) ? "a socket" : "not a plain file") + ")",
+                     expected + ", a regular file");
+  const auto size = fs::file_size(file, ec);
+  if (ec) throw InputError(file.string(), "", "its size cannot be read (" + ec.message() + ")", expected);
+  if (size > max_bytes)
+    throw InputError(file.string(), "", fmt::format("is {} bytes, larger than the {} MiB a {} may be", size, max_bytes >> 20, what),
+                     expected + " of at most " + std::to_string(max_bytes >> 20) + " MiB");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string(), "", "cannot open the " + what, "a readable " + what);
+  std::string out(static_cast<size_t>(size), '\0');
+  in.read(out.data(), static_cast<std::streamsize>(size));
+  out.resize(static_cast<size_t>(in.gcount()));
+  if (in.bad()) throw InputError(file.string(), "", "cannot read the " + what, "a readable " + what);
+  return out;
 }
 
 }  // namespace ryudo::io

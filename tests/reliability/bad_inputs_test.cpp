@@ -151,3 +151,20 @@ TEST_CASE("a case whose estimated memory exceeds the machine's is refused up fro
   }
   CHECK(!fs::exists("test_out/huge_memory/demo"));  // refused before anything is written
 }
+
+TEST_CASE("a .geo that would run a command or write a file is refused by info, schema --check and run; nothing runs",
+          "[reliability][geometry]") {
+  const auto dir = test::source("tests/bad_inputs/cases");
+  fs::remove("owned_by_geo.txt");
+  for (const std::string c : {"geo_systemcall", "geo_printf", "geo_include", "geo_option"}) {
+    const std::string cs = (dir / (c + ".toml")).string();
+    for (const std::string cmd : {"info " + cs, "schema --check " + cs, "run " + cs + " --out test_out/geo_hostile_run"}) {
+      auto r = test::run_ryudo(cmd);
+      INFO(cmd << "\n" << r.output);
+      CHECK(r.rc == 2);
+      CHECK(r.output.find("is not in the geometry subset ryudo reads") != std::string::npos);
+      CHECK(!fs::exists("owned_by_geo.txt"));
+    }
+  }
+  CHECK(!fs::exists("test_out/geo_hostile_run"));
+}
