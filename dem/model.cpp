@@ -390,16 +390,49 @@ double Model::critical_dt() const {
     kb = std::max({kb, B.kn[k], B.ks[k], 2.0 * B.km[k] / (r * r)});
   }
   kmax += kb;
+  // effective-stress contacts after store_fb0(): the Iwan shear's first-branch stiffness
+  // dF^s/du^s = S r G0 / d_c (S = A_c = F^n/sigma_ini or F_b0/sigma_ini, 1 m for the paper's clay
+  // area; G0 = contact_G_factor x G; r = 1 - u/sigma_ini <= 1, <= 2 with negative_u); every branch's
+  // tangent stays at or below it (Masing: T' <= G0). Taken per touching contact from its forces
+  // now, with the larger of F^n and F_b0, so either contact_area rule is covered.
+  kmax = std::max(kmax, es_stiffness_max());
   if (!(kmax > 0) || !std::isfinite(mmin)) return kInf;
   return std::sqrt(mmin / kmax);
+}
+
+double Model::es_stiffness_max() const {
+  if (!impl_->shaking) return 0.0;
+  double k = 0;
+  impl_->for_es_groups([&](const auto& g) {
+    auto one = [&](const auto& P, const auto& st, double fn, double dc) {
+      const auto& pp = P.es.pore;
+      const double G0 = std::decay_t<decltype(g)>::LawT::Shear::skeleton(P.es).G0;
+      const double fb = std::max(fn, st.mode != 0 ? st.es.pore.Fb0 : 0.0);
+      const double S = pp.law == contact::PoreLaw::clay && pp.clay_area == contact::ClayArea::paper
+                           ? 1.0 : fb / pp.sigma_ini;
+      const double rmax = pp.law == contact::PoreLaw::sand && pp.negative_u ? 2.0 : 1.0;
+      if (fn > 0 && dc > 0) k = std::max(k, rmax * S * G0 / dc);
+    };
+    for (std::size_t p = 0; p < g.pi.size(); ++p) {
+      const int i = g.pi[p], j = g.pj[p];
+      one(g.params[g.coef[p].law], g.st[p], g.fn[p], std::hypot(x_[i] - x_[j], y_[i] - y_[j]));
+    }
+    for (std::size_t p = 0; p < g.wi.size(); ++p) one(g.params[g.wcoef[p].law], g.wst[p], g.wfn[p], 2.0 * r_[g.wi[p]]);
+  });
+  return k;
 }
 
 double Model::dt() {
   if (impl_->dt_ready) return dt_;
   const double crit = critical_dt();
+  const double dt_was = dt_;
   if (user_dt_ > 0) {
     if (user_dt_ > crit)
-      throw InputError("", "dt", fmt::format("dt = {:.6g} s is above dt_crit = sqrt(m_min/k_max) = {:.6g} s", user_dt_, crit),
+      throw InputError("", "dt", fmt::format("dt = {:.6g} s is above dt_crit = sqrt(m_min/k_max) = {:.6g} s{}", user_dt_, crit,
+                                             es_stiffness_max() > 0
+                                                 ? fmt::format(" (k_max includes the effective-stress contacts' Iwan shear "
+                                                               "stiffness, max {:.4g} N/m)", es_stiffness_max())
+                                                 : std::string()),
                        fmt::format("dt <= {:.6g} s (auto: {} x dt_crit)", crit, fs_));
     dt_ = user_dt_;
   } else {
@@ -408,7 +441,14 @@ double Model::dt() {
     dt_ = fs_ * crit;
   }
   impl_->dt_ready = true;
-  if (!quiet_) log::info("dem: dt = {:.4g} s, dt/dt_crit = {:.3f} (dt_crit = sqrt(m_min/k_max) = {:.4g} s)", dt_, dt_ / crit, crit);
+  const double kes = es_stiffness_max();
+  if (!quiet_ && (dt_ != dt_was || kes > 0)) {
+    if (kes > 0)
+      log::info("dem: dt = {:.4g} s, dt/dt_crit = {:.3f} (dt_crit = sqrt(m_min/k_max) = {:.4g} s; Iwan shear "
+                "stiffness max {:.4g} N/m)", dt_, dt_ / crit, crit, kes);
+    else
+      log::info("dem: dt = {:.4g} s, dt/dt_crit = {:.3f} (dt_crit = sqrt(m_min/k_max) = {:.4g} s)", dt_, dt_ / crit, crit);
+  }
   return dt_;
 }
 
@@ -1707,6 +1747,7 @@ void Model::store_fb0() {
   impl_->shaking = true;
   impl_->disc_ru.assign(slot_of_id_.size(), 0.0);
   impl_->forces_valid = false;
+  impl_->dt_ready = false;  // the Iwan shear stiffness now enters dt_crit
 }
 
 std::vector<double> Model::u_ratio_by_id() const {
@@ -1760,6 +1801,7 @@ void Model::clear_contact_state() {
   });
   impl_->shaking = false;
   impl_->forces_valid = false;
+  impl_->dt_ready = false;
 }
 
 std::vector<ContactRecord> Model::contacts() const {

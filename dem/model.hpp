@@ -162,7 +162,15 @@ class Model {
   void set_dt_factor(double fs);
   void set_dt(double dt);
   double dt();
-  double critical_dt() const;                    // sqrt(m_min / k_max) over free discs, laws in use
+  // sqrt(m_min / k_max) over free discs: k_max = every law's max(K_n, K_t) in use, plus the stiffest
+  // intact bond, and after store_fb0() the effective-stress contacts' Iwan shear stiffness
+  // (es_stiffness_max()). store_fb0() makes dt be derived again.
+  double critical_dt() const;
+  // max over touching effective-stress contacts of S r_max G0 / d_c (N/m per metre): the first-branch
+  // (steepest) tangent of the Iwan shear, S = max(F^n, F_b0)/sigma_ini (1 m for clay_area = paper),
+  // G0 = contact_G_factor x G_Pa, r_max = 2 with negative_u (r = 1 - u/sigma_ini), else 1;
+  // d_c = centre distance (2R at a wall). 0 before store_fb0().
+  double es_stiffness_max() const;
   void set_quiet(bool q) { quiet_ = q; }        // no dt line in the log (internal models)
   void set_overlap_limit(double fraction);       // overlap > fraction * R_min of the pair: unstable (default 0.5)
   void set_disc_radius(int id, double r, bool keep_density = true);

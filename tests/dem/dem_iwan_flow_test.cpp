@@ -77,6 +77,7 @@ FlowRun heap(const LawParams& law, double wait_s, double equilibrate_s = 0.0, do
   }
   m.set_local_damping(wait_damping);
   m.fix_lowest_layer(0, 0.2);
+  std::printf("dt %.6g s, dt_crit %.6g s, k_Iwan max %.4g N/m = %.3f K_n\n", m.dt(), m.critical_dt(), m.es_stiffness_max(), m.es_stiffness_max() / kKn);
   const auto c0 = m.contacts();
   r.contacts_0 = c0.size();
   std::vector<double> x0(m.size()), y0(m.size());
@@ -127,7 +128,7 @@ void print(const char* what, const FlowRun& r) {
 
 }  // namespace
 
-TEST_CASE("dry heap at rest after settling: linear and iwan_dry with contact_area = current stop; initial flows",
+TEST_CASE("dry heap at rest after settling: linear stops, iwan_dry with contact_area = current creeps, initial flows",
           "[dem][iwan][flow]") {
   const double wait = 3.0;
   const auto lin = heap(LinearLaw::Params{kKn, kKn, std::tan(kPhiDeg * M_PI / 180.0), 0.0, 0.0}, wait);
@@ -138,14 +139,17 @@ TEST_CASE("dry heap at rest after settling: linear and iwan_dry with contact_are
   const auto cur = heap(make_law("iwan_dry", kDry, {{"contact_area", "current"}, {"shear_update", "total"}}), wait);
   print("iwan_dry, contact_area = current", cur);
 
-  // measured (seed 3, 186 discs): linear 1.8 mm / 1.8 mm; initial 0.42 m / 0.82 m (still flowing);
-  // current 0.107 m / 0.110 m (a one-off adjustment of the softer Iwan contacts, then at rest)
+  // measured (seed 3, 186 discs): linear 1.8 mm / 1.8 mm; initial 0.43 m / 0.77 m (still flowing);
+  // current 0.124 m / 0.145 m: a one-off adjustment of the softer Iwan contacts, then a creep of
+  // 2.1 cm in the second half of the wait, 1/16 of the initial rule's. With the dt that ignored the
+  // Iwan shear stiffness (1.29x this one) it was 0.107 / 0.110 m (at rest); at dt/2 0.095 / 0.135 m
+  // (initial 0.40 / 1.22 m), at dt/4 0.071 / 0.114 m: the creep is real, the stop was not.
   CHECK(lin.crest_settlement < 0.01);
   CHECK(lin.crest_settlement - lin.crest_half < 0.002);
   CHECK(ini.crest_settlement > 0.4);  // the defect: the heap flows with the base at rest
   CHECK(ini.crest_settlement - ini.crest_half > 0.2);
-  CHECK(cur.crest_settlement < 0.2);  // the fix: it stops
-  CHECK(cur.crest_settlement - cur.crest_half < 0.01);
+  CHECK(cur.crest_settlement < 0.2);  // the fix: a one-off adjustment, then a slow creep
+  CHECK(cur.crest_settlement - cur.crest_half < 0.1 * (ini.crest_settlement - ini.crest_half));
 }
 
 TEST_CASE("dry heap: the defaults (current area, incremental eq. 5) after an Iwan equilibrium stand at rest", "[dem][iwan][flow]") {
