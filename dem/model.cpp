@@ -1109,6 +1109,7 @@ struct StepKernels {
     size_arrays();
     refresh_pack();
     if (M.threads_ > 1) build_csr();
+    else clear_csr();  // a gather of an earlier list (another thread count) must not outlive it
     I.list_dirty = false;
     ++M.rebuilds_;
     M.times_.rebuild += sw.seconds();
@@ -1174,6 +1175,11 @@ struct StepKernels {
     I.wfx.resize(nw); I.wfy.resize(nw); I.wtq.resize(nw); I.wpow.resize(nw);
     const std::size_t nb = I.bonds.size();
     I.bonds.ofx.resize(nb); I.bonds.ofy.resize(nb); I.bonds.oti.resize(nb); I.bonds.otj.resize(nb);
+  }
+
+  void clear_csr() {
+    I.csr_begin.clear(); I.csr.clear(); I.wcsr_begin.clear(); I.wcsr.clear();
+    I.bonds.csr_begin.clear(); I.bonds.csr.clear();
   }
 
   void build_csr() {
