@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -561,6 +562,11 @@ int run_capture(const std::vector<std::string>& args, std::string& out) {
 int cmd_slurm() {
   const Sweep sw = Sweep::load(o.file);
   const fs::path dir = sweep_dir(sw);
+  // the output folder goes on #SBATCH lines, which take no quoting: no whitespace or control characters there
+  for (unsigned char c : dir.string())
+    if (std::isspace(c) || c < 0x20 || c == 0x7f)
+      throw InputError(o.file, "--out", "the output folder '" + dir.string() + "' holds whitespace or a control character",
+                       "an output root without spaces for the Slurm scripts (#SBATCH --output takes no quoting)");
   fs::create_directories(dir);
   write_manifest(sw);
   std::vector<int> settle, branch;

@@ -83,5 +83,15 @@ TEST_CASE("bad sweep files exit 2 naming the file, the key and what was expected
     // nothing written
     CHECK(!fs::exists(dir / "out"));
   }
+  // the Slurm scripts take the output folder on #SBATCH lines: whitespace there is refused before anything is written
+  {
+    const fs::path f = dir / "ok.toml";
+    std::ofstream(f) << head();
+    auto r = test::run_ryudo("sweep slurm " + f.string() + " --out \"" + (dir / "with space").string() + "\"");
+    INFO(r.output);
+    CHECK(r.rc == 2);
+    CHECK(r.output.find("--out: the output folder") != std::string::npos);
+    CHECK(!fs::exists(dir / "with space"));
+  }
   std::printf("bad sweep files: %d refused with exit 2 by plan (3 of them by run, status, slurm too)\n", k);
 }
