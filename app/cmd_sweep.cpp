@@ -259,7 +259,8 @@ int threads_for(const Sweep& sw, int jobs) {
 std::string num17(double v) { return fmt::format("{:.17g}", v); }
 
 // argv of the row's child: resume its last checkpoint, branch from its settle row, or a fresh run
-std::vector<std::string> row_argv(const Sweep& sw, const SweepRow& r, int threads, const RowState& st, bool fresh, std::string& mode) {
+std::vector<std::string> row_argv(const Sweep& sw, const SweepRow& r, int threads, const RowState& st, bool fresh, bool straight,
+                                  std::string& mode) {
   const std::string exe = self_exe();
   if (!fresh && st.state == "interrupted" && !st.checkpoint.empty()) {
     mode = "resume";
@@ -269,7 +270,7 @@ std::vector<std::string> row_argv(const Sweep& sw, const SweepRow& r, int thread
   if (sw.t_end > 0) a.insert(a.end(), {"--t-end", num17(sw.t_end)});
   for (const auto& s : r.overrides) a.insert(a.end(), {"--set", s});
   mode = "run";
-  if (r.branch_of >= 0) {
+  if (r.branch_of >= 0 && !straight) {
     a.insert(a.end(), {"--from", (row_dir(sw, sw.rows[r.branch_of]) / "checkpoint_settle.bin").string()});
     mode = "branch";
   }
@@ -299,6 +300,7 @@ int run_rows(const Sweep& sw, std::vector<int> todo, int jobs) {
   sigaction(SIGHUP, &sa, nullptr);
   std::vector<Child> running;
   std::set<int> failed_rows, fresh_rows;  // fresh: its checkpoint was refused on resume, start it again
+  std::set<int> straight_rows;            // its settle row finished without a settle checkpoint: pack and settle itself
   int done = 0, failed = 0, skipped = 0, resumed = 0;
   // settle rows first, then the branches (by index within each)
   std::stable_sort(todo.begin(), todo.end(), [&](int a, int b) { return (sw.rows[a].branch_of >= 0) < (sw.rows[b].branch_of >= 0); });
@@ -331,7 +333,14 @@ int run_rows(const Sweep& sw, std::vector<int> todo, int jobs) {
         todo.erase(todo.begin() + k);
         continue;
       }
-      if (!settle_ready(sw, r)) {
+      if (!settle_ready(sw, r) && !straight_rows.count(r.index) && row_state(sw, sw.rows[r.branch_of]).state == "done") {
+        // the settle row is done but its checkpoint_settle.bin is gone (removed since): this row packs and
+        // settles itself (a run is reproducible: the same settled state, the same results)
+        fmt::print("  row {} {}: its settle row {} is done but has no checkpoint_settle.bin: running it straight\n", r.index, r.name,
+                   r.branch_of);
+        straight_rows.insert(r.index);
+      }
+      if (!settle_ready(sw, r) && !straight_rows.count(r.index)) {
         const bool leader_pending =
             std::find(todo.begin(), todo.end(), r.branch_of) != todo.end() ||
             std::any_of(running.begin(), running.end(), [&](const Child& c) { return c.row == r.branch_of; }) ||
@@ -360,7 +369,7 @@ int run_rows(const Sweep& sw, std::vector<int> todo, int jobs) {
       c.row = r.index;
       c.lock_fd = fd;
       c.start = now_utc();
-      const auto argv = row_argv(sw, r, threads, st, fresh_rows.count(r.index) > 0, c.mode);
+      const auto argv = row_argv(sw, r, threads, st, fresh_rows.count(r.index) > 0, straight_rows.count(r.index) > 0, c.mode);
       if (c.mode == "resume") ++resumed;
       {
         std::string line = fmt::format("--- {} sweep {} row {}:", c.start, sw.name, r.index);
@@ -492,14 +501,15 @@ int cmd_run() {
     if (o.index >= static_cast<int>(sw.rows.size()))
       throw InputError(o.file, "--index", fmt::format("found {}", o.index), fmt::format("a row index within [0, {}]", sw.rows.size() - 1));
     const auto& r = sw.rows[o.index];
-    if (!settle_ready(sw, r) && row_state(sw, r).state != "done" && row_state(sw, sw.rows[r.branch_of]).state != "running") {
+    const auto leader_state = [&] { return row_state(sw, sw.rows[r.branch_of]).state; };
+    if (!settle_ready(sw, r) && row_state(sw, r).state != "done" && leader_state() != "running" && leader_state() != "done") {
       fmt::print(stderr, "sweep {}: row {} branches from row {}'s settled state, which is not there yet (run row {} first)\n", sw.name,
                  r.index, r.branch_of, r.branch_of);
       return 1;
     }
     if (!settle_ready(sw, r) && row_state(sw, r).state != "done") {
       // the settle row is running elsewhere: wait for its checkpoint
-      while (!settle_ready(sw, r) && row_state(sw, sw.rows[r.branch_of]).state == "running") std::this_thread::sleep_for(std::chrono::seconds(1));
+      while (!settle_ready(sw, r) && leader_state() == "running") std::this_thread::sleep_for(std::chrono::seconds(1));
     }
     todo.push_back(o.index);
     return run_rows(sw, todo, 1);

@@ -248,6 +248,28 @@ TEST_CASE("a tiny sweep: planned, run with -j 2, interrupted and rerun to the sa
     CHECK(test::slurp(term / "tiny_sweep/tiny-amp1-s3/sweep_row.json").find("\"interrupted\"") != std::string::npos);
   }
 
+  // ---- a branch row whose settle row is done but lost its checkpoint_settle.bin packs and settles itself
+  {
+    const fs::path st = "test_out/sweep_straight";
+    fs::remove_all(st);
+    REQUIRE(test::run_ryudo("sweep run " + kSweep + " --index 1 --out " + st.string()).rc == 0);
+    fs::remove(st / "tiny_sweep/tiny-amp1-s4/checkpoint_settle.bin");
+    auto s4 = test::run_ryudo("sweep run " + kSweep + " --index 3 --out " + st.string());
+    INFO(s4.output);
+    CHECK(s4.rc == 0);
+    CHECK(s4.output.find("is done but has no checkpoint_settle.bin: running it straight") != std::string::npos);
+    // the same history and summary; the straight run's snapshot series also holds the packed state (t = 0), so
+    // its shake snapshots are one index later: the last ones are equal
+    const fs::path a = ref / "tiny_sweep/tiny-amp2-s4", b = st / "tiny_sweep/tiny-amp2-s4";
+    int d = test::slurp(a / "history.csv") != test::slurp(b / "history.csv");
+    auto sa = summary(a / "summary.json"), sb = summary(b / "summary.json");
+    for (const char* k : {"wall_time_s", "peak_rss_bytes", "threads", "threads_used", "resumed_from", "branched_from"}) sa.erase(k), sb.erase(k);
+    d += sa != sb;
+    d += test::slurp(a / "vtu/particles_00003.vtu") != test::slurp(b / "vtu/particles_00004.vtu");
+    std::printf("sweep row tiny-amp2-s4 run straight vs branched: history, summary, last snapshot: differences measured %d reference 0\n", d);
+    CHECK(d == 0);
+  }
+
   // ---- seed statistics over the sweep, against a hand computation
   auto c = test::run_ryudo("compare " + (ref / "tiny_sweep").string() + " -o " + (ref / "cmp").string());
   INFO(c.output);
