@@ -214,7 +214,9 @@ struct Child {
   std::string mode, start;
 };
 
-pid_t spawn(const std::vector<std::string>& args, const fs::path& dir) {
+// `lock_fd`: the row's lock, kept open in the child (every other descriptor of the sweep is close-on-exec), so
+// the row counts as running until the child has gone, even when the sweep itself was killed
+pid_t spawn(const std::vector<std::string>& args, const fs::path& dir, int lock_fd) {
   std::vector<char*> argv;
   std::vector<std::string> a = args;
   for (auto& s : a) argv.push_back(s.data());
@@ -232,6 +234,7 @@ pid_t spawn(const std::vector<std::string>& args, const fs::path& dir) {
     if (getppid() != parent) _exit(143);
     signal(SIGINT, SIG_DFL);
     signal(SIGTERM, SIG_DFL);
+    if (lock_fd >= 0) fcntl(lock_fd, F_SETFD, 0);
     sigset_t none;
     sigemptyset(&none);
     sigprocmask(SIG_SETMASK, &none, nullptr);
@@ -301,7 +304,7 @@ int run_rows(const Sweep& sw, std::vector<int> todo, int jobs) {
   std::vector<Child> running;
   std::set<int> failed_rows, fresh_rows;  // fresh: its checkpoint was refused on resume, start it again
   std::set<int> straight_rows;            // its settle row finished without a settle checkpoint: pack and settle itself
-  int done = 0, failed = 0, skipped = 0, resumed = 0;
+  int done = 0, failed = 0, skipped = 0, resumed = 0, elsewhere = 0;
   // settle rows first, then the branches (by index within each)
   std::stable_sort(todo.begin(), todo.end(), [&](int a, int b) { return (sw.rows[a].branch_of >= 0) < (sw.rows[b].branch_of >= 0); });
   fmt::print("sweep {}: {} row(s) to look at, {} at a time, {} thread(s) each; results in {}\n", sw.name, todo.size(), jobs, threads,
@@ -330,6 +333,7 @@ int run_rows(const Sweep& sw, std::vector<int> todo, int jobs) {
       }
       if (st.state == "running") {
         fmt::print("  row {} {}: running elsewhere ({}), left to it\n", r.index, r.name, st.detail);
+        ++elsewhere;
         todo.erase(todo.begin() + k);
         continue;
       }
@@ -362,6 +366,7 @@ int run_rows(const Sweep& sw, std::vector<int> todo, int jobs) {
       if (fd < 0 || flock(fd, LOCK_EX | LOCK_NB) != 0) {
         if (fd >= 0) close(fd);
         fmt::print("  row {} {}: running elsewhere, left to it\n", r.index, r.name);
+        ++elsewhere;
         todo.erase(todo.begin() + k);
         continue;
       }
@@ -384,7 +389,7 @@ int run_rows(const Sweep& sw, std::vector<int> todo, int jobs) {
           }
         }
       }
-      c.pid = spawn(argv, d);
+      c.pid = spawn(argv, d, fd);
       write_row_json(d, r, "running", c.mode, c.pid, -1, 0, c.start);
       fmt::print("  row {} {}: started ({}{})\n", r.index, r.name, c.mode,
                  c.mode == "resume" ? " from " + st.checkpoint.filename().string()
@@ -449,7 +454,8 @@ int run_rows(const Sweep& sw, std::vector<int> todo, int jobs) {
     fmt::print("sweep {}: interrupted; `ryudo sweep run` again resumes the interrupted rows from their last checkpoints\n", sw.name);
     return 128 + s;
   }
-  fmt::print("sweep {}: {} run now, {} done before, {} resumed, {} failed\n", sw.name, done, skipped, resumed, failed);
+  fmt::print("sweep {}: {} run now, {} done before, {} resumed, {} failed{}\n", sw.name, done, skipped, resumed, failed,
+             elsewhere ? fmt::format(", {} running elsewhere (see ryudo sweep status)", elsewhere) : std::string());
   return failed ? 1 : 0;
 }
 

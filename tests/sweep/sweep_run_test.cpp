@@ -1,6 +1,6 @@
-// A tiny sweep (tests/sweep/tiny.toml: 2 amplitudes × 2 packing seeds of the ~300-disc box, 0.3 s of
+// A tiny sweep (tests/sweep/tiny.toml: 2 amplitudes × 2 packing seeds of the ~300-disc box, 0.8 s of
 // shaking) planned, run with -j 2, rerun (every row kept), and run again from scratch with
-// interruptions — a row killed after its first shake checkpoint, the sweep process killed (SIGKILL)
+// interruptions — a row's run killed once it wrote a shake checkpoint, the sweep process killed (SIGKILL)
 // mid-way, a SIGTERM forwarded to the running rows — then rerun to the end: the finished rows are
 // kept, the interrupted ones resumed, and every row's outputs equal the uninterrupted sweep's. The
 // seed statistics of `ryudo compare` over the sweep are checked against a hand computation from the
@@ -159,18 +159,33 @@ TEST_CASE("a tiny sweep: planned, run with -j 2, interrupted and rerun to the sa
   auto st = test::run_ryudo("sweep status " + kSweep + " --out " + ref.string());
   CHECK(st.output.find("done 4, running 0, failed 0, left 0") != std::string::npos);
 
-  // ---- interrupted: row 0 finished; row 1 killed right after its first shake checkpoint
+  // ---- interrupted: row 0 finished; row 1's run killed (SIGKILL) once it has written a shake checkpoint
   REQUIRE(test::run_ryudo("sweep run " + kSweep + " --index 0 --out " + intr.string()).rc == 0);
-  setenv("RYUDO_TEST_KILL_AFTER_CHECKPOINT", "3", 1);
-  auto k1 = test::run_ryudo("sweep run " + kSweep + " --index 1 --out " + intr.string());
-  unsetenv("RYUDO_TEST_KILL_AFTER_CHECKPOINT");
-  INFO(k1.output);
-  CHECK(k1.rc == 1);
-  CHECK(k1.output.find("row 1 tiny-amp1-s4: interrupted (signal 9)") != std::string::npos);
+  {
+    const fs::path log0 = intr / "kill_row.log", d = intr / "tiny_sweep/tiny-amp1-s4";
+    const pid_t sp1 = start_bg("sweep run " + kSweep + " --index 1 --out " + intr.string(), log0);
+    long child = -1;
+    for (int i = 0; i < 30000 && child < 0; ++i) {  // ≤ 60 s
+      const std::string j = test::slurp(d / "sweep_row.json");
+      std::smatch m;
+      if (!fs::exists(d / "summary.json") && j.find("\"running\"") != std::string::npos &&
+          std::regex_search(j, m, std::regex("\"pid\": ([0-9]+)")) &&
+          (fs::exists(d / "checkpoint_shake_00002.bin") || fs::exists(d / "checkpoint_shake_00003.bin")))
+        child = std::stol(m[1]);
+      else
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    REQUIRE(child > 0);
+    kill(static_cast<pid_t>(child), SIGKILL);
+    CHECK(wait_rc(sp1) == 1);
+    const std::string k1 = test::slurp(log0);
+    INFO(k1);
+    CHECK(k1.find("row 1 tiny-amp1-s4: interrupted (signal 9)") != std::string::npos);
+  }
   auto s1 = test::run_ryudo("sweep status " + kSweep + " --out " + intr.string());
   INFO(s1.output);
   CHECK(s1.output.find("done 1, running 0, failed 0, left 3 (1 of them interrupted, resumable)") != std::string::npos);
-  CHECK(s1.output.find("resumable from checkpoint_shake_00002.bin") != std::string::npos);
+  CHECK(s1.output.find("resumable from checkpoint_shake_0000") != std::string::npos);
 
   // ---- the sweep process killed mid-way (SIGKILL): its rows die with it
   const fs::path log1 = intr / "kill.log";
@@ -191,7 +206,7 @@ TEST_CASE("a tiny sweep: planned, run with -j 2, interrupted and rerun to the sa
   INFO(l1);
   CHECK(mid);
   CHECK(l1.find("row 0 tiny-amp1-s3: done before, kept") != std::string::npos);
-  CHECK(l1.find("row 1 tiny-amp1-s4: started (resume from checkpoint_shake_00002.bin)") != std::string::npos);
+  CHECK(l1.find("row 1 tiny-amp1-s4: started (resume from checkpoint_shake_0000") != std::string::npos);
   // the rows it ran died with it (PR_SET_PDEATHSIG)
   int orphans = 0;
   for (const char* row : kRows) {
