@@ -3,6 +3,8 @@
 //                                      [--polarity -1] [--baseline cubic|none] [--dt STEP] [--json P.json]
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "app/commands.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -64,6 +66,8 @@ int process() {
   sp.polarity = o.polarity;
   sp.baseline = o.baseline;
   sp.taper_s = o.taper;
+  if (!(o.dt >= 0) || !std::isfinite(o.dt))
+    throw ryudo::InputError("", "--dt", fmt::format("{}", o.dt), "a resampling step > 0 s (0 = the record's)");
   auto m = process_motion(sp);
   m.provenance.stand_in = !o.stand_in_for.empty();
   m.provenance.stand_in_for = o.stand_in_for;
@@ -85,7 +89,12 @@ int process() {
     ProcessedMotion r;
     r.dt = o.dt;
     r.provenance = m.provenance;
-    const size_t k = size_t(std::floor(m.duration() / o.dt + 1e-9));
+    const double kd = std::floor(m.duration() / o.dt + 1e-9);
+    if (!(kd + 1 <= double(kMaxMotionSamples)))
+      throw ryudo::InputError("", "--dt", fmt::format("{:g} s gives {:.3g} samples over the {:g} s motion", o.dt, kd + 1, m.duration()),
+                              fmt::format("a step giving at most {} samples (≥ {:.3g} s)", kMaxMotionSamples,
+                                          m.duration() / double(kMaxMotionSamples - 1)));
+    const size_t k = size_t(kd);
     for (size_t i = 0; i <= k; ++i) {
       const double t = o.dt * double(i);
       r.acc.push_back(m.accel_at(t));

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "app/commands.hpp"
+#include "app/python_tool.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
@@ -60,14 +61,23 @@ std::vector<double> parse_periods(const std::string& text) {
     }
   }
   for (double v : p)
-    if (!(v > 0) || !std::isfinite(v))
-      throw ryudo::InputError("", where, fmt::format("period {}", v), "positive periods in s");
+    if (!(v >= ryudo::io::kMinPeriod && v <= ryudo::io::kMaxPeriod))
+      throw ryudo::InputError("", where, fmt::format("period {:g} s", v),
+                              fmt::format("periods within [{:g}, {:g}] s", ryudo::io::kMinPeriod, ryudo::io::kMaxPeriod));
+  if (p.size() > 100000) throw ryudo::InputError("", where, fmt::format("{} periods", p.size()), "at most 100000 periods");
   if (p.empty()) throw ryudo::InputError("", where, "no periods", "at least one period");
   return p;
 }
 
 int run() {
   using namespace ryudo::io;
+  // every argument checked before any work: the figure's folder must exist (not a Python traceback later)
+  if (!o.png.empty()) {
+    const auto dir = std::filesystem::absolute(o.png).parent_path();
+    if (!std::filesystem::is_directory(dir))
+      throw ryudo::InputError("", "--png", fmt::format("the folder '{}' does not exist", dir.string()),
+                              "a PNG path in an existing folder");
+  }
   const auto rec = read_motion(o.file, o.format, o.units);
   if (!(o.damping >= 0 && o.damping < 1))
     throw ryudo::InputError("", "--damping", fmt::format("{}", o.damping), "a damping ratio in [0, 1), e.g. 0.05");
@@ -93,11 +103,10 @@ int run() {
   fmt::print("wrote         {}\n", out);
   if (!o.png.empty()) {
     const auto script = fig_spectra_script();
-    const std::string cmd =
-        fmt::format("/usr/bin/python3 '{}' --out '{}' '{}'", script.string(), o.png, out);
-    const int rc = std::system(cmd.c_str());
+    // no shell: the paths reach Python as arguments, whatever characters they hold
+    const int rc = ryudo::app::run_python("/usr/bin/python3", script, {"--out", o.png, out}, "python3 with matplotlib");
     if (rc != 0) {
-      ryudo::log::error("the figure script failed: {}", cmd);
+      ryudo::log::error("the figure script failed (exit {}): {} --out {} {}", rc, script.string(), o.png, out);
       return 1;
     }
     fmt::print("wrote         {}\n", o.png);

@@ -7,11 +7,15 @@
 #include <cmath>
 #include <complex>
 #include <cstdlib>
+#include <limits>
 #include <regex>
 #include <sstream>
 
+#include <gsl/gsl_fft_complex.h>
+
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "io/paths.hpp"
 
 namespace ryudo::io {
 
@@ -107,6 +111,17 @@ void check_dt(const std::string& file, const std::string& where, double dt) {
   if (dt > 1.0)
     throw InputError(file, where, fmt::format("time step dt = {} s", dt),
                      "an accelerogram step below 1 s (is dt given in ms or is the field wrong?)");
+  if (dt < kMinMotionDt)
+    throw InputError(file, where, fmt::format("time step dt = {:g} s", dt),
+                     fmt::format("an accelerogram step of at least {:g} s (no accelerograph samples faster)", kMinMotionDt));
+}
+
+// A header's point count: positive and no more than a record can hold (checked before any memory is reserved).
+void check_npts(const std::string& file, const std::string& where, long npts) {
+  if (npts <= 0) throw InputError(file, where, fmt::format("NPTS = {}", npts), "a positive number of points");
+  if (static_cast<unsigned long>(npts) > kMaxMotionSamples)
+    throw InputError(file, where, fmt::format("NPTS = {}, more samples than a record may hold", npts),
+                     fmt::format("at most {} samples", kMaxMotionSamples));
 }
 
 void check_count(const std::string& file, const std::vector<Line>& lines, size_t header_npts, size_t found) {
@@ -172,12 +187,11 @@ Parsed parse_at2(const std::string& file, const std::vector<Line>& lines) {
         h4.find("NPTS") == std::string::npos || h4.find("DT") == std::string::npos)
       throw InputError(file, "line 4", fmt::format("'{}'", trim(lines[3].text)),
                        "the point count and time step: 'NPTS= <n>, DT= <s> SEC' or '<n> <dt> NPTS, DT'");
-    npts = long(a);
-    if (double(npts) != a) throw InputError(file, "line 4", fmt::format("NPTS = {}", t[0]), "an integer");
+    if (a != std::floor(a)) throw InputError(file, "line 4", fmt::format("NPTS = {}", t[0]), "an integer");
+    npts = std::fabs(a) < 9e18 ? long(a) : (a < 0 ? -1 : std::numeric_limits<long>::max());
     p.dt = b;
   }
-  if (npts <= 0)
-    throw InputError(file, "line 4", fmt::format("NPTS = {}", npts), "a positive number of points");
+  check_npts(file, "line 4", npts);
   check_dt(file, "line 4 (DT)", p.dt);
 
   // A Fortran format in the header (e.g. 8F10.5) means fixed-width fields.
@@ -190,7 +204,10 @@ Parsed parse_at2(const std::string& file, const std::vector<Line>& lines) {
       break;
     }
   }
-  p.values.reserve(size_t(npts));
+  // no more than the text can hold: a header's NPTS alone never sizes an allocation
+  size_t text_bytes = 0;
+  for (size_t li = 4; li < lines.size(); ++li) text_bytes += lines[li].text.size() + 1;
+  p.values.reserve(std::min(size_t(npts), text_bytes / 2 + 1));
   for (size_t li = 4; li < lines.size(); ++li) {
     const Line& ln = lines[li];
     if (is_blank(ln.text)) continue;
@@ -216,7 +233,7 @@ bool npts_dt_line(const std::string& text, long& npts, double& dt) {
   double a;
   if (t.size() != 2 || !parse_double(t[0], a) || !parse_double(t[1], dt)) return false;
   if (a != std::floor(a) || t[0].find_first_of(".eE") != std::string::npos) return false;
-  npts = long(a);
+  npts = std::fabs(a) < 9e18 ? long(a) : (a < 0 ? -1 : std::numeric_limits<long>::max());
   return true;
 }
 
@@ -230,7 +247,7 @@ Parsed parse_eqsig(const std::string& file, const std::vector<Line>& lines) {
   long npts;
   if (!npts_dt_line(lines[1].text, npts, p.dt))
     throw InputError(file, "line 2", fmt::format("'{}'", trim(lines[1].text)), "'NPTS dt' (an integer and a step in s)");
-  if (npts <= 0) throw InputError(file, "line 2", fmt::format("NPTS = {}", npts), "a positive number of points");
+  check_npts(file, "line 2", npts);
   check_dt(file, "line 2 (dt)", p.dt);
   for (size_t li = 2; li < lines.size(); ++li) {
     if (is_blank(lines[li].text)) continue;
@@ -268,7 +285,7 @@ Parsed parse_deepsoil(const std::string& file, const std::vector<Line>& lines) {
   if (lines.empty() || !npts_dt_line(lines[0].text, npts, p.dt))
     throw InputError(file, "line 1", lines.empty() ? std::string("empty") : fmt::format("'{}'", trim(lines[0].text)),
                      "'NPTS dt' (an integer and a step in s)");
-  if (npts <= 0) throw InputError(file, "line 1", fmt::format("NPTS = {}", npts), "a positive number of points");
+  check_npts(file, "line 1", npts);
   check_dt(file, "line 1 (dt)", p.dt);
   std::vector<double> t;
   std::vector<int> line_of;
@@ -484,10 +501,9 @@ MotionRecord parse_motion(const std::string& text, const std::filesystem::path& 
 }
 
 MotionRecord read_motion(const std::filesystem::path& file, const std::string& format, const std::string& units) {
-  if (!std::filesystem::exists(file))
-    throw InputError(file.string(), "", "the file does not exist", "a ground-motion file");
-  if (std::filesystem::is_directory(file)) throw InputError(file.string(), "", "is a folder", "a ground-motion file");
-  return parse_motion(read_file(file), file, format, units);
+  // a FIFO, a device or a folder is refused before it is opened (reading one would hang), a huge file before it is read
+  return parse_motion(read_input_file(file, "ground-motion file", kMaxMotionFileBytes, "a ground-motion file"), file, format,
+                      units);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -522,6 +538,47 @@ static double crossing_time(const std::vector<double>& c, double level, double d
   return dt * double(c.size() - 1);
 }
 
+std::vector<double> fourier_amplitude(const std::vector<double>& acc, double dt, size_t kmax) {
+  // Bluestein: k n = (k² + n² − (k − n)²) / 2 turns the N-point DFT into a convolution with the chirp
+  // w_m = e^{iπ m²/N}, done by radix-2 FFTs of length M ≥ 2N − 1 (GSL): O(N log N) for any N, the bins
+  // exactly those of the N-point DFT. m² is reduced mod 2N in integers so the chirp's phase stays exact.
+  const size_t n = acc.size();
+  std::vector<double> amp(kmax + 1, 0.0);
+  if (n == 0 || kmax == 0) return amp;
+  size_t M = 1;
+  while (M < 2 * n - 1) M <<= 1;
+  std::vector<std::complex<double>> w(n);
+  const unsigned long long two_n = 2ULL * n;
+  for (size_t m = 0; m < n; ++m) {
+    const unsigned long long q = (static_cast<unsigned long long>(m) * m) % two_n;
+    const double ph = M_PI * double(q) / double(n);
+    w[m] = {std::cos(ph), std::sin(ph)};
+  }
+  std::vector<double> A(2 * M, 0.0), B(2 * M, 0.0);  // packed complex arrays
+  for (size_t m = 0; m < n; ++m) {
+    const std::complex<double> v = acc[m] * std::conj(w[m]);
+    A[2 * m] = v.real();
+    A[2 * m + 1] = v.imag();
+    B[2 * m] = w[m].real();
+    B[2 * m + 1] = w[m].imag();
+    if (m > 0) {
+      B[2 * (M - m)] = w[m].real();
+      B[2 * (M - m) + 1] = w[m].imag();
+    }
+  }
+  gsl_fft_complex_radix2_forward(A.data(), 1, M);
+  gsl_fft_complex_radix2_forward(B.data(), 1, M);
+  for (size_t i = 0; i < M; ++i) {
+    const std::complex<double> c = std::complex<double>(A[2 * i], A[2 * i + 1]) * std::complex<double>(B[2 * i], B[2 * i + 1]);
+    A[2 * i] = c.real();
+    A[2 * i + 1] = c.imag();
+  }
+  gsl_fft_complex_radix2_inverse(A.data(), 1, M);  // normalised by 1/M
+  for (size_t k = 1; k <= kmax && k < n; ++k)
+    amp[k] = std::abs(std::conj(w[k]) * std::complex<double>(A[2 * k], A[2 * k + 1])) * dt;
+  return amp;
+}
+
 MotionStats motion_stats(const std::vector<double>& acc, double dt) {
   MotionStats s;
   s.dt = dt;
@@ -551,23 +608,7 @@ MotionStats motion_stats(const std::vector<double>& acc, double dt) {
   if (n >= 4) {
     const double df = 1.0 / (double(n) * dt);
     const size_t kmax = std::min(n / 2, size_t(std::min(50.0, 0.5 / dt) / df));
-    std::vector<double> amp(kmax + 1, 0.0);
-#pragma omp parallel for schedule(static)
-    for (long k = 1; k <= long(kmax); ++k) {
-      const double th = -2.0 * M_PI * double(k) / double(n);
-      // rotation by blocks of 64 samples with a fresh phasor to bound the round-off
-      std::complex<double> sum = 0;
-      const std::complex<double> w(std::cos(th), std::sin(th));
-      for (size_t b = 0; b < n; b += 64) {
-        std::complex<double> z(std::cos(th * double(b)), std::sin(th * double(b)));
-        const size_t e = std::min(n, b + 64);
-        for (size_t i = b; i < e; ++i) {
-          sum += acc[i] * z;
-          z *= w;
-        }
-      }
-      amp[size_t(k)] = std::abs(sum) * dt;
-    }
+    const std::vector<double> amp = fourier_amplitude(acc, dt, kmax);
     size_t kb = 1;
     for (size_t k = 1; k <= kmax; ++k)
       if (amp[k] > amp[kb]) kb = k;
@@ -627,6 +668,13 @@ ProcessedMotion process_record(const MotionRecord& rec, const MotionSpec& spec) 
   if (!(spec.scale > 0) || !std::isfinite(spec.scale))
     throw InputError(file, "scale", fmt::format("{}", spec.scale), "a positive factor (use polarity to flip)");
   if (rec.acc.size() < 2 || !(rec.dt > 0)) throw InputError(file, "", "fewer than 2 samples", "an accelerogram");
+  if (!std::isfinite(spec.window_start_s))
+    throw InputError(file, "window_start_s", fmt::format("{}", spec.window_start_s), "a start >= 0 s, or -1 (maximum Arias intensity)");
+  if (!(spec.taper_s >= 0) || !std::isfinite(spec.taper_s))
+    throw InputError(file, "taper_s", fmt::format("{}", spec.taper_s), "a taper length >= 0 s");
+  if (rec.acc.size() < kMinMotionSamples)
+    throw InputError(file, "", fmt::format("a record of {} samples ({:g} s)", rec.acc.size(), rec.duration()),
+                     fmt::format("an accelerogram of at least {} samples", kMinMotionSamples));
 
   ProcessedMotion m;
   m.dt = rec.dt;
@@ -665,6 +713,11 @@ ProcessedMotion process_record(const MotionRecord& rec, const MotionSpec& spec) 
                        "a window length shorter than the record");
     P.window_rule = "whole_record";
   }
+  if (n < kMinMotionSamples)
+    throw InputError(file, "window_s",
+                     fmt::format("a {:g} s window holds {} samples (dt = {:g} s)", spec.window_s, n, rec.dt),
+                     fmt::format("a window of at least {} samples ({:g} s), or 0 for the whole record", kMinMotionSamples,
+                                 rec.dt * double(kMinMotionSamples - 1)));
   std::vector<double> a(rec.acc.begin() + long(i0), rec.acc.begin() + long(i0 + n));
   P.window_start_s = rec.dt * double(i0);
   P.window_length_s = rec.dt * double(n - 1);
@@ -748,6 +801,14 @@ ProcessedMotion process_record(const MotionRecord& rec, const MotionSpec& spec) 
   P.pgd_m = out.pgd_m;
   P.residual_end_velocity_m_per_s = m.vel.back();
   P.residual_end_displacement_m = m.disp.back();
+  // a degenerate record (all zeros scaled to a target, overflow) never leaves as NaN or inf samples
+  for (const auto* v : {&m.acc, &m.vel, &m.disp})
+    for (size_t i = 0; i < v->size(); ++i)
+      if (!std::isfinite((*v)[i]))
+        throw InputError(file, "", fmt::format("processing gives a non-finite {} at t = {:g} s (scale factor {:g})",
+                                               v == &m.acc ? "acceleration" : v == &m.vel ? "velocity" : "displacement",
+                                               m.dt * double(i), P.scale_factor),
+                         "a record whose processing stays finite (a nonzero record; a sensible scale)");
   return m;
 }
 
@@ -781,9 +842,13 @@ double ProcessedMotion::disp_at(double t) const {
 }
 
 std::vector<double> ProcessedMotion::resample_accel(double step) const {
-  if (!(step > 0)) throw InputError("", "resample", fmt::format("step {} s", step), "a positive step");
+  if (!(step > 0) || !std::isfinite(step)) throw InputError("", "resample", fmt::format("step {} s", step), "a positive step");
+  const double kd = std::floor(duration() / step + 1e-9);
+  if (!(kd + 1 <= double(kMaxMotionSamples)))
+    throw InputError("", "resample", fmt::format("a step of {:g} s gives {:.3g} samples over {:g} s", step, kd + 1, duration()),
+                     fmt::format("at most {} samples", kMaxMotionSamples));
   std::vector<double> out;
-  const size_t k = size_t(std::floor(duration() / step + 1e-9));
+  const size_t k = size_t(kd);
   out.reserve(k + 1);
   for (size_t i = 0; i <= k; ++i) out.push_back(accel_at(step * double(i)));
   return out;

@@ -23,6 +23,12 @@
 namespace ryudo::io {
 
 inline constexpr double kGravity = 9.80665;  // m/s², the standard gravity used for g <-> m/s²
+// Size guards: the smallest time step a record may have, the most samples a record (or a resampled
+// motion) may hold (8 bytes each: 80 MB), the fewest samples a processed window may have.
+inline constexpr double kMinMotionDt = 1e-5;              // s
+inline constexpr unsigned long kMaxMotionSamples = 10'000'000;
+inline constexpr unsigned long kMinMotionSamples = 32;
+inline constexpr unsigned long kMaxMotionFileBytes = 256UL << 20;  // a motion file larger than this is refused
 
 // A record as read: uniform dt, acceleration in m/s².
 struct MotionRecord {
@@ -61,6 +67,9 @@ struct MotionStats {
   double f_peak_smooth_hz = 0; // the same after a 0.2 Hz wide moving average of the amplitude
 };
 MotionStats motion_stats(const std::vector<double>& acc, double dt);
+// Fourier amplitude |Σ a_i e^{-2πi k i / N}| dt of the N-point DFT at the bins k = 0..kmax (amp[0] = 0),
+// by FFT (Bluestein's chirp transform with GSL's radix-2 FFT): O(N log N) for any N.
+std::vector<double> fourier_amplitude(const std::vector<double>& acc, double dt, size_t kmax);
 // Cumulative Arias intensity at each sample (m/s), trapezoidal.
 std::vector<double> cumulative_arias(const std::vector<double>& acc, double dt);
 // Start index of the window of n_window samples with the largest Arias intensity.

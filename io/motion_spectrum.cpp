@@ -16,6 +16,9 @@ NigamJennings::NigamJennings(double period_s, double damping, double dt) {
   if (!(period_s > 0) || !(damping >= 0 && damping < 1) || !(dt > 0))
     throw InputError("", "spectrum", fmt::format("period {} s, damping {}, dt {} s", period_s, damping, dt),
                      "period > 0, 0 <= damping < 1, dt > 0");
+  if (!(period_s >= kMinPeriod && period_s <= kMaxPeriod))
+    throw InputError("", "spectrum", fmt::format("period {:g} s", period_s),
+                     fmt::format("a period within [{:g}, {:g}] s", kMinPeriod, kMaxPeriod));
   zeta = damping;
   omega = 2.0 * M_PI / period_s;
   const double w = omega, z = damping;
@@ -69,6 +72,9 @@ SpectrumPoint spectrum_point(const std::vector<double>& acc, double dt, double p
     sv = std::max(sv, std::fabs(v));
     sa = std::max(sa, std::fabs(c * v + k * u));
   }
+  if (!std::isfinite(sd) || !std::isfinite(sv) || !std::isfinite(sa))
+    throw InputError("", "spectrum", fmt::format("a non-finite response at the period {:g} s", period_s),
+                     "a finite record and period");
   SpectrumPoint p;
   p.period_s = period_s;
   p.sd_m = sd;
@@ -80,9 +86,19 @@ SpectrumPoint spectrum_point(const std::vector<double>& acc, double dt, double p
 
 std::vector<SpectrumPoint> response_spectrum(const std::vector<double>& acc, double dt,
                                              const std::vector<double>& periods_s, double damping) {
+  for (double T : periods_s) (void)NigamJennings(T, damping, dt);  // bad periods refused here, not inside the threads
   std::vector<SpectrumPoint> out(periods_s.size());
+  std::vector<std::string> err(periods_s.size());  // an exception may not leave an OpenMP region
 #pragma omp parallel for schedule(dynamic)
-  for (long j = 0; j < long(periods_s.size()); ++j) out[j] = spectrum_point(acc, dt, periods_s[j], damping);
+  for (long j = 0; j < long(periods_s.size()); ++j) {
+    try {
+      out[j] = spectrum_point(acc, dt, periods_s[j], damping);
+    } catch (const InputError& e) {
+      err[j] = e.what();
+    }
+  }
+  for (const auto& e : err)
+    if (!e.empty()) throw InputError(e);
   return out;
 }
 
@@ -90,6 +106,7 @@ std::vector<double> rotd50_psa(const std::vector<double>& acc1, const std::vecto
                                const std::vector<double>& periods_s, double damping, int angles) {
   const size_t n = std::min(acc1.size(), acc2.size());
   const std::vector<double> a1(acc1.begin(), acc1.begin() + long(n)), a2(acc2.begin(), acc2.begin() + long(n));
+  for (double T : periods_s) (void)NigamJennings(T, damping, dt);  // bad periods refused here, not inside the threads
   std::vector<double> out(periods_s.size());
 #pragma omp parallel for schedule(dynamic)
   for (long j = 0; j < long(periods_s.size()); ++j) {

@@ -10,6 +10,11 @@
 
 namespace ryudo::io {
 
+// Periods a response spectrum is computed for (s): outside, the Nigam–Jennings coefficients overflow
+// (ω² for T → 0) or cancel to noise (1/ω³ for T → ∞); refused with the range.
+inline constexpr double kMinPeriod = 1e-4, kMaxPeriod = 100.0;
+
+
 // The step matrices of theory.md §7 for one (period, damping, dt).
 struct NigamJennings {
   double a11, a12, a21, a22, b11, b12, b21, b22;
