@@ -12,6 +12,7 @@
 #include "core/error.hpp"
 #include "core/memory.hpp"
 #include "coupling/stages.hpp"
+#include "io/run_limits.hpp"
 
 namespace ryudo::coupling {
 
@@ -137,6 +138,7 @@ Plan make_plan(const io::CaseFile& cs) {
     throw InputError(cs.path().string(), "", fmt::format("the case needs about {:.1f} GiB, more than 80 % of this machine's {:.1f} GiB",
                                                           p.est_memory_bytes / 1073741824.0, phys / 1073741824.0),
                      "a smaller model (larger radii or a smaller section)");
+  io::check_run_limits(cs, {p.est_discs, p.est_contacts, p.dt, p.shake_duration, p.settle_t_max});  // io/run_limits.hpp
   return p;
 }
 

@@ -8,6 +8,8 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "io/case_checks.hpp"
+#include "io/geometry.hpp"
 #include "io/paths.hpp"
 
 namespace ryudo::io {
@@ -100,12 +102,30 @@ std::string show(const toml::node& n) {
 
 std::string fmt_num(double v) { return fmt::format("{:g}", v); }
 
+// "--set k=v" that set `key` (or a table above it), or "" when the key comes from the file.
+std::string override_of(const std::vector<std::string>& overrides, const std::string& key) {
+  for (auto it = overrides.rbegin(); it != overrides.rend(); ++it) {
+    const std::string k = it->substr(0, it->find('='));
+    if (key == k || key.rfind(k + ".", 0) == 0) return *it;
+  }
+  return "";
+}
+
+// "key (line N)", or "key (--set k=v)" for a key set on the command line (its node's line is the
+// override's own "v = ..." text, line 1, not a line of the case file).
+std::string located(const std::vector<std::string>& overrides, const std::string& key, const toml::node* n) {
+  const std::string o = override_of(overrides, key);
+  if (!o.empty()) return key + " (--set " + o + ")";
+  return key + (n ? line_of(*n) : std::string());
+}
+
 struct Validator {
   std::string file;
+  const std::vector<std::string>* overrides = nullptr;
 
   [[noreturn]] void fail(const std::string& key, const toml::node* n, const std::string& found,
                          const std::string& expected) {
-    throw InputError(file, key + (n ? line_of(*n) : std::string()), found, expected);
+    throw InputError(file, overrides ? located(*overrides, key, n) : key + (n ? line_of(*n) : std::string()), found, expected);
   }
 
   void check_value(const KeySpec& k, const std::string& key, const toml::node& n) {
@@ -139,8 +159,11 @@ struct Validator {
       case KeyType::FloatArray: {
         auto* a = n.as_array();
         if (!a) want("an array of numbers");
-        for (auto& e : *a)
-          if (!e.is_number()) want("an array of numbers");
+        for (size_t i = 0; i < a->size(); ++i) {
+          if (!(*a)[i].is_number()) want("an array of numbers");
+          if (!std::isfinite(*(*a)[i].value<double>()))
+            fail(key, &n, fmt::format("element {} is {}", i, show((*a)[i])), "finite numbers");
+        }
         break;
       }
       case KeyType::StringArray: {
@@ -158,6 +181,11 @@ struct Validator {
           if (!p || p->size() != 2 || !(*p)[0].is_number() || !(*p)[1].is_number())
             want("an array of [x, y] points");
         }
+        for (size_t i = 0; i < a->size(); ++i)
+          for (int j = 0; j < 2; ++j)
+            if (!std::isfinite(*(*(*a)[i].as_array())[size_t(j)].value<double>()))
+              fail(key, &n, fmt::format("point {} has {} = {}", i, j ? "y" : "x", show((*(*a)[i].as_array())[size_t(j)])),
+                   "finite coordinates");
         break;
       }
       case KeyType::Table:
@@ -246,7 +274,7 @@ CaseFile CaseFile::load(const std::filesystem::path& path, const std::vector<std
     if (std::filesystem::exists(inner)) return load(inner, overrides);
     throw InputError(path.string(), "", "is a folder without case.toml", "a case.toml file");
   }
-  return parse(read_file(path), path, overrides);
+  return parse(read_input_file(path, "case file", std::uintmax_t(16) << 20, "a case.toml file"), path, overrides);
 }
 
 CaseFile CaseFile::parse(const std::string& text, const std::filesystem::path& path,
@@ -274,7 +302,7 @@ CaseFile CaseFile::parse(const std::string& text, const std::filesystem::path& p
     set_path(c.tbl_, key, std::move(*v.get("v")), file);
     c.overrides_.push_back(o);
   }
-  Validator val{file};
+  Validator val{file, &c.overrides_};
   std::vector<std::string> segs;
   val.walk(c.tbl_, segs);
   // required keys, per instance of every '*' table
@@ -317,6 +345,19 @@ CaseFile CaseFile::parse(const std::string& text, const std::filesystem::path& p
     for (size_t i = 1; i < w.size(); ++i)
       if (!(w[i].x > w[i - 1].x)) c.fail("geometry.water_table", "x not increasing at point " + std::to_string(i), "x strictly increasing");
   }
+  check_case(c);
+  // the checks against the geometry, read here through the .geo whitelist reader (before any work)
+  if (kind == "gmsh") {
+    Geometry g;
+    try {
+      g = load_geometry(c.file("geometry.file"));
+    } catch (const InputError& e) {
+      c.fail("geometry.file", e.what(), "");
+    }
+    check_case_geometry(c, g);
+  } else if (kind == "box") {
+    check_case_geometry(c, box_geometry(c.num("geometry.width_m"), c.num("geometry.height_m")));
+  }
   return c;
 }
 
@@ -327,13 +368,11 @@ const toml::node* CaseFile::node(const std::string& key) const {
 bool CaseFile::has(const std::string& key) const { return node(key) != nullptr; }
 
 std::string CaseFile::where(const std::string& key) const {
-  const toml::node* n = node(key);
-  return path_.string() + ": " + key + (n ? line_of(*n) : std::string());
+  return path_.string() + ": " + located(overrides_, key, node(key));
 }
 
 void CaseFile::fail(const std::string& key, const std::string& found, const std::string& expected) const {
-  const toml::node* n = node(key);
-  throw InputError(path_.string(), key + (n ? line_of(*n) : std::string()), found, expected);
+  throw InputError(path_.string(), located(overrides_, key, node(key)), found, expected);
 }
 
 static const KeySpec* spec_for(const std::string& key) { return find_spec(split(key)); }

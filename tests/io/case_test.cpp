@@ -42,6 +42,18 @@ TEST_CASE("the demo case and a two-layer gmsh case are valid") {
   CHECK(r.output.find("2 region(s)") != std::string::npos);
 }
 
+TEST_CASE("an error in a --set value cites the --set argument, not line 1 of the case") {
+  const auto demo = test::source("cases/demo/case.toml").string();
+  for (const std::string set : {"run.dt_s=0", "run.name=../x", "outputs.vtu_interval_s=1e-9", "materials.sand.friction_deg=95",
+                                "geometry.water_table=[[0.0,1.0],[nan,1.0]]"}) {
+    const auto r = test::run_ryudo("info " + demo + " --set " + set);
+    INFO(set << "\n" << r.output);
+    CHECK(r.rc == 2);
+    CHECK(r.output.find("(--set " + set + ")") != std::string::npos);
+    CHECK(r.output.find("(line 1)") == std::string::npos);
+  }
+}
+
 TEST_CASE("--set overrides are validated and echoed in the resolved case") {
   const auto demo = test::source("cases/demo/case.toml");
   auto c = io::CaseFile::load(demo, {"motion.amplitude_m_per_s2=3.5", "run.name=other"});
@@ -94,7 +106,7 @@ unit_weight_N_per_m3 = 19000.0
 radius_m = 0.2
 kn_N_per_m = 2e8
 )";
-  int accepted = 0;
+  int accepted = 0, cross = 0;
   for (const auto& k : io::case_schema()) {
     std::string path = k.path;
     for (size_t p; (p = path.find('*')) != std::string::npos;) path.replace(p, 1, "m");
@@ -134,14 +146,25 @@ kn_N_per_m = 2e8
       const std::string msg = e.what();
       const bool needs_file = msg.find("does not exist") != std::string::npos ||
                               msg.find("missing (geometry.kind") != std::string::npos;
-      if (!needs_file) FAIL(msg);
+      // keys whose sample value is valid alone but not with the probe's other keys (io/case_checks.cpp:
+      // a ratio to another key of the material, the keys a law needs, a modifier's pile) are refused
+      // naming that other key
+      const bool cross_key = msg.find(" is implausible against materials.m.") != std::string::npos ||
+                             msg.find(", which needs it") != std::string::npos ||
+                             msg.find("no pile named 'x' in the case") != std::string::npos ||
+                             msg.find("no physical surface named 'x' in the geometry") != std::string::npos ||
+                             msg.find("taller than the model") != std::string::npos;
+      if (cross_key) ++cross;
+      if (!needs_file && !cross_key) FAIL(msg);
     }
     // a misspelt key in the same place is refused
     std::string bad = text;
     bad.replace(bad.find(leaf + " = "), leaf.size(), leaf + "_x");
     CHECK_THROWS_AS(io::CaseFile::parse(bad, "schema_probe.toml"), InputError);
   }
+  std::printf("schema probe: %d keys accepted alone, %d refused by a check against another key\n", accepted, cross);
   CHECK(accepted > 60);
+  CHECK(cross <= 6);
 }
 
 TEST_CASE("docs/case-format.md holds the schema table the code accepts") {

@@ -17,6 +17,7 @@
 #include "dem/model.hpp"
 #include "io/case.hpp"
 #include "io/checkpoint.hpp"
+#include "io/geometry.hpp"
 #include "io/motion.hpp"
 #include "tests/test_util.hpp"
 
@@ -43,6 +44,8 @@ std::string feed(const std::string& target, const std::string& in) {
     if (target == "case") {
       auto cs = io::CaseFile::parse(in, "/nonexistent/fuzz/case.toml");
       (void)cs.resolved_toml();
+    } else if (target == "geometry") {
+      (void)io::build_geometry(io::parse_geo(in, "fuzz.geo"), "fuzz.geo");
     } else if (target == "motion") {
       if (in.empty()) return "";
       static const char* kFormats[] = {"auto", "at2", "eqsig", "deepsoil", "csv"};
@@ -70,18 +73,21 @@ std::string feed(const std::string& target, const std::string& in) {
 }  // namespace
 
 TEST_CASE("inputs found by fuzzing are refused cleanly (InputError), never crash", "[reliability][fuzz]") {
-  int n = 0;
-  for (const char* t : {"case", "motion", "checkpoint"}) {
-    const fs::path d = test::source(std::string("tests/bad_inputs/fuzz/") + t);
-    if (!fs::exists(d)) continue;
-    for (auto& e : fs::directory_iterator(d)) {
-      if (!e.is_regular_file() || e.path().filename().string()[0] == '.') continue;
-      INFO(e.path().string());
-      CHECK_NOTHROW(feed(t, read_file(e.path())));
-      ++n;
+  int n = 0, m = 0;
+  for (const char* t : {"case", "motion", "checkpoint", "geometry"}) {
+    // the crashing inputs, then the minimised corpus kept in the repository (scripts/fuzz writes both)
+    for (const std::string dir : {"tests/bad_inputs/fuzz/", "tests/fuzz/corpus/"}) {
+      const fs::path d = test::source(dir + t);
+      if (!fs::exists(d)) continue;
+      for (auto& e : fs::directory_iterator(d)) {
+        if (!e.is_regular_file() || e.path().filename().string()[0] == '.') continue;
+        INFO(e.path().string());
+        CHECK_NOTHROW(feed(t, read_file(e.path())));
+        ++(dir == "tests/fuzz/corpus/" ? m : n);
+      }
     }
   }
-  std::printf("fuzz regression inputs replayed: %d\n", n);
+  std::printf("fuzz regression inputs replayed: %d, corpus inputs replayed: %d\n", n, m);
   // the entry points themselves refuse simple garbage with InputError
   CHECK(!feed("checkpoint", std::string("\x00garbage", 8)).empty());
   CHECK(!feed("checkpoint", std::string("\x01garbage", 8)).empty());
@@ -167,4 +173,23 @@ TEST_CASE("a .geo that would run a command or write a file is refused by info, s
     }
   }
   CHECK(!fs::exists("test_out/geo_hostile_run"));
+}
+
+TEST_CASE("checks before any work: a bad case run with `ryudo run` exits 2 and writes nothing", "[reliability][bad_inputs]") {
+  const auto dir = test::source("tests/bad_inputs/cases");
+  int n = 0;
+  for (const std::string c : {"run_name_escape", "run_name_dot", "crest_outside", "dt_zero", "dt_tiny", "vtu_interval_tiny",
+                              "iwan_missing_G", "same_group", "settle_t_max_zero", "modifier_unknown_pile", "pile_I_zero",
+                              "unit_slip_G_kPa", "motion_window_tiny", "geo_zero_area"}) {
+    const fs::path out = fs::absolute("test_out/before_work") / c;
+    fs::remove_all(out);
+    auto r = test::run_ryudo("run " + (dir / (c + ".toml")).string() + " --out " + out.string());
+    INFO(c << "\n" << r.output);
+    CHECK(r.rc == 2);
+    CHECK(r.output.find(c + ".toml") != std::string::npos);
+    CHECK(!fs::exists(out));  // nothing written: no run folder, no checkpoint, no snapshot
+    CHECK(!fs::exists(fs::absolute("test_out/x")));
+    ++n;
+  }
+  std::printf("bad cases run: %d, each exit 2 before any output\n", n);
 }
