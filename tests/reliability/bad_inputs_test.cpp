@@ -180,7 +180,7 @@ TEST_CASE("checks before any work: a bad case run with `ryudo run` exits 2 and w
   int n = 0;
   for (const std::string c : {"run_name_escape", "run_name_dot", "crest_outside", "dt_zero", "dt_tiny", "vtu_interval_tiny",
                               "iwan_missing_G", "same_group", "settle_t_max_zero", "modifier_unknown_pile", "pile_I_zero",
-                              "unit_slip_G_kPa", "motion_window_tiny", "geo_zero_area"}) {
+                              "unit_slip_G_kPa", "motion_window_tiny", "geo_zero_area", "regions_overlap", "floating_layer"}) {
     const fs::path out = fs::absolute("test_out/before_work") / c;
     fs::remove_all(out);
     auto r = test::run_ryudo("run " + (dir / (c + ".toml")).string() + " --out " + out.string());
