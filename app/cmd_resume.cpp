@@ -4,8 +4,6 @@
 #include "app/commands.hpp"
 #include "coupling/pipeline.hpp"
 #include "io/case.hpp"
-#include "verification/slip/run_slip.hpp"
-#include "verification/table4.hpp"
 
 namespace {
 struct Opts {
@@ -20,16 +18,7 @@ ryudo::app::CommandRegistrar reg("resume", [](CLI::App& root) {
   return []() -> int {
     ryudo::coupling::RunOptions opt;
     opt.threads = o.threads;
-    // the same additions as `ryudo run` (app/cmd_run.cpp): circular slip, Table 4 class
-    opt.on_case_summary = [](const ryudo::io::CaseFile& cs, const std::filesystem::path& dir, ryudo::io::JsonObject& j) {
-      ryudo::verification::sliprun::add_to_run_summary(cs, dir, j);
-      for (const auto& [k, v] : j.items())
-        if (k == "crest_settlement_over_H")
-          if (const double* r = std::get_if<double>(&v)) {
-            ryudo::verification::table4::add_settlement(j, *r);
-            return;
-          }
-    };
+    opt.on_summary = ryudo::app::add_run_summary;  // the same additions as `ryudo run`
     return ryudo::coupling::resume_run(o.file, opt);
   };
 });

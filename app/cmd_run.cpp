@@ -4,8 +4,6 @@
 #include "app/commands.hpp"
 #include "coupling/pipeline.hpp"
 #include "io/case.hpp"
-#include "verification/slip/run_slip.hpp"
-#include "verification/table4.hpp"
 
 namespace {
 struct Opts {
@@ -30,15 +28,7 @@ ryudo::app::CommandRegistrar reg("run", [](CLI::App& root) {
     opt.threads = o.threads;
     opt.t_end = o.t_end;
     opt.from = o.from;
-    opt.on_summary = [&cs, &opt](ryudo::io::JsonObject& j) {
-      ryudo::verification::sliprun::add_to_run_summary(cs, opt.out_root / cs.name(), j);
-      for (const auto& [k, v] : j.items())
-        if (k == "crest_settlement_over_H")
-          if (const double* r = std::get_if<double>(&v)) {
-            ryudo::verification::table4::add_settlement(j, *r);
-            return;
-          }
-    };
+    opt.on_summary = ryudo::app::add_run_summary;
     return ryudo::coupling::run_case(cs, opt);
   };
 });

@@ -4,9 +4,16 @@
 // and instability are thrown as ryudo::Error and mapped to 2 and 3 by main.
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
+
+namespace ryudo::io {
+class CaseFile;
+class JsonObject;
+struct Geometry;
+}  // namespace ryudo::io
 
 namespace ryudo::app {
 
@@ -27,5 +34,11 @@ struct CommandRegistrar {
 
 // The output root: --out, else $RYUDO_OUT, else ./out
 std::string default_out_dir();
+
+// What `ryudo run` and `ryudo resume` add to a run's summary before it is written
+// (coupling::RunOptions::on_summary): the circular slip on the run's own section and Δu, and the
+// Table 4 class of the crest settlement.
+void add_run_summary(const io::CaseFile& cs, const io::Geometry& geometry, const std::filesystem::path& dir,
+                     io::JsonObject& j);
 
 }  // namespace ryudo::app

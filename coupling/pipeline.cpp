@@ -20,6 +20,7 @@
 #include "coupling/base_motion.hpp"
 #include "coupling/extension.hpp"
 #include "coupling/plan.hpp"
+#include "coupling/run_lock.hpp"
 #include "coupling/stages.hpp"
 #include "dem/model.hpp"
 #include "io/checkpoint.hpp"
@@ -228,6 +229,88 @@ Cursor get_cursor(io::ByteReader& r) {
   return c;
 }
 
+// ---- the run's inputs carried by checkpoints (section "inputs") --------------------------------
+void put_polylines(io::ByteWriter& w, const std::vector<io::Polyline>& v) {
+  w.put<std::uint64_t>(v.size());
+  for (const auto& p : v) w.put_vector(p);
+}
+
+std::vector<io::Polyline> get_polylines(io::ByteReader& r) {
+  const auto n = r.get<std::uint64_t>();
+  if (n > r.left()) r.fail("polyline count");
+  std::vector<io::Polyline> v(n);
+  for (auto& p : v) p = r.get_vector<Vec2>();
+  return v;
+}
+
+void put_inputs(io::ByteWriter& w, const RunInputs& in) {
+  w.put<std::uint8_t>(in.geometry ? 1 : 0);
+  if (in.geometry) {
+    const io::Geometry& g = *in.geometry;
+    w.put_string(in.geometry_digest);
+    w.put_string(g.file.string());
+    w.put<std::uint64_t>(g.regions.size());
+    for (const auto& rg : g.regions) {
+      w.put_string(rg.name);
+      put_polylines(w, rg.loops);
+    }
+    w.put<std::uint64_t>(g.curves.size());
+    for (const auto& [name, c] : g.curves) {
+      w.put_string(name);
+      put_polylines(w, c);
+    }
+    w.put(g.lo);
+    w.put(g.hi);
+  }
+  w.put<std::uint8_t>(in.motion ? 1 : 0);
+  if (in.motion) {
+    const BaseMotion& m = *in.motion;
+    w.put_string(in.motion_digest);
+    w.put(m.dt);
+    w.put_vector(m.acc); w.put_vector(m.vel); w.put_vector(m.disp);
+    w.put_string(m.description); w.put_string(m.provenance_json); w.put_string(m.file);
+    w.put(m.window_start_s); w.put(m.scale); w.put<std::int32_t>(m.polarity); w.put<std::uint8_t>(m.stand_in);
+  }
+}
+
+RunInputs get_inputs(io::ByteReader& r) {
+  RunInputs in;
+  if (r.get<std::uint8_t>()) {
+    io::Geometry g;
+    in.geometry_digest = r.get_string();
+    g.file = r.get_string();
+    const auto nr = r.get<std::uint64_t>();
+    if (nr > r.left()) r.fail("region count");
+    for (std::uint64_t k = 0; k < nr; ++k) {
+      io::Region rg;
+      rg.name = r.get_string();
+      rg.loops = get_polylines(r);
+      g.regions.push_back(std::move(rg));
+    }
+    const auto nc = r.get<std::uint64_t>();
+    if (nc > r.left()) r.fail("curve count");
+    for (std::uint64_t k = 0; k < nc; ++k) {
+      std::string name = r.get_string();
+      g.curves[name] = get_polylines(r);
+    }
+    g.lo = r.get<Vec2>();
+    g.hi = r.get<Vec2>();
+    in.geometry = std::move(g);
+  }
+  if (r.get<std::uint8_t>()) {
+    BaseMotion m;
+    in.motion_digest = r.get_string();
+    m.dt = r.get<double>();
+    m.acc = r.get_vector<double>(); m.vel = r.get_vector<double>(); m.disp = r.get_vector<double>();
+    if (m.vel.size() != m.acc.size() || m.disp.size() != m.acc.size()) r.fail("base motion lengths");
+    m.description = r.get_string(); m.provenance_json = r.get_string(); m.file = r.get_string();
+    m.window_start_s = r.get<double>(); m.scale = r.get<double>(); m.polarity = r.get<std::int32_t>();
+    m.stand_in = r.get<std::uint8_t>() != 0;
+    in.motion = std::move(m);
+  }
+  return in;
+}
+
 // A checkpoint as read back.
 struct Loaded {
   std::filesystem::path path;
@@ -239,6 +322,7 @@ struct Loaded {
   std::string history;
   std::string snapshots;  // Snapshots::save bytes
   std::map<std::string, std::string> extensions;
+  RunInputs inputs;
 };
 
 Loaded load_checkpoint(const std::filesystem::path& p) {
@@ -264,6 +348,11 @@ Loaded load_checkpoint(const std::filesystem::path& p) {
     if (!r.done()) r.fail("trailing bytes in 'case'");
   }
   L.model = section("model");
+  {
+    io::ByteReader r(section("inputs"), p.string());
+    L.inputs = get_inputs(r);
+    if (!r.done()) r.fail("trailing bytes in 'inputs'");
+  }
   {
     io::ByteReader r(section("run"), p.string());
     L.cur = get_cursor(r);
@@ -306,11 +395,13 @@ bool branch_may_differ(const std::string& k) {
 
 enum class Mode { fresh, resume, branch };
 
-int run_impl(const io::CaseFile& cs, const RunOptions& opt, const Loaded* from, Mode mode) {
+int run_impl(const io::CaseFile& cs, const RunOptions& opt, const Loaded* from, Mode mode, const RunInputs* carried) {
   Stopwatch wall;
-  Plan plan = make_plan(cs);
+  Plan plan = make_plan(cs, carried);
   const std::string name = cs.name();
   const auto dir = mode == Mode::resume ? from->path.parent_path() : opt.out_root / name;
+  std::filesystem::create_directories(dir);
+  const FolderLock lock(dir, mode == Mode::resume ? "resume" : "run");  // refused (2) while another run holds it
   std::filesystem::create_directories(dir / "vtu");
   if (mode != Mode::resume) {
     for (auto& e : std::filesystem::directory_iterator(dir / "vtu")) std::filesystem::remove(e.path());
@@ -385,12 +476,17 @@ int run_impl(const io::CaseFile& cs, const RunOptions& opt, const Loaded* from, 
     {
       io::ByteWriter w;
       w.put_string(cs.path().string());
-      w.put_string(read_file(cs.path()));
+      w.put_string(cs.text());  // the text the run started with, never the file as it is now
       w.put<std::uint64_t>(cs.overrides().size());
       for (const auto& o : cs.overrides()) w.put_string(o);
       cp.sections["case"] = w.bytes();
     }
     cp.sections["model"] = m.write_state();
+    {
+      io::ByteWriter w;
+      put_inputs(w, plan.inputs);
+      cp.sections["inputs"] = w.bytes();
+    }
     ++cur.written;
     {
       io::ByteWriter w;
@@ -540,7 +636,7 @@ int run_impl(const io::CaseFile& cs, const RunOptions& opt, const Loaded* from, 
         if (opt.t_end > 0) cur.duration = std::min(cur.duration, opt.t_end);
       }
       const double duration = cur.duration;
-      BaseMotion motion = make_motion(cs, duration, m.dt());
+      BaseMotion motion = make_motion(plan, duration, m.dt());
       const std::uint32_t mcrc = io::crc32(motion.vel.data(), motion.vel.size() * sizeof(double));
       if (started && mcrc != cur.motion_crc)
         throw InputError(from->path.string(), "motion",
@@ -747,8 +843,7 @@ int run_impl(const io::CaseFile& cs, const RunOptions& opt, const Loaded* from, 
   sum.set("threads", threads);
   sum.set("threads_used", m.threads_used());  // 1 below run.parallel_min_discs
   sum.set("peak_rss_bytes", static_cast<long>(peak_rss_bytes()));
-  if (opt.on_case_summary) opt.on_case_summary(cs, dir, sum);
-  if (opt.on_summary) opt.on_summary(sum);
+  if (opt.on_summary) opt.on_summary(cs, plan.geometry, dir, sum);
   write_file_atomic(dir / "summary.json", sum.dump());
   log::info("results in {}  ({:.1f} s wall, {} discs, {} thread(s){})", dir.string(), wall.seconds(), m.size(), threads,
             m.threads_used() < threads ? fmt::format("; stepped on {}: fewer than run.parallel_min_discs = {} discs",
@@ -761,7 +856,7 @@ int run_impl(const io::CaseFile& cs, const RunOptions& opt, const Loaded* from, 
 }  // namespace
 
 int run_case(const io::CaseFile& cs, const RunOptions& opt) {
-  if (opt.from.empty()) return run_impl(cs, opt, nullptr, Mode::fresh);
+  if (opt.from.empty()) return run_impl(cs, opt, nullptr, Mode::fresh, nullptr);
   const Loaded L = load_checkpoint(opt.from);
   if (std::filesystem::exists(opt.out_root / cs.name()) &&
       std::filesystem::equivalent(opt.from.parent_path(), opt.out_root / cs.name()))
@@ -770,7 +865,7 @@ int run_case(const io::CaseFile& cs, const RunOptions& opt) {
   if (L.cur.stage != kSettled)
     throw InputError(opt.from.string(), "", fmt::format("the checkpoint is at the end of stage '{}'", stage_name(L.cur.stage)),
                      "a checkpoint at the end of settling (checkpoint_settle.bin) to branch from");
-  const io::CaseFile other = io::CaseFile::parse(L.case_text, L.case_path, L.overrides);
+  const io::CaseFile other = io::CaseFile::parse(L.case_text, L.case_path, L.overrides, true);
   const auto a = flatten(other), b = flatten(cs);
   std::vector<std::string> diff;
   for (const auto& [k, v] : a)
@@ -787,15 +882,28 @@ int run_case(const io::CaseFile& cs, const RunOptions& opt) {
                      "the same geometry, materials, packing and settling (only run.name, run.threads, run.parallel_min_discs, motion, "
                      "stages.shake/load, outputs, piles and modifiers may change)");
   }
-  return run_impl(cs, opt, &L, Mode::branch);
+  // the settled state stands on the geometry the other run read: use that one, and refuse a
+  // geometry file changed since (the keys above are equal, the file's contents may not be)
+  RunInputs carried;
+  if (L.inputs.geometry) {
+    carried.geometry = L.inputs.geometry;
+    carried.geometry_digest = L.inputs.geometry_digest;
+    const std::filesystem::path gf = cs.file("geometry.file");
+    if (io::digest(read_file(gf)) != L.inputs.geometry_digest)
+      throw InputError(gf.string(), "", fmt::format("the geometry file differs from the one the run in {} was settled on",
+                                                    opt.from.parent_path().string()),
+                       "the same geometry file contents (the settled state stands on them)");
+  }
+  return run_impl(cs, opt, &L, Mode::branch, &carried);
 }
 
 int resume_run(const std::filesystem::path& checkpoint, const RunOptions& opt) {
   const Loaded L = load_checkpoint(checkpoint);
-  const io::CaseFile cs = io::CaseFile::parse(L.case_text, L.case_path, L.overrides);
+  // the case as the run read it, with its geometry and motion from the checkpoint: no file is opened
+  const io::CaseFile cs = io::CaseFile::parse(L.case_text, L.case_path, L.overrides, true);
   RunOptions o = opt;
   o.t_end = -1;
-  return run_impl(cs, o, &L, Mode::resume);
+  return run_impl(cs, o, &L, Mode::resume, &L.inputs);
 }
 
 }  // namespace ryudo::coupling

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "io/case.hpp"
+#include "io/geometry.hpp"
 #include "io/json.hpp"
 
 namespace ryudo::dem {
@@ -18,11 +19,10 @@ struct RunOptions {
   std::filesystem::path out_root = "out";
   int threads = 0;       // 0: the case's run.threads (0 there: all cores)
   double t_end = -1;     // > 0: shake only this long (a shortened run)
-  // Called with the summary before it is written (the app adds the Table 4 class here).
-  std::function<void(io::JsonObject&)> on_summary;
-  // The same with the case and the output folder (used by `ryudo resume`, whose case comes from
-  // the checkpoint); called before on_summary.
-  std::function<void(const io::CaseFile&, const std::filesystem::path&, io::JsonObject&)> on_case_summary;
+  // Called with the summary before it is written, with the case, the geometry and the output
+  // folder the run used (for a resume: the checkpoint's; the app adds the circular slip and the
+  // Table 4 class here, app::add_run_summary, for `run` and `resume` alike).
+  std::function<void(const io::CaseFile&, const io::Geometry&, const std::filesystem::path&, io::JsonObject&)> on_summary;
   // `ryudo run CASE --from CHECKPOINT`: start from the settled state of another run (settle once,
   // shake many); refused when the geometry, materials, packing or settling differ.
   std::filesystem::path from;

@@ -9,7 +9,9 @@
 #include <cmath>
 #include <limits>
 
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "io/checkpoint.hpp"
 #include "core/memory.hpp"
 #include "coupling/stages.hpp"
 
@@ -27,18 +29,25 @@ double Plan::water_at(double x) const {
   return water_table.back().y;
 }
 
-Plan make_plan(const io::CaseFile& cs) {
+Plan make_plan(const io::CaseFile& cs, const RunInputs* carried) {
   Plan p;
   p.cs = &cs;
   const std::string kind = cs.str("geometry.kind");
   if (kind == "box") {
     p.geometry = io::box_geometry(cs.num("geometry.width_m"), cs.num("geometry.height_m"));
+  } else if (carried && carried->geometry) {
+    p.geometry = *carried->geometry;
+    p.inputs.geometry = carried->geometry;
+    p.inputs.geometry_digest = carried->geometry_digest;
   } else {
+    const std::filesystem::path gf = cs.file("geometry.file");
     try {
-      p.geometry = io::load_geometry(cs.file("geometry.file"));
-    } catch (const InputError& e) {
+      p.inputs.geometry_digest = io::digest(read_file(gf));
+      p.geometry = io::load_geometry(gf);
+    } catch (const Error& e) {
       cs.fail("geometry.file", e.what(), "");
     }
+    p.inputs.geometry = p.geometry;
     for (const auto& w : cs.strs("geometry.walls"))
       if (!p.geometry.curves.count(w)) {
         std::string have;
@@ -127,8 +136,13 @@ Plan make_plan(const io::CaseFile& cs) {
   p.shake_duration = cs.has("stages.shake.duration_s") ? cs.num("stages.shake.duration_s")
                      : cs.str("motion.kind") == "file" ? cs.num("motion.window_s") : 10.0;
   if (cs.str("motion.kind") == "file") {
-    const BaseMotion bm = motion_from_file(cs, p.shake_duration);
-    p.motion_description = bm.description;
+    if (carried && carried->motion) {
+      p.inputs.motion = carried->motion;
+      p.inputs.motion_digest = carried->motion_digest;
+    } else {
+      p.inputs.motion = motion_from_file(cs, p.shake_duration, &p.inputs.motion_digest);
+    }
+    p.motion_description = p.inputs.motion->description;
   }
   p.est_contacts = 2.2 * p.est_discs;
   p.est_memory_bytes = p.est_discs * 400.0 + p.est_contacts * 600.0 + 64e6;

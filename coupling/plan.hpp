@@ -2,9 +2,11 @@
 // A run plan: the case file resolved against its geometry before any disc exists. Everything that
 // can be checked before the run is checked here (exit 2), so `ryudo info` and `ryudo run` refuse
 // the same inputs with the same messages.
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "coupling/base_motion.hpp"
 #include "io/case.hpp"
 #include "io/geometry.hpp"
 
@@ -22,6 +24,17 @@ struct MaterialPlan {
   double m_min = 0;         // lightest disc (kg per m), ρ_d π R_min²
 };
 
+// The files a run reads besides its case (the geometry, a file motion) as the run first read them,
+// with a digest of each file's bytes. Checkpoints carry them: a resume uses these and opens no file
+// (the case, its geometry and its motion may since have been edited, moved or deleted); a branch
+// takes the settled run's geometry and refuses a geometry file changed since.
+struct RunInputs {
+  std::optional<io::Geometry> geometry;  // geometry.kind = "file"
+  std::string geometry_digest;
+  std::optional<BaseMotion> motion;      // motion.kind = "file": the processed record
+  std::string motion_digest;
+};
+
 struct Plan {
   const io::CaseFile* cs = nullptr;
   io::Geometry geometry;
@@ -33,11 +46,13 @@ struct Plan {
   double shake_duration = 0, settle_t_max = 0;
   double est_contacts = 0, est_memory_bytes = 0;
   std::string motion_description;  // a file motion, read and processed while planning
+  RunInputs inputs;                // what was read from files (or taken from a checkpoint)
   std::string summary() const;  // human-readable, for `ryudo info`
   // Water-table elevation at x (−inf when dry).
   double water_at(double x) const;
 };
 
-Plan make_plan(const io::CaseFile& cs);
+// `carried`: inputs from a checkpoint, used instead of reading the files (each one that is set).
+Plan make_plan(const io::CaseFile& cs, const RunInputs* carried = nullptr);
 
 }  // namespace ryudo::coupling

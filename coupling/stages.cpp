@@ -7,7 +7,9 @@
 #include <map>
 #include <optional>
 
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "io/checkpoint.hpp"
 #include "core/log.hpp"
 #include "io/motion.hpp"
 #include "dem/pack.hpp"
@@ -17,6 +19,11 @@
 namespace ryudo::coupling {
 
 namespace {
+void warn_short_motion(const BaseMotion& bm, double duration) {
+  if (bm.duration() + 1e-9 < duration)
+    log::warn("the motion lasts {:.3f} s, less than the shake duration {:.3f} s: the base rests afterwards", bm.duration(), duration);
+}
+
 constexpr double kGammaW = 9810.0;  // unit weight of water (N/m³)
 
 dem::LawParams pair_law(const MaterialPlan& a, const MaterialPlan& b) {
@@ -258,7 +265,7 @@ ShakeSetup shake_setup(Built& b, const Plan& plan) {
   return s;
 }
 
-BaseMotion motion_from_file(const io::CaseFile& cs, double duration) {
+BaseMotion motion_from_file(const io::CaseFile& cs, double duration, std::string* digest) {
   io::MotionSpec spec;
   spec.file = cs.file("motion.file");
   spec.format = cs.str("motion.format");
@@ -272,8 +279,9 @@ BaseMotion motion_from_file(const io::CaseFile& cs, double duration) {
   spec.baseline = cs.str("motion.baseline");
   io::ProcessedMotion pm;
   try {
+    if (digest) *digest = io::digest(read_file(spec.file));
     pm = io::process_motion(spec);
-  } catch (const InputError& e) {
+  } catch (const Error& e) {
     cs.fail("motion.file", e.what(), "");
   }
   pm.provenance.stand_in = cs.flag("motion.stand_in");
@@ -294,12 +302,12 @@ BaseMotion motion_from_file(const io::CaseFile& cs, double duration) {
   bm.scale = p.scale_factor;
   bm.polarity = p.polarity;
   bm.stand_in = p.stand_in;
-  if (bm.duration() + 1e-9 < duration)
-    log::warn("the motion lasts {:.3f} s, less than the shake duration {:.3f} s: the base rests afterwards", bm.duration(), duration);
+  warn_short_motion(bm, duration);
   return bm;
 }
 
-BaseMotion make_motion(const io::CaseFile& cs, double duration, double dt) {
+BaseMotion make_motion(const Plan& plan, double duration, double dt) {
+  const io::CaseFile& cs = *plan.cs;
   const std::string kind = cs.str("motion.kind");
   if (kind == "sine") {
     double dur = duration;
@@ -309,7 +317,9 @@ BaseMotion make_motion(const io::CaseFile& cs, double duration, double dt) {
     bm.polarity = static_cast<int>(cs.integer("motion.polarity"));
     return bm;
   }
-  return motion_from_file(cs, duration);
+  if (!plan.inputs.motion) return motion_from_file(cs, duration);
+  warn_short_motion(*plan.inputs.motion, duration);
+  return *plan.inputs.motion;
 }
 
 }  // namespace ryudo::coupling

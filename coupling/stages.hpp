@@ -36,7 +36,10 @@ Built build_model(const Plan& plan, int threads);
 PackReport pack_stage(Built& b, const Plan& plan);
 SettleReport settle_stage(Built& b, const Plan& plan);
 ShakeSetup shake_setup(Built& b, const Plan& plan);
-BaseMotion make_motion(const io::CaseFile& cs, double duration, double dt);
-BaseMotion motion_from_file(const io::CaseFile& cs, double duration);
+// The shake's base motion: a sine built from the case, or the plan's file motion (read once, when
+// the plan was made, or carried by the checkpoint).
+BaseMotion make_motion(const Plan& plan, double duration, double dt);
+// Reads and processes the case's motion file; `digest` (if given) gets io::digest of its bytes.
+BaseMotion motion_from_file(const io::CaseFile& cs, double duration, std::string* digest = nullptr);
 
 }  // namespace ryudo::coupling

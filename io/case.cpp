@@ -250,9 +250,10 @@ CaseFile CaseFile::load(const std::filesystem::path& path, const std::vector<std
 }
 
 CaseFile CaseFile::parse(const std::string& text, const std::filesystem::path& path,
-                         const std::vector<std::string>& overrides) {
+                         const std::vector<std::string>& overrides, bool files_carried) {
   CaseFile c;
   c.path_ = path;
+  c.text_ = text;
   const std::string file = path.string();
   try {
     c.tbl_ = toml::parse(text, file);
@@ -301,11 +302,11 @@ CaseFile CaseFile::parse(const std::string& text, const std::filesystem::path& p
       if (!c.has(k)) val.fail(k, nullptr, "missing (geometry.kind = \"box\")", "the box size in m");
   } else if (kind == "gmsh") {
     if (!c.has("geometry.file")) val.fail("geometry.file", nullptr, "missing (geometry.kind = \"gmsh\")", "a .geo file");
-    c.file("geometry.file");
+    if (!files_carried) c.file("geometry.file");
   }
   if (c.str("motion.kind") == "file") {
     if (!c.has("motion.file")) val.fail("motion.file", nullptr, "missing (motion.kind = \"file\")", "an accelerogram file");
-    c.file("motion.file");
+    if (!files_carried) c.file("motion.file");
   }
   for (const auto& m : c.table_names("materials")) {
     auto r = c.nums("materials." + m + ".radius_range");

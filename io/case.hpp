@@ -42,8 +42,10 @@ class CaseFile {
  public:
   // Parses and validates; throws InputError naming file, key, line, found and expected.
   static CaseFile load(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
+  // `files_carried`: the geometry and motion files come with the text (a checkpoint's case, see
+  // coupling::RunInputs), so their existence on disk is not required.
   static CaseFile parse(const std::string& text, const std::filesystem::path& path,
-                        const std::vector<std::string>& overrides = {});
+                        const std::vector<std::string>& overrides = {}, bool files_carried = false);
 
   const std::filesystem::path& path() const { return path_; }
   std::filesystem::path dir() const { return path_.parent_path(); }
@@ -70,11 +72,15 @@ class CaseFile {
   std::string resolved_toml() const;
   const std::vector<std::string>& overrides() const { return overrides_; }
   const toml::table& table() const { return tbl_; }
+  // The case text as read (before the overrides): checkpoints carry it, so a run and its resumes
+  // use only the case they started with, never the file as it is on disk later.
+  const std::string& text() const { return text_; }
 
  private:
   std::filesystem::path path_;
   toml::table tbl_;
   std::vector<std::string> overrides_;
+  std::string text_;
   const toml::node* node(const std::string& key) const;
 };
 

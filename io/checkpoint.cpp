@@ -1,6 +1,7 @@
 #include "io/checkpoint.hpp"
 
 #include <array>
+#include <cstdio>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -21,6 +22,17 @@ std::uint32_t crc32(const void* data, std::size_t n, std::uint32_t crc) {
   const auto* p = static_cast<const unsigned char*>(data);
   for (std::size_t i = 0; i < n; ++i) crc = table[(crc ^ p[i]) & 0xFF] ^ (crc >> 8);
   return ~crc;
+}
+
+std::string digest(const std::string& bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ull;
+  }
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx:%zu", static_cast<unsigned long long>(h), bytes.size());
+  return buf;
 }
 
 std::string ByteReader::get_string() {
@@ -71,6 +83,10 @@ Checkpoint parse_checkpoint(const std::string& bytes, const std::string& name, c
   ByteReader r(body, name);
   for (int i = 0; i < 8; ++i) r.get<char>();
   const auto fmt = r.get<std::uint32_t>();
+  if (fmt == 1)
+    refuse("checkpoint format 1, written by an earlier ryudo: it does not carry the case's geometry and motion, so this "
+           "version cannot resume from it",
+           "a checkpoint of format " + std::to_string(kCheckpointFormat) + " (run the case again with this version)");
   if (fmt != kCheckpointFormat)
     refuse("checkpoint format " + std::to_string(fmt) + " is not this program's", "format " + std::to_string(kCheckpointFormat));
   Checkpoint cp;

@@ -19,9 +19,13 @@
 
 namespace ryudo::io {
 
-inline constexpr std::uint32_t kCheckpointFormat = 1;
+// Format 2: a run's checkpoint also carries the case's geometry and file motion (section "inputs")
+// and the case text as the run read it. Format 1 files are refused, saying so: they lack both.
+inline constexpr std::uint32_t kCheckpointFormat = 2;
 
 std::uint32_t crc32(const void* data, std::size_t n, std::uint32_t crc = 0);
+// A file's identity for "has it changed": "fnv1a64:<16 hex digits>:<bytes>".
+std::string digest(const std::string& bytes);
 
 // A growing byte buffer with typed appends (one section's payload).
 class ByteWriter {

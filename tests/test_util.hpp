@@ -1,8 +1,12 @@
 #pragma once
 // Helpers for tests that run the `ryudo` program.
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
+#include <chrono>
+#include <thread>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -18,9 +22,11 @@ struct Run {
   std::string output;  // stdout and stderr together
 };
 
-inline Run run_ryudo(const std::string& args) {
+// `ryudo ARGS` (in the folder `cwd` when given), waited for.
+inline Run run_ryudo(const std::string& args, const std::filesystem::path& cwd = {}) {
   Run r;
-  const std::string cmd = std::string("\"") + RYUDO_BINARY + "\" " + args + " 2>&1";
+  const std::string cd = cwd.empty() ? std::string() : "cd \"" + cwd.string() + "\" && ";
+  const std::string cmd = cd + "\"" + RYUDO_BINARY + "\" " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
   std::array<char, 4096> buf{};
@@ -31,8 +37,6 @@ inline Run run_ryudo(const std::string& args) {
   return r;
 }
 
-inline std::filesystem::path source(const std::string& rel) { return std::filesystem::path(RYUDO_SOURCE_DIR) / rel; }
-
 // The whole file as a string (empty if it cannot be read).
 inline std::string slurp(const std::filesystem::path& p) {
   std::ifstream f(p);
@@ -40,6 +44,52 @@ inline std::string slurp(const std::filesystem::path& p) {
   s << f.rdbuf();
   return s.str();
 }
+
+// `ryudo ARGS` started in the background, its output into `log`; returns its process id (the shell
+// execs the program, so the pid is ryudo's own).
+inline pid_t start_ryudo(const std::string& args, const std::filesystem::path& log) {
+  const std::string cmd = "exec \"" + std::string(RYUDO_BINARY) + "\" " + args + " > \"" + log.string() + "\" 2>&1";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+// Waits for a process from start_ryudo: its exit code, or 128 + the signal that ended it.
+inline int wait_ryudo(pid_t pid) {
+  int st = 0;
+  if (waitpid(pid, &st, 0) != pid) return -1;
+  return WIFEXITED(st) ? WEXITSTATUS(st) : WIFSIGNALED(st) ? 128 + WTERMSIG(st) : -1;
+}
+
+// Polls (1 ms) until `file` exists or the process `pid` has ended or `timeout_s` passed; true when
+// the file appeared while the process ran.
+inline bool wait_for_file(const std::filesystem::path& file, pid_t pid, double timeout_s = 120) {
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < timeout_s) {
+    if (std::filesystem::exists(file)) return true;
+    siginfo_t info{};
+    if (waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == pid)
+      return false;  // ended (not reaped: wait_ryudo still gets its status)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return false;
+}
+
+// `ryudo ARGS` killed with SIGKILL as soon as `file` (a checkpoint: written under a temporary name and
+// renamed, so whole once it exists) appears. Returns 137 when killed, else the run's own exit code.
+inline Run run_killed_at(const std::string& args, const std::filesystem::path& file, const std::filesystem::path& log) {
+  Run r;
+  const pid_t pid = start_ryudo(args, log);
+  if (wait_for_file(file, pid)) kill(pid, SIGKILL);
+  r.rc = wait_ryudo(pid);
+  r.output = slurp(log);
+  return r;
+}
+
+inline std::filesystem::path source(const std::string& rel) { return std::filesystem::path(RYUDO_SOURCE_DIR) / rel; }
 
 // The number after "key": in a flat JSON text; throws (the test fails) when the key is absent.
 inline double json_key(const std::string& json, const std::string& k) {

@@ -4,13 +4,17 @@
 // materials, from a checkpoint past settling, or resuming a truncated checkpoint is refused (exit 2).
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <regex>
 
 #include "core/atomic_file.hpp"
 #include "coupling/pipeline.hpp"
+#include "io/checkpoint.hpp"
 #include "tests/reliability/resume_util.hpp"
 
 using namespace ryudo;
@@ -138,4 +142,184 @@ TEST_CASE("a truncated or altered checkpoint is refused by resume (exit 2) and n
   CHECK(!fs::exists("test_out/res_bad/tiny/history.csv"));
   auto m = test::run_ryudo("resume test_out/res_bad/tiny/missing.bin");
   CHECK(m.rc == 2);
+}
+
+// ---- a run owns its folder, and uses only what it was started with (#23) ------------------------
+namespace {
+
+const fs::path kOnceDir = test::source("tests/reliability/once");
+const std::string kOnce = (kOnceDir / "case.toml").string();
+
+// the straight run of the read-once case, made once
+const fs::path& once_reference() {
+  static const fs::path ref = [] {
+    auto r = test::run_ryudo("run " + kOnce + " --out test_out/once_ref --threads 1");
+    INFO(r.output);
+    REQUIRE(r.rc == 0);
+    return fs::path("test_out/once_ref/once");
+  }();
+  return ref;
+}
+
+// a copy of the case, its geometry and its motion in DIR/src
+fs::path copy_once(const fs::path& dir) {
+  fs::remove_all(dir);
+  fs::create_directories(dir / "src");
+  for (const char* f : {"case.toml", "box.geo", "motion.csv"}) fs::copy_file(kOnceDir / f, dir / "src" / f);
+  return dir / "src" / "case.toml";
+}
+
+std::string host() {
+  char b[256] = {};
+  gethostname(b, sizeof b - 1);
+  return b;
+}
+
+}  // namespace
+
+TEST_CASE("two runs into one folder: the second is refused (exit 2) naming the first, whose outputs are whole",
+          "[reliability][resume][lock]") {
+  const fs::path ref = once_reference();
+  fs::remove_all("test_out/lock");
+  setenv("SLURM_JOB_ID", "4242", 1);
+  const pid_t a = test::start_ryudo("run " + kOnce + " --out test_out/lock --threads 1", "test_out/lock_a.log");
+  unsetenv("SLURM_JOB_ID");
+  REQUIRE(test::wait_for_file("test_out/lock/once/run.lock", a));
+  auto b = test::run_ryudo("run " + kOnce + " --out test_out/lock --threads 1 --set motion.scale=0.5");
+  INFO(b.output);
+  CHECK(b.rc == 2);
+  CHECK(b.output.find("in use by process " + std::to_string(a) + " on host " + host()) != std::string::npos);
+  CHECK(b.output.find("Slurm job 4242") != std::string::npos);
+  // a resume into the running folder is refused the same way
+  if (test::wait_for_file("test_out/lock/once/checkpoint_settle.bin", a)) {
+    auto c = test::run_ryudo("resume test_out/lock/once/checkpoint_settle.bin");
+    INFO(c.output);
+    CHECK(c.rc == 2);
+    CHECK(c.output.find("in use by process " + std::to_string(a)) != std::string::npos);
+  }
+  CHECK(test::wait_ryudo(a) == 0);
+  int files = 0;
+  const int d = compare_runs(ref, "test_out/lock/once", files, [](const std::string& f) { return f == "resolved.toml"; });
+  std::printf("two runs into one folder: second refused (rc %d); first's outputs: %d files compared, %d differences\n",
+              b.rc, files, d);
+  CHECK(d == 0);
+  CHECK(read_file("test_out/lock/once/run.log").find("motion.scale=0.5") == std::string::npos);
+  CHECK(!fs::exists("test_out/lock/once/run.lock"));  // released at the end
+}
+
+TEST_CASE("a stale lock (dead process on this host) is replaced with a message; another host's is never broken",
+          "[reliability][resume][lock]") {
+  const pid_t dead = fork();
+  if (dead == 0) _exit(0);
+  waitpid(dead, nullptr, 0);
+  fs::remove_all("test_out/lock_stale");
+  fs::create_directories("test_out/lock_stale/once");
+  write_file_atomic("test_out/lock_stale/once/run.lock",
+                    "pid = " + std::to_string(dead) + "\nhost = " + host() + "\nslurm_job = \ncommand = run\n");
+  auto r = test::run_ryudo("run " + kOnce + " --out test_out/lock_stale --threads 1");
+  INFO(r.output);
+  CHECK(r.rc == 0);
+  CHECK(r.output.find("stale lock of process " + std::to_string(dead)) != std::string::npos);
+  CHECK(!fs::exists("test_out/lock_stale/once/run.lock"));
+
+  fs::remove_all("test_out/lock_other");
+  fs::create_directories("test_out/lock_other/once");
+  write_file_atomic("test_out/lock_other/once/run.lock", "pid = 1\nhost = some-other-node\nslurm_job = 77\ncommand = run\n");
+  auto o = test::run_ryudo("run " + kOnce + " --out test_out/lock_other --threads 1");
+  INFO(o.output);
+  CHECK(o.rc == 2);
+  CHECK(o.output.find("process 1 on host some-other-node (Slurm job 77)") != std::string::npos);
+  CHECK(o.output.find("remove") != std::string::npos);
+  CHECK(fs::exists("test_out/lock_other/once/run.lock"));
+  CHECK(!fs::exists("test_out/lock_other/once/run.log"));
+  CHECK(!fs::exists("test_out/lock_other/once/history.csv"));
+}
+
+TEST_CASE("the case, its geometry and its motion deleted mid-run: the run and its resume use what they started with",
+          "[reliability][resume][once]") {
+  const fs::path ref = once_reference();
+  const fs::path c = copy_once("test_out/once_del");
+  const pid_t a = test::start_ryudo("run " + c.string() + " --out test_out/once_del/out --threads 1", "test_out/once_del/a.log");
+  REQUIRE(test::wait_for_file("test_out/once_del/out/once/checkpoint_settle.bin", a));
+  fs::remove_all(c.parent_path());
+  const int rc = test::wait_ryudo(a);
+  INFO(read_file("test_out/once_del/a.log"));
+  CHECK(rc == 0);
+  int files = 0;
+  int d = compare_runs(ref, "test_out/once_del/out/once", files, {}, true);
+  std::printf("files deleted mid-run: %d files compared, %d differences\n", files, d);
+  CHECK(d == 0);
+  // and a resume from the settled checkpoint, the files still gone, from another folder
+  auto r = test::run_ryudo("resume " + fs::absolute("test_out/once_del/out/once/checkpoint_settle.bin").string(),
+                           fs::temp_directory_path());
+  INFO(r.output);
+  CHECK(r.rc == 0);
+  d = compare_runs(ref, "test_out/once_del/out/once", files, {}, true);
+  std::printf("resumed with the files gone, from %s: %d files compared, %d differences\n",
+              fs::temp_directory_path().c_str(), files, d);
+  CHECK(d == 0);
+}
+
+TEST_CASE("the case, its geometry and its motion edited mid-run: results, resolved.toml and resume follow the case "
+          "the run started with; a branch from the edited case is refused",
+          "[reliability][resume][once]") {
+  const fs::path ref = once_reference();
+  const fs::path c = copy_once("test_out/once_edit");
+  const fs::path src = c.parent_path();
+  const std::string original = read_file(c), geo = read_file(src / "box.geo");
+  const pid_t a = test::start_ryudo("run " + c.string() + " --out test_out/once_edit/out --threads 1", "test_out/once_edit/a.log");
+  REQUIRE(test::wait_for_file("test_out/once_edit/out/once/checkpoint_settle.bin", a));
+  std::string edited = std::regex_replace(original, std::regex("friction_deg = 30.0"), "friction_deg = 10.0");
+  REQUIRE(edited != original);
+  write_file_atomic(c, edited);
+  write_file_atomic(src / "box.geo", std::regex_replace(geo, std::regex("Point\\(2\\) = \\{3,"), "Point(2) = {3.5,"));
+  write_file_atomic(src / "motion.csv", std::regex_replace(read_file(src / "motion.csv"), std::regex("\n(-?)0\\."), "\n$011."));
+  const int rc = test::wait_ryudo(a);
+  INFO(read_file("test_out/once_edit/a.log"));
+  CHECK(rc == 0);
+  const fs::path out = "test_out/once_edit/out/once";
+  int files = 0;
+  int d = compare_runs(ref, out, files, {}, true);
+  std::printf("files edited mid-run: %d files compared, %d differences\n", files, d);
+  CHECK(d == 0);
+  CHECK(read_file(out / "resolved.toml").find("friction_deg = 30.0") != std::string::npos);
+  // resume from the settled checkpoint with the edited files on disk: the run's own case
+  auto r = test::run_ryudo("resume " + (out / "checkpoint_settle.bin").string());
+  INFO(r.output);
+  CHECK(r.rc == 0);
+  d = compare_runs(ref, out, files, {}, true);
+  std::printf("resumed with the files edited: %d files compared, %d differences\n", files, d);
+  CHECK(d == 0);
+  CHECK(read_file(out / "resolved.toml").find("friction_deg = 30.0") != std::string::npos);
+  // a branch: the edited case is refused (friction), so is the true case on the edited geometry
+  const std::string from = " --from " + (out / "checkpoint_settle.bin").string();
+  auto e = test::run_ryudo("run " + c.string() + " --out test_out/once_edit/b1 --threads 1" + from);
+  INFO(e.output);
+  CHECK(e.rc == 2);
+  CHECK(e.output.find("materials.sand.friction_deg") != std::string::npos);
+  write_file_atomic(c, original);
+  auto g = test::run_ryudo("run " + c.string() + " --out test_out/once_edit/b2 --threads 1" + from);
+  INFO(g.output);
+  CHECK(g.rc == 2);
+  CHECK(g.output.find("geometry file differs") != std::string::npos);
+  write_file_atomic(src / "box.geo", geo);
+  auto t = test::run_ryudo("run " + c.string() + " --out test_out/once_edit/b3 --threads 1" + from);
+  INFO(t.output);
+  CHECK(t.rc == 0);  // the true case and geometry; the motion may change for a branch (the edited one is used)
+}
+
+TEST_CASE("a checkpoint of the earlier format (1) is refused, saying which", "[reliability][resume][once]") {
+  const fs::path ref = once_reference();
+  std::string b = read_file(ref / "checkpoint_settle.bin");
+  const std::uint32_t one = 1;
+  std::memcpy(b.data() + 8, &one, 4);
+  const std::uint32_t crc = io::crc32(b.data(), b.size() - 4);
+  std::memcpy(b.data() + b.size() - 4, &crc, 4);
+  fs::create_directories("test_out/once_old");
+  write_file_atomic("test_out/once_old/checkpoint_settle.bin", b);
+  auto r = test::run_ryudo("resume test_out/once_old/checkpoint_settle.bin");
+  INFO(r.output);
+  CHECK(r.rc == 2);
+  CHECK(r.output.find("checkpoint format 1") != std::string::npos);
+  CHECK(!fs::exists("test_out/once_old/summary.json"));
 }

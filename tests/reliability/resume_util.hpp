@@ -30,8 +30,10 @@ inline std::map<std::string, std::string> summary(const std::filesystem::path& p
 // Compares two finished runs: history.csv, particles.pvd, every VTU and the top-level files of `a`
 // that `extra` accepts byte for byte, the summary field by field except the cost and provenance
 // fields. `files` is the number of files compared. Returns the number of differences.
+// `paths_differ`: the two runs read their case from different folders, so the summary's file names
+// (motion, motion_file) are not compared.
 inline int compare_runs(const std::filesystem::path& a, const std::filesystem::path& b, int& files,
-                        const std::function<bool(const std::string&)>& extra = {}) {
+                        const std::function<bool(const std::string&)>& extra = {}, bool paths_differ = false) {
   namespace fs = std::filesystem;
   std::vector<fs::path> names = {"history.csv", "particles.pvd"};
   if (extra)
@@ -58,6 +60,11 @@ inline int compare_runs(const std::filesystem::path& a, const std::filesystem::p
     sa.erase(k);
     sb.erase(k);
   }
+  if (paths_differ)
+    for (const char* k : {"motion", "motion_file"}) {
+      sa.erase(k);
+      sb.erase(k);
+    }
   for (const auto& [k, v] : sa)
     if (!sb.count(k) || sb[k] != v) {
       ++d;

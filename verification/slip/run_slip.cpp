@@ -42,13 +42,14 @@ std::string material_without_strength(const io::CaseFile& cf) {
   return "";
 }
 
-CaseSection from_case(const io::CaseFile& cf) {
+CaseSection from_case(const io::CaseFile& cf, const io::Geometry* geometry) {
   CaseSection s;
   s.name = cf.name();
   s.section.name = cf.path().string();
-  io::Geometry g = cf.str("geometry.kind") == "box"
-                       ? io::box_geometry(cf.num("geometry.width_m"), cf.num("geometry.height_m"))
-                       : io::load_geometry(cf.file("geometry.file"));
+  const io::Geometry g = geometry ? *geometry
+                         : cf.str("geometry.kind") == "box"
+                             ? io::box_geometry(cf.num("geometry.width_m"), cf.num("geometry.height_m"))
+                             : io::load_geometry(cf.file("geometry.file"));
   for (const auto& m : cf.table_names("materials")) {
     const std::string k = "materials." + m;
     const std::string group = cf.str(k + ".group");
@@ -271,7 +272,7 @@ void circle_keys(io::JsonObject& j, const std::string& p, const slip::Result& r)
 }  // namespace
 
 namespace {
-void add_block(const io::CaseFile& cf, const fs::path& run_dir, io::JsonObject& j) {
+void add_block(const io::CaseFile& cf, const fs::path& run_dir, io::JsonObject& j, const io::Geometry* geometry) {
   auto skip = [&](const std::string& why) {
     log::info("slip: not computed for this run: {}", why);
     j.set("slip_skipped", why);
@@ -281,7 +282,7 @@ void add_block(const io::CaseFile& cf, const fs::path& run_dir, io::JsonObject& 
   if (const std::string m = material_without_strength(cf); !m.empty())
     return skip(m + " has no phi_deg (and c_Pa) for the circular-slip method");
   const auto t0 = std::chrono::steady_clock::now();
-  CaseSection cs = from_case(cf);
+  CaseSection cs = from_case(cf, geometry);
   slip::apply_structures(cs.section, "walls");  // as `ryudo slip` does by default (docs/slip.md)
   const std::string mname = cf.has("outputs.slip_method") ? cf.str("outputs.slip_method") : "fellenius";
   const slip::Method method = slip::method_from_string(mname);
@@ -343,10 +344,10 @@ void add_block(const io::CaseFile& cf, const fs::path& run_dir, io::JsonObject& 
 }
 }  // namespace
 
-void add_to_run_summary(const io::CaseFile& cf, const fs::path& run_dir, io::JsonObject& j) {
+void add_to_run_summary(const io::CaseFile& cf, const fs::path& run_dir, io::JsonObject& j, const io::Geometry* geometry) {
   // The DEM results are already computed: a slip failure is reported, never fatal to the run.
   try {
-    add_block(cf, run_dir, j);
+    add_block(cf, run_dir, j, geometry);
   } catch (const std::exception& e) {
     log::warn("slip: not computed: {}", e.what());
     j.set("slip_error", std::string(e.what()));

@@ -15,7 +15,7 @@
 #include "core/vec2.hpp"
 #include "slip/circular.hpp"
 
-namespace ryudo::io { class CaseFile; class JsonObject; }
+namespace ryudo::io { class CaseFile; class JsonObject; struct Geometry; }
 
 namespace ryudo::verification::sliprun {
 
@@ -32,8 +32,10 @@ struct CaseSection {
 std::string material_without_strength(const io::CaseFile& cf);
 
 // The section of the case. Throws InputError naming the case file and key for a material
-// without strength, a group missing from the geometry, a bad water-table curve.
-CaseSection from_case(const io::CaseFile& cf);
+// without strength, a group missing from the geometry, a bad water-table curve. `geometry`: the
+// section's geometry as the run read it (a run's summary never reads the geometry file again);
+// null: read from the case's geometry keys.
+CaseSection from_case(const io::CaseFile& cf, const io::Geometry* geometry = nullptr);
 
 // Disc points (settled position, U/σ_ini at the end) with a neighbour grid.
 struct DuPoints {
@@ -63,6 +65,7 @@ std::shared_ptr<DuPoints> du_points_from_vtu(const std::filesystem::path& vtu);
 //   table4_settlement_from_fs_du_FL_over_H, slip_wall_time_s; or slip_skipped with the reason.
 // Skipped (with a log line, no error) when the case has no crest window or H (outputs.crest,
 // outputs.H_m), when outputs.slip is false, or when a material has no strength keys.
-void add_to_run_summary(const io::CaseFile& cf, const std::filesystem::path& run_dir, io::JsonObject& j);
+void add_to_run_summary(const io::CaseFile& cf, const std::filesystem::path& run_dir, io::JsonObject& j,
+                        const io::Geometry* geometry = nullptr);
 
 }  // namespace ryudo::verification::sliprun
