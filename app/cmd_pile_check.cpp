@@ -1,11 +1,11 @@
 // ryudo pile-check PROFILE.csv --grade SKY400|SKY490|SKK400|SKK490|all [--seismic]
-//   section: --case CASE.toml [--pile K] | --A A --Z Z | --D D --t t [--spacing s]
+//   section: --case CASE.toml [--pile NAME|K] | --A A --Z Z | --D D --t t [--spacing s]
 // PROFILE.csv header: time_s,depth_m,w_m,theta_rad,N_N_per_m,M_Nm_per_m,V_N_per_m (extra columns
 // allowed). σ = |N|/A + |M|/Z at every row; prints the utilisation per grade with the depth and
 // time of the maximum. Exit 0 all within the allowable stress, 1 one exceeds it, 2 bad input.
 #include <fmt/format.h>
-#include <toml++/toml.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <optional>
@@ -16,18 +16,20 @@
 #include "beam/steel.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "coupling/piles.hpp"
+#include "io/case.hpp"
 
 namespace {
 
 using namespace ryudo;
 using namespace ryudo::beam;
+using ryudo::coupling::check_section;
 
 const char* kColumns[] = {"time_s", "depth_m", "w_m", "theta_rad", "N_N_per_m", "M_Nm_per_m", "V_N_per_m"};
 const char* kHeader = "time_s,depth_m,w_m,theta_rad,N_N_per_m,M_Nm_per_m,V_N_per_m";
 
 struct Opts {
-  std::string profile, grade = "all", case_path, csv_out;
-  int pile = 0;
+  std::string profile, grade = "all", case_path, csv_out, pile;
   double A = NAN, Z = NAN, D = NAN, t = NAN, spacing = NAN;
   bool seismic = false, sky490_280 = false;
 } opts;
@@ -102,63 +104,34 @@ std::vector<StressSample> read_profile(const std::string& path) {
   return out;
 }
 
-// Section from a case file: [[piles]] (index --pile) or [pile], keys in SI per metre of wall:
-// section = "table6" | A_m2_per_m + Z_m3_per_m | A_m2_per_m + I_m4_per_m + D_m | D_m + t_m
-// [+ spacing_m].
-Section section_from_case(const std::string& path, int k) {
-  toml::table tbl;
-  try {
-    tbl = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    throw InputError(path, fmt::format("line {}", e.source().begin.line), std::string(e.description()),
-                     "valid TOML");
-  } catch (const std::exception& e) {
-    throw InputError(path, "", "cannot be read", "a readable case file");
+// Section from a case file (io::CaseFile, checked against the schema): pile `which` of its
+// [piles.<name>] tables, by name or by index in file order (default the first), through
+// coupling::pile_section: a steel pipe from D_m, t_m, spacing_m, or I_m4_per_m, A_m2_per_m and
+// Z_m3_per_m per metre of wall.
+Section section_from_case(const std::string& path, const std::string& which) {
+  const auto cs = io::CaseFile::load(path);
+  const auto names = cs.table_names("piles");
+  if (names.empty()) throw InputError(cs.path().string(), "piles", "no [piles.<name>] table", "a case with piles, or use --A --Z");
+  std::string name;
+  if (which.empty()) {
+    name = names.front();
+  } else if (std::find(names.begin(), names.end(), which) != names.end()) {
+    name = which;
+  } else {
+    int k = -1;
+    const auto [p, ec] = std::from_chars(which.data(), which.data() + which.size(), k);
+    std::string have;
+    for (const auto& n : names) have += (have.empty() ? "" : ", ") + n;
+    if (ec != std::errc() || p != which.data() + which.size() || k < 0 || static_cast<size_t>(k) >= names.size())
+      throw InputError(cs.path().string(), "--pile", fmt::format("'{}'", which),
+                       fmt::format("a pile of the case by name ({}) or index 0..{}", have, names.size() - 1));
+    name = names[k];
   }
-  const toml::table* pile = nullptr;
-  std::string where;
-  if (auto* arr = tbl["piles"].as_array()) {
-    if (k < 0 || static_cast<size_t>(k) >= arr->size())
-      throw InputError(path, "piles", fmt::format("{} pile(s), --pile {}", arr->size(), k),
-                       fmt::format("--pile in 0..{}", static_cast<int>(arr->size()) - 1));
-    pile = (*arr)[k].as_table();
-    where = fmt::format("piles[{}]", k);
-  } else if (auto* t = tbl["pile"].as_table()) {
-    pile = t;
-    where = "pile";
-  }
-  if (!pile) throw InputError(path, "piles", "no [[piles]] or [pile] table", "a pile section, or use --A --Z");
-  auto key_where = [&](const char* key) {
-    std::string w = where + "." + key;
-    if (auto n = pile->get(key)) w += fmt::format(" (line {})", n->source().begin.line);
-    return w;
-  };
-  auto num = [&](const char* key) -> std::optional<double> {
-    auto n = pile->get(key);
-    if (!n) return std::nullopt;
-    if (auto v = n->value<double>()) return *v;
-    throw InputError(path, key_where(key), "not a number", "a number in SI units");
-  };
-  if (auto s = pile->get("section")) {
-    auto v = s->value<std::string>();
-    if (v && *v == "table6") return table6_section();
-    throw InputError(path, key_where("section"), v ? "'" + *v + "'" : "not a string", "\"table6\"");
-  }
-  const auto A = num("A_m2_per_m"), Z = num("Z_m3_per_m"), I = num("I_m4_per_m"), D = num("D_m"),
-             t = num("t_m"), sp = num("spacing_m");
-  const std::string ctx = path + ": " + where;
-  if (A && Z) return section_AZ(*A, *Z, ctx);
-  if (A && I && D) return per_metre_values(*A, *I, *D, 0, ctx);
-  if (D && t) {
-    if (!(*t > 0) || *t > *D / 2)
-      throw InputError(path, key_where("t_m"), fmt::format("wall thickness {:g} m (D_m = {:g} m)", *t, *D),
-                       "0 < t_m ≤ D_m/2, in metres");
-    const Section p = pipe_section(*D, *t, ctx);
-    return per_metre(p, sp ? *sp : 1.0, ctx);
-  }
-  throw InputError(path, where, "no complete section",
-                   "section = \"table6\", or A_m2_per_m and Z_m3_per_m, or A_m2_per_m, I_m4_per_m and D_m, or "
-                   "D_m and t_m [spacing_m]");
+  Section sec = coupling::pile_section(cs, name);
+  if (!(sec.Z > 0))
+    cs.fail("piles." + name + ".Z_m3_per_m", "no section modulus (the run makes no steel check of this pile)",
+            "Z_m3_per_m, or D_m and t_m, for the steel check");
+  return check_section(sec);
 }
 
 Section section_from_opts() {
@@ -197,7 +170,10 @@ int run() {
   }
   fmt::print("pile-check {}: {} rows, t = {:g} .. {:g} s, depth = {:g} .. {:g} m\n", opts.profile, samples.size(),
              tmin, tmax, dmin, dmax);
-  fmt::print("section: {} (A = {:.6g} m2/m, Z = {:.6g} m3/m)\n", sec.label, sec.A, sec.Z);
+  if (std::isinf(sec.A))
+    fmt::print("section: {} (A not given: sigma = |M|/Z, Z = {:.6g} m3/m)\n", sec.label, sec.Z);
+  else
+    fmt::print("section: {} (A = {:.6g} m2/m, Z = {:.6g} m3/m)\n", sec.label, sec.A, sec.Z);
   fmt::print("sigma = |N|/A + |M|/Z, max {:.4f} N/mm2 at depth {:g} m, time {:g} s (N = {:.6g} N/m, M = {:.6g} N m/m)\n",
              m.sigma / 1e6, m.depth, m.time, m.N, m.M);
   fmt::print("{:<8} {:<11} {:<8} {:>14} {:>14} {:>11} {:>12} {:>9} {:>9} {}\n", "grade", "standard", "case",
@@ -226,8 +202,8 @@ ryudo::app::CommandRegistrar reg("pile-check", [](CLI::App& root) {
   sub->add_option("--grade", opts.grade, "SKY400, SKY490, SKK400, SKK490, SY295 or all (default all)");
   sub->add_flag("--seismic", opts.seismic, "seismic allowable stresses (x1.5) instead of normal");
   sub->add_flag("--sky490-280", opts.sky490_280, "490 grades: seismic allowable 280 N/mm2 instead of 277.5");
-  sub->add_option("--case", opts.case_path, "case file with a [[piles]] or [pile] section");
-  sub->add_option("--pile", opts.pile, "pile index in [[piles]] (default 0)");
+  sub->add_option("--case", opts.case_path, "case file with [piles.<name>] tables (the section of a pile of the run)");
+  sub->add_option("--pile", opts.pile, "the pile of --case by name or index in file order (default: the first)");
   sub->add_option("--A", opts.A, "section area per metre of wall, m2/m");
   sub->add_option("--Z", opts.Z, "section modulus per metre of wall, m3/m");
   sub->add_option("--D", opts.D, "pipe outer diameter, m");

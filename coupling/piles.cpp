@@ -126,9 +126,10 @@ PileModel::PileModel(PileSpec spec) : spec_(std::move(spec)) {
   std::vector<Vec2> nodes;
   for (int k = 0; k <= n_el; ++k) nodes.push_back(point_at(spec_.axis, L * k / n_el));
   beam::ElementProps pr;
-  pr.EI = spec_.E * spec_.I;
-  pr.EA = spec_.E * (spec_.A > 0 ? spec_.A : 2 * R);  // no A given: a solid wall of the proxy width
-  pr.rhoA = spec_.density * (spec_.A > 0 ? spec_.A : 2 * R);
+  const beam::Section& sec = spec_.section;
+  pr.EI = spec_.E * sec.I;
+  pr.EA = spec_.E * (sec.A > 0 ? sec.A : 2 * R);  // no A given: a solid wall of the proxy width
+  pr.rhoA = spec_.density * (sec.A > 0 ? sec.A : 2 * R);
   beam_ = std::make_unique<Beam>(nodes, pr);
   rhoA0_ = pr.rhoA;
   const size_t tip = beam_->num_nodes() - 1;
@@ -435,29 +436,59 @@ std::vector<PileSpec> read_piles(const Plan& plan) {
     if (!in_soil)
       cs.fail(k + "axis", fmt::format("the tip ({}, {}) lies in no soil region", tip.x, tip.y), "a pile tip inside the soil");
     p.E = cs.num(k + "E_Pa");
-    const bool pipe = cs.has(k + "D_m");
-    if (pipe) {
-      const double D = cs.num(k + "D_m"), t = cs.num(k + "t_m"), sp = cs.num(k + "spacing_m", 1.0);
-      const double Di = D - 2 * t;
-      p.I = M_PI * (std::pow(D, 4) - std::pow(Di, 4)) / 64 / sp;
-      p.A = M_PI * (D * D - Di * Di) / 4 / sp;
-      p.Z = p.I * sp / (D / 2) / sp;
-    }
-    if (cs.has(k + "I_m4_per_m")) p.I = cs.num(k + "I_m4_per_m");
-    if (cs.has(k + "A_m2_per_m")) p.A = cs.num(k + "A_m2_per_m");
-    if (cs.has(k + "Z_m3_per_m")) p.Z = cs.num(k + "Z_m3_per_m");
-    if (!(p.I > 0)) cs.fail(k + "I_m4_per_m", "no second moment of area", "I_m4_per_m > 0 (or D_m, t_m)");
+    p.section = pile_section(cs, name);
     p.density = cs.num(k + "density_kg_per_m3");
     p.elements = static_cast<int>(cs.integer(k + "elements"));
     p.head_fixed = cs.str(k + "head") == "fixed";
     p.tip = cs.str(k + "tip");
     p.head_load = cs.num(k + "head_load_N_per_m");
-    p.grade = cs.str(k + "grade");
+    p.grade = pile_grade(cs, name);
     p.trench_fill_radius = cs.num(k + "trench_fill_radius");
     p.install = cs.str(k + "install");
     v.push_back(p);
   }
   return v;
+}
+
+beam::Section pile_section(const io::CaseFile& cs, const std::string& name) {
+  const std::string k = "piles." + name + ".";
+  beam::Section sec;
+  if (cs.has(k + "D_m")) {
+    if (!cs.has(k + "t_m")) cs.fail(k + "t_m", "missing (D_m is given)", "the pipe's wall thickness in m");
+    try {
+      sec = beam::per_metre(beam::pipe_section(cs.num(k + "D_m"), cs.num(k + "t_m"), "piles." + name),
+                            cs.num(k + "spacing_m", 1.0), "piles." + name);
+    } catch (const InputError& e) {
+      cs.fail(k + "D_m", e.what(), "a steel pipe 0 < t_m ≤ D_m/2 at spacing_m ≥ D_m");
+    }
+  }
+  if (cs.has(k + "I_m4_per_m")) sec.I = cs.num(k + "I_m4_per_m");
+  if (cs.has(k + "A_m2_per_m")) sec.A = cs.num(k + "A_m2_per_m");
+  if (cs.has(k + "Z_m3_per_m")) sec.Z = cs.num(k + "Z_m3_per_m");
+  if (!(sec.I > 0)) cs.fail(k + "I_m4_per_m", "no second moment of area", "I_m4_per_m > 0 (or D_m, t_m)");
+  sec.per_metre = true;
+  if (sec.label.empty())
+    sec.label = fmt::format("piles.{} of {}: I = {:g} m4/m{}{}", name, cs.path().string(), sec.I,
+                            sec.A > 0 ? fmt::format(", A = {:g} m2/m", sec.A) : std::string(),
+                            sec.Z > 0 ? fmt::format(", Z = {:g} m3/m", sec.Z) : std::string());
+  else
+    sec.label = fmt::format("piles.{} of {}: {}", name, cs.path().string(), sec.label);
+  return sec;
+}
+
+beam::Grade pile_grade(const io::CaseFile& cs, const std::string& name) {
+  const std::string key = "piles." + name + ".grade";
+  try {
+    return beam::parse_grades(cs.str(key), key).front();
+  } catch (const InputError& e) {
+    cs.fail(key, e.what(), "one steel grade");
+  }
+}
+
+beam::Section check_section(const beam::Section& s) {
+  beam::Section c = s;
+  if (!(c.A > 0)) c.A = std::numeric_limits<double>::infinity();  // |N|/∞ = 0: bending alone
+  return c;
 }
 
 void prepare_packing(dem::Model& m, const Plan& plan, dem::PackParams& pp) {
@@ -1042,9 +1073,9 @@ class Piles final : public RunExtension {
     sum.set("pile_M_max_Nm_per_m", mmax);
     sum.set("pile_M_max_depth_m", xmax);
     sum.set("pile_ground_below_head_m", P.ground_arc());
-    if (P.spec().Z > 0) {
-      const double sig = std::fabs(mmax) / P.spec().Z + (P.spec().A > 0 ? nmax / P.spec().A : 0.0);
-      sum.set("pile_sigma_end_Pa", sig);
+    if (P.spec().section.Z > 0) {
+      // the envelope of the last profile: max |N| and max |M| wherever they lie
+      sum.set("pile_sigma_end_Pa", beam::combined_stress(nmax, mmax, check_section(P.spec().section)));
       // the steel check over every sampled time and depth (σ = |N|/A + |M|/Z, beam/steel)
       const auto& st = stress_[0];
       sum.set("pile_sigma_max_Pa", st.max.sigma);
@@ -1061,7 +1092,7 @@ class Piles final : public RunExtension {
           sum.set("utilisation." + tag, r.utilisation);
           sum.set("pile_check." + tag, r.passes ? "pass" : r.yielded ? "yield" : "fail");
         }
-      sum.set("pile_grade", P.spec().grade);
+      sum.set("pile_grade", beam::to_string(P.spec().grade));
     }
     sum.set("pile_top_dx_max_m", stress_[0].dx_max);
     // every pile by its name (piles.<name>.*; pile_<k>_*.csv is pile k of pile_names): the keys above are pile 0's
@@ -1080,16 +1111,16 @@ class Piles final : public RunExtension {
       sum.set(k + "M_max_Nm_per_m", mq);
       sum.set(k + "M_max_depth_m", xq);
       sum.set(k + "ground_below_head_m", Q.ground_arc());
-      if (Q.spec().Z > 0 && p < stress_.size()) {
+      if (Q.spec().section.Z > 0 && p < stress_.size()) {
         const auto& st = stress_[p];
         sum.set(k + "sigma_max_Pa", st.max.sigma);
         sum.set(k + "sigma_max_time_s", st.max.time);
         sum.set(k + "sigma_max_depth_m", st.max.depth);
         sum.set(k + "sigma_max_M_Nm_per_m", st.max.M);
         sum.set(k + "sigma_max_N_N_per_m", st.max.N);
-        sum.set(k + "grade", Q.spec().grade);
+        sum.set(k + "grade", beam::to_string(Q.spec().grade));
         auto grades = std::vector<beam::Grade>{beam::Grade::SKY400, beam::Grade::SKY490};
-        const auto own = beam::parse_grades(Q.spec().grade, "piles." + Q.spec().name + ".grade").front();
+        const auto own = Q.spec().grade;
         if (std::find(grades.begin(), grades.end(), own) == grades.end()) grades.push_back(own);
         for (auto g : grades)
           for (auto c : {beam::LoadCase::Normal, beam::LoadCase::Seismic}) {
@@ -1198,36 +1229,32 @@ class Piles final : public RunExtension {
       if (t <= st.last_t) continue;
       st.last_t = t;
       st.dx_max = std::max(st.dx_max, std::fabs(P.head_dx() - dx0_of(p)));
-      if (!(P.spec().Z > 0)) continue;
+      if (!(P.spec().section.Z > 0)) continue;
+      // σ = |N|/A + |M|/Z over the nodes (beam::max_stress), depth below the ground surface
       const auto prof = beam::recover(P.beam(), P.u());
-      beam::Section sec;
-      sec.A = P.spec().A;
-      sec.Z = P.spec().Z;
-      beam::StressMax now;
-      now.sigma = -1;
+      std::vector<beam::StressSample> at(prof.s.size());
       for (size_t k = 0; k < prof.s.size(); ++k) {
-        const double sig = (sec.A > 0 ? std::fabs(prof.N[k]) / sec.A : 0.0) + std::fabs(prof.M[k]) / sec.Z;
+        at[k] = {t, prof.s[k] - P.ground_arc(), P.spec().section.A > 0 ? prof.N[k] : 0.0, prof.M[k]};
         st.m_abs_max = std::max(st.m_abs_max, std::fabs(prof.M[k]));
-        if (sig > now.sigma) now = {sig, t, prof.s[k] - P.ground_arc(), prof.N[k], prof.M[k], k, 0};
       }
+      beam::StressMax now = beam::max_stress(at, check_section(P.spec().section));
+      now.N = at.empty() ? 0.0 : prof.N[now.index];  // the axial force itself, also where A is not given
+      now.count = 0;
       ++st.samples;
       if (now.sigma > st.max.sigma) st.max = now;
+      auto util = [&](beam::Grade g, beam::LoadCase c) { return beam::check(now, g, c).utilisation; };
+      using beam::Grade, beam::LoadCase;
       st.rows += fmt::format("{:.6f},{:.9g},{:.6g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g},{:.9g}\n", t, now.sigma, now.depth, now.M, now.N,
-                             now.sigma / beam::allowable_stress(beam::Grade::SKY400, beam::LoadCase::Normal),
-                             now.sigma / beam::allowable_stress(beam::Grade::SKY400, beam::LoadCase::Seismic),
-                             now.sigma / beam::allowable_stress(beam::Grade::SKY490, beam::LoadCase::Normal),
-                             now.sigma / beam::allowable_stress(beam::Grade::SKY490, beam::LoadCase::Seismic),
-                             P.head_dx() - dx0_of(p));
+                             util(Grade::SKY400, LoadCase::Normal), util(Grade::SKY400, LoadCase::Seismic),
+                             util(Grade::SKY490, LoadCase::Normal), util(Grade::SKY490, LoadCase::Seismic), P.head_dx() - dx0_of(p));
       if (const auto own = own_grade(p))  // a pile of another grade (a SY295 sheet pile): its own utilisation too
         st.rows.replace(st.rows.size() - 1, 1,
-                        fmt::format(",{:.6g},{:.6g}\n", now.sigma / beam::allowable_stress(*own, beam::LoadCase::Normal),
-                                    now.sigma / beam::allowable_stress(*own, beam::LoadCase::Seismic)));
+                        fmt::format(",{:.6g},{:.6g}\n", util(*own, LoadCase::Normal), util(*own, LoadCase::Seismic)));
     }
   }
   // The pile's grade when it is not one of the SKY columns every pile_k_stress.csv has.
   std::optional<beam::Grade> own_grade(size_t p) const {
-    const auto& spec = piles_[p]->spec();
-    const auto g = beam::parse_grades(spec.grade, "piles." + spec.name + ".grade").front();
+    const auto g = piles_[p]->spec().grade;
     if (g == beam::Grade::SKY400 || g == beam::Grade::SKY490) return std::nullopt;
     return g;
   }
@@ -1252,7 +1279,7 @@ class Piles final : public RunExtension {
       write_file_atomic(dir / fmt::format("pile_{}.csv", p), std::string(beam::kProfileCsvHeader) + "\n" + prof_[p]);
       write_file_atomic(dir / fmt::format("pile_{}_py.csv", p),
                         "time_s,depth_m,y_m,p_N_per_m_per_m,m_soil_Nm_per_m_per_m,m_bond_rot_Nm_per_m_per_m,m_bond_shear_Nm_per_m_per_m\n" + py_[p]);
-      if (p < stress_.size() && piles_[p]->spec().Z > 0)
+      if (p < stress_.size() && piles_[p]->spec().section.Z > 0)
         write_file_atomic(dir / fmt::format("pile_{}_stress.csv", p),
                           "time_s,sigma_max_Pa,depth_m,M_Nm_per_m,N_N_per_m,util_SKY400_normal,util_SKY400_seismic,"
                           "util_SKY490_normal,util_SKY490_seismic,head_dx_m" +

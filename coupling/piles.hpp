@@ -14,6 +14,8 @@
 #include <vector>
 
 #include "beam/beam.hpp"
+#include "beam/section.hpp"
+#include "beam/steel.hpp"
 #include "coupling/extension.hpp"
 #include "dem/model.hpp"
 #include "dem/pack.hpp"
@@ -21,6 +23,7 @@
 namespace ryudo::io {
 class ByteWriter;
 class ByteReader;
+class CaseFile;
 }  // namespace ryudo::io
 
 namespace ryudo::coupling {
@@ -29,12 +32,16 @@ struct PileSpec {
   std::string name;
   std::vector<Vec2> axis;        // head first
   double proxy_radius = 0;       // m
-  double E = 0, I = 0, A = 0, Z = 0, density = 7850;
+  double E = 0, density = 7850;
+  // Per metre of wall (pile_section): A = 0 when not given (the beam then takes a solid wall of the
+  // proxy width for its axial stiffness and mass, and the steel check counts bending alone); Z = 0: no
+  // steel check.
+  beam::Section section;
   int elements = 0;              // 0: one element per proxy spacing
   bool head_fixed = false;       // head rotation held
   std::string tip = "free";      // free (axial support only), pinned, fixed
   double head_load = 0;          // N/m, +x, at the head node
-  std::string grade = "SKY400";
+  beam::Grade grade = beam::Grade::SKY400;
   double trench_fill_radius = 0.3;  // smallest fill disc / R̄ of the soil (0: the slot stays open); install = "slot" only
   // "packed": the proxies are fixed discs while the soil is packed (radius expansion) and settled, so the
   // soil is packed around the pile and no disc is absorbed; "slot": the proxies are placed in the settled
@@ -137,6 +144,16 @@ std::unique_ptr<RunExtension> make_piles(const Plan& plan);
 
 // The pile specs of a case, validated against the plan's geometry.
 std::vector<PileSpec> read_piles(const Plan& plan);
+
+// The cross-section of pile `name` (piles.<name>.*) per metre of wall, through beam/section: a steel
+// pipe from D_m, t_m and spacing_m (beam::pipe_section, beam::per_metre), each of I_m4_per_m,
+// A_m2_per_m, Z_m3_per_m given replacing the pipe's value. Refused (exit 2, naming the key) without a
+// second moment of area. Used by the run and by `ryudo pile-check --case`.
+beam::Section pile_section(const io::CaseFile& cs, const std::string& name);
+// The steel grade of pile `name` (piles.<name>.grade).
+beam::Grade pile_grade(const io::CaseFile& cs, const std::string& name);
+// The section the steel check uses: `s` itself, or with A = ∞ when no area is given (σ = |M|/Z).
+beam::Section check_section(const beam::Section& s);
 
 // Piles with install = "packed": their proxies as fixed discs for the packing (dem::PackParams::fixed,
 // material nmat + 2, follow groups from 16 as PileModel::install gives them) and the proxy–soil laws set

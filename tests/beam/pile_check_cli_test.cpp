@@ -48,13 +48,7 @@ TEST_CASE("pile-check prints the utilisation and exits 0 or 1") {
   const std::string t = ryudo::read_file(csv);
   CHECK(t.find("SKY490,JIS A 5530,seismic,175746924") != std::string::npos);
   CHECK(t.find(",280000000,") != std::string::npos);
-  // section from a case file
-  const auto c = write("case.toml", "[[piles]]\nsection = \"table6\"\n[[piles]]\nD_m = 1.0\nt_m = 0.0152\nspacing_m = 1.0\n");
-  CHECK(run("pile-check " + p + " --grade SKY490 --case " + c) == 0);
-  // piles[1]: D = 1.0 m, t = 15.2 mm at 1 m: Z = 1.140e-2, σ = 175.4 N/mm² > 140 (SKY400 normal)
-  CHECK(run("pile-check " + p + " --grade SKY400 --case " + c + " --pile 1") == 1);
-  CHECK(run("pile-check " + p + " --grade SKY490 --case " + c + " --pile 1") == 0);
-  CHECK(run("pile-check " + p + " --grade SKY490 --case " + c + " --pile 2") == 2);
+  // the section from a case file: tests/pile/pile_check_cases_test.cpp (every case in cases/ with piles)
 }
 
 TEST_CASE("a profile written by the beam module is read back by pile-check") {
@@ -98,10 +92,16 @@ TEST_CASE("pile-check bad input exits 2 with a message naming the problem") {
   CHECK(run("pile-check " + good, &err) == 2);  // no section
   CHECK(run("pile-check " + good + " --A 0.05", &err) == 2);
   CHECK(run("pile-check " + (kDir / "absent.csv").string() + " --A 0.05 --Z 0.01", &err) == 2);
-  const auto badcase = write("bad.toml", "[[piles]]\nD_m = 1.0\nt_m = -0.02\n");
+  // a case's pipe with a wall thicker than D/2: refused naming the case file and the pile's key
+  std::string text = ryudo::read_file(std::string(RYUDO_SOURCE_DIR) + "/tests/reliability/pile_resume.toml");
+  const auto at = text.find("I_m4_per_m = 1.49e-4");
+  REQUIRE(at != std::string::npos);
+  text.replace(at, std::string("I_m4_per_m = 1.49e-4").size(), "D_m = 0.3\nt_m = 0.19");
+  const auto badcase = write("bad.toml", text);
   CHECK(run("pile-check " + good + " --case " + badcase, &err) == 2);
   CHECK(err.find("bad.toml") != std::string::npos);
-  CHECK(err.find("piles[0].t_m (line 3)") != std::string::npos);
+  CHECK(err.find("piles.pile.D_m (line 36)") != std::string::npos);
+  CHECK(err.find("D/2") != std::string::npos);
 }
 
 TEST_CASE("verify chang, beam and steel exit 0 and write their rows") {

@@ -20,7 +20,7 @@ TEST_CASE("fixed-tip pile without soil reproduces the beam-only cantilever") {
   s.axis = {{0, 10}, {0, 0}};
   s.proxy_radius = 0.15;
   s.E = 2.06e11;
-  s.I = 1.49e-4;
+  s.section.I = 1.49e-4;
   s.tip = "fixed";
   coupling::PileModel P(s);
   dem::Model m;
@@ -33,7 +33,7 @@ TEST_CASE("fixed-tip pile without soil reproduces the beam-only cantilever") {
     m.step(1);
     P.post_step(m, F);
   }
-  const double EI = s.E * s.I, L = 10;
+  const double EI = s.E * s.section.I, L = 10;
   const double w_exact = F * L * L * L / (3 * EI);
   CHECK(P.head_dx() == Approx(w_exact).epsilon(1e-4));
   CHECK(P.equilibrium_residual() < 1e-4);
@@ -144,7 +144,7 @@ TEST_CASE("proxies turn with the beam, and their torque reaches the beam as a no
   s.axis = {{0, 3}, {0, 0}};
   s.proxy_radius = 0.15;
   s.E = 2.06e11;
-  s.I = 1.49e-4;
+  s.section.I = 1.49e-4;
   s.tip = "fixed";
   coupling::PileModel P(s);
   dem::Model m;
