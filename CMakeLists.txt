@@ -92,6 +92,7 @@ ryudo_link(ryudo_coupling ryudo_dem ryudo_beam ryudo_io ryudo_slip)
 file(GLOB_RECURSE verification_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/verification/*.cpp)
 add_library(ryudo_verification OBJECT ${verification_srcs})
 target_link_libraries(ryudo_verification PUBLIC ryudo_coupling GSL::gsl)
+target_compile_definitions(ryudo_verification PRIVATE RYUDO_SOURCE_ROOT="${CMAKE_CURRENT_SOURCE_DIR}")  # ryudo verify finds cases/ from any folder
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 add_executable(ryudo ${app_srcs})

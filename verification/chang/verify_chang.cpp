@@ -12,6 +12,7 @@
 
 #include "beam/section.hpp"
 #include "core/atomic_file.hpp"
+#include "verification/paths.hpp"
 #include "verification/chang/chang.hpp"
 #include "verification/chang/chang_fe.hpp"
 #include "verification/chang/reference.hpp"
@@ -50,10 +51,6 @@ void ut(Report& r, const std::string& c, const std::string& q, double measured, 
   r.check(c, q, measured, p.value, p.rel_tol);
 }
 
-std::filesystem::path out_root() {
-  const char* e = std::getenv("RYUDO_OUT");
-  return e && *e ? std::filesystem::path(e) : std::filesystem::path("out");
-}
 
 // Depth profile of FE and analytic values (for tools/fig_chang.py).
 void write_profile(const std::string& name, const FeResult& fe, const FinitePile& an) {

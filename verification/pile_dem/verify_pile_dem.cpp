@@ -23,6 +23,7 @@
 #include "coupling/pipeline.hpp"
 #include "coupling/simple_shear.hpp"
 #include "io/case.hpp"
+#include "verification/paths.hpp"
 #include "verification/chang/chang.hpp"
 #include "verification/pile_dem/peak.hpp"
 #include "verification/report.hpp"
@@ -98,7 +99,7 @@ int seed_count() {
 
 void run(Report& rep) {
   const double EI = 2.06e11 * 1.49e-4, H = 1e5, B = 0.30, L = 10.0;
-  const auto out = std::filesystem::path("out") / "verification" / "pile_dem";
+  const auto out = out_root() / "verification" / "pile_dem";  // under ryudo verify --out
   const auto jra = chang::jra_kh(1e8, 1.0, EI, B, 0.30);
   auto pile = [&](double kh, double h) {
     chang::Pile p;
@@ -120,8 +121,7 @@ void run(Report& rep) {
   // the run folders of this verify, for tools/fig_pile.py (older seed folders may lie beside them)
   std::string manifest = "case,seed,folder\n";
   for (int c = 1; c <= 5; ++c) {
-    const char* root = std::getenv("RYUDO_ROOT");  // the repository (default: the working directory)
-    const auto file = std::filesystem::path(root ? root : ".") / "cases" / "single_pile" / fmt::format("case{}.toml", c);
+    const auto file = project_file(fmt::format("cases/single_pile/case{}.toml", c));  // $RYUDO_ROOT, else the source tree
     const std::string cn = fmt::format("pile-dem/case{}", c);
     const bool strict = c == 3 || c == 5;
     // per seed: the DEM figures and their ratios to Chang (b) with the seed's own h and fitted k_h
