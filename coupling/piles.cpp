@@ -1036,8 +1036,6 @@ class Piles final : public RunExtension {
     log::info("load stage: {:.3f} s to equilibrium (unbalanced ratio {:.3g}, beam residual {:.3g})", tl, m.unbalanced_ratio(), equil_);
   }
 
-  void restart_from_current(PileModel&) {}
-
   void post_step(Built& b, double t) override {
     start_all(b.model);
     if (std::isnan(dx0_)) dx0_ = piles_[0]->head_dx(), set_dx0s();  // no load stage: from the start of the shake

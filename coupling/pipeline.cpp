@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <csignal>
 #include <cstdlib>
 #include <map>
 #include <numeric>
@@ -169,6 +168,7 @@ struct Cursor {
   // checkpoints
   std::int32_t written = 0;
   std::vector<std::string> periodic;  // file names of the periodic checkpoints kept (oldest first)
+  std::string branched_from;          // a branched run: the checkpoint it started from (kept through resumes)
 };
 
 void put_json(io::ByteWriter& w, const io::JsonObject& j) {
@@ -210,6 +210,7 @@ void put_cursor(io::ByteWriter& w, const Cursor& c) {
   w.put(c.written);
   w.put<std::uint64_t>(c.periodic.size());
   for (const auto& p : c.periodic) w.put_string(p);
+  w.put_string(c.branched_from);
 }
 
 Cursor get_cursor(io::ByteReader& r) {
@@ -226,6 +227,7 @@ Cursor get_cursor(io::ByteReader& r) {
   const auto n = r.get<std::uint64_t>();
   if (n > 16) r.fail("periodic checkpoint list");
   for (std::uint64_t k = 0; k < n; ++k) c.periodic.push_back(r.get_string());
+  c.branched_from = r.get_string();
   return c;
 }
 
@@ -333,6 +335,10 @@ Loaded load_checkpoint(const std::filesystem::path& p) {
       throw InputError(p.string(), "", fmt::format("the checkpoint has no '{}' section", s), "a run checkpoint of ryudo");
     return it->second;
   };
+  if (cp.format < 2)
+    throw InputError(p.string(), "", fmt::format("checkpoint format {}, written by an earlier ryudo: it does not carry the case's "
+                                                 "geometry and motion, so this version cannot resume or branch from it", cp.format),
+                     fmt::format("a checkpoint of format {} (run the case again with this version)", io::kCheckpointFormat));
   if (cp.program_version != kVersion)
     throw InputError(p.string(), "", fmt::format("the checkpoint was written by ryudo {}", cp.program_version),
                      fmt::format("a checkpoint of ryudo {} (this program)", kVersion));
@@ -385,13 +391,16 @@ std::map<std::string, std::string> flatten(const io::CaseFile& cs) {
   return out;
 }
 
-// Keys a branched run (run --from) may change: what comes after the settled state.
+}  // namespace
+
 bool branch_may_differ(const std::string& k) {
   for (const char* p : {"run.name", "run.threads", "run.parallel_min_discs", "motion.", "stages.shake.", "stages.load.", "outputs.", "piles",
                         "modifiers"})
     if (k.rfind(p, 0) == 0) return true;
   return false;
 }
+
+namespace {
 
 enum class Mode { fresh, resume, branch };
 
@@ -457,6 +466,7 @@ int run_impl(const io::CaseFile& cs, const RunOptions& opt, const Loaded* from, 
       snaps.restart();
       cur.written = 0;
       cur.periodic.clear();
+      cur.branched_from = from->path.string();
       log::info("branched from {} (settled at t = {:.6g} s, step {})", from->path.string(), m.time(), m.steps_done());
     }
   }
@@ -466,8 +476,6 @@ int run_impl(const io::CaseFile& cs, const RunOptions& opt, const Loaded* from, 
 
   auto exts = make_extensions(plan);
   std::string last_checkpoint;
-  const char* kill_env = std::getenv(kKillAfterCheckpointEnv);
-  const int kill_after = kill_env ? std::atoi(kill_env) : 0;
   // A checkpoint: case, model, run cursor, summary, history, snapshots, extension states.
   auto checkpoint = [&](const std::string& file) {
     io::Checkpoint cp;
@@ -511,7 +519,6 @@ int run_impl(const io::CaseFile& cs, const RunOptions& opt, const Loaded* from, 
     last_checkpoint = (dir / file).string();
     log::info("checkpoint: {} (stage {}, t = {:.6g} s, step {})", last_checkpoint, stage_name(cur.stage), m.time(),
               m.steps_done());
-    if (kill_after > 0 && cur.written >= kill_after) std::raise(SIGKILL);
   };
   auto unstable = [&](const Error& e) {
     hist.flush();
@@ -838,7 +845,7 @@ int run_impl(const io::CaseFile& cs, const RunOptions& opt, const Loaded* from, 
     }
   }
   if (mode == Mode::resume) sum.set("resumed_from", from->path.string());
-  if (mode == Mode::branch) sum.set("branched_from", from->path.string());
+  if (!cur.branched_from.empty()) sum.set("branched_from", cur.branched_from);  // also when a branched run is resumed
   sum.set("wall_time_s", wall.seconds());
   sum.set("threads", threads);
   sum.set("threads_used", m.threads_used());  // 1 below run.parallel_min_discs

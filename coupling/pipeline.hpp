@@ -39,8 +39,9 @@ int run_case(const io::CaseFile& cs, const RunOptions& opt);
 // rest from the checkpoint). A corrupt, truncated or incompatible checkpoint is refused (2).
 int resume_run(const std::filesystem::path& checkpoint, const RunOptions& opt);
 
-// Environment variable (tests): after writing this many checkpoints the process kills itself
-// with SIGKILL, as `kill -9` right after a checkpoint would.
-inline constexpr const char* kKillAfterCheckpointEnv = "RYUDO_TEST_KILL_AFTER_CHECKPOINT";
+// Keys a branched run (run --from) may change: what comes after the settled state (run.name,
+// run.threads, run.parallel_min_discs, motion.*, stages.shake.*, stages.load.*, outputs.*, piles*,
+// modifiers*). Every other key of the resolved case must equal the settled run's.
+bool branch_may_differ(const std::string& resolved_key);
 
 }  // namespace ryudo::coupling

@@ -69,8 +69,7 @@ Plan make_plan(const io::CaseFile& cs, const RunInputs* carried) {
     // options in the schema whose alternatives the DEM contact loop does not compute yet: only the
     // default is accepted, so a case never asks for a choice that would be silently ignored
     for (const auto& [key, def] : std::initializer_list<std::pair<const char*, const char*>>{
-             {"initial_shear", "static"}, {"new_contact", "inherit"}, {"sigma_ini_source", "layer"},
-             {"strain_length", "centre_distance"}})
+             {"initial_shear", "static"}, {"sigma_ini_source", "layer"}})
       if (cs.str(k + key) != def)
         cs.fail(k + key, "found \"" + cs.str(k + key) + "\" (not implemented in the DEM contact loop yet)",
                 std::string("\"") + def + "\", the only value this version computes");

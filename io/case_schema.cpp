@@ -94,8 +94,6 @@ std::vector<KeySpec> build() {
       S("materials.*.clay_area", "tributary", {"tributary", "paper"}, "clay S = F_b0/σ_ini, or the paper's S = 1"),
       F("materials.*.r_min", "-", 0, 1, "0", "floor of the effective-stress ratio r = F_b/F_b0 (u ≤ (1 − r_min)σ_ini)"),
       S("materials.*.sigma_ini_source", "layer", {"layer", "local"}, "σ_ini per contact: the layer value, or the disc's settled mean stress"),
-      S("materials.*.strain_length", "centre_distance", {"centre_distance", "diameter"}, "length d_c of eq. 7: centre distance, or 2R"),
-      S("materials.*.new_contact", "inherit", {"inherit", "virgin"}, "contacts formed while shaking inherit the discs' u, or start at u = 0"),
       B("materials.*.shear_cap", "true", "cap |F^s| ≤ F^n tan φ_max with the total normal force"),
       F("materials.*.tan_phi_max", "-", 0, 10, "τ_max/σ_ini", "tan φ_max of the shear cap"),
       F("materials.*.gamma_tv", "-", 0, 0.1, "1e-4", "volumetric threshold shear strain γ_tv: no pore pressure until a contact's strain moves γ_tv from its settled state (0 = the paper's law)"),

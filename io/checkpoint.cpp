@@ -83,13 +83,10 @@ Checkpoint parse_checkpoint(const std::string& bytes, const std::string& name, c
   ByteReader r(body, name);
   for (int i = 0; i < 8; ++i) r.get<char>();
   const auto fmt = r.get<std::uint32_t>();
-  if (fmt == 1)
-    refuse("checkpoint format 1, written by an earlier ryudo: it does not carry the case's geometry and motion, so this "
-           "version cannot resume from it",
-           "a checkpoint of format " + std::to_string(kCheckpointFormat) + " (run the case again with this version)");
-  if (fmt != kCheckpointFormat)
+  if (fmt < 1 || fmt > kCheckpointFormat)  // the container of formats 1 and 2 is the same; their run content is not
     refuse("checkpoint format " + std::to_string(fmt) + " is not this program's", "format " + std::to_string(kCheckpointFormat));
   Checkpoint cp;
+  cp.format = fmt;
   cp.program_version = r.get_string();
   cp.law_table = r.get_string();
   if (!expected_law_table.empty() && cp.law_table != expected_law_table)

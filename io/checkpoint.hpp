@@ -20,7 +20,8 @@
 namespace ryudo::io {
 
 // Format 2: a run's checkpoint also carries the case's geometry and file motion (section "inputs")
-// and the case text as the run read it. Format 1 files are refused, saying so: they lack both.
+// and the case text as the run read it. The container is that of format 1, which parse_checkpoint
+// still reads; a run refuses a format-1 checkpoint, saying so (coupling/pipeline.cpp): it lacks both.
 inline constexpr std::uint32_t kCheckpointFormat = 2;
 
 std::uint32_t crc32(const void* data, std::size_t n, std::uint32_t crc = 0);
@@ -90,6 +91,7 @@ class ByteReader {
 };
 
 struct Checkpoint {
+  std::uint32_t format = kCheckpointFormat;
   std::string program_version;
   std::string law_table;                       // the contact-law registry's signature
   std::map<std::string, std::string> sections; // name → payload

@@ -1,6 +1,8 @@
 #pragma once
 // Helpers for tests that run the `ryudo` program.
+#include <poll.h>
 #include <signal.h>
+#include <sys/inotify.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -64,18 +66,36 @@ inline int wait_ryudo(pid_t pid) {
   return WIFEXITED(st) ? WEXITSTATUS(st) : WIFSIGNALED(st) ? 128 + WTERMSIG(st) : -1;
 }
 
-// Polls (1 ms) until `file` exists or the process `pid` has ended or `timeout_s` passed; true when
-// the file appeared while the process ran.
-inline bool wait_for_file(const std::filesystem::path& file, pid_t pid, double timeout_s = 120) {
+// Waits until `file` exists (inotify on its folder, so a checkpoint renamed into place is seen within
+// microseconds), the process `pid` has ended (not reaped: wait_ryudo still gets its status) or
+// `timeout_s` passed; true when the file appeared while the process ran.
+inline bool wait_for_file(const std::filesystem::path& file, pid_t pid, double timeout_s = 300) {
   const auto t0 = std::chrono::steady_clock::now();
+  const int fd = inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
+  int wd = -1;
+  bool found = false;
   while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < timeout_s) {
-    if (std::filesystem::exists(file)) return true;
+    if (wd < 0 && fd >= 0 && std::filesystem::is_directory(file.parent_path()))
+      wd = inotify_add_watch(fd, file.parent_path().c_str(), IN_CREATE | IN_MOVED_TO | IN_CLOSE_WRITE);
+    if (std::filesystem::exists(file)) {
+      found = true;
+      break;
+    }
     siginfo_t info{};
-    if (waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == pid)
-      return false;  // ended (not reaped: wait_ryudo still gets its status)
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    if (waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == pid) break;
+    if (wd >= 0) {
+      pollfd p{fd, POLLIN, 0};
+      if (poll(&p, 1, 5) > 0) {
+        char buf[4096];
+        while (read(fd, buf, sizeof buf) > 0) {
+        }
+      }
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
   }
-  return false;
+  if (fd >= 0) close(fd);
+  return found;
 }
 
 // `ryudo ARGS` killed with SIGKILL as soon as `file` (a checkpoint: written under a temporary name and

@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 #include <fmt/format.h>
 
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -42,7 +43,7 @@ TEST_CASE("a coupled pile run killed after a checkpoint and resumed ends with th
   CHECK(ss.at("pile_stress_samples") != "0");
   CHECK(std::stod(ss.at("peak_rss_bytes")) > 1e6);  // peak memory is reported
   // checkpoints: 1 pack, 2 settle (before install), 3 and 4 the periodic ones at 0.1 and 0.2 s of
-  // shaking, 5 the end
+  // shaking, 5 the end; the run is killed as the named one appears
   struct Kill {
     int after, run_threads, resume_threads;
     const char* cp;
@@ -52,11 +53,12 @@ TEST_CASE("a coupled pile run killed after a checkpoint and resumed ends with th
                        Kill{4, 1, 2, "checkpoint_shake_00003.bin"}, Kill{4, 2, 1, "checkpoint_shake_00003.bin"},
                        Kill{5, 2, 2, "checkpoint_shake.bin"}}) {
     const std::string out = fmt::format("test_out/pres_kill{}_{}{}", k.after, k.run_threads, k.resume_threads);
-    auto r = run_killed(fmt::format("run {} --out {} --threads {}", kCase, out, k.run_threads), k.after);
-    INFO(r.output);
-    CHECK((r.rc == 137 || r.rc == -1));  // SIGKILL
-    CHECK(!fs::exists(fs::path(out) / "pile_resume/summary.json"));
+    fs::remove_all(out);
     const fs::path cp = fs::path(out) / "pile_resume" / k.cp;
+    auto r = run_killed(fmt::format("run {} --out {} --threads {}", kCase, out, k.run_threads), cp);
+    INFO(r.output);
+    CHECK(r.rc == 128 + SIGKILL);
+    CHECK(!fs::exists(fs::path(out) / "pile_resume/summary.json"));
     REQUIRE(fs::exists(cp));
     auto q = test::run_ryudo(fmt::format("resume {} --threads {}", cp.string(), k.resume_threads));
     INFO(q.output);

@@ -6,6 +6,7 @@
 
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -42,16 +43,17 @@ TEST_CASE("a run killed after a checkpoint and resumed ends with the same output
   CHECK(fs::exists(straight / "checkpoint_shake_00002.bin"));
   CHECK(fs::exists(straight / "checkpoint_shake_00003.bin"));
   int passed = 0;
-  // killed after the settle checkpoint (2), the first periodic (3), the second periodic (4)
+  // killed as the settle checkpoint (2nd), the first periodic (3rd), the second periodic (4th) appears
   for (int after : {2, 3, 4}) {
     const std::string out = "test_out/res_kill" + std::to_string(after);
-    auto k = run_killed("run " + kTiny + " --out " + out + " --threads 1" + kCp, after);
-    INFO(k.output);
-    CHECK((k.rc == 137 || k.rc == -1));  // SIGKILL
-    CHECK(!fs::exists(fs::path(out) / "tiny/summary.json"));
+    fs::remove_all(out);
     const std::string cp = after == 2   ? out + "/tiny/checkpoint_settle.bin"
                            : after == 3 ? out + "/tiny/checkpoint_shake_00002.bin"
                                         : out + "/tiny/checkpoint_shake_00003.bin";
+    auto k = run_killed("run " + kTiny + " --out " + out + " --threads 1" + kCp, cp);
+    INFO(k.output);
+    CHECK(k.rc == 128 + SIGKILL);
+    CHECK(!fs::exists(fs::path(out) / "tiny/summary.json"));
     REQUIRE(fs::exists(cp));
     if (after == 4) CHECK(fs::exists(out + "/tiny/checkpoint_shake_00002.bin"));  // the one before
     auto r = test::run_ryudo("resume " + cp + " --threads " + (after == 3 ? "2" : "1"));
@@ -108,6 +110,17 @@ TEST_CASE("run --from the settled checkpoint: settle once, shake many; refused w
   INFO(e.output);
   CHECK(e.rc == 2);
   CHECK(e.output.find("end of settling") != std::string::npos);
+  // a branched run killed and resumed: it still says what it was branched from
+  fs::remove_all("test_out/res_branch5");
+  auto k = run_killed("run " + kTiny + " --out test_out/res_branch5 --threads 1" + kCp + from,
+                      "test_out/res_branch5/tiny/checkpoint_shake_00000.bin");
+  INFO(k.output);
+  CHECK(k.rc == 128 + SIGKILL);
+  auto kr = test::run_ryudo("resume test_out/res_branch5/tiny/checkpoint_shake_00000.bin --threads 1");
+  INFO(kr.output);
+  CHECK(kr.rc == 0);
+  CHECK(summary("test_out/res_branch5/tiny/summary.json")["branched_from"] ==
+        "\"" + (straight / "checkpoint_settle.bin").string() + "\"");
   // into the folder of the run it starts from: refused
   auto f = test::run_ryudo("run " + kTiny + " --out test_out/res_straight" + from);
   CHECK(f.rc == 2);

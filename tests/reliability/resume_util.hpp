@@ -1,6 +1,6 @@
 #pragma once
 // Shared by the kill-and-resume tests: summary.json as key -> raw value text, the comparison of two
-// finished runs, and a run killed (SIGKILL) right after its N-th checkpoint.
+// finished runs, and a run killed (SIGKILL) as soon as a given checkpoint appears.
 #include <catch2/catch.hpp>
 
 #include <cstdlib>
@@ -74,12 +74,11 @@ inline int compare_runs(const std::filesystem::path& a, const std::filesystem::p
   return d;
 }
 
-// `ryudo ARGS` killed right after its `after`-th checkpoint (coupling::kKillAfterCheckpointEnv).
-inline Run run_killed(const std::string& args, int after) {
-  setenv(coupling::kKillAfterCheckpointEnv, std::to_string(after).c_str(), 1);
-  auto r = run_ryudo(args);
-  unsetenv(coupling::kKillAfterCheckpointEnv);
-  return r;
+// `ryudo ARGS` killed (SIGKILL, by this test) as soon as the checkpoint `cp` appears; its output goes
+// to `cp`'s folder's parent as kill.log. The product has no hook for it.
+inline Run run_killed(const std::string& args, const std::filesystem::path& cp) {
+  std::filesystem::create_directories(cp.parent_path().parent_path());
+  return run_killed_at(args, cp, cp.parent_path().parent_path() / (cp.stem().string() + "_kill.log"));
 }
 
 }  // namespace ryudo::test
