@@ -19,9 +19,14 @@
 
 namespace ryudo::io {
 
-inline constexpr std::uint32_t kCheckpointFormat = 1;
+// Format 2: a run's checkpoint also carries the case's geometry and file motion (section "inputs")
+// and the case text as the run read it. The container is that of format 1, which parse_checkpoint
+// still reads; a run refuses a format-1 checkpoint, saying so (coupling/pipeline.cpp): it lacks both.
+inline constexpr std::uint32_t kCheckpointFormat = 2;
 
 std::uint32_t crc32(const void* data, std::size_t n, std::uint32_t crc = 0);
+// A file's identity for "has it changed": "fnv1a64:<16 hex digits>:<bytes>".
+std::string digest(const std::string& bytes);
 
 // A growing byte buffer with typed appends (one section's payload).
 class ByteWriter {
@@ -86,6 +91,7 @@ class ByteReader {
 };
 
 struct Checkpoint {
+  std::uint32_t format = kCheckpointFormat;
   std::string program_version;
   std::string law_table;                       // the contact-law registry's signature
   std::map<std::string, std::string> sections; // name → payload
