@@ -14,19 +14,15 @@ void require(bool ok, const std::string& where, const char* key, double v, const
     throw InputError("", where + "." + key, fmt::format("{} = {}", key, v), expected);
 }
 
-template <class Get>
-LawParams make_iwan(const std::string& name, Get& get, const std::map<std::string, std::string>& options,
-                    const std::string& file, const std::string& where) {
+LawParams make_iwan(const LawInput& in) {
   using namespace contact;
+  const std::string& name = in.name;
+  const std::string& file = in.file;
+  const std::string& where = in.where;
+  const auto& options = in.options;
+  auto get = [&](const char* key, bool required, double dflt) { return in.get(key, required, dflt); };
   auto opt = [&](const char* key, std::initializer_list<const char*> allowed, const char* dflt) {
-    std::string v = dflt;
-    if (auto it = options.find(key); it != options.end()) v = it->second;
-    std::string list;
-    for (const char* a : allowed) {
-      if (v == a) return v;
-      list += (list.empty() ? "" : ", ") + std::string(a);
-    }
-    throw InputError(file, where + "." + key, "\"" + v + "\"", "one of " + list);
+    return in.option(key, allowed, dflt);
   };
   for (const auto& [k, v] : options) {
     static const char* known[] = {"iwan", "m_v", "energy", "negative_u", "clay_area", "shear_cap", "contact_area",
@@ -92,7 +88,47 @@ LawParams make_iwan(const std::string& name, Get& get, const std::map<std::strin
   return p;
 }
 
+LawParams make_linear(const LawInput& in) {  // string options are not read (as before the registry had make rows)
+  LinearLaw::Params p{in.get("kn", true, 0), in.get("kt", true, 0), in.get("mu", true, 0), in.get("zeta_n", false, 0),
+                      in.get("zeta_t", false, 0)};
+  p.validate(in.where);
+  return p;
+}
+
+LawParams make_hooke(const LawInput& in) {
+  in.no_options();
+  HookeBenchLaw::Params p{in.get("kn", true, 0), in.get("kt", true, 0), in.get("mu", true, 0),
+                          in.get("gamma_n", false, 0), in.get("gamma_t", false, 0)};
+  p.validate(in.where);
+  return p;
+}
+
 }  // namespace
+
+double LawInput::get(const char* key, bool required, double dflt) const {
+  auto it = values.find(key);
+  if (it == values.end()) {
+    if (required) throw InputError(file, where + "." + key, "missing", "a value for law " + name);
+    return dflt;
+  }
+  return it->second;
+}
+
+std::string LawInput::option(const char* key, std::initializer_list<const char*> allowed, const char* dflt) const {
+  std::string v = dflt;
+  if (auto it = options.find(key); it != options.end()) v = it->second;
+  std::string list;
+  for (const char* a : allowed) {
+    if (v == a) return v;
+    list += (list.empty() ? "" : ", ") + std::string(a);
+  }
+  throw InputError(file, where + "." + key, "\"" + v + "\"", "one of " + list);
+}
+
+void LawInput::no_options() const {
+  if (!options.empty())
+    throw InputError(file, where + "." + options.begin()->first, "string option for law " + name, "no options");
+}
 
 void LinearLaw::Params::validate(const std::string& where) const {
   require(kn > 0, where, "kn", kn, "a normal stiffness > 0 N/m per metre");
@@ -132,29 +168,29 @@ const std::vector<LawInfo>& law_registry() {
   static const std::vector<const char*> kIwanKeys = {"kn_N_per_m", "kt_N_per_m", "friction_deg", "G_Pa", "K_Pa",
                                                      "K_pp_Pa", "tau_max_Pa", "sigma_ini_Pa", "alpha", "beta",
                                                      "iwan_elements", "r_min", "tan_phi_max", "gamma_tv", "contact_G_factor"};
-  // name            available  keys (SI)                                  summary
+  // name            available  keys (SI)                                  summary, make
   static const std::vector<LawInfo> table = {
       {"linear",      true,  {"kn", "kt", "mu", "zeta_n", "zeta_t"},
-       "linear normal spring (no tension) + tangential spring with Coulomb slider, optional damping ratios"},
+       "linear normal spring (no tension) + tangential spring with Coulomb slider, optional damping ratios", &make_linear},
       {"hooke_bench", true,  {"kn", "kt", "mu", "gamma_n", "gamma_t"},
-       "LAMMPS gran/hooke/history mirrored exactly (dashpot may pull; Coulomb cap on damped normal force)"},
-      {"iwan_sand",   true,  kIwanKeys, "linear normal spring + Iwan shear x sand pore-pressure law (eqs. 5, 8-10)"},
-      {"iwan_clay",   true,  kIwanKeys, "linear normal spring + Iwan shear, clay (no pore pressure, eq. 11)"},
-      {"iwan_dry",    true,  kIwanKeys, "linear normal spring + Iwan shear, no pore pressure (F^s = A_c T)"},
+       "LAMMPS gran/hooke/history mirrored exactly (dashpot may pull; Coulomb cap on damped normal force)", &make_hooke},
+      {"iwan_sand",   true,  kIwanKeys, "linear normal spring + Iwan shear x sand pore-pressure law (eqs. 5, 8-10)", &make_iwan},
+      {"iwan_clay",   true,  kIwanKeys, "linear normal spring + Iwan shear, clay (no pore pressure, eq. 11)", &make_iwan},
+      {"iwan_dry",    true,  kIwanKeys, "linear normal spring + Iwan shear, no pore pressure (F^s = A_c T)", &make_iwan},
       {"bonded",      false, {}, "a material setting, not a contact law: linear contacts + bonds (Model::bond_pairs) made at the end of settling"},
   };
   return table;
 }
 
-const char* law_name(LawKind k) {
-  switch (k) {
-    case LawKind::linear: return "linear";
-    case LawKind::hooke_bench: return "hooke_bench";
-    case LawKind::iwan_closed: return "iwan (closed form)";
-    case LawKind::iwan_discrete: return "iwan (discrete)";
-  }
-  return "?";
+namespace {
+template <class... L>
+const char* kind_name_of(int k, LawList<L...>) {
+  const char* names[] = {L::kind_name...};
+  return k >= 0 && k < static_cast<int>(sizeof...(L)) ? names[k] : "?";
 }
+}  // namespace
+
+const char* law_name(LawKind k) { return kind_name_of(static_cast<int>(k), LawTypes{}); }
 
 LawParams make_law(const std::string& name, const std::map<std::string, double>& values,
                    const std::string& file, const std::string& where) {
@@ -184,31 +220,9 @@ LawParams make_law(const std::string& name, const std::map<std::string, double>&
       throw InputError(file, where + "." + k, "unknown key for law " + name, "one of " + keys);
     }
   }
-  auto get = [&](const char* key, bool required, double dflt) {
-    auto it = values.find(key);
-    if (it == values.end()) {
-      if (required) throw InputError(file, where + "." + key, "missing", "a value for law " + name);
-      return dflt;
-    }
-    return it->second;
-  };
   LawParams out;
   try {
-    if (name == "linear") {
-      LinearLaw::Params p{get("kn", true, 0), get("kt", true, 0), get("mu", true, 0), get("zeta_n", false, 0),
-                          get("zeta_t", false, 0)};
-      p.validate(where);
-      out = p;
-    } else if (name == "iwan_sand" || name == "iwan_clay" || name == "iwan_dry") {
-      out = make_iwan(name, get, options, file, where);
-    } else {
-      if (!options.empty())
-        throw InputError(file, where + "." + options.begin()->first, "string option for law " + name, "no options");
-      HookeBenchLaw::Params p{get("kn", true, 0), get("kt", true, 0), get("mu", true, 0),
-                              get("gamma_n", false, 0), get("gamma_t", false, 0)};
-      p.validate(where);
-      out = p;
-    }
+    out = info->make(LawInput{name, values, options, file, where});
   } catch (const InputError& e) {
     if (file.empty()) throw;
     throw InputError(file + ": " + e.what());

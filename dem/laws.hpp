@@ -13,23 +13,26 @@
 // Output: fn = normal force on i along +n (repulsive > 0), (ftx, fty) = tangential force on i.
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
 #include <map>
 #include <string>
 #include <variant>
 #include <vector>
 
 #include "dem/laws_iwan.hpp"
+#include "dem/tangential.hpp"
 
 namespace ryudo::dem {
 
+// Kind = position in LawTypes (below); the names of the built-in ones.
 enum class LawKind : std::uint8_t { linear = 0, hooke_bench = 1, iwan_closed = 2, iwan_discrete = 3 };
-inline constexpr int kLawKinds = 4;
 
 // Linear normal spring with no tension, linear tangential spring with a Coulomb slider, optional
 // viscous contact damping given as critical-damping ratios (c = 2 zeta sqrt(m* k)). The normal
 // force is max(0, kn delta - cn vn); the slider caps |ft| at mu fn; the tangential dashpot acts
 // only while the contact sticks.
 struct LinearLaw {
+  static constexpr const char* kind_name = "linear";
   struct Params {
     double kn = 0, kt = 0, mu = 0, zeta_n = 0, zeta_t = 0;
     void validate(const std::string& where) const;
@@ -53,25 +56,12 @@ struct LinearLaw {
                           double vtx, double vty, double dt, double& fn, double& ftx, double& fty) {
     double f = c.kn * delta - c.cn * vn;
     f = f > 0.0 ? f : 0.0;
-    double sx = s.sx + vtx * dt, sy = s.sy + vty * dt;
-    const double rs = sx * nx + sy * ny;
-    sx -= rs * nx;
-    sy -= rs * ny;
-    double tx = -c.kt * sx, ty = -c.kt * sy;
-    const double fs = std::sqrt(tx * tx + ty * ty);
-    const double fc = c.mu * f;
-    const bool slip = fs > fc;
-    const double q = fc / fs;  // evaluated unconditionally: keeps the kernel branch-free
-    const double ratio = slip ? q : 1.0;
-    tx = slip ? tx * ratio : tx - c.ct * vtx;
-    ty = slip ? ty * ratio : ty - c.ct * vty;
-    sx = slip ? sx * ratio : sx;
-    sy = slip ? sy * ratio : sy;
-    s.sx = sx;
-    s.sy = sy;
+    const CoulombSpring t = coulomb_spring(s.sx, s.sy, nx, ny, vtx, vty, dt, c.kt, c.mu * f);
+    s.sx = t.sx;
+    s.sy = t.sy;
     fn = f;
-    ftx = tx;
-    fty = ty;
+    ftx = t.slip ? t.tx : t.tx - c.ct * vtx;  // the dashpot only while sticking
+    fty = t.slip ? t.ty : t.ty - c.ct * vty;
   }
 };
 
@@ -80,6 +70,7 @@ struct LinearLaw {
 // projected on the tangent plane, tangential force -(kt s + m* gamma_t v_t), Coulomb cap
 // mu |normal force including damping|, history rescaled as LAMMPS does on slip.
 struct HookeBenchLaw {
+  static constexpr const char* kind_name = "hooke_bench";
   struct Params {
     double kn = 0, kt = 0, mu = 0, gamma_n = 0, gamma_t = 0;
     void validate(const std::string& where) const;
@@ -124,11 +115,42 @@ struct HookeBenchLaw {
   }
 };
 
-using LawParams = std::variant<LinearLaw::Params, HookeBenchLaw::Params, IwanClosedLaw::Params, IwanDiscreteLaw::Params>;
+// The contact-law list: every law kind the core computes, in LawKind order (the order of LawParams'
+// alternatives, of the contact groups in Model::Impl and of the step's passes). Adding a law: its
+// header with the law struct, one entry here, one row in law_registry() (laws.cpp); docs/dem.md
+// "Adding a contact law".
+template <class... L>
+struct LawList {
+  static constexpr int size = sizeof...(L);
+};
+using LawTypes = LawList<LinearLaw, HookeBenchLaw, IwanClosedLaw, IwanDiscreteLaw>;
 
+template <class List>
+struct ParamsVariant;
+template <class... L>
+struct ParamsVariant<LawList<L...>> {
+  using type = std::variant<typename L::Params...>;
+};
+using LawParams = ParamsVariant<LawTypes>::type;
+
+inline constexpr int kLawKinds = LawTypes::size;
 inline LawKind kind_of(const LawParams& p) { return static_cast<LawKind>(p.index()); }
 double k_max(const LawParams& p);
 void validate(const LawParams& p, const std::string& where);
+
+// What a law's make function reads: the case's numeric values (SI) and string options, and where
+// they came from (for the error messages). get(): a value, or dflt, or InputError if required and
+// missing. option(): a string option, one of `allowed`, default dflt.
+struct LawInput {
+  const std::string& name;
+  const std::map<std::string, double>& values;
+  const std::map<std::string, std::string>& options;
+  const std::string& file;
+  const std::string& where;
+  double get(const char* key, bool required, double dflt) const;
+  std::string option(const char* key, std::initializer_list<const char*> allowed, const char* dflt) const;
+  void no_options() const;  // InputError if any string option was given
+};
 
 // The registry: one row per law name a case file may use.
 struct LawInfo {
@@ -136,6 +158,7 @@ struct LawInfo {
   bool available;             // false: reserved name, law not in this build yet
   std::vector<const char*> keys;  // parameter names (SI), in order
   const char* summary;
+  LawParams (*make)(const LawInput&) = nullptr;  // validated parameters from the case's values
 };
 const std::vector<LawInfo>& law_registry();
 // Builds a law from its name and key/value pairs (SI). Unknown name or key, a missing required key

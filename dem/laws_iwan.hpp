@@ -14,6 +14,7 @@
 #include <type_traits>
 
 #include "dem/contact/pore.hpp"
+#include "dem/tangential.hpp"
 
 namespace ryudo::dem {
 
@@ -22,6 +23,8 @@ struct EffectiveStressLaw {
   using Iwan = IwanT;
   using Shear = contact::EffectiveStressShear<IwanT>;
   static constexpr bool kEffectiveStress = true;
+  static constexpr const char* kind_name =
+      std::is_same_v<IwanT, contact::IwanClosed> ? "iwan (closed form)" : "iwan (discrete)";
   struct Params {
     typename Shear::Params es;
     double kn = 0, kt = 0, mu = 0;  // static stage (mu = tan friction_deg)
@@ -55,20 +58,10 @@ struct EffectiveStressLaw {
                           double& fty) {
     double f = c.kn * delta;
     f = f > 0.0 ? f : 0.0;
-    if (!c.shaking) {
-      double sx = s.sx + vtx * dt, sy = s.sy + vty * dt;
-      const double rs = sx * nx + sy * ny;
-      sx -= rs * nx;
-      sy -= rs * ny;
-      double tx = -c.kt * sx, ty = -c.kt * sy;
-      const double fs = std::sqrt(tx * tx + ty * ty);
-      const double fc = c.mu * f;
-      if (fs > fc) {
-        const double q = fc / fs;
-        tx *= q; ty *= q; sx *= q; sy *= q;
-      }
-      if (commit) { s.sx = sx; s.sy = sy; }
-      fn = f; ftx = tx; fty = ty;
+    if (!c.shaking) {  // LinearLaw without damping, term by term
+      const CoulombSpring t = coulomb_spring(s.sx, s.sy, nx, ny, vtx, vty, dt, c.kt, c.mu * f);
+      if (commit) { s.sx = t.sx; s.sy = t.sy; }
+      fn = f; ftx = t.tx; fty = t.ty;
       return;
     }
     const double tx = -ny, ty = nx;

@@ -6,6 +6,8 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <tuple>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -111,19 +113,40 @@ struct alignas(64) DiscPack {
 
 using namespace detail;
 
+template <class List>
+struct GroupTuple;
+template <class... L>
+struct GroupTuple<LawList<L...>> {
+  using type = std::tuple<Group<L>...>;
+};
+
 struct Model::Impl {
-  Group<LinearLaw> g_linear;
-  Group<HookeBenchLaw> g_hooke;
-  Group<IwanClosedLaw> g_iwc;
-  Group<IwanDiscreteLaw> g_iwd;
+  // one contact group per law of LawTypes, in LawKind order
+  GroupTuple<LawTypes>::type groups;
   template <class F>
-  void for_groups(F&& f) { f(g_linear); f(g_hooke); f(g_iwc); f(g_iwd); }
+  void for_groups(F&& f) { std::apply([&](auto&... g) { (f(g), ...); }, groups); }
   template <class F>
-  void for_groups(F&& f) const { f(g_linear); f(g_hooke); f(g_iwc); f(g_iwd); }
+  void for_groups(F&& f) const { std::apply([&](const auto&... g) { (f(g), ...); }, groups); }
   template <class F>
-  void for_es_groups(F&& f) { f(g_iwc); f(g_iwd); }
+  void for_es_groups(F&& f) {
+    for_groups([&](auto& g) { if constexpr (is_effective_stress<typename std::decay_t<decltype(g)>::LawT>::value) f(g); });
+  }
   template <class F>
-  void for_es_groups(F&& f) const { f(g_iwc); f(g_iwd); }
+  void for_es_groups(F&& f) const {
+    for_groups([&](const auto& g) { if constexpr (is_effective_stress<typename std::decay_t<decltype(g)>::LawT>::value) f(g); });
+  }
+  // f(group of law kind k)
+  template <class F>
+  void with_kind(int k, F&& f) {
+    int i = 0;
+    for_groups([&](auto& g) { if (i++ == k) f(g); });
+  }
+  // f(k, group) for each group, k its kind
+  template <class F>
+  void for_groups_indexed(F&& f) {
+    int i = 0;
+    for_groups([&](auto& g) { f(i++, g); });
+  }
   Bonds bonds;
   // energy accounting (set_energy_tracking): cumulative J/m, and per-block partial sums for the
   // deterministic reduction of the parallel step (3 per pair/wall block: slider, dashpot, rolling;

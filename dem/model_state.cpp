@@ -355,8 +355,8 @@ void Model::read_state(const std::string& bytes, const std::string& context) {
   in.tag("contacts");
   I.for_groups([&](auto& g) { get_group(in, g, n, m.walls_.size()); });
   {
-    const std::size_t np[kLawKinds] = {I.g_linear.params.size(), I.g_hooke.params.size(), I.g_iwc.params.size(),
-                                       I.g_iwd.params.size()};
+    std::size_t np[kLawKinds] = {};
+    I.for_groups_indexed([&](int k, const auto& g) { np[k] = g.params.size(); });
     for (const auto& ref : I.table)
       if (ref.kind < -1 || ref.kind >= kLawKinds ||
           (ref.kind >= 0 && (ref.index < 0 || static_cast<std::size_t>(ref.index) >= np[ref.kind])))

@@ -1,0 +1,356 @@
+#pragma once
+// The contact kernels: one pass over a block of candidate pairs (or disc-wall candidates) of one
+// contact group, templated on the law (no per-contact dispatch). The linear and bench laws use the
+// compacted, vectorised three-pass kernel; the effective-stress laws a one-pass scalar kernel. Used
+// by the step (step.cpp) only. Not a public header.
+#include <algorithm>
+#include <cmath>
+#include <type_traits>
+#include <vector>
+
+#include "dem/geometry.hpp"
+#include "dem/model_impl.hpp"
+
+namespace ryudo::dem::detail {
+
+// Effective-stress groups: the same pass, one contact at a time (the Iwan step is not vectorised).
+template <class Law, bool Commit>
+inline double pair_pass_es(Group<Law>& g, const DiscPack* __restrict P, double dt, double lim, int b, int e,
+                           double* __restrict ofx, double* __restrict ofy, double* __restrict oti,
+                           double* __restrict otj, double* e3) {
+  double ov = -kInf, er = 0;
+  const auto* params = g.params.data();
+  for (int p = b; p < e; ++p) {
+    const int i = g.pi[p], j = g.pj[p];
+    const DiscPack& di = P[i];
+    const DiscPack& dj = P[j];
+    const int o = p - b;
+    auto& S = g.st[p];
+    const double dx = di.x - dj.x, dy = di.y - dj.y, rs = di.r + dj.r;
+    if (dx * dx + dy * dy >= rs * rs) {  // lost (or not yet formed): history deleted
+      if constexpr (Commit) if (S.active()) S = typename Law::State{};
+      if constexpr (Commit) if (g.rolling) g.mr[p] = 0.0;
+      ofx[o] = 0; ofy[o] = 0; oti[o] = 0; otj[o] = 0; g.fn[p] = 0; g.ft[p] = 0;
+      continue;
+    }
+    const Kin k = pair_kin(di, dj);
+    const auto& C = g.coef[p];
+    double fn, ftx, fty;
+    Law::eval(params[C.law], C, S, Commit, k.nx, k.ny, k.delta, k.vtx, k.vty, dt, rs - k.delta, fn, ftx, fty);
+    ofx[o] = fn * k.nx + ftx;
+    ofy[o] = fn * k.ny + fty;
+    const double tor = k.nx * fty - k.ny * ftx;
+    oti[o] = di.r * tor;
+    otj[o] = dj.r * tor;
+    if (g.rolling) {
+      const double mr = rolling_moment(g.mr[p], g.rkr[p], g.rcap[p], fn, di.w - dj.w, dt);
+      if (e3 && g.rkr[p] > 0) er += std::fabs(mr) * std::fabs(g.mr[p] - g.rkr[p] * (di.w - dj.w) * dt - mr) / g.rkr[p];
+      if constexpr (Commit) g.mr[p] = mr;
+      oti[o] -= mr;
+      otj[o] += mr;
+    }
+    g.fn[p] = fn;
+    g.ft[p] = fty * k.nx - ftx * k.ny;
+    const double rmin = di.r < dj.r ? di.r : dj.r;
+    ov = std::max(ov, k.delta - lim * rmin);
+  }
+  if (e3) { e3[0] = 0; e3[1] = 0; e3[2] = er; }
+  return ov;
+}
+
+template <class Law, bool Commit>
+inline double wall_pass_es(Group<Law>& g, const std::vector<Wall>& walls, const std::vector<Vec2>& wall_v,
+                           const double* x, const double* y, const double* vx, const double* vy, const double* w,
+                           const double* r, double dt, double lim, int b, int e, double* ofx, double* ofy,
+                           double* otq, double* opow, double* e3) {
+  double ov = -kInf, er = 0;
+  const auto* params = g.params.data();
+  for (int p = b; p < e; ++p) {
+    const int i = g.wi[p];
+    const Wall& wl = walls[g.ww[p]];
+    double dx, dy, dist;
+    wall_geom(wl, x[i], y[i], dx, dy, dist);
+    const int o = p - b;
+    auto& S = g.wst[p];
+    if (!(dist < r[i])) {
+      if constexpr (Commit) if (S.active()) S = typename Law::State{};
+      if constexpr (Commit) if (g.rolling) g.wmr[p] = 0.0;
+      ofx[o] = 0; ofy[o] = 0; otq[o] = 0; opow[o] = 0; g.wfn[p] = 0; g.wft[p] = 0;
+      continue;
+    }
+    const double rinv = 1.0 / dist;
+    const double nx = dx * rinv, ny = dy * rinv;
+    const double delta = r[i] - dist;
+    const Vec2 vw = wall_v[wl.group];
+    const double dvx = vx[i] - vw.x, dvy = vy[i] - vw.y;
+    const double vn = dvx * nx + dvy * ny;
+    const double W = r[i] * w[i];
+    const double vtx = (dvx - vn * nx) + ny * W, vty = (dvy - vn * ny) - nx * W;
+    const auto& C = g.wcoef[p];
+    double fn, ftx, fty;
+    Law::eval(params[C.law], C, S, Commit, nx, ny, delta, vtx, vty, dt, 2.0 * r[i], fn, ftx, fty);
+    ofx[o] = fn * nx + ftx;
+    ofy[o] = fn * ny + fty;
+    otq[o] = r[i] * (nx * fty - ny * ftx);
+    if (g.rolling) {
+      const double mr = rolling_moment(g.wmr[p], g.wrkr[p], g.wrcap[p], fn, w[i], dt);
+      if (e3 && g.wrkr[p] > 0) er += std::fabs(mr) * std::fabs(g.wmr[p] - g.wrkr[p] * w[i] * dt - mr) / g.wrkr[p];
+      if constexpr (Commit) g.wmr[p] = mr;
+      otq[o] -= mr;
+    }
+    opow[o] = ofx[o] * vw.x + ofy[o] * vw.y;
+    g.wfn[p] = fn;
+    g.wft[p] = fty * nx - ftx * ny;
+    ov = std::max(ov, delta - lim * r[i]);
+  }
+  if (e3) { e3[0] = 0; e3[1] = 0; e3[2] = er; }
+  return ov;
+}
+
+// The compacted pair pass of the linear and bench laws over candidates [b, e) of one block:
+//  1. scalar and branch-free: the touching test (the same expression as the early exit it
+//     replaces), the touching candidates' kinematic inputs, coefficients, states and rolling
+//     springs copied into structure-of-arrays scratch (a slot per touching pair, in pair order);
+//     candidates not touching get their history deleted and zero force;
+//  2. the kinematics, the law and the forces over the touching pairs only, branch-free on
+//     contiguous arrays, so the compiler vectorises it (with -fno-math-errno);
+//  3. scalar: states and forces stored, the energy terms summed in pair order, and the forces
+//     either scattered to the discs (Scatter) or written to the block's output slots (zero for
+//     candidates not touching; the threaded gather reads them).
+// Arithmetic is term for term the old one-pass kernel's, and a non-touching candidate's zero
+// contribution is skipped in the scatter (x + 0 == x for every sum that starts at +0), so forces,
+// states and energies are bit-identical.
+template <class Law>
+struct PairScratch {
+  using Coef = typename Law::Coef;
+  using State = typename Law::State;
+  // both are plain structs of doubles (read and written field by field through double*)
+  static_assert(std::is_trivially_copyable_v<Coef> && sizeof(Coef) % sizeof(double) == 0 && alignof(Coef) == alignof(double));
+  static_assert(std::is_trivially_copyable_v<State> && sizeof(State) % sizeof(double) == 0 && alignof(State) == alignof(double));
+  static constexpr int NC = sizeof(Coef) / sizeof(double), NS = sizeof(State) / sizeof(double);
+};
+
+template <class Law, bool Commit, bool Roll, bool En, bool Scatter>
+[[gnu::flatten]] inline double pair_pass_c(Group<Law>& g, const DiscPack* __restrict P, double dt, double lim, int b,
+                                           int e, double* __restrict ofx, double* __restrict ofy,
+                                           double* __restrict oti, double* __restrict otj, double* __restrict fx,
+                                           double* __restrict fy, double* __restrict tq, double* e3) {
+  using Coef = typename Law::Coef;
+  using State = typename Law::State;
+  using Scr = PairScratch<Law>;
+  constexpr int NC = Scr::NC, NS = Scr::NS;
+  alignas(64) int T_idx[kBlock];
+  alignas(64) double T_dx[kBlock], T_dy[kBlock], T_rs[kBlock], T_dvx[kBlock], T_dvy[kBlock], T_W[kBlock], T_ri[kBlock],
+      T_rj[kBlock];
+  alignas(64) double T_c[NC][kBlock], T_s0[NS][kBlock], T_s1[NS][kBlock];
+  alignas(64) double T_dw[kBlock], T_mr0[kBlock], T_rk[kBlock], T_rc[kBlock], T_mr1[kBlock];
+  alignas(64) double T_ofx[kBlock], T_ofy[kBlock], T_oti[kBlock], T_otj[kBlock], T_fn[kBlock], T_ft[kBlock];
+  alignas(64) double T_es[kBlock], T_ed[kBlock], T_er[kBlock];
+  const int* __restrict I = g.pi.data();
+  const int* __restrict J = g.pj.data();
+  const Coef* __restrict C = g.coef.data();
+  State* __restrict S = g.st.data();
+  double* __restrict FN = g.fn.data();
+  double* __restrict FT = g.ft.data();
+  double* __restrict MR = g.mr.data();
+  const double* __restrict RK = g.rkr.data();
+  const double* __restrict RC = g.rcap.data();
+  // 1. touching test and compaction
+  int nt = 0;
+  for (int p = b; p < e; ++p) {
+    const DiscPack& di = P[I[p]];
+    const DiscPack& dj = P[J[p]];
+    const double dx = di.x - dj.x, dy = di.y - dj.y, rs = di.r + dj.r;
+    const bool touch = !(dx * dx + dy * dy >= rs * rs);
+    T_idx[nt] = p;
+    T_dx[nt] = dx; T_dy[nt] = dy; T_rs[nt] = rs;
+    T_dvx[nt] = di.vx - dj.vx; T_dvy[nt] = di.vy - dj.vy;
+    T_W[nt] = di.r * di.w + dj.r * dj.w;
+    T_ri[nt] = di.r; T_rj[nt] = dj.r;
+    const double* cv = reinterpret_cast<const double*>(&C[p]);
+    const double* sv = reinterpret_cast<const double*>(&S[p]);
+#pragma GCC unroll 16
+    for (int f = 0; f < NC; ++f) T_c[f][nt] = cv[f];
+#pragma GCC unroll 16
+    for (int f = 0; f < NS; ++f) T_s0[f][nt] = sv[f];
+    if constexpr (Roll) { T_dw[nt] = di.w - dj.w; T_mr0[nt] = MR[p]; T_rk[nt] = RK[p]; T_rc[nt] = RC[p]; }
+    nt += touch;
+    if constexpr (Commit) S[p] = State{};
+    if constexpr (Commit && Roll) MR[p] = 0.0;
+    FN[p] = 0; FT[p] = 0;
+  }
+  // 2. the touching pairs
+  alignas(64) double exc[kBlock];
+  for (int k = 0; k < nt; ++k) {
+    const double dx = T_dx[k], dy = T_dy[k];
+    const double rsq = dx * dx + dy * dy;
+    const double radsum = T_rs[k];
+    const double rr = std::sqrt(rsq);
+    const double rinv = 1.0 / rr;
+    const double nx = dx * rinv, ny = dy * rinv;
+    const double delta = radsum - rr;
+    const double dvx = T_dvx[k], dvy = T_dvy[k];
+    const double vn = dvx * nx + dvy * ny;
+    const double W = T_W[k];
+    const double vtx = (dvx - vn * nx) + ny * W;
+    const double vty = (dvy - vn * ny) - nx * W;
+    Coef c;
+    State s;
+    double* cv = reinterpret_cast<double*>(&c);
+    double* sv = reinterpret_cast<double*>(&s);
+#pragma GCC unroll 16
+    for (int f = 0; f < NC; ++f) cv[f] = T_c[f][k];
+#pragma GCC unroll 16
+    for (int f = 0; f < NS; ++f) sv[f] = T_s0[f][k];
+    double fn, ftx, fty;
+    Law::eval(c, s, nx, ny, delta, vn, vtx, vty, dt, fn, ftx, fty);
+    if constexpr (En && std::is_same_v<Law, LinearLaw>) {
+      // slider: k_t s_new . (s_trial - s_new); dashpots: -(f_n - k_n delta) v_n dt, c_t |v_t|^2 dt while sticking
+      double qx = T_s0[0][k] + vtx * dt, qy = T_s0[1][k] + vty * dt;
+      const double rq = qx * nx + qy * ny;
+      qx -= rq * nx;
+      qy -= rq * ny;
+      const double dsx = qx - s.sx, dsy = qy - s.sy;
+      const bool stick = dsx == 0.0 && dsy == 0.0;
+      T_es[k] = c.kt * (s.sx * dsx + s.sy * dsy);
+      T_ed[k] = -(fn - c.kn * delta) * vn * dt + (stick ? c.ct * (vtx * vtx + vty * vty) * dt : 0.0);
+    }
+#pragma GCC unroll 16
+    for (int f = 0; f < NS; ++f) T_s1[f][k] = sv[f];
+    double ti = T_ri[k] * (nx * fty - ny * ftx);
+    double tj = T_rj[k] * (nx * fty - ny * ftx);
+    T_ofx[k] = fn * nx + ftx;
+    T_ofy[k] = fn * ny + fty;
+    if constexpr (Roll) {
+      const double mr = rolling_moment(T_mr0[k], T_rk[k], T_rc[k], fn, T_dw[k], dt);
+      if constexpr (En) {
+        const double tr = T_mr0[k] - T_rk[k] * T_dw[k] * dt;
+        T_er[k] = T_rk[k] > 0.0 ? std::fabs(mr) * std::fabs(tr - mr) / (T_rk[k] > 0.0 ? T_rk[k] : 1.0) : 0.0;
+      }
+      T_mr1[k] = mr;
+      ti -= mr;  // the scatter subtracts oti from tq[i]: +M_r on i
+      tj += mr;  // and otj from tq[j]: -M_r on j
+    }
+    T_oti[k] = ti;
+    T_otj[k] = tj;
+    T_fn[k] = fn;
+    T_ft[k] = fty * nx - ftx * ny;
+    const double rmin = T_ri[k] < T_rj[k] ? T_ri[k] : T_rj[k];
+    exc[k] = delta - lim * rmin;
+  }
+  double ov = -kInf;
+  for (int k = 0; k < nt; ++k) ov = ov > exc[k] ? ov : exc[k];
+  // 3. store, sum, scatter
+  if constexpr (!Scatter) {
+    for (int o = 0; o < e - b; ++o) { ofx[o] = 0; ofy[o] = 0; oti[o] = 0; otj[o] = 0; }
+  }
+  double es = 0, ed = 0, er = 0;
+  for (int k = 0; k < nt; ++k) {
+    const int p = T_idx[k];
+    if constexpr (Commit) {
+      double* sv = reinterpret_cast<double*>(&S[p]);
+#pragma GCC unroll 16
+      for (int f = 0; f < NS; ++f) sv[f] = T_s1[f][k];
+    }
+    if constexpr (Commit && Roll) MR[p] = T_mr1[k];
+    FN[p] = T_fn[k];
+    FT[p] = T_ft[k];
+    if constexpr (En) {
+      if constexpr (std::is_same_v<Law, LinearLaw>) { es += T_es[k]; ed += T_ed[k]; }
+      if constexpr (Roll) er += T_er[k];
+    }
+    if constexpr (Scatter) {
+      const int i = I[p], j = J[p];
+      fx[i] += T_ofx[k]; fy[i] += T_ofy[k]; tq[i] -= T_oti[k];
+      fx[j] -= T_ofx[k]; fy[j] -= T_ofy[k]; tq[j] -= T_otj[k];
+    } else {
+      const int o = p - b;
+      ofx[o] = T_ofx[k]; ofy[o] = T_ofy[k]; oti[o] = T_oti[k]; otj[o] = T_otj[k];
+    }
+  }
+  if constexpr (En) { e3[0] = es; e3[1] = ed; e3[2] = er; }
+  return ov;
+}
+
+// e3: nullptr, or three sums for this block (slider, dashpot, rolling dissipation, J/m) when the
+// energy is tracked. Forces into the block's output slots (ofx...), or, with fx != nullptr
+// (linear and bench laws only), scattered to the discs' totals.
+template <class Law, bool Commit>
+inline double pair_pass(Group<Law>& g, const DiscPack* __restrict P, double dt, double lim, int b, int e,
+                        double* __restrict ofx, double* __restrict ofy, double* __restrict oti, double* __restrict otj,
+                        double* e3 = nullptr, double* fx = nullptr, double* fy = nullptr, double* tq = nullptr) {
+  if constexpr (is_effective_stress<Law>::value) {
+    return pair_pass_es<Law, Commit>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3);
+  } else {
+#define RYUDO_PASS(R, E, SC) pair_pass_c<Law, Commit, R, E, SC>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, fx, fy, tq, e3)
+    if (fx) {
+      if (e3) return g.rolling ? RYUDO_PASS(true, true, true) : RYUDO_PASS(false, true, true);
+      return g.rolling ? RYUDO_PASS(true, false, true) : RYUDO_PASS(false, false, true);
+    }
+    if (e3) return g.rolling ? RYUDO_PASS(true, true, false) : RYUDO_PASS(false, true, false);
+    return g.rolling ? RYUDO_PASS(true, false, false) : RYUDO_PASS(false, false, false);
+#undef RYUDO_PASS
+  }
+}
+
+template <class Law, bool Commit>
+inline double wall_pass(Group<Law>& g, const std::vector<Wall>& walls, const std::vector<Vec2>& wall_v,
+                        const double* x, const double* y, const double* vx, const double* vy, const double* w,
+                        const double* r, const double* m, double dt, double lim, int b, int e, double* ofx,
+                        double* ofy, double* otq, double* opow, double* e3 = nullptr) {
+  if constexpr (is_effective_stress<Law>::value) {
+    (void)m;
+    return wall_pass_es<Law, Commit>(g, walls, wall_v, x, y, vx, vy, w, r, dt, lim, b, e, ofx, ofy, otq, opow, e3);
+  } else {
+  double ov = -kInf, es = 0, ed = 0, er = 0;
+  for (int p = b; p < e; ++p) {
+    const int i = g.wi[p];
+    const Wall& wl = walls[g.ww[p]];
+    double dx, dy, dist;
+    wall_geom(wl, x[i], y[i], dx, dy, dist);
+    const bool touch = dist < r[i];
+    const double rinv = 1.0 / dist;
+    const double nx = dx * rinv, ny = dy * rinv;
+    const double delta = r[i] - dist;
+    const Vec2 vw = wall_v[wl.group];
+    const double dvx = vx[i] - vw.x, dvy = vy[i] - vw.y;
+    const double vn = dvx * nx + dvy * ny;
+    const double W = r[i] * w[i];
+    const double vtx = (dvx - vn * nx) + ny * W, vty = (dvy - vn * ny) - nx * W;
+    typename Law::State s = g.wst[p];
+    double fn = 0, ftx = 0, fty = 0;
+    if (touch) Law::eval(g.wcoef[p], s, nx, ny, delta, vn, vtx, vty, dt, fn, ftx, fty);
+    if constexpr (std::is_same_v<Law, LinearLaw>)
+      if (e3 && touch) {
+        const auto& c = g.wcoef[p];
+        double qx = g.wst[p].sx + vtx * dt, qy = g.wst[p].sy + vty * dt;
+        const double rq = qx * nx + qy * ny;
+        qx -= rq * nx;
+        qy -= rq * ny;
+        const double dsx = qx - s.sx, dsy = qy - s.sy;
+        es += c.kt * (s.sx * dsx + s.sy * dsy);
+        ed += -(fn - c.kn * delta) * vn * dt + (dsx == 0.0 && dsy == 0.0 ? c.ct * (vtx * vtx + vty * vty) * dt : 0.0);
+      }
+    if constexpr (Commit) g.wst[p] = s.masked(touch);
+    const int o = p - b;
+    ofx[o] = fn * nx + ftx;
+    ofy[o] = fn * ny + fty;
+    otq[o] = r[i] * (nx * fty - ny * ftx);
+    if (g.rolling) {
+      const double mr = touch ? rolling_moment(g.wmr[p], g.wrkr[p], g.wrcap[p], fn, w[i], dt) : 0.0;
+      if (e3 && touch && g.wrkr[p] > 0) er += std::fabs(mr) * std::fabs(g.wmr[p] - g.wrkr[p] * w[i] * dt - mr) / g.wrkr[p];
+      if constexpr (Commit) g.wmr[p] = mr;
+      otq[o] -= mr;
+    }
+    opow[o] = ofx[o] * vw.x + ofy[o] * vw.y;
+    g.wfn[p] = fn;
+    g.wft[p] = fty * nx - ftx * ny;
+    if (touch) ov = std::max(ov, delta - lim * r[i]);
+    (void)m;
+  }
+  if (e3) { e3[0] = es; e3[1] = ed; e3[2] = er; }
+  return ov;
+  }
+}
+
+}  // namespace ryudo::dem::detail

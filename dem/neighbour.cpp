@@ -1,0 +1,211 @@
+// Neighbour search: the cell grid and Morton renumbering of the discs, the half Verlet list of
+// candidate pairs within R_i + R_j + skin, the disc-wall candidates, the packed disc records and the
+// parallel gather (CSR) of the pair, wall and bond outputs.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <optional>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "core/timer.hpp"
+#include "dem/model.hpp"
+#include "dem/model_impl.hpp"
+#include "dem/contact_store.hpp"
+#include "dem/geometry.hpp"
+
+namespace ryudo::dem {
+
+void StepKernels::reorder_and_grid(double cell) {
+  const std::size_t n = M.x_.size();
+  double xmin = kInf, ymin = kInf, xmax = -kInf, ymax = -kInf;
+  for (std::size_t s = 0; s < n; ++s) {
+    xmin = std::min(xmin, M.x_[s]); xmax = std::max(xmax, M.x_[s]);
+    ymin = std::min(ymin, M.y_[s]); ymax = std::max(ymax, M.y_[s]);
+  }
+  if (!std::isfinite(xmin + xmax + ymin + ymax))
+    throw UnstableError(fmt::format("dem: non-finite disc position at step {}, t = {:.6g} s", M.steps_, M.time_));
+  // keep the grid at most ~4 cells per disc
+  double h = cell;
+  while (((xmax - xmin) / h + 1) * ((ymax - ymin) / h + 1) > 4.0 * n + 1024) h *= 1.5;
+  const int ncx = static_cast<int>((xmax - xmin) / h) + 1, ncy = static_cast<int>((ymax - ymin) / h) + 1;
+  grid_ = {xmin, ymin, h, ncx, ncy};
+  auto& ord = I.order;
+  ord.resize(n);
+  for (std::size_t s = 0; s < n; ++s) {
+    const auto cx = static_cast<std::uint32_t>((M.x_[s] - xmin) / h), cy = static_cast<std::uint32_t>((M.y_[s] - ymin) / h);
+    ord[s] = {morton(cx, cy), static_cast<int>(s)};
+  }
+  std::stable_sort(ord.begin(), ord.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  // permute every per-disc array
+  std::vector<std::size_t> perm(n);
+  for (std::size_t k = 0; k < n; ++k) perm[k] = static_cast<std::size_t>(ord[k].second);
+  auto apply = [&](auto& v) {
+    using T = typename std::decay_t<decltype(v)>::value_type;
+    tmp_bytes_.resize(n * sizeof(T));
+    T* t = reinterpret_cast<T*>(tmp_bytes_.data());
+    for (std::size_t k = 0; k < n; ++k) t[k] = v[perm[k]];
+    std::copy(t, t + n, v.begin());
+  };
+  apply(M.x_); apply(M.y_); apply(M.vx_); apply(M.vy_); apply(M.w_); apply(M.r_); apply(M.m_); apply(M.invm_);
+  apply(M.invI_); apply(M.fx_); apply(M.fy_); apply(M.tq_); apply(M.ux_); apply(M.uy_); apply(M.gscale_);
+  apply(M.mat_); apply(M.region_); apply(M.id_); apply(M.follow_); apply(M.flags_); apply(M.uq_);
+  for (std::size_t s = 0; s < n; ++s) M.slot_of_id_[M.id_[s]] = s;
+  I.cell_begin.assign(static_cast<std::size_t>(ncx) * ncy, 0);
+  I.cell_end.assign(static_cast<std::size_t>(ncx) * ncy, 0);
+  for (std::size_t s = 0; s < n; ++s) {
+    const int c = cell_of(M.x_[s], M.y_[s]);
+    if (s == 0 || cell_of(M.x_[s - 1], M.y_[s - 1]) != c) I.cell_begin[c] = static_cast<int>(s);
+    I.cell_end[c] = static_cast<int>(s) + 1;
+  }
+}
+
+int StepKernels::cell_of(double x, double y) const {
+  int cx = static_cast<int>((x - grid_.x0) / grid_.h), cy = static_cast<int>((y - grid_.y0) / grid_.h);
+  cx = std::clamp(cx, 0, grid_.nx - 1);
+  cy = std::clamp(cy, 0, grid_.ny - 1);
+  return cy * grid_.nx + cx;
+}
+
+void StepKernels::rebuild() {
+  Stopwatch sw;
+  if (I.laws_dirty) build_law_table();
+  const std::size_t n = M.x_.size();
+  double rmax = 0, rmin = kInf;
+  for (double r : M.r_) { rmax = std::max(rmax, r); rmin = std::min(rmin, r); }
+  if (M.skin_ <= 0) M.skin_ = n ? 0.3 * rmin : 0.1;
+  const double skin = M.skin_;
+  if (I.shaking) per_disc_ratio(I.disc_ru);
+  save_states();
+  I.for_groups([](auto& g) { g.clear_lists(); g.rolling = false; });
+  if (n) reorder_and_grid(2 * rmax + skin);
+  // disc-disc candidates: half list, j > i, within R_i + R_j + skin
+  for (std::size_t s = 0; s < n; ++s) {
+    const int i = static_cast<int>(s);
+    const double xi = M.x_[s], yi = M.y_[s], ri = M.r_[s];
+    int cx = static_cast<int>((xi - grid_.x0) / grid_.h), cy = static_cast<int>((yi - grid_.y0) / grid_.h);
+    cx = std::clamp(cx, 0, grid_.nx - 1); cy = std::clamp(cy, 0, grid_.ny - 1);
+    for (int ny = std::max(0, cy - 1); ny <= std::min(grid_.ny - 1, cy + 1); ++ny)
+      for (int nx = std::max(0, cx - 1); nx <= std::min(grid_.nx - 1, cx + 1); ++nx) {
+        const int c = ny * grid_.nx + nx;
+        for (int j = std::max(I.cell_begin[c], i + 1); j < I.cell_end[c]; ++j) {
+          const double dx = xi - M.x_[j], dy = yi - M.y_[j], cut = ri + M.r_[j] + skin;
+          if (dx * dx + dy * dy >= cut * cut) continue;
+          if ((M.flags_[s] & kFixed) && (M.flags_[j] & kFixed)) continue;
+          const LawRef ref = law(M.mat_[s], M.mat_[j]);
+          I.with_kind(ref.kind, [&](auto& g) { push_pair(g, i, j, ref); });
+        }
+      }
+  }
+  // disc-wall candidates
+  for (std::size_t wk = 0; wk < M.walls_.size(); ++wk) {
+    const Wall& wl = M.walls_[wk];
+    const double bx0 = std::min(wl.a.x, wl.b.x) - rmax - skin, bx1 = std::max(wl.a.x, wl.b.x) + rmax + skin;
+    const double by0 = std::min(wl.a.y, wl.b.y) - rmax - skin, by1 = std::max(wl.a.y, wl.b.y) + rmax + skin;
+    for (std::size_t s = 0; s < n; ++s) {
+      if (M.x_[s] < bx0 || M.x_[s] > bx1 || M.y_[s] < by0 || M.y_[s] > by1) continue;
+      if (M.flags_[s] & kFixed) continue;
+      double dx, dy, dist;
+      wall_geom(wl, M.x_[s], M.y_[s], dx, dy, dist);
+      if (dist >= M.r_[s] + skin) continue;
+      const LawRef ref = law(M.mat_[s], wl.material);
+      I.with_kind(ref.kind, [&](auto& g) { push_wall(g, static_cast<int>(s), static_cast<int>(wk), ref); });
+    }
+  }
+  // wall contacts in disc order (deterministic, local)
+  I.for_groups([&](auto& g) { sort_walls(g); });
+  for (std::size_t s = 0; s < n; ++s) { M.x0_[s] = M.x_[s]; M.y0_[s] = M.y_[s]; }
+  for (auto& d : I.wall_disp_since) d = Vec2{};
+  {
+    Bonds& B = I.bonds;
+    for (std::size_t k = 0; k < B.size(); ++k) {
+      B.si[k] = static_cast<int>(M.slot_of_id_[B.id_i[k]]);
+      B.sj[k] = static_cast<int>(M.slot_of_id_[B.id_j[k]]);
+    }
+  }
+  size_arrays();
+  refresh_pack();
+  if (M.threads_ > 1) build_csr();
+  else clear_csr();  // a gather of an earlier list (another thread count) must not outlive it
+  I.list_dirty = false;
+  ++M.rebuilds_;
+  M.times_.rebuild += sw.seconds();
+}
+
+void StepKernels::refresh_pack() {
+  const std::size_t n = M.x_.size();
+  I.pack.resize(n);
+  for (std::size_t s = 0; s < n; ++s)
+    I.pack[s] = {M.x_[s], M.y_[s], M.vx_[s], M.vy_[s], M.w_[s], M.r_[s], 0.0, 0.0};
+  I.pack_dirty = false;
+}
+
+std::size_t StepKernels::total_pairs() const {
+  std::size_t n = 0;
+  I.for_groups([&](const auto& g) { n += g.pi.size(); });
+  return n;
+}
+
+std::size_t StepKernels::total_walls() const {
+  std::size_t n = 0;
+  I.for_groups([&](const auto& g) { n += g.wi.size(); });
+  return n;
+}
+
+void StepKernels::size_arrays() {
+  const std::size_t np = total_pairs(), nw = total_walls();
+  I.pfx.resize(np); I.pfy.resize(np); I.pti.resize(np); I.ptj.resize(np);
+  I.wfx.resize(nw); I.wfy.resize(nw); I.wtq.resize(nw); I.wpow.resize(nw);
+  const std::size_t nb = I.bonds.size();
+  I.bonds.ofx.resize(nb); I.bonds.ofy.resize(nb); I.bonds.oti.resize(nb); I.bonds.otj.resize(nb);
+}
+
+void StepKernels::clear_csr() {
+  I.csr_begin.clear(); I.csr.clear(); I.wcsr_begin.clear(); I.wcsr.clear();
+  I.bonds.csr_begin.clear(); I.bonds.csr.clear();
+}
+
+void StepKernels::build_csr() {
+  const std::size_t n = M.x_.size();
+  I.csr_begin.assign(n + 1, 0);
+  I.wcsr_begin.assign(n + 1, 0);
+  auto count = [&](const auto& g) {
+    for (std::size_t p = 0; p < g.pi.size(); ++p) { ++I.csr_begin[g.pi[p] + 1]; ++I.csr_begin[g.pj[p] + 1]; }
+    for (std::size_t p = 0; p < g.wi.size(); ++p) ++I.wcsr_begin[g.wi[p] + 1];
+  };
+  I.for_groups(count);
+  for (std::size_t s = 0; s < n; ++s) { I.csr_begin[s + 1] += I.csr_begin[s]; I.wcsr_begin[s + 1] += I.wcsr_begin[s]; }
+  I.csr.resize(I.csr_begin[n]);
+  I.wcsr.resize(I.wcsr_begin[n]);
+  std::vector<int> fill(I.csr_begin.begin(), I.csr_begin.end() - 1), wfill(I.wcsr_begin.begin(), I.wcsr_begin.end() - 1);
+  int off = 0, woff = 0;
+  auto put = [&](const auto& g) {
+    for (std::size_t p = 0; p < g.pi.size(); ++p) {
+      const int gp = off + static_cast<int>(p);
+      I.csr[fill[g.pi[p]]++] = gp << 1;
+      I.csr[fill[g.pj[p]]++] = (gp << 1) | 1;
+    }
+    for (std::size_t p = 0; p < g.wi.size(); ++p) I.wcsr[wfill[g.wi[p]]++] = woff + static_cast<int>(p);
+    off += static_cast<int>(g.pi.size());
+    woff += static_cast<int>(g.wi.size());
+  };
+  I.for_groups(put);
+  Bonds& B = I.bonds;
+  B.csr_begin.assign(n + 1, 0);
+  for (std::size_t k = 0; k < B.size(); ++k) { ++B.csr_begin[B.si[k] + 1]; ++B.csr_begin[B.sj[k] + 1]; }
+  for (std::size_t s = 0; s < n; ++s) B.csr_begin[s + 1] += B.csr_begin[s];
+  B.csr.resize(B.csr_begin[n]);
+  std::vector<int> bfill(B.csr_begin.begin(), B.csr_begin.end() - 1);
+  for (std::size_t k = 0; k < B.size(); ++k) {
+    B.csr[bfill[B.si[k]]++] = static_cast<int>(k) << 1;
+    B.csr[bfill[B.sj[k]]++] = (static_cast<int>(k) << 1) | 1;
+  }
+}
+
+}  // namespace ryudo::dem
