@@ -35,6 +35,9 @@ struct Opts {
   std::vector<double> radii;
   double frequency = 0;
   int threads = 1, seeds = 1;
+  std::vector<double> small_amplitudes = {1e-5, 3e-5, 1e-4};
+  int small_cycles = 3;
+  double small_frequency = 0.5;
   Material m;
 };
 Opts o;
@@ -154,7 +157,7 @@ int run_dem(CLI::App& sub) {
   auto seed_tag = [&](std::uint64_t seed) { return K > 1 ? fmt::format(" seed {}", seed) : std::string(); };
   for (double R : c.radii) {
     const std::string rt = fmt::format("R{:.3f}", R);
-    if (o.dem_test != "cyclic") {
+    if (o.dem_test != "cyclic" && o.dem_test != "small") {
       std::vector<double> Gs, Ts;
       for (int i = 0; i < K; ++i) {
         SimpleShearSpec dry = c.spec;
@@ -185,6 +188,57 @@ int run_dem(CLI::App& sub) {
         stats_row(R, "monotonic", "", g, "G_Pa");
         stats_row(R, "monotonic", "", t, "tau_peak_Pa");
       }
+    }
+    if (o.dem_test == "small") {
+      // small strain-controlled cycles about the consolidated state (drained: the law's iwan_dry twin),
+      // beside the first loading of the monotonic test at the same strain (its secant τ(γ_a)/γ_a)
+      std::vector<std::vector<double>> Gs(o.small_amplitudes.size()), Gf(o.small_amplitudes.size());
+      for (int i = 0; i < K; ++i) {
+        SimpleShearSpec dry = c.spec;
+        dry.radius = R;
+        dry.seed = c.spec.seed + static_cast<std::uint64_t>(i);
+        dry.law = "iwan_dry";
+        Specimen base = build_specimen(dry);
+        Specimen M = base;
+        const auto mono = run_monotonic(M, std::max(c.g_fit_hi, 2.0 * o.small_amplitudes.back()), c.monotonic_rate, 5, c.g_fit_lo,
+                                        c.g_fit_hi);
+        write_samples(seed_dir(dry.seed) + "dem_small_monotonic_" + rt + ".csv", mono.samples);
+        for (std::size_t a = 0; a < o.small_amplitudes.size(); ++a) {
+          const double ga = o.small_amplitudes[a];
+          Specimen S = base;
+          const auto r = run_small_cycles(S, ga, o.small_cycles, o.small_frequency);
+          // first loading: mean τ − τ_0 over the monotonic samples within ±10 % of γ_a, over γ_a
+          double st = 0, sg = 0;
+          int ns = 0;
+          const double g0 = mono.samples.front().gamma, tau0 = mono.samples.front().tau;
+          for (const auto& x : mono.samples)
+            if (std::fabs(x.gamma - g0 - ga) <= 0.1 * ga) { st += x.tau - tau0; sg += x.gamma - g0; ++ns; }
+          const double gfirst = ns > 0 && sg > 0 ? st / sg : 0.0;
+          const double Gt = m0.G0 / (1.0 + ga / (m0.tau_max / m0.G0));
+          fmt::print("DEM small cycles R = {} m{}: {} discs, γ_a {:.3g}, {} cycles at {:g} Hz: G_secant {:.4g} Pa, damping {:.3f}, "
+                     "σ_v {:.4g} Pa; first loading τ/γ at γ_a {:.4g} Pa ({} samples); backbone secant {:.4g} Pa; "
+                     "Iwan equilibrium unbalanced {:.2e}; wall {:.1f} s\n",
+                     R, seed_tag(dry.seed), S.discs, ga, o.small_cycles, o.small_frequency, r.G_secant_Pa, r.damping,
+                     r.sigma_v_mean_Pa, gfirst, ns, Gt, base.iwan_equilibrium_ratio, r.wall_s);
+          std::fflush(stdout);
+          write_samples(seed_dir(dry.seed) + fmt::format("dem_small_{}_g{:.0e}.csv", rt, ga), r.samples);
+          summary += fmt::format("{},small_{:g},,{},{:.5f},,,,,,,{:.6e},,{:.6e},{:.4f},{:.2f},,,,,,,{}\n", R, ga, S.discs,
+                                 S.porosity, r.G_secant_Pa, S.K_oed_Pa, r.cycles / r.frequency, r.wall_s, dry.seed);
+          Gs[a].push_back(r.G_secant_Pa);
+          Gf[a].push_back(gfirst);
+        }
+      }
+      if (K > 1)
+        for (std::size_t a = 0; a < o.small_amplitudes.size(); ++a) {
+          const SeedStats g = sample_stats(Gs[a]), f = sample_stats(Gf[a]);
+          fmt::print("DEM small cycles R = {} m, γ_a {:.3g}, seeds {}–{}: G_secant mean {:.4g} Pa (sd {:.3g}, {:.1f} %; se {:.3g}); "
+                     "first loading mean {:.4g} Pa (sd {:.3g}, se {:.3g})\n",
+                     R, o.small_amplitudes[a], c.spec.seed, c.spec.seed + K - 1, g.mean, g.sd, 100.0 * g.sd / g.mean, g.se, f.mean,
+                     f.sd, f.se);
+          stats_row(R, "small", fmt::format("{}", o.small_amplitudes[a]), g, "G_secant_Pa");
+          stats_row(R, "small", fmt::format("{}", o.small_amplitudes[a]), f, "G_first_loading_Pa");
+        }
+      continue;
     }
     if (o.dem_test == "monotonic") continue;
     std::vector<std::vector<double>> N(c.csr.size());
@@ -272,7 +326,14 @@ ryudo::app::CommandRegistrar reg("element", [](CLI::App& root) {
   sub->add_option("--gamma-tv", o.gamma_tv, "volumetric threshold shear strain (default 1e-4; 0 = the paper's law)")
       ->check(CLI::Range(0.0, 0.1));
   sub->add_option("--dem", o.dem, "DEM simple shear: a specimen file (cases/cyclic_simple_shear/specimen.toml)");
-  sub->add_option("--dem-test", o.dem_test, "DEM: monotonic | cyclic | all")->check(CLI::IsMember({"monotonic", "cyclic", "all"}));
+  sub->add_option("--dem-test", o.dem_test, "DEM: monotonic | cyclic | all | small (strain-controlled small cycles: G_max)")
+      ->check(CLI::IsMember({"monotonic", "cyclic", "all", "small"}));
+  sub->add_option("--small-amplitude", o.small_amplitudes, "DEM small cycles: strain amplitudes (default 1e-5 3e-5 1e-4)")
+      ->check(CLI::Range(1e-8, 1e-2));
+  sub->add_option("--small-cycles", o.small_cycles, "DEM small cycles: full cycles after the ramp cycle (default 3)")
+      ->check(CLI::Range(1, 100));
+  sub->add_option("--small-frequency", o.small_frequency, "DEM small cycles: frequency [Hz] (default 0.5)")
+      ->check(CLI::PositiveNumber);
   sub->add_option("--radius", o.radii, "DEM: disc radii R̄ [m] (default: the file's test.radii_m)");
   sub->add_option("--threads", o.threads, "DEM: OpenMP threads")->check(CLI::PositiveNumber);
   sub->add_option("--seeds", o.seeds,

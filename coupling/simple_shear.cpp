@@ -844,3 +844,64 @@ std::string set_table_keys(const std::string& text, const std::string& table,
 }
 
 }  // namespace ryudo::coupling
+
+namespace ryudo::coupling {
+
+SmallCycleResult run_small_cycles(Specimen& S, double amplitude, int cycles, double frequency, int sample_every) {
+  const auto t0w = std::chrono::steady_clock::now();
+  if (!(amplitude > 0 && amplitude < 0.01))
+    throw InputError(S.spec.source, "test.small_amplitude", fmt::format("{}", amplitude), "a strain amplitude in (0, 0.01)");
+  if (!(frequency > 0)) throw InputError(S.spec.source, "test.small_frequency_Hz", fmt::format("{}", frequency), "> 0 Hz");
+  if (cycles < 1) throw InputError(S.spec.source, "test.small_cycles", fmt::format("{}", cycles), "≥ 1");
+  SmallCycleResult r;
+  r.amplitude = amplitude;
+  r.frequency = frequency;
+  r.cycles = cycles;
+  const double gain = servo_gain(S.spec);
+  const double dt = S.model.dt();
+  const double w = 2.0 * kPi * frequency, T = 1.0 / frequency;
+  const double g0 = S.gamma, ts = S.model.time();
+  auto target = [&](double t) {
+    const double e = std::min(1.0, t / T);
+    return g0 + amplitude * e * std::sin(w * t);
+  };
+  const long n = static_cast<long>(std::ceil((cycles + 1) * T / dt));
+  r.samples.push_back(sample(S, 0, false));
+  for (long k = 0; k < n; ++k) {
+    const double t = S.model.time() - ts;
+    // the rate that brings γ to its target at the end of this step (no drift from round-off)
+    const double gdot = (target(t + dt) - S.gamma) / dt;
+    shear_step(S, gdot, gain);
+    if ((k + 1) % sample_every == 0) {
+      ShearSample x = sample(S, static_cast<int>((t + dt) / T), false);
+      r.samples.push_back(x);
+    }
+  }
+  // the last cycle
+  const double t_last = ts + cycles * T;
+  double sp = 0, sm = 0, gp = 0, gm = 0, sv = 0, area = 0;
+  int np = 0, nm = 0, nv = 0;
+  const ShearSample* prev = nullptr;
+  for (const auto& x : r.samples) {
+    if (x.t < t_last - 1e-12) continue;
+    const double g = x.gamma - g0;
+    if (g >= 0.95 * amplitude) { sp += x.tau; gp += g; ++np; }
+    if (g <= -0.95 * amplitude) { sm += x.tau; gm += g; ++nm; }
+    sv += x.sigma_v;
+    ++nv;
+    if (prev) area += 0.5 * (x.tau + prev->tau) * (x.gamma - prev->gamma);
+    prev = &x;
+  }
+  if (np > 0 && nm > 0) {
+    r.tau_plus_Pa = sp / np;
+    r.tau_minus_Pa = sm / nm;
+    r.G_secant_Pa = (r.tau_plus_Pa - r.tau_minus_Pa) / (gp / np - gm / nm);
+    const double Wst = 0.5 * r.G_secant_Pa * amplitude * amplitude;
+    r.damping = Wst > 0 ? std::fabs(area) / (4.0 * kPi * Wst) : 0.0;
+  }
+  r.sigma_v_mean_Pa = nv ? sv / nv : 0.0;
+  r.wall_s = seconds_since(t0w);
+  return r;
+}
+
+}  // namespace ryudo::coupling

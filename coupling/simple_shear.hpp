@@ -112,6 +112,23 @@ struct MonotonicResult {
 MonotonicResult run_monotonic(Specimen& s, double gamma_max, double rate, int sample_every = 20,
                               double g_fit_lo = kGFitLo, double g_fit_hi = kGFitHi);
 
+// Small strain-controlled cycles about the consolidated state (the laboratory's G_max: a resonant
+// column, bender elements or cyclic tests at γ ≤ 1e-5 take the secant of a closed unload–reload loop,
+// not the first loading from the consolidated state). γ(t) = γ_a e(t) sin(2π f t), e ramping from 0 to 1
+// over the first cycle (no velocity jump), then `cycles` cycles at γ_a; drained with the specimen's law.
+//   G_secant = (τ̄⁺ − τ̄⁻)/(γ̄⁺ − γ̄⁻) over the last cycle, τ̄^± the mean τ over the samples with
+//              |γ − γ_0| ≥ 0.95 γ_a on either side (the loop's peak-to-peak secant);
+//   damping  = ΔW/(4π W) of the last cycle (loop area over 4π × the secant's stored energy).
+struct SmallCycleResult {
+  double amplitude = 0, frequency = 0;
+  double G_secant_Pa = 0, damping = 0;
+  double tau_plus_Pa = 0, tau_minus_Pa = 0, sigma_v_mean_Pa = 0;
+  int cycles = 0;
+  std::vector<ShearSample> samples;
+  double wall_s = 0;
+};
+SmallCycleResult run_small_cycles(Specimen& s, double amplitude, int cycles, double frequency, int sample_every = 5);
+
 struct CyclicResult {
   double csr = 0, frequency = 0;
   bool liquefied = false;
