@@ -216,10 +216,11 @@ int run_dem(CLI::App& sub) {
           const double gfirst = ns > 0 && sg > 0 ? st / sg : 0.0;
           const double Gt = m0.G0 / (1.0 + ga / (m0.tau_max / m0.G0));
           fmt::print("DEM small cycles R = {} m{}: {} discs, γ_a {:.3g}, {} cycles at {:g} Hz: G_secant {:.4g} Pa, damping {:.3f}, "
-                     "σ_v {:.4g} Pa; first loading τ/γ at γ_a {:.4g} Pa ({} samples); backbone secant {:.4g} Pa; "
+                     "σ_v {:.4g} Pa; interior strain {:.3g} of the imposed {:.3g} (peak to peak), G over it {:.4g} Pa; "
+                     "first loading τ/γ at γ_a {:.4g} Pa ({} samples); backbone secant {:.4g} Pa; "
                      "Iwan equilibrium unbalanced {:.2e}; wall {:.1f} s\n",
                      R, seed_tag(dry.seed), S.discs, ga, o.small_cycles, o.small_frequency, r.G_secant_Pa, r.damping,
-                     r.sigma_v_mean_Pa, gfirst, ns, Gt, base.iwan_equilibrium_ratio, r.wall_s);
+                     r.sigma_v_mean_Pa, r.gamma_interior_pp, r.gamma_imposed_pp, r.G_interior_Pa, gfirst, ns, Gt, base.iwan_equilibrium_ratio, r.wall_s);
           std::fflush(stdout);
           write_samples(seed_dir(dry.seed) + fmt::format("dem_small_{}_g{:.0e}.csv", rt, ga), r.samples);
           summary += fmt::format("{},small_{:g},,{},{:.5f},,,,,,,{:.6e},,{:.6e},{:.4f},{:.2f},,,,,,,{}\n", R, ga, S.discs,

@@ -867,8 +867,24 @@ SmallCycleResult run_small_cycles(Specimen& S, double amplitude, int cycles, dou
   };
   const long n = static_cast<long>(std::ceil((cycles + 1) * T / dt));
   r.samples.push_back(sample(S, 0, false));
+  // disc positions at the last cycle's peaks (phase π/2: +γ_a, 3π/2: −γ_a)
+  const double t_hi = cycles * T + 0.25 * T, t_lo = cycles * T + 0.75 * T;
+  std::vector<double> xp, xm, yp;
+  double gam_p = 0, gam_m = 0;
+  auto snap = [&](std::vector<double>& xs, double& g) {
+    const dem::Model& m = S.model;
+    xs.assign(m.size(), 0.0);
+    yp.assign(m.size(), 0.0);
+    for (std::size_t q = 0; q < m.size(); ++q) {
+      xs[m.id(q)] = m.x()[q];
+      yp[m.id(q)] = m.y()[q];
+    }
+    g = S.gamma;
+  };
   for (long k = 0; k < n; ++k) {
     const double t = S.model.time() - ts;
+    if (t < t_hi && t + dt >= t_hi) snap(xp, gam_p);
+    if (t < t_lo && t + dt >= t_lo) snap(xm, gam_m);
     // the rate that brings γ to its target at the end of this step (no drift from round-off)
     const double gdot = (target(t + dt) - S.gamma) / dt;
     shear_step(S, gdot, gain);
@@ -900,6 +916,27 @@ SmallCycleResult run_small_cycles(Specimen& S, double amplitude, int cycles, dou
     r.damping = Wst > 0 ? std::fabs(area) / (4.0 * kPi * Wst) : 0.0;
   }
   r.sigma_v_mean_Pa = nv ? sv / nv : 0.0;
+  if (!xp.empty() && !xm.empty() && xp.size() == xm.size()) {
+    const dem::Model& m = S.model;
+    const double R = S.spec.radius, ylo = S.y_base + 2.0 * R, yhi = S.y_base + S.height() - 2.0 * R;
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int cnt = 0;
+    for (std::size_t q = 0; q < m.size(); ++q) {
+      if (m.flags()[q] & dem::kFixed) continue;
+      const int id = m.id(q);
+      const double y = yp[id];
+      if (y < ylo || y > yhi) continue;
+      const double d = xp[id] - xm[id];
+      sx += y; sy += d; sxx += y * y; sxy += y * d;
+      ++cnt;
+    }
+    const double den = cnt * sxx - sx * sx;
+    if (cnt > 10 && den > 0) {
+      r.gamma_interior_pp = (cnt * sxy - sx * sy) / den;
+      r.gamma_imposed_pp = gam_p - gam_m;
+      if (r.gamma_interior_pp > 0) r.G_interior_Pa = (r.tau_plus_Pa - r.tau_minus_Pa) / r.gamma_interior_pp;
+    }
+  }
   r.wall_s = seconds_since(t0w);
   return r;
 }

@@ -1,0 +1,58 @@
+// The independent reference of `ryudo verify ground`: the 1-D shear-beam eigenvalues against closed
+// forms, and the transfer-function estimate against a linear system with a known resonance.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <vector>
+
+#include "verification/ground/ground_column.hpp"
+
+using namespace ryudo::verification::ground;
+
+TEST_CASE("shear beam: uniform G gives f_n = (2n − 1) Vs/4H; G ∝ depth gives j_0,n/(4π) √(G_H/ρ)/H") {
+  const double H = 9.0, rho = 1937.0, G = 58.83e6;
+  const int ne = 400;
+  std::vector<double> Gu(ne, G), r(ne, rho), Gl(ne);
+  for (int e = 0; e < ne; ++e) Gl[e] = G * (e + 0.5) / ne;  // depth from the top
+  const auto fu = shear_beam_frequencies(Gu, r, H, 3);
+  const double Vs = std::sqrt(G / rho);
+  for (int n = 1; n <= 3; ++n) CHECK(fu[n - 1] == Approx((2 * n - 1) * Vs / (4 * H)).epsilon(1e-4));
+  const auto fl = shear_beam_frequencies(Gl, r, H, 2);
+  const double pi = 3.14159265358979323846;
+  CHECK(fl[0] == Approx(2.404825557695773 / (4 * pi) * Vs / H).epsilon(2e-3));
+  CHECK(fl[1] == Approx(5.520078110286311 / (4 * pi) * Vs / H).epsilon(2e-3));
+  // a wrong profile must not pass: uniform vs linear differ by 23 %
+  CHECK(std::fabs(fl[0] / fu[0] - 1) > 0.2);
+}
+
+TEST_CASE("transfer function of a base-excited oscillator peaks at its natural frequency") {
+  const double dt = 0.002, T = 120.0, f0 = 3.7, zeta = 0.03, w0 = 2 * 3.14159265358979323846 * f0;
+  const auto a = broadband_motion(0.5, 20.0, 0.05, dt, T, 7);
+  // base velocity and the absolute velocity of a mass on a spring–dashpot over the base (semi-implicit Euler, fine step)
+  std::vector<double> vb(a.size()), vm(a.size());
+  double v = 0, x = 0, xb = 0, vbase = 0;
+  const int sub = 20;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    for (int s = 0; s < sub; ++s) {
+      const double h = dt / sub;
+      vbase += a[i] * h;
+      xb += vbase * h;
+      const double acc = -w0 * w0 * (x - xb) - 2 * zeta * w0 * (v - vbase);
+      v += acc * h;
+      x += v * h;
+    }
+    vb[i] = vbase;
+    vm[i] = v;
+  }
+  const auto sp = transfer_function(vb, vm, dt, 8.0);
+  CHECK(sp.segments >= 20);
+  CHECK(sp.df == Approx(1.0 / (4096 * dt)));
+  const double fp = peak_frequency(sp, 0.5, 20.0);
+  CHECK(fp == Approx(f0 * std::sqrt(1 - 2 * zeta * zeta)).epsilon(0.01));
+  // the amplitude below the resonance: |H| = √(1 + (2ζr)²)/√((1 − r²)² + (2ζr)²), r = f/f0
+  double h1 = 0, f1 = 0;
+  for (std::size_t k = 0; k < sp.f.size(); ++k)
+    if (std::fabs(sp.f[k] - 1.5) < 0.5 * sp.df) h1 = sp.H[k], f1 = sp.f[k];
+  const double rr = f1 / f0, q = 2 * zeta * rr;
+  CHECK(h1 == Approx(std::sqrt(1 + q * q) / std::sqrt((1 - rr * rr) * (1 - rr * rr) + q * q)).epsilon(0.02));
+}

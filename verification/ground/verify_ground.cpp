@@ -1,0 +1,239 @@
+// ryudo verify ground (issue #20 item 6; docs/effective-stress.md §10.4): for a layer of a case, a settled,
+// submerged column of its discs (the material's contacts with its `iwan_dry` twin: the skeleton as waves
+// see it, no pore pressure) on a rigid rough base, frictionless side walls, shaken by a small broadband
+// motion. Rows per column width: the first resonance of the surface/base transfer function (H1, Welch)
+// against the first mode of a 1-D shear beam with the G(z) the law implies at the column's stresses,
+// G(z) = G_Pa · σ'v(z)/σ_ini (the contact's tributary area A_c = F^n/σ_ini makes the contact stiffness,
+// hence the assembly's G, proportional to the local stress; σ'v(z) = γ' z), tolerance 10 %; σ'v(z) in
+// bands against γ' z (5 %); the frequency resolution; the two widths against each other (lateral walls).
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "coupling/pipeline.hpp"
+#include "dem/model.hpp"
+#include "dem/settle.hpp"
+#include "io/case.hpp"
+#include "verification/ground/ground_column.hpp"
+#include "verification/report.hpp"
+
+namespace ryudo::verification::ground {
+namespace {
+
+constexpr double kGammaW = 9.81e3;  // the DEM's buoyancy (γ_w = ρ_w g, ρ_w = 1000, g = 9.81)
+
+struct Layer {
+  std::string case_file, name;
+  double height = 6.0;
+  std::vector<double> widths = {24.0, 48.0};
+  double duration = 30.0, rms = 0.05, f_lo = 0.5, f_hi = 20.0, segment = 8.0;
+};
+
+struct ColumnResult {
+  double f1 = 0, f2 = 0, df = 0, width = 0, sim_s = 0;
+  int segments = 0, discs = 0;
+  std::vector<dem::StressBand> bands;
+  double y_surface = 0, y_base = 0, gamma_eff = 0, n_achieved = 0;
+};
+
+std::string material_text(const std::string& file, const std::string& name) {
+  toml::table t;
+  try {
+    t = toml::parse_file(file);
+  } catch (const toml::parse_error& e) {
+    throw InputError(file, fmt::format("line {}", e.source().begin.line), std::string(e.description()), "valid TOML");
+  }
+  const toml::table* mt = t["materials"][name].as_table();
+  if (!mt) throw InputError(file, "materials." + name, "no such material", "a [materials.<name>] table");
+  toml::table m = *mt;
+  m.insert_or_assign("group", "box");
+  m.insert_or_assign("law", "iwan_dry");  // the skeleton: no pore pressure
+  std::ostringstream s;
+  s << m;
+  return s.str();
+}
+
+ColumnResult run_column(const Layer& L, double W, const std::filesystem::path& out, Report& rep) {
+  const std::string mat = material_text(L.case_file, L.name);
+  toml::table mt = toml::parse(mat);
+  const double gt = mt["unit_weight_N_per_m3"].value_or(0.0);
+  const double dt_m = 0.005;
+  const auto acc = broadband_motion(L.f_lo, L.f_hi, L.rms, dt_m, L.duration, 1);
+  std::string mot = fmt::format("# units = m/s2\n# dt = {}\n", dt_m);
+  for (double a : acc) mot += fmt::format("{:.8e}\n", a);
+  std::filesystem::create_directories(out);
+  const auto mfile = out / "broadband.csv";
+  write_file_atomic(mfile, mot);
+  const std::string name = fmt::format("column_{}_W{:g}", L.name, W);
+  const std::string text = fmt::format(R"(schema = 1
+[run]
+name = "{}"
+seed = 1
+[geometry]
+kind = "box"
+width_m = {}
+height_m = {}
+water_level_m = {}
+[materials.{}]
+{}
+[stages.settle]
+tolerance = 1e-3
+t_max_s = 30.0
+[stages.shake]
+rough_base = "fixed"
+local_damping = 0.0
+duration_s = {}
+[motion]
+kind = "file"
+file = "{}"
+format = "csv"
+units = "m/s2"
+window_s = 0.0
+baseline = "none"
+[outputs]
+vtu_interval_s = 0.0
+history_interval_s = 0.05
+)",
+                                       name, W, L.height, L.height, L.name, mat, L.duration, mfile.string());
+  const auto cfile = out / (name + ".toml");
+  write_file_atomic(cfile, text);
+  const auto cs = io::CaseFile::load(cfile, {"outputs.vtu_interval_s=1000"});
+  coupling::RunOptions o;
+  o.out_root = out;
+  o.threads = 1;
+  ColumnResult r;
+  r.width = W;
+  std::vector<int> top;
+  std::vector<double> vin, vout;
+  long k = 0, every = 1;
+  double R = 0;
+  o.test_shake_hook = [&](dem::Model& m) {
+    if (k == 0) {
+      every = std::max(1L, std::lround(0.002 / m.dt()));
+      double ytop = -1e300, ybot = 1e300, area = 0, mass_w = 0;
+      for (std::size_t s = 0; s < m.size(); ++s) {
+        ytop = std::max(ytop, m.y()[s] + m.radius()[s]);
+        ybot = std::min(ybot, m.y()[s] - m.radius()[s]);
+        R += m.radius()[s];
+        area += M_PI * m.radius()[s] * m.radius()[s];
+        mass_w += m.mass()[s] * m.gravity_scale()[s];
+      }
+      R /= m.size();
+      for (std::size_t s = 0; s < m.size(); ++s)
+        if (!(m.flags()[s] & dem::kFixed) && m.y()[s] + m.radius()[s] >= ytop - 2 * R) top.push_back(m.id(s));
+      // the surface: the mean top of the highest disc in bins of 4R across the column
+      const int nb = std::max(1, static_cast<int>(W / (4 * R)));
+      std::vector<double> hi(nb, -1e300);
+      for (std::size_t s = 0; s < m.size(); ++s) {
+        const int b = std::clamp(static_cast<int>(m.x()[s] / W * nb), 0, nb - 1);
+        hi[b] = std::max(hi[b], m.y()[s] + m.radius()[s]);
+      }
+      double ys = 0;
+      for (double h : hi) ys += h;
+      r.y_surface = ys / nb;
+      r.y_base = ybot;
+      r.discs = static_cast<int>(m.size());
+      r.n_achieved = 1.0 - area / (W * (r.y_surface - r.y_base));
+      r.gamma_eff = 9.81 * mass_w / (W * (r.y_surface - r.y_base));  // the discs' own buoyant weight per volume
+      r.bands = dem::stress_profile(m, 1.5, 2 * R, W - 2 * R, ybot, r.y_surface);
+    }
+    if (k++ % every == 0) {
+      double a = 0, b = 0;
+      int na = 0;
+      for (std::size_t s = 0; s < m.size(); ++s)
+        if (m.flags()[s] & dem::kFixed) { a += m.vx()[s]; ++na; }
+      for (int id : top) b += m.vx()[m.slot(id)];
+      vin.push_back(na ? a / na : 0.0);
+      vout.push_back(top.empty() ? 0.0 : b / top.size());
+    }
+  };
+  coupling::run_case(cs, o);
+  const double dts = every * 1.0;  // in steps
+  (void)dts;
+  // the sample interval: `every` steps of the shake's dt (read back from the summary: dt_shake_s)
+  double dt = 0;
+  {
+    const std::string js = [&] {
+      std::ifstream f(out / name / "summary.json");
+      std::stringstream ss;
+      ss << f.rdbuf();
+      return ss.str();
+    }();
+    const auto i = js.find("\"dt_shake_s\"");
+    if (i != std::string::npos) dt = std::stod(js.substr(js.find(':', i) + 1));
+  }
+  const auto sp = transfer_function(vin, vout, every * dt, L.segment);
+  r.df = sp.df;
+  r.segments = sp.segments;
+  r.f1 = peak_frequency(sp, L.f_lo, L.f_hi);
+  r.f2 = peak_frequency(sp, 1.6 * r.f1, std::min(L.f_hi, 4.0 * r.f1));
+  r.sim_s = L.duration;
+  std::string csv = "f_Hz,H\n";
+  for (std::size_t i = 0; i < sp.f.size(); ++i) csv += fmt::format("{:.5f},{:.6e}\n", sp.f[i], sp.H[i]);
+  write_file_atomic(out / (name + "_transfer.csv"), csv);
+  (void)gt;
+  (void)rep;
+  return r;
+}
+
+void run(Report& rep) {
+  const char* root = std::getenv("RYUDO_ROOT");
+  Layer L;
+  L.case_file = (std::filesystem::path(root ? root : ".") / "cases" / "yodogawa_damaged" / "case.toml").string();
+  L.name = "No2_sand";
+  if (const char* d = std::getenv("RYUDO_VERIFY_GROUND_DURATION_S")) L.duration = std::atof(d);  // tests: a short record
+  const char* outd = std::getenv("RYUDO_OUT");
+  const auto out = std::filesystem::path(outd ? outd : "out") / "verification" / "ground";
+  toml::table mt = toml::parse(material_text(L.case_file, L.name));
+  const double G = mt["G_Pa"].value_or(0.0), sig = mt["sigma_ini_Pa"].value_or(0.0), gt = mt["unit_weight_N_per_m3"].value_or(0.0);
+  const double kappa = mt["contact_G_factor"].value_or(1.0);
+  const std::string cn = "ground/yodogawa_damaged/" + L.name;
+  rep.info(cn, "layer G_Pa (Pa)", G);
+  rep.info(cn, "layer sigma_ini_Pa (Pa)", sig);
+  rep.info(cn, "contact_G_factor", kappa);
+  std::vector<double> f1s;
+  for (double W : L.widths) {
+    const auto c = run_column(L, W, out, rep);
+    const std::string wn = fmt::format("{}/W{:g}", cn, W);
+    const double H = c.y_surface - c.y_base;
+    const double gp = gt - kGammaW;
+    // σ'v(z) in 1.5 m bands over the width less 2R̄ at each wall, from 1.5 m below the surface to 1 m above the base
+    for (const auto& b : c.bands) {
+      const double z = c.y_surface - b.y_mid;
+      if (z < 1.5 || b.y_mid < c.y_base + 1.0) continue;
+      rep.check(wn, fmt::format("sigma'_v at depth {:.2f} m vs gamma' z (Pa)", z), b.syy, gp * z, 0.05);
+    }
+    // the reference: a shear beam of the column's height with G(z) = G σ'v(z)/σ_ini, σ'v = γ' z, ρ = γ_t/g
+    const int ne = 400;
+    std::vector<double> Gz(ne), rho(ne, gt / 9.81);
+    for (int e = 0; e < ne; ++e) Gz[e] = G * gp * (e + 0.5) * H / ne / sig;
+    const auto fr = shear_beam_frequencies(Gz, rho, H, 2);
+    rep.info(wn, "discs", c.discs);
+    rep.info(wn, "column height H from the base to the surface (m)", H);
+    rep.info(wn, "porosity achieved (the column's)", c.n_achieved);
+    rep.check(wn, "first resonance f1 of surface/base vs shear beam G(z) = G sigma'v/sigma_ini (Hz)", c.f1, fr[0], 0.10);
+    rep.info(wn, "f2/f1 measured vs shear beam", c.f2 / c.f1, fr[1] / fr[0]);
+    rep.check_true(wn, "frequency resolution df/f1 <= 0.05 (resolves 10 %)", c.df / c.f1 <= 0.05, c.df / c.f1, 0.05);
+    // the in-situ G at the base implied by the measured f1 with the same profile shape (G ∝ depth)
+    const double GH_ref = G * gp * H / sig;
+    rep.info(wn, "in-situ G at the base from f1, G ∝ depth (Pa) vs the law's G sigma'v/sigma_ini", GH_ref * std::pow(c.f1 / fr[0], 2),
+             GH_ref);
+    rep.info(wn, "transfer-function segments (Welch, 8 s Hann, 50 % overlap)", c.segments);
+    f1s.push_back(c.f1);
+  }
+  if (f1s.size() == 2)
+    rep.check(cn, fmt::format("f1 at W {:g} m vs W {:g} m (the side walls do not stiffen the column) (Hz)", L.widths[0], L.widths[1]),
+              f1s[0], f1s[1], 0.05);
+}
+
+VerifyRegistrar reg("ground", "in-situ check: a settled column of a layer, surface/base transfer function vs a 1-D shear beam", run);
+
+}  // namespace
+}  // namespace ryudo::verification::ground
