@@ -240,8 +240,11 @@ Specimen build_specimen(const SimpleShearSpec& spec) {
     }
     set_velocities(S, 0.0, 0.0);
     S.iwan_equilibrium_ratio = m.unbalanced_ratio();
-    m.set_drained(false);
+    // F_b0 and the restart from the drained forces (u = 0), then the sand law from zero energies: the other
+    // order evaluates the sand law on the hold's slider work first and stores a shear cut by r
+    // (docs/effective-stress.md §10.2)
     m.store_fb0();
+    m.set_drained(false);
   }
   m.set_local_damping(spec.damping_shear);
   S.gamma = 0;
