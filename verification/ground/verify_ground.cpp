@@ -189,6 +189,13 @@ void run(Report& rep) {
   L.case_file = (std::filesystem::path(root ? root : ".") / "cases" / "yodogawa_damaged" / "case.toml").string();
   L.name = "No2_sand";
   if (const char* d = std::getenv("RYUDO_VERIFY_GROUND_DURATION_S")) L.duration = std::atof(d);  // tests: a short record
+  if (const char* w = std::getenv("RYUDO_VERIFY_GROUND_WIDTHS")) {  // e.g. "24,48,96"
+    L.widths.clear();
+    std::stringstream ss(w);
+    for (std::string x; std::getline(ss, x, ',');) L.widths.push_back(std::atof(x.c_str()));
+    for (double x : L.widths)
+      if (!(x >= 6 && x <= 1000)) throw InputError("", "RYUDO_VERIFY_GROUND_WIDTHS", w, "comma-separated column widths, 6–1000 m");
+  }
   const char* outd = std::getenv("RYUDO_OUT");
   const auto out = std::filesystem::path(outd ? outd : "out") / "verification" / "ground";
   toml::table mt = toml::parse(material_text(L.case_file, L.name));
@@ -228,9 +235,9 @@ void run(Report& rep) {
     rep.info(wn, "transfer-function segments (Welch, 8 s Hann, 50 % overlap)", c.segments);
     f1s.push_back(c.f1);
   }
-  if (f1s.size() == 2)
-    rep.check(cn, fmt::format("f1 at W {:g} m vs W {:g} m (the side walls do not stiffen the column) (Hz)", L.widths[0], L.widths[1]),
-              f1s[0], f1s[1], 0.05);
+  for (std::size_t i = 0; i + 1 < f1s.size(); ++i)
+    rep.check(cn, fmt::format("f1 at W {:g} m vs W {:g} m (the side walls do not stiffen the column) (Hz)", L.widths[i], L.widths[i + 1]),
+              f1s[i], f1s[i + 1], 0.05);
 }
 
 VerifyRegistrar reg("ground", "in-situ check: a settled column of a layer, surface/base transfer function vs a 1-D shear beam", run);
