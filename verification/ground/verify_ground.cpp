@@ -18,6 +18,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "coupling/pipeline.hpp"
+#include "coupling/simple_shear.hpp"
 #include "dem/model.hpp"
 #include "dem/settle.hpp"
 #include "io/case.hpp"
@@ -183,6 +184,42 @@ history_interval_s = 0.05
   return r;
 }
 
+// The element test's small-strain G at σ_v (docs/effective-stress.md §10.1): the layer's contacts (its
+// iwan_dry twin) in the 12 m × 12 m walled specimen, packed with the dike cases' stress relief and loaded to
+// σ_v, strain-controlled cycles of γ_a = 2e-5 at 0.5 Hz; G over the interior strain and the platen secant.
+struct ElementG {
+  std::vector<double> interior, secant;
+};
+ElementG element_G(const toml::table& mt, const std::string& source, double sigma_v, int seeds) {
+  coupling::SimpleShearSpec s;
+  s.source = source;
+  s.width = s.height = 12.0;
+  s.radius = mt["radius_m"].value_or(0.3);
+  s.porosity = mt["porosity"].value_or(0.16);
+  s.unit_weight = mt["unit_weight_N_per_m3"].value_or(19e3);
+  s.sigma_v = sigma_v;
+  s.law = "iwan_dry";
+  s.rolling_friction = mt["rolling_friction"].value_or(0.0);
+  s.pack_mean_overlap = 2e-4;
+  s.pack_max_overlap = 5e-3;
+  for (const char* k : {"kn_N_per_m", "kt_N_per_m", "friction_deg", "contact_G_factor", "G_Pa", "tau_max_Pa", "sigma_ini_Pa",
+                        "tan_phi_max"})
+    if (auto v = mt[k].value<double>()) s.values[k] = *v;
+  if (!s.values.count("friction_deg")) s.values["friction_deg"] = 30.0;  // the case schema's default
+  for (const char* k : {"contact_area", "shear_update", "iwan"})
+    if (auto v = mt[k].value<std::string>()) s.options[k] = *v;
+  ElementG e;
+  for (int i = 0; i < seeds; ++i) {
+    coupling::SimpleShearSpec si = s;
+    si.seed = 1 + static_cast<std::uint64_t>(i);
+    coupling::Specimen S = coupling::build_specimen(si);
+    const auto r = coupling::run_small_cycles(S, 2e-5, 3, 0.5);
+    e.interior.push_back(r.G_interior_Pa);
+    e.secant.push_back(r.G_secant_Pa);
+  }
+  return e;
+}
+
 void run(Report& rep) {
   const char* root = std::getenv("RYUDO_ROOT");
   Layer L;
@@ -205,6 +242,36 @@ void run(Report& rep) {
   rep.info(cn, "layer G_Pa (Pa)", G);
   rep.info(cn, "layer sigma_ini_Pa (Pa)", sig);
   rep.info(cn, "contact_G_factor", kappa);
+  // the element test at three stresses inside the column's range: G(σ') = a σ'^b by least squares in logs
+  // over the seed means of the interior G; the shear beam with that profile predicts the column's f1
+  const double gp0 = gt - kGammaW;
+  const std::vector<double> sv = {0.25 * gp0 * L.height, 0.5 * gp0 * L.height, 0.9 * gp0 * L.height};
+  int eseeds = 3;
+  if (const char* k = std::getenv("RYUDO_VERIFY_GROUND_ELEMENT_SEEDS")) eseeds = std::max(1, std::atoi(k));
+  std::vector<double> lx, ly;
+  for (double sigma : sv) {
+    const auto e = element_G(mt, L.case_file + " [materials." + L.name + "] (element test)", sigma, eseeds);
+    const auto gi = coupling::sample_stats(e.interior), gs = coupling::sample_stats(e.secant);
+    rep.info(cn + "/element", fmt::format("G over the interior strain at sigma_v {:.4g} Pa, mean of {} seeds (Pa)", sigma, gi.n), gi.mean);
+    rep.info(cn + "/element", fmt::format("  its sd over the seeds (Pa) at sigma_v {:.4g} Pa", sigma), gi.sd);
+    rep.info(cn + "/element", fmt::format("G platen secant at sigma_v {:.4g} Pa, mean (Pa)", sigma), gs.mean);
+    rep.info(cn + "/element", fmt::format("the law's G sigma_v/sigma_ini at sigma_v {:.4g} Pa (Pa)", sigma), G * sigma / sig);
+    if (gi.mean > 0) {
+      lx.push_back(std::log(sigma));
+      ly.push_back(std::log(gi.mean));
+    }
+  }
+  double ea = 0, eb = 0;
+  if (lx.size() >= 2) {
+    double mx = 0, my = 0;
+    for (std::size_t i = 0; i < lx.size(); ++i) mx += lx[i], my += ly[i];
+    mx /= lx.size(), my /= ly.size();
+    double sxx = 0, sxy = 0;
+    for (std::size_t i = 0; i < lx.size(); ++i) sxx += (lx[i] - mx) * (lx[i] - mx), sxy += (lx[i] - mx) * (ly[i] - my);
+    eb = sxy / sxx;
+    ea = std::exp(my - eb * mx);
+    rep.info(cn + "/element", "exponent b of G = a sigma'^b (interior G)", eb);
+  }
   std::vector<double> f1s;
   for (double W : L.widths) {
     const auto c = run_column(L, W, out, rep);
@@ -233,6 +300,13 @@ void run(Report& rep) {
     rep.info(wn, "in-situ G at the base from f1, G ∝ depth (Pa) vs the law's G sigma'v/sigma_ini", GH_ref * std::pow(c.f1 / fr[0], 2),
              GH_ref);
     rep.info(wn, "transfer-function segments (Welch, 8 s Hann, 50 % overlap)", c.segments);
+    if (ea > 0) {  // the element test's profile: the item-1 target (element G within 10 % of the in-situ G)
+      std::vector<double> Ge(ne);
+      for (int e = 0; e < ne; ++e) Ge[e] = ea * std::pow(std::max(1.0, gp * (e + 0.5) * H / ne), eb);
+      const auto fe = shear_beam_frequencies(Ge, rho, H, 2);
+      rep.check(wn, "f1 of the shear beam with the element test's G(sigma') vs the column's f1 (Hz)", fe[0], c.f1, 0.10);
+      rep.info(wn, "f2/f1 of the element test's profile vs measured", fe[1] / fe[0], c.f2 / c.f1);
+    }
     f1s.push_back(c.f1);
   }
   for (std::size_t i = 0; i + 1 < f1s.size(); ++i)
