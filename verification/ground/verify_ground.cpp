@@ -41,6 +41,7 @@ struct ColumnResult {
   double f1 = 0, f2 = 0, df = 0, width = 0, sim_s = 0;
   int segments = 0, discs = 0;
   std::vector<dem::StressBand> bands;
+  std::vector<double> overburden;  // per band: the buoyant weight of the discs above the band's middle, per unit width [Pa]
   double y_surface = 0, y_base = 0, gamma_eff = 0, n_achieved = 0;
 };
 
@@ -144,6 +145,12 @@ history_interval_s = 0.05
       r.n_achieved = 1.0 - area / (W * (r.y_surface - r.y_base));
       r.gamma_eff = 9.81 * mass_w / (W * (r.y_surface - r.y_base));  // the discs' own buoyant weight per volume
       r.bands = dem::stress_profile(m, 1.5, 2 * R, W - 2 * R, ybot, r.y_surface);
+      for (const auto& b : r.bands) {
+        double w = 0;
+        for (std::size_t s = 0; s < m.size(); ++s)
+          if (m.y()[s] > b.y_mid) w += m.mass()[s] * m.gravity_scale()[s] * 9.81;
+        r.overburden.push_back(w / W);
+      }
     }
     if (k++ % every == 0) {
       double a = 0, b = 0;
@@ -279,10 +286,14 @@ void run(Report& rep) {
     const double H = c.y_surface - c.y_base;
     const double gp = gt - kGammaW;
     // σ'v(z) in 1.5 m bands over the width less 2R̄ at each wall, from 1.5 m below the surface to 1 m above the base
-    for (const auto& b : c.bands) {
+    // γ'z: z from the surface (the mean top of the highest disc in bins of 4R̄, so rough by ~R̄/2) and γ' of the
+    // table; the overburden: the discs' own buoyant weight above the band (the statics, free of both choices)
+    for (std::size_t i = 0; i < c.bands.size(); ++i) {
+      const auto& b = c.bands[i];
       const double z = c.y_surface - b.y_mid;
       if (z < 1.5 || b.y_mid < c.y_base + 1.0) continue;
       rep.check(wn, fmt::format("sigma'_v at depth {:.2f} m vs gamma' z (Pa)", z), b.syy, gp * z, 0.05);
+      rep.check(wn, fmt::format("sigma'_v at depth {:.2f} m vs the discs' buoyant weight above (Pa)", z), b.syy, c.overburden[i], 0.05);
     }
     // the reference: a shear beam of the column's height with G(z) = G σ'v(z)/σ_ini, σ'v = γ' z, ρ = γ_t/g
     const int ne = 400;
