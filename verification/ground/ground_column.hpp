@@ -1,5 +1,5 @@
 #pragma once
-// The in-situ check of a layer's ground (issue #20 item 6, docs/effective-stress.md §10.4): a settled
+// The in-situ check of a layer's ground (issue #20 item 6, docs/effective-stress.md §10.3): a settled
 // column of the layer on a rigid rough base, shaken at small amplitude by a broadband motion; its
 // surface/base transfer function against the first mode of a 1-D shear beam with the G(z) the law
 // implies at the column's stresses.

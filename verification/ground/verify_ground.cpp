@@ -1,4 +1,4 @@
-// ryudo verify ground (issue #20 item 6; docs/effective-stress.md §10.4): for a layer of a case, a settled,
+// ryudo verify ground (issue #20 item 6; docs/effective-stress.md §10.3): for a layer of a case, a settled,
 // submerged column of its discs (the material's contacts with its `iwan_dry` twin: the skeleton as waves
 // see it, no pore pressure) on a rigid rough base, frictionless side walls, shaken by a small broadband
 // motion. Rows per column width: the first resonance of the surface/base transfer function (H1, Welch)
@@ -103,7 +103,7 @@ baseline = "none"
 vtu_interval_s = 0.0
 history_interval_s = 0.05
 )",
-                                       name, W, L.height, L.height, L.name, mat, L.duration, mfile.string());
+                                       name, W, L.height, L.height, L.name, mat, L.duration, std::filesystem::absolute(mfile).string());
   const auto cfile = out / (name + ".toml");
   write_file_atomic(cfile, text);
   const auto cs = io::CaseFile::load(cfile, {"outputs.vtu_interval_s=1000"});
@@ -259,9 +259,9 @@ void run(Report& rep) {
   for (double sigma : sv) {
     const auto e = element_G(mt, L.case_file + " [materials." + L.name + "] (element test)", sigma, eseeds);
     const auto gi = coupling::sample_stats(e.interior), gs = coupling::sample_stats(e.secant);
-    rep.info(cn + "/element", fmt::format("G over the interior strain at sigma_v {:.4g} Pa, mean of {} seeds (Pa)", sigma, gi.n), gi.mean);
+    rep.info(cn + "/element", fmt::format("G over the interior strain at sigma_v {:.4g} Pa: mean of {} seeds (Pa)", sigma, gi.n), gi.mean);
     rep.info(cn + "/element", fmt::format("  its sd over the seeds (Pa) at sigma_v {:.4g} Pa", sigma), gi.sd);
-    rep.info(cn + "/element", fmt::format("G platen secant at sigma_v {:.4g} Pa, mean (Pa)", sigma), gs.mean);
+    rep.info(cn + "/element", fmt::format("G platen secant at sigma_v {:.4g} Pa: mean (Pa)", sigma), gs.mean);
     rep.info(cn + "/element", fmt::format("the law's G sigma_v/sigma_ini at sigma_v {:.4g} Pa (Pa)", sigma), G * sigma / sig);
     if (gi.mean > 0) {
       lx.push_back(std::log(sigma));
@@ -308,9 +308,9 @@ void run(Report& rep) {
     rep.check_true(wn, "frequency resolution df/f1 <= 0.05 (resolves 10 %)", c.df / c.f1 <= 0.05, c.df / c.f1, 0.05);
     // the in-situ G at the base implied by the measured f1 with the same profile shape (G ∝ depth)
     const double GH_ref = G * gp * H / sig;
-    rep.info(wn, "in-situ G at the base from f1, G ∝ depth (Pa) vs the law's G sigma'v/sigma_ini", GH_ref * std::pow(c.f1 / fr[0], 2),
+    rep.info(wn, "in-situ G at the base from f1 with G ∝ depth (Pa) vs the law's G sigma'v/sigma_ini", GH_ref * std::pow(c.f1 / fr[0], 2),
              GH_ref);
-    rep.info(wn, "transfer-function segments (Welch, 8 s Hann, 50 % overlap)", c.segments);
+    rep.info(wn, "transfer-function segments (Welch: 8 s Hann with 50 % overlap)", c.segments);
     if (ea > 0) {  // the element test's profile: the item-1 target (element G within 10 % of the in-situ G)
       std::vector<double> Ge(ne);
       for (int e = 0; e < ne; ++e) Ge[e] = ea * std::pow(std::max(1.0, gp * (e + 0.5) * H / ne), eb);

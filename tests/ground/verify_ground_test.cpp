@@ -1,0 +1,51 @@
+// `ryudo verify ground` end to end on a short record (10 s, one 12 m column, one element seed): the rows
+// exist with measured, reference, error, tolerance, status; the reference f1 equals the closed form of a
+// shear beam with G ∝ depth, j_0,1/(4π) √(G_H/ρ)/H, G_H = G_Pa γ'H/σ_ini (the law's profile); the measured
+// f1 lies in the analysed band. (Whether it PASSes is the ground's calibration, not this test's.)
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+
+#include "tests/test_util.hpp"
+
+using namespace ryudo;
+
+TEST_CASE("verify ground writes its rows and its reference is the G ∝ depth shear beam") {
+  ::setenv("RYUDO_VERIFY_GROUND_DURATION_S", "10", 1);
+  ::setenv("RYUDO_VERIFY_GROUND_WIDTHS", "12", 1);
+  ::setenv("RYUDO_VERIFY_GROUND_ELEMENT_SEEDS", "1", 1);
+  ::setenv("RYUDO_ROOT", RYUDO_SOURCE_DIR, 1);
+  const auto r = test::run_ryudo("verify ground --out test_out/verify_ground");
+  INFO(r.output);
+  REQUIRE((r.rc == 0 || r.rc == 1));  // 1: a FAIL row (an uncalibrated ground)
+  const std::string csv = test::slurp("test_out/verify_ground/verification/summary.csv");
+  std::istringstream in(csv);
+  std::string line;
+  double f1 = -1, fref = -1, H = -1;
+  int sigma_rows = 0;
+  while (std::getline(in, line)) {
+    if (line.rfind("ground/", 0) != 0) continue;
+    std::vector<std::string> c;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) c.push_back(x);
+    REQUIRE(c.size() == 7);
+    if (c[1].find("first resonance f1") != std::string::npos) {
+      f1 = std::stod(c[2]);
+      fref = std::stod(c[3]);
+      CHECK(std::stod(c[5]) == Approx(0.10));
+      CHECK((c[6] == "PASS" || c[6] == "FAIL"));
+    }
+    if (c[1].find("column height H") != std::string::npos) H = std::stod(c[2]);
+    if (c[1].find("sigma'_v at depth") != std::string::npos) ++sigma_rows;
+  }
+  REQUIRE(H > 4.0);
+  const double G = 58.83e6, sig = 134.1e3, gt = 19000.0, gp = gt - 9.81e3, rho = gt / 9.81;
+  const double GH = G * gp * H / sig;
+  CHECK(fref == Approx(2.404825557695773 / (4 * 3.14159265358979323846) * std::sqrt(GH / rho) / H).epsilon(3e-3));
+  CHECK(f1 > 0.5);
+  CHECK(f1 < 20.0);
+  CHECK(sigma_rows >= 2);
+}
