@@ -502,6 +502,18 @@ SimpleShearCase read_simple_shear_case(const std::string& path) {
       throw InputError(path, "test.g_fit_window", fmt::format("{} values", w.size()), "[lo, hi] strains, 0 ≤ lo < hi");
     c.g_fit_lo = w[0];
     c.g_fit_hi = w[1];
+    if (const toml::node* gm = ts->get("g_measure")) {
+      const auto v = gm->value<std::string>();
+      if (!v || (*v != "window" && *v != "small_cycles"))
+        throw InputError(path, fmt::format("test.g_measure (line {})", gm->source().begin.line), v ? "\"" + *v + "\"" : "not a string",
+                         "\"window\" or \"small_cycles\"");
+      c.g_measure = *v;
+    }
+    c.small_amplitude = num(*ts, "test", "small_amplitude", false, c.small_amplitude);
+    c.small_frequency = num(*ts, "test", "small_frequency_Hz", false, c.small_frequency);
+    if (!(c.small_amplitude > 0 && c.small_amplitude < 0.01))
+      throw InputError(path, "test.small_amplitude", fmt::format("{}", c.small_amplitude), "a strain amplitude in (0, 0.01)");
+    if (!(c.small_frequency > 0)) throw InputError(path, "test.small_frequency_Hz", fmt::format("{}", c.small_frequency), "> 0 Hz");
     if (!(c.frequency > 0)) throw InputError(path, "test.frequency_Hz", fmt::format("{}", c.frequency), "> 0 Hz");
     if (c.max_cycles < 1) throw InputError(path, "test.max_cycles", fmt::format("{}", c.max_cycles), "≥ 1");
   } else {
@@ -545,8 +557,20 @@ MicroMacroResult calibrate_micro_macro(const SimpleShearCase& c, double tol_G, d
       SimpleShearSpec si = s;
       si.seed = s.seed + static_cast<std::uint64_t>(i);
       Specimen S = build_specimen(si);
-      const auto m = run_monotonic(S, c.monotonic_gamma, c.monotonic_rate, 20, c.g_fit_lo, c.g_fit_hi);
-      const double target = backbone_window_modulus(m.samples, m.samples.front().gamma, c.g_fit_lo, c.g_fit_hi, G0, tmax);
+      Specimen S2 = c.g_measure == "small_cycles" ? S : Specimen{};
+      auto m = run_monotonic(S, c.monotonic_gamma, c.monotonic_rate, 20, c.g_fit_lo, c.g_fit_hi);
+      double target = 0;
+      if (c.g_measure == "small_cycles") {
+        // G from a closed small loop about the consolidated state; the backbone's secant at that amplitude
+        const auto sc = run_small_cycles(S2, c.small_amplitude, 3, c.small_frequency);
+        m.fit = ModulusFit{};
+        m.fit.G_Pa = sc.G_secant_Pa;
+        m.fit.ok = sc.G_secant_Pa > 0;
+        if (!m.fit.ok) m.fit.why = fmt::format("small cycles: G_secant = {:.4g} Pa ≤ 0", sc.G_secant_Pa);
+        target = G0 / (1.0 + c.small_amplitude / (tmax / G0));
+      } else {
+        target = backbone_window_modulus(m.samples, m.samples.front().gamma, c.g_fit_lo, c.g_fit_hi, G0, tmax);
+      }
       if (seeds == 1) {  // the single-specimen loop as before
         st.G_Pa = m.fit.G_Pa;
         st.G_se_Pa = m.fit.se_Pa;

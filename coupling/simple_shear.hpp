@@ -163,6 +163,11 @@ struct SimpleShearCase {
   int max_cycles = 100;
   double g_fit_lo = kGFitLo, g_fit_hi = kGFitHi;  // test.g_fit_window = [lo, hi]
   double monotonic_gamma = 0.05, monotonic_rate = 0.02;
+  // how the micro–macro loop measures G: "window" (the monotonic first loading's fit over g_fit_window, as
+  // before) or "small_cycles" (run_small_cycles at small_amplitude, 3 cycles at small_frequency: the loop's
+  // peak-to-peak secant against the backbone's secant at that amplitude; docs/effective-stress.md §10.1)
+  std::string g_measure = "window";
+  double small_amplitude = 1e-5, small_frequency = 0.5;
 };
 SimpleShearCase read_simple_shear_case(const std::string& path);
 }  // namespace ryudo::coupling
