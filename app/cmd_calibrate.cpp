@@ -149,8 +149,11 @@ int run_dem(const Material& m, const std::string& name, double alpha0, double be
   int rc = 0;
   std::string snip_extra;
   if (o.dem_stage != "alpha") {
-    fmt::print("micro–macro (drained monotonic, iwan_dry, {:g} /s to γ = {:g}; G fitted over γ in [{:g}, {:g}]{}):\n",
-               c.monotonic_rate, c.monotonic_gamma, c.g_fit_lo, c.g_fit_hi,
+    fmt::print("micro–macro (drained monotonic, iwan_dry, {:g} /s to γ = {:g}; G {}{}):\n", c.monotonic_rate, c.monotonic_gamma,
+               c.g_measure == "small_cycles"
+                   ? fmt::format("from 3 small cycles of γ_a = {:g} at {:g} Hz (loop secant; target: the backbone's secant there)",
+                                 c.small_amplitude, c.small_frequency)
+                   : fmt::format("fitted over γ in [{:g}, {:g}]", c.g_fit_lo, c.g_fit_hi),
                o.seeds > 1 ? fmt::format("; means over seeds {}–{}, ± se of the mean", c.spec.seed, c.spec.seed + o.seeds - 1) : "");
     fmt::print("{:>4} {:>8} {:>7} {:>11} {:>9} {:>11} {:>11} {:>10} {:>10} {:>7}\n", "run", "κ", "μ_r", "G_Pa", "± se", "G_target",
                "τ_peak_Pa", "γ_peak", "K_oed_Pa", "wall_s");
