@@ -230,6 +230,9 @@ SettleReport settle_stage(Built& b, const Plan& plan) {
     dem::SettleParams ip = sp;
     ip.t_max = cs.num("stages.settle.iwan_t_max_s");
     ip.min_time = cs.num("stages.settle.iwan_min_time_s");
+    // far closer to rest than the settle stage: at 1e-3 the residual creep moves contacts past γ_tv and the
+    // pore-pressure law turns it into a run-away (docs/effective-stress.md §10.2)
+    ip.tolerance = cs.num("stages.settle.iwan_tolerance");
     ip.store_fb0 = false;
     m.set_drained(true);
     dem::SettleResult ir;
@@ -240,8 +243,10 @@ SettleReport settle_stage(Built& b, const Plan& plan) {
       throw Error(e.code(), cs.path().string() + ": stages.settle.iwan_equilibrium: " + e.what() +
                                 " (raise stages.settle.iwan_t_max_s, or the section cannot stand under the effective-stress shear)");
     }
-    m.set_drained(false);
+    // F_b0 and the restart from the drained forces (u = 0), then the sand law from zero energies: the other order
+    // runs the sand law on the hold's slider work in store_fb0's force update and stores a shear cut by r (§10.2)
     m.store_fb0();
+    m.set_drained(false);
     r.iwan_ratio = ir.ratio;
     r.iwan_time = ir.time;
     log::info("Iwan equilibrium: unbalanced ratio {:.3g} after {:.3f} s (drained), F_b0 stored again", ir.ratio, ir.time);
