@@ -240,8 +240,11 @@ Specimen build_specimen(const SimpleShearSpec& spec) {
     }
     set_velocities(S, 0.0, 0.0);
     S.iwan_equilibrium_ratio = m.unbalanced_ratio();
-    m.set_drained(false);
+    // F_b0 and the restart from the drained forces (u = 0), then the sand law from zero energies: the other
+    // order evaluates the sand law on the hold's slider work first and stores a shear cut by r
+    // (docs/effective-stress.md §10.2)
     m.store_fb0();
+    m.set_drained(false);
   }
   m.set_local_damping(spec.damping_shear);
   S.gamma = 0;
@@ -499,6 +502,18 @@ SimpleShearCase read_simple_shear_case(const std::string& path) {
       throw InputError(path, "test.g_fit_window", fmt::format("{} values", w.size()), "[lo, hi] strains, 0 ≤ lo < hi");
     c.g_fit_lo = w[0];
     c.g_fit_hi = w[1];
+    if (const toml::node* gm = ts->get("g_measure")) {
+      const auto v = gm->value<std::string>();
+      if (!v || (*v != "window" && *v != "small_cycles"))
+        throw InputError(path, fmt::format("test.g_measure (line {})", gm->source().begin.line), v ? "\"" + *v + "\"" : "not a string",
+                         "\"window\" or \"small_cycles\"");
+      c.g_measure = *v;
+    }
+    c.small_amplitude = num(*ts, "test", "small_amplitude", false, c.small_amplitude);
+    c.small_frequency = num(*ts, "test", "small_frequency_Hz", false, c.small_frequency);
+    if (!(c.small_amplitude > 0 && c.small_amplitude < 0.01))
+      throw InputError(path, "test.small_amplitude", fmt::format("{}", c.small_amplitude), "a strain amplitude in (0, 0.01)");
+    if (!(c.small_frequency > 0)) throw InputError(path, "test.small_frequency_Hz", fmt::format("{}", c.small_frequency), "> 0 Hz");
     if (!(c.frequency > 0)) throw InputError(path, "test.frequency_Hz", fmt::format("{}", c.frequency), "> 0 Hz");
     if (c.max_cycles < 1) throw InputError(path, "test.max_cycles", fmt::format("{}", c.max_cycles), "≥ 1");
   } else {
@@ -542,8 +557,20 @@ MicroMacroResult calibrate_micro_macro(const SimpleShearCase& c, double tol_G, d
       SimpleShearSpec si = s;
       si.seed = s.seed + static_cast<std::uint64_t>(i);
       Specimen S = build_specimen(si);
-      const auto m = run_monotonic(S, c.monotonic_gamma, c.monotonic_rate, 20, c.g_fit_lo, c.g_fit_hi);
-      const double target = backbone_window_modulus(m.samples, m.samples.front().gamma, c.g_fit_lo, c.g_fit_hi, G0, tmax);
+      Specimen S2 = c.g_measure == "small_cycles" ? S : Specimen{};
+      auto m = run_monotonic(S, c.monotonic_gamma, c.monotonic_rate, 20, c.g_fit_lo, c.g_fit_hi);
+      double target = 0;
+      if (c.g_measure == "small_cycles") {
+        // G from a closed small loop about the consolidated state; the backbone's secant at that amplitude
+        const auto sc = run_small_cycles(S2, c.small_amplitude, 3, c.small_frequency);
+        m.fit = ModulusFit{};
+        m.fit.G_Pa = sc.G_secant_Pa;
+        m.fit.ok = sc.G_secant_Pa > 0;
+        if (!m.fit.ok) m.fit.why = fmt::format("small cycles: G_secant = {:.4g} Pa ≤ 0", sc.G_secant_Pa);
+        target = G0 / (1.0 + c.small_amplitude / (tmax / G0));
+      } else {
+        target = backbone_window_modulus(m.samples, m.samples.front().gamma, c.g_fit_lo, c.g_fit_hi, G0, tmax);
+      }
       if (seeds == 1) {  // the single-specimen loop as before
         st.G_Pa = m.fit.G_Pa;
         st.G_se_Pa = m.fit.se_Pa;
@@ -841,6 +868,104 @@ std::string set_table_keys(const std::string& text, const std::string& table,
   std::string out;
   for (const auto& l : lines) out += l + "\n";
   return out;
+}
+
+}  // namespace ryudo::coupling
+
+namespace ryudo::coupling {
+
+SmallCycleResult run_small_cycles(Specimen& S, double amplitude, int cycles, double frequency, int sample_every) {
+  const auto t0w = std::chrono::steady_clock::now();
+  if (!(amplitude > 0 && amplitude < 0.01))
+    throw InputError(S.spec.source, "test.small_amplitude", fmt::format("{}", amplitude), "a strain amplitude in (0, 0.01)");
+  if (!(frequency > 0)) throw InputError(S.spec.source, "test.small_frequency_Hz", fmt::format("{}", frequency), "> 0 Hz");
+  if (cycles < 1) throw InputError(S.spec.source, "test.small_cycles", fmt::format("{}", cycles), "≥ 1");
+  SmallCycleResult r;
+  r.amplitude = amplitude;
+  r.frequency = frequency;
+  r.cycles = cycles;
+  const double gain = servo_gain(S.spec);
+  const double dt = S.model.dt();
+  const double w = 2.0 * kPi * frequency, T = 1.0 / frequency;
+  const double g0 = S.gamma, ts = S.model.time();
+  auto target = [&](double t) {
+    const double e = std::min(1.0, t / T);
+    return g0 + amplitude * e * std::sin(w * t);
+  };
+  const long n = static_cast<long>(std::ceil((cycles + 1) * T / dt));
+  r.samples.push_back(sample(S, 0, false));
+  // disc positions at the last cycle's peaks (phase π/2: +γ_a, 3π/2: −γ_a)
+  const double t_hi = cycles * T + 0.25 * T, t_lo = cycles * T + 0.75 * T;
+  std::vector<double> xp, xm, yp;
+  double gam_p = 0, gam_m = 0;
+  auto snap = [&](std::vector<double>& xs, double& g) {
+    const dem::Model& m = S.model;
+    xs.assign(m.size(), 0.0);
+    yp.assign(m.size(), 0.0);
+    for (std::size_t q = 0; q < m.size(); ++q) {
+      xs[m.id(q)] = m.x()[q];
+      yp[m.id(q)] = m.y()[q];
+    }
+    g = S.gamma;
+  };
+  for (long k = 0; k < n; ++k) {
+    const double t = S.model.time() - ts;
+    if (t < t_hi && t + dt >= t_hi) snap(xp, gam_p);
+    if (t < t_lo && t + dt >= t_lo) snap(xm, gam_m);
+    // the rate that brings γ to its target at the end of this step (no drift from round-off)
+    const double gdot = (target(t + dt) - S.gamma) / dt;
+    shear_step(S, gdot, gain);
+    if ((k + 1) % sample_every == 0) {
+      ShearSample x = sample(S, static_cast<int>((t + dt) / T), false);
+      r.samples.push_back(x);
+    }
+  }
+  // the last cycle
+  const double t_last = ts + cycles * T;
+  double sp = 0, sm = 0, gp = 0, gm = 0, sv = 0, area = 0;
+  int np = 0, nm = 0, nv = 0;
+  const ShearSample* prev = nullptr;
+  for (const auto& x : r.samples) {
+    if (x.t < t_last - 1e-12) continue;
+    const double g = x.gamma - g0;
+    if (g >= 0.95 * amplitude) { sp += x.tau; gp += g; ++np; }
+    if (g <= -0.95 * amplitude) { sm += x.tau; gm += g; ++nm; }
+    sv += x.sigma_v;
+    ++nv;
+    if (prev) area += 0.5 * (x.tau + prev->tau) * (x.gamma - prev->gamma);
+    prev = &x;
+  }
+  if (np > 0 && nm > 0) {
+    r.tau_plus_Pa = sp / np;
+    r.tau_minus_Pa = sm / nm;
+    r.G_secant_Pa = (r.tau_plus_Pa - r.tau_minus_Pa) / (gp / np - gm / nm);
+    const double Wst = 0.5 * r.G_secant_Pa * amplitude * amplitude;
+    r.damping = Wst > 0 ? std::fabs(area) / (4.0 * kPi * Wst) : 0.0;
+  }
+  r.sigma_v_mean_Pa = nv ? sv / nv : 0.0;
+  if (!xp.empty() && !xm.empty() && xp.size() == xm.size()) {
+    const dem::Model& m = S.model;
+    const double R = S.spec.radius, ylo = S.y_base + 2.0 * R, yhi = S.y_base + S.height() - 2.0 * R;
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int cnt = 0;
+    for (std::size_t q = 0; q < m.size(); ++q) {
+      if (m.flags()[q] & dem::kFixed) continue;
+      const int id = m.id(q);
+      const double y = yp[id];
+      if (y < ylo || y > yhi) continue;
+      const double d = xp[id] - xm[id];
+      sx += y; sy += d; sxx += y * y; sxy += y * d;
+      ++cnt;
+    }
+    const double den = cnt * sxx - sx * sx;
+    if (cnt > 10 && den > 0) {
+      r.gamma_interior_pp = (cnt * sxy - sx * sy) / den;
+      r.gamma_imposed_pp = gam_p - gam_m;
+      if (r.gamma_interior_pp > 0) r.G_interior_Pa = (r.tau_plus_Pa - r.tau_minus_Pa) / r.gamma_interior_pp;
+    }
+  }
+  r.wall_s = seconds_since(t0w);
+  return r;
 }
 
 }  // namespace ryudo::coupling

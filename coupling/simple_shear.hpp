@@ -112,6 +112,27 @@ struct MonotonicResult {
 MonotonicResult run_monotonic(Specimen& s, double gamma_max, double rate, int sample_every = 20,
                               double g_fit_lo = kGFitLo, double g_fit_hi = kGFitHi);
 
+// Small strain-controlled cycles about the consolidated state (the laboratory's G_max: a resonant
+// column, bender elements or cyclic tests at γ ≤ 1e-5 take the secant of a closed unload–reload loop,
+// not the first loading from the consolidated state). γ(t) = γ_a e(t) sin(2π f t), e ramping from 0 to 1
+// over the first cycle (no velocity jump), then `cycles` cycles at γ_a; drained with the specimen's law.
+//   G_secant = (τ̄⁺ − τ̄⁻)/(γ̄⁺ − γ̄⁻) over the last cycle, τ̄^± the mean τ over the samples with
+//              |γ − γ_0| ≥ 0.95 γ_a on either side (the loop's peak-to-peak secant);
+//   damping  = ΔW/(4π W) of the last cycle (loop area over 4π × the secant's stored energy).
+struct SmallCycleResult {
+  double amplitude = 0, frequency = 0;
+  double G_secant_Pa = 0, damping = 0;
+  double tau_plus_Pa = 0, tau_minus_Pa = 0, sigma_v_mean_Pa = 0;
+  // the interior's own strain: the slope d(Δx)/dy of the free discs' horizontal displacement between the
+  // last cycle's two peaks, over the discs more than 2R̄ from the base and platen layers (peak to peak), and
+  // G over it; imposed_pp is the platen's 2γ_a for comparison (interior < imposed: the strain goes to the boundaries)
+  double gamma_interior_pp = 0, gamma_imposed_pp = 0, G_interior_Pa = 0;
+  int cycles = 0;
+  std::vector<ShearSample> samples;
+  double wall_s = 0;
+};
+SmallCycleResult run_small_cycles(Specimen& s, double amplitude, int cycles, double frequency, int sample_every = 5);
+
 struct CyclicResult {
   double csr = 0, frequency = 0;
   bool liquefied = false;
@@ -142,6 +163,11 @@ struct SimpleShearCase {
   int max_cycles = 100;
   double g_fit_lo = kGFitLo, g_fit_hi = kGFitHi;  // test.g_fit_window = [lo, hi]
   double monotonic_gamma = 0.05, monotonic_rate = 0.02;
+  // how the micro–macro loop measures G: "window" (the monotonic first loading's fit over g_fit_window, as
+  // before) or "small_cycles" (run_small_cycles at small_amplitude, 3 cycles at small_frequency: the loop's
+  // peak-to-peak secant against the backbone's secant at that amplitude; docs/effective-stress.md §10.1)
+  std::string g_measure = "window";
+  double small_amplitude = 1e-5, small_frequency = 0.5;
 };
 SimpleShearCase read_simple_shear_case(const std::string& path);
 }  // namespace ryudo::coupling
