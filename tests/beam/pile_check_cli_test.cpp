@@ -100,8 +100,9 @@ TEST_CASE("pile-check bad input exits 2 with a message naming the problem") {
   const auto badcase = write("bad.toml", text);
   CHECK(run("pile-check " + good + " --case " + badcase, &err) == 2);
   CHECK(err.find("bad.toml") != std::string::npos);
-  CHECK(err.find("piles.pile.D_m (line 36)") != std::string::npos);
-  CHECK(err.find("D/2") != std::string::npos);
+  // the case reader refuses it (io/case_checks.cpp) before any section is built: the wall key, its line, the rule
+  CHECK(err.find("piles.pile.t_m (line 37)") != std::string::npos);
+  CHECK(err.find("t_m < D_m / 2") != std::string::npos);
 }
 
 TEST_CASE("verify chang, beam and steel exit 0 and write their rows") {
