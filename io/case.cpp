@@ -347,8 +347,10 @@ CaseFile CaseFile::parse(const std::string& text, const std::filesystem::path& p
       if (!(w[i].x > w[i - 1].x)) c.fail("geometry.water_table", "x not increasing at point " + std::to_string(i), "x strictly increasing");
   }
   check_case(c);
-  // the checks against the geometry, read here through the .geo whitelist reader (before any work)
-  if (kind == "gmsh") {
+  // the checks against the geometry, read here through the .geo whitelist reader (before any work);
+  // a case whose files come with it (a checkpoint's) was checked when its run started, and its
+  // geometry is the checkpoint's, not whatever the file on disk says now
+  if (kind == "gmsh" && !files_carried) {
     Geometry g;
     try {
       g = load_geometry(c.file("geometry.file"));

@@ -111,7 +111,8 @@ TEST_CASE("calibrate_alpha_dem with seeds: every seed is the single-specimen run
                 s1[0].stats.censored, ac.ok ? 1 : 0);
     CHECK(s1[0].stats.censored == 1);
     CHECK(s1[0].stats.lower_bound);
-    CHECK(s1[0].stats.mean == 1.0);
+    // the censoring rule: seed 1 (not liquefied within the 1-cycle cap) enters at the cap, seed 2 with its N_L
+    CHECK(s1[0].stats.mean == Approx((1.0 + s1[0].runs[1].N_L) / 2.0).epsilon(1e-12));
     CHECK_FALSE(ac.ok);
   } else {
     FAIL("the reduced specimen no longer gives seed 1 N_L > 1 and seed 2 N_L <= 1 at alpha 200: pick other seeds");

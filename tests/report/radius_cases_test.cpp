@@ -65,6 +65,8 @@ TEST_CASE("radius-study cases run on a strip: discs ~ R^-2, dt ~ R", "[report][r
     const std::string c = ryudo::test::source(std::string("cases/yodogawa_radius/case_") + r + ".toml").string();
     auto run = run_ryudo("-q run " + c + " --out " + out + " --threads 1 --t-end 0.1 --set geometry.file=test_strip.geo" +
                          " --set \"outputs.crest=[1.0, 5.0]\" --set outputs.slip=false --set outputs.vtu_interval_s=0" +
+                         // the case's 6.2 m embankment height is taller than the 4 m strip (refused: io/case_checks.cpp)
+                         " --set outputs.H_m=2.0" +
                          // the 30 cm strip (≈ 70 discs) stalls at a ratio of 1.2e-3: the strip checks the scaling only
                          " --set stages.settle.tolerance=5e-3 --set stages.settle.t_max_s=20");
     INFO(run.output);
