@@ -50,10 +50,20 @@ std::string utc_now() {
   return buf;
 }
 
+// Field 3 of /proc/<pid>/stat: the process state ('Z': a zombie, dead but not yet reaped; 0: unknown).
+char proc_state(long pid) {
+  std::ifstream f("/proc/" + std::to_string(pid) + "/stat");
+  std::string s((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const auto close = s.rfind(')');
+  return close != std::string::npos && close + 2 < s.size() ? s[close + 2] : 0;
+}
+
 // Whether the process that wrote `o` still runs on this host.
 bool alive_here(const LockOwner& o) {
   if (o.pid <= 0) return false;
   if (kill(static_cast<pid_t>(o.pid), 0) != 0 && errno == ESRCH) return false;
+  // a killed run whose parent has not reaped it yet (a sweep killed with its rows) still answers kill(pid, 0)
+  if (proc_state(o.pid) == 'Z') return false;
   // the pid runs: the same process only if it started when the lock says (pids are reused)
   const unsigned long long now = proc_start_time(o.pid);
   return !(o.proc_start != 0 && now != 0 && now != o.proc_start);

@@ -2,6 +2,9 @@
 // history.csv, snapshots and summary as an uninterrupted run; a run branched from the settled
 // checkpoint with the same motion ends where the straight run ends; branching from a case with other
 // materials, from a checkpoint past settling, or resuming a truncated checkpoint is refused (exit 2).
+#include <chrono>
+#include <fstream>
+#include <thread>
 #include <catch2/catch.hpp>
 
 #include <unistd.h>
@@ -234,6 +237,27 @@ TEST_CASE("a stale lock (dead process on this host) is replaced with a message; 
   CHECK(r.rc == 0);
   CHECK(r.output.find("stale lock of process " + std::to_string(dead)) != std::string::npos);
   CHECK(!fs::exists("test_out/lock_stale/once/run.lock"));
+
+  // a run killed and not yet reaped by its parent (a zombie: kill(pid, 0) still answers, as for the rows of
+  // a sweep killed with them) holds no lock: its resume goes ahead
+  fs::remove_all("test_out/lock_zombie");
+  const pid_t z = test::start_ryudo("run " + kOnce + " --out test_out/lock_zombie --threads 1", "test_out/lock_zombie.log");
+  REQUIRE(test::wait_for_file("test_out/lock_zombie/once/checkpoint_settle.bin", z));
+  kill(z, SIGKILL);
+  for (int i = 0; i < 500; ++i) {  // until it is a zombie (state Z), at most 5 s
+    std::ifstream st("/proc/" + std::to_string(z) + "/stat");
+    std::string line;
+    std::getline(st, line);
+    const auto close = line.rfind(')');
+    if (close != std::string::npos && close + 2 < line.size() && line[close + 2] == 'Z') break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  REQUIRE(fs::exists("test_out/lock_zombie/once/run.lock"));
+  auto zr = test::run_ryudo("resume test_out/lock_zombie/once/checkpoint_settle.bin --threads 1");
+  INFO(zr.output);
+  CHECK(zr.rc == 0);
+  CHECK(zr.output.find("stale lock of process " + std::to_string(z)) != std::string::npos);
+  CHECK(test::wait_ryudo(z) == 128 + SIGKILL);  // reaped only now
 
   fs::remove_all("test_out/lock_other");
   fs::create_directories("test_out/lock_other/once");
