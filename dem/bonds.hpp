@@ -13,12 +13,15 @@ namespace ryudo::dem::detail {
 // velocities), into the bonds' output slots; with Commit the state is stored and a bond whose
 // stress reaches a strength breaks (for good; no force from the step it breaks in).
 template <bool Commit>
-inline void bond_pass(Bonds& B, const DiscPack* __restrict P, double dt, std::size_t lo, std::size_t hi) {
+// L > 0: periodic in x with period L (the nearest image of j).
+inline void bond_pass(Bonds& B, const DiscPack* __restrict P, double dt, std::size_t lo, std::size_t hi, double L = 0.0) {
   for (std::size_t k = lo; k < hi; ++k) {
     if (B.broken[k]) { B.ofx[k] = 0; B.ofy[k] = 0; B.oti[k] = 0; B.otj[k] = 0; continue; }
     const DiscPack& a = P[B.si[k]];
     const DiscPack& b = P[B.sj[k]];
-    const double dx = a.x - b.x, dy = a.y - b.y, d = std::sqrt(dx * dx + dy * dy);
+    double dx = a.x - b.x;
+    if (L > 0) dx -= L * std::round(dx / L);
+    const double dy = a.y - b.y, d = std::sqrt(dx * dx + dy * dy);
     const double nx = dx / d, ny = dy / d, tx = -ny, ty = nx;
     const double gap_half = 0.5 * (a.r + b.r - d);  // arms to the bond's centre: a_i + a_j = d
     const double ai = a.r - gap_half, aj = b.r - gap_half;

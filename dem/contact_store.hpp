@@ -12,10 +12,11 @@
 namespace ryudo::dem {
 
 template <class G>
-void StepKernels::push_pair(G& g, int i, int j, const LawRef& ref) {
+void StepKernels::push_pair(G& g, int i, int j, const LawRef& ref, double sh) {
   const double meff = M.m_[i] * M.m_[j] / (M.m_[i] + M.m_[j]);
   g.pi.push_back(i);
   g.pj.push_back(j);
+  if (I.per_L > 0) g.psh.push_back(sh);
   g.coef.push_back(std::decay_t<decltype(g.coef[0])>{});
   using Law = typename G::LawT;
   g.coef.back() = Law::coef(g.params[ref.index], meff);

@@ -13,9 +13,13 @@ struct Kin {
   bool touch;
 };
 
-inline Kin pair_kin(const DiscPack& a, const DiscPack& b) {
+// Per: the model is periodic in x and sh is the pair's image shift (else sh is not read).
+template <bool Per = false>
+inline Kin pair_kin(const DiscPack& a, const DiscPack& b, double sh = 0.0) {
   Kin k;
-  const double dx = a.x - b.x, dy = a.y - b.y;
+  double dx = a.x - b.x;
+  if constexpr (Per) dx += sh;
+  const double dy = a.y - b.y;
   const double rsq = dx * dx + dy * dy;
   const double radsum = a.r + b.r;
   k.touch = rsq < radsum * radsum;

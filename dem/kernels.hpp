@@ -14,7 +14,7 @@
 namespace ryudo::dem::detail {
 
 // Effective-stress groups: the same pass, one contact at a time (the Iwan step is not vectorised).
-template <class Law, bool Commit>
+template <class Law, bool Commit, bool Per = false>
 inline double pair_pass_es(Group<Law>& g, const DiscPack* __restrict P, double dt, double lim, int b, int e,
                            double* __restrict ofx, double* __restrict ofy, double* __restrict oti,
                            double* __restrict otj, double* e3) {
@@ -26,14 +26,16 @@ inline double pair_pass_es(Group<Law>& g, const DiscPack* __restrict P, double d
     const DiscPack& dj = P[j];
     const int o = p - b;
     auto& S = g.st[p];
-    const double dx = di.x - dj.x, dy = di.y - dj.y, rs = di.r + dj.r;
+    double dx = di.x - dj.x;
+    if constexpr (Per) dx += g.psh[p];
+    const double dy = di.y - dj.y, rs = di.r + dj.r;
     if (dx * dx + dy * dy >= rs * rs) {  // lost (or not yet formed): history deleted
       if constexpr (Commit) if (S.active()) S = typename Law::State{};
       if constexpr (Commit) if (g.rolling) g.mr[p] = 0.0;
       ofx[o] = 0; ofy[o] = 0; oti[o] = 0; otj[o] = 0; g.fn[p] = 0; g.ft[p] = 0;
       continue;
     }
-    const Kin k = pair_kin(di, dj);
+    const Kin k = pair_kin<Per>(di, dj, Per ? g.psh[p] : 0.0);
     const auto& C = g.coef[p];
     double fn, ftx, fty;
     Law::eval(params[C.law], C, S, Commit, k.nx, k.ny, k.delta, k.vtx, k.vty, dt, rs - k.delta, fn, ftx, fty);
@@ -130,7 +132,7 @@ struct PairScratch {
   static constexpr int NC = sizeof(Coef) / sizeof(double), NS = sizeof(State) / sizeof(double);
 };
 
-template <class Law, bool Commit, bool Roll, bool En, bool Scatter>
+template <class Law, bool Commit, bool Roll, bool En, bool Scatter, bool Per = false>
 [[gnu::flatten]] inline double pair_pass_c(Group<Law>& g, const DiscPack* __restrict P, double dt, double lim, int b,
                                            int e, double* __restrict ofx, double* __restrict ofy,
                                            double* __restrict oti, double* __restrict otj, double* __restrict fx,
@@ -160,7 +162,9 @@ template <class Law, bool Commit, bool Roll, bool En, bool Scatter>
   for (int p = b; p < e; ++p) {
     const DiscPack& di = P[I[p]];
     const DiscPack& dj = P[J[p]];
-    const double dx = di.x - dj.x, dy = di.y - dj.y, rs = di.r + dj.r;
+    double dx = di.x - dj.x;
+    if constexpr (Per) dx += g.psh[p];
+    const double dy = di.y - dj.y, rs = di.r + dj.r;
     const bool touch = !(dx * dx + dy * dy >= rs * rs);
     T_idx[nt] = p;
     T_dx[nt] = dx; T_dy[nt] = dy; T_rs[nt] = rs;
@@ -280,8 +284,19 @@ inline double pair_pass(Group<Law>& g, const DiscPack* __restrict P, double dt, 
                         double* __restrict ofx, double* __restrict ofy, double* __restrict oti, double* __restrict otj,
                         double* e3 = nullptr, double* fx = nullptr, double* fy = nullptr, double* tq = nullptr) {
   if constexpr (is_effective_stress<Law>::value) {
+    if (!g.psh.empty()) return pair_pass_es<Law, Commit, true>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3);
     return pair_pass_es<Law, Commit>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3);
   } else {
+    if (!g.psh.empty()) {  // periodic in x: every combination with the image shift
+#define RYUDO_PASS(R, E, SC) pair_pass_c<Law, Commit, R, E, SC, true>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, fx, fy, tq, e3)
+      if (fx) {
+        if (e3) return g.rolling ? RYUDO_PASS(true, true, true) : RYUDO_PASS(false, true, true);
+        return g.rolling ? RYUDO_PASS(true, false, true) : RYUDO_PASS(false, false, true);
+      }
+      if (e3) return g.rolling ? RYUDO_PASS(true, true, false) : RYUDO_PASS(false, true, false);
+      return g.rolling ? RYUDO_PASS(true, false, false) : RYUDO_PASS(false, false, false);
+#undef RYUDO_PASS
+    }
 #define RYUDO_PASS(R, E, SC) pair_pass_c<Law, Commit, R, E, SC>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, fx, fy, tq, e3)
     if (fx) {
       if (e3) return g.rolling ? RYUDO_PASS(true, true, true) : RYUDO_PASS(false, true, true);

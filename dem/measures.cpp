@@ -86,7 +86,9 @@ std::vector<ContactRecord> Model::contacts() const {
   impl_->for_groups([&](const auto& g) {
     for (std::size_t p = 0; p < g.pi.size(); ++p) {
       const int i = g.pi[p], j = g.pj[p];
-      const double dx = x_[i] - x_[j], dy = y_[i] - y_[j], d = std::sqrt(dx * dx + dy * dy);
+      double dx = x_[i] - x_[j];
+      if (!g.psh.empty()) dx += g.psh[p];
+      const double dy = y_[i] - y_[j], d = std::sqrt(dx * dx + dy * dy);
       if (!(d < r_[i] + r_[j])) continue;
       ContactRecord c;
       c.id_i = id_[i]; c.id_j = id_[j];
@@ -121,7 +123,9 @@ std::size_t Model::contact_count(bool include_walls) const {
   impl_->for_groups([&](const auto& g) {
     for (std::size_t p = 0; p < g.pi.size(); ++p) {
       const int i = g.pi[p], j = g.pj[p];
-      const double dx = x_[i] - x_[j], dy = y_[i] - y_[j], rs = r_[i] + r_[j];
+      double dx = x_[i] - x_[j];
+      if (!g.psh.empty()) dx += g.psh[p];
+      const double dy = y_[i] - y_[j], rs = r_[i] + r_[j];
       n += dx * dx + dy * dy < rs * rs;
     }
     if (include_walls)
@@ -169,7 +173,9 @@ EnergyTerms Model::energy() const {
     };
     for (std::size_t p = 0; p < g.pi.size(); ++p) {
       const int i = g.pi[p], j = g.pj[p];
-      const double d = r_[i] + r_[j] - std::hypot(x_[i] - x_[j], y_[i] - y_[j]);
+      double dx = x_[i] - x_[j];
+      if (!g.psh.empty()) dx += g.psh[p];
+      const double d = r_[i] + r_[j] - std::hypot(dx, y_[i] - y_[j]);
       if (d <= 0) continue;
       e.contact_strain += spring(g.coef[p], g.st[p], d);
       if (g.rolling && g.rkr[p] > 0) e.contact_strain += 0.5 * g.mr[p] * g.mr[p] / g.rkr[p];

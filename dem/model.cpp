@@ -295,7 +295,8 @@ double Model::es_stiffness_max() const {
     };
     for (std::size_t p = 0; p < g.pi.size(); ++p) {
       const int i = g.pi[p], j = g.pj[p];
-      one(g.params[g.coef[p].law], g.st[p], g.fn[p], std::hypot(x_[i] - x_[j], y_[i] - y_[j]));
+      const double dx = g.psh.empty() ? x_[i] - x_[j] : x_[i] - x_[j] + g.psh[p];
+      one(g.params[g.coef[p].law], g.st[p], g.fn[p], std::hypot(dx, y_[i] - y_[j]));
     }
     for (std::size_t p = 0; p < g.wi.size(); ++p) one(g.params[g.wcoef[p].law], g.wst[p], g.wfn[p], 2.0 * r_[g.wi[p]]);
   });

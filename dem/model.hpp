@@ -195,6 +195,22 @@ class Model {
   // The bond starts unloaded in the current configuration. Returns the number of new bonds.
   int bond_pairs(const std::function<bool(int, int)>& which, const BondParams& p, double gap_m = 0.0);
 
+  // Periodic boundary in x (the shear direction of a simple-shear cell), off by default: discs
+  // leaving at x1 re-enter at x0 (positions are wrapped into [x0, x1) at every neighbour-list
+  // rebuild; between rebuilds a disc may lie up to half a skin outside), contacts across the seam
+  // use the image shift +-L (L = x1 - x0; a pair's shift is fixed at the list build), the cell grid
+  // wraps in x. L must hold at least 3 grid cells (3 (2 R_max + skin)): else InputError at the next
+  // step. Walls are not periodic: one that crosses the seam (a platen) must extend at least
+  // R_max + skin beyond x0 and x1. An intact bond across the seam uses the nearest image
+  // (bond_pairs itself does not look across the seam). set_periodic_x(0, 0): off again.
+  void set_periodic_x(double x0, double x1);
+  bool periodic_x() const;
+  double periodic_length() const;  // L, 0 when off
+  double periodic_x0() const;
+  // dx reduced to its nearest periodic image (dx itself when off): branch vectors from a disc to a
+  // contact point across the seam (ContactRecord::cx lies beside disc i).
+  double min_image_dx(double dx) const;
+
   // ---- walls in motion ----------------------------------------------------------------------
   void set_wall_group_velocity(int group, Vec2 v);
   Vec2 wall_group_velocity(int group) const;

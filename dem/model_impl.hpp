@@ -65,10 +65,13 @@ struct Group {
   bool rolling = false;  // some contact of this group has mu_r > 0 (else the passes skip it)
   std::vector<double> rkr, rcap, mr;
   std::vector<double> wrkr, wrcap, wmr;
+  // periodic boundary in x: the image shift of each candidate pair (x_i - x_j + psh = the pair's
+  // centre-line x), parallel to pi; empty when the model is not periodic
+  std::vector<double> psh;
   // carried state across rebuilds
   std::vector<Saved<Law>> saved, wsaved;
   void clear_lists() {
-    pi.clear(); pj.clear(); coef.clear(); st.clear(); fn.clear(); ft.clear(); fb0.clear();
+    pi.clear(); pj.clear(); coef.clear(); st.clear(); fn.clear(); ft.clear(); fb0.clear(); psh.clear();
     wi.clear(); ww.clear(); wcoef.clear(); wst.clear(); wfn.clear(); wft.clear(); wfb0.clear();
     rkr.clear(); rcap.clear(); mr.clear(); wrkr.clear(); wrcap.clear(); wmr.clear();
   }
@@ -177,6 +180,7 @@ struct Model::Impl {
   std::vector<double> thread_max;
   std::vector<DiscPack> pack;
   std::vector<Vec2> wall_disp_since;  // per group, since the last rebuild
+  double per_x0 = 0, per_L = 0;       // periodic boundary in x: [per_x0, per_x0 + per_L), per_L = 0: off
   double max_overlap_excess = -kInf;
   int offenders = 0;
 

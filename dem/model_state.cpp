@@ -85,6 +85,13 @@ class In {
     pos_ += n;
   }
   bool done() const { return pos_ == b_.size(); }
+  bool at_tag(const char* t) const {  // the next section is t (nothing consumed)
+    const std::size_t n = std::strlen(t);
+    if (b_.size() - pos_ < sizeof(std::uint32_t) + n) return false;
+    std::uint32_t m;
+    std::memcpy(&m, b_.data() + pos_, sizeof m);
+    return m == n && b_.compare(pos_ + sizeof m, n, t) == 0;
+  }
   [[noreturn]] void fail(const std::string& what) const {
     throw InputError(ctx_, "model state", "corrupt or incompatible DEM state: " + what,
                      "a DEM state written by this version of ryudo");
@@ -262,6 +269,11 @@ std::string Model::write_state() const {
   // [/rolling]
   o.tag("gather");
   o.vec(I.csr_begin); o.vec(I.csr); o.vec(I.wcsr_begin); o.vec(I.wcsr);
+  if (I.per_L > 0) {  // periodic in x (only then: a state without it reads as before)
+    o.tag("periodic");
+    o.put(I.per_x0); o.put(I.per_L);
+    I.for_groups([&](const auto& g) { o.vec(g.psh); });
+  }
   o.tag("flags");
   o.put<std::uint8_t>(I.laws_dirty); o.put<std::uint8_t>(I.list_dirty); o.put<std::uint8_t>(I.forces_valid);
   o.put<std::uint8_t>(I.dt_ready);
@@ -434,6 +446,15 @@ void Model::read_state(const std::string& bytes, const std::string& context) {
       if (c < 0 || static_cast<std::size_t>(c >> 1) >= npairs) in.fail("the parallel gather names an unknown pair");
     for (int c : I.wcsr)
       if (c < 0 || static_cast<std::size_t>(c) >= nwalls) in.fail("the parallel gather names an unknown wall contact");
+  }
+  if (in.at_tag("periodic")) {
+    in.tag("periodic");
+    I.per_x0 = in.get<double>(); I.per_L = in.get<double>();
+    if (!(I.per_L > 0) || !std::isfinite(I.per_L) || !std::isfinite(I.per_x0)) in.fail("the periodic length is not > 0");
+    I.for_groups([&](auto& g) {
+      g.psh = in.vec<double>("psh");
+      if (g.psh.size() != g.pi.size()) in.fail("the periodic shifts do not match the pairs");
+    });
   }
   in.tag("flags");
   I.laws_dirty = in.get<std::uint8_t>() != 0; I.list_dirty = in.get<std::uint8_t>() != 0;

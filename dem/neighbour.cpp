@@ -31,15 +31,27 @@ void StepKernels::reorder_and_grid(double cell) {
   }
   if (!std::isfinite(xmin + xmax + ymin + ymax))
     throw UnstableError(fmt::format("dem: non-finite disc position at step {}, t = {:.6g} s", M.steps_, M.time_));
+  const bool per = I.per_L > 0;
+  if (per) { xmin = I.per_x0; xmax = I.per_x0 + I.per_L; }  // positions are wrapped into [x0, x0 + L)
   // keep the grid at most ~4 cells per disc
   double h = cell;
   while (((xmax - xmin) / h + 1) * ((ymax - ymin) / h + 1) > 4.0 * n + 1024) h *= 1.5;
-  const int ncx = static_cast<int>((xmax - xmin) / h) + 1, ncy = static_cast<int>((ymax - ymin) / h) + 1;
-  grid_ = {xmin, ymin, h, ncx, ncy};
+  int ncx = static_cast<int>((xmax - xmin) / h) + 1;
+  const int ncy = static_cast<int>((ymax - ymin) / h) + 1;
+  double hx = h;
+  if (per) {  // whole cells of at least h around the period
+    ncx = static_cast<int>(I.per_L / h);
+    if (ncx < 3)
+      throw InputError("", "periodic_x", fmt::format("period L = {:.6g} m holds {} grid cell(s) of {:.6g} m", I.per_L, ncx, h),
+                       fmt::format("L >= 3 (2 R_max + skin) = {:.6g} m", 3 * cell));
+    hx = I.per_L / ncx;
+  }
+  grid_ = {xmin, ymin, h, ncx, ncy, hx};
   auto& ord = I.order;
   ord.resize(n);
   for (std::size_t s = 0; s < n; ++s) {
-    const auto cx = static_cast<std::uint32_t>((M.x_[s] - xmin) / h), cy = static_cast<std::uint32_t>((M.y_[s] - ymin) / h);
+    const auto cx = static_cast<std::uint32_t>(std::clamp(static_cast<int>((M.x_[s] - xmin) / hx), 0, ncx - 1));
+    const auto cy = static_cast<std::uint32_t>((M.y_[s] - ymin) / h);
     ord[s] = {morton(cx, cy), static_cast<int>(s)};
   }
   std::stable_sort(ord.begin(), ord.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -67,7 +79,7 @@ void StepKernels::reorder_and_grid(double cell) {
 }
 
 int StepKernels::cell_of(double x, double y) const {
-  int cx = static_cast<int>((x - grid_.x0) / grid_.h), cy = static_cast<int>((y - grid_.y0) / grid_.h);
+  int cx = static_cast<int>((x - grid_.x0) / grid_.hx), cy = static_cast<int>((y - grid_.y0) / grid_.h);
   cx = std::clamp(cx, 0, grid_.nx - 1);
   cy = std::clamp(cy, 0, grid_.ny - 1);
   return cy * grid_.nx + cx;
@@ -84,9 +96,38 @@ void StepKernels::rebuild() {
   if (I.shaking) per_disc_ratio(I.disc_ru);
   save_states();
   I.for_groups([](auto& g) { g.clear_lists(); g.rolling = false; });
+  const bool per = I.per_L > 0;
+  if (per)  // discs that left [x0, x0 + L) re-enter at the other side
+    for (std::size_t s = 0; s < n; ++s) {
+      double& x = M.x_[s];
+      x -= I.per_L * std::floor((x - I.per_x0) / I.per_L);
+      if (x >= I.per_x0 + I.per_L) x -= I.per_L;  // rounding at the upper end
+      if (x < I.per_x0) x = I.per_x0;
+    }
   if (n) reorder_and_grid(2 * rmax + skin);
   // disc-disc candidates: half list, j > i, within R_i + R_j + skin
-  for (std::size_t s = 0; s < n; ++s) {
+  for (std::size_t s = 0; s < n && per; ++s) {  // periodic in x: the grid wraps, shifts +-L
+    const int i = static_cast<int>(s);
+    const double xi = M.x_[s], yi = M.y_[s], ri = M.r_[s];
+    int cx = static_cast<int>((xi - grid_.x0) / grid_.hx), cy = static_cast<int>((yi - grid_.y0) / grid_.h);
+    cx = std::clamp(cx, 0, grid_.nx - 1); cy = std::clamp(cy, 0, grid_.ny - 1);
+    for (int ny = std::max(0, cy - 1); ny <= std::min(grid_.ny - 1, cy + 1); ++ny)
+      for (int ddx = -1; ddx <= 1; ++ddx) {
+        int nx = cx + ddx;
+        double sh = 0.0;  // x_i - (x_j's image) = x_i - x_j + sh
+        if (nx < 0) { nx += grid_.nx; sh = I.per_L; }
+        else if (nx >= grid_.nx) { nx -= grid_.nx; sh = -I.per_L; }
+        const int c = ny * grid_.nx + nx;
+        for (int j = std::max(I.cell_begin[c], i + 1); j < I.cell_end[c]; ++j) {
+          const double dx = xi - M.x_[j] + sh, dy = yi - M.y_[j], cut = ri + M.r_[j] + skin;
+          if (dx * dx + dy * dy >= cut * cut) continue;
+          if ((M.flags_[s] & kFixed) && (M.flags_[j] & kFixed)) continue;
+          const LawRef ref = law(M.mat_[s], M.mat_[j]);
+          I.with_kind(ref.kind, [&](auto& g) { push_pair(g, i, j, ref, sh); });
+        }
+      }
+  }
+  for (std::size_t s = 0; s < n && !per; ++s) {
     const int i = static_cast<int>(s);
     const double xi = M.x_[s], yi = M.y_[s], ri = M.r_[s];
     int cx = static_cast<int>((xi - grid_.x0) / grid_.h), cy = static_cast<int>((yi - grid_.y0) / grid_.h);

@@ -94,10 +94,10 @@ std::vector<StressBand> stress_profile(const Model& m, double band, double x_lo,
   for (const auto& c : cs) {
     const double fx = c.fn * c.nx - c.ft * c.ny, fy = c.fn * c.ny + c.ft * c.nx;  // on i
     const std::size_t si = m.slot(c.id_i);
-    add(si, c.cx - m.x()[si], c.cy - m.y()[si], fx, fy);
+    add(si, m.min_image_dx(c.cx - m.x()[si]), c.cy - m.y()[si], fx, fy);
     if (c.id_j >= 0) {
       const std::size_t sj = m.slot(c.id_j);
-      add(sj, c.cx - m.x()[sj], c.cy - m.y()[sj], -fx, -fy);
+      add(sj, m.min_image_dx(c.cx - m.x()[sj]), c.cy - m.y()[sj], -fx, -fy);
     }
   }
   const double area = (x_hi - x_lo) * band;

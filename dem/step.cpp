@@ -189,7 +189,7 @@ struct StepRunner : StepKernels {
     });
     if (Commit) M.boundary_work_ += power * dt;
     if (!I.bonds.id_i.empty()) {
-      bond_pass<Commit>(I.bonds, I.pack.data(), dt, 0, I.bonds.size());
+      bond_pass<Commit>(I.bonds, I.pack.data(), dt, 0, I.bonds.size(), I.per_L);
       bond_scatter(I.bonds, M.fx_.data(), M.fy_.data(), M.tq_.data());
     }
     overlap_excess = ov;
@@ -236,7 +236,9 @@ struct StepRunner : StepKernels {
     auto scan = [&](const auto& g) {
       for (std::size_t p = 0; p < g.pi.size(); ++p) {
         const int i = g.pi[p], j = g.pj[p];
-        const double d = M.r_[i] + M.r_[j] - std::hypot(M.x_[i] - M.x_[j], M.y_[i] - M.y_[j]);
+        double ddx = M.x_[i] - M.x_[j];
+        if (!g.psh.empty()) ddx += g.psh[p];
+        const double d = M.r_[i] + M.r_[j] - std::hypot(ddx, M.y_[i] - M.y_[j]);
         if (d > lim * std::min(M.r_[i], M.r_[j])) {
           what = fmt::format("discs {} and {} at ({:.4g}, {:.4g}) overlap by {:.4g} m = {:.3f} R_min", M.id_[i],
                              M.id_[j], M.x_[i], M.y_[i], d, d / std::min(M.r_[i], M.r_[j]));
@@ -403,7 +405,8 @@ struct StepRunner : StepKernels {
         const int bb = (nbond + kBlock - 1) / kBlock;
 #pragma omp for schedule(static)
         for (int kb = 0; kb < bb; ++kb)
-          bond_pass<true>(I.bonds, I.pack.data(), dt, static_cast<std::size_t>(kb) * kBlock, std::min<std::size_t>(nbond, static_cast<std::size_t>(kb + 1) * kBlock));
+          bond_pass<true>(I.bonds, I.pack.data(), dt, static_cast<std::size_t>(kb) * kBlock,
+                          std::min<std::size_t>(nbond, static_cast<std::size_t>(kb + 1) * kBlock), I.per_L);
         tov[tid * 8] = ov;
         // gather in the serial scatter's order, then damping and the second half kick
 #pragma omp for schedule(static)

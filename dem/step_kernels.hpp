@@ -19,11 +19,11 @@ struct StepKernels {
   LawRef law(int a, int b) const;
   void save_states();
   void reorder_and_grid(double cell);
-  struct Grid { double x0, y0, h; int nx, ny; } grid_{};
+  struct Grid { double x0, y0, h; int nx, ny; double hx; } grid_{};  // hx: cell width in x (h unless periodic)
   std::vector<unsigned char> tmp_bytes_;
   int cell_of(double x, double y) const;
   template <class G>
-  void push_pair(G& g, int i, int j, const LawRef& ref);
+  void push_pair(G& g, int i, int j, const LawRef& ref, double sh = 0.0);  // sh: periodic image shift
   template <class G>
   void push_wall(G& g, int i, int wk, const LawRef& ref);
   void rebuild();
