@@ -45,11 +45,21 @@ inline double pair_pass_es(Group<Law>& g, const DiscPack* __restrict P, double d
     oti[o] = di.r * tor;
     otj[o] = dj.r * tor;
     if (g.rolling) {
-      const double mr = rolling_moment(g.mr[p], g.rkr[p], g.rcap[p], fn, di.w - dj.w, dt);
-      if (e3 && g.rkr[p] > 0) er += std::fabs(mr) * std::fabs(g.mr[p] - g.rkr[p] * (di.w - dj.w) * dt - mr) / g.rkr[p];
-      if constexpr (Commit) g.mr[p] = mr;
-      oti[o] -= mr;
-      otj[o] += mr;
+      if (g.rolling_effective) {  // the effective normal force r F^n caps M_r, r scales k_r
+        const double rr = S.mode != 0 ? 1.0 - S.es.pore.u / S.es.pore.sigma_ini : 1.0;
+        const double kr = rr * g.rkr[p];
+        const double mr = rolling_moment(g.mr[p], kr, g.rcap[p], rr * fn, di.w - dj.w, dt);
+        if (e3 && kr > 0) er += std::fabs(mr) * std::fabs(g.mr[p] - kr * (di.w - dj.w) * dt - mr) / kr;
+        if constexpr (Commit) g.mr[p] = mr;
+        oti[o] -= mr;
+        otj[o] += mr;
+      } else {
+        const double mr = rolling_moment(g.mr[p], g.rkr[p], g.rcap[p], fn, di.w - dj.w, dt);
+        if (e3 && g.rkr[p] > 0) er += std::fabs(mr) * std::fabs(g.mr[p] - g.rkr[p] * (di.w - dj.w) * dt - mr) / g.rkr[p];
+        if constexpr (Commit) g.mr[p] = mr;
+        oti[o] -= mr;
+        otj[o] += mr;
+      }
     }
     g.fn[p] = fn;
     g.ft[p] = fty * k.nx - ftx * k.ny;
@@ -95,10 +105,19 @@ inline double wall_pass_es(Group<Law>& g, const std::vector<Wall>& walls, const 
     ofy[o] = fn * ny + fty;
     otq[o] = r[i] * (nx * fty - ny * ftx);
     if (g.rolling) {
-      const double mr = rolling_moment(g.wmr[p], g.wrkr[p], g.wrcap[p], fn, w[i], dt);
-      if (e3 && g.wrkr[p] > 0) er += std::fabs(mr) * std::fabs(g.wmr[p] - g.wrkr[p] * w[i] * dt - mr) / g.wrkr[p];
-      if constexpr (Commit) g.wmr[p] = mr;
-      otq[o] -= mr;
+      const double rr = g.rolling_effective && S.mode != 0 ? 1.0 - S.es.pore.u / S.es.pore.sigma_ini : 1.0;
+      if (g.rolling_effective) {
+        const double kr = rr * g.wrkr[p];
+        const double mr = rolling_moment(g.wmr[p], kr, g.wrcap[p], rr * fn, w[i], dt);
+        if (e3 && kr > 0) er += std::fabs(mr) * std::fabs(g.wmr[p] - kr * w[i] * dt - mr) / kr;
+        if constexpr (Commit) g.wmr[p] = mr;
+        otq[o] -= mr;
+      } else {
+        const double mr = rolling_moment(g.wmr[p], g.wrkr[p], g.wrcap[p], fn, w[i], dt);
+        if (e3 && g.wrkr[p] > 0) er += std::fabs(mr) * std::fabs(g.wmr[p] - g.wrkr[p] * w[i] * dt - mr) / g.wrkr[p];
+        if constexpr (Commit) g.wmr[p] = mr;
+        otq[o] -= mr;
+      }
     }
     opow[o] = ofx[o] * vw.x + ofy[o] * vw.y;
     g.wfn[p] = fn;

@@ -142,6 +142,14 @@ class Model {
   // (dimensionless); 0 (the default) leaves the contact exactly as without rolling resistance.
   void set_rolling_friction(int material_a, int material_b, double mu_r);
   void set_default_rolling_friction(double mu_r);  // for every pair without its own value
+  // How the rolling spring of an effective-stress contact (iwan_*) follows its pore pressure
+  // (docs/dem.md "Rolling resistance and pore pressure"): `total` (the default) caps M_r at
+  // mu_r Rbar F^n with the total normal force and k_r = k_t Rbar^2; `effective` uses the effective
+  // normal force F_b = r F^n (r = 1 - u/sigma_ini of the contact) for the cap and r k_t Rbar^2 for
+  // the stiffness. Other laws carry no pore pressure: both rules are the same for them.
+  enum class RollingCapRule : std::uint8_t { total = 0, effective = 1 };
+  void set_rolling_cap_rule(RollingCapRule rule);
+  RollingCapRule rolling_cap_rule() const;
   void set_gravity(Vec2 g) { gravity_ = g; }
   Vec2 gravity() const { return gravity_; }
   void set_gravity_scale(int id, double s);

@@ -274,6 +274,7 @@ std::string Model::write_state() const {
     o.put(I.per_x0); o.put(I.per_L);
     I.for_groups([&](const auto& g) { o.vec(g.psh); });
   }
+  if (I.rolling_effective) o.tag("rolling_cap_effective");  // only then: a state without it reads as before
   o.tag("flags");
   o.put<std::uint8_t>(I.laws_dirty); o.put<std::uint8_t>(I.list_dirty); o.put<std::uint8_t>(I.forces_valid);
   o.put<std::uint8_t>(I.dt_ready);
@@ -455,6 +456,10 @@ void Model::read_state(const std::string& bytes, const std::string& context) {
       g.psh = in.vec<double>("psh");
       if (g.psh.size() != g.pi.size()) in.fail("the periodic shifts do not match the pairs");
     });
+  }
+  if (in.at_tag("rolling_cap_effective")) {
+    in.tag("rolling_cap_effective");
+    I.rolling_effective = true;
   }
   in.tag("flags");
   I.laws_dirty = in.get<std::uint8_t>() != 0; I.list_dirty = in.get<std::uint8_t>() != 0;

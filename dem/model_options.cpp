@@ -1,5 +1,6 @@
-// The periodic boundary in x (a simple-shear cell without side walls): the setting and the nearest
-// image. Its work is done by the neighbour search (neighbour.cpp: wrap at each rebuild, the grid
+// Options for the calibration's element test: the periodic boundary in x (a simple-shear cell
+// without side walls: the setting and the nearest image) and the rule by which the rolling
+// resistance of effective-stress contacts follows pore pressure. Its work is done by the neighbour search (neighbour.cpp: wrap at each rebuild, the grid
 // wrapping in x, a per-pair image shift) and read by the kernels and measures (Group::psh).
 #include <fmt/format.h>
 
@@ -24,6 +25,14 @@ double Model::periodic_x0() const { return impl_->per_x0; }
 double Model::min_image_dx(double dx) const {
   const double L = impl_->per_L;
   return L > 0 ? dx - L * std::round(dx / L) : dx;
+}
+
+void Model::set_rolling_cap_rule(RollingCapRule rule) {
+  impl_->rolling_effective = rule == RollingCapRule::effective;
+  impl_->forces_valid = false;
+}
+Model::RollingCapRule Model::rolling_cap_rule() const {
+  return impl_->rolling_effective ? RollingCapRule::effective : RollingCapRule::total;
 }
 
 }  // namespace ryudo::dem
