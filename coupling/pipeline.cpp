@@ -744,6 +744,19 @@ int run_impl(const io::CaseFile& cs, const RunOptions& opt, const Loaded* from, 
   if (mode == Mode::resume) sum.set("resumed_from", from->path.string());
   if (mode == Mode::branch) sum.set("branched_from", from->path.string());
   sum.set("wall_time_s", wall.seconds());
+  {  // [speed #19 item 1] the DEM step's phases over this run's steps (dem::StepTimes), in run.log only:
+     // summary.json keys would differ between a straight and a resumed run (resume tests compare them)
+    const dem::StepTimes& st = m.step_times();
+    std::string by_law;
+    for (int k = 0; k < dem::kLawKinds; ++k)
+      if (st.pairs_by_law[k] > 0)
+        by_law += fmt::format("{}{} {:.3g}", by_law.empty() ? "" : ", ", dem::law_name(static_cast<dem::LawKind>(k)), st.pairs_by_law[k]);
+    std::string waits;
+    for (std::size_t t = 0; t < st.wait_by_thread.size(); ++t) waits += fmt::format("{}{:.3g}", t ? " / " : "", st.wait_by_thread[t]);
+    log::info("dem step phases ({} steps, s): pairs {:.3g} ({}), walls {:.3g}, bonds {:.3g}, rebuild {:.3g}, integrate {:.3g}, "
+              "hooks {:.3g}, other {:.3g}{}", st.steps, st.pairs, by_law, st.walls, st.bonds, st.rebuild, st.integrate, st.hooks,
+              st.other, waits.empty() ? std::string() : ", barrier waits by thread " + waits);
+  }
   sum.set("threads", threads);
   sum.set("threads_used", m.threads_used());  // 1 below run.parallel_min_discs
   sum.set("peak_rss_bytes", static_cast<long>(peak_rss_bytes()));

@@ -115,8 +115,20 @@ struct EnergyTerms {
   double kinetic = 0;         // now
 };
 
-struct StepTimes {   // wall-clock seconds spent per phase (cumulative)
-  double pairs = 0, rebuild = 0, integrate = 0, other = 0;
+// Wall-clock seconds per phase of the step, cumulative since the model was made (Model::step_times()).
+// Serial path: every phase; parallel path: thread 0's share of each phase, and each thread's waits at
+// the step's barriers (wait_by_thread; the single-thread sections count as the other threads' wait).
+struct StepTimes {
+  double pairs = 0;                    // disc-disc passes, all laws (= sum of pairs_by_law)
+  double pairs_by_law[kLawKinds] = {}; // by law group (LawKind order); iwan_*: incl. the Iwan and pore-pressure update and rolling
+  double walls = 0;                    // disc-wall passes
+  double bonds = 0;                    // bond updates and their scatter
+  double rebuild = 0;                  // neighbour-list rebuilds (grid, renumbering, candidates, carry-over)
+  double integrate = 0;                // kick-drift, damping and second kick (parallel: and the gather)
+  double hooks = 0;                    // pre-force and post-step hooks (base motion, recorders, piles: outside dem)
+  double other = 0;                    // the rest: wall motion, checks, reductions
+  std::vector<double> wait_by_thread;  // parallel path: seconds each thread waited at barriers
+  long steps = 0;                      // steps timed
 };
 
 class Model {

@@ -173,27 +173,35 @@ struct StepRunner : StepKernels {
   // serial force evaluation; kick: second half kick; Commit: commit contact states
   template <bool Commit>
   void forces_serial(bool kick) {
-    Stopwatch sw;
     const std::size_t n = M.x_.size();
     std::fill(M.fx_.begin(), M.fx_.end(), 0.0);
     std::fill(M.fy_.begin(), M.fy_.end(), 0.0);
     std::fill(M.tq_.begin(), M.tq_.end(), 0.0);
     const double lim = M.overlap_limit_;
     double ov = -kInf;
-    I.for_groups([&](auto& g) {
+    StepTimes& T = M.times_;
+    I.for_groups_indexed([&](int k, auto& g) {
+      if (g.pi.empty()) return;
+      Stopwatch sw;
       ov = std::max(ov, group_pairs_serial<typename std::decay_t<decltype(g)>::LawT, Commit>(g, lim));
+      const double s = sw.seconds();
+      T.pairs_by_law[k] += s;
+      T.pairs += s;
     });
     double power = 0;
+    Stopwatch sw;
     I.for_groups([&](auto& g) {
       ov = std::max(ov, group_walls_serial<typename std::decay_t<decltype(g)>::LawT, Commit>(g, lim, power));
     });
     if (Commit) M.boundary_work_ += power * dt;
+    T.walls += sw.seconds();
     if (!I.bonds.id_i.empty()) {
+      sw.reset();
       bond_pass<Commit>(I.bonds, I.pack.data(), dt, 0, I.bonds.size(), I.per_L);
       bond_scatter(I.bonds, M.fx_.data(), M.fy_.data(), M.tq_.data());
+      T.bonds += sw.seconds();
     }
     overlap_excess = ov;
-    M.times_.pairs += sw.seconds();
     Stopwatch s2;
     if (Commit && kick && I.energy_on && M.alpha_ > 0) {  // chunks of kBlock discs, as the parallel step sums them
       for (std::size_t lo = 0; lo < n; lo += kBlock) I.e_damp += finalize(lo, std::min(n, lo + kBlock), kick);
@@ -285,16 +293,28 @@ struct StepRunner : StepKernels {
   //  5. end_step     step count, the overlap check, the post-step hook
   // md2: the largest squared disc displacement since the last rebuild; finite: no NaN/inf met.
   void after_drift(double md2, bool finite) {
+    Stopwatch sw;
     if (!finite) throw_nonfinite();
     move_walls();
     M.time_ += dt;
-    if (M.pre_force_) { M.pre_force_(M); if (I.pack_dirty) refresh_pack(); }
+    M.times_.other += sw.seconds();
+    if (M.pre_force_) {
+      sw.reset();
+      M.pre_force_(M);
+      if (I.pack_dirty) refresh_pack();
+      M.times_.hooks += sw.seconds();
+    }
     if (I.laws_dirty || I.list_dirty || std::sqrt(md2) + wall_move_since() > 0.5 * M.skin_) rebuild();
   }
   void end_step(double overlap) {
     ++M.steps_;
+    ++M.times_.steps;
     if (overlap > 0) throw_overlap();
-    if (M.post_step_) M.post_step_(M);
+    if (M.post_step_) {
+      Stopwatch sw;
+      M.post_step_(M);
+      M.times_.hooks += sw.seconds();
+    }
   }
 
   void serial_step() {
@@ -316,12 +336,28 @@ struct StepRunner : StepKernels {
     bool stop = false;
     const std::size_t n = M.x_.size();
     const int nchunks = static_cast<int>((n + kBlock - 1) / kBlock);
+    // per-thread seconds waited at the step's barriers; thread 0 times its share of each phase
+    std::vector<double> twait(static_cast<std::size_t>(nt) * 8, 0.0);
+    StepTimes& T = M.times_;
 #pragma omp parallel num_threads(nt)
     {
       const int tid = omp_get_thread_num();
+      auto timed_barrier = [&] {
+        const double t0 = omp_get_wtime();
+#pragma omp barrier
+        twait[tid * 8] += omp_get_wtime() - t0;
+      };
+      double tp = 0;  // thread 0: start of the phase being timed
+      auto phase = [&](double& acc) {
+        if (tid != 0) return;
+        const double t = omp_get_wtime();
+        acc += t - tp;
+        tp = t;
+      };
       for (long step = 0; step < nsteps; ++step) {
         double md = 0;
         bool fin = true;
+        if (tid == 0) tp = omp_get_wtime();
 #pragma omp for schedule(static) nowait
         for (int c = 0; c < nchunks; ++c) {
           bool f = true;
@@ -330,8 +366,9 @@ struct StepRunner : StepKernels {
         }
         tmax[tid * 8] = md;
         tfin[tid * 64] = fin;
-#pragma omp barrier
-#pragma omp single
+        phase(T.integrate);
+        timed_barrier();
+#pragma omp single nowait
         {
           try {
             double m = 0;
@@ -353,7 +390,9 @@ struct StepRunner : StepKernels {
             stop = true;
           }
         }
+        timed_barrier();
         if (stop) break;
+        if (tid == 0) tp = omp_get_wtime();
         // pair blocks over all groups, one block index space (fixed blocks: any thread split
         // computes the same blocks)
         // per group k: blocks [pb[k], pb[k+1]) of the common index space, pairs from poff[k] on
@@ -385,6 +424,7 @@ struct StepRunner : StepKernels {
             if (kb >= pb[k] && kb < pb[k + 1]) pairs(g, kb - pb[k], poff[k]);
           });
         }
+        phase(T.pairs);
         auto walls = [&](auto& g, int kb, int off) {
           using Law = typename std::decay_t<decltype(g)>::LawT;
           const int nwg = static_cast<int>(g.wi.size());
@@ -402,15 +442,19 @@ struct StepRunner : StepKernels {
             if (kb >= wb[k] && kb < wb[k + 1]) walls(g, kb - wb[k], woff[k]);
           });
         }
+        phase(T.walls);
         const int nbond = static_cast<int>(I.bonds.size());
         const int bb = (nbond + kBlock - 1) / kBlock;
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
         for (int kb = 0; kb < bb; ++kb)
           bond_pass<true>(I.bonds, I.pack.data(), dt, static_cast<std::size_t>(kb) * kBlock,
                           std::min<std::size_t>(nbond, static_cast<std::size_t>(kb + 1) * kBlock), I.per_L);
         tov[tid * 8] = ov;
+        phase(T.bonds);
+        timed_barrier();
+        if (tid == 0) tp = omp_get_wtime();
         // gather in the serial scatter's order, then damping and the second half kick
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
         for (int c = 0; c < nchunks; ++c) {
           const std::size_t lo = static_cast<std::size_t>(c) * kBlock, hi = std::min(n, lo + kBlock);
           for (std::size_t s = lo; s < hi; ++s) {
@@ -435,7 +479,9 @@ struct StepRunner : StepKernels {
           const double ew = finalize(lo, hi, true);
           if (I.energy_on) I.dchunk[c] = ew;
         }
-#pragma omp single
+        phase(T.integrate);
+        timed_barrier();
+#pragma omp single nowait
         {
           try {
             double power = 0;
@@ -454,9 +500,12 @@ struct StepRunner : StepKernels {
             stop = true;
           }
         }
+        timed_barrier();
         if (stop) break;
       }
     }
+    if (T.wait_by_thread.size() < static_cast<std::size_t>(nt)) T.wait_by_thread.resize(nt, 0.0);
+    for (int t = 0; t < nt; ++t) T.wait_by_thread[t] += twait[t * 8];
     if (err) std::rethrow_exception(err);
   }
 #endif
