@@ -14,8 +14,10 @@
 namespace ryudo::dem::detail {
 
 // Effective-stress groups: the same pass, one contact at a time (the Iwan step is not vectorised).
+// flatten: the law's eval and the Iwan/pore step are inlined into the loop (one call per contact
+// otherwise; measured: callgrind instruction counts in docs/dem.md).
 template <class Law, bool Commit, bool Per = false>
-inline double pair_pass_es(Group<Law>& g, const DiscPack* __restrict P, double dt, double lim, int b, int e,
+[[gnu::flatten]] inline double pair_pass_es(Group<Law>& g, const DiscPack* __restrict P, double dt, double lim, int b, int e,
                            double* __restrict ofx, double* __restrict ofy, double* __restrict oti,
                            double* __restrict otj, double* e3) {
   double ov = -kInf, er = 0;
@@ -71,7 +73,7 @@ inline double pair_pass_es(Group<Law>& g, const DiscPack* __restrict P, double d
 }
 
 template <class Law, bool Commit>
-inline double wall_pass_es(Group<Law>& g, const std::vector<Wall>& walls, const std::vector<Vec2>& wall_v,
+[[gnu::flatten]] inline double wall_pass_es(Group<Law>& g, const std::vector<Wall>& walls, const std::vector<Vec2>& wall_v,
                            const double* x, const double* y, const double* vx, const double* vy, const double* w,
                            const double* r, double dt, double lim, int b, int e, double* ofx, double* ofy,
                            double* otq, double* opow, double* e3) {
