@@ -14,8 +14,10 @@
 namespace ryudo::dem::detail {
 
 // Effective-stress groups: the same pass, one contact at a time (the Iwan step is not vectorised).
-template <class Law, bool Commit>
-inline double pair_pass_es(Group<Law>& g, const DiscPack* __restrict P, double dt, double lim, int b, int e,
+// flatten: the law's eval and the Iwan/pore step are inlined into the loop (one call per contact
+// otherwise; measured: callgrind instruction counts in docs/dem.md).
+template <class Law, bool Commit, bool Per = false>
+[[gnu::flatten]] inline double pair_pass_es(Group<Law>& g, const DiscPack* __restrict P, double dt, double lim, int b, int e,
                            double* __restrict ofx, double* __restrict ofy, double* __restrict oti,
                            double* __restrict otj, double* e3) {
   double ov = -kInf, er = 0;
@@ -26,14 +28,16 @@ inline double pair_pass_es(Group<Law>& g, const DiscPack* __restrict P, double d
     const DiscPack& dj = P[j];
     const int o = p - b;
     auto& S = g.st[p];
-    const double dx = di.x - dj.x, dy = di.y - dj.y, rs = di.r + dj.r;
+    double dx = di.x - dj.x;
+    if constexpr (Per) dx += g.psh[p];
+    const double dy = di.y - dj.y, rs = di.r + dj.r;
     if (dx * dx + dy * dy >= rs * rs) {  // lost (or not yet formed): history deleted
       if constexpr (Commit) if (S.active()) S = typename Law::State{};
       if constexpr (Commit) if (g.rolling) g.mr[p] = 0.0;
       ofx[o] = 0; ofy[o] = 0; oti[o] = 0; otj[o] = 0; g.fn[p] = 0; g.ft[p] = 0;
       continue;
     }
-    const Kin k = pair_kin(di, dj);
+    const Kin k = pair_kin<Per>(di, dj, Per ? g.psh[p] : 0.0);
     const auto& C = g.coef[p];
     double fn, ftx, fty;
     Law::eval(params[C.law], C, S, Commit, k.nx, k.ny, k.delta, k.vtx, k.vty, dt, rs - k.delta, fn, ftx, fty);
@@ -43,11 +47,21 @@ inline double pair_pass_es(Group<Law>& g, const DiscPack* __restrict P, double d
     oti[o] = di.r * tor;
     otj[o] = dj.r * tor;
     if (g.rolling) {
-      const double mr = rolling_moment(g.mr[p], g.rkr[p], g.rcap[p], fn, di.w - dj.w, dt);
-      if (e3 && g.rkr[p] > 0) er += std::fabs(mr) * std::fabs(g.mr[p] - g.rkr[p] * (di.w - dj.w) * dt - mr) / g.rkr[p];
-      if constexpr (Commit) g.mr[p] = mr;
-      oti[o] -= mr;
-      otj[o] += mr;
+      if (g.rolling_effective) {  // the effective normal force r F^n caps M_r, r scales k_r
+        const double rr = S.mode != 0 ? 1.0 - S.es.pore.u / S.es.pore.sigma_ini : 1.0;
+        const double kr = rr * g.rkr[p];
+        const double mr = rolling_moment(g.mr[p], kr, g.rcap[p], rr * fn, di.w - dj.w, dt);
+        if (e3 && kr > 0) er += std::fabs(mr) * std::fabs(g.mr[p] - kr * (di.w - dj.w) * dt - mr) / kr;
+        if constexpr (Commit) g.mr[p] = mr;
+        oti[o] -= mr;
+        otj[o] += mr;
+      } else {
+        const double mr = rolling_moment(g.mr[p], g.rkr[p], g.rcap[p], fn, di.w - dj.w, dt);
+        if (e3 && g.rkr[p] > 0) er += std::fabs(mr) * std::fabs(g.mr[p] - g.rkr[p] * (di.w - dj.w) * dt - mr) / g.rkr[p];
+        if constexpr (Commit) g.mr[p] = mr;
+        oti[o] -= mr;
+        otj[o] += mr;
+      }
     }
     g.fn[p] = fn;
     g.ft[p] = fty * k.nx - ftx * k.ny;
@@ -59,7 +73,7 @@ inline double pair_pass_es(Group<Law>& g, const DiscPack* __restrict P, double d
 }
 
 template <class Law, bool Commit>
-inline double wall_pass_es(Group<Law>& g, const std::vector<Wall>& walls, const std::vector<Vec2>& wall_v,
+[[gnu::flatten]] inline double wall_pass_es(Group<Law>& g, const std::vector<Wall>& walls, const std::vector<Vec2>& wall_v,
                            const double* x, const double* y, const double* vx, const double* vy, const double* w,
                            const double* r, double dt, double lim, int b, int e, double* ofx, double* ofy,
                            double* otq, double* opow, double* e3) {
@@ -93,10 +107,19 @@ inline double wall_pass_es(Group<Law>& g, const std::vector<Wall>& walls, const 
     ofy[o] = fn * ny + fty;
     otq[o] = r[i] * (nx * fty - ny * ftx);
     if (g.rolling) {
-      const double mr = rolling_moment(g.wmr[p], g.wrkr[p], g.wrcap[p], fn, w[i], dt);
-      if (e3 && g.wrkr[p] > 0) er += std::fabs(mr) * std::fabs(g.wmr[p] - g.wrkr[p] * w[i] * dt - mr) / g.wrkr[p];
-      if constexpr (Commit) g.wmr[p] = mr;
-      otq[o] -= mr;
+      const double rr = g.rolling_effective && S.mode != 0 ? 1.0 - S.es.pore.u / S.es.pore.sigma_ini : 1.0;
+      if (g.rolling_effective) {
+        const double kr = rr * g.wrkr[p];
+        const double mr = rolling_moment(g.wmr[p], kr, g.wrcap[p], rr * fn, w[i], dt);
+        if (e3 && kr > 0) er += std::fabs(mr) * std::fabs(g.wmr[p] - kr * w[i] * dt - mr) / kr;
+        if constexpr (Commit) g.wmr[p] = mr;
+        otq[o] -= mr;
+      } else {
+        const double mr = rolling_moment(g.wmr[p], g.wrkr[p], g.wrcap[p], fn, w[i], dt);
+        if (e3 && g.wrkr[p] > 0) er += std::fabs(mr) * std::fabs(g.wmr[p] - g.wrkr[p] * w[i] * dt - mr) / g.wrkr[p];
+        if constexpr (Commit) g.wmr[p] = mr;
+        otq[o] -= mr;
+      }
     }
     opow[o] = ofx[o] * vw.x + ofy[o] * vw.y;
     g.wfn[p] = fn;
@@ -130,7 +153,7 @@ struct PairScratch {
   static constexpr int NC = sizeof(Coef) / sizeof(double), NS = sizeof(State) / sizeof(double);
 };
 
-template <class Law, bool Commit, bool Roll, bool En, bool Scatter>
+template <class Law, bool Commit, bool Roll, bool En, bool Scatter, bool Per = false>
 [[gnu::flatten]] inline double pair_pass_c(Group<Law>& g, const DiscPack* __restrict P, double dt, double lim, int b,
                                            int e, double* __restrict ofx, double* __restrict ofy,
                                            double* __restrict oti, double* __restrict otj, double* __restrict fx,
@@ -160,7 +183,9 @@ template <class Law, bool Commit, bool Roll, bool En, bool Scatter>
   for (int p = b; p < e; ++p) {
     const DiscPack& di = P[I[p]];
     const DiscPack& dj = P[J[p]];
-    const double dx = di.x - dj.x, dy = di.y - dj.y, rs = di.r + dj.r;
+    double dx = di.x - dj.x;
+    if constexpr (Per) dx += g.psh[p];
+    const double dy = di.y - dj.y, rs = di.r + dj.r;
     const bool touch = !(dx * dx + dy * dy >= rs * rs);
     T_idx[nt] = p;
     T_dx[nt] = dx; T_dy[nt] = dy; T_rs[nt] = rs;
@@ -280,8 +305,19 @@ inline double pair_pass(Group<Law>& g, const DiscPack* __restrict P, double dt, 
                         double* __restrict ofx, double* __restrict ofy, double* __restrict oti, double* __restrict otj,
                         double* e3 = nullptr, double* fx = nullptr, double* fy = nullptr, double* tq = nullptr) {
   if constexpr (is_effective_stress<Law>::value) {
+    if (!g.psh.empty()) return pair_pass_es<Law, Commit, true>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3);
     return pair_pass_es<Law, Commit>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3);
   } else {
+    if (!g.psh.empty()) {  // periodic in x: every combination with the image shift
+#define RYUDO_PASS(R, E, SC) pair_pass_c<Law, Commit, R, E, SC, true>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, fx, fy, tq, e3)
+      if (fx) {
+        if (e3) return g.rolling ? RYUDO_PASS(true, true, true) : RYUDO_PASS(false, true, true);
+        return g.rolling ? RYUDO_PASS(true, false, true) : RYUDO_PASS(false, false, true);
+      }
+      if (e3) return g.rolling ? RYUDO_PASS(true, true, false) : RYUDO_PASS(false, true, false);
+      return g.rolling ? RYUDO_PASS(true, false, false) : RYUDO_PASS(false, false, false);
+#undef RYUDO_PASS
+    }
 #define RYUDO_PASS(R, E, SC) pair_pass_c<Law, Commit, R, E, SC>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, fx, fy, tq, e3)
     if (fx) {
       if (e3) return g.rolling ? RYUDO_PASS(true, true, true) : RYUDO_PASS(false, true, true);

@@ -115,8 +115,20 @@ struct EnergyTerms {
   double kinetic = 0;         // now
 };
 
-struct StepTimes {   // wall-clock seconds spent per phase (cumulative)
-  double pairs = 0, rebuild = 0, integrate = 0, other = 0;
+// Wall-clock seconds per phase of the step, cumulative since the model was made (Model::step_times()).
+// Serial path: every phase; parallel path: thread 0's share of each phase, and each thread's waits at
+// the step's barriers (wait_by_thread; the single-thread sections count as the other threads' wait).
+struct StepTimes {
+  double pairs = 0;                    // disc-disc passes, all laws (= sum of pairs_by_law)
+  double pairs_by_law[kLawKinds] = {}; // by law group (LawKind order); iwan_*: incl. the Iwan and pore-pressure update and rolling
+  double walls = 0;                    // disc-wall passes
+  double bonds = 0;                    // bond updates and their scatter
+  double rebuild = 0;                  // neighbour-list rebuilds (grid, renumbering, candidates, carry-over)
+  double integrate = 0;                // kick-drift, damping and second kick (parallel: and the gather)
+  double hooks = 0;                    // pre-force and post-step hooks (base motion, recorders, piles: outside dem)
+  double other = 0;                    // the rest: wall motion, checks, reductions
+  std::vector<double> wait_by_thread;  // parallel path: seconds each thread waited at barriers
+  long steps = 0;                      // steps timed
 };
 
 class Model {
@@ -142,6 +154,14 @@ class Model {
   // (dimensionless); 0 (the default) leaves the contact exactly as without rolling resistance.
   void set_rolling_friction(int material_a, int material_b, double mu_r);
   void set_default_rolling_friction(double mu_r);  // for every pair without its own value
+  // How the rolling spring of an effective-stress contact (iwan_*) follows its pore pressure
+  // (docs/dem.md "Rolling resistance and pore pressure"): `total` (the default) caps M_r at
+  // mu_r Rbar F^n with the total normal force and k_r = k_t Rbar^2; `effective` uses the effective
+  // normal force F_b = r F^n (r = 1 - u/sigma_ini of the contact) for the cap and r k_t Rbar^2 for
+  // the stiffness. Other laws carry no pore pressure: both rules are the same for them.
+  enum class RollingCapRule : std::uint8_t { total = 0, effective = 1 };
+  void set_rolling_cap_rule(RollingCapRule rule);
+  RollingCapRule rolling_cap_rule() const;
   void set_gravity(Vec2 g) { gravity_ = g; }
   Vec2 gravity() const { return gravity_; }
   void set_gravity_scale(int id, double s);
@@ -194,6 +214,22 @@ class Model {
   // which(id_i, id_j) is true (id_i < id_j); pairs already bonded (intact or broken) are skipped.
   // The bond starts unloaded in the current configuration. Returns the number of new bonds.
   int bond_pairs(const std::function<bool(int, int)>& which, const BondParams& p, double gap_m = 0.0);
+
+  // Periodic boundary in x (the shear direction of a simple-shear cell), off by default: discs
+  // leaving at x1 re-enter at x0 (positions are wrapped into [x0, x1) at every neighbour-list
+  // rebuild; between rebuilds a disc may lie up to half a skin outside), contacts across the seam
+  // use the image shift +-L (L = x1 - x0; a pair's shift is fixed at the list build), the cell grid
+  // wraps in x. L must hold at least 3 grid cells (3 (2 R_max + skin)): else InputError at the next
+  // step. Walls are not periodic: one that crosses the seam (a platen) must extend at least
+  // R_max + skin beyond x0 and x1. An intact bond across the seam uses the nearest image
+  // (bond_pairs itself does not look across the seam). set_periodic_x(0, 0): off again.
+  void set_periodic_x(double x0, double x1);
+  bool periodic_x() const;
+  double periodic_length() const;  // L, 0 when off
+  double periodic_x0() const;
+  // dx reduced to its nearest periodic image (dx itself when off): branch vectors from a disc to a
+  // contact point across the seam (ContactRecord::cx lies beside disc i).
+  double min_image_dx(double dx) const;
 
   // ---- walls in motion ----------------------------------------------------------------------
   void set_wall_group_velocity(int group, Vec2 v);
