@@ -404,460 +404,604 @@ namespace {
 
 enum class Mode { fresh, resume, branch };
 
-int run_impl(const io::CaseFile& cs, const RunOptions& opt, const Loaded* from, Mode mode, const RunInputs* carried) {
-  Stopwatch wall;
-  Plan plan = make_plan(cs, carried);
-  const std::string name = cs.name();
-  const auto dir = mode == Mode::resume ? from->path.parent_path() : opt.out_root / name;
-  std::filesystem::create_directories(dir);
-  const FolderLock lock(dir, mode == Mode::resume ? "resume" : "run");  // refused (2) while another run holds it
-  std::filesystem::create_directories(dir / "vtu");
-  if (mode != Mode::resume) {
-    for (auto& e : std::filesystem::directory_iterator(dir / "vtu")) std::filesystem::remove(e.path());
-    for (auto& e : std::filesystem::directory_iterator(dir))
-      if (e.path().filename().string().rfind("checkpoint_", 0) == 0 && e.path() != opt.from)
+// ---- recorders ------------------------------------------------------------------------------------
+
+// The crest: the discs that start within outputs.crest and in its top 2R (chosen once the structures
+// are installed, carried by the cursor), and their settlement and drift since then.
+struct Crest {
+  double max = NAN, mean = NAN, dx = NAN;
+  static std::vector<int> select(const io::CaseFile& cs, dem::Model& m) {
+    std::vector<int> ids;
+    if (!cs.has("outputs.crest")) return ids;
+    auto w = cs.nums("outputs.crest");
+    if (w.size() != 2 || !(w[0] < w[1])) cs.fail("outputs.crest", "not [x_min, x_max]", "[x_min, x_max] with x_min < x_max");
+    double top = -1e300, rmax = 0;
+    for (size_t s = 0; s < m.size(); ++s)
+      if (m.x()[s] >= w[0] && m.x()[s] <= w[1]) {
+        top = std::max(top, m.y()[s] + m.radius()[s]);
+        rmax = std::max(rmax, m.radius()[s]);
+      }
+    for (size_t s = 0; s < m.size(); ++s)
+      if (m.x()[s] >= w[0] && m.x()[s] <= w[1] && m.y()[s] + m.radius()[s] >= top - 2 * rmax) ids.push_back(m.id(s));
+    if (ids.empty()) cs.fail("outputs.crest", "no disc lies in the crest window", "a window over the crest");
+    return ids;
+  }
+  void measure(dem::Model& m, const Cursor& cur) {
+    if (cur.crest_ids.empty()) return;
+    double mx = -1e300, sum_s = 0, sum_dx = 0;
+    for (int id : cur.crest_ids) {
+      const size_t s = m.slot(id);
+      const double settle = cur.y0[id] - m.y()[s];
+      mx = std::max(mx, settle);
+      sum_s += settle;
+      sum_dx += m.x()[s] - cur.x0[id];
+    }
+    max = mx;
+    mean = sum_s / cur.crest_ids.size();
+    dx = sum_dx / cur.crest_ids.size();
+  }
+};
+
+// The instability checks of the shake (decisions.md H): discs leaving the domain; kinetic energy of
+// the free discs above 10 x (energy at the start + boundary work + work of prescribed discs + released
+// potential energy); non-finite state and excessive overlap are the model's. Its bookkeeping (e0, bw0,
+// w_fixed, floor) lives in the cursor, so a resumed shake checks against the same budget.
+class InstabilityCheck {
+ public:
+  InstabilityCheck(dem::Model& m, const Plan& plan, Cursor& cur, bool started) : cur_(cur), g_(m.gravity()) {
+    for (size_t s = 0; s < m.size(); ++s)
+      if (m.flags()[s] & dem::kFixed) fixed_ids_.push_back(m.id(s));
+    std::sort(fixed_ids_.begin(), fixed_ids_.end());
+    if (!started) {
+      double ke, pe;
+      free_energy(m, ke, pe);
+      double el = 0, wsum = 0;
+      for (const auto& c : m.contacts()) el += 0.5 * std::max(0.0, c.fn) * c.overlap;
+      for (size_t s = 0; s < m.size(); ++s)
+        if (!(m.flags()[s] & dem::kFixed)) wsum += m.mass()[s] * norm(g_) * m.radius()[s];
+      cur.e0 = ke + el;
+      cur.bw0 = m.boundary_work();
+      cur.w_fixed = 0;
+      cur.floor = 1e-6 * wsum;
+    }
+    lo_ = plan.geometry.lo;
+    hi_ = plan.geometry.hi;
+    span_ = std::max(hi_.x - lo_.x, hi_.y - lo_.y);
+  }
+  // after each step: the work of the prescribed (fixed) discs
+  void step(dem::Model& mm, double dt) {
+    for (int id : fixed_ids_) {
+      const size_t s = mm.slot(id);
+      const double ms = mm.mass()[s] * mm.gravity_scale()[s];
+      cur_.w_fixed -= ((mm.unbalanced_fx()[s] - ms * g_.x) * mm.vx()[s] + (mm.unbalanced_fy()[s] - ms * g_.y) * mm.vy()[s]) * dt;
+    }
+  }
+  void check(dem::Model& m, double t) const {
+    for (size_t s = 0; s < m.size(); ++s) {
+      const double x = m.x()[s], y = m.y()[s];
+      if (x < lo_.x - 0.5 * span_ || x > hi_.x + 0.5 * span_ || y < lo_.y - 0.5 * span_ || y > hi_.y + span_)
+        throw UnstableError(fmt::format(
+            "shake: step {}, t = {:.6g} s: disc {} left the domain: at ({:.6g}, {:.6g}) m, velocity ({:.4g}, {:.4g}) "
+            "m/s; the model spans [{:.4g}, {:.4g}] x [{:.4g}, {:.4g}] m; dt = {:.4g} s, dt/dt_crit = {:.3f}",
+            m.steps_done(), t, m.id(s), x, y, m.vx()[s], m.vy()[s], lo_.x, hi_.x, lo_.y, hi_.y, m.dt(),
+            m.dt() / m.critical_dt()));
+    }
+    double ke, pe;
+    free_energy(m, ke, pe);
+    const double avail = cur_.e0 + (m.boundary_work() - cur_.bw0) + cur_.w_fixed + pe;
+    if (ke > 10.0 * std::max(avail, 0.0) + cur_.floor) {
+      size_t worst = 0;
+      double vmax = -1;
+      for (size_t s = 0; s < m.size(); ++s) {
+        const double v = std::hypot(m.vx()[s], m.vy()[s]);
+        if (!(m.flags()[s] & dem::kFixed) && v > vmax) { vmax = v; worst = s; }
+      }
+      throw UnstableError(fmt::format(
+          "shake: step {}, t = {:.6g} s: kinetic energy {:.4g} J/m exceeds 10 x the energy put in ({:.4g} J/m: "
+          "start {:.4g}, walls {:.4g}, prescribed discs {:.4g}, gravity {:.4g}); fastest disc {} at ({:.6g}, {:.6g}) m, "
+          "{:.4g} m/s; dt = {:.4g} s, dt/dt_crit = {:.3f}",
+          m.steps_done(), t, ke, avail, cur_.e0, m.boundary_work() - cur_.bw0, cur_.w_fixed, pe, m.id(worst),
+          m.x()[worst], m.y()[worst], vmax, m.dt(), m.dt() / m.critical_dt()));
+    }
+  }
+
+ private:
+  void free_energy(dem::Model& m, double& ke, double& pe_released) const {
+    ke = 0;
+    pe_released = 0;
+    for (size_t s = 0; s < m.size(); ++s) {
+      if (m.flags()[s] & dem::kFixed) continue;
+      const double ms = m.mass()[s];
+      ke += 0.5 * ms * (m.vx()[s] * m.vx()[s] + m.vy()[s] * m.vy()[s]) +
+            0.25 * ms * m.radius()[s] * m.radius()[s] * m.omega()[s] * m.omega()[s];
+      const int id = m.id(s);
+      pe_released -= ms * m.gravity_scale()[s] * (g_.x * (cur_.x0[id] - m.x()[s]) + g_.y * (cur_.y0[id] - m.y()[s]));
+    }
+  }
+  Cursor& cur_;
+  std::vector<int> fixed_ids_;
+  Vec2 g_, lo_, hi_;
+  double span_ = 0;
+};
+
+// A periodic output of the shake: due every `interval` s of shaking from `next` (kept in the cursor).
+struct Due {
+  double& next;
+  double interval;
+  bool operator()(double t) const { return t + 1e-12 >= next; }
+  void advance() { next += interval; }
+};
+
+// ---- the run: a list of stages over one model ---------------------------------------------------------
+
+// A run: the plan, its folder (locked), the model, the recorders (history, snapshots, crest,
+// extensions' own) and the cursor. run() goes through the stages in order; each runs while the cursor
+// is before its end and is passed over (its `skip`) otherwise, so a resume or a branch is the same
+// list started at the cursor of its checkpoint.
+class RunLoop {
+ public:
+  RunLoop(const io::CaseFile& cs, const RunOptions& opt, const Loaded* from, Mode mode, const RunInputs* carried)
+      : cs_(cs), opt_(opt), from_(from), mode_(mode), plan_(make_plan(cs, carried)),
+        dir_(mode == Mode::resume ? from->path.parent_path() : opt.out_root / cs.name()),
+        snaps_(dir_, plan_.materials.front().porosity), hist_(dir_ / "history.csv") {
+    open_folder();
+  }
+  int threads() const { return threads_; }
+  const Plan& plan() const { return plan_; }
+  int run(Built& b);
+
+ private:
+  struct Stage {
+    const char* name;
+    std::int32_t end;            // the cursor's stage once it has run
+    void (RunLoop::*run)();
+    void (RunLoop::*skip)();     // when the cursor is already past it (resume, branch)
+  };
+  void open_folder();
+  void restore();
+  void report_dt();
+  void log_dt();
+  void stage_pack();
+  void stage_settle();
+  void settle_skipped();
+  void stage_install();
+  void restore_extensions();
+  void stage_shake();
+  void shake_begin(const BaseMotion& motion, double duration);
+  void record(double t, const BaseMotion& motion);
+  void finish();
+  void liquefied_area();
+  void write_summary();
+  void checkpoint(const std::string& file);
+  UnstableError unstable(const Error& e);
+  void nothing() {}
+
+  Stopwatch wall_;
+  const io::CaseFile& cs_;
+  const RunOptions& opt_;
+  const Loaded* from_;
+  Mode mode_;
+  Plan plan_;
+  std::filesystem::path dir_;
+  std::optional<FolderLock> lock_;
+  int threads_ = 0;
+  Built* b_ = nullptr;
+  dem::Model* m_ = nullptr;
+  Snapshots snaps_;
+  History hist_;
+  io::JsonObject sum_;
+  Cursor cur_;
+  std::vector<std::unique_ptr<RunExtension>> exts_;
+  std::string last_checkpoint_;
+  Crest crest_;
+};
+
+void RunLoop::open_folder() {
+  std::filesystem::create_directories(dir_);
+  lock_.emplace(dir_, mode_ == Mode::resume ? "resume" : "run");  // refused (2) while another run holds it
+  std::filesystem::create_directories(dir_ / "vtu");
+  if (mode_ != Mode::resume) {
+    for (auto& e : std::filesystem::directory_iterator(dir_ / "vtu")) std::filesystem::remove(e.path());
+    for (auto& e : std::filesystem::directory_iterator(dir_))
+      if (e.path().filename().string().rfind("checkpoint_", 0) == 0 && e.path() != opt_.from)
         std::filesystem::remove(e.path());
     for (const char* f : {"run.log", "summary.json", "history.csv", "particles.pvd", "report.md"})
-      std::filesystem::remove(dir / f);
+      std::filesystem::remove(dir_ / f);
     // what an earlier run or its report left (pile profiles, figures) would pass for this run's
-    std::filesystem::remove_all(dir / "png");
-    for (auto& e : std::filesystem::directory_iterator(dir))
+    std::filesystem::remove_all(dir_ / "png");
+    for (auto& e : std::filesystem::directory_iterator(dir_))
       if (e.is_regular_file() && e.path().filename().string().rfind("pile_", 0) == 0) std::filesystem::remove(e.path());
   } else {
-    std::filesystem::remove(dir / "summary.json");  // a finished run's summary is written again at the end
+    std::filesystem::remove(dir_ / "summary.json");  // a finished run's summary is written again at the end
   }
-  log::open_file(dir / "run.log");
-  write_file_atomic(dir / "resolved.toml", cs.resolved_toml());
-  int threads = opt.threads > 0 ? opt.threads : static_cast<int>(cs.integer("run.threads"));
-  if (threads <= 0) threads = omp_get_max_threads();
-  log::info("ryudo {} — case {} ({}), {} thread(s)", kVersion, name, cs.path().string(), threads);
-  for (const auto& o : cs.overrides()) log::info("override: --set {}", o);
+  log::open_file(dir_ / "run.log");
+  write_file_atomic(dir_ / "resolved.toml", cs_.resolved_toml());
+  threads_ = opt_.threads > 0 ? opt_.threads : static_cast<int>(cs_.integer("run.threads"));
+  if (threads_ <= 0) threads_ = omp_get_max_threads();
+  log::info("ryudo {} — case {} ({}), {} thread(s)", kVersion, cs_.name(), cs_.path().string(), threads_);
+  for (const auto& o : cs_.overrides()) log::info("override: --set {}", o);
+}
 
-  // ---- build, or restore ---------------------------------------------------------------------
-  Built b = build_model(plan, threads);
-  dem::Model& m = b.model;
-  log::info("{}", plan.summary());
-  Snapshots snaps(dir, plan.materials.front().porosity);
-  History hist(dir / "history.csv");
-  io::JsonObject sum;
-  Cursor cur;
-  if (from) {
-    m.read_state(from->model, from->path.string());
-    cur = from->cur;
-    io::ByteReader sr(from->snapshots, from->path.string());
-    snaps.load(sr);
-    if (mode == Mode::resume) {
-      sum = from->summary;
-      hist.text() = from->history;
-      snaps.restore_files();
-      log::info("resumed from {} (stage {}, t = {:.6g} s, step {})", from->path.string(), stage_name(cur.stage),
-                m.time(), m.steps_done());
-    } else {
-      // branch: the settled state of the other run; its pack/settle results, a fresh output series
-      for (const auto& [k, v] : from->summary.items())
-        if (k == "porosity_achieved" || k.rfind("settle_", 0) == 0 || k == "K0") {
-          if (const double* d = std::get_if<double>(&v)) sum.set(k, *d);
-        }
-      std::istringstream hs(from->history);
-      std::string line;
-      std::getline(hs, line);
-      while (std::getline(hs, line))
-        if (line.find(",settle,") != std::string::npos) hist.row(line);
-      snaps.restart();
-      cur.written = 0;
-      cur.periodic.clear();
-      cur.branched_from = from->path.string();
-      log::info("branched from {} (settled at t = {:.6g} s, step {})", from->path.string(), m.time(), m.steps_done());
-    }
-  }
-  sum.set("version", kVersion);
-  sum.set("case", name);
-  sum.set("schema", 1);
-
-  auto exts = make_extensions(plan);
-  std::string last_checkpoint;
-  // A checkpoint: case, model, run cursor, summary, history, snapshots, extension states.
-  auto checkpoint = [&](const std::string& file) {
-    io::Checkpoint cp;
-    cp.program_version = kVersion;
-    cp.law_table = dem::Model::state_signature();
-    {
-      io::ByteWriter w;
-      w.put_string(cs.path().string());
-      w.put_string(cs.text());  // the text the run started with, never the file as it is now
-      w.put<std::uint64_t>(cs.overrides().size());
-      for (const auto& o : cs.overrides()) w.put_string(o);
-      cp.sections["case"] = w.bytes();
-    }
-    cp.sections["model"] = m.write_state();
-    {
-      io::ByteWriter w;
-      put_inputs(w, plan.inputs);
-      cp.sections["inputs"] = w.bytes();
-    }
-    ++cur.written;
-    {
-      io::ByteWriter w;
-      put_cursor(w, cur);
-      put_json(w, sum);
-      w.put_string(hist.text());
-      io::ByteWriter sw;
-      snaps.save(sw);
-      w.put_string(sw.bytes());
-      cp.sections["run"] = w.bytes();
-    }
-    for (const auto& e : exts) {
-      std::string st;
-      if (!e->save_state(b, st)) {
-        log::warn("checkpoint {} not written: the {} extension cannot save its state yet", file, e->name());
-        --cur.written;
-        return;
-      }
-      cp.sections[std::string("ext.") + e->name()] = st;
-    }
-    io::write_checkpoint(dir / file, cp);
-    last_checkpoint = (dir / file).string();
-    log::info("checkpoint: {} (stage {}, t = {:.6g} s, step {})", last_checkpoint, stage_name(cur.stage), m.time(),
+// The state of the checkpoint a resume or a branch starts from.
+void RunLoop::restore() {
+  if (!from_) return;
+  dem::Model& m = *m_;
+  m.read_state(from_->model, from_->path.string());
+  cur_ = from_->cur;
+  io::ByteReader sr(from_->snapshots, from_->path.string());
+  snaps_.load(sr);
+  if (mode_ == Mode::resume) {
+    sum_ = from_->summary;
+    hist_.text() = from_->history;
+    snaps_.restore_files();
+    log::info("resumed from {} (stage {}, t = {:.6g} s, step {})", from_->path.string(), stage_name(cur_.stage), m.time(),
               m.steps_done());
-  };
-  auto unstable = [&](const Error& e) {
-    hist.flush();
-    const std::string cp = last_checkpoint.empty() ? (from ? from->path.string() : std::string()) : last_checkpoint;
-    return UnstableError(std::string(e.what()) + (cp.empty() ? "; no checkpoint written yet"
-                                                             : "; last good checkpoint: " + cp +
-                                                                   " (ryudo resume " + cp + ")"));
-  };
+    return;
+  }
+  // branch: the settled state of the other run; its pack/settle results, a fresh output series
+  for (const auto& [k, v] : from_->summary.items())
+    if (k == "porosity_achieved" || k.rfind("settle_", 0) == 0 || k == "K0") {
+      if (const double* d = std::get_if<double>(&v)) sum_.set(k, *d);
+    }
+  std::istringstream hs(from_->history);
+  std::string line;
+  std::getline(hs, line);
+  while (std::getline(hs, line))
+    if (line.find(",settle,") != std::string::npos) hist_.row(line);
+  snaps_.restart();
+  cur_.written = 0;
+  cur_.periodic.clear();
+  cur_.branched_from = from_->path.string();
+  log::info("branched from {} (settled at t = {:.6g} s, step {})", from_->path.string(), m.time(), m.steps_done());
+}
 
+int RunLoop::run(Built& b) {
+  b_ = &b;
+  m_ = &b.model;
+  log::info("{}", plan_.summary());
+  restore();
+  sum_.set("version", kVersion);
+  sum_.set("case", cs_.name());
+  sum_.set("schema", 1);
+  exts_ = make_extensions(plan_);
+  static const Stage kStages[] = {
+      {"pack", kPacked, &RunLoop::stage_pack, &RunLoop::nothing},
+      {"time step", kShaking, &RunLoop::report_dt, &RunLoop::log_dt},  // resumed past install: the run's own figures
+      {"settle", kSettled, &RunLoop::stage_settle, &RunLoop::settle_skipped},
+      {"install", kShaking, &RunLoop::stage_install, &RunLoop::restore_extensions},
+      {"shake", kShaken, &RunLoop::stage_shake, &RunLoop::nothing},
+  };
   try {
-    if (cur.stage < kPacked) {
-      if (cs.flag("stages.pack.enabled")) {
-        PackReport pr = pack_stage(b, plan);
-        snaps.set_porosity(pr.porosity);
-        sum.set("porosity_achieved", pr.porosity);
-        snaps.write(m, {}, {}, {});
-      }
-      cur.stage = kPacked;
-      checkpoint("checkpoint_pack.bin");
-    }
-    if (cur.stage < kShaking) {  // resumed past install: the run's own figures (install may change dt: pile bonds)
-      sum.set("dt_s", m.dt());
-      sum.set("dt_crit_s", m.critical_dt());
-      sum.set("dt_over_dt_crit", m.dt() / m.critical_dt());
-    }
-    log::info("dt = {:.4g} s, dt_crit = {:.4g} s, dt/dt_crit = {:.3f}", m.dt(), m.critical_dt(), m.dt() / m.critical_dt());
-
-    if (cur.stage < kSettled) {
-      if (cs.flag("stages.settle.enabled")) {
-        SettleReport sr = settle_stage(b, plan);
-        sum.set("settle_unbalanced_ratio", sr.ratio);
-        sum.set("settle_time_s", sr.time);
-        sum.set("K0", sr.K0);
-        if (sr.iwan_ratio >= 0) {
-          sum.set("iwan_equilibrium_unbalanced_ratio", sr.iwan_ratio);
-          sum.set("iwan_equilibrium_time_s", sr.iwan_time);
-        }
-        hist.row(fmt::format("{:.6f},settle,{:.6g},{:.6g},{},0,0,0,,,,0,0", m.time(), m.kinetic_energy(), sr.ratio,
-                             m.contact_count(true)));
-        snaps.write(m, {}, {}, {});
-      }
-      cur.stage = kSettled;
-      checkpoint("checkpoint_settle.bin");
-    } else if (mode == Mode::branch) {
-      m.set_local_damping(cs.num("stages.shake.local_damping"));
-      snaps.write(m, {}, {}, {});
-    }
-
-    // structures beside the soil (piles): installed on the settled ground
-    if (cur.stage < kShaking) {
-      const double dt_before_install = m.dt();
-      for (auto& e : exts) {
-        log::info("install: {}", e->name());
-        e->install(b, plan);
-      }
-      if (!exts.empty()) {  // install may lower dt (pile trench fill discs, bonds): dt_s is the one used from here on
-        sum.set("dt_before_install_s", dt_before_install);
-        sum.set("dt_s", m.dt());
-        sum.set("dt_crit_s", m.critical_dt());
-        sum.set("dt_over_dt_crit", m.dt() / m.critical_dt());
-        log::info("after install: dt = {:.4g} s (was {:.4g} s), dt/dt_crit = {:.3f}", m.dt(), dt_before_install,
-                  m.dt() / m.critical_dt());
-      }
-      if (cs.flag("stages.load.enabled"))
-        for (auto& e : exts) e->load_stage(b, plan, dir);
-      // reference positions for displacements (by stable id)
-      int max_id = -1;
-      for (size_t s = 0; s < m.size(); ++s) max_id = std::max(max_id, m.id(s));
-      cur.x0.assign(max_id + 1, 0.0);
-      cur.y0.assign(max_id + 1, 0.0);
-      for (size_t s = 0; s < m.size(); ++s) {
-        cur.x0[m.id(s)] = m.x()[s];
-        cur.y0[m.id(s)] = m.y()[s];
-      }
-      // crest discs: start within the crest window and in the top 2R of it
-      cur.crest_ids.clear();
-      if (cs.has("outputs.crest")) {
-        auto w = cs.nums("outputs.crest");
-        if (w.size() != 2 || !(w[0] < w[1])) cs.fail("outputs.crest", "not [x_min, x_max]", "[x_min, x_max] with x_min < x_max");
-        double top = -1e300, rmax = 0;
-        for (size_t s = 0; s < m.size(); ++s)
-          if (m.x()[s] >= w[0] && m.x()[s] <= w[1]) {
-            top = std::max(top, m.y()[s] + m.radius()[s]);
-            rmax = std::max(rmax, m.radius()[s]);
-          }
-        for (size_t s = 0; s < m.size(); ++s)
-          if (m.x()[s] >= w[0] && m.x()[s] <= w[1] && m.y()[s] + m.radius()[s] >= top - 2 * rmax)
-            cur.crest_ids.push_back(m.id(s));
-        if (cur.crest_ids.empty()) cs.fail("outputs.crest", "no disc lies in the crest window", "a window over the crest");
-      }
-    } else {
-      for (auto& e : exts) {
-        auto it = from->extensions.find(e->name());
-        if (it == from->extensions.end() || !e->load_state(b, plan, it->second))
-          throw InputError(from->path.string(), "", fmt::format("the checkpoint holds no state of the {} extension", e->name()),
-                           "a checkpoint written by a run of this case");
-      }
-    }
-    const std::vector<double>& x0 = cur.x0;
-    const std::vector<double>& y0 = cur.y0;
-    double crest_max = NAN, crest_mean = NAN, crest_dx = NAN;
-    auto crest_measure = [&]() {
-      if (cur.crest_ids.empty()) return;
-      double mx = -1e300, sum_s = 0, sum_dx = 0;
-      for (int id : cur.crest_ids) {
-        const size_t s = m.slot(id);
-        const double settle = y0[id] - m.y()[s];
-        mx = std::max(mx, settle);
-        sum_s += settle;
-        sum_dx += m.x()[s] - x0[id];
-      }
-      crest_max = mx;
-      crest_mean = sum_s / cur.crest_ids.size();
-      crest_dx = sum_dx / cur.crest_ids.size();
-    };
-
-    // ---- shake -----------------------------------------------------------------------------------
-    if (cs.flag("stages.shake.enabled") && cur.stage < kShaken) {
-      const bool started = cur.stage == kShaking;
-      if (!started) {
-        cur.duration = plan.shake_duration;
-        if (opt.t_end > 0) cur.duration = std::min(cur.duration, opt.t_end);
-      }
-      const double duration = cur.duration;
-      BaseMotion motion = make_motion(plan, duration, m.dt());
-      const std::uint32_t mcrc = io::crc32(motion.vel.data(), motion.vel.size() * sizeof(double));
-      if (started && mcrc != cur.motion_crc)
-        throw InputError(from->path.string(), "motion",
-                         "the base motion rebuilt from the case differs from the one the run started with",
-                         "the same motion file and motion keys as when the checkpoint was written");
-      cur.motion_crc = mcrc;
-      log::info("motion: {}", motion.description);
-      if (!started) {
-        sum.set("shake_duration_s", duration);
-        sum.set("base_pga_m_per_s2", motion.pga());
-        sum.set("motion", motion.description);
-        if (!motion.file.empty()) sum.set("motion_file", motion.file);
-        sum.set("motion_window_start_s", motion.window_start_s);
-        sum.set("motion_scale", motion.scale);
-        sum.set("motion_polarity", motion.polarity);
-        sum.set("motion_stand_in", motion.stand_in);
-        ShakeSetup sh = shake_setup(b, plan);
-        sum.set("rough_base_discs", sh.fixed_discs);
-        sum.set("dt_shake_s", m.dt());  // the step used while shaking (after install and the rough base)
-        cur.t0 = m.time();
-        cur.next_h = 0;
-        const double vint0 = cs.num("outputs.vtu_interval_s");
-        cur.next_v = vint0 > 0 ? vint0 : 1e300;
-        const double cint0 = cs.num("outputs.checkpoint_interval_s");
-        cur.next_cp = cint0 > 0 ? cint0 : 1e300;
-        cur.steps0 = m.steps_done();
-      }
-      const double t0 = cur.t0;
-      const double hint = cs.num("outputs.history_interval_s"), vint = cs.num("outputs.vtu_interval_s");
-      const double cint = cs.num("outputs.checkpoint_interval_s");
-      log::Progress prog("shake", duration);
-
-      // instability checks (decisions.md H): discs leaving the domain; kinetic energy of the free
-      // discs above 10 x (energy at the start + boundary work + work of prescribed discs +
-      // released potential energy); non-finite state and excessive overlap are the model's.
-      std::vector<int> fixed_ids;
-      for (size_t s = 0; s < m.size(); ++s)
-        if (m.flags()[s] & dem::kFixed) fixed_ids.push_back(m.id(s));
-      std::sort(fixed_ids.begin(), fixed_ids.end());
-      const Vec2 g = m.gravity();
-      auto free_energy = [&](double& ke, double& pe_released) {
-        ke = 0;
-        pe_released = 0;
-        for (size_t s = 0; s < m.size(); ++s) {
-          if (m.flags()[s] & dem::kFixed) continue;
-          const double ms = m.mass()[s];
-          ke += 0.5 * ms * (m.vx()[s] * m.vx()[s] + m.vy()[s] * m.vy()[s]) +
-                0.25 * ms * m.radius()[s] * m.radius()[s] * m.omega()[s] * m.omega()[s];
-          const int id = m.id(s);
-          pe_released -= ms * m.gravity_scale()[s] * (g.x * (cur.x0[id] - m.x()[s]) + g.y * (cur.y0[id] - m.y()[s]));
-        }
-      };
-      if (!started) {
-        double ke, pe;
-        free_energy(ke, pe);
-        double el = 0, wsum = 0;
-        for (const auto& c : m.contacts()) el += 0.5 * std::max(0.0, c.fn) * c.overlap;
-        for (size_t s = 0; s < m.size(); ++s)
-          if (!(m.flags()[s] & dem::kFixed)) wsum += m.mass()[s] * norm(g) * m.radius()[s];
-        cur.e0 = ke + el;
-        cur.bw0 = m.boundary_work();
-        cur.w_fixed = 0;
-        cur.floor = 1e-6 * wsum;
-      }
-      const double xlo = plan.geometry.lo.x, xhi = plan.geometry.hi.x, ylo = plan.geometry.lo.y, yhi = plan.geometry.hi.y;
-      const double span = std::max(xhi - xlo, yhi - ylo);
-      auto check = [&](double t) {
-        for (size_t s = 0; s < m.size(); ++s) {
-          const double x = m.x()[s], y = m.y()[s];
-          if (x < xlo - 0.5 * span || x > xhi + 0.5 * span || y < ylo - 0.5 * span || y > yhi + span)
-            throw UnstableError(fmt::format(
-                "shake: step {}, t = {:.6g} s: disc {} left the domain: at ({:.6g}, {:.6g}) m, velocity ({:.4g}, {:.4g}) "
-                "m/s; the model spans [{:.4g}, {:.4g}] x [{:.4g}, {:.4g}] m; dt = {:.4g} s, dt/dt_crit = {:.3f}",
-                m.steps_done(), t, m.id(s), x, y, m.vx()[s], m.vy()[s], xlo, xhi, ylo, yhi, m.dt(),
-                m.dt() / m.critical_dt()));
-        }
-        double ke, pe;
-        free_energy(ke, pe);
-        const double avail = cur.e0 + (m.boundary_work() - cur.bw0) + cur.w_fixed + pe;
-        if (ke > 10.0 * std::max(avail, 0.0) + cur.floor) {
-          size_t worst = 0;
-          double vmax = -1;
-          for (size_t s = 0; s < m.size(); ++s) {
-            const double v = std::hypot(m.vx()[s], m.vy()[s]);
-            if (!(m.flags()[s] & dem::kFixed) && v > vmax) { vmax = v; worst = s; }
-          }
-          throw UnstableError(fmt::format(
-              "shake: step {}, t = {:.6g} s: kinetic energy {:.4g} J/m exceeds 10 x the energy put in ({:.4g} J/m: "
-              "start {:.4g}, walls {:.4g}, prescribed discs {:.4g}, gravity {:.4g}); fastest disc {} at ({:.6g}, {:.6g}) m, "
-              "{:.4g} m/s; dt = {:.4g} s, dt/dt_crit = {:.3f}",
-              m.steps_done(), t, ke, avail, cur.e0, m.boundary_work() - cur.bw0, cur.w_fixed, pe, m.id(worst),
-              m.x()[worst], m.y()[worst], vmax, m.dt(), m.dt() / m.critical_dt()));
-        }
-      };
-
-      m.set_pre_force_hook([&](dem::Model& mm) {
-        const double t = mm.time() - t0;
-        for (int gr : b.moving_groups) mm.set_wall_group_velocity(gr, {motion.vel_at(t), 0.0});
-        for (auto& e : exts) e->pre_force(b, t);
-      });
-      auto record = [&](double t) {
-        crest_measure();
-        const auto es = m.effective_stress_summary();
-        hist.row(fmt::format("{:.6f},shake,{:.6g},{:.6g},{},{:.9g},{:.9g},{:.9g},{},{},{},{:.6g},{:.6g}", t,
-                             m.kinetic_energy(), m.unbalanced_ratio(), m.contact_count(true), motion.disp_at(t),
-                             motion.vel_at(t), motion.acc_at(t), opt_num(crest_max), opt_num(crest_mean),
-                             opt_num(crest_dx), es.max_ratio, es.mean_ratio));
-      };
-      if (!started) {
-        record(0);
-        cur.stage = kShaking;
-      }
-      const double dt = m.dt();
-      long steps = m.run_until(t0 + duration, [&](dem::Model& mm) {
-        const double t = mm.time() - t0;
-        for (auto& e : exts) e->post_step(b, t);
-        if (opt.test_shake_hook) opt.test_shake_hook(mm);
-        for (int id : fixed_ids) {
-          const size_t s = mm.slot(id);
-          const double ms = mm.mass()[s] * mm.gravity_scale()[s];
-          cur.w_fixed -= ((mm.unbalanced_fx()[s] - ms * g.x) * mm.vx()[s] + (mm.unbalanced_fy()[s] - ms * g.y) * mm.vy()[s]) * dt;
-        }
-        if ((mm.steps_done() - cur.steps0) % 10 == 0) check(t);
-        if (t + 1e-12 >= cur.next_h) {
-          record(t);
-          cur.next_h += hint;
-        }
-        if (t + 1e-12 >= cur.next_v) {
-          snaps.write(mm, x0, y0, mm.u_ratio_by_id());
-          for (auto& e : exts) e->record(b, t, dir);
-          hist.flush();
-          cur.next_v += vint;
-        }
-        if (t + 1e-12 >= cur.next_cp && t < duration - 0.5 * dt) {
-          cur.next_cp += cint;
-          const std::string f = fmt::format("checkpoint_shake_{:05d}.bin", cur.written);
-          cur.periodic.push_back(f);
-          while (cur.periodic.size() > 2) {
-            std::filesystem::remove(dir / cur.periodic.front());
-            cur.periodic.erase(cur.periodic.begin());
-          }
-          checkpoint(f);
-        }
-        prog.update(t, mm.steps_done() - cur.steps0);
-        return true;
-      });
-      check(m.time() - t0);
-      prog.finish(m.time() - t0, steps);
-      m.set_pre_force_hook({});
-      record(m.time() - t0);
-      snaps.write(m, x0, y0, m.u_ratio_by_id());
-      sum.set("base_residual_disp_m", motion.disp.empty() ? 0.0 : motion.disp.back());
-      sum.set("base_residual_vel_m_per_s", motion.vel.empty() ? 0.0 : motion.vel.back());
-      cur.stage = kShaken;
-      checkpoint("checkpoint_shake.bin");
-    }
-    hist.flush();
-    for (auto& e : exts) e->finish(b, dir, sum);
-    crest_measure();
-    sum.set("discs", static_cast<long>(m.size()));
-    sum.set("contacts", static_cast<long>(m.contact_count(true)));
-    if (std::isfinite(crest_max)) {
-      sum.set("crest_settlement_m", crest_max);
-      sum.set("crest_settlement_mean_m", crest_mean);
-      sum.set("crest_dx_m", crest_dx);
-      if (cs.has("outputs.H_m")) {
-        sum.set("H_m", cs.num("outputs.H_m"));
-        sum.set("crest_settlement_over_H", crest_max / cs.num("outputs.H_m"));
-      }
-    }
+    for (const Stage& s : kStages) (this->*(cur_.stage < s.end ? s.run : s.skip))();
+    finish();
   } catch (const Error& e) {
     if (e.code() != ExitCode::unstable) throw;
     throw unstable(e);
   }
-  sum.set("kinetic_energy_J_per_m", m.kinetic_energy());
+  write_summary();
+  return 0;
+}
+
+// A checkpoint: case, inputs, model, run cursor, summary, history, snapshots, extension states.
+void RunLoop::checkpoint(const std::string& file) {
+  dem::Model& m = *m_;
+  io::Checkpoint cp;
+  cp.program_version = kVersion;
+  cp.law_table = dem::Model::state_signature();
   {
-    const auto es = m.effective_stress_summary();
-    if (es.contacts > 0) {
-      const auto ur = m.u_ratio_by_id();
-      double area = 0, a08 = 0, a095 = 0;
-      for (size_t s = 0; s < m.size(); ++s) {
-        if (m.material()[s] >= static_cast<int>(plan.materials.size()) ||
-            plan.materials[m.material()[s]].law != "iwan_sand")
-          continue;
-        const double ai = M_PI * m.radius()[s] * m.radius()[s];
-        const double u = ur[m.id(s)];
-        area += ai;
-        a08 += u >= 0.8 ? ai : 0;
-        a095 += u >= 0.95 ? ai : 0;
+    io::ByteWriter w;
+    w.put_string(cs_.path().string());
+    w.put_string(cs_.text());  // the text the run started with, never the file as it is now
+    w.put<std::uint64_t>(cs_.overrides().size());
+    for (const auto& o : cs_.overrides()) w.put_string(o);
+    cp.sections["case"] = w.bytes();
+  }
+  cp.sections["model"] = m.write_state();
+  {
+    io::ByteWriter w;
+    put_inputs(w, plan_.inputs);
+    cp.sections["inputs"] = w.bytes();
+  }
+  ++cur_.written;
+  {
+    io::ByteWriter w;
+    put_cursor(w, cur_);
+    put_json(w, sum_);
+    w.put_string(hist_.text());
+    io::ByteWriter sw;
+    snaps_.save(sw);
+    w.put_string(sw.bytes());
+    cp.sections["run"] = w.bytes();
+  }
+  for (const auto& e : exts_) {
+    std::string st;
+    if (!e->save_state(*b_, st)) {
+      log::warn("checkpoint {} not written: the {} extension cannot save its state yet", file, e->name());
+      --cur_.written;
+      return;
+    }
+    cp.sections[std::string("ext.") + e->name()] = st;
+  }
+  io::write_checkpoint(dir_ / file, cp);
+  last_checkpoint_ = (dir_ / file).string();
+  log::info("checkpoint: {} (stage {}, t = {:.6g} s, step {})", last_checkpoint_, stage_name(cur_.stage), m.time(),
+            m.steps_done());
+}
+
+UnstableError RunLoop::unstable(const Error& e) {
+  hist_.flush();
+  const std::string cp = last_checkpoint_.empty() ? (from_ ? from_->path.string() : std::string()) : last_checkpoint_;
+  return UnstableError(std::string(e.what()) + (cp.empty() ? "; no checkpoint written yet"
+                                                           : "; last good checkpoint: " + cp + " (ryudo resume " + cp + ")"));
+}
+
+void RunLoop::stage_pack() {
+  if (cs_.flag("stages.pack.enabled")) {
+    PackReport pr = pack_stage(*b_, plan_);
+    snaps_.set_porosity(pr.porosity);
+    sum_.set("porosity_achieved", pr.porosity);
+    snaps_.write(*m_, {}, {}, {});
+  }
+  cur_.stage = kPacked;
+  checkpoint("checkpoint_pack.bin");
+}
+
+void RunLoop::report_dt() {
+  dem::Model& m = *m_;
+  sum_.set("dt_s", m.dt());
+  sum_.set("dt_crit_s", m.critical_dt());
+  sum_.set("dt_over_dt_crit", m.dt() / m.critical_dt());
+  log_dt();
+}
+
+void RunLoop::log_dt() {
+  dem::Model& m = *m_;
+  log::info("dt = {:.4g} s, dt_crit = {:.4g} s, dt/dt_crit = {:.3f}", m.dt(), m.critical_dt(), m.dt() / m.critical_dt());
+}
+
+void RunLoop::stage_settle() {
+  dem::Model& m = *m_;
+  if (cs_.flag("stages.settle.enabled")) {
+    SettleReport sr = settle_stage(*b_, plan_);
+    sum_.set("settle_unbalanced_ratio", sr.ratio);
+    sum_.set("settle_time_s", sr.time);
+    sum_.set("K0", sr.K0);
+    if (sr.iwan_ratio >= 0) {
+      sum_.set("iwan_equilibrium_unbalanced_ratio", sr.iwan_ratio);
+      sum_.set("iwan_equilibrium_time_s", sr.iwan_time);
+    }
+    hist_.row(fmt::format("{:.6f},settle,{:.6g},{:.6g},{},0,0,0,,,,0,0", m.time(), m.kinetic_energy(), sr.ratio,
+                          m.contact_count(true)));
+    snaps_.write(m, {}, {}, {});
+  }
+  cur_.stage = kSettled;
+  checkpoint("checkpoint_settle.bin");
+}
+
+// A branch starts its own snapshot series from the settled state, with the shake's damping.
+void RunLoop::settle_skipped() {
+  if (mode_ != Mode::branch) return;
+  m_->set_local_damping(cs_.num("stages.shake.local_damping"));
+  snaps_.write(*m_, {}, {}, {});
+}
+
+// Structures beside the soil (piles) installed on the settled ground, their load stage, then the
+// reference positions (displacements, by stable id) and the crest discs.
+void RunLoop::stage_install() {
+  dem::Model& m = *m_;
+  const double dt_before_install = m.dt();
+  for (auto& e : exts_) {
+    log::info("install: {}", e->name());
+    e->install(*b_, plan_);
+  }
+  if (!exts_.empty()) {  // install may lower dt (pile trench fill discs, bonds): dt_s is the one used from here on
+    sum_.set("dt_before_install_s", dt_before_install);
+    sum_.set("dt_s", m.dt());
+    sum_.set("dt_crit_s", m.critical_dt());
+    sum_.set("dt_over_dt_crit", m.dt() / m.critical_dt());
+    log::info("after install: dt = {:.4g} s (was {:.4g} s), dt/dt_crit = {:.3f}", m.dt(), dt_before_install,
+              m.dt() / m.critical_dt());
+  }
+  if (cs_.flag("stages.load.enabled"))
+    for (auto& e : exts_) e->load_stage(*b_, plan_, dir_);
+  int max_id = -1;
+  for (size_t s = 0; s < m.size(); ++s) max_id = std::max(max_id, m.id(s));
+  cur_.x0.assign(max_id + 1, 0.0);
+  cur_.y0.assign(max_id + 1, 0.0);
+  for (size_t s = 0; s < m.size(); ++s) {
+    cur_.x0[m.id(s)] = m.x()[s];
+    cur_.y0[m.id(s)] = m.y()[s];
+  }
+  cur_.crest_ids = Crest::select(cs_, m);
+}
+
+void RunLoop::restore_extensions() {
+  for (auto& e : exts_) {
+    auto it = from_->extensions.find(e->name());
+    if (it == from_->extensions.end() || !e->load_state(*b_, plan_, it->second))
+      throw InputError(from_->path.string(), "", fmt::format("the checkpoint holds no state of the {} extension", e->name()),
+                       "a checkpoint written by a run of this case");
+  }
+}
+
+// history.csv: one row of the shake
+void RunLoop::record(double t, const BaseMotion& motion) {
+  dem::Model& m = *m_;
+  crest_.measure(m, cur_);
+  const auto es = m.effective_stress_summary();
+  hist_.row(fmt::format("{:.6f},shake,{:.6g},{:.6g},{},{:.9g},{:.9g},{:.9g},{},{},{},{:.6g},{:.6g}", t, m.kinetic_energy(),
+                        m.unbalanced_ratio(), m.contact_count(true), motion.disp_at(t), motion.vel_at(t),
+                        motion.acc_at(t), opt_num(crest_.max), opt_num(crest_.mean), opt_num(crest_.dx), es.max_ratio,
+                        es.mean_ratio));
+}
+
+// The start of the shake (not on a resume into it): the motion's figures, the rough base, the
+// output times.
+void RunLoop::shake_begin(const BaseMotion& motion, double duration) {
+  dem::Model& m = *m_;
+  sum_.set("shake_duration_s", duration);
+  sum_.set("base_pga_m_per_s2", motion.pga());
+  sum_.set("motion", motion.description);
+  if (!motion.file.empty()) sum_.set("motion_file", motion.file);
+  sum_.set("motion_window_start_s", motion.window_start_s);
+  sum_.set("motion_scale", motion.scale);
+  sum_.set("motion_polarity", motion.polarity);
+  sum_.set("motion_stand_in", motion.stand_in);
+  ShakeSetup sh = shake_setup(*b_, plan_);
+  sum_.set("rough_base_discs", sh.fixed_discs);
+  sum_.set("dt_shake_s", m.dt());  // the step used while shaking (after install and the rough base)
+  cur_.t0 = m.time();
+  cur_.next_h = 0;
+  const double vint0 = cs_.num("outputs.vtu_interval_s");
+  cur_.next_v = vint0 > 0 ? vint0 : 1e300;
+  const double cint0 = cs_.num("outputs.checkpoint_interval_s");
+  cur_.next_cp = cint0 > 0 ? cint0 : 1e300;
+  cur_.steps0 = m.steps_done();
+}
+
+void RunLoop::stage_shake() {
+  if (!cs_.flag("stages.shake.enabled")) return;
+  dem::Model& m = *m_;
+  Built& b = *b_;
+  const bool started = cur_.stage == kShaking;
+  if (!started) {
+    cur_.duration = plan_.shake_duration;
+    if (opt_.t_end > 0) cur_.duration = std::min(cur_.duration, opt_.t_end);
+  }
+  const double duration = cur_.duration;
+  BaseMotion motion = make_motion(plan_, duration, m.dt());
+  const std::uint32_t mcrc = io::crc32(motion.vel.data(), motion.vel.size() * sizeof(double));
+  if (started && mcrc != cur_.motion_crc)
+    throw InputError(from_->path.string(), "motion", "the base motion rebuilt from the case differs from the one the run started with",
+                     "the same motion file and motion keys as when the checkpoint was written");
+  cur_.motion_crc = mcrc;
+  log::info("motion: {}", motion.description);
+  if (!started) shake_begin(motion, duration);
+  const double t0 = cur_.t0;
+  Due history{cur_.next_h, cs_.num("outputs.history_interval_s")}, snapshot{cur_.next_v, cs_.num("outputs.vtu_interval_s")},
+      periodic{cur_.next_cp, cs_.num("outputs.checkpoint_interval_s")};
+  log::Progress prog("shake", duration);
+  InstabilityCheck stability(m, plan_, cur_, started);
+  m.set_pre_force_hook([&](dem::Model& mm) {
+    const double t = mm.time() - t0;
+    for (int gr : b.moving_groups) mm.set_wall_group_velocity(gr, {motion.vel_at(t), 0.0});
+    for (auto& e : exts_) e->pre_force(b, t);
+  });
+  if (!started) {
+    record(0, motion);
+    cur_.stage = kShaking;
+  }
+  const double dt = m.dt();
+  long steps = m.run_until(t0 + duration, [&](dem::Model& mm) {
+    const double t = mm.time() - t0;
+    for (auto& e : exts_) e->post_step(b, t);
+    if (opt_.test_shake_hook) opt_.test_shake_hook(mm);
+    stability.step(mm, dt);
+    if ((mm.steps_done() - cur_.steps0) % 10 == 0) stability.check(mm, t);
+    if (history(t)) {
+      record(t, motion);
+      history.advance();
+    }
+    if (snapshot(t)) {
+      snaps_.write(mm, cur_.x0, cur_.y0, mm.u_ratio_by_id());
+      for (auto& e : exts_) e->record(b, t, dir_);
+      hist_.flush();
+      snapshot.advance();
+    }
+    if (periodic(t) && t < duration - 0.5 * dt) {
+      periodic.advance();
+      const std::string f = fmt::format("checkpoint_shake_{:05d}.bin", cur_.written);
+      cur_.periodic.push_back(f);
+      while (cur_.periodic.size() > 2) {
+        std::filesystem::remove(dir_ / cur_.periodic.front());
+        cur_.periodic.erase(cur_.periodic.begin());
       }
-      sum.set("u_ratio_max", es.max_ratio);
-      sum.set("u_ratio_mean", es.mean_ratio);
-      sum.set("u_ratio_contact_max", es.max_contact_ratio);
-      if (area > 0) {
-        sum.set("ru_ge_0p8_area", a08 / area);
-        sum.set("liquefied_ge_0p95", a095 / area);
-      }
-      sum.set("iwan_stack_drops", static_cast<long>(es.drops));
+      checkpoint(f);
+    }
+    prog.update(t, mm.steps_done() - cur_.steps0);
+    return true;
+  });
+  stability.check(m, m.time() - t0);
+  prog.finish(m.time() - t0, steps);
+  m.set_pre_force_hook({});
+  record(m.time() - t0, motion);
+  snaps_.write(m, cur_.x0, cur_.y0, m.u_ratio_by_id());
+  sum_.set("base_residual_disp_m", motion.disp.empty() ? 0.0 : motion.disp.back());
+  sum_.set("base_residual_vel_m_per_s", motion.vel.empty() ? 0.0 : motion.vel.back());
+  cur_.stage = kShaken;
+  checkpoint("checkpoint_shake.bin");
+}
+
+// The end of the stages: the recorders' last word (history, extensions, crest).
+void RunLoop::finish() {
+  dem::Model& m = *m_;
+  hist_.flush();
+  for (auto& e : exts_) e->finish(*b_, dir_, sum_);
+  crest_.measure(m, cur_);
+  sum_.set("discs", static_cast<long>(m.size()));
+  sum_.set("contacts", static_cast<long>(m.contact_count(true)));
+  if (std::isfinite(crest_.max)) {
+    sum_.set("crest_settlement_m", crest_.max);
+    sum_.set("crest_settlement_mean_m", crest_.mean);
+    sum_.set("crest_dx_m", crest_.dx);
+    if (cs_.has("outputs.H_m")) {
+      sum_.set("H_m", cs_.num("outputs.H_m"));
+      sum_.set("crest_settlement_over_H", crest_.max / cs_.num("outputs.H_m"));
     }
   }
-  if (mode == Mode::resume) sum.set("resumed_from", from->path.string());
-  if (!cur.branched_from.empty()) sum.set("branched_from", cur.branched_from);  // also when a branched run is resumed
-  sum.set("wall_time_s", wall.seconds());
-  sum.set("threads", threads);
-  sum.set("threads_used", m.threads_used());  // 1 below run.parallel_min_discs
-  sum.set("peak_rss_bytes", static_cast<long>(peak_rss_bytes()));
-  if (opt.on_summary) opt.on_summary(cs, plan.geometry, dir, sum);
-  write_file_atomic(dir / "summary.json", sum.dump());
-  log::info("results in {}  ({:.1f} s wall, {} discs, {} thread(s){})", dir.string(), wall.seconds(), m.size(), threads,
-            m.threads_used() < threads ? fmt::format("; stepped on {}: fewer than run.parallel_min_discs = {} discs",
-                                                     m.threads_used(), m.parallel_min_discs())
-                                       : std::string());
+}
+
+// The pore-pressure figures of the effective-stress contacts and the share of iwan_sand area with
+// U/σ_ini ≥ 0.8 and ≥ 0.95.
+void RunLoop::liquefied_area() {
+  dem::Model& m = *m_;
+  const auto es = m.effective_stress_summary();
+  if (es.contacts <= 0) return;
+  const auto ur = m.u_ratio_by_id();
+  double area = 0, a08 = 0, a095 = 0;
+  for (size_t s = 0; s < m.size(); ++s) {
+    if (m.material()[s] >= static_cast<int>(plan_.materials.size()) || plan_.materials[m.material()[s]].law != "iwan_sand")
+      continue;
+    const double ai = M_PI * m.radius()[s] * m.radius()[s];
+    const double u = ur[m.id(s)];
+    area += ai;
+    a08 += u >= 0.8 ? ai : 0;
+    a095 += u >= 0.95 ? ai : 0;
+  }
+  sum_.set("u_ratio_max", es.max_ratio);
+  sum_.set("u_ratio_mean", es.mean_ratio);
+  sum_.set("u_ratio_contact_max", es.max_contact_ratio);
+  if (area > 0) {
+    sum_.set("ru_ge_0p8_area", a08 / area);
+    sum_.set("liquefied_ge_0p95", a095 / area);
+  }
+  sum_.set("iwan_stack_drops", static_cast<long>(es.drops));
+}
+
+// summary.json, through the one summary hook (RunOptions::on_summary) of run and resume alike.
+void RunLoop::write_summary() {
+  dem::Model& m = *m_;
+  sum_.set("kinetic_energy_J_per_m", m.kinetic_energy());
+  liquefied_area();
+  if (mode_ == Mode::resume) sum_.set("resumed_from", from_->path.string());
+  if (!cur_.branched_from.empty()) sum_.set("branched_from", cur_.branched_from);  // also when a branched run is resumed
+  sum_.set("wall_time_s", wall_.seconds());
+  sum_.set("threads", threads_);
+  sum_.set("threads_used", m.threads_used());  // 1 below run.parallel_min_discs
+  sum_.set("peak_rss_bytes", static_cast<long>(peak_rss_bytes()));
+  if (opt_.on_summary) opt_.on_summary(cs_, plan_.geometry, dir_, sum_);
+  write_file_atomic(dir_ / "summary.json", sum_.dump());
+  log::info("results in {}  ({:.1f} s wall, {} discs, {} thread(s){})", dir_.string(), wall_.seconds(), m.size(), threads_,
+            m.threads_used() < threads_ ? fmt::format("; stepped on {}: fewer than run.parallel_min_discs = {} discs",
+                                                      m.threads_used(), m.parallel_min_discs())
+                                        : std::string());
   log::close_file();
-  return 0;
+}
+
+int run_impl(const io::CaseFile& cs, const RunOptions& opt, const Loaded* from, Mode mode, const RunInputs* carried) {
+  RunLoop loop(cs, opt, from, mode, carried);  // plan (bad input: exit 2 before the folder is touched), folder, lock
+  Built b = build_model(loop.plan(), loop.threads());
+  return loop.run(b);
 }
 
 }  // namespace
