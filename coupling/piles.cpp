@@ -751,6 +751,16 @@ class Piles final : public RunExtension {
     double rho = 0;
     for (size_t s = 0; s < m.size(); ++s) rho = std::max(rho, m.mass()[s] / (M_PI * m.radius()[s] * m.radius()[s]));
     rho_soil_ = rho;
+    install_piles(m, rho);
+    // region modifiers
+    int next_mat = proxy_mat_ + 1;
+    for (size_t i = 0; i < mods_.size(); ++i) apply_modifier(m, plan, i, next_mat, fw);
+  }
+
+  // Each pile's proxies placed along its axis through the settled soil, the trench filled, the ground
+  // crossing found, then all seated.
+  void install_piles(dem::Model& m, double rho) {
+    const auto& cs = cs_;
     int group = 16;
     double rmax = 0;
     for (size_t s = 0; s < m.size(); ++s) rmax = std::max(rmax, m.radius()[s]);
@@ -804,109 +814,118 @@ class Piles final : public RunExtension {
                 P->spec().name, c.touching_front, c.proxies, c.touching_back, c.gap_front_mean, c.gap_back_mean, c.gap_front_max,
                 c.gap_back_max);
     }
-    // region modifiers
-    int next_mat = proxy_mat_ + 1;
-    for (size_t i = 0; i < mods_.size(); ++i) {
-      const auto& md = mods_[i];
-      const int pi = md.pile.empty() ? 0 : pile_index(md.pile);
-      auto& P = *piles_[pi];
-      auto selected = [&](size_t s) {
-        if (m.flags()[s] & dem::kFixed) return false;
+  }
+
+  // Region modifier i: the soil discs it selects (a band along its pile or a region) bonded, or given
+  // scaled stiffnesses.
+  void apply_modifier(dem::Model& m, const Plan& plan, size_t i, int& next_mat, double fw) {
+    const auto& cs = cs_;
+    const auto& md = mods_[i];
+    const int pi = md.pile.empty() ? 0 : pile_index(md.pile);
+    auto& P = *piles_[pi];
+    auto selected = [&](size_t s) {
+      if (m.flags()[s] & dem::kFixed) return false;
+      const Vec2 q{m.x()[s], m.y()[s]};
+      if (regions_[i]) return regions_[i]->contains(q);
+      auto [sa, d] = project(P.spec().axis, q);
+      const double depth = md.depth >= 0 ? md.depth : P.beam().total_length();
+      return sa <= depth + 1e-12 && d <= md.band;
+    };
+    std::vector<int> ids;
+    for (size_t s = 0; s < m.size(); ++s)
+      if (selected(s)) ids.push_back(m.id(s));
+    if (md.kind == "bond" && md.include_pile) {
+      for (size_t s = 0; s < m.size(); ++s) {
+        if (m.flags()[s] & dem::kFixed) continue;
         const Vec2 q{m.x()[s], m.y()[s]};
-        if (regions_[i]) return regions_[i]->contains(q);
-        auto [sa, d] = project(P.spec().axis, q);
-        const double depth = md.depth >= 0 ? md.depth : P.beam().total_length();
-        return sa <= depth + 1e-12 && d <= md.band;
-      };
-      std::vector<int> ids;
-      for (size_t s = 0; s < m.size(); ++s)
-        if (selected(s)) ids.push_back(m.id(s));
-      if (md.kind == "bond" && md.include_pile) {
-        for (size_t s = 0; s < m.size(); ++s) {
-          if (m.flags()[s] & dem::kFixed) continue;
-          const Vec2 q{m.x()[s], m.y()[s]};
-          for (int pid : P.proxy_ids()) {
-            const size_t ps = m.slot(pid);
-            if (norm(q - Vec2{m.x()[ps], m.y()[ps]}) < m.radius()[ps] + m.radius()[s] + 0.05 * m.radius()[s]) {
-              ids.push_back(m.id(s));
-              break;
-            }
+        for (int pid : P.proxy_ids()) {
+          const size_t ps = m.slot(pid);
+          if (norm(q - Vec2{m.x()[ps], m.y()[ps]}) < m.radius()[ps] + m.radius()[s] + 0.05 * m.radius()[s]) {
+            ids.push_back(m.id(s));
+            break;
           }
         }
-        std::sort(ids.begin(), ids.end());
-        ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
       }
-      if (ids.empty())
-        cs.fail("modifiers." + md.name, "a region with no soil disc in it", "a band or region that holds discs");
-      if (md.kind == "bond") {
-        // bonds (dem::Model::bond_pairs) between the selected soil discs, and with the pile's proxies when
-        // include_pile; stiffness per bond area so that a bond is as stiff as the host material's contact
-        int max_id = 0;
-        for (size_t s = 0; s < m.size(); ++s) max_id = std::max(max_id, m.id(s));
-        std::vector<char> in(max_id + 1, 0), proxy(max_id + 1, 0);
-        for (int id : ids) in[id] = 1;
-        if (md.include_pile)
-          for (int pid : P.proxy_ids()) in[pid] = proxy[pid] = 1;
-        std::map<int, int> count;
-        for (int id : ids) count[m.disc(id).material]++;
-        const auto& host = plan.materials[std::max_element(count.begin(), count.end(), [](auto& a, auto& b) { return a.second < b.second; })->first];
-        const double kn_c = md.bond_kn > 0 ? md.bond_kn : host.kn, ks_c = md.bond_ks > 0 ? md.bond_ks : kn_c;
-        dem::BondParams bp;
-        bp.kn_per_area = dem::bond_stiffness_per_area(kn_c, host.radius);
-        bp.ks_per_area = dem::bond_stiffness_per_area(ks_c, host.radius);
-        bp.tensile_Pa = md.tensile;
-        bp.shear_Pa = md.shear;
-        int n = 0, n_pile = 0;
-        if (md.pile_bond_pinned && md.include_pile) {
-          // soil–soil bonds as parallel bonds; soil–proxy bonds pinned (normal and shear force at the pile
-          // face, no moment from the relative rotation: docs/piles.md "Pinned pile bonds")
-          n = m.bond_pairs([&](int a, int b) { return in[a] && in[b] && !proxy[a] && !proxy[b]; }, bp, kBondGap * host.radius);
-          dem::BondParams bq = bp;
-          bq.moment_factor = 0.0;
-          if (md.pile_bond_normal) bq.ks_per_area = 0.0;  // a smooth tie: normal force only
-          n_pile = m.bond_pairs([&](int a, int b) { return in[a] && in[b] && proxy[a] != proxy[b]; }, bq, kBondGap * host.radius);
-          n += n_pile;
-        } else {
-          n = m.bond_pairs([&](int a, int b) { return in[a] && in[b] && !(proxy[a] && proxy[b]); }, bp, kBondGap * host.radius);
-        }
-        log::info("modifier {}: {} bond(s) among {} disc(s){} (k̄_n {:.4g} Pa/m, tensile {:.4g} Pa, shear {:.4g} Pa){}", md.name, n,
-                  ids.size(), md.include_pile ? fmt::format(" and the {} proxies of pile {}", P.proxy_ids().size(), P.spec().name) : "",
-                  bp.kn_per_area, bp.tensile_Pa, bp.shear_Pa,
-                  md.pile_bond_pinned && md.include_pile
-                      ? fmt::format("; {} soil–proxy bond(s) {}", n_pile, md.pile_bond_normal ? "normal only (no shear, no moment)" : "pinned (no bond moment)")
-                      : "");
-        bonds_made_ += n;
-      } else {
-        // scale_stiffness: the discs are replaced by copies of a new material with f·K_n, f·K_s
-        const int mat = next_mat++;
-        std::map<int, int> count;
-        for (int id : ids) count[m.disc(id).material]++;
-        const int src = count.begin()->first;
-        const auto& A = plan.materials[src];
-        const double f = md.factor;
-        for (int j = 0; j < nm; ++j) {
-          const auto& B = plan.materials[j];
-          const double kn = 2 * f * A.kn * B.kn / (f * A.kn + B.kn), ks = 2 * f * A.ks * B.ks / (f * A.ks + B.ks);
-          law(m, mat, j, dem::LinearLaw::Params{kn, ks, std::tan(std::min(A.friction_rad, B.friction_rad)),
-                                                   0.5 * (A.damping_ratio + B.damping_ratio), 0.0});
-        }
-        for (int j = proxy_mat_ + 1; j < mat; ++j)
-          law(m, mat, j, dem::LinearLaw::Params{f * A.kn, f * A.ks, std::tan(A.friction_rad), A.damping_ratio, 0.0});
-        law(m, mat, mat, dem::LinearLaw::Params{f * A.kn, f * A.ks, std::tan(A.friction_rad), A.damping_ratio, 0.0});
-        law(m, mat, proxy_mat_, dem::LinearLaw::Params{f * A.kn, f * A.ks, proxy_mu(interface_friction_deg(cs), A), A.damping_ratio, 0.0});
-        law(m, mat, nm, dem::LinearLaw::Params{kw_, ksw_, std::tan(fw), A.damping_ratio, 0.0});
-        law(m, mat, nm + 1, dem::LinearLaw::Params{kw_, ksw_, std::tan(fw), A.damping_ratio, 0.0});
-        for (int id : ids) {
-          dem::Disc d = m.disc(id);
-          d.material = mat;
-          d.vx = d.vy = d.omega = 0;
-          m.add_disc(d);
-          P.absorb(m, id);
-        }
-        log::info("modifier {}: {} disc(s) near pile {} get K_n, K_s × {} (material {})", md.name, ids.size(), P.spec().name, f, mat);
-        scaled_.push_back({mat, f});
-      }
+      std::sort(ids.begin(), ids.end());
+      ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
     }
+    if (ids.empty())
+      cs.fail("modifiers." + md.name, "a region with no soil disc in it", "a band or region that holds discs");
+    if (md.kind == "bond") bond_modifier(m, plan, md, P, ids);
+    else scale_modifier(m, plan, md, P, ids, next_mat++, fw);
+  }
+
+  void bond_modifier(dem::Model& m, const Plan& plan, const Modifier& md, PileModel& P, const std::vector<int>& ids) {
+    // bonds (dem::Model::bond_pairs) between the selected soil discs, and with the pile's proxies when
+    // include_pile; stiffness per bond area so that a bond is as stiff as the host material's contact
+    int max_id = 0;
+    for (size_t s = 0; s < m.size(); ++s) max_id = std::max(max_id, m.id(s));
+    std::vector<char> in(max_id + 1, 0), proxy(max_id + 1, 0);
+    for (int id : ids) in[id] = 1;
+    if (md.include_pile)
+      for (int pid : P.proxy_ids()) in[pid] = proxy[pid] = 1;
+    std::map<int, int> count;
+    for (int id : ids) count[m.disc(id).material]++;
+    const auto& host = plan.materials[std::max_element(count.begin(), count.end(), [](auto& a, auto& b) { return a.second < b.second; })->first];
+    const double kn_c = md.bond_kn > 0 ? md.bond_kn : host.kn, ks_c = md.bond_ks > 0 ? md.bond_ks : kn_c;
+    dem::BondParams bp;
+    bp.kn_per_area = dem::bond_stiffness_per_area(kn_c, host.radius);
+    bp.ks_per_area = dem::bond_stiffness_per_area(ks_c, host.radius);
+    bp.tensile_Pa = md.tensile;
+    bp.shear_Pa = md.shear;
+    int n = 0, n_pile = 0;
+    if (md.pile_bond_pinned && md.include_pile) {
+      // soil–soil bonds as parallel bonds; soil–proxy bonds pinned (normal and shear force at the pile
+      // face, no moment from the relative rotation: docs/piles.md "Pinned pile bonds")
+      n = m.bond_pairs([&](int a, int b) { return in[a] && in[b] && !proxy[a] && !proxy[b]; }, bp, kBondGap * host.radius);
+      dem::BondParams bq = bp;
+      bq.moment_factor = 0.0;
+      if (md.pile_bond_normal) bq.ks_per_area = 0.0;  // a smooth tie: normal force only
+      n_pile = m.bond_pairs([&](int a, int b) { return in[a] && in[b] && proxy[a] != proxy[b]; }, bq, kBondGap * host.radius);
+      n += n_pile;
+    } else {
+      n = m.bond_pairs([&](int a, int b) { return in[a] && in[b] && !(proxy[a] && proxy[b]); }, bp, kBondGap * host.radius);
+    }
+    log::info("modifier {}: {} bond(s) among {} disc(s){} (k̄_n {:.4g} Pa/m, tensile {:.4g} Pa, shear {:.4g} Pa){}", md.name, n,
+              ids.size(), md.include_pile ? fmt::format(" and the {} proxies of pile {}", P.proxy_ids().size(), P.spec().name) : "",
+              bp.kn_per_area, bp.tensile_Pa, bp.shear_Pa,
+              md.pile_bond_pinned && md.include_pile
+                  ? fmt::format("; {} soil–proxy bond(s) {}", n_pile, md.pile_bond_normal ? "normal only (no shear, no moment)" : "pinned (no bond moment)")
+                  : "");
+    bonds_made_ += n;
+  }
+
+  // scale_stiffness: the discs are replaced by copies of a new material `mat` with f·K_n, f·K_s
+  void scale_modifier(dem::Model& m, const Plan& plan, const Modifier& md, PileModel& P, const std::vector<int>& ids, int mat,
+                    double fw) {
+    const auto& cs = cs_;
+    const int nm = static_cast<int>(plan.materials.size());
+    std::map<int, int> count;
+    for (int id : ids) count[m.disc(id).material]++;
+    const int src = count.begin()->first;
+    const auto& A = plan.materials[src];
+    const double f = md.factor;
+    for (int j = 0; j < nm; ++j) {
+      const auto& B = plan.materials[j];
+      const double kn = 2 * f * A.kn * B.kn / (f * A.kn + B.kn), ks = 2 * f * A.ks * B.ks / (f * A.ks + B.ks);
+      law(m, mat, j, dem::LinearLaw::Params{kn, ks, std::tan(std::min(A.friction_rad, B.friction_rad)),
+                                               0.5 * (A.damping_ratio + B.damping_ratio), 0.0});
+    }
+    for (int j = proxy_mat_ + 1; j < mat; ++j)
+      law(m, mat, j, dem::LinearLaw::Params{f * A.kn, f * A.ks, std::tan(A.friction_rad), A.damping_ratio, 0.0});
+    law(m, mat, mat, dem::LinearLaw::Params{f * A.kn, f * A.ks, std::tan(A.friction_rad), A.damping_ratio, 0.0});
+    law(m, mat, proxy_mat_, dem::LinearLaw::Params{f * A.kn, f * A.ks, proxy_mu(interface_friction_deg(cs), A), A.damping_ratio, 0.0});
+    law(m, mat, nm, dem::LinearLaw::Params{kw_, ksw_, std::tan(fw), A.damping_ratio, 0.0});
+    law(m, mat, nm + 1, dem::LinearLaw::Params{kw_, ksw_, std::tan(fw), A.damping_ratio, 0.0});
+    for (int id : ids) {
+      dem::Disc d = m.disc(id);
+      d.material = mat;
+      d.vx = d.vy = d.omega = 0;
+      m.add_disc(d);
+      P.absorb(m, id);
+    }
+    log::info("modifier {}: {} disc(s) near pile {} get K_n, K_s × {} (material {})", md.name, ids.size(), P.spec().name, f, mat);
+    scaled_.push_back({mat, f});
   }
 
   void start_all(dem::Model& m) {
