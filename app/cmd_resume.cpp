@@ -14,7 +14,7 @@ ryudo::app::CommandRegistrar reg("resume", [](CLI::App& root) {
   auto* sub = root.add_subcommand("resume", "continue an interrupted run from its checkpoint (OUT/<name>/checkpoint_*.bin)");
   sub->add_option("checkpoint", o.file, "checkpoint file written by ryudo run")->required();
   sub->add_option("--threads", o.threads, "OpenMP threads (default: run.threads, else all cores); any count gives the same results")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 256));
   return []() -> int {
     ryudo::coupling::RunOptions opt;
     opt.threads = o.threads;
