@@ -11,7 +11,6 @@
 // centres_du.csv, slices_kh.csv, slices_du.csv); `python3 tools/fig_slip.py OUT/<name>/slip`
 // draws the section with the critical circles and the Fs contour of centres.
 #include <fmt/format.h>
-#include <toml++/toml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -30,6 +29,7 @@
 #include "io/case.hpp"
 #include "io/geometry.hpp"
 #include "io/json.hpp"
+#include "io/spec.hpp"
 #include "ryudo/version.hpp"
 #include "slip/circular.hpp"
 #include "verification/slip/run_slip.hpp"
@@ -63,118 +63,60 @@ struct Setup {
   slip::SearchOptions search;
 };
 
-// ---- the section file (TOML) -----------------------------------------------------------------
-std::vector<Vec2> points(const toml::node* n, const std::string& file, const std::string& key) {
-  std::vector<Vec2> out;
-  if (!n) return out;
-  const auto* arr = n->as_array();
-  if (!arr) throw InputError(file, key, "not an array", "[[x, y], ...] in m");
-  for (size_t i = 0; i < arr->size(); ++i) {
-    const auto* p = (*arr)[i].as_array();
-    if (!p || p->size() != 2 || !(*p)[0].value<double>() || !(*p)[1].value<double>())
-      throw InputError(file, fmt::format("{}[{}]", key, i), "not a pair of numbers", "[x, y] in m");
-    out.push_back({*(*p)[0].value<double>(), *(*p)[1].value<double>()});
-  }
-  return out;
-}
-
-void check_keys(const toml::table& t, const std::set<std::string>& allowed, const std::string& file,
-                const std::string& where) {
-  for (auto&& [k, v] : t)
-    if (!allowed.count(std::string(k.str()))) {
-      std::string list;
-      for (auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      throw InputError(file, (where.empty() ? "" : where + ".") + std::string(k.str()) +
-                                 fmt::format(" (line {})", v.source().begin.line),
-                       "unknown key", "one of " + list);
-    }
-}
-
-double num(const toml::table& t, const std::string& key, const std::string& file, const std::string& where,
-           double fallback) {
-  const toml::node* n = t.get(key);
-  if (!n) return fallback;
-  auto v = n->value<double>();
-  if (!v) throw InputError(file, where + key, "not a number", "a number");
-  return *v;
-}
-
+// ---- the section file (TOML, read through io::SpecTable) ---------------------------------------------
 Setup read_section_file(const fs::path& path) {
   const std::string file = path.string();
-  toml::table t;
-  try {
-    t = toml::parse_file(file);
-  } catch (const toml::parse_error& e) {
-    throw InputError(file, fmt::format("line {}", e.source().begin.line), std::string(e.description()),
-                     "a TOML section file (docs/slip.md)");
-  }
-  check_keys(t, {"name", "unit_weight_water_N_per_m3", "kh_liquefaction", "water_table", "river_water", "H_m",
-                 "crest_x_m", "layers", "barriers", "structures", "improved", "search"},
-             file, "");
+  const io::SpecTable t = io::read_spec(path, "a TOML section file (docs/slip.md)");
+  t.allow({"name", "unit_weight_water_N_per_m3", "kh_liquefaction", "water_table", "river_water", "H_m", "crest_x_m", "layers",
+           "barriers", "structures", "improved", "search"});
   Setup s;
   s.section.name = file;
-  s.name = t["name"].value_or(path.stem().string());
-  s.section.unit_weight_water = num(t, "unit_weight_water_N_per_m3", file, "", 9.81e3);
-  s.section.kh_liquefaction = num(t, "kh_liquefaction", file, "", 0.18);
-  s.section.water_table = points(t.get("water_table"), file, "water_table");
-  s.section.river_water = points(t.get("river_water"), file, "river_water");
-  s.H = num(t, "H_m", file, "", kNaN);
-  s.crest_x = num(t, "crest_x_m", file, "", kNaN);
-  const auto* layers = t.get_as<toml::array>("layers");
-  if (!layers) throw InputError(file, "layers", "missing", "[[layers]] tables with polygon and strength");
-  for (size_t i = 0; i < layers->size(); ++i) {
-    const auto* lt = (*layers)[i].as_table();
-    const std::string w = fmt::format("layers[{}].", i);
-    if (!lt) throw InputError(file, w, "not a table", "[[layers]]");
-    check_keys(*lt, {"name", "polygon", "unit_weight_N_per_m3", "phi_deg", "c_Pa", "du_ratio", "R_L20"}, file,
-               fmt::format("layers[{}]", i));
+  s.name = t.str("name").value_or(path.stem().string());
+  s.section.unit_weight_water = t.num("unit_weight_water_N_per_m3", 9.81e3);
+  s.section.kh_liquefaction = t.num("kh_liquefaction", 0.18);
+  s.section.water_table = t.points("water_table");
+  s.section.river_water = t.points("river_water");
+  s.H = t.num("H_m", kNaN);
+  s.crest_x = t.num("crest_x_m", kNaN);
+  if (!t.has("layers")) throw InputError(file, "layers", "missing", "[[layers]] tables with polygon and strength");
+  int i = 0;
+  for (const auto& lt : t.tables("layers")) {
+    lt.allow({"name", "polygon", "unit_weight_N_per_m3", "phi_deg", "c_Pa", "du_ratio", "R_L20"});
     slip::Layer L;
-    L.name = (*lt)["name"].value_or(fmt::format("layer{}", i));
-    L.polygon = points(lt->get("polygon"), file, w + "polygon");
-    L.unit_weight = num(*lt, "unit_weight_N_per_m3", file, w, kNaN);
-    L.phi = num(*lt, "phi_deg", file, w, kNaN) * kDeg;
-    L.c = num(*lt, "c_Pa", file, w, kNaN);
+    L.name = lt.str("name").value_or(fmt::format("layer{}", i++));
+    L.polygon = lt.points("polygon");
+    L.unit_weight = lt.num("unit_weight_N_per_m3", kNaN);
+    L.phi = lt.num("phi_deg", kNaN) * kDeg;
+    L.c = lt.num("c_Pa", kNaN);
     if (std::isnan(L.phi) && !std::isnan(L.c)) L.phi = 0;  // c only: φ = 0
     if (std::isnan(L.c) && !std::isnan(L.phi)) L.c = 0;    // φ only: c = 0
-    L.du_ratio = num(*lt, "du_ratio", file, w, -1);
-    L.R_L = num(*lt, "R_L20", file, w, 0);
+    L.du_ratio = lt.num("du_ratio", -1);
+    L.R_L = lt.num("R_L20", 0);
     s.section.layers.push_back(std::move(L));
   }
-  if (const auto* bars = t.get_as<toml::array>("barriers"))
-    for (size_t i = 0; i < bars->size(); ++i) {
-      const auto* bt = (*bars)[i].as_table();
-      if (!bt) throw InputError(file, fmt::format("barriers[{}]", i), "not a table", "[[barriers]]");
-      check_keys(*bt, {"name", "line"}, file, fmt::format("barriers[{}]", i));
-      s.section.barriers.push_back({(*bt)["name"].value_or(fmt::format("barrier{}", i)),
-                                    points(bt->get("line"), file, fmt::format("barriers[{}].line", i))});
-    }
-  if (const auto* bars = t.get_as<toml::array>("structures"))  // piles: crossed and not counted
-    for (size_t i = 0; i < bars->size(); ++i) {
-      const auto* bt = (*bars)[i].as_table();
-      if (!bt) throw InputError(file, fmt::format("structures[{}]", i), "not a table", "[[structures]]");
-      check_keys(*bt, {"name", "line"}, file, fmt::format("structures[{}]", i));
-      s.section.structures.push_back({(*bt)["name"].value_or(fmt::format("structure{}", i)),
-                                      points(bt->get("line"), file, fmt::format("structures[{}].line", i)), false});
-    }
-  if (const auto* im = t.get_as<toml::array>("improved"))
-    for (size_t i = 0; i < im->size(); ++i) {
-      auto v = (*im)[i].value<std::string>();
-      if (!v) throw InputError(file, fmt::format("improved[{}]", i), "not a string", "a layer name");
-      s.section.improved.push_back(*v);
-    }
-  if (const auto* st = t.get_as<toml::table>("search")) {
-    check_keys(*st, {"xc_min_m", "xc_max_m", "yc_min_m", "yc_max_m", "yt_min_m", "yt_max_m", "nx", "ny", "nt"}, file,
-               "search");
+  i = 0;
+  for (const auto& bt : t.tables("barriers")) {
+    bt.allow({"name", "line"});
+    s.section.barriers.push_back({bt.str("name").value_or(fmt::format("barrier{}", i++)), bt.points("line")});
+  }
+  i = 0;
+  for (const auto& bt : t.tables("structures")) {  // piles: crossed and not counted
+    bt.allow({"name", "line"});
+    s.section.structures.push_back({bt.str("name").value_or(fmt::format("structure{}", i++)), bt.points("line"), false});
+  }
+  for (const auto& name : t.strs("improved")) s.section.improved.push_back(name);
+  if (const auto st = t.table("search")) {
+    st->allow({"xc_min_m", "xc_max_m", "yc_min_m", "yc_max_m", "yt_min_m", "yt_max_m", "nx", "ny", "nt"});
     auto& so = s.search;
-    so.xc_min = num(*st, "xc_min_m", file, "search.", kNaN);
-    so.xc_max = num(*st, "xc_max_m", file, "search.", kNaN);
-    so.yc_min = num(*st, "yc_min_m", file, "search.", kNaN);
-    so.yc_max = num(*st, "yc_max_m", file, "search.", kNaN);
-    so.yt_min = num(*st, "yt_min_m", file, "search.", kNaN);
-    so.yt_max = num(*st, "yt_max_m", file, "search.", kNaN);
-    so.nx = static_cast<int>(num(*st, "nx", file, "search.", so.nx));
-    so.ny = static_cast<int>(num(*st, "ny", file, "search.", so.ny));
-    so.nt = static_cast<int>(num(*st, "nt", file, "search.", so.nt));
+    so.xc_min = st->num("xc_min_m", kNaN);
+    so.xc_max = st->num("xc_max_m", kNaN);
+    so.yc_min = st->num("yc_min_m", kNaN);
+    so.yc_max = st->num("yc_max_m", kNaN);
+    so.yt_min = st->num("yt_min_m", kNaN);
+    so.yt_max = st->num("yt_max_m", kNaN);
+    so.nx = static_cast<int>(st->num("nx", so.nx));
+    so.ny = static_cast<int>(st->num("ny", so.ny));
+    so.nt = static_cast<int>(st->num("nt", so.nt));
   }
   return s;
 }

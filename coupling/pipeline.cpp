@@ -24,6 +24,7 @@
 #include "dem/model.hpp"
 #include "io/checkpoint.hpp"
 #include "io/json.hpp"
+#include "io/spec.hpp"
 #include "io/vtu.hpp"
 #include "ryudo/version.hpp"
 
@@ -373,23 +374,7 @@ Loaded load_checkpoint(const std::filesystem::path& p) {
 }
 
 // The resolved case as dotted key = value lines (defaults filled in), for comparing two cases.
-std::map<std::string, std::string> flatten(const io::CaseFile& cs) {
-  std::map<std::string, std::string> out;
-  const toml::table t = toml::parse(cs.resolved_toml());
-  std::function<void(const toml::table&, const std::string&)> walk = [&](const toml::table& tb, const std::string& pre) {
-    for (const auto& [k, v] : tb) {
-      const std::string key = pre.empty() ? std::string(k.str()) : pre + "." + std::string(k.str());
-      if (const auto* sub = v.as_table()) walk(*sub, key);
-      else {
-        std::ostringstream s;
-        v.visit([&](const auto& n) { s << n; });
-        out[key] = s.str();
-      }
-    }
-  };
-  walk(t, "");
-  return out;
-}
+std::map<std::string, std::string> flatten(const io::CaseFile& cs) { return io::flatten_toml(cs.resolved_toml(), cs.path().string()); }
 
 }  // namespace
 

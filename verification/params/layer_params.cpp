@@ -1,12 +1,12 @@
 #include "verification/params/layer_params.hpp"
 
 #include <fmt/format.h>
-#include <toml++/toml.h>
 
 #include <cmath>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "io/spec.hpp"
 
 namespace ryudo::verification::params {
 
@@ -38,45 +38,23 @@ Derived derive(const Layer& L) {
 }
 
 std::vector<Layer> parse_layers(const std::string& text, const std::string& file) {
-  toml::table tbl;
-  try {
-    tbl = toml::parse(text, file);
-  } catch (const toml::parse_error& e) {
-    throw InputError(file, fmt::format("line {}", e.source().begin.line), std::string(e.description()),
-                     "valid TOML");
-  }
-  for (auto&& [k, v] : tbl)
-    if (k.str() != "layer")
-      throw InputError(file, std::string(k.str()), "unknown top-level key", "only [[layer]] tables");
-  const toml::array* arr = tbl["layer"].as_array();
-  if (!arr || arr->empty()) throw InputError(file, "layer", "no [[layer]] tables", "at least one [[layer]]");
-  static const char* known[] = {"name", "unit_weight_N_per_m3", "sigma_v_Pa", "N", "phi_deg", "c_Pa", "nu",
-                                "porosity", "alpha", "beta", "R_L20", "R_L5"};
+  const io::SpecTable tbl = io::parse_spec(text, file, "valid TOML");
+  for (const auto& k : tbl.keys())
+    if (k != "layer") throw InputError(file, k, "unknown top-level key", "only [[layer]] tables");
+  const auto layers = tbl.tables("layer");
+  if (layers.empty()) throw InputError(file, "layer", "no [[layer]] tables", "at least one [[layer]]");
   std::vector<Layer> out;
-  for (std::size_t i = 0; i < arr->size(); ++i) {
-    const toml::table* t = (*arr)[i].as_table();
-    const std::string at = fmt::format("layer[{}]", i);
-    if (!t) throw InputError(file, at, "not a table", "a [[layer]] table");
-    for (auto&& [k, v] : *t) {
-      bool ok = false;
-      for (const char* n : known) ok = ok || k.str() == n;
-      if (!ok)
-        throw InputError(file, fmt::format("{}.{} (line {})", at, k.str(), v.source().begin.line), "unknown key",
-                         "one of name, unit_weight_N_per_m3, sigma_v_Pa, N, phi_deg, c_Pa, nu, porosity, alpha, "
-                         "beta, R_L20, R_L5");
-    }
-    auto where = [&](const char* key) {
-      const toml::node* n = t->get(key);
-      return n ? fmt::format("{}.{} (line {})", at, key, n->source().begin.line) : fmt::format("{}.{}", at, key);
-    };
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    const io::SpecTable& t = layers[i];
+    const std::string at = t.path();
+    t.allow({"name", "unit_weight_N_per_m3", "sigma_v_Pa", "N", "phi_deg", "c_Pa", "nu", "porosity", "alpha", "beta", "R_L20",
+             "R_L5"},
+            "one of name, unit_weight_N_per_m3, sigma_v_Pa, N, phi_deg, c_Pa, nu, porosity, alpha, beta, R_L20, R_L5");
+    auto where = [&](const char* key) { return t.where(key); };
     auto num = [&](const char* key, double fallback, bool required) {
-      const toml::node* n = t->get(key);
-      if (!n) {
-        if (required) throw InputError(file, where(key), "missing", "a number");
-        return fallback;
-      }
-      if (auto d = n->value<double>()) return *d;
-      throw InputError(file, where(key), "a value that is not a number", "a number");
+      const auto v = t.num(key);
+      if (!v && required) throw InputError(file, where(key), "missing", "a number");
+      return v ? *v : fallback;
     };
     auto range = [&](const char* key, double v, double lo, double hi, const std::string& hint) {
       if (!(v >= lo && v <= hi))
@@ -84,14 +62,7 @@ std::vector<Layer> parse_layers(const std::string& text, const std::string& file
                          fmt::format("{} … {}{}", fmtnum(lo), fmtnum(hi), hint.empty() ? "" : " (" + hint + ")"));
     };
     Layer L;
-    if (const toml::node* n = t->get("name")) {
-      if (auto s = n->value<std::string>())
-        L.name = *s;
-      else
-        throw InputError(file, where("name"), "not a string", "a layer name");
-    } else {
-      L.name = fmt::format("layer{}", i + 1);
-    }
+    L.name = t.str("name").value_or(fmt::format("layer{}", i + 1));
     for (char ch : L.name)
       if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'))
         throw InputError(file, where("name"), "name '" + L.name + "'", "letters, digits, '_' or '-'");
@@ -101,7 +72,7 @@ std::vector<Layer> parse_layers(const std::string& text, const std::string& file
     range("sigma_v_Pa", L.sigma_v, 1e3, 1e8, L.sigma_v < 1e3 ? "given in kPa?" : "");
     L.N = num("N", kNaN, true);
     range("N", L.N, 0.5, 100, "SPT blow count");
-    const bool has_phi = t->contains("phi_deg"), has_c = t->contains("c_Pa");
+    const bool has_phi = t.has("phi_deg"), has_c = t.has("c_Pa");
     if (has_phi == has_c)
       throw InputError(file, at, has_phi ? "both phi_deg and c_Pa" : "neither phi_deg nor c_Pa",
                        "exactly one: phi_deg (sand) or c_Pa (clay)");
