@@ -1,6 +1,7 @@
 #include "coupling/plan.hpp"
 
 #include <initializer_list>
+#include <tuple>
 #include <utility>
 
 #include <fmt/format.h>
@@ -60,18 +61,19 @@ Plan make_plan(const io::CaseFile& cs, const RunInputs* carried) {
               "the name of a physical curve");
   }
   p.gravity = cs.num("run.gravity_m_per_s2");
-  for (const auto& name : cs.table_names("materials")) {
-    const std::string k = "materials." + name + ".";
+  for (const io::MaterialSpec& spec : io::read_materials(cs)) {
+    const std::string k = spec.where + ".";
     MaterialPlan m;
-    m.name = name;
-    m.group = cs.str(k + "group");
-    m.law = cs.str(k + "law");
+    m.spec = spec;
+    m.name = spec.name;
+    m.group = spec.group;
+    m.law = spec.law;
     // options in the schema whose alternatives the DEM contact loop does not compute yet: only the
     // default is accepted, so a case never asks for a choice that would be silently ignored
-    for (const auto& [key, def] : std::initializer_list<std::pair<const char*, const char*>>{
-             {"initial_shear", "static"}, {"sigma_ini_source", "layer"}})
-      if (cs.str(k + key) != def)
-        cs.fail(k + key, "found \"" + cs.str(k + key) + "\" (not implemented in the DEM contact loop yet)",
+    for (const auto& [key, val, def] : {std::tuple<const char*, std::string, const char*>{"initial_shear", spec.initial_shear, "static"},
+                                        {"sigma_ini_source", spec.sigma_ini_source, "layer"}})
+      if (val != def)
+        cs.fail(k + key, "found \"" + val + "\" (not implemented in the DEM contact loop yet)",
                 std::string("\"") + def + "\", the only value this version computes");
     m.region = p.geometry.region(m.group);
     if (!m.region) {
@@ -80,19 +82,18 @@ Plan make_plan(const io::CaseFile& cs, const RunInputs* carried) {
       cs.fail(k + "group", "no physical surface named '" + m.group + "' in the geometry",
               "one of: " + have);
     }
-    m.unit_weight = cs.num(k + "unit_weight_N_per_m3");
+    m.unit_weight = spec.unit_weight;
     m.density_bulk = m.unit_weight / p.gravity;
-    m.radius = cs.num(k + "radius_m");
-    auto rr = cs.nums(k + "radius_range");
-    m.r_lo = rr[0];
-    m.r_hi = rr[1];
-    m.porosity = cs.num(k + "porosity");
-    m.kn = cs.num(k + "kn_N_per_m");
-    m.ks = cs.has(k + "ks_N_per_m") ? cs.num(k + "ks_N_per_m") : m.kn;
-    m.friction_rad = cs.num(k + "friction_deg") * M_PI / 180.0;
-    m.damping_ratio = cs.num(k + "damping_ratio");
-    m.rolling_friction = cs.num(k + "rolling_friction");
-    m.priority = cs.integer(k + "priority");
+    m.radius = spec.radius;
+    m.r_lo = spec.r_lo;
+    m.r_hi = spec.r_hi;
+    m.porosity = spec.porosity;
+    m.kn = spec.kn;
+    m.ks = spec.ks ? *spec.ks : m.kn;
+    m.friction_rad = spec.friction_deg * M_PI / 180.0;
+    m.damping_ratio = spec.damping_ratio;
+    m.rolling_friction = spec.rolling_friction;
+    m.priority = spec.priority;
     const double a = m.r_lo * m.radius, b = m.r_hi * m.radius;
     const double er2 = (a * a + a * b + b * b) / 3.0;  // E[R²] for R uniform in [a, b]
     m.est_discs = m.region->area() * (1 - m.porosity) / (M_PI * er2);

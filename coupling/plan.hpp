@@ -9,10 +9,12 @@
 #include "coupling/base_motion.hpp"
 #include "io/case.hpp"
 #include "io/geometry.hpp"
+#include "io/spec_material.hpp"
 
 namespace ryudo::coupling {
 
 struct MaterialPlan {
+  io::MaterialSpec spec;  // the material as the case gives it (io/spec_material)
   std::string name, group, law;
   const io::Region* region = nullptr;
   double unit_weight = 0, density_bulk = 0;  // γ_t (N/m³), ρ_t (kg/m³)

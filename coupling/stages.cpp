@@ -26,6 +26,39 @@ void warn_short_motion(const BaseMotion& bm, double duration) {
 
 constexpr double kGammaW = 9810.0;  // unit weight of water (N/m³)
 
+// The effective-stress law's numbers from the material spec, under the names dem/laws.cpp reads
+// (ks_N_per_m is the law's kt_N_per_m; K_pp_Pa is eq. 8's only, for iwan_sand).
+std::map<std::string, double> law_values(const io::MaterialSpec& s) {
+  std::map<std::string, double> v;
+  auto put = [&](const char* key, const std::optional<double>& x) {
+    if (x) v[key] = *x;
+  };
+  if (s.kn_given) v["kn_N_per_m"] = s.kn;
+  v["friction_deg"] = s.friction_deg;
+  put("G_Pa", s.G);
+  put("K_Pa", s.K);
+  put("tau_max_Pa", s.tau_max);
+  put("sigma_ini_Pa", s.sigma_ini);
+  put("alpha", s.alpha);
+  put("beta", s.beta);
+  put("iwan_elements", s.iwan_elements);
+  put("r_min", s.r_min);
+  put("tan_phi_max", s.tan_phi_max);
+  put("gamma_tv", s.gamma_tv);
+  put("contact_G_factor", s.contact_G_factor);
+  put("kt_N_per_m", s.ks);
+  if (s.law == "iwan_sand") put("K_pp_Pa", s.K_pp);  // eq. 8 only; m_v keeps K_Pa
+  return v;
+}
+
+std::map<std::string, std::string> law_options(const io::MaterialSpec& s) {
+  return {{"iwan", s.iwan},           {"m_v", s.m_v},
+          {"energy", s.energy},       {"clay_area", s.clay_area},
+          {"contact_area", s.contact_area}, {"shear_update", s.shear_update},
+          {"eq10_energy", s.eq10_energy}, {"negative_u", s.negative_u ? "true" : "false"},
+          {"shear_cap", s.shear_cap ? "true" : "false"}};
+}
+
 dem::LawParams pair_law(const MaterialPlan& a, const MaterialPlan& b) {
   // springs of the two materials in series, scaled so that equal materials keep their K_n
   const double kn = 2 * a.kn * b.kn / (a.kn + b.kn), ks = 2 * a.ks * b.ks / (a.ks + b.ks);
@@ -48,20 +81,8 @@ Built build_model(const Plan& plan, int threads) {
   for (int i = 0; i < nm; ++i) {
     const auto& mt = plan.materials[i];
     if (mt.law.rfind("iwan_", 0) != 0) continue;
-    const std::string k = "materials." + mt.name + ".";
-    std::map<std::string, double> v;
-    for (const char* key : {"kn_N_per_m", "friction_deg", "G_Pa", "K_Pa", "tau_max_Pa", "sigma_ini_Pa", "alpha",
-                            "beta", "iwan_elements", "r_min", "tan_phi_max", "gamma_tv", "contact_G_factor"})
-      if (cs.has(k + key)) v[key] = cs.num(k + key);
-    if (!cs.has(k + "friction_deg")) v["friction_deg"] = cs.num(k + "friction_deg");
-    if (cs.has(k + "ks_N_per_m")) v["kt_N_per_m"] = cs.num(k + "ks_N_per_m");
-    if (mt.law == "iwan_sand" && cs.has(k + "K_pp_Pa")) v["K_pp_Pa"] = cs.num(k + "K_pp_Pa");  // eq. 8 only; m_v keeps K_Pa
-    std::map<std::string, std::string> o;
-    for (const char* key : {"iwan", "m_v", "energy", "clay_area", "contact_area", "shear_update", "eq10_energy"}) o[key] = cs.str(k + key);
-    o["negative_u"] = cs.flag(k + "negative_u") ? "true" : "false";
-    o["shear_cap"] = cs.flag(k + "shear_cap") ? "true" : "false";
-    es[i] = dem::make_law(mt.law, v, o, cs.path().string(), "materials." + mt.name);
-    tau[i] = v.count("tau_max_Pa") ? v["tau_max_Pa"] : 1e300;
+    es[i] = dem::make_law(mt.law, law_values(mt.spec), law_options(mt.spec), cs.path().string(), mt.spec.where);
+    tau[i] = mt.spec.tau_max ? *mt.spec.tau_max : 1e300;
   }
   for (int i = 0; i < nm; ++i)
     for (int j = i; j < nm; ++j) {
@@ -209,14 +230,14 @@ SettleReport settle_stage(Built& b, const Plan& plan) {
   for (size_t k = 0; k < plan.materials.size(); ++k) {
     const auto& mt = plan.materials[k];
     if (mt.law != "bonded") continue;
-    const std::string key = "materials." + mt.name + ".";
-    const double kbn = cs.has(key + "bond_kn_N_per_m") ? cs.num(key + "bond_kn_N_per_m") : mt.kn;
-    const double kbs = cs.has(key + "bond_ks_N_per_m") ? cs.num(key + "bond_ks_N_per_m") : kbn;
+    const std::string key = mt.spec.where + ".";
+    const double kbn = mt.spec.bond_kn ? *mt.spec.bond_kn : mt.kn;
+    const double kbs = mt.spec.bond_ks ? *mt.spec.bond_ks : kbn;
     dem::BondParams bp;
     bp.kn_per_area = dem::bond_stiffness_per_area(kbn, mt.radius);
     bp.ks_per_area = dem::bond_stiffness_per_area(kbs, mt.radius);
-    if (cs.has(key + "bond_tensile_Pa")) bp.tensile_Pa = cs.num(key + "bond_tensile_Pa");
-    if (cs.has(key + "bond_shear_Pa")) bp.shear_Pa = cs.num(key + "bond_shear_Pa");
+    if (mt.spec.bond_tensile) bp.tensile_Pa = *mt.spec.bond_tensile;
+    if (mt.spec.bond_shear) bp.shear_Pa = *mt.spec.bond_shear;
     if (!(bp.tensile_Pa > 0)) cs.fail(key + "bond_tensile_Pa", "0", "a tensile strength > 0 Pa (leave it out: unbreakable)");
     if (!(bp.shear_Pa > 0)) cs.fail(key + "bond_shear_Pa", "0", "a shear strength > 0 Pa (leave it out: unbreakable)");
     const int mat = static_cast<int>(k);
