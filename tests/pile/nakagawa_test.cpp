@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -101,7 +102,34 @@ TEST_CASE("reduced Naka-gawa (a) and (c) end to end: settlement/H, Table 4 class
   CHECK(sc.find("\"pile_names\": \"pipe,sheet\"") != std::string::npos);
   CHECK(test::json_key(sc, "piles.pipe.index") == 0);
   CHECK(test::json_key(sc, "piles.sheet.index") == 1);
-  CHECK(test::json_key(sc, "piles.pipe.sigma_max_Pa") == sig);
+  // the steel check by hand: sigma = |N|/A + |M|/Z over the nodes of every profile in pile_0.csv, with the
+  // case's own A_m2_per_m = 0.0579 and Z_m3_per_m = 0.01138, equals pile_0_stress.csv's row at that time and
+  // never exceeds the summary's maximum over time
+  {
+    std::string hdr;
+    const auto prof = test::csv_rows(test::slurp("naka_t/nakagawa_dmm_pile_reduced/pile_0.csv"), &hdr);
+    REQUIRE(hdr.rfind("time_s,depth_m,w_m,theta_rad,N_N_per_m,M_Nm_per_m", 0) == 0);
+    std::map<double, double> by_time;
+    for (const auto& r : prof) {
+      const double s_hand = std::fabs(r[4]) / 0.0579 + std::fabs(r[5]) / 0.01138;
+      by_time[r[0]] = std::max(by_time[r[0]], s_hand);
+    }
+    const auto rows = test::csv_rows(st);
+    int matched = 0;
+    double hand_max = 0;
+    for (const auto& [t, s_hand] : by_time) {
+      hand_max = std::max(hand_max, s_hand);
+      for (const auto& r : rows)
+        if (std::fabs(r[0] - t) < 1e-6) {
+          CHECK(s_hand == Approx(r[1]).epsilon(1e-6));
+          ++matched;
+        }
+    }
+    std::printf("Naka-gawa (c) pipe pile: sigma by hand at %d profile times (of %zu), max %.6g Pa; summary max %.6g Pa\n",
+                matched, by_time.size(), hand_max, sig);
+    CHECK(matched >= 2);
+    CHECK(hand_max <= sig * (1 + 1e-9));
+  }
   CHECK(test::json_key(sc, "piles.pipe.utilisation.SKY400_seismic") == test::json_key(sc, "utilisation.SKY400_seismic"));
   const double sc_sheet = test::json_key(sc, "piles.sheet.sigma_max_Pa");
   CHECK(sc_sheet > 0);

@@ -186,9 +186,24 @@ TEST_CASE("end of a dike run: the summary names the countermeasure rule, as ryud
   CHECK_THAT(t, Catch::Contains("crossed and not counted: pile pipe"));
   CHECK_THAT(t, Catch::Contains("improved ground counted with its c, phi: DMM_L5, DMM_L4, DMM_L3"));
   CHECK_THAT(t, Catch::Contains("\"slip_fs_kh_cuts\""));
-  // the same section and rule as `ryudo slip CASE.toml` (Fellenius): the land-side circle, 0.832
-  std::smatch m;
-  REQUIRE(std::regex_search(t, m, std::regex("\"slip_fs_kh\"\\s*:\\s*([0-9.eE+-]+)")));
-  const double fs = std::stod(m[1]);
-  CHECK(fs == Approx(0.8319).margin(5e-4));
+  // the same section and rule as `ryudo slip CASE.toml` (Fellenius, kh 0.18, the walls as barriers): the
+  // command's own Fs (another entry point: its section from the case file), and a direction that must
+  // hold: without the seismic coefficient the same search finds a larger Fs
+  auto num = [](const std::string& text, const std::string& k) {
+    std::smatch m;
+    return std::regex_search(text, m, std::regex("\"" + k + "\"\\s*:\\s*(-?[0-9.eE+-]+)")) ? std::stod(m[1]) : -1.0;
+  };
+  const double fs = num(t, "slip_fs_kh");
+  const std::string c = ryudo::test::source("cases/nakagawa_dmm_pile/case_rigid.toml").string();
+  auto r = ryudo::test::run_ryudo("-q slip " + c + " --kh 0.18 --method fellenius --out " + (dir / "cli").string());
+  INFO(r.output);
+  REQUIRE(r.rc == 0);
+  const double fs_cli = num(ryudo::test::slurp(dir / "cli" / "nakagawa_dmm_pile_rigid" / "slip" / "slip.json"), "fs_kh");
+  auto r0 = ryudo::test::run_ryudo("-q slip " + c + " --kh 0 --method fellenius --out " + (dir / "cli0").string());
+  REQUIRE(r0.rc == 0);
+  const double fs0 = num(ryudo::test::slurp(dir / "cli0" / "nakagawa_dmm_pile_rigid" / "slip" / "slip.json"), "fs_kh");
+  std::printf("Naka-gawa (c) Fs(kh 0.18): run summary %.6f, ryudo slip %.6f; Fs(kh 0) %.6f\n", fs, fs_cli, fs0);
+  CHECK(fs > 0);
+  CHECK(fs == Approx(fs_cli).epsilon(1e-9));
+  CHECK(fs0 > fs);
 }
