@@ -38,6 +38,28 @@ TEST_CASE("reduced Yodo-gawa dike: run, slip beside the DEM, report", "[report][
   CHECK(json_number(sum, "slip_fs_du_FL") == Approx(json_number(alone, "fs_du")).margin(1e-12));
   // Fs(Δu) from the run's own U/σ_ini: a number (≥ 0) with its circle and Table 4 class
   CHECK(json_number(sum, "slip_fs_du") >= 0.0);
+  // directions that must hold: excess pore pressure (U ≥ 0, negative_u off) only lowers the effective
+  // stress on the slip surface, so Fs(Δu from the run) ≤ the static Fs of the same search (kh 0, Δu 0)
+  auto st = run_ryudo("-q slip " + c + " --kh 0 --out " + out + "/slip_static");
+  REQUIRE(st.rc == 0);
+  const double fs_static =
+      json_number(ryudo::read_file(fs::path(out) / "slip_static" / "yodogawa_reduced" / "slip" / "slip.json"), "fs_kh");
+  std::printf("reduced Yodo-gawa: Fs static %.4f, Fs(du from the run) %.4f, Fs(kh 0.18) %.4f\n", fs_static,
+              json_number(sum, "slip_fs_du"), json_number(sum, "slip_fs_kh"));
+  CHECK(json_number(sum, "slip_fs_du") <= fs_static + 1e-12);
+  CHECK(json_number(sum, "slip_fs_kh") < fs_static);
+  // the DEM result: the base shaken at the case's target PGA (motion.scale_to_pga_m_per_s2 = 1.38);
+  // the U/σ_ini figures ordered as their definitions require; the crest's maximum settlement at
+  // least its mean
+  CHECK(json_number(sum, "base_pga_m_per_s2") == Approx(1.38).epsilon(1e-3));
+  const double umax = json_number(sum, "u_ratio_max"), umean = json_number(sum, "u_ratio_mean");
+  CHECK(umean >= 0.0);
+  CHECK(umax >= umean);
+  const double a08 = json_number(sum, "ru_ge_0p8_area"), a095 = json_number(sum, "liquefied_ge_0p95");
+  CHECK(a08 >= 0.0);
+  CHECK(a08 <= 1.0);
+  CHECK(a095 <= a08);
+  CHECK(json_number(sum, "crest_settlement_m") >= json_number(sum, "crest_settlement_mean_m"));
   CHECK(json_number(sum, "slip_fs_du_R_m") > 0.0);
   CHECK(json_number(sum, "table4_settlement_from_fs_du_over_H") >= 0.0);
   CHECK_THAT(sum, Catch::Contains("\"table4_fs_du_class\""));
