@@ -135,3 +135,57 @@ inline std::vector<std::vector<double>> csv_rows(const std::string& text, std::s
 }
 
 }  // namespace ryudo::test
+
+// ---- a shared DEM bed ---------------------------------------------------------------------------------
+#include <map>
+
+#include "dem/laws.hpp"
+#include "dem/model.hpp"
+#include "dem/pack.hpp"
+
+namespace ryudo::test {
+
+// The effective-stress sand of the bed tests (SI): K_n 5e7 N/m, 20°, G 50 MPa, K 100 MPa, τ_max 25 kPa,
+// σ_ini 50 kPa, α 0.02, β 0.
+inline constexpr double kBedKn = 5e7;
+inline const std::map<std::string, double>& bed_sand() {
+  static const std::map<std::string, double> s = {
+      {"kn_N_per_m", kBedKn}, {"friction_deg", 20.0}, {"G_Pa", 5e7}, {"K_Pa", 1e8}, {"tau_max_Pa", 25e3},
+      {"sigma_ini_Pa", 50e3}, {"alpha", 0.02}, {"beta", 0.0}};
+  return s;
+}
+
+// A 4 m x 1.8 m box of four 2 m x 0.9 m regions, one per law kind (materials 0 linear default, 1
+// hooke_bench, 2 iwan_sand closed, 3 iwan_sand discrete; 2-3 closed), R̄ 0.12 m, n 0.18, seed 11; walls
+// of material 4 (the default linear law), the base wall group 0. Packed, not settled; the parallel
+// path at any size (parallel_min_discs 0).
+inline void pack_four_law_bed(dem::Model& m, int threads) {
+  using namespace ryudo::dem;
+  m.set_quiet(true);
+  m.set_threads(threads);
+  m.set_parallel_min_discs(0);
+  std::vector<PackRegion> regs;
+  const double w = 2.0, h = 0.9;
+  for (int k = 0; k < 4; ++k) {
+    PackRegion r;
+    r.id = k + 1; r.material = k; r.rho_t = 1900; r.r_mean = 0.12; r.porosity = 0.18;
+    const double x0 = (k % 2) * w, y0 = (k / 2) * h;
+    r.polygon = {{x0, y0}, {x0 + w, y0}, {x0 + w, y0 + h}, {x0, y0 + h}};
+    regs.push_back(r);
+  }
+  PackParams pp;
+  pp.seed = 11;
+  pp.kn = kBedKn;
+  pp.max_rescales = 2;
+  pack_regions(m, regs, pp);
+  m.add_wall({{-1, 0}, {5, 0}, 4, 0});
+  m.add_wall({{0, -1}, {0, 4}, 4, 1});
+  m.add_wall({{4, -1}, {4, 4}, 4, 1});
+  m.set_default_law(LinearLaw::Params{kBedKn, kBedKn, 0.5, 0.1, 0.05});
+  m.set_law(1, 1, HookeBenchLaw::Params{kBedKn, kBedKn, 0.5, 100.0, 50.0});
+  m.set_law(2, 2, make_law("iwan_sand", bed_sand(), {{"iwan", "closed"}}));
+  m.set_law(3, 3, make_law("iwan_sand", bed_sand(), {{"iwan", "discrete"}}));
+  m.set_law(2, 3, make_law("iwan_sand", bed_sand(), {{"iwan", "closed"}}));
+}
+
+}  // namespace ryudo::test

@@ -13,6 +13,7 @@
 #include "core/error.hpp"
 #include "dem/model.hpp"
 #include "dem/pack.hpp"
+#include "tests/test_util.hpp"
 #include "io/checkpoint.hpp"
 
 using namespace ryudo;
@@ -20,40 +21,11 @@ using namespace ryudo::dem;
 
 namespace {
 
-constexpr double kKn = 5e7;
-const std::map<std::string, double> kSand = {
-    {"kn_N_per_m", kKn}, {"friction_deg", 20.0}, {"G_Pa", 5e7}, {"K_Pa", 1e8}, {"tau_max_Pa", 25e3},
-    {"sigma_ini_Pa", 50e3}, {"alpha", 0.02}, {"beta", 0.0}};
 
-// Four regions, one per law kind (materials 0..3), walls of material 4 (default law), a rough
-// base following wall group 0.
+// The four-law bed of tests/test_util.hpp, settled, with a rough base following wall group 0.
 Model settled(int threads) {
   Model m;
-  m.set_quiet(true);
-  m.set_threads(threads);
-  m.set_parallel_min_discs(0);  // the parallel path at any size (what is compared)
-  std::vector<PackRegion> regs;
-  const double w = 2.0, h = 0.9;
-  for (int k = 0; k < 4; ++k) {
-    PackRegion r;
-    r.id = k + 1; r.material = k; r.rho_t = 1900; r.r_mean = 0.12; r.porosity = 0.18;
-    const double x0 = (k % 2) * w, y0 = (k / 2) * h;
-    r.polygon = {{x0, y0}, {x0 + w, y0}, {x0 + w, y0 + h}, {x0, y0 + h}};
-    regs.push_back(r);
-  }
-  PackParams pp;
-  pp.seed = 11;
-  pp.kn = kKn;
-  pp.max_rescales = 2;
-  pack_regions(m, regs, pp);
-  m.add_wall({{-1, 0}, {5, 0}, 4, 0});
-  m.add_wall({{0, -1}, {0, 4}, 4, 1});
-  m.add_wall({{4, -1}, {4, 4}, 4, 1});
-  m.set_default_law(LinearLaw::Params{kKn, kKn, 0.5, 0.1, 0.05});
-  m.set_law(1, 1, HookeBenchLaw::Params{kKn, kKn, 0.5, 100.0, 50.0});
-  m.set_law(2, 2, make_law("iwan_sand", kSand, {{"iwan", "closed"}}));
-  m.set_law(3, 3, make_law("iwan_sand", kSand, {{"iwan", "discrete"}}));
-  m.set_law(2, 3, make_law("iwan_sand", kSand, {{"iwan", "closed"}}));
+  test::pack_four_law_bed(m, threads);  // tests/test_util.hpp
   m.set_gravity({0, -9.81});
   m.set_local_damping(0.7);
   m.step(1500);
