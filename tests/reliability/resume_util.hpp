@@ -60,6 +60,8 @@ inline int compare_runs(const std::filesystem::path& a, const std::filesystem::p
     sa.erase(k);
     sb.erase(k);
   }
+  for (auto* m : {&sa, &sb})  // per-phase wall times (time_*_s): cost, not result
+    for (auto it = m->begin(); it != m->end();) it = it->first.rfind("time_", 0) == 0 ? m->erase(it) : std::next(it);
   if (paths_differ)
     for (const char* k : {"motion", "motion_file"}) {
       sa.erase(k);
