@@ -1,5 +1,10 @@
 #include "io/vtu.hpp"
 
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
+
 #include <fmt/format.h>
 
 #include <cstring>
@@ -70,6 +75,26 @@ void write_vtu(const std::filesystem::path& path, const std::vector<double>& x, 
   f.write(blob);
   f.write("\n</AppendedData>\n</VTKFile>\n");
   f.commit();
+}
+
+PvdSeries::PvdSeries(std::filesystem::path pvd_path) : path_(std::move(pvd_path)) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path dir = path_.has_parent_path() ? path_.parent_path() : fs::path(".");
+  for (const fs::path& d : {dir, dir / "vtu"}) {
+    if (!fs::is_directory(d, ec)) continue;
+    for (const auto& e : fs::directory_iterator(d, ec)) {
+      const std::string n = e.path().filename().string();
+      const auto at = n.rfind(".tmp.");
+      if (at == std::string::npos || !e.is_regular_file(ec)) continue;
+      const std::string stem = n.substr(0, at), pid_text = n.substr(at + 5);
+      if (pid_text.empty() || pid_text.find_first_not_of("0123456789") != std::string::npos || pid_text.size() > 9) continue;
+      if (!(stem == path_.filename().string() || stem.size() > 4 && stem.compare(stem.size() - 4, 4, ".vtu") == 0)) continue;
+      const pid_t pid = static_cast<pid_t>(std::stol(pid_text));
+      if (pid == ::getpid() || (::kill(pid, 0) == 0 || errno == EPERM)) continue;  // its writer still runs
+      fs::remove(e.path(), ec);
+    }
+  }
 }
 
 void PvdSeries::add(double t, const std::string& file) {

@@ -28,7 +28,9 @@ void write_vtu(const std::filesystem::path& path, const std::vector<double>& x, 
 // A PVD collection: one entry per snapshot, rewritten (atomically) on each add.
 class PvdSeries {
  public:
-  explicit PvdSeries(std::filesystem::path pvd_path) : path_(std::move(pvd_path)) {}
+  // Removes what a killed writer left beside pvd_path: "<name>.tmp.<pid>" files of this pvd and of the
+  // snapshots in its folder and vtu/ whose process no longer runs on this host (a run owns its folder).
+  explicit PvdSeries(std::filesystem::path pvd_path);
   void add(double time_s, const std::string& relative_file);
   const std::filesystem::path& path() const { return path_; }
 

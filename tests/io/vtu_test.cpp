@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -51,4 +53,21 @@ TEST_CASE("summary JSON is flat, escaped, and writes non-finite numbers as null"
   j.set("x", std::nan(""));
   j.set("crest_settlement_m", 3.0);  // replaced, not duplicated
   CHECK(j.dump() == "{\n  \"crest_settlement_m\": 3,\n  \"discs\": 10432,\n  \"case\": \"a\\\"b\",\n  \"x\": null\n}\n");
+}
+
+TEST_CASE("a run or resume clears the temporary files a killed writer left (particles.pvd.tmp.PID)", "[io][vtu]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::absolute("test_out/io_vtu_stale");
+  fs::remove_all(dir);
+  fs::create_directories(dir / "vtu");
+  const std::string dead = "999999999";  // above any pid_max: no such process
+  const std::string live = std::to_string(::getpid());
+  for (const fs::path& p : {dir / ("particles.pvd.tmp." + dead), dir / "vtu" / ("particles_00003.vtu.tmp." + dead),
+                            dir / ("particles.pvd.tmp." + live), dir / ("notes.txt.tmp." + dead)})
+    std::ofstream(p) << "partial";
+  io::PvdSeries pvd(dir / "particles.pvd");
+  CHECK(!fs::exists(dir / ("particles.pvd.tmp." + dead)));
+  CHECK(!fs::exists(dir / "vtu" / ("particles_00003.vtu.tmp." + dead)));
+  CHECK(fs::exists(dir / ("particles.pvd.tmp." + live)));  // a writer that still runs keeps its file
+  CHECK(fs::exists(dir / ("notes.txt.tmp." + dead)));     // not a file of the series
 }
