@@ -4,6 +4,7 @@
 // checkpoints (tests/bad_inputs/checkpoints/, EXPECT) are refused by `ryudo resume` with exit 2
 // and the expected message.
 #include <catch2/catch.hpp>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
@@ -192,4 +193,25 @@ TEST_CASE("checks before any work: a bad case run with `ryudo run` exits 2 and w
     ++n;
   }
   std::printf("bad cases run: %d, each exit 2 before any output\n", n);
+}
+
+TEST_CASE("a case file that is a FIFO, a device or a folder without case.toml is refused without hanging",
+          "[reliability][bad_inputs]") {
+  const fs::path dir = fs::absolute("test_out/case_files");
+  fs::remove_all(dir);
+  fs::create_directories(dir / "empty_folder");
+  const fs::path fifo = dir / "case.toml";
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  for (const auto& [f, expect] : std::vector<std::pair<std::string, std::string>>{
+           {fifo.string(), "is not a regular file (a FIFO)"},
+           {"/dev/zero", "is not a regular file (a device)"},
+           {(dir / "empty_folder").string(), "is a folder without case.toml"}}) {
+    for (const std::string cmd : {"info ", "schema --check ", "run "}) {
+      auto r = test::run_ryudo(cmd + f + (cmd == "run " ? " --out " + (dir / "out").string() : std::string()));
+      INFO(cmd << f << "\n" << r.output);
+      CHECK(r.rc == 2);
+      CHECK(r.output.find(f + ": " + expect) != std::string::npos);
+    }
+  }
+  CHECK(!fs::exists(dir / "out"));
 }
