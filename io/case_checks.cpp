@@ -178,9 +178,6 @@ void check_case_geometry(const CaseFile& c, const Geometry& geo) {
       c.fail("outputs.crest", fmt::format("[{:g}, {:g}] reaches outside the model (x from {:g} to {:g} m)", w[0], w[1], geo.lo.x, geo.hi.x),
              "a window inside the model");
   }
-  if (c.has("outputs.H_m") && c.num("outputs.H_m") > geo.hi.y - geo.lo.y + 1e-9)
-    c.fail("outputs.H_m", fmt::format("{:g} m, taller than the model ({:g} m)", c.num("outputs.H_m"), geo.hi.y - geo.lo.y),
-           "the embankment height, within the model's height");
   // σ_ini against the weight of the soil above the layer's mid-depth: between the depth below the layer's
   // own top (a lower bound, with the buoyant weight) and below the model's top (an upper bound)
   for (const auto& m : c.table_names("materials")) {
