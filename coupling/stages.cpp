@@ -230,9 +230,10 @@ SettleReport settle_stage(Built& b, const Plan& plan) {
     dem::SettleParams ip = sp;
     ip.t_max = cs.num("stages.settle.iwan_t_max_s");
     ip.min_time = cs.num("stages.settle.iwan_min_time_s");
-    // far closer to rest than the settle stage: at 1e-3 the residual creep moves contacts past γ_tv and the
-    // pore-pressure law turns it into a run-away (docs/effective-stress.md §10.2)
-    ip.tolerance = cs.num("stages.settle.iwan_tolerance");
+    // a section at the settle's 1e-3 is not at rest for the pore-pressure law (the residual creep moves contacts past
+    // γ_tv and runs away, docs/effective-stress.md §10.2); default: the settle's tolerance (the full Yodo-gawa section
+    // does not reach 1e-6 within the 10 s cap: 2.77e-4)
+    if (cs.has("stages.settle.iwan_tolerance")) ip.tolerance = cs.num("stages.settle.iwan_tolerance");
     ip.store_fb0 = false;
     m.set_drained(true);
     dem::SettleResult ir;

@@ -132,7 +132,7 @@ std::vector<KeySpec> build() {
       B("stages.settle.iwan_equilibrium", "true", "with effective-stress laws, after settling, switch the effective-stress laws on drained (u = 0) and settle again under the Iwan shear, then store F_b0 and zero the energies (docs/effective-stress.md §9)"),
       F("stages.settle.iwan_min_time_s", "s", 0, 1e4, "0.5", "the Iwan equilibrium runs at least this long (the switch to the softer Iwan shear needs time to relax)"),
       F("stages.settle.iwan_t_max_s", "s", 0, 1e4, "10", "time cap of the Iwan equilibrium (reaching it is an error)"),
-      F("stages.settle.iwan_tolerance", "-", 1e-9, 0.5, "1e-6", "unbalanced-force ratio that ends the Iwan equilibrium (a section at the settle's 1e-3 is not at rest for the pore-pressure law: docs/effective-stress.md §10.2)"),
+      F("stages.settle.iwan_tolerance", "-", 1e-9, 0.5, "= stages.settle.tolerance", "unbalanced-force ratio that ends the Iwan equilibrium; 1e-6 gives a quiet start where the section reaches it (at 1e-3 a settled section is not at rest for the pore-pressure law: docs/effective-stress.md §10.2)"),
       B("stages.shake.enabled", "true", "shake the base"),
       F("stages.shake.duration_s", "s", 0, 1e4, "motion length", "shaking time"),
       F("stages.shake.local_damping", "-", 0, 1, "0", "local damping while shaking"),

@@ -1,8 +1,10 @@
 // A quiet start (issue #20 item 4): a settled section whose base does not move builds no pore pressure
 // and stays at rest through the shake stage. The small column of tests/ground/quiet_column.toml (212
-// discs of the Yodo-gawa damaged No.2 sand with the case's contacts, settled to the dike cases'
-// tolerance) is shaken for 5 s by a zero motion; every step the kinetic energy of the model, every
-// 50 steps the mean U/σ_ini over the effective-stress discs (docs/effective-stress.md §10.2).
+// discs of the Yodo-gawa damaged No.2 sand with the case's contacts, settled to the dike cases' 1e-3, the
+// Iwan equilibrium to stages.settle.iwan_tolerance = 1e-6) is shaken for 5 s by a zero motion; every step the
+// kinetic energy of the model, every 50 steps the mean U/σ_ini over the effective-stress discs
+// (docs/effective-stress.md §10.2). It fails with the old order at the end of the Iwan equilibrium (set_drained(false)
+// before store_fb0) at any tolerance, and with the new order at the settle's 1e-3.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
