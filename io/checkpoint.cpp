@@ -5,6 +5,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "io/paths.hpp"
 
 namespace ryudo::io {
 
@@ -109,7 +110,10 @@ Checkpoint parse_checkpoint(const std::string& bytes, const std::string& name, c
 }
 
 Checkpoint read_checkpoint(const std::filesystem::path& path, const std::string& expected_law_table) {
-  return parse_checkpoint(read_file(path), path.string(), expected_law_table);
+  // a FIFO, a device or a folder is refused before it is opened (reading /dev/zero or a FIFO never ends);
+  // the size cap only guards against a file that cannot be a checkpoint of a model this machine could run
+  return parse_checkpoint(read_input_file(path, "checkpoint", std::uintmax_t(64) << 30, "a checkpoint_*.bin file of a run"),
+                          path.string(), expected_law_table);
 }
 
 }  // namespace ryudo::io

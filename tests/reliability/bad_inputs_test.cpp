@@ -214,4 +214,16 @@ TEST_CASE("a case file that is a FIFO, a device or a folder without case.toml is
     }
   }
   CHECK(!fs::exists(dir / "out"));
+  // the same for a checkpoint given to resume (reading a FIFO or /dev/zero never ended)
+  const fs::path cfifo = dir / "checkpoint_shake.bin";
+  REQUIRE(::mkfifo(cfifo.c_str(), 0600) == 0);
+  for (const auto& [f, expect] : std::vector<std::pair<std::string, std::string>>{
+           {cfifo.string(), "is not a regular file (a FIFO)"},
+           {"/dev/zero", "is not a regular file (a device)"},
+           {(dir / "empty_folder").string(), "is a folder"}}) {
+    auto r = test::run_ryudo("resume " + f);
+    INFO("resume " << f << "\n" << r.output);
+    CHECK(r.rc == 2);
+    CHECK(r.output.find(f + ": " + expect) != std::string::npos);
+  }
 }
