@@ -148,7 +148,8 @@ TEST_CASE("every .geo of the repository reads bit for bit as gmsh's own parser r
   for (const char* dir : {"cases", "tests"})
     for (auto& e : fs::recursive_directory_iterator(test::source(dir)))
       // the bad inputs are never given to gmsh's parser (some would write files); their one valid geometry is
-      if (e.path().extension() == ".geo" &&
+      // the fuzz seeds and corpus (tests/fuzz/) are hostile by design and are never given to gmsh's parser either
+      if (e.path().extension() == ".geo" && e.path().string().find("/tests/fuzz/") == std::string::npos &&
           (e.path().string().find("bad_inputs") == std::string::npos || e.path().filename() == "two_layer.geo"))
         files.push_back(e.path());
   // the Naka-gawa layouts make_geometry.py writes for the layout study
