@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -130,6 +131,26 @@ inline std::vector<std::vector<double>> csv_rows(const std::string& text, std::s
     std::istringstream ss(line);
     for (std::string c; std::getline(ss, c, ',');) v.push_back(std::stod(c));
     rows.push_back(std::move(v));
+  }
+  return rows;
+}
+
+// The rows of a CSV file with a header as column -> text (for files with text columns, e.g. compare's
+// *_seeds.csv / *_diff.csv); cells past the header's width are dropped.
+inline std::vector<std::map<std::string, std::string>> csv_table(const std::string& text) {
+  std::vector<std::map<std::string, std::string>> rows;
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> head;
+  std::istringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) head.push_back(c);
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::map<std::string, std::string> r;
+    size_t k = 0;
+    for (std::string c; std::getline(ls, c, ',') && k < head.size(); ++k) r[head[k]] = c;
+    rows.push_back(std::move(r));
   }
   return rows;
 }

@@ -97,24 +97,7 @@ size_t count(const std::string& s, const std::string& sub) {
   return n;
 }
 
-// the CSV rows of compare's *_seeds.csv / *_diff.csv as column -> text
-std::vector<std::map<std::string, std::string>> csv(const fs::path& p) {
-  std::vector<std::map<std::string, std::string>> rows;
-  std::istringstream in(test::slurp(p));
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> head;
-  std::istringstream hs(line);
-  for (std::string c; std::getline(hs, c, ',');) head.push_back(c);
-  while (std::getline(in, line)) {
-    std::istringstream ls(line);
-    std::map<std::string, std::string> r;
-    size_t k = 0;
-    for (std::string c; std::getline(ls, c, ',') && k < head.size(); ++k) r[head[k]] = c;
-    rows.push_back(r);
-  }
-  return rows;
-}
+std::vector<std::map<std::string, std::string>> csv(const fs::path& p) { return test::csv_table(test::slurp(p)); }
 
 }  // namespace
 
