@@ -57,8 +57,18 @@ TEST_CASE("a coupled pile run killed after a checkpoint and resumed ends with th
     const fs::path cp = fs::path(out) / "pile_resume" / k.cp;
     auto r = run_killed(fmt::format("run {} --out {} --threads {}", kCase, out, k.run_threads), cp);
     INFO(r.output);
-    CHECK(r.rc == 128 + SIGKILL);
-    CHECK(!fs::exists(fs::path(out) / "pile_resume/summary.json"));
+    // The final checkpoint is written a few milliseconds before the run's last outputs; on a fast
+    // machine the run can end before the kill lands. Then the resume below runs over a finished
+    // folder and must still end with the same outputs. Every earlier checkpoint has at least 0.1 s of
+    // shaking (about 1,700 steps) after it, so those runs must die by the kill.
+    const bool final_cp = std::string(k.cp) == "checkpoint_shake.bin";
+    if (final_cp && r.rc == 0)
+      std::printf("pile resume after checkpoint %d: the run ended before the kill landed; resuming over the finished folder\n",
+                  k.after);
+    else {
+      CHECK(r.rc == 128 + SIGKILL);
+      CHECK(!fs::exists(fs::path(out) / "pile_resume/summary.json"));
+    }
     REQUIRE(fs::exists(cp));
     auto q = test::run_ryudo(fmt::format("resume {} --threads {}", cp.string(), k.resume_threads));
     INFO(q.output);
