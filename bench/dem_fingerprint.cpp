@@ -143,6 +143,11 @@ int main(int argc, char** argv) {
     m.store_fb0();
     const std::string name = std::string("iwan ") + kind + " shake";
     report(name.c_str(), m, steps, true, shake_hook);
+    if (std::string(kind) == "closed") {  // the rolling rules of the effective-stress contacts
+      Model e = m;
+      e.set_rolling_cap_rule(Model::RollingCapRule::effective);
+      report("iwan closed roll-eff", e, steps, true, shake_hook);
+    }
   }
   return 0;
 }
