@@ -147,6 +147,8 @@ int main(int argc, char** argv) {
       Model e = m;
       e.set_rolling_cap_rule(Model::RollingCapRule::effective);
       report("iwan closed roll-eff", e, steps, true, shake_hook);
+      e.set_rolling_stiffness(Model::RollingStiffness::iwan);
+      report("iwan closed roll-iwan", e, steps, true, shake_hook);
     }
   }
   return 0;

@@ -47,11 +47,22 @@ template <class Law, bool Commit, bool Per = false>
     oti[o] = di.r * tor;
     otj[o] = dj.r * tor;
     if (g.rolling) {
+      double kr0 = g.rkr[p];  // k_t Rbar^2, or the Iwan stiffness times Rbar^2 (set_rolling_stiffness)
+      if (g.rolling_iwan && C.shaking && kr0 > 0) {
+        const double rb = di.r * dj.r / (di.r + dj.r);
+        kr0 = Law::iwan_stiffness(params[C.law], S, fn, rs - k.delta) * (rb * rb);
+      }
       if (g.rolling_effective) {  // the effective normal force r F^n caps M_r, r scales k_r
         const double rr = S.mode != 0 ? 1.0 - S.es.pore.u / S.es.pore.sigma_ini : 1.0;
-        const double kr = rr * g.rkr[p];
+        const double kr = rr * kr0;
         const double mr = rolling_moment(g.mr[p], kr, g.rcap[p], rr * fn, di.w - dj.w, dt);
         if (e3 && kr > 0) er += std::fabs(mr) * std::fabs(g.mr[p] - kr * (di.w - dj.w) * dt - mr) / kr;
+        if constexpr (Commit) g.mr[p] = mr;
+        oti[o] -= mr;
+        otj[o] += mr;
+      } else if (g.rolling_iwan) {
+        const double mr = rolling_moment(g.mr[p], kr0, g.rcap[p], fn, di.w - dj.w, dt);
+        if (e3 && kr0 > 0) er += std::fabs(mr) * std::fabs(g.mr[p] - kr0 * (di.w - dj.w) * dt - mr) / kr0;
         if constexpr (Commit) g.mr[p] = mr;
         oti[o] -= mr;
         otj[o] += mr;
@@ -108,10 +119,17 @@ template <class Law, bool Commit>
     otq[o] = r[i] * (nx * fty - ny * ftx);
     if (g.rolling) {
       const double rr = g.rolling_effective && S.mode != 0 ? 1.0 - S.es.pore.u / S.es.pore.sigma_ini : 1.0;
+      double kr0 = g.wrkr[p];  // k_t R^2, or the Iwan stiffness times R^2 (set_rolling_stiffness)
+      if (g.rolling_iwan && C.shaking && kr0 > 0) kr0 = Law::iwan_stiffness(params[C.law], S, fn, 2.0 * r[i]) * (r[i] * r[i]);
       if (g.rolling_effective) {
-        const double kr = rr * g.wrkr[p];
+        const double kr = rr * kr0;
         const double mr = rolling_moment(g.wmr[p], kr, g.wrcap[p], rr * fn, w[i], dt);
         if (e3 && kr > 0) er += std::fabs(mr) * std::fabs(g.wmr[p] - kr * w[i] * dt - mr) / kr;
+        if constexpr (Commit) g.wmr[p] = mr;
+        otq[o] -= mr;
+      } else if (g.rolling_iwan) {
+        const double mr = rolling_moment(g.wmr[p], kr0, g.wrcap[p], fn, w[i], dt);
+        if (e3 && kr0 > 0) er += std::fabs(mr) * std::fabs(g.wmr[p] - kr0 * w[i] * dt - mr) / kr0;
         if constexpr (Commit) g.wmr[p] = mr;
         otq[o] -= mr;
       } else {

@@ -51,6 +51,21 @@ struct EffectiveStressLaw {
   };
   static Coef coef(const Params& p, double /*meff*/) { return {0, 0, p.kn, p.kt, p.mu, 0.0}; }
 
+  // The Iwan first-branch shear stiffness dF^s/du^s = S kappa G0 / d_c of a shaking contact at
+  // normal force fn after this step's eval (S of eq. (5): F^n/sigma_ini with contact_area = current,
+  // F_b0/sigma_ini with initial, 1 m for the paper's clay area; a contact forming in an uncommitted
+  // evaluation takes F_b0 = F^n and the law's sigma_ini, as formed() does). Without r: the caller
+  // scales it (the rolling spring under the effective rule).
+  static double iwan_stiffness(const Params& P, const State& s, double fn, double dc) {
+    const auto& pp = P.es.pore;
+    const double sig = s.mode != 0 ? s.es.pore.sigma_ini : pp.sigma_ini;
+    double S;
+    if (pp.law == contact::PoreLaw::clay && pp.clay_area == contact::ClayArea::paper) S = 1.0;
+    else if (pp.contact_area == contact::ContactArea::current || s.mode == 0) S = (fn > 0.0 ? fn : 0.0) / sig;
+    else S = s.es.pore.Fb0 / sig;
+    return S * Shear::skeleton(P.es).G0 / dc;
+  }
+
   // One contact update. `s` is the committed state; with `commit` it is replaced by the new one.
   // dc: strain length (m). Outputs as LinearLaw::eval. Returns the u/sigma_ini of the contact.
   static inline void eval(const Params& P, const Coef& c, State& s, bool commit, double nx, double ny,

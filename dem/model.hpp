@@ -162,6 +162,17 @@ class Model {
   enum class RollingCapRule : std::uint8_t { total = 0, effective = 1 };
   void set_rolling_cap_rule(RollingCapRule rule);
   RollingCapRule rolling_cap_rule() const;
+  // The rolling spring's stiffness of an effective-stress contact (iwan_*) once store_fb0() has
+  // ended its static stage (docs/dem.md "Rolling stiffness of the effective-stress contacts";
+  // docs/effective-stress.md §10.4): `static_kt` (the default) k_r = k_t Rbar^2 with the law's
+  // static k_t; `iwan` k_r = (S kappa G0 / d_c) Rbar^2, the contact's Iwan first-branch shear
+  // stiffness (S = F^n/sigma_ini with contact_area = current, F_b0/sigma_ini with initial, 1 m for
+  // the paper's clay area; kappa G0 = contact_G_factor x G_Pa; d_c the centre distance, 2R at a
+  // wall), times r = 1 - u/sigma_ini under RollingCapRule::effective. Static stage and other laws:
+  // k_t Rbar^2 under either. critical_dt() already bounds it (es_stiffness_max()).
+  enum class RollingStiffness : std::uint8_t { static_kt = 0, iwan = 1 };
+  void set_rolling_stiffness(RollingStiffness rule);
+  RollingStiffness rolling_stiffness() const;
   void set_gravity(Vec2 g) { gravity_ = g; }
   Vec2 gravity() const { return gravity_; }
   void set_gravity_scale(int id, double s);

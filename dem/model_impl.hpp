@@ -64,6 +64,7 @@ struct Group {
   // with the contact state, carried across rebuilds in Saved::mr)
   bool rolling = false;  // some contact of this group has mu_r > 0 (else the passes skip it)
   bool rolling_effective = false;  // effective-stress laws: cap and k_r scaled by r (set by the step from Impl)
+  bool rolling_iwan = false;       // effective-stress laws, shaking: k_r from the Iwan stiffness (likewise)
   std::vector<double> rkr, rcap, mr;
   std::vector<double> wrkr, wrcap, wmr;
   // periodic boundary in x: the image shift of each candidate pair (x_i - x_j + psh = the pair's
@@ -183,6 +184,7 @@ struct Model::Impl {
   std::vector<Vec2> wall_disp_since;  // per group, since the last rebuild
   double per_x0 = 0, per_L = 0;       // periodic boundary in x: [per_x0, per_x0 + per_L), per_L = 0: off
   bool rolling_effective = false;     // Model::set_rolling_cap_rule(effective)
+  bool rolling_iwan = false;          // Model::set_rolling_stiffness(iwan)
   double max_overlap_excess = -kInf;
   int offenders = 0;
 

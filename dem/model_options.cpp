@@ -35,4 +35,12 @@ Model::RollingCapRule Model::rolling_cap_rule() const {
   return impl_->rolling_effective ? RollingCapRule::effective : RollingCapRule::total;
 }
 
+void Model::set_rolling_stiffness(RollingStiffness rule) {
+  impl_->rolling_iwan = rule == RollingStiffness::iwan;
+  impl_->forces_valid = false;
+}
+Model::RollingStiffness Model::rolling_stiffness() const {
+  return impl_->rolling_iwan ? RollingStiffness::iwan : RollingStiffness::static_kt;
+}
+
 }  // namespace ryudo::dem

@@ -275,6 +275,7 @@ std::string Model::write_state() const {
     I.for_groups([&](const auto& g) { o.vec(g.psh); });
   }
   if (I.rolling_effective) o.tag("rolling_cap_effective");  // only then: a state without it reads as before
+  if (I.rolling_iwan) o.tag("rolling_stiffness_iwan");      // likewise
   o.tag("flags");
   o.put<std::uint8_t>(I.laws_dirty); o.put<std::uint8_t>(I.list_dirty); o.put<std::uint8_t>(I.forces_valid);
   o.put<std::uint8_t>(I.dt_ready);
@@ -460,6 +461,10 @@ void Model::read_state(const std::string& bytes, const std::string& context) {
   if (in.at_tag("rolling_cap_effective")) {
     in.tag("rolling_cap_effective");
     I.rolling_effective = true;
+  }
+  if (in.at_tag("rolling_stiffness_iwan")) {
+    in.tag("rolling_stiffness_iwan");
+    I.rolling_iwan = true;
   }
   in.tag("flags");
   I.laws_dirty = in.get<std::uint8_t>() != 0; I.list_dirty = in.get<std::uint8_t>() != 0;

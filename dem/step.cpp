@@ -274,7 +274,7 @@ struct StepRunner : StepKernels {
   void prepare() {
     dt = M.dt();
     dtf = 0.5 * dt;
-    I.for_es_groups([&](auto& g) { g.rolling_effective = I.rolling_effective; });
+    I.for_es_groups([&](auto& g) { g.rolling_effective = I.rolling_effective; g.rolling_iwan = I.rolling_iwan; });
     if (I.laws_dirty || I.list_dirty) rebuild();
     refresh_pack();
     if (!I.forces_valid) {
