@@ -84,18 +84,20 @@ struct EffectiveStressLaw {
     if (s.mode == 0) {
       // formed while shaking: F_b0 = F^n now, u from the discs' mean ratio, virgin Iwan
       typename Shear::State fresh = Shear::formed(P.es, f, c.ru_mean, P.es.pore.sigma_ini);
-      const auto r = Shear::step(P.es, fresh, {dgamma, f, dc}, dt);
+      double Fs;
       if (commit) {
         s.es = fresh;
-        Shear::commit(s.es, r.trial);
+        Fs = Shear::step_commit(P.es, s.es, {dgamma, f, dc});
         s.mode = 1;
+      } else {
+        Fs = Shear::step(P.es, fresh, {dgamma, f, dc}, dt).Fs;
       }
-      fn = f; ftx = -r.Fs * tx; fty = -r.Fs * ty;
+      fn = f; ftx = -Fs * tx; fty = -Fs * ty;
       return;
     }
-    const auto r = Shear::step(P.es, s.es, {dgamma, f, dc}, dt);
-    if (commit) Shear::commit(s.es, r.trial);
-    fn = f; ftx = -r.Fs * tx; fty = -r.Fs * ty;
+    // committing: the in-place step (bit for bit step + commit, without the trial's copies)
+    const double Fs = commit ? Shear::step_commit(P.es, s.es, {dgamma, f, dc}) : Shear::step(P.es, s.es, {dgamma, f, dc}, dt).Fs;
+    fn = f; ftx = -Fs * tx; fty = -Fs * ty;
   }
 };
 

@@ -141,8 +141,9 @@ struct IwanClosed {
   }
 
   // Moves the trial along the branch that starts at `top` (nullptr: the skeleton, along which |γ|
-  // increases) to strain g2, with no closure in between.
-  static void advance(const Params& p, Trial& t, const TurningPoint* top, double g2, double& dW, double& dWd) {
+  // increases) to strain g2, with no closure in between. TS: Trial, or State (step_commit).
+  template <class TS>
+  static void advance(const Params& p, TS& t, const TurningPoint* top, double g2, double& dW, double& dWd) {
     if (!top) {
       const Hyperbola::Eval e = p.eval(g2);
       dW += e.F - t.F_branch;
@@ -216,6 +217,57 @@ struct IwanClosed {
   static State advanced(const Params& p, State s, const Kinematics& k) {
     commit(s, step(p, s, k).trial);
     return s;
+  }
+
+  // commit(s, step(p, s, {dg}).trial) done in place, bit for bit (the same operations in the same
+  // order, every byte of the state the same, the stack entries above n included): the DEM loop's
+  // committing pass, which saves the trial's copies. dW, dWd: the step's energy increments.
+  static void step_commit(const Params& p, State& s, double dg, double& dW_out, double& dWd_out) {
+    dW_out = 0.0;
+    dWd_out = 0.0;
+    if (dg == 0.0) return;
+    const int d = dg > 0 ? 1 : -1;
+    int pushed = -1;  // the stack index written this step (step(): Trial::new_index)
+    TurningPoint under{0.0, 0.0};  // what it held, put back if the point is popped again (commit skips it)
+    if (s.dir != 0 && d != s.dir) {
+      if (s.n == kTurningPoints) {
+        s.n -= 2;
+        ++s.drops;
+      }
+      pushed = s.n++;
+      under = s.stack[pushed];
+      s.stack[pushed] = {s.gamma, s.T};
+      s.F_branch = 0.0;
+      s.D_branch = 0.0;
+    }
+    s.dir = d;
+    const double target = s.gamma + dg;
+    double dW = 0.0, dWd = 0.0;
+    for (;;) {
+      if (s.n > 0) {
+        const double gc = s.n == 1 ? -s.stack[0].gamma : s.stack[s.n - 2].gamma;
+        if (d * (target - gc) >= 0.0 && d * (gc - s.gamma) >= 0.0) {
+          advance(p, s, &s.stack[s.n - 1], gc, dW, dWd);
+          s.n -= s.n == 1 ? 1 : 2;
+          if (pushed >= s.n) {
+            s.stack[pushed] = under;
+            pushed = -1;
+          }
+          const TurningPoint* top = s.n > 0 ? &s.stack[s.n - 1] : nullptr;
+          const Hyperbola::Eval e = p.eval(top ? 0.5 * (s.gamma - top->gamma) : s.gamma);
+          s.F_branch = e.F;
+          s.D_branch = e.D;
+          s.T = top ? top->T + 2.0 * e.f : e.f;
+          continue;
+        }
+      }
+      advance(p, s, s.n > 0 ? &s.stack[s.n - 1] : nullptr, target, dW, dWd);
+      break;
+    }
+    s.W += dW;
+    s.Wd += dWd;
+    dW_out = dW;
+    dWd_out = dWd;
   }
 
   // Virgin state at strain g0 on the skeleton with zero energies (a static initial shear).
@@ -353,6 +405,34 @@ struct IwanDiscreteT {
     r.dW = dW;
     r.dWd = dWd;
     return r;
+  }
+
+  // commit(s, step(p, s, {dg}).trial) in place, bit for bit (see IwanClosed::step_commit).
+  static void step_commit(const Params& p, State& s, double dg, double& dW_out, double& dWd_out) {
+    dW_out = 0.0;
+    dWd_out = 0.0;
+    if (dg == 0.0) return;
+    double T = 0.0, dW = 0.0, dWd = 0.0;
+    for (int i = 0; i < p.M; ++i) {
+      const double Gi = p.G[i], ty = p.tau_y[i], t0 = s.tau[i];
+      const double trial = t0 + Gi * dg;
+      if (std::fabs(trial) > ty) {
+        const double slip = (std::fabs(trial) - ty) / Gi;
+        dWd += ty * slip;
+        dW += (ty * ty - t0 * t0) / (2.0 * Gi) + ty * slip;
+        s.tau[i] = trial > 0 ? ty : -ty;
+      } else {
+        dW += 0.5 * (t0 + trial) * dg;
+        s.tau[i] = trial;
+      }
+      T += s.tau[i];
+    }
+    s.gamma += dg;
+    s.T = T;
+    s.W += dW;
+    s.Wd += dWd;
+    dW_out = dW;
+    dWd_out = dWd;
   }
 
   static State virgin_at(const Params& p, double g0) {

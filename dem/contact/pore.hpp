@@ -165,6 +165,34 @@ inline PoreUpdate pore_step(const PoreParams& p, const PoreState& committed, dou
   return r;
 }
 
+// pore_step(p, s, dW, dWd).trial written into s, bit for bit; returns the clamped u.
+inline double pore_step_commit(const PoreParams& p, PoreState& s, double dW, double dWd) {
+  if (p.law != PoreLaw::sand) {
+    s.W += dW;
+    s.Wd += dWd;
+    s.u = 0;
+    return 0.0;
+  }
+  const double sig = s.sigma_ini;
+  if (p.energy == EnergyChoice::scaled) {
+    const double r_prev = 1.0 - s.u / sig;
+    s.W += r_prev * dW;
+    s.Wd += r_prev * dWd;
+  } else {
+    s.W += dW;
+    s.Wd += dWd;
+  }
+  const double Ee = s.W - s.Wd;
+  const double eps_n = std::sqrt(2.0 * p.mv * p.alpha * std::max(s.Wd, 0.0));
+  const double eps_p = -p.beta * (p.ee_nonnegative ? std::max(Ee, 0.0) : Ee) / sig;
+  const double u_raw = p.K_pp * (eps_n + eps_p);
+  const double u_hi = (1.0 - p.r_min) * sig;
+  const double u_lo = p.negative_u ? -sig : 0.0;
+  const double u = std::clamp(u_raw, u_lo, u_hi);
+  s.u = u;
+  return u;
+}
+
 // Cumulative dissipated energy that produces pore pressure u with E_e = 0 (inverse of eq. (9)).
 inline double dissipated_energy_for(const PoreParams& p, double u) {
   if (p.law != PoreLaw::sand || !(p.alpha > 0) || u <= 0) return 0.0;
@@ -291,6 +319,58 @@ struct EffectiveStressShear {
     r.Fs = Fs;
     r.dWd_J_per_m = A_c * k.dc * r.dWd;
     return r;
+  }
+
+  // commit(s, step(p, s, k).trial) in place, bit for bit (the same operations in the same order,
+  // every byte of the state the same); returns the shear force F^s. The DEM loop's committing pass
+  // uses it (no trial copies); tests/dem/dem_iwan_inplace_test.cpp compares it with step + commit.
+  static double step_commit(const Params& p, State& s, const Kinematics& k) {
+    // the committed values step() reads after the Iwan update
+    const double gamma0 = s.iwan.gamma, T0 = s.iwan.T, u0 = s.pore.u, Fs0 = s.pore.Fs;
+    const double sig = s.pore.sigma_ini;
+    double dW, dWd;
+    Iwan::step_commit(p.iwan, s.iwan, k.dgamma, dW, dWd);
+    const double T = s.iwan.T;
+    double u;
+    if (s.pore.active || p.pore.law != PoreLaw::sand) {
+      u = pore_step_commit(p.pore, s.pore, dW, dWd);
+    } else {
+      const double e1 = std::fabs(gamma0 - s.pore.gamma_ref);
+      const double e2 = std::fabs(s.iwan.gamma - s.pore.gamma_ref);
+      double share = 0.0;
+      if (e2 >= p.pore.gamma_tv) share = e2 > e1 ? std::min(1.0, (e2 - p.pore.gamma_tv) / (e2 - e1)) : 1.0;
+      const double dWd_c = share * dWd;
+      u = pore_step_commit(p.pore, s.pore, dW - (dWd - dWd_c), dWd_c);
+      s.pore.active = e2 >= p.pore.gamma_tv ? 1 : 0;
+      if (!s.pore.active && u > 0) u = s.pore.u = 0.0;
+    }
+    const double A_c = p.pore.contact_area == ContactArea::current ? std::max(k.Fn, 0.0) / sig : s.pore.area();
+    const double rr = 1.0 - u / sig;
+    const double S = p.pore.law == PoreLaw::clay && p.pore.clay_area == ClayArea::paper ? 1.0 : A_c;
+    const bool sand = p.pore.law == PoreLaw::sand;
+    double Fs;
+    if (p.pore.shear_update == ShearUpdate::total) {
+      Fs = sand ? S * rr * T : S * T;
+      if (p.pore.shear_cap) {
+        const double cap = std::max(k.Fn, 0.0) * p.pore.tan_phi_max;
+        if (std::fabs(Fs) > cap) Fs = std::copysign(cap, Fs);
+      }
+    } else {
+      const double r_old = sand ? 1.0 - u0 / sig : 1.0;
+      const double r_new = sand ? rr : 1.0;
+      Fs = (r_old > 0.0 ? Fs0 * (r_new / r_old) : 0.0) + S * r_new * (T - T0);
+      const double tau_max = skeleton(p).tau_max;
+      const double Sr = std::max(S * r_new, 0.0);
+      const double band = std::max(tau_max - std::fabs(T), 0.0);
+      const double lo = Sr * (T - band), hi = Sr * (T + band);
+      if (Fs < lo || Fs > hi) Fs = std::clamp(Fs, lo, hi);
+      if (p.pore.shear_cap) {
+        const double lim = std::max(k.Fn, 0.0) * p.pore.tan_phi_max;
+        if (std::fabs(Fs) > lim) Fs = std::copysign(lim, Fs);
+      }
+    }
+    s.pore.Fs = Fs;
+    return Fs;
   }
 
   // Initial state at the end of the static stage (theory.md §2.3): F_b0 = F^n, A_c = F_b0/σ_ini;

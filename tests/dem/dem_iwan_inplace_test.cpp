@@ -1,0 +1,153 @@
+// The DEM loop's committing pass updates an effective-stress contact in place
+// (EffectiveStressShear::step_commit, IwanClosed/IwanDiscrete::step_commit): it must give, bit for
+// bit, the shear force and every byte of the state that step() followed by commit() gives. Checked
+// on random strain histories with reversals (the closed form's turning-point stack filled past its
+// 32 points, so pairs are dropped, and loops closed), a varying normal force, for the sand, clay
+// and dry laws and every option that changes the update path.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <random>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "dem/laws.hpp"
+
+using namespace ryudo;
+using namespace ryudo::dem;
+
+namespace {
+
+struct Tally {
+  long steps = 0, mismatches = 0, reversals = 0, drops = 0, closures = 0;
+  double u_max = 0;
+};
+
+// the closed form's stack depth and dropped pairs (the discrete model has no stack)
+template <class St>
+int stack_n(const St& s) {
+  if constexpr (requires { s.iwan.n; }) return s.iwan.n; else return 0;
+}
+template <class St>
+long stack_drops(const St& s) {
+  if constexpr (requires { s.iwan.n; }) return s.iwan.drops; else return 0;
+}
+
+// every field (bit for bit; padding bytes are not compared)
+template <class T>
+bool eq(const T& x, const T& y) { return std::memcmp(&x, &y, sizeof x) == 0; }
+bool same(const contact::PoreState& a, const contact::PoreState& b) {
+  return eq(a.W, b.W) && eq(a.Wd, b.Wd) && eq(a.u, b.u) && eq(a.Fb0, b.Fb0) && eq(a.sigma_ini, b.sigma_ini) &&
+         eq(a.gamma_ref, b.gamma_ref) && eq(a.active, b.active) && eq(a.Fs, b.Fs);
+}
+bool same(const contact::IwanClosed::State& a, const contact::IwanClosed::State& b) {
+  bool ok = eq(a.gamma, b.gamma) && eq(a.T, b.T) && eq(a.W, b.W) && eq(a.Wd, b.Wd) && eq(a.F_branch, b.F_branch) &&
+            eq(a.D_branch, b.D_branch) && eq(a.n, b.n) && eq(a.dir, b.dir) && eq(a.drops, b.drops);
+  for (int i = 0; i < contact::IwanClosed::kTurningPoints; ++i)  // the entries above n too
+    ok = ok && eq(a.stack[i].gamma, b.stack[i].gamma) && eq(a.stack[i].T, b.stack[i].T);
+  return ok;
+}
+bool same(const contact::IwanDiscrete::State& a, const contact::IwanDiscrete::State& b) {
+  bool ok = eq(a.gamma, b.gamma) && eq(a.T, b.T) && eq(a.W, b.W) && eq(a.Wd, b.Wd) && eq(a.drops, b.drops);
+  for (int i = 0; i < contact::IwanDiscrete::kCapacity; ++i) ok = ok && eq(a.tau[i], b.tau[i]);
+  return ok;
+}
+template <class St>
+bool same(const St& a, const St& b) { return same(a.pore, b.pore) && same(a.iwan, b.iwan); }
+
+template <class LawP>
+void run(const LawP& P, std::uint64_t seed, Tally& t) {
+  using S = contact::EffectiveStressShear<std::conditional_t<std::is_same_v<LawP, IwanClosedLaw::Params>,
+                                                             contact::IwanClosed, contact::IwanDiscrete>>;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  const double sig = P.es.pore.sigma_ini, gr = S::skeleton(P.es).gamma_r;
+  for (int c = 0; c < 24; ++c) {
+    const double Fb0 = sig * (0.05 + 0.3 * U(rng));
+    const double Fs0 = (U(rng) - 0.5) * 0.6 * Fb0 * S::skeleton(P.es).tau_max / sig;
+    typename S::State a = S::initial(P.es, Fb0, Fs0, sig), b = a;
+    // strain: nested cycles of shrinking amplitude (fills the stack), random bursts, pauses
+    double amp = (0.3 + 3.0 * U(rng)) * gr, phase = 0, dir = 1;
+    for (int k = 0; k < 1500; ++k) {
+      double dg;
+      const double q = U(rng);
+      if (q < 0.05) dg = 0.0;
+      else if (q < 0.15) dg = (U(rng) - 0.5) * 0.4 * amp;
+      else {
+        phase += 0.35 + 0.3 * U(rng);
+        if (phase > 1) { phase = 0; dir = -dir; amp *= 0.8; if (amp < 1e-6 * gr) amp = (0.3 + 3.0 * U(rng)) * gr; }
+        dg = dir * amp * 0.3;
+      }
+      const double Fn = Fb0 * (0.5 + U(rng)) * (U(rng) < 0.03 ? 0.0 : 1.0);
+      const typename S::Kinematics kin{dg, Fn, 0.6};
+      const int n0 = stack_n(a);
+      const auto r = S::step(P.es, a, kin, 1e-4);
+      S::commit(a, r.trial);
+      const double Fs = S::step_commit(P.es, b, kin);
+      ++t.steps;
+      if (!same(a, b) || std::memcmp(&r.Fs, &Fs, sizeof Fs) != 0) {
+        if (t.mismatches++ == 0) std::printf("first mismatch: variant seed %llu contact %d step %d: Fs %.17g vs %.17g\n",
+                                             static_cast<unsigned long long>(seed), c, k, r.Fs, Fs);
+      }
+      const int n1 = stack_n(a);
+      if (n1 > n0) ++t.reversals;
+      if (n1 < n0) ++t.closures;
+      t.u_max = std::max(t.u_max, a.pore.u / sig);
+    }
+    t.drops += stack_drops(a);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("iwan in-place commit equals step + commit bit for bit", "[dem][iwan]") {
+  const std::map<std::string, double> base = {{"kn_N_per_m", 5e8}, {"friction_deg", 35.0}, {"G_Pa", 5e7},
+                                              {"K_Pa", 1.2e8},     {"tau_max_Pa", 4e4},    {"sigma_ini_Pa", 8e4},
+                                              {"alpha", 0.3},      {"beta", 0.8},          {"iwan_elements", 12}};
+  struct Variant {
+    const char* law;
+    std::map<std::string, std::string> opt;
+    std::map<std::string, double> extra;
+  };
+  const std::vector<Variant> variants = {
+      {"iwan_sand", {}, {}},
+      {"iwan_sand", {}, {{"gamma_tv", 0.0}}},
+      {"iwan_sand", {{"energy", "scaled"}, {"negative_u", "true"}}, {{"r_min", 0.05}}},
+      {"iwan_sand", {{"shear_update", "total"}, {"contact_area", "initial"}}, {}},
+      {"iwan_sand", {{"shear_update", "total"}, {"shear_cap", "false"}, {"eq10_energy", "nonnegative"}}, {}},
+      {"iwan_sand", {{"contact_area", "initial"}, {"shear_cap", "false"}}, {{"beta", 3.0}}},
+      {"iwan_clay", {}, {}},
+      {"iwan_clay", {{"clay_area", "paper"}, {"shear_update", "total"}}, {}},
+      {"iwan_dry", {}, {}},
+  };
+  Tally closed, discrete;
+  std::uint64_t seed = 11;
+  for (const auto& v : variants) {
+    for (const char* kind : {"closed", "discrete"}) {
+      auto values = base;
+      for (const auto& [k, x] : v.extra) values[k] = x;
+      if (std::string(kind) == "closed") values.erase("iwan_elements");
+      auto opt = v.opt;
+      opt["iwan"] = kind;
+      const LawParams lp = make_law(v.law, values, opt);
+      if (const auto* p = std::get_if<IwanClosedLaw::Params>(&lp)) run(*p, ++seed, closed);
+      if (const auto* p = std::get_if<IwanDiscreteLaw::Params>(&lp)) run(*p, ++seed, discrete);
+    }
+  }
+  std::printf("in-place commit, closed form: %ld steps, %ld mismatches (reversals %ld, loop closures %ld, dropped pairs %ld, "
+              "max u/sigma_ini %.3f)\n",
+              closed.steps, closed.mismatches, closed.reversals, closed.closures, closed.drops, closed.u_max);
+  std::printf("in-place commit, discrete: %ld steps, %ld mismatches (max u/sigma_ini %.3f)\n", discrete.steps,
+              discrete.mismatches, discrete.u_max);
+  CHECK(closed.mismatches == 0);
+  CHECK(discrete.mismatches == 0);
+  // the histories exercise what the in-place path handles differently
+  CHECK(closed.reversals > 1000);
+  CHECK(closed.closures > 100);
+  CHECK(closed.drops > 0);
+  CHECK(closed.u_max > 0.2);
+}
