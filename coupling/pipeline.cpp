@@ -368,6 +368,14 @@ Loaded load_checkpoint(const std::filesystem::path& p) {
     L.snapshots = r.get_string();
     if (!r.done()) r.fail("trailing bytes in 'run'");
   }
+  if (auto it = cp.sections.find("ground"); it != cp.sections.end()) {
+    io::ByteReader r(it->second, p.string());
+    RunInputs::File g;
+    g.path = r.get_string();
+    g.text = r.get_string();
+    if (!r.done()) r.fail("trailing bytes in 'ground'");
+    L.inputs.ground = std::move(g);
+  }
   for (const auto& [k, v] : cp.sections)
     if (k.rfind("ext.", 0) == 0) L.extensions[k.substr(4)] = v;
   return L;
@@ -557,6 +565,7 @@ class RunLoop {
   void finish();
   void liquefied_area();
   void write_summary();
+  void record_ground();
   void checkpoint(const std::string& file);
   UnstableError unstable(const Error& e);
   void nothing() {}
@@ -648,6 +657,7 @@ int RunLoop::run(Built& b) {
   sum_.set("version", kVersion);
   sum_.set("case", cs_.name());
   sum_.set("schema", 1);
+  record_ground();
   exts_ = make_extensions(plan_);
   static const Stage kStages[] = {
       {"pack", kPacked, &RunLoop::stage_pack, &RunLoop::nothing},
@@ -665,6 +675,27 @@ int RunLoop::run(Built& b) {
   }
   write_summary();
   return 0;
+}
+
+// What the materials stand on (coupling::GroundPlan): summary.json's ground_file, ground_file_sha256 and
+// ground_calibrated.<material>; run.log names every material without a calibration for its radius.
+void RunLoop::record_ground() {
+  const GroundPlan& g = plan_.ground;
+  if (g.file) {
+    sum_.set("ground_file", g.file->file);
+    sum_.set("ground_file_sha256", g.file->sha256);
+  } else {
+    sum_.set_null("ground_file");
+  }
+  std::string names;
+  for (size_t k = 0; k < plan_.materials.size(); ++k) {
+    const bool cal = k < g.materials.size() && g.materials[k].calibrated;
+    sum_.set("ground_calibrated." + plan_.materials[k].name, cal);
+    if (!cal) names += (names.empty() ? "" : ", ") + plan_.materials[k].name;
+  }
+  if (names.empty()) log::info("ground: every material runs on its calibration ({})", g.file->file);
+  else if (g.file) log::warn("ground: not calibrated for the radius it runs at: {} (see the ground lines above)", names);
+  else log::info("ground: no calibration file (ground.file): every material is uncalibrated ({})", names);
 }
 
 // A checkpoint: case, inputs, model, run cursor, summary, history, snapshots, extension states.
@@ -686,6 +717,12 @@ void RunLoop::checkpoint(const std::string& file) {
     io::ByteWriter w;
     put_inputs(w, plan_.inputs);
     cp.sections["inputs"] = w.bytes();
+  }
+  if (plan_.inputs.ground) {  // only with a ground file: a case without one writes the checkpoint it always wrote
+    io::ByteWriter w;
+    w.put_string(plan_.inputs.ground->path);
+    w.put_string(plan_.inputs.ground->text);
+    cp.sections["ground"] = w.bytes();
   }
   ++cur_.written;
   {
@@ -1043,6 +1080,16 @@ int run_case(const io::CaseFile& cs, const RunOptions& opt) {
                                                     opt.from.parent_path().string()),
                        "the same geometry file contents (the settled state stands on them)");
   }
+  // the settled state stands on the calibration the other run applied: the same (ground.file is a key
+  // that must be equal, above), and its bytes unchanged since
+  if (L.inputs.ground) {
+    carried.ground = L.inputs.ground;
+    const std::filesystem::path gf = cs.file("ground.file");
+    if (io::digest(read_file(gf)) != io::digest(L.inputs.ground->text))
+      throw InputError(gf.string(), "", fmt::format("the ground-calibration file differs from the one the run in {} was settled on",
+                                                    opt.from.parent_path().string()),
+                       "the same calibration file contents (the settled state stands on them)");
+  }
   return run_impl(cs, opt, &L, Mode::branch, &carried);
 }
 
@@ -1050,6 +1097,9 @@ int resume_run(const std::filesystem::path& checkpoint, const RunOptions& opt) {
   const Loaded L = load_checkpoint(checkpoint);
   // the case as the run read it, with its geometry and motion from the checkpoint: no file is opened
   const io::CaseFile cs = io::CaseFile::parse(L.case_text, L.case_path, L.overrides, true);
+  if (cs.has("ground.file") && !L.inputs.ground)
+    throw InputError(checkpoint.string(), "", "the checkpoint does not carry the case's ground-calibration file (ground.file)",
+                     "a checkpoint written by this version of ryudo");
   RunOptions o = opt;
   o.t_end = -1;
   return run_impl(cs, o, &L, Mode::resume, &L.inputs);

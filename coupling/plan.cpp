@@ -15,6 +15,7 @@
 #include "io/checkpoint.hpp"
 #include "core/memory.hpp"
 #include "coupling/stages.hpp"
+#include "io/paths.hpp"
 #include "io/run_limits.hpp"
 
 namespace ryudo::coupling {
@@ -30,6 +31,38 @@ double Plan::water_at(double x) const {
     }
   return water_table.back().y;
 }
+
+int GroundPlan::uncalibrated() const {
+  int n = 0;
+  for (const auto& m : materials) n += m.calibrated ? 0 : 1;
+  return n;
+}
+
+namespace {
+// ground.file: read (or taken from the checkpoint) and applied to the material specs
+GroundPlan read_ground(const io::CaseFile& cs, const RunInputs* carried, std::vector<io::MaterialSpec>& specs) {
+  GroundPlan g;
+  if (!cs.has("ground.file")) {
+    g.materials.resize(specs.size());
+    for (auto& m : g.materials) m.reason = "the case names no ground-calibration file (ground.file)";
+    return g;
+  }
+  if (carried && carried->ground) {
+    g.file = io::parse_ground(carried->ground->text, carried->ground->path);
+  } else {
+    const std::filesystem::path f = cs.file("ground.file");
+    std::string text;
+    try {
+      text = io::read_input_file(f, "ground-calibration file", std::uintmax_t(4) << 20, "a ground-calibration file (docs/case-format.md)");
+    } catch (const InputError& e) {
+      cs.fail("ground.file", e.what(), "a readable ground-calibration file");
+    }
+    g.file = io::parse_ground(text, f.string());
+  }
+  g.materials = io::apply_ground(cs, *g.file, specs);
+  return g;
+}
+}  // namespace
 
 Plan make_plan(const io::CaseFile& cs, const RunInputs* carried) {
   Plan p;
@@ -62,7 +95,10 @@ Plan make_plan(const io::CaseFile& cs, const RunInputs* carried) {
               "the name of a physical curve");
   }
   p.gravity = cs.num("run.gravity_m_per_s2");
-  for (const io::MaterialSpec& spec : io::read_materials(cs)) {
+  std::vector<io::MaterialSpec> specs = io::read_materials(cs);
+  p.ground = read_ground(cs, carried, specs);
+  if (p.ground.file) p.inputs.ground = RunInputs::File{p.ground.file->file, p.ground.file->text};
+  for (const io::MaterialSpec& spec : specs) {
     const std::string k = spec.where + ".";
     MaterialPlan m;
     m.spec = spec;
@@ -164,6 +200,7 @@ std::string Plan::summary() const {
     s += fmt::format("material {:<14} group {:<14} law {:<10} γ_t {:.1f} kN/m³  R̄ {:.3f} m  n {:.3f}  "
                      "area {:.2f} m²  ≈ {:.0f} discs\n",
                      m.name, m.group, m.law, m.unit_weight / 1e3, m.radius, m.porosity, m.region->area(), m.est_discs);
+  s += ground_summary();
   s += fmt::format("discs ≈ {:.0f}, contacts ≈ {:.0f}\n", est_discs, est_contacts);
   s += fmt::format("dt = {:.4g} s, dt_crit = {:.4g} s, dt/dt_crit = {:.3f} (k_max {:.4g} N/m, m_min {:.4g} kg/m)\n", dt,
                    dt_crit, dt / dt_crit, kmax, m_min);
@@ -177,6 +214,38 @@ std::string Plan::summary() const {
   const double rate = 2.0e7;
   s += fmt::format("run time ≈ {:.0f} s (shake) to {:.0f} s (with a full settle) at ~{:.0e} contact updates/s\n",
                    shake_duration / dt * est_contacts / rate, steps * est_contacts / rate, rate);
+  return s;
+}
+
+}  // namespace ryudo::coupling
+
+namespace ryudo::coupling {
+
+std::string Plan::ground_summary() const {
+  std::string s;
+  if (!ground.file) {
+    std::string names;
+    for (const auto& m : materials) names += (names.empty() ? "" : ", ") + m.name;
+    return "ground: no calibration file (ground.file); uncalibrated: " + names + " (the case's contact parameters)\n";
+  }
+  const io::GroundFile& f = *ground.file;
+  s += fmt::format("ground: {} (sha256 {}), {} of {} material(s) calibrated for the radius they run at\n", f.file, f.sha256,
+                   materials.size() - ground.uncalibrated(), materials.size());
+  for (size_t k = 0; k < materials.size() && k < ground.materials.size(); ++k) {
+    const auto& mg = ground.materials[k];
+    const auto& m = materials[k];
+    if (mg.entry >= 0) {
+      const io::GroundCalibration& e = f.entries[mg.entry];
+      std::string set;
+      for (const auto& v : e.set) set += fmt::format("{}{} = {}", set.empty() ? "" : ", ", v.key, v.value);
+      s += fmt::format("  {} at R̄ = {} m: {} ({}, commit {}, {}, {} seed(s)): {}\n", m.name, m.radius,
+                       mg.calibrated ? "calibrated" : "NOT calibrated", e.where, e.commit, e.date, e.seeds.size(), set);
+    } else {
+      s += fmt::format("  {} at R̄ = {} m: NOT calibrated\n", m.name, m.radius);
+    }
+    if (!mg.calibrated) s += "    why: " + mg.reason + "\n";
+    for (const auto& n : mg.notes) s += "    note: " + n + "\n";
+  }
   return s;
 }
 

@@ -9,6 +9,7 @@
 #include "coupling/base_motion.hpp"
 #include "io/case.hpp"
 #include "io/geometry.hpp"
+#include "io/ground.hpp"
 #include "io/spec_material.hpp"
 
 namespace ryudo::coupling {
@@ -35,12 +36,25 @@ struct RunInputs {
   std::string geometry_digest;
   std::optional<BaseMotion> motion;      // motion.kind = "file": the processed record
   std::string motion_digest;
+  struct File {
+    std::string path, text;
+  };
+  std::optional<File> ground;            // ground.file: the calibration file's path and bytes
+};
+
+// What the materials stand on: the case's ground-calibration file (ground.file) and, per material
+// (Plan::materials' order), whether it runs on a calibration for its radius.
+struct GroundPlan {
+  std::optional<io::GroundFile> file;
+  std::vector<io::MaterialGround> materials;
+  int uncalibrated() const;
 };
 
 struct Plan {
   const io::CaseFile* cs = nullptr;
   io::Geometry geometry;
   std::vector<MaterialPlan> materials;
+  GroundPlan ground;
   std::vector<Vec2> water_table;  // empty: dry
   double gravity = 9.81;
   double est_discs = 0;
@@ -50,6 +64,7 @@ struct Plan {
   std::string motion_description;  // a file motion, read and processed while planning
   RunInputs inputs;                // what was read from files (or taken from a checkpoint)
   std::string summary() const;  // human-readable, for `ryudo info`
+  std::string ground_summary() const;  // the ground lines of summary(): every uncalibrated material named
   // Water-table elevation at x (−inf when dry).
   double water_at(double x) const;
 };

@@ -119,6 +119,26 @@ std::string located(const std::vector<std::string>& overrides, const std::string
   return key + (n ? line_of(*n) : std::string());
 }
 
+}  // namespace
+
+std::optional<std::pair<std::string, std::string>> range_problem(const KeySpec& k, double v) {
+  const std::string u = k.unit.empty() || k.unit == "-" ? "" : " " + k.unit;
+  if (!std::isfinite(v)) return std::make_pair(std::string("found ") + fmt_num(v), std::string("a finite number"));
+  if (v < k.min || v > k.max)
+    return std::make_pair("found " + fmt_num(v) + u + ", out of range",
+                          (k.max >= 1e299 ? "≥ " + fmt_num(k.min) : "within [" + fmt_num(k.min) + ", " + fmt_num(k.max) + "]") + u);
+  if (v < k.plaus_min || v > k.plaus_max) {
+    std::string hint = k.unit_hint.empty() ? "" : ": " + k.unit_hint;
+    return std::make_pair(fmt_num(v) + u + " is implausible for this key" + hint,
+                          "a value within [" + fmt_num(k.plaus_min) + ", " + fmt_num(k.plaus_max) + "]" + u);
+  }
+  return std::nullopt;
+}
+
+const KeySpec* find_key_spec(const std::string& key) { return find_spec(split(key)); }
+
+namespace {
+
 struct Validator {
   std::string file;
   const std::vector<std::string>* overrides = nullptr;
@@ -195,16 +215,8 @@ struct Validator {
   }
 
   void range(const KeySpec& k, const std::string& key, const toml::node& n, double v) {
-    const std::string u = k.unit.empty() || k.unit == "-" ? "" : " " + k.unit;
     if (!std::isfinite(v)) fail(key, &n, "found " + show(n), "a finite number");
-    if (v < k.min || v > k.max)
-      fail(key, &n, "found " + fmt_num(v) + u + ", out of range",
-           (k.max >= 1e299 ? "≥ " + fmt_num(k.min) : "within [" + fmt_num(k.min) + ", " + fmt_num(k.max) + "]") + u);
-    if (v < k.plaus_min || v > k.plaus_max) {
-      std::string hint = k.unit_hint.empty() ? "" : ": " + k.unit_hint;
-      fail(key, &n, fmt_num(v) + u + " is implausible for this key" + hint,
-           "a value within [" + fmt_num(k.plaus_min) + ", " + fmt_num(k.plaus_max) + "]" + u);
-    }
+    if (auto bad = range_problem(k, v)) fail(key, &n, bad->first, bad->second);
   }
 
   void walk(const toml::table& t, std::vector<std::string>& segs) {
@@ -369,6 +381,13 @@ const toml::node* CaseFile::node(const std::string& key) const {
 }
 
 bool CaseFile::has(const std::string& key) const { return node(key) != nullptr; }
+
+std::string CaseFile::overridden(const std::string& key) const { return override_of(overrides_, key); }
+
+int CaseFile::line(const std::string& key) const {
+  const toml::node* n = node(key);
+  return n && override_of(overrides_, key).empty() ? static_cast<int>(n->source().begin.line) : 0;
+}
 
 std::string CaseFile::where(const std::string& key) const {
   return path_.string() + ": " + located(overrides_, key, node(key));

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/vec2.hpp"
@@ -35,6 +36,11 @@ struct KeySpec {
 };
 
 const std::vector<KeySpec>& case_schema();
+// The schema row of a concrete key path ("materials.sand.alpha" → materials.*.alpha), or nullptr.
+const KeySpec* find_key_spec(const std::string& key);
+// A finite number against the row's hard and plausible ranges: nullopt when it passes, else the
+// (found, expected) pair of the error message the case validator gives for it.
+std::optional<std::pair<std::string, std::string>> range_problem(const KeySpec& k, double v);
 // The schema as a Markdown table (docs/case-format.md holds it between markers).
 std::string schema_markdown();
 
@@ -52,6 +58,10 @@ class CaseFile {
   std::string name() const;  // run.name, else the case folder's name
 
   bool has(const std::string& key) const;
+  // The "--set k=v" that set `key` (or a table above it), "" when the key comes from the file.
+  std::string overridden(const std::string& key) const;
+  // The key's line in the case file (0: absent, or set by --set).
+  int line(const std::string& key) const;
   double num(const std::string& key) const;           // Float or Int, default from schema
   double num(const std::string& key, double fallback) const;
   long integer(const std::string& key) const;

@@ -82,6 +82,53 @@ std::vector<std::string> SpecTable::strs(const std::string& key) const {
   return out;
 }
 
+std::vector<double> SpecTable::nums(const std::string& key) const {
+  std::vector<double> out;
+  const toml::node* n = t_->get(key);
+  if (!n) return out;
+  const auto* arr = n->as_array();
+  if (!arr) throw InputError(file(), where(key), "not an array", "[number, ...]");
+  for (size_t i = 0; i < arr->size(); ++i) {
+    auto v = (*arr)[i].value<double>();
+    if (!v || !(*arr)[i].is_number()) throw InputError(file(), fmt::format("{}[{}]", key_path(key), i), "not a number", "a number");
+    out.push_back(*v);
+  }
+  return out;
+}
+
+std::vector<long long> SpecTable::ints(const std::string& key) const {
+  std::vector<long long> out;
+  const toml::node* n = t_->get(key);
+  if (!n) return out;
+  const auto* arr = n->as_array();
+  if (!arr) throw InputError(file(), where(key), "not an array", "[integer, ...]");
+  for (size_t i = 0; i < arr->size(); ++i) {
+    if (!(*arr)[i].is_integer())
+      throw InputError(file(), fmt::format("{}[{}]", key_path(key), i), "not an integer", "an integer");
+    out.push_back(*(*arr)[i].value<std::int64_t>());
+  }
+  return out;
+}
+
+std::optional<long long> SpecTable::integer(const std::string& key) const {
+  const toml::node* n = t_->get(key);
+  if (!n) return std::nullopt;
+  if (!n->is_integer()) throw InputError(file(), where(key), "not an integer", "an integer");
+  return *n->value<std::int64_t>();
+}
+
+std::optional<bool> SpecTable::flag(const std::string& key) const {
+  const toml::node* n = t_->get(key);
+  if (!n) return std::nullopt;
+  if (!n->is_boolean()) throw InputError(file(), where(key), "not true or false", "true or false");
+  return *n->value<bool>();
+}
+
+int SpecTable::line(const std::string& key) const {
+  const toml::node* n = t_->get(key);
+  return n ? static_cast<int>(n->source().begin.line) : 0;
+}
+
 std::vector<SpecTable> SpecTable::tables(const std::string& key) const {
   std::vector<SpecTable> out;
   const toml::node* n = t_->get(key);

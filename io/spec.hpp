@@ -33,6 +33,11 @@ class SpecTable {
   std::optional<std::string> str(const std::string& key) const;
   std::vector<Vec2> points(const std::string& key) const;  // [[x, y], ...]; absent: empty
   std::vector<std::string> strs(const std::string& key) const;
+  std::vector<double> nums(const std::string& key) const;      // [1.0, 2] ...; absent: empty
+  std::vector<long long> ints(const std::string& key) const;   // [1, 2, ...] (integers only); absent: empty
+  std::optional<long long> integer(const std::string& key) const;  // absent: nullopt; not an integer: InputError
+  std::optional<bool> flag(const std::string& key) const;      // absent: nullopt; not true/false: InputError
+  int line(const std::string& key) const;                      // 0 when absent
   std::vector<SpecTable> tables(const std::string& key) const;  // an array of tables; absent: empty
   std::optional<SpecTable> table(const std::string& key) const;
 

@@ -1,0 +1,81 @@
+#pragma once
+// The ground-calibration file a case names by `ground.file` (docs/case-format.md, "The ground-
+// calibration file"): per material and radius, the contact parameters a calibration sets, its targets
+// (G, τ_f, N_L at R_L20), the seed means and standard errors it reached, the seeds, the commit and the
+// date. `ryudo calibrate --case` writes it; the run reads it here, checks it key by key (file, key and
+// line in every error) and applies it to the case's materials: the calibration's values replace the
+// case file's, a `--set` on one of them replaces the calibration's (and the material then runs off
+// its calibration). Only io parses it.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/case.hpp"
+#include "io/spec_material.hpp"
+
+namespace ryudo::io {
+
+// One calibrated (material, radius).
+struct GroundCalibration {
+  std::string where;  // "calibration[2]": the entry in the file (messages)
+  int line = 0;       // the line of its `material` key
+  std::string material, law;
+  double radius = 0;              // R̄ (m) it holds for
+  std::optional<double> sigma_v;  // σ'v of the element test (Pa)
+  std::vector<long long> seeds;
+  std::string commit, date;
+  std::optional<double> cpu_s;  // CPU time of the calibration (s)
+  struct Value {
+    std::string key;  // materials.*.<key>
+    double value = 0;
+    int line = 0;
+  };
+  std::vector<Value> set;  // the contact parameters it sets, in file order
+  double target_G = 0, target_tau = 0;
+  std::optional<double> target_R_L20, target_N_L;
+  double G_mean = 0, G_se = 0, tau_mean = 0, tau_se = 0;  // achieved: seed mean and standard error
+  std::optional<double> N_L_mean, N_L_se;
+  std::optional<long long> N_L_censored;  // seeds that did not liquefy within the test's cycle cap
+  // material keys the calibration holds for besides its law and radius (absent: not checked)
+  struct Condition {
+    std::string key;            // materials.*.<key>
+    std::vector<double> nums;   // a number (one element) or an array of numbers
+    std::optional<std::string> str;
+    std::optional<bool> flag;
+    std::string text;           // as written, for messages
+    int line = 0;
+  };
+  std::vector<Condition> conditions;
+};
+
+struct GroundFile {
+  std::string file;    // the path it was read from
+  std::string text;    // its bytes (checkpoints carry them: a resume opens no file)
+  std::string sha256;  // of the bytes (what `sha256sum FILE` prints)
+  std::string case_file;  // the optional `case` key: the case it was calibrated for (not checked)
+  std::vector<GroundCalibration> entries;
+};
+
+// The material keys a calibration may set: the contact parameters (each checked against its case
+// schema row: unit, range, plausible range).
+const std::vector<std::string>& ground_settable_keys();
+
+GroundFile parse_ground(const std::string& text, const std::string& file);
+GroundFile read_ground(const std::filesystem::path& path);
+
+// What a material of the case stands on.
+struct MaterialGround {
+  bool calibrated = false;
+  int entry = -1;               // the entry applied (GroundFile::entries), -1: none at its radius
+  std::string reason;           // why it is not calibrated ("" when it is)
+  std::vector<std::string> notes;  // case keys the calibration replaced, --set keys that replaced it
+};
+
+// Applies the calibration to the materials (read_materials' order) and says, per material, whether it
+// runs on its calibration. Refused (InputError, before any work): an entry for a material the case
+// lacks, an entry whose law is not the case's, two entries for one (material, radius), and with
+// ground.required = true a material without a calibration for the radius it runs at.
+std::vector<MaterialGround> apply_ground(const CaseFile& cs, const GroundFile& g, std::vector<MaterialSpec>& mats);
+
+}  // namespace ryudo::io

@@ -1,0 +1,322 @@
+// The ground-calibration file a case names by ground.file (io/ground.cpp, docs/case-format.md): read
+// key by key with the file, key and line in every error; refused before any work when bad; applied to
+// the materials (a calibrated run is the run of the case with those values written into it); a run
+// says in run.log, `ryudo info`, summary.json and report.md which materials are calibrated for the
+// radius they run at; resume and branch use the calibration the run started with. The calibration
+// files here are fabricated: they test the plumbing, not the ground.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "io/ground.hpp"
+#include "io/sha256.hpp"
+#include "tests/reliability/resume_util.hpp"
+
+using namespace ryudo;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kTiny = test::source("tests/coupling/tiny.toml").string();
+
+// A calibration of tiny.toml's material (sand, linear, R̄ = 0.05 m) with `set` as its [calibration.set]
+std::string ground_text(const std::string& set, double radius = 0.05, const std::string& material = "sand",
+                        const std::string& law = "linear", const std::string& extra = "") {
+  return "format = 1\ncase = \"tests/coupling/tiny.toml\"\n\n[[calibration]]\nmaterial = \"" + material + "\"\nlaw = \"" + law +
+         "\"\nradius_m = " + std::to_string(radius) +
+         "\nseeds = [1, 2, 3]\ncommit = \"420921c\"\ndate = \"2026-12-23T21:30:00Z\"\n" + extra + "\n[calibration.set]\n" + set +
+         "\n[calibration.target]\nG_Pa = 2.0e7\ntau_max_Pa = 3.0e4\n\n[calibration.achieved]\nG_Pa = 1.9e7\nG_se_Pa = 1.0e6\n"
+         "tau_max_Pa = 2.9e4\ntau_max_se_Pa = 1.0e3\n";
+}
+
+fs::path folder(const std::string& name) {
+  const fs::path d = fs::absolute("test_out") / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// tiny.toml with `extra` appended, as <dir>/case.toml
+fs::path tiny_case(const fs::path& dir, const std::string& extra) {
+  write_file_atomic(dir / "case.toml", read_file(kTiny) + "\n" + extra);
+  return dir / "case.toml";
+}
+
+std::string sha256sum(const fs::path& f) {  // coreutils' figure, not io::sha256_hex
+  FILE* p = popen(("sha256sum \"" + f.string() + "\"").c_str(), "r");
+  if (!p) return "";
+  char buf[65] = {};
+  const size_t n = fread(buf, 1, 64, p);
+  pclose(p);
+  return std::string(buf, n);
+}
+
+// the line (1-based) of the first line of `text` that starts with `start`
+int line_of(const std::string& text, const std::string& start) {
+  int line = 1;
+  for (size_t p = 0; p < text.size(); p = text.find('\n', p) + 1, ++line) {
+    if (text.compare(p, start.size(), start) == 0) return line;
+    if (text.find('\n', p) == std::string::npos) break;
+  }
+  return 0;
+}
+
+void expect_refused(const std::string& msg_what, const std::string& text, const std::vector<std::string>& needles) {
+  INFO(msg_what);
+  try {
+    io::parse_ground(text, "g.toml");
+    FAIL("accepted: " << text);
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    INFO(m);
+    CHECK(m.find("g.toml") != std::string::npos);
+    for (const auto& n : needles) CHECK(m.find(n) != std::string::npos);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("SHA-256 of the FIPS 180-4 examples", "[ground]") {
+  CHECK(io::sha256_hex("") == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  CHECK(io::sha256_hex("abc") == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  CHECK(io::sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq") ==
+        "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  CHECK(io::sha256_hex(std::string(1000000, 'a')) == "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+  // lengths around the padding boundary (55, 56, 64 bytes) against coreutils
+  const fs::path d = folder("ground_sha");
+  for (int n : {55, 56, 63, 64, 65, 119, 120}) {
+    const std::string s(static_cast<size_t>(n), 'x');
+    write_file_atomic(d / "f", s);
+    INFO(n);
+    CHECK(io::sha256_hex(s) == sha256sum(d / "f"));
+  }
+}
+
+TEST_CASE("a ground file is read key by key: typed entries, and every bad key refused with the file, key and line", "[ground]") {
+  const std::string ok = ground_text("kn_N_per_m = 6.0e7\nfriction_deg = 25.0\n", 0.05, "sand", "linear",
+                                     "cpu_s = 12.5\nsigma_v_Pa = 9000.0\n");
+  const io::GroundFile g = io::parse_ground(ok, "g.toml");
+  REQUIRE(g.entries.size() == 1);
+  const auto& e = g.entries[0];
+  CHECK(e.material == "sand");
+  CHECK(e.law == "linear");
+  CHECK(e.radius == 0.05);
+  CHECK(e.seeds == std::vector<long long>{1, 2, 3});
+  CHECK(e.commit == "420921c");
+  CHECK(*e.cpu_s == 12.5);
+  CHECK(*e.sigma_v == 9000.0);
+  REQUIRE(e.set.size() == 2);
+  CHECK(e.set[0].key == "kn_N_per_m");
+  CHECK(e.set[0].value == 6.0e7);
+  CHECK(e.set[1].key == "friction_deg");
+  CHECK(e.set[1].line > 0);
+  CHECK(e.target_G == 2.0e7);
+  CHECK(e.G_se == 1.0e6);
+  CHECK(!e.target_N_L);
+  CHECK(g.sha256 == io::sha256_hex(ok));
+
+  auto replace = [&](const std::string& from, const std::string& to) {
+    std::string s = ok;
+    const auto p = s.find(from);
+    REQUIRE(p != std::string::npos);
+    return s.replace(p, from.size(), to);
+  };
+  expect_refused("missing key", replace("commit = \"420921c\"\n", ""), {"calibration[0].commit", "missing"});
+  expect_refused("radius 0", replace("radius_m = 0.050000", "radius_m = 0.0"), {"calibration[0].radius_m", "line " + std::to_string(line_of(ok, "radius_m"))});
+  expect_refused("radius as text", replace("radius_m = 0.050000", "radius_m = \"0.05\""), {"calibration[0].radius_m", "not a number"});
+  expect_refused("radius in cm", replace("radius_m = 0.050000", "radius_m = 5000.0"), {"calibration[0].radius_m", "out of range"});
+  expect_refused("implausible kn", replace("kn_N_per_m = 6.0e7", "kn_N_per_m = 60.0"), {"calibration[0].set.kn_N_per_m", "MN/m"});
+  expect_refused("a key a calibration may not set", replace("friction_deg = 25.0", "G_Pa = 2.0e7"),
+                 {"calibration[0].set.G_Pa", "unknown key", "contact_G_factor"});
+  expect_refused("unknown top-level key", "colour = 1\n" + ok, {"colour", "unknown key"});
+  expect_refused("format 2", replace("format = 1", "format = 2"), {"format", "found 2"});
+  expect_refused("no format", replace("format = 1\n", ""), {"format", "missing"});
+  expect_refused("no entry", "format = 1\n", {"calibration", "no [[calibration]]"});
+  expect_refused("N_L without R_L20", replace("tau_max_Pa = 3.0e4\n", "tau_max_Pa = 3.0e4\nN_L = 20\n"),
+                 {"calibration[0].target.R_L20", "together"});
+  expect_refused("achieved N_L missing", replace("tau_max_Pa = 3.0e4\n", "tau_max_Pa = 3.0e4\nN_L = 20\nR_L20 = 0.21\n"),
+                 {"calibration[0].achieved.N_L", "missing"});
+  expect_refused("empty set", replace("kn_N_per_m = 6.0e7\nfriction_deg = 25.0\n", ""), {"calibration[0].set", "empty"});
+  expect_refused("date", replace("2026-12-23T21:30:00Z", "23/12/2026"), {"calibration[0].date", "YYYY-MM-DD"});
+  expect_refused("seeds twice", replace("[1, 2, 3]", "[1, 2, 2]"), {"calibration[0].seeds", "twice"});
+  expect_refused("law", replace("law = \"linear\"", "law = \"plastic\""), {"calibration[0].law", "plastic"});
+  expect_refused("condition on a settable key", ok + "\n[calibration.conditions]\nalpha = 1.0\n",
+                 {"calibration[0].conditions.alpha", "not a condition"});
+  expect_refused("invalid TOML", replace("seeds = [1, 2, 3]", "seeds = [1, 2,"), {"line"});
+}
+
+TEST_CASE("a bad ground file is refused before any work: a material not in the case, another law, a wrong radius, unreadable",
+          "[ground]") {
+  const fs::path d = folder("ground_refused");
+  const fs::path out = d / "out";
+  auto refused = [&](const std::string& ground, const std::string& case_extra, const std::vector<std::string>& needles) {
+    if (!ground.empty()) write_file_atomic(d / "ground.toml", ground);
+    const fs::path c = tiny_case(d, case_extra);
+    for (const char* cmd : {"info", "run"}) {
+      const std::string args = std::string(cmd) == "run" ? " --out " + out.string() + " --threads 1" : "";
+      const auto r = test::run_ryudo(std::string(cmd) + " " + c.string() + args);
+      INFO(cmd << ": " << r.output);
+      CHECK(r.rc == 2);
+      for (const auto& n : needles) CHECK(r.output.find(n) != std::string::npos);
+      CHECK(!fs::exists(out));  // nothing written
+    }
+  };
+  const std::string set = "kn_N_per_m = 6.0e7\n";
+  refused(ground_text(set, 0.05, "clay"), "[ground]\nfile = \"ground.toml\"\n",
+          {"ground.toml", "calibration[0].material (line 5)", "\"clay\" is not a material of the case", "one of: sand"});
+  refused(ground_text(set, 0.05, "sand", "iwan_dry"), "[ground]\nfile = \"ground.toml\"\n",
+          {"ground.toml", "calibration[0].material", "law \"iwan_dry\"", "\"linear\""});
+  refused(ground_text(set, 0.06), "[ground]\nfile = \"ground.toml\"\nrequired = true\n",
+          {"case.toml", "materials.sand.radius_m (line " + std::to_string(line_of(read_file(kTiny), "radius_m")) + ")", "no calibration at R̄ = 0.05 m", "R̄ = 0.06 m", "ground.toml",
+           "ground.required = false"});
+  refused(ground_text(set) + "\n[[calibration]]\nmaterial = \"sand\"\n", "[ground]\nfile = \"ground.toml\"\n",
+          {"ground.toml", "calibration[1].law", "missing"});
+  fs::create_directories(d / "ground_folder");
+  refused("", "[ground]\nfile = \"ground_folder\"\n", {"case.toml", "ground.file", "is a folder"});
+  refused("", "[ground]\nfile = \"no_such.toml\"\n", {"case.toml", "ground.file", "does not exist"});
+  refused("", "[ground]\nfile = \"ground.toml\"\nflie = 1\n", {"ground.flie", "did you mean 'file'"});
+}
+
+TEST_CASE("a calibrated run is the run of the case with the calibration's values written into it; run.log, info, "
+          "summary.json and report.md say what ground it stands on",
+          "[ground]") {
+  const fs::path d = folder("ground_run");
+  // the calibration replaces kn (5e7 in the case) and friction (30° in the case)
+  write_file_atomic(d / "ground.toml", ground_text("kn_N_per_m = 6.0e7\nfriction_deg = 25.0\n"));
+  const fs::path c = tiny_case(d, "[ground]\nfile = \"ground.toml\"\n");
+  fs::create_directories(d / "edited");
+  std::string edited = read_file(kTiny);
+  for (auto [from, to] : {std::pair<std::string, std::string>{"kn_N_per_m = 5.0e7", "kn_N_per_m = 6.0e7"},
+                          {"friction_deg = 30.0", "friction_deg = 25.0"}}) {
+    const auto p = edited.find(from);
+    REQUIRE(p != std::string::npos);
+    edited.replace(p, from.size(), to);
+  }
+  write_file_atomic(d / "edited" / "case.toml", edited);
+
+  const auto info = test::run_ryudo("info " + c.string());
+  INFO(info.output);
+  REQUIRE(info.rc == 0);
+  CHECK(info.output.find("1 of 1 material(s) calibrated") != std::string::npos);
+  CHECK(info.output.find("sand at R̄ = 0.05 m: calibrated (calibration[0], commit 420921c") != std::string::npos);
+  CHECK(info.output.find("materials.sand.kn_N_per_m = 50000000 (line " + std::to_string(line_of(read_file(kTiny), "kn_N_per_m")) +
+                         ") replaced by the calibration's 60000000") != std::string::npos);
+
+  const auto a = test::run_ryudo("run " + c.string() + " --out " + (d / "cal").string() + " --threads 1");
+  INFO(a.output);
+  REQUIRE(a.rc == 0);
+  const auto b = test::run_ryudo("run " + (d / "edited" / "case.toml").string() + " --out " + (d / "ed").string() + " --threads 1");
+  INFO(b.output);
+  REQUIRE(b.rc == 0);
+  const fs::path ra = d / "cal" / "tiny", rb = d / "ed" / "tiny";
+  CHECK(read_file(ra / "history.csv") == read_file(rb / "history.csv"));
+  for (auto& e : fs::directory_iterator(rb / "vtu")) CHECK(read_file(e.path()) == read_file(ra / "vtu" / e.path().filename()));
+
+  auto sa = test::summary(ra / "summary.json"), sb = test::summary(rb / "summary.json");
+  CHECK(sa["ground_calibrated.sand"] == "true");
+  CHECK(sb["ground_calibrated.sand"] == "false");
+  CHECK(sb["ground_file"] == "null");
+  CHECK(sa["ground_file_sha256"] == "\"" + sha256sum(d / "ground.toml") + "\"");
+  CHECK(sa["ground_file"].find("ground.toml") != std::string::npos);
+  CHECK(sa["crest_settlement_m"] == sb["crest_settlement_m"]);
+  const std::string log = read_file(ra / "run.log");
+  CHECK(log.find("every material runs on its calibration") != std::string::npos);
+  CHECK(read_file(rb / "run.log").find("every material is uncalibrated (sand)") != std::string::npos);
+
+  // report.md says it in its first lines
+  const auto rep = test::run_ryudo("report " + ra.string());
+  INFO(rep.output);
+  REQUIRE(rep.rc == 0);
+  const std::string md = read_file(ra / "report.md");
+  const std::string head = md.substr(0, md.find("## "));
+  CHECK(head.find("**Ground:**") != std::string::npos);
+  CHECK(head.find(sha256sum(d / "ground.toml")) != std::string::npos);
+  CHECK(head.find("1 of 1 material(s) calibrated") != std::string::npos);
+
+  SECTION("resume uses the calibration it started with, with the file gone; a branch refuses a changed file") {
+    fs::remove(d / "ground.toml");
+    const auto r = test::run_ryudo("resume " + (ra / "checkpoint_settle.bin").string() + " --threads 1");
+    INFO(r.output);
+    REQUIRE(r.rc == 0);
+    CHECK(read_file(ra / "history.csv") == read_file(rb / "history.csv"));
+    auto sr = test::summary(ra / "summary.json");
+    CHECK(sr["ground_calibrated.sand"] == "true");
+    CHECK(sr["ground_file_sha256"] == sa["ground_file_sha256"]);
+    write_file_atomic(d / "ground.toml", ground_text("kn_N_per_m = 6.0e7\nfriction_deg = 26.0\n"));
+    const auto br = test::run_ryudo("run " + c.string() + " --from " + (ra / "checkpoint_settle.bin").string() + " --out " +
+                                    (d / "branch").string() + " --threads 1");
+    INFO(br.output);
+    CHECK(br.rc == 2);
+    CHECK(br.output.find("the ground-calibration file differs from the one the run") != std::string::npos);
+    CHECK(!fs::exists(d / "branch" / "tiny" / "summary.json"));
+  }
+}
+
+TEST_CASE("a material without a calibration for its radius, or off it by a --set or a condition, is named and runs uncalibrated",
+          "[ground]") {
+  const fs::path d = folder("ground_uncal");
+  write_file_atomic(d / "ground.toml", ground_text("kn_N_per_m = 6.0e7\n", 0.06));
+  const fs::path c = tiny_case(d, "[ground]\nfile = \"ground.toml\"\n");
+  const auto info = test::run_ryudo("info " + c.string());
+  INFO(info.output);
+  REQUIRE(info.rc == 0);
+  CHECK(info.output.find("0 of 1 material(s) calibrated") != std::string::npos);
+  CHECK(info.output.find("sand at R̄ = 0.05 m: NOT calibrated") != std::string::npos);
+  CHECK(info.output.find("no calibration at R̄ = 0.05 m (the ground file calibrates it at R̄ = 0.06 m)") != std::string::npos);
+  // the same case at the calibrated radius is calibrated
+  const auto at = test::run_ryudo("info " + c.string() + " --set materials.sand.radius_m=0.06");
+  CHECK(at.output.find("sand at R̄ = 0.06 m: calibrated") != std::string::npos);
+  // a --set of a calibrated key wins and takes the material off its calibration
+  const auto set = test::run_ryudo("info " + c.string() + " --set materials.sand.radius_m=0.06 --set materials.sand.kn_N_per_m=7e7");
+  INFO(set.output);
+  CHECK(set.output.find("sand at R̄ = 0.06 m: NOT calibrated") != std::string::npos);
+  CHECK(set.output.find("--set materials.sand.kn_N_per_m=7e7 replaces the calibrated kn_N_per_m = 60000000") != std::string::npos);
+  // a condition the case does not meet
+  const std::string gc = ground_text("kn_N_per_m = 6.0e7\n") + "\n[calibration.conditions]\nporosity = 0.2\n";
+  write_file_atomic(d / "ground.toml", gc);
+  const auto cond = test::run_ryudo("info " + c.string());
+  INFO(cond.output);
+  CHECK(cond.output.find("NOT calibrated") != std::string::npos);
+  CHECK(cond.output.find("materials.sand.porosity = 0.16 (the schema default) differs from the 0.2 the calibration holds for "
+                         "(calibration[0].conditions.porosity, line " + std::to_string(line_of(gc, "porosity")) + ")") !=
+        std::string::npos);
+  // a run of the uncalibrated case: run.log warns, summary.json says false
+  write_file_atomic(d / "ground.toml", ground_text("kn_N_per_m = 6.0e7\n", 0.06));
+  const auto r = test::run_ryudo("run " + c.string() + " --out " + (d / "out").string() + " --threads 1 --t-end 0.05");
+  INFO(r.output);
+  REQUIRE(r.rc == 0);
+  const std::string log = read_file(d / "out" / "tiny" / "run.log");
+  CHECK(log.find("ground: not calibrated for the radius it runs at: sand") != std::string::npos);
+  CHECK(test::summary(d / "out" / "tiny" / "summary.json")["ground_calibrated.sand"] == "false");
+}
+
+TEST_CASE("a calibration that sets the case's own values changes nothing: the same outputs as the case without ground.file",
+          "[ground]") {
+  const fs::path d = folder("ground_same");
+  write_file_atomic(d / "ground.toml", ground_text("kn_N_per_m = 5.0e7\nfriction_deg = 30.0\n"));
+  const fs::path c = tiny_case(d, "[ground]\nfile = \"ground.toml\"\n");
+  const auto a = test::run_ryudo("run " + c.string() + " --out " + (d / "a").string() + " --threads 1");
+  const auto b = test::run_ryudo("run " + kTiny + " --out " + (d / "b").string() + " --threads 1");
+  INFO(a.output << b.output);
+  REQUIRE(a.rc == 0);
+  REQUIRE(b.rc == 0);
+  int files = 0;
+  // compare_runs compares the summary key by key: only the ground keys may differ
+  auto sa = test::summary(d / "a" / "tiny" / "summary.json"), sb = test::summary(d / "b" / "tiny" / "summary.json");
+  CHECK(sa["ground_calibrated.sand"] == "true");
+  for (auto* m : {&sa, &sb})
+    for (const char* k : {"ground_file", "ground_file_sha256", "ground_calibrated.sand", "wall_time_s", "peak_rss_bytes"}) m->erase(k);
+  CHECK(sa == sb);
+  const fs::path ra = d / "a" / "tiny", rb = d / "b" / "tiny";
+  for (const char* f : {"history.csv", "particles.pvd"}) CHECK(read_file(ra / f) == read_file(rb / f));
+  for (auto& e : fs::directory_iterator(rb / "vtu")) {
+    ++files;
+    CHECK(read_file(e.path()) == read_file(ra / "vtu" / e.path().filename()));
+  }
+  CHECK(files > 2);
+}
