@@ -320,3 +320,21 @@ TEST_CASE("a calibration that sets the case's own values changes nothing: the sa
   }
   CHECK(files > 2);
 }
+
+TEST_CASE("the example in docs/case-format.md is a ground file the reader accepts", "[ground]") {
+  const std::string doc = read_file(test::source("docs/case-format.md"));
+  const auto sec = doc.find("## The ground-calibration file");
+  REQUIRE(sec != std::string::npos);
+  const auto a = doc.find("```toml\n", sec), b = doc.find("```\n", a + 8);
+  REQUIRE(a != std::string::npos);
+  REQUIRE(b != std::string::npos);
+  const io::GroundFile g = io::parse_ground(doc.substr(a + 8, b - a - 8), "docs/case-format.md");
+  REQUIRE(g.entries.size() == 1);
+  const auto& e = g.entries[0];
+  CHECK(e.material == "No2_sand");
+  CHECK(e.set.size() == 4);
+  CHECK(*e.target_N_L == 20);
+  CHECK(*e.N_L_censored == 1);
+  CHECK(e.conditions.size() == 2);
+  CHECK(e.seeds.size() == 10);
+}
