@@ -112,8 +112,10 @@ Plan make_plan(const io::CaseFile& cs, const RunInputs* carried) {
       if (val != def)
         cs.fail(k + key, "found \"" + val + "\" (not implemented in the DEM contact loop yet)",
                 std::string("\"") + def + "\", the only value this version computes");
-    m.region = p.geometry.region(m.group);
-    if (!m.region) {
+    // group = "": a material with no region of its own, only the target of an improve modifier
+    // (modifiers.*.material; coupling/improve.cpp): nothing is packed with it
+    m.region = m.group.empty() ? nullptr : p.geometry.region(m.group);
+    if (!m.region && !m.group.empty()) {
       std::string have;
       for (auto& n : p.geometry.region_names()) have += (have.empty() ? "" : ", ") + n;
       cs.fail(k + "group", "no physical surface named '" + m.group + "' in the geometry",
@@ -133,12 +135,12 @@ Plan make_plan(const io::CaseFile& cs, const RunInputs* carried) {
     m.priority = spec.priority;
     const double a = m.r_lo * m.radius, b = m.r_hi * m.radius;
     const double er2 = (a * a + a * b + b * b) / 3.0;  // E[R²] for R uniform in [a, b]
-    m.est_discs = m.region->area() * (1 - m.porosity) / (M_PI * er2);
+    m.est_discs = m.region ? m.region->area() * (1 - m.porosity) / (M_PI * er2) : 0.0;
     const double rho_d = m.density_bulk / (1 - m.porosity);
     m.m_min = rho_d * M_PI * a * a;
     p.est_discs += m.est_discs;
     p.kmax = std::max({p.kmax, m.kn, m.ks});
-    p.m_min = p.m_min == 0 ? m.m_min : std::min(p.m_min, m.m_min);
+    if (m.region) p.m_min = p.m_min == 0 ? m.m_min : std::min(p.m_min, m.m_min);  // a modifier's target keeps its discs' masses
     p.materials.push_back(m);
   }
   if (cs.has("walls.kn_N_per_m")) p.kmax = std::max(p.kmax, cs.num("walls.kn_N_per_m"));
@@ -199,7 +201,8 @@ std::string Plan::summary() const {
   for (const auto& m : materials)
     s += fmt::format("material {:<14} group {:<14} law {:<10} γ_t {:.1f} kN/m³  R̄ {:.3f} m  n {:.3f}  "
                      "area {:.2f} m²  ≈ {:.0f} discs\n",
-                     m.name, m.group, m.law, m.unit_weight / 1e3, m.radius, m.porosity, m.region->area(), m.est_discs);
+                     m.name, m.group.empty() ? "(modifier)" : m.group, m.law, m.unit_weight / 1e3, m.radius, m.porosity,
+                     m.region ? m.region->area() : 0.0, m.est_discs);
   s += ground_summary();
   s += fmt::format("discs ≈ {:.0f}, contacts ≈ {:.0f}\n", est_discs, est_contacts);
   s += fmt::format("dt = {:.4g} s, dt_crit = {:.4g} s, dt/dt_crit = {:.3f} (k_max {:.4g} N/m, m_min {:.4g} kg/m)\n", dt,

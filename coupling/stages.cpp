@@ -155,6 +155,7 @@ PackReport pack_stage(Built& b, const Plan& plan) {
   std::vector<dem::PackRegion> regions;
   for (size_t k = 0; k < plan.materials.size(); ++k) {
     const auto& mt = plan.materials[k];
+    if (!mt.region) continue;  // group = "": an improve modifier's target, not packed
     for (const auto& loop : mt.region->loops) {
       dem::PackRegion r;
       r.id = static_cast<int>(k);

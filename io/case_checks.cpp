@@ -123,6 +123,7 @@ void check_case(const CaseFile& c) {
     std::map<std::string, std::string> owner;
     for (const auto& m : c.table_names("materials")) {
       const std::string grp = c.str("materials." + m + ".group");
+      if (grp.empty()) continue;  // "": an improve modifier's target, no region (several may have none)
       auto [it, fresh] = owner.emplace(grp, m);
       if (!fresh && c.integer("materials." + m + ".priority") == c.integer("materials." + it->second + ".priority"))
         c.fail("materials." + m + ".group",
@@ -167,7 +168,7 @@ void check_case_geometry(const CaseFile& c, const Geometry& geo) {
   if (c.str("geometry.kind") == "gmsh")
     for (const auto& m : c.table_names("materials")) {
       const std::string key = "materials." + m + ".group";
-      if (geo.region(c.str(key))) continue;
+      if (c.str(key).empty() || geo.region(c.str(key))) continue;  // "": an improve modifier's target (no region)
       std::string have;
       for (const auto& n : geo.region_names()) have += (have.empty() ? "" : ", ") + n;
       c.fail(key, "no physical surface named '" + c.str(key) + "' in the geometry", "one of: " + have);
