@@ -493,7 +493,7 @@ beam::Section check_section(const beam::Section& s) {
 
 void prepare_packing(dem::Model& m, const Plan& plan, dem::PackParams& pp) {
   if (plan.cs->table_names("piles").empty()) return;
-  const auto specs = read_piles(plan);
+  const auto& specs = plan.piles;
   const int nm = static_cast<int>(plan.materials.size());
   bool any = false;
   for (const auto& sp : specs) {
@@ -671,7 +671,7 @@ class Piles final : public RunExtension {
  public:
   explicit Piles(const Plan& plan) : cs_(*plan.cs) {
     if (cs_.num("outputs.history_interval_s") > 0) track_dt_ = cs_.num("outputs.history_interval_s");
-    for (auto& s : read_piles(plan)) piles_.emplace_back(std::make_unique<PileModel>(s));
+    for (const auto& s : plan.piles) piles_.emplace_back(std::make_unique<PileModel>(s));
     for (const auto& name : cs_.table_names("modifiers")) {
       const std::string k = "modifiers." + name + ".";
       Modifier md;

@@ -17,6 +17,7 @@
 #include "beam/section.hpp"
 #include "beam/steel.hpp"
 #include "coupling/extension.hpp"
+#include "coupling/pile_spec.hpp"
 #include "dem/model.hpp"
 #include "dem/pack.hpp"
 
@@ -28,26 +29,6 @@ class CaseFile;
 
 namespace ryudo::coupling {
 
-struct PileSpec {
-  std::string name;
-  std::vector<Vec2> axis;        // head first
-  double proxy_radius = 0;       // m
-  double E = 0, density = 7850;
-  // Per metre of wall (pile_section): A = 0 when not given (the beam then takes a solid wall of the
-  // proxy width for its axial stiffness and mass, and the steel check counts bending alone); Z = 0: no
-  // steel check.
-  beam::Section section;
-  int elements = 0;              // 0: one element per proxy spacing
-  bool head_fixed = false;       // head rotation held
-  std::string tip = "free";      // free (axial support only), pinned, fixed
-  double head_load = 0;          // N/m, +x, at the head node
-  beam::Grade grade = beam::Grade::SKY400;
-  double trench_fill_radius = 0.3;  // smallest fill disc / R̄ of the soil (0: the slot stays open); install = "slot" only
-  // "packed": the proxies are fixed discs while the soil is packed (radius expansion) and settled, so the
-  // soil is packed around the pile and no disc is absorbed; "slot": the proxies are placed in the settled
-  // soil, the overlapping discs absorbed and the slot filled (trench_fill_radius)
-  std::string install = "slot";
-};
 
 // One attached disc (a proxy or a glued soil disc).
 struct Attached {
@@ -141,9 +122,6 @@ class PileModel {
 // Piles of a case (nullptr when the case has no [piles.*] table). Input errors (a polyline
 // outside the soil, R ≤ 0, a modifier naming a missing pile or region) throw InputError (exit 2).
 std::unique_ptr<RunExtension> make_piles(const Plan& plan);
-
-// The pile specs of a case, validated against the plan's geometry.
-std::vector<PileSpec> read_piles(const Plan& plan);
 
 // The cross-section of pile `name` (piles.<name>.*) per metre of wall, through beam/section: a steel
 // pipe from D_m, t_m and spacing_m (beam::pipe_section, beam::per_metre), each of I_m4_per_m,

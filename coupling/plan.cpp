@@ -183,6 +183,7 @@ Plan make_plan(const io::CaseFile& cs, const RunInputs* carried) {
     }
     p.motion_description = p.inputs.motion->description;
   }
+  p.piles = read_piles(p);
   p.est_contacts = 2.2 * p.est_discs;
   p.est_memory_bytes = p.est_discs * 400.0 + p.est_contacts * 600.0 + 64e6;
   const double phys = static_cast<double>(physical_memory_bytes());

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "coupling/base_motion.hpp"
+#include "coupling/pile_spec.hpp"
 #include "io/case.hpp"
 #include "io/geometry.hpp"
 #include "io/ground.hpp"
@@ -55,6 +56,7 @@ struct Plan {
   io::Geometry geometry;
   std::vector<MaterialPlan> materials;
   GroundPlan ground;
+  std::vector<PileSpec> piles;  // [piles.*], read once (read_piles) and checked against the geometry
   std::vector<Vec2> water_table;  // empty: dry
   double gravity = 9.81;
   double est_discs = 0;
