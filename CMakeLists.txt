@@ -97,6 +97,7 @@ target_compile_definitions(ryudo_verification PRIVATE RYUDO_SOURCE_ROOT="${CMAKE
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 add_executable(ryudo ${app_srcs})
 target_link_libraries(ryudo PRIVATE ryudo_verification CLI11::CLI11)
+include(RyudoInstall)  # cmake --install: bin/ryudo, share/ryudo/{cases,tools,shared}, share/doc/ryudo
 
 # Tests: every tests/**/*_test.cpp is one Catch2 executable.
 enable_testing()

@@ -7,6 +7,7 @@
 #include <cstdlib>
 
 #include "core/error.hpp"
+#include "io/paths.hpp"
 
 namespace ryudo::app {
 namespace fs = std::filesystem;
@@ -17,6 +18,7 @@ fs::path find_tool_script(const std::string& name) {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) dirs.push_back(exe.parent_path().parent_path() / "tools");
+  if (const fs::path d = io::install_data_dir(); !d.empty()) dirs.push_back(d / "tools");  // cmake --install
   const fs::path src = fs::path(__FILE__);  // app/python_tool.cpp
   if (src.is_absolute()) dirs.push_back(src.parent_path().parent_path() / "tools");
   std::string looked;

@@ -7,7 +7,8 @@
 namespace ryudo::app {
 
 // tools/<name>, searched in this order: $RYUDO_TOOLS; <folder of the executable>/../tools (a build
-// folder inside the checkout); the source tree this file was compiled from. InputError if absent.
+// folder inside the checkout); an install's share/ryudo/tools (io::install_data_dir); the source tree
+// this file was compiled from. InputError if absent.
 std::filesystem::path find_tool_script(const std::string& name);
 
 // Checks that `python` is executable (InputError naming `needs` otherwise), runs python script args...

@@ -1,4 +1,5 @@
 #include "io/motion_spectrum.hpp"
+#include "io/paths.hpp"
 
 #include <fmt/format.h>
 
@@ -159,6 +160,8 @@ std::string spectrum_csv(const std::vector<SpectrumPoint>& s, double damping, co
 #define RYUDO_SOURCE_ROOT "."
 #endif
 std::filesystem::path fig_spectra_script() {
+  if (const auto d = install_data_dir(); !d.empty() && std::filesystem::exists(d / "tools" / "fig_spectra.py"))
+    return d / "tools" / "fig_spectra.py";  // an installed ryudo: its own copy
   return std::filesystem::path(RYUDO_SOURCE_ROOT) / "tools" / "fig_spectra.py";
 }
 

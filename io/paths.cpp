@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "core/error.hpp"
 
@@ -12,7 +13,20 @@
 #define RYUDO_SOURCE_ROOT "."
 #endif
 
+#ifndef RYUDO_DATA_FROM_BIN
+#define RYUDO_DATA_FROM_BIN "../share/ryudo"
+#endif
+
 namespace ryudo::io {
+
+std::filesystem::path install_data_dir() {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return {};
+  const fs::path d = (exe.parent_path() / RYUDO_DATA_FROM_BIN).lexically_normal();
+  return fs::is_directory(d / "cases", ec) ? d : fs::path();
+}
 
 std::filesystem::path shared_root() {
   namespace fs = std::filesystem;
@@ -23,8 +37,10 @@ std::filesystem::path shared_root() {
                        "the path of the shared data folder (holding data/ and bench/)");
     return p;
   }
-  for (fs::path p : {fs::path(RYUDO_SOURCE_ROOT) / ".." / "shared", fs::current_path() / ".." / "shared",
-                     fs::path(RYUDO_SOURCE_ROOT) / "shared"})
+  std::vector<fs::path> dirs = {fs::path(RYUDO_SOURCE_ROOT) / ".." / "shared", fs::current_path() / ".." / "shared",
+                                fs::path(RYUDO_SOURCE_ROOT) / "shared"};
+  if (const fs::path d = install_data_dir(); !d.empty()) dirs.push_back(d / "shared");
+  for (const fs::path& p : dirs)
     if (fs::is_directory(p / "data")) return fs::weakly_canonical(p);
   throw InputError("", "RYUDO_SHARED",
                    "the shared data folder was not found (RYUDO_SHARED is unset, no 'shared' folder "

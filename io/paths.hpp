@@ -6,7 +6,14 @@
 
 namespace ryudo::io {
 
-// The shared data root; throws InputError naming RYUDO_SHARED if it cannot be found.
+// The data folder of an installed ryudo (`cmake --install`: <prefix>/share/ryudo, holding cases/,
+// tools/ and shared/), found beside the running executable (<exe>/../share/ryudo); empty when the
+// executable is not an installed one (a build folder).
+std::filesystem::path install_data_dir();
+
+// The shared data root; throws InputError naming RYUDO_SHARED if it cannot be found. Searched:
+// $RYUDO_SHARED, the folder `shared` beside the source tree, beside the working folder, the source
+// tree's own shared/, an install's share/ryudo/shared.
 std::filesystem::path shared_root();
 // Resolves a path from a case file: "${RYUDO_SHARED}/..." or "shared:..." go to shared_root(),
 // a relative path is taken relative to `base_dir` (the case file's folder).

@@ -3,6 +3,7 @@
 #include <cstdlib>
 
 #include "core/error.hpp"
+#include "io/paths.hpp"
 
 #ifndef RYUDO_SOURCE_ROOT
 #define RYUDO_SOURCE_ROOT ""
@@ -20,6 +21,7 @@ fs::path project_root() {
                        "the path of a ryudo checkout or install (the folder holding cases/)");
     return e;
   }
+  if (const fs::path d = io::install_data_dir(); !d.empty()) return d;  // an installed ryudo: its share/ryudo
   const fs::path src = RYUDO_SOURCE_ROOT;
   if (!src.empty() && fs::is_directory(src / "cases")) return src;
   throw InputError("", "RYUDO_ROOT",

@@ -1,6 +1,7 @@
 #pragma once
 // Where `ryudo verify` finds the project's cases and writes its results, whatever the working folder:
-// the cases from $RYUDO_ROOT, else the source tree the binary was built from (RYUDO_SOURCE_ROOT, a
+// the cases from $RYUDO_ROOT, else an install's share/ryudo beside the executable (`cmake --install`,
+// io::install_data_dir), else the source tree the binary was built from (RYUDO_SOURCE_ROOT, a
 // compile definition), else an error naming both; the results under the output root `ryudo verify
 // --out` sets ($RYUDO_OUT, else ./out).
 #include <filesystem>
