@@ -192,7 +192,7 @@ int run_dem(CLI::App& sub) {
     if (o.dem_test == "small") {
       // small strain-controlled cycles about the consolidated state (drained: the law's iwan_dry twin),
       // beside the first loading of the monotonic test at the same strain (its secant τ(γ_a)/γ_a)
-      std::vector<std::vector<double>> Gs(o.small_amplitudes.size()), Gf(o.small_amplitudes.size());
+      std::vector<std::vector<double>> Gs(o.small_amplitudes.size()), Gf(o.small_amplitudes.size()), Gi(o.small_amplitudes.size());
       for (int i = 0; i < K; ++i) {
         SimpleShearSpec dry = c.spec;
         dry.radius = R;
@@ -227,17 +227,20 @@ int run_dem(CLI::App& sub) {
                                  S.porosity, r.G_secant_Pa, S.K_oed_Pa, r.cycles / r.frequency, r.wall_s, dry.seed);
           Gs[a].push_back(r.G_secant_Pa);
           Gf[a].push_back(gfirst);
+          Gi[a].push_back(r.G_interior_Pa);
         }
       }
       if (K > 1)
         for (std::size_t a = 0; a < o.small_amplitudes.size(); ++a) {
-          const SeedStats g = sample_stats(Gs[a]), f = sample_stats(Gf[a]);
+          const SeedStats g = sample_stats(Gs[a]), f = sample_stats(Gf[a]), gi = sample_stats(Gi[a]);
           fmt::print("DEM small cycles R = {} m, γ_a {:.3g}, seeds {}–{}: G_secant mean {:.4g} Pa (sd {:.3g}, {:.1f} %; se {:.3g}); "
+                     "G over the interior strain mean {:.4g} Pa (sd {:.3g}, {:.1f} %; se {:.3g}); "
                      "first loading mean {:.4g} Pa (sd {:.3g}, se {:.3g})\n",
-                     R, o.small_amplitudes[a], c.spec.seed, c.spec.seed + K - 1, g.mean, g.sd, 100.0 * g.sd / g.mean, g.se, f.mean,
-                     f.sd, f.se);
+                     R, o.small_amplitudes[a], c.spec.seed, c.spec.seed + K - 1, g.mean, g.sd, 100.0 * g.sd / g.mean, g.se, gi.mean,
+                     gi.sd, 100.0 * gi.sd / gi.mean, gi.se, f.mean, f.sd, f.se);
           stats_row(R, "small", fmt::format("{}", o.small_amplitudes[a]), g, "G_secant_Pa");
           stats_row(R, "small", fmt::format("{}", o.small_amplitudes[a]), f, "G_first_loading_Pa");
+          stats_row(R, "small", fmt::format("{}", o.small_amplitudes[a]), gi, "G_interior_Pa");
         }
       continue;
     }

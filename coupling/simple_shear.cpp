@@ -109,6 +109,9 @@ Specimen build_specimen(const SimpleShearSpec& spec) {
     bad("material.rolling_friction", spec.rolling_friction, "a rolling friction coefficient μ_r in [0, 2)");
   if (!(spec.iwan_equilibrium_s >= 0 && spec.iwan_equilibrium_s < 20))
     bad("specimen.iwan_equilibrium_s", spec.iwan_equilibrium_s, "a hold of 0–20 s (0: off)");
+  // the periodic cell's grid needs 3 cells of 2 R_max + skin ≈ 2.6 R̄ across the period (dem/neighbour.cpp)
+  if (spec.periodic && !(spec.width >= 8.0 * spec.radius))
+    bad("specimen.width_m", spec.width, "a periodic specimen at least 8 R̄ wide");
   if (!(spec.unit_weight > 5e3 && spec.unit_weight < 3e4))
     bad("specimen.unit_weight_N_per_m3", spec.unit_weight, "5e3–3e4 N/m³ (given in kN/m³?)");
 
@@ -135,6 +138,7 @@ Specimen build_specimen(const SimpleShearSpec& spec) {
   const auto pr = dem::pack_regions(m, {reg}, pp);
   S.porosity = pr.regions.at(0).porosity;
   S.discs = m.size();
+  if (spec.periodic) m.set_periodic_x(0.0, spec.width);  // packed between the polygon's sides: they touch across the seam
   m.set_law(0, 0, law);
   m.set_law(0, kWallMaterial, dem::LinearLaw::Params{kn, kn, 0.0, 0.0, 0.0});  // frictionless walls
   if (spec.rolling_friction > 0) m.set_rolling_friction(0, 0, spec.rolling_friction);  // disc–disc only
@@ -164,11 +168,12 @@ Specimen build_specimen(const SimpleShearSpec& spec) {
   for (int id : S.base) m.set_disc_follow_group(id, 0);
   for (int id : S.platen) m.set_disc_follow_group(id, 1);
   // walls: base (group 0), top (group 1, just above the platen layer), laminar side segments
-  const double x0 = -R, x1 = spec.width + R;
+  // periodic: the base and top walls cross the seam by a width on either side (the platen travels γ H)
+  const double x0 = spec.periodic ? -spec.width : -R, x1 = spec.periodic ? 2.0 * spec.width : spec.width + R;
   m.add_wall({{x0, ymin}, {x1, ymin}, kWallMaterial, 0});
   m.add_wall({{x1, ymax + 0.05 * R}, {x0, ymax + 0.05 * R}, kWallMaterial, 1});
-  S.segments = std::max(4, static_cast<int>(std::lround((ymax - ymin) / (2.0 * R))));
-  const double hseg = (ymax + 0.05 * R - ymin) / S.segments;
+  S.segments = spec.periodic ? 0 : std::max(4, static_cast<int>(std::lround((ymax - ymin) / (2.0 * R))));
+  const double hseg = (ymax + 0.05 * R - ymin) / std::max(1, S.segments);
   for (int k = 0; k < S.segments; ++k) {
     const double ya = ymin + k * hseg, yc = ya + hseg;
     m.add_wall({{0.0, yc}, {0.0, ya}, kWallMaterial, 2 + k});
@@ -450,14 +455,14 @@ SimpleShearCase read_simple_shear_case(const std::string& path) {
   for (auto&& [k, v] : sp) {
     static const char* known[] = {"width_m", "height_m", "radius_m", "porosity", "unit_weight_N_per_m3", "sigma_v_Pa",
                                   "seed", "damping_shear", "damping_consolidation", "threads",
-                                  "pack_mean_overlap", "pack_max_overlap", "iwan_equilibrium_s"};
+                                  "pack_mean_overlap", "pack_max_overlap", "iwan_equilibrium_s", "periodic_x"};
     bool ok = false;
     for (const char* q : known) ok = ok || k.str() == q;
     if (!ok)
       throw InputError(path, fmt::format("specimen.{} (line {})", k.str(), v.source().begin.line), "unknown key",
                        "one of width_m, height_m, radius_m, porosity, unit_weight_N_per_m3, sigma_v_Pa, seed, "
                        "damping_shear, damping_consolidation, threads, pack_mean_overlap, pack_max_overlap, "
-                       "iwan_equilibrium_s");
+                       "iwan_equilibrium_s, periodic_x");
   }
   SimpleShearSpec& s = c.spec;
   s.width = num(sp, "specimen", "width_m", true, 0);
@@ -473,6 +478,11 @@ SimpleShearCase read_simple_shear_case(const std::string& path) {
   s.pack_mean_overlap = num(sp, "specimen", "pack_mean_overlap", false, s.pack_mean_overlap);
   s.pack_max_overlap = num(sp, "specimen", "pack_max_overlap", false, s.pack_max_overlap);
   s.iwan_equilibrium_s = num(sp, "specimen", "iwan_equilibrium_s", false, s.iwan_equilibrium_s);
+  if (const toml::node* n = sp.get("periodic_x")) {
+    const auto* v = n->as_boolean();  // not value<bool>(): it would take 1 for true
+    if (!v) throw InputError(path, fmt::format("specimen.periodic_x (line {})", n->source().begin.line), "not a boolean", "true or false");
+    s.periodic = v->get();
+  }
   const auto& mt = table("material");
   s.law = mt["law"].value_or(std::string("iwan_sand"));
   for (auto&& [k, v] : mt) {
@@ -953,7 +963,7 @@ SmallCycleResult run_small_cycles(Specimen& S, double amplitude, int cycles, dou
       const int id = m.id(q);
       const double y = yp[id];
       if (y < ylo || y > yhi) continue;
-      const double d = xp[id] - xm[id];
+      const double d = m.min_image_dx(xp[id] - xm[id]);  // a disc that crossed the seam between the peaks
       sx += y; sy += d; sxx += y * y; sxy += y * d;
       ++cnt;
     }

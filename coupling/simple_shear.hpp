@@ -8,7 +8,8 @@
 //     servo on the vertical total stress σ_v = Σ F_y(platen discs)/W and whose horizontal velocity
 //     is a servo on τ → 0 while consolidating and γ̇·H (H = platen − base layer centre distance); a top wall (group 1) keeps corner discs in;
 //   * each side wall is a stack of frictionless segments; segment k (both sides) is wall group
-//     2 + k and moves horizontally with γ̇·(y_k − y_base) (the laminar rings of a simple-shear box).
+//     2 + k and moves horizontally with γ̇·(y_k − y_base) (the laminar rings of a simple-shear box);
+//     with SimpleShearSpec::periodic there are no side walls: the specimen is periodic in x.
 // Measured: τ = −Σ F_x(platen discs)/W, σ_v, γ = ∫γ̇ dt, and the specimen's U/σ_ini, the
 // F_b0-weighted mean of u/σ_ini over its contacts (theory.md §2.5).
 //
@@ -50,6 +51,10 @@ struct SimpleShearSpec {
   // after consolidation, hold this long [s] under the Iwan shear, drained (u ≡ 0), servo on, then
   // store F_b0 again (every contact restarts from its settled Iwan force). 0: off.
   double iwan_equilibrium_s = 0.5;
+  // Periodic in x (the shear direction; dem Model::set_periodic_x over [0, width)): no side walls, the base and
+  // top walls extend one width past the seam on either side, the base and platen disc layers span the period
+  // (docs/effective-stress.md §10.5). false: the laminar box with rigid side segments, as before.
+  bool periodic = false;
   int threads = 1;
   std::string source = "specimen";     // for messages (file name)
 };
