@@ -971,7 +971,9 @@ SmallCycleResult run_small_cycles(Specimen& S, double amplitude, int cycles, dou
     if (cnt > 10 && den > 0) {
       r.gamma_interior_pp = (cnt * sxy - sx * sy) / den;
       r.gamma_imposed_pp = gam_p - gam_m;
-      if (r.gamma_interior_pp > 0) r.G_interior_Pa = (r.tau_plus_Pa - r.tau_minus_Pa) / r.gamma_interior_pp;
+      // the secant scaled by imposed/interior: τ̄± are means over |γ| ≥ 0.95 γ_a (at γ̄± ≈ ±0.98 γ_a), the snapshots are at
+      // the peaks (±γ_a); (τ̄⁺ − τ̄⁻)/γ_interior would read 1–2 % low (the periodic lattice of periodic_shear_test)
+      if (r.gamma_interior_pp > 0) r.G_interior_Pa = r.G_secant_Pa * r.gamma_imposed_pp / r.gamma_interior_pp;
     }
   }
   r.wall_s = seconds_since(t0w);

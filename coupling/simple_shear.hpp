@@ -130,7 +130,8 @@ struct SmallCycleResult {
   double tau_plus_Pa = 0, tau_minus_Pa = 0, sigma_v_mean_Pa = 0;
   // the interior's own strain: the slope d(Δx)/dy of the free discs' horizontal displacement between the
   // last cycle's two peaks, over the discs more than 2R̄ from the base and platen layers (peak to peak), and
-  // G over it; imposed_pp is the platen's 2γ_a for comparison (interior < imposed: the strain goes to the boundaries)
+  // G over it (G_secant × imposed/interior); imposed_pp is the platen's 2γ_a for comparison (interior < imposed: the strain goes to
+  // the boundaries)
   double gamma_interior_pp = 0, gamma_imposed_pp = 0, G_interior_Pa = 0;
   int cycles = 0;
   std::vector<ShearSample> samples;
