@@ -126,11 +126,16 @@ Built build_model(const Plan& plan, int threads) {
   auto add_polyline = [&](const io::Polyline& p, int mat, int group) {
     for (size_t k = 1; k < p.size(); ++k) m.add_wall({p[k - 1], p[k], mat, group});
   };
-  if (kind == "box") {
+  if (kind == "box" && cs.flag("geometry.periodic_x")) {  // calib (#20): periodic in x, no side walls, the base past the seam
+    const double x0 = plan.geometry.lo.x, x1 = plan.geometry.hi.x, y0 = plan.geometry.lo.y, w = x1 - x0;
+    m.add_wall({{x0 - w, y0}, {x1 + w, y0}, nm + 1, 0});
+    m.set_periodic_x(x0, x1);
+  } else if (kind == "box") {
     add_polyline(plan.geometry.curves.at("base")[0], nm + 1, 0);
     add_polyline(plan.geometry.curves.at("left")[0], nm, 1);
     add_polyline(plan.geometry.curves.at("right")[0], nm, 1);
   } else {
+    if (cs.flag("geometry.periodic_x")) cs.fail("geometry.periodic_x", "true", "false for a gmsh geometry (box cases only)");
     auto walls = cs.strs("geometry.walls");
     const std::string base = cs.has("geometry.base") ? cs.str("geometry.base") : (walls.empty() ? "" : walls[0]);
     if (base.empty()) cs.fail("geometry.base", "no base curve", "geometry.base or geometry.walls naming the base");

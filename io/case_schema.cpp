@@ -60,6 +60,7 @@ std::vector<KeySpec> build() {
       S("geometry.kind", "", {"box", "gmsh"}, "a rectangular box, or regions from a gmsh .geo file", true),
       F("geometry.width_m", "m", 0, 1e4, "", "box: width", 1e-2, 5e3, "given in cm or mm?"),
       F("geometry.height_m", "m", 0, 1e4, "", "box: height", 1e-2, 5e3, "given in cm or mm?"),
+      B("geometry.periodic_x", "false", "box: periodic in x (no side walls; the base wall extends a width past either side; docs/effective-stress.md §10.5)"),
       S("geometry.file", "", {}, "gmsh: the .geo file (relative to the case folder or ${RYUDO_SHARED}/...)"),
       A("geometry.walls", KeyType::StringArray, "", "[]",
         "gmsh: names of the physical curves that are walls (the base first, then sides, sheet piles)"),
