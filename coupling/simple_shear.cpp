@@ -212,8 +212,8 @@ Specimen build_specimen(const SimpleShearSpec& spec) {
   }
   if (k >= max_steps)
     throw InputError(spec.source, "specimen.sigma_v_Pa",
-                     fmt::format("consolidation to {:.4g} Pa did not converge in {} s (σ_v = {:.4g} Pa, unbalanced {:.2e})",
-                                 spec.sigma_v, spec.max_consolidation_s, S.sigma_v_now(), m.unbalanced_ratio()),
+                     fmt::format("consolidation to {:.4g} Pa did not converge in {} s (σ_v = {:.4g} Pa, τ = {:.4g} Pa, unbalanced {:.2e})",
+                                 spec.sigma_v, spec.max_consolidation_s, S.sigma_v_now(), S.tau(), m.unbalanced_ratio()),
                      "a specimen that consolidates (check K_n, R̄, porosity)");
   S.consolidation_s = k * dt;
   S.consolidation_eps_v = (H0 - S.height()) / H0;
@@ -455,14 +455,15 @@ SimpleShearCase read_simple_shear_case(const std::string& path) {
   for (auto&& [k, v] : sp) {
     static const char* known[] = {"width_m", "height_m", "radius_m", "porosity", "unit_weight_N_per_m3", "sigma_v_Pa",
                                   "seed", "damping_shear", "damping_consolidation", "threads",
-                                  "pack_mean_overlap", "pack_max_overlap", "iwan_equilibrium_s", "periodic_x"};
+                                  "pack_mean_overlap", "pack_max_overlap", "iwan_equilibrium_s", "periodic_x",
+                                  "max_consolidation_s"};
     bool ok = false;
     for (const char* q : known) ok = ok || k.str() == q;
     if (!ok)
       throw InputError(path, fmt::format("specimen.{} (line {})", k.str(), v.source().begin.line), "unknown key",
                        "one of width_m, height_m, radius_m, porosity, unit_weight_N_per_m3, sigma_v_Pa, seed, "
                        "damping_shear, damping_consolidation, threads, pack_mean_overlap, pack_max_overlap, "
-                       "iwan_equilibrium_s, periodic_x");
+                       "iwan_equilibrium_s, periodic_x, max_consolidation_s");
   }
   SimpleShearSpec& s = c.spec;
   s.width = num(sp, "specimen", "width_m", true, 0);
@@ -478,6 +479,9 @@ SimpleShearCase read_simple_shear_case(const std::string& path) {
   s.pack_mean_overlap = num(sp, "specimen", "pack_mean_overlap", false, s.pack_mean_overlap);
   s.pack_max_overlap = num(sp, "specimen", "pack_max_overlap", false, s.pack_max_overlap);
   s.iwan_equilibrium_s = num(sp, "specimen", "iwan_equilibrium_s", false, s.iwan_equilibrium_s);
+  s.max_consolidation_s = num(sp, "specimen", "max_consolidation_s", false, s.max_consolidation_s);
+  if (!(s.max_consolidation_s > 0 && s.max_consolidation_s <= 600))
+    throw InputError(path, "specimen.max_consolidation_s", fmt::format("{}", s.max_consolidation_s), "a simulated-time cap in (0, 600] s");
   if (const toml::node* n = sp.get("periodic_x")) {
     const auto* v = n->as_boolean();  // not value<bool>(): it would take 1 for true
     if (!v) throw InputError(path, fmt::format("specimen.periodic_x (line {})", n->source().begin.line), "not a boolean", "true or false");
