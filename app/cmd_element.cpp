@@ -192,7 +192,8 @@ int run_dem(CLI::App& sub) {
     if (o.dem_test == "small") {
       // small strain-controlled cycles about the consolidated state (drained: the law's iwan_dry twin),
       // beside the first loading of the monotonic test at the same strain (its secant τ(γ_a)/γ_a)
-      std::vector<std::vector<double>> Gs(o.small_amplitudes.size()), Gf(o.small_amplitudes.size()), Gi(o.small_amplitudes.size());
+      std::vector<std::vector<double>> Gs(o.small_amplitudes.size()), Gf(o.small_amplitudes.size()), Gi(o.small_amplitudes.size()),
+          Gm(o.small_amplitudes.size());
       for (int i = 0; i < K; ++i) {
         SimpleShearSpec dry = c.spec;
         dry.radius = R;
@@ -217,10 +218,11 @@ int run_dem(CLI::App& sub) {
           const double Gt = m0.G0 / (1.0 + ga / (m0.tau_max / m0.G0));
           fmt::print("DEM small cycles R = {} m{}: {} discs, γ_a {:.3g}, {} cycles at {:g} Hz: G_secant {:.4g} Pa, damping {:.3f}, "
                      "σ_v {:.4g} Pa; interior strain {:.3g} of the imposed {:.3g} (peak to peak), G over it {:.4g} Pa; "
-                     "first loading τ/γ at γ_a {:.4g} Pa ({} samples); backbone secant {:.4g} Pa; "
+                     "band medians: interior strain {:.3g}, G over it {:.4g} Pa; first loading τ/γ at γ_a {:.4g} Pa ({} samples); backbone secant {:.4g} Pa; "
                      "Iwan equilibrium unbalanced {:.2e}; wall {:.1f} s\n",
                      R, seed_tag(dry.seed), S.discs, ga, o.small_cycles, o.small_frequency, r.G_secant_Pa, r.damping,
-                     r.sigma_v_mean_Pa, r.gamma_interior_pp, r.gamma_imposed_pp, r.G_interior_Pa, gfirst, ns, Gt, base.iwan_equilibrium_ratio, r.wall_s);
+                     r.sigma_v_mean_Pa, r.gamma_interior_pp, r.gamma_imposed_pp, r.G_interior_Pa,
+                     r.gamma_interior_median_pp, r.G_interior_median_Pa, gfirst, ns, Gt, base.iwan_equilibrium_ratio, r.wall_s);
           std::fflush(stdout);
           write_samples(seed_dir(dry.seed) + fmt::format("dem_small_{}_g{:.0e}.csv", rt, ga), r.samples);
           summary += fmt::format("{},small_{:g},,{},{:.5f},,,,,,,{:.6e},,{:.6e},{:.4f},{:.2f},,,,,,,{}\n", R, ga, S.discs,
@@ -228,19 +230,21 @@ int run_dem(CLI::App& sub) {
           Gs[a].push_back(r.G_secant_Pa);
           Gf[a].push_back(gfirst);
           Gi[a].push_back(r.G_interior_Pa);
+          Gm[a].push_back(r.G_interior_median_Pa);
         }
       }
       if (K > 1)
         for (std::size_t a = 0; a < o.small_amplitudes.size(); ++a) {
-          const SeedStats g = sample_stats(Gs[a]), f = sample_stats(Gf[a]), gi = sample_stats(Gi[a]);
+          const SeedStats g = sample_stats(Gs[a]), f = sample_stats(Gf[a]), gi = sample_stats(Gi[a]), gm = sample_stats(Gm[a]);
           fmt::print("DEM small cycles R = {} m, γ_a {:.3g}, seeds {}–{}: G_secant mean {:.4g} Pa (sd {:.3g}, {:.1f} %; se {:.3g}); "
                      "G over the interior strain mean {:.4g} Pa (sd {:.3g}, {:.1f} %; se {:.3g}); "
-                     "first loading mean {:.4g} Pa (sd {:.3g}, se {:.3g})\n",
+                     "G over the band-median interior strain mean {:.4g} Pa (sd {:.3g}, {:.1f} %; se {:.3g}); first loading mean {:.4g} Pa (sd {:.3g}, se {:.3g})\n",
                      R, o.small_amplitudes[a], c.spec.seed, c.spec.seed + K - 1, g.mean, g.sd, 100.0 * g.sd / g.mean, g.se, gi.mean,
-                     gi.sd, 100.0 * gi.sd / gi.mean, gi.se, f.mean, f.sd, f.se);
+                     gi.sd, 100.0 * gi.sd / gi.mean, gi.se, gm.mean, gm.sd, 100.0 * gm.sd / gm.mean, gm.se, f.mean, f.sd, f.se);
           stats_row(R, "small", fmt::format("{}", o.small_amplitudes[a]), g, "G_secant_Pa");
           stats_row(R, "small", fmt::format("{}", o.small_amplitudes[a]), f, "G_first_loading_Pa");
           stats_row(R, "small", fmt::format("{}", o.small_amplitudes[a]), gi, "G_interior_Pa");
+          stats_row(R, "small", fmt::format("{}", o.small_amplitudes[a]), gm, "G_interior_median_Pa");
         }
       continue;
     }

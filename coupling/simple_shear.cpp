@@ -971,6 +971,40 @@ SmallCycleResult run_small_cycles(Specimen& S, double amplitude, int cycles, dou
       sx += y; sy += d; sxx += y * y; sxy += y * d;
       ++cnt;
     }
+    // robust to rattlers and to the few discs that creep: the median Δx of each band of 4 R̄ (by height at the
+    // +γ_a peak), regressed on the bands' median heights
+    {
+      const int nb = std::max(3, static_cast<int>(std::lround((yhi - ylo) / (4.0 * R))));
+      std::vector<std::vector<double>> bd(nb), by(nb);
+      for (std::size_t q = 0; q < m.size(); ++q) {
+        if (m.flags()[q] & dem::kFixed) continue;
+        const int id = m.id(q);
+        const double y = yp[id];
+        if (y < ylo || y > yhi) continue;
+        const int b = std::clamp(static_cast<int>((y - ylo) / (yhi - ylo) * nb), 0, nb - 1);
+        bd[b].push_back(m.min_image_dx(xp[id] - xm[id]));
+        by[b].push_back(y);
+      }
+      auto median = [](std::vector<double>& v) {
+        std::sort(v.begin(), v.end());
+        const std::size_t n = v.size();
+        return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+      };
+      double bx = 0, bdy = 0, bxx = 0, bxy = 0;
+      int nbu = 0;
+      for (int b = 0; b < nb; ++b) {
+        if (bd[b].size() < 5) continue;
+        const double yb = median(by[b]), db = median(bd[b]);
+        bx += yb; bdy += db; bxx += yb * yb; bxy += yb * db;
+        ++nbu;
+      }
+      const double bden = nbu * bxx - bx * bx;
+      if (nbu >= 3 && bden > 0) {
+        r.gamma_interior_median_pp = (nbu * bxy - bx * bdy) / bden;
+        if (r.gamma_interior_median_pp > 0 && gam_p - gam_m > 0)
+          r.G_interior_median_Pa = r.G_secant_Pa * (gam_p - gam_m) / r.gamma_interior_median_pp;
+      }
+    }
     const double den = cnt * sxx - sx * sx;
     if (cnt > 10 && den > 0) {
       r.gamma_interior_pp = (cnt * sxy - sx * sy) / den;

@@ -133,6 +133,8 @@ struct SmallCycleResult {
   // G over it (G_secant × imposed/interior); imposed_pp is the platen's 2γ_a for comparison (interior < imposed: the strain goes to
   // the boundaries)
   double gamma_interior_pp = 0, gamma_imposed_pp = 0, G_interior_Pa = 0;
+  // the same from the median Δx of bands 4 R̄ high (robust to rattlers and creeping discs), and G over it
+  double gamma_interior_median_pp = 0, G_interior_median_Pa = 0;
   int cycles = 0;
   std::vector<ShearSample> samples;
   double wall_s = 0;

@@ -78,6 +78,7 @@ TEST_CASE("periodic simple shear: a triangular lattice gives its exact G across 
                 r.gamma_imposed_pp, k.G, r.sigma_v_mean_Pa);
     CHECK(r.G_secant_Pa == Approx(k.G).epsilon(0.02));
     CHECK(r.G_interior_Pa == Approx(k.G).epsilon(0.01));
+    CHECK(r.G_interior_median_Pa == Approx(k.G).epsilon(0.01));
     CHECK(r.gamma_interior_pp == Approx(r.gamma_imposed_pp).epsilon(0.02));
     CHECK(std::fabs(r.sigma_v_mean_Pa / 98e3 - 1) < 0.01);
   }
