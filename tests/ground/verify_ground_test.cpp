@@ -17,6 +17,7 @@ TEST_CASE("verify ground writes its rows and its reference is the G ∝ depth sh
   ::setenv("RYUDO_VERIFY_GROUND_DURATION_S", "10", 1);
   ::setenv("RYUDO_VERIFY_GROUND_WIDTHS", "12", 1);
   ::setenv("RYUDO_VERIFY_GROUND_ELEMENT_SEEDS", "1", 1);
+  ::setenv("RYUDO_VERIFY_GROUND_ELEMENT_HZ", "0.5", 1);  // the default 0.125 Hz costs 4x
   ::setenv("RYUDO_ROOT", RYUDO_SOURCE_DIR, 1);
   const auto r = test::run_ryudo("verify ground --out test_out/verify_ground");
   INFO(r.output);

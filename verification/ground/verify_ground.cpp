@@ -1,6 +1,7 @@
 // ryudo verify ground (issue #20 item 6; docs/effective-stress.md §10.3): for a layer of a case, a settled,
 // submerged column of its discs (the material's contacts with its `iwan_dry` twin: the skeleton as waves
-// see it, no pore pressure) on a rigid rough base, frictionless side walls, shaken by a small broadband
+// see it, no pore pressure) on a rigid rough base, periodic in x (geometry.periodic_x; frictionless rigid side walls with
+// RYUDO_VERIFY_GROUND_PERIODIC=0), shaken by a small broadband
 // motion. Rows per column width: the first resonance of the surface/base transfer function (H1, Welch)
 // against the first mode of a 1-D shear beam with the G(z) the law implies at the column's stresses,
 // G(z) = G_Pa · σ'v(z)/σ_ini (the contact's tributary area A_c = F^n/σ_ini makes the contact stiffness,
@@ -33,7 +34,8 @@ constexpr double kGammaW = 9.81e3;  // the DEM's buoyancy (γ_w = ρ_w g, ρ_w =
 struct Layer {
   std::string case_file, name;
   double height = 6.0;
-  std::vector<double> widths = {24.0, 48.0};
+  bool periodic = true;  // geometry.periodic_x: no side walls (RYUDO_VERIFY_GROUND_PERIODIC=0: the rigid-walled box as before)
+  std::vector<double> widths = {12.0, 24.0};
   double duration = 30.0, rms = 0.05, f_lo = 0.5, f_hi = 20.0, segment = 8.0;
 };
 
@@ -83,6 +85,7 @@ kind = "box"
 width_m = {}
 height_m = {}
 water_level_m = {}
+periodic_x = {}
 [materials.{}]
 {}
 [stages.settle]
@@ -103,7 +106,7 @@ baseline = "none"
 vtu_interval_s = 0.0
 history_interval_s = 0.05
 )",
-                                       name, W, L.height, L.height, L.name, mat, L.duration, std::filesystem::absolute(mfile).string());
+                                       name, W, L.height, L.height, L.periodic ? "true" : "false", L.name, mat, L.duration, std::filesystem::absolute(mfile).string());
   const auto cfile = out / (name + ".toml");
   write_file_atomic(cfile, text);
   const auto cs = io::CaseFile::load(cfile, {"outputs.vtu_interval_s=1000"});
@@ -191,16 +194,20 @@ history_interval_s = 0.05
   return r;
 }
 
-// The element test's small-strain G at σ_v (docs/effective-stress.md §10.1): the layer's contacts (its
-// iwan_dry twin) in the 12 m × 12 m walled specimen, packed with the dike cases' stress relief and loaded to
-// σ_v, strain-controlled cycles of γ_a = 2e-5 at 0.5 Hz; G over the interior strain and the platen secant.
+// The element test's small-strain G at σ_v (docs/effective-stress.md §10.1, §10.5): the layer's contacts (its
+// iwan_dry twin) in the 12 m × 12 m periodic specimen (no side walls; walled with RYUDO_VERIFY_GROUND_PERIODIC=0),
+// packed with the dike cases' stress relief and loaded to σ_v, strain-controlled cycles of γ_a = 2e-5 at 0.125 Hz
+// (at 0.5 Hz the specimen's own inertia reads G low: k H cot k H = 0.97 at 134 kPa, 0.91 at 20 kPa, k = ω/V_s);
+// G over the interior strain and the platen secant.
 struct ElementG {
   std::vector<double> interior, secant;
 };
-ElementG element_G(const toml::table& mt, const std::string& source, double sigma_v, int seeds) {
+ElementG element_G(const toml::table& mt, const std::string& source, double sigma_v, int seeds, bool periodic, double hz) {
   coupling::SimpleShearSpec s;
   s.source = source;
   s.width = s.height = 12.0;
+  s.periodic = periodic;
+  s.max_consolidation_s = 60.0;  // a marginal seed of the stress-relief packing creeps for longer than 20 s (§10.5)
   s.radius = mt["radius_m"].value_or(0.3);
   s.porosity = mt["porosity"].value_or(0.16);
   s.unit_weight = mt["unit_weight_N_per_m3"].value_or(19e3);
@@ -220,7 +227,7 @@ ElementG element_G(const toml::table& mt, const std::string& source, double sigm
     coupling::SimpleShearSpec si = s;
     si.seed = 1 + static_cast<std::uint64_t>(i);
     coupling::Specimen S = coupling::build_specimen(si);
-    const auto r = coupling::run_small_cycles(S, 2e-5, 3, 0.5);
+    const auto r = coupling::run_small_cycles(S, 2e-5, 3, hz);
     e.interior.push_back(r.G_interior_Pa);
     e.secant.push_back(r.G_secant_Pa);
   }
@@ -233,6 +240,12 @@ void run(Report& rep) {
   L.case_file = (std::filesystem::path(root ? root : ".") / "cases" / "yodogawa_damaged" / "case.toml").string();
   L.name = "No2_sand";
   if (const char* d = std::getenv("RYUDO_VERIFY_GROUND_DURATION_S")) L.duration = std::atof(d);  // tests: a short record
+  if (const char* p = std::getenv("RYUDO_VERIFY_GROUND_PERIODIC")) {
+    if (std::string(p) != "0" && std::string(p) != "1")
+      throw InputError("", "RYUDO_VERIFY_GROUND_PERIODIC", p, "1 (periodic columns and element, the default) or 0 (rigid walls)");
+    L.periodic = std::string(p) == "1";
+    if (!L.periodic) L.widths = {24.0, 48.0};
+  }
   if (const char* w = std::getenv("RYUDO_VERIFY_GROUND_WIDTHS")) {  // e.g. "24,48,96"
     L.widths.clear();
     std::stringstream ss(w);
@@ -249,15 +262,21 @@ void run(Report& rep) {
   rep.info(cn, "layer G_Pa (Pa)", G);
   rep.info(cn, "layer sigma_ini_Pa (Pa)", sig);
   rep.info(cn, "contact_G_factor", kappa);
+  rep.info(cn, "lateral boundaries of the columns and the element test: periodic in x (1) or rigid frictionless walls (0)", L.periodic ? 1 : 0);
   // the element test at three stresses inside the column's range: G(σ') = a σ'^b by least squares in logs
   // over the seed means of the interior G; the shear beam with that profile predicts the column's f1
   const double gp0 = gt - kGammaW;
   const std::vector<double> sv = {0.25 * gp0 * L.height, 0.5 * gp0 * L.height, 0.9 * gp0 * L.height};
   int eseeds = 3;
   if (const char* k = std::getenv("RYUDO_VERIFY_GROUND_ELEMENT_SEEDS")) eseeds = std::max(1, std::atoi(k));
+  // the cycles' frequency: 0.125 Hz periodic (0.5 Hz walled, as before); RYUDO_VERIFY_GROUND_ELEMENT_HZ (tests: 0.5, faster)
+  double ehz = L.periodic ? 0.125 : 0.5;
+  if (const char* f = std::getenv("RYUDO_VERIFY_GROUND_ELEMENT_HZ")) ehz = std::atof(f);
+  if (!(ehz > 0 && ehz <= 10)) throw InputError("", "RYUDO_VERIFY_GROUND_ELEMENT_HZ", std::getenv("RYUDO_VERIFY_GROUND_ELEMENT_HZ"), "0 < f ≤ 10 Hz");
+  rep.info(cn + "/element", "small-cycle frequency (Hz)", ehz);
   std::vector<double> lx, ly;
   for (double sigma : sv) {
-    const auto e = element_G(mt, L.case_file + " [materials." + L.name + "] (element test)", sigma, eseeds);
+    const auto e = element_G(mt, L.case_file + " [materials." + L.name + "] (element test)", sigma, eseeds, L.periodic, ehz);
     const auto gi = coupling::sample_stats(e.interior), gs = coupling::sample_stats(e.secant);
     rep.info(cn + "/element", fmt::format("G over the interior strain at sigma_v {:.4g} Pa: mean of {} seeds (Pa)", sigma, gi.n), gi.mean);
     rep.info(cn + "/element", fmt::format("  its sd over the seeds (Pa) at sigma_v {:.4g} Pa", sigma), gi.sd);
