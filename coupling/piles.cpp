@@ -674,6 +674,8 @@ class Piles final : public RunExtension {
     for (auto& s : read_piles(plan)) piles_.emplace_back(std::make_unique<PileModel>(s));
     for (const auto& name : cs_.table_names("modifiers")) {
       const std::string k = "modifiers." + name + ".";
+      // improve: its own extension (coupling/improve.cpp); enabled = false: nothing
+      if (cs_.str(k + "kind") == "improve" || (cs_.has(k + "enabled") && !cs_.flag(k + "enabled"))) continue;
       Modifier md;
       md.name = name;
       md.kind = cs_.str(k + "kind");
@@ -706,7 +708,7 @@ class Piles final : public RunExtension {
       }
       mods_.push_back(md);
     }
-    for (const auto& name : cs_.table_names("modifiers")) regions_.push_back(nullptr), (void)name;
+    regions_.assign(mods_.size(), nullptr);
     for (size_t i = 0; i < mods_.size(); ++i)
       if (!mods_[i].group.empty()) regions_[i] = plan.geometry.region(mods_[i].group);
   }

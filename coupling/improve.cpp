@@ -1,0 +1,336 @@
+#include "coupling/improve.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "core/error.hpp"
+#include "core/log.hpp"
+#include "coupling/stages.hpp"
+#include "io/checkpoint.hpp"
+
+namespace ryudo::coupling {
+
+namespace {
+
+constexpr double kBondGap = 0.05;  // pairs within 0.05 R̄ of touching are bonded (as the bond modifier)
+
+double orient(Vec2 a, Vec2 b, Vec2 c) { return cross(b - a, c - a); }
+bool on_segment(Vec2 a, Vec2 b, Vec2 p) {
+  return std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y && p.y <= std::max(a.y, b.y);
+}
+// Segments ab and cd share a point (crossing, touching or overlapping).
+bool segments_meet(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
+  const double o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+  if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0))) return true;
+  return (o1 == 0 && on_segment(a, b, c)) || (o2 == 0 && on_segment(a, b, d)) || (o3 == 0 && on_segment(c, d, a)) ||
+         (o4 == 0 && on_segment(c, d, b));
+}
+
+std::string pt(Vec2 p) { return fmt::format("[{:g}, {:g}]", p.x, p.y); }
+
+// Keys of the other modifier kinds (an improve modifier with one of them is a mistake, not a no-op).
+const char* kOtherKindKeys[] = {"pile", "band_m", "depth_m", "factor", "include_pile", "pile_bond"};
+// Keys only an improve modifier reads.
+const char* kImproveKeys[] = {"polygon", "material"};
+
+struct Zone {
+  std::string name;
+  std::vector<Vec2> polygon;        // empty: the group's region
+  const io::Region* region = nullptr;
+  int material = -1;                // index in plan.materials
+  double tensile = INFINITY, shear = INFINITY, bond_kn = -1, bond_ks = -1;
+};
+
+// What the rest of the run reads after install (checkpointed).
+struct ZoneResult {
+  std::string name;
+  long discs = 0;
+  double area = 0;
+  std::uint64_t bond_first = 0, bonds = 0;
+  double shear = INFINITY;
+};
+
+class Improve final : public RunExtension {
+ public:
+  explicit Improve(std::vector<Zone> zones) : zones_(std::move(zones)) {}
+  const char* name() const override { return "improve"; }
+
+  void install(Built& b, const Plan& plan) override {
+    dem::Model& m = b.model;
+    const auto& cs = *plan.cs;
+    const int nm = static_cast<int>(plan.materials.size());
+    results_.clear();
+    for (const Zone& z : zones_) {
+      const std::string k = "modifiers." + z.name + ".";
+      const auto& mt = plan.materials[z.material];
+      std::vector<int> ids;
+      double area = 0;
+      for (size_t s = 0; s < m.size(); ++s) {
+        if ((m.flags()[s] & dem::kFixed) || m.material()[s] >= nm) continue;  // fixed discs, pile proxies, other modifiers' copies
+        const Vec2 q{m.x()[s], m.y()[s]};
+        if (z.region ? z.region->contains(q) : polygon_contains(z.polygon, q)) {
+          ids.push_back(m.id(s));
+          area += M_PI * m.radius()[s] * m.radius()[s];
+        }
+      }
+      if (ids.empty())
+        cs.fail(k + (z.region ? "group" : "polygon"), "no settled soil disc has its centre inside the zone",
+                "a zone that holds settled soil discs");
+      std::sort(ids.begin(), ids.end());
+      int max_id = 0;
+      for (size_t s = 0; s < m.size(); ++s) max_id = std::max(max_id, m.id(s));
+      std::vector<char> in(max_id + 1, 0);
+      for (int id : ids) {
+        in[id] = 1;
+        m.set_disc_material(id, z.material);
+      }
+      const double kn_c = z.bond_kn > 0 ? z.bond_kn : mt.kn, ks_c = z.bond_ks > 0 ? z.bond_ks : kn_c;
+      dem::BondParams bp;
+      bp.kn_per_area = dem::bond_stiffness_per_area(kn_c, mt.radius);
+      bp.ks_per_area = dem::bond_stiffness_per_area(ks_c, mt.radius);
+      bp.tensile_Pa = z.tensile;
+      bp.shear_Pa = z.shear;
+      ZoneResult r;
+      r.name = z.name;
+      r.discs = static_cast<long>(ids.size());
+      r.area = area;
+      r.bond_first = m.bond_count(false);
+      r.bonds = static_cast<std::uint64_t>(m.bond_pairs([&](int a, int c) { return in[a] && in[c]; }, bp, kBondGap * mt.radius));
+      r.shear = z.shear;
+      log::info("modifier {}: improved ground, {} disc(s) ({:.3f} m² of discs) take material {}, {} bond(s) (k̄_n {:.4g} Pa/m, "
+                "tensile {:.4g} Pa, shear {:.4g} Pa)",
+                z.name, ids.size(), area, mt.name, r.bonds, bp.kn_per_area, bp.tensile_Pa, bp.shear_Pa);
+      results_.push_back(r);
+    }
+  }
+
+  void finish(Built& b, const std::filesystem::path&, io::JsonObject& sum) override {
+    long discs = 0, bonds = 0, broken = 0, rated = 0;
+    double area = 0, rmax = 0, rsum = 0;
+    const auto all = b.model.bonds();
+    for (const ZoneResult& r : results_) {
+      discs += r.discs;
+      area += r.area;
+      for (std::uint64_t k = r.bond_first; k < r.bond_first + r.bonds && k < all.size(); ++k) {
+        ++bonds;
+        if (!all[k].intact) ++broken;
+        if (!std::isfinite(r.shear)) continue;
+        const double q = all[k].intact ? all[k].tau / r.shear : 1.0;
+        rmax = std::max(rmax, q);
+        rsum += q;
+        ++rated;
+      }
+    }
+    sum.set("improved_discs", discs);
+    sum.set("improved_area_m2", area);
+    sum.set("improved_bonds", bonds);
+    sum.set("improved_bonds_broken", broken);
+    if (rated > 0) {
+      sum.set("improved_tau_ratio_max", rmax);
+      sum.set("improved_tau_ratio_mean", rsum / static_cast<double>(rated));
+    }
+  }
+
+  bool save_state(const Built&, std::string& out) const override {
+    io::ByteWriter w;
+    w.put<std::uint32_t>(kStateVersion);
+    w.put<std::uint64_t>(results_.size());
+    for (const ZoneResult& r : results_) {
+      w.put_string(r.name);
+      w.put<long>(r.discs);
+      w.put<double>(r.area);
+      w.put<std::uint64_t>(r.bond_first);
+      w.put<std::uint64_t>(r.bonds);
+      w.put<double>(r.shear);
+    }
+    out = w.bytes();
+    return true;
+  }
+  bool load_state(Built&, const Plan&, const std::string& in) override {
+    io::ByteReader r(in, "checkpoint section ext.improve");
+    if (r.get<std::uint32_t>() != kStateVersion) throw InputError("checkpoint section ext.improve", "", "another state version", "version 1");
+    const auto n = r.get<std::uint64_t>();
+    if (n != zones_.size())
+      throw InputError("checkpoint section ext.improve", "", fmt::format("{} improved zone(s)", n),
+                       fmt::format("the case's {} enabled improve modifier(s)", zones_.size()));
+    std::vector<ZoneResult> v(n);
+    for (auto& z : v) {
+      z.name = r.get_string();
+      z.discs = r.get<long>();
+      z.area = r.get<double>();
+      z.bond_first = r.get<std::uint64_t>();
+      z.bonds = r.get<std::uint64_t>();
+      z.shear = r.get<double>();
+    }
+    results_ = std::move(v);
+    return true;
+  }
+
+ private:
+  static constexpr std::uint32_t kStateVersion = 1;
+  std::vector<Zone> zones_;
+  std::vector<ZoneResult> results_;
+};
+
+bool enabled(const io::CaseFile& cs, const std::string& k) { return !cs.has(k + "enabled") || cs.flag(k + "enabled"); }
+
+}  // namespace
+
+double polygon_area(const std::vector<Vec2>& p) {
+  double a = 0;
+  for (size_t i = 0, n = p.size(); i < n; ++i) a += cross(p[i], p[(i + 1) % n]);
+  return 0.5 * a;
+}
+
+bool polygon_contains(const std::vector<Vec2>& p, Vec2 q) {
+  bool in = false;
+  for (size_t i = 0, n = p.size(), j = n - 1; i < n; j = i++)
+    if ((p[i].y > q.y) != (p[j].y > q.y) && q.x < (p[j].x - p[i].x) * (q.y - p[i].y) / (p[j].y - p[i].y) + p[i].x) in = !in;
+  return in;
+}
+
+bool polygon_self_intersects(const std::vector<Vec2>& p, std::size_t* ea, std::size_t* eb) {
+  const size_t n = p.size();
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = i + 1; j < n; ++j) {
+      const Vec2 a = p[i], b = p[(i + 1) % n], c = p[j], d = p[(j + 1) % n];
+      const bool adjacent = j == i + 1 || (i == 0 && j == n - 1);
+      bool meet;
+      if (adjacent) {
+        // adjacent edges share one end; they meet elsewhere only when they fold back on each other
+        const Vec2 shared = j == i + 1 ? b : a, u = j == i + 1 ? a : b, w = j == i + 1 ? d : c;
+        meet = orient(shared, u, w) == 0 && dot(u - shared, w - shared) > 0;
+      } else {
+        meet = segments_meet(a, b, c, d);
+      }
+      if (meet) {
+        if (ea) *ea = i;
+        if (eb) *eb = j;
+        return true;
+      }
+    }
+  return false;
+}
+
+void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo) {
+  const auto mats = cs.table_names("materials");
+  std::vector<std::string> named;
+  for (const auto& name : cs.table_names("modifiers")) {
+    const std::string k = "modifiers." + name + ".";
+    if (cs.str(k + "kind") != "improve") {
+      for (const char* key : kImproveKeys)
+        if (cs.has(k + key))
+          cs.fail(k + key, fmt::format("{} on a modifier of kind \"{}\"", key, cs.str(k + "kind")),
+                  "polygon and material only with kind = \"improve\"");
+      continue;
+    }
+    for (const char* key : kOtherKindKeys)
+      if (cs.has(k + key))
+        cs.fail(k + key, fmt::format("{}, a key of the bond and scale_stiffness modifiers", key),
+                "for kind = \"improve\": polygon or group, material, bond_tensile_Pa, bond_shear_Pa, bond_kn_N_per_m, "
+                "bond_ks_N_per_m, enabled");
+    const bool has_poly = cs.has(k + "polygon"), has_group = cs.has(k + "group");
+    if (has_poly == has_group)
+      cs.fail(k + (has_poly ? "group" : "polygon"), has_poly ? "both polygon and group" : "neither polygon nor group",
+              "the zone: polygon = [[x, y], ...] (m) or group = a gmsh physical surface, one of the two");
+    if (has_poly) {
+      const auto p = cs.points(k + "polygon");
+      if (p.size() < 3) cs.fail(k + "polygon", fmt::format("{} point(s)", p.size()), "at least 3 points [[x, y], ...]");
+      for (size_t i = 0; i < p.size(); ++i) {
+        if (p[i].x < geo.lo.x - 1e-9 || p[i].x > geo.hi.x + 1e-9 || p[i].y < geo.lo.y - 1e-9 || p[i].y > geo.hi.y + 1e-9)
+          cs.fail(k + "polygon",
+                  fmt::format("point {} {} lies outside the model (x from {:g} to {:g} m, y from {:g} to {:g} m)", i, pt(p[i]),
+                              geo.lo.x, geo.hi.x, geo.lo.y, geo.hi.y),
+                  "every point inside the model's bounding box");
+        if (p[i].x == p[(i + 1) % p.size()].x && p[i].y == p[(i + 1) % p.size()].y)
+          cs.fail(k + "polygon", fmt::format("points {} and {} coincide ({})", i, (i + 1) % p.size(), pt(p[i])), "distinct consecutive points");
+      }
+      size_t ea = 0, eb = 0;
+      if (polygon_self_intersects(p, &ea, &eb))
+        cs.fail(k + "polygon",
+                fmt::format("a self-intersecting polygon: edge {} ({} to {}) meets edge {} ({} to {})", ea, pt(p[ea]), pt(p[(ea + 1) % p.size()]),
+                            eb, pt(p[eb]), pt(p[(eb + 1) % p.size()])),
+                "a simple polygon (its edges meet only at their shared corners)");
+      if (std::fabs(polygon_area(p)) <= 1e-12 * (1 + (geo.hi.x - geo.lo.x) * (geo.hi.y - geo.lo.y)))
+        cs.fail(k + "polygon", "a polygon of no area (collinear points)", "a polygon enclosing an area");
+      // the zone must overlap some packed region (else it holds no disc)
+      bool overlaps = false;
+      for (const auto& mn : mats) {
+        const io::Region* r = geo.region(cs.str("materials." + mn + ".group"));
+        if (!r) continue;
+        for (const auto& loop : r->loops) {
+          for (Vec2 q : loop) overlaps = overlaps || polygon_contains(p, q);
+          for (size_t i = 0; i < loop.size() && !overlaps; ++i)
+            for (size_t j = 0; j < p.size() && !overlaps; ++j)
+              overlaps = segments_meet(loop[i], loop[(i + 1) % loop.size()], p[j], p[(j + 1) % p.size()]);
+        }
+        for (Vec2 q : p) overlaps = overlaps || r->contains(q);
+        if (overlaps) break;
+      }
+      if (!overlaps)
+        cs.fail(k + "polygon", "a zone that overlaps no material region (no disc would be improved)",
+                "a polygon over the packed soil");
+    } else if (!geo.region(cs.str(k + "group"))) {
+      std::string have;
+      for (const auto& n : geo.region_names()) have += (have.empty() ? "" : ", ") + n;
+      cs.fail(k + "group", "no physical surface named '" + cs.str(k + "group") + "' in the geometry", "one of: " + have);
+    }
+    if (!cs.has(k + "material"))
+      cs.fail(k + "material", "missing key", "the [materials.NAME] the improved discs take (a material with group = \"\")");
+    const std::string mn = cs.str(k + "material");
+    if (std::find(mats.begin(), mats.end(), mn) == mats.end()) {
+      std::string have;
+      for (const auto& n : mats) have += (have.empty() ? "" : ", ") + n;
+      cs.fail(k + "material", "no table [materials." + mn + "] in the case",
+              "a [materials.NAME] table with group = \"\" (the improved material; tables: " + have + ")");
+    }
+    if (!cs.str("materials." + mn + ".group").empty())
+      cs.fail(k + "material",
+              fmt::format("materials.{} fills the region '{}' (it is packed there)", mn, cs.str("materials." + mn + ".group")),
+              "a material with group = \"\": the improved material has no packing region of its own");
+    named.push_back(mn);
+    for (const char* key : {"bond_tensile_Pa", "bond_shear_Pa"})
+      if (cs.has(k + key) && !(cs.num(k + key) > 0))
+        cs.fail(k + key, fmt::format("{:g} Pa", cs.num(k + key)), "a bond strength > 0 Pa (leave it out: unbreakable)");
+    for (const char* key : {"bond_kn_N_per_m", "bond_ks_N_per_m"})
+      if (cs.has(k + key) && !(cs.num(k + key) > 0))
+        cs.fail(k + key, fmt::format("{:g} N/m", cs.num(k + key)), "a bond stiffness > 0 N/m (leave it out: the material's kn)");
+  }
+  for (const auto& mn : mats) {
+    const std::string key = "materials." + mn + ".group";
+    if (cs.has(key) && cs.str(key).empty() && std::find(named.begin(), named.end(), mn) == named.end())
+      cs.fail(key, "\"\" (no packing region), but no improve modifier names the material",
+              "a physical surface of the geometry, or the material of a [modifiers.NAME] kind = \"improve\"");
+  }
+}
+
+std::unique_ptr<RunExtension> make_improve(const Plan& plan) {
+  const auto& cs = *plan.cs;
+  check_improve_modifiers(cs, plan.geometry);
+  std::vector<Zone> zones;
+  for (const auto& name : cs.table_names("modifiers")) {
+    const std::string k = "modifiers." + name + ".";
+    if (cs.str(k + "kind") != "improve" || !enabled(cs, k)) continue;
+    Zone z;
+    z.name = name;
+    if (cs.has(k + "polygon")) z.polygon = cs.points(k + "polygon");
+    else z.region = plan.geometry.region(cs.str(k + "group"));
+    const std::string mn = cs.str(k + "material");
+    for (size_t i = 0; i < plan.materials.size(); ++i)
+      if (plan.materials[i].name == mn) z.material = static_cast<int>(i);
+    if (z.material < 0) cs.fail(k + "material", "no material " + mn + " in the plan", "a [materials.NAME] table");
+    z.tensile = cs.has(k + "bond_tensile_Pa") ? cs.num(k + "bond_tensile_Pa") : INFINITY;
+    z.shear = cs.has(k + "bond_shear_Pa") ? cs.num(k + "bond_shear_Pa") : INFINITY;
+    z.bond_kn = cs.has(k + "bond_kn_N_per_m") ? cs.num(k + "bond_kn_N_per_m") : -1;
+    z.bond_ks = cs.has(k + "bond_ks_N_per_m") ? cs.num(k + "bond_ks_N_per_m") : -1;
+    zones.push_back(std::move(z));
+  }
+  if (zones.empty()) return nullptr;
+  return std::make_unique<Improve>(std::move(zones));
+}
+
+}  // namespace ryudo::coupling

@@ -1,0 +1,43 @@
+#pragma once
+// Improved ground built into a settled state (#21 item 2): `[modifiers.NAME] kind = "improve"`.
+// At install, after settling (as the ground is treated in the field, after it exists), every free soil
+// disc whose centre lies inside the zone (`polygon = [[x, y], ...]` in m, or `group` = a gmsh physical
+// surface) takes the material `material` names (a `[materials.NAME]` table with `group = ""`: no packing
+// region of its own, so the zone changes nothing before install), and every pair of such discs within
+// 0.05 R̄ of touching gets a parallel bond (dem::Model::bond_pairs) with the bond modifier's keys
+// (bond_tensile_Pa, bond_shear_Pa: unbreakable when left out; bond_kn_N_per_m: the material's kn;
+// bond_ks_N_per_m: = bond kn). Positions, contact forces and contact histories are kept; the pair laws
+// follow the new material at once (dem::Model::set_disc_material). Layouts that differ only in their
+// zones therefore branch from one settled state (`ryudo run --from`, `ryudo sweep`).
+// summary.json: improved_discs, improved_area_m2 (disc area inside the zones), improved_bonds,
+// improved_bonds_broken, improved_tau_ratio_max and _mean (per bond of the zones at the end: τ/τ_bond
+// of an intact bond, 1 for a broken one; only when bond_shear_Pa is given).
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+#include "core/vec2.hpp"
+#include "coupling/extension.hpp"
+#include "io/case.hpp"
+#include "io/geometry.hpp"
+
+namespace ryudo::coupling {
+
+// Every check of the improve modifiers against the case and its geometry, before any work: a polygon
+// with fewer than 3 points, of no area, self-intersecting or with a vertex outside the model's bounding
+// box, a zone that overlaps no packed region, neither or both of polygon and group, a material table
+// missing or with a packing region of its own, keys of another modifier kind, a bond strength <= 0;
+// and the other way round, a material with group = "" that no improve modifier names, a polygon or
+// material key on a modifier of another kind. Throws InputError naming the file and the key.
+void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo);
+
+// The improve extension, or nullptr when the case has no enabled improve modifier (checks first).
+std::unique_ptr<RunExtension> make_improve(const Plan& plan);
+
+// Geometry helpers (tests): even-odd point in polygon; the first pair of non-adjacent edges that cross
+// or touch (edge k runs from p[k] to p[k + 1 mod n]), false when there is none.
+bool polygon_contains(const std::vector<Vec2>& poly, Vec2 q);
+bool polygon_self_intersects(const std::vector<Vec2>& poly, std::size_t* edge_a = nullptr, std::size_t* edge_b = nullptr);
+double polygon_area(const std::vector<Vec2>& poly);  // signed (counter-clockwise > 0)
+
+}  // namespace ryudo::coupling
