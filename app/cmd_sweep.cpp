@@ -30,6 +30,7 @@
 #include "app/commands.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "coupling/improve.hpp"
 #include "coupling/plan.hpp"
 #include "io/case.hpp"
 #include "io/json.hpp"
@@ -82,6 +83,7 @@ struct Cost {
 Cost estimate(const Sweep& sw, const SweepRow& r) {
   const auto cs = ryudo::io::CaseFile::load(r.case_file, r.overrides);
   const auto plan = ryudo::coupling::make_plan(cs);
+  ryudo::coupling::check_improve_modifiers(cs, plan.geometry);  // a bad improve zone is refused here, not after settling
   // the contact-update rate `ryudo info` quotes (coupling/plan.cpp), read from its summary
   double rate = 2.0e7;
   std::smatch m;

@@ -175,3 +175,46 @@ TEST_CASE("bad improve modifiers exit 2 naming the file and the key, before any 
     CHECK(!fs::exists(fs::path(out) / "improve_tiny" / "checkpoint_pack.bin"));
   }
 }
+
+TEST_CASE("a sweep whose layout axis varies the zone branches from one settled state per seed", "[sweep][improve]") {
+  const std::string sweep = test::source("tests/sweep/improve_layouts.toml").string();
+  fs::remove_all("test_out/improve_sweep");
+  auto p = test::run_ryudo("sweep plan " + sweep + " --out test_out/improve_sweep");
+  INFO(p.output);
+  REQUIRE(p.rc == 0);
+  CHECK(p.output.find("6 run(s)") != std::string::npos);
+  CHECK(p.output.find("settle runs: 2 (pack + settle), 4 row(s) branch") != std::string::npos);
+  auto r = test::run_ryudo("sweep run " + sweep + " --out test_out/improve_sweep -j 2");
+  INFO(r.output);
+  REQUIRE(r.rc == 0);
+  const fs::path d = "test_out/improve_sweep/improve_layouts";
+  // the rows of one seed share the settled state: the branch rows ran `--from` their seed's settle row
+  for (const char* row : {"improve_tiny-w05-s3", "improve_tiny-w05-s4", "improve_tiny-none-s3", "improve_tiny-none-s4"}) {
+    const std::string j = test::slurp(d / row / "sweep_row.json");
+    CHECK(j.find("\"mode\": \"branch\"") != std::string::npos);
+    CHECK(test::summary(d / row / "summary.json").count("branched_from"));
+  }
+  for (int seed : {3, 4}) {
+    const dem::Model settled = model_of(d / fmt::format("improve_tiny-w1-s{}", seed) / "checkpoint_settle.bin");
+    const std::vector<Vec2> narrow = {{1.25, 0.0}, {1.75, 0.0}, {1.75, 0.6}, {1.25, 0.6}};
+    const auto wide = test::summary(d / fmt::format("improve_tiny-w1-s{}", seed) / "summary.json");
+    const auto thin = test::summary(d / fmt::format("improve_tiny-w05-s{}", seed) / "summary.json");
+    CHECK(std::stol(wide.at("improved_discs")) == static_cast<long>(inside(settled, kZone).size()));
+    CHECK(std::stol(thin.at("improved_discs")) == static_cast<long>(inside(settled, narrow).size()));
+    CHECK(std::stol(thin.at("improved_discs")) < std::stol(wide.at("improved_discs")));
+    CHECK(!test::summary(d / fmt::format("improve_tiny-none-s{}", seed) / "summary.json").count("improved_discs"));
+  }
+  // compare: the layouts of one seed are paired
+  auto c = test::run_ryudo("compare " + d.string() + " -o test_out/improve_sweep/cmp");
+  INFO(c.output);
+  REQUIRE(c.rc == 0);
+  const auto rows = test::csv_table(test::slurp("test_out/improve_sweep/cmp_diff.csv"));
+  int paired = 0, crest = 0;
+  for (const auto& row : rows)
+    if (row.at("metric") == "crest_settlement_m") {
+      ++crest;
+      paired += row.at("pairing") == "paired";
+    }
+  CHECK(crest == 2);
+  CHECK(paired == 2);
+}
