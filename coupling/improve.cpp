@@ -303,8 +303,8 @@ void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo) {
   for (const auto& mn : mats) {
     const std::string key = "materials." + mn + ".group";
     if (cs.has(key) && cs.str(key).empty() && std::find(named.begin(), named.end(), mn) == named.end())
-      cs.fail(key, "\"\" (no packing region), but no improve modifier names the material",
-              "a physical surface of the geometry, or the material of a [modifiers.NAME] kind = \"improve\"");
+      log::warn("{}: materials.{} has group = \"\" (no packing region) and no improve modifier names it now: it is unused "
+                "(a spare improved material a sweep variant may name; else give it a region)", cs.path().string(), mn);
   }
 }
 

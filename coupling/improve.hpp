@@ -27,8 +27,9 @@ namespace ryudo::coupling {
 // with fewer than 3 points, of no area, self-intersecting or with a vertex outside the model's bounding
 // box, a zone that overlaps no packed region, neither or both of polygon and group, a material table
 // missing or with a packing region of its own, keys of another modifier kind, a bond strength <= 0;
-// and the other way round, a material with group = "" that no improve modifier names, a polygon or
-// material key on a modifier of another kind. Throws InputError naming the file and the key.
+// a polygon or material key on a modifier of another kind. Throws InputError naming the file and the key.
+// A material with group = "" that no improve modifier names is only warned about (a spare improved
+// material that a sweep variant names with --set modifiers.NAME.material=...).
 void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo);
 
 // The improve extension, or nullptr when the case has no enabled improve modifier (checks first).

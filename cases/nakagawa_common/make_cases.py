@@ -377,9 +377,153 @@ def write_layout(argv):
         print("wrote", os.path.relpath(os.path.join(folder, f"case{m['suffix']}.toml"), os.path.dirname(CASES)), f"({name})")
     print(LAYOUT["text"])
 
+# Improved ground as a modifier of one settled state (#21 item 2; coupling/improve.cpp): the base is model (b) (the
+# pipe pile, every piece its Table 8 layer), plus improved materials with no packing region (group = "") and one
+# `kind = "improve"` modifier per treated layer whose polygon is the zone; a layout is a set of overrides of the
+# modifiers only, so every layout of one packing seed branches from one settled state. `make_cases.py branch` writes
+# cases/nakagawa_layouts/dmm_branch_base{,_reduced}.toml and the sweep files dmm_layouts_branch.toml (the study)
+# and pilot_branch_reduced.toml (the reduced pilot).
+RIVER_Y = {3: (18.4, 23.0), 4: (14.6, 18.4), 5: (10.8, 14.6)}            # river side: sand 3, clays 4 and 5 (y, m)
+LAND_Y = {2: (25.8, 27.4), 3: (18.4, 25.8), 4: (14.6, 18.4), 5: (10.8, 14.6)}  # land side below A.P. 0.0
+ZONE_X = (17.0, 25.0)        # Table 7's river-side zone: 8 m wide, ending at the sheet pile x = 25
+LAND_X = (55.0, 63.0)        # Figure 24's land-side zone: 8 m about the land-side toe x = 59
+SPARE_RATIOS = (0.3, 1.0)    # clays 4 and 5 at these area ratios too (the ratio variants)
+
+def imp_name(layer, ratio, zone):
+    return f"IMP_{'LAND_' if zone == 'land' else ''}L{layer}_r{round(ratio * 100)}"
+
+def imp_material(layer, ratio, zone, reduced):
+    t = T8[layer]
+    d = improved(layer, ratio, strength_of(ratio, layer, "dmm" if zone == "dmm" else "land"))
+    return "\n".join([
+        f"[materials.{imp_name(layer, ratio, zone)}]   # improved ground in layer {layer} ({'river' if zone == 'dmm' else 'land'} side), "
+        f"area ratio {ratio:.0%}, strength {d['strength'] / 1e3:.1f} kPa: an improve modifier's target",
+        'group = ""                 # no packing region of its own: the discs inside a zone take it after settling',
+        'law = "iwan_clay"          # non-liquefiable, strength S·T independent of the pore pressure (README: DMM)',
+        f"unit_weight_N_per_m3 = {fmt(t['gt'] * 1e3)}",
+        f"radius_m = {REDUCED_R if reduced else 0.30}", f"porosity = {N_POR}", f"rolling_friction = {ROLLING_FRICTION}",
+        f"kn_N_per_m = {fmt(d['Kn'])}         # (π/4)(1+n)(K+4G/3), E = {d['E'] / 1e6:.1f} MPa (area-weighted), ν = {NU}",
+        f"G_Pa = {fmt(d['G'])}", f"K_Pa = {fmt(d['K'])}", f"tau_max_Pa = {fmt(d['strength'])}",
+        f"sigma_ini_Pa = {fmt(t['sv'] * 1e3)}      # the host layer's", "phi_deg = 0.0", f"c_Pa = {fmt(d['strength'])}", ""])
+
+def poly(x0, x1, y0, y1):
+    return f"[[{x0:g}, {y0:g}], [{x1:g}, {y0:g}], [{x1:g}, {y1:g}], [{x0:g}, {y1:g}]]"
+
+def bond_keys(layer, ratio, zone):
+    d = improved(layer, ratio, strength_of(ratio, layer, "dmm" if zone == "dmm" else "land"))
+    return {"material": f'"{imp_name(layer, ratio, zone)}"', "bond_shear_Pa": fmt(d["strength"]),
+            "bond_tensile_Pa": fmt(BOND_TENSILE_FRACTION * d["strength"]), "bond_kn_N_per_m": fmt(BOND_STIFFNESS_FRACTION * d["Kn"])}
+
+def imp_modifier(name, layer, ratio, zone, x, y, enabled):
+    out = [f"[modifiers.{name}]   # {'river' if zone == 'dmm' else 'land'}-side improved ground in layer {layer}, area ratio {ratio:.0%}",
+           'kind = "improve"', f"polygon = {poly(x[0], x[1], *y)}"]
+    out += [f"{k} = {v}" for k, v in bond_keys(layer, ratio, zone).items()]
+    if not enabled:
+        out.append("enabled = false            # model (d)'s land side: the `landside` variant switches it on")
+    return "\n".join(out + [""])
+
+def branch_base_text(reduced):
+    global LAYOUT
+    LAYOUT = None
+    _, text = case_text("pile", "yodo", reduced=reduced)
+    name = "nakagawa_dmm_branch" + ("_reduced" if reduced else "")
+    text = re.sub(r'name = "nakagawa_pile[a-z_]*"', f'name = "{name}"', text, count=1)
+    head = ("# Naka-gawa river dike (c) as a branch base: model (b)'s section (the pipe pile, every piece its Table 8 layer), the\n"
+            "# improved ground of Table 7 as `kind = \"improve\"` modifiers applied after settling (coupling/improve.cpp), so\n"
+            "# every layout of one packing seed branches from one settled state (dmm_layouts_branch.toml).")
+    if reduced:
+        head = "# REDUCED (a quick check): R = 0.75 m, a 0.5 s shake.\n" + head
+    text = re.sub(r"^# Naka-gawa river dike .*\n", head + "\n", text, count=1)
+    text = text.replace('file = "../nakagawa_common/geometry.geo"', 'file = "../nakagawa_common/geometry.geo"')
+    out = [text, "# ---- improved ground (#21 item 2): materials with no packing region, and the zones as modifiers ----", ""]
+    for L in (3, 4, 5):
+        for r in sorted({T7[L][0], *((SPARE_RATIOS) if L != 3 else ())}):
+            out.append(imp_material(L, r, "dmm", reduced))
+    for L in (2, 3, 4, 5):
+        out.append(imp_material(L, 0.5, "land", reduced))
+    for L in (3, 4, 5):
+        out.append(imp_modifier(f"dmm_L{L}", L, T7[L][0], "dmm", ZONE_X, RIVER_Y[L], True))
+    for L in (2, 3, 4, 5):
+        out.append(imp_modifier(f"land_L{L}", L, 0.5, "land", LAND_X, LAND_Y[L], False))
+    return "\n".join(out)
+
+def branch_variants():
+    """(label, overrides, comment) of the layouts: model (c) and its variations, as modifier overrides only."""
+    def width(w):
+        return [f"modifiers.dmm_L{L}.polygon={poly(25.0 - w, 25.0, *RIVER_Y[L])}" for L in (3, 4, 5)]
+    def ratio(r):
+        return [f"modifiers.dmm_L{L}.{k}={v}" for L in (4, 5) for k, v in bond_keys(L, r, "dmm").items()]
+    off = lambda layers, side="dmm": [f"modifiers.{side}_L{L}.enabled=false" for L in layers]
+    return [
+        ("table7", [], "model (c): 8 m wide, 12.2 m deep, area ratios 100/50/50 %"),
+        ("none", off((3, 4, 5)), "no improvement: model (b), the reference every zone is measured against"),
+        ("width4", width(4.0), "river-side zone 4 m wide (x = 21-25)"),
+        ("width12", width(12.0), "12 m wide (x = 13-25)"),
+        ("depth8", off((5,)), "layers 3-4 only (8.4 m)"),
+        ("depth5", off((4, 5)), "the sand (layer 3) only (4.6 m)"),
+        ("ratio30", ratio(0.3), "area ratios 100/30/30 %"),
+        ("ratio100", ratio(1.0), "100 % in every treated layer"),
+        ("landside", [f"modifiers.land_L{L}.enabled=true" for L in (2, 3, 4, 5)], "+ the land-side zone: model (d)"),
+    ]
+
+def toml_str(s):
+    return "'" + s + "'" if '"' in s else '"' + s + '"'
+
+def variant_lines(labels):
+    out = []
+    for label, sets, comment in branch_variants():
+        if label not in labels:
+            continue
+        out.append(f"  {{ label = \"{label}\", set = [{', '.join(toml_str(x) for x in sets)}] }},   # {comment}")
+    return out
+
+KOBE_SET = ['motion.file="${RYUDO_SHARED}/data/ground_motions/kobe_1995/NIS090.AT2"', 'motion.format="at2"', 'motion.units="g"',
+            "motion.scale_to_pga_m_per_s2=7.17"]
+
+def write_branch(argv):
+    if argv:
+        print(f"error: make_cases.py branch: arguments {' '.join(argv)!r}: expected none", file=sys.stderr)
+        sys.exit(2)
+    folder = os.path.join(CASES, "nakagawa_layouts")
+    for reduced in (False, True):
+        path = os.path.join(folder, "dmm_branch_base" + ("_reduced" if reduced else "") + ".toml")
+        write(path, branch_base_text(reduced))
+        print("wrote", os.path.relpath(path, os.path.dirname(CASES)))
+    all_labels = [v[0] for v in branch_variants()]
+    study = ["# The DMM-layout study as layouts of one settled state (#21 items 2 and 5; written by make_cases.py branch, edit that):",
+             "# model (c) against no improvement, widths 4/12 m, depths 8.4/4.6 m, area ratios 30/100 %, + the land side, under",
+             "# both inputs, three packing seeds. Every layout is a set of overrides of the improve modifiers of",
+             "# dmm_branch_base.toml (coupling/improve.cpp: the settled discs inside each zone take the improved material and",
+             "# are bonded), so every row of one seed branches from one settled state: 3 settle runs for 54 rows (`sweep plan`",
+             "# says so), and a layout difference is paired by seed (`ryudo compare`). Uncalibrated ground (docs/nakagawa.md).",
+             "#   ryudo sweep plan cases/nakagawa_layouts/dmm_layouts_branch.toml --out OUT",
+             "#   ryudo sweep run  cases/nakagawa_layouts/dmm_layouts_branch.toml --out OUT -j 2     (or ryudo sweep slurm ... --submit)",
+             "#   ryudo compare OUT/nakagawa_dmm_layouts_branch -o OUT/dmm_layouts_branch --reference c-table7-yodo",
+             "schema = 1", "", "[sweep]", 'name = "nakagawa_dmm_layouts_branch"', 'cases = ["dmm_branch_base.toml"]',
+             'case_labels = ["c"]', "seeds = [1, 2, 3]", "threads_per_run = 1", "", "[axes.layout]", "branch = true", "variants = ["]
+    study += variant_lines(all_labels) + ["]", "", "[axes.input]", "branch = true", "variants = [", '  { label = "yodo", set = [] },',
+                                          "  { label = \"kobe\", set = [" + ", ".join(toml_str(x) for x in KOBE_SET) + "] },", "]", ""]
+    write(os.path.join(folder, "dmm_layouts_branch.toml"), "\n".join(study))
+    print("wrote cases/nakagawa_layouts/dmm_layouts_branch.toml")
+    pilot_labels = ["table7", "none", "width4", "depth5"]
+    pilot = ["# A pilot of dmm_layouts_branch.toml on the REDUCED section (R = 0.75 m, 0.5 s of shaking, uncalibrated ground;",
+             "# written by make_cases.py branch): model (c), no improvement, the 4 m width and the 4.6 m depth as zones of one",
+             "# settled state per seed, the Yodo-gawa input, three seeds: 3 settle runs for 12 rows. A check that the layouts",
+             "# branch and the seed statistics pair them, not a result and not a ranking (docs/nakagawa.md).",
+             "#   ryudo sweep run cases/nakagawa_layouts/pilot_branch_reduced.toml --out OUT -j 2",
+             "#   ryudo compare OUT/nakagawa_pilot_branch_reduced -o OUT/pilot_branch --reference c-table7",
+             "schema = 1", "", "[sweep]", 'name = "nakagawa_pilot_branch_reduced"', 'cases = ["dmm_branch_base_reduced.toml"]',
+             'case_labels = ["c"]', "seeds = [1, 2, 3]", "threads_per_run = 1", "", "[axes.layout]", "branch = true", "variants = ["]
+    pilot += variant_lines(pilot_labels) + ["]", ""]
+    write(os.path.join(folder, "pilot_branch_reduced.toml"), "\n".join(pilot))
+    print("wrote cases/nakagawa_layouts/pilot_branch_reduced.toml")
+
 if __name__ == "__main__":
     if len(sys.argv) > 1 and sys.argv[1] == "layout":
         write_layout(sys.argv[2:])
+        sys.exit(0)
+    if len(sys.argv) > 1 and sys.argv[1] == "branch":
+        write_branch(sys.argv[2:])
         sys.exit(0)
     args = sys.argv[1:]
     if len(args) == 2 and args[0] == "--sheet-pile" and args[1] in ("u3", "u2", "rigid"):
