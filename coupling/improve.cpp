@@ -64,9 +64,10 @@ class Improve final : public RunExtension {
     const auto& cs = *plan.cs;
     const int nm = static_cast<int>(plan.materials.size());
     results_.clear();
+    // 1. every zone's discs take the improved material
+    std::vector<std::vector<int>> zone_ids;
     for (const Zone& z : zones_) {
       const std::string k = "modifiers." + z.name + ".";
-      const auto& mt = plan.materials[z.material];
       std::vector<int> ids;
       double area = 0;
       for (size_t s = 0; s < m.size(); ++s) {
@@ -81,30 +82,64 @@ class Improve final : public RunExtension {
         cs.fail(k + (z.region ? "group" : "polygon"), "no settled soil disc has its centre inside the zone",
                 "a zone that holds settled soil discs");
       std::sort(ids.begin(), ids.end());
-      int max_id = 0;
-      for (size_t s = 0; s < m.size(); ++s) max_id = std::max(max_id, m.id(s));
-      std::vector<char> in(max_id + 1, 0);
-      for (int id : ids) {
-        in[id] = 1;
-        m.set_disc_material(id, z.material);
+      for (int id : ids) m.set_disc_material(id, z.material);
+      ZoneResult r;
+      r.name = z.name;
+      r.discs = static_cast<long>(ids.size());
+      r.area = area;
+      r.shear = z.shear;
+      results_.push_back(r);
+      zone_ids.push_back(std::move(ids));
+    }
+    // 2. the section comes to rest under the improved material before the bonds form: the same overlaps under a
+    // stiffer law carry larger forces (and a contact whose law kind changes, sand -> the improved clay law, starts
+    // its history afresh), so bonds made at once would start in a section out of equilibrium and break in the first
+    // milliseconds (measured: 18 of 60 bonds within 5 ms on the reduced Naka-gawa section). As the pile extension
+    // seats its proxies: local damping stages.load.local_damping, until the unbalanced ratio is back at the
+    // settle's tolerance (stages.settle.tolerance), at most stages.load.t_max_s / 2.
+    {
+      const double alpha0 = m.local_damping();
+      m.set_local_damping(cs.num("stages.load.local_damping"));
+      const double tol = cs.num("stages.settle.tolerance"), t_max = 0.5 * cs.num("stages.load.t_max_s");
+      const double dt = m.dt();
+      const long check = std::max<long>(1, static_cast<long>(0.01 / dt));
+      double t = 0;
+      long n = 0;
+      while (t < t_max) {
+        m.step(1);
+        t += dt;
+        if (++n % check == 0 && t > 0.1 && m.unbalanced_ratio() < tol) break;
       }
+      relax_s_ = t;
+      relax_ratio_ = m.unbalanced_ratio();
+      m.set_local_damping(alpha0);
+      if (relax_ratio_ >= tol)
+        log::warn("improved ground: the section did not come back to the settle's unbalanced ratio {:.3g} within {:.3g} s "
+                  "(reached {:.3g}); the bonds form now", tol, t_max, relax_ratio_);
+      else
+        log::info("improved ground: at rest again under the improved material after {:.3f} s (unbalanced ratio {:.3g})", t,
+                  relax_ratio_);
+    }
+    // 3. the bonds, unloaded in the relaxed configuration
+    int max_id = 0;
+    for (size_t s = 0; s < m.size(); ++s) max_id = std::max(max_id, m.id(s));
+    for (size_t i = 0; i < zones_.size(); ++i) {
+      const Zone& z = zones_[i];
+      const auto& mt = plan.materials[z.material];
+      std::vector<char> in(max_id + 1, 0);
+      for (int id : zone_ids[i]) in[id] = 1;
       const double kn_c = z.bond_kn > 0 ? z.bond_kn : mt.kn, ks_c = z.bond_ks > 0 ? z.bond_ks : kn_c;
       dem::BondParams bp;
       bp.kn_per_area = dem::bond_stiffness_per_area(kn_c, mt.radius);
       bp.ks_per_area = dem::bond_stiffness_per_area(ks_c, mt.radius);
       bp.tensile_Pa = z.tensile;
       bp.shear_Pa = z.shear;
-      ZoneResult r;
-      r.name = z.name;
-      r.discs = static_cast<long>(ids.size());
-      r.area = area;
+      ZoneResult& r = results_[i];
       r.bond_first = m.bond_count(false);
       r.bonds = static_cast<std::uint64_t>(m.bond_pairs([&](int a, int c) { return in[a] && in[c]; }, bp, kBondGap * mt.radius));
-      r.shear = z.shear;
       log::info("modifier {}: improved ground, {} disc(s) ({:.3f} m² of discs) take material {}, {} bond(s) (k̄_n {:.4g} Pa/m, "
                 "tensile {:.4g} Pa, shear {:.4g} Pa)",
-                z.name, ids.size(), area, mt.name, r.bonds, bp.kn_per_area, bp.tensile_Pa, bp.shear_Pa);
-      results_.push_back(r);
+                z.name, r.discs, r.area, mt.name, r.bonds, bp.kn_per_area, bp.tensile_Pa, bp.shear_Pa);
     }
   }
 
@@ -129,6 +164,8 @@ class Improve final : public RunExtension {
     sum.set("improved_area_m2", area);
     sum.set("improved_bonds", bonds);
     sum.set("improved_bonds_broken", broken);
+    sum.set("improved_relax_s", relax_s_);
+    sum.set("improved_relax_unbalanced_ratio", relax_ratio_);
     if (rated > 0) {
       sum.set("improved_tau_ratio_max", rmax);
       sum.set("improved_tau_ratio_mean", rsum / static_cast<double>(rated));
@@ -147,6 +184,8 @@ class Improve final : public RunExtension {
       w.put<std::uint64_t>(r.bonds);
       w.put<double>(r.shear);
     }
+    w.put<double>(relax_s_);
+    w.put<double>(relax_ratio_);
     out = w.bytes();
     return true;
   }
@@ -166,6 +205,8 @@ class Improve final : public RunExtension {
       z.bonds = r.get<std::uint64_t>();
       z.shear = r.get<double>();
     }
+    relax_s_ = r.get<double>();
+    relax_ratio_ = r.get<double>();
     results_ = std::move(v);
     return true;
   }
@@ -174,6 +215,7 @@ class Improve final : public RunExtension {
   static constexpr std::uint32_t kStateVersion = 1;
   std::vector<Zone> zones_;
   std::vector<ZoneResult> results_;
+  double relax_s_ = 0, relax_ratio_ = 0;  // the rest after the material change (install step 2)
 };
 
 bool enabled(const io::CaseFile& cs, const std::string& k) { return !cs.has(k + "enabled") || cs.flag(k + "enabled"); }
@@ -312,9 +354,12 @@ std::unique_ptr<RunExtension> make_improve(const Plan& plan) {
   const auto& cs = *plan.cs;
   check_improve_modifiers(cs, plan.geometry);
   std::vector<Zone> zones;
+  bool any = false;
   for (const auto& name : cs.table_names("modifiers")) {
     const std::string k = "modifiers." + name + ".";
-    if (cs.str(k + "kind") != "improve" || !enabled(cs, k)) continue;
+    if (cs.str(k + "kind") != "improve") continue;
+    any = true;
+    if (!enabled(cs, k)) continue;
     Zone z;
     z.name = name;
     if (cs.has(k + "polygon")) z.polygon = cs.points(k + "polygon");
@@ -329,7 +374,9 @@ std::unique_ptr<RunExtension> make_improve(const Plan& plan) {
     z.bond_ks = cs.has(k + "bond_ks_N_per_m") ? cs.num(k + "bond_ks_N_per_m") : -1;
     zones.push_back(std::move(z));
   }
-  if (zones.empty()) return nullptr;
+  // every improve modifier switched off: the extension still runs its rest at install (step 2), so the rows of a
+  // layout set (one of them without any zone) differ only in their zones
+  if (!any) return nullptr;
   return std::make_unique<Improve>(std::move(zones));
 }
 

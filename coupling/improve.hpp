@@ -6,11 +6,16 @@
 // region of its own, so the zone changes nothing before install), and every pair of such discs within
 // 0.05 R̄ of touching gets a parallel bond (dem::Model::bond_pairs) with the bond modifier's keys
 // (bond_tensile_Pa, bond_shear_Pa: unbreakable when left out; bond_kn_N_per_m: the material's kn;
-// bond_ks_N_per_m: = bond kn). Positions, contact forces and contact histories are kept; the pair laws
-// follow the new material at once (dem::Model::set_disc_material). Layouts that differ only in their
-// zones therefore branch from one settled state (`ryudo run --from`, `ryudo sweep`).
+// bond_ks_N_per_m: = bond kn). Install: (1) the discs inside every enabled zone take the material
+// (dem::Model::set_disc_material: positions and contact histories kept, the pair laws follow at once; a
+// contact whose law kind changes starts afresh); (2) the section comes to rest again under the improved
+// material (local damping stages.load.local_damping until the unbalanced ratio is back at
+// stages.settle.tolerance, at most stages.load.t_max_s / 2) — also when every improve modifier of the
+// case is switched off (enabled = false), so the rows of a layout set differ only in their zones;
+// (3) the bonds form, unloaded, in that state. Layouts that differ only in their zones therefore
+// branch from one settled state (`ryudo run --from`, `ryudo sweep`).
 // summary.json: improved_discs, improved_area_m2 (disc area inside the zones), improved_bonds,
-// improved_bonds_broken, improved_tau_ratio_max and _mean (per bond of the zones at the end: τ/τ_bond
+// improved_bonds_broken, improved_relax_s and improved_relax_unbalanced_ratio (step 2), improved_tau_ratio_max and _mean (per bond of the zones at the end: τ/τ_bond
 // of an intact bond, 1 for a broken one; only when bond_shear_Pa is given).
 #include <cstddef>
 #include <memory>
@@ -32,7 +37,7 @@ namespace ryudo::coupling {
 // material that a sweep variant names with --set modifiers.NAME.material=...).
 void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo);
 
-// The improve extension, or nullptr when the case has no enabled improve modifier (checks first).
+// The improve extension, or nullptr when the case has no improve modifier (checks first).
 std::unique_ptr<RunExtension> make_improve(const Plan& plan);
 
 // Geometry helpers (tests): even-odd point in polygon; the first pair of non-adjacent edges that cross

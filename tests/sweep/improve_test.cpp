@@ -134,13 +134,17 @@ TEST_CASE("a zone improved after settling holds: its discs take the DMM material
   REQUIRE(!zone2.empty());
   CHECK(with_material(model_of("test_out/improve_other/improve_tiny/checkpoint_shake.bin"), kDMM) == zone2);
   CHECK(std::stol(test::summary("test_out/improve_other/improve_tiny/summary.json").at("improved_discs")) == static_cast<long>(zone2.size()));
-  // switched off: no DMM disc, no improved keys
+  // switched off: no DMM disc, no bond; the rest at install still runs (the layout set's common protocol)
   auto f = test::run_ryudo("run " + kCase + " --out test_out/improve_off --threads 1 --set modifiers.dmm.enabled=false --from " +
                            (straight / "checkpoint_settle.bin").string());
   INFO(f.output);
   REQUIRE(f.rc == 0);
   CHECK(with_material(model_of("test_out/improve_off/improve_tiny/checkpoint_shake.bin"), kDMM).empty());
-  CHECK(!test::summary("test_out/improve_off/improve_tiny/summary.json").count("improved_discs"));
+  const auto so = test::summary("test_out/improve_off/improve_tiny/summary.json");
+  CHECK(so.at("improved_discs") == "0");
+  CHECK(so.at("improved_bonds") == "0");
+  CHECK(std::stod(so.at("improved_relax_s")) > 0.1);
+  CHECK(std::stod(sum.at("improved_relax_s")) > 0.1);
 }
 
 TEST_CASE("bad improve modifiers exit 2 naming the file and the key, before any packing", "[sweep][improve]") {
@@ -202,7 +206,7 @@ TEST_CASE("a sweep whose layout axis varies the zone branches from one settled s
     CHECK(std::stol(wide.at("improved_discs")) == static_cast<long>(inside(settled, kZone).size()));
     CHECK(std::stol(thin.at("improved_discs")) == static_cast<long>(inside(settled, narrow).size()));
     CHECK(std::stol(thin.at("improved_discs")) < std::stol(wide.at("improved_discs")));
-    CHECK(!test::summary(d / fmt::format("improve_tiny-none-s{}", seed) / "summary.json").count("improved_discs"));
+    CHECK(test::summary(d / fmt::format("improve_tiny-none-s{}", seed) / "summary.json").at("improved_discs") == "0");
   }
   // compare: the layouts of one seed are paired
   auto c = test::run_ryudo("compare " + d.string() + " -o test_out/improve_sweep/cmp");
