@@ -117,6 +117,14 @@ TEST_CASE("a zone improved after settling holds: its discs take the DMM material
   std::printf("improve resume after checkpoint_shake_00002.bin: %d files compared, differences measured %d reference 0\n", files, d);
   CHECK(d == 0);
 
+  // two threads (the parallel path even for this small box): the same outputs
+  auto t2 = test::run_ryudo("run " + kCase + " --out test_out/improve_t2 --threads 2 --set run.parallel_min_discs=0");
+  INFO(t2.output);
+  REQUIRE(t2.rc == 0);
+  const int d2 = test::compare_runs(straight, "test_out/improve_t2/improve_tiny", files);
+  std::printf("improve with 2 threads against 1: %d files compared, differences measured %d reference 0\n", files, d2);
+  CHECK(d2 == 0);
+
   // branched from the settled checkpoint with the same zone: the same summary figures; with another zone: the
   // discs inside that zone are improved instead, from the same settled state
   auto b = test::run_ryudo("run " + kCase + " --out test_out/improve_branch --threads 1 --from " + (straight / "checkpoint_settle.bin").string());
