@@ -40,6 +40,7 @@ struct EffectiveStressLaw {
   struct State {
     double sx = 0, sy = 0;  // static-stage tangential spring elongation (m)
     std::int32_t mode = 0;  // 0: static stage or not yet formed; 1: effective-stress state valid
+    std::int32_t pad_ = 0;  // explicit padding (always 0; see contact::PoreState::pad_)
     typename Shear::State es{};
     State flipped() const {
       State s = *this;
@@ -103,6 +104,9 @@ struct EffectiveStressLaw {
 
 using IwanClosedLaw = EffectiveStressLaw<contact::IwanClosed>;
 using IwanDiscreteLaw = EffectiveStressLaw<contact::IwanDiscrete>;
+// no implicit padding (checkpoints store the states' bytes)
+static_assert(sizeof(IwanClosedLaw::State) == 3 * 8 + sizeof(contact::SandClosed::State));
+static_assert(sizeof(IwanDiscreteLaw::State) == 3 * 8 + sizeof(contact::SandDiscrete::State));
 
 template <class L, class = void>
 struct is_effective_stress : std::false_type {};

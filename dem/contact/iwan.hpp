@@ -99,6 +99,7 @@ struct IwanClosed {
     std::int32_t n = 0;   // turning points on the stack
     std::int32_t dir = 0; // direction of the last step: +1, −1, 0 (none yet)
     std::uint32_t drops = 0;  // turning-point pairs dropped on stack overflow
+    std::uint32_t pad_ = 0;   // explicit padding (always 0; see PoreState::pad_)
     TurningPoint stack[kTurningPoints];
     double stored_energy() const { return W - Wd; }
   };
@@ -360,6 +361,7 @@ struct IwanDiscreteT {
     double W = 0;          // cumulative shear work, integrated element by element [J/m³]
     double Wd = 0;         // cumulative slider slip work [J/m³]
     std::uint32_t drops = 0;  // always 0 (same fields as the closed form's State for reporting)
+    std::uint32_t pad_ = 0;   // explicit padding (always 0; see PoreState::pad_)
     double stored_energy_elements(const Params& p) const {
       double e = 0;
       for (int i = 0; i < p.M; ++i) e += tau[i] * tau[i] / (2.0 * p.G[i]);
@@ -447,5 +449,8 @@ using IwanDiscrete = IwanDiscreteT<50>;
 
 static_assert(std::is_trivially_copyable_v<IwanClosed::State>);
 static_assert(std::is_trivially_copyable_v<IwanDiscrete::State>);
+// no implicit padding (checkpoints store the states' bytes)
+static_assert(sizeof(IwanClosed::State) == 6 * 8 + 4 * 4 + IwanClosed::kTurningPoints * 16);
+static_assert(sizeof(IwanDiscrete::State) == (IwanDiscrete::kCapacity + 4) * 8 + 2 * 4);
 
 }  // namespace ryudo::dem::contact

@@ -122,6 +122,7 @@ struct PoreState {
   double sigma_ini = 0;  // σ_ini of this contact [Pa] (the layer's, or local: choice 6)
   double gamma_ref = 0;  // Iwan strain at the end of the static stage (threshold γ_tv measured from it)
   std::int32_t active = 0;  // 1 once |γ − gamma_ref| ≥ γ_tv: slider work counts for eq. (9)
+  std::int32_t pad_ = 0;    // explicit padding (always 0): a checkpoint's bytes do not depend on how a state was copied
   double Fs = 0;         // the contact's shear force at the last commit [N/m] (shear_update = incremental)
   double area() const { return Fb0 / sigma_ini; }  // A_c [m]
   double ratio() const { return u / sigma_ini; }   // U_c/σ_ini (§2.5)
@@ -425,6 +426,9 @@ using SandDiscrete = EffectiveStressShear<IwanDiscrete>;
 
 static_assert(std::is_trivially_copyable_v<SandClosed::State>);
 static_assert(std::is_trivially_copyable_v<SandDiscrete::State>);
+static_assert(sizeof(PoreState) == 8 * 8);  // no implicit padding (checkpoints store the states' bytes)
+static_assert(sizeof(SandClosed::State) == sizeof(PoreState) + sizeof(IwanClosed::State));
+static_assert(sizeof(SandDiscrete::State) == sizeof(PoreState) + sizeof(IwanDiscrete::State));
 
 // Per-disc (or per-specimen) excess pore-pressure ratio, F_b0-weighted (theory.md §2.5):
 // U/σ_ini = Σ F_s,c / Σ F_b0,c with F_s,c = (u_c/σ_ini,c) F_b0,c. No contacts: `empty` (1.0 floating).
