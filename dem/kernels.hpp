@@ -15,11 +15,16 @@ namespace ryudo::dem::detail {
 
 // Effective-stress groups: the same pass, one contact at a time (the Iwan step is not vectorised).
 // flatten: the law's eval and the Iwan/pore step are inlined into the loop (one call per contact
-// otherwise; measured: callgrind instruction counts in docs/dem.md).
-template <class Law, bool Commit, bool Per = false>
+// otherwise; measured: callgrind instruction counts in docs/dem.md). Scatter (the serial step):
+// each contact's forces go straight to the discs' totals in pair order, the same additions in the
+// same order as the block scatter they replace (a candidate not touching adds +0 there, which
+// leaves every total as it is: a total that starts at +0 never becomes -0); else to the block's
+// output slots (the parallel gather reads them).
+template <class Law, bool Commit, bool Per = false, bool Scatter = false>
 [[gnu::flatten]] inline double pair_pass_es(Group<Law>& g, const DiscPack* __restrict P, double dt, double lim, int b, int e,
                            double* __restrict ofx, double* __restrict ofy, double* __restrict oti,
-                           double* __restrict otj, double* e3) {
+                           double* __restrict otj, double* e3, double* __restrict fx = nullptr,
+                           double* __restrict fy = nullptr, double* __restrict tq = nullptr) {
   double ov = -kInf, er = 0;
   const auto* params = g.params.data();
   for (int p = b; p < e; ++p) {
@@ -34,18 +39,19 @@ template <class Law, bool Commit, bool Per = false>
     if (dx * dx + dy * dy >= rs * rs) {  // lost (or not yet formed): history deleted
       if constexpr (Commit) if (S.active()) S = typename Law::State{};
       if constexpr (Commit) if (g.rolling) g.mr[p] = 0.0;
-      ofx[o] = 0; ofy[o] = 0; oti[o] = 0; otj[o] = 0; g.fn[p] = 0; g.ft[p] = 0;
+      if constexpr (!Scatter) { ofx[o] = 0; ofy[o] = 0; oti[o] = 0; otj[o] = 0; }
+      g.fn[p] = 0; g.ft[p] = 0;
       continue;
     }
     const Kin k = pair_kin<Per>(di, dj, Per ? g.psh[p] : 0.0);
     const auto& C = g.coef[p];
     double fn, ftx, fty;
     Law::eval(params[C.law], C, S, Commit, k.nx, k.ny, k.delta, k.vtx, k.vty, dt, rs - k.delta, fn, ftx, fty);
-    ofx[o] = fn * k.nx + ftx;
-    ofy[o] = fn * k.ny + fty;
+    const double ox = fn * k.nx + ftx;
+    const double oy = fn * k.ny + fty;
     const double tor = k.nx * fty - k.ny * ftx;
-    oti[o] = di.r * tor;
-    otj[o] = dj.r * tor;
+    double ti = di.r * tor;
+    double tj = dj.r * tor;
     if (g.rolling) {
       double kr0 = g.rkr[p];  // k_t Rbar^2, or the Iwan stiffness times Rbar^2 (set_rolling_stiffness)
       if (g.rolling_iwan && C.shaking && kr0 > 0) {
@@ -58,21 +64,27 @@ template <class Law, bool Commit, bool Per = false>
         const double mr = rolling_moment(g.mr[p], kr, g.rcap[p], rr * fn, di.w - dj.w, dt);
         if (e3 && kr > 0) er += std::fabs(mr) * std::fabs(g.mr[p] - kr * (di.w - dj.w) * dt - mr) / kr;
         if constexpr (Commit) g.mr[p] = mr;
-        oti[o] -= mr;
-        otj[o] += mr;
+        ti -= mr;
+        tj += mr;
       } else if (g.rolling_iwan) {
         const double mr = rolling_moment(g.mr[p], kr0, g.rcap[p], fn, di.w - dj.w, dt);
         if (e3 && kr0 > 0) er += std::fabs(mr) * std::fabs(g.mr[p] - kr0 * (di.w - dj.w) * dt - mr) / kr0;
         if constexpr (Commit) g.mr[p] = mr;
-        oti[o] -= mr;
-        otj[o] += mr;
+        ti -= mr;
+        tj += mr;
       } else {
         const double mr = rolling_moment(g.mr[p], g.rkr[p], g.rcap[p], fn, di.w - dj.w, dt);
         if (e3 && g.rkr[p] > 0) er += std::fabs(mr) * std::fabs(g.mr[p] - g.rkr[p] * (di.w - dj.w) * dt - mr) / g.rkr[p];
         if constexpr (Commit) g.mr[p] = mr;
-        oti[o] -= mr;
-        otj[o] += mr;
+        ti -= mr;
+        tj += mr;
       }
+    }
+    if constexpr (Scatter) {
+      fx[i] += ox; fy[i] += oy; tq[i] -= ti;
+      fx[j] -= ox; fy[j] -= oy; tq[j] -= tj;
+    } else {
+      ofx[o] = ox; ofy[o] = oy; oti[o] = ti; otj[o] = tj;
     }
     g.fn[p] = fn;
     g.ft[p] = fty * k.nx - ftx * k.ny;
@@ -316,13 +328,17 @@ template <class Law, bool Commit, bool Roll, bool En, bool Scatter, bool Per = f
 }
 
 // e3: nullptr, or three sums for this block (slider, dashpot, rolling dissipation, J/m) when the
-// energy is tracked. Forces into the block's output slots (ofx...), or, with fx != nullptr
-// (linear and bench laws only), scattered to the discs' totals.
+// energy is tracked. Forces into the block's output slots (ofx...), or, with fx != nullptr,
+// scattered to the discs' totals.
 template <class Law, bool Commit>
 inline double pair_pass(Group<Law>& g, const DiscPack* __restrict P, double dt, double lim, int b, int e,
                         double* __restrict ofx, double* __restrict ofy, double* __restrict oti, double* __restrict otj,
                         double* e3 = nullptr, double* fx = nullptr, double* fy = nullptr, double* tq = nullptr) {
   if constexpr (is_effective_stress<Law>::value) {
+    if (fx) {
+      if (!g.psh.empty()) return pair_pass_es<Law, Commit, true, true>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3, fx, fy, tq);
+      return pair_pass_es<Law, Commit, false, true>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3, fx, fy, tq);
+    }
     if (!g.psh.empty()) return pair_pass_es<Law, Commit, true>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3);
     return pair_pass_es<Law, Commit>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3);
   } else {

@@ -34,16 +34,6 @@ namespace ryudo::dem {
 
 namespace {
 
-template <class Law>
-inline void scatter_block(Group<Law>& g, int b, int e, const double* bfx, const double* bfy, const double* bti,
-                          const double* btj, double* fx, double* fy, double* tq) {
-  for (int p = b; p < e; ++p) {
-    const int o = p - b, i = g.pi[p], j = g.pj[p];
-    fx[i] += bfx[o]; fy[i] += bfy[o]; tq[i] -= bti[o];
-    fx[j] -= bfx[o]; fy[j] -= bfy[o]; tq[j] -= btj[o];
-  }
-}
-
 inline double sgn(double v) { return (v > 0) - (v < 0); }
 
 }  // namespace
@@ -136,13 +126,8 @@ struct StepRunner : StepKernels {
     const bool en = Commit && I.energy_on;
     for (int b = 0; b < np; b += kBlock) {
       const int e = std::min(np, b + kBlock);
-      if constexpr (is_effective_stress<Law>::value) {
-        ov = std::max(ov, detail::pair_pass<Law, Commit>(g, I.pack.data(), dt, lim, b, e, bfx, bfy, bti, btj, en ? e3 : nullptr));
-        scatter_block(g, b, e, bfx, bfy, bti, btj, M.fx_.data(), M.fy_.data(), M.tq_.data());
-      } else {
-        ov = std::max(ov, detail::pair_pass<Law, Commit>(g, I.pack.data(), dt, lim, b, e, bfx, bfy, bti, btj,
-                                                          en ? e3 : nullptr, M.fx_.data(), M.fy_.data(), M.tq_.data()));
-      }
+      ov = std::max(ov, detail::pair_pass<Law, Commit>(g, I.pack.data(), dt, lim, b, e, bfx, bfy, bti, btj,
+                                                        en ? e3 : nullptr, M.fx_.data(), M.fy_.data(), M.tq_.data()));
       if (en) add_energy(e3);
     }
     return ov;
