@@ -260,8 +260,12 @@ struct StepRunner : StepKernels {
     dt = M.dt();
     dtf = 0.5 * dt;
     I.for_es_groups([&](auto& g) { g.rolling_effective = I.rolling_effective; g.rolling_iwan = I.rolling_iwan; });
+    // The packed copies: a rebuild writes them; otherwise they are refreshed only when something
+    // changed the discs outside a step (pack_dirty), they do not match the discs (a state just
+    // read), or forces are to be evaluated here. After a step they hold the half-step velocities,
+    // and the next step's kick-drift rewrites every disc's entry before any pass reads one.
     if (I.laws_dirty || I.list_dirty) rebuild();
-    refresh_pack();
+    else if (I.pack_dirty || I.pack.size() != M.x_.size() || !I.forces_valid) refresh_pack();
     if (!I.forces_valid) {
       forces_serial<false>(false);
       I.forces_valid = true;
