@@ -95,6 +95,138 @@ template <class Law, bool Commit, bool Per = false, bool Scatter = false>
   return ov;
 }
 
+// The committing effective-stress pass in stages over a block [b, e) of candidates: one contact's
+// update is a long chain of dependent divisions, square roots and a log1p, so a one-pass loop runs
+// at the chain's latency. Stages over the block let the chains of neighbouring contacts overlap:
+//  A. the touching test and the kinematics (candidates not touching: history deleted, as above);
+//  B. the normal force; a contact on the law's fast path (Law::staged: shaking, with a valid state)
+//     gets its strain increment and the Iwan update (Shear::iwan_commit), any other contact (static
+//     stage, formed this step) the law's eval() in one go;
+//  C. the pore-pressure law and the shear force (Shear::pore_commit) of the fast-path contacts;
+//  D. in pair order: forces, rolling spring, outputs or scatter, fn/ft, the overlap.
+// Each contact gets exactly the operations of the one-pass kernel (the law's eval split where it
+// is a sequence already: eval = normal_force, shear_strain_increment, iwan_commit, pore_commit),
+// and everything that several contacts share (disc totals, the energy sum, the overlap maximum) is
+// done in pair order in D: bit-identical to pair_pass_es.
+template <class Law, bool Per = false, bool Scatter = false>
+[[gnu::flatten]] inline double pair_pass_es_staged(Group<Law>& g, const DiscPack* __restrict P, double dt, double lim,
+                                                   int b, int e, double* __restrict ofx, double* __restrict ofy,
+                                                   double* __restrict oti, double* __restrict otj, double* e3,
+                                                   double* __restrict fx, double* __restrict fy, double* __restrict tq) {
+  using Shear = typename Law::Shear;
+  alignas(64) int T_p[kBlock], F_k[kBlock];
+  alignas(64) double T_nx[kBlock], T_ny[kBlock], T_delta[kBlock], T_vtx[kBlock], T_vty[kBlock], T_dc[kBlock];
+  alignas(64) double T_fn[kBlock], T_ftx[kBlock], T_fty[kBlock];
+  alignas(64) double F_dW[kBlock], F_dWd[kBlock];
+  typename Shear::Committed F_c[kBlock];
+  const auto* params = g.params.data();
+  // A
+  int nt = 0;
+  for (int p = b; p < e; ++p) {
+    const int i = g.pi[p], j = g.pj[p];
+    const DiscPack& di = P[i];
+    const DiscPack& dj = P[j];
+    auto& S = g.st[p];
+    double dx = di.x - dj.x;
+    if constexpr (Per) dx += g.psh[p];
+    const double dy = di.y - dj.y, rs = di.r + dj.r;
+    if (dx * dx + dy * dy >= rs * rs) {
+      if (S.active()) S = typename Law::State{};
+      if (g.rolling) g.mr[p] = 0.0;
+      if constexpr (!Scatter) { const int o = p - b; ofx[o] = 0; ofy[o] = 0; oti[o] = 0; otj[o] = 0; }
+      g.fn[p] = 0; g.ft[p] = 0;
+      continue;
+    }
+    const Kin k = pair_kin<Per>(di, dj, Per ? g.psh[p] : 0.0);
+    T_p[nt] = p;
+    T_nx[nt] = k.nx; T_ny[nt] = k.ny; T_delta[nt] = k.delta; T_vtx[nt] = k.vtx; T_vty[nt] = k.vty;
+    T_dc[nt] = rs - k.delta;
+    ++nt;
+  }
+  // B
+  int nf = 0;
+  for (int k = 0; k < nt; ++k) {
+    const int p = T_p[k];
+    const auto& C = g.coef[p];
+    auto& S = g.st[p];
+    if (Law::staged(C, S)) {
+      T_fn[k] = Law::normal_force(C, T_delta[k]);
+      const double dg = Law::shear_strain_increment(T_nx[k], T_ny[k], T_vtx[k], T_vty[k], dt, T_dc[k]);
+      F_c[nf] = Shear::iwan_commit(params[C.law].es, S.es, dg, F_dW[nf], F_dWd[nf]);
+      F_k[nf++] = k;
+    } else {
+      Law::eval(params[C.law], C, S, true, T_nx[k], T_ny[k], T_delta[k], T_vtx[k], T_vty[k], dt, T_dc[k], T_fn[k],
+                T_ftx[k], T_fty[k]);
+    }
+  }
+  // C
+  for (int q = 0; q < nf; ++q) {
+    const int k = F_k[q], p = T_p[k];
+    const auto& C = g.coef[p];
+    const double Fs = Shear::pore_commit(params[C.law].es, g.st[p].es, F_c[q], F_dW[q], F_dWd[q], T_fn[k]);
+    const double tx = -T_ny[k], ty = T_nx[k];
+    T_ftx[k] = -Fs * tx;
+    T_fty[k] = -Fs * ty;
+  }
+  // D
+  double ov = -kInf, er = 0;
+  for (int k = 0; k < nt; ++k) {
+    const int p = T_p[k];
+    const int i = g.pi[p], j = g.pj[p];
+    const DiscPack& di = P[i];
+    const DiscPack& dj = P[j];
+    const auto& S = g.st[p];
+    const auto& C = g.coef[p];
+    const double nx = T_nx[k], ny = T_ny[k], fn = T_fn[k], ftx = T_ftx[k], fty = T_fty[k];
+    const double ox = fn * nx + ftx;
+    const double oy = fn * ny + fty;
+    const double tor = nx * fty - ny * ftx;
+    double ti = di.r * tor;
+    double tj = dj.r * tor;
+    if (g.rolling) {
+      double kr0 = g.rkr[p];
+      if (g.rolling_iwan && C.shaking && kr0 > 0) {
+        const double rb = di.r * dj.r / (di.r + dj.r);
+        kr0 = Law::iwan_stiffness(params[C.law], S, fn, T_dc[k]) * (rb * rb);
+      }
+      if (g.rolling_effective) {
+        const double rr = S.mode != 0 ? 1.0 - S.es.pore.u / S.es.pore.sigma_ini : 1.0;
+        const double kr = rr * kr0;
+        const double mr = rolling_moment(g.mr[p], kr, g.rcap[p], rr * fn, di.w - dj.w, dt);
+        if (e3 && kr > 0) er += std::fabs(mr) * std::fabs(g.mr[p] - kr * (di.w - dj.w) * dt - mr) / kr;
+        g.mr[p] = mr;
+        ti -= mr;
+        tj += mr;
+      } else if (g.rolling_iwan) {
+        const double mr = rolling_moment(g.mr[p], kr0, g.rcap[p], fn, di.w - dj.w, dt);
+        if (e3 && kr0 > 0) er += std::fabs(mr) * std::fabs(g.mr[p] - kr0 * (di.w - dj.w) * dt - mr) / kr0;
+        g.mr[p] = mr;
+        ti -= mr;
+        tj += mr;
+      } else {
+        const double mr = rolling_moment(g.mr[p], g.rkr[p], g.rcap[p], fn, di.w - dj.w, dt);
+        if (e3 && g.rkr[p] > 0) er += std::fabs(mr) * std::fabs(g.mr[p] - g.rkr[p] * (di.w - dj.w) * dt - mr) / g.rkr[p];
+        g.mr[p] = mr;
+        ti -= mr;
+        tj += mr;
+      }
+    }
+    if constexpr (Scatter) {
+      fx[i] += ox; fy[i] += oy; tq[i] -= ti;
+      fx[j] -= ox; fy[j] -= oy; tq[j] -= tj;
+    } else {
+      const int o = p - b;
+      ofx[o] = ox; ofy[o] = oy; oti[o] = ti; otj[o] = tj;
+    }
+    g.fn[p] = fn;
+    g.ft[p] = fty * nx - ftx * ny;
+    const double rmin = di.r < dj.r ? di.r : dj.r;
+    ov = std::max(ov, T_delta[k] - lim * rmin);
+  }
+  if (e3) { e3[0] = 0; e3[1] = 0; e3[2] = er; }
+  return ov;
+}
+
 template <class Law, bool Commit>
 [[gnu::flatten]] inline double wall_pass_es(Group<Law>& g, const std::vector<Wall>& walls, const std::vector<Vec2>& wall_v,
                            const double* x, const double* y, const double* vx, const double* vy, const double* w,
@@ -335,6 +467,14 @@ inline double pair_pass(Group<Law>& g, const DiscPack* __restrict P, double dt, 
                         double* __restrict ofx, double* __restrict ofy, double* __restrict oti, double* __restrict otj,
                         double* e3 = nullptr, double* fx = nullptr, double* fy = nullptr, double* tq = nullptr) {
   if constexpr (is_effective_stress<Law>::value) {
+    if constexpr (Commit) {  // the step's committing pass: staged
+      if (fx) {
+        if (!g.psh.empty()) return pair_pass_es_staged<Law, true, true>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3, fx, fy, tq);
+        return pair_pass_es_staged<Law, false, true>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3, fx, fy, tq);
+      }
+      if (!g.psh.empty()) return pair_pass_es_staged<Law, true>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3, fx, fy, tq);
+      return pair_pass_es_staged<Law, false>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3, fx, fy, tq);
+    }
     if (fx) {
       if (!g.psh.empty()) return pair_pass_es<Law, Commit, true, true>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3, fx, fy, tq);
       return pair_pass_es<Law, Commit, false, true>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3, fx, fy, tq);

@@ -69,11 +69,22 @@ struct EffectiveStressLaw {
 
   // One contact update. `s` is the committed state; with `commit` it is replaced by the new one.
   // dc: strain length (m). Outputs as LinearLaw::eval. Returns the u/sigma_ini of the contact.
+  // The pieces of eval() that the staged committing pass (kernels.hpp) calls one at a time for a
+  // contact on its fast path (staged(): shaking, with a valid effective-stress state).
+  static bool staged(const Coef& c, const State& s) { return c.shaking && s.mode != 0; }
+  static double normal_force(const Coef& c, double delta) {
+    const double f = c.kn * delta;
+    return f > 0.0 ? f : 0.0;
+  }
+  static double shear_strain_increment(double nx, double ny, double vtx, double vty, double dt, double dc) {
+    const double tx = -ny, ty = nx;
+    return (vtx * tx + vty * ty) * dt / dc;
+  }
+
   static inline void eval(const Params& P, const Coef& c, State& s, bool commit, double nx, double ny,
                           double delta, double vtx, double vty, double dt, double dc, double& fn, double& ftx,
                           double& fty) {
-    double f = c.kn * delta;
-    f = f > 0.0 ? f : 0.0;
+    const double f = normal_force(c, delta);
     if (!c.shaking) {  // LinearLaw without damping, term by term
       const CoulombSpring t = coulomb_spring(s.sx, s.sy, nx, ny, vtx, vty, dt, c.kt, c.mu * f);
       if (commit) { s.sx = t.sx; s.sy = t.sy; }
@@ -81,7 +92,7 @@ struct EffectiveStressLaw {
       return;
     }
     const double tx = -ny, ty = nx;
-    const double dgamma = (vtx * tx + vty * ty) * dt / dc;
+    const double dgamma = shear_strain_increment(nx, ny, vtx, vty, dt, dc);
     if (s.mode == 0) {
       // formed while shaking: F_b0 = F^n now, u from the discs' mean ratio, virgin Iwan
       typename Shear::State fresh = Shear::formed(P.es, f, c.ru_mean, P.es.pore.sigma_ini);

@@ -324,19 +324,25 @@ struct EffectiveStressShear {
 
   // commit(s, step(p, s, k).trial) in place, bit for bit (the same operations in the same order,
   // every byte of the state the same); returns the shear force F^s. The DEM loop's committing pass
-  // uses it (no trial copies); tests/dem/dem_iwan_inplace_test.cpp compares it with step + commit.
-  static double step_commit(const Params& p, State& s, const Kinematics& k) {
-    // the committed values step() reads after the Iwan update
-    const double gamma0 = s.iwan.gamma, T0 = s.iwan.T, u0 = s.pore.u, Fs0 = s.pore.Fs;
+  // uses it in two stages, iwan_commit then pore_commit, over a block of contacts (no trial copies,
+  // and the latencies of one contact's chain overlap with the next's);
+  // tests/dem/dem_iwan_inplace_test.cpp compares it with step + commit.
+  struct Committed {  // the committed values step() reads after the Iwan update
+    double gamma0, T0, u0, Fs0;
+  };
+  static Committed iwan_commit(const Params& p, State& s, double dgamma, double& dW, double& dWd) {
+    const Committed c{s.iwan.gamma, s.iwan.T, s.pore.u, s.pore.Fs};
+    Iwan::step_commit(p.iwan, s.iwan, dgamma, dW, dWd);
+    return c;
+  }
+  static double pore_commit(const Params& p, State& s, const Committed& c, double dW, double dWd, double Fn) {
     const double sig = s.pore.sigma_ini;
-    double dW, dWd;
-    Iwan::step_commit(p.iwan, s.iwan, k.dgamma, dW, dWd);
     const double T = s.iwan.T;
     double u;
     if (s.pore.active || p.pore.law != PoreLaw::sand) {
       u = pore_step_commit(p.pore, s.pore, dW, dWd);
     } else {
-      const double e1 = std::fabs(gamma0 - s.pore.gamma_ref);
+      const double e1 = std::fabs(c.gamma0 - s.pore.gamma_ref);
       const double e2 = std::fabs(s.iwan.gamma - s.pore.gamma_ref);
       double share = 0.0;
       if (e2 >= p.pore.gamma_tv) share = e2 > e1 ? std::min(1.0, (e2 - p.pore.gamma_tv) / (e2 - e1)) : 1.0;
@@ -345,7 +351,7 @@ struct EffectiveStressShear {
       s.pore.active = e2 >= p.pore.gamma_tv ? 1 : 0;
       if (!s.pore.active && u > 0) u = s.pore.u = 0.0;
     }
-    const double A_c = p.pore.contact_area == ContactArea::current ? std::max(k.Fn, 0.0) / sig : s.pore.area();
+    const double A_c = p.pore.contact_area == ContactArea::current ? std::max(Fn, 0.0) / sig : s.pore.area();
     const double rr = 1.0 - u / sig;
     const double S = p.pore.law == PoreLaw::clay && p.pore.clay_area == ClayArea::paper ? 1.0 : A_c;
     const bool sand = p.pore.law == PoreLaw::sand;
@@ -353,25 +359,30 @@ struct EffectiveStressShear {
     if (p.pore.shear_update == ShearUpdate::total) {
       Fs = sand ? S * rr * T : S * T;
       if (p.pore.shear_cap) {
-        const double cap = std::max(k.Fn, 0.0) * p.pore.tan_phi_max;
+        const double cap = std::max(Fn, 0.0) * p.pore.tan_phi_max;
         if (std::fabs(Fs) > cap) Fs = std::copysign(cap, Fs);
       }
     } else {
-      const double r_old = sand ? 1.0 - u0 / sig : 1.0;
+      const double r_old = sand ? 1.0 - c.u0 / sig : 1.0;
       const double r_new = sand ? rr : 1.0;
-      Fs = (r_old > 0.0 ? Fs0 * (r_new / r_old) : 0.0) + S * r_new * (T - T0);
+      Fs = (r_old > 0.0 ? c.Fs0 * (r_new / r_old) : 0.0) + S * r_new * (T - c.T0);
       const double tau_max = skeleton(p).tau_max;
       const double Sr = std::max(S * r_new, 0.0);
       const double band = std::max(tau_max - std::fabs(T), 0.0);
       const double lo = Sr * (T - band), hi = Sr * (T + band);
       if (Fs < lo || Fs > hi) Fs = std::clamp(Fs, lo, hi);
       if (p.pore.shear_cap) {
-        const double lim = std::max(k.Fn, 0.0) * p.pore.tan_phi_max;
+        const double lim = std::max(Fn, 0.0) * p.pore.tan_phi_max;
         if (std::fabs(Fs) > lim) Fs = std::copysign(lim, Fs);
       }
     }
     s.pore.Fs = Fs;
     return Fs;
+  }
+  static double step_commit(const Params& p, State& s, const Kinematics& k) {
+    double dW, dWd;
+    const Committed c = iwan_commit(p, s, k.dgamma, dW, dWd);
+    return pore_commit(p, s, c, dW, dWd, k.Fn);
   }
 
   // Initial state at the end of the static stage (theory.md §2.3): F_b0 = F^n, A_c = F_b0/σ_ini;
