@@ -1,0 +1,113 @@
+// The effective-stress rate of a real case: a window of its shake stage (#19: the damaged Yodo-gawa
+// section, past its first seconds), timed after the benchmark has packed and settled the case itself
+// (a checkpoint of another build is never used). The stages are the run's own (coupling/stages:
+// build_model, pack_stage, settle_stage, shake_setup, the base motion as the pipeline applies it).
+//   bench_dem_es_window [--case FILE] [--skip S] [--steps N] [--threads T] [--save FILE] [--load FILE]
+//     --case FILE the case (default cases/yodogawa_damaged/case.toml, from the checkout root)
+//     --skip S   untimed shaking before the window (default 2 s)
+//     --save F   after the skip, write the model's state to F (this build only) and exit
+//     --load F   start the window from such a state (written by this same binary: the DEM state is
+//                refused otherwise), so repeated timings need one settle
+// Prints the rate (particle-steps per second of the window, wall and per CPU-second), the contacts,
+// the per-phase times and u/sigma_ini at the end of the window (a physics check: the same for
+// every repeat of the same binary).
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "core/timer.hpp"
+#include "coupling/plan.hpp"
+#include "coupling/stages.hpp"
+#include "dem/model.hpp"
+#include "io/case.hpp"
+
+using namespace ryudo;
+
+int main(int argc, char** argv) {
+  std::string case_path = "cases/yodogawa_damaged/case.toml";  // relative to the checkout (scripts/bench passes it)
+  std::string save, load;
+  double skip = 2.0;
+  long steps = 2000;
+  int threads = 1;
+  for (int a = 1; a < argc; ++a) {
+    const std::string s = argv[a];
+    auto next = [&]() -> std::string {
+      if (a + 1 >= argc) { std::fprintf(stderr, "%s needs a value\n", s.c_str()); std::exit(2); }
+      return argv[++a];
+    };
+    if (s == "--case") case_path = next();
+    else if (s == "--skip") skip = std::stod(next());
+    else if (s == "--steps") steps = std::stol(next());
+    else if (s == "--threads") threads = std::stoi(next());
+    else if (s == "--save") save = next();
+    else if (s == "--load") load = next();
+    else { std::fprintf(stderr, "unknown option %s\n", s.c_str()); return 2; }
+  }
+  try {
+    const io::CaseFile cs = io::CaseFile::load(case_path);
+    const coupling::Plan plan = coupling::make_plan(cs);
+    coupling::Built b = coupling::build_model(plan, threads);
+    dem::Model& m = b.model;
+    m.set_quiet(true);
+    double t0 = 0;
+    if (load.empty()) {
+      Stopwatch sw;
+      coupling::pack_stage(b, plan);
+      coupling::settle_stage(b, plan);
+      coupling::shake_setup(b, plan);
+      t0 = m.time();
+      std::fprintf(stderr, "es_window: packed and settled %zu discs in %.1f s\n", m.size(), sw.seconds());
+    } else {
+      std::ifstream in(load, std::ios::binary);
+      if (!in) { std::fprintf(stderr, "%s: cannot open\n", load.c_str()); return 2; }
+      std::stringstream ss;
+      ss << in.rdbuf();
+      const std::string bytes = ss.str();
+      if (bytes.size() < sizeof(double)) { std::fprintf(stderr, "%s: too short\n", load.c_str()); return 2; }
+      std::memcpy(&t0, bytes.data(), sizeof t0);
+      m.read_state(bytes.substr(sizeof t0), load);
+      skip = 0;
+    }
+    m.set_threads(threads);
+    const coupling::BaseMotion motion = coupling::make_motion(plan, plan.shake_duration, m.dt());
+    m.set_pre_force_hook([&](dem::Model& mm) {
+      const double t = mm.time() - t0;
+      for (int gr : b.moving_groups) mm.set_wall_group_velocity(gr, {motion.vel_at(t), 0.0});
+    });
+    if (skip > 0) m.run_until(t0 + skip);
+    if (!save.empty()) {
+      std::ofstream out(save, std::ios::binary);
+      out.write(reinterpret_cast<const char*>(&t0), sizeof t0);
+      const std::string st = m.write_state();
+      out.write(st.data(), static_cast<std::streamsize>(st.size()));
+      std::fprintf(stderr, "es_window: state at t = %.4f s (shake time %.4f s) written to %s\n", m.time(), m.time() - t0,
+                   save.c_str());
+      return out ? 0 : 1;
+    }
+    const dem::StepTimes before = m.step_times();
+    const double tw = m.time() - t0;
+    Stopwatch sw;
+    const std::clock_t c0 = std::clock();
+    m.step(steps);
+    const double wall = sw.seconds();
+    const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+    const dem::StepTimes T = m.step_times();
+    const double n = static_cast<double>(m.size());
+    const auto es = m.effective_stress_summary();
+    std::printf("ryudo_es: %.3f s for %ld steps of %.0f discs = %.2f M particle-steps/s (shake window t = %.3f-%.3f s, %d thread(s))\n",
+                wall, steps, n, n * steps / wall / 1e6, tw, m.time() - t0, threads);
+    std::printf("ryudo_es_cpu: %.3f s CPU time = %.2f M particle-steps per CPU-second\n", cpu, n * steps / cpu / 1e6);
+    std::printf("ryudo_es_physics: contacts %zu, u/sigma_ini mean %.9f max %.9f (end of the window)\n", m.contact_count(true),
+                es.mean_ratio, es.max_ratio);
+    std::printf("ryudo_es_phases: pairs %.3f s, walls %.3f s, rebuild %.3f s, integrate %.3f s\n", T.pairs - before.pairs,
+                T.walls - before.walls, T.rebuild - before.rebuild, T.integrate - before.integrate);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_dem_es_window: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
