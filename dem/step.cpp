@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -35,6 +36,29 @@ namespace ryudo::dem {
 namespace {
 
 inline double sgn(double v) { return (v > 0) - (v < 0); }
+
+// The parallel step's barrier: sense-reversing on an atomic phase; a thread that must wait uses
+// C++20 atomic wait (a short spin, then the futex), so on a machine whose cores are taken by other
+// processes the waiting thread sleeps instead of spinning away the time slice the late thread needs
+// (libgomp's own barrier spins unless OMP_WAIT_POLICY=passive, which it reads at start-up only).
+// The arrive is a release and the departure an acquire: what a thread wrote before the barrier is
+// visible to every thread after it, as with `omp barrier`. No arithmetic depends on it.
+struct StepBarrier {
+  explicit StepBarrier(int n) : n_(n) {}
+  void wait() {
+    const unsigned ph = phase_.load(std::memory_order_acquire);
+    if (count_.fetch_add(1, std::memory_order_acq_rel) == n_ - 1) {
+      count_.store(0, std::memory_order_relaxed);
+      phase_.store(ph + 1, std::memory_order_release);
+      phase_.notify_all();
+      return;
+    }
+    phase_.wait(ph, std::memory_order_acquire);
+  }
+  const int n_;
+  std::atomic<int> count_{0};
+  std::atomic<unsigned> phase_{0};
+};
 
 }  // namespace
 
@@ -328,12 +352,18 @@ struct StepRunner : StepKernels {
     // per-thread seconds waited at the step's barriers; thread 0 times its share of each phase
     std::vector<double> twait(static_cast<std::size_t>(nt) * 8, 0.0);
     StepTimes& T = M.times_;
+    StepBarrier bar(nt);
 #pragma omp parallel num_threads(nt)
     {
       const int tid = omp_get_thread_num();
+      const bool own_barrier = omp_get_num_threads() == nt;  // the same for every thread of the team
       auto timed_barrier = [&] {
         const double t0 = omp_get_wtime();
+        if (own_barrier) {
+          bar.wait();
+        } else {
 #pragma omp barrier
+        }
         twait[tid * 8] += omp_get_wtime() - t0;
       };
       double tp = 0;  // thread 0: start of the phase being timed
