@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -34,17 +35,30 @@ namespace ryudo::dem {
 
 namespace {
 
-template <class Law>
-inline void scatter_block(Group<Law>& g, int b, int e, const double* bfx, const double* bfy, const double* bti,
-                          const double* btj, double* fx, double* fy, double* tq) {
-  for (int p = b; p < e; ++p) {
-    const int o = p - b, i = g.pi[p], j = g.pj[p];
-    fx[i] += bfx[o]; fy[i] += bfy[o]; tq[i] -= bti[o];
-    fx[j] -= bfx[o]; fy[j] -= bfy[o]; tq[j] -= btj[o];
-  }
-}
-
 inline double sgn(double v) { return (v > 0) - (v < 0); }
+
+// The parallel step's barrier: sense-reversing on an atomic phase; a thread that must wait uses
+// C++20 atomic wait (a short spin, then the futex), so on a machine whose cores are taken by other
+// processes the waiting thread sleeps instead of spinning away the time slice the late thread needs
+// (libgomp's own barrier spins unless OMP_WAIT_POLICY=passive, which it reads at start-up only).
+// The arrive is a release and the departure an acquire: what a thread wrote before the barrier is
+// visible to every thread after it, as with `omp barrier`. No arithmetic depends on it.
+struct StepBarrier {
+  explicit StepBarrier(int n) : n_(n) {}
+  void wait() {
+    const unsigned ph = phase_.load(std::memory_order_acquire);
+    if (count_.fetch_add(1, std::memory_order_acq_rel) == n_ - 1) {
+      count_.store(0, std::memory_order_relaxed);
+      phase_.store(ph + 1, std::memory_order_release);
+      phase_.notify_all();
+      return;
+    }
+    phase_.wait(ph, std::memory_order_acquire);
+  }
+  const int n_;
+  std::atomic<int> count_{0};
+  std::atomic<unsigned> phase_{0};
+};
 
 }  // namespace
 
@@ -136,13 +150,8 @@ struct StepRunner : StepKernels {
     const bool en = Commit && I.energy_on;
     for (int b = 0; b < np; b += kBlock) {
       const int e = std::min(np, b + kBlock);
-      if constexpr (is_effective_stress<Law>::value) {
-        ov = std::max(ov, detail::pair_pass<Law, Commit>(g, I.pack.data(), dt, lim, b, e, bfx, bfy, bti, btj, en ? e3 : nullptr));
-        scatter_block(g, b, e, bfx, bfy, bti, btj, M.fx_.data(), M.fy_.data(), M.tq_.data());
-      } else {
-        ov = std::max(ov, detail::pair_pass<Law, Commit>(g, I.pack.data(), dt, lim, b, e, bfx, bfy, bti, btj,
-                                                          en ? e3 : nullptr, M.fx_.data(), M.fy_.data(), M.tq_.data()));
-      }
+      ov = std::max(ov, detail::pair_pass<Law, Commit>(g, I.pack.data(), dt, lim, b, e, bfx, bfy, bti, btj,
+                                                        en ? e3 : nullptr, M.fx_.data(), M.fy_.data(), M.tq_.data()));
       if (en) add_energy(e3);
     }
     return ov;
@@ -275,8 +284,12 @@ struct StepRunner : StepKernels {
     dt = M.dt();
     dtf = 0.5 * dt;
     I.for_es_groups([&](auto& g) { g.rolling_effective = I.rolling_effective; g.rolling_iwan = I.rolling_iwan; });
+    // The packed copies: a rebuild writes them; otherwise they are refreshed only when something
+    // changed the discs outside a step (pack_dirty), they do not match the discs (a state just
+    // read), or forces are to be evaluated here. After a step they hold the half-step velocities,
+    // and the next step's kick-drift rewrites every disc's entry before any pass reads one.
     if (I.laws_dirty || I.list_dirty) rebuild();
-    refresh_pack();
+    else if (I.pack_dirty || I.pack.size() != M.x_.size() || !I.forces_valid) refresh_pack();
     if (!I.forces_valid) {
       forces_serial<false>(false);
       I.forces_valid = true;
@@ -339,12 +352,18 @@ struct StepRunner : StepKernels {
     // per-thread seconds waited at the step's barriers; thread 0 times its share of each phase
     std::vector<double> twait(static_cast<std::size_t>(nt) * 8, 0.0);
     StepTimes& T = M.times_;
+    StepBarrier bar(nt);
 #pragma omp parallel num_threads(nt)
     {
       const int tid = omp_get_thread_num();
+      const bool own_barrier = omp_get_num_threads() == nt;  // the same for every thread of the team
       auto timed_barrier = [&] {
         const double t0 = omp_get_wtime();
+        if (own_barrier) {
+          bar.wait();
+        } else {
 #pragma omp barrier
+        }
         twait[tid * 8] += omp_get_wtime() - t0;
       };
       double tp = 0;  // thread 0: start of the phase being timed
