@@ -62,88 +62,89 @@ GroundPlan read_ground(const io::CaseFile& cs, const RunInputs* carried, std::ve
   g.materials = io::apply_ground(cs, *g.file, specs);
   return g;
 }
-}  // namespace
 
-Plan make_plan(const io::CaseFile& cs, const RunInputs* carried) {
-  Plan p;
-  p.cs = &cs;
+
+// The geometry: a box, the checkpoint's, or the .geo file read through the whitelist reader, its
+// wall and base curves checked.
+void plan_geometry(Plan& p, const io::CaseFile& cs, const RunInputs* carried) {
   const std::string kind = cs.str("geometry.kind");
   if (kind == "box") {
     p.geometry = io::box_geometry(cs.num("geometry.width_m"), cs.num("geometry.height_m"));
-  } else if (carried && carried->geometry) {
+    return;
+  }
+  if (carried && carried->geometry) {
     p.geometry = *carried->geometry;
     p.inputs.geometry = carried->geometry;
     p.inputs.geometry_digest = carried->geometry_digest;
-  } else {
-    const std::filesystem::path gf = cs.file("geometry.file");
-    try {
-      p.inputs.geometry_digest = io::digest(read_file(gf));
-      p.geometry = io::load_geometry(gf);
-    } catch (const Error& e) {
-      cs.fail("geometry.file", e.what(), "");
-    }
-    p.inputs.geometry = p.geometry;
-    for (const auto& w : cs.strs("geometry.walls"))
-      if (!p.geometry.curves.count(w)) {
-        std::string have;
-        for (auto& [n, c] : p.geometry.curves) have += (have.empty() ? "" : ", ") + n;
-        cs.fail("geometry.walls", "physical curve '" + w + "' is not in " + p.geometry.file.string(),
-                "one of: " + (have.empty() ? std::string("(no physical curves)") : have));
-      }
-    if (cs.has("geometry.base") && !p.geometry.curves.count(cs.str("geometry.base")))
-      cs.fail("geometry.base", "physical curve '" + cs.str("geometry.base") + "' is not in " + p.geometry.file.string(),
-              "the name of a physical curve");
+    return;
   }
-  p.gravity = cs.num("run.gravity_m_per_s2");
-  std::vector<io::MaterialSpec> specs = io::read_materials(cs);
-  p.ground = read_ground(cs, carried, specs);
-  if (p.ground.file) p.inputs.ground = RunInputs::File{p.ground.file->file, p.ground.file->text};
-  for (const io::MaterialSpec& spec : specs) {
-    const std::string k = spec.where + ".";
-    MaterialPlan m;
-    m.spec = spec;
-    m.name = spec.name;
-    m.group = spec.group;
-    m.law = spec.law;
-    // options in the schema whose alternatives the DEM contact loop does not compute yet: only the
-    // default is accepted, so a case never asks for a choice that would be silently ignored
-    for (const auto& [key, val, def] : {std::tuple<const char*, std::string, const char*>{"initial_shear", spec.initial_shear, "static"},
-                                        {"sigma_ini_source", spec.sigma_ini_source, "layer"}})
-      if (val != def)
-        cs.fail(k + key, "found \"" + val + "\" (not implemented in the DEM contact loop yet)",
-                std::string("\"") + def + "\", the only value this version computes");
-    // group = "": a material with no region of its own, only the target of an improve modifier
-    // (modifiers.*.material; coupling/improve.cpp): nothing is packed with it
-    m.region = m.group.empty() ? nullptr : p.geometry.region(m.group);
-    if (!m.region && !m.group.empty()) {
+  const std::filesystem::path gf = cs.file("geometry.file");
+  try {
+    p.inputs.geometry_digest = io::digest(read_file(gf));
+    p.geometry = io::load_geometry(gf);
+  } catch (const Error& e) {
+    cs.fail("geometry.file", e.what(), "");
+  }
+  p.inputs.geometry = p.geometry;
+  for (const auto& w : cs.strs("geometry.walls"))
+    if (!p.geometry.curves.count(w)) {
       std::string have;
-      for (auto& n : p.geometry.region_names()) have += (have.empty() ? "" : ", ") + n;
-      cs.fail(k + "group", "no physical surface named '" + m.group + "' in the geometry",
-              "one of: " + have);
+      for (auto& [n, c] : p.geometry.curves) have += (have.empty() ? "" : ", ") + n;
+      cs.fail("geometry.walls", "physical curve '" + w + "' is not in " + p.geometry.file.string(),
+              "one of: " + (have.empty() ? std::string("(no physical curves)") : have));
     }
-    m.unit_weight = spec.unit_weight;
-    m.density_bulk = m.unit_weight / p.gravity;
-    m.radius = spec.radius;
-    m.r_lo = spec.r_lo;
-    m.r_hi = spec.r_hi;
-    m.porosity = spec.porosity;
-    m.kn = spec.kn;
-    m.ks = spec.ks ? *spec.ks : m.kn;
-    m.friction_rad = spec.friction_deg * M_PI / 180.0;
-    m.damping_ratio = spec.damping_ratio;
-    m.rolling_friction = spec.rolling_friction;
-    m.priority = spec.priority;
-    const double a = m.r_lo * m.radius, b = m.r_hi * m.radius;
-    const double er2 = (a * a + a * b + b * b) / 3.0;  // E[R²] for R uniform in [a, b]
-    m.est_discs = m.region ? m.region->area() * (1 - m.porosity) / (M_PI * er2) : 0.0;
-    const double rho_d = m.density_bulk / (1 - m.porosity);
-    m.m_min = rho_d * M_PI * a * a;
-    p.est_discs += m.est_discs;
-    p.kmax = std::max({p.kmax, m.kn, m.ks});
-    if (m.region) p.m_min = p.m_min == 0 ? m.m_min : std::min(p.m_min, m.m_min);  // a modifier's target keeps its discs' masses
-    p.materials.push_back(m);
+  if (cs.has("geometry.base") && !p.geometry.curves.count(cs.str("geometry.base")))
+    cs.fail("geometry.base", "physical curve '" + cs.str("geometry.base") + "' is not in " + p.geometry.file.string(),
+            "the name of a physical curve");
+}
+
+// One material of the plan from its spec (the calibration already applied): its region, the figures
+// the time step and the estimates need.
+MaterialPlan plan_material(const Plan& p, const io::CaseFile& cs, const io::MaterialSpec& spec) {
+  const std::string k = spec.where + ".";
+  MaterialPlan m;
+  m.spec = spec;
+  m.name = spec.name;
+  m.group = spec.group;
+  m.law = spec.law;
+  // options in the schema whose alternatives the DEM contact loop does not compute yet: only the
+  // default is accepted, so a case never asks for a choice that would be silently ignored
+  for (const auto& [key, val, def] : {std::tuple<const char*, std::string, const char*>{"initial_shear", spec.initial_shear, "static"},
+                                      {"sigma_ini_source", spec.sigma_ini_source, "layer"}})
+    if (val != def)
+      cs.fail(k + key, "found \"" + val + "\" (not implemented in the DEM contact loop yet)",
+              std::string("\"") + def + "\", the only value this version computes");
+  // group = "": a material with no region of its own, only the target of an improve modifier
+  // (modifiers.*.material; coupling/improve.cpp): nothing is packed with it
+  m.region = m.group.empty() ? nullptr : p.geometry.region(m.group);
+  if (!m.region && !m.group.empty()) {
+    std::string have;
+    for (auto& n : p.geometry.region_names()) have += (have.empty() ? "" : ", ") + n;
+    cs.fail(k + "group", "no physical surface named '" + m.group + "' in the geometry",
+            "one of: " + have);
   }
-  if (cs.has("walls.kn_N_per_m")) p.kmax = std::max(p.kmax, cs.num("walls.kn_N_per_m"));
+  m.unit_weight = spec.unit_weight;
+  m.density_bulk = m.unit_weight / p.gravity;
+  m.radius = spec.radius;
+  m.r_lo = spec.r_lo;
+  m.r_hi = spec.r_hi;
+  m.porosity = spec.porosity;
+  m.kn = spec.kn;
+  m.ks = spec.ks ? *spec.ks : m.kn;
+  m.friction_rad = spec.friction_deg * M_PI / 180.0;
+  m.damping_ratio = spec.damping_ratio;
+  m.rolling_friction = spec.rolling_friction;
+  m.priority = spec.priority;
+  const double a = m.r_lo * m.radius, b = m.r_hi * m.radius;
+  const double er2 = (a * a + a * b + b * b) / 3.0;  // E[R²] for R uniform in [a, b]
+  m.est_discs = m.region ? m.region->area() * (1 - m.porosity) / (M_PI * er2) : 0.0;
+  const double rho_d = m.density_bulk / (1 - m.porosity);
+  m.m_min = rho_d * M_PI * a * a;
+  return m;
+}
+
+// The water table: a polyline, a level or a physical curve; refused above the model everywhere.
+void plan_water(Plan& p, const io::CaseFile& cs) {
   if (cs.has("geometry.water_table")) p.water_table = cs.points("geometry.water_table");
   else if (cs.has("geometry.water_level_m"))
     p.water_table = {{p.geometry.lo.x, cs.num("geometry.water_level_m")}, {p.geometry.hi.x, cs.num("geometry.water_level_m")}};
@@ -163,6 +164,10 @@ Plan make_plan(const io::CaseFile& cs, const RunInputs* carried) {
               fmt::format("the water table lies above the model's top (y = {:g} m) everywhere", p.geometry.hi.y),
               "a water table at or below the ground surface somewhere");
   }
+}
+
+// The time step, the stage durations and the file motion (the checkpoint's, or read and processed now).
+void plan_time(Plan& p, const io::CaseFile& cs, const RunInputs* carried) {
   // time step: mass-spring estimate for the stiffest contact and the lightest disc (two-disc
   // contact: m* = m/2, so ω = √(2k/m); dt_crit = 2/ω = √(2 m / k))
   p.dt_crit = std::sqrt(p.m_min / p.kmax);
@@ -183,7 +188,10 @@ Plan make_plan(const io::CaseFile& cs, const RunInputs* carried) {
     }
     p.motion_description = p.inputs.motion->description;
   }
-  p.piles = read_piles(p);
+}
+
+// The size of the run: memory against this machine, files, disk and hours against the run.* limits.
+void plan_size(Plan& p, const io::CaseFile& cs) {
   p.est_contacts = 2.2 * p.est_discs;
   p.est_memory_bytes = p.est_discs * 400.0 + p.est_contacts * 600.0 + 64e6;
   const double phys = static_cast<double>(physical_memory_bytes());
@@ -192,6 +200,29 @@ Plan make_plan(const io::CaseFile& cs, const RunInputs* carried) {
                                                           p.est_memory_bytes / 1073741824.0, phys / 1073741824.0),
                      "a smaller model (larger radii or a smaller section)");
   io::check_run_limits(cs, {p.est_discs, p.est_contacts, p.dt, p.shake_duration, p.settle_t_max});  // io/run_limits.hpp
+}
+}  // namespace
+
+Plan make_plan(const io::CaseFile& cs, const RunInputs* carried) {
+  Plan p;
+  p.cs = &cs;
+  plan_geometry(p, cs, carried);
+  p.gravity = cs.num("run.gravity_m_per_s2");
+  std::vector<io::MaterialSpec> specs = io::read_materials(cs);
+  p.ground = read_ground(cs, carried, specs);
+  if (p.ground.file) p.inputs.ground = RunInputs::File{p.ground.file->file, p.ground.file->text};
+  for (const io::MaterialSpec& spec : specs) {
+    MaterialPlan m = plan_material(p, cs, spec);
+    p.est_discs += m.est_discs;
+    p.kmax = std::max({p.kmax, m.kn, m.ks});
+    if (m.region) p.m_min = p.m_min == 0 ? m.m_min : std::min(p.m_min, m.m_min);  // a modifier's target keeps its discs' masses
+    p.materials.push_back(m);
+  }
+  if (cs.has("walls.kn_N_per_m")) p.kmax = std::max(p.kmax, cs.num("walls.kn_N_per_m"));
+  plan_water(p, cs);
+  plan_time(p, cs, carried);
+  p.piles = read_piles(p);
+  plan_size(p, cs);
   return p;
 }
 
