@@ -164,7 +164,11 @@ void check_case(const CaseFile& c) {
   }
 }
 
-void check_case_geometry(const CaseFile& c, const Geometry& geo) {
+namespace {
+
+// every material's group names a region of the geometry (gmsh cases; "" has none); the crest window
+// lies inside the model
+void check_region_names(const CaseFile& c, const Geometry& geo) {
   if (c.str("geometry.kind") == "gmsh")
     for (const auto& m : c.table_names("materials")) {
       const std::string key = "materials." + m + ".group";
@@ -179,6 +183,9 @@ void check_case_geometry(const CaseFile& c, const Geometry& geo) {
       c.fail("outputs.crest", fmt::format("[{:g}, {:g}] reaches outside the model (x from {:g} to {:g} m)", w[0], w[1], geo.lo.x, geo.hi.x),
              "a window inside the model");
   }
+}
+
+void check_sigma_ini(const CaseFile& c, const Geometry& geo) {
   // σ_ini against the weight of the soil above the layer's mid-depth: between the depth below the layer's
   // own top (a lower bound, with the buoyant weight) and below the model's top (an upper bound)
   for (const auto& m : c.table_names("materials")) {
@@ -204,108 +211,113 @@ void check_case_geometry(const CaseFile& c, const Geometry& geo) {
                          "bottom is {:.3g} Pa", s, k, gt, 10 * hi),
              fmt::format("σ_ini within [{:.3g}, {:.3g}] Pa", 0.1 * lo, 10 * hi));
   }
+}
+
+void check_overlaps(const CaseFile& c, const Geometry& geo) {
   // two material regions overlapping at one priority: which material a disc there gets would be arbitrary
   // (the packer then overfills the overlap). A grid of points over the two regions' common box, each
   // kept away from both boundaries, finds an overlap of more than about 1/40 of the box's side.
-  {
-    struct Mat { std::string name; const Region* r; long prio; };
-    std::vector<Mat> mats;
-    for (const auto& m : c.table_names("materials")) {
-      const Region* r = geo.region(c.str("materials." + m + ".group"));
-      if (r && !r->loops.empty()) mats.push_back({m, r, c.integer("materials." + m + ".priority")});
-    }
-    auto box = [](const Region* r, Vec2& lo, Vec2& hi) {
-      lo = {1e300, 1e300}, hi = {-1e300, -1e300};
-      for (auto p : r->loops.front()) lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)}, hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
-    };
-    auto edge_dist = [](const Region* r, Vec2 p) {
-      double d = 1e300;
-      for (const auto& l : r->loops)
-        for (size_t i = 0, n = l.size(); i < n; ++i) {
-          const Vec2 a = l[i], b = l[(i + 1) % n], ab = b - a;
-          const double L2 = dot(ab, ab), t = L2 > 0 ? std::clamp(dot(p - a, ab) / L2, 0.0, 1.0) : 0.0;
-          d = std::min(d, norm(p - (a + ab * t)));
-        }
-      return d;
-    };
-    for (size_t i = 0; i < mats.size(); ++i)
-      for (size_t j = i + 1; j < mats.size(); ++j) {
-        if (mats[i].prio != mats[j].prio || mats[i].r == mats[j].r) continue;
-        Vec2 alo, ahi, blo, bhi;
-        box(mats[i].r, alo, ahi);
-        box(mats[j].r, blo, bhi);
-        const Vec2 lo{std::max(alo.x, blo.x), std::max(alo.y, blo.y)}, hi{std::min(ahi.x, bhi.x), std::min(ahi.y, bhi.y)};
-        if (!(hi.x > lo.x && hi.y > lo.y)) continue;
-        const int n = 40;
-        const double eps = 1e-6 * (1 + norm(geo.hi - geo.lo));
-        for (int a = 0; a < n; ++a)
-          for (int b = 0; b < n; ++b) {
-            const Vec2 p{lo.x + (hi.x - lo.x) * (a + 0.5) / n, lo.y + (hi.y - lo.y) * (b + 0.5) / n};
-            if (mats[i].r->contains(p) && mats[j].r->contains(p) && edge_dist(mats[i].r, p) > eps && edge_dist(mats[j].r, p) > eps)
-              c.fail("materials." + mats[j].name + ".group",
-                     fmt::format("the region '{}' overlaps the region '{}' of materials.{} (both at priority {}; e.g. at "
-                                 "({:.4g}, {:.4g}) m)",
-                                 mats[j].r->name, mats[i].r->name, mats[i].name, mats[i].prio, p.x, p.y),
-                     "regions that do not overlap, or different materials.*.priority (the higher wins)");
-          }
-      }
+  struct Mat { std::string name; const Region* r; long prio; };
+  std::vector<Mat> mats;
+  for (const auto& m : c.table_names("materials")) {
+    const Region* r = geo.region(c.str("materials." + m + ".group"));
+    if (r && !r->loops.empty()) mats.push_back({m, r, c.integer("materials." + m + ".priority")});
   }
+  auto box = [](const Region* r, Vec2& lo, Vec2& hi) {
+    lo = {1e300, 1e300}, hi = {-1e300, -1e300};
+    for (auto p : r->loops.front()) lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)}, hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
+  };
+  auto edge_dist = [](const Region* r, Vec2 p) {
+    double d = 1e300;
+    for (const auto& l : r->loops)
+      for (size_t i = 0, n = l.size(); i < n; ++i) {
+        const Vec2 a = l[i], b = l[(i + 1) % n], ab = b - a;
+        const double L2 = dot(ab, ab), t = L2 > 0 ? std::clamp(dot(p - a, ab) / L2, 0.0, 1.0) : 0.0;
+        d = std::min(d, norm(p - (a + ab * t)));
+      }
+    return d;
+  };
+  for (size_t i = 0; i < mats.size(); ++i)
+    for (size_t j = i + 1; j < mats.size(); ++j) {
+      if (mats[i].prio != mats[j].prio || mats[i].r == mats[j].r) continue;
+      Vec2 alo, ahi, blo, bhi;
+      box(mats[i].r, alo, ahi);
+      box(mats[j].r, blo, bhi);
+      const Vec2 lo{std::max(alo.x, blo.x), std::max(alo.y, blo.y)}, hi{std::min(ahi.x, bhi.x), std::min(ahi.y, bhi.y)};
+      if (!(hi.x > lo.x && hi.y > lo.y)) continue;
+      const int n = 40;
+      const double eps = 1e-6 * (1 + norm(geo.hi - geo.lo));
+      for (int a = 0; a < n; ++a)
+        for (int b = 0; b < n; ++b) {
+          const Vec2 p{lo.x + (hi.x - lo.x) * (a + 0.5) / n, lo.y + (hi.y - lo.y) * (b + 0.5) / n};
+          if (mats[i].r->contains(p) && mats[j].r->contains(p) && edge_dist(mats[i].r, p) > eps && edge_dist(mats[j].r, p) > eps)
+            c.fail("materials." + mats[j].name + ".group",
+                   fmt::format("the region '{}' overlaps the region '{}' of materials.{} (both at priority {}; e.g. at "
+                               "({:.4g}, {:.4g}) m)",
+                               mats[j].r->name, mats[i].r->name, mats[i].name, mats[i].prio, p.x, p.y),
+                   "regions that do not overlap, or different materials.*.priority (the higher wins)");
+        }
+    }
+}
+
+void check_floating(const CaseFile& c, const Geometry& geo) {
   // a floating layer: a material region none of whose downward-facing edges rests on the base (or a
   // wall) or on another material's region would fall through empty space while settling
-  {
-    std::vector<const Region*> filled;
-    for (const auto& m : c.table_names("materials"))
-      if (const Region* r = geo.region(c.str("materials." + m + ".group"))) filled.push_back(r);
-    std::vector<Polyline> support;
-    const std::string kind = c.str("geometry.kind");
-    if (kind == "box") {
-      support.push_back({{geo.lo.x, geo.lo.y}, {geo.hi.x, geo.lo.y}});
-    } else {
-      std::vector<std::string> names = c.strs("geometry.walls");
-      if (c.has("geometry.base")) names.push_back(c.str("geometry.base"));
-      for (const auto& n : names)
-        if (auto it = geo.curves.find(n); it != geo.curves.end()) support.insert(support.end(), it->second.begin(), it->second.end());
-    }
-    const double eps = 1e-6 * (1 + norm(geo.hi - geo.lo));
-    auto on_support = [&](Vec2 p) {
-      for (const auto& l : support)
-        for (size_t i = 0; i + 1 < l.size(); ++i) {
-          const Vec2 a = l[i], ab = l[i + 1] - l[i];
-          const double L2 = dot(ab, ab), t = L2 > 0 ? std::clamp(dot(p - a, ab) / L2, 0.0, 1.0) : 0.0;
-          if (norm(p - (a + ab * t)) <= eps) return true;
-        }
-      return false;
-    };
-    for (const auto& m : c.table_names("materials")) {
-      const Region* r = geo.region(c.str("materials." + m + ".group"));
-      if (!r || r->loops.empty()) continue;
-      const auto& l = r->loops.front();
-      double area2 = 0;
-      for (size_t i = 0, n = l.size(); i < n; ++i) area2 += cross(l[i], l[(i + 1) % n]);
-      const double orient = area2 > 0 ? 1.0 : -1.0;  // counter-clockwise: the outward normal of edge ab is (dy, -dx)
-      bool any_down = false, rests = false;
-      for (size_t i = 0, n = l.size(); i < n && !rests; ++i) {
-        const Vec2 a = l[i], b = l[(i + 1) % n], ab = b - a;
-        const double len = norm(ab);
-        if (!(len > 0)) continue;
-        const double ny = -ab.x / len * orient;
-        if (ny > -0.2) continue;  // not facing down
-        any_down = true;
-        for (double f : {0.25, 0.5, 0.75}) {
-          const Vec2 p = a + ab * f, below{p.x, p.y - std::max(eps, 1e-4 * len)};
-          bool ok = on_support(p);
-          for (const Region* o : filled)
-            if (!ok && o != r && o->contains(below)) ok = true;
-          if (ok) { rests = true; break; }
-        }
-      }
-      if (any_down && !rests)
-        c.fail("materials." + m + ".group",
-               fmt::format("the region '{}' rests on nothing: below its bottom edges is neither the base, a wall nor "
-                           "another material's region (a floating layer)", r->name),
-               "every material region resting on the base or on another material's region (give the region below a material)");
-    }
+  std::vector<const Region*> filled;
+  for (const auto& m : c.table_names("materials"))
+    if (const Region* r = geo.region(c.str("materials." + m + ".group"))) filled.push_back(r);
+  std::vector<Polyline> support;
+  const std::string kind = c.str("geometry.kind");
+  if (kind == "box") {
+    support.push_back({{geo.lo.x, geo.lo.y}, {geo.hi.x, geo.lo.y}});
+  } else {
+    std::vector<std::string> names = c.strs("geometry.walls");
+    if (c.has("geometry.base")) names.push_back(c.str("geometry.base"));
+    for (const auto& n : names)
+      if (auto it = geo.curves.find(n); it != geo.curves.end()) support.insert(support.end(), it->second.begin(), it->second.end());
   }
+  const double eps = 1e-6 * (1 + norm(geo.hi - geo.lo));
+  auto on_support = [&](Vec2 p) {
+    for (const auto& l : support)
+      for (size_t i = 0; i + 1 < l.size(); ++i) {
+        const Vec2 a = l[i], ab = l[i + 1] - l[i];
+        const double L2 = dot(ab, ab), t = L2 > 0 ? std::clamp(dot(p - a, ab) / L2, 0.0, 1.0) : 0.0;
+        if (norm(p - (a + ab * t)) <= eps) return true;
+      }
+    return false;
+  };
+  for (const auto& m : c.table_names("materials")) {
+    const Region* r = geo.region(c.str("materials." + m + ".group"));
+    if (!r || r->loops.empty()) continue;
+    const auto& l = r->loops.front();
+    double area2 = 0;
+    for (size_t i = 0, n = l.size(); i < n; ++i) area2 += cross(l[i], l[(i + 1) % n]);
+    const double orient = area2 > 0 ? 1.0 : -1.0;  // counter-clockwise: the outward normal of edge ab is (dy, -dx)
+    bool any_down = false, rests = false;
+    for (size_t i = 0, n = l.size(); i < n && !rests; ++i) {
+      const Vec2 a = l[i], b = l[(i + 1) % n], ab = b - a;
+      const double len = norm(ab);
+      if (!(len > 0)) continue;
+      const double ny = -ab.x / len * orient;
+      if (ny > -0.2) continue;  // not facing down
+      any_down = true;
+      for (double f : {0.25, 0.5, 0.75}) {
+        const Vec2 p = a + ab * f, below{p.x, p.y - std::max(eps, 1e-4 * len)};
+        bool ok = on_support(p);
+        for (const Region* o : filled)
+          if (!ok && o != r && o->contains(below)) ok = true;
+        if (ok) { rests = true; break; }
+      }
+    }
+    if (any_down && !rests)
+      c.fail("materials." + m + ".group",
+             fmt::format("the region '{}' rests on nothing: below its bottom edges is neither the base, a wall nor "
+                         "another material's region (a floating layer)", r->name),
+             "every material region resting on the base or on another material's region (give the region below a material)");
+  }
+}
+
+void check_modifier_regions(const CaseFile& c, const Geometry& geo) {
   // modifiers and materials name regions of the geometry
   for (const auto& md : c.table_names("modifiers")) {
     const std::string key = "modifiers." + md + ".group";
@@ -315,6 +327,16 @@ void check_case_geometry(const CaseFile& c, const Geometry& geo) {
       c.fail(key, "no physical surface named '" + c.str(key) + "' in the geometry", "one of: " + have);
     }
   }
+}
+
+}  // namespace
+
+void check_case_geometry(const CaseFile& c, const Geometry& geo) {
+  check_region_names(c, geo);
+  check_sigma_ini(c, geo);
+  check_overlaps(c, geo);
+  check_floating(c, geo);
+  check_modifier_regions(c, geo);
 }
 
 }  // namespace ryudo::io
