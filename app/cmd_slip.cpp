@@ -284,15 +284,19 @@ std::string where_text(io::JsonObject& j, const std::string& label, const std::s
   return t + "\n";
 }
 
-int run() {
+// exactly one section source, and k_h in [0, 1]
+void check_opts() {
   const int sources = !opts.case_file.empty() + !opts.section_file.empty() + !opts.builtin.empty();
   if (sources != 1)
     throw InputError("", "ryudo slip", fmt::format("{} section sources", sources),
                      "exactly one of CASE.toml, --section FILE, --builtin NAME");
   if (!(opts.kh >= 0 && opts.kh <= 1))
     throw InputError("", "--kh", fmt::format("{}", opts.kh), "a horizontal seismic coefficient in [0, 1]");
-  const slip::Method method = slip::method_from_string(opts.method);
-  const auto rule = verification::table4::rule_from_string(opts.rule);
+}
+
+// The section from its source (a case, a section file, a built-in dike) with the command line's
+// structures rule, H and crest.
+Setup section_from_opts() {
   Setup st;
   if (!opts.case_file.empty()) st = from_case(opts.case_file);
   else if (!opts.section_file.empty()) st = read_section_file(opts.section_file);
@@ -310,37 +314,24 @@ int run() {
   if (std::isfinite(opts.H)) st.H = opts.H;
   if (std::isfinite(opts.crest_x)) st.crest_x = opts.crest_x;
   if (opts.no_crest) st.crest_x = kNaN;
-  if (!opts.write_section.empty()) {
-    slip::validate(st.section);
-    write_file_atomic(opts.write_section, section_toml(st));
-    log::info("slip: section '{}' written to {}", st.name, opts.write_section);
-    return 0;
+  return st;
+}
+
+// --du RUN: the excess pore pressure from a DEM run's last state (and its settlement and H, unless given)
+void du_from_run(Setup& st, double& settlement) {
+  auto P = verification::sliprun::du_points_from_run(opts.du_dir);
+  log::info("slip: du from {} ({} discs)", P->source, P->p.size());
+  st.section.excess_pressure = [P](Vec2 q, const slip::Layer&, double sv) { return std::max(0.0, P->at(q)) * sv; };
+  const fs::path sj = fs::path(opts.du_dir) / "summary.json";
+  if (fs::exists(sj)) {
+    const std::string text = read_file(sj);
+    if (std::isnan(settlement)) settlement = json_number(text, "crest_settlement_m");
+    if (std::isnan(st.H)) st.H = json_number(text, "H_m");
   }
-  double settlement = opts.settlement;
-  if (!opts.du_dir.empty()) {
-    auto P = verification::sliprun::du_points_from_run(opts.du_dir);
-    log::info("slip: du from {} ({} discs)", P->source, P->p.size());
-    st.section.excess_pressure = [P](Vec2 q, const slip::Layer&, double sv) { return std::max(0.0, P->at(q)) * sv; };
-    const fs::path sj = fs::path(opts.du_dir) / "summary.json";
-    if (fs::exists(sj)) {
-      const std::string text = read_file(sj);
-      if (std::isnan(settlement)) settlement = json_number(text, "crest_settlement_m");
-      if (std::isnan(st.H)) st.H = json_number(text, "H_m");
-    }
-  }
-  slip::Analyzer a(st.section);
-  slip::Options okh, odu;
-  okh.method = odu.method = method;
-  okh.kh = opts.kh;
-  okh.slices = odu.slices = opts.slices;
-  okh.min_depth = odu.min_depth = opts.min_depth;
-  odu.excess_pressure = true;
-  okh.through_x = odu.through_x = st.crest_x;
-  okh.must_cut = odu.must_cut = opts.cut;
-  slip::validate(okh);
-  a.check_layers(okh);
-  const fs::path out = fs::path(opts.out.empty() ? app::default_out_dir() : opts.out) / st.name / "slip";
-  io::JsonObject j;
+}
+
+// slip.json's and report.md's head: how the factors are computed
+std::string report_head(const Setup& st, slip::Method method, io::JsonObject& j) {
   j.set("version", kVersion);
   j.set("section", st.name);
   j.set("method", slip::to_string(method));
@@ -362,9 +353,13 @@ int run() {
   }
   md += structures_note(st.section);
   j.set("structures", opts.structures);
-  md += "| quantity | Fs | x_c (m) | y_c (m) | R (m) | entry–exit (m) | expected settlement (Table 4) |\n|---|---|---|---|---|---|---|\n";
-  std::string where;  // what each critical slip surface cuts and crosses
-  double fs_kh = kNaN, fs_du = kNaN;
+  return md;
+}
+
+// Fs(kh) and Fs(du): on the --circle given, or the critical circles of the search; their rows of the
+// report's table (md), what they cut and cross (where), their files in `out`
+void factors(const Setup& st, slip::Analyzer& a, const slip::Options& okh, const slip::Options& odu, const fs::path& out,
+             io::JsonObject& j, std::string& md, std::string& where, double& fs_kh, double& fs_du) {
   if (opts.circle.size() == 3) {
     const slip::Circle c{opts.circle[0], opts.circle[1], opts.circle[2]};
     for (auto [label, o, tag] : {std::tuple{"Fs(kh)", okh, "kh"}, std::tuple{"Fs(du)", odu, "du"}}) {
@@ -405,9 +400,10 @@ int run() {
                 c.circle.xc, c.circle.yc, c.circle.R, r.circles_tried);
     }
   }
-  md += "\n" + where;
-  verification::table4::add_safety_factors(j, fs_kh, fs_du);
-  if (std::isfinite(st.H)) j.set("H_m", st.H);
+}
+
+// the DEM settlement (given, or the --du run's) against Table 4
+void settlement_class(const Setup& st, double settlement, verification::table4::Rule rule, io::JsonObject& j, std::string& md) {
   if (std::isfinite(settlement)) {
     j.set("crest_settlement_m", settlement);
     if (std::isfinite(st.H) && st.H > 0) {
@@ -419,6 +415,43 @@ int run() {
                         verification::table4::to_string(rule));
     }
   }
+}
+
+int run() {
+  check_opts();
+  const slip::Method method = slip::method_from_string(opts.method);
+  const auto rule = verification::table4::rule_from_string(opts.rule);
+  Setup st = section_from_opts();
+  if (!opts.write_section.empty()) {
+    slip::validate(st.section);
+    write_file_atomic(opts.write_section, section_toml(st));
+    log::info("slip: section '{}' written to {}", st.name, opts.write_section);
+    return 0;
+  }
+  double settlement = opts.settlement;
+  if (!opts.du_dir.empty()) du_from_run(st, settlement);
+  slip::Analyzer a(st.section);
+  slip::Options okh, odu;
+  okh.method = odu.method = method;
+  okh.kh = opts.kh;
+  okh.slices = odu.slices = opts.slices;
+  okh.min_depth = odu.min_depth = opts.min_depth;
+  odu.excess_pressure = true;
+  okh.through_x = odu.through_x = st.crest_x;
+  okh.must_cut = odu.must_cut = opts.cut;
+  slip::validate(okh);
+  a.check_layers(okh);
+  const fs::path out = fs::path(opts.out.empty() ? app::default_out_dir() : opts.out) / st.name / "slip";
+  io::JsonObject j;
+  std::string md = report_head(st, method, j);
+  md += "| quantity | Fs | x_c (m) | y_c (m) | R (m) | entry–exit (m) | expected settlement (Table 4) |\n|---|---|---|---|---|---|---|\n";
+  std::string where;  // what each critical slip surface cuts and crosses
+  double fs_kh = kNaN, fs_du = kNaN;
+  factors(st, a, okh, odu, out, j, md, where, fs_kh, fs_du);
+  md += "\n" + where;
+  verification::table4::add_safety_factors(j, fs_kh, fs_du);
+  if (std::isfinite(st.H)) j.set("H_m", st.H);
+  settlement_class(st, settlement, rule, j, md);
   md += "\n" + verification::table4::rule_text(verification::table4::Method::du, rule) + "\n";
   write_file_atomic(out / "section.csv", section_csv(st.section));
   write_file_atomic(out / "layers.csv", layers_csv(st.section));
