@@ -651,8 +651,10 @@ double taper_weight(double t, double T, double taper) {
 
 }  // namespace
 
-ProcessedMotion process_record(const MotionRecord& rec, const MotionSpec& spec) {
-  const std::string file = rec.file.string();
+namespace {
+
+// The spec's numbers and the record's length, before any processing.
+void check_motion_spec(const MotionRecord& rec, const MotionSpec& spec, const std::string& file) {
   if (spec.polarity != 1 && spec.polarity != -1)
     throw InputError(file, "polarity", fmt::format("{}", spec.polarity), "+1 or -1");
   if (spec.baseline != "cubic" && spec.baseline != "none")
@@ -676,20 +678,11 @@ ProcessedMotion process_record(const MotionRecord& rec, const MotionSpec& spec) 
     throw InputError(file, "", fmt::format("a record of {} samples ({:g} s)", rec.acc.size(), rec.duration()),
                      fmt::format("an accelerogram of at least {} samples", kMinMotionSamples));
 
-  ProcessedMotion m;
-  m.dt = rec.dt;
-  auto& P = m.provenance;
-  P.file = file;
-  P.format = rec.format;
-  P.units = rec.units;
-  P.component = rec.component;
-  P.source_dt_s = rec.dt;
-  P.source_npts = rec.acc.size();
-  P.source_duration_s = rec.duration();
-  const MotionStats src = motion_stats(rec.acc, rec.dt);
-  P.source_pga_m_per_s2 = src.pga_m_per_s2;
-  P.source_pga_signed_m_per_s2 = src.pga_signed;
+}
 
+// 1. The window: the samples [i0, i0 + n) of the record covering window_s (given, of maximum Arias
+// intensity, or the whole record), into `a`; its figures into P.
+std::vector<double> take_window(const MotionRecord& rec, const MotionSpec& spec, const std::string& file, MotionProvenance& P) {
   // 1. Window: n samples covering window_s.
   const size_t N = rec.acc.size();
   size_t i0 = 0, n = N;
@@ -725,58 +718,63 @@ ProcessedMotion process_record(const MotionRecord& rec, const MotionSpec& spec) 
     const auto c = cumulative_arias(rec.acc, rec.dt);
     P.window_arias_fraction = c.back() > 0 ? (c[i0 + n - 1] - c[i0]) / c.back() : 0.0;
   }
-  P.baseline = spec.baseline;
-  const double T = rec.dt * double(n - 1);
+  return a;
+}
+
+// 2–5. The cubic baseline correction of `a` in place: mean removal, a least-squares drift
+// d(t) ≈ c2 t² + c3 t³, a cosine taper and the end closure (v(T) = d(T) = 0).
+void baseline_cubic(std::vector<double>& a, double dt, const MotionSpec& spec, MotionProvenance& P) {
+  const size_t n = a.size();
+  const double T = dt * double(n - 1);
   std::vector<double> v, d;
-
-  if (spec.baseline == "cubic") {
-    // 2. Mean removal.
-    double mean = 0;
-    for (double x : a) mean += x;
-    mean /= double(n);
-    for (double& x : a) x -= mean;
-    // 3. Drift: least-squares fit d(t) ≈ c2 t² + c3 t³ (at rest at t = 0), in τ = t / T.
-    integrate_motion(a, rec.dt, v, d);
-    double s4 = 0, s5 = 0, s6 = 0, r2 = 0, r3 = 0;
-    for (size_t i = 0; i < n; ++i) {
-      const double tau = double(i) / double(n - 1), t2 = tau * tau, t3 = t2 * tau;
-      s4 += t2 * t2, s5 += t2 * t3, s6 += t3 * t3, r2 += d[i] * t2, r3 += d[i] * t3;
-    }
-    const double det = s4 * s6 - s5 * s5;
-    const double C2 = (r2 * s6 - r3 * s5) / det, C3 = (s4 * r3 - s5 * r2) / det;
-    P.drift_fit_c2 = C2 / (T * T);
-    P.drift_fit_c3 = C3 / (T * T * T);
-    for (size_t i = 0; i < n; ++i) a[i] -= 2.0 * P.drift_fit_c2 + 6.0 * P.drift_fit_c3 * (rec.dt * double(i));
-    // 4. Cosine taper at both ends.
-    const double taper = std::min(std::max(spec.taper_s, 0.0), 0.25 * T);
-    P.taper_s = taper;
-    std::vector<double> w(n);
-    for (size_t i = 0; i < n; ++i) w[i] = taper_weight(rec.dt * double(i), T, taper);
-    for (size_t i = 0; i < n; ++i) a[i] *= w[i];
-    integrate_motion(a, rec.dt, v, d);
-    P.residual_end_velocity_after_fit_m_per_s = v.back();
-    P.residual_end_displacement_after_fit_m = d.back();
-    // 5. End closure: subtract w(t)(e0 + e1 τ) so that v(T) = d(T) = 0 under the same integration rule.
-    std::vector<double> b0(n), b1(n), v0, d0, v1, d1;
-    for (size_t i = 0; i < n; ++i) {
-      b0[i] = w[i];
-      b1[i] = w[i] * double(i) / double(n - 1);
-    }
-    integrate_motion(b0, rec.dt, v0, d0);
-    integrate_motion(b1, rec.dt, v1, d1);
-    const double D = v0.back() * d1.back() - v1.back() * d0.back();
-    const double e0 = (v.back() * d1.back() - v1.back() * d.back()) / D;
-    const double e1 = (v0.back() * d.back() - d0.back() * v.back()) / D;
-    double peak = 0;
-    for (size_t i = 0; i < n; ++i) {
-      const double c = e0 * b0[i] + e1 * b1[i];
-      a[i] -= c;
-      peak = std::max(peak, std::fabs(c));
-    }
-    P.end_closure_peak_m_per_s2 = peak;
+  // 2. Mean removal.
+  double mean = 0;
+  for (double x : a) mean += x;
+  mean /= double(n);
+  for (double& x : a) x -= mean;
+  // 3. Drift: least-squares fit d(t) ≈ c2 t² + c3 t³ (at rest at t = 0), in τ = t / T.
+  integrate_motion(a, dt, v, d);
+  double s4 = 0, s5 = 0, s6 = 0, r2 = 0, r3 = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const double tau = double(i) / double(n - 1), t2 = tau * tau, t3 = t2 * tau;
+    s4 += t2 * t2, s5 += t2 * t3, s6 += t3 * t3, r2 += d[i] * t2, r3 += d[i] * t3;
   }
+  const double det = s4 * s6 - s5 * s5;
+  const double C2 = (r2 * s6 - r3 * s5) / det, C3 = (s4 * r3 - s5 * r2) / det;
+  P.drift_fit_c2 = C2 / (T * T);
+  P.drift_fit_c3 = C3 / (T * T * T);
+  for (size_t i = 0; i < n; ++i) a[i] -= 2.0 * P.drift_fit_c2 + 6.0 * P.drift_fit_c3 * (dt * double(i));
+  // 4. Cosine taper at both ends.
+  const double taper = std::min(std::max(spec.taper_s, 0.0), 0.25 * T);
+  P.taper_s = taper;
+  std::vector<double> w(n);
+  for (size_t i = 0; i < n; ++i) w[i] = taper_weight(dt * double(i), T, taper);
+  for (size_t i = 0; i < n; ++i) a[i] *= w[i];
+  integrate_motion(a, dt, v, d);
+  P.residual_end_velocity_after_fit_m_per_s = v.back();
+  P.residual_end_displacement_after_fit_m = d.back();
+  // 5. End closure: subtract w(t)(e0 + e1 τ) so that v(T) = d(T) = 0 under the same integration rule.
+  std::vector<double> b0(n), b1(n), v0, d0, v1, d1;
+  for (size_t i = 0; i < n; ++i) {
+    b0[i] = w[i];
+    b1[i] = w[i] * double(i) / double(n - 1);
+  }
+  integrate_motion(b0, dt, v0, d0);
+  integrate_motion(b1, dt, v1, d1);
+  const double D = v0.back() * d1.back() - v1.back() * d0.back();
+  const double e0 = (v.back() * d1.back() - v1.back() * d.back()) / D;
+  const double e1 = (v0.back() * d.back() - d0.back() * v.back()) / D;
+  double peak = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const double c = e0 * b0[i] + e1 * b1[i];
+    a[i] -= c;
+    peak = std::max(peak, std::fabs(c));
+  }
+  P.end_closure_peak_m_per_s2 = peak;
+}
 
-  // 6. Scale and polarity.
+// 6. Scale (a factor, or to a target PGA) and polarity, in place.
+void scale_motion(std::vector<double>& a, const MotionSpec& spec, MotionProvenance& P) {
   double pga = 0;
   for (double x : a) pga = std::max(pga, std::fabs(x));
   if (spec.scale_to_pga_m_per_s2 > 0) {
@@ -791,6 +789,30 @@ ProcessedMotion process_record(const MotionRecord& rec, const MotionSpec& spec) 
   const double f = P.scale_factor * double(spec.polarity);
   for (double& x : a) x *= f;
 
+}
+
+}  // namespace
+
+ProcessedMotion process_record(const MotionRecord& rec, const MotionSpec& spec) {
+  const std::string file = rec.file.string();
+  check_motion_spec(rec, spec, file);
+  ProcessedMotion m;
+  m.dt = rec.dt;
+  auto& P = m.provenance;
+  P.file = file;
+  P.format = rec.format;
+  P.units = rec.units;
+  P.component = rec.component;
+  P.source_dt_s = rec.dt;
+  P.source_npts = rec.acc.size();
+  P.source_duration_s = rec.duration();
+  const MotionStats src = motion_stats(rec.acc, rec.dt);
+  P.source_pga_m_per_s2 = src.pga_m_per_s2;
+  P.source_pga_signed_m_per_s2 = src.pga_signed;
+  std::vector<double> a = take_window(rec, spec, file, P);
+  P.baseline = spec.baseline;
+  if (spec.baseline == "cubic") baseline_cubic(a, rec.dt, spec, P);
+  scale_motion(a, spec, P);
   m.acc = std::move(a);
   integrate_motion(m.acc, m.dt, m.vel, m.disp);
   const MotionStats out = motion_stats(m.acc, m.dt);
