@@ -256,6 +256,75 @@ GroundFile parse_ground(const std::string& text, const std::string& file) {
   return g;
 }
 
+namespace {
+std::string toml_string(const std::string& v) {
+  std::string o = "\"";
+  for (unsigned char ch : v) {
+    if (ch == '"' || ch == '\\') o += '\\', o += static_cast<char>(ch);
+    else if (ch < 0x20 || ch == 0x7f) o += fmt::format("\\u{:04x}", ch);
+    else o += static_cast<char>(ch);
+  }
+  return o + "\"";
+}
+// a number in its shortest round-trip spelling, always a TOML float or integer
+std::string toml_number(double v) { return fmt::format("{}", v); }
+}  // namespace
+
+std::string ground_toml(const GroundFile& g) {
+  std::string t = "# Ground calibration (docs/case-format.md, \"The ground-calibration file\"), written by ryudo\n";
+  t += "format = 1\n";
+  if (!g.case_file.empty()) t += "case = " + toml_string(g.case_file) + "\n";
+  for (const auto& e : g.entries) {
+    t += "\n[[calibration]]\n";
+    t += "material = " + toml_string(e.material) + "\n";
+    t += "law = " + toml_string(e.law) + "\n";
+    t += "radius_m = " + toml_number(e.radius) + "\n";
+    if (e.sigma_v) t += "sigma_v_Pa = " + toml_number(*e.sigma_v) + "\n";
+    std::string seeds;
+    for (long long s : e.seeds) seeds += (seeds.empty() ? "" : ", ") + std::to_string(s);
+    t += "seeds = [" + seeds + "]\n";
+    t += "commit = " + toml_string(e.commit) + "\n";
+    t += "date = " + toml_string(e.date) + "\n";
+    if (e.cpu_s) t += "cpu_s = " + toml_number(*e.cpu_s) + "\n";
+    t += "\n[calibration.set]\n";
+    for (const auto& v : e.set) t += v.key + " = " + toml_number(v.value) + "\n";
+    t += "\n[calibration.target]\nG_Pa = " + toml_number(e.target_G) + "\ntau_max_Pa = " + toml_number(e.target_tau) + "\n";
+    if (e.target_R_L20) t += "R_L20 = " + toml_number(*e.target_R_L20) + "\n";
+    if (e.target_N_L) t += "N_L = " + toml_number(*e.target_N_L) + "\n";
+    t += "\n[calibration.achieved]\nG_Pa = " + toml_number(e.G_mean) + "\nG_se_Pa = " + toml_number(e.G_se) +
+         "\ntau_max_Pa = " + toml_number(e.tau_mean) + "\ntau_max_se_Pa = " + toml_number(e.tau_se) + "\n";
+    if (e.N_L_mean) t += "N_L = " + toml_number(*e.N_L_mean) + "\n";
+    if (e.N_L_se) t += "N_L_se = " + toml_number(*e.N_L_se) + "\n";
+    if (e.N_L_censored) t += "N_L_censored = " + std::to_string(*e.N_L_censored) + "\n";
+    if (!e.conditions.empty()) {
+      t += "\n[calibration.conditions]\n";
+      for (const auto& c : e.conditions) {
+        t += c.key + " = ";
+        if (c.str) t += toml_string(*c.str);
+        else if (c.flag) t += *c.flag ? "true" : "false";
+        else if (const KeySpec* k = find_key_spec("materials.x." + c.key); k && k->type == KeyType::FloatArray) {
+          std::string a;
+          for (double v : c.nums) a += (a.empty() ? "" : ", ") + toml_number(v);
+          t += "[" + a + "]";
+        } else t += toml_number(c.nums.empty() ? 0.0 : c.nums[0]);
+        t += "\n";
+      }
+    }
+  }
+  return t;
+}
+
+void put_calibration(GroundFile& g, GroundCalibration e) {
+  for (size_t i = 0; i < g.entries.size(); ++i)
+    if (g.entries[i].material == e.material && same(g.entries[i].radius, e.radius)) {
+      e.where = g.entries[i].where;
+      g.entries[i] = std::move(e);
+      return;
+    }
+  e.where = fmt::format("calibration[{}]", g.entries.size());
+  g.entries.push_back(std::move(e));
+}
+
 GroundFile read_ground(const std::filesystem::path& path) {
   return parse_ground(read_input_file(path, "ground-calibration file", std::uintmax_t(4) << 20, kWhat), path.string());
 }

@@ -62,6 +62,11 @@ struct GroundFile {
 const std::vector<std::string>& ground_settable_keys();
 
 GroundFile parse_ground(const std::string& text, const std::string& file);
+// The file as TOML text in the documented layout (numbers in their shortest round-trip form, so
+// parse_ground gives the same values back): what `ryudo calibrate --case` writes.
+std::string ground_toml(const GroundFile& g);
+// Puts `e` into `g`: in place of the entry with the same material and radius, else at the end.
+void put_calibration(GroundFile& g, GroundCalibration e);
 GroundFile read_ground(const std::filesystem::path& path);
 
 // What a material of the case stands on.

@@ -338,3 +338,105 @@ TEST_CASE("the example in docs/case-format.md is a ground file the reader accept
   CHECK(e.conditions.size() == 2);
   CHECK(e.seeds.size() == 10);
 }
+
+TEST_CASE("ground_toml writes what parse_ground reads back, value for value; put_calibration replaces by (material, radius)",
+          "[ground]") {
+  io::GroundFile g;
+  g.case_file = "cases/x/case.toml";
+  io::GroundCalibration e;
+  e.material = "No2_sand";
+  e.law = "iwan_sand";
+  e.radius = 0.3;
+  e.sigma_v = 134100.0;
+  e.seeds = {1, 2, 3, 10};
+  e.commit = "420921c-dirty";
+  e.date = "2026-12-23T22:10:00Z";
+  e.cpu_s = 5400.25;
+  e.set = {{"contact_G_factor", 12.0600000000000005, 0}, {"alpha", 1.0 / 3.0, 0}, {"kn_N_per_m", 6.0e7, 0}, {"gamma_tv", 1e-5, 0}};
+  e.target_G = 5.88e7;
+  e.target_tau = 54321.123456789;
+  e.target_R_L20 = 0.21;
+  e.target_N_L = 20;
+  e.G_mean = 5.71e7;
+  e.G_se = 1.1e6;
+  e.tau_mean = 5.3e4;
+  e.tau_se = 800;
+  e.N_L_mean = 19.6;
+  e.N_L_se = 1.4;
+  e.N_L_censored = 1;
+  io::GroundCalibration::Condition c1;
+  c1.key = "porosity";
+  c1.nums = {0.16};
+  io::GroundCalibration::Condition c2;
+  c2.key = "radius_range";
+  c2.nums = {0.833, 1.167};
+  io::GroundCalibration::Condition c3;
+  c3.key = "m_v";
+  c3.str = "bulk";
+  e.conditions = {c1, c2, c3};
+  io::put_calibration(g, e);
+  io::GroundCalibration clay = e;
+  clay.material = "clay";
+  clay.law = "iwan_clay";
+  clay.target_R_L20.reset();
+  clay.target_N_L.reset();
+  clay.N_L_mean.reset();
+  clay.N_L_se.reset();
+  clay.N_L_censored.reset();
+  clay.conditions.clear();
+  io::put_calibration(g, clay);
+  const std::string text = io::ground_toml(g);
+  INFO(text);
+  const io::GroundFile r = io::parse_ground(text, "written.toml");
+  REQUIRE(r.entries.size() == 2);
+  CHECK(r.case_file == g.case_file);
+  for (size_t k = 0; k < 2; ++k) {
+    const auto &a = g.entries[k], &b = r.entries[k];
+    CHECK(b.where == a.where);
+    CHECK(b.material == a.material);
+    CHECK(b.law == a.law);
+    CHECK(b.radius == a.radius);
+    CHECK(b.sigma_v == a.sigma_v);
+    CHECK(b.seeds == a.seeds);
+    CHECK(b.commit == a.commit);
+    CHECK(b.date == a.date);
+    CHECK(b.cpu_s == a.cpu_s);
+    REQUIRE(b.set.size() == a.set.size());
+    for (size_t i = 0; i < a.set.size(); ++i) {
+      CHECK(b.set[i].key == a.set[i].key);
+      CHECK(b.set[i].value == a.set[i].value);  // bit for bit: 1/3 and 12.06 included
+    }
+    CHECK(b.target_G == a.target_G);
+    CHECK(b.target_tau == a.target_tau);
+    CHECK(b.target_R_L20 == a.target_R_L20);
+    CHECK(b.target_N_L == a.target_N_L);
+    CHECK(b.G_mean == a.G_mean);
+    CHECK(b.G_se == a.G_se);
+    CHECK(b.tau_mean == a.tau_mean);
+    CHECK(b.tau_se == a.tau_se);
+    CHECK(b.N_L_mean == a.N_L_mean);
+    CHECK(b.N_L_se == a.N_L_se);
+    CHECK(b.N_L_censored == a.N_L_censored);
+    REQUIRE(b.conditions.size() == a.conditions.size());
+    for (size_t i = 0; i < a.conditions.size(); ++i) {
+      CHECK(b.conditions[i].key == a.conditions[i].key);
+      CHECK(b.conditions[i].nums == a.conditions[i].nums);
+      CHECK(b.conditions[i].str == a.conditions[i].str);
+    }
+  }
+  // another run of the same (material, radius) replaces its entry; another radius is one more
+  io::GroundCalibration again = e;
+  again.set = {{"alpha", 0.9, 0}};
+  io::put_calibration(g, again);
+  REQUIRE(g.entries.size() == 2);
+  CHECK(g.entries[0].set.size() == 1);
+  CHECK(g.entries[0].where == "calibration[0]");
+  again.radius = 0.15;
+  io::put_calibration(g, again);
+  REQUIRE(g.entries.size() == 3);
+  CHECK(g.entries[2].where == "calibration[2]");
+  CHECK(io::parse_ground(io::ground_toml(g), "w.toml").entries.size() == 3);
+  // a string that needs escaping
+  g.entries[0].commit = "a\"b\\c";
+  CHECK(io::parse_ground(io::ground_toml(g), "w.toml").entries[0].commit == "a\"b\\c");
+}
