@@ -6,6 +6,7 @@
 #include "app/commands.hpp"
 #include "io/case.hpp"
 #include "io/geometry.hpp"
+#include "io/ground.hpp"
 
 namespace {
 std::string check_file;
@@ -22,6 +23,11 @@ ryudo::app::CommandRegistrar reg("schema", [](CLI::App& root) {
         } catch (const ryudo::InputError& e) {
           c.fail("geometry.file", e.what(), "");
         }
+      }
+      // the ground-calibration file too, checked against the case's materials (as info and run check it)
+      if (auto g = ryudo::io::read_case_ground(c)) {
+        auto mats = ryudo::io::read_materials(c);
+        (void)ryudo::io::apply_ground(c, *g, mats);
       }
       fmt::print("{}: valid (schema 1, {} material(s))\n", check_file, c.table_names("materials").size());
       return 0;

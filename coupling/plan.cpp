@@ -47,18 +47,7 @@ GroundPlan read_ground(const io::CaseFile& cs, const RunInputs* carried, std::ve
     for (auto& m : g.materials) m.reason = "the case names no ground-calibration file (ground.file)";
     return g;
   }
-  if (carried && carried->ground) {
-    g.file = io::parse_ground(carried->ground->text, carried->ground->path);
-  } else {
-    const std::filesystem::path f = cs.file("ground.file");
-    std::string text;
-    try {
-      text = io::read_input_file(f, "ground-calibration file", std::uintmax_t(4) << 20, "a ground-calibration file (docs/case-format.md)");
-    } catch (const InputError& e) {
-      cs.fail("ground.file", e.what(), "a readable ground-calibration file");
-    }
-    g.file = io::parse_ground(text, f.string());
-  }
+  g.file = carried && carried->ground ? io::parse_ground(carried->ground->text, carried->ground->path) : io::read_case_ground(cs);
   g.materials = io::apply_ground(cs, *g.file, specs);
   return g;
 }

@@ -329,6 +329,18 @@ GroundFile read_ground(const std::filesystem::path& path) {
   return parse_ground(read_input_file(path, "ground-calibration file", std::uintmax_t(4) << 20, kWhat), path.string());
 }
 
+std::optional<GroundFile> read_case_ground(const CaseFile& cs) {
+  if (!cs.has("ground.file")) return std::nullopt;
+  const std::filesystem::path f = cs.file("ground.file");
+  std::string text;
+  try {
+    text = read_input_file(f, "ground-calibration file", std::uintmax_t(4) << 20, kWhat);
+  } catch (const InputError& e) {
+    cs.fail("ground.file", e.what(), "a readable ground-calibration file");
+  }
+  return parse_ground(text, f.string());
+}
+
 std::vector<MaterialGround> apply_ground(const CaseFile& cs, const GroundFile& g, std::vector<MaterialSpec>& mats) {
   auto at = [&](const GroundCalibration& e, const std::string& key) {
     return fmt::format("{}.{}", e.where, key) + (key == "material" && e.line > 0 ? fmt::format(" (line {})", e.line) : "");

@@ -68,6 +68,9 @@ std::string ground_toml(const GroundFile& g);
 // Puts `e` into `g`: in place of the entry with the same material and radius, else at the end.
 void put_calibration(GroundFile& g, GroundCalibration e);
 GroundFile read_ground(const std::filesystem::path& path);
+// The file the case names by ground.file (a file that cannot be read is refused naming the case's key),
+// or nullopt when the case names none.
+std::optional<GroundFile> read_case_ground(const CaseFile& cs);
 
 // What a material of the case stands on.
 struct MaterialGround {

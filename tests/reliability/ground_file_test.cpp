@@ -157,7 +157,7 @@ TEST_CASE("a bad ground file is refused before any work: a material not in the c
   auto refused = [&](const std::string& ground, const std::string& case_extra, const std::vector<std::string>& needles) {
     if (!ground.empty()) write_file_atomic(d / "ground.toml", ground);
     const fs::path c = tiny_case(d, case_extra);
-    for (const char* cmd : {"info", "run"}) {
+    for (const char* cmd : {"info", "run", "schema --check"}) {
       const std::string args = std::string(cmd) == "run" ? " --out " + out.string() + " --threads 1" : "";
       const auto r = test::run_ryudo(std::string(cmd) + " " + c.string() + args);
       INFO(cmd << ": " << r.output);
