@@ -397,6 +397,26 @@ namespace {
 
 enum class Mode { fresh, resume, branch };
 
+// resolved.toml's last lines with a ground file: the values the calibration put in place of the case's
+// (the table above is the case's), so the file says what the materials ran with
+std::string ground_comment(const Plan& p) {
+  if (!p.ground.file) return "";
+  const io::GroundFile& g = *p.ground.file;
+  std::string s = fmt::format("\n# ground: {} (sha256 {}) replaces these values of the table above:\n", g.file, g.sha256);
+  for (size_t k = 0; k < p.materials.size() && k < p.ground.materials.size(); ++k) {
+    const io::MaterialGround& mg = p.ground.materials[k];
+    if (mg.entry < 0) {
+      s += fmt::format("#   {}: none (not calibrated: {})\n", p.materials[k].spec.where, mg.reason);
+      continue;
+    }
+    for (const auto& v : g.entries[mg.entry].set)
+      if (p.cs->overridden(p.materials[k].spec.where + "." + v.key).empty())  // a --set's value is in the table
+        s += fmt::format("#   {}.{} = {} ({}.set.{})\n", p.materials[k].spec.where, v.key, v.value, g.entries[mg.entry].where, v.key);
+    if (!mg.calibrated) s += fmt::format("#   {}: not calibrated: {}\n", p.materials[k].spec.where, mg.reason);
+  }
+  return s;
+}
+
 // ---- recorders ------------------------------------------------------------------------------------
 
 // The crest: the discs that start within outputs.crest and in its top 2R (chosen once the structures
@@ -609,7 +629,7 @@ void RunLoop::open_folder() {
     std::filesystem::remove(dir_ / "summary.json");  // a finished run's summary is written again at the end
   }
   log::open_file(dir_ / "run.log");
-  write_file_atomic(dir_ / "resolved.toml", cs_.resolved_toml());
+  write_file_atomic(dir_ / "resolved.toml", cs_.resolved_toml() + ground_comment(plan_));
   threads_ = opt_.threads > 0 ? opt_.threads : static_cast<int>(cs_.integer("run.threads"));
   if (threads_ <= 0) threads_ = omp_get_max_threads();
   log::info("ryudo {} — case {} ({}), {} thread(s)", kVersion, cs_.name(), cs_.path().string(), threads_);

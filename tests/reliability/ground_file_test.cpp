@@ -224,6 +224,10 @@ TEST_CASE("a calibrated run is the run of the case with the calibration's values
   CHECK(sa["ground_file_sha256"] == "\"" + sha256sum(d / "ground.toml") + "\"");
   CHECK(sa["ground_file"].find("ground.toml") != std::string::npos);
   CHECK(sa["crest_settlement_m"] == sb["crest_settlement_m"]);
+  const std::string resolved = read_file(ra / "resolved.toml");
+  CHECK(resolved.find("# ground: ") != std::string::npos);
+  CHECK(resolved.find("#   materials.sand.kn_N_per_m = 60000000 (calibration[0].set.kn_N_per_m)") != std::string::npos);
+  CHECK(read_file(rb / "resolved.toml").find("# ground:") == std::string::npos);
   const std::string log = read_file(ra / "run.log");
   CHECK(log.find("every material runs on its calibration") != std::string::npos);
   CHECK(read_file(rb / "run.log").find("every material is uncalibrated (sand)") != std::string::npos);
