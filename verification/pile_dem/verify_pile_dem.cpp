@@ -97,24 +97,157 @@ int seed_count() {
   return static_cast<int>(k);
 }
 
-void run(Report& rep) {
-  const double EI = 2.06e11 * 1.49e-4, H = 1e5, B = 0.30, L = 10.0;
-  const auto out = out_root() / "verification" / "pile_dem";  // under ryudo verify --out
-  const auto jra = chang::jra_kh(1e8, 1.0, EI, B, 0.30);
-  auto pile = [&](double kh, double h) {
-    chang::Pile p;
-    p.EI = EI; p.kh = kh; p.B = B; p.H = H; p.h = h; p.head = chang::Head::Free;
-    return chang::FinitePile(p, L - h, chang::Tip::Free);
-  };
-  // k_h whose Chang head deflection equals y0 (bisection in log k_h)
-  auto fit_kh = [&](double y0, double h) {
-    double lo = std::log(1e3), hi = std::log(1e11);
-    for (int it = 0; it < 200; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      (pile(std::exp(mid), h).y_head() > y0 ? lo : hi) = mid;
+constexpr double kEI = 2.06e11 * 1.49e-4, kH = 1e5, kB = 0.30, kL = 10.0;  // Table 5's pile and load
+
+// Chang's finite pile of Table 5 with k_h, its head h above the ground
+chang::FinitePile chang_pile(double kh, double h) {
+  chang::Pile p;
+  p.EI = kEI; p.kh = kh; p.B = kB; p.H = kH; p.h = h; p.head = chang::Head::Free;
+  return chang::FinitePile(p, kL - h, chang::Tip::Free);
+}
+
+// k_h whose Chang head deflection equals y0 (bisection in log k_h)
+double fit_kh(double y0, double h) {
+  double lo = std::log(1e3), hi = std::log(1e11);
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (chang_pile(std::exp(mid), h).y_head() > y0 ? lo : hi) = mid;
+  }
+  return std::exp(0.5 * (lo + hi));
+}
+
+// per seed: the DEM figures and their ratios to Chang (b) with the seed's own h and fitted k_h
+struct SeedFigures {
+  std::vector<double> y0s, Ms, zs, Mbs, zbs, rMs, rzs, rMn, rzn, hs, ras;
+};
+
+// What a Winkler beam (Chang) leaves out: the DEM's soil also puts a moment on the turning pile
+// (the proxies' torque, m_soil). Statics from the free head with the load's nodal reactions: the
+// moment of the head load and the lateral reactions alone, and with the soil moments (≈ the beam's M).
+void soil_moment_rows(Report& rep, const std::string& cn, const std::filesystem::path& run_dir, double khb,
+                      const chang::FinitePile& b, const chang::Extremum& eb, double Mm, double xm) {
+  const auto [py0, py1] = first_last_py(run_dir / "pile_0_py.csv");
+  if (py1.d.size() == py0.d.size() && py1.d.size() > 2) {
+    const auto& z = py1.d;
+    const size_t n = z.size();
+    std::vector<double> trib(n), dp(n), dm(n), dr(n), ds(n);
+    for (size_t i = 0; i < n; ++i) {
+      trib[i] = 0.5 * ((i > 0 ? z[i] - z[i - 1] : 0.0) + (i + 1 < n ? z[i + 1] - z[i] : 0.0));
+      dp[i] = (py1.p[i] - py0.p[i]) * trib[i];
+      dm[i] = (py1.m[i] - py0.m[i]) * trib[i];
+      dr[i] = (py1.rot[i] - py0.rot[i]) * trib[i];
+      ds[i] = (py1.sh[i] - py0.sh[i]) * trib[i];
     }
-    return std::exp(0.5 * (lo + hi));
-  };
+    std::vector<double> lat(n), with(n);
+    double m3 = 0, r3 = 0, s3 = 0, r_top = 0;
+    for (size_t k = 0; k < n; ++k) {
+      double l = kH * (z[k] - z[0]), wm = 0;
+      for (size_t i = 0; i < k; ++i) l -= dp[i] * (z[k] - z[i]), wm += dm[i];
+      lat[k] = l, with[k] = l - wm - 0.5 * dm[k];
+      if (z[k] < 3.0) m3 += dm[k], r3 += dr[k], s3 += ds[k];
+      if (z[k] < eb.x) r_top += dp[k];
+    }
+    const Peak pl = peak_of(z, lat), pw = peak_of(z, with);
+    rep.info(cn, "M_max of the head load and lateral reactions alone vs Chang fitted (N m/m)", pl.M, eb.M);
+    rep.info(cn, "its depth vs Chang fitted (m)", pl.z, eb.x);
+    rep.info(cn, "M_max with the soil moments too (statics; the beam's M_max above) (N m/m)", pw.M, Mm);
+    rep.info(cn, "its depth (m)", pw.z, xm);
+    rep.info(cn, "soil moment on the pile in the top 3 m (N m/m)", m3);
+    // its parts: the bonds' moments (relative rotation, k̄_n I Δθ), the bonds' shear × arm, and the
+    // contacts' (shear × arm, rolling: the rest)
+    rep.info(cn, "  of it: bond moments (relative rotation) (N m/m)", r3);
+    rep.info(cn, "  of it: bond shear x arm (N m/m)", s3);
+    rep.info(cn, "  of it: contacts (shear x arm, rolling) (N m/m)", m3 - r3 - s3);
+    // Chang's reaction above its own depth of M_max: k_h B ∫ y dz
+    double rc = 0;
+    const int N = 400;
+    for (int i = 0; i < N; ++i) rc += khb * kB * b.y((i + 0.5) * eb.x / N) * eb.x / N;
+    rep.info(cn, "lateral reaction above Chang's depth of M_max vs Chang (N/m)", r_top, rc);
+  }
+}
+
+// One seed's run of case `cn`: its rows (and, for the first seed, the breakdown); its figures into F
+void seed_rows(Report& rep, const std::string& cn, const std::string& sn, bool first, const std::filesystem::path& run_dir,
+               const chang::JraResult& jra, SeedFigures& F) {
+  const auto [seat, end] = first_last_profile(run_dir / "pile_0.csv");
+  const double h = summary_number(run_dir / "summary.json", "pile_ground_below_head_m");
+  if (end.M.empty() || seat.M.size() != end.M.size() || !(h >= 0)) {
+    rep.check_true(sn, "pile_0.csv with a seated and an equilibrium profile, summary.json ground level", false, 0.0, 1.0);
+    return;
+  }
+  // the load's response: equilibrium − seated
+  std::vector<double> w(end.w.size()), M(end.M.size());
+  for (size_t i = 0; i < w.size(); ++i) w[i] = end.w[i] - seat.w[i], M[i] = end.M[i] - seat.M[i];
+  const Peak pk = peak_of(end.d, M);
+  size_t kt = 0;
+  for (size_t i = 0; i < M.size(); ++i)
+    if (std::fabs(end.M[i]) > std::fabs(end.M[kt])) kt = i;
+  const double y0 = w.front(), Mm = pk.M, xm = pk.z;
+  const double khb = fit_kh(y0, h);
+  const auto b = chang_pile(khb, h);
+  const auto eb = b.max_abs_moment();
+  const auto a = chang_pile(jra.kh, h);
+  const auto ea = a.max_abs_moment();
+  F.y0s.push_back(y0), F.Ms.push_back(Mm), F.zs.push_back(xm), F.Mbs.push_back(eb.M), F.zbs.push_back(eb.x), F.hs.push_back(h);
+  F.rMs.push_back(Mm / eb.M - 1), F.rzs.push_back(xm / eb.x - 1);
+  F.rMn.push_back(pk.M_node / eb.M - 1), F.rzn.push_back(pk.z_node / eb.x - 1);
+  F.ras.push_back(y0 / a.y_head());
+  rep.info(sn, "head above the ground surface h (m)", h);
+  rep.info(sn, "head deflection vs Chang JRA (m)", y0, a.y_head());
+  rep.info(sn, "k_h fitted to the head deflection (N/m3)", khb);
+  rep.info(sn, "M_max vs Chang fitted k_h (N m/m)", Mm, eb.M);
+  rep.info(sn, "depth of M_max vs Chang fitted k_h (m)", xm, eb.x);
+  rep.info(sn, "M_max at the node vs Chang fitted k_h (N m/m)", pk.M_node, eb.M);
+  rep.info(sn, "depth of the node of M_max vs Chang fitted k_h (m)", pk.z_node, eb.x);
+  if (!first) return;
+  // the first seed (the case file's): the breakdown (its h, y0, k_h and M_max rows are the seed's above)
+  rep.info(cn, "head drift while seating (m)", seat.w.front());
+  rep.info(cn, "beam node spacing (m), the resolution of the depth of M_max at the nodes", end.d.size() > 1 ? end.d[1] - end.d[0] : NAN);
+  rep.info(cn, "M_max incl. the seated moments (N m/m)", end.M[kt]);
+  rep.info(cn, "depth of M_max incl. the seated moments (m)", end.d[kt]);
+  rep.info(cn, "k_h JRA (N/m3)", jra.kh);
+  rep.info(cn, "M_max vs Chang JRA (N m/m)", Mm, ea.M);
+  rep.info(cn, "depth of M_max vs Chang JRA (m)", xm, ea.x);
+  soil_moment_rows(rep, cn, run_dir, khb, b, eb, Mm, xm);
+}
+
+// Over the seeds of case `cn`: mean, sd and standard error, the checks (strict: Cases 3 and 5); returns
+// the seed mean of M_max / Chang fitted − 1
+double seed_stat_rows(Report& rep, const std::string& cn, const SeedFigures& F, bool strict) {
+  const auto& [y0s, Ms, zs, Mbs, zbs, rMs, rzs, rMn, rzn, hs, ras] = F;
+  // over the seeds: mean, sample standard deviation (n − 1) and standard error of the mean
+  const std::string an = fmt::format("{}/seeds", cn);
+  using coupling::sample_stats;
+  const auto sy = sample_stats(y0s), sh = sample_stats(hs), sM = sample_stats(Ms), sz = sample_stats(zs);
+  const auto sMb = sample_stats(Mbs), szb = sample_stats(zbs);
+  const auto rM = sample_stats(rMs), rz = sample_stats(rzs), rMN = sample_stats(rMn), rzN = sample_stats(rzn), ra = sample_stats(ras);
+  rep.info(an, "seeds run", static_cast<double>(y0s.size()));
+  rep.info(an, "h mean (m)", sh.mean);
+  rep.info(an, "h sd over seeds (m)", sh.sd);
+  rep.info(an, "head deflection mean (m)", sy.mean);
+  rep.info(an, "head deflection sd over seeds (m)", sy.sd);
+  rep.info(an, "head deflection / Chang JRA, seed mean", ra.mean);
+  rep.info(an, "M_max mean (N m/m) vs Chang fitted mean", sM.mean, sMb.mean);
+  rep.info(an, "M_max sd over seeds (N m/m)", sM.sd);
+  rep.info(an, "depth of M_max mean (m) vs Chang fitted mean", sz.mean, szb.mean);
+  rep.info(an, "depth of M_max sd over seeds (m)", sz.sd);
+  rep.info(an, "M_max / Chang fitted - 1: standard error of the mean", rM.se);
+  rep.info(an, "depth / Chang fitted - 1: standard error of the mean", rz.se);
+  rep.info(an, "at the nodes: M_max / Chang fitted, seed mean", 1 + rMN.mean, 1.0);
+  rep.info(an, "at the nodes: depth / Chang fitted, seed mean", 1 + rzN.mean, 1.0);
+  if (strict) {
+    rep.check(an, "M_max / Chang fitted k_h, seed mean", 1 + rM.mean, 1.0, 0.15);
+    rep.check(an, "depth of M_max / Chang fitted k_h, seed mean", 1 + rz.mean, 1.0, 0.15);
+  } else {
+    rep.info(an, "M_max / Chang fitted k_h, seed mean", 1 + rM.mean, 1.0);
+    rep.info(an, "depth of M_max / Chang fitted k_h, seed mean", 1 + rz.mean, 1.0);
+  }
+  return rM.mean;
+}
+
+void run(Report& rep) {
+  const auto out = out_root() / "verification" / "pile_dem";  // under ryudo verify --out
+  const auto jra = chang::jra_kh(1e8, 1.0, kEI, kB, 0.30);
   const int K = seed_count();
   rep.info("pile-dem", "packing seeds per case (ryudo verify --seeds K)", K);
   double dM4 = NAN, dM5 = NAN;
@@ -124,8 +257,7 @@ void run(Report& rep) {
     const auto file = project_file(fmt::format("cases/single_pile/case{}.toml", c));  // $RYUDO_ROOT, else the source tree
     const std::string cn = fmt::format("pile-dem/case{}", c);
     const bool strict = c == 3 || c == 5;
-    // per seed: the DEM figures and their ratios to Chang (b) with the seed's own h and fitted k_h
-    std::vector<double> y0s, Ms, zs, Mbs, zbs, rMs, rzs, rMn, rzn, hs, ras;
+    SeedFigures F;
     const auto base = io::CaseFile::load(file);
     const long seed0 = base.integer("run.seed");
     for (int j = 0; j < K; ++j) {
@@ -140,118 +272,12 @@ void run(Report& rep) {
       o.threads = 1;
       coupling::run_case(cs, o);
       manifest += fmt::format("{},{},{}\n", c, seed0 + j, cs.name());
-      const auto [seat, end] = first_last_profile(out / cs.name() / "pile_0.csv");
-      const double h = summary_number(out / cs.name() / "summary.json", "pile_ground_below_head_m");
-      const std::string sn = fmt::format("{}/seed{}", cn, seed0 + j);
-      if (end.M.empty() || seat.M.size() != end.M.size() || !(h >= 0)) {
-        rep.check_true(sn, "pile_0.csv with a seated and an equilibrium profile, summary.json ground level", false, 0.0, 1.0);
-        continue;
-      }
-      // the load's response: equilibrium − seated
-      std::vector<double> w(end.w.size()), M(end.M.size());
-      for (size_t i = 0; i < w.size(); ++i) w[i] = end.w[i] - seat.w[i], M[i] = end.M[i] - seat.M[i];
-      const Peak pk = peak_of(end.d, M);
-      size_t kt = 0;
-      for (size_t i = 0; i < M.size(); ++i)
-        if (std::fabs(end.M[i]) > std::fabs(end.M[kt])) kt = i;
-      const double y0 = w.front(), Mm = pk.M, xm = pk.z;
-      const double khb = fit_kh(y0, h);
-      const auto b = pile(khb, h);
-      const auto eb = b.max_abs_moment();
-      const auto a = pile(jra.kh, h);
-      const auto ea = a.max_abs_moment();
-      y0s.push_back(y0), Ms.push_back(Mm), zs.push_back(xm), Mbs.push_back(eb.M), zbs.push_back(eb.x), hs.push_back(h);
-      rMs.push_back(Mm / eb.M - 1), rzs.push_back(xm / eb.x - 1);
-      rMn.push_back(pk.M_node / eb.M - 1), rzn.push_back(pk.z_node / eb.x - 1);
-      ras.push_back(y0 / a.y_head());
-      rep.info(sn, "head above the ground surface h (m)", h);
-      rep.info(sn, "head deflection vs Chang JRA (m)", y0, a.y_head());
-      rep.info(sn, "k_h fitted to the head deflection (N/m3)", khb);
-      rep.info(sn, "M_max vs Chang fitted k_h (N m/m)", Mm, eb.M);
-      rep.info(sn, "depth of M_max vs Chang fitted k_h (m)", xm, eb.x);
-      rep.info(sn, "M_max at the node vs Chang fitted k_h (N m/m)", pk.M_node, eb.M);
-      rep.info(sn, "depth of the node of M_max vs Chang fitted k_h (m)", pk.z_node, eb.x);
-      if (j > 0) continue;
-      // the first seed (the case file's): the breakdown (its h, y0, k_h and M_max rows are the seed's above)
-      rep.info(cn, "head drift while seating (m)", seat.w.front());
-      rep.info(cn, "beam node spacing (m), the resolution of the depth of M_max at the nodes", end.d.size() > 1 ? end.d[1] - end.d[0] : NAN);
-      rep.info(cn, "M_max incl. the seated moments (N m/m)", end.M[kt]);
-      rep.info(cn, "depth of M_max incl. the seated moments (m)", end.d[kt]);
-      rep.info(cn, "k_h JRA (N/m3)", jra.kh);
-      rep.info(cn, "M_max vs Chang JRA (N m/m)", Mm, ea.M);
-      rep.info(cn, "depth of M_max vs Chang JRA (m)", xm, ea.x);
-      // What a Winkler beam (Chang) leaves out: the DEM's soil also puts a moment on the turning pile
-      // (the proxies' torque, m_soil). Statics from the free head with the load's nodal reactions: the
-      // moment of the head load and the lateral reactions alone, and with the soil moments (≈ the beam's M).
-      const auto [py0, py1] = first_last_py(out / cs.name() / "pile_0_py.csv");
-      if (py1.d.size() == py0.d.size() && py1.d.size() > 2) {
-        const auto& z = py1.d;
-        const size_t n = z.size();
-        std::vector<double> trib(n), dp(n), dm(n), dr(n), ds(n);
-        for (size_t i = 0; i < n; ++i) {
-          trib[i] = 0.5 * ((i > 0 ? z[i] - z[i - 1] : 0.0) + (i + 1 < n ? z[i + 1] - z[i] : 0.0));
-          dp[i] = (py1.p[i] - py0.p[i]) * trib[i];
-          dm[i] = (py1.m[i] - py0.m[i]) * trib[i];
-          dr[i] = (py1.rot[i] - py0.rot[i]) * trib[i];
-          ds[i] = (py1.sh[i] - py0.sh[i]) * trib[i];
-        }
-        std::vector<double> lat(n), with(n);
-        double m3 = 0, r3 = 0, s3 = 0, r_top = 0;
-        for (size_t k = 0; k < n; ++k) {
-          double l = H * (z[k] - z[0]), wm = 0;
-          for (size_t i = 0; i < k; ++i) l -= dp[i] * (z[k] - z[i]), wm += dm[i];
-          lat[k] = l, with[k] = l - wm - 0.5 * dm[k];
-          if (z[k] < 3.0) m3 += dm[k], r3 += dr[k], s3 += ds[k];
-          if (z[k] < eb.x) r_top += dp[k];
-        }
-        const Peak pl = peak_of(z, lat), pw = peak_of(z, with);
-        rep.info(cn, "M_max of the head load and lateral reactions alone vs Chang fitted (N m/m)", pl.M, eb.M);
-        rep.info(cn, "its depth vs Chang fitted (m)", pl.z, eb.x);
-        rep.info(cn, "M_max with the soil moments too (statics; the beam's M_max above) (N m/m)", pw.M, Mm);
-        rep.info(cn, "its depth (m)", pw.z, xm);
-        rep.info(cn, "soil moment on the pile in the top 3 m (N m/m)", m3);
-        // its parts: the bonds' moments (relative rotation, k̄_n I Δθ), the bonds' shear × arm, and the
-        // contacts' (shear × arm, rolling: the rest)
-        rep.info(cn, "  of it: bond moments (relative rotation) (N m/m)", r3);
-        rep.info(cn, "  of it: bond shear x arm (N m/m)", s3);
-        rep.info(cn, "  of it: contacts (shear x arm, rolling) (N m/m)", m3 - r3 - s3);
-        // Chang's reaction above its own depth of M_max: k_h B ∫ y dz
-        double rc = 0;
-        const int N = 400;
-        for (int i = 0; i < N; ++i) rc += khb * B * b.y((i + 0.5) * eb.x / N) * eb.x / N;
-        rep.info(cn, "lateral reaction above Chang's depth of M_max vs Chang (N/m)", r_top, rc);
-      }
+      seed_rows(rep, cn, fmt::format("{}/seed{}", cn, seed0 + j), j == 0, out / cs.name(), jra, F);
     }
-    if (y0s.empty()) continue;
-    // over the seeds: mean, sample standard deviation (n − 1) and standard error of the mean
-    const std::string an = fmt::format("{}/seeds", cn);
-    using coupling::sample_stats;
-    const auto sy = sample_stats(y0s), sh = sample_stats(hs), sM = sample_stats(Ms), sz = sample_stats(zs);
-    const auto sMb = sample_stats(Mbs), szb = sample_stats(zbs);
-    const auto rM = sample_stats(rMs), rz = sample_stats(rzs), rMN = sample_stats(rMn), rzN = sample_stats(rzn), ra = sample_stats(ras);
-    rep.info(an, "seeds run", static_cast<double>(y0s.size()));
-    rep.info(an, "h mean (m)", sh.mean);
-    rep.info(an, "h sd over seeds (m)", sh.sd);
-    rep.info(an, "head deflection mean (m)", sy.mean);
-    rep.info(an, "head deflection sd over seeds (m)", sy.sd);
-    rep.info(an, "head deflection / Chang JRA, seed mean", ra.mean);
-    rep.info(an, "M_max mean (N m/m) vs Chang fitted mean", sM.mean, sMb.mean);
-    rep.info(an, "M_max sd over seeds (N m/m)", sM.sd);
-    rep.info(an, "depth of M_max mean (m) vs Chang fitted mean", sz.mean, szb.mean);
-    rep.info(an, "depth of M_max sd over seeds (m)", sz.sd);
-    rep.info(an, "M_max / Chang fitted - 1: standard error of the mean", rM.se);
-    rep.info(an, "depth / Chang fitted - 1: standard error of the mean", rz.se);
-    rep.info(an, "at the nodes: M_max / Chang fitted, seed mean", 1 + rMN.mean, 1.0);
-    rep.info(an, "at the nodes: depth / Chang fitted, seed mean", 1 + rzN.mean, 1.0);
-    if (strict) {
-      rep.check(an, "M_max / Chang fitted k_h, seed mean", 1 + rM.mean, 1.0, 0.15);
-      rep.check(an, "depth of M_max / Chang fitted k_h, seed mean", 1 + rz.mean, 1.0, 0.15);
-    } else {
-      rep.info(an, "M_max / Chang fitted k_h, seed mean", 1 + rM.mean, 1.0);
-      rep.info(an, "depth of M_max / Chang fitted k_h, seed mean", 1 + rz.mean, 1.0);
-    }
-    if (c == 4) dM4 = std::fabs(rM.mean);
-    if (c == 5) dM5 = std::fabs(rM.mean);
+    if (F.y0s.empty()) continue;
+    const double rM = seed_stat_rows(rep, cn, F, strict);
+    if (c == 4) dM4 = std::fabs(rM);
+    if (c == 5) dM5 = std::fabs(rM);
   }
   write_file_atomic(out / "runs.csv", manifest);
   rep.info("pile-dem/case4-vs-case5", "|ΔM_max| case 4 vs case 5 (fitted, seed mean; paper: case 4 larger)", dM4, dM5);
