@@ -152,7 +152,8 @@ kn_N_per_m = 2e8
       const bool cross_key = msg.find(" is implausible against materials.m.") != std::string::npos ||
                              msg.find(", which needs it") != std::string::npos ||
                              msg.find("no pile named 'x' in the case") != std::string::npos ||
-                             msg.find("no physical surface named 'x' in the geometry") != std::string::npos;
+                             msg.find("no physical surface named 'x' in the geometry") != std::string::npos ||
+                             msg.find("ground.required (line 12): true, but the case names no ground.file") != std::string::npos;
       if (cross_key) ++cross;
       if (!needs_file && !cross_key) FAIL(msg);
     }

@@ -180,6 +180,7 @@ TEST_CASE("a bad ground file is refused before any work: a material not in the c
   refused("", "[ground]\nfile = \"ground_folder\"\n", {"case.toml", "ground.file", "is a folder"});
   refused("", "[ground]\nfile = \"no_such.toml\"\n", {"case.toml", "ground.file", "does not exist"});
   refused("", "[ground]\nfile = \"ground.toml\"\nflie = 1\n", {"ground.flie", "did you mean 'file'"});
+  refused("", "[ground]\nrequired = true\n", {"case.toml", "ground.required (line", "names no ground.file"});
 }
 
 TEST_CASE("a calibrated run is the run of the case with the calibration's values written into it; run.log, info, "
