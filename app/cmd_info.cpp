@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include "app/commands.hpp"
+#include "coupling/extension.hpp"
 #include "coupling/plan.hpp"
 #include "io/case.hpp"
 
@@ -18,6 +19,7 @@ ryudo::app::CommandRegistrar reg("info", [](CLI::App& root) {
   return []() -> int {
     auto cs = ryudo::io::CaseFile::load(o.file, o.set);
     auto plan = ryudo::coupling::make_plan(cs);
+    (void)ryudo::coupling::make_extensions(plan);  // their input checks (piles, improved ground), as run makes them
     fmt::print("case {} ({})\n{}\n--- resolved case ---\n{}", cs.name(), cs.path().string(), plan.summary(),
                cs.resolved_toml());
     return 0;

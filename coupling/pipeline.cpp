@@ -557,6 +557,8 @@ class RunLoop {
       : cs_(cs), opt_(opt), from_(from), mode_(mode), plan_(make_plan(cs, carried)),
         dir_(mode == Mode::resume ? from->path.parent_path() : opt.out_root / cs.name()),
         snaps_(dir_, plan_.materials.front().porosity), hist_(dir_ / "history.csv") {
+    // the extensions (piles, improved ground) check their input when they are made: before the folder is touched
+    exts_ = make_extensions(plan_);
     open_folder();
   }
   int threads() const { return threads_; }
@@ -678,7 +680,6 @@ int RunLoop::run(Built& b) {
   sum_.set("case", cs_.name());
   sum_.set("schema", 1);
   record_ground();
-  exts_ = make_extensions(plan_);
   static const Stage kStages[] = {
       {"pack", kPacked, &RunLoop::stage_pack, &RunLoop::nothing},
       {"time step", kShaking, &RunLoop::report_dt, &RunLoop::log_dt},  // resumed past install: the run's own figures

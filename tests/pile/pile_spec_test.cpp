@@ -1,6 +1,7 @@
 // The piles of a case are read once, when the run is planned (coupling::Plan::piles): a bad pile is
 // refused by `ryudo info` and by `ryudo run` before the run's folder exists (it was refused only after
-// the folder and run.log had been written, when the pile extension was made).
+// the folder and run.log had been written, when the pile extension was made). The run extensions
+// (piles, improved ground) are made before the folder too, and by `ryudo info`, so their checks come first.
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -26,5 +27,20 @@ TEST_CASE("a bad pile is refused before any work, by info and run alike", "[pile
     }
   }
   // the same case as given plans (the refusals above are the pile's)
+  CHECK(test::run_ryudo("info " + c).rc == 0);
+}
+
+TEST_CASE("a bad improve modifier is refused before any work, by info and run alike", "[pile][improve]") {
+  const std::string c = test::source("tests/sweep/improve_tiny.toml").string();
+  const fs::path out = fs::absolute("test_out") / "improve_refused";
+  fs::remove_all(out);
+  for (const std::string cmd : {"info", "run"}) {
+    const auto r = test::run_ryudo(cmd + " " + c + " --set 'modifiers.dmm.material=\"nosuch\"'" +
+                                   (cmd == "run" ? " --threads 1 --out " + out.string() : ""));
+    INFO(cmd << ": " << r.output);
+    CHECK(r.rc == 2);
+    CHECK(r.output.find("modifiers.dmm.material") != std::string::npos);
+    CHECK(!fs::exists(out));  // before, run wrote resolved.toml, run.log and vtu/ first
+  }
   CHECK(test::run_ryudo("info " + c).rc == 0);
 }
