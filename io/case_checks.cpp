@@ -61,7 +61,7 @@ void check_case(const CaseFile& c) {
   // ground.required asks for a calibration of every material: it needs the file that holds them
   if (c.flag("ground.required") && !c.has("ground.file"))
     c.fail("ground.required", "true, but the case names no ground.file",
-           "ground.file = \"ground.toml\" (the calibration, ryudo calibrate --case) beside it, or ground.required = false");
+           "ground.file = \"ground.toml\" (the calibration file) beside it, or ground.required = false");
   // run.name: one plain folder name inside --out
   if (c.has("run.name")) {
     const std::string n = c.str("run.name");

@@ -414,7 +414,7 @@ std::vector<MaterialGround> apply_ground(const CaseFile& cs, const GroundFile& g
         const std::string key = mats[k].where + ".radius_m";
         throw InputError(cs.path().string(), key + " (" + case_origin(cs, key) + ")",
                          fmt::format("{} is not calibrated: {} (ground file {})", mats[k].name, out[k].reason, g.file),
-                         "a [[calibration]] of every material at the radius it runs at (ryudo calibrate --case), "
+                         "a [[calibration]] of every material at the radius it runs at, "
                          "or ground.required = false to run uncalibrated materials");
       }
   return out;

@@ -2,7 +2,8 @@
 // The ground-calibration file a case names by `ground.file` (docs/case-format.md, "The ground-
 // calibration file"): per material and radius, the contact parameters a calibration sets, its targets
 // (G, τ_f, N_L at R_L20), the seed means and standard errors it reached, the seeds, the commit and the
-// date. `ryudo calibrate --case` writes it; the run reads it here, checks it key by key (file, key and
+// date. It is written by hand or by io::ground_toml (for `ryudo calibrate --case`, #20 item 3, not in this
+// version yet); the run reads it here, checks it key by key (file, key and
 // line in every error) and applies it to the case's materials: the calibration's values replace the
 // case file's, a `--set` on one of them replaces the calibration's (and the material then runs off
 // its calibration). Only io parses it.
@@ -63,7 +64,7 @@ const std::vector<std::string>& ground_settable_keys();
 
 GroundFile parse_ground(const std::string& text, const std::string& file);
 // The file as TOML text in the documented layout (numbers in their shortest round-trip form, so
-// parse_ground gives the same values back): what `ryudo calibrate --case` writes.
+// parse_ground gives the same values back): the writer for `ryudo calibrate --case` (#20 item 3).
 std::string ground_toml(const GroundFile& g);
 // Puts `e` into `g`: in place of the entry with the same material and radius, else at the end.
 void put_calibration(GroundFile& g, GroundCalibration e);

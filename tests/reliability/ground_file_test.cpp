@@ -445,3 +445,19 @@ TEST_CASE("ground_toml writes what parse_ground reads back, value for value; put
   g.entries[0].commit = "a\"b\\c";
   CHECK(io::parse_ground(io::ground_toml(g), "w.toml").entries[0].commit == "a\"b\\c");
 }
+
+TEST_CASE("no message or doc says ryudo calibrate --case writes the ground file while calibrate has no --case", "[ground]") {
+  const auto help = test::run_ryudo("calibrate --help");
+  REQUIRE(help.rc == 0);
+  if (help.output.find("--case") != std::string::npos) return;  // it exists: the texts may say so
+  const std::string claim = "by `ryudo calibrate --case`";
+  CHECK(io::schema_markdown().find("written " + claim) == std::string::npos);
+  const std::string doc = read_file(test::source("docs/case-format.md"));
+  CHECK(doc.find("`ryudo calibrate --case` writes it") == std::string::npos);
+  // the refusals' "expected" texts
+  const fs::path d = folder("ground_texts");
+  const fs::path c = tiny_case(d, "[ground]\nrequired = true\n");
+  const auto r = test::run_ryudo("info " + c.string());
+  CHECK(r.rc == 2);
+  CHECK(r.output.find("calibrate --case") == std::string::npos);
+}
