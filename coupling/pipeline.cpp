@@ -1105,11 +1105,12 @@ int run_case(const io::CaseFile& cs, const RunOptions& opt) {
   // that must be equal, above), and its bytes unchanged since
   if (L.inputs.ground) {
     carried.ground = L.inputs.ground;
-    const std::filesystem::path gf = cs.file("ground.file");
-    if (io::digest(read_file(gf)) != io::digest(L.inputs.ground->text))
-      throw InputError(gf.string(), "", fmt::format("the ground-calibration file differs from the one the run in {} was settled on",
-                                                    opt.from.parent_path().string()),
-                       "the same calibration file contents (the settled state stands on them)");
+    const auto now = io::read_case_ground(cs);  // read as the run reads it: a folder, a FIFO or a missing file named
+    if (now && now->text != L.inputs.ground->text)
+      cs.fail("ground.file",
+              fmt::format("the ground-calibration file {} differs from the one the run in {} was settled on", now->file,
+                          opt.from.parent_path().string()),
+              "the same calibration file contents (the settled state stands on them)");
   }
   return run_impl(cs, opt, &L, Mode::branch, &carried);
 }

@@ -257,8 +257,27 @@ TEST_CASE("a calibrated run is the run of the case with the calibration's values
                                     (d / "branch").string() + " --threads 1");
     INFO(br.output);
     CHECK(br.rc == 2);
-    CHECK(br.output.find("the ground-calibration file differs from the one the run") != std::string::npos);
+    CHECK(br.output.find("ground.file (line") != std::string::npos);
+    CHECK(br.output.find("differs from the one the run") != std::string::npos);
     CHECK(!fs::exists(d / "branch" / "tiny" / "summary.json"));
+    // a ground file that cannot be read (here a folder) is refused naming the case's key
+    fs::remove(d / "ground.toml");
+    fs::create_directories(d / "ground.toml");
+    const auto bf = test::run_ryudo("run " + c.string() + " --from " + (ra / "checkpoint_settle.bin").string() + " --out " +
+                                    (d / "branch").string() + " --threads 1");
+    INFO(bf.output);
+    CHECK(bf.rc == 2);
+    CHECK(bf.output.find("ground.file (line") != std::string::npos);
+    CHECK(bf.output.find("is a folder") != std::string::npos);
+    fs::remove_all(d / "ground.toml");
+    // the same ground file as the settled run's: the branch runs, calibrated, and ends where the straight run ended
+    write_file_atomic(d / "ground.toml", ground_text("kn_N_per_m = 6.0e7\nfriction_deg = 25.0\n"));
+    const auto ok = test::run_ryudo("run " + c.string() + " --from " + (ra / "checkpoint_settle.bin").string() + " --out " +
+                                    (d / "branch").string() + " --threads 1");
+    INFO(ok.output);
+    REQUIRE(ok.rc == 0);
+    CHECK(test::summary(d / "branch" / "tiny" / "summary.json")["ground_calibrated.sand"] == "true");
+    CHECK(test::summary(d / "branch" / "tiny" / "summary.json")["crest_settlement_m"] == sa["crest_settlement_m"]);
   }
 }
 
