@@ -397,6 +397,26 @@ namespace {
 
 enum class Mode { fresh, resume, branch };
 
+// resolved.toml's last lines with a ground file: the values the calibration put in place of the case's
+// (the table above is the case's), so the file says what the materials ran with
+std::string ground_comment(const Plan& p) {
+  if (!p.ground.file) return "";
+  const io::GroundFile& g = *p.ground.file;
+  std::string s = fmt::format("\n# ground: {} (sha256 {}) replaces these values of the table above:\n", g.file, g.sha256);
+  for (size_t k = 0; k < p.materials.size() && k < p.ground.materials.size(); ++k) {
+    const io::MaterialGround& mg = p.ground.materials[k];
+    if (mg.entry < 0) {
+      s += fmt::format("#   {}: none (not calibrated: {})\n", p.materials[k].spec.where, mg.reason);
+      continue;
+    }
+    for (const auto& v : g.entries[mg.entry].set)
+      if (p.cs->overridden(p.materials[k].spec.where + "." + v.key).empty())  // a --set's value is in the table
+        s += fmt::format("#   {}.{} = {} ({}.set.{})\n", p.materials[k].spec.where, v.key, v.value, g.entries[mg.entry].where, v.key);
+    if (!mg.calibrated) s += fmt::format("#   {}: not calibrated: {}\n", p.materials[k].spec.where, mg.reason);
+  }
+  return s;
+}
+
 // ---- recorders ------------------------------------------------------------------------------------
 
 // The crest: the discs that start within outputs.crest and in its top 2R (chosen once the structures
@@ -537,6 +557,8 @@ class RunLoop {
       : cs_(cs), opt_(opt), from_(from), mode_(mode), plan_(make_plan(cs, carried)),
         dir_(mode == Mode::resume ? from->path.parent_path() : opt.out_root / cs.name()),
         snaps_(dir_, plan_.materials.front().porosity), hist_(dir_ / "history.csv") {
+    // the extensions (piles, improved ground) check their input when they are made: before the folder is touched
+    exts_ = make_extensions(plan_);
     open_folder();
   }
   int threads() const { return threads_; }
@@ -609,7 +631,7 @@ void RunLoop::open_folder() {
     std::filesystem::remove(dir_ / "summary.json");  // a finished run's summary is written again at the end
   }
   log::open_file(dir_ / "run.log");
-  write_file_atomic(dir_ / "resolved.toml", cs_.resolved_toml());
+  write_file_atomic(dir_ / "resolved.toml", cs_.resolved_toml() + ground_comment(plan_));
   threads_ = opt_.threads > 0 ? opt_.threads : static_cast<int>(cs_.integer("run.threads"));
   if (threads_ <= 0) threads_ = omp_get_max_threads();
   log::info("ryudo {} — case {} ({}), {} thread(s)", kVersion, cs_.name(), cs_.path().string(), threads_);
@@ -658,7 +680,6 @@ int RunLoop::run(Built& b) {
   sum_.set("case", cs_.name());
   sum_.set("schema", 1);
   record_ground();
-  exts_ = make_extensions(plan_);
   static const Stage kStages[] = {
       {"pack", kPacked, &RunLoop::stage_pack, &RunLoop::nothing},
       {"time step", kShaking, &RunLoop::report_dt, &RunLoop::log_dt},  // resumed past install: the run's own figures
@@ -1084,11 +1105,12 @@ int run_case(const io::CaseFile& cs, const RunOptions& opt) {
   // that must be equal, above), and its bytes unchanged since
   if (L.inputs.ground) {
     carried.ground = L.inputs.ground;
-    const std::filesystem::path gf = cs.file("ground.file");
-    if (io::digest(read_file(gf)) != io::digest(L.inputs.ground->text))
-      throw InputError(gf.string(), "", fmt::format("the ground-calibration file differs from the one the run in {} was settled on",
-                                                    opt.from.parent_path().string()),
-                       "the same calibration file contents (the settled state stands on them)");
+    const auto now = io::read_case_ground(cs);  // read as the run reads it: a folder, a FIFO or a missing file named
+    if (now && now->text != L.inputs.ground->text)
+      cs.fail("ground.file",
+              fmt::format("the ground-calibration file {} differs from the one the run in {} was settled on", now->file,
+                          opt.from.parent_path().string()),
+              "the same calibration file contents (the settled state stands on them)");
   }
   return run_impl(cs, opt, &L, Mode::branch, &carried);
 }
