@@ -40,6 +40,10 @@ TEST_CASE("a periodic column: no side walls, its weight on the base, at rest und
         R += m.radius()[s] / m.size();
         if (!(m.flags()[s] & dem::kFixed)) mass += m.mass()[s];
       }
+      std::size_t cc = 0;
+      for (const auto& c : m.contacts())
+        if (c.id_j >= 0) ++cc;
+      std::printf("periodic column: %zu discs, %zu disc-disc contacts (2 C/N = %.2f)\n", m.size(), cc, 2.0 * cc / m.size());
       for (const auto& b : dem::stress_profile(m, 1.5, 0.0, 12.0, ybot, ytop)) {
         if (ytop - b.y_mid < 1.5 || b.y_mid < ybot + 1.0) continue;  // as verify ground: away from the surface and the base layer
         double w = 0;
