@@ -157,7 +157,7 @@ int run_dem(CLI::App& sub) {
   auto seed_tag = [&](std::uint64_t seed) { return K > 1 ? fmt::format(" seed {}", seed) : std::string(); };
   for (double R : c.radii) {
     const std::string rt = fmt::format("R{:.3f}", R);
-    if (o.dem_test != "cyclic" && o.dem_test != "small") {
+    if (o.dem_test != "cyclic" && o.dem_test != "small" && o.dem_test != "residual") {
       std::vector<double> Gs, Ts;
       for (int i = 0; i < K; ++i) {
         SimpleShearSpec dry = c.spec;
@@ -249,7 +249,7 @@ int run_dem(CLI::App& sub) {
       continue;
     }
     if (o.dem_test == "monotonic") continue;
-    std::vector<std::vector<double>> N(c.csr.size());
+    std::vector<std::vector<double>> N(c.csr.size()), Tres(c.csr.size()), Tother(c.csr.size());
     std::vector<std::vector<bool>> L(c.csr.size());
     for (int i = 0; i < K; ++i) {
       SimpleShearSpec spec = c.spec;
@@ -260,6 +260,27 @@ int run_dem(CLI::App& sub) {
         const double csr = c.csr[q];
         Specimen S = base;
         const auto r = run_cyclic(S, csr, c.frequency, c.max_cycles);
+        if (o.dem_test == "residual" && r.liquefied) {
+          // the liquefied specimen's residual strength (#20 item 2): undrained monotonic shear from the state at
+          // liquefaction, with the specimen's law and rolling rules; τ_peak over monotonic_gamma
+          // the same liquefied state sheared with the other cap rule (the rule's own effect on the residual strength)
+          Specimen So = S;
+          const bool eff = spec.rolling_cap_rule == "effective";
+          So.model.set_rolling_cap_rule(eff ? ryudo::dem::Model::RollingCapRule::total : ryudo::dem::Model::RollingCapRule::effective);
+          const auto mo = run_monotonic(So, c.monotonic_gamma, c.monotonic_rate, 20, c.g_fit_lo, c.g_fit_hi);
+          fmt::print("DEM residual R = {} m{}, CSR {:.3f}: the same liquefied state with the rolling cap {}: τ_peak {:.4g} Pa at γ {:.3e}\n",
+                     R, seed_tag(spec.seed), csr, eff ? "total" : "effective", mo.tau_peak_Pa, mo.gamma_at_peak);
+          Tother[q].push_back(mo.tau_peak_Pa);
+          const auto mres = run_monotonic(S, c.monotonic_gamma, c.monotonic_rate, 20, c.g_fit_lo, c.g_fit_hi);
+          double ru_end = mres.samples.empty() ? 0.0 : mres.samples.back().ru;
+          fmt::print("DEM residual R = {} m{}, CSR {:.3f}: liquefied at N_L {} ({}); then monotonic to γ {:g}: τ_peak {:.4g} Pa at γ "
+                     "{:.3e} (τ_peak/σ_ini {:.4f}), U/σ_ini at the end {:.4f}; rolling cap {}\n",
+                     R, seed_tag(spec.seed), csr, r.N_L, r.criterion, c.monotonic_gamma, mres.tau_peak_Pa, mres.gamma_at_peak,
+                     mres.tau_peak_Pa / (spec.values.count("sigma_ini_Pa") ? spec.values.at("sigma_ini_Pa") : spec.sigma_v), ru_end,
+                     spec.rolling_cap_rule);
+          write_samples(seed_dir(spec.seed) + fmt::format("dem_residual_{}_csr{:.3f}.csv", rt, csr), mres.samples);
+          Tres[q].push_back(mres.tau_peak_Pa);
+        }
         const auto r0 = run_stress_controlled(m0, op0, csr);
         N[q].push_back(r.N_L);
         L[q].push_back(r.liquefied);
@@ -294,6 +315,16 @@ int run_dem(CLI::App& sub) {
                                              c.max_cycles)
                                : "");
         stats_row(R, "cyclic", fmt::format("{}", c.csr[q]), st, "N_L");
+        if (o.dem_test == "residual" && !Tres[q].empty()) {
+          const SeedStats t = sample_stats(Tres[q]);
+          fmt::print("DEM residual R = {} m, CSR {:.3f}: τ_peak after liquefaction over {} liquefied seeds: mean {:.4g} Pa (sd {:.3g}, se {:.3g})\n",
+                     R, c.csr[q], t.n, t.mean, t.sd, t.se);
+          stats_row(R, "residual", fmt::format("{}", c.csr[q]), t, "tau_peak_after_liquefaction_Pa");
+          const SeedStats u = sample_stats(Tother[q]);
+          fmt::print("DEM residual R = {} m, CSR {:.3f}: the same states with the other rolling cap: mean {:.4g} Pa (sd {:.3g}, se {:.3g})\n", R,
+                     c.csr[q], u.mean, u.sd, u.se);
+          stats_row(R, "residual_other_cap", fmt::format("{}", c.csr[q]), u, "tau_peak_after_liquefaction_Pa");
+        }
       }
   }
   if (K > 1) ryudo::write_file_atomic(dir / "dem_seeds.csv", seeds_csv);
@@ -334,8 +365,10 @@ ryudo::app::CommandRegistrar reg("element", [](CLI::App& root) {
   sub->add_option("--gamma-tv", o.gamma_tv, "volumetric threshold shear strain (default 1e-4; 0 = the paper's law)")
       ->check(CLI::Range(0.0, 0.1));
   sub->add_option("--dem", o.dem, "DEM simple shear: a specimen file (cases/cyclic_simple_shear/specimen.toml)");
-  sub->add_option("--dem-test", o.dem_test, "DEM: monotonic | cyclic | all | small (strain-controlled small cycles: G_max)")
-      ->check(CLI::IsMember({"monotonic", "cyclic", "all", "small"}));
+  sub->add_option("--dem-test", o.dem_test,
+                  "DEM: monotonic | cyclic | all | small (strain-controlled small cycles: G_max) | residual (cyclic, then the "
+                  "liquefied specimen sheared monotonically: its residual strength)")
+      ->check(CLI::IsMember({"monotonic", "cyclic", "all", "small", "residual"}));
   sub->add_option("--small-amplitude", o.small_amplitudes, "DEM small cycles: strain amplitudes (default 1e-5 3e-5 1e-4)")
       ->check(CLI::Range(1e-8, 1e-2));
   sub->add_option("--small-cycles", o.small_cycles, "DEM small cycles: full cycles after the ramp cycle (default 3)")

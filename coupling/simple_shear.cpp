@@ -142,6 +142,9 @@ Specimen build_specimen(const SimpleShearSpec& spec) {
   m.set_law(0, 0, law);
   m.set_law(0, kWallMaterial, dem::LinearLaw::Params{kn, kn, 0.0, 0.0, 0.0});  // frictionless walls
   if (spec.rolling_friction > 0) m.set_rolling_friction(0, 0, spec.rolling_friction);  // disc–disc only
+  if (spec.rolling_cap_rule != "total" && spec.rolling_cap_rule != "effective")
+    throw InputError(spec.source, "specimen.rolling_cap_rule", "\"" + spec.rolling_cap_rule + "\"", "\"total\" or \"effective\"");
+  if (spec.rolling_cap_rule == "effective") m.set_rolling_cap_rule(dem::Model::RollingCapRule::effective);
 
   // layers: base (group 0, still) and platen (group 1)
   double ymin = std::numeric_limits<double>::infinity(), ymax = -ymin;
@@ -456,14 +459,14 @@ SimpleShearCase read_simple_shear_case(const std::string& path) {
     static const char* known[] = {"width_m", "height_m", "radius_m", "porosity", "unit_weight_N_per_m3", "sigma_v_Pa",
                                   "seed", "damping_shear", "damping_consolidation", "threads",
                                   "pack_mean_overlap", "pack_max_overlap", "iwan_equilibrium_s", "periodic_x",
-                                  "max_consolidation_s"};
+                                  "max_consolidation_s", "rolling_cap_rule"};
     bool ok = false;
     for (const char* q : known) ok = ok || k.str() == q;
     if (!ok)
       throw InputError(path, fmt::format("specimen.{} (line {})", k.str(), v.source().begin.line), "unknown key",
                        "one of width_m, height_m, radius_m, porosity, unit_weight_N_per_m3, sigma_v_Pa, seed, "
                        "damping_shear, damping_consolidation, threads, pack_mean_overlap, pack_max_overlap, "
-                       "iwan_equilibrium_s, periodic_x, max_consolidation_s");
+                       "iwan_equilibrium_s, periodic_x, max_consolidation_s, rolling_cap_rule");
   }
   SimpleShearSpec& s = c.spec;
   s.width = num(sp, "specimen", "width_m", true, 0);
@@ -482,6 +485,12 @@ SimpleShearCase read_simple_shear_case(const std::string& path) {
   s.max_consolidation_s = num(sp, "specimen", "max_consolidation_s", false, s.max_consolidation_s);
   if (!(s.max_consolidation_s > 0 && s.max_consolidation_s <= 600))
     throw InputError(path, "specimen.max_consolidation_s", fmt::format("{}", s.max_consolidation_s), "a simulated-time cap in (0, 600] s");
+  if (const toml::node* n = sp.get("rolling_cap_rule")) {
+    const auto* v = n->as_string();
+    if (!v) throw InputError(path, fmt::format("specimen.rolling_cap_rule (line {})", n->source().begin.line), "not a string",
+                             "\"total\" or \"effective\"");
+    s.rolling_cap_rule = v->get();
+  }
   if (const toml::node* n = sp.get("periodic_x")) {
     const auto* v = n->as_boolean();  // not value<bool>(): it would take 1 for true
     if (!v) throw InputError(path, fmt::format("specimen.periodic_x (line {})", n->source().begin.line), "not a boolean", "true or false");

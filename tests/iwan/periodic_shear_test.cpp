@@ -119,6 +119,13 @@ TEST_CASE("periodic specimen: no side walls, built and cycled; the specimen file
   };
   CHECK_FALSE(read_simple_shear_case(write("")).spec.periodic);
   CHECK(read_simple_shear_case(write("periodic_x = true\n")).spec.periodic);
+  CHECK(read_simple_shear_case(write("")).spec.rolling_cap_rule == "total");
+  CHECK(read_simple_shear_case(write("rolling_cap_rule = \"effective\"\n")).spec.rolling_cap_rule == "effective");
+  {
+    SimpleShearSpec bad = s;
+    bad.rolling_cap_rule = "eff";
+    CHECK_THROWS_AS(build_specimen(bad), InputError);
+  }
   try {
     read_simple_shear_case(write("periodic_x = 1\n"));
     FAIL("accepted");
