@@ -200,6 +200,11 @@ int run_dem(CLI::App& sub) {
         dry.seed = c.spec.seed + static_cast<std::uint64_t>(i);
         dry.law = "iwan_dry";
         Specimen base = build_specimen(dry);
+        std::size_t ncont = 0;
+        for (const auto& cr : base.model.contacts())
+          if (cr.id_j >= 0) ++ncont;
+        fmt::print("DEM specimen R = {} m{}: {} discs, disc–disc coordination 2C/N {:.3f} after consolidation ({:.2f} s)\n", R,
+                   seed_tag(dry.seed), base.discs, 2.0 * ncont / base.discs, base.consolidation_s);
         Specimen M = base;
         const auto mono = run_monotonic(M, std::max(c.g_fit_hi, 2.0 * o.small_amplitudes.back()), c.monotonic_rate, 5, c.g_fit_lo,
                                         c.g_fit_hi);

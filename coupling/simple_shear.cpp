@@ -112,6 +112,8 @@ Specimen build_specimen(const SimpleShearSpec& spec) {
   // the periodic cell's grid needs 3 cells of 2 R_max + skin ≈ 2.6 R̄ across the period (dem/neighbour.cpp)
   if (spec.periodic && !(spec.width >= 8.0 * spec.radius))
     bad("specimen.width_m", spec.width, "a periodic specimen at least 8 R̄ wide");
+  if (!(spec.consolidation_gravity >= 0 && spec.consolidation_gravity <= 30))
+    bad("specimen.consolidation_gravity_m_per_s2", spec.consolidation_gravity, "0–30 m/s² (0: none)");
   if (!(spec.unit_weight > 5e3 && spec.unit_weight < 3e4))
     bad("specimen.unit_weight_N_per_m3", spec.unit_weight, "5e3–3e4 N/m³ (given in kN/m³?)");
 
@@ -194,9 +196,20 @@ Specimen build_specimen(const SimpleShearSpec& spec) {
   std::vector<double> es, ss;
   const long max_steps = static_cast<long>(spec.max_consolidation_s / dt) + 1;
   long k = 0;
+  // consolidation_gravity > 0: consolidate with a body force (each disc settles onto supports, as a column settled under
+  // gravity does), then switch it off and consolidate again to σ_v (docs/effective-stress.md §10.7); 0: one phase, as before
+  const int phases = spec.consolidation_gravity > 0 ? 2 : 1;
+  long k_total = 0;
+  for (int phase = 0; phase < phases; ++phase) {
+  if (phases == 2) m.set_gravity({0.0, phase == 0 ? -spec.consolidation_gravity : 0.0});
+  if (phase == 1) S.sigma_v0 = S.sigma_v_now();  // the ramp starts from the settled state
+  k = 0;
   for (; k < max_steps; ++k) {
     const double t = k * dt;
-    const double target = t < ramp ? S.sigma_v0 + (spec.sigma_v - S.sigma_v0) * t / ramp : spec.sigma_v;
+    // with gravity: phase 0 settles under it at 5 % of σ_v on the platen, phase 1 ramps to σ_v without it
+    const bool settling = phases == 2 && phase == 0;
+    const double end = settling ? 0.05 * spec.sigma_v : spec.sigma_v;
+    const double target = settling ? end : t < ramp ? S.sigma_v0 + (spec.sigma_v - S.sigma_v0) * t / ramp : spec.sigma_v;
     const double sv = S.sigma_v_now();
     const double vy = std::clamp(-gain * (target - sv), -spec.platen_speed_max, spec.platen_speed_max);
     // the platen floats horizontally while consolidating (τ → 0): no shear locked in
@@ -204,12 +217,13 @@ Specimen build_specimen(const SimpleShearSpec& spec) {
     set_velocities(S, 0.0, vy);
     m.set_wall_group_velocity(1, {vx, vy});
     m.step(1);
-    if (t < ramp && k % 10 == 0) {
+    if (t < ramp && !settling && k % 10 == 0) {
       es.push_back((H0 - S.height()) / H0);
       ss.push_back(sv);
     }
-    if (t >= ramp && k % 50 == 0 && std::fabs(sv / spec.sigma_v - 1.0) < spec.consolidation_tolerance &&
-        std::fabs(S.tau()) < spec.consolidation_tolerance * spec.sigma_v &&
+    // (settling: at rest is enough; the platen stress only keeps the top closed)
+    if (t >= ramp && k % 50 == 0 && (settling || std::fabs(sv / end - 1.0) < spec.consolidation_tolerance) &&
+        (settling || std::fabs(S.tau()) < spec.consolidation_tolerance * end) &&
         m.unbalanced_ratio() < spec.consolidation_tolerance)
       break;
   }
@@ -218,6 +232,9 @@ Specimen build_specimen(const SimpleShearSpec& spec) {
                      fmt::format("consolidation to {:.4g} Pa did not converge in {} s (σ_v = {:.4g} Pa, τ = {:.4g} Pa, unbalanced {:.2e})",
                                  spec.sigma_v, spec.max_consolidation_s, S.sigma_v_now(), S.tau(), m.unbalanced_ratio()),
                      "a specimen that consolidates (check K_n, R̄, porosity)");
+  k_total += k;
+  }
+  k = k_total;
   S.consolidation_s = k * dt;
   S.consolidation_eps_v = (H0 - S.height()) / H0;
   // constrained modulus: least-squares slope of σ_v on ε_v over the upper 80 % of the ramp
@@ -459,14 +476,14 @@ SimpleShearCase read_simple_shear_case(const std::string& path) {
     static const char* known[] = {"width_m", "height_m", "radius_m", "porosity", "unit_weight_N_per_m3", "sigma_v_Pa",
                                   "seed", "damping_shear", "damping_consolidation", "threads",
                                   "pack_mean_overlap", "pack_max_overlap", "iwan_equilibrium_s", "periodic_x",
-                                  "max_consolidation_s", "rolling_cap_rule"};
+                                  "max_consolidation_s", "rolling_cap_rule", "consolidation_gravity_m_per_s2"};
     bool ok = false;
     for (const char* q : known) ok = ok || k.str() == q;
     if (!ok)
       throw InputError(path, fmt::format("specimen.{} (line {})", k.str(), v.source().begin.line), "unknown key",
                        "one of width_m, height_m, radius_m, porosity, unit_weight_N_per_m3, sigma_v_Pa, seed, "
                        "damping_shear, damping_consolidation, threads, pack_mean_overlap, pack_max_overlap, "
-                       "iwan_equilibrium_s, periodic_x, max_consolidation_s, rolling_cap_rule");
+                       "iwan_equilibrium_s, periodic_x, max_consolidation_s, rolling_cap_rule, consolidation_gravity_m_per_s2");
   }
   SimpleShearSpec& s = c.spec;
   s.width = num(sp, "specimen", "width_m", true, 0);
@@ -483,6 +500,7 @@ SimpleShearCase read_simple_shear_case(const std::string& path) {
   s.pack_max_overlap = num(sp, "specimen", "pack_max_overlap", false, s.pack_max_overlap);
   s.iwan_equilibrium_s = num(sp, "specimen", "iwan_equilibrium_s", false, s.iwan_equilibrium_s);
   s.max_consolidation_s = num(sp, "specimen", "max_consolidation_s", false, s.max_consolidation_s);
+  s.consolidation_gravity = num(sp, "specimen", "consolidation_gravity_m_per_s2", false, s.consolidation_gravity);
   if (!(s.max_consolidation_s > 0 && s.max_consolidation_s <= 600))
     throw InputError(path, "specimen.max_consolidation_s", fmt::format("{}", s.max_consolidation_s), "a simulated-time cap in (0, 600] s");
   if (const toml::node* n = sp.get("rolling_cap_rule")) {
