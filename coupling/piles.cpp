@@ -493,7 +493,7 @@ beam::Section check_section(const beam::Section& s) {
 
 void prepare_packing(dem::Model& m, const Plan& plan, dem::PackParams& pp) {
   if (plan.cs->table_names("piles").empty()) return;
-  const auto specs = read_piles(plan);
+  const auto& specs = plan.piles;
   const int nm = static_cast<int>(plan.materials.size());
   bool any = false;
   for (const auto& sp : specs) {
@@ -671,9 +671,11 @@ class Piles final : public RunExtension {
  public:
   explicit Piles(const Plan& plan) : cs_(*plan.cs) {
     if (cs_.num("outputs.history_interval_s") > 0) track_dt_ = cs_.num("outputs.history_interval_s");
-    for (auto& s : read_piles(plan)) piles_.emplace_back(std::make_unique<PileModel>(s));
+    for (const auto& s : plan.piles) piles_.emplace_back(std::make_unique<PileModel>(s));
     for (const auto& name : cs_.table_names("modifiers")) {
       const std::string k = "modifiers." + name + ".";
+      // improve: its own extension (coupling/improve.cpp); enabled = false: nothing
+      if (cs_.str(k + "kind") == "improve" || (cs_.has(k + "enabled") && !cs_.flag(k + "enabled"))) continue;
       Modifier md;
       md.name = name;
       md.kind = cs_.str(k + "kind");
@@ -706,7 +708,7 @@ class Piles final : public RunExtension {
       }
       mods_.push_back(md);
     }
-    for (const auto& name : cs_.table_names("modifiers")) regions_.push_back(nullptr), (void)name;
+    regions_.assign(mods_.size(), nullptr);
     for (size_t i = 0; i < mods_.size(); ++i)
       if (!mods_[i].group.empty()) regions_[i] = plan.geometry.region(mods_[i].group);
   }

@@ -183,17 +183,20 @@ std::vector<KeySpec> build() {
       F("stages.load.t_max_s", "s", 0, 1e4, "10", "time cap of the hold (reaching it is an error)"),
       F("stages.load.tolerance", "-", 1e-8, 0.5, "1e-3", "unbalanced ratio to stop the hold"),
       F("stages.load.local_damping", "-", 0, 1, "0.7", "local damping while loading"),
-      // modifiers.*: region modifiers (stiffness scaling, bonding)
-      S("modifiers.*.kind", "", {"scale_stiffness", "bond"}, "what the modifier does", true),
-      S("modifiers.*.group", "", {}, "gmsh physical surface it applies to (or use pile/band keys)"),
+      // modifiers.*: region modifiers (stiffness scaling, bonding, improved ground)
+      S("modifiers.*.kind", "", {"scale_stiffness", "bond", "improve"}, "what the modifier does (improve: the settled discs inside a polygon take an improved material, bonded; coupling/improve.cpp)", true),
+      S("modifiers.*.group", "", {}, "gmsh physical surface it applies to (or use pile/band keys; improve: or polygon)"),
+      A("modifiers.*.polygon", KeyType::PointArray, "m", "none", "improve: the zone as a polygon [[x, y], ...] (at least 3 points, not self-intersecting, inside the model's bounding box); or group"),
+      S("modifiers.*.material", "", {}, "improve: the [materials.NAME] the discs inside take (a material with group = \"\": no packing region of its own)"),
+      B("modifiers.*.enabled", "on", "false: the modifier does nothing (a sweep variant switches a zone off; the case's other keys stay, so the rows still branch from one settled state)"),
       S("modifiers.*.pile", "", {}, "the pile whose axis the band surrounds"),
       F("modifiers.*.band_m", "m", 0, 1e3, "", "half-width of the band around the pile axis (centre distance)"),
       F("modifiers.*.depth_m", "m", 0, 1e4, "", "band depth below the pile head (default: the pile length)"),
       F("modifiers.*.factor", "-", 0, 1e6, "1", "scale_stiffness: factor on K_n and K_s"),
-      F("modifiers.*.bond_tensile_Pa", "Pa", 0, 1e300, "unbreakable", "bond: tensile strength", 0, 1e300, kpa),
-      F("modifiers.*.bond_shear_Pa", "Pa", 0, 1e300, "unbreakable", "bond: shear strength", 0, 1e300, kpa),
-      F("modifiers.*.bond_kn_N_per_m", "N/m", 0, 1e14, "= material kn", "bond: normal stiffness", 1e4, 1e12, "given in MN/m?"),
-      F("modifiers.*.bond_ks_N_per_m", "N/m", 0, 1e14, "= bond kn", "bond: shear stiffness", 1e4, 1e12, "given in MN/m?"),
+      F("modifiers.*.bond_tensile_Pa", "Pa", 0, 1e300, "unbreakable", "bond, improve: tensile strength", 0, 1e300, kpa),
+      F("modifiers.*.bond_shear_Pa", "Pa", 0, 1e300, "unbreakable", "bond, improve: shear strength", 0, 1e300, kpa),
+      F("modifiers.*.bond_kn_N_per_m", "N/m", 0, 1e14, "= material kn", "bond, improve: normal stiffness (improve: the improved material's kn)", 1e4, 1e12, "given in MN/m?"),
+      F("modifiers.*.bond_ks_N_per_m", "N/m", 0, 1e14, "= bond kn", "bond, improve: shear stiffness", 1e4, 1e12, "given in MN/m?"),
       B("modifiers.*.include_pile", "true", "bond: also bond the soil discs touching the pile proxies"),
       S("modifiers.*.pile_bond", "parallel", {"parallel", "pinned", "normal"}, "bond: soil–proxy bonds as parallel bonds (with a bond moment from the relative rotation), pinned (normal and shear force only) or normal (normal force only: a smooth tie)"),
       // outputs
@@ -205,6 +208,9 @@ std::vector<KeySpec> build() {
       B("outputs.slip", "true", "circular slip at the end of a dike run (crest and H given): Fs(kh), Fs(du) in summary.json"),
       S("outputs.slip_method", "fellenius", {"fellenius", "bishop"}, "circular-slip method of the end-of-run slip block"),
       F("outputs.slip_kh", "-", 0, 1, "0.18", "horizontal seismic coefficient of the end-of-run Fs(kh)"),
+      // ground: the calibration the materials run on (docs/case-format.md, The ground-calibration file)
+      S("ground.file", "", {}, "ground-calibration file (relative to the case folder or ${RYUDO_SHARED}/...), written by `ryudo calibrate --case`: per material and radius the contact parameters it sets, which replace the case's (a --set of one replaces the calibration's, and that material then runs uncalibrated)"),
+      B("ground.required", "false", "refuse the run, before any work, when a material has no calibration for the radius it runs at (false: run.log, `ryudo info` and summary.json's ground_calibrated.<material> name it)"),
   };
 }
 }  // namespace
