@@ -147,6 +147,9 @@ Specimen build_specimen(const SimpleShearSpec& spec) {
   if (spec.rolling_cap_rule != "total" && spec.rolling_cap_rule != "effective")
     throw InputError(spec.source, "specimen.rolling_cap_rule", "\"" + spec.rolling_cap_rule + "\"", "\"total\" or \"effective\"");
   if (spec.rolling_cap_rule == "effective") m.set_rolling_cap_rule(dem::Model::RollingCapRule::effective);
+  if (spec.rolling_stiffness != "static_kt" && spec.rolling_stiffness != "iwan")
+    throw InputError(spec.source, "specimen.rolling_stiffness", "\"" + spec.rolling_stiffness + "\"", "\"static_kt\" or \"iwan\"");
+  if (spec.rolling_stiffness == "iwan") m.set_rolling_stiffness(dem::Model::RollingStiffness::iwan);
 
   // layers: base (group 0, still) and platen (group 1)
   double ymin = std::numeric_limits<double>::infinity(), ymax = -ymin;
@@ -476,14 +479,16 @@ SimpleShearCase read_simple_shear_case(const std::string& path) {
     static const char* known[] = {"width_m", "height_m", "radius_m", "porosity", "unit_weight_N_per_m3", "sigma_v_Pa",
                                   "seed", "damping_shear", "damping_consolidation", "threads",
                                   "pack_mean_overlap", "pack_max_overlap", "iwan_equilibrium_s", "periodic_x",
-                                  "max_consolidation_s", "rolling_cap_rule", "consolidation_gravity_m_per_s2"};
+                                  "max_consolidation_s", "rolling_cap_rule", "consolidation_gravity_m_per_s2",
+                                  "rolling_stiffness"};
     bool ok = false;
     for (const char* q : known) ok = ok || k.str() == q;
     if (!ok)
       throw InputError(path, fmt::format("specimen.{} (line {})", k.str(), v.source().begin.line), "unknown key",
                        "one of width_m, height_m, radius_m, porosity, unit_weight_N_per_m3, sigma_v_Pa, seed, "
                        "damping_shear, damping_consolidation, threads, pack_mean_overlap, pack_max_overlap, "
-                       "iwan_equilibrium_s, periodic_x, max_consolidation_s, rolling_cap_rule, consolidation_gravity_m_per_s2");
+                       "iwan_equilibrium_s, periodic_x, max_consolidation_s, rolling_cap_rule, consolidation_gravity_m_per_s2, "
+                       "rolling_stiffness");
   }
   SimpleShearSpec& s = c.spec;
   s.width = num(sp, "specimen", "width_m", true, 0);
@@ -503,6 +508,12 @@ SimpleShearCase read_simple_shear_case(const std::string& path) {
   s.consolidation_gravity = num(sp, "specimen", "consolidation_gravity_m_per_s2", false, s.consolidation_gravity);
   if (!(s.max_consolidation_s > 0 && s.max_consolidation_s <= 600))
     throw InputError(path, "specimen.max_consolidation_s", fmt::format("{}", s.max_consolidation_s), "a simulated-time cap in (0, 600] s");
+  if (const toml::node* n = sp.get("rolling_stiffness")) {
+    const auto* v = n->as_string();
+    if (!v) throw InputError(path, fmt::format("specimen.rolling_stiffness (line {})", n->source().begin.line), "not a string",
+                             "\"static_kt\" or \"iwan\"");
+    s.rolling_stiffness = v->get();
+  }
   if (const toml::node* n = sp.get("rolling_cap_rule")) {
     const auto* v = n->as_string();
     if (!v) throw InputError(path, fmt::format("specimen.rolling_cap_rule (line {})", n->source().begin.line), "not a string",

@@ -58,6 +58,9 @@ struct SimpleShearSpec {
   // the rolling cap of the iwan_* contacts (dem Model::set_rolling_cap_rule, docs/dem.md): "total" (μ_r R̄ F^n, the
   // default) or "effective" (μ_r R̄ r F^n and r k_r, r = 1 − u/σ_ini; #20 item 2)
   std::string rolling_cap_rule = "total";
+  // the rolling spring of the iwan_* contacts (dem Model::set_rolling_stiffness): "static_kt" (k_t R̄², the default) or
+  // "iwan" (the contact's Iwan first-branch shear stiffness S κ G0/d_c · R̄² after store_fb0; docs/effective-stress.md §10.6)
+  std::string rolling_stiffness = "static_kt";
   // a body force in −y while consolidating [m/s²] (the discs settle onto supports), then off and consolidated again
   // to σ_v; 0 (the default): none, as before (docs/effective-stress.md §10.7)
   double consolidation_gravity = 0;

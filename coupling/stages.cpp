@@ -121,8 +121,9 @@ Built build_model(const Plan& plan, int threads) {
     m.set_rolling_friction(i, nm, rw);
     m.set_rolling_friction(i, nm + 1, rw);
   }
-  // calib (#20 item 2): the rolling cap of the iwan_* contacts (default total; bit-identical)
+  // calib (#20 items 1, 2): the rolling cap and spring of the iwan_* contacts (defaults total, static_kt; bit-identical)
   if (cs.str("run.rolling_cap_rule") == "effective") m.set_rolling_cap_rule(dem::Model::RollingCapRule::effective);
+  if (cs.str("run.rolling_stiffness") == "iwan") m.set_rolling_stiffness(dem::Model::RollingStiffness::iwan);
   // wall segments: group 0 = base, 1 = the other walls; both follow the base motion
   const std::string kind = cs.str("geometry.kind");
   auto add_polyline = [&](const io::Polyline& p, int mat, int group) {

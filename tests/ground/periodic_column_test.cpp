@@ -22,7 +22,7 @@ using namespace ryudo;
 TEST_CASE("a periodic column: no side walls, its weight on the base, at rest under a zero motion") {
   const auto file = test::source("tests/ground/quiet_column.toml");
   const auto cs = io::CaseFile::load(file, {"outputs.vtu_interval_s=100", "geometry.periodic_x=true", "stages.shake.duration_s=2.0",
-                                                "run.rolling_cap_rule=effective"});
+                                                "run.rolling_cap_rule=effective", "run.rolling_stiffness=static_kt"});
   coupling::RunOptions o;
   o.out_root = "test_out/ground_periodic";
   o.threads = 1;
@@ -76,4 +76,21 @@ TEST_CASE("geometry.periodic_x on a gmsh case is refused with the file and the k
   CHECK(r.rc == 2);
   CHECK(r.output.find("geometry.periodic_x") != std::string::npos);
   CHECK(r.output.find("dike_case.toml") != std::string::npos);
+}
+
+TEST_CASE("run.rolling_stiffness = iwan reaches the model of a case") {
+  const auto cs = io::CaseFile::load(test::source("tests/ground/quiet_column.toml"),
+                                     {"outputs.vtu_interval_s=100", "stages.shake.duration_s=0.05", "run.rolling_stiffness=iwan"});
+  coupling::RunOptions o;
+  o.out_root = "test_out/ground_rolling_iwan";
+  o.threads = 1;
+  int seen = 0;
+  o.test_shake_hook = [&](dem::Model& m) {
+    if (seen++ == 0) {
+      CHECK(m.rolling_stiffness() == dem::Model::RollingStiffness::iwan);
+      CHECK(m.rolling_cap_rule() == dem::Model::RollingCapRule::total);
+    }
+  };
+  REQUIRE(coupling::run_case(cs, o) == 0);
+  CHECK(seen > 0);
 }

@@ -125,6 +125,17 @@ TEST_CASE("periodic specimen: no side walls, built and cycled; the specimen file
     SimpleShearSpec bad = s;
     bad.rolling_cap_rule = "eff";
     CHECK_THROWS_AS(build_specimen(bad), InputError);
+    bad = s;
+    bad.rolling_stiffness = "kt";
+    CHECK_THROWS_AS(build_specimen(bad), InputError);
+  }
+  CHECK(read_simple_shear_case(write("rolling_stiffness = \"iwan\"\n")).spec.rolling_stiffness == "iwan");
+  {
+    SimpleShearSpec iw = s;
+    iw.rolling_friction = 0.2;
+    iw.rolling_stiffness = "iwan";
+    Specimen Si = build_specimen(iw);
+    CHECK(Si.model.rolling_stiffness() == dem::Model::RollingStiffness::iwan);
   }
   try {
     read_simple_shear_case(write("periodic_x = 1\n"));

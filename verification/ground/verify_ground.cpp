@@ -36,6 +36,7 @@ struct Layer {
   double height = 6.0;
   bool periodic = true;  // geometry.periodic_x: no side walls (RYUDO_VERIFY_GROUND_PERIODIC=0: the rigid-walled box as before)
   std::vector<double> widths = {12.0, 24.0};
+  std::string rolling = "static_kt";  // run.rolling_stiffness of the columns and the element (RYUDO_VERIFY_GROUND_ROLLING)
   double duration = 30.0, rms = 0.05, f_lo = 0.5, f_hi = 20.0, segment = 8.0;
 };
 
@@ -80,6 +81,7 @@ ColumnResult run_column(const Layer& L, double W, const std::filesystem::path& o
 [run]
 name = "{}"
 seed = 1
+rolling_stiffness = "{}"
 [geometry]
 kind = "box"
 width_m = {}
@@ -106,7 +108,7 @@ baseline = "none"
 vtu_interval_s = 0.0
 history_interval_s = 0.05
 )",
-                                       name, W, L.height, L.height, L.periodic ? "true" : "false", L.name, mat, L.duration, std::filesystem::absolute(mfile).string());
+                                       name, L.rolling, W, L.height, L.height, L.periodic ? "true" : "false", L.name, mat, L.duration, std::filesystem::absolute(mfile).string());
   const auto cfile = out / (name + ".toml");
   write_file_atomic(cfile, text);
   const auto cs = io::CaseFile::load(cfile, {"outputs.vtu_interval_s=1000"});
@@ -202,8 +204,10 @@ history_interval_s = 0.05
 struct ElementG {
   std::vector<double> interior, secant;
 };
-ElementG element_G(const toml::table& mt, const std::string& source, double sigma_v, int seeds, bool periodic, double hz) {
+ElementG element_G(const toml::table& mt, const std::string& source, double sigma_v, int seeds, bool periodic, double hz,
+                   const std::string& rolling) {
   coupling::SimpleShearSpec s;
+  s.rolling_stiffness = rolling;
   s.source = source;
   s.width = s.height = 12.0;
   s.periodic = periodic;
@@ -240,6 +244,11 @@ void run(Report& rep) {
   L.case_file = (std::filesystem::path(root ? root : ".") / "cases" / "yodogawa_damaged" / "case.toml").string();
   L.name = "No2_sand";
   if (const char* d = std::getenv("RYUDO_VERIFY_GROUND_DURATION_S")) L.duration = std::atof(d);  // tests: a short record
+  if (const char* r = std::getenv("RYUDO_VERIFY_GROUND_ROLLING")) {
+    L.rolling = r;
+    if (L.rolling != "static_kt" && L.rolling != "iwan")
+      throw InputError("", "RYUDO_VERIFY_GROUND_ROLLING", r, "static_kt (the default) or iwan (run.rolling_stiffness)");
+  }
   if (const char* p = std::getenv("RYUDO_VERIFY_GROUND_PERIODIC")) {
     if (std::string(p) != "0" && std::string(p) != "1")
       throw InputError("", "RYUDO_VERIFY_GROUND_PERIODIC", p, "1 (periodic columns and element, the default) or 0 (rigid walls)");
@@ -262,6 +271,7 @@ void run(Report& rep) {
   rep.info(cn, "layer G_Pa (Pa)", G);
   rep.info(cn, "layer sigma_ini_Pa (Pa)", sig);
   rep.info(cn, "contact_G_factor", kappa);
+  rep.info(cn, "rolling stiffness of the columns and the element: static k_t (0) or the Iwan stiffness (1)", L.rolling == "iwan" ? 1 : 0);
   rep.info(cn, "lateral boundaries of the columns and the element test: periodic in x (1) or rigid frictionless walls (0)", L.periodic ? 1 : 0);
   // the element test at three stresses inside the column's range: G(σ') = a σ'^b by least squares in logs
   // over the seed means of the interior G; the shear beam with that profile predicts the column's f1
@@ -276,7 +286,7 @@ void run(Report& rep) {
   rep.info(cn + "/element", "small-cycle frequency (Hz)", ehz);
   std::vector<double> lx, ly;
   for (double sigma : sv) {
-    const auto e = element_G(mt, L.case_file + " [materials." + L.name + "] (element test)", sigma, eseeds, L.periodic, ehz);
+    const auto e = element_G(mt, L.case_file + " [materials." + L.name + "] (element test)", sigma, eseeds, L.periodic, ehz, L.rolling);
     const auto gi = coupling::sample_stats(e.interior), gs = coupling::sample_stats(e.secant);
     rep.info(cn + "/element", fmt::format("G over the interior strain at sigma_v {:.4g} Pa: mean of {} seeds (Pa)", sigma, gi.n), gi.mean);
     rep.info(cn + "/element", fmt::format("  its sd over the seeds (Pa) at sigma_v {:.4g} Pa", sigma), gi.sd);
