@@ -11,6 +11,7 @@
 #include <toml++/toml.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -286,7 +287,14 @@ void run(Report& rep) {
   rep.info(cn + "/element", "small-cycle frequency (Hz)", ehz);
   std::vector<double> lx, ly;
   for (double sigma : sv) {
-    const auto e = element_G(mt, L.case_file + " [materials." + L.name + "] (element test)", sigma, eseeds, L.periodic, ehz, L.rolling);
+    ElementG e;
+    try {
+      e = element_G(mt, L.case_file + " [materials." + L.name + "] (element test)", sigma, eseeds, L.periodic, ehz, L.rolling);
+    } catch (const InputError& x) {  // a specimen that does not consolidate at this stress: the columns still run
+      rep.check_true(cn + "/element", fmt::format("element test at sigma_v {:.4g} Pa consolidates", sigma), false, 0, 1);
+      std::fprintf(stderr, "verify ground: the element test at sigma_v %.4g Pa failed: %s\n", sigma, x.what());
+      continue;
+    }
     const auto gi = coupling::sample_stats(e.interior), gs = coupling::sample_stats(e.secant);
     rep.info(cn + "/element", fmt::format("G over the interior strain at sigma_v {:.4g} Pa: mean of {} seeds (Pa)", sigma, gi.n), gi.mean);
     rep.info(cn + "/element", fmt::format("  its sd over the seeds (Pa) at sigma_v {:.4g} Pa", sigma), gi.sd);
