@@ -30,6 +30,8 @@ bool segments_meet(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
          (o4 == 0 && on_segment(c, d, b));
 }
 
+bool enabled(const io::CaseFile& cs, const std::string& k) { return !cs.has(k + "enabled") || cs.flag(k + "enabled"); }
+
 std::string pt(Vec2 p) { return fmt::format("[{:g}, {:g}]", p.x, p.y); }
 
 // Keys of the other modifier kinds (an improve modifier with one of them is a mistake, not a no-op).
@@ -218,8 +220,6 @@ class Improve final : public RunExtension {
   double relax_s_ = 0, relax_ratio_ = 0;  // the rest after the material change (install step 2)
 };
 
-bool enabled(const io::CaseFile& cs, const std::string& k) { return !cs.has(k + "enabled") || cs.flag(k + "enabled"); }
-
 }  // namespace
 
 double polygon_area(const std::vector<Vec2>& p) {
@@ -268,6 +268,12 @@ void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo) {
         if (cs.has(k + key))
           cs.fail(k + key, fmt::format("{} on a modifier of kind \"{}\"", key, cs.str(k + "kind")),
                   "polygon and material only with kind = \"improve\"");
+      // the bond and scale_stiffness modifiers are applied by the pile extension, which a case without piles does not
+      // have: the modifier would do nothing, silently
+      if (cs.table_names("piles").empty() && enabled(cs, k))
+        cs.fail(k + "kind", fmt::format("\"{}\" in a case without piles (it would do nothing: the pile extension applies it)",
+                                        cs.str(k + "kind")),
+                "a [piles.NAME] table, or kind = \"improve\" for a zone of improved ground");
       continue;
     }
     for (const char* key : kOtherKindKeys)

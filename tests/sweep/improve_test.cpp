@@ -173,6 +173,21 @@ TEST_CASE("bad improve modifiers exit 2 naming the file and the key, before any 
       {"materials.DMM.group='\"\"' --set modifiers.dmm.enabled=false --set modifiers.dmm.material='\"NOPE\"'", "modifiers.dmm.material",
        "no table [materials.NOPE]"},  // a switched-off zone is still checked
   };
+  // a bond modifier in a case without piles would do nothing (the pile extension applies it): refused
+  {
+    fs::create_directories("test_out");
+    std::string text = read_file(kCase);
+    const auto at = text.find("[modifiers.dmm]");
+    REQUIRE(at != std::string::npos);
+    text = text.substr(0, at) + "[modifiers.dmm]\nkind = \"bond\"\ngroup = \"box\"\n" + text.substr(text.find("[stages.settle]"));
+    write_file_atomic("test_out/improve_bond_nopile.toml", text);
+    fs::remove_all("test_out/improve_bad_bond");
+    auto r = test::run_ryudo("run test_out/improve_bond_nopile.toml --out test_out/improve_bad_bond --threads 1");
+    INFO(r.output);
+    CHECK(r.rc == 2);
+    CHECK(r.output.find("improve_bond_nopile.toml: modifiers.dmm.kind") != std::string::npos);
+    CHECK(r.output.find("in a case without piles") != std::string::npos);
+  }
   int n = 0;
   for (const auto& b : bad) {
     const std::string out = fmt::format("test_out/improve_bad{}", n++);
