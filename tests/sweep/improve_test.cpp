@@ -245,3 +245,22 @@ TEST_CASE("a sweep whose layout axis varies the zone branches from one settled s
   CHECK(crest == 2);
   CHECK(paired == 2);
 }
+
+TEST_CASE("the Naka-gawa layouts as improve zones: one settle run per seed", "[sweep][improve][nakagawa]") {
+  struct Want {
+    const char* file;
+    const char* rows;
+    const char* settles;
+  };
+  for (const Want w : {Want{"cases/nakagawa_layouts/dmm_layouts_branch.toml", "54 run(s): 1 base case(s) × 9 layout × 2 input × 3 seed(s)",
+                            "settle runs: 3 (pack + settle), 51 row(s) branch"},
+                       Want{"cases/nakagawa_layouts/pilot_branch_reduced.toml", "12 run(s): 1 base case(s) × 4 layout × 3 seed(s)",
+                            "settle runs: 3 (pack + settle), 9 row(s) branch"}}) {
+    fs::remove_all("test_out/improve_nakagawa_plan");
+    auto p = test::run_ryudo(std::string("sweep plan ") + test::source(w.file).string() + " --out test_out/improve_nakagawa_plan");
+    INFO(p.output);
+    CHECK(p.rc == 0);
+    CHECK(p.output.find(w.rows) != std::string::npos);
+    CHECK(p.output.find(w.settles) != std::string::npos);
+  }
+}
