@@ -66,6 +66,8 @@ class Improve final : public RunExtension {
     const auto& cs = *plan.cs;
     const int nm = static_cast<int>(plan.materials.size());
     results_.clear();
+    m.update_forces();
+    const double ratio_before = m.unbalanced_ratio();  // the state the improvement starts from (settled, piles seated)
     // 1. every zone's discs take the improved material
     std::vector<std::vector<int>> zone_ids;
     for (const Zone& z : zones_) {
@@ -97,12 +99,15 @@ class Improve final : public RunExtension {
     // stiffer law carry larger forces (and a contact whose law kind changes, sand -> the improved clay law, starts
     // its history afresh), so bonds made at once would start in a section out of equilibrium and break in the first
     // milliseconds (measured: 18 of 60 bonds within 5 ms on the reduced Naka-gawa section). As the pile extension
-    // seats its proxies: local damping stages.load.local_damping, until the unbalanced ratio is back at the
-    // settle's tolerance (stages.settle.tolerance), at most stages.load.t_max_s / 2.
+    // seats its proxies: local damping stages.load.local_damping, until the unbalanced ratio is back at what it was
+    // before (or stages.settle.tolerance if larger), at most stages.load.t_max_s / 2. Not the settle's tolerance
+    // alone: where the pile seating ended above it (reduced section settled to 1e-3: seated at 0.0132) a rest of
+    // the full 5 s crept the soil at the sheet pile's foot into an overlap the shake then refused (exit 3).
     {
       const double alpha0 = m.local_damping();
       m.set_local_damping(cs.num("stages.load.local_damping"));
-      const double tol = cs.num("stages.settle.tolerance"), t_max = 0.5 * cs.num("stages.load.t_max_s");
+      // back to the unbalanced ratio the section had before (the pile seating may leave it above the settle's)
+      const double tol = std::max(cs.num("stages.settle.tolerance"), ratio_before), t_max = 0.5 * cs.num("stages.load.t_max_s");
       const double dt = m.dt();
       const long check = std::max<long>(1, static_cast<long>(0.01 / dt));
       double t = 0;
@@ -116,8 +121,8 @@ class Improve final : public RunExtension {
       relax_ratio_ = m.unbalanced_ratio();
       m.set_local_damping(alpha0);
       if (relax_ratio_ >= tol)
-        log::warn("improved ground: the section did not come back to the settle's unbalanced ratio {:.3g} within {:.3g} s "
-                  "(reached {:.3g}); the bonds form now", tol, t_max, relax_ratio_);
+        log::warn("improved ground: the section did not come back to its unbalanced ratio before the improvement ({:.3g}, or "
+                  "the settle's tolerance) within {:.3g} s (reached {:.3g}); the bonds form now", tol, t_max, relax_ratio_);
       else
         log::info("improved ground: at rest again under the improved material after {:.3f} s (unbalanced ratio {:.3g})", t,
                   relax_ratio_);

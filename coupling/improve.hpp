@@ -9,8 +9,9 @@
 // bond_ks_N_per_m: = bond kn). Install: (1) the discs inside every enabled zone take the material
 // (dem::Model::set_disc_material: positions and contact histories kept, the pair laws follow at once; a
 // contact whose law kind changes starts afresh); (2) the section comes to rest again under the improved
-// material (local damping stages.load.local_damping until the unbalanced ratio is back at
-// stages.settle.tolerance, at most stages.load.t_max_s / 2) — also when every improve modifier of the
+// material (local damping stages.load.local_damping until the unbalanced ratio is back at what it was
+// before the improvement, or stages.settle.tolerance if that is larger; at least 0.1 s, at most
+// stages.load.t_max_s / 2) — also when every improve modifier of the
 // case is switched off (enabled = false), so the rows of a layout set differ only in their zones;
 // (3) the bonds form, unloaded, in that state. Layouts that differ only in their zones therefore
 // branch from one settled state (`ryudo run --from`, `ryudo sweep`).
