@@ -467,6 +467,8 @@ def branch_variants():
     ]
 
 def toml_str(s):
+    if '"' in s and "'" in s:
+        return "'" * 3 + s + "'" * 3   # a multi-line literal string: holds both quotes
     return "'" + s + "'" if '"' in s else '"' + s + '"'
 
 def variant_lines(labels):
@@ -478,7 +480,8 @@ def variant_lines(labels):
     return out
 
 KOBE_SET = ['motion.file="${RYUDO_SHARED}/data/ground_motions/kobe_1995/NIS090.AT2"', 'motion.format="at2"', 'motion.units="g"',
-            "motion.scale_to_pga_m_per_s2=7.17"]
+            "motion.scale_to_pga_m_per_s2=7.17",
+            "motion.stand_in_for=\"the paper's Kobe Port Island G.L. -83 m record (1995 Hyogoken-Nambu, peak about 717 gal)\""]
 
 def write_branch(argv):
     if argv:
@@ -508,13 +511,14 @@ def write_branch(argv):
     pilot_labels = ["table7", "none", "width4", "depth5"]
     pilot = ["# A pilot of dmm_layouts_branch.toml on the REDUCED section (R = 0.75 m, 0.5 s of shaking, uncalibrated ground;",
              "# written by make_cases.py branch): model (c), no improvement, the 4 m width and the 4.6 m depth as zones of one",
-             "# settled state per seed, the Yodo-gawa input, three seeds: 3 settle runs for 12 rows. A check that the layouts",
+             "# settled state per seed, both inputs, three seeds: 3 settle runs for 24 rows. A check that the layouts",
              "# branch and the seed statistics pair them, not a result and not a ranking (docs/nakagawa.md).",
              "#   ryudo sweep run cases/nakagawa_layouts/pilot_branch_reduced.toml --out OUT -j 2",
-             "#   ryudo compare OUT/nakagawa_pilot_branch_reduced -o OUT/pilot_branch --reference c-table7",
+             "#   ryudo compare OUT/nakagawa_pilot_branch_reduced -o OUT/pilot_branch --reference c-table7-yodo",
              "schema = 1", "", "[sweep]", 'name = "nakagawa_pilot_branch_reduced"', 'cases = ["dmm_branch_base_reduced.toml"]',
              'case_labels = ["c"]', "seeds = [1, 2, 3]", "threads_per_run = 1", "", "[axes.layout]", "branch = true", "variants = ["]
-    pilot += variant_lines(pilot_labels) + ["]", ""]
+    pilot += variant_lines(pilot_labels) + ["]", "", "[axes.input]", "branch = true", "variants = [", '  { label = "yodo", set = [] },',
+                                            "  { label = \"kobe\", set = [" + ", ".join(toml_str(x) for x in KOBE_SET) + "] },", "]", ""]
     write(os.path.join(folder, "pilot_branch_reduced.toml"), "\n".join(pilot))
     print("wrote cases/nakagawa_layouts/pilot_branch_reduced.toml")
 

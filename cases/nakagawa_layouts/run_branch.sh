@@ -3,7 +3,7 @@
 # files (make_cases.py branch), runs the sweep (finished rows kept, interrupted ones resumed), `ryudo compare` against
 # model (c) with the seed intervals, and the layout table (branch_table.py).
 # Usage: cases/nakagawa_layouts/run_branch.sh [pilot|study] [OUT] [RYUDO] [sweep-run arguments, e.g. -j 2]
-#   pilot: pilot_branch_reduced.toml (REDUCED section, 12 rows); study: dmm_layouts_branch.toml (54 rows, hours)
+#   pilot: pilot_branch_reduced.toml (REDUCED section, 24 rows); study: dmm_layouts_branch.toml (54 rows, hours)
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 which="${1:-pilot}"
@@ -11,7 +11,7 @@ out="${2:-out}"
 ryudo="${3:-build/ryudo}"
 shift $(( $# > 3 ? 3 : $# ))
 case "$which" in
-  pilot) sweep="$here/pilot_branch_reduced.toml"; name=nakagawa_pilot_branch_reduced; ref=c-table7 ;;
+  pilot) sweep="$here/pilot_branch_reduced.toml"; name=nakagawa_pilot_branch_reduced; ref=c-table7-yodo ;;
   study) sweep="$here/dmm_layouts_branch.toml"; name=nakagawa_dmm_layouts_branch; ref=c-table7-yodo ;;
   *) echo "error: run_branch.sh: '$which': expected pilot or study" >&2; exit 2 ;;
 esac
