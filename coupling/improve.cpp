@@ -263,7 +263,7 @@ bool polygon_self_intersects(const std::vector<Vec2>& p, std::size_t* ea, std::s
   return false;
 }
 
-void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo) {
+void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo, bool warn_unused) {
   const auto mats = cs.table_names("materials");
   std::vector<std::string> named;
   for (const auto& name : cs.table_names("modifiers")) {
@@ -355,7 +355,7 @@ void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo) {
   }
   for (const auto& mn : mats) {
     const std::string key = "materials." + mn + ".group";
-    if (cs.has(key) && cs.str(key).empty() && std::find(named.begin(), named.end(), mn) == named.end())
+    if (warn_unused && cs.has(key) && cs.str(key).empty() && std::find(named.begin(), named.end(), mn) == named.end())
       log::warn("{}: materials.{} has group = \"\" (no packing region) and no improve modifier names it now: it is unused "
                 "(a spare improved material a sweep variant may name; else give it a region)", cs.path().string(), mn);
   }

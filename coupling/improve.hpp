@@ -36,7 +36,7 @@ namespace ryudo::coupling {
 // a polygon or material key on a modifier of another kind. Throws InputError naming the file and the key.
 // A material with group = "" that no improve modifier names is only warned about (a spare improved
 // material that a sweep variant names with --set modifiers.NAME.material=...).
-void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo);
+void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo, bool warn_unused = true);  // sweep plan: false
 
 // The improve extension, or nullptr when the case has no improve modifier (checks first).
 std::unique_ptr<RunExtension> make_improve(const Plan& plan);
