@@ -508,6 +508,16 @@ def write_branch(argv):
                                           "  { label = \"kobe\", set = [" + ", ".join(toml_str(x) for x in KOBE_SET) + "] },", "]", ""]
     write(os.path.join(folder, "dmm_layouts_branch.toml"), "\n".join(study))
     print("wrote cases/nakagawa_layouts/dmm_layouts_branch.toml")
+    # the same study on the REDUCED section (a check that every layout runs to the end of its short shake)
+    red = ["# The DMM-layout study of dmm_layouts_branch.toml on the REDUCED section (R = 0.75 m, 0.5 s of shaking, uncalibrated",
+           "# ground; written by make_cases.py branch): every layout runs to the end of its short shake, paired by seed. Not a",
+           "# result, not a ranking (docs/nakagawa.md).",
+           "#   cases/nakagawa_layouts/run_branch.sh reduced OUT build/ryudo -j 1"] + \
+          [l for l in study if not l.startswith("#")]
+    red = [l.replace('name = "nakagawa_dmm_layouts_branch"', 'name = "nakagawa_dmm_layouts_branch_reduced"')
+            .replace('cases = ["dmm_branch_base.toml"]', 'cases = ["dmm_branch_base_reduced.toml"]') for l in red]
+    write(os.path.join(folder, "dmm_layouts_branch_reduced.toml"), "\n".join(red))
+    print("wrote cases/nakagawa_layouts/dmm_layouts_branch_reduced.toml")
     pilot_labels = ["table7", "none", "width4", "depth5"]
     pilot = ["# A pilot of dmm_layouts_branch.toml on the REDUCED section (R = 0.75 m, 0.5 s of shaking, uncalibrated ground;",
              "# written by make_cases.py branch): model (c), no improvement, the 4 m width and the 4.6 m depth as zones of one",

@@ -2,8 +2,9 @@
 # The DMM layouts as zones of one settled state per seed (#21 items 2, 5): writes the branch base cases and the sweep
 # files (make_cases.py branch), runs the sweep (finished rows kept, interrupted ones resumed), `ryudo compare` against
 # model (c) with the seed intervals, and the layout table (branch_table.py).
-# Usage: cases/nakagawa_layouts/run_branch.sh [pilot|study] [OUT] [RYUDO] [sweep-run arguments, e.g. -j 2]
-#   pilot: pilot_branch_reduced.toml (REDUCED section, 24 rows); study: dmm_layouts_branch.toml (54 rows, hours)
+# Usage: cases/nakagawa_layouts/run_branch.sh [pilot|reduced|study] [OUT] [RYUDO] [sweep-run arguments, e.g. -j 2]
+#   pilot: pilot_branch_reduced.toml (REDUCED section, 24 rows); reduced: dmm_layouts_branch_reduced.toml (the study's
+#   54 rows on the REDUCED section, ~20 min); study: dmm_layouts_branch.toml (54 rows, 50-120 CPU h)
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 which="${1:-pilot}"
@@ -13,7 +14,8 @@ shift $(( $# > 3 ? 3 : $# ))
 case "$which" in
   pilot) sweep="$here/pilot_branch_reduced.toml"; name=nakagawa_pilot_branch_reduced; ref=c-table7-yodo ;;
   study) sweep="$here/dmm_layouts_branch.toml"; name=nakagawa_dmm_layouts_branch; ref=c-table7-yodo ;;
-  *) echo "error: run_branch.sh: '$which': expected pilot or study" >&2; exit 2 ;;
+  reduced) sweep="$here/dmm_layouts_branch_reduced.toml"; name=nakagawa_dmm_layouts_branch_reduced; ref=c-table7-yodo ;;
+  *) echo "error: run_branch.sh: '$which': expected pilot, reduced or study" >&2; exit 2 ;;
 esac
 /usr/bin/python3 "$here/../nakagawa_common/make_cases.py" branch
 rc=0
