@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The layout table of a branch sweep (dmm_layouts_branch.toml, pilot_branch_reduced.toml) from `ryudo compare`'s
 PREFIX_seeds.csv and PREFIX_diff.csv, as markdown (docs/nakagawa.md pastes it; every number is computed here).
-Usage: branch_table.py PREFIX [--title TEXT]"""
+Usage: branch_table.py PREFIX [--title TEXT] [--metrics m1,m2,...] (default: the six below)"""
 import csv
 import sys
 
@@ -20,6 +20,15 @@ def main(argv):
         sys.exit(2)
     prefix = argv[0]
     title = argv[argv.index("--title") + 1] if "--title" in argv else ""
+    metrics = METRICS
+    if "--metrics" in argv:
+        names = argv[argv.index("--metrics") + 1].split(",")
+        known = dict(METRICS)
+        bad = [n for n in names if n not in known]
+        if bad:
+            print(f"error: branch_table.py: --metrics {','.join(bad)}: expected some of {','.join(known)}", file=sys.stderr)
+            sys.exit(2)
+        metrics = [(n, known[n]) for n in names]
     try:
         seeds = list(csv.DictReader(open(prefix + "_seeds.csv")))
         diffs = list(csv.DictReader(open(prefix + "_diff.csv")))
@@ -35,7 +44,7 @@ def main(argv):
     print("| layout | metric | n | mean | sd | se | 95 % interval | − " + ref + " (pairing, 95 % interval) | exceeds scatter | seeds needed |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for grp in [ref] + [x for x in groups if x != ref]:
-        for m, label in METRICS:
+        for m, label in metrics:
             r = by.get((grp, m))
             if r is None:
                 continue
