@@ -4,6 +4,7 @@
 #include "core/error.hpp"
 
 #include "app/commands.hpp"
+#include "coupling/improve.hpp"
 #include "io/case.hpp"
 #include "io/geometry.hpp"
 
@@ -23,6 +24,7 @@ ryudo::app::CommandRegistrar reg("schema", [](CLI::App& root) {
           c.fail("geometry.file", e.what(), "");
         }
       }
+      ryudo::coupling::check_improve_modifiers(c);  // sweep: the improve zones against the geometry
       fmt::print("{}: valid (schema 1, {} material(s))\n", check_file, c.table_names("materials").size());
       return 0;
     }

@@ -82,10 +82,9 @@ struct Cost {
 };
 Cost estimate(const Sweep& sw, const SweepRow& r) {
   const auto cs = ryudo::io::CaseFile::load(r.case_file, r.overrides);
+  // a bad improve zone is refused here (make_plan checks it), not after settling; the spare improved materials a
+  // variant may name: no warning per row (the run itself says it)
   const auto plan = ryudo::coupling::make_plan(cs);
-  // a bad improve zone is refused here, not after settling (the spare improved materials a variant may name: no warning
-  // per row; the run itself says it)
-  ryudo::coupling::check_improve_modifiers(cs, plan.geometry, false);
   // the contact-update rate `ryudo info` quotes (coupling/plan.cpp), read from its summary
   double rate = 2.0e7;
   std::smatch m;

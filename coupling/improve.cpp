@@ -361,6 +361,21 @@ void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo, bo
   }
 }
 
+void check_improve_modifiers(const io::CaseFile& cs) {
+  if (cs.table_names("modifiers").empty()) return;
+  io::Geometry geo;
+  if (cs.str("geometry.kind") == "box") {
+    geo = io::box_geometry(cs.num("geometry.width_m"), cs.num("geometry.height_m"));
+  } else {
+    try {
+      geo = io::load_geometry(cs.file("geometry.file"));
+    } catch (const Error& e) {
+      cs.fail("geometry.file", e.what(), "");
+    }
+  }
+  check_improve_modifiers(cs, geo, false);
+}
+
 std::unique_ptr<RunExtension> make_improve(const Plan& plan) {
   const auto& cs = *plan.cs;
   check_improve_modifiers(cs, plan.geometry);

@@ -37,6 +37,9 @@ namespace ryudo::coupling {
 // A material with group = "" that no improve modifier names is only warned about (a spare improved
 // material that a sweep variant names with --set modifiers.NAME.material=...).
 void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo, bool warn_unused = true);  // sweep plan: false
+// The same with the case's geometry (box or gmsh file) read here: `ryudo schema --check`. make_plan calls the
+// above (warn_unused = false) before `ryudo run`/`resume` open the output folder, and for `ryudo info`.
+void check_improve_modifiers(const io::CaseFile& cs);
 
 // The improve extension, or nullptr when the case has no improve modifier (checks first).
 std::unique_ptr<RunExtension> make_improve(const Plan& plan);

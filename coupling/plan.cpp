@@ -14,6 +14,7 @@
 #include "core/error.hpp"
 #include "io/checkpoint.hpp"
 #include "core/memory.hpp"
+#include "coupling/improve.hpp"
 #include "coupling/stages.hpp"
 #include "io/paths.hpp"
 #include "io/run_limits.hpp"
@@ -184,6 +185,7 @@ Plan make_plan(const io::CaseFile& cs, const RunInputs* carried) {
     p.motion_description = p.inputs.motion->description;
   }
   p.piles = read_piles(p);
+  check_improve_modifiers(cs, p.geometry, false);  // sweep: before run/resume open the output folder, and in ryudo info
   p.est_contacts = 2.2 * p.est_discs;
   p.est_memory_bytes = p.est_discs * 400.0 + p.est_contacts * 600.0 + 64e6;
   const double phys = static_cast<double>(physical_memory_bytes());

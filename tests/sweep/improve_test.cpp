@@ -266,3 +266,37 @@ TEST_CASE("the Naka-gawa layouts as improve zones: one settle run per seed", "[s
     CHECK(p.output.find(w.settles) != std::string::npos);
   }
 }
+
+// Review finding 1: the improve checks ran only after RunLoop had opened (and cleared) the output folder, so a typo in a
+// polygon deleted an earlier run's results and then exited 2; `ryudo info` and `schema --check` accepted the zone.
+TEST_CASE("a bad zone is refused before the output folder is touched, and by info and schema --check", "[sweep][improve]") {
+  const fs::path dir = "test_out/improve_keep/improve_tiny";
+  fs::remove_all("test_out/improve_keep");
+  fs::create_directories(dir);
+  write_file_atomic(dir / "summary.json", "{\"kept\": 1}\n");
+  write_file_atomic(dir / "history.csv", "t\n0\n");
+  const std::string bad = "--set 'modifiers.dmm.polygon=[[1.0, 0.0], [2.0, 0.6], [2.0, 0.0], [1.0, 0.6]]'";
+  auto r = test::run_ryudo("run " + kCase + " --out test_out/improve_keep --threads 1 " + bad);
+  INFO(r.output);
+  CHECK(r.rc == 2);
+  CHECK(r.output.find("modifiers.dmm.polygon") != std::string::npos);
+  CHECK(test::slurp(dir / "summary.json") == "{\"kept\": 1}\n");
+  CHECK(test::slurp(dir / "history.csv") == "t\n0\n");
+  CHECK(!fs::exists(dir / "resolved.toml"));
+  auto i = test::run_ryudo("info " + kCase + " " + bad);
+  INFO(i.output);
+  CHECK(i.rc == 2);
+  CHECK(i.output.find("improve_tiny.toml: modifiers.dmm.polygon") != std::string::npos);
+  CHECK(test::run_ryudo("info " + kCase).rc == 0);
+  std::string text = read_file(kCase);
+  const auto at = text.find("polygon = [[1.0, 0.0], [2.0, 0.0]");
+  REQUIRE(at != std::string::npos);
+  text.replace(at, std::string("polygon = [[1.0, 0.0], [2.0, 0.0]").size(), "polygon = [[1.0, 0.0], [9.0, 0.0]");
+  write_file_atomic("test_out/improve_schema_bad.toml", text);
+  auto c = test::run_ryudo("schema --check test_out/improve_schema_bad.toml");
+  INFO(c.output);
+  CHECK(c.rc == 2);
+  CHECK(c.output.find("modifiers.dmm.polygon") != std::string::npos);
+  CHECK(c.output.find("outside the model") != std::string::npos);
+  CHECK(test::run_ryudo("schema --check " + kCase).rc == 0);
+}
