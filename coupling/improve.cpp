@@ -18,14 +18,20 @@ namespace {
 
 constexpr double kBondGap = 0.05;  // pairs within 0.05 R̄ of touching are bonded (as the bond modifier)
 
-double orient(Vec2 a, Vec2 b, Vec2 c) { return cross(b - a, c - a); }
+// The side of c from the line ab: +1 left, -1 right, 0 on it within rounding (|cross| <= 1e-12 |ab| |ac|: a
+// collinear triple written in decimals, e.g. [0.1, 0.1], [0.2, 0.2], [0.3, 0.3], is not exactly collinear in binary).
+int orient(Vec2 a, Vec2 b, Vec2 c) {
+  const double o = cross(b - a, c - a);
+  if (std::fabs(o) <= 1e-12 * norm(b - a) * norm(c - a)) return 0;
+  return o > 0 ? 1 : -1;
+}
 bool on_segment(Vec2 a, Vec2 b, Vec2 p) {
   return std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y && p.y <= std::max(a.y, b.y);
 }
 // Segments ab and cd share a point (crossing, touching or overlapping).
 bool segments_meet(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
-  const double o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
-  if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0))) return true;
+  const int o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+  if (o1 * o2 < 0 && o3 * o4 < 0) return true;
   return (o1 == 0 && on_segment(a, b, c)) || (o2 == 0 && on_segment(a, b, d)) || (o3 == 0 && on_segment(c, d, a)) ||
          (o4 == 0 && on_segment(c, d, b));
 }
@@ -250,7 +256,7 @@ bool polygon_self_intersects(const std::vector<Vec2>& p, std::size_t* ea, std::s
       if (adjacent) {
         // adjacent edges share one end; they meet elsewhere only when they fold back on each other
         const Vec2 shared = j == i + 1 ? b : a, u = j == i + 1 ? a : b, w = j == i + 1 ? d : c;
-        meet = orient(shared, u, w) == 0 && dot(u - shared, w - shared) > 0;
+        meet = orient(shared, u, w) == 0 && dot(u - shared, w - shared) > 0;  // within rounding (orient)
       } else {
         meet = segments_meet(a, b, c, d);
       }
@@ -302,14 +308,20 @@ void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo, bo
         if (p[i].x == p[(i + 1) % p.size()].x && p[i].y == p[(i + 1) % p.size()].y)
           cs.fail(k + "polygon", fmt::format("points {} and {} coincide ({})", i, (i + 1) % p.size(), pt(p[i])), "distinct consecutive points");
       }
+      // no area first (all points on one line; such edges would also read as folding onto each other), within
+      // rounding (orient); a bow tie's signed area is 0 too, but it is self-intersecting, below
+      size_t far = 0;
+      for (size_t i = 1; i < p.size(); ++i)
+        if (norm(p[i] - p[0]) > norm(p[far] - p[0])) far = i;
+      bool collinear = true;
+      for (Vec2 q : p) collinear = collinear && orient(p[0], p[far], q) == 0;
+      if (collinear) cs.fail(k + "polygon", "a polygon of no area (its points lie on one line)", "a polygon enclosing an area");
       size_t ea = 0, eb = 0;
       if (polygon_self_intersects(p, &ea, &eb))
         cs.fail(k + "polygon",
                 fmt::format("a self-intersecting polygon: edge {} ({} to {}) meets edge {} ({} to {})", ea, pt(p[ea]), pt(p[(ea + 1) % p.size()]),
                             eb, pt(p[eb]), pt(p[(eb + 1) % p.size()])),
                 "a simple polygon (its edges meet only at their shared corners)");
-      if (std::fabs(polygon_area(p)) <= 1e-12 * (1 + (geo.hi.x - geo.lo.x) * (geo.hi.y - geo.lo.y)))
-        cs.fail(k + "polygon", "a polygon of no area (collinear points)", "a polygon enclosing an area");
       // the zone must overlap some packed region (else it holds no disc)
       bool overlaps = false;
       for (const auto& mn : mats) {

@@ -60,6 +60,8 @@ TEST_CASE("polygon helpers: inside, self-intersection, area", "[sweep][improve]"
   CHECK(b == 2);
   CHECK(coupling::polygon_self_intersects({{0, 0}, {2, 0}, {1, 0}, {1, 1}}));  // folds back on itself
   CHECK(!coupling::polygon_self_intersects({{0, 0}, {2, 0}, {2, 1}, {1, 0.5}, {0, 1}}));  // concave, simple
+  // review finding 10: a fold-back written in decimals (0.1, 0.2, 0.3 are not exactly collinear in binary)
+  CHECK(coupling::polygon_self_intersects({{0.3, 0.1}, {0.7, 0.5}, {0.6, 0.4}, {0.3, 0.9}}));
 }
 
 TEST_CASE("a zone improved after settling holds: its discs take the DMM material, bonded; resume and branch agree",
@@ -163,7 +165,8 @@ TEST_CASE("bad improve modifiers exit 2 naming the file and the key, before any 
       {"'modifiers.dmm.polygon=[[1.0, 0.0], [2.0, 0.0]]'", "modifiers.dmm.polygon", "2 point(s)"},
       {"'modifiers.dmm.polygon=[[1.0, 0.0], [2.0, 0.6], [2.0, 0.0], [1.0, 0.6]]'", "modifiers.dmm.polygon", "self-intersecting"},
       {"'modifiers.dmm.polygon=[[1.0, 0.0], [5.0, 0.0], [5.0, 0.6], [1.0, 0.6]]'", "modifiers.dmm.polygon", "outside the model"},
-      {"'modifiers.dmm.polygon=[[1.0, 0.0], [1.5, 0.3], [2.0, 0.6]]'", "modifiers.dmm.polygon", "self-intersecting"},  // collinear
+      {"'modifiers.dmm.polygon=[[1.0, 0.0], [1.5, 0.3], [2.0, 0.6]]'", "modifiers.dmm.polygon", "a polygon of no area"},  // collinear
+      {"'modifiers.dmm.polygon=[[0.3, 0.1], [0.7, 0.5], [0.6, 0.4], [0.3, 0.9]]'", "modifiers.dmm.polygon", "self-intersecting"},  // folds back, in decimals
       {"modifiers.dmm.material='\"NOPE\"'", "modifiers.dmm.material", "no table [materials.NOPE]"},
       {"modifiers.dmm.material='\"sand\"'", "modifiers.dmm.material", "fills the region 'box'"},
       {"modifiers.dmm.band_m=0.5", "modifiers.dmm.band_m", "a key of the bond and scale_stiffness modifiers"},
