@@ -36,6 +36,69 @@ bool segments_meet(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
          (o4 == 0 && on_segment(c, d, b));
 }
 
+// A zone or a region as closed loops (first point not repeated), even-odd rule as io::Region::contains.
+using Loops = std::vector<std::vector<Vec2>>;
+bool loops_contain(const Loops& L, Vec2 q) {
+  bool in = false;
+  for (const auto& p : L)
+    for (size_t i = 0, n = p.size(), j = n - 1; i < n; j = i++)
+      if ((p[i].y > q.y) != (p[j].y > q.y) && q.x < (p[j].x - p[i].x) * (q.y - p[i].y) / (p[j].y - p[i].y) + p[i].x) in = !in;
+  return in;
+}
+double boundary_distance(const Loops& L, Vec2 q) {
+  double d = INFINITY;
+  for (const auto& p : L)
+    for (size_t i = 0, n = p.size(); i < n; ++i) {
+      const Vec2 a = p[i], e = p[(i + 1) % n] - a;
+      const double ee = dot(e, e), t = ee > 0 ? std::clamp(dot(q - a, e) / ee, 0.0, 1.0) : 0.0;
+      d = std::min(d, norm(q - (a + e * t)));
+    }
+  return d;
+}
+// Whether the interiors of A and B share an area (more than an edge or a point; A and B simple, each loop
+// closed): an edge of one properly crosses an edge of the other, or a point of A's interior lies inside B farther
+// than h from B's boundary (or the other way round). The points tried: A's vertices (A's interior comes
+// arbitrarily close to them), the midpoint of every edge moved h to its inner side, and a 16 × 16 grid over A's
+// bounding box. An overlap that crosses no edge and is narrower than the grid and than h may pass; the install
+// still gives every disc to one zone (taken in file order).
+bool interiors_meet(const Loops& A, const Loops& B, double h) {
+  for (const auto& p : A)
+    for (size_t i = 0; i < p.size(); ++i)
+      for (const auto& q : B)
+        for (size_t j = 0; j < q.size(); ++j) {
+          const Vec2 a = p[i], b = p[(i + 1) % p.size()], c = q[j], d = q[(j + 1) % q.size()];
+          if (orient(a, b, c) * orient(a, b, d) < 0 && orient(c, d, a) * orient(c, d, b) < 0) return true;
+        }
+  const auto strictly_in = [](const Loops& Y, Vec2 v, double gap) { return loops_contain(Y, v) && boundary_distance(Y, v) > gap; };
+  for (int pass = 0; pass < 2; ++pass) {
+    const Loops& X = pass == 0 ? A : B;
+    const Loops& Y = pass == 0 ? B : A;
+    Vec2 lo{INFINITY, INFINITY}, hi{-INFINITY, -INFINITY};
+    for (const auto& p : X)
+      for (size_t i = 0; i < p.size(); ++i) {
+        const Vec2 a = p[i], b = p[(i + 1) % p.size()];
+        lo = {std::min(lo.x, a.x), std::min(lo.y, a.y)};
+        hi = {std::max(hi.x, a.x), std::max(hi.y, a.y)};
+        if (strictly_in(Y, a, h)) return true;
+        const Vec2 m = (a + b) * 0.5, e = b - a;
+        const double le = norm(e);
+        if (!(le > 0)) continue;
+        const Vec2 nrm{-e.y / le, e.x / le};
+        for (double sgn : {1.0, -1.0}) {
+          const Vec2 t = m + nrm * (sgn * h);
+          if (loops_contain(X, t) && strictly_in(Y, t, 0.5 * h)) return true;
+        }
+      }
+    constexpr int kGrid = 16;
+    for (int i = 0; i < kGrid; ++i)
+      for (int j = 0; j < kGrid; ++j) {
+        const Vec2 t{lo.x + (hi.x - lo.x) * (i + 0.5) / kGrid, lo.y + (hi.y - lo.y) * (j + 0.5) / kGrid};
+        if (loops_contain(X, t) && boundary_distance(X, t) > 0.5 * h && strictly_in(Y, t, 0.5 * h)) return true;
+      }
+  }
+  return false;
+}
+
 bool enabled(const io::CaseFile& cs, const std::string& k) { return !cs.has(k + "enabled") || cs.flag(k + "enabled"); }
 
 std::string pt(Vec2 p) { return fmt::format("[{:g}, {:g}]", p.x, p.y); }
@@ -272,6 +335,7 @@ bool polygon_self_intersects(const std::vector<Vec2>& p, std::size_t* ea, std::s
 void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo, bool warn_unused) {
   const auto mats = cs.table_names("materials");
   std::vector<std::string> named;
+  const double h = 1e-6 * (1 + norm(geo.hi - geo.lo));  // "inside, not on the boundary" (m)
   for (const auto& name : cs.table_names("modifiers")) {
     const std::string k = "modifiers." + name + ".";
     if (cs.str(k + "kind") != "improve") {
@@ -322,22 +386,18 @@ void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo, bo
                 fmt::format("a self-intersecting polygon: edge {} ({} to {}) meets edge {} ({} to {})", ea, pt(p[ea]), pt(p[(ea + 1) % p.size()]),
                             eb, pt(p[eb]), pt(p[(eb + 1) % p.size()])),
                 "a simple polygon (its edges meet only at their shared corners)");
-      // the zone must overlap some packed region (else it holds no disc)
+      // the zone must share an area with some packed region (else it holds no disc): touching one along an edge or
+      // at a point is not enough (review finding 5: that was refused only after packing and settling)
       bool overlaps = false;
       for (const auto& mn : mats) {
         const io::Region* r = geo.region(cs.str("materials." + mn + ".group"));
-        if (!r) continue;
-        for (const auto& loop : r->loops) {
-          for (Vec2 q : loop) overlaps = overlaps || polygon_contains(p, q);
-          for (size_t i = 0; i < loop.size() && !overlaps; ++i)
-            for (size_t j = 0; j < p.size() && !overlaps; ++j)
-              overlaps = segments_meet(loop[i], loop[(i + 1) % loop.size()], p[j], p[(j + 1) % p.size()]);
+        if (r && interiors_meet({p}, r->loops, h)) {
+          overlaps = true;
+          break;
         }
-        for (Vec2 q : p) overlaps = overlaps || r->contains(q);
-        if (overlaps) break;
       }
       if (!overlaps)
-        cs.fail(k + "polygon", "a zone that overlaps no material region (no disc would be improved)",
+        cs.fail(k + "polygon", "a zone that shares no area with any packed material region (touching one along an edge holds no disc)",
                 "a polygon over the packed soil");
     } else if (!geo.region(cs.str(k + "group"))) {
       std::string have;

@@ -303,3 +303,38 @@ TEST_CASE("a bad zone is refused before the output folder is touched, and by inf
   CHECK(c.output.find("outside the model") != std::string::npos);
   CHECK(test::run_ryudo("schema --check " + kCase).rc == 0);
 }
+
+namespace {
+// The small dike of tests/slip/dike.geo (foundation 40 × 6 m, a trapezoid embankment on it: the model's bounding box
+// holds air above the foundation beside the embankment) with an improved material and one zone in the foundation.
+std::string dike_case(const std::string& extra = "") {
+  std::string text = read_file(test::source("tests/slip/dike_case.toml"));
+  const std::string f = "file = \"dike.geo\"";
+  text.replace(text.find(f), f.size(), "file = \"" + test::source("tests/slip/dike.geo").string() + "\"");
+  text += "\n[materials.DMM]\ngroup = \"\"\nunit_weight_N_per_m3 = 19000.0\nradius_m = 0.2\nkn_N_per_m = 8e8\n"
+          "[modifiers.dmm]\nkind = \"improve\"\npolygon = [[1.0, 0.0], [8.0, 0.0], [8.0, 4.0], [1.0, 4.0]]\nmaterial = \"DMM\"\n" + extra;
+  fs::create_directories("test_out");
+  const std::string path = "test_out/improve_dike.toml";
+  write_file_atomic(path, text);
+  return path;
+}
+}  // namespace
+
+// Review finding 5: a zone touching the packed soil only along an edge holds no disc; it was accepted by the checks
+// (edges that touch counted as overlapping) and refused only after packing and settling.
+TEST_CASE("a zone sharing no area with the packed soil is refused by the checks", "[sweep][improve]") {
+  const std::string c = dike_case();
+  auto ok = test::run_ryudo("info " + c);
+  INFO(ok.output);
+  CHECK(ok.rc == 0);
+  for (const char* poly : {"[[0.0, 6.0], [10.0, 6.0], [10.0, 9.0], [0.0, 9.0]]",   // on the foundation's top, in the air
+                           "[[28.0, 6.0], [36.0, 6.0], [34.0, 9.0]]"}) {          // touches it along y = 6 m, and the slope's foot
+    auto r = test::run_ryudo("info " + c + " --set 'modifiers.dmm.polygon=" + poly + "'");
+    INFO(poly << "\n" << r.output);
+    CHECK(r.rc == 2);
+    CHECK(r.output.find("improve_dike.toml: modifiers.dmm.polygon") != std::string::npos);
+    CHECK(r.output.find("shares no area with any packed material region") != std::string::npos);
+  }
+  // half in the air, half in the foundation: accepted
+  CHECK(test::run_ryudo("info " + c + " --set 'modifiers.dmm.polygon=[[0.0, 5.0], [10.0, 5.0], [10.0, 9.0], [0.0, 9.0]]'").rc == 0);
+}
