@@ -139,14 +139,16 @@ class Improve final : public RunExtension {
     const double ratio_before = m.unbalanced_ratio();  // the state the improvement starts from (settled, piles seated)
     // 1. every zone's discs take the improved material
     std::vector<std::vector<int>> zone_ids;
+    std::vector<char> taken(m.size(), 0);  // a disc on an edge two zones share goes to the first (file order) only
     for (const Zone& z : zones_) {
       const std::string k = "modifiers." + z.name + ".";
       std::vector<int> ids;
       double area = 0;
       for (size_t s = 0; s < m.size(); ++s) {
-        if ((m.flags()[s] & dem::kFixed) || m.material()[s] >= nm) continue;  // fixed discs, pile proxies, other modifiers' copies
+        if ((m.flags()[s] & dem::kFixed) || m.material()[s] >= nm || taken[s]) continue;  // fixed discs, pile proxies, other modifiers' copies
         const Vec2 q{m.x()[s], m.y()[s]};
         if (z.region ? z.region->contains(q) : polygon_contains(z.polygon, q)) {
+          taken[s] = 1;
           ids.push_back(m.id(s));
           area += M_PI * m.radius()[s] * m.radius()[s];
         }
@@ -336,6 +338,11 @@ void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo, bo
   const auto mats = cs.table_names("materials");
   std::vector<std::string> named;
   const double h = 1e-6 * (1 + norm(geo.hi - geo.lo));  // "inside, not on the boundary" (m)
+  struct Shape {
+    std::string name, key;
+    Loops loops;
+  };
+  std::vector<Shape> zones;  // the enabled zones
   for (const auto& name : cs.table_names("modifiers")) {
     const std::string k = "modifiers." + name + ".";
     if (cs.str(k + "kind") != "improve") {
@@ -424,7 +431,20 @@ void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo, bo
     for (const char* key : {"bond_kn_N_per_m", "bond_ks_N_per_m"})
       if (cs.has(k + key) && !(cs.num(k + key) > 0))
         cs.fail(k + key, fmt::format("{:g} N/m", cs.num(k + key)), "a bond stiffness > 0 N/m (leave it out: the material's kn)");
+    if (enabled(cs, k)) {
+      const io::Region* r = has_poly ? nullptr : geo.region(cs.str(k + "group"));
+      zones.push_back({name, has_poly ? "polygon" : "group", has_poly ? Loops{cs.points(k + "polygon")} : r->loops});
+    }
   }
+  // review finding 2: two enabled zones that share an area would both take the discs there (the second zone's material
+  // over the first's bonds, counted twice); zones may share an edge (a layer boundary): the install gives a disc on it
+  // to one zone only
+  for (size_t i = 0; i < zones.size(); ++i)
+    for (size_t j = i + 1; j < zones.size(); ++j)
+      if (interiors_meet(zones[i].loops, zones[j].loops, h))
+        cs.fail("modifiers." + zones[j].name + "." + zones[j].key,
+                fmt::format("the zone overlaps the zone of modifiers.{}.{} (both enabled)", zones[i].name, zones[i].key),
+                "improve zones that share no area (they may share an edge), or one of them with enabled = false");
   for (const auto& mn : mats) {
     const std::string key = "materials." + mn + ".group";
     if (warn_unused && cs.has(key) && cs.str(key).empty() && std::find(named.begin(), named.end(), mn) == named.end())

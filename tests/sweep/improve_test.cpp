@@ -338,3 +338,38 @@ TEST_CASE("a zone sharing no area with the packed soil is refused by the checks"
   // half in the air, half in the foundation: accepted
   CHECK(test::run_ryudo("info " + c + " --set 'modifiers.dmm.polygon=[[0.0, 5.0], [10.0, 5.0], [10.0, 9.0], [0.0, 9.0]]'").rc == 0);
 }
+
+namespace {
+// improve_tiny.toml with more tables appended (a second zone, a second improved material), written under test_out.
+std::string tiny_with(const std::string& extra, const std::string& file = "test_out/improve_tiny2.toml") {
+  fs::create_directories("test_out");
+  std::string text = read_file(kCase);
+  write_file_atomic(file, text + "\n" + extra);
+  return file;
+}
+const std::string kDMM2 = "[materials.DMM2]\ngroup = \"\"\nunit_weight_N_per_m3 = 19000.0\nradius_m = 0.05\nkn_N_per_m = 3.0e8\n"
+                          "friction_deg = 40.0\ndamping_ratio = 0.1\n";
+}  // namespace
+
+// Review finding 2: two enabled zones sharing an area both took the discs there (a disc of zone 1 got zone 2's
+// material but stayed bonded with zone 1's strengths, and was counted twice).
+TEST_CASE("overlapping enabled zones are refused naming both; zones sharing an edge are not", "[sweep][improve]") {
+  const std::string over = tiny_with(kDMM2 + "[modifiers.dmm2]\nkind = \"improve\"\npolygon = [[1.5, 0.2], [2.5, 0.2], [2.5, 0.8], [1.5, 0.8]]\n"
+                                              "material = \"DMM2\"\n");
+  auto r = test::run_ryudo("info " + over);
+  INFO(r.output);
+  CHECK(r.rc == 2);
+  CHECK(r.output.find("improve_tiny2.toml: modifiers.dmm2.polygon") != std::string::npos);
+  CHECK(r.output.find("overlaps the zone of modifiers.dmm.polygon") != std::string::npos);
+  // inside the other (no edges crossing), the same polygon twice: refused too
+  for (const char* poly : {"[[1.2, 0.1], [1.8, 0.1], [1.8, 0.5], [1.2, 0.5]]", "[[1.0, 0.0], [2.0, 0.0], [2.0, 0.6], [1.0, 0.6]]",
+                           "[[1.0, 0.0], [1.0, 0.6], [2.0, 0.6], [2.0, 0.0]]"}) {
+    auto q = test::run_ryudo("info " + over + " --set 'modifiers.dmm2.polygon=" + poly + "'");
+    INFO(poly << "\n" << q.output);
+    CHECK(q.rc == 2);
+    CHECK(q.output.find("overlaps the zone of modifiers.dmm.polygon") != std::string::npos);
+  }
+  // one of them switched off (a layout set's alternative): accepted; sharing the edge x = 2 m: accepted
+  CHECK(test::run_ryudo("info " + over + " --set modifiers.dmm2.enabled=false").rc == 0);
+  CHECK(test::run_ryudo("info " + over + " --set 'modifiers.dmm2.polygon=[[2.0, 0.0], [2.5, 0.0], [2.5, 0.6], [2.0, 0.6]]'").rc == 0);
+}
