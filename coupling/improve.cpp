@@ -358,6 +358,11 @@ void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo, bo
                 "a [piles.NAME] table, or kind = \"improve\" for a zone of improved ground");
       continue;
     }
+    // review finding 3: a zone is a polygon in x (no image across a periodic seam), positions may lie past the seam
+    // between rebuilds and the zone's bonds would not join discs across it
+    if (cs.has("geometry.periodic_x") && cs.flag("geometry.periodic_x"))
+      cs.fail(k + "kind", "kind = \"improve\" with geometry.periodic_x = true (an improve zone does not follow the periodic seam yet)",
+              "geometry.periodic_x = false, or no improve modifier");
     for (const char* key : kOtherKindKeys)
       if (cs.has(k + key))
         cs.fail(k + key, fmt::format("{}, a key of the bond and scale_stiffness modifiers", key),

@@ -173,6 +173,9 @@ TEST_CASE("bad improve modifiers exit 2 naming the file and the key, before any 
       {"modifiers.dmm.group='\"box\"'", "modifiers.dmm.group", "both polygon and group"},
       {"modifiers.dmm.kind='\"bond\"'", "modifiers.dmm.polygon", "on a modifier of kind \"bond\""},
       {"modifiers.dmm.bond_shear_Pa=0", "modifiers.dmm.bond_shear_Pa", "a bond strength > 0 Pa"},
+      // review finding 3: zones do not follow the periodic seam (also when switched off: a layout set switches it on)
+      {"geometry.periodic_x=true", "modifiers.dmm.kind", "with geometry.periodic_x = true"},
+      {"geometry.periodic_x=true --set modifiers.dmm.enabled=false", "modifiers.dmm.kind", "with geometry.periodic_x = true"},
       {"materials.DMM.group='\"\"' --set modifiers.dmm.enabled=false --set modifiers.dmm.material='\"NOPE\"'", "modifiers.dmm.material",
        "no table [materials.NOPE]"},  // a switched-off zone is still checked
   };
