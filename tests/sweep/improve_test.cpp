@@ -23,7 +23,6 @@ namespace fs = std::filesystem;
 namespace {
 
 const std::string kCase = test::source("tests/sweep/improve_tiny.toml").string();
-const std::vector<Vec2> kZone = {{1.0, 0.0}, {2.0, 0.0}, {2.0, 0.6}, {1.0, 0.6}};  // the case's polygon
 
 dem::Model model_of(const fs::path& cp) {
   const io::Checkpoint c = io::read_checkpoint(cp);
@@ -31,11 +30,32 @@ dem::Model model_of(const fs::path& cp) {
   m.read_state(c.sections.at("model"), cp.string());
   return m;
 }
-// Free soil discs (stable ids) whose centres lie inside `zone`.
-std::set<int> inside(const dem::Model& m, const std::vector<Vec2>& zone) {
+// Free soil discs (stable ids) whose centres lie in the axis-aligned rectangle [x0, x1) × [y0, y1) (review finding 14:
+// an oracle independent of coupling::polygon_contains; half-open as the even-odd rule is on the left/bottom and
+// right/top edges of a rectangle, whichever way round its corners are listed).
+struct Rect {
+  double x0, y0, x1, y1;
+  std::vector<Vec2> ccw() const { return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}; }
+  std::vector<Vec2> cw() const { return {{x0, y0}, {x0, y1}, {x1, y1}, {x1, y0}}; }
+  std::string toml(bool clockwise = false) const {
+    std::string s;
+    for (Vec2 p : clockwise ? cw() : ccw()) s += fmt::format("{}[{:.17g}, {:.17g}]", s.empty() ? "" : ", ", p.x, p.y);
+    return "[" + s + "]";
+  }
+};
+const Rect kZone{1.0, 0.0, 2.0, 0.6};  // the case's polygon
+std::set<int> inside(const dem::Model& m, const Rect& r) {
+  std::set<int> s;
+  for (size_t k = 0; k < m.size(); ++k) {
+    const double x = m.x()[k], y = m.y()[k];
+    if (!(m.flags()[k] & dem::kFixed) && r.x0 <= x && x < r.x1 && r.y0 <= y && y < r.y1) s.insert(m.id(k));
+  }
+  return s;
+}
+std::set<int> free_discs(const dem::Model& m) {
   std::set<int> s;
   for (size_t k = 0; k < m.size(); ++k)
-    if (!(m.flags()[k] & dem::kFixed) && coupling::polygon_contains(zone, {m.x()[k], m.y()[k]})) s.insert(m.id(k));
+    if (!(m.flags()[k] & dem::kFixed)) s.insert(m.id(k));
   return s;
 }
 std::set<int> with_material(const dem::Model& m, int mat) {
@@ -49,11 +69,19 @@ constexpr int kDMM = 1;  // materials in file order: sand 0, DMM 1
 }  // namespace
 
 TEST_CASE("polygon helpers: inside, self-intersection, area", "[sweep][improve]") {
-  CHECK(coupling::polygon_contains(kZone, {1.5, 0.3}));
-  CHECK(!coupling::polygon_contains(kZone, {2.5, 0.3}));
-  CHECK(!coupling::polygon_contains(kZone, {1.5, 0.7}));
-  CHECK(coupling::polygon_area(kZone) == Approx(0.6));
-  CHECK(!coupling::polygon_self_intersects(kZone));
+  CHECK(coupling::polygon_contains(kZone.ccw(), {1.5, 0.3}));
+  CHECK(!coupling::polygon_contains(kZone.ccw(), {2.5, 0.3}));
+  CHECK(!coupling::polygon_contains(kZone.ccw(), {1.5, 0.7}));
+  CHECK(coupling::polygon_area(kZone.ccw()) == Approx(0.6));
+  CHECK(coupling::polygon_area(kZone.cw()) == Approx(-0.6));
+  CHECK(!coupling::polygon_self_intersects(kZone.ccw()));
+  // on the edges: in on the left and bottom, out on the right and top, either way round (as the oracle inside())
+  for (const auto& poly : {kZone.ccw(), kZone.cw()}) {
+    CHECK(coupling::polygon_contains(poly, {1.0, 0.3}));
+    CHECK(!coupling::polygon_contains(poly, {2.0, 0.3}));
+    CHECK(coupling::polygon_contains(poly, {1.5, 0.0}));
+    CHECK(!coupling::polygon_contains(poly, {1.5, 0.6}));
+  }
   std::size_t a = 9, b = 9;
   CHECK(coupling::polygon_self_intersects({{0, 0}, {1, 1}, {1, 0}, {0, 1}}, &a, &b));  // a bow tie
   CHECK(a == 0);
@@ -74,11 +102,14 @@ TEST_CASE("a zone improved after settling holds: its discs take the DMM material
   CHECK(s.output.find("modifier dmm: improved ground") != std::string::npos);
   // before install nothing is DMM (the material has no packing region); after it exactly the discs inside
   const dem::Model settled = model_of(straight / "checkpoint_settle.bin");
-  CHECK(with_material(settled, kDMM).empty());
   const std::set<int> zone = inside(settled, kZone);
   REQUIRE(zone.size() > 20);
   const dem::Model shaken = model_of(straight / "checkpoint_shake_00003.bin");
   CHECK(with_material(shaken, kDMM) == zone);
+  // and every other free disc kept its settled material (sand)
+  std::set<int> rest = free_discs(settled);
+  for (int id : zone) rest.erase(id);
+  CHECK(with_material(shaken, 0) == rest);
   // the bonds: as many as the summary says, each between two improved discs, none broken (strong bonds)
   const auto sum = test::summary(straight / "summary.json");
   REQUIRE(sum.count("improved_discs"));
@@ -135,8 +166,8 @@ TEST_CASE("a zone improved after settling holds: its discs take the DMM material
   const auto sb = test::summary("test_out/improve_branch/improve_tiny/summary.json");
   for (const char* key : {"improved_discs", "improved_bonds", "improved_area_m2", "improved_tau_ratio_max", "crest_settlement_m"})
     CHECK(sb.at(key) == sum.at(key));
-  const std::vector<Vec2> other = {{0.2, 0.0}, {0.8, 0.0}, {0.8, 0.4}, {0.2, 0.4}};
-  auto o = test::run_ryudo("run " + kCase + " --out test_out/improve_other --threads 1 --set 'modifiers.dmm.polygon=[[0.2, 0.0], [0.8, 0.0], [0.8, 0.4], [0.2, 0.4]]' --from " +
+  const Rect other{0.2, 0.0, 0.8, 0.4};
+  auto o = test::run_ryudo("run " + kCase + " --out test_out/improve_other --threads 1 --set 'modifiers.dmm.polygon=" + other.toml() + "' --from " +
                            (straight / "checkpoint_settle.bin").string());
   INFO(o.output);
   REQUIRE(o.rc == 0);
@@ -153,8 +184,40 @@ TEST_CASE("a zone improved after settling holds: its discs take the DMM material
   const auto so = test::summary("test_out/improve_off/improve_tiny/summary.json");
   CHECK(so.at("improved_discs") == "0");
   CHECK(so.at("improved_bonds") == "0");
-  CHECK(std::stod(so.at("improved_relax_s")) > 0.1);
-  CHECK(std::stod(sum.at("improved_relax_s")) > 0.1);
+  // the rest at install ended because the section came back to rest (the unbalanced ratio of the settled state or
+  // the settle's tolerance 2e-3), not at its cap stages.load.t_max_s / 2 = 5 s (review finding 14: "> 0.1 s" held by
+  // construction)
+  for (const auto* sm : {&sum, &so}) {
+    const double target = std::max(2e-3, std::stod(sm->at("settle_unbalanced_ratio")));
+    CHECK(std::stod(sm->at("improved_relax_unbalanced_ratio")) < target);
+    CHECK(std::stod(sm->at("improved_relax_s")) < 5.0);
+  }
+
+  // review finding 14: a clockwise polygon improves the same discs; a disc centre on a zone's edge is inside on its
+  // left (and bottom) edge and outside on its right (and top) edge: each branch's DMM discs equal the half-open
+  // rectangle oracle. The disc: the free disc nearest (1.5, 0.3); zones 0.3 m wide either side of its centre.
+  auto branch = [&](const std::string& tag, const std::string& poly) {
+    const std::string out = "test_out/improve_" + tag;
+    fs::remove_all(out);
+    auto rr = test::run_ryudo("run " + kCase + " --out " + out + " --threads 1 --t-end 0.01 --set 'modifiers.dmm.polygon=" + poly +
+                              "' --from " + (straight / "checkpoint_settle.bin").string());
+    INFO(rr.output);
+    REQUIRE(rr.rc == 0);
+    return with_material(model_of(fs::path(out) / "improve_tiny" / "checkpoint_shake.bin"), kDMM);
+  };
+  CHECK(branch("cw", kZone.toml(true)) == zone);
+  size_t near = 0;
+  for (size_t k = 0; k < settled.size(); ++k)
+    if (!(settled.flags()[k] & dem::kFixed) &&
+        norm(Vec2{settled.x()[k], settled.y()[k]} - Vec2{1.5, 0.3}) < norm(Vec2{settled.x()[near], settled.y()[near]} - Vec2{1.5, 0.3}))
+      near = k;
+  const double xc = settled.x()[near], yc = settled.y()[near];
+  const Rect left{xc - 0.3, yc - 0.2, xc, yc + 0.2}, right{xc, yc - 0.2, xc + 0.3, yc + 0.2};
+  const std::set<int> in_right = branch("edge_right", right.toml(true)), in_left = branch("edge_left", left.toml());
+  CHECK(in_right == inside(settled, right));
+  CHECK(in_left == inside(settled, left));
+  CHECK(in_right.count(settled.id(near)) == 1);  // on the zone's left edge
+  CHECK(in_left.count(settled.id(near)) == 0);   // on its right edge
 }
 
 TEST_CASE("bad improve modifiers exit 2 naming the file and the key, before any packing", "[sweep][improve]") {
@@ -229,7 +292,7 @@ TEST_CASE("a sweep whose layout axis varies the zone branches from one settled s
   }
   for (int seed : {3, 4}) {
     const dem::Model settled = model_of(d / fmt::format("improve_tiny-w1-s{}", seed) / "checkpoint_settle.bin");
-    const std::vector<Vec2> narrow = {{1.25, 0.0}, {1.75, 0.0}, {1.75, 0.6}, {1.25, 0.6}};
+    const Rect narrow{1.25, 0.0, 1.75, 0.6};
     const auto wide = test::summary(d / fmt::format("improve_tiny-w1-s{}", seed) / "summary.json");
     const auto thin = test::summary(d / fmt::format("improve_tiny-w05-s{}", seed) / "summary.json");
     CHECK(std::stol(wide.at("improved_discs")) == static_cast<long>(inside(settled, kZone).size()));
