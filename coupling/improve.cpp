@@ -1,6 +1,7 @@
 #include "coupling/improve.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -430,6 +431,30 @@ void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo, bo
               fmt::format("materials.{} fills the region '{}' (it is packed there)", mn, cs.str("materials." + mn + ".group")),
               "a material with group = \"\": the improved material has no packing region of its own");
     named.push_back(mn);
+    // review finding 6: the improved discs keep their radii, and the bonds' stiffness per area and their gap use the
+    // improved material's radius_m: it must be the soil's the zone lies in (radius_m and radius_range)
+    {
+      const Loops zl = has_poly ? Loops{cs.points(k + "polygon")} : geo.region(cs.str(k + "group"))->loops;
+      const auto same = [](double a, double b) { return std::fabs(a - b) <= 1e-12 * std::max(std::fabs(a), std::fabs(b)); };
+      const std::string im = "materials." + mn + ".";
+      for (const auto& hn : mats) {
+        const io::Region* r = geo.region(cs.str("materials." + hn + ".group"));
+        if (!r || !interiors_meet(zl, r->loops, h)) continue;
+        const std::string hm = "materials." + hn + ".";
+        if (!same(cs.num(im + "radius_m"), cs.num(hm + "radius_m")))
+          cs.fail(k + "material",
+                  fmt::format("{}radius_m = {:g} m, but the zone lies in materials.{} ({}radius_m = {:g} m): the improved discs keep "
+                              "their radii, the bonds' stiffness and gap would use {:g} m", im, cs.num(im + "radius_m"), hn, hm,
+                              cs.num(hm + "radius_m"), cs.num(im + "radius_m")),
+                  "an improved material with the radius_m and radius_range of the soil it improves");
+        const auto ri = cs.nums(im + "radius_range"), rh = cs.nums(hm + "radius_range");
+        if (ri.size() != rh.size() || !std::equal(ri.begin(), ri.end(), rh.begin(), same))
+          cs.fail(k + "material",
+                  fmt::format("{}radius_range = [{}], but the zone lies in materials.{} ({}radius_range = [{}])", im,
+                              fmt::join(ri, ", "), hn, hm, fmt::join(rh, ", ")),
+                  "an improved material with the radius_m and radius_range of the soil it improves");
+      }
+    }
     for (const char* key : {"bond_tensile_Pa", "bond_shear_Pa"})
       if (cs.has(k + key) && !(cs.num(k + key) > 0))
         cs.fail(k + key, fmt::format("{:g} Pa", cs.num(k + key)), "a bond strength > 0 Pa (leave it out: unbreakable)");

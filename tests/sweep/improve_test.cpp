@@ -236,6 +236,9 @@ TEST_CASE("bad improve modifiers exit 2 naming the file and the key, before any 
       {"modifiers.dmm.group='\"box\"'", "modifiers.dmm.group", "both polygon and group"},
       {"modifiers.dmm.kind='\"bond\"'", "modifiers.dmm.polygon", "on a modifier of kind \"bond\""},
       {"modifiers.dmm.bond_shear_Pa=0", "modifiers.dmm.bond_shear_Pa", "a bond strength > 0 Pa"},
+      // review finding 6: the improved material's radii are the host soil's
+      {"materials.DMM.radius_m=0.06", "modifiers.dmm.material", "materials.DMM.radius_m = 0.06 m, but the zone lies in materials.sand"},
+      {"'materials.DMM.radius_range=[0.9, 1.1]'", "modifiers.dmm.material", "materials.DMM.radius_range = [0.9, 1.1], but the zone lies in materials.sand"},
       // review finding 3: zones do not follow the periodic seam (also when switched off: a layout set switches it on)
       {"geometry.periodic_x=true", "modifiers.dmm.kind", "with geometry.periodic_x = true"},
       {"geometry.periodic_x=true --set modifiers.dmm.enabled=false", "modifiers.dmm.kind", "with geometry.periodic_x = true"},
