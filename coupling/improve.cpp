@@ -1,6 +1,7 @@
 #include "coupling/improve.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -18,17 +19,88 @@ namespace {
 
 constexpr double kBondGap = 0.05;  // pairs within 0.05 R̄ of touching are bonded (as the bond modifier)
 
-double orient(Vec2 a, Vec2 b, Vec2 c) { return cross(b - a, c - a); }
+// The side of c from the line ab: +1 left, -1 right, 0 on it within rounding (|cross| <= 1e-12 |ab| |ac|: a
+// collinear triple written in decimals, e.g. [0.1, 0.1], [0.2, 0.2], [0.3, 0.3], is not exactly collinear in binary).
+int orient(Vec2 a, Vec2 b, Vec2 c) {
+  const double o = cross(b - a, c - a);
+  if (std::fabs(o) <= 1e-12 * norm(b - a) * norm(c - a)) return 0;
+  return o > 0 ? 1 : -1;
+}
 bool on_segment(Vec2 a, Vec2 b, Vec2 p) {
   return std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y && p.y <= std::max(a.y, b.y);
 }
 // Segments ab and cd share a point (crossing, touching or overlapping).
 bool segments_meet(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
-  const double o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
-  if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0))) return true;
+  const int o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+  if (o1 * o2 < 0 && o3 * o4 < 0) return true;
   return (o1 == 0 && on_segment(a, b, c)) || (o2 == 0 && on_segment(a, b, d)) || (o3 == 0 && on_segment(c, d, a)) ||
          (o4 == 0 && on_segment(c, d, b));
 }
+
+// A zone or a region as closed loops (first point not repeated), even-odd rule as io::Region::contains.
+using Loops = std::vector<std::vector<Vec2>>;
+bool loops_contain(const Loops& L, Vec2 q) {
+  bool in = false;
+  for (const auto& p : L)
+    for (size_t i = 0, n = p.size(), j = n - 1; i < n; j = i++)
+      if ((p[i].y > q.y) != (p[j].y > q.y) && q.x < (p[j].x - p[i].x) * (q.y - p[i].y) / (p[j].y - p[i].y) + p[i].x) in = !in;
+  return in;
+}
+double boundary_distance(const Loops& L, Vec2 q) {
+  double d = INFINITY;
+  for (const auto& p : L)
+    for (size_t i = 0, n = p.size(); i < n; ++i) {
+      const Vec2 a = p[i], e = p[(i + 1) % n] - a;
+      const double ee = dot(e, e), t = ee > 0 ? std::clamp(dot(q - a, e) / ee, 0.0, 1.0) : 0.0;
+      d = std::min(d, norm(q - (a + e * t)));
+    }
+  return d;
+}
+// Whether the interiors of A and B share an area (more than an edge or a point; A and B simple, each loop
+// closed): an edge of one properly crosses an edge of the other, or a point of A's interior lies inside B farther
+// than h from B's boundary (or the other way round). The points tried: A's vertices (A's interior comes
+// arbitrarily close to them), the midpoint of every edge moved h to its inner side, and a 16 × 16 grid over A's
+// bounding box. An overlap that crosses no edge and is narrower than the grid and than h may pass; the install
+// still gives every disc to one zone (taken in file order).
+bool interiors_meet(const Loops& A, const Loops& B, double h) {
+  for (const auto& p : A)
+    for (size_t i = 0; i < p.size(); ++i)
+      for (const auto& q : B)
+        for (size_t j = 0; j < q.size(); ++j) {
+          const Vec2 a = p[i], b = p[(i + 1) % p.size()], c = q[j], d = q[(j + 1) % q.size()];
+          if (orient(a, b, c) * orient(a, b, d) < 0 && orient(c, d, a) * orient(c, d, b) < 0) return true;
+        }
+  const auto strictly_in = [](const Loops& Y, Vec2 v, double gap) { return loops_contain(Y, v) && boundary_distance(Y, v) > gap; };
+  for (int pass = 0; pass < 2; ++pass) {
+    const Loops& X = pass == 0 ? A : B;
+    const Loops& Y = pass == 0 ? B : A;
+    Vec2 lo{INFINITY, INFINITY}, hi{-INFINITY, -INFINITY};
+    for (const auto& p : X)
+      for (size_t i = 0; i < p.size(); ++i) {
+        const Vec2 a = p[i], b = p[(i + 1) % p.size()];
+        lo = {std::min(lo.x, a.x), std::min(lo.y, a.y)};
+        hi = {std::max(hi.x, a.x), std::max(hi.y, a.y)};
+        if (strictly_in(Y, a, h)) return true;
+        const Vec2 m = (a + b) * 0.5, e = b - a;
+        const double le = norm(e);
+        if (!(le > 0)) continue;
+        const Vec2 nrm{-e.y / le, e.x / le};
+        for (double sgn : {1.0, -1.0}) {
+          const Vec2 t = m + nrm * (sgn * h);
+          if (loops_contain(X, t) && strictly_in(Y, t, 0.5 * h)) return true;
+        }
+      }
+    constexpr int kGrid = 16;
+    for (int i = 0; i < kGrid; ++i)
+      for (int j = 0; j < kGrid; ++j) {
+        const Vec2 t{lo.x + (hi.x - lo.x) * (i + 0.5) / kGrid, lo.y + (hi.y - lo.y) * (j + 0.5) / kGrid};
+        if (loops_contain(X, t) && boundary_distance(X, t) > 0.5 * h && strictly_in(Y, t, 0.5 * h)) return true;
+      }
+  }
+  return false;
+}
+
+bool enabled(const io::CaseFile& cs, const std::string& k) { return !cs.has(k + "enabled") || cs.flag(k + "enabled"); }
 
 std::string pt(Vec2 p) { return fmt::format("[{:g}, {:g}]", p.x, p.y); }
 
@@ -64,16 +136,20 @@ class Improve final : public RunExtension {
     const auto& cs = *plan.cs;
     const int nm = static_cast<int>(plan.materials.size());
     results_.clear();
+    m.update_forces();
+    const double ratio_before = m.unbalanced_ratio();  // the state the improvement starts from (settled, piles seated)
     // 1. every zone's discs take the improved material
     std::vector<std::vector<int>> zone_ids;
+    std::vector<char> taken(m.size(), 0);  // a disc on an edge two zones share goes to the first (file order) only
     for (const Zone& z : zones_) {
       const std::string k = "modifiers." + z.name + ".";
       std::vector<int> ids;
       double area = 0;
       for (size_t s = 0; s < m.size(); ++s) {
-        if ((m.flags()[s] & dem::kFixed) || m.material()[s] >= nm) continue;  // fixed discs, pile proxies, other modifiers' copies
+        if ((m.flags()[s] & dem::kFixed) || m.material()[s] >= nm || taken[s]) continue;  // fixed discs, pile proxies, other modifiers' copies
         const Vec2 q{m.x()[s], m.y()[s]};
         if (z.region ? z.region->contains(q) : polygon_contains(z.polygon, q)) {
+          taken[s] = 1;
           ids.push_back(m.id(s));
           area += M_PI * m.radius()[s] * m.radius()[s];
         }
@@ -95,12 +171,15 @@ class Improve final : public RunExtension {
     // stiffer law carry larger forces (and a contact whose law kind changes, sand -> the improved clay law, starts
     // its history afresh), so bonds made at once would start in a section out of equilibrium and break in the first
     // milliseconds (measured: 18 of 60 bonds within 5 ms on the reduced Naka-gawa section). As the pile extension
-    // seats its proxies: local damping stages.load.local_damping, until the unbalanced ratio is back at the
-    // settle's tolerance (stages.settle.tolerance), at most stages.load.t_max_s / 2.
+    // seats its proxies: local damping stages.load.local_damping, until the unbalanced ratio is back at what it was
+    // before (or stages.settle.tolerance if larger), at most stages.load.t_max_s / 2. Not the settle's tolerance
+    // alone: where the pile seating ended above it (reduced section settled to 1e-3: seated at 0.0132) a rest of
+    // the full 5 s crept the soil at the sheet pile's foot into an overlap the shake then refused (exit 3).
     {
       const double alpha0 = m.local_damping();
       m.set_local_damping(cs.num("stages.load.local_damping"));
-      const double tol = cs.num("stages.settle.tolerance"), t_max = 0.5 * cs.num("stages.load.t_max_s");
+      // back to the unbalanced ratio the section had before (the pile seating may leave it above the settle's)
+      const double tol = std::max(cs.num("stages.settle.tolerance"), ratio_before), t_max = 0.5 * cs.num("stages.load.t_max_s");
       const double dt = m.dt();
       const long check = std::max<long>(1, static_cast<long>(0.01 / dt));
       double t = 0;
@@ -114,8 +193,8 @@ class Improve final : public RunExtension {
       relax_ratio_ = m.unbalanced_ratio();
       m.set_local_damping(alpha0);
       if (relax_ratio_ >= tol)
-        log::warn("improved ground: the section did not come back to the settle's unbalanced ratio {:.3g} within {:.3g} s "
-                  "(reached {:.3g}); the bonds form now", tol, t_max, relax_ratio_);
+        log::warn("improved ground: the section did not come back to its unbalanced ratio before the improvement ({:.3g}, or "
+                  "the settle's tolerance) within {:.3g} s (reached {:.3g}); the bonds form now", tol, t_max, relax_ratio_);
       else
         log::info("improved ground: at rest again under the improved material after {:.3f} s (unbalanced ratio {:.3g})", t,
                   relax_ratio_);
@@ -218,8 +297,6 @@ class Improve final : public RunExtension {
   double relax_s_ = 0, relax_ratio_ = 0;  // the rest after the material change (install step 2)
 };
 
-bool enabled(const io::CaseFile& cs, const std::string& k) { return !cs.has(k + "enabled") || cs.flag(k + "enabled"); }
-
 }  // namespace
 
 double polygon_area(const std::vector<Vec2>& p) {
@@ -245,7 +322,7 @@ bool polygon_self_intersects(const std::vector<Vec2>& p, std::size_t* ea, std::s
       if (adjacent) {
         // adjacent edges share one end; they meet elsewhere only when they fold back on each other
         const Vec2 shared = j == i + 1 ? b : a, u = j == i + 1 ? a : b, w = j == i + 1 ? d : c;
-        meet = orient(shared, u, w) == 0 && dot(u - shared, w - shared) > 0;
+        meet = orient(shared, u, w) == 0 && dot(u - shared, w - shared) > 0;  // within rounding (orient)
       } else {
         meet = segments_meet(a, b, c, d);
       }
@@ -258,9 +335,15 @@ bool polygon_self_intersects(const std::vector<Vec2>& p, std::size_t* ea, std::s
   return false;
 }
 
-void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo) {
+void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo, bool warn_unused) {
   const auto mats = cs.table_names("materials");
   std::vector<std::string> named;
+  const double h = 1e-6 * (1 + norm(geo.hi - geo.lo));  // "inside, not on the boundary" (m)
+  struct Shape {
+    std::string name, key;
+    Loops loops;
+  };
+  std::vector<Shape> zones;  // the enabled zones
   for (const auto& name : cs.table_names("modifiers")) {
     const std::string k = "modifiers." + name + ".";
     if (cs.str(k + "kind") != "improve") {
@@ -268,8 +351,19 @@ void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo) {
         if (cs.has(k + key))
           cs.fail(k + key, fmt::format("{} on a modifier of kind \"{}\"", key, cs.str(k + "kind")),
                   "polygon and material only with kind = \"improve\"");
+      // the bond and scale_stiffness modifiers are applied by the pile extension, which a case without piles does not
+      // have: the modifier would do nothing, silently
+      if (cs.table_names("piles").empty() && enabled(cs, k))
+        cs.fail(k + "kind", fmt::format("\"{}\" in a case without piles (it would do nothing: the pile extension applies it)",
+                                        cs.str(k + "kind")),
+                "a [piles.NAME] table, or kind = \"improve\" for a zone of improved ground");
       continue;
     }
+    // review finding 3: a zone is a polygon in x (no image across a periodic seam), positions may lie past the seam
+    // between rebuilds and the zone's bonds would not join discs across it
+    if (cs.has("geometry.periodic_x") && cs.flag("geometry.periodic_x"))
+      cs.fail(k + "kind", "kind = \"improve\" with geometry.periodic_x = true (an improve zone does not follow the periodic seam yet)",
+              "geometry.periodic_x = false, or no improve modifier");
     for (const char* key : kOtherKindKeys)
       if (cs.has(k + key))
         cs.fail(k + key, fmt::format("{}, a key of the bond and scale_stiffness modifiers", key),
@@ -291,30 +385,32 @@ void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo) {
         if (p[i].x == p[(i + 1) % p.size()].x && p[i].y == p[(i + 1) % p.size()].y)
           cs.fail(k + "polygon", fmt::format("points {} and {} coincide ({})", i, (i + 1) % p.size(), pt(p[i])), "distinct consecutive points");
       }
+      // no area first (all points on one line; such edges would also read as folding onto each other), within
+      // rounding (orient); a bow tie's signed area is 0 too, but it is self-intersecting, below
+      size_t far = 0;
+      for (size_t i = 1; i < p.size(); ++i)
+        if (norm(p[i] - p[0]) > norm(p[far] - p[0])) far = i;
+      bool collinear = true;
+      for (Vec2 q : p) collinear = collinear && orient(p[0], p[far], q) == 0;
+      if (collinear) cs.fail(k + "polygon", "a polygon of no area (its points lie on one line)", "a polygon enclosing an area");
       size_t ea = 0, eb = 0;
       if (polygon_self_intersects(p, &ea, &eb))
         cs.fail(k + "polygon",
                 fmt::format("a self-intersecting polygon: edge {} ({} to {}) meets edge {} ({} to {})", ea, pt(p[ea]), pt(p[(ea + 1) % p.size()]),
                             eb, pt(p[eb]), pt(p[(eb + 1) % p.size()])),
                 "a simple polygon (its edges meet only at their shared corners)");
-      if (std::fabs(polygon_area(p)) <= 1e-12 * (1 + (geo.hi.x - geo.lo.x) * (geo.hi.y - geo.lo.y)))
-        cs.fail(k + "polygon", "a polygon of no area (collinear points)", "a polygon enclosing an area");
-      // the zone must overlap some packed region (else it holds no disc)
+      // the zone must share an area with some packed region (else it holds no disc): touching one along an edge or
+      // at a point is not enough (review finding 5: that was refused only after packing and settling)
       bool overlaps = false;
       for (const auto& mn : mats) {
         const io::Region* r = geo.region(cs.str("materials." + mn + ".group"));
-        if (!r) continue;
-        for (const auto& loop : r->loops) {
-          for (Vec2 q : loop) overlaps = overlaps || polygon_contains(p, q);
-          for (size_t i = 0; i < loop.size() && !overlaps; ++i)
-            for (size_t j = 0; j < p.size() && !overlaps; ++j)
-              overlaps = segments_meet(loop[i], loop[(i + 1) % loop.size()], p[j], p[(j + 1) % p.size()]);
+        if (r && interiors_meet({p}, r->loops, h)) {
+          overlaps = true;
+          break;
         }
-        for (Vec2 q : p) overlaps = overlaps || r->contains(q);
-        if (overlaps) break;
       }
       if (!overlaps)
-        cs.fail(k + "polygon", "a zone that overlaps no material region (no disc would be improved)",
+        cs.fail(k + "polygon", "a zone that shares no area with any packed material region (touching one along an edge holds no disc)",
                 "a polygon over the packed soil");
     } else if (!geo.region(cs.str(k + "group"))) {
       std::string have;
@@ -335,19 +431,71 @@ void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo) {
               fmt::format("materials.{} fills the region '{}' (it is packed there)", mn, cs.str("materials." + mn + ".group")),
               "a material with group = \"\": the improved material has no packing region of its own");
     named.push_back(mn);
+    // review finding 6: the improved discs keep their radii, and the bonds' stiffness per area and their gap use the
+    // improved material's radius_m: it must be the soil's the zone lies in (radius_m and radius_range)
+    {
+      const Loops zl = has_poly ? Loops{cs.points(k + "polygon")} : geo.region(cs.str(k + "group"))->loops;
+      const auto same = [](double a, double b) { return std::fabs(a - b) <= 1e-12 * std::max(std::fabs(a), std::fabs(b)); };
+      const std::string im = "materials." + mn + ".";
+      for (const auto& hn : mats) {
+        const io::Region* r = geo.region(cs.str("materials." + hn + ".group"));
+        if (!r || !interiors_meet(zl, r->loops, h)) continue;
+        const std::string hm = "materials." + hn + ".";
+        if (!same(cs.num(im + "radius_m"), cs.num(hm + "radius_m")))
+          cs.fail(k + "material",
+                  fmt::format("{}radius_m = {:g} m, but the zone lies in materials.{} ({}radius_m = {:g} m): the improved discs keep "
+                              "their radii, the bonds' stiffness and gap would use {:g} m", im, cs.num(im + "radius_m"), hn, hm,
+                              cs.num(hm + "radius_m"), cs.num(im + "radius_m")),
+                  "an improved material with the radius_m and radius_range of the soil it improves");
+        const auto ri = cs.nums(im + "radius_range"), rh = cs.nums(hm + "radius_range");
+        if (ri.size() != rh.size() || !std::equal(ri.begin(), ri.end(), rh.begin(), same))
+          cs.fail(k + "material",
+                  fmt::format("{}radius_range = [{}], but the zone lies in materials.{} ({}radius_range = [{}])", im,
+                              fmt::join(ri, ", "), hn, hm, fmt::join(rh, ", ")),
+                  "an improved material with the radius_m and radius_range of the soil it improves");
+      }
+    }
     for (const char* key : {"bond_tensile_Pa", "bond_shear_Pa"})
       if (cs.has(k + key) && !(cs.num(k + key) > 0))
         cs.fail(k + key, fmt::format("{:g} Pa", cs.num(k + key)), "a bond strength > 0 Pa (leave it out: unbreakable)");
     for (const char* key : {"bond_kn_N_per_m", "bond_ks_N_per_m"})
       if (cs.has(k + key) && !(cs.num(k + key) > 0))
         cs.fail(k + key, fmt::format("{:g} N/m", cs.num(k + key)), "a bond stiffness > 0 N/m (leave it out: the material's kn)");
+    if (enabled(cs, k)) {
+      const io::Region* r = has_poly ? nullptr : geo.region(cs.str(k + "group"));
+      zones.push_back({name, has_poly ? "polygon" : "group", has_poly ? Loops{cs.points(k + "polygon")} : r->loops});
+    }
   }
+  // review finding 2: two enabled zones that share an area would both take the discs there (the second zone's material
+  // over the first's bonds, counted twice); zones may share an edge (a layer boundary): the install gives a disc on it
+  // to one zone only
+  for (size_t i = 0; i < zones.size(); ++i)
+    for (size_t j = i + 1; j < zones.size(); ++j)
+      if (interiors_meet(zones[i].loops, zones[j].loops, h))
+        cs.fail("modifiers." + zones[j].name + "." + zones[j].key,
+                fmt::format("the zone overlaps the zone of modifiers.{}.{} (both enabled)", zones[i].name, zones[i].key),
+                "improve zones that share no area (they may share an edge), or one of them with enabled = false");
   for (const auto& mn : mats) {
     const std::string key = "materials." + mn + ".group";
-    if (cs.has(key) && cs.str(key).empty() && std::find(named.begin(), named.end(), mn) == named.end())
+    if (warn_unused && cs.has(key) && cs.str(key).empty() && std::find(named.begin(), named.end(), mn) == named.end())
       log::warn("{}: materials.{} has group = \"\" (no packing region) and no improve modifier names it now: it is unused "
                 "(a spare improved material a sweep variant may name; else give it a region)", cs.path().string(), mn);
   }
+}
+
+void check_improve_modifiers(const io::CaseFile& cs) {
+  if (cs.table_names("modifiers").empty()) return;
+  io::Geometry geo;
+  if (cs.str("geometry.kind") == "box") {
+    geo = io::box_geometry(cs.num("geometry.width_m"), cs.num("geometry.height_m"));
+  } else {
+    try {
+      geo = io::load_geometry(cs.file("geometry.file"));
+    } catch (const Error& e) {
+      cs.fail("geometry.file", e.what(), "");
+    }
+  }
+  check_improve_modifiers(cs, geo, false);
 }
 
 std::unique_ptr<RunExtension> make_improve(const Plan& plan) {

@@ -9,8 +9,9 @@
 // bond_ks_N_per_m: = bond kn). Install: (1) the discs inside every enabled zone take the material
 // (dem::Model::set_disc_material: positions and contact histories kept, the pair laws follow at once; a
 // contact whose law kind changes starts afresh); (2) the section comes to rest again under the improved
-// material (local damping stages.load.local_damping until the unbalanced ratio is back at
-// stages.settle.tolerance, at most stages.load.t_max_s / 2) — also when every improve modifier of the
+// material (local damping stages.load.local_damping until the unbalanced ratio is back at what it was
+// before the improvement, or stages.settle.tolerance if that is larger; at least 0.1 s, at most
+// stages.load.t_max_s / 2) — also when every improve modifier of the
 // case is switched off (enabled = false), so the rows of a layout set differ only in their zones;
 // (3) the bonds form, unloaded, in that state. Layouts that differ only in their zones therefore
 // branch from one settled state (`ryudo run --from`, `ryudo sweep`).
@@ -35,7 +36,10 @@ namespace ryudo::coupling {
 // a polygon or material key on a modifier of another kind. Throws InputError naming the file and the key.
 // A material with group = "" that no improve modifier names is only warned about (a spare improved
 // material that a sweep variant names with --set modifiers.NAME.material=...).
-void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo);
+void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo, bool warn_unused = true);  // sweep plan: false
+// The same with the case's geometry (box or gmsh file) read here: `ryudo schema --check`. make_plan calls the
+// above (warn_unused = false) before `ryudo run`/`resume` open the output folder, and for `ryudo info`.
+void check_improve_modifiers(const io::CaseFile& cs);
 
 // The improve extension, or nullptr when the case has no improve modifier (checks first).
 std::unique_ptr<RunExtension> make_improve(const Plan& plan);

@@ -14,6 +14,7 @@
 #include "core/error.hpp"
 #include "io/checkpoint.hpp"
 #include "core/memory.hpp"
+#include "coupling/improve.hpp"
 #include "coupling/stages.hpp"
 #include "io/paths.hpp"
 #include "io/run_limits.hpp"
@@ -211,6 +212,7 @@ Plan make_plan(const io::CaseFile& cs, const RunInputs* carried) {
   plan_water(p, cs);
   plan_time(p, cs, carried);
   p.piles = read_piles(p);
+  check_improve_modifiers(cs, p.geometry, false);  // before run/resume open the output folder, and in ryudo info
   plan_size(p, cs);
   return p;
 }

@@ -23,7 +23,6 @@ namespace fs = std::filesystem;
 namespace {
 
 const std::string kCase = test::source("tests/sweep/improve_tiny.toml").string();
-const std::vector<Vec2> kZone = {{1.0, 0.0}, {2.0, 0.0}, {2.0, 0.6}, {1.0, 0.6}};  // the case's polygon
 
 dem::Model model_of(const fs::path& cp) {
   const io::Checkpoint c = io::read_checkpoint(cp);
@@ -31,11 +30,32 @@ dem::Model model_of(const fs::path& cp) {
   m.read_state(c.sections.at("model"), cp.string());
   return m;
 }
-// Free soil discs (stable ids) whose centres lie inside `zone`.
-std::set<int> inside(const dem::Model& m, const std::vector<Vec2>& zone) {
+// Free soil discs (stable ids) whose centres lie in the axis-aligned rectangle [x0, x1) × [y0, y1) (review finding 14:
+// an oracle independent of coupling::polygon_contains; half-open as the even-odd rule is on the left/bottom and
+// right/top edges of a rectangle, whichever way round its corners are listed).
+struct Rect {
+  double x0, y0, x1, y1;
+  std::vector<Vec2> ccw() const { return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}; }
+  std::vector<Vec2> cw() const { return {{x0, y0}, {x0, y1}, {x1, y1}, {x1, y0}}; }
+  std::string toml(bool clockwise = false) const {
+    std::string s;
+    for (Vec2 p : clockwise ? cw() : ccw()) s += fmt::format("{}[{:.17g}, {:.17g}]", s.empty() ? "" : ", ", p.x, p.y);
+    return "[" + s + "]";
+  }
+};
+const Rect kZone{1.0, 0.0, 2.0, 0.6};  // the case's polygon
+std::set<int> inside(const dem::Model& m, const Rect& r) {
+  std::set<int> s;
+  for (size_t k = 0; k < m.size(); ++k) {
+    const double x = m.x()[k], y = m.y()[k];
+    if (!(m.flags()[k] & dem::kFixed) && r.x0 <= x && x < r.x1 && r.y0 <= y && y < r.y1) s.insert(m.id(k));
+  }
+  return s;
+}
+std::set<int> free_discs(const dem::Model& m) {
   std::set<int> s;
   for (size_t k = 0; k < m.size(); ++k)
-    if (!(m.flags()[k] & dem::kFixed) && coupling::polygon_contains(zone, {m.x()[k], m.y()[k]})) s.insert(m.id(k));
+    if (!(m.flags()[k] & dem::kFixed)) s.insert(m.id(k));
   return s;
 }
 std::set<int> with_material(const dem::Model& m, int mat) {
@@ -49,17 +69,27 @@ constexpr int kDMM = 1;  // materials in file order: sand 0, DMM 1
 }  // namespace
 
 TEST_CASE("polygon helpers: inside, self-intersection, area", "[sweep][improve]") {
-  CHECK(coupling::polygon_contains(kZone, {1.5, 0.3}));
-  CHECK(!coupling::polygon_contains(kZone, {2.5, 0.3}));
-  CHECK(!coupling::polygon_contains(kZone, {1.5, 0.7}));
-  CHECK(coupling::polygon_area(kZone) == Approx(0.6));
-  CHECK(!coupling::polygon_self_intersects(kZone));
+  CHECK(coupling::polygon_contains(kZone.ccw(), {1.5, 0.3}));
+  CHECK(!coupling::polygon_contains(kZone.ccw(), {2.5, 0.3}));
+  CHECK(!coupling::polygon_contains(kZone.ccw(), {1.5, 0.7}));
+  CHECK(coupling::polygon_area(kZone.ccw()) == Approx(0.6));
+  CHECK(coupling::polygon_area(kZone.cw()) == Approx(-0.6));
+  CHECK(!coupling::polygon_self_intersects(kZone.ccw()));
+  // on the edges: in on the left and bottom, out on the right and top, either way round (as the oracle inside())
+  for (const auto& poly : {kZone.ccw(), kZone.cw()}) {
+    CHECK(coupling::polygon_contains(poly, {1.0, 0.3}));
+    CHECK(!coupling::polygon_contains(poly, {2.0, 0.3}));
+    CHECK(coupling::polygon_contains(poly, {1.5, 0.0}));
+    CHECK(!coupling::polygon_contains(poly, {1.5, 0.6}));
+  }
   std::size_t a = 9, b = 9;
   CHECK(coupling::polygon_self_intersects({{0, 0}, {1, 1}, {1, 0}, {0, 1}}, &a, &b));  // a bow tie
   CHECK(a == 0);
   CHECK(b == 2);
   CHECK(coupling::polygon_self_intersects({{0, 0}, {2, 0}, {1, 0}, {1, 1}}));  // folds back on itself
   CHECK(!coupling::polygon_self_intersects({{0, 0}, {2, 0}, {2, 1}, {1, 0.5}, {0, 1}}));  // concave, simple
+  // review finding 10: a fold-back written in decimals (0.1, 0.2, 0.3 are not exactly collinear in binary)
+  CHECK(coupling::polygon_self_intersects({{0.3, 0.1}, {0.7, 0.5}, {0.6, 0.4}, {0.3, 0.9}}));
 }
 
 TEST_CASE("a zone improved after settling holds: its discs take the DMM material, bonded; resume and branch agree",
@@ -72,11 +102,14 @@ TEST_CASE("a zone improved after settling holds: its discs take the DMM material
   CHECK(s.output.find("modifier dmm: improved ground") != std::string::npos);
   // before install nothing is DMM (the material has no packing region); after it exactly the discs inside
   const dem::Model settled = model_of(straight / "checkpoint_settle.bin");
-  CHECK(with_material(settled, kDMM).empty());
   const std::set<int> zone = inside(settled, kZone);
   REQUIRE(zone.size() > 20);
   const dem::Model shaken = model_of(straight / "checkpoint_shake_00003.bin");
   CHECK(with_material(shaken, kDMM) == zone);
+  // and every other free disc kept its settled material (sand)
+  std::set<int> rest = free_discs(settled);
+  for (int id : zone) rest.erase(id);
+  CHECK(with_material(shaken, 0) == rest);
   // the bonds: as many as the summary says, each between two improved discs, none broken (strong bonds)
   const auto sum = test::summary(straight / "summary.json");
   REQUIRE(sum.count("improved_discs"));
@@ -133,8 +166,8 @@ TEST_CASE("a zone improved after settling holds: its discs take the DMM material
   const auto sb = test::summary("test_out/improve_branch/improve_tiny/summary.json");
   for (const char* key : {"improved_discs", "improved_bonds", "improved_area_m2", "improved_tau_ratio_max", "crest_settlement_m"})
     CHECK(sb.at(key) == sum.at(key));
-  const std::vector<Vec2> other = {{0.2, 0.0}, {0.8, 0.0}, {0.8, 0.4}, {0.2, 0.4}};
-  auto o = test::run_ryudo("run " + kCase + " --out test_out/improve_other --threads 1 --set 'modifiers.dmm.polygon=[[0.2, 0.0], [0.8, 0.0], [0.8, 0.4], [0.2, 0.4]]' --from " +
+  const Rect other{0.2, 0.0, 0.8, 0.4};
+  auto o = test::run_ryudo("run " + kCase + " --out test_out/improve_other --threads 1 --set 'modifiers.dmm.polygon=" + other.toml() + "' --from " +
                            (straight / "checkpoint_settle.bin").string());
   INFO(o.output);
   REQUIRE(o.rc == 0);
@@ -151,8 +184,40 @@ TEST_CASE("a zone improved after settling holds: its discs take the DMM material
   const auto so = test::summary("test_out/improve_off/improve_tiny/summary.json");
   CHECK(so.at("improved_discs") == "0");
   CHECK(so.at("improved_bonds") == "0");
-  CHECK(std::stod(so.at("improved_relax_s")) > 0.1);
-  CHECK(std::stod(sum.at("improved_relax_s")) > 0.1);
+  // the rest at install ended because the section came back to rest (the unbalanced ratio of the settled state or
+  // the settle's tolerance 2e-3), not at its cap stages.load.t_max_s / 2 = 5 s (review finding 14: "> 0.1 s" held by
+  // construction)
+  for (const auto* sm : {&sum, &so}) {
+    const double target = std::max(2e-3, std::stod(sm->at("settle_unbalanced_ratio")));
+    CHECK(std::stod(sm->at("improved_relax_unbalanced_ratio")) < target);
+    CHECK(std::stod(sm->at("improved_relax_s")) < 5.0);
+  }
+
+  // review finding 14: a clockwise polygon improves the same discs; a disc centre on a zone's edge is inside on its
+  // left (and bottom) edge and outside on its right (and top) edge: each branch's DMM discs equal the half-open
+  // rectangle oracle. The disc: the free disc nearest (1.5, 0.3); zones 0.3 m wide either side of its centre.
+  auto branch = [&](const std::string& tag, const std::string& poly) {
+    const std::string out = "test_out/improve_" + tag;
+    fs::remove_all(out);
+    auto rr = test::run_ryudo("run " + kCase + " --out " + out + " --threads 1 --t-end 0.01 --set 'modifiers.dmm.polygon=" + poly +
+                              "' --from " + (straight / "checkpoint_settle.bin").string());
+    INFO(rr.output);
+    REQUIRE(rr.rc == 0);
+    return with_material(model_of(fs::path(out) / "improve_tiny" / "checkpoint_shake.bin"), kDMM);
+  };
+  CHECK(branch("cw", kZone.toml(true)) == zone);
+  size_t near = 0;
+  for (size_t k = 0; k < settled.size(); ++k)
+    if (!(settled.flags()[k] & dem::kFixed) &&
+        norm(Vec2{settled.x()[k], settled.y()[k]} - Vec2{1.5, 0.3}) < norm(Vec2{settled.x()[near], settled.y()[near]} - Vec2{1.5, 0.3}))
+      near = k;
+  const double xc = settled.x()[near], yc = settled.y()[near];
+  const Rect left{xc - 0.3, yc - 0.2, xc, yc + 0.2}, right{xc, yc - 0.2, xc + 0.3, yc + 0.2};
+  const std::set<int> in_right = branch("edge_right", right.toml(true)), in_left = branch("edge_left", left.toml());
+  CHECK(in_right == inside(settled, right));
+  CHECK(in_left == inside(settled, left));
+  CHECK(in_right.count(settled.id(near)) == 1);  // on the zone's left edge
+  CHECK(in_left.count(settled.id(near)) == 0);   // on its right edge
 }
 
 TEST_CASE("bad improve modifiers exit 2 naming the file and the key, before any packing", "[sweep][improve]") {
@@ -163,16 +228,38 @@ TEST_CASE("bad improve modifiers exit 2 naming the file and the key, before any 
       {"'modifiers.dmm.polygon=[[1.0, 0.0], [2.0, 0.0]]'", "modifiers.dmm.polygon", "2 point(s)"},
       {"'modifiers.dmm.polygon=[[1.0, 0.0], [2.0, 0.6], [2.0, 0.0], [1.0, 0.6]]'", "modifiers.dmm.polygon", "self-intersecting"},
       {"'modifiers.dmm.polygon=[[1.0, 0.0], [5.0, 0.0], [5.0, 0.6], [1.0, 0.6]]'", "modifiers.dmm.polygon", "outside the model"},
-      {"'modifiers.dmm.polygon=[[1.0, 0.0], [1.5, 0.3], [2.0, 0.6]]'", "modifiers.dmm.polygon", "self-intersecting"},  // collinear
+      {"'modifiers.dmm.polygon=[[1.0, 0.0], [1.5, 0.3], [2.0, 0.6]]'", "modifiers.dmm.polygon", "a polygon of no area"},  // collinear
+      {"'modifiers.dmm.polygon=[[0.3, 0.1], [0.7, 0.5], [0.6, 0.4], [0.3, 0.9]]'", "modifiers.dmm.polygon", "self-intersecting"},  // folds back, in decimals
       {"modifiers.dmm.material='\"NOPE\"'", "modifiers.dmm.material", "no table [materials.NOPE]"},
       {"modifiers.dmm.material='\"sand\"'", "modifiers.dmm.material", "fills the region 'box'"},
       {"modifiers.dmm.band_m=0.5", "modifiers.dmm.band_m", "a key of the bond and scale_stiffness modifiers"},
       {"modifiers.dmm.group='\"box\"'", "modifiers.dmm.group", "both polygon and group"},
       {"modifiers.dmm.kind='\"bond\"'", "modifiers.dmm.polygon", "on a modifier of kind \"bond\""},
       {"modifiers.dmm.bond_shear_Pa=0", "modifiers.dmm.bond_shear_Pa", "a bond strength > 0 Pa"},
+      // review finding 6: the improved material's radii are the host soil's
+      {"materials.DMM.radius_m=0.06", "modifiers.dmm.material", "materials.DMM.radius_m = 0.06 m, but the zone lies in materials.sand"},
+      {"'materials.DMM.radius_range=[0.9, 1.1]'", "modifiers.dmm.material", "materials.DMM.radius_range = [0.9, 1.1], but the zone lies in materials.sand"},
+      // review finding 3: zones do not follow the periodic seam (also when switched off: a layout set switches it on)
+      {"geometry.periodic_x=true", "modifiers.dmm.kind", "with geometry.periodic_x = true"},
+      {"geometry.periodic_x=true --set modifiers.dmm.enabled=false", "modifiers.dmm.kind", "with geometry.periodic_x = true"},
       {"materials.DMM.group='\"\"' --set modifiers.dmm.enabled=false --set modifiers.dmm.material='\"NOPE\"'", "modifiers.dmm.material",
        "no table [materials.NOPE]"},  // a switched-off zone is still checked
   };
+  // a bond modifier in a case without piles would do nothing (the pile extension applies it): refused
+  {
+    fs::create_directories("test_out");
+    std::string text = read_file(kCase);
+    const auto at = text.find("[modifiers.dmm]");
+    REQUIRE(at != std::string::npos);
+    text = text.substr(0, at) + "[modifiers.dmm]\nkind = \"bond\"\ngroup = \"box\"\n" + text.substr(text.find("[stages.settle]"));
+    write_file_atomic("test_out/improve_bond_nopile.toml", text);
+    fs::remove_all("test_out/improve_bad_bond");
+    auto r = test::run_ryudo("run test_out/improve_bond_nopile.toml --out test_out/improve_bad_bond --threads 1");
+    INFO(r.output);
+    CHECK(r.rc == 2);
+    CHECK(r.output.find("improve_bond_nopile.toml: modifiers.dmm.kind") != std::string::npos);
+    CHECK(r.output.find("in a case without piles") != std::string::npos);
+  }
   int n = 0;
   for (const auto& b : bad) {
     const std::string out = fmt::format("test_out/improve_bad{}", n++);
@@ -208,7 +295,7 @@ TEST_CASE("a sweep whose layout axis varies the zone branches from one settled s
   }
   for (int seed : {3, 4}) {
     const dem::Model settled = model_of(d / fmt::format("improve_tiny-w1-s{}", seed) / "checkpoint_settle.bin");
-    const std::vector<Vec2> narrow = {{1.25, 0.0}, {1.75, 0.0}, {1.75, 0.6}, {1.25, 0.6}};
+    const Rect narrow{1.25, 0.0, 1.75, 0.6};
     const auto wide = test::summary(d / fmt::format("improve_tiny-w1-s{}", seed) / "summary.json");
     const auto thin = test::summary(d / fmt::format("improve_tiny-w05-s{}", seed) / "summary.json");
     CHECK(std::stol(wide.at("improved_discs")) == static_cast<long>(inside(settled, kZone).size()));
@@ -229,4 +316,129 @@ TEST_CASE("a sweep whose layout axis varies the zone branches from one settled s
     }
   CHECK(crest == 2);
   CHECK(paired == 2);
+}
+
+TEST_CASE("the Naka-gawa layouts as improve zones: one settle run per seed", "[sweep][improve][nakagawa]") {
+  struct Want {
+    const char* file;
+    const char* rows;
+    const char* settles;
+  };
+  for (const Want w : {Want{"cases/nakagawa_layouts/dmm_layouts_branch.toml", "54 run(s): 1 base case(s) × 9 layout × 2 input × 3 seed(s)",
+                            "settle runs: 3 (pack + settle), 51 row(s) branch"},
+                       Want{"cases/nakagawa_layouts/dmm_layouts_branch_reduced.toml",
+                            "54 run(s): 1 base case(s) × 9 layout × 2 input × 3 seed(s)", "settle runs: 3 (pack + settle), 51 row(s) branch"},
+                       Want{"cases/nakagawa_layouts/pilot_branch_reduced.toml", "24 run(s): 1 base case(s) × 4 layout × 2 input × 3 seed(s)",
+                            "settle runs: 3 (pack + settle), 21 row(s) branch"}}) {
+    fs::remove_all("test_out/improve_nakagawa_plan");
+    auto p = test::run_ryudo(std::string("sweep plan ") + test::source(w.file).string() + " --out test_out/improve_nakagawa_plan");
+    INFO(p.output);
+    CHECK(p.rc == 0);
+    CHECK(p.output.find(w.rows) != std::string::npos);
+    CHECK(p.output.find(w.settles) != std::string::npos);
+  }
+}
+
+// Review finding 1: the improve checks ran only after RunLoop had opened (and cleared) the output folder, so a typo in a
+// polygon deleted an earlier run's results and then exited 2; `ryudo info` and `schema --check` accepted the zone.
+TEST_CASE("a bad zone is refused before the output folder is touched, and by info and schema --check", "[sweep][improve]") {
+  const fs::path dir = "test_out/improve_keep/improve_tiny";
+  fs::remove_all("test_out/improve_keep");
+  fs::create_directories(dir);
+  write_file_atomic(dir / "summary.json", "{\"kept\": 1}\n");
+  write_file_atomic(dir / "history.csv", "t\n0\n");
+  const std::string bad = "--set 'modifiers.dmm.polygon=[[1.0, 0.0], [2.0, 0.6], [2.0, 0.0], [1.0, 0.6]]'";
+  auto r = test::run_ryudo("run " + kCase + " --out test_out/improve_keep --threads 1 " + bad);
+  INFO(r.output);
+  CHECK(r.rc == 2);
+  CHECK(r.output.find("modifiers.dmm.polygon") != std::string::npos);
+  CHECK(test::slurp(dir / "summary.json") == "{\"kept\": 1}\n");
+  CHECK(test::slurp(dir / "history.csv") == "t\n0\n");
+  CHECK(!fs::exists(dir / "resolved.toml"));
+  auto i = test::run_ryudo("info " + kCase + " " + bad);
+  INFO(i.output);
+  CHECK(i.rc == 2);
+  CHECK(i.output.find("improve_tiny.toml: modifiers.dmm.polygon") != std::string::npos);
+  CHECK(test::run_ryudo("info " + kCase).rc == 0);
+  std::string text = read_file(kCase);
+  const auto at = text.find("polygon = [[1.0, 0.0], [2.0, 0.0]");
+  REQUIRE(at != std::string::npos);
+  text.replace(at, std::string("polygon = [[1.0, 0.0], [2.0, 0.0]").size(), "polygon = [[1.0, 0.0], [9.0, 0.0]");
+  write_file_atomic("test_out/improve_schema_bad.toml", text);
+  auto c = test::run_ryudo("schema --check test_out/improve_schema_bad.toml");
+  INFO(c.output);
+  CHECK(c.rc == 2);
+  CHECK(c.output.find("modifiers.dmm.polygon") != std::string::npos);
+  CHECK(c.output.find("outside the model") != std::string::npos);
+  CHECK(test::run_ryudo("schema --check " + kCase).rc == 0);
+}
+
+namespace {
+// The small dike of tests/slip/dike.geo (foundation 40 × 6 m, a trapezoid embankment on it: the model's bounding box
+// holds air above the foundation beside the embankment) with an improved material and one zone in the foundation.
+std::string dike_case(const std::string& extra = "") {
+  std::string text = read_file(test::source("tests/slip/dike_case.toml"));
+  const std::string f = "file = \"dike.geo\"";
+  text.replace(text.find(f), f.size(), "file = \"" + test::source("tests/slip/dike.geo").string() + "\"");
+  text += "\n[materials.DMM]\ngroup = \"\"\nunit_weight_N_per_m3 = 19000.0\nradius_m = 0.2\nkn_N_per_m = 8e8\n"
+          "[modifiers.dmm]\nkind = \"improve\"\npolygon = [[1.0, 0.0], [8.0, 0.0], [8.0, 4.0], [1.0, 4.0]]\nmaterial = \"DMM\"\n" + extra;
+  fs::create_directories("test_out");
+  const std::string path = "test_out/improve_dike.toml";
+  write_file_atomic(path, text);
+  return path;
+}
+}  // namespace
+
+// Review finding 5: a zone touching the packed soil only along an edge holds no disc; it was accepted by the checks
+// (edges that touch counted as overlapping) and refused only after packing and settling.
+TEST_CASE("a zone sharing no area with the packed soil is refused by the checks", "[sweep][improve]") {
+  const std::string c = dike_case();
+  auto ok = test::run_ryudo("info " + c);
+  INFO(ok.output);
+  CHECK(ok.rc == 0);
+  for (const char* poly : {"[[0.0, 6.0], [10.0, 6.0], [10.0, 9.0], [0.0, 9.0]]",   // on the foundation's top, in the air
+                           "[[28.0, 6.0], [36.0, 6.0], [34.0, 9.0]]"}) {          // touches it along y = 6 m, and the slope's foot
+    auto r = test::run_ryudo("info " + c + " --set 'modifiers.dmm.polygon=" + poly + "'");
+    INFO(poly << "\n" << r.output);
+    CHECK(r.rc == 2);
+    CHECK(r.output.find("improve_dike.toml: modifiers.dmm.polygon") != std::string::npos);
+    CHECK(r.output.find("shares no area with any packed material region") != std::string::npos);
+  }
+  // half in the air, half in the foundation: accepted
+  CHECK(test::run_ryudo("info " + c + " --set 'modifiers.dmm.polygon=[[0.0, 5.0], [10.0, 5.0], [10.0, 9.0], [0.0, 9.0]]'").rc == 0);
+}
+
+namespace {
+// improve_tiny.toml with more tables appended (a second zone, a second improved material), written under test_out.
+std::string tiny_with(const std::string& extra, const std::string& file = "test_out/improve_tiny2.toml") {
+  fs::create_directories("test_out");
+  std::string text = read_file(kCase);
+  write_file_atomic(file, text + "\n" + extra);
+  return file;
+}
+const std::string kDMM2 = "[materials.DMM2]\ngroup = \"\"\nunit_weight_N_per_m3 = 19000.0\nradius_m = 0.05\nkn_N_per_m = 3.0e8\n"
+                          "friction_deg = 40.0\ndamping_ratio = 0.1\n";
+}  // namespace
+
+// Review finding 2: two enabled zones sharing an area both took the discs there (a disc of zone 1 got zone 2's
+// material but stayed bonded with zone 1's strengths, and was counted twice).
+TEST_CASE("overlapping enabled zones are refused naming both; zones sharing an edge are not", "[sweep][improve]") {
+  const std::string over = tiny_with(kDMM2 + "[modifiers.dmm2]\nkind = \"improve\"\npolygon = [[1.5, 0.2], [2.5, 0.2], [2.5, 0.8], [1.5, 0.8]]\n"
+                                              "material = \"DMM2\"\n");
+  auto r = test::run_ryudo("info " + over);
+  INFO(r.output);
+  CHECK(r.rc == 2);
+  CHECK(r.output.find("improve_tiny2.toml: modifiers.dmm2.polygon") != std::string::npos);
+  CHECK(r.output.find("overlaps the zone of modifiers.dmm.polygon") != std::string::npos);
+  // inside the other (no edges crossing), the same polygon twice: refused too
+  for (const char* poly : {"[[1.2, 0.1], [1.8, 0.1], [1.8, 0.5], [1.2, 0.5]]", "[[1.0, 0.0], [2.0, 0.0], [2.0, 0.6], [1.0, 0.6]]",
+                           "[[1.0, 0.0], [1.0, 0.6], [2.0, 0.6], [2.0, 0.0]]"}) {
+    auto q = test::run_ryudo("info " + over + " --set 'modifiers.dmm2.polygon=" + poly + "'");
+    INFO(poly << "\n" << q.output);
+    CHECK(q.rc == 2);
+    CHECK(q.output.find("overlaps the zone of modifiers.dmm.polygon") != std::string::npos);
+  }
+  // one of them switched off (a layout set's alternative): accepted; sharing the edge x = 2 m: accepted
+  CHECK(test::run_ryudo("info " + over + " --set modifiers.dmm2.enabled=false").rc == 0);
+  CHECK(test::run_ryudo("info " + over + " --set 'modifiers.dmm2.polygon=[[2.0, 0.0], [2.5, 0.0], [2.5, 0.6], [2.0, 0.6]]'").rc == 0);
 }
