@@ -5,9 +5,10 @@
 //   bench_dem_es_window [--case FILE] [--skip S] [--steps N] [--threads T] [--save FILE] [--load FILE]
 //     --case FILE the case (default cases/yodogawa_damaged/case.toml, from the checkout root)
 //     --skip S   untimed shaking before the window (default 2 s)
-//     --save F   after the skip, write the model's state to F (this build only) and exit
-//     --load F   start the window from such a state (written by this same binary: the DEM state is
-//                refused otherwise), so repeated timings need one settle
+//     --save F   after the skip, write the model's state to F and exit
+//     --load F   start the window from such a state, so repeated timings need one settle (a state of
+//                another DEM state format is refused by Model::read_state; scripts/bench writes and
+//                reads it with the same binary in one run)
 // Prints the rate (particle-steps per second of the window, wall and per CPU-second), the contacts,
 // the per-phase times and u/sigma_ini at the end of the window (a physics check: the same for
 // every repeat of the same binary).
