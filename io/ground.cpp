@@ -79,6 +79,16 @@ bool iso_date(const std::string& s) {
          s[19] == 'Z';
 }
 
+// Does a material of contact law `law` read this [calibration.set] key? kn, ks, friction and rolling friction:
+// every law (the pair laws, the static stage of iwan_*, the rolling springs); contact_G_factor and tan_phi_max:
+// the Iwan laws; alpha, beta and gamma_tv: the sand pore-pressure law only (iwan_clay and iwan_dry build none).
+bool law_reads(const std::string& law, const std::string& key) {
+  if (key == "kn_N_per_m" || key == "ks_N_per_m" || key == "friction_deg" || key == "rolling_friction") return true;
+  if (key == "contact_G_factor" || key == "tan_phi_max") return law.rfind("iwan_", 0) == 0;
+  if (key == "alpha" || key == "beta" || key == "gamma_tv") return law == "iwan_sand";
+  return false;
+}
+
 std::vector<std::string> in_file_order(const SpecTable& t) {
   std::vector<std::string> k = t.keys();
   std::stable_sort(k.begin(), k.end(), [&](const std::string& a, const std::string& b) { return t.line(a) < t.line(b); });
@@ -120,6 +130,13 @@ GroundCalibration read_entry(const SpecTable& e) {
   for (const auto& key : in_file_order(set)) {
     const double v = need_num(set, key, "a number");
     if (auto p = range_problem(*find_key_spec("materials.x." + key), v)) bad(set, key, p->first, p->second);
+    if (!law_reads(c.law, key)) {
+      std::string read;
+      for (const auto& k : ground_settable_keys())
+        if (law_reads(c.law, k)) read += (read.empty() ? "" : ", ") + k;
+      bad(set, key, fmt::format("{} is not read by law \"{}\" (the entry's law)", key, c.law),
+          "a key law " + c.law + " reads: " + read);
+    }
     c.set.push_back({key, v, set.line(key)});
   }
   if (c.set.empty()) bad(e, "set", "an empty table", "the contact parameters the calibration sets (one of " + list + ")");

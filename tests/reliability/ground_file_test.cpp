@@ -120,12 +120,12 @@ TEST_CASE("a ground file is read key by key: typed entries, and every bad key re
   CHECK(!e.target_N_L);
   CHECK(g.sha256 == io::sha256_hex(ok));
 
-  auto replace = [&](const std::string& from, const std::string& to) {
-    std::string s = ok;
+  auto repl = [](std::string s, const std::string& from, const std::string& to) {
     const auto p = s.find(from);
     REQUIRE(p != std::string::npos);
     return s.replace(p, from.size(), to);
   };
+  auto replace = [&](const std::string& from, const std::string& to) { return repl(ok, from, to); };
   expect_refused("missing key", replace("commit = \"420921c\"\n", ""), {"calibration[0].commit", "missing"});
   expect_refused("radius 0", replace("radius_m = 0.050000", "radius_m = 0.0"), {"calibration[0].radius_m", "line " + std::to_string(line_of(ok, "radius_m"))});
   expect_refused("radius as text", replace("radius_m = 0.050000", "radius_m = \"0.05\""), {"calibration[0].radius_m", "not a number"});
@@ -147,6 +147,18 @@ TEST_CASE("a ground file is read key by key: typed entries, and every bad key re
   expect_refused("law", replace("law = \"linear\"", "law = \"plastic\""), {"calibration[0].law", "plastic"});
   expect_refused("condition on a settable key", ok + "\n[calibration.conditions]\nalpha = 1.0\n",
                  {"calibration[0].conditions.alpha", "not a condition"});
+  // a key the entry's law does not read (review finding 7)
+  expect_refused("alpha for the linear law", replace("friction_deg = 25.0", "alpha = 1.2"),
+                 {"calibration[0].set.alpha (line", "not read by law \"linear\"", "kn_N_per_m, ks_N_per_m, friction_deg, rolling_friction"});
+  expect_refused("contact_G_factor for the linear law", replace("friction_deg = 25.0", "contact_G_factor = 12.0"),
+                 {"calibration[0].set.contact_G_factor", "not read by law \"linear\""});
+  expect_refused("beta for iwan_clay", repl(replace("law = \"linear\"", "law = \"iwan_clay\""), "friction_deg = 25.0", "beta = 0.5"),
+                 {"calibration[0].set.beta", "not read by law \"iwan_clay\"", "contact_G_factor, tan_phi_max"});
+  for (const char* law : {"iwan_sand", "iwan_clay", "iwan_dry"})
+    CHECK_NOTHROW(io::parse_ground(repl(replace("law = \"linear\"", std::string("law = \"") + law + "\""), "friction_deg = 25.0",
+                                           "contact_G_factor = 12.0\ntan_phi_max = 0.6"), "g.toml"));
+  CHECK_NOTHROW(io::parse_ground(repl(replace("law = \"linear\"", "law = \"iwan_sand\""), "friction_deg = 25.0",
+                                         "alpha = 1.2\nbeta = 0.5\ngamma_tv = 1e-5"), "g.toml"));
   expect_refused("invalid TOML", replace("seeds = [1, 2, 3]", "seeds = [1, 2,"), {"line"});
 }
 
@@ -402,6 +414,7 @@ TEST_CASE("ground_toml writes what parse_ground reads back, value for value; put
   io::GroundCalibration clay = e;
   clay.material = "clay";
   clay.law = "iwan_clay";
+  clay.set = {{"contact_G_factor", 3.25, 0}, {"tan_phi_max", 0.7, 0}, {"kn_N_per_m", 8.0e7, 0}};  // no pore-pressure keys
   clay.target_R_L20.reset();
   clay.target_N_L.reset();
   clay.N_L_mean.reset();
