@@ -415,6 +415,21 @@ std::vector<MaterialGround> apply_ground(const CaseFile& cs, const GroundFile& g
                                        case_origin(cs, key), num_text(v.value), e.where, v.key, v.line));
       set_value(m, v.key, v.value);
     }
+    // the layer the calibration aimed at against the layer the case describes (where the case gives the key)
+    struct Aim {
+      const char* key;
+      std::optional<double> value;
+      const char* entry_key;
+    };
+    for (const Aim& a : {Aim{"G_Pa", e.target_G, "target.G_Pa"}, Aim{"tau_max_Pa", e.target_tau, "target.tau_max_Pa"},
+                         Aim{"sigma_ini_Pa", e.sigma_v, "sigma_v_Pa"}, Aim{"R_L20", e.target_R_L20, "target.R_L20"}}) {
+      const std::string key = m.where + "." + a.key;
+      if (!a.value || !cs.has(key) || same(cs.num(key), *a.value)) continue;
+      st.calibrated = false;
+      st.reason += fmt::format("{}{} = {} ({}) differs from the {} = {} the calibration aimed at ({}.{})", st.reason.empty() ? "" : "; ",
+                               key, num_text(cs.num(key)), case_origin(cs, key), a.entry_key, num_text(*a.value), e.where,
+                               a.entry_key);
+    }
     for (const auto& cd : e.conditions) {
       const std::string key = m.where + "." + cd.key;
       const std::string have = condition_differs(cs, key, cd);

@@ -312,6 +312,24 @@ TEST_CASE("a material without a calibration for its radius, or off it by a --set
   INFO(set.output);
   CHECK(set.output.find("sand at R̄ = 0.06 m: NOT calibrated") != std::string::npos);
   CHECK(set.output.find("--set materials.sand.kn_N_per_m=7e7 replaces the calibrated kn_N_per_m = 60000000") != std::string::npos);
+  // the layer the calibration aimed at (target.G_Pa = 2e7, tau_max_Pa = 3e4) against the case's keys (review finding 8)
+  const std::string at6 = " --set materials.sand.radius_m=0.06";
+  const auto gd = test::run_ryudo("info " + c.string() + at6 + " --set materials.sand.G_Pa=3.0e7");
+  INFO(gd.output);
+  CHECK(gd.output.find("sand at R̄ = 0.06 m: NOT calibrated") != std::string::npos);
+  CHECK(gd.output.find("materials.sand.G_Pa = 30000000 (--set materials.sand.G_Pa=3.0e7) differs from the target.G_Pa = "
+                       "20000000 the calibration aimed at (calibration[0].target.G_Pa)") != std::string::npos);
+  const auto gs = test::run_ryudo("info " + c.string() + at6 + " --set materials.sand.G_Pa=2.0e7 --set materials.sand.tau_max_Pa=3.0e4");
+  INFO(gs.output);
+  CHECK(gs.output.find("sand at R̄ = 0.06 m: calibrated") != std::string::npos);
+  const auto gt = test::run_ryudo("info " + c.string() + at6 + " --set materials.sand.tau_max_Pa=4.0e4");
+  CHECK(gt.output.find("materials.sand.tau_max_Pa = 40000 (--set materials.sand.tau_max_Pa=4.0e4) differs from the "
+                       "target.tau_max_Pa = 30000") != std::string::npos);
+  // the radius matches within 1e-9 (relative): 0.06 (1 + 1e-12) does, 0.06 (1 + 1e-6) does not (review finding 14b)
+  CHECK(test::run_ryudo("info " + c.string() + " --set materials.sand.radius_m=0.06000000000006").output.find(
+            "sand at R̄ = 0.06000000000006 m: calibrated") != std::string::npos);
+  CHECK(test::run_ryudo("info " + c.string() + " --set materials.sand.radius_m=0.06000006").output.find(
+            "no calibration at R̄ = 0.06000006 m (the ground file calibrates it at R̄ = 0.06 m)") != std::string::npos);
   // a condition the case does not meet
   const std::string gc = ground_text("kn_N_per_m = 6.0e7\n") + "\n[calibration.conditions]\nporosity = 0.2\n";
   write_file_atomic(d / "ground.toml", gc);
