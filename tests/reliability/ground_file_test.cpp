@@ -120,12 +120,12 @@ TEST_CASE("a ground file is read key by key: typed entries, and every bad key re
   CHECK(!e.target_N_L);
   CHECK(g.sha256 == io::sha256_hex(ok));
 
-  auto replace = [&](const std::string& from, const std::string& to) {
-    std::string s = ok;
+  auto repl = [](std::string s, const std::string& from, const std::string& to) {
     const auto p = s.find(from);
     REQUIRE(p != std::string::npos);
     return s.replace(p, from.size(), to);
   };
+  auto replace = [&](const std::string& from, const std::string& to) { return repl(ok, from, to); };
   expect_refused("missing key", replace("commit = \"420921c\"\n", ""), {"calibration[0].commit", "missing"});
   expect_refused("radius 0", replace("radius_m = 0.050000", "radius_m = 0.0"), {"calibration[0].radius_m", "line " + std::to_string(line_of(ok, "radius_m"))});
   expect_refused("radius as text", replace("radius_m = 0.050000", "radius_m = \"0.05\""), {"calibration[0].radius_m", "not a number"});
@@ -147,6 +147,18 @@ TEST_CASE("a ground file is read key by key: typed entries, and every bad key re
   expect_refused("law", replace("law = \"linear\"", "law = \"plastic\""), {"calibration[0].law", "plastic"});
   expect_refused("condition on a settable key", ok + "\n[calibration.conditions]\nalpha = 1.0\n",
                  {"calibration[0].conditions.alpha", "not a condition"});
+  // a key the entry's law does not read (review finding 7)
+  expect_refused("alpha for the linear law", replace("friction_deg = 25.0", "alpha = 1.2"),
+                 {"calibration[0].set.alpha (line", "not read by law \"linear\"", "kn_N_per_m, ks_N_per_m, friction_deg, rolling_friction"});
+  expect_refused("contact_G_factor for the linear law", replace("friction_deg = 25.0", "contact_G_factor = 12.0"),
+                 {"calibration[0].set.contact_G_factor", "not read by law \"linear\""});
+  expect_refused("beta for iwan_clay", repl(replace("law = \"linear\"", "law = \"iwan_clay\""), "friction_deg = 25.0", "beta = 0.5"),
+                 {"calibration[0].set.beta", "not read by law \"iwan_clay\"", "contact_G_factor, tan_phi_max"});
+  for (const char* law : {"iwan_sand", "iwan_clay", "iwan_dry"})
+    CHECK_NOTHROW(io::parse_ground(repl(replace("law = \"linear\"", std::string("law = \"") + law + "\""), "friction_deg = 25.0",
+                                           "contact_G_factor = 12.0\ntan_phi_max = 0.6"), "g.toml"));
+  CHECK_NOTHROW(io::parse_ground(repl(replace("law = \"linear\"", "law = \"iwan_sand\""), "friction_deg = 25.0",
+                                         "alpha = 1.2\nbeta = 0.5\ngamma_tv = 1e-5"), "g.toml"));
   expect_refused("invalid TOML", replace("seeds = [1, 2, 3]", "seeds = [1, 2,"), {"line"});
 }
 
@@ -300,6 +312,24 @@ TEST_CASE("a material without a calibration for its radius, or off it by a --set
   INFO(set.output);
   CHECK(set.output.find("sand at R̄ = 0.06 m: NOT calibrated") != std::string::npos);
   CHECK(set.output.find("--set materials.sand.kn_N_per_m=7e7 replaces the calibrated kn_N_per_m = 60000000") != std::string::npos);
+  // the layer the calibration aimed at (target.G_Pa = 2e7, tau_max_Pa = 3e4) against the case's keys (review finding 8)
+  const std::string at6 = " --set materials.sand.radius_m=0.06";
+  const auto gd = test::run_ryudo("info " + c.string() + at6 + " --set materials.sand.G_Pa=3.0e7");
+  INFO(gd.output);
+  CHECK(gd.output.find("sand at R̄ = 0.06 m: NOT calibrated") != std::string::npos);
+  CHECK(gd.output.find("materials.sand.G_Pa = 30000000 (--set materials.sand.G_Pa=3.0e7) differs from the target.G_Pa = "
+                       "20000000 the calibration aimed at (calibration[0].target.G_Pa)") != std::string::npos);
+  const auto gs = test::run_ryudo("info " + c.string() + at6 + " --set materials.sand.G_Pa=2.0e7 --set materials.sand.tau_max_Pa=3.0e4");
+  INFO(gs.output);
+  CHECK(gs.output.find("sand at R̄ = 0.06 m: calibrated") != std::string::npos);
+  const auto gt = test::run_ryudo("info " + c.string() + at6 + " --set materials.sand.tau_max_Pa=4.0e4");
+  CHECK(gt.output.find("materials.sand.tau_max_Pa = 40000 (--set materials.sand.tau_max_Pa=4.0e4) differs from the "
+                       "target.tau_max_Pa = 30000") != std::string::npos);
+  // the radius matches within 1e-9 (relative): 0.06 (1 + 1e-12) does, 0.06 (1 + 1e-6) does not (review finding 14b)
+  CHECK(test::run_ryudo("info " + c.string() + " --set materials.sand.radius_m=0.06000000000006").output.find(
+            "sand at R̄ = 0.06000000000006 m: calibrated") != std::string::npos);
+  CHECK(test::run_ryudo("info " + c.string() + " --set materials.sand.radius_m=0.06000006").output.find(
+            "no calibration at R̄ = 0.06000006 m (the ground file calibrates it at R̄ = 0.06 m)") != std::string::npos);
   // a condition the case does not meet
   const std::string gc = ground_text("kn_N_per_m = 6.0e7\n") + "\n[calibration.conditions]\nporosity = 0.2\n";
   write_file_atomic(d / "ground.toml", gc);
@@ -402,6 +432,7 @@ TEST_CASE("ground_toml writes what parse_ground reads back, value for value; put
   io::GroundCalibration clay = e;
   clay.material = "clay";
   clay.law = "iwan_clay";
+  clay.set = {{"contact_G_factor", 3.25, 0}, {"tan_phi_max", 0.7, 0}, {"kn_N_per_m", 8.0e7, 0}};  // no pore-pressure keys
   clay.target_R_L20.reset();
   clay.target_N_L.reset();
   clay.N_L_mean.reset();
