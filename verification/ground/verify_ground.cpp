@@ -203,7 +203,7 @@ history_interval_s = 0.05
 // (at 0.5 Hz the specimen's own inertia reads G low: k H cot k H = 0.97 at 134 kPa, 0.91 at 20 kPa, k = ω/V_s);
 // G over the interior strain and the platen secant.
 struct ElementG {
-  std::vector<double> interior, secant;
+  std::vector<double> interior, secant, median;  // median: G over the band-median interior strain (robust to rattlers)
 };
 ElementG element_G(const toml::table& mt, const std::string& source, double sigma_v, int seeds, bool periodic, double hz,
                    const std::string& rolling) {
@@ -235,6 +235,7 @@ ElementG element_G(const toml::table& mt, const std::string& source, double sigm
     const auto r = coupling::run_small_cycles(S, 2e-5, 3, hz);
     e.interior.push_back(r.G_interior_Pa);
     e.secant.push_back(r.G_secant_Pa);
+    e.median.push_back(r.G_interior_median_Pa);
   }
   return e;
 }
@@ -275,7 +276,7 @@ void run(Report& rep) {
   rep.info(cn, "rolling stiffness of the columns and the element: static k_t (0) or the Iwan stiffness (1)", L.rolling == "iwan" ? 1 : 0);
   rep.info(cn, "lateral boundaries of the columns and the element test: periodic in x (1) or rigid frictionless walls (0)", L.periodic ? 1 : 0);
   // the element test at three stresses inside the column's range: G(σ') = a σ'^b by least squares in logs
-  // over the seed means of the interior G; the shear beam with that profile predicts the column's f1
+  // over the seed means of the band-median interior G; the shear beam with that profile predicts the column's f1
   const double gp0 = gt - kGammaW;
   const std::vector<double> sv = {0.25 * gp0 * L.height, 0.5 * gp0 * L.height, 0.9 * gp0 * L.height};
   int eseeds = 3;
@@ -295,14 +296,17 @@ void run(Report& rep) {
       std::fprintf(stderr, "verify ground: the element test at sigma_v %.4g Pa failed: %s\n", sigma, x.what());
       continue;
     }
-    const auto gi = coupling::sample_stats(e.interior), gs = coupling::sample_stats(e.secant);
+    const auto gi = coupling::sample_stats(e.interior), gs = coupling::sample_stats(e.secant), gm = coupling::sample_stats(e.median);
     rep.info(cn + "/element", fmt::format("G over the interior strain at sigma_v {:.4g} Pa: mean of {} seeds (Pa)", sigma, gi.n), gi.mean);
     rep.info(cn + "/element", fmt::format("  its sd over the seeds (Pa) at sigma_v {:.4g} Pa", sigma), gi.sd);
     rep.info(cn + "/element", fmt::format("G platen secant at sigma_v {:.4g} Pa: mean (Pa)", sigma), gs.mean);
+    rep.info(cn + "/element", fmt::format("G over the band-median interior strain at sigma_v {:.4g} Pa: mean (Pa)", sigma), gm.mean);
+    rep.info(cn + "/element", fmt::format("  its sd over the seeds (Pa) at sigma_v {:.4g} Pa (band median)", sigma), gm.sd);
     rep.info(cn + "/element", fmt::format("the law's G sigma_v/sigma_ini at sigma_v {:.4g} Pa (Pa)", sigma), G * sigma / sig);
-    if (gi.mean > 0) {
+    // the profile from the band-median interior G (the all-disc regression scatters 29–97 % over seeds, §10.5)
+    if (gm.mean > 0) {
       lx.push_back(std::log(sigma));
-      ly.push_back(std::log(gi.mean));
+      ly.push_back(std::log(gm.mean));
     }
   }
   double ea = 0, eb = 0;
@@ -314,7 +318,7 @@ void run(Report& rep) {
     for (std::size_t i = 0; i < lx.size(); ++i) sxx += (lx[i] - mx) * (lx[i] - mx), sxy += (lx[i] - mx) * (ly[i] - my);
     eb = sxy / sxx;
     ea = std::exp(my - eb * mx);
-    rep.info(cn + "/element", "exponent b of G = a sigma'^b (interior G)", eb);
+    rep.info(cn + "/element", "exponent b of G = a sigma'^b (band-median interior G)", eb);
   }
   std::vector<double> f1s;
   for (double W : L.widths) {
