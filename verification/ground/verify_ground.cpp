@@ -47,6 +47,7 @@ struct ColumnResult {
   std::vector<dem::StressBand> bands;
   std::vector<double> overburden;  // per band: the buoyant weight of the discs above the band's middle, per unit width [Pa]
   double y_surface = 0, y_base = 0, gamma_eff = 0, n_achieved = 0;
+  double coordination = 0;  // 2 × disc–disc contacts / discs at the start of the shake (the fabric, §10.5)
 };
 
 std::string material_text(const std::string& file, const std::string& name) {
@@ -148,6 +149,10 @@ history_interval_s = 0.05
       r.y_surface = ys / nb;
       r.y_base = ybot;
       r.discs = static_cast<int>(m.size());
+      std::size_t cc = 0;
+      for (const auto& c : m.contacts())
+        if (c.id_j >= 0) ++cc;
+      r.coordination = 2.0 * cc / m.size();
       r.n_achieved = 1.0 - area / (W * (r.y_surface - r.y_base));
       r.gamma_eff = 9.81 * mass_w / (W * (r.y_surface - r.y_base));  // the discs' own buoyant weight per volume
       r.bands = dem::stress_profile(m, 1.5, 2 * R, W - 2 * R, ybot, r.y_surface);
@@ -203,7 +208,7 @@ history_interval_s = 0.05
 // (at 0.5 Hz the specimen's own inertia reads G low: k H cot k H = 0.97 at 134 kPa, 0.91 at 20 kPa, k = ω/V_s);
 // G over the interior strain and the platen secant.
 struct ElementG {
-  std::vector<double> interior, secant, median;  // median: G over the band-median interior strain (robust to rattlers)
+  std::vector<double> interior, secant, median, coordination;  // median: G over the band-median interior strain (robust to rattlers)
 };
 ElementG element_G(const toml::table& mt, const std::string& source, double sigma_v, int seeds, bool periodic, double hz,
                    const std::string& rolling) {
@@ -232,6 +237,10 @@ ElementG element_G(const toml::table& mt, const std::string& source, double sigm
     coupling::SimpleShearSpec si = s;
     si.seed = 1 + static_cast<std::uint64_t>(i);
     coupling::Specimen S = coupling::build_specimen(si);
+    std::size_t cc = 0;
+    for (const auto& c : S.model.contacts())
+      if (c.id_j >= 0) ++cc;
+    e.coordination.push_back(2.0 * cc / S.discs);
     const auto r = coupling::run_small_cycles(S, 2e-5, 3, hz);
     e.interior.push_back(r.G_interior_Pa);
     e.secant.push_back(r.G_secant_Pa);
@@ -303,6 +312,8 @@ void run(Report& rep) {
     rep.info(cn + "/element", fmt::format("G over the band-median interior strain at sigma_v {:.4g} Pa: mean (Pa)", sigma), gm.mean);
     rep.info(cn + "/element", fmt::format("  its sd over the seeds (Pa) at sigma_v {:.4g} Pa (band median)", sigma), gm.sd);
     rep.info(cn + "/element", fmt::format("the law's G sigma_v/sigma_ini at sigma_v {:.4g} Pa (Pa)", sigma), G * sigma / sig);
+    rep.info(cn + "/element", fmt::format("disc-disc coordination 2C/N after the build at sigma_v {:.4g} Pa: mean", sigma),
+             coupling::sample_stats(e.coordination).mean);
     // the profile from the band-median interior G (the all-disc regression scatters 29–97 % over seeds, §10.5)
     if (gm.mean > 0) {
       lx.push_back(std::log(sigma));
@@ -342,6 +353,7 @@ void run(Report& rep) {
     for (int e = 0; e < ne; ++e) Gz[e] = G * gp * (e + 0.5) * H / ne / sig;
     const auto fr = shear_beam_frequencies(Gz, rho, H, 2);
     rep.info(wn, "discs", c.discs);
+    rep.info(wn, "disc-disc coordination 2C/N at the start of the shake", c.coordination);
     rep.info(wn, "column height H from the base to the surface (m)", H);
     rep.info(wn, "porosity achieved (the column's)", c.n_achieved);
     rep.check(wn, "first resonance f1 of surface/base vs shear beam G(z) = G sigma'v/sigma_ini (Hz)", c.f1, fr[0], 0.10);
