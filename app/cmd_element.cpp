@@ -201,8 +201,11 @@ int run_dem(CLI::App& sub) {
         dry.law = "iwan_dry";
         Specimen base = build_specimen(dry);
         std::size_t ncont = 0;
-        for (const auto& cr : base.model.contacts())
-          if (cr.id_j >= 0) ++ncont;
+        {
+          const Specimen probe = base;  // Model::contacts() moves later steps at round-off: read it on a copy
+          for (const auto& cr : probe.model.contacts())
+            if (cr.id_j >= 0) ++ncont;
+        }
         fmt::print("DEM specimen R = {} m{}: {} discs, disc–disc coordination 2C/N {:.3f} after consolidation ({:.2f} s)\n", R,
                    seed_tag(dry.seed), base.discs, 2.0 * ncont / base.discs, base.consolidation_s);
         Specimen M = base;

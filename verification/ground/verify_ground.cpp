@@ -238,8 +238,11 @@ ElementG element_G(const toml::table& mt, const std::string& source, double sigm
     si.seed = 1 + static_cast<std::uint64_t>(i);
     coupling::Specimen S = coupling::build_specimen(si);
     std::size_t cc = 0;
-    for (const auto& c : S.model.contacts())
-      if (c.id_j >= 0) ++cc;
+    {
+      const coupling::Specimen probe = S;  // Model::contacts() moves later steps at round-off: read it on a copy
+      for (const auto& c : probe.model.contacts())
+        if (c.id_j >= 0) ++cc;
+    }
     e.coordination.push_back(2.0 * cc / S.discs);
     const auto r = coupling::run_small_cycles(S, 2e-5, 3, hz);
     e.interior.push_back(r.G_interior_Pa);
