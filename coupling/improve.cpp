@@ -120,7 +120,7 @@ struct Zone {
 // What the rest of the run reads after install (checkpointed).
 struct ZoneResult {
   std::string name;
-  long discs = 0;
+  long discs = 0, skipped = 0;  // skipped: inside but left out (fixed, or another modifier's material)
   double area = 0;
   std::uint64_t bond_first = 0, bonds = 0;
   double shear = INFINITY;
@@ -145,15 +145,28 @@ class Improve final : public RunExtension {
       const std::string k = "modifiers." + z.name + ".";
       std::vector<int> ids;
       double area = 0;
+      long skipped = 0, skipped_fixed = 0;
       for (size_t s = 0; s < m.size(); ++s) {
-        if ((m.flags()[s] & dem::kFixed) || m.material()[s] >= nm || taken[s]) continue;  // fixed discs, pile proxies, other modifiers' copies
+        if (taken[s]) continue;  // an earlier zone's (they may share an edge)
+        const bool fixed = m.flags()[s] & dem::kFixed, soil = m.material()[s] < nm;
+        if (fixed && !soil) continue;  // pile proxies
         const Vec2 q{m.x()[s], m.y()[s]};
-        if (z.region ? z.region->contains(q) : polygon_contains(z.polygon, q)) {
-          taken[s] = 1;
-          ids.push_back(m.id(s));
-          area += M_PI * m.radius()[s] * m.radius()[s];
+        if (!(z.region ? z.region->contains(q) : polygon_contains(z.polygon, q))) continue;
+        // left out (review finding 4: counted, logged, summary improved_discs_skipped): fixed soil discs (none in a
+        // packed model today) and discs another modifier gave a material of its own (scale_stiffness copies)
+        if (fixed || !soil) {
+          ++skipped;
+          skipped_fixed += fixed;
+          continue;
         }
+        taken[s] = 1;
+        ids.push_back(m.id(s));
+        area += M_PI * m.radius()[s] * m.radius()[s];
       }
+      if (skipped > 0)
+        log::warn("modifier {}: {} disc(s) inside the zone are left out: {} fixed (the rough base, trench or other prescribed "
+                  "discs), {} given a material of their own by another modifier (scale_stiffness)",
+                  z.name, skipped, skipped_fixed, skipped - skipped_fixed);
       if (ids.empty())
         cs.fail(k + (z.region ? "group" : "polygon"), "no settled soil disc has its centre inside the zone",
                 "a zone that holds settled soil discs");
@@ -163,6 +176,7 @@ class Improve final : public RunExtension {
       r.name = z.name;
       r.discs = static_cast<long>(ids.size());
       r.area = area;
+      r.skipped = skipped;
       r.shear = z.shear;
       results_.push_back(r);
       zone_ids.push_back(std::move(ids));
@@ -223,11 +237,12 @@ class Improve final : public RunExtension {
   }
 
   void finish(Built& b, const std::filesystem::path&, io::JsonObject& sum) override {
-    long discs = 0, bonds = 0, broken = 0, rated = 0;
+    long discs = 0, skipped = 0, bonds = 0, broken = 0, rated = 0;
     double area = 0, rmax = 0, rsum = 0;
     const auto all = b.model.bonds();
     for (const ZoneResult& r : results_) {
       discs += r.discs;
+      skipped += r.skipped;
       area += r.area;
       for (std::uint64_t k = r.bond_first; k < r.bond_first + r.bonds && k < all.size(); ++k) {
         ++bonds;
@@ -240,6 +255,7 @@ class Improve final : public RunExtension {
       }
     }
     sum.set("improved_discs", discs);
+    sum.set("improved_discs_skipped", skipped);
     sum.set("improved_area_m2", area);
     sum.set("improved_bonds", bonds);
     sum.set("improved_bonds_broken", broken);
@@ -262,6 +278,7 @@ class Improve final : public RunExtension {
       w.put<std::uint64_t>(r.bond_first);
       w.put<std::uint64_t>(r.bonds);
       w.put<double>(r.shear);
+      w.put<long>(r.skipped);
     }
     w.put<double>(relax_s_);
     w.put<double>(relax_ratio_);
@@ -270,7 +287,9 @@ class Improve final : public RunExtension {
   }
   bool load_state(Built&, const Plan&, const std::string& in) override {
     io::ByteReader r(in, "checkpoint section ext.improve");
-    if (r.get<std::uint32_t>() != kStateVersion) throw InputError("checkpoint section ext.improve", "", "another state version", "version 1");
+    const auto version = r.get<std::uint32_t>();
+    if (version != 1 && version != kStateVersion)
+      throw InputError("checkpoint section ext.improve", "", fmt::format("state version {}", version), "version 1 or 2");
     const auto n = r.get<std::uint64_t>();
     if (n != zones_.size())
       throw InputError("checkpoint section ext.improve", "", fmt::format("{} improved zone(s)", n),
@@ -283,6 +302,7 @@ class Improve final : public RunExtension {
       z.bond_first = r.get<std::uint64_t>();
       z.bonds = r.get<std::uint64_t>();
       z.shear = r.get<double>();
+      z.skipped = version >= 2 ? r.get<long>() : 0;  // version 1 (before improved_discs_skipped): none counted
     }
     relax_s_ = r.get<double>();
     relax_ratio_ = r.get<double>();
@@ -291,7 +311,7 @@ class Improve final : public RunExtension {
   }
 
  private:
-  static constexpr std::uint32_t kStateVersion = 1;
+  static constexpr std::uint32_t kStateVersion = 2;  // 2: ZoneResult::skipped
   std::vector<Zone> zones_;
   std::vector<ZoneResult> results_;
   double relax_s_ = 0, relax_ratio_ = 0;  // the rest after the material change (install step 2)

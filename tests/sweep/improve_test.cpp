@@ -9,6 +9,8 @@
 
 #include <csignal>
 #include <filesystem>
+#include <map>
+#include <regex>
 #include <set>
 
 #include "core/atomic_file.hpp"
@@ -441,4 +443,50 @@ TEST_CASE("overlapping enabled zones are refused naming both; zones sharing an e
   // one of them switched off (a layout set's alternative): accepted; sharing the edge x = 2 m: accepted
   CHECK(test::run_ryudo("info " + over + " --set modifiers.dmm2.enabled=false").rc == 0);
   CHECK(test::run_ryudo("info " + over + " --set 'modifiers.dmm2.polygon=[[2.0, 0.0], [2.5, 0.0], [2.5, 0.6], [2.0, 0.6]]'").rc == 0);
+}
+
+// Review finding 4: discs inside a zone that another modifier gave a material of its own (scale_stiffness copies near
+// a pile) were left out silently. The small pile box of tests/reliability/pile_resume.toml with a scale_stiffness
+// band and an improve zone over the whole band: every scaled copy is inside the zone and counted as skipped.
+TEST_CASE("discs a scale_stiffness modifier took are left out of a zone, counted and logged", "[sweep][improve]") {
+  std::string text = read_file(test::source("tests/reliability/pile_resume.toml"));
+  const auto at = text.find("[modifiers.band]");
+  REQUIRE(at != std::string::npos);
+  const auto end = text.find("[outputs]");
+  text = text.substr(0, at) +
+         "[modifiers.band]\nkind = \"scale_stiffness\"\npile = \"pile\"\nband_m = 0.7\nfactor = 2.0\n"
+         "[materials.DMM]\ngroup = \"\"\nunit_weight_N_per_m3 = 17700.0\nradius_m = 0.30\nkn_N_per_m = 7.2e8\nks_N_per_m = 7.2e8\n"
+         "friction_deg = 35.0\ndamping_ratio = 0.1\n"
+         "[modifiers.dmm]\nkind = \"improve\"\npolygon = [[1.5, 0.0], [4.5, 0.0], [4.5, 4.0], [1.5, 4.0]]\nmaterial = \"DMM\"\n" +
+         text.substr(end);
+  fs::create_directories("test_out");
+  write_file_atomic("test_out/improve_pile.toml", text);
+  fs::remove_all("test_out/improve_pile");
+  auto r = test::run_ryudo("run test_out/improve_pile.toml --out test_out/improve_pile --threads 1");
+  INFO(r.output);
+  REQUIRE(r.rc == 0);
+  const fs::path d = "test_out/improve_pile/pile_resume";
+  // the oracle: the discs the band scaled (the pile extension's own count in run.log: all inside the zone); every DMM
+  // disc at the end
+  const std::smatch mt = [&] {
+    std::smatch x;
+    static const std::regex re("modifier band: ([0-9]+) disc\\(s\\) near pile pile get");
+    std::regex_search(r.output, x, re);
+    return x;
+  }();
+  REQUIRE(mt.size() == 2);
+  const long copies = std::stol(mt[1]);
+  const dem::Model m = model_of(d / "checkpoint_shake.bin");
+  long dmm = 0;
+  for (size_t k = 0; k < m.size(); ++k) dmm += m.material()[k] == 1;
+  REQUIRE(copies > 0);
+  const auto sum = test::summary(d / "summary.json");
+  REQUIRE(sum.count("improved_discs_skipped"));
+  CHECK(std::stol(sum.at("improved_discs")) == dmm);
+  // the run's breakdown: S left out, F fixed, C scaled; C must be the band's own count, S = F + C the summary's
+  std::smatch w;
+  REQUIRE(std::regex_search(r.output, w, std::regex("modifier dmm: ([0-9]+) disc\\(s\\) inside the zone are left out: ([0-9]+) fixed \\([^)]*\\), ([0-9]+) given")));
+  CHECK(std::stol(w[3]) == copies);
+  CHECK(std::stol(w[1]) == std::stol(w[2]) + copies);
+  CHECK(std::stol(sum.at("improved_discs_skipped")) == std::stol(w[1]));
 }
