@@ -1189,8 +1189,13 @@ class Piles final : public RunExtension {
       sum.set("pile_soil_gap_back_mean_m", c.gap_back_mean);
     }
     if (bonds_made_ > 0) {
-      sum.set("bonds", static_cast<long>(b.model.bond_count(false)));
-      sum.set("bonds_broken", static_cast<long>(b.model.bonds_broken()));
+      // the bond modifiers' own bonds (review finding 12: not the improve zones' too): the first bonds_made_ of the
+      // model's list (the piles install before the improve extension, and bonds are appended in order)
+      const auto all = b.model.bonds();
+      long broken = 0;
+      for (size_t k = 0; k < all.size() && k < static_cast<size_t>(bonds_made_); ++k) broken += !all[k].intact;
+      sum.set("bonds", bonds_made_);
+      sum.set("bonds_broken", broken);
     }
   }
 

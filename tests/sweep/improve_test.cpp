@@ -490,3 +490,33 @@ TEST_CASE("discs a scale_stiffness modifier took are left out of a zone, counted
   CHECK(std::stol(w[1]) == std::stol(w[2]) + copies);
   CHECK(std::stol(sum.at("improved_discs_skipped")) == std::stol(w[1]));
 }
+
+// Review finding 12: summary.json `bonds` / `bonds_broken` (the pile extension's) counted the improve zones' bonds too.
+TEST_CASE("the pile's bonds summary counts the bond modifiers' bonds only, not an improve zone's", "[sweep][improve]") {
+  std::string text = read_file(test::source("tests/reliability/pile_resume.toml"));
+  const auto end = text.find("[outputs]");
+  REQUIRE(end != std::string::npos);
+  text = text.substr(0, end) +
+         "[materials.DMM]\ngroup = \"\"\nunit_weight_N_per_m3 = 17700.0\nradius_m = 0.30\nkn_N_per_m = 7.2e8\nks_N_per_m = 7.2e8\n"
+         "friction_deg = 35.0\ndamping_ratio = 0.1\n"
+         "[modifiers.dmm]\nkind = \"improve\"\npolygon = [[0.0, 0.0], [1.8, 0.0], [1.8, 3.0], [0.0, 3.0]]\nmaterial = \"DMM\"\n" +
+         text.substr(end);
+  fs::create_directories("test_out");
+  write_file_atomic("test_out/improve_pile_bond.toml", text);
+  fs::remove_all("test_out/improve_pile_bond");
+  auto r = test::run_ryudo("run test_out/improve_pile_bond.toml --out test_out/improve_pile_bond --threads 1");
+  INFO(r.output);
+  REQUIRE(r.rc == 0);
+  std::smatch w;
+  REQUIRE(std::regex_search(r.output, w, std::regex("modifier band: ([0-9]+) bond\\(s\\) among")));
+  const auto sum = test::summary("test_out/improve_pile_bond/pile_resume/summary.json");
+  const long pile_bonds = std::stol(w[1]), zone_bonds = std::stol(sum.at("improved_bonds"));
+  REQUIRE(pile_bonds > 0);
+  REQUIRE(zone_bonds > 0);
+  CHECK(std::stol(sum.at("bonds")) == pile_bonds);
+  const auto all = model_of("test_out/improve_pile_bond/pile_resume/checkpoint_shake.bin").bonds();
+  CHECK(static_cast<long>(all.size()) == pile_bonds + zone_bonds);
+  long broken = 0;
+  for (long k = 0; k < pile_bonds; ++k) broken += !all[k].intact;
+  CHECK(std::stol(sum.at("bonds_broken")) == broken);
+}
