@@ -285,7 +285,7 @@ class Improve final : public RunExtension {
     out = w.bytes();
     return true;
   }
-  bool load_state(Built&, const Plan&, const std::string& in) override {
+  bool load_state(Built& b, const Plan&, const std::string& in) override {
     io::ByteReader r(in, "checkpoint section ext.improve");
     const auto version = r.get<std::uint32_t>();
     if (version != 1 && version != kStateVersion)
@@ -306,6 +306,18 @@ class Improve final : public RunExtension {
     }
     relax_s_ = r.get<double>();
     relax_ratio_ = r.get<double>();
+    // review finding 11: the zones in the case's order, and the bonds they made in the model
+    for (size_t i = 0; i < v.size(); ++i)
+      if (v[i].name != zones_[i].name)
+        throw InputError("checkpoint section ext.improve", "", fmt::format("improved zone {} is modifiers.{}", i, v[i].name),
+                         fmt::format("modifiers.{}, the case's enabled improve modifier {} (in file order)", zones_[i].name, i));
+    const std::uint64_t nb = b.model.bond_count(false);
+    for (const ZoneResult& z : v)
+      if (z.bond_first + z.bonds > nb)
+        throw InputError("checkpoint section ext.improve", "",
+                         fmt::format("modifiers.{}'s bonds {} to {} (the model holds {} bond(s))", z.name, z.bond_first,
+                                     z.bond_first + z.bonds, nb),
+                         "the bonds of the zones in the checkpoint's model");
     results_ = std::move(v);
     return true;
   }

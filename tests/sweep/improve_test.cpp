@@ -520,3 +520,27 @@ TEST_CASE("the pile's bonds summary counts the bond modifiers' bonds only, not a
   for (long k = 0; k < pile_bonds; ++k) broken += !all[k].intact;
   CHECK(std::stol(sum.at("bonds_broken")) == broken);
 }
+
+// Review finding 11: a resume compared only the number of zones in the checkpoint's ext.improve state, not their names.
+TEST_CASE("a resume refuses an improve state whose zone names differ from the case's", "[sweep][improve]") {
+  const std::string out = "test_out/improve_names";
+  fs::remove_all(out);
+  auto r = test::run_ryudo("run " + kCase + " --out " + out + " --threads 1 --t-end 0.3");
+  INFO(r.output);
+  REQUIRE(r.rc == 0);
+  const fs::path cp = fs::path(out) / "improve_tiny" / "checkpoint_shake_00002.bin";
+  REQUIRE(fs::exists(cp));
+  io::Checkpoint c = io::read_checkpoint(cp);
+  REQUIRE(c.sections.count("ext.improve"));
+  std::string& st = c.sections.at("ext.improve");
+  const auto at = st.find("dmm");
+  REQUIRE(at != std::string::npos);
+  st.replace(at, 3, "dmx");
+  const fs::path bad = fs::path(out) / "improve_tiny" / "checkpoint_shake_renamed.bin";
+  io::write_checkpoint(bad, c);
+  auto q = test::run_ryudo("resume " + bad.string() + " --threads 1");
+  INFO(q.output);
+  CHECK(q.rc == 2);
+  CHECK(q.output.find("improved zone 0 is modifiers.dmx") != std::string::npos);
+  CHECK(q.output.find("modifiers.dmm, the case's enabled improve modifier 0") != std::string::npos);
+}
