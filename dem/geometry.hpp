@@ -56,4 +56,13 @@ inline double rolling_moment(double mr0, double kr, double cap, double fn, doubl
   return mr;
 }
 
+// rolling_moment, and the energy its cap dissipated this step added to `er` when `e3` (the energy
+// accounting of the kernels): one update for every rolling rule, which differ only in k_r and the
+// force under the cap.
+inline double rolling_update(double mr0, double kr, double cap, double fn, double dw, double dt, bool e3, double& er) {
+  const double mr = rolling_moment(mr0, kr, cap, fn, dw, dt);
+  if (e3 && kr > 0) er += std::fabs(mr) * std::fabs(mr0 - kr * dw * dt - mr) / kr;
+  return mr;
+}
+
 }  // namespace ryudo::dem::detail

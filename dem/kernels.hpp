@@ -58,27 +58,12 @@ template <class Law, bool Commit, bool Per = false, bool Scatter = false>
         const double rb = di.r * dj.r / (di.r + dj.r);
         kr0 = Law::iwan_stiffness(params[C.law], S, fn, rs - k.delta) * (rb * rb);
       }
-      if (g.rolling_effective) {  // the effective normal force r F^n caps M_r, r scales k_r
-        const double rr = S.mode != 0 ? 1.0 - S.es.pore.u / S.es.pore.sigma_ini : 1.0;
-        const double kr = rr * kr0;
-        const double mr = rolling_moment(g.mr[p], kr, g.rcap[p], rr * fn, di.w - dj.w, dt);
-        if (e3 && kr > 0) er += std::fabs(mr) * std::fabs(g.mr[p] - kr * (di.w - dj.w) * dt - mr) / kr;
-        if constexpr (Commit) g.mr[p] = mr;
-        ti -= mr;
-        tj += mr;
-      } else if (g.rolling_iwan) {
-        const double mr = rolling_moment(g.mr[p], kr0, g.rcap[p], fn, di.w - dj.w, dt);
-        if (e3 && kr0 > 0) er += std::fabs(mr) * std::fabs(g.mr[p] - kr0 * (di.w - dj.w) * dt - mr) / kr0;
-        if constexpr (Commit) g.mr[p] = mr;
-        ti -= mr;
-        tj += mr;
-      } else {
-        const double mr = rolling_moment(g.mr[p], g.rkr[p], g.rcap[p], fn, di.w - dj.w, dt);
-        if (e3 && g.rkr[p] > 0) er += std::fabs(mr) * std::fabs(g.mr[p] - g.rkr[p] * (di.w - dj.w) * dt - mr) / g.rkr[p];
-        if constexpr (Commit) g.mr[p] = mr;
-        ti -= mr;
-        tj += mr;
-      }
+      // the effective rule: r F^n caps M_r and r scales k_r; r = 1 otherwise (x * 1.0 == x: the total rule's arithmetic)
+      const double rr = g.rolling_effective && S.mode != 0 ? 1.0 - S.es.pore.u / S.es.pore.sigma_ini : 1.0;
+      const double mr = rolling_update(g.mr[p], rr * kr0, g.rcap[p], rr * fn, di.w - dj.w, dt, e3, er);
+      if constexpr (Commit) g.mr[p] = mr;
+      ti -= mr;
+      tj += mr;
     }
     if constexpr (Scatter) {
       fx[i] += ox; fy[i] += oy; tq[i] -= ti;
@@ -189,27 +174,12 @@ template <class Law, bool Per = false, bool Scatter = false>
         const double rb = di.r * dj.r / (di.r + dj.r);
         kr0 = Law::iwan_stiffness(params[C.law], S, fn, T_dc[k]) * (rb * rb);
       }
-      if (g.rolling_effective) {
-        const double rr = S.mode != 0 ? 1.0 - S.es.pore.u / S.es.pore.sigma_ini : 1.0;
-        const double kr = rr * kr0;
-        const double mr = rolling_moment(g.mr[p], kr, g.rcap[p], rr * fn, di.w - dj.w, dt);
-        if (e3 && kr > 0) er += std::fabs(mr) * std::fabs(g.mr[p] - kr * (di.w - dj.w) * dt - mr) / kr;
-        g.mr[p] = mr;
-        ti -= mr;
-        tj += mr;
-      } else if (g.rolling_iwan) {
-        const double mr = rolling_moment(g.mr[p], kr0, g.rcap[p], fn, di.w - dj.w, dt);
-        if (e3 && kr0 > 0) er += std::fabs(mr) * std::fabs(g.mr[p] - kr0 * (di.w - dj.w) * dt - mr) / kr0;
-        g.mr[p] = mr;
-        ti -= mr;
-        tj += mr;
-      } else {
-        const double mr = rolling_moment(g.mr[p], g.rkr[p], g.rcap[p], fn, di.w - dj.w, dt);
-        if (e3 && g.rkr[p] > 0) er += std::fabs(mr) * std::fabs(g.mr[p] - g.rkr[p] * (di.w - dj.w) * dt - mr) / g.rkr[p];
-        g.mr[p] = mr;
-        ti -= mr;
-        tj += mr;
-      }
+      // the effective rule: r F^n caps M_r and r scales k_r; r = 1 otherwise (x * 1.0 == x: the total rule's arithmetic)
+      const double rr = g.rolling_effective && S.mode != 0 ? 1.0 - S.es.pore.u / S.es.pore.sigma_ini : 1.0;
+      const double mr = rolling_update(g.mr[p], rr * kr0, g.rcap[p], rr * fn, di.w - dj.w, dt, e3, er);
+      g.mr[p] = mr;
+      ti -= mr;
+      tj += mr;
     }
     if constexpr (Scatter) {
       fx[i] += ox; fy[i] += oy; tq[i] -= ti;
@@ -265,23 +235,9 @@ template <class Law, bool Commit>
       const double rr = g.rolling_effective && S.mode != 0 ? 1.0 - S.es.pore.u / S.es.pore.sigma_ini : 1.0;
       double kr0 = g.wrkr[p];  // k_t R^2, or the Iwan stiffness times R^2 (set_rolling_stiffness)
       if (g.rolling_iwan && C.shaking && kr0 > 0) kr0 = Law::iwan_stiffness(params[C.law], S, fn, 2.0 * r[i]) * (r[i] * r[i]);
-      if (g.rolling_effective) {
-        const double kr = rr * kr0;
-        const double mr = rolling_moment(g.wmr[p], kr, g.wrcap[p], rr * fn, w[i], dt);
-        if (e3 && kr > 0) er += std::fabs(mr) * std::fabs(g.wmr[p] - kr * w[i] * dt - mr) / kr;
-        if constexpr (Commit) g.wmr[p] = mr;
-        otq[o] -= mr;
-      } else if (g.rolling_iwan) {
-        const double mr = rolling_moment(g.wmr[p], kr0, g.wrcap[p], fn, w[i], dt);
-        if (e3 && kr0 > 0) er += std::fabs(mr) * std::fabs(g.wmr[p] - kr0 * w[i] * dt - mr) / kr0;
-        if constexpr (Commit) g.wmr[p] = mr;
-        otq[o] -= mr;
-      } else {
-        const double mr = rolling_moment(g.wmr[p], g.wrkr[p], g.wrcap[p], fn, w[i], dt);
-        if (e3 && g.wrkr[p] > 0) er += std::fabs(mr) * std::fabs(g.wmr[p] - g.wrkr[p] * w[i] * dt - mr) / g.wrkr[p];
-        if constexpr (Commit) g.wmr[p] = mr;
-        otq[o] -= mr;
-      }
+      const double mr = rolling_update(g.wmr[p], rr * kr0, g.wrcap[p], rr * fn, w[i], dt, e3, er);
+      if constexpr (Commit) g.wmr[p] = mr;
+      otq[o] -= mr;
     }
     opow[o] = ofx[o] * vw.x + ofy[o] * vw.y;
     g.wfn[p] = fn;
