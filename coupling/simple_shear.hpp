@@ -55,9 +55,9 @@ struct SimpleShearSpec {
   // top walls extend one width past the seam on either side, the base and platen disc layers span the period
   // (docs/effective-stress.md §10.5). false: the laminar box with rigid side segments, as before.
   bool periodic = false;
-  // the rolling cap of the iwan_* contacts (dem Model::set_rolling_cap_rule, docs/dem.md): "total" (μ_r R̄ F^n, the
-  // default) or "effective" (μ_r R̄ r F^n and r k_r, r = 1 − u/σ_ini; #20 item 2)
-  std::string rolling_cap_rule = "total";
+  // the rolling cap of the iwan_* contacts (dem Model::set_rolling_cap_rule, docs/dem.md): "effective" (μ_r R̄ r F^n and
+  // r k_r, r = 1 − u/σ_ini; the default, as run.rolling_cap_rule) or "total" (μ_r R̄ F^n, the rule before 2026-12-24)
+  std::string rolling_cap_rule = "effective";
   // the rolling spring of the iwan_* contacts (dem Model::set_rolling_stiffness): "static_kt" (k_t R̄², the default) or
   // "iwan" (the contact's Iwan first-branch shear stiffness S κ G0/d_c · R̄² after store_fb0; docs/effective-stress.md §10.6)
   std::string rolling_stiffness = "static_kt";

@@ -56,7 +56,7 @@ std::vector<KeySpec> build() {
       F("run.dt_s", "s", 0, 1, "auto", "time step; auto = dt_safety·√(m_min/k_max); above dt_crit is an error"),
       F("run.dt_safety", "-", 1e-3, 0.5, "0.2", "safety factor f_s of the automatic time step"),
       S("run.rolling_stiffness", "static_kt", {"static_kt", "iwan"}, "rolling spring of iwan_* contacts: static_kt = k_t R̄²; iwan = the contact's Iwan first-branch shear stiffness S κ G0/d_c · R̄² after the settle (docs/dem.md, docs/effective-stress.md §10.6)"),
-      S("run.rolling_cap_rule", "total", {"total", "effective"}, "rolling cap of iwan_* contacts: total = μ_r R̄ F^n; effective = μ_r R̄ r F^n and r k_r (r = 1 − u/σ_ini; docs/dem.md, docs/effective-stress.md §10.6)"),
+      S("run.rolling_cap_rule", "effective", {"effective", "total"}, "rolling cap of iwan_* contacts: effective = μ_r R̄ r F^n and r k_r (r = 1 − u/σ_ini; the default: a liquefied contact loses its rolling resistance with its friction); total = μ_r R̄ F^n (the rule before 2026-12-24; docs/dem.md, docs/effective-stress.md §10.6)"),
       F("run.gravity_m_per_s2", "m/s²", 0, 1000, "9.81", "gravity", 5, 30, "given in g or in gal?"),
       // geometry
       S("geometry.kind", "", {"box", "gmsh"}, "a rectangular box, or regions from a gmsh .geo file", true),

@@ -1,7 +1,7 @@
 // geometry.periodic_x (issue #20 item 6, docs/effective-stress.md §10.5): the small column of
 // tests/ground/quiet_column.toml periodic in x. The model has no side walls and wraps in x, and a zero motion
 // leaves it at rest (the quiet start holds without walls too: rms speed < 1e-5 m/s over 2 s). The run also sets
-// run.rolling_cap_rule = effective (the same as total while u = 0) and checks that the model got it. Its settled σ'_v
+// run.rolling_cap_rule = total (the same as the default effective while u = 0) and checks that the model got it. Its settled σ'_v
 // in 1.5 m bands over the period against the discs' own buoyant weight above each band's middle is printed, not
 // checked: on this 212-disc column the Love–Weber band reads −12.5 % / +1.8 % periodic and −12.2 % / +1.7 % with
 // the rigid walls (the band measure's scatter on a thin column, not the seam). A gmsh case with the key is
@@ -22,7 +22,7 @@ using namespace ryudo;
 TEST_CASE("a periodic column: no side walls, its weight on the base, at rest under a zero motion") {
   const auto file = test::source("tests/ground/quiet_column.toml");
   const auto cs = io::CaseFile::load(file, {"outputs.vtu_interval_s=100", "geometry.periodic_x=true", "stages.shake.duration_s=2.0",
-                                                "run.rolling_cap_rule=effective", "run.rolling_stiffness=static_kt"});
+                                                "run.rolling_cap_rule=total", "run.rolling_stiffness=static_kt"});
   coupling::RunOptions o;
   o.out_root = "test_out/ground_periodic";
   o.threads = 1;
@@ -35,7 +35,7 @@ TEST_CASE("a periodic column: no side walls, its weight on the base, at rest und
       CHECK(m.periodic_x());
       CHECK(m.periodic_length() == 12.0);
       CHECK(m.wall_count() == 1);  // the base only
-      CHECK(m.rolling_cap_rule() == dem::Model::RollingCapRule::effective);  // run.rolling_cap_rule (u = 0 at rest: as total)
+      CHECK(m.rolling_cap_rule() == dem::Model::RollingCapRule::total);  // run.rolling_cap_rule (u = 0 at rest: as effective)
       double ytop = -1e300, ybot = 1e300, R = 0;
       for (std::size_t s = 0; s < m.size(); ++s) {
         ytop = std::max(ytop, m.y()[s] + m.radius()[s]);
@@ -88,7 +88,7 @@ TEST_CASE("run.rolling_stiffness = iwan reaches the model of a case") {
   o.test_shake_hook = [&](dem::Model& m) {
     if (seen++ == 0) {
       CHECK(m.rolling_stiffness() == dem::Model::RollingStiffness::iwan);
-      CHECK(m.rolling_cap_rule() == dem::Model::RollingCapRule::total);
+      CHECK(m.rolling_cap_rule() == dem::Model::RollingCapRule::effective);  // the case default since 2026-12-24
     }
   };
   REQUIRE(coupling::run_case(cs, o) == 0);

@@ -119,7 +119,8 @@ TEST_CASE("periodic specimen: no side walls, built and cycled; the specimen file
   };
   CHECK_FALSE(read_simple_shear_case(write("")).spec.periodic);
   CHECK(read_simple_shear_case(write("periodic_x = true\n")).spec.periodic);
-  CHECK(read_simple_shear_case(write("")).spec.rolling_cap_rule == "total");
+  CHECK(read_simple_shear_case(write("")).spec.rolling_cap_rule == "effective");  // the default since 2026-12-24
+  CHECK(read_simple_shear_case(write("rolling_cap_rule = \"total\"\n")).spec.rolling_cap_rule == "total");
   CHECK(read_simple_shear_case(write("rolling_cap_rule = \"effective\"\n")).spec.rolling_cap_rule == "effective");
   {
     SimpleShearSpec bad = s;
