@@ -433,144 +433,54 @@ CyclicResult run_cyclic(Specimen& S, double csr, double frequency, int max_cycle
 
 }  // namespace ryudo::coupling
 
-#include <toml++/toml.h>
+#include "io/specimen.hpp"
 
 namespace ryudo::coupling {
 
+// The specimen file is read and checked by io (io/specimen.cpp); the defaults of the keys it leaves out are
+// SimpleShearSpec's and SimpleShearCase's.
 SimpleShearCase read_simple_shear_case(const std::string& path) {
-  toml::table t;
-  try {
-    t = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    throw InputError(path, fmt::format("line {}", e.source().begin.line), std::string(e.description()), "valid TOML");
-  }
+  const io::SpecimenFile f = io::read_specimen(path);
   SimpleShearCase c;
-  c.spec.source = path;
-  auto table = [&](const char* name) -> const toml::table& {
-    const toml::table* tb = t[name].as_table();
-    if (!tb) throw InputError(path, name, "missing table", std::string("[") + name + "]");
-    return *tb;
-  };
-  auto num = [&](const toml::table& tb, const std::string& where, const std::string& key, bool required, double dflt) {
-    const toml::node* n = tb.get(key);
-    if (!n) {
-      if (required) throw InputError(path, where + "." + key, "missing", "a number");
-      return dflt;
-    }
-    auto v = n->value<double>();
-    if (!v) throw InputError(path, fmt::format("{}.{} (line {})", where, key, n->source().begin.line), "not a number", "a number");
-    return *v;
-  };
-  auto list = [&](const toml::table& tb, const std::string& where, const std::string& key, std::vector<double> dflt) {
-    const toml::node* n = tb.get(key);
-    if (!n) return dflt;
-    const toml::array* a = n->as_array();
-    std::vector<double> out;
-    if (a)
-      for (const auto& e : *a)
-        if (auto v = e.value<double>()) out.push_back(*v);
-    if (!a || out.size() != a->size() || out.empty())
-      throw InputError(path, fmt::format("{}.{} (line {})", where, key, n->source().begin.line), "not a list of numbers",
-                       "e.g. [0.14, 0.20]");
-    return out;
-  };
-  const auto& sp = table("specimen");
-  for (auto&& [k, v] : sp) {
-    static const char* known[] = {"width_m", "height_m", "radius_m", "porosity", "unit_weight_N_per_m3", "sigma_v_Pa",
-                                  "seed", "damping_shear", "damping_consolidation", "threads",
-                                  "pack_mean_overlap", "pack_max_overlap", "iwan_equilibrium_s", "periodic_x",
-                                  "max_consolidation_s", "rolling_cap_rule", "consolidation_gravity_m_per_s2",
-                                  "rolling_stiffness"};
-    bool ok = false;
-    for (const char* q : known) ok = ok || k.str() == q;
-    if (!ok)
-      throw InputError(path, fmt::format("specimen.{} (line {})", k.str(), v.source().begin.line), "unknown key",
-                       "one of width_m, height_m, radius_m, porosity, unit_weight_N_per_m3, sigma_v_Pa, seed, "
-                       "damping_shear, damping_consolidation, threads, pack_mean_overlap, pack_max_overlap, "
-                       "iwan_equilibrium_s, periodic_x, max_consolidation_s, rolling_cap_rule, consolidation_gravity_m_per_s2, "
-                       "rolling_stiffness");
-  }
   SimpleShearSpec& s = c.spec;
-  s.width = num(sp, "specimen", "width_m", true, 0);
-  s.height = num(sp, "specimen", "height_m", true, 0);
-  s.radius = num(sp, "specimen", "radius_m", true, 0);
-  s.porosity = num(sp, "specimen", "porosity", false, 0.16);
-  s.unit_weight = num(sp, "specimen", "unit_weight_N_per_m3", true, 0);
-  s.sigma_v = num(sp, "specimen", "sigma_v_Pa", true, 0);
-  s.seed = static_cast<std::uint64_t>(num(sp, "specimen", "seed", false, 1));
-  s.damping_shear = num(sp, "specimen", "damping_shear", false, s.damping_shear);
-  s.damping_consolidation = num(sp, "specimen", "damping_consolidation", false, s.damping_consolidation);
-  s.threads = static_cast<int>(num(sp, "specimen", "threads", false, 1));
-  s.pack_mean_overlap = num(sp, "specimen", "pack_mean_overlap", false, s.pack_mean_overlap);
-  s.pack_max_overlap = num(sp, "specimen", "pack_max_overlap", false, s.pack_max_overlap);
-  s.iwan_equilibrium_s = num(sp, "specimen", "iwan_equilibrium_s", false, s.iwan_equilibrium_s);
-  s.max_consolidation_s = num(sp, "specimen", "max_consolidation_s", false, s.max_consolidation_s);
-  s.consolidation_gravity = num(sp, "specimen", "consolidation_gravity_m_per_s2", false, s.consolidation_gravity);
-  if (!(s.max_consolidation_s > 0 && s.max_consolidation_s <= 600))
-    throw InputError(path, "specimen.max_consolidation_s", fmt::format("{}", s.max_consolidation_s), "a simulated-time cap in (0, 600] s");
-  if (const toml::node* n = sp.get("rolling_stiffness")) {
-    const auto* v = n->as_string();
-    if (!v) throw InputError(path, fmt::format("specimen.rolling_stiffness (line {})", n->source().begin.line), "not a string",
-                             "\"static_kt\" or \"iwan\"");
-    s.rolling_stiffness = v->get();
-  }
-  if (const toml::node* n = sp.get("rolling_cap_rule")) {
-    const auto* v = n->as_string();
-    if (!v) throw InputError(path, fmt::format("specimen.rolling_cap_rule (line {})", n->source().begin.line), "not a string",
-                             "\"total\" or \"effective\"");
-    s.rolling_cap_rule = v->get();
-  }
-  if (const toml::node* n = sp.get("periodic_x")) {
-    const auto* v = n->as_boolean();  // not value<bool>(): it would take 1 for true
-    if (!v) throw InputError(path, fmt::format("specimen.periodic_x (line {})", n->source().begin.line), "not a boolean", "true or false");
-    s.periodic = v->get();
-  }
-  const auto& mt = table("material");
-  s.law = mt["law"].value_or(std::string("iwan_sand"));
-  for (auto&& [k, v] : mt) {
-    const std::string key(k.str());
-    if (key == "law") continue;
-    if (key == "rolling_friction") {  // a Model setting, not a law key
-      auto d = v.value<double>();
-      if (!d) throw InputError(path, fmt::format("material.rolling_friction (line {})", v.source().begin.line), "not a number", "μ_r ≥ 0");
-      s.rolling_friction = *d;
-      continue;
-    }
-    if (auto d = v.value<double>()) s.values[key] = *d;
-    else if (auto str = v.value<std::string>()) s.options[key] = *str;
-    else if (auto b = v.value<bool>()) s.options[key] = *b ? "true" : "false";
-    else throw InputError(path, fmt::format("material.{} (line {})", key, v.source().begin.line), "not a number, string or boolean", "a law key");
-  }
+  s.source = path;
+  s.width = f.width_m;
+  s.height = f.height_m;
+  s.radius = f.radius_m;
+  s.porosity = f.porosity.value_or(0.16);
+  s.unit_weight = f.unit_weight_N_per_m3;
+  s.sigma_v = f.sigma_v_Pa;
+  s.seed = static_cast<std::uint64_t>(f.seed.value_or(1));
+  s.damping_shear = f.damping_shear.value_or(s.damping_shear);
+  s.damping_consolidation = f.damping_consolidation.value_or(s.damping_consolidation);
+  s.threads = static_cast<int>(f.threads.value_or(1));
+  s.pack_mean_overlap = f.pack_mean_overlap.value_or(s.pack_mean_overlap);
+  s.pack_max_overlap = f.pack_max_overlap.value_or(s.pack_max_overlap);
+  s.iwan_equilibrium_s = f.iwan_equilibrium_s.value_or(s.iwan_equilibrium_s);
+  s.max_consolidation_s = f.max_consolidation_s.value_or(s.max_consolidation_s);
+  s.consolidation_gravity = f.consolidation_gravity_m_per_s2.value_or(s.consolidation_gravity);
+  s.rolling_stiffness = f.rolling_stiffness.value_or(s.rolling_stiffness);
+  s.rolling_cap_rule = f.rolling_cap_rule.value_or(s.rolling_cap_rule);
+  s.periodic = f.periodic_x.value_or(s.periodic);
+  s.law = f.law;
+  s.rolling_friction = f.rolling_friction.value_or(s.rolling_friction);
+  s.values = f.law_values;
+  s.options = f.law_options;
   (void)dem::make_law(s.law, s.values, s.options, path, "material");  // validates the law keys now
-  if (const toml::table* ts = t["test"].as_table()) {
-    c.frequency = num(*ts, "test", "frequency_Hz", false, c.frequency);
-    c.csr = list(*ts, "test", "csr", c.csr);
-    c.radii = list(*ts, "test", "radii_m", {s.radius});
-    c.max_cycles = static_cast<int>(num(*ts, "test", "max_cycles", false, c.max_cycles));
-    c.monotonic_gamma = num(*ts, "test", "monotonic_gamma", false, c.monotonic_gamma);
-    c.monotonic_rate = num(*ts, "test", "monotonic_rate_per_s", false, c.monotonic_rate);
-    const auto w = list(*ts, "test", "g_fit_window", {c.g_fit_lo, c.g_fit_hi});
-    if (w.size() != 2 || !(w[0] >= 0 && w[1] > w[0]))
-      throw InputError(path, "test.g_fit_window", fmt::format("{} values", w.size()), "[lo, hi] strains, 0 ≤ lo < hi");
-    c.g_fit_lo = w[0];
-    c.g_fit_hi = w[1];
-    if (const toml::node* gm = ts->get("g_measure")) {
-      const auto v = gm->value<std::string>();
-      if (!v || (*v != "window" && *v != "small_cycles"))
-        throw InputError(path, fmt::format("test.g_measure (line {})", gm->source().begin.line), v ? "\"" + *v + "\"" : "not a string",
-                         "\"window\" or \"small_cycles\"");
-      c.g_measure = *v;
-    }
-    c.small_amplitude = num(*ts, "test", "small_amplitude", false, c.small_amplitude);
-    c.small_frequency = num(*ts, "test", "small_frequency_Hz", false, c.small_frequency);
-    if (!(c.small_amplitude > 0 && c.small_amplitude < 0.01))
-      throw InputError(path, "test.small_amplitude", fmt::format("{}", c.small_amplitude), "a strain amplitude in (0, 0.01)");
-    if (!(c.small_frequency > 0)) throw InputError(path, "test.small_frequency_Hz", fmt::format("{}", c.small_frequency), "> 0 Hz");
-    if (!(c.frequency > 0)) throw InputError(path, "test.frequency_Hz", fmt::format("{}", c.frequency), "> 0 Hz");
-    if (c.max_cycles < 1) throw InputError(path, "test.max_cycles", fmt::format("{}", c.max_cycles), "≥ 1");
-  } else {
-    c.radii = {s.radius};
+  c.radii = f.radii_m.value_or(std::vector<double>{s.radius});
+  if (!f.has_test) return c;
+  c.frequency = f.frequency_Hz.value_or(c.frequency);
+  c.csr = f.csr.value_or(c.csr);
+  c.max_cycles = static_cast<int>(f.max_cycles.value_or(c.max_cycles));
+  c.monotonic_gamma = f.monotonic_gamma.value_or(c.monotonic_gamma);
+  c.monotonic_rate = f.monotonic_rate_per_s.value_or(c.monotonic_rate);
+  if (f.g_fit_window) {
+    c.g_fit_lo = (*f.g_fit_window)[0];
+    c.g_fit_hi = (*f.g_fit_window)[1];
   }
+  c.g_measure = f.g_measure.value_or(c.g_measure);
+  c.small_amplitude = f.small_amplitude.value_or(c.small_amplitude);
+  c.small_frequency = f.small_frequency_Hz.value_or(c.small_frequency);
   return c;
 }
 

@@ -8,7 +8,6 @@
 // hence the assembly's G, proportional to the local stress; σ'v(z) = γ' z), tolerance 10 %; σ'v(z) in
 // bands against γ' z (5 %); the frequency resolution; the two widths against each other (lateral walls).
 #include <fmt/format.h>
-#include <toml++/toml.h>
 
 #include <cmath>
 #include <cstdio>
@@ -24,6 +23,7 @@
 #include "dem/model.hpp"
 #include "dem/settle.hpp"
 #include "io/case.hpp"
+#include "io/specimen.hpp"
 #include "verification/ground/ground_column.hpp"
 #include "verification/report.hpp"
 
@@ -50,27 +50,13 @@ struct ColumnResult {
   double coordination = 0;  // 2 × disc–disc contacts / discs at the start of the shake (the fabric, §10.5)
 };
 
-std::string material_text(const std::string& file, const std::string& name) {
-  toml::table t;
-  try {
-    t = toml::parse_file(file);
-  } catch (const toml::parse_error& e) {
-    throw InputError(file, fmt::format("line {}", e.source().begin.line), std::string(e.description()), "valid TOML");
-  }
-  const toml::table* mt = t["materials"][name].as_table();
-  if (!mt) throw InputError(file, "materials." + name, "no such material", "a [materials.<name>] table");
-  toml::table m = *mt;
-  m.insert_or_assign("group", "box");
-  m.insert_or_assign("law", "iwan_dry");  // the skeleton: no pore pressure
-  std::ostringstream s;
-  s << m;
-  return s.str();
-}
+// the layer's [materials.<name>] with its `iwan_dry` twin (the skeleton: no pore pressure), read by io
+io::LayerMaterial layer_material(const Layer& L) { return io::read_layer_material(L.case_file, L.name, "box", "iwan_dry"); }
 
 ColumnResult run_column(const Layer& L, double W, const std::filesystem::path& out, Report& rep) {
-  const std::string mat = material_text(L.case_file, L.name);
-  toml::table mt = toml::parse(mat);
-  const double gt = mt["unit_weight_N_per_m3"].value_or(0.0);
+  const io::LayerMaterial lm = layer_material(L);
+  const std::string& mat = lm.toml;
+  const double gt = lm.unit_weight_N_per_m3.value_or(0.0);
   const double dt_m = 0.005;
   const auto acc = broadband_motion(L.f_lo, L.f_hi, L.rms, dt_m, L.duration, 1);
   std::string mot = fmt::format("# units = m/s2\n# dt = {}\n", dt_m);
@@ -210,7 +196,7 @@ history_interval_s = 0.05
 struct ElementG {
   std::vector<double> interior, secant, median, coordination;  // median: G over the band-median interior strain (robust to rattlers)
 };
-ElementG element_G(const toml::table& mt, const std::string& source, double sigma_v, int seeds, bool periodic, double hz,
+ElementG element_G(const io::LayerMaterial& mt, const std::string& source, double sigma_v, int seeds, bool periodic, double hz,
                    const std::string& rolling) {
   coupling::SimpleShearSpec s;
   s.rolling_stiffness = rolling;
@@ -218,20 +204,25 @@ ElementG element_G(const toml::table& mt, const std::string& source, double sigm
   s.width = s.height = 12.0;
   s.periodic = periodic;
   s.max_consolidation_s = 60.0;  // a marginal seed of the stress-relief packing creeps for longer than 20 s (§10.5)
-  s.radius = mt["radius_m"].value_or(0.3);
-  s.porosity = mt["porosity"].value_or(0.16);
-  s.unit_weight = mt["unit_weight_N_per_m3"].value_or(19e3);
+  s.radius = mt.radius_m.value_or(0.3);
+  s.porosity = mt.porosity.value_or(0.16);
+  s.unit_weight = mt.unit_weight_N_per_m3.value_or(19e3);
   s.sigma_v = sigma_v;
   s.law = "iwan_dry";
-  s.rolling_friction = mt["rolling_friction"].value_or(0.0);
+  s.rolling_friction = mt.rolling_friction.value_or(0.0);
   s.pack_mean_overlap = 2e-4;
   s.pack_max_overlap = 5e-3;
-  for (const char* k : {"kn_N_per_m", "kt_N_per_m", "friction_deg", "contact_G_factor", "G_Pa", "tau_max_Pa", "sigma_ini_Pa",
-                        "tan_phi_max"})
-    if (auto v = mt[k].value<double>()) s.values[k] = *v;
+  const std::pair<const char*, const std::optional<double>*> nums[] = {
+      {"kn_N_per_m", &mt.kn_N_per_m}, {"kt_N_per_m", &mt.kt_N_per_m}, {"friction_deg", &mt.friction_deg},
+      {"contact_G_factor", &mt.contact_G_factor}, {"G_Pa", &mt.G_Pa}, {"tau_max_Pa", &mt.tau_max_Pa},
+      {"sigma_ini_Pa", &mt.sigma_ini_Pa}, {"tan_phi_max", &mt.tan_phi_max}};
+  for (const auto& [k, v] : nums)
+    if (*v) s.values[k] = **v;
   if (!s.values.count("friction_deg")) s.values["friction_deg"] = 30.0;  // the case schema's default
-  for (const char* k : {"contact_area", "shear_update", "iwan"})
-    if (auto v = mt[k].value<std::string>()) s.options[k] = *v;
+  const std::pair<const char*, const std::optional<std::string>*> opts[] = {
+      {"contact_area", &mt.contact_area}, {"shear_update", &mt.shear_update}, {"iwan", &mt.iwan}};
+  for (const auto& [k, v] : opts)
+    if (*v) s.options[k] = **v;
   ElementG e;
   for (int i = 0; i < seeds; ++i) {
     coupling::SimpleShearSpec si = s;
@@ -278,9 +269,9 @@ void run(Report& rep) {
   }
   const char* outd = std::getenv("RYUDO_OUT");
   const auto out = std::filesystem::path(outd ? outd : "out") / "verification" / "ground";
-  toml::table mt = toml::parse(material_text(L.case_file, L.name));
-  const double G = mt["G_Pa"].value_or(0.0), sig = mt["sigma_ini_Pa"].value_or(0.0), gt = mt["unit_weight_N_per_m3"].value_or(0.0);
-  const double kappa = mt["contact_G_factor"].value_or(1.0);
+  const io::LayerMaterial mt = layer_material(L);
+  const double G = mt.G_Pa.value_or(0.0), sig = mt.sigma_ini_Pa.value_or(0.0), gt = mt.unit_weight_N_per_m3.value_or(0.0);
+  const double kappa = mt.contact_G_factor.value_or(1.0);
   const std::string cn = "ground/yodogawa_damaged/" + L.name;
   rep.info(cn, "layer G_Pa (Pa)", G);
   rep.info(cn, "layer sigma_ini_Pa (Pa)", sig);

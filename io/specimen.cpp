@@ -1,0 +1,193 @@
+#include "io/specimen.hpp"
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include <sstream>
+
+#include "core/error.hpp"
+
+namespace ryudo::io {
+
+SpecimenFile read_specimen(const std::string& path) {
+  toml::table t;
+  try {
+    t = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw InputError(path, fmt::format("line {}", e.source().begin.line), std::string(e.description()), "valid TOML");
+  }
+  SpecimenFile f;
+  f.file = path;
+  auto table = [&](const char* name) -> const toml::table& {
+    const toml::table* tb = t[name].as_table();
+    if (!tb) throw InputError(path, name, "missing table", std::string("[") + name + "]");
+    return *tb;
+  };
+  auto opt = [&](const toml::table& tb, const std::string& where, const std::string& key) -> std::optional<double> {
+    const toml::node* n = tb.get(key);
+    if (!n) return std::nullopt;
+    auto v = n->value<double>();
+    if (!v) throw InputError(path, fmt::format("{}.{} (line {})", where, key, n->source().begin.line), "not a number", "a number");
+    return *v;
+  };
+  auto req = [&](const toml::table& tb, const std::string& where, const std::string& key) {
+    if (!tb.get(key)) throw InputError(path, where + "." + key, "missing", "a number");
+    return *opt(tb, where, key);
+  };
+  auto list = [&](const toml::table& tb, const std::string& where, const std::string& key) -> std::optional<std::vector<double>> {
+    const toml::node* n = tb.get(key);
+    if (!n) return std::nullopt;
+    const toml::array* a = n->as_array();
+    std::vector<double> out;
+    if (a)
+      for (const auto& e : *a)
+        if (auto v = e.value<double>()) out.push_back(*v);
+    if (!a || out.size() != a->size() || out.empty())
+      throw InputError(path, fmt::format("{}.{} (line {})", where, key, n->source().begin.line), "not a list of numbers",
+                       "e.g. [0.14, 0.20]");
+    return out;
+  };
+  auto text = [&](const toml::table& tb, const std::string& where, const std::string& key,
+                  const std::string& expected) -> std::optional<std::string> {
+    const toml::node* n = tb.get(key);
+    if (!n) return std::nullopt;
+    const auto* v = n->as_string();
+    if (!v) throw InputError(path, fmt::format("{}.{} (line {})", where, key, n->source().begin.line), "not a string", expected);
+    return v->get();
+  };
+  const auto& sp = table("specimen");
+  for (auto&& [k, v] : sp) {
+    static const char* known[] = {"width_m", "height_m", "radius_m", "porosity", "unit_weight_N_per_m3", "sigma_v_Pa",
+                                  "seed", "damping_shear", "damping_consolidation", "threads",
+                                  "pack_mean_overlap", "pack_max_overlap", "iwan_equilibrium_s", "periodic_x",
+                                  "max_consolidation_s", "rolling_cap_rule", "consolidation_gravity_m_per_s2",
+                                  "rolling_stiffness"};
+    bool ok = false;
+    for (const char* q : known) ok = ok || k.str() == q;
+    if (!ok)
+      throw InputError(path, fmt::format("specimen.{} (line {})", k.str(), v.source().begin.line), "unknown key",
+                       "one of width_m, height_m, radius_m, porosity, unit_weight_N_per_m3, sigma_v_Pa, seed, "
+                       "damping_shear, damping_consolidation, threads, pack_mean_overlap, pack_max_overlap, "
+                       "iwan_equilibrium_s, periodic_x, max_consolidation_s, rolling_cap_rule, consolidation_gravity_m_per_s2, "
+                       "rolling_stiffness");
+  }
+  f.width_m = req(sp, "specimen", "width_m");
+  f.height_m = req(sp, "specimen", "height_m");
+  f.radius_m = req(sp, "specimen", "radius_m");
+  f.porosity = opt(sp, "specimen", "porosity");
+  f.unit_weight_N_per_m3 = req(sp, "specimen", "unit_weight_N_per_m3");
+  f.sigma_v_Pa = req(sp, "specimen", "sigma_v_Pa");
+  f.seed = opt(sp, "specimen", "seed");
+  f.damping_shear = opt(sp, "specimen", "damping_shear");
+  f.damping_consolidation = opt(sp, "specimen", "damping_consolidation");
+  f.threads = opt(sp, "specimen", "threads");
+  f.pack_mean_overlap = opt(sp, "specimen", "pack_mean_overlap");
+  f.pack_max_overlap = opt(sp, "specimen", "pack_max_overlap");
+  f.iwan_equilibrium_s = opt(sp, "specimen", "iwan_equilibrium_s");
+  f.max_consolidation_s = opt(sp, "specimen", "max_consolidation_s");
+  f.consolidation_gravity_m_per_s2 = opt(sp, "specimen", "consolidation_gravity_m_per_s2");
+  if (f.max_consolidation_s && !(*f.max_consolidation_s > 0 && *f.max_consolidation_s <= 600))
+    throw InputError(path, "specimen.max_consolidation_s", fmt::format("{}", *f.max_consolidation_s),
+                     "a simulated-time cap in (0, 600] s");
+  f.rolling_stiffness = text(sp, "specimen", "rolling_stiffness", "\"static_kt\" or \"iwan\"");
+  f.rolling_cap_rule = text(sp, "specimen", "rolling_cap_rule", "\"total\" or \"effective\"");
+  if (const toml::node* n = sp.get("periodic_x")) {
+    const auto* v = n->as_boolean();  // not value<bool>(): it would take 1 for true
+    if (!v) throw InputError(path, fmt::format("specimen.periodic_x (line {})", n->source().begin.line), "not a boolean", "true or false");
+    f.periodic_x = v->get();
+  }
+  const auto& mt = table("material");
+  if (const toml::node* n = mt.get("law")) {
+    const auto* v = n->as_string();
+    if (!v)
+      throw InputError(path, fmt::format("material.law (line {})", n->source().begin.line), "not a string",
+                       "a law name, e.g. \"iwan_sand\"");
+    f.law = v->get();
+  }
+  for (auto&& [k, v] : mt) {
+    const std::string key(k.str());
+    if (key == "law") continue;
+    if (key == "rolling_friction") {  // a Model setting, not a law key
+      auto d = v.value<double>();
+      if (!d) throw InputError(path, fmt::format("material.rolling_friction (line {})", v.source().begin.line), "not a number", "μ_r ≥ 0");
+      f.rolling_friction = *d;
+      continue;
+    }
+    if (auto d = v.value<double>()) f.law_values[key] = *d;
+    else if (auto str = v.value<std::string>()) f.law_options[key] = *str;
+    else if (auto b = v.value<bool>()) f.law_options[key] = *b ? "true" : "false";
+    else throw InputError(path, fmt::format("material.{} (line {})", key, v.source().begin.line), "not a number, string or boolean", "a law key");
+  }
+  if (const toml::table* ts = t["test"].as_table()) {
+    f.has_test = true;
+    f.frequency_Hz = opt(*ts, "test", "frequency_Hz");
+    f.csr = list(*ts, "test", "csr");
+    f.radii_m = list(*ts, "test", "radii_m");
+    f.max_cycles = opt(*ts, "test", "max_cycles");
+    f.monotonic_gamma = opt(*ts, "test", "monotonic_gamma");
+    f.monotonic_rate_per_s = opt(*ts, "test", "monotonic_rate_per_s");
+    f.g_fit_window = list(*ts, "test", "g_fit_window");
+    if (const auto& w = f.g_fit_window; w && (w->size() != 2 || !((*w)[0] >= 0 && (*w)[1] > (*w)[0])))
+      throw InputError(path, "test.g_fit_window", fmt::format("{} values", w->size()), "[lo, hi] strains, 0 ≤ lo < hi");
+    if (const toml::node* gm = ts->get("g_measure")) {
+      const auto v = gm->value<std::string>();
+      if (!v || (*v != "window" && *v != "small_cycles"))
+        throw InputError(path, fmt::format("test.g_measure (line {})", gm->source().begin.line), v ? "\"" + *v + "\"" : "not a string",
+                         "\"window\" or \"small_cycles\"");
+      f.g_measure = *v;
+    }
+    f.small_amplitude = opt(*ts, "test", "small_amplitude");
+    f.small_frequency_Hz = opt(*ts, "test", "small_frequency_Hz");
+    if (f.small_amplitude && !(*f.small_amplitude > 0 && *f.small_amplitude < 0.01))
+      throw InputError(path, "test.small_amplitude", fmt::format("{}", *f.small_amplitude), "a strain amplitude in (0, 0.01)");
+    if (f.small_frequency_Hz && !(*f.small_frequency_Hz > 0))
+      throw InputError(path, "test.small_frequency_Hz", fmt::format("{}", *f.small_frequency_Hz), "> 0 Hz");
+    if (f.frequency_Hz && !(*f.frequency_Hz > 0))
+      throw InputError(path, "test.frequency_Hz", fmt::format("{}", *f.frequency_Hz), "> 0 Hz");
+    if (f.max_cycles && static_cast<int>(*f.max_cycles) < 1)
+      throw InputError(path, "test.max_cycles", fmt::format("{}", static_cast<int>(*f.max_cycles)), "≥ 1");
+  }
+  return f;
+}
+
+LayerMaterial read_layer_material(const std::string& file, const std::string& name, const std::string& group,
+                                  const std::string& law) {
+  toml::table t;
+  try {
+    t = toml::parse_file(file);
+  } catch (const toml::parse_error& e) {
+    throw InputError(file, fmt::format("line {}", e.source().begin.line), std::string(e.description()), "valid TOML");
+  }
+  const toml::table* mt = t["materials"][name].as_table();
+  if (!mt) throw InputError(file, "materials." + name, "no such material", "a [materials.<name>] table");
+  toml::table m = *mt;
+  m.insert_or_assign("group", group);
+  m.insert_or_assign("law", law);
+  std::ostringstream s;
+  s << m;
+  LayerMaterial r;
+  r.file = file;
+  r.name = name;
+  r.toml = s.str();
+  const toml::table back = toml::parse(r.toml);  // the numbers as the generated case will read them (through the text)
+  auto num = [&](const char* k) { return back[k].value<double>(); };
+  auto str = [&](const char* k) { return back[k].value<std::string>(); };
+  r.radius_m = num("radius_m");
+  r.porosity = num("porosity");
+  r.unit_weight_N_per_m3 = num("unit_weight_N_per_m3");
+  r.rolling_friction = num("rolling_friction");
+  r.kn_N_per_m = num("kn_N_per_m");
+  r.kt_N_per_m = num("kt_N_per_m");
+  r.friction_deg = num("friction_deg");
+  r.contact_G_factor = num("contact_G_factor");
+  r.G_Pa = num("G_Pa");
+  r.tau_max_Pa = num("tau_max_Pa");
+  r.sigma_ini_Pa = num("sigma_ini_Pa");
+  r.tan_phi_max = num("tan_phi_max");
+  r.contact_area = str("contact_area");
+  r.shear_update = str("shear_update");
+  r.iwan = str("iwan");
+  return r;
+}
+
+}  // namespace ryudo::io

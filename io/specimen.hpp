@@ -1,0 +1,57 @@
+#pragma once
+// The element-test input files, read by io only (#22 item 1):
+//   * a specimen file (cases/cyclic_simple_shear/specimen.toml): [specimen], [material] (the law and its
+//     keys), [test] — io::read_specimen gives it typed, every key checked by name and type with the file,
+//     the key, its line and what was expected in the error (InputError, exit 2); a key left out is absent
+//     here (nullopt) and coupling::read_simple_shear_case puts its default (coupling/simple_shear.hpp);
+//   * one [materials.<name>] of a case as `ryudo verify ground` builds its columns and element from it
+//     (io::read_layer_material: the table as TOML text with `group` and `law` replaced, and its numbers).
+// The law keys of [material] stay a name → value map here: dem::make_law checks them (its keys depend
+// on the law), called by coupling right after this reader, before any work.
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace ryudo::io {
+
+struct SpecimenFile {
+  std::string file;  // the path it was read from (messages)
+  // [specimen] (required: width_m, height_m, radius_m, unit_weight_N_per_m3, sigma_v_Pa)
+  double width_m = 0, height_m = 0, radius_m = 0, unit_weight_N_per_m3 = 0, sigma_v_Pa = 0;
+  std::optional<double> porosity, seed, damping_shear, damping_consolidation, threads, pack_mean_overlap, pack_max_overlap,
+      iwan_equilibrium_s, max_consolidation_s, consolidation_gravity_m_per_s2;
+  std::optional<std::string> rolling_stiffness, rolling_cap_rule;
+  std::optional<bool> periodic_x;
+  // [material]
+  std::string law = "iwan_sand";
+  std::optional<double> rolling_friction;           // μ_r (a Model setting, not a law key)
+  std::map<std::string, double> law_values;         // the law's numeric keys (dem::make_law)
+  std::map<std::string, std::string> law_options;   // its string keys; booleans as "true" / "false"
+  // [test] (absent table: has_test = false)
+  bool has_test = false;
+  std::optional<double> frequency_Hz, max_cycles, monotonic_gamma, monotonic_rate_per_s, small_amplitude,
+      small_frequency_Hz;
+  std::optional<std::vector<double>> csr, radii_m, g_fit_window;
+  std::optional<std::string> g_measure;  // "window" | "small_cycles"
+};
+
+// Reads and checks a specimen file (syntax, tables, key names and types, the ranges of max_consolidation_s,
+// g_fit_window, g_measure, small_amplitude, small_frequency_Hz, frequency_Hz, max_cycles).
+SpecimenFile read_specimen(const std::string& path);
+
+// One [materials.<name>] of a case file, for `ryudo verify ground`.
+struct LayerMaterial {
+  std::string file, name;
+  std::string toml;  // the table with `group` and `law` replaced, as TOML text (toml++'s spelling), for a generated case
+  // its numbers and options as written (absent: nullopt)
+  std::optional<double> radius_m, porosity, unit_weight_N_per_m3, rolling_friction, kn_N_per_m, kt_N_per_m, friction_deg,
+      contact_G_factor, G_Pa, tau_max_Pa, sigma_ini_Pa, tan_phi_max;
+  std::optional<std::string> contact_area, shear_update, iwan;
+};
+LayerMaterial read_layer_material(const std::string& case_file, const std::string& name, const std::string& group,
+                                  const std::string& law);
+
+}  // namespace ryudo::io
