@@ -8,7 +8,6 @@
 // <out>/calibrate/<name>.toml ([materials.<name>] alpha, beta) and prints the --set lines.
 // Exit 0 when every target is met within a half cycle, 1 otherwise.
 #include <fmt/format.h>
-#include <toml++/toml.h>
 
 #include <cmath>
 #include <fstream>
@@ -19,6 +18,7 @@
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "coupling/simple_shear.hpp"
+#include "io/specimen.hpp"
 #include "verification/element/calibrate.hpp"
 
 namespace {
@@ -40,54 +40,23 @@ Opts o;
 // [materials.<name>] of a case or params file: G_Pa, K_Pa, tau_max_Pa, sigma_ini_Pa (required), K_pp_Pa,
 // alpha, beta, R_L20, R_L5, gamma_tv, m_v, energy (optional).
 Material load(const std::string& file, std::string& name, Opts& opt) {
-  toml::table t;
-  try {
-    t = toml::parse_file(file);
-  } catch (const toml::parse_error& e) {
-    throw ryudo::InputError(file, fmt::format("line {}", e.source().begin.line), std::string(e.description()), "valid TOML");
-  }
-  const toml::table* mats = t["materials"].as_table();
-  if (!mats || mats->empty()) throw ryudo::InputError(file, "materials", "no [materials.*] tables", "[materials.<name>]");
-  const toml::table* mt = nullptr;
-  std::string names;
-  for (auto&& [k, v] : *mats) {
-    names += " " + std::string(k.str());
-    if (name.empty() || k.str() == name) {
-      if (!mt) {
-        mt = v.as_table();
-        if (name.empty()) name = std::string(k.str());
-      }
-    }
-  }
-  if (!mt) throw ryudo::InputError(file, "materials." + name, "no such material", "one of:" + names);
+  const ryudo::io::ElementMaterial mt = ryudo::io::read_element_material(file, name);
+  name = mt.name;
   Material m;
-  auto get = [&](const char* key, double& dst, bool required) {
-    const toml::node* n = mt->get(key);
-    if (!n) {
-      if (required) throw ryudo::InputError(file, fmt::format("materials.{}.{}", name, key), "missing", "a number");
-      return false;
-    }
-    auto v = n->value<double>();
-    if (!v)
-      throw ryudo::InputError(file, fmt::format("materials.{}.{} (line {})", name, key, n->source().begin.line),
-                              "not a number", "a number");
-    dst = *v;
-    return true;
-  };
-  get("G_Pa", m.G0, true);
-  get("K_Pa", m.K, true);
-  get("tau_max_Pa", m.tau_max, true);
-  get("sigma_ini_Pa", m.sigma_ini, true);
-  get("K_pp_Pa", m.K_pp, false);
-  get("alpha", m.alpha, false);
-  get("beta", m.beta, false);
-  if (opt.R_L20 == 0) get("R_L20", opt.R_L20, false);
-  if (opt.R_L5 == 0) get("R_L5", opt.R_L5, false);
-  if (opt.gamma_tv < 0) get("gamma_tv", opt.gamma_tv, false);
-  if (const toml::node* n = mt->get("m_v"); n && n->value<std::string>()) opt.mv = *n->value<std::string>();
-  if (const toml::node* n = mt->get("energy"); n && n->value<std::string>()) opt.energy = *n->value<std::string>();
-  if (const toml::node* n = mt->get("law"); n && n->value<std::string>() && *n->value<std::string>() != "iwan_sand")
-    throw ryudo::InputError(file, fmt::format("materials.{}.law", name), "\"" + *n->value<std::string>() + "\"",
+  m.G0 = mt.G_Pa;
+  m.K = mt.K_Pa;
+  m.tau_max = mt.tau_max_Pa;
+  m.sigma_ini = mt.sigma_ini_Pa;
+  m.K_pp = mt.K_pp_Pa.value_or(m.K_pp);
+  m.alpha = mt.alpha.value_or(m.alpha);
+  m.beta = mt.beta.value_or(m.beta);
+  if (opt.R_L20 == 0) opt.R_L20 = mt.R_L20.value_or(opt.R_L20);
+  if (opt.R_L5 == 0) opt.R_L5 = mt.R_L5.value_or(opt.R_L5);
+  if (opt.gamma_tv < 0) opt.gamma_tv = mt.gamma_tv.value_or(opt.gamma_tv);
+  opt.mv = mt.m_v.value_or(opt.mv);
+  opt.energy = mt.energy.value_or(opt.energy);
+  if (mt.law && *mt.law != "iwan_sand")
+    throw ryudo::InputError(file, fmt::format("materials.{}.law", name), "\"" + *mt.law + "\"",
                             "iwan_sand (only a sand layer has α, β)");
   return m;
 }
@@ -108,26 +77,28 @@ int run_dem(const Material& m, const std::string& name, double alpha0, double be
   if (o.radius > 0) c.spec.radius = o.radius;
   std::string src = o.dem;
   if (!o.material.empty()) {
-    toml::table t = toml::parse_file(o.material);
-    const toml::table* mt = t["materials"][name].as_table();
+    const ryudo::io::ElementMaterial mt = ryudo::io::read_element_material(o.material, name);
     auto& v = c.spec.values;
     v.clear();
     c.spec.options.clear();
-    for (auto&& [k, n] : *mt) {
-      const std::string key(k.str());
-      static const char* keys[] = {"kn_N_per_m", "kt_N_per_m", "friction_deg", "contact_G_factor", "tan_phi_max", "r_min",
-                                   "iwan_elements"};
-      for (const char* q : keys)
-        if (key == q && n.value<double>()) v[key] = *n.value<double>();
-      if ((key == "iwan" || key == "m_v" || key == "energy" || key == "contact_area" || key == "shear_update" ||
-           key == "negative_u" || key == "shear_cap" || key == "eq10_energy") && n.value<std::string>())
-        c.spec.options[key] = *n.value<std::string>();
-    }
+    const std::pair<const char*, const std::optional<double>*> nums[] = {
+        {"kn_N_per_m", &mt.kn_N_per_m},   {"kt_N_per_m", &mt.kt_N_per_m}, {"friction_deg", &mt.friction_deg},
+        {"contact_G_factor", &mt.contact_G_factor}, {"tan_phi_max", &mt.tan_phi_max}, {"r_min", &mt.r_min},
+        {"iwan_elements", &mt.iwan_elements}};
+    for (const auto& [k, x] : nums)
+      if (*x) v[k] = **x;
+    const std::pair<const char*, const std::optional<std::string>*> opts[] = {
+        {"iwan", &mt.iwan}, {"m_v", &mt.m_v}, {"energy", &mt.energy}, {"contact_area", &mt.contact_area},
+        {"shear_update", &mt.shear_update}, {"eq10_energy", &mt.eq10_energy}};
+    for (const auto& [k, x] : opts)
+      if (*x) c.spec.options[k] = **x;
+    if (mt.negative_u) c.spec.options["negative_u"] = *mt.negative_u ? "true" : "false";
+    if (mt.shear_cap) c.spec.options["shear_cap"] = *mt.shear_cap ? "true" : "false";
     if (!v.count("kn_N_per_m"))
       throw ryudo::InputError(o.material, "materials." + name + ".kn_N_per_m", "missing", "the layer's K_n (ryudo params)");
     if (!v.count("friction_deg")) v["friction_deg"] = 30.0;  // the case schema's default
-    c.spec.rolling_friction = (*mt)["rolling_friction"].value_or(0.0);
-    c.spec.unit_weight = (*mt)["unit_weight_N_per_m3"].value_or(c.spec.unit_weight);
+    c.spec.rolling_friction = mt.rolling_friction.value_or(0.0);
+    c.spec.unit_weight = mt.unit_weight_N_per_m3.value_or(c.spec.unit_weight);
     c.spec.sigma_v = m.sigma_ini;
     v["G_Pa"] = m.G0;
     v["K_Pa"] = m.K;

@@ -7,7 +7,6 @@
 // Results in <out>/element/<run>/: summary.csv (one row per CSR), cycles_<csr>.csv (state at each
 // reversal), history_<csr>.csv (every accepted step), or strain.csv for a strain path.
 #include <fmt/format.h>
-#include <toml++/toml.h>
 
 #include <cmath>
 #include <sstream>
@@ -17,6 +16,7 @@
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "coupling/simple_shear.hpp"
+#include "io/specimen.hpp"
 #include "verification/element/element_driver.hpp"
 
 namespace {
@@ -53,40 +53,14 @@ std::string sample_row(const Sample& s) {
 }
 
 void load_material(const std::string& file, const std::string& name, Material& m) {
-  toml::table t;
-  try {
-    t = toml::parse_file(file);
-  } catch (const toml::parse_error& e) {
-    throw ryudo::InputError(file, fmt::format("line {}", e.source().begin.line), std::string(e.description()), "valid TOML");
-  }
-  const toml::table* mats = t["materials"].as_table();
-  if (!mats || mats->empty()) throw ryudo::InputError(file, "materials", "no [materials.*] tables", "[materials.<name>]");
-  const toml::table* mt = nullptr;
-  std::string names;
-  for (auto&& [k, v] : *mats) {
-    names += " " + std::string(k.str());
-    if ((name.empty() && !mt) || k.str() == name) mt = v.as_table();
-  }
-  if (!mt) throw ryudo::InputError(file, "materials." + name, "no such material", "one of:" + names);
-  auto get = [&](const char* key, double& dst, bool required) {
-    const toml::node* n = mt->get(key);
-    if (!n) {
-      if (required) throw ryudo::InputError(file, fmt::format("materials.{}.{}", name, key), "missing", "a number");
-      return;
-    }
-    auto v = n->value<double>();
-    if (!v)
-      throw ryudo::InputError(file, fmt::format("materials.{}.{} (line {})", name, key, n->source().begin.line),
-                              "not a number", "a number");
-    dst = *v;
-  };
-  get("G_Pa", m.G0, true);
-  get("K_Pa", m.K, true);
-  get("tau_max_Pa", m.tau_max, true);
-  get("sigma_ini_Pa", m.sigma_ini, true);
-  get("K_pp_Pa", m.K_pp, false);
-  get("alpha", m.alpha, false);
-  get("beta", m.beta, false);
+  const ryudo::io::ElementMaterial mt = ryudo::io::read_element_material(file, name);
+  m.G0 = mt.G_Pa;
+  m.K = mt.K_Pa;
+  m.tau_max = mt.tau_max_Pa;
+  m.sigma_ini = mt.sigma_ini_Pa;
+  m.K_pp = mt.K_pp_Pa.value_or(m.K_pp);
+  m.alpha = mt.alpha.value_or(m.alpha);
+  m.beta = mt.beta.value_or(m.beta);
 }
 
 std::vector<double> parse_list(const std::string& s) {

@@ -190,4 +190,83 @@ LayerMaterial read_layer_material(const std::string& file, const std::string& na
   return r;
 }
 
+ElementMaterial read_element_material(const std::string& file, const std::string& name) {
+  toml::table t;
+  try {
+    t = toml::parse_file(file);
+  } catch (const toml::parse_error& e) {
+    throw InputError(file, fmt::format("line {}", e.source().begin.line), std::string(e.description()), "valid TOML");
+  }
+  const toml::table* mats = t["materials"].as_table();
+  if (!mats || mats->empty()) throw InputError(file, "materials", "no [materials.*] tables", "[materials.<name>]");
+  const toml::table* mt = nullptr;
+  ElementMaterial r;
+  r.file = file;
+  r.name = name;
+  std::string names;
+  for (auto&& [k, v] : *mats) {
+    names += " " + std::string(k.str());
+    if (!mt && (name.empty() || k.str() == name)) {
+      mt = v.as_table();
+      r.name = std::string(k.str());
+    }
+  }
+  if (!mt) throw InputError(file, "materials." + name, "no such material", "one of:" + names);
+  const std::string where = "materials." + r.name;
+  auto num = [&](const char* key) -> std::optional<double> {
+    const toml::node* n = mt->get(key);
+    if (!n) return std::nullopt;
+    auto v = n->value<double>();
+    if (!v) throw InputError(file, fmt::format("{}.{} (line {})", where, key, n->source().begin.line), "not a number", "a number");
+    return *v;
+  };
+  auto req = [&](const char* key) {
+    if (!mt->get(key)) throw InputError(file, fmt::format("{}.{}", where, key), "missing", "a number");
+    return *num(key);
+  };
+  auto str = [&](const char* key) -> std::optional<std::string> {
+    const toml::node* n = mt->get(key);
+    if (!n) return std::nullopt;
+    auto v = n->value<std::string>();
+    if (!v) throw InputError(file, fmt::format("{}.{} (line {})", where, key, n->source().begin.line), "not a string", "a string");
+    return *v;
+  };
+  auto flag = [&](const char* key) -> std::optional<bool> {
+    const toml::node* n = mt->get(key);
+    if (!n) return std::nullopt;
+    const auto* v = n->as_boolean();
+    if (!v) throw InputError(file, fmt::format("{}.{} (line {})", where, key, n->source().begin.line), "not a boolean", "true or false");
+    return v->get();
+  };
+  r.G_Pa = req("G_Pa");
+  r.K_Pa = req("K_Pa");
+  r.tau_max_Pa = req("tau_max_Pa");
+  r.sigma_ini_Pa = req("sigma_ini_Pa");
+  r.K_pp_Pa = num("K_pp_Pa");
+  r.alpha = num("alpha");
+  r.beta = num("beta");
+  r.R_L20 = num("R_L20");
+  r.R_L5 = num("R_L5");
+  r.gamma_tv = num("gamma_tv");
+  r.kn_N_per_m = num("kn_N_per_m");
+  r.kt_N_per_m = num("kt_N_per_m");
+  r.friction_deg = num("friction_deg");
+  r.contact_G_factor = num("contact_G_factor");
+  r.tan_phi_max = num("tan_phi_max");
+  r.r_min = num("r_min");
+  r.iwan_elements = num("iwan_elements");
+  r.rolling_friction = num("rolling_friction");
+  r.unit_weight_N_per_m3 = num("unit_weight_N_per_m3");
+  r.law = str("law");
+  r.m_v = str("m_v");
+  r.energy = str("energy");
+  r.iwan = str("iwan");
+  r.contact_area = str("contact_area");
+  r.shear_update = str("shear_update");
+  r.eq10_energy = str("eq10_energy");
+  r.negative_u = flag("negative_u");
+  r.shear_cap = flag("shear_cap");
+  return r;
+}
+
 }  // namespace ryudo::io

@@ -5,7 +5,9 @@
 //     the key, its line and what was expected in the error (InputError, exit 2); a key left out is absent
 //     here (nullopt) and coupling::read_simple_shear_case puts its default (coupling/simple_shear.hpp);
 //   * one [materials.<name>] of a case as `ryudo verify ground` builds its columns and element from it
-//     (io::read_layer_material: the table as TOML text with `group` and `law` replaced, and its numbers).
+//     (io::read_layer_material: the table as TOML text with `group` and `law` replaced, and its numbers);
+//   * one [materials.<name>] of a case or params file as `ryudo element --material` and `ryudo calibrate
+//     --material` take it (io::read_element_material: the 0-D driver's keys, the DEM contact keys, typed).
 // The law keys of [material] stay a name → value map here: dem::make_law checks them (its keys depend
 // on the law), called by coupling right after this reader, before any work.
 #include <cstdint>
@@ -53,5 +55,20 @@ struct LayerMaterial {
 };
 LayerMaterial read_layer_material(const std::string& case_file, const std::string& name, const std::string& group,
                                   const std::string& law);
+
+// One [materials.<name>] of a case or `ryudo params` file for the element commands. Required: G_Pa, K_Pa,
+// tau_max_Pa, sigma_ini_Pa; every other key is absent (nullopt) when not written. A number that is not one,
+// or an option that is not a string, is refused naming the file, the key and its line.
+struct ElementMaterial {
+  std::string file, name;  // name: the one asked for, else the file's first [materials.*]
+  double G_Pa = 0, K_Pa = 0, tau_max_Pa = 0, sigma_ini_Pa = 0;
+  std::optional<double> K_pp_Pa, alpha, beta, R_L20, R_L5, gamma_tv;
+  // the DEM contact (calibrate --dem with --material) and the disc
+  std::optional<double> kn_N_per_m, kt_N_per_m, friction_deg, contact_G_factor, tan_phi_max, r_min, iwan_elements,
+      rolling_friction, unit_weight_N_per_m3;
+  std::optional<std::string> law, m_v, energy, iwan, contact_area, shear_update, eq10_energy;
+  std::optional<bool> negative_u, shear_cap;
+};
+ElementMaterial read_element_material(const std::string& file, const std::string& name);
 
 }  // namespace ryudo::io

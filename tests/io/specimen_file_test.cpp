@@ -79,9 +79,9 @@ TEST_CASE("read_specimen: bad input names file, key, line and what was expected"
   has(message(write("nonum.toml", "[specimen]\nwidth_m = \"12\"\n")), "specimen.width_m (line 2): not a number");
   has(message(write("nomat.toml", base.substr(0, base.find("[material]")))), "material: missing table; expected [material]");
   // a law that is not a string was taken as iwan_sand before the reading moved into io
-  std::string t = base;
-  t.replace(t.find("law = \"iwan_dry\""), 16, "law = 3");
-  has(message(write("lawnum.toml", t)), "material.law (line 8): not a string; expected a law name");
+  const auto at = base.find("law = \"iwan_dry\"");
+  has(message(write("lawnum.toml", base.substr(0, at) + "law = 3" + base.substr(at + 16))),
+      "material.law (line 8): not a string; expected a law name");
   std::string p = base;
   p.insert(p.find("[material]"), "periodic_x = 1\n");
   has(message(write("periodic1.toml", p)), "specimen.periodic_x (line 7): not a boolean; expected true or false");
@@ -108,4 +108,48 @@ TEST_CASE("read_layer_material: the case's table with group and law replaced", "
   } catch (const ryudo::InputError& e) {
     CHECK(std::string(e.what()).find("materials.clay: no such material") != std::string::npos);
   }
+}
+
+TEST_CASE("read_element_material: the first material or the one named, typed; bad keys named", "[specimen_file]") {
+  const auto file = write("params.toml", R"([materials.clay]
+G_Pa = 1e7
+K_Pa = 2e7
+tau_max_Pa = 3e4
+sigma_ini_Pa = 5e4
+[materials.sand]
+G_Pa = 7e7
+K_Pa = 9e7
+tau_max_Pa = 5e4
+sigma_ini_Pa = 9.8e4
+alpha = 0.14
+negative_u = true
+m_v = "bulk"
+)");
+  const auto first = ryudo::io::read_element_material(file, "");
+  CHECK(first.name == "clay");
+  CHECK(first.G_Pa == 1e7);
+  CHECK_FALSE(first.alpha);
+  const auto sand = ryudo::io::read_element_material(file, "sand");
+  CHECK(sand.sigma_ini_Pa == 9.8e4);
+  CHECK(sand.alpha == 0.14);
+  CHECK(sand.negative_u == true);
+  CHECK(sand.m_v == std::string("bulk"));
+  CHECK_FALSE(sand.kn_N_per_m);
+  auto error = [](const std::string& f, const std::string& name) -> std::string {
+    try {
+      (void)ryudo::io::read_element_material(f, name);
+    } catch (const ryudo::InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  CHECK(error(file, "silt").find("materials.silt: no such material; expected one of: clay sand") != std::string::npos);
+  // the material's name in the message also when none was asked for (it read "materials..K_Pa" before)
+  CHECK(error(write("p1.toml", "[materials.a]\nG_Pa = 1e7\n"), "").find("materials.a.K_Pa: missing; expected a number") !=
+        std::string::npos);
+  CHECK(error(write("p2.toml", "[materials.a]\nG_Pa = 1e7\nK_Pa = 2e7\ntau_max_Pa = 3e4\nsigma_ini_Pa = 5e4\nm_v = 1\n"), "")
+            .find("materials.a.m_v (line 6): not a string") != std::string::npos);
+  CHECK(error(write("p3.toml", "[materials.a]\nG_Pa = 1e7\nK_Pa = 2e7\ntau_max_Pa = 3e4\nsigma_ini_Pa = 5e4\nkn_N_per_m = \"x\"\n"), "")
+            .find("materials.a.kn_N_per_m (line 6): not a number") != std::string::npos);
+  CHECK(error(write("p4.toml", "x = 1\n"), "").find("materials: no [materials.*] tables") != std::string::npos);
 }
