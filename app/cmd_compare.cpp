@@ -13,7 +13,6 @@
 // unpaired interval; whether the interval excludes 0 (the difference is larger than the packing
 // scatter explains) and how many seeds per group a difference of the size seen would need.
 #include <gsl/gsl_cdf.h>
-#include <toml++/toml.h>
 
 #include <fmt/format.h>
 
@@ -36,6 +35,7 @@
 #include "app/python_tool.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "io/spec.hpp"
 #include "io/sweep.hpp"
 
 namespace {
@@ -85,27 +85,7 @@ std::optional<double> num(const Rec& r, const std::string& k) {
 }
 
 std::map<std::string, std::string> flat_toml(const fs::path& p) {
-  std::map<std::string, std::string> out;
-  toml::table t;
-  try {
-    t = toml::parse_file(p.string());
-  } catch (const toml::parse_error& e) {
-    throw ryudo::InputError(p.string(), fmt::format("line {}", e.source().begin.line), std::string(e.description()), "the resolved.toml ryudo run writes");
-  }
-  std::function<void(const toml::table&, const std::string&)> walk = [&](const toml::table& tb, const std::string& pre) {
-    for (const auto& [k, v] : tb) {
-      const std::string key = pre.empty() ? std::string(k.str()) : pre + "." + std::string(k.str());
-      if (const auto* sub = v.as_table()) walk(*sub, key);
-      else if (const auto* s = v.as_string()) out[key] = s->get();
-      else {
-        std::ostringstream ss;
-        v.visit([&](const auto& n) { ss << n; });
-        out[key] = ss.str();
-      }
-    }
-  };
-  walk(t, "");
-  return out;
+  return ryudo::io::read_flat_toml(p, "the resolved.toml ryudo run writes");
 }
 
 Rec read_rec(const fs::path& dir) {
@@ -177,8 +157,7 @@ std::vector<fs::path> expand(const std::string& a) {
     // the sweep's unfinished rows
     int rows = 0;
     try {
-      auto t = toml::parse_file((d / "manifest.toml").string());
-      rows = static_cast<int>(t["rows"].value_or(0));
+      rows = static_cast<int>(ryudo::io::read_spec(d / "manifest.toml", "a sweep manifest").integer("rows").value_or(0));
     } catch (...) {
     }
     if (rows > static_cast<int>(out.size()))

@@ -200,4 +200,28 @@ std::map<std::string, std::string> flatten_toml(const std::string& text, const s
   return out;
 }
 
+std::map<std::string, std::string> read_flat_toml(const std::filesystem::path& p, const std::string& what) {
+  std::map<std::string, std::string> out;
+  toml::table t;
+  try {
+    t = toml::parse_file(p.string());
+  } catch (const toml::parse_error& e) {
+    throw InputError(p.string(), fmt::format("line {}", e.source().begin.line), std::string(e.description()), what);
+  }
+  std::function<void(const toml::table&, const std::string&)> walk = [&](const toml::table& tb, const std::string& pre) {
+    for (const auto& [k, v] : tb) {
+      const std::string key = pre.empty() ? std::string(k.str()) : pre + "." + std::string(k.str());
+      if (const auto* sub = v.as_table()) walk(*sub, key);
+      else if (const auto* s = v.as_string()) out[key] = s->get();
+      else {
+        std::ostringstream ss;
+        v.visit([&](const auto& n) { ss << n; });
+        out[key] = ss.str();
+      }
+    }
+  };
+  walk(t, "");
+  return out;
+}
+
 }  // namespace ryudo::io

@@ -57,5 +57,9 @@ SpecTable read_spec(const std::filesystem::path& path, const std::string& what);
 // A TOML text as dotted key = value lines (value in TOML's own spelling), for comparing two
 // resolved cases key by key (`ryudo run --from`).
 std::map<std::string, std::string> flatten_toml(const std::string& text, const std::string& file);
+// A TOML file as dotted key = value lines, strings as their text (no quotes), other values in TOML's own
+// spelling (`ryudo compare` groups runs by their resolved.toml); a syntax error names the file and the line,
+// expected `what`.
+std::map<std::string, std::string> read_flat_toml(const std::filesystem::path& path, const std::string& what);
 
 }  // namespace ryudo::io
