@@ -14,61 +14,63 @@ void require(bool ok, const std::string& where, const char* key, double v, const
     throw InputError("", where + "." + key, fmt::format("{} = {}", key, v), expected);
 }
 
-LawParams make_iwan(const LawInput& in) {
+// The effective-stress law from typed input. Errors name `file` and where.<key>; make_es_law and
+// make_law add the file prefix of their messages.
+LawParams make_iwan_typed(const std::string& name, const EsLawInput& in, const std::string& file,
+                          const std::string& where) {
   using namespace contact;
-  const std::string& name = in.name;
-  const std::string& file = in.file;
-  const std::string& where = in.where;
-  const auto& options = in.options;
-  auto get = [&](const char* key, bool required, double dflt) { return in.get(key, required, dflt); };
-  auto opt = [&](const char* key, std::initializer_list<const char*> allowed, const char* dflt) {
-    return in.option(key, allowed, dflt);
+  auto get = [&](const std::optional<double>& x, const char* key, bool required, double dflt) {
+    if (!x) {
+      if (required) throw InputError(file, where + "." + key, "missing", "a value for law " + name);
+      return dflt;
+    }
+    return *x;
   };
-  for (const auto& [k, v] : options) {
-    static const char* known[] = {"iwan", "m_v", "energy", "negative_u", "clay_area", "shear_cap", "contact_area",
-                                  "shear_update", "eq10_energy"};
-    bool ok = false;
-    for (const char* q : known) ok = ok || k == q;
-    if (!ok)
-      throw InputError(file, where + "." + k, "unknown option for law " + name,
-                       "one of iwan, m_v, energy, negative_u, clay_area, shear_cap, contact_area, shear_update, eq10_energy");
-  }
+  auto opt = [&](const std::string& v, const char* key, std::initializer_list<const char*> allowed) -> const std::string& {
+    std::string list;
+    for (const char* a : allowed) {
+      if (v == a) return v;
+      list += (list.empty() ? "" : ", ") + std::string(a);
+    }
+    throw InputError(file, where + "." + key, "\"" + v + "\"", "one of " + list);
+  };
   PoreParams pp;
   pp.law = name == "iwan_sand" ? PoreLaw::sand : name == "iwan_clay" ? PoreLaw::clay : PoreLaw::dry;
   const bool sand = pp.law == PoreLaw::sand;
-  pp.sigma_ini = get("sigma_ini_Pa", true, 0);
-  pp.G0 = get("G_Pa", true, 0);
-  pp.K = get("K_Pa", sand, 0);
-  pp.K_pp = get("K_pp_Pa", false, 0);  // 0: = K (PoreParams::make)
-  pp.alpha = get("alpha", sand, 0);
-  pp.beta = get("beta", sand, 0);
-  pp.r_min = get("r_min", false, 0);
-  pp.tan_phi_max = get("tan_phi_max", false, 0);
-  pp.gamma_tv = get("gamma_tv", false, kDefaultGammaTv);
-  pp.mv_choice = opt("m_v", {"oedometric", "bulk"}, "oedometric") == "bulk" ? MvChoice::bulk : MvChoice::oedometric;
-  pp.energy = opt("energy", {"unscaled", "scaled"}, "unscaled") == "scaled" ? EnergyChoice::scaled : EnergyChoice::unscaled;
-  pp.negative_u = opt("negative_u", {"false", "true"}, "false") == "true";
-  pp.clay_area = opt("clay_area", {"tributary", "paper"}, "tributary") == "paper" ? ClayArea::paper : ClayArea::tributary;
-  pp.shear_cap = opt("shear_cap", {"true", "false"}, "true") == "true";
-  pp.contact_area = opt("contact_area", {"initial", "current"}, "current") == "current" ? ContactArea::current
-                                                                                     : ContactArea::initial;
-  pp.shear_update = opt("shear_update", {"total", "incremental"}, "incremental") == "incremental" ? ShearUpdate::incremental
-                                                                                           : ShearUpdate::total;
-  pp.ee_nonnegative = opt("eq10_energy", {"relative", "nonnegative"}, "relative") == "nonnegative";
-  const double tau_max = get("tau_max_Pa", true, 0);
+  pp.sigma_ini = get(in.sigma_ini, "sigma_ini_Pa", true, 0);
+  pp.G0 = get(in.G, "G_Pa", true, 0);
+  pp.K = get(in.K, "K_Pa", sand, 0);
+  pp.K_pp = get(in.K_pp, "K_pp_Pa", false, 0);  // 0: = K (PoreParams::make)
+  pp.alpha = get(in.alpha, "alpha", sand, 0);
+  pp.beta = get(in.beta, "beta", sand, 0);
+  pp.r_min = get(in.r_min, "r_min", false, 0);
+  pp.tan_phi_max = get(in.tan_phi_max, "tan_phi_max", false, 0);
+  pp.gamma_tv = get(in.gamma_tv, "gamma_tv", false, kDefaultGammaTv);
+  pp.mv_choice = opt(in.m_v, "m_v", {"oedometric", "bulk"}) == "bulk" ? MvChoice::bulk : MvChoice::oedometric;
+  pp.energy = opt(in.energy, "energy", {"unscaled", "scaled"}) == "scaled" ? EnergyChoice::scaled : EnergyChoice::unscaled;
+  pp.negative_u = in.negative_u;
+  pp.clay_area = opt(in.clay_area, "clay_area", {"tributary", "paper"}) == "paper" ? ClayArea::paper : ClayArea::tributary;
+  pp.shear_cap = in.shear_cap;
+  pp.contact_area = opt(in.contact_area, "contact_area", {"initial", "current"}) == "current" ? ContactArea::current
+                                                                                              : ContactArea::initial;
+  pp.shear_update = opt(in.shear_update, "shear_update", {"total", "incremental"}) == "incremental"
+                        ? ShearUpdate::incremental
+                        : ShearUpdate::total;
+  pp.ee_nonnegative = opt(in.eq10_energy, "eq10_energy", {"relative", "nonnegative"}) == "nonnegative";
+  const double tau_max = get(in.tau_max, "tau_max_Pa", true, 0);
   require(pp.G0 > 0, where, "G_Pa", pp.G0, "a shear modulus > 0 Pa");
   require(tau_max > 0, where, "tau_max_Pa", tau_max, "a shear strength > 0 Pa");
   pp = PoreParams::make(pp, tau_max);
   // contact-level Iwan modulus: contact_G_factor × G (docs/effective-stress.md §9: the assembly's G is
   // a fraction of the contact's; m_v of eq. (9) keeps the layer's G)
-  const double gk = get("contact_G_factor", false, 1.0);
+  const double gk = get(in.contact_G_factor, "contact_G_factor", false, 1.0);
   require(gk > 0, where, "contact_G_factor", gk, "a factor > 0 on G for the contact's Iwan modulus");
-  const double kn = get("kn_N_per_m", true, 0);
-  const double kt = get("kt_N_per_m", false, kn);
-  const double phi = get("friction_deg", true, 0);
+  const double kn = get(in.kn, "kn_N_per_m", true, 0);
+  const double kt = get(in.kt, "kt_N_per_m", false, kn);
+  const double phi = get(in.friction_deg, "friction_deg", true, 0);
   require(phi >= 0 && phi < 90, where, "friction_deg", phi, "a friction angle in [0, 90) degrees");
   const double mu = std::tan(phi * M_PI / 180.0);
-  const std::string kind = opt("iwan", {"closed", "discrete"}, "closed");
+  const std::string& kind = opt(in.iwan, "iwan", {"closed", "discrete"});
   if (kind == "closed") {
     IwanClosedLaw::Params p;
     p.es.iwan = Hyperbola::make(gk * pp.G0, tau_max);
@@ -77,7 +79,7 @@ LawParams make_iwan(const LawInput& in) {
     p.validate(where);
     return p;
   }
-  const double m = get("iwan_elements", false, 50);
+  const double m = get(in.iwan_elements, "iwan_elements", false, 50);
   require(m == std::floor(m) && m >= 2 && m <= IwanDiscrete::kCapacity, where, "iwan_elements", m,
           "an integer number of elements in [2, 50]");
   IwanDiscreteLaw::Params p;
@@ -86,6 +88,65 @@ LawParams make_iwan(const LawInput& in) {
   p.kn = kn; p.kt = kt; p.mu = mu;
   p.validate(where);
   return p;
+}
+
+// The one place where the string maps become an EsLawInput (make_law's iwan_* rows). Unknown numeric
+// keys are refused by make_law (the registry's key list), unknown options here.
+EsLawInput es_law_input(const LawInput& in) {
+  for (const auto& [k, v] : in.options) {
+    static const char* known[] = {"iwan", "m_v", "energy", "negative_u", "clay_area", "shear_cap", "contact_area",
+                                  "shear_update", "eq10_energy"};
+    bool ok = false;
+    for (const char* q : known) ok = ok || k == q;
+    if (!ok)
+      throw InputError(in.file, in.where + "." + k, "unknown option for law " + in.name,
+                       "one of iwan, m_v, energy, negative_u, clay_area, shear_cap, contact_area, shear_update, eq10_energy");
+  }
+  EsLawInput e;
+  auto num = [&](const char* key, std::optional<double>& x) {
+    if (auto it = in.values.find(key); it != in.values.end()) x = it->second;
+  };
+  num("kn_N_per_m", e.kn);
+  num("kt_N_per_m", e.kt);
+  num("friction_deg", e.friction_deg);
+  num("G_Pa", e.G);
+  num("K_Pa", e.K);
+  num("K_pp_Pa", e.K_pp);
+  num("tau_max_Pa", e.tau_max);
+  num("sigma_ini_Pa", e.sigma_ini);
+  num("alpha", e.alpha);
+  num("beta", e.beta);
+  num("iwan_elements", e.iwan_elements);
+  num("r_min", e.r_min);
+  num("tan_phi_max", e.tan_phi_max);
+  num("gamma_tv", e.gamma_tv);
+  num("contact_G_factor", e.contact_G_factor);
+  auto str = [&](const char* key, std::string& x) {
+    if (auto it = in.options.find(key); it != in.options.end()) x = it->second;
+  };
+  str("iwan", e.iwan);
+  str("m_v", e.m_v);
+  str("energy", e.energy);
+  str("clay_area", e.clay_area);
+  str("contact_area", e.contact_area);
+  str("shear_update", e.shear_update);
+  str("eq10_energy", e.eq10_energy);
+  e.negative_u = in.option("negative_u", {"false", "true"}, "false") == "true";
+  e.shear_cap = in.option("shear_cap", {"true", "false"}, "true") == "true";
+  return e;
+}
+
+LawParams make_iwan(const LawInput& in) { return make_iwan_typed(in.name, es_law_input(in), in.file, in.where); }
+
+// A law's InputError with the file named in front (as make_law has always reported them).
+template <class F>
+LawParams with_file(const std::string& file, F&& make) {
+  try {
+    return make();
+  } catch (const InputError& e) {
+    if (file.empty()) throw;
+    throw InputError(file + ": " + e.what());
+  }
 }
 
 LawParams make_linear(const LawInput& in) {  // string options are not read (as before the registry had make rows)
@@ -220,14 +281,15 @@ LawParams make_law(const std::string& name, const std::map<std::string, double>&
       throw InputError(file, where + "." + k, "unknown key for law " + name, "one of " + keys);
     }
   }
-  LawParams out;
-  try {
-    out = info->make(LawInput{name, values, options, file, where});
-  } catch (const InputError& e) {
-    if (file.empty()) throw;
-    throw InputError(file + ": " + e.what());
-  }
-  return out;
+  return with_file(file, [&] { return info->make(LawInput{name, values, options, file, where}); });
+}
+
+LawParams make_es_law(const std::string& law, const EsLawInput& in, const std::string& file, const std::string& where) {
+  const LawInfo* info = nullptr;
+  for (const auto& row : law_registry())
+    if (law == row.name && row.make == &make_iwan) info = &row;
+  if (!info) throw InputError(file, where, "\"" + law + "\" is not an effective-stress law", "iwan_sand, iwan_clay or iwan_dry");
+  return with_file(file, [&] { return make_iwan_typed(law, in, file, where); });
 }
 
 }  // namespace ryudo::dem

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <initializer_list>
 #include <map>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -173,6 +174,29 @@ LawParams make_law(const std::string& name, const std::map<std::string, double>&
 LawParams make_law(const std::string& name, const std::map<std::string, double>& values,
                    const std::map<std::string, std::string>& options, const std::string& file = "",
                    const std::string& where = "law");
+// The typed entry of the effective-stress laws (iwan_sand, iwan_clay, iwan_dry): one member per case
+// key, in SI; an absent optional is the key not given (its default, or InputError naming file and
+// where.<key> if the law requires it). The strings are the options' values, checked against their
+// allowed lists (as make_law's options); the defaults here are the laws' defaults.
+struct EsLawInput {
+  std::optional<double> kn,  // kn_N_per_m (static stage)
+      kt,                    // kt_N_per_m (static stage; absent: kn)
+      friction_deg,          // static stage
+      G,                     // G_Pa
+      K,                     // K_Pa
+      K_pp,                  // K_pp_Pa (eq. 8 only; absent or 0: K)
+      tau_max,               // tau_max_Pa
+      sigma_ini,             // sigma_ini_Pa
+      alpha, beta, iwan_elements, r_min, tan_phi_max, gamma_tv, contact_G_factor;
+  std::string iwan = "closed", m_v = "oedometric", energy = "unscaled", clay_area = "tributary",
+              contact_area = "current", shear_update = "incremental", eq10_energy = "relative";
+  bool negative_u = false, shear_cap = true;
+};
+// Builds an effective-stress law from typed input; make_law's map form fills an EsLawInput and
+// calls this. A law name other than iwan_sand/iwan_clay/iwan_dry, a missing required key or a
+// value out of range -> ryudo::InputError naming `file` and `where`.
+LawParams make_es_law(const std::string& law, const EsLawInput& in, const std::string& file = "",
+                      const std::string& where = "law");
 const char* law_name(LawKind k);
 
 }  // namespace ryudo::dem
