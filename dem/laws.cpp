@@ -138,13 +138,14 @@ EsLawInput es_law_input(const LawInput& in) {
 
 LawParams make_iwan(const LawInput& in) { return make_iwan_typed(in.name, es_law_input(in), in.file, in.where); }
 
-// A law's InputError with the file named in front (as make_law has always reported them).
+// A law's InputError with the file named in front, once (the key lookups name it already; the range
+// checks of the law's parts do not).
 template <class F>
 LawParams with_file(const std::string& file, F&& make) {
   try {
     return make();
   } catch (const InputError& e) {
-    if (file.empty()) throw;
+    if (file.empty() || std::string(e.what()).rfind(file + ": ", 0) == 0) throw;
     throw InputError(file + ": " + e.what());
   }
 }

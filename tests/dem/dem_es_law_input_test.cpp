@@ -146,12 +146,18 @@ TEST_CASE("make_es_law: errors name the file and the key, as the string maps do"
   CHECK(typed == map);
   CHECK(typed.find("case.toml") != std::string::npos);
   CHECK(typed.find("materials.sand.tau_max_Pa") != std::string::npos);
+  CHECK(typed.rfind("case.toml: materials.sand.tau_max_Pa", 0) == 0);  // the file named once
 
   EsLawInput bad = typed_sand();
   bad.m_v = "isotropic";
   const std::string opt = message([&] { make_es_law("iwan_sand", bad, "case.toml", "materials.sand"); });
   CHECK(opt == message([&] { make_law("iwan_sand", kSand, {{"m_v", "isotropic"}}, "case.toml", "materials.sand"); }));
-  CHECK(opt.find("materials.sand.m_v") != std::string::npos);
+  CHECK(opt.rfind("case.toml: materials.sand.m_v", 0) == 0);
+  EsLawInput neg = typed_sand();
+  neg.G = -1;  // a range check of the law's parts (no file of its own): named once too
+  CHECK(message([&] { make_es_law("iwan_sand", neg, "case.toml", "materials.sand"); }).rfind("case.toml: ", 0) == 0);
+  CHECK(message([&] { make_es_law("iwan_sand", neg, "case.toml", "materials.sand"); }).find("case.toml: case.toml") ==
+        std::string::npos);
 
   EsLawInput range = typed_sand();
   range.friction_deg = 95;
