@@ -26,37 +26,35 @@ void warn_short_motion(const BaseMotion& bm, double duration) {
 
 constexpr double kGammaW = 9810.0;  // unit weight of water (N/m³)
 
-// The effective-stress law's numbers from the material spec, under the names dem/laws.cpp reads
-// (ks_N_per_m is the law's kt_N_per_m; K_pp_Pa is eq. 8's only, for iwan_sand).
-std::map<std::string, double> law_values(const io::MaterialSpec& s) {
-  std::map<std::string, double> v;
-  auto put = [&](const char* key, const std::optional<double>& x) {
-    if (x) v[key] = *x;
-  };
-  if (s.kn_given) v["kn_N_per_m"] = s.kn;
-  v["friction_deg"] = s.friction_deg;
-  put("G_Pa", s.G);
-  put("K_Pa", s.K);
-  put("tau_max_Pa", s.tau_max);
-  put("sigma_ini_Pa", s.sigma_ini);
-  put("alpha", s.alpha);
-  put("beta", s.beta);
-  put("iwan_elements", s.iwan_elements);
-  put("r_min", s.r_min);
-  put("tan_phi_max", s.tan_phi_max);
-  put("gamma_tv", s.gamma_tv);
-  put("contact_G_factor", s.contact_G_factor);
-  put("kt_N_per_m", s.ks);
-  if (s.law == "iwan_sand") put("K_pp_Pa", s.K_pp);  // eq. 8 only; m_v keeps K_Pa
-  return v;
-}
-
-std::map<std::string, std::string> law_options(const io::MaterialSpec& s) {
-  return {{"iwan", s.iwan},           {"m_v", s.m_v},
-          {"energy", s.energy},       {"clay_area", s.clay_area},
-          {"contact_area", s.contact_area}, {"shear_update", s.shear_update},
-          {"eq10_energy", s.eq10_energy}, {"negative_u", s.negative_u ? "true" : "false"},
-          {"shear_cap", s.shear_cap ? "true" : "false"}};
+// The effective-stress law's input from the material spec, member by member (ks_N_per_m is the law's kt;
+// K_pp_Pa is eq. 8's only, for iwan_sand; kn only where the case gives it, else the law's default).
+dem::EsLawInput es_law_input(const io::MaterialSpec& s) {
+  dem::EsLawInput e;
+  if (s.kn_given) e.kn = s.kn;
+  e.kt = s.ks;
+  e.friction_deg = s.friction_deg;
+  e.G = s.G;
+  e.K = s.K;
+  if (s.law == "iwan_sand") e.K_pp = s.K_pp;  // eq. 8 only; m_v keeps K_Pa
+  e.tau_max = s.tau_max;
+  e.sigma_ini = s.sigma_ini;
+  e.alpha = s.alpha;
+  e.beta = s.beta;
+  e.iwan_elements = s.iwan_elements;
+  e.r_min = s.r_min;
+  e.tan_phi_max = s.tan_phi_max;
+  e.gamma_tv = s.gamma_tv;
+  e.contact_G_factor = s.contact_G_factor;
+  e.iwan = s.iwan;
+  e.m_v = s.m_v;
+  e.energy = s.energy;
+  e.clay_area = s.clay_area;
+  e.contact_area = s.contact_area;
+  e.shear_update = s.shear_update;
+  e.eq10_energy = s.eq10_energy;
+  e.negative_u = s.negative_u;
+  e.shear_cap = s.shear_cap;
+  return e;
 }
 
 dem::LawParams pair_law(const MaterialPlan& a, const MaterialPlan& b) {
@@ -81,7 +79,7 @@ Built build_model(const Plan& plan, int threads) {
   for (int i = 0; i < nm; ++i) {
     const auto& mt = plan.materials[i];
     if (mt.law.rfind("iwan_", 0) != 0) continue;
-    es[i] = dem::make_law(mt.law, law_values(mt.spec), law_options(mt.spec), cs.path().string(), mt.spec.where);
+    es[i] = dem::make_es_law(mt.law, es_law_input(mt.spec), cs.path().string(), mt.spec.where);
     tau[i] = mt.spec.tau_max ? *mt.spec.tau_max : 1e300;
   }
   for (int i = 0; i < nm; ++i)
