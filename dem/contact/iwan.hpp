@@ -378,38 +378,17 @@ struct IwanDiscreteT {
   static void commit(State& s, const Trial& t) { s = t; }
   static State advanced(const Params& p, const State& s, const Kinematics& k) { return step(p, s, k).trial; }
 
-  // Exact for any step (the strain changes monotonically within it).
+  // Exact for any step (the strain changes monotonically within it): the committed state advanced
+  // on a copy (the trial), by the body of step_commit.
   static Result step(const Params& p, const State& committed, const Kinematics& k, double /*dt*/ = 0) {
     Result r{committed.T, 0.0, 0.0, committed};
-    State& s = r.trial;
-    const double dg = k.dgamma;
-    if (dg == 0.0) return r;
-    double T = 0.0, dW = 0.0, dWd = 0.0;
-    for (int i = 0; i < p.M; ++i) {
-      const double Gi = p.G[i], ty = p.tau_y[i], t0 = s.tau[i];
-      const double trial = t0 + Gi * dg;
-      if (std::fabs(trial) > ty) {
-        const double slip = (std::fabs(trial) - ty) / Gi;  // slider travel this step
-        dWd += ty * slip;
-        dW += (ty * ty - t0 * t0) / (2.0 * Gi) + ty * slip;  // elastic part, then sliding at τ_y
-        s.tau[i] = trial > 0 ? ty : -ty;
-      } else {
-        dW += 0.5 * (t0 + trial) * dg;
-        s.tau[i] = trial;
-      }
-      T += s.tau[i];
-    }
-    s.gamma += dg;
-    s.T = T;
-    s.W += dW;
-    s.Wd += dWd;
-    r.T = T;
-    r.dW = dW;
-    r.dWd = dWd;
+    step_commit(p, r.trial, k.dgamma, r.dW, r.dWd);
+    r.T = r.trial.T;  // = committed.T when dgamma = 0
     return r;
   }
 
-  // commit(s, step(p, s, {dg}).trial) in place, bit for bit (see IwanClosed::step_commit).
+  // The step written into s: commit(s, step(p, s, {dg}).trial) in place (step() runs this body on a
+  // copy). dW, dWd: the step's energy increments.
   static void step_commit(const Params& p, State& s, double dg, double& dW_out, double& dWd_out) {
     dW_out = 0.0;
     dWd_out = 0.0;
@@ -419,9 +398,9 @@ struct IwanDiscreteT {
       const double Gi = p.G[i], ty = p.tau_y[i], t0 = s.tau[i];
       const double trial = t0 + Gi * dg;
       if (std::fabs(trial) > ty) {
-        const double slip = (std::fabs(trial) - ty) / Gi;
+        const double slip = (std::fabs(trial) - ty) / Gi;  // slider travel this step
         dWd += ty * slip;
-        dW += (ty * ty - t0 * t0) / (2.0 * Gi) + ty * slip;
+        dW += (ty * ty - t0 * t0) / (2.0 * Gi) + ty * slip;  // elastic part, then sliding at τ_y
         s.tau[i] = trial > 0 ? ty : -ty;
       } else {
         dW += 0.5 * (t0 + trial) * dg;

@@ -136,10 +136,14 @@ struct PoreUpdate {
   PoreState trial;
 };
 
-// eqs. (8)–(10) for one step, given the Iwan energy increments of the step.
-inline PoreUpdate pore_step(const PoreParams& p, const PoreState& committed, double dW, double dWd) {
-  PoreUpdate r{0, 0, 0, 0, committed};
-  PoreState& s = r.trial;
+// eqs. (8)–(10) for one step written into s, given the Iwan energy increments of the step: the one
+// body of pore_step (on a copy of the committed state) and pore_step_commit (in place). Returns the
+// clamped u and the terms it came from (all 0 for a law without pore pressure).
+struct PoreTerms {
+  double u = 0, u_raw = 0, eps_n = 0, eps_p = 0;
+};
+inline PoreTerms pore_advance(const PoreParams& p, PoreState& s, double dW, double dWd) {
+  PoreTerms r;
   if (p.law != PoreLaw::sand) {
     s.W += dW;
     s.Wd += dWd;
@@ -148,7 +152,7 @@ inline PoreUpdate pore_step(const PoreParams& p, const PoreState& committed, dou
   }
   const double sig = s.sigma_ini;
   if (p.energy == EnergyChoice::scaled) {  // dW ← r_prev dW, dW_d ← r_prev dW_d (choice 3)
-    const double r_prev = 1.0 - committed.u / sig;
+    const double r_prev = 1.0 - s.u / sig;  // s.u: still the committed u
     s.W += r_prev * dW;
     s.Wd += r_prev * dWd;
   } else {
@@ -166,32 +170,20 @@ inline PoreUpdate pore_step(const PoreParams& p, const PoreState& committed, dou
   return r;
 }
 
-// pore_step(p, s, dW, dWd).trial written into s, bit for bit; returns the clamped u.
+// eqs. (8)–(10) for one step: the trial state and the terms.
+inline PoreUpdate pore_step(const PoreParams& p, const PoreState& committed, double dW, double dWd) {
+  PoreUpdate r{0, 0, 0, 0, committed};
+  const PoreTerms t = pore_advance(p, r.trial, dW, dWd);
+  r.u = t.u;
+  r.u_raw = t.u_raw;
+  r.eps_n = t.eps_n;
+  r.eps_p = t.eps_p;
+  return r;
+}
+
+// pore_step(p, s, dW, dWd).trial written into s; returns the clamped u.
 inline double pore_step_commit(const PoreParams& p, PoreState& s, double dW, double dWd) {
-  if (p.law != PoreLaw::sand) {
-    s.W += dW;
-    s.Wd += dWd;
-    s.u = 0;
-    return 0.0;
-  }
-  const double sig = s.sigma_ini;
-  if (p.energy == EnergyChoice::scaled) {
-    const double r_prev = 1.0 - s.u / sig;
-    s.W += r_prev * dW;
-    s.Wd += r_prev * dWd;
-  } else {
-    s.W += dW;
-    s.Wd += dWd;
-  }
-  const double Ee = s.W - s.Wd;
-  const double eps_n = std::sqrt(2.0 * p.mv * p.alpha * std::max(s.Wd, 0.0));
-  const double eps_p = -p.beta * (p.ee_nonnegative ? std::max(Ee, 0.0) : Ee) / sig;
-  const double u_raw = p.K_pp * (eps_n + eps_p);
-  const double u_hi = (1.0 - p.r_min) * sig;
-  const double u_lo = p.negative_u ? -sig : 0.0;
-  const double u = std::clamp(u_raw, u_lo, u_hi);
-  s.u = u;
-  return u;
+  return pore_advance(p, s, dW, dWd).u;
 }
 
 // Cumulative dissipated energy that produces pore pressure u with E_e = 0 (inverse of eq. (9)).
