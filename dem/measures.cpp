@@ -81,8 +81,15 @@ EffectiveStressSummary Model::effective_stress_summary() const {
 }
 
 std::vector<ContactRecord> Model::contacts() const {
+  // A read: with lists or forces out of date (a law, disc or damping changed since the last step)
+  // the forces are evaluated on a copy, so that this model's force arrays, lists and slot order stay
+  // as they were and every later step and read is what it would have been without this call.
+  if (impl_->laws_dirty || impl_->list_dirty || !impl_->forces_valid) {
+    Model probe(*this);
+    probe.update_forces();
+    return probe.contacts();
+  }
   std::vector<ContactRecord> out;
-  const_cast<Model*>(this)->update_forces();
   impl_->for_groups([&](const auto& g) {
     for (std::size_t p = 0; p < g.pi.size(); ++p) {
       const int i = g.pi[p], j = g.pj[p];

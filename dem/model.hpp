@@ -299,7 +299,10 @@ class Model {
   // disc's effective-stress contacts (theory.md §2.5); 0 for discs without such contacts.
   std::vector<double> u_ratio_by_id() const;
   EffectiveStressSummary effective_stress_summary() const;
-  std::vector<ContactRecord> contacts() const;   // every touching contact (disc-disc, disc-wall)
+  // Every touching contact (disc-disc, disc-wall) with the forces of the current state. A read: the
+  // model is left as it was (forces out of date are evaluated on a copy; update_forces() is the call
+  // that brings this model's own forces and unbalanced_* arrays up to date).
+  std::vector<ContactRecord> contacts() const;
   std::size_t bond_count(bool intact_only = true) const;
   std::size_t bonds_broken() const;
   std::vector<BondRecord> bonds() const;         // every bond, in creation order (forces as committed)
