@@ -138,6 +138,14 @@ class Improve final : public RunExtension {
     results_.clear();
     m.update_forces();
     const double ratio_before = m.unbalanced_ratio();  // the state the improvement starts from (settled, piles seated)
+    // 0. the rough base is chosen now, in the host soil, by the rule the shake's start applies (stages.cpp
+    // rough_base_choice), and the shake fixes exactly these discs: the base set is the one a case without the zone
+    // gets, and no zone disc becomes a prescribed base disc (chosen at the shake's start, after the install, 10 of 24
+    // zone discs of the pile box did, and their bonds tied the zone to the base). Those base discs stay host soil.
+    b.rough_base = rough_base_choice(b, plan);
+    std::vector<char> base(m.size(), 0);
+    if (b.rough_base)
+      for (int id : *b.rough_base) base[m.slot(id)] = 1;
     // 1. every zone's discs take the improved material
     std::vector<std::vector<int>> zone_ids;
     std::vector<char> taken(m.size(), 0);  // a disc on an edge two zones share goes to the first (file order) only
@@ -145,18 +153,20 @@ class Improve final : public RunExtension {
       const std::string k = "modifiers." + z.name + ".";
       std::vector<int> ids;
       double area = 0;
-      long skipped = 0, skipped_fixed = 0;
+      long skipped = 0, skipped_fixed = 0, skipped_base = 0;
       for (size_t s = 0; s < m.size(); ++s) {
         if (taken[s]) continue;  // an earlier zone's (they may share an edge)
         const bool fixed = m.flags()[s] & dem::kFixed, soil = m.material()[s] < nm;
         if (fixed && !soil) continue;  // pile proxies
         const Vec2 q{m.x()[s], m.y()[s]};
         if (!(z.region ? z.region->contains(q) : polygon_contains(z.polygon, q))) continue;
-        // left out (review finding 4: counted, logged, summary improved_discs_skipped): fixed soil discs (none in a
-        // packed model today) and discs another modifier gave a material of its own (scale_stiffness copies)
-        if (fixed || !soil) {
+        // left out (review finding 4: counted, logged, summary improved_discs_skipped): the rough base's discs (step 0),
+        // fixed soil discs (none in a packed model today) and discs another modifier gave a material of its own
+        // (scale_stiffness copies)
+        if (base[s] || fixed || !soil) {
           ++skipped;
           skipped_fixed += fixed;
+          skipped_base += base[s] && !fixed && soil;  // a base disc another modifier took counts as that modifier's
           continue;
         }
         taken[s] = 1;
@@ -164,9 +174,9 @@ class Improve final : public RunExtension {
         area += M_PI * m.radius()[s] * m.radius()[s];
       }
       if (skipped > 0)
-        log::warn("modifier {}: {} disc(s) inside the zone are left out: {} fixed (the rough base, trench or other prescribed "
-                  "discs), {} given a material of their own by another modifier (scale_stiffness)",
-                  z.name, skipped, skipped_fixed, skipped - skipped_fixed);
+        log::warn("modifier {}: {} disc(s) inside the zone are left out: {} of the rough base (they stay host soil), {} fixed "
+                  "(trench or other prescribed discs), {} given a material of their own by another modifier (scale_stiffness)",
+                  z.name, skipped, skipped_base, skipped_fixed, skipped - skipped_fixed - skipped_base);
       if (ids.empty())
         cs.fail(k + (z.region ? "group" : "polygon"), "no settled soil disc has its centre inside the zone",
                 "a zone that holds settled soil discs");

@@ -15,7 +15,9 @@
 // case is switched off (enabled = false), so the rows of a layout set differ only in their zones;
 // (3) the bonds form, unloaded, in that state. Layouts that differ only in their zones therefore
 // branch from one settled state (`ryudo run --from`, `ryudo sweep`).
-// summary.json: improved_discs, improved_discs_skipped (centres inside but left out: fixed discs, and discs a
+// The rough base (stages.shake.rough_base) is chosen at the start of the install, in the host soil (Built::rough_base,
+// stages.cpp rough_base_choice): its discs stay host soil and the shake fixes exactly them.
+// summary.json: improved_discs, improved_discs_skipped (centres inside but left out: the rough base's, fixed discs, and discs a
 // scale_stiffness modifier gave a material of its own; each zone with some says so in run.log), improved_area_m2
 // (disc area inside the zones), improved_bonds,
 // improved_bonds_broken, improved_relax_s and improved_relax_unbalanced_ratio (step 2), improved_tau_ratio_max and _mean (per bond of the zones at the end: τ/τ_bond

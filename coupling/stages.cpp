@@ -296,9 +296,32 @@ SettleReport settle_stage(Built& b, const Plan& plan) {
 ShakeSetup shake_setup(Built& b, const Plan& plan) {
   ShakeSetup s;
   const std::string rough = plan.cs->str("stages.shake.rough_base");
+  if (rough != "none" && b.rough_base) {
+    for (int id : *b.rough_base) b.model.set_disc_follow_group(id, b.base_group);
+    s.fixed_discs = static_cast<int>(b.rough_base->size());
+    log::info("rough base: {} disc(s) of the lowest layer, chosen before the improve install, follow the base", s.fixed_discs);
+    return s;
+  }
   if (rough != "none") s.fixed_discs = b.model.fix_lowest_layer(b.base_group, 2.0 * b.r_max);
   log::info("rough base: {} disc(s) of the lowest layer follow the base", s.fixed_discs);
   return s;
+}
+
+std::optional<std::vector<int>> rough_base_choice(const Built& b, const Plan& plan) {
+  std::vector<int> ids;
+  if (plan.cs->str("stages.shake.rough_base") == "none") return ids;
+  const dem::Model& m = b.model;
+  double ymin = INFINITY;
+  for (std::size_t k = 0; k < m.wall_count(); ++k) {
+    const dem::Wall& w = m.wall(static_cast<int>(k));
+    if (w.group == b.base_group) ymin = std::min({ymin, w.a.y, w.b.y});
+  }
+  if (!std::isfinite(ymin)) return std::nullopt;  // no base walls: fix_lowest_layer refuses it at the shake's start
+  const double thickness = 2.0 * b.r_max;  // as shake_setup
+  for (std::size_t s = 0; s < m.size(); ++s)
+    if (m.y()[s] - m.radius()[s] <= ymin + thickness) ids.push_back(m.id(s));
+  std::sort(ids.begin(), ids.end());
+  return ids;
 }
 
 BaseMotion motion_from_file(const io::CaseFile& cs, double duration, std::string* digest) {

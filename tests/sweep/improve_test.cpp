@@ -54,6 +54,27 @@ std::set<int> inside(const dem::Model& m, const Rect& r) {
   }
   return s;
 }
+// The rough base the shake fixes (stages.shake.rough_base = "fixed"): every disc whose lowest point lies within 2 r_max
+// of the base (y = 0 in the box), r_max = radius_m × the radius range's upper end (0.05 m × 1.167), in the state
+// before the improve install (the settled state: the tiny box has no piles). Written here from that rule.
+std::set<int> rough_base(const dem::Model& settled) {
+  std::set<int> s;
+  for (size_t k = 0; k < settled.size(); ++k)
+    if (settled.y()[k] - settled.radius()[k] <= 2 * 0.05 * 1.167) s.insert(settled.id(k));
+  return s;
+}
+std::set<int> fixed_discs(const dem::Model& m) {
+  std::set<int> s;
+  for (size_t k = 0; k < m.size(); ++k)
+    if (m.flags()[k] & dem::kFixed) s.insert(m.id(k));
+  return s;
+}
+// The discs a zone improves: those inside it, less the rough base's (they stay host soil).
+std::set<int> improved(const dem::Model& settled, const Rect& r) {
+  std::set<int> s = inside(settled, r);
+  for (int id : rough_base(settled)) s.erase(id);
+  return s;
+}
 std::set<int> free_discs(const dem::Model& m) {
   std::set<int> s;
   for (size_t k = 0; k < m.size(); ++k)
@@ -104,7 +125,7 @@ TEST_CASE("a zone improved after settling holds: its discs take the DMM material
   CHECK(s.output.find("modifier dmm: improved ground") != std::string::npos);
   // before install nothing is DMM (the material has no packing region); after it exactly the discs inside
   const dem::Model settled = model_of(straight / "checkpoint_settle.bin");
-  const std::set<int> zone = inside(settled, kZone);
+  const std::set<int> zone = improved(settled, kZone);
   REQUIRE(zone.size() > 20);
   const dem::Model shaken = model_of(straight / "checkpoint_shake_00003.bin");
   CHECK(with_material(shaken, kDMM) == zone);
@@ -173,7 +194,7 @@ TEST_CASE("a zone improved after settling holds: its discs take the DMM material
                            (straight / "checkpoint_settle.bin").string());
   INFO(o.output);
   REQUIRE(o.rc == 0);
-  const std::set<int> zone2 = inside(settled, other);
+  const std::set<int> zone2 = improved(settled, other);
   REQUIRE(!zone2.empty());
   CHECK(with_material(model_of("test_out/improve_other/improve_tiny/checkpoint_shake.bin"), kDMM) == zone2);
   CHECK(std::stol(test::summary("test_out/improve_other/improve_tiny/summary.json").at("improved_discs")) == static_cast<long>(zone2.size()));
@@ -216,10 +237,61 @@ TEST_CASE("a zone improved after settling holds: its discs take the DMM material
   const double xc = settled.x()[near], yc = settled.y()[near];
   const Rect left{xc - 0.3, yc - 0.2, xc, yc + 0.2}, right{xc, yc - 0.2, xc + 0.3, yc + 0.2};
   const std::set<int> in_right = branch("edge_right", right.toml(true)), in_left = branch("edge_left", left.toml());
-  CHECK(in_right == inside(settled, right));
-  CHECK(in_left == inside(settled, left));
+  CHECK(in_right == improved(settled, right));
+  CHECK(in_left == improved(settled, left));
   CHECK(in_right.count(settled.id(near)) == 1);  // on the zone's left edge
   CHECK(in_left.count(settled.id(near)) == 0);   // on its right edge
+}
+
+// The rough base was chosen at the shake's start, after the improve install: zone discs at the base became prescribed
+// base discs (10 of 24 on the pile box) and their bonds tied the zone to the base. Now it is chosen before the install,
+// in the host soil: the same discs with the zone on, switched off, and without any improve modifier (the zone of
+// improve_tiny.toml reaches down to the base), none of them improved, and the zone's other discs all improved.
+TEST_CASE("the rough base is the host soil's, the same with and without the zone", "[sweep][improve]") {
+  const std::string out = "test_out/improve_base";
+  fs::remove_all(out);
+  auto on = test::run_ryudo("run " + kCase + " --out " + out + "/on --threads 1 --t-end 0.01");
+  INFO(on.output);
+  REQUIRE(on.rc == 0);
+  const fs::path settle_cp = fs::path(out) / "on/improve_tiny/checkpoint_settle.bin";
+  auto off = test::run_ryudo("run " + kCase + " --out " + out + "/off --threads 1 --t-end 0.01 --set modifiers.dmm.enabled=false --from " +
+                             settle_cp.string());
+  INFO(off.output);
+  REQUIRE(off.rc == 0);
+  std::string text = read_file(kCase);  // the case without its improve modifier (the DMM material left unused)
+  const auto at = text.find("[modifiers.dmm]");
+  REQUIRE(at != std::string::npos);
+  text = text.substr(0, at) + text.substr(text.find("[stages.settle]"));
+  fs::create_directories(out);
+  write_file_atomic(out + "/improve_none.toml", text);
+  auto none = test::run_ryudo("run " + out + "/improve_none.toml --out " + out + "/none --threads 1 --t-end 0.01 --from " + settle_cp.string());
+  INFO(none.output);
+  REQUIRE(none.rc == 0);
+  const dem::Model settled = model_of(settle_cp);
+  const std::set<int> base = rough_base(settled);
+  REQUIRE(base.size() > 20);
+  const dem::Model m_on = model_of(fs::path(out) / "on/improve_tiny/checkpoint_shake.bin");
+  const std::set<int> f_on = fixed_discs(m_on), f_off = fixed_discs(model_of(fs::path(out) / "off/improve_tiny/checkpoint_shake.bin")),
+                      f_none = fixed_discs(model_of(fs::path(out) / "none/improve_tiny/checkpoint_shake.bin"));
+  CHECK(f_on == base);
+  CHECK(f_off == base);
+  CHECK(f_none == base);
+  const std::set<int> dmm = with_material(m_on, kDMM);
+  long dmm_fixed = 0;
+  for (int id : dmm) dmm_fixed += f_on.count(id);
+  std::printf("rough base: %zu disc(s) (zone on %zu, off %zu, no modifier %zu); zone discs in it measured %ld reference 0\n",
+              base.size(), f_on.size(), f_off.size(), f_none.size(), dmm_fixed);
+  CHECK(dmm_fixed == 0);
+  const std::set<int> in_zone = inside(settled, kZone);
+  long in_zone_base = 0;
+  for (int id : in_zone) in_zone_base += base.count(id);
+  REQUIRE(in_zone_base > 0);  // the zone reaches the base: the check can fail
+  CHECK(dmm == improved(settled, kZone));
+  const auto s_on = test::summary(fs::path(out) / "on/improve_tiny/summary.json");
+  CHECK(std::stol(s_on.at("rough_base_discs")) == static_cast<long>(base.size()));
+  CHECK(std::stol(s_on.at("improved_discs_skipped")) == in_zone_base);
+  CHECK(test::summary(fs::path(out) / "none/improve_tiny/summary.json").at("rough_base_discs") == s_on.at("rough_base_discs"));
+  CHECK(on.output.find(fmt::format("{} of the rough base (they stay host soil)", in_zone_base)) != std::string::npos);
 }
 
 TEST_CASE("bad improve modifiers exit 2 naming the file and the key, before any packing", "[sweep][improve]") {
@@ -300,8 +372,8 @@ TEST_CASE("a sweep whose layout axis varies the zone branches from one settled s
     const Rect narrow{1.25, 0.0, 1.75, 0.6};
     const auto wide = test::summary(d / fmt::format("improve_tiny-w1-s{}", seed) / "summary.json");
     const auto thin = test::summary(d / fmt::format("improve_tiny-w05-s{}", seed) / "summary.json");
-    CHECK(std::stol(wide.at("improved_discs")) == static_cast<long>(inside(settled, kZone).size()));
-    CHECK(std::stol(thin.at("improved_discs")) == static_cast<long>(inside(settled, narrow).size()));
+    CHECK(std::stol(wide.at("improved_discs")) == static_cast<long>(improved(settled, kZone).size()));
+    CHECK(std::stol(thin.at("improved_discs")) == static_cast<long>(improved(settled, narrow).size()));
     CHECK(std::stol(thin.at("improved_discs")) < std::stol(wide.at("improved_discs")));
     CHECK(test::summary(d / fmt::format("improve_tiny-none-s{}", seed) / "summary.json").at("improved_discs") == "0");
   }
@@ -483,11 +555,19 @@ TEST_CASE("discs a scale_stiffness modifier took are left out of a zone, counted
   const auto sum = test::summary(d / "summary.json");
   REQUIRE(sum.count("improved_discs_skipped"));
   CHECK(std::stol(sum.at("improved_discs")) == dmm);
-  // the run's breakdown: S left out, F fixed, C scaled; C must be the band's own count, S = F + C the summary's
+  // the run's breakdown: S left out, B of the rough base, F fixed, C scaled; C must be the band's own count, S = B + F + C
+  // the summary's
   std::smatch w;
-  REQUIRE(std::regex_search(r.output, w, std::regex("modifier dmm: ([0-9]+) disc\\(s\\) inside the zone are left out: ([0-9]+) fixed \\([^)]*\\), ([0-9]+) given")));
-  CHECK(std::stol(w[3]) == copies);
-  CHECK(std::stol(w[1]) == std::stol(w[2]) + copies);
+  REQUIRE(std::regex_search(r.output, w, std::regex("modifier dmm: ([0-9]+) disc\\(s\\) inside the zone are left out: ([0-9]+) of the rough "
+                                                    "base \\([^)]*\\), ([0-9]+) fixed \\([^)]*\\), ([0-9]+) given")));
+  CHECK(std::stol(w[4]) == copies);
+  CHECK(std::stol(w[1]) == std::stol(w[2]) + std::stol(w[3]) + copies);
+  // the zone reaches the base (y = 0): its base discs stay host soil, and no DMM disc is fixed at the end (the rough base
+  // was chosen after the install before: 10 of the 24 DMM discs were)
+  CHECK(std::stol(w[2]) > 0);
+  long dmm_fixed = 0;
+  for (size_t k = 0; k < m.size(); ++k) dmm_fixed += m.material()[k] == 1 && (m.flags()[k] & dem::kFixed);
+  CHECK(dmm_fixed == 0);
   CHECK(std::stol(sum.at("improved_discs_skipped")) == std::stol(w[1]));
 }
 
