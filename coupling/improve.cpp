@@ -10,6 +10,7 @@
 
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "coupling/bond_params.hpp"
 #include "coupling/stages.hpp"
 #include "io/checkpoint.hpp"
 
@@ -231,12 +232,7 @@ class Improve final : public RunExtension {
       const auto& mt = plan.materials[z.material];
       std::vector<char> in(max_id + 1, 0);
       for (int id : zone_ids[i]) in[id] = 1;
-      const double kn_c = z.bond_kn > 0 ? z.bond_kn : mt.kn, ks_c = z.bond_ks > 0 ? z.bond_ks : kn_c;
-      dem::BondParams bp;
-      bp.kn_per_area = dem::bond_stiffness_per_area(kn_c, mt.radius);
-      bp.ks_per_area = dem::bond_stiffness_per_area(ks_c, mt.radius);
-      bp.tensile_Pa = z.tensile;
-      bp.shear_Pa = z.shear;
+      const dem::BondParams bp = bond_params(z.bond_kn, z.bond_ks, mt.kn, mt.radius, z.tensile, z.shear);
       ZoneResult& r = results_[i];
       r.bond_first = m.bond_count(false);
       r.bonds = static_cast<std::uint64_t>(m.bond_pairs([&](int a, int c) { return in[a] && in[c]; }, bp, kBondGap * mt.radius));

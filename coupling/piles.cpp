@@ -14,6 +14,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "coupling/bond_params.hpp"
 #include "coupling/stages.hpp"
 #include "coupling/piles_state.hpp"
 
@@ -869,12 +870,7 @@ class Piles final : public RunExtension {
     std::map<int, int> count;
     for (int id : ids) count[m.disc(id).material]++;
     const auto& host = plan.materials[std::max_element(count.begin(), count.end(), [](auto& a, auto& b) { return a.second < b.second; })->first];
-    const double kn_c = md.bond_kn > 0 ? md.bond_kn : host.kn, ks_c = md.bond_ks > 0 ? md.bond_ks : kn_c;
-    dem::BondParams bp;
-    bp.kn_per_area = dem::bond_stiffness_per_area(kn_c, host.radius);
-    bp.ks_per_area = dem::bond_stiffness_per_area(ks_c, host.radius);
-    bp.tensile_Pa = md.tensile;
-    bp.shear_Pa = md.shear;
+    const dem::BondParams bp = bond_params(md.bond_kn, md.bond_ks, host.kn, host.radius, md.tensile, md.shear);
     int n = 0, n_pile = 0;
     if (md.pile_bond_pinned && md.include_pile) {
       // soil–soil bonds as parallel bonds; soil–proxy bonds pinned (normal and shear force at the pile

@@ -483,6 +483,13 @@ KOBE_SET = ['motion.file="${RYUDO_SHARED}/data/ground_motions/kobe_1995/NIS090.A
             "motion.scale_to_pga_m_per_s2=7.17",
             "motion.stand_in_for=\"the paper's Kobe Port Island G.L. -83 m record (1995 Hyogoken-Nambu, peak about 717 gal)\""]
 
+def sweep_lines(name, base, labels):
+    """The body of a branch sweep file: base case `base`, the layouts `labels` × both inputs × seeds 1-3, every axis branched."""
+    return ["schema = 1", "", "[sweep]", f'name = "{name}"', f'cases = ["{base}"]', 'case_labels = ["c"]', "seeds = [1, 2, 3]",
+            "threads_per_run = 1", "", "[axes.layout]", "branch = true", "variants = ["] + variant_lines(labels) + \
+           ["]", "", "[axes.input]", "branch = true", "variants = [", '  { label = "yodo", set = [] },',
+            "  { label = \"kobe\", set = [" + ", ".join(toml_str(x) for x in KOBE_SET) + "] },", "]", ""]
+
 def write_branch(argv):
     if argv:
         print(f"error: make_cases.py branch: arguments {' '.join(argv)!r}: expected none", file=sys.stderr)
@@ -502,20 +509,15 @@ def write_branch(argv):
              "#   ryudo sweep plan cases/nakagawa_layouts/dmm_layouts_branch.toml --out OUT",
              "#   ryudo sweep run  cases/nakagawa_layouts/dmm_layouts_branch.toml --out OUT -j 2     (or ryudo sweep slurm ... --submit)",
              "#   ryudo compare OUT/nakagawa_dmm_layouts_branch -o OUT/dmm_layouts_branch --reference c-table7-yodo",
-             "schema = 1", "", "[sweep]", 'name = "nakagawa_dmm_layouts_branch"', 'cases = ["dmm_branch_base.toml"]',
-             'case_labels = ["c"]', "seeds = [1, 2, 3]", "threads_per_run = 1", "", "[axes.layout]", "branch = true", "variants = ["]
-    study += variant_lines(all_labels) + ["]", "", "[axes.input]", "branch = true", "variants = [", '  { label = "yodo", set = [] },',
-                                          "  { label = \"kobe\", set = [" + ", ".join(toml_str(x) for x in KOBE_SET) + "] },", "]", ""]
+             ] + sweep_lines("nakagawa_dmm_layouts_branch", "dmm_branch_base.toml", all_labels)
     write(os.path.join(folder, "dmm_layouts_branch.toml"), "\n".join(study))
     print("wrote cases/nakagawa_layouts/dmm_layouts_branch.toml")
     # the same study on the REDUCED section (a check that every layout runs to the end of its short shake)
     red = ["# The DMM-layout study of dmm_layouts_branch.toml on the REDUCED section (R = 0.75 m, 0.5 s of shaking, uncalibrated",
            "# ground; written by make_cases.py branch): every layout runs to the end of its short shake, paired by seed. Not a",
            "# result, not a ranking (docs/nakagawa.md).",
-           "#   cases/nakagawa_layouts/run_branch.sh reduced OUT build/ryudo -j 1"] + \
-          [l for l in study if not l.startswith("#")]
-    red = [l.replace('name = "nakagawa_dmm_layouts_branch"', 'name = "nakagawa_dmm_layouts_branch_reduced"')
-            .replace('cases = ["dmm_branch_base.toml"]', 'cases = ["dmm_branch_base_reduced.toml"]') for l in red]
+           "#   cases/nakagawa_layouts/run_branch.sh reduced OUT build/ryudo -j 1",
+           ] + sweep_lines("nakagawa_dmm_layouts_branch_reduced", "dmm_branch_base_reduced.toml", all_labels)
     write(os.path.join(folder, "dmm_layouts_branch_reduced.toml"), "\n".join(red))
     print("wrote cases/nakagawa_layouts/dmm_layouts_branch_reduced.toml")
     pilot_labels = ["table7", "none", "width4", "depth5"]
@@ -525,10 +527,7 @@ def write_branch(argv):
              "# branch and the seed statistics pair them, not a result and not a ranking (docs/nakagawa.md).",
              "#   ryudo sweep run cases/nakagawa_layouts/pilot_branch_reduced.toml --out OUT -j 2",
              "#   ryudo compare OUT/nakagawa_pilot_branch_reduced -o OUT/pilot_branch --reference c-table7-yodo",
-             "schema = 1", "", "[sweep]", 'name = "nakagawa_pilot_branch_reduced"', 'cases = ["dmm_branch_base_reduced.toml"]',
-             'case_labels = ["c"]', "seeds = [1, 2, 3]", "threads_per_run = 1", "", "[axes.layout]", "branch = true", "variants = ["]
-    pilot += variant_lines(pilot_labels) + ["]", "", "[axes.input]", "branch = true", "variants = [", '  { label = "yodo", set = [] },',
-                                            "  { label = \"kobe\", set = [" + ", ".join(toml_str(x) for x in KOBE_SET) + "] },", "]", ""]
+             ] + sweep_lines("nakagawa_pilot_branch_reduced", "dmm_branch_base_reduced.toml", pilot_labels)
     write(os.path.join(folder, "pilot_branch_reduced.toml"), "\n".join(pilot))
     print("wrote cases/nakagawa_layouts/pilot_branch_reduced.toml")
 
