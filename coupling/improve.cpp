@@ -101,6 +101,114 @@ bool interiors_meet(const Loops& A, const Loops& B, double h) {
   return false;
 }
 
+// The zone's vertical extent at x (the total length of the vertical line x inside the loops, even-odd), for an x
+// that is no vertex's x.
+double height_at(const Loops& L, double x) {
+  std::vector<double> ys;
+  for (const auto& p : L)
+    for (size_t i = 0, n = p.size(); i < n; ++i) {
+      const Vec2 a = p[i], b = p[(i + 1) % n];
+      if ((a.x < x) != (b.x < x)) ys.push_back(a.y + (b.y - a.y) * (x - a.x) / (b.x - a.x));
+    }
+  std::sort(ys.begin(), ys.end());
+  double h = 0;
+  for (size_t i = 0; i + 1 < ys.size(); i += 2) h += ys[i + 1] - ys[i];
+  return h;
+}
+// The area of the loops between x = a and x = b: between consecutive vertex x the height is linear in x (the edges of
+// a simple polygon do not cross), so the midpoint rule on each piece is exact.
+double area_between(const Loops& L, double a, double b) {
+  std::vector<double> xs{a, b};
+  for (const auto& p : L)
+    for (Vec2 v : p)
+      if (v.x > a && v.x < b) xs.push_back(v.x);
+  std::sort(xs.begin(), xs.end());
+  double area = 0;
+  for (size_t i = 0; i + 1 < xs.size(); ++i)
+    if (xs[i + 1] > xs[i]) area += (xs[i + 1] - xs[i]) * height_at(L, 0.5 * (xs[i] + xs[i + 1]));
+  return area;
+}
+
+// pattern = "walls" (area_ratio < 1): vertical walls (in the section: the walls of a wall- or lattice-type Deep Mixing
+// layout that run along the dike) over the zone's x extent [x0, x0 + W]. n = the integer nearest to area_ratio × W /
+// wall_width_m (at least 1) walls of width w = area_ratio × W / n (wall_width_m adjusted so that the walls cover
+// area_ratio of the width exactly), one centred in each of n equal bays of width s = W / n (spacing = w / area_ratio).
+// The discs whose centres lie in a wall [a_k, a_k + w) (and in the zone) are improved.
+struct WallLayout {
+  bool walls = false;            // false: the whole zone
+  double ratio = 1;              // requested (area_ratio)
+  double width = 0, spacing = 0; // w, s (m)
+  std::vector<double> a;         // the walls' left edges (m)
+  double geometric = 1;          // the area of the zone inside the walls / the zone's area
+  bool contains(double x) const {
+    if (!walls) return true;
+    for (double ak : a)
+      if (ak <= x && x < ak + width) return true;
+    return false;
+  }
+};
+WallLayout wall_layout(const Loops& L, double ratio, double nominal_width, bool walls) {
+  WallLayout w;
+  w.ratio = ratio;
+  if (!walls || ratio >= 1) return w;
+  double x0 = INFINITY, x1 = -INFINITY;
+  for (const auto& p : L)
+    for (Vec2 v : p) {
+      x0 = std::min(x0, v.x);
+      x1 = std::max(x1, v.x);
+    }
+  const double W = x1 - x0;
+  const long n = std::max<long>(1, std::lround(ratio * W / nominal_width));
+  w.walls = true;
+  w.width = ratio * W / static_cast<double>(n);
+  w.spacing = W / static_cast<double>(n);
+  for (long k = 0; k < n; ++k) w.a.push_back(x0 + static_cast<double>(k) * w.spacing + 0.5 * (w.spacing - w.width));
+  double in = 0;
+  for (double ak : w.a) in += area_between(L, ak, ak + w.width);
+  w.geometric = in / area_between(L, x0, x1);
+  return w;
+}
+
+// The zone's area_ratio / pattern / wall_width_m, checked (every error names the file and the key) and laid out;
+// `radius`: the improved material's radius_m (= the host soil's, checked before).
+WallLayout zone_walls(const io::CaseFile& cs, const std::string& k, const Loops& zl, double radius) {
+  double ratio = 1;
+  if (cs.has(k + "area_ratio")) {
+    ratio = cs.num(k + "area_ratio");
+    if (!(ratio > 0 && ratio <= 1))
+      cs.fail(k + "area_ratio", fmt::format("{:g}", ratio), "a number in (0, 1]: the improved share of the zone's area (1: the whole zone)");
+  }
+  const std::string pattern = cs.has(k + "pattern") ? cs.str(k + "pattern") : "";
+  const bool walls = pattern == "walls";
+  if (ratio < 1 && !walls)
+    cs.fail(k + "area_ratio", fmt::format("area_ratio = {:g} without pattern = \"walls\"", ratio),
+            "pattern = \"walls\" and wall_width_m for an area ratio below 1 (area_ratio = 1: the whole zone)");
+  if (cs.has(k + "wall_width_m") && !walls)
+    cs.fail(k + "wall_width_m", "wall_width_m without pattern = \"walls\"", "pattern = \"walls\" (with area_ratio < 1)");
+  if (walls && !cs.has(k + "wall_width_m"))
+    cs.fail(k + "wall_width_m", "missing key", "the walls' width in m (pattern = \"walls\")");
+  const double nominal = walls ? cs.num(k + "wall_width_m") : 0;
+  if (walls && !(nominal > 0)) cs.fail(k + "wall_width_m", fmt::format("{:g} m", nominal), "a width > 0 m");
+  WallLayout w = wall_layout(zl, ratio, nominal, walls);
+  if (!w.walls) return w;
+  // resolvable at the disc size: a wall and a gap between walls at least two mean disc diameters across (a wall one
+  // disc wide is a chain of discs, not a wall)
+  const double d = 4 * radius, W = w.spacing * static_cast<double>(w.a.size()), d_tol = d * (1 - 1e-9);  // d itself passes
+  if (w.width < d_tol)
+    cs.fail(k + "wall_width_m",
+            fmt::format("{} wall(s) {:.4g} m wide (area_ratio {:g} × the zone's width {:.4g} m / {}, the count nearest to wall_width_m = "
+                        "{:g} m) are narrower than two disc diameters of the soil (4 × radius_m = {:.4g} m): not resolved by the discs",
+                        w.a.size(), w.width, ratio, W, w.a.size(), nominal, d),
+            fmt::format("walls at least {:.4g} m wide: a larger wall_width_m or area_ratio, or a wider zone", d));
+  if (w.spacing - w.width < d_tol)
+    cs.fail(k + "area_ratio",
+            fmt::format("area_ratio {:g}: the gaps between the {} wall(s) ({:.4g} m wide at {:.4g} m spacing) are {:.4g} m, narrower than two "
+                        "disc diameters of the soil (4 × radius_m = {:.4g} m): not resolved by the discs",
+                        ratio, w.a.size(), w.width, w.spacing, w.spacing - w.width, d),
+            fmt::format("gaps at least {:.4g} m: a smaller area_ratio, or fewer, wider walls (a larger wall_width_m), or area_ratio = 1", d));
+  return w;
+}
+
 bool enabled(const io::CaseFile& cs, const std::string& k) { return !cs.has(k + "enabled") || cs.flag(k + "enabled"); }
 
 std::string pt(Vec2 p) { return fmt::format("[{:g}, {:g}]", p.x, p.y); }
@@ -108,7 +216,7 @@ std::string pt(Vec2 p) { return fmt::format("[{:g}, {:g}]", p.x, p.y); }
 // Keys of the other modifier kinds (an improve modifier with one of them is a mistake, not a no-op).
 const char* kOtherKindKeys[] = {"pile", "band_m", "depth_m", "factor", "include_pile", "pile_bond"};
 // Keys only an improve modifier reads.
-const char* kImproveKeys[] = {"polygon", "material"};
+const char* kImproveKeys[] = {"polygon", "material", "area_ratio", "pattern", "wall_width_m"};
 
 struct Zone {
   std::string name;
@@ -116,6 +224,7 @@ struct Zone {
   const io::Region* region = nullptr;
   int material = -1;                // index in plan.materials
   double tensile = INFINITY, shear = INFINITY, bond_kn = -1, bond_ks = -1;
+  WallLayout layout;                // area_ratio < 1: the walls
 };
 
 // What the rest of the run reads after install (checkpointed).
@@ -123,6 +232,10 @@ struct ZoneResult {
   std::string name;
   long discs = 0, skipped = 0;  // skipped: inside but left out (fixed, or another modifier's material)
   double area = 0;
+  // pattern = "walls" (state version 3): area_ratio requested, the zone's area inside the walls / its area, the improved
+  // disc area / the disc area the zone holds; the walls: how many, their width and spacing (m)
+  double ratio = 1, geometric = 1, achieved = 1, wall_width = 0, wall_spacing = 0;
+  long walls = 0;
   std::uint64_t bond_first = 0, bonds = 0;
   double shear = INFINITY;
 };
@@ -155,6 +268,7 @@ class Improve final : public RunExtension {
       std::vector<int> ids;
       double area = 0;
       long skipped = 0, skipped_fixed = 0, skipped_base = 0;
+      double area_all = 0;  // the disc area of every disc the zone holds (improved, or in a gap between walls)
       for (size_t s = 0; s < m.size(); ++s) {
         if (taken[s]) continue;  // an earlier zone's (they may share an edge)
         const bool fixed = m.flags()[s] & dem::kFixed, soil = m.material()[s] < nm;
@@ -170,16 +284,20 @@ class Improve final : public RunExtension {
           skipped_base += base[s] && !fixed && soil;  // a base disc another modifier took counts as that modifier's
           continue;
         }
-        taken[s] = 1;
+        taken[s] = 1;  // the zone's, improved or in a gap between its walls (the first zone's, as any disc on a shared edge)
+        const double a = M_PI * m.radius()[s] * m.radius()[s];
+        area_all += a;
+        if (!z.layout.contains(q.x)) continue;
         ids.push_back(m.id(s));
-        area += M_PI * m.radius()[s] * m.radius()[s];
+        area += a;
       }
       if (skipped > 0)
         log::warn("modifier {}: {} disc(s) inside the zone are left out: {} of the rough base (they stay host soil), {} fixed "
                   "(trench or other prescribed discs), {} given a material of their own by another modifier (scale_stiffness)",
                   z.name, skipped, skipped_base, skipped_fixed, skipped - skipped_fixed - skipped_base);
       if (ids.empty())
-        cs.fail(k + (z.region ? "group" : "polygon"), "no settled soil disc has its centre inside the zone",
+        cs.fail(k + (z.region ? "group" : "polygon"),
+                z.layout.walls ? "no settled soil disc has its centre inside the zone's walls" : "no settled soil disc has its centre inside the zone",
                 "a zone that holds settled soil discs");
       std::sort(ids.begin(), ids.end());
       for (int id : ids) m.set_disc_material(id, z.material);
@@ -188,6 +306,16 @@ class Improve final : public RunExtension {
       r.discs = static_cast<long>(ids.size());
       r.area = area;
       r.skipped = skipped;
+      r.ratio = z.layout.ratio;
+      r.geometric = z.layout.geometric;
+      r.achieved = area_all > 0 ? area / area_all : 0;
+      r.walls = static_cast<long>(z.layout.a.size());
+      r.wall_width = z.layout.width;
+      r.wall_spacing = z.layout.spacing;
+      if (z.layout.walls)
+        log::info("modifier {}: area ratio {:g} as {} wall(s) {:.4g} m wide at {:.4g} m spacing: {:.4f} of the zone's area "
+                  "inside the walls, {:.4f} of its disc area improved", z.name, z.layout.ratio, z.layout.a.size(), z.layout.width,
+                  z.layout.spacing, z.layout.geometric, r.achieved);
       r.shear = z.shear;
       results_.push_back(r);
       zone_ids.push_back(std::move(ids));
@@ -267,6 +395,16 @@ class Improve final : public RunExtension {
     sum.set("improved_bonds_broken", broken);
     sum.set("improved_relax_s", relax_s_);
     sum.set("improved_relax_unbalanced_ratio", relax_ratio_);
+    for (const ZoneResult& r : results_) {  // pattern = "walls": the area ratio achieved against the one asked for
+      if (r.walls == 0) continue;
+      const std::string k = "improved." + r.name + ".";
+      sum.set(k + "area_ratio_requested", r.ratio);
+      sum.set(k + "area_ratio_geometric", r.geometric);
+      sum.set(k + "area_ratio_achieved", r.achieved);
+      sum.set(k + "walls", r.walls);
+      sum.set(k + "wall_width_m", r.wall_width);
+      sum.set(k + "wall_spacing_m", r.wall_spacing);
+    }
     if (rated > 0) {
       sum.set("improved_tau_ratio_max", rmax);
       sum.set("improved_tau_ratio_mean", rsum / static_cast<double>(rated));
@@ -275,7 +413,10 @@ class Improve final : public RunExtension {
 
   bool save_state(const Built&, std::string& out) const override {
     io::ByteWriter w;
-    w.put<std::uint32_t>(kStateVersion);
+    // version 3 only with walls: a case without them writes the bytes it wrote before
+    const bool any_walls = std::any_of(results_.begin(), results_.end(), [](const ZoneResult& r) { return r.walls > 0; });
+    const std::uint32_t version = any_walls ? 3 : 2;
+    w.put<std::uint32_t>(version);
     w.put<std::uint64_t>(results_.size());
     for (const ZoneResult& r : results_) {
       w.put_string(r.name);
@@ -285,6 +426,14 @@ class Improve final : public RunExtension {
       w.put<std::uint64_t>(r.bonds);
       w.put<double>(r.shear);
       w.put<long>(r.skipped);
+      if (version == 3) {
+        w.put<double>(r.ratio);
+        w.put<double>(r.geometric);
+        w.put<double>(r.achieved);
+        w.put<long>(r.walls);
+        w.put<double>(r.wall_width);
+        w.put<double>(r.wall_spacing);
+      }
     }
     w.put<double>(relax_s_);
     w.put<double>(relax_ratio_);
@@ -294,8 +443,8 @@ class Improve final : public RunExtension {
   bool load_state(Built& b, const Plan&, const std::string& in) override {
     io::ByteReader r(in, "checkpoint section ext.improve");
     const auto version = r.get<std::uint32_t>();
-    if (version != 1 && version != kStateVersion)
-      throw InputError("checkpoint section ext.improve", "", fmt::format("state version {}", version), "version 1 or 2");
+    if (version < 1 || version > kStateVersion)
+      throw InputError("checkpoint section ext.improve", "", fmt::format("state version {}", version), "version 1, 2 or 3");
     const auto n = r.get<std::uint64_t>();
     if (n != zones_.size())
       throw InputError("checkpoint section ext.improve", "", fmt::format("{} improved zone(s)", n),
@@ -309,6 +458,14 @@ class Improve final : public RunExtension {
       z.bonds = r.get<std::uint64_t>();
       z.shear = r.get<double>();
       z.skipped = version >= 2 ? r.get<long>() : 0;  // version 1 (before improved_discs_skipped): none counted
+      if (version >= 3) {  // walls (versions 1 and 2: every zone whole)
+        z.ratio = r.get<double>();
+        z.geometric = r.get<double>();
+        z.achieved = r.get<double>();
+        z.walls = r.get<long>();
+        z.wall_width = r.get<double>();
+        z.wall_spacing = r.get<double>();
+      }
     }
     relax_s_ = r.get<double>();
     relax_ratio_ = r.get<double>();
@@ -329,7 +486,7 @@ class Improve final : public RunExtension {
   }
 
  private:
-  static constexpr std::uint32_t kStateVersion = 2;  // 2: ZoneResult::skipped
+  static constexpr std::uint32_t kStateVersion = 3;  // 2: ZoneResult::skipped; 3: the walls (written only with walls)
   std::vector<Zone> zones_;
   std::vector<ZoneResult> results_;
   double relax_s_ = 0, relax_ratio_ = 0;  // the rest after the material change (install step 2)
@@ -388,7 +545,7 @@ void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo, bo
       for (const char* key : kImproveKeys)
         if (cs.has(k + key))
           cs.fail(k + key, fmt::format("{} on a modifier of kind \"{}\"", key, cs.str(k + "kind")),
-                  "polygon and material only with kind = \"improve\"");
+                  "polygon, material, area_ratio, pattern and wall_width_m only with kind = \"improve\"");
       // the bond and scale_stiffness modifiers are applied by the pile extension, which a case without piles does not
       // have: the modifier would do nothing, silently
       if (cs.table_names("piles").empty() && enabled(cs, k))
@@ -405,8 +562,8 @@ void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo, bo
     for (const char* key : kOtherKindKeys)
       if (cs.has(k + key))
         cs.fail(k + key, fmt::format("{}, a key of the bond and scale_stiffness modifiers", key),
-                "for kind = \"improve\": polygon or group, material, bond_tensile_Pa, bond_shear_Pa, bond_kn_N_per_m, "
-                "bond_ks_N_per_m, enabled");
+                "for kind = \"improve\": polygon or group, material, area_ratio, pattern, wall_width_m, bond_tensile_Pa, "
+                "bond_shear_Pa, bond_kn_N_per_m, bond_ks_N_per_m, enabled");
     const bool has_poly = cs.has(k + "polygon"), has_group = cs.has(k + "group");
     if (has_poly == has_group)
       cs.fail(k + (has_poly ? "group" : "polygon"), has_poly ? "both polygon and group" : "neither polygon nor group",
@@ -493,6 +650,7 @@ void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo, bo
                   "an improved material with the radius_m and radius_range of the soil it improves");
       }
     }
+    zone_walls(cs, k, has_poly ? Loops{cs.points(k + "polygon")} : geo.region(cs.str(k + "group"))->loops, cs.num("materials." + mn + ".radius_m"));
     for (const char* key : {"bond_tensile_Pa", "bond_shear_Pa"})
       if (cs.has(k + key) && !(cs.num(k + key) > 0))
         cs.fail(k + key, fmt::format("{:g} Pa", cs.num(k + key)), "a bond strength > 0 Pa (leave it out: unbreakable)");
@@ -558,6 +716,7 @@ std::unique_ptr<RunExtension> make_improve(const Plan& plan) {
     z.shear = cs.has(k + "bond_shear_Pa") ? cs.num(k + "bond_shear_Pa") : INFINITY;
     z.bond_kn = cs.has(k + "bond_kn_N_per_m") ? cs.num(k + "bond_kn_N_per_m") : -1;
     z.bond_ks = cs.has(k + "bond_ks_N_per_m") ? cs.num(k + "bond_ks_N_per_m") : -1;
+    z.layout = zone_walls(cs, k, z.region ? z.region->loops : Loops{z.polygon}, plan.materials[z.material].radius);
     zones.push_back(std::move(z));
   }
   // every improve modifier switched off: the extension still runs its rest at install (step 2), so the rows of a

@@ -15,6 +15,10 @@
 // case is switched off (enabled = false), so the rows of a layout set differ only in their zones;
 // (3) the bonds form, unloaded, in that state. Layouts that differ only in their zones therefore
 // branch from one settled state (`ryudo run --from`, `ryudo sweep`).
+// area_ratio < 1 with pattern = "walls" and wall_width_m (docs/sweep.md): only the discs in n vertical walls inside the
+// zone take the material (n = round(area_ratio × zone width / wall_width_m), each area_ratio × width / n wide, centred
+// in n equal bays); summary.json improved.NAME.area_ratio_requested / _geometric / _achieved, walls, wall_width_m,
+// wall_spacing_m. Walls and gaps narrower than 4 radius_m are refused before any work.
 // The rough base (stages.shake.rough_base) is chosen at the start of the install, in the host soil (Built::rough_base,
 // stages.cpp rough_base_choice): its discs stay host soil and the shake fixes exactly them.
 // summary.json: improved_discs, improved_discs_skipped (centres inside but left out: the rough base's, fixed discs, and discs a

@@ -294,6 +294,128 @@ TEST_CASE("the rough base is the host soil's, the same with and without the zone
   CHECK(on.output.find(fmt::format("{} of the rough base (they stay host soil)", in_zone_base)) != std::string::npos);
 }
 
+// area_ratio < 1 (#21 item 5): pattern = "walls" improves vertical walls inside the zone. The tiny box's zone widened to
+// x = 0.2-2.8 m (W = 2.6 m, y = 0-0.6 m), area_ratio 0.3, wall_width_m 0.25: the rule (docs/sweep.md) gives
+// n = round(0.3 × 2.6 / 0.25) = 3 walls 0.3 × 2.6 / 3 = 0.26 m wide, one centred in each 2.6 / 3 m bay. Written here from
+// that rule: the improved discs are exactly the zone's discs (less the rough base) whose centres lie in a wall, for
+// five packing seeds. The achieved ratio (improved disc area / the zone's disc area) against the geometric one (0.3
+// for a rectangle): the discs whose centres lie within R_max of one of the 2n wall edges are the only ones that can
+// carry area across an edge, at most R_max × H per edge net, so |achieved - geometric| <= 2 n R_max / W = 0.135 here
+// (R_max = 1.167 × 0.05 m), the bound the disc size allows per seed; the mean over the seeds is printed.
+TEST_CASE("area_ratio < 1: walls of improved ground, the achieved ratio against the geometric one", "[sweep][improve]") {
+  const Rect zone{0.2, 0.0, 2.8, 0.6};
+  const double ratio = 0.3, W = zone.x1 - zone.x0, r_max = 1.167 * 0.05;
+  const long n = 3;
+  const double w = ratio * W / n, s = W / n;
+  CHECK(std::lround(ratio * W / 0.25) == n);
+  const auto in_wall = [&](double x) {
+    for (long k = 0; k < n; ++k) {
+      const double a = zone.x0 + k * s + 0.5 * (s - w);
+      if (a <= x && x < a + w) return true;
+    }
+    return false;
+  };
+  const std::string walls = " --set 'modifiers.dmm.polygon=" + zone.toml() +
+                            "' --set modifiers.dmm.area_ratio=0.3 --set 'modifiers.dmm.pattern=\"walls\"' --set modifiers.dmm.wall_width_m=0.25";
+  std::vector<double> achieved;
+  for (int seed : {3, 4, 5, 6, 7}) {
+    const std::string out = fmt::format("test_out/improve_walls_s{}", seed);
+    fs::remove_all(out);
+    auto r = test::run_ryudo("run " + kCase + " --out " + out + " --threads 1 --t-end 0.01 --set run.seed=" + std::to_string(seed) + walls);
+    INFO(r.output);
+    REQUIRE(r.rc == 0);
+    const fs::path d = fs::path(out) / "improve_tiny";
+    const dem::Model settled = model_of(d / "checkpoint_settle.bin");
+    const std::set<int> zone_discs = improved(settled, zone);
+    std::set<int> want;
+    double a_all = 0, a_in = 0;
+    for (size_t k = 0; k < settled.size(); ++k) {
+      if (!zone_discs.count(settled.id(k))) continue;
+      const double a = M_PI * settled.radius()[k] * settled.radius()[k];
+      a_all += a;
+      if (in_wall(settled.x()[k])) {
+        want.insert(settled.id(k));
+        a_in += a;
+      }
+    }
+    REQUIRE(want.size() > 10);
+    REQUIRE(want.size() < zone_discs.size() / 2);
+    CHECK(with_material(model_of(d / "checkpoint_shake.bin"), kDMM) == want);
+    const auto sum = test::summary(d / "summary.json");
+    CHECK(std::stol(sum.at("improved_discs")) == static_cast<long>(want.size()));
+    CHECK(std::stod(sum.at("improved.dmm.area_ratio_requested")) == 0.3);
+    CHECK(std::stod(sum.at("improved.dmm.area_ratio_geometric")) == Approx(ratio).epsilon(1e-9));
+    CHECK(std::stol(sum.at("improved.dmm.walls")) == n);
+    CHECK(std::stod(sum.at("improved.dmm.wall_width_m")) == Approx(w).epsilon(1e-9));
+    CHECK(std::stod(sum.at("improved.dmm.wall_spacing_m")) == Approx(s).epsilon(1e-9));
+    const double ach = std::stod(sum.at("improved.dmm.area_ratio_achieved"));
+    CHECK(ach == Approx(a_in / a_all).epsilon(1e-9));
+    CHECK(std::fabs(ach - ratio) <= 2 * n * r_max / W);
+    achieved.push_back(ach);
+  }
+  double mean = 0, sd = 0;
+  for (double a : achieved) mean += a / achieved.size();
+  for (double a : achieved) sd += (a - mean) * (a - mean) / (achieved.size() - 1);
+  sd = std::sqrt(sd);
+  std::printf("walls, area ratio 0.3 (geometric 0.3): achieved mean %.4f sd %.4f se %.4f over seeds 3-7 (", mean, sd,
+              sd / std::sqrt(static_cast<double>(achieved.size())));
+  for (double a : achieved) std::printf(" %.4f", a);
+  std::printf(" ); bound per seed %.4f\n", 2 * n * r_max / W);
+  // a resume after a shake checkpoint reads the walls back (state version 3): the summary keys survive
+  const std::string out = "test_out/improve_walls_resume";
+  fs::remove_all(out);
+  auto k = test::run_ryudo("run " + kCase + " --out " + out + " --threads 1 --t-end 0.25" + walls);
+  INFO(k.output);
+  REQUIRE(k.rc == 0);
+  const fs::path cp = fs::path(out) / "improve_tiny" / "checkpoint_shake_00003.bin";  // t = 0.2 s
+  REQUIRE(fs::exists(cp));
+  const auto before = test::summary(fs::path(out) / "improve_tiny" / "summary.json");
+  fs::remove(fs::path(out) / "improve_tiny" / "summary.json");
+  auto q = test::run_ryudo("resume " + cp.string() + " --threads 1");
+  INFO(q.output);
+  REQUIRE(q.rc == 0);
+  const auto after = test::summary(fs::path(out) / "improve_tiny" / "summary.json");
+  for (const char* key : {"improved.dmm.area_ratio_achieved", "improved.dmm.area_ratio_geometric", "improved.dmm.walls",
+                          "improved.dmm.wall_width_m", "improved_discs", "crest_settlement_m"})
+    CHECK(after.at(key) == before.at(key));
+}
+
+// Bad area_ratio / pattern / wall_width_m: exit 2 naming the file and the key, before any packing.
+TEST_CASE("bad walls keys exit 2 naming the file and the key", "[sweep][improve]") {
+  struct Bad {
+    std::string set, key, words;
+  };
+  const std::string wide = "'modifiers.dmm.polygon=[[0.2, 0.0], [2.8, 0.0], [2.8, 0.6], [0.2, 0.6]]' --set ";
+  const std::vector<Bad> bad = {
+      {"modifiers.dmm.area_ratio=0", "modifiers.dmm.area_ratio", "expected a number in (0, 1]"},
+      {"modifiers.dmm.area_ratio=1.5", "modifiers.dmm.area_ratio", "out of range"},
+      {"modifiers.dmm.area_ratio=0.3", "modifiers.dmm.area_ratio", "without pattern = \"walls\""},
+      {"modifiers.dmm.wall_width_m=0.3", "modifiers.dmm.wall_width_m", "wall_width_m without pattern"},
+      {"modifiers.dmm.pattern='\"walls\"' --set modifiers.dmm.area_ratio=0.3", "modifiers.dmm.wall_width_m", "missing key"},
+      {"modifiers.dmm.pattern='\"grid\"'", "modifiers.dmm.pattern", "expected one of \"walls\""},
+      {wide + "modifiers.dmm.pattern='\"walls\"' --set modifiers.dmm.area_ratio=0.3 --set modifiers.dmm.wall_width_m=0",
+       "modifiers.dmm.wall_width_m", "a width > 0 m"},
+      // 0.3 × 2.6 / 0.1 = 7.8: 8 walls 0.0975 m wide, less than 4 radius_m = 0.2 m
+      {wide + "modifiers.dmm.pattern='\"walls\"' --set modifiers.dmm.area_ratio=0.3 --set modifiers.dmm.wall_width_m=0.1",
+       "modifiers.dmm.wall_width_m", "narrower than two disc diameters"},
+      // 0.9 × 2.6 / 0.5 = 4.68: 5 walls 0.468 m wide at 0.52 m: gaps 0.052 m
+      {wide + "modifiers.dmm.pattern='\"walls\"' --set modifiers.dmm.area_ratio=0.9 --set modifiers.dmm.wall_width_m=0.5",
+       "modifiers.dmm.area_ratio", "the gaps between the 5 wall(s)"},
+  };
+  int i = 0;
+  for (const auto& b : bad) {
+    const std::string out = fmt::format("test_out/improve_badwalls{}", i++);
+    fs::remove_all(out);
+    auto r = test::run_ryudo("run " + kCase + " --out " + out + " --threads 1 --set " + b.set);
+    INFO(b.set << "\n" << r.output);
+    CHECK(r.rc == 2);
+    CHECK(r.output.find("improve_tiny.toml") != std::string::npos);
+    CHECK(r.output.find(b.key) != std::string::npos);
+    CHECK(r.output.find(b.words) != std::string::npos);
+    CHECK(!fs::exists(fs::path(out) / "improve_tiny" / "checkpoint_pack.bin"));
+  }
+}
+
 TEST_CASE("bad improve modifiers exit 2 naming the file and the key, before any packing", "[sweep][improve]") {
   struct Bad {
     std::string set, key, words;
