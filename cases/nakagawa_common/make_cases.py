@@ -453,6 +453,9 @@ def branch_variants():
         return [f"modifiers.dmm_L{L}.polygon={poly(25.0 - w, 25.0, *RIVER_Y[L])}" for L in (3, 4, 5)]
     def ratio(r):
         return [f"modifiers.dmm_L{L}.{k}={v}" for L in (4, 5) for k, v in bond_keys(L, r, "dmm").items()]
+    def walls(r):   # layers 4-5 as walls of the treated soil (the 100 % material) at area ratio r (coupling/improve.cpp)
+        return ratio(1.0) + [f"modifiers.dmm_L{L}.{k}={v}" for L in (4, 5)
+                             for k, v in (("area_ratio", r), ("pattern", '"walls"'), ("wall_width_m", WALL_WIDTH))]
     off = lambda layers, side="dmm": [f"modifiers.{side}_L{L}.enabled=false" for L in layers]
     return [
         ("table7", [], "model (c): 8 m wide, 12.2 m deep, area ratios 100/50/50 %"),
@@ -464,7 +467,20 @@ def branch_variants():
         ("ratio30", ratio(0.3), "area ratios 100/30/30 %"),
         ("ratio100", ratio(1.0), "100 % in every treated layer"),
         ("landside", [f"modifiers.land_L{L}.enabled=true" for L in (2, 3, 4, 5)], "+ the land-side zone: model (d)"),
+        ("walls50", walls(0.5), f"layers 4-5 at 50 % as walls of the treated soil ({walls_text(0.5)}), not smeared"),
+        ("walls30", walls(0.3), f"layers 4-5 at 30 % as walls of the treated soil ({walls_text(0.3)})"),
     ]
+
+def walls_text(r):
+    """The walls coupling/improve.cpp lays out over the 8 m zone: n = the integer nearest r W / WALL_WIDTH, each r W / n wide."""
+    W = ZONE_X[1] - ZONE_X[0]
+    n = max(1, math.floor(r * W / WALL_WIDTH + 0.5))
+    return f"{n} walls {r * W / n:.2f} m wide at {W / n:.2f} m"
+
+# The walls variants (full section only: radius_m = 0.30 m, walls and gaps >= 4 radius_m = 1.2 m; the reduced section's
+# 0.75 m discs would need 3 m walls): wall_width_m, the count of walls over the 8 m zone nearest area_ratio × 8 / 1.2.
+WALL_WIDTH = 1.2
+WALL_LABELS = ("walls50", "walls30")
 
 def toml_str(s):
     if '"' in s and "'" in s:
@@ -501,10 +517,11 @@ def write_branch(argv):
         print("wrote", os.path.relpath(path, os.path.dirname(CASES)))
     all_labels = [v[0] for v in branch_variants()]
     study = ["# The DMM-layout study as layouts of one settled state (#21 items 2 and 5; written by make_cases.py branch, edit that):",
-             "# model (c) against no improvement, widths 4/12 m, depths 8.4/4.6 m, area ratios 30/100 %, + the land side, under",
+             "# model (c) against no improvement, widths 4/12 m, depths 8.4/4.6 m, area ratios 30/100 % (smeared into the",
+             "# material), 50/30 % as walls of the treated soil (area_ratio, pattern = \"walls\"), + the land side, under",
              "# both inputs, three packing seeds. Every layout is a set of overrides of the improve modifiers of",
              "# dmm_branch_base.toml (coupling/improve.cpp: the settled discs inside each zone take the improved material and",
-             "# are bonded), so every row of one seed branches from one settled state: 3 settle runs for 54 rows (`sweep plan`",
+             "# are bonded), so every row of one seed branches from one settled state: 3 settle runs for 66 rows (`sweep plan`",
              "# says so), and a layout difference is paired by seed (`ryudo compare`). Uncalibrated ground (docs/nakagawa.md).",
              "#   ryudo sweep plan cases/nakagawa_layouts/dmm_layouts_branch.toml --out OUT",
              "#   ryudo sweep run  cases/nakagawa_layouts/dmm_layouts_branch.toml --out OUT -j 2     (or ryudo sweep slurm ... --submit)",
@@ -515,9 +532,10 @@ def write_branch(argv):
     # the same study on the REDUCED section (a check that every layout runs to the end of its short shake)
     red = ["# The DMM-layout study of dmm_layouts_branch.toml on the REDUCED section (R = 0.75 m, 0.5 s of shaking, uncalibrated",
            "# ground; written by make_cases.py branch): every layout runs to the end of its short shake, paired by seed. Not a",
-           "# result, not a ranking (docs/nakagawa.md).",
+           "# result, not a ranking (docs/nakagawa.md). Without the walls rows: walls must be 4 radius_m = 3 m wide here.",
            "#   cases/nakagawa_layouts/run_branch.sh reduced OUT build/ryudo -j 1",
-           ] + sweep_lines("nakagawa_dmm_layouts_branch_reduced", "dmm_branch_base_reduced.toml", all_labels)
+           ] + sweep_lines("nakagawa_dmm_layouts_branch_reduced", "dmm_branch_base_reduced.toml",
+                           [l for l in all_labels if l not in WALL_LABELS])
     write(os.path.join(folder, "dmm_layouts_branch_reduced.toml"), "\n".join(red))
     print("wrote cases/nakagawa_layouts/dmm_layouts_branch_reduced.toml")
     pilot_labels = ["table7", "none", "width4", "depth5"]

@@ -4,7 +4,7 @@
 # model (c) with the seed intervals, and the layout table (branch_table.py).
 # Usage: cases/nakagawa_layouts/run_branch.sh [pilot|reduced|study] [OUT] [RYUDO] [sweep-run arguments, e.g. -j 2]
 #   pilot: pilot_branch_reduced.toml (REDUCED section, 24 rows); reduced: dmm_layouts_branch_reduced.toml (the study's
-#   54 rows on the REDUCED section, ~20 min); study: dmm_layouts_branch.toml (54 rows, 50-120 CPU h)
+#   54 rows without walls on the REDUCED section, ~20 min); study: dmm_layouts_branch.toml (66 rows, ~61-147 CPU h: 50-120 x 66/54)
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 which="${1:-pilot}"

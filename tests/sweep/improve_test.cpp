@@ -520,8 +520,8 @@ TEST_CASE("the Naka-gawa layouts as improve zones: one settle run per seed", "[s
     const char* rows;
     const char* settles;
   };
-  for (const Want w : {Want{"cases/nakagawa_layouts/dmm_layouts_branch.toml", "54 run(s): 1 base case(s) × 9 layout × 2 input × 3 seed(s)",
-                            "settle runs: 3 (pack + settle), 51 row(s) branch"},
+  for (const Want w : {Want{"cases/nakagawa_layouts/dmm_layouts_branch.toml", "66 run(s): 1 base case(s) × 11 layout × 2 input × 3 seed(s)",
+                            "settle runs: 3 (pack + settle), 63 row(s) branch"},
                        Want{"cases/nakagawa_layouts/dmm_layouts_branch_reduced.toml",
                             "54 run(s): 1 base case(s) × 9 layout × 2 input × 3 seed(s)", "settle runs: 3 (pack + settle), 51 row(s) branch"},
                        Want{"cases/nakagawa_layouts/pilot_branch_reduced.toml", "24 run(s): 1 base case(s) × 4 layout × 2 input × 3 seed(s)",
