@@ -76,7 +76,7 @@ double Specimen::tau() const {
 double Specimen::sigma_v_now() const {
   double f = 0;
   for (int id : platen) f += model.unbalanced_fy()[model.slot(id)];
-  return f / spec.width;
+  return f / spec.width + overburden_mid;
 }
 
 double Specimen::ratio() const {
@@ -116,6 +116,12 @@ Specimen build_specimen(const SimpleShearSpec& spec) {
     bad("specimen.consolidation_gravity_m_per_s2", spec.consolidation_gravity, "0–30 m/s² (0: none)");
   if (!(spec.unit_weight > 5e3 && spec.unit_weight < 3e4))
     bad("specimen.unit_weight_N_per_m3", spec.unit_weight, "5e3–3e4 N/m³ (given in kN/m³?)");
+  if (spec.preparation != "servo" && spec.preparation != "settled")
+    throw InputError(spec.source, "specimen.preparation", "\"" + spec.preparation + "\"", "\"servo\" or \"settled\"");
+  const bool settled = spec.preparation == "settled";
+  if (settled && spec.consolidation_gravity > 0)
+    bad("specimen.consolidation_gravity_m_per_s2", spec.consolidation_gravity, "0 with preparation = \"settled\" (it settles under its own weight)");
+  if (!(spec.pack_tolerance > 0 && spec.pack_tolerance < 0.1)) bad("specimen.pack_tolerance", spec.pack_tolerance, "0 < tolerance < 0.1");
 
   Specimen S;
   S.spec = spec;
@@ -135,6 +141,7 @@ Specimen build_specimen(const SimpleShearSpec& spec) {
   pp.seed = spec.seed;
   pp.kn = kn;
   pp.threads = spec.threads;
+  pp.tolerance = spec.pack_tolerance;
   pp.mean_overlap = spec.pack_mean_overlap;  // stress relief: consolidation starts from a low stress
   pp.max_overlap = spec.pack_max_overlap;
   const auto pr = dem::pack_regions(m, {reg}, pp);
@@ -189,6 +196,25 @@ Specimen build_specimen(const SimpleShearSpec& spec) {
     S.seg_y.push_back(0.5 * (ya + yc));
   }
   m.set_gravity({0, 0});
+  if (settled) {
+    // the ground's preparation: the packing settles under its weight onto the rough base (the base layer), the platen
+    // carries the overburden; σ_v is the vertical stress at mid-height (the platen's + the free discs' weight above it)
+    const double rho_t = spec.unit_weight / 9.81;
+    S.body_force = 9.81 * (spec.submerged ? (rho_t - 1000.0) / rho_t : 1.0);
+    m.set_gravity({0.0, -S.body_force});
+    std::vector<char> prescribed(m.size(), 0);
+    for (int id : S.base) prescribed[m.slot(id)] = 1;
+    for (int id : S.platen) prescribed[m.slot(id)] = 1;
+    const double y_mid = 0.5 * (S.y_base + S.y_platen0);
+    double w = 0;
+    for (std::size_t s = 0; s < m.size(); ++s)
+      if (!prescribed[s] && m.y()[s] > y_mid) w += m.mass()[s] * S.body_force;
+    S.overburden_mid = w / spec.width;
+    if (!(spec.sigma_v > 1.05 * S.overburden_mid))
+      bad("specimen.sigma_v_Pa", spec.sigma_v,
+          fmt::format("more than the specimen's own overburden at mid-height, {:.4g} Pa (preparation = \"settled\": a lower "
+                      "specimen, or a larger σ_v)", 1.05 * S.overburden_mid));
+  }
   m.set_local_damping(spec.damping_consolidation);
 
   // consolidation: the target ramps from the packed σ_v to spec.sigma_v over 0.3 s, then is held
