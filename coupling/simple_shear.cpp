@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "dem/contact/pore.hpp"
 #include "dem/pack.hpp"
+#include "dem/settle.hpp"
 
 namespace ryudo::coupling {
 namespace {
@@ -116,12 +117,17 @@ Specimen build_specimen(const SimpleShearSpec& spec) {
     bad("specimen.consolidation_gravity_m_per_s2", spec.consolidation_gravity, "0–30 m/s² (0: none)");
   if (!(spec.unit_weight > 5e3 && spec.unit_weight < 3e4))
     bad("specimen.unit_weight_N_per_m3", spec.unit_weight, "5e3–3e4 N/m³ (given in kN/m³?)");
-  if (spec.preparation != "servo" && spec.preparation != "settled")
-    throw InputError(spec.source, "specimen.preparation", "\"" + spec.preparation + "\"", "\"servo\" or \"settled\"");
-  const bool settled = spec.preparation == "settled";
-  if (settled && spec.consolidation_gravity > 0)
-    bad("specimen.consolidation_gravity_m_per_s2", spec.consolidation_gravity, "0 with preparation = \"settled\" (it settles under its own weight)");
+  if (spec.preparation != "servo" && spec.preparation != "column")
+    throw InputError(spec.source, "specimen.preparation", "\"" + spec.preparation + "\"", "\"servo\" or \"column\"");
+  const bool column = spec.preparation == "column";
+  if (column && spec.consolidation_gravity > 0)
+    bad("specimen.consolidation_gravity_m_per_s2", spec.consolidation_gravity, "0 with preparation = \"column\" (it settles under its own weight)");
+  if (column && !spec.periodic) throw InputError(spec.source, "specimen.periodic_x", "false", "true with preparation = \"column\"");
   if (!(spec.pack_tolerance > 0 && spec.pack_tolerance < 0.1)) bad("specimen.pack_tolerance", spec.pack_tolerance, "0 < tolerance < 0.1");
+  const double rho_t = spec.unit_weight / 9.81;
+  // column: the buoyant unit weight, and a column tall enough that its lowest `height` carries σ_v at mid-height
+  const double g_body = column ? 9.81 * (spec.submerged ? (rho_t - 1000.0) / rho_t : 1.0) : 0.0;
+  const double col_h = column ? spec.height + std::max(0.0, spec.sigma_v - 0.5 * rho_t * g_body * spec.height) / (rho_t * g_body) : spec.height;
 
   Specimen S;
   S.spec = spec;
@@ -136,7 +142,7 @@ Specimen build_specimen(const SimpleShearSpec& spec) {
   reg.rho_t = spec.unit_weight / 9.81;
   reg.r_mean = spec.radius;
   reg.porosity = spec.porosity;
-  reg.polygon = {{0, 0}, {spec.width, 0}, {spec.width, spec.height}, {0, spec.height}};
+  reg.polygon = {{0, 0}, {spec.width, 0}, {spec.width, col_h}, {0, col_h}};
   dem::PackParams pp;
   pp.seed = spec.seed;
   pp.kn = kn;
@@ -157,6 +163,124 @@ Specimen build_specimen(const SimpleShearSpec& spec) {
   if (spec.rolling_stiffness != "static_kt" && spec.rolling_stiffness != "iwan")
     throw InputError(spec.source, "specimen.rolling_stiffness", "\"" + spec.rolling_stiffness + "\"", "\"static_kt\" or \"iwan\"");
   if (spec.rolling_stiffness == "iwan") m.set_rolling_stiffness(dem::Model::RollingStiffness::iwan);
+
+  if (column) {
+    // the ground's preparation (coupling/stages.cpp settle_stage and shake_setup on a periodic box): settle under the
+    // buoyant weight on a frictionless base with the static-stage law, the Iwan equilibrium drained, F_b0 stored again,
+    // the lowest layer (2 R_max) fixed as the rough base
+    S.column_height = col_h;
+    S.body_force = g_body;
+    m.add_wall({{-spec.width, 0.0}, {2.0 * spec.width, 0.0}, kWallMaterial, 0});
+    m.set_gravity({0.0, -g_body});
+    dem::SettleParams sp;
+    sp.tolerance = 1e-3;  // stages.settle.tolerance (the cases' default)
+    sp.t_max = spec.max_consolidation_s;
+    sp.local_damping = spec.damping_consolidation;
+    try {
+      S.column_settle_ratio = dem::settle(m, sp).ratio;
+      if (spec.iwan_equilibrium_s > 0) {
+        dem::SettleParams ip = sp;
+        ip.min_time = spec.iwan_equilibrium_s;
+        ip.store_fb0 = false;
+        m.set_drained(true);
+        S.iwan_equilibrium_ratio = dem::settle(m, ip).ratio;
+        m.store_fb0();  // F_b0 and the restart from the drained forces, then the law from zero energies (§10.2)
+        m.set_drained(false);
+      }
+    } catch (const Error& e) {
+      throw InputError(spec.source, "specimen.max_consolidation_s", e.what(), "a column that settles within the cap (raise it)");
+    }
+    const double R = spec.radius, r_max = pp.r_hi * R;
+    m.fix_lowest_layer(0, 2.0 * r_max);
+    double yb = 0;
+    // the cut: the column's lowest `height` stays free; every disc above the cut, and the highest free disc of each
+    // 2 R̄ bin across the period below it, follow the platen (wall group 1): a rigid platen that keeps every contact and its
+    // state (Model::remove_discs would clear the contact histories), carrying its discs' buoyant weight through the servo
+    double ymin = std::numeric_limits<double>::infinity();
+    for (std::size_t s = 0; s < m.size(); ++s) ymin = std::min(ymin, m.y()[s] - m.radius()[s]);
+    const double y_cut = ymin + spec.height;
+    double w_top = 0, yt = 0, ytop = -std::numeric_limits<double>::infinity();
+    std::vector<char> top(m.size(), 0);
+    const int nb = std::max(3, static_cast<int>(spec.width / (2.0 * R)));
+    std::vector<int> hi(nb, -1);
+    for (std::size_t s = 0; s < m.size(); ++s) {
+      if (m.flags()[s] & dem::kFixed) continue;
+      if (m.y()[s] > y_cut) {
+        top[s] = 1;
+        continue;
+      }
+      const double xw = m.x()[s] - std::floor(m.x()[s] / spec.width) * spec.width;
+      const int b = std::clamp(static_cast<int>(xw / spec.width * nb), 0, nb - 1);
+      if (hi[b] < 0 || m.y()[s] + m.radius()[s] > m.y()[hi[b]] + m.radius()[hi[b]]) hi[b] = static_cast<int>(s);
+    }
+    int n_layer = 0;
+    for (int s : hi)
+      if (s >= 0) {
+        top[s] = 1;
+        yt += m.y()[s];
+        ++n_layer;
+      }
+    for (std::size_t s = 0; s < m.size(); ++s) {
+      if (top[s]) {
+        S.platen.push_back(m.id(s));
+        w_top += m.mass()[s] * g_body;
+        ytop = std::max(ytop, m.y()[s] + m.radius()[s]);
+      } else if (m.flags()[s] & dem::kFixed) {
+        S.base.push_back(m.id(s));
+        yb += m.y()[s];
+      }
+    }
+    if (S.base.size() < 3 || S.platen.size() < 3)
+      bad("specimen.height_m", spec.height, "a specimen several disc layers high (base/platen layers too thin)");
+    S.y_base = yb / S.base.size();
+    S.y_platen0 = yt / std::max(1, n_layer);  // the platen's lowest layer (the specimen's top)
+    if (!(S.y_platen0 - S.y_base > 4.0 * R)) bad("specimen.height_m", spec.height, "a column cut at least 4 R̄ above its fixed base layer");
+    for (int id : S.platen) m.set_disc_follow_group(id, 1);
+    m.add_wall({{2.0 * spec.width, ytop + 0.05 * R}, {-spec.width, ytop + 0.05 * R}, kWallMaterial, 1});  // keeps the group
+    const double y_mid = 0.5 * (S.y_base + S.y_platen0);
+    double w = 0;
+    for (std::size_t s = 0; s < m.size(); ++s)
+      if (!(m.flags()[s] & dem::kFixed) && m.y()[s] > y_mid) w += m.mass()[s] * g_body;
+    S.overburden_mid = w / spec.width;
+    S.discs = m.size() - (S.platen.size() - n_layer);  // the specimen: base, free discs and the platen layer
+    const double sigma_cut = w_top / spec.width + S.overburden_mid;  // σ'v at mid-height as the column carried it
+    if (!(spec.sigma_v > S.overburden_mid + 0.5 * w_top / spec.width))
+      bad("specimen.sigma_v_Pa", spec.sigma_v,
+          fmt::format("at least the cut specimen's own overburden at mid-height, {:.4g} Pa (preparation = \"column\": a lower "
+                      "specimen, or a larger σ_v)", S.overburden_mid + 0.5 * w_top / spec.width));
+    // the servo from the column's own load to σ_v (a few per cent: the column was sized by the layer's γ'), then held
+    m.set_local_damping(spec.damping_consolidation);
+    const double gain = servo_gain(spec), dt = m.dt(), ramp = 0.3;
+    const long max_steps = static_cast<long>(spec.max_consolidation_s / dt) + 1;
+    long k = 0;
+    S.sigma_v0 = sigma_cut;
+    for (; k < max_steps; ++k) {
+      const double t = k * dt;
+      const double target = t < ramp ? sigma_cut + (spec.sigma_v - sigma_cut) * t / ramp : spec.sigma_v;
+      const double sv = S.sigma_v_now();
+      const double vy = std::clamp(-gain * (target - sv), -spec.platen_speed_max, spec.platen_speed_max);
+      const double vx = std::clamp(-gain * S.tau(), -spec.platen_speed_max, spec.platen_speed_max);
+      set_velocities(S, 0.0, vy);
+      m.set_wall_group_velocity(1, {vx, vy});
+      m.step(1);
+      if (t >= ramp && k % 50 == 0 && std::fabs(sv / spec.sigma_v - 1.0) < spec.consolidation_tolerance &&
+          std::fabs(S.tau()) < spec.consolidation_tolerance * spec.sigma_v && m.unbalanced_ratio() < spec.consolidation_tolerance)
+        break;
+    }
+    if (k >= max_steps)
+      throw InputError(spec.source, "specimen.sigma_v_Pa",
+                       fmt::format("the cut column did not come to σ_v = {:.4g} Pa in {} s (σ_v = {:.4g} Pa, τ = {:.4g} Pa, unbalanced {:.2e})",
+                                   spec.sigma_v, spec.max_consolidation_s, S.sigma_v_now(), S.tau(), m.unbalanced_ratio()),
+                       "a specimen that comes to rest (check σ_v against the column's own load)");
+    S.consolidation_s = k * dt;
+    S.consolidation_eps_v = 0;
+    set_velocities(S, 0.0, 0.0);
+    m.set_wall_group_velocity(1, {0.0, 0.0});
+    m.set_local_damping(spec.damping_shear);
+    S.gamma = 0;
+    S.wall_s = seconds_since(t0);
+    return S;
+  }
 
   // layers: base (group 0, still) and platen (group 1)
   double ymin = std::numeric_limits<double>::infinity(), ymax = -ymin;
@@ -196,25 +320,6 @@ Specimen build_specimen(const SimpleShearSpec& spec) {
     S.seg_y.push_back(0.5 * (ya + yc));
   }
   m.set_gravity({0, 0});
-  if (settled) {
-    // the ground's preparation: the packing settles under its weight onto the rough base (the base layer), the platen
-    // carries the overburden; σ_v is the vertical stress at mid-height (the platen's + the free discs' weight above it)
-    const double rho_t = spec.unit_weight / 9.81;
-    S.body_force = 9.81 * (spec.submerged ? (rho_t - 1000.0) / rho_t : 1.0);
-    m.set_gravity({0.0, -S.body_force});
-    std::vector<char> prescribed(m.size(), 0);
-    for (int id : S.base) prescribed[m.slot(id)] = 1;
-    for (int id : S.platen) prescribed[m.slot(id)] = 1;
-    const double y_mid = 0.5 * (S.y_base + S.y_platen0);
-    double w = 0;
-    for (std::size_t s = 0; s < m.size(); ++s)
-      if (!prescribed[s] && m.y()[s] > y_mid) w += m.mass()[s] * S.body_force;
-    S.overburden_mid = w / spec.width;
-    if (!(spec.sigma_v > 1.05 * S.overburden_mid))
-      bad("specimen.sigma_v_Pa", spec.sigma_v,
-          fmt::format("more than the specimen's own overburden at mid-height, {:.4g} Pa (preparation = \"settled\": a lower "
-                      "specimen, or a larger σ_v)", 1.05 * S.overburden_mid));
-  }
   m.set_local_damping(spec.damping_consolidation);
 
   // consolidation: the target ramps from the packed σ_v to spec.sigma_v over 0.3 s, then is held

@@ -64,13 +64,15 @@ struct SimpleShearSpec {
   // a body force in −y while consolidating [m/s²] (the discs settle onto supports), then off and consolidated again
   // to σ_v; 0 (the default): none, as before (docs/effective-stress.md §10.7)
   double consolidation_gravity = 0;
-  // how the specimen is brought to σ_v (docs/effective-stress.md §10.8): "servo" (the default, as before: no gravity, the
-  // platen servo loads the packing to σ_v) or "settled" (as a case's ground is prepared: the packing settles on the rough
-  // base under its own weight, buoyant when `submerged`, with the platen carrying the overburden, so that σ'v at the
-  // specimen's mid-height is σ_v; gravity stays on in every test, and σ_v reads the platen plus the weight of the free
-  // discs above mid-height)
+  // how the specimen is prepared (docs/effective-stress.md §10.8): "servo" (the default, as before: no gravity, the platen
+  // servo loads the packing to σ_v) or "column" (cut from the ground as a case prepares it: a periodic column of the
+  // packing settles under its own weight, buoyant when `submerged`, on a frictionless base with the static-stage law, its
+  // Iwan equilibrium drained, its lowest layer (2 R_max) fixed as the rough base; the column's lowest `height` is the
+  // specimen: the discs above are removed and its top layer becomes the platen carrying their weight, then the servo
+  // brings σ'v at mid-height to σ_v; gravity stays on in every test, and σ_v reads the platen plus the weight of the
+  // free discs above mid-height)
   std::string preparation = "servo";
-  bool submerged = true;               // settled: the discs' weight is buoyant, (ρ_t − ρ_w) g (ρ_w = 1000 kg/m³)
+  bool submerged = true;               // column: the discs' weight is buoyant, (ρ_t − ρ_w) g (ρ_w = 1000 kg/m³)
   double pack_tolerance = 0.003;       // porosity tolerance of the packing (dem::PackParams::tolerance; the cases: 0.005)
   int threads = 1;
   std::string source = "specimen";     // for messages (file name)
@@ -89,8 +91,10 @@ struct Specimen {
   std::vector<double> seg_y;      // mid height of each segment [m]
   double y_base = 0, y_platen0 = 0;  // layer centre heights [m]
   double porosity = 0;            // achieved by the packing
-  double overburden_mid = 0;      // settled: the free discs' weight above mid-height per width [Pa] (0: no gravity)
-  double body_force = 0;          // settled: the gravity the tests run under [m/s²] (0: none)
+  double overburden_mid = 0;      // column: the free discs' weight above mid-height per width [Pa] (0: no gravity)
+  double body_force = 0;          // column: the gravity the tests run under [m/s²] (0: none)
+  double column_height = 0;       // column: the settled column's height before the cut [m]
+  double column_settle_ratio = 0; // column: unbalanced ratio at the end of the column's settle
   std::size_t discs = 0;
   double sigma_v0 = 0;            // after the packing, before consolidation [Pa]
   double consolidation_s = 0, consolidation_eps_v = 0;  // simulated time, vertical strain
@@ -100,7 +104,7 @@ struct Specimen {
   double wall_s = 0;              // wall time of the build
   double height() const;          // current platen − base layer distance [m]
   double tau() const;             // current τ [Pa]
-  double sigma_v_now() const;     // current σ_v [Pa] (settled: at mid-height, the platen's + overburden_mid)
+  double sigma_v_now() const;     // current σ_v [Pa] (column: at mid-height, the platen's + overburden_mid)
   double ratio() const;           // specimen U/σ_ini
 };
 
