@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -38,6 +39,9 @@ struct Layer {
   bool periodic = true;  // geometry.periodic_x: no side walls (RYUDO_VERIFY_GROUND_PERIODIC=0: the rigid-walled box as before)
   std::vector<double> widths = {12.0, 24.0};
   std::string rolling = "static_kt";  // run.rolling_stiffness of the columns and the element (RYUDO_VERIFY_GROUND_ROLLING)
+  // how the element specimens are prepared (RYUDO_VERIFY_GROUND_ELEMENT_PREP): "column" (cut from a settled periodic column
+  // prepared as the columns are, SimpleShearSpec::preparation; docs/effective-stress.md §10.8) or "servo" (as before)
+  std::string element_prep = "column";
   double duration = 30.0, rms = 0.05, f_lo = 0.5, f_hi = 20.0, segment = 8.0;
 };
 
@@ -48,6 +52,7 @@ struct ColumnResult {
   std::vector<double> overburden;  // per band: the buoyant weight of the discs above the band's middle, per unit width [Pa]
   double y_surface = 0, y_base = 0, gamma_eff = 0, n_achieved = 0;
   double coordination = 0;  // 2 × disc–disc contacts / discs at the start of the shake (the fabric, §10.5)
+  double y_fixed = 0;       // the mean centre height of the discs fixed to the base (the rough base's shear level)
 };
 
 // the layer's [materials.<name>] with its `iwan_dry` twin (the skeleton: no pore pressure), read by io
@@ -134,6 +139,11 @@ history_interval_s = 0.05
       for (double h : hi) ys += h;
       r.y_surface = ys / nb;
       r.y_base = ybot;
+      double yf = 0;
+      int nf = 0;
+      for (std::size_t s = 0; s < m.size(); ++s)
+        if (m.flags()[s] & dem::kFixed) yf += m.y()[s], ++nf;
+      r.y_fixed = nf ? yf / nf : ybot;
       r.discs = static_cast<int>(m.size());
       std::size_t cc = 0;
       for (const auto& c : m.contacts())
@@ -195,13 +205,19 @@ history_interval_s = 0.05
 // G over the interior strain and the platen secant.
 struct ElementG {
   std::vector<double> interior, secant, median, coordination;  // median: G over the band-median interior strain (robust to rattlers)
+  std::vector<double> overburden, height;  // column preparation: the free discs' weight above mid-height [Pa], platen − base [m]
 };
 ElementG element_G(const io::LayerMaterial& mt, const std::string& source, double sigma_v, int seeds, bool periodic, double hz,
-                   const std::string& rolling) {
+                   const std::string& rolling, const std::string& prep, double height) {
   coupling::SimpleShearSpec s;
   s.rolling_stiffness = rolling;
   s.source = source;
   s.width = s.height = 12.0;
+  s.preparation = prep;
+  if (prep == "column") {  // the column's own preparation: the case packer's defaults (stages.pack), 12 m × the column's height
+    s.height = height;
+    s.pack_tolerance = 0.005;
+  }
   s.periodic = periodic;
   s.max_consolidation_s = 60.0;  // a marginal seed of the stress-relief packing creeps for longer than 20 s (§10.5)
   s.radius = mt.radius_m.value_or(0.3);
@@ -239,8 +255,45 @@ ElementG element_G(const io::LayerMaterial& mt, const std::string& source, doubl
     e.interior.push_back(r.G_interior_Pa);
     e.secant.push_back(r.G_secant_Pa);
     e.median.push_back(r.G_interior_median_Pa);
+    e.overburden.push_back(S.overburden_mid);
+    e.height.push_back(S.y_platen0 - S.y_base);
   }
   return e;
+}
+
+// The secant a specimen whose G = a σ'^b reads over a vertical stress that grows linearly from σ_top at its top to
+// σ_top + 2 w at its base (w: the weight above mid-height), the strain summed over the height (springs in series).
+double profile_secant(double a, double b, double sigma_top, double w) {
+  const int n = 400;
+  double inv = 0;
+  for (int i = 0; i < n; ++i) inv += 1.0 / (a * std::pow(std::max(1.0, sigma_top + 2.0 * w * (i + 0.5) / n), b));
+  return n / inv;
+}
+// G = a σ'^b through the slices' secants, each over its own stress profile: least squares in logs (for a given b, a
+// in closed form; b by golden section in [0, 2])
+std::pair<double, double> fit_profile(const std::vector<double>& G, const std::vector<double>& top, const std::vector<double>& w) {
+  auto la = [&](double b) {
+    double s = 0;
+    for (std::size_t i = 0; i < G.size(); ++i) s += std::log(G[i]) - std::log(profile_secant(1.0, b, top[i], w[i]));
+    return s / G.size();
+  };
+  auto rss = [&](double b) {
+    const double l = la(b);
+    double r = 0;
+    for (std::size_t i = 0; i < G.size(); ++i) {
+      const double d = std::log(G[i]) - l - std::log(profile_secant(1.0, b, top[i], w[i]));
+      r += d * d;
+    }
+    return r;
+  };
+  double lo = 0.0, hi = 2.0;
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  for (int it = 0; it < 60; ++it) {
+    const double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
+    (rss(x1) < rss(x2) ? hi : lo) = rss(x1) < rss(x2) ? x2 : x1;
+  }
+  const double b = 0.5 * (lo + hi);
+  return {std::exp(la(b)), b};
 }
 
 void run(Report& rep) {
@@ -254,11 +307,17 @@ void run(Report& rep) {
     if (L.rolling != "static_kt" && L.rolling != "iwan")
       throw InputError("", "RYUDO_VERIFY_GROUND_ROLLING", r, "static_kt (the default) or iwan (run.rolling_stiffness)");
   }
+  if (const char* p = std::getenv("RYUDO_VERIFY_GROUND_ELEMENT_PREP")) {
+    L.element_prep = p;
+    if (L.element_prep != "column" && L.element_prep != "servo")
+      throw InputError("", "RYUDO_VERIFY_GROUND_ELEMENT_PREP", p, "column (the default: cut from a settled column) or servo (as before)");
+  }
   if (const char* p = std::getenv("RYUDO_VERIFY_GROUND_PERIODIC")) {
     if (std::string(p) != "0" && std::string(p) != "1")
       throw InputError("", "RYUDO_VERIFY_GROUND_PERIODIC", p, "1 (periodic columns and element, the default) or 0 (rigid walls)");
     L.periodic = std::string(p) == "1";
     if (!L.periodic) L.widths = {24.0, 48.0};
+    if (!L.periodic) L.element_prep = "servo";  // the cut column is periodic
   }
   if (const char* w = std::getenv("RYUDO_VERIFY_GROUND_WIDTHS")) {  // e.g. "24,48,96"
     L.widths.clear();
@@ -281,7 +340,13 @@ void run(Report& rep) {
   // the element test at three stresses inside the column's range: G(σ') = a σ'^b by least squares in logs
   // over the seed means of the band-median interior G; the shear beam with that profile predicts the column's f1
   const double gp0 = gt - kGammaW;
-  const std::vector<double> sv = {0.25 * gp0 * L.height, 0.5 * gp0 * L.height, 0.9 * gp0 * L.height};
+  // servo: at 0.25, 0.5, 0.9 γ'H; column: the cut specimen is the column's height, so its mid-height carries at least the
+  // column's own mid-height load (≈ 0.5 γ'H): at 0.5, 0.9 and 1.5 γ'H, and the profile fitted through each specimen's
+  // own stress range (fit_profile)
+  const bool cut = L.element_prep == "column";
+  const std::vector<double> sv = cut ? std::vector<double>{0.5 * gp0 * L.height, 0.9 * gp0 * L.height, 1.5 * gp0 * L.height}
+                                     : std::vector<double>{0.25 * gp0 * L.height, 0.5 * gp0 * L.height, 0.9 * gp0 * L.height};
+  rep.info(cn + "/element", "preparation: cut from a settled periodic column (1) or servo-consolidated without gravity (0)", cut ? 1 : 0);
   int eseeds = 3;
   if (const char* k = std::getenv("RYUDO_VERIFY_GROUND_ELEMENT_SEEDS")) eseeds = std::max(1, std::atoi(k));
   // the cycles' frequency: 0.125 Hz periodic (0.5 Hz walled, as before); RYUDO_VERIFY_GROUND_ELEMENT_HZ (tests: 0.5, faster)
@@ -289,11 +354,12 @@ void run(Report& rep) {
   if (const char* f = std::getenv("RYUDO_VERIFY_GROUND_ELEMENT_HZ")) ehz = std::atof(f);
   if (!(ehz > 0 && ehz <= 10)) throw InputError("", "RYUDO_VERIFY_GROUND_ELEMENT_HZ", std::getenv("RYUDO_VERIFY_GROUND_ELEMENT_HZ"), "0 < f ≤ 10 Hz");
   rep.info(cn + "/element", "small-cycle frequency (Hz)", ehz);
-  std::vector<double> lx, ly;
+  std::vector<double> lx, ly, pg, ptop, pw;
   for (double sigma : sv) {
     ElementG e;
     try {
-      e = element_G(mt, L.case_file + " [materials." + L.name + "] (element test)", sigma, eseeds, L.periodic, ehz, L.rolling);
+      e = element_G(mt, L.case_file + " [materials." + L.name + "] (element test)", sigma, eseeds, L.periodic, ehz, L.rolling,
+                    L.element_prep, L.height);
     } catch (const InputError& x) {  // a specimen that does not consolidate at this stress: the columns still run
       rep.check_true(cn + "/element", fmt::format("element test at sigma_v {:.4g} Pa consolidates", sigma), false, 0, 1);
       std::fprintf(stderr, "verify ground: the element test at sigma_v %.4g Pa failed: %s\n", sigma, x.what());
@@ -308,8 +374,19 @@ void run(Report& rep) {
     rep.info(cn + "/element", fmt::format("the law's G sigma_v/sigma_ini at sigma_v {:.4g} Pa (Pa)", sigma), G * sigma / sig);
     rep.info(cn + "/element", fmt::format("disc-disc coordination 2C/N after the build at sigma_v {:.4g} Pa: mean", sigma),
              coupling::sample_stats(e.coordination).mean);
+    if (cut) {  // the secant over the specimen's own stress range (σ_top … σ_top + 2 w)
+      const double w = coupling::sample_stats(e.overburden).mean;
+      rep.info(cn + "/element", fmt::format("G platen secant at sigma_v {:.4g} Pa: its sd over the seeds (Pa)", sigma), gs.sd);
+      rep.info(cn + "/element", fmt::format("  the specimen's own weight above mid-height at sigma_v {:.4g} Pa (Pa)", sigma), w);
+      rep.info(cn + "/element", fmt::format("  platen to base layer height at sigma_v {:.4g} Pa (m)", sigma), coupling::sample_stats(e.height).mean);
+      if (gs.mean > 0) {
+        pg.push_back(gs.mean);
+        ptop.push_back(sigma - w);
+        pw.push_back(w);
+      }
+    }
     // the profile from the band-median interior G (the all-disc regression scatters 29–97 % over seeds, §10.5)
-    if (gm.mean > 0) {
+    if (!cut && gm.mean > 0) {
       lx.push_back(std::log(sigma));
       ly.push_back(std::log(gm.mean));
     }
@@ -324,6 +401,14 @@ void run(Report& rep) {
     eb = sxy / sxx;
     ea = std::exp(my - eb * mx);
     rep.info(cn + "/element", "exponent b of G = a sigma'^b (band-median interior G)", eb);
+  }
+  if (pg.size() >= 2) {
+    std::tie(ea, eb) = fit_profile(pg, ptop, pw);
+    rep.info(cn + "/element", "exponent b of G = a sigma'^b (platen secants through each specimen's stress range)", eb);
+    rep.info(cn + "/element", "  its G at sigma_ini (Pa)", ea * std::pow(sig, eb));
+    for (std::size_t i = 0; i < pg.size(); ++i)
+      rep.info(cn + "/element", fmt::format("  fit: secant of the profile over specimen {} vs measured (Pa)", i + 1),
+               profile_secant(ea, eb, ptop[i], pw[i]), pg[i]);
   }
   std::vector<double> f1s;
   for (double W : L.widths) {
@@ -359,9 +444,13 @@ void run(Report& rep) {
              GH_ref);
     rep.info(wn, "transfer-function segments (Welch: 8 s Hann with 50 % overlap)", c.segments);
     if (ea > 0) {  // the element test's profile: the item-1 target (element G within 10 % of the in-situ G)
-      std::vector<double> Ge(ne);
-      for (int e = 0; e < ne; ++e) Ge[e] = ea * std::pow(std::max(1.0, gp * (e + 0.5) * H / ne), eb);
-      const auto fe = shear_beam_frequencies(Ge, rho, H, 2);
+      // column preparation: the beam spans what the element's strain spans, from the fixed base discs' centres (the
+      // element's base-layer level) to the surface; servo: the column's full height, as before
+      const double He = cut ? c.y_surface - c.y_fixed : H;
+      if (cut) rep.info(wn, "shear-beam height for the element profile: surface to the fixed base discs' mean centre (m)", He);
+      std::vector<double> Ge(ne), rhoe(ne, gt / 9.81);
+      for (int e = 0; e < ne; ++e) Ge[e] = ea * std::pow(std::max(1.0, gp * (e + 0.5) * He / ne), eb);
+      const auto fe = shear_beam_frequencies(Ge, rhoe, He, 2);
       rep.check(wn, "f1 of the shear beam with the element test's G(sigma') vs the column's f1 (Hz)", fe[0], c.f1, 0.10);
       rep.info(wn, "f2/f1 of the element test's profile vs measured", fe[1] / fe[0], c.f2 / c.f1);
     }
