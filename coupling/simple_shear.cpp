@@ -1098,3 +1098,40 @@ SmallCycleResult run_small_cycles(Specimen& S, double amplitude, int cycles, dou
 }
 
 }  // namespace ryudo::coupling
+
+namespace ryudo::coupling {
+SimpleShearSpec layer_element_spec(const io::LayerMaterial& mt, const std::string& source, double sigma_v,
+                                   const std::string& preparation, double height) {
+  SimpleShearSpec s;
+  s.source = source;
+  s.width = s.height = 12.0;
+  s.periodic = true;
+  s.preparation = preparation;
+  if (preparation == "column") {  // the column's own preparation: the case packer's defaults (stages.pack)
+    s.height = height;
+    s.pack_tolerance = 0.005;
+  }
+  s.max_consolidation_s = 60.0;  // a marginal seed of the stress-relief packing creeps for longer than 20 s (§10.5)
+  s.radius = mt.radius_m.value_or(0.3);
+  s.porosity = mt.porosity.value_or(0.16);
+  s.unit_weight = mt.unit_weight_N_per_m3.value_or(19e3);
+  s.sigma_v = sigma_v;
+  s.law = "iwan_dry";
+  s.rolling_friction = mt.rolling_friction.value_or(0.0);
+  s.pack_mean_overlap = 2e-4;
+  s.pack_max_overlap = 5e-3;
+  const std::pair<const char*, const std::optional<double>*> nums[] = {
+      {"kn_N_per_m", &mt.kn_N_per_m}, {"kt_N_per_m", &mt.kt_N_per_m}, {"friction_deg", &mt.friction_deg},
+      {"contact_G_factor", &mt.contact_G_factor}, {"G_Pa", &mt.G_Pa}, {"tau_max_Pa", &mt.tau_max_Pa},
+      {"sigma_ini_Pa", &mt.sigma_ini_Pa}, {"tan_phi_max", &mt.tan_phi_max}};
+  for (const auto& [k, v] : nums)
+    if (*v) s.values[k] = **v;
+  if (!s.values.count("friction_deg")) s.values["friction_deg"] = 30.0;  // the case schema's default
+  const std::pair<const char*, const std::optional<std::string>*> opts[] = {
+      {"contact_area", &mt.contact_area}, {"shear_update", &mt.shear_update}, {"iwan", &mt.iwan}};
+  for (const auto& [k, v] : opts)
+    if (*v) s.options[k] = **v;
+  return s;
+}
+}  // namespace ryudo::coupling
+

@@ -297,3 +297,16 @@ AlphaDemResult calibrate_alpha_dem(const SimpleShearCase& c, double csr, double 
                                    int max_iter, const std::function<void(const AlphaDemStep&)>& on_step,
                                    int seeds = 1);
 }  // namespace ryudo::coupling
+
+namespace ryudo::io {
+struct LayerMaterial;
+}
+namespace ryudo::coupling {
+// The element specimen of a case's layer (its contact keys as io::read_layer_material gives them, law `iwan_dry`: the
+// skeleton), periodic, 12 m wide: preparation "column" (docs/effective-stress.md §10.8) `height` high with the case
+// packer's defaults, or "servo" 12 m high with the dike cases' stress relief (§10.5); σ_v, 60 s consolidation cap.
+// Used by `ryudo verify ground` and `ryudo calibrate --case`.
+SimpleShearSpec layer_element_spec(const io::LayerMaterial& mt, const std::string& source, double sigma_v,
+                                   const std::string& preparation, double height);
+}  // namespace ryudo::coupling
+

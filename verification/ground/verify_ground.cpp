@@ -209,36 +209,9 @@ struct ElementG {
 };
 ElementG element_G(const io::LayerMaterial& mt, const std::string& source, double sigma_v, int seeds, bool periodic, double hz,
                    const std::string& rolling, const std::string& prep, double height) {
-  coupling::SimpleShearSpec s;
+  coupling::SimpleShearSpec s = coupling::layer_element_spec(mt, source, sigma_v, prep, height);
   s.rolling_stiffness = rolling;
-  s.source = source;
-  s.width = s.height = 12.0;
-  s.preparation = prep;
-  if (prep == "column") {  // the column's own preparation: the case packer's defaults (stages.pack), 12 m × the column's height
-    s.height = height;
-    s.pack_tolerance = 0.005;
-  }
   s.periodic = periodic;
-  s.max_consolidation_s = 60.0;  // a marginal seed of the stress-relief packing creeps for longer than 20 s (§10.5)
-  s.radius = mt.radius_m.value_or(0.3);
-  s.porosity = mt.porosity.value_or(0.16);
-  s.unit_weight = mt.unit_weight_N_per_m3.value_or(19e3);
-  s.sigma_v = sigma_v;
-  s.law = "iwan_dry";
-  s.rolling_friction = mt.rolling_friction.value_or(0.0);
-  s.pack_mean_overlap = 2e-4;
-  s.pack_max_overlap = 5e-3;
-  const std::pair<const char*, const std::optional<double>*> nums[] = {
-      {"kn_N_per_m", &mt.kn_N_per_m}, {"kt_N_per_m", &mt.kt_N_per_m}, {"friction_deg", &mt.friction_deg},
-      {"contact_G_factor", &mt.contact_G_factor}, {"G_Pa", &mt.G_Pa}, {"tau_max_Pa", &mt.tau_max_Pa},
-      {"sigma_ini_Pa", &mt.sigma_ini_Pa}, {"tan_phi_max", &mt.tan_phi_max}};
-  for (const auto& [k, v] : nums)
-    if (*v) s.values[k] = **v;
-  if (!s.values.count("friction_deg")) s.values["friction_deg"] = 30.0;  // the case schema's default
-  const std::pair<const char*, const std::optional<std::string>*> opts[] = {
-      {"contact_area", &mt.contact_area}, {"shear_update", &mt.shear_update}, {"iwan", &mt.iwan}};
-  for (const auto& [k, v] : opts)
-    if (*v) s.options[k] = **v;
   ElementG e;
   for (int i = 0; i < seeds; ++i) {
     coupling::SimpleShearSpec si = s;
