@@ -10,6 +10,9 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 
@@ -18,6 +21,7 @@
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "coupling/simple_shear.hpp"
+#include "io/ground.hpp"
 #include "io/specimen.hpp"
 #include "verification/element/calibrate.hpp"
 
@@ -34,8 +38,132 @@ struct Opts {
   double alpha_start = 0, radius = 0, tol_G = 0.10, tol_tau = 0.10, mu_r_max = 1.0, N_tol = 2.0, kappa = 0, mu_r = -1;
   int max_runs = 8, dem_cycles = 40, threads = 1, seeds = 1;
   std::vector<double> check_csr;
+  // --case: the layer's contact G factor κ on the element cut from a settled column (#20 item 3)
+  std::string case_file, write_ground;
+  int confirm_seeds = 10;
 };
 Opts o;
+
+// ryudo calibrate --case CASE --name MATERIAL (#20 item 3, started: G only): κ = contact_G_factor of the layer so that
+// the seed mean of the small-strain G (band-median interior G, γ_a 2e-5 at 0.125 Hz) of the element cut from a settled
+// column (SimpleShearSpec::preparation = "column", 12 m × 6 m, σ'v = σ_ini at mid-height; docs/effective-stress.md §10.8)
+// is within --tol-G of the layer's G_Pa: a secant on log G(log κ) over seeds 1…K (--seeds, the same seeds for every κ),
+// then seeds 1…--confirm-seeds at the κ found, with the peak τ of a drained monotonic shear (γ 3 %, 0.002/s) of each.
+// Writes the entry through io::ground_toml into --write-ground (default: the case's folder, ground.toml), replacing one
+// for the same material and radius. Its strength (μ_r) and α are not calibrated: the entry gives no R_L20, so a case
+// whose layer has one runs it uncalibrated, saying so.
+int run_case() {
+  const auto t_cpu = std::clock();
+  if (o.name.empty()) throw ryudo::InputError(o.case_file, "--name", "missing", "the material to calibrate (a [materials.NAME] of the case)");
+  const ryudo::io::ElementMaterial em = ryudo::io::read_element_material(o.case_file, o.name);
+  const ryudo::io::LayerMaterial lm = ryudo::io::read_layer_material(o.case_file, o.name, "box", "iwan_dry");
+  const double G_t = em.G_Pa, sig = em.sigma_ini_Pa, tau_t = em.tau_max_Pa;
+  const int K = std::max(1, o.seeds);
+  const std::string src = o.case_file + " [materials." + o.name + "] (calibrate --case)";
+  struct Seed {
+    double G_med = 0, G_sec = 0, tau = 0;
+  };
+  auto measure = [&](double kappa, int s, bool with_tau) {
+    ryudo::coupling::SimpleShearSpec sp = ryudo::coupling::layer_element_spec(lm, src, sig, "column", 6.0);
+    sp.values["contact_G_factor"] = kappa;
+    sp.threads = o.threads;
+    sp.seed = static_cast<std::uint64_t>(s);
+    ryudo::coupling::Specimen S = ryudo::coupling::build_specimen(sp);
+    const auto r = ryudo::coupling::run_small_cycles(S, 2e-5, 3, 0.125);
+    Seed x{r.G_interior_median_Pa, r.G_secant_Pa, 0.0};
+    if (with_tau) x.tau = ryudo::coupling::run_monotonic(S, 0.03, 0.002, 20).tau_peak_Pa;
+    fmt::print("  κ {:.6g} seed {}: {} discs, G band-median interior {:.4g} Pa, G platen secant {:.4g} Pa{}\n", kappa, s, S.discs,
+               x.G_med, x.G_sec, with_tau ? fmt::format(", τ_peak {:.4g} Pa", x.tau) : "");
+    std::fflush(stdout);
+    return x;
+  };
+  auto mean_G = [](const std::vector<Seed>& v) {
+    std::vector<double> g;
+    for (const auto& x : v) g.push_back(x.G_med);
+    return ryudo::coupling::sample_stats(g);
+  };
+  fmt::print("calibrate --case {}: {} at σ'v = {:.6g} Pa, target G_Pa {:.6g} Pa (tolerance {:g}), seeds 1–{}\n", o.case_file,
+             o.name, sig, G_t, o.tol_G, K);
+  double kappa = lm.contact_G_factor.value_or(1.0), k_prev = 0, g_prev = 0, p = 0.4;
+  std::vector<Seed> last;
+  bool ok = false;
+  for (int run = 0; run < o.max_runs; ++run) {
+    last.clear();
+    for (int s = 1; s <= K; ++s) last.push_back(measure(kappa, s, false));
+    const double g = mean_G(last).mean;
+    fmt::print("run {}: κ {:.6g}: G seed mean {:.5g} Pa = {:.4f} × target\n", run + 1, kappa, g, g / G_t);
+    if (std::fabs(g / G_t - 1.0) <= 0.5 * o.tol_G) {  // aim at half the tolerance: the confirming seeds scatter
+      ok = true;
+      break;
+    }
+    if (k_prev > 0 && g != g_prev) p = std::clamp(std::log(g / g_prev) / std::log(kappa / k_prev), 0.1, 2.0);
+    k_prev = kappa;
+    g_prev = g;
+    kappa = kappa * std::pow(G_t / g, 1.0 / p);
+  }
+  if (!ok) {
+    fmt::print("calibrate --case: G not within {:g} of the target after {} runs\n", 0.5 * o.tol_G, o.max_runs);
+    return 1;
+  }
+  // confirm with more seeds (seeds 1…K are reused: the same seed and κ give the same specimen), with τ_peak
+  std::vector<Seed> all;
+  for (int s = 1; s <= std::max(K, o.confirm_seeds); ++s) all.push_back(measure(kappa, s, true));
+  std::vector<double> gm, gs, tp;
+  for (const auto& x : all) gm.push_back(x.G_med), gs.push_back(x.G_sec), tp.push_back(x.tau);
+  const auto G = ryudo::coupling::sample_stats(gm), Gs = ryudo::coupling::sample_stats(gs), T = ryudo::coupling::sample_stats(tp);
+  const double cpu = static_cast<double>(std::clock() - t_cpu) / CLOCKS_PER_SEC;
+  fmt::print("{:<44} {:>12} {:>12} {:>9} {:>9} {}\n", "quantity", "measured", "target", "error", "tolerance", "status");
+  const bool pass = std::fabs(G.mean / G_t - 1.0) <= o.tol_G;
+  fmt::print("{:<44} {:>12.5g} {:>12.5g} {:>9.4f} {:>9g} {}\n", fmt::format("G band-median interior, {} seeds (se {:.3g})", G.n, G.se),
+             G.mean, G_t, G.mean / G_t - 1.0, o.tol_G, pass ? "PASS" : "FAIL");
+  fmt::print("{:<44} {:>12.5g} {:>12} {:>9} {:>9} INFO\n", fmt::format("G platen secant (sd {:.3g})", Gs.sd), Gs.mean, "", "", "");
+  fmt::print("{:<44} {:>12.5g} {:>12.5g} {:>9.4f} {:>9} INFO (not calibrated)\n", fmt::format("τ_peak drained monotonic (se {:.3g})", T.se),
+             T.mean, tau_t, T.mean / tau_t - 1.0, "");
+  fmt::print("κ = contact_G_factor = {}; CPU {:.1f} s\n", ryudo::coupling::exact_number(kappa), cpu);
+  // the calibration file
+  const std::filesystem::path gp = o.write_ground.empty() ? std::filesystem::path(o.case_file).parent_path() / "ground.toml"
+                                                          : std::filesystem::path(o.write_ground);
+  ryudo::io::GroundFile g;
+  if (std::filesystem::exists(gp)) g = ryudo::io::read_ground(gp);
+  g.case_file = o.case_file;
+  ryudo::io::GroundCalibration e;
+  e.material = o.name;
+  e.law = em.law.value_or("iwan_sand");
+  e.radius = lm.radius_m.value_or(0.3);
+  e.sigma_v = sig;
+  for (int s = 1; s <= static_cast<int>(all.size()); ++s) e.seeds.push_back(s);
+  e.commit = [] {
+    std::string c;
+    if (FILE* f = popen("git describe --always --dirty 2>/dev/null", "r")) {
+      char buf[128];
+      while (fgets(buf, sizeof buf, f)) c += buf;
+      pclose(f);
+    }
+    while (!c.empty() && (c.back() == '\n' || c.back() == ' ')) c.pop_back();
+    return c.empty() ? std::string("unknown") : c;
+  }();
+  {
+    char buf[32];
+    const std::time_t now = std::time(nullptr);
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+    e.date = buf;
+  }
+  e.cpu_s = cpu;
+  e.set.push_back({"contact_G_factor", kappa, 0});
+  if (lm.kn_N_per_m) e.set.push_back({"kn_N_per_m", *lm.kn_N_per_m, 0});
+  if (lm.rolling_friction) e.set.push_back({"rolling_friction", *lm.rolling_friction, 0});
+  e.target_G = G_t;
+  e.target_tau = tau_t;
+  e.G_mean = G.mean;
+  e.G_se = G.se;
+  e.tau_mean = T.mean;
+  e.tau_se = T.se;
+  if (lm.porosity) e.conditions.push_back({"porosity", {*lm.porosity}, std::nullopt, std::nullopt, ryudo::coupling::exact_number(*lm.porosity), 0});
+  ryudo::io::put_calibration(g, e);
+  ryudo::write_file_atomic(gp, ryudo::io::ground_toml(g));
+  fmt::print("wrote {} (material {}, radius {} m)\n", gp.string(), o.name, e.radius);
+  return pass ? 0 : 1;
+}
 
 // [materials.<name>] of a case or params file: G_Pa, K_Pa, tau_max_Pa, sigma_ini_Pa (required), K_pp_Pa,
 // alpha, beta, R_L20, R_L5, gamma_tv, m_v, energy (optional).
@@ -341,7 +469,13 @@ ryudo::app::CommandRegistrar reg("calibrate", [](CLI::App& root) {
                   "DEM: write the --dem specimen file with the calibrated alpha, beta, contact_G_factor, rolling_friction, "
                   "gamma_tv (round-trip precision) to this path");
   sub->add_option("--write", o.write, "DEM: also write the TOML snippet here (e.g. cases/yodogawa_damaged/calibrated_dem.toml; appended per material)");
+  sub->add_option("--case", o.case_file,
+                  "calibrate the contact G factor κ of the material --name of this case on the element cut from a settled "
+                  "column (#20 item 3: G only), and write its entry into the ground file");
+  sub->add_option("--confirm-seeds", o.confirm_seeds, "--case: seeds at the κ found (default 10)")->check(CLI::Range(1, 100));
+  sub->add_option("--write-ground", o.write_ground, "--case: the ground file to write (default: the case's folder, ground.toml)");
   return []() -> int {
+    if (!o.case_file.empty()) return run_case();
     Material m;
     std::string name = o.name;
     if (!o.material.empty()) {
