@@ -593,6 +593,8 @@ SimpleShearCase read_simple_shear_case(const std::string& path) {
   s.rolling_stiffness = f.rolling_stiffness.value_or(s.rolling_stiffness);
   s.rolling_cap_rule = f.rolling_cap_rule.value_or(s.rolling_cap_rule);
   s.periodic = f.periodic_x.value_or(s.periodic);
+  s.preparation = f.preparation.value_or(s.preparation);
+  s.pack_tolerance = f.pack_tolerance.value_or(s.pack_tolerance);
   s.law = f.law;
   s.rolling_friction = f.rolling_friction.value_or(s.rolling_friction);
   s.values = f.law_values;

@@ -61,7 +61,7 @@ SpecimenFile read_specimen(const std::string& path) {
                                   "seed", "damping_shear", "damping_consolidation", "threads",
                                   "pack_mean_overlap", "pack_max_overlap", "iwan_equilibrium_s", "periodic_x",
                                   "max_consolidation_s", "rolling_cap_rule", "consolidation_gravity_m_per_s2",
-                                  "rolling_stiffness"};
+                                  "rolling_stiffness", "preparation", "pack_tolerance"};
     bool ok = false;
     for (const char* q : known) ok = ok || k.str() == q;
     if (!ok)
@@ -69,7 +69,7 @@ SpecimenFile read_specimen(const std::string& path) {
                        "one of width_m, height_m, radius_m, porosity, unit_weight_N_per_m3, sigma_v_Pa, seed, "
                        "damping_shear, damping_consolidation, threads, pack_mean_overlap, pack_max_overlap, "
                        "iwan_equilibrium_s, periodic_x, max_consolidation_s, rolling_cap_rule, consolidation_gravity_m_per_s2, "
-                       "rolling_stiffness");
+                       "rolling_stiffness, preparation, pack_tolerance");
   }
   f.width_m = req(sp, "specimen", "width_m");
   f.height_m = req(sp, "specimen", "height_m");
@@ -91,6 +91,8 @@ SpecimenFile read_specimen(const std::string& path) {
                      "a simulated-time cap in (0, 600] s");
   f.rolling_stiffness = text(sp, "specimen", "rolling_stiffness", "\"static_kt\" or \"iwan\"");
   f.rolling_cap_rule = text(sp, "specimen", "rolling_cap_rule", "\"total\" or \"effective\"");
+  f.preparation = text(sp, "specimen", "preparation", "\"servo\" or \"column\"");  // calib (#20): checked by build_specimen
+  f.pack_tolerance = opt(sp, "specimen", "pack_tolerance");
   if (const toml::node* n = sp.get("periodic_x")) {
     const auto* v = n->as_boolean();  // not value<bool>(): it would take 1 for true
     if (!v) throw InputError(path, fmt::format("specimen.periodic_x (line {})", n->source().begin.line), "not a boolean", "true or false");

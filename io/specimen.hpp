@@ -24,8 +24,8 @@ struct SpecimenFile {
   // [specimen] (required: width_m, height_m, radius_m, unit_weight_N_per_m3, sigma_v_Pa)
   double width_m = 0, height_m = 0, radius_m = 0, unit_weight_N_per_m3 = 0, sigma_v_Pa = 0;
   std::optional<double> porosity, seed, damping_shear, damping_consolidation, threads, pack_mean_overlap, pack_max_overlap,
-      iwan_equilibrium_s, max_consolidation_s, consolidation_gravity_m_per_s2;
-  std::optional<std::string> rolling_stiffness, rolling_cap_rule;
+      iwan_equilibrium_s, max_consolidation_s, consolidation_gravity_m_per_s2, pack_tolerance;
+  std::optional<std::string> rolling_stiffness, rolling_cap_rule, preparation;  // calib (#20): pack_tolerance, preparation
   std::optional<bool> periodic_x;
   // [material]
   std::string law = "iwan_sand";
