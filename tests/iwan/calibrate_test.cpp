@@ -69,3 +69,17 @@ TEST_CASE("ryudo calibrate writes a snippet and the --set lines; a clay layer ex
   CHECK(b.output.find("materials.c.law") != std::string::npos);
   std::filesystem::remove_all(out);
 }
+
+TEST_CASE("ryudo calibrate --case refuses a missing or unknown material before any DEM work", "[calibrate][cli]") {
+  const std::string cs = std::string(RYUDO_SOURCE_DIR) + "/cases/yodogawa_damaged/case.toml";
+  const auto out = std::filesystem::temp_directory_path() / "ryudo_calibrate_case_test";
+  const auto a = run_ryudo("calibrate --case " + cs + " --write-ground " + (out / "g.toml").string());
+  INFO(a.output);
+  CHECK(a.rc == 2);
+  CHECK(a.output.find("--name") != std::string::npos);
+  const auto b = run_ryudo("calibrate --case " + cs + " --name No9_sand --write-ground " + (out / "g.toml").string());
+  INFO(b.output);
+  CHECK(b.rc == 2);
+  CHECK(b.output.find("No9_sand") != std::string::npos);
+  CHECK(!std::filesystem::exists(out / "g.toml"));
+}
