@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
+#include <vector>
 #include <string>
 
 #include "tests/test_util.hpp"
@@ -17,6 +18,7 @@ TEST_CASE("verify ground writes its rows and its reference is the G ∝ depth sh
   ::setenv("RYUDO_VERIFY_GROUND_DURATION_S", "10", 1);
   ::setenv("RYUDO_VERIFY_GROUND_WIDTHS", "12", 1);
   ::setenv("RYUDO_VERIFY_GROUND_ELEMENT_SEEDS", "1", 1);
+  ::setenv("RYUDO_VERIFY_GROUND_COLUMN_SEEDS", "2", 1);  // the default 3 costs 3x the columns
   ::setenv("RYUDO_VERIFY_GROUND_ELEMENT_HZ", "0.5", 1);  // the default 0.125 Hz costs 4x
   ::setenv("RYUDO_ROOT", RYUDO_SOURCE_DIR, 1);
   const auto r = test::run_ryudo("verify ground --out test_out/verify_ground");
@@ -25,7 +27,8 @@ TEST_CASE("verify ground writes its rows and its reference is the G ∝ depth sh
   const std::string csv = test::slurp("test_out/verify_ground/verification/summary.csv");
   std::istringstream in(csv);
   std::string line;
-  double f1 = -1, fref = -1, H = -1;
+  double f1 = -1, fref = -1, H = -1, f1_mean = -1;
+  std::vector<double> f1_seeds;
   int sigma_rows = 0;
   while (std::getline(in, line)) {
     if (line.rfind("ground/", 0) != 0) continue;
@@ -40,6 +43,8 @@ TEST_CASE("verify ground writes its rows and its reference is the G ∝ depth sh
       CHECK((c[6] == "PASS" || c[6] == "FAIL"));
     }
     if (c[1].find("column height H") != std::string::npos) H = std::stod(c[2]);
+    if (c[1].find("f1 of the column packed with seed") != std::string::npos) f1_seeds.push_back(std::stod(c[2]));
+    if (c[1].find("f1: mean of 2 column seeds") != std::string::npos) f1_mean = std::stod(c[2]);
     if (c[1].find("sigma'_v at depth") != std::string::npos) ++sigma_rows;
   }
   REQUIRE(H > 4.0);
@@ -49,4 +54,9 @@ TEST_CASE("verify ground writes its rows and its reference is the G ∝ depth sh
   CHECK(f1 > 0.5);
   CHECK(f1 < 20.0);
   CHECK(sigma_rows >= 2);
+  // f1 is the mean over the column seeds (two here), and the checked row uses it
+  REQUIRE(f1_seeds.size() == 2);
+  CHECK(f1_seeds[0] != f1_seeds[1]);
+  CHECK(f1_mean == Approx(0.5 * (f1_seeds[0] + f1_seeds[1])).epsilon(1e-6));
+  CHECK(f1 == Approx(f1_mean).epsilon(1e-6));
 }

@@ -42,6 +42,9 @@ struct Layer {
   // how the element specimens are prepared (RYUDO_VERIFY_GROUND_ELEMENT_PREP): "column" (cut from a settled periodic column
   // prepared as the columns are, SimpleShearSpec::preparation; docs/effective-stress.md §10.8) or "servo" (as before)
   std::string element_prep = "column";
+  // packing seeds of each column (RYUDO_VERIFY_GROUND_COLUMN_SEEDS): f1 and f2 are their means (one column's f1 scatters
+  // by sd 7.8 % over seeds 1–5, docs/effective-stress.md §10.8); the other rows are seed 1's
+  int column_seeds = 3;
   double duration = 30.0, rms = 0.05, f_lo = 0.5, f_hi = 20.0, segment = 8.0;
 };
 
@@ -58,7 +61,7 @@ struct ColumnResult {
 // the layer's [materials.<name>] with its `iwan_dry` twin (the skeleton: no pore pressure), read by io
 io::LayerMaterial layer_material(const Layer& L) { return io::read_layer_material(L.case_file, L.name, "box", "iwan_dry"); }
 
-ColumnResult run_column(const Layer& L, double W, const std::filesystem::path& out, Report& rep) {
+ColumnResult run_column(const Layer& L, double W, const std::filesystem::path& out, Report& rep, int seed) {
   const io::LayerMaterial lm = layer_material(L);
   const std::string& mat = lm.toml;
   const double gt = lm.unit_weight_N_per_m3.value_or(0.0);
@@ -69,11 +72,11 @@ ColumnResult run_column(const Layer& L, double W, const std::filesystem::path& o
   std::filesystem::create_directories(out);
   const auto mfile = out / "broadband.csv";
   write_file_atomic(mfile, mot);
-  const std::string name = fmt::format("column_{}_W{:g}", L.name, W);
+  const std::string name = fmt::format("column_{}_W{:g}{}", L.name, W, seed == 1 ? std::string() : fmt::format("_s{}", seed));
   const std::string text = fmt::format(R"(schema = 1
 [run]
 name = "{}"
-seed = 1
+seed = {}
 rolling_stiffness = "{}"
 [geometry]
 kind = "box"
@@ -101,7 +104,7 @@ baseline = "none"
 vtu_interval_s = 0.0
 history_interval_s = 0.05
 )",
-                                       name, L.rolling, W, L.height, L.height, L.periodic ? "true" : "false", L.name, mat, L.duration, std::filesystem::absolute(mfile).string());
+                                       name, seed, L.rolling, W, L.height, L.height, L.periodic ? "true" : "false", L.name, mat, L.duration, std::filesystem::absolute(mfile).string());
   const auto cfile = out / (name + ".toml");
   write_file_atomic(cfile, text);
   const auto cs = io::CaseFile::load(cfile, {"outputs.vtu_interval_s=1000"});
@@ -210,6 +213,10 @@ struct ElementG {
 ElementG element_G(const io::LayerMaterial& mt, const std::string& source, double sigma_v, int seeds, bool periodic, double hz,
                    const std::string& rolling, const std::string& prep, double height) {
   coupling::SimpleShearSpec s = coupling::layer_element_spec(mt, source, sigma_v, prep, height);
+  if (const char* w = std::getenv("RYUDO_VERIFY_GROUND_ELEMENT_WIDTH")) {  // the element's periodic width (default 12 m)
+    s.width = std::atof(w);
+    if (!(s.width >= 6 && s.width <= 96)) throw InputError("", "RYUDO_VERIFY_GROUND_ELEMENT_WIDTH", w, "6–96 m");
+  }
   s.rolling_stiffness = rolling;
   s.periodic = periodic;
   ElementG e;
@@ -279,6 +286,10 @@ void run(Report& rep) {
     L.rolling = r;
     if (L.rolling != "static_kt" && L.rolling != "iwan")
       throw InputError("", "RYUDO_VERIFY_GROUND_ROLLING", r, "static_kt (the default) or iwan (run.rolling_stiffness)");
+  }
+  if (const char* k = std::getenv("RYUDO_VERIFY_GROUND_COLUMN_SEEDS")) {
+    L.column_seeds = std::atoi(k);
+    if (!(L.column_seeds >= 1 && L.column_seeds <= 20)) throw InputError("", "RYUDO_VERIFY_GROUND_COLUMN_SEEDS", k, "1–20 column seeds");
   }
   if (const char* p = std::getenv("RYUDO_VERIFY_GROUND_ELEMENT_PREP")) {
     L.element_prep = p;
@@ -385,8 +396,23 @@ void run(Report& rep) {
   }
   std::vector<double> f1s;
   for (double W : L.widths) {
-    const auto c = run_column(L, W, out, rep);
+    // seed 1 gives every row; f1 and f2 are the means over the column seeds
+    auto c = run_column(L, W, out, rep, 1);
     const std::string wn = fmt::format("{}/W{:g}", cn, W);
+    {
+      std::vector<double> a = {c.f1}, b = {c.f2};
+      for (int k = 2; k <= L.column_seeds; ++k) {
+        const auto ck = run_column(L, W, out, rep, k);
+        a.push_back(ck.f1);
+        b.push_back(ck.f2);
+      }
+      for (std::size_t k = 0; k < a.size(); ++k) rep.info(wn, fmt::format("f1 of the column packed with seed {} (Hz)", k + 1), a[k]);
+      const auto fa = coupling::sample_stats(a);
+      rep.info(wn, fmt::format("f1: mean of {} column seeds (Hz)", fa.n), fa.mean);
+      rep.info(wn, "  its sd over the column seeds (Hz)", fa.sd);
+      c.f1 = fa.mean;
+      c.f2 = coupling::sample_stats(b).mean;
+    }
     const double H = c.y_surface - c.y_base;
     const double gp = gt - kGammaW;
     // σ'v(z) in 1.5 m bands over the width less 2R̄ at each wall, from 1.5 m below the surface to 1 m above the base
@@ -408,7 +434,7 @@ void run(Report& rep) {
     rep.info(wn, "disc-disc coordination 2C/N at the start of the shake", c.coordination);
     rep.info(wn, "column height H from the base to the surface (m)", H);
     rep.info(wn, "porosity achieved (the column's)", c.n_achieved);
-    rep.check(wn, "first resonance f1 of surface/base vs shear beam G(z) = G sigma'v/sigma_ini (Hz)", c.f1, fr[0], 0.10);
+    rep.check(wn, "first resonance f1 (mean over the column seeds) of surface/base vs shear beam G(z) = G sigma'v/sigma_ini (Hz)", c.f1, fr[0], 0.10);
     rep.info(wn, "f2/f1 measured vs shear beam", c.f2 / c.f1, fr[1] / fr[0]);
     rep.check_true(wn, "frequency resolution df/f1 <= 0.05 (resolves 10 %)", c.df / c.f1 <= 0.05, c.df / c.f1, 0.05);
     // the in-situ G at the base implied by the measured f1 with the same profile shape (G ∝ depth)
@@ -424,7 +450,7 @@ void run(Report& rep) {
       std::vector<double> Ge(ne), rhoe(ne, gt / 9.81);
       for (int e = 0; e < ne; ++e) Ge[e] = ea * std::pow(std::max(1.0, gp * (e + 0.5) * He / ne), eb);
       const auto fe = shear_beam_frequencies(Ge, rhoe, He, 2);
-      rep.check(wn, "f1 of the shear beam with the element test's G(sigma') vs the column's f1 (Hz)", fe[0], c.f1, 0.10);
+      rep.check(wn, "f1 of the shear beam with the element test's G(sigma') vs the column's f1 (mean over the column seeds) (Hz)", fe[0], c.f1, 0.10);
       rep.info(wn, "f2/f1 of the element test's profile vs measured", fe[1] / fe[0], c.f2 / c.f1);
     }
     f1s.push_back(c.f1);
