@@ -41,12 +41,13 @@ struct Opts {
   // --case: the layer's contact G factor κ on the element cut from a settled column (#20 item 3)
   std::string case_file, write_ground;
   int confirm_seeds = 10;
+  double element_width = 24.0;  // the cut element's periodic width [m] (seed sd 6.9 % at 24 m, 11.7 % at 12 m)
 };
 Opts o;
 
 // ryudo calibrate --case CASE --name MATERIAL (#20 item 3, started: G only): κ = contact_G_factor of the layer so that
 // the seed mean of the small-strain G (band-median interior G, γ_a 2e-5 at 0.125 Hz) of the element cut from a settled
-// column (SimpleShearSpec::preparation = "column", 12 m × 6 m, σ'v = σ_ini at mid-height; docs/effective-stress.md §10.8)
+// column (SimpleShearSpec::preparation = "column", --element-width (24 m) × 6 m, σ'v = σ_ini at mid-height; docs/effective-stress.md §10.8)
 // is within --tol-G of the layer's G_Pa: a secant on log G(log κ) over seeds 1…K (--seeds, the same seeds for every κ),
 // then seeds 1…--confirm-seeds at the κ found, with the peak τ of a drained monotonic shear (γ 3 %, 0.002/s) of each.
 // Writes the entry through io::ground_toml into --write-ground (default: the case's folder, ground.toml), replacing one
@@ -64,7 +65,7 @@ int run_case() {
     double G_med = 0, G_sec = 0, tau = 0;
   };
   auto measure = [&](double kappa, int s, bool with_tau) {
-    ryudo::coupling::SimpleShearSpec sp = ryudo::coupling::layer_element_spec(lm, src, sig, "column", 6.0);
+    ryudo::coupling::SimpleShearSpec sp = ryudo::coupling::layer_element_spec(lm, src, sig, "column", 6.0, o.element_width);
     sp.values["contact_G_factor"] = kappa;
     sp.threads = o.threads;
     sp.seed = static_cast<std::uint64_t>(s);
@@ -473,6 +474,8 @@ ryudo::app::CommandRegistrar reg("calibrate", [](CLI::App& root) {
                   "calibrate the contact G factor κ of the material --name of this case on the element cut from a settled "
                   "column (#20 item 3: G only), and write its entry into the ground file");
   sub->add_option("--confirm-seeds", o.confirm_seeds, "--case: seeds at the κ found (default 10)")->check(CLI::Range(1, 100));
+  sub->add_option("--element-width", o.element_width, "--case: periodic width of the element cut from the column [m] (default 24)")
+      ->check(CLI::Range(6.0, 96.0));
   sub->add_option("--write-ground", o.write_ground, "--case: the ground file to write (default: the case's folder, ground.toml)");
   return []() -> int {
     if (!o.case_file.empty()) return run_case();

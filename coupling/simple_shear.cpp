@@ -1103,10 +1103,11 @@ SmallCycleResult run_small_cycles(Specimen& S, double amplitude, int cycles, dou
 
 namespace ryudo::coupling {
 SimpleShearSpec layer_element_spec(const io::LayerMaterial& mt, const std::string& source, double sigma_v,
-                                   const std::string& preparation, double height) {
+                                   const std::string& preparation, double height, double width) {
   SimpleShearSpec s;
   s.source = source;
   s.width = s.height = 12.0;
+  if (preparation == "column") s.width = width;
   s.periodic = true;
   s.preparation = preparation;
   if (preparation == "column") {  // the column's own preparation: the case packer's defaults (stages.pack)

@@ -303,10 +303,10 @@ struct LayerMaterial;
 }
 namespace ryudo::coupling {
 // The element specimen of a case's layer (its contact keys as io::read_layer_material gives them, law `iwan_dry`: the
-// skeleton), periodic, 12 m wide: preparation "column" (docs/effective-stress.md §10.8) `height` high with the case
+// skeleton), periodic, `width` wide: preparation "column" (docs/effective-stress.md §10.8) `height` high with the case
 // packer's defaults, or "servo" 12 m high with the dike cases' stress relief (§10.5); σ_v, 60 s consolidation cap.
 // Used by `ryudo verify ground` and `ryudo calibrate --case`.
 SimpleShearSpec layer_element_spec(const io::LayerMaterial& mt, const std::string& source, double sigma_v,
-                                   const std::string& preparation, double height);
+                                   const std::string& preparation, double height, double width = 12.0);
 }  // namespace ryudo::coupling
 

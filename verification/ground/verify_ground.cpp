@@ -212,11 +212,14 @@ struct ElementG {
 };
 ElementG element_G(const io::LayerMaterial& mt, const std::string& source, double sigma_v, int seeds, bool periodic, double hz,
                    const std::string& rolling, const std::string& prep, double height) {
-  coupling::SimpleShearSpec s = coupling::layer_element_spec(mt, source, sigma_v, prep, height);
-  if (const char* w = std::getenv("RYUDO_VERIFY_GROUND_ELEMENT_WIDTH")) {  // the element's periodic width (default 12 m)
-    s.width = std::atof(w);
-    if (!(s.width >= 6 && s.width <= 96)) throw InputError("", "RYUDO_VERIFY_GROUND_ELEMENT_WIDTH", w, "6–96 m");
+  // the cut element 24 m wide (its seed sd at 134.1 kPa: 6.9 % against 11.7 % at 12 m, docs/effective-stress.md §10.8);
+  // RYUDO_VERIFY_GROUND_ELEMENT_WIDTH (6–96 m); the servo element stays 12 m
+  double width = 24.0;
+  if (const char* w = std::getenv("RYUDO_VERIFY_GROUND_ELEMENT_WIDTH")) {
+    width = std::atof(w);
+    if (!(width >= 6 && width <= 96)) throw InputError("", "RYUDO_VERIFY_GROUND_ELEMENT_WIDTH", w, "6–96 m");
   }
+  coupling::SimpleShearSpec s = coupling::layer_element_spec(mt, source, sigma_v, prep, height, width);
   s.rolling_stiffness = rolling;
   s.periodic = periodic;
   ElementG e;
@@ -331,6 +334,10 @@ void run(Report& rep) {
   const std::vector<double> sv = cut ? std::vector<double>{0.5 * gp0 * L.height, 0.9 * gp0 * L.height, 1.5 * gp0 * L.height}
                                      : std::vector<double>{0.25 * gp0 * L.height, 0.5 * gp0 * L.height, 0.9 * gp0 * L.height};
   rep.info(cn + "/element", "preparation: cut from a settled periodic column (1) or servo-consolidated without gravity (0)", cut ? 1 : 0);
+  if (cut) {
+    const char* w = std::getenv("RYUDO_VERIFY_GROUND_ELEMENT_WIDTH");
+    rep.info(cn + "/element", "periodic width of the cut element (m)", w ? std::atof(w) : 24.0);
+  }
   int eseeds = 3;
   if (const char* k = std::getenv("RYUDO_VERIFY_GROUND_ELEMENT_SEEDS")) eseeds = std::max(1, std::atoi(k));
   // the cycles' frequency: 0.125 Hz periodic (0.5 Hz walled, as before); RYUDO_VERIFY_GROUND_ELEMENT_HZ (tests: 0.5, faster)
