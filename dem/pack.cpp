@@ -171,9 +171,36 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
     const long n = std::lround((1.0 - rg.porosity) * area / (M_PI * er2));
     double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
     for (auto v : rg.polygon) { xmin = std::min(xmin, v.x); xmax = std::max(xmax, v.x); ymin = std::min(ymin, v.y); ymax = std::max(ymax, v.y); }
+    // stratified placement: one centre per cell of a grid of about n cells, at a uniform random point
+    // of its cell (no density fluctuation longer than a cell), in random order
+    std::vector<Vec2> cand;
+    std::size_t next_cand = 0;
+    if (pp.placement == PackPlacement::stratified) {
+      double h = std::sqrt(area / static_cast<double>(std::max(n, 1L)));
+      for (int pass = 0; pass < 60; ++pass, h *= 0.99) {
+        cand.clear();
+        const int nx = static_cast<int>(std::ceil((xmax - xmin) / h)), ny = static_cast<int>(std::ceil((ymax - ymin) / h));
+        for (int j = 0; j < ny; ++j)
+          for (int i = 0; i < nx; ++i) {
+            const Vec2 q{xmin + (i + uni()) * h, ymin + (j + uni()) * h};
+            if (q.x < xmax && q.y < ymax && point_in_polygon(rg.polygon, q) &&
+                distance_to_polygon_boundary(rg.polygon, q) > pp.initial_scale * b && clear_of_fixed(q, pp.initial_scale * b))
+              cand.push_back(q);
+          }
+        if (static_cast<long>(cand.size()) >= n) break;
+      }
+      for (std::size_t k = cand.size(); k > 1; --k) std::swap(cand[k - 1], cand[static_cast<std::size_t>(rng() % k)]);
+    }
     for (long d = 0; d < n; ++d) {
       const double r = a + (b - a) * uni();
       Vec2 q;
+      if (next_cand < cand.size()) {
+        tmp.add_disc({cand[next_cand].x, cand[next_cand].y, r * pp.initial_scale, rg.rho_t});
+        ++next_cand;
+        rfinal.push_back(r);
+        reg_of.push_back(static_cast<int>(k));
+        continue;
+      }
       for (int tries = 0;; ++tries) {
         q = {xmin + (xmax - xmin) * uni(), ymin + (ymax - ymin) * uni()};
         if (point_in_polygon(rg.polygon, q) && distance_to_polygon_boundary(rg.polygon, q) > pp.initial_scale * r &&

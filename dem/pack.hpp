@@ -24,7 +24,14 @@ struct PackRegion {
   double porosity = 0.16;        // target 2-D porosity
 };
 
+// Where the discs start (radii at initial_scale): `random` uniform in the polygon (rejection sampling);
+// `stratified` one per cell of a grid of about as many cells as discs, uniform within its cell, so the
+// start has no density fluctuation longer than a cell (a random start has them at every length, which
+// the packing and the settling must then even out across the whole region).
+enum class PackPlacement : std::uint8_t { random = 0, stratified = 1 };
+
 struct PackParams {
+  PackPlacement placement = PackPlacement::random;
   double r_lo = 0.833, r_hi = 1.167;  // radius range as factors of r_mean
   std::uint64_t seed = 1;
   double kn = 0;                  // packing stiffness N/m per metre (0: 1e3 * rho_t * g * r_mean-ish default)

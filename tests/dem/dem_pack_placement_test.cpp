@@ -1,0 +1,83 @@
+// Stratified start of the packing (PackParams::placement): the same number of discs as the random
+// start, all inside the region, reproducible from the seed, and without the random start's density
+// fluctuations across the region (the porosity of equal windows of the packed box spreads less).
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "dem/model.hpp"
+#include "dem/pack.hpp"
+
+using namespace ryudo;
+using namespace ryudo::dem;
+
+namespace {
+
+struct Packed {
+  Model m;
+  PackResult res;
+};
+
+Packed pack(PackPlacement placement, std::uint64_t seed) {
+  Packed p;
+  p.m.set_quiet(true);
+  PackRegion a;
+  a.id = 1; a.material = 0; a.rho_t = 1900; a.r_mean = 0.1; a.porosity = 0.16;
+  a.polygon = {{0, 0}, {24, 0}, {24, 3}, {0, 3}};
+  PackParams pp;
+  pp.seed = seed;
+  pp.kn = 2e8;
+  pp.tolerance = 0.005;
+  pp.mean_overlap = 2e-4;
+  pp.max_overlap = 5e-3;
+  pp.placement = placement;
+  p.res = pack_regions(p.m, {a}, pp);
+  return p;
+}
+
+// sd of the porosity of 8 windows 3 m wide (away from the box's walls by 2 R_max)
+double window_spread(const Model& m) {
+  std::vector<double> n;
+  for (int k = 0; k < 8; ++k) {
+    const double x0 = 3.0 * k, x1 = x0 + 3.0;
+    n.push_back(measured_porosity(m, {{x0, 0.25}, {x1, 0.25}, {x1, 2.75}, {x0, 2.75}}, 0.0));
+  }
+  double mean = 0, var = 0;
+  for (double v : n) mean += v / n.size();
+  for (double v : n) var += (v - mean) * (v - mean) / (n.size() - 1);
+  return std::sqrt(var);
+}
+
+}  // namespace
+
+TEST_CASE("stratified placement: a valid, reproducible packing with a more even density", "[dem][pack]") {
+  double spread_random = 0, spread_strat = 0;
+  for (std::uint64_t seed : {1, 2, 3}) {
+    const Packed r = pack(PackPlacement::random, seed);
+    const Packed s = pack(PackPlacement::stratified, seed);
+    const Packed s2 = pack(PackPlacement::stratified, seed);
+    REQUIRE(s.m.size() == r.m.size());
+    bool inside = true, same = true, differs = false;
+    for (std::size_t k = 0; k < s.m.size(); ++k) {
+      const double x = s.m.x()[k], y = s.m.y()[k], rr = s.m.radius()[k];
+      inside = inside && x - rr > -1e-3 && x + rr < 24 + 1e-3 && y - rr > -1e-3 && y + rr < 3 + 1e-3;
+      same = same && s.m.x()[k] == s2.m.x()[k] && s.m.y()[k] == s2.m.y()[k];
+    }
+    for (std::size_t k = 0; k < s.m.size() && !differs; ++k) differs = s.m.x()[k] != r.m.x()[k];
+    CHECK(inside);
+    CHECK(same);
+    CHECK(differs);
+    const double wr = window_spread(r.m), ws = window_spread(s.m);
+    spread_random += wr / 3;
+    spread_strat += ws / 3;
+    std::printf("seed %llu: %zu discs; porosity random %.4f, stratified %.4f (target 0.16); window sd %.4f / %.4f\n",
+                static_cast<unsigned long long>(seed), s.m.size(), r.res.regions[0].porosity,
+                s.res.regions[0].porosity, wr, ws);
+    CHECK(std::fabs(s.res.regions[0].porosity - 0.16) < 0.03);
+  }
+  std::printf("mean window sd: random %.4f, stratified %.4f\n", spread_random, spread_strat);
+  CHECK(spread_strat < spread_random);
+}
