@@ -183,6 +183,7 @@ PackReport pack_stage(Built& b, const Plan& plan) {
   pp.tolerance = cs.num("stages.pack.tolerance");
   pp.mean_overlap = cs.num("stages.pack.mean_overlap");
   pp.max_overlap = cs.num("stages.pack.max_overlap");
+  if (cs.str("stages.pack.placement") == "stratified") pp.placement = dem::PackPlacement::stratified;  // speed (#19)
   pp.threads = b.model.threads();
   for (const auto& mt : plan.materials) pp.kn = std::max(pp.kn, mt.kn);
   prepare_packing(b.model, plan, pp);  // piles with install = "packed": the soil is packed around their proxies
