@@ -242,6 +242,58 @@ struct EffectiveStressShear {
     return p.pore.contact_area == ContactArea::current ? std::max(Fn, 0.0) / s.pore.sigma_ini : s.pore.area();
   }
 
+  // Below the threshold strain: the share of this step's slider work beyond |γ − γ_ref| = γ_tv that
+  // counts for eq. (9) (the step is monotonic in γ; linear share). e1, e2: |γ − γ_ref| before and after.
+  static double threshold_share(const Params& p, double e1, double e2) {
+    double share = 0.0;
+    if (e2 >= p.pore.gamma_tv) share = e2 > e1 ? std::min(1.0, (e2 - p.pore.gamma_tv) / (e2 - e1)) : 1.0;
+    return share;
+  }
+
+  // F^s after the step (eq. (5)/(11); docs/effective-stress.md §9): S the area factor, rr = 1 − u/σ_ini
+  // after the step; T, T0 the Iwan stress after and before; u0, Fs0 the committed u and F^s; sig the
+  // contact's σ_ini; Fn the total normal force. capped: a limit bound (the band or the shear cap).
+  // The one body of step() and pore_commit().
+  static double shear_force(const Params& p, double S, double rr, double T, double T0, double u0, double Fs0,
+                            double sig, double Fn, bool& capped) {
+    const bool sand = p.pore.law == PoreLaw::sand;
+    double Fs;
+    capped = false;
+    if (p.pore.shear_update == ShearUpdate::total) {
+      Fs = sand ? S * rr * T : S * T;  // eq. (5) / (11)
+      if (p.pore.shear_cap) {
+        const double cap = std::max(Fn, 0.0) * p.pore.tan_phi_max;
+        if (std::fabs(Fs) > cap) {
+          Fs = std::copysign(cap, Fs);
+          capped = true;
+        }
+      }
+    } else {
+      const double r_old = sand ? 1.0 - u0 / sig : 1.0;
+      const double r_new = sand ? rr : 1.0;
+      Fs = (r_old > 0.0 ? Fs0 * (r_new / r_old) : 0.0) + S * r_new * (T - T0);
+      // F^s/(S r) stays within τ_max − |T| of T (docs/effective-stress.md §9.2): free near T = 0,
+      // forced to S r T as T saturates, so a sliding contact's force always opposes its slip; for
+      // T ≥ 0 the band is [2T − τ_max, τ_max] ⊂ [−τ_max, τ_max] (the old limit S r τ_max).
+      const double tau_max = skeleton(p).tau_max;
+      const double Sr = std::max(S * r_new, 0.0);
+      const double band = std::max(tau_max - std::fabs(T), 0.0);
+      const double lo = Sr * (T - band), hi = Sr * (T + band);
+      if (Fs < lo || Fs > hi) {
+        Fs = std::clamp(Fs, lo, hi);
+        capped = true;
+      }
+      if (p.pore.shear_cap) {
+        const double lim = std::max(Fn, 0.0) * p.pore.tan_phi_max;
+        if (std::fabs(Fs) > lim) {
+          Fs = std::copysign(lim, Fs);
+          capped = true;
+        }
+      }
+    }
+    return Fs;
+  }
+
   static Result step(const Params& p, const State& committed, const Kinematics& k, double dt = 0) {
     const auto ir = Iwan::step(p.iwan, committed.iwan, {k.dgamma}, dt);
     PoreUpdate pu;
@@ -252,9 +304,7 @@ struct EffectiveStressShear {
       // counts (the step is monotonic in γ; linear share), the rest is stored-energy neutral
       const double e1 = std::fabs(committed.iwan.gamma - committed.pore.gamma_ref);
       const double e2 = std::fabs(ir.trial.gamma - committed.pore.gamma_ref);
-      double share = 0.0;
-      if (e2 >= p.pore.gamma_tv) share = e2 > e1 ? std::min(1.0, (e2 - p.pore.gamma_tv) / (e2 - e1)) : 1.0;
-      const double dWd = share * ir.dWd;
+      const double dWd = threshold_share(p, e1, e2) * ir.dWd;
       pu = pore_step(p.pore, committed.pore, ir.dW - (ir.dWd - dWd), dWd);
       pu.trial.active = e2 >= p.pore.gamma_tv ? 1 : 0;
       // nor through eq. (10): E_e counts from the static state (energies zeroed there), so
@@ -273,41 +323,8 @@ struct EffectiveStressShear {
     r.dW = pu.trial.W - committed.pore.W;
     r.dWd = pu.trial.Wd - committed.pore.Wd;
     const double S = p.pore.law == PoreLaw::clay && p.pore.clay_area == ClayArea::paper ? 1.0 : A_c;
-    const bool sand = p.pore.law == PoreLaw::sand;
-    double Fs;
-    r.capped = false;
-    if (p.pore.shear_update == ShearUpdate::total) {
-      Fs = sand ? S * r.r * ir.T : S * ir.T;  // eq. (5) / (11)
-      if (p.pore.shear_cap) {
-        const double cap = std::max(k.Fn, 0.0) * p.pore.tan_phi_max;
-        if (std::fabs(Fs) > cap) {
-          Fs = std::copysign(cap, Fs);
-          r.capped = true;
-        }
-      }
-    } else {
-      const double r_old = sand ? 1.0 - committed.pore.u / committed.pore.sigma_ini : 1.0;
-      const double r_new = sand ? r.r : 1.0;
-      Fs = (r_old > 0.0 ? committed.pore.Fs * (r_new / r_old) : 0.0) + S * r_new * (ir.T - committed.iwan.T);
-      // F^s/(S r) stays within τ_max − |T| of T (docs/effective-stress.md §9.2): free near T = 0,
-      // forced to S r T as T saturates, so a sliding contact's force always opposes its slip; for
-      // T ≥ 0 the band is [2T − τ_max, τ_max] ⊂ [−τ_max, τ_max] (the old limit S r τ_max).
-      const double tau_max = skeleton(p).tau_max;
-      const double Sr = std::max(S * r_new, 0.0);
-      const double band = std::max(tau_max - std::fabs(ir.T), 0.0);
-      const double lo = Sr * (ir.T - band), hi = Sr * (ir.T + band);
-      if (Fs < lo || Fs > hi) {
-        Fs = std::clamp(Fs, lo, hi);
-        r.capped = true;
-      }
-      if (p.pore.shear_cap) {
-        const double lim = std::max(k.Fn, 0.0) * p.pore.tan_phi_max;
-        if (std::fabs(Fs) > lim) {
-          Fs = std::copysign(lim, Fs);
-          r.capped = true;
-        }
-      }
-    }
+    const double Fs = shear_force(p, S, r.r, ir.T, committed.iwan.T, committed.pore.u, committed.pore.Fs,
+                                  committed.pore.sigma_ini, k.Fn, r.capped);
     r.trial.pore.Fs = Fs;
     r.Fs = Fs;
     r.dWd_J_per_m = A_c * k.dc * r.dWd;
@@ -336,9 +353,7 @@ struct EffectiveStressShear {
     } else {
       const double e1 = std::fabs(c.gamma0 - s.pore.gamma_ref);
       const double e2 = std::fabs(s.iwan.gamma - s.pore.gamma_ref);
-      double share = 0.0;
-      if (e2 >= p.pore.gamma_tv) share = e2 > e1 ? std::min(1.0, (e2 - p.pore.gamma_tv) / (e2 - e1)) : 1.0;
-      const double dWd_c = share * dWd;
+      const double dWd_c = threshold_share(p, e1, e2) * dWd;
       u = pore_step_commit(p.pore, s.pore, dW - (dWd - dWd_c), dWd_c);
       s.pore.active = e2 >= p.pore.gamma_tv ? 1 : 0;
       if (!s.pore.active && u > 0) u = s.pore.u = 0.0;
@@ -346,28 +361,8 @@ struct EffectiveStressShear {
     const double A_c = p.pore.contact_area == ContactArea::current ? std::max(Fn, 0.0) / sig : s.pore.area();
     const double rr = 1.0 - u / sig;
     const double S = p.pore.law == PoreLaw::clay && p.pore.clay_area == ClayArea::paper ? 1.0 : A_c;
-    const bool sand = p.pore.law == PoreLaw::sand;
-    double Fs;
-    if (p.pore.shear_update == ShearUpdate::total) {
-      Fs = sand ? S * rr * T : S * T;
-      if (p.pore.shear_cap) {
-        const double cap = std::max(Fn, 0.0) * p.pore.tan_phi_max;
-        if (std::fabs(Fs) > cap) Fs = std::copysign(cap, Fs);
-      }
-    } else {
-      const double r_old = sand ? 1.0 - c.u0 / sig : 1.0;
-      const double r_new = sand ? rr : 1.0;
-      Fs = (r_old > 0.0 ? c.Fs0 * (r_new / r_old) : 0.0) + S * r_new * (T - c.T0);
-      const double tau_max = skeleton(p).tau_max;
-      const double Sr = std::max(S * r_new, 0.0);
-      const double band = std::max(tau_max - std::fabs(T), 0.0);
-      const double lo = Sr * (T - band), hi = Sr * (T + band);
-      if (Fs < lo || Fs > hi) Fs = std::clamp(Fs, lo, hi);
-      if (p.pore.shear_cap) {
-        const double lim = std::max(Fn, 0.0) * p.pore.tan_phi_max;
-        if (std::fabs(Fs) > lim) Fs = std::copysign(lim, Fs);
-      }
-    }
+    bool capped;
+    const double Fs = shear_force(p, S, rr, T, c.T0, c.u0, c.Fs0, sig, Fn, capped);
     s.pore.Fs = Fs;
     return Fs;
   }
