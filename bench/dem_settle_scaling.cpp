@@ -56,12 +56,10 @@ int main(int argc, char** argv) {
     m.set_quiet(true);
     Stopwatch sw;
     double c0 = cpu_now();
-    const long s0 = m.steps_done();
     const coupling::PackReport pr = coupling::pack_stage(b, plan);
     const double pack_wall = sw.seconds(), pack_cpu = cpu_now() - c0;
-    const long pack_steps = m.steps_done() - s0;
-    std::printf("pack: %zu discs, %ld steps, %.2f s wall, %.2f s CPU, porosity %.4f\n", m.size(), pack_steps, pack_wall,
-                pack_cpu, pr.porosity);
+    // (the packing steps its own model: ~4,200 steps whatever the size, dem/pack.cpp; not counted here)
+    std::printf("pack: %zu discs, %.2f s wall, %.2f s CPU, porosity %.4f\n", m.size(), pack_wall, pack_cpu, pr.porosity);
 
     // settle_stage's setup, then dem::settle's loop with a trace
     std::map<int, double> rho_t;
@@ -142,8 +140,9 @@ int main(int argc, char** argv) {
     for (const auto& bd : bands)
       std::printf("band y %.3f-%.3f: sigma_yy %.1f Pa, sigma_xx %.1f Pa, K0 %.3f, discs %zu\n", bd.y_lo, bd.y_hi, bd.syy,
                   bd.sxx, bd.k0, bd.discs);
-    std::printf("total: pack+settle %ld steps, %.2f s CPU, %.3g CPU-us per disc-step\n", pack_steps + settle_steps,
-                pack_cpu + settle_cpu, 1e6 * (pack_cpu + settle_cpu) / (double(pack_steps + settle_steps) * m.size()));
+    std::printf("total: pack + settle %.2f s CPU = %.4g CPU-us per disc; settle %.3g CPU-us per disc-step\n",
+                pack_cpu + settle_cpu, 1e6 * (pack_cpu + settle_cpu) / m.size(),
+                1e6 * settle_cpu / (double(settle_steps) * m.size()));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_dem_settle_scaling: %s\n", e.what());
     return 1;
