@@ -300,10 +300,18 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
   // velocities between adjustments, until the mean disc-disc overlap is below
   // mean_overlap * R_mean and the largest below max_overlap * R_mean (or max_relief iterations).
   std::vector<double> ovl_mean(regions.size(), 0), ovl_max(regions.size(), 0);
+  // The relief's "largest overlap": with the random start the largest (as always); with the stratified
+  // start the 99.9th percentile of the region's disc-disc overlaps, which does not grow with the number
+  // of contacts as the largest does (a wider region would otherwise be shrunk looser). ovl_max stays
+  // the largest (reported).
+  const bool by_quantile = pp.placement == PackPlacement::stratified;
+  std::vector<double> ovl_big(regions.size(), 0);
+  std::vector<std::vector<double>> ovl_all(regions.size());
   auto overlaps = [&]() {
     std::vector<double> sum(regions.size(), 0);
     std::vector<long> cnt(regions.size(), 0);
     std::fill(ovl_max.begin(), ovl_max.end(), 0.0);
+    for (auto& v : ovl_all) v.clear();
     for (const auto& c : tmp.contacts()) {
       if (c.id_j < 0 || c.overlap <= 0) continue;
       if (c.id_i >= nd && c.id_j >= nd) continue;  // two fixed discs
@@ -311,8 +319,18 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
       sum[k] += c.overlap;
       ++cnt[k];
       ovl_max[k] = std::max(ovl_max[k], c.overlap);
+      if (by_quantile) ovl_all[k].push_back(c.overlap);
     }
-    for (std::size_t k = 0; k < regions.size(); ++k) ovl_mean[k] = cnt[k] ? sum[k] / cnt[k] : 0.0;
+    for (std::size_t k = 0; k < regions.size(); ++k) {
+      ovl_mean[k] = cnt[k] ? sum[k] / cnt[k] : 0.0;
+      ovl_big[k] = ovl_max[k];
+      if (by_quantile && !ovl_all[k].empty()) {
+        auto& v = ovl_all[k];
+        const auto q = v.begin() + static_cast<std::ptrdiff_t>(std::floor(0.999 * static_cast<double>(v.size() - 1)));
+        std::nth_element(v.begin(), q, v.end());
+        ovl_big[k] = *q;
+      }
+    }
   };
   if (pp.mean_overlap > 0 || pp.max_overlap > 0) {
     for (int it = 0; it < pp.max_relief; ++it) {
@@ -321,13 +339,13 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
       for (std::size_t k = 0; k < regions.size(); ++k) {
         const double R = regions[k].r_mean;
         const bool mean_ok = !(pp.mean_overlap > 0) || ovl_mean[k] <= pp.mean_overlap * R;
-        const bool max_ok = !(pp.max_overlap > 0) || ovl_max[k] <= pp.max_overlap * R;
+        const bool max_ok = !(pp.max_overlap > 0) || ovl_big[k] <= pp.max_overlap * R;
         if (mean_ok && max_ok) continue;
         ok = false;
         // aim at half the allowed mean; a max-only miss shrinks by a fraction of its excess
         double shrink = 0;
         if (!mean_ok) shrink = 0.5 * (ovl_mean[k] - 0.5 * pp.mean_overlap * R);
-        if (!max_ok) shrink = std::max(shrink, 0.25 * (ovl_max[k] - 0.5 * pp.max_overlap * R));
+        if (!max_ok) shrink = std::max(shrink, 0.25 * (ovl_big[k] - 0.5 * pp.max_overlap * R));
         factor[k] *= 1.0 - shrink / R;
       }
       if (ok) break;

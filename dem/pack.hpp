@@ -27,7 +27,9 @@ struct PackRegion {
 // Where the discs start (radii at initial_scale): `random` uniform in the polygon (rejection sampling);
 // `stratified` one per cell of a grid of about as many cells as discs, uniform within its cell, so the
 // start has no density fluctuation longer than a cell (a random start has them at every length, which
-// the packing and the settling must then even out across the whole region).
+// the packing and the settling must then even out across the whole region); its stress relief also
+// takes the 99.9th percentile of the disc-disc overlaps for `max_overlap` instead of the largest, which
+// grows with the number of contacts. Together: a packed state that does not depend on the region's size.
 enum class PackPlacement : std::uint8_t { random = 0, stratified = 1 };
 
 struct PackParams {
