@@ -100,9 +100,9 @@ std::vector<LawRow> proxy_laws(const Plan& plan) {
   const int nm = static_cast<int>(plan.materials.size()), pm = nm + 2;
   double kmax = 0;
   for (auto& mt : plan.materials) kmax = std::max(kmax, mt.kn);
-  const double kw = cs.has("walls.kn_N_per_m") ? cs.num("walls.kn_N_per_m") : kmax;
-  const double ksw = cs.has("walls.ks_N_per_m") ? cs.num("walls.ks_N_per_m") : kw;
-  const double fw = cs.num("walls.friction_deg") * M_PI / 180;
+  const double kw = plan.specs.walls.kn_or(kmax);
+  const double ksw = plan.specs.walls.ks_or(kw);
+  const double fw = plan.specs.walls.friction_deg * M_PI / 180;
   const double fi = interface_friction_deg(cs);
   std::vector<LawRow> v;
   for (int i = 0; i < nm; ++i) {
@@ -669,8 +669,8 @@ int fill_trench(dem::Model& m, const PileModel& P, const std::vector<MaterialPla
 
 class Piles final : public RunExtension {
  public:
-  explicit Piles(const Plan& plan) : cs_(*plan.cs) {
-    if (cs_.num("outputs.history_interval_s") > 0) track_dt_ = cs_.num("outputs.history_interval_s");
+  explicit Piles(const Plan& plan) : cs_(*plan.cs), load_(plan.specs.stages.load) {
+    if (plan.specs.outputs.history_interval_s > 0) track_dt_ = plan.specs.outputs.history_interval_s;
     for (const auto& s : plan.piles) piles_.emplace_back(std::make_unique<PileModel>(s));
     for (const auto& name : cs_.table_names("modifiers")) {
       const std::string k = "modifiers." + name + ".";
@@ -741,12 +741,11 @@ class Piles final : public RunExtension {
     const int nm = static_cast<int>(plan.materials.size());
     proxy_mat_ = nm + 2;
     // laws: proxy–soil = the soil's own law; proxy–walls = the soil–wall law
-    const auto& cs = cs_;
     double kmax = 0;
     for (auto& mt : plan.materials) kmax = std::max(kmax, mt.kn);
-    kw_ = cs.has("walls.kn_N_per_m") ? cs.num("walls.kn_N_per_m") : kmax;
-    ksw_ = cs.has("walls.ks_N_per_m") ? cs.num("walls.ks_N_per_m") : kw_;
-    const double fw = cs.num("walls.friction_deg") * M_PI / 180;
+    kw_ = plan.specs.walls.kn_or(kmax);
+    ksw_ = plan.specs.walls.ks_or(kw_);
+    const double fw = plan.specs.walls.friction_deg * M_PI / 180;
     mats_ = plan.materials;
     for (const auto& r : proxy_laws(plan)) law(m, r.a, r.b, r.p);
     // proxy density: the soil's disc density (the proxies are fixed; it enters no dt)
@@ -950,9 +949,9 @@ class Piles final : public RunExtension {
 
   // The soil closes around the proxies with no load (before the modifiers pick the touching discs).
   void seat(dem::Model& m) {
-    const double t_max = cs_.num("stages.load.t_max_s"), tol = cs_.num("stages.load.tolerance");
+    const double t_max = load_.t_max_s, tol = load_.tolerance;
     const double alpha0 = m.local_damping();
-    m.set_local_damping(cs_.num("stages.load.local_damping"));
+    m.set_local_damping(load_.local_damping);
     start_all(m);
     const double dt = m.dt();
     // seat: the soil closes around the proxies with no load
@@ -972,9 +971,9 @@ class Piles final : public RunExtension {
 
   void load_stage(Built& b, const Plan& plan, const std::filesystem::path& dir) override {
     dem::Model& m = b.model;
-    const double ramp = cs_.num("stages.load.ramp_s"), t_max = cs_.num("stages.load.t_max_s");
-    const double tol = cs_.num("stages.load.tolerance");
-    m.set_local_damping(cs_.num("stages.load.local_damping"));
+    const double ramp = load_.ramp_s, t_max = load_.t_max_s;
+    const double tol = load_.tolerance;
+    m.set_local_damping(load_.local_damping);
     start_all(m);
     const double dt = m.dt();
     const double alpha = m.local_damping();
@@ -1060,7 +1059,7 @@ class Piles final : public RunExtension {
   void post_step(Built& b, double t) override {
     start_all(b.model);
     if (std::isnan(dx0_)) dx0_ = piles_[0]->head_dx(), set_dx0s();  // no load stage: from the start of the shake
-    const bool loaded = cs_.flag("stages.load.enabled");
+    const bool loaded = load_.enabled;
     for (auto& P : piles_) P->post_step(b.model, loaded ? P->spec().head_load : 0.0);
     t_last_ = t;
     if (t + 1e-12 >= next_track_) {
@@ -1323,6 +1322,7 @@ class Piles final : public RunExtension {
   }
 
   const io::CaseFile& cs_;
+  const io::StagesSpec::Load load_;  // stages.load (io/spec_run.hpp)
   std::vector<std::unique_ptr<PileModel>> piles_;
   std::vector<Modifier> mods_;
   std::vector<const io::Region*> regions_;

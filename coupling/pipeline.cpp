@@ -423,11 +423,10 @@ std::string ground_comment(const Plan& p) {
 // are installed, carried by the cursor), and their settlement and drift since then.
 struct Crest {
   double max = NAN, mean = NAN, dx = NAN;
-  static std::vector<int> select(const io::CaseFile& cs, dem::Model& m) {
+  static std::vector<int> select(const io::CaseFile& cs, const io::OutputsSpec& out, dem::Model& m) {
     std::vector<int> ids;
-    if (!cs.has("outputs.crest")) return ids;
-    auto w = cs.nums("outputs.crest");
-    if (w.size() != 2 || !(w[0] < w[1])) cs.fail("outputs.crest", "not [x_min, x_max]", "[x_min, x_max] with x_min < x_max");
+    if (!out.crest) return ids;
+    const double w[2] = {out.crest->first, out.crest->second};  // [x_min, x_max], x_min < x_max (io::read_run_specs)
     double top = -1e300, rmax = 0;
     for (size_t s = 0; s < m.size(); ++s)
       if (m.x()[s] >= w[0] && m.x()[s] <= w[1]) {
@@ -632,7 +631,7 @@ void RunLoop::open_folder() {
   }
   log::open_file(dir_ / "run.log");
   write_file_atomic(dir_ / "resolved.toml", cs_.resolved_toml() + ground_comment(plan_));
-  threads_ = opt_.threads > 0 ? opt_.threads : static_cast<int>(cs_.integer("run.threads"));
+  threads_ = opt_.threads > 0 ? opt_.threads : static_cast<int>(plan_.specs.run.threads);
   if (threads_ <= 0) threads_ = omp_get_max_threads();
   log::info("ryudo {} — case {} ({}), {} thread(s)", kVersion, cs_.name(), cs_.path().string(), threads_);
   for (const auto& o : cs_.overrides()) log::info("override: --set {}", o);
@@ -779,7 +778,7 @@ UnstableError RunLoop::unstable(const Error& e) {
 }
 
 void RunLoop::stage_pack() {
-  if (cs_.flag("stages.pack.enabled")) {
+  if (plan_.specs.stages.pack.enabled) {
     PackReport pr = pack_stage(*b_, plan_);
     snaps_.set_porosity(pr.porosity);
     sum_.set("porosity_achieved", pr.porosity);
@@ -804,7 +803,7 @@ void RunLoop::log_dt() {
 
 void RunLoop::stage_settle() {
   dem::Model& m = *m_;
-  if (cs_.flag("stages.settle.enabled")) {
+  if (plan_.specs.stages.settle.enabled) {
     SettleReport sr = settle_stage(*b_, plan_);
     sum_.set("settle_unbalanced_ratio", sr.ratio);
     sum_.set("settle_time_s", sr.time);
@@ -824,7 +823,7 @@ void RunLoop::stage_settle() {
 // A branch starts its own snapshot series from the settled state, with the shake's damping.
 void RunLoop::settle_skipped() {
   if (mode_ != Mode::branch) return;
-  m_->set_local_damping(cs_.num("stages.shake.local_damping"));
+  m_->set_local_damping(plan_.specs.stages.shake.local_damping);
   snaps_.write(*m_, {}, {}, {});
 }
 
@@ -845,7 +844,7 @@ void RunLoop::stage_install() {
     log::info("after install: dt = {:.4g} s (was {:.4g} s), dt/dt_crit = {:.3f}", m.dt(), dt_before_install,
               m.dt() / m.critical_dt());
   }
-  if (cs_.flag("stages.load.enabled"))
+  if (plan_.specs.stages.load.enabled)
     for (auto& e : exts_) e->load_stage(*b_, plan_, dir_);
   int max_id = -1;
   for (size_t s = 0; s < m.size(); ++s) max_id = std::max(max_id, m.id(s));
@@ -855,7 +854,7 @@ void RunLoop::stage_install() {
     cur_.x0[m.id(s)] = m.x()[s];
     cur_.y0[m.id(s)] = m.y()[s];
   }
-  cur_.crest_ids = Crest::select(cs_, m);
+  cur_.crest_ids = Crest::select(cs_, plan_.specs.outputs, m);
 }
 
 void RunLoop::restore_extensions() {
@@ -895,15 +894,15 @@ void RunLoop::shake_begin(const BaseMotion& motion, double duration) {
   sum_.set("dt_shake_s", m.dt());  // the step used while shaking (after install and the rough base)
   cur_.t0 = m.time();
   cur_.next_h = 0;
-  const double vint0 = cs_.num("outputs.vtu_interval_s");
+  const double vint0 = plan_.specs.outputs.vtu_interval_s;
   cur_.next_v = vint0 > 0 ? vint0 : 1e300;
-  const double cint0 = cs_.num("outputs.checkpoint_interval_s");
+  const double cint0 = plan_.specs.outputs.checkpoint_interval_s;
   cur_.next_cp = cint0 > 0 ? cint0 : 1e300;
   cur_.steps0 = m.steps_done();
 }
 
 void RunLoop::stage_shake() {
-  if (!cs_.flag("stages.shake.enabled")) return;
+  if (!plan_.specs.stages.shake.enabled) return;
   dem::Model& m = *m_;
   Built& b = *b_;
   const bool started = cur_.stage == kShaking;
@@ -921,8 +920,9 @@ void RunLoop::stage_shake() {
   log::info("motion: {}", motion.description);
   if (!started) shake_begin(motion, duration);
   const double t0 = cur_.t0;
-  Due history{cur_.next_h, cs_.num("outputs.history_interval_s")}, snapshot{cur_.next_v, cs_.num("outputs.vtu_interval_s")},
-      periodic{cur_.next_cp, cs_.num("outputs.checkpoint_interval_s")};
+  const io::OutputsSpec& out = plan_.specs.outputs;
+  Due history{cur_.next_h, out.history_interval_s}, snapshot{cur_.next_v, out.vtu_interval_s},
+      periodic{cur_.next_cp, out.checkpoint_interval_s};
   log::Progress prog("shake", duration);
   InstabilityCheck stability(m, plan_, cur_, started);
   m.set_pre_force_hook([&](dem::Model& mm) {
@@ -987,9 +987,9 @@ void RunLoop::finish() {
     sum_.set("crest_settlement_m", crest_.max);
     sum_.set("crest_settlement_mean_m", crest_.mean);
     sum_.set("crest_dx_m", crest_.dx);
-    if (cs_.has("outputs.H_m")) {
-      sum_.set("H_m", cs_.num("outputs.H_m"));
-      sum_.set("crest_settlement_over_H", crest_.max / cs_.num("outputs.H_m"));
+    if (const auto& H = plan_.specs.outputs.H_m) {
+      sum_.set("H_m", *H);
+      sum_.set("crest_settlement_over_H", crest_.max / *H);
     }
   }
 }

@@ -196,6 +196,7 @@ void plan_size(Plan& p, const io::CaseFile& cs) {
 Plan make_plan(const io::CaseFile& cs, const RunInputs* carried) {
   Plan p;
   p.cs = &cs;
+  p.specs = io::read_run_specs(cs);
   plan_geometry(p, cs, carried);
   p.gravity = cs.num("run.gravity_m_per_s2");
   std::vector<io::MaterialSpec> specs = io::read_materials(cs);
@@ -208,7 +209,7 @@ Plan make_plan(const io::CaseFile& cs, const RunInputs* carried) {
     if (m.region) p.m_min = p.m_min == 0 ? m.m_min : std::min(p.m_min, m.m_min);  // a modifier's target keeps its discs' masses
     p.materials.push_back(m);
   }
-  if (cs.has("walls.kn_N_per_m")) p.kmax = std::max(p.kmax, cs.num("walls.kn_N_per_m"));
+  if (p.specs.walls.kn) p.kmax = std::max(p.kmax, *p.specs.walls.kn);
   plan_water(p, cs);
   plan_time(p, cs, carried);
   p.piles = read_piles(p);

@@ -12,6 +12,7 @@
 #include "io/geometry.hpp"
 #include "io/ground.hpp"
 #include "io/spec_material.hpp"
+#include "io/spec_run.hpp"
 
 namespace ryudo::coupling {
 
@@ -53,6 +54,7 @@ struct GroundPlan {
 
 struct Plan {
   const io::CaseFile* cs = nullptr;
+  io::RunSpecs specs;  // [run], [walls], [stages.*], [outputs] typed (io/spec_run.hpp)
   io::Geometry geometry;
   std::vector<MaterialPlan> materials;
   GroundPlan ground;

@@ -71,7 +71,8 @@ Built build_model(const Plan& plan, int threads) {
   const auto& cs = *plan.cs;
   dem::Model& m = b.model;
   m.set_threads(threads);
-  m.set_parallel_min_discs(static_cast<std::size_t>(cs.integer("run.parallel_min_discs")));
+  const io::RunSpecs& sp = plan.specs;
+  m.set_parallel_min_discs(static_cast<std::size_t>(sp.run.parallel_min_discs));
   const int nm = static_cast<int>(plan.materials.size());
   // effective-stress laws, one per material, from its case keys
   std::vector<std::optional<dem::LawParams>> es(nm);
@@ -99,10 +100,10 @@ Built build_model(const Plan& plan, int threads) {
   // walls: side walls (material nm) and base (nm + 1)
   double kmax = 0;
   for (auto& mt : plan.materials) kmax = std::max(kmax, mt.kn);
-  const double kw = cs.has("walls.kn_N_per_m") ? cs.num("walls.kn_N_per_m") : kmax;
-  const double ksw = cs.has("walls.ks_N_per_m") ? cs.num("walls.ks_N_per_m") : kw;
-  const double fw = cs.num("walls.friction_deg") * M_PI / 180;
-  const double fb = cs.has("walls.base_friction_deg") ? cs.num("walls.base_friction_deg") * M_PI / 180 : fw;
+  const double kw = sp.walls.kn_or(kmax);
+  const double ksw = sp.walls.ks_or(kw);
+  const double fw = sp.walls.friction_deg * M_PI / 180;
+  const double fb = sp.walls.base_friction_deg ? *sp.walls.base_friction_deg * M_PI / 180 : fw;
   b.wall_material = nm;
   b.base_material = nm + 1;
   for (int i = 0; i < nm; ++i) {
@@ -115,13 +116,13 @@ Built build_model(const Plan& plan, int threads) {
   for (int i = 0; i < nm; ++i) {
     for (int j = i; j < nm; ++j)
       m.set_rolling_friction(i, j, std::min(plan.materials[i].rolling_friction, plan.materials[j].rolling_friction));
-    const double rw = cs.has("walls.rolling_friction") ? cs.num("walls.rolling_friction") : plan.materials[i].rolling_friction;
+    const double rw = sp.walls.rolling_friction ? *sp.walls.rolling_friction : plan.materials[i].rolling_friction;
     m.set_rolling_friction(i, nm, rw);
     m.set_rolling_friction(i, nm + 1, rw);
   }
   // calib (#20 items 1, 2): the rolling cap and spring of the iwan_* contacts (defaults total, static_kt; bit-identical)
-  if (cs.str("run.rolling_cap_rule") == "effective") m.set_rolling_cap_rule(dem::Model::RollingCapRule::effective);
-  if (cs.str("run.rolling_stiffness") == "iwan") m.set_rolling_stiffness(dem::Model::RollingStiffness::iwan);
+  if (sp.run.rolling_cap_rule == "effective") m.set_rolling_cap_rule(dem::Model::RollingCapRule::effective);
+  if (sp.run.rolling_stiffness == "iwan") m.set_rolling_stiffness(dem::Model::RollingStiffness::iwan);
   // wall segments: group 0 = base, 1 = the other walls; both follow the base motion
   const std::string kind = cs.str("geometry.kind");
   auto add_polyline = [&](const io::Polyline& p, int mat, int group) {
@@ -152,12 +153,11 @@ Built build_model(const Plan& plan, int threads) {
     b.r_max = std::max(b.r_max, mt.r_hi * mt.radius);
     b.r_min = std::min(b.r_min, mt.r_lo * mt.radius);
   }
-  if (cs.has("run.dt_s")) m.set_dt(cs.num("run.dt_s")); else m.set_dt_factor(cs.num("run.dt_safety"));
+  if (sp.run.dt_s) m.set_dt(*sp.run.dt_s); else m.set_dt_factor(sp.run.dt_safety);
   return b;
 }
 
 PackReport pack_stage(Built& b, const Plan& plan) {
-  const auto& cs = *plan.cs;
   std::vector<dem::PackRegion> regions;
   for (size_t k = 0; k < plan.materials.size(); ++k) {
     const auto& mt = plan.materials[k];
@@ -177,10 +177,10 @@ PackReport pack_stage(Built& b, const Plan& plan) {
   dem::PackParams pp;
   pp.r_lo = plan.materials[0].r_lo;
   pp.r_hi = plan.materials[0].r_hi;
-  pp.seed = static_cast<std::uint64_t>(cs.integer("run.seed"));
-  pp.tolerance = cs.num("stages.pack.tolerance");
-  pp.mean_overlap = cs.num("stages.pack.mean_overlap");
-  pp.max_overlap = cs.num("stages.pack.max_overlap");
+  pp.seed = static_cast<std::uint64_t>(plan.specs.run.seed);
+  pp.tolerance = plan.specs.stages.pack.tolerance;
+  pp.mean_overlap = plan.specs.stages.pack.mean_overlap;
+  pp.max_overlap = plan.specs.stages.pack.max_overlap;
   pp.threads = b.model.threads();
   for (const auto& mt : plan.materials) pp.kn = std::max(pp.kn, mt.kn);
   prepare_packing(b.model, plan, pp);  // piles with install = "packed": the soil is packed around their proxies
@@ -208,9 +208,10 @@ SettleReport settle_stage(Built& b, const Plan& plan) {
   log::info("buoyancy: {} of {} discs below the water table", wet, m.size());
   m.set_gravity({0.0, -plan.gravity});
   dem::SettleParams sp;
-  sp.tolerance = cs.num("stages.settle.tolerance");
-  sp.t_max = cs.num("stages.settle.t_max_s");
-  sp.local_damping = cs.num("stages.settle.local_damping");
+  const io::StagesSpec::Settle& st = plan.specs.stages.settle;
+  sp.tolerance = st.tolerance;
+  sp.t_max = st.t_max_s;
+  sp.local_damping = st.local_damping;
   dem::SettleResult res;
   try {
     res = dem::settle(m, sp);
@@ -261,14 +262,14 @@ SettleReport settle_stage(Built& b, const Plan& plan) {
   // with zero energies, so the shake starts from rest under the law it shakes with.
   bool any_iwan = false;
   for (const auto& mt : plan.materials) any_iwan = any_iwan || mt.law.rfind("iwan_", 0) == 0;
-  if (any_iwan && cs.flag("stages.settle.iwan_equilibrium")) {
+  if (any_iwan && st.iwan_equilibrium) {
     dem::SettleParams ip = sp;
-    ip.t_max = cs.num("stages.settle.iwan_t_max_s");
-    ip.min_time = cs.num("stages.settle.iwan_min_time_s");
+    ip.t_max = st.iwan_t_max_s;
+    ip.min_time = st.iwan_min_time_s;
     // a section at the settle's 1e-3 is not at rest for the pore-pressure law (the residual creep moves contacts past
     // γ_tv and runs away, docs/effective-stress.md §10.2); default: the settle's tolerance (the full Yodo-gawa section
     // does not reach 1e-6 within the 10 s cap: 2.77e-4)
-    if (cs.has("stages.settle.iwan_tolerance")) ip.tolerance = cs.num("stages.settle.iwan_tolerance");
+    if (st.iwan_tolerance) ip.tolerance = *st.iwan_tolerance;
     ip.store_fb0 = false;
     m.set_drained(true);
     dem::SettleResult ir;
@@ -287,7 +288,7 @@ SettleReport settle_stage(Built& b, const Plan& plan) {
     r.iwan_time = ir.time;
     log::info("Iwan equilibrium: unbalanced ratio {:.3g} after {:.3f} s (drained), F_b0 stored again", ir.ratio, ir.time);
   }
-  m.set_local_damping(cs.num("stages.shake.local_damping"));
+  m.set_local_damping(plan.specs.stages.shake.local_damping);
   return r;
 }
 

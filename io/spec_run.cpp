@@ -1,0 +1,62 @@
+#include "io/spec_run.hpp"
+
+namespace ryudo::io {
+
+RunSpecs read_run_specs(const CaseFile& cs) {
+  auto opt = [&](const std::string& key) -> std::optional<double> {
+    if (cs.has(key)) return cs.num(key);
+    return std::nullopt;
+  };
+  RunSpecs s;
+  RunSpec& r = s.run;
+  r.seed = cs.integer("run.seed");
+  r.threads = cs.integer("run.threads");
+  r.parallel_min_discs = cs.integer("run.parallel_min_discs");
+  r.dt_s = opt("run.dt_s");
+  r.dt_safety = cs.num("run.dt_safety");
+  r.rolling_stiffness = cs.str("run.rolling_stiffness");
+  r.rolling_cap_rule = cs.str("run.rolling_cap_rule");
+  WallsSpec& w = s.walls;
+  w.kn = opt("walls.kn_N_per_m");
+  w.ks = opt("walls.ks_N_per_m");
+  w.friction_deg = cs.num("walls.friction_deg");
+  w.base_friction_deg = opt("walls.base_friction_deg");
+  w.rolling_friction = opt("walls.rolling_friction");
+  auto& p = s.stages.pack;
+  p.enabled = cs.flag("stages.pack.enabled");
+  p.tolerance = cs.num("stages.pack.tolerance");
+  p.mean_overlap = cs.num("stages.pack.mean_overlap");
+  p.max_overlap = cs.num("stages.pack.max_overlap");
+  auto& st = s.stages.settle;
+  st.enabled = cs.flag("stages.settle.enabled");
+  st.tolerance = cs.num("stages.settle.tolerance");
+  st.t_max_s = cs.num("stages.settle.t_max_s");
+  st.local_damping = cs.num("stages.settle.local_damping");
+  st.iwan_equilibrium = cs.flag("stages.settle.iwan_equilibrium");
+  st.iwan_min_time_s = cs.num("stages.settle.iwan_min_time_s");
+  st.iwan_t_max_s = cs.num("stages.settle.iwan_t_max_s");
+  st.iwan_tolerance = opt("stages.settle.iwan_tolerance");
+  auto& l = s.stages.load;
+  l.enabled = cs.flag("stages.load.enabled");
+  l.ramp_s = cs.num("stages.load.ramp_s");
+  l.t_max_s = cs.num("stages.load.t_max_s");
+  l.tolerance = cs.num("stages.load.tolerance");
+  l.local_damping = cs.num("stages.load.local_damping");
+  auto& sh = s.stages.shake;
+  sh.enabled = cs.flag("stages.shake.enabled");
+  sh.local_damping = cs.num("stages.shake.local_damping");
+  sh.rough_base = cs.str("stages.shake.rough_base");
+  OutputsSpec& o = s.outputs;
+  o.vtu_interval_s = cs.num("outputs.vtu_interval_s");
+  o.history_interval_s = cs.num("outputs.history_interval_s");
+  o.checkpoint_interval_s = cs.num("outputs.checkpoint_interval_s");
+  if (cs.has("outputs.crest")) {
+    const auto c = cs.nums("outputs.crest");
+    if (c.size() != 2 || !(c[0] < c[1])) cs.fail("outputs.crest", "not [x_min, x_max]", "[x_min, x_max] with x_min < x_max");
+    o.crest = std::make_pair(c[0], c[1]);
+  }
+  o.H_m = opt("outputs.H_m");
+  return s;
+}
+
+}  // namespace ryudo::io

@@ -1,0 +1,69 @@
+#pragma once
+// The run's own sections of a case as typed specs ([run], [walls], [stages.*], [outputs]), read once from
+// the validated case (io::CaseFile: every key checked against the schema with its file, line, unit and
+// range; a key left out has its schema default here, or nullopt where the default depends on other keys).
+// The plan carries them (coupling::Plan::specs); the stages, the run loop and the extensions read these,
+// not the case by key.
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "io/case.hpp"
+
+namespace ryudo::io {
+
+struct RunSpec {  // [run]
+  long seed = 1, threads = 0, parallel_min_discs = 2000;
+  std::optional<double> dt_s;  // absent: dt_safety·√(m_min/k_max)
+  double dt_safety = 0.2;
+  std::string rolling_stiffness, rolling_cap_rule;
+};
+
+struct WallsSpec {  // [walls]
+  std::optional<double> kn, ks;  // N/m; absent: the largest material kn, and kn
+  double friction_deg = 0;
+  std::optional<double> base_friction_deg;  // absent: friction_deg
+  std::optional<double> rolling_friction;   // absent: the disc's material's
+  double kn_or(double kmax) const { return kn ? *kn : kmax; }
+  double ks_or(double kn_wall) const { return ks ? *ks : kn_wall; }
+};
+
+struct StagesSpec {
+  struct Pack {
+    bool enabled = true;
+    double tolerance = 0, mean_overlap = 0, max_overlap = 0;
+  } pack;
+  struct Settle {
+    bool enabled = true;
+    double tolerance = 0, t_max_s = 0, local_damping = 0;
+    bool iwan_equilibrium = true;
+    double iwan_min_time_s = 0, iwan_t_max_s = 0;
+    std::optional<double> iwan_tolerance;  // absent: tolerance
+  } settle;
+  struct Load {
+    bool enabled = false;
+    double ramp_s = 0, t_max_s = 0, tolerance = 0, local_damping = 0;
+  } load;
+  struct Shake {
+    bool enabled = true;
+    double local_damping = 0;
+    std::string rough_base;  // none | fixed | bonded
+  } shake;
+};
+
+struct OutputsSpec {  // [outputs], the keys the run loop schedules by
+  double vtu_interval_s = 0, history_interval_s = 0, checkpoint_interval_s = 0;
+  std::optional<std::pair<double, double>> crest;  // [x_min, x_max] (checked by io::check_case)
+  std::optional<double> H_m;
+};
+
+struct RunSpecs {
+  RunSpec run;
+  WallsSpec walls;
+  StagesSpec stages;
+  OutputsSpec outputs;
+};
+
+RunSpecs read_run_specs(const CaseFile& cs);
+
+}  // namespace ryudo::io
