@@ -161,20 +161,20 @@ void plan_time(Plan& p, const io::CaseFile& cs, const RunInputs* carried) {
   // time step: mass-spring estimate for the stiffest contact and the lightest disc (two-disc
   // contact: m* = m/2, so ω = √(2k/m); dt_crit = 2/ω = √(2 m / k))
   p.dt_crit = std::sqrt(p.m_min / p.kmax);
-  p.dt_safety = cs.num("run.dt_safety");
-  p.dt = cs.has("run.dt_s") ? cs.num("run.dt_s") : p.dt_safety * p.dt_crit;
-  if (cs.has("run.dt_s") && p.dt > p.dt_crit)
+  p.dt_safety = p.specs.run.dt_safety;
+  p.dt = p.specs.run.dt_s ? *p.specs.run.dt_s : p.dt_safety * p.dt_crit;
+  if (p.specs.run.dt_s && p.dt > p.dt_crit)
     cs.fail("run.dt_s", fmt::format("dt = {:.4g} s exceeds dt_crit = √(m_min/k_max) = {:.4g} s (unstable)", p.dt, p.dt_crit),
             fmt::format("dt ≤ {:.4g} s, or leave it out for the automatic {:.4g} s", p.dt_crit, p.dt_safety * p.dt_crit));
   p.settle_t_max = cs.num("stages.settle.t_max_s");
   p.shake_duration = cs.has("stages.shake.duration_s") ? cs.num("stages.shake.duration_s")
-                     : cs.str("motion.kind") == "file" ? cs.num("motion.window_s") : 10.0;
-  if (cs.str("motion.kind") == "file") {
+                     : p.specs.motion.kind == "file" ? p.specs.motion.record.window_s : 10.0;
+  if (p.specs.motion.kind == "file") {
     if (carried && carried->motion) {
       p.inputs.motion = carried->motion;
       p.inputs.motion_digest = carried->motion_digest;
     } else {
-      p.inputs.motion = motion_from_file(cs, p.shake_duration, &p.inputs.motion_digest);
+      p.inputs.motion = motion_from_file(cs, p.specs.motion, p.shake_duration, &p.inputs.motion_digest);
     }
     p.motion_description = p.inputs.motion->description;
   }

@@ -300,18 +300,9 @@ ShakeSetup shake_setup(Built& b, const Plan& plan) {
   return s;
 }
 
-BaseMotion motion_from_file(const io::CaseFile& cs, double duration, std::string* digest) {
-  io::MotionSpec spec;
-  spec.file = cs.file("motion.file");
-  spec.format = cs.str("motion.format");
-  spec.units = cs.str("motion.units");
-  spec.window_s = cs.num("motion.window_s");
-  spec.window_start_s = cs.num("motion.window_start_s");
-  spec.scale_to_pga_m_per_s2 = cs.num("motion.scale_to_pga_m_per_s2");
-  spec.scale = cs.num("motion.scale");
-  spec.polarity = static_cast<int>(cs.integer("motion.polarity"));
-  if (spec.polarity == 0) cs.fail("motion.polarity", "found 0", "+1 or -1");
-  spec.baseline = cs.str("motion.baseline");
+BaseMotion motion_from_file(const io::CaseFile& cs, const io::CaseMotionSpec& motion, double duration, std::string* digest) {
+  io::MotionSpec spec = motion.record;
+  spec.file = cs.file("motion.file");  // resolved here, not in the spec: a resume opens no file
   io::ProcessedMotion pm;
   try {
     if (digest) *digest = io::digest(read_file(spec.file));
@@ -319,8 +310,8 @@ BaseMotion motion_from_file(const io::CaseFile& cs, double duration, std::string
   } catch (const Error& e) {
     cs.fail("motion.file", e.what(), "");
   }
-  pm.provenance.stand_in = cs.flag("motion.stand_in");
-  pm.provenance.stand_in_for = cs.str("motion.stand_in_for");
+  pm.provenance.stand_in = motion.stand_in;
+  pm.provenance.stand_in_for = motion.stand_in_for;
   BaseMotion bm;
   bm.dt = pm.dt;
   bm.acc = pm.acc;
@@ -342,17 +333,15 @@ BaseMotion motion_from_file(const io::CaseFile& cs, double duration, std::string
 }
 
 BaseMotion make_motion(const Plan& plan, double duration, double dt) {
-  const io::CaseFile& cs = *plan.cs;
-  const std::string kind = cs.str("motion.kind");
-  if (kind == "sine") {
+  const io::CaseMotionSpec& mo = plan.specs.motion;
+  if (mo.kind == "sine") {
     double dur = duration;
-    if (cs.has("motion.cycles")) dur = std::min(dur, cs.num("motion.cycles") / cs.num("motion.frequency_Hz"));
-    BaseMotion bm = sine_motion(cs.num("motion.amplitude_m_per_s2") * cs.num("motion.polarity"),
-                                cs.num("motion.frequency_Hz"), dur, std::min(dt, 1e-3));
-    bm.polarity = static_cast<int>(cs.integer("motion.polarity"));
+    if (mo.cycles) dur = std::min(dur, *mo.cycles / mo.frequency_Hz);
+    BaseMotion bm = sine_motion(mo.amplitude_m_per_s2 * static_cast<double>(mo.polarity), mo.frequency_Hz, dur, std::min(dt, 1e-3));
+    bm.polarity = mo.polarity;
     return bm;
   }
-  if (!plan.inputs.motion) return motion_from_file(cs, duration);
+  if (!plan.inputs.motion) return motion_from_file(*plan.cs, mo, duration);
   warn_short_motion(*plan.inputs.motion, duration);
   return *plan.inputs.motion;
 }

@@ -40,6 +40,7 @@ ShakeSetup shake_setup(Built& b, const Plan& plan);
 // the plan was made, or carried by the checkpoint).
 BaseMotion make_motion(const Plan& plan, double duration, double dt);
 // Reads and processes the case's motion file; `digest` (if given) gets io::digest of its bytes.
-BaseMotion motion_from_file(const io::CaseFile& cs, double duration, std::string* digest = nullptr);
+BaseMotion motion_from_file(const io::CaseFile& cs, const io::CaseMotionSpec& motion, double duration,
+                            std::string* digest = nullptr);
 
 }  // namespace ryudo::coupling

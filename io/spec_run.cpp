@@ -56,6 +56,26 @@ RunSpecs read_run_specs(const CaseFile& cs) {
     o.crest = std::make_pair(c[0], c[1]);
   }
   o.H_m = opt("outputs.H_m");
+  CaseMotionSpec& mo = s.motion;
+  mo.kind = cs.str("motion.kind");
+  mo.polarity = static_cast<int>(cs.integer("motion.polarity"));
+  if (mo.polarity == 0) cs.fail("motion.polarity", "found 0", "+1 or -1");
+  mo.amplitude_m_per_s2 = cs.num("motion.amplitude_m_per_s2");
+  mo.frequency_Hz = cs.num("motion.frequency_Hz");
+  mo.cycles = opt("motion.cycles");
+  if (mo.kind == "file") {
+    MotionSpec& r = mo.record;
+    r.format = cs.str("motion.format");
+    r.units = cs.str("motion.units");
+    r.window_s = cs.num("motion.window_s");
+    r.window_start_s = cs.num("motion.window_start_s");
+    r.scale_to_pga_m_per_s2 = cs.num("motion.scale_to_pga_m_per_s2");
+    r.scale = cs.num("motion.scale");
+    r.polarity = mo.polarity;
+    r.baseline = cs.str("motion.baseline");
+  }
+  mo.stand_in = cs.flag("motion.stand_in");
+  mo.stand_in_for = cs.str("motion.stand_in_for");
   return s;
 }
 

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "io/case.hpp"
+#include "io/motion.hpp"
 
 namespace ryudo::io {
 
@@ -57,11 +58,23 @@ struct OutputsSpec {  // [outputs], the keys the run loop schedules by
   std::optional<double> H_m;
 };
 
+struct CaseMotionSpec {  // [motion]
+  std::string kind;  // sine | file
+  double amplitude_m_per_s2 = 0, frequency_Hz = 0;  // sine
+  std::optional<double> cycles;                      // sine; absent: the shake duration
+  int polarity = 1;                                  // +1 or -1 (0 refused)
+  MotionSpec record;  // kind = file: how the record is processed; its path is resolved (CaseFile::file) only when the
+                      // record is read, since a resume takes the processed record from its checkpoint and opens no file
+  bool stand_in = false;
+  std::string stand_in_for;
+};
+
 struct RunSpecs {
   RunSpec run;
   WallsSpec walls;
   StagesSpec stages;
   OutputsSpec outputs;
+  CaseMotionSpec motion;
 };
 
 RunSpecs read_run_specs(const CaseFile& cs);

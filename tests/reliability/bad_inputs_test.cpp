@@ -227,3 +227,15 @@ TEST_CASE("a case file that is a FIFO, a device or a folder without case.toml is
     CHECK(r.output.find(f + ": " + expect) != std::string::npos);
   }
 }
+
+TEST_CASE("motion.polarity = 0 is refused up front for a sine as for a record (a sine ran with zero amplitude)",
+          "[reliability][motion]") {
+  const auto tiny = test::source("tests/coupling/tiny.toml").string();
+  for (const std::string cmd : {"info " + tiny, "run " + tiny + " --out test_out/polarity0"}) {
+    auto r = test::run_ryudo(cmd + " --set motion.polarity=0");
+    INFO(cmd << "\n" << r.output);
+    CHECK(r.rc == 2);
+    CHECK(r.output.find("motion.polarity (--set motion.polarity=0): found 0; expected +1 or -1") != std::string::npos);
+  }
+  CHECK(!fs::exists("test_out/polarity0"));  // refused before anything is written
+}
