@@ -27,6 +27,7 @@ RunSpecs read_run_specs(const CaseFile& cs) {
   p.tolerance = cs.num("stages.pack.tolerance");
   p.mean_overlap = cs.num("stages.pack.mean_overlap");
   p.max_overlap = cs.num("stages.pack.max_overlap");
+  p.placement = cs.str("stages.pack.placement");
   auto& st = s.stages.settle;
   st.enabled = cs.flag("stages.settle.enabled");
   st.tolerance = cs.num("stages.settle.tolerance");

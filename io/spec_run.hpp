@@ -33,6 +33,7 @@ struct StagesSpec {
   struct Pack {
     bool enabled = true;
     double tolerance = 0, mean_overlap = 0, max_overlap = 0;
+    std::string placement = "random";  // random | stratified (dem::PackPlacement)
   } pack;
   struct Settle {
     bool enabled = true;
