@@ -41,8 +41,8 @@ class Snapshots {
   void set_porosity(double n) { solid_fraction_ = 1.0 - n; }
   void write(const dem::Model& m, const std::vector<double>& x_ref, const std::vector<double>& y_ref,
              const std::vector<double>& u_ratio) {
-    // contacts() first: it brings the forces up to date, which may rebuild the neighbour lists and
-    // reorder the disc slots; every per-slot field below is then read in the final order
+    // contacts() is a read (dem 359fed5): with forces out of date it evaluates them on a copy and leaves this
+    // model, its slot order included, as it was; each contact carries the discs' ids, mapped to slots below
     const auto contacts = m.contacts();
     const size_t n = m.size();
     std::vector<double> r(n), vel(3 * n), disp(3 * n), om(n), sig(n, 0.0), ur(n, 0.0);
