@@ -120,30 +120,27 @@ Built build_model(const Plan& plan, int threads) {
     m.set_rolling_friction(i, nm, rw);
     m.set_rolling_friction(i, nm + 1, rw);
   }
-  // calib (#20 items 1, 2): the rolling cap and spring of the iwan_* contacts (defaults total, static_kt; bit-identical)
+  // calib (#20 items 1, 2): the rolling cap and spring of the iwan_* contacts (case defaults: effective since 2aba117, static_kt)
   if (sp.run.rolling_cap_rule == "effective") m.set_rolling_cap_rule(dem::Model::RollingCapRule::effective);
   if (sp.run.rolling_stiffness == "iwan") m.set_rolling_stiffness(dem::Model::RollingStiffness::iwan);
   // wall segments: group 0 = base, 1 = the other walls; both follow the base motion
-  const std::string kind = cs.str("geometry.kind");
+  const io::GeometrySpec& g = sp.geometry;
   auto add_polyline = [&](const io::Polyline& p, int mat, int group) {
     for (size_t k = 1; k < p.size(); ++k) m.add_wall({p[k - 1], p[k], mat, group});
   };
-  if (kind == "box" && cs.flag("geometry.periodic_x")) {  // calib (#20): periodic in x, no side walls, the base past the seam
+  if (g.kind == "box" && g.periodic_x) {  // calib (#20): periodic in x, no side walls, the base past the seam
     const double x0 = plan.geometry.lo.x, x1 = plan.geometry.hi.x, y0 = plan.geometry.lo.y, w = x1 - x0;
     m.add_wall({{x0 - w, y0}, {x1 + w, y0}, nm + 1, 0});
     m.set_periodic_x(x0, x1);
-  } else if (kind == "box") {
+  } else if (g.kind == "box") {
     add_polyline(plan.geometry.curves.at("base")[0], nm + 1, 0);
     add_polyline(plan.geometry.curves.at("left")[0], nm, 1);
     add_polyline(plan.geometry.curves.at("right")[0], nm, 1);
   } else {
-    if (cs.flag("geometry.periodic_x")) cs.fail("geometry.periodic_x", "true", "false for a gmsh geometry (box cases only)");
-    auto walls = cs.strs("geometry.walls");
-    const std::string base = cs.has("geometry.base") ? cs.str("geometry.base") : (walls.empty() ? "" : walls[0]);
-    if (base.empty()) cs.fail("geometry.base", "no base curve", "geometry.base or geometry.walls naming the base");
-    for (auto& c : plan.geometry.curves.at(base)) add_polyline(c, nm + 1, 0);
-    for (auto& w : walls)
-      if (w != base)
+    // gmsh: periodic_x refused and the base curve named (io::read_run_specs, before any work)
+    for (auto& c : plan.geometry.curves.at(g.base)) add_polyline(c, nm + 1, 0);
+    for (auto& w : g.walls)
+      if (w != g.base)
         for (auto& c : plan.geometry.curves.at(w)) add_polyline(c, nm, 1);
   }
   b.base_group = 0;
@@ -239,7 +236,6 @@ SettleReport settle_stage(Built& b, const Plan& plan) {
   for (size_t k = 0; k < plan.materials.size(); ++k) {
     const auto& mt = plan.materials[k];
     if (mt.law != "bonded") continue;
-    const std::string key = mt.spec.where + ".";
     const double kbn = mt.spec.bond_kn ? *mt.spec.bond_kn : mt.kn;
     const double kbs = mt.spec.bond_ks ? *mt.spec.bond_ks : kbn;
     dem::BondParams bp;
@@ -247,8 +243,7 @@ SettleReport settle_stage(Built& b, const Plan& plan) {
     bp.ks_per_area = dem::bond_stiffness_per_area(kbs, mt.radius);
     if (mt.spec.bond_tensile) bp.tensile_Pa = *mt.spec.bond_tensile;
     if (mt.spec.bond_shear) bp.shear_Pa = *mt.spec.bond_shear;
-    if (!(bp.tensile_Pa > 0)) cs.fail(key + "bond_tensile_Pa", "0", "a tensile strength > 0 Pa (leave it out: unbreakable)");
-    if (!(bp.shear_Pa > 0)) cs.fail(key + "bond_shear_Pa", "0", "a shear strength > 0 Pa (leave it out: unbreakable)");
+    // strengths > 0 or unbreakable: checked by io::read_materials before any work
     const int mat = static_cast<int>(k);
     const dem::Model& cm = m;
     const int n = m.bond_pairs([&](int a, int c) { return cm.disc(a).material == mat && cm.disc(c).material == mat; }, bp,

@@ -56,6 +56,12 @@ std::vector<MaterialSpec> read_materials(const CaseFile& cs) {
     m.bond_ks = opt("bond_ks_N_per_m");
     m.bond_tensile = opt("bond_tensile_Pa");
     m.bond_shear = opt("bond_shear_Pa");
+    // a bonded material's strengths: > 0, or left out (unbreakable); refused here, before any work (it was
+    // found only when the bonds were made, at the end of settling)
+    if (m.law == "bonded" && m.bond_tensile && !(*m.bond_tensile > 0))
+      cs.fail(k + "bond_tensile_Pa", "0", "a tensile strength > 0 Pa (leave it out: unbreakable)");
+    if (m.law == "bonded" && m.bond_shear && !(*m.bond_shear > 0))
+      cs.fail(k + "bond_shear_Pa", "0", "a shear strength > 0 Pa (leave it out: unbreakable)");
     out.push_back(std::move(m));
   }
   return out;

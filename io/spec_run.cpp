@@ -8,6 +8,15 @@ RunSpecs read_run_specs(const CaseFile& cs) {
     return std::nullopt;
   };
   RunSpecs s;
+  GeometrySpec& g = s.geometry;
+  g.kind = cs.str("geometry.kind");
+  g.periodic_x = cs.flag("geometry.periodic_x");
+  if (g.kind != "box") {
+    if (g.periodic_x) cs.fail("geometry.periodic_x", "true", "false for a gmsh geometry (box cases only)");
+    g.walls = cs.strs("geometry.walls");
+    g.base = cs.has("geometry.base") ? cs.str("geometry.base") : (g.walls.empty() ? "" : g.walls[0]);
+    if (g.base.empty()) cs.fail("geometry.base", "no base curve", "geometry.base or geometry.walls naming the base");
+  }
   RunSpec& r = s.run;
   r.seed = cs.integer("run.seed");
   r.threads = cs.integer("run.threads");

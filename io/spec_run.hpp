@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "io/case.hpp"
 #include "io/motion.hpp"
@@ -70,7 +71,15 @@ struct CaseMotionSpec {  // [motion]
   std::string stand_in_for;
 };
 
+struct GeometrySpec {  // the [geometry] keys the model's walls are built from (the regions: io::Geometry)
+  std::string kind;              // box | gmsh
+  bool periodic_x = false;       // box only (refused with gmsh)
+  std::vector<std::string> walls;  // gmsh: the wall curves
+  std::string base;              // gmsh: geometry.base, else the first of walls (one of them is required)
+};
+
 struct RunSpecs {
+  GeometrySpec geometry;
   RunSpec run;
   WallsSpec walls;
   StagesSpec stages;

@@ -239,3 +239,25 @@ TEST_CASE("motion.polarity = 0 is refused up front for a sine as for a record (a
   }
   CHECK(!fs::exists("test_out/polarity0"));  // refused before anything is written
 }
+
+TEST_CASE("refused by info and by run before its folder exists: periodic_x on a gmsh case, a bond strength of 0",
+          "[reliability]") {
+  // both were found only while the model was built (periodic_x: after resolved.toml, run.log and vtu/ were written;
+  // the strength: at the end of settling)
+  const auto gmsh = test::source("tests/slip/dike_case.toml").string();
+  const auto demo = test::source("cases/demo/case.toml").string();
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {gmsh + " --set geometry.periodic_x=true", "geometry.periodic_x (--set geometry.periodic_x=true): true; expected false for a gmsh geometry"},
+      {demo + " --set materials.sand.law=bonded --set materials.sand.bond_tensile_Pa=0",
+       "materials.sand.bond_tensile_Pa (--set materials.sand.bond_tensile_Pa=0): 0; expected a tensile strength > 0 Pa"},
+      {demo + " --set materials.sand.law=bonded --set materials.sand.bond_shear_Pa=0",
+       "materials.sand.bond_shear_Pa (--set materials.sand.bond_shear_Pa=0): 0; expected a shear strength > 0 Pa"}};
+  for (const auto& [args, msg] : bad)
+    for (const std::string cmd : {"info " + args, "run " + args + " --out test_out/refused_early"}) {
+      auto r = test::run_ryudo(cmd);
+      INFO(cmd << "\n" << r.output);
+      CHECK(r.rc == 2);
+      CHECK(r.output.find(msg) != std::string::npos);
+    }
+  CHECK(!fs::exists("test_out/refused_early"));
+}
