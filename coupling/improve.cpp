@@ -214,7 +214,7 @@ bool enabled(const io::CaseFile& cs, const std::string& k) { return !cs.has(k + 
 std::string pt(Vec2 p) { return fmt::format("[{:g}, {:g}]", p.x, p.y); }
 
 // Keys of the other modifier kinds (an improve modifier with one of them is a mistake, not a no-op).
-const char* kOtherKindKeys[] = {"pile", "band_m", "depth_m", "factor", "include_pile", "pile_bond"};
+const char* kOtherKindKeys[] = {"pile", "band_m", "depth_m", "factor", "pile_bond"};
 // Keys only an improve modifier reads.
 const char* kImproveKeys[] = {"polygon", "material", "area_ratio", "pattern", "wall_width_m"};
 
@@ -225,7 +225,20 @@ struct Zone {
   int material = -1;                // index in plan.materials
   double tensile = INFINITY, shear = INFINITY, bond_kn = -1, bond_ks = -1;
   WallLayout layout;                // area_ratio < 1: the walls
+  bool include_pile = true;         // bond to the proxies of a pile inside the zone's improved part
+  std::vector<bool> pile_inside;    // per [piles.*] (file order): its axis, as drawn, passes through the zone's interior
 };
+
+// The distance from q to a polyline.
+double polyline_distance(const std::vector<Vec2>& p, Vec2 q) {
+  double d = p.size() == 1 ? norm(q - p[0]) : INFINITY;
+  for (size_t i = 0; i + 1 < p.size(); ++i) {
+    const Vec2 a = p[i], e = p[i + 1] - a;
+    const double ee = dot(e, e), t = ee > 0 ? std::clamp(dot(q - a, e) / ee, 0.0, 1.0) : 0.0;
+    d = std::min(d, norm(q - (a + e * t)));
+  }
+  return d;
+}
 
 // What the rest of the run reads after install (checkpointed).
 struct ZoneResult {
@@ -236,7 +249,8 @@ struct ZoneResult {
   // disc area / the disc area the zone holds; the walls: how many, their width and spacing (m)
   double ratio = 1, geometric = 1, achieved = 1, wall_width = 0, wall_spacing = 0;
   long walls = 0;
-  std::uint64_t bond_first = 0, bonds = 0;
+  std::uint64_t bond_first = 0, bonds = 0;  // bonds: soil–soil first, then the pile_bonds soil–proxy ones
+  std::uint64_t pile_bonds = 0;             // (state version 3)
   double shear = INFINITY;
 };
 
@@ -261,7 +275,22 @@ class Improve final : public RunExtension {
     if (b.rough_base)
       for (int id : *b.rough_base) base[m.slot(id)] = 1;
     // 1. every zone's discs take the improved material
-    std::vector<std::vector<int>> zone_ids;
+    std::vector<std::vector<int>> zone_ids, zone_proxies;
+    // a proxy belongs to the pile whose axis (as drawn) is nearest its centre; a pile lies inside a zone when its axis
+    // passes through the zone's interior (make_improve): a pile along a zone's edge (the Naka-gawa sheet pile on the
+    // river-side zones' right edge) is not inside it, however its proxies have moved while seating
+    std::vector<std::vector<Vec2>> axes;
+    for (const auto& pn : cs.table_names("piles")) axes.push_back(cs.points("piles." + pn + ".axis"));
+    const auto pile_of = [&](Vec2 q) {
+      int best = -1;
+      double bd = INFINITY;
+      for (size_t p = 0; p < axes.size(); ++p)
+        if (const double d = polyline_distance(axes[p], q); d < bd) {
+          bd = d;
+          best = static_cast<int>(p);
+        }
+      return best;
+    };
     std::vector<char> taken(m.size(), 0);  // a disc on an edge two zones share goes to the first (file order) only
     for (const Zone& z : zones_) {
       const std::string k = "modifiers." + z.name + ".";
@@ -269,11 +298,17 @@ class Improve final : public RunExtension {
       double area = 0;
       long skipped = 0, skipped_fixed = 0, skipped_base = 0;
       double area_all = 0;  // the disc area of every disc the zone holds (improved, or in a gap between walls)
+      std::vector<int> proxies;  // pile proxies whose centres lie in the zone's improved part (include_pile)
       for (size_t s = 0; s < m.size(); ++s) {
         if (taken[s]) continue;  // an earlier zone's (they may share an edge)
         const bool fixed = m.flags()[s] & dem::kFixed, soil = m.material()[s] < nm;
-        if (fixed && !soil) continue;  // pile proxies
         const Vec2 q{m.x()[s], m.y()[s]};
+        if (fixed && !soil) {  // pile proxies: not soil; bonded to the zone when their pile lies inside it (below)
+          if (z.include_pile && pile_of(q) >= 0 && z.pile_inside[pile_of(q)] &&
+              (z.region ? z.region->contains(q) : polygon_contains(z.polygon, q)) && z.layout.contains(q.x))
+            proxies.push_back(m.id(s));
+          continue;
+        }
         if (!(z.region ? z.region->contains(q) : polygon_contains(z.polygon, q))) continue;
         // left out (review finding 4: counted, logged, summary improved_discs_skipped): the rough base's discs (step 0),
         // fixed soil discs (none in a packed model today) and discs another modifier gave a material of its own
@@ -319,6 +354,7 @@ class Improve final : public RunExtension {
       r.shear = z.shear;
       results_.push_back(r);
       zone_ids.push_back(std::move(ids));
+      zone_proxies.push_back(std::move(proxies));
     }
     // 2. the section comes to rest under the improved material before the bonds form: the same overlaps under a
     // stiffer law carry larger forces (and a contact whose law kind changes, sand -> the improved clay law, starts
@@ -364,19 +400,32 @@ class Improve final : public RunExtension {
       ZoneResult& r = results_[i];
       r.bond_first = m.bond_count(false);
       r.bonds = static_cast<std::uint64_t>(m.bond_pairs([&](int a, int c) { return in[a] && in[c]; }, bp, kBondGap * mt.radius));
+      // a pile inside the improved ground: the treated soil grips it. The zone's discs within 0.05 R̄ of touching a proxy
+      // that lies in the zone's improved part are bonded to it (parallel bonds with the zone's keys, as the bond
+      // modifier's include_pile); after the soil–soil bonds, so a zone holding no pile makes the bonds it made before
+      if (!zone_proxies[i].empty()) {
+        std::vector<char> proxy(max_id + 1, 0);
+        for (int id : zone_proxies[i]) proxy[id] = 1;
+        r.pile_bonds = static_cast<std::uint64_t>(
+            m.bond_pairs([&](int a, int c) { return (in[a] && proxy[c]) || (proxy[a] && in[c]); }, bp, kBondGap * mt.radius));
+        r.bonds += r.pile_bonds;
+      }
       log::info("modifier {}: improved ground, {} disc(s) ({:.3f} m² of discs) take material {}, {} bond(s) (k̄_n {:.4g} Pa/m, "
-                "tensile {:.4g} Pa, shear {:.4g} Pa)",
-                z.name, r.discs, r.area, mt.name, r.bonds, bp.kn_per_area, bp.tensile_Pa, bp.shear_Pa);
+                "tensile {:.4g} Pa, shear {:.4g} Pa){}",
+                z.name, r.discs, r.area, mt.name, r.bonds, bp.kn_per_area, bp.tensile_Pa, bp.shear_Pa,
+                zone_proxies[i].empty() ? std::string()
+                                        : fmt::format(", {} of them to {} pile proxies inside the zone", r.pile_bonds, zone_proxies[i].size()));
     }
   }
 
   void finish(Built& b, const std::filesystem::path&, io::JsonObject& sum) override {
-    long discs = 0, skipped = 0, bonds = 0, broken = 0, rated = 0;
+    long discs = 0, skipped = 0, bonds = 0, broken = 0, rated = 0, pile_bonds = 0;
     double area = 0, rmax = 0, rsum = 0;
     const auto all = b.model.bonds();
     for (const ZoneResult& r : results_) {
       discs += r.discs;
       skipped += r.skipped;
+      pile_bonds += static_cast<long>(r.pile_bonds);
       area += r.area;
       for (std::uint64_t k = r.bond_first; k < r.bond_first + r.bonds && k < all.size(); ++k) {
         ++bonds;
@@ -393,6 +442,7 @@ class Improve final : public RunExtension {
     sum.set("improved_area_m2", area);
     sum.set("improved_bonds", bonds);
     sum.set("improved_bonds_broken", broken);
+    if (pile_bonds > 0) sum.set("improved_pile_bonds", pile_bonds);  // of improved_bonds: zone disc–pile proxy
     sum.set("improved_relax_s", relax_s_);
     sum.set("improved_relax_unbalanced_ratio", relax_ratio_);
     for (const ZoneResult& r : results_) {  // pattern = "walls": the area ratio achieved against the one asked for
@@ -413,8 +463,9 @@ class Improve final : public RunExtension {
 
   bool save_state(const Built&, std::string& out) const override {
     io::ByteWriter w;
-    // version 3 only with walls: a case without them writes the bytes it wrote before
-    const bool any_walls = std::any_of(results_.begin(), results_.end(), [](const ZoneResult& r) { return r.walls > 0; });
+    // version 3 only with walls or pile bonds: a case without them writes the bytes it wrote before
+    const bool any_walls =
+        std::any_of(results_.begin(), results_.end(), [](const ZoneResult& r) { return r.walls > 0 || r.pile_bonds > 0; });
     const std::uint32_t version = any_walls ? 3 : 2;
     w.put<std::uint32_t>(version);
     w.put<std::uint64_t>(results_.size());
@@ -433,6 +484,7 @@ class Improve final : public RunExtension {
         w.put<long>(r.walls);
         w.put<double>(r.wall_width);
         w.put<double>(r.wall_spacing);
+        w.put<std::uint64_t>(r.pile_bonds);
       }
     }
     w.put<double>(relax_s_);
@@ -465,6 +517,7 @@ class Improve final : public RunExtension {
         z.walls = r.get<long>();
         z.wall_width = r.get<double>();
         z.wall_spacing = r.get<double>();
+        z.pile_bonds = r.get<std::uint64_t>();
       }
     }
     relax_s_ = r.get<double>();
@@ -486,7 +539,7 @@ class Improve final : public RunExtension {
   }
 
  private:
-  static constexpr std::uint32_t kStateVersion = 3;  // 2: ZoneResult::skipped; 3: the walls (written only with walls)
+  static constexpr std::uint32_t kStateVersion = 3;  // 2: ZoneResult::skipped; 3: walls, pile bonds (written only with either)
   std::vector<Zone> zones_;
   std::vector<ZoneResult> results_;
   double relax_s_ = 0, relax_ratio_ = 0;  // the rest after the material change (install step 2)
@@ -563,7 +616,7 @@ void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo, bo
       if (cs.has(k + key))
         cs.fail(k + key, fmt::format("{}, a key of the bond and scale_stiffness modifiers", key),
                 "for kind = \"improve\": polygon or group, material, area_ratio, pattern, wall_width_m, bond_tensile_Pa, "
-                "bond_shear_Pa, bond_kn_N_per_m, bond_ks_N_per_m, enabled");
+                "bond_shear_Pa, bond_kn_N_per_m, bond_ks_N_per_m, include_pile, enabled");
     const bool has_poly = cs.has(k + "polygon"), has_group = cs.has(k + "group");
     if (has_poly == has_group)
       cs.fail(k + (has_poly ? "group" : "polygon"), has_poly ? "both polygon and group" : "neither polygon nor group",
@@ -716,6 +769,21 @@ std::unique_ptr<RunExtension> make_improve(const Plan& plan) {
     z.shear = cs.has(k + "bond_shear_Pa") ? cs.num(k + "bond_shear_Pa") : INFINITY;
     z.bond_kn = cs.has(k + "bond_kn_N_per_m") ? cs.num(k + "bond_kn_N_per_m") : -1;
     z.bond_ks = cs.has(k + "bond_ks_N_per_m") ? cs.num(k + "bond_ks_N_per_m") : -1;
+    z.include_pile = cs.flag(k + "include_pile");
+    {
+      const Loops zl = z.region ? z.region->loops : Loops{z.polygon};
+      const double h = 1e-6 * (1 + norm(plan.geometry.hi - plan.geometry.lo));
+      for (const auto& pn : cs.table_names("piles")) {
+        const auto ax = cs.points("piles." + pn + ".axis");
+        bool inside = false;  // a point of the axis inside the zone, farther than h from its edge
+        for (size_t i = 0; i + 1 < ax.size() && !inside; ++i)
+          for (int t = 0; t <= 256 && !inside; ++t) {
+            const Vec2 q = ax[i] + (ax[i + 1] - ax[i]) * (t / 256.0);
+            inside = loops_contain(zl, q) && boundary_distance(zl, q) > h;
+          }
+        z.pile_inside.push_back(inside);
+      }
+    }
     z.layout = zone_walls(cs, k, z.region ? z.region->loops : Loops{z.polygon}, plan.materials[z.material].radius);
     zones.push_back(std::move(z));
   }

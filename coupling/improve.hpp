@@ -19,6 +19,8 @@
 // zone take the material (n = round(area_ratio × zone width / wall_width_m), each area_ratio × width / n wide, centred
 // in n equal bays); summary.json improved.NAME.area_ratio_requested / _geometric / _achieved, walls, wall_width_m,
 // wall_spacing_m. Walls and gaps narrower than 4 radius_m are refused before any work.
+// A pile inside a zone (its proxies' centres in the improved part): the zone's discs touching a proxy are bonded to
+// it with the zone's bond keys (include_pile, default true); summary.json improved_pile_bonds.
 // The rough base (stages.shake.rough_base) is chosen at the start of the install, in the host soil (Built::rough_base,
 // stages.cpp rough_base_choice): its discs stay host soil and the shake fixes exactly them.
 // summary.json: improved_discs, improved_discs_skipped (centres inside but left out: the rough base's, fixed discs, and discs a

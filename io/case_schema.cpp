@@ -201,7 +201,7 @@ std::vector<KeySpec> build() {
       F("modifiers.*.bond_shear_Pa", "Pa", 0, 1e300, "unbreakable", "bond, improve: shear strength", 0, 1e300, kpa),
       F("modifiers.*.bond_kn_N_per_m", "N/m", 0, 1e14, "= material kn", "bond, improve: normal stiffness (improve: the improved material's kn)", 1e4, 1e12, "given in MN/m?"),
       F("modifiers.*.bond_ks_N_per_m", "N/m", 0, 1e14, "= bond kn", "bond, improve: shear stiffness", 1e4, 1e12, "given in MN/m?"),
-      B("modifiers.*.include_pile", "true", "bond: also bond the soil discs touching the pile proxies"),
+      B("modifiers.*.include_pile", "true", "bond: also bond the soil discs touching the pile proxies; improve: bond the zone's discs to the proxies of a pile whose proxy centres lie in the zone's improved part (the treated soil grips the pile)"),
       S("modifiers.*.pile_bond", "parallel", {"parallel", "pinned", "normal"}, "bond: soil–proxy bonds as parallel bonds (with a bond moment from the relative rotation), pinned (normal and shear force only) or normal (normal force only: a smooth tie)"),
       // outputs
       F("outputs.vtu_interval_s", "s", 0, 1e6, "1.0", "interval of particle snapshots (0 = stage ends only)"),

@@ -723,6 +723,72 @@ TEST_CASE("the pile's bonds summary counts the bond modifiers' bonds only, not a
   CHECK(std::stol(sum.at("bonds_broken")) == broken);
 }
 
+// A pile inside improved ground: the treated soil grips it. The pile box of tests/reliability/pile_resume.toml (its bond
+// band removed) with a zone over the pile (axis x = 3 m, y = 1.5-4 m): the zone's discs touching the proxies inside it
+// are bonded to them (include_pile, default true); with include_pile = false, from the same settled state, the same
+// soil–soil bonds and none to the pile.
+TEST_CASE("a zone holding a pile bonds to its proxies (include_pile)", "[sweep][improve]") {
+  std::string text = read_file(test::source("tests/reliability/pile_resume.toml"));
+  const auto at = text.find("[modifiers.band]"), end = text.find("[outputs]");
+  REQUIRE(at != std::string::npos);
+  REQUIRE(end != std::string::npos);
+  text = text.substr(0, at) +
+         "[materials.DMM]\ngroup = \"\"\nunit_weight_N_per_m3 = 17700.0\nradius_m = 0.30\nkn_N_per_m = 7.2e8\nks_N_per_m = 7.2e8\n"
+         "friction_deg = 35.0\ndamping_ratio = 0.1\n"
+         "[modifiers.dmm]\nkind = \"improve\"\npolygon = [[1.5, 0.0], [4.5, 0.0], [4.5, 4.0], [1.5, 4.0]]\nmaterial = \"DMM\"\n" +
+         text.substr(end);
+  fs::create_directories("test_out");
+  write_file_atomic("test_out/improve_pile_in.toml", text);
+  const std::string out = "test_out/improve_pile_in";
+  fs::remove_all(out);
+  auto on = test::run_ryudo("run test_out/improve_pile_in.toml --out " + out + "/on --threads 1");
+  INFO(on.output);
+  REQUIRE(on.rc == 0);
+  const fs::path d_on = fs::path(out) / "on/pile_resume";
+  auto off = test::run_ryudo("run test_out/improve_pile_in.toml --out " + out + "/off --threads 1 --set modifiers.dmm.include_pile=false --from " +
+                             (d_on / "checkpoint_settle.bin").string());
+  INFO(off.output);
+  REQUIRE(off.rc == 0);
+  const fs::path d_off = fs::path(out) / "off/pile_resume";
+  constexpr int kDmm = 1;  // materials in file order (soil 0, DMM 1); the proxies' materials come after them
+  const auto proxy_bonds = [&](const dem::Model& m, long& to_dmm, long& to_other) {
+    to_dmm = to_other = 0;
+    for (const auto& bd : m.bonds()) {
+      const size_t i = m.slot(bd.id_i), j = m.slot(bd.id_j);
+      const auto is_proxy = [&](size_t k) { return (m.flags()[k] & dem::kFixed) && m.material()[k] > kDmm; };
+      if (is_proxy(i) == is_proxy(j)) continue;
+      const size_t soil = is_proxy(i) ? j : i;
+      (m.material()[soil] == kDmm ? to_dmm : to_other) += 1;
+    }
+  };
+  const auto s_on = test::summary(d_on / "summary.json"), s_off = test::summary(d_off / "summary.json");
+  REQUIRE(s_on.count("improved_pile_bonds"));
+  const long pb = std::stol(s_on.at("improved_pile_bonds"));
+  long to_dmm = 0, to_other = 0;
+  proxy_bonds(model_of(d_on / "checkpoint_shake.bin"), to_dmm, to_other);
+  std::printf("zone over the pile: %ld zone-proxy bond(s) (summary %ld), %ld to other discs; soil-soil %ld\n", to_dmm, pb, to_other,
+              std::stol(s_on.at("improved_bonds")) - pb);
+  CHECK(pb > 0);
+  CHECK(to_dmm == pb);
+  CHECK(to_other == 0);
+  CHECK(on.output.find(fmt::format("{} of them to", pb)) != std::string::npos);
+  CHECK(!s_off.count("improved_pile_bonds"));
+  CHECK(std::stol(s_off.at("improved_bonds")) == std::stol(s_on.at("improved_bonds")) - pb);
+  CHECK(s_off.at("improved_discs") == s_on.at("improved_discs"));
+  proxy_bonds(model_of(d_off / "checkpoint_shake.bin"), to_dmm, to_other);
+  CHECK(to_dmm + to_other == 0);
+  // a pile along the zone's edge (the axis x = 3 m is the zone's right edge) does not lie inside it: not bonded, whichever
+  // way its proxies moved while seating
+  auto edge = test::run_ryudo("run test_out/improve_pile_in.toml --out " + out + "/edge --threads 1 --set "
+                              "'modifiers.dmm.polygon=[[1.5, 0.0], [3.0, 0.0], [3.0, 4.0], [1.5, 4.0]]' --from " +
+                              (d_on / "checkpoint_settle.bin").string());
+  INFO(edge.output);
+  REQUIRE(edge.rc == 0);
+  CHECK(!test::summary(fs::path(out) / "edge/pile_resume/summary.json").count("improved_pile_bonds"));
+  proxy_bonds(model_of(fs::path(out) / "edge/pile_resume/checkpoint_shake.bin"), to_dmm, to_other);
+  CHECK(to_dmm + to_other == 0);
+}
+
 // Review finding 11: a resume compared only the number of zones in the checkpoint's ext.improve state, not their names.
 TEST_CASE("a resume refuses an improve state whose zone names differ from the case's", "[sweep][improve]") {
   const std::string out = "test_out/improve_names";
