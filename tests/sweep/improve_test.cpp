@@ -361,6 +361,24 @@ TEST_CASE("area_ratio < 1: walls of improved ground, the achieved ratio against 
               sd / std::sqrt(static_cast<double>(achieved.size())));
   for (double a : achieved) std::printf(" %.4f", a);
   std::printf(" ); bound per seed %.4f\n", 2 * n * r_max / W);
+  // another polygon: a right triangle over the same x extent (height 0.6 (1 - (x - 0.2) / 2.6)): the same walls, and the
+  // geometric ratio is the triangle's area inside them over its area, integrated here by hand
+  {
+    const std::string tri = "[[0.2, 0.0], [2.8, 0.0], [0.2, 0.6]]";
+    auto t = test::run_ryudo("run " + kCase + " --out test_out/improve_walls_tri --threads 1 --t-end 0.01" + walls +
+                             " --set 'modifiers.dmm.polygon=" + tri + "' --from test_out/improve_walls_s3/improve_tiny/checkpoint_settle.bin");
+    INFO(t.output);
+    REQUIRE(t.rc == 0);
+    const auto H = [&](double x) { return 0.6 * (x - zone.x0) - 0.6 * (x - zone.x0) * (x - zone.x0) / (2 * W); };  // ∫ height
+    double in = 0;
+    for (long k = 0; k < n; ++k) {
+      const double a = zone.x0 + k * s + 0.5 * (s - w);
+      in += H(a + w) - H(a);
+    }
+    const auto st = test::summary("test_out/improve_walls_tri/improve_tiny/summary.json");
+    CHECK(std::stod(st.at("improved.dmm.area_ratio_geometric")) == Approx(in / (0.5 * W * 0.6)).epsilon(1e-9));
+    CHECK(std::stol(st.at("improved.dmm.walls")) == n);
+  }
   // a resume after a shake checkpoint reads the walls back (state version 3): the summary keys survive
   const std::string out = "test_out/improve_walls_resume";
   fs::remove_all(out);
