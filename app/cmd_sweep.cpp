@@ -100,6 +100,22 @@ Cost estimate(const Sweep& sw, const SweepRow& r) {
   return c;
 }
 
+// Every row's case with its overrides through make_plan's checks (estimate: a bad improve zone, walls the discs cannot
+// resolve, ...) before the sweep writes or runs anything: exit 2 naming the case file and the key, after a line naming
+// the sweep file and the row. The rows' costs, in row order.
+std::vector<Cost> check_rows(const Sweep& sw) {
+  std::vector<Cost> costs;
+  for (const auto& r : sw.rows) {
+    try {
+      costs.push_back(estimate(sw, r));
+    } catch (const InputError&) {
+      fmt::print(stderr, "{}: row {} ({}): its case is refused (nothing written, nothing run):\n", sw.file.string(), r.index, r.name);
+      throw;
+    }
+  }
+  return costs;
+}
+
 // ---- row state ---------------------------------------------------------------------------------
 struct RowState {
   std::string state;   // done, running, failed, interrupted, left
@@ -465,15 +481,14 @@ int run_rows(const Sweep& sw, std::vector<int> todo, int jobs) {
 // ---- commands ----------------------------------------------------------------------------------
 int cmd_plan() {
   const Sweep sw = Sweep::load(o.file);
+  const std::vector<Cost> costs = check_rows(sw);
   fs::create_directories(sweep_dir(sw));
   write_manifest(sw);
   double shake = 0, settle = 0, mem = 0;
-  std::vector<Cost> costs;
-  for (const auto& r : sw.rows) {
-    costs.push_back(estimate(sw, r));
-    shake += costs.back().shake_s;
-    if (r.branch_of < 0) settle += costs.back().settle_s;
-    mem = std::max(mem, costs.back().memory);
+  for (size_t i = 0; i < sw.rows.size(); ++i) {
+    shake += costs[i].shake_s;
+    if (sw.rows[i].branch_of < 0) settle += costs[i].settle_s;
+    mem = std::max(mem, costs[i].memory);
   }
   const int n = static_cast<int>(sw.rows.size()), ns = sw.settle_runs();
   fmt::print("sweep {} ({}): {} run(s): {} base case(s){}{}\n", sw.name, sw.file.string(), n, sw.bases.size(),
@@ -503,6 +518,7 @@ int cmd_plan() {
 
 int cmd_run() {
   const Sweep sw = Sweep::load(o.file);
+  check_rows(sw);
   fs::create_directories(sweep_dir(sw));
   write_manifest(sw);
   std::vector<int> todo;
@@ -586,13 +602,14 @@ int cmd_slurm() {
     if (std::isspace(c) || c < 0x20 || c == 0x7f)
       throw InputError(o.file, "--out", "the output folder '" + dir.string() + "' holds whitespace or a control character",
                        "an output root without spaces for the Slurm scripts (#SBATCH --output takes no quoting)");
+  const std::vector<Cost> costs = check_rows(sw);
   fs::create_directories(dir);
   write_manifest(sw);
   std::vector<int> settle, branch;
   double mem = 0, settle_cpu = 0, branch_cpu = 0, discs = 0;
   long pmin = 2000;
   for (const auto& r : sw.rows) {
-    const Cost c = estimate(sw, r);
+    const Cost& c = costs[static_cast<size_t>(&r - sw.rows.data())];
     mem = std::max(mem, c.memory);
     discs = std::max(discs, c.discs);
     pmin = c.parallel_min_discs;

@@ -93,5 +93,23 @@ TEST_CASE("bad sweep files exit 2 naming the file, the key and what was expected
     CHECK(r.output.find("--out: the output folder") != std::string::npos);
     CHECK(!fs::exists(dir / "with space"));
   }
+  // a row whose case make_plan refuses (walls the discs cannot resolve): plan, run and slurm exit 2 naming the sweep file
+  // and the row, then the case file and the key, before anything is written (plan wrote its manifest first before)
+  {
+    const fs::path f = dir / "bad_row.toml";
+    std::ofstream(f) << "schema = 1\n[sweep]\nname = \"badrow\"\ncases = [\"" + test::source("tests/sweep/improve_tiny.toml").string() +
+                            "\"]\n[axes.layout]\nbranch = true\nvariants = [{ label = \"whole\", set = [] },\n"
+                            "  { label = \"thin\", set = [\"modifiers.dmm.area_ratio=0.5\", 'modifiers.dmm.pattern=\"walls\"', "
+                            "\"modifiers.dmm.wall_width_m=0.05\"] }]\n";
+    for (const char* sub : {"plan", "run", "slurm"}) {
+      auto r = test::run_ryudo(std::string("sweep ") + sub + " " + f.string() + " --out " + (dir / "out_row").string());
+      INFO(sub << ":\n" << r.output);
+      CHECK(r.rc == 2);
+      CHECK(r.output.find(f.string() + ": row 1 (improve_tiny-thin)") != std::string::npos);
+      CHECK(r.output.find("improve_tiny.toml: modifiers.dmm.wall_width_m") != std::string::npos);
+      CHECK(r.output.find("narrower than two disc diameters") != std::string::npos);
+      CHECK(!fs::exists(dir / "out_row"));
+    }
+  }
   std::printf("bad sweep files: %d refused with exit 2 by plan (3 of them by run, status, slurm too)\n", k);
 }
