@@ -226,7 +226,19 @@ struct Zone {
   double tensile = INFINITY, shear = INFINITY, bond_kn = -1, bond_ks = -1;
   WallLayout layout;                // area_ratio < 1: the walls
   bool include_pile = true;         // bond to the proxies of a pile inside the zone's improved part
+  std::vector<bool> pile_inside;    // per [piles.*] (file order): its axis, as drawn, passes through the zone's interior
 };
+
+// The distance from q to a polyline.
+double polyline_distance(const std::vector<Vec2>& p, Vec2 q) {
+  double d = p.size() == 1 ? norm(q - p[0]) : INFINITY;
+  for (size_t i = 0; i + 1 < p.size(); ++i) {
+    const Vec2 a = p[i], e = p[i + 1] - a;
+    const double ee = dot(e, e), t = ee > 0 ? std::clamp(dot(q - a, e) / ee, 0.0, 1.0) : 0.0;
+    d = std::min(d, norm(q - (a + e * t)));
+  }
+  return d;
+}
 
 // What the rest of the run reads after install (checkpointed).
 struct ZoneResult {
@@ -264,6 +276,21 @@ class Improve final : public RunExtension {
       for (int id : *b.rough_base) base[m.slot(id)] = 1;
     // 1. every zone's discs take the improved material
     std::vector<std::vector<int>> zone_ids, zone_proxies;
+    // a proxy belongs to the pile whose axis (as drawn) is nearest its centre; a pile lies inside a zone when its axis
+    // passes through the zone's interior (make_improve): a pile along a zone's edge (the Naka-gawa sheet pile on the
+    // river-side zones' right edge) is not inside it, however its proxies have moved while seating
+    std::vector<std::vector<Vec2>> axes;
+    for (const auto& pn : cs.table_names("piles")) axes.push_back(cs.points("piles." + pn + ".axis"));
+    const auto pile_of = [&](Vec2 q) {
+      int best = -1;
+      double bd = INFINITY;
+      for (size_t p = 0; p < axes.size(); ++p)
+        if (const double d = polyline_distance(axes[p], q); d < bd) {
+          bd = d;
+          best = static_cast<int>(p);
+        }
+      return best;
+    };
     std::vector<char> taken(m.size(), 0);  // a disc on an edge two zones share goes to the first (file order) only
     for (const Zone& z : zones_) {
       const std::string k = "modifiers." + z.name + ".";
@@ -276,8 +303,9 @@ class Improve final : public RunExtension {
         if (taken[s]) continue;  // an earlier zone's (they may share an edge)
         const bool fixed = m.flags()[s] & dem::kFixed, soil = m.material()[s] < nm;
         const Vec2 q{m.x()[s], m.y()[s]};
-        if (fixed && !soil) {  // pile proxies: not soil; bonded to the zone when inside its improved part
-          if (z.include_pile && (z.region ? z.region->contains(q) : polygon_contains(z.polygon, q)) && z.layout.contains(q.x))
+        if (fixed && !soil) {  // pile proxies: not soil; bonded to the zone when their pile lies inside it (below)
+          if (z.include_pile && pile_of(q) >= 0 && z.pile_inside[pile_of(q)] &&
+              (z.region ? z.region->contains(q) : polygon_contains(z.polygon, q)) && z.layout.contains(q.x))
             proxies.push_back(m.id(s));
           continue;
         }
@@ -742,6 +770,20 @@ std::unique_ptr<RunExtension> make_improve(const Plan& plan) {
     z.bond_kn = cs.has(k + "bond_kn_N_per_m") ? cs.num(k + "bond_kn_N_per_m") : -1;
     z.bond_ks = cs.has(k + "bond_ks_N_per_m") ? cs.num(k + "bond_ks_N_per_m") : -1;
     z.include_pile = cs.flag(k + "include_pile");
+    {
+      const Loops zl = z.region ? z.region->loops : Loops{z.polygon};
+      const double h = 1e-6 * (1 + norm(plan.geometry.hi - plan.geometry.lo));
+      for (const auto& pn : cs.table_names("piles")) {
+        const auto ax = cs.points("piles." + pn + ".axis");
+        bool inside = false;  // a point of the axis inside the zone, farther than h from its edge
+        for (size_t i = 0; i + 1 < ax.size() && !inside; ++i)
+          for (int t = 0; t <= 256 && !inside; ++t) {
+            const Vec2 q = ax[i] + (ax[i + 1] - ax[i]) * (t / 256.0);
+            inside = loops_contain(zl, q) && boundary_distance(zl, q) > h;
+          }
+        z.pile_inside.push_back(inside);
+      }
+    }
     z.layout = zone_walls(cs, k, z.region ? z.region->loops : Loops{z.polygon}, plan.materials[z.material].radius);
     zones.push_back(std::move(z));
   }

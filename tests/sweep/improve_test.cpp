@@ -361,6 +361,24 @@ TEST_CASE("area_ratio < 1: walls of improved ground, the achieved ratio against 
               sd / std::sqrt(static_cast<double>(achieved.size())));
   for (double a : achieved) std::printf(" %.4f", a);
   std::printf(" ); bound per seed %.4f\n", 2 * n * r_max / W);
+  // another polygon: a right triangle over the same x extent (height 0.6 (1 - (x - 0.2) / 2.6)): the same walls, and the
+  // geometric ratio is the triangle's area inside them over its area, integrated here by hand
+  {
+    const std::string tri = "[[0.2, 0.0], [2.8, 0.0], [0.2, 0.6]]";
+    auto t = test::run_ryudo("run " + kCase + " --out test_out/improve_walls_tri --threads 1 --t-end 0.01" + walls +
+                             " --set 'modifiers.dmm.polygon=" + tri + "' --from test_out/improve_walls_s3/improve_tiny/checkpoint_settle.bin");
+    INFO(t.output);
+    REQUIRE(t.rc == 0);
+    const auto H = [&](double x) { return 0.6 * (x - zone.x0) - 0.6 * (x - zone.x0) * (x - zone.x0) / (2 * W); };  // ∫ height
+    double in = 0;
+    for (long k = 0; k < n; ++k) {
+      const double a = zone.x0 + k * s + 0.5 * (s - w);
+      in += H(a + w) - H(a);
+    }
+    const auto st = test::summary("test_out/improve_walls_tri/improve_tiny/summary.json");
+    CHECK(std::stod(st.at("improved.dmm.area_ratio_geometric")) == Approx(in / (0.5 * W * 0.6)).epsilon(1e-9));
+    CHECK(std::stol(st.at("improved.dmm.walls")) == n);
+  }
   // a resume after a shake checkpoint reads the walls back (state version 3): the summary keys survive
   const std::string out = "test_out/improve_walls_resume";
   fs::remove_all(out);
@@ -776,6 +794,16 @@ TEST_CASE("a zone holding a pile bonds to its proxies (include_pile)", "[sweep][
   CHECK(std::stol(s_off.at("improved_bonds")) == std::stol(s_on.at("improved_bonds")) - pb);
   CHECK(s_off.at("improved_discs") == s_on.at("improved_discs"));
   proxy_bonds(model_of(d_off / "checkpoint_shake.bin"), to_dmm, to_other);
+  CHECK(to_dmm + to_other == 0);
+  // a pile along the zone's edge (the axis x = 3 m is the zone's right edge) does not lie inside it: not bonded, whichever
+  // way its proxies moved while seating
+  auto edge = test::run_ryudo("run test_out/improve_pile_in.toml --out " + out + "/edge --threads 1 --set "
+                              "'modifiers.dmm.polygon=[[1.5, 0.0], [3.0, 0.0], [3.0, 4.0], [1.5, 4.0]]' --from " +
+                              (d_on / "checkpoint_settle.bin").string());
+  INFO(edge.output);
+  REQUIRE(edge.rc == 0);
+  CHECK(!test::summary(fs::path(out) / "edge/pile_resume/summary.json").count("improved_pile_bonds"));
+  proxy_bonds(model_of(fs::path(out) / "edge/pile_resume/checkpoint_shake.bin"), to_dmm, to_other);
   CHECK(to_dmm + to_other == 0);
 }
 
