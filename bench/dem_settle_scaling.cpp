@@ -5,6 +5,7 @@
 // box widened x1/x4/x16 needs 10,000 / 30,000 / 77,800 settle steps.
 //   bench_dem_settle_scaling [--case FILE] [--set k=v ...] [--strips N] [--trace] [--velocities] [--threads T]
 //     --velocities  also the mean vx, vy of each strip (mm/s) at each check
+//     --pack-only   stop after the packing
 // The settle loop is dem::settle's (step(check_interval), then the ratio), with the stage's
 // buoyancy, gravity and damping (coupling/stages.cpp settle_stage); the reads are reads only.
 #include <algorithm>
@@ -33,7 +34,7 @@ int main(int argc, char** argv) {
   std::string case_path = "cases/demo/case.toml";
   std::vector<std::string> sets;
   int strips = 4, threads = 1;
-  bool trace = false, velocities = false;
+  bool trace = false, velocities = false, pack_only = false;
   for (int a = 1; a < argc; ++a) {
     const std::string s = argv[a];
     auto next = [&]() -> std::string {
@@ -46,6 +47,7 @@ int main(int argc, char** argv) {
     else if (s == "--threads") threads = std::stoi(next());
     else if (s == "--trace") trace = true;
     else if (s == "--velocities") trace = velocities = true;
+    else if (s == "--pack-only") pack_only = true;
     else { std::fprintf(stderr, "unknown option %s\n", s.c_str()); return 2; }
   }
   try {
@@ -60,6 +62,7 @@ int main(int argc, char** argv) {
     const double pack_wall = sw.seconds(), pack_cpu = cpu_now() - c0;
     // (the packing steps its own model: ~4,200 steps whatever the size, dem/pack.cpp; not counted here)
     std::printf("pack: %zu discs, %.2f s wall, %.2f s CPU, porosity %.4f\n", m.size(), pack_wall, pack_cpu, pr.porosity);
+    if (pack_only) return 0;
 
     // settle_stage's setup, then dem::settle's loop with a trace
     std::map<int, double> rho_t;
