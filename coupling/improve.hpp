@@ -15,7 +15,15 @@
 // case is switched off (enabled = false), so the rows of a layout set differ only in their zones;
 // (3) the bonds form, unloaded, in that state. Layouts that differ only in their zones therefore
 // branch from one settled state (`ryudo run --from`, `ryudo sweep`).
-// summary.json: improved_discs, improved_discs_skipped (centres inside but left out: fixed discs, and discs a
+// area_ratio < 1 with pattern = "walls" and wall_width_m (docs/sweep.md): only the discs in n vertical walls inside the
+// zone take the material (n = round(area_ratio × zone width / wall_width_m), each area_ratio × width / n wide, centred
+// in n equal bays); summary.json improved.NAME.area_ratio_requested / _geometric / _achieved, walls, wall_width_m,
+// wall_spacing_m. Walls and gaps narrower than 4 radius_m are refused before any work.
+// A pile inside a zone (its proxies' centres in the improved part): the zone's discs touching a proxy are bonded to
+// it with the zone's bond keys (include_pile, default true); summary.json improved_pile_bonds.
+// The rough base (stages.shake.rough_base) is chosen at the start of the install, in the host soil (Built::rough_base,
+// stages.cpp rough_base_choice): its discs stay host soil and the shake fixes exactly them.
+// summary.json: improved_discs, improved_discs_skipped (centres inside but left out: the rough base's, fixed discs, and discs a
 // scale_stiffness modifier gave a material of its own; each zone with some says so in run.log), improved_area_m2
 // (disc area inside the zones), improved_bonds,
 // improved_bonds_broken, improved_relax_s and improved_relax_unbalanced_ratio (step 2), improved_tau_ratio_max and _mean (per bond of the zones at the end: τ/τ_bond

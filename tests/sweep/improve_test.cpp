@@ -54,6 +54,27 @@ std::set<int> inside(const dem::Model& m, const Rect& r) {
   }
   return s;
 }
+// The rough base the shake fixes (stages.shake.rough_base = "fixed"): every disc whose lowest point lies within 2 r_max
+// of the base (y = 0 in the box), r_max = radius_m × the radius range's upper end (0.05 m × 1.167), in the state
+// before the improve install (the settled state: the tiny box has no piles). Written here from that rule.
+std::set<int> rough_base(const dem::Model& settled) {
+  std::set<int> s;
+  for (size_t k = 0; k < settled.size(); ++k)
+    if (settled.y()[k] - settled.radius()[k] <= 2 * 0.05 * 1.167) s.insert(settled.id(k));
+  return s;
+}
+std::set<int> fixed_discs(const dem::Model& m) {
+  std::set<int> s;
+  for (size_t k = 0; k < m.size(); ++k)
+    if (m.flags()[k] & dem::kFixed) s.insert(m.id(k));
+  return s;
+}
+// The discs a zone improves: those inside it, less the rough base's (they stay host soil).
+std::set<int> improved(const dem::Model& settled, const Rect& r) {
+  std::set<int> s = inside(settled, r);
+  for (int id : rough_base(settled)) s.erase(id);
+  return s;
+}
 std::set<int> free_discs(const dem::Model& m) {
   std::set<int> s;
   for (size_t k = 0; k < m.size(); ++k)
@@ -104,7 +125,7 @@ TEST_CASE("a zone improved after settling holds: its discs take the DMM material
   CHECK(s.output.find("modifier dmm: improved ground") != std::string::npos);
   // before install nothing is DMM (the material has no packing region); after it exactly the discs inside
   const dem::Model settled = model_of(straight / "checkpoint_settle.bin");
-  const std::set<int> zone = inside(settled, kZone);
+  const std::set<int> zone = improved(settled, kZone);
   REQUIRE(zone.size() > 20);
   const dem::Model shaken = model_of(straight / "checkpoint_shake_00003.bin");
   CHECK(with_material(shaken, kDMM) == zone);
@@ -173,7 +194,7 @@ TEST_CASE("a zone improved after settling holds: its discs take the DMM material
                            (straight / "checkpoint_settle.bin").string());
   INFO(o.output);
   REQUIRE(o.rc == 0);
-  const std::set<int> zone2 = inside(settled, other);
+  const std::set<int> zone2 = improved(settled, other);
   REQUIRE(!zone2.empty());
   CHECK(with_material(model_of("test_out/improve_other/improve_tiny/checkpoint_shake.bin"), kDMM) == zone2);
   CHECK(std::stol(test::summary("test_out/improve_other/improve_tiny/summary.json").at("improved_discs")) == static_cast<long>(zone2.size()));
@@ -216,10 +237,183 @@ TEST_CASE("a zone improved after settling holds: its discs take the DMM material
   const double xc = settled.x()[near], yc = settled.y()[near];
   const Rect left{xc - 0.3, yc - 0.2, xc, yc + 0.2}, right{xc, yc - 0.2, xc + 0.3, yc + 0.2};
   const std::set<int> in_right = branch("edge_right", right.toml(true)), in_left = branch("edge_left", left.toml());
-  CHECK(in_right == inside(settled, right));
-  CHECK(in_left == inside(settled, left));
+  CHECK(in_right == improved(settled, right));
+  CHECK(in_left == improved(settled, left));
   CHECK(in_right.count(settled.id(near)) == 1);  // on the zone's left edge
   CHECK(in_left.count(settled.id(near)) == 0);   // on its right edge
+}
+
+// The rough base was chosen at the shake's start, after the improve install: zone discs at the base became prescribed
+// base discs (10 of 24 on the pile box) and their bonds tied the zone to the base. Now it is chosen before the install,
+// in the host soil: the same discs with the zone on, switched off, and without any improve modifier (the zone of
+// improve_tiny.toml reaches down to the base), none of them improved, and the zone's other discs all improved.
+TEST_CASE("the rough base is the host soil's, the same with and without the zone", "[sweep][improve]") {
+  const std::string out = "test_out/improve_base";
+  fs::remove_all(out);
+  auto on = test::run_ryudo("run " + kCase + " --out " + out + "/on --threads 1 --t-end 0.01");
+  INFO(on.output);
+  REQUIRE(on.rc == 0);
+  const fs::path settle_cp = fs::path(out) / "on/improve_tiny/checkpoint_settle.bin";
+  auto off = test::run_ryudo("run " + kCase + " --out " + out + "/off --threads 1 --t-end 0.01 --set modifiers.dmm.enabled=false --from " +
+                             settle_cp.string());
+  INFO(off.output);
+  REQUIRE(off.rc == 0);
+  std::string text = read_file(kCase);  // the case without its improve modifier (the DMM material left unused)
+  const auto at = text.find("[modifiers.dmm]");
+  REQUIRE(at != std::string::npos);
+  text = text.substr(0, at) + text.substr(text.find("[stages.settle]"));
+  fs::create_directories(out);
+  write_file_atomic(out + "/improve_none.toml", text);
+  auto none = test::run_ryudo("run " + out + "/improve_none.toml --out " + out + "/none --threads 1 --t-end 0.01 --from " + settle_cp.string());
+  INFO(none.output);
+  REQUIRE(none.rc == 0);
+  const dem::Model settled = model_of(settle_cp);
+  const std::set<int> base = rough_base(settled);
+  REQUIRE(base.size() > 20);
+  const dem::Model m_on = model_of(fs::path(out) / "on/improve_tiny/checkpoint_shake.bin");
+  const std::set<int> f_on = fixed_discs(m_on), f_off = fixed_discs(model_of(fs::path(out) / "off/improve_tiny/checkpoint_shake.bin")),
+                      f_none = fixed_discs(model_of(fs::path(out) / "none/improve_tiny/checkpoint_shake.bin"));
+  CHECK(f_on == base);
+  CHECK(f_off == base);
+  CHECK(f_none == base);
+  const std::set<int> dmm = with_material(m_on, kDMM);
+  long dmm_fixed = 0;
+  for (int id : dmm) dmm_fixed += f_on.count(id);
+  std::printf("rough base: %zu disc(s) (zone on %zu, off %zu, no modifier %zu); zone discs in it measured %ld reference 0\n",
+              base.size(), f_on.size(), f_off.size(), f_none.size(), dmm_fixed);
+  CHECK(dmm_fixed == 0);
+  const std::set<int> in_zone = inside(settled, kZone);
+  long in_zone_base = 0;
+  for (int id : in_zone) in_zone_base += base.count(id);
+  REQUIRE(in_zone_base > 0);  // the zone reaches the base: the check can fail
+  CHECK(dmm == improved(settled, kZone));
+  const auto s_on = test::summary(fs::path(out) / "on/improve_tiny/summary.json");
+  CHECK(std::stol(s_on.at("rough_base_discs")) == static_cast<long>(base.size()));
+  CHECK(std::stol(s_on.at("improved_discs_skipped")) == in_zone_base);
+  CHECK(test::summary(fs::path(out) / "none/improve_tiny/summary.json").at("rough_base_discs") == s_on.at("rough_base_discs"));
+  CHECK(on.output.find(fmt::format("{} of the rough base (they stay host soil)", in_zone_base)) != std::string::npos);
+}
+
+// area_ratio < 1 (#21 item 5): pattern = "walls" improves vertical walls inside the zone. The tiny box's zone widened to
+// x = 0.2-2.8 m (W = 2.6 m, y = 0-0.6 m), area_ratio 0.3, wall_width_m 0.25: the rule (docs/sweep.md) gives
+// n = round(0.3 × 2.6 / 0.25) = 3 walls 0.3 × 2.6 / 3 = 0.26 m wide, one centred in each 2.6 / 3 m bay. Written here from
+// that rule: the improved discs are exactly the zone's discs (less the rough base) whose centres lie in a wall, for
+// five packing seeds. The achieved ratio (improved disc area / the zone's disc area) against the geometric one (0.3
+// for a rectangle): the discs whose centres lie within R_max of one of the 2n wall edges are the only ones that can
+// carry area across an edge, at most R_max × H per edge net, so |achieved - geometric| <= 2 n R_max / W = 0.135 here
+// (R_max = 1.167 × 0.05 m), the bound the disc size allows per seed; the mean over the seeds is printed.
+TEST_CASE("area_ratio < 1: walls of improved ground, the achieved ratio against the geometric one", "[sweep][improve]") {
+  const Rect zone{0.2, 0.0, 2.8, 0.6};
+  const double ratio = 0.3, W = zone.x1 - zone.x0, r_max = 1.167 * 0.05;
+  const long n = 3;
+  const double w = ratio * W / n, s = W / n;
+  CHECK(std::lround(ratio * W / 0.25) == n);
+  const auto in_wall = [&](double x) {
+    for (long k = 0; k < n; ++k) {
+      const double a = zone.x0 + k * s + 0.5 * (s - w);
+      if (a <= x && x < a + w) return true;
+    }
+    return false;
+  };
+  const std::string walls = " --set 'modifiers.dmm.polygon=" + zone.toml() +
+                            "' --set modifiers.dmm.area_ratio=0.3 --set 'modifiers.dmm.pattern=\"walls\"' --set modifiers.dmm.wall_width_m=0.25";
+  std::vector<double> achieved;
+  for (int seed : {3, 4, 5, 6, 7}) {
+    const std::string out = fmt::format("test_out/improve_walls_s{}", seed);
+    fs::remove_all(out);
+    auto r = test::run_ryudo("run " + kCase + " --out " + out + " --threads 1 --t-end 0.01 --set run.seed=" + std::to_string(seed) + walls);
+    INFO(r.output);
+    REQUIRE(r.rc == 0);
+    const fs::path d = fs::path(out) / "improve_tiny";
+    const dem::Model settled = model_of(d / "checkpoint_settle.bin");
+    const std::set<int> zone_discs = improved(settled, zone);
+    std::set<int> want;
+    double a_all = 0, a_in = 0;
+    for (size_t k = 0; k < settled.size(); ++k) {
+      if (!zone_discs.count(settled.id(k))) continue;
+      const double a = M_PI * settled.radius()[k] * settled.radius()[k];
+      a_all += a;
+      if (in_wall(settled.x()[k])) {
+        want.insert(settled.id(k));
+        a_in += a;
+      }
+    }
+    REQUIRE(want.size() > 10);
+    REQUIRE(want.size() < zone_discs.size() / 2);
+    CHECK(with_material(model_of(d / "checkpoint_shake.bin"), kDMM) == want);
+    const auto sum = test::summary(d / "summary.json");
+    CHECK(std::stol(sum.at("improved_discs")) == static_cast<long>(want.size()));
+    CHECK(std::stod(sum.at("improved.dmm.area_ratio_requested")) == 0.3);
+    CHECK(std::stod(sum.at("improved.dmm.area_ratio_geometric")) == Approx(ratio).epsilon(1e-9));
+    CHECK(std::stol(sum.at("improved.dmm.walls")) == n);
+    CHECK(std::stod(sum.at("improved.dmm.wall_width_m")) == Approx(w).epsilon(1e-9));
+    CHECK(std::stod(sum.at("improved.dmm.wall_spacing_m")) == Approx(s).epsilon(1e-9));
+    const double ach = std::stod(sum.at("improved.dmm.area_ratio_achieved"));
+    CHECK(ach == Approx(a_in / a_all).epsilon(1e-9));
+    CHECK(std::fabs(ach - ratio) <= 2 * n * r_max / W);
+    achieved.push_back(ach);
+  }
+  double mean = 0, sd = 0;
+  for (double a : achieved) mean += a / achieved.size();
+  for (double a : achieved) sd += (a - mean) * (a - mean) / (achieved.size() - 1);
+  sd = std::sqrt(sd);
+  std::printf("walls, area ratio 0.3 (geometric 0.3): achieved mean %.4f sd %.4f se %.4f over seeds 3-7 (", mean, sd,
+              sd / std::sqrt(static_cast<double>(achieved.size())));
+  for (double a : achieved) std::printf(" %.4f", a);
+  std::printf(" ); bound per seed %.4f\n", 2 * n * r_max / W);
+  // a resume after a shake checkpoint reads the walls back (state version 3): the summary keys survive
+  const std::string out = "test_out/improve_walls_resume";
+  fs::remove_all(out);
+  auto k = test::run_ryudo("run " + kCase + " --out " + out + " --threads 1 --t-end 0.25" + walls);
+  INFO(k.output);
+  REQUIRE(k.rc == 0);
+  const fs::path cp = fs::path(out) / "improve_tiny" / "checkpoint_shake_00003.bin";  // t = 0.2 s
+  REQUIRE(fs::exists(cp));
+  const auto before = test::summary(fs::path(out) / "improve_tiny" / "summary.json");
+  fs::remove(fs::path(out) / "improve_tiny" / "summary.json");
+  auto q = test::run_ryudo("resume " + cp.string() + " --threads 1");
+  INFO(q.output);
+  REQUIRE(q.rc == 0);
+  const auto after = test::summary(fs::path(out) / "improve_tiny" / "summary.json");
+  for (const char* key : {"improved.dmm.area_ratio_achieved", "improved.dmm.area_ratio_geometric", "improved.dmm.walls",
+                          "improved.dmm.wall_width_m", "improved_discs", "crest_settlement_m"})
+    CHECK(after.at(key) == before.at(key));
+}
+
+// Bad area_ratio / pattern / wall_width_m: exit 2 naming the file and the key, before any packing.
+TEST_CASE("bad walls keys exit 2 naming the file and the key", "[sweep][improve]") {
+  struct Bad {
+    std::string set, key, words;
+  };
+  const std::string wide = "'modifiers.dmm.polygon=[[0.2, 0.0], [2.8, 0.0], [2.8, 0.6], [0.2, 0.6]]' --set ";
+  const std::vector<Bad> bad = {
+      {"modifiers.dmm.area_ratio=0", "modifiers.dmm.area_ratio", "expected a number in (0, 1]"},
+      {"modifiers.dmm.area_ratio=1.5", "modifiers.dmm.area_ratio", "out of range"},
+      {"modifiers.dmm.area_ratio=0.3", "modifiers.dmm.area_ratio", "without pattern = \"walls\""},
+      {"modifiers.dmm.wall_width_m=0.3", "modifiers.dmm.wall_width_m", "wall_width_m without pattern"},
+      {"modifiers.dmm.pattern='\"walls\"' --set modifiers.dmm.area_ratio=0.3", "modifiers.dmm.wall_width_m", "missing key"},
+      {"modifiers.dmm.pattern='\"grid\"'", "modifiers.dmm.pattern", "expected one of \"walls\""},
+      {wide + "modifiers.dmm.pattern='\"walls\"' --set modifiers.dmm.area_ratio=0.3 --set modifiers.dmm.wall_width_m=0",
+       "modifiers.dmm.wall_width_m", "a width > 0 m"},
+      // 0.3 × 2.6 / 0.1 = 7.8: 8 walls 0.0975 m wide, less than 4 radius_m = 0.2 m
+      {wide + "modifiers.dmm.pattern='\"walls\"' --set modifiers.dmm.area_ratio=0.3 --set modifiers.dmm.wall_width_m=0.1",
+       "modifiers.dmm.wall_width_m", "narrower than two disc diameters"},
+      // 0.9 × 2.6 / 0.5 = 4.68: 5 walls 0.468 m wide at 0.52 m: gaps 0.052 m
+      {wide + "modifiers.dmm.pattern='\"walls\"' --set modifiers.dmm.area_ratio=0.9 --set modifiers.dmm.wall_width_m=0.5",
+       "modifiers.dmm.area_ratio", "the gaps between the 5 wall(s)"},
+  };
+  int i = 0;
+  for (const auto& b : bad) {
+    const std::string out = fmt::format("test_out/improve_badwalls{}", i++);
+    fs::remove_all(out);
+    auto r = test::run_ryudo("run " + kCase + " --out " + out + " --threads 1 --set " + b.set);
+    INFO(b.set << "\n" << r.output);
+    CHECK(r.rc == 2);
+    CHECK(r.output.find("improve_tiny.toml") != std::string::npos);
+    CHECK(r.output.find(b.key) != std::string::npos);
+    CHECK(r.output.find(b.words) != std::string::npos);
+    CHECK(!fs::exists(fs::path(out) / "improve_tiny" / "checkpoint_pack.bin"));
+  }
 }
 
 TEST_CASE("bad improve modifiers exit 2 naming the file and the key, before any packing", "[sweep][improve]") {
@@ -300,8 +494,8 @@ TEST_CASE("a sweep whose layout axis varies the zone branches from one settled s
     const Rect narrow{1.25, 0.0, 1.75, 0.6};
     const auto wide = test::summary(d / fmt::format("improve_tiny-w1-s{}", seed) / "summary.json");
     const auto thin = test::summary(d / fmt::format("improve_tiny-w05-s{}", seed) / "summary.json");
-    CHECK(std::stol(wide.at("improved_discs")) == static_cast<long>(inside(settled, kZone).size()));
-    CHECK(std::stol(thin.at("improved_discs")) == static_cast<long>(inside(settled, narrow).size()));
+    CHECK(std::stol(wide.at("improved_discs")) == static_cast<long>(improved(settled, kZone).size()));
+    CHECK(std::stol(thin.at("improved_discs")) == static_cast<long>(improved(settled, narrow).size()));
     CHECK(std::stol(thin.at("improved_discs")) < std::stol(wide.at("improved_discs")));
     CHECK(test::summary(d / fmt::format("improve_tiny-none-s{}", seed) / "summary.json").at("improved_discs") == "0");
   }
@@ -326,8 +520,8 @@ TEST_CASE("the Naka-gawa layouts as improve zones: one settle run per seed", "[s
     const char* rows;
     const char* settles;
   };
-  for (const Want w : {Want{"cases/nakagawa_layouts/dmm_layouts_branch.toml", "54 run(s): 1 base case(s) × 9 layout × 2 input × 3 seed(s)",
-                            "settle runs: 3 (pack + settle), 51 row(s) branch"},
+  for (const Want w : {Want{"cases/nakagawa_layouts/dmm_layouts_branch.toml", "66 run(s): 1 base case(s) × 11 layout × 2 input × 3 seed(s)",
+                            "settle runs: 3 (pack + settle), 63 row(s) branch"},
                        Want{"cases/nakagawa_layouts/dmm_layouts_branch_reduced.toml",
                             "54 run(s): 1 base case(s) × 9 layout × 2 input × 3 seed(s)", "settle runs: 3 (pack + settle), 51 row(s) branch"},
                        Want{"cases/nakagawa_layouts/pilot_branch_reduced.toml", "24 run(s): 1 base case(s) × 4 layout × 2 input × 3 seed(s)",
@@ -483,11 +677,19 @@ TEST_CASE("discs a scale_stiffness modifier took are left out of a zone, counted
   const auto sum = test::summary(d / "summary.json");
   REQUIRE(sum.count("improved_discs_skipped"));
   CHECK(std::stol(sum.at("improved_discs")) == dmm);
-  // the run's breakdown: S left out, F fixed, C scaled; C must be the band's own count, S = F + C the summary's
+  // the run's breakdown: S left out, B of the rough base, F fixed, C scaled; C must be the band's own count, S = B + F + C
+  // the summary's
   std::smatch w;
-  REQUIRE(std::regex_search(r.output, w, std::regex("modifier dmm: ([0-9]+) disc\\(s\\) inside the zone are left out: ([0-9]+) fixed \\([^)]*\\), ([0-9]+) given")));
-  CHECK(std::stol(w[3]) == copies);
-  CHECK(std::stol(w[1]) == std::stol(w[2]) + copies);
+  REQUIRE(std::regex_search(r.output, w, std::regex("modifier dmm: ([0-9]+) disc\\(s\\) inside the zone are left out: ([0-9]+) of the rough "
+                                                    "base \\([^)]*\\), ([0-9]+) fixed \\([^)]*\\), ([0-9]+) given")));
+  CHECK(std::stol(w[4]) == copies);
+  CHECK(std::stol(w[1]) == std::stol(w[2]) + std::stol(w[3]) + copies);
+  // the zone reaches the base (y = 0): its base discs stay host soil, and no DMM disc is fixed at the end (the rough base
+  // was chosen after the install before: 10 of the 24 DMM discs were)
+  CHECK(std::stol(w[2]) > 0);
+  long dmm_fixed = 0;
+  for (size_t k = 0; k < m.size(); ++k) dmm_fixed += m.material()[k] == 1 && (m.flags()[k] & dem::kFixed);
+  CHECK(dmm_fixed == 0);
   CHECK(std::stol(sum.at("improved_discs_skipped")) == std::stol(w[1]));
 }
 
@@ -519,6 +721,62 @@ TEST_CASE("the pile's bonds summary counts the bond modifiers' bonds only, not a
   long broken = 0;
   for (long k = 0; k < pile_bonds; ++k) broken += !all[k].intact;
   CHECK(std::stol(sum.at("bonds_broken")) == broken);
+}
+
+// A pile inside improved ground: the treated soil grips it. The pile box of tests/reliability/pile_resume.toml (its bond
+// band removed) with a zone over the pile (axis x = 3 m, y = 1.5-4 m): the zone's discs touching the proxies inside it
+// are bonded to them (include_pile, default true); with include_pile = false, from the same settled state, the same
+// soil–soil bonds and none to the pile.
+TEST_CASE("a zone holding a pile bonds to its proxies (include_pile)", "[sweep][improve]") {
+  std::string text = read_file(test::source("tests/reliability/pile_resume.toml"));
+  const auto at = text.find("[modifiers.band]"), end = text.find("[outputs]");
+  REQUIRE(at != std::string::npos);
+  REQUIRE(end != std::string::npos);
+  text = text.substr(0, at) +
+         "[materials.DMM]\ngroup = \"\"\nunit_weight_N_per_m3 = 17700.0\nradius_m = 0.30\nkn_N_per_m = 7.2e8\nks_N_per_m = 7.2e8\n"
+         "friction_deg = 35.0\ndamping_ratio = 0.1\n"
+         "[modifiers.dmm]\nkind = \"improve\"\npolygon = [[1.5, 0.0], [4.5, 0.0], [4.5, 4.0], [1.5, 4.0]]\nmaterial = \"DMM\"\n" +
+         text.substr(end);
+  fs::create_directories("test_out");
+  write_file_atomic("test_out/improve_pile_in.toml", text);
+  const std::string out = "test_out/improve_pile_in";
+  fs::remove_all(out);
+  auto on = test::run_ryudo("run test_out/improve_pile_in.toml --out " + out + "/on --threads 1");
+  INFO(on.output);
+  REQUIRE(on.rc == 0);
+  const fs::path d_on = fs::path(out) / "on/pile_resume";
+  auto off = test::run_ryudo("run test_out/improve_pile_in.toml --out " + out + "/off --threads 1 --set modifiers.dmm.include_pile=false --from " +
+                             (d_on / "checkpoint_settle.bin").string());
+  INFO(off.output);
+  REQUIRE(off.rc == 0);
+  const fs::path d_off = fs::path(out) / "off/pile_resume";
+  constexpr int kDmm = 1;  // materials in file order (soil 0, DMM 1); the proxies' materials come after them
+  const auto proxy_bonds = [&](const dem::Model& m, long& to_dmm, long& to_other) {
+    to_dmm = to_other = 0;
+    for (const auto& bd : m.bonds()) {
+      const size_t i = m.slot(bd.id_i), j = m.slot(bd.id_j);
+      const auto is_proxy = [&](size_t k) { return (m.flags()[k] & dem::kFixed) && m.material()[k] > kDmm; };
+      if (is_proxy(i) == is_proxy(j)) continue;
+      const size_t soil = is_proxy(i) ? j : i;
+      (m.material()[soil] == kDmm ? to_dmm : to_other) += 1;
+    }
+  };
+  const auto s_on = test::summary(d_on / "summary.json"), s_off = test::summary(d_off / "summary.json");
+  REQUIRE(s_on.count("improved_pile_bonds"));
+  const long pb = std::stol(s_on.at("improved_pile_bonds"));
+  long to_dmm = 0, to_other = 0;
+  proxy_bonds(model_of(d_on / "checkpoint_shake.bin"), to_dmm, to_other);
+  std::printf("zone over the pile: %ld zone-proxy bond(s) (summary %ld), %ld to other discs; soil-soil %ld\n", to_dmm, pb, to_other,
+              std::stol(s_on.at("improved_bonds")) - pb);
+  CHECK(pb > 0);
+  CHECK(to_dmm == pb);
+  CHECK(to_other == 0);
+  CHECK(on.output.find(fmt::format("{} of them to", pb)) != std::string::npos);
+  CHECK(!s_off.count("improved_pile_bonds"));
+  CHECK(std::stol(s_off.at("improved_bonds")) == std::stol(s_on.at("improved_bonds")) - pb);
+  CHECK(s_off.at("improved_discs") == s_on.at("improved_discs"));
+  proxy_bonds(model_of(d_off / "checkpoint_shake.bin"), to_dmm, to_other);
+  CHECK(to_dmm + to_other == 0);
 }
 
 // Review finding 11: a resume compared only the number of zones in the checkpoint's ext.improve state, not their names.
