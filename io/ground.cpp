@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <tuple>
 
 #include "core/error.hpp"
 #include "io/paths.hpp"
@@ -429,6 +430,20 @@ std::vector<MaterialGround> apply_ground(const CaseFile& cs, const GroundFile& g
       st.reason += fmt::format("{}{} = {} ({}) differs from the {} = {} the calibration aimed at ({}.{})", st.reason.empty() ? "" : "; ",
                                key, num_text(cs.num(key)), case_origin(cs, key), a.entry_key, num_text(*a.value), e.where,
                                a.entry_key);
+    }
+    // what the entry did not calibrate or did not reach (calib's request 00:58): a layer the case gives R_L20 needs the
+    // entry's liquefaction target (α is calibrated against it), and the achieved seed means of G and τ_max must be
+    // within kAchievedTolerance of the entry's targets
+    if (const std::string key = m.where + ".R_L20"; cs.has(key) && !e.target_R_L20) {
+      st.calibrated = false;
+      st.reason += fmt::format("{}{} = {} ({}) but {} has no liquefaction target ({}.target.R_L20, N_L): its α is not calibrated",
+                               st.reason.empty() ? "" : "; ", key, num_text(cs.num(key)), case_origin(cs, key), e.where, e.where);
+    }
+    for (const auto& [what, reached, aim] : {std::tuple{"G_Pa", e.G_mean, e.target_G}, std::tuple{"tau_max_Pa", e.tau_mean, e.target_tau}}) {
+      if (std::fabs(reached / aim - 1) <= kAchievedTolerance) continue;
+      st.calibrated = false;
+      st.reason += fmt::format("{}{}.achieved.{} = {} misses its target {} by {:+.1f} % (more than {:g} %)", st.reason.empty() ? "" : "; ",
+                               e.where, what, num_text(reached), num_text(aim), 100 * (reached / aim - 1), 100 * kAchievedTolerance);
     }
     for (const auto& cd : e.conditions) {
       const std::string key = m.where + "." + cd.key;

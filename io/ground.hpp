@@ -81,8 +81,13 @@ struct MaterialGround {
   std::vector<std::string> notes;  // case keys the calibration replaced, --set keys that replaced it
 };
 
+// An entry whose achieved seed mean of G or τ_max is further than this from its target (relative) does not
+// calibrate its material: the material runs uncalibrated, saying which (as the element calibration's tolerances).
+inline constexpr double kAchievedTolerance = 0.10;
+
 // Applies the calibration to the materials (read_materials' order) and says, per material, whether it
-// runs on its calibration. Refused (InputError, before any work): an entry for a material the case
+// runs on its calibration (not when: a --set of a calibrated key, a target or condition the case's layer does not
+// match, a layer with R_L20 and an entry without a liquefaction target, an achieved G or τ_max off its target). Refused (InputError, before any work): an entry for a material the case
 // lacks, an entry whose law is not the case's, two entries for one (material, radius), and with
 // ground.required = true a material without a calibration for the radius it runs at.
 std::vector<MaterialGround> apply_ground(const CaseFile& cs, const GroundFile& g, std::vector<MaterialSpec>& mats);

@@ -511,3 +511,36 @@ TEST_CASE("no message or doc says ryudo calibrate --case writes the ground file 
   CHECK(r.rc == 2);
   CHECK(r.output.find("calibrate --case") == std::string::npos);
 }
+
+TEST_CASE("an entry that did not calibrate what the layer asks, or did not reach its targets, runs its material uncalibrated",
+          "[ground]") {  // calib's request 00:58
+  const fs::path d = folder("ground_unreached");
+  const fs::path c = tiny_case(d, "[ground]\nfile = \"ground.toml\"\n");
+  const std::string at6 = " --set materials.sand.radius_m=0.06";
+  const std::string base = ground_text("kn_N_per_m = 6.0e7\n", 0.06);
+  write_file_atomic(d / "ground.toml", base);
+  REQUIRE(test::run_ryudo("info " + c.string() + at6).output.find("sand at R̄ = 0.06 m: calibrated") != std::string::npos);
+  // the case gives R_L20, the entry has no liquefaction target: α is not calibrated
+  const auto rl = test::run_ryudo("info " + c.string() + at6 + " --set materials.sand.R_L20=0.21");
+  INFO(rl.output);
+  CHECK(rl.output.find("sand at R̄ = 0.06 m: NOT calibrated") != std::string::npos);
+  CHECK(rl.output.find("materials.sand.R_L20 = 0.21 (--set materials.sand.R_L20=0.21) but calibration[0] has no liquefaction "
+                       "target (calibration[0].target.R_L20, N_L)") != std::string::npos);
+  // achieved G 25 % under its target (tolerance 10 %); τ_max 8.3 % under it passes
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string t = base;
+    t.replace(t.find(from), from.size(), to);
+    return t;
+  };
+  write_file_atomic(d / "ground.toml", with("[calibration.achieved]\nG_Pa = 1.9e7", "[calibration.achieved]\nG_Pa = 1.5e7"));
+  const auto g = test::run_ryudo("info " + c.string() + at6);
+  INFO(g.output);
+  CHECK(g.output.find("sand at R̄ = 0.06 m: NOT calibrated") != std::string::npos);
+  CHECK(g.output.find("calibration[0].achieved.G_Pa = 15000000 misses its target 20000000 by -25.0 % (more than 10 %)") !=
+        std::string::npos);
+  write_file_atomic(d / "ground.toml", with("tau_max_Pa = 2.9e4", "tau_max_Pa = 2.75e4"));
+  CHECK(test::run_ryudo("info " + c.string() + at6).output.find("sand at R̄ = 0.06 m: calibrated") != std::string::npos);
+  write_file_atomic(d / "ground.toml", with("tau_max_Pa = 2.9e4", "tau_max_Pa = 3.4e4"));
+  CHECK(test::run_ryudo("info " + c.string() + at6).output.find("calibration[0].achieved.tau_max_Pa = 34000 misses its target "
+                                                                "30000 by +13.3 % (more than 10 %)") != std::string::npos);
+}
