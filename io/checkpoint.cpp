@@ -49,7 +49,12 @@ void ByteReader::fail(const std::string& what) const {
 }
 
 void write_checkpoint(const std::filesystem::path& path, const Checkpoint& cp) {
+  // one buffer sized up front, each section appended in one piece, the file's crc appended to the same buffer:
+  // one copy of the state while writing (it grew char by char and was copied once more before)
+  std::size_t size = 8 + 4 + (4 + cp.program_version.size()) + (4 + cp.law_table.size()) + 4 + 4 + 4;
+  for (const auto& [name, data] : cp.sections) size += 4 + name.size() + 8 + data.size() + 4;
   ByteWriter w;
+  w.reserve(size);
   for (char c : std::string("RYUDOCKP")) w.put(c);
   w.put<std::uint32_t>(kCheckpointFormat);
   w.put_string(cp.program_version);
@@ -58,13 +63,12 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& cp) {
   for (const auto& [name, data] : cp.sections) {
     w.put_string(name);
     w.put<std::uint64_t>(data.size());
-    for (char c : data) w.put(c);
+    w.put_bytes(data.data(), data.size());
     w.put<std::uint32_t>(crc32(data.data(), data.size()));
   }
   for (char c : std::string("END!")) w.put(c);
-  const std::string& b = w.bytes();
-  std::string out = b;
-  const std::uint32_t total = crc32(b.data(), b.size());
+  std::string out = w.take();
+  const std::uint32_t total = crc32(out.data(), out.size());
   out.append(reinterpret_cast<const char*>(&total), 4);
   write_file_atomic(path, out);
 }

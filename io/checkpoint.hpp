@@ -48,7 +48,10 @@ class ByteWriter {
     put<std::uint32_t>(static_cast<std::uint32_t>(s.size()));
     buf_.insert(buf_.end(), s.begin(), s.end());
   }
+  void put_bytes(const char* p, std::size_t n) { buf_.append(p, n); }
+  void reserve(std::size_t n) { buf_.reserve(n); }
   const std::string& bytes() const { return buf_; }
+  std::string take() { return std::move(buf_); }  // the bytes, moved out (the writer is empty after it)
 
  private:
   std::string buf_;
