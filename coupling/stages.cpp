@@ -290,7 +290,7 @@ SettleReport settle_stage(Built& b, const Plan& plan) {
 
 ShakeSetup shake_setup(Built& b, const Plan& plan) {
   ShakeSetup s;
-  const std::string rough = plan.cs->str("stages.shake.rough_base");
+  const std::string& rough = plan.specs.stages.shake.rough_base;
   if (rough != "none" && b.rough_base) {
     for (int id : *b.rough_base) b.model.set_disc_follow_group(id, b.base_group);
     s.fixed_discs = static_cast<int>(b.rough_base->size());
@@ -304,7 +304,7 @@ ShakeSetup shake_setup(Built& b, const Plan& plan) {
 
 std::optional<std::vector<int>> rough_base_choice(const Built& b, const Plan& plan) {
   std::vector<int> ids;
-  if (plan.cs->str("stages.shake.rough_base") == "none") return ids;
+  if (plan.specs.stages.shake.rough_base == "none") return ids;
   const dem::Model& m = b.model;
   double ymin = INFINITY;
   for (std::size_t k = 0; k < m.wall_count(); ++k) {
