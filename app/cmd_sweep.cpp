@@ -103,9 +103,11 @@ Cost estimate(const Sweep& sw, const SweepRow& r) {
 // Every row's case with its overrides through make_plan's checks (estimate: a bad improve zone, walls the discs cannot
 // resolve, ...) before the sweep writes or runs anything: exit 2 naming the case file and the key, after a line naming
 // the sweep file and the row. The rows' costs, in row order.
-std::vector<Cost> check_rows(const Sweep& sw) {
+// only >= 0: that row alone (`sweep run --index`, a Slurm task: `sweep slurm` checked them all when it wrote the scripts).
+std::vector<Cost> check_rows(const Sweep& sw, int only = -1) {
   std::vector<Cost> costs;
   for (const auto& r : sw.rows) {
+    if (only >= 0 && r.index != only) continue;
     try {
       costs.push_back(estimate(sw, r));
     } catch (const InputError&) {
@@ -518,7 +520,7 @@ int cmd_plan() {
 
 int cmd_run() {
   const Sweep sw = Sweep::load(o.file);
-  check_rows(sw);
+  check_rows(sw, o.index >= 0 && o.index < static_cast<int>(sw.rows.size()) ? o.index : -1);
   fs::create_directories(sweep_dir(sw));
   write_manifest(sw);
   std::vector<int> todo;

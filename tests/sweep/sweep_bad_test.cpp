@@ -110,6 +110,15 @@ TEST_CASE("bad sweep files exit 2 naming the file, the key and what was expected
       CHECK(r.output.find("narrower than two disc diameters") != std::string::npos);
       CHECK(!fs::exists(dir / "out_row"));
     }
+    // a Slurm task (`run --index I`) checks its own row: the bad one is refused, the good one runs
+    auto bad = test::run_ryudo("sweep run " + f.string() + " --out " + (dir / "out_row").string() + " --index 1");
+    INFO(bad.output);
+    CHECK(bad.rc == 2);
+    CHECK(bad.output.find(f.string() + ": row 1 (improve_tiny-thin)") != std::string::npos);
+    CHECK(!fs::exists(dir / "out_row"));
+    auto good = test::run_ryudo("sweep run " + f.string() + " --out " + (dir / "out_row").string() + " --index 0 --threads 1");
+    INFO(good.output);
+    CHECK(good.rc == 0);
   }
   std::printf("bad sweep files: %d refused with exit 2 by plan (3 of them by run, status, slurm too)\n", k);
 }
