@@ -71,7 +71,8 @@ Built build_model(const Plan& plan, int threads) {
   const auto& cs = *plan.cs;
   dem::Model& m = b.model;
   m.set_threads(threads);
-  m.set_parallel_min_discs(static_cast<std::size_t>(cs.integer("run.parallel_min_discs")));
+  const io::RunSpecs& sp = plan.specs;
+  m.set_parallel_min_discs(static_cast<std::size_t>(sp.run.parallel_min_discs));
   const int nm = static_cast<int>(plan.materials.size());
   // effective-stress laws, one per material, from its case keys
   std::vector<std::optional<dem::LawParams>> es(nm);
@@ -99,10 +100,10 @@ Built build_model(const Plan& plan, int threads) {
   // walls: side walls (material nm) and base (nm + 1)
   double kmax = 0;
   for (auto& mt : plan.materials) kmax = std::max(kmax, mt.kn);
-  const double kw = cs.has("walls.kn_N_per_m") ? cs.num("walls.kn_N_per_m") : kmax;
-  const double ksw = cs.has("walls.ks_N_per_m") ? cs.num("walls.ks_N_per_m") : kw;
-  const double fw = cs.num("walls.friction_deg") * M_PI / 180;
-  const double fb = cs.has("walls.base_friction_deg") ? cs.num("walls.base_friction_deg") * M_PI / 180 : fw;
+  const double kw = sp.walls.kn_or(kmax);
+  const double ksw = sp.walls.ks_or(kw);
+  const double fw = sp.walls.friction_deg * M_PI / 180;
+  const double fb = sp.walls.base_friction_deg ? *sp.walls.base_friction_deg * M_PI / 180 : fw;
   b.wall_material = nm;
   b.base_material = nm + 1;
   for (int i = 0; i < nm; ++i) {
@@ -115,34 +116,31 @@ Built build_model(const Plan& plan, int threads) {
   for (int i = 0; i < nm; ++i) {
     for (int j = i; j < nm; ++j)
       m.set_rolling_friction(i, j, std::min(plan.materials[i].rolling_friction, plan.materials[j].rolling_friction));
-    const double rw = cs.has("walls.rolling_friction") ? cs.num("walls.rolling_friction") : plan.materials[i].rolling_friction;
+    const double rw = sp.walls.rolling_friction ? *sp.walls.rolling_friction : plan.materials[i].rolling_friction;
     m.set_rolling_friction(i, nm, rw);
     m.set_rolling_friction(i, nm + 1, rw);
   }
-  // calib (#20 items 1, 2): the rolling cap and spring of the iwan_* contacts (defaults total, static_kt; bit-identical)
-  if (cs.str("run.rolling_cap_rule") == "effective") m.set_rolling_cap_rule(dem::Model::RollingCapRule::effective);
-  if (cs.str("run.rolling_stiffness") == "iwan") m.set_rolling_stiffness(dem::Model::RollingStiffness::iwan);
+  // calib (#20 items 1, 2): the rolling cap and spring of the iwan_* contacts (case defaults: effective since 2aba117, static_kt)
+  if (sp.run.rolling_cap_rule == "effective") m.set_rolling_cap_rule(dem::Model::RollingCapRule::effective);
+  if (sp.run.rolling_stiffness == "iwan") m.set_rolling_stiffness(dem::Model::RollingStiffness::iwan);
   // wall segments: group 0 = base, 1 = the other walls; both follow the base motion
-  const std::string kind = cs.str("geometry.kind");
+  const io::GeometrySpec& g = sp.geometry;
   auto add_polyline = [&](const io::Polyline& p, int mat, int group) {
     for (size_t k = 1; k < p.size(); ++k) m.add_wall({p[k - 1], p[k], mat, group});
   };
-  if (kind == "box" && cs.flag("geometry.periodic_x")) {  // calib (#20): periodic in x, no side walls, the base past the seam
+  if (g.kind == "box" && g.periodic_x) {  // calib (#20): periodic in x, no side walls, the base past the seam
     const double x0 = plan.geometry.lo.x, x1 = plan.geometry.hi.x, y0 = plan.geometry.lo.y, w = x1 - x0;
     m.add_wall({{x0 - w, y0}, {x1 + w, y0}, nm + 1, 0});
     m.set_periodic_x(x0, x1);
-  } else if (kind == "box") {
+  } else if (g.kind == "box") {
     add_polyline(plan.geometry.curves.at("base")[0], nm + 1, 0);
     add_polyline(plan.geometry.curves.at("left")[0], nm, 1);
     add_polyline(plan.geometry.curves.at("right")[0], nm, 1);
   } else {
-    if (cs.flag("geometry.periodic_x")) cs.fail("geometry.periodic_x", "true", "false for a gmsh geometry (box cases only)");
-    auto walls = cs.strs("geometry.walls");
-    const std::string base = cs.has("geometry.base") ? cs.str("geometry.base") : (walls.empty() ? "" : walls[0]);
-    if (base.empty()) cs.fail("geometry.base", "no base curve", "geometry.base or geometry.walls naming the base");
-    for (auto& c : plan.geometry.curves.at(base)) add_polyline(c, nm + 1, 0);
-    for (auto& w : walls)
-      if (w != base)
+    // gmsh: periodic_x refused and the base curve named (io::read_run_specs, before any work)
+    for (auto& c : plan.geometry.curves.at(g.base)) add_polyline(c, nm + 1, 0);
+    for (auto& w : g.walls)
+      if (w != g.base)
         for (auto& c : plan.geometry.curves.at(w)) add_polyline(c, nm, 1);
   }
   b.base_group = 0;
@@ -152,12 +150,11 @@ Built build_model(const Plan& plan, int threads) {
     b.r_max = std::max(b.r_max, mt.r_hi * mt.radius);
     b.r_min = std::min(b.r_min, mt.r_lo * mt.radius);
   }
-  if (cs.has("run.dt_s")) m.set_dt(cs.num("run.dt_s")); else m.set_dt_factor(cs.num("run.dt_safety"));
+  if (sp.run.dt_s) m.set_dt(*sp.run.dt_s); else m.set_dt_factor(sp.run.dt_safety);
   return b;
 }
 
 PackReport pack_stage(Built& b, const Plan& plan) {
-  const auto& cs = *plan.cs;
   std::vector<dem::PackRegion> regions;
   for (size_t k = 0; k < plan.materials.size(); ++k) {
     const auto& mt = plan.materials[k];
@@ -177,10 +174,11 @@ PackReport pack_stage(Built& b, const Plan& plan) {
   dem::PackParams pp;
   pp.r_lo = plan.materials[0].r_lo;
   pp.r_hi = plan.materials[0].r_hi;
-  pp.seed = static_cast<std::uint64_t>(cs.integer("run.seed"));
-  pp.tolerance = cs.num("stages.pack.tolerance");
-  pp.mean_overlap = cs.num("stages.pack.mean_overlap");
-  pp.max_overlap = cs.num("stages.pack.max_overlap");
+  pp.seed = static_cast<std::uint64_t>(plan.specs.run.seed);
+  pp.tolerance = plan.specs.stages.pack.tolerance;
+  pp.mean_overlap = plan.specs.stages.pack.mean_overlap;
+  pp.max_overlap = plan.specs.stages.pack.max_overlap;
+  if (plan.specs.stages.pack.placement == "stratified") pp.placement = dem::PackPlacement::stratified;  // speed (#19)
   pp.threads = b.model.threads();
   for (const auto& mt : plan.materials) pp.kn = std::max(pp.kn, mt.kn);
   prepare_packing(b.model, plan, pp);  // piles with install = "packed": the soil is packed around their proxies
@@ -208,9 +206,10 @@ SettleReport settle_stage(Built& b, const Plan& plan) {
   log::info("buoyancy: {} of {} discs below the water table", wet, m.size());
   m.set_gravity({0.0, -plan.gravity});
   dem::SettleParams sp;
-  sp.tolerance = cs.num("stages.settle.tolerance");
-  sp.t_max = cs.num("stages.settle.t_max_s");
-  sp.local_damping = cs.num("stages.settle.local_damping");
+  const io::StagesSpec::Settle& st = plan.specs.stages.settle;
+  sp.tolerance = st.tolerance;
+  sp.t_max = st.t_max_s;
+  sp.local_damping = st.local_damping;
   dem::SettleResult res;
   try {
     res = dem::settle(m, sp);
@@ -237,7 +236,6 @@ SettleReport settle_stage(Built& b, const Plan& plan) {
   for (size_t k = 0; k < plan.materials.size(); ++k) {
     const auto& mt = plan.materials[k];
     if (mt.law != "bonded") continue;
-    const std::string key = mt.spec.where + ".";
     const double kbn = mt.spec.bond_kn ? *mt.spec.bond_kn : mt.kn;
     const double kbs = mt.spec.bond_ks ? *mt.spec.bond_ks : kbn;
     dem::BondParams bp;
@@ -245,8 +243,7 @@ SettleReport settle_stage(Built& b, const Plan& plan) {
     bp.ks_per_area = dem::bond_stiffness_per_area(kbs, mt.radius);
     if (mt.spec.bond_tensile) bp.tensile_Pa = *mt.spec.bond_tensile;
     if (mt.spec.bond_shear) bp.shear_Pa = *mt.spec.bond_shear;
-    if (!(bp.tensile_Pa > 0)) cs.fail(key + "bond_tensile_Pa", "0", "a tensile strength > 0 Pa (leave it out: unbreakable)");
-    if (!(bp.shear_Pa > 0)) cs.fail(key + "bond_shear_Pa", "0", "a shear strength > 0 Pa (leave it out: unbreakable)");
+    // strengths > 0 or unbreakable: checked by io::read_materials before any work
     const int mat = static_cast<int>(k);
     const dem::Model& cm = m;
     const int n = m.bond_pairs([&](int a, int c) { return cm.disc(a).material == mat && cm.disc(c).material == mat; }, bp,
@@ -261,14 +258,14 @@ SettleReport settle_stage(Built& b, const Plan& plan) {
   // with zero energies, so the shake starts from rest under the law it shakes with.
   bool any_iwan = false;
   for (const auto& mt : plan.materials) any_iwan = any_iwan || mt.law.rfind("iwan_", 0) == 0;
-  if (any_iwan && cs.flag("stages.settle.iwan_equilibrium")) {
+  if (any_iwan && st.iwan_equilibrium) {
     dem::SettleParams ip = sp;
-    ip.t_max = cs.num("stages.settle.iwan_t_max_s");
-    ip.min_time = cs.num("stages.settle.iwan_min_time_s");
+    ip.t_max = st.iwan_t_max_s;
+    ip.min_time = st.iwan_min_time_s;
     // a section at the settle's 1e-3 is not at rest for the pore-pressure law (the residual creep moves contacts past
     // γ_tv and runs away, docs/effective-stress.md §10.2); default: the settle's tolerance (the full Yodo-gawa section
     // does not reach 1e-6 within the 10 s cap: 2.77e-4)
-    if (cs.has("stages.settle.iwan_tolerance")) ip.tolerance = cs.num("stages.settle.iwan_tolerance");
+    if (st.iwan_tolerance) ip.tolerance = *st.iwan_tolerance;
     ip.store_fb0 = false;
     m.set_drained(true);
     dem::SettleResult ir;
@@ -287,7 +284,7 @@ SettleReport settle_stage(Built& b, const Plan& plan) {
     r.iwan_time = ir.time;
     log::info("Iwan equilibrium: unbalanced ratio {:.3g} after {:.3f} s (drained), F_b0 stored again", ir.ratio, ir.time);
   }
-  m.set_local_damping(cs.num("stages.shake.local_damping"));
+  m.set_local_damping(plan.specs.stages.shake.local_damping);
   return r;
 }
 
@@ -322,18 +319,9 @@ std::optional<std::vector<int>> rough_base_choice(const Built& b, const Plan& pl
   return ids;
 }
 
-BaseMotion motion_from_file(const io::CaseFile& cs, double duration, std::string* digest) {
-  io::MotionSpec spec;
-  spec.file = cs.file("motion.file");
-  spec.format = cs.str("motion.format");
-  spec.units = cs.str("motion.units");
-  spec.window_s = cs.num("motion.window_s");
-  spec.window_start_s = cs.num("motion.window_start_s");
-  spec.scale_to_pga_m_per_s2 = cs.num("motion.scale_to_pga_m_per_s2");
-  spec.scale = cs.num("motion.scale");
-  spec.polarity = static_cast<int>(cs.integer("motion.polarity"));
-  if (spec.polarity == 0) cs.fail("motion.polarity", "found 0", "+1 or -1");
-  spec.baseline = cs.str("motion.baseline");
+BaseMotion motion_from_file(const io::CaseFile& cs, const io::CaseMotionSpec& motion, double duration, std::string* digest) {
+  io::MotionSpec spec = motion.record;
+  spec.file = cs.file("motion.file");  // resolved here, not in the spec: a resume opens no file
   io::ProcessedMotion pm;
   try {
     if (digest) *digest = io::digest(read_file(spec.file));
@@ -341,8 +329,8 @@ BaseMotion motion_from_file(const io::CaseFile& cs, double duration, std::string
   } catch (const Error& e) {
     cs.fail("motion.file", e.what(), "");
   }
-  pm.provenance.stand_in = cs.flag("motion.stand_in");
-  pm.provenance.stand_in_for = cs.str("motion.stand_in_for");
+  pm.provenance.stand_in = motion.stand_in;
+  pm.provenance.stand_in_for = motion.stand_in_for;
   BaseMotion bm;
   bm.dt = pm.dt;
   bm.acc = pm.acc;
@@ -364,17 +352,15 @@ BaseMotion motion_from_file(const io::CaseFile& cs, double duration, std::string
 }
 
 BaseMotion make_motion(const Plan& plan, double duration, double dt) {
-  const io::CaseFile& cs = *plan.cs;
-  const std::string kind = cs.str("motion.kind");
-  if (kind == "sine") {
+  const io::CaseMotionSpec& mo = plan.specs.motion;
+  if (mo.kind == "sine") {
     double dur = duration;
-    if (cs.has("motion.cycles")) dur = std::min(dur, cs.num("motion.cycles") / cs.num("motion.frequency_Hz"));
-    BaseMotion bm = sine_motion(cs.num("motion.amplitude_m_per_s2") * cs.num("motion.polarity"),
-                                cs.num("motion.frequency_Hz"), dur, std::min(dt, 1e-3));
-    bm.polarity = static_cast<int>(cs.integer("motion.polarity"));
+    if (mo.cycles) dur = std::min(dur, *mo.cycles / mo.frequency_Hz);
+    BaseMotion bm = sine_motion(mo.amplitude_m_per_s2 * static_cast<double>(mo.polarity), mo.frequency_Hz, dur, std::min(dt, 1e-3));
+    bm.polarity = mo.polarity;
     return bm;
   }
-  if (!plan.inputs.motion) return motion_from_file(cs, duration);
+  if (!plan.inputs.motion) return motion_from_file(*plan.cs, mo, duration);
   warn_short_motion(*plan.inputs.motion, duration);
   return *plan.inputs.motion;
 }
