@@ -14,6 +14,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "coupling/bond_params.hpp"
 #include "coupling/stages.hpp"
 #include "coupling/piles_state.hpp"
 
@@ -100,9 +101,9 @@ std::vector<LawRow> proxy_laws(const Plan& plan) {
   const int nm = static_cast<int>(plan.materials.size()), pm = nm + 2;
   double kmax = 0;
   for (auto& mt : plan.materials) kmax = std::max(kmax, mt.kn);
-  const double kw = cs.has("walls.kn_N_per_m") ? cs.num("walls.kn_N_per_m") : kmax;
-  const double ksw = cs.has("walls.ks_N_per_m") ? cs.num("walls.ks_N_per_m") : kw;
-  const double fw = cs.num("walls.friction_deg") * M_PI / 180;
+  const double kw = plan.specs.walls.kn_or(kmax);
+  const double ksw = plan.specs.walls.ks_or(kw);
+  const double fw = plan.specs.walls.friction_deg * M_PI / 180;
   const double fi = interface_friction_deg(cs);
   std::vector<LawRow> v;
   for (int i = 0; i < nm; ++i) {
@@ -669,8 +670,8 @@ int fill_trench(dem::Model& m, const PileModel& P, const std::vector<MaterialPla
 
 class Piles final : public RunExtension {
  public:
-  explicit Piles(const Plan& plan) : cs_(*plan.cs) {
-    if (cs_.num("outputs.history_interval_s") > 0) track_dt_ = cs_.num("outputs.history_interval_s");
+  explicit Piles(const Plan& plan) : cs_(*plan.cs), load_(plan.specs.stages.load) {
+    if (plan.specs.outputs.history_interval_s > 0) track_dt_ = plan.specs.outputs.history_interval_s;
     for (const auto& s : plan.piles) piles_.emplace_back(std::make_unique<PileModel>(s));
     for (const auto& name : cs_.table_names("modifiers")) {
       const std::string k = "modifiers." + name + ".";
@@ -741,12 +742,11 @@ class Piles final : public RunExtension {
     const int nm = static_cast<int>(plan.materials.size());
     proxy_mat_ = nm + 2;
     // laws: proxy–soil = the soil's own law; proxy–walls = the soil–wall law
-    const auto& cs = cs_;
     double kmax = 0;
     for (auto& mt : plan.materials) kmax = std::max(kmax, mt.kn);
-    kw_ = cs.has("walls.kn_N_per_m") ? cs.num("walls.kn_N_per_m") : kmax;
-    ksw_ = cs.has("walls.ks_N_per_m") ? cs.num("walls.ks_N_per_m") : kw_;
-    const double fw = cs.num("walls.friction_deg") * M_PI / 180;
+    kw_ = plan.specs.walls.kn_or(kmax);
+    ksw_ = plan.specs.walls.ks_or(kw_);
+    const double fw = plan.specs.walls.friction_deg * M_PI / 180;
     mats_ = plan.materials;
     for (const auto& r : proxy_laws(plan)) law(m, r.a, r.b, r.p);
     // proxy density: the soil's disc density (the proxies are fixed; it enters no dt)
@@ -869,12 +869,7 @@ class Piles final : public RunExtension {
     std::map<int, int> count;
     for (int id : ids) count[m.disc(id).material]++;
     const auto& host = plan.materials[std::max_element(count.begin(), count.end(), [](auto& a, auto& b) { return a.second < b.second; })->first];
-    const double kn_c = md.bond_kn > 0 ? md.bond_kn : host.kn, ks_c = md.bond_ks > 0 ? md.bond_ks : kn_c;
-    dem::BondParams bp;
-    bp.kn_per_area = dem::bond_stiffness_per_area(kn_c, host.radius);
-    bp.ks_per_area = dem::bond_stiffness_per_area(ks_c, host.radius);
-    bp.tensile_Pa = md.tensile;
-    bp.shear_Pa = md.shear;
+    const dem::BondParams bp = bond_params(md.bond_kn, md.bond_ks, host.kn, host.radius, md.tensile, md.shear);
     int n = 0, n_pile = 0;
     if (md.pile_bond_pinned && md.include_pile) {
       // soil–soil bonds as parallel bonds; soil–proxy bonds pinned (normal and shear force at the pile
@@ -950,9 +945,9 @@ class Piles final : public RunExtension {
 
   // The soil closes around the proxies with no load (before the modifiers pick the touching discs).
   void seat(dem::Model& m) {
-    const double t_max = cs_.num("stages.load.t_max_s"), tol = cs_.num("stages.load.tolerance");
+    const double t_max = load_.t_max_s, tol = load_.tolerance;
     const double alpha0 = m.local_damping();
-    m.set_local_damping(cs_.num("stages.load.local_damping"));
+    m.set_local_damping(load_.local_damping);
     start_all(m);
     const double dt = m.dt();
     // seat: the soil closes around the proxies with no load
@@ -972,9 +967,9 @@ class Piles final : public RunExtension {
 
   void load_stage(Built& b, const Plan& plan, const std::filesystem::path& dir) override {
     dem::Model& m = b.model;
-    const double ramp = cs_.num("stages.load.ramp_s"), t_max = cs_.num("stages.load.t_max_s");
-    const double tol = cs_.num("stages.load.tolerance");
-    m.set_local_damping(cs_.num("stages.load.local_damping"));
+    const double ramp = load_.ramp_s, t_max = load_.t_max_s;
+    const double tol = load_.tolerance;
+    m.set_local_damping(load_.local_damping);
     start_all(m);
     const double dt = m.dt();
     const double alpha = m.local_damping();
@@ -1060,7 +1055,7 @@ class Piles final : public RunExtension {
   void post_step(Built& b, double t) override {
     start_all(b.model);
     if (std::isnan(dx0_)) dx0_ = piles_[0]->head_dx(), set_dx0s();  // no load stage: from the start of the shake
-    const bool loaded = cs_.flag("stages.load.enabled");
+    const bool loaded = load_.enabled;
     for (auto& P : piles_) P->post_step(b.model, loaded ? P->spec().head_load : 0.0);
     t_last_ = t;
     if (t + 1e-12 >= next_track_) {
@@ -1323,6 +1318,7 @@ class Piles final : public RunExtension {
   }
 
   const io::CaseFile& cs_;
+  const io::StagesSpec::Load load_;  // stages.load (io/spec_run.hpp)
   std::vector<std::unique_ptr<PileModel>> piles_;
   std::vector<Modifier> mods_;
   std::vector<const io::Region*> regions_;

@@ -129,6 +129,7 @@ std::vector<KeySpec> build() {
       F("stages.pack.tolerance", "-", 1e-6, 0.1, "0.005", "porosity tolerance of the radius expansion"),
       F("stages.pack.mean_overlap", "-", 0, 0.5, "2e-4", "stress relief after packing: mean overlap / R̄ at most this (0 = off)"),
       F("stages.pack.max_overlap", "-", 0, 0.5, "5e-3", "stress relief after packing: largest overlap / R̄ at most this (0 = off)"),
+      S("stages.pack.placement", "random", {"random", "stratified"}, "where the discs start: random = uniform in the region; stratified = one per cell of a grid of as many cells, uniform within the cell (no density fluctuation longer than a cell: the settle then needs about as many steps whatever the width; docs/dem.md)"),  // speed (#19 item 6)
       B("stages.settle.enabled", "true", "settle under gravity and buoyancy"),
       F("stages.settle.tolerance", "-", 1e-8, 0.5, "1e-3", "mean |unbalanced force| / mean |contact force| to stop"),
       F("stages.settle.t_max_s", "s", 0, 1e4, "10", "time cap (reaching it is an error)"),
@@ -189,6 +190,9 @@ std::vector<KeySpec> build() {
       S("modifiers.*.group", "", {}, "gmsh physical surface it applies to (or use pile/band keys; improve: or polygon)"),
       A("modifiers.*.polygon", KeyType::PointArray, "m", "none", "improve: the zone as a polygon [[x, y], ...] (at least 3 points, not self-intersecting, inside the model's bounding box); or group"),
       S("modifiers.*.material", "", {}, "improve: the [materials.NAME] the discs inside take (a material with group = \"\": no packing region of its own)"),
+      F("modifiers.*.area_ratio", "-", 0, 1, "1 (the whole zone)", "improve: the improved share of the zone's area, in (0, 1]; below 1 with pattern = \"walls\""),
+      S("modifiers.*.pattern", "the whole zone", {"walls"}, "improve, area_ratio < 1: \"walls\": vertical walls over the zone's x extent, n = the integer nearest area_ratio × zone width / wall_width_m, each area_ratio × zone width / n wide, one centred in each of n equal bays (docs/sweep.md)"),
+      F("modifiers.*.wall_width_m", "m", 0, 1e4, "none", "improve, pattern = \"walls\": the walls' width (adjusted to fit n walls exactly); walls and the gaps between them at least 2 disc diameters (4 radius_m)"),
       B("modifiers.*.enabled", "on", "false: the modifier does nothing (a sweep variant switches a zone off; the case's other keys stay, so the rows still branch from one settled state)"),
       S("modifiers.*.pile", "", {}, "the pile whose axis the band surrounds"),
       F("modifiers.*.band_m", "m", 0, 1e3, "", "half-width of the band around the pile axis (centre distance)"),
@@ -198,7 +202,7 @@ std::vector<KeySpec> build() {
       F("modifiers.*.bond_shear_Pa", "Pa", 0, 1e300, "unbreakable", "bond, improve: shear strength", 0, 1e300, kpa),
       F("modifiers.*.bond_kn_N_per_m", "N/m", 0, 1e14, "= material kn", "bond, improve: normal stiffness (improve: the improved material's kn)", 1e4, 1e12, "given in MN/m?"),
       F("modifiers.*.bond_ks_N_per_m", "N/m", 0, 1e14, "= bond kn", "bond, improve: shear stiffness", 1e4, 1e12, "given in MN/m?"),
-      B("modifiers.*.include_pile", "true", "bond: also bond the soil discs touching the pile proxies"),
+      B("modifiers.*.include_pile", "true", "bond: also bond the soil discs touching the pile proxies; improve: bond the zone's discs to the proxies of a pile whose proxy centres lie in the zone's improved part (the treated soil grips the pile)"),
       S("modifiers.*.pile_bond", "parallel", {"parallel", "pinned", "normal"}, "bond: soil–proxy bonds as parallel bonds (with a bond moment from the relative rotation), pinned (normal and shear force only) or normal (normal force only: a smooth tie)"),
       // outputs
       F("outputs.vtu_interval_s", "s", 0, 1e6, "1.0", "interval of particle snapshots (0 = stage ends only)"),
