@@ -42,6 +42,8 @@ struct Opts {
   std::string case_file, write_ground;
   int confirm_seeds = 10;
   double element_width = 24.0;  // the cut element's periodic width [m] (seed sd 6.9 % at 24 m, 11.7 % at 12 m)
+  double tan_phi_max = 0;       // --case --tan-phi-max: the contacts' shear cap (default: the material's, else τ_max/σ_ini)
+  bool trial = false;           // --case --trial: measure G and τ_peak at the given κ, μ_r over seeds 1…K, write nothing
 };
 Opts o;
 
@@ -64,9 +66,13 @@ int run_case() {
   struct Seed {
     double G_med = 0, G_sec = 0, tau = 0;
   };
+  // the strength parameter: μ_r (--rolling-friction), held fixed while κ is fitted (docs/effective-stress.md §10.9)
+  const double mu_r = o.mu_r >= 0 ? o.mu_r : lm.rolling_friction.value_or(0.0);
   auto measure = [&](double kappa, int s, bool with_tau) {
     ryudo::coupling::SimpleShearSpec sp = ryudo::coupling::layer_element_spec(lm, src, sig, "column", 6.0, o.element_width);
     sp.values["contact_G_factor"] = kappa;
+    sp.rolling_friction = mu_r;
+    if (o.tan_phi_max > 0) sp.values["tan_phi_max"] = o.tan_phi_max;
     sp.threads = o.threads;
     sp.seed = static_cast<std::uint64_t>(s);
     ryudo::coupling::Specimen S = ryudo::coupling::build_specimen(sp);
@@ -85,7 +91,21 @@ int run_case() {
   };
   fmt::print("calibrate --case {}: {} at σ'v = {:.6g} Pa, target G_Pa {:.6g} Pa (tolerance {:g}), seeds 1–{}\n", o.case_file,
              o.name, sig, G_t, o.tol_G, K);
-  double kappa = lm.contact_G_factor.value_or(1.0), k_prev = 0, g_prev = 0, p = 0.4;
+  double kappa = o.kappa > 0 ? o.kappa : lm.contact_G_factor.value_or(1.0), k_prev = 0, g_prev = 0, p = 0.4;
+  if (o.trial) {  // one trial pair (κ, μ_r): G and τ_peak over seeds 1…K, nothing written
+    std::vector<double> gm, tp;
+    for (int s = 1; s <= K; ++s) {
+      const Seed x = measure(kappa, s, true);
+      gm.push_back(x.G_med), tp.push_back(x.tau);
+    }
+    const auto G = ryudo::coupling::sample_stats(gm), T = ryudo::coupling::sample_stats(tp);
+    fmt::print("trial κ {} μ_r {} tan_phi_max {}: G band-median interior {:.5g} Pa (sd {:.3g}, se {:.3g}, {:+.4f}), τ_peak {:.5g} Pa (sd {:.3g}, "
+               "se {:.3g}, {:+.4f}), seeds 1–{}; CPU {:.1f} s\n",
+               ryudo::coupling::exact_number(kappa), ryudo::coupling::exact_number(mu_r),
+               o.tan_phi_max > 0 ? ryudo::coupling::exact_number(o.tan_phi_max) : std::string("(material's)"), G.mean, G.sd, G.se, G.mean / G_t - 1.0,
+               T.mean, T.sd, T.se, T.mean / tau_t - 1.0, K, static_cast<double>(std::clock() - t_cpu) / CLOCKS_PER_SEC);
+    return 0;
+  }
   std::vector<Seed> last;
   bool ok = false;
   for (int run = 0; run < o.max_runs; ++run) {
@@ -114,13 +134,15 @@ int run_case() {
   const auto G = ryudo::coupling::sample_stats(gm), Gs = ryudo::coupling::sample_stats(gs), T = ryudo::coupling::sample_stats(tp);
   const double cpu = static_cast<double>(std::clock() - t_cpu) / CLOCKS_PER_SEC;
   fmt::print("{:<44} {:>12} {:>12} {:>9} {:>9} {}\n", "quantity", "measured", "target", "error", "tolerance", "status");
-  const bool pass = std::fabs(G.mean / G_t - 1.0) <= o.tol_G;
+  const bool pass_G = std::fabs(G.mean / G_t - 1.0) <= o.tol_G, pass_T = std::fabs(T.mean / tau_t - 1.0) <= o.tol_tau;
+  const bool pass = pass_G && pass_T;
   fmt::print("{:<44} {:>12.5g} {:>12.5g} {:>9.4f} {:>9g} {}\n", fmt::format("G band-median interior, {} seeds (se {:.3g})", G.n, G.se),
-             G.mean, G_t, G.mean / G_t - 1.0, o.tol_G, pass ? "PASS" : "FAIL");
+             G.mean, G_t, G.mean / G_t - 1.0, o.tol_G, pass_G ? "PASS" : "FAIL");
   fmt::print("{:<44} {:>12.5g} {:>12} {:>9} {:>9} INFO\n", fmt::format("G platen secant (sd {:.3g})", Gs.sd), Gs.mean, "", "", "");
-  fmt::print("{:<44} {:>12.5g} {:>12.5g} {:>9.4f} {:>9} INFO (not calibrated)\n", fmt::format("τ_peak drained monotonic (se {:.3g})", T.se),
-             T.mean, tau_t, T.mean / tau_t - 1.0, "");
-  fmt::print("κ = contact_G_factor = {}; CPU {:.1f} s\n", ryudo::coupling::exact_number(kappa), cpu);
+  fmt::print("{:<44} {:>12.5g} {:>12.5g} {:>9.4f} {:>9g} {}\n", fmt::format("τ_peak drained monotonic (se {:.3g})", T.se),
+             T.mean, tau_t, T.mean / tau_t - 1.0, o.tol_tau, pass_T ? "PASS" : "FAIL");
+  fmt::print("κ = contact_G_factor = {}, μ_r = rolling_friction = {}; CPU {:.1f} s\n", ryudo::coupling::exact_number(kappa),
+             ryudo::coupling::exact_number(mu_r), cpu);
   // the calibration file
   const std::filesystem::path gp = o.write_ground.empty() ? std::filesystem::path(o.case_file).parent_path() / "ground.toml"
                                                           : std::filesystem::path(o.write_ground);
@@ -152,7 +174,8 @@ int run_case() {
   e.cpu_s = cpu;
   e.set.push_back({"contact_G_factor", kappa, 0});
   if (lm.kn_N_per_m) e.set.push_back({"kn_N_per_m", *lm.kn_N_per_m, 0});
-  if (lm.rolling_friction) e.set.push_back({"rolling_friction", *lm.rolling_friction, 0});
+  if (lm.rolling_friction || o.mu_r >= 0) e.set.push_back({"rolling_friction", mu_r, 0});
+  if (o.tan_phi_max > 0) e.set.push_back({"tan_phi_max", o.tan_phi_max, 0});
   e.target_G = G_t;
   e.target_tau = tau_t;
   e.G_mean = G.mean;
@@ -476,6 +499,9 @@ ryudo::app::CommandRegistrar reg("calibrate", [](CLI::App& root) {
   sub->add_option("--confirm-seeds", o.confirm_seeds, "--case: seeds at the κ found (default 10)")->check(CLI::Range(1, 100));
   sub->add_option("--element-width", o.element_width, "--case: periodic width of the element cut from the column [m] (default 24)")
       ->check(CLI::Range(6.0, 96.0));
+  sub->add_option("--tan-phi-max", o.tan_phi_max, "--case: the contacts' shear cap tan φ_max (default: the material's, else τ_max/σ_ini)")
+      ->check(CLI::Range(1e-3, 10.0));
+  sub->add_flag("--trial", o.trial, "--case: measure G and τ_peak at --kappa and --rolling-friction over seeds 1…--seeds; write nothing");
   sub->add_option("--write-ground", o.write_ground, "--case: the ground file to write (default: the case's folder, ground.toml)");
   return []() -> int {
     if (!o.case_file.empty()) return run_case();
