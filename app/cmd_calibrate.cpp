@@ -43,7 +43,7 @@ struct Opts {
   int confirm_seeds = 10;
   double element_width = 24.0;  // the cut element's periodic width [m] (seed sd 6.9 % at 24 m, 11.7 % at 12 m)
   double tan_phi_max = 0;       // --case --tan-phi-max: the contacts' shear cap (default: the material's, else τ_max/σ_ini)
-  bool trial = false;           // --case --trial: measure G and τ_peak at the given κ, μ_r over seeds 1…K, write nothing
+  bool trial = false, fit_tan_phi = false;           // --case --trial: measure G and τ_peak at the given κ, μ_r over seeds 1…K, write nothing
 };
 Opts o;
 
@@ -70,11 +70,14 @@ int run_case() {
   };
   // the strength parameter: μ_r (--rolling-friction), held fixed while κ is fitted (docs/effective-stress.md §10.9)
   const double mu_r = o.mu_r >= 0 ? o.mu_r : lm.rolling_friction.value_or(0.0);
+  // the shear cap: set on the element only when given or fitted (--fit-tan-phi: a secant on log τ_peak(log tan φ_max))
+  const bool set_tphi = o.tan_phi_max > 0 || o.fit_tan_phi;
+  double tphi = o.tan_phi_max > 0 ? o.tan_phi_max : lm.tan_phi_max.value_or(tau_t / sig);
   auto measure = [&](double kappa, int s, bool with_tau) {
     ryudo::coupling::SimpleShearSpec sp = ryudo::coupling::layer_element_spec(lm, src, sig, "column", 6.0, o.element_width);
     sp.values["contact_G_factor"] = kappa;
     sp.rolling_friction = mu_r;
-    if (o.tan_phi_max > 0) sp.values["tan_phi_max"] = o.tan_phi_max;
+    if (set_tphi) sp.values["tan_phi_max"] = tphi;
     sp.threads = o.threads;
     sp.seed = static_cast<std::uint64_t>(s);
     ryudo::coupling::Specimen S = ryudo::coupling::build_specimen(sp);
@@ -109,23 +112,43 @@ int run_case() {
     return 0;
   }
   std::vector<Seed> last;
-  bool ok = false;
+  auto fit_kappa = [&]() {
+  k_prev = 0, g_prev = 0;
   for (int run = 0; run < o.max_runs; ++run) {
     last.clear();
-    for (int s = 1; s <= K; ++s) last.push_back(measure(kappa, s, false));
+    for (int s = 1; s <= K; ++s) last.push_back(measure(kappa, s, o.fit_tan_phi));
     const double g = mean_G(last).mean;
     fmt::print("run {}: κ {:.6g}: G seed mean {:.5g} Pa = {:.4f} × target\n", run + 1, kappa, g, g / G_t);
-    if (std::fabs(g / G_t - 1.0) <= 0.5 * o.tol_G) {  // aim at half the tolerance: the confirming seeds scatter
-      ok = true;
-      break;
-    }
+    if (std::fabs(g / G_t - 1.0) <= 0.5 * o.tol_G) return true;  // aim at half the tolerance: the confirming seeds scatter
     if (k_prev > 0 && g != g_prev) p = std::clamp(std::log(g / g_prev) / std::log(kappa / k_prev), 0.1, 2.0);
     k_prev = kappa;
     g_prev = g;
     kappa = kappa * std::pow(G_t / g, 1.0 / p);
   }
+  return false;
+  };
+  bool ok = fit_kappa();
+  if (ok && o.fit_tan_phi) {  // the outer loop: tan φ_max on τ_peak (seeds 1…K), κ re-fitted on G after each step
+    ok = false;
+    double t_prev = 0, tau_prev = 0, q = 0.5;  // τ_peak ∝ tan φ_max^0.52 measured at μ_r 0 (§10.9)
+    for (int run = 0; run < o.max_runs; ++run) {
+      double tau = 0;
+      for (const auto& x : last) tau += x.tau / static_cast<double>(last.size());
+      fmt::print("strength run {}: tan_phi_max {:.6g}, κ {:.6g}: τ_peak seed mean {:.5g} Pa = {:.4f} × target\n", run + 1, tphi, kappa,
+                 tau, tau / tau_t);
+      if (std::fabs(tau / tau_t - 1.0) <= 0.5 * o.tol_tau) {
+        ok = true;
+        break;
+      }
+      if (t_prev > 0 && tau != tau_prev) q = std::clamp(std::log(tau / tau_prev) / std::log(tphi / t_prev), 0.1, 2.0);
+      t_prev = tphi;
+      tau_prev = tau;
+      tphi = std::clamp(tphi * std::pow(tau_t / tau, 1.0 / q), 0.01, 10.0);
+      if (!fit_kappa()) break;
+    }
+  }
   if (!ok) {
-    fmt::print("calibrate --case: G not within {:g} of the target after {} runs\n", 0.5 * o.tol_G, o.max_runs);
+    fmt::print("calibrate --case: G{} not within half its tolerance after {} runs\n", o.fit_tan_phi ? " or τ_peak" : "", o.max_runs);
     return 1;
   }
   // confirm with more seeds (seeds 1…K are reused: the same seed and κ give the same specimen), with τ_peak
@@ -143,8 +166,8 @@ int run_case() {
   fmt::print("{:<44} {:>12.5g} {:>12} {:>9} {:>9} INFO\n", fmt::format("G platen secant (sd {:.3g})", Gs.sd), Gs.mean, "", "", "");
   fmt::print("{:<44} {:>12.5g} {:>12.5g} {:>9.4f} {:>9g} {}\n", fmt::format("τ_peak drained monotonic (se {:.3g})", T.se),
              T.mean, tau_t, T.mean / tau_t - 1.0, o.tol_tau, pass_T ? "PASS" : "FAIL");
-  fmt::print("κ = contact_G_factor = {}, μ_r = rolling_friction = {}; CPU {:.1f} s\n", ryudo::coupling::exact_number(kappa),
-             ryudo::coupling::exact_number(mu_r), cpu);
+  fmt::print("κ = contact_G_factor = {}, μ_r = rolling_friction = {}{}; CPU {:.1f} s\n", ryudo::coupling::exact_number(kappa),
+             ryudo::coupling::exact_number(mu_r), set_tphi ? ", tan_phi_max = " + ryudo::coupling::exact_number(tphi) : std::string(), cpu);
   // the calibration file
   const std::filesystem::path gp = o.write_ground.empty() ? std::filesystem::path(o.case_file).parent_path() / "ground.toml"
                                                           : std::filesystem::path(o.write_ground);
@@ -177,7 +200,7 @@ int run_case() {
   e.set.push_back({"contact_G_factor", kappa, 0});
   if (lm.kn_N_per_m) e.set.push_back({"kn_N_per_m", *lm.kn_N_per_m, 0});
   if (lm.rolling_friction || o.mu_r >= 0) e.set.push_back({"rolling_friction", mu_r, 0});
-  if (o.tan_phi_max > 0) e.set.push_back({"tan_phi_max", o.tan_phi_max, 0});
+  if (set_tphi) e.set.push_back({"tan_phi_max", tphi, 0});
   e.target_G = G_t;
   e.target_tau = tau_t;
   e.G_mean = G.mean;
@@ -503,6 +526,9 @@ ryudo::app::CommandRegistrar reg("calibrate", [](CLI::App& root) {
       ->check(CLI::Range(6.0, 96.0));
   sub->add_option("--tan-phi-max", o.tan_phi_max, "--case: the contacts' shear cap tan φ_max (default: the material's, else τ_max/σ_ini)")
       ->check(CLI::Range(1e-3, 10.0));
+  sub->add_flag("--fit-tan-phi", o.fit_tan_phi,
+                "--case: also fit the shear cap tan φ_max (start: --tan-phi-max, else the material's, else τ_max/σ_ini) until the "
+                "seed-mean τ_peak is within half --tol-tau, κ re-fitted on G after each step (μ_r held)");
   sub->add_flag("--trial", o.trial, "--case: measure G and τ_peak at --kappa and --rolling-friction over seeds 1…--seeds; write nothing");
   sub->add_option("--write-ground", o.write_ground, "--case: the ground file to write (default: the case's folder, ground.toml)");
   return []() -> int {
