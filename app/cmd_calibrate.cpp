@@ -53,9 +53,9 @@ Opts o;
 // is within --tol-G of the layer's G_Pa: a secant on log G(log κ) over seeds 1…K (--seeds, the same seeds for every κ),
 // then seeds 1…--confirm-seeds at the κ found, with the peak τ of a drained monotonic shear (γ 3 %, 0.002/s) of each.
 // Writes the entry through io::ground_toml into --write-ground (default: the case's folder, ground.toml), replacing one
-// for the same material and radius. The strength is not fitted here: --rolling-friction and --tan-phi-max (the shear cap)
-// are held while κ is fitted, τ_peak is checked against --tol-tau, and --trial measures one pair (docs/effective-stress.md
-// §10.9: the pair is chosen by hand). α is not calibrated: the entry gives no R_L20, so a case whose layer has one runs it
+// for the same material and radius. The strength: --rolling-friction and --tan-phi-max (the shear cap) are held while κ
+// is fitted, or with --fit-tan-phi the cap is fitted on τ_peak in an outer loop (κ re-fitted after each step); τ_peak is
+// checked against --tol-tau; --trial measures one pair (docs/effective-stress.md §10.9). α is not calibrated: the entry gives no R_L20, so a case whose layer has one runs it
 // uncalibrated, saying so.
 int run_case() {
   const auto t_cpu = std::clock();
