@@ -220,13 +220,7 @@ Material load(const std::string& file, std::string& name, Opts& opt) {
   const ryudo::io::ElementMaterial mt = ryudo::io::read_element_material(file, name);
   name = mt.name;
   Material m;
-  m.G0 = mt.G_Pa;
-  m.K = mt.K_Pa;
-  m.tau_max = mt.tau_max_Pa;
-  m.sigma_ini = mt.sigma_ini_Pa;
-  m.K_pp = mt.K_pp_Pa.value_or(m.K_pp);
-  m.alpha = mt.alpha.value_or(m.alpha);
-  m.beta = mt.beta.value_or(m.beta);
+  set_from(m, mt);
   if (opt.R_L20 == 0) opt.R_L20 = mt.R_L20.value_or(opt.R_L20);
   if (opt.R_L5 == 0) opt.R_L5 = mt.R_L5.value_or(opt.R_L5);
   if (opt.gamma_tv < 0) opt.gamma_tv = mt.gamma_tv.value_or(opt.gamma_tv);

@@ -54,13 +54,7 @@ std::string sample_row(const Sample& s) {
 
 void load_material(const std::string& file, const std::string& name, Material& m) {
   const ryudo::io::ElementMaterial mt = ryudo::io::read_element_material(file, name);
-  m.G0 = mt.G_Pa;
-  m.K = mt.K_Pa;
-  m.tau_max = mt.tau_max_Pa;
-  m.sigma_ini = mt.sigma_ini_Pa;
-  m.K_pp = mt.K_pp_Pa.value_or(m.K_pp);
-  m.alpha = mt.alpha.value_or(m.alpha);
-  m.beta = mt.beta.value_or(m.beta);
+  set_from(m, mt);
 }
 
 std::vector<double> parse_list(const std::string& s) {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "dem/contact/pore.hpp"
+#include "io/specimen.hpp"
 
 namespace ryudo::verification::element {
 
@@ -26,6 +27,17 @@ struct Material {
   double alpha = 0.14;
   double beta = 1.02;
 };
+// The layer's law parameters of a [materials.<name>] table read by io::read_element_material: G, K, τ_max and σ_ini
+// always, K_pp, α and β where the table gives them (m keeps its own value otherwise).
+inline void set_from(Material& m, const io::ElementMaterial& mt) {
+  m.G0 = mt.G_Pa;
+  m.K = mt.K_Pa;
+  m.tau_max = mt.tau_max_Pa;
+  m.sigma_ini = mt.sigma_ini_Pa;
+  m.K_pp = mt.K_pp_Pa.value_or(m.K_pp);
+  m.alpha = mt.alpha.value_or(m.alpha);
+  m.beta = mt.beta.value_or(m.beta);
+}
 
 enum class IwanKind { closed, discrete };
 enum class Reversal { exact, fixed_step };
