@@ -47,6 +47,59 @@ struct Opts {
 };
 Opts o;
 
+// The calibration's entry in the ground file (--write-ground, default: the case's folder, ground.toml), replacing one
+// for the same material and radius: what it sets (κ, K_n, μ_r, tan φ_max), targets, seed means and se over seeds
+// 1…`seeds`, commit, date, CPU.
+void write_ground_entry(const ryudo::io::ElementMaterial& em, const ryudo::io::LayerMaterial& lm, double kappa, double mu_r,
+                        std::optional<double> tphi, int seeds, const ryudo::coupling::SeedStats& G,
+                        const ryudo::coupling::SeedStats& T, double cpu) {
+  const double sig = em.sigma_ini_Pa, G_t = em.G_Pa, tau_t = em.tau_max_Pa;
+  const bool set_tphi = tphi.has_value();
+  // the calibration file
+  const std::filesystem::path gp = o.write_ground.empty() ? std::filesystem::path(o.case_file).parent_path() / "ground.toml"
+                                                          : std::filesystem::path(o.write_ground);
+  ryudo::io::GroundFile g;
+  if (std::filesystem::exists(gp)) g = ryudo::io::read_ground(gp);
+  g.case_file = o.case_file;
+  ryudo::io::GroundCalibration e;
+  e.material = o.name;
+  e.law = em.law.value_or("iwan_sand");
+  e.radius = lm.radius_m.value_or(0.3);
+  e.sigma_v = sig;
+  for (int s = 1; s <= seeds; ++s) e.seeds.push_back(s);
+  e.commit = [] {
+    std::string c;
+    if (FILE* f = popen("git describe --always --dirty 2>/dev/null", "r")) {
+      char buf[128];
+      while (fgets(buf, sizeof buf, f)) c += buf;
+      pclose(f);
+    }
+    while (!c.empty() && (c.back() == '\n' || c.back() == ' ')) c.pop_back();
+    return c.empty() ? std::string("unknown") : c;
+  }();
+  {
+    char buf[32];
+    const std::time_t now = std::time(nullptr);
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+    e.date = buf;
+  }
+  e.cpu_s = cpu;
+  e.set.push_back({"contact_G_factor", kappa, 0});
+  if (lm.kn_N_per_m) e.set.push_back({"kn_N_per_m", *lm.kn_N_per_m, 0});
+  if (lm.rolling_friction || o.mu_r >= 0) e.set.push_back({"rolling_friction", mu_r, 0});
+  if (set_tphi) e.set.push_back({"tan_phi_max", *tphi, 0});
+  e.target_G = G_t;
+  e.target_tau = tau_t;
+  e.G_mean = G.mean;
+  e.G_se = G.se;
+  e.tau_mean = T.mean;
+  e.tau_se = T.se;
+  if (lm.porosity) e.conditions.push_back({"porosity", {*lm.porosity}, std::nullopt, std::nullopt, ryudo::coupling::exact_number(*lm.porosity), 0});
+  ryudo::io::put_calibration(g, e);
+  ryudo::write_file_atomic(gp, ryudo::io::ground_toml(g));
+  fmt::print("wrote {} (material {}, radius {} m)\n", gp.string(), o.name, e.radius);
+}
+
 // ryudo calibrate --case CASE --name MATERIAL (#20 item 3, started: G only): κ = contact_G_factor of the layer so that
 // the seed mean of the small-strain G (band-median interior G, γ_a 2e-5 at 0.125 Hz) of the element cut from a settled
 // column (SimpleShearSpec::preparation = "column", --element-width (24 m) × 6 m, σ'v = σ_ini at mid-height; docs/effective-stress.md §10.8)
@@ -75,9 +128,9 @@ int run_case() {
   double tphi = o.tan_phi_max > 0 ? o.tan_phi_max : lm.tan_phi_max.value_or(tau_t / sig);
   auto measure = [&](double kappa, int s, bool with_tau) {
     ryudo::coupling::SimpleShearSpec sp = ryudo::coupling::layer_element_spec(lm, src, sig, "column", 6.0, o.element_width);
-    sp.values["contact_G_factor"] = kappa;
+    sp.material.contact_G_factor = kappa;
     sp.rolling_friction = mu_r;
-    if (set_tphi) sp.values["tan_phi_max"] = tphi;
+    if (set_tphi) sp.material.tan_phi_max = tphi;
     sp.threads = o.threads;
     sp.seed = static_cast<std::uint64_t>(s);
     ryudo::coupling::Specimen S = ryudo::coupling::build_specimen(sp);
@@ -168,49 +221,8 @@ int run_case() {
              T.mean, tau_t, T.mean / tau_t - 1.0, o.tol_tau, pass_T ? "PASS" : "FAIL");
   fmt::print("κ = contact_G_factor = {}, μ_r = rolling_friction = {}{}; CPU {:.1f} s\n", ryudo::coupling::exact_number(kappa),
              ryudo::coupling::exact_number(mu_r), set_tphi ? ", tan_phi_max = " + ryudo::coupling::exact_number(tphi) : std::string(), cpu);
-  // the calibration file
-  const std::filesystem::path gp = o.write_ground.empty() ? std::filesystem::path(o.case_file).parent_path() / "ground.toml"
-                                                          : std::filesystem::path(o.write_ground);
-  ryudo::io::GroundFile g;
-  if (std::filesystem::exists(gp)) g = ryudo::io::read_ground(gp);
-  g.case_file = o.case_file;
-  ryudo::io::GroundCalibration e;
-  e.material = o.name;
-  e.law = em.law.value_or("iwan_sand");
-  e.radius = lm.radius_m.value_or(0.3);
-  e.sigma_v = sig;
-  for (int s = 1; s <= static_cast<int>(all.size()); ++s) e.seeds.push_back(s);
-  e.commit = [] {
-    std::string c;
-    if (FILE* f = popen("git describe --always --dirty 2>/dev/null", "r")) {
-      char buf[128];
-      while (fgets(buf, sizeof buf, f)) c += buf;
-      pclose(f);
-    }
-    while (!c.empty() && (c.back() == '\n' || c.back() == ' ')) c.pop_back();
-    return c.empty() ? std::string("unknown") : c;
-  }();
-  {
-    char buf[32];
-    const std::time_t now = std::time(nullptr);
-    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-    e.date = buf;
-  }
-  e.cpu_s = cpu;
-  e.set.push_back({"contact_G_factor", kappa, 0});
-  if (lm.kn_N_per_m) e.set.push_back({"kn_N_per_m", *lm.kn_N_per_m, 0});
-  if (lm.rolling_friction || o.mu_r >= 0) e.set.push_back({"rolling_friction", mu_r, 0});
-  if (set_tphi) e.set.push_back({"tan_phi_max", tphi, 0});
-  e.target_G = G_t;
-  e.target_tau = tau_t;
-  e.G_mean = G.mean;
-  e.G_se = G.se;
-  e.tau_mean = T.mean;
-  e.tau_se = T.se;
-  if (lm.porosity) e.conditions.push_back({"porosity", {*lm.porosity}, std::nullopt, std::nullopt, ryudo::coupling::exact_number(*lm.porosity), 0});
-  ryudo::io::put_calibration(g, e);
-  ryudo::write_file_atomic(gp, ryudo::io::ground_toml(g));
-  fmt::print("wrote {} (material {}, radius {} m)\n", gp.string(), o.name, e.radius);
+  write_ground_entry(em, lm, kappa, mu_r, set_tphi ? std::optional<double>(tphi) : std::nullopt, static_cast<int>(all.size()), G,
+                     T, cpu);
   return pass ? 0 : 1;
 }
 
@@ -234,100 +246,115 @@ Material load(const std::string& file, std::string& name, Opts& opt) {
 
 // The DEM stages: the specimen file's geometry and test; the material from the specimen file
 // (Table 2) or, with --material, from the layer (its law keys, σ_v = σ_ini, γ_t).
-int run_dem(const Material& m, const std::string& name, double alpha0, double beta, double gamma_tv) {
-  using namespace ryudo::coupling;
+using namespace ryudo::coupling;
+
+// The law of a layer from --material for the DEM specimen (its contact keys, the 0-D material's G, K, τ_max, σ_ini).
+ryudo::dem::EsLawInput layer_law(const ryudo::io::ElementMaterial& mt, const Material& m, const std::string& name) {
+  ryudo::dem::EsLawInput e;
+  e.kn = mt.kn_N_per_m;
+  e.kt = mt.kt_N_per_m;
+  e.friction_deg = mt.friction_deg;
+  e.contact_G_factor = mt.contact_G_factor;
+  e.tan_phi_max = mt.tan_phi_max;
+  e.r_min = mt.r_min;
+  e.iwan_elements = mt.iwan_elements;
+  e.iwan = mt.iwan.value_or(e.iwan);
+  e.m_v = mt.m_v.value_or(e.m_v);
+  e.energy = mt.energy.value_or(e.energy);
+  e.contact_area = mt.contact_area.value_or(e.contact_area);
+  e.shear_update = mt.shear_update.value_or(e.shear_update);
+  e.eq10_energy = mt.eq10_energy.value_or(e.eq10_energy);
+  e.negative_u = mt.negative_u.value_or(e.negative_u);
+  e.shear_cap = mt.shear_cap.value_or(e.shear_cap);
+  if (!e.kn) throw ryudo::InputError(o.material, "materials." + name + ".kn_N_per_m", "missing", "the layer's K_n (ryudo params)");
+  if (!e.friction_deg) e.friction_deg = 30.0;  // the case schema's default
+  e.G = m.G0;
+  e.K = m.K;
+  if (m.K_pp > 0) e.K_pp = m.K_pp;
+  e.tau_max = m.tau_max;
+  e.sigma_ini = m.sigma_ini;
+  return e;
+}
+
+// The specimen case of --dem with the command's settings (threads, cycle cap, radius, the layer of --material, α, β,
+// γ_tv, κ, μ_r); `src` names it in messages, `file_cycles` is the file's own cycle cap.
+SimpleShearCase dem_case(const Material& m, const std::string& name, double alpha0, double beta, double gamma_tv,
+                         std::string& src, int& file_cycles) {
   SimpleShearCase c = read_simple_shear_case(o.dem);
   // --write-specimen writes the specimen file's [material] keys: a layer from --material has other keys
   // (its K_n, G, K, τ_max, friction, options) that the specimen file would not carry
   if (!o.write_specimen.empty() && !o.material.empty())
     throw ryudo::InputError("", "--write-specimen", "given with --material " + o.material,
                             "--write-specimen for the specimen file's own material only (the layer's keys are not written; use --write)");
-  const int file_cycles = c.max_cycles;
+  file_cycles = c.max_cycles;
   c.spec.threads = o.threads;
   c.max_cycles = o.dem_cycles;
   if (o.radius > 0) c.spec.radius = o.radius;
-  std::string src = o.dem;
+  src = o.dem;
   if (!o.material.empty()) {
     const ryudo::io::ElementMaterial mt = ryudo::io::read_element_material(o.material, name);
-    auto& v = c.spec.values;
-    v.clear();
-    c.spec.options.clear();
-    const std::pair<const char*, const std::optional<double>*> nums[] = {
-        {"kn_N_per_m", &mt.kn_N_per_m},   {"kt_N_per_m", &mt.kt_N_per_m}, {"friction_deg", &mt.friction_deg},
-        {"contact_G_factor", &mt.contact_G_factor}, {"tan_phi_max", &mt.tan_phi_max}, {"r_min", &mt.r_min},
-        {"iwan_elements", &mt.iwan_elements}};
-    for (const auto& [k, x] : nums)
-      if (*x) v[k] = **x;
-    const std::pair<const char*, const std::optional<std::string>*> opts[] = {
-        {"iwan", &mt.iwan}, {"m_v", &mt.m_v}, {"energy", &mt.energy}, {"contact_area", &mt.contact_area},
-        {"shear_update", &mt.shear_update}, {"eq10_energy", &mt.eq10_energy}};
-    for (const auto& [k, x] : opts)
-      if (*x) c.spec.options[k] = **x;
-    if (mt.negative_u) c.spec.options["negative_u"] = *mt.negative_u ? "true" : "false";
-    if (mt.shear_cap) c.spec.options["shear_cap"] = *mt.shear_cap ? "true" : "false";
-    if (!v.count("kn_N_per_m"))
-      throw ryudo::InputError(o.material, "materials." + name + ".kn_N_per_m", "missing", "the layer's K_n (ryudo params)");
-    if (!v.count("friction_deg")) v["friction_deg"] = 30.0;  // the case schema's default
+    c.spec.material = layer_law(mt, m, name);
     c.spec.rolling_friction = mt.rolling_friction.value_or(0.0);
     c.spec.unit_weight = mt.unit_weight_N_per_m3.value_or(c.spec.unit_weight);
     c.spec.sigma_v = m.sigma_ini;
-    v["G_Pa"] = m.G0;
-    v["K_Pa"] = m.K;
-    if (m.K_pp > 0) v["K_pp_Pa"] = m.K_pp;
-    v["tau_max_Pa"] = m.tau_max;
-    v["sigma_ini_Pa"] = m.sigma_ini;
     src = o.material + " [materials." + name + "] in " + o.dem;
   }
-  c.spec.values["beta"] = beta;
-  c.spec.values["alpha"] = alpha0;
-  c.spec.values["gamma_tv"] = gamma_tv;
-  if (o.kappa > 0) c.spec.values["contact_G_factor"] = o.kappa;
+  c.spec.material.beta = beta;
+  c.spec.material.alpha = alpha0;
+  c.spec.material.gamma_tv = gamma_tv;
+  if (o.kappa > 0) c.spec.material.contact_G_factor = o.kappa;
   if (o.mu_r >= 0) c.spec.rolling_friction = o.mu_r;
-  const double kappa_in = c.spec.values.count("contact_G_factor") ? c.spec.values.at("contact_G_factor") : 1.0;
-  fmt::print("calibrate --dem {}: {} m × {} m, R̄ = {} m, n = {}, σ_v = {:.6g} Pa, K_n = {:.4g} N/m, static friction {}°, "
-             "κ = {:g}, μ_r = {:g}, γ_tv = {:g}, {} Hz, cycle cap {}\n",
-             src, c.spec.width, c.spec.height, c.spec.radius, c.spec.porosity, c.spec.sigma_v, c.spec.values.at("kn_N_per_m"),
-             c.spec.values.at("friction_deg"), kappa_in, c.spec.rolling_friction, gamma_tv, c.frequency, c.max_cycles);
-  int rc = 0;
-  std::string snip_extra;
-  if (o.dem_stage != "alpha") {
-    fmt::print("micro–macro (drained monotonic, iwan_dry, {:g} /s to γ = {:g}; G {}{}):\n", c.monotonic_rate, c.monotonic_gamma,
-               c.g_measure == "small_cycles"
-                   ? fmt::format("from 3 small cycles of γ_a = {:g} at {:g} Hz (loop secant; target: the backbone's secant there)",
-                                 c.small_amplitude, c.small_frequency)
-                   : fmt::format("fitted over γ in [{:g}, {:g}]", c.g_fit_lo, c.g_fit_hi),
-               o.seeds > 1 ? fmt::format("; means over seeds {}–{}, ± se of the mean", c.spec.seed, c.spec.seed + o.seeds - 1) : "");
-    fmt::print("{:>4} {:>8} {:>7} {:>11} {:>9} {:>11} {:>11} {:>10} {:>10} {:>7}\n", "run", "κ", "μ_r", "G_Pa", "± se", "G_target",
-               "τ_peak_Pa", "γ_peak", "K_oed_Pa", "wall_s");
-    int k = 0;
-    const auto mm = calibrate_micro_macro(c, o.tol_G, o.tol_tau, o.max_runs, o.mu_r_max, [&](const MicroMacroStep& s) {
-      fmt::print("{:>4} {:>8.4g} {:>7.4g} {:>11.4g} {:>9.2g} {:>11.4g} {:>11.4g} {:>10.3e} {:>10.4g} {:>7.1f}{}\n", ++k, s.kappa,
-                 s.mu_r, s.G_Pa, s.G_se_Pa, s.G_target_Pa, s.tau_peak_Pa, s.gamma_at_peak, s.K_oed_Pa, s.wall_s,
-                 s.fit_ok ? "" : "  (fit not ok)");
-      std::fflush(stdout);
-    }, o.seeds);
-    fmt::print("{:<28} {:>12} {:>12} {:>8} {:>10} {}\n", "quantity", "measured", "target", "error", "tolerance", "status");
-    if (!mm.steps.empty()) {
-      const auto& s = mm.steps.back();
-      const double eG = s.G_Pa / s.G_target_Pa - 1, eT = s.tau_peak_Pa / mm.tau_target_Pa - 1, eM = s.K_oed_Pa / mm.M_target_Pa - 1;
-      fmt::print("{:<28} {:>12.4g} {:>12.4g} {:>+8.3f} {:>10g} {}\n", "G (window fit) [Pa]", s.G_Pa, s.G_target_Pa, eG, o.tol_G,
-                 std::fabs(eG) <= o.tol_G ? "PASS" : "FAIL");
-      fmt::print("{:<28} {:>12.4g} {:>12.4g} {:>+8.3f} {:>10g} {}\n", "tau_peak [Pa]", s.tau_peak_Pa, mm.tau_target_Pa, eT,
-                 o.tol_tau, std::fabs(eT) <= o.tol_tau ? "PASS" : "FAIL");
-      fmt::print("{:<28} {:>12.4g} {:>12.4g} {:>+8.3f} {:>10} {}\n", "K_oed vs K+4G/3 [Pa]", s.K_oed_Pa, mm.M_target_Pa, eM, "-",
-                 "INFO (K_n kept)");
-    }
-    if (!mm.message.empty()) fmt::print("calibrate --dem: micro–macro: {}\n", mm.message);
-    fmt::print("micro–macro result: contact_G_factor = {}, rolling_friction = {} ({})\n", exact_number(mm.kappa),
-               exact_number(mm.mu_r), mm.ok ? "PASS" : "FAIL");
-    if (!mm.ok) rc = 1;
-    c.spec.values["contact_G_factor"] = mm.kappa;
-    c.spec.rolling_friction = mm.mu_r;
-    snip_extra = fmt::format("# micro–macro: contact_G_factor = {}, rolling_friction = {} ({})\n", exact_number(mm.kappa),
-                             exact_number(mm.mu_r), mm.ok ? "PASS" : "FAIL");
-    if (o.dem_stage == "micro") return rc;
+  return c;
+}
+
+// The micro–macro stage (κ, μ_r on the drained monotonic test); sets them in `c`. Returns 0 when it passed.
+int micro_macro_stage(SimpleShearCase& c, std::string& snip_extra) {
+  fmt::print("micro–macro (drained monotonic, iwan_dry, {:g} /s to γ = {:g}; G {}{}):\n", c.monotonic_rate, c.monotonic_gamma,
+             c.g_measure == "small_cycles"
+                 ? fmt::format("from 3 small cycles of γ_a = {:g} at {:g} Hz (loop secant; target: the backbone's secant there)",
+                               c.small_amplitude, c.small_frequency)
+                 : fmt::format("fitted over γ in [{:g}, {:g}]", c.g_fit_lo, c.g_fit_hi),
+             o.seeds > 1 ? fmt::format("; means over seeds {}–{}, ± se of the mean", c.spec.seed, c.spec.seed + o.seeds - 1) : "");
+  fmt::print("{:>4} {:>8} {:>7} {:>11} {:>9} {:>11} {:>11} {:>10} {:>10} {:>7}\n", "run", "κ", "μ_r", "G_Pa", "± se", "G_target",
+             "τ_peak_Pa", "γ_peak", "K_oed_Pa", "wall_s");
+  int k = 0;
+  const auto mm = calibrate_micro_macro(c, o.tol_G, o.tol_tau, o.max_runs, o.mu_r_max, [&](const MicroMacroStep& s) {
+    fmt::print("{:>4} {:>8.4g} {:>7.4g} {:>11.4g} {:>9.2g} {:>11.4g} {:>11.4g} {:>10.3e} {:>10.4g} {:>7.1f}{}\n", ++k, s.kappa,
+               s.mu_r, s.G_Pa, s.G_se_Pa, s.G_target_Pa, s.tau_peak_Pa, s.gamma_at_peak, s.K_oed_Pa, s.wall_s,
+               s.fit_ok ? "" : "  (fit not ok)");
+    std::fflush(stdout);
+  }, o.seeds);
+  fmt::print("{:<28} {:>12} {:>12} {:>8} {:>10} {}\n", "quantity", "measured", "target", "error", "tolerance", "status");
+  if (!mm.steps.empty()) {
+    const auto& s = mm.steps.back();
+    const double eG = s.G_Pa / s.G_target_Pa - 1, eT = s.tau_peak_Pa / mm.tau_target_Pa - 1, eM = s.K_oed_Pa / mm.M_target_Pa - 1;
+    fmt::print("{:<28} {:>12.4g} {:>12.4g} {:>+8.3f} {:>10g} {}\n", "G (window fit) [Pa]", s.G_Pa, s.G_target_Pa, eG, o.tol_G,
+               std::fabs(eG) <= o.tol_G ? "PASS" : "FAIL");
+    fmt::print("{:<28} {:>12.4g} {:>12.4g} {:>+8.3f} {:>10g} {}\n", "tau_peak [Pa]", s.tau_peak_Pa, mm.tau_target_Pa, eT,
+               o.tol_tau, std::fabs(eT) <= o.tol_tau ? "PASS" : "FAIL");
+    fmt::print("{:<28} {:>12.4g} {:>12.4g} {:>+8.3f} {:>10} {}\n", "K_oed vs K+4G/3 [Pa]", s.K_oed_Pa, mm.M_target_Pa, eM, "-",
+               "INFO (K_n kept)");
   }
-  const double kappa = c.spec.values.count("contact_G_factor") ? c.spec.values.at("contact_G_factor") : 1.0;
+  if (!mm.message.empty()) fmt::print("calibrate --dem: micro–macro: {}\n", mm.message);
+  fmt::print("micro–macro result: contact_G_factor = {}, rolling_friction = {} ({})\n", exact_number(mm.kappa),
+             exact_number(mm.mu_r), mm.ok ? "PASS" : "FAIL");
+  c.spec.material.contact_G_factor = mm.kappa;
+  c.spec.rolling_friction = mm.mu_r;
+  snip_extra = fmt::format("# micro–macro: contact_G_factor = {}, rolling_friction = {} ({})\n", exact_number(mm.kappa),
+                           exact_number(mm.mu_r), mm.ok ? "PASS" : "FAIL");
+  return mm.ok ? 0 : 1;
+}
+
+// " [ N_L per seed ]; sd, se" of a seed set (a seed not liquefied in `cap` cycles: "> cap").
+std::string seed_line(const std::vector<CyclicResult>& runs, const SeedStats& st, int cap) {
+  std::string per;
+  for (const auto& x : runs) per += x.liquefied ? fmt::format(" {:g}", x.N_L) : fmt::format(" >{}", cap);
+  return fmt::format(" [{} ]; sd {:.3g}, se {:.3g}{}", per, st.sd, st.se,
+                     st.censored ? fmt::format(", {} censored at {}: mean is a lower bound", st.censored, cap) : "");
+}
+
+// The α stage: the cyclic test at R_L20 from α0 to N_L = N20 ± N_tol, printed run by run, then the result table.
+AlphaDemResult alpha_stage(const SimpleShearCase& c, double alpha0, double beta, double kappa) {
   const std::string seed_list =
       o.seeds == 1 ? fmt::format("seed {}", c.spec.seed)
                    : fmt::format("seeds {}–{} (mean N_L; a seed not liquefied in {} cycles counts at the cap)", c.spec.seed,
@@ -337,19 +364,13 @@ int run_dem(const Material& m, const std::string& name, double alpha0, double be
   fmt::print("{:>4} {:>10} {:>7} {:>17} {:>7} {:>8} {:>8}{}\n", "run", "α", "N_L", "criterion", "half", "sim_s", "wall_s",
              o.seeds > 1 ? "  N_L per seed; sd, se" : "");
   int k = 0;
-  auto seed_line = [&](const std::vector<CyclicResult>& runs, const SeedStats& st) {
-    std::string per;
-    for (const auto& x : runs) per += x.liquefied ? fmt::format(" {:g}", x.N_L) : fmt::format(" >{}", c.max_cycles);
-    return fmt::format(" [{} ]; sd {:.3g}, se {:.3g}{}", per, st.sd, st.se,
-                       st.censored ? fmt::format(", {} censored at {}: mean is a lower bound", st.censored, c.max_cycles) : "");
-  };
   const auto ad = calibrate_alpha_dem(
       c, o.R_L20, o.N20, o.N_tol, alpha0, o.max_runs,
       [&](const AlphaDemStep& s) {
         fmt::print("{:>4} {:>10.5g} {:>7} {:>17} {:>7} {:>8.2f} {:>8.1f}{}\n", ++k, s.alpha,
                    s.N_L < 0 ? std::string("none")
                              : fmt::format("{}{:g}", s.stats.lower_bound ? "≥" : "", o.seeds == 1 ? s.N_L : std::round(s.N_L * 100) / 100),
-                   s.criterion, s.half_cycles, s.sim_s, s.wall_s, o.seeds > 1 ? seed_line(s.runs, s.stats) : "");
+                   s.criterion, s.half_cycles, s.sim_s, s.wall_s, o.seeds > 1 ? seed_line(s.runs, s.stats, c.max_cycles) : "");
         std::fflush(stdout);
       },
       o.seeds);
@@ -366,60 +387,71 @@ int run_dem(const Material& m, const std::string& name, double alpha0, double be
         break;
       }
   if (!ad.message.empty()) fmt::print("calibrate --dem: {}\n", ad.message);
-  if (!ad.ok) rc = 1;
+  return ad;
+}
+
+// The --check-csr runs at the α found; returns their lines for the snippet (after the seed line of the fit).
+std::string check_stage(const SimpleShearCase& c, const AlphaDemResult& ad) {
   std::string checks;
   if (o.seeds > 1)
     for (const auto& s : ad.steps)
       if (s.alpha == ad.alpha) {
         checks += fmt::format("# N_L({:g}) per seed {}–{}:{}\n", o.R_L20, c.spec.seed, c.spec.seed + o.seeds - 1,
-                              seed_line(s.runs, s.stats));
+                              seed_line(s.runs, s.stats, c.max_cycles));
         break;
       }
-  if (!o.check_csr.empty()) {
-    SimpleShearSpec s = c.spec;
-    s.values["alpha"] = ad.alpha;
-    double prev = -1, prev_csr = 0;
-    bool prev_censored = false;
-    for (double csr : o.check_csr) {
-      if (o.seeds == 1) {
-        Specimen S = build_specimen(s);
-        const auto cy = run_cyclic(S, csr, c.frequency, c.max_cycles);
-        const std::string N = cy.liquefied ? fmt::format("{:g}", cy.N_L) : fmt::format("> {}", c.max_cycles);
-        fmt::print("check: α = {:.5g}, CSR {:g}: N_L {} ({}), {:.2f} s simulated, wall {:.1f} s\n", ad.alpha, csr, N,
-                   cy.liquefied ? cy.criterion : "none", cy.sim_s, cy.wall_s);
-        checks += fmt::format("# check: N_L({:g}) = {}\n", csr, N);
-        const double Nn = cy.liquefied ? cy.N_L : 1e9;
-        if (prev > 0 && csr > prev_csr)
-          fmt::print("check: CSR {:g} liquefies in fewer cycles than CSR {:g}: {} ({} vs {})\n", csr, prev_csr,
-                     Nn < prev ? "PASS" : "FAIL", N, prev >= 1e9 ? "none" : fmt::format("{:g}", prev));
-        prev = Nn;
-        prev_csr = csr;
-        continue;
-      }
-      const auto cs = run_cyclic_seeds(s, o.seeds, csr, c.frequency, c.max_cycles, [&](std::uint64_t seed, const CyclicResult& cy) {
-        fmt::print("check: α = {:.5g}, CSR {:g}, seed {}: N_L {} ({}), {:.2f} s simulated, wall {:.1f} s\n", ad.alpha, csr, seed,
-                   cy.liquefied ? fmt::format("{:g}", cy.N_L) : fmt::format("> {}", c.max_cycles),
-                   cy.liquefied ? cy.criterion : "none", cy.sim_s, cy.wall_s);
-        std::fflush(stdout);
-      });
-      const bool any = cs.stats.liquefied() > 0;
-      const std::string N = any ? fmt::format("{}{:.4g}", cs.stats.lower_bound ? "≥ " : "", cs.stats.mean)
-                                : fmt::format("> {}", c.max_cycles);
-      fmt::print("check: α = {:.5g}, CSR {:g}: mean N_L {} over {} seeds;{} ({:.0f} s wall)\n", ad.alpha, csr, N, o.seeds,
-                 seed_line(cs.runs, cs.stats), cs.wall_s);
-      checks += fmt::format("# check: mean N_L({:g}) = {} over seeds {}–{}:{}\n", csr, N, c.spec.seed,
-                            c.spec.seed + o.seeds - 1, seed_line(cs.runs, cs.stats));
-      const double Nn = any ? cs.stats.mean : 1e9;
-      // the higher CSR's mean must be a true mean (no censored seed) and below the lower CSR's (a lower bound suffices there)
+  if (o.check_csr.empty()) return checks;
+  SimpleShearSpec s = c.spec;
+  s.material.alpha = ad.alpha;
+  double prev = -1, prev_csr = 0;
+  bool prev_censored = false;
+  for (double csr : o.check_csr) {
+    if (o.seeds == 1) {
+      Specimen S = build_specimen(s);
+      const auto cy = run_cyclic(S, csr, c.frequency, c.max_cycles);
+      const std::string N = cy.liquefied ? fmt::format("{:g}", cy.N_L) : fmt::format("> {}", c.max_cycles);
+      fmt::print("check: α = {:.5g}, CSR {:g}: N_L {} ({}), {:.2f} s simulated, wall {:.1f} s\n", ad.alpha, csr, N,
+                 cy.liquefied ? cy.criterion : "none", cy.sim_s, cy.wall_s);
+      checks += fmt::format("# check: N_L({:g}) = {}\n", csr, N);
+      const double Nn = cy.liquefied ? cy.N_L : 1e9;
       if (prev > 0 && csr > prev_csr)
-        fmt::print("check: CSR {:g} liquefies in fewer cycles than CSR {:g} (seed means): {} ({} vs {}{})\n", csr, prev_csr,
-                   Nn < prev && cs.stats.censored == 0 ? "PASS" : "FAIL", N, prev_censored ? "≥ " : "",
-                   prev >= 1e9 ? "none" : fmt::format("{:.4g}", prev));
+        fmt::print("check: CSR {:g} liquefies in fewer cycles than CSR {:g}: {} ({} vs {})\n", csr, prev_csr,
+                   Nn < prev ? "PASS" : "FAIL", N, prev >= 1e9 ? "none" : fmt::format("{:g}", prev));
       prev = Nn;
       prev_csr = csr;
-      prev_censored = cs.stats.censored > 0;
+      continue;
     }
+    const auto cs = run_cyclic_seeds(s, o.seeds, csr, c.frequency, c.max_cycles, [&](std::uint64_t seed, const CyclicResult& cy) {
+      fmt::print("check: α = {:.5g}, CSR {:g}, seed {}: N_L {} ({}), {:.2f} s simulated, wall {:.1f} s\n", ad.alpha, csr, seed,
+                 cy.liquefied ? fmt::format("{:g}", cy.N_L) : fmt::format("> {}", c.max_cycles),
+                 cy.liquefied ? cy.criterion : "none", cy.sim_s, cy.wall_s);
+      std::fflush(stdout);
+    });
+    const bool any = cs.stats.liquefied() > 0;
+    const std::string N = any ? fmt::format("{}{:.4g}", cs.stats.lower_bound ? "≥ " : "", cs.stats.mean)
+                              : fmt::format("> {}", c.max_cycles);
+    fmt::print("check: α = {:.5g}, CSR {:g}: mean N_L {} over {} seeds;{} ({:.0f} s wall)\n", ad.alpha, csr, N, o.seeds,
+               seed_line(cs.runs, cs.stats, c.max_cycles), cs.wall_s);
+    checks += fmt::format("# check: mean N_L({:g}) = {} over seeds {}–{}:{}\n", csr, N, c.spec.seed,
+                          c.spec.seed + o.seeds - 1, seed_line(cs.runs, cs.stats, c.max_cycles));
+    const double Nn = any ? cs.stats.mean : 1e9;
+    // the higher CSR's mean must be a true mean (no censored seed) and below the lower CSR's (a lower bound suffices there)
+    if (prev > 0 && csr > prev_csr)
+      fmt::print("check: CSR {:g} liquefies in fewer cycles than CSR {:g} (seed means): {} ({} vs {}{})\n", csr, prev_csr,
+                 Nn < prev && cs.stats.censored == 0 ? "PASS" : "FAIL", N, prev_censored ? "≥ " : "",
+                 prev >= 1e9 ? "none" : fmt::format("{:.4g}", prev));
+    prev = Nn;
+    prev_csr = csr;
+    prev_censored = cs.stats.censored > 0;
   }
+  return checks;
+}
+
+// The outputs of --dem: <out>/calibrate/<name>_dem.toml, --write (appended per material), --write-specimen (only when
+// the calibration passed), the --set lines.
+void write_dem_outputs(const SimpleShearCase& c, const std::string& name, const AlphaDemResult& ad, double beta,
+                       double gamma_tv, double kappa, int file_cycles, const std::string& snip_extra,
+                       const std::string& checks, int rc) {
   std::string snip = fmt::format(
       "# ryudo calibrate --dem{}: DEM cyclic simple shear ({} m x {} m, R = {} m, {} Hz), beta from the 0-D fit\n"
       "# {}N_L({:g}) = {:.4g} (target {:g} +- {:g}); status {}; contact_G_factor {}, rolling_friction {} in the specimen\n{}{}"
@@ -473,6 +505,28 @@ int run_dem(const Material& m, const std::string& name, double alpha0, double be
              "--set materials.{0}.rolling_friction={4}\n",
              name, exact_number(ad.alpha), exact_number(beta), exact_number(kappa), exact_number(c.spec.rolling_friction));
   ryudo::log::info("calibrate --dem: {}", path.string());
+}
+
+int run_dem(const Material& m, const std::string& name, double alpha0, double beta, double gamma_tv) {
+  std::string src;
+  int file_cycles = 0;
+  SimpleShearCase c = dem_case(m, name, alpha0, beta, gamma_tv, src, file_cycles);
+  const double kappa_in = c.spec.material.contact_G_factor.value_or(1.0);
+  fmt::print("calibrate --dem {}: {} m × {} m, R̄ = {} m, n = {}, σ_v = {:.6g} Pa, K_n = {:.4g} N/m, static friction {}°, "
+             "κ = {:g}, μ_r = {:g}, γ_tv = {:g}, {} Hz, cycle cap {}\n",
+             src, c.spec.width, c.spec.height, c.spec.radius, c.spec.porosity, c.spec.sigma_v, c.spec.material.kn.value(),
+             c.spec.material.friction_deg.value(), kappa_in, c.spec.rolling_friction, gamma_tv, c.frequency, c.max_cycles);
+  int rc = 0;
+  std::string snip_extra;
+  if (o.dem_stage != "alpha") {
+    rc = micro_macro_stage(c, snip_extra);
+    if (o.dem_stage == "micro") return rc;
+  }
+  const double kappa = c.spec.material.contact_G_factor.value_or(1.0);
+  const AlphaDemResult ad = alpha_stage(c, alpha0, beta, kappa);
+  if (!ad.ok) rc = 1;
+  const std::string checks = check_stage(c, ad);
+  write_dem_outputs(c, name, ad, beta, gamma_tv, kappa, file_cycles, snip_extra, checks, rc);
   return rc;
 }
 

@@ -74,238 +74,269 @@ std::vector<double> parse_list(const std::string& s) {
   return v;
 }
 
+using namespace ryudo::coupling;
+
+// One `ryudo element --dem` run: the specimen case with the command's settings, the 0-D driver's material beside it,
+// the output folder, and the two tables it writes (dem_summary.csv, dem_seeds.csv with K > 1 seeds).
+struct DemElement {
+  SimpleShearCase c;
+  std::filesystem::path dir;
+  Material m0;
+  Options op0;
+  int K = 1;
+  std::string summary, seeds_csv;
+
+  // a dem_seeds.csv row: the seed statistics of one radius and test; a seed that does not liquefy within max_cycles
+  // enters N_L at the cap (censored; the mean is then a lower bound)
+  void stats_row(double R, const char* test, const std::string& csr, const SeedStats& st, const char* q) {
+    seeds_csv += fmt::format("{},{},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{}\n", R, test, csr, st.n,
+                             c.spec.seed, st.liquefied(), st.censored, st.mean, st.sd, st.se, st.median, st.min, st.max, q);
+  }
+  void write_samples(const std::string& name, const std::vector<ShearSample>& v) const {
+    std::string csv = "t_s,gamma,tau_Pa,sigma_v_Pa,ru,height_m,half_cycle\n";
+    for (const auto& x : v)
+      csv += fmt::format("{:.6f},{:.8e},{:.6e},{:.6e},{:.6e},{:.6f},{}\n", x.t, x.gamma, x.tau, x.sigma_v, x.ru, x.height,
+                         x.half_cycle);
+    ryudo::write_file_atomic(dir / name, csv);
+  }
+  // the first seed's records under the usual names (tools/fig_element_dem.py), the others in seed<k>/
+  std::string seed_dir(std::uint64_t seed) const { return seed == c.spec.seed ? std::string() : fmt::format("seed{}/", seed); }
+  std::string seed_tag(std::uint64_t seed) const { return K > 1 ? fmt::format(" seed {}", seed) : std::string(); }
+
+  void monotonic(double R, const std::string& rt);
+  void small(double R, const std::string& rt);
+  void cyclic(double R, const std::string& rt);
+};
+
+// The drained monotonic test (the law's iwan_dry twin) of each seed at radius R, and its seed statistics.
+void DemElement::monotonic(double R, const std::string& rt) {
+  std::vector<double> Gs, Ts;
+  for (int i = 0; i < K; ++i) {
+    SimpleShearSpec dry = c.spec;
+    dry.radius = R;
+    dry.seed = c.spec.seed + static_cast<std::uint64_t>(i);
+    dry.law = "iwan_dry";
+    Specimen S = build_specimen(dry);
+    const auto r = run_monotonic(S, c.monotonic_gamma, c.monotonic_rate, 20, c.g_fit_lo, c.g_fit_hi);
+    const double Gt = backbone_window_modulus(r.samples, r.samples.front().gamma, c.g_fit_lo, c.g_fit_hi, m0.G0, m0.tau_max);
+    fmt::print("DEM monotonic R = {} m{}: {} discs, porosity {:.4f}, K_oed {:.4g} Pa, G {:.4g} ± {:.2g} Pa over γ in [{:g}, {:g}] "
+               "({} points{}; the backbone's {:.4g} Pa), τ_peak {:.4g} Pa at γ = {:.3e} (τ_max {:.4g} Pa); "
+               "Iwan equilibrium unbalanced {:.2e}; wall {:.1f} s (build {:.1f} s)\n",
+               R, seed_tag(dry.seed), S.discs, S.porosity, S.K_oed_Pa, r.fit.G_Pa, r.fit.se_Pa, c.g_fit_lo, c.g_fit_hi,
+               r.fit.points, r.fit.ok ? "" : ": NOT OK, " + r.fit.why, Gt, r.tau_peak_Pa, r.gamma_at_peak, m0.tau_max,
+               S.iwan_equilibrium_ratio, r.wall_s, S.wall_s);
+    std::fflush(stdout);
+    summary += fmt::format("{},monotonic,,{},{:.5f},,,,,,,{:.6e},{:.6e},{:.6e},{:.4f},{:.2f},,,,,,,{}\n", R, S.discs,
+                           S.porosity, r.G_Pa, r.tau_peak_Pa, S.K_oed_Pa, S.model.time(), r.wall_s + S.wall_s, dry.seed);
+    write_samples(seed_dir(dry.seed) + "dem_monotonic_" + rt + ".csv", r.samples);
+    if (r.fit.ok) Gs.push_back(r.G_Pa);
+    Ts.push_back(r.tau_peak_Pa);
+  }
+  if (K > 1) {
+    const SeedStats g = sample_stats(Gs), t = sample_stats(Ts);
+    fmt::print("DEM monotonic R = {} m, {} seeds: G mean {:.4g} Pa (sd {:.2g}, se {:.2g}; {} usable fits), τ_peak mean {:.4g} Pa "
+               "(sd {:.2g}, se {:.2g})\n",
+               R, K, g.mean, g.sd, g.se, g.n, t.mean, t.sd, t.se);
+    stats_row(R, "monotonic", "", g, "G_Pa");
+    stats_row(R, "monotonic", "", t, "tau_peak_Pa");
+  }
+}
+
+// Small strain-controlled cycles about the consolidated state (drained: the law's iwan_dry twin) at each amplitude,
+// beside the first loading of the monotonic test at the same strain (its secant τ(γ_a)/γ_a).
+void DemElement::small(double R, const std::string& rt) {
+  // small strain-controlled cycles about the consolidated state (drained: the law's iwan_dry twin),
+  // beside the first loading of the monotonic test at the same strain (its secant τ(γ_a)/γ_a)
+  std::vector<std::vector<double>> Gs(o.small_amplitudes.size()), Gf(o.small_amplitudes.size()), Gi(o.small_amplitudes.size()),
+      Gm(o.small_amplitudes.size());
+  for (int i = 0; i < K; ++i) {
+    SimpleShearSpec dry = c.spec;
+    dry.radius = R;
+    dry.seed = c.spec.seed + static_cast<std::uint64_t>(i);
+    dry.law = "iwan_dry";
+    Specimen base = build_specimen(dry);
+    std::size_t ncont = 0;
+    {
+      const Specimen probe = base;  // Model::contacts() moves later steps at round-off: read it on a copy
+      for (const auto& cr : probe.model.contacts())
+        if (cr.id_j >= 0) ++ncont;
+    }
+    fmt::print("DEM specimen R = {} m{}: {} discs, disc–disc coordination 2C/N {:.3f} after consolidation ({:.2f} s)\n", R,
+               seed_tag(dry.seed), base.discs, 2.0 * ncont / base.discs, base.consolidation_s);
+    Specimen M = base;
+    const auto mono = run_monotonic(M, std::max(c.g_fit_hi, 2.0 * o.small_amplitudes.back()), c.monotonic_rate, 5, c.g_fit_lo,
+                                    c.g_fit_hi);
+    write_samples(seed_dir(dry.seed) + "dem_small_monotonic_" + rt + ".csv", mono.samples);
+    for (std::size_t a = 0; a < o.small_amplitudes.size(); ++a) {
+      const double ga = o.small_amplitudes[a];
+      Specimen S = base;
+      const auto r = run_small_cycles(S, ga, o.small_cycles, o.small_frequency);
+      // first loading: mean τ − τ_0 over the monotonic samples within ±10 % of γ_a, over γ_a
+      double st = 0, sg = 0;
+      int ns = 0;
+      const double g0 = mono.samples.front().gamma, tau0 = mono.samples.front().tau;
+      for (const auto& x : mono.samples)
+        if (std::fabs(x.gamma - g0 - ga) <= 0.1 * ga) { st += x.tau - tau0; sg += x.gamma - g0; ++ns; }
+      const double gfirst = ns > 0 && sg > 0 ? st / sg : 0.0;
+      const double Gt = m0.G0 / (1.0 + ga / (m0.tau_max / m0.G0));
+      fmt::print("DEM small cycles R = {} m{}: {} discs, γ_a {:.3g}, {} cycles at {:g} Hz: G_secant {:.4g} Pa, damping {:.3f}, "
+                 "σ_v {:.4g} Pa; interior strain {:.3g} of the imposed {:.3g} (peak to peak), G over it {:.4g} Pa; "
+                 "band medians: interior strain {:.3g}, G over it {:.4g} Pa; first loading τ/γ at γ_a {:.4g} Pa ({} samples); backbone secant {:.4g} Pa; "
+                 "Iwan equilibrium unbalanced {:.2e}; wall {:.1f} s\n",
+                 R, seed_tag(dry.seed), S.discs, ga, o.small_cycles, o.small_frequency, r.G_secant_Pa, r.damping,
+                 r.sigma_v_mean_Pa, r.gamma_interior_pp, r.gamma_imposed_pp, r.G_interior_Pa,
+                 r.gamma_interior_median_pp, r.G_interior_median_Pa, gfirst, ns, Gt, base.iwan_equilibrium_ratio, r.wall_s);
+      std::fflush(stdout);
+      write_samples(seed_dir(dry.seed) + fmt::format("dem_small_{}_g{:.0e}.csv", rt, ga), r.samples);
+      summary += fmt::format("{},small_{:g},,{},{:.5f},,,,,,,{:.6e},,{:.6e},{:.4f},{:.2f},,,,,,,{}\n", R, ga, S.discs,
+                             S.porosity, r.G_secant_Pa, S.K_oed_Pa, r.cycles / r.frequency, r.wall_s, dry.seed);
+      Gs[a].push_back(r.G_secant_Pa);
+      Gf[a].push_back(gfirst);
+      Gi[a].push_back(r.G_interior_Pa);
+      Gm[a].push_back(r.G_interior_median_Pa);
+    }
+  }
+  if (K > 1)
+    for (std::size_t a = 0; a < o.small_amplitudes.size(); ++a) {
+      const SeedStats g = sample_stats(Gs[a]), f = sample_stats(Gf[a]), gi = sample_stats(Gi[a]), gm = sample_stats(Gm[a]);
+      fmt::print("DEM small cycles R = {} m, γ_a {:.3g}, seeds {}–{}: G_secant mean {:.4g} Pa (sd {:.3g}, {:.1f} %; se {:.3g}); "
+                 "G over the interior strain mean {:.4g} Pa (sd {:.3g}, {:.1f} %; se {:.3g}); "
+                 "G over the band-median interior strain mean {:.4g} Pa (sd {:.3g}, {:.1f} %; se {:.3g}); first loading mean {:.4g} Pa (sd {:.3g}, se {:.3g})\n",
+                 R, o.small_amplitudes[a], c.spec.seed, c.spec.seed + K - 1, g.mean, g.sd, 100.0 * g.sd / g.mean, g.se, gi.mean,
+                 gi.sd, 100.0 * gi.sd / gi.mean, gi.se, gm.mean, gm.sd, 100.0 * gm.sd / gm.mean, gm.se, f.mean, f.sd, f.se);
+      stats_row(R, "small", fmt::format("{}", o.small_amplitudes[a]), g, "G_secant_Pa");
+      stats_row(R, "small", fmt::format("{}", o.small_amplitudes[a]), f, "G_first_loading_Pa");
+      stats_row(R, "small", fmt::format("{}", o.small_amplitudes[a]), gi, "G_interior_Pa");
+      stats_row(R, "small", fmt::format("{}", o.small_amplitudes[a]), gm, "G_interior_median_Pa");
+    }
+}
+
+// The stress-controlled cyclic tests at each CSR (the specimen's law; residual: then the undrained monotonic shear
+// of the liquefied state), the 0-D driver's N_L beside each, and the seed statistics.
+void DemElement::cyclic(double R, const std::string& rt) {
+  std::vector<std::vector<double>> N(c.csr.size()), Tres(c.csr.size()), Tother(c.csr.size());
+  std::vector<std::vector<bool>> L(c.csr.size());
+  for (int i = 0; i < K; ++i) {
+    SimpleShearSpec spec = c.spec;
+    spec.radius = R;
+    spec.seed = c.spec.seed + static_cast<std::uint64_t>(i);
+    Specimen base = build_specimen(spec);
+    for (std::size_t q = 0; q < c.csr.size(); ++q) {
+      const double csr = c.csr[q];
+      Specimen S = base;
+      const auto r = run_cyclic(S, csr, c.frequency, c.max_cycles);
+      if (o.dem_test == "residual" && r.liquefied) {
+        // the liquefied specimen's residual strength (#20 item 2): undrained monotonic shear from the state at
+        // liquefaction, with the specimen's law and rolling rules; τ_peak over monotonic_gamma
+        // the same liquefied state sheared with the other cap rule (the rule's own effect on the residual strength)
+        Specimen So = S;
+        const bool eff = spec.rolling_cap_rule == "effective";
+        So.model.set_rolling_cap_rule(eff ? ryudo::dem::Model::RollingCapRule::total : ryudo::dem::Model::RollingCapRule::effective);
+        const auto mo = run_monotonic(So, c.monotonic_gamma, c.monotonic_rate, 20, c.g_fit_lo, c.g_fit_hi);
+        fmt::print("DEM residual R = {} m{}, CSR {:.3f}: the same liquefied state with the rolling cap {}: τ_peak {:.4g} Pa at γ {:.3e}\n",
+                   R, seed_tag(spec.seed), csr, eff ? "total" : "effective", mo.tau_peak_Pa, mo.gamma_at_peak);
+        Tother[q].push_back(mo.tau_peak_Pa);
+        const auto mres = run_monotonic(S, c.monotonic_gamma, c.monotonic_rate, 20, c.g_fit_lo, c.g_fit_hi);
+        double ru_end = mres.samples.empty() ? 0.0 : mres.samples.back().ru;
+        fmt::print("DEM residual R = {} m{}, CSR {:.3f}: liquefied at N_L {} ({}); then monotonic to γ {:g}: τ_peak {:.4g} Pa at γ "
+                   "{:.3e} (τ_peak/σ_ini {:.4f}), U/σ_ini at the end {:.4f}; rolling cap {}\n",
+                   R, seed_tag(spec.seed), csr, r.N_L, r.criterion, c.monotonic_gamma, mres.tau_peak_Pa, mres.gamma_at_peak,
+                   mres.tau_peak_Pa / spec.material.sigma_ini.value_or(spec.sigma_v), ru_end,
+                   spec.rolling_cap_rule);
+        write_samples(seed_dir(spec.seed) + fmt::format("dem_residual_{}_csr{:.3f}.csv", rt, csr), mres.samples);
+        Tres[q].push_back(mres.tau_peak_Pa);
+      }
+      const auto r0 = run_stress_controlled(m0, op0, csr);
+      N[q].push_back(r.N_L);
+      L[q].push_back(r.liquefied);
+      std::string ends;
+      for (double x : r.ru_end_of_cycle) ends += fmt::format(" {:.4f}", x);
+      fmt::print("DEM cyclic R = {} m{}, CSR {:.3f}: {} discs, N_L {} ({}), 0-D N_L {}; {} half cycles, {:.2f} s simulated, "
+                 "wall {:.1f} s; U/σ_ini at cycle ends:{}\n",
+                 R, seed_tag(spec.seed), csr, S.discs, r.liquefied ? fmt::format("{}", r.N_L) : "-",
+                 r.liquefied ? r.criterion : "none", r0.liquefied ? fmt::format("{}", r0.N_L) : "-", r.half_cycles, r.sim_s,
+                 r.wall_s, ends.substr(0, 60));
+      std::fflush(stdout);
+      summary += fmt::format("{},cyclic,{},{},{:.5f},{},{},{},{},{},{:.6e},,,{:.6e},{:.4f},{:.2f}", R, csr, S.discs,
+                             S.porosity, r.liquefied ? 1 : 0, r.criterion, r.liquefied ? fmt::format("{}", r.N_L) : "",
+                             r0.liquefied ? fmt::format("{}", r0.N_L) : "", r.half_cycles, r.max_double_amplitude,
+                             S.K_oed_Pa, r.sim_s, r.wall_s + base.wall_s);
+      for (int k = 0; k < 6; ++k)
+        summary += k < static_cast<int>(r.ru_end_of_cycle.size()) ? fmt::format(",{:.6f}", r.ru_end_of_cycle[k]) : ",";
+      summary += fmt::format(",{}\n", spec.seed);
+      write_samples(seed_dir(spec.seed) + fmt::format("dem_cyclic_{}_csr{:.3f}.csv", rt, csr), r.samples);
+      write_samples(seed_dir(spec.seed) + fmt::format("dem_reversals_{}_csr{:.3f}.csv", rt, csr), r.reversals);
+    }
+  }
+  if (K > 1)
+    for (std::size_t q = 0; q < c.csr.size(); ++q) {
+      const SeedStats st = seed_stats(N[q], L[q], c.max_cycles);
+      std::string per;
+      for (std::size_t i = 0; i < N[q].size(); ++i)
+        per += L[q][i] ? fmt::format(" {:g}", N[q][i]) : fmt::format(" >{}", c.max_cycles);
+      fmt::print("DEM cyclic R = {} m, CSR {:.3f}, seeds {}–{}: N_L [{} ]; mean {}{:.4g}, sd {:.3g}, se {:.3g}, median {:g}{}\n", R,
+                 c.csr[q], c.spec.seed, c.spec.seed + K - 1, per, st.lower_bound ? "≥ " : "", st.mean, st.sd, st.se, st.median,
+                 st.censored ? fmt::format(" ({} of {} did not liquefy in {} cycles: counted at the cap)", st.censored, K,
+                                           c.max_cycles)
+                             : "");
+      stats_row(R, "cyclic", fmt::format("{}", c.csr[q]), st, "N_L");
+      if (o.dem_test == "residual" && !Tres[q].empty()) {
+        const SeedStats t = sample_stats(Tres[q]);
+        fmt::print("DEM residual R = {} m, CSR {:.3f}: τ_peak after liquefaction over {} liquefied seeds: mean {:.4g} Pa (sd {:.3g}, se {:.3g})\n",
+                   R, c.csr[q], t.n, t.mean, t.sd, t.se);
+        stats_row(R, "residual", fmt::format("{}", c.csr[q]), t, "tau_peak_after_liquefaction_Pa");
+        const SeedStats u = sample_stats(Tother[q]);
+        fmt::print("DEM residual R = {} m, CSR {:.3f}: the same states with the other rolling cap: mean {:.4g} Pa (sd {:.3g}, se {:.3g})\n", R,
+                   c.csr[q], u.mean, u.sd, u.se);
+        stats_row(R, "residual_other_cap", fmt::format("{}", c.csr[q]), u, "tau_peak_after_liquefaction_Pa");
+      }
+    }
+}
+
 // The DEM simple shear test of a specimen file, for each radius: monotonic (drained: the law's
 // iwan_dry twin) and cyclic stress-controlled tests; the 0-D driver's N_L beside each.
 int run_dem(CLI::App& sub) {
-  using namespace ryudo::coupling;
-  SimpleShearCase c = read_simple_shear_case(o.dem);
+  DemElement d;
+  SimpleShearCase& c = d.c;
+  c = read_simple_shear_case(o.dem);
   if (sub.count("--csr")) c.csr = o.csr;
   if (sub.count("--max-cycles")) c.max_cycles = o.max_cycles;
   if (!o.radii.empty()) c.radii = o.radii;
   if (o.frequency > 0) c.frequency = o.frequency;
   c.spec.threads = o.threads;
   const std::string run = sub.count("--run") ? o.run : "dem_" + std::filesystem::path(o.dem).parent_path().filename().string();
-  const std::filesystem::path dir =
-      std::filesystem::path(o.out.empty() ? ryudo::app::default_out_dir() : o.out) / "element" / run;
+  d.dir = std::filesystem::path(o.out.empty() ? ryudo::app::default_out_dir() : o.out) / "element" / run;
   // the 0-D driver with the same material
-  Material m0;
-  auto val = [&](const char* k, double d) { return c.spec.values.count(k) ? c.spec.values.at(k) : d; };
-  m0.sigma_ini = val("sigma_ini_Pa", c.spec.sigma_v);
-  m0.G0 = val("G_Pa", m0.G0);
-  m0.tau_max = val("tau_max_Pa", m0.tau_max);
-  m0.K = val("K_Pa", m0.K);
-  m0.K_pp = val("K_pp_Pa", 0);
-  m0.alpha = val("alpha", 0);
-  m0.beta = val("beta", 0);
-  Options op0;
-  op0.gamma_tv = val("gamma_tv", kDefaultGammaTv);
-  std::string summary =
+  const ryudo::dem::EsLawInput& e = c.spec.material;
+  Material& m0 = d.m0;
+  m0.sigma_ini = e.sigma_ini.value_or(c.spec.sigma_v);
+  m0.G0 = e.G.value_or(m0.G0);
+  m0.tau_max = e.tau_max.value_or(m0.tau_max);
+  m0.K = e.K.value_or(m0.K);
+  m0.K_pp = e.K_pp.value_or(0);
+  m0.alpha = e.alpha.value_or(0);
+  m0.beta = e.beta.value_or(0);
+  d.op0.gamma_tv = e.gamma_tv.value_or(kDefaultGammaTv);
+  d.summary =
       "radius_m,test,csr,discs,porosity,liquefied,criterion,N_L,N_L_0D,half_cycles,max_double_amplitude,G_Pa,"
       "tau_peak_Pa,K_oed_Pa,sim_s,wall_s";
-  for (int k = 1; k <= 6; ++k) summary += fmt::format(",ru_end_cycle_{}", k);
-  summary += ",seed\n";
-  // K > 1: dem_seeds.csv, one row per radius and test (seed statistics); a seed that does not liquefy
-  // within max_cycles enters N_L at the cap (censored; the mean is then a lower bound)
-  std::string seeds_csv =
-      "radius_m,test,csr,seeds,first_seed,liquefied,censored,mean,sd,se,median,min,max,quantity\n";
-  auto stats_row = [&](double R, const char* test, const std::string& csr, const SeedStats& st, const char* q) {
-    seeds_csv += fmt::format("{},{},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{}\n", R, test, csr, st.n,
-                             c.spec.seed, st.liquefied(), st.censored, st.mean, st.sd, st.se, st.median, st.min, st.max, q);
-  };
-  auto write_samples = [&](const std::string& name, const std::vector<ShearSample>& v) {
-    std::string csv = "t_s,gamma,tau_Pa,sigma_v_Pa,ru,height_m,half_cycle\n";
-    for (const auto& x : v)
-      csv += fmt::format("{:.6f},{:.8e},{:.6e},{:.6e},{:.6e},{:.6f},{}\n", x.t, x.gamma, x.tau, x.sigma_v, x.ru, x.height,
-                         x.half_cycle);
-    ryudo::write_file_atomic(dir / name, csv);
-  };
-  const int K = o.seeds;
-  // the first seed's records under the usual names (tools/fig_element_dem.py), the others in seed<k>/
-  auto seed_dir = [&](std::uint64_t seed) { return seed == c.spec.seed ? std::string() : fmt::format("seed{}/", seed); };
-  auto seed_tag = [&](std::uint64_t seed) { return K > 1 ? fmt::format(" seed {}", seed) : std::string(); };
+  for (int k = 1; k <= 6; ++k) d.summary += fmt::format(",ru_end_cycle_{}", k);
+  d.summary += ",seed\n";
+  d.seeds_csv = "radius_m,test,csr,seeds,first_seed,liquefied,censored,mean,sd,se,median,min,max,quantity\n";
+  d.K = o.seeds;
   for (double R : c.radii) {
     const std::string rt = fmt::format("R{:.3f}", R);
-    if (o.dem_test != "cyclic" && o.dem_test != "small" && o.dem_test != "residual") {
-      std::vector<double> Gs, Ts;
-      for (int i = 0; i < K; ++i) {
-        SimpleShearSpec dry = c.spec;
-        dry.radius = R;
-        dry.seed = c.spec.seed + static_cast<std::uint64_t>(i);
-        dry.law = "iwan_dry";
-        Specimen S = build_specimen(dry);
-        const auto r = run_monotonic(S, c.monotonic_gamma, c.monotonic_rate, 20, c.g_fit_lo, c.g_fit_hi);
-        const double Gt = backbone_window_modulus(r.samples, r.samples.front().gamma, c.g_fit_lo, c.g_fit_hi, m0.G0, m0.tau_max);
-        fmt::print("DEM monotonic R = {} m{}: {} discs, porosity {:.4f}, K_oed {:.4g} Pa, G {:.4g} ± {:.2g} Pa over γ in [{:g}, {:g}] "
-                   "({} points{}; the backbone's {:.4g} Pa), τ_peak {:.4g} Pa at γ = {:.3e} (τ_max {:.4g} Pa); "
-                   "Iwan equilibrium unbalanced {:.2e}; wall {:.1f} s (build {:.1f} s)\n",
-                   R, seed_tag(dry.seed), S.discs, S.porosity, S.K_oed_Pa, r.fit.G_Pa, r.fit.se_Pa, c.g_fit_lo, c.g_fit_hi,
-                   r.fit.points, r.fit.ok ? "" : ": NOT OK, " + r.fit.why, Gt, r.tau_peak_Pa, r.gamma_at_peak, m0.tau_max,
-                   S.iwan_equilibrium_ratio, r.wall_s, S.wall_s);
-        std::fflush(stdout);
-        summary += fmt::format("{},monotonic,,{},{:.5f},,,,,,,{:.6e},{:.6e},{:.6e},{:.4f},{:.2f},,,,,,,{}\n", R, S.discs,
-                               S.porosity, r.G_Pa, r.tau_peak_Pa, S.K_oed_Pa, S.model.time(), r.wall_s + S.wall_s, dry.seed);
-        write_samples(seed_dir(dry.seed) + "dem_monotonic_" + rt + ".csv", r.samples);
-        if (r.fit.ok) Gs.push_back(r.G_Pa);
-        Ts.push_back(r.tau_peak_Pa);
-      }
-      if (K > 1) {
-        const SeedStats g = sample_stats(Gs), t = sample_stats(Ts);
-        fmt::print("DEM monotonic R = {} m, {} seeds: G mean {:.4g} Pa (sd {:.2g}, se {:.2g}; {} usable fits), τ_peak mean {:.4g} Pa "
-                   "(sd {:.2g}, se {:.2g})\n",
-                   R, K, g.mean, g.sd, g.se, g.n, t.mean, t.sd, t.se);
-        stats_row(R, "monotonic", "", g, "G_Pa");
-        stats_row(R, "monotonic", "", t, "tau_peak_Pa");
-      }
-    }
+    if (o.dem_test != "cyclic" && o.dem_test != "small" && o.dem_test != "residual") d.monotonic(R, rt);
     if (o.dem_test == "small") {
-      // small strain-controlled cycles about the consolidated state (drained: the law's iwan_dry twin),
-      // beside the first loading of the monotonic test at the same strain (its secant τ(γ_a)/γ_a)
-      std::vector<std::vector<double>> Gs(o.small_amplitudes.size()), Gf(o.small_amplitudes.size()), Gi(o.small_amplitudes.size()),
-          Gm(o.small_amplitudes.size());
-      for (int i = 0; i < K; ++i) {
-        SimpleShearSpec dry = c.spec;
-        dry.radius = R;
-        dry.seed = c.spec.seed + static_cast<std::uint64_t>(i);
-        dry.law = "iwan_dry";
-        Specimen base = build_specimen(dry);
-        std::size_t ncont = 0;
-        {
-          const Specimen probe = base;  // Model::contacts() moves later steps at round-off: read it on a copy
-          for (const auto& cr : probe.model.contacts())
-            if (cr.id_j >= 0) ++ncont;
-        }
-        fmt::print("DEM specimen R = {} m{}: {} discs, disc–disc coordination 2C/N {:.3f} after consolidation ({:.2f} s)\n", R,
-                   seed_tag(dry.seed), base.discs, 2.0 * ncont / base.discs, base.consolidation_s);
-        Specimen M = base;
-        const auto mono = run_monotonic(M, std::max(c.g_fit_hi, 2.0 * o.small_amplitudes.back()), c.monotonic_rate, 5, c.g_fit_lo,
-                                        c.g_fit_hi);
-        write_samples(seed_dir(dry.seed) + "dem_small_monotonic_" + rt + ".csv", mono.samples);
-        for (std::size_t a = 0; a < o.small_amplitudes.size(); ++a) {
-          const double ga = o.small_amplitudes[a];
-          Specimen S = base;
-          const auto r = run_small_cycles(S, ga, o.small_cycles, o.small_frequency);
-          // first loading: mean τ − τ_0 over the monotonic samples within ±10 % of γ_a, over γ_a
-          double st = 0, sg = 0;
-          int ns = 0;
-          const double g0 = mono.samples.front().gamma, tau0 = mono.samples.front().tau;
-          for (const auto& x : mono.samples)
-            if (std::fabs(x.gamma - g0 - ga) <= 0.1 * ga) { st += x.tau - tau0; sg += x.gamma - g0; ++ns; }
-          const double gfirst = ns > 0 && sg > 0 ? st / sg : 0.0;
-          const double Gt = m0.G0 / (1.0 + ga / (m0.tau_max / m0.G0));
-          fmt::print("DEM small cycles R = {} m{}: {} discs, γ_a {:.3g}, {} cycles at {:g} Hz: G_secant {:.4g} Pa, damping {:.3f}, "
-                     "σ_v {:.4g} Pa; interior strain {:.3g} of the imposed {:.3g} (peak to peak), G over it {:.4g} Pa; "
-                     "band medians: interior strain {:.3g}, G over it {:.4g} Pa; first loading τ/γ at γ_a {:.4g} Pa ({} samples); backbone secant {:.4g} Pa; "
-                     "Iwan equilibrium unbalanced {:.2e}; wall {:.1f} s\n",
-                     R, seed_tag(dry.seed), S.discs, ga, o.small_cycles, o.small_frequency, r.G_secant_Pa, r.damping,
-                     r.sigma_v_mean_Pa, r.gamma_interior_pp, r.gamma_imposed_pp, r.G_interior_Pa,
-                     r.gamma_interior_median_pp, r.G_interior_median_Pa, gfirst, ns, Gt, base.iwan_equilibrium_ratio, r.wall_s);
-          std::fflush(stdout);
-          write_samples(seed_dir(dry.seed) + fmt::format("dem_small_{}_g{:.0e}.csv", rt, ga), r.samples);
-          summary += fmt::format("{},small_{:g},,{},{:.5f},,,,,,,{:.6e},,{:.6e},{:.4f},{:.2f},,,,,,,{}\n", R, ga, S.discs,
-                                 S.porosity, r.G_secant_Pa, S.K_oed_Pa, r.cycles / r.frequency, r.wall_s, dry.seed);
-          Gs[a].push_back(r.G_secant_Pa);
-          Gf[a].push_back(gfirst);
-          Gi[a].push_back(r.G_interior_Pa);
-          Gm[a].push_back(r.G_interior_median_Pa);
-        }
-      }
-      if (K > 1)
-        for (std::size_t a = 0; a < o.small_amplitudes.size(); ++a) {
-          const SeedStats g = sample_stats(Gs[a]), f = sample_stats(Gf[a]), gi = sample_stats(Gi[a]), gm = sample_stats(Gm[a]);
-          fmt::print("DEM small cycles R = {} m, γ_a {:.3g}, seeds {}–{}: G_secant mean {:.4g} Pa (sd {:.3g}, {:.1f} %; se {:.3g}); "
-                     "G over the interior strain mean {:.4g} Pa (sd {:.3g}, {:.1f} %; se {:.3g}); "
-                     "G over the band-median interior strain mean {:.4g} Pa (sd {:.3g}, {:.1f} %; se {:.3g}); first loading mean {:.4g} Pa (sd {:.3g}, se {:.3g})\n",
-                     R, o.small_amplitudes[a], c.spec.seed, c.spec.seed + K - 1, g.mean, g.sd, 100.0 * g.sd / g.mean, g.se, gi.mean,
-                     gi.sd, 100.0 * gi.sd / gi.mean, gi.se, gm.mean, gm.sd, 100.0 * gm.sd / gm.mean, gm.se, f.mean, f.sd, f.se);
-          stats_row(R, "small", fmt::format("{}", o.small_amplitudes[a]), g, "G_secant_Pa");
-          stats_row(R, "small", fmt::format("{}", o.small_amplitudes[a]), f, "G_first_loading_Pa");
-          stats_row(R, "small", fmt::format("{}", o.small_amplitudes[a]), gi, "G_interior_Pa");
-          stats_row(R, "small", fmt::format("{}", o.small_amplitudes[a]), gm, "G_interior_median_Pa");
-        }
+      d.small(R, rt);
       continue;
     }
     if (o.dem_test == "monotonic") continue;
-    std::vector<std::vector<double>> N(c.csr.size()), Tres(c.csr.size()), Tother(c.csr.size());
-    std::vector<std::vector<bool>> L(c.csr.size());
-    for (int i = 0; i < K; ++i) {
-      SimpleShearSpec spec = c.spec;
-      spec.radius = R;
-      spec.seed = c.spec.seed + static_cast<std::uint64_t>(i);
-      Specimen base = build_specimen(spec);
-      for (std::size_t q = 0; q < c.csr.size(); ++q) {
-        const double csr = c.csr[q];
-        Specimen S = base;
-        const auto r = run_cyclic(S, csr, c.frequency, c.max_cycles);
-        if (o.dem_test == "residual" && r.liquefied) {
-          // the liquefied specimen's residual strength (#20 item 2): undrained monotonic shear from the state at
-          // liquefaction, with the specimen's law and rolling rules; τ_peak over monotonic_gamma
-          // the same liquefied state sheared with the other cap rule (the rule's own effect on the residual strength)
-          Specimen So = S;
-          const bool eff = spec.rolling_cap_rule == "effective";
-          So.model.set_rolling_cap_rule(eff ? ryudo::dem::Model::RollingCapRule::total : ryudo::dem::Model::RollingCapRule::effective);
-          const auto mo = run_monotonic(So, c.monotonic_gamma, c.monotonic_rate, 20, c.g_fit_lo, c.g_fit_hi);
-          fmt::print("DEM residual R = {} m{}, CSR {:.3f}: the same liquefied state with the rolling cap {}: τ_peak {:.4g} Pa at γ {:.3e}\n",
-                     R, seed_tag(spec.seed), csr, eff ? "total" : "effective", mo.tau_peak_Pa, mo.gamma_at_peak);
-          Tother[q].push_back(mo.tau_peak_Pa);
-          const auto mres = run_monotonic(S, c.monotonic_gamma, c.monotonic_rate, 20, c.g_fit_lo, c.g_fit_hi);
-          double ru_end = mres.samples.empty() ? 0.0 : mres.samples.back().ru;
-          fmt::print("DEM residual R = {} m{}, CSR {:.3f}: liquefied at N_L {} ({}); then monotonic to γ {:g}: τ_peak {:.4g} Pa at γ "
-                     "{:.3e} (τ_peak/σ_ini {:.4f}), U/σ_ini at the end {:.4f}; rolling cap {}\n",
-                     R, seed_tag(spec.seed), csr, r.N_L, r.criterion, c.monotonic_gamma, mres.tau_peak_Pa, mres.gamma_at_peak,
-                     mres.tau_peak_Pa / (spec.values.count("sigma_ini_Pa") ? spec.values.at("sigma_ini_Pa") : spec.sigma_v), ru_end,
-                     spec.rolling_cap_rule);
-          write_samples(seed_dir(spec.seed) + fmt::format("dem_residual_{}_csr{:.3f}.csv", rt, csr), mres.samples);
-          Tres[q].push_back(mres.tau_peak_Pa);
-        }
-        const auto r0 = run_stress_controlled(m0, op0, csr);
-        N[q].push_back(r.N_L);
-        L[q].push_back(r.liquefied);
-        std::string ends;
-        for (double x : r.ru_end_of_cycle) ends += fmt::format(" {:.4f}", x);
-        fmt::print("DEM cyclic R = {} m{}, CSR {:.3f}: {} discs, N_L {} ({}), 0-D N_L {}; {} half cycles, {:.2f} s simulated, "
-                   "wall {:.1f} s; U/σ_ini at cycle ends:{}\n",
-                   R, seed_tag(spec.seed), csr, S.discs, r.liquefied ? fmt::format("{}", r.N_L) : "-",
-                   r.liquefied ? r.criterion : "none", r0.liquefied ? fmt::format("{}", r0.N_L) : "-", r.half_cycles, r.sim_s,
-                   r.wall_s, ends.substr(0, 60));
-        std::fflush(stdout);
-        summary += fmt::format("{},cyclic,{},{},{:.5f},{},{},{},{},{},{:.6e},,,{:.6e},{:.4f},{:.2f}", R, csr, S.discs,
-                               S.porosity, r.liquefied ? 1 : 0, r.criterion, r.liquefied ? fmt::format("{}", r.N_L) : "",
-                               r0.liquefied ? fmt::format("{}", r0.N_L) : "", r.half_cycles, r.max_double_amplitude,
-                               S.K_oed_Pa, r.sim_s, r.wall_s + base.wall_s);
-        for (int k = 0; k < 6; ++k)
-          summary += k < static_cast<int>(r.ru_end_of_cycle.size()) ? fmt::format(",{:.6f}", r.ru_end_of_cycle[k]) : ",";
-        summary += fmt::format(",{}\n", spec.seed);
-        write_samples(seed_dir(spec.seed) + fmt::format("dem_cyclic_{}_csr{:.3f}.csv", rt, csr), r.samples);
-        write_samples(seed_dir(spec.seed) + fmt::format("dem_reversals_{}_csr{:.3f}.csv", rt, csr), r.reversals);
-      }
-    }
-    if (K > 1)
-      for (std::size_t q = 0; q < c.csr.size(); ++q) {
-        const SeedStats st = seed_stats(N[q], L[q], c.max_cycles);
-        std::string per;
-        for (std::size_t i = 0; i < N[q].size(); ++i)
-          per += L[q][i] ? fmt::format(" {:g}", N[q][i]) : fmt::format(" >{}", c.max_cycles);
-        fmt::print("DEM cyclic R = {} m, CSR {:.3f}, seeds {}–{}: N_L [{} ]; mean {}{:.4g}, sd {:.3g}, se {:.3g}, median {:g}{}\n", R,
-                   c.csr[q], c.spec.seed, c.spec.seed + K - 1, per, st.lower_bound ? "≥ " : "", st.mean, st.sd, st.se, st.median,
-                   st.censored ? fmt::format(" ({} of {} did not liquefy in {} cycles: counted at the cap)", st.censored, K,
-                                             c.max_cycles)
-                               : "");
-        stats_row(R, "cyclic", fmt::format("{}", c.csr[q]), st, "N_L");
-        if (o.dem_test == "residual" && !Tres[q].empty()) {
-          const SeedStats t = sample_stats(Tres[q]);
-          fmt::print("DEM residual R = {} m, CSR {:.3f}: τ_peak after liquefaction over {} liquefied seeds: mean {:.4g} Pa (sd {:.3g}, se {:.3g})\n",
-                     R, c.csr[q], t.n, t.mean, t.sd, t.se);
-          stats_row(R, "residual", fmt::format("{}", c.csr[q]), t, "tau_peak_after_liquefaction_Pa");
-          const SeedStats u = sample_stats(Tother[q]);
-          fmt::print("DEM residual R = {} m, CSR {:.3f}: the same states with the other rolling cap: mean {:.4g} Pa (sd {:.3g}, se {:.3g})\n", R,
-                     c.csr[q], u.mean, u.sd, u.se);
-          stats_row(R, "residual_other_cap", fmt::format("{}", c.csr[q]), u, "tau_peak_after_liquefaction_Pa");
-        }
-      }
+    d.cyclic(R, rt);
   }
-  if (K > 1) ryudo::write_file_atomic(dir / "dem_seeds.csv", seeds_csv);
-  ryudo::write_file_atomic(dir / "dem_summary.csv", summary);
-  ryudo::log::info("element --dem: results in {}", dir.string());
+  if (d.K > 1) ryudo::write_file_atomic(d.dir / "dem_seeds.csv", d.seeds_csv);
+  ryudo::write_file_atomic(d.dir / "dem_summary.csv", d.summary);
+  ryudo::log::info("element --dem: results in {}", d.dir.string());
   return 0;
 }
 

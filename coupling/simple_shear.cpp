@@ -22,17 +22,17 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-double value(const SimpleShearSpec& s, const char* key) {
-  auto it = s.values.find(key);
-  if (it == s.values.end()) throw InputError(s.source, std::string("material.") + key, "missing", "a value for the law");
-  return it->second;
+// A law value the specimen needs (K_n, G, τ_max): absent is an error naming the key.
+double required(const SimpleShearSpec& s, const std::optional<double>& x, const char* key) {
+  if (!x) throw InputError(s.source, std::string("material.") + key, "missing", "a value for the law");
+  return *x;
 }
 
 // Platen servo gain [m/s per Pa]: 0.3/(ρ V_p) with V_p from the chain relation of K_n
 // (theory.md §3.3: K_n = (π/4)(1+n) M), so one step's platen motion changes σ_v by at most ~0.3 of the error.
 double servo_gain(const SimpleShearSpec& s) {
   const double rho = s.unit_weight / 9.81;
-  const double M = 4.0 * value(s, "kn_N_per_m") / (kPi * (1.0 + s.porosity));
+  const double M = 4.0 * required(s, s.material.kn, "kn_N_per_m") / (kPi * (1.0 + s.porosity));
   return 0.3 / (rho * std::sqrt(M / rho));
 }
 
@@ -96,11 +96,15 @@ double Specimen::ratio() const {
   return den > 0 ? num / den : 0.0;
 }
 
-Specimen build_specimen(const SimpleShearSpec& spec) {
-  const auto t0 = std::chrono::steady_clock::now();
-  auto bad = [&](const char* key, double v, const std::string& expected) {
-    throw InputError(spec.source, key, fmt::format("{} = {}", key, v), expected);
-  };
+namespace {
+
+[[noreturn]] void bad_value(const SimpleShearSpec& spec, const char* key, double v, const std::string& expected) {
+  throw InputError(spec.source, key, fmt::format("{} = {}", key, v), expected);
+}
+
+// The spec's own ranges (the law's are dem::make_es_law's), before any work.
+void check_spec(const SimpleShearSpec& spec) {
+  auto bad = [&](const char* key, double v, const std::string& expected) { bad_value(spec, key, v, expected); };
   if (!(spec.width > 0) || !(spec.height > 0)) bad("specimen.width_m", spec.width, "width and height > 0 m");
   if (!(spec.radius > 0) || spec.radius > std::min(spec.width, spec.height) / 6)
     bad("specimen.radius_m", spec.radius, "0 < R̄ ≤ min(width, height)/6 (given in cm?)");
@@ -124,18 +128,21 @@ Specimen build_specimen(const SimpleShearSpec& spec) {
     bad("specimen.consolidation_gravity_m_per_s2", spec.consolidation_gravity, "0 with preparation = \"column\" (it settles under its own weight)");
   if (column && !spec.periodic) throw InputError(spec.source, "specimen.periodic_x", "false", "true with preparation = \"column\"");
   if (!(spec.pack_tolerance > 0 && spec.pack_tolerance < 0.1)) bad("specimen.pack_tolerance", spec.pack_tolerance, "0 < tolerance < 0.1");
-  const double rho_t = spec.unit_weight / 9.81;
-  // column: the buoyant unit weight, and a column tall enough that its lowest `height` carries σ_v at mid-height
-  const double g_body = column ? 9.81 * (spec.submerged ? (rho_t - 1000.0) / rho_t : 1.0) : 0.0;
-  const double col_h = column ? spec.height + std::max(0.0, spec.sigma_v - 0.5 * rho_t * g_body * spec.height) / (rho_t * g_body) : spec.height;
+  if (spec.rolling_cap_rule != "total" && spec.rolling_cap_rule != "effective")
+    throw InputError(spec.source, "specimen.rolling_cap_rule", "\"" + spec.rolling_cap_rule + "\"", "\"total\" or \"effective\"");
+  if (spec.rolling_stiffness != "static_kt" && spec.rolling_stiffness != "iwan")
+    throw InputError(spec.source, "specimen.rolling_stiffness", "\"" + spec.rolling_stiffness + "\"", "\"static_kt\" or \"iwan\"");
+}
 
-  Specimen S;
-  S.spec = spec;
+// The packing of a `col_h` high box (radius expansion to the target porosity), the specimen's law on the disc–disc
+// contacts, frictionless walls, the rolling settings. Returns the packer's parameters (the radius range).
+dem::PackParams pack_specimen(Specimen& S, double col_h) {
+  const SimpleShearSpec& spec = S.spec;
   dem::Model& m = S.model;
   m.set_quiet(true);
   m.set_threads(spec.threads);
-  const double kn = value(spec, "kn_N_per_m");
-  const dem::LawParams law = dem::make_law(spec.law, spec.values, spec.options, spec.source, "material");
+  const double kn = required(spec, spec.material.kn, "kn_N_per_m");
+  const dem::LawParams law = dem::make_es_law(spec.law, spec.material, spec.source, "material");
   dem::PackRegion reg;
   reg.id = 1;
   reg.material = 0;
@@ -157,132 +164,157 @@ Specimen build_specimen(const SimpleShearSpec& spec) {
   m.set_law(0, 0, law);
   m.set_law(0, kWallMaterial, dem::LinearLaw::Params{kn, kn, 0.0, 0.0, 0.0});  // frictionless walls
   if (spec.rolling_friction > 0) m.set_rolling_friction(0, 0, spec.rolling_friction);  // disc–disc only
-  if (spec.rolling_cap_rule != "total" && spec.rolling_cap_rule != "effective")
-    throw InputError(spec.source, "specimen.rolling_cap_rule", "\"" + spec.rolling_cap_rule + "\"", "\"total\" or \"effective\"");
   if (spec.rolling_cap_rule == "effective") m.set_rolling_cap_rule(dem::Model::RollingCapRule::effective);
-  if (spec.rolling_stiffness != "static_kt" && spec.rolling_stiffness != "iwan")
-    throw InputError(spec.source, "specimen.rolling_stiffness", "\"" + spec.rolling_stiffness + "\"", "\"static_kt\" or \"iwan\"");
   if (spec.rolling_stiffness == "iwan") m.set_rolling_stiffness(dem::Model::RollingStiffness::iwan);
+  return pp;
+}
 
-  if (column) {
-    // the ground's preparation (coupling/stages.cpp settle_stage and shake_setup on a periodic box): settle under the
-    // buoyant weight on a frictionless base with the static-stage law, the Iwan equilibrium drained, F_b0 stored again,
-    // the lowest layer (2 R_max) fixed as the rough base
-    S.column_height = col_h;
-    S.body_force = g_body;
-    m.add_wall({{-spec.width, 0.0}, {2.0 * spec.width, 0.0}, kWallMaterial, 0});
-    m.set_gravity({0.0, -g_body});
-    dem::SettleParams sp;
-    sp.tolerance = 1e-3;  // stages.settle.tolerance (the cases' default)
-    sp.t_max = spec.max_consolidation_s;
-    sp.local_damping = spec.damping_consolidation;
-    try {
-      S.column_settle_ratio = dem::settle(m, sp).ratio;
-      if (spec.iwan_equilibrium_s > 0) {
-        dem::SettleParams ip = sp;
-        ip.min_time = spec.iwan_equilibrium_s;
-        ip.store_fb0 = false;
-        m.set_drained(true);
-        S.iwan_equilibrium_ratio = dem::settle(m, ip).ratio;
-        m.store_fb0();  // F_b0 and the restart from the drained forces, then the law from zero energies (§10.2)
-        m.set_drained(false);
-      }
-    } catch (const Error& e) {
-      throw InputError(spec.source, "specimen.max_consolidation_s", e.what(), "a column that settles within the cap (raise it)");
+// One step of the platen servo at rest: σ_v → target (vertical), τ → 0 (the platen floats horizontally, no shear
+// locked in). Returns σ_v before the step.
+double servo_hold_step(Specimen& S, double target, double gain) {
+  const SimpleShearSpec& spec = S.spec;
+  const double sv = S.sigma_v_now();
+  const double vy = std::clamp(-gain * (target - sv), -spec.platen_speed_max, spec.platen_speed_max);
+  const double vx = std::clamp(-gain * S.tau(), -spec.platen_speed_max, spec.platen_speed_max);
+  set_velocities(S, 0.0, vy);
+  S.model.set_wall_group_velocity(1, {vx, vy});
+  S.model.step(1);
+  return sv;
+}
+
+// The end of a consolidation: σ_v (before the step) within `tol` of its target, |τ| within tol × target, the assembly
+// at rest (unbalanced ratio below tol).
+bool consolidated(const Specimen& S, double sv, double target, double tol) {
+  return std::fabs(sv / target - 1.0) < tol && std::fabs(S.tau()) < tol * target && S.model.unbalanced_ratio() < tol;
+}
+
+// Column: the ground's preparation (coupling/stages.cpp settle_stage and shake_setup on a periodic box): settle under
+// the buoyant weight on a frictionless base with the static-stage law, the Iwan equilibrium drained, F_b0 stored again,
+// the lowest layer (2 R_max) fixed as the rough base.
+void settle_column(Specimen& S, const dem::PackParams& pp) {
+  const SimpleShearSpec& spec = S.spec;
+  dem::Model& m = S.model;
+  m.add_wall({{-spec.width, 0.0}, {2.0 * spec.width, 0.0}, kWallMaterial, 0});
+  m.set_gravity({0.0, -S.body_force});
+  dem::SettleParams sp;
+  sp.tolerance = 1e-3;  // stages.settle.tolerance (the cases' default)
+  sp.t_max = spec.max_consolidation_s;
+  sp.local_damping = spec.damping_consolidation;
+  try {
+    S.column_settle_ratio = dem::settle(m, sp).ratio;
+    if (spec.iwan_equilibrium_s > 0) {
+      dem::SettleParams ip = sp;
+      ip.min_time = spec.iwan_equilibrium_s;
+      ip.store_fb0 = false;
+      m.set_drained(true);
+      S.iwan_equilibrium_ratio = dem::settle(m, ip).ratio;
+      m.store_fb0();  // F_b0 and the restart from the drained forces, then the law from zero energies (§10.2)
+      m.set_drained(false);
     }
-    const double R = spec.radius, r_max = pp.r_hi * R;
-    m.fix_lowest_layer(0, 2.0 * r_max);
-    double yb = 0;
-    // the cut: the column's lowest `height` stays free; every disc above the cut, and the highest free disc of each
-    // 2 R̄ bin across the period below it, follow the platen (wall group 1): a rigid platen that keeps every contact and its
-    // state (Model::remove_discs would clear the contact histories), carrying its discs' buoyant weight through the servo
-    double ymin = std::numeric_limits<double>::infinity();
-    for (std::size_t s = 0; s < m.size(); ++s) ymin = std::min(ymin, m.y()[s] - m.radius()[s]);
-    const double y_cut = ymin + spec.height;
-    double w_top = 0, yt = 0, ytop = -std::numeric_limits<double>::infinity();
-    std::vector<char> top(m.size(), 0);
-    const int nb = std::max(3, static_cast<int>(spec.width / (2.0 * R)));
-    std::vector<int> hi(nb, -1);
-    for (std::size_t s = 0; s < m.size(); ++s) {
-      if (m.flags()[s] & dem::kFixed) continue;
-      if (m.y()[s] > y_cut) {
-        top[s] = 1;
-        continue;
-      }
-      const double xw = m.x()[s] - std::floor(m.x()[s] / spec.width) * spec.width;
-      const int b = std::clamp(static_cast<int>(xw / spec.width * nb), 0, nb - 1);
-      if (hi[b] < 0 || m.y()[s] + m.radius()[s] > m.y()[hi[b]] + m.radius()[hi[b]]) hi[b] = static_cast<int>(s);
-    }
-    int n_layer = 0;
-    for (int s : hi)
-      if (s >= 0) {
-        top[s] = 1;
-        yt += m.y()[s];
-        ++n_layer;
-      }
-    for (std::size_t s = 0; s < m.size(); ++s) {
-      if (top[s]) {
-        S.platen.push_back(m.id(s));
-        w_top += m.mass()[s] * g_body;
-        ytop = std::max(ytop, m.y()[s] + m.radius()[s]);
-      } else if (m.flags()[s] & dem::kFixed) {
-        S.base.push_back(m.id(s));
-        yb += m.y()[s];
-      }
-    }
-    if (S.base.size() < 3 || S.platen.size() < 3)
-      bad("specimen.height_m", spec.height, "a specimen several disc layers high (base/platen layers too thin)");
-    S.y_base = yb / S.base.size();
-    S.y_platen0 = yt / std::max(1, n_layer);  // the platen's lowest layer (the specimen's top)
-    if (!(S.y_platen0 - S.y_base > 4.0 * R)) bad("specimen.height_m", spec.height, "a column cut at least 4 R̄ above its fixed base layer");
-    for (int id : S.platen) m.set_disc_follow_group(id, 1);
-    m.add_wall({{2.0 * spec.width, ytop + 0.05 * R}, {-spec.width, ytop + 0.05 * R}, kWallMaterial, 1});  // keeps the group
-    const double y_mid = 0.5 * (S.y_base + S.y_platen0);
-    double w = 0;
-    for (std::size_t s = 0; s < m.size(); ++s)
-      if (!(m.flags()[s] & dem::kFixed) && m.y()[s] > y_mid) w += m.mass()[s] * g_body;
-    S.overburden_mid = w / spec.width;
-    S.discs = m.size() - (S.platen.size() - n_layer);  // the specimen: base, free discs and the platen layer
-    const double sigma_cut = w_top / spec.width + S.overburden_mid;  // σ'v at mid-height as the column carried it
-    if (!(spec.sigma_v > S.overburden_mid + 0.5 * w_top / spec.width))
-      bad("specimen.sigma_v_Pa", spec.sigma_v,
-          fmt::format("at least the cut specimen's own overburden at mid-height, {:.4g} Pa (preparation = \"column\": a lower "
-                      "specimen, or a larger σ_v)", S.overburden_mid + 0.5 * w_top / spec.width));
-    // the servo from the column's own load to σ_v (a few per cent: the column was sized by the layer's γ'), then held
-    m.set_local_damping(spec.damping_consolidation);
-    const double gain = servo_gain(spec), dt = m.dt(), ramp = 0.3;
-    const long max_steps = static_cast<long>(spec.max_consolidation_s / dt) + 1;
-    long k = 0;
-    S.sigma_v0 = sigma_cut;
-    for (; k < max_steps; ++k) {
-      const double t = k * dt;
-      const double target = t < ramp ? sigma_cut + (spec.sigma_v - sigma_cut) * t / ramp : spec.sigma_v;
-      const double sv = S.sigma_v_now();
-      const double vy = std::clamp(-gain * (target - sv), -spec.platen_speed_max, spec.platen_speed_max);
-      const double vx = std::clamp(-gain * S.tau(), -spec.platen_speed_max, spec.platen_speed_max);
-      set_velocities(S, 0.0, vy);
-      m.set_wall_group_velocity(1, {vx, vy});
-      m.step(1);
-      if (t >= ramp && k % 50 == 0 && std::fabs(sv / spec.sigma_v - 1.0) < spec.consolidation_tolerance &&
-          std::fabs(S.tau()) < spec.consolidation_tolerance * spec.sigma_v && m.unbalanced_ratio() < spec.consolidation_tolerance)
-        break;
-    }
-    if (k >= max_steps)
-      throw InputError(spec.source, "specimen.sigma_v_Pa",
-                       fmt::format("the cut column did not come to σ_v = {:.4g} Pa in {} s (σ_v = {:.4g} Pa, τ = {:.4g} Pa, unbalanced {:.2e})",
-                                   spec.sigma_v, spec.max_consolidation_s, S.sigma_v_now(), S.tau(), m.unbalanced_ratio()),
-                       "a specimen that comes to rest (check σ_v against the column's own load)");
-    S.consolidation_s = k * dt;
-    S.consolidation_eps_v = 0;
-    set_velocities(S, 0.0, 0.0);
-    m.set_wall_group_velocity(1, {0.0, 0.0});
-    m.set_local_damping(spec.damping_shear);
-    S.gamma = 0;
-    S.wall_s = seconds_since(t0);
-    return S;
+  } catch (const Error& e) {
+    throw InputError(spec.source, "specimen.max_consolidation_s", e.what(), "a column that settles within the cap (raise it)");
   }
+  const double r_max = pp.r_hi * spec.radius;
+  m.fix_lowest_layer(0, 2.0 * r_max);
+}
 
-  // layers: base (group 0, still) and platen (group 1)
+// Column: the cut. The column's lowest `height` stays free; every disc above the cut, and the highest free disc of
+// each 2 R̄ bin across the period below it, follow the platen (wall group 1): a rigid platen that keeps every contact
+// and its state (Model::remove_discs would clear the contact histories), carrying its discs' buoyant weight through
+// the servo. Returns σ'v at mid-height as the column carried it.
+double cut_column(Specimen& S) {
+  const SimpleShearSpec& spec = S.spec;
+  dem::Model& m = S.model;
+  const double R = spec.radius, g_body = S.body_force;
+  double yb = 0;
+  double ymin = std::numeric_limits<double>::infinity();
+  for (std::size_t s = 0; s < m.size(); ++s) ymin = std::min(ymin, m.y()[s] - m.radius()[s]);
+  const double y_cut = ymin + spec.height;
+  double w_top = 0, yt = 0, ytop = -std::numeric_limits<double>::infinity();
+  std::vector<char> top(m.size(), 0);
+  const int nb = std::max(3, static_cast<int>(spec.width / (2.0 * R)));
+  std::vector<int> hi(nb, -1);
+  for (std::size_t s = 0; s < m.size(); ++s) {
+    if (m.flags()[s] & dem::kFixed) continue;
+    if (m.y()[s] > y_cut) {
+      top[s] = 1;
+      continue;
+    }
+    const double xw = m.x()[s] - std::floor(m.x()[s] / spec.width) * spec.width;
+    const int b = std::clamp(static_cast<int>(xw / spec.width * nb), 0, nb - 1);
+    if (hi[b] < 0 || m.y()[s] + m.radius()[s] > m.y()[hi[b]] + m.radius()[hi[b]]) hi[b] = static_cast<int>(s);
+  }
+  int n_layer = 0;
+  for (int s : hi)
+    if (s >= 0) {
+      top[s] = 1;
+      yt += m.y()[s];
+      ++n_layer;
+    }
+  for (std::size_t s = 0; s < m.size(); ++s) {
+    if (top[s]) {
+      S.platen.push_back(m.id(s));
+      w_top += m.mass()[s] * g_body;
+      ytop = std::max(ytop, m.y()[s] + m.radius()[s]);
+    } else if (m.flags()[s] & dem::kFixed) {
+      S.base.push_back(m.id(s));
+      yb += m.y()[s];
+    }
+  }
+  if (S.base.size() < 3 || S.platen.size() < 3)
+    bad_value(spec, "specimen.height_m", spec.height, "a specimen several disc layers high (base/platen layers too thin)");
+  S.y_base = yb / S.base.size();
+  S.y_platen0 = yt / std::max(1, n_layer);  // the platen's lowest layer (the specimen's top)
+  if (!(S.y_platen0 - S.y_base > 4.0 * R))
+    bad_value(spec, "specimen.height_m", spec.height, "a column cut at least 4 R̄ above its fixed base layer");
+  for (int id : S.platen) m.set_disc_follow_group(id, 1);
+  m.add_wall({{2.0 * spec.width, ytop + 0.05 * R}, {-spec.width, ytop + 0.05 * R}, kWallMaterial, 1});  // keeps the group
+  const double y_mid = 0.5 * (S.y_base + S.y_platen0);
+  double w = 0;
+  for (std::size_t s = 0; s < m.size(); ++s)
+    if (!(m.flags()[s] & dem::kFixed) && m.y()[s] > y_mid) w += m.mass()[s] * g_body;
+  S.overburden_mid = w / spec.width;
+  S.discs = m.size() - (S.platen.size() - n_layer);  // the specimen: base, free discs and the platen layer
+  if (!(spec.sigma_v > S.overburden_mid + 0.5 * w_top / spec.width))
+    bad_value(spec, "specimen.sigma_v_Pa", spec.sigma_v,
+              fmt::format("at least the cut specimen's own overburden at mid-height, {:.4g} Pa (preparation = \"column\": a lower "
+                          "specimen, or a larger σ_v)", S.overburden_mid + 0.5 * w_top / spec.width));
+  return w_top / spec.width + S.overburden_mid;
+}
+
+// Column: the servo from the column's own load `sigma_cut` to σ_v (a few per cent: the column was sized by the
+// layer's γ'), then held until consolidated.
+void consolidate_column(Specimen& S, double sigma_cut) {
+  const SimpleShearSpec& spec = S.spec;
+  dem::Model& m = S.model;
+  m.set_local_damping(spec.damping_consolidation);
+  const double gain = servo_gain(spec), dt = m.dt(), ramp = 0.3;
+  const long max_steps = static_cast<long>(spec.max_consolidation_s / dt) + 1;
+  long k = 0;
+  S.sigma_v0 = sigma_cut;
+  for (; k < max_steps; ++k) {
+    const double t = k * dt;
+    const double target = t < ramp ? sigma_cut + (spec.sigma_v - sigma_cut) * t / ramp : spec.sigma_v;
+    const double sv = servo_hold_step(S, target, gain);
+    if (t >= ramp && k % 50 == 0 && consolidated(S, sv, spec.sigma_v, spec.consolidation_tolerance)) break;
+  }
+  if (k >= max_steps)
+    throw InputError(spec.source, "specimen.sigma_v_Pa",
+                     fmt::format("the cut column did not come to σ_v = {:.4g} Pa in {} s (σ_v = {:.4g} Pa, τ = {:.4g} Pa, unbalanced {:.2e})",
+                                 spec.sigma_v, spec.max_consolidation_s, S.sigma_v_now(), S.tau(), m.unbalanced_ratio()),
+                     "a specimen that comes to rest (check σ_v against the column's own load)");
+  S.consolidation_s = k * dt;
+  S.consolidation_eps_v = 0;
+  set_velocities(S, 0.0, 0.0);
+  m.set_wall_group_velocity(1, {0.0, 0.0});
+}
+
+// Servo: the base layer (group 0, still) and the platen layer (group 1); the walls: base (group 0), top (group 1,
+// just above the platen layer), laminar side segments (periodic: none; the base and top walls cross the seam by a
+// width on either side, the platen travels γ H).
+void layers_and_walls(Specimen& S) {
+  const SimpleShearSpec& spec = S.spec;
+  dem::Model& m = S.model;
   double ymin = std::numeric_limits<double>::infinity(), ymax = -ymin;
   for (std::size_t s = 0; s < m.size(); ++s) {
     ymin = std::min(ymin, m.y()[s] - m.radius()[s]);
@@ -301,13 +333,11 @@ Specimen build_specimen(const SimpleShearSpec& spec) {
     }
   }
   if (S.base.size() < 3 || S.platen.size() < 3)
-    bad("specimen.radius_m", spec.radius, "a specimen several discs wide (base/platen layers too thin)");
+    bad_value(spec, "specimen.radius_m", spec.radius, "a specimen several discs wide (base/platen layers too thin)");
   S.y_base = yb / S.base.size();
   S.y_platen0 = yt / S.platen.size();
   for (int id : S.base) m.set_disc_follow_group(id, 0);
   for (int id : S.platen) m.set_disc_follow_group(id, 1);
-  // walls: base (group 0), top (group 1, just above the platen layer), laminar side segments
-  // periodic: the base and top walls cross the seam by a width on either side (the platen travels γ H)
   const double x0 = spec.periodic ? -spec.width : -R, x1 = spec.periodic ? 2.0 * spec.width : spec.width + R;
   m.add_wall({{x0, ymin}, {x1, ymin}, kWallMaterial, 0});
   m.add_wall({{x1, ymax + 0.05 * R}, {x0, ymax + 0.05 * R}, kWallMaterial, 1});
@@ -319,98 +349,118 @@ Specimen build_specimen(const SimpleShearSpec& spec) {
     m.add_wall({{spec.width, ya}, {spec.width, yc}, kWallMaterial, 2 + k});
     S.seg_y.push_back(0.5 * (ya + yc));
   }
+}
+
+// Servo: consolidation. The target ramps from the packed σ_v to spec.sigma_v over 0.3 s, then is held.
+// consolidation_gravity > 0: consolidate with a body force (each disc settles onto supports, as a column settled under
+// gravity does), then switch it off and consolidate again to σ_v (docs/effective-stress.md §10.7); 0: one phase.
+// Sets the consolidation's time, vertical strain and constrained modulus K_oed; returns the step it read before the
+// consolidation (the Iwan equilibrium's hold is counted in it).
+double consolidate_servo(Specimen& S) {
+  const SimpleShearSpec& spec = S.spec;
+  dem::Model& m = S.model;
   m.set_gravity({0, 0});
   m.set_local_damping(spec.damping_consolidation);
-
-  // consolidation: the target ramps from the packed σ_v to spec.sigma_v over 0.3 s, then is held
   m.step(1);
   S.sigma_v0 = S.sigma_v_now();
   const double gain = servo_gain(spec), ramp = 0.3, H0 = S.height();
   const double dt = m.dt();
   std::vector<double> es, ss;
   const long max_steps = static_cast<long>(spec.max_consolidation_s / dt) + 1;
-  long k = 0;
-  // consolidation_gravity > 0: consolidate with a body force (each disc settles onto supports, as a column settled under
-  // gravity does), then switch it off and consolidate again to σ_v (docs/effective-stress.md §10.7); 0: one phase, as before
   const int phases = spec.consolidation_gravity > 0 ? 2 : 1;
   long k_total = 0;
   for (int phase = 0; phase < phases; ++phase) {
-  if (phases == 2) m.set_gravity({0.0, phase == 0 ? -spec.consolidation_gravity : 0.0});
-  if (phase == 1) S.sigma_v0 = S.sigma_v_now();  // the ramp starts from the settled state
-  k = 0;
-  for (; k < max_steps; ++k) {
-    const double t = k * dt;
-    // with gravity: phase 0 settles under it at 5 % of σ_v on the platen, phase 1 ramps to σ_v without it
-    const bool settling = phases == 2 && phase == 0;
-    const double end = settling ? 0.05 * spec.sigma_v : spec.sigma_v;
-    const double target = settling ? end : t < ramp ? S.sigma_v0 + (spec.sigma_v - S.sigma_v0) * t / ramp : spec.sigma_v;
-    const double sv = S.sigma_v_now();
-    const double vy = std::clamp(-gain * (target - sv), -spec.platen_speed_max, spec.platen_speed_max);
-    // the platen floats horizontally while consolidating (τ → 0): no shear locked in
-    const double vx = std::clamp(-gain * S.tau(), -spec.platen_speed_max, spec.platen_speed_max);
-    set_velocities(S, 0.0, vy);
-    m.set_wall_group_velocity(1, {vx, vy});
-    m.step(1);
-    if (t < ramp && !settling && k % 10 == 0) {
-      es.push_back((H0 - S.height()) / H0);
-      ss.push_back(sv);
+    if (phases == 2) m.set_gravity({0.0, phase == 0 ? -spec.consolidation_gravity : 0.0});
+    if (phase == 1) S.sigma_v0 = S.sigma_v_now();  // the ramp starts from the settled state
+    long k = 0;
+    for (; k < max_steps; ++k) {
+      const double t = k * dt;
+      // with gravity: phase 0 settles under it at 5 % of σ_v on the platen, phase 1 ramps to σ_v without it
+      const bool settling = phases == 2 && phase == 0;
+      const double end = settling ? 0.05 * spec.sigma_v : spec.sigma_v;
+      const double target = settling ? end : t < ramp ? S.sigma_v0 + (spec.sigma_v - S.sigma_v0) * t / ramp : spec.sigma_v;
+      const double sv = servo_hold_step(S, target, gain);
+      if (t < ramp && !settling && k % 10 == 0) {
+        es.push_back((H0 - S.height()) / H0);
+        ss.push_back(sv);
+      }
+      // (settling: at rest is enough; the platen stress only keeps the top closed)
+      if (t >= ramp && k % 50 == 0 &&
+          (settling ? m.unbalanced_ratio() < spec.consolidation_tolerance : consolidated(S, sv, end, spec.consolidation_tolerance)))
+        break;
     }
-    // (settling: at rest is enough; the platen stress only keeps the top closed)
-    if (t >= ramp && k % 50 == 0 && (settling || std::fabs(sv / end - 1.0) < spec.consolidation_tolerance) &&
-        (settling || std::fabs(S.tau()) < spec.consolidation_tolerance * end) &&
-        m.unbalanced_ratio() < spec.consolidation_tolerance)
-      break;
+    if (k >= max_steps)
+      throw InputError(spec.source, "specimen.sigma_v_Pa",
+                       fmt::format("consolidation to {:.4g} Pa did not converge in {} s (σ_v = {:.4g} Pa, τ = {:.4g} Pa, unbalanced {:.2e})",
+                                   spec.sigma_v, spec.max_consolidation_s, S.sigma_v_now(), S.tau(), m.unbalanced_ratio()),
+                       "a specimen that consolidates (check K_n, R̄, porosity)");
+    k_total += k;
   }
-  if (k >= max_steps)
-    throw InputError(spec.source, "specimen.sigma_v_Pa",
-                     fmt::format("consolidation to {:.4g} Pa did not converge in {} s (σ_v = {:.4g} Pa, τ = {:.4g} Pa, unbalanced {:.2e})",
-                                 spec.sigma_v, spec.max_consolidation_s, S.sigma_v_now(), S.tau(), m.unbalanced_ratio()),
-                     "a specimen that consolidates (check K_n, R̄, porosity)");
-  k_total += k;
-  }
-  k = k_total;
-  S.consolidation_s = k * dt;
+  S.consolidation_s = k_total * dt;
   S.consolidation_eps_v = (H0 - S.height()) / H0;
   // constrained modulus: least-squares slope of σ_v on ε_v over the upper 80 % of the ramp
-  {
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    int n = 0;
-    for (std::size_t i = 0; i < es.size(); ++i) {
-      if (ss[i] < S.sigma_v0 + 0.2 * (spec.sigma_v - S.sigma_v0)) continue;
-      sx += es[i]; sy += ss[i]; sxx += es[i] * es[i]; sxy += es[i] * ss[i];
-      ++n;
-    }
-    const double den = n * sxx - sx * sx;
-    S.K_oed_Pa = n > 2 && den > 0 ? (n * sxy - sx * sy) / den : 0.0;
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < es.size(); ++i) {
+    if (ss[i] < S.sigma_v0 + 0.2 * (spec.sigma_v - S.sigma_v0)) continue;
+    sx += es[i]; sy += ss[i]; sxx += es[i] * es[i]; sxy += es[i] * ss[i];
+    ++n;
   }
+  const double den = n * sxx - sx * sx;
+  S.K_oed_Pa = n > 2 && den > 0 ? (n * sxy - sx * sy) / den : 0.0;
   set_velocities(S, 0.0, 0.0);
+  return dt;
+}
+
+// Servo: F_b0, then the Iwan equilibrium. The Iwan shear takes over from the static springs' force, not in
+// equilibrium with it: hold drained with the servo on (consolidation damping), then restart every contact from its
+// settled force.
+void iwan_equilibrium_servo(Specimen& S, double dt) {
+  const SimpleShearSpec& spec = S.spec;
+  dem::Model& m = S.model;
   m.store_fb0();
-  if (spec.iwan_equilibrium_s > 0) {
-    // the Iwan shear takes over from the static springs' force, not in equilibrium with it: hold
-    // drained with the servo on (consolidation damping), then restart every contact from its settled force
-    m.set_drained(true);
-    const long n = static_cast<long>(spec.iwan_equilibrium_s / dt);
-    for (long j = 0; j < n; ++j) {
-      const double vy = std::clamp(-gain * (spec.sigma_v - S.sigma_v_now()), -spec.platen_speed_max, spec.platen_speed_max);
-      const double vx = std::clamp(-gain * S.tau(), -spec.platen_speed_max, spec.platen_speed_max);
-      set_velocities(S, 0.0, vy);
-      m.set_wall_group_velocity(1, {vx, vy});
-      m.step(1);
-    }
-    set_velocities(S, 0.0, 0.0);
-    S.iwan_equilibrium_ratio = m.unbalanced_ratio();
-    // F_b0 and the restart from the drained forces (u = 0), then the sand law from zero energies: the other
-    // order evaluates the sand law on the hold's slider work first and stores a shear cut by r
-    // (docs/effective-stress.md §10.2)
-    m.store_fb0();
-    m.set_drained(false);
+  if (!(spec.iwan_equilibrium_s > 0)) return;
+  m.set_drained(true);
+  const double gain = servo_gain(spec);
+  const long n = static_cast<long>(spec.iwan_equilibrium_s / dt);
+  for (long j = 0; j < n; ++j) (void)servo_hold_step(S, spec.sigma_v, gain);
+  set_velocities(S, 0.0, 0.0);
+  S.iwan_equilibrium_ratio = m.unbalanced_ratio();
+  // F_b0 and the restart from the drained forces (u = 0), then the sand law from zero energies: the other
+  // order evaluates the sand law on the hold's slider work first and stores a shear cut by r
+  // (docs/effective-stress.md §10.2)
+  m.store_fb0();
+  m.set_drained(false);
+}
+
+}  // namespace
+
+Specimen build_specimen(const SimpleShearSpec& spec) {
+  const auto t0 = std::chrono::steady_clock::now();
+  check_spec(spec);
+  const bool column = spec.preparation == "column";
+  const double rho_t = spec.unit_weight / 9.81;
+  // column: the buoyant unit weight, and a column tall enough that its lowest `height` carries σ_v at mid-height
+  const double g_body = column ? 9.81 * (spec.submerged ? (rho_t - 1000.0) / rho_t : 1.0) : 0.0;
+  const double col_h = column ? spec.height + std::max(0.0, spec.sigma_v - 0.5 * rho_t * g_body * spec.height) / (rho_t * g_body) : spec.height;
+
+  Specimen S;
+  S.spec = spec;
+  const dem::PackParams pp = pack_specimen(S, col_h);
+  if (column) {
+    S.column_height = col_h;
+    S.body_force = g_body;
+    settle_column(S, pp);
+    consolidate_column(S, cut_column(S));
+  } else {
+    layers_and_walls(S);
+    iwan_equilibrium_servo(S, consolidate_servo(S));
   }
-  m.set_local_damping(spec.damping_shear);
+  S.model.set_local_damping(spec.damping_shear);
   S.gamma = 0;
   S.wall_s = seconds_since(t0);
   return S;
 }
-
 ModulusFit fit_modulus(const std::vector<ShearSample>& v, double gamma0, double lo, double hi, double max_rel_se) {
   ModulusFit f;
   f.lo = lo;
@@ -490,9 +540,9 @@ CyclicResult run_cyclic(Specimen& S, double csr, double frequency, int max_cycle
   CyclicResult r;
   r.csr = csr;
   r.frequency = frequency;
-  const double sigma_ini = S.spec.values.count("sigma_ini_Pa") ? S.spec.values.at("sigma_ini_Pa") : S.spec.sigma_v;
+  const double sigma_ini = S.spec.material.sigma_ini.value_or(S.spec.sigma_v);
   const double tau_d = csr * sigma_ini;
-  const double G = value(S.spec, "G_Pa"), tmax = value(S.spec, "tau_max_Pa");
+  const double G = required(S.spec, S.spec.material.G, "G_Pa"), tmax = required(S.spec, S.spec.material.tau_max, "tau_max_Pa");
   if (!(tau_d > 0 && tau_d < tmax))
     throw InputError(S.spec.source, "test.csr", fmt::format("{}", csr), fmt::format("0 < CSR < τ_max/σ_ini = {:.4g}", tmax / sigma_ini));
   const double gain = servo_gain(S.spec);
@@ -568,6 +618,38 @@ CyclicResult run_cyclic(Specimen& S, double csr, double frequency, int max_cycle
 
 namespace ryudo::coupling {
 
+namespace {
+// The specimen file's law keys as the law factory's typed input (a key left out: the law's default).
+dem::EsLawInput law_input(const io::SpecimenLaw& k) {
+  dem::EsLawInput e;
+  e.kn = k.kn_N_per_m;
+  e.kt = k.kt_N_per_m;
+  e.friction_deg = k.friction_deg;
+  e.G = k.G_Pa;
+  e.K = k.K_Pa;
+  e.K_pp = k.K_pp_Pa;
+  e.tau_max = k.tau_max_Pa;
+  e.sigma_ini = k.sigma_ini_Pa;
+  e.alpha = k.alpha;
+  e.beta = k.beta;
+  e.iwan_elements = k.iwan_elements;
+  e.r_min = k.r_min;
+  e.tan_phi_max = k.tan_phi_max;
+  e.gamma_tv = k.gamma_tv;
+  e.contact_G_factor = k.contact_G_factor;
+  e.iwan = k.iwan.value_or(e.iwan);
+  e.m_v = k.m_v.value_or(e.m_v);
+  e.energy = k.energy.value_or(e.energy);
+  e.clay_area = k.clay_area.value_or(e.clay_area);
+  e.contact_area = k.contact_area.value_or(e.contact_area);
+  e.shear_update = k.shear_update.value_or(e.shear_update);
+  e.eq10_energy = k.eq10_energy.value_or(e.eq10_energy);
+  e.negative_u = k.negative_u.value_or(e.negative_u);
+  e.shear_cap = k.shear_cap.value_or(e.shear_cap);
+  return e;
+}
+}  // namespace
+
 // The specimen file is read and checked by io (io/specimen.cpp); the defaults of the keys it leaves out are
 // SimpleShearSpec's and SimpleShearCase's.
 SimpleShearCase read_simple_shear_case(const std::string& path) {
@@ -597,9 +679,8 @@ SimpleShearCase read_simple_shear_case(const std::string& path) {
   s.pack_tolerance = f.pack_tolerance.value_or(s.pack_tolerance);
   s.law = f.law;
   s.rolling_friction = f.rolling_friction.value_or(s.rolling_friction);
-  s.values = f.law_values;
-  s.options = f.law_options;
-  (void)dem::make_law(s.law, s.values, s.options, path, "material");  // validates the law keys now
+  s.material = law_input(f.law_keys);
+  (void)dem::make_es_law(s.law, s.material, path, "material");  // validates the law's values now
   c.radii = f.radii_m.value_or(std::vector<double>{s.radius});
   if (!f.has_test) return c;
   c.frequency = f.frequency_Hz.value_or(c.frequency);
@@ -626,11 +707,11 @@ MicroMacroResult calibrate_micro_macro(const SimpleShearCase& c, double tol_G, d
                                        int seeds) {
   if (seeds < 1) throw InputError(c.spec.source, "--seeds", fmt::format("{}", seeds), "≥ 1 packing seeds");
   MicroMacroResult r;
-  const double G0 = value(c.spec, "G_Pa"), tmax = value(c.spec, "tau_max_Pa");
-  const double K = c.spec.values.count("K_Pa") ? c.spec.values.at("K_Pa") : 0.0;
+  const double G0 = required(c.spec, c.spec.material.G, "G_Pa"), tmax = required(c.spec, c.spec.material.tau_max, "tau_max_Pa");
+  const double K = c.spec.material.K.value_or(0.0);
   r.tau_target_Pa = tmax;
   r.M_target_Pa = K + 4.0 * G0 / 3.0;
-  double kappa = c.spec.values.count("contact_G_factor") ? c.spec.values.at("contact_G_factor") : 1.0;
+  double kappa = c.spec.material.contact_G_factor.value_or(1.0);
   double mu = c.spec.rolling_friction;
   double p = 0.8;  // d ln G / d ln κ (first guess: G 6.6 → 42.6 MPa for κ 1 → 10, docs/effective-stress.md §9)
   // τ_peak(μ_r) bracket: below target at mu_lo, above at mu_hi (−1: not yet)
@@ -640,7 +721,7 @@ MicroMacroResult calibrate_micro_macro(const SimpleShearCase& c, double tol_G, d
   for (int it = 0; it < max_iter; ++it) {
     SimpleShearSpec s = c.spec;
     s.law = "iwan_dry";
-    s.values["contact_G_factor"] = kappa;
+    s.material.contact_G_factor = kappa;
     s.rolling_friction = mu;
     const auto t0 = std::chrono::steady_clock::now();
     MicroMacroStep st;
@@ -756,7 +837,7 @@ AlphaDemResult calibrate_alpha_dem(const SimpleShearCase& c, double csr, double 
   double best = std::numeric_limits<double>::infinity();
   for (int it = 0; it < max_iter; ++it) {
     SimpleShearSpec s = c.spec;
-    s.values["alpha"] = a;
+    s.material.alpha = a;
     const auto t0 = std::chrono::steady_clock::now();
     const auto cs = run_cyclic_seeds(s, seeds, csr, c.frequency, c.max_cycles);
     AlphaDemStep st;
@@ -1123,17 +1204,18 @@ SimpleShearSpec layer_element_spec(const io::LayerMaterial& mt, const std::strin
   s.rolling_friction = mt.rolling_friction.value_or(0.0);
   s.pack_mean_overlap = 2e-4;
   s.pack_max_overlap = 5e-3;
-  const std::pair<const char*, const std::optional<double>*> nums[] = {
-      {"kn_N_per_m", &mt.kn_N_per_m}, {"kt_N_per_m", &mt.kt_N_per_m}, {"friction_deg", &mt.friction_deg},
-      {"contact_G_factor", &mt.contact_G_factor}, {"G_Pa", &mt.G_Pa}, {"tau_max_Pa", &mt.tau_max_Pa},
-      {"sigma_ini_Pa", &mt.sigma_ini_Pa}, {"tan_phi_max", &mt.tan_phi_max}};
-  for (const auto& [k, v] : nums)
-    if (*v) s.values[k] = **v;
-  if (!s.values.count("friction_deg")) s.values["friction_deg"] = 30.0;  // the case schema's default
-  const std::pair<const char*, const std::optional<std::string>*> opts[] = {
-      {"contact_area", &mt.contact_area}, {"shear_update", &mt.shear_update}, {"iwan", &mt.iwan}};
-  for (const auto& [k, v] : opts)
-    if (*v) s.options[k] = **v;
+  dem::EsLawInput& e = s.material;
+  e.kn = mt.kn_N_per_m;
+  e.kt = mt.kt_N_per_m;
+  e.friction_deg = mt.friction_deg.value_or(30.0);  // the case schema's default
+  e.contact_G_factor = mt.contact_G_factor;
+  e.G = mt.G_Pa;
+  e.tau_max = mt.tau_max_Pa;
+  e.sigma_ini = mt.sigma_ini_Pa;
+  e.tan_phi_max = mt.tan_phi_max;
+  if (mt.contact_area) e.contact_area = *mt.contact_area;
+  if (mt.shear_update) e.shear_update = *mt.shear_update;
+  if (mt.iwan) e.iwan = *mt.iwan;
   return s;
 }
 }  // namespace ryudo::coupling

@@ -38,8 +38,7 @@ struct SimpleShearSpec {
   double sigma_v = 98.0e3;             // vertical total stress held by the platen [Pa]
   std::uint64_t seed = 1;
   std::string law = "iwan_sand";       // iwan_sand | iwan_dry | iwan_clay
-  std::map<std::string, double> values;            // law keys (dem::make_law)
-  std::map<std::string, std::string> options;      // law options
+  dem::EsLawInput material;            // the law's keys, typed (dem::make_es_law); kn, G, τ_max required
   double damping_consolidation = 0.7;  // local damping while consolidating
   double damping_shear = 0.2;          // local damping while shearing (quasi-static test)
   double pack_mean_overlap = 0, pack_max_overlap = 0;  // packing stress relief (fractions of R̄; 0: none, n honoured)

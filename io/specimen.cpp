@@ -106,19 +106,57 @@ SpecimenFile read_specimen(const std::string& path) {
                        "a law name, e.g. \"iwan_sand\"");
     f.law = v->get();
   }
+  // the law's keys: numbers, options (strings) and two booleans, each by name (the law registry's iwan keys)
+  SpecimenLaw& lk = f.law_keys;
+  const std::pair<const char*, std::optional<double>*> nums[] = {
+      {"kn_N_per_m", &lk.kn_N_per_m}, {"kt_N_per_m", &lk.kt_N_per_m}, {"friction_deg", &lk.friction_deg},
+      {"G_Pa", &lk.G_Pa}, {"K_Pa", &lk.K_Pa}, {"K_pp_Pa", &lk.K_pp_Pa}, {"tau_max_Pa", &lk.tau_max_Pa},
+      {"sigma_ini_Pa", &lk.sigma_ini_Pa}, {"alpha", &lk.alpha}, {"beta", &lk.beta}, {"iwan_elements", &lk.iwan_elements},
+      {"r_min", &lk.r_min}, {"tan_phi_max", &lk.tan_phi_max}, {"gamma_tv", &lk.gamma_tv},
+      {"contact_G_factor", &lk.contact_G_factor}};
+  const std::pair<const char*, std::optional<std::string>*> strs[] = {
+      {"iwan", &lk.iwan}, {"m_v", &lk.m_v}, {"energy", &lk.energy}, {"clay_area", &lk.clay_area},
+      {"contact_area", &lk.contact_area}, {"shear_update", &lk.shear_update}, {"eq10_energy", &lk.eq10_energy}};
+  const std::pair<const char*, std::optional<bool>*> flags[] = {{"negative_u", &lk.negative_u}, {"shear_cap", &lk.shear_cap}};
   for (auto&& [k, v] : mt) {
     const std::string key(k.str());
     if (key == "law") continue;
+    const std::string at = fmt::format("material.{} (line {})", key, v.source().begin.line);
     if (key == "rolling_friction") {  // a Model setting, not a law key
       auto d = v.value<double>();
-      if (!d) throw InputError(path, fmt::format("material.rolling_friction (line {})", v.source().begin.line), "not a number", "μ_r ≥ 0");
+      if (!d) throw InputError(path, at, "not a number", "μ_r ≥ 0");
       f.rolling_friction = *d;
       continue;
     }
-    if (auto d = v.value<double>()) f.law_values[key] = *d;
-    else if (auto str = v.value<std::string>()) f.law_options[key] = *str;
-    else if (auto b = v.value<bool>()) f.law_options[key] = *b ? "true" : "false";
-    else throw InputError(path, fmt::format("material.{} (line {})", key, v.source().begin.line), "not a number, string or boolean", "a law key");
+    bool known = false;
+    for (const auto& [name, x] : nums)
+      if (key == name) {
+        auto d = v.value<double>();
+        if (!d || v.is_boolean()) throw InputError(path, at, "not a number", "a number");
+        *x = *d;
+        known = true;
+      }
+    for (const auto& [name, x] : strs)
+      if (key == name) {
+        const auto* sv = v.as_string();
+        if (!sv) throw InputError(path, at, "not a string", "an option of law " + f.law + ", e.g. \"closed\"");
+        *x = sv->get();
+        known = true;
+      }
+    for (const auto& [name, x] : flags)
+      if (key == name) {
+        const auto* b = v.as_boolean();
+        if (!b) throw InputError(path, at, "not a boolean", "true or false");
+        *x = b->get();
+        known = true;
+      }
+    if (!known) {
+      std::string list;
+      for (const auto& n : nums) list += std::string(list.empty() ? "" : ", ") + n.first;
+      for (const auto& n : strs) list += std::string(", ") + n.first;
+      for (const auto& n : flags) list += std::string(", ") + n.first;
+      throw InputError(path, at, "unknown key for law " + f.law, "one of rolling_friction, " + list);
+    }
   }
   if (const toml::table* ts = t["test"].as_table()) {
     f.has_test = true;

@@ -8,16 +8,23 @@
 //     (io::read_layer_material: the table as TOML text with `group` and `law` replaced, and its numbers);
 //   * one [materials.<name>] of a case or params file as `ryudo element --material` and `ryudo calibrate
 //     --material` take it (io::read_element_material: the 0-D driver's keys, the DEM contact keys, typed).
-// The law keys of [material] stay a name → value map here: dem::make_law checks them (its keys depend
-// on the law), called by coupling right after this reader, before any work.
+// The law keys of [material] are typed here (SpecimenLaw: each key checked by name and type, with its line);
+// their ranges are the law factory's (dem::make_es_law), called by coupling right after this reader, before any work.
 #include <cstdint>
 #include <filesystem>
-#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace ryudo::io {
+
+// The effective-stress law keys of a specimen's [material] as written (absent: nullopt; the law's default).
+struct SpecimenLaw {
+  std::optional<double> kn_N_per_m, kt_N_per_m, friction_deg, G_Pa, K_Pa, K_pp_Pa, tau_max_Pa, sigma_ini_Pa, alpha, beta,
+      iwan_elements, r_min, tan_phi_max, gamma_tv, contact_G_factor;
+  std::optional<std::string> iwan, m_v, energy, clay_area, contact_area, shear_update, eq10_energy;
+  std::optional<bool> negative_u, shear_cap;
+};
 
 struct SpecimenFile {
   std::string file;  // the path it was read from (messages)
@@ -30,8 +37,7 @@ struct SpecimenFile {
   // [material]
   std::string law = "iwan_sand";
   std::optional<double> rolling_friction;           // μ_r (a Model setting, not a law key)
-  std::map<std::string, double> law_values;         // the law's numeric keys (dem::make_law)
-  std::map<std::string, std::string> law_options;   // its string keys; booleans as "true" / "false"
+  SpecimenLaw law_keys;                             // the law's keys (dem::make_es_law checks their ranges)
   // [test] (absent table: has_test = false)
   bool has_test = false;
   std::optional<double> frequency_Hz, max_cycles, monotonic_gamma, monotonic_rate_per_s, small_amplitude,

@@ -21,8 +21,14 @@ SimpleShearSpec reduced(const char* law = "iwan_sand") {
   s.radius = 0.15;
   s.seed = 1;
   s.law = law;
-  s.values = {{"kn_N_per_m", 200e6}, {"friction_deg", 20.0}, {"G_Pa", 73.6e6},    {"K_Pa", 98.133e6},
-              {"tau_max_Pa", 59e3},  {"sigma_ini_Pa", 98e3},  {"alpha", 0.14},     {"beta", 1.02}};
+  s.material.kn = 200e6;
+  s.material.friction_deg = 20.0;
+  s.material.G = 73.6e6;
+  s.material.K = 98.133e6;
+  s.material.tau_max = 59e3;
+  s.material.sigma_ini = 98e3;
+  s.material.alpha = 0.14;
+  s.material.beta = 1.02;
   return s;
 }
 }  // namespace
@@ -84,7 +90,7 @@ TEST_CASE("simple shear: specimen file errors name the file and key", "[simple_s
   const auto c = read_simple_shear_case(dir + "specimen.toml");
   CHECK(c.spec.width == 12.0);
   CHECK(c.radii.size() == 3);
-  CHECK(c.spec.values.at("alpha") == 0.14);
+  CHECK(c.spec.material.alpha.value() == 0.14);
   SimpleShearSpec bad = reduced();
   bad.radius = 15;  // cm?
   CHECK_THROWS_AS(build_specimen(bad), InputError);

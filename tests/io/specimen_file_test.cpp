@@ -54,10 +54,12 @@ TEST_CASE("read_specimen: values typed, keys left out absent", "[specimen_file]"
   CHECK_FALSE(f.periodic_x);
   CHECK(f.law == "iwan_dry");
   CHECK(f.rolling_friction == 0.2);
-  CHECK(f.law_values.at("kn_N_per_m") == 2e8);
-  CHECK(f.law_values.count("rolling_friction") == 0);  // a Model setting, not a law key
-  CHECK(f.law_options.at("iwan") == "closed");
-  CHECK(f.law_options.at("negative_u") == "true");
+  CHECK(f.law_keys.kn_N_per_m == 2e8);
+  CHECK_FALSE(f.law_keys.G_Pa);
+  CHECK(f.law_keys.iwan == std::string("closed"));
+  CHECK_FALSE(f.law_keys.m_v);
+  CHECK(f.law_keys.negative_u == true);
+  CHECK_FALSE(f.law_keys.shear_cap);
   CHECK_FALSE(f.has_test);
   const auto g = ryudo::io::read_specimen(write("test.toml", std::string(kSpecimen) + "[test]\ncsr = [0.1, 0.2]\ng_fit_window = [1e-5, 1e-4]\n"));
   CHECK(g.has_test);
@@ -90,6 +92,11 @@ TEST_CASE("read_specimen: bad input names file, key, line and what was expected"
   has(message(write("measure.toml", base + "[test]\ng_measure = \"cycles\"\n")), "test.g_measure (line 14): \"cycles\"");
   has(message(write("csr.toml", base + "[test]\ncsr = [0.1, \"a\"]\n")), "test.csr (line 14): not a list of numbers");
   has(message(write("syntax.toml", "[specimen\n")), "line 1");
+  // the law's keys by name and type (dem::make_law refused these after the whole file was read, without the line)
+  has(message(write("lawkey.toml", base + "G = 5e7\n")), "material.G (line 13): unknown key for law iwan_dry; expected one of rolling_friction, kn_N_per_m");
+  has(message(write("lawnum2.toml", base + "G_Pa = \"5e7\"\n")), "material.G_Pa (line 13): not a number");
+  has(message(write("lawopt.toml", base + "m_v = 1\n")), "material.m_v (line 13): not a string");
+  has(message(write("lawflag.toml", base + "shear_cap = \"false\"\n")), "material.shear_cap (line 13): not a boolean; expected true or false");
 }
 
 TEST_CASE("read_layer_material: the case's table with group and law replaced", "[specimen_file]") {

@@ -81,17 +81,17 @@ TEST_CASE("set_material_keys: a written specimen file reads back the exact calib
   const SimpleShearCase orig = read_simple_shear_case(ryudo::test::source("cases/cyclic_simple_shear/specimen_calibrated.toml").string());
   const SimpleShearCase c = read_simple_shear_case(path.string());
   std::printf("written specimen: alpha %s, beta %s, contact_G_factor %s, rolling_friction %.17g, gamma_tv %s\n",
-              exact_number(c.spec.values.at("alpha")).c_str(), exact_number(c.spec.values.at("beta")).c_str(),
-              exact_number(c.spec.values.at("contact_G_factor")).c_str(), c.spec.rolling_friction,
-              exact_number(c.spec.values.at("gamma_tv")).c_str());
-  CHECK(bits(c.spec.values.at("alpha")) == bits(alpha));  // replaced in place
-  CHECK(bits(c.spec.values.at("beta")) == bits(beta));
-  CHECK(bits(c.spec.values.at("contact_G_factor")) == bits(kappa));
+              exact_number(c.spec.material.alpha.value()).c_str(), exact_number(c.spec.material.beta.value()).c_str(),
+              exact_number(c.spec.material.contact_G_factor.value()).c_str(), c.spec.rolling_friction,
+              exact_number(c.spec.material.gamma_tv.value()).c_str());
+  CHECK(bits(c.spec.material.alpha.value()) == bits(alpha));  // replaced in place
+  CHECK(bits(c.spec.material.beta.value()) == bits(beta));
+  CHECK(bits(c.spec.material.contact_G_factor.value()) == bits(kappa));
   CHECK(bits(c.spec.rolling_friction) == bits(mu));
-  CHECK(bits(c.spec.values.at("gamma_tv")) == bits(gtv));  // added by an earlier --write-specimen, replaced
+  CHECK(bits(c.spec.material.gamma_tv.value()) == bits(gtv));  // added by an earlier --write-specimen, replaced
   // everything else is the original file's
-  CHECK(c.spec.values.at("tau_max_Pa") == orig.spec.values.at("tau_max_Pa"));
-  CHECK(c.spec.values.at("kn_N_per_m") == orig.spec.values.at("kn_N_per_m"));
+  CHECK(c.spec.material.tau_max.value() == orig.spec.material.tau_max.value());
+  CHECK(c.spec.material.kn.value() == orig.spec.material.kn.value());
   CHECK(c.spec.radius == orig.spec.radius);
   CHECK(c.spec.seed == orig.spec.seed);
   CHECK(c.csr == orig.csr);

@@ -32,7 +32,11 @@ SimpleShearSpec no2(double sigma_v, const std::string& prep) {
   s.max_consolidation_s = 60;
   s.preparation = prep;
   s.pack_tolerance = prep == "column" ? 0.005 : 0.003;
-  s.values = {{"kn_N_per_m", 593e6}, {"friction_deg", 30.0}, {"G_Pa", 58.83e6}, {"tau_max_Pa", 87.1e3}, {"sigma_ini_Pa", 134.1e3}};
+  s.material.kn = 593e6;
+  s.material.friction_deg = 30.0;
+  s.material.G = 58.83e6;
+  s.material.tau_max = 87.1e3;
+  s.material.sigma_ini = 134.1e3;
   return s;
 }
 bool refused(const SimpleShearSpec& s, const std::string& key) {

@@ -33,8 +33,14 @@ SimpleShearSpec reduced(const char* law) {
   s.radius = 0.15;
   s.seed = 1;
   s.law = law;
-  s.values = {{"kn_N_per_m", 200e6}, {"friction_deg", 20.0}, {"G_Pa", 73.6e6},    {"K_Pa", 98.133e6},
-              {"tau_max_Pa", 59e3},  {"sigma_ini_Pa", 98e3},  {"alpha", 0.14},     {"beta", 1.02}};
+  s.material.kn = 200e6;
+  s.material.friction_deg = 20.0;
+  s.material.G = 73.6e6;
+  s.material.K = 98.133e6;
+  s.material.tau_max = 59e3;
+  s.material.sigma_ini = 98e3;
+  s.material.alpha = 0.14;
+  s.material.beta = 1.02;
   return s;
 }
 }  // namespace

@@ -33,7 +33,7 @@ Specimen lattice(double kn, double kt, int nx, int ny, double R, bool no_rotatio
   S.spec.unit_weight = 19e3;
   S.spec.sigma_v = 98e3;
   S.spec.law = "linear";
-  S.spec.values = {{"kn_N_per_m", kn}};
+  S.spec.material.kn = kn;
   S.spec.periodic = true;
   S.spec.source = "lattice";
   dem::Model& m = S.model;
@@ -90,8 +90,12 @@ TEST_CASE("periodic specimen: no side walls, built and cycled; the specimen file
   s.radius = 0.15;
   s.seed = 1;
   s.law = "iwan_dry";
-  s.values = {{"kn_N_per_m", 200e6}, {"friction_deg", 20.0}, {"G_Pa", 73.6e6}, {"K_Pa", 98.133e6}, {"tau_max_Pa", 59e3},
-              {"sigma_ini_Pa", 98e3}};
+  s.material.kn = 200e6;
+  s.material.friction_deg = 20.0;
+  s.material.G = 73.6e6;
+  s.material.K = 98.133e6;
+  s.material.tau_max = 59e3;
+  s.material.sigma_ini = 98e3;
   s.periodic = true;
   Specimen S = build_specimen(s);
   CHECK(S.model.periodic_x());

@@ -18,8 +18,14 @@ SimpleShearCase reduced(double alpha) {
   s.radius = 0.15;
   s.seed = 1;
   s.law = "iwan_sand";
-  s.values = {{"kn_N_per_m", 200e6}, {"friction_deg", 20.0}, {"G_Pa", 73.6e6}, {"K_Pa", 98.133e6},
-              {"tau_max_Pa", 59e3},  {"sigma_ini_Pa", 98e3}, {"alpha", alpha}, {"beta", 1.02}};
+  s.material.kn = 200e6;
+  s.material.friction_deg = 20.0;
+  s.material.G = 73.6e6;
+  s.material.K = 98.133e6;
+  s.material.tau_max = 59e3;
+  s.material.sigma_ini = 98e3;
+  s.material.alpha = alpha;
+  s.material.beta = 1.02;
   c.frequency = 2.0;
   c.max_cycles = 3;
   return c;
@@ -128,7 +134,7 @@ TEST_CASE("calibrate_micro_macro with seeds: the step's G and tau_peak are the s
     SimpleShearSpec s = c.spec;
     s.seed = seed;
     s.law = "iwan_dry";
-    s.values["contact_G_factor"] = 1.0;
+    s.material.contact_G_factor = 1.0;
     Specimen S = build_specimen(s);
     const auto m = run_monotonic(S, c.monotonic_gamma, c.monotonic_rate, 20, c.g_fit_lo, c.g_fit_hi);
     REQUIRE(m.fit.ok);
