@@ -8,6 +8,7 @@
 #include "io/case.hpp"
 #include "io/geometry.hpp"
 #include "io/ground.hpp"
+#include "io/spec_run.hpp"
 
 namespace {
 std::string check_file;
@@ -18,7 +19,7 @@ ryudo::app::CommandRegistrar reg("schema", [](CLI::App& root) {
     if (!check_file.empty()) {
       auto c = ryudo::io::CaseFile::load(check_file);
       // the geometry file too, through the .geo whitelist reader (nothing in it can run)
-      if (c.str("geometry.kind") == "gmsh") {
+      if (ryudo::io::read_geometry_spec(c).kind == "gmsh") {
         try {
           (void)ryudo::io::load_geometry(c.file("geometry.file"));
         } catch (const ryudo::InputError& e) {

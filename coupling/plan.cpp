@@ -41,9 +41,10 @@ int GroundPlan::uncalibrated() const {
 
 namespace {
 // ground.file: read (or taken from the checkpoint) and applied to the material specs
-GroundPlan read_ground(const io::CaseFile& cs, const RunInputs* carried, std::vector<io::MaterialSpec>& specs) {
+GroundPlan read_ground(const io::CaseFile& cs, const io::RunSpecs& rs, const RunInputs* carried,
+                       std::vector<io::MaterialSpec>& specs) {
   GroundPlan g;
-  if (!cs.has("ground.file")) {
+  if (!rs.ground_file) {
     g.materials.resize(specs.size());
     for (auto& m : g.materials) m.reason = "the case names no ground-calibration file (ground.file)";
     return g;
@@ -57,9 +58,9 @@ GroundPlan read_ground(const io::CaseFile& cs, const RunInputs* carried, std::ve
 // The geometry: a box, the checkpoint's, or the .geo file read through the whitelist reader, its
 // wall and base curves checked.
 void plan_geometry(Plan& p, const io::CaseFile& cs, const RunInputs* carried) {
-  const std::string kind = cs.str("geometry.kind");
-  if (kind == "box") {
-    p.geometry = io::box_geometry(cs.num("geometry.width_m"), cs.num("geometry.height_m"));
+  const io::GeometrySpec& gs = p.specs.geometry;
+  if (gs.kind == "box") {
+    p.geometry = io::box_geometry(gs.width_m, gs.height_m);
     return;
   }
   if (carried && carried->geometry) {
@@ -68,7 +69,7 @@ void plan_geometry(Plan& p, const io::CaseFile& cs, const RunInputs* carried) {
     p.inputs.geometry_digest = carried->geometry_digest;
     return;
   }
-  const std::filesystem::path gf = cs.file("geometry.file");
+  const std::filesystem::path gf = cs.file("geometry.file");  // resolved (and checked to exist) only when read
   try {
     p.inputs.geometry_digest = io::digest(read_file(gf));
     p.geometry = io::load_geometry(gf);
@@ -76,15 +77,16 @@ void plan_geometry(Plan& p, const io::CaseFile& cs, const RunInputs* carried) {
     cs.fail("geometry.file", e.what(), "");
   }
   p.inputs.geometry = p.geometry;
-  for (const auto& w : cs.strs("geometry.walls"))
+  for (const auto& w : gs.walls)
     if (!p.geometry.curves.count(w)) {
       std::string have;
       for (auto& [n, c] : p.geometry.curves) have += (have.empty() ? "" : ", ") + n;
       cs.fail("geometry.walls", "physical curve '" + w + "' is not in " + p.geometry.file.string(),
               "one of: " + (have.empty() ? std::string("(no physical curves)") : have));
     }
-  if (cs.has("geometry.base") && !p.geometry.curves.count(cs.str("geometry.base")))
-    cs.fail("geometry.base", "physical curve '" + cs.str("geometry.base") + "' is not in " + p.geometry.file.string(),
+  // (without geometry.base the base is the first wall, checked above)
+  if (!p.geometry.curves.count(gs.base))
+    cs.fail("geometry.base", "physical curve '" + gs.base + "' is not in " + p.geometry.file.string(),
             "the name of a physical curve");
 }
 
@@ -135,13 +137,14 @@ MaterialPlan plan_material(const Plan& p, const io::CaseFile& cs, const io::Mate
 
 // The water table: a polyline, a level or a physical curve; refused above the model everywhere.
 void plan_water(Plan& p, const io::CaseFile& cs) {
-  if (cs.has("geometry.water_table")) p.water_table = cs.points("geometry.water_table");
-  else if (cs.has("geometry.water_level_m"))
-    p.water_table = {{p.geometry.lo.x, cs.num("geometry.water_level_m")}, {p.geometry.hi.x, cs.num("geometry.water_level_m")}};
-  else if (cs.has("geometry.water_table_curve")) {
-    auto it = p.geometry.curves.find(cs.str("geometry.water_table_curve"));
+  const io::GeometrySpec& gs = p.specs.geometry;
+  if (gs.water_table) p.water_table = *gs.water_table;
+  else if (gs.water_level_m)
+    p.water_table = {{p.geometry.lo.x, *gs.water_level_m}, {p.geometry.hi.x, *gs.water_level_m}};
+  else if (gs.water_table_curve) {
+    auto it = p.geometry.curves.find(*gs.water_table_curve);
     if (it == p.geometry.curves.end())
-      cs.fail("geometry.water_table_curve", "no physical curve named '" + cs.str("geometry.water_table_curve") + "'",
+      cs.fail("geometry.water_table_curve", "no physical curve named '" + *gs.water_table_curve + "'",
               "the name of a physical curve in the geometry");
     for (auto& c : it->second) p.water_table.insert(p.water_table.end(), c.begin(), c.end());
     std::sort(p.water_table.begin(), p.water_table.end(), [](Vec2 a, Vec2 b) { return a.x < b.x; });
@@ -150,7 +153,7 @@ void plan_water(Plan& p, const io::CaseFile& cs) {
     bool above_everywhere = true;
     for (auto w : p.water_table) above_everywhere = above_everywhere && w.y > p.geometry.hi.y + 1e-9;
     if (above_everywhere)
-      cs.fail(cs.has("geometry.water_table") ? "geometry.water_table" : "geometry.water_level_m",
+      cs.fail(gs.water_table ? "geometry.water_table" : "geometry.water_level_m",
               fmt::format("the water table lies above the model's top (y = {:g} m) everywhere", p.geometry.hi.y),
               "a water table at or below the ground surface somewhere");
   }
@@ -166,8 +169,8 @@ void plan_time(Plan& p, const io::CaseFile& cs, const RunInputs* carried) {
   if (p.specs.run.dt_s && p.dt > p.dt_crit)
     cs.fail("run.dt_s", fmt::format("dt = {:.4g} s exceeds dt_crit = √(m_min/k_max) = {:.4g} s (unstable)", p.dt, p.dt_crit),
             fmt::format("dt ≤ {:.4g} s, or leave it out for the automatic {:.4g} s", p.dt_crit, p.dt_safety * p.dt_crit));
-  p.settle_t_max = cs.num("stages.settle.t_max_s");
-  p.shake_duration = cs.has("stages.shake.duration_s") ? cs.num("stages.shake.duration_s")
+  p.settle_t_max = p.specs.stages.settle.t_max_s;
+  p.shake_duration = p.specs.stages.shake.duration_s ? *p.specs.stages.shake.duration_s
                      : p.specs.motion.kind == "file" ? p.specs.motion.record.window_s : 10.0;
   if (p.specs.motion.kind == "file") {
     if (carried && carried->motion) {
@@ -198,9 +201,9 @@ Plan make_plan(const io::CaseFile& cs, const RunInputs* carried) {
   p.cs = &cs;
   p.specs = io::read_run_specs(cs);
   plan_geometry(p, cs, carried);
-  p.gravity = cs.num("run.gravity_m_per_s2");
+  p.gravity = p.specs.run.gravity_m_per_s2;
   std::vector<io::MaterialSpec> specs = io::read_materials(cs);
-  p.ground = read_ground(cs, carried, specs);
+  p.ground = read_ground(cs, p.specs, carried, specs);
   if (p.ground.file) p.inputs.ground = RunInputs::File{p.ground.file->file, p.ground.file->text};
   for (const io::MaterialSpec& spec : specs) {
     MaterialPlan m = plan_material(p, cs, spec);

@@ -2,21 +2,33 @@
 
 namespace ryudo::io {
 
+GeometrySpec read_geometry_spec(const CaseFile& cs) {
+  GeometrySpec g;
+  g.kind = cs.str("geometry.kind");
+  g.periodic_x = cs.flag("geometry.periodic_x");
+  if (g.kind == "box") {
+    g.width_m = cs.num("geometry.width_m");
+    g.height_m = cs.num("geometry.height_m");
+  } else {
+    if (g.periodic_x) cs.fail("geometry.periodic_x", "true", "false for a gmsh geometry (box cases only)");
+    g.walls = cs.strs("geometry.walls");
+    g.base = cs.has("geometry.base") ? cs.str("geometry.base") : (g.walls.empty() ? "" : g.walls[0]);
+    if (g.base.empty()) cs.fail("geometry.base", "no base curve", "geometry.base or geometry.walls naming the base");
+  }
+  if (cs.has("geometry.water_table")) g.water_table = cs.points("geometry.water_table");
+  if (cs.has("geometry.water_level_m")) g.water_level_m = cs.num("geometry.water_level_m");
+  if (cs.has("geometry.water_table_curve")) g.water_table_curve = cs.str("geometry.water_table_curve");
+  return g;
+}
+
 RunSpecs read_run_specs(const CaseFile& cs) {
   auto opt = [&](const std::string& key) -> std::optional<double> {
     if (cs.has(key)) return cs.num(key);
     return std::nullopt;
   };
   RunSpecs s;
-  GeometrySpec& g = s.geometry;
-  g.kind = cs.str("geometry.kind");
-  g.periodic_x = cs.flag("geometry.periodic_x");
-  if (g.kind != "box") {
-    if (g.periodic_x) cs.fail("geometry.periodic_x", "true", "false for a gmsh geometry (box cases only)");
-    g.walls = cs.strs("geometry.walls");
-    g.base = cs.has("geometry.base") ? cs.str("geometry.base") : (g.walls.empty() ? "" : g.walls[0]);
-    if (g.base.empty()) cs.fail("geometry.base", "no base curve", "geometry.base or geometry.walls naming the base");
-  }
+  s.geometry = read_geometry_spec(cs);
+  if (cs.has("ground.file")) s.ground_file = cs.str("ground.file");
   RunSpec& r = s.run;
   r.seed = cs.integer("run.seed");
   r.threads = cs.integer("run.threads");
@@ -25,6 +37,7 @@ RunSpecs read_run_specs(const CaseFile& cs) {
   r.dt_safety = cs.num("run.dt_safety");
   r.rolling_stiffness = cs.str("run.rolling_stiffness");
   r.rolling_cap_rule = cs.str("run.rolling_cap_rule");
+  r.gravity_m_per_s2 = cs.num("run.gravity_m_per_s2");
   WallsSpec& w = s.walls;
   w.kn = opt("walls.kn_N_per_m");
   w.ks = opt("walls.ks_N_per_m");
@@ -56,6 +69,7 @@ RunSpecs read_run_specs(const CaseFile& cs) {
   sh.enabled = cs.flag("stages.shake.enabled");
   sh.local_damping = cs.num("stages.shake.local_damping");
   sh.rough_base = cs.str("stages.shake.rough_base");
+  sh.duration_s = opt("stages.shake.duration_s");
   OutputsSpec& o = s.outputs;
   o.vtu_interval_s = cs.num("outputs.vtu_interval_s");
   o.history_interval_s = cs.num("outputs.history_interval_s");

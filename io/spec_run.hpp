@@ -19,6 +19,7 @@ struct RunSpec {  // [run]
   std::optional<double> dt_s;  // absent: dt_safety·√(m_min/k_max)
   double dt_safety = 0.2;
   std::string rolling_stiffness, rolling_cap_rule;
+  double gravity_m_per_s2 = 9.81;
 };
 
 struct WallsSpec {  // [walls]
@@ -51,6 +52,7 @@ struct StagesSpec {
     bool enabled = true;
     double local_damping = 0;
     std::string rough_base;  // none | fixed | bonded
+    std::optional<double> duration_s;  // absent: the record's window (motion.kind = file), else 10 s
   } shake;
 };
 
@@ -71,12 +73,22 @@ struct CaseMotionSpec {  // [motion]
   std::string stand_in_for;
 };
 
-struct GeometrySpec {  // the [geometry] keys the model's walls are built from (the regions: io::Geometry)
+struct GeometrySpec {  // [geometry]: the walls, the box, the water table (the regions: io::Geometry)
   std::string kind;              // box | gmsh
   bool periodic_x = false;       // box only (refused with gmsh)
+  double width_m = 0, height_m = 0;  // box
+  // gmsh: geometry.file is resolved (CaseFile::file, which checks that it exists) only where the .geo is read, since a
+  // resume takes the geometry from its checkpoint and opens no file
   std::vector<std::string> walls;  // gmsh: the wall curves
   std::string base;              // gmsh: geometry.base, else the first of walls (one of them is required)
+  // the water table, at most one of (absent: none): a polyline, a level, a physical curve of the geometry
+  std::optional<std::vector<Vec2>> water_table;
+  std::optional<double> water_level_m;
+  std::optional<std::string> water_table_curve;
 };
+
+// [geometry] alone (ryudo slip reads a case's section from it).
+GeometrySpec read_geometry_spec(const CaseFile& cs);
 
 struct RunSpecs {
   GeometrySpec geometry;
@@ -85,6 +97,7 @@ struct RunSpecs {
   StagesSpec stages;
   OutputsSpec outputs;
   CaseMotionSpec motion;
+  std::optional<std::string> ground_file;  // ground.file as written (io::read_case_ground resolves and reads it)
 };
 
 RunSpecs read_run_specs(const CaseFile& cs);

@@ -60,3 +60,28 @@ TEST_CASE("read_run_specs: given values reach the specs", "[spec_run]") {
   CHECK(s.motion.polarity == -1);
   CHECK(s.motion.cycles == 2.0);
 }
+
+TEST_CASE("read_geometry_spec: the box, the water table's forms, gravity, shake duration, ground file", "[spec_run]") {
+  const auto tiny = test::source("tests/coupling/tiny.toml");
+  const io::RunSpecs s = io::read_run_specs(io::CaseFile::load(tiny));
+  CHECK(s.geometry.width_m == 3.0);
+  CHECK(s.geometry.height_m == 1.0);
+  CHECK(s.geometry.water_level_m == 0.5);
+  CHECK_FALSE(s.geometry.water_table);
+  CHECK_FALSE(s.geometry.water_table_curve);
+  CHECK(s.run.gravity_m_per_s2 == 9.81);
+  CHECK(s.stages.shake.duration_s == 0.3);
+  CHECK_FALSE(s.ground_file);
+  const auto t = io::read_run_specs(io::CaseFile::load(tiny, {"run.gravity_m_per_s2=9.8", "ground.file=ground.toml"}));
+  CHECK(t.run.gravity_m_per_s2 == 9.8);
+  CHECK(t.ground_file == std::string("ground.toml"));
+  const auto g = io::read_geometry_spec(io::CaseFile::load(test::source("cases/nakagawa_pile/case.toml")));
+  CHECK(g.kind == "gmsh");
+  REQUIRE(g.water_table);
+  REQUIRE(g.water_table->size() == 4);
+  CHECK((*g.water_table)[2].x == 59.0);
+  CHECK((*g.water_table)[2].y == 27.4);
+  CHECK_FALSE(g.water_level_m);
+  CHECK_FALSE(g.walls.empty());
+  CHECK(g.base == "base");
+}

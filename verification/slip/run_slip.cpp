@@ -14,6 +14,7 @@
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "io/case.hpp"
+#include "io/spec_run.hpp"
 #include "io/geometry.hpp"
 #include "io/json.hpp"
 #include "verification/table4.hpp"
@@ -46,10 +47,10 @@ CaseSection from_case(const io::CaseFile& cf, const io::Geometry* geometry) {
   CaseSection s;
   s.name = cf.name();
   s.section.name = cf.path().string();
+  const io::GeometrySpec gs = io::read_geometry_spec(cf);
   const io::Geometry g = geometry ? *geometry
-                         : cf.str("geometry.kind") == "box"
-                             ? io::box_geometry(cf.num("geometry.width_m"), cf.num("geometry.height_m"))
-                             : io::load_geometry(cf.file("geometry.file"));
+                         : gs.kind == "box" ? io::box_geometry(gs.width_m, gs.height_m)
+                                            : io::load_geometry(cf.file("geometry.file"));
   for (const auto& m : cf.table_names("materials")) {
     const std::string k = "materials." + m;
     const std::string group = cf.str(k + ".group");
@@ -71,13 +72,13 @@ CaseSection from_case(const io::CaseFile& cf, const io::Geometry* geometry) {
     L.R_L = cf.num(k + ".R_L20", 0.0);
     s.section.layers.push_back(std::move(L));
   }
-  if (cf.has("geometry.water_table")) {
-    s.section.water_table = cf.points("geometry.water_table");
-  } else if (cf.has("geometry.water_level_m")) {
-    const double y = cf.num("geometry.water_level_m");
+  if (gs.water_table) {
+    s.section.water_table = *gs.water_table;
+  } else if (gs.water_level_m) {
+    const double y = *gs.water_level_m;
     s.section.water_table = {{g.lo.x, y}, {g.hi.x, y}};
-  } else if (cf.has("geometry.water_table_curve")) {
-    const std::string c = cf.str("geometry.water_table_curve");
+  } else if (gs.water_table_curve) {
+    const std::string c = *gs.water_table_curve;
     auto it = g.curves.find(c);
     if (it == g.curves.end() || it->second.empty())
       cf.fail("geometry.water_table_curve", "no physical curve '" + c + "'", "a physical curve of the geometry");
@@ -97,10 +98,11 @@ CaseSection from_case(const io::CaseFile& cf, const io::Geometry* geometry) {
       bonded_groups[cf.str("modifiers." + m + ".group")] = true;
   for (const auto& m : cf.table_names("materials"))
     if (bonded_groups.count(cf.str("materials." + m + ".group"))) s.section.improved.push_back(m);
-  if (cf.has("geometry.walls")) {
+  // (the base: geometry.base, else the first wall, as the run takes it)
+  if (!gs.walls.empty()) {
     const double eps = 1e-6 * std::max(1.0, g.hi.x - g.lo.x);
-    for (const auto& w : cf.strs("geometry.walls")) {
-      if (cf.has("geometry.base") && w == cf.str("geometry.base")) continue;
+    for (const auto& w : gs.walls) {
+      if (w == gs.base) continue;
       auto it = g.curves.find(w);
       if (it == g.curves.end()) continue;
       for (const auto& line : it->second) {
