@@ -17,6 +17,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "coupling/piles.hpp"
+#include "io/spec_pile.hpp"
 #include "io/case.hpp"
 
 namespace {
@@ -110,13 +111,15 @@ std::vector<StressSample> read_profile(const std::string& path) {
 // Z_m3_per_m per metre of wall.
 Section section_from_case(const std::string& path, const std::string& which) {
   const auto cs = io::CaseFile::load(path);
-  const auto names = cs.table_names("piles");
+  const std::vector<io::PileKeys> piles = io::read_pile_keys(cs);
+  std::vector<std::string> names;
+  for (const auto& p : piles) names.push_back(p.name);
   if (names.empty()) throw InputError(cs.path().string(), "piles", "no [piles.<name>] table", "a case with piles, or use --A --Z");
-  std::string name;
+  std::size_t at = 0;
   if (which.empty()) {
-    name = names.front();
-  } else if (std::find(names.begin(), names.end(), which) != names.end()) {
-    name = which;
+    at = 0;
+  } else if (auto it = std::find(names.begin(), names.end(), which); it != names.end()) {
+    at = static_cast<std::size_t>(it - names.begin());
   } else {
     int k = -1;
     const auto [p, ec] = std::from_chars(which.data(), which.data() + which.size(), k);
@@ -125,9 +128,10 @@ Section section_from_case(const std::string& path, const std::string& which) {
     if (ec != std::errc() || p != which.data() + which.size() || k < 0 || static_cast<size_t>(k) >= names.size())
       throw InputError(cs.path().string(), "--pile", fmt::format("'{}'", which),
                        fmt::format("a pile of the case by name ({}) or index 0..{}", have, names.size() - 1));
-    name = names[k];
+    at = static_cast<std::size_t>(k);
   }
-  Section sec = coupling::pile_section(cs, name);
+  const std::string& name = names[at];
+  Section sec = coupling::pile_section(cs, piles[at]);
   if (!(sec.Z > 0))
     cs.fail("piles." + name + ".Z_m3_per_m", "no section modulus (the run makes no steel check of this pile)",
             "Z_m3_per_m, or D_m and t_m, for the steel check");

@@ -17,6 +17,7 @@
 #include "coupling/bond_params.hpp"
 #include "coupling/stages.hpp"
 #include "coupling/piles_state.hpp"
+#include "io/spec_pile.hpp"
 
 namespace ryudo::coupling {
 
@@ -74,16 +75,17 @@ struct LawRow {
 // piles.*.interface_friction_deg: the soil–proxy friction angle in degrees, or −1 (unset: the soil's own).
 // One proxy material serves every pile, so the piles of a case either all leave it out or all give the
 // same value; anything else is refused (read_piles calls this before the soil is packed).
-double interface_friction_deg(const io::CaseFile& cs) {
+double interface_friction_deg(const io::CaseFile& cs, const std::vector<io::PileKeys>& piles) {
   double fi = -1;
   std::string first, unset;
-  for (const auto& name : cs.table_names("piles")) {
+  for (const auto& pk : piles) {
+    const std::string& name = pk.name;
     const std::string key = "piles." + name + ".interface_friction_deg";
-    if (!cs.has(key)) {
+    if (!pk.interface_friction_deg) {
       if (unset.empty()) unset = name;
       continue;
     }
-    const double f = cs.num(key);
+    const double f = *pk.interface_friction_deg;
     if (fi >= 0 && f != fi)
       cs.fail(key, fmt::format("{} deg (piles.{} has {} deg)", f, first, fi), "the same interface friction for every pile of the case");
     if (fi < 0) fi = f, first = name;
@@ -93,6 +95,7 @@ double interface_friction_deg(const io::CaseFile& cs) {
             "the same interface friction for every pile of the case (one proxy material): set it on every pile or on none");
   return fi;
 }
+double interface_friction_deg(const io::CaseFile& cs) { return interface_friction_deg(cs, io::read_pile_keys(cs)); }
 // The friction coefficient of soil material A against the proxies (fi: interface_friction_deg's value).
 double proxy_mu(double fi, const MaterialPlan& A) { return fi >= 0 ? std::tan(fi * M_PI / 180) : std::tan(A.friction_rad); }
 
@@ -414,16 +417,17 @@ std::vector<double> PileModel::node_deflection() const {
 
 std::vector<PileSpec> read_piles(const Plan& plan) {
   const auto& cs = *plan.cs;
-  (void)interface_friction_deg(cs);  // refused here, before the soil is packed, when the piles disagree
+  const std::vector<io::PileKeys> keys = io::read_pile_keys(cs);
+  (void)interface_friction_deg(cs, keys);  // refused here, before the soil is packed, when the piles disagree
   std::vector<PileSpec> v;
-  for (const auto& name : cs.table_names("piles")) {
-    const std::string k = "piles." + name + ".";
+  for (const io::PileKeys& pk : keys) {
+    const std::string k = "piles." + pk.name + ".";
     PileSpec p;
-    p.name = name;
-    p.axis = cs.points(k + "axis");
+    p.name = pk.name;
+    p.axis = pk.axis;
     if (p.axis.size() < 2) cs.fail(k + "axis", fmt::format("{} point(s)", p.axis.size()), "at least two points [[x, y], ...]");
     if (!(arc_length(p.axis) > 0)) cs.fail(k + "axis", "a polyline of zero length", "distinct points");
-    p.proxy_radius = cs.num(k + "proxy_radius_m");
+    p.proxy_radius = pk.proxy_radius_m;
     if (!(p.proxy_radius > 0)) cs.fail(k + "proxy_radius_m", fmt::format("{} m", p.proxy_radius), "a radius > 0 m");
     const auto& g = plan.geometry;
     for (const auto& q : p.axis)
@@ -436,36 +440,36 @@ std::vector<PileSpec> read_piles(const Plan& plan) {
       if (mt.region && mt.region->contains(tip)) in_soil = true;
     if (!in_soil)
       cs.fail(k + "axis", fmt::format("the tip ({}, {}) lies in no soil region", tip.x, tip.y), "a pile tip inside the soil");
-    p.E = cs.num(k + "E_Pa");
-    p.section = pile_section(cs, name);
-    p.density = cs.num(k + "density_kg_per_m3");
-    p.elements = static_cast<int>(cs.integer(k + "elements"));
-    p.head_fixed = cs.str(k + "head") == "fixed";
-    p.tip = cs.str(k + "tip");
-    p.head_load = cs.num(k + "head_load_N_per_m");
-    p.grade = pile_grade(cs, name);
-    p.trench_fill_radius = cs.num(k + "trench_fill_radius");
-    p.install = cs.str(k + "install");
+    p.E = pk.E_Pa;
+    p.section = pile_section(cs, pk);
+    p.density = pk.density_kg_per_m3;
+    p.elements = static_cast<int>(pk.elements);
+    p.head_fixed = pk.head == "fixed";
+    p.tip = pk.tip;
+    p.head_load = pk.head_load_N_per_m;
+    p.grade = pile_grade(cs, pk);
+    p.trench_fill_radius = pk.trench_fill_radius;
+    p.install = pk.install;
     v.push_back(p);
   }
   return v;
 }
 
-beam::Section pile_section(const io::CaseFile& cs, const std::string& name) {
+beam::Section pile_section(const io::CaseFile& cs, const io::PileKeys& pk) {
+  const std::string& name = pk.name;
   const std::string k = "piles." + name + ".";
   beam::Section sec;
-  if (cs.has(k + "D_m")) {
-    if (!cs.has(k + "t_m")) cs.fail(k + "t_m", "missing (D_m is given)", "the pipe's wall thickness in m");
+  if (pk.D_m) {
+    if (!pk.t_m) cs.fail(k + "t_m", "missing (D_m is given)", "the pipe's wall thickness in m");
     try {
-      sec = beam::per_metre(beam::pipe_section(cs.num(k + "D_m"), cs.num(k + "t_m"), "piles." + name),
-                            cs.num(k + "spacing_m", 1.0), "piles." + name);
+      sec = beam::per_metre(beam::pipe_section(*pk.D_m, *pk.t_m, "piles." + name), pk.spacing_m, "piles." + name);
     } catch (const InputError& e) {
       cs.fail(k + "D_m", e.what(), "a steel pipe 0 < t_m ≤ D_m/2 at spacing_m ≥ D_m");
     }
   }
-  if (cs.has(k + "I_m4_per_m")) sec.I = cs.num(k + "I_m4_per_m");
-  if (cs.has(k + "A_m2_per_m")) sec.A = cs.num(k + "A_m2_per_m");
-  if (cs.has(k + "Z_m3_per_m")) sec.Z = cs.num(k + "Z_m3_per_m");
+  if (pk.I_m4_per_m) sec.I = *pk.I_m4_per_m;
+  if (pk.A_m2_per_m) sec.A = *pk.A_m2_per_m;
+  if (pk.Z_m3_per_m) sec.Z = *pk.Z_m3_per_m;
   if (!(sec.I > 0)) cs.fail(k + "I_m4_per_m", "no second moment of area", "I_m4_per_m > 0 (or D_m, t_m)");
   sec.per_metre = true;
   if (sec.label.empty())
@@ -477,10 +481,10 @@ beam::Section pile_section(const io::CaseFile& cs, const std::string& name) {
   return sec;
 }
 
-beam::Grade pile_grade(const io::CaseFile& cs, const std::string& name) {
-  const std::string key = "piles." + name + ".grade";
+beam::Grade pile_grade(const io::CaseFile& cs, const io::PileKeys& pk) {
+  const std::string key = "piles." + pk.name + ".grade";
   try {
-    return beam::parse_grades(cs.str(key), key).front();
+    return beam::parse_grades(pk.grade, key).front();
   } catch (const InputError& e) {
     cs.fail(key, e.what(), "one steel grade");
   }
@@ -493,7 +497,7 @@ beam::Section check_section(const beam::Section& s) {
 }
 
 void prepare_packing(dem::Model& m, const Plan& plan, dem::PackParams& pp) {
-  if (plan.cs->table_names("piles").empty()) return;
+  if (plan.piles.empty()) return;
   const auto& specs = plan.piles;
   const int nm = static_cast<int>(plan.materials.size());
   bool any = false;
@@ -1358,7 +1362,7 @@ class Piles final : public RunExtension {
 }  // namespace
 
 std::unique_ptr<RunExtension> make_piles(const Plan& plan) {
-  if (plan.cs->table_names("piles").empty()) return nullptr;
+  if (plan.piles.empty()) return nullptr;
   return std::make_unique<Piles>(plan);
 }
 

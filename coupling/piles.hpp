@@ -18,6 +18,7 @@
 #include "beam/steel.hpp"
 #include "coupling/extension.hpp"
 #include "coupling/pile_spec.hpp"
+#include "io/spec_pile.hpp"
 #include "dem/model.hpp"
 #include "dem/pack.hpp"
 
@@ -123,13 +124,14 @@ class PileModel {
 // outside the soil, R ≤ 0, a modifier naming a missing pile or region) throw InputError (exit 2).
 std::unique_ptr<RunExtension> make_piles(const Plan& plan);
 
-// The cross-section of pile `name` (piles.<name>.*) per metre of wall, through beam/section: a steel
+// The cross-section of a pile (piles.<name>.*, as io::read_pile_keys gives them) per metre of wall, through beam/section: a steel
 // pipe from D_m, t_m and spacing_m (beam::pipe_section, beam::per_metre), each of I_m4_per_m,
 // A_m2_per_m, Z_m3_per_m given replacing the pipe's value. Refused (exit 2, naming the key) without a
 // second moment of area. Used by the run and by `ryudo pile-check --case`.
-beam::Section pile_section(const io::CaseFile& cs, const std::string& name);
-// The steel grade of pile `name` (piles.<name>.grade).
-beam::Grade pile_grade(const io::CaseFile& cs, const std::string& name);
+// Errors name the case's key (cs.fail).
+beam::Section pile_section(const io::CaseFile& cs, const io::PileKeys& pile);
+// The steel grade of the pile (piles.<name>.grade).
+beam::Grade pile_grade(const io::CaseFile& cs, const io::PileKeys& pile);
 // The section the steel check uses: `s` itself, or with A = ∞ when no area is given (σ = |M|/Z).
 beam::Section check_section(const beam::Section& s);
 
