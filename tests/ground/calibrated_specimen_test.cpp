@@ -1,0 +1,62 @@
+// A calibrated specimen against its calibration's own targets (#20): the damaged Yodo-gawa No.2 sand with the contact
+// parameters of cases/yodogawa_damaged/ground.toml, on the element that calibration ran on (`ryudo calibrate --case`: cut
+// from a settled periodic column, 24 m × 6 m, σ'v = σ_ini at mid-height; docs/effective-stress.md §10.8–10.9). Over packing
+// seeds 1…K it checks the seed means of
+//   G     the band-median interior G of 3 small cycles at γ_a 2e-5, 0.125 Hz (the calibration's G), against target.G_Pa;
+//   τ     the peak τ of a drained monotonic shear to γ 3 % at 0.002 /s, against target.tau_max_Pa;
+// each within the tolerance the calibration's own seed scatter allows for a K-seed mean: 3 sd/√K, with sd = se √n from
+// the file's achieved standard error over its n seeds (G: 17.4 % per seed → 30 % for K = 3; τ: 9.0 % → 15.6 %). So the
+// contacts of a ground several times too soft or too stiff fail, and so does the strength of the uncalibrated case
+// contacts (μ_r 0.2 and the default cap: τ_peak 1.9 × τ_max); a G error of 15 % (the case's κ = 1) is within the scatter
+// of three seeds and passes. The targets and the scatter come from the file; nothing here is fitted to this test's seeds.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "coupling/simple_shear.hpp"
+#include "io/ground.hpp"
+#include "io/specimen.hpp"
+#include "tests/test_util.hpp"
+
+using namespace ryudo;
+
+TEST_CASE("No.2 sand on its calibrated contacts gives the calibration's G and peak tau within its seed scatter") {
+  const std::string case_file = test::source("cases/yodogawa_damaged/case.toml").string();
+  const io::GroundFile g = io::read_ground(test::source("cases/yodogawa_damaged/ground.toml"));
+  const io::GroundCalibration* e = nullptr;
+  for (const auto& x : g.entries)
+    if (x.material == "No2_sand") e = &x;
+  REQUIRE(e != nullptr);
+  REQUIRE(e->sigma_v.has_value());
+  REQUIRE(e->seeds.size() >= 5);
+  const io::LayerMaterial lm = io::read_layer_material(case_file, "No2_sand", "box", "iwan_dry");
+  REQUIRE(e->radius == Approx(lm.radius_m.value_or(0.3)));
+  coupling::SimpleShearSpec sp = coupling::layer_element_spec(lm, "calibrated_specimen_test", *e->sigma_v, "column", 6.0, 24.0);
+  for (const auto& v : e->set) {
+    if (v.key == "rolling_friction")
+      sp.rolling_friction = v.value;
+    else
+      sp.values[v.key] = v.value;
+  }
+  const int K = 3;
+  std::vector<double> G, tau;
+  for (int s = 1; s <= K; ++s) {
+    coupling::SimpleShearSpec x = sp;
+    x.seed = static_cast<std::uint64_t>(s);
+    coupling::Specimen S = coupling::build_specimen(x);
+    G.push_back(coupling::run_small_cycles(S, 2e-5, 3, 0.125).G_interior_median_Pa);
+    tau.push_back(coupling::run_monotonic(S, 0.03, 0.002, 20).tau_peak_Pa);
+  }
+  const auto Gs = coupling::sample_stats(G), Ts = coupling::sample_stats(tau);
+  const double n = static_cast<double>(e->seeds.size());
+  const double sd_G = e->G_se * std::sqrt(n) / e->G_mean, sd_T = e->tau_se * std::sqrt(n) / e->tau_mean;  // relative, per seed
+  const double tol_G = 3.0 * sd_G / std::sqrt(K), tol_T = 3.0 * sd_T / std::sqrt(K);
+  INFO("G seeds 1-" << K << ": " << Gs.mean << " Pa (target " << e->target_G << ", tolerance " << tol_G << "); tau_peak "
+                    << Ts.mean << " Pa (target " << e->target_tau << ", tolerance " << tol_T << ")");
+  CHECK(tol_G < 0.5);  // a calibration whose scatter allows any G would make this check empty
+  CHECK(tol_T < 0.3);
+  CHECK(std::fabs(Gs.mean / e->target_G - 1.0) <= tol_G);
+  CHECK(std::fabs(Ts.mean / e->target_tau - 1.0) <= tol_T);
+}
