@@ -1,0 +1,46 @@
+// verification::element::case_element / case_cyclic_element (calibrate --case's element): the layer's keys, the
+// calibration's values on top, the sand law's keys for the cyclic test; a layer that is not sand is refused naming its law key.
+#include <catch2/catch.hpp>
+
+#include <string>
+
+#include "core/error.hpp"
+#include "tests/test_util.hpp"
+#include "verification/element/case_element.hpp"
+
+using namespace ryudo;
+using namespace ryudo::verification::element;
+
+TEST_CASE("the case element: layer keys, the calibration's values applied, the sand law for the cyclic test", "[calibrate]") {
+  const std::string cs = test::source("cases/yodogawa_damaged/case.toml").string();
+  const auto lm = io::read_layer_material(cs, "No2_sand", "box", "iwan_dry");
+  const auto em = io::read_element_material(cs, "No2_sand");
+  const CalibrationSet set = {{"contact_G_factor", 1.5}, {"rolling_friction", 0.0}, {"tan_phi_max", 0.25}};
+  const auto d = case_element(lm, "t", em.sigma_ini_Pa, 24.0, set);
+  CHECK(d.law == "iwan_dry");
+  CHECK(d.preparation == "column");
+  CHECK(d.width == 24.0);
+  CHECK(d.height == 6.0);
+  CHECK(d.sigma_v == 134.1e3);
+  CHECK(d.rolling_friction == 0.0);  // the case's 0.2 replaced
+  CHECK(d.values.at("contact_G_factor") == 1.5);
+  CHECK(d.values.at("tan_phi_max") == 0.25);
+  CHECK(d.values.at("kn_N_per_m") == 593.0e6);
+  const auto c = case_cyclic_element(lm, em, "t", 24.0, set, 0.2, 2.0, 60);
+  CHECK(c.spec.law == "iwan_sand");
+  CHECK(c.spec.values.at("alpha") == 0.2);
+  CHECK(c.spec.values.at("beta") == 0.6);
+  CHECK(c.spec.values.at("K_Pa") == 568.69e6);
+  CHECK(c.spec.values.at("contact_G_factor") == 1.5);
+  CHECK(c.spec.rolling_friction == 0.0);
+  CHECK(c.frequency == 2.0);
+  CHECK(c.max_cycles == 60);
+  const auto clay = io::read_element_material(cs, "No4_clay");
+  const auto clm = io::read_layer_material(cs, "No4_clay", "box", "iwan_dry");
+  try {
+    (void)case_cyclic_element(clm, clay, "t", 24.0, {}, 0.2, 2.0, 60);
+    FAIL("a clay layer was accepted");
+  } catch (const InputError& e) {
+    CHECK(std::string(e.what()).find("materials.No4_clay.law") != std::string::npos);
+  }
+}
