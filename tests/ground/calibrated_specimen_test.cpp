@@ -19,6 +19,7 @@
 #include "io/ground.hpp"
 #include "io/specimen.hpp"
 #include "tests/test_util.hpp"
+#include "verification/element/case_element.hpp"
 
 using namespace ryudo;
 
@@ -33,13 +34,9 @@ TEST_CASE("No.2 sand on its calibrated contacts gives the calibration's G and pe
   REQUIRE(e->seeds.size() >= 5);
   const io::LayerMaterial lm = io::read_layer_material(case_file, "No2_sand", "box", "iwan_dry");
   REQUIRE(e->radius == Approx(lm.radius_m.value_or(0.3)));
-  coupling::SimpleShearSpec sp = coupling::layer_element_spec(lm, "calibrated_specimen_test", *e->sigma_v, "column", 6.0, 24.0);
-  for (const auto& v : e->set) {
-    if (v.key == "rolling_friction")
-      sp.rolling_friction = v.value;
-    else
-      sp.values[v.key] = v.value;
-  }
+  verification::element::CalibrationSet set;
+  for (const auto& v : e->set) set.emplace_back(v.key, v.value);
+  const coupling::SimpleShearSpec sp = verification::element::case_element(lm, "calibrated_specimen_test", *e->sigma_v, 24.0, set);
   const int K = 3;
   std::vector<double> G, tau;
   for (int s = 1; s <= K; ++s) {

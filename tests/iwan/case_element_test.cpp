@@ -23,18 +23,19 @@ TEST_CASE("the case element: layer keys, the calibration's values applied, the s
   CHECK(d.height == 6.0);
   CHECK(d.sigma_v == 134.1e3);
   CHECK(d.rolling_friction == 0.0);  // the case's 0.2 replaced
-  CHECK(d.values.at("contact_G_factor") == 1.5);
-  CHECK(d.values.at("tan_phi_max") == 0.25);
-  CHECK(d.values.at("kn_N_per_m") == 593.0e6);
+  CHECK(*d.material.contact_G_factor == 1.5);
+  CHECK(*d.material.tan_phi_max == 0.25);
+  CHECK(*d.material.kn == 593.0e6);
   const auto c = case_cyclic_element(lm, em, "t", 24.0, set, 0.2, 2.0, 60);
   CHECK(c.spec.law == "iwan_sand");
-  CHECK(c.spec.values.at("alpha") == 0.2);
-  CHECK(c.spec.values.at("beta") == 0.6);
-  CHECK(c.spec.values.at("K_Pa") == 568.69e6);
-  CHECK(c.spec.values.at("contact_G_factor") == 1.5);
+  CHECK(*c.spec.material.alpha == 0.2);
+  CHECK(*c.spec.material.beta == 0.6);
+  CHECK(*c.spec.material.K == 568.69e6);
+  CHECK(*c.spec.material.contact_G_factor == 1.5);
   CHECK(c.spec.rolling_friction == 0.0);
   CHECK(c.frequency == 2.0);
   CHECK(c.max_cycles == 60);
+  CHECK_THROWS_AS(case_element(lm, "t", em.sigma_ini_Pa, 24.0, {{"G_Pa", 1e8}}), InputError);  // not a contact parameter
   const auto clay = io::read_element_material(cs, "No4_clay");
   const auto clm = io::read_layer_material(cs, "No4_clay", "box", "iwan_dry");
   try {

@@ -5,12 +5,22 @@
 namespace ryudo::verification::element {
 
 namespace {
+// a ground file's [calibration.set] keys (io::ground_settable_keys: the case's names) on the element
 void apply(coupling::SimpleShearSpec& sp, const CalibrationSet& set) {
+  dem::EsLawInput& e = sp.material;
   for (const auto& [k, v] : set) {
-    if (k == "rolling_friction")
-      sp.rolling_friction = v;
+    if (k == "rolling_friction") sp.rolling_friction = v;
+    else if (k == "kn_N_per_m") e.kn = v;
+    else if (k == "ks_N_per_m") e.kt = v;
+    else if (k == "friction_deg") e.friction_deg = v;
+    else if (k == "contact_G_factor") e.contact_G_factor = v;
+    else if (k == "tan_phi_max") e.tan_phi_max = v;
+    else if (k == "alpha") e.alpha = v;
+    else if (k == "beta") e.beta = v;
+    else if (k == "gamma_tv") e.gamma_tv = v;
     else
-      sp.values[k] = v;
+      throw InputError(sp.source, "calibration.set." + k, "not a contact parameter of the element",
+                       "kn_N_per_m, ks_N_per_m, friction_deg, rolling_friction, contact_G_factor, tan_phi_max, alpha, beta, gamma_tv");
   }
 }
 }  // namespace
@@ -30,20 +40,19 @@ coupling::SimpleShearCase case_cyclic_element(const io::LayerMaterial& lm, const
   coupling::SimpleShearCase c;
   c.spec = coupling::layer_element_spec(lm, source, em.sigma_ini_Pa, "column", 6.0, width);
   c.spec.law = "iwan_sand";
-  auto& v = c.spec.values;
-  v["K_Pa"] = em.K_Pa;
-  if (em.K_pp_Pa) v["K_pp_Pa"] = *em.K_pp_Pa;
-  if (em.beta) v["beta"] = *em.beta;
-  if (em.gamma_tv) v["gamma_tv"] = *em.gamma_tv;
-  if (em.r_min) v["r_min"] = *em.r_min;
-  if (em.iwan_elements) v["iwan_elements"] = *em.iwan_elements;
-  v["alpha"] = alpha;
-  const std::pair<const char*, const std::optional<std::string>*> opts[] = {{"m_v", &em.m_v}, {"energy", &em.energy},
-                                                                          {"eq10_energy", &em.eq10_energy}};
-  for (const auto& [k, x] : opts)
-    if (*x) c.spec.options[k] = **x;
-  if (em.negative_u) c.spec.options["negative_u"] = *em.negative_u ? "true" : "false";
-  if (em.shear_cap) c.spec.options["shear_cap"] = *em.shear_cap ? "true" : "false";
+  dem::EsLawInput& e = c.spec.material;
+  e.K = em.K_Pa;
+  e.K_pp = em.K_pp_Pa;
+  e.beta = em.beta;
+  e.gamma_tv = em.gamma_tv;
+  e.r_min = em.r_min;
+  e.iwan_elements = em.iwan_elements;
+  e.alpha = alpha;
+  if (em.m_v) e.m_v = *em.m_v;
+  if (em.energy) e.energy = *em.energy;
+  if (em.eq10_energy) e.eq10_energy = *em.eq10_energy;
+  if (em.negative_u) e.negative_u = *em.negative_u;
+  if (em.shear_cap) e.shear_cap = *em.shear_cap;
   apply(c.spec, set);
   c.frequency = frequency;
   c.max_cycles = max_cycles;
