@@ -24,6 +24,7 @@
 #include "io/ground.hpp"
 #include "io/specimen.hpp"
 #include "verification/element/calibrate.hpp"
+#include "verification/element/case_element.hpp"
 
 namespace {
 using namespace ryudo::verification::element;
@@ -44,45 +45,63 @@ struct Opts {
   double element_width = 24.0;  // the cut element's periodic width [m] (seed sd 6.9 % at 24 m, 11.7 % at 12 m)
   double tan_phi_max = 0;       // --case --tan-phi-max: the contacts' shear cap (default: the material's, else τ_max/σ_ini)
   bool trial = false, fit_tan_phi = false;           // --case --trial: measure G and τ_peak at the given κ, μ_r over seeds 1…K, write nothing
+  // --case --stage: "all" (G and strength, then α for a sand layer with R_L20), "g" (G and strength only), "alpha" (α only, on
+  // the contacts of the ground file's entry for the material and radius)
+  std::string case_stage = "all";
+  int alpha_seeds = 20;         // --case: seeds 1…N of the cyclic tests at R_L20 (the same for every α)
+  double N_se_max = 2.0;        // --case: the largest standard error of the seed-mean N_L that passes (cycles)
 };
 Opts o;
 
-// The calibration's entry in the ground file (--write-ground, default: the case's folder, ground.toml), replacing one
-// for the same material and radius: what it sets (κ, K_n, μ_r, tan φ_max), targets, seed means and se over seeds
-// 1…`seeds`, commit, date, CPU.
-void write_ground_entry(const ryudo::io::ElementMaterial& em, const ryudo::io::LayerMaterial& lm, double kappa, double mu_r,
-                        std::optional<double> tphi, int seeds, const ryudo::coupling::SeedStats& G,
-                        const ryudo::coupling::SeedStats& T, double cpu) {
-  const double sig = em.sigma_ini_Pa, G_t = em.G_Pa, tau_t = em.tau_max_Pa;
-  const bool set_tphi = tphi.has_value();
-  // the calibration file
-  const std::filesystem::path gp = o.write_ground.empty() ? std::filesystem::path(o.case_file).parent_path() / "ground.toml"
-                                                          : std::filesystem::path(o.write_ground);
+// The ground file --case writes (--write-ground, default: the case's folder, ground.toml).
+std::filesystem::path ground_path() {
+  return o.write_ground.empty() ? std::filesystem::path(o.case_file).parent_path() / "ground.toml" : std::filesystem::path(o.write_ground);
+}
+
+// `git describe --always --dirty` of the working folder ("unknown" outside a repository), and the UTC time now.
+std::string git_commit() {
+  std::string c;
+  if (FILE* f = popen("git describe --always --dirty 2>/dev/null", "r")) {
+    char buf[128];
+    while (fgets(buf, sizeof buf, f)) c += buf;
+    pclose(f);
+  }
+  while (!c.empty() && (c.back() == '\n' || c.back() == ' ')) c.pop_back();
+  return c.empty() ? std::string("unknown") : c;
+}
+std::string utc_now() {
+  char buf[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return buf;
+}
+
+// Puts `e` into the ground file, replacing the entry for the same material and radius.
+void write_ground(const ryudo::io::GroundCalibration& e) {
+  const std::filesystem::path gp = ground_path();
   ryudo::io::GroundFile g;
   if (std::filesystem::exists(gp)) g = ryudo::io::read_ground(gp);
   g.case_file = o.case_file;
+  ryudo::io::put_calibration(g, e);
+  ryudo::write_file_atomic(gp, ryudo::io::ground_toml(g));
+  fmt::print("wrote {} (material {}, radius {} m)\n", gp.string(), e.material, e.radius);
+}
+
+// The calibration's entry for the G and strength stage: what it sets (κ, K_n, μ_r, tan φ_max), targets, seed means and se
+// over seeds 1…`seeds`, commit, date, CPU.
+ryudo::io::GroundCalibration ground_entry(const ryudo::io::ElementMaterial& em, const ryudo::io::LayerMaterial& lm, double kappa,
+                                          double mu_r, std::optional<double> tphi, int seeds, const ryudo::coupling::SeedStats& G,
+                                          const ryudo::coupling::SeedStats& T, double cpu) {
+  const double sig = em.sigma_ini_Pa, G_t = em.G_Pa, tau_t = em.tau_max_Pa;
+  const bool set_tphi = tphi.has_value();
   ryudo::io::GroundCalibration e;
   e.material = o.name;
   e.law = em.law.value_or("iwan_sand");
   e.radius = lm.radius_m.value_or(0.3);
   e.sigma_v = sig;
   for (int s = 1; s <= seeds; ++s) e.seeds.push_back(s);
-  e.commit = [] {
-    std::string c;
-    if (FILE* f = popen("git describe --always --dirty 2>/dev/null", "r")) {
-      char buf[128];
-      while (fgets(buf, sizeof buf, f)) c += buf;
-      pclose(f);
-    }
-    while (!c.empty() && (c.back() == '\n' || c.back() == ' ')) c.pop_back();
-    return c.empty() ? std::string("unknown") : c;
-  }();
-  {
-    char buf[32];
-    const std::time_t now = std::time(nullptr);
-    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-    e.date = buf;
-  }
+  e.commit = git_commit();
+  e.date = utc_now();
   e.cpu_s = cpu;
   e.set.push_back({"contact_G_factor", kappa, 0});
   if (lm.kn_N_per_m) e.set.push_back({"kn_N_per_m", *lm.kn_N_per_m, 0});
@@ -95,10 +114,12 @@ void write_ground_entry(const ryudo::io::ElementMaterial& em, const ryudo::io::L
   e.tau_mean = T.mean;
   e.tau_se = T.se;
   if (lm.porosity) e.conditions.push_back({"porosity", {*lm.porosity}, std::nullopt, std::nullopt, ryudo::coupling::exact_number(*lm.porosity), 0});
-  ryudo::io::put_calibration(g, e);
-  ryudo::write_file_atomic(gp, ryudo::io::ground_toml(g));
-  fmt::print("wrote {} (material {}, radius {} m)\n", gp.string(), o.name, e.radius);
+  return e;
 }
+
+bool liquefiable(const ryudo::io::ElementMaterial& em) { return em.law.value_or("") == "iwan_sand" && em.R_L20.has_value(); }
+bool case_alpha_stage(const ryudo::io::ElementMaterial& em, const ryudo::io::LayerMaterial& lm, ryudo::io::GroundCalibration& e);
+int run_case_alpha(const ryudo::io::ElementMaterial& em, const ryudo::io::LayerMaterial& lm);
 
 // ryudo calibrate --case CASE --name MATERIAL (#20 item 3, started: G only): κ = contact_G_factor of the layer so that
 // the seed mean of the small-strain G (band-median interior G, γ_a 2e-5 at 0.125 Hz) of the element cut from a settled
@@ -108,13 +129,15 @@ void write_ground_entry(const ryudo::io::ElementMaterial& em, const ryudo::io::L
 // Writes the entry through io::ground_toml into --write-ground (default: the case's folder, ground.toml), replacing one
 // for the same material and radius. The strength: --rolling-friction and --tan-phi-max (the shear cap) are held while κ
 // is fitted, or with --fit-tan-phi the cap is fitted on τ_peak in an outer loop (κ re-fitted after each step); τ_peak is
-// checked against --tol-tau; --trial measures one pair (docs/effective-stress.md §10.9). α is not calibrated: the entry gives no R_L20, so a case whose layer has one runs it
-// uncalibrated, saying so.
+// checked against --tol-tau; --trial measures one pair (docs/effective-stress.md §10.9). Then (--stage all, the default) for a sand
+// layer with R_L20, α on the same contacts (case_alpha_stage; --stage alpha: α only, on the ground file's entry); --stage g: G and
+// strength only (the entry then has no R_L20, so a case whose layer has one runs it uncalibrated, saying so).
 int run_case() {
   const auto t_cpu = std::clock();
   if (o.name.empty()) throw ryudo::InputError(o.case_file, "--name", "missing", "the material to calibrate (a [materials.NAME] of the case)");
   const ryudo::io::ElementMaterial em = ryudo::io::read_element_material(o.case_file, o.name);
   const ryudo::io::LayerMaterial lm = ryudo::io::read_layer_material(o.case_file, o.name, "box", "iwan_dry");
+  if (o.case_stage == "alpha") return run_case_alpha(em, lm);
   const double G_t = em.G_Pa, sig = em.sigma_ini_Pa, tau_t = em.tau_max_Pa;
   const int K = std::max(1, o.seeds);
   const std::string src = o.case_file + " [materials." + o.name + "] (calibrate --case)";
@@ -221,9 +244,15 @@ int run_case() {
              T.mean, tau_t, T.mean / tau_t - 1.0, o.tol_tau, pass_T ? "PASS" : "FAIL");
   fmt::print("κ = contact_G_factor = {}, μ_r = rolling_friction = {}{}; CPU {:.1f} s\n", ryudo::coupling::exact_number(kappa),
              ryudo::coupling::exact_number(mu_r), set_tphi ? ", tan_phi_max = " + ryudo::coupling::exact_number(tphi) : std::string(), cpu);
-  write_ground_entry(em, lm, kappa, mu_r, set_tphi ? std::optional<double>(tphi) : std::nullopt, static_cast<int>(all.size()), G,
-                     T, cpu);
-  return pass ? 0 : 1;
+  ryudo::io::GroundCalibration e = ground_entry(em, lm, kappa, mu_r, set_tphi ? std::optional<double>(tphi) : std::nullopt,
+                                                static_cast<int>(all.size()), G, T, cpu);
+  bool pass_alpha = true;
+  if (o.case_stage == "all" && liquefiable(em)) {
+    if (pass) pass_alpha = case_alpha_stage(em, lm, e);
+    else fmt::print("calibrate --case: α not calibrated (G or τ_peak failed)\n");
+  }
+  write_ground(e);
+  return pass && pass_alpha ? 0 : 1;
 }
 
 // [materials.<name>] of a case or params file: G_Pa, K_Pa, tau_max_Pa, sigma_ini_Pa (required), K_pp_Pa,
@@ -353,33 +382,34 @@ std::string seed_line(const std::vector<CyclicResult>& runs, const SeedStats& st
                      st.censored ? fmt::format(", {} censored at {}: mean is a lower bound", st.censored, cap) : "");
 }
 
-// The α stage: the cyclic test at R_L20 from α0 to N_L = N20 ± N_tol, printed run by run, then the result table.
-AlphaDemResult alpha_stage(const SimpleShearCase& c, double alpha0, double beta, double kappa) {
+// The α stage: the cyclic test at `csr` (R_L20) from α0 to N_L = N20 ± N_tol over packing seeds spec.seed … + seeds − 1 (the
+// same seeds for every α), printed run by run, then the result table.
+AlphaDemResult alpha_stage(const SimpleShearCase& c, double alpha0, double beta, double kappa, int seeds, double csr) {
   const std::string seed_list =
-      o.seeds == 1 ? fmt::format("seed {}", c.spec.seed)
+      seeds == 1 ? fmt::format("seed {}", c.spec.seed)
                    : fmt::format("seeds {}–{} (mean N_L; a seed not liquefied in {} cycles counts at the cap)", c.spec.seed,
-                                 c.spec.seed + o.seeds - 1, c.max_cycles);
+                                 c.spec.seed + seeds - 1, c.max_cycles);
   fmt::print("α in DEM: cyclic CSR {:g} at {:g} Hz, target N_L = {:g} ± {:g}, β = {:g}, κ = {:g}, μ_r = {:g}, starting at α = {:.5g}; {}\n",
-             o.R_L20, c.frequency, o.N20, o.N_tol, beta, kappa, c.spec.rolling_friction, alpha0, seed_list);
+             csr, c.frequency, o.N20, o.N_tol, beta, kappa, c.spec.rolling_friction, alpha0, seed_list);
   fmt::print("{:>4} {:>10} {:>7} {:>17} {:>7} {:>8} {:>8}{}\n", "run", "α", "N_L", "criterion", "half", "sim_s", "wall_s",
-             o.seeds > 1 ? "  N_L per seed; sd, se" : "");
+             seeds > 1 ? "  N_L per seed; sd, se" : "");
   int k = 0;
   const auto ad = calibrate_alpha_dem(
-      c, o.R_L20, o.N20, o.N_tol, alpha0, o.max_runs,
+      c, csr, o.N20, o.N_tol, alpha0, o.max_runs,
       [&](const AlphaDemStep& s) {
         fmt::print("{:>4} {:>10.5g} {:>7} {:>17} {:>7} {:>8.2f} {:>8.1f}{}\n", ++k, s.alpha,
                    s.N_L < 0 ? std::string("none")
-                             : fmt::format("{}{:g}", s.stats.lower_bound ? "≥" : "", o.seeds == 1 ? s.N_L : std::round(s.N_L * 100) / 100),
-                   s.criterion, s.half_cycles, s.sim_s, s.wall_s, o.seeds > 1 ? seed_line(s.runs, s.stats, c.max_cycles) : "");
+                             : fmt::format("{}{:g}", s.stats.lower_bound ? "≥" : "", seeds == 1 ? s.N_L : std::round(s.N_L * 100) / 100),
+                   s.criterion, s.half_cycles, s.sim_s, s.wall_s, seeds > 1 ? seed_line(s.runs, s.stats, c.max_cycles) : "");
         std::fflush(stdout);
       },
-      o.seeds);
+      seeds);
   fmt::print("α = {} (full precision)\n", exact_number(ad.alpha));
   fmt::print("{:<28} {:>10} {:>10} {:>8} {:>10} {}\n", "quantity", "measured", "target", "error", "tolerance", "status");
   fmt::print("{:<28} {:>10.4g} {:>10g} {:>+8.3g} {:>10g} {}\n",
-             fmt::format("DEM N_L at CSR {:g}{}", o.R_L20, o.seeds > 1 ? fmt::format(" (mean of {})", o.seeds) : ""), ad.N_L,
+             fmt::format("DEM N_L at CSR {:g}{}", csr, seeds > 1 ? fmt::format(" (mean of {})", seeds) : ""), ad.N_L,
              o.N20, ad.N_L - o.N20, o.N_tol, ad.ok ? "PASS" : "FAIL");
-  if (o.seeds > 1)
+  if (seeds > 1)
     for (const auto& s : ad.steps)
       if (s.alpha == ad.alpha) {
         fmt::print("{:<28} {:>10.4g} {:>10} {:>8} {:>10} {}\n", "  standard error of the mean", s.stats.se, "-", "-", "-", "INFO");
@@ -388,6 +418,100 @@ AlphaDemResult alpha_stage(const SimpleShearCase& c, double alpha0, double beta,
       }
   if (!ad.message.empty()) fmt::print("calibrate --dem: {}\n", ad.message);
   return ad;
+}
+
+constexpr double kCaseCyclicHz = 2.0;  // the cyclic element test's loading frequency (the specimen files' test.frequency_Hz)
+
+// The α stage of --case (#20 item 3): the layer's sand law on the contacts the entry `e` sets (κ, K_n, μ_r, tan φ_max; the layer's
+// β unless the entry sets one), on the same cut element (verification::element::case_cyclic_element), stress-controlled at
+// CSR = R_L20 and 2 Hz over seeds 1…--alpha-seeds (the same seeds for every α; a seed not liquefied within --dem-max-cycles
+// enters at the cap, and a mean with such a seed cannot pass), α from --alpha-start, else the entry's, else the layer's, by
+// calibrate_alpha_dem's log–log secant. Passes when the seed-mean N_L is within --N-tol of --N20 with no censored seed and its
+// standard error is at most --N-se-max; then `e` gets alpha (and beta) in its set, the liquefaction target, the N_L reached (mean,
+// se, censored, its seeds), this run's commit and date, and its CPU added to cpu_s. Returns whether it passed (else `e` is unchanged).
+bool case_alpha_stage(const ryudo::io::ElementMaterial& em, const ryudo::io::LayerMaterial& lm, ryudo::io::GroundCalibration& e) {
+  const auto t_cpu = std::clock();
+  const double csr = em.R_L20.value();
+  CalibrationSet set;
+  std::optional<double> alpha_entry;
+  for (const auto& v : e.set) {
+    if (v.key == "alpha") alpha_entry = v.value;
+    else set.emplace_back(v.key, v.value);
+  }
+  const double alpha0 = o.alpha_start > 0 ? o.alpha_start : alpha_entry ? *alpha_entry : em.alpha.value_or(0.3);
+  const std::string src = o.case_file + " [materials." + o.name + "] (calibrate --case, α stage)";
+  SimpleShearCase c = case_cyclic_element(lm, em, src, o.element_width, set, alpha0, kCaseCyclicHz, o.dem_cycles);
+  c.spec.threads = o.threads;
+  c.spec.seed = 1;
+  const double beta = c.spec.material.beta.value_or(0.0), kappa = c.spec.material.contact_G_factor.value_or(1.0);
+  fmt::print("calibrate --case {}: α stage for {} (law iwan_sand, β {}, γ_tv {}), the cut element {} m × 6 m at σ'v = {:.6g} Pa, "
+             "cycle cap {}\n",
+             o.case_file, o.name, exact_number(beta), c.spec.material.gamma_tv ? exact_number(*c.spec.material.gamma_tv) : "default",
+             o.element_width, c.spec.sigma_v, c.max_cycles);
+  const AlphaDemResult ad = alpha_stage(c, alpha0, beta, kappa, o.alpha_seeds, csr);
+  const AlphaDemStep* at = nullptr;
+  for (const auto& st : ad.steps)
+    if (st.alpha == ad.alpha) at = &st;
+  const double cpu = static_cast<double>(std::clock() - t_cpu) / CLOCKS_PER_SEC;
+  const bool se_ok = at && at->stats.se <= o.N_se_max;
+  fmt::print("{:<28} {:>10.4g} {:>10} {:>8} {:>10g} {}\n", "  se of the mean N_L", at ? at->stats.se : NAN, "-", "-", o.N_se_max,
+             se_ok ? "PASS" : "FAIL");
+  fmt::print("α stage: CPU {:.1f} s\n", cpu);
+  if (!(ad.ok && se_ok && at)) {
+    fmt::print("calibrate --case: α not written ({})\n", ad.ok ? fmt::format("the standard error {:.3g} exceeds --N-se-max {:g}: more "
+                                                                             "--alpha-seeds", at ? at->stats.se : NAN, o.N_se_max)
+                                                                 : std::string("N_L not within --N-tol of the target"));
+    return false;
+  }
+  auto put = [&](const char* key, double v) {
+    for (auto& x : e.set)
+      if (x.key == key) {
+        x.value = v;
+        return;
+      }
+    e.set.push_back({key, v, 0});
+  };
+  put("alpha", ad.alpha);
+  put("beta", beta);
+  e.target_R_L20 = csr;
+  e.target_N_L = o.N20;
+  e.N_L_mean = at->stats.mean;
+  e.N_L_se = at->stats.se;
+  e.N_L_censored = at->stats.censored;
+  std::vector<long long> ns;
+  for (int k = 1; k <= o.alpha_seeds; ++k) ns.push_back(k);
+  e.N_L_seeds = ns == e.seeds ? std::vector<long long>{} : ns;
+  e.cpu_s = e.cpu_s.value_or(0.0) + cpu;
+  e.commit = git_commit();
+  e.date = utc_now();
+  return true;
+}
+
+// --case --stage alpha: α only, on the contacts of the ground file's entry for the material at its radius (refused before any
+// DEM work when the layer has no R_L20, is not sand, or the file has no such entry); the entry is rewritten with the α part.
+int run_case_alpha(const ryudo::io::ElementMaterial& em, const ryudo::io::LayerMaterial& lm) {
+  const std::string where = "materials." + o.name;
+  if (em.law.value_or("") != "iwan_sand")
+    throw ryudo::InputError(o.case_file, where + ".law", "\"" + em.law.value_or("") + "\"", "iwan_sand for --stage alpha (only a sand layer liquefies)");
+  if (!em.R_L20)
+    throw ryudo::InputError(o.case_file, where + ".R_L20", "missing", "the layer's R_L20 for --stage alpha (α is calibrated against it)");
+  const std::filesystem::path gp = ground_path();
+  if (!std::filesystem::exists(gp))
+    throw ryudo::InputError(gp.string(), "calibration", "no such file", "the ground file with the G and strength entry of " + o.name +
+                                                                            " (calibrate --case --stage g first)");
+  const ryudo::io::GroundFile g = ryudo::io::read_ground(gp);
+  const double R = lm.radius_m.value_or(0.3);
+  for (const auto& x : g.entries)
+    if (x.material == o.name && std::fabs(x.radius - R) <= 1e-12 * R) {
+      ryudo::io::GroundCalibration e = x;
+      fmt::print("calibrate --case {} --stage alpha: {} at radius {} m on {} of {} ({} set keys)\n", o.case_file, o.name, R, x.where,
+                 gp.string(), x.set.size());
+      if (!case_alpha_stage(em, lm, e)) return 1;
+      write_ground(e);
+      return 0;
+    }
+  throw ryudo::InputError(gp.string(), "calibration", fmt::format("no entry for material {} at radius {} m", o.name, R),
+                          "an entry from calibrate --case --stage g (its contacts are the ones α is calibrated on)");
 }
 
 // The --check-csr runs at the α found; returns their lines for the snippet (after the seed line of the fit).
@@ -523,7 +647,7 @@ int run_dem(const Material& m, const std::string& name, double alpha0, double be
     if (o.dem_stage == "micro") return rc;
   }
   const double kappa = c.spec.material.contact_G_factor.value_or(1.0);
-  const AlphaDemResult ad = alpha_stage(c, alpha0, beta, kappa);
+  const AlphaDemResult ad = alpha_stage(c, alpha0, beta, kappa, o.seeds, o.R_L20);
   if (!ad.ok) rc = 1;
   const std::string checks = check_stage(c, ad);
   write_dem_outputs(c, name, ad, beta, gamma_tv, kappa, file_cycles, snip_extra, checks, rc);
@@ -579,6 +703,14 @@ ryudo::app::CommandRegistrar reg("calibrate", [](CLI::App& root) {
                 "seed-mean τ_peak is within half --tol-tau, κ re-fitted on G after each step (μ_r held)");
   sub->add_flag("--trial", o.trial, "--case: measure G and τ_peak at --kappa and --rolling-friction over seeds 1…--seeds; write nothing");
   sub->add_option("--write-ground", o.write_ground, "--case: the ground file to write (default: the case's folder, ground.toml)");
+  sub->add_option("--stage", o.case_stage,
+                  "--case: all (G and strength, then α for a sand layer with R_L20; default) | g (G and strength only) | alpha (α only, on "
+                  "the contacts of the ground file's entry)")
+      ->check(CLI::IsMember({"all", "g", "alpha"}));
+  sub->add_option("--alpha-seeds", o.alpha_seeds, "--case: packing seeds 1…N of the cyclic tests at R_L20 (default 20)")
+      ->check(CLI::Range(1, 200));
+  sub->add_option("--N-se-max", o.N_se_max, "--case: largest standard error of the seed-mean N_L that passes (default 2 cycles)")
+      ->check(CLI::PositiveNumber);
   return []() -> int {
     if (!o.case_file.empty()) return run_case();
     Material m;

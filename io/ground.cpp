@@ -155,7 +155,7 @@ GroundCalibration read_entry(const SpecTable& e) {
   if (c.target_R_L20 && !(*c.target_R_L20 > 0)) bad(tg, "R_L20", "found " + num_text(*c.target_R_L20), "a stress ratio > 0");
   if (c.target_N_L && !(*c.target_N_L > 0)) bad(tg, "N_L", "found " + num_text(*c.target_N_L), "a number of cycles > 0");
   const SpecTable ac = need_table(e, "achieved", "a [calibration.achieved] table (the seed means and standard errors reached)");
-  ac.allow({"G_Pa", "G_se_Pa", "tau_max_Pa", "tau_max_se_Pa", "N_L", "N_L_se", "N_L_censored"});
+  ac.allow({"G_Pa", "G_se_Pa", "tau_max_Pa", "tau_max_se_Pa", "N_L", "N_L_se", "N_L_censored", "N_L_seeds"});
   c.G_mean = need_pos(ac, "G_Pa", "the seed-mean small-strain G reached, in Pa");
   c.G_se = need_nonneg(ac, "G_se_Pa", "its standard error over the seeds, in Pa");
   c.tau_mean = need_pos(ac, "tau_max_Pa", "the seed-mean peak τ reached, in Pa");
@@ -164,10 +164,21 @@ GroundCalibration read_entry(const SpecTable& e) {
     c.N_L_mean = need_pos(ac, "N_L", "the seed-mean N_L at R_L20 reached (the target has R_L20 and N_L)");
     c.N_L_se = need_nonneg(ac, "N_L_se", "its standard error over the seeds");
     c.N_L_censored = ac.integer("N_L_censored");
-    if (c.N_L_censored && (*c.N_L_censored < 0 || *c.N_L_censored > static_cast<long long>(c.seeds.size())))
-      bad(ac, "N_L_censored", fmt::format("found {}", *c.N_L_censored), fmt::format("0 to {} (the seeds)", c.seeds.size()));
+    // the cyclic tests' own seeds when they are not the calibration's (calib, #20: N_L needs more seeds than G for se ≤ 2 cycles)
+    if (ac.has("N_L_seeds")) {
+      c.N_L_seeds = ac.ints("N_L_seeds");
+      if (c.N_L_seeds.empty()) bad(ac, "N_L_seeds", "an empty list", "the packing seeds of N_L, [1, 2, ...] (or no key: seeds)");
+      for (size_t i = 0; i < c.N_L_seeds.size(); ++i) {
+        if (c.N_L_seeds[i] < 0) bad(ac, "N_L_seeds", fmt::format("seed {} is {}", i, c.N_L_seeds[i]), "seeds ≥ 0 (run.seed)");
+        for (size_t j = 0; j < i; ++j)
+          if (c.N_L_seeds[j] == c.N_L_seeds[i]) bad(ac, "N_L_seeds", fmt::format("seed {} appears twice", c.N_L_seeds[i]), "distinct seeds");
+      }
+    }
+    const size_t n_L = c.N_L_seeds.empty() ? c.seeds.size() : c.N_L_seeds.size();
+    if (c.N_L_censored && (*c.N_L_censored < 0 || *c.N_L_censored > static_cast<long long>(n_L)))
+      bad(ac, "N_L_censored", fmt::format("found {}", *c.N_L_censored), fmt::format("0 to {} (the seeds of N_L)", n_L));
   } else {
-    for (const char* k : {"N_L", "N_L_se", "N_L_censored"})
+    for (const char* k : {"N_L", "N_L_se", "N_L_censored", "N_L_seeds"})
       if (ac.has(k)) bad(ac, k, "given without a liquefaction target", "target.R_L20 and target.N_L beside it, or no N_L here");
   }
 
@@ -314,6 +325,11 @@ std::string ground_toml(const GroundFile& g) {
     if (e.N_L_mean) t += "N_L = " + toml_number(*e.N_L_mean) + "\n";
     if (e.N_L_se) t += "N_L_se = " + toml_number(*e.N_L_se) + "\n";
     if (e.N_L_censored) t += "N_L_censored = " + std::to_string(*e.N_L_censored) + "\n";
+    if (!e.N_L_seeds.empty()) {
+      std::string ns;
+      for (long long x : e.N_L_seeds) ns += (ns.empty() ? "" : ", ") + std::to_string(x);
+      t += "N_L_seeds = [" + ns + "]\n";
+    }
     if (!e.conditions.empty()) {
       t += "\n[calibration.conditions]\n";
       for (const auto& c : e.conditions) {

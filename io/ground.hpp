@@ -38,6 +38,7 @@ struct GroundCalibration {
   double G_mean = 0, G_se = 0, tau_mean = 0, tau_se = 0;  // achieved: seed mean and standard error
   std::optional<double> N_L_mean, N_L_se;
   std::optional<long long> N_L_censored;  // seeds that did not liquefy within the test's cycle cap
+  std::vector<long long> N_L_seeds;       // the seeds of N_L and N_L_se when they differ from `seeds` (empty: `seeds`)
   // material keys the calibration holds for besides its law and radius (absent: not checked)
   struct Condition {
     std::string key;            // materials.*.<key>

@@ -3,8 +3,10 @@
 #include <catch2/catch.hpp>
 
 #include <string>
+#include <vector>
 
 #include "core/error.hpp"
+#include "io/ground.hpp"
 #include "tests/test_util.hpp"
 #include "verification/element/case_element.hpp"
 
@@ -44,4 +46,30 @@ TEST_CASE("the case element: layer keys, the calibration's values applied, the s
   } catch (const InputError& e) {
     CHECK(std::string(e.what()).find("materials.No4_clay.law") != std::string::npos);
   }
+}
+
+TEST_CASE("a ground entry's N_L_seeds: written, read back, checked", "[calibrate]") {
+  const std::string head =
+      "format = 1\n[[calibration]]\nmaterial = \"No2_sand\"\nlaw = \"iwan_sand\"\nradius_m = 0.3\nseeds = [1, 2, 3]\ncommit = \"x\"\n"
+      "date = \"2026-12-24\"\n[calibration.set]\ncontact_G_factor = 1.5\nalpha = 0.27\n[calibration.target]\nG_Pa = 5.883e7\n"
+      "tau_max_Pa = 87100\nR_L20 = 0.191\nN_L = 20\n[calibration.achieved]\nG_Pa = 5.8e7\nG_se_Pa = 3e6\ntau_max_Pa = 85000\n"
+      "tau_max_se_Pa = 2400\nN_L = 19.5\nN_L_se = 1.8\n";
+  const auto g = io::parse_ground(head + "N_L_censored = 4\nN_L_seeds = [1, 2, 3, 4, 5]\n", "g.toml");
+  REQUIRE(g.entries.size() == 1);
+  CHECK(g.entries[0].N_L_seeds == std::vector<long long>{1, 2, 3, 4, 5});
+  const auto back = io::parse_ground(io::ground_toml(g), "back.toml");
+  CHECK(back.entries[0].N_L_seeds == g.entries[0].N_L_seeds);
+  CHECK(io::parse_ground(head, "g.toml").entries[0].N_L_seeds.empty());  // absent: the entry's seeds
+  CHECK(io::ground_toml(io::parse_ground(head, "g.toml")).find("N_L_seeds") == std::string::npos);
+  auto refused = [&](const std::string& tail, const std::string& what) {
+    try {
+      (void)io::parse_ground(head + tail, "g.toml");
+    } catch (const InputError& e) {
+      return std::string(e.what()).find(what) != std::string::npos;
+    }
+    return false;
+  };
+  CHECK(refused("N_L_seeds = [1, 2, 2]\n", "N_L_seeds"));
+  CHECK(refused("N_L_seeds = []\n", "N_L_seeds"));
+  CHECK(refused("N_L_censored = 4\n", "N_L_censored"));  // more than the 3 seeds of N_L
 }
