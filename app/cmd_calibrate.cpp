@@ -281,7 +281,7 @@ using namespace ryudo::coupling;
 ryudo::dem::EsLawInput layer_law(const ryudo::io::ElementMaterial& mt, const Material& m, const std::string& name) {
   ryudo::dem::EsLawInput e;
   e.kn = mt.kn_N_per_m;
-  e.kt = mt.kt_N_per_m;
+  e.kt = mt.ks_N_per_m;  // the case's K_s (materials.*.ks_N_per_m) is the law's static kt
   e.friction_deg = mt.friction_deg;
   e.contact_G_factor = mt.contact_G_factor;
   e.tan_phi_max = mt.tan_phi_max;

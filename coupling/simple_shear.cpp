@@ -1206,7 +1206,7 @@ SimpleShearSpec layer_element_spec(const io::LayerMaterial& mt, const std::strin
   s.pack_max_overlap = 5e-3;
   dem::EsLawInput& e = s.material;
   e.kn = mt.kn_N_per_m;
-  e.kt = mt.kt_N_per_m;
+  e.kt = mt.ks_N_per_m;  // the case's K_s (materials.*.ks_N_per_m) is the law's static kt
   e.friction_deg = mt.friction_deg.value_or(30.0);  // the case schema's default
   e.contact_G_factor = mt.contact_G_factor;
   e.G = mt.G_Pa;

@@ -217,7 +217,7 @@ LayerMaterial read_layer_material(const std::string& file, const std::string& na
   r.unit_weight_N_per_m3 = num("unit_weight_N_per_m3");
   r.rolling_friction = num("rolling_friction");
   r.kn_N_per_m = num("kn_N_per_m");
-  r.kt_N_per_m = num("kt_N_per_m");
+  r.ks_N_per_m = num("ks_N_per_m");  // the case key of K_s (the law's kt_N_per_m)
   r.friction_deg = num("friction_deg");
   r.contact_G_factor = num("contact_G_factor");
   r.G_Pa = num("G_Pa");
@@ -289,7 +289,7 @@ ElementMaterial read_element_material(const std::string& file, const std::string
   r.R_L5 = num("R_L5");
   r.gamma_tv = num("gamma_tv");
   r.kn_N_per_m = num("kn_N_per_m");
-  r.kt_N_per_m = num("kt_N_per_m");
+  r.ks_N_per_m = num("ks_N_per_m");  // the case key of K_s (the law's kt_N_per_m)
   r.friction_deg = num("friction_deg");
   r.contact_G_factor = num("contact_G_factor");
   r.tan_phi_max = num("tan_phi_max");

@@ -55,7 +55,7 @@ struct LayerMaterial {
   std::string file, name;
   std::string toml;  // the table with `group` and `law` replaced, as TOML text (toml++'s spelling), for a generated case
   // its numbers and options as written (absent: nullopt)
-  std::optional<double> radius_m, porosity, unit_weight_N_per_m3, rolling_friction, kn_N_per_m, kt_N_per_m, friction_deg,
+  std::optional<double> radius_m, porosity, unit_weight_N_per_m3, rolling_friction, kn_N_per_m, ks_N_per_m, friction_deg,
       contact_G_factor, G_Pa, tau_max_Pa, sigma_ini_Pa, tan_phi_max;
   std::optional<std::string> contact_area, shear_update, iwan;
 };
@@ -70,7 +70,7 @@ struct ElementMaterial {
   double G_Pa = 0, K_Pa = 0, tau_max_Pa = 0, sigma_ini_Pa = 0;
   std::optional<double> K_pp_Pa, alpha, beta, R_L20, R_L5, gamma_tv;
   // the DEM contact (calibrate --dem with --material) and the disc
-  std::optional<double> kn_N_per_m, kt_N_per_m, friction_deg, contact_G_factor, tan_phi_max, r_min, iwan_elements,
+  std::optional<double> kn_N_per_m, ks_N_per_m, friction_deg, contact_G_factor, tan_phi_max, r_min, iwan_elements,
       rolling_friction, unit_weight_N_per_m3;
   std::optional<std::string> law, m_v, energy, iwan, contact_area, shear_update, eq10_energy;
   std::optional<bool> negative_u, shear_cap;

@@ -2,6 +2,8 @@
 // calibration's values on top, the sand law's keys for the cyclic test; a layer that is not sand is refused naming its law key.
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -72,4 +74,26 @@ TEST_CASE("a ground entry's N_L_seeds: written, read back, checked", "[calibrate
   CHECK(refused("N_L_seeds = [1, 2, 2]\n", "N_L_seeds"));
   CHECK(refused("N_L_seeds = []\n", "N_L_seeds"));
   CHECK(refused("N_L_censored = 4\n", "N_L_censored"));  // more than the 3 seeds of N_L
+}
+
+TEST_CASE("the element of a case's layer takes the case's K_s (materials.*.ks_N_per_m) as the law's static kt", "[calibrate]") {
+  const auto dir = std::filesystem::temp_directory_path() / "case_element_ks";
+  std::filesystem::create_directories(dir);
+  const std::string text = test::slurp(test::source("cases/yodogawa_damaged/case.toml").string());
+  const std::string key = "kn_N_per_m = 593.0e6\n";
+  REQUIRE(text.find(key) != std::string::npos);
+  std::string with = text;
+  with.insert(with.find(key) + key.size(), "ks_N_per_m = 296.5e6\n");
+  const auto f = (dir / "case.toml").string();
+  {
+    std::ofstream(f) << with;
+  }
+  const auto lm = io::read_layer_material(f, "No2_sand", "box", "iwan_dry");
+  REQUIRE(lm.ks_N_per_m.has_value());
+  CHECK(*lm.ks_N_per_m == 296.5e6);
+  CHECK(*case_element(lm, "t", 134.1e3, 24.0, {}).material.kt == 296.5e6);
+  CHECK(*io::read_element_material(f, "No2_sand").ks_N_per_m == 296.5e6);
+  // without the key the law's default (kt = kn) stays
+  const auto plain = io::read_layer_material(test::source("cases/yodogawa_damaged/case.toml").string(), "No2_sand", "box", "iwan_dry");
+  CHECK_FALSE(case_element(plain, "t", 134.1e3, 24.0, {}).material.kt.has_value());
 }
