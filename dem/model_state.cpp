@@ -31,19 +31,36 @@ namespace {
 constexpr std::uint32_t kStateVersion = 1;
 constexpr char kMagic[8] = {'R', 'Y', 'D', 'E', 'M', 'S', 'T', 'A'};
 
+// Records are written as their bytes with the padding bits cleared: a struct's padding (e.g. after
+// the enums and bools of the law parameters) holds whatever the stack or heap held there, so without
+// this two runs of one binary write different checkpoints of the same state.
+template <class T>
+constexpr bool kMayHavePadding = std::is_class_v<T> || std::is_union_v<T> || std::is_same_v<T, long double>;
+
 class Out {
  public:
   template <class T>
   void put(const T& v) {
     static_assert(std::is_trivially_copyable_v<T>);
-    const auto* p = reinterpret_cast<const char*>(&v);
-    b_.append(p, sizeof(T));
+    if constexpr (kMayHavePadding<T>) {
+      T c = v;
+      clear_padding(c);
+      b_.append(reinterpret_cast<const char*>(&c), sizeof(T));
+    } else {
+      b_.append(reinterpret_cast<const char*>(&v), sizeof(T));
+    }
   }
   template <class T>
   void vec(const std::vector<T>& v) {
     static_assert(std::is_trivially_copyable_v<T>);
     put<std::uint64_t>(v.size());
-    if (!v.empty()) b_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    if (v.empty()) return;
+    if constexpr (kMayHavePadding<T>) {
+      b_.reserve(b_.size() + v.size() * sizeof(T));
+      for (const T& e : v) put(e);
+    } else {
+      b_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    }
   }
   void tag(const char* t) {  // section marker: a misaligned reader fails at the next tag
     put<std::uint32_t>(static_cast<std::uint32_t>(std::strlen(t)));
@@ -52,6 +69,14 @@ class Out {
   std::string take() { return std::move(b_); }
 
  private:
+  template <class T>
+  static void clear_padding([[maybe_unused]] T& c) {
+#if defined(__has_builtin)
+#if __has_builtin(__builtin_clear_padding)
+    __builtin_clear_padding(&c);  // GCC >= 11, Clang >= 16; without it the padding is written as found
+#endif
+#endif
+  }
   std::string b_;
 };
 
