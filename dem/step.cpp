@@ -341,7 +341,16 @@ struct StepRunner : StepKernels {
   }
 
 #ifdef _OPENMP
-  void parallel_steps(long nsteps) {
+  // Runs nsteps steps in one parallel region. With per_step (run_until's callback): after each
+  // step, on one thread between the step's last barrier and the next step, the callback, then what
+  // the next step(1) would do first (prepare(): dt, a rebuild or forces made stale by the callback),
+  // exactly as the serial loop `step(1); per_step(); step(1) ...` does, without a parallel region
+  // (fork and join) per step. It stops after a step when the callback returns false (*cb_false set),
+  // time() reaches t_stop, or the callback changed what the region was set up for (the disc count,
+  // the threads used). Returns the steps taken.
+  long parallel_steps(long nsteps, const std::function<bool(Model&)>* per_step = nullptr, double t_stop = 0,
+                      bool* cb_false = nullptr) {
+    long done = 0;
     const int nt = M.threads_;
     std::vector<double> tmax(static_cast<std::size_t>(nt) * 8, 0.0), tov(static_cast<std::size_t>(nt) * 8, -kInf);
     std::vector<char> tfin(static_cast<std::size_t>(nt) * 64, 1);
@@ -514,6 +523,18 @@ struct StepRunner : StepKernels {
             double o = -kInf;
             for (int t = 0; t < nt; ++t) o = std::max(o, tov[t * 8]);
             end_step(o);
+            ++done;
+            if (per_step) {
+              if (!(*per_step)(M)) {
+                *cb_false = true;
+                stop = true;
+              } else if (!(M.time_ < t_stop) || M.x_.size() != n || M.threads_used() != nt) {
+                stop = true;
+              } else {
+                prepare();
+                if (I.csr_begin.size() != n + 1) build_csr();
+              }
+            }
           } catch (...) {
             err = std::current_exception();
             stop = true;
@@ -526,6 +547,7 @@ struct StepRunner : StepKernels {
     if (T.wait_by_thread.size() < static_cast<std::size_t>(nt)) T.wait_by_thread.resize(nt, 0.0);
     for (int t = 0; t < nt; ++t) T.wait_by_thread[t] += twait[t * 8];
     if (err) std::rethrow_exception(err);
+    return done;
   }
 #endif
 };
@@ -554,6 +576,17 @@ long Model::run_until(double t_end, const std::function<bool(Model&)>& per_step)
     return n;
   }
   while (time_ < t_end - 0.5 * h) {
+#ifdef _OPENMP
+    if (threads_used() > 1) {  // the same sequence as below, in one parallel region
+      StepRunner R(*this, *impl_);
+      R.prepare();
+      if (impl_->csr_begin.size() != x_.size() + 1) R.build_csr();
+      bool cb_false = false;
+      k += R.parallel_steps(std::numeric_limits<long>::max(), &per_step, t_end - 0.5 * h, &cb_false);
+      if (cb_false) break;
+      continue;
+    }
+#endif
     step(1);
     ++k;
     if (!per_step(*this)) break;

@@ -1,10 +1,13 @@
 // 1 and 2 threads give bit-identical positions after a shaking run (two laws, walls in motion,
-// neighbour-list rebuilds with contact state carried over).
+// neighbour-list rebuilds with contact state carried over). run_until with a callback that changes
+// the model between steps (damping, a disc's velocity, the skin, the time step) gives on 2 threads
+// (one parallel region for the whole run) what the loop `step(1); callback` gives on 1 and 2 threads.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <vector>
 
 #include "dem/pack.hpp"
 #include "dem/settle.hpp"
@@ -67,4 +70,93 @@ TEST_CASE("1 and 2 threads: bit-identical after shaking", "[dem][threads]") {
   CHECK(differ == 0);
   CHECK(one.boundary_work() == two.boundary_work());
   CHECK(one.kinetic_energy() == two.kinetic_energy());
+}
+
+namespace {
+
+Model small_bed() {
+  Model m;
+  m.set_quiet(true);
+  PackRegion a;
+  a.id = 1; a.material = 0; a.rho_t = 1900; a.r_mean = 0.15; a.porosity = 0.18;
+  a.polygon = {{0, 0}, {6, 0}, {6, 2}, {0, 2}};
+  PackParams pp;
+  pp.seed = 4;
+  pp.kn = 5e7;
+  pp.max_rescales = 1;
+  pack_regions(m, {a}, pp);
+  m.add_wall({{-1, 0}, {7, 0}, 2, 0});
+  m.add_wall({{0, -1}, {0, 5}, 2, 0});
+  m.add_wall({{6, -1}, {6, 5}, 2, 0});
+  m.set_default_law(LinearLaw::Params{5e7, 5e7, 0.5, 0.1, 0.1});
+  m.set_gravity({0, -9.81});
+  m.set_local_damping(0.7);
+  m.step(500);
+  return m;
+}
+
+// The callback: every step it reads the model; at given calls it changes the damping (forces out of
+// date), a disc's velocity, the skin (a rebuild), the time step; it stops the run at stop_at (0: never).
+struct Changes {
+  int calls = 0, stop_at = 0;
+  bool operator()(Model& m) {
+    ++calls;
+    if (calls == 40) m.set_local_damping(0.2);
+    if (calls == 80) m.set_disc_velocity(m.id(0), {0.3, 0.1}, 1.0);
+    if (calls == 120) m.set_skin(m.radius()[0] * 0.05);
+    if (calls == 160) m.set_dt(0.9 * m.dt());
+    return stop_at == 0 || calls < stop_at;
+  }
+};
+
+std::vector<double> state_by_id(const Model& m) {
+  std::vector<double> v;
+  for (std::size_t id = 0; id < m.size(); ++id) {
+    const std::size_t s = m.slot(static_cast<int>(id));
+    for (double q : {m.x()[s], m.y()[s], m.vx()[s], m.vy()[s], m.omega()[s]}) v.push_back(q);
+  }
+  v.push_back(m.time());
+  v.push_back(m.kinetic_energy());
+  return v;
+}
+
+}  // namespace
+
+TEST_CASE("run_until with a callback: 2 threads in one region = step(1) + callback on 1 and 2 threads", "[dem][threads]") {
+  Model base = small_bed();
+  for (int stop_at : {0, 150}) {
+    const double t_end = base.time() + 220 * base.dt();
+    auto by_loop = [&](int threads, long& steps, int& calls) {
+      Model m = base;
+      m.set_threads(threads);
+      m.set_parallel_min_discs(0);
+      Changes cb{0, stop_at};
+      const double h = m.dt();
+      steps = 0;
+      while (m.time() < t_end - 0.5 * h) {  // run_until's loop, one step() call a step
+        m.step(1);
+        ++steps;
+        if (!cb(m)) break;
+      }
+      calls = cb.calls;
+      return state_by_id(m);
+    };
+    long s1 = 0, s2 = 0;
+    int c1 = 0, c2 = 0;
+    const auto ref1 = by_loop(1, s1, c1);
+    const auto ref2 = by_loop(2, s2, c2);
+    Model m = base;
+    m.set_threads(2);
+    m.set_parallel_min_discs(0);
+    Changes cb{0, stop_at};
+    const long steps = m.run_until(t_end, [&](Model& mm) { return cb(mm); });
+    const auto got = state_by_id(m);
+    INFO("stop_at " << stop_at << ": steps " << steps << " / " << s1 << ", callback calls " << cb.calls << " / " << c1);
+    CHECK(s1 == s2);
+    CHECK(ref1 == ref2);
+    CHECK(steps == s1);
+    CHECK(cb.calls == c1);
+    CHECK(got == ref1);
+    CHECK(m.rebuilds() > base.rebuilds());
+  }
 }
