@@ -105,28 +105,34 @@ template <class Law, bool Per = false, bool Scatter = false>
   alignas(64) double F_dW[kBlock], F_dWd[kBlock];
   typename Shear::Committed F_c[kBlock];
   const auto* params = g.params.data();
-  // A
-  int nt = 0;
+  // A, branch-free (the touching test is data-dependent and mispredicted): every candidate's
+  // kinematics into the next slot, which only a touching candidate keeps; zero outputs (D writes
+  // the touching ones); the candidates not touching listed for their history deletion
+  alignas(64) int U_p[kBlock];
+  int nt = 0, nu = 0;
   for (int p = b; p < e; ++p) {
     const int i = g.pi[p], j = g.pj[p];
     const DiscPack& di = P[i];
     const DiscPack& dj = P[j];
-    auto& S = g.st[p];
     double dx = di.x - dj.x;
     if constexpr (Per) dx += g.psh[p];
     const double dy = di.y - dj.y, rs = di.r + dj.r;
-    if (dx * dx + dy * dy >= rs * rs) {
-      if (S.active()) S = typename Law::State{};
-      if (g.rolling) g.mr[p] = 0.0;
-      if constexpr (!Scatter) { const int o = p - b; ofx[o] = 0; ofy[o] = 0; oti[o] = 0; otj[o] = 0; }
-      g.fn[p] = 0; g.ft[p] = 0;
-      continue;
-    }
+    const bool touch = !(dx * dx + dy * dy >= rs * rs);
     const Kin k = pair_kin<Per>(di, dj, Per ? g.psh[p] : 0.0);
     T_p[nt] = p;
     T_nx[nt] = k.nx; T_ny[nt] = k.ny; T_delta[nt] = k.delta; T_vtx[nt] = k.vtx; T_vty[nt] = k.vty;
     T_dc[nt] = rs - k.delta;
-    ++nt;
+    U_p[nu] = p;
+    nt += touch;
+    nu += !touch;
+    if constexpr (!Scatter) { const int o = p - b; ofx[o] = 0; ofy[o] = 0; oti[o] = 0; otj[o] = 0; }
+    g.fn[p] = 0; g.ft[p] = 0;
+  }
+  for (int u = 0; u < nu; ++u) {  // lost (or not yet formed): history deleted
+    const int p = U_p[u];
+    auto& S = g.st[p];
+    if (S.active()) S = typename Law::State{};
+    if (g.rolling) g.mr[p] = 0.0;
   }
   // B
   int nf = 0;
