@@ -19,28 +19,50 @@
 
 namespace ryudo::dem {
 
+// The states are large records (688 bytes for the closed-form Iwan): the candidates to carry are
+// sorted as (key, slot) pairs and each record is copied once, into its sorted place (keys are
+// unique, so this is the order std::sort of the records gave).
 void StepKernels::save_states() {
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> order;  // key, candidate index (flip in the top bit)
+  constexpr std::uint32_t kFlip = 1u << 31;
   I.for_groups([&](auto& g) {
-    using L = typename std::decay_t<decltype(g)>::Params;
-    (void)sizeof(L);
-    g.saved.clear();
+    order.clear();
     for (std::size_t p = 0; p < g.pi.size(); ++p) {
       const double mr = g.rolling ? g.mr[p] : 0.0;
       if (!g.st[p].active() && g.fb0[p] == 0.0 && mr == 0.0) continue;
       int a = M.id_[g.pi[p]], b = M.id_[g.pj[p]];
-      auto st = g.st[p];
       const bool flip = a > b;
-      if (flip) { std::swap(a, b); st = st.flipped(); }
-      g.saved.push_back({key_of(a, b), st, g.fb0[p], flip ? -mr : mr});
+      if (flip) std::swap(a, b);
+      order.push_back({key_of(a, b), static_cast<std::uint32_t>(p) | (flip ? kFlip : 0u)});
     }
-    std::sort(g.saved.begin(), g.saved.end(), [](const auto& u, const auto& v) { return u.key < v.key; });
-    g.wsaved.clear();
+    std::sort(order.begin(), order.end(), [](const auto& u, const auto& v) { return u.first < v.first; });
+    g.saved.resize(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      const std::size_t p = order[k].second & ~kFlip;
+      const bool flip = (order[k].second & kFlip) != 0;
+      const double mr = g.rolling ? g.mr[p] : 0.0;
+      auto& sv = g.saved[k];
+      sv.key = order[k].first;
+      sv.st = flip ? g.st[p].flipped() : g.st[p];
+      sv.fb0 = g.fb0[p];
+      sv.mr = flip ? -mr : mr;
+    }
+    order.clear();
     for (std::size_t p = 0; p < g.wi.size(); ++p) {
       const double mr = g.rolling ? g.wmr[p] : 0.0;
       if (!g.wst[p].active() && g.wfb0[p] == 0.0 && mr == 0.0) continue;
-      g.wsaved.push_back({key_of(M.id_[g.wi[p]], g.ww[p]), g.wst[p], g.wfb0[p], mr});
+      order.push_back({key_of(M.id_[g.wi[p]], g.ww[p]), static_cast<std::uint32_t>(p)});
     }
-    std::sort(g.wsaved.begin(), g.wsaved.end(), [](const auto& u, const auto& v) { return u.key < v.key; });
+    std::sort(order.begin(), order.end(), [](const auto& u, const auto& v) { return u.first < v.first; });
+    g.wsaved.resize(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      const std::size_t p = order[k].second;
+      auto& sv = g.wsaved[k];
+      sv.key = order[k].first;
+      sv.st = g.wst[p];
+      sv.fb0 = g.wfb0[p];
+      sv.mr = g.rolling ? g.wmr[p] : 0.0;
+    }
   });
 }
 
