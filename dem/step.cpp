@@ -43,17 +43,25 @@ inline double sgn(double v) { return (v > 0) - (v < 0); }
 // (libgomp's own barrier spins unless OMP_WAIT_POLICY=passive, which it reads at start-up only).
 // The arrive is a release and the departure an acquire: what a thread wrote before the barrier is
 // visible to every thread after it, as with `omp barrier`. No arithmetic depends on it.
+// wait(f): the last thread to arrive runs f() before it releases the others (a barrier, a section on
+// one thread and a second barrier, in one synchronisation): the arrivals' writes are visible to f
+// (acq_rel on the count) and f's writes to every thread after it (the release of the phase).
+// f must not throw. Returns true on the thread that ran f.
 struct StepBarrier {
   explicit StepBarrier(int n) : n_(n) {}
-  void wait() {
+  void wait() { wait([] {}); }
+  template <class F>
+  bool wait(F&& f) {
     const unsigned ph = phase_.load(std::memory_order_acquire);
     if (count_.fetch_add(1, std::memory_order_acq_rel) == n_ - 1) {
+      f();
       count_.store(0, std::memory_order_relaxed);
       phase_.store(ph + 1, std::memory_order_release);
       phase_.notify_all();
-      return;
+      return true;
     }
     phase_.wait(ph, std::memory_order_acquire);
+    return false;
   }
   const int n_;
   std::atomic<int> count_{0};
@@ -375,6 +383,26 @@ struct StepRunner : StepKernels {
         }
         twait[tid * 8] += omp_get_wtime() - t0;
       };
+      // a barrier after which one thread runs f while the others wait, then all go on: one
+      // synchronisation with the step's own barrier (the last thread to arrive runs f), else
+      // barrier, single, barrier. The time f runs is not counted as that thread's wait.
+      auto barrier_then = [&](auto&& f) {
+        const double t0 = omp_get_wtime();
+        double tf = 0;
+        auto timed_f = [&] {
+          const double a = omp_get_wtime();
+          f();
+          tf = omp_get_wtime() - a;
+        };
+        if (own_barrier) {
+          bar.wait(timed_f);
+        } else {
+#pragma omp barrier
+#pragma omp single
+          timed_f();
+        }
+        twait[tid * 8] += omp_get_wtime() - t0 - tf;
+      };
       double tp = 0;  // thread 0: start of the phase being timed
       auto phase = [&](double& acc) {
         if (tid != 0) return;
@@ -395,9 +423,7 @@ struct StepRunner : StepKernels {
         tmax[tid * 8] = md;
         tfin[tid * 64] = fin;
         phase(T.integrate);
-        timed_barrier();
-#pragma omp single nowait
-        {
+        barrier_then([&] {
           try {
             double m = 0;
             bool f = true;
@@ -417,8 +443,7 @@ struct StepRunner : StepKernels {
             err = std::current_exception();
             stop = true;
           }
-        }
-        timed_barrier();
+        });
         if (stop) break;
         if (tid == 0) tp = omp_get_wtime();
         // pair blocks over all groups, one block index space (fixed blocks: any thread split
@@ -508,9 +533,7 @@ struct StepRunner : StepKernels {
           if (I.energy_on) I.dchunk[c] = ew;
         }
         phase(T.integrate);
-        timed_barrier();
-#pragma omp single nowait
-        {
+        barrier_then([&] {
           try {
             double power = 0;
             for (double p : I.wpow) power += p;
@@ -539,8 +562,7 @@ struct StepRunner : StepKernels {
             err = std::current_exception();
             stop = true;
           }
-        }
-        timed_barrier();
+        });
         if (stop) break;
       }
     }
