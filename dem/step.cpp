@@ -43,17 +43,25 @@ inline double sgn(double v) { return (v > 0) - (v < 0); }
 // (libgomp's own barrier spins unless OMP_WAIT_POLICY=passive, which it reads at start-up only).
 // The arrive is a release and the departure an acquire: what a thread wrote before the barrier is
 // visible to every thread after it, as with `omp barrier`. No arithmetic depends on it.
+// wait(f): the last thread to arrive runs f() before it releases the others (a barrier, a section on
+// one thread and a second barrier, in one synchronisation): the arrivals' writes are visible to f
+// (acq_rel on the count) and f's writes to every thread after it (the release of the phase).
+// f must not throw. Returns true on the thread that ran f.
 struct StepBarrier {
   explicit StepBarrier(int n) : n_(n) {}
-  void wait() {
+  void wait() { wait([] {}); }
+  template <class F>
+  bool wait(F&& f) {
     const unsigned ph = phase_.load(std::memory_order_acquire);
     if (count_.fetch_add(1, std::memory_order_acq_rel) == n_ - 1) {
+      f();
       count_.store(0, std::memory_order_relaxed);
       phase_.store(ph + 1, std::memory_order_release);
       phase_.notify_all();
-      return;
+      return true;
     }
     phase_.wait(ph, std::memory_order_acquire);
+    return false;
   }
   const int n_;
   std::atomic<int> count_{0};
@@ -341,7 +349,16 @@ struct StepRunner : StepKernels {
   }
 
 #ifdef _OPENMP
-  void parallel_steps(long nsteps) {
+  // Runs nsteps steps in one parallel region. With per_step (run_until's callback): after each
+  // step, on one thread between the step's last barrier and the next step, the callback, then what
+  // the next step(1) would do first (prepare(): dt, a rebuild or forces made stale by the callback),
+  // exactly as the serial loop `step(1); per_step(); step(1) ...` does, without a parallel region
+  // (fork and join) per step. It stops after a step when the callback returns false (*cb_false set),
+  // time() reaches t_stop, or the callback changed what the region was set up for (the disc count,
+  // the threads used). Returns the steps taken.
+  long parallel_steps(long nsteps, const std::function<bool(Model&)>* per_step = nullptr, double t_stop = 0,
+                      bool* cb_false = nullptr) {
+    long done = 0;
     const int nt = M.threads_;
     std::vector<double> tmax(static_cast<std::size_t>(nt) * 8, 0.0), tov(static_cast<std::size_t>(nt) * 8, -kInf);
     std::vector<char> tfin(static_cast<std::size_t>(nt) * 64, 1);
@@ -366,6 +383,26 @@ struct StepRunner : StepKernels {
         }
         twait[tid * 8] += omp_get_wtime() - t0;
       };
+      // a barrier after which one thread runs f while the others wait, then all go on: one
+      // synchronisation with the step's own barrier (the last thread to arrive runs f), else
+      // barrier, single, barrier. The time f runs is not counted as that thread's wait.
+      auto barrier_then = [&](auto&& f) {
+        const double t0 = omp_get_wtime();
+        double tf = 0;
+        auto timed_f = [&] {
+          const double a = omp_get_wtime();
+          f();
+          tf = omp_get_wtime() - a;
+        };
+        if (own_barrier) {
+          bar.wait(timed_f);
+        } else {
+#pragma omp barrier
+#pragma omp single
+          timed_f();
+        }
+        twait[tid * 8] += omp_get_wtime() - t0 - tf;
+      };
       double tp = 0;  // thread 0: start of the phase being timed
       auto phase = [&](double& acc) {
         if (tid != 0) return;
@@ -386,9 +423,7 @@ struct StepRunner : StepKernels {
         tmax[tid * 8] = md;
         tfin[tid * 64] = fin;
         phase(T.integrate);
-        timed_barrier();
-#pragma omp single nowait
-        {
+        barrier_then([&] {
           try {
             double m = 0;
             bool f = true;
@@ -408,8 +443,7 @@ struct StepRunner : StepKernels {
             err = std::current_exception();
             stop = true;
           }
-        }
-        timed_barrier();
+        });
         if (stop) break;
         if (tid == 0) tp = omp_get_wtime();
         // pair blocks over all groups, one block index space (fixed blocks: any thread split
@@ -499,9 +533,7 @@ struct StepRunner : StepKernels {
           if (I.energy_on) I.dchunk[c] = ew;
         }
         phase(T.integrate);
-        timed_barrier();
-#pragma omp single nowait
-        {
+        barrier_then([&] {
           try {
             double power = 0;
             for (double p : I.wpow) power += p;
@@ -514,18 +546,30 @@ struct StepRunner : StepKernels {
             double o = -kInf;
             for (int t = 0; t < nt; ++t) o = std::max(o, tov[t * 8]);
             end_step(o);
+            ++done;
+            if (per_step) {
+              if (!(*per_step)(M)) {
+                *cb_false = true;
+                stop = true;
+              } else if (!(M.time_ < t_stop) || M.x_.size() != n || M.threads_used() != nt) {
+                stop = true;
+              } else {
+                prepare();
+                if (I.csr_begin.size() != n + 1) build_csr();
+              }
+            }
           } catch (...) {
             err = std::current_exception();
             stop = true;
           }
-        }
-        timed_barrier();
+        });
         if (stop) break;
       }
     }
     if (T.wait_by_thread.size() < static_cast<std::size_t>(nt)) T.wait_by_thread.resize(nt, 0.0);
     for (int t = 0; t < nt; ++t) T.wait_by_thread[t] += twait[t * 8];
     if (err) std::rethrow_exception(err);
+    return done;
   }
 #endif
 };
@@ -554,6 +598,17 @@ long Model::run_until(double t_end, const std::function<bool(Model&)>& per_step)
     return n;
   }
   while (time_ < t_end - 0.5 * h) {
+#ifdef _OPENMP
+    if (threads_used() > 1) {  // the same sequence as below, in one parallel region
+      StepRunner R(*this, *impl_);
+      R.prepare();
+      if (impl_->csr_begin.size() != x_.size() + 1) R.build_csr();
+      bool cb_false = false;
+      k += R.parallel_steps(std::numeric_limits<long>::max(), &per_step, t_end - 0.5 * h, &cb_false);
+      if (cb_false) break;
+      continue;
+    }
+#endif
     step(1);
     ++k;
     if (!per_step(*this)) break;
