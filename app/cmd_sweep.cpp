@@ -118,6 +118,28 @@ std::vector<Cost> check_rows(const Sweep& sw, int only = -1) {
   return costs;
 }
 
+// ---- the build's identity -----------------------------------------------------------------------
+fs::path self_exe_path() {
+  std::error_code ec;
+  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw ryudo::Error(ryudo::ExitCode::bad_input, "cannot find the ryudo executable (/proc/self/exe)");
+  return p;
+}
+
+// The hash of this executable's bytes: a rebuilt ryudo that differs in any byte is another build, an identical
+// copy elsewhere is the same one. Read through /proc/self/exe, so a binary replaced on disk while this sweep runs
+// does not change the identity it records.
+const std::string& build_id() {
+  static const std::string id = ryudo::io::file_hash("/proc/self/exe");
+  return id;
+}
+
+Sweep load_sweep() {
+  Sweep sw = Sweep::load(o.file);
+  sw.build = build_id();
+  return sw;
+}
+
 // ---- row state ---------------------------------------------------------------------------------
 struct RowState {
   std::string state;   // done, running, failed, interrupted, left
@@ -146,6 +168,9 @@ bool folder_is_row(const fs::path& d, const SweepRow& r) {
   if (ryudo::read_file(d / "resolved.toml") != r.resolved) return false;
   return jstr(read_row_json(d), "hash") == r.hash;
 }
+
+// The row folder's sweep_row.json was written by this build (folders written before builds were recorded: not).
+bool same_build(const fs::path& d) { return jstr(read_row_json(d), "build") == build_id(); }
 
 // Is another process running this row (the row lock held)?
 bool lock_held(const fs::path& d) {
@@ -186,6 +211,15 @@ RowState row_state(const Sweep& sw, const SweepRow& r) {
       return {"running", "on " + jstr(j, "host"), {}};
     return {"left", fs::exists(d / "resolved.toml") ? "the folder holds another case (rerun)" : "", {}};
   }
+  if (!same_build(d)) {
+    if (jstr(j, "state") == "running" && jstr(j, "host") != host_name()) return {"running", "on " + jstr(j, "host"), {}};
+    const std::string b = jstr(j, "build");
+    return {"left",
+            fmt::format("{} by another build of ryudo ({}; this one {}): runs again",
+                        fs::exists(d / "summary.json") ? "finished" : "started", b.empty() ? "build not recorded" : b.substr(0, 16),
+                        build_id().substr(0, 16)),
+            {}};
+  }
   if (fs::exists(d / "summary.json")) return {"done", "", {}};
   if (jstr(j, "state") == "running" && jstr(j, "host") != host_name()) return {"running", "on " + jstr(j, "host"), {}};
   const fs::path cp = last_checkpoint(d);
@@ -208,6 +242,7 @@ void write_row_json(const fs::path& d, const SweepRow& r, const std::string& sta
   else j.set_null("seed");
   j.set("hash", r.hash);
   j.set("settle_key", r.settle_key);
+  j.set("build", build_id());
   j.set("branch_of", r.branch_of);
   j.set("state", state);
   j.set("mode", mode);
@@ -221,12 +256,7 @@ void write_row_json(const fs::path& d, const SweepRow& r, const std::string& sta
 }
 
 // ---- children ----------------------------------------------------------------------------------
-std::string self_exe() {
-  std::error_code ec;
-  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) throw ryudo::Error(ryudo::ExitCode::bad_input, "cannot find the ryudo executable (/proc/self/exe)");
-  return p.string();
-}
+std::string self_exe() { return self_exe_path().string(); }
 
 struct Child {
   pid_t pid = -1;
@@ -306,7 +336,7 @@ bool settle_ready(const Sweep& sw, const SweepRow& r) {
   if (r.branch_of < 0) return true;
   const auto& l = sw.rows[r.branch_of];
   const fs::path d = row_dir(sw, l);
-  return folder_is_row(d, l) && fs::exists(d / "checkpoint_settle.bin");
+  return folder_is_row(d, l) && same_build(d) && fs::exists(d / "checkpoint_settle.bin");
 }
 
 void write_manifest(const Sweep& sw) { ryudo::write_file_atomic(sweep_dir(sw) / "manifest.toml", sw.manifest_toml()); }
@@ -397,6 +427,8 @@ int run_rows(const Sweep& sw, std::vector<int> todo, int jobs) {
       c.start = now_utc();
       const auto argv = row_argv(sw, r, threads, st, fresh_rows.count(r.index) > 0, straight_rows.count(r.index) > 0, c.mode);
       if (c.mode == "resume") ++resumed;
+      // a summary left by another build or case must not stand for this run's if the run stops before it clears it
+      else fs::remove(d / "summary.json");
       {
         std::string line = fmt::format("--- {} sweep {} row {}:", c.start, sw.name, r.index);
         for (const auto& a : argv) line += " " + a;
@@ -482,7 +514,7 @@ int run_rows(const Sweep& sw, std::vector<int> todo, int jobs) {
 
 // ---- commands ----------------------------------------------------------------------------------
 int cmd_plan() {
-  const Sweep sw = Sweep::load(o.file);
+  const Sweep sw = load_sweep();
   const std::vector<Cost> costs = check_rows(sw);
   fs::create_directories(sweep_dir(sw));
   write_manifest(sw);
@@ -519,7 +551,7 @@ int cmd_plan() {
 }
 
 int cmd_run() {
-  const Sweep sw = Sweep::load(o.file);
+  const Sweep sw = load_sweep();
   check_rows(sw, o.index >= 0 && o.index < static_cast<int>(sw.rows.size()) ? o.index : -1);
   fs::create_directories(sweep_dir(sw));
   write_manifest(sw);
@@ -547,7 +579,7 @@ int cmd_run() {
 }
 
 int cmd_status() {
-  const Sweep sw = Sweep::load(o.file);
+  const Sweep sw = load_sweep();
   std::map<std::string, int> n;
   std::vector<RowState> st;
   for (const auto& r : sw.rows) {
@@ -557,6 +589,7 @@ int cmd_status() {
   fmt::print("sweep {} ({}), {} row(s) in {}: done {}, running {}, failed {}, left {} ({} of them interrupted, resumable)\n", sw.name,
              sw.file.string(), sw.rows.size(), sweep_dir(sw).string(), n["done"], n["running"], n["failed"], n["left"] + n["interrupted"],
              n["interrupted"]);
+  fmt::print("build {} (the hash of {})\n", build_id(), self_exe());
   fmt::print("{:>5}  {:<40} {:<12} {}\n", "index", "run", "state", "detail");
   for (size_t i = 0; i < sw.rows.size(); ++i)
     fmt::print("{:>5}  {:<40} {:<12} {}\n", sw.rows[i].index, sw.rows[i].name, st[i].state, st[i].detail);
@@ -597,7 +630,7 @@ int run_capture(const std::vector<std::string>& args, std::string& out) {
 }
 
 int cmd_slurm() {
-  const Sweep sw = Sweep::load(o.file);
+  const Sweep sw = load_sweep();
   const fs::path dir = sweep_dir(sw);
   // the output folder goes on #SBATCH lines, which take no quoting: no whitespace or control characters there
   for (unsigned char c : dir.string())

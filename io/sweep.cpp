@@ -99,6 +99,12 @@ std::string case_hash(const CaseFile& cs, const std::string& resolved_text, bool
   return h.hex();
 }
 
+std::string file_hash(const fs::path& path) {
+  Hasher h;
+  h.add(read_file(path));
+  return h.hex();
+}
+
 // ---- flat JSON ---------------------------------------------------------------------------------
 std::map<std::string, FlatValue> read_flat_json(const fs::path& path) {
   const std::string s = read_file(path);
@@ -593,6 +599,7 @@ std::string Sweep::manifest_toml() const {
   s += "file = " + json_escape(fs::absolute(file).lexically_normal().string()) + "\n";
   s += fmt::format("rows = {}\nsettle_runs = {}\n", rows.size(), settle_runs());
   if (t_end > 0) s += fmt::format("t_end_s = {:.17g}\n", t_end);
+  if (!build.empty()) s += "build = " + json_escape(build) + "   # the hash of the ryudo executable's bytes\n";
   for (const auto& r : rows) {
     s += fmt::format("\n[[row]]\nindex = {}\nname = {}\nbase = {}\ncase = {}\ngroup = {}\n", r.index, json_escape(r.name),
                      json_escape(r.base), json_escape(fs::absolute(r.case_file).lexically_normal().string()), json_escape(r.group));

@@ -10,6 +10,10 @@
 // folder holds a summary.json with that hash is finished. Rows whose cases differ only in keys
 // `ryudo run --from` may change share one settled state (settle_key): the first of them settles, the
 // others branch from its checkpoint_settle.bin.
+//
+// The build's identity (the hash of the ryudo executable's bytes, Sweep::build) is recorded beside the
+// hash: in the manifest and in each row's sweep_row.json. A row finished, or interrupted, by another build
+// counts as left and runs again, so a rebuilt ryudo never keeps rows whose results it would not reproduce.
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -64,6 +68,7 @@ struct Sweep {
   int threads_per_run = 0;        // 0: cores / jobs
   int jobs = 0;                   // 0: the cores
   bool reuse_settled = true;
+  std::string build;              // the identity of the ryudo that runs the rows (build_identity); in the manifest
   std::vector<SweepRow> rows;
 
   // Reads, validates and expands a sweep file; throws InputError (exit 2) naming file, key, line.
@@ -80,6 +85,8 @@ std::map<std::string, std::string> flatten_case(const CaseFile& cs);
 // Hash (two 64-bit FNV-1a in hex) of a resolved case text and the contents of every file the case
 // names: keys whose last part is "file" or ends in "_file". `only_settle`: only keys --from may not change.
 std::string case_hash(const CaseFile& cs, const std::string& resolved_text, bool only_settle = false);
+// The same hash of a file's bytes (the build's identity: the executable's). Throws ryudo::Error when unreadable.
+std::string file_hash(const std::filesystem::path& path);
 
 // A flat JSON object (summary.json, sweep_row.json): key -> number, string, bool or null.
 using FlatValue = std::variant<std::nullptr_t, double, bool, std::string>;
