@@ -499,10 +499,12 @@ KOBE_SET = ['motion.file="${RYUDO_SHARED}/data/ground_motions/kobe_1995/NIS090.A
             "motion.scale_to_pga_m_per_s2=7.17",
             "motion.stand_in_for=\"the paper's Kobe Port Island G.L. -83 m record (1995 Hyogoken-Nambu, peak about 717 gal)\""]
 
-def sweep_lines(name, base, labels):
-    """The body of a branch sweep file: base case `base`, the layouts `labels` × both inputs × seeds 1-3, every axis branched."""
-    return ["schema = 1", "", "[sweep]", f'name = "{name}"', f'cases = ["{base}"]', 'case_labels = ["c"]', "seeds = [1, 2, 3]",
-            "threads_per_run = 1", "", "[axes.layout]", "branch = true", "variants = ["] + variant_lines(labels) + \
+def sweep_lines(name, base, labels, seeds=(1, 2, 3), sets=()):
+    """The body of a branch sweep file: base case `base`, the layouts `labels` × both inputs × `seeds`, every axis branched;
+    `sets`: overrides for every row (sweep.set)."""
+    return ["schema = 1", "", "[sweep]", f'name = "{name}"', f'cases = ["{base}"]', 'case_labels = ["c"]',
+            f"seeds = [{', '.join(str(x) for x in seeds)}]", "threads_per_run = 1"] + \
+           ([f"set = [{', '.join(toml_str(x) for x in sets)}]"] if sets else []) + ["", "[axes.layout]", "branch = true", "variants = ["] + variant_lines(labels) + \
            ["]", "", "[axes.input]", "branch = true", "variants = [", '  { label = "yodo", set = [] },',
             "  { label = \"kobe\", set = [" + ", ".join(toml_str(x) for x in KOBE_SET) + "] },", "]", ""]
 
@@ -548,6 +550,23 @@ def write_branch(argv):
              ] + sweep_lines("nakagawa_pilot_branch_reduced", "dmm_branch_base_reduced.toml", pilot_labels)
     write(os.path.join(folder, "pilot_branch_reduced.toml"), "\n".join(pilot))
     print("wrote cases/nakagawa_layouts/pilot_branch_reduced.toml")
+    # the study run to the end of shaking on the smallest section that still has the zone
+    study_labels = ["table7", "none", "width4", "width12", "depth5"]
+    study_set = ["stages.settle.tolerance=1e-3", "stages.settle.t_max_s=30", "stages.shake.duration_s=25",
+                 "stages.shake.local_damping=0.157", "outputs.vtu_interval_s=1.0"]
+    red_study = [
+        "# The DMM-layout study a user would run, to the end of shaking, on the smallest section that still has the zone:",
+        "# the REDUCED Naka-gawa section (R = 0.75 m, 1,372 discs; the river-side zone is 46-50 discs) with model (c)'s",
+        "# Table 7 zone against a narrower (4 m), a wider (12 m) and a shallower (4.6 m: the sand only) zone and no zone,",
+        "# as improve zones of one settled state per seed, the full 25 s of each input, five packing seeds. The settle is",
+        "# the full section's (tolerance 1e-3, at most 30 s) and so is the shake's local damping (0.157); only the disc",
+        "# size is the reduced one. Uncalibrated ground (#20): the table in docs/nakagawa.md is labelled so, not a ranking.",
+        "# The inputs are the outermost axis, so the Yodo-gawa rows run first. Written by make_cases.py branch, edit that.",
+        "#   ryudo sweep run cases/nakagawa_layouts/dmm_study_reduced.toml --out OUT -j 1 --threads 1",
+        "#   ryudo compare OUT/nakagawa_dmm_study_reduced -o OUT/study --reference c-table7-yodo",
+        ] + sweep_lines("nakagawa_dmm_study_reduced", "dmm_branch_base_reduced.toml", study_labels, (1, 2, 3, 4, 5), study_set)
+    write(os.path.join(folder, "dmm_study_reduced.toml"), "\n".join(red_study))
+    print("wrote cases/nakagawa_layouts/dmm_study_reduced.toml")
 
 if __name__ == "__main__":
     if len(sys.argv) > 1 and sys.argv[1] == "layout":
