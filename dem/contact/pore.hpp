@@ -387,7 +387,13 @@ struct EffectiveStressShear {
       double T0 = Fs0 / s.pore.area();
       T0 = std::clamp(T0, -0.99 * h.tau_max, 0.99 * h.tau_max);
       s.iwan = Iwan::virgin_at(p.iwan, h.f_inverse(T0));
-      s.pore.Fs = s.pore.area() * s.iwan.T;  // the shear force the Iwan state carries (= Fs0 unless clamped)
+      // The force stays the static stage's, whatever the clamp did to T_0 (eq. (6): F^s_0 = A_c T_0 is the force the
+      // settled assembly is in equilibrium with; storing A_c·0.99 τ_max instead unloads every contact the hold left
+      // above the clamp at the switch, an unbalance that set off the run-away of a settled dike at rest,
+      // docs/effective-stress.md §10.2). The incremental form carries F^s as its state (after a drained hold
+      // |F^s_0| ≤ A_c τ_max, inside the band [2T − τ_max, τ_max]·A_c at T = 0.99 τ_max; the first step's band and
+      // cap limit any other); the total form recomputes S r T every step.
+      s.pore.Fs = ((p.pore.shear_update == ShearUpdate::incremental) ? Fs0 : s.pore.area() * s.iwan.T);
     }
     s.pore.gamma_ref = s.iwan.gamma;
     s.pore.active = p.pore.gamma_tv > 0 ? 0 : 1;
