@@ -80,6 +80,22 @@ template <class Law, bool Commit, bool Per = false, bool Scatter = false>
   return ov;
 }
 
+// The effective-stress states are large records (664 bytes for the closed-form Iwan, whose
+// turning-point stack comes last) read in pair order once a step; the first read of each (the
+// touching test's history deletion, or the fast-path check and the Iwan update) waited for memory.
+// Pass A of a block requests the leading lines of the next block's states (the static-stage
+// spring and mode, the pore state, the Iwan scalars: up to 4 lines), which a block's work (~20,000
+// instructions) gives time to arrive. A prefetch changes no result.
+template <class State>
+inline void prefetch_state_lead(const State* s) {
+  constexpr std::size_t kLead = sizeof(State) < 3 * 64 ? sizeof(State) : 3 * 64;
+  const char* c = reinterpret_cast<const char*>(s);
+  __builtin_prefetch(c, 1, 3);
+  if constexpr (kLead > 64) __builtin_prefetch(c + 64, 1, 3);
+  if constexpr (kLead > 128) __builtin_prefetch(c + 128, 1, 3);
+  __builtin_prefetch(c + kLead - 1, 1, 3);
+}
+
 // The committing effective-stress pass in stages over a block [b, e) of candidates: one contact's
 // update is a long chain of dependent divisions, square roots and a log1p, so a one-pass loop runs
 // at the chain's latency. Stages over the block let the chains of neighbouring contacts overlap:
@@ -110,7 +126,9 @@ template <class Law, bool Per = false, bool Scatter = false>
   // the touching ones); the candidates not touching listed for their history deletion
   alignas(64) int U_p[kBlock];
   int nt = 0, nu = 0;
+  const int np = static_cast<int>(g.st.size());
   for (int p = b; p < e; ++p) {
+    if (p + kBlock < np) prefetch_state_lead(&g.st[p + kBlock]);  // the next block's
     const int i = g.pi[p], j = g.pj[p];
     const DiscPack& di = P[i];
     const DiscPack& dj = P[j];
