@@ -470,13 +470,28 @@ struct StepRunner : StepKernels {
         };
         // pairs, walls and bonds write disjoint outputs: no barrier between them (nowait), one
         // after the bonds before the gather reads them all
+        // thread 0 also times its share by law group (its blocks run in group order: a clock read
+        // where the group changes)
+        int cg = -1;
+        double tg = 0;
+        auto group_time = [&](int k) {
+          if (tid != 0 || k == cg) return;
+          const double t = omp_get_wtime();
+          if (cg >= 0) T.pairs_by_law[cg] += t - tg;
+          tg = t;
+          cg = k;
+        };
 #pragma omp for schedule(static) nowait
         for (int kb = 0; kb < pb[kLawKinds]; ++kb) {
           gkb = kb;
           I.for_groups_indexed([&](int k, auto& g) {
-            if (kb >= pb[k] && kb < pb[k + 1]) pairs(g, kb - pb[k], poff[k]);
+            if (kb >= pb[k] && kb < pb[k + 1]) {
+              group_time(k);
+              pairs(g, kb - pb[k], poff[k]);
+            }
           });
         }
+        group_time(kLawKinds);
         phase(T.pairs);
         auto walls = [&](auto& g, int kb, int off) {
           using Law = typename std::decay_t<decltype(g)>::LawT;
