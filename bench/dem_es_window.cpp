@@ -20,6 +20,7 @@
 #include <sstream>
 #include <string>
 
+#include "bench/bench_args.hpp"
 #include "core/timer.hpp"
 #include "coupling/plan.hpp"
 #include "coupling/stages.hpp"
@@ -34,19 +35,15 @@ int main(int argc, char** argv) {
   double skip = 2.0;
   long steps = 2000;
   int threads = 1;
-  for (int a = 1; a < argc; ++a) {
-    const std::string s = argv[a];
-    auto next = [&]() -> std::string {
-      if (a + 1 >= argc) { std::fprintf(stderr, "%s needs a value\n", s.c_str()); std::exit(2); }
-      return argv[++a];
-    };
-    if (s == "--case") case_path = next();
-    else if (s == "--skip") skip = std::stod(next());
-    else if (s == "--steps") steps = std::stol(next());
-    else if (s == "--threads") threads = std::stoi(next());
-    else if (s == "--save") save = next();
-    else if (s == "--load") load = next();
-    else { std::fprintf(stderr, "unknown option %s\n", s.c_str()); return 2; }
+  bench::Args args(argc, argv);
+  while (args.next()) {
+    if (args.is("--case")) case_path = args.value();
+    else if (args.is("--skip")) skip = std::stod(args.value());
+    else if (args.is("--steps")) steps = std::stol(args.value());
+    else if (args.is("--threads")) threads = std::stoi(args.value());
+    else if (args.is("--save")) save = args.value();
+    else if (args.is("--load")) load = args.value();
+    else return args.unknown();
   }
   try {
     const io::CaseFile cs = io::CaseFile::load(case_path);

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_args.hpp"
 #include "core/timer.hpp"
 #include "coupling/plan.hpp"
 #include "coupling/stages.hpp"
@@ -35,20 +36,16 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   int strips = 4, threads = 1;
   bool trace = false, velocities = false, pack_only = false;
-  for (int a = 1; a < argc; ++a) {
-    const std::string s = argv[a];
-    auto next = [&]() -> std::string {
-      if (a + 1 >= argc) { std::fprintf(stderr, "%s needs a value\n", s.c_str()); std::exit(2); }
-      return argv[++a];
-    };
-    if (s == "--case") case_path = next();
-    else if (s == "--set") sets.push_back(next());
-    else if (s == "--strips") strips = std::stoi(next());
-    else if (s == "--threads") threads = std::stoi(next());
-    else if (s == "--trace") trace = true;
-    else if (s == "--velocities") trace = velocities = true;
-    else if (s == "--pack-only") pack_only = true;
-    else { std::fprintf(stderr, "unknown option %s\n", s.c_str()); return 2; }
+  bench::Args args(argc, argv);
+  while (args.next()) {
+    if (args.is("--case")) case_path = args.value();
+    else if (args.is("--set")) sets.push_back(args.value());
+    else if (args.is("--strips")) strips = std::stoi(args.value());
+    else if (args.is("--threads")) threads = std::stoi(args.value());
+    else if (args.is("--trace")) trace = true;
+    else if (args.is("--velocities")) trace = velocities = true;
+    else if (args.is("--pack-only")) pack_only = true;
+    else return args.unknown();
   }
   try {
     const io::CaseFile cs = io::CaseFile::load(case_path, sets);
