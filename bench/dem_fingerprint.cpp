@@ -15,33 +15,16 @@
 
 #include "dem/model.hpp"
 #include "dem/pack.hpp"
+#include "dem/state_hash.hpp"
 
 using namespace ryudo;
 using namespace ryudo::dem;
 
 namespace {
 
-struct Hash {
-  std::uint64_t h = 1469598103934665603ull;
-  void add(const void* p, std::size_t n) {
-    const auto* c = static_cast<const unsigned char*>(p);
-    for (std::size_t k = 0; k < n; ++k) { h ^= c[k]; h *= 1099511628211ull; }
-  }
-  void add(double v) { add(&v, sizeof v); }
-};
-
-std::uint64_t state_hash(const Model& m) {
-  Hash H;
-  for (std::size_t id = 0; id < m.size(); ++id) {
-    const std::size_t s = m.slot(static_cast<int>(id));
-    H.add(m.x()[s]); H.add(m.y()[s]); H.add(m.vx()[s]); H.add(m.vy()[s]); H.add(m.omega()[s]);
-  }
-  return H.h;
-}
-
 std::uint64_t energy_hash(const Model& m) {
   const EnergyTerms e = m.energy();
-  Hash H;
+  Fnv1a H;
   H.add(e.slider); H.add(e.dashpot); H.add(e.rolling); H.add(e.local_damping); H.add(e.bond_broken);
   H.add(e.contact_strain); H.add(e.bond_strain); H.add(e.kinetic); H.add(m.boundary_work());
   return H.h;

@@ -13,31 +13,15 @@
 
 #include "dem/model.hpp"
 #include "dem/pack.hpp"
+#include "dem/state_hash.hpp"
 
 using namespace ryudo;
 using namespace ryudo::dem;
 
 namespace {
 
-struct Hash {
-  std::uint64_t h = 1469598103934665603ull;
-  void add(double v) {
-    const auto* c = reinterpret_cast<const unsigned char*>(&v);
-    for (std::size_t k = 0; k < sizeof v; ++k) { h ^= c[k]; h *= 1099511628211ull; }
-  }
-};
-
-std::uint64_t state_hash(const Model& m) {
-  Hash H;
-  for (std::size_t id = 0; id < m.size(); ++id) {
-    const std::size_t s = m.slot(static_cast<int>(id));
-    H.add(m.x()[s]); H.add(m.y()[s]); H.add(m.vx()[s]); H.add(m.vy()[s]); H.add(m.omega()[s]);
-  }
-  return H.h;
-}
-
 std::uint64_t force_hash(const Model& m) {
-  Hash H;
+  Fnv1a H;
   for (std::size_t id = 0; id < m.size(); ++id) {
     const std::size_t s = m.slot(static_cast<int>(id));
     H.add(m.unbalanced_fx()[s]); H.add(m.unbalanced_fy()[s]);
