@@ -53,6 +53,8 @@ struct Rec {
   std::string name, group_key, group;
   std::optional<long> seed;
   std::string settle_id;
+  std::string build;  // a sweep row's build of ryudo (sweep_row.json; empty: not recorded, or not a sweep row)
+  bool sweep_row = false;
   std::map<std::string, FlatValue> s;
 };
 
@@ -113,6 +115,7 @@ Rec read_rec(const fs::path& dir) {
       if (auto it = j.find("group"); it != j.end() && std::holds_alternative<std::string>(it->second)) g = std::get<std::string>(it->second);
       if (auto it = j.find("settle_key"); it != j.end() && std::holds_alternative<std::string>(it->second))
         settle_key = std::get<std::string>(it->second);
+      if (auto it = j.find("build"); it != j.end() && std::holds_alternative<std::string>(it->second)) r.build = std::get<std::string>(it->second);
     } catch (const ryudo::InputError&) {
     }
   }
@@ -120,7 +123,10 @@ Rec read_rec(const fs::path& dir) {
     // a sweep row: its sweep's group (the rows that differ only in the seed), within its sweep folder
     std::error_code ec;
     const fs::path sweep = fs::weakly_canonical(fs::absolute(dir).parent_path(), ec);
-    r.group_key = "sweep=" + sweep.string() + "\ngroup=" + g + "\n";
+    // and its build: rows one build computed are not pooled with another build's (a sweep reruns them; a folder
+    // compared half-rerun has both)
+    r.group_key = "sweep=" + sweep.string() + "\ngroup=" + g + "\nbuild=" + r.build + "\n";
+    r.sweep_row = true;
   } else {
     g = std::regex_replace(r.name, std::regex("[-_]s(eed)?[0-9]+$"), "");
   }
@@ -128,7 +134,7 @@ Rec read_rec(const fs::path& dir) {
   // the settled state the run shook: a sweep row's settle key (the hash of every input that decides it:
   // equal keys, equal settled states, runs being reproducible), else the checkpoint it branched from, else its own
   if (!settle_key.empty()) {
-    r.settle_id = "key:" + settle_key;
+    r.settle_id = "key:" + settle_key + (r.build.empty() ? "" : "@" + r.build);  // one build's settled state
     return r;
   }
   std::error_code ec;
@@ -257,6 +263,20 @@ int seed_statistics(const std::vector<Rec>& runs, const std::string& prefix) {
   std::string csv = "group,metric,n,mean,sd,se,t975,ci95_lo,ci95_hi,seeds,values\n";
   std::string md;
   md += "## Seed statistics\n\n";
+  {  // sweep rows of more than one build of ryudo: each build's rows are groups of their own
+    std::set<std::string> builds;
+    for (const auto& r : runs)
+      if (r.sweep_row) builds.insert(r.build.empty() ? "not recorded" : r.build.substr(0, 16));
+    if (builds.size() > 1) {
+      std::string list;
+      for (const auto& b : builds) list += (list.empty() ? "" : ", ") + b;
+      const std::string line = fmt::format("the sweep rows come from {} builds of ryudo ({}): a group's rows of another build are a group "
+                                           "of their own (label #2, ...); rerun the sweep with one build to pool them",
+                                           builds.size(), list);
+      fmt::print(stderr, "compare: {}\n", line);
+      md += "**Note:** " + line + ".\n\n";
+    }
+  }
   md += "Runs grouped by everything but the packing seed (their resolved case without run.name, run.seed, run.threads); per group\n"
         "the mean, the sample sd, se = sd/√n and the 95 % Student-t interval mean ± t(0.975, n−1)·se (with 3 seeds t = 4.30, so the\n"
         "interval is ±2.48 sd).\n\n";

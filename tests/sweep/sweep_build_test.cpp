@@ -1,11 +1,13 @@
 // A sweep row finished by one build of ryudo is kept by that build and by an identical copy of it, and run
 // again by another build (here the same executable with one byte appended: any rebuild that changes the
 // binary), which records its own identity in sweep_row.json and the manifest; the first build then runs the
-// row again too. The rerun's results equal the first run's (the same code).
+// row again too. The rerun's results equal the first run's (the same code). `ryudo compare` keeps the rows of
+// two builds in groups of their own and says so.
 #include <catch2/catch.hpp>
 
 #include <sys/wait.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -22,7 +24,11 @@ const std::string kSweep = test::source("tests/sweep/tiny.toml").string();
 
 test::Run run_with(const fs::path& exe, const std::string& args) {
   test::Run r;
-  const std::string cmd = "\"" + exe.string() + "\" " + args + " 2>&1";
+  std::string cmd(1, '"');
+  cmd += exe.string();
+  cmd += "\" ";
+  cmd += args;
+  cmd += " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   REQUIRE(p != nullptr);
   char buf[4096];
@@ -99,6 +105,23 @@ TEST_CASE("a sweep row finished by another build of ryudo runs again; the same b
   CHECK(r3.rc == 0);
   CHECK(r3.output.find("row 0 tiny-amp1-s3: started (run)") != std::string::npos);
   CHECK(json_str(test::slurp(row / "sweep_row.json"), "build") == id_a);
+
+  // compare does not pool one build's rows with another's: row 1 (the same group, seed 4) by the other build
+  {
+    auto r4 = run_with(b, "sweep run " + kSweep + " --index 1 --out " + out.string() + " --threads 1");
+    INFO(r4.output);
+    REQUIRE(r4.rc == 0);
+    // (a copy of the binary finds compare.py through RYUDO_TOOLS)
+    setenv("RYUDO_TOOLS", test::source("tools").c_str(), 1);
+    auto c = run_with(a, "compare " + (out / "tiny_sweep").string() + " -o " + (root / "cmp").string());
+    INFO(c.output);
+    CHECK(c.rc == 0);
+    CHECK(c.output.find("the sweep rows come from 2 builds of ryudo") != std::string::npos);
+    const std::string seeds = test::slurp(root / "cmp_seeds.csv");
+    CHECK(seeds.find("\ntiny-amp1,crest_settlement_m,1,") != std::string::npos);
+    CHECK(seeds.find("\ntiny-amp1#2,crest_settlement_m,1,") != std::string::npos);
+    CHECK(test::slurp(root / "cmp_seeds.md").find("**Note:** the sweep rows come from 2 builds") != std::string::npos);
+  }
 
   // a folder written before builds were recorded (no "build" in sweep_row.json) is not kept
   {
