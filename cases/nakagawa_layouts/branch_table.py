@@ -8,6 +8,11 @@ import sys
 METRICS = [("crest_settlement_m", "crest settlement (m)"), ("pile_top_dx_m", "pipe-pile top dx (m)"),
            ("ru_ge_0p8_area", "area r_u ≥ 0.8 (fraction)"), ("improved_discs", "improved discs"),
            ("improved_bonds", "bonds"), ("improved_bonds_broken", "bonds broken")]
+# more that --metrics may name
+MORE = [("crest_settlement_over_H", "crest settlement / H"), ("crest_dx_m", "crest dx (m)"),
+        ("pile_sigma_max_Pa", "pipe-pile σ_max (Pa)"), ("piles.pipe.utilisation.SKY400_seismic", "pipe pile σ_max / SKY400 seismic"),
+        ("liquefied_ge_0p95", "area r_u ≥ 0.95 (fraction)"), ("improved_area_m2", "improved area (m², of discs)"),
+        ("improved_tau_ratio_mean", "zone bonds' τ/τ_max, mean (broken: 1)")]
 
 
 def g(v):
@@ -23,7 +28,7 @@ def main(argv):
     metrics = METRICS
     if "--metrics" in argv:
         names = argv[argv.index("--metrics") + 1].split(",")
-        known = dict(METRICS)
+        known = dict(METRICS + MORE)
         bad = [n for n in names if n not in known]
         if bad:
             print(f"error: branch_table.py: --metrics {','.join(bad)}: expected some of {','.join(known)}", file=sys.stderr)

@@ -2,9 +2,10 @@
 # The DMM layouts as zones of one settled state per seed (#21 items 2, 5): writes the branch base cases and the sweep
 # files (make_cases.py branch), runs the sweep (finished rows kept, interrupted ones resumed), `ryudo compare` against
 # model (c) with the seed intervals, and the layout table (branch_table.py).
-# Usage: cases/nakagawa_layouts/run_branch.sh [pilot|reduced|study] [OUT] [RYUDO] [sweep-run arguments, e.g. -j 2]
+# Usage: cases/nakagawa_layouts/run_branch.sh [pilot|reduced|study_reduced|study] [OUT] [RYUDO] [sweep-run arguments, e.g. -j 2]
 #   pilot: pilot_branch_reduced.toml (REDUCED section, 24 rows); reduced: dmm_layouts_branch_reduced.toml (the study's
-#   54 rows without walls on the REDUCED section, ~20 min); study: dmm_layouts_branch.toml (66 rows, ~61-147 CPU h: 50-120 x 66/54)
+#   54 rows without walls on the REDUCED section, ~20 min); study_reduced: dmm_study_reduced.toml (5 layouts x 2 inputs
+#   x 5 seeds on the REDUCED section to the end of the 25 s shake, 50 rows, ~1 CPU h); study: dmm_layouts_branch.toml (66 rows, ~61-147 CPU h: 50-120 x 66/54)
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 which="${1:-pilot}"
@@ -15,7 +16,8 @@ case "$which" in
   pilot) sweep="$here/pilot_branch_reduced.toml"; name=nakagawa_pilot_branch_reduced; ref=c-table7-yodo ;;
   study) sweep="$here/dmm_layouts_branch.toml"; name=nakagawa_dmm_layouts_branch; ref=c-table7-yodo ;;
   reduced) sweep="$here/dmm_layouts_branch_reduced.toml"; name=nakagawa_dmm_layouts_branch_reduced; ref=c-table7-yodo ;;
-  *) echo "error: run_branch.sh: '$which': expected pilot, reduced or study" >&2; exit 2 ;;
+  study_reduced) sweep="$here/dmm_study_reduced.toml"; name=nakagawa_dmm_study_reduced; ref=c-table7-yodo ;;
+  *) echo "error: run_branch.sh: '$which': expected pilot, reduced, study_reduced or study" >&2; exit 2 ;;
 esac
 /usr/bin/python3 "$here/../nakagawa_common/make_cases.py" branch
 rc=0

@@ -89,6 +89,32 @@ std::set<int> with_material(const dem::Model& m, int mat) {
 }
 constexpr int kDMM = 1;  // materials in file order: sand 0, DMM 1
 
+// A case file written for a test: the text of the case `base` with the part from the line `from` up to the line `to`
+// (table headers; `to` empty: to the end) replaced by `insert`; `from` empty: `insert` goes in before `to` (`to` empty
+// too: at the end). Returns `path`.
+std::string case_variant(const std::string& path, const std::string& base, const std::string& from, const std::string& to,
+                         const std::string& insert) {
+  const std::string text = read_file(base);
+  size_t at = from.empty() ? std::string::npos : text.find(from);
+  if (!from.empty()) REQUIRE(at != std::string::npos);
+  size_t end = to.empty() ? text.size() : text.find(to, at == std::string::npos ? 0 : at);
+  REQUIRE(end != std::string::npos);
+  if (from.empty()) at = end;
+  fs::create_directories(fs::path(path).parent_path());
+  write_file_atomic(path, text.substr(0, at) + insert + text.substr(end));
+  return path;
+}
+// The pile box of tests/reliability/pile_resume.toml with an improved material DMM and a zone `polygon` of it in place of
+// the part [from, to) (as case_variant), written to `path`.
+const std::string kPileBox = test::source("tests/reliability/pile_resume.toml").string();
+std::string pile_box_zone(const std::string& path, const std::string& from, const std::string& polygon, const std::string& before = "") {
+  return case_variant(path, kPileBox, from, "[outputs]",
+                      before +
+                          "[materials.DMM]\ngroup = \"\"\nunit_weight_N_per_m3 = 17700.0\nradius_m = 0.30\nkn_N_per_m = 7.2e8\n"
+                          "ks_N_per_m = 7.2e8\nfriction_deg = 35.0\ndamping_ratio = 0.1\n"
+                          "[modifiers.dmm]\nkind = \"improve\"\npolygon = " + polygon + "\nmaterial = \"DMM\"\n");
+}
+
 }  // namespace
 
 TEST_CASE("polygon helpers: inside, self-intersection, area", "[sweep][improve]") {
@@ -258,12 +284,8 @@ TEST_CASE("the rough base is the host soil's, the same with and without the zone
                              settle_cp.string());
   INFO(off.output);
   REQUIRE(off.rc == 0);
-  std::string text = read_file(kCase);  // the case without its improve modifier (the DMM material left unused)
-  const auto at = text.find("[modifiers.dmm]");
-  REQUIRE(at != std::string::npos);
-  text = text.substr(0, at) + text.substr(text.find("[stages.settle]"));
-  fs::create_directories(out);
-  write_file_atomic(out + "/improve_none.toml", text);
+  // the case without its improve modifier (the DMM material left unused)
+  case_variant(out + "/improve_none.toml", kCase, "[modifiers.dmm]", "[stages.settle]", "");
   auto none = test::run_ryudo("run " + out + "/improve_none.toml --out " + out + "/none --threads 1 --t-end 0.01 --from " + settle_cp.string());
   INFO(none.output);
   REQUIRE(none.rc == 0);
@@ -461,12 +483,8 @@ TEST_CASE("bad improve modifiers exit 2 naming the file and the key, before any 
   };
   // a bond modifier in a case without piles would do nothing (the pile extension applies it): refused
   {
-    fs::create_directories("test_out");
-    std::string text = read_file(kCase);
-    const auto at = text.find("[modifiers.dmm]");
-    REQUIRE(at != std::string::npos);
-    text = text.substr(0, at) + "[modifiers.dmm]\nkind = \"bond\"\ngroup = \"box\"\n" + text.substr(text.find("[stages.settle]"));
-    write_file_atomic("test_out/improve_bond_nopile.toml", text);
+    case_variant("test_out/improve_bond_nopile.toml", kCase, "[modifiers.dmm]", "[stages.settle]",
+                 "[modifiers.dmm]\nkind = \"bond\"\ngroup = \"box\"\n");
     fs::remove_all("test_out/improve_bad_bond");
     auto r = test::run_ryudo("run test_out/improve_bond_nopile.toml --out test_out/improve_bad_bond --threads 1");
     INFO(r.output);
@@ -625,10 +643,7 @@ TEST_CASE("a zone sharing no area with the packed soil is refused by the checks"
 namespace {
 // improve_tiny.toml with more tables appended (a second zone, a second improved material), written under test_out.
 std::string tiny_with(const std::string& extra, const std::string& file = "test_out/improve_tiny2.toml") {
-  fs::create_directories("test_out");
-  std::string text = read_file(kCase);
-  write_file_atomic(file, text + "\n" + extra);
-  return file;
+  return case_variant(file, kCase, "", "", "\n" + extra);
 }
 const std::string kDMM2 = "[materials.DMM2]\ngroup = \"\"\nunit_weight_N_per_m3 = 19000.0\nradius_m = 0.05\nkn_N_per_m = 3.0e8\n"
                           "friction_deg = 40.0\ndamping_ratio = 0.1\n";
@@ -661,18 +676,8 @@ TEST_CASE("overlapping enabled zones are refused naming both; zones sharing an e
 // a pile) were left out silently. The small pile box of tests/reliability/pile_resume.toml with a scale_stiffness
 // band and an improve zone over the whole band: every scaled copy is inside the zone and counted as skipped.
 TEST_CASE("discs a scale_stiffness modifier took are left out of a zone, counted and logged", "[sweep][improve]") {
-  std::string text = read_file(test::source("tests/reliability/pile_resume.toml"));
-  const auto at = text.find("[modifiers.band]");
-  REQUIRE(at != std::string::npos);
-  const auto end = text.find("[outputs]");
-  text = text.substr(0, at) +
-         "[modifiers.band]\nkind = \"scale_stiffness\"\npile = \"pile\"\nband_m = 0.7\nfactor = 2.0\n"
-         "[materials.DMM]\ngroup = \"\"\nunit_weight_N_per_m3 = 17700.0\nradius_m = 0.30\nkn_N_per_m = 7.2e8\nks_N_per_m = 7.2e8\n"
-         "friction_deg = 35.0\ndamping_ratio = 0.1\n"
-         "[modifiers.dmm]\nkind = \"improve\"\npolygon = [[1.5, 0.0], [4.5, 0.0], [4.5, 4.0], [1.5, 4.0]]\nmaterial = \"DMM\"\n" +
-         text.substr(end);
-  fs::create_directories("test_out");
-  write_file_atomic("test_out/improve_pile.toml", text);
+  pile_box_zone("test_out/improve_pile.toml", "[modifiers.band]", "[[1.5, 0.0], [4.5, 0.0], [4.5, 4.0], [1.5, 4.0]]",
+                "[modifiers.band]\nkind = \"scale_stiffness\"\npile = \"pile\"\nband_m = 0.7\nfactor = 2.0\n");
   fs::remove_all("test_out/improve_pile");
   auto r = test::run_ryudo("run test_out/improve_pile.toml --out test_out/improve_pile --threads 1");
   INFO(r.output);
@@ -713,16 +718,7 @@ TEST_CASE("discs a scale_stiffness modifier took are left out of a zone, counted
 
 // Review finding 12: summary.json `bonds` / `bonds_broken` (the pile extension's) counted the improve zones' bonds too.
 TEST_CASE("the pile's bonds summary counts the bond modifiers' bonds only, not an improve zone's", "[sweep][improve]") {
-  std::string text = read_file(test::source("tests/reliability/pile_resume.toml"));
-  const auto end = text.find("[outputs]");
-  REQUIRE(end != std::string::npos);
-  text = text.substr(0, end) +
-         "[materials.DMM]\ngroup = \"\"\nunit_weight_N_per_m3 = 17700.0\nradius_m = 0.30\nkn_N_per_m = 7.2e8\nks_N_per_m = 7.2e8\n"
-         "friction_deg = 35.0\ndamping_ratio = 0.1\n"
-         "[modifiers.dmm]\nkind = \"improve\"\npolygon = [[0.0, 0.0], [1.8, 0.0], [1.8, 3.0], [0.0, 3.0]]\nmaterial = \"DMM\"\n" +
-         text.substr(end);
-  fs::create_directories("test_out");
-  write_file_atomic("test_out/improve_pile_bond.toml", text);
+  pile_box_zone("test_out/improve_pile_bond.toml", "", "[[0.0, 0.0], [1.8, 0.0], [1.8, 3.0], [0.0, 3.0]]");
   fs::remove_all("test_out/improve_pile_bond");
   auto r = test::run_ryudo("run test_out/improve_pile_bond.toml --out test_out/improve_pile_bond --threads 1");
   INFO(r.output);
@@ -746,17 +742,7 @@ TEST_CASE("the pile's bonds summary counts the bond modifiers' bonds only, not a
 // are bonded to them (include_pile, default true); with include_pile = false, from the same settled state, the same
 // soil–soil bonds and none to the pile.
 TEST_CASE("a zone holding a pile bonds to its proxies (include_pile)", "[sweep][improve]") {
-  std::string text = read_file(test::source("tests/reliability/pile_resume.toml"));
-  const auto at = text.find("[modifiers.band]"), end = text.find("[outputs]");
-  REQUIRE(at != std::string::npos);
-  REQUIRE(end != std::string::npos);
-  text = text.substr(0, at) +
-         "[materials.DMM]\ngroup = \"\"\nunit_weight_N_per_m3 = 17700.0\nradius_m = 0.30\nkn_N_per_m = 7.2e8\nks_N_per_m = 7.2e8\n"
-         "friction_deg = 35.0\ndamping_ratio = 0.1\n"
-         "[modifiers.dmm]\nkind = \"improve\"\npolygon = [[1.5, 0.0], [4.5, 0.0], [4.5, 4.0], [1.5, 4.0]]\nmaterial = \"DMM\"\n" +
-         text.substr(end);
-  fs::create_directories("test_out");
-  write_file_atomic("test_out/improve_pile_in.toml", text);
+  pile_box_zone("test_out/improve_pile_in.toml", "[modifiers.band]", "[[1.5, 0.0], [4.5, 0.0], [4.5, 4.0], [1.5, 4.0]]");
   const std::string out = "test_out/improve_pile_in";
   fs::remove_all(out);
   auto on = test::run_ryudo("run test_out/improve_pile_in.toml --out " + out + "/on --threads 1");
