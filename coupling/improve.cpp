@@ -261,11 +261,22 @@ class Improve final : public RunExtension {
 
   void install(Built& b, const Plan& plan) override {
     dem::Model& m = b.model;
-    const auto& cs = *plan.cs;
-    const int nm = static_cast<int>(plan.materials.size());
     results_.clear();
     m.update_forces();
     const double ratio_before = m.unbalanced_ratio();  // the state the improvement starts from (settled, piles seated)
+    std::vector<std::vector<int>> zone_ids, zone_proxies;
+    take_zones(b, plan, zone_ids, zone_proxies);
+    relax(m, *plan.cs, ratio_before);
+    bond_zones(m, plan, zone_ids, zone_proxies);
+  }
+
+ private:
+  // 0 and 1: the rough base, then every zone's discs take the improved material; per zone the ids improved
+  // (`zone_ids`) and the pile proxies inside its improved part (`zone_proxies`, include_pile)
+  void take_zones(Built& b, const Plan& plan, std::vector<std::vector<int>>& zone_ids, std::vector<std::vector<int>>& zone_proxies) {
+    dem::Model& m = b.model;
+    const auto& cs = *plan.cs;
+    const int nm = static_cast<int>(plan.materials.size());
     // 0. the rough base is chosen now, in the host soil, by the rule the shake's start applies (stages.cpp
     // rough_base_choice), and the shake fixes exactly these discs: the base set is the one a case without the zone
     // gets, and no zone disc becomes a prescribed base disc (chosen at the shake's start, after the install, 10 of 24
@@ -275,7 +286,6 @@ class Improve final : public RunExtension {
     if (b.rough_base)
       for (int id : *b.rough_base) base[m.slot(id)] = 1;
     // 1. every zone's discs take the improved material
-    std::vector<std::vector<int>> zone_ids, zone_proxies;
     // a proxy belongs to the pile whose axis (as drawn) is nearest its centre; a pile lies inside a zone when its axis
     // passes through the zone's interior (make_improve): a pile along a zone's edge (the Naka-gawa sheet pile on the
     // river-side zones' right edge) is not inside it, however its proxies have moved while seating
@@ -356,39 +366,44 @@ class Improve final : public RunExtension {
       zone_ids.push_back(std::move(ids));
       zone_proxies.push_back(std::move(proxies));
     }
-    // 2. the section comes to rest under the improved material before the bonds form: the same overlaps under a
-    // stiffer law carry larger forces (and a contact whose law kind changes, sand -> the improved clay law, starts
-    // its history afresh), so bonds made at once would start in a section out of equilibrium and break in the first
-    // milliseconds (measured: 18 of 60 bonds within 5 ms on the reduced Naka-gawa section). As the pile extension
-    // seats its proxies: local damping stages.load.local_damping, until the unbalanced ratio is back at what it was
-    // before (or stages.settle.tolerance if larger), at most stages.load.t_max_s / 2. Not the settle's tolerance
-    // alone: where the pile seating ended above it (reduced section settled to 1e-3: seated at 0.0132) a rest of
-    // the full 5 s crept the soil at the sheet pile's foot into an overlap the shake then refused (exit 3).
-    {
-      const double alpha0 = m.local_damping();
-      m.set_local_damping(cs.num("stages.load.local_damping"));
-      // back to the unbalanced ratio the section had before (the pile seating may leave it above the settle's)
-      const double tol = std::max(cs.num("stages.settle.tolerance"), ratio_before), t_max = 0.5 * cs.num("stages.load.t_max_s");
-      const double dt = m.dt();
-      const long check = std::max<long>(1, static_cast<long>(0.01 / dt));
-      double t = 0;
-      long n = 0;
-      while (t < t_max) {
-        m.step(1);
-        t += dt;
-        if (++n % check == 0 && t > 0.1 && m.unbalanced_ratio() < tol) break;
-      }
-      relax_s_ = t;
-      relax_ratio_ = m.unbalanced_ratio();
-      m.set_local_damping(alpha0);
-      if (relax_ratio_ >= tol)
-        log::warn("improved ground: the section did not come back to its unbalanced ratio before the improvement ({:.3g}, or "
-                  "the settle's tolerance) within {:.3g} s (reached {:.3g}); the bonds form now", tol, t_max, relax_ratio_);
-      else
-        log::info("improved ground: at rest again under the improved material after {:.3f} s (unbalanced ratio {:.3g})", t,
-                  relax_ratio_);
+  }
+
+  // 2. the section comes to rest under the improved material before the bonds form: the same overlaps under a
+  // stiffer law carry larger forces (and a contact whose law kind changes, sand -> the improved clay law, starts
+  // its history afresh), so bonds made at once would start in a section out of equilibrium and break in the first
+  // milliseconds (measured: 18 of 60 bonds within 5 ms on the reduced Naka-gawa section). As the pile extension
+  // seats its proxies: local damping stages.load.local_damping, until the unbalanced ratio is back at what it was
+  // before (or stages.settle.tolerance if larger), at most stages.load.t_max_s / 2. Not the settle's tolerance
+  // alone: where the pile seating ended above it (reduced section settled to 1e-3: seated at 0.0132) a rest of
+  // the full 5 s crept the soil at the sheet pile's foot into an overlap the shake then refused (exit 3).
+  void relax(dem::Model& m, const io::CaseFile& cs, double ratio_before) {
+    const double alpha0 = m.local_damping();
+    m.set_local_damping(cs.num("stages.load.local_damping"));
+    // back to the unbalanced ratio the section had before (the pile seating may leave it above the settle's)
+    const double tol = std::max(cs.num("stages.settle.tolerance"), ratio_before), t_max = 0.5 * cs.num("stages.load.t_max_s");
+    const double dt = m.dt();
+    const long check = std::max<long>(1, static_cast<long>(0.01 / dt));
+    double t = 0;
+    long n = 0;
+    while (t < t_max) {
+      m.step(1);
+      t += dt;
+      if (++n % check == 0 && t > 0.1 && m.unbalanced_ratio() < tol) break;
     }
-    // 3. the bonds, unloaded in the relaxed configuration
+    relax_s_ = t;
+    relax_ratio_ = m.unbalanced_ratio();
+    m.set_local_damping(alpha0);
+    if (relax_ratio_ >= tol)
+      log::warn("improved ground: the section did not come back to its unbalanced ratio before the improvement ({:.3g}, or "
+                "the settle's tolerance) within {:.3g} s (reached {:.3g}); the bonds form now", tol, t_max, relax_ratio_);
+    else
+      log::info("improved ground: at rest again under the improved material after {:.3f} s (unbalanced ratio {:.3g})", t,
+                relax_ratio_);
+  }
+
+  // 3. the bonds, unloaded in the relaxed configuration
+  void bond_zones(dem::Model& m, const Plan& plan, const std::vector<std::vector<int>>& zone_ids,
+                  const std::vector<std::vector<int>>& zone_proxies) {
     int max_id = 0;
     for (size_t s = 0; s < m.size(); ++s) max_id = std::max(max_id, m.id(s));
     for (size_t i = 0; i < zones_.size(); ++i) {
@@ -418,6 +433,7 @@ class Improve final : public RunExtension {
     }
   }
 
+ public:
   void finish(Built& b, const std::filesystem::path&, io::JsonObject& sum) override {
     long discs = 0, skipped = 0, bonds = 0, broken = 0, rated = 0, pile_bonds = 0;
     double area = 0, rmax = 0, rsum = 0;

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """The layout table of a branch sweep (dmm_layouts_branch.toml, pilot_branch_reduced.toml) from `ryudo compare`'s
 PREFIX_seeds.csv and PREFIX_diff.csv, as markdown (docs/nakagawa.md pastes it; every number is computed here).
-Usage: branch_table.py PREFIX [--title TEXT] [--metrics m1,m2,...] (default: the six below)"""
+Usage: branch_table.py PREFIX [--title TEXT] [--metrics m1,m2,...] [--only TEXT]
+  --metrics: the six below by default; --only: only the groups whose name holds TEXT (e.g. -kobe)"""
 import csv
 import sys
 
@@ -41,6 +42,9 @@ def main(argv):
         print(f"error: branch_table.py: {e}: expected the files of `ryudo compare ... -o {prefix}`", file=sys.stderr)
         sys.exit(2)
     groups = sorted({r["group"] for r in seeds}, key=lambda x: [r["group"] for r in seeds].index(x))
+    if "--only" in argv:
+        only = argv[argv.index("--only") + 1]
+        groups = [x for x in groups if only in x]
     by = {(r["group"], r["metric"]): r for r in seeds}
     dby = {(r["group"], r["metric"]): r for r in diffs}
     ref = diffs[0]["reference"] if diffs else groups[0]
@@ -48,7 +52,7 @@ def main(argv):
         print(title + "\n")
     print("| layout | metric | n | mean | sd | se | 95 % interval | − " + ref + " (pairing, 95 % interval) | exceeds scatter | seeds needed |")
     print("|---|---|---|---|---|---|---|---|---|---|")
-    for grp in [ref] + [x for x in groups if x != ref]:
+    for grp in ([ref] if ref in groups else []) + [x for x in groups if x != ref]:
         for m, label in metrics:
             r = by.get((grp, m))
             if r is None:
