@@ -38,6 +38,9 @@ std::vector<MaterialSpec> read_materials(const CaseFile& cs) {
     m.sigma_ini = opt("sigma_ini_Pa");
     m.alpha = opt("alpha");
     m.beta = opt("beta");
+    m.phi_deg = opt("phi_deg");
+    m.c_Pa = opt("c_Pa");
+    m.R_L20 = opt("R_L20");
     m.iwan_elements = opt("iwan_elements");
     m.r_min = opt("r_min");
     m.tan_phi_max = opt("tan_phi_max");

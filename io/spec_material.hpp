@@ -28,6 +28,8 @@ struct MaterialSpec {
   bool kn_given = false, friction_given = false;
   std::string iwan, m_v, energy, clay_area, contact_area, shear_update, eq10_energy;
   bool negative_u = false, shear_cap = false;
+  // the circular-slip method's strength (ryudo slip, the run's slip block; absent: not given) and R_L20
+  std::optional<double> phi_deg, c_Pa, R_L20;
   // law = bonded: the bonds made at the end of settling (absent: the material's kn; unbreakable)
   std::optional<double> bond_kn, bond_ks, bond_tensile, bond_shear;
 };

@@ -21,6 +21,23 @@ GeometrySpec read_geometry_spec(const CaseFile& cs) {
   return g;
 }
 
+OutputsSpec read_outputs_spec(const CaseFile& cs) {
+  OutputsSpec o;
+  o.vtu_interval_s = cs.num("outputs.vtu_interval_s");
+  o.history_interval_s = cs.num("outputs.history_interval_s");
+  o.checkpoint_interval_s = cs.num("outputs.checkpoint_interval_s");
+  if (cs.has("outputs.crest")) {
+    const auto c = cs.nums("outputs.crest");
+    if (c.size() != 2 || !(c[0] < c[1])) cs.fail("outputs.crest", "not [x_min, x_max]", "[x_min, x_max] with x_min < x_max");
+    o.crest = std::make_pair(c[0], c[1]);
+  }
+  if (cs.has("outputs.H_m")) o.H_m = cs.num("outputs.H_m");
+  o.slip = cs.flag("outputs.slip");
+  o.slip_method = cs.str("outputs.slip_method");
+  o.slip_kh = cs.num("outputs.slip_kh");
+  return o;
+}
+
 RunSpecs read_run_specs(const CaseFile& cs) {
   auto opt = [&](const std::string& key) -> std::optional<double> {
     if (cs.has(key)) return cs.num(key);
@@ -70,16 +87,7 @@ RunSpecs read_run_specs(const CaseFile& cs) {
   sh.local_damping = cs.num("stages.shake.local_damping");
   sh.rough_base = cs.str("stages.shake.rough_base");
   sh.duration_s = opt("stages.shake.duration_s");
-  OutputsSpec& o = s.outputs;
-  o.vtu_interval_s = cs.num("outputs.vtu_interval_s");
-  o.history_interval_s = cs.num("outputs.history_interval_s");
-  o.checkpoint_interval_s = cs.num("outputs.checkpoint_interval_s");
-  if (cs.has("outputs.crest")) {
-    const auto c = cs.nums("outputs.crest");
-    if (c.size() != 2 || !(c[0] < c[1])) cs.fail("outputs.crest", "not [x_min, x_max]", "[x_min, x_max] with x_min < x_max");
-    o.crest = std::make_pair(c[0], c[1]);
-  }
-  o.H_m = opt("outputs.H_m");
+  s.outputs = read_outputs_spec(cs);
   CaseMotionSpec& mo = s.motion;
   mo.kind = cs.str("motion.kind");
   mo.polarity = static_cast<int>(cs.integer("motion.polarity"));

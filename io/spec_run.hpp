@@ -60,7 +60,13 @@ struct OutputsSpec {  // [outputs], the keys the run loop schedules by
   double vtu_interval_s = 0, history_interval_s = 0, checkpoint_interval_s = 0;
   std::optional<std::pair<double, double>> crest;  // [x_min, x_max] (checked by io::check_case)
   std::optional<double> H_m;
+  bool slip = true;                          // the end-of-run slip block (crest and H given)
+  std::string slip_method = "fellenius";     // fellenius | bishop
+  double slip_kh = 0.18;
 };
+
+// [outputs] alone (the slip block of a run reads it).
+OutputsSpec read_outputs_spec(const CaseFile& cs);
 
 struct CaseMotionSpec {  // [motion]
   std::string kind;  // sine | file

@@ -14,6 +14,8 @@
 #include "core/error.hpp"
 #include "core/log.hpp"
 #include "io/case.hpp"
+#include "io/spec_material.hpp"
+#include "io/spec_pile.hpp"
 #include "io/spec_run.hpp"
 #include "io/geometry.hpp"
 #include "io/json.hpp"
@@ -38,8 +40,8 @@ std::string slurp(const fs::path& p) {
 
 // ---- the section of a case ----------------------------------------------------------------------
 std::string material_without_strength(const io::CaseFile& cf) {
-  for (const auto& m : cf.table_names("materials"))
-    if (!cf.has("materials." + m + ".phi_deg")) return "materials." + m;
+  for (const auto& m : io::read_materials(cf))
+    if (!m.phi_deg) return m.where;
   return "";
 }
 
@@ -51,25 +53,26 @@ CaseSection from_case(const io::CaseFile& cf, const io::Geometry* geometry) {
   const io::Geometry g = geometry ? *geometry
                          : gs.kind == "box" ? io::box_geometry(gs.width_m, gs.height_m)
                                             : io::load_geometry(cf.file("geometry.file"));
-  for (const auto& m : cf.table_names("materials")) {
-    const std::string k = "materials." + m;
-    const std::string group = cf.str(k + ".group");
+  const std::vector<io::MaterialSpec> materials = io::read_materials(cf);
+  for (const auto& mt : materials) {
+    const std::string& k = mt.where;
+    const std::string& group = mt.group;
     const io::Region* r = g.region(group);
     if (!r) cf.fail(k + ".group", "no physical surface '" + group + "' in the geometry", "one of the geometry's regions");
-    if (!cf.has(k + ".phi_deg") && !cf.has(k + ".c_Pa"))
+    if (!mt.phi_deg && !mt.c_Pa)
       cf.fail(k, "a layer without strength (no phi_deg, no c_Pa)",
               "phi_deg and c_Pa for the circular-slip method (docs/case-format.md)");
-    if (!cf.has(k + ".phi_deg"))
+    if (!mt.phi_deg)
       cf.fail(k + ".phi_deg", "missing", "the friction angle for the circular-slip method (0 for a clay with c_Pa)");
     if (r->loops.empty()) continue;
     slip::Layer L;
-    L.name = m;
+    L.name = mt.name;
     L.polygon = r->loops[0];
     for (size_t h = 1; h < r->loops.size(); ++h) L.holes.push_back(r->loops[h]);  // further loops are holes
-    L.unit_weight = cf.num(k + ".unit_weight_N_per_m3");
-    L.phi = cf.num(k + ".phi_deg") * kDeg;
-    L.c = cf.num(k + ".c_Pa", 0.0);
-    L.R_L = cf.num(k + ".R_L20", 0.0);
+    L.unit_weight = mt.unit_weight;
+    L.phi = *mt.phi_deg * kDeg;
+    L.c = mt.c_Pa.value_or(0.0);
+    L.R_L = mt.R_L20.value_or(0.0);
     s.section.layers.push_back(std::move(L));
   }
   if (gs.water_table) {
@@ -96,8 +99,8 @@ CaseSection from_case(const io::CaseFile& cf, const io::Geometry* geometry) {
     if (cf.has("modifiers." + m + ".kind") && cf.str("modifiers." + m + ".kind") == "bond" &&
         cf.has("modifiers." + m + ".group"))
       bonded_groups[cf.str("modifiers." + m + ".group")] = true;
-  for (const auto& m : cf.table_names("materials"))
-    if (bonded_groups.count(cf.str("materials." + m + ".group"))) s.section.improved.push_back(m);
+  for (const auto& mt : materials)
+    if (bonded_groups.count(mt.group)) s.section.improved.push_back(mt.name);
   // (the base: geometry.base, else the first wall, as the run takes it)
   if (!gs.walls.empty()) {
     const double eps = 1e-6 * std::max(1.0, g.hi.x - g.lo.x);
@@ -112,13 +115,11 @@ CaseSection from_case(const io::CaseFile& cf, const io::Geometry* geometry) {
       }
     }
   }
-  for (const auto& p : cf.table_names("piles"))
-    if (cf.has("piles." + p + ".axis")) s.section.structures.push_back({"pile " + p, cf.points("piles." + p + ".axis"), false});
-  if (cf.has("outputs.H_m")) s.H = cf.num("outputs.H_m");
-  if (cf.has("outputs.crest")) {
-    auto c = cf.nums("outputs.crest");
-    if (c.size() == 2) s.crest_x = 0.5 * (c[0] + c[1]);
-  }
+  for (const auto& p : io::read_pile_keys(cf))  // (piles.*.axis is required)
+    s.section.structures.push_back({"pile " + p.name, p.axis, false});
+  const io::OutputsSpec out = io::read_outputs_spec(cf);
+  if (out.H_m) s.H = *out.H_m;
+  if (out.crest) s.crest_x = 0.5 * (out.crest->first + out.crest->second);
   return s;
 }
 
@@ -279,16 +280,17 @@ void add_block(const io::CaseFile& cf, const fs::path& run_dir, io::JsonObject& 
     log::info("slip: not computed for this run: {}", why);
     j.set("slip_skipped", why);
   };
-  if (cf.has("outputs.slip") && !cf.flag("outputs.slip")) return skip("outputs.slip = false");
-  if (!cf.has("outputs.crest") || !cf.has("outputs.H_m")) return;  // not a dike: nothing to say
+  const io::OutputsSpec out = io::read_outputs_spec(cf);
+  if (!out.slip) return skip("outputs.slip = false");
+  if (!out.crest || !out.H_m) return;  // not a dike: nothing to say
   if (const std::string m = material_without_strength(cf); !m.empty())
     return skip(m + " has no phi_deg (and c_Pa) for the circular-slip method");
   const auto t0 = std::chrono::steady_clock::now();
   CaseSection cs = from_case(cf, geometry);
   slip::apply_structures(cs.section, "walls");  // as `ryudo slip` does by default (docs/slip.md)
-  const std::string mname = cf.has("outputs.slip_method") ? cf.str("outputs.slip_method") : "fellenius";
+  const std::string& mname = out.slip_method;
   const slip::Method method = slip::method_from_string(mname);
-  const double kh = cf.has("outputs.slip_kh") ? cf.num("outputs.slip_kh") : 0.18;
+  const double kh = out.slip_kh;
   slip::Options okh, odu;
   okh.method = odu.method = method;
   okh.kh = kh;
