@@ -8,6 +8,7 @@
 #include "io/case.hpp"
 #include "io/geometry.hpp"
 #include "io/ground.hpp"
+#include "io/spec_material.hpp"
 #include "io/spec_run.hpp"
 
 namespace {
@@ -32,7 +33,7 @@ ryudo::app::CommandRegistrar reg("schema", [](CLI::App& root) {
         (void)ryudo::io::apply_ground(c, *g, mats);
       }
       ryudo::coupling::check_improve_modifiers(c);  // sweep: the improve zones against the geometry
-      fmt::print("{}: valid (schema 1, {} material(s))\n", check_file, c.table_names("materials").size());
+      fmt::print("{}: valid (schema 1, {} material(s))\n", check_file, ryudo::io::read_materials(c).size());
       return 0;
     }
     fmt::print("{}", ryudo::io::schema_markdown());

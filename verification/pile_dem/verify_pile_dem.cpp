@@ -23,6 +23,7 @@
 #include "coupling/pipeline.hpp"
 #include "coupling/simple_shear.hpp"
 #include "io/case.hpp"
+#include "io/spec_run.hpp"
 #include "verification/paths.hpp"
 #include "verification/chang/chang.hpp"
 #include "verification/pile_dem/peak.hpp"
@@ -259,7 +260,7 @@ void run(Report& rep) {
     const bool strict = c == 3 || c == 5;
     SeedFigures F;
     const auto base = io::CaseFile::load(file);
-    const long seed0 = base.integer("run.seed");
+    const long seed0 = io::read_run_specs(base).run.seed;
     for (int j = 0; j < K; ++j) {
       std::vector<std::string> ov;
       if (j > 0) {
