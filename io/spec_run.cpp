@@ -39,75 +39,77 @@ OutputsSpec read_outputs_spec(const CaseFile& cs) {
 }
 
 RunSpecs read_run_specs(const CaseFile& cs) {
-  auto opt = [&](const std::string& key) -> std::optional<double> {
-    if (cs.has(key)) return cs.num(key);
-    return std::nullopt;
-  };
   RunSpecs s;
   s.geometry = read_geometry_spec(cs);
   if (cs.has("ground.file")) s.ground_file = cs.str("ground.file");
   RunSpec& r = s.run;
-  r.seed = cs.integer("run.seed");
-  r.threads = cs.integer("run.threads");
-  r.parallel_min_discs = cs.integer("run.parallel_min_discs");
-  r.dt_s = opt("run.dt_s");
-  r.dt_safety = cs.num("run.dt_safety");
-  r.rolling_stiffness = cs.str("run.rolling_stiffness");
-  r.rolling_cap_rule = cs.str("run.rolling_cap_rule");
-  r.gravity_m_per_s2 = cs.num("run.gravity_m_per_s2");
   WallsSpec& w = s.walls;
-  w.kn = opt("walls.kn_N_per_m");
-  w.ks = opt("walls.ks_N_per_m");
-  w.friction_deg = cs.num("walls.friction_deg");
-  w.base_friction_deg = opt("walls.base_friction_deg");
-  w.rolling_friction = opt("walls.rolling_friction");
   auto& p = s.stages.pack;
-  p.enabled = cs.flag("stages.pack.enabled");
-  p.tolerance = cs.num("stages.pack.tolerance");
-  p.mean_overlap = cs.num("stages.pack.mean_overlap");
-  p.max_overlap = cs.num("stages.pack.max_overlap");
-  p.placement = cs.str("stages.pack.placement");
   auto& st = s.stages.settle;
-  st.enabled = cs.flag("stages.settle.enabled");
-  st.tolerance = cs.num("stages.settle.tolerance");
-  st.t_max_s = cs.num("stages.settle.t_max_s");
-  st.local_damping = cs.num("stages.settle.local_damping");
-  st.iwan_equilibrium = cs.flag("stages.settle.iwan_equilibrium");
-  st.iwan_min_time_s = cs.num("stages.settle.iwan_min_time_s");
-  st.iwan_t_max_s = cs.num("stages.settle.iwan_t_max_s");
-  st.iwan_tolerance = opt("stages.settle.iwan_tolerance");
   auto& l = s.stages.load;
-  l.enabled = cs.flag("stages.load.enabled");
-  l.ramp_s = cs.num("stages.load.ramp_s");
-  l.t_max_s = cs.num("stages.load.t_max_s");
-  l.tolerance = cs.num("stages.load.tolerance");
-  l.local_damping = cs.num("stages.load.local_damping");
   auto& sh = s.stages.shake;
-  sh.enabled = cs.flag("stages.shake.enabled");
-  sh.local_damping = cs.num("stages.shake.local_damping");
-  sh.rough_base = cs.str("stages.shake.rough_base");
-  sh.duration_s = opt("stages.shake.duration_s");
-  s.outputs = read_outputs_spec(cs);
   CaseMotionSpec& mo = s.motion;
-  mo.kind = cs.str("motion.kind");
+  // one row per key and the member it fills: a key left out has its schema default (CaseFile), an optional one
+  // stays absent
+  const std::pair<const char*, long*> ints[] = {
+      {"run.seed", &r.seed}, {"run.threads", &r.threads}, {"run.parallel_min_discs", &r.parallel_min_discs}};
+  const std::pair<const char*, double*> nums[] = {
+      {"run.dt_safety", &r.dt_safety},
+      {"run.gravity_m_per_s2", &r.gravity_m_per_s2},
+      {"walls.friction_deg", &w.friction_deg},
+      {"stages.pack.tolerance", &p.tolerance},
+      {"stages.pack.mean_overlap", &p.mean_overlap},
+      {"stages.pack.max_overlap", &p.max_overlap},
+      {"stages.settle.tolerance", &st.tolerance},
+      {"stages.settle.t_max_s", &st.t_max_s},
+      {"stages.settle.local_damping", &st.local_damping},
+      {"stages.settle.iwan_min_time_s", &st.iwan_min_time_s},
+      {"stages.settle.iwan_t_max_s", &st.iwan_t_max_s},
+      {"stages.load.ramp_s", &l.ramp_s},
+      {"stages.load.t_max_s", &l.t_max_s},
+      {"stages.load.tolerance", &l.tolerance},
+      {"stages.load.local_damping", &l.local_damping},
+      {"stages.shake.local_damping", &sh.local_damping},
+      {"motion.amplitude_m_per_s2", &mo.amplitude_m_per_s2},
+      {"motion.frequency_Hz", &mo.frequency_Hz}};
+  const std::pair<const char*, std::optional<double>*> opts[] = {
+      {"run.dt_s", &r.dt_s},
+      {"walls.kn_N_per_m", &w.kn},
+      {"walls.ks_N_per_m", &w.ks},
+      {"walls.base_friction_deg", &w.base_friction_deg},
+      {"walls.rolling_friction", &w.rolling_friction},
+      {"stages.settle.iwan_tolerance", &st.iwan_tolerance},
+      {"stages.shake.duration_s", &sh.duration_s},
+      {"motion.cycles", &mo.cycles}};
+  const std::pair<const char*, bool*> flags[] = {
+      {"stages.pack.enabled", &p.enabled},   {"stages.settle.enabled", &st.enabled},
+      {"stages.settle.iwan_equilibrium", &st.iwan_equilibrium}, {"stages.load.enabled", &l.enabled},
+      {"stages.shake.enabled", &sh.enabled}, {"motion.stand_in", &mo.stand_in}};
+  const std::pair<const char*, std::string*> strs[] = {
+      {"run.rolling_stiffness", &r.rolling_stiffness}, {"run.rolling_cap_rule", &r.rolling_cap_rule},
+      {"stages.pack.placement", &p.placement},         {"stages.shake.rough_base", &sh.rough_base},
+      {"motion.kind", &mo.kind},                       {"motion.stand_in_for", &mo.stand_in_for}};
+  for (const auto& [key, m] : ints) *m = cs.integer(key);
+  for (const auto& [key, m] : nums) *m = cs.num(key);
+  for (const auto& [key, m] : opts)
+    if (cs.has(key)) *m = cs.num(key);
+  for (const auto& [key, m] : flags) *m = cs.flag(key);
+  for (const auto& [key, m] : strs) *m = cs.str(key);
+  s.outputs = read_outputs_spec(cs);
   mo.polarity = static_cast<int>(cs.integer("motion.polarity"));
   if (mo.polarity == 0) cs.fail("motion.polarity", "found 0", "+1 or -1");
-  mo.amplitude_m_per_s2 = cs.num("motion.amplitude_m_per_s2");
-  mo.frequency_Hz = cs.num("motion.frequency_Hz");
-  mo.cycles = opt("motion.cycles");
-  if (mo.kind == "file") {
-    MotionSpec& r = mo.record;
-    r.format = cs.str("motion.format");
-    r.units = cs.str("motion.units");
-    r.window_s = cs.num("motion.window_s");
-    r.window_start_s = cs.num("motion.window_start_s");
-    r.scale_to_pga_m_per_s2 = cs.num("motion.scale_to_pga_m_per_s2");
-    r.scale = cs.num("motion.scale");
-    r.polarity = mo.polarity;
-    r.baseline = cs.str("motion.baseline");
+  if (mo.kind == "file") {  // how the record is processed (a sine reads none of these)
+    MotionSpec& rec = mo.record;
+    const std::pair<const char*, double*> rnums[] = {{"motion.window_s", &rec.window_s},
+                                                     {"motion.window_start_s", &rec.window_start_s},
+                                                     {"motion.scale_to_pga_m_per_s2", &rec.scale_to_pga_m_per_s2},
+                                                     {"motion.scale", &rec.scale}};
+    const std::pair<const char*, std::string*> rstrs[] = {
+        {"motion.format", &rec.format}, {"motion.units", &rec.units}, {"motion.baseline", &rec.baseline}};
+    for (const auto& [key, m] : rnums) *m = cs.num(key);
+    for (const auto& [key, m] : rstrs) *m = cs.str(key);
+    rec.polarity = mo.polarity;
   }
-  mo.stand_in = cs.flag("motion.stand_in");
-  mo.stand_in_for = cs.str("motion.stand_in_for");
   return s;
 }
 
