@@ -29,7 +29,7 @@
 #include "io/case.hpp"
 #include "io/geometry.hpp"
 #include "io/json.hpp"
-#include "io/spec.hpp"
+#include "io/slip_section.hpp"
 #include "ryudo/version.hpp"
 #include "slip/circular.hpp"
 #include "verification/slip/run_slip.hpp"
@@ -63,60 +63,49 @@ struct Setup {
   slip::SearchOptions search;
 };
 
-// ---- the section file (TOML, read through io::SpecTable) ---------------------------------------------
+// ---- the section file (TOML, read by io::read_slip_section) ------------------------------------------
 Setup read_section_file(const fs::path& path) {
-  const std::string file = path.string();
-  const io::SpecTable t = io::read_spec(path, "a TOML section file (docs/slip.md)");
-  t.allow({"name", "unit_weight_water_N_per_m3", "kh_liquefaction", "water_table", "river_water", "H_m", "crest_x_m", "layers",
-           "barriers", "structures", "improved", "search"});
+  const io::SlipSectionFile f = io::read_slip_section(path);
   Setup s;
-  s.section.name = file;
-  s.name = t.str("name").value_or(path.stem().string());
-  s.section.unit_weight_water = t.num("unit_weight_water_N_per_m3", 9.81e3);
-  s.section.kh_liquefaction = t.num("kh_liquefaction", 0.18);
-  s.section.water_table = t.points("water_table");
-  s.section.river_water = t.points("river_water");
-  s.H = t.num("H_m", kNaN);
-  s.crest_x = t.num("crest_x_m", kNaN);
-  if (!t.has("layers")) throw InputError(file, "layers", "missing", "[[layers]] tables with polygon and strength");
+  s.section.name = f.file;
+  s.name = f.name.value_or(path.stem().string());
+  s.section.unit_weight_water = f.unit_weight_water_N_per_m3;
+  s.section.kh_liquefaction = f.kh_liquefaction;
+  s.section.water_table = f.water_table;
+  s.section.river_water = f.river_water;
+  s.H = f.H_m.value_or(kNaN);
+  s.crest_x = f.crest_x_m.value_or(kNaN);
   int i = 0;
-  for (const auto& lt : t.tables("layers")) {
-    lt.allow({"name", "polygon", "unit_weight_N_per_m3", "phi_deg", "c_Pa", "du_ratio", "R_L20"});
+  for (const auto& lt : f.layers) {
     slip::Layer L;
-    L.name = lt.str("name").value_or(fmt::format("layer{}", i++));
-    L.polygon = lt.points("polygon");
-    L.unit_weight = lt.num("unit_weight_N_per_m3", kNaN);
-    L.phi = lt.num("phi_deg", kNaN) * kDeg;
-    L.c = lt.num("c_Pa", kNaN);
+    L.name = lt.name.value_or(fmt::format("layer{}", i++));
+    L.polygon = lt.polygon;
+    L.unit_weight = lt.unit_weight_N_per_m3.value_or(kNaN);
+    L.phi = lt.phi_deg.value_or(kNaN) * kDeg;
+    L.c = lt.c_Pa.value_or(kNaN);
     if (std::isnan(L.phi) && !std::isnan(L.c)) L.phi = 0;  // c only: φ = 0
     if (std::isnan(L.c) && !std::isnan(L.phi)) L.c = 0;    // φ only: c = 0
-    L.du_ratio = lt.num("du_ratio", -1);
-    L.R_L = lt.num("R_L20", 0);
+    L.du_ratio = lt.du_ratio.value_or(-1);
+    L.R_L = lt.R_L20.value_or(0);
     s.section.layers.push_back(std::move(L));
   }
   i = 0;
-  for (const auto& bt : t.tables("barriers")) {
-    bt.allow({"name", "line"});
-    s.section.barriers.push_back({bt.str("name").value_or(fmt::format("barrier{}", i++)), bt.points("line")});
-  }
+  for (const auto& b : f.barriers) s.section.barriers.push_back({b.name.value_or(fmt::format("barrier{}", i++)), b.line});
   i = 0;
-  for (const auto& bt : t.tables("structures")) {  // piles: crossed and not counted
-    bt.allow({"name", "line"});
-    s.section.structures.push_back({bt.str("name").value_or(fmt::format("structure{}", i++)), bt.points("line"), false});
-  }
-  for (const auto& name : t.strs("improved")) s.section.improved.push_back(name);
-  if (const auto st = t.table("search")) {
-    st->allow({"xc_min_m", "xc_max_m", "yc_min_m", "yc_max_m", "yt_min_m", "yt_max_m", "nx", "ny", "nt"});
+  for (const auto& b : f.structures)  // piles: crossed and not counted
+    s.section.structures.push_back({b.name.value_or(fmt::format("structure{}", i++)), b.line, false});
+  for (const auto& name : f.improved) s.section.improved.push_back(name);
+  if (f.search) {
     auto& so = s.search;
-    so.xc_min = st->num("xc_min_m", kNaN);
-    so.xc_max = st->num("xc_max_m", kNaN);
-    so.yc_min = st->num("yc_min_m", kNaN);
-    so.yc_max = st->num("yc_max_m", kNaN);
-    so.yt_min = st->num("yt_min_m", kNaN);
-    so.yt_max = st->num("yt_max_m", kNaN);
-    so.nx = static_cast<int>(st->num("nx", so.nx));
-    so.ny = static_cast<int>(st->num("ny", so.ny));
-    so.nt = static_cast<int>(st->num("nt", so.nt));
+    so.xc_min = f.search->xc_min_m.value_or(kNaN);
+    so.xc_max = f.search->xc_max_m.value_or(kNaN);
+    so.yc_min = f.search->yc_min_m.value_or(kNaN);
+    so.yc_max = f.search->yc_max_m.value_or(kNaN);
+    so.yt_min = f.search->yt_min_m.value_or(kNaN);
+    so.yt_max = f.search->yt_max_m.value_or(kNaN);
+    so.nx = static_cast<int>(f.search->nx.value_or(so.nx));
+    so.ny = static_cast<int>(f.search->ny.value_or(so.ny));
+    so.nt = static_cast<int>(f.search->nt.value_or(so.nt));
   }
   return s;
 }
