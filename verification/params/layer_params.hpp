@@ -12,22 +12,14 @@
 #include <string>
 #include <vector>
 
+#include "io/layer_table.hpp"
+
 namespace ryudo::verification::params {
 
 inline constexpr double kGravity = 9.81;  // m/s², as in the paper's tables (tables.md, Table 8)
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-struct Layer {
-  std::string name;
-  double unit_weight = kNaN;  // γ_t [N/m³]
-  double sigma_v = kNaN;      // σ'_v(ini) [Pa]
-  double N = kNaN;            // SPT N value [-]
-  double phi_deg = kNaN;      // friction angle [deg] (sand), or
-  double c = kNaN;            // cohesion [Pa] (clay)
-  double nu = 0.45;           // Poisson's ratio for K
-  double porosity = 0.16;     // 2-D porosity n in the K_n relation
-  double alpha = kNaN, beta = kNaN, R_L20 = kNaN, R_L5 = kNaN;  // passed through
-};
+using Layer = io::LayerRow;  // a row of the layer table (io/layer_table.hpp reads and checks it)
 
 struct Derived {
   double rho;      // kg/m³
