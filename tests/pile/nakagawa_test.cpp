@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "beam/steel.hpp"
+#include "io/case.hpp"
 #include "io/geometry.hpp"
 #include "../test_util.hpp"
 
@@ -78,7 +79,16 @@ TEST_CASE("reduced Naka-gawa (a) and (c) end to end: settlement/H, Table 4 class
   CHECK(sa.find("\"pile_names\": \"sheet\"") != std::string::npos);
   const double sa_sig = test::json_key(sa, "piles.sheet.sigma_max_Pa");
   CHECK(sa_sig > 0);
-  CHECK(sa_sig == test::json_key(sa, "pile_sigma_max_Pa"));
+  // σ_max by hand from the section the case gives the sheet pile and the N, M the run reports at that instant and
+  // depth: σ = |N|/A + |M|/Z (beam/steel's combined stress); the pile_* key of pile 0 is the same figure
+  {
+    const auto cs = io::CaseFile::load(a);
+    const double A = cs.num("piles.sheet.A_m2_per_m"), Z = cs.num("piles.sheet.Z_m3_per_m");
+    const double hand = std::fabs(test::json_key(sa, "piles.sheet.sigma_max_N_N_per_m")) / A +
+                        std::fabs(test::json_key(sa, "piles.sheet.sigma_max_M_Nm_per_m")) / Z;
+    CHECK(sa_sig == Approx(hand).epsilon(1e-6));
+    CHECK(test::json_key(sa, "pile_sigma_max_Pa") == Approx(hand).epsilon(1e-6));
+  }
   CHECK(test::json_key(sa, "piles.sheet.utilisation.SY295_seismic") ==
         Approx(sa_sig / beam::allowable_stress(beam::Grade::SY295, beam::LoadCase::Seismic)).epsilon(1e-9));
   CHECK(test::json_key(sa, "piles.sheet.utilisation_normal") ==
