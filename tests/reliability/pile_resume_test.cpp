@@ -1,5 +1,5 @@
 // Checkpoints of a coupled pile run (tests/reliability/pile_resume.toml: settle, pile install with a
-// bonded band, load stage, 0.3 s of shaking): a run killed (SIGKILL) right after a shake checkpoint
+// bonded band, load stage; 0.9 s of shaking here): a run killed (SIGKILL) right after a shake checkpoint
 // and resumed, with 1 or 2 threads, ends with the same history, snapshots, pile outputs (profiles,
 // p-y, stresses, energies) and summary as the uninterrupted run, byte for byte; a run branched from
 // the settled checkpoint installs the pile afresh and ends where the straight run ends.
@@ -24,7 +24,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kCase = test::source("tests/reliability/pile_resume.toml").string();
+// the case with a 0.9 s shake and a checkpoint every 0.3 s (periodic at 0.3 and 0.6 s, the end at 0.9 s): at least 0.3 s
+// of shaking follows every checkpoint a run is killed at before the end, so on a loaded machine the run is still going
+// when the SIGKILL lands (with the file's 0.3 s shake and 0.1 s checkpoints it could end first)
+const std::string kCase = test::source("tests/reliability/pile_resume.toml").string() +
+                          " --set stages.shake.duration_s=0.9 --set outputs.checkpoint_interval_s=0.3";
 
 }  // namespace
 
@@ -42,7 +46,7 @@ TEST_CASE("a coupled pile run killed after a checkpoint and resumed ends with th
   REQUIRE(ss.count("pile_top_dx_m"));
   CHECK(ss.at("pile_stress_samples") != "0");
   CHECK(std::stod(ss.at("peak_rss_bytes")) > 1e6);  // peak memory is reported
-  // checkpoints: 1 pack, 2 settle (before install), 3 and 4 the periodic ones at 0.1 and 0.2 s of
+  // checkpoints: 1 pack, 2 settle (before install), 3 and 4 the periodic ones at 0.3 and 0.6 s of
   // shaking, 5 the end; the run is killed as the named one appears
   struct Kill {
     int after, run_threads, resume_threads;
@@ -59,8 +63,8 @@ TEST_CASE("a coupled pile run killed after a checkpoint and resumed ends with th
     INFO(r.output);
     // The final checkpoint is written a few milliseconds before the run's last outputs; on a fast
     // machine the run can end before the kill lands. Then the resume below runs over a finished
-    // folder and must still end with the same outputs. Every earlier checkpoint has at least 0.1 s of
-    // shaking (about 1,700 steps) after it, so those runs must die by the kill.
+    // folder and must still end with the same outputs. Every earlier checkpoint has at least 0.3 s of
+    // shaking (about 5,000 steps) after it, so those runs must die by the kill.
     const bool final_cp = std::string(k.cp) == "checkpoint_shake.bin";
     if (final_cp && r.rc == 0)
       std::printf("pile resume after checkpoint %d: the run ended before the kill landed; resuming over the finished folder\n",

@@ -29,8 +29,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kTiny = test::source("tests/coupling/tiny.toml").string();
-const std::string kCp = " --set outputs.checkpoint_interval_s=0.1";
+// tiny with a 1.5 s shake and a checkpoint every 0.5 s (the periodic ones at 0.5 and 1.0 s, the end at 1.5 s): at least
+// 0.5 s of shaking follows every checkpoint a run is killed at, so on a loaded machine the run is still going when the
+// SIGKILL lands (with the case's own 0.3 s shake and 0.1 s checkpoints it could end first)
+const std::string kTiny = test::source("tests/coupling/tiny.toml").string() + " --set stages.shake.duration_s=1.5";
+const std::string kCp = " --set outputs.checkpoint_interval_s=0.5";
 
 }  // namespace
 
@@ -42,7 +45,7 @@ TEST_CASE("a run killed after a checkpoint and resumed ends with the same output
   const fs::path straight = "test_out/res_straight/tiny";
   for (const char* f : {"checkpoint_pack.bin", "checkpoint_settle.bin", "checkpoint_shake.bin"})
     CHECK(fs::exists(straight / f));
-  // the periodic checkpoints at 0.1 and 0.2 s of shaking: the last two kept
+  // the periodic checkpoints at 0.5 and 1.0 s of shaking: the last two kept
   CHECK(fs::exists(straight / "checkpoint_shake_00002.bin"));
   CHECK(fs::exists(straight / "checkpoint_shake_00003.bin"));
   int passed = 0;
