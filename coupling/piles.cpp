@@ -17,6 +17,7 @@
 #include "coupling/bond_params.hpp"
 #include "coupling/stages.hpp"
 #include "coupling/piles_state.hpp"
+#include "io/spec_modifier.hpp"
 #include "io/spec_pile.hpp"
 
 namespace ryudo::coupling {
@@ -677,15 +678,15 @@ class Piles final : public RunExtension {
   explicit Piles(const Plan& plan) : cs_(*plan.cs), load_(plan.specs.stages.load) {
     if (plan.specs.outputs.history_interval_s > 0) track_dt_ = plan.specs.outputs.history_interval_s;
     for (const auto& s : plan.piles) piles_.emplace_back(std::make_unique<PileModel>(s));
-    for (const auto& name : cs_.table_names("modifiers")) {
-      const std::string k = "modifiers." + name + ".";
+    for (const io::ModifierKeys& mk : io::read_modifier_keys(cs_)) {
+      const std::string k = "modifiers." + mk.name + ".";
       // improve: its own extension (coupling/improve.cpp); enabled = false: nothing
-      if (cs_.str(k + "kind") == "improve" || (cs_.has(k + "enabled") && !cs_.flag(k + "enabled"))) continue;
+      if (mk.kind == "improve" || (mk.enabled && !*mk.enabled)) continue;
       Modifier md;
-      md.name = name;
-      md.kind = cs_.str(k + "kind");
-      md.group = cs_.str(k + "group");
-      md.pile = cs_.str(k + "pile");
+      md.name = mk.name;
+      md.kind = mk.kind;
+      md.group = mk.group;
+      md.pile = mk.pile;
       if (md.pile.empty() && md.group.empty())
         cs_.fail(k + "pile", "neither pile nor group", "the pile whose axis the band surrounds, or a gmsh physical surface");
       if (!md.pile.empty() && pile_index(md.pile) < 0)
@@ -695,19 +696,19 @@ class Piles final : public RunExtension {
         for (auto& n : plan.geometry.region_names()) names += (names.empty() ? "" : ", ") + n;
         cs_.fail(k + "group", "\"" + md.group + "\": no such region", "a physical surface of the geometry (" + names + ")");
       }
-      md.band = cs_.num(k + "band_m", 0.0);
-      md.depth = cs_.num(k + "depth_m", -1.0);
-      md.factor = cs_.num(k + "factor");
-      md.include_pile = cs_.flag(k + "include_pile");
+      md.band = mk.band_m;
+      md.depth = mk.depth_m;
+      md.factor = mk.factor;
+      md.include_pile = mk.include_pile;
       if (md.kind == "bond") {
-        md.tensile = cs_.has(k + "bond_tensile_Pa") ? cs_.num(k + "bond_tensile_Pa") : INFINITY;
-        md.shear = cs_.has(k + "bond_shear_Pa") ? cs_.num(k + "bond_shear_Pa") : INFINITY;
+        md.tensile = mk.bond_tensile_Pa ? *mk.bond_tensile_Pa : INFINITY;
+        md.shear = mk.bond_shear_Pa ? *mk.bond_shear_Pa : INFINITY;
         for (auto [key, v] : {std::pair{"bond_tensile_Pa", md.tensile}, std::pair{"bond_shear_Pa", md.shear}})
           if (!(v > 0)) cs_.fail(k + key, fmt::format("{} Pa", v), "a bond strength > 0 Pa (leave it out: unbreakable)");
-        md.bond_kn = cs_.has(k + "bond_kn_N_per_m") ? cs_.num(k + "bond_kn_N_per_m") : -1;
-        md.bond_ks = cs_.has(k + "bond_ks_N_per_m") ? cs_.num(k + "bond_ks_N_per_m") : -1;
-        md.pile_bond_pinned = cs_.str(k + "pile_bond") != "parallel";
-        md.pile_bond_normal = cs_.str(k + "pile_bond") == "normal";
+        md.bond_kn = mk.bond_kn_N_per_m ? *mk.bond_kn_N_per_m : -1;
+        md.bond_ks = mk.bond_ks_N_per_m ? *mk.bond_ks_N_per_m : -1;
+        md.pile_bond_pinned = mk.pile_bond != "parallel";
+        md.pile_bond_normal = mk.pile_bond == "normal";
         if (md.band == 0 && !md.include_pile && md.group.empty())
           cs_.fail(k + "band_m", "a bond of nothing (band 0, include_pile false)", "band_m > 0 or include_pile = true");
       }

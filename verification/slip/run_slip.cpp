@@ -15,6 +15,7 @@
 #include "core/log.hpp"
 #include "io/case.hpp"
 #include "io/spec_material.hpp"
+#include "io/spec_modifier.hpp"
 #include "io/spec_pile.hpp"
 #include "io/spec_run.hpp"
 #include "io/geometry.hpp"
@@ -95,10 +96,8 @@ CaseSection from_case(const io::CaseFile& cf, const io::Geometry* geometry) {
   // inside the section (geometry.walls other than its outline, e.g. the sheet pile) are structures:
   // ignored by the slip (no resisting force) and reported where a critical circle crosses them.
   std::map<std::string, bool> bonded_groups;
-  for (const auto& m : cf.table_names("modifiers"))
-    if (cf.has("modifiers." + m + ".kind") && cf.str("modifiers." + m + ".kind") == "bond" &&
-        cf.has("modifiers." + m + ".group"))
-      bonded_groups[cf.str("modifiers." + m + ".group")] = true;
+  for (const auto& m : io::read_modifier_keys(cf))
+    if (m.kind == "bond" && m.group_given) bonded_groups[m.group] = true;
   for (const auto& mt : materials)
     if (bonded_groups.count(mt.group)) s.section.improved.push_back(mt.name);
   // (the base: geometry.base, else the first wall, as the run takes it)
