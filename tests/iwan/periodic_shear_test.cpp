@@ -105,7 +105,7 @@ TEST_CASE("periodic specimen: no side walls, built and cycled; the specimen file
   const auto r = run_small_cycles(S, 2e-5, 3, 0.5);
   std::printf("periodic 3 m specimen: %zu discs, G_secant %.4g Pa, interior %.4g Pa, σ_v %.6g Pa\n", S.discs, r.G_secant_Pa,
               r.G_interior_Pa, r.sigma_v_mean_Pa);
-  CHECK(r.G_secant_Pa > 1e6);
+  CHECK(r.G_secant_Pa > 1e6);  // mechanics only (an uncalibrated 3 m specimen): tests/ground/calibrated_specimen_test checks G, τ of a calibrated one
   CHECK(std::fabs(r.sigma_v_mean_Pa / 98e3 - 1) < 0.01);
   SimpleShearSpec narrow = s;
   narrow.width = 1.0;  // under 8 R̄
