@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "coupling/simple_shear.hpp"
+#include "tests/table12_specimen.hpp"
 #include "core/error.hpp"
 
 using namespace ryudo;
@@ -16,20 +17,7 @@ using namespace ryudo::coupling;
 
 namespace {
 SimpleShearSpec reduced(const char* law = "iwan_sand") {
-  SimpleShearSpec s;
-  s.width = s.height = 3.0;
-  s.radius = 0.15;
-  s.seed = 1;
-  s.law = law;
-  s.material.kn = 200e6;
-  s.material.friction_deg = 20.0;
-  s.material.G = 73.6e6;
-  s.material.K = 98.133e6;
-  s.material.tau_max = 59e3;
-  s.material.sigma_ini = 98e3;
-  s.material.alpha = 0.14;
-  s.material.beta = 1.02;
-  return s;
+  return ryudo::test::table12_specimen(law, true);
 }
 }  // namespace
 

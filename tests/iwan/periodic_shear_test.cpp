@@ -18,6 +18,7 @@
 
 #include "core/error.hpp"
 #include "coupling/simple_shear.hpp"
+#include "tests/table12_specimen.hpp"
 
 using namespace ryudo;
 using namespace ryudo::coupling;
@@ -85,17 +86,7 @@ TEST_CASE("periodic simple shear: a triangular lattice gives its exact G across 
 }
 
 TEST_CASE("periodic specimen: no side walls, built and cycled; the specimen file's periodic_x") {
-  SimpleShearSpec s;
-  s.width = s.height = 3.0;
-  s.radius = 0.15;
-  s.seed = 1;
-  s.law = "iwan_dry";
-  s.material.kn = 200e6;
-  s.material.friction_deg = 20.0;
-  s.material.G = 73.6e6;
-  s.material.K = 98.133e6;
-  s.material.tau_max = 59e3;
-  s.material.sigma_ini = 98e3;
+  SimpleShearSpec s = ryudo::test::table12_specimen("iwan_dry", false);
   s.periodic = true;
   Specimen S = build_specimen(s);
   CHECK(S.model.periodic_x());

@@ -7,25 +7,16 @@
 #include <cstdio>
 
 #include "coupling/simple_shear.hpp"
+#include "tests/table12_specimen.hpp"
 
 using namespace ryudo::coupling;
 
 namespace {
 SimpleShearCase reduced(double alpha) {
   SimpleShearCase c;
+  c.spec = ryudo::test::table12_specimen("iwan_sand", true);
   SimpleShearSpec& s = c.spec;
-  s.width = s.height = 3.0;
-  s.radius = 0.15;
-  s.seed = 1;
-  s.law = "iwan_sand";
-  s.material.kn = 200e6;
-  s.material.friction_deg = 20.0;
-  s.material.G = 73.6e6;
-  s.material.K = 98.133e6;
-  s.material.tau_max = 59e3;
-  s.material.sigma_ini = 98e3;
   s.material.alpha = alpha;
-  s.material.beta = 1.02;
   c.frequency = 2.0;
   c.max_cycles = 3;
   return c;

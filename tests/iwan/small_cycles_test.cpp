@@ -9,24 +9,14 @@
 
 #include "core/error.hpp"
 #include "coupling/simple_shear.hpp"
+#include "tests/table12_specimen.hpp"
 
 using namespace ryudo;
 using namespace ryudo::coupling;
 
 namespace {
 SimpleShearSpec reduced() {
-  SimpleShearSpec s;
-  s.width = s.height = 3.0;
-  s.radius = 0.15;
-  s.seed = 1;
-  s.law = "iwan_dry";
-  s.material.kn = 200e6;
-  s.material.friction_deg = 20.0;
-  s.material.G = 73.6e6;
-  s.material.K = 98.133e6;
-  s.material.tau_max = 59e3;
-  s.material.sigma_ini = 98e3;
-  return s;
+  return ryudo::test::table12_specimen("iwan_dry", false);
 }
 }  // namespace
 
