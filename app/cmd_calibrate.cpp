@@ -287,14 +287,7 @@ ryudo::dem::EsLawInput layer_law(const ryudo::io::ElementMaterial& mt, const Mat
   e.tan_phi_max = mt.tan_phi_max;
   e.r_min = mt.r_min;
   e.iwan_elements = mt.iwan_elements;
-  e.iwan = mt.iwan.value_or(e.iwan);
-  e.m_v = mt.m_v.value_or(e.m_v);
-  e.energy = mt.energy.value_or(e.energy);
-  e.contact_area = mt.contact_area.value_or(e.contact_area);
-  e.shear_update = mt.shear_update.value_or(e.shear_update);
-  e.eq10_energy = mt.eq10_energy.value_or(e.eq10_energy);
-  e.negative_u = mt.negative_u.value_or(e.negative_u);
-  e.shear_cap = mt.shear_cap.value_or(e.shear_cap);
+  ryudo::dem::take_law_options(e, mt);
   if (!e.kn) throw ryudo::InputError(o.material, "materials." + name + ".kn_N_per_m", "missing", "the layer's K_n (ryudo params)");
   if (!e.friction_deg) e.friction_deg = 30.0;  // the case schema's default
   e.G = m.G0;

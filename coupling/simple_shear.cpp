@@ -637,15 +637,7 @@ dem::EsLawInput law_input(const io::SpecimenLaw& k) {
   e.tan_phi_max = k.tan_phi_max;
   e.gamma_tv = k.gamma_tv;
   e.contact_G_factor = k.contact_G_factor;
-  e.iwan = k.iwan.value_or(e.iwan);
-  e.m_v = k.m_v.value_or(e.m_v);
-  e.energy = k.energy.value_or(e.energy);
-  e.clay_area = k.clay_area.value_or(e.clay_area);
-  e.contact_area = k.contact_area.value_or(e.contact_area);
-  e.shear_update = k.shear_update.value_or(e.shear_update);
-  e.eq10_energy = k.eq10_energy.value_or(e.eq10_energy);
-  e.negative_u = k.negative_u.value_or(e.negative_u);
-  e.shear_cap = k.shear_cap.value_or(e.shear_cap);
+  dem::take_law_options(e, k);
   return e;
 }
 }  // namespace

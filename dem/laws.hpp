@@ -195,6 +195,21 @@ struct EsLawInput {
 // Builds an effective-stress law from typed input; make_law's map form fills an EsLawInput and
 // calls this. A law name other than iwan_sand/iwan_clay/iwan_dry, a missing required key or a
 // value out of range -> ryudo::InputError naming `file` and `where`.
+// The law's option keys of a typed row that holds them as std::optional (io::SpecimenLaw, io::ElementMaterial): each
+// one written replaces the default in `e`; clay_area only where the row has it.
+template <class Keys>
+void take_law_options(EsLawInput& e, const Keys& k) {
+  e.iwan = k.iwan.value_or(e.iwan);
+  e.m_v = k.m_v.value_or(e.m_v);
+  e.energy = k.energy.value_or(e.energy);
+  if constexpr (requires { k.clay_area; }) e.clay_area = k.clay_area.value_or(e.clay_area);
+  e.contact_area = k.contact_area.value_or(e.contact_area);
+  e.shear_update = k.shear_update.value_or(e.shear_update);
+  e.eq10_energy = k.eq10_energy.value_or(e.eq10_energy);
+  e.negative_u = k.negative_u.value_or(e.negative_u);
+  e.shear_cap = k.shear_cap.value_or(e.shear_cap);
+}
+
 LawParams make_es_law(const std::string& law, const EsLawInput& in, const std::string& file = "",
                       const std::string& where = "law");
 const char* law_name(LawKind k);
