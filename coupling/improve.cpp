@@ -13,6 +13,8 @@
 #include "coupling/bond_params.hpp"
 #include "coupling/stages.hpp"
 #include "io/checkpoint.hpp"
+#include "io/spec_pile.hpp"
+#include "io/spec_run.hpp"
 
 namespace ryudo::coupling {
 
@@ -171,23 +173,23 @@ WallLayout wall_layout(const Loops& L, double ratio, double nominal_width, bool 
 
 // The zone's area_ratio / pattern / wall_width_m, checked (every error names the file and the key) and laid out;
 // `radius`: the improved material's radius_m (= the host soil's, checked before).
-WallLayout zone_walls(const io::CaseFile& cs, const std::string& k, const Loops& zl, double radius) {
+WallLayout zone_walls(const io::CaseFile& cs, const io::ModifierKeys& mk, const Loops& zl, double radius) {
+  const std::string k = "modifiers." + mk.name + ".";
   double ratio = 1;
-  if (cs.has(k + "area_ratio")) {
-    ratio = cs.num(k + "area_ratio");
+  if (mk.area_ratio) {
+    ratio = *mk.area_ratio;
     if (!(ratio > 0 && ratio <= 1))
       cs.fail(k + "area_ratio", fmt::format("{:g}", ratio), "a number in (0, 1]: the improved share of the zone's area (1: the whole zone)");
   }
-  const std::string pattern = cs.has(k + "pattern") ? cs.str(k + "pattern") : "";
-  const bool walls = pattern == "walls";
+  const bool walls = mk.pattern == "walls";
   if (ratio < 1 && !walls)
     cs.fail(k + "area_ratio", fmt::format("area_ratio = {:g} without pattern = \"walls\"", ratio),
             "pattern = \"walls\" and wall_width_m for an area ratio below 1 (area_ratio = 1: the whole zone)");
-  if (cs.has(k + "wall_width_m") && !walls)
+  if (mk.wall_width_m && !walls)
     cs.fail(k + "wall_width_m", "wall_width_m without pattern = \"walls\"", "pattern = \"walls\" (with area_ratio < 1)");
-  if (walls && !cs.has(k + "wall_width_m"))
+  if (walls && !mk.wall_width_m)
     cs.fail(k + "wall_width_m", "missing key", "the walls' width in m (pattern = \"walls\")");
-  const double nominal = walls ? cs.num(k + "wall_width_m") : 0;
+  const double nominal = walls ? *mk.wall_width_m : 0;
   if (walls && !(nominal > 0)) cs.fail(k + "wall_width_m", fmt::format("{:g} m", nominal), "a width > 0 m");
   WallLayout w = wall_layout(zl, ratio, nominal, walls);
   if (!w.walls) return w;
@@ -209,14 +211,9 @@ WallLayout zone_walls(const io::CaseFile& cs, const std::string& k, const Loops&
   return w;
 }
 
-bool enabled(const io::CaseFile& cs, const std::string& k) { return !cs.has(k + "enabled") || cs.flag(k + "enabled"); }
+bool enabled(const io::ModifierKeys& mk) { return mk.enabled.value_or(true); }
 
 std::string pt(Vec2 p) { return fmt::format("[{:g}, {:g}]", p.x, p.y); }
-
-// Keys of the other modifier kinds (an improve modifier with one of them is a mistake, not a no-op).
-const char* kOtherKindKeys[] = {"pile", "band_m", "depth_m", "factor", "pile_bond"};
-// Keys only an improve modifier reads.
-const char* kImproveKeys[] = {"polygon", "material", "area_ratio", "pattern", "wall_width_m"};
 
 struct Zone {
   std::string name;
@@ -266,7 +263,7 @@ class Improve final : public RunExtension {
     const double ratio_before = m.unbalanced_ratio();  // the state the improvement starts from (settled, piles seated)
     std::vector<std::vector<int>> zone_ids, zone_proxies;
     take_zones(b, plan, zone_ids, zone_proxies);
-    relax(m, *plan.cs, ratio_before);
+    relax(m, plan.specs.stages, ratio_before);
     bond_zones(m, plan, zone_ids, zone_proxies);
   }
 
@@ -289,13 +286,11 @@ class Improve final : public RunExtension {
     // a proxy belongs to the pile whose axis (as drawn) is nearest its centre; a pile lies inside a zone when its axis
     // passes through the zone's interior (make_improve): a pile along a zone's edge (the Naka-gawa sheet pile on the
     // river-side zones' right edge) is not inside it, however its proxies have moved while seating
-    std::vector<std::vector<Vec2>> axes;
-    for (const auto& pn : cs.table_names("piles")) axes.push_back(cs.points("piles." + pn + ".axis"));
     const auto pile_of = [&](Vec2 q) {
       int best = -1;
       double bd = INFINITY;
-      for (size_t p = 0; p < axes.size(); ++p)
-        if (const double d = polyline_distance(axes[p], q); d < bd) {
+      for (size_t p = 0; p < plan.piles.size(); ++p)
+        if (const double d = polyline_distance(plan.piles[p].axis, q); d < bd) {
           bd = d;
           best = static_cast<int>(p);
         }
@@ -376,11 +371,11 @@ class Improve final : public RunExtension {
   // before (or stages.settle.tolerance if larger), at most stages.load.t_max_s / 2. Not the settle's tolerance
   // alone: where the pile seating ended above it (reduced section settled to 1e-3: seated at 0.0132) a rest of
   // the full 5 s crept the soil at the sheet pile's foot into an overlap the shake then refused (exit 3).
-  void relax(dem::Model& m, const io::CaseFile& cs, double ratio_before) {
+  void relax(dem::Model& m, const io::StagesSpec& st, double ratio_before) {
     const double alpha0 = m.local_damping();
-    m.set_local_damping(cs.num("stages.load.local_damping"));
+    m.set_local_damping(st.load.local_damping);
     // back to the unbalanced ratio the section had before (the pile seating may leave it above the settle's)
-    const double tol = std::max(cs.num("stages.settle.tolerance"), ratio_before), t_max = 0.5 * cs.num("stages.load.t_max_s");
+    const double tol = std::max(st.settle.tolerance, ratio_before), t_max = 0.5 * st.load.t_max_s;
     const double dt = m.dt();
     const long check = std::max<long>(1, static_cast<long>(0.01 / dt));
     double t = 0;
@@ -600,7 +595,18 @@ bool polygon_self_intersects(const std::vector<Vec2>& p, std::size_t* ea, std::s
 }
 
 void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo, bool warn_unused) {
-  const auto mats = cs.table_names("materials");
+  check_improve_modifiers(cs, io::read_modifier_keys(cs), io::read_materials(cs), io::read_geometry_spec(cs).periodic_x,
+                          !io::read_pile_keys(cs).empty(), geo, warn_unused);
+}
+
+void check_improve_modifiers(const io::CaseFile& cs, const std::vector<io::ModifierKeys>& mods,
+                             const std::vector<io::MaterialSpec>& mats, bool periodic_x, bool has_piles, const io::Geometry& geo,
+                             bool warn_unused) {
+  const auto material = [&](const std::string& n) -> const io::MaterialSpec* {
+    for (const auto& m : mats)
+      if (m.name == n) return &m;
+    return nullptr;
+  };
   std::vector<std::string> named;
   const double h = 1e-6 * (1 + norm(geo.hi - geo.lo));  // "inside, not on the boundary" (m)
   struct Shape {
@@ -608,37 +614,34 @@ void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo, bo
     Loops loops;
   };
   std::vector<Shape> zones;  // the enabled zones
-  for (const auto& name : cs.table_names("modifiers")) {
-    const std::string k = "modifiers." + name + ".";
-    if (cs.str(k + "kind") != "improve") {
-      for (const char* key : kImproveKeys)
-        if (cs.has(k + key))
-          cs.fail(k + key, fmt::format("{} on a modifier of kind \"{}\"", key, cs.str(k + "kind")),
-                  "polygon, material, area_ratio, pattern and wall_width_m only with kind = \"improve\"");
+  for (const io::ModifierKeys& mk : mods) {
+    const std::string k = "modifiers." + mk.name + ".";
+    if (mk.kind != "improve") {
+      for (const std::string& key : mk.other_kind_keys)
+        cs.fail(k + key, fmt::format("{} on a modifier of kind \"{}\"", key, mk.kind),
+                "polygon, material, area_ratio, pattern and wall_width_m only with kind = \"improve\"");
       // the bond and scale_stiffness modifiers are applied by the pile extension, which a case without piles does not
       // have: the modifier would do nothing, silently
-      if (cs.table_names("piles").empty() && enabled(cs, k))
-        cs.fail(k + "kind", fmt::format("\"{}\" in a case without piles (it would do nothing: the pile extension applies it)",
-                                        cs.str(k + "kind")),
+      if (!has_piles && enabled(mk))
+        cs.fail(k + "kind", fmt::format("\"{}\" in a case without piles (it would do nothing: the pile extension applies it)", mk.kind),
                 "a [piles.NAME] table, or kind = \"improve\" for a zone of improved ground");
       continue;
     }
     // review finding 3: a zone is a polygon in x (no image across a periodic seam), positions may lie past the seam
     // between rebuilds and the zone's bonds would not join discs across it
-    if (cs.has("geometry.periodic_x") && cs.flag("geometry.periodic_x"))
+    if (periodic_x)
       cs.fail(k + "kind", "kind = \"improve\" with geometry.periodic_x = true (an improve zone does not follow the periodic seam yet)",
               "geometry.periodic_x = false, or no improve modifier");
-    for (const char* key : kOtherKindKeys)
-      if (cs.has(k + key))
-        cs.fail(k + key, fmt::format("{}, a key of the bond and scale_stiffness modifiers", key),
-                "for kind = \"improve\": polygon or group, material, area_ratio, pattern, wall_width_m, bond_tensile_Pa, "
-                "bond_shear_Pa, bond_kn_N_per_m, bond_ks_N_per_m, include_pile, enabled");
-    const bool has_poly = cs.has(k + "polygon"), has_group = cs.has(k + "group");
+    for (const std::string& key : mk.other_kind_keys)
+      cs.fail(k + key, fmt::format("{}, a key of the bond and scale_stiffness modifiers", key),
+              "for kind = \"improve\": polygon or group, material, area_ratio, pattern, wall_width_m, bond_tensile_Pa, "
+              "bond_shear_Pa, bond_kn_N_per_m, bond_ks_N_per_m, include_pile, enabled");
+    const bool has_poly = mk.polygon.has_value(), has_group = mk.group_given;
     if (has_poly == has_group)
       cs.fail(k + (has_poly ? "group" : "polygon"), has_poly ? "both polygon and group" : "neither polygon nor group",
               "the zone: polygon = [[x, y], ...] (m) or group = a gmsh physical surface, one of the two");
     if (has_poly) {
-      const auto p = cs.points(k + "polygon");
+      const auto& p = *mk.polygon;
       if (p.size() < 3) cs.fail(k + "polygon", fmt::format("{} point(s)", p.size()), "at least 3 points [[x, y], ...]");
       for (size_t i = 0; i < p.size(); ++i) {
         if (p[i].x < geo.lo.x - 1e-9 || p[i].x > geo.hi.x + 1e-9 || p[i].y < geo.lo.y - 1e-9 || p[i].y > geo.hi.y + 1e-9)
@@ -666,8 +669,8 @@ void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo, bo
       // the zone must share an area with some packed region (else it holds no disc): touching one along an edge or
       // at a point is not enough (review finding 5: that was refused only after packing and settling)
       bool overlaps = false;
-      for (const auto& mn : mats) {
-        const io::Region* r = geo.region(cs.str("materials." + mn + ".group"));
+      for (const auto& mt : mats) {
+        const io::Region* r = geo.region(mt.group);
         if (r && interiors_meet({p}, r->loops, h)) {
           overlaps = true;
           break;
@@ -676,60 +679,55 @@ void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo, bo
       if (!overlaps)
         cs.fail(k + "polygon", "a zone that shares no area with any packed material region (touching one along an edge holds no disc)",
                 "a polygon over the packed soil");
-    } else if (!geo.region(cs.str(k + "group"))) {
+    } else if (!geo.region(mk.group)) {
       std::string have;
       for (const auto& n : geo.region_names()) have += (have.empty() ? "" : ", ") + n;
-      cs.fail(k + "group", "no physical surface named '" + cs.str(k + "group") + "' in the geometry", "one of: " + have);
+      cs.fail(k + "group", "no physical surface named '" + mk.group + "' in the geometry", "one of: " + have);
     }
-    if (!cs.has(k + "material"))
+    if (!mk.material)
       cs.fail(k + "material", "missing key", "the [materials.NAME] the improved discs take (a material with group = \"\")");
-    const std::string mn = cs.str(k + "material");
-    if (std::find(mats.begin(), mats.end(), mn) == mats.end()) {
+    const std::string& mn = *mk.material;
+    const io::MaterialSpec* im = material(mn);
+    if (!im) {
       std::string have;
-      for (const auto& n : mats) have += (have.empty() ? "" : ", ") + n;
+      for (const auto& mt : mats) have += (have.empty() ? "" : ", ") + mt.name;
       cs.fail(k + "material", "no table [materials." + mn + "] in the case",
               "a [materials.NAME] table with group = \"\" (the improved material; tables: " + have + ")");
     }
-    if (!cs.str("materials." + mn + ".group").empty())
-      cs.fail(k + "material",
-              fmt::format("materials.{} fills the region '{}' (it is packed there)", mn, cs.str("materials." + mn + ".group")),
+    if (!im->group.empty())
+      cs.fail(k + "material", fmt::format("materials.{} fills the region '{}' (it is packed there)", mn, im->group),
               "a material with group = \"\": the improved material has no packing region of its own");
     named.push_back(mn);
+    const Loops zl = has_poly ? Loops{*mk.polygon} : geo.region(mk.group)->loops;
     // review finding 6: the improved discs keep their radii, and the bonds' stiffness per area and their gap use the
     // improved material's radius_m: it must be the soil's the zone lies in (radius_m and radius_range)
     {
-      const Loops zl = has_poly ? Loops{cs.points(k + "polygon")} : geo.region(cs.str(k + "group"))->loops;
       const auto same = [](double a, double b) { return std::fabs(a - b) <= 1e-12 * std::max(std::fabs(a), std::fabs(b)); };
-      const std::string im = "materials." + mn + ".";
-      for (const auto& hn : mats) {
-        const io::Region* r = geo.region(cs.str("materials." + hn + ".group"));
+      const std::string imk = "materials." + mn + ".";
+      for (const auto& hs : mats) {
+        const io::Region* r = geo.region(hs.group);
         if (!r || !interiors_meet(zl, r->loops, h)) continue;
-        const std::string hm = "materials." + hn + ".";
-        if (!same(cs.num(im + "radius_m"), cs.num(hm + "radius_m")))
+        const std::string hm = "materials." + hs.name + ".";
+        if (!same(im->radius, hs.radius))
           cs.fail(k + "material",
                   fmt::format("{}radius_m = {:g} m, but the zone lies in materials.{} ({}radius_m = {:g} m): the improved discs keep "
-                              "their radii, the bonds' stiffness and gap would use {:g} m", im, cs.num(im + "radius_m"), hn, hm,
-                              cs.num(hm + "radius_m"), cs.num(im + "radius_m")),
+                              "their radii, the bonds' stiffness and gap would use {:g} m", imk, im->radius, hs.name, hm,
+                              hs.radius, im->radius),
                   "an improved material with the radius_m and radius_range of the soil it improves");
-        const auto ri = cs.nums(im + "radius_range"), rh = cs.nums(hm + "radius_range");
-        if (ri.size() != rh.size() || !std::equal(ri.begin(), ri.end(), rh.begin(), same))
+        const std::vector<double> ri{im->r_lo, im->r_hi}, rh{hs.r_lo, hs.r_hi};
+        if (!std::equal(ri.begin(), ri.end(), rh.begin(), same))
           cs.fail(k + "material",
-                  fmt::format("{}radius_range = [{}], but the zone lies in materials.{} ({}radius_range = [{}])", im,
-                              fmt::join(ri, ", "), hn, hm, fmt::join(rh, ", ")),
+                  fmt::format("{}radius_range = [{}], but the zone lies in materials.{} ({}radius_range = [{}])", imk,
+                              fmt::join(ri, ", "), hs.name, hm, fmt::join(rh, ", ")),
                   "an improved material with the radius_m and radius_range of the soil it improves");
       }
     }
-    zone_walls(cs, k, has_poly ? Loops{cs.points(k + "polygon")} : geo.region(cs.str(k + "group"))->loops, cs.num("materials." + mn + ".radius_m"));
-    for (const char* key : {"bond_tensile_Pa", "bond_shear_Pa"})
-      if (cs.has(k + key) && !(cs.num(k + key) > 0))
-        cs.fail(k + key, fmt::format("{:g} Pa", cs.num(k + key)), "a bond strength > 0 Pa (leave it out: unbreakable)");
-    for (const char* key : {"bond_kn_N_per_m", "bond_ks_N_per_m"})
-      if (cs.has(k + key) && !(cs.num(k + key) > 0))
-        cs.fail(k + key, fmt::format("{:g} N/m", cs.num(k + key)), "a bond stiffness > 0 N/m (leave it out: the material's kn)");
-    if (enabled(cs, k)) {
-      const io::Region* r = has_poly ? nullptr : geo.region(cs.str(k + "group"));
-      zones.push_back({name, has_poly ? "polygon" : "group", has_poly ? Loops{cs.points(k + "polygon")} : r->loops});
-    }
+    zone_walls(cs, mk, zl, im->radius);
+    for (auto [key, v] : {std::pair{"bond_tensile_Pa", mk.bond_tensile_Pa}, std::pair{"bond_shear_Pa", mk.bond_shear_Pa}})
+      if (v && !(*v > 0)) cs.fail(k + key, fmt::format("{:g} Pa", *v), "a bond strength > 0 Pa (leave it out: unbreakable)");
+    for (auto [key, v] : {std::pair{"bond_kn_N_per_m", mk.bond_kn_N_per_m}, std::pair{"bond_ks_N_per_m", mk.bond_ks_N_per_m}})
+      if (v && !(*v > 0)) cs.fail(k + key, fmt::format("{:g} N/m", *v), "a bond stiffness > 0 N/m (leave it out: the material's kn)");
+    if (enabled(mk)) zones.push_back({mk.name, has_poly ? "polygon" : "group", zl});
   }
   // review finding 2: two enabled zones that share an area would both take the discs there (the second zone's material
   // over the first's bonds, counted twice); zones may share an edge (a layer boundary): the install gives a disc on it
@@ -740,19 +738,19 @@ void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo, bo
         cs.fail("modifiers." + zones[j].name + "." + zones[j].key,
                 fmt::format("the zone overlaps the zone of modifiers.{}.{} (both enabled)", zones[i].name, zones[i].key),
                 "improve zones that share no area (they may share an edge), or one of them with enabled = false");
-  for (const auto& mn : mats) {
-    const std::string key = "materials." + mn + ".group";
-    if (warn_unused && cs.has(key) && cs.str(key).empty() && std::find(named.begin(), named.end(), mn) == named.end())
+  for (const auto& mt : mats)
+    if (warn_unused && mt.group.empty() && std::find(named.begin(), named.end(), mt.name) == named.end())
       log::warn("{}: materials.{} has group = \"\" (no packing region) and no improve modifier names it now: it is unused "
-                "(a spare improved material a sweep variant may name; else give it a region)", cs.path().string(), mn);
-  }
+                "(a spare improved material a sweep variant may name; else give it a region)", cs.path().string(), mt.name);
 }
 
 void check_improve_modifiers(const io::CaseFile& cs) {
-  if (cs.table_names("modifiers").empty()) return;
+  const auto mods = io::read_modifier_keys(cs);
+  if (mods.empty()) return;
+  const io::GeometrySpec gs = io::read_geometry_spec(cs);
   io::Geometry geo;
-  if (cs.str("geometry.kind") == "box") {
-    geo = io::box_geometry(cs.num("geometry.width_m"), cs.num("geometry.height_m"));
+  if (gs.kind == "box") {
+    geo = io::box_geometry(gs.width_m, gs.height_m);
   } else {
     try {
       geo = io::load_geometry(cs.file("geometry.file"));
@@ -760,37 +758,39 @@ void check_improve_modifiers(const io::CaseFile& cs) {
       cs.fail("geometry.file", e.what(), "");
     }
   }
-  check_improve_modifiers(cs, geo, false);
+  check_improve_modifiers(cs, mods, io::read_materials(cs), gs.periodic_x, !io::read_pile_keys(cs).empty(), geo, false);
 }
 
 std::unique_ptr<RunExtension> make_improve(const Plan& plan) {
   const auto& cs = *plan.cs;
-  check_improve_modifiers(cs, plan.geometry);
+  const std::vector<io::ModifierKeys> mods = io::read_modifier_keys(cs);
+  // the case's materials as it gives them (the checks' radius_m and radius_range are the case's keys)
+  check_improve_modifiers(cs, mods, io::read_materials(cs), plan.specs.geometry.periodic_x, !plan.piles.empty(), plan.geometry);
   std::vector<Zone> zones;
   bool any = false;
-  for (const auto& name : cs.table_names("modifiers")) {
-    const std::string k = "modifiers." + name + ".";
-    if (cs.str(k + "kind") != "improve") continue;
+  for (const io::ModifierKeys& mk : mods) {
+    const std::string k = "modifiers." + mk.name + ".";
+    if (mk.kind != "improve") continue;
     any = true;
-    if (!enabled(cs, k)) continue;
+    if (!enabled(mk)) continue;
     Zone z;
-    z.name = name;
-    if (cs.has(k + "polygon")) z.polygon = cs.points(k + "polygon");
-    else z.region = plan.geometry.region(cs.str(k + "group"));
-    const std::string mn = cs.str(k + "material");
+    z.name = mk.name;
+    if (mk.polygon) z.polygon = *mk.polygon;
+    else z.region = plan.geometry.region(mk.group);
+    const std::string& mn = *mk.material;
     for (size_t i = 0; i < plan.materials.size(); ++i)
       if (plan.materials[i].name == mn) z.material = static_cast<int>(i);
     if (z.material < 0) cs.fail(k + "material", "no material " + mn + " in the plan", "a [materials.NAME] table");
-    z.tensile = cs.has(k + "bond_tensile_Pa") ? cs.num(k + "bond_tensile_Pa") : INFINITY;
-    z.shear = cs.has(k + "bond_shear_Pa") ? cs.num(k + "bond_shear_Pa") : INFINITY;
-    z.bond_kn = cs.has(k + "bond_kn_N_per_m") ? cs.num(k + "bond_kn_N_per_m") : -1;
-    z.bond_ks = cs.has(k + "bond_ks_N_per_m") ? cs.num(k + "bond_ks_N_per_m") : -1;
-    z.include_pile = cs.flag(k + "include_pile");
+    z.tensile = mk.bond_tensile_Pa.value_or(INFINITY);
+    z.shear = mk.bond_shear_Pa.value_or(INFINITY);
+    z.bond_kn = mk.bond_kn_N_per_m.value_or(-1);
+    z.bond_ks = mk.bond_ks_N_per_m.value_or(-1);
+    z.include_pile = mk.include_pile;
     {
       const Loops zl = z.region ? z.region->loops : Loops{z.polygon};
       const double h = 1e-6 * (1 + norm(plan.geometry.hi - plan.geometry.lo));
-      for (const auto& pn : cs.table_names("piles")) {
-        const auto ax = cs.points("piles." + pn + ".axis");
+      for (const PileSpec& pile : plan.piles) {
+        const auto& ax = pile.axis;
         bool inside = false;  // a point of the axis inside the zone, farther than h from its edge
         for (size_t i = 0; i + 1 < ax.size() && !inside; ++i)
           for (int t = 0; t <= 256 && !inside; ++t) {
@@ -800,7 +800,7 @@ std::unique_ptr<RunExtension> make_improve(const Plan& plan) {
         z.pile_inside.push_back(inside);
       }
     }
-    z.layout = zone_walls(cs, k, z.region ? z.region->loops : Loops{z.polygon}, plan.materials[z.material].radius);
+    z.layout = zone_walls(cs, mk, z.region ? z.region->loops : Loops{z.polygon}, plan.materials[z.material].radius);
     zones.push_back(std::move(z));
   }
   // every improve modifier switched off: the extension still runs its rest at install (step 2), so the rows of a

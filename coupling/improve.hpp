@@ -36,6 +36,8 @@
 #include "coupling/extension.hpp"
 #include "io/case.hpp"
 #include "io/geometry.hpp"
+#include "io/spec_material.hpp"
+#include "io/spec_modifier.hpp"
 
 namespace ryudo::coupling {
 
@@ -47,6 +49,11 @@ namespace ryudo::coupling {
 // A material with group = "" that no improve modifier names is only warned about (a spare improved
 // material that a sweep variant names with --set modifiers.NAME.material=...).
 void check_improve_modifiers(const io::CaseFile& cs, const io::Geometry& geo, bool warn_unused = true);  // sweep plan: false
+// The same on the case's typed keys (io::read_modifier_keys, io::read_materials: the case's own materials,
+// geometry.periodic_x, whether it has [piles.*]); `cs` names the file, key and line of an error.
+void check_improve_modifiers(const io::CaseFile& cs, const std::vector<io::ModifierKeys>& mods,
+                             const std::vector<io::MaterialSpec>& mats, bool periodic_x, bool has_piles, const io::Geometry& geo,
+                             bool warn_unused = true);
 // The same with the case's geometry (box or gmsh file) read here: `ryudo schema --check`. make_plan calls the
 // above (warn_unused = false) before `ryudo run`/`resume` open the output folder, and for `ryudo info`.
 void check_improve_modifiers(const io::CaseFile& cs);

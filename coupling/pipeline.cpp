@@ -1119,7 +1119,7 @@ int resume_run(const std::filesystem::path& checkpoint, const RunOptions& opt) {
   const Loaded L = load_checkpoint(checkpoint);
   // the case as the run read it, with its geometry and motion from the checkpoint: no file is opened
   const io::CaseFile cs = io::CaseFile::parse(L.case_text, L.case_path, L.overrides, true);
-  if (cs.has("ground.file") && !L.inputs.ground)
+  if (io::read_run_specs(cs).ground_file && !L.inputs.ground)
     throw InputError(checkpoint.string(), "", "the checkpoint does not carry the case's ground-calibration file (ground.file)",
                      "a checkpoint written by this version of ryudo");
   RunOptions o = opt;
