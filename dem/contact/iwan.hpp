@@ -134,13 +134,6 @@ struct IwanClosed {
     if (t.new_index >= 0) s.stack[t.new_index] = t.new_point;
   }
 
-  // Branch stress at strain g for the current stack.
-  static double branch_stress(const Params& p, const State& s, double g) {
-    if (s.n == 0) return p.f(g);
-    const TurningPoint& top = s.stack[s.n - 1];
-    return top.T + 2.0 * p.f(0.5 * (g - top.gamma));
-  }
-
   // Moves the trial along the branch that starts at `top` (nullptr: the skeleton, along which |γ|
   // increases) to strain g2, with no closure in between. TS: Trial, or State (step_commit).
   template <class TS>
