@@ -37,7 +37,6 @@ enum class PoreLaw { sand, clay, dry };                  // law = "iwan_sand" | 
 enum class MvChoice { oedometric, bulk };                // m_v = "oedometric" (1/(K+4G/3)) | "bulk" (1/K)
 enum class EnergyChoice { unscaled, scaled };            // energy = "unscaled" | "scaled" (by r_prev)
 enum class ClayArea { tributary, paper };                // clay_area = "tributary" (S = A_c) | "paper" (S = 1 m)
-enum class SigmaIniSource { layer, local };              // sigma_ini_source = "layer" | "local"
 enum class NewContactRule { inherit, virgin };           // new_contact = "inherit" | "virgin"
 enum class InitialShear { static_shear, virgin };        // initial_shear = "static" | "virgin"
 enum class ContactArea { initial, current };             // contact_area = "initial" | "current"
@@ -234,12 +233,6 @@ struct EffectiveStressShear {
   static State advanced(const Params& p, State s, const Kinematics& k, double dt = 0) {
     commit(s, step(p, s, k, dt).trial);
     return s;
-  }
-
-  // S of eq. (5)/(11) at normal force Fn (contact_area = current) or F_b0 (initial).
-  static double area_factor(const Params& p, const State& s, double Fn) {
-    if (p.pore.law == PoreLaw::clay && p.pore.clay_area == ClayArea::paper) return 1.0;  // S = 1 m
-    return p.pore.contact_area == ContactArea::current ? std::max(Fn, 0.0) / s.pore.sigma_ini : s.pore.area();
   }
 
   // Below the threshold strain: the share of this step's slider work beyond |γ − γ_ref| = γ_tv that
