@@ -1,7 +1,16 @@
 // ryudo verify pile-dem: the five single-pile cases (cases/single_pile/case1..5.toml) run through the
 // pipeline, their beam profiles against Chang's equation for the 10 m free-tip pile with (a) k_h from
-// the JRA formula (E0 = 100 MN/m², α = 1, B = D = 0.30 m) and (b) the k_h whose head deflection
-// equals the DEM's. What is compared is the response to the head load: the profile at equilibrium
+// the JRA formula (E0 = 100 MN/m², Table 5's E of the soil, α = 1, B = D = 0.30 m) and (b) the k_h whose head
+// deflection equals the DEM's. (a) is the independent reference (#20 item 8): the PASS/FAIL rows of Cases 3 and 5
+// (the cases the paper finds matching Chang) are the seed means of head deflection, M_max and its depth against
+// Chang (a), 15 %. (b) is fitted to the DEM's own head deflection, so it only says whether the DEM pile bends like
+// a Winkler beam at all: INFO. α = 1 is JRA's α for E0 from an in-situ static test (the plate-load test, or SPT's
+// 2800 N) under a normal (static) load; the head load here is static and Table 5's E is the modulus of the soil in
+// place, not of a laboratory specimen (JRA: α = 4 for E0 from triaxial/unconfined or borehole tests, which read the
+// ground softer) nor a seismic case (α = 2, as INFO). Before the cases: the settled soil's own E, measured in situ on
+// each seed's packing (soil_modulus.hpp: an oedometric self-weight increment in the middle third of the box),
+// against Table 5's 100 MN/m² (10 %), and Chang (a) with that E as INFO.
+// What is compared is the response to the head load: the profile at equilibrium
 // minus the seated profile (the first rows of pile_0.csv, written before the load starts; seating
 // alone moves the head by a few mm and leaves moments in the pile). Chang's pile is the model's:
 // the head (load point) pile_ground_below_head_m above the ground surface of the settled discs
@@ -27,6 +36,7 @@
 #include "verification/paths.hpp"
 #include "verification/chang/chang.hpp"
 #include "verification/pile_dem/peak.hpp"
+#include "verification/pile_dem/soil_modulus.hpp"
 #include "verification/report.hpp"
 
 namespace ryudo::verification {
@@ -99,6 +109,8 @@ int seed_count() {
 }
 
 constexpr double kEI = 2.06e11 * 1.49e-4, kH = 1e5, kB = 0.30, kL = 10.0;  // Table 5's pile and load
+constexpr double kE0 = 1.0e8;  // Table 5's E of the soil (Pa), JRA's E0
+constexpr double kAlphaStatic = 1.0, kAlphaSeismic = 2.0;  // JRA's α for E0 from an in-situ static test (normal, seismic)
 
 // Chang's finite pile of Table 5 with k_h, its head h above the ground
 chang::FinitePile chang_pile(double kh, double h) {
@@ -120,6 +132,12 @@ double fit_kh(double y0, double h) {
 // per seed: the DEM figures and their ratios to Chang (b) with the seed's own h and fitted k_h
 struct SeedFigures {
   std::vector<double> y0s, Ms, zs, Mbs, zbs, rMs, rzs, rMn, rzn, hs, ras;
+  // against Chang (a), JRA α = 1: y0, M_max and its depth ratios; y0 against α = 2 and against the measured soil E
+  std::vector<double> rMa, rza, ras2, rasE;
+};
+// The JRA references of the run: α = 1 and 2 with Table 5's E0, α = 1 with the seed-mean E measured in situ
+struct JraRefs {
+  chang::JraResult a1, a2, measured;
 };
 
 // What a Winkler beam (Chang) leaves out: the DEM's soil also puts a moment on the turning pile
@@ -169,7 +187,8 @@ void soil_moment_rows(Report& rep, const std::string& cn, const std::filesystem:
 
 // One seed's run of case `cn`: its rows (and, for the first seed, the breakdown); its figures into F
 void seed_rows(Report& rep, const std::string& cn, const std::string& sn, bool first, const std::filesystem::path& run_dir,
-               const chang::JraResult& jra, SeedFigures& F) {
+               const JraRefs& refs, SeedFigures& F) {
+  const chang::JraResult& jra = refs.a1;
   const auto [seat, end] = first_last_profile(run_dir / "pile_0.csv");
   const double h = summary_number(run_dir / "summary.json", "pile_ground_below_head_m");
   if (end.M.empty() || seat.M.size() != end.M.size() || !(h >= 0)) {
@@ -193,8 +212,13 @@ void seed_rows(Report& rep, const std::string& cn, const std::string& sn, bool f
   F.rMs.push_back(Mm / eb.M - 1), F.rzs.push_back(xm / eb.x - 1);
   F.rMn.push_back(pk.M_node / eb.M - 1), F.rzn.push_back(pk.z_node / eb.x - 1);
   F.ras.push_back(y0 / a.y_head());
+  F.rMa.push_back(Mm / ea.M), F.rza.push_back(xm / ea.x);
+  F.ras2.push_back(y0 / chang_pile(refs.a2.kh, h).y_head());
+  if (refs.measured.kh > 0) F.rasE.push_back(y0 / chang_pile(refs.measured.kh, h).y_head());
   rep.info(sn, "head above the ground surface h (m)", h);
   rep.info(sn, "head deflection vs Chang JRA (m)", y0, a.y_head());
+  rep.info(sn, "M_max vs Chang JRA (N m/m)", Mm, ea.M);
+  rep.info(sn, "depth of M_max vs Chang JRA (m)", xm, ea.x);
   rep.info(sn, "k_h fitted to the head deflection (N/m3)", khb);
   rep.info(sn, "M_max vs Chang fitted k_h (N m/m)", Mm, eb.M);
   rep.info(sn, "depth of M_max vs Chang fitted k_h (m)", xm, eb.x);
@@ -207,15 +231,13 @@ void seed_rows(Report& rep, const std::string& cn, const std::string& sn, bool f
   rep.info(cn, "M_max incl. the seated moments (N m/m)", end.M[kt]);
   rep.info(cn, "depth of M_max incl. the seated moments (m)", end.d[kt]);
   rep.info(cn, "k_h JRA (N/m3)", jra.kh);
-  rep.info(cn, "M_max vs Chang JRA (N m/m)", Mm, ea.M);
-  rep.info(cn, "depth of M_max vs Chang JRA (m)", xm, ea.x);
   soil_moment_rows(rep, cn, run_dir, khb, b, eb, Mm, xm);
 }
 
-// Over the seeds of case `cn`: mean, sd and standard error, the checks (strict: Cases 3 and 5); returns
-// the seed mean of M_max / Chang fitted − 1
+// Over the seeds of case `cn`: mean, sd and standard error, the checks (strict: Cases 3 and 5, against Chang with
+// the JRA k_h); returns the seed mean of M_max / Chang fitted − 1
 double seed_stat_rows(Report& rep, const std::string& cn, const SeedFigures& F, bool strict) {
-  const auto& [y0s, Ms, zs, Mbs, zbs, rMs, rzs, rMn, rzn, hs, ras] = F;
+  const auto& [y0s, Ms, zs, Mbs, zbs, rMs, rzs, rMn, rzn, hs, ras, rMa, rza, ras2, rasE] = F;
   // over the seeds: mean, sample standard deviation (n − 1) and standard error of the mean
   const std::string an = fmt::format("{}/seeds", cn);
   using coupling::sample_stats;
@@ -227,7 +249,13 @@ double seed_stat_rows(Report& rep, const std::string& cn, const SeedFigures& F, 
   rep.info(an, "h sd over seeds (m)", sh.sd);
   rep.info(an, "head deflection mean (m)", sy.mean);
   rep.info(an, "head deflection sd over seeds (m)", sy.sd);
-  rep.info(an, "head deflection / Chang JRA, seed mean", ra.mean);
+  const auto rMA = sample_stats(rMa), rzA = sample_stats(rza), ra2 = sample_stats(ras2);
+  rep.info(an, "head deflection / Chang JRA: sd over seeds", ra.sd);
+  rep.info(an, "head deflection / Chang JRA: standard error of the mean", ra.se);
+  rep.info(an, "M_max / Chang JRA: standard error of the mean", rMA.se);
+  rep.info(an, "depth of M_max / Chang JRA: standard error of the mean", rzA.se);
+  rep.info(an, "head deflection / Chang JRA alpha = 2 (seismic), seed mean", ra2.mean, 1.0);
+  if (rasE.size() == y0s.size()) rep.info(an, "head deflection / Chang JRA with the soil E measured in situ, seed mean", sample_stats(rasE).mean, 1.0);
   rep.info(an, "M_max mean (N m/m) vs Chang fitted mean", sM.mean, sMb.mean);
   rep.info(an, "M_max sd over seeds (N m/m)", sM.sd);
   rep.info(an, "depth of M_max mean (m) vs Chang fitted mean", sz.mean, szb.mean);
@@ -236,21 +264,80 @@ double seed_stat_rows(Report& rep, const std::string& cn, const SeedFigures& F, 
   rep.info(an, "depth / Chang fitted - 1: standard error of the mean", rz.se);
   rep.info(an, "at the nodes: M_max / Chang fitted, seed mean", 1 + rMN.mean, 1.0);
   rep.info(an, "at the nodes: depth / Chang fitted, seed mean", 1 + rzN.mean, 1.0);
+  // the independent reference: Chang with the JRA k_h of Table 5's soil (E0 = 1e8 Pa, α = 1)
+  const std::string y0q = "head deflection / Chang JRA, seed mean", Mq = "M_max / Chang JRA k_h, seed mean",
+                    zq = "depth of M_max / Chang JRA k_h, seed mean";
   if (strict) {
-    rep.check(an, "M_max / Chang fitted k_h, seed mean", 1 + rM.mean, 1.0, 0.15);
-    rep.check(an, "depth of M_max / Chang fitted k_h, seed mean", 1 + rz.mean, 1.0, 0.15);
+    rep.check(an, y0q, ra.mean, 1.0, 0.15);
+    rep.check(an, Mq, rMA.mean, 1.0, 0.15);
+    rep.check(an, zq, rzA.mean, 1.0, 0.15);
   } else {
-    rep.info(an, "M_max / Chang fitted k_h, seed mean", 1 + rM.mean, 1.0);
-    rep.info(an, "depth of M_max / Chang fitted k_h, seed mean", 1 + rz.mean, 1.0);
+    rep.info(an, y0q, ra.mean, 1.0);
+    rep.info(an, Mq, rMA.mean, 1.0);
+    rep.info(an, zq, rzA.mean, 1.0);
   }
+  // fitted to the DEM's own head deflection: whether the DEM pile bends like a Winkler beam (not a check)
+  rep.info(an, "M_max / Chang fitted k_h, seed mean", 1 + rM.mean, 1.0);
+  rep.info(an, "depth of M_max / Chang fitted k_h, seed mean", 1 + rz.mean, 1.0);
   return rM.mean;
+}
+
+// The settled soil's E in situ on each seed's packing of Case 1 (the soil keys of Cases 1-5 are the same and are
+// packed and settled before any pile or modifier): rows per seed and over the seeds; returns the seed-mean E (Pa)
+double soil_modulus_rows(Report& rep, const std::filesystem::path& file, int K) {
+  const auto base = io::CaseFile::load(file);
+  const long seed0 = io::read_run_specs(base).run.seed;
+  std::vector<double> E, Eu, M, lam, nu;
+  const std::string an = "pile-dem/soil";
+  for (int j = 0; j < K; ++j) {
+    const auto cs = j == 0 ? base : io::CaseFile::load(file, {fmt::format("run.seed={}", seed0 + j)});
+    const SoilModulus s = measure_soil_modulus(cs);
+    const std::string sn = fmt::format("{}/seed{}", an, seed0 + j);
+    if (j == 0) {
+      rep.info(an, "window x from (m)", s.x_lo, s.x_hi);
+      rep.info(an, "window y from (m)", s.y_lo, s.y_hi);
+      rep.info(an, "discs in the box, in the window's x range", static_cast<double>(s.discs), static_cast<double>(s.window_discs));
+    }
+    rep.info(sn, "unbalanced ratio after settling, after the first rest", s.settle_ratio, s.rest_ratio);
+    rep.info(sn, "K0 = sxx/syy before the increment", s.K0);
+    rep.info(sn, "self-weight increment: integral dsyy / syy (gravity +10 %)", s.loading.dsyy_ratio, 0.1);
+    rep.info(sn, "mean vertical strain of the increment", s.loading.strain);
+    rep.info(sn, "loading: constrained modulus M (Pa)", s.loading.M);
+    rep.info(sn, "loading: lambda = dsxx/deps_yy (Pa)", s.loading.lambda);
+    rep.info(sn, "loading: nu", s.loading.nu);
+    rep.info(sn, "loading: E (Pa) vs Table 5", s.loading.E, kE0);
+    rep.info(sn, "unloading: M (Pa)", s.unloading.M);
+    rep.info(sn, "unloading: E (Pa) vs Table 5", s.unloading.E, kE0);
+    rep.info(sn, "unloading: nu", s.unloading.nu);
+    E.push_back(s.loading.E), Eu.push_back(s.unloading.E), M.push_back(s.loading.M), lam.push_back(s.loading.lambda),
+        nu.push_back(s.loading.nu);
+  }
+  using coupling::sample_stats;
+  const auto sE = sample_stats(E), sEu = sample_stats(Eu), sM = sample_stats(M), sl = sample_stats(lam), sn = sample_stats(nu);
+  rep.info(an, "seeds", static_cast<double>(K));
+  rep.info(an, "loading: M seed mean (Pa), sd", sM.mean, sM.sd);
+  rep.info(an, "loading: lambda seed mean (Pa), sd", sl.mean, sl.sd);
+  rep.info(an, "loading: nu seed mean, sd", sn.mean, sn.sd);
+  rep.info(an, "loading: E sd over seeds (Pa), standard error", sE.sd, sE.se);
+  rep.info(an, "unloading: E seed mean (Pa) vs Table 5", sEu.mean, kE0);
+  rep.info(an, "unloading: E sd over seeds (Pa), standard error", sEu.sd, sEu.se);
+  // the soil the JRA reference assumes: Table 5's E, 10 % (the in-situ tolerance of #20 items 1 and 6)
+  rep.check(an, "E of the settled soil in situ (loading), seed mean, vs Table 5 (Pa)", sE.mean, kE0, 0.10);
+  return sE.mean;
 }
 
 void run(Report& rep) {
   const auto out = out_root() / "verification" / "pile_dem";  // under ryudo verify --out
-  const auto jra = chang::jra_kh(1e8, 1.0, kEI, kB, 0.30);
   const int K = seed_count();
   rep.info("pile-dem", "packing seeds per case (ryudo verify --seeds K)", K);
+  JraRefs refs;
+  refs.a1 = chang::jra_kh(kE0, kAlphaStatic, kEI, kB, 0.30);
+  refs.a2 = chang::jra_kh(kE0, kAlphaSeismic, kEI, kB, 0.30);
+  const double E_soil = soil_modulus_rows(rep, project_file("cases/single_pile/case1.toml"), K);
+  if (E_soil > 0) refs.measured = chang::jra_kh(E_soil, kAlphaStatic, kEI, kB, 0.30);
+  rep.info("pile-dem", "k_h JRA: E0 = Table 5's, alpha = 1 (the reference) (N/m3)", refs.a1.kh);
+  rep.info("pile-dem", "k_h JRA: alpha = 2 (seismic) (N/m3)", refs.a2.kh);
+  rep.info("pile-dem", "k_h JRA: alpha = 1, E0 = the soil's E measured in situ (N/m3)", refs.measured.kh);
   double dM4 = NAN, dM5 = NAN;
   // the run folders of this verify, for tools/fig_pile.py (older seed folders may lie beside them)
   std::string manifest = "case,seed,folder\n";
@@ -273,7 +360,7 @@ void run(Report& rep) {
       o.threads = 1;
       coupling::run_case(cs, o);
       manifest += fmt::format("{},{},{}\n", c, seed0 + j, cs.name());
-      seed_rows(rep, cn, fmt::format("{}/seed{}", cn, seed0 + j), j == 0, out / cs.name(), jra, F);
+      seed_rows(rep, cn, fmt::format("{}/seed{}", cn, seed0 + j), j == 0, out / cs.name(), refs, F);
     }
     if (F.y0s.empty()) continue;
     const double rM = seed_stat_rows(rep, cn, F, strict);
