@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "app/commands.hpp"
+#include "app/process_pool.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "coupling/improve.hpp"
@@ -48,15 +49,8 @@ struct Opts {
   bool submit = false;
 } o;
 
-volatile sig_atomic_t g_signal = 0;
-extern "C" void on_signal(int s) { g_signal = s; }
-
-int cores() {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (sched_getaffinity(0, sizeof(set), &set) == 0) return std::max(1, CPU_COUNT(&set));
-  return std::max(1L, sysconf(_SC_NPROCESSORS_ONLN));
-}
+using ryudo::app::build_id;
+using ryudo::app::cores;
 
 fs::path out_root() { return fs::absolute(o.out.empty() ? ryudo::app::default_out_dir() : o.out).lexically_normal(); }
 fs::path sweep_dir(const Sweep& sw) { return out_root() / sw.name; }
@@ -118,22 +112,7 @@ std::vector<Cost> check_rows(const Sweep& sw, int only = -1) {
   return costs;
 }
 
-// ---- the build's identity -----------------------------------------------------------------------
-fs::path self_exe_path() {
-  std::error_code ec;
-  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) throw ryudo::Error(ryudo::ExitCode::bad_input, "cannot find the ryudo executable (/proc/self/exe)");
-  return p;
-}
-
-// The hash of this executable's bytes: a rebuilt ryudo that differs in any byte is another build, an identical
-// copy elsewhere is the same one. Read through /proc/self/exe, so a binary replaced on disk while this sweep runs
-// does not change the identity it records.
-const std::string& build_id() {
-  static const std::string id = ryudo::io::file_hash("/proc/self/exe");
-  return id;
-}
-
+// the build's identity: app::build_id (app/process_pool.hpp), the hash of this executable's bytes
 Sweep load_sweep() {
   Sweep sw = Sweep::load(o.file);
   sw.build = build_id();
@@ -256,53 +235,7 @@ void write_row_json(const fs::path& d, const SweepRow& r, const std::string& sta
 }
 
 // ---- children ----------------------------------------------------------------------------------
-std::string self_exe() { return self_exe_path().string(); }
-
-struct Child {
-  pid_t pid = -1;
-  int row = -1;
-  int lock_fd = -1;
-  std::string mode, start;
-};
-
-// `lock_fd`: the row's lock, kept open in the child (every other descriptor of the sweep is close-on-exec), so
-// the row counts as running until the child has gone, even when the sweep itself was killed
-pid_t spawn(const std::vector<std::string>& args, const fs::path& dir, int lock_fd) {
-  std::vector<char*> argv;
-  std::vector<std::string> a = args;
-  for (auto& s : a) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  const std::string out = (dir / "stdout.txt").string(), err = (dir / "stderr.txt").string();
-  const pid_t parent = getpid();
-  std::fflush(stdout);
-  std::fflush(stderr);
-  const pid_t pid = fork();
-  if (pid < 0) throw ryudo::Error(ryudo::ExitCode::bad_input, "fork failed");
-  if (pid == 0) {
-    // own process group (a terminal's ^C reaches the sweep, which forwards it); dies with the sweep
-    setpgid(0, 0);
-    prctl(PR_SET_PDEATHSIG, SIGTERM);
-    if (getppid() != parent) _exit(143);
-    signal(SIGINT, SIG_DFL);
-    signal(SIGTERM, SIG_DFL);
-    if (lock_fd >= 0) fcntl(lock_fd, F_SETFD, 0);
-    sigset_t none;
-    sigemptyset(&none);
-    sigprocmask(SIG_SETMASK, &none, nullptr);
-    const int fo = open(out.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    const int fe = open(err.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    if (fo < 0 || fe < 0) _exit(126);
-    dup2(fo, 1);
-    dup2(fe, 2);
-    close(fo);
-    close(fe);
-    const int fi = open("/dev/null", O_RDONLY);
-    if (fi >= 0) dup2(fi, 0), close(fi);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  return pid;
-}
+std::string self_exe() { return ryudo::app::self_exe_path().string(); }
 
 int threads_for(const Sweep& sw, int jobs) {
   if (o.threads > 0) return o.threads;
@@ -341,175 +274,178 @@ bool settle_ready(const Sweep& sw, const SweepRow& r) {
 
 void write_manifest(const Sweep& sw) { ryudo::write_file_atomic(sweep_dir(sw) / "manifest.toml", sw.manifest_toml()); }
 
-// Runs the rows in `todo` with a pool of `jobs`; returns the exit code (0 all done, 1 any failed,
-// 128 + signal when interrupted).
-int run_rows(const Sweep& sw, std::vector<int> todo, int jobs) {
-  const int threads = threads_for(sw, jobs);
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = 0;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-  sigaction(SIGHUP, &sa, nullptr);
-  std::vector<Child> running;
+// The bookkeeping of one `sweep run` over its rows (run_rows and its steps).
+struct RowRun {
+  struct Child {
+    int lock_fd = -1;
+    pid_t pid = -1;
+    std::string mode, start;
+  };
+  const Sweep& sw;
+  int threads;
+  ryudo::app::ProcessPool pool;
+  std::map<int, Child> children;          // by row index
+  std::vector<int> todo;
   std::set<int> failed_rows, fresh_rows;  // fresh: its checkpoint was refused on resume, start it again
   std::set<int> straight_rows;            // its settle row finished without a settle checkpoint: pack and settle itself
   int done = 0, failed = 0, skipped = 0, resumed = 0, elsewhere = 0;
+  RowRun(const Sweep& s, std::vector<int> t, int jobs) : sw(s), threads(threads_for(s, jobs)), pool(jobs), todo(std::move(t)) {}
+  void drop(size_t k) { todo.erase(todo.begin() + static_cast<std::ptrdiff_t>(k)); }
+  void fail(size_t k, int row) {
+    ++failed;
+    failed_rows.insert(row);
+    drop(k);
+  }
+};
+
+// A branch row and its settle row's checkpoint_settle.bin: go (there, or the row runs straight: `straight_rows`), wait (the
+// settle row is still to run or running), or given up (failed, removed from todo, the reason printed).
+enum class SettleWait { go, wait, given_up };
+SettleWait wait_for_settle(RowRun& R, size_t k, const SweepRow& r) {
+  const Sweep& sw = R.sw;
+  if (!settle_ready(sw, r) && !R.straight_rows.count(r.index) && row_state(sw, sw.rows[r.branch_of]).state == "done") {
+    // the settle row is done but its checkpoint_settle.bin is gone (removed since): this row packs and
+    // settles itself (a run is reproducible: the same settled state, the same results)
+    fmt::print("  row {} {}: its settle row {} is done but has no checkpoint_settle.bin: running it straight\n", r.index, r.name,
+               r.branch_of);
+    R.straight_rows.insert(r.index);
+  }
+  if (settle_ready(sw, r) || R.straight_rows.count(r.index)) return SettleWait::go;
+  const bool leader_pending = std::find(R.todo.begin(), R.todo.end(), r.branch_of) != R.todo.end() ||
+                              R.pool.running(r.branch_of) || row_state(sw, sw.rows[r.branch_of]).state == "running";
+  if (!leader_pending) {
+    fmt::print("  row {} {}: not started, its settle row {} has no checkpoint_settle.bin (run row {} first)\n", r.index, r.name,
+               r.branch_of, r.branch_of);
+    R.fail(k, r.index);
+    return SettleWait::given_up;
+  }
+  return SettleWait::wait;
+}
+
+// Starts row todo[k] (its lock taken; removed from todo) unless it is done, running elsewhere, or waits for its settle
+// row; returns whether todo[k] was consumed (else the caller looks at todo[k + 1]).
+bool start_row(RowRun& R, size_t k) {
+  const Sweep& sw = R.sw;
+  const SweepRow& r = sw.rows[R.todo[k]];
+  if (r.branch_of >= 0 && R.failed_rows.count(r.branch_of)) {
+    fs::create_directories(row_dir(sw, r));
+    fmt::print("  row {} {}: not started, its settle row {} failed\n", r.index, r.name, r.branch_of);
+    R.fail(k, r.index);
+    return true;
+  }
+  const RowState st = row_state(sw, r);
+  if (st.state == "done" || st.state == "running") {
+    if (st.state == "done") fmt::print("  row {} {}: done before, kept\n", r.index, r.name), ++R.skipped;
+    else fmt::print("  row {} {}: running elsewhere ({}), left to it\n", r.index, r.name, st.detail), ++R.elsewhere;
+    R.drop(k);
+    return true;
+  }
+  const SettleWait w = wait_for_settle(R, k, r);
+  if (w != SettleWait::go) return w == SettleWait::given_up;
+  const fs::path d = row_dir(sw, r);
+  fs::create_directories(d);
+  const int fd = open((d / ".sweep.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0 || flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    if (fd >= 0) close(fd);
+    fmt::print("  row {} {}: running elsewhere, left to it\n", r.index, r.name);
+    ++R.elsewhere;
+    R.drop(k);
+    return true;
+  }
+  RowRun::Child c;
+  c.lock_fd = fd;
+  c.start = now_utc();
+  const auto argv = row_argv(sw, r, R.threads, st, R.fresh_rows.count(r.index) > 0, R.straight_rows.count(r.index) > 0, c.mode);
+  if (c.mode == "resume") ++R.resumed;
+  // a summary left by another build or case must not stand for this run's if the run stops before it clears it
+  else fs::remove(d / "summary.json");
+  std::string line = fmt::format("--- {} sweep {} row {}:", c.start, sw.name, r.index);
+  for (const auto& a : argv) line += " " + a;
+  line += "\n";
+  for (const char* f : {"stdout.txt", "stderr.txt"}) {
+    const int fo = open((d / f).c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (fo >= 0) {
+      ssize_t w = write(fo, line.data(), line.size());
+      (void)w;
+      close(fo);
+    }
+  }
+  // the row's lock stays open in the child (every other descriptor of the sweep is close-on-exec), so the row counts
+  // as running until the child has gone, even when the sweep itself was killed
+  c.pid = R.pool.start(r.index, argv, d / "stdout.txt", d / "stderr.txt", fd);
+  write_row_json(d, r, "running", c.mode, c.pid, -1, 0, c.start);
+  fmt::print("  row {} {}: started ({}{})\n", r.index, r.name, c.mode,
+             c.mode == "resume"   ? " from " + st.checkpoint.filename().string()
+             : c.mode == "branch" ? " from row " + std::to_string(r.branch_of) + "'s settled state"
+                                  : std::string());
+  std::fflush(stdout);
+  R.children[r.index] = c;
+  R.drop(k);
+  return true;
+}
+
+// Records the rows whose children ended; returns whether any did.
+bool reap_rows(RowRun& R) {
+  const auto ended = R.pool.reap();
+  for (const auto& f : ended) {
+    const RowRun::Child c = R.children.at(f.tag);
+    R.children.erase(f.tag);
+    const SweepRow& r = R.sw.rows[f.tag];
+    const fs::path d = row_dir(R.sw, r);
+    const bool ok = f.rc == 0 && fs::exists(d / "summary.json");
+    const std::string state = ok ? "done" : f.sig ? "interrupted" : "failed";
+    write_row_json(d, r, state, c.mode, c.pid, f.rc, f.sig, c.start);
+    flock(c.lock_fd, LOCK_UN);
+    close(c.lock_fd);
+    if (c.mode == "resume" && f.rc == 2 && !R.fresh_rows.count(r.index)) {
+      // the checkpoint was refused (stderr.txt says why): the row starts again; a run is reproducible,
+      // so its results are the same
+      fmt::print("  row {} {}: its checkpoint was refused on resume (see {}); starting the row again\n", r.index, r.name,
+                 (d / "stderr.txt").string());
+      R.fresh_rows.insert(r.index);
+      R.todo.insert(R.todo.begin(), r.index);
+      --R.resumed;
+      continue;
+    }
+    if (ok) ++R.done;
+    else ++R.failed, R.failed_rows.insert(r.index);
+    fmt::print("  row {} {}: {}{}\n", r.index, r.name, state,
+               ok ? std::string() : f.sig ? fmt::format(" (signal {})", f.sig) : fmt::format(" (exit {}; see {})", f.rc, (d / "stderr.txt").string()));
+    std::fflush(stdout);
+  }
+  return !ended.empty();
+}
+
+// Runs the rows in `todo` with a pool of `jobs`; returns the exit code (0 all done, 1 any failed,
+// 128 + signal when interrupted).
+int run_rows(const Sweep& sw, std::vector<int> todo, int jobs) {
+  ryudo::app::catch_stop_signals();
   // settle rows first, then the branches (by index within each)
   std::stable_sort(todo.begin(), todo.end(), [&](int a, int b) { return (sw.rows[a].branch_of >= 0) < (sw.rows[b].branch_of >= 0); });
-  fmt::print("sweep {}: {} row(s) to look at, {} at a time, {} thread(s) each; results in {}\n", sw.name, todo.size(), jobs, threads,
+  RowRun R(sw, std::move(todo), jobs);
+  fmt::print("sweep {}: {} row(s) to look at, {} at a time, {} thread(s) each; results in {}\n", sw.name, R.todo.size(), jobs, R.threads,
              sweep_dir(sw).string());
   std::fflush(stdout);
-  while (!todo.empty() || !running.empty()) {
-    if (g_signal) break;
-    // start what may start
-    for (size_t k = 0; k < todo.size() && static_cast<int>(running.size()) < jobs;) {
-      const SweepRow& r = sw.rows[todo[k]];
-      if (r.branch_of >= 0 && failed_rows.count(r.branch_of)) {
-        const fs::path d = row_dir(sw, r);
-        fs::create_directories(d);
-        fmt::print("  row {} {}: not started, its settle row {} failed\n", r.index, r.name, r.branch_of);
-        ++failed;
-        failed_rows.insert(r.index);
-        todo.erase(todo.begin() + k);
-        continue;
-      }
-      const RowState st = row_state(sw, r);
-      if (st.state == "done") {
-        fmt::print("  row {} {}: done before, kept\n", r.index, r.name);
-        ++skipped;
-        todo.erase(todo.begin() + k);
-        continue;
-      }
-      if (st.state == "running") {
-        fmt::print("  row {} {}: running elsewhere ({}), left to it\n", r.index, r.name, st.detail);
-        ++elsewhere;
-        todo.erase(todo.begin() + k);
-        continue;
-      }
-      if (!settle_ready(sw, r) && !straight_rows.count(r.index) && row_state(sw, sw.rows[r.branch_of]).state == "done") {
-        // the settle row is done but its checkpoint_settle.bin is gone (removed since): this row packs and
-        // settles itself (a run is reproducible: the same settled state, the same results)
-        fmt::print("  row {} {}: its settle row {} is done but has no checkpoint_settle.bin: running it straight\n", r.index, r.name,
-                   r.branch_of);
-        straight_rows.insert(r.index);
-      }
-      if (!settle_ready(sw, r) && !straight_rows.count(r.index)) {
-        const bool leader_pending =
-            std::find(todo.begin(), todo.end(), r.branch_of) != todo.end() ||
-            std::any_of(running.begin(), running.end(), [&](const Child& c) { return c.row == r.branch_of; }) ||
-            row_state(sw, sw.rows[r.branch_of]).state == "running";
-        if (!leader_pending) {
-          fmt::print("  row {} {}: not started, its settle row {} has no checkpoint_settle.bin (run row {} first)\n", r.index, r.name,
-                     r.branch_of, r.branch_of);
-          ++failed;
-          failed_rows.insert(r.index);
-          todo.erase(todo.begin() + k);
-          continue;
-        }
-        ++k;  // wait for the settle row
-        continue;
-      }
-      const fs::path d = row_dir(sw, r);
-      fs::create_directories(d);
-      const int fd = open((d / ".sweep.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-      if (fd < 0 || flock(fd, LOCK_EX | LOCK_NB) != 0) {
-        if (fd >= 0) close(fd);
-        fmt::print("  row {} {}: running elsewhere, left to it\n", r.index, r.name);
-        ++elsewhere;
-        todo.erase(todo.begin() + k);
-        continue;
-      }
-      Child c;
-      c.row = r.index;
-      c.lock_fd = fd;
-      c.start = now_utc();
-      const auto argv = row_argv(sw, r, threads, st, fresh_rows.count(r.index) > 0, straight_rows.count(r.index) > 0, c.mode);
-      if (c.mode == "resume") ++resumed;
-      // a summary left by another build or case must not stand for this run's if the run stops before it clears it
-      else fs::remove(d / "summary.json");
-      {
-        std::string line = fmt::format("--- {} sweep {} row {}:", c.start, sw.name, r.index);
-        for (const auto& a : argv) line += " " + a;
-        line += "\n";
-        for (const char* f : {"stdout.txt", "stderr.txt"}) {
-          const int fo = open((d / f).c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-          if (fo >= 0) {
-            ssize_t w = write(fo, line.data(), line.size());
-            (void)w;
-            close(fo);
-          }
-        }
-      }
-      c.pid = spawn(argv, d, fd);
-      write_row_json(d, r, "running", c.mode, c.pid, -1, 0, c.start);
-      fmt::print("  row {} {}: started ({}{})\n", r.index, r.name, c.mode,
-                 c.mode == "resume" ? " from " + st.checkpoint.filename().string()
-                 : c.mode == "branch" ? " from row " + std::to_string(r.branch_of) + "'s settled state"
-                                      : std::string());
-      std::fflush(stdout);
-      running.push_back(c);
-      todo.erase(todo.begin() + k);
-    }
-    // reap
-    bool reaped = false;
-    for (size_t k = 0; k < running.size();) {
-      int st = 0;
-      const pid_t p = waitpid(running[k].pid, &st, WNOHANG);
-      if (p != running[k].pid) {
-        ++k;
-        continue;
-      }
-      reaped = true;
-      const Child c = running[k];
-      running.erase(running.begin() + k);
-      const SweepRow& r = sw.rows[c.row];
-      const fs::path d = row_dir(sw, r);
-      const int rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-      const int sig = WIFSIGNALED(st) ? WTERMSIG(st) : 0;
-      const bool ok = rc == 0 && fs::exists(d / "summary.json");
-      const std::string state = ok ? "done" : sig ? "interrupted" : "failed";
-      write_row_json(d, r, state, c.mode, c.pid, rc, sig, c.start);
-      flock(c.lock_fd, LOCK_UN);
-      close(c.lock_fd);
-      if (c.mode == "resume" && rc == 2 && !fresh_rows.count(r.index)) {
-        // the checkpoint was refused (stderr.txt says why): the row starts again; a run is reproducible,
-        // so its results are the same
-        fmt::print("  row {} {}: its checkpoint was refused on resume (see {}); starting the row again\n", r.index, r.name,
-                   (d / "stderr.txt").string());
-        fresh_rows.insert(r.index);
-        todo.insert(todo.begin(), r.index);
-        --resumed;
-        continue;
-      }
-      if (ok) ++done;
-      else ++failed, failed_rows.insert(r.index);
-      fmt::print("  row {} {}: {}{}\n", r.index, r.name, state,
-                 ok ? std::string() : sig ? fmt::format(" (signal {})", sig) : fmt::format(" (exit {}; see {})", rc, (d / "stderr.txt").string()));
-      std::fflush(stdout);
-    }
-    if (!reaped && (!running.empty() || !todo.empty())) std::this_thread::sleep_for(std::chrono::milliseconds(40));
+  while (!R.todo.empty() || !R.pool.empty()) {
+    if (ryudo::app::caught_signal()) break;
+    for (size_t k = 0; k < R.todo.size() && R.pool.can_start();)
+      if (!start_row(R, k)) ++k;
+    if (!reap_rows(R) && (!R.pool.empty() || !R.todo.empty())) ryudo::app::ProcessPool::nap();
   }
-  if (g_signal) {
-    const int s = g_signal;
-    fmt::print("sweep {}: signal {}: forwarded to {} running row(s)\n", sw.name, s, running.size());
-    for (const auto& c : running) kill(c.pid, s);
-    for (const auto& c : running) {
-      int st = 0;
-      while (waitpid(c.pid, &st, 0) < 0 && errno == EINTR) {
-      }
-      const SweepRow& r = sw.rows[c.row];
-      write_row_json(row_dir(sw, r), r, "interrupted", c.mode, c.pid, WIFEXITED(st) ? WEXITSTATUS(st) : -1,
-                     WIFSIGNALED(st) ? WTERMSIG(st) : 0, c.start);
+  if (const int s = ryudo::app::caught_signal()) {
+    fmt::print("sweep {}: signal {}: forwarded to {} running row(s)\n", sw.name, s, R.pool.size());
+    for (const auto& f : R.pool.stop_all(s)) {
+      const RowRun::Child& c = R.children.at(f.tag);
+      const SweepRow& r = sw.rows[f.tag];
+      write_row_json(row_dir(sw, r), r, "interrupted", c.mode, c.pid, f.rc, f.sig, c.start);
       close(c.lock_fd);
     }
     fmt::print("sweep {}: interrupted; `ryudo sweep run` again resumes the interrupted rows from their last checkpoints\n", sw.name);
     return 128 + s;
   }
-  fmt::print("sweep {}: {} run now, {} done before, {} resumed, {} failed{}\n", sw.name, done, skipped, resumed, failed,
-             elsewhere ? fmt::format(", {} running elsewhere (see ryudo sweep status)", elsewhere) : std::string());
-  return failed ? 1 : 0;
+  fmt::print("sweep {}: {} run now, {} done before, {} resumed, {} failed{}\n", sw.name, R.done, R.skipped, R.resumed, R.failed,
+             R.elsewhere ? fmt::format(", {} running elsewhere (see ryudo sweep status)", R.elsewhere) : std::string());
+  return R.failed ? 1 : 0;
 }
 
 // ---- commands ----------------------------------------------------------------------------------
