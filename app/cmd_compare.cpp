@@ -213,22 +213,31 @@ std::string seeds_needed(double d, const std::function<double(int)>& half_width)
   return ">100000";
 }
 
-int seed_statistics(const std::vector<Rec>& runs, const std::string& prefix) {
-  // groups in order of first appearance
+// The runs grouped by everything but the seed, groups in order of first appearance; labels (a second group with the same
+// label, e.g. another build's rows: "#2", ...).
+struct Groups {
   std::vector<std::string> order;
-  std::map<std::string, std::vector<const Rec*>> groups;
-  std::map<std::string, std::string> label_of;
+  std::map<std::string, std::vector<const Rec*>> runs;
+  std::map<std::string, std::string> label;
+};
+Groups group_runs(const std::vector<Rec>& runs) {
+  Groups G;
   std::map<std::string, int> label_count;
   for (const auto& r : runs) {
-    if (!groups.count(r.group_key)) {
-      order.push_back(r.group_key);
+    if (!G.runs.count(r.group_key)) {
+      G.order.push_back(r.group_key);
       std::string l = r.group;
       if (label_count[l]++) l += fmt::format("#{}", label_count[r.group]);
-      label_of[r.group_key] = l;
+      G.label[r.group_key] = l;
     }
-    groups[r.group_key].push_back(&r);
+    G.runs[r.group_key].push_back(&r);
   }
-  // metrics: the primary ones present, then the other numeric keys that vary between runs
+  return G;
+}
+
+// The metrics: the primary ones present, then the other numeric keys that vary between runs (every piles.* and
+// utilisation.* key); `constant`: the numeric keys equal in every run (left out).
+std::vector<std::string> pick_metrics(const std::vector<Rec>& runs, std::vector<std::string>& constant) {
   std::vector<std::string> metrics;
   std::set<std::string> all;
   for (const auto& r : runs)
@@ -236,7 +245,6 @@ int seed_statistics(const std::vector<Rec>& runs, const std::string& prefix) {
       if (num(r, k)) all.insert(k);
   for (const auto& k : kPrimary)
     if (all.count(k)) metrics.push_back(k);
-  std::vector<std::string> constant;
   for (const auto& k : all) {
     if (std::find(kPrimary.begin(), kPrimary.end(), k) != kPrimary.end() || skipped_key(k)) continue;
     if (k.rfind("piles.", 0) == 0 || k.rfind("utilisation.", 0) == 0) {
@@ -249,46 +257,47 @@ int seed_statistics(const std::vector<Rec>& runs, const std::string& prefix) {
     if (vals.size() > 1) metrics.push_back(k);
     else constant.push_back(k);
   }
-  std::string ref = order.front();
-  if (!o.reference.empty()) {
-    auto it = std::find_if(order.begin(), order.end(), [&](const std::string& g) { return label_of[g] == o.reference; });
-    if (it == order.end()) {
-      std::string have;
-      for (auto& g : order) have += (have.empty() ? "" : ", ") + label_of[g];
-      throw ryudo::InputError("", "--reference", "no group named '" + o.reference + "'", "one of: " + have);
-    }
-    ref = *it;
-  }
+  return metrics;
+}
 
-  std::string csv = "group,metric,n,mean,sd,se,t975,ci95_lo,ci95_hi,seeds,values\n";
-  std::string md;
-  md += "## Seed statistics\n\n";
-  {  // sweep rows of more than one build of ryudo: each build's rows are groups of their own
-    std::set<std::string> builds;
-    for (const auto& r : runs)
-      if (r.sweep_row) builds.insert(r.build.empty() ? "not recorded" : r.build.substr(0, 16));
-    if (builds.size() > 1) {
-      std::string list;
-      for (const auto& b : builds) list += (list.empty() ? "" : ", ") + b;
-      const std::string line = fmt::format("the sweep rows come from {} builds of ryudo ({}): a group's rows of another build are a group "
-                                           "of their own (label #2, ...); rerun the sweep with one build to pool them",
-                                           builds.size(), list);
-      fmt::print(stderr, "compare: {}\n", line);
-      md += "**Note:** " + line + ".\n\n";
-    }
+// The reference group: --reference by label, else the first.
+std::string reference_group(const Groups& G) {
+  if (o.reference.empty()) return G.order.front();
+  auto it = std::find_if(G.order.begin(), G.order.end(), [&](const std::string& g) { return G.label.at(g) == o.reference; });
+  if (it == G.order.end()) {
+    std::string have;
+    for (auto& g : G.order) have += (have.empty() ? "" : ", ") + G.label.at(g);
+    throw ryudo::InputError("", "--reference", "no group named '" + o.reference + "'", "one of: " + have);
   }
-  md += "Runs grouped by everything but the packing seed (their resolved case without run.name, run.seed, run.threads); per group\n"
-        "the mean, the sample sd, se = sd/√n and the 95 % Student-t interval mean ± t(0.975, n−1)·se (with 3 seeds t = 4.30, so the\n"
-        "interval is ±2.48 sd).\n\n";
-  md += "| group | seeds | metric | n | mean | sd | se | 95 % interval |\n|---|---|---|---|---|---|---|---|\n";
+  return *it;
+}
+
+// Sweep rows of more than one build of ryudo: each build's rows are groups of their own; the note (stderr and markdown).
+std::string builds_note(const std::vector<Rec>& runs) {
+  std::set<std::string> builds;
+  for (const auto& r : runs)
+    if (r.sweep_row) builds.insert(r.build.empty() ? "not recorded" : r.build.substr(0, 16));
+  if (builds.size() <= 1) return "";
+  std::string list;
+  for (const auto& b : builds) list += (list.empty() ? "" : ", ") + b;
+  const std::string line = fmt::format("the sweep rows come from {} builds of ryudo ({}): a group's rows of another build are a group "
+                                       "of their own (label #2, ...); rerun the sweep with one build to pool them",
+                                       builds.size(), list);
+  fmt::print(stderr, "compare: {}\n", line);
+  return "**Note:** " + line + ".\n\n";
+}
+
+// Per group and metric n, mean, sd, se, the 95 % interval: `csv` and `md` rows; the statistics by (group, metric).
+std::map<std::pair<std::string, std::string>, Stat> group_stats(const Groups& G, const std::vector<std::string>& metrics,
+                                                                std::string& csv, std::string& md) {
   std::map<std::pair<std::string, std::string>, Stat> st;
-  for (const auto& g : order) {
+  for (const auto& g : G.order) {
     std::string seeds;
-    for (const Rec* r : groups[g]) seeds += (seeds.empty() ? "" : ";") + (r->seed ? std::to_string(*r->seed) : std::string("?"));
+    for (const Rec* r : G.runs.at(g)) seeds += (seeds.empty() ? "" : ";") + (r->seed ? std::to_string(*r->seed) : std::string("?"));
     for (const auto& m : metrics) {
       std::vector<double> v;
       std::string vs;
-      for (const Rec* r : groups[g])
+      for (const Rec* r : G.runs.at(g))
         if (auto x = num(*r, m)) {
           v.push_back(*x);
           vs += (vs.empty() ? "" : ";") + fmt::format("{:.10g}", *x);
@@ -296,92 +305,129 @@ int seed_statistics(const std::vector<Rec>& runs, const std::string& prefix) {
       if (v.empty()) continue;
       const Stat s = stat_of(v);
       st[{g, m}] = s;
-      csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", csvq(label_of[g]), csvq(m), s.n, g10(s.mean), g10(s.sd), g10(s.se),
-                         g10(s.t), g10(s.lo), g10(s.hi), seeds, vs);
-      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |\n", label_of[g], seeds, m, s.n, g6(s.mean), s.n > 1 ? g6(s.sd) : "–",
+      const std::string& l = G.label.at(g);
+      csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", csvq(l), csvq(m), s.n, g10(s.mean), g10(s.sd), g10(s.se), g10(s.t),
+                         g10(s.lo), g10(s.hi), seeds, vs);
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |\n", l, seeds, m, s.n, g6(s.mean), s.n > 1 ? g6(s.sd) : "–",
                         s.n > 1 ? g6(s.se) : "–", s.n > 1 ? fmt::format("[{}, {}]", g6(s.lo), g6(s.hi)) : "one seed: no interval");
     }
   }
-  // classes: tallies
+  return st;
+}
+
+// The Table 4 classes (string keys) tallied per group: markdown rows.
+std::string class_tallies(const std::vector<Rec>& runs, const Groups& G) {
   std::string cls;
   for (const auto& k : kClasses) {
     bool any = false;
     for (const auto& r : runs) any |= r.s.count(k) && std::holds_alternative<std::string>(r.s.at(k));
     if (!any) continue;
-    for (const auto& g : order) {
+    for (const auto& g : G.order) {
       std::map<std::string, int> tally;
-      for (const Rec* r : groups[g])
+      for (const Rec* r : G.runs.at(g))
         if (auto it = r->s.find(k); it != r->s.end() && std::holds_alternative<std::string>(it->second)) ++tally[std::get<std::string>(it->second)];
       std::string t;
-      for (const auto& [c, n] : tally) t += (t.empty() ? "" : "; ") + fmt::format("{}: {} of {}", c, n, groups[g].size());
-      cls += fmt::format("| {} | {} | {} |\n", label_of[g], k, t);
+      for (const auto& [c, n] : tally) t += (t.empty() ? "" : "; ") + fmt::format("{}: {} of {}", c, n, G.runs.at(g).size());
+      cls += fmt::format("| {} | {} | {} |\n", G.label.at(g), k, t);
     }
   }
+  return cls;
+}
+
+// One group's difference from the reference over one metric.
+struct Diff {
+  double diff = NAN, se = NAN, df = NAN, t = NAN;
+  int n = 0, nr = 0;
+  std::string needed;
+};
+// Paired by seed: the mean of the per-seed differences (`common` seeds, runs by seed in `a` (reference) and `b`); false when
+// fewer than two seeds have the metric in both.
+bool paired_diff(const std::map<long, const Rec*>& a, const std::map<long, const Rec*>& b, const std::vector<long>& common,
+                 const std::string& m, Diff& D) {
+  std::vector<double> d;
+  for (long s : common) {
+    auto x = num(*b.at(s), m), y = num(*a.at(s), m);
+    if (x && y) d.push_back(*x - *y);
+  }
+  if (d.size() < 2) return false;
+  const Stat sd = stat_of(d);
+  D.diff = sd.mean, D.se = sd.se, D.df = sd.n - 1, D.t = sd.t, D.n = D.nr = sd.n;
+  D.needed = seeds_needed(D.diff, [&](int k) { return t975(k - 1) * sd.sd / std::sqrt(static_cast<double>(k)); });
+  return true;
+}
+// Unpaired: Welch's interval from the two groups' statistics; false when either has fewer than two runs.
+bool welch_diff(const Stat& sa, const Stat& sb, Diff& D) {
+  if (sa.n < 2 || sb.n < 2) return false;
+  const double va = sa.sd * sa.sd / sa.n, vb = sb.sd * sb.sd / sb.n;
+  D.diff = sb.mean - sa.mean, D.se = std::sqrt(va + vb), D.n = sb.n, D.nr = sa.n;
+  D.df = va + vb > 0 ? (va + vb) * (va + vb) / (va * va / (sa.n - 1) + vb * vb / (sb.n - 1)) : sa.n + sb.n - 2;
+  D.t = t975(D.df);
+  const double s2 = sa.sd * sa.sd + sb.sd * sb.sd, s4 = std::pow(sa.sd, 4) + std::pow(sb.sd, 4);
+  D.needed = seeds_needed(D.diff, [&](int k) {
+    const double dfk = s4 > 0 ? s2 * s2 * (k - 1) / s4 : 2.0 * k - 2;
+    return t975(dfk) * std::sqrt(s2 / k);
+  });
+  return true;
+}
+
+// Every group against the reference `ref`, per metric: `dcsv` and `dmd` rows. Paired where every common seed has one run in
+// each group and the two start from the same settled state, else Welch.
+void differences(const Groups& G, const std::string& ref, const std::vector<std::string>& metrics,
+                 const std::map<std::pair<std::string, std::string>, Stat>& st, std::string& dcsv, std::string& dmd) {
+  for (const auto& g : G.order) {
+    if (g == ref) continue;
+    std::map<long, const Rec*> a, b;
+    bool dup = false;
+    for (const Rec* r : G.runs.at(ref))
+      if (r->seed) dup |= !a.emplace(*r->seed, r).second;
+    for (const Rec* r : G.runs.at(g))
+      if (r->seed) dup |= !b.emplace(*r->seed, r).second;
+    std::vector<long> common;
+    for (const auto& [s, r] : a)
+      if (b.count(s)) common.push_back(s);
+    bool paired = !dup && common.size() >= 2 && common.size() == G.runs.at(g).size() && common.size() == G.runs.at(ref).size();
+    for (long s : common) paired = paired && a[s]->settle_id == b[s]->settle_id;
+    const std::string &lg = G.label.at(g), &lr = G.label.at(ref);
+    for (const auto& m : metrics) {
+      Diff D;
+      if (paired ? !paired_diff(a, b, common, m, D)
+                 : !st.count({g, m}) || !st.count({ref, m}) || !welch_diff(st.at({ref, m}), st.at({g, m}), D))
+        continue;
+      const double lo = D.diff - D.t * D.se, hi = D.diff + D.t * D.se;
+      const bool exceeds = lo > 0 || hi < 0;
+      dcsv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csvq(lg), csvq(lr), csvq(m), paired ? "paired" : "welch", D.n,
+                          D.nr, g10(D.diff), g10(D.se), g10(D.df), g10(D.t), g10(lo), g10(hi), exceeds ? "yes" : "no", D.needed);
+      dmd += fmt::format("| {} − {} | {} | {} | {} | [{}, {}] | {} | {} |\n", lg, lr, m,
+                         paired ? fmt::format("paired, {} seeds", D.n) : fmt::format("Welch, {} + {} seeds, df {:.3g}", D.n, D.nr, D.df),
+                         g6(D.diff), g6(lo), g6(hi), exceeds ? "**yes**" : "no", D.needed.empty() ? "–" : D.needed);
+    }
+  }
+}
+
+int seed_statistics(const std::vector<Rec>& runs, const std::string& prefix) {
+  const Groups G = group_runs(runs);
+  std::vector<std::string> constant;
+  const std::vector<std::string> metrics = pick_metrics(runs, constant);
+  const std::string ref = reference_group(G);
+  std::string csv = "group,metric,n,mean,sd,se,t975,ci95_lo,ci95_hi,seeds,values\n";
+  std::string md = "## Seed statistics\n\n" + builds_note(runs);
+  md += "Runs grouped by everything but the packing seed (their resolved case without run.name, run.seed, run.threads); per group\n"
+        "the mean, the sample sd, se = sd/√n and the 95 % Student-t interval mean ± t(0.975, n−1)·se (with 3 seeds t = 4.30, so the\n"
+        "interval is ±2.48 sd).\n\n";
+  md += "| group | seeds | metric | n | mean | sd | se | 95 % interval |\n|---|---|---|---|---|---|---|---|\n";
+  const auto st = group_stats(G, metrics, csv, md);
+  const std::string cls = class_tallies(runs, G);
   if (!cls.empty()) md += "\n| group | class | runs per class |\n|---|---|---|\n" + cls;
   if (!constant.empty()) {
     md += "\nThe same in every run (left out):";
     for (const auto& k : constant) md += " " + k;
     md += "\n";
   }
-
-  // differences against the reference group
   std::string dcsv = "group,reference,metric,pairing,n,n_ref,difference,se,df,t975,ci95_lo,ci95_hi,exceeds_scatter,seeds_needed\n";
   std::string dmd;
-  for (const auto& g : order) {
-    if (g == ref) continue;
-    // paired: every common seed has one run in each group, and the two start from the same settled state
-    std::map<long, const Rec*> a, b;
-    bool dup = false;
-    for (const Rec* r : groups[ref])
-      if (r->seed) dup |= !a.emplace(*r->seed, r).second;
-    for (const Rec* r : groups[g])
-      if (r->seed) dup |= !b.emplace(*r->seed, r).second;
-    std::vector<long> common;
-    for (const auto& [s, r] : a)
-      if (b.count(s)) common.push_back(s);
-    bool paired = !dup && common.size() >= 2 && common.size() == groups[g].size() && common.size() == groups[ref].size();
-    for (long s : common) paired = paired && a[s]->settle_id == b[s]->settle_id;
-    for (const auto& m : metrics) {
-      double diff = NAN, se = NAN, df = NAN, t = NAN;
-      int n = 0, nr = 0;
-      std::string needed;
-      if (paired) {
-        std::vector<double> d;
-        for (long s : common) {
-          auto x = num(*b[s], m), y = num(*a[s], m);
-          if (x && y) d.push_back(*x - *y);
-        }
-        if (d.size() < 2) continue;
-        const Stat sd = stat_of(d);
-        diff = sd.mean, se = sd.se, df = sd.n - 1, t = sd.t, n = nr = sd.n;
-        needed = seeds_needed(diff, [&](int k) { return t975(k - 1) * sd.sd / std::sqrt(static_cast<double>(k)); });
-      } else {
-        if (!st.count({g, m}) || !st.count({ref, m})) continue;
-        const Stat& sb = st[{g, m}];
-        const Stat& sa = st[{ref, m}];
-        if (sa.n < 2 || sb.n < 2) continue;
-        const double va = sa.sd * sa.sd / sa.n, vb = sb.sd * sb.sd / sb.n;
-        diff = sb.mean - sa.mean, se = std::sqrt(va + vb), n = sb.n, nr = sa.n;
-        df = va + vb > 0 ? (va + vb) * (va + vb) / (va * va / (sa.n - 1) + vb * vb / (sb.n - 1)) : sa.n + sb.n - 2;
-        t = t975(df);
-        const double s2 = sa.sd * sa.sd + sb.sd * sb.sd, s4 = std::pow(sa.sd, 4) + std::pow(sb.sd, 4);
-        needed = seeds_needed(diff, [&](int k) {
-          const double dfk = s4 > 0 ? s2 * s2 * (k - 1) / s4 : 2.0 * k - 2;
-          return t975(dfk) * std::sqrt(s2 / k);
-        });
-      }
-      const double lo = diff - t * se, hi = diff + t * se;
-      const bool exceeds = lo > 0 || hi < 0;
-      dcsv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csvq(label_of[g]), csvq(label_of[ref]), csvq(m),
-                          paired ? "paired" : "welch", n, nr, g10(diff), g10(se), g10(df), g10(t), g10(lo), g10(hi), exceeds ? "yes" : "no",
-                          needed);
-      dmd += fmt::format("| {} − {} | {} | {} | {} | [{}, {}] | {} | {} |\n", label_of[g], label_of[ref], m,
-                         paired ? fmt::format("paired, {} seeds", n) : fmt::format("Welch, {} + {} seeds, df {:.3g}", n, nr, df), g6(diff),
-                         g6(lo), g6(hi), exceeds ? "**yes**" : "no", needed.empty() ? "–" : needed);
-    }
-  }
+  differences(G, ref, metrics, st, dcsv, dmd);
   if (!dmd.empty()) {
-    md += "\n### Differences against " + label_of[ref] +
+    md += "\n### Differences against " + G.label.at(ref) +
           "\n\nPaired by seed where both runs of every seed start from the same settled state (one branched from the other's\n"
           "checkpoint_settle.bin, or both from the same), else Welch's unpaired interval. *Exceeds scatter*: the 95 % interval\n"
           "excludes 0. *Seeds needed*: the fewest seeds per group at which a difference of the size seen would have a 95 %\n"
