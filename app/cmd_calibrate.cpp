@@ -16,7 +16,9 @@
 #include <fstream>
 #include <iterator>
 
+#include "app/calibrate_seeds.hpp"
 #include "app/commands.hpp"
+#include "app/process_pool.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
@@ -50,6 +52,8 @@ struct Opts {
   std::string case_stage = "all";
   int alpha_seeds = 20;         // --case: seeds 1…N of the cyclic tests at R_L20 (the same for every α)
   double N_se_max = 2.0;        // --case: the largest standard error of the seed-mean N_L that passes (cycles)
+  int jobs = 1;                 // --case: the α stage's seeds at once, each in a child process (app/calibrate_seeds.hpp)
+  std::string seed_cache;       // --case: the α stage's per-seed result cache (default <out>/calibrate/seed_cache)
 };
 Opts o;
 
@@ -377,7 +381,8 @@ std::string seed_line(const std::vector<CyclicResult>& runs, const SeedStats& st
 
 // The α stage: the cyclic test at `csr` (R_L20) from α0 to N_L = N20 ± N_tol over packing seeds spec.seed … + seeds − 1 (the
 // same seeds for every α), printed run by run, then the result table.
-AlphaDemResult alpha_stage(const SimpleShearCase& c, double alpha0, double beta, double kappa, int seeds, double csr) {
+AlphaDemResult alpha_stage(const SimpleShearCase& c, double alpha0, double beta, double kappa, int seeds, double csr,
+                           const SeedRunner& run_seeds = {}) {
   const std::string seed_list =
       seeds == 1 ? fmt::format("seed {}", c.spec.seed)
                    : fmt::format("seeds {}–{} (mean N_L; a seed not liquefied in {} cycles counts at the cap)", c.spec.seed,
@@ -396,7 +401,7 @@ AlphaDemResult alpha_stage(const SimpleShearCase& c, double alpha0, double beta,
                    s.criterion, s.half_cycles, s.sim_s, s.wall_s, seeds > 1 ? seed_line(s.runs, s.stats, c.max_cycles) : "");
         std::fflush(stdout);
       },
-      seeds);
+      seeds, run_seeds);
   fmt::print("α = {} (full precision)\n", exact_number(ad.alpha));
   fmt::print("{:<28} {:>10} {:>10} {:>8} {:>10} {}\n", "quantity", "measured", "target", "error", "tolerance", "status");
   fmt::print("{:<28} {:>10.4g} {:>10g} {:>+8.3g} {:>10g} {}\n",
@@ -432,24 +437,43 @@ bool case_alpha_stage(const ryudo::io::ElementMaterial& em, const ryudo::io::Lay
     else set.emplace_back(v.key, v.value);
   }
   const double alpha0 = o.alpha_start > 0 ? o.alpha_start : alpha_entry ? *alpha_entry : em.alpha.value_or(0.3);
-  const std::string src = o.case_file + " [materials." + o.name + "] (calibrate --case, α stage)";
-  SimpleShearCase c = case_cyclic_element(lm, em, src, o.element_width, set, alpha0, kCaseCyclicHz, o.dem_cycles);
-  c.spec.threads = o.threads;
-  c.spec.seed = 1;
+  // the seeds run in child processes (-j at a time) and are cached per seed (app/calibrate_seeds.hpp)
+  ryudo::app::AlphaSeedTask task;
+  task.case_file = o.case_file;
+  task.name = o.name;
+  task.width = o.element_width;
+  task.set = set;
+  task.csr = csr;
+  task.frequency = kCaseCyclicHz;
+  task.max_cycles = o.dem_cycles;
+  task.threads = o.threads;
+  const SimpleShearCase c = ryudo::app::alpha_seed_case(task, lm, em, alpha0);
+  const std::filesystem::path cache =
+      o.seed_cache.empty() ? std::filesystem::path(o.out.empty() ? ryudo::app::default_out_dir() : o.out) / "calibrate" / "seed_cache"
+                           : std::filesystem::path(o.seed_cache);
+  ryudo::app::AlphaSeedCost seeds_cost;
+  const double children_cpu0 = ryudo::app::children_cpu_s();
+  const SeedRunner runner = [&](const SimpleShearSpec& s, int K) {
+    return ryudo::app::run_alpha_seeds(task, lm, s.material.alpha.value(), s.seed, K, o.jobs, cache, &seeds_cost);
+  };
   const double beta = c.spec.material.beta.value_or(0.0), kappa = c.spec.material.contact_G_factor.value_or(1.0);
   fmt::print("calibrate --case {}: α stage for {} (law iwan_sand, β {}, γ_tv {}), the cut element {} m × 6 m at σ'v = {:.6g} Pa, "
              "cycle cap {}\n",
              o.case_file, o.name, exact_number(beta), c.spec.material.gamma_tv ? exact_number(*c.spec.material.gamma_tv) : "default",
              o.element_width, c.spec.sigma_v, c.max_cycles);
-  const AlphaDemResult ad = alpha_stage(c, alpha0, beta, kappa, o.alpha_seeds, csr);
+  const AlphaDemResult ad = alpha_stage(c, alpha0, beta, kappa, o.alpha_seeds, csr, runner);
   const AlphaDemStep* at = nullptr;
   for (const auto& st : ad.steps)
     if (st.alpha == ad.alpha) at = &st;
-  const double cpu = static_cast<double>(std::clock() - t_cpu) / CLOCKS_PER_SEC;
+  // this process and its seed processes (the seeds read from the cache cost nothing now: their CPU when they ran apart)
+  const double cpu_self = static_cast<double>(std::clock() - t_cpu) / CLOCKS_PER_SEC,
+               cpu_children = ryudo::app::children_cpu_s() - children_cpu0, cpu = cpu_self + cpu_children;
   const bool se_ok = at && at->stats.se <= o.N_se_max;
   fmt::print("{:<28} {:>10.4g} {:>10} {:>8} {:>10g} {}\n", "  se of the mean N_L", at ? at->stats.se : NAN, "-", "-", o.N_se_max,
              se_ok ? "PASS" : "FAIL");
-  fmt::print("α stage: CPU {:.1f} s\n", cpu);
+  fmt::print("α stage: CPU {:.1f} s ({:.1f} s this process, {:.1f} s its {} seed process(es), -j {}; {} seed run(s) from the cache, "
+             "which took {:.1f} s CPU when they ran)\n",
+             cpu, cpu_self, cpu_children, seeds_cost.ran, o.jobs, seeds_cost.cached, seeds_cost.cached_cpu_s);
   if (!(ad.ok && se_ok && at)) {
     fmt::print("calibrate --case: α not written ({})\n", ad.ok ? fmt::format("the standard error {:.3g} exceeds --N-se-max {:g}: more "
                                                                              "--alpha-seeds", at ? at->stats.se : NAN, o.N_se_max)
@@ -702,6 +726,10 @@ ryudo::app::CommandRegistrar reg("calibrate", [](CLI::App& root) {
       ->check(CLI::IsMember({"all", "g", "alpha"}));
   sub->add_option("--alpha-seeds", o.alpha_seeds, "--case: packing seeds 1…N of the cyclic tests at R_L20 (default 20)")
       ->check(CLI::Range(1, 200));
+  sub->add_option("-j,--jobs", o.jobs, "--case: the α stage's seeds at once, each in its own process (default 1)")->check(CLI::PositiveNumber);
+  sub->add_option("--seed-cache", o.seed_cache,
+                  "--case: the α stage's per-seed result cache (default <out>/calibrate/seed_cache; keyed by the build, the layer, "
+                  "the set keys, α, CSR, cycle cap, width, threads and seed)");
   sub->add_option("--N-se-max", o.N_se_max, "--case: largest standard error of the seed-mean N_L that passes (default 2 cycles)")
       ->check(CLI::PositiveNumber);
   return []() -> int {

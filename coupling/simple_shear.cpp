@@ -819,7 +819,8 @@ MicroMacroResult calibrate_micro_macro(const SimpleShearCase& c, double tol_G, d
 }
 
 AlphaDemResult calibrate_alpha_dem(const SimpleShearCase& c, double csr, double N_target, double tol, double alpha0,
-                                   int max_iter, const std::function<void(const AlphaDemStep&)>& on_step, int seeds) {
+                                   int max_iter, const std::function<void(const AlphaDemStep&)>& on_step, int seeds,
+                                   const SeedRunner& run_seeds) {
   if (seeds < 1) throw InputError(c.spec.source, "--seeds", fmt::format("{}", seeds), "≥ 1 packing seeds");
   AlphaDemResult r;
   r.alpha = alpha0;  // until a run with every seed liquefied is closer
@@ -831,7 +832,7 @@ AlphaDemResult calibrate_alpha_dem(const SimpleShearCase& c, double csr, double 
     SimpleShearSpec s = c.spec;
     s.material.alpha = a;
     const auto t0 = std::chrono::steady_clock::now();
-    const auto cs = run_cyclic_seeds(s, seeds, csr, c.frequency, c.max_cycles);
+    const auto cs = run_seeds ? run_seeds(s, seeds) : run_cyclic_seeds(s, seeds, csr, c.frequency, c.max_cycles);
     AlphaDemStep st;
     st.alpha = a;
     st.stats = cs.stats;

@@ -292,9 +292,12 @@ struct AlphaDemResult {
 // With seeds > 1 every α is run with the packing seeds spec.seed, spec.seed + 1, … and the secant
 // works on the seed mean of N_L (seed_stats: a seed that does not liquefy enters at the cap; a run
 // with such a seed can bracket but not pass). seeds = 1 is the single-specimen loop, bit for bit.
+// `run_seeds` (spec with α set, seeds): how each α's seeds are run; empty: run_cyclic_seeds in this process, one after
+// another (calibrate --case runs them in child processes with a per-seed cache: app/calibrate_seeds.hpp).
+using SeedRunner = std::function<CyclicSeedsResult(const SimpleShearSpec& spec, int seeds)>;
 AlphaDemResult calibrate_alpha_dem(const SimpleShearCase& c, double csr, double N_target, double tol, double alpha0,
                                    int max_iter, const std::function<void(const AlphaDemStep&)>& on_step,
-                                   int seeds = 1);
+                                   int seeds = 1, const SeedRunner& run_seeds = {});
 }  // namespace ryudo::coupling
 
 namespace ryudo::io {

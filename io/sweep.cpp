@@ -105,6 +105,12 @@ std::string file_hash(const fs::path& path) {
   return h.hex();
 }
 
+std::string text_hash(const std::string& text) {
+  Hasher h;
+  h.add(text);
+  return h.hex();
+}
+
 // ---- flat JSON ---------------------------------------------------------------------------------
 std::map<std::string, FlatValue> read_flat_json(const fs::path& path) {
   const std::string s = read_file(path);

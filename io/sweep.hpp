@@ -87,6 +87,8 @@ std::map<std::string, std::string> flatten_case(const CaseFile& cs);
 std::string case_hash(const CaseFile& cs, const std::string& resolved_text, bool only_settle = false);
 // The same hash of a file's bytes (the build's identity: the executable's). Throws ryudo::Error when unreadable.
 std::string file_hash(const std::filesystem::path& path);
+// The same hash of a text (a cache key: calibrate's per-seed results).
+std::string text_hash(const std::string& text);
 
 // A flat JSON object (summary.json, sweep_row.json): key -> number, string, bool or null.
 using FlatValue = std::variant<std::nullptr_t, double, bool, std::string>;
