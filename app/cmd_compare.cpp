@@ -63,7 +63,8 @@ const std::vector<std::string> kPrimary = {
     "crest_settlement_m", "crest_settlement_over_H", "crest_settlement_mean_m", "crest_dx_m", "pile_top_dx_m",
     "pile_sigma_max_Pa", "utilisation.SKY400_normal", "utilisation.SKY400_seismic", "utilisation.SKY490_normal",
     "utilisation.SKY490_seismic", "ru_ge_0p8_area", "liquefied_ge_0p95", "u_ratio_max", "u_ratio_mean", "slip_fs_kh",
-    "slip_fs_du", "slip_fs_du_FL", "improved_area_m2", "improved_tau_ratio_max", "improved_tau_ratio_mean"};
+    "slip_fs_du", "slip_fs_du_FL", "improved_area_m2", "improved_tau_ratio_max", "improved_tau_ratio_mean",
+    "improved_soil_tau_ratio_max", "improved_soil_tau_ratio_mean"};
 // Set-up, cost and provenance keys: not results.
 bool skipped_key(const std::string& k) {
   static const std::set<std::string> skip = {"version", "schema", "wall_time_s", "threads", "threads_used", "peak_rss_bytes", "dt_s",

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <string>
 
 #include "core/error.hpp"
@@ -263,6 +264,7 @@ class Improve final : public RunExtension {
     dem::Model& m = b.model;
     results_.clear();
     m.update_forces();
+    take_strengths(plan);
     const double ratio_before = m.unbalanced_ratio();  // the state the improvement starts from (settled, piles seated)
     std::vector<std::vector<int>> zone_ids, zone_proxies;
     take_zones(b, plan, zone_ids, zone_proxies);
@@ -401,6 +403,59 @@ class Improve final : public RunExtension {
                 relax_ratio_);
   }
 
+  // The zones' materials: τ_max and the packing's porosity (the soil-contact metric of finish()), per zone.
+  void take_strengths(const Plan& plan) {
+    zone_tau_max_.clear();
+    zone_porosity_.clear();
+    for (const Zone& z : zones_) {
+      const auto& mt = plan.materials[z.material];
+      zone_tau_max_.push_back(mt.spec.tau_max.value_or(0.0));
+      zone_porosity_.push_back(mt.porosity);
+    }
+  }
+
+  // The soil inside each zone at the end: the Love–Weber mean stress of the contact laws' forces on its discs (bonds apart),
+  // σ = (1/A) Σ_discs Σ_contacts (x_c − x_p) ⊗ f_c over the discs that carry the zone's material now (zones sharing one
+  // material are pooled), A = their disc area / (1 − the material's porosity); τ = √(((σxx − σyy)/2)² + σxy²), its largest
+  // shear stress, and τ over the material's τ_max (NaN without one). Per zone, in zones_ order.
+  struct SoilStress {
+    double sxx = NAN, syy = NAN, sxy = NAN, tau = NAN, ratio = NAN;
+  };
+  std::vector<SoilStress> soil_stress(const dem::Model& m) const {
+    std::vector<SoilStress> out(zones_.size());
+    std::map<int, std::vector<size_t>> by_material;  // material -> zones
+    for (size_t i = 0; i < zones_.size(); ++i) by_material[zones_[i].material].push_back(i);
+    const auto cs = m.contacts();
+    for (const auto& [mat, zs] : by_material) {
+      double sxx = 0, syy = 0, sxy = 0, syx = 0, area = 0;
+      for (size_t s = 0; s < m.size(); ++s)
+        if (m.material()[s] == mat) area += M_PI * m.radius()[s] * m.radius()[s];
+      if (!(area > 0)) continue;
+      auto add = [&](int id, Vec2 c, Vec2 f) {
+        const dem::Disc d = m.disc(id);
+        if (d.material != mat) return;
+        const double lx = c.x - d.x, ly = c.y - d.y;
+        sxx += lx * f.x, syy += ly * f.y, sxy += lx * f.y, syx += ly * f.x;
+      };
+      for (const auto& k : cs) {
+        const Vec2 n{k.nx, k.ny}, c{k.cx, k.cy};
+        const Vec2 f = n * k.fn + perp(n) * k.ft;  // on i
+        add(k.id_i, c, f);
+        if (k.id_j >= 0) add(k.id_j, c, Vec2{-f.x, -f.y});
+      }
+      const double A = area / (1.0 - zone_porosity_[zs.front()]);
+      SoilStress st;
+      // compression positive (the contact forces push on the discs: f · l < 0 in compression)
+      st.sxx = -sxx / A, st.syy = -syy / A, st.sxy = -0.5 * (sxy + syx) / A;
+      st.tau = std::sqrt(0.25 * (st.sxx - st.syy) * (st.sxx - st.syy) + st.sxy * st.sxy);
+      for (size_t i : zs) {
+        out[i] = st;
+        if (zone_tau_max_[i] > 0) out[i].ratio = st.tau / zone_tau_max_[i];
+      }
+    }
+    return out;
+  }
+
   // 3. the bonds, unloaded in the relaxed configuration
   void bond_zones(dem::Model& m, const Plan& plan, const std::vector<std::vector<int>>& zone_ids,
                   const std::vector<std::vector<int>>& zone_proxies) {
@@ -475,6 +530,28 @@ class Improve final : public RunExtension {
       sum.set("improved_tau_ratio_max", rmax);
       sum.set("improved_tau_ratio_mean", rsum / static_cast<double>(rated));
     }
+    // the soil inside the zones (their contacts' forces, bonds apart): per zone τ (Pa) and τ/τ_max; over the zones the
+    // largest ratio and the disc-area-weighted mean
+    const std::vector<SoilStress> soil = soil_stress(b.model);
+    double smax = -1, ssum = 0, sarea = 0;
+    for (size_t i = 0; i < results_.size() && i < soil.size(); ++i) {
+      const SoilStress& q = soil[i];
+      if (!std::isfinite(q.tau)) continue;
+      const std::string k = "improved." + results_[i].name + ".";
+      sum.set(k + "soil_tau_Pa", q.tau);
+      log::info("modifier {}: the zone's soil at the end (contact forces, bonds apart): σxx {:.4g} Pa, σyy {:.4g} Pa, σxy {:.4g} Pa "
+                "(compression > 0), τ {:.4g} Pa{}", results_[i].name, q.sxx, q.syy, q.sxy, q.tau,
+                std::isfinite(q.ratio) ? fmt::format(" = {:.4g} τ_max", q.ratio) : std::string(" (the material has no τ_max)"));
+      if (!std::isfinite(q.ratio)) continue;
+      sum.set(k + "soil_tau_ratio", q.ratio);
+      smax = std::max(smax, q.ratio);
+      ssum += q.ratio * results_[i].area;
+      sarea += results_[i].area;
+    }
+    if (smax >= 0) {
+      sum.set("improved_soil_tau_ratio_max", smax);
+      if (sarea > 0) sum.set("improved_soil_tau_ratio_mean", ssum / sarea);
+    }
   }
 
   bool save_state(const Built&, std::string& out) const override {
@@ -508,7 +585,8 @@ class Improve final : public RunExtension {
     out = w.bytes();
     return true;
   }
-  bool load_state(Built& b, const Plan&, const std::string& in) override {
+  bool load_state(Built& b, const Plan& plan, const std::string& in) override {
+    take_strengths(plan);
     io::ByteReader r(in, "checkpoint section ext.improve");
     const auto version = r.get<std::uint32_t>();
     if (version < 1 || version > kStateVersion)
@@ -559,6 +637,7 @@ class Improve final : public RunExtension {
   std::vector<Zone> zones_;
   std::vector<ZoneResult> results_;
   double relax_s_ = 0, relax_ratio_ = 0;  // the rest after the material change (install step 2)
+  std::vector<double> zone_tau_max_, zone_porosity_;  // per zone: its material's τ_max (Pa) and porosity (take_strengths)
 };
 
 }  // namespace

@@ -27,7 +27,9 @@
 // scale_stiffness modifier gave a material of its own; each zone with some says so in run.log), improved_area_m2
 // (disc area inside the zones), improved_bonds,
 // improved_bonds_broken, improved_relax_s and improved_relax_unbalanced_ratio (step 2), improved_tau_ratio_max and _mean (per bond of the zones at the end: τ/τ_bond
-// of an intact bond, 1 for a broken one; only when bond_shear_Pa is given).
+// of an intact bond, 1 for a broken one; only when bond_shear_Pa is given); the zone's soil at the end (the contact laws' forces on
+// its discs, bonds apart: Love–Weber mean stress): improved.NAME.soil_tau_Pa and, with the material's tau_max_Pa,
+// improved.NAME.soil_tau_ratio, improved_soil_tau_ratio_max and _mean (docs/sweep.md).
 #include <cstddef>
 #include <memory>
 #include <vector>
