@@ -246,13 +246,14 @@ int run_case() {
              ryudo::coupling::exact_number(mu_r), set_tphi ? ", tan_phi_max = " + ryudo::coupling::exact_number(tphi) : std::string(), cpu);
   ryudo::io::GroundCalibration e = ground_entry(em, lm, kappa, mu_r, set_tphi ? std::optional<double>(tphi) : std::nullopt,
                                                 static_cast<int>(all.size()), G, T, cpu);
-  bool pass_alpha = true;
-  if (o.case_stage == "all" && liquefiable(em)) {
-    if (pass) pass_alpha = case_alpha_stage(em, lm, e);
-    else fmt::print("calibrate --case: α not calibrated (G or τ_peak failed)\n");
+  if (!pass) {  // a failed confirmation is not written: it would replace a good entry for the same material and radius
+    fmt::print("calibrate --case: {} not written (G or τ_peak outside its tolerance){}\n", ground_path().string(),
+               o.case_stage == "all" && liquefiable(em) ? "; α not calibrated" : "");
+    return 1;
   }
+  const bool pass_alpha = o.case_stage == "all" && liquefiable(em) ? case_alpha_stage(em, lm, e) : true;
   write_ground(e);
-  return pass && pass_alpha ? 0 : 1;
+  return pass_alpha ? 0 : 1;
 }
 
 // [materials.<name>] of a case or params file: G_Pa, K_Pa, tau_max_Pa, sigma_ini_Pa (required), K_pp_Pa,

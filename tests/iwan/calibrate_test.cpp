@@ -83,3 +83,21 @@ TEST_CASE("ryudo calibrate --case refuses a missing or unknown material before a
   CHECK(b.output.find("No9_sand") != std::string::npos);
   CHECK(!std::filesystem::exists(out / "g.toml"));
 }
+
+TEST_CASE("ryudo calibrate --case writes no entry when its confirmation fails", "[calibrate][cli]") {
+  // G passes (--tol-G 100), τ_peak cannot (--tol-tau 1e-9): one seed of a 6 m wide element of No.2; the ground file stays absent
+  // (a failed confirmation written over a good entry of the same material and radius would replace it)
+  const std::string cs = std::string(RYUDO_SOURCE_DIR) + "/cases/yodogawa_damaged/case.toml";
+  const auto out = std::filesystem::temp_directory_path() / "ryudo_calibrate_case_fail_test";
+  std::filesystem::remove_all(out);
+  std::filesystem::create_directories(out);
+  const auto r = run_ryudo("calibrate --case " + cs + " --name No2_sand --stage g --kappa 1.5 --rolling-friction 0 --tan-phi-max 0.25 "
+                           "--seeds 1 --confirm-seeds 1 --max-runs 1 --tol-G 100 --tol-tau 1e-9 --element-width 6 --write-ground " +
+                           (out / "g.toml").string());
+  INFO(r.output);
+  CHECK(r.rc == 1);
+  CHECK(r.output.find("FAIL") != std::string::npos);
+  CHECK(r.output.find("not written") != std::string::npos);
+  CHECK(!std::filesystem::exists(out / "g.toml"));
+  std::filesystem::remove_all(out);
+}
