@@ -25,6 +25,7 @@
 #include "io/specimen.hpp"
 #include "verification/element/calibrate.hpp"
 #include "verification/element/case_element.hpp"
+#include "verification/ground/layer_water.hpp"
 
 namespace {
 using namespace ryudo::verification::element;
@@ -149,8 +150,11 @@ int run_case() {
   // the shear cap: set on the element only when given or fitted (--fit-tan-phi: a secant on log τ_peak(log tan φ_max))
   const bool set_tphi = o.tan_phi_max > 0 || o.fit_tan_phi;
   double tphi = o.tan_phi_max > 0 ? o.tan_phi_max : lm.tan_phi_max.value_or(tau_t / sig);
+  // the column settles under the buoyant weight below the case's water table, under γ_t above it (No.1: docs §10.11)
+  const auto water = ryudo::verification::ground::layer_water(o.case_file, o.name);
   auto measure = [&](double kappa, int s, bool with_tau) {
     ryudo::coupling::SimpleShearSpec sp = ryudo::coupling::layer_element_spec(lm, src, sig, "column", 6.0, o.element_width);
+    sp.submerged = water.submerged;
     sp.material.contact_G_factor = kappa;
     sp.rolling_friction = mu_r;
     if (set_tphi) sp.material.tan_phi_max = tphi;
@@ -170,8 +174,9 @@ int run_case() {
     for (const auto& x : v) g.push_back(x.G_med);
     return ryudo::coupling::sample_stats(g);
   };
-  fmt::print("calibrate --case {}: {} at σ'v = {:.6g} Pa, target G_Pa {:.6g} Pa (tolerance {:g}), seeds 1–{}\n", o.case_file,
-             o.name, sig, G_t, o.tol_G, K);
+  fmt::print("calibrate --case {}: {} at σ'v = {:.6g} Pa, target G_Pa {:.6g} Pa (tolerance {:g}), seeds 1–{}; column {} ({:.3g} of the "
+             "layer below the water table)\n", o.case_file, o.name, sig, G_t, o.tol_G, K, water.submerged ? "submerged" : "dry",
+             water.share_below);
   double kappa = o.kappa > 0 ? o.kappa : lm.contact_G_factor.value_or(1.0), k_prev = 0, g_prev = 0, p = 0.4;
   if (o.trial) {  // one trial pair (κ, μ_r): G and τ_peak over seeds 1…K, nothing written
     std::vector<double> gm, tp;
