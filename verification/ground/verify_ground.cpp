@@ -1,12 +1,13 @@
-// ryudo verify ground (issue #20 item 6; docs/effective-stress.md §10.3): for a layer of a case, a settled,
-// submerged column of its discs (the material's contacts with its `iwan_dry` twin: the skeleton as waves
-// see it, no pore pressure) on a rigid rough base, periodic in x (geometry.periodic_x; frictionless rigid side walls with
-// RYUDO_VERIFY_GROUND_PERIODIC=0), shaken by a small broadband
-// motion. Rows per column width: the first resonance of the surface/base transfer function (H1, Welch)
-// against the first mode of a 1-D shear beam with the G(z) the law implies at the column's stresses,
-// G(z) = G_Pa · σ'v(z)/σ_ini (the contact's tributary area A_c = F^n/σ_ini makes the contact stiffness,
-// hence the assembly's G, proportional to the local stress; σ'v(z) = γ' z), tolerance 10 %; σ'v(z) in
-// bands against γ' z (5 %); the frequency resolution; the two widths against each other (lateral walls).
+// ryudo verify ground (issue #20 item 6; docs/effective-stress.md §10.3, §10.11): for each layer of a case (every material of
+// the case folder's ground.toml, on its calibrated contacts; RYUDO_VERIFY_GROUND_LAYERS to choose), a settled column of its
+// discs (the material's contacts with its `iwan_dry` twin: the skeleton as waves see it, no pore pressure), submerged when the
+// layer lies below the case's water table (layer_water) and dry above it, on a rigid rough base, periodic in x
+// (geometry.periodic_x; frictionless rigid side walls with RYUDO_VERIFY_GROUND_PERIODIC=0), shaken by a small broadband
+// motion. Rows per column width: the first resonance of the surface/base transfer function (H1, Welch) against the first mode
+// of a 1-D shear beam with the G(z) the law implies at the column's stresses, G(z) = G_Pa · σ'v(z)/σ_ini (the contact's
+// tributary area A_c = F^n/σ_ini makes the contact stiffness, hence the assembly's G, proportional to the local stress;
+// σ'v(z) = γ' z), tolerance 10 %, and against the beam of the element test's G(σ') profile; σ'v(z) in bands (the mean over
+// the column seeds) against γ' z (5 %); the frequency resolution; the two widths against each other (lateral boundaries).
 #include <fmt/format.h>
 
 #include <cmath>
@@ -15,6 +16,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <algorithm>
+#include <optional>
 #include <tuple>
 
 #include "core/atomic_file.hpp"
@@ -26,6 +29,8 @@
 #include "io/case.hpp"
 #include "io/specimen.hpp"
 #include "verification/ground/ground_column.hpp"
+#include "verification/ground/layer_water.hpp"
+#include "io/ground.hpp"
 #include "verification/report.hpp"
 
 namespace ryudo::verification::ground {
@@ -35,6 +40,14 @@ constexpr double kGammaW = 9.81e3;  // the DEM's buoyancy (γ_w = ρ_w g, ρ_w =
 
 struct Layer {
   std::string case_file, name;
+  // the layer's contacts: the case's [materials.<name>] with its ground-file entry's contact parameters on top (calibrated), as
+  // the column's --set overrides and in `lm` (the element)
+  io::LayerMaterial lm;
+  std::vector<std::string> overrides;
+  bool calibrated = false;
+  double G_achieved = 0, G_achieved_se = 0;  // the calibration's seed-mean G on its element and its standard error
+  bool submerged = true;    // the layer lies below the case's water table (layer_water): the column is buoyant, else dry
+  double gamma_eff = 0;     // the column's σ'v per depth [N/m³]: γ_t, less γ_w when submerged
   double height = 6.0;
   bool periodic = true;  // geometry.periodic_x: no side walls (RYUDO_VERIFY_GROUND_PERIODIC=0: the rigid-walled box as before)
   std::vector<double> widths = {12.0, 24.0};
@@ -62,7 +75,7 @@ struct ColumnResult {
 io::LayerMaterial layer_material(const Layer& L) { return io::read_layer_material(L.case_file, L.name, "box", "iwan_dry"); }
 
 ColumnResult run_column(const Layer& L, double W, const std::filesystem::path& out, Report& rep, int seed) {
-  const io::LayerMaterial lm = layer_material(L);
+  const io::LayerMaterial& lm = L.lm;
   const std::string& mat = lm.toml;
   const double gt = lm.unit_weight_N_per_m3.value_or(0.0);
   const double dt_m = 0.005;
@@ -73,6 +86,8 @@ ColumnResult run_column(const Layer& L, double W, const std::filesystem::path& o
   const auto mfile = out / "broadband.csv";
   write_file_atomic(mfile, mot);
   const std::string name = fmt::format("column_{}_W{:g}{}", L.name, W, seed == 1 ? std::string() : fmt::format("_s{}", seed));
+  // submerged to its surface when the layer lies below the case's water table, else dry (no water table)
+  const std::string water = L.submerged ? fmt::format("water_level_m = {}\n", L.height) : std::string();
   const std::string text = fmt::format(R"(schema = 1
 [run]
 name = "{}"
@@ -82,8 +97,7 @@ rolling_stiffness = "{}"
 kind = "box"
 width_m = {}
 height_m = {}
-water_level_m = {}
-periodic_x = {}
+{}periodic_x = {}
 [materials.{}]
 {}
 [stages.settle]
@@ -104,10 +118,13 @@ baseline = "none"
 vtu_interval_s = 0.0
 history_interval_s = 0.05
 )",
-                                       name, seed, L.rolling, W, L.height, L.height, L.periodic ? "true" : "false", L.name, mat, L.duration, std::filesystem::absolute(mfile).string());
+                                       name, seed, L.rolling, W, L.height, water,
+                                       L.periodic ? "true" : "false", L.name, mat, L.duration, std::filesystem::absolute(mfile).string());
   const auto cfile = out / (name + ".toml");
   write_file_atomic(cfile, text);
-  const auto cs = io::CaseFile::load(cfile, {"outputs.vtu_interval_s=1000"});
+  std::vector<std::string> ov = L.overrides;
+  ov.push_back("outputs.vtu_interval_s=1000");
+  const auto cs = io::CaseFile::load(cfile, ov);
   coupling::RunOptions o;
   o.out_root = out;
   o.threads = 1;
@@ -153,7 +170,7 @@ history_interval_s = 0.05
         if (c.id_j >= 0) ++cc;
       r.coordination = 2.0 * cc / m.size();
       r.n_achieved = 1.0 - area / (W * (r.y_surface - r.y_base));
-      r.gamma_eff = 9.81 * mass_w / (W * (r.y_surface - r.y_base));  // the discs' own buoyant weight per volume
+      r.gamma_eff = 9.81 * mass_w / (W * (r.y_surface - r.y_base));  // the discs' own (buoyant) weight per volume
       r.bands = dem::stress_profile(m, 1.5, 2 * R, W - 2 * R, ybot, r.y_surface);
       for (const auto& b : r.bands) {
         double w = 0;
@@ -211,7 +228,7 @@ struct ElementG {
   std::vector<double> overburden, height;  // column preparation: the free discs' weight above mid-height [Pa], platen − base [m]
 };
 ElementG element_G(const io::LayerMaterial& mt, const std::string& source, double sigma_v, int seeds, bool periodic, double hz,
-                   const std::string& rolling, const std::string& prep, double height) {
+                   const std::string& rolling, const std::string& prep, double height, bool submerged) {
   // the cut element 24 m wide (its seed sd at 134.1 kPa: 6.9 % against 11.7 % at 12 m, docs/effective-stress.md §10.8);
   // RYUDO_VERIFY_GROUND_ELEMENT_WIDTH (6–96 m); the servo element stays 12 m
   double width = 24.0;
@@ -222,6 +239,7 @@ ElementG element_G(const io::LayerMaterial& mt, const std::string& source, doubl
   coupling::SimpleShearSpec s = coupling::layer_element_spec(mt, source, sigma_v, prep, height, width);
   s.rolling_stiffness = rolling;
   s.periodic = periodic;
+  s.submerged = submerged;  // the cut element's column: dry above the case's water table
   ElementG e;
   for (int i = 0; i < seeds; ++i) {
     coupling::SimpleShearSpec si = s;
@@ -279,78 +297,50 @@ std::pair<double, double> fit_profile(const std::vector<double>& G, const std::v
   return {std::exp(la(b)), b};
 }
 
-void run(Report& rep) {
-  const char* root = std::getenv("RYUDO_ROOT");
-  Layer L;
-  L.case_file = (std::filesystem::path(root ? root : ".") / "cases" / "yodogawa_damaged" / "case.toml").string();
-  L.name = "No2_sand";
-  if (const char* d = std::getenv("RYUDO_VERIFY_GROUND_DURATION_S")) L.duration = std::atof(d);  // tests: a short record
-  if (const char* r = std::getenv("RYUDO_VERIFY_GROUND_ROLLING")) {
-    L.rolling = r;
-    if (L.rolling != "static_kt" && L.rolling != "iwan")
-      throw InputError("", "RYUDO_VERIFY_GROUND_ROLLING", r, "static_kt (the default) or iwan (run.rolling_stiffness)");
-  }
-  if (const char* k = std::getenv("RYUDO_VERIFY_GROUND_COLUMN_SEEDS")) {
-    L.column_seeds = std::atoi(k);
-    if (!(L.column_seeds >= 1 && L.column_seeds <= 20)) throw InputError("", "RYUDO_VERIFY_GROUND_COLUMN_SEEDS", k, "1–20 column seeds");
-  }
-  if (const char* p = std::getenv("RYUDO_VERIFY_GROUND_ELEMENT_PREP")) {
-    L.element_prep = p;
-    if (L.element_prep != "column" && L.element_prep != "servo")
-      throw InputError("", "RYUDO_VERIFY_GROUND_ELEMENT_PREP", p, "column (the default: cut from a settled column) or servo (as before)");
-  }
-  if (const char* p = std::getenv("RYUDO_VERIFY_GROUND_PERIODIC")) {
-    if (std::string(p) != "0" && std::string(p) != "1")
-      throw InputError("", "RYUDO_VERIFY_GROUND_PERIODIC", p, "1 (periodic columns and element, the default) or 0 (rigid walls)");
-    L.periodic = std::string(p) == "1";
-    if (!L.periodic) L.widths = {24.0, 48.0};
-    if (!L.periodic) L.element_prep = "servo";  // the cut column is periodic
-  }
-  if (const char* w = std::getenv("RYUDO_VERIFY_GROUND_WIDTHS")) {  // e.g. "24,48,96"
-    L.widths.clear();
-    std::stringstream ss(w);
-    for (std::string x; std::getline(ss, x, ',');) L.widths.push_back(std::atof(x.c_str()));
-    for (double x : L.widths)
-      if (!(x >= 6 && x <= 1000)) throw InputError("", "RYUDO_VERIFY_GROUND_WIDTHS", w, "comma-separated column widths, 6–1000 m");
-  }
-  const char* outd = std::getenv("RYUDO_OUT");
-  const auto out = std::filesystem::path(outd ? outd : "out") / "verification" / "ground";
-  const io::LayerMaterial mt = layer_material(L);
+// One layer: its columns (and, for natural stresses, its element test) and their rows.
+void run_layer(const Layer& L, Report& rep, const std::filesystem::path& out) {
+  const io::LayerMaterial& mt = L.lm;
   const double G = mt.G_Pa.value_or(0.0), sig = mt.sigma_ini_Pa.value_or(0.0), gt = mt.unit_weight_N_per_m3.value_or(0.0);
   const double kappa = mt.contact_G_factor.value_or(1.0);
-  const std::string cn = "ground/yodogawa_damaged/" + L.name;
+  const std::string cn = "ground/" + std::filesystem::path(L.case_file).parent_path().filename().string() + "/" + L.name;
   rep.info(cn, "layer G_Pa (Pa)", G);
   rep.info(cn, "layer sigma_ini_Pa (Pa)", sig);
   rep.info(cn, "contact_G_factor", kappa);
   rep.info(cn, "rolling stiffness of the columns and the element: static k_t (0) or the Iwan stiffness (1)", L.rolling == "iwan" ? 1 : 0);
   rep.info(cn, "lateral boundaries of the columns and the element test: periodic in x (1) or rigid frictionless walls (0)", L.periodic ? 1 : 0);
+  rep.info(cn, "contacts: the ground file's calibration (1) or the case's own (0)", L.calibrated ? 1 : 0);
+  if (L.calibrated) rep.info(cn, "  the calibration's seed-mean G on its element (Pa) vs G_Pa", L.G_achieved, G);
+  rep.info(cn, "submerged (1) or dry (0) column: the layer below or above the case's water table", L.submerged ? 1 : 0);
+  rep.info(cn, "  the column's sigma'v per depth gamma' (N/m3)", L.gamma_eff);
   // the element test at three stresses inside the column's range: G(σ') = a σ'^b by least squares in logs
   // over the seed means of the band-median interior G; the shear beam with that profile predicts the column's f1
-  const double gp0 = gt - kGammaW;
+  // (RYUDO_VERIFY_GROUND_ELEMENT_SEEDS=0 skips it)
+  int eseeds = 3;
+  if (const char* k = std::getenv("RYUDO_VERIFY_GROUND_ELEMENT_SEEDS")) eseeds = std::max(0, std::atoi(k));
+  const double gp0 = L.gamma_eff;
   // servo: at 0.25, 0.5, 0.9 γ'H; column: the cut specimen is the column's height, so its mid-height carries at least the
   // column's own mid-height load (≈ 0.5 γ'H): at 0.5, 0.9 and 1.5 γ'H, and the profile fitted through each specimen's
   // own stress range (fit_profile)
   const bool cut = L.element_prep == "column";
-  const std::vector<double> sv = cut ? std::vector<double>{0.5 * gp0 * L.height, 0.9 * gp0 * L.height, 1.5 * gp0 * L.height}
-                                     : std::vector<double>{0.25 * gp0 * L.height, 0.5 * gp0 * L.height, 0.9 * gp0 * L.height};
-  rep.info(cn + "/element", "preparation: cut from a settled periodic column (1) or servo-consolidated without gravity (0)", cut ? 1 : 0);
-  if (cut) {
+  std::vector<double> sv = cut ? std::vector<double>{0.5 * gp0 * L.height, 0.9 * gp0 * L.height, 1.5 * gp0 * L.height}
+                               : std::vector<double>{0.25 * gp0 * L.height, 0.5 * gp0 * L.height, 0.9 * gp0 * L.height};
+  if (eseeds == 0) sv.clear();
+  if (eseeds > 0) rep.info(cn + "/element", "preparation: cut from a settled periodic column (1) or servo-consolidated without gravity (0)", cut ? 1 : 0);
+  if (cut && eseeds > 0) {
     const char* w = std::getenv("RYUDO_VERIFY_GROUND_ELEMENT_WIDTH");
     rep.info(cn + "/element", "periodic width of the cut element (m)", w ? std::atof(w) : 24.0);
   }
-  int eseeds = 3;
-  if (const char* k = std::getenv("RYUDO_VERIFY_GROUND_ELEMENT_SEEDS")) eseeds = std::max(1, std::atoi(k));
   // the cycles' frequency: 0.125 Hz periodic (0.5 Hz walled, as before); RYUDO_VERIFY_GROUND_ELEMENT_HZ (tests: 0.5, faster)
   double ehz = L.periodic ? 0.125 : 0.5;
   if (const char* f = std::getenv("RYUDO_VERIFY_GROUND_ELEMENT_HZ")) ehz = std::atof(f);
   if (!(ehz > 0 && ehz <= 10)) throw InputError("", "RYUDO_VERIFY_GROUND_ELEMENT_HZ", std::getenv("RYUDO_VERIFY_GROUND_ELEMENT_HZ"), "0 < f ≤ 10 Hz");
-  rep.info(cn + "/element", "small-cycle frequency (Hz)", ehz);
+  if (eseeds > 0) rep.info(cn + "/element", "small-cycle frequency (Hz)", ehz);
   std::vector<double> lx, ly, pg, ptop, pw;
   for (double sigma : sv) {
     ElementG e;
     try {
       e = element_G(mt, L.case_file + " [materials." + L.name + "] (element test)", sigma, eseeds, L.periodic, ehz, L.rolling,
-                    L.element_prep, L.height);
+                    L.element_prep, L.height, L.submerged);
     } catch (const InputError& x) {  // a specimen that does not consolidate at this stress: the columns still run
       rep.check_true(cn + "/element", fmt::format("element test at sigma_v {:.4g} Pa consolidates", sigma), false, 0, 1);
       std::fprintf(stderr, "verify ground: the element test at sigma_v %.4g Pa failed: %s\n", sigma, x.what());
@@ -403,15 +393,35 @@ void run(Report& rep) {
   }
   std::vector<double> f1s;
   for (double W : L.widths) {
-    // seed 1 gives every row; f1 and f2 are the means over the column seeds
+    // seed 1 gives every row; f1, f2 and σ'v per band are the means over the column seeds
     auto c = run_column(L, W, out, rep, 1);
     const std::string wn = fmt::format("{}/W{:g}", cn, W);
     {
       std::vector<double> a = {c.f1}, b = {c.f2};
+      // σ'v per band: the mean over the column seeds (one 1.5 m band of a 12 m column holds ≈ 50 discs: its force chains
+      // scatter its mean stress by ~10 %), each seed's depth and overburden at the band's middle averaged likewise
+      std::vector<double> zs(c.bands.size()), sy(c.bands.size()), ob(c.bands.size());
+      std::vector<int> nz(c.bands.size(), 0);
+      auto take = [&](const ColumnResult& x) {
+        for (std::size_t i = 0; i < x.bands.size() && i < zs.size(); ++i) {
+          zs[i] += x.y_surface - x.bands[i].y_mid;
+          sy[i] += x.bands[i].syy;
+          ob[i] += x.overburden[i];
+          ++nz[i];
+        }
+      };
+      take(c);
       for (int k = 2; k <= L.column_seeds; ++k) {
         const auto ck = run_column(L, W, out, rep, k);
         a.push_back(ck.f1);
         b.push_back(ck.f2);
+        take(ck);
+      }
+      for (std::size_t i = 0; i < zs.size(); ++i) {
+        const double n = std::max(1, nz[i]);
+        c.bands[i].y_mid = c.y_surface - zs[i] / n;  // the seeds' mean depth of the band's middle
+        c.bands[i].syy = sy[i] / n;
+        c.overburden[i] = ob[i] / n;
       }
       for (std::size_t k = 0; k < a.size(); ++k) rep.info(wn, fmt::format("f1 of the column packed with seed {} (Hz)", k + 1), a[k]);
       const auto fa = coupling::sample_stats(a);
@@ -421,16 +431,18 @@ void run(Report& rep) {
       c.f2 = coupling::sample_stats(b).mean;
     }
     const double H = c.y_surface - c.y_base;
-    const double gp = gt - kGammaW;
+    const double gp = L.gamma_eff;
     // σ'v(z) in 1.5 m bands over the width less 2R̄ at each wall, from 1.5 m below the surface to 1 m above the base
-    // γ'z: z from the surface (the mean top of the highest disc in bins of 4R̄, so rough by ~R̄/2) and γ' of the
-    // table; the overburden: the discs' own buoyant weight above the band (the statics, free of both choices)
+    // γ'z: z from the surface (the mean top of the highest disc in bins of 4R̄, so rough by ~R̄/2) and the column's γ' from
+    // the table (γ_t g/9.81, less γ_w when submerged); the overburden: the discs' own (buoyant) weight above the band (the
+    // statics, free of both choices)
     for (std::size_t i = 0; i < c.bands.size(); ++i) {
       const auto& b = c.bands[i];
       const double z = c.y_surface - b.y_mid;
       if (z < 1.5 || b.y_mid < c.y_base + 1.0) continue;
-      rep.check(wn, fmt::format("sigma'_v at depth {:.2f} m vs gamma' z (Pa)", z), b.syy, gp * z, 0.05);
-      rep.check(wn, fmt::format("sigma'_v at depth {:.2f} m vs the discs' buoyant weight above (Pa)", z), b.syy, c.overburden[i], 0.05);
+      rep.check(wn, fmt::format("sigma'_v at depth {:.2f} m (mean of {} column seeds) vs gamma' z (Pa)", z, L.column_seeds), b.syy, gp * z, 0.05);
+      rep.check(wn, fmt::format("sigma'_v at depth {:.2f} m (mean of {} column seeds) vs the discs' (buoyant) weight above (Pa)", z, L.column_seeds),
+                b.syy, c.overburden[i], 0.05);
     }
     // the reference: a shear beam of the column's height with G(z) = G σ'v(z)/σ_ini, σ'v = γ' z, ρ = γ_t/g
     const int ne = 400;
@@ -449,6 +461,8 @@ void run(Report& rep) {
     rep.info(wn, "in-situ G at the base from f1 with G ∝ depth (Pa) vs the law's G sigma'v/sigma_ini", GH_ref * std::pow(c.f1 / fr[0], 2),
              GH_ref);
     rep.info(wn, "transfer-function segments (Welch: 8 s Hann with 50 % overlap)", c.segments);
+    if (L.calibrated && L.G_achieved > 0)  // the same beam with the G the calibration reached on its element (f1 ∝ √G)
+      rep.info(wn, "f1 measured vs the beam with the calibration's seed-mean G at sigma_ini (Hz)", c.f1, fr[0] * std::sqrt(L.G_achieved / G));
     if (ea > 0) {  // the element test's profile: the item-1 target (element G within 10 % of the in-situ G)
       // column preparation: the beam spans what the element's strain spans, from the fixed base discs' centres (the
       // element's base-layer level) to the surface; servo: the column's full height, as before
@@ -465,6 +479,98 @@ void run(Report& rep) {
   for (std::size_t i = 0; i + 1 < f1s.size(); ++i)
     rep.check(cn, fmt::format("f1 at W {:g} m vs W {:g} m (the side walls do not stiffen the column) (Hz)", L.widths[i], L.widths[i + 1]),
               f1s[i], f1s[i + 1], 0.05);
+}
+
+void run(Report& rep) {
+  const char* root = std::getenv("RYUDO_ROOT");
+  Layer L;
+  L.case_file = (std::filesystem::path(root ? root : ".") / "cases" / "yodogawa_damaged" / "case.toml").string();
+  if (const char* d = std::getenv("RYUDO_VERIFY_GROUND_DURATION_S")) L.duration = std::atof(d);  // tests: a short record
+  if (const char* r = std::getenv("RYUDO_VERIFY_GROUND_ROLLING")) {
+    L.rolling = r;
+    if (L.rolling != "static_kt" && L.rolling != "iwan")
+      throw InputError("", "RYUDO_VERIFY_GROUND_ROLLING", r, "static_kt (the default) or iwan (run.rolling_stiffness)");
+  }
+  if (const char* k = std::getenv("RYUDO_VERIFY_GROUND_COLUMN_SEEDS")) {
+    L.column_seeds = std::atoi(k);
+    if (!(L.column_seeds >= 1 && L.column_seeds <= 20)) throw InputError("", "RYUDO_VERIFY_GROUND_COLUMN_SEEDS", k, "1–20 column seeds");
+  }
+  if (const char* p = std::getenv("RYUDO_VERIFY_GROUND_ELEMENT_PREP")) {
+    L.element_prep = p;
+    if (L.element_prep != "column" && L.element_prep != "servo")
+      throw InputError("", "RYUDO_VERIFY_GROUND_ELEMENT_PREP", p, "column (the default: cut from a settled column) or servo (as before)");
+  }
+  if (const char* p = std::getenv("RYUDO_VERIFY_GROUND_PERIODIC")) {
+    if (std::string(p) != "0" && std::string(p) != "1")
+      throw InputError("", "RYUDO_VERIFY_GROUND_PERIODIC", p, "1 (periodic columns and element, the default) or 0 (rigid walls)");
+    L.periodic = std::string(p) == "1";
+    if (!L.periodic) L.widths = {24.0, 48.0};
+    if (!L.periodic) L.element_prep = "servo";  // the cut column is periodic
+  }
+  if (const char* w = std::getenv("RYUDO_VERIFY_GROUND_WIDTHS")) {  // e.g. "24,48,96"
+    L.widths.clear();
+    std::stringstream ss(w);
+    for (std::string x; std::getline(ss, x, ',');) L.widths.push_back(std::atof(x.c_str()));
+    for (double x : L.widths)
+      if (!(x >= 6 && x <= 1000)) throw InputError("", "RYUDO_VERIFY_GROUND_WIDTHS", w, "comma-separated column widths, 6–1000 m");
+  }
+  const char* outd = std::getenv("RYUDO_OUT");
+  const auto out = std::filesystem::path(outd ? outd : "out") / "verification" / "ground";
+  if (const char* c = std::getenv("RYUDO_VERIFY_GROUND_CASE")) L.case_file = c;
+  // the calibrations: RYUDO_VERIFY_GROUND_FILE, else the case folder's ground.toml (the file calibrate --case writes; the case
+  // need not name it)
+  std::filesystem::path gf = std::filesystem::path(L.case_file).parent_path() / "ground.toml";
+  if (const char* f = std::getenv("RYUDO_VERIFY_GROUND_FILE")) gf = f;
+  std::optional<io::GroundFile> g;
+  if (std::filesystem::exists(gf)) g = io::read_ground(gf);
+  else if (std::getenv("RYUDO_VERIFY_GROUND_FILE")) throw InputError(gf.string(), "RYUDO_VERIFY_GROUND_FILE", "no such file", "a ground-calibration file");
+  // the layers: RYUDO_VERIFY_GROUND_LAYERS (comma-separated materials), else every material of the ground file, else No2_sand
+  std::vector<std::string> names;
+  if (const char* l = std::getenv("RYUDO_VERIFY_GROUND_LAYERS")) {
+    std::stringstream ss(l);
+    for (std::string x; std::getline(ss, x, ',');)
+      if (!x.empty()) names.push_back(x);
+  } else if (g) {
+    for (const auto& e : g->entries)
+      if (std::find(names.begin(), names.end(), e.material) == names.end()) names.push_back(e.material);
+  }
+  if (names.empty()) names = {"No2_sand"};
+  for (const auto& name : names) {
+    Layer Li = L;
+    Li.name = name;
+    Li.lm = layer_material(Li);
+    const double R = Li.lm.radius_m.value_or(0.3);
+    if (g)
+      for (const auto& e : g->entries) {
+        if (e.material != name || std::fabs(e.radius - R) > 1e-12 * R) continue;
+        for (const auto& v : e.set) {
+          if (v.key == "alpha" || v.key == "beta" || v.key == "gamma_tv") continue;  // the sand pore law's: not the dry twin's
+          auto& lm = Li.lm;
+          if (v.key == "contact_G_factor") lm.contact_G_factor = v.value;
+          else if (v.key == "kn_N_per_m") lm.kn_N_per_m = v.value;
+          else if (v.key == "ks_N_per_m") lm.ks_N_per_m = v.value;
+          else if (v.key == "rolling_friction") lm.rolling_friction = v.value;
+          else if (v.key == "tan_phi_max") lm.tan_phi_max = v.value;
+          else if (v.key == "friction_deg") lm.friction_deg = v.value;
+          else
+            throw InputError(gf.string(), e.where + ".set." + v.key, "not a contact parameter of the column",
+                             "contact_G_factor, kn_N_per_m, ks_N_per_m, rolling_friction, tan_phi_max, friction_deg, alpha, beta, gamma_tv");
+          Li.overrides.push_back(fmt::format("materials.{}.{}={}", name, v.key, coupling::exact_number(v.value)));
+        }
+        Li.calibrated = true;
+        Li.G_achieved = e.G_mean;
+        Li.G_achieved_se = e.G_se;
+      }
+    const LayerWater w = layer_water(Li.case_file, name);
+    Li.submerged = w.submerged;
+    const double gt = Li.lm.unit_weight_N_per_m3.value_or(0.0), sig = Li.lm.sigma_ini_Pa.value_or(0.0);
+    if (!(gt > 0 && sig > 0))
+      throw InputError(Li.case_file, "materials." + name, "no unit_weight_N_per_m3 or sigma_ini_Pa", "both, > 0 (the column's stresses)");
+    Li.gamma_eff = gt - (Li.submerged ? kGammaW : 0.0);
+    rep.info("ground/" + std::filesystem::path(Li.case_file).parent_path().filename().string() + "/" + name,
+             "share of the layer's region below the case's water table", w.share_below);
+    run_layer(Li, rep, out);
+  }
 }
 
 VerifyRegistrar reg("ground", "in-situ check: a settled column of a layer, surface/base transfer function vs a 1-D shear beam", run);
