@@ -461,6 +461,19 @@ std::vector<MaterialGround> apply_ground(const CaseFile& cs, const GroundFile& g
       st.reason += fmt::format("{}{}.achieved.{} = {} misses its target {} by {:+.1f} % (more than {:g} %)", st.reason.empty() ? "" : "; ",
                                e.where, what, num_text(reached), num_text(aim), 100 * (reached / aim - 1), 100 * kAchievedTolerance);
     }
+    // the liquefaction resistance reached (calib's request 06:25): N_L within kAchievedNLCycles of the target, no
+    // seed censored (a seed that did not liquefy within the test's cycle cap makes the seed mean a lower bound)
+    if (e.target_N_L && e.N_L_mean && std::fabs(*e.N_L_mean - *e.target_N_L) > kAchievedNLCycles) {
+      st.calibrated = false;
+      st.reason += fmt::format("{}{}.achieved.N_L = {} misses its target {} by {:+.2f} cycles (more than {:g})", st.reason.empty() ? "" : "; ",
+                               e.where, num_text(*e.N_L_mean), num_text(*e.target_N_L), *e.N_L_mean - *e.target_N_L, kAchievedNLCycles);
+    }
+    if (e.target_N_L && e.N_L_censored && *e.N_L_censored > 0) {
+      st.calibrated = false;
+      st.reason += fmt::format("{}{}.achieved.N_L_censored = {}: seed(s) that did not liquefy, so achieved.N_L = {} is a lower bound, not "
+                               "a seed mean", st.reason.empty() ? "" : "; ", e.where, *e.N_L_censored,
+                               e.N_L_mean ? num_text(*e.N_L_mean) : std::string("?"));
+    }
     for (const auto& cd : e.conditions) {
       const std::string key = m.where + "." + cd.key;
       const std::string have = condition_differs(cs, key, cd);

@@ -85,10 +85,15 @@ struct MaterialGround {
 // An entry whose achieved seed mean of G or τ_max is further than this from its target (relative) does not
 // calibrate its material: the material runs uncalibrated, saying which (as the element calibration's tolerances).
 inline constexpr double kAchievedTolerance = 0.10;
+// An entry with a liquefaction target whose achieved seed-mean N_L(R_L20) is further than this (cycles) from its
+// target N_L, or with a seed that did not liquefy (achieved.N_L_censored > 0: the mean is then a lower bound), does
+// not calibrate its material either (#20 item 3: N_L = 20 ± 2; ryudo calibrate's --N-tol default is the same 2).
+inline constexpr double kAchievedNLCycles = 2.0;
 
 // Applies the calibration to the materials (read_materials' order) and says, per material, whether it
 // runs on its calibration (not when: a --set of a calibrated key, a target or condition the case's layer does not
-// match, a layer with R_L20 and an entry without a liquefaction target, an achieved G or τ_max off its target). Refused (InputError, before any work): an entry for a material the case
+// match, a layer with R_L20 and an entry without a liquefaction target, an achieved G or τ_max off its target, an achieved N_L
+// off its target or with censored seeds). Refused (InputError, before any work): an entry for a material the case
 // lacks, an entry whose law is not the case's, two entries for one (material, radius), and with
 // ground.required = true a material without a calibration for the radius it runs at.
 std::vector<MaterialGround> apply_ground(const CaseFile& cs, const GroundFile& g, std::vector<MaterialSpec>& mats);

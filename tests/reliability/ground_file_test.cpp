@@ -543,4 +543,18 @@ TEST_CASE("an entry that did not calibrate what the layer asks, or did not reach
   write_file_atomic(d / "ground.toml", with("tau_max_Pa = 2.9e4", "tau_max_Pa = 3.4e4"));
   CHECK(test::run_ryudo("info " + c.string() + at6).output.find("calibration[0].achieved.tau_max_Pa = 34000 misses its target "
                                                                 "30000 by +13.3 % (more than 10 %)") != std::string::npos);
+  // a liquefaction target (calib's request 06:25): N_L 19.5 of 20 passes (2 cycles), 23 does not, nor a censored seed
+  const std::string liq = with("tau_max_Pa = 3.0e4\n\n[calibration.achieved]", "tau_max_Pa = 3.0e4\nR_L20 = 0.2\nN_L = 20\n\n[calibration.achieved]");
+  const auto nl = [&](const std::string& mean, int censored) {
+    write_file_atomic(d / "ground.toml", liq + "N_L = " + mean + "\nN_L_se = 1.5\nN_L_censored = " + std::to_string(censored) + "\n");
+    return test::run_ryudo("info " + c.string() + at6 + " --set materials.sand.R_L20=0.2").output;
+  };
+  const std::string ok = nl("19.5", 0), high = nl("23", 0), low = nl("17.9", 0), cens = nl("19.5", 2);
+  INFO(ok << high << low << cens);
+  CHECK(ok.find("sand at R̄ = 0.06 m: calibrated") != std::string::npos);
+  CHECK(high.find("sand at R̄ = 0.06 m: NOT calibrated") != std::string::npos);
+  CHECK(high.find("calibration[0].achieved.N_L = 23 misses its target 20 by +3.00 cycles (more than 2)") != std::string::npos);
+  CHECK(low.find("calibration[0].achieved.N_L = 17.9 misses its target 20 by -2.10 cycles (more than 2)") != std::string::npos);
+  CHECK(cens.find("sand at R̄ = 0.06 m: NOT calibrated") != std::string::npos);
+  CHECK(cens.find("calibration[0].achieved.N_L_censored = 2: seed(s) that did not liquefy") != std::string::npos);
 }
