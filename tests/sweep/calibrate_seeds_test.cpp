@@ -1,7 +1,8 @@
 // calibrate --case's α stage runs its seeds through the process pool (app/calibrate_seeds.hpp, app/process_pool.hpp) with
 // a per-seed result cache: a second run reads every seed from the cache and prints the same α stage; a larger
 // --alpha-seeds runs only the new seeds; -j 2 gives what -j 1 gives; a seed's cached result equals the same seed run in
-// this process (coupling::run_cyclic_seeds, the loop calibrate used before); another layer (kn changed) runs again.
+// this process (coupling::run_cyclic_seeds, the loop calibrate used before); a calibration stopped by SIGTERM keeps the seeds
+// it finished and its rerun ends as an uninterrupted one; another layer (kn changed) runs again.
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -61,7 +62,7 @@ std::string results(const std::string& out) {
   std::string r;
   std::istringstream in(out);
   for (std::string l; std::getline(in, l);) {
-    if (l.find("   1 ") == 0) r += std::regex_replace(l, std::regex("[0-9.]+ \\["), "(wall) [") + "\n";
+    if (l.find("   1 ") == 0) r += std::regex_replace(l, std::regex(" +[0-9.]+ \\["), " (wall) [") + "\n";
     else if (l.find("DEM N_L at CSR") != std::string::npos || l.find("standard error") != std::string::npos ||
              l.find("seed standard deviation") != std::string::npos || l.find("se of the mean") != std::string::npos)
       r += l + "\n";
@@ -145,6 +146,30 @@ TEST_CASE("calibrate --case's α-stage seeds: cached per seed, reused by a rerun
       CHECK(std::get<std::string>(j.at("criterion")) == x.criterion);
     }
   CHECK(files == 3);
+
+  // stopped by SIGTERM once its first seed is cached (-j 1, a fresh cache): exit 128 + 15, the seeds stay; the rerun reads
+  // them and ends as the uninterrupted run (r3)
+  fs::create_directories(dir / "c");
+  write_ground(dir / "c" / "ground.toml", kCase);
+  const pid_t pid = test::start_ryudo(alpha_cmd(kCase, dir / "c", 3, 1), dir / "c.log");
+  bool seen = false;
+  for (int k = 0; k < 30000 && !seen; ++k) {
+    if (fs::is_directory(dir / "c" / "cache"))
+      for (const auto& e : fs::directory_iterator(dir / "c" / "cache")) seen = seen || e.path().extension() == ".json";
+    siginfo_t info{};
+    if (!seen && waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == pid) break;
+    if (!seen) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  REQUIRE(seen);
+  kill(pid, SIGTERM);
+  const int rc_stopped = test::wait_ryudo(pid);
+  INFO(test::slurp(dir / "c.log"));
+  CHECK(rc_stopped == 128 + SIGTERM);
+  const auto r6 = test::run_ryudo(alpha_cmd(kCase, dir / "c", 3, 1));
+  INFO(r6.output);
+  CHECK(cached_count(r6.output, &ran) >= 1);
+  CHECK(ran <= 2);
+  CHECK(results(r6.output) == results(r3.output));
 
   // another layer (K_n changed in a copy of the case): nothing from the cache
   std::string t = test::slurp(kCase);
