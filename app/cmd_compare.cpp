@@ -301,7 +301,8 @@ std::map<std::pair<std::string, std::string>, Stat> group_stats(const Groups& G,
       for (const Rec* r : G.runs.at(g))
         if (auto x = num(*r, m)) {
           v.push_back(*x);
-          vs += (vs.empty() ? "" : ";") + fmt::format("{:.10g}", *x);
+          if (!vs.empty()) vs += ';';
+          vs += fmt::format("{:.10g}", *x);
         }
       if (v.empty()) continue;
       const Stat s = stat_of(v);
