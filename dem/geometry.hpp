@@ -10,6 +10,7 @@ namespace ryudo::dem::detail {
 
 struct Kin {
   double nx, ny, delta, vn, vtx, vty;
+  double rinv;  // 1 / centre distance
   bool touch;
 };
 
@@ -25,6 +26,7 @@ inline Kin pair_kin(const DiscPack& a, const DiscPack& b, double sh = 0.0) {
   k.touch = rsq < radsum * radsum;
   const double rr = std::sqrt(rsq);
   const double rinv = 1.0 / rr;
+  k.rinv = rinv;
   k.nx = dx * rinv;
   k.ny = dy * rinv;
   k.delta = radsum - rr;

@@ -59,7 +59,7 @@ template <class Law, bool Commit, bool Per = false, bool Scatter = false>
         kr0 = Law::iwan_stiffness(params[C.law], S, fn, rs - k.delta) * (rb * rb);
       }
       // the effective rule: r F^n caps M_r and r scales k_r; r = 1 otherwise (x * 1.0 == x: the total rule's arithmetic)
-      const double rr = g.rolling_effective && S.mode != 0 ? 1.0 - S.es.pore.u / S.es.pore.sigma_ini : 1.0;
+      const double rr = g.rolling_effective ? Law::rolling_r(S) : 1.0;
       const double mr = rolling_update(g.mr[p], rr * kr0, g.rcap[p], rr * fn, di.w - dj.w, dt, e3, er);
       if constexpr (Commit) g.mr[p] = mr;
       ti -= mr;
@@ -117,7 +117,9 @@ template <class Law, bool Per = false, bool Scatter = false>
   using Shear = typename Law::Shear;
   alignas(64) int T_p[kBlock], F_k[kBlock];
   alignas(64) double T_nx[kBlock], T_ny[kBlock], T_delta[kBlock], T_vtx[kBlock], T_vty[kBlock], T_dc[kBlock];
+  alignas(64) double T_ri[kBlock];  // 1 / centre distance (the fast path's strain increment)
   alignas(64) double T_fn[kBlock], T_ftx[kBlock], T_fty[kBlock];
+  alignas(64) double T_rr[kBlock];  // r = 1 − u/σ_ini after the step (the rolling spring's effective rule)
   alignas(64) double F_dW[kBlock], F_dWd[kBlock];
   typename Shear::Committed F_c[kBlock];
   const auto* params = g.params.data();
@@ -140,6 +142,7 @@ template <class Law, bool Per = false, bool Scatter = false>
     T_p[nt] = p;
     T_nx[nt] = k.nx; T_ny[nt] = k.ny; T_delta[nt] = k.delta; T_vtx[nt] = k.vtx; T_vty[nt] = k.vty;
     T_dc[nt] = rs - k.delta;
+    T_ri[nt] = k.rinv;
     U_p[nu] = p;
     nt += touch;
     nu += !touch;
@@ -160,19 +163,20 @@ template <class Law, bool Per = false, bool Scatter = false>
     auto& S = g.st[p];
     if (Law::staged(C, S)) {
       T_fn[k] = Law::normal_force(C, T_delta[k]);
-      const double dg = Law::shear_strain_increment(T_nx[k], T_ny[k], T_vtx[k], T_vty[k], dt, T_dc[k]);
+      const double dg = Law::shear_strain_increment_inv(T_nx[k], T_ny[k], T_vtx[k], T_vty[k], dt, T_ri[k]);
       F_c[nf] = Shear::iwan_commit(params[C.law].es, S.es, dg, F_dW[nf], F_dWd[nf]);
       F_k[nf++] = k;
     } else {
       Law::eval(params[C.law], C, S, true, T_nx[k], T_ny[k], T_delta[k], T_vtx[k], T_vty[k], dt, T_dc[k], T_fn[k],
                 T_ftx[k], T_fty[k]);
+      T_rr[k] = Law::rolling_r(S);
     }
   }
   // C
   for (int q = 0; q < nf; ++q) {
     const int k = F_k[q], p = T_p[k];
     const auto& C = g.coef[p];
-    const double Fs = Shear::pore_commit(params[C.law].es, g.st[p].es, F_c[q], F_dW[q], F_dWd[q], T_fn[k]);
+    const double Fs = Shear::pore_commit(params[C.law].es, g.st[p].es, F_c[q], F_dW[q], F_dWd[q], T_fn[k], &T_rr[k]);
     const double tx = -T_ny[k], ty = T_nx[k];
     T_ftx[k] = -Fs * tx;
     T_fty[k] = -Fs * ty;
@@ -199,7 +203,7 @@ template <class Law, bool Per = false, bool Scatter = false>
         kr0 = Law::iwan_stiffness(params[C.law], S, fn, T_dc[k]) * (rb * rb);
       }
       // the effective rule: r F^n caps M_r and r scales k_r; r = 1 otherwise (x * 1.0 == x: the total rule's arithmetic)
-      const double rr = g.rolling_effective && S.mode != 0 ? 1.0 - S.es.pore.u / S.es.pore.sigma_ini : 1.0;
+      const double rr = g.rolling_effective ? T_rr[k] : 1.0;  // = Law::rolling_r(S)
       const double mr = rolling_update(g.mr[p], rr * kr0, g.rcap[p], rr * fn, di.w - dj.w, dt, e3, er);
       g.mr[p] = mr;
       ti -= mr;
@@ -256,7 +260,7 @@ template <class Law, bool Commit>
     ofy[o] = fn * ny + fty;
     otq[o] = r[i] * (nx * fty - ny * ftx);
     if (g.rolling) {
-      const double rr = g.rolling_effective && S.mode != 0 ? 1.0 - S.es.pore.u / S.es.pore.sigma_ini : 1.0;
+      const double rr = g.rolling_effective ? Law::rolling_r(S) : 1.0;
       double kr0 = g.wrkr[p];  // k_t R^2, or the Iwan stiffness times R^2 (set_rolling_stiffness)
       if (g.rolling_iwan && C.shaking && kr0 > 0) kr0 = Law::iwan_stiffness(params[C.law], S, fn, 2.0 * r[i]) * (r[i] * r[i]);
       const double mr = rolling_update(g.wmr[p], rr * kr0, g.wrcap[p], rr * fn, w[i], dt, e3, er);

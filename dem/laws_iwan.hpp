@@ -80,6 +80,16 @@ struct EffectiveStressLaw {
     const double tx = -ny, ty = nx;
     return (vtx * tx + vty * ty) * dt / dc;
   }
+  // The same with 1/d_c given (the staged pass: the kinematics' 1/centre distance, no division).
+  static double shear_strain_increment_inv(double nx, double ny, double vtx, double vty, double dt, double inv_dc) {
+    const double tx = -ny, ty = nx;
+    return (vtx * tx + vty * ty) * dt * inv_dc;
+  }
+  // r = 1 − u/σ_ini of the contact for the rolling spring's effective rule, as the pore law computes it
+  // (1 − u (1/σ_ini): Shear::pore_commit's r_out); 1 before the effective-stress state exists.
+  static double rolling_r(const State& s) {
+    return s.mode != 0 ? 1.0 - s.es.pore.u * (1.0 / s.es.pore.sigma_ini) : 1.0;
+  }
 
   static inline void eval(const Params& P, const Coef& c, State& s, bool commit, double nx, double ny,
                           double delta, double vtx, double vty, double dt, double dc, double& fn, double& ftx,

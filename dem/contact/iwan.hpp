@@ -11,7 +11,7 @@
 // fixed size; a pure `step(params, committed, kinematics, dt) -> Result{T, dW, dWd, trial}`, and
 // `commit(State&, const Trial&)` that the loop calls once per step; `advanced()` = step + commit):
 //   * IwanClosed      exact closed-form hyperbolic Masing model with a turning-point stack
-//                     (theory.md §1.5); O(1) per step, one log1p per step. Stack: fixed inline
+//                     (theory.md §1.5); O(1) per step, one skeleton evaluation (Hyperbola::terms) per step. Stack: fixed inline
 //                     array of kTurningPoints points; on overflow the innermost pair is dropped and
 //                     counted in State::drops. Its Trial is a delta (scalars + at most one new
 //                     turning point), committed with `commit(state, trial)`.
@@ -21,6 +21,7 @@
 //
 // Kinematics: the engineering shear-strain increment Δγ of the step (theory.md eq. (7):
 // Δγ = Δu^s / d_c). The models are rate independent; `dt` is accepted for the common contract.
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -60,12 +61,59 @@ struct Hyperbola {
   struct Eval {
     double f, F, D;
   };
-  // f(a), F(a), D(|a|) with one log1p.
+  // f(a), F(a), D(|a|) from skeleton_terms(|a|/γ_r) below: two divisions, no library call.
   Eval eval(double a) const {
     const double x = std::fabs(a) * inv_gamma_r;
-    const double l = std::log1p(x);
-    const double inv = 1.0 / (1.0 + x);
-    return {G0 * a * inv, c * (x - l), c * (2.0 * x - 2.0 * l - x * x * inv)};
+    const Terms q = terms(x);
+    return {G0 * a * q.inv1, c * q.g, c * q.d};
+  }
+
+  // For x ≥ 0: inv1 = 1/(1+x), g = x − ln(1+x) = F/c, d = 2g − x²/(1+x) = D/c, each to a few ulp
+  // relative for every x (g ~ x²/2 and d ~ x³/3 as x → 0, where x − log1p(x) and 2x − 2 log1p(x) −
+  // x²/(1+x) lose all their digits: relative error ~1e-16/x², so 1e-4 at x = 1e-6). Branch-free, so
+  // it inlines and the contacts of a block overlap.
+  //   1 + x = 2^k (1 + y), 1 + y ∈ [√2/2, √2) (k from the exponent of u = fl(1 + x));
+  //   ln(1+x) = k ln 2 + ln(1+y) + e/u, e = x − (u − 1) the rounding of u (exact; 0 for k = 0,
+  //   where y = x itself);
+  //   ln(1+y) = 2 atanh t = 2t + 2t³ P(t²), t = y/(2+y) ∈ [−0.172, 0.172], P(z) = Σ z^j/(2j+3)
+  //   (10 terms: the remainder is below 1e-17 of ln(1+y));
+  //   k = 0: x − 2t = t x exactly, so g = t x − 2t³P and d = t x²/(1+x) − 4t³P, with no
+  //   cancellation (g ≈ x²/2 − x³/3, d ≈ x³/2 − x³/6); k ≥ 1 (x ≥ √2 − 1): g = x − ln(1+x),
+  //   d = 2g − x²/(1+x) (cancellation at most 10x there).
+  struct Terms {
+    double inv1, g, d;
+  };
+  static Terms terms(double x) {
+    constexpr std::uint64_t kOneBits = 0x3ff0000000000000ULL;        // 1.0
+    constexpr std::uint64_t kSqrtHalfBits = 0x3fe6a09e667f3bcdULL;   // √2/2
+    constexpr double kLn2 = 0.69314718055994530942;
+    const double u = 1.0 + x;
+    // u's bits shifted so that the exponent field counts from √2/2: k = floor(log2(u/(√2/2)))
+    const std::uint64_t bs = std::bit_cast<std::uint64_t>(u) + (kOneBits - kSqrtHalfBits);
+    const int k = static_cast<int>(bs >> 52) - 1023;
+    const double m = std::bit_cast<double>((bs & 0x000fffffffffffffULL) + kSqrtHalfBits);  // u / 2^k
+    const bool k0 = k == 0;
+    const double y = k0 ? x : m - 1.0;          // exact (Sterbenz)
+    const double e = k0 ? 0.0 : x - (u - 1.0);  // exact
+    const double t = y / (2.0 + y);
+    const double inv1 = 1.0 / u;
+    const double z = t * t;
+    double P = 1.0 / 21;
+    P = P * z + 1.0 / 19;
+    P = P * z + 1.0 / 17;
+    P = P * z + 1.0 / 15;
+    P = P * z + 1.0 / 13;
+    P = P * z + 1.0 / 11;
+    P = P * z + 1.0 / 9;
+    P = P * z + 1.0 / 7;
+    P = P * z + 1.0 / 5;
+    P = P * z + 1.0 / 3;
+    const double t3P = t * z * P;
+    const double l = static_cast<double>(k) * kLn2 + (2.0 * t + (2.0 * t3P + e * inv1));
+    const double g_big = x - l;
+    const double g = k0 ? t * x - 2.0 * t3P : g_big;
+    const double d = k0 ? t * x * x * inv1 - 4.0 * t3P : 2.0 * g_big - x * x * inv1;
+    return {inv1, g, d};
   }
   // Hysteretic damping of a symmetric Masing loop of amplitude γ_a (theory.md §1.3).
   static double masing_damping(double x) {

@@ -138,11 +138,12 @@ struct PoreUpdate {
 
 // eqs. (8)–(10) for one step written into s, given the Iwan energy increments of the step: the one
 // body of pore_step (on a copy of the committed state) and pore_step_commit (in place). Returns the
-// clamped u and the terms it came from (all 0 for a law without pore pressure).
+// clamped u and the terms it came from (all 0 for a law without pore pressure). inv_sig: 1/σ_ini of
+// the contact (computed once per contact step by the caller; the law multiplies by it).
 struct PoreTerms {
   double u = 0, u_raw = 0, eps_n = 0, eps_p = 0;
 };
-inline PoreTerms pore_advance(const PoreParams& p, PoreState& s, double dW, double dWd) {
+inline PoreTerms pore_advance(const PoreParams& p, PoreState& s, double dW, double dWd, double inv_sig) {
   PoreTerms r;
   if (p.law != PoreLaw::sand) {
     s.W += dW;
@@ -152,7 +153,7 @@ inline PoreTerms pore_advance(const PoreParams& p, PoreState& s, double dW, doub
   }
   const double sig = s.sigma_ini;
   if (p.energy == EnergyChoice::scaled) {  // dW ← r_prev dW, dW_d ← r_prev dW_d (choice 3)
-    const double r_prev = 1.0 - s.u / sig;  // s.u: still the committed u
+    const double r_prev = 1.0 - s.u * inv_sig;  // s.u: still the committed u
     s.W += r_prev * dW;
     s.Wd += r_prev * dWd;
   } else {
@@ -161,7 +162,7 @@ inline PoreTerms pore_advance(const PoreParams& p, PoreState& s, double dW, doub
   }
   const double Ee = s.W - s.Wd;
   r.eps_n = std::sqrt(2.0 * p.mv * p.alpha * std::max(s.Wd, 0.0));  // eq. (9)
-  r.eps_p = -p.beta * (p.ee_nonnegative ? std::max(Ee, 0.0) : Ee) / sig;  // eq. (10), F_b0 read as σ_ini
+  r.eps_p = -p.beta * (p.ee_nonnegative ? std::max(Ee, 0.0) : Ee) * inv_sig;  // eq. (10), F_b0 read as σ_ini
   r.u_raw = p.K_pp * (r.eps_n + r.eps_p);                            // eq. (8)
   const double u_hi = (1.0 - p.r_min) * sig;
   const double u_lo = p.negative_u ? -sig : 0.0;
@@ -171,9 +172,10 @@ inline PoreTerms pore_advance(const PoreParams& p, PoreState& s, double dW, doub
 }
 
 // eqs. (8)–(10) for one step: the trial state and the terms.
-inline PoreUpdate pore_step(const PoreParams& p, const PoreState& committed, double dW, double dWd) {
+inline PoreUpdate pore_step(const PoreParams& p, const PoreState& committed, double dW, double dWd,
+                            double inv_sig) {
   PoreUpdate r{0, 0, 0, 0, committed};
-  const PoreTerms t = pore_advance(p, r.trial, dW, dWd);
+  const PoreTerms t = pore_advance(p, r.trial, dW, dWd, inv_sig);
   r.u = t.u;
   r.u_raw = t.u_raw;
   r.eps_n = t.eps_n;
@@ -181,9 +183,14 @@ inline PoreUpdate pore_step(const PoreParams& p, const PoreState& committed, dou
   return r;
 }
 
-// pore_step(p, s, dW, dWd).trial written into s; returns the clamped u.
-inline double pore_step_commit(const PoreParams& p, PoreState& s, double dW, double dWd) {
-  return pore_advance(p, s, dW, dWd).u;
+// The same with 1/σ_ini computed here.
+inline PoreUpdate pore_step(const PoreParams& p, const PoreState& committed, double dW, double dWd) {
+  return pore_step(p, committed, dW, dWd, 1.0 / committed.sigma_ini);
+}
+
+// pore_step(p, s, dW, dWd, inv_sig).trial written into s; returns the clamped u.
+inline double pore_step_commit(const PoreParams& p, PoreState& s, double dW, double dWd, double inv_sig) {
+  return pore_advance(p, s, dW, dWd, inv_sig).u;
 }
 
 // Cumulative dissipated energy that produces pore pressure u with E_e = 0 (inverse of eq. (9)).
@@ -251,11 +258,11 @@ struct EffectiveStressShear {
   }
 
   // F^s after the step (eq. (5)/(11); docs/effective-stress.md §9): S the area factor, rr = 1 − u/σ_ini
-  // after the step; T, T0 the Iwan stress after and before; u0, Fs0 the committed u and F^s; sig the
-  // contact's σ_ini; Fn the total normal force. capped: a limit bound (the band or the shear cap).
+  // after the step; T, T0 the Iwan stress after and before; u0, Fs0 the committed u and F^s; inv_sig
+  // 1/σ_ini of the contact; Fn the total normal force. capped: a limit bound (the band or the shear cap).
   // The one body of step() and pore_commit().
   static double shear_force(const Params& p, double S, double rr, double T, double T0, double u0, double Fs0,
-                            double sig, double Fn, bool& capped) {
+                            double inv_sig, double Fn, bool& capped) {
     const bool sand = p.pore.law == PoreLaw::sand;
     double Fs;
     capped = false;
@@ -269,7 +276,7 @@ struct EffectiveStressShear {
         }
       }
     } else {
-      const double r_old = sand ? 1.0 - u0 / sig : 1.0;
+      const double r_old = sand ? 1.0 - u0 * inv_sig : 1.0;
       const double r_new = sand ? rr : 1.0;
       Fs = (r_old > 0.0 ? Fs0 * (r_new / r_old) : 0.0) + S * r_new * (T - T0);
       // F^s/(S r) stays within τ_max − |T| of T (docs/effective-stress.md §9.2): free near T = 0,
@@ -296,16 +303,17 @@ struct EffectiveStressShear {
 
   static Result step(const Params& p, const State& committed, const Kinematics& k, double dt = 0) {
     const auto ir = Iwan::step(p.iwan, committed.iwan, {k.dgamma}, dt);
+    const double inv_sig = 1.0 / committed.pore.sigma_ini;
     PoreUpdate pu;
     if (committed.pore.active || p.pore.law != PoreLaw::sand) {
-      pu = pore_step(p.pore, committed.pore, ir.dW, ir.dWd);
+      pu = pore_step(p.pore, committed.pore, ir.dW, ir.dWd, inv_sig);
     } else {
       // below the threshold strain: the part of this step's slider work beyond |γ − γ_ref| = γ_tv
       // counts (the step is monotonic in γ; linear share), the rest is stored-energy neutral
       const double e1 = std::fabs(committed.iwan.gamma - committed.pore.gamma_ref);
       const double e2 = std::fabs(ir.trial.gamma - committed.pore.gamma_ref);
       const double dWd = threshold_share(p, e1, e2) * ir.dWd;
-      pu = pore_step(p.pore, committed.pore, ir.dW - (ir.dWd - dWd), dWd);
+      pu = pore_step(p.pore, committed.pore, ir.dW - (ir.dWd - dWd), dWd, inv_sig);
       pu.trial.active = e2 >= p.pore.gamma_tv ? 1 : 0;
       // nor through eq. (10): E_e counts from the static state (energies zeroed there), so
       // unloading a statically sheared contact makes it negative and −βE_e/σ_ini positive
@@ -315,16 +323,16 @@ struct EffectiveStressShear {
     r.trial.iwan = ir.trial;
     r.trial.pore = pu.trial;
     const double A_c = p.pore.contact_area == ContactArea::current
-                           ? std::max(k.Fn, 0.0) / committed.pore.sigma_ini
+                           ? std::max(k.Fn, 0.0) * inv_sig
                            : committed.pore.area();
     r.T = ir.T;
     r.u = pu.u;
-    r.r = 1.0 - pu.u / committed.pore.sigma_ini;
+    r.r = 1.0 - pu.u * inv_sig;
     r.dW = pu.trial.W - committed.pore.W;
     r.dWd = pu.trial.Wd - committed.pore.Wd;
     const double S = p.pore.law == PoreLaw::clay && p.pore.clay_area == ClayArea::paper ? 1.0 : A_c;
     const double Fs = shear_force(p, S, r.r, ir.T, committed.iwan.T, committed.pore.u, committed.pore.Fs,
-                                  committed.pore.sigma_ini, k.Fn, r.capped);
+                                  inv_sig, k.Fn, r.capped);
     r.trial.pore.Fs = Fs;
     r.Fs = Fs;
     r.dWd_J_per_m = A_c * k.dc * r.dWd;
@@ -344,25 +352,28 @@ struct EffectiveStressShear {
     Iwan::step_commit(p.iwan, s.iwan, dgamma, dW, dWd);
     return c;
   }
-  static double pore_commit(const Params& p, State& s, const Committed& c, double dW, double dWd, double Fn) {
-    const double sig = s.pore.sigma_ini;
+  // r_out (optional): r = 1 − u/σ_ini after the step, as 1 − u (1/σ_ini) (the rolling spring's r).
+  static double pore_commit(const Params& p, State& s, const Committed& c, double dW, double dWd, double Fn,
+                            double* r_out = nullptr) {
+    const double inv_sig = 1.0 / s.pore.sigma_ini;
     const double T = s.iwan.T;
     double u;
     if (s.pore.active || p.pore.law != PoreLaw::sand) {
-      u = pore_step_commit(p.pore, s.pore, dW, dWd);
+      u = pore_step_commit(p.pore, s.pore, dW, dWd, inv_sig);
     } else {
       const double e1 = std::fabs(c.gamma0 - s.pore.gamma_ref);
       const double e2 = std::fabs(s.iwan.gamma - s.pore.gamma_ref);
       const double dWd_c = threshold_share(p, e1, e2) * dWd;
-      u = pore_step_commit(p.pore, s.pore, dW - (dWd - dWd_c), dWd_c);
+      u = pore_step_commit(p.pore, s.pore, dW - (dWd - dWd_c), dWd_c, inv_sig);
       s.pore.active = e2 >= p.pore.gamma_tv ? 1 : 0;
       if (!s.pore.active && u > 0) u = s.pore.u = 0.0;
     }
-    const double A_c = p.pore.contact_area == ContactArea::current ? std::max(Fn, 0.0) / sig : s.pore.area();
-    const double rr = 1.0 - u / sig;
+    const double A_c = p.pore.contact_area == ContactArea::current ? std::max(Fn, 0.0) * inv_sig : s.pore.area();
+    const double rr = 1.0 - u * inv_sig;
+    if (r_out) *r_out = rr;
     const double S = p.pore.law == PoreLaw::clay && p.pore.clay_area == ClayArea::paper ? 1.0 : A_c;
     bool capped;
-    const double Fs = shear_force(p, S, rr, T, c.T0, c.u0, c.Fs0, sig, Fn, capped);
+    const double Fs = shear_force(p, S, rr, T, c.T0, c.u0, c.Fs0, inv_sig, Fn, capped);
     s.pore.Fs = Fs;
     return Fs;
   }
