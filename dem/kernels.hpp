@@ -105,10 +105,13 @@ inline void prefetch_state_lead(const State* s) {
 //     stage, formed this step) the law's eval() in one go;
 //  C. the pore-pressure law and the shear force (Shear::pore_commit) of the fast-path contacts;
 //  D. in pair order: forces, rolling spring, outputs or scatter, fn/ft, the overlap.
-// Each contact gets exactly the operations of the one-pass kernel (the law's eval split where it
-// is a sequence already: eval = normal_force, shear_strain_increment, iwan_commit, pore_commit),
-// and everything that several contacts share (disc totals, the energy sum, the overlap maximum) is
-// done in pair order in D: bit-identical to pair_pass_es.
+// Each contact gets the operations of the one-pass kernel (the law's eval split where it is a
+// sequence already: eval = normal_force, shear_strain_increment, iwan_commit, pore_commit) with one
+// exception: a fast-path contact's strain increment multiplies by the kinematics' 1/centre distance
+// (shear_strain_increment_inv) where eval divides by d_c = R_i + R_j − δ, so the two kernels agree to
+// rounding, not bit for bit (the committing step always runs this one; pair_pass_es evaluates forces
+// without committing). Everything that several contacts share (disc totals, the energy sum, the
+// overlap maximum) is done in pair order in D.
 template <class Law, bool Per = false, bool Scatter = false>
 [[gnu::flatten]] inline double pair_pass_es_staged(Group<Law>& g, const DiscPack* __restrict P, double dt, double lim,
                                                    int b, int e, double* __restrict ofx, double* __restrict ofy,
