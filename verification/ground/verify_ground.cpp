@@ -391,7 +391,7 @@ void run_layer(const Layer& L, Report& rep, const std::filesystem::path& out) {
       rep.info(cn + "/element", fmt::format("  fit: secant of the profile over specimen {} vs measured (Pa)", i + 1),
                profile_secant(ea, eb, ptop[i], pw[i]), pg[i]);
   }
-  std::vector<double> f1s;
+  std::vector<double> f1s, f1se;  // per width: the seed-mean f1 and its standard error
   for (double W : L.widths) {
     // seed 1 gives every row; f1, f2 and σ'v per band are the means over the column seeds
     auto c = run_column(L, W, out, rep, 1);
@@ -427,6 +427,7 @@ void run_layer(const Layer& L, Report& rep, const std::filesystem::path& out) {
       const auto fa = coupling::sample_stats(a);
       rep.info(wn, fmt::format("f1: mean of {} column seeds (Hz)", fa.n), fa.mean);
       rep.info(wn, "  its sd over the column seeds (Hz)", fa.sd);
+      f1se.push_back(fa.se);
       c.f1 = fa.mean;
       c.f2 = coupling::sample_stats(b).mean;
     }
@@ -476,9 +477,14 @@ void run_layer(const Layer& L, Report& rep, const std::filesystem::path& out) {
     }
     f1s.push_back(c.f1);
   }
-  for (std::size_t i = 0; i + 1 < f1s.size(); ++i)
+  for (std::size_t i = 0; i + 1 < f1s.size(); ++i) {
     rep.check(cn, fmt::format("f1 at W {:g} m vs W {:g} m (the side walls do not stiffen the column) (Hz)", L.widths[i], L.widths[i + 1]),
               f1s[i], f1s[i + 1], 0.05);
+    // what the column seeds can resolve: the standard error of the difference of the two seed means, relative to the second
+    rep.info(cn, fmt::format("  the standard error of that difference over the column seeds, relative (W {:g} vs {:g} m)", L.widths[i],
+                             L.widths[i + 1]),
+             std::sqrt(f1se[i] * f1se[i] + f1se[i + 1] * f1se[i + 1]) / f1s[i + 1]);
+  }
 }
 
 void run(Report& rep) {
