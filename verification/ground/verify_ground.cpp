@@ -50,7 +50,9 @@ struct Layer {
   double gamma_eff = 0;     // the column's σ'v per depth [N/m³]: γ_t, less γ_w when submerged
   double height = 6.0;
   bool periodic = true;  // geometry.periodic_x: no side walls (RYUDO_VERIFY_GROUND_PERIODIC=0: the rigid-walled box as before)
-  std::vector<double> widths = {12.0, 24.0};
+  // periodic widths of the columns: 24 and 48 m (a 12 m period, 2H, stiffens a column without rolling resistance: calibrated
+  // No.2 and No.5, μ_r 0, read 21 % and 17 % above 24 m; No.2 at 24 vs 48 m: 1.3 %, se 7.2 %; docs/effective-stress.md §10.11)
+  std::vector<double> widths = {24.0, 48.0};
   std::string rolling = "static_kt";  // run.rolling_stiffness of the columns and the element (RYUDO_VERIFY_GROUND_ROLLING)
   // how the element specimens are prepared (RYUDO_VERIFY_GROUND_ELEMENT_PREP): "column" (cut from a settled periodic column
   // prepared as the columns are, SimpleShearSpec::preparation; docs/effective-stress.md §10.8) or "servo" (as before)
