@@ -50,7 +50,9 @@ struct Layer {
   double gamma_eff = 0;     // the column's σ'v per depth [N/m³]: γ_t, less γ_w when submerged
   double height = 6.0;
   bool periodic = true;  // geometry.periodic_x: no side walls (RYUDO_VERIFY_GROUND_PERIODIC=0: the rigid-walled box as before)
-  std::vector<double> widths = {12.0, 24.0};
+  // periodic widths of the columns: 24 and 48 m (a 12 m period, 2H, stiffens a column without rolling resistance: calibrated
+  // No.2 and No.5, μ_r 0, read 21 % and 17 % above 24 m; No.2 at 24 vs 48 m: 1.3 %, se 7.2 %; docs/effective-stress.md §10.11)
+  std::vector<double> widths = {24.0, 48.0};
   std::string rolling = "static_kt";  // run.rolling_stiffness of the columns and the element (RYUDO_VERIFY_GROUND_ROLLING)
   // how the element specimens are prepared (RYUDO_VERIFY_GROUND_ELEMENT_PREP): "column" (cut from a settled periodic column
   // prepared as the columns are, SimpleShearSpec::preparation; docs/effective-stress.md §10.8) or "servo" (as before)
@@ -391,7 +393,7 @@ void run_layer(const Layer& L, Report& rep, const std::filesystem::path& out) {
       rep.info(cn + "/element", fmt::format("  fit: secant of the profile over specimen {} vs measured (Pa)", i + 1),
                profile_secant(ea, eb, ptop[i], pw[i]), pg[i]);
   }
-  std::vector<double> f1s;
+  std::vector<double> f1s, f1se;  // per width: the seed-mean f1 and its standard error
   for (double W : L.widths) {
     // seed 1 gives every row; f1, f2 and σ'v per band are the means over the column seeds
     auto c = run_column(L, W, out, rep, 1);
@@ -427,6 +429,7 @@ void run_layer(const Layer& L, Report& rep, const std::filesystem::path& out) {
       const auto fa = coupling::sample_stats(a);
       rep.info(wn, fmt::format("f1: mean of {} column seeds (Hz)", fa.n), fa.mean);
       rep.info(wn, "  its sd over the column seeds (Hz)", fa.sd);
+      f1se.push_back(fa.se);
       c.f1 = fa.mean;
       c.f2 = coupling::sample_stats(b).mean;
     }
@@ -476,9 +479,14 @@ void run_layer(const Layer& L, Report& rep, const std::filesystem::path& out) {
     }
     f1s.push_back(c.f1);
   }
-  for (std::size_t i = 0; i + 1 < f1s.size(); ++i)
+  for (std::size_t i = 0; i + 1 < f1s.size(); ++i) {
     rep.check(cn, fmt::format("f1 at W {:g} m vs W {:g} m (the side walls do not stiffen the column) (Hz)", L.widths[i], L.widths[i + 1]),
               f1s[i], f1s[i + 1], 0.05);
+    // what the column seeds can resolve: the standard error of the difference of the two seed means, relative to the second
+    rep.info(cn, fmt::format("  the standard error of that difference over the column seeds, relative (W {:g} vs {:g} m)", L.widths[i],
+                             L.widths[i + 1]),
+             std::sqrt(f1se[i] * f1se[i] + f1se[i + 1] * f1se[i + 1]) / f1s[i + 1]);
+  }
 }
 
 void run(Report& rep) {
