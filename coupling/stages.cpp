@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <optional>
+#include <string>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -63,6 +64,194 @@ dem::LawParams pair_law(const MaterialPlan& a, const MaterialPlan& b) {
   const double mu = std::tan(std::min(a.friction_rad, b.friction_rad));
   const double z = 0.5 * (a.damping_ratio + b.damping_ratio);
   return dem::LinearLaw::Params{kn, ks, mu, z, 0.0};
+}
+
+// What still moves, or stands at a limit, in a section under the drained Iwan hold (docs/effective-stress.md §10.2):
+// per material, the largest and the rms translational speed of its free discs (and where the largest is), and its
+// effective-stress contacts (the material of the law that governs the pair, as build_model chooses it) whose shear
+// force is at the shear cap F^n tan φ_max (≥ 0.999 of it; ≥ 0.9: near it) or whose rolling moment is at its cap μ_r R̄ F^n.
+// Drained (u ≡ 0, r = 1) both caps are the dry ones. Disc-wall contacts (linear law) are not counted.
+struct MaterialRest {
+  long discs = 0, contacts = 0, at_shear_cap = 0, near_shear_cap = 0, at_rolling_cap = 0;
+  double v_max = 0, v2 = 0, x = 0, y = 0;
+};
+struct RestReport {
+  std::vector<MaterialRest> mat;
+  double v_max = 0, v_rms = 0, x = 0, y = 0;
+  int v_max_material = -1;
+  long contacts = 0, at_shear_cap = 0, at_rolling_cap = 0;
+  unsigned long drops = 0;  // turning-point pairs the closed-form Iwan dropped on stack overflow, summed over contacts
+};
+
+// The largest translational speed of a free disc (m/s): the rest test of the hold (cheap: no contact pass).
+// `base`: by disc id, the discs the shake's rough base will prescribe (not counted: they do not move in the shake).
+bool counted(const dem::Model& m, std::size_t s, const std::vector<char>& base) {
+  if (m.flags()[s] & dem::kFixed) return false;
+  const int id = m.id(s);
+  return !(id >= 0 && static_cast<std::size_t>(id) < base.size() && base[id]);
+}
+
+double largest_free_speed(const dem::Model& m, const std::vector<char>& base) {
+  double v2 = 0;
+  for (std::size_t s = 0; s < m.size(); ++s)
+    if (counted(m, s, base)) v2 = std::max(v2, m.vx()[s] * m.vx()[s] + m.vy()[s] * m.vy()[s]);
+  return std::sqrt(v2);
+}
+
+RestReport rest_report(const dem::Model& m, const Plan& plan, const std::vector<char>& base) {
+  const int nm = static_cast<int>(plan.materials.size());
+  RestReport r;
+  r.mat.resize(nm);
+  double v2all = 0;
+  long nall = 0;
+  for (std::size_t s = 0; s < m.size(); ++s) {
+    if (!counted(m, s, base)) continue;
+    const int k = m.material()[s];
+    if (k < 0 || k >= nm) continue;
+    const double v2 = m.vx()[s] * m.vx()[s] + m.vy()[s] * m.vy()[s];
+    MaterialRest& mr = r.mat[k];
+    ++mr.discs;
+    mr.v2 += v2;
+    if (v2 > mr.v_max * mr.v_max) {
+      mr.v_max = std::sqrt(v2);
+      mr.x = m.x()[s];
+      mr.y = m.y()[s];
+    }
+    v2all += v2;
+    ++nall;
+    if (mr.v_max > r.v_max) {
+      r.v_max = mr.v_max;
+      r.x = mr.x;
+      r.y = mr.y;
+      r.v_max_material = k;
+    }
+  }
+  r.v_rms = nall ? std::sqrt(v2all / nall) : 0.0;
+  for (auto& mr : r.mat) mr.v2 = mr.discs ? std::sqrt(mr.v2 / mr.discs) : 0.0;  // now the rms speed
+  // the law of a pair: the weaker (smaller τ_max) effective-stress material, as build_model
+  auto es = [&](int k) { return plan.materials[k].law.rfind("iwan_", 0) == 0; };
+  auto tau = [&](int k) { return plan.materials[k].spec.tau_max ? *plan.materials[k].spec.tau_max : 1e300; };
+  auto tan_phi = [&](int k) {
+    const auto& sp = plan.materials[k].spec;
+    if (sp.tan_phi_max && *sp.tan_phi_max > 0) return *sp.tan_phi_max;
+    return sp.tau_max && sp.sigma_ini ? *sp.tau_max / *sp.sigma_ini : 0.0;  // PoreParams::make's default
+  };
+  for (const dem::ContactRecord& c : m.contacts()) {
+    if (c.id_i < 0 || c.id_j < 0) continue;
+    const dem::Disc a = m.disc(c.id_i), b = m.disc(c.id_j);
+    const int i = a.material, j = b.material;
+    if (i < 0 || j < 0 || i >= nm || j >= nm || (!es(i) && !es(j))) continue;
+    const int w = !es(j) ? i : !es(i) ? j : (tau(i) <= tau(j) ? i : j);
+    MaterialRest& mr = r.mat[w];
+    ++mr.contacts;
+    ++r.contacts;
+    const double fn = std::max(c.fn, 0.0);
+    const double cap = fn * tan_phi(w);
+    if (cap > 0 && std::fabs(c.ft) >= 0.999 * cap) {
+      ++mr.at_shear_cap;
+      ++r.at_shear_cap;
+    }
+    if (cap > 0 && std::fabs(c.ft) >= 0.9 * cap) ++mr.near_shear_cap;
+    const double mu_r = std::min(plan.materials[i].rolling_friction, plan.materials[j].rolling_friction);
+    const double rcap = mu_r * a.r * b.r / (a.r + b.r) * fn;
+    if (rcap > 0 && std::fabs(c.mr) >= 0.999 * rcap) {
+      ++mr.at_rolling_cap;
+      ++r.at_rolling_cap;
+    }
+  }
+  r.drops = m.effective_stress_summary().drops;
+  return r;
+}
+
+std::string describe(const RestReport& r, const Plan& plan) {
+  std::string s = fmt::format("largest free-disc speed {:.3g} m/s ({} at x {:.2f}, y {:.2f} m), rms {:.3g} m/s; {} effective-stress "
+                              "contacts, {} at the shear cap, {} with the rolling moment at its cap, {} turning points dropped",
+                              r.v_max, r.v_max_material >= 0 ? plan.materials[r.v_max_material].name : "-", r.x, r.y, r.v_rms,
+                              r.contacts, r.at_shear_cap, r.at_rolling_cap, r.drops);
+  for (std::size_t k = 0; k < r.mat.size(); ++k) {
+    const MaterialRest& mr = r.mat[k];
+    if (!mr.discs && !mr.contacts) continue;
+    s += fmt::format("\n    {}: {} discs, speed max {:.3g} m/s (x {:.2f}, y {:.2f}), rms {:.3g}; {} contacts: shear cap {} (≥ 0.9: {}), "
+                     "rolling cap {}",
+                     plan.materials[k].name, mr.discs, mr.v_max, mr.x, mr.y, mr.v2, mr.contacts, mr.at_shear_cap,
+                     mr.near_shear_cap, mr.at_rolling_cap);
+  }
+  return s;
+}
+
+// The drained Iwan hold (settle_stage): dem::settle's loop (the same steps, so the same state) to the ratio tolerance,
+// logging what still moves every second of held time (log level debug). Then, where rest.speed > 0, the rest test
+// (docs/effective-stress.md §10.2): the mean ratio does not see a slope of a few discs that still slides, and the
+// shake's smaller local damping lets it run on (past γ_tv, where the sand law starts its pore pressure), so the hold
+// goes on, still drained, at the shake's damping (rest.damping) until the largest speed of a disc the shake leaves
+// free has stayed ≤ rest.speed for rest.time_s and the ratio is again ≤ the tolerance. Reaching t_max (the whole
+// hold's) throws, naming where the fastest disc is.
+struct RestRule {
+  double speed = 0;     // m/s; 0: no rest test
+  double damping = 0;   // local damping of the rest test (the shake's)
+  double time_s = 0;    // s the largest speed stays ≤ speed
+};
+
+dem::SettleResult iwan_hold(dem::Model& m, const dem::SettleParams& p, const RestRule& rest, const Plan& plan,
+                            const std::vector<char>& base) {
+  const double a0 = m.local_damping();
+  m.set_local_damping(p.local_damping);
+  const double t0 = m.time();
+  const long s0 = m.steps_done();
+  dem::SettleResult r;
+  double next_report = 1.0;
+  auto fail = [&](const char* what) {
+    m.set_local_damping(a0);
+    const RestReport rr = rest_report(m, plan, base);
+    log::info("Iwan equilibrium stopped: {}", describe(rr, plan));
+    throw Error(ExitCode::check_failed,
+                fmt::format("dem: settle: {} after {:.4g} s ({} steps): unbalanced-force ratio {:.3g} (tolerance {:.3g}), "
+                            "largest free-disc speed {:.3g} m/s{} ({} at x {:.2f}, y {:.2f} m); raise settle t_max or loosen "
+                            "the tolerance",
+                            what, m.time() - t0, m.steps_done() - s0, r.ratio, p.tolerance, rr.v_max,
+                            rest.speed > 0 ? fmt::format(" (rest: {:.3g} m/s for {:.3g} s)", rest.speed, rest.time_s) : std::string(),
+                            rr.v_max_material >= 0 ? plan.materials[rr.v_max_material].name : "-", rr.x, rr.y));
+  };
+  auto report = [&](double t) {
+    if (log::level() > log::Level::debug || t < next_report) return;
+    while (next_report <= t) next_report += 1.0;
+    log::debug("Iwan hold t {:.3f} s, ratio {:.3g}: {}", t, r.ratio, describe(rest_report(m, plan, base), plan));
+  };
+  for (;;) {
+    m.step(p.check_interval);
+    r.ratio = m.unbalanced_ratio();
+    const double t = m.time() - t0;
+    report(t);
+    if (r.ratio <= p.tolerance && t >= p.min_time) break;
+    if (t >= p.t_max) fail("the unbalanced-force ratio is above the tolerance");
+  }
+  const double t1 = m.time() - t0;
+  log::info("dem: settled in {:.4g} s ({} steps): mean |unbalanced| / mean |contact force| = {:.3g} (tolerance {:.3g})", t1,
+            m.steps_done() - s0, r.ratio, p.tolerance);
+  log::info("Iwan hold at the tolerance: {}", describe(rest_report(m, plan, base), plan));
+  if (rest.speed > 0) {
+    m.set_local_damping(rest.damping);
+    double v_peak = 0, since = -1;  // since: held time when the largest speed last fell to ≤ rest.speed
+    for (;;) {
+      const double t = m.time() - t0;
+      const double v = largest_free_speed(m, base);
+      v_peak = std::max(v_peak, v);
+      if (v > rest.speed) since = -1;
+      else if (since < 0) since = t;
+      if (since >= 0 && t - since >= rest.time_s && r.ratio <= p.tolerance) break;
+      if (t >= p.t_max) fail("the section is not at rest");
+      m.step(p.check_interval);
+      r.ratio = m.unbalanced_ratio();
+      report(m.time() - t0);
+    }
+    log::info("Iwan hold at rest (damping {:.3g}) after {:.4g} s more, the largest free-disc speed at most {:.3g} m/s in between "
+              "(ratio {:.3g}): {}",
+              rest.damping, m.time() - t0 - t1, v_peak, r.ratio, describe(rest_report(m, plan, base), plan));
+  }
+  m.set_local_damping(a0);
+  r.time = m.time() - t0;
+  r.steps = m.steps_done() - s0;
+  return r;
 }
 }  // namespace
 
@@ -267,10 +456,27 @@ SettleReport settle_stage(Built& b, const Plan& plan) {
     // does not reach 1e-6 within the 10 s cap: 2.77e-4)
     if (st.iwan_tolerance) ip.tolerance = *st.iwan_tolerance;
     ip.store_fb0 = false;
+    // the rough base the shake will prescribe (by position now, as shake_setup chooses it): its discs do not count
+    std::vector<char> base;
+    if (b.rough_base || plan.specs.stages.shake.rough_base != "none") {
+      const auto ids = b.rough_base ? b.rough_base : rough_base_choice(b, plan);
+      if (ids)
+        for (int id : *ids) {
+          if (id < 0) continue;
+          if (static_cast<std::size_t>(id) >= base.size()) base.resize(id + 1, 0);
+          base[id] = 1;
+        }
+    }
+    RestRule rest;
+    if (st.iwan_rest_speed_m_per_s) {
+      rest.speed = *st.iwan_rest_speed_m_per_s;
+      rest.damping = plan.specs.stages.shake.local_damping;
+      rest.time_s = st.iwan_rest_time_s;
+    }
     m.set_drained(true);
     dem::SettleResult ir;
     try {
-      ir = dem::settle(m, ip);
+      ir = iwan_hold(m, ip, rest, plan, base);
     } catch (const Error& e) {
       m.set_drained(false);
       throw Error(e.code(), cs.path().string() + ": stages.settle.iwan_equilibrium: " + e.what() +

@@ -138,6 +138,8 @@ std::vector<KeySpec> build() {
       F("stages.settle.iwan_min_time_s", "s", 0, 1e4, "0.5", "the Iwan equilibrium runs at least this long (the switch to the softer Iwan shear needs time to relax)"),
       F("stages.settle.iwan_t_max_s", "s", 0, 1e4, "10", "time cap of the Iwan equilibrium (reaching it is an error)"),
       F("stages.settle.iwan_tolerance", "-", 1e-9, 0.5, "= stages.settle.tolerance", "unbalanced-force ratio that ends the Iwan equilibrium; 1e-6 gives a quiet start where the section reaches it (at 1e-3 a settled section is not at rest for the pore-pressure law: docs/effective-stress.md §10.2)"),
+      F("stages.settle.iwan_rest_speed_m_per_s", "m/s", 1e-12, 1, "none (no rest test)", "the rest test after the Iwan equilibrium reaches its tolerance: held on drained at stages.shake.local_damping until the largest speed of a disc the shake leaves free (the rough base apart) has stayed at most this for stages.settle.iwan_rest_time_s (the mean ratio does not see a slope of a few discs that still slides: docs/effective-stress.md §10.2)"),
+      F("stages.settle.iwan_rest_time_s", "s", 0, 1e4, "1", "how long the largest free-disc speed stays at most stages.settle.iwan_rest_speed_m_per_s to end the rest test"),
       B("stages.shake.enabled", "true", "shake the base"),
       F("stages.shake.duration_s", "s", 0, 1e4, "motion length", "shaking time"),
       F("stages.shake.local_damping", "-", 0, 1, "0", "local damping while shaking"),

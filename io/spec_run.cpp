@@ -65,6 +65,7 @@ RunSpecs read_run_specs(const CaseFile& cs) {
       {"stages.settle.local_damping", &st.local_damping},
       {"stages.settle.iwan_min_time_s", &st.iwan_min_time_s},
       {"stages.settle.iwan_t_max_s", &st.iwan_t_max_s},
+      {"stages.settle.iwan_rest_time_s", &st.iwan_rest_time_s},
       {"stages.load.ramp_s", &l.ramp_s},
       {"stages.load.t_max_s", &l.t_max_s},
       {"stages.load.tolerance", &l.tolerance},
@@ -79,6 +80,7 @@ RunSpecs read_run_specs(const CaseFile& cs) {
       {"walls.base_friction_deg", &w.base_friction_deg},
       {"walls.rolling_friction", &w.rolling_friction},
       {"stages.settle.iwan_tolerance", &st.iwan_tolerance},
+      {"stages.settle.iwan_rest_speed_m_per_s", &st.iwan_rest_speed_m_per_s},
       {"stages.shake.duration_s", &sh.duration_s},
       {"motion.cycles", &mo.cycles}};
   const std::pair<const char*, bool*> flags[] = {

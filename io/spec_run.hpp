@@ -43,6 +43,7 @@ struct StagesSpec {
     bool iwan_equilibrium = true;
     double iwan_min_time_s = 0, iwan_t_max_s = 0;
     std::optional<double> iwan_tolerance;  // absent: tolerance
+    std::optional<double> iwan_rest_speed_m_per_s; double iwan_rest_time_s = 0;  // absent: no rest test (coupling/stages.cpp)
   } settle;
   struct Load {
     bool enabled = false;
