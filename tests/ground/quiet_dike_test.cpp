@@ -57,3 +57,63 @@ TEST_CASE("a settled dike section shaken by a zero motion stays at rest and buil
   CHECK(ru_contact_max < 1e-2);
   CHECK(std::fabs(crest) < 1e-3);
 }
+
+// The rest test of the Iwan hold (stages.settle.iwan_rest_speed_m_per_s; docs/effective-stress.md §10.2): the hold's
+// mean unbalanced ratio (1e-6) leaves a disc of this section moving at 6.2e-6 m/s (seed 1); held on drained at the
+// shake's damping until no free disc moves faster than 1e-6 m/s for 1 s, the shake starts with every free disc below
+// that speed. A rest speed the section cannot reach within the hold's time cap is refused, naming where the fastest
+// disc is.
+namespace {
+double first_step_speed(const std::vector<std::string>& sets, const std::string& out) {
+  const auto cs = io::CaseFile::load(test::source("tests/ground/quiet_dike.toml"), sets);
+  coupling::RunOptions o;
+  o.out_root = out;
+  o.threads = 1;
+  double v0 = -1;
+  o.test_shake_hook = [&](dem::Model& m) {
+    if (v0 >= 0) return;
+    double v2 = 0;
+    for (std::size_t q = 0; q < m.size(); ++q)
+      if (!(m.flags()[q] & dem::kFixed)) v2 = std::max(v2, m.vx()[q] * m.vx()[q] + m.vy()[q] * m.vy()[q]);
+    v0 = std::sqrt(v2);
+  };
+  REQUIRE(coupling::run_case(cs, o) == 0);
+  return v0;
+}
+}  // namespace
+
+TEST_CASE("the rest test holds the dike section until no free disc moves, and refuses one that does not come to rest") {
+  const std::vector<std::string> base{"outputs.vtu_interval_s=100", "stages.shake.duration_s=0.05"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> v = base;
+    v.insert(v.end(), extra.begin(), extra.end());
+    return v;
+  };
+  const double v_ratio = first_step_speed(base, "test_out/ground_quiet_dike_rest0");
+  const double v_rest = first_step_speed(
+      with({"stages.settle.iwan_rest_speed_m_per_s=1e-6", "stages.settle.iwan_rest_time_s=1"}), "test_out/ground_quiet_dike_rest1");
+  std::printf("quiet dike: largest free-disc speed at the shake's first step %.3g m/s after the ratio test alone, %.3g m/s "
+              "with the rest test (1e-6 m/s for 1 s)\n",
+              v_ratio, v_rest);
+  CHECK(v_ratio > 1e-6);  // the premise: the ratio test alone leaves a disc moving faster than the rest speed
+  CHECK(v_rest <= 1e-6 * 1.01);
+  const std::string log = test::slurp(std::filesystem::path("test_out/ground_quiet_dike_rest1") / "quiet_dike" / "run.log");
+  CHECK(log.find("Iwan hold at rest") != std::string::npos);
+  // a rest speed no packing reaches, within a cap 0.8 s past the ratio test's 8.2 s: refused, naming the fastest disc
+  const auto cs = io::CaseFile::load(
+      test::source("tests/ground/quiet_dike.toml"),
+      with({"stages.settle.iwan_rest_speed_m_per_s=1e-12", "stages.settle.iwan_t_max_s=9"}));
+  coupling::RunOptions o;
+  o.out_root = "test_out/ground_quiet_dike_rest2";
+  o.threads = 1;
+  std::string what;
+  try {
+    coupling::run_case(cs, o);
+  } catch (const std::exception& e) {
+    what = e.what();
+  }
+  INFO(what);
+  CHECK(what.find("the section is not at rest") != std::string::npos);
+  CHECK(what.find("stages.settle.iwan_equilibrium") != std::string::npos);
+  CHECK((what.find("No1_embankment at x") != std::string::npos || what.find("No2_sand at x") != std::string::npos));
+}
