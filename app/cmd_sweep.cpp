@@ -90,7 +90,7 @@ Cost estimate(const Sweep& sw, const SweepRow& r) {
   c.settle_s = plan.settle_t_max / plan.dt * plan.est_contacts / rate;
   c.memory = plan.est_memory_bytes;
   c.discs = plan.est_discs;
-  c.parallel_min_discs = cs.integer("run.parallel_min_discs");
+  c.parallel_min_discs = plan.specs.run.parallel_min_discs;
   return c;
 }
 
