@@ -35,18 +35,18 @@ class ByteWriter {
   void put(const T& v) {
     static_assert(std::is_trivially_copyable_v<T>);
     const auto* p = reinterpret_cast<const char*>(&v);
-    buf_.insert(buf_.end(), p, p + sizeof(T));
+    buf_.append(p, sizeof(T));
   }
   template <class T>
   void put_vector(const std::vector<T>& v) {
     static_assert(std::is_trivially_copyable_v<T>);
     put<std::uint64_t>(v.size());
     const auto* p = reinterpret_cast<const char*>(v.data());
-    buf_.insert(buf_.end(), p, p + v.size() * sizeof(T));
+    buf_.append(p, v.size() * sizeof(T));
   }
   void put_string(const std::string& s) {
     put<std::uint32_t>(static_cast<std::uint32_t>(s.size()));
-    buf_.insert(buf_.end(), s.begin(), s.end());
+    buf_.append(s);
   }
   void put_bytes(const char* p, std::size_t n) { buf_.append(p, n); }
   void reserve(std::size_t n) { buf_.reserve(n); }
