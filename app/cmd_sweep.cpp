@@ -21,7 +21,6 @@
 #include <filesystem>
 #include <map>
 #include <optional>
-#include <regex>
 #include <set>
 #include <string>
 #include <thread>
@@ -35,6 +34,7 @@
 #include "coupling/plan.hpp"
 #include "io/case.hpp"
 #include "io/json.hpp"
+#include "io/run_limits.hpp"
 #include "io/sweep.hpp"
 
 namespace {
@@ -79,11 +79,8 @@ Cost estimate(const Sweep& sw, const SweepRow& r) {
   // a bad improve zone is refused here (make_plan checks it), not after settling; the spare improved materials a
   // variant may name: no warning per row (the run itself says it)
   const auto plan = ryudo::coupling::make_plan(cs);
-  // the contact-update rate `ryudo info` quotes (coupling/plan.cpp), read from its summary
-  double rate = 2.0e7;
-  std::smatch m;
-  const std::string s = plan.summary();
-  if (std::regex_search(s, m, std::regex("at ~([0-9.eE+-]+) contact updates/s"))) rate = std::stod(m[1]);
+  // the contact-update rate `ryudo info` quotes (io/run_limits.hpp)
+  const double rate = ryudo::io::kContactUpdatesPerS;
   Cost c;
   const double shake = sw.t_end > 0 ? std::min(sw.t_end, plan.shake_duration) : plan.shake_duration;
   c.shake_s = shake / plan.dt * plan.est_contacts / rate;

@@ -240,8 +240,8 @@ std::string Plan::summary() const {
   const double steps = (settle_t_max + shake_duration) / dt;
   s += fmt::format("steps: shake {:.0f} (+ settle ≤ {:.0f}); memory ≈ {:.0f} MiB\n", shake_duration / dt,
                    settle_t_max / dt, est_memory_bytes / 1048576.0);
-  // run-time estimate: a measured single-core rate of the DEM loop, ~2e7 contact updates/s
-  const double rate = 2.0e7;
+  // run-time estimate: the measured single-core rate of the DEM loop (io/run_limits.hpp)
+  const double rate = io::kContactUpdatesPerS;
   s += fmt::format("run time ≈ {:.0f} s (shake) to {:.0f} s (with a full settle) at ~{:.0e} contact updates/s\n",
                    shake_duration / dt * est_contacts / rate, steps * est_contacts / rate, rate);
   return s;

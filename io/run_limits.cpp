@@ -15,8 +15,8 @@ void check_run_limits(const CaseFile& cs, const RunEstimate& e) {
   const std::string file = cs.path().string();
   // simulated time that surely runs: the shake (when enabled; settling may end early)
   const double t_run = cs.flag("stages.shake.enabled") ? e.shake_s : 0.0;
-  // time: the DEM loop's measured single-core rate (~2e7 contact updates/s; Plan::summary uses the same)
-  const double rate = 2.0e7;
+  // time: the DEM loop's measured single-core rate (Plan::summary uses the same)
+  const double rate = kContactUpdatesPerS;
   if (e.dt_s > 0 && t_run > 0) {
     const double steps = t_run / e.dt_s, hours = steps * std::max(e.contacts, 1.0) / rate / 3600.0;
     const double max_h = cs.num("run.max_hours", 48.0);

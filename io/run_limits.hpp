@@ -6,6 +6,10 @@
 
 namespace ryudo::io {
 
+// The DEM loop's measured single-core rate used for every run-time estimate (the run limits, `ryudo info`'s plan
+// summary, the sweep's cost per row) [contact updates per second].
+inline constexpr double kContactUpdatesPerS = 2.0e7;
+
 struct RunEstimate {
   double discs = 0, contacts = 0;  // estimated from the regions' areas
   double dt_s = 0;                 // the time step the run will use
