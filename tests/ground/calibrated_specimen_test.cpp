@@ -5,10 +5,11 @@
 //   G     the band-median interior G of 3 small cycles at γ_a 2e-5, 0.125 Hz (the calibration's G), against target.G_Pa;
 //   τ     the peak τ of a drained monotonic shear to γ 3 % at 0.002 /s, against target.tau_max_Pa;
 // each within the tolerance the calibration's own seed scatter allows for a K-seed mean: 3 sd/√K, with sd = se √n from
-// the file's achieved standard error over its n seeds (G: 17.4 % per seed → 30 % for K = 3; τ: 9.0 % → 15.6 %). So the
-// contacts of a ground several times too soft or too stiff fail, and so does the strength of the uncalibrated case
-// contacts (μ_r 0.2 and the default cap: τ_peak 1.9 × τ_max); a G error of 15 % (the case's κ = 1) is within the scatter
-// of three seeds and passes. The targets and the scatter come from the file; nothing here is fitted to this test's seeds.
+// the file's achieved standard error over its n seeds (both printed with the result). The entry is No.2's slope-holding
+// one (μ_r 0.2 with a low shear cap; the μ_r 0 entry it replaced: docs/effective-stress.md §10.10). So the contacts of a
+// ground several times too soft or too stiff fail, and so does the strength of the uncalibrated case contacts (μ_r 0.2
+// and the default cap: τ_peak 1.9 × τ_max); a G error within the scatter of three seeds passes. The targets and the
+// scatter come from the file; nothing here is fitted to this test's seeds.
 #include <catch2/catch.hpp>
 
 #include <cmath>
