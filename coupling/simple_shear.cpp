@@ -5,12 +5,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <limits>
+#include <optional>
 
 #include "core/error.hpp"
 #include "dem/contact/pore.hpp"
 #include "dem/pack.hpp"
 #include "dem/settle.hpp"
+#include "io/checkpoint.hpp"
+#include "io/sweep.hpp"
 
 namespace ryudo::coupling {
 namespace {
@@ -433,32 +437,158 @@ void iwan_equilibrium_servo(Specimen& S, double dt) {
   m.set_drained(false);
 }
 
+double cpu_since(std::clock_t c0) { return static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC; }
+
+// Column: the packing and the settle (everything before the cut), with their CPU.
+void prepare_column(Specimen& S) {
+  const SimpleShearSpec& spec = S.spec;
+  const double rho_t = spec.unit_weight / 9.81;
+  // the buoyant unit weight, and a column tall enough that its lowest `height` carries σ_v at mid-height
+  const double g_body = 9.81 * (spec.submerged ? (rho_t - 1000.0) / rho_t : 1.0);
+  const double col_h = spec.height + std::max(0.0, spec.sigma_v - 0.5 * rho_t * g_body * spec.height) / (rho_t * g_body);
+  const std::clock_t c0 = std::clock();
+  const dem::PackParams pp = pack_specimen(S, col_h);
+  S.cpu_pack_s = cpu_since(c0);
+  const std::clock_t c1 = std::clock();
+  S.column_height = col_h;
+  S.body_force = g_body;
+  settle_column(S, pp);
+  S.cpu_settle_s = cpu_since(c1);
+}
+
+// Column: the cut and the consolidation to σ_v, then the shear damping.
+void finish_column(Specimen& S, std::chrono::steady_clock::time_point t0) {
+  const std::clock_t c0 = std::clock();
+  consolidate_column(S, cut_column(S));
+  S.cpu_cut_consolidate_s = cpu_since(c0);
+  S.model.set_local_damping(S.spec.damping_shear);
+  S.gamma = 0;
+  S.wall_s = seconds_since(t0);
+}
+
+// The prepared column's file: the specimen's scalars after prepare_column (the model is the DEM state).
+std::string column_scalars(const Specimen& S) {
+  io::ByteWriter w;
+  w.put<double>(S.porosity);
+  w.put<std::uint64_t>(S.discs);
+  w.put<double>(S.column_height);
+  w.put<double>(S.body_force);
+  w.put<double>(S.column_settle_ratio);
+  w.put<double>(S.iwan_equilibrium_ratio);
+  w.put<double>(S.cpu_pack_s);
+  w.put<double>(S.cpu_settle_s);
+  return w.take();
+}
+void read_column_scalars(Specimen& S, const std::string& bytes, const std::string& context) {
+  io::ByteReader in(bytes, context);
+  S.porosity = in.get<double>();
+  S.discs = static_cast<std::size_t>(in.get<std::uint64_t>());
+  S.column_height = in.get<double>();
+  S.body_force = in.get<double>();
+  S.column_settle_ratio = in.get<double>();
+  S.iwan_equilibrium_ratio = in.get<double>();
+  S.cpu_pack_s = in.get<double>();
+  S.cpu_settle_s = in.get<double>();
+  if (!in.done()) in.fail("trailing bytes after the specimen's scalars");
+}
+
+std::string opt_text(const std::optional<double>& x) { return x ? exact_number(*x) : std::string("none"); }
+
 }  // namespace
 
 Specimen build_specimen(const SimpleShearSpec& spec) {
   const auto t0 = std::chrono::steady_clock::now();
   check_spec(spec);
-  const bool column = spec.preparation == "column";
-  const double rho_t = spec.unit_weight / 9.81;
-  // column: the buoyant unit weight, and a column tall enough that its lowest `height` carries σ_v at mid-height
-  const double g_body = column ? 9.81 * (spec.submerged ? (rho_t - 1000.0) / rho_t : 1.0) : 0.0;
-  const double col_h = column ? spec.height + std::max(0.0, spec.sigma_v - 0.5 * rho_t * g_body * spec.height) / (rho_t * g_body) : spec.height;
-
   Specimen S;
   S.spec = spec;
-  const dem::PackParams pp = pack_specimen(S, col_h);
-  if (column) {
-    S.column_height = col_h;
-    S.body_force = g_body;
-    settle_column(S, pp);
-    consolidate_column(S, cut_column(S));
-  } else {
-    layers_and_walls(S);
-    iwan_equilibrium_servo(S, consolidate_servo(S));
+  if (spec.preparation == "column") {
+    prepare_column(S);
+    finish_column(S, t0);
+    return S;
   }
+  const std::clock_t c0 = std::clock();
+  (void)pack_specimen(S, spec.height);
+  S.cpu_pack_s = cpu_since(c0);
+  const std::clock_t c1 = std::clock();
+  layers_and_walls(S);
+  iwan_equilibrium_servo(S, consolidate_servo(S));
+  S.cpu_settle_s = cpu_since(c1);
   S.model.set_local_damping(spec.damping_shear);
   S.gamma = 0;
   S.wall_s = seconds_since(t0);
+  return S;
+}
+
+std::string prepared_column_key(const SimpleShearSpec& s, const std::string& build) {
+  const dem::EsLawInput& m = s.material;
+  std::string k = fmt::format("ryudo prepared column element, version 1\nbuild {}\n", build);
+  k += fmt::format("width {}\nheight {}\nradius {}\nporosity {}\nunit_weight {}\nsigma_v {}\nseed {}\nlaw {}\n", exact_number(s.width),
+                   exact_number(s.height), exact_number(s.radius), exact_number(s.porosity), exact_number(s.unit_weight),
+                   exact_number(s.sigma_v), s.seed, s.law);
+  k += fmt::format("damping_consolidation {}\ndamping_shear {}\npack_mean_overlap {}\npack_max_overlap {}\nconsolidation_tolerance {}\n"
+                   "max_consolidation_s {}\nplaten_speed_max {}\nrolling_friction {}\niwan_equilibrium_s {}\nperiodic {}\n",
+                   exact_number(s.damping_consolidation), exact_number(s.damping_shear), exact_number(s.pack_mean_overlap),
+                   exact_number(s.pack_max_overlap), exact_number(s.consolidation_tolerance), exact_number(s.max_consolidation_s),
+                   exact_number(s.platen_speed_max), exact_number(s.rolling_friction), exact_number(s.iwan_equilibrium_s), s.periodic);
+  k += fmt::format("rolling_cap_rule {}\nrolling_stiffness {}\nconsolidation_gravity {}\npreparation {}\nsubmerged {}\npack_tolerance {}\n"
+                   "threads {}\n",
+                   s.rolling_cap_rule, s.rolling_stiffness, exact_number(s.consolidation_gravity), s.preparation, s.submerged,
+                   exact_number(s.pack_tolerance), s.threads);
+  // the law's keys but α and β (no step before the cut runs the sand's pore law)
+  k += fmt::format("kn {}\nkt {}\nfriction_deg {}\nG {}\nK {}\nK_pp {}\ntau_max {}\nsigma_ini {}\niwan_elements {}\nr_min {}\n"
+                   "tan_phi_max {}\ngamma_tv {}\ncontact_G_factor {}\n",
+                   opt_text(m.kn), opt_text(m.kt), opt_text(m.friction_deg), opt_text(m.G), opt_text(m.K), opt_text(m.K_pp),
+                   opt_text(m.tau_max), opt_text(m.sigma_ini), opt_text(m.iwan_elements), opt_text(m.r_min), opt_text(m.tan_phi_max),
+                   opt_text(m.gamma_tv), opt_text(m.contact_G_factor));
+  k += fmt::format("iwan {}\nm_v {}\nenergy {}\nclay_area {}\ncontact_area {}\nshear_update {}\neq10_energy {}\nnegative_u {}\n"
+                   "shear_cap {}\n",
+                   m.iwan, m.m_v, m.energy, m.clay_area, m.contact_area, m.shear_update, m.eq10_energy, m.negative_u, m.shear_cap);
+  return k;
+}
+
+Specimen build_specimen_prepared(const SimpleShearSpec& spec, const std::filesystem::path& dir, const std::string& build,
+                                 bool* reused) {
+  const auto t0 = std::chrono::steady_clock::now();
+  check_spec(spec);
+  if (spec.preparation != "column")
+    throw InputError(spec.source, "specimen.preparation", "\"" + spec.preparation + "\"",
+                     "\"column\" for a prepared element (the servo's consolidation runs under the sand law, so it depends on α)");
+  if (reused) *reused = false;
+  const std::string key = prepared_column_key(spec, build);
+  const std::filesystem::path file = dir / (io::text_hash(key) + ".column");
+  if (std::filesystem::exists(file)) {
+    try {
+      const io::Checkpoint cp = io::read_checkpoint(file, dem::Model::state_signature());
+      const auto k = cp.sections.find("key"), d = cp.sections.find("dem"), sc = cp.sections.find("specimen");
+      if (k != cp.sections.end() && d != cp.sections.end() && sc != cp.sections.end() && k->second == key) {
+        Specimen S;
+        S.spec = spec;
+        S.model.set_quiet(true);
+        S.model.set_threads(spec.threads);
+        S.model.read_state(d->second, file.string());
+        read_column_scalars(S, sc->second, file.string());
+        // the disc–disc law with this spec's α and β: the state holds the writer's, which no step before the cut used
+        S.model.set_law(0, 0, dem::make_es_law(spec.law, spec.material, spec.source, "material"));
+        finish_column(S, t0);
+        if (reused) *reused = true;
+        return S;
+      }
+    } catch (const InputError&) {
+      // not this key's, or not readable: prepared again below, and the file replaced
+    }
+  }
+  Specimen S;
+  S.spec = spec;
+  prepare_column(S);
+  io::Checkpoint cp;
+  cp.program_version = build;
+  cp.law_table = dem::Model::state_signature();
+  cp.sections["key"] = key;
+  cp.sections["dem"] = S.model.write_state();
+  cp.sections["specimen"] = column_scalars(S);
+  std::filesystem::create_directories(dir);
+  io::write_checkpoint(file, cp);
+  finish_column(S, t0);
   return S;
 }
 ModulusFit fit_modulus(const std::vector<ShearSample>& v, double gamma0, double lo, double hi, double max_rel_se) {

@@ -21,6 +21,7 @@
 // N_L = (completed half cycles + 1)/2 at the first U/σ_ini ≥ 0.95, or half cycles/2 at the first
 // reversal with double-amplitude strain ≥ 5 %.
 #include <cstdint>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <utility>
@@ -101,6 +102,11 @@ struct Specimen {
   double K_oed_Pa = 0;            // Δσ_v/Δε_v over the consolidation (ε_x = 0: constrained modulus)
   double gamma = 0;               // accumulated shear strain
   double wall_s = 0;              // wall time of the build
+  // CPU seconds of the build's phases (std::clock: this process, all threads): the packing; the column's settle, drained
+  // Iwan hold and F_b0 (preparation "column"; "servo": the consolidation and its Iwan hold); the column's cut and its
+  // consolidation to σ_v (0 for "servo"). A specimen read back by build_specimen_prepared has the first two of the run that
+  // wrote it.
+  double cpu_pack_s = 0, cpu_settle_s = 0, cpu_cut_consolidate_s = 0;
   double height() const;          // current platen − base layer distance [m]
   double tau() const;             // current τ [Pa]
   double sigma_v_now() const;     // current σ_v [Pa] (column: at mid-height, the platen's + overburden_mid)
@@ -109,6 +115,21 @@ struct Specimen {
 
 // Packs, consolidates, stores F_b0. Throws InputError on bad spec values (naming spec.source).
 Specimen build_specimen(const SimpleShearSpec& spec);
+
+// The column element's preparation kept per packing seed (#20 item 3: what an α tried costs). With preparation = "column"
+// every step before the cut runs the static springs or the drained law (the packing, the settle, the drained Iwan hold,
+// F_b0; the sand's pore law is off), so the settled column does not depend on the law's α or β. The first call for a key
+// builds the column, writes it to <dir>/<hash of the key>.column (the io checkpoint container: the DEM state, the
+// specimen's scalars, the key's text) and finishes it; every later call reads it back, gives the contacts the layer law
+// with this spec's α and β, and cuts and consolidates it: the specimen build_specimen(spec) gives, bit for bit
+// (tests/iwan/prepared_column_test). The key is `build` (the caller's identity of the program that wrote the file: a
+// rebuilt program must not read an old state) and every field of `spec` but material.alpha and material.beta. A file
+// that does not read back, or holds another key, is rebuilt. `reused` (optional): whether the file was read.
+// preparation = "servo" is refused (InputError): its consolidation runs under the sand law.
+Specimen build_specimen_prepared(const SimpleShearSpec& spec, const std::filesystem::path& dir, const std::string& build,
+                                 bool* reused = nullptr);
+// The key's text (the file is named by its io::text_hash).
+std::string prepared_column_key(const SimpleShearSpec& spec, const std::string& build);
 
 // The small-strain modulus of a τ–γ record (docs/effective-stress.md §7.1): least squares of
 // τ = a + G (γ − γ_0) over the samples with γ − γ_0 in [lo, hi] (a stated strain window, taken
