@@ -110,6 +110,7 @@ std::vector<std::string> child_argv(const AlphaSeedTask& t, double alpha, std::u
                              std::to_string(t.threads), "--alpha", exact_number(alpha), "--seed", std::to_string(seed), "--key", key,
                              "--out", out.string()};
   for (const auto& [k, v] : t.set) a.insert(a.end(), {"--set", k + "=" + exact_number(v)});
+  if (!t.column_cache.empty()) a.insert(a.end(), {"--column-cache", t.column_cache});
   return a;
 }
 }  // namespace
@@ -201,7 +202,7 @@ coupling::CyclicSeedsResult run_alpha_seeds(const AlphaSeedTask& t, const io::La
 
 namespace {
 struct SeedOpts {
-  std::string case_file, name, alpha, key, out;
+  std::string case_file, name, alpha, key, out, column_cache;
   std::vector<std::string> set;
   double width = 24.0, csr = 0, frequency = 2.0;
   int max_cycles = 40, threads = 1;
@@ -235,11 +236,17 @@ int calibrate_seed() {
   const auto t_cpu = std::clock();
   coupling::SimpleShearCase c = alpha_seed_case(t, lm, em, alpha);
   c.spec.seed = seed;
-  coupling::Specimen S = coupling::build_specimen(c.spec);
+  bool reused = false;
+  coupling::Specimen S = so.column_cache.empty() ? coupling::build_specimen(c.spec)
+                                                 : coupling::build_specimen_prepared(c.spec, so.column_cache, build_id(), &reused);
+  const auto t_cyc = std::clock();
   coupling::CyclicResult cy = coupling::run_cyclic(S, t.csr, t.frequency, t.max_cycles);
-  fmt::print("calibrate-seed: {} at α = {}, CSR {}, seed {}: {} discs, N_L {} ({}), {:.2f} s simulated, wall {:.1f} s\n", t.name,
+  fmt::print("calibrate-seed: {} at α = {}, CSR {}, seed {}: {} discs, N_L {} ({}), {:.2f} s simulated, wall {:.1f} s; CPU: pack {:.2f} s, "
+             "settle {:.2f} s{}, cut and consolidation {:.2f} s, cyclic test {:.2f} s\n", t.name,
              exact_number(alpha), exact_number(t.csr), seed, S.discs, cy.liquefied ? fmt::format("{:g}", cy.N_L) : fmt::format("> {}", t.max_cycles),
-             cy.liquefied ? cy.criterion : "none", cy.sim_s, cy.wall_s);
+             cy.liquefied ? cy.criterion : "none", cy.sim_s, cy.wall_s, reused ? 0.0 : S.cpu_pack_s, reused ? 0.0 : S.cpu_settle_s,
+             reused ? fmt::format(" (column read back; it took {:.2f} + {:.2f} s when prepared)", S.cpu_pack_s, S.cpu_settle_s) : "",
+             S.cpu_cut_consolidate_s, static_cast<double>(std::clock() - t_cyc) / CLOCKS_PER_SEC);
   write_file_atomic(so.out, result_json(key, seed, alpha, cy, S.discs, static_cast<double>(std::clock() - t_cpu) / CLOCKS_PER_SEC));
   return 0;
 }
@@ -259,6 +266,7 @@ CommandRegistrar reg("calibrate-seed", [](CLI::App& root) {
   sub->add_option("--set", so.set);
   sub->add_option("--key", so.key)->required();
   sub->add_option("--out", so.out)->required();
+  sub->add_option("--column-cache", so.column_cache);
   return []() -> int { return calibrate_seed(); };
 });
 }  // namespace

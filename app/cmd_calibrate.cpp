@@ -55,6 +55,7 @@ struct Opts {
   double N_se_max = 2.0;        // --case: the largest standard error of the seed-mean N_L that passes (cycles)
   int jobs = 1;                 // --case: the α stage's seeds at once, each in a child process (app/calibrate_seeds.hpp)
   std::string seed_cache;       // --case: the α stage's per-seed result cache (default <out>/calibrate/seed_cache)
+  bool no_column_cache = false; // --case: prepare every seed's column for every α (default: once per seed, <seed cache>/columns)
 };
 Opts o;
 
@@ -457,6 +458,7 @@ bool case_alpha_stage(const ryudo::io::ElementMaterial& em, const ryudo::io::Lay
   const std::filesystem::path cache =
       o.seed_cache.empty() ? std::filesystem::path(o.out.empty() ? ryudo::app::default_out_dir() : o.out) / "calibrate" / "seed_cache"
                            : std::filesystem::path(o.seed_cache);
+  if (!o.no_column_cache) task.column_cache = (cache / "columns").string();  // the settled columns, once per seed
   ryudo::app::AlphaSeedCost seeds_cost;
   const double children_cpu0 = ryudo::app::children_cpu_s();
   const SeedRunner runner = [&](const SimpleShearSpec& s, int K) {
@@ -736,6 +738,9 @@ ryudo::app::CommandRegistrar reg("calibrate", [](CLI::App& root) {
   sub->add_option("--seed-cache", o.seed_cache,
                   "--case: the α stage's per-seed result cache (default <out>/calibrate/seed_cache; keyed by the build, the layer, "
                   "the set keys, α, CSR, cycle cap, width, threads and seed)");
+  sub->add_flag("--no-column-cache", o.no_column_cache,
+                "--case: prepare each seed's column for every α tried (default: once per seed, kept in <seed cache>/columns and "
+                "read back: the same specimen, bit for bit)");
   sub->add_option("--N-se-max", o.N_se_max, "--case: largest standard error of the seed-mean N_L that passes (default 2 cycles)")
       ->check(CLI::PositiveNumber);
   return []() -> int {
