@@ -80,7 +80,18 @@ double Specimen::tau() const {
 
 double Specimen::sigma_v_now() const {
   double f = 0;
-  for (int id : platen) f += model.unbalanced_fy()[model.slot(id)];
+  if (body_force > 0) {
+    // column (gravity on): a platen disc's unbalanced force holds its own weight m gs g_y besides its contact forces; the
+    // platen is held by the servo, so the specimen carries what the platen's contacts carry: Σ (F_y − m gs g_y)
+    const double gy = model.gravity().y;
+    const auto& gs = model.gravity_scale();
+    for (int id : platen) {
+      const std::size_t s = model.slot(id);
+      f += model.unbalanced_fy()[s] - model.mass()[s] * gs[s] * gy;
+    }
+  } else {
+    for (int id : platen) f += model.unbalanced_fy()[model.slot(id)];
+  }
   return f / spec.width + overburden_mid;
 }
 

@@ -109,7 +109,7 @@ struct Specimen {
   double cpu_pack_s = 0, cpu_settle_s = 0, cpu_cut_consolidate_s = 0;
   double height() const;          // current platen − base layer distance [m]
   double tau() const;             // current τ [Pa]
-  double sigma_v_now() const;     // current σ_v [Pa] (column: at mid-height, the platen's + overburden_mid)
+  double sigma_v_now() const;     // current σ_v [Pa] (column: at mid-height, the platen's contact force per width + overburden_mid)
   double ratio() const;           // specimen U/σ_ini
 };
 
