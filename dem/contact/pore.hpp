@@ -70,7 +70,7 @@ struct PoreParams {
   // shear capacity follows its normal force as Coulomb friction does. Equal while F^n = F_b0.
   ContactArea contact_area = ContactArea::current;
   // How the contact force follows eq. (5) (docs/effective-stress.md §9): `total` F^s = S r T each
-  // step (the paper's form); `incremental` F^s ← F^s r/r_prev + S r ΔT, then kept within
+  // step (the paper's form); `incremental` F^s ← F^s (r/r_prev) √(S/S_prev) + S r ΔT (§9.3), then kept within
   // S r (τ_max − |T|) of S r T (so within ±S r τ_max, and equal to S r T once T saturates) and under
   // the shear cap, the excess slipping (§9.2). Equal to `total` while S is constant and no limit
   // binds; with a varying S (contact_area = current, or the cap) the total form can return more
@@ -123,6 +123,7 @@ struct PoreState {
   std::int32_t active = 0;  // 1 once |γ − gamma_ref| ≥ γ_tv: slider work counts for eq. (9)
   std::int32_t pad_ = 0;    // explicit padding (always 0): a checkpoint's bytes do not depend on how a state was copied
   double Fs = 0;         // the contact's shear force at the last commit [N/m] (shear_update = incremental)
+  double S = 0;          // the area factor S of eq. (5)/(11) at the last commit [m] (shear_update = incremental)
   double area() const { return Fb0 / sigma_ini; }  // A_c [m]
   double ratio() const { return u / sigma_ini; }   // U_c/σ_ini (§2.5)
 };
@@ -254,7 +255,7 @@ struct EffectiveStressShear {
   // after the step; T, T0 the Iwan stress after and before; u0, Fs0 the committed u and F^s; inv_sig
   // 1/σ_ini of the contact; Fn the total normal force. capped: a limit bound (the band or the shear cap).
   // The one body of step() and pore_commit().
-  static double shear_force(const Params& p, double S, double rr, double T, double T0, double u0, double Fs0,
+  static double shear_force(const Params& p, double S, double rr, double T, double T0, double u0, double Fs0, double S0,
                             double inv_sig, double Fn, bool& capped) {
     const bool sand = p.pore.law == PoreLaw::sand;
     double Fs;
@@ -271,7 +272,12 @@ struct EffectiveStressShear {
     } else {
       const double r_old = sand ? 1.0 - u0 * inv_sig : 1.0;
       const double r_new = sand ? rr : 1.0;
-      Fs = (r_old > 0.0 ? Fs0 * (r_new / r_old) : 0.0) + S * r_new * (T - T0);
+      // the committed force follows a change of S as √(S/S0): with S = F^n/σ_ini the contact is a spring of
+      // stiffness k S, whose stored energy F²/(2 k S) this keeps through the change, so a change of S alone does no
+      // work. Kept unscaled (F^s ← F^s + S r ΔT) it returns more work than it took over a cycle stretched at a high
+      // normal force and released at a low one; scaled as S (the total form) over the opposite cycle (§9.3)
+      const double area_scale = S == S0 ? 1.0 : S0 > 0.0 ? std::sqrt(S / S0) : 0.0;
+      Fs = (r_old > 0.0 ? Fs0 * (r_new / r_old) : 0.0) * area_scale + S * r_new * (T - T0);
       // F^s/(S r) stays within τ_max − |T| of T (docs/effective-stress.md §9.2): free near T = 0,
       // forced to S r T as T saturates, so a sliding contact's force always opposes its slip; for
       // T ≥ 0 the band is [2T − τ_max, τ_max] ⊂ [−τ_max, τ_max] (the old limit S r τ_max).
@@ -325,8 +331,9 @@ struct EffectiveStressShear {
     r.dWd = pu.trial.Wd - committed.pore.Wd;
     const double S = p.pore.law == PoreLaw::clay && p.pore.clay_area == ClayArea::paper ? 1.0 : A_c;
     const double Fs = shear_force(p, S, r.r, ir.T, committed.iwan.T, committed.pore.u, committed.pore.Fs,
-                                  inv_sig, k.Fn, r.capped);
+                                  committed.pore.S, inv_sig, k.Fn, r.capped);
     r.trial.pore.Fs = Fs;
+    r.trial.pore.S = S;
     r.Fs = Fs;
     r.dWd_J_per_m = A_c * k.dc * r.dWd;
     return r;
@@ -366,8 +373,9 @@ struct EffectiveStressShear {
     if (r_out) *r_out = rr;
     const double S = p.pore.law == PoreLaw::clay && p.pore.clay_area == ClayArea::paper ? 1.0 : A_c;
     bool capped;
-    const double Fs = shear_force(p, S, rr, T, c.T0, c.u0, c.Fs0, inv_sig, Fn, capped);
+    const double Fs = shear_force(p, S, rr, T, c.T0, c.u0, c.Fs0, s.pore.S, inv_sig, Fn, capped);
     s.pore.Fs = Fs;
+    s.pore.S = S;
     return Fs;
   }
   static double step_commit(const Params& p, State& s, const Kinematics& k) {
@@ -386,6 +394,7 @@ struct EffectiveStressShear {
     State s{};
     s.pore.Fb0 = Fb0;
     s.pore.sigma_ini = sigma_ini_contact;
+    s.pore.S = p.pore.law == PoreLaw::clay && p.pore.clay_area == ClayArea::paper ? 1.0 : s.pore.area();
     if (mode == InitialShear::static_shear && Fb0 > 0 && Fs0 != 0) {
       const Hyperbola& h = skeleton(p);
       double T0 = Fs0 / s.pore.area();
@@ -434,7 +443,7 @@ using SandDiscrete = EffectiveStressShear<IwanDiscrete>;
 
 static_assert(std::is_trivially_copyable_v<SandClosed::State>);
 static_assert(std::is_trivially_copyable_v<SandDiscrete::State>);
-static_assert(sizeof(PoreState) == 8 * 8);  // no implicit padding (checkpoints store the states' bytes)
+static_assert(sizeof(PoreState) == 9 * 8);  // no implicit padding (checkpoints store the states' bytes)
 static_assert(sizeof(SandClosed::State) == sizeof(PoreState) + sizeof(IwanClosed::State));
 static_assert(sizeof(SandDiscrete::State) == sizeof(PoreState) + sizeof(IwanDiscrete::State));
 

@@ -99,10 +99,11 @@ TEST_CASE("the rest test holds the dike section until no free disc moves, and re
   CHECK(v_rest <= 1e-6 * 1.01);
   const std::string log = test::slurp(std::filesystem::path("test_out/ground_quiet_dike_rest1") / "quiet_dike" / "run.log");
   CHECK(log.find("Iwan hold at rest") != std::string::npos);
-  // a rest speed no packing reaches, within a cap 0.8 s past the ratio test's 8.2 s: refused, naming the fastest disc
+  // a rest speed no packing reaches, within a cap 0.85 s past the ratio test's 24.15 s (8.2 s before the area scaling
+  // of eq. (5), docs/effective-stress.md §9.3): refused, naming the fastest disc
   const auto cs = io::CaseFile::load(
       test::source("tests/ground/quiet_dike.toml"),
-      with({"stages.settle.iwan_rest_speed_m_per_s=1e-12", "stages.settle.iwan_t_max_s=9"}));
+      with({"stages.settle.iwan_rest_speed_m_per_s=1e-12", "stages.settle.iwan_t_max_s=25"}));
   coupling::RunOptions o;
   o.out_root = "test_out/ground_quiet_dike_rest2";
   o.threads = 1;
