@@ -6,6 +6,7 @@
 // usage: bench_dem_bed10k [--steps N] [--threads T] [--law hooke_bench|linear] [--bed FILE]
 //                         [--thermo FILE]   (FILE: one "step ke contacts" line per sample)
 //                         [--rolling MU_R]  (rolling resistance on every pair; 0 = none, the default)
+//                         [--thread-cpu]    (per-thread phase times in each thread's CPU seconds)
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
   std::string law = "hooke_bench", thermo;
   std::string bed;
   double mu_r = 0;
+  bool thread_cpu = false;
   for (int a = 1; a < argc; ++a) {
     std::string s = argv[a];
     auto next = [&]() { return std::string(a + 1 < argc ? argv[++a] : ""); };
@@ -39,6 +41,7 @@ int main(int argc, char** argv) {
     else if (s == "--bed") bed = next();
     else if (s == "--thermo") thermo = next();
     else if (s == "--rolling") mu_r = std::stod(next());
+    else if (s == "--thread-cpu") thread_cpu = true;
     else { std::fprintf(stderr, "unknown option %s\n", s.c_str()); return 2; }
   }
   if (bed.empty()) bed = (io::shared_root() / "bench" / "bed10k.txt").string();
@@ -54,6 +57,7 @@ int main(int argc, char** argv) {
   dem::Model m;
   dem::bench::setup_bed(m, discs, W, law);
   m.set_threads(threads);
+  m.set_thread_cpu_times(thread_cpu);
   m.set_parallel_min_discs(0);  // the parallel path at any size (what is compared)
   m.set_gravity({0, -9.81});
   if (mu_r > 0) m.set_default_rolling_friction(mu_r);
@@ -90,6 +94,12 @@ int main(int argc, char** argv) {
   std::printf("ryudo_physics: mean_ke_J %.6g mean_contacts %.1f samples %ld rebuilds %ld\n", ke_sum / samples,
               c_sum / samples, samples, m.rebuilds());
   const auto& t = m.step_times();
-  std::printf("ryudo_phases: pairs %.3f s, rebuild %.3f s, integrate %.3f s\n", t.pairs, t.rebuild, t.integrate);
+  std::printf("ryudo_phases: pairs %.3f s, rebuild %.3f s, integrate %.3f s (untimed steps included)\n", t.pairs, t.rebuild,
+              t.integrate);
+  for (std::size_t k = 0; k < t.work_by_thread.size(); ++k) {
+    const auto& w = t.work_by_thread[k];
+    std::printf("ryudo_thread: %zu: kick-drift %.3f s, passes %.3f s, gather %.3f s, finalize %.3f s (%s); waited %.3f s (wall)\n", k,
+                w.kick_drift, w.passes, w.gather, w.finalize, thread_cpu ? "its CPU seconds" : "wall", t.wait_by_thread[k]);
+  }
   return 0;
 }

@@ -9,6 +9,8 @@
 //     --load F   start the window from such a state, so repeated timings need one settle (a state of
 //                another DEM state format is refused by Model::read_state; scripts/bench writes and
 //                reads it with the same binary in one run)
+//     --thread-cpu  with --threads > 1: each thread's phases in its own CPU seconds (a system call
+//                per phase and thread), not wall seconds
 // Prints the rate (particle-steps per second of the window, wall and per CPU-second), the contacts,
 // the per-phase times and u/sigma_ini at the end of the window (a physics check: the same for
 // every repeat of the same binary).
@@ -35,6 +37,7 @@ int main(int argc, char** argv) {
   double skip = 2.0;
   long steps = 2000;
   int threads = 1;
+  bool thread_cpu = false;
   bench::Args args(argc, argv);
   while (args.next()) {
     if (args.is("--case")) case_path = args.value();
@@ -43,6 +46,7 @@ int main(int argc, char** argv) {
     else if (args.is("--threads")) threads = std::stoi(args.value());
     else if (args.is("--save")) save = args.value();
     else if (args.is("--load")) load = args.value();
+    else if (args.is("--thread-cpu")) thread_cpu = true;
     else return args.unknown();
   }
   try {
@@ -71,6 +75,7 @@ int main(int argc, char** argv) {
       skip = 0;
     }
     m.set_threads(threads);
+    m.set_thread_cpu_times(thread_cpu);
     const coupling::BaseMotion motion = coupling::make_motion(plan, plan.shake_duration, m.dt());
     m.set_pre_force_hook([&](dem::Model& mm) {
       const double t = mm.time() - t0;
@@ -86,7 +91,7 @@ int main(int argc, char** argv) {
                    save.c_str());
       return out ? 0 : 1;
     }
-    const dem::StepTimes before = m.step_times();
+    const dem::StepTimes before = m.step_times();  // work_by_thread and wait_by_thread: empty when loaded
     const double tw = m.time() - t0;
     Stopwatch sw;
     const std::clock_t c0 = std::clock();
@@ -103,6 +108,14 @@ int main(int argc, char** argv) {
                 es.mean_ratio, es.max_ratio);
     std::printf("ryudo_es_phases: pairs %.3f s, walls %.3f s, rebuild %.3f s, integrate %.3f s\n", T.pairs - before.pairs,
                 T.walls - before.walls, T.rebuild - before.rebuild, T.integrate - before.integrate);
+    for (std::size_t t = 0; t < T.work_by_thread.size(); ++t) {
+      const dem::StepTimes::ThreadWork& w = T.work_by_thread[t];
+      const dem::StepTimes::ThreadWork w0 = t < before.work_by_thread.size() ? before.work_by_thread[t] : dem::StepTimes::ThreadWork{};
+      const double wait = T.wait_by_thread[t] - (t < before.wait_by_thread.size() ? before.wait_by_thread[t] : 0.0);
+      std::printf("ryudo_es_thread: %zu: kick-drift %.3f s, passes %.3f s, gather %.3f s, finalize %.3f s (%s); waited %.3f s (wall)\n", t,
+                  w.kick_drift - w0.kick_drift, w.passes - w0.passes, w.gather - w0.gather, w.finalize - w0.finalize,
+                  thread_cpu ? "its CPU seconds" : "wall", wait);
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_dem_es_window: %s\n", e.what());
     return 1;

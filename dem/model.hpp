@@ -128,6 +128,13 @@ struct StepTimes {
   double hooks = 0;                    // pre-force and post-step hooks (base motion, recorders, piles: outside dem)
   double other = 0;                    // the rest: wall motion, checks, reductions
   std::vector<double> wait_by_thread;  // parallel path: seconds each thread waited at barriers
+  // parallel path: each thread's own seconds in its share of the phases: kick-drift, the pair, wall
+  // and bond passes, the gather of the pass outputs, finalize (damping, second kick). Wall seconds,
+  // or the thread's CPU seconds (CLOCK_THREAD_CPUTIME_ID: what it computed, whatever the load) after
+  // Model::set_thread_cpu_times(true), which costs a system call per phase and thread.
+  struct ThreadWork { double kick_drift = 0, passes = 0, gather = 0, finalize = 0; };
+  std::vector<ThreadWork> work_by_thread;
+  bool thread_cpu = false;
   long steps = 0;                      // steps timed
 };
 
@@ -313,6 +320,7 @@ class Model {
   // mean |unbalanced force| over free discs / mean |contact force| over contacts
   double unbalanced_ratio() const;
   const StepTimes& step_times() const { return times_; }
+  void set_thread_cpu_times(bool on) { times_.thread_cpu = on; }  // StepTimes::work_by_thread in CPU seconds
   // Energy accounting: when on, each step adds the slider, dashpot, rolling-cap and local-damping
   // dissipation (deterministic: the same for any thread count); off by default (no cost).
   void set_energy_tracking(bool on);

@@ -30,12 +30,20 @@
 #ifdef _OPENMP
 #include <omp.h>
 #endif
+#include <time.h>
 
 namespace ryudo::dem {
 
 namespace {
 
 inline double sgn(double v) { return (v > 0) - (v < 0); }
+
+// the calling thread's CPU seconds (StepTimes::work_by_thread under Model::set_thread_cpu_times)
+inline double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 // The parallel step's barrier: sense-reversing on an atomic phase; a thread that must wait uses
 // C++20 atomic wait (a short spin, then the futex), so on a machine whose cores are taken by other
@@ -368,7 +376,10 @@ struct StepRunner : StepKernels {
     const int nchunks = static_cast<int>((n + kBlock - 1) / kBlock);
     // per-thread seconds waited at the step's barriers; thread 0 times its share of each phase
     std::vector<double> twait(static_cast<std::size_t>(nt) * 8, 0.0);
+    // per thread: its own seconds of kick-drift, passes, gather, finalize (StepTimes::work_by_thread)
+    std::vector<double> twork(static_cast<std::size_t>(nt) * 8, 0.0);
     StepTimes& T = M.times_;
+    const bool cpu_clock = T.thread_cpu;
     StepBarrier bar(nt);
 #pragma omp parallel num_threads(nt)
     {
@@ -410,10 +421,18 @@ struct StepRunner : StepKernels {
         acc += t - tp;
         tp = t;
       };
+      double tw = 0;  // this thread: start of its share of the phase being timed
+      auto clock_now = [&] { return cpu_clock ? thread_cpu_seconds() : omp_get_wtime(); };
+      auto work = [&](int k) {
+        const double t = clock_now();
+        twork[tid * 8 + k] += t - tw;
+        tw = t;
+      };
       for (long step = 0; step < nsteps; ++step) {
         double md = 0;
         bool fin = true;
         if (tid == 0) tp = omp_get_wtime();
+        tw = clock_now();
 #pragma omp for schedule(static) nowait
         for (int c = 0; c < nchunks; ++c) {
           bool f = true;
@@ -423,6 +442,7 @@ struct StepRunner : StepKernels {
         tmax[tid * 8] = md;
         tfin[tid * 64] = fin;
         phase(T.integrate);
+        work(0);
         barrier_then([&] {
           try {
             double m = 0;
@@ -446,6 +466,7 @@ struct StepRunner : StepKernels {
         });
         if (stop) break;
         if (tid == 0) tp = omp_get_wtime();
+        tw = clock_now();
         // pair blocks over all groups, one block index space (fixed blocks: any thread split
         // computes the same blocks)
         // per group k: blocks [pb[k], pb[k+1]) of the common index space, pairs from poff[k] on
@@ -519,9 +540,12 @@ struct StepRunner : StepKernels {
                           std::min<std::size_t>(nbond, static_cast<std::size_t>(kb + 1) * kBlock), I.per_L);
         tov[tid * 8] = ov;
         phase(T.bonds);
+        work(1);
         timed_barrier();
         if (tid == 0) tp = omp_get_wtime();
-        // gather in the serial scatter's order, then damping and the second half kick
+        tw = clock_now();
+        // gather in the serial scatter's order, then damping and the second half kick (two loops
+        // with the same static schedule: each thread finalizes the chunks it gathered)
 #pragma omp for schedule(static) nowait
         for (int c = 0; c < nchunks; ++c) {
           const std::size_t lo = static_cast<std::size_t>(c) * kBlock, hi = std::min(n, lo + kBlock);
@@ -544,9 +568,15 @@ struct StepRunner : StepKernels {
               }
             M.fx_[s] = fx; M.fy_[s] = fy; M.tq_[s] = tq;
           }
+        }
+        work(2);
+#pragma omp for schedule(static) nowait
+        for (int c = 0; c < nchunks; ++c) {
+          const std::size_t lo = static_cast<std::size_t>(c) * kBlock, hi = std::min(n, lo + kBlock);
           const double ew = finalize(lo, hi, true);
           if (I.energy_on) I.dchunk[c] = ew;
         }
+        work(3);
         phase(T.integrate);
         barrier_then([&] {
           try {
@@ -583,6 +613,12 @@ struct StepRunner : StepKernels {
     }
     if (T.wait_by_thread.size() < static_cast<std::size_t>(nt)) T.wait_by_thread.resize(nt, 0.0);
     for (int t = 0; t < nt; ++t) T.wait_by_thread[t] += twait[t * 8];
+    if (T.work_by_thread.size() < static_cast<std::size_t>(nt)) T.work_by_thread.resize(nt);
+    for (int t = 0; t < nt; ++t) {
+      StepTimes::ThreadWork& w = T.work_by_thread[t];
+      const double* a = &twork[t * 8];
+      w.kick_drift += a[0]; w.passes += a[1]; w.gather += a[2]; w.finalize += a[3];
+    }
     if (err) std::rethrow_exception(err);
     return done;
   }
