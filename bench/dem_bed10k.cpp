@@ -7,6 +7,7 @@
 //                         [--thermo FILE]   (FILE: one "step ke contacts" line per sample)
 //                         [--rolling MU_R]  (rolling resistance on every pair; 0 = none, the default)
 //                         [--thread-cpu]    (per-thread phase times in each thread's CPU seconds)
+//                         [--no-split]      (2+ threads: every disc gathered after the passes)
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -30,7 +31,7 @@ int main(int argc, char** argv) {
   std::string law = "hooke_bench", thermo;
   std::string bed;
   double mu_r = 0;
-  bool thread_cpu = false;
+  bool thread_cpu = false, split = true;
   for (int a = 1; a < argc; ++a) {
     std::string s = argv[a];
     auto next = [&]() { return std::string(a + 1 < argc ? argv[++a] : ""); };
@@ -42,6 +43,7 @@ int main(int argc, char** argv) {
     else if (s == "--thermo") thermo = next();
     else if (s == "--rolling") mu_r = std::stod(next());
     else if (s == "--thread-cpu") thread_cpu = true;
+    else if (s == "--no-split") split = false;
     else { std::fprintf(stderr, "unknown option %s\n", s.c_str()); return 2; }
   }
   if (bed.empty()) bed = (io::shared_root() / "bench" / "bed10k.txt").string();
@@ -58,6 +60,7 @@ int main(int argc, char** argv) {
   dem::bench::setup_bed(m, discs, W, law);
   m.set_threads(threads);
   m.set_thread_cpu_times(thread_cpu);
+  m.set_parallel_split(split);
   m.set_parallel_min_discs(0);  // the parallel path at any size (what is compared)
   m.set_gravity({0, -9.81});
   if (mu_r > 0) m.set_default_rolling_friction(mu_r);

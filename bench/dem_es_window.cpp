@@ -11,6 +11,7 @@
 //                reads it with the same binary in one run)
 //     --thread-cpu  with --threads > 1: each thread's phases in its own CPU seconds (a system call
 //                per phase and thread), not wall seconds
+//     --no-split with --threads > 1: every disc gathered after the passes (Model::set_parallel_split)
 // Prints the rate (particle-steps per second of the window, wall and per CPU-second), the contacts,
 // the per-phase times and u/sigma_ini at the end of the window (a physics check: the same for
 // every repeat of the same binary).
@@ -37,7 +38,7 @@ int main(int argc, char** argv) {
   double skip = 2.0;
   long steps = 2000;
   int threads = 1;
-  bool thread_cpu = false;
+  bool thread_cpu = false, split = true;
   bench::Args args(argc, argv);
   while (args.next()) {
     if (args.is("--case")) case_path = args.value();
@@ -47,6 +48,7 @@ int main(int argc, char** argv) {
     else if (args.is("--save")) save = args.value();
     else if (args.is("--load")) load = args.value();
     else if (args.is("--thread-cpu")) thread_cpu = true;
+    else if (args.is("--no-split")) split = false;
     else return args.unknown();
   }
   try {
@@ -76,6 +78,7 @@ int main(int argc, char** argv) {
     }
     m.set_threads(threads);
     m.set_thread_cpu_times(thread_cpu);
+    m.set_parallel_split(split);
     const coupling::BaseMotion motion = coupling::make_motion(plan, plan.shake_duration, m.dt());
     m.set_pre_force_hook([&](dem::Model& mm) {
       const double t = mm.time() - t0;
@@ -99,6 +102,7 @@ int main(int argc, char** argv) {
     const double wall = sw.seconds();
     const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     const dem::StepTimes T = m.step_times();
+    const dem::Model::ParallelSplit sp = m.parallel_split();
     const double n = static_cast<double>(m.size());
     const auto es = m.effective_stress_summary();
     std::printf("ryudo_es: %.3f s for %ld steps of %.0f discs = %.2f M particle-steps/s (shake window t = %.3f-%.3f s, %d thread(s))\n",
@@ -108,6 +112,9 @@ int main(int argc, char** argv) {
                 es.mean_ratio, es.max_ratio);
     std::printf("ryudo_es_phases: pairs %.3f s, walls %.3f s, rebuild %.3f s, integrate %.3f s\n", T.pairs - before.pairs,
                 T.walls - before.walls, T.rebuild - before.rebuild, T.integrate - before.integrate);
+    if (threads > 1)
+      std::printf("ryudo_es_split: %s; at the end %d threads, %zu interior and %zu boundary discs\n",
+                  split ? "on" : "off (--no-split)", sp.threads, sp.interior, sp.boundary);
     for (std::size_t t = 0; t < T.work_by_thread.size(); ++t) {
       const dem::StepTimes::ThreadWork& w = T.work_by_thread[t];
       const dem::StepTimes::ThreadWork w0 = t < before.work_by_thread.size() ? before.work_by_thread[t] : dem::StepTimes::ThreadWork{};

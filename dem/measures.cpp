@@ -21,6 +21,17 @@
 
 namespace ryudo::dem {
 
+void Model::set_parallel_split(bool on) { impl_->split_on = on; }
+
+Model::ParallelSplit Model::parallel_split() const {
+  ParallelSplit p;
+  if (impl_->split_nt == 0 || impl_->split_n != x_.size()) return p;
+  p.threads = impl_->split_nt;
+  p.boundary = impl_->boundary.size();
+  p.interior = x_.size() - p.boundary;
+  return p;
+}
+
 // Per stable id: F_b0-weighted mean u/sigma_ini over the disc's effective-stress contacts
 // (theory.md §2.5), 0 for discs without such contacts.
 void StepKernels::per_disc_ratio(std::vector<double>& out) const {

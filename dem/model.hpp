@@ -268,6 +268,13 @@ class Model {
   void set_time(double t) { time_ = t; }
   long steps_done() const { return steps_; }
   long rebuilds() const { return rebuilds_; }
+  // The parallel step's split of the current lists (threads 0: none yet): discs whose contributions
+  // all come from their own thread's blocks (added as the passes go) and the others (gathered).
+  struct ParallelSplit { int threads = 0; std::size_t interior = 0, boundary = 0; };
+  ParallelSplit parallel_split() const;
+  // Off: the parallel step gathers every disc's contributions after the passes, as before the split
+  // (for measuring it; results are identical either way). On by default.
+  void set_parallel_split(bool on);
   void store_fb0();                              // F_b0 := current normal force of each contact
   void clear_contact_state();                    // forget all contact histories (and F_b0)
   // Drained effective-stress contacts: while on, iwan_sand contacts use the dry law (u = 0, F^s =

@@ -179,6 +179,19 @@ struct Model::Impl {
   // CSR for the parallel gather: entries are (global pair index << 1) | role (0: as i, 1: as j)
   std::vector<int> csr_begin, csr, wcsr_begin, wcsr;
   std::vector<double> pfx, pfy, pti, ptj, wfx, wfy, wtq, wpow;
+  // The parallel step's split for split_nt threads over split_n discs (StepKernels::build_split, from
+  // the lists and the CSR): thread t kick-drifts and finalizes the disc chunks [chunk_split[t],
+  // chunk_split[t+1]) and runs, in group k, the pair blocks [pair_split[k (nt+1) + t], ... + t + 1)
+  // and the wall blocks [wall_split[...]) whose first discs are its own (the lists are in disc order).
+  // A disc whose every pair and wall contribution comes from its own thread's blocks (and that has no
+  // bond) is interior: that thread adds the contributions to the disc's totals block by block, in
+  // pair order, as the serial scatter does; the others (boundary[boundary_begin[t] ...]) are gathered
+  // from the output slots after the passes. split_nt = 0: no split (the plain gather of every disc).
+  int split_nt = 0;
+  std::size_t split_n = 0;
+  bool split_on = true;  // Model::set_parallel_split
+  std::vector<int> chunk_split, pair_split, wall_split, boundary, boundary_begin;
+  std::vector<std::uint8_t> interior;
   std::vector<double> thread_max;
   std::vector<DiscPack> pack;
   std::vector<Vec2> wall_disp_since;  // per group, since the last rebuild

@@ -210,6 +210,68 @@ void StepKernels::size_arrays() {
 void StepKernels::clear_csr() {
   I.csr_begin.clear(); I.csr.clear(); I.wcsr_begin.clear(); I.wcsr.clear();
   I.bonds.csr_begin.clear(); I.bonds.csr.clear();
+  I.split_nt = 0;
+}
+
+void StepKernels::build_split(int nt) {
+  const std::size_t n = M.x_.size();
+  const int nchunks = static_cast<int>((n + kBlock - 1) / kBlock);
+  const int w = nt + 1;
+  I.chunk_split.resize(w);
+  for (int t = 0; t <= nt; ++t) I.chunk_split[t] = static_cast<int>(static_cast<long long>(nchunks) * t / nt);
+  I.pair_split.assign(static_cast<std::size_t>(kLawKinds) * w, 0);
+  I.wall_split.assign(static_cast<std::size_t>(kLawKinds) * w, 0);
+  I.interior.assign(n, 1);
+  // the thread of a disc slot
+  auto disc_thread = [&](int s) {
+    const int c = s / kBlock;
+    int t = 0;
+    while (t + 1 < nt && c >= I.chunk_split[t + 1]) ++t;
+    return t;
+  };
+  // blocks of a list sorted by disc: thread t's start at the block holding its first disc's first entry
+  auto split_list = [&](const std::vector<int>& first, int* out) {
+    const int m = static_cast<int>(first.size()), nb = (m + kBlock - 1) / kBlock;
+    out[0] = 0;
+    for (int t = 1; t < nt; ++t) {
+      const int d = static_cast<int>(std::min<long long>(static_cast<long long>(I.chunk_split[t]) * kBlock, static_cast<long long>(n)));
+      const int p = static_cast<int>(std::lower_bound(first.begin(), first.end(), d) - first.begin());
+      out[t] = std::max(out[t - 1], p >= m ? nb : p / kBlock);
+    }
+    out[nt] = std::max(out[nt - 1], nb);
+  };
+  // a disc met in a block of another thread than its own is not interior
+  auto mark = [&](const std::vector<int>& disc, const int* split) {
+    int t = 0;
+    for (std::size_t p = 0; p < disc.size(); ++p) {
+      const int b = static_cast<int>(p / kBlock);
+      while (t + 1 < nt && b >= split[t + 1]) ++t;
+      if (disc_thread(disc[p]) != t) I.interior[disc[p]] = 0;
+    }
+  };
+  I.for_groups_indexed([&](int k, const auto& g) {
+    int* ps = &I.pair_split[static_cast<std::size_t>(k) * w];
+    int* ws = &I.wall_split[static_cast<std::size_t>(k) * w];
+    split_list(g.pi, ps);
+    split_list(g.wi, ws);
+    mark(g.pi, ps);
+    mark(g.pj, ps);
+    mark(g.wi, ws);
+  });
+  const Bonds& B = I.bonds;
+  for (std::size_t k = 0; k < B.size(); ++k) { I.interior[B.si[k]] = 0; I.interior[B.sj[k]] = 0; }
+  I.boundary.clear();
+  I.boundary_begin.assign(w, 0);
+  for (int t = 0; t < nt; ++t) {
+    I.boundary_begin[t] = static_cast<int>(I.boundary.size());
+    const std::size_t lo = static_cast<std::size_t>(I.chunk_split[t]) * kBlock;
+    const std::size_t hi = std::min(n, static_cast<std::size_t>(I.chunk_split[t + 1]) * kBlock);
+    for (std::size_t s = lo; s < hi; ++s)
+      if (!I.interior[s]) I.boundary.push_back(static_cast<int>(s));
+  }
+  I.boundary_begin[nt] = static_cast<int>(I.boundary.size());
+  I.split_nt = nt;
+  I.split_n = n;
 }
 
 void StepKernels::build_csr() {
@@ -247,6 +309,7 @@ void StepKernels::build_csr() {
     B.csr[bfill[B.si[k]]++] = static_cast<int>(k) << 1;
     B.csr[bfill[B.sj[k]]++] = (static_cast<int>(k) << 1) | 1;
   }
+  build_split(M.threads_);
 }
 
 }  // namespace ryudo::dem

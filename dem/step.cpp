@@ -436,8 +436,14 @@ struct StepRunner : StepKernels {
 #pragma omp for schedule(static) nowait
         for (int c = 0; c < nchunks; ++c) {
           bool f = true;
-          md = std::max(md, kick_drift(static_cast<std::size_t>(c) * kBlock, std::min(n, static_cast<std::size_t>(c + 1) * kBlock), f));
+          const std::size_t lo = static_cast<std::size_t>(c) * kBlock, hi = std::min(n, lo + kBlock);
+          md = std::max(md, kick_drift(lo, hi, f));
           fin = fin && f;
+          // the totals start at +0 (as forces_serial's fill): interior discs get their contributions
+          // added in the passes, the others are assigned by the gather
+          std::fill(M.fx_.begin() + lo, M.fx_.begin() + hi, 0.0);
+          std::fill(M.fy_.begin() + lo, M.fy_.begin() + hi, 0.0);
+          std::fill(M.tq_.begin() + lo, M.tq_.begin() + hi, 0.0);
         }
         tmax[tid * 8] = md;
         tfin[tid * 64] = fin;
@@ -502,15 +508,45 @@ struct StepRunner : StepKernels {
           tg = t;
           cg = k;
         };
-#pragma omp for schedule(static) nowait
-        for (int kb = 0; kb < pb[kLawKinds]; ++kb) {
-          gkb = kb;
+        // the split (Impl::split_nt): each thread its own blocks, whose contributions to its interior
+        // discs it adds as it goes (in pair order); else any static split and a gather of every disc
+        const bool owned = own_barrier && I.split_on && I.split_nt == nt && I.split_n == n;
+        const int sw1 = nt + 1;
+        double* __restrict tfx = M.fx_.data();
+        double* __restrict tfy = M.fy_.data();
+        double* __restrict ttq = M.tq_.data();
+        const std::uint8_t* __restrict own = I.interior.data();
+        if (owned) {
           I.for_groups_indexed([&](int k, auto& g) {
-            if (kb >= pb[k] && kb < pb[k + 1]) {
+            const int* ps = &I.pair_split[static_cast<std::size_t>(k) * sw1];
+            const int npg = static_cast<int>(g.pi.size());
+            for (int kb = ps[tid]; kb < ps[tid + 1]; ++kb) {
+              gkb = pb[k] + kb;
               group_time(k);
-              pairs(g, kb - pb[k], poff[k]);
+              pairs(g, kb, poff[k]);
+              const int b = kb * kBlock, e = std::min(npg, b + kBlock), o = poff[k] + b;
+              const double* __restrict ofx = I.pfx.data() + o;
+              const double* __restrict ofy = I.pfy.data() + o;
+              const double* __restrict oti = I.pti.data() + o;
+              const double* __restrict otj = I.ptj.data() + o;
+              for (int p = b; p < e; ++p) {
+                const int i = g.pi[p], j = g.pj[p], q = p - b;
+                if (own[i]) { tfx[i] += ofx[q]; tfy[i] += ofy[q]; ttq[i] -= oti[q]; }
+                if (own[j]) { tfx[j] -= ofx[q]; tfy[j] -= ofy[q]; ttq[j] -= otj[q]; }
+              }
             }
           });
+        } else {
+#pragma omp for schedule(static) nowait
+          for (int kb = 0; kb < pb[kLawKinds]; ++kb) {
+            gkb = kb;
+            I.for_groups_indexed([&](int k, auto& g) {
+              if (kb >= pb[k] && kb < pb[k + 1]) {
+                group_time(k);
+                pairs(g, kb - pb[k], poff[k]);
+              }
+            });
+          }
         }
         group_time(kLawKinds);
         phase(T.pairs);
@@ -524,12 +560,28 @@ struct StepRunner : StepKernels {
                                                          I.wfy.data() + o, I.wtq.data() + o, I.wpow.data() + o,
                                                          I.energy_on ? I.wblk.data() + 3 * gkb : nullptr));
         };
-#pragma omp for schedule(static) nowait
-        for (int kb = 0; kb < wb[kLawKinds]; ++kb) {
-          gkb = kb;
+        if (owned) {
           I.for_groups_indexed([&](int k, auto& g) {
-            if (kb >= wb[k] && kb < wb[k + 1]) walls(g, kb - wb[k], woff[k]);
+            const int* ws = &I.wall_split[static_cast<std::size_t>(k) * sw1];
+            const int nwg = static_cast<int>(g.wi.size());
+            for (int kb = ws[tid]; kb < ws[tid + 1]; ++kb) {
+              gkb = wb[k] + kb;
+              walls(g, kb, woff[k]);
+              const int b = kb * kBlock, e = std::min(nwg, b + kBlock), o = woff[k] + b;
+              for (int p = b; p < e; ++p) {
+                const int i = g.wi[p], q = o + p - b;
+                if (own[i]) { tfx[i] += I.wfx[q]; tfy[i] += I.wfy[q]; ttq[i] -= I.wtq[q]; }
+              }
+            }
           });
+        } else {
+#pragma omp for schedule(static) nowait
+          for (int kb = 0; kb < wb[kLawKinds]; ++kb) {
+            gkb = kb;
+            I.for_groups_indexed([&](int k, auto& g) {
+              if (kb >= wb[k] && kb < wb[k + 1]) walls(g, kb - wb[k], woff[k]);
+            });
+          }
         }
         phase(T.walls);
         const int nbond = static_cast<int>(I.bonds.size());
@@ -544,37 +596,45 @@ struct StepRunner : StepKernels {
         timed_barrier();
         if (tid == 0) tp = omp_get_wtime();
         tw = clock_now();
-        // gather in the serial scatter's order, then damping and the second half kick (two loops
-        // with the same static schedule: each thread finalizes the chunks it gathered)
-#pragma omp for schedule(static) nowait
-        for (int c = 0; c < nchunks; ++c) {
-          const std::size_t lo = static_cast<std::size_t>(c) * kBlock, hi = std::min(n, lo + kBlock);
-          for (std::size_t s = lo; s < hi; ++s) {
-            double fx = 0, fy = 0, tq = 0;
-            for (int k = I.csr_begin[s]; k < I.csr_begin[s + 1]; ++k) {
-              const int e = I.csr[k], gp = e >> 1;
-              if (e & 1) { fx -= I.pfx[gp]; fy -= I.pfy[gp]; tq -= I.ptj[gp]; }
-              else { fx += I.pfx[gp]; fy += I.pfy[gp]; tq -= I.pti[gp]; }
-            }
-            for (int k = I.wcsr_begin[s]; k < I.wcsr_begin[s + 1]; ++k) {
-              const int e = I.wcsr[k];
-              fx += I.wfx[e]; fy += I.wfy[e]; tq -= I.wtq[e];
-            }
-            if (nbond)
-              for (int k = I.bonds.csr_begin[s]; k < I.bonds.csr_begin[s + 1]; ++k) {
-                const int e = I.bonds.csr[k], b = e >> 1;
-                if (e & 1) { fx -= I.bonds.ofx[b]; fy -= I.bonds.ofy[b]; tq += I.bonds.otj[b]; }
-                else { fx += I.bonds.ofx[b]; fy += I.bonds.ofy[b]; tq += I.bonds.oti[b]; }
-              }
-            M.fx_[s] = fx; M.fy_[s] = fy; M.tq_[s] = tq;
+        // gather in the serial scatter's order (owned: the boundary discs only), then damping and the
+        // second half kick (each thread finalizes the discs it gathered)
+        auto gather = [&](std::size_t s) {
+          double fx = 0, fy = 0, tq = 0;
+          for (int k = I.csr_begin[s]; k < I.csr_begin[s + 1]; ++k) {
+            const int e = I.csr[k], gp = e >> 1;
+            if (e & 1) { fx -= I.pfx[gp]; fy -= I.pfy[gp]; tq -= I.ptj[gp]; }
+            else { fx += I.pfx[gp]; fy += I.pfy[gp]; tq -= I.pti[gp]; }
           }
-        }
-        work(2);
-#pragma omp for schedule(static) nowait
-        for (int c = 0; c < nchunks; ++c) {
+          for (int k = I.wcsr_begin[s]; k < I.wcsr_begin[s + 1]; ++k) {
+            const int e = I.wcsr[k];
+            fx += I.wfx[e]; fy += I.wfy[e]; tq -= I.wtq[e];
+          }
+          if (nbond)
+            for (int k = I.bonds.csr_begin[s]; k < I.bonds.csr_begin[s + 1]; ++k) {
+              const int e = I.bonds.csr[k], b = e >> 1;
+              if (e & 1) { fx -= I.bonds.ofx[b]; fy -= I.bonds.ofy[b]; tq += I.bonds.otj[b]; }
+              else { fx += I.bonds.ofx[b]; fy += I.bonds.ofy[b]; tq += I.bonds.oti[b]; }
+            }
+          M.fx_[s] = fx; M.fy_[s] = fy; M.tq_[s] = tq;
+        };
+        auto finalize_chunk = [&](int c) {
           const std::size_t lo = static_cast<std::size_t>(c) * kBlock, hi = std::min(n, lo + kBlock);
           const double ew = finalize(lo, hi, true);
           if (I.energy_on) I.dchunk[c] = ew;
+        };
+        if (owned) {
+          for (int k = I.boundary_begin[tid]; k < I.boundary_begin[tid + 1]; ++k) gather(static_cast<std::size_t>(I.boundary[k]));
+          work(2);
+          for (int c = I.chunk_split[tid]; c < I.chunk_split[tid + 1]; ++c) finalize_chunk(c);
+        } else {  // two loops with the same static schedule: each thread finalizes the chunks it gathered
+#pragma omp for schedule(static) nowait
+          for (int c = 0; c < nchunks; ++c) {
+            const std::size_t lo = static_cast<std::size_t>(c) * kBlock, hi = std::min(n, lo + kBlock);
+            for (std::size_t s = lo; s < hi; ++s) gather(s);
+          }
+          work(2);
+#pragma omp for schedule(static) nowait
+          for (int c = 0; c < nchunks; ++c) finalize_chunk(c);
         }
         work(3);
         phase(T.integrate);
@@ -601,6 +661,7 @@ struct StepRunner : StepKernels {
               } else {
                 prepare();
                 if (I.csr_begin.size() != n + 1) build_csr();
+                else if (I.split_nt != nt || I.split_n != n) build_split(nt);
               }
             }
           } catch (...) {
@@ -631,6 +692,7 @@ void Model::step(long n) {
 #ifdef _OPENMP
   if (n > 0 && threads_used() > 1) {
     if (impl_->csr_begin.size() != x_.size() + 1) R.build_csr();
+    if (impl_->split_nt != threads_used() || impl_->split_n != x_.size()) R.build_split(threads_used());
     R.parallel_steps(n);
     return;
   }
@@ -654,6 +716,7 @@ long Model::run_until(double t_end, const std::function<bool(Model&)>& per_step)
       StepRunner R(*this, *impl_);
       R.prepare();
       if (impl_->csr_begin.size() != x_.size() + 1) R.build_csr();
+      if (impl_->split_nt != threads_used() || impl_->split_n != x_.size()) R.build_split(threads_used());
       bool cb_false = false;
       k += R.parallel_steps(std::numeric_limits<long>::max(), &per_step, t_end - 0.5 * h, &cb_false);
       if (cb_false) break;

@@ -38,6 +38,7 @@ struct StepKernels {
   void size_arrays();
   void clear_csr();
   void build_csr();
+  void build_split(int nt);  // Impl::chunk_split ... for nt threads (after build_csr)
 };
 
 }  // namespace ryudo::dem

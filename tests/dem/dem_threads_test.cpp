@@ -1,5 +1,6 @@
-// 1 and 2 threads give bit-identical positions after a shaking run (two laws, walls in motion,
-// neighbour-list rebuilds with contact state carried over). run_until with a callback that changes
+// 1, 2 and 3 threads give bit-identical positions after a shaking run (two laws, walls in motion,
+// neighbour-list rebuilds with contact state carried over); on 2 and 3 threads the split has both
+// interior discs (their contributions added in the passes) and boundary discs (gathered). run_until with a callback that changes
 // the model between steps (damping, a disc's velocity, the skin, the time step) gives on 2 threads
 // (one parallel region for the whole run) what the loop `step(1); callback` gives on 1 and 2 threads.
 #include <catch2/catch.hpp>
@@ -50,26 +51,34 @@ TEST_CASE("1 and 2 threads: bit-identical after shaking", "[dem][threads]") {
     });
     m.step(1500);
   };
-  Model one = base, two = base;
+  Model one = base;
   shake(one, 1);
-  shake(two, 2);
-  REQUIRE(one.size() == two.size());
-  long differ = 0;
-  double maxdiff = 0;
-  for (std::size_t s = 0; s < one.size(); ++s) {
-    const int id = one.id(s);
-    const std::size_t t = two.slot(id);
-    const double p1[3] = {one.x()[s], one.y()[s], one.omega()[s]}, p2[3] = {two.x()[t], two.y()[t], two.omega()[t]};
-    if (std::memcmp(p1, p2, sizeof p1) != 0) ++differ;
-    maxdiff = std::max({maxdiff, std::fabs(p1[0] - p2[0]), std::fabs(p1[1] - p2[1])});
-  }
-  std::printf("discs %zu, rebuilds %ld / %ld, base moved %.3f m; discs differing between 1 and 2 threads: measured %ld "
-              "reference 0 (max |dx| %.3e m) %s\n", one.size(), one.rebuilds(), two.rebuilds(),
-              std::fabs(one.wall_group_displacement(0).x), differ, maxdiff, differ == 0 ? "PASS" : "FAIL");
   CHECK(one.rebuilds() > base.rebuilds() + 1);
-  CHECK(differ == 0);
-  CHECK(one.boundary_work() == two.boundary_work());
-  CHECK(one.kinetic_energy() == two.kinetic_energy());
+  for (int threads : {2, 3}) {
+    Model two = base;
+    shake(two, threads);
+    REQUIRE(one.size() == two.size());
+    long differ = 0;
+    double maxdiff = 0;
+    for (std::size_t s = 0; s < one.size(); ++s) {
+      const int id = one.id(s);
+      const std::size_t t = two.slot(id);
+      const double p1[3] = {one.x()[s], one.y()[s], one.omega()[s]}, p2[3] = {two.x()[t], two.y()[t], two.omega()[t]};
+      if (std::memcmp(p1, p2, sizeof p1) != 0) ++differ;
+      maxdiff = std::max({maxdiff, std::fabs(p1[0] - p2[0]), std::fabs(p1[1] - p2[1])});
+    }
+    const Model::ParallelSplit sp = two.parallel_split();
+    std::printf("discs %zu, rebuilds %ld / %ld, base moved %.3f m; split on %d threads: %zu interior, %zu boundary discs; "
+                "discs differing between 1 and %d threads: measured %ld reference 0 (max |dx| %.3e m) %s\n", one.size(),
+                one.rebuilds(), two.rebuilds(), std::fabs(one.wall_group_displacement(0).x), sp.threads, sp.interior,
+                sp.boundary, threads, differ, maxdiff, differ == 0 ? "PASS" : "FAIL");
+    CHECK(sp.threads == threads);
+    CHECK(sp.interior > 0);
+    CHECK(sp.boundary > 0);
+    CHECK(differ == 0);
+    CHECK(one.boundary_work() == two.boundary_work());
+    CHECK(one.kinetic_energy() == two.kinetic_energy());
+  }
 }
 
 namespace {
