@@ -4,6 +4,7 @@
 // compacted, vectorised three-pass kernel; the effective-stress laws a one-pass scalar kernel. Used
 // by the step (step.cpp) only. Not a public header.
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <type_traits>
 #include <vector>
@@ -112,11 +113,12 @@ inline void prefetch_state_lead(const State* s) {
 // rounding, not bit for bit (the committing step always runs this one; pair_pass_es evaluates forces
 // without committing). Everything that several contacts share (disc totals, the energy sum, the
 // overlap maximum) is done in pair order in D.
-template <class Law, bool Per = false, bool Scatter = false>
+template <class Law, bool Per = false, bool Scatter = false, bool Own = false>
 [[gnu::flatten]] inline double pair_pass_es_staged(Group<Law>& g, const DiscPack* __restrict P, double dt, double lim,
                                                    int b, int e, double* __restrict ofx, double* __restrict ofy,
                                                    double* __restrict oti, double* __restrict otj, double* e3,
-                                                   double* __restrict fx, double* __restrict fy, double* __restrict tq) {
+                                                   double* __restrict fx, double* __restrict fy, double* __restrict tq,
+                                                   const std::uint8_t* __restrict own = nullptr) {
   using Shear = typename Law::Shear;
   alignas(64) int T_p[kBlock], F_k[kBlock];
   alignas(64) double T_nx[kBlock], T_ny[kBlock], T_delta[kBlock], T_vtx[kBlock], T_vty[kBlock], T_dc[kBlock];
@@ -218,6 +220,10 @@ template <class Law, bool Per = false, bool Scatter = false>
     } else {
       const int o = p - b;
       ofx[o] = ox; ofy[o] = oy; oti[o] = ti; otj[o] = tj;
+      if constexpr (Own) {  // the parallel step: also straight to the totals of this thread's interior discs
+        if (own[i]) { fx[i] += ox; fy[i] += oy; tq[i] -= ti; }
+        if (own[j]) { fx[j] -= ox; fy[j] -= oy; tq[j] -= tj; }
+      }
     }
     g.fn[p] = fn;
     g.ft[p] = fty * nx - ftx * ny;
@@ -302,11 +308,12 @@ struct PairScratch {
   static constexpr int NC = sizeof(Coef) / sizeof(double), NS = sizeof(State) / sizeof(double);
 };
 
-template <class Law, bool Commit, bool Roll, bool En, bool Scatter, bool Per = false>
+template <class Law, bool Commit, bool Roll, bool En, bool Scatter, bool Per = false, bool Own = false>
 [[gnu::flatten]] inline double pair_pass_c(Group<Law>& g, const DiscPack* __restrict P, double dt, double lim, int b,
                                            int e, double* __restrict ofx, double* __restrict ofy,
                                            double* __restrict oti, double* __restrict otj, double* __restrict fx,
-                                           double* __restrict fy, double* __restrict tq, double* e3) {
+                                           double* __restrict fy, double* __restrict tq, double* e3,
+                                           const std::uint8_t* __restrict own = nullptr) {
   using Coef = typename Law::Coef;
   using State = typename Law::State;
   using Scr = PairScratch<Law>;
@@ -440,6 +447,11 @@ template <class Law, bool Commit, bool Roll, bool En, bool Scatter, bool Per = f
     } else {
       const int o = p - b;
       ofx[o] = T_ofx[k]; ofy[o] = T_ofy[k]; oti[o] = T_oti[k]; otj[o] = T_otj[k];
+      if constexpr (Own) {  // the parallel step: also straight to the totals of this thread's interior discs
+        const int i = I[p], j = J[p];
+        if (own[i]) { fx[i] += T_ofx[k]; fy[i] += T_ofy[k]; tq[i] -= T_oti[k]; }
+        if (own[j]) { fx[j] -= T_ofx[k]; fy[j] -= T_ofy[k]; tq[j] -= T_otj[k]; }
+      }
     }
   }
   if constexpr (En) { e3[0] = es; e3[1] = ed; e3[2] = er; }
@@ -448,13 +460,20 @@ template <class Law, bool Commit, bool Roll, bool En, bool Scatter, bool Per = f
 
 // e3: nullptr, or three sums for this block (slider, dashpot, rolling dissipation, J/m) when the
 // energy is tracked. Forces into the block's output slots (ofx...), or, with fx != nullptr,
-// scattered to the discs' totals.
+// scattered to the discs' totals; with fx and own != nullptr (the parallel step) into the slots and
+// also to the totals of the discs with own[disc] != 0 (a touching pair's i, then its j, in pair
+// order, as the serial scatter adds them).
 template <class Law, bool Commit>
 inline double pair_pass(Group<Law>& g, const DiscPack* __restrict P, double dt, double lim, int b, int e,
                         double* __restrict ofx, double* __restrict ofy, double* __restrict oti, double* __restrict otj,
-                        double* e3 = nullptr, double* fx = nullptr, double* fy = nullptr, double* tq = nullptr) {
+                        double* e3 = nullptr, double* fx = nullptr, double* fy = nullptr, double* tq = nullptr,
+                        const std::uint8_t* own = nullptr) {
   if constexpr (is_effective_stress<Law>::value) {
     if constexpr (Commit) {  // the step's committing pass: staged
+      if (fx && own) {
+        if (!g.psh.empty()) return pair_pass_es_staged<Law, true, false, true>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3, fx, fy, tq, own);
+        return pair_pass_es_staged<Law, false, false, true>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3, fx, fy, tq, own);
+      }
       if (fx) {
         if (!g.psh.empty()) return pair_pass_es_staged<Law, true, true>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3, fx, fy, tq);
         return pair_pass_es_staged<Law, false, true>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3, fx, fy, tq);
@@ -469,23 +488,22 @@ inline double pair_pass(Group<Law>& g, const DiscPack* __restrict P, double dt, 
     if (!g.psh.empty()) return pair_pass_es<Law, Commit, true>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3);
     return pair_pass_es<Law, Commit>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, e3);
   } else {
-    if (!g.psh.empty()) {  // periodic in x: every combination with the image shift
-#define RYUDO_PASS(R, E, SC) pair_pass_c<Law, Commit, R, E, SC, true>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, fx, fy, tq, e3)
-      if (fx) {
-        if (e3) return g.rolling ? RYUDO_PASS(true, true, true) : RYUDO_PASS(false, true, true);
-        return g.rolling ? RYUDO_PASS(true, false, true) : RYUDO_PASS(false, false, true);
-      }
-      if (e3) return g.rolling ? RYUDO_PASS(true, true, false) : RYUDO_PASS(false, true, false);
-      return g.rolling ? RYUDO_PASS(true, false, false) : RYUDO_PASS(false, false, false);
-#undef RYUDO_PASS
+    // every combination of rolling (R), energy (E), the serial scatter (SC), the parallel step's own
+    // discs (OW) and, when periodic in x, the image shift (PER)
+#define RYUDO_PASS(R, E, SC, PER, OW) \
+  pair_pass_c<Law, Commit, R, E, SC, PER, OW>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, fx, fy, tq, e3, own)
+#define RYUDO_PASS_RE(SC, PER, OW)                                                                      \
+  (e3 ? (g.rolling ? RYUDO_PASS(true, true, SC, PER, OW) : RYUDO_PASS(false, true, SC, PER, OW))        \
+      : (g.rolling ? RYUDO_PASS(true, false, SC, PER, OW) : RYUDO_PASS(false, false, SC, PER, OW)))
+    if (!g.psh.empty()) {
+      if (fx && own) return RYUDO_PASS_RE(false, true, true);
+      if (fx) return RYUDO_PASS_RE(true, true, false);
+      return RYUDO_PASS_RE(false, true, false);
     }
-#define RYUDO_PASS(R, E, SC) pair_pass_c<Law, Commit, R, E, SC>(g, P, dt, lim, b, e, ofx, ofy, oti, otj, fx, fy, tq, e3)
-    if (fx) {
-      if (e3) return g.rolling ? RYUDO_PASS(true, true, true) : RYUDO_PASS(false, true, true);
-      return g.rolling ? RYUDO_PASS(true, false, true) : RYUDO_PASS(false, false, true);
-    }
-    if (e3) return g.rolling ? RYUDO_PASS(true, true, false) : RYUDO_PASS(false, true, false);
-    return g.rolling ? RYUDO_PASS(true, false, false) : RYUDO_PASS(false, false, false);
+    if (fx && own) return RYUDO_PASS_RE(false, false, true);
+    if (fx) return RYUDO_PASS_RE(true, false, false);
+    return RYUDO_PASS_RE(false, false, false);
+#undef RYUDO_PASS_RE
 #undef RYUDO_PASS
   }
 }

@@ -487,13 +487,16 @@ struct StepRunner : StepKernels {
         double ov = -kInf;
         const double lim = M.overlap_limit_;
         int gkb = 0;
-        auto pairs = [&](auto& g, int kb, int off) {
+        // own: the split's interior discs, whose totals the pass adds to as well (else slots only)
+        auto pairs = [&](auto& g, int kb, int off, const std::uint8_t* own) {
           using Law = typename std::decay_t<decltype(g)>::LawT;
           const int npg = static_cast<int>(g.pi.size());
           const int b = kb * kBlock, e = std::min(npg, b + kBlock), o = off + b;
           ov = std::max(ov, detail::pair_pass<Law, true>(g, I.pack.data(), dt, lim, b, e, I.pfx.data() + o,
                                                          I.pfy.data() + o, I.pti.data() + o, I.ptj.data() + o,
-                                                         I.energy_on ? I.eblk.data() + 3 * gkb : nullptr));
+                                                         I.energy_on ? I.eblk.data() + 3 * gkb : nullptr,
+                                                         own ? M.fx_.data() : nullptr, own ? M.fy_.data() : nullptr,
+                                                         own ? M.tq_.data() : nullptr, own));
         };
         // pairs, walls and bonds write disjoint outputs: no barrier between them (nowait), one
         // after the bonds before the gather reads them all
@@ -519,21 +522,10 @@ struct StepRunner : StepKernels {
         if (owned) {
           I.for_groups_indexed([&](int k, auto& g) {
             const int* ps = &I.pair_split[static_cast<std::size_t>(k) * sw1];
-            const int npg = static_cast<int>(g.pi.size());
             for (int kb = ps[tid]; kb < ps[tid + 1]; ++kb) {
               gkb = pb[k] + kb;
               group_time(k);
-              pairs(g, kb, poff[k]);
-              const int b = kb * kBlock, e = std::min(npg, b + kBlock), o = poff[k] + b;
-              const double* __restrict ofx = I.pfx.data() + o;
-              const double* __restrict ofy = I.pfy.data() + o;
-              const double* __restrict oti = I.pti.data() + o;
-              const double* __restrict otj = I.ptj.data() + o;
-              for (int p = b; p < e; ++p) {
-                const int i = g.pi[p], j = g.pj[p], q = p - b;
-                if (own[i]) { tfx[i] += ofx[q]; tfy[i] += ofy[q]; ttq[i] -= oti[q]; }
-                if (own[j]) { tfx[j] -= ofx[q]; tfy[j] -= ofy[q]; ttq[j] -= otj[q]; }
-              }
+              pairs(g, kb, poff[k], own);
             }
           });
         } else {
@@ -543,7 +535,7 @@ struct StepRunner : StepKernels {
             I.for_groups_indexed([&](int k, auto& g) {
               if (kb >= pb[k] && kb < pb[k + 1]) {
                 group_time(k);
-                pairs(g, kb - pb[k], poff[k]);
+                pairs(g, kb - pb[k], poff[k], nullptr);
               }
             });
           }
