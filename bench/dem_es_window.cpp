@@ -9,6 +9,9 @@
 //     --load F   start the window from such a state, so repeated timings need one settle (a state of
 //                another DEM state format is refused by Model::read_state; scripts/bench writes and
 //                reads it with the same binary in one run)
+//     --thread-cpu  with --threads > 1: each thread's phases in its own CPU seconds (a system call
+//                per phase and thread), not wall seconds
+//     --no-split with --threads > 1: every disc gathered after the passes (Model::set_parallel_split)
 // Prints the rate (particle-steps per second of the window, wall and per CPU-second), the contacts,
 // the per-phase times and u/sigma_ini at the end of the window (a physics check: the same for
 // every repeat of the same binary).
@@ -35,6 +38,7 @@ int main(int argc, char** argv) {
   double skip = 2.0;
   long steps = 2000;
   int threads = 1;
+  bool thread_cpu = false, split = true;
   bench::Args args(argc, argv);
   while (args.next()) {
     if (args.is("--case")) case_path = args.value();
@@ -43,6 +47,8 @@ int main(int argc, char** argv) {
     else if (args.is("--threads")) threads = std::stoi(args.value());
     else if (args.is("--save")) save = args.value();
     else if (args.is("--load")) load = args.value();
+    else if (args.is("--thread-cpu")) thread_cpu = true;
+    else if (args.is("--no-split")) split = false;
     else return args.unknown();
   }
   try {
@@ -71,6 +77,8 @@ int main(int argc, char** argv) {
       skip = 0;
     }
     m.set_threads(threads);
+    m.set_thread_cpu_times(thread_cpu);
+    m.set_parallel_split(split);
     const coupling::BaseMotion motion = coupling::make_motion(plan, plan.shake_duration, m.dt());
     m.set_pre_force_hook([&](dem::Model& mm) {
       const double t = mm.time() - t0;
@@ -86,7 +94,7 @@ int main(int argc, char** argv) {
                    save.c_str());
       return out ? 0 : 1;
     }
-    const dem::StepTimes before = m.step_times();
+    const dem::StepTimes before = m.step_times();  // work_by_thread and wait_by_thread: empty when loaded
     const double tw = m.time() - t0;
     Stopwatch sw;
     const std::clock_t c0 = std::clock();
@@ -94,6 +102,7 @@ int main(int argc, char** argv) {
     const double wall = sw.seconds();
     const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     const dem::StepTimes T = m.step_times();
+    const dem::Model::ParallelSplit sp = m.parallel_split();
     const double n = static_cast<double>(m.size());
     const auto es = m.effective_stress_summary();
     std::printf("ryudo_es: %.3f s for %ld steps of %.0f discs = %.2f M particle-steps/s (shake window t = %.3f-%.3f s, %d thread(s))\n",
@@ -103,6 +112,17 @@ int main(int argc, char** argv) {
                 es.mean_ratio, es.max_ratio);
     std::printf("ryudo_es_phases: pairs %.3f s, walls %.3f s, rebuild %.3f s, integrate %.3f s\n", T.pairs - before.pairs,
                 T.walls - before.walls, T.rebuild - before.rebuild, T.integrate - before.integrate);
+    if (threads > 1)
+      std::printf("ryudo_es_split: %s; at the end %d threads, %zu interior and %zu boundary discs\n",
+                  split ? "on" : "off (--no-split)", sp.threads, sp.interior, sp.boundary);
+    for (std::size_t t = 0; t < T.work_by_thread.size(); ++t) {
+      const dem::StepTimes::ThreadWork& w = T.work_by_thread[t];
+      const dem::StepTimes::ThreadWork w0 = t < before.work_by_thread.size() ? before.work_by_thread[t] : dem::StepTimes::ThreadWork{};
+      const double wait = T.wait_by_thread[t] - (t < before.wait_by_thread.size() ? before.wait_by_thread[t] : 0.0);
+      std::printf("ryudo_es_thread: %zu: kick-drift %.3f s, passes %.3f s, gather %.3f s, finalize %.3f s (%s); waited %.3f s (wall)\n", t,
+                  w.kick_drift - w0.kick_drift, w.passes - w0.passes, w.gather - w0.gather, w.finalize - w0.finalize,
+                  thread_cpu ? "its CPU seconds" : "wall", wait);
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_dem_es_window: %s\n", e.what());
     return 1;

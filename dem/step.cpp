@@ -30,12 +30,20 @@
 #ifdef _OPENMP
 #include <omp.h>
 #endif
+#include <time.h>
 
 namespace ryudo::dem {
 
 namespace {
 
 inline double sgn(double v) { return (v > 0) - (v < 0); }
+
+// the calling thread's CPU seconds (StepTimes::work_by_thread under Model::set_thread_cpu_times)
+inline double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 // The parallel step's barrier: sense-reversing on an atomic phase; a thread that must wait uses
 // C++20 atomic wait (a short spin, then the futex), so on a machine whose cores are taken by other
@@ -368,7 +376,10 @@ struct StepRunner : StepKernels {
     const int nchunks = static_cast<int>((n + kBlock - 1) / kBlock);
     // per-thread seconds waited at the step's barriers; thread 0 times its share of each phase
     std::vector<double> twait(static_cast<std::size_t>(nt) * 8, 0.0);
+    // per thread: its own seconds of kick-drift, passes, gather, finalize (StepTimes::work_by_thread)
+    std::vector<double> twork(static_cast<std::size_t>(nt) * 8, 0.0);
     StepTimes& T = M.times_;
+    const bool cpu_clock = T.thread_cpu;
     StepBarrier bar(nt);
 #pragma omp parallel num_threads(nt)
     {
@@ -410,19 +421,34 @@ struct StepRunner : StepKernels {
         acc += t - tp;
         tp = t;
       };
+      double tw = 0;  // this thread: start of its share of the phase being timed
+      auto clock_now = [&] { return cpu_clock ? thread_cpu_seconds() : omp_get_wtime(); };
+      auto work = [&](int k) {
+        const double t = clock_now();
+        twork[tid * 8 + k] += t - tw;
+        tw = t;
+      };
       for (long step = 0; step < nsteps; ++step) {
         double md = 0;
         bool fin = true;
         if (tid == 0) tp = omp_get_wtime();
+        tw = clock_now();
 #pragma omp for schedule(static) nowait
         for (int c = 0; c < nchunks; ++c) {
           bool f = true;
-          md = std::max(md, kick_drift(static_cast<std::size_t>(c) * kBlock, std::min(n, static_cast<std::size_t>(c + 1) * kBlock), f));
+          const std::size_t lo = static_cast<std::size_t>(c) * kBlock, hi = std::min(n, lo + kBlock);
+          md = std::max(md, kick_drift(lo, hi, f));
           fin = fin && f;
+          // the totals start at +0 (as forces_serial's fill): interior discs get their contributions
+          // added in the passes, the others are assigned by the gather
+          std::fill(M.fx_.begin() + lo, M.fx_.begin() + hi, 0.0);
+          std::fill(M.fy_.begin() + lo, M.fy_.begin() + hi, 0.0);
+          std::fill(M.tq_.begin() + lo, M.tq_.begin() + hi, 0.0);
         }
         tmax[tid * 8] = md;
         tfin[tid * 64] = fin;
         phase(T.integrate);
+        work(0);
         barrier_then([&] {
           try {
             double m = 0;
@@ -446,6 +472,7 @@ struct StepRunner : StepKernels {
         });
         if (stop) break;
         if (tid == 0) tp = omp_get_wtime();
+        tw = clock_now();
         // pair blocks over all groups, one block index space (fixed blocks: any thread split
         // computes the same blocks)
         // per group k: blocks [pb[k], pb[k+1]) of the common index space, pairs from poff[k] on
@@ -460,13 +487,16 @@ struct StepRunner : StepKernels {
         double ov = -kInf;
         const double lim = M.overlap_limit_;
         int gkb = 0;
-        auto pairs = [&](auto& g, int kb, int off) {
+        // own: the split's interior discs, whose totals the pass adds to as well (else slots only)
+        auto pairs = [&](auto& g, int kb, int off, const std::uint8_t* own) {
           using Law = typename std::decay_t<decltype(g)>::LawT;
           const int npg = static_cast<int>(g.pi.size());
           const int b = kb * kBlock, e = std::min(npg, b + kBlock), o = off + b;
           ov = std::max(ov, detail::pair_pass<Law, true>(g, I.pack.data(), dt, lim, b, e, I.pfx.data() + o,
                                                          I.pfy.data() + o, I.pti.data() + o, I.ptj.data() + o,
-                                                         I.energy_on ? I.eblk.data() + 3 * gkb : nullptr));
+                                                         I.energy_on ? I.eblk.data() + 3 * gkb : nullptr,
+                                                         own ? M.fx_.data() : nullptr, own ? M.fy_.data() : nullptr,
+                                                         own ? M.tq_.data() : nullptr, own));
         };
         // pairs, walls and bonds write disjoint outputs: no barrier between them (nowait), one
         // after the bonds before the gather reads them all
@@ -481,15 +511,34 @@ struct StepRunner : StepKernels {
           tg = t;
           cg = k;
         };
-#pragma omp for schedule(static) nowait
-        for (int kb = 0; kb < pb[kLawKinds]; ++kb) {
-          gkb = kb;
+        // the split (Impl::split_nt): each thread its own blocks, whose contributions to its interior
+        // discs it adds as it goes (in pair order); else any static split and a gather of every disc
+        const bool owned = own_barrier && I.split_on && I.split_nt == nt && I.split_n == n;
+        const int sw1 = nt + 1;
+        double* __restrict tfx = M.fx_.data();
+        double* __restrict tfy = M.fy_.data();
+        double* __restrict ttq = M.tq_.data();
+        const std::uint8_t* __restrict own = I.interior.data();
+        if (owned) {
           I.for_groups_indexed([&](int k, auto& g) {
-            if (kb >= pb[k] && kb < pb[k + 1]) {
+            const int* ps = &I.pair_split[static_cast<std::size_t>(k) * sw1];
+            for (int kb = ps[tid]; kb < ps[tid + 1]; ++kb) {
+              gkb = pb[k] + kb;
               group_time(k);
-              pairs(g, kb - pb[k], poff[k]);
+              pairs(g, kb, poff[k], own);
             }
           });
+        } else {
+#pragma omp for schedule(static) nowait
+          for (int kb = 0; kb < pb[kLawKinds]; ++kb) {
+            gkb = kb;
+            I.for_groups_indexed([&](int k, auto& g) {
+              if (kb >= pb[k] && kb < pb[k + 1]) {
+                group_time(k);
+                pairs(g, kb - pb[k], poff[k], nullptr);
+              }
+            });
+          }
         }
         group_time(kLawKinds);
         phase(T.pairs);
@@ -503,12 +552,28 @@ struct StepRunner : StepKernels {
                                                          I.wfy.data() + o, I.wtq.data() + o, I.wpow.data() + o,
                                                          I.energy_on ? I.wblk.data() + 3 * gkb : nullptr));
         };
-#pragma omp for schedule(static) nowait
-        for (int kb = 0; kb < wb[kLawKinds]; ++kb) {
-          gkb = kb;
+        if (owned) {
           I.for_groups_indexed([&](int k, auto& g) {
-            if (kb >= wb[k] && kb < wb[k + 1]) walls(g, kb - wb[k], woff[k]);
+            const int* ws = &I.wall_split[static_cast<std::size_t>(k) * sw1];
+            const int nwg = static_cast<int>(g.wi.size());
+            for (int kb = ws[tid]; kb < ws[tid + 1]; ++kb) {
+              gkb = wb[k] + kb;
+              walls(g, kb, woff[k]);
+              const int b = kb * kBlock, e = std::min(nwg, b + kBlock), o = woff[k] + b;
+              for (int p = b; p < e; ++p) {
+                const int i = g.wi[p], q = o + p - b;
+                if (own[i]) { tfx[i] += I.wfx[q]; tfy[i] += I.wfy[q]; ttq[i] -= I.wtq[q]; }
+              }
+            }
           });
+        } else {
+#pragma omp for schedule(static) nowait
+          for (int kb = 0; kb < wb[kLawKinds]; ++kb) {
+            gkb = kb;
+            I.for_groups_indexed([&](int k, auto& g) {
+              if (kb >= wb[k] && kb < wb[k + 1]) walls(g, kb - wb[k], woff[k]);
+            });
+          }
         }
         phase(T.walls);
         const int nbond = static_cast<int>(I.bonds.size());
@@ -519,34 +584,51 @@ struct StepRunner : StepKernels {
                           std::min<std::size_t>(nbond, static_cast<std::size_t>(kb + 1) * kBlock), I.per_L);
         tov[tid * 8] = ov;
         phase(T.bonds);
+        work(1);
         timed_barrier();
         if (tid == 0) tp = omp_get_wtime();
-        // gather in the serial scatter's order, then damping and the second half kick
-#pragma omp for schedule(static) nowait
-        for (int c = 0; c < nchunks; ++c) {
-          const std::size_t lo = static_cast<std::size_t>(c) * kBlock, hi = std::min(n, lo + kBlock);
-          for (std::size_t s = lo; s < hi; ++s) {
-            double fx = 0, fy = 0, tq = 0;
-            for (int k = I.csr_begin[s]; k < I.csr_begin[s + 1]; ++k) {
-              const int e = I.csr[k], gp = e >> 1;
-              if (e & 1) { fx -= I.pfx[gp]; fy -= I.pfy[gp]; tq -= I.ptj[gp]; }
-              else { fx += I.pfx[gp]; fy += I.pfy[gp]; tq -= I.pti[gp]; }
-            }
-            for (int k = I.wcsr_begin[s]; k < I.wcsr_begin[s + 1]; ++k) {
-              const int e = I.wcsr[k];
-              fx += I.wfx[e]; fy += I.wfy[e]; tq -= I.wtq[e];
-            }
-            if (nbond)
-              for (int k = I.bonds.csr_begin[s]; k < I.bonds.csr_begin[s + 1]; ++k) {
-                const int e = I.bonds.csr[k], b = e >> 1;
-                if (e & 1) { fx -= I.bonds.ofx[b]; fy -= I.bonds.ofy[b]; tq += I.bonds.otj[b]; }
-                else { fx += I.bonds.ofx[b]; fy += I.bonds.ofy[b]; tq += I.bonds.oti[b]; }
-              }
-            M.fx_[s] = fx; M.fy_[s] = fy; M.tq_[s] = tq;
+        tw = clock_now();
+        // gather in the serial scatter's order (owned: the boundary discs only), then damping and the
+        // second half kick (each thread finalizes the discs it gathered)
+        auto gather = [&](std::size_t s) {
+          double fx = 0, fy = 0, tq = 0;
+          for (int k = I.csr_begin[s]; k < I.csr_begin[s + 1]; ++k) {
+            const int e = I.csr[k], gp = e >> 1;
+            if (e & 1) { fx -= I.pfx[gp]; fy -= I.pfy[gp]; tq -= I.ptj[gp]; }
+            else { fx += I.pfx[gp]; fy += I.pfy[gp]; tq -= I.pti[gp]; }
           }
+          for (int k = I.wcsr_begin[s]; k < I.wcsr_begin[s + 1]; ++k) {
+            const int e = I.wcsr[k];
+            fx += I.wfx[e]; fy += I.wfy[e]; tq -= I.wtq[e];
+          }
+          if (nbond)
+            for (int k = I.bonds.csr_begin[s]; k < I.bonds.csr_begin[s + 1]; ++k) {
+              const int e = I.bonds.csr[k], b = e >> 1;
+              if (e & 1) { fx -= I.bonds.ofx[b]; fy -= I.bonds.ofy[b]; tq += I.bonds.otj[b]; }
+              else { fx += I.bonds.ofx[b]; fy += I.bonds.ofy[b]; tq += I.bonds.oti[b]; }
+            }
+          M.fx_[s] = fx; M.fy_[s] = fy; M.tq_[s] = tq;
+        };
+        auto finalize_chunk = [&](int c) {
+          const std::size_t lo = static_cast<std::size_t>(c) * kBlock, hi = std::min(n, lo + kBlock);
           const double ew = finalize(lo, hi, true);
           if (I.energy_on) I.dchunk[c] = ew;
+        };
+        if (owned) {
+          for (int k = I.boundary_begin[tid]; k < I.boundary_begin[tid + 1]; ++k) gather(static_cast<std::size_t>(I.boundary[k]));
+          work(2);
+          for (int c = I.chunk_split[tid]; c < I.chunk_split[tid + 1]; ++c) finalize_chunk(c);
+        } else {  // two loops with the same static schedule: each thread finalizes the chunks it gathered
+#pragma omp for schedule(static) nowait
+          for (int c = 0; c < nchunks; ++c) {
+            const std::size_t lo = static_cast<std::size_t>(c) * kBlock, hi = std::min(n, lo + kBlock);
+            for (std::size_t s = lo; s < hi; ++s) gather(s);
+          }
+          work(2);
+#pragma omp for schedule(static) nowait
+          for (int c = 0; c < nchunks; ++c) finalize_chunk(c);
         }
+        work(3);
         phase(T.integrate);
         barrier_then([&] {
           try {
@@ -571,6 +653,7 @@ struct StepRunner : StepKernels {
               } else {
                 prepare();
                 if (I.csr_begin.size() != n + 1) build_csr();
+                else if (I.split_nt != nt || I.split_n != n) build_split(nt);
               }
             }
           } catch (...) {
@@ -583,6 +666,12 @@ struct StepRunner : StepKernels {
     }
     if (T.wait_by_thread.size() < static_cast<std::size_t>(nt)) T.wait_by_thread.resize(nt, 0.0);
     for (int t = 0; t < nt; ++t) T.wait_by_thread[t] += twait[t * 8];
+    if (T.work_by_thread.size() < static_cast<std::size_t>(nt)) T.work_by_thread.resize(nt);
+    for (int t = 0; t < nt; ++t) {
+      StepTimes::ThreadWork& w = T.work_by_thread[t];
+      const double* a = &twork[t * 8];
+      w.kick_drift += a[0]; w.passes += a[1]; w.gather += a[2]; w.finalize += a[3];
+    }
     if (err) std::rethrow_exception(err);
     return done;
   }
@@ -595,6 +684,7 @@ void Model::step(long n) {
 #ifdef _OPENMP
   if (n > 0 && threads_used() > 1) {
     if (impl_->csr_begin.size() != x_.size() + 1) R.build_csr();
+    if (impl_->split_nt != threads_used() || impl_->split_n != x_.size()) R.build_split(threads_used());
     R.parallel_steps(n);
     return;
   }
@@ -618,6 +708,7 @@ long Model::run_until(double t_end, const std::function<bool(Model&)>& per_step)
       StepRunner R(*this, *impl_);
       R.prepare();
       if (impl_->csr_begin.size() != x_.size() + 1) R.build_csr();
+      if (impl_->split_nt != threads_used() || impl_->split_n != x_.size()) R.build_split(threads_used());
       bool cb_false = false;
       k += R.parallel_steps(std::numeric_limits<long>::max(), &per_step, t_end - 0.5 * h, &cb_false);
       if (cb_false) break;
