@@ -16,6 +16,7 @@
 using namespace ryudo;
 
 TEST_CASE("verify ground writes its rows and its reference is the G ∝ depth shear beam") {
+  ::setenv("RYUDO_VERIFY_GROUND_MODE", "natural", 1);  // the settled columns under their own weight (the surcharged: verify_ground_surcharge_test)
   ::setenv("RYUDO_VERIFY_GROUND_DURATION_S", "20", 1);  // ≥ 2 × the 8 s segment at any dt (a segment is a power of two samples)
   ::setenv("RYUDO_VERIFY_GROUND_WIDTHS", "12", 1);
   ::setenv("RYUDO_VERIFY_GROUND_LAYERS", "No2_sand", 1);

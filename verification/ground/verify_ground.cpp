@@ -8,6 +8,11 @@
 // tributary area A_c = F^n/σ_ini makes the contact stiffness, hence the assembly's G, proportional to the local stress;
 // σ'v(z) = γ' z), tolerance 10 %, and against the beam of the element test's G(σ') profile; σ'v(z) in bands (the mean over
 // the column seeds) against γ' z (5 %); the frequency resolution; the two widths against each other (lateral boundaries).
+// Those natural columns span σ'v 0–γ'H, far below a layer's σ_ini, where the assembly's G does not follow the law's G ∝ σ'
+// (docs §10.11), so since session 12 the default (RYUDO_VERIFY_GROUND_MODE=surcharge; "natural" or "both" for the rows above)
+// is the surcharged column: the calibration's own element with its platen turned into a massless surcharge, σ'v = σ_ini ± γ'H/2,
+// free top, shaken at its base; its f1 against Vs/4H from the layer's G_Pa and γ_t (10 %), σ'v at mid-height against σ_ini
+// and per band against the statics (5 %), two widths (docs/effective-stress.md §10.12).
 #include <fmt/format.h>
 
 #include <cmath>
@@ -61,6 +66,15 @@ struct Layer {
   // by sd 7.8 % over seeds 1–5, docs/effective-stress.md §10.8); the other rows are seed 1's
   int column_seeds = 3;
   double duration = 30.0, rms = 0.05, f_lo = 0.5, f_hi = 20.0, segment = 8.0;
+  // which columns (RYUDO_VERIFY_GROUND_MODE): "surcharge" (the default: the calibration's element with its platen as a
+  // massless surcharge, against Vs/4H; the only row that checks a calibrated G_Pa at the layer's stress), "natural" (the
+  // settled columns under their own weight against the law's and the element's G(z) profiles, as before) or "both"
+  std::string mode = "surcharge";
+  double surcharge_height = 6.0;     // the calibration's element height (calibrate --case)
+  double surcharge_duration = 20.0;  // RYUDO_VERIFY_GROUND_DURATION_S sets both records
+  double surcharge_segment = 4.0;    // df ≈ 0.24 Hz: ≤ 3.5 % of the layers' Vs/4H (7–12 Hz at 6 m)
+  double surcharge_f_hi = 40.0;      // the motion band and the peak search: above f2 ≈ 3 f1 of the stiffest layer
+  bool surcharge_element = false;    // RYUDO_VERIFY_GROUND_SURCHARGE_ELEMENT=1: the element's G on each specimen too (≈ 2x)
 };
 
 struct ColumnResult {
@@ -220,6 +234,298 @@ history_interval_s = 0.05
   return r;
 }
 
+// The surcharged column (issue #20 item 6: the reference at the layer's stress). The calibration's own element (the same
+// coupling::layer_element_spec, cut "column" preparation, 6 m high, the same seed: the specimen `calibrate --case` measured G
+// and τ_peak on, with its σ'v at mid-height brought to σ_ini by the platen), then the platen becomes a surcharge without mass:
+// its lowest layer of discs (the specimen's top) is freed and each of those discs carries an equal share of the load the
+// platen put on the specimen as extra weight (its gravity scale: the force, not the mass, grows), and the discs above the cut
+// are moved out of reach (to a sparse lattice far above: no contact, their contact histories left alone; removing them
+// would clear every contact's history). After a damped hold to rest the base layer is shaken by the broadband motion (no
+// local damping, as the columns' shake). So the column stands at σ'v = σ_ini ± γ'H/2 over its depth with a free top and its
+// own mass only, and the first mode of a uniform shear beam, Vs/4H with Vs = √(G_Pa/ρ_t), is its reference.
+struct SurchargeResult {
+  double f1 = 0, f2 = 0, df = 0, H = 0, q = 0, sigma_mid = 0, hold_ratio = 0, hold_s = 0, gamma_peak = 0, G_element = 0;
+  double sigma_mid_built = 0, sigma_v_reading = 0, platen_force = 0;  // the element as built: σ'v in a 1 m band at mid-height; the servo's σ_v
+  int segments = 0, discs = 0, top = 0;
+  double y_surface = 0, y_fixed = 0;
+  std::vector<dem::StressBand> bands;
+  std::vector<double> weight_above;  // per band: the surcharge plus the free discs' (buoyant) weight above its middle [Pa]
+};
+
+SurchargeResult run_surcharge(const Layer& L, double W, int seed, const std::filesystem::path& out, bool with_element) {
+  coupling::SimpleShearSpec sp =
+      coupling::layer_element_spec(L.lm, L.case_file + " [materials." + L.name + "] (surcharged column)", L.lm.sigma_ini_Pa.value_or(0.0),
+                                   "column", L.surcharge_height, W);
+  sp.submerged = L.submerged;
+  sp.rolling_stiffness = L.rolling;
+  sp.seed = static_cast<std::uint64_t>(seed);
+  coupling::Specimen S = coupling::build_specimen(sp);
+  SurchargeResult r;
+  if (with_element) {  // the element's own G on this very specimen (a copy: the test below starts from the same state)
+    coupling::Specimen E = S;
+    r.G_element = coupling::run_small_cycles(E, 2e-5, 3, 0.125).G_interior_median_Pa;
+  }
+  dem::Model& m = S.model;
+  const double gb = S.body_force, R = sp.radius;
+  {  // σ'v at the element's mid-height as built, from the contacts (a 1 m band about it), and S.sigma_v_now() (the servo's reading)
+    const double ym = 0.5 * (S.y_base + S.y_platen0 + m.wall_group_displacement(1).y);
+    const auto b = dem::stress_profile(m, 1.0, 2 * R, W - 2 * R, ym - 0.5, ym + 0.5);
+    r.sigma_mid_built = b.empty() ? 0.0 : b[0].syy;
+    r.sigma_v_reading = S.sigma_v_now();
+  }
+  // the platen's lowest layer: the platen discs that lay at or below the cut (cut_column: ymin + height) when it was made;
+  // the platen has moved by its group's displacement since
+  double ymin = 1e300;
+  for (std::size_t s = 0; s < m.size(); ++s) ymin = std::min(ymin, m.y()[s] - m.radius()[s]);
+  const double y_cut = ymin + sp.height, dy1 = m.wall_group_displacement(1).y;
+  std::vector<int> layer, block;
+  double f_up = 0, w_layer = 0;
+  for (int id : S.platen) {
+    const std::size_t s = m.slot(id);
+    f_up += m.unbalanced_fy()[s] + m.mass()[s] * m.gravity_scale()[s] * gb;  // the contact force on the platen (its weight out)
+    if (m.y()[s] - dy1 <= y_cut) {
+      layer.push_back(id);
+      w_layer += m.mass()[s] * m.gravity_scale()[s] * gb;
+    } else {
+      block.push_back(id);
+    }
+  }
+  // the load the layer's discs carry in all: what puts σ'v at the specimen's mid-height (between the base layer's and the
+  // platen layer's centres, as the element's σ_v) at σ_ini by the statics, with the free discs' weight above it; not the
+  // platen's contact force f_up, which the element's servo sets (a row reports both)
+  const double y_mid = 0.5 * (S.y_base + S.y_platen0 + dy1);
+  double w_free_mid = 0;
+  for (std::size_t s = 0; s < m.size(); ++s)
+    if (!(m.flags()[s] & dem::kFixed) && m.y()[s] > y_mid) w_free_mid += m.mass()[s] * m.gravity_scale()[s] * gb;
+  const double load = L.lm.sigma_ini_Pa.value_or(0.0) * W - w_free_mid;
+  r.platen_force = f_up / W;
+  if (layer.size() < 3 || !(load > w_layer))
+    throw InputError(sp.source, "surcharge", fmt::format("platen layer of {} discs: σ_ini needs {:.4g} N/m on them, their own weight is {:.4g} N/m",
+                                                         layer.size(), load, w_layer),
+                     "a specimen whose own weight above mid-height is below σ_ini");
+  r.q = (load - w_layer) / W;  // the surcharge on the layer, per width
+  const double extra = (load - w_layer) / layer.size();
+  for (int id : layer) {
+    const std::size_t s = m.slot(id);
+    m.set_disc_flags(id, 0);
+    m.set_disc_velocity(id, {0.0, 0.0}, 0.0);
+    m.set_gravity_scale(id, m.gravity_scale()[s] + extra / (m.mass()[s] * gb));
+  }
+  // the discs above the cut: a lattice 1 m apart (R_max < 0.5 m: no contact) from 10 m above the top wall, still following
+  // the platen's group (held)
+  double ytop = -1e300;
+  for (std::size_t s = 0; s < m.size(); ++s) ytop = std::max(ytop, m.y()[s] + m.radius()[s]);
+  const int per_row = std::max(1, static_cast<int>(W / 1.0));
+  m.set_wall_group_velocity(1, {0.0, 0.0});
+  for (std::size_t k = 0; k < block.size(); ++k)
+    m.set_disc_position(block[k], {0.5 + static_cast<double>(k % per_row), ytop + 10.0 + static_cast<double>(k / per_row)});
+  // held to rest under the surcharge (the consolidation's damping), F_b0 kept (the element's)
+  m.set_local_damping(sp.damping_consolidation);
+  const double dt = m.dt();
+  const long cap = static_cast<long>(10.0 / dt), chunk = std::max(1L, static_cast<long>(0.05 / dt));
+  long k = 0;
+  for (; k < cap; k += chunk) {
+    m.step(chunk);
+    if (k * dt >= 0.5 && m.unbalanced_ratio() < 1e-3) break;
+  }
+  r.hold_s = k * dt;
+  r.hold_ratio = m.unbalanced_ratio();
+  // the free top and the fixed base
+  double yf = 0;
+  int nf = 0;
+  std::vector<char> is_block(m.size(), 0);
+  for (int id : block) is_block[m.slot(id)] = 1;
+  const int nb = std::max(1, static_cast<int>(W / (4 * R)));
+  std::vector<double> hi(nb, -1e300);
+  int nd = 0;
+  for (std::size_t s = 0; s < m.size(); ++s) {
+    if (is_block[s]) continue;
+    ++nd;
+    if (m.flags()[s] & dem::kFixed) {
+      yf += m.y()[s];
+      ++nf;
+      continue;
+    }
+    const double xw = m.x()[s] - std::floor(m.x()[s] / W) * W;
+    const int b = std::clamp(static_cast<int>(xw / W * nb), 0, nb - 1);
+    hi[b] = std::max(hi[b], m.y()[s] + m.radius()[s]);
+  }
+  double ys = 0;
+  for (double h : hi) ys += h;
+  r.y_surface = ys / nb;
+  r.y_fixed = nf ? yf / nf : ymin;
+  r.H = r.y_surface - r.y_fixed;
+  r.discs = nd;
+  r.top = static_cast<int>(layer.size());
+  r.bands = dem::stress_profile(m, 1.0, 2 * R, W - 2 * R, ymin, r.y_surface);
+  for (const auto& b : r.bands) {
+    double w = 0;
+    for (std::size_t s = 0; s < m.size(); ++s)
+      if (!is_block[s] && !(m.flags()[s] & dem::kFixed) && m.y()[s] > b.y_mid) w += m.mass()[s] * m.gravity_scale()[s] * gb;
+    r.weight_above.push_back(w / W);
+  }
+  {  // σ'v at the specimen's mid-height (between the base and platen layers' centres, as the element's) from the statics
+    const double ymid = y_mid;
+    double w = 0;
+    for (std::size_t s = 0; s < m.size(); ++s)
+      if (!is_block[s] && !(m.flags()[s] & dem::kFixed) && m.y()[s] > ymid) w += m.mass()[s] * m.gravity_scale()[s] * gb;
+    r.sigma_mid = w / W;
+  }
+  // the shake: the base layer (and the base wall, group 0) follows the base velocity, the integral of the broadband motion
+  const double f_hi = L.surcharge_f_hi, dtm = 0.0025;
+  const auto acc = broadband_motion(L.f_lo, f_hi, L.rms, dtm, L.surcharge_duration, 1);
+  std::vector<double> vb(acc.size() + 1, 0.0);
+  for (std::size_t i = 0; i < acc.size(); ++i) vb[i + 1] = vb[i] + 0.5 * dtm * (acc[i] + acc[std::min(i + 1, acc.size() - 1)]);
+  m.set_local_damping(0.0);
+  // every ≥ 0.002 s (ceil): a segment of a power of two samples ≥ segment_s is then at most (1 + dt/0.002) × its power of two
+  const long every = std::max(1L, static_cast<long>(std::ceil(0.002 / dt - 1e-9)));
+  const double t0 = m.time();
+  std::vector<double> vin, vout;
+  double ub = 0, ut = 0, gmax = 0;
+  const long n = static_cast<long>(L.surcharge_duration / dt);
+  for (long j = 0; j < n; ++j) {
+    const double t = (j + 0.5) * dt;  // the drift's mid-step
+    const double u = t / dtm;
+    const std::size_t i = std::min(static_cast<std::size_t>(u), vb.size() - 2);
+    const double v = vb[i] + (vb[i + 1] - vb[i]) * std::min(1.0, u - i);
+    m.set_wall_group_velocity(0, {v, 0.0});
+    m.step(1);
+    if (j % every == 0) {
+      double b = 0;
+      for (int id : layer) b += m.vx()[m.slot(id)];
+      b /= layer.size();
+      vin.push_back(v);
+      vout.push_back(b);
+      ub += v * every * dt;
+      ut += b * every * dt;
+      gmax = std::max(gmax, std::fabs(ut - ub) / r.H);
+    }
+  }
+  (void)t0;
+  r.gamma_peak = gmax;
+  const auto spc = transfer_function(vin, vout, every * dt, L.surcharge_segment);
+  r.df = spc.df;
+  r.segments = spc.segments;
+  r.f1 = peak_frequency(spc, L.f_lo, f_hi);
+  r.f2 = peak_frequency(spc, 1.6 * r.f1, std::min(f_hi, 4.0 * r.f1));
+  std::filesystem::create_directories(out);
+  std::string csv = "f_Hz,H\n";
+  for (std::size_t i = 0; i < spc.f.size(); ++i) csv += fmt::format("{:.5f},{:.6e}\n", spc.f[i], spc.H[i]);
+  write_file_atomic(out / fmt::format("surcharge_{}_W{:g}_s{}_transfer.csv", L.name, W, seed), csv);
+  return r;
+}
+
+// The surcharged columns' rows of one layer: per width the seed-mean f1 against Vs/4H (10 %), the resolution, σ'v per band
+// against the statics (5 %) and σ'v at mid-height against σ_ini (5 %); the widths against each other (5 %).
+void run_surcharge_layer(const Layer& L, Report& rep, const std::filesystem::path& out, const std::string& cn) {
+  const double G = L.lm.G_Pa.value_or(0.0), sig = L.lm.sigma_ini_Pa.value_or(0.0), gt = L.lm.unit_weight_N_per_m3.value_or(0.0);
+  const double rho = gt / 9.81;
+  const std::string sn = cn + "/surcharge";
+  rep.info(sn, "column: the calibration's element (cut column preparation) with its platen as a massless surcharge; height (m)", L.surcharge_height);
+  rep.info(sn, "  record (s)", L.surcharge_duration);
+  rep.info(sn, "  Welch segment (s)", L.surcharge_segment);
+  rep.info(sn, "  motion band upper end (Hz)", L.surcharge_f_hi);
+  std::vector<double> f1s, f1se;
+  for (double W : L.widths) {
+    const std::string wn = fmt::format("{}/W{:g}", sn, W);
+    std::vector<double> f1, f2, Hs, q, sm, gp, ge, ratio;
+    std::vector<SurchargeResult> rs;
+    for (int k = 1; k <= L.column_seeds; ++k) {
+      try {
+        rs.push_back(run_surcharge(L, W, k, out, L.surcharge_element));
+      } catch (const InputError& x) {  // a specimen that does not consolidate: the other seeds still run
+        rep.check_true(wn, fmt::format("seed {}: the surcharged column is built", k), false, 0, 1);
+        std::fprintf(stderr, "verify ground: the surcharged column W %g seed %d failed: %s\n", W, k, x.what());
+        continue;
+      }
+      const auto& x = rs.back();
+      f1.push_back(x.f1);
+      f2.push_back(x.f2);
+      Hs.push_back(x.H);
+      q.push_back(x.q);
+      sm.push_back(x.sigma_mid);
+      gp.push_back(x.gamma_peak);
+      ge.push_back(x.G_element);
+      rep.info(wn, fmt::format("seed {}: f1 (Hz)", k), x.f1);
+      rep.info(wn, fmt::format("seed {}: H from the fixed base discs' mean centre to the surface (m)", k), x.H);
+      rep.info(wn, fmt::format("seed {}: surcharge q (Pa)", k), x.q);
+      rep.info(wn, fmt::format("seed {}: the element as built: sigma'v of the contacts in a 1 m band at mid-height (Pa) vs the servo's sigma_v", k),
+               x.sigma_mid_built, x.sigma_v_reading);
+      rep.info(wn, fmt::format("seed {}: the element as built: the platen's contact force on the specimen per width (Pa)", k), x.platen_force);
+      rep.info(wn, fmt::format("seed {}: hold to rest under it (s)", k), x.hold_s);
+      rep.info(wn, fmt::format("seed {}: unbalanced ratio after the hold", k), x.hold_ratio);
+      if (L.surcharge_element && x.G_element > 0) {
+        // the element's G of this very specimen against the G its f1 implies, ρ_t (4 H f1)²
+        const double gi = rho * std::pow(4.0 * x.H * x.f1, 2);
+        rep.info(wn, fmt::format("seed {}: G from f1; rho_t (4 H f1)^2 (Pa) vs the element's band-median G of the same specimen", k), gi,
+                 x.G_element);
+        ratio.push_back(gi / x.G_element);
+      }
+    }
+    if (rs.empty()) continue;
+    const auto fa = coupling::sample_stats(f1), Ha = coupling::sample_stats(Hs);
+    const double H = Ha.mean;
+    rep.info(wn, fmt::format("f1: mean of {} column seeds (Hz)", fa.n), fa.mean);
+    rep.info(wn, "  its sd over the column seeds (Hz)", fa.sd);
+    rep.info(wn, "  its se over the column seeds (Hz)", fa.se);
+    rep.info(wn, "discs of the column (seed 1)", rs[0].discs);
+    rep.info(wn, "  of them the top layer carrying the surcharge (seed 1)", rs[0].top);
+    rep.info(wn, "surcharge q: mean (Pa)", coupling::sample_stats(q).mean);
+    rep.info(wn, "peak shear strain |u_top - u_base|/H: mean over the seeds", coupling::sample_stats(gp).mean);
+    rep.check(wn, "sigma'v at mid-height (statics: surcharge + free discs' weight above; mean over the seeds) vs sigma_ini (Pa)",
+              coupling::sample_stats(sm).mean, sig, 0.05);
+    const double vs = std::sqrt(G / rho), fref = vs / (4.0 * H);
+    rep.info(wn, "Vs = sqrt(G_Pa/rho_t) (m/s)", vs);
+    rep.info(wn, "H: mean over the seeds (m)", H);
+    rep.check(wn, "first resonance f1 (mean over the column seeds) of surface/base vs Vs/4H; Vs from the layer's G_Pa and gamma_t (Hz)",
+              fa.mean, fref, 0.10);
+    rep.info(wn, "  in-situ G rho_t (4 H f1)^2 (Pa) vs G_Pa", rho * std::pow(4.0 * H * fa.mean, 2), G);
+    if (L.calibrated && L.G_achieved > 0)
+      rep.info(wn, "  f1 vs the same beam with the calibration's seed-mean G on its element (Hz)", fa.mean, fref * std::sqrt(L.G_achieved / G));
+    if (!ratio.empty()) {
+      const auto ra = coupling::sample_stats(ratio);
+      rep.info(wn, "  G from f1 / the same specimen's element G: mean over the seeds", ra.mean);
+      rep.info(wn, "  its se over the seeds", ra.se);
+    }
+    {  // the law's profile at the column's stresses, G_Pa σ'v(z)/σ_ini with σ'v = q + γ' z (INFO: the assembly does not follow it)
+      const int ne = 400;
+      const double qm = coupling::sample_stats(q).mean;
+      std::vector<double> Gz(ne), rz(ne, rho);
+      for (int e = 0; e < ne; ++e) Gz[e] = G * (qm + L.gamma_eff * (e + 0.5) * H / ne) / sig;
+      const auto fr = shear_beam_frequencies(Gz, rz, H, 2);
+      rep.info(wn, "  f1 of the shear beam G_Pa (q + gamma' z)/sigma_ini (the law's profile at these stresses) (Hz)", fr[0]);
+    }
+    rep.info(wn, "f2/f1 measured (mean over the seeds) vs 3 (uniform beam)", coupling::sample_stats(f2).mean / fa.mean, 3.0);
+    rep.check_true(wn, "frequency resolution df/f1 <= 0.05 (resolves 10 %)", rs[0].df / fa.mean <= 0.05, rs[0].df / fa.mean, 0.05);
+    rep.info(wn, "transfer-function segments (seed 1)", rs[0].segments);
+    // σ'v per 1 m band (seed-mean) against the statics, from 1 m below the surface to 1 m above the base
+    const auto& b0 = rs[0].bands;
+    for (std::size_t i = 0; i < b0.size(); ++i) {
+      double z = 0, syy = 0, wa = 0;
+      int nz = 0;
+      for (const auto& x : rs) {
+        if (i >= x.bands.size()) continue;
+        z += x.y_surface - x.bands[i].y_mid;
+        syy += x.bands[i].syy;
+        wa += x.weight_above[i];
+        ++nz;
+      }
+      z /= nz, syy /= nz, wa /= nz;
+      if (z < 1.0 || b0[i].y_mid < rs[0].y_fixed + 1.0) continue;
+      rep.check(wn, fmt::format("sigma'_v at depth {:.2f} m (mean of {} seeds) vs the surcharge and the discs' weight above (Pa)", z, nz), syy, wa,
+                0.05);
+    }
+    f1s.push_back(fa.mean);
+    f1se.push_back(fa.se);
+  }
+  for (std::size_t i = 0; i + 1 < f1s.size(); ++i) {
+    rep.check(sn, fmt::format("f1 at W {:g} m vs W {:g} m (the period does not stiffen the column) (Hz)", L.widths[i], L.widths[i + 1]), f1s[i],
+              f1s[i + 1], 0.05);
+    rep.info(sn, fmt::format("  the standard error of that difference over the column seeds; relative (W {:g} vs {:g} m)", L.widths[i], L.widths[i + 1]),
+             std::sqrt(f1se[i] * f1se[i] + f1se[i + 1] * f1se[i + 1]) / f1s[i + 1]);
+  }
+}
+
 // The element test's small-strain G at σ_v (docs/effective-stress.md §10.1, §10.5): the layer's contacts (its
 // iwan_dry twin) in the 12 m × 12 m periodic specimen (no side walls; walled with RYUDO_VERIFY_GROUND_PERIODIC=0),
 // packed with the dike cases' stress relief and loaded to σ_v, strain-controlled cycles of γ_a = 2e-5 at 0.125 Hz
@@ -314,6 +620,10 @@ void run_layer(const Layer& L, Report& rep, const std::filesystem::path& out) {
   if (L.calibrated) rep.info(cn, "  the calibration's seed-mean G on its element (Pa) vs G_Pa", L.G_achieved, G);
   rep.info(cn, "submerged (1) or dry (0) column: the layer below or above the case's water table", L.submerged ? 1 : 0);
   rep.info(cn, "  the column's sigma'v per depth gamma' (N/m3)", L.gamma_eff);
+  rep.info(cn, "columns: surcharged (1) / natural (0) / both (2) (RYUDO_VERIFY_GROUND_MODE)",
+           L.mode == "surcharge" ? 1 : L.mode == "natural" ? 0 : 2);
+  if (L.mode != "natural") run_surcharge_layer(L, rep, out, cn);
+  if (L.mode == "surcharge") return;
   // the element test at three stresses inside the column's range: G(σ') = a σ'^b by least squares in logs
   // over the seed means of the band-median interior G; the shear beam with that profile predicts the column's f1
   // (RYUDO_VERIFY_GROUND_ELEMENT_SEEDS=0 skips it)
@@ -493,7 +803,17 @@ void run(Report& rep) {
   const char* root = std::getenv("RYUDO_ROOT");
   Layer L;
   L.case_file = (std::filesystem::path(root ? root : ".") / "cases" / "yodogawa_damaged" / "case.toml").string();
-  if (const char* d = std::getenv("RYUDO_VERIFY_GROUND_DURATION_S")) L.duration = std::atof(d);  // tests: a short record
+  if (const char* d = std::getenv("RYUDO_VERIFY_GROUND_DURATION_S")) L.duration = L.surcharge_duration = std::atof(d);  // tests: a short record
+  if (const char* md = std::getenv("RYUDO_VERIFY_GROUND_MODE")) {
+    L.mode = md;
+    if (L.mode != "surcharge" && L.mode != "natural" && L.mode != "both")
+      throw InputError("", "RYUDO_VERIFY_GROUND_MODE", md, "surcharge (the default), natural or both");
+  }
+  if (const char* e = std::getenv("RYUDO_VERIFY_GROUND_SURCHARGE_ELEMENT")) {
+    if (std::string(e) != "0" && std::string(e) != "1")
+      throw InputError("", "RYUDO_VERIFY_GROUND_SURCHARGE_ELEMENT", e, "0 (the default) or 1 (the element's G on each surcharged specimen too)");
+    L.surcharge_element = std::string(e) == "1";
+  }
   if (const char* r = std::getenv("RYUDO_VERIFY_GROUND_ROLLING")) {
     L.rolling = r;
     if (L.rolling != "static_kt" && L.rolling != "iwan")
