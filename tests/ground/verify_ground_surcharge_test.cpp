@@ -1,8 +1,8 @@
 // `ryudo verify ground` with its surcharged column (the default mode; issue #20 item 6, docs/effective-stress.md §10.12) end
 // to end on a short record (12 s, one 24 m column, one seed, No.2 on its calibration): the column is the calibration's
-// element with its platen turned into a massless surcharge that puts σ'v at its mid-height (from the statics: the surcharge
-// and the discs' weight above) at σ_ini within 5 %; the band stresses of the contacts follow the statics (their mean error
-// within 5 %); the reference row is Vs/4H from the layer's G_Pa and γ_t with the column's own H (closed form); the
+// element with its platen turned into a massless surcharge sized by the statics to put σ'v at its mid-height at σ_ini, and the
+// contacts' σ'v in a 2 m band there is σ_ini within 10 % (one seed); the band stresses of the contacts follow the statics (their mean
+// error within 5 %); the reference row is Vs/4H from the layer's G_Pa and γ_t with the column's own H (closed form); the
 // surcharge is σ_ini − γ'H/2 within 15 % (H runs to the surface, not to the platen layer's centres); the measured f1 lies in
 // the analysed band and the frequency resolution resolves 10 %. (Whether f1 PASSes is the ground's calibration, not this
 // test's.)
@@ -54,7 +54,7 @@ TEST_CASE("verify ground's surcharged column stands at sigma_ini and its referen
   std::istringstream in(csv);
   std::string line;
   double f1 = -1, fref = -1, H = -1, q = -1, smid = -1, smid_ref = -1, df_ok = -1, natural_rows = 0, vs = -1;
-  std::string smid_status, df_status;
+  std::string df_status;
   int band_rows = 0;
   double band_err = 0;  // the mean signed relative error of the band rows
   while (std::getline(in, line)) {
@@ -74,10 +74,9 @@ TEST_CASE("verify ground's surcharged column stands at sigma_ini and its referen
     if (c[1].rfind("H: mean over the seeds", 0) == 0) H = std::stod(c[2]);
     if (c[1].rfind("Vs = sqrt(G_Pa/rho_t)", 0) == 0) vs = std::stod(c[2]);
     if (c[1].rfind("surcharge q: mean", 0) == 0) q = std::stod(c[2]);
-    if (c[1].rfind("sigma'v at mid-height", 0) == 0) {
+    if (c[1].rfind("sigma'v at mid-height of the contacts", 0) == 0) {
       smid = std::stod(c[2]);
       smid_ref = std::stod(c[3]);
-      smid_status = c[6];
       CHECK(std::stod(c[5]) == Approx(0.05));
     }
     if (c[1].rfind("frequency resolution", 0) == 0) {
@@ -96,10 +95,11 @@ TEST_CASE("verify ground's surcharged column stands at sigma_ini and its referen
   // (summary.csv carries 9 significant digits)
   CHECK(vs == Approx(std::sqrt(G / rho)).epsilon(1e-7));
   CHECK(fref == Approx(std::sqrt(G / rho) / (4.0 * H)).epsilon(1e-7));
-  // σ'v at mid-height at σ_ini: the calibration's servo, kept by the surcharge
+  // σ'v of the contacts at mid-height at σ_ini under the surcharge
   CHECK(smid_ref == Approx(sig));
-  CHECK(smid_status == "PASS");
-  CHECK(std::fabs(smid / sig - 1.0) <= 0.05);
+  // one seed's 2 m band scatters by ≈ 5 % (the report's row is the 3-seed mean, 5 %): 10 % here; the platen's own weight
+  // counted twice (the cut element before the fix) reads ≈ +90 %, a surcharge the contacts do not carry ≈ −80 %
+  CHECK(std::fabs(smid / sig - 1.0) <= 0.10);
   CHECK(q == Approx(sig - 0.5 * gp * H).epsilon(0.15));
   CHECK(band_rows >= 2);
   // one seed's 1 m bands scatter by up to ≈ 8 % about the statics (the report's rows are 3-seed means, 5 %); their mean

@@ -245,7 +245,8 @@ history_interval_s = 0.05
 // own mass only, and the first mode of a uniform shear beam, Vs/4H with Vs = √(G_Pa/ρ_t), is its reference.
 struct SurchargeResult {
   double f1 = 0, f2 = 0, df = 0, H = 0, q = 0, sigma_mid = 0, hold_ratio = 0, hold_s = 0, gamma_peak = 0, G_element = 0;
-  double sigma_mid_built = 0, sigma_v_reading = 0, platen_force = 0;  // the element as built: σ'v in a 1 m band at mid-height; the servo's σ_v
+  double sigma_mid_built = 0, sigma_v_reading = 0, platen_force = 0;
+  double sigma_mid_contacts = 0;  // after the hold: σ'v of the contacts in a 2 m band at mid-height  // the element as built: σ'v in a 1 m band at mid-height; the servo's σ_v
   int segments = 0, discs = 0, top = 0;
   double y_surface = 0, y_fixed = 0;
   std::vector<dem::StressBand> bands;
@@ -267,9 +268,9 @@ SurchargeResult run_surcharge(const Layer& L, double W, int seed, const std::fil
   }
   dem::Model& m = S.model;
   const double gb = S.body_force, R = sp.radius;
-  {  // σ'v at the element's mid-height as built, from the contacts (a 1 m band about it), and S.sigma_v_now() (the servo's reading)
+  {  // σ'v at the element's mid-height as built, from the contacts (a 2 m band about it), and S.sigma_v_now() (the servo's reading)
     const double ym = 0.5 * (S.y_base + S.y_platen0 + m.wall_group_displacement(1).y);
-    const auto b = dem::stress_profile(m, 1.0, 2 * R, W - 2 * R, ym - 0.5, ym + 0.5);
+    const auto b = dem::stress_profile(m, 2.0, 2 * R, W - 2 * R, ym - 1.0, ym + 1.0);
     r.sigma_mid_built = b.empty() ? 0.0 : b[0].syy;
     r.sigma_v_reading = S.sigma_v_now();
   }
@@ -370,6 +371,8 @@ SurchargeResult run_surcharge(const Layer& L, double W, int seed, const std::fil
     for (std::size_t s = 0; s < m.size(); ++s)
       if (!is_block[s] && !(m.flags()[s] & dem::kFixed) && m.y()[s] > ymid) w += m.mass()[s] * m.gravity_scale()[s] * gb;
     r.sigma_mid = w / W;
+    const auto bm = dem::stress_profile(m, 2.0, 2 * R, W - 2 * R, ymid - 1.0, ymid + 1.0);
+    r.sigma_mid_contacts = bm.empty() ? 0.0 : bm[0].syy;
   }
   // the shake: the base layer (and the base wall, group 0) follows the base velocity, the integral of the broadband motion
   const double f_hi = L.surcharge_f_hi, dtm = 0.0025;
@@ -428,7 +431,7 @@ void run_surcharge_layer(const Layer& L, Report& rep, const std::filesystem::pat
   std::vector<double> f1s, f1se;
   for (double W : L.widths) {
     const std::string wn = fmt::format("{}/W{:g}", sn, W);
-    std::vector<double> f1, f2, Hs, q, sm, gp, ge, ratio;
+    std::vector<double> f1, f2, Hs, q, sm, smc, gp, ge, ratio;
     std::vector<SurchargeResult> rs;
     for (int k = 1; k <= L.column_seeds; ++k) {
       try {
@@ -444,12 +447,13 @@ void run_surcharge_layer(const Layer& L, Report& rep, const std::filesystem::pat
       Hs.push_back(x.H);
       q.push_back(x.q);
       sm.push_back(x.sigma_mid);
+      smc.push_back(x.sigma_mid_contacts);
       gp.push_back(x.gamma_peak);
       ge.push_back(x.G_element);
       rep.info(wn, fmt::format("seed {}: f1 (Hz)", k), x.f1);
       rep.info(wn, fmt::format("seed {}: H from the fixed base discs' mean centre to the surface (m)", k), x.H);
       rep.info(wn, fmt::format("seed {}: surcharge q (Pa)", k), x.q);
-      rep.info(wn, fmt::format("seed {}: the element as built: sigma'v of the contacts in a 1 m band at mid-height (Pa) vs the servo's sigma_v", k),
+      rep.info(wn, fmt::format("seed {}: the element as built: sigma'v of the contacts in a 2 m band at mid-height (Pa) vs the servo's sigma_v", k),
                x.sigma_mid_built, x.sigma_v_reading);
       rep.info(wn, fmt::format("seed {}: the element as built: the platen's contact force on the specimen per width (Pa)", k), x.platen_force);
       rep.info(wn, fmt::format("seed {}: hold to rest under it (s)", k), x.hold_s);
@@ -472,8 +476,12 @@ void run_surcharge_layer(const Layer& L, Report& rep, const std::filesystem::pat
     rep.info(wn, "  of them the top layer carrying the surcharge (seed 1)", rs[0].top);
     rep.info(wn, "surcharge q: mean (Pa)", coupling::sample_stats(q).mean);
     rep.info(wn, "peak shear strain |u_top - u_base|/H: mean over the seeds", coupling::sample_stats(gp).mean);
-    rep.check(wn, "sigma'v at mid-height (statics: surcharge + free discs' weight above; mean over the seeds) vs sigma_ini (Pa)",
-              coupling::sample_stats(sm).mean, sig, 0.05);
+    // the surcharge is sized by the statics, so that row is σ_ini by construction (it checks the arithmetic); the contacts'
+    // stress at mid-height is the measured one
+    rep.info(wn, "sigma'v at mid-height from the statics (surcharge + free discs' weight above; mean over the seeds) vs sigma_ini (Pa)",
+             coupling::sample_stats(sm).mean, sig);
+    rep.check(wn, "sigma'v at mid-height of the contacts (a 2 m band; mean over the seeds) vs sigma_ini (Pa)", coupling::sample_stats(smc).mean,
+              sig, 0.05);
     const double vs = std::sqrt(G / rho), fref = vs / (4.0 * H);
     rep.info(wn, "Vs = sqrt(G_Pa/rho_t) (m/s)", vs);
     rep.info(wn, "H: mean over the seeds (m)", H);
