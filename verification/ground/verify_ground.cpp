@@ -244,9 +244,9 @@ history_interval_s = 0.05
 // local damping, as the columns' shake). So the column stands at σ'v = σ_ini ± γ'H/2 over its depth with a free top and its
 // own mass only, and the first mode of a uniform shear beam, Vs/4H with Vs = √(G_Pa/ρ_t), is its reference.
 struct SurchargeResult {
-  double f1 = 0, f2 = 0, df = 0, H = 0, q = 0, sigma_mid = 0, hold_ratio = 0, hold_s = 0, gamma_peak = 0, G_element = 0;
+  double f1 = 0, f2 = 0, df = 0, H = 0, q = 0, sigma_mid = 0, hold_ratio = 0, hold_s = 0, G_element = 0;
   double sigma_mid_built = 0, sigma_v_reading = 0, platen_force = 0;
-  double sigma_mid_contacts = 0;  // after the hold: σ'v of the contacts in a 2 m band at mid-height  // the element as built: σ'v in a 1 m band at mid-height; the servo's σ_v
+  double sigma_mid_contacts = 0, gamma_rms = 0;  // after the hold: σ'v of the contacts in a 2 m band at mid-height  // the element as built: σ'v in a 1 m band at mid-height; the servo's σ_v
   int segments = 0, discs = 0, top = 0;
   double y_surface = 0, y_fixed = 0;
   std::vector<dem::StressBand> bands;
@@ -384,7 +384,8 @@ SurchargeResult run_surcharge(const Layer& L, double W, int seed, const std::fil
   const long every = std::max(1L, static_cast<long>(std::ceil(0.002 / dt - 1e-9)));
   const double t0 = m.time();
   std::vector<double> vin, vout;
-  double ub = 0, ut = 0, gmax = 0;
+  double vrel2 = 0;
+  long nrel = 0;
   const long n = static_cast<long>(L.surcharge_duration / dt);
   for (long j = 0; j < n; ++j) {
     const double t = (j + 0.5) * dt;  // the drift's mid-step
@@ -399,18 +400,18 @@ SurchargeResult run_surcharge(const Layer& L, double W, int seed, const std::fil
       b /= layer.size();
       vin.push_back(v);
       vout.push_back(b);
-      ub += v * every * dt;
-      ut += b * every * dt;
-      gmax = std::max(gmax, std::fabs(ut - ub) / r.H);
+      vrel2 += (b - v) * (b - v);
+      ++nrel;
     }
   }
   (void)t0;
-  r.gamma_peak = gmax;
   const auto spc = transfer_function(vin, vout, every * dt, L.surcharge_segment);
   r.df = spc.df;
   r.segments = spc.segments;
   r.f1 = peak_frequency(spc, L.f_lo, f_hi);
   r.f2 = peak_frequency(spc, 1.6 * r.f1, std::min(f_hi, 4.0 * r.f1));
+  // the strain amplitude of a response at f1: √2 rms(v_top − v_base)/(2π f1 H) (the top's relative displacement over H)
+  r.gamma_rms = nrel && r.f1 > 0 ? std::sqrt(2.0 * vrel2 / nrel) / (2.0 * M_PI * r.f1 * r.H) : 0.0;
   std::filesystem::create_directories(out);
   std::string csv = "f_Hz,H\n";
   for (std::size_t i = 0; i < spc.f.size(); ++i) csv += fmt::format("{:.5f},{:.6e}\n", spc.f[i], spc.H[i]);
@@ -431,7 +432,7 @@ void run_surcharge_layer(const Layer& L, Report& rep, const std::filesystem::pat
   std::vector<double> f1s, f1se;
   for (double W : L.widths) {
     const std::string wn = fmt::format("{}/W{:g}", sn, W);
-    std::vector<double> f1, f2, Hs, q, sm, smc, gp, ge, ratio;
+    std::vector<double> f1, f2, Hs, q, sm, smc, gr, ge, ratio;
     std::vector<SurchargeResult> rs;
     for (int k = 1; k <= L.column_seeds; ++k) {
       try {
@@ -448,7 +449,7 @@ void run_surcharge_layer(const Layer& L, Report& rep, const std::filesystem::pat
       q.push_back(x.q);
       sm.push_back(x.sigma_mid);
       smc.push_back(x.sigma_mid_contacts);
-      gp.push_back(x.gamma_peak);
+      gr.push_back(x.gamma_rms);
       ge.push_back(x.G_element);
       rep.info(wn, fmt::format("seed {}: f1 (Hz)", k), x.f1);
       rep.info(wn, fmt::format("seed {}: H from the fixed base discs' mean centre to the surface (m)", k), x.H);
@@ -475,7 +476,7 @@ void run_surcharge_layer(const Layer& L, Report& rep, const std::filesystem::pat
     rep.info(wn, "discs of the column (seed 1)", rs[0].discs);
     rep.info(wn, "  of them the top layer carrying the surcharge (seed 1)", rs[0].top);
     rep.info(wn, "surcharge q: mean (Pa)", coupling::sample_stats(q).mean);
-    rep.info(wn, "peak shear strain |u_top - u_base|/H: mean over the seeds", coupling::sample_stats(gp).mean);
+    rep.info(wn, "shear strain amplitude at f1: sqrt(2) rms(v_top - v_base)/(2 pi f1 H): mean over the seeds", coupling::sample_stats(gr).mean);
     // the surcharge is sized by the statics, so that row is σ_ini by construction (it checks the arithmetic); the contacts'
     // stress at mid-height is the measured one
     rep.info(wn, "sigma'v at mid-height from the statics (surcharge + free discs' weight above; mean over the seeds) vs sigma_ini (Pa)",
