@@ -237,9 +237,11 @@ int run_case() {
     fmt::print("calibrate --case: G{} not within half its tolerance after {} runs\n", o.fit_tan_phi ? " or τ_peak" : "", o.max_runs);
     return 1;
   }
-  // confirm with more seeds (seeds 1…K are reused: the same seed and κ give the same specimen), with τ_peak
+  // confirm with more seeds, with τ_peak. Seeds 1…K at the κ and cap found were just measured with τ_peak when the cap was
+  // fitted (`last`): kept (the same seed, κ and cap give the same specimen, bit for bit), the others run
   std::vector<Seed> all;
-  for (int s = 1; s <= std::max(K, o.confirm_seeds); ++s) all.push_back(measure(kappa, s, true));
+  if (o.fit_tan_phi) all = last;
+  for (int s = static_cast<int>(all.size()) + 1; s <= std::max(K, o.confirm_seeds); ++s) all.push_back(measure(kappa, s, true));
   std::vector<double> gm, gs, tp;
   for (const auto& x : all) gm.push_back(x.G_med), gs.push_back(x.G_sec), tp.push_back(x.tau);
   const auto G = ryudo::coupling::sample_stats(gm), Gs = ryudo::coupling::sample_stats(gs), T = ryudo::coupling::sample_stats(tp);
