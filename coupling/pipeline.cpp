@@ -935,6 +935,7 @@ void RunLoop::stage_shake() {
     cur_.stage = kShaking;
   }
   const double dt = m.dt();
+  long ext_recorded_at = -1;  // the step of the extensions' last record (pile profiles with the snapshots)
   long steps = m.run_until(t0 + duration, [&](dem::Model& mm) {
     const double t = mm.time() - t0;
     for (auto& e : exts_) e->post_step(b, t);
@@ -948,6 +949,7 @@ void RunLoop::stage_shake() {
     if (snapshot(t)) {
       snaps_.write(mm, cur_.x0, cur_.y0, mm.u_ratio_by_id());
       for (auto& e : exts_) e->record(b, t, dir_);
+      ext_recorded_at = mm.steps_done();
       hist_.flush();
       snapshot.advance();
     }
@@ -969,6 +971,10 @@ void RunLoop::stage_shake() {
   m.set_pre_force_hook({});
   record(m.time() - t0, motion);
   snaps_.write(m, cur_.x0, cur_.y0, m.u_ratio_by_id());
+  // the extensions' state at the end of the shake (a pile's profile), as the history's and the snapshot's: run_until
+  // stops up to half a step before t0 + duration, so the snapshot due at the end may not have fired inside the loop
+  if (ext_recorded_at != m.steps_done())
+    for (auto& e : exts_) e->record(b, m.time() - t0, dir_);
   sum_.set("base_residual_disp_m", motion.disp.empty() ? 0.0 : motion.disp.back());
   sum_.set("base_residual_vel_m_per_s", motion.vel.empty() ? 0.0 : motion.vel.back());
   cur_.stage = kShaken;
