@@ -17,6 +17,8 @@
 #include <sstream>
 #include <string>
 
+#include <unistd.h>
+
 #include "core/error.hpp"
 #include "coupling/simple_shear.hpp"
 #include "io/ground.hpp"
@@ -145,7 +147,8 @@ int grep_logs(const fs::path& dir, const std::string& what) {
 
 TEST_CASE("calibrate --case's alpha stage with the column cache prints what it prints without", "[calibrate]") {
   const std::string cs = test::source("tests/sweep/calib_alpha_tiny.toml").string();
-  const fs::path dir = fs::temp_directory_path() / "ryudo_prepared_column_test";
+  // per process: two builds running this suite at once must not share it
+  const fs::path dir = fs::temp_directory_path() / ("ryudo_prepared_column_test_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   std::string res[2];
   for (int k = 0; k < 2; ++k) {
