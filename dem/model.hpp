@@ -128,6 +128,13 @@ struct StepTimes {
   double hooks = 0;                    // pre-force and post-step hooks (base motion, recorders, piles: outside dem)
   double other = 0;                    // the rest: wall motion, checks, reductions
   std::vector<double> wait_by_thread;  // parallel path: seconds each thread waited at barriers
+  // parallel path: each thread's own seconds in its share of the phases: kick-drift, the pair, wall
+  // and bond passes, the gather of the pass outputs, finalize (damping, second kick). Wall seconds,
+  // or the thread's CPU seconds (CLOCK_THREAD_CPUTIME_ID: what it computed, whatever the load) after
+  // Model::set_thread_cpu_times(true), which costs a system call per phase and thread.
+  struct ThreadWork { double kick_drift = 0, passes = 0, gather = 0, finalize = 0; };
+  std::vector<ThreadWork> work_by_thread;
+  bool thread_cpu = false;
   long steps = 0;                      // steps timed
 };
 
@@ -261,6 +268,13 @@ class Model {
   void set_time(double t) { time_ = t; }
   long steps_done() const { return steps_; }
   long rebuilds() const { return rebuilds_; }
+  // The parallel step's split of the current lists (threads 0: none yet): discs whose contributions
+  // all come from their own thread's blocks (added as the passes go) and the others (gathered).
+  struct ParallelSplit { int threads = 0; std::size_t interior = 0, boundary = 0; };
+  ParallelSplit parallel_split() const;
+  // Off: the parallel step gathers every disc's contributions after the passes, as before the split
+  // (for measuring it; results are identical either way). On by default.
+  void set_parallel_split(bool on);
   void store_fb0();                              // F_b0 := current normal force of each contact
   void clear_contact_state();                    // forget all contact histories (and F_b0)
   // Drained effective-stress contacts: while on, iwan_sand contacts use the dry law (u = 0, F^s =
@@ -313,6 +327,7 @@ class Model {
   // mean |unbalanced force| over free discs / mean |contact force| over contacts
   double unbalanced_ratio() const;
   const StepTimes& step_times() const { return times_; }
+  void set_thread_cpu_times(bool on) { times_.thread_cpu = on; }  // StepTimes::work_by_thread in CPU seconds
   // Energy accounting: when on, each step adds the slider, dashpot, rolling-cap and local-damping
   // dissipation (deterministic: the same for any thread count); off by default (no cost).
   void set_energy_tracking(bool on);
