@@ -2,8 +2,11 @@
 // §10.8): a periodic column of the packing settles under its buoyant weight as a case's ground does, its lowest
 // `height` becomes the specimen, the discs above and its top layer follow the platen, and the servo brings σ'v at
 // mid-height to σ_v. Checks: σ'v at mid-height is held; the specimen carries its own weight (overburden_mid); the
-// column's fabric survives the cut: its small-strain G is well above the servo-consolidated specimen's at the same
-// stress (1.9× measured; the servo path cannot pass 1.4×); bad input is refused naming the key.
+// small-strain cycles hold σ'v; bad input is refused naming the key. The column's G against the servo-consolidated
+// specimen's at the same σ_v is printed, not checked: the 1.9× this test once required was measured while the servo
+// counted the platen's own weight (the column stood at ≈ 2 σ_v; 6c2be5a); at the right stress one seed gives 1.14×
+// (17.5 vs 15.3 MPa), within the element's seed scatter of G (sd 12–16 %, docs/effective-stress.md §10.10), so no
+// bound on that ratio is supported by one seed. The contacts' own σ'v at mid-height is column_stress_test's check.
 #include <catch2/catch.hpp>
 
 #include <string>
@@ -49,7 +52,7 @@ bool refused(const SimpleShearSpec& s, const std::string& key) {
 }
 }  // namespace
 
-TEST_CASE("a specimen cut from a settled column holds sigma'v at mid-height and keeps the column's stiffness") {
+TEST_CASE("a specimen cut from a settled column holds sigma'v at mid-height through small cycles") {
   const double sv = 49.63e3;
   Specimen C = build_specimen(no2(sv, "column"));
   const double gp = 19000.0 - 9810.0;
@@ -67,7 +70,8 @@ TEST_CASE("a specimen cut from a settled column holds sigma'v at mid-height and 
   }();
   INFO("column G " << rc.G_secant_Pa << " Pa, servo G " << rs.G_secant_Pa << " Pa");
   CHECK(rc.sigma_v_mean_Pa == Approx(sv).epsilon(0.02));
-  CHECK(rc.G_secant_Pa > 1.4 * rs.G_secant_Pa);
+  CHECK(rc.G_secant_Pa > 0);
+  CHECK(rs.G_secant_Pa > 0);
 }
 
 TEST_CASE("the column preparation refuses what it cannot build, naming the key") {
