@@ -23,6 +23,7 @@
 #include "coupling/simple_shear.hpp"
 #include "io/ground.hpp"
 #include "io/specimen.hpp"
+#include "tests/sweep/calib_alpha_tiny_ground.hpp"
 #include "tests/test_util.hpp"
 #include "verification/element/case_element.hpp"
 
@@ -154,27 +155,7 @@ TEST_CASE("calibrate --case's alpha stage with the column cache prints what it p
   for (int k = 0; k < 2; ++k) {
     const fs::path d = dir / (k == 0 ? "cached" : "plain");
     fs::create_directories(d);
-    {
-      io::GroundCalibration e;
-      e.material = "Tiny_sand";
-      e.law = "iwan_sand";
-      e.radius = 0.3;
-      e.sigma_v = 134.1e3;
-      e.seeds = {1, 2, 3};
-      e.commit = "test";
-      e.date = "2026-12-24T00:00:00Z";
-      e.set = {{"contact_G_factor", 1.0, 0}, {"rolling_friction", 0.2, 0}, {"tan_phi_max", 0.25, 0}};
-      e.target_G = 58.83e6;
-      e.target_tau = 87.1e3;
-      e.G_mean = 58.83e6;
-      e.G_se = 1.0e6;
-      e.tau_mean = 87.1e3;
-      e.tau_se = 1.0e3;
-      io::GroundFile g;
-      g.case_file = cs;
-      io::put_calibration(g, e);
-      std::ofstream(d / "ground.toml") << io::ground_toml(g);
-    }
+    test::write_tiny_ground(d / "ground.toml", cs, 0.2, 0.25);
     const auto r = test::run_ryudo("calibrate --case " + cs + " --name Tiny_sand --stage alpha --element-width 6 --alpha-seeds 2 --max-runs 2 "
                                    "--dem-max-cycles 6 -j 1 --write-ground " + (d / "ground.toml").string() + " --seed-cache " +
                                    (d / "cache").string() + " --out " + (d / "out").string() + (k == 1 ? " --no-column-cache" : ""));

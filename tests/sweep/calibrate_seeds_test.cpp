@@ -16,6 +16,7 @@
 #include "io/ground.hpp"
 #include "io/specimen.hpp"
 #include "io/sweep.hpp"
+#include "tests/sweep/calib_alpha_tiny_ground.hpp"
 #include "tests/test_util.hpp"
 #include "verification/element/case_element.hpp"
 
@@ -28,27 +29,7 @@ const std::string kCase = test::source("tests/sweep/calib_alpha_tiny.toml").stri
 constexpr double kTanPhi = 0.25;
 
 // A ground file with the tiny layer's G and strength entry (what --stage alpha starts from).
-void write_ground(const fs::path& p, const std::string& case_file) {
-  io::GroundCalibration e;
-  e.material = "Tiny_sand";
-  e.law = "iwan_sand";
-  e.radius = 0.3;
-  e.sigma_v = 134.1e3;
-  e.seeds = {1, 2, 3};
-  e.commit = "test";
-  e.date = "2026-12-24T00:00:00Z";
-  e.set = {{"contact_G_factor", 1.0, 0}, {"rolling_friction", 0.0, 0}, {"tan_phi_max", kTanPhi, 0}};
-  e.target_G = 58.83e6;
-  e.target_tau = 87.1e3;
-  e.G_mean = 58.83e6;
-  e.G_se = 1.0e6;
-  e.tau_mean = 87.1e3;
-  e.tau_se = 1.0e3;
-  io::GroundFile g;
-  g.case_file = case_file;
-  io::put_calibration(g, e);
-  std::ofstream(p) << io::ground_toml(g);
-}
+void write_ground(const fs::path& p, const std::string& case_file) { test::write_tiny_ground(p, case_file, 0.0, kTanPhi); }
 
 std::string alpha_cmd(const std::string& case_file, const fs::path& dir, int seeds, int jobs) {
   return "calibrate --case " + case_file + " --name Tiny_sand --stage alpha --element-width 6 --alpha-seeds " + std::to_string(seeds) +
