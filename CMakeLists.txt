@@ -42,6 +42,13 @@ endif()
 
 # Version header
 configure_file(core/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/ryudo/version.hpp @ONLY)
+# The commit the binary is built from (ryudo/build_commit.hpp, refreshed at every build; only the files
+# that include it recompile when it changes): calibration entries and --version name it.
+add_custom_target(ryudo_build_commit
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/ryudo/build_commit.hpp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/build_commit.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/ryudo/build_commit.hpp
+  COMMENT "" VERBATIM)
 
 # A module library from every .cpp under its folder (no CMake edit to add a file).
 function(ryudo_module name dir)
@@ -97,6 +104,7 @@ target_compile_definitions(ryudo_verification PRIVATE RYUDO_SOURCE_ROOT="${CMAKE
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 add_executable(ryudo ${app_srcs})
 target_link_libraries(ryudo PRIVATE ryudo_verification CLI11::CLI11)
+add_dependencies(ryudo ryudo_build_commit)
 include(RyudoInstall)  # cmake --install: bin/ryudo, share/ryudo/{cases,tools,shared}, share/doc/ryudo
 
 # Tests: every tests/**/*_test.cpp is one Catch2 executable.

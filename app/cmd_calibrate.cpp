@@ -19,6 +19,7 @@
 #include "app/calibrate_seeds.hpp"
 #include "app/commands.hpp"
 #include "app/process_pool.hpp"
+#include "ryudo/build_commit.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
@@ -64,17 +65,9 @@ std::filesystem::path ground_path() {
   return o.write_ground.empty() ? std::filesystem::path(o.case_file).parent_path() / "ground.toml" : std::filesystem::path(o.write_ground);
 }
 
-// `git describe --always --dirty` of the working folder ("unknown" outside a repository), and the UTC time now.
-std::string git_commit() {
-  std::string c;
-  if (FILE* f = popen("git describe --always --dirty 2>/dev/null", "r")) {
-    char buf[128];
-    while (fgets(buf, sizeof buf, f)) c += buf;
-    pclose(f);
-  }
-  while (!c.empty() && (c.back() == '\n' || c.back() == ' ')) c.pop_back();
-  return c.empty() ? std::string("unknown") : c;
-}
+// The commit this binary was built from (`git describe --always --dirty` at build time, "unknown" when built outside a
+// repository; ryudo/build_commit.hpp), and the UTC time now.
+std::string git_commit() { return ryudo::kBuildCommit; }
 std::string utc_now() {
   char buf[32];
   const std::time_t now = std::time(nullptr);

@@ -8,6 +8,7 @@
 #include "app/commands.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "ryudo/build_commit.hpp"
 #include "ryudo/version.hpp"
 
 namespace ryudo::app {
@@ -24,7 +25,7 @@ std::string default_out_dir() {
 int main(int argc, char** argv) {
   using namespace ryudo;
   CLI::App root{"ryudo — liquefaction-induced flow of river dikes by the distinct element method", "ryudo"};
-  root.set_version_flag("--version", std::string("ryudo ") + kVersion);
+  root.set_version_flag("--version", std::string("ryudo ") + kVersion + " (" + kBuildCommit + ")");
   root.require_subcommand(1);
   bool quiet = false, verbose = false;
   root.add_flag("-q,--quiet", quiet, "only warnings and errors");
