@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <complex>
 #include <vector>
 
 #include "verification/ground/ground_column.hpp"
@@ -55,4 +56,37 @@ TEST_CASE("transfer function of a base-excited oscillator peaks at its natural f
     if (std::fabs(sp.f[k] - 1.5) < 0.5 * sp.df) h1 = sp.H[k], f1 = sp.f[k];
   const double rr = f1 / f0, q = 2 * zeta * rr;
   CHECK(h1 == Approx(std::sqrt(1 + q * q) / std::sqrt((1 - rr * rr) * (1 - rr * rr) + q * q)).epsilon(0.02));
+}
+
+TEST_CASE("transfer_at gives the complex transfer of a base-excited oscillator at a frequency between the bins") {
+  // the same oscillator as above: the absolute velocity of the mass over the base velocity is
+  // H(r) = (1 + 2iζr)/(1 − r² + 2iζr), r = f/f0 (amplitude and phase: the mode shape of verify ground's column uses both)
+  const double dt = 0.002, T = 120.0, f0 = 3.7, zeta = 0.03, w0 = 2 * 3.14159265358979323846 * f0;
+  const auto a = broadband_motion(0.5, 20.0, 0.05, dt, T, 7);
+  std::vector<double> vb(a.size()), vm(a.size());
+  double v = 0, x = 0, xb = 0, vbase = 0;
+  const int sub = 20;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    for (int s = 0; s < sub; ++s) {
+      const double h = dt / sub;
+      vbase += a[i] * h;
+      xb += vbase * h;
+      const double acc = -w0 * w0 * (x - xb) - 2 * zeta * w0 * (v - vbase);
+      v += acc * h;
+      x += v * h;
+    }
+    vb[i] = vbase;
+    vm[i] = v;
+  }
+  for (double f : {1.5, 2.345, 5.9}) {
+    const std::complex<double> r(f / f0, 0.0), i2z(0.0, 2 * zeta * f / f0);
+    const std::complex<double> Hx = (1.0 + i2z) / (1.0 - r * r + i2z);
+    const std::complex<double> Hm = transfer_at(vb, vm, dt, 8.0, f);
+    INFO("f " << f << " measured " << Hm << " exact " << Hx);
+    CHECK(std::abs(Hm - Hx) <= 0.03 * std::abs(Hx));
+    // the input against itself is 1 exactly
+    CHECK(std::abs(transfer_at(vb, vb, dt, 8.0, f) - 1.0) < 1e-12);
+  }
+  // above the resonance the response lags by nearly π: the sign of the phase is resolved (a conjugated estimate fails this)
+  CHECK(std::imag(transfer_at(vb, vm, dt, 8.0, 4.2)) < 0);
 }

@@ -4,8 +4,10 @@
 // contacts' σ'v in a 2 m band there is σ_ini within 10 % (one seed); the band stresses of the contacts follow the statics (their mean
 // error within 5 %); the reference row is Vs/4H from the layer's G_Pa and γ_t with the column's own H (closed form); the
 // surcharge is σ_ini − γ'H/2 within 15 % (H runs to the surface, not to the platen layer's centres); the measured f1 lies in
-// the analysed band and the frequency resolution resolves 10 %. (Whether f1 PASSes is the ground's calibration, not this
-// test's.)
+// the analysed band and the frequency resolution resolves 10 %. The in-situ G from the mode shape at f1 (the check row since
+// session 13): its row is there with a 10 % tolerance, and the shear beam built from the measured G(z) and the bands' mass gives
+// the measured f1 back within 10 % (the method's check; a mode-shape G that counted the surcharge as mass, or took the strain
+// over the wrong height, misses it by far more). (Whether the in-situ G PASSes is the ground's calibration, not this test's.)
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -54,7 +56,8 @@ TEST_CASE("verify ground's surcharged column stands at sigma_ini and its referen
   std::istringstream in(csv);
   std::string line;
   double f1 = -1, fref = -1, H = -1, q = -1, smid = -1, smid_ref = -1, df_ok = -1, natural_rows = 0, vs = -1;
-  std::string df_status;
+  std::string df_status, method_status;
+  double Gm = -1, Gm_ref = -1, beam_f1 = -1, beam_f1_ref = -1;
   int band_rows = 0;
   double band_err = 0;  // the mean signed relative error of the band rows
   while (std::getline(in, line)) {
@@ -68,8 +71,19 @@ TEST_CASE("verify ground's surcharged column stands at sigma_ini and its referen
     if (c[1].find("first resonance f1") != std::string::npos) {
       f1 = std::stod(c[2]);
       fref = std::stod(c[3]);
+      CHECK(c[6] == "INFO");  // the uniform beam's Vs/4H misreads the column's rigid base (docs §10.14)
+    }
+    if (c[1].rfind("in-situ G: the mode shape's G over the interior bands", 0) == 0) {
+      Gm = std::stod(c[2]);
+      Gm_ref = std::stod(c[3]);
       CHECK(std::stod(c[5]) == Approx(0.10));
       CHECK((c[6] == "PASS" || c[6] == "FAIL"));
+    }
+    if (c[1].rfind("the method: f1 of the shear beam with the mode shape's G(z)", 0) == 0) {
+      beam_f1 = std::stod(c[2]);
+      beam_f1_ref = std::stod(c[3]);
+      CHECK(std::stod(c[5]) == Approx(0.10));
+      method_status = c[6];
     }
     if (c[1].rfind("H: mean over the seeds", 0) == 0) H = std::stod(c[2]);
     if (c[1].rfind("Vs = sqrt(G_Pa/rho_t)", 0) == 0) vs = std::stod(c[2]);
@@ -109,4 +123,10 @@ TEST_CASE("verify ground's surcharged column stands at sigma_ini and its referen
   CHECK(df_ok <= 0.05);
   CHECK(f1 > 0.5);
   CHECK(f1 < 40.0);
+  // the in-situ G row against the layer's G_Pa, and the mode shape's beam reproducing the measured f1
+  CHECK(Gm_ref == Approx(G));
+  CHECK(Gm > 0);
+  CHECK(beam_f1_ref == Approx(f1).epsilon(1e-7));
+  CHECK(method_status == "PASS");
+  CHECK(std::fabs(beam_f1 / f1 - 1.0) <= 0.10);
 }

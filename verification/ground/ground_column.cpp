@@ -127,6 +127,33 @@ Spectrum transfer_function(const std::vector<double>& x, const std::vector<doubl
   return s;
 }
 
+std::complex<double> transfer_at(const std::vector<double>& x, const std::vector<double>& y, double dt, double segment_s, double f) {
+  std::size_t L = 1;
+  while (L * dt < segment_s) L <<= 1;
+  if (x.size() != y.size() || x.size() < L) throw std::invalid_argument("transfer_at: records shorter than a segment");
+  std::vector<std::complex<double>> e(L);
+  std::vector<double> win(L);
+  for (std::size_t i = 0; i < L; ++i) {
+    win[i] = 0.5 * (1 - std::cos(2 * kPi * i / (L - 1)));
+    e[i] = std::polar(1.0, -2.0 * kPi * f * dt * static_cast<double>(i));
+  }
+  std::complex<double> Sxy = 0.0;
+  double Sxx = 0;
+  for (std::size_t st = 0; st + L <= x.size(); st += L / 2) {
+    double mx = 0, my = 0;
+    for (std::size_t i = 0; i < L; ++i) mx += x[st + i], my += y[st + i];
+    mx /= L, my /= L;
+    std::complex<double> X = 0.0, Y = 0.0;
+    for (std::size_t i = 0; i < L; ++i) {
+      X += (x[st + i] - mx) * win[i] * e[i];
+      Y += (y[st + i] - my) * win[i] * e[i];
+    }
+    Sxy += std::conj(X) * Y;
+    Sxx += std::norm(X);
+  }
+  return Sxx > 0 ? Sxy / Sxx : std::complex<double>(0.0, 0.0);
+}
+
 double peak_frequency(const Spectrum& s, double f_lo, double f_hi) {
   int best = -1;
   for (std::size_t k = 0; k < s.f.size(); ++k)

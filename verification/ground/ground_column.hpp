@@ -3,6 +3,7 @@
 // column of the layer on a rigid rough base, shaken at small amplitude by a broadband motion; its
 // surface/base transfer function against the first mode of a 1-D shear beam with the G(z) the law
 // implies at the column's stresses.
+#include <complex>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -29,6 +30,11 @@ struct Spectrum {
   int segments = 0;
 };
 Spectrum transfer_function(const std::vector<double>& x, const std::vector<double>& y, double dt, double segment_s);
+
+// The complex H1 estimate S_xy(f)/S_xx(f) of output y on input x at the frequency f itself (not the nearest bin): the same
+// Welch segments and Hann window as transfer_function, each segment's Fourier coefficient at f by a direct sum. With
+// velocities, the ratio of two such values is the ratio of the displacements' complex amplitudes at f.
+std::complex<double> transfer_at(const std::vector<double>& x, const std::vector<double>& y, double dt, double segment_s, double f);
 
 // The frequency of the largest |H| in [f_lo, f_hi], refined by a parabola through the peak and its two
 // neighbours (in bins); 0 if the band is empty.

@@ -11,11 +11,15 @@
 // Those natural columns span σ'v 0–γ'H, far below a layer's σ_ini, where the assembly's G does not follow the law's G ∝ σ'
 // (docs §10.11), so since session 12 the default (RYUDO_VERIFY_GROUND_MODE=surcharge; "natural" or "both" for the rows above)
 // is the surcharged column: the calibration's own element with its platen turned into a massless surcharge, σ'v = σ_ini ± γ'H/2,
-// free top, shaken at its base; its f1 against Vs/4H from the layer's G_Pa and γ_t (10 %), σ'v at mid-height against σ_ini
-// and per band against the statics (5 %), two widths (docs/effective-stress.md §10.12).
+// free top, shaken at its base; σ'v at mid-height against σ_ini and per band against the statics (5 %), two widths
+// (docs/effective-stress.md §10.12). Since session 13 its G check is the in-situ G of the mode shape at f1 (each band's complex
+// transfer: between neighbouring bands the inertia above over the strain) over the interior bands, against G_Pa (10 %), with
+// the method's check (the shear beam of the measured G(z) gives f1 back, 10 %); f1 against Vs/4H is INFO: the fixed base
+// discs make the lowest interval 3–4 × stiffer than the interior and the cantilever's strain is largest there (§10.14).
 #include <fmt/format.h>
 
 #include <cmath>
+#include <complex>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -75,6 +79,9 @@ struct Layer {
   double surcharge_segment = 4.0;    // df ≈ 0.24 Hz: ≤ 3.5 % of the layers' Vs/4H (7–12 Hz at 6 m)
   double surcharge_f_hi = 40.0;      // the motion band and the peak search: above f2 ≈ 3 f1 of the stiffest layer
   bool surcharge_element = false;    // RYUDO_VERIFY_GROUND_SURCHARGE_ELEMENT=1: the element's G on each specimen too (≈ 2x)
+  // the element's small cycles on each surcharged specimen (RYUDO_VERIFY_GROUND_ELEMENT_CYCLES="2e-5@0.125,2e-6@0.125,…":
+  // amplitude@frequency in Hz; the first is the paired ratio's): the strain amplitude and the rate against the column's
+  std::vector<std::pair<double, double>> element_cycles = {{2e-5, 0.125}};
 };
 
 struct ColumnResult {
@@ -247,6 +254,18 @@ struct SurchargeResult {
   double f1 = 0, f2 = 0, df = 0, H = 0, q = 0, sigma_mid = 0, hold_ratio = 0, hold_s = 0, G_element = 0;
   double sigma_mid_built = 0, sigma_v_reading = 0, platen_force = 0;
   double sigma_mid_contacts = 0, gamma_rms = 0;  // after the hold: σ'v of the contacts in a 2 m band at mid-height  // the element as built: σ'v in a 1 m band at mid-height; the servo's σ_v
+  // the element's small cycles on a copy of the specimen, one per L.element_cycles: band-median interior G, platen secant
+  std::vector<double> G_element_median, G_element_secant;
+  // the mode shape at f1 (the in-situ G without a height convention): the free discs in bands of equal height from the fixed
+  // base discs' mean centre to the surface, each band's mass-weighted mean v_x against the base velocity (transfer_at f1);
+  // between two neighbouring bands' mass centres (the base's: y_fixed) the shear force is the inertia of the bands above,
+  // ω² Σ m_k u_k, and the strain Δu/Δy, so G = Re(ω² Σ_{above} m_k H_k Δy / (W ΔH)) (H: the complex transfer at f1)
+  std::vector<double> mode_y_lo, mode_y_hi, mode_G, mode_gamma_rms;  // per interface, base upwards
+  double mode_G_series = 0, mode_G_interior = 0;  // Σ Δy / Σ (Δy / G) over every interface; over all but the lowest and highest
+  // the first mode of the shear beam with that measured G(z) (each interface's G from its lower centre to its upper; the
+  // highest interface's above it to the surface) and the bands' own mass per height: it should give f1 back (the method's
+  // check); the same with the lowest interface's G set to the interior's (what the stiff base layer adds to f1)
+  double mode_beam_f1 = 0, mode_beam_f1_soft_base = 0;
   int segments = 0, discs = 0, top = 0;
   double y_surface = 0, y_fixed = 0;
   std::vector<dem::StressBand> bands;
@@ -263,8 +282,13 @@ SurchargeResult run_surcharge(const Layer& L, double W, int seed, const std::fil
   coupling::Specimen S = coupling::build_specimen(sp);
   SurchargeResult r;
   if (with_element) {  // the element's own G on this very specimen (a copy: the test below starts from the same state)
-    coupling::Specimen E = S;
-    r.G_element = coupling::run_small_cycles(E, 2e-5, 3, 0.125).G_interior_median_Pa;
+    for (const auto& [amp, hz] : L.element_cycles) {
+      coupling::Specimen E = S;
+      const auto sc = coupling::run_small_cycles(E, amp, 3, hz);
+      r.G_element_median.push_back(sc.G_interior_median_Pa);
+      r.G_element_secant.push_back(sc.G_secant_Pa);
+    }
+    r.G_element = r.G_element_median.front();
   }
   dem::Model& m = S.model;
   const double gb = S.body_force, R = sp.radius;
@@ -374,6 +398,25 @@ SurchargeResult run_surcharge(const Layer& L, double W, int seed, const std::fil
     const auto bm = dem::stress_profile(m, 2.0, 2 * R, W - 2 * R, ymid - 1.0, ymid + 1.0);
     r.sigma_mid_contacts = bm.empty() ? 0.0 : bm[0].syy;
   }
+  // the mode-shape bands: the free discs (not the moved block) by height above the fixed base discs' mean centre
+  const int nmb = std::max(4, static_cast<int>(std::lround(r.H / (3.0 * R))));
+  std::vector<int> band_of(m.size() + block.size() + 16, -2);  // by disc id: −2 none (block), −1 fixed base, else the band
+  std::vector<double> mb(nmb, 0.0), myb(nmb, 0.0);
+  for (std::size_t s = 0; s < m.size(); ++s) {
+    if (is_block[s]) continue;
+    const int id = m.id(s);
+    if (id < 0) continue;
+    if (static_cast<std::size_t>(id) >= band_of.size()) band_of.resize(id + 1, -2);
+    if (m.flags()[s] & dem::kFixed) {
+      band_of[id] = -1;
+      continue;
+    }
+    const int b = std::clamp(static_cast<int>((m.y()[s] - r.y_fixed) / r.H * nmb), 0, nmb - 1);
+    band_of[id] = b;
+    mb[b] += m.mass()[s];
+    myb[b] += m.mass()[s] * m.y()[s];
+  }
+  std::vector<std::vector<double>> vband(nmb);
   // the shake: the base layer (and the base wall, group 0) follows the base velocity, the integral of the broadband motion
   const double f_hi = L.surcharge_f_hi, dtm = 0.0025;
   const auto acc = broadband_motion(L.f_lo, f_hi, L.rms, dtm, L.surcharge_duration, 1);
@@ -402,6 +445,14 @@ SurchargeResult run_surcharge(const Layer& L, double W, int seed, const std::fil
       vout.push_back(b);
       vrel2 += (b - v) * (b - v);
       ++nrel;
+      std::vector<double> pb(nmb, 0.0);
+      for (std::size_t s = 0; s < m.size(); ++s) {
+        const int id = m.id(s);
+        if (id < 0 || static_cast<std::size_t>(id) >= band_of.size()) continue;
+        const int bb = band_of[id];
+        if (bb >= 0) pb[bb] += m.mass()[s] * m.vx()[s];
+      }
+      for (int q = 0; q < nmb; ++q) vband[q].push_back(mb[q] > 0 ? pb[q] / mb[q] : 0.0);
     }
   }
   (void)t0;
@@ -412,6 +463,55 @@ SurchargeResult run_surcharge(const Layer& L, double W, int seed, const std::fil
   r.f2 = peak_frequency(spc, 1.6 * r.f1, std::min(f_hi, 4.0 * r.f1));
   // the strain amplitude of a response at f1: √2 rms(v_top − v_base)/(2π f1 H) (the top's relative displacement over H)
   r.gamma_rms = nrel && r.f1 > 0 ? std::sqrt(2.0 * vrel2 / nrel) / (2.0 * M_PI * r.f1 * r.H) : 0.0;
+  if (r.f1 > 0) {  // the mode shape at f1 and the G it implies between neighbouring bands
+    const double w1 = 2.0 * M_PI * r.f1, dts = every * dt;
+    std::vector<std::complex<double>> Hb(nmb);
+    std::vector<double> yc(nmb);
+    for (int q = 0; q < nmb; ++q) {
+      Hb[q] = transfer_at(vin, vband[q], dts, L.surcharge_segment, r.f1);
+      yc[q] = mb[q] > 0 ? myb[q] / mb[q] : r.y_fixed + (q + 0.5) * r.H / nmb;
+    }
+    double sdy = 0, sdyg = 0, idy = 0, idyg = 0;
+    for (int q = 0; q < nmb; ++q) {
+      const double ylo = q == 0 ? r.y_fixed : yc[q - 1], dy = yc[q] - ylo;
+      const std::complex<double> dH = Hb[q] - (q == 0 ? std::complex<double>(1.0, 0.0) : Hb[q - 1]);
+      std::complex<double> mu = 0.0;
+      for (int k = q; k < nmb; ++k) mu += mb[k] * Hb[k];
+      const double G = std::abs(dH) > 0 ? std::real(w1 * w1 * mu * dy / (W * dH)) : 0.0;
+      double v2 = 0;
+      const auto& lo = q == 0 ? vin : vband[q - 1];
+      for (std::size_t i = 0; i < lo.size(); ++i) v2 += (vband[q][i] - lo[i]) * (vband[q][i] - lo[i]);
+      r.mode_y_lo.push_back(ylo - r.y_fixed);
+      r.mode_y_hi.push_back(yc[q] - r.y_fixed);
+      r.mode_G.push_back(G);
+      r.mode_gamma_rms.push_back(lo.empty() ? 0.0 : std::sqrt(2.0 * v2 / lo.size()) / (w1 * dy));
+      if (G > 0) {
+        sdy += dy, sdyg += dy / G;
+        if (q > 0 && q + 1 < nmb) idy += dy, idyg += dy / G;
+      }
+    }
+    r.mode_G_series = sdyg > 0 ? sdy / sdyg : 0.0;
+    r.mode_G_interior = idyg > 0 ? idy / idyg : 0.0;
+    bool all_pos = true;
+    for (double g : r.mode_G) all_pos = all_pos && g > 0;
+    if (all_pos) {
+      const int ne = 400;
+      auto beam = [&](double G_lowest) {
+        std::vector<double> Gz(ne), rz(ne);
+        for (int e = 0; e < ne; ++e) {
+          const double y = r.H * (1.0 - (e + 0.5) / ne);  // element e from the top, y above the fixed base's centres
+          std::size_t q = 0;
+          while (q + 1 < r.mode_G.size() && y > r.mode_y_hi[q]) ++q;
+          Gz[e] = q == 0 ? G_lowest : r.mode_G[q];
+          const int b = std::clamp(static_cast<int>(y / r.H * nmb), 0, nmb - 1);
+          rz[e] = mb[b] / (W * r.H / nmb);
+        }
+        return shear_beam_frequencies(Gz, rz, r.H, 1)[0];
+      };
+      r.mode_beam_f1 = beam(r.mode_G[0]);
+      if (r.mode_G_interior > 0) r.mode_beam_f1_soft_base = beam(r.mode_G_interior);
+    }
+  }
   std::filesystem::create_directories(out);
   std::string csv = "f_Hz,H\n";
   for (std::size_t i = 0; i < spc.f.size(); ++i) csv += fmt::format("{:.5f},{:.6e}\n", spc.f[i], spc.H[i]);
@@ -432,7 +532,7 @@ void run_surcharge_layer(const Layer& L, Report& rep, const std::filesystem::pat
   std::vector<double> f1s, f1se;
   for (double W : L.widths) {
     const std::string wn = fmt::format("{}/W{:g}", sn, W);
-    std::vector<double> f1, f2, Hs, q, sm, smc, gr, ge, ratio;
+    std::vector<double> f1, f2, Hs, q, sm, smc, gr, ge, ratio, mratio, mser, mint, mbeam, msoft;
     std::vector<SurchargeResult> rs;
     for (int k = 1; k <= L.column_seeds; ++k) {
       try {
@@ -465,7 +565,30 @@ void run_surcharge_layer(const Layer& L, Report& rep, const std::filesystem::pat
         rep.info(wn, fmt::format("seed {}: G from f1; rho_t (4 H f1)^2 (Pa) vs the element's band-median G of the same specimen", k), gi,
                  x.G_element);
         ratio.push_back(gi / x.G_element);
+        for (std::size_t c = 0; c < L.element_cycles.size() && c < x.G_element_median.size(); ++c)
+          rep.info(wn, fmt::format("seed {}: the element's small cycles gamma_a {:g} at {:g} Hz: band-median G (Pa) vs its platen secant", k,
+                                   L.element_cycles[c].first, L.element_cycles[c].second),
+                   x.G_element_median[c], x.G_element_secant[c]);
+        if (x.mode_G_interior > 0) {
+          rep.info(wn, fmt::format("seed {}: the mode shape's interior G (Pa) vs the element's band-median G of the same specimen", k),
+                   x.mode_G_interior, x.G_element);
+          mratio.push_back(x.mode_G_interior / x.G_element);
+        }
       }
+      for (std::size_t i = 0; i < x.mode_G.size(); ++i)
+        rep.info(wn, fmt::format("seed {}: the mode shape's G between {:.2f} and {:.2f} m above the fixed base's centres (Pa) vs its shear strain "
+                                 "sqrt(2) rms(dv)/(2 pi f1 dy)", k, x.mode_y_lo[i], x.mode_y_hi[i]),
+                 x.mode_G[i], x.mode_gamma_rms[i]);
+      rep.info(wn, fmt::format("seed {}: the mode shape's G in series over every band (Pa) vs over the interior bands (not the lowest, not the "
+                               "highest)", k), x.mode_G_series, x.mode_G_interior);
+      rep.info(wn, fmt::format("seed {}: f1 of the shear beam with the mode shape's G(z) and the bands' mass (Hz) vs f1 measured", k),
+               x.mode_beam_f1, x.f1);
+      rep.info(wn, fmt::format("seed {}: the same beam with its lowest interval at the interior's G (Hz) vs f1 measured", k),
+               x.mode_beam_f1_soft_base, x.f1);
+      if (x.mode_beam_f1 > 0) mbeam.push_back(x.mode_beam_f1);
+      if (x.mode_beam_f1_soft_base > 0) msoft.push_back(x.mode_beam_f1_soft_base);
+      mser.push_back(x.mode_G_series);
+      mint.push_back(x.mode_G_interior);
     }
     if (rs.empty()) continue;
     const auto fa = coupling::sample_stats(f1), Ha = coupling::sample_stats(Hs);
@@ -486,14 +609,39 @@ void run_surcharge_layer(const Layer& L, Report& rep, const std::filesystem::pat
     const double vs = std::sqrt(G / rho), fref = vs / (4.0 * H);
     rep.info(wn, "Vs = sqrt(G_Pa/rho_t) (m/s)", vs);
     rep.info(wn, "H: mean over the seeds (m)", H);
-    rep.check(wn, "first resonance f1 (mean over the column seeds) of surface/base vs Vs/4H; Vs from the layer's G_Pa and gamma_t (Hz)",
-              fa.mean, fref, 0.10);
+    // f1 against Vs/4H is INFO since session 13: the column's lowest interval (the fixed base discs' centres to the first band)
+    // reads 3–4 × the interior's G (the fixed discs are rigid above their centres), and the cantilever's strain is largest there,
+    // so f1 runs 7–14 % above the uniform beam of the interior's G (No.1; docs/effective-stress.md §10.14); the check is the
+    // mode shape's G in the interior below
+    rep.info(wn, "first resonance f1 (mean over the column seeds) of surface/base vs Vs/4H; Vs from the layer's G_Pa and gamma_t (Hz)",
+             fa.mean, fref);
+    if (!msoft.empty())
+      rep.info(wn, "  f1 of the mode shape's beam with its lowest interval at the interior's G (mean over the seeds) vs Vs/4H (Hz)",
+               coupling::sample_stats(msoft).mean, fref);
     rep.info(wn, "  in-situ G rho_t (4 H f1)^2 (Pa) vs G_Pa", rho * std::pow(4.0 * H * fa.mean, 2), G);
     if (L.calibrated && L.G_achieved > 0)
       rep.info(wn, "  f1 vs the same beam with the calibration's seed-mean G on its element (Hz)", fa.mean, fref * std::sqrt(L.G_achieved / G));
     if (!ratio.empty()) {
       const auto ra = coupling::sample_stats(ratio);
       rep.info(wn, "  G from f1 / the same specimen's element G: mean over the seeds", ra.mean);
+      rep.info(wn, "  its se over the seeds", ra.se);
+    }
+    if (!mint.empty()) {
+      // the in-situ G at the layer's stress (issue #20 item 6): the waves' own G over the interior bands (about σ_ini), no height
+      // convention, no uniform-beam assumption; the method's check: the beam of the measured G(z) gives the measured f1 back
+      const auto a = coupling::sample_stats(mint), b = coupling::sample_stats(mser);
+      rep.check(wn, fmt::format("in-situ G: the mode shape's G over the interior bands at f1 (mean of {} column seeds) vs G_Pa (Pa)", a.n), a.mean,
+                G, 0.10);
+      rep.info(wn, "  its se over the seeds (Pa)", a.se);
+      rep.info(wn, "  its sd over the seeds (Pa)", a.sd);
+      rep.info(wn, "  the mode shape's G in series over every band: mean over the seeds (Pa) vs G_Pa", b.mean, G);
+    }
+    if (!mbeam.empty())
+      rep.check(wn, "the method: f1 of the shear beam with the mode shape's G(z) and the bands' mass (mean over the seeds) vs f1 measured (Hz)",
+                coupling::sample_stats(mbeam).mean, fa.mean, 0.10);
+    if (!mratio.empty()) {
+      const auto ra = coupling::sample_stats(mratio);
+      rep.info(wn, "  the mode shape's interior G / the same specimen's element G: mean over the seeds", ra.mean);
       rep.info(wn, "  its se over the seeds", ra.se);
     }
     {  // the law's profile at the column's stresses, G_Pa σ'v(z)/σ_ini with σ'v = q + γ' z (INFO: the assembly does not follow it)
@@ -822,6 +970,19 @@ void run(Report& rep) {
     if (std::string(e) != "0" && std::string(e) != "1")
       throw InputError("", "RYUDO_VERIFY_GROUND_SURCHARGE_ELEMENT", e, "0 (the default) or 1 (the element's G on each surcharged specimen too)");
     L.surcharge_element = std::string(e) == "1";
+  }
+  if (const char* c = std::getenv("RYUDO_VERIFY_GROUND_ELEMENT_CYCLES")) {  // e.g. "2e-5@0.125,2e-6@0.125,2e-5@2"
+    L.element_cycles.clear();
+    std::stringstream ss(c);
+    for (std::string x; std::getline(ss, x, ',');) {
+      const auto at = x.find('@');
+      const double a = at == std::string::npos ? 0.0 : std::atof(x.substr(0, at).c_str());
+      const double f = at == std::string::npos ? 0.0 : std::atof(x.substr(at + 1).c_str());
+      if (!(a > 0 && a < 0.01 && f > 0 && f <= 10))
+        throw InputError("", "RYUDO_VERIFY_GROUND_ELEMENT_CYCLES", c, "comma-separated amplitude@frequency pairs, 0 < amplitude < 0.01, 0 < Hz ≤ 10");
+      L.element_cycles.emplace_back(a, f);
+    }
+    if (L.element_cycles.empty()) throw InputError("", "RYUDO_VERIFY_GROUND_ELEMENT_CYCLES", c, "at least one amplitude@frequency pair");
   }
   if (const char* r = std::getenv("RYUDO_VERIFY_GROUND_ROLLING")) {
     L.rolling = r;
