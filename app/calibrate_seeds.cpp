@@ -36,6 +36,7 @@ std::string key_text(const AlphaSeedTask& t, const io::LayerMaterial& lm, double
   for (const auto& [k, v] : t.set) s += fmt::format("set {} = {}\n", k, exact_number(v));
   s += fmt::format("alpha {}\ncsr {}\nfrequency_Hz {}\nmax_cycles {}\nelement_width_m {}\nthreads {}\nseed {}\n", exact_number(alpha),
                    exact_number(t.csr), exact_number(t.frequency), t.max_cycles, exact_number(t.width), t.threads, seed);
+  s += fmt::format("cut_consolidation {}\n", t.cut_consolidation);
   return s;
 }
 
@@ -108,7 +109,7 @@ std::vector<std::string> child_argv(const AlphaSeedTask& t, double alpha, std::u
                              "--element-width", exact_number(t.width), "--csr", exact_number(t.csr), "--frequency",
                              exact_number(t.frequency), "--max-cycles", std::to_string(t.max_cycles), "--threads",
                              std::to_string(t.threads), "--alpha", exact_number(alpha), "--seed", std::to_string(seed), "--key", key,
-                             "--out", out.string()};
+                             "--out", out.string(), "--cut-consolidation", t.cut_consolidation};
   for (const auto& [k, v] : t.set) a.insert(a.end(), {"--set", k + "=" + exact_number(v)});
   if (!t.column_cache.empty()) a.insert(a.end(), {"--column-cache", t.column_cache});
   return a;
@@ -121,6 +122,7 @@ coupling::SimpleShearCase alpha_seed_case(const AlphaSeedTask& t, const io::Laye
   coupling::SimpleShearCase c = verification::element::case_cyclic_element(lm, em, src, t.width, t.set, alpha, t.frequency, t.max_cycles);
   c.spec.threads = t.threads;
   c.spec.seed = 1;
+  c.spec.cut_consolidation = t.cut_consolidation;
   return c;
 }
 
@@ -202,7 +204,7 @@ coupling::CyclicSeedsResult run_alpha_seeds(const AlphaSeedTask& t, const io::La
 
 namespace {
 struct SeedOpts {
-  std::string case_file, name, alpha, key, out, column_cache;
+  std::string case_file, name, alpha, key, out, column_cache, cut_consolidation = "undrained";
   std::vector<std::string> set;
   double width = 24.0, csr = 0, frequency = 2.0;
   int max_cycles = 40, threads = 1;
@@ -219,6 +221,7 @@ int calibrate_seed() {
   t.frequency = so.frequency;
   t.max_cycles = so.max_cycles;
   t.threads = so.threads;
+  t.cut_consolidation = so.cut_consolidation;
   for (const auto& kv : so.set) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0) throw InputError("", "--set", "'" + kv + "'", "key=value");
@@ -267,6 +270,7 @@ CommandRegistrar reg("calibrate-seed", [](CLI::App& root) {
   sub->add_option("--key", so.key)->required();
   sub->add_option("--out", so.out)->required();
   sub->add_option("--column-cache", so.column_cache);
+  sub->add_option("--cut-consolidation", so.cut_consolidation)->check(CLI::IsMember({"undrained", "drained"}));
   return []() -> int { return calibrate_seed(); };
 });
 }  // namespace

@@ -47,7 +47,7 @@ struct Opts {
   int confirm_seeds = 10;
   double element_width = 24.0;  // the cut element's periodic width [m] (seed sd 6.9 % at 24 m, 11.7 % at 12 m)
   double tan_phi_max = 0;       // --case --tan-phi-max: the contacts' shear cap (default: the material's, else τ_max/σ_ini)
-  bool trial = false, fit_tan_phi = false;           // --case --trial: measure G and τ_peak at the given κ, μ_r over seeds 1…K, write nothing
+  bool trial = false, trial_g_only = false, fit_tan_phi = false;           // --case --trial: measure G and τ_peak at the given κ, μ_r over seeds 1…K, write nothing
   // --case --stage: "all" (G and strength, then α for a sand layer with R_L20), "g" (G and strength only), "alpha" (α only, on
   // the contacts of the ground file's entry for the material and radius)
   std::string case_stage = "all";
@@ -56,6 +56,7 @@ struct Opts {
   int jobs = 1;                 // --case: the α stage's seeds at once, each in a child process (app/calibrate_seeds.hpp)
   std::string seed_cache;       // --case: the α stage's per-seed result cache (default <out>/calibrate/seed_cache)
   bool no_column_cache = false; // --case: prepare every seed's column for every α (default: once per seed, <seed cache>/columns)
+  std::string cut_consolidation = "undrained";  // --case α stage: the cut element's consolidation (docs/effective-stress.md §10.13)
 };
 Opts o;
 
@@ -183,18 +184,23 @@ int run_case() {
              "layer below the water table)\n", o.case_file, o.name, sig, G_t, o.tol_G, K, water.submerged ? "submerged" : "dry",
              water.share_below);
   double kappa = o.kappa > 0 ? o.kappa : lm.contact_G_factor.value_or(1.0), k_prev = 0, g_prev = 0, p = 0.4;
-  if (o.trial) {  // one trial pair (κ, μ_r): G and τ_peak over seeds 1…K, nothing written
-    std::vector<double> gm, tp;
+  if (o.trial) {  // one trial pair (κ, μ_r): G (and τ_peak unless --trial-g-only) over seeds 1…K, nothing written
+    const bool with_tau = !o.trial_g_only;
+    std::vector<double> gm, gs, tp;
     for (int s = 1; s <= K; ++s) {
-      const Seed x = measure(kappa, s, true);
-      gm.push_back(x.G_med), tp.push_back(x.tau);
+      const auto c0 = std::clock();
+      const Seed x = measure(kappa, s, with_tau);
+      gm.push_back(x.G_med), gs.push_back(x.G_sec), tp.push_back(x.tau);
+      fmt::print("  seed {}: CPU {:.2f} s\n", s, static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC);
     }
-    const auto G = ryudo::coupling::sample_stats(gm), T = ryudo::coupling::sample_stats(tp);
-    fmt::print("trial κ {} μ_r {} tan_phi_max {}: G band-median interior {:.5g} Pa (sd {:.3g}, se {:.3g}, {:+.4f}), τ_peak {:.5g} Pa (sd {:.3g}, "
-               "se {:.3g}, {:+.4f}), seeds 1–{}; CPU {:.1f} s\n",
+    const auto G = ryudo::coupling::sample_stats(gm), Gs = ryudo::coupling::sample_stats(gs), T = ryudo::coupling::sample_stats(tp);
+    fmt::print("trial κ {} μ_r {} tan_phi_max {}, element {} m × 6 m: G band-median interior {:.5g} Pa (sd {:.3g} = {:.3g} %, se {:.3g}, {:+.4f}), "
+               "G platen secant {:.5g} Pa (sd {:.3g} = {:.3g} %, se {:.3g}){}, seeds 1–{}; CPU {:.1f} s\n",
                ryudo::coupling::exact_number(kappa), ryudo::coupling::exact_number(mu_r),
-               o.tan_phi_max > 0 ? ryudo::coupling::exact_number(o.tan_phi_max) : std::string("(material's)"), G.mean, G.sd, G.se, G.mean / G_t - 1.0,
-               T.mean, T.sd, T.se, T.mean / tau_t - 1.0, K, static_cast<double>(std::clock() - t_cpu) / CLOCKS_PER_SEC);
+               o.tan_phi_max > 0 ? ryudo::coupling::exact_number(o.tan_phi_max) : std::string("(material's)"), o.element_width, G.mean, G.sd,
+               100.0 * G.sd / G.mean, G.se, G.mean / G_t - 1.0, Gs.mean, Gs.sd, 100.0 * Gs.sd / Gs.mean, Gs.se,
+               with_tau ? fmt::format(", τ_peak {:.5g} Pa (sd {:.3g}, se {:.3g}, {:+.4f})", T.mean, T.sd, T.se, T.mean / tau_t - 1.0) : std::string(),
+               K, static_cast<double>(std::clock() - t_cpu) / CLOCKS_PER_SEC);
     return 0;
   }
   std::vector<Seed> last;
@@ -456,6 +462,7 @@ bool case_alpha_stage(const ryudo::io::ElementMaterial& em, const ryudo::io::Lay
   task.frequency = kCaseCyclicHz;
   task.max_cycles = o.dem_cycles;
   task.threads = o.threads;
+  task.cut_consolidation = o.cut_consolidation;
   const SimpleShearCase c = ryudo::app::alpha_seed_case(task, lm, em, alpha0);
   const std::filesystem::path cache =
       o.seed_cache.empty() ? std::filesystem::path(o.out.empty() ? ryudo::app::default_out_dir() : o.out) / "calibrate" / "seed_cache"
@@ -468,9 +475,9 @@ bool case_alpha_stage(const ryudo::io::ElementMaterial& em, const ryudo::io::Lay
   };
   const double beta = c.spec.material.beta.value_or(0.0), kappa = c.spec.material.contact_G_factor.value_or(1.0);
   fmt::print("calibrate --case {}: α stage for {} (law iwan_sand, β {}, γ_tv {}), the cut element {} m × 6 m at σ'v = {:.6g} Pa, "
-             "cycle cap {}\n",
+             "cycle cap {}, {} consolidation of the cut\n",
              o.case_file, o.name, exact_number(beta), c.spec.material.gamma_tv ? exact_number(*c.spec.material.gamma_tv) : "default",
-             o.element_width, c.spec.sigma_v, c.max_cycles);
+             o.element_width, c.spec.sigma_v, c.max_cycles, o.cut_consolidation);
   const AlphaDemResult ad = alpha_stage(c, alpha0, beta, kappa, o.alpha_seeds, csr, runner);
   const AlphaDemStep* at = nullptr;
   for (const auto& st : ad.steps)
@@ -729,6 +736,7 @@ ryudo::app::CommandRegistrar reg("calibrate", [](CLI::App& root) {
                 "--case: also fit the shear cap tan φ_max (start: --tan-phi-max, else the material's, else τ_max/σ_ini) until the "
                 "seed-mean τ_peak is within half --tol-tau, κ re-fitted on G after each step (μ_r held)");
   sub->add_flag("--trial", o.trial, "--case: measure G and τ_peak at --kappa and --rolling-friction over seeds 1…--seeds; write nothing");
+  sub->add_flag("--trial-g-only", o.trial_g_only, "--case --trial: the small-cycle G only (band median and platen secant), no τ_peak");
   sub->add_option("--write-ground", o.write_ground, "--case: the ground file to write (default: the case's folder, ground.toml)");
   sub->add_option("--stage", o.case_stage,
                   "--case: all (G and strength, then α for a sand layer with R_L20; default) | g (G and strength only) | alpha (α only, on "
@@ -740,6 +748,10 @@ ryudo::app::CommandRegistrar reg("calibrate", [](CLI::App& root) {
   sub->add_option("--seed-cache", o.seed_cache,
                   "--case: the α stage's per-seed result cache (default <out>/calibrate/seed_cache; keyed by the build, the layer, "
                   "the set keys, α, CSR, cycle cap, width, threads and seed)");
+  sub->add_option("--cut-consolidation", o.cut_consolidation,
+                  "--case α stage: the cut element's consolidation to σ_v: undrained (the sand law on; default) | drained (u ≡ 0, then F_b0 "
+                  "stored again)")
+      ->check(CLI::IsMember({"undrained", "drained"}));
   sub->add_flag("--no-column-cache", o.no_column_cache,
                 "--case: prepare each seed's column for every α tried (default: once per seed, kept in <seed cache>/columns and "
                 "read back: the same specimen, bit for bit)");

@@ -142,6 +142,10 @@ void check_spec(const SimpleShearSpec& spec) {
   if (column && spec.consolidation_gravity > 0)
     bad("specimen.consolidation_gravity_m_per_s2", spec.consolidation_gravity, "0 with preparation = \"column\" (it settles under its own weight)");
   if (column && !spec.periodic) throw InputError(spec.source, "specimen.periodic_x", "false", "true with preparation = \"column\"");
+  if (spec.pack_placement != "random" && spec.pack_placement != "stratified")
+    throw InputError(spec.source, "specimen.pack_placement", "\"" + spec.pack_placement + "\"", "\"random\" or \"stratified\"");
+  if (spec.cut_consolidation != "undrained" && spec.cut_consolidation != "drained")
+    throw InputError(spec.source, "specimen.cut_consolidation", "\"" + spec.cut_consolidation + "\"", "\"undrained\" or \"drained\"");
   if (!(spec.pack_tolerance > 0 && spec.pack_tolerance < 0.1)) bad("specimen.pack_tolerance", spec.pack_tolerance, "0 < tolerance < 0.1");
   if (spec.rolling_cap_rule != "total" && spec.rolling_cap_rule != "effective")
     throw InputError(spec.source, "specimen.rolling_cap_rule", "\"" + spec.rolling_cap_rule + "\"", "\"total\" or \"effective\"");
@@ -170,6 +174,7 @@ dem::PackParams pack_specimen(Specimen& S, double col_h) {
   pp.kn = kn;
   pp.threads = spec.threads;
   pp.tolerance = spec.pack_tolerance;
+  if (spec.pack_placement == "stratified") pp.placement = dem::PackPlacement::stratified;
   pp.mean_overlap = spec.pack_mean_overlap;  // stress relief: consolidation starts from a low stress
   pp.max_overlap = spec.pack_max_overlap;
   const auto pr = dem::pack_regions(m, {reg}, pp);
@@ -307,6 +312,8 @@ void consolidate_column(Specimen& S, double sigma_cut) {
   const long max_steps = static_cast<long>(spec.max_consolidation_s / dt) + 1;
   long k = 0;
   S.sigma_v0 = sigma_cut;
+  const bool drained = spec.cut_consolidation == "drained" && spec.law == "iwan_sand";
+  if (drained) m.set_drained(true);
   for (; k < max_steps; ++k) {
     const double t = k * dt;
     const double target = t < ramp ? sigma_cut + (spec.sigma_v - sigma_cut) * t / ramp : spec.sigma_v;
@@ -322,6 +329,10 @@ void consolidate_column(Specimen& S, double sigma_cut) {
   S.consolidation_eps_v = 0;
   set_velocities(S, 0.0, 0.0);
   m.set_wall_group_velocity(1, {0.0, 0.0});
+  if (drained) {  // F_b0 and the restart from the drained forces (u = 0), then the sand law from zero energies (as settle_column)
+    m.store_fb0();
+    m.set_drained(false);
+  }
 }
 
 // Servo: the base layer (group 0, still) and the platen layer (group 1); the walls: base (group 0), top (group 1,
@@ -545,6 +556,7 @@ std::string prepared_column_key(const SimpleShearSpec& s, const std::string& bui
                    "threads {}\n",
                    s.rolling_cap_rule, s.rolling_stiffness, exact_number(s.consolidation_gravity), s.preparation, s.submerged,
                    exact_number(s.pack_tolerance), s.threads);
+  if (s.pack_placement != "random") k += fmt::format("pack_placement {}\n", s.pack_placement);  // (absent: the keys before it)
   // the law's keys but α and β (no step before the cut runs the sand's pore law)
   k += fmt::format("kn {}\nkt {}\nfriction_deg {}\nG {}\nK {}\nK_pp {}\ntau_max {}\nsigma_ini {}\niwan_elements {}\nr_min {}\n"
                    "tan_phi_max {}\ngamma_tv {}\ncontact_G_factor {}\n",

@@ -72,8 +72,16 @@ struct SimpleShearSpec {
   // brings σ'v at mid-height to σ_v; gravity stays on in every test, and σ_v reads the platen plus the weight of the
   // free discs above mid-height)
   std::string preparation = "servo";
+  // column: how the cut specimen is consolidated to σ_v (docs/effective-stress.md §10.13): "undrained" (the sand's pore law
+  // on while the servo brings σ'v to σ_v, as before: what the cut's rearrangement dissipates builds pore pressure, so the
+  // preparation depends on α) or "drained" (the laboratory's: u ≡ 0 while consolidating, then F_b0 stored again and the
+  // sand law restarted from zero energies, so the undrained test starts at u = 0). Only the iwan_sand law differs.
+  std::string cut_consolidation = "undrained";
   bool submerged = true;               // column: the discs' weight is buoyant, (ρ_t − ρ_w) g (ρ_w = 1000 kg/m³)
   double pack_tolerance = 0.003;       // porosity tolerance of the packing (dem::PackParams::tolerance; the cases: 0.005)
+  // where the packing's discs start (dem::PackParams::placement, as the cases' stages.pack.placement): "random" (uniform in
+  // the region; the default) or "stratified" (one per cell of a grid: no density fluctuation longer than a cell)
+  std::string pack_placement = "random";
   int threads = 1;
   std::string source = "specimen";     // for messages (file name)
 };
