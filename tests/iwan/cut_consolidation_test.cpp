@@ -5,7 +5,8 @@
 // forces (F_b0 stored again, zero energies), as a laboratory consolidates before the undrained test. Checks, on the
 // damaged No.2 contacts of ground.toml at σ_ini, 12 m wide, seed 4 (its cut rearranges: 1 s of consolidation):
 // undrained, U/σ_ini > 0.05 before the first cycle; drained, exactly 0, σ'v held within the consolidation tolerance;
-// the drained switch leaves an iwan_dry element bit for bit as it was; the prepared column's key is the old text for the
+// drained, the specimen before the first cycle is the same at α 0.25 and 0.5 (undrained it is not); the drained switch leaves
+// an iwan_dry element bit for bit as it was; the prepared column's key is the old text for the
 // random placement and another for the stratified one; bad values refused naming the key.
 #include <catch2/catch.hpp>
 
@@ -22,13 +23,13 @@ using namespace ryudo::coupling;
 namespace {
 const std::string kCase = std::string(RYUDO_SOURCE_DIR) + "/cases/yodogawa_damaged/case.toml";
 
-SimpleShearSpec no2_sand(std::uint64_t seed) {
+SimpleShearSpec no2_sand(std::uint64_t seed, double alpha = 0.25) {
   const auto em = io::read_element_material(kCase, "No2_sand");
   const auto lm = io::read_layer_material(kCase, "No2_sand", "box", "iwan_dry");
   // ground.toml's No2_sand entry (κ, K_n, μ_r, tan φ_max) with α 0.25
   const verification::element::CalibrationSet set = {
       {"contact_G_factor", 2.58902}, {"kn_N_per_m", 593e6}, {"rolling_friction", 0.2}, {"tan_phi_max", 0.476}};
-  SimpleShearCase c = verification::element::case_cyclic_element(lm, em, "cut_consolidation_test", 12.0, set, 0.25, 2.0, 1);
+  SimpleShearCase c = verification::element::case_cyclic_element(lm, em, "cut_consolidation_test", 12.0, set, alpha, 2.0, 1);
   c.spec.seed = seed;
   return c.spec;
 }
@@ -53,6 +54,19 @@ TEST_CASE("a drained consolidation of the cut element starts the undrained test 
   CHECK(D.ratio() == 0.0);
   CHECK(D.sigma_v_now() == Approx(s.sigma_v).epsilon(s.consolidation_tolerance));
   CHECK(D.discs == U.discs);  // the same column, cut at the same place
+}
+
+TEST_CASE("drained, the element before the first cycle does not depend on alpha; undrained it does") {
+  auto same_state = [](const Specimen& A, const Specimen& B) {
+    if (A.model.size() != B.model.size()) return false;
+    for (std::size_t k = 0; k < A.model.size(); ++k)
+      if (A.model.x()[k] != B.model.x()[k] || A.model.y()[k] != B.model.y()[k]) return false;
+    return A.consolidation_s == B.consolidation_s;
+  };
+  SimpleShearSpec a = no2_sand(4, 0.25), b = no2_sand(4, 0.5);
+  CHECK_FALSE(same_state(build_specimen(a), build_specimen(b)));  // the cut's rearrangement builds α-dependent pore pressure
+  a.cut_consolidation = b.cut_consolidation = "drained";
+  CHECK(same_state(build_specimen(a), build_specimen(b)));
 }
 
 TEST_CASE("the drained switch leaves a dry element as it was") {
