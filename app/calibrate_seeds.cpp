@@ -204,7 +204,7 @@ coupling::CyclicSeedsResult run_alpha_seeds(const AlphaSeedTask& t, const io::La
 
 namespace {
 struct SeedOpts {
-  std::string case_file, name, alpha, key, out, column_cache, cut_consolidation = "undrained";
+  std::string case_file, name, alpha, key, out, column_cache, cut_consolidation = "drained";
   std::vector<std::string> set;
   double width = 24.0, csr = 0, frequency = 2.0;
   int max_cycles = 40, threads = 1;

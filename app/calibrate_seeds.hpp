@@ -27,8 +27,9 @@ struct AlphaSeedTask {
   verification::element::CalibrationSet set;     // the calibration's keys (κ, K_n, μ_r, tan φ_max, β, ...), without alpha
   double csr = 0, frequency = 2.0;               // the stress-controlled test
   int max_cycles = 40, threads = 1;
-  // how the cut element is consolidated to σ_v (coupling::SimpleShearSpec::cut_consolidation: "undrained" or "drained")
-  std::string cut_consolidation = "undrained";
+  // how the cut element is consolidated to σ_v (coupling::SimpleShearSpec::cut_consolidation: "drained", calibrate --case's
+  // default, or "undrained")
+  std::string cut_consolidation = "drained";
   // where each seed's settled column is kept (coupling::build_specimen_prepared: everything before the cut, which no α or
   // β changes, read back for every α tried; empty: none). Not in the result key: a read-back is the fresh specimen.
   std::string column_cache;

@@ -56,7 +56,9 @@ struct Opts {
   int jobs = 1;                 // --case: the α stage's seeds at once, each in a child process (app/calibrate_seeds.hpp)
   std::string seed_cache;       // --case: the α stage's per-seed result cache (default <out>/calibrate/seed_cache)
   bool no_column_cache = false; // --case: prepare every seed's column for every α (default: once per seed, <seed cache>/columns)
-  std::string cut_consolidation = "undrained";  // --case α stage: the cut element's consolidation (docs/effective-stress.md §10.13)
+  // --case α stage: the cut element's consolidation (docs/effective-stress.md §10.13): drained (u ≡ 0, then F_b0 stored again),
+  // so the specimen before the first cycle is the same for every α tried; undrained: as before 2026-12-24 13:20
+  std::string cut_consolidation = "drained";
 };
 Opts o;
 
@@ -436,7 +438,8 @@ AlphaDemResult alpha_stage(const SimpleShearCase& c, double alpha0, double beta,
 constexpr double kCaseCyclicHz = 2.0;  // the cyclic element test's loading frequency (the specimen files' test.frequency_Hz)
 
 // The α stage of --case (#20 item 3): the layer's sand law on the contacts the entry `e` sets (κ, K_n, μ_r, tan φ_max; the layer's
-// β unless the entry sets one), on the same cut element (verification::element::case_cyclic_element), stress-controlled at
+// β unless the entry sets one), on the same cut element (verification::element::case_cyclic_element; its cut consolidated drained
+// unless --cut-consolidation undrained, so every α starts from the same specimen), stress-controlled at
 // CSR = R_L20 and 2 Hz over seeds 1…--alpha-seeds (the same seeds for every α; a seed not liquefied within --dem-max-cycles
 // enters at the cap, and a mean with such a seed cannot pass), α from --alpha-start, else the entry's, else the layer's, by
 // calibrate_alpha_dem's log–log secant. Passes when the seed-mean N_L is within --N-tol of --N20 with no censored seed and its
@@ -749,8 +752,8 @@ ryudo::app::CommandRegistrar reg("calibrate", [](CLI::App& root) {
                   "--case: the α stage's per-seed result cache (default <out>/calibrate/seed_cache; keyed by the build, the layer, "
                   "the set keys, α, CSR, cycle cap, width, threads and seed)");
   sub->add_option("--cut-consolidation", o.cut_consolidation,
-                  "--case α stage: the cut element's consolidation to σ_v: undrained (the sand law on; default) | drained (u ≡ 0, then F_b0 "
-                  "stored again)")
+                  "--case α stage: the cut element's consolidation to σ_v: drained (u ≡ 0, then F_b0 stored again: the same specimen for "
+                  "every α; default) | undrained (the sand law on, as before)")
       ->check(CLI::IsMember({"undrained", "drained"}));
   sub->add_flag("--no-column-cache", o.no_column_cache,
                 "--case: prepare each seed's column for every α tried (default: once per seed, kept in <seed cache>/columns and "
