@@ -101,8 +101,8 @@ int main(int argc, char** argv) {
               t.integrate);
   for (std::size_t k = 0; k < t.work_by_thread.size(); ++k) {
     const auto& w = t.work_by_thread[k];
-    std::printf("ryudo_thread: %zu: kick-drift %.3f s, passes %.3f s, gather %.3f s, finalize %.3f s (%s); waited %.3f s (wall)\n", k,
-                w.kick_drift, w.passes, w.gather, w.finalize, thread_cpu ? "its CPU seconds" : "wall", t.wait_by_thread[k]);
+    std::printf("ryudo_thread: %zu: kick-drift %.3f s, passes %.3f s, gather %.3f s, finalize %.3f s, rebuild %.3f s (%s); waited %.3f s (wall)\n", k,
+                w.kick_drift, w.passes, w.gather, w.finalize, w.rebuild, thread_cpu ? "its CPU seconds" : "wall", t.wait_by_thread[k]);
   }
   return 0;
 }

@@ -119,8 +119,8 @@ int main(int argc, char** argv) {
       const dem::StepTimes::ThreadWork& w = T.work_by_thread[t];
       const dem::StepTimes::ThreadWork w0 = t < before.work_by_thread.size() ? before.work_by_thread[t] : dem::StepTimes::ThreadWork{};
       const double wait = T.wait_by_thread[t] - (t < before.wait_by_thread.size() ? before.wait_by_thread[t] : 0.0);
-      std::printf("ryudo_es_thread: %zu: kick-drift %.3f s, passes %.3f s, gather %.3f s, finalize %.3f s (%s); waited %.3f s (wall)\n", t,
-                  w.kick_drift - w0.kick_drift, w.passes - w0.passes, w.gather - w0.gather, w.finalize - w0.finalize,
+      std::printf("ryudo_es_thread: %zu: kick-drift %.3f s, passes %.3f s, gather %.3f s, finalize %.3f s, rebuild %.3f s (%s); waited %.3f s (wall)\n", t,
+                  w.kick_drift - w0.kick_drift, w.passes - w0.passes, w.gather - w0.gather, w.finalize - w0.finalize, w.rebuild - w0.rebuild,
                   thread_cpu ? "its CPU seconds" : "wall", wait);
     }
   } catch (const std::exception& e) {

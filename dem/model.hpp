@@ -132,7 +132,9 @@ struct StepTimes {
   // and bond passes, the gather of the pass outputs, finalize (damping, second kick). Wall seconds,
   // or the thread's CPU seconds (CLOCK_THREAD_CPUTIME_ID: what it computed, whatever the load) after
   // Model::set_thread_cpu_times(true), which costs a system call per phase and thread.
-  struct ThreadWork { double kick_drift = 0, passes = 0, gather = 0, finalize = 0; };
+  // rebuild: the thread's share of the neighbour-list rebuilds (its candidate search and fill, and
+  // the one-thread phases when it ran them)
+  struct ThreadWork { double kick_drift = 0, passes = 0, gather = 0, finalize = 0, rebuild = 0; };
   std::vector<ThreadWork> work_by_thread;
   bool thread_cpu = false;
   long steps = 0;                      // steps timed

@@ -3,6 +3,7 @@
 // serialization): the contact groups, one per law kind, and Model::Impl. Not a public header.
 #include <algorithm>
 #include <cstdint>
+#include <exception>
 #include <limits>
 #include <map>
 #include <optional>
@@ -193,6 +194,17 @@ struct Model::Impl {
   std::vector<int> chunk_split, pair_split, wall_split, boundary, boundary_begin;
   std::vector<std::uint8_t> interior;
   std::vector<double> thread_max;
+  // the rebuild's per-thread scratch (StepKernels::rebuild_search/place/fill): candidates by
+  // [thread * kLawKinds + law kind], each thread's first index in each group's lists
+  // ([kind * (nt + 1) + thread]), whether its contacts have rolling resistance, its error
+  struct PairCand { int i, j, law; double sh; };
+  struct WallCand { int i, wk, law; };
+  std::vector<std::vector<PairCand>> rb_pairs;
+  std::vector<std::vector<WallCand>> rb_walls;
+  std::vector<std::size_t> rb_poff, rb_woff;
+  std::vector<std::uint8_t> rb_rolling;
+  std::vector<std::exception_ptr> rb_err;
+  std::vector<double> rb_wall_box;  // per wall: x0, x1, y0, y1 widened by R_max + skin
   std::vector<DiscPack> pack;
   std::vector<Vec2> wall_disp_since;  // per group, since the last rebuild
   double per_x0 = 0, per_L = 0;       // periodic boundary in x: [per_x0, per_x0 + per_L), per_L = 0: off

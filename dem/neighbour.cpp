@@ -86,16 +86,33 @@ int StepKernels::cell_of(double x, double y) const {
 }
 
 void StepKernels::rebuild() {
-  Stopwatch sw;
+  rebuild_begin(1);
+  rebuild_search(0, 1);
+  rebuild_place(1);
+  rebuild_fill(0, 1);
+  rebuild_end();
+}
+
+std::size_t StepKernels::disc_lo(int t, int nt) const {
+  const std::size_t n = M.x_.size();
+  const long long nchunks = static_cast<long long>((n + kBlock - 1) / kBlock);
+  return std::min(n, static_cast<std::size_t>(nchunks * t / nt) * kBlock);
+}
+
+void StepKernels::rebuild_begin(int nt) {
+  rb_sw_.reset();
+  I.rb_pairs.resize(static_cast<std::size_t>(nt) * kLawKinds);
+  I.rb_walls.resize(static_cast<std::size_t>(nt) * kLawKinds);
+  I.rb_err.assign(static_cast<std::size_t>(nt), nullptr);
   if (I.laws_dirty) build_law_table();
   const std::size_t n = M.x_.size();
   double rmax = 0, rmin = kInf;
   for (double r : M.r_) { rmax = std::max(rmax, r); rmin = std::min(rmin, r); }
   if (M.skin_ <= 0) M.skin_ = n ? 0.3 * rmin : 0.1;
-  const double skin = M.skin_;
+  rb_rmax_ = rmax;
+  rb_skin_ = M.skin_;
   if (I.shaking) per_disc_ratio(I.disc_ru);
   save_states();
-  I.for_groups([](auto& g) { g.clear_lists(); g.rolling = false; });
   const bool per = I.per_L > 0;
   if (per)  // discs that left [x0, x0 + L) re-enter at the other side
     for (std::size_t s = 0; s < n; ++s) {
@@ -104,64 +121,151 @@ void StepKernels::rebuild() {
       if (x >= I.per_x0 + I.per_L) x -= I.per_L;  // rounding at the upper end
       if (x < I.per_x0) x = I.per_x0;
     }
-  if (n) reorder_and_grid(2 * rmax + skin);
-  // disc-disc candidates: half list, j > i, within R_i + R_j + skin
-  for (std::size_t s = 0; s < n && per; ++s) {  // periodic in x: the grid wraps, shifts +-L
-    const int i = static_cast<int>(s);
-    const double xi = M.x_[s], yi = M.y_[s], ri = M.r_[s];
-    int cx = static_cast<int>((xi - grid_.x0) / grid_.hx), cy = static_cast<int>((yi - grid_.y0) / grid_.h);
-    cx = std::clamp(cx, 0, grid_.nx - 1); cy = std::clamp(cy, 0, grid_.ny - 1);
-    for (int ny = std::max(0, cy - 1); ny <= std::min(grid_.ny - 1, cy + 1); ++ny)
-      for (int ddx = -1; ddx <= 1; ++ddx) {
-        int nx = cx + ddx;
-        double sh = 0.0;  // x_i - (x_j's image) = x_i - x_j + sh
-        if (nx < 0) { nx += grid_.nx; sh = I.per_L; }
-        else if (nx >= grid_.nx) { nx -= grid_.nx; sh = -I.per_L; }
-        const int c = ny * grid_.nx + nx;
-        for (int j = std::max(I.cell_begin[c], i + 1); j < I.cell_end[c]; ++j) {
-          const double dx = xi - M.x_[j] + sh, dy = yi - M.y_[j], cut = ri + M.r_[j] + skin;
-          if (dx * dx + dy * dy >= cut * cut) continue;
-          if ((M.flags_[s] & kFixed) && (M.flags_[j] & kFixed)) continue;
-          const LawRef ref = law(M.mat_[s], M.mat_[j]);
-          I.with_kind(ref.kind, [&](auto& g) { push_pair(g, i, j, ref, sh); });
-        }
-      }
-  }
-  for (std::size_t s = 0; s < n && !per; ++s) {
-    const int i = static_cast<int>(s);
-    const double xi = M.x_[s], yi = M.y_[s], ri = M.r_[s];
-    int cx = static_cast<int>((xi - grid_.x0) / grid_.h), cy = static_cast<int>((yi - grid_.y0) / grid_.h);
-    cx = std::clamp(cx, 0, grid_.nx - 1); cy = std::clamp(cy, 0, grid_.ny - 1);
-    for (int ny = std::max(0, cy - 1); ny <= std::min(grid_.ny - 1, cy + 1); ++ny)
-      for (int nx = std::max(0, cx - 1); nx <= std::min(grid_.nx - 1, cx + 1); ++nx) {
-        const int c = ny * grid_.nx + nx;
-        for (int j = std::max(I.cell_begin[c], i + 1); j < I.cell_end[c]; ++j) {
-          const double dx = xi - M.x_[j], dy = yi - M.y_[j], cut = ri + M.r_[j] + skin;
-          if (dx * dx + dy * dy >= cut * cut) continue;
-          if ((M.flags_[s] & kFixed) && (M.flags_[j] & kFixed)) continue;
-          const LawRef ref = law(M.mat_[s], M.mat_[j]);
-          I.with_kind(ref.kind, [&](auto& g) { push_pair(g, i, j, ref); });
-        }
-      }
-  }
-  // disc-wall candidates
+  if (n) reorder_and_grid(2 * rmax + M.skin_);
+  I.rb_wall_box.resize(4 * M.walls_.size());
   for (std::size_t wk = 0; wk < M.walls_.size(); ++wk) {
     const Wall& wl = M.walls_[wk];
-    const double bx0 = std::min(wl.a.x, wl.b.x) - rmax - skin, bx1 = std::max(wl.a.x, wl.b.x) + rmax + skin;
-    const double by0 = std::min(wl.a.y, wl.b.y) - rmax - skin, by1 = std::max(wl.a.y, wl.b.y) + rmax + skin;
-    for (std::size_t s = 0; s < n; ++s) {
-      if (M.x_[s] < bx0 || M.x_[s] > bx1 || M.y_[s] < by0 || M.y_[s] > by1) continue;
-      if (M.flags_[s] & kFixed) continue;
-      double dx, dy, dist;
-      wall_geom(wl, M.x_[s], M.y_[s], dx, dy, dist);
-      if (dist >= M.r_[s] + skin) continue;
-      const LawRef ref = law(M.mat_[s], wl.material);
-      I.with_kind(ref.kind, [&](auto& g) { push_wall(g, static_cast<int>(s), static_cast<int>(wk), ref); });
-    }
+    double* bx = &I.rb_wall_box[4 * wk];
+    bx[0] = std::min(wl.a.x, wl.b.x) - rmax - M.skin_; bx[1] = std::max(wl.a.x, wl.b.x) + rmax + M.skin_;
+    bx[2] = std::min(wl.a.y, wl.b.y) - rmax - M.skin_; bx[3] = std::max(wl.a.y, wl.b.y) + rmax + M.skin_;
   }
-  // wall contacts in disc order (deterministic, local)
-  I.for_groups([&](auto& g) { sort_walls(g); });
-  for (std::size_t s = 0; s < n; ++s) { M.x0_[s] = M.x_[s]; M.y0_[s] = M.y_[s]; }
+}
+
+void StepKernels::rebuild_search(int t, int nt) {
+  auto& pc = I.rb_pairs;
+  auto& wc = I.rb_walls;
+  for (int k = 0; k < kLawKinds; ++k) {
+    pc[static_cast<std::size_t>(t) * kLawKinds + k].clear();
+    wc[static_cast<std::size_t>(t) * kLawKinds + k].clear();
+  }
+  I.rb_err[t] = nullptr;
+  try {
+    const std::size_t lo = disc_lo(t, nt), hi = disc_lo(t + 1, nt);
+    const double skin = rb_skin_;
+    const bool per = I.per_L > 0;
+    auto add = [&](int i, int j, double sh) {
+      const LawRef ref = law(M.mat_[i], M.mat_[j]);
+      pc[static_cast<std::size_t>(t) * kLawKinds + ref.kind].push_back({i, j, ref.index, sh});
+    };
+    // disc-disc candidates: half list, j > i, within R_i + R_j + skin
+    for (std::size_t s = lo; s < hi && per; ++s) {  // periodic in x: the grid wraps, shifts +-L
+      const int i = static_cast<int>(s);
+      const double xi = M.x_[s], yi = M.y_[s], ri = M.r_[s];
+      int cx = static_cast<int>((xi - grid_.x0) / grid_.hx), cy = static_cast<int>((yi - grid_.y0) / grid_.h);
+      cx = std::clamp(cx, 0, grid_.nx - 1); cy = std::clamp(cy, 0, grid_.ny - 1);
+      for (int ny = std::max(0, cy - 1); ny <= std::min(grid_.ny - 1, cy + 1); ++ny)
+        for (int ddx = -1; ddx <= 1; ++ddx) {
+          int nx = cx + ddx;
+          double sh = 0.0;  // x_i - (x_j's image) = x_i - x_j + sh
+          if (nx < 0) { nx += grid_.nx; sh = I.per_L; }
+          else if (nx >= grid_.nx) { nx -= grid_.nx; sh = -I.per_L; }
+          const int c = ny * grid_.nx + nx;
+          for (int j = std::max(I.cell_begin[c], i + 1); j < I.cell_end[c]; ++j) {
+            const double dx = xi - M.x_[j] + sh, dy = yi - M.y_[j], cut = ri + M.r_[j] + skin;
+            if (dx * dx + dy * dy >= cut * cut) continue;
+            if ((M.flags_[s] & kFixed) && (M.flags_[j] & kFixed)) continue;
+            add(i, j, sh);
+          }
+        }
+    }
+    for (std::size_t s = lo; s < hi && !per; ++s) {
+      const int i = static_cast<int>(s);
+      const double xi = M.x_[s], yi = M.y_[s], ri = M.r_[s];
+      int cx = static_cast<int>((xi - grid_.x0) / grid_.h), cy = static_cast<int>((yi - grid_.y0) / grid_.h);
+      cx = std::clamp(cx, 0, grid_.nx - 1); cy = std::clamp(cy, 0, grid_.ny - 1);
+      for (int ny = std::max(0, cy - 1); ny <= std::min(grid_.ny - 1, cy + 1); ++ny)
+        for (int nx = std::max(0, cx - 1); nx <= std::min(grid_.nx - 1, cx + 1); ++nx) {
+          const int c = ny * grid_.nx + nx;
+          for (int j = std::max(I.cell_begin[c], i + 1); j < I.cell_end[c]; ++j) {
+            const double dx = xi - M.x_[j], dy = yi - M.y_[j], cut = ri + M.r_[j] + skin;
+            if (dx * dx + dy * dy >= cut * cut) continue;
+            if ((M.flags_[s] & kFixed) && (M.flags_[j] & kFixed)) continue;
+            add(i, j, 0.0);
+          }
+        }
+    }
+    // disc-wall candidates, by disc and then wall (the order a stable sort by disc of the
+    // wall-major scan gives)
+    const std::size_t nwall = M.walls_.size();
+    for (std::size_t s = lo; s < hi && nwall; ++s) {
+      if (M.flags_[s] & kFixed) continue;
+      for (std::size_t wk = 0; wk < nwall; ++wk) {
+        const double* bx = &I.rb_wall_box[4 * wk];
+        if (M.x_[s] < bx[0] || M.x_[s] > bx[1] || M.y_[s] < bx[2] || M.y_[s] > bx[3]) continue;
+        double dx, dy, dist;
+        wall_geom(M.walls_[wk], M.x_[s], M.y_[s], dx, dy, dist);
+        if (dist >= M.r_[s] + skin) continue;
+        const LawRef ref = law(M.mat_[s], M.walls_[wk].material);
+        wc[static_cast<std::size_t>(t) * kLawKinds + ref.kind].push_back(
+            {static_cast<int>(s), static_cast<int>(wk), ref.index});
+      }
+    }
+  } catch (...) {
+    I.rb_err[t] = std::current_exception();
+  }
+}
+
+void StepKernels::rebuild_place(int nt) {
+  for (int t = 0; t < nt; ++t)
+    if (I.rb_err[t]) std::rethrow_exception(I.rb_err[t]);
+  const int w = nt + 1;
+  I.rb_poff.assign(static_cast<std::size_t>(kLawKinds) * w, 0);
+  I.rb_woff.assign(static_cast<std::size_t>(kLawKinds) * w, 0);
+  const bool per = I.per_L > 0;
+  I.for_groups_indexed([&](int k, auto& g) {
+    std::size_t* po = &I.rb_poff[static_cast<std::size_t>(k) * w];
+    std::size_t* wo = &I.rb_woff[static_cast<std::size_t>(k) * w];
+    for (int t = 0; t < nt; ++t) {
+      po[t + 1] = po[t] + I.rb_pairs[static_cast<std::size_t>(t) * kLawKinds + k].size();
+      wo[t + 1] = wo[t] + I.rb_walls[static_cast<std::size_t>(t) * kLawKinds + k].size();
+    }
+    // sized in place (the previous contents are overwritten by fill; the states to carry were copied
+    // by save_states): only a list that grows value-initializes its new entries
+    const std::size_t np = po[nt], nw = wo[nt];
+    g.pi.resize(np); g.pj.resize(np); g.coef.resize(np); g.st.resize(np); g.fn.resize(np); g.ft.resize(np);
+    g.fb0.resize(np); g.rkr.resize(np); g.rcap.resize(np); g.mr.resize(np);
+    if (per) g.psh.resize(np);
+    else g.psh.clear();
+    g.wi.resize(nw); g.ww.resize(nw); g.wcoef.resize(nw); g.wst.resize(nw); g.wfn.resize(nw); g.wft.resize(nw);
+    g.wfb0.resize(nw); g.wrkr.resize(nw); g.wrcap.resize(nw); g.wmr.resize(nw);
+  });
+  I.pack.resize(M.x_.size());
+  I.rb_rolling.assign(static_cast<std::size_t>(nt) * kLawKinds, 0);
+}
+
+void StepKernels::rebuild_fill(int t, int nt) {
+  const int w = nt + 1;
+  I.for_groups_indexed([&](int k, auto& g) {
+    const auto& pc = I.rb_pairs[static_cast<std::size_t>(t) * kLawKinds + k];
+    const auto& wc = I.rb_walls[static_cast<std::size_t>(t) * kLawKinds + k];
+    const std::size_t po = I.rb_poff[static_cast<std::size_t>(k) * w + t];
+    const std::size_t wo = I.rb_woff[static_cast<std::size_t>(k) * w + t];
+    bool rolling = false;
+    for (std::size_t q = 0; q < pc.size(); ++q) {
+      const auto& c = pc[q];
+      rolling = fill_pair(g, po + q, c.i, c.j, c.law, c.sh) || rolling;
+    }
+    for (std::size_t q = 0; q < wc.size(); ++q) {
+      const auto& c = wc[q];
+      rolling = fill_wall(g, wo + q, c.i, c.wk, c.law) || rolling;
+    }
+    I.rb_rolling[static_cast<std::size_t>(t) * kLawKinds + k] = rolling;
+  });
+  const std::size_t lo = disc_lo(t, nt), hi = disc_lo(t + 1, nt);
+  for (std::size_t s = lo; s < hi; ++s) {
+    M.x0_[s] = M.x_[s];
+    M.y0_[s] = M.y_[s];
+    I.pack[s] = {M.x_[s], M.y_[s], M.vx_[s], M.vy_[s], M.w_[s], M.r_[s], 0.0, 0.0};
+  }
+}
+
+void StepKernels::rebuild_end() {
+  const int nt = static_cast<int>(I.rb_rolling.size()) / kLawKinds;
+  I.for_groups_indexed([&](int k, auto& g) {
+    bool r = false;
+    for (int t = 0; t < nt; ++t) r = r || I.rb_rolling[static_cast<std::size_t>(t) * kLawKinds + k];
+    g.rolling = r;
+  });
   for (auto& d : I.wall_disp_since) d = Vec2{};
   {
     Bonds& B = I.bonds;
@@ -171,12 +275,12 @@ void StepKernels::rebuild() {
     }
   }
   size_arrays();
-  refresh_pack();
+  I.pack_dirty = false;
   if (M.threads_ > 1) build_csr();
   else clear_csr();  // a gather of an earlier list (another thread count) must not outlive it
   I.list_dirty = false;
   ++M.rebuilds_;
-  M.times_.rebuild += sw.seconds();
+  M.times_.rebuild += rb_sw_.seconds();
 }
 
 void StepKernels::refresh_pack() {

@@ -321,7 +321,9 @@ struct StepRunner : StepKernels {
   //  4. scatter (serial) or gather (parallel) of the forces, finalize: damping, second half kick
   //  5. end_step     step count, the overlap check, the post-step hook
   // md2: the largest squared disc displacement since the last rebuild; finite: no NaN/inf met.
-  void after_drift(double md2, bool finite) {
+  // defer_nt > 0 (the parallel step, its own barrier): a rebuild due runs rebuild_begin here and
+  // returns true; the caller's defer_nt threads run the rest of it.
+  bool after_drift(double md2, bool finite, int defer_nt = 0) {
     Stopwatch sw;
     if (!finite) throw_nonfinite();
     move_walls();
@@ -333,7 +335,14 @@ struct StepRunner : StepKernels {
       if (I.pack_dirty) refresh_pack();
       M.times_.hooks += sw.seconds();
     }
-    if (I.laws_dirty || I.list_dirty || std::sqrt(md2) + wall_move_since() > 0.5 * M.skin_) rebuild();
+    if (I.laws_dirty || I.list_dirty || std::sqrt(md2) + wall_move_since() > 0.5 * M.skin_) {
+      if (defer_nt > 0) {
+        rebuild_begin(defer_nt);
+        return true;
+      }
+      rebuild();
+    }
+    return false;
   }
   void end_step(double overlap) {
     ++M.steps_;
@@ -381,6 +390,18 @@ struct StepRunner : StepKernels {
     StepTimes& T = M.times_;
     const bool cpu_clock = T.thread_cpu;
     StepBarrier bar(nt);
+    bool rebuild_due = false;  // set on one thread before a barrier, read by all after it
+    auto size_energy = [&] {   // the energy's per-block partial sums, for the current lists
+      if (!I.energy_on) return;
+      std::size_t nbk = 0, nwk = 0;
+      I.for_groups([&](const auto& g) {
+        nbk += (g.pi.size() + kBlock - 1) / kBlock;
+        nwk += (g.wi.size() + kBlock - 1) / kBlock;
+      });
+      I.eblk.resize(3 * nbk);
+      I.wblk.resize(3 * nwk);
+      I.dchunk.assign(static_cast<std::size_t>(nchunks), 0.0);
+    };
 #pragma omp parallel num_threads(nt)
     {
       const int tid = omp_get_thread_num();
@@ -454,23 +475,48 @@ struct StepRunner : StepKernels {
             double m = 0;
             bool f = true;
             for (int t = 0; t < nt; ++t) { m = std::max(m, tmax[t * 8]); f = f && tfin[t * 64]; }
-            after_drift(m, f);
-            if (I.energy_on) {
-              std::size_t nbk = 0, nwk = 0;
-              I.for_groups([&](const auto& g) {
-                nbk += (g.pi.size() + kBlock - 1) / kBlock;
-                nwk += (g.wi.size() + kBlock - 1) / kBlock;
-              });
-              I.eblk.resize(3 * nbk);
-              I.wblk.resize(3 * nwk);
-              I.dchunk.assign(static_cast<std::size_t>(nchunks), 0.0);
-            }
+            const double c0 = clock_now();
+            rebuild_due = after_drift(m, f, own_barrier ? nt : 0);
+            if (rebuild_due) twork[tid * 8 + 4] += clock_now() - c0;  // its rebuild_begin (and the drift's section)
+            else size_energy();
           } catch (...) {
             err = std::current_exception();
             stop = true;
           }
         });
         if (stop) break;
+        if (rebuild_due) {  // the rebuild's search and fill over the threads' disc ranges
+          tw = clock_now();
+          rebuild_search(tid, nt);
+          work(4);
+          barrier_then([&] {
+            const double c0 = clock_now();
+            try {
+              rebuild_place(nt);
+            } catch (...) {
+              err = std::current_exception();
+              stop = true;
+            }
+            twork[tid * 8 + 4] += clock_now() - c0;
+          });
+          if (stop) break;
+          tw = clock_now();
+          rebuild_fill(tid, nt);
+          work(4);
+          barrier_then([&] {
+            const double c0 = clock_now();
+            try {
+              rebuild_end();
+              size_energy();
+            } catch (...) {
+              err = std::current_exception();
+              stop = true;
+            }
+            rebuild_due = false;
+            twork[tid * 8 + 4] += clock_now() - c0;
+          });
+          if (stop) break;
+        }
         if (tid == 0) tp = omp_get_wtime();
         tw = clock_now();
         // pair blocks over all groups, one block index space (fixed blocks: any thread split
@@ -670,7 +716,7 @@ struct StepRunner : StepKernels {
     for (int t = 0; t < nt; ++t) {
       StepTimes::ThreadWork& w = T.work_by_thread[t];
       const double* a = &twork[t * 8];
-      w.kick_drift += a[0]; w.passes += a[1]; w.gather += a[2]; w.finalize += a[3];
+      w.kick_drift += a[0]; w.passes += a[1]; w.gather += a[2]; w.finalize += a[3]; w.rebuild += a[4];
     }
     if (err) std::rethrow_exception(err);
     return done;

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/timer.hpp"
 #include "dem/model_impl.hpp"
 
 namespace ryudo::dem {
@@ -23,12 +24,28 @@ struct StepKernels {
   std::vector<unsigned char> tmp_bytes_;
   int cell_of(double x, double y) const;
   template <class G>
-  void push_pair(G& g, int i, int j, const LawRef& ref, double sh = 0.0);  // sh: periodic image shift
+  bool fill_pair(G& g, std::size_t k, int i, int j, int law_index, double sh);  // sh: periodic image shift
   template <class G>
-  void push_wall(G& g, int i, int wk, const LawRef& ref);
+  bool fill_wall(G& g, std::size_t k, int i, int wk, int law_index);
+  // The neighbour-list rebuild, in phases so that the parallel step's threads share its candidate
+  // search and the filling of the lists (bit-identical lists for any thread count: each thread takes
+  // the discs of its chunk range, and the groups' lists are its candidates in thread order = disc
+  // order). rebuild() runs them in order on the calling thread.
+  //  rebuild_begin      one thread: law table, skin, the carried states, wrap, Morton order and grid
+  //  rebuild_search     thread t of nt: the pair and wall candidates of its discs, into its scratch
+  //  rebuild_place      one thread: each group's lists sized, each thread's offsets in them
+  //  rebuild_fill       thread t of nt: its candidates written in place; its discs' x0 and packed copies
+  //  rebuild_end        one thread: bonds' slots, output arrays, the parallel gather lists, counters
+  // Errors of a search (a material pair without a law) are kept per thread and thrown by place.
   void rebuild();
-  template <class G>
-  void sort_walls(G& g);
+  void rebuild_begin(int nt);  // nt: the threads that run the search and fill
+  void rebuild_search(int t, int nt);
+  void rebuild_place(int nt);
+  void rebuild_fill(int t, int nt);
+  void rebuild_end();
+  std::size_t disc_lo(int t, int nt) const;  // thread t's first disc slot (chunk ranges, as build_split)
+  double rb_rmax_ = 0, rb_skin_ = 0;
+  Stopwatch rb_sw_;  // from rebuild_begin to rebuild_end (StepTimes::rebuild)
   void refresh_pack();
   std::size_t total_pairs() const;
   std::size_t total_walls() const;
