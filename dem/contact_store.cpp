@@ -1,4 +1,4 @@
-// The contact store's carry-over (save_states) and forgetting every contact's history.
+// The contact store's carry-over (save_scan, save_sort, save_copy) and forgetting every contact's history.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -20,14 +20,22 @@
 namespace ryudo::dem {
 
 // The states are large records (688 bytes for the closed-form Iwan): the candidates to carry are
-// sorted as (key, slot) pairs and each record is copied once, into its sorted place (keys are
-// unique, so this is the order std::sort of the records gave).
-void StepKernels::save_states() {
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> order;  // key, candidate index (flip in the top bit)
-  constexpr std::uint32_t kFlip = 1u << 31;
-  I.for_groups([&](auto& g) {
+// listed as (key, slot) pairs, sorted, and each record is copied once, into its sorted place (keys are
+// unique, so this is the order std::sort of the records gave). In three phases so that the parallel
+// step's threads share the scan and the copies (rebuild's phases): save_scan(t, nt) lists thread t's
+// share of each group's pairs, save_sort (one thread) sorts each group's list and carries the wall
+// contacts (few), save_copy(t, nt) copies thread t's share of the sorted records.
+namespace {
+constexpr std::uint32_t kFlip = 1u << 31;  // the candidate's i has the larger id
+}
+
+void StepKernels::save_scan(int t, int nt) {
+  I.for_groups_indexed([&](int k, auto& g) {
+    auto& order = I.rb_order[static_cast<std::size_t>(t) * kLawKinds + k];
     order.clear();
-    for (std::size_t p = 0; p < g.pi.size(); ++p) {
+    const std::size_t np = g.pi.size();
+    const std::size_t lo = np * t / nt, hi = np * (t + 1) / nt;
+    for (std::size_t p = lo; p < hi; ++p) {
       const double mr = g.rolling ? g.mr[p] : 0.0;
       if (!g.st[p].active() && g.fb0[p] == 0.0 && mr == 0.0) continue;
       int a = M.id_[g.pi[p]], b = M.id_[g.pj[p]];
@@ -35,33 +43,52 @@ void StepKernels::save_states() {
       if (flip) std::swap(a, b);
       order.push_back({key_of(a, b), static_cast<std::uint32_t>(p) | (flip ? kFlip : 0u)});
     }
+  });
+}
+
+void StepKernels::save_sort(int nt) {
+  I.for_groups_indexed([&](int k, auto& g) {
+    auto& order = I.rb_order[static_cast<std::size_t>(k)];  // thread 0's list takes the others'
+    for (int t = 1; t < nt; ++t) {
+      const auto& o = I.rb_order[static_cast<std::size_t>(t) * kLawKinds + k];
+      order.insert(order.end(), o.begin(), o.end());
+    }
     std::sort(order.begin(), order.end(), [](const auto& u, const auto& v) { return u.first < v.first; });
     g.saved.resize(order.size());
-    for (std::size_t k = 0; k < order.size(); ++k) {
-      const std::size_t p = order[k].second & ~kFlip;
-      const bool flip = (order[k].second & kFlip) != 0;
-      const double mr = g.rolling ? g.mr[p] : 0.0;
-      auto& sv = g.saved[k];
-      sv.key = order[k].first;
-      sv.st = flip ? g.st[p].flipped() : g.st[p];
-      sv.fb0 = g.fb0[p];
-      sv.mr = flip ? -mr : mr;
-    }
-    order.clear();
+    auto& wo = I.carry_order;
+    wo.clear();
     for (std::size_t p = 0; p < g.wi.size(); ++p) {
       const double mr = g.rolling ? g.wmr[p] : 0.0;
       if (!g.wst[p].active() && g.wfb0[p] == 0.0 && mr == 0.0) continue;
-      order.push_back({key_of(M.id_[g.wi[p]], g.ww[p]), static_cast<std::uint32_t>(p)});
+      wo.push_back({key_of(M.id_[g.wi[p]], g.ww[p]), static_cast<std::uint32_t>(p)});
     }
-    std::sort(order.begin(), order.end(), [](const auto& u, const auto& v) { return u.first < v.first; });
-    g.wsaved.resize(order.size());
-    for (std::size_t k = 0; k < order.size(); ++k) {
-      const std::size_t p = order[k].second;
-      auto& sv = g.wsaved[k];
-      sv.key = order[k].first;
+    std::sort(wo.begin(), wo.end(), [](const auto& u, const auto& v) { return u.first < v.first; });
+    g.wsaved.resize(wo.size());
+    for (std::size_t q = 0; q < wo.size(); ++q) {
+      const std::size_t p = wo[q].second;
+      auto& sv = g.wsaved[q];
+      sv.key = wo[q].first;
       sv.st = g.wst[p];
       sv.fb0 = g.wfb0[p];
       sv.mr = g.rolling ? g.wmr[p] : 0.0;
+    }
+  });
+}
+
+void StepKernels::save_copy(int t, int nt) {
+  I.for_groups_indexed([&](int k, auto& g) {
+    const auto& order = I.rb_order[static_cast<std::size_t>(k)];
+    const std::size_t nk = order.size();
+    const std::size_t lo = nk * t / nt, hi = nk * (t + 1) / nt;
+    for (std::size_t q = lo; q < hi; ++q) {
+      const std::size_t p = order[q].second & ~kFlip;
+      const bool flip = (order[q].second & kFlip) != 0;
+      const double mr = g.rolling ? g.mr[p] : 0.0;
+      auto& sv = g.saved[q];
+      sv.key = order[q].first;
+      sv.st = flip ? g.st[p].flipped() : g.st[p];
+      sv.fb0 = g.fb0[p];
+      sv.mr = flip ? -mr : mr;
     }
   });
 }

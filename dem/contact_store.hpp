@@ -1,7 +1,7 @@
 #pragma once
 // The contact store: every candidate pair (and disc-wall candidate) of a group, its coefficients
 // and committed state; at a neighbour-list rebuild the touching contacts' states, F_b0 and rolling
-// moments are saved by stable ids (save_states) and carried into the new list (fill_pair,
+// moments are saved by stable ids (save_scan, save_sort, save_copy) and carried into the new list (fill_pair,
 // fill_wall: flipped when i and j swap). Not a public header.
 #include <algorithm>
 #include <cstddef>

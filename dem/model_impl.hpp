@@ -205,6 +205,10 @@ struct Model::Impl {
   std::vector<std::uint8_t> rb_rolling;
   std::vector<std::exception_ptr> rb_err;
   std::vector<double> rb_wall_box;  // per wall: x0, x1, y0, y1 widened by R_max + skin
+  // the carry-over's (key, candidate index | flip) lists by [thread * kLawKinds + law kind]
+  // (StepKernels::save_scan; save_sort merges each group's into thread 0's entry and sorts it)
+  std::vector<std::vector<std::pair<std::uint64_t, std::uint32_t>>> rb_order;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> carry_order;  // save_sort's scratch (walls)
   std::vector<DiscPack> pack;
   std::vector<Vec2> wall_disp_since;  // per group, since the last rebuild
   double per_x0 = 0, per_L = 0;       // periodic boundary in x: [per_x0, per_x0 + per_L), per_L = 0: off

@@ -87,6 +87,10 @@ int StepKernels::cell_of(double x, double y) const {
 
 void StepKernels::rebuild() {
   rebuild_begin(1);
+  save_scan(0, 1);
+  save_sort(1);
+  save_copy(0, 1);
+  rebuild_grid();
   rebuild_search(0, 1);
   rebuild_place(1);
   rebuild_fill(0, 1);
@@ -104,6 +108,7 @@ void StepKernels::rebuild_begin(int nt) {
   I.rb_pairs.resize(static_cast<std::size_t>(nt) * kLawKinds);
   I.rb_walls.resize(static_cast<std::size_t>(nt) * kLawKinds);
   I.rb_err.assign(static_cast<std::size_t>(nt), nullptr);
+  I.rb_order.resize(static_cast<std::size_t>(nt) * kLawKinds);
   if (I.laws_dirty) build_law_table();
   const std::size_t n = M.x_.size();
   double rmax = 0, rmin = kInf;
@@ -112,7 +117,11 @@ void StepKernels::rebuild_begin(int nt) {
   rb_rmax_ = rmax;
   rb_skin_ = M.skin_;
   if (I.shaking) per_disc_ratio(I.disc_ru);
-  save_states();
+}
+
+void StepKernels::rebuild_grid() {
+  const std::size_t n = M.x_.size();
+  const double rmax = rb_rmax_;
   const bool per = I.per_L > 0;
   if (per)  // discs that left [x0, x0 + L) re-enter at the other side
     for (std::size_t s = 0; s < n; ++s) {
@@ -220,7 +229,7 @@ void StepKernels::rebuild_place(int nt) {
       wo[t + 1] = wo[t] + I.rb_walls[static_cast<std::size_t>(t) * kLawKinds + k].size();
     }
     // sized in place (the previous contents are overwritten by fill; the states to carry were copied
-    // by save_states): only a list that grows value-initializes its new entries
+    // by save_copy): only a list that grows value-initializes its new entries
     const std::size_t np = po[nt], nw = wo[nt];
     g.pi.resize(np); g.pj.resize(np); g.coef.resize(np); g.st.resize(np); g.fn.resize(np); g.ft.resize(np);
     g.fb0.resize(np); g.rkr.resize(np); g.rcap.resize(np); g.mr.resize(np);

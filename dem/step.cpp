@@ -485,7 +485,29 @@ struct StepRunner : StepKernels {
           }
         });
         if (stop) break;
-        if (rebuild_due) {  // the rebuild's search and fill over the threads' disc ranges
+        if (rebuild_due) {  // the rebuild's scan, copies, search and fill over the threads
+          tw = clock_now();
+          save_scan(tid, nt);
+          work(4);
+          barrier_then([&] {
+            const double c0 = clock_now();
+            save_sort(nt);
+            twork[tid * 8 + 4] += clock_now() - c0;
+          });
+          tw = clock_now();
+          save_copy(tid, nt);
+          work(4);
+          barrier_then([&] {
+            const double c0 = clock_now();
+            try {
+              rebuild_grid();
+            } catch (...) {
+              err = std::current_exception();
+              stop = true;
+            }
+            twork[tid * 8 + 4] += clock_now() - c0;
+          });
+          if (stop) break;
           tw = clock_now();
           rebuild_search(tid, nt);
           work(4);

@@ -18,7 +18,10 @@ struct StepKernels {
   StepKernels(Model& m, Model::Impl& i) : M(m), I(i) {}
   void build_law_table();
   LawRef law(int a, int b) const;
-  void save_states();
+  // the states to carry across a rebuild (contact_store.cpp)
+  void save_scan(int t, int nt);
+  void save_sort(int nt);
+  void save_copy(int t, int nt);
   void reorder_and_grid(double cell);
   struct Grid { double x0, y0, h; int nx, ny; double hx; } grid_{};  // hx: cell width in x (h unless periodic)
   std::vector<unsigned char> tmp_bytes_;
@@ -31,7 +34,9 @@ struct StepKernels {
   // search and the filling of the lists (bit-identical lists for any thread count: each thread takes
   // the discs of its chunk range, and the groups' lists are its candidates in thread order = disc
   // order). rebuild() runs them in order on the calling thread.
-  //  rebuild_begin      one thread: law table, skin, the carried states, wrap, Morton order and grid
+  //  rebuild_begin      one thread: law table, skin, the per-disc pore-pressure ratio
+  //  save_scan, save_sort, save_copy: the states to carry (thread t of nt, one thread, thread t)
+  //  rebuild_grid       one thread: wrap, Morton order and grid
   //  rebuild_search     thread t of nt: the pair and wall candidates of its discs, into its scratch
   //  rebuild_place      one thread: each group's lists sized, each thread's offsets in them
   //  rebuild_fill       thread t of nt: its candidates written in place; its discs' x0 and packed copies
@@ -39,6 +44,7 @@ struct StepKernels {
   // Errors of a search (a material pair without a law) are kept per thread and thrown by place.
   void rebuild();
   void rebuild_begin(int nt);  // nt: the threads that run the search and fill
+  void rebuild_grid();
   void rebuild_search(int t, int nt);
   void rebuild_place(int nt);
   void rebuild_fill(int t, int nt);
