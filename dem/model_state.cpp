@@ -210,6 +210,14 @@ void get_group(In& in, G& g, std::size_t ndisc, std::size_t nwall) {
     return true;
   };
   if (!sorted(g.saved) || !sorted(g.wsaved)) in.fail("the carried contact states are not in key order");
+  // Headroom (a quarter) in every list and in the carried states: read back, each holds exactly its
+  // contents, so the next rebuild whose lists grow would reallocate and copy them (the 688-B states:
+  // ~19 MB for the damaged section, 30-50 ms CPU in one rebuild, measured) and fault in the new
+  // pages; a run that never stopped had grown them long before. Capacity only: no value changes.
+  auto room = [](auto&... v) { (v.reserve(v.size() + v.size() / 4), ...); };
+  room(g.pi, g.pj, g.coef, g.st, g.fn, g.ft, g.fb0, g.rkr, g.rcap, g.mr);
+  room(g.wi, g.ww, g.wcoef, g.wst, g.wfn, g.wft, g.wfb0, g.wrkr, g.wrcap, g.wmr);
+  room(g.saved, g.wsaved);
 }
 
 template <class T>
