@@ -449,6 +449,25 @@ struct StepRunner : StepKernels {
         twork[tid * 8 + k] += t - tw;
         tw = t;
       };
+      // the rebuild's phases: this thread's share (timed as its rebuild work), and a one-thread section
+      // after a barrier (likewise, on the thread that runs it; an error stops the region)
+      auto share = [&](auto&& f) {
+        tw = clock_now();
+        f();
+        work(4);
+      };
+      auto section = [&](auto&& f) {
+        barrier_then([&] {
+          const double c0 = clock_now();
+          try {
+            f();
+          } catch (...) {
+            err = std::current_exception();
+            stop = true;
+          }
+          twork[tid * 8 + 4] += clock_now() - c0;
+        });
+      };
       for (long step = 0; step < nsteps; ++step) {
         double md = 0;
         bool fin = true;
@@ -486,56 +505,20 @@ struct StepRunner : StepKernels {
         });
         if (stop) break;
         if (rebuild_due) {  // the rebuild's scan, copies, search and fill over the threads
-          tw = clock_now();
-          save_scan(tid, nt);
-          work(4);
-          barrier_then([&] {
-            const double c0 = clock_now();
-            save_sort(nt);
-            twork[tid * 8 + 4] += clock_now() - c0;
-          });
-          tw = clock_now();
-          save_copy(tid, nt);
-          work(4);
-          barrier_then([&] {
-            const double c0 = clock_now();
-            try {
-              rebuild_grid();
-            } catch (...) {
-              err = std::current_exception();
-              stop = true;
-            }
-            twork[tid * 8 + 4] += clock_now() - c0;
-          });
+          share([&] { save_scan(tid, nt); });
+          section([&] { save_sort(nt); });
           if (stop) break;
-          tw = clock_now();
-          rebuild_search(tid, nt);
-          work(4);
-          barrier_then([&] {
-            const double c0 = clock_now();
-            try {
-              rebuild_place(nt);
-            } catch (...) {
-              err = std::current_exception();
-              stop = true;
-            }
-            twork[tid * 8 + 4] += clock_now() - c0;
-          });
+          share([&] { save_copy(tid, nt); });
+          section([&] { rebuild_grid(); });
           if (stop) break;
-          tw = clock_now();
-          rebuild_fill(tid, nt);
-          work(4);
-          barrier_then([&] {
-            const double c0 = clock_now();
-            try {
-              rebuild_end();
-              size_energy();
-            } catch (...) {
-              err = std::current_exception();
-              stop = true;
-            }
+          share([&] { rebuild_search(tid, nt); });
+          section([&] { rebuild_place(nt); });
+          if (stop) break;
+          share([&] { rebuild_fill(tid, nt); });
+          section([&] {
             rebuild_due = false;
-            twork[tid * 8 + 4] += clock_now() - c0;
+            rebuild_end();
+            size_energy();
           });
           if (stop) break;
         }
