@@ -105,10 +105,13 @@ std::size_t StepKernels::disc_lo(int t, int nt) const {
 
 void StepKernels::rebuild_begin(int nt) {
   rb_sw_.reset();
-  I.rb_pairs.resize(static_cast<std::size_t>(nt) * kLawKinds);
-  I.rb_walls.resize(static_cast<std::size_t>(nt) * kLawKinds);
+  // per-thread scratch: grown, never shrunk (a one-thread rebuild between parallel ones keeps the
+  // other threads' capacity); entries [t * kLawKinds + k] for t < nt are the ones used
+  const std::size_t ns = static_cast<std::size_t>(nt) * kLawKinds;
+  if (I.rb_pairs.size() < ns) I.rb_pairs.resize(ns);
+  if (I.rb_walls.size() < ns) I.rb_walls.resize(ns);
+  if (I.rb_order.size() < ns) I.rb_order.resize(ns);
   I.rb_err.assign(static_cast<std::size_t>(nt), nullptr);
-  I.rb_order.resize(static_cast<std::size_t>(nt) * kLawKinds);
   if (I.laws_dirty) build_law_table();
   const std::size_t n = M.x_.size();
   double rmax = 0, rmin = kInf;
