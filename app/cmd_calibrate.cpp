@@ -57,7 +57,7 @@ struct Opts {
   std::string seed_cache;       // --case: the α stage's per-seed result cache (default <out>/calibrate/seed_cache)
   bool no_column_cache = false; // --case: prepare every seed's column for every α (default: once per seed, <seed cache>/columns)
   // --case α stage: the cut element's consolidation (docs/effective-stress.md §10.13): drained (u ≡ 0, then F_b0 stored again),
-  // so the specimen before the first cycle is the same for every α tried; undrained: as before 2026-12-24 13:20
+  // so the specimen before the first cycle is the same for every α tried; undrained: the sand law on while consolidating
   std::string cut_consolidation = "drained";
 };
 Opts o;
