@@ -10,6 +10,30 @@
 
 using namespace ryudo::verification::ground;
 
+namespace {
+// The base velocity vb and the absolute velocity vm of a mass on a spring–dashpot (ω0, ζ) over a base
+// driven by the acceleration record a (step dt; semi-implicit Euler on 20 substeps a step).
+void oscillator_response(const std::vector<double>& a, double dt, double w0, double zeta, std::vector<double>& vb,
+                         std::vector<double>& vm) {
+  vb.assign(a.size(), 0.0);
+  vm.assign(a.size(), 0.0);
+  double v = 0, x = 0, xb = 0, vbase = 0;
+  const int sub = 20;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    for (int s = 0; s < sub; ++s) {
+      const double h = dt / sub;
+      vbase += a[i] * h;
+      xb += vbase * h;
+      const double acc = -w0 * w0 * (x - xb) - 2 * zeta * w0 * (v - vbase);
+      v += acc * h;
+      x += v * h;
+    }
+    vb[i] = vbase;
+    vm[i] = v;
+  }
+}
+}  // namespace
+
 TEST_CASE("shear beam: uniform G gives f_n = (2n − 1) Vs/4H; G ∝ depth gives j_0,n/(4π) √(G_H/ρ)/H") {
   const double H = 9.0, rho = 1937.0, G = 58.83e6;
   const int ne = 400;
@@ -29,22 +53,8 @@ TEST_CASE("shear beam: uniform G gives f_n = (2n − 1) Vs/4H; G ∝ depth gives
 TEST_CASE("transfer function of a base-excited oscillator peaks at its natural frequency") {
   const double dt = 0.002, T = 120.0, f0 = 3.7, zeta = 0.03, w0 = 2 * 3.14159265358979323846 * f0;
   const auto a = broadband_motion(0.5, 20.0, 0.05, dt, T, 7);
-  // base velocity and the absolute velocity of a mass on a spring–dashpot over the base (semi-implicit Euler, fine step)
-  std::vector<double> vb(a.size()), vm(a.size());
-  double v = 0, x = 0, xb = 0, vbase = 0;
-  const int sub = 20;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    for (int s = 0; s < sub; ++s) {
-      const double h = dt / sub;
-      vbase += a[i] * h;
-      xb += vbase * h;
-      const double acc = -w0 * w0 * (x - xb) - 2 * zeta * w0 * (v - vbase);
-      v += acc * h;
-      x += v * h;
-    }
-    vb[i] = vbase;
-    vm[i] = v;
-  }
+  std::vector<double> vb, vm;
+  oscillator_response(a, dt, w0, zeta, vb, vm);
   const auto sp = transfer_function(vb, vm, dt, 8.0);
   CHECK(sp.segments >= 20);
   CHECK(sp.df == Approx(1.0 / (4096 * dt)));
@@ -63,21 +73,8 @@ TEST_CASE("transfer_at gives the complex transfer of a base-excited oscillator a
   // H(r) = (1 + 2iζr)/(1 − r² + 2iζr), r = f/f0 (amplitude and phase: the mode shape of verify ground's column uses both)
   const double dt = 0.002, T = 120.0, f0 = 3.7, zeta = 0.03, w0 = 2 * 3.14159265358979323846 * f0;
   const auto a = broadband_motion(0.5, 20.0, 0.05, dt, T, 7);
-  std::vector<double> vb(a.size()), vm(a.size());
-  double v = 0, x = 0, xb = 0, vbase = 0;
-  const int sub = 20;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    for (int s = 0; s < sub; ++s) {
-      const double h = dt / sub;
-      vbase += a[i] * h;
-      xb += vbase * h;
-      const double acc = -w0 * w0 * (x - xb) - 2 * zeta * w0 * (v - vbase);
-      v += acc * h;
-      x += v * h;
-    }
-    vb[i] = vbase;
-    vm[i] = v;
-  }
+  std::vector<double> vb, vm;
+  oscillator_response(a, dt, w0, zeta, vb, vm);
   for (double f : {1.5, 2.345, 5.9}) {
     const std::complex<double> r(f / f0, 0.0), i2z(0.0, 2 * zeta * f / f0);
     const std::complex<double> Hx = (1.0 + i2z) / (1.0 - r * r + i2z);

@@ -13,6 +13,7 @@
 
 #include "core/error.hpp"
 #include "coupling/simple_shear.hpp"
+#include "tests/iwan/specimen_refusal.hpp"
 
 using namespace ryudo;
 using namespace ryudo::coupling;
@@ -42,14 +43,6 @@ SimpleShearSpec no2(double sigma_v, const std::string& prep) {
   s.material.sigma_ini = 134.1e3;
   return s;
 }
-bool refused(const SimpleShearSpec& s, const std::string& key) {
-  try {
-    build_specimen(s);
-  } catch (const InputError& e) {
-    return std::string(e.what()).find(key) != std::string::npos;
-  }
-  return false;
-}
 }  // namespace
 
 TEST_CASE("a specimen cut from a settled column holds sigma'v at mid-height through small cycles") {
@@ -77,13 +70,13 @@ TEST_CASE("a specimen cut from a settled column holds sigma'v at mid-height thro
 TEST_CASE("the column preparation refuses what it cannot build, naming the key") {
   auto s = no2(49.63e3, "column");
   s.preparation = "settle";
-  CHECK(refused(s, "specimen.preparation"));
+  CHECK(ryudo::test::specimen_refused(s, "specimen.preparation"));
   s = no2(49.63e3, "column");
   s.periodic = false;
-  CHECK(refused(s, "specimen.periodic_x"));
+  CHECK(ryudo::test::specimen_refused(s, "specimen.periodic_x"));
   s = no2(5e3, "column");  // below the 6 m specimen's own weight at mid-height
-  CHECK(refused(s, "specimen.sigma_v_Pa"));
+  CHECK(ryudo::test::specimen_refused(s, "specimen.sigma_v_Pa"));
   s = no2(49.63e3, "column");
   s.consolidation_gravity = 2.0;
-  CHECK(refused(s, "specimen.consolidation_gravity_m_per_s2"));
+  CHECK(ryudo::test::specimen_refused(s, "specimen.consolidation_gravity_m_per_s2"));
 }

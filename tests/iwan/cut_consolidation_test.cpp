@@ -14,6 +14,7 @@
 
 #include "core/error.hpp"
 #include "coupling/simple_shear.hpp"
+#include "tests/iwan/specimen_refusal.hpp"
 #include "io/specimen.hpp"
 #include "verification/element/case_element.hpp"
 
@@ -32,14 +33,6 @@ SimpleShearSpec no2_sand(std::uint64_t seed, double alpha = 0.25) {
   SimpleShearCase c = verification::element::case_cyclic_element(lm, em, "cut_consolidation_test", 12.0, set, alpha, 2.0, 1);
   c.spec.seed = seed;
   return c.spec;
-}
-bool refused(const SimpleShearSpec& s, const std::string& key) {
-  try {
-    build_specimen(s);
-  } catch (const InputError& e) {
-    return std::string(e.what()).find(key) != std::string::npos;
-  }
-  return false;
 }
 }  // namespace
 
@@ -97,8 +90,8 @@ TEST_CASE("the prepared column's key: the old text for the random placement, ano
 TEST_CASE("bad cut_consolidation and pack_placement values are refused naming the key") {
   SimpleShearSpec s = no2_sand(1);
   s.cut_consolidation = "partly";
-  CHECK(refused(s, "specimen.cut_consolidation"));
+  CHECK(ryudo::test::specimen_refused(s, "specimen.cut_consolidation"));
   s = no2_sand(1);
   s.pack_placement = "grid";
-  CHECK(refused(s, "specimen.pack_placement"));
+  CHECK(ryudo::test::specimen_refused(s, "specimen.pack_placement"));
 }
