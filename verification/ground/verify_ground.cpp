@@ -417,6 +417,7 @@ SurchargeResult run_surcharge(const Layer& L, double W, int seed, const std::fil
     myb[b] += m.mass()[s] * m.y()[s];
   }
   std::vector<std::vector<double>> vband(nmb);
+  std::vector<double> pb(nmb, 0.0);  // each sample's band momenta (reused: no allocation in the time loop)
   // the shake: the base layer (and the base wall, group 0) follows the base velocity, the integral of the broadband motion
   const double f_hi = L.surcharge_f_hi, dtm = 0.0025;
   const auto acc = broadband_motion(L.f_lo, f_hi, L.rms, dtm, L.surcharge_duration, 1);
@@ -445,7 +446,7 @@ SurchargeResult run_surcharge(const Layer& L, double W, int seed, const std::fil
       vout.push_back(b);
       vrel2 += (b - v) * (b - v);
       ++nrel;
-      std::vector<double> pb(nmb, 0.0);
+      std::fill(pb.begin(), pb.end(), 0.0);
       for (std::size_t s = 0; s < m.size(); ++s) {
         const int id = m.id(s);
         if (id < 0 || static_cast<std::size_t>(id) >= band_of.size()) continue;
