@@ -83,7 +83,7 @@ Cost estimate(const Sweep& sw, const SweepRow& r) {
   const double rate = ryudo::io::kContactUpdatesPerS;
   Cost c;
   const double shake = sw.t_end > 0 ? std::min(sw.t_end, plan.shake_duration) : plan.shake_duration;
-  c.shake_s = shake / plan.dt * plan.est_contacts / rate;
+  c.shake_s = shake / plan.dt_shake * plan.est_contacts / rate;
   c.settle_s = plan.settle_t_max / plan.dt * plan.est_contacts / rate;
   c.memory = plan.est_memory_bytes;
   c.discs = plan.est_discs;

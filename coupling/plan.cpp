@@ -40,6 +40,12 @@ int GroundPlan::uncalibrated() const {
 }
 
 namespace {
+
+// The largest F^n/(σ_ini d_c) among a settled section's contacts, i.e. the Iwan stiffness S κ G / d_c at the force chains
+// over κ G: 4.8–5.1 measured on the damaged Yodo-gawa section on cases/yodogawa_damaged/ground.toml (seeds 1–3: Iwan
+// shear stiffness max 3.13e9 / 3.28e9 / 3.19e9 N/m in run.log against No.5's κ G = 6.47e8 N/m, the stiffest layer). An
+// estimate for `ryudo info`, the run limits and the sweep's cost; the run sets its dt from the contacts themselves.
+constexpr double kForceChainFactor = 5.0;
 // ground.file: read (or taken from the checkpoint) and applied to the material specs
 GroundPlan read_ground(const io::CaseFile& cs, const io::RunSpecs& rs, const RunInputs* carried,
                        std::vector<io::MaterialSpec>& specs) {
@@ -132,6 +138,10 @@ MaterialPlan plan_material(const Plan& p, const io::CaseFile& cs, const io::Mate
   m.est_discs = m.region ? m.region->area() * (1 - m.porosity) / (M_PI * er2) : 0.0;
   const double rho_d = m.density_bulk / (1 - m.porosity);
   m.m_min = rho_d * M_PI * a * a;
+  if (m.law.rfind("iwan_", 0) == 0 && spec.G) {
+    const double kG = spec.contact_G_factor.value_or(1.0) * *spec.G;
+    m.k_es_ref = m.law == "iwan_clay" && spec.clay_area == "paper" ? kG / (2.0 * a) : kG;
+  }
   return m;
 }
 
@@ -169,6 +179,12 @@ void plan_time(Plan& p, const io::CaseFile& cs, const RunInputs* carried) {
   if (p.specs.run.dt_s && p.dt > p.dt_crit)
     cs.fail("run.dt_s", fmt::format("dt = {:.4g} s exceeds dt_crit = √(m_min/k_max) = {:.4g} s (unstable)", p.dt, p.dt_crit),
             fmt::format("dt ≤ {:.4g} s, or leave it out for the automatic {:.4g} s", p.dt_crit, p.dt_safety * p.dt_crit));
+  // the effective-stress stages: the Iwan stiffness at the force chains (Plan::dt_shake)
+  double k_es = 0;
+  for (const auto& m : p.materials)
+    if (m.region) k_es = std::max(k_es, m.k_es_ref);
+  p.k_es_est = kForceChainFactor * k_es;
+  p.dt_shake = p.specs.run.dt_s || !(p.k_es_est > p.kmax) ? p.dt : p.dt_safety * std::sqrt(p.m_min / p.k_es_est);
   p.settle_t_max = p.specs.stages.settle.t_max_s;
   p.shake_duration = p.specs.stages.shake.duration_s ? *p.specs.stages.shake.duration_s
                      : p.specs.motion.kind == "file" ? p.specs.motion.record.window_s : 10.0;
@@ -192,7 +208,7 @@ void plan_size(Plan& p, const io::CaseFile& cs) {
     throw InputError(cs.path().string(), "", fmt::format("the case needs about {:.1f} GiB, more than 80 % of this machine's {:.1f} GiB",
                                                           p.est_memory_bytes / 1073741824.0, phys / 1073741824.0),
                      "a smaller model (larger radii or a smaller section)");
-  io::check_run_limits(cs, {p.est_discs, p.est_contacts, p.dt, p.shake_duration, p.settle_t_max});  // io/run_limits.hpp
+  io::check_run_limits(cs, {p.est_discs, p.est_contacts, p.dt_shake, p.shake_duration, p.settle_t_max});  // io/run_limits.hpp
 }
 }  // namespace
 
@@ -234,16 +250,20 @@ std::string Plan::summary() const {
   s += fmt::format("discs ≈ {:.0f}, contacts ≈ {:.0f}\n", est_discs, est_contacts);
   s += fmt::format("dt = {:.4g} s, dt_crit = {:.4g} s, dt/dt_crit = {:.3f} (k_max {:.4g} N/m, m_min {:.4g} kg/m)\n", dt,
                    dt_crit, dt / dt_crit, kmax, m_min);
+  if (dt_shake != dt)
+    s += fmt::format("dt once the Iwan laws are on ≈ {:.4g} s (estimate: the contacts' Iwan shear stiffness S κ G / d_c reaches "
+                     "≈ {:.4g} N/m at the force chains, {:g} × the stiffest layer's κ G; the run prints its own)\n",
+                     dt_shake, k_es_est, kForceChainFactor);
   if (!motion_description.empty()) s += "motion: " + motion_description + "\n";
   s += fmt::format("water table: {}\n", water_table.empty() ? std::string("none (dry)")
                                                             : fmt::format("{} point(s)", water_table.size()));
-  const double steps = (settle_t_max + shake_duration) / dt;
-  s += fmt::format("steps: shake {:.0f} (+ settle ≤ {:.0f}); memory ≈ {:.0f} MiB\n", shake_duration / dt,
+  const double steps = settle_t_max / dt + shake_duration / dt_shake;
+  s += fmt::format("steps: shake {:.0f} (+ settle ≤ {:.0f}); memory ≈ {:.0f} MiB\n", shake_duration / dt_shake,
                    settle_t_max / dt, est_memory_bytes / 1048576.0);
   // run-time estimate: the measured single-core rate of the DEM loop (io/run_limits.hpp)
   const double rate = io::kContactUpdatesPerS;
   s += fmt::format("run time ≈ {:.0f} s (shake) to {:.0f} s (with a full settle) at ~{:.0e} contact updates/s\n",
-                   shake_duration / dt * est_contacts / rate, steps * est_contacts / rate, rate);
+                   shake_duration / dt_shake * est_contacts / rate, steps * est_contacts / rate, rate);
   return s;
 }
 

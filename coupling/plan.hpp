@@ -27,6 +27,9 @@ struct MaterialPlan {
   long priority = 0;
   double est_discs = 0;     // area (1 − n) / (π E[R²])
   double m_min = 0;         // lightest disc (kg per m), ρ_d π R_min²
+  // law = iwan_*: the Iwan shear's first-branch stiffness S κ G / d_c of a contact carrying F^n = σ_ini d_c,
+  // i.e. κ G (N/m); with clay_area = "paper" (S = 1 m) κ G / d_c at the smallest d_c = 2 r_lo R̄. 0 otherwise.
+  double k_es_ref = 0;
 };
 
 // The files a run reads besides its case (the geometry, a file motion) as the run first read them,
@@ -63,6 +66,12 @@ struct Plan {
   double gravity = 9.81;
   double est_discs = 0;
   double kmax = 0, m_min = 0, dt_crit = 0, dt = 0, dt_safety = 0.2;
+  // The effective-stress stages' time step, estimated: once settled, Model::critical_dt() adds every
+  // touching contact's Iwan stiffness S κ G / d_c (S = F^n/σ_ini), which on calibrated ground (κ > 1)
+  // can exceed K_n; the estimate takes kForceChainFactor × the largest k_es_ref. = dt when no material
+  // is an iwan_* law, or the Iwan term stays below k_max, or run.dt_s is given (the run refuses it then
+  // if it is above the shaking dt_crit).
+  double dt_shake = 0, k_es_est = 0;
   double shake_duration = 0, settle_t_max = 0;
   double est_contacts = 0, est_memory_bytes = 0;
   std::string motion_description;  // a file motion, read and processed while planning
