@@ -53,9 +53,10 @@ LawParams make_iwan_typed(const std::string& name, const EsLawInput& in, const s
   pp.shear_cap = in.shear_cap;
   pp.contact_area = opt(in.contact_area, "contact_area", {"initial", "current"}) == "current" ? ContactArea::current
                                                                                               : ContactArea::initial;
-  pp.shear_update = opt(in.shear_update, "shear_update", {"total", "incremental"}) == "incremental"
-                        ? ShearUpdate::incremental
-                        : ShearUpdate::total;
+  {
+    const std::string su = opt(in.shear_update, "shear_update", {"total", "incremental", "potential"});
+    pp.shear_update = su == "incremental" ? ShearUpdate::incremental : su == "potential" ? ShearUpdate::potential : ShearUpdate::total;
+  }
   pp.ee_nonnegative = opt(in.eq10_energy, "eq10_energy", {"relative", "nonnegative"}) == "nonnegative";
   const double tau_max = get(in.tau_max, "tau_max_Pa", true, 0);
   require(pp.G0 > 0, where, "G_Pa", pp.G0, "a shear modulus > 0 Pa");

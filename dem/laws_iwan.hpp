@@ -71,7 +71,8 @@ struct EffectiveStressLaw {
   // dc: strain length (m). Outputs as LinearLaw::eval. Returns the u/sigma_ini of the contact.
   // The pieces of eval() that the staged committing pass (kernels.hpp) calls one at a time for a
   // contact on its fast path (staged(): shaking, with a valid effective-stress state).
-  static bool staged(const Coef& c, const State& s) { return c.shaking && s.mode != 0; }
+  // shear_update = potential (pore.form ≠ 0) takes eval(): its normal force has the term ∂Ψ/∂δ_n.
+  static bool staged(const Coef& c, const State& s) { return c.shaking && s.mode != 0 && s.es.pore.form == 0; }
   static double normal_force(const Coef& c, double delta) {
     const double f = c.kn * delta;
     return f > 0.0 ? f : 0.0;
@@ -103,6 +104,25 @@ struct EffectiveStressLaw {
     }
     const double tx = -ny, ty = nx;
     const double dgamma = shear_strain_increment(nx, ny, vtx, vty, dt, dc);
+    if (P.es.pore.shear_update == contact::ShearUpdate::potential) {
+      // the tangential energy Ψ = S r d_c E depends on δ_n through S = F^n/σ_ini: the normal force takes ∂Ψ/∂δ_n
+      // (docs/effective-stress.md §10.15), from the state after the step; no tension
+      typename Shear::State fresh;
+      const typename Shear::State* from = &s.es;
+      if (s.mode == 0) {
+        fresh = Shear::formed(P.es, f, c.ru_mean, P.es.pore.sigma_ini);
+        from = &fresh;
+      }
+      const typename Shear::Result R = Shear::step(P.es, *from, {dgamma, f, dc}, dt);
+      if (commit) {
+        if (s.mode == 0) s.es = fresh;
+        Shear::commit(s.es, R.trial);
+        s.mode = 1;
+      }
+      const double fnt = f + Shear::normal_term(P.es, R.trial.pore, R.trial.iwan, c.kn, dc);
+      fn = fnt > 0.0 ? fnt : 0.0; ftx = -R.Fs * tx; fty = -R.Fs * ty;
+      return;
+    }
     if (s.mode == 0) {
       // formed while shaking: F_b0 = F^n now, u from the discs' mean ratio, virgin Iwan
       typename Shear::State fresh = Shear::formed(P.es, f, c.ru_mean, P.es.pore.sigma_ini);

@@ -40,14 +40,16 @@ enum class ClayArea { tributary, paper };                // clay_area = "tributa
 enum class NewContactRule { inherit, virgin };           // new_contact = "inherit" | "virgin"
 enum class InitialShear { static_shear, virgin };        // initial_shear = "static" | "virgin"
 enum class ContactArea { initial, current };             // contact_area = "initial" | "current"
-enum class ShearUpdate { total, incremental };           // shear_update = "total" | "incremental"
+enum class ShearUpdate { total, incremental, potential };  // shear_update = "total" | "incremental" | "potential"
 
 inline const char* to_string(PoreLaw v) { return v == PoreLaw::sand ? "sand" : v == PoreLaw::clay ? "clay" : "dry"; }
 inline const char* to_string(MvChoice v) { return v == MvChoice::oedometric ? "oedometric" : "bulk"; }
 inline const char* to_string(EnergyChoice v) { return v == EnergyChoice::unscaled ? "unscaled" : "scaled"; }
 inline const char* to_string(ClayArea v) { return v == ClayArea::tributary ? "tributary" : "paper"; }
 inline const char* to_string(ContactArea v) { return v == ContactArea::initial ? "initial" : "current"; }
-inline const char* to_string(ShearUpdate v) { return v == ShearUpdate::total ? "total" : "incremental"; }
+inline const char* to_string(ShearUpdate v) {
+  return v == ShearUpdate::total ? "total" : v == ShearUpdate::incremental ? "incremental" : "potential";
+}
 
 inline constexpr double kDefaultGammaTv = 1e-4;  // materials.*.gamma_tv default
 
@@ -75,7 +77,11 @@ struct PoreParams {
   // the shear cap, the excess slipping (§9.2). Equal to `total` while S is constant and no limit
   // binds; with a varying S (contact_area = current, or the cap) the total form can return more
   // work than it took (a contact stretched at a low normal force and released at a high one), which
-  // pumps energy into a settled assembly.
+  // pumps energy into a settled assembly. `potential` (docs/effective-stress.md §10.15): F^s = S r T, a function of the
+  // contact's state, with the shear cap acting on the Iwan strain (the excess is slip outside the Iwan, so T stays the
+  // state's) and the normal force taking ∂Ψ/∂δ_n of the contact's tangential energy Ψ = S r d_c E (E the Iwan's stored
+  // energy counted from its seat at the end of the static stage): every closed elastic path then does no work and the
+  // force cannot drift (EffectiveStressLaw::eval adds the normal term; the contact leaves the DEM's staged fast path).
   ShearUpdate shear_update = ShearUpdate::incremental;
   bool shear_cap = true;    // choice 9: |F^s| ≤ F^n tan φ_max with the total normal force
   double tan_phi_max = 0;   // choice 9: tan φ_max (0 in make() → τ_max/σ_ini)
@@ -121,8 +127,11 @@ struct PoreState {
   double sigma_ini = 0;  // σ_ini of this contact [Pa] (the layer's, or local: choice 6)
   double gamma_ref = 0;  // Iwan strain at the end of the static stage (threshold γ_tv measured from it)
   std::int32_t active = 0;  // 1 once |γ − gamma_ref| ≥ γ_tv: slider work counts for eq. (9)
-  std::int32_t pad_ = 0;    // explicit padding (always 0): a checkpoint's bytes do not depend on how a state was copied
-  double Fs = 0;         // the contact's shear force at the last commit [N/m] (shear_update = incremental)
+  // 0 for shear_update = total / incremental (the DEM's staged fast path); potential: 1 seated, 2 the seat pending (the
+  // first step seats the Iwan at T_0 = F^s_0/S with that step's S, so the static force is kept whatever F^n the static
+  // stage's F_b0 included). Written deterministically, so a checkpoint's bytes do not depend on how a state was copied.
+  std::int32_t form = 0;
+  double Fs = 0;         // the contact's shear force at the last commit [N/m] (incremental; potential: F^s_0 until seated)
   double S = 0;          // the area factor S of eq. (5)/(11) at the last commit [m] (shear_update = incremental)
   double area() const { return Fb0 / sigma_ini; }  // A_c [m]
   double ratio() const { return u / sigma_ini; }   // U_c/σ_ini (§2.5)
@@ -300,9 +309,8 @@ struct EffectiveStressShear {
     return Fs;
   }
 
-  static Result step(const Params& p, const State& committed, const Kinematics& k, double dt = 0) {
-    const auto ir = Iwan::step(p.iwan, committed.iwan, {k.dgamma}, dt);
-    const double inv_sig = 1.0 / committed.pore.sigma_ini;
+  // The pore law's part of step(): eqs. (8)–(10) on the Iwan step ir from the committed state, with the threshold γ_tv.
+  static PoreUpdate pore_part(const Params& p, const State& committed, const typename Iwan::Result& ir, double inv_sig) {
     PoreUpdate pu;
     if (committed.pore.active || p.pore.law != PoreLaw::sand) {
       pu = pore_step(p.pore, committed.pore, ir.dW, ir.dWd, inv_sig);
@@ -318,6 +326,131 @@ struct EffectiveStressShear {
       // unloading a statically sheared contact makes it negative and −βE_e/σ_ini positive
       if (!pu.trial.active && pu.u > 0) pu.u = pu.trial.u = 0.0;
     }
+    return pu;
+  }
+
+  // A_c of eq. (5) for this step (contact_area), and S (eq. (5)/(11): A_c, or 1 m for the paper's clay area).
+  static double area_of(const Params& p, const State& c, double Fn, double inv_sig) {
+    return p.pore.contact_area == ContactArea::current ? std::max(Fn, 0.0) * inv_sig : c.pore.area();
+  }
+  static double S_of(const Params& p, double A_c) {
+    return p.pore.law == PoreLaw::clay && p.pore.clay_area == ClayArea::paper ? 1.0 : A_c;
+  }
+
+  // shear_update = potential (docs/effective-stress.md §10.15). The seat (form 2): the Iwan on its virgin branch at
+  // T_0 = F^s_0/S with this step's S, so S T_0 is the static stage's force.
+  static State seated(const Params& p, const State& c, double Fn) {
+    State s = c;
+    const double inv_sig = 1.0 / c.pore.sigma_ini;
+    const double S = S_of(p, area_of(p, c, Fn, inv_sig));
+    const Hyperbola& h = skeleton(p);
+    s.iwan = typename Iwan::State{};
+    if (S > 0.0 && c.pore.Fs != 0.0) {
+      const double T0 = std::clamp(c.pore.Fs / S, -0.99 * h.tau_max, 0.99 * h.tau_max);
+      s.iwan = Iwan::virgin_at(p.iwan, h.f_inverse(T0));
+    }
+    s.pore.gamma_ref = s.iwan.gamma;
+    s.pore.form = 1;
+    return s;
+  }
+  // The Iwan step from cs to the stress Ts (the shear cap of the potential form: the rest of the step's Δγ is slip outside
+  // the Iwan). T after one step is increasing in its Δγ (reversal included) and its slope is at most G0, so the root is
+  // bracketed by stepping away from dg, then found by false position (Illinois); the end returned lies on the inner side
+  // (|T| ≤ |Ts|).
+  static typename Iwan::Result iwan_to_stress(const Params& p, const typename Iwan::State& cs, double dg, double Ts) {
+    const Hyperbola& h = skeleton(p);
+    auto f = [&](double x) { return Iwan::step(p.iwan, cs, {x}).T - Ts; };
+    const double sgn = Ts > 0.0 ? 1.0 : -1.0;  // f(dg) has this sign; the root lies on the other side of dg
+    double xa = dg, fa = f(dg);
+    const double h0 = std::fabs(fa) / h.G0;
+    double xb = dg, fb = fa;
+    for (double m = 1.0; m < 1e30 && fb * sgn > 0.0; m *= 2.0) {
+      xb = dg - sgn * m * h0;
+      fb = f(xb);
+    }
+    const double tol = 1e-13 * h.tau_max;
+    int side = 0;
+    for (int it = 0; it < 200 && std::fabs(fb) > tol && xa != xb; ++it) {
+      const double x = (xa * fb - xb * fa) / (fb - fa);
+      if (!(x > std::min(xa, xb) && x < std::max(xa, xb))) break;
+      const double fx = f(x);
+      if (fx * fb < 0.0) {  // the root lies between x and b: a := b
+        xa = xb;
+        fa = fb;
+        side = 0;
+      } else if (side == 1) {
+        fa *= 0.5;  // Illinois: the end kept twice in a row counts half
+      } else {
+        side = 1;
+      }
+      xb = x;
+      fb = fx;
+    }
+    const double x = fb * sgn <= 0.0 ? xb : xa;  // the inner end
+    return Iwan::step(p.iwan, cs, {x});
+  }
+  // ∂Ψ/∂δ_n of the potential form's tangential energy Ψ = S r d_c E (E = the Iwan's W − W_d, counted from its seat):
+  // r d_c E dS/dδ_n with dS/dδ_n = k_n/σ_ini where S = F^n/σ_ini (contact_area = current), else 0. iw: the Iwan state
+  // (or the closed form's trial) after the step, ps the pore state after it.
+  template <class IS>
+  static double normal_term(const Params& p, const PoreState& ps, const IS& iw, double kn, double dc) {
+    if (p.pore.contact_area != ContactArea::current || (p.pore.law == PoreLaw::clay && p.pore.clay_area == ClayArea::paper))
+      return 0.0;
+    const double inv_sig = 1.0 / ps.sigma_ini;
+    const double r = p.pore.law == PoreLaw::sand ? 1.0 - ps.u * inv_sig : 1.0;
+    return r * dc * (iw.W - iw.Wd) * kn * inv_sig;
+  }
+
+  static Result step_potential(const Params& p, const State& c_in, const Kinematics& k) {
+    State seat;
+    const State* cp = &c_in;
+    if (c_in.pore.form == 2) {
+      seat = seated(p, c_in, k.Fn);
+      cp = &seat;
+    }
+    const State& c = *cp;
+    const double inv_sig = 1.0 / c.pore.sigma_ini;
+    const double A_c = area_of(p, c, k.Fn, inv_sig);
+    const double S = S_of(p, A_c);
+    const bool sand = p.pore.law == PoreLaw::sand;
+    auto ir = Iwan::step(p.iwan, c.iwan, {k.dgamma});
+    bool capped = false;
+    const double lim = std::max(k.Fn, 0.0) * p.pore.tan_phi_max;
+    if (p.pore.shear_cap) {
+      const double Sr = S * (sand ? 1.0 - c.pore.u * inv_sig : 1.0);  // r of the committed state
+      if (Sr > 0.0 && std::fabs(ir.T) * Sr > lim) {
+        ir = iwan_to_stress(p, c.iwan, k.dgamma, std::copysign(lim / Sr, ir.T));
+        capped = true;
+      }
+    }
+    const PoreUpdate pu = pore_part(p, c, ir, inv_sig);
+    Result r;
+    r.trial.iwan = ir.trial;
+    r.trial.pore = pu.trial;
+    r.T = ir.T;
+    r.u = pu.u;
+    r.r = 1.0 - pu.u * inv_sig;
+    r.dW = pu.trial.W - c.pore.W;
+    r.dWd = pu.trial.Wd - c.pore.Wd;
+    double Fs = (sand ? S * r.r : S) * ir.T;  // eq. (5) / (11)
+    if (p.pore.shear_cap && std::fabs(Fs) > lim) {  // only where u fell this step (the cap used the committed r)
+      Fs = std::copysign(lim, Fs);
+      capped = true;
+    }
+    r.capped = capped;
+    r.trial.pore.Fs = Fs;
+    r.trial.pore.S = S;
+    r.trial.pore.form = 1;
+    r.Fs = Fs;
+    r.dWd_J_per_m = A_c * k.dc * r.dWd;
+    return r;
+  }
+
+  static Result step(const Params& p, const State& committed, const Kinematics& k, double dt = 0) {
+    if (p.pore.shear_update == ShearUpdate::potential) return step_potential(p, committed, k);
+    const auto ir = Iwan::step(p.iwan, committed.iwan, {k.dgamma}, dt);
+    const double inv_sig = 1.0 / committed.pore.sigma_ini;
+    const PoreUpdate pu = pore_part(p, committed, ir, inv_sig);
     Result r;
     r.trial.iwan = ir.trial;
     r.trial.pore = pu.trial;
@@ -379,6 +512,11 @@ struct EffectiveStressShear {
     return Fs;
   }
   static double step_commit(const Params& p, State& s, const Kinematics& k) {
+    if (p.pore.shear_update == ShearUpdate::potential) {  // not on the DEM's staged path (EffectiveStressLaw::staged)
+      const Result r = step(p, s, k);
+      commit(s, r.trial);
+      return r.Fs;
+    }
     double dW, dWd;
     const Committed c = iwan_commit(p, s, k.dgamma, dW, dWd);
     return pore_commit(p, s, c, dW, dWd, k.Fn);
@@ -407,6 +545,11 @@ struct EffectiveStressShear {
       // |F^s_0| ≤ A_c τ_max, inside the band [2T − τ_max, τ_max]·A_c at T = 0.99 τ_max; the first step's band and
       // cap limit any other); the total form recomputes S r T every step.
       s.pore.Fs = ((p.pore.shear_update == ShearUpdate::incremental) ? Fs0 : s.pore.area() * s.iwan.T);
+    }
+    if (p.pore.shear_update == ShearUpdate::potential) {  // seated on the first step, from F^s_0 and that step's S
+      const bool seat = mode == InitialShear::static_shear && Fb0 > 0 && Fs0 != 0;
+      s.pore.form = seat ? 2 : 1;
+      if (seat) s.pore.Fs = Fs0;
     }
     s.pore.gamma_ref = s.iwan.gamma;
     s.pore.active = p.pore.gamma_tv > 0 ? 0 : 1;
