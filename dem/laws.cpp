@@ -54,8 +54,9 @@ LawParams make_iwan_typed(const std::string& name, const EsLawInput& in, const s
   pp.contact_area = opt(in.contact_area, "contact_area", {"initial", "current"}) == "current" ? ContactArea::current
                                                                                               : ContactArea::initial;
   {
-    const std::string su = opt(in.shear_update, "shear_update", {"total", "incremental", "potential"});
-    pp.shear_update = su == "incremental" ? ShearUpdate::incremental : su == "potential" ? ShearUpdate::potential : ShearUpdate::total;
+    const std::string su = opt(in.shear_update, "shear_update", {"total", "incremental", "potential", "slip_area"});
+    pp.shear_update = su == "incremental" ? ShearUpdate::incremental : su == "potential" ? ShearUpdate::potential
+                      : su == "slip_area" ? ShearUpdate::slip_area : ShearUpdate::total;
   }
   pp.ee_nonnegative = opt(in.eq10_energy, "eq10_energy", {"relative", "nonnegative"}) == "nonnegative";
   const double tau_max = get(in.tau_max, "tau_max_Pa", true, 0);

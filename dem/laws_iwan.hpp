@@ -71,7 +71,8 @@ struct EffectiveStressLaw {
   // dc: strain length (m). Outputs as LinearLaw::eval. Returns the u/sigma_ini of the contact.
   // The pieces of eval() that the staged committing pass (kernels.hpp) calls one at a time for a
   // contact on its fast path (staged(): shaking, with a valid effective-stress state).
-  // shear_update = potential (pore.form ≠ 0) takes eval(): its normal force has the term ∂Ψ/∂δ_n.
+  // shear_update = potential / slip_area (pore.form ≠ 0) takes eval() (the Iwan step is cut at the shear cap; potential's
+  // normal force has the term ∂Ψ/∂δ_n).
   static bool staged(const Coef& c, const State& s) { return c.shaking && s.mode != 0 && s.es.pore.form == 0; }
   static double normal_force(const Coef& c, double delta) {
     const double f = c.kn * delta;
@@ -104,9 +105,9 @@ struct EffectiveStressLaw {
     }
     const double tx = -ny, ty = nx;
     const double dgamma = shear_strain_increment(nx, ny, vtx, vty, dt, dc);
-    if (P.es.pore.shear_update == contact::ShearUpdate::potential) {
-      // the tangential energy Ψ = S r d_c E depends on δ_n through S = F^n/σ_ini: the normal force takes ∂Ψ/∂δ_n
-      // (docs/effective-stress.md §10.15), from the state after the step; no tension
+    if (Shear::state_form(P.es)) {
+      // potential: the tangential energy Ψ = S r d_c E depends on δ_n through S = F^n/σ_ini, so the normal force takes
+      // ∂Ψ/∂δ_n (docs/effective-stress.md §10.15), from the state after the step, no tension; slip_area: no normal term
       typename Shear::State fresh;
       const typename Shear::State* from = &s.es;
       if (s.mode == 0) {

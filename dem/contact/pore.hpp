@@ -40,7 +40,8 @@ enum class ClayArea { tributary, paper };                // clay_area = "tributa
 enum class NewContactRule { inherit, virgin };           // new_contact = "inherit" | "virgin"
 enum class InitialShear { static_shear, virgin };        // initial_shear = "static" | "virgin"
 enum class ContactArea { initial, current };             // contact_area = "initial" | "current"
-enum class ShearUpdate { total, incremental, potential };  // shear_update = "total" | "incremental" | "potential"
+// shear_update = "total" | "incremental" | "potential" | "slip_area"
+enum class ShearUpdate { total, incremental, potential, slip_area };
 
 inline const char* to_string(PoreLaw v) { return v == PoreLaw::sand ? "sand" : v == PoreLaw::clay ? "clay" : "dry"; }
 inline const char* to_string(MvChoice v) { return v == MvChoice::oedometric ? "oedometric" : "bulk"; }
@@ -48,7 +49,10 @@ inline const char* to_string(EnergyChoice v) { return v == EnergyChoice::unscale
 inline const char* to_string(ClayArea v) { return v == ClayArea::tributary ? "tributary" : "paper"; }
 inline const char* to_string(ContactArea v) { return v == ContactArea::initial ? "initial" : "current"; }
 inline const char* to_string(ShearUpdate v) {
-  return v == ShearUpdate::total ? "total" : v == ShearUpdate::incremental ? "incremental" : "potential";
+  return v == ShearUpdate::total         ? "total"
+         : v == ShearUpdate::incremental ? "incremental"
+         : v == ShearUpdate::potential   ? "potential"
+                                         : "slip_area";
 }
 
 inline constexpr double kDefaultGammaTv = 1e-4;  // materials.*.gamma_tv default
@@ -82,6 +86,11 @@ struct PoreParams {
   // state's) and the normal force taking ∂Ψ/∂δ_n of the contact's tangential energy Ψ = S r d_c E (E the Iwan's stored
   // energy counted from its seat at the end of the static stage): every closed elastic path then does no work and the
   // force cannot drift (EffectiveStressLaw::eval adds the normal term; the contact leaves the DEM's staged fast path).
+  // `slip_area` (§10.15): F^s = S r T with S a state of the contact that follows a fall of F^n/σ_ini at once (the stored
+  // S r d_c E_v it releases is dissipated) and a rise only as far as this step's slider work pays for the energy the rise
+  // adds (ΔS E_v ≤ S dW_d, E_v the Iwan's stored energy from its virgin state), the shear cap as slip outside the Iwan;
+  // no normal term. Every step then dissipates ≥ 0 and an elastic orbit cannot pump: S settles at the orbit's least
+  // F^n/σ_ini.
   ShearUpdate shear_update = ShearUpdate::incremental;
   bool shear_cap = true;    // choice 9: |F^s| ≤ F^n tan φ_max with the total normal force
   double tan_phi_max = 0;   // choice 9: tan φ_max (0 in make() → τ_max/σ_ini)
@@ -127,12 +136,12 @@ struct PoreState {
   double sigma_ini = 0;  // σ_ini of this contact [Pa] (the layer's, or local: choice 6)
   double gamma_ref = 0;  // Iwan strain at the end of the static stage (threshold γ_tv measured from it)
   std::int32_t active = 0;  // 1 once |γ − gamma_ref| ≥ γ_tv: slider work counts for eq. (9)
-  // 0 for shear_update = total / incremental (the DEM's staged fast path); potential: 1 seated, 2 the seat pending (the
+  // 0 for shear_update = total / incremental (the DEM's staged fast path); potential, slip_area: 1 seated, 2 the seat pending (the
   // first step seats the Iwan at T_0 = F^s_0/S with that step's S, so the static force is kept whatever F^n the static
   // stage's F_b0 included). Written deterministically, so a checkpoint's bytes do not depend on how a state was copied.
   std::int32_t form = 0;
   double Fs = 0;         // the contact's shear force at the last commit [N/m] (incremental; potential: F^s_0 until seated)
-  double S = 0;          // the area factor S of eq. (5)/(11) at the last commit [m] (shear_update = incremental)
+  double S = 0;          // the area factor S of eq. (5)/(11) at the last commit [m] (incremental; slip_area: its state)
   double area() const { return Fb0 / sigma_ini; }  // A_c [m]
   double ratio() const { return u / sigma_ini; }   // U_c/σ_ini (§2.5)
 };
@@ -394,11 +403,33 @@ struct EffectiveStressShear {
   // (or the closed form's trial) after the step, ps the pore state after it.
   template <class IS>
   static double normal_term(const Params& p, const PoreState& ps, const IS& iw, double kn, double dc) {
-    if (p.pore.contact_area != ContactArea::current || (p.pore.law == PoreLaw::clay && p.pore.clay_area == ClayArea::paper))
+    if (p.pore.shear_update != ShearUpdate::potential || p.pore.contact_area != ContactArea::current ||
+        (p.pore.law == PoreLaw::clay && p.pore.clay_area == ClayArea::paper))
       return 0.0;
     const double inv_sig = 1.0 / ps.sigma_ini;
     const double r = p.pore.law == PoreLaw::sand ? 1.0 - ps.u * inv_sig : 1.0;
     return r * dc * (iw.W - iw.Wd) * kn * inv_sig;
+  }
+
+  // The forms whose force is a function of the contact's state (potential, slip_area): eval() and step(), not the staged path.
+  static bool state_form(const Params& p) {
+    return p.pore.shear_update == ShearUpdate::potential || p.pore.shear_update == ShearUpdate::slip_area;
+  }
+  // The Iwan's stored energy counted from its virgin state (≥ 0): W − W_d from the seat plus the virgin branch's at the seat
+  // strain γ_ref (the closed form), or the elements' Σ τ_i²/(2 G_i) (the discrete).
+  template <class IS>
+  static double virgin_energy(const Params& p, const IS& iw, double gamma_ref) {
+    if constexpr (std::is_same_v<typename Iwan::Params, Hyperbola>) {
+      const Hyperbola::Eval e = p.iwan.eval(gamma_ref);
+      return iw.W - iw.Wd + (e.F - e.D);
+    } else {
+      return iw.stored_energy_elements(p.iwan);
+    }
+  }
+  // slip_area's S after a step with slider work dWd [J/m³] that leaves the virgin-counted stored energy Ev.
+  static double slip_area_S(double S_prev, double S_target, double dWd, double Ev) {
+    if (S_target <= S_prev || !(Ev > 0.0)) return S_target;
+    return std::min(S_target, S_prev + S_prev * std::max(dWd, 0.0) / Ev);
   }
 
   static Result step_potential(const Params& p, const State& c_in, const Kinematics& k) {
@@ -411,15 +442,20 @@ struct EffectiveStressShear {
     const State& c = *cp;
     const double inv_sig = 1.0 / c.pore.sigma_ini;
     const double A_c = area_of(p, c, k.Fn, inv_sig);
-    const double S = S_of(p, A_c);
+    const bool slip = p.pore.shear_update == ShearUpdate::slip_area;
     const bool sand = p.pore.law == PoreLaw::sand;
     auto ir = Iwan::step(p.iwan, c.iwan, {k.dgamma});
+    auto S_after = [&](const typename Iwan::Result& x) {
+      return slip ? slip_area_S(c.pore.S, S_of(p, A_c), x.dWd, virgin_energy(p, x.trial, c.pore.gamma_ref)) : S_of(p, A_c);
+    };
+    double S = S_after(ir);
     bool capped = false;
     const double lim = std::max(k.Fn, 0.0) * p.pore.tan_phi_max;
     if (p.pore.shear_cap) {
       const double Sr = S * (sand ? 1.0 - c.pore.u * inv_sig : 1.0);  // r of the committed state
       if (Sr > 0.0 && std::fabs(ir.T) * Sr > lim) {
         ir = iwan_to_stress(p, c.iwan, k.dgamma, std::copysign(lim / Sr, ir.T));
+        if (slip) S = std::min(S, S_after(ir));  // less slider work: a rise no larger (so S r T stays under the cap)
         capped = true;
       }
     }
@@ -447,7 +483,7 @@ struct EffectiveStressShear {
   }
 
   static Result step(const Params& p, const State& committed, const Kinematics& k, double dt = 0) {
-    if (p.pore.shear_update == ShearUpdate::potential) return step_potential(p, committed, k);
+    if (state_form(p)) return step_potential(p, committed, k);
     const auto ir = Iwan::step(p.iwan, committed.iwan, {k.dgamma}, dt);
     const double inv_sig = 1.0 / committed.pore.sigma_ini;
     const PoreUpdate pu = pore_part(p, committed, ir, inv_sig);
@@ -512,7 +548,7 @@ struct EffectiveStressShear {
     return Fs;
   }
   static double step_commit(const Params& p, State& s, const Kinematics& k) {
-    if (p.pore.shear_update == ShearUpdate::potential) {  // not on the DEM's staged path (EffectiveStressLaw::staged)
+    if (state_form(p)) {  // not on the DEM's staged path (EffectiveStressLaw::staged)
       const Result r = step(p, s, k);
       commit(s, r.trial);
       return r.Fs;
@@ -550,6 +586,8 @@ struct EffectiveStressShear {
       const bool seat = mode == InitialShear::static_shear && Fb0 > 0 && Fs0 != 0;
       s.pore.form = seat ? 2 : 1;
       if (seat) s.pore.Fs = Fs0;
+    } else if (p.pore.shear_update == ShearUpdate::slip_area) {  // seated here: F^n = F_b0, no normal term; S = A_c
+      s.pore.form = 1;
     }
     s.pore.gamma_ref = s.iwan.gamma;
     s.pore.active = p.pore.gamma_tv > 0 ? 0 : 1;

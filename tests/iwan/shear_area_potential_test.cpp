@@ -38,7 +38,7 @@ Law::Params params(const std::string& law, const std::string& update) {
 }
 
 // One contact driven along (δ_n, u_t); work done on it by the discs, ∫ F^n dδ_n + ∫ F^s du_t (trapezoid), and the
-// sliders' work Σ A_c d_c ΔW_d (of the Iwan: the pore law's own dW_d is cut by γ_tv) and the shear cap's slip work
+// sliders' work Σ S d_c ΔW_d (of the Iwan: the pore law's own dW_d is cut by γ_tv) and the shear cap's slip work
 // Σ F^s (Δu_t − d_c Δγ_Iwan) (the part of a step's Δu_t the Iwan does not take).
 struct Contact {
   const Law::Params& P;
@@ -58,7 +58,7 @@ struct Contact {
     Law::eval(P, c, s, true, 1.0, 0.0, delta + ddelta, 0.0, du / dt, dt, kDc, f, ftx, fty);
     const double F = -fty;  // the force on disc i is −F^s t
     work += 0.5 * (fn + f) * ddelta + 0.5 * (fs + F) * du;
-    slider += (kKn * (delta + ddelta) / kSigma) * kDc * (s.es.iwan.Wd - Wd0);
+    slider += s.es.pore.S * kDc * (s.es.iwan.Wd - Wd0);  // S of the step (potential: k_n δ/σ_ini)
     cap_slip += F * (du - kDc * (s.es.iwan.gamma - g0));
     delta += ddelta;
     u += du;
@@ -76,9 +76,11 @@ struct Contact {
 
 }  // namespace
 
-TEST_CASE("potential form: orbits in quadrature under a static shear do no work but Masing's and do not drift",
+TEST_CASE("potential and slip_area forms: orbits in quadrature under a static shear do no work but Masing's and do not "
+          "drift",
           "[iwan][shear_area]") {
-  const auto P = params("iwan_dry", "potential");
+  for (const char* form : {"potential", "slip_area"}) {
+  const auto P = params("iwan_dry", form);
   const double Fn0 = 5000, eps = 0.04, phase = 1.5 * M_PI;
   for (double pre : {0.5, 0.95}) {
     for (double a : {1e-7, 1e-6}) {
@@ -102,10 +104,10 @@ TEST_CASE("potential form: orbits in quadrature under a static shear do no work 
       }
       const double work = k.work - work0, slider = k.slider - slider0;
       const double scale = k.fs * k.fs / (2.0 * kKappa * kG / kDc * Fn0 / kSigma);  // the spring's stored energy, J/m
-      std::printf("potential, static shear %.2f of the cap, orbit amplitude %.0e (F^n ±4 %% in quadrature), 50 orbits: work "
+      std::printf("%s, static shear %.2f of the cap, orbit amplitude %.0e (F^n ±4 %% in quadrature), 50 orbits: work "
                   "on the contact %+.4e J/m, sliders %+.4e J/m (stored energy %.4g J/m); F^s %.6f -> %.6f N/m, F^n %.6f -> "
                   "%.6f N/m (normal term %.4g N/m)\n",
-                  pre, a, work, slider, scale, F_start, k.fs, fn_start, k.fn, k.fn - k.elastic_fn());
+                  form, pre, a, work, slider, scale, F_start, k.fs, fn_start, k.fn, k.fn - k.elastic_fn());
       // no drift: the force is a function of the state, and the Masing loop closes every cycle
       CHECK(std::fabs(k.fs - F_start) <= 1e-9 * std::fabs(F_start));
       CHECK(std::fabs(k.fn - fn_start) <= 1e-9 * fn_start);
@@ -114,13 +116,16 @@ TEST_CASE("potential form: orbits in quadrature under a static shear do no work 
       CHECK(std::fabs(work - slider) <= 1e-3 * slider + 1e-12 * scale);
     }
   }
+  }
 }
 
 TEST_CASE("potential form: at a constant normal force it is the total form (Masing's loops unchanged)", "[iwan][shear_area]") {
   for (const char* law : {"iwan_dry", "iwan_sand"}) {
     const auto Pp = params(law, "potential"), Pt = params(law, "total"), Pi = params(law, "incremental");
+    const auto Ps = params(law, "slip_area");
     const double Fn = 5000, delta = Fn / kKn;
-    Contact kp(Pp, delta, 0.0), kt(Pt, delta, 0.0), ki(Pi, delta, 0.0);
+    Contact kp(Pp, delta, 0.0), kt(Pt, delta, 0.0), ki(Pi, delta, 0.0), ks(Ps, delta, 0.0);
+    double dmax_s = 0;
     const double gr = 39.1e3 / (kKappa * kG);
     double dmax_t = 0, dmax_i = 0, Fmax = 0, fn_max = 0;
     // Masing loops of growing amplitude up to 0.5 γ_r (below the cap: S τ at 0.5 γ_r is 1/3 τ_max < tan φ_max σ)
@@ -131,16 +136,20 @@ TEST_CASE("potential form: at a constant normal force it is the total form (Masi
         kp.go_to(delta, u);
         kt.go_to(delta, u);
         ki.go_to(delta, u);
+        ks.go_to(delta, u);
+        dmax_s = std::max(dmax_s, std::fabs(ks.fs - kt.fs));
         dmax_t = std::max(dmax_t, std::fabs(kp.fs - kt.fs));
         dmax_i = std::max(dmax_i, std::fabs(kp.fs - ki.fs));
         Fmax = std::max(Fmax, std::fabs(kp.fs));
         fn_max = std::max(fn_max, kp.fn - kp.elastic_fn());
       }
     }
-    std::printf("%s, F^n constant, Masing loops to 0.5 γ_r: |F^s potential − total| max %.3g N/m, − incremental %.3g N/m "
+    std::printf("%s, F^n constant, Masing loops to 0.5 γ_r: |F^s slip_area − total| max %.3g N/m; potential − total %.3g N/m, − "
+                "incremental %.3g N/m "
                 "(|F^s| max %.4g N/m; normal term up to %.4g N/m; u/σ_ini %.3g)\n",
-                law, dmax_t, dmax_i, Fmax, fn_max, kp.s.es.pore.u / kSigma);
+                law, dmax_s, dmax_t, dmax_i, Fmax, fn_max, kp.s.es.pore.u / kSigma);
     CHECK(dmax_t == 0.0);
+    CHECK(dmax_s == 0.0);
     CHECK(dmax_i <= 1e-12 * Fmax);
     CHECK(fn_max > 0.0);  // the normal term acts (the loops store energy): a potential, not a rename of `total`
   }
@@ -153,9 +162,9 @@ TEST_CASE("potential form: closed normal–shear cycles absorb work, at the cap 
   // and through the shear cap (the cap binds at tan φ_max F^n: there the excess is slip outside the Iwan)
   for (double du : {1e-8 * kDc, 2e-6 * kDc}) {
     for (int order = 0; order < 2; ++order) {
-      double w[2];
-      for (int f = 0; f < 2; ++f) {
-        const auto P = params("iwan_dry", f == 0 ? "potential" : "total");
+      double w[3];
+      for (int f = 0; f < 3; ++f) {
+        const auto P = params("iwan_dry", f == 0 ? "potential" : f == 1 ? "total" : "slip_area");
         const double a = order == 0 ? lo : hi, b = order == 0 ? hi : lo;
         Contact k(P, a / kKn, 0.0);
         const double psi0 = k.psi();
@@ -166,6 +175,15 @@ TEST_CASE("potential form: closed normal–shear cycles absorb work, at the cap 
           k.go_to(a / kKn, k.u);
         }
         w[f] = k.work;
+        if (f == 2) {  // slip_area: work = ΔΨ_v + the cap's slip + the rest (sliders + the area's falls − its rises, ≥ 0)
+          const double psi_v = k.s.es.pore.S * kDc * Shear::virgin_energy(P.es, k.s.es.iwan, k.s.es.pore.gamma_ref);
+          const double rest = k.work - psi_v - k.cap_slip;
+          std::printf("  slip_area on the same cycles: work %+.5g J/m, cap slip %+.5g, stored S d_c E_v %+.5g, the rest "
+                      "(sliders %+.5g, the area's falls less its rises) %+.5g J/m\n",
+                      k.work, k.cap_slip, psi_v, k.slider, rest);
+          CHECK(k.work >= 0.0);
+          CHECK(rest >= 0.0);
+        }
         if (f == 0)
           std::printf("potential, stretched at %.0f N/m and released at %.0f N/m, 5 cycles of %g m: work on the contact %+.5g "
                       "J/m, sliders %+.5g J/m, the cap's slip %+.5g J/m, stored Ψ %+.5g J/m, F^s at the end %.5g N/m (cap "
@@ -176,6 +194,7 @@ TEST_CASE("potential form: closed normal–shear cycles absorb work, at the cap 
         if (f == 0) CHECK(std::fabs(k.work - (k.psi() - psi0) - k.slider - k.cap_slip) <= 1e-3 * (k.slider + k.cap_slip) + 1e-12);
       }
       std::printf("  the total form (no normal term) on the same cycles: %+.5g J/m\n", w[1]);
+      (void)w[2];
     }
   }
   // Maxwell's symmetry of the elastic stiffness: ∂F^n/∂u_t = ∂F^s/∂δ_n = r k_n T/σ_ini, checked by differences on an
