@@ -7,6 +7,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -81,6 +82,13 @@ struct RestReport {
   int v_max_material = -1;
   long contacts = 0, at_shear_cap = 0, at_rolling_cap = 0;
   unsigned long drops = 0;  // turning-point pairs the closed-form Iwan dropped on stack overflow, summed over contacts
+  // shear_update = potential, estimated from each contact's forces with its Iwan seated on the virgin branch at T =
+  // |F^s|/S, S = F^n/σ_ini (what the switch does; docs/effective-stress.md §10.15): the normal term d_c E_v k_n/σ_ini that
+  // Ψ counted from the virgin state would add (E_v = c [ln(1+x) − x/(1+x)], x = T/(τ_max − T), c = τ_max²/(κG)), as a
+  // share of F^n (median, 90th percentile, max, and Σ term / Σ F^n), and the contacts whose elastic stiffness matrix
+  // [[k_n, k_n T/σ], [k_n T/σ, S κG (1 − T/τ_max)²/d_c]] of Ψ + k_n δ²/2 is not positive definite
+  double psi_q50 = 0, psi_q90 = 0, psi_qmax = 0, psi_sum = 0;
+  long psi_indefinite = 0, psi_contacts = 0;
 };
 
 // The largest translational speed of a free disc (m/s): the rest test of the hold (cheap: no contact pass).
@@ -136,6 +144,8 @@ RestReport rest_report(const dem::Model& m, const Plan& plan, const std::vector<
     if (sp.tan_phi_max && *sp.tan_phi_max > 0) return *sp.tan_phi_max;
     return sp.tau_max && sp.sigma_ini ? *sp.tau_max / *sp.sigma_ini : 0.0;  // PoreParams::make's default
   };
+  std::vector<double> psi_q;
+  double sum_fn = 0, sum_term = 0;
   for (const dem::ContactRecord& c : m.contacts()) {
     if (c.id_i < 0 || c.id_j < 0) continue;
     const dem::Disc a = m.disc(c.id_i), b = m.disc(c.id_j);
@@ -158,6 +168,28 @@ RestReport rest_report(const dem::Model& m, const Plan& plan, const std::vector<
       ++mr.at_rolling_cap;
       ++r.at_rolling_cap;
     }
+    const auto& sp = plan.materials[w].spec;
+    if (fn > 0 && sp.G && sp.tau_max && sp.sigma_ini && *sp.sigma_ini > 0) {
+      const double sig = *sp.sigma_ini, tau = *sp.tau_max, kG = *sp.G * sp.contact_G_factor.value_or(1.0);
+      const double S = fn / sig, dc = a.r + b.r - c.overlap;
+      const double T = std::min(std::fabs(c.ft) / S, 0.99 * tau);
+      const double x = T / (tau - T), cc = tau * tau / kG;
+      const double Ev = cc * (std::log1p(x) - x / (1.0 + x));
+      const double term = dc * Ev * sp.kn / sig;
+      psi_q.push_back(term / fn);
+      sum_fn += fn;
+      sum_term += term;
+      const double kt = S * kG * (1.0 - T / tau) * (1.0 - T / tau) / dc, knt = sp.kn * T / sig;
+      if (sp.kn * kt < knt * knt) ++r.psi_indefinite;
+    }
+  }
+  r.psi_contacts = static_cast<long>(psi_q.size());
+  if (!psi_q.empty()) {
+    std::sort(psi_q.begin(), psi_q.end());
+    r.psi_q50 = psi_q[psi_q.size() / 2];
+    r.psi_q90 = psi_q[std::min(psi_q.size() - 1, psi_q.size() * 9 / 10)];
+    r.psi_qmax = psi_q.back();
+    r.psi_sum = sum_fn > 0 ? sum_term / sum_fn : 0.0;
   }
   r.drops = m.effective_stress_summary().drops;
   return r;
@@ -168,6 +200,11 @@ std::string describe(const RestReport& r, const Plan& plan) {
                               "contacts, {} at the shear cap, {} with the rolling moment at its cap, {} turning points dropped",
                               r.v_max, r.v_max_material >= 0 ? plan.materials[r.v_max_material].name : "-", r.x, r.y, r.v_rms,
                               r.contacts, r.at_shear_cap, r.at_rolling_cap, r.drops);
+  if (r.psi_contacts)
+    s += fmt::format("; shear_update = potential estimated on these forces (docs/effective-stress.md §10.15): the virgin Ψ's "
+                     "normal term / F^n median {:.3g}, 90 % {:.3g}, max {:.3g}, Σ term / Σ F^n {:.3g}; elastic stiffness not "
+                     "positive definite at {} of {} contacts",
+                     r.psi_q50, r.psi_q90, r.psi_qmax, r.psi_sum, r.psi_indefinite, r.psi_contacts);
   for (std::size_t k = 0; k < r.mat.size(); ++k) {
     const MaterialRest& mr = r.mat[k];
     if (!mr.discs && !mr.contacts) continue;
