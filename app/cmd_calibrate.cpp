@@ -48,6 +48,10 @@ struct Opts {
   int confirm_seeds = 10;
   double element_width = 24.0;  // the cut element's periodic width [m] (seed sd 6.9 % at 24 m, 11.7 % at 12 m)
   double tan_phi_max = 0;       // --case --tan-phi-max: the contacts' shear cap (default: the material's, else τ_max/σ_ini)
+  // --case --friction-deg: the static stage's Coulomb friction of the entry (default: the material's friction_deg, else the
+  // schema's 30°). It decides how far the settled contacts' Iwan starts up its skeleton at store_fb0 (T_0 ≤ tan φ_s σ_ini):
+  // docs/effective-stress.md §10.16
+  double friction_deg = 0;
   bool trial = false, trial_g_only = false, fit_tan_phi = false;           // --case --trial: measure G and τ_peak at the given κ, μ_r over seeds 1…K, write nothing
   // --case --stage: "all" (G and strength, then α for a sand layer with R_L20), "g" (G and strength only), "alpha" (α only, on
   // the contacts of the ground file's entry for the material and radius)
@@ -109,6 +113,7 @@ ryudo::io::GroundCalibration ground_entry(const ryudo::io::ElementMaterial& em, 
   if (lm.kn_N_per_m) e.set.push_back({"kn_N_per_m", *lm.kn_N_per_m, 0});
   if (lm.rolling_friction || o.mu_r >= 0) e.set.push_back({"rolling_friction", mu_r, 0});
   if (set_tphi) e.set.push_back({"tan_phi_max", *tphi, 0});
+  if (o.friction_deg > 0) e.set.push_back({"friction_deg", o.friction_deg, 0});
   e.target_G = G_t;
   e.target_tau = tau_t;
   e.G_mean = G.mean;
@@ -159,6 +164,7 @@ int run_case() {
     sp.material.contact_G_factor = kappa;
     sp.rolling_friction = mu_r;
     if (set_tphi) sp.material.tan_phi_max = tphi;
+    if (o.friction_deg > 0) sp.material.friction_deg = o.friction_deg;
     sp.threads = o.threads;
     sp.seed = static_cast<std::uint64_t>(s);
     ryudo::coupling::Specimen S = ryudo::coupling::build_specimen(sp);
@@ -176,8 +182,9 @@ int run_case() {
     return ryudo::coupling::sample_stats(g);
   };
   fmt::print("calibrate --case {}: {} at σ'v = {:.6g} Pa, target G_Pa {:.6g} Pa (tolerance {:g}), seeds 1–{}; column {} ({:.3g} of the "
-             "layer below the water table)\n", o.case_file, o.name, sig, G_t, o.tol_G, K, water.submerged ? "submerged" : "dry",
-             water.share_below);
+             "layer below the water table); static stage friction {}°\n", o.case_file, o.name, sig, G_t, o.tol_G, K,
+             water.submerged ? "submerged" : "dry", water.share_below,
+             o.friction_deg > 0 ? ryudo::coupling::exact_number(o.friction_deg) : fmt::format("{:g} (material's)", lm.friction_deg.value_or(30.0)));
   double kappa = o.kappa > 0 ? o.kappa : lm.contact_G_factor.value_or(1.0), k_prev = 0, g_prev = 0, p = 0.4;
   if (o.trial) {  // one trial pair (κ, μ_r): G (and τ_peak unless --trial-g-only) over seeds 1…K, nothing written
     const bool with_tau = !o.trial_g_only;
@@ -728,6 +735,10 @@ ryudo::app::CommandRegistrar reg("calibrate", [](CLI::App& root) {
       ->check(CLI::Range(6.0, 96.0));
   sub->add_option("--tan-phi-max", o.tan_phi_max, "--case: the contacts' shear cap tan φ_max (default: the material's, else τ_max/σ_ini)")
       ->check(CLI::Range(1e-3, 10.0));
+  sub->add_option("--friction-deg", o.friction_deg,
+                  "--case: the static stage's friction of the entry [°] (default: the material's, else 30; written into the entry when "
+                  "given; docs/effective-stress.md §10.16)")
+      ->check(CLI::Range(1.0, 60.0));
   sub->add_flag("--fit-tan-phi", o.fit_tan_phi,
                 "--case: also fit the shear cap tan φ_max (start: --tan-phi-max, else the material's, else τ_max/σ_ini) until the "
                 "seed-mean τ_peak is within half --tol-tau, κ re-fitted on G after each step (μ_r held)");
