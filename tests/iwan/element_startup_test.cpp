@@ -1,16 +1,21 @@
-// The cut element's start-up (docs/effective-stress.md §10.13): the first quarter cycle of the stress-controlled test at a
-// tiny load, CSR 0.02 (τ_d 3 % of τ_max), on the damaged No.2 contacts of ground.toml at σ_ini, 24 m, packing seed 4, the cut
-// consolidated drained (calibrate --case's α stage). Measured: U/σ_ini at the first reversal and the platen's work ∫τ dγ over
-// the first quarter. At α 0.05 the load's own work makes a little pore pressure (checked: U/σ_ini < 0.01, work > 0). At α 0.25
-// the pore pressure runs away while the specimen does work on the platen (U/σ_ini 0.31, −1.45 J/m³ when this test was written):
-// stored energy of the prepared state counted by eq. (9), #20 item 4's start-up in the element. That case is tagged
-// [!shouldfail] — it states what the law should do (a quiet first quarter: U/σ_ini < 0.05, positive work) and is expected to
-// fail until the law's start-up is fixed; when it passes, Catch reports it and the tag goes.
+// The cut element's start-up (docs/effective-stress.md §10.13, §10.16): the first quarter cycle of the stress-controlled test at a
+// tiny load, CSR 0.02 (τ_d 3 % of τ_max), on the damaged No.2 contacts at σ_ini, 24 m, packing seed 4, the cut consolidated
+// drained (calibrate --case's α stage). Measured: U/σ_ini at the first reversal and the platen's work ∫τ dγ over the first
+// quarter.
+// - With the static stage at the schema's 30° (the contacts of session 12's entry without its static friction): at α 0.05 the
+//   load's own work makes a little pore pressure (checked: U/σ_ini < 0.01, work > 0); at α 0.25 the pore pressure runs away
+//   while the specimen does work on the platen (U/σ_ini 0.31, −1.45 J/m³ when this test was written): the settled contacts
+//   start up to 0.73 τ_max up their Iwan skeleton, the few that pass γ_tv first lower F^s = S r T, their neighbours slip, and
+//   the specimen collapses under σ_v (§10.16). That case is tagged [!shouldfail]: it states a quiet first quarter (U/σ_ini
+//   < 0.05, positive work) and is expected to fail while the law starts every contact on its first-loading branch.
+// - On ground.toml's No2_sand entry (its static friction 18°: T_0 ≤ 0.5 τ_max at the switch, §10.16) the same α 0.25 starts
+//   quietly, and strain-controlled cycles below the volumetric threshold strain (γ_a 3e-5 < γ_tv 1e-4) build no pore pressure.
 #include <catch2/catch.hpp>
 
 #include <string>
 
 #include "coupling/simple_shear.hpp"
+#include "io/ground.hpp"
 #include "io/specimen.hpp"
 #include "verification/element/case_element.hpp"
 
@@ -25,14 +30,35 @@ struct FirstQuarter {
   bool reached = false;
 };
 
-FirstQuarter first_quarter(double alpha) {
+// the contacts of session 12's entry, the static stage at the schema's 30° (the case's friction_deg default)
+const verification::element::CalibrationSet kSet30 = {
+    {"contact_G_factor", 2.58902}, {"kn_N_per_m", 593e6}, {"rolling_friction", 0.2}, {"tan_phi_max", 0.476}};
+
+// ground.toml's No2_sand entry at R̄ 0.3 m: its set (without alpha: α is the test's)
+verification::element::CalibrationSet entry_set() {
+  const auto g = io::read_ground(std::string(RYUDO_SOURCE_DIR) + "/cases/yodogawa_damaged/ground.toml");
+  for (const auto& e : g.entries)
+    if (e.material == "No2_sand" && e.radius == 0.3) {
+      verification::element::CalibrationSet set;
+      for (const auto& v : e.set)
+        if (v.key != "alpha") set.emplace_back(v.key, v.value);
+      return set;
+    }
+  FAIL("ground.toml has no No2_sand entry at 0.3 m");
+  return {};
+}
+
+SimpleShearCase startup_case(double alpha, const verification::element::CalibrationSet& set) {
   const auto em = io::read_element_material(kCase, "No2_sand");
   const auto lm = io::read_layer_material(kCase, "No2_sand", "box", "iwan_dry");
-  const verification::element::CalibrationSet set = {
-      {"contact_G_factor", 2.58902}, {"kn_N_per_m", 593e6}, {"rolling_friction", 0.2}, {"tan_phi_max", 0.476}};
   SimpleShearCase c = verification::element::case_cyclic_element(lm, em, "element_startup_test", 24.0, set, alpha, 2.0, 1);
   c.spec.seed = 4;
   c.spec.cut_consolidation = "drained";
+  return c;
+}
+
+FirstQuarter first_quarter(double alpha, const verification::element::CalibrationSet& set) {
+  SimpleShearCase c = startup_case(alpha, set);
   Specimen S = build_specimen(c.spec);
   const CyclicResult r = run_cyclic(S, 0.02, 2.0, 1, 20);
   FirstQuarter q;
@@ -48,19 +74,38 @@ FirstQuarter first_quarter(double alpha) {
 }
 }  // namespace
 
-TEST_CASE("element start-up at CSR 0.02, alpha 0.05: quiet") {
-  const FirstQuarter q = first_quarter(0.05);
+TEST_CASE("element start-up at CSR 0.02, alpha 0.05, static stage 30 deg: quiet") {
+  const FirstQuarter q = first_quarter(0.05, kSet30);
   INFO("alpha 0.05: U/sigma_ini " << q.ru << " at the first reversal, platen work " << q.work << " J/m3 to gamma " << q.gamma);
   REQUIRE(q.reached);
   CHECK(q.ru < 0.01);
   CHECK(q.work > 0.0);
 }
 
-TEST_CASE("element start-up at CSR 0.02, alpha 0.25: quiet (fails today)",
+TEST_CASE("element start-up at CSR 0.02, alpha 0.25, static stage 30 deg: quiet (fails today)",
           "[!shouldfail]") {
-  const FirstQuarter q = first_quarter(0.25);
+  const FirstQuarter q = first_quarter(0.25, kSet30);
   INFO("alpha 0.25: U/sigma_ini " << q.ru << " at the first reversal, platen work " << q.work << " J/m3 to gamma " << q.gamma);
   REQUIRE(q.reached);
   CHECK(q.ru < 0.05);
   CHECK(q.work > 0.0);
+}
+
+TEST_CASE("element start-up at CSR 0.02, alpha 0.25, on ground.toml's No2_sand entry: quiet") {
+  const auto set = entry_set();
+  const FirstQuarter q = first_quarter(0.25, set);
+  INFO("alpha 0.25 on the entry: U/sigma_ini " << q.ru << " at the first reversal, platen work " << q.work << " J/m3 to gamma "
+                                                << q.gamma);
+  REQUIRE(q.reached);
+  CHECK(q.ru < 0.05);
+  CHECK(q.work > 0.0);
+}
+
+TEST_CASE("strain cycles below gamma_tv on ground.toml's No2_sand entry build no pore pressure (alpha 0.25)") {
+  // γ_a 3e-5 (the volumetric threshold strain is 1e-4: Dobry et al. 1982), 3 cycles at 2 Hz, the same specimen
+  SimpleShearCase c = startup_case(0.25, entry_set());
+  Specimen S = build_specimen(c.spec);
+  run_small_cycles(S, 3e-5, 3, 2.0);
+  INFO("U/sigma_ini after 3 cycles at 3e-5: " << S.ratio());
+  CHECK(S.ratio() < 0.01);
 }
