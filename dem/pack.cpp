@@ -248,6 +248,7 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
   // steps per stage: a few oscillation periods of the lightest disc
   const double period = 2 * M_PI * tmp.critical_dt();
   const long per_stage = std::max(100L, std::lround(4 * period / dt));
+  res.steps_per_stage = per_stage;
   for (int st = 1; st <= stages; ++st) {
     set_scale(pp.initial_scale + (1.0 - pp.initial_scale) * st / stages);
     tmp.step(per_stage);
@@ -288,11 +289,12 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
       nk[k] = measure(k);
       if (std::fabs(nk[k] - regions[k].porosity) > pp.tolerance) ok = false;
     }
-    if (ok) break;
+    if (ok) { res.porosity_converged = true; break; }
     for (std::size_t k = 0; k < regions.size(); ++k)
       factor[k] *= std::sqrt((1 - regions[k].porosity) / (1 - nk[k]));
     set_scale(1.0);
     relax(6 * per_stage);
+    ++res.rescales;
   }
   // Stress relief: the rescaling to the target porosity near random close packing locks in large
   // overlaps. A servo on the radius factor of each region shrinks its discs by half the excess
@@ -332,6 +334,7 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
       }
     }
   };
+  res.relief_converged = !(pp.mean_overlap > 0 || pp.max_overlap > 0);
   if (pp.mean_overlap > 0 || pp.max_overlap > 0) {
     for (int it = 0; it < pp.max_relief; ++it) {
       overlaps();
@@ -348,9 +351,10 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
         if (!max_ok) shrink = std::max(shrink, 0.25 * (ovl_big[k] - 0.5 * pp.max_overlap * R));
         factor[k] *= 1.0 - shrink / R;
       }
-      if (ok) break;
+      if (ok) { res.relief_converged = true; break; }
       set_scale(1.0);
       relax(2 * per_stage);
+      ++res.relief_iterations;
     }
   }
   overlaps();  // reported in every case
@@ -403,6 +407,10 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
                       "is reached only with locked-in overlaps; the disc density uses the porosity achieved)"
                     : " (the rescaling did not converge; the disc density uses the porosity achieved)");
   }
+  log::info("dem: packed in {} steps ({} a stage): {} growth stages and 10 stages' relaxation, {} porosity rescales{}, {} "
+            "stress-relief iterations{}",
+            res.steps, per_stage, stages, res.rescales, res.porosity_converged ? "" : " (not converged)",
+            res.relief_iterations, res.relief_converged ? "" : " (not converged)");
   (void)mean_density;
   return res;
 }

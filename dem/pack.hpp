@@ -68,7 +68,12 @@ struct PackResult {
   std::vector<PackRegionResult> regions;
   std::vector<int> disc_ids;      // ids in `model` of the discs added
   std::vector<int> fixed_ids;     // ids in `model` of PackParams::fixed, in order
-  long steps = 0;
+  long steps = 0;                 // relaxation steps of the packing model, every phase together
+  int rescales = 0;               // porosity rescales run (each followed by 6 stages' worth of relaxation)
+  int relief_iterations = 0;      // stress-relief servo adjustments run (each followed by 2 stages' worth)
+  long steps_per_stage = 0;       // steps of one growth stage (4 periods of the lightest disc)
+  bool porosity_converged = false;  // the rescaling met PackParams::tolerance within max_rescales
+  bool relief_converged = false;    // the relief met its bounds within max_relief (true when it is off)
 };
 
 // Adds packed discs to `model` (which may already hold walls; its own walls are not used for
