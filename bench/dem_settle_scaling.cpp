@@ -6,6 +6,7 @@
 //   bench_dem_settle_scaling [--case FILE] [--set k=v ...] [--strips N] [--trace] [--velocities] [--threads T]
 //     --velocities  also the mean vx, vy of each strip (mm/s) at each check
 //     --pack-only   stop after the packing
+//     --debug       log at debug level (the packing's rescale and relief checks)
 // The settle loop is dem::settle's (step(check_interval), then the ratio), with the stage's
 // buoyancy, gravity and damping (coupling/stages.cpp settle_stage); the reads are reads only.
 #include <algorithm>
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "bench/bench_args.hpp"
+#include "core/log.hpp"
 #include "core/timer.hpp"
 #include "coupling/plan.hpp"
 #include "coupling/stages.hpp"
@@ -45,6 +47,7 @@ int main(int argc, char** argv) {
     else if (args.is("--trace")) trace = true;
     else if (args.is("--velocities")) trace = velocities = true;
     else if (args.is("--pack-only")) pack_only = true;
+    else if (args.is("--debug")) log::set_level(log::Level::debug);
     else return args.unknown();
   }
   try {

@@ -288,6 +288,8 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
     for (std::size_t k = 0; k < regions.size(); ++k) {
       nk[k] = measure(k);
       if (std::fabs(nk[k] - regions[k].porosity) > pp.tolerance) ok = false;
+      log::debug("dem: pack region {}: rescale check {}: porosity {:.4f} (target {:.4f}), radius factor {:.6f}", regions[k].id,
+                 it, nk[k], regions[k].porosity, factor[k]);
     }
     if (ok) { res.porosity_converged = true; break; }
     for (std::size_t k = 0; k < regions.size(); ++k)
@@ -341,6 +343,8 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
       bool ok = true;
       for (std::size_t k = 0; k < regions.size(); ++k) {
         const double R = regions[k].r_mean;
+        log::debug("dem: pack region {}: relief check {}: overlap/R mean {:.3e}, {} {:.3e}, radius factor {:.6f}", regions[k].id,
+                   it, ovl_mean[k] / R, by_quantile ? "99.9th percentile" : "largest", ovl_big[k] / R, factor[k]);
         const bool mean_ok = !(pp.mean_overlap > 0) || ovl_mean[k] <= pp.mean_overlap * R;
         const bool max_ok = !(pp.max_overlap > 0) || ovl_big[k] <= pp.max_overlap * R;
         if (mean_ok && max_ok) continue;
