@@ -140,9 +140,26 @@ int main(int argc, char** argv) {
     }
     std::printf("settle: %ld steps (%.4f s model time), %.2f s wall, %.2f s CPU; ratio %.3e; K0 %.4f\n", settle_steps,
                 m.time() - t0, settle_wall, settle_cpu, ratio, syy != 0 ? sxx / syy : NAN);
-    for (const auto& bd : bands)
-      std::printf("band y %.3f-%.3f: sigma_yy %.1f Pa, sigma_xx %.1f Pa, K0 %.3f, discs %zu\n", bd.y_lo, bd.y_hi, bd.syy,
-                  bd.sxx, bd.k0, bd.discs);
+    // sigma'v against the weight above each band's middle (buoyant weight of the discs of the same x-window whose
+    // centres lie above it, per metre of window): the geostatic check, independent of the porosity
+    const double wx_lo = x_lo + w / 3, wx_hi = x_hi - w / 3;
+    double ratio_sum = 0;
+    int ratio_n = 0;
+    for (size_t k = 0; k < bands.size(); ++k) {
+      const auto& bd = bands[k];
+      double weight = 0;
+      for (std::size_t s = 0; s < m.size(); ++s) {
+        if (m.x()[s] < wx_lo || m.x()[s] >= wx_hi || m.y()[s] <= bd.y_mid) continue;
+        const double r = m.radius()[s];
+        weight += m.disc(m.id(s)).density * M_PI * r * r * plan.gravity * m.gravity_scale()[s];
+      }
+      const double geo = weight / (wx_hi - wx_lo);
+      std::printf("band y %.3f-%.3f: sigma_yy %.1f Pa, sigma_xx %.1f Pa, K0 %.3f, discs %zu, geostatic %.1f Pa, "
+                  "sigma_yy/geostatic %.4f\n", bd.y_lo, bd.y_hi, bd.syy, bd.sxx, bd.k0, bd.discs, geo, geo > 0 ? bd.syy / geo : NAN);
+      if (k + 1 < bands.size() && geo > 0) ratio_sum += bd.syy / geo, ++ratio_n;
+    }
+    std::printf("checks: porosity %.4f, K0 %.4f, sigma_yy/geostatic %.4f (bands below the top)\n", pr.porosity,
+                syy != 0 ? sxx / syy : NAN, ratio_n ? ratio_sum / ratio_n : NAN);
     std::printf("total: pack + settle %.2f s CPU = %.4g CPU-us per disc; settle %.3g CPU-us per disc-step\n",
                 pack_cpu + settle_cpu, 1e6 * (pack_cpu + settle_cpu) / m.size(),
                 1e6 * settle_cpu / (double(settle_steps) * m.size()));
