@@ -8,6 +8,7 @@
 //                         [--rolling MU_R]  (rolling resistance on every pair; 0 = none, the default)
 //                         [--thread-cpu]    (per-thread phase times in each thread's CPU seconds)
 //                         [--no-split]      (2+ threads: every disc gathered after the passes)
+//                         [--spin-us US]    (2+ threads: Model::set_barrier_spin, µs; default 0)
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -32,6 +33,7 @@ int main(int argc, char** argv) {
   std::string bed;
   double mu_r = 0;
   bool thread_cpu = false, split = true;
+  double spin_us = 0;
   for (int a = 1; a < argc; ++a) {
     std::string s = argv[a];
     auto next = [&]() { return std::string(a + 1 < argc ? argv[++a] : ""); };
@@ -44,6 +46,7 @@ int main(int argc, char** argv) {
     else if (s == "--rolling") mu_r = std::stod(next());
     else if (s == "--thread-cpu") thread_cpu = true;
     else if (s == "--no-split") split = false;
+    else if (s == "--spin-us") spin_us = std::stod(next());
     else { std::fprintf(stderr, "unknown option %s\n", s.c_str()); return 2; }
   }
   if (bed.empty()) bed = (io::shared_root() / "bench" / "bed10k.txt").string();
@@ -61,6 +64,7 @@ int main(int argc, char** argv) {
   m.set_threads(threads);
   m.set_thread_cpu_times(thread_cpu);
   m.set_parallel_split(split);
+  m.set_barrier_spin(1e-6 * spin_us);
   m.set_parallel_min_discs(0);  // the parallel path at any size (what is compared)
   m.set_gravity({0, -9.81});
   if (mu_r > 0) m.set_default_rolling_friction(mu_r);

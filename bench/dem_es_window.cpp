@@ -12,6 +12,7 @@
 //     --thread-cpu  with --threads > 1: each thread's phases in its own CPU seconds (a system call
 //                per phase and thread), not wall seconds
 //     --no-split with --threads > 1: every disc gathered after the passes (Model::set_parallel_split)
+//     --spin-us US with --threads > 1: poll US µs at a barrier before sleeping (Model::set_barrier_spin)
 // Prints the rate (particle-steps per second of the window, wall and per CPU-second), the contacts,
 // the per-phase times and u/sigma_ini at the end of the window (a physics check: the same for
 // every repeat of the same binary).
@@ -39,6 +40,7 @@ int main(int argc, char** argv) {
   long steps = 2000;
   int threads = 1;
   bool thread_cpu = false, split = true;
+  double spin_us = 0;
   bench::Args args(argc, argv);
   while (args.next()) {
     if (args.is("--case")) case_path = args.value();
@@ -49,6 +51,7 @@ int main(int argc, char** argv) {
     else if (args.is("--load")) load = args.value();
     else if (args.is("--thread-cpu")) thread_cpu = true;
     else if (args.is("--no-split")) split = false;
+    else if (args.is("--spin-us")) spin_us = std::stod(args.value());
     else return args.unknown();
   }
   try {
@@ -79,6 +82,7 @@ int main(int argc, char** argv) {
     m.set_threads(threads);
     m.set_thread_cpu_times(thread_cpu);
     m.set_parallel_split(split);
+    m.set_barrier_spin(1e-6 * spin_us);
     const coupling::BaseMotion motion = coupling::make_motion(plan, plan.shake_duration, m.dt());
     m.set_pre_force_hook([&](dem::Model& mm) {
       const double t = mm.time() - t0;

@@ -32,7 +32,7 @@ Model::Model(const Model& o)
       wall_disp_(o.wall_disp_), gravity_(o.gravity_), alpha_(o.alpha_), skin_(o.skin_), dt_(o.dt_),
       user_dt_(o.user_dt_), fs_(o.fs_), overlap_limit_(o.overlap_limit_), time_(o.time_),
       boundary_work_(o.boundary_work_), steps_(o.steps_), rebuilds_(o.rebuilds_), threads_(o.threads_),
-      parallel_min_discs_(o.parallel_min_discs_), quiet_(o.quiet_),
+      parallel_min_discs_(o.parallel_min_discs_), barrier_spin_s_(o.barrier_spin_s_), quiet_(o.quiet_),
       pre_force_(o.pre_force_), post_step_(o.post_step_), times_(o.times_) {}
 Model& Model::operator=(const Model& o) {
   if (this != &o) {
@@ -118,6 +118,11 @@ void Model::set_threads(int n) {
   if (n < 1) throw InputError("", "threads", fmt::format("{}", n), "at least 1");
   threads_ = n;
   impl_->list_dirty = true;
+}
+
+void Model::set_barrier_spin(double seconds) {
+  if (!(seconds >= 0 && seconds <= 1)) throw InputError("", "barrier_spin", fmt::format("{} s", seconds), "0 to 1 s");
+  barrier_spin_s_ = seconds;
 }
 
 void Model::set_dt_factor(double fs) {

@@ -197,6 +197,13 @@ class Model {
   void set_parallel_min_discs(std::size_t n) { parallel_min_discs_ = n; }
   std::size_t parallel_min_discs() const { return parallel_min_discs_; }
   int threads_used() const { return threads_ > 1 && x_.size() >= parallel_min_discs_ ? threads_ : 1; }
+  // How long (s) a thread that arrives early at one of the parallel step's barriers polls the phase before
+  // it sleeps on the futex (0, the default: C++20 atomic wait alone, i.e. a spin of a few hundred ns). On
+  // free cores a poll of some tens of µs saves each barrier the sleeper's wake-up; where other processes
+  // hold the cores it spends the time slice the late thread needs. Changes no result (the same
+  // synchronisation, bit for bit): a speed setting only.
+  void set_barrier_spin(double seconds);
+  double barrier_spin() const { return barrier_spin_s_; }
   // Time step: auto dt = fs sqrt(m_min/k_max) (fs = 0.2 default), or a user dt (InputError if
   // above dt_crit). Evaluated when the first step runs (or on dt()), printed with dt/dt_crit.
   void set_dt_factor(double fs);
@@ -368,6 +375,7 @@ class Model {
   long steps_ = 0, rebuilds_ = 0;
   int threads_ = 1;
   std::size_t parallel_min_discs_ = kDefaultParallelMinDiscs;
+  double barrier_spin_s_ = 0;
   bool quiet_ = false;
   std::function<void(Model&)> pre_force_, post_step_;
   StepTimes times_;

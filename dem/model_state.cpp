@@ -523,6 +523,7 @@ void Model::read_state(const std::string& bytes, const std::string& context) {
   // the caller's settings stay
   m.threads_ = threads_;
   m.parallel_min_discs_ = parallel_min_discs_;
+  m.barrier_spin_s_ = barrier_spin_s_;
   m.quiet_ = quiet_;
   m.pre_force_ = std::move(pre_force_);
   m.post_step_ = std::move(post_step_);

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -55,8 +56,10 @@ inline double thread_cpu_seconds() {
 // one thread and a second barrier, in one synchronisation): the arrivals' writes are visible to f
 // (acq_rel on the count) and f's writes to every thread after it (the release of the phase).
 // f must not throw. Returns true on the thread that ran f.
+// With spin_s > 0 (Model::set_barrier_spin) a waiting thread first polls the phase for up to spin_s
+// seconds (a pause instruction between polls, the clock read every 64 polls), then waits as above.
 struct StepBarrier {
-  explicit StepBarrier(int n) : n_(n) {}
+  StepBarrier(int n, double spin_s) : n_(n), spin_s_(spin_s) {}
   void wait() { wait([] {}); }
   template <class F>
   bool wait(F&& f) {
@@ -68,10 +71,20 @@ struct StepBarrier {
       phase_.notify_all();
       return true;
     }
+    if (spin_s_ > 0) {
+      const auto t_end = std::chrono::steady_clock::now() + std::chrono::duration<double>(spin_s_);
+      for (unsigned k = 1; phase_.load(std::memory_order_acquire) == ph; ++k) {
+#if defined(__x86_64__) || defined(__i386__)
+        __builtin_ia32_pause();
+#endif
+        if ((k & 63u) == 0 && std::chrono::steady_clock::now() > t_end) break;
+      }
+    }
     phase_.wait(ph, std::memory_order_acquire);
     return false;
   }
   const int n_;
+  const double spin_s_;
   std::atomic<int> count_{0};
   std::atomic<unsigned> phase_{0};
 };
@@ -389,7 +402,7 @@ struct StepRunner : StepKernels {
     std::vector<double> twork(static_cast<std::size_t>(nt) * 8, 0.0);
     StepTimes& T = M.times_;
     const bool cpu_clock = T.thread_cpu;
-    StepBarrier bar(nt);
+    StepBarrier bar(nt, M.barrier_spin_s_);
     bool rebuild_due = false;  // set on one thread before a barrier, read by all after it
     auto size_energy = [&] {   // the energy's per-block partial sums, for the current lists
       if (!I.energy_on) return;

@@ -2,12 +2,14 @@
 // neighbour-list rebuilds with contact state carried over); on 2 and 3 threads the split has both
 // interior discs (their contributions added in the passes) and boundary discs (gathered). run_until with a callback that changes
 // the model between steps (damping, a disc's velocity, the skin, the time step) gives on 2 threads
-// (one parallel region for the whole run) what the loop `step(1); callback` gives on 1 and 2 threads.
+// (one parallel region for the whole run) what the loop `step(1); callback` gives on 1 and 2 threads. A barrier that
+// polls before it sleeps (Model::set_barrier_spin) gives the same bits.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <utility>
 #include <vector>
 
 #include "dem/pack.hpp"
@@ -41,8 +43,9 @@ TEST_CASE("1 and 2 threads: bit-identical after shaking", "[dem][threads]") {
   base.step(2000);
   base.set_local_damping(0.0);
   base.fix_lowest_layer(0, 0.05);
-  auto shake = [](Model& m, int threads) {
+  auto shake = [](Model& m, int threads, double spin_s = 0) {
     m.set_threads(threads);
+    m.set_barrier_spin(spin_s);  // a speed setting: the same synchronisation, the same bits
     m.set_parallel_min_discs(0);  // the parallel path at any size (what is compared)
     const double t0 = m.time();
     m.set_pre_force_hook([t0](Model& mm) {
@@ -54,9 +57,10 @@ TEST_CASE("1 and 2 threads: bit-identical after shaking", "[dem][threads]") {
   Model one = base;
   shake(one, 1);
   CHECK(one.rebuilds() > base.rebuilds() + 1);
-  for (int threads : {2, 3}) {
+  // (threads, barrier spin in s): the default wait, and 2 threads polling 50 µs before they sleep
+  for (auto [threads, spin] : {std::pair{2, 0.0}, std::pair{3, 0.0}, std::pair{2, 50e-6}}) {
     Model two = base;
-    shake(two, threads);
+    shake(two, threads, spin);
     REQUIRE(one.size() == two.size());
     long differ = 0;
     double maxdiff = 0;
@@ -69,9 +73,9 @@ TEST_CASE("1 and 2 threads: bit-identical after shaking", "[dem][threads]") {
     }
     const Model::ParallelSplit sp = two.parallel_split();
     std::printf("discs %zu, rebuilds %ld / %ld, base moved %.3f m; split on %d threads: %zu interior, %zu boundary discs; "
-                "discs differing between 1 and %d threads: measured %ld reference 0 (max |dx| %.3e m) %s\n", one.size(),
-                one.rebuilds(), two.rebuilds(), std::fabs(one.wall_group_displacement(0).x), sp.threads, sp.interior,
-                sp.boundary, threads, differ, maxdiff, differ == 0 ? "PASS" : "FAIL");
+                "discs differing between 1 and %d threads (barrier spin %.0f us): measured %ld reference 0 (max |dx| %.3e m) %s\n",
+                one.size(), one.rebuilds(), two.rebuilds(), std::fabs(one.wall_group_displacement(0).x), sp.threads,
+                sp.interior, sp.boundary, threads, 1e6 * spin, differ, maxdiff, differ == 0 ? "PASS" : "FAIL");
     CHECK(sp.threads == threads);
     CHECK(sp.interior > 0);
     CHECK(sp.boundary > 0);
