@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -172,27 +173,56 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
     double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
     for (auto v : rg.polygon) { xmin = std::min(xmin, v.x); xmax = std::max(xmax, v.x); ymin = std::min(ymin, v.y); ymax = std::max(ymax, v.y); }
     // stratified placement: one centre per cell of a grid of about n cells, at a uniform random point
-    // of its cell (no density fluctuation longer than a cell), in random order
+    // of its cell (no density fluctuation longer than a cell). The cells are visited row by row, every
+    // other row backwards (a serpentine path, so consecutive cells are neighbours); the n cells kept of
+    // the candidates are spread evenly along that path (the empty ones are not clustered), and each run
+    // of kStrata consecutive kept cells takes one radius from each of kStrata equal slices of
+    // [r_lo, r_hi] R, in random order: the radii stay uniform on the range, and the solid area of a window
+    // of many cells does not fluctuate with the number of cells it holds (a random radius per cell, or
+    // random empty cells, would give it a fluctuation ∝ √cells, i.e. density differences at every length,
+    // which the packing and the settle must even out across the whole region). Then in random order.
+    constexpr int kStrata = 8;
     std::vector<Vec2> cand;
+    std::vector<double> cand_r;
     std::size_t next_cand = 0;
     if (pp.placement == PackPlacement::stratified) {
       double h = std::sqrt(area / static_cast<double>(std::max(n, 1L)));
+      std::vector<Vec2> path;
       for (int pass = 0; pass < 60; ++pass, h *= 0.99) {
-        cand.clear();
+        path.clear();
         const int nx = static_cast<int>(std::ceil((xmax - xmin) / h)), ny = static_cast<int>(std::ceil((ymax - ymin) / h));
         for (int j = 0; j < ny; ++j)
-          for (int i = 0; i < nx; ++i) {
+          for (int c = 0; c < nx; ++c) {
+            const int i = (j % 2 == 0) ? c : nx - 1 - c;
             const Vec2 q{xmin + (i + uni()) * h, ymin + (j + uni()) * h};
             if (q.x < xmax && q.y < ymax && point_in_polygon(rg.polygon, q) &&
                 distance_to_polygon_boundary(rg.polygon, q) > pp.initial_scale * b && clear_of_fixed(q, pp.initial_scale * b))
-              cand.push_back(q);
+              path.push_back(q);
           }
-        if (static_cast<long>(cand.size()) >= n) break;
+        if (static_cast<long>(path.size()) >= n) break;
       }
-      for (std::size_t k = cand.size(); k > 1; --k) std::swap(cand[k - 1], cand[static_cast<std::size_t>(rng() % k)]);
+      // n cells evenly along the path (all of them when the path is shorter: the rest are placed at random)
+      const std::size_t keep = std::min(path.size(), static_cast<std::size_t>(std::max(n, 0L)));
+      const double phase = uni(), stride = keep > 0 ? static_cast<double>(path.size()) / static_cast<double>(keep) : 0.0;
+      for (std::size_t k = 0; k < keep; ++k)
+        cand.push_back(path[std::min(path.size() - 1, static_cast<std::size_t>((static_cast<double>(k) + phase) * stride))]);
+      // radii: each run of kStrata kept cells one from each slice, the slices in random order
+      cand_r.resize(cand.size());
+      std::array<int, kStrata> slice{};
+      for (std::size_t k0 = 0; k0 < cand.size(); k0 += kStrata) {
+        for (int q = 0; q < kStrata; ++q) slice[q] = q;
+        for (int q = kStrata; q > 1; --q) std::swap(slice[q - 1], slice[static_cast<std::size_t>(rng() % static_cast<unsigned>(q))]);
+        for (std::size_t k = k0; k < std::min(cand.size(), k0 + kStrata); ++k)
+          cand_r[k] = a + (b - a) * (slice[k - k0] + uni()) / kStrata;
+      }
+      for (std::size_t k = cand.size(); k > 1; --k) {
+        const std::size_t o = static_cast<std::size_t>(rng() % k);
+        std::swap(cand[k - 1], cand[o]);
+        std::swap(cand_r[k - 1], cand_r[o]);
+      }
     }
     for (long d = 0; d < n; ++d) {
-      const double r = a + (b - a) * uni();
+      const double r = next_cand < cand.size() ? cand_r[next_cand] : a + (b - a) * uni();
       Vec2 q;
       if (next_cand < cand.size()) {
         tmp.add_disc({cand[next_cand].x, cand[next_cand].y, r * pp.initial_scale, rg.rho_t});

@@ -1,6 +1,7 @@
 // Stratified start of the packing (PackParams::placement): the same number of discs as the random
 // start, all inside the region, reproducible from the seed, and without the random start's density
-// fluctuations across the region (the porosity of equal windows of the packed box spreads less).
+// fluctuations across the region (the porosity of equal windows of the packed box spreads less), with radii still
+// uniform on the range.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -77,6 +78,17 @@ TEST_CASE("stratified placement: a valid, reproducible packing with a more even 
                 static_cast<unsigned long long>(seed), s.m.size(), r.res.regions[0].porosity,
                 s.res.regions[0].porosity, wr, ws);
     CHECK(std::fabs(s.res.regions[0].porosity - 0.16) < 0.03);
+    // the stratified radii (one from each of 8 slices of the range in every run of 8 cells) are still uniform on
+    // [r_lo, r_hi] R: their spread / mean is the uniform law's (0.167/sqrt(3) = 0.0964; 3 %) and none leaves the range
+    double rs = 0, rs2 = 0, rmin = 1e300, rmax = 0;
+    for (double rr : s.m.radius()) rs += rr, rs2 += rr * rr, rmin = std::min(rmin, rr), rmax = std::max(rmax, rr);
+    const double nr = static_cast<double>(s.m.size()), rmean = rs / nr, cv = std::sqrt(rs2 / nr - rmean * rmean) / rmean;
+    const double cv_uniform = (1.167 - 0.833) / std::sqrt(12.0);
+    std::printf("  stratified radii: spread/mean measured %.4f reference %.4f (uniform) error %.2f %% tolerance 3 %%; "
+                "max/min %.4f (range 1.167/0.833 = %.4f)\n", cv, cv_uniform, 100 * std::fabs(cv / cv_uniform - 1), rmax / rmin,
+                1.167 / 0.833);
+    CHECK(std::fabs(cv / cv_uniform - 1) < 0.03);
+    CHECK(rmax / rmin <= 1.167 / 0.833 * (1 + 1e-12));
   }
   std::printf("mean window sd: random %.4f, stratified %.4f\n", spread_random, spread_strat);
   CHECK(spread_strat < spread_random);
