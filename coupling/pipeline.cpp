@@ -581,7 +581,7 @@ class RunLoop {
   void stage_install();
   void restore_extensions();
   void stage_shake();
-  void shake_begin(const BaseMotion& motion, double duration);
+  void shake_begin(const BaseMotion& motion, double duration, int rough_base_discs);
   void record(double t, const BaseMotion& motion);
   void finish();
   void liquefied_area();
@@ -877,9 +877,9 @@ void RunLoop::record(double t, const BaseMotion& motion) {
                         es.mean_ratio));
 }
 
-// The start of the shake (not on a resume into it): the motion's figures, the rough base, the
-// output times.
-void RunLoop::shake_begin(const BaseMotion& motion, double duration) {
+// The start of the shake (not on a resume into it): the motion's figures, the output times. The
+// rough base is fixed before (stage_shake), so the motion is sampled at the shake's own step.
+void RunLoop::shake_begin(const BaseMotion& motion, double duration, int rough_base_discs) {
   dem::Model& m = *m_;
   sum_.set("shake_duration_s", duration);
   sum_.set("base_pga_m_per_s2", motion.pga());
@@ -889,8 +889,7 @@ void RunLoop::shake_begin(const BaseMotion& motion, double duration) {
   sum_.set("motion_scale", motion.scale);
   sum_.set("motion_polarity", motion.polarity);
   sum_.set("motion_stand_in", motion.stand_in);
-  ShakeSetup sh = shake_setup(*b_, plan_);
-  sum_.set("rough_base_discs", sh.fixed_discs);
+  sum_.set("rough_base_discs", rough_base_discs);
   sum_.set("dt_shake_s", m.dt());  // the step used while shaking (after install and the rough base)
   cur_.t0 = m.time();
   cur_.next_h = 0;
@@ -911,6 +910,10 @@ void RunLoop::stage_shake() {
     if (opt_.t_end > 0) cur_.duration = std::min(cur_.duration, opt_.t_end);
   }
   const double duration = cur_.duration;
+  // the rough base first: fixing its discs can change dt (the lightest free disc), and a sine motion is
+  // sampled at dt, so a fresh run and a resume into the shake (whose model has the base fixed) build
+  // the same motion
+  const int rough_base_discs = started ? 0 : shake_setup(b, plan_).fixed_discs;
   BaseMotion motion = make_motion(plan_, duration, m.dt());
   const std::uint32_t mcrc = io::crc32(motion.vel.data(), motion.vel.size() * sizeof(double));
   if (started && mcrc != cur_.motion_crc)
@@ -918,7 +921,7 @@ void RunLoop::stage_shake() {
                      "the same motion file and motion keys as when the checkpoint was written");
   cur_.motion_crc = mcrc;
   log::info("motion: {}", motion.description);
-  if (!started) shake_begin(motion, duration);
+  if (!started) shake_begin(motion, duration, rough_base_discs);
   const double t0 = cur_.t0;
   const io::OutputsSpec& out = plan_.specs.outputs;
   Due history{cur_.next_h, out.history_interval_s}, snapshot{cur_.next_v, out.vtu_interval_s},
