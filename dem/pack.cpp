@@ -152,6 +152,15 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
         shared = true;
     if (!shared && norm(edges[e].b - edges[e].a) > 0) tmp.add_wall({edges[e].a, edges[e].b, 0, 0});
   }
+  for (const auto& rg : regions) {
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    for (auto v : rg.polygon) x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
+    log::debug("dem: pack: region {}: {} vertices in [{:.17g}, {:.17g}] x [{:.17g}, {:.17g}], r_mean {:.17g} m, porosity {:.17g}, "
+               "rho_t {:.17g} kg/m^3", rg.id, rg.polygon.size(), x0, x1, y0, y1, rg.r_mean, rg.porosity, rg.rho_t);
+  }
+  log::debug("dem: pack: seed {}, kn {:.17g} N/m, tolerance {:.17g}, mean_overlap {:.17g}, max_overlap {:.17g}, placement {}, "
+             "radius range [{}, {}], {} fixed discs", pp.seed, pp.kn, pp.tolerance, pp.mean_overlap, pp.max_overlap,
+             pp.placement == PackPlacement::stratified ? "stratified" : "random", pp.r_lo, pp.r_hi, pp.fixed.size());
   std::mt19937_64 rng(pp.seed);
   auto uni = [&]() { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
   auto clear_of_fixed = [&](Vec2 q, double r) {
@@ -407,6 +416,16 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
         const double dd = distance_to_polygon_boundary(regions[r].polygon, q);
         if (dd < best) { best = dd; k = static_cast<int>(r); }
       }
+      // A centre outside every region (not on a shared edge) belongs to a disc the packing drove through the outer walls
+      // (once its centre has crossed a wall's line, that wall pushes it further out; seen: verify ground's 48 m No.3 sand
+      // column, seed 1, one disc through the right wall): it lies outside the soil, and in a periodic box it reappears
+      // across the seam inside another disc. Such a disc is not added.
+      if (best > tol) {
+        ++res.escaped;
+        log::warn("dem: pack: disc {} (r {:.4g} m) was squeezed out of the packing's walls (centre at ({:.4g}, {:.4g}), {:.3g} m "
+                  "outside region {}); it is left out", d, tmp.radius()[s], q.x, q.y, best, regions[k].id);
+        continue;
+      }
     }
     const auto& rg = regions[k];
     Disc disc;
@@ -442,9 +461,10 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
                     : " (the rescaling did not converge; the disc density uses the porosity achieved)");
   }
   log::info("dem: packed in {} steps ({} a stage): {} growth stages and 10 stages' relaxation, {} porosity rescales{}, {} "
-            "stress-relief iterations{}",
+            "stress-relief iterations{}{}",
             res.steps, per_stage, stages, res.rescales, res.porosity_converged ? "" : " (not converged)",
-            res.relief_iterations, res.relief_converged ? "" : " (not converged)");
+            res.relief_iterations, res.relief_converged ? "" : " (not converged)",
+            res.escaped ? fmt::format("; {} disc(s) squeezed out through the walls, left out", res.escaped) : std::string());
   (void)mean_density;
   return res;
 }

@@ -74,10 +74,12 @@ struct PackResult {
   long steps_per_stage = 0;       // steps of one growth stage (4 periods of the lightest disc)
   bool porosity_converged = false;  // the rescaling met PackParams::tolerance within max_rescales
   bool relief_converged = false;    // the relief met its bounds within max_relief (true when it is off)
+  int escaped = 0;                  // discs squeezed out through the outer walls during the packing: left out
 };
 
 // Adds packed discs to `model` (which may already hold walls; its own walls are not used for
-// packing: the outer boundary of the union of the regions is). Throws InputError on a degenerate
+// packing: the outer boundary of the union of the regions is). A disc whose centre ends outside every
+// region (squeezed out through the outer walls) is left out, with a warning (PackResult::escaped). Throws InputError on a degenerate
 // polygon or target porosity outside (0.08, 0.6).
 PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, const PackParams& params = {});
 // A box [x0, x1] x [y0, y1] as one region.
