@@ -272,7 +272,41 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
   tmp.set_threads(pp.threads);
   tmp.set_skin(0.3 * rmin_all);
   std::vector<double> factor(regions.size(), 1.0);
+  // The stratified start's stress relief acts per vertical strip of each region (about 100 R_mean wide): a wide region
+  // jams unevenly (part of it still compressed while another part has come loose), and one factor for the region
+  // would shrink the loose parts with the compressed ones. strip_factor[k] holds the strips' factors, interpolated
+  // linearly in x between the strips' centres (all 1 until the relief).
+  const bool by_strip = pp.placement == PackPlacement::stratified;
+  std::vector<double> strip_x0(regions.size(), 0), strip_w(regions.size(), 1);
+  std::vector<std::vector<double>> strip_factor(regions.size(), std::vector<double>(1, 1.0));
+  if (by_strip)
+    for (std::size_t k = 0; k < regions.size(); ++k) {
+      double xl = 1e300, xh = -1e300;
+      for (auto v : regions[k].polygon) xl = std::min(xl, v.x), xh = std::max(xh, v.x);
+      const long ns = std::max(1L, std::lround((xh - xl) / (100.0 * regions[k].r_mean)));
+      strip_x0[k] = xl;
+      strip_w[k] = (xh - xl) / static_cast<double>(ns);
+      strip_factor[k].assign(static_cast<std::size_t>(ns), 1.0);
+    }
+  auto strip_of = [&](std::size_t k, double x) {
+    const long ns = static_cast<long>(strip_factor[k].size());
+    return static_cast<std::size_t>(std::clamp(static_cast<long>(std::floor((x - strip_x0[k]) / strip_w[k])), 0L, ns - 1));
+  };
+  auto strip_scale = [&](std::size_t k, double x) {
+    const auto& f = strip_factor[k];
+    if (f.size() == 1) return f[0];
+    const double u = std::clamp((x - strip_x0[k]) / strip_w[k] - 0.5, 0.0, static_cast<double>(f.size() - 1));
+    const std::size_t j = std::min(static_cast<std::size_t>(u), f.size() - 2);
+    const double t = u - static_cast<double>(j);
+    return f[j] * (1.0 - t) + f[j + 1] * t;
+  };
+  bool strips_on = false;  // the strip factors apply once the relief has started
   auto set_scale = [&](double s) {
+    if (by_strip && strips_on) {
+      for (int d = 0; d < nd; ++d)
+        tmp.set_disc_radius(d, rfinal[d] * s * factor[reg_of[d]] * strip_scale(reg_of[d], tmp.x()[tmp.slot(d)]));
+      return;
+    }
     for (int d = 0; d < nd; ++d) tmp.set_disc_radius(d, rfinal[d] * s * factor[reg_of[d]]);
   };
   auto calm = [&]() {
@@ -375,8 +409,58 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
       }
     }
   };
+  // per strip (the stratified start): the same rule on each strip's mean and 99.9th percentile of the overlaps of the
+  // contacts whose point lies in it
+  auto relieve_strips = [&](int it) {
+    bool ok = true;
+    for (std::size_t k = 0; k < regions.size(); ++k) {
+      const std::size_t ns = strip_factor[k].size();
+      std::vector<double> sum(ns, 0);
+      std::vector<std::vector<double>> all(ns);
+      for (const auto& c : tmp.contacts()) {
+        if (c.id_j < 0 || c.overlap <= 0) continue;
+        if (c.id_i >= nd && c.id_j >= nd) continue;
+        if (reg_of[c.id_i < nd ? c.id_i : c.id_j] != static_cast<int>(k)) continue;
+        const std::size_t j = strip_of(k, c.cx);
+        sum[j] += c.overlap;
+        all[j].push_back(c.overlap);
+      }
+      const double R = regions[k].r_mean;
+      double fmin = 1e300, fmax = 0, mmin = 1e300, mmax = 0;
+      for (std::size_t j = 0; j < ns; ++j) {
+        if (all[j].empty()) continue;
+        auto& v = all[j];
+        const double mean = sum[j] / static_cast<double>(v.size());
+        const auto q = v.begin() + static_cast<std::ptrdiff_t>(std::floor(0.999 * static_cast<double>(v.size() - 1)));
+        std::nth_element(v.begin(), q, v.end());
+        const double big = *q;
+        mmin = std::min(mmin, mean), mmax = std::max(mmax, mean);
+        const bool mean_ok = !(pp.mean_overlap > 0) || mean <= pp.mean_overlap * R;
+        const bool max_ok = !(pp.max_overlap > 0) || big <= pp.max_overlap * R;
+        if (!(mean_ok && max_ok)) {
+          ok = false;
+          double shrink = 0;
+          if (!mean_ok) shrink = 0.5 * (mean - 0.5 * pp.mean_overlap * R);
+          if (!max_ok) shrink = std::max(shrink, 0.25 * (big - 0.5 * pp.max_overlap * R));
+          strip_factor[k][j] *= 1.0 - shrink / R;
+        }
+        fmin = std::min(fmin, strip_factor[k][j]), fmax = std::max(fmax, strip_factor[k][j]);
+      }
+      log::debug("dem: pack region {}: relief check {} by {} strips: strip mean overlap/R {:.3e} to {:.3e}, strip factors {:.6f} "
+                 "to {:.6f} (region factor {:.6f})", regions[k].id, it, ns, mmin / R, mmax / R, fmin, fmax, factor[k]);
+    }
+    return ok;
+  };
   res.relief_converged = !(pp.mean_overlap > 0 || pp.max_overlap > 0);
-  if (pp.mean_overlap > 0 || pp.max_overlap > 0) {
+  if (by_strip && (pp.mean_overlap > 0 || pp.max_overlap > 0)) {
+    strips_on = true;
+    for (int it = 0; it < pp.max_relief; ++it) {
+      if (relieve_strips(it)) { res.relief_converged = true; break; }
+      set_scale(1.0);
+      relax(2 * per_stage);
+      ++res.relief_iterations;
+    }
+  } else if (pp.mean_overlap > 0 || pp.max_overlap > 0) {
     for (int it = 0; it < pp.max_relief; ++it) {
       overlaps();
       bool ok = true;
@@ -447,6 +531,9 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
     r.rho_d = regions[k].rho_t / (1.0 - nk[k]);
     r.overlap_mean = ovl_mean[k] / regions[k].r_mean;
     r.overlap_max = ovl_max[k] / regions[k].r_mean;
+    r.strips = static_cast<int>(strip_factor[k].size());
+    r.strip_factor_min = *std::min_element(strip_factor[k].begin(), strip_factor[k].end());
+    r.strip_factor_max = *std::max_element(strip_factor[k].begin(), strip_factor[k].end());
     res.regions.push_back(r);
     log::info("dem: pack region {}: {} discs, porosity {:.4f} (target {:.4f}, measured >= 2 R_max from the "
               "boundary), rho_d = {:.1f} kg/m^3, overlap/R mean {:.2e} max {:.2e}", r.id, r.discs, r.porosity,

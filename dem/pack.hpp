@@ -62,6 +62,10 @@ struct PackRegionResult {
   double porosity_target = 0, porosity = 0;  // achieved, measured >= 2 R_max from the outer boundary
   double rho_d = 0;               // disc density used (kg/m^3)
   double overlap_mean = 0, overlap_max = 0;  // disc-disc overlaps at the end, as fractions of r_mean
+  // the stratified start's relief: its strips (about 100 r_mean wide) and the range of their radius factors (1 and 1
+  // for the random start, whose relief has one factor a region)
+  int strips = 1;
+  double strip_factor_min = 1, strip_factor_max = 1;
 };
 
 struct PackResult {

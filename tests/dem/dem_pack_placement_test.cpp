@@ -80,15 +80,22 @@ TEST_CASE("stratified placement: a valid, reproducible packing with a more even 
     CHECK(std::fabs(s.res.regions[0].porosity - 0.16) < 0.03);
     // the stratified radii (one from each of 8 slices of the range in every run of 8 cells) are still uniform on
     // [r_lo, r_hi] R: their spread / mean is the uniform law's (0.167/sqrt(3) = 0.0964; 3 %) and none leaves the range
+    // but by the spread of the relief's strip factors (one factor per strip of ~100 R; they agree within 1 %)
+    const auto& rg = s.res.regions[0];
+    const double fspread = rg.strip_factor_max / rg.strip_factor_min;
+    std::printf("  stratified relief: %d strips, factors %.6f to %.6f (spread %.4f %%, tolerance 1 %%)\n", rg.strips,
+                rg.strip_factor_min, rg.strip_factor_max, 100 * (fspread - 1));
+    CHECK(rg.strips == 2);  // 24 m / (100 x 0.1 m), rounded
+    CHECK(fspread - 1 < 0.01);
     double rs = 0, rs2 = 0, rmin = 1e300, rmax = 0;
     for (double rr : s.m.radius()) rs += rr, rs2 += rr * rr, rmin = std::min(rmin, rr), rmax = std::max(rmax, rr);
     const double nr = static_cast<double>(s.m.size()), rmean = rs / nr, cv = std::sqrt(rs2 / nr - rmean * rmean) / rmean;
     const double cv_uniform = (1.167 - 0.833) / std::sqrt(12.0);
     std::printf("  stratified radii: spread/mean measured %.4f reference %.4f (uniform) error %.2f %% tolerance 3 %%; "
-                "max/min %.4f (range 1.167/0.833 = %.4f)\n", cv, cv_uniform, 100 * std::fabs(cv / cv_uniform - 1), rmax / rmin,
-                1.167 / 0.833);
+                "max/min %.4f (range 1.167/0.833 x strip factor spread = %.4f)\n", cv, cv_uniform,
+                100 * std::fabs(cv / cv_uniform - 1), rmax / rmin, 1.167 / 0.833 * fspread);
     CHECK(std::fabs(cv / cv_uniform - 1) < 0.03);
-    CHECK(rmax / rmin <= 1.167 / 0.833 * (1 + 1e-12));
+    CHECK(rmax / rmin <= 1.167 / 0.833 * fspread * (1 + 1e-12));
   }
   std::printf("mean window sd: random %.4f, stratified %.4f\n", spread_random, spread_strat);
   CHECK(spread_strat < spread_random);
