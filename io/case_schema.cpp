@@ -129,7 +129,7 @@ std::vector<KeySpec> build() {
       F("stages.pack.tolerance", "-", 1e-6, 0.1, "0.005", "porosity tolerance of the radius expansion"),
       F("stages.pack.mean_overlap", "-", 0, 0.5, "2e-4", "stress relief after packing: mean overlap / R̄ at most this (0 = off)"),
       F("stages.pack.max_overlap", "-", 0, 0.5, "5e-3", "stress relief after packing: largest overlap / R̄ at most this (0 = off)"),
-      S("stages.pack.placement", "random", {"random", "stratified"}, "where the discs start: random = uniform in the region; stratified = one per cell of a grid of as many cells, uniform within the cell (no density fluctuation longer than a cell: the settle then needs about as many steps whatever the width; docs/dem.md)"),  // speed (#19 item 6)
+      S("stages.pack.placement", "stratified", {"random", "stratified"}, "where the discs start: stratified = one per cell of a grid of as many cells, uniform within the cell, the radii stratified along the cells, the stress relief per strip of ~100 R̄ (the solid area has no fluctuation longer than a few cells: pack and settle need about as many steps, and reach the same porosity and K0, whatever the width; docs/dem.md); random = uniform in the region (the default until session 14)"),  // speed (#19 item 6)
       B("stages.settle.enabled", "true", "settle under gravity and buoyancy"),
       F("stages.settle.tolerance", "-", 1e-8, 0.5, "1e-3", "mean |unbalanced force| / mean |contact force| to stop"),
       F("stages.settle.t_max_s", "s", 0, 1e4, "10", "time cap (reaching it is an error)"),

@@ -35,7 +35,7 @@ struct StagesSpec {
   struct Pack {
     bool enabled = true;
     double tolerance = 0, mean_overlap = 0, max_overlap = 0;
-    std::string placement = "random";  // random | stratified (dem::PackPlacement)
+    std::string placement = "stratified";  // stratified | random (dem::PackPlacement); the schema's default
   } pack;
   struct Settle {
     bool enabled = true;

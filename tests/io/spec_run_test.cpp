@@ -24,7 +24,7 @@ TEST_CASE("read_run_specs: defaults and absences", "[spec_run]") {
   CHECK(s.walls.ks_or(7e7) == 7e7);     // = walls.kn
   CHECK_FALSE(s.walls.base_friction_deg);
   CHECK_FALSE(s.walls.rolling_friction);
-  CHECK(s.stages.pack.placement == "random");
+  CHECK(s.stages.pack.placement == "stratified");  // the default since session 14 (docs/dem.md "Settling that scales")
   CHECK(s.stages.settle.iwan_equilibrium);
   CHECK_FALSE(s.stages.settle.iwan_tolerance);
   CHECK_FALSE(s.stages.load.enabled);
@@ -43,7 +43,7 @@ TEST_CASE("read_run_specs: given values reach the specs", "[spec_run]") {
                                      {"walls.kn_N_per_m=3e8", "walls.ks_N_per_m=1e8", "walls.base_friction_deg=35",
                                       "walls.rolling_friction=0.1", "run.dt_s=1e-5", "run.rolling_cap_rule=total",
                                       "stages.settle.iwan_tolerance=5e-4", "stages.load.ramp_s=0.2",
-                                      "stages.shake.rough_base=none", "stages.pack.placement=stratified",
+                                      "stages.shake.rough_base=none", "stages.pack.placement=random",
                                       "outputs.checkpoint_interval_s=0.1", "motion.polarity=-1", "motion.cycles=2"});
   const io::RunSpecs s = io::read_run_specs(cs);
   CHECK(s.walls.kn_or(7e7) == 3e8);
@@ -55,7 +55,7 @@ TEST_CASE("read_run_specs: given values reach the specs", "[spec_run]") {
   CHECK(s.stages.settle.iwan_tolerance == 5e-4);
   CHECK(s.stages.load.ramp_s == 0.2);
   CHECK(s.stages.shake.rough_base == "none");
-  CHECK(s.stages.pack.placement == "stratified");
+  CHECK(s.stages.pack.placement == "random");
   CHECK(s.outputs.checkpoint_interval_s == 0.1);
   CHECK(s.motion.polarity == -1);
   CHECK(s.motion.cycles == 2.0);
