@@ -62,6 +62,10 @@ struct PackRegionResult {
   double porosity_target = 0, porosity = 0;  // achieved, measured >= 2 R_max from the outer boundary
   double rho_d = 0;               // disc density used (kg/m^3)
   double overlap_mean = 0, overlap_max = 0;  // disc-disc overlaps at the end, as fractions of r_mean
+  // the stratified start's relief: its strips (about 100 r_mean wide) and the range of their radius factors (1 and 1
+  // for the random start, whose relief has one factor a region)
+  int strips = 1;
+  double strip_factor_min = 1, strip_factor_max = 1;
 };
 
 struct PackResult {
@@ -74,10 +78,12 @@ struct PackResult {
   long steps_per_stage = 0;       // steps of one growth stage (4 periods of the lightest disc)
   bool porosity_converged = false;  // the rescaling met PackParams::tolerance within max_rescales
   bool relief_converged = false;    // the relief met its bounds within max_relief (true when it is off)
+  int escaped = 0;                  // discs squeezed out through the outer walls during the packing: left out
 };
 
 // Adds packed discs to `model` (which may already hold walls; its own walls are not used for
-// packing: the outer boundary of the union of the regions is). Throws InputError on a degenerate
+// packing: the outer boundary of the union of the regions is). A disc whose centre ends outside every
+// region (squeezed out through the outer walls) is left out, with a warning (PackResult::escaped). Throws InputError on a degenerate
 // polygon or target porosity outside (0.08, 0.6).
 PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, const PackParams& params = {});
 // A box [x0, x1] x [y0, y1] as one region.
