@@ -12,6 +12,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
 
 #include "coupling/pipeline.hpp"
 #include "dem/model.hpp"
@@ -20,11 +23,13 @@
 
 using namespace ryudo;
 
-TEST_CASE("a settled dike section shaken by a zero motion stays at rest and builds no pore pressure (quiet start)") {
+namespace {
+// The quiet dike shaken 5 s by a zero motion, with `sets` on the case; the checks of the quiet start.
+void quiet_dike(const std::vector<std::string>& sets, const std::string& out, const char* what) {
   const auto file = test::source("tests/ground/quiet_dike.toml");
-  const auto cs = io::CaseFile::load(file, {"outputs.vtu_interval_s=100"});
+  const auto cs = io::CaseFile::load(file, sets);
   coupling::RunOptions o;
-  o.out_root = "test_out/ground_quiet_dike";
+  o.out_root = out;
   o.threads = 1;
   double ke_max = 0, ru_max = 0, ru_contact_max = 0, base_v = 0, mass = 0;
   long n = 0;
@@ -47,15 +52,43 @@ TEST_CASE("a settled dike section shaken by a zero motion stays at rest and buil
   const double hold = test::json_key(sum, "iwan_equilibrium_unbalanced_ratio");
   const double crest = test::json_key(sum, "crest_settlement_m");
   const double v_rms = std::sqrt(2.0 * ke_max / mass);
-  std::printf("quiet dike: hold ended at unbalanced ratio %.3g; %ld shake steps, largest kinetic energy %.3g J/m (rms "
+  std::printf("quiet dike%s: hold ended at unbalanced ratio %.3g; %ld shake steps, largest kinetic energy %.3g J/m (rms "
               "speed %.3g m/s), largest mean U/sigma_ini %.4g, largest contact u/sigma_ini %.4g, crest settlement %.3g m\n",
-              hold, n, ke_max, v_rms, ru_max, ru_contact_max, crest);
+              what, hold, n, ke_max, v_rms, ru_max, ru_contact_max, crest);
   CHECK(base_v == 0.0);
   CHECK(hold <= 1e-6);
   CHECK(v_rms < 1e-5);
   CHECK(ru_max < 1e-3);
   CHECK(ru_contact_max < 1e-2);
   CHECK(std::fabs(crest) < 1e-3);
+}
+}  // namespace
+
+TEST_CASE("a settled dike section shaken by a zero motion stays at rest and builds no pore pressure (quiet start)") {
+  quiet_dike({"outputs.vtu_interval_s=100"}, "test_out/ground_quiet_dike", "");
+}
+
+// The drift-free forms of eq. (5) (docs/effective-stress.md §10.15) on the same section: `slip_area` starts as quietly
+// (measured: hold 20.99 s to 9.4e-7, crest 6.7e-8 m, U 0); `potential`, conservative but with an elastic energy that is
+// not convex at most mobilised contacts, never finds the hold's rest (ratio 0.039 after 30 s, discs at 1 cm/s).
+TEST_CASE("the quiet start with shear_update = slip_area; potential's hold is refused", "[shear_area]") {
+  quiet_dike({"outputs.vtu_interval_s=100", "materials.No1_embankment.shear_update=slip_area",
+              "materials.No2_sand.shear_update=slip_area"},
+             "test_out/ground_quiet_dike_slip_area", " (slip_area)");
+  const auto cs = io::CaseFile::load(test::source("tests/ground/quiet_dike.toml"),
+                                     {"outputs.vtu_interval_s=100", "materials.No1_embankment.shear_update=potential",
+                                      "materials.No2_sand.shear_update=potential", "stages.shake.duration_s=0.05"});
+  coupling::RunOptions o;
+  o.out_root = "test_out/ground_quiet_dike_potential";
+  o.threads = 1;
+  std::string what;
+  try {
+    coupling::run_case(cs, o);
+  } catch (const std::exception& e) {
+    what = e.what();
+  }
+  std::printf("quiet dike (potential): %s\n", what.c_str());
+  CHECK(what.find("stages.settle.iwan_equilibrium") != std::string::npos);
 }
 
 // The rest test of the Iwan hold (stages.settle.iwan_rest_speed_m_per_s; docs/effective-stress.md §10.2): the hold's
