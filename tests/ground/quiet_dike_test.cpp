@@ -68,6 +68,21 @@ TEST_CASE("a settled dike section shaken by a zero motion stays at rest and buil
   quiet_dike({"outputs.vtu_interval_s=100"}, "test_out/ground_quiet_dike", "");
 }
 
+namespace {
+// The message a run of `cs` into `out` (one thread) is refused with; empty when it runs to its end.
+std::string refusal(const io::CaseFile& cs, const std::string& out) {
+  coupling::RunOptions o;
+  o.out_root = out;
+  o.threads = 1;
+  try {
+    coupling::run_case(cs, o);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
 // The drift-free forms of eq. (5) (docs/effective-stress.md §10.15) on the same section: `slip_area` starts as quietly
 // (measured: hold 20.99 s to 9.4e-7, crest 6.7e-8 m, U 0); `potential`, conservative but with an elastic energy that is
 // not convex at most mobilised contacts, never finds the hold's rest (ratio 0.039 after 30 s, discs at 1 cm/s).
@@ -78,15 +93,7 @@ TEST_CASE("the quiet start with shear_update = slip_area; potential's hold is re
   const auto cs = io::CaseFile::load(test::source("tests/ground/quiet_dike.toml"),
                                      {"outputs.vtu_interval_s=100", "materials.No1_embankment.shear_update=potential",
                                       "materials.No2_sand.shear_update=potential", "stages.shake.duration_s=0.05"});
-  coupling::RunOptions o;
-  o.out_root = "test_out/ground_quiet_dike_potential";
-  o.threads = 1;
-  std::string what;
-  try {
-    coupling::run_case(cs, o);
-  } catch (const std::exception& e) {
-    what = e.what();
-  }
+  const std::string what = refusal(cs, "test_out/ground_quiet_dike_potential");
   std::printf("quiet dike (potential): %s\n", what.c_str());
   CHECK(what.find("stages.settle.iwan_equilibrium") != std::string::npos);
 }
@@ -137,15 +144,7 @@ TEST_CASE("the rest test holds the dike section until no free disc moves, and re
   const auto cs = io::CaseFile::load(
       test::source("tests/ground/quiet_dike.toml"),
       with({"stages.settle.iwan_rest_speed_m_per_s=1e-12", "stages.settle.iwan_t_max_s=25"}));
-  coupling::RunOptions o;
-  o.out_root = "test_out/ground_quiet_dike_rest2";
-  o.threads = 1;
-  std::string what;
-  try {
-    coupling::run_case(cs, o);
-  } catch (const std::exception& e) {
-    what = e.what();
-  }
+  const std::string what = refusal(cs, "test_out/ground_quiet_dike_rest2");
   INFO(what);
   CHECK(what.find("the section is not at rest") != std::string::npos);
   CHECK(what.find("stages.settle.iwan_equilibrium") != std::string::npos);
