@@ -409,6 +409,19 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
       }
     }
   };
+  // The relief rule on the overlaps of a region (or of a strip): ok when the mean and the large overlap are within
+  // their bounds; else the factor its radii take: aim at half the allowed mean; a max-only miss shrinks by a fraction
+  // of its excess
+  struct Relief { bool ok; double factor; };
+  auto relief = [&](double mean, double big, double R) -> Relief {
+    const bool mean_ok = !(pp.mean_overlap > 0) || mean <= pp.mean_overlap * R;
+    const bool max_ok = !(pp.max_overlap > 0) || big <= pp.max_overlap * R;
+    if (mean_ok && max_ok) return {true, 1.0};
+    double shrink = 0;
+    if (!mean_ok) shrink = 0.5 * (mean - 0.5 * pp.mean_overlap * R);
+    if (!max_ok) shrink = std::max(shrink, 0.25 * (big - 0.5 * pp.max_overlap * R));
+    return {false, 1.0 - shrink / R};
+  };
   // per strip (the stratified start): the same rule on each strip's mean and 99.9th percentile of the overlaps of the
   // contacts whose point lies in it
   auto relieve_strips = [&](int it) {
@@ -435,14 +448,10 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
         std::nth_element(v.begin(), q, v.end());
         const double big = *q;
         mmin = std::min(mmin, mean), mmax = std::max(mmax, mean);
-        const bool mean_ok = !(pp.mean_overlap > 0) || mean <= pp.mean_overlap * R;
-        const bool max_ok = !(pp.max_overlap > 0) || big <= pp.max_overlap * R;
-        if (!(mean_ok && max_ok)) {
+        const Relief rl = relief(mean, big, R);
+        if (!rl.ok) {
           ok = false;
-          double shrink = 0;
-          if (!mean_ok) shrink = 0.5 * (mean - 0.5 * pp.mean_overlap * R);
-          if (!max_ok) shrink = std::max(shrink, 0.25 * (big - 0.5 * pp.max_overlap * R));
-          strip_factor[k][j] *= 1.0 - shrink / R;
+          strip_factor[k][j] *= rl.factor;
         }
         fmin = std::min(fmin, strip_factor[k][j]), fmax = std::max(fmax, strip_factor[k][j]);
       }
@@ -468,15 +477,10 @@ PackResult pack_regions(Model& model, const std::vector<PackRegion>& regions, co
         const double R = regions[k].r_mean;
         log::debug("dem: pack region {}: relief check {}: overlap/R mean {:.3e}, {} {:.3e}, radius factor {:.6f}", regions[k].id,
                    it, ovl_mean[k] / R, by_quantile ? "99.9th percentile" : "largest", ovl_big[k] / R, factor[k]);
-        const bool mean_ok = !(pp.mean_overlap > 0) || ovl_mean[k] <= pp.mean_overlap * R;
-        const bool max_ok = !(pp.max_overlap > 0) || ovl_big[k] <= pp.max_overlap * R;
-        if (mean_ok && max_ok) continue;
+        const Relief rl = relief(ovl_mean[k], ovl_big[k], R);
+        if (rl.ok) continue;
         ok = false;
-        // aim at half the allowed mean; a max-only miss shrinks by a fraction of its excess
-        double shrink = 0;
-        if (!mean_ok) shrink = 0.5 * (ovl_mean[k] - 0.5 * pp.mean_overlap * R);
-        if (!max_ok) shrink = std::max(shrink, 0.25 * (ovl_big[k] - 0.5 * pp.max_overlap * R));
-        factor[k] *= 1.0 - shrink / R;
+        factor[k] *= rl.factor;
       }
       if (ok) { res.relief_converged = true; break; }
       set_scale(1.0);
