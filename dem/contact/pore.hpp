@@ -446,7 +446,9 @@ struct EffectiveStressShear {
     const bool sand = p.pore.law == PoreLaw::sand;
     auto ir = Iwan::step(p.iwan, c.iwan, {k.dgamma});
     auto S_after = [&](const typename Iwan::Result& x) {
-      return slip ? slip_area_S(c.pore.S, S_of(p, A_c), x.dWd, virgin_energy(p, x.trial, c.pore.gamma_ref)) : S_of(p, A_c);
+      const double S_target = S_of(p, A_c);
+      if (!slip || S_target <= c.pore.S) return S_target;  // slip_area_S's fall: the virgin energy is not needed
+      return slip_area_S(c.pore.S, S_target, x.dWd, virgin_energy(p, x.trial, c.pore.gamma_ref));
     };
     double S = S_after(ir);
     bool capped = false;
@@ -490,15 +492,13 @@ struct EffectiveStressShear {
     Result r;
     r.trial.iwan = ir.trial;
     r.trial.pore = pu.trial;
-    const double A_c = p.pore.contact_area == ContactArea::current
-                           ? std::max(k.Fn, 0.0) * inv_sig
-                           : committed.pore.area();
+    const double A_c = area_of(p, committed, k.Fn, inv_sig);
     r.T = ir.T;
     r.u = pu.u;
     r.r = 1.0 - pu.u * inv_sig;
     r.dW = pu.trial.W - committed.pore.W;
     r.dWd = pu.trial.Wd - committed.pore.Wd;
-    const double S = p.pore.law == PoreLaw::clay && p.pore.clay_area == ClayArea::paper ? 1.0 : A_c;
+    const double S = S_of(p, A_c);
     const double Fs = shear_force(p, S, r.r, ir.T, committed.iwan.T, committed.pore.u, committed.pore.Fs,
                                   committed.pore.S, inv_sig, k.Fn, r.capped);
     r.trial.pore.Fs = Fs;
@@ -537,10 +537,10 @@ struct EffectiveStressShear {
       s.pore.active = e2 >= p.pore.gamma_tv ? 1 : 0;
       if (!s.pore.active && u > 0) u = s.pore.u = 0.0;
     }
-    const double A_c = p.pore.contact_area == ContactArea::current ? std::max(Fn, 0.0) * inv_sig : s.pore.area();
+    const double A_c = area_of(p, s, Fn, inv_sig);
     const double rr = 1.0 - u * inv_sig;
     if (r_out) *r_out = rr;
-    const double S = p.pore.law == PoreLaw::clay && p.pore.clay_area == ClayArea::paper ? 1.0 : A_c;
+    const double S = S_of(p, A_c);
     bool capped;
     const double Fs = shear_force(p, S, rr, T, c.T0, c.u0, c.Fs0, s.pore.S, inv_sig, Fn, capped);
     s.pore.Fs = Fs;
@@ -568,7 +568,7 @@ struct EffectiveStressShear {
     State s{};
     s.pore.Fb0 = Fb0;
     s.pore.sigma_ini = sigma_ini_contact;
-    s.pore.S = p.pore.law == PoreLaw::clay && p.pore.clay_area == ClayArea::paper ? 1.0 : s.pore.area();
+    s.pore.S = S_of(p, s.pore.area());
     if (mode == InitialShear::static_shear && Fb0 > 0 && Fs0 != 0) {
       const Hyperbola& h = skeleton(p);
       double T0 = Fs0 / s.pore.area();
