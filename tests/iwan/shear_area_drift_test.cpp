@@ -45,6 +45,7 @@ Orbit orbit(const Shear::Params& p, double pre, double a) {
   Shear::State s = Shear::initial(p, Fn0, 0.0, kSigma);
   double Fs = 0;
   for (int q = 0; q < 1000000 && Fs < pre * Fn0 * kTanPhi; ++q) Fs = Shear::step_commit(p, s, {1e-7, Fn0, kDc});
+  REQUIRE(Fs >= pre * Fn0 * kTanPhi);  // the orbits start from the preload they are meant to
   const int N = 400, C = 60;
   double gp = 0, work = 0;
   Orbit o;

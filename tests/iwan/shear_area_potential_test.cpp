@@ -86,7 +86,8 @@ TEST_CASE("potential and slip_area forms: orbits in quadrature under a static sh
     for (double a : {1e-7, 1e-6}) {
       Contact k(P, Fn0 / kKn, 0.0);
       // load monotonically to `pre` of the shear cap at F^n = Fn0
-      while (k.fs < pre * Fn0 * kTanPhi) k.go_to(k.delta, k.u + 1e-7 * kDc);
+      for (int q = 0; q < 1000000 && k.fs < pre * Fn0 * kTanPhi; ++q) k.go_to(k.delta, k.u + 1e-7 * kDc);
+      REQUIRE(k.fs >= pre * Fn0 * kTanPhi);
       const double u0 = k.u;
       const int N = 400, C = 60;
       double F_start = 0, work0 = 0, slider0 = 0, fn_start = 0;
@@ -194,7 +195,9 @@ TEST_CASE("potential form: closed normal–shear cycles absorb work, at the cap 
         if (f == 0) CHECK(std::fabs(k.work - (k.psi() - psi0) - k.slider - k.cap_slip) <= 1e-3 * (k.slider + k.cap_slip) + 1e-12);
       }
       std::printf("  the total form (no normal term) on the same cycles: %+.5g J/m\n", w[1]);
-      (void)w[2];
+      // the negative control: on §9 item 1's near-elastic cycle the total form returns work (measured −4.4e-3 J/m), so
+      // this cycle tells a form that pumps from one that does not
+      if (order == 0 && du < 1e-7 * kDc) CHECK(w[1] < 0.0);
     }
   }
   // Maxwell's symmetry of the elastic stiffness: ∂F^n/∂u_t = ∂F^s/∂δ_n = r k_n T/σ_ini, checked by differences on an
