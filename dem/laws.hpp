@@ -189,7 +189,7 @@ struct EsLawInput {
       sigma_ini,             // sigma_ini_Pa
       alpha, beta, iwan_elements, r_min, tan_phi_max, gamma_tv, contact_G_factor;
   std::string iwan = "closed", m_v = "oedometric", energy = "unscaled", clay_area = "tributary",
-              contact_area = "current", shear_update = "incremental", eq10_energy = "relative";
+              contact_area = "current", shear_update = "slip_area", eq10_energy = "relative";
   bool negative_u = false, shear_cap = true;
 };
 // Builds an effective-stress law from typed input; make_law's map form fills an EsLawInput and

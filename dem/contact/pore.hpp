@@ -91,7 +91,7 @@ struct PoreParams {
   // adds (ΔS E_v ≤ S dW_d, E_v the Iwan's stored energy from its virgin state), the shear cap as slip outside the Iwan;
   // no normal term. Every step then dissipates ≥ 0 and an elastic orbit cannot pump: S settles at the orbit's least
   // F^n/σ_ini.
-  ShearUpdate shear_update = ShearUpdate::incremental;
+  ShearUpdate shear_update = ShearUpdate::slip_area;  // the default since session 15 (§10.17)
   bool shear_cap = true;    // choice 9: |F^s| ≤ F^n tan φ_max with the total normal force
   double tan_phi_max = 0;   // choice 9: tan φ_max (0 in make() → τ_max/σ_ini)
   double gamma_tv = kDefaultGammaTv;  // volumetric threshold shear strain [-] (0: none)

@@ -51,6 +51,12 @@ struct FlowRun {
   std::size_t contacts_0, formed;  // touching contacts at store_fb0; contacts at the end not among them
   double weak_share;        // share of the end contacts with F_b0 < 0.2 F^n
   double capacity_ratio;    // Σ|F^s| / Σ F^n tan φ over the end contacts
+  // The energy balance of the wait (J/m, Model::set_energy_tracking): gravity's work −ΔPE, and the work the discs did
+  // on the tangential contact forces, W_t = −ΔPE − (ΔKE + Δ normal and rolling strain + rolling-cap and local-damping
+  // dissipation), from the start of the wait to half-way and to the end. W_t counts every tangential term the
+  // effective-stress laws do not report one by one (the Iwan's sliders and stored energy, the shear cap's slip); a
+  // passive tangential law keeps it ≥ 0 over any interval (up to the balance's integration error).
+  double gravity_half, gravity_end, wt_half, wt_end;
 };
 
 // equilibrate_s > 0: after store_fb0(), settle again for this long with the Iwan shear active
@@ -80,6 +86,20 @@ FlowRun heap(const LawParams& law, double wait_s, double equilibrate_s = 0.0, do
   std::printf("dt %.6g s, dt_crit %.6g s, k_Iwan max %.4g N/m = %.3f K_n\n", m.dt(), m.critical_dt(), m.es_stiffness_max(), m.es_stiffness_max() / kKn);
   const auto c0 = m.contacts();
   r.contacts_0 = c0.size();
+  m.set_energy_tracking(true);
+  auto potential = [&] {
+    double e = 0;
+    for (std::size_t k = 0; k < m.size(); ++k) e += m.mass()[k] * m.gravity_scale()[k] * 9.81 * m.y()[k];
+    return e;
+  };
+  const EnergyTerms e0 = m.energy();
+  const double pe0 = potential();
+  auto balance = [&](double& gravity, double& wt) {
+    const EnergyTerms e = m.energy();
+    gravity = pe0 - potential();
+    wt = gravity - ((e.kinetic - e0.kinetic) + (e.contact_strain - e0.contact_strain) + e.rolling + e.local_damping +
+                    e.slider + e.dashpot);
+  };
   std::vector<double> x0(m.size()), y0(m.size());
   double ytop = -1e300;
   for (std::size_t k = 0; k < m.size(); ++k) {
@@ -96,7 +116,9 @@ FlowRun heap(const LawParams& law, double wait_s, double equilibrate_s = 0.0, do
   const long half = static_cast<long>(0.5 * wait_s / m.dt());
   m.step(half);
   r.crest_half = crest();
+  balance(r.gravity_half, r.wt_half);
   m.step(half);
+  balance(r.gravity_end, r.wt_end);
   for (std::size_t k = 0; k < m.size(); ++k) {
     const int id = m.id(k);
     const double dx = m.x()[k] - x0[id], dy = m.y()[k] - y0[id];
@@ -121,9 +143,10 @@ FlowRun heap(const LawParams& law, double wait_s, double equilibrate_s = 0.0, do
 
 void print(const char* what, const FlowRun& r) {
   std::printf("heap, %s: settled to %.2e; crest settlement %.4f m half-way, %.4f m after the wait, max |u| %.4f m; contacts %zu at "
-              "F_b0, %zu formed later, share with F_b0 < 0.2 F^n %.3f, sum|F^s|/sum F^n tan(phi) %.3f\n",
+              "F_b0, %zu formed later, share with F_b0 < 0.2 F^n %.3f, sum|F^s|/sum F^n tan(phi) %.3f; gravity's work %.4g J/m "
+              "half-way, %.4g at the end; work on the tangential forces W_t %.4g J/m half-way, %.4g in the second half\n",
               what, r.settle_ratio, r.crest_half, r.crest_settlement, r.max_disp, r.contacts_0, r.formed, r.weak_share,
-              r.capacity_ratio);
+              r.capacity_ratio, r.gravity_half, r.gravity_end, r.wt_half, r.wt_end - r.wt_half);
 }
 
 }  // namespace
@@ -152,19 +175,44 @@ TEST_CASE("dry heap at rest after settling: linear stops, iwan_dry with contact_
   CHECK(cur.crest_settlement - cur.crest_half < 0.1 * (ini.crest_settlement - ini.crest_half));
 }
 
-TEST_CASE("dry heap: the defaults (current area, incremental eq. 5) after an Iwan equilibrium stand at rest", "[dem][iwan][flow]") {
+// The defaults (contact_area = current, shear_update = slip_area since session 15) after an Iwan equilibrium, and the
+// incremental form kept as an option (docs/effective-stress.md §9, §10.15, §10.17). At the cases' damping (0.157) the
+// heap stands. Undamped it is a heap at its limit with no damping at small strain (Masing's rule), in an equilibrium a
+// disturbance can grow from: on the packing seeds 1-4 of this heap the undamped crest settlement after 3 s is 0.348 /
+// 0.000 / 0.174 / 0.000 m on slip_area and 0.341 / 0.005 / 0.046 / 0.002 m on the incremental form (seed 3 is this
+// test's), both seed 1s still moving. So how far it slumps is not a property of the law; what is, is where the energy
+// comes from: the tangential contact forces must not return energy (W_t ≥ 0 over each half of the wait), the slump
+// being paid by gravity. The tolerance is 1 % of gravity's work over the wait, the balance's resolution (the
+// effective-stress laws' tangential work is the balance's residual; dem_energy_test closes it to 1 % of the energy in
+// play). The paper's total form, which returns more work than it took when S varies (§9 item 1), is the negative
+// control: after its slump, nearly at rest, its contacts return energy in the second half.
+TEST_CASE("dry heap: the defaults (current area, slip_area eq. 5) after an Iwan equilibrium stand at the cases' damping, "
+          "and undamped the tangential forces do not feed the motion",
+          "[dem][iwan][flow]") {
   const double wait = 3.0;
-  const auto a = heap(make_law("iwan_dry", kDry, std::map<std::string, std::string>{}), wait, 2.0);
+  const auto none = std::map<std::string, std::string>{};
+  const auto a = heap(make_law("iwan_dry", kDry, none), wait, 2.0);
   print("iwan_dry defaults, Iwan equilibrium, no damping in the wait", a);
-  const auto b = heap(make_law("iwan_dry", kDry, std::map<std::string, std::string>{}), wait, 2.0, nullptr, 0.157);
+  const auto b = heap(make_law("iwan_dry", kDry, none), wait, 2.0, nullptr, 0.157);
   print("iwan_dry defaults, Iwan equilibrium, local damping 0.157 in the wait", b);
+  const auto i = heap(make_law("iwan_dry", kDry, {{"shear_update", "incremental"}}), wait, 2.0, nullptr, 0.157);
+  print("iwan_dry, incremental eq. 5, Iwan equilibrium, local damping 0.157 in the wait", i);
   const auto t = heap(make_law("iwan_dry", kDry, {{"shear_update", "total"}}), wait, 2.0, nullptr, 0.157);
   print("iwan_dry, total eq. 5, Iwan equilibrium, local damping 0.157 in the wait", t);
-  // measured (seed 3): a one-off adjustment in the first half, then at rest: 0.058 m undamped, 0.030 m with
-  // local damping 0.157 (against 0.82 m and still flowing with the paper's initial area above)
-  CHECK(a.crest_settlement - a.crest_half < 0.002);
+  const auto tu = heap(make_law("iwan_dry", kDry, {{"shear_update", "total"}}), wait, 2.0);
+  print("iwan_dry, total eq. 5, Iwan equilibrium, no damping in the wait", tu);
+  // at the cases' damping (measured, seed 3): slip_area 0.0000 m, incremental 0.0000 m (0.030 m before §9.2's band)
   CHECK(b.crest_settlement < 0.05);
   CHECK(b.crest_settlement - b.crest_half < 0.002);
+  CHECK(i.crest_settlement < 0.05);
+  CHECK(i.crest_settlement - i.crest_half < 0.002);
+  // undamped: the motion is gravity's work, the tangential forces take energy in each half
+  const double tol = 0.01 * a.gravity_end;
+  CHECK(a.gravity_end > 0.0);
+  CHECK(a.wt_half >= -tol);
+  CHECK(a.wt_end - a.wt_half >= -tol);
+  // the negative control: the total form's contacts return energy in the second half (they can fail this check)
+  CHECK(tu.wt_end - tu.wt_half < -0.01 * tu.gravity_end);
 }
 
 TEST_CASE("set_drained: iwan_sand builds no pore pressure while drained and is itself again after", "[dem][iwan][flow]") {

@@ -123,6 +123,7 @@ TEST_CASE("iwan in-place commit equals step + commit bit for bit", "[dem][iwan]"
       {"iwan_clay", {}, {}},
       {"iwan_clay", {{"clay_area", "paper"}, {"shear_update", "total"}}, {}},
       {"iwan_dry", {}, {}},
+      {"iwan_sand", {{"shear_update", "slip_area"}}, {}},
   };
   Tally closed, discrete;
   std::uint64_t seed = 11;
@@ -133,6 +134,9 @@ TEST_CASE("iwan in-place commit equals step + commit bit for bit", "[dem][iwan]"
       if (std::string(kind) == "closed") values.erase("iwan_elements");
       auto opt = v.opt;
       opt["iwan"] = kind;
+      // the in-place commit (iwan_commit, pore_commit) is the path of the total and incremental forms; the default
+      // slip_area (and potential) commit through step() (EffectiveStressShear::state_form), the variant that says so
+      if (!opt.count("shear_update")) opt["shear_update"] = "incremental";
       const LawParams lp = make_law(v.law, values, opt);
       if (const auto* p = std::get_if<IwanClosedLaw::Params>(&lp)) run(*p, ++seed, closed);
       if (const auto* p = std::get_if<IwanDiscreteLaw::Params>(&lp)) run(*p, ++seed, discrete);

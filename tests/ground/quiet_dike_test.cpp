@@ -3,7 +3,9 @@
 // cases, held under the drained Iwan shear to stages.settle.iwan_tolerance = 1e-6, then shaken for 5 s by a zero
 // motion (docs/effective-stress.md §10.2).
 // At rest for 5 s: rms speed of the free discs sqrt(2 KE/M) < 1e-5 m/s, mean U/σ_ini < 1e-3, largest contact
-// u/σ_ini < 1e-2, crest settlement < 1 mm. Measured (seed 1): 2.9e-6 m/s, 0, 0, 8.6e-8 m. Before store_fb0() kept the
+// u/σ_ini < 1e-2, crest settlement < 1 mm. Measured (seed 1, the default shear_update = slip_area since session 15; hold
+// 3.68 s to 9.1e-7): 9.5e-7 m/s, 0, 0, 3.8e-7 m (the incremental form: 5.40 s, 1.2e-6 m/s, 0, 0, 5.0e-7 m; second case).
+// Before store_fb0() kept the
 // static force F^s_0 of a contact past the 0.99 τ_max clamp of the Iwan inverse (it stored A_c 0.99 τ_max, an
 // unbalance the hold had not seen) the section moved at 6.9e-5 m/s rms (kinetic energy 3.9e-4 J/m): this check
 // failed; on the reduced dike (seed 3) the same restart started the run-away to U/σ_ini 0.16.
@@ -83,13 +85,14 @@ std::string refusal(const io::CaseFile& cs, const std::string& out) {
 }
 }  // namespace
 
-// The drift-free forms of eq. (5) (docs/effective-stress.md §10.15) on the same section: `slip_area` starts as quietly
-// (measured: hold 20.99 s to 9.4e-7, crest 6.7e-8 m, U 0); `potential`, conservative but with an elastic energy that is
-// not convex at most mobilised contacts, never finds the hold's rest (ratio 0.039 after 30 s, discs at 1 cm/s).
-TEST_CASE("the quiet start with shear_update = slip_area; potential's hold is refused", "[shear_area]") {
-  quiet_dike({"outputs.vtu_interval_s=100", "materials.No1_embankment.shear_update=slip_area",
-              "materials.No2_sand.shear_update=slip_area"},
-             "test_out/ground_quiet_dike_slip_area", " (slip_area)");
+// The other forms of eq. (5) on the same section (docs/effective-stress.md §9.3, §10.15, §10.17): the incremental form,
+// the default until session 15, starts as quietly (measured: hold 5.40 s to 9.7e-7, crest 5.0e-7 m, U 0); `potential`,
+// conservative but with an elastic energy that is not convex at most mobilised contacts, never finds the hold's rest
+// (ratio 0.039 after 30 s, discs at 1 cm/s).
+TEST_CASE("the quiet start with shear_update = incremental; potential's hold is refused", "[shear_area]") {
+  quiet_dike({"outputs.vtu_interval_s=100", "materials.No1_embankment.shear_update=incremental",
+              "materials.No2_sand.shear_update=incremental"},
+             "test_out/ground_quiet_dike_incremental", " (incremental)");
   const auto cs = io::CaseFile::load(test::source("tests/ground/quiet_dike.toml"),
                                      {"outputs.vtu_interval_s=100", "materials.No1_embankment.shear_update=potential",
                                       "materials.No2_sand.shear_update=potential", "stages.shake.duration_s=0.05"});
@@ -99,7 +102,8 @@ TEST_CASE("the quiet start with shear_update = slip_area; potential's hold is re
 }
 
 // The rest test of the Iwan hold (stages.settle.iwan_rest_speed_m_per_s; docs/effective-stress.md §10.2): the hold's
-// mean unbalanced ratio (1e-6) leaves a disc of this section moving at 6.2e-6 m/s (seed 1); held on drained at the
+// mean unbalanced ratio (1e-6) leaves a disc of this section moving at 1.4e-6 m/s (seed 1, slip_area; 4.8e-8 m/s after
+// the rest test); held on drained at the
 // shake's damping until no free disc moves faster than 1e-6 m/s for 1 s, the shake starts with every free disc below
 // that speed. A rest speed the section cannot reach within the hold's time cap is refused, naming where the fastest
 // disc is.
@@ -139,8 +143,7 @@ TEST_CASE("the rest test holds the dike section until no free disc moves, and re
   CHECK(v_rest <= 1e-6 * 1.01);
   const std::string log = test::slurp(std::filesystem::path("test_out/ground_quiet_dike_rest1") / "quiet_dike" / "run.log");
   CHECK(log.find("Iwan hold at rest") != std::string::npos);
-  // a rest speed no packing reaches, within a cap 0.85 s past the ratio test's 24.15 s (8.2 s before the area scaling
-  // of eq. (5), docs/effective-stress.md §9.3): refused, naming the fastest disc
+  // a rest speed no packing reaches, within a cap of 25 s (the ratio test ends at 3.68 s): refused, naming the fastest disc
   const auto cs = io::CaseFile::load(
       test::source("tests/ground/quiet_dike.toml"),
       with({"stages.settle.iwan_rest_speed_m_per_s=1e-12", "stages.settle.iwan_t_max_s=25"}));

@@ -3,7 +3,10 @@
 // the cut column to σ_v with the sand's pore law on, so what the cut's rearrangement dissipates is already pore pressure
 // when the cyclic test starts (and depends on α); "drained" runs it with u ≡ 0 and restarts the contacts from the drained
 // forces (F_b0 stored again, zero energies), as a laboratory consolidates before the undrained test. Checks, on the
-// damaged No.2 contacts of ground.toml at σ_ini, 12 m wide, seed 4 (its cut rearranges: 1 s of consolidation):
+// damaged No.2 contacts of ground.toml at σ_ini, 12 m wide, seed 9 (its cut rearranges: 3.4 s of consolidation, U/σ_ini
+// 0.19 undrained; most cuts do not: on slip_area, the default since session 15, seeds 1-16 consolidate in 0.30-0.34 s
+// with U/σ_ini ≤ 2e-4 except seeds 9 and 15; seed 4, this test's on the incremental form (0.98 s, 0.089), holds on
+// slip_area: 0.33 s, 1.7e-4; docs/effective-stress.md §10.17):
 // undrained, U/σ_ini > 0.05 before the first cycle; drained, exactly 0, σ'v held within the consolidation tolerance;
 // drained, the specimen before the first cycle is the same at α 0.25 and 0.5 (undrained it is not); the drained switch leaves
 // an iwan_dry element bit for bit as it was; the prepared column's key is the old text for the
@@ -37,7 +40,7 @@ SimpleShearSpec no2_sand(std::uint64_t seed, double alpha = 0.25) {
 }  // namespace
 
 TEST_CASE("a drained consolidation of the cut element starts the undrained test at u = 0") {
-  SimpleShearSpec s = no2_sand(4);
+  SimpleShearSpec s = no2_sand(9);
   const Specimen U = build_specimen(s);
   INFO("undrained: U/sigma_ini " << U.ratio() << " after " << U.consolidation_s << " s");
   CHECK(U.ratio() > 0.05);
@@ -56,7 +59,7 @@ TEST_CASE("drained, the element before the first cycle does not depend on alpha;
       if (A.model.x()[k] != B.model.x()[k] || A.model.y()[k] != B.model.y()[k]) return false;
     return A.consolidation_s == B.consolidation_s;
   };
-  SimpleShearSpec a = no2_sand(4, 0.25), b = no2_sand(4, 0.5);
+  SimpleShearSpec a = no2_sand(9, 0.25), b = no2_sand(9, 0.5);
   CHECK_FALSE(same_state(build_specimen(a), build_specimen(b)));  // the cut's rearrangement builds α-dependent pore pressure
   a.cut_consolidation = b.cut_consolidation = "drained";
   CHECK(same_state(build_specimen(a), build_specimen(b)));
