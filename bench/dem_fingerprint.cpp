@@ -106,7 +106,9 @@ int main(int argc, char** argv) {
     b.bond_pairs([&](int, int) { return true; }, bp, 1e-3);
     report("bonds", b, steps, true, shake_hook);
   }
-  // 2. effective-stress laws: static stage, store_fb0, shaking
+  // 2. effective-stress laws: static stage, store_fb0, shaking; shear_update named (the incremental lines are those of
+  // the scenarios before the form was named, whatever the default; slip_area: the drift-free form)
+  for (const char* form : {"incremental", "slip_area"})
   for (const char* kind : {"closed", "discrete"}) {
     const std::map<std::string, double> v = {{"kn_N_per_m", 5e7}, {"friction_deg", 35.0}, {"G_Pa", 2e7},
                                              {"K_Pa", 1e8}, {"tau_max_Pa", 14e3}, {"sigma_ini_Pa", 20e3},
@@ -114,8 +116,8 @@ int main(int argc, char** argv) {
     std::map<std::string, double> vv = v;
     if (std::string(kind) == "closed") vv.erase("iwan_elements");
     Model m = packed;
-    m.set_law(0, 0, make_law("iwan_sand", vv, {{"iwan", kind}}));
-    m.set_law(1, 1, make_law("iwan_dry", vv, {{"iwan", kind}}));
+    m.set_law(0, 0, make_law("iwan_sand", vv, {{"iwan", kind}, {"shear_update", form}}));
+    m.set_law(1, 1, make_law("iwan_dry", vv, {{"iwan", kind}, {"shear_update", form}}));
     m.set_law(0, 1, LinearLaw::Params{5e7, 5e7, 0.5, 0.05, 0.0});
     m.set_default_law(LinearLaw::Params{5e7, 5e7, 0.5, 0.05, 0.0});
     m.set_default_rolling_friction(0.1);
@@ -124,14 +126,16 @@ int main(int argc, char** argv) {
     m.step(2 * steps);
     m.set_local_damping(0.0);
     m.store_fb0();
-    const std::string name = std::string("iwan ") + kind + " shake";
+    const bool inc = std::string(form) == "incremental";
+    const std::string tag = inc ? "" : " slip";
+    const std::string name = std::string("iwan ") + kind + (inc ? " shake" : " slip_area");
     report(name.c_str(), m, steps, true, shake_hook);
     if (std::string(kind) == "closed") {  // the rolling rules of the effective-stress contacts
       Model e = m;
       e.set_rolling_cap_rule(Model::RollingCapRule::effective);
-      report("iwan closed roll-eff", e, steps, true, shake_hook);
+      report(("iwan closed roll-eff" + tag).c_str(), e, steps, true, shake_hook);
       e.set_rolling_stiffness(Model::RollingStiffness::iwan);
-      report("iwan closed roll-iwan", e, steps, true, shake_hook);
+      report(("iwan closed roll-iwan" + tag).c_str(), e, steps, true, shake_hook);
     }
   }
   return 0;
