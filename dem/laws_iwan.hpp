@@ -71,9 +71,16 @@ struct EffectiveStressLaw {
   // dc: strain length (m). Outputs as LinearLaw::eval. Returns the u/sigma_ini of the contact.
   // The pieces of eval() that the staged committing pass (kernels.hpp) calls one at a time for a
   // contact on its fast path (staged(): shaking, with a valid effective-stress state).
-  // shear_update = potential / slip_area (pore.form ≠ 0) takes eval() (the Iwan step is cut at the shear cap; potential's
-  // normal force has the term ∂Ψ/∂δ_n).
+  // shear_update = potential / slip_area (pore.form ≠ 0) is not on this path (the Iwan step is cut at the shear cap;
+  // potential's normal force has the term ∂Ψ/∂δ_n): potential takes eval(), slip_area staged_slip() below.
   static bool staged(const Coef& c, const State& s) { return c.shaking && s.mode != 0 && s.es.pore.form == 0; }
+  // shear_update = slip_area on the closed form, shaking with a valid (seated) state: the staged pass runs eval()'s body in
+  // two stages (the Iwan step, then Shear::step_potential_rest and the commit), with eval()'s operations, so the same bits.
+  static constexpr bool kStagedSlip = std::is_same_v<IwanT, contact::IwanClosed>;
+  static bool staged_slip(const Params& P, const Coef& c, const State& s) {
+    return kStagedSlip && c.shaking && s.mode != 0 && s.es.pore.form == 1 &&
+           P.es.pore.shear_update == contact::ShearUpdate::slip_area;
+  }
   static double normal_force(const Coef& c, double delta) {
     const double f = c.kn * delta;
     return f > 0.0 ? f : 0.0;

@@ -440,11 +440,16 @@ struct EffectiveStressShear {
       cp = &seat;
     }
     const State& c = *cp;
+    return step_potential_rest(p, c, Iwan::step(p.iwan, c.iwan, {k.dgamma}), k);
+  }
+  // step_potential after the Iwan's step ir from the seated committed state c: S, the shear cap, the pore law, the force.
+  // The staged pass (kernels.hpp) runs the Iwan step of a block's slip_area contacts first and this after it, so the
+  // contacts' chains overlap; the same operations as step_potential, so the same bits.
+  static Result step_potential_rest(const Params& p, const State& c, typename Iwan::Result ir, const Kinematics& k) {
     const double inv_sig = 1.0 / c.pore.sigma_ini;
     const double A_c = area_of(p, c, k.Fn, inv_sig);
     const bool slip = p.pore.shear_update == ShearUpdate::slip_area;
     const bool sand = p.pore.law == PoreLaw::sand;
-    auto ir = Iwan::step(p.iwan, c.iwan, {k.dgamma});
     auto S_after = [&](const typename Iwan::Result& x) {
       const double S_target = S_of(p, A_c);
       if (!slip || S_target <= c.pore.S) return S_target;  // slip_area_S's fall: the virgin energy is not needed
