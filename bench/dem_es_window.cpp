@@ -13,6 +13,8 @@
 //                per phase and thread), not wall seconds
 //     --no-split with --threads > 1: every disc gathered after the passes (Model::set_parallel_split)
 //     --spin-us US with --threads > 1: poll US µs at a barrier before sleeping (Model::set_barrier_spin)
+//     --set K=V  override a case key (repeatable, as `ryudo run --set`), e.g. materials.No2_sand.shear_update=slip_area;
+//                the same overrides with --save and --load (the loaded state was built with them)
 // Prints the rate (particle-steps per second of the window, wall and per CPU-second), the contacts,
 // the per-phase times and u/sigma_ini at the end of the window (a physics check: the same for
 // every repeat of the same binary).
@@ -23,12 +25,14 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "bench/bench_args.hpp"
 #include "core/timer.hpp"
 #include "coupling/plan.hpp"
 #include "coupling/stages.hpp"
 #include "dem/model.hpp"
+#include "dem/state_hash.hpp"
 #include "io/case.hpp"
 
 using namespace ryudo;
@@ -36,6 +40,7 @@ using namespace ryudo;
 int main(int argc, char** argv) {
   std::string case_path = "cases/yodogawa_damaged/case.toml";  // relative to the checkout (scripts/bench passes it)
   std::string save, load;
+  std::vector<std::string> sets;
   double skip = 2.0;
   long steps = 2000;
   int threads = 1;
@@ -52,10 +57,11 @@ int main(int argc, char** argv) {
     else if (args.is("--thread-cpu")) thread_cpu = true;
     else if (args.is("--no-split")) split = false;
     else if (args.is("--spin-us")) spin_us = std::stod(args.value());
+    else if (args.is("--set")) sets.push_back(args.value());
     else return args.unknown();
   }
   try {
-    const io::CaseFile cs = io::CaseFile::load(case_path);
+    const io::CaseFile cs = io::CaseFile::load(case_path, sets);
     const coupling::Plan plan = coupling::make_plan(cs);
     coupling::Built b = coupling::build_model(plan, threads);
     dem::Model& m = b.model;
@@ -112,8 +118,8 @@ int main(int argc, char** argv) {
     std::printf("ryudo_es: %.3f s for %ld steps of %.0f discs = %.2f M particle-steps/s (shake window t = %.3f-%.3f s, %d thread(s))\n",
                 wall, steps, n, n * steps / wall / 1e6, tw, m.time() - t0, threads);
     std::printf("ryudo_es_cpu: %.3f s CPU time = %.2f M particle-steps per CPU-second\n", cpu, n * steps / cpu / 1e6);
-    std::printf("ryudo_es_physics: contacts %zu, u/sigma_ini mean %.9f max %.9f (end of the window)\n", m.contact_count(true),
-                es.mean_ratio, es.max_ratio);
+    std::printf("ryudo_es_physics: contacts %zu, u/sigma_ini mean %.9f max %.9f, state %016llx (end of the window)\n",
+                m.contact_count(true), es.mean_ratio, es.max_ratio, static_cast<unsigned long long>(dem::state_hash(m)));
     std::printf("ryudo_es_phases: pairs %.3f s, walls %.3f s, rebuild %.3f s, integrate %.3f s\n", T.pairs - before.pairs,
                 T.walls - before.walls, T.rebuild - before.rebuild, T.integrate - before.integrate);
     if (threads > 1)

@@ -108,13 +108,17 @@ int main(int argc, char** argv) {
   }
   // 2. effective-stress laws: static stage, store_fb0, shaking; shear_update named (the incremental lines are those of
   // the scenarios before the form was named, whatever the default; slip_area: the drift-free form)
-  for (const char* form : {"incremental", "slip_area"})
+  // (slip_area_cap: slip_area with tan φ_max 0.15 instead of τ_max/σ_ini = 0.7, so that the shear cap binds)
+  for (const char* form_tag : {"incremental", "slip_area", "slip_area_cap"})
   for (const char* kind : {"closed", "discrete"}) {
+    const bool cap = std::string(form_tag) == "slip_area_cap";
+    const char* form = cap ? "slip_area" : form_tag;
     const std::map<std::string, double> v = {{"kn_N_per_m", 5e7}, {"friction_deg", 35.0}, {"G_Pa", 2e7},
                                              {"K_Pa", 1e8}, {"tau_max_Pa", 14e3}, {"sigma_ini_Pa", 20e3},
                                              {"alpha", 0.5}, {"beta", 1.0}, {"iwan_elements", 20}};
     std::map<std::string, double> vv = v;
     if (std::string(kind) == "closed") vv.erase("iwan_elements");
+    if (cap) vv["tan_phi_max"] = 0.15;
     Model m = packed;
     m.set_law(0, 0, make_law("iwan_sand", vv, {{"iwan", kind}, {"shear_update", form}}));
     m.set_law(1, 1, make_law("iwan_dry", vv, {{"iwan", kind}, {"shear_update", form}}));
@@ -127,8 +131,8 @@ int main(int argc, char** argv) {
     m.set_local_damping(0.0);
     m.store_fb0();
     const bool inc = std::string(form) == "incremental";
-    const std::string tag = inc ? "" : " slip";
-    const std::string name = std::string("iwan ") + kind + (inc ? " shake" : " slip_area");
+    const std::string tag = inc ? "" : cap ? " cap" : " slip";
+    const std::string name = std::string("iwan ") + kind + (inc ? " shake" : cap ? " slip cap" : " slip_area");
     report(name.c_str(), m, steps, true, shake_hook);
     if (std::string(kind) == "closed") {  // the rolling rules of the effective-stress contacts
       Model e = m;
