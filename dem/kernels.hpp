@@ -104,11 +104,11 @@ inline void prefetch_state_lead(const State* s) {
 //  B. the normal force; a contact on the law's fast path (Law::staged: shaking, with a valid state)
 //     gets its strain increment and the Iwan update (Shear::iwan_commit), any other contact (static
 //     stage, formed this step) the law's eval() in one go;
-//     (shear_update = slip_area on the closed form, Law::staged_slip: the Iwan step only, Iwan::step from the committed
-//     state, kept for C);
+//     (shear_update = slip_area on the closed form, Law::staged_slip: the Iwan step in place, Shear::slip_iwan_commit,
+//     keeping what it overwrote);
 //  C. the pore-pressure law and the shear force (Shear::pore_commit) of the fast-path contacts; for the slip_area ones
-//     the rest of eval()'s body (Shear::step_potential_rest: S, the shear cap, the pore law, the force) and the commit,
-//     with eval()'s operations (its strain increment divides by d_c), so those contacts get eval()'s bits;
+//     the rest of eval()'s body in place (Shear::slip_pore_commit: S, the shear cap, the pore law, the force), bit for
+//     bit eval()'s (its strain increment divides by d_c as eval() does);
 //  D. in pair order: forces, rolling spring, outputs or scatter, fn/ft, the overlap.
 // Each contact gets the operations of the one-pass kernel (the law's eval split where it is a
 // sequence already: eval = normal_force, shear_strain_increment, iwan_commit, pore_commit) with one
@@ -131,13 +131,11 @@ template <class Law, bool Per = false, bool Scatter = false, bool Own = false>
   alignas(64) double T_rr[kBlock];  // r = 1 − u/σ_ini after the step (the rolling spring's effective rule)
   alignas(64) double F_dW[kBlock], F_dWd[kBlock];
   typename Shear::Committed F_c[kBlock];
-  // slip_area contacts (Law::staged_slip): the Iwan step of B, finished in C (the closed form's Result: scalars and one
-  // turning point)
-  using IwanResult = typename Law::Iwan::Result;
+  // slip_area contacts (Law::staged_slip): the Iwan step of B in place, with what it overwrote, finished in C
   constexpr int kSlipBlock = Law::kStagedSlip ? kBlock : 1;
   alignas(64) int G_k[kSlipBlock];
   alignas(64) double G_dg[kSlipBlock];
-  IwanResult G_ir[kSlipBlock];
+  typename Shear::SlipCommitted G_c[kSlipBlock];
   int ns = 0;
   const auto* params = g.params.data();
   // A, branch-free (the touching test is data-dependent and mispredicted): every candidate's
@@ -187,7 +185,7 @@ template <class Law, bool Per = false, bool Scatter = false, bool Own = false>
       T_fn[k] = Law::normal_force(C, T_delta[k]);
       const double dg = Law::shear_strain_increment(T_nx[k], T_ny[k], T_vtx[k], T_vty[k], dt, T_dc[k]);  // as eval()
       if constexpr (Law::kStagedSlip) {
-        G_ir[ns] = Law::Iwan::step(params[C.law].es.iwan, S.es.iwan, {dg});
+        G_c[ns] = Shear::slip_iwan_commit(params[C.law].es, S.es, dg);
         G_dg[ns] = dg;
         G_k[ns++] = k;
       }
@@ -212,13 +210,10 @@ template <class Law, bool Per = false, bool Scatter = false, bool Own = false>
       const int k = G_k[q], p = T_p[k];
       const auto& C = g.coef[p];
       auto& S = g.st[p];
-      const typename Shear::Result R =
-          Shear::step_potential_rest(params[C.law].es, S.es, G_ir[q], {G_dg[q], T_fn[k], T_dc[k]});
-      Shear::commit(S.es, R.trial);
-      S.mode = 1;
+      const double Fs = Shear::slip_pore_commit(params[C.law].es, S.es, G_c[q], G_dg[q], T_fn[k]);
       const double tx = -T_ny[k], ty = T_nx[k];
-      T_ftx[k] = -R.Fs * tx;
-      T_fty[k] = -R.Fs * ty;
+      T_ftx[k] = -Fs * tx;
+      T_fty[k] = -Fs * ty;
       T_rr[k] = Law::rolling_r(S);
     }
   }

@@ -75,7 +75,7 @@ struct EffectiveStressLaw {
   // potential's normal force has the term ∂Ψ/∂δ_n): potential takes eval(), slip_area staged_slip() below.
   static bool staged(const Coef& c, const State& s) { return c.shaking && s.mode != 0 && s.es.pore.form == 0; }
   // shear_update = slip_area on the closed form, shaking with a valid (seated) state: the staged pass runs eval()'s body in
-  // two stages (the Iwan step, then Shear::step_potential_rest and the commit), with eval()'s operations, so the same bits.
+  // place in two stages (Shear::slip_iwan_commit, then Shear::slip_pore_commit), bit for bit eval()'s.
   static constexpr bool kStagedSlip = std::is_same_v<IwanT, contact::IwanClosed>;
   static bool staged_slip(const Params& P, const Coef& c, const State& s) {
     return kStagedSlip && c.shaking && s.mode != 0 && s.es.pore.form == 1 &&

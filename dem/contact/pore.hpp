@@ -365,27 +365,38 @@ struct EffectiveStressShear {
   // The Iwan step from cs to the stress Ts (the shear cap of the potential form: the rest of the step's Δγ is slip outside
   // the Iwan). T after one step is increasing in its Δγ (reversal included) and its slope is at most G0, so the root is
   // bracketed by stepping away from dg, then found by false position (Illinois); the end returned lies on the inner side
-  // (|T| ≤ |Ts|).
-  static typename Iwan::Result iwan_to_stress(const Params& p, const typename Iwan::State& cs, double dg, double Ts) {
+  // (|T| ≤ |Ts|). r0: the step by dg itself (the caller's). Each trial step is kept in one of three slots (the two ends and
+  // the new point), so the end returned is not stepped again: the same steps as stepping it again, one fewer a call.
+  static typename Iwan::Result iwan_to_stress(const Params& p, const typename Iwan::State& cs, double dg, double Ts,
+                                              const typename Iwan::Result& r0) {
     const Hyperbola& h = skeleton(p);
-    auto f = [&](double x) { return Iwan::step(p.iwan, cs, {x}).T - Ts; };
+    typename Iwan::Result slot[3];
+    int ia = 0, ib = 0;  // the slots of the ends a and b
+    slot[0] = r0;
+    auto f = [&](double x, int into) {
+      slot[into] = Iwan::step(p.iwan, cs, {x});
+      return slot[into].T - Ts;
+    };
     const double sgn = Ts > 0.0 ? 1.0 : -1.0;  // f(dg) has this sign; the root lies on the other side of dg
-    double xa = dg, fa = f(dg);
+    double xa = dg, fa = r0.T - Ts;
     const double h0 = std::fabs(fa) / h.G0;
     double xb = dg, fb = fa;
     for (double m = 1.0; m < 1e30 && fb * sgn > 0.0; m *= 2.0) {
       xb = dg - sgn * m * h0;
-      fb = f(xb);
+      ib = 1;
+      fb = f(xb, ib);
     }
     const double tol = 1e-13 * h.tau_max;
     int side = 0;
     for (int it = 0; it < 200 && std::fabs(fb) > tol && xa != xb; ++it) {
       const double x = (xa * fb - xb * fa) / (fb - fa);
       if (!(x > std::min(xa, xb) && x < std::max(xa, xb))) break;
-      const double fx = f(x);
+      const int ix = 3 - ia - ib;  // the free slot (ia ≠ ib here: xa ≠ xb)
+      const double fx = f(x, ix);
       if (fx * fb < 0.0) {  // the root lies between x and b: a := b
         xa = xb;
         fa = fb;
+        ia = ib;
         side = 0;
       } else if (side == 1) {
         fa *= 0.5;  // Illinois: the end kept twice in a row counts half
@@ -394,9 +405,9 @@ struct EffectiveStressShear {
       }
       xb = x;
       fb = fx;
+      ib = ix;
     }
-    const double x = fb * sgn <= 0.0 ? xb : xa;  // the inner end
-    return Iwan::step(p.iwan, cs, {x});
+    return fb * sgn <= 0.0 ? slot[ib] : slot[ia];  // the inner end
   }
   // ∂Ψ/∂δ_n of the potential form's tangential energy Ψ = S r d_c E (E = the Iwan's W − W_d, counted from its seat):
   // r d_c E dS/dδ_n with dS/dδ_n = k_n/σ_ini where S = F^n/σ_ini (contact_area = current), else 0. iw: the Iwan state
@@ -461,7 +472,7 @@ struct EffectiveStressShear {
     if (p.pore.shear_cap) {
       const double Sr = S * (sand ? 1.0 - c.pore.u * inv_sig : 1.0);  // r of the committed state
       if (Sr > 0.0 && std::fabs(ir.T) * Sr > lim) {
-        ir = iwan_to_stress(p, c.iwan, k.dgamma, std::copysign(lim / Sr, ir.T));
+        ir = iwan_to_stress(p, c.iwan, k.dgamma, std::copysign(lim / Sr, ir.T), ir);
         if (slip) S = std::min(S, S_after(ir));  // less slider work: a rise no larger (so S r T stays under the cap)
         capped = true;
       }
@@ -487,6 +498,73 @@ struct EffectiveStressShear {
     r.Fs = Fs;
     r.dWd_J_per_m = A_c * k.dc * r.dWd;
     return r;
+  }
+
+  // slip_area in place (the closed form, seated: form 1): commit(s, step_potential(p, s, k).trial) bit for bit, in two
+  // parts as the staged pass runs them, slip_iwan_commit (the Iwan step in place, keeping what it overwrote) and
+  // slip_pore_commit (the rest of step_potential_rest on the state; where the shear cap binds, the Iwan step is taken back
+  // and cut at the cap from the committed state, as step_potential_rest does). tests/dem/dem_iwan_inplace_test.cpp
+  // compares them with step + commit.
+  static constexpr bool kSlipInPlace = std::is_same_v<Iwan, IwanClosed>;
+  static bool slip_in_place(const Params& p, const State& s) {
+    return kSlipInPlace && p.pore.shear_update == ShearUpdate::slip_area && s.pore.form == 1;
+  }
+  struct SlipCommitted {
+    IwanClosed::Undo iwan;  // the committed Iwan scalars (and the stack entry the step overwrote)
+    double dW, dWd;         // the step's energy increments
+  };
+  static SlipCommitted slip_iwan_commit(const Params& p, State& s, double dgamma) {
+    SlipCommitted c;
+    c.iwan = IwanClosed::undo_point(s.iwan, dgamma);
+    IwanClosed::step_commit(p.iwan, s.iwan, dgamma, c.dW, c.dWd);
+    return c;
+  }
+  static double slip_pore_commit(const Params& p, State& s, const SlipCommitted& c, double dgamma, double Fn) {
+    const double inv_sig = 1.0 / s.pore.sigma_ini;
+    const double A_c = area_of(p, s, Fn, inv_sig);  // the pore state is still the committed one until the pore law
+    const bool sand = p.pore.law == PoreLaw::sand;
+    const double S_prev = s.pore.S;
+    // S_after of step_potential_rest: W, Wd of the Iwan after the step (the state's, once committed)
+    auto S_after = [&](double dWd_step) {
+      const double S_target = S_of(p, A_c);
+      if (S_target <= S_prev) return S_target;
+      return slip_area_S(S_prev, S_target, dWd_step, virgin_energy(p, s.iwan, s.pore.gamma_ref));
+    };
+    double dW = c.dW, dWd = c.dWd;
+    double S = S_after(dWd);
+    const double lim = std::max(Fn, 0.0) * p.pore.tan_phi_max;
+    if (p.pore.shear_cap) {
+      const double Sr = S * (sand ? 1.0 - s.pore.u * inv_sig : 1.0);  // r of the committed state
+      const double T1 = s.iwan.T;
+      if (Sr > 0.0 && std::fabs(T1) * Sr > lim) {
+        IwanClosed::undo(s.iwan, c.iwan);  // the committed Iwan state again
+        const typename Iwan::Result r0 = Iwan::step(p.iwan, s.iwan, {dgamma});
+        const typename Iwan::Result ir = iwan_to_stress(p, s.iwan, dgamma, std::copysign(lim / Sr, T1), r0);
+        Iwan::commit(s.iwan, ir.trial);
+        dW = ir.dW;
+        dWd = ir.dWd;
+        S = std::min(S, S_after(dWd));
+      }
+    }
+    // pore_part on the state (eqs. (8)–(10), the threshold γ_tv from the committed γ)
+    double u;
+    if (s.pore.active || p.pore.law != PoreLaw::sand) {
+      u = pore_step_commit(p.pore, s.pore, dW, dWd, inv_sig);
+    } else {
+      const double e1 = std::fabs(c.iwan.gamma - s.pore.gamma_ref);
+      const double e2 = std::fabs(s.iwan.gamma - s.pore.gamma_ref);
+      const double dWd_c = threshold_share(p, e1, e2) * dWd;
+      u = pore_step_commit(p.pore, s.pore, dW - (dWd - dWd_c), dWd_c, inv_sig);
+      s.pore.active = e2 >= p.pore.gamma_tv ? 1 : 0;
+      if (!s.pore.active && u > 0) u = s.pore.u = 0.0;
+    }
+    const double rr = 1.0 - u * inv_sig;
+    double Fs = (sand ? S * rr : S) * s.iwan.T;  // eq. (5) / (11)
+    if (p.pore.shear_cap && std::fabs(Fs) > lim) Fs = std::copysign(lim, Fs);
+    s.pore.Fs = Fs;
+    s.pore.S = S;
+    s.pore.form = 1;
+    return Fs;
   }
 
   static Result step(const Params& p, const State& committed, const Kinematics& k, double dt = 0) {
@@ -554,6 +632,12 @@ struct EffectiveStressShear {
   }
   static double step_commit(const Params& p, State& s, const Kinematics& k) {
     if (state_form(p)) {  // not on the DEM's staged path (EffectiveStressLaw::staged)
+      if constexpr (kSlipInPlace) {
+        if (slip_in_place(p, s)) {
+          const SlipCommitted c = slip_iwan_commit(p, s, k.dgamma);
+          return slip_pore_commit(p, s, c, k.dgamma, k.Fn);
+        }
+      }
       const Result r = step(p, s, k);
       commit(s, r.trial);
       return r.Fs;

@@ -3,7 +3,9 @@
 // bit, the shear force and every byte of the state that step() followed by commit() gives. Checked
 // on random strain histories with reversals (the closed form's turning-point stack filled past its
 // 32 points, so pairs are dropped, and loops closed), a varying normal force, for the sand, clay
-// and dry laws and every option that changes the update path.
+// and dry laws and every option that changes the update path; shear_update = slip_area on the closed form goes through
+// the staged pass's in-place pair (slip_iwan_commit, slip_pore_commit; with the shear cap binding: the step taken back
+// and cut at the cap), on the discrete form through step() + commit().
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -23,7 +25,7 @@ using namespace ryudo::dem;
 namespace {
 
 struct Tally {
-  long steps = 0, mismatches = 0, reversals = 0, drops = 0, closures = 0;
+  long steps = 0, mismatches = 0, reversals = 0, drops = 0, closures = 0, slip_capped = 0;
   double u_max = 0;
 };
 
@@ -42,7 +44,7 @@ template <class T>
 bool eq(const T& x, const T& y) { return std::memcmp(&x, &y, sizeof x) == 0; }
 bool same(const contact::PoreState& a, const contact::PoreState& b) {
   return eq(a.W, b.W) && eq(a.Wd, b.Wd) && eq(a.u, b.u) && eq(a.Fb0, b.Fb0) && eq(a.sigma_ini, b.sigma_ini) &&
-         eq(a.gamma_ref, b.gamma_ref) && eq(a.active, b.active) && eq(a.Fs, b.Fs);
+         eq(a.gamma_ref, b.gamma_ref) && eq(a.active, b.active) && eq(a.Fs, b.Fs) && eq(a.S, b.S) && eq(a.form, b.form);
 }
 bool same(const contact::IwanClosed::State& a, const contact::IwanClosed::State& b) {
   bool ok = eq(a.gamma, b.gamma) && eq(a.T, b.T) && eq(a.W, b.W) && eq(a.Wd, b.Wd) && eq(a.F_branch, b.F_branch) &&
@@ -89,6 +91,7 @@ void run(const LawP& P, std::uint64_t seed, Tally& t) {
       S::commit(a, r.trial);
       const double Fs = S::step_commit(P.es, b, kin);
       ++t.steps;
+      if (r.capped && P.es.pore.shear_update == contact::ShearUpdate::slip_area) ++t.slip_capped;
       if (!same(a, b) || std::memcmp(&r.Fs, &Fs, sizeof Fs) != 0) {
         if (t.mismatches++ == 0) std::printf("first mismatch: variant seed %llu contact %d step %d: Fs %.17g vs %.17g\n",
                                              static_cast<unsigned long long>(seed), c, k, r.Fs, Fs);
@@ -123,6 +126,11 @@ TEST_CASE("iwan in-place commit equals step + commit bit for bit", "[dem][iwan]"
       {"iwan_clay", {}, {}},
       {"iwan_clay", {{"clay_area", "paper"}, {"shear_update", "total"}}, {}},
       {"iwan_dry", {}, {}},
+      {"iwan_sand", {{"shear_update", "slip_area"}}, {}},
+      {"iwan_sand", {{"shear_update", "slip_area"}}, {{"tan_phi_max", 0.15}, {"gamma_tv", 0.0}}},  // the cap binds
+      {"iwan_sand", {{"shear_update", "slip_area"}, {"energy", "scaled"}, {"contact_area", "initial"}}, {{"tan_phi_max", 0.2}}},
+      {"iwan_clay", {{"shear_update", "slip_area"}}, {{"tan_phi_max", 0.15}}},
+      {"iwan_dry", {{"shear_update", "slip_area"}}, {{"tan_phi_max", 0.15}}},
   };
   Tally closed, discrete;
   std::uint64_t seed = 11;
@@ -139,8 +147,9 @@ TEST_CASE("iwan in-place commit equals step + commit bit for bit", "[dem][iwan]"
     }
   }
   std::printf("in-place commit, closed form: %ld steps, %ld mismatches (reversals %ld, loop closures %ld, dropped pairs %ld, "
-              "max u/sigma_ini %.3f)\n",
-              closed.steps, closed.mismatches, closed.reversals, closed.closures, closed.drops, closed.u_max);
+              "max u/sigma_ini %.3f, slip_area steps at the shear cap %ld)\n",
+              closed.steps, closed.mismatches, closed.reversals, closed.closures, closed.drops, closed.u_max,
+              closed.slip_capped);
   std::printf("in-place commit, discrete: %ld steps, %ld mismatches (max u/sigma_ini %.3f)\n", discrete.steps,
               discrete.mismatches, discrete.u_max);
   CHECK(closed.mismatches == 0);
@@ -150,4 +159,5 @@ TEST_CASE("iwan in-place commit equals step + commit bit for bit", "[dem][iwan]"
   CHECK(closed.closures > 100);
   CHECK(closed.drops > 0);
   CHECK(closed.u_max > 0.2);
+  CHECK(closed.slip_capped > 1000);  // slip_area's cap (the step taken back and cut) is exercised
 }
