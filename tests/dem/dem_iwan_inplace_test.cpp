@@ -141,6 +141,11 @@ TEST_CASE("iwan in-place commit equals step + commit bit for bit", "[dem][iwan]"
       if (std::string(kind) == "closed") values.erase("iwan_elements");
       auto opt = v.opt;
       opt["iwan"] = kind;
+      // the in-place commit (iwan_commit, pore_commit) is the path of the total and incremental forms, so the variants
+      // without a form name that one; the default slip_area commits in place through slip_iwan_commit and
+      // slip_pore_commit on the closed form and through step() on the discrete (potential: step()), the variants that
+      // name it
+      if (!opt.count("shear_update")) opt["shear_update"] = "incremental";
       const LawParams lp = make_law(v.law, values, opt);
       if (const auto* p = std::get_if<IwanClosedLaw::Params>(&lp)) run(*p, ++seed, closed);
       if (const auto* p = std::get_if<IwanDiscreteLaw::Params>(&lp)) run(*p, ++seed, discrete);
