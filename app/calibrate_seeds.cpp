@@ -37,6 +37,7 @@ std::string key_text(const AlphaSeedTask& t, const io::LayerMaterial& lm, double
   s += fmt::format("alpha {}\ncsr {}\nfrequency_Hz {}\nmax_cycles {}\nelement_width_m {}\nthreads {}\nseed {}\n", exact_number(alpha),
                    exact_number(t.csr), exact_number(t.frequency), t.max_cycles, exact_number(t.width), t.threads, seed);
   s += fmt::format("cut_consolidation {}\n", t.cut_consolidation);
+  if (!t.shear_update.empty()) s += fmt::format("shear_update {}\n", t.shear_update);
   return s;
 }
 
@@ -112,6 +113,7 @@ std::vector<std::string> child_argv(const AlphaSeedTask& t, double alpha, std::u
                              "--out", out.string(), "--cut-consolidation", t.cut_consolidation};
   for (const auto& [k, v] : t.set) a.insert(a.end(), {"--set", k + "=" + exact_number(v)});
   if (!t.column_cache.empty()) a.insert(a.end(), {"--column-cache", t.column_cache});
+  if (!t.shear_update.empty()) a.insert(a.end(), {"--shear-update", t.shear_update});
   return a;
 }
 }  // namespace
@@ -119,7 +121,9 @@ std::vector<std::string> child_argv(const AlphaSeedTask& t, double alpha, std::u
 coupling::SimpleShearCase alpha_seed_case(const AlphaSeedTask& t, const io::LayerMaterial& lm, const io::ElementMaterial& em,
                                           double alpha) {
   const std::string src = t.case_file + " [materials." + t.name + "] (calibrate --case, α stage)";
-  coupling::SimpleShearCase c = verification::element::case_cyclic_element(lm, em, src, t.width, t.set, alpha, t.frequency, t.max_cycles);
+  io::LayerMaterial lf = lm;
+  if (!t.shear_update.empty()) lf.shear_update = t.shear_update;
+  coupling::SimpleShearCase c = verification::element::case_cyclic_element(lf, em, src, t.width, t.set, alpha, t.frequency, t.max_cycles);
   c.spec.threads = t.threads;
   c.spec.seed = 1;
   c.spec.cut_consolidation = t.cut_consolidation;
@@ -204,7 +208,7 @@ coupling::CyclicSeedsResult run_alpha_seeds(const AlphaSeedTask& t, const io::La
 
 namespace {
 struct SeedOpts {
-  std::string case_file, name, alpha, key, out, column_cache, cut_consolidation = "drained";
+  std::string case_file, name, alpha, key, out, column_cache, cut_consolidation = "drained", shear_update;
   std::vector<std::string> set;
   double width = 24.0, csr = 0, frequency = 2.0;
   int max_cycles = 40, threads = 1;
@@ -222,6 +226,7 @@ int calibrate_seed() {
   t.max_cycles = so.max_cycles;
   t.threads = so.threads;
   t.cut_consolidation = so.cut_consolidation;
+  t.shear_update = so.shear_update;
   for (const auto& kv : so.set) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0) throw InputError("", "--set", "'" + kv + "'", "key=value");
@@ -271,6 +276,7 @@ CommandRegistrar reg("calibrate-seed", [](CLI::App& root) {
   sub->add_option("--out", so.out)->required();
   sub->add_option("--column-cache", so.column_cache);
   sub->add_option("--cut-consolidation", so.cut_consolidation)->check(CLI::IsMember({"undrained", "drained"}));
+  sub->add_option("--shear-update", so.shear_update)->check(CLI::IsMember({"total", "incremental", "potential", "slip_area"}));
   return []() -> int { return calibrate_seed(); };
 });
 }  // namespace

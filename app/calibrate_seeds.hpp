@@ -30,6 +30,9 @@ struct AlphaSeedTask {
   // how the cut element is consolidated to σ_v (coupling::SimpleShearSpec::cut_consolidation: "drained", calibrate --case's
   // default, or "undrained")
   std::string cut_consolidation = "drained";
+  // the layer law's tangential form (materials.*.shear_update) in place of the case's; empty: the case's (and then not in the
+  // result key, so the keys of before this field stay valid)
+  std::string shear_update;
   // where each seed's settled column is kept (coupling::build_specimen_prepared: everything before the cut, which no α or
   // β changes, read back for every α tried; empty: none). Not in the result key: a read-back is the fresh specimen.
   std::string column_cache;

@@ -64,6 +64,11 @@ struct Opts {
   // --case α stage: the cut element's consolidation (docs/effective-stress.md §10.13): drained (u ≡ 0, then F_b0 stored again),
   // so the specimen before the first cycle is the same for every α tried; undrained: the sand law on while consolidating
   std::string cut_consolidation = "drained";
+  // --case --shear-update: the tangential form of the layer's law on the element (materials.*.shear_update; default: the
+  // case's, else the schema's). Written into the entry as the condition it holds for (docs/effective-stress.md §10.18)
+  std::string shear_update;
+  // --case --stage startup: the first quarter cycle at this CSR (docs/effective-stress.md §10.16, §10.18)
+  double startup_csr = 0.02;
 };
 Opts o;
 
@@ -121,12 +126,14 @@ ryudo::io::GroundCalibration ground_entry(const ryudo::io::ElementMaterial& em, 
   e.tau_mean = T.mean;
   e.tau_se = T.se;
   if (lm.porosity) e.conditions.push_back({"porosity", {*lm.porosity}, std::nullopt, std::nullopt, ryudo::coupling::exact_number(*lm.porosity), 0});
+  if (!o.shear_update.empty()) e.conditions.push_back({"shear_update", {}, o.shear_update, std::nullopt, "\"" + o.shear_update + "\"", 0});
   return e;
 }
 
 bool liquefiable(const ryudo::io::ElementMaterial& em) { return em.law.value_or("") == "iwan_sand" && em.R_L20.has_value(); }
 bool case_alpha_stage(const ryudo::io::ElementMaterial& em, const ryudo::io::LayerMaterial& lm, ryudo::io::GroundCalibration& e);
 int run_case_alpha(const ryudo::io::ElementMaterial& em, const ryudo::io::LayerMaterial& lm);
+int case_startup_stage(const ryudo::io::ElementMaterial& em, const ryudo::io::LayerMaterial& lm, const ryudo::io::GroundCalibration& e);
 
 // ryudo calibrate --case CASE --name MATERIAL (#20 item 3, started: G only): κ = contact_G_factor of the layer so that
 // the seed mean of the small-strain G (band-median interior G, γ_a 2e-5 at 0.125 Hz) of the element cut from a settled
@@ -143,8 +150,9 @@ int run_case() {
   const auto t_cpu = std::clock();
   if (o.name.empty()) throw ryudo::InputError(o.case_file, "--name", "missing", "the material to calibrate (a [materials.NAME] of the case)");
   const ryudo::io::ElementMaterial em = ryudo::io::read_element_material(o.case_file, o.name);
-  const ryudo::io::LayerMaterial lm = ryudo::io::read_layer_material(o.case_file, o.name, "box", "iwan_dry");
-  if (o.case_stage == "alpha") return run_case_alpha(em, lm);
+  ryudo::io::LayerMaterial lm = ryudo::io::read_layer_material(o.case_file, o.name, "box", "iwan_dry");
+  if (o.case_stage == "alpha" || o.case_stage == "startup") return run_case_alpha(em, lm);
+  if (!o.shear_update.empty()) lm.shear_update = o.shear_update;
   const double G_t = em.G_Pa, sig = em.sigma_ini_Pa, tau_t = em.tau_max_Pa;
   const int K = std::max(1, o.seeds);
   const std::string src = o.case_file + " [materials." + o.name + "] (calibrate --case)";
@@ -182,9 +190,10 @@ int run_case() {
     return ryudo::coupling::sample_stats(g);
   };
   fmt::print("calibrate --case {}: {} at σ'v = {:.6g} Pa, target G_Pa {:.6g} Pa (tolerance {:g}), seeds 1–{}; column {} ({:.3g} of the "
-             "layer below the water table); static stage friction {}°\n", o.case_file, o.name, sig, G_t, o.tol_G, K,
+             "layer below the water table); static stage friction {}°; shear_update {}\n", o.case_file, o.name, sig, G_t, o.tol_G, K,
              water.submerged ? "submerged" : "dry", water.share_below,
-             o.friction_deg > 0 ? ryudo::coupling::exact_number(o.friction_deg) : fmt::format("{:g} (material's)", lm.friction_deg.value_or(30.0)));
+             o.friction_deg > 0 ? ryudo::coupling::exact_number(o.friction_deg) : fmt::format("{:g} (material's)", lm.friction_deg.value_or(30.0)),
+             lm.shear_update ? *lm.shear_update : std::string("(default)"));
   double kappa = o.kappa > 0 ? o.kappa : lm.contact_G_factor.value_or(1.0), k_prev = 0, g_prev = 0, p = 0.4;
   if (o.trial) {  // one trial pair (κ, μ_r): G (and τ_peak unless --trial-g-only) over seeds 1…K, nothing written
     const bool with_tau = !o.trial_g_only;
@@ -466,6 +475,7 @@ bool case_alpha_stage(const ryudo::io::ElementMaterial& em, const ryudo::io::Lay
   task.max_cycles = o.dem_cycles;
   task.threads = o.threads;
   task.cut_consolidation = o.cut_consolidation;
+  task.shear_update = o.shear_update;
   const SimpleShearCase c = ryudo::app::alpha_seed_case(task, lm, em, alpha0);
   const std::filesystem::path cache =
       o.seed_cache.empty() ? std::filesystem::path(o.out.empty() ? ryudo::app::default_out_dir() : o.out) / "calibrate" / "seed_cache"
@@ -478,9 +488,9 @@ bool case_alpha_stage(const ryudo::io::ElementMaterial& em, const ryudo::io::Lay
   };
   const double beta = c.spec.material.beta.value_or(0.0), kappa = c.spec.material.contact_G_factor.value_or(1.0);
   fmt::print("calibrate --case {}: α stage for {} (law iwan_sand, β {}, γ_tv {}), the cut element {} m × 6 m at σ'v = {:.6g} Pa, "
-             "cycle cap {}, {} consolidation of the cut\n",
+             "cycle cap {}, {} consolidation of the cut, shear_update {}\n",
              o.case_file, o.name, exact_number(beta), c.spec.material.gamma_tv ? exact_number(*c.spec.material.gamma_tv) : "default",
-             o.element_width, c.spec.sigma_v, c.max_cycles, o.cut_consolidation);
+             o.element_width, c.spec.sigma_v, c.max_cycles, o.cut_consolidation, c.spec.material.shear_update);
   const AlphaDemResult ad = alpha_stage(c, alpha0, beta, kappa, o.alpha_seeds, csr, runner);
   const AlphaDemStep* at = nullptr;
   for (const auto& st : ad.steps)
@@ -524,6 +534,101 @@ bool case_alpha_stage(const ryudo::io::ElementMaterial& em, const ryudo::io::Lay
   return true;
 }
 
+// --case --stage startup (docs/effective-stress.md §10.16, §10.18): the α stage's cut element (its cut consolidated drained unless
+// --cut-consolidation undrained) on the entry's contacts, with --friction-deg / --kappa in place of the entry's static friction / κ
+// when given, at α (--alpha-start, else the entry's, else the layer's), over seeds 1…--seeds: what each contact carries at the
+// switch to the cyclic test (T_0 = |F^s| σ_ini/F^n against τ_max; |F^s|/F^n at the shear cap tan φ_max), then the first quarter
+// cycle at --startup-csr (default 0.02) and 2 Hz: U/σ_ini at the first reversal and the platen's work ∫τ dγ up to it. Writes
+// nothing; the settled columns go to the α stage's column cache (the same key: an α stage on the same contacts reads them back).
+int case_startup_stage(const ryudo::io::ElementMaterial& em, const ryudo::io::LayerMaterial& lm, const ryudo::io::GroundCalibration& e) {
+  const auto t_cpu = std::clock();
+  CalibrationSet set;
+  std::optional<double> alpha_entry;
+  bool has_fric = false;
+  for (const auto& v : e.set) {
+    if (v.key == "alpha") alpha_entry = v.value;
+    else if (v.key == "friction_deg" && o.friction_deg > 0) set.emplace_back(v.key, o.friction_deg), has_fric = true;
+    else if (v.key == "contact_G_factor" && o.kappa > 0) set.emplace_back(v.key, o.kappa);
+    else set.emplace_back(v.key, v.value);
+  }
+  if (o.friction_deg > 0 && !has_fric) set.emplace_back("friction_deg", o.friction_deg);
+  const double alpha = o.alpha_start > 0 ? o.alpha_start : alpha_entry ? *alpha_entry : em.alpha.value_or(0.3);
+  ryudo::app::AlphaSeedTask task;
+  task.case_file = o.case_file;
+  task.name = o.name;
+  task.width = o.element_width;
+  task.set = set;
+  task.csr = o.startup_csr;
+  task.frequency = kCaseCyclicHz;
+  task.max_cycles = 1;
+  task.threads = o.threads;
+  task.cut_consolidation = o.cut_consolidation;
+  task.shear_update = o.shear_update;
+  const std::filesystem::path cache =
+      o.seed_cache.empty() ? std::filesystem::path(o.out.empty() ? ryudo::app::default_out_dir() : o.out) / "calibrate" / "seed_cache"
+                           : std::filesystem::path(o.seed_cache);
+  const double sig = em.sigma_ini_Pa, tau_max = em.tau_max_Pa;
+  const SimpleShearCase c0 = ryudo::app::alpha_seed_case(task, lm, em, alpha);
+  const double tphi = c0.spec.material.tan_phi_max.value_or(tau_max / sig);
+  double fric = 30.0;
+  for (const auto& [k, v] : set)
+    if (k == "friction_deg") fric = v;
+  fmt::print("calibrate --case {} --stage startup: {} (σ_ini {:.6g} Pa, τ_max {:.6g} Pa), static stage {}° (tan {:.4g}; atan(τ_max/(2σ_ini)) "
+             "= {:.4g}°), shear cap tan φ_max {}, κ {}, α {}, CSR {}, shear_update {}, {} m element, seeds 1–{}\n",
+             o.case_file, o.name, sig, tau_max, exact_number(fric), std::tan(fric * M_PI / 180.0),
+             std::atan(tau_max / (2.0 * sig)) * 180.0 / M_PI, exact_number(tphi),
+             exact_number(c0.spec.material.contact_G_factor.value_or(1.0)), exact_number(alpha), exact_number(o.startup_csr),
+             c0.spec.material.shear_update, o.element_width, std::max(1, o.seeds));
+  std::vector<double> rus;
+  int negative_work = 0;
+  long at_cap_all = 0, above_half_all = 0;
+  double t0_max_all = 0;
+  for (int s = 1; s <= std::max(1, o.seeds); ++s) {
+    const auto c_seed = std::clock();
+    SimpleShearCase c = c0;
+    c.spec.seed = static_cast<std::uint64_t>(s);
+    bool reused = false;
+    Specimen S = o.no_column_cache ? build_specimen(c.spec)
+                                   : build_specimen_prepared(c.spec, (cache / "columns").string(), ryudo::app::build_id(), &reused);
+    long n = 0, at_cap = 0, above_half = 0;
+    double t0_max = 0;
+    for (const auto& k : S.model.contacts()) {  // a read (the model is left as it was)
+      if (k.id_j < 0 || !(k.fb0 > 0) || !(k.fn > 0)) continue;  // walls carry the linear law
+      ++n;
+      const double q = std::fabs(k.ft) / k.fn, t0 = q * sig / tau_max;
+      if (q >= (1.0 - 1e-6) * tphi) ++at_cap;
+      if (t0 > 0.5) ++above_half;
+      t0_max = std::max(t0_max, t0);
+    }
+    const CyclicResult r = run_cyclic(S, o.startup_csr, kCaseCyclicHz, 1, 20);
+    double work = 0, gam = 0;
+    for (std::size_t k = 1; k < r.samples.size(); ++k) {
+      const auto &a = r.samples[k - 1], &b = r.samples[k];
+      if (b.half_cycle > 0) break;
+      work += 0.5 * (a.tau + b.tau) * (b.gamma - a.gamma);
+      gam = b.gamma;
+    }
+    const bool reached = !r.reversals.empty();
+    const double ru = reached ? r.reversals.front().ru : NAN;
+    if (reached) rus.push_back(ru);
+    if (work < 0) ++negative_work;
+    at_cap_all += at_cap, above_half_all += above_half;
+    t0_max_all = std::max(t0_max_all, t0_max);
+    fmt::print("  seed {}: {} discs, {} contacts: at the cap {}, T_0 > τ_max/2 {}, largest T_0/τ_max {:.4f}; first reversal {}: U/σ_ini "
+               "{:.4f}, platen work {:.4g} J/m³ to γ {:.3g}; CPU {:.2f} s{}\n",
+               s, S.discs, n, at_cap, above_half, t0_max, reached ? "reached" : "NOT reached", ru, work, gam,
+               static_cast<double>(std::clock() - c_seed) / CLOCKS_PER_SEC, reused ? " (column read back)" : "");
+    std::fflush(stdout);
+  }
+  double mean = 0, mx = 0;
+  for (double v : rus) mean += v / static_cast<double>(rus.size()), mx = std::max(mx, v);
+  fmt::print("startup: U/σ_ini at the first reversal over {} of {} seeds: mean {:.4f}, max {:.4f}; platen work < 0 in {}; contacts at the "
+             "cap {}, T_0 > τ_max/2 {}, largest T_0/τ_max {:.4f}; CPU {:.1f} s\n",
+             rus.size(), std::max(1, o.seeds), mean, mx, negative_work, at_cap_all, above_half_all, t0_max_all,
+             static_cast<double>(std::clock() - t_cpu) / CLOCKS_PER_SEC);
+  return 0;
+}
+
 // --case --stage alpha: α only, on the contacts of the ground file's entry for the material at its radius (refused before any
 // DEM work when the layer has no R_L20, is not sand, or the file has no such entry); the entry is rewritten with the α part.
 int run_case_alpha(const ryudo::io::ElementMaterial& em, const ryudo::io::LayerMaterial& lm) {
@@ -541,9 +646,25 @@ int run_case_alpha(const ryudo::io::ElementMaterial& em, const ryudo::io::LayerM
   for (const auto& x : g.entries)
     if (x.material == o.name && std::fabs(x.radius - R) <= 1e-12 * R) {
       ryudo::io::GroundCalibration e = x;
-      fmt::print("calibrate --case {} --stage alpha: {} at radius {} m on {} of {} ({} set keys)\n", o.case_file, o.name, R, x.where,
-                 gp.string(), x.set.size());
-      if (!case_alpha_stage(em, lm, e)) return 1;
+      // the tangential form: the one the entry holds for (its condition), which --shear-update may name but not change (the
+      // startup stage, which writes nothing, takes --shear-update when given)
+      std::string form;
+      for (const auto& cd : x.conditions)
+        if (cd.key == "shear_update" && cd.str) form = *cd.str;
+      if (o.case_stage == "startup" && !o.shear_update.empty()) form = o.shear_update;
+      if (!o.shear_update.empty() && o.shear_update != form)
+        throw ryudo::InputError(gp.string(), x.where + ".conditions.shear_update",
+                                form.empty() ? std::string("absent (the entry's G and strength were measured on the case's form)")
+                                             : "\"" + form + "\"",
+                                "the --shear-update " + o.shear_update + " the α stage was asked for (calibrate --case --stage g with "
+                                "--shear-update first)");
+      o.shear_update = form;
+      ryudo::io::LayerMaterial lf = lm;
+      if (!form.empty()) lf.shear_update = form;
+      fmt::print("calibrate --case {} --stage {}: {} at radius {} m on {} of {} ({} set keys{})\n", o.case_file, o.case_stage, o.name, R,
+                 x.where, gp.string(), x.set.size(), form.empty() ? std::string() : ", shear_update " + form);
+      if (o.case_stage == "startup") return case_startup_stage(em, lf, e);
+      if (!case_alpha_stage(em, lf, e)) return 1;
       write_ground(e);
       return 0;
     }
@@ -747,8 +868,9 @@ ryudo::app::CommandRegistrar reg("calibrate", [](CLI::App& root) {
   sub->add_option("--write-ground", o.write_ground, "--case: the ground file to write (default: the case's folder, ground.toml)");
   sub->add_option("--stage", o.case_stage,
                   "--case: all (G and strength, then α for a sand layer with R_L20; default) | g (G and strength only) | alpha (α only, on "
-                  "the contacts of the ground file's entry)")
-      ->check(CLI::IsMember({"all", "g", "alpha"}));
+                  "the contacts of the ground file's entry) | startup (the first quarter cycle at --startup-csr on the entry's contacts, seeds "
+                  "1…--seeds; writes nothing)")
+      ->check(CLI::IsMember({"all", "g", "alpha", "startup"}));
   sub->add_option("--alpha-seeds", o.alpha_seeds, "--case: packing seeds 1…N of the cyclic tests at R_L20 (default 20)")
       ->check(CLI::Range(1, 200));
   sub->add_option("-j,--jobs", o.jobs, "--case: the α stage's seeds at once, each in its own process (default 1)")->check(CLI::PositiveNumber);
@@ -762,6 +884,11 @@ ryudo::app::CommandRegistrar reg("calibrate", [](CLI::App& root) {
   sub->add_flag("--no-column-cache", o.no_column_cache,
                 "--case: prepare each seed's column for every α tried (default: once per seed, kept in <seed cache>/columns and "
                 "read back: the same specimen, bit for bit)");
+  sub->add_option("--shear-update", o.shear_update,
+                  "--case: the layer law's tangential form on the element (materials.*.shear_update; default: the case's); written into "
+                  "the entry as its condition, and the α and startup stages take the entry's")
+      ->check(CLI::IsMember({"total", "incremental", "potential", "slip_area"}));
+  sub->add_option("--startup-csr", o.startup_csr, "--case --stage startup: the CSR of the first quarter cycle (default 0.02)");
   sub->add_option("--N-se-max", o.N_se_max, "--case: largest standard error of the seed-mean N_L that passes (default 2 cycles)")
       ->check(CLI::PositiveNumber);
   return []() -> int {
