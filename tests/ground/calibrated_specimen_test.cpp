@@ -29,8 +29,11 @@ TEST_CASE("No.2 sand on its calibrated contacts gives the calibration's G and pe
   const std::string case_file = test::source("cases/yodogawa_damaged/case.toml").string();
   const io::GroundFile g = io::read_ground(test::source("cases/yodogawa_damaged/ground.toml"));
   const io::GroundCalibration& e = test::ground_entry(g, "No2_sand");
-  const io::LayerMaterial lm = io::read_layer_material(case_file, "No2_sand", "box", "iwan_dry");
+  io::LayerMaterial lm = io::read_layer_material(case_file, "No2_sand", "box", "iwan_dry");
   REQUIRE(e.radius == Approx(lm.radius_m.value_or(0.3)));
+  // the tangential form the entry holds for (its condition, written by calibrate --case --shear-update), as a run applies it
+  for (const auto& cd : e.conditions)
+    if (cd.key == "shear_update" && cd.str) lm.shear_update = *cd.str;
   verification::element::CalibrationSet set;
   for (const auto& v : e.set) set.emplace_back(v.key, v.value);
   const coupling::SimpleShearSpec sp = verification::element::case_element(lm, "calibrated_specimen_test", *e.sigma_v, 24.0, set);

@@ -34,31 +34,40 @@ struct FirstQuarter {
 const verification::element::CalibrationSet kSet30 = {
     {"contact_G_factor", 2.58902}, {"kn_N_per_m", 593e6}, {"rolling_friction", 0.2}, {"tan_phi_max", 0.476}};
 
-// ground.toml's No2_sand entry at R̄ 0.3 m: its set (without alpha: α is the test's)
-verification::element::CalibrationSet entry_set() {
-  const auto g = io::read_ground(std::string(RYUDO_SOURCE_DIR) + "/cases/yodogawa_damaged/ground.toml");
+// ground.toml's No2_sand entry at R̄ 0.3 m
+const io::GroundCalibration& entry() {
+  static const auto g = io::read_ground(std::string(RYUDO_SOURCE_DIR) + "/cases/yodogawa_damaged/ground.toml");
   for (const auto& e : g.entries)
-    if (e.material == "No2_sand" && e.radius == 0.3) {
-      verification::element::CalibrationSet set;
-      for (const auto& v : e.set)
-        if (v.key != "alpha") set.emplace_back(v.key, v.value);
-      return set;
-    }
+    if (e.material == "No2_sand" && e.radius == 0.3) return e;
   FAIL("ground.toml has no No2_sand entry at 0.3 m");
-  return {};
+  return g.entries.front();
+}
+// its set (without alpha: α is the test's)
+verification::element::CalibrationSet entry_set() {
+  verification::element::CalibrationSet set;
+  for (const auto& v : entry().set)
+    if (v.key != "alpha") set.emplace_back(v.key, v.value);
+  return set;
+}
+// the tangential form the entry holds for (its condition; calibrate --case --shear-update), empty: the case's
+std::string entry_form() {
+  for (const auto& cd : entry().conditions)
+    if (cd.key == "shear_update" && cd.str) return *cd.str;
+  return "";
 }
 
-SimpleShearCase startup_case(double alpha, const verification::element::CalibrationSet& set) {
+SimpleShearCase startup_case(double alpha, const verification::element::CalibrationSet& set, const std::string& form = "") {
   const auto em = io::read_element_material(kCase, "No2_sand");
-  const auto lm = io::read_layer_material(kCase, "No2_sand", "box", "iwan_dry");
+  auto lm = io::read_layer_material(kCase, "No2_sand", "box", "iwan_dry");
+  if (!form.empty()) lm.shear_update = form;
   SimpleShearCase c = verification::element::case_cyclic_element(lm, em, "element_startup_test", 24.0, set, alpha, 2.0, 1);
   c.spec.seed = 4;
   c.spec.cut_consolidation = "drained";
   return c;
 }
 
-FirstQuarter first_quarter(double alpha, const verification::element::CalibrationSet& set) {
-  SimpleShearCase c = startup_case(alpha, set);
+FirstQuarter first_quarter(double alpha, const verification::element::CalibrationSet& set, const std::string& form = "") {
+  SimpleShearCase c = startup_case(alpha, set, form);
   Specimen S = build_specimen(c.spec);
   const CyclicResult r = run_cyclic(S, 0.02, 2.0, 1, 20);
   FirstQuarter q;
@@ -93,7 +102,7 @@ TEST_CASE("element start-up at CSR 0.02, alpha 0.25, static stage 30 deg: quiet 
 
 TEST_CASE("element start-up at CSR 0.02, alpha 0.25, on ground.toml's No2_sand entry: quiet") {
   const auto set = entry_set();
-  const FirstQuarter q = first_quarter(0.25, set);
+  const FirstQuarter q = first_quarter(0.25, set, entry_form());
   INFO("alpha 0.25 on the entry: U/sigma_ini " << q.ru << " at the first reversal, platen work " << q.work << " J/m3 to gamma "
                                                 << q.gamma);
   REQUIRE(q.reached);
@@ -103,7 +112,7 @@ TEST_CASE("element start-up at CSR 0.02, alpha 0.25, on ground.toml's No2_sand e
 
 TEST_CASE("strain cycles below gamma_tv on ground.toml's No2_sand entry build no pore pressure (alpha 0.25)") {
   // γ_a 3e-5 (the volumetric threshold strain is 1e-4: Dobry et al. 1982), 3 cycles at 2 Hz, the same specimen
-  SimpleShearCase c = startup_case(0.25, entry_set());
+  SimpleShearCase c = startup_case(0.25, entry_set(), entry_form());
   Specimen S = build_specimen(c.spec);
   run_small_cycles(S, 3e-5, 3, 2.0);
   INFO("U/sigma_ini after 3 cycles at 3e-5: " << S.ratio());
