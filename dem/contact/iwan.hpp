@@ -315,33 +315,18 @@ struct IwanClosed {
   // What step_commit(p, s, dg, ...) overwrites, so that the step can be taken back bit for bit (the slip_area form's shear
   // cap restarts the step from the committed state): the scalars, and the stack entry a reversal pushes into (step_commit
   // writes no other entry: the push, and the entry put back if the point is popped again).
-  struct Undo {
-    double gamma, T, W, Wd, F_branch, D_branch;
-    std::int32_t n, dir;
-    std::uint32_t drops;
-    std::int32_t index;  // the stack entry saved, −1 if the step pushes none
-    TurningPoint entry;
-  };
+  // It has a Trial's shape (new_index: the stack entry saved, −1 if the step pushes none), so taking the step back is a
+  // commit() of it.
+  using Undo = Trial;
   static Undo undo_point(const State& s, double dg) {
     Undo u{s.gamma, s.T, s.W, s.Wd, s.F_branch, s.D_branch, s.n, s.dir, s.drops, -1, {0.0, 0.0}};
     if (dg != 0.0 && s.dir != 0 && (dg > 0 ? 1 : -1) != s.dir) {
-      u.index = s.n == kTurningPoints ? s.n - 2 : s.n;
-      u.entry = s.stack[u.index];
+      u.new_index = s.n == kTurningPoints ? s.n - 2 : s.n;
+      u.new_point = s.stack[u.new_index];
     }
     return u;
   }
-  static void undo(State& s, const Undo& u) {
-    s.gamma = u.gamma;
-    s.T = u.T;
-    s.W = u.W;
-    s.Wd = u.Wd;
-    s.F_branch = u.F_branch;
-    s.D_branch = u.D_branch;
-    s.n = u.n;
-    s.dir = u.dir;
-    s.drops = u.drops;
-    if (u.index >= 0) s.stack[u.index] = u.entry;
-  }
+  static void undo(State& s, const Undo& u) { commit(s, u); }
 
   // Virgin state at strain g0 on the skeleton with zero energies (a static initial shear).
   static State virgin_at(const Params& p, double g0) {
