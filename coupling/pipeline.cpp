@@ -812,8 +812,9 @@ void RunLoop::stage_settle() {
       sum_.set("iwan_equilibrium_unbalanced_ratio", sr.iwan_ratio);
       sum_.set("iwan_equilibrium_time_s", sr.iwan_time);
     }
-    hist_.row(fmt::format("{:.6f},settle,{:.6g},{:.6g},{},0,0,0,,,,0,0", m.time(), m.kinetic_energy(), sr.ratio,
-                          m.contact_count(true)));
+    // the settled state's ratio: the Iwan hold's when it ran (the last stage of the settle), else the static settle's
+    hist_.row(fmt::format("{:.6f},settle,{:.6g},{:.6g},{},0,0,0,,,,0,0", m.time(), m.kinetic_energy(),
+                          sr.iwan_ratio >= 0 ? sr.iwan_ratio : sr.ratio, m.contact_count(true)));
     snaps_.write(m, {}, {}, {});
   }
   cur_.stage = kSettled;

@@ -10,10 +10,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
+#include <string>
 
 #include "coupling/pipeline.hpp"
 #include "dem/model.hpp"
 #include "io/case.hpp"
+#include "tests/reliability/resume_util.hpp"
 #include "tests/test_util.hpp"
 
 using namespace ryudo;
@@ -57,4 +60,25 @@ TEST_CASE("a settled column shaken by a zero motion stays at rest and builds no 
   // no pore pressure: the mean ratio stays below 1e-3 (the issue's symptom: 0.22 within 0.2 s)
   CHECK(ru_max < 1e-3);
   CHECK(ru_contact_max < 1e-2);
+
+  // history.csv's settle row reports the settled state: after the Iwan hold, the hold's unbalanced ratio (the summary's
+  // iwan_equilibrium_unbalanced_ratio, 1e-6 or below here), not the static settle's (settle_unbalanced_ratio, 1e-3)
+  const std::string dir = "test_out/ground_quiet/quiet_column";
+  const auto sum = test::summary(dir + "/summary.json");
+  REQUIRE(sum.count("iwan_equilibrium_unbalanced_ratio"));
+  const double hold_ratio = std::stod(sum.at("iwan_equilibrium_unbalanced_ratio"));
+  const double settle_ratio = std::stod(sum.at("settle_unbalanced_ratio"));
+  std::istringstream hist(read_file(dir + "/history.csv"));
+  std::string line, settle_row;
+  while (std::getline(hist, line))
+    if (line.find(",settle,") != std::string::npos) settle_row = line;
+  REQUIRE(!settle_row.empty());
+  std::istringstream row(settle_row);
+  std::string field;
+  for (int k = 0; k < 4; ++k) std::getline(row, field, ',');
+  const double row_ratio = std::stod(field);
+  std::printf("settle row: unbalanced ratio %.6g; summary: hold %.6g, static settle %.6g\n", row_ratio, hold_ratio,
+              settle_ratio);
+  CHECK(hold_ratio < settle_ratio);
+  CHECK(std::fabs(row_ratio - hold_ratio) <= 1e-5 * hold_ratio);
 }
