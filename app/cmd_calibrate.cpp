@@ -446,6 +446,29 @@ AlphaDemResult alpha_stage(const SimpleShearCase& c, double alpha0, double beta,
 
 constexpr double kCaseCyclicHz = 2.0;  // the cyclic element test's loading frequency (the specimen files' test.frequency_Hz)
 
+// The cut element's cyclic test of --case's material on the contacts `set` at `csr`, 2 Hz, `max_cycles` (the α stage's and
+// the startup stage's: the same element, width, threads, consolidation and tangential form from the command line).
+ryudo::app::AlphaSeedTask case_alpha_task(const CalibrationSet& set, double csr, int max_cycles) {
+  ryudo::app::AlphaSeedTask task;
+  task.case_file = o.case_file;
+  task.name = o.name;
+  task.width = o.element_width;
+  task.set = set;
+  task.csr = csr;
+  task.frequency = kCaseCyclicHz;
+  task.max_cycles = max_cycles;
+  task.threads = o.threads;
+  task.cut_consolidation = o.cut_consolidation;
+  task.shear_update = o.shear_update;
+  return task;
+}
+
+// The α stage's per-seed result cache (--seed-cache, default <out>/calibrate/seed_cache); its columns/ holds the settled columns.
+std::filesystem::path case_seed_cache() {
+  return o.seed_cache.empty() ? std::filesystem::path(o.out.empty() ? ryudo::app::default_out_dir() : o.out) / "calibrate" / "seed_cache"
+                              : std::filesystem::path(o.seed_cache);
+}
+
 // The α stage of --case (#20 item 3): the layer's sand law on the contacts the entry `e` sets (κ, K_n, μ_r, tan φ_max; the layer's
 // β unless the entry sets one), on the same cut element (verification::element::case_cyclic_element; its cut consolidated drained
 // unless --cut-consolidation undrained, so every α starts from the same specimen), stress-controlled at
@@ -465,21 +488,9 @@ bool case_alpha_stage(const ryudo::io::ElementMaterial& em, const ryudo::io::Lay
   }
   const double alpha0 = o.alpha_start > 0 ? o.alpha_start : alpha_entry ? *alpha_entry : em.alpha.value_or(0.3);
   // the seeds run in child processes (-j at a time) and are cached per seed (app/calibrate_seeds.hpp)
-  ryudo::app::AlphaSeedTask task;
-  task.case_file = o.case_file;
-  task.name = o.name;
-  task.width = o.element_width;
-  task.set = set;
-  task.csr = csr;
-  task.frequency = kCaseCyclicHz;
-  task.max_cycles = o.dem_cycles;
-  task.threads = o.threads;
-  task.cut_consolidation = o.cut_consolidation;
-  task.shear_update = o.shear_update;
+  ryudo::app::AlphaSeedTask task = case_alpha_task(set, csr, o.dem_cycles);
   const SimpleShearCase c = ryudo::app::alpha_seed_case(task, lm, em, alpha0);
-  const std::filesystem::path cache =
-      o.seed_cache.empty() ? std::filesystem::path(o.out.empty() ? ryudo::app::default_out_dir() : o.out) / "calibrate" / "seed_cache"
-                           : std::filesystem::path(o.seed_cache);
+  const std::filesystem::path cache = case_seed_cache();
   if (!o.no_column_cache) task.column_cache = (cache / "columns").string();  // the settled columns, once per seed
   ryudo::app::AlphaSeedCost seeds_cost;
   const double children_cpu0 = ryudo::app::children_cpu_s();
@@ -553,20 +564,8 @@ int case_startup_stage(const ryudo::io::ElementMaterial& em, const ryudo::io::La
   }
   if (o.friction_deg > 0 && !has_fric) set.emplace_back("friction_deg", o.friction_deg);
   const double alpha = o.alpha_start > 0 ? o.alpha_start : alpha_entry ? *alpha_entry : em.alpha.value_or(0.3);
-  ryudo::app::AlphaSeedTask task;
-  task.case_file = o.case_file;
-  task.name = o.name;
-  task.width = o.element_width;
-  task.set = set;
-  task.csr = o.startup_csr;
-  task.frequency = kCaseCyclicHz;
-  task.max_cycles = 1;
-  task.threads = o.threads;
-  task.cut_consolidation = o.cut_consolidation;
-  task.shear_update = o.shear_update;
-  const std::filesystem::path cache =
-      o.seed_cache.empty() ? std::filesystem::path(o.out.empty() ? ryudo::app::default_out_dir() : o.out) / "calibrate" / "seed_cache"
-                           : std::filesystem::path(o.seed_cache);
+  const ryudo::app::AlphaSeedTask task = case_alpha_task(set, o.startup_csr, 1);
+  const std::filesystem::path cache = case_seed_cache();
   const double sig = em.sigma_ini_Pa, tau_max = em.tau_max_Pa;
   const SimpleShearCase c0 = ryudo::app::alpha_seed_case(task, lm, em, alpha);
   const double tphi = c0.spec.material.tan_phi_max.value_or(tau_max / sig);
