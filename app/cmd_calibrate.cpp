@@ -28,6 +28,7 @@
 #include "io/specimen.hpp"
 #include "verification/element/calibrate.hpp"
 #include "verification/element/case_element.hpp"
+#include "verification/element/censored_lognormal.hpp"
 #include "verification/ground/layer_water.hpp"
 
 namespace {
@@ -56,7 +57,7 @@ struct Opts {
   // --case --stage: "all" (G and strength, then α for a sand layer with R_L20), "g" (G and strength only), "alpha" (α only, on
   // the contacts of the ground file's entry for the material and radius)
   std::string case_stage = "all";
-  int alpha_seeds = 20;         // --case: seeds 1…N of the cyclic tests at R_L20 (the same for every α)
+  int alpha_seeds = 40;         // --case: seeds 1…N of the cyclic tests at R_L20 (the same for every α; the pass rule needs ≥ 40)
   double N_se_max = 2.0;        // --case: the largest standard error of the seed-mean N_L that passes (cycles)
   int jobs = 1;                 // --case: the α stage's seeds at once, each in a child process (app/calibrate_seeds.hpp)
   std::string seed_cache;       // --case: the α stage's per-seed result cache (default <out>/calibrate/seed_cache)
@@ -469,14 +470,32 @@ std::filesystem::path case_seed_cache() {
                               : std::filesystem::path(o.seed_cache);
 }
 
+// One α of the --case α stage: the estimate and the figures beside it, and " [ N_L per seed ]" (a censored seed "> cap").
+void print_lognormal_step(const AlphaLognormalStep& s, int k, int cap) {
+  std::string per;
+  for (const auto& x : s.seeds.runs) per += x.liquefied ? fmt::format(" {:g}", x.N_L) : fmt::format(" >{}", cap);
+  const auto& f = s.fit;
+  const auto& g = s.fig;
+  fmt::print("{:>4} {:>10.5g} {:>9} {:>7} {:>7} {:>6} {:>8} {:>9.4g} {:>9.4g} {:>7.4g} {:>7.3f} {:>6.4f}  {}\n", k, s.alpha,
+             f.ok ? fmt::format("{:.4g}", f.mean) : std::string("none"), f.ok ? fmt::format("{:.3g}", f.se) : std::string("-"),
+             f.ok ? fmt::format("{:.4f}", f.sigma) : std::string("-"), fmt::format("{}/{}", g.censored, g.n),
+             f.ok ? fmt::format("{:.4f}", f.mu) : std::string("-"), g.liquefied_mean, g.lower_bound, g.median, g.sd_ln, g.ppcc,
+             s.pass ? "PASS" : "FAIL: " + s.why);
+  fmt::print("     N_L per seed {}–{}: [{} ]\n", s.seeds.seeds.empty() ? 0 : s.seeds.seeds.front(),
+             s.seeds.seeds.empty() ? 0 : s.seeds.seeds.back(), per);
+  std::fflush(stdout);
+}
+
 // The α stage of --case (#20 item 3): the layer's sand law on the contacts the entry `e` sets (κ, K_n, μ_r, tan φ_max; the layer's
 // β unless the entry sets one), on the same cut element (verification::element::case_cyclic_element; its cut consolidated drained
-// unless --cut-consolidation undrained, so every α starts from the same specimen), stress-controlled at
-// CSR = R_L20 and 2 Hz over seeds 1…--alpha-seeds (the same seeds for every α; a seed not liquefied within --dem-max-cycles
-// enters at the cap, and a mean with such a seed cannot pass), α from --alpha-start, else the entry's, else the layer's, by
-// calibrate_alpha_dem's log–log secant. Passes when the seed-mean N_L is within --N-tol of --N20 with no censored seed and its
-// standard error is at most --N-se-max; then `e` gets alpha (and beta) in its set, the liquefaction target, the N_L reached (mean,
-// se, censored, its seeds), this run's commit and date, and its CPU added to cpu_s. Returns whether it passed (else `e` is unchanged).
+// unless --cut-consolidation undrained, so every α starts from the same specimen), stress-controlled at CSR = R_L20 and 2 Hz over
+// seeds 1…--alpha-seeds (the same seeds for every α), α from --alpha-start, else the entry's, else the layer's. N_L per α is the
+// log-normal estimate with the seeds not liquefied within --dem-max-cycles right-censored (docs/effective-stress.md §10.19,
+// verification/element/censored_lognormal.hpp), α by calibrate_alpha_lognormal's log–log secant on it. Passes when the estimated
+// mean is within --N-tol of --N20, its se at most --N-se-max, at most 10 % of the seeds censored and at least 40 seeds; then `e`
+// gets alpha (and beta) in its set, the liquefaction target, the N_L reached (the estimate, its se, censored, the fit's σ̂, the
+// cap, the figures beside it, its seeds), this run's commit and date, and its CPU added to cpu_s. Returns whether it passed
+// (else `e` is unchanged).
 bool case_alpha_stage(const ryudo::io::ElementMaterial& em, const ryudo::io::LayerMaterial& lm, ryudo::io::GroundCalibration& e) {
   const auto t_cpu = std::clock();
   const double csr = em.R_L20.value();
@@ -498,27 +517,60 @@ bool case_alpha_stage(const ryudo::io::ElementMaterial& em, const ryudo::io::Lay
     return ryudo::app::run_alpha_seeds(task, lm, s.material.alpha.value(), s.seed, K, o.jobs, cache, &seeds_cost);
   };
   const double beta = c.spec.material.beta.value_or(0.0), kappa = c.spec.material.contact_G_factor.value_or(1.0);
+  AlphaLognormalRule rule;
+  rule.N_target = o.N20;
+  rule.tol = o.N_tol;
+  rule.se_max = o.N_se_max;
+  rule.censored_share = ryudo::io::kAchievedNLCensoredShare;
+  rule.min_seeds = static_cast<int>(ryudo::io::kAchievedNLSeeds);
   fmt::print("calibrate --case {}: α stage for {} (law iwan_sand, β {}, γ_tv {}), the cut element {} m × 6 m at σ'v = {:.6g} Pa, "
              "cycle cap {}, {} consolidation of the cut, shear_update {}\n",
              o.case_file, o.name, exact_number(beta), c.spec.material.gamma_tv ? exact_number(*c.spec.material.gamma_tv) : "default",
              o.element_width, c.spec.sigma_v, c.max_cycles, o.cut_consolidation, c.spec.material.shear_update);
-  const AlphaDemResult ad = alpha_stage(c, alpha0, beta, kappa, o.alpha_seeds, csr, runner);
-  const AlphaDemStep* at = nullptr;
-  for (const auto& st : ad.steps)
-    if (st.alpha == ad.alpha) at = &st;
+  fmt::print("α in DEM: cyclic CSR {:g} at {:g} Hz, κ = {:g}, μ_r = {:g}, starting at α = {:.5g}; seeds 1–{} (the same for every α). N_L: "
+             "the log-normal estimate exp(μ̂ + σ̂²/2), ln N ~ Normal(μ, σ²) by maximum likelihood with a seed not liquefied in {} cycles "
+             "right-censored, se by the delta method; passes at {:g} ± {:g} with se ≤ {:g}, at most {:g} % censored, ≥ {} seeds\n",
+             csr, c.frequency, kappa, c.spec.rolling_friction, alpha0, o.alpha_seeds, c.max_cycles, rule.N_target, rule.tol, rule.se_max,
+             100 * rule.censored_share, rule.min_seeds);
+  fmt::print("{:>4} {:>10} {:>9} {:>7} {:>7} {:>6} {:>8} {:>9} {:>9} {:>7} {:>7} {:>6}  {}\n", "run", "α", "N_L est", "se", "σ̂ ln",
+             "cens", "μ̂ ln", "liq mean", "lower bd", "median", "sd ln", "ppcc", "status");
+  int k = 0;
+  const AlphaLognormalResult ar = calibrate_alpha_lognormal(c, alpha0, 1, o.alpha_seeds, o.max_runs, rule, runner,
+                                                            [&](const AlphaLognormalStep& s) { print_lognormal_step(s, ++k, c.max_cycles); });
+  const AlphaLognormalStep* at = ar.best >= 0 ? &ar.steps[static_cast<std::size_t>(ar.best)] : nullptr;
   // this process and its seed processes (the seeds read from the cache cost nothing now: their CPU when they ran apart)
   const double cpu_self = static_cast<double>(std::clock() - t_cpu) / CLOCKS_PER_SEC,
                cpu_children = ryudo::app::children_cpu_s() - children_cpu0, cpu = cpu_self + cpu_children;
-  const bool se_ok = at && at->stats.se <= o.N_se_max;
-  fmt::print("{:<28} {:>10.4g} {:>10} {:>8} {:>10g} {}\n", "  se of the mean N_L", at ? at->stats.se : NAN, "-", "-", o.N_se_max,
-             se_ok ? "PASS" : "FAIL");
+  fmt::print("α = {} (full precision){}\n", exact_number(ar.alpha),
+             ar.ok ? "" : at ? " (the closest estimate; not passed)" : " (the start: no α had a log-normal fit)");
+  if (at) {
+    const auto& f = at->fit;
+    const auto& g = at->fig;
+    const auto row = [](const std::string& q, const std::string& m, const std::string& t, const std::string& err, const std::string& tol,
+                        const std::string& status) {
+      fmt::print("{:<52} {:>10} {:>10} {:>8} {:>10} {}\n", q, m, t, err, tol, status);
+    };
+    row("quantity", "measured", "target", "error", "tolerance", "status");
+    row(fmt::format("N_L at CSR {:g}: log-normal estimate ({} seeds)", csr, f.n), fmt::format("{:.4g}", f.mean), fmt::format("{:g}", o.N20),
+        fmt::format("{:+.3g}", f.mean - o.N20), fmt::format("{:g}", o.N_tol), std::fabs(f.mean - o.N20) <= o.N_tol ? "PASS" : "FAIL");
+    row("  its standard error (delta method)", fmt::format("{:.3g}", f.se), "-", "-", fmt::format("≤ {:g}", o.N_se_max),
+        f.se <= o.N_se_max ? "PASS" : "FAIL");
+    row("  seeds censored", fmt::format("{} of {}", f.censored, f.n), "-", "-", fmt::format("≤ {:g} %", 100 * rule.censored_share),
+        f.censored <= rule.censored_share * f.n ? "PASS" : "FAIL");
+    row("  seeds", fmt::format("{}", f.n), "-", "-", fmt::format("≥ {}", rule.min_seeds), f.n >= rule.min_seeds ? "PASS" : "FAIL");
+    row("  μ̂, σ̂ of ln N", fmt::format("{:.4f}, {:.4f}", f.mu, f.sigma), "-", "-", "-", "INFO");
+    row("  arithmetic mean of the liquefied seeds", fmt::format("{:.4g}", g.liquefied_mean), "-", "-", "-", "INFO");
+    row(fmt::format("  lower bound (censored at {})", c.max_cycles), fmt::format("{:.4g}", g.lower_bound), "-", "-", "-", "INFO");
+    row("  median", fmt::format("{:g}", g.median), "-", "-", "-", "INFO");
+    row("  sd of ln N (liquefied seeds)", fmt::format("{:.4f}", g.sd_ln), "-", "-", "-", "INFO");
+    row("  probability-plot correlation (model check)", fmt::format("{:.4f}", g.ppcc), "-", "-", "-", "INFO");
+  }
+  if (!ar.message.empty()) fmt::print("calibrate --case: {}\n", ar.message);
   fmt::print("α stage: CPU {:.1f} s ({:.1f} s this process, {:.1f} s its {} seed process(es), -j {}; {} seed run(s) from the cache, "
              "which took {:.1f} s CPU when they ran)\n",
              cpu, cpu_self, cpu_children, seeds_cost.ran, o.jobs, seeds_cost.cached, seeds_cost.cached_cpu_s);
-  if (!(ad.ok && se_ok && at)) {
-    fmt::print("calibrate --case: α not written ({})\n", ad.ok ? fmt::format("the standard error {:.3g} exceeds --N-se-max {:g}: more "
-                                                                             "--alpha-seeds", at ? at->stats.se : NAN, o.N_se_max)
-                                                                 : std::string("N_L not within --N-tol of the target"));
+  if (!ar.ok || !at) {
+    fmt::print("calibrate --case: α not written ({})\n", at ? at->why : std::string("no α had a log-normal fit"));
     return false;
   }
   auto put = [&](const char* key, double v) {
@@ -529,13 +581,21 @@ bool case_alpha_stage(const ryudo::io::ElementMaterial& em, const ryudo::io::Lay
       }
     e.set.push_back({key, v, 0});
   };
-  put("alpha", ad.alpha);
+  put("alpha", ar.alpha);
   put("beta", beta);
   e.target_R_L20 = csr;
   e.target_N_L = o.N20;
-  e.N_L_mean = at->stats.mean;
-  e.N_L_se = at->stats.se;
-  e.N_L_censored = at->stats.censored;
+  e.N_L_mean = at->fit.mean;
+  e.N_L_se = at->fit.se;
+  e.N_L_censored = at->fit.censored;
+  e.N_L_estimate = ryudo::io::kNLEstimateLognormal;
+  e.N_L_cap = c.max_cycles;
+  e.N_L_sigma_ln = at->fit.sigma;
+  e.N_L_liquefied_mean = at->fig.liquefied_mean;
+  e.N_L_lower_bound = at->fig.lower_bound;
+  e.N_L_median = at->fig.median;
+  e.N_L_sd_ln = at->fig.sd_ln;
+  e.N_L_ppcc = at->fig.ppcc;
   std::vector<long long> ns;
   for (int k = 1; k <= o.alpha_seeds; ++k) ns.push_back(k);
   e.N_L_seeds = ns == e.seeds ? std::vector<long long>{} : ns;
@@ -870,7 +930,7 @@ ryudo::app::CommandRegistrar reg("calibrate", [](CLI::App& root) {
                   "the contacts of the ground file's entry) | startup (the first quarter cycle at --startup-csr on the entry's contacts, seeds "
                   "1…--seeds; writes nothing)")
       ->check(CLI::IsMember({"all", "g", "alpha", "startup"}));
-  sub->add_option("--alpha-seeds", o.alpha_seeds, "--case: packing seeds 1…N of the cyclic tests at R_L20 (default 20)")
+  sub->add_option("--alpha-seeds", o.alpha_seeds, "--case: packing seeds 1…N of the cyclic tests at R_L20 (default 40, the fewest that pass)")
       ->check(CLI::Range(1, 200));
   sub->add_option("-j,--jobs", o.jobs, "--case: the α stage's seeds at once, each in its own process (default 1)")->check(CLI::PositiveNumber);
   sub->add_option("--seed-cache", o.seed_cache,

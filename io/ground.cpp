@@ -155,7 +155,8 @@ GroundCalibration read_entry(const SpecTable& e) {
   if (c.target_R_L20 && !(*c.target_R_L20 > 0)) bad(tg, "R_L20", "found " + num_text(*c.target_R_L20), "a stress ratio > 0");
   if (c.target_N_L && !(*c.target_N_L > 0)) bad(tg, "N_L", "found " + num_text(*c.target_N_L), "a number of cycles > 0");
   const SpecTable ac = need_table(e, "achieved", "a [calibration.achieved] table (the seed means and standard errors reached)");
-  ac.allow({"G_Pa", "G_se_Pa", "tau_max_Pa", "tau_max_se_Pa", "N_L", "N_L_se", "N_L_censored", "N_L_seeds"});
+  ac.allow({"G_Pa", "G_se_Pa", "tau_max_Pa", "tau_max_se_Pa", "N_L", "N_L_se", "N_L_censored", "N_L_seeds", "N_L_estimate", "N_L_cap",
+            "N_L_sigma_ln", "N_L_liquefied_mean", "N_L_lower_bound", "N_L_median", "N_L_sd_ln", "N_L_ppcc"});
   c.G_mean = need_pos(ac, "G_Pa", "the seed-mean small-strain G reached, in Pa");
   c.G_se = need_nonneg(ac, "G_se_Pa", "its standard error over the seeds, in Pa");
   c.tau_mean = need_pos(ac, "tau_max_Pa", "the seed-mean peak τ reached, in Pa");
@@ -177,8 +178,28 @@ GroundCalibration read_entry(const SpecTable& e) {
     const size_t n_L = c.N_L_seeds.empty() ? c.seeds.size() : c.N_L_seeds.size();
     if (c.N_L_censored && (*c.N_L_censored < 0 || *c.N_L_censored > static_cast<long long>(n_L)))
       bad(ac, "N_L_censored", fmt::format("found {}", *c.N_L_censored), fmt::format("0 to {} (the seeds of N_L)", n_L));
+    // how N_L was estimated (session 16): the log-normal fit with censored seeds, and the figures beside it
+    c.N_L_estimate = ac.str("N_L_estimate");
+    if (c.N_L_estimate) {
+      if (*c.N_L_estimate != kNLEstimateLognormal)
+        bad(ac, "N_L_estimate", "\"" + *c.N_L_estimate + "\"",
+            std::string("\"") + kNLEstimateLognormal + "\" (the log-normal fit with censored seeds), or no key (the arithmetic seed mean)");
+      if (!c.N_L_censored) bad(ac, "N_L_censored", "missing", "the seeds of N_L that did not liquefy within N_L_cap (with N_L_estimate)");
+      c.N_L_cap = need_pos(ac, "N_L_cap", "the cyclic tests' cycle cap, where a seed is censored (with N_L_estimate)");
+      c.N_L_sigma_ln = need_nonneg(ac, "N_L_sigma_ln", "σ̂ of ln N from the fit (with N_L_estimate)");
+      c.N_L_liquefied_mean = opt_nonneg(ac, "N_L_liquefied_mean", " (cycles)");
+      c.N_L_lower_bound = opt_nonneg(ac, "N_L_lower_bound", " (cycles)");
+      c.N_L_median = opt_nonneg(ac, "N_L_median", " (cycles)");
+      c.N_L_sd_ln = opt_nonneg(ac, "N_L_sd_ln", "");
+      c.N_L_ppcc = ac.num("N_L_ppcc");
+      if (c.N_L_ppcc && !(*c.N_L_ppcc >= -1 && *c.N_L_ppcc <= 1)) bad(ac, "N_L_ppcc", "found " + num_text(*c.N_L_ppcc), "a correlation in [−1, 1]");
+    } else {
+      for (const char* k : {"N_L_cap", "N_L_sigma_ln", "N_L_liquefied_mean", "N_L_lower_bound", "N_L_median", "N_L_sd_ln", "N_L_ppcc"})
+        if (ac.has(k)) bad(ac, k, "given without N_L_estimate", "N_L_estimate = \"lognormal_mle\" beside it (the figures of the log-normal fit)");
+    }
   } else {
-    for (const char* k : {"N_L", "N_L_se", "N_L_censored", "N_L_seeds"})
+    for (const char* k : {"N_L", "N_L_se", "N_L_censored", "N_L_seeds", "N_L_estimate", "N_L_cap", "N_L_sigma_ln", "N_L_liquefied_mean",
+                          "N_L_lower_bound", "N_L_median", "N_L_sd_ln", "N_L_ppcc"})
       if (ac.has(k)) bad(ac, k, "given without a liquefaction target", "target.R_L20 and target.N_L beside it, or no N_L here");
   }
 
@@ -330,6 +351,11 @@ std::string ground_toml(const GroundFile& g) {
       for (long long x : e.N_L_seeds) ns += (ns.empty() ? "" : ", ") + std::to_string(x);
       t += "N_L_seeds = [" + ns + "]\n";
     }
+    if (e.N_L_estimate) t += "N_L_estimate = " + toml_string(*e.N_L_estimate) + "\n";
+    for (const auto& [k, v] : {std::pair{"N_L_cap", e.N_L_cap}, std::pair{"N_L_sigma_ln", e.N_L_sigma_ln},
+                               std::pair{"N_L_liquefied_mean", e.N_L_liquefied_mean}, std::pair{"N_L_lower_bound", e.N_L_lower_bound},
+                               std::pair{"N_L_median", e.N_L_median}, std::pair{"N_L_sd_ln", e.N_L_sd_ln}, std::pair{"N_L_ppcc", e.N_L_ppcc}})
+      if (v) t += std::string(k) + " = " + toml_number(*v) + "\n";
     if (!e.conditions.empty()) {
       t += "\n[calibration.conditions]\n";
       for (const auto& c : e.conditions) {
@@ -468,7 +494,25 @@ std::vector<MaterialGround> apply_ground(const CaseFile& cs, const GroundFile& g
       st.reason += fmt::format("{}{}.achieved.N_L = {} misses its target {} by {:+.2f} cycles (more than {:g})", st.reason.empty() ? "" : "; ",
                                e.where, num_text(*e.N_L_mean), num_text(*e.target_N_L), *e.N_L_mean - *e.target_N_L, kAchievedNLCycles);
     }
-    if (e.target_N_L && e.N_L_censored && *e.N_L_censored > 0) {
+    const bool lognormal = e.N_L_estimate && *e.N_L_estimate == kNLEstimateLognormal;
+    const long long n_L = static_cast<long long>(e.N_L_seeds.empty() ? e.seeds.size() : e.N_L_seeds.size());
+    if (e.target_N_L && lognormal) {  // the log-normal estimate: censored seeds enter the fit, within the decision's limits
+      if (e.N_L_censored && static_cast<double>(*e.N_L_censored) > kAchievedNLCensoredShare * static_cast<double>(n_L)) {
+        st.calibrated = false;
+        st.reason += fmt::format("{}{}.achieved.N_L_censored = {} of {} seeds (more than {:g} %)", st.reason.empty() ? "" : "; ", e.where,
+                                 *e.N_L_censored, n_L, 100 * kAchievedNLCensoredShare);
+      }
+      if (e.N_L_se && *e.N_L_se > kAchievedNLse) {
+        st.calibrated = false;
+        st.reason += fmt::format("{}{}.achieved.N_L_se = {} (more than {:g} cycles)", st.reason.empty() ? "" : "; ", e.where,
+                                 num_text(*e.N_L_se), kAchievedNLse);
+      }
+      if (n_L < kAchievedNLSeeds) {
+        st.calibrated = false;
+        st.reason += fmt::format("{}{}: N_L on {} seeds (the log-normal estimate needs at least {})", st.reason.empty() ? "" : "; ", e.where,
+                                 n_L, kAchievedNLSeeds);
+      }
+    } else if (e.target_N_L && e.N_L_censored && *e.N_L_censored > 0) {
       st.calibrated = false;
       st.reason += fmt::format("{}{}.achieved.N_L_censored = {}: seed(s) that did not liquefy, so achieved.N_L = {} is a lower bound, not "
                                "a seed mean", st.reason.empty() ? "" : "; ", e.where, *e.N_L_censored,

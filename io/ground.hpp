@@ -39,6 +39,18 @@ struct GroundCalibration {
   std::optional<double> N_L_mean, N_L_se;
   std::optional<long long> N_L_censored;  // seeds that did not liquefy within the test's cycle cap
   std::vector<long long> N_L_seeds;       // the seeds of N_L and N_L_se when they differ from `seeds` (empty: `seeds`)
+  // How N_L was estimated (achieved.N_L_estimate). Absent: N_L is the arithmetic seed mean with a censored seed at the cap (a
+  // lower bound when N_L_censored > 0). "lognormal_mle" (docs/effective-stress.md §10.19): N_L = exp(μ̂ + σ̂²/2) of ln N ~
+  // Normal(μ, σ²) fitted by maximum likelihood with the censored seeds right-censored at N_L_cap, N_L_se its delta-method
+  // standard error; then N_L_cap and N_L_sigma_ln (σ̂) are required and the figures beside it are reported.
+  std::optional<std::string> N_L_estimate;
+  std::optional<double> N_L_cap;             // the cyclic tests' cycle cap (where a seed is censored)
+  std::optional<double> N_L_sigma_ln;        // σ̂ of ln N (the fit)
+  std::optional<double> N_L_liquefied_mean;  // beside it: the arithmetic mean of the liquefied seeds
+  std::optional<double> N_L_lower_bound;     // the arithmetic mean with the censored seeds at the cap
+  std::optional<double> N_L_median;          // the median, censored seeds at the cap
+  std::optional<double> N_L_sd_ln;           // the sample sd of ln N of the liquefied seeds
+  std::optional<double> N_L_ppcc;            // the probability-plot correlation of the liquefied seeds' ln N (the model check)
   // material keys the calibration holds for besides its law and radius (absent: not checked)
   struct Condition {
     std::string key;            // materials.*.<key>
@@ -89,11 +101,18 @@ inline constexpr double kAchievedTolerance = 0.10;
 // target N_L, or with a seed that did not liquefy (achieved.N_L_censored > 0: the mean is then a lower bound), does
 // not calibrate its material either (#20 item 3: N_L = 20 ± 2; ryudo calibrate's --N-tol default is the same 2).
 inline constexpr double kAchievedNLCycles = 2.0;
+// An entry whose N_L is the log-normal estimate (achieved.N_L_estimate = "lognormal_mle", session 16's decision 1) calibrates
+// its material with censored seeds, while at most this share of the seeds of N_L is censored, the estimate's standard error is
+// at most kAchievedNLse cycles and N_L stands on at least kAchievedNLSeeds seeds (with the N_L rule above).
+inline constexpr double kAchievedNLCensoredShare = 0.10;
+inline constexpr double kAchievedNLse = 2.0;
+inline constexpr long long kAchievedNLSeeds = 40;
+inline constexpr const char* kNLEstimateLognormal = "lognormal_mle";
 
 // Applies the calibration to the materials (read_materials' order) and says, per material, whether it
 // runs on its calibration (not when: a --set of a calibrated key, a target or condition the case's layer does not
 // match, a layer with R_L20 and an entry without a liquefaction target, an achieved G or τ_max off its target, an achieved N_L
-// off its target or with censored seeds). Refused (InputError, before any work): an entry for a material the case
+// off its target or with censored seeds; with the log-normal estimate: more than the censored share, se or too few seeds). Refused (InputError, before any work): an entry for a material the case
 // lacks, an entry whose law is not the case's, two entries for one (material, radius), and with
 // ground.required = true a material without a calibration for the radius it runs at.
 std::vector<MaterialGround> apply_ground(const CaseFile& cs, const GroundFile& g, std::vector<MaterialSpec>& mats);

@@ -127,14 +127,14 @@ TEST_CASE("a prepared column read back at another alpha and beta is the fresh sp
 }
 
 namespace {
-// The α stage's run lines (α, the seed-mean N_L, criterion, half cycles, simulated time, N_L per seed; the wall column left out)
-// and its table.
+// The α stage's run lines (α, the log-normal estimate and the figures beside it, status), their N_L per seed and its table.
 std::string stage_results(const std::string& out) {
   std::string r;
   std::istringstream in(out);
   for (std::string l; std::getline(in, l);) {
-    if (l.rfind("   1 ", 0) == 0 || l.rfind("   2 ", 0) == 0) r += std::regex_replace(l, std::regex(" +[0-9.]+ \\["), " (wall) [") + "\n";
-    else if (l.find("DEM N_L at CSR") != std::string::npos || l.find("seed standard deviation") != std::string::npos) r += l + "\n";
+    if (l.rfind("   1 ", 0) == 0 || l.rfind("   2 ", 0) == 0 || l.find("N_L per seed") != std::string::npos ||
+        l.find("log-normal estimate (") != std::string::npos || l.find("lower bound (censored") != std::string::npos)
+      r += l + "\n";
   }
   return r;
 }

@@ -141,6 +141,22 @@ TEST_CASE("a ground file is read key by key: typed entries, and every bad key re
                  {"calibration[0].target.R_L20", "together"});
   expect_refused("achieved N_L missing", replace("tau_max_Pa = 3.0e4\n", "tau_max_Pa = 3.0e4\nN_L = 20\nR_L20 = 0.21\n"),
                  {"calibration[0].achieved.N_L", "missing"});
+  {  // the log-normal estimate's keys (session 16): the estimator named, its cap and σ̂ beside it, and only with it
+    const std::string liq = replace("tau_max_Pa = 3.0e4\n", "tau_max_Pa = 3.0e4\nN_L = 20\nR_L20 = 0.21\n") +
+                            "N_L = 19.5\nN_L_se = 1.5\nN_L_censored = 0\n";
+    const std::string est = "N_L_estimate = \"lognormal_mle\"\nN_L_cap = 150\nN_L_sigma_ln = 0.9\n";
+    const io::GroundFile gl = io::parse_ground(liq + est + "N_L_ppcc = 0.98\n", "g.toml");
+    CHECK(*gl.entries[0].N_L_estimate == "lognormal_mle");
+    CHECK(*gl.entries[0].N_L_cap == 150);
+    CHECK(*gl.entries[0].N_L_ppcc == 0.98);
+    CHECK(!gl.entries[0].N_L_median);
+    expect_refused("another estimator", liq + repl(est, "lognormal_mle", "weibull"), {"calibration[0].achieved.N_L_estimate", "weibull"});
+    expect_refused("no cap", liq + repl(est, "N_L_cap = 150\n", ""), {"calibration[0].achieved.N_L_cap", "missing"});
+    expect_refused("no sigma", liq + repl(est, "N_L_sigma_ln = 0.9\n", ""), {"calibration[0].achieved.N_L_sigma_ln", "missing"});
+    expect_refused("ppcc 2", liq + est + "N_L_ppcc = 2.0\n", {"calibration[0].achieved.N_L_ppcc", "[−1, 1]"});
+    expect_refused("cap without the estimator", liq + "N_L_cap = 150\n", {"calibration[0].achieved.N_L_cap", "without N_L_estimate"});
+    expect_refused("estimator without censored", repl(liq, "N_L_censored = 0\n", "") + est, {"calibration[0].achieved.N_L_censored", "missing"});
+  }
   expect_refused("empty set", replace("kn_N_per_m = 6.0e7\nfriction_deg = 25.0\n", ""), {"calibration[0].set", "empty"});
   expect_refused("date", replace("2026-12-23T21:30:00Z", "23/12/2026"), {"calibration[0].date", "YYYY-MM-DD"});
   expect_refused("seeds twice", replace("[1, 2, 3]", "[1, 2, 2]"), {"calibration[0].seeds", "twice"});
@@ -418,6 +434,14 @@ TEST_CASE("ground_toml writes what parse_ground reads back, value for value; put
   e.N_L_mean = 19.6;
   e.N_L_se = 1.4;
   e.N_L_censored = 1;
+  e.N_L_estimate = "lognormal_mle";
+  e.N_L_cap = 150;
+  e.N_L_sigma_ln = 0.9071234567890123;
+  e.N_L_liquefied_mean = 1.0 / 7.0;
+  e.N_L_lower_bound = 31.25;
+  e.N_L_median = 22.5;
+  e.N_L_sd_ln = 0.691;
+  e.N_L_ppcc = 0.987654321;
   io::GroundCalibration::Condition c1;
   c1.key = "porosity";
   c1.nums = {0.16};
@@ -438,6 +462,10 @@ TEST_CASE("ground_toml writes what parse_ground reads back, value for value; put
   clay.N_L_mean.reset();
   clay.N_L_se.reset();
   clay.N_L_censored.reset();
+  clay.N_L_estimate.reset();
+  for (auto* v : {&clay.N_L_cap, &clay.N_L_sigma_ln, &clay.N_L_liquefied_mean, &clay.N_L_lower_bound, &clay.N_L_median, &clay.N_L_sd_ln,
+                  &clay.N_L_ppcc})
+    v->reset();
   clay.conditions.clear();
   io::put_calibration(g, clay);
   const std::string text = io::ground_toml(g);
@@ -472,6 +500,14 @@ TEST_CASE("ground_toml writes what parse_ground reads back, value for value; put
     CHECK(b.N_L_mean == a.N_L_mean);
     CHECK(b.N_L_se == a.N_L_se);
     CHECK(b.N_L_censored == a.N_L_censored);
+    CHECK(b.N_L_estimate == a.N_L_estimate);
+    CHECK(b.N_L_cap == a.N_L_cap);
+    CHECK(b.N_L_sigma_ln == a.N_L_sigma_ln);
+    CHECK(b.N_L_liquefied_mean == a.N_L_liquefied_mean);
+    CHECK(b.N_L_lower_bound == a.N_L_lower_bound);
+    CHECK(b.N_L_median == a.N_L_median);
+    CHECK(b.N_L_sd_ln == a.N_L_sd_ln);
+    CHECK(b.N_L_ppcc == a.N_L_ppcc);
     REQUIRE(b.conditions.size() == a.conditions.size());
     for (size_t i = 0; i < a.conditions.size(); ++i) {
       CHECK(b.conditions[i].key == a.conditions[i].key);
@@ -557,4 +593,21 @@ TEST_CASE("an entry that did not calibrate what the layer asks, or did not reach
   CHECK(low.find("calibration[0].achieved.N_L = 17.9 misses its target 20 by -2.10 cycles (more than 2)") != std::string::npos);
   CHECK(cens.find("sand at R̄ = 0.06 m: NOT calibrated") != std::string::npos);
   CHECK(cens.find("calibration[0].achieved.N_L_censored = 2: seed(s) that did not liquefy") != std::string::npos);
+  // N_L as the log-normal estimate with censored seeds (session 16's decision 1): at most 10 % of N_L's seeds censored, se ≤ 2,
+  // at least 40 seeds
+  const auto ln = [&](int censored, const std::string& se, int seeds) {
+    std::string ns;
+    for (int i = 1; i <= seeds; ++i) ns += (i > 1 ? ", " : "") + std::to_string(i);
+    write_file_atomic(d / "ground.toml", liq + "N_L = 19.5\nN_L_se = " + se + "\nN_L_censored = " + std::to_string(censored) +
+                                             "\nN_L_seeds = [" + ns + "]\nN_L_estimate = \"lognormal_mle\"\nN_L_cap = 150\nN_L_sigma_ln = 0.9\n"
+                                             "N_L_liquefied_mean = 16.2\nN_L_lower_bound = 30.1\nN_L_median = 14\nN_L_sd_ln = 0.85\nN_L_ppcc = 0.99\n");
+    return test::run_ryudo("info " + c.string() + at6 + " --set materials.sand.R_L20=0.2").output;
+  };
+  const std::string l_ok = ln(4, "1.5", 40), l_cens = ln(5, "1.5", 40), l_se = ln(0, "2.5", 40), l_few = ln(0, "1.5", 30);
+  INFO(l_ok << l_cens << l_se << l_few);
+  CHECK(l_ok.find("sand at R̄ = 0.06 m: calibrated") != std::string::npos);
+  CHECK(l_cens.find("calibration[0].achieved.N_L_censored = 5 of 40 seeds (more than 10 %)") != std::string::npos);
+  CHECK(l_se.find("calibration[0].achieved.N_L_se = 2.5 (more than 2 cycles)") != std::string::npos);
+  CHECK(l_few.find("calibration[0]: N_L on 30 seeds (the log-normal estimate needs at least 40)") != std::string::npos);
+  for (const auto* t : {&l_cens, &l_se, &l_few}) CHECK(t->find("sand at R̄ = 0.06 m: NOT calibrated") != std::string::npos);
 }

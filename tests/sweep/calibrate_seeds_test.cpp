@@ -37,15 +37,15 @@ std::string alpha_cmd(const std::string& case_file, const fs::path& dir, int see
          " --seed-cache " + (dir / "cache").string() + " --out " + (dir / "out").string();
 }
 
-// The α stage's lines that carry results: the run line (α, the seed-mean N_L, criterion, half cycles, simulated time, the
-// N_L per seed, sd, se; its wall-time column, the number before " [", left out) and the table.
+// The α stage's lines that carry results: the run line (α, the log-normal estimate, se, σ̂, censored, the figures beside it,
+// status), its N_L per seed (no wall time in either) and the table.
 std::string results(const std::string& out) {
   std::string r;
   std::istringstream in(out);
   for (std::string l; std::getline(in, l);) {
-    if (l.find("   1 ") == 0) r += std::regex_replace(l, std::regex(" +[0-9.]+ \\["), " (wall) [") + "\n";
-    else if (l.find("DEM N_L at CSR") != std::string::npos || l.find("standard error") != std::string::npos ||
-             l.find("seed standard deviation") != std::string::npos || l.find("se of the mean") != std::string::npos)
+    if (l.find("   1 ") == 0 || l.find("N_L per seed") != std::string::npos || l.find("log-normal estimate (") != std::string::npos ||
+        l.find("standard error") != std::string::npos || l.find("lower bound (censored") != std::string::npos ||
+        l.find("median") != std::string::npos)
       r += l + "\n";
   }
   return r;
@@ -76,7 +76,7 @@ TEST_CASE("calibrate --case's α-stage seeds: cached per seed, reused by a rerun
   CHECK(cached_count(r1.output, &ran) == 0);
   CHECK(ran == 2);
   const std::string res1 = results(r1.output);
-  REQUIRE(res1.find("(wall) [") != std::string::npos);
+  REQUIRE(res1.find("N_L per seed 1–2: [") != std::string::npos);
 
   // the same command again: every seed from the cache, the same α stage
   write_ground(dir / "a" / "ground.toml", kCase);
