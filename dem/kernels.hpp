@@ -210,11 +210,10 @@ template <class Law, bool Per = false, bool Scatter = false, bool Own = false>
       const int k = G_k[q], p = T_p[k];
       const auto& C = g.coef[p];
       auto& S = g.st[p];
-      const double Fs = Shear::slip_pore_commit(params[C.law].es, S.es, G_c[q], G_dg[q], T_fn[k]);
+      const double Fs = Shear::slip_pore_commit(params[C.law].es, S.es, G_c[q], G_dg[q], T_fn[k], &T_rr[k]);
       const double tx = -T_ny[k], ty = T_nx[k];
       T_ftx[k] = -Fs * tx;
       T_fty[k] = -Fs * ty;
-      T_rr[k] = Law::rolling_r(S);
     }
   }
   // D

@@ -519,7 +519,9 @@ struct EffectiveStressShear {
     IwanClosed::step_commit(p.iwan, s.iwan, dgamma, c.dW, c.dWd);
     return c;
   }
-  static double slip_pore_commit(const Params& p, State& s, const SlipCommitted& c, double dgamma, double Fn) {
+  // r_out (optional): r = 1 − u/σ_ini after the step, as 1 − u (1/σ_ini) (the rolling spring's r: Law::rolling_r's value).
+  static double slip_pore_commit(const Params& p, State& s, const SlipCommitted& c, double dgamma, double Fn,
+                                 double* r_out = nullptr) {
     const double inv_sig = 1.0 / s.pore.sigma_ini;
     const double A_c = area_of(p, s, Fn, inv_sig);  // the pore state is still the committed one until the pore law
     const bool sand = p.pore.law == PoreLaw::sand;
@@ -537,8 +539,16 @@ struct EffectiveStressShear {
       const double Sr = S * (sand ? 1.0 - s.pore.u * inv_sig : 1.0);  // r of the committed state
       const double T1 = s.iwan.T;
       if (Sr > 0.0 && std::fabs(T1) * Sr > lim) {
+        // r0 = Iwan::step(committed, dgamma), read off the state the in-place step left (step_commit is step + commit
+        // bit for bit: the same scalars; the point pushed is the entry c.iwan saved, if no closure popped it again)
+        typename Iwan::Result r0;
+        r0.T = T1;
+        r0.dW = c.dW;
+        r0.dWd = c.dWd;
+        const int pushed = c.iwan.new_index >= 0 && c.iwan.new_index < s.iwan.n ? c.iwan.new_index : -1;
+        r0.trial = {s.iwan.gamma, s.iwan.T, s.iwan.W, s.iwan.Wd, s.iwan.F_branch, s.iwan.D_branch, s.iwan.n, s.iwan.dir,
+                    s.iwan.drops, pushed, pushed >= 0 ? s.iwan.stack[pushed] : IwanClosed::TurningPoint{0.0, 0.0}};
         IwanClosed::undo(s.iwan, c.iwan);  // the committed Iwan state again
-        const typename Iwan::Result r0 = Iwan::step(p.iwan, s.iwan, {dgamma});
         const typename Iwan::Result ir = iwan_to_stress(p, s.iwan, dgamma, std::copysign(lim / Sr, T1), r0);
         Iwan::commit(s.iwan, ir.trial);
         dW = ir.dW;
@@ -559,6 +569,7 @@ struct EffectiveStressShear {
       if (!s.pore.active && u > 0) u = s.pore.u = 0.0;
     }
     const double rr = 1.0 - u * inv_sig;
+    if (r_out) *r_out = rr;
     double Fs = (sand ? S * rr : S) * s.iwan.T;  // eq. (5) / (11)
     if (p.pore.shear_cap && std::fabs(Fs) > lim) Fs = std::copysign(lim, Fs);
     s.pore.Fs = Fs;
