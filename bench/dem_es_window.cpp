@@ -13,6 +13,8 @@
 //                per phase and thread), not wall seconds
 //     --no-split with --threads > 1: every disc gathered after the passes (Model::set_parallel_split)
 //     --spin-us US with --threads > 1: poll US µs at a barrier before sleeping (Model::set_barrier_spin)
+//     --memory   print what the model's arrays hold by part (Model::memory_use) and the peak RSS so far, after the
+//                skip (before --save writes the state) and at the end of the window (ryudo_es_memory lines)
 //     --set K=V  override a case key (repeatable, as `ryudo run --set`), e.g. materials.No2_sand.shear_update=slip_area;
 //                the same overrides with --save and --load (the loaded state was built with them)
 // Prints the rate (particle-steps per second of the window, wall and per CPU-second), the contacts,
@@ -28,6 +30,7 @@
 #include <vector>
 
 #include "bench/bench_args.hpp"
+#include "core/memory.hpp"
 #include "core/timer.hpp"
 #include "coupling/plan.hpp"
 #include "coupling/stages.hpp"
@@ -37,6 +40,24 @@
 
 using namespace ryudo;
 
+namespace {
+void print_memory(const dem::Model& m, const char* where) {
+  const dem::Model::MemoryUse u = m.memory_use();
+  const double MiB = 1048576.0, n = static_cast<double>(m.size());
+  std::printf("ryudo_es_memory: %s: %zu discs, %zu candidates, %zu carried states; held %.1f MiB = discs %.1f + lists %.1f "
+              "+ states %.1f + carried %.1f + search %.1f + bonds %.1f + other %.1f; %.0f B per disc; peak RSS %.1f MiB\n",
+              where, m.size(), u.candidates, u.carried_count, u.total() / MiB, u.discs / MiB, u.lists / MiB,
+              u.states / MiB, u.carried / MiB, u.search / MiB, u.bonds / MiB, u.other / MiB, u.total() / n,
+              peak_rss_bytes() / MiB);
+  const dem::EffectiveStressSummary es = m.effective_stress_summary();
+  std::printf("ryudo_es_stacks: %s: %zu effective-stress contacts; turning points a stack: mean %.2f, max %d, > 4 in %zu, "
+              "> 8 in %zu; pairs dropped %lu\n",
+              where, es.contacts, es.mean_turning_points, es.max_turning_points, es.turning_points_over_4,
+              es.turning_points_over_8, es.drops);
+  std::fflush(stdout);
+}
+}  // namespace
+
 int main(int argc, char** argv) {
   std::string case_path = "cases/yodogawa_damaged/case.toml";  // relative to the checkout (scripts/bench passes it)
   std::string save, load;
@@ -44,7 +65,7 @@ int main(int argc, char** argv) {
   double skip = 2.0;
   long steps = 2000;
   int threads = 1;
-  bool thread_cpu = false, split = true;
+  bool thread_cpu = false, split = true, memory = false;
   double spin_us = 0;
   bench::Args args(argc, argv);
   while (args.next()) {
@@ -56,6 +77,7 @@ int main(int argc, char** argv) {
     else if (args.is("--load")) load = args.value();
     else if (args.is("--thread-cpu")) thread_cpu = true;
     else if (args.is("--no-split")) split = false;
+    else if (args.is("--memory")) memory = true;
     else if (args.is("--spin-us")) spin_us = std::stod(args.value());
     else if (args.is("--set")) sets.push_back(args.value());
     else return args.unknown();
@@ -95,6 +117,7 @@ int main(int argc, char** argv) {
       for (int gr : b.moving_groups) mm.set_wall_group_velocity(gr, {motion.vel_at(t), 0.0});
     });
     if (skip > 0) m.run_until(t0 + skip);
+    if (memory) print_memory(m, load.empty() ? "after the skip" : "loaded");
     if (!save.empty()) {
       std::ofstream out(save, std::ios::binary);
       out.write(reinterpret_cast<const char*>(&t0), sizeof t0);
@@ -125,6 +148,7 @@ int main(int argc, char** argv) {
     if (threads > 1)
       std::printf("ryudo_es_split: %s; at the end %d threads, %zu interior and %zu boundary discs\n",
                   split ? "on" : "off (--no-split)", sp.threads, sp.interior, sp.boundary);
+    if (memory) print_memory(m, "end of the window");
     for (std::size_t t = 0; t < T.work_by_thread.size(); ++t) {
       const dem::StepTimes::ThreadWork& w = T.work_by_thread[t];
       const dem::StepTimes::ThreadWork w0 = t < before.work_by_thread.size() ? before.work_by_thread[t] : dem::StepTimes::ThreadWork{};

@@ -21,6 +21,48 @@
 
 namespace ryudo::dem {
 
+namespace {
+template <class V>
+std::size_t held(const V& v) {
+  return v.capacity() * sizeof(typename V::value_type);
+}
+template <class... V>
+std::size_t held_all(const V&... v) {
+  return (held(v) + ...);
+}
+}  // namespace
+
+Model::MemoryUse Model::memory_use() const {
+  const Impl& I = *impl_;
+  MemoryUse u;
+  u.discs = held_all(x_, y_, vx_, vy_, w_, r_, m_, invm_, invI_, fx_, fy_, tq_, ux_, uy_, gscale_, x0_, y0_, uq_) +
+            held_all(mat_, region_, id_, follow_, flags_, slot_of_id_) + held(I.pack);
+  I.for_groups([&](const auto& g) {
+    u.lists += held_all(g.pi, g.pj, g.coef, g.fn, g.ft, g.fb0, g.wi, g.ww, g.wcoef, g.wfn, g.wft, g.wfb0) +
+               held_all(g.rkr, g.rcap, g.mr, g.wrkr, g.wrcap, g.wmr, g.psh);
+    u.states += held_all(g.st, g.wst);
+    u.carried += held_all(g.saved, g.wsaved);
+    u.other += held(g.params);
+    u.candidates += g.pi.size() + g.wi.size();
+    u.carried_count += g.saved.size() + g.wsaved.size();
+  });
+  u.search = held_all(I.cell_begin, I.cell_end, I.order, I.csr_begin, I.csr, I.wcsr_begin, I.wcsr) +
+             held_all(I.pfx, I.pfy, I.pti, I.ptj, I.wfx, I.wfy, I.wtq, I.wpow) +
+             held_all(I.chunk_split, I.pair_split, I.wall_split, I.boundary, I.boundary_begin, I.interior,
+                      I.thread_max) +
+             held_all(I.rb_pairs, I.rb_walls, I.rb_poff, I.rb_woff, I.rb_rolling, I.rb_err, I.rb_wall_box, I.rb_order,
+                      I.carry_order);
+  for (const auto& v : I.rb_pairs) u.search += held(v);
+  for (const auto& v : I.rb_walls) u.search += held(v);
+  for (const auto& v : I.rb_order) u.search += held(v);
+  const Bonds& B = I.bonds;
+  u.bonds = held_all(B.id_i, B.id_j, B.si, B.sj, B.kn, B.ks, B.km, B.area, B.inertia, B.rb, B.tensile, B.shear) +
+            held_all(B.fn, B.fs, B.mom, B.e_break, B.broken, B.keys, B.ofx, B.ofy, B.oti, B.otj, B.csr_begin, B.csr);
+  u.other += held_all(I.eblk, I.wblk, I.dchunk, I.disc_ru, I.table, I.roll_table, I.kt_table, I.wall_disp_since) +
+             held_all(walls_, wall_v_, wall_disp_);
+  return u;
+}
+
 void Model::set_parallel_split(bool on) { impl_->split_on = on; }
 
 Model::ParallelSplit Model::parallel_split() const {
@@ -73,6 +115,13 @@ EffectiveStressSummary Model::effective_stress_summary() const {
       if (st.mode == 0) return;
       ++s.contacts;
       s.drops += st.es.iwan.drops;
+      if constexpr (requires { st.es.iwan.n; }) {
+        const int n = st.es.iwan.n;
+        s.max_turning_points = std::max(s.max_turning_points, n);
+        s.mean_turning_points += n;
+        s.turning_points_over_4 += n > 4;
+        s.turning_points_over_8 += n > 8;
+      }
       s.max_contact_ratio = std::max(s.max_contact_ratio, st.es.pore.ratio());
       has[a] = 1;
       if (b >= 0) has[b] = 1;
@@ -88,6 +137,7 @@ EffectiveStressSummary Model::effective_stress_summary() const {
       s.max_ratio = std::max(s.max_ratio, ru[k]);
     }
   s.mean_ratio = s.discs ? sum / s.discs : 0.0;
+  s.mean_turning_points = s.contacts ? s.mean_turning_points / static_cast<double>(s.contacts) : 0.0;
   return s;
 }
 

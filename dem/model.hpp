@@ -70,6 +70,11 @@ struct EffectiveStressSummary {
   double max_ratio = 0;          // max over those discs
   double max_contact_ratio = 0;  // max u/sigma_ini over the contacts
   unsigned long drops = 0;       // turning-point pairs dropped on stack overflow (closed form), summed
+  // the closed form's turning-point stacks (IwanClosed::kTurningPoints entries held inline in every state): the deepest,
+  // the mean depth over the contacts with a state, and how many hold more than 4 and more than 8 points
+  int max_turning_points = 0;
+  double mean_turning_points = 0;
+  std::size_t turning_points_over_4 = 0, turning_points_over_8 = 0;
 };
 
 // Bonds (parallel-bond-like, in parallel with the contact law of the pair): stiffness per unit
@@ -326,6 +331,22 @@ class Model {
   // model is left as it was (forces out of date are evaluated on a copy; update_forces() is the call
   // that brings this model's own forces and unbalanced_* arrays up to date).
   std::vector<ContactRecord> contacts() const;
+  // The heap bytes the model's arrays hold (each vector's capacity times its record size), by part: what a run's
+  // memory per disc is made of (#19 item 3; docs/dem.md "Session 16"). states / carried: the contact-law states of the
+  // candidate lists (pairs and walls) and the copies carried across a rebuild (with their keys, F_b0 and M_r).
+  struct MemoryUse {
+    std::size_t discs = 0;      // the disc arrays (slot order) and their packed copies
+    std::size_t lists = 0;      // the candidate lists without their states: ids, coefficients, forces, rolling, shifts
+    std::size_t states = 0;     // the candidates' contact states
+    std::size_t carried = 0;    // the carried states
+    std::size_t search = 0;     // grid, Morton order, gather CSR and output slots, the parallel split, rebuild scratch
+    std::size_t bonds = 0;
+    std::size_t other = 0;      // law tables, energy partial sums, per-id ratios, walls
+    std::size_t candidates = 0;      // pair and wall candidates (list entries)
+    std::size_t carried_count = 0;   // carried states
+    std::size_t total() const { return discs + lists + states + carried + search + bonds + other; }
+  };
+  MemoryUse memory_use() const;
   std::size_t bond_count(bool intact_only = true) const;
   std::size_t bonds_broken() const;
   std::vector<BondRecord> bonds() const;         // every bond, in creation order (forces as committed)
