@@ -142,6 +142,10 @@ struct PoreState {
   std::int32_t form = 0;
   double Fs = 0;         // the contact's shear force at the last commit [N/m] (incremental; potential: F^s_0 until seated)
   double S = 0;          // the area factor S of eq. (5)/(11) at the last commit [m] (incremental; slip_area: its state)
+  // F(γ_ref) − D(γ_ref) of the closed-form skeleton (0 for the discrete Iwan): the virgin branch's stored energy at the
+  // seat strain [J/m³], a constant of the contact set where γ_ref is, so that slip_area's virgin-counted energy E_v
+  // (EffectiveStressShear::virgin_energy_seated) needs no skeleton evaluation a step. Since DEM state version 2.
+  double Ev_ref = 0;
   double area() const { return Fb0 / sigma_ini; }  // A_c [m]
   double ratio() const { return u / sigma_ini; }   // U_c/σ_ini (§2.5)
 };
@@ -359,6 +363,7 @@ struct EffectiveStressShear {
       s.iwan = Iwan::virgin_at(p.iwan, h.f_inverse(T0));
     }
     s.pore.gamma_ref = s.iwan.gamma;
+    s.pore.Ev_ref = seat_energy(p, s.pore.gamma_ref);
     s.pore.form = 1;
     return s;
   }
@@ -437,6 +442,26 @@ struct EffectiveStressShear {
       return iw.stored_energy_elements(p.iwan);
     }
   }
+  // The seat's term of virgin_energy, F(γ_ref) − D(γ_ref) (closed form; 0 for the discrete, whose E_v does not use it):
+  // PoreState::Ev_ref.
+  static double seat_energy(const Params& p, double gamma_ref) {
+    if constexpr (std::is_same_v<typename Iwan::Params, Hyperbola>) {
+      const Hyperbola::Eval e = p.iwan.eval(gamma_ref);
+      return e.F - e.D;
+    } else {
+      return 0.0;
+    }
+  }
+  // virgin_energy(p, iw, ps.gamma_ref) with the seat's term read from the state (ps.Ev_ref): the same operations on the
+  // same values, so the same bits, without the skeleton evaluation.
+  template <class IS>
+  static double virgin_energy_seated(const Params& p, const IS& iw, const PoreState& ps) {
+    if constexpr (std::is_same_v<typename Iwan::Params, Hyperbola>) {
+      return iw.W - iw.Wd + ps.Ev_ref;
+    } else {
+      return iw.stored_energy_elements(p.iwan);
+    }
+  }
   // slip_area's S after a step with slider work dWd [J/m³] that leaves the virgin-counted stored energy Ev.
   static double slip_area_S(double S_prev, double S_target, double dWd, double Ev) {
     if (S_target <= S_prev || !(Ev > 0.0)) return S_target;
@@ -464,7 +489,7 @@ struct EffectiveStressShear {
     auto S_after = [&](const typename Iwan::Result& x) {
       const double S_target = S_of(p, A_c);
       if (!slip || S_target <= c.pore.S) return S_target;  // slip_area_S's fall: the virgin energy is not needed
-      return slip_area_S(c.pore.S, S_target, x.dWd, virgin_energy(p, x.trial, c.pore.gamma_ref));
+      return slip_area_S(c.pore.S, S_target, x.dWd, virgin_energy_seated(p, x.trial, c.pore));
     };
     double S = S_after(ir);
     bool capped = false;
@@ -530,7 +555,7 @@ struct EffectiveStressShear {
     auto S_after = [&](double dWd_step) {
       const double S_target = S_of(p, A_c);
       if (S_target <= S_prev) return S_target;
-      return slip_area_S(S_prev, S_target, dWd_step, virgin_energy(p, s.iwan, s.pore.gamma_ref));
+      return slip_area_S(S_prev, S_target, dWd_step, virgin_energy_seated(p, s.iwan, s.pore));
     };
     double dW = c.dW, dWd = c.dWd;
     double S = S_after(dWd);
@@ -690,6 +715,7 @@ struct EffectiveStressShear {
       s.pore.form = 1;
     }
     s.pore.gamma_ref = s.iwan.gamma;
+    s.pore.Ev_ref = seat_energy(p, s.pore.gamma_ref);
     s.pore.active = p.pore.gamma_tv > 0 ? 0 : 1;
     return s;
   }
@@ -724,7 +750,7 @@ using SandDiscrete = EffectiveStressShear<IwanDiscrete>;
 
 static_assert(std::is_trivially_copyable_v<SandClosed::State>);
 static_assert(std::is_trivially_copyable_v<SandDiscrete::State>);
-static_assert(sizeof(PoreState) == 9 * 8);  // no implicit padding (checkpoints store the states' bytes)
+static_assert(sizeof(PoreState) == 10 * 8);  // no implicit padding (checkpoints store the states' bytes)
 static_assert(sizeof(SandClosed::State) == sizeof(PoreState) + sizeof(IwanClosed::State));
 static_assert(sizeof(SandDiscrete::State) == sizeof(PoreState) + sizeof(IwanDiscrete::State));
 

@@ -187,6 +187,12 @@ TEST_CASE("volumetric threshold γ_tv: no u below it, the paper's law above it, 
     auto S = SandClosed::initial(P, Fb0, Fs0, SIG);
     const double g0 = S.iwan.gamma;
     CHECK(S.pore.gamma_ref == g0);
+    {  // the seat's virgin energy cached in the state: the skeleton's F − D at γ_ref, bit for bit (slip_area's E_v)
+      const auto e = P.iwan.eval(g0);
+      CHECK(S.pore.Ev_ref == e.F - e.D);
+      CHECK(S.pore.Ev_ref > 0.0);
+      CHECK(SandClosed::virgin_energy_seated(P, S.iwan, S.pore) == SandClosed::virgin_energy(P, S.iwan, g0));
+    }
     CHECK(S.pore.active == (gamma_tv > 0 ? 0 : 1));
     double max_e_err = 0;
     for (int c = 0; c < n; ++c)

@@ -163,14 +163,18 @@ TEST_CASE("a truncated, altered or incompatible DEM state is refused and leaves 
   CHECK(tried > 250);
   CHECK(refused == tried);
   CHECK(target.write_state() == before);
-  // another version, another law table
-  std::string v = blob;
-  v[8] = 2;
-  try {
-    target.read_state(v, "v2");
-    FAIL("accepted");
-  } catch (const InputError& e) {
-    CHECK(std::string(e.what()).find("DEM state version 2") != std::string::npos);
+  // another version (1: the states before PoreState::Ev_ref; 3: a later one), another law table
+  for (const char ver : {'\x01', '\x03'}) {
+    std::string v = blob;
+    REQUIRE(v[8] == 2);
+    v[8] = ver;
+    try {
+      target.read_state(v, "v");
+      FAIL("accepted");
+    } catch (const InputError& e) {
+      CHECK(std::string(e.what()).find(std::string("DEM state version ") + char('0' + ver) + " is not this program's") !=
+            std::string::npos);
+    }
   }
   std::string t = blob;
   const auto at = t.find(";linear:");
