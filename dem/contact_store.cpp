@@ -19,7 +19,7 @@
 
 namespace ryudo::dem {
 
-// The states are large records (704 bytes for the closed-form Iwan): the candidates to carry are
+// The states are large records (696 bytes for the closed-form Iwan): the candidates to carry are
 // listed as (key, slot) pairs, sorted, and each record is copied once, into its sorted place (keys are
 // unique, so this is the order std::sort of the records gave). In three phases so that the parallel
 // step's threads share the scan and the copies (rebuild's phases): save_scan(t, nt) lists thread t's

@@ -81,7 +81,7 @@ template <class Law, bool Commit, bool Per = false, bool Scatter = false>
   return ov;
 }
 
-// The effective-stress states are large records (704 bytes for the closed-form Iwan, whose
+// The effective-stress states are large records (696 bytes for the closed-form Iwan, whose
 // turning-point stack comes last) read in pair order once a step; the first read of each (the
 // touching test's history deletion, or the fast-path check and the Iwan update) waited for memory.
 // Pass A of a block requests the leading lines of the next block's states (the static-stage

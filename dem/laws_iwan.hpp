@@ -97,7 +97,7 @@ struct EffectiveStressLaw {
   // r = 1 − u/σ_ini of the contact for the rolling spring's effective rule, as the pore law computes it
   // (1 − u (1/σ_ini): Shear::pore_commit's r_out); 1 before the effective-stress state exists.
   static double rolling_r(const State& s) {
-    return s.mode != 0 ? 1.0 - s.es.pore.u * s.es.pore.inv_sigma_ini : 1.0;
+    return s.mode != 0 ? 1.0 - s.es.pore.u * (1.0 / s.es.pore.sigma_ini) : 1.0;
   }
 
   static inline void eval(const Params& P, const Coef& c, State& s, bool commit, double nx, double ny,

@@ -28,8 +28,7 @@ namespace ryudo::dem {
 
 namespace {
 
-// 2: contact::PoreState::Ev_ref (the effective-stress states 8 B longer); 3: PoreState::inv_sigma_ini (8 B more)
-constexpr std::uint32_t kStateVersion = 3;
+constexpr std::uint32_t kStateVersion = 2;  // 2: contact::PoreState::Ev_ref (the effective-stress states 8 B longer)
 constexpr char kMagic[8] = {'R', 'Y', 'D', 'E', 'M', 'S', 'T', 'A'};
 
 // Records are written as their bytes with the padding bits cleared: a struct's padding (e.g. after
@@ -212,7 +211,7 @@ void get_group(In& in, G& g, std::size_t ndisc, std::size_t nwall) {
   };
   if (!sorted(g.saved) || !sorted(g.wsaved)) in.fail("the carried contact states are not in key order");
   // Headroom (a quarter) in every list and in the carried states: read back, each holds exactly its
-  // contents, so the next rebuild whose lists grow would reallocate and copy them (the 704-B states:
+  // contents, so the next rebuild whose lists grow would reallocate and copy them (the 696-B states:
   // ~19 MB for the damaged section, 30-50 ms CPU in one rebuild, measured) and fault in the new
   // pages; a run that never stopped had grown them long before. Capacity only: no value changes.
   auto room = [](auto&... v) { (v.reserve(v.size() + v.size() / 4), ...); };

@@ -146,10 +146,6 @@ struct PoreState {
   // seat strain [J/m³], a constant of the contact set where γ_ref is, so that slip_area's virgin-counted energy E_v
   // (EffectiveStressShear::virgin_energy_seated) needs no skeleton evaluation a step. Since DEM state version 2.
   double Ev_ref = 0;
-  // 1/σ_ini, set with sigma_ini by EffectiveStressShear::initial: the laws multiply by it (u/σ_ini, F^n/σ_ini, E_e/σ_ini),
-  // and a division at the head of every contact's chain each step is the latency the staged pass cannot hide. The same
-  // double the step computed as 1.0 / sigma_ini. Since DEM state version 3.
-  double inv_sigma_ini = 0;
   double area() const { return Fb0 / sigma_ini; }  // A_c [m]
   double ratio() const { return u / sigma_ini; }   // U_c/σ_ini (§2.5)
 };
@@ -358,7 +354,7 @@ struct EffectiveStressShear {
   // T_0 = F^s_0/S with this step's S, so S T_0 is the static stage's force.
   static State seated(const Params& p, const State& c, double Fn) {
     State s = c;
-    const double inv_sig = c.pore.inv_sigma_ini;
+    const double inv_sig = 1.0 / c.pore.sigma_ini;
     const double S = S_of(p, area_of(p, c, Fn, inv_sig));
     const Hyperbola& h = skeleton(p);
     s.iwan = typename Iwan::State{};
@@ -426,7 +422,7 @@ struct EffectiveStressShear {
     if (p.pore.shear_update != ShearUpdate::potential || p.pore.contact_area != ContactArea::current ||
         (p.pore.law == PoreLaw::clay && p.pore.clay_area == ClayArea::paper))
       return 0.0;
-    const double inv_sig = ps.inv_sigma_ini;
+    const double inv_sig = 1.0 / ps.sigma_ini;
     const double r = p.pore.law == PoreLaw::sand ? 1.0 - ps.u * inv_sig : 1.0;
     return r * dc * (iw.W - iw.Wd) * kn * inv_sig;
   }
@@ -486,7 +482,7 @@ struct EffectiveStressShear {
   // The staged pass (kernels.hpp) runs the Iwan step of a block's slip_area contacts first and this after it, so the
   // contacts' chains overlap; the same operations as step_potential, so the same bits.
   static Result step_potential_rest(const Params& p, const State& c, typename Iwan::Result ir, const Kinematics& k) {
-    const double inv_sig = c.pore.inv_sigma_ini;
+    const double inv_sig = 1.0 / c.pore.sigma_ini;
     const double A_c = area_of(p, c, k.Fn, inv_sig);
     const bool slip = p.pore.shear_update == ShearUpdate::slip_area;
     const bool sand = p.pore.law == PoreLaw::sand;
@@ -551,7 +547,7 @@ struct EffectiveStressShear {
   // r_out (optional): r = 1 − u/σ_ini after the step, as 1 − u (1/σ_ini) (the rolling spring's r: Law::rolling_r's value).
   static double slip_pore_commit(const Params& p, State& s, const SlipCommitted& c, double dgamma, double Fn,
                                  double* r_out = nullptr) {
-    const double inv_sig = s.pore.inv_sigma_ini;
+    const double inv_sig = 1.0 / s.pore.sigma_ini;
     const double A_c = area_of(p, s, Fn, inv_sig);  // the pore state is still the committed one until the pore law
     const bool sand = p.pore.law == PoreLaw::sand;
     const double S_prev = s.pore.S;
@@ -610,7 +606,7 @@ struct EffectiveStressShear {
   static Result step(const Params& p, const State& committed, const Kinematics& k, double dt = 0) {
     if (state_form(p)) return step_potential(p, committed, k);
     const auto ir = Iwan::step(p.iwan, committed.iwan, {k.dgamma}, dt);
-    const double inv_sig = committed.pore.inv_sigma_ini;
+    const double inv_sig = 1.0 / committed.pore.sigma_ini;
     const PoreUpdate pu = pore_part(p, committed, ir, inv_sig);
     Result r;
     r.trial.iwan = ir.trial;
@@ -647,7 +643,7 @@ struct EffectiveStressShear {
   // r_out (optional): r = 1 − u/σ_ini after the step, as 1 − u (1/σ_ini) (the rolling spring's r).
   static double pore_commit(const Params& p, State& s, const Committed& c, double dW, double dWd, double Fn,
                             double* r_out = nullptr) {
-    const double inv_sig = s.pore.inv_sigma_ini;
+    const double inv_sig = 1.0 / s.pore.sigma_ini;
     const double T = s.iwan.T;
     double u;
     if (s.pore.active || p.pore.law != PoreLaw::sand) {
@@ -697,7 +693,6 @@ struct EffectiveStressShear {
     State s{};
     s.pore.Fb0 = Fb0;
     s.pore.sigma_ini = sigma_ini_contact;
-    s.pore.inv_sigma_ini = 1.0 / sigma_ini_contact;
     s.pore.S = S_of(p, s.pore.area());
     if (mode == InitialShear::static_shear && Fb0 > 0 && Fs0 != 0) {
       const Hyperbola& h = skeleton(p);
@@ -755,7 +750,7 @@ using SandDiscrete = EffectiveStressShear<IwanDiscrete>;
 
 static_assert(std::is_trivially_copyable_v<SandClosed::State>);
 static_assert(std::is_trivially_copyable_v<SandDiscrete::State>);
-static_assert(sizeof(PoreState) == 11 * 8);  // no implicit padding (checkpoints store the states' bytes)
+static_assert(sizeof(PoreState) == 10 * 8);  // no implicit padding (checkpoints store the states' bytes)
 static_assert(sizeof(SandClosed::State) == sizeof(PoreState) + sizeof(IwanClosed::State));
 static_assert(sizeof(SandDiscrete::State) == sizeof(PoreState) + sizeof(IwanDiscrete::State));
 

@@ -45,7 +45,7 @@ bool eq(const T& x, const T& y) { return std::memcmp(&x, &y, sizeof x) == 0; }
 bool same(const contact::PoreState& a, const contact::PoreState& b) {
   return eq(a.W, b.W) && eq(a.Wd, b.Wd) && eq(a.u, b.u) && eq(a.Fb0, b.Fb0) && eq(a.sigma_ini, b.sigma_ini) &&
          eq(a.gamma_ref, b.gamma_ref) && eq(a.active, b.active) && eq(a.Fs, b.Fs) && eq(a.S, b.S) && eq(a.form, b.form) &&
-         eq(a.Ev_ref, b.Ev_ref) && eq(a.inv_sigma_ini, b.inv_sigma_ini);
+         eq(a.Ev_ref, b.Ev_ref);
 }
 bool same(const contact::IwanClosed::State& a, const contact::IwanClosed::State& b) {
   bool ok = eq(a.gamma, b.gamma) && eq(a.T, b.T) && eq(a.W, b.W) && eq(a.Wd, b.Wd) && eq(a.F_branch, b.F_branch) &&

@@ -191,7 +191,6 @@ TEST_CASE("volumetric threshold γ_tv: no u below it, the paper's law above it, 
       const auto e = P.iwan.eval(g0);
       CHECK(S.pore.Ev_ref == e.F - e.D);
       CHECK(S.pore.Ev_ref > 0.0);
-      CHECK(S.pore.inv_sigma_ini == 1.0 / S.pore.sigma_ini);
       CHECK(SandClosed::virgin_energy_seated(P, S.iwan, S.pore) == SandClosed::virgin_energy(P, S.iwan, g0));
     }
     CHECK(S.pore.active == (gamma_tv > 0 ? 0 : 1));
