@@ -503,6 +503,9 @@ bool case_alpha_stage(const ryudo::io::ElementMaterial& em, const ryudo::io::Lay
   std::optional<double> alpha_entry;
   for (const auto& v : e.set) {
     if (v.key == "alpha") alpha_entry = v.value;
+    // the layer's own β, as an earlier α stage wrote it into the entry: left to the layer, so the seeds' cache key is the one
+    // of the stage that wrote it (the same specimen either way) and a rerun on the entry reads its seeds back
+    else if (v.key == "beta" && em.beta && *em.beta == v.value) continue;
     else set.emplace_back(v.key, v.value);
   }
   const double alpha0 = o.alpha_start > 0 ? o.alpha_start : alpha_entry ? *alpha_entry : em.alpha.value_or(0.3);

@@ -11,7 +11,7 @@
 namespace ryudo::test {
 
 inline void write_tiny_ground(const std::filesystem::path& path, const std::string& case_file, double rolling_friction,
-                              double tan_phi_max) {
+                              double tan_phi_max, const std::vector<io::GroundCalibration::Value>& extra_set = {}) {
   io::GroundCalibration e;
   e.material = "Tiny_sand";
   e.law = "iwan_sand";
@@ -21,6 +21,7 @@ inline void write_tiny_ground(const std::filesystem::path& path, const std::stri
   e.commit = "test";
   e.date = "2026-12-24T00:00:00Z";
   e.set = {{"contact_G_factor", 1.0, 0}, {"rolling_friction", rolling_friction, 0}, {"tan_phi_max", tan_phi_max, 0}};
+  e.set.insert(e.set.end(), extra_set.begin(), extra_set.end());
   e.target_G = 58.83e6;
   e.target_tau = 87.1e3;
   e.G_mean = 58.83e6;

@@ -87,6 +87,18 @@ TEST_CASE("calibrate --case's α-stage seeds: cached per seed, reused by a rerun
   CHECK(ran == 0);
   CHECK(results(r2.output) == res1);
 
+  // an entry that carries the layer's own β (0.6, as an α stage writes it beside α): the same seeds, read back; another β runs them
+  test::write_tiny_ground(dir / "a" / "ground.toml", kCase, 0.0, kTanPhi, {{"beta", 0.6, 0}});
+  const auto rb = test::run_ryudo(alpha_cmd(kCase, dir / "a", 2, 1));
+  INFO(rb.output);
+  CHECK(cached_count(rb.output, &ran) == 2);
+  CHECK(results(rb.output) == res1);
+  test::write_tiny_ground(dir / "a" / "ground.toml", kCase, 0.0, kTanPhi, {{"beta", 0.5, 0}});
+  const auto rb5 = test::run_ryudo(alpha_cmd(kCase, dir / "a", 2, 1));
+  INFO(rb5.output);
+  CHECK(cached_count(rb5.output, &ran) == 0);
+  CHECK(ran == 2);
+
   // a larger --alpha-seeds: seeds 1 and 2 from the cache, seed 3 runs
   write_ground(dir / "a" / "ground.toml", kCase);
   const auto r3 = test::run_ryudo(alpha_cmd(kCase, dir / "a", 3, 1));
