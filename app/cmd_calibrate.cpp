@@ -524,8 +524,6 @@ bool case_alpha_stage(const ryudo::io::ElementMaterial& em, const ryudo::io::Lay
   rule.N_target = o.N20;
   rule.tol = o.N_tol;
   rule.se_max = o.N_se_max;
-  rule.censored_share = ryudo::io::kAchievedNLCensoredShare;
-  rule.min_seeds = static_cast<int>(ryudo::io::kAchievedNLSeeds);
   fmt::print("calibrate --case {}: α stage for {} (law iwan_sand, β {}, γ_tv {}), the cut element {} m × 6 m at σ'v = {:.6g} Pa, "
              "cycle cap {}, {} consolidation of the cut, shear_update {}\n",
              o.case_file, o.name, exact_number(beta), c.spec.material.gamma_tv ? exact_number(*c.spec.material.gamma_tv) : "default",
@@ -549,18 +547,19 @@ bool case_alpha_stage(const ryudo::io::ElementMaterial& em, const ryudo::io::Lay
   if (at) {
     const auto& f = at->fit;
     const auto& g = at->fig;
+    const AlphaStepChecks ok = alpha_step_checks(f, rule);
+    const auto pf = [](bool b) { return std::string(b ? "PASS" : "FAIL"); };
     const auto row = [](const std::string& q, const std::string& m, const std::string& t, const std::string& err, const std::string& tol,
                         const std::string& status) {
       fmt::print("{:<52} {:>10} {:>10} {:>8} {:>10} {}\n", q, m, t, err, tol, status);
     };
     row("quantity", "measured", "target", "error", "tolerance", "status");
     row(fmt::format("N_L at CSR {:g}: log-normal estimate ({} seeds)", csr, f.n), fmt::format("{:.4g}", f.mean), fmt::format("{:g}", o.N20),
-        fmt::format("{:+.3g}", f.mean - o.N20), fmt::format("{:g}", o.N_tol), std::fabs(f.mean - o.N20) <= o.N_tol ? "PASS" : "FAIL");
-    row("  its standard error (delta method)", fmt::format("{:.3g}", f.se), "-", "-", fmt::format("≤ {:g}", o.N_se_max),
-        f.se <= o.N_se_max ? "PASS" : "FAIL");
+        fmt::format("{:+.3g}", f.mean - o.N20), fmt::format("{:g}", o.N_tol), pf(ok.mean));
+    row("  its standard error (delta method)", fmt::format("{:.3g}", f.se), "-", "-", fmt::format("≤ {:g}", o.N_se_max), pf(ok.se));
     row("  seeds censored", fmt::format("{} of {}", f.censored, f.n), "-", "-", fmt::format("≤ {:g} %", 100 * rule.censored_share),
-        f.censored <= rule.censored_share * f.n ? "PASS" : "FAIL");
-    row("  seeds", fmt::format("{}", f.n), "-", "-", fmt::format("≥ {}", rule.min_seeds), f.n >= rule.min_seeds ? "PASS" : "FAIL");
+        pf(ok.censored));
+    row("  seeds", fmt::format("{}", f.n), "-", "-", fmt::format("≥ {}", rule.min_seeds), pf(ok.seeds));
     row("  μ̂, σ̂ of ln N", fmt::format("{:.4f}, {:.4f}", f.mu, f.sigma), "-", "-", "-", "INFO");
     row("  arithmetic mean of the liquefied seeds", fmt::format("{:.4g}", g.liquefied_mean), "-", "-", "-", "INFO");
     row(fmt::format("  lower bound (censored at {})", c.max_cycles), fmt::format("{:.4g}", g.lower_bound), "-", "-", "-", "INFO");

@@ -230,16 +230,25 @@ double bootstrap_mean_sd(const LognormalFit& f, int n, int replicates, unsigned 
   return means.size() >= 2 ? gsl_stats_sd(means.data(), 1, means.size()) : NAN;
 }
 
+AlphaStepChecks alpha_step_checks(const LognormalFit& f, const AlphaLognormalRule& rule) {
+  AlphaStepChecks c;
+  c.fit = f.ok;
+  c.seeds = f.n >= rule.min_seeds;
+  c.censored = f.censored <= rule.censored_share * f.n;
+  c.mean = f.ok && std::fabs(f.mean - rule.N_target) <= rule.tol;
+  c.se = f.ok && f.se <= rule.se_max;
+  return c;
+}
+
 std::string alpha_step_misses(const AlphaLognormalStep& s, const AlphaLognormalRule& rule) {
+  const AlphaStepChecks c = alpha_step_checks(s.fit, rule);
   std::string why;
   auto add = [&](const std::string& w) { why += (why.empty() ? "" : "; ") + w; };
-  if (!s.fit.ok) add("no log-normal fit (" + s.fit.message + ")");
-  if (s.fit.n < rule.min_seeds) add(fmt::format("{} seeds (at least {})", s.fit.n, rule.min_seeds));
-  if (s.fit.censored > rule.censored_share * s.fit.n)
-    add(fmt::format("{} of {} seeds censored (at most {:g} %)", s.fit.censored, s.fit.n, 100 * rule.censored_share));
-  if (s.fit.ok && std::fabs(s.fit.mean - rule.N_target) > rule.tol)
-    add(fmt::format("estimated mean {:.4g} off the target {:g} ± {:g}", s.fit.mean, rule.N_target, rule.tol));
-  if (s.fit.ok && s.fit.se > rule.se_max) add(fmt::format("se {:.3g} above {:g}", s.fit.se, rule.se_max));
+  if (!c.fit) add("no log-normal fit (" + s.fit.message + ")");
+  if (!c.seeds) add(fmt::format("{} seeds (at least {})", s.fit.n, rule.min_seeds));
+  if (!c.censored) add(fmt::format("{} of {} seeds censored (at most {:g} %)", s.fit.censored, s.fit.n, 100 * rule.censored_share));
+  if (c.fit && !c.mean) add(fmt::format("estimated mean {:.4g} off the target {:g} ± {:g}", s.fit.mean, rule.N_target, rule.tol));
+  if (c.fit && !c.se) add(fmt::format("se {:.3g} above {:g}", s.fit.se, rule.se_max));
   return why;
 }
 
@@ -279,7 +288,7 @@ AlphaLognormalResult calibrate_alpha_lognormal(const coupling::SimpleShearCase& 
       r.best = it;
       return r;
     }
-    if (st.fit.ok && std::fabs(st.fit.mean - rule.N_target) <= rule.tol) {
+    if (alpha_step_checks(st.fit, rule).mean) {
       r.message = fmt::format("at α = {:.6g} the estimated mean {:.4g} is within {:g} ± {:g}, but: {} (no α mends that: more seeds, or "
                               "a larger cycle cap for the censored share)", a, st.fit.mean, rule.N_target, rule.tol, st.why);
       return r;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "coupling/simple_shear.hpp"
+#include "io/ground.hpp"
 
 namespace ryudo::verification::element {
 
@@ -55,9 +56,10 @@ double bootstrap_mean_sd(const LognormalFit& f, int n, int replicates, unsigned 
 // ---- α on the estimate ------------------------------------------------------------------------------------------------
 // The pass rule (decision 1): the estimated mean within target ± tol, its se ≤ se_max, at most censored_share of the
 // seeds censored, at least min_seeds seeds, the same seeds for every α.
+// Defaults: the ground file's acceptance of such an entry (io/ground.hpp), so the calibrator and the reader hold one rule.
 struct AlphaLognormalRule {
-  double N_target = 20, tol = 2, se_max = 2, censored_share = 0.10;
-  int min_seeds = 40;
+  double N_target = 20, tol = io::kAchievedNLCycles, se_max = io::kAchievedNLse, censored_share = io::kAchievedNLCensoredShare;
+  int min_seeds = static_cast<int>(io::kAchievedNLSeeds);
   // N_L ∝ α^−slope for the first step (and while no two fitted points are at hand): §10.18's No.2 rows give 4.4 for the
   // estimate (α 0.2 → 39.1, 0.255 → 13.2) and 4.3 for the median
   double slope = 4.4;
@@ -77,6 +79,11 @@ struct AlphaLognormalResult {
   std::vector<AlphaLognormalStep> steps;
   std::string message;
 };
+// Each criterion of the rule on one step (the estimate's two need a fit: false without one).
+struct AlphaStepChecks {
+  bool fit = false, seeds = false, censored = false, mean = false, se = false;
+};
+AlphaStepChecks alpha_step_checks(const LognormalFit& f, const AlphaLognormalRule& rule);
 // Why a step does not pass ("" when it does).
 std::string alpha_step_misses(const AlphaLognormalStep& s, const AlphaLognormalRule& rule);
 // From alpha0, at most max_runs αs, each on seeds first … first + seeds − 1 through `run` (coupling::SeedRunner: the spec of
