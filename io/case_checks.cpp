@@ -59,7 +59,7 @@ void ratio(const CaseFile& c, const std::string& m, const char* key, const char*
 
 void check_case(const CaseFile& c) {
   // ground.required asks for a calibration of every material: it needs the file that holds them
-  if (c.flag("ground.required") && !c.has("ground.file"))
+  if (c.flag("ground.required") && (!c.has("ground.file") || c.str("ground.file").empty()))
     c.fail("ground.required", "true, but the case names no ground.file",
            "ground.file = \"ground.toml\" (the calibration file) beside it, or ground.required = false");
   // run.name: one plain folder name inside --out

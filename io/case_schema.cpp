@@ -216,7 +216,7 @@ std::vector<KeySpec> build() {
       S("outputs.slip_method", "fellenius", {"fellenius", "bishop"}, "circular-slip method of the end-of-run slip block"),
       F("outputs.slip_kh", "-", 0, 1, "0.18", "horizontal seismic coefficient of the end-of-run Fs(kh)"),
       // ground: the calibration the materials run on (docs/case-format.md, The ground-calibration file)
-      S("ground.file", "", {}, "ground-calibration file (relative to the case folder or ${RYUDO_SHARED}/...), written by hand or, once it exists, by `ryudo calibrate --case` (#20 item 3): per material and radius the contact parameters it sets, which replace the case's (a --set of one replaces the calibration's, and that material then runs uncalibrated)"),
+      S("ground.file", "", {}, "ground-calibration file (relative to the case folder or ${RYUDO_SHARED}/...), written by `ryudo calibrate --case` (or by hand): per material and radius the contact parameters it sets, which replace the case's (a --set of one replaces the calibration's, and that material then runs uncalibrated); \"\" (--set ground.file=) names none: every material on the case's own parameters"),
       B("ground.required", "false", "refuse the run, before any work, when a material has no calibration for the radius it runs at (false: run.log, `ryudo info` and summary.json's ground_calibrated.<material> name it)"),
   };
 }

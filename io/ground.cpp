@@ -390,7 +390,7 @@ GroundFile read_ground(const std::filesystem::path& path) {
 }
 
 std::optional<GroundFile> read_case_ground(const CaseFile& cs) {
-  if (!cs.has("ground.file")) return std::nullopt;
+  if (!cs.has("ground.file") || cs.str("ground.file").empty()) return std::nullopt;  // "": the case's own parameters
   const std::filesystem::path f = cs.file("ground.file");
   std::string text;
   try {

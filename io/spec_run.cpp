@@ -41,7 +41,7 @@ OutputsSpec read_outputs_spec(const CaseFile& cs) {
 RunSpecs read_run_specs(const CaseFile& cs) {
   RunSpecs s;
   s.geometry = read_geometry_spec(cs);
-  if (cs.has("ground.file")) s.ground_file = cs.str("ground.file");
+  if (cs.has("ground.file") && !cs.str("ground.file").empty()) s.ground_file = cs.str("ground.file");  // "": none
   RunSpec& r = s.run;
   WallsSpec& w = s.walls;
   auto& p = s.stages.pack;

@@ -209,6 +209,7 @@ TEST_CASE("a bad ground file is refused before any work: a material not in the c
   refused("", "[ground]\nfile = \"no_such.toml\"\n", {"case.toml", "ground.file", "does not exist"});
   refused("", "[ground]\nfile = \"ground.toml\"\nflie = 1\n", {"ground.flie", "did you mean 'file'"});
   refused("", "[ground]\nrequired = true\n", {"case.toml", "ground.required (line", "names no ground.file"});
+  refused("", "[ground]\nfile = \"\"\nrequired = true\n", {"case.toml", "ground.required (line", "names no ground.file"});
 }
 
 TEST_CASE("a calibrated run is the run of the case with the calibration's values written into it; run.log, info, "
@@ -389,6 +390,16 @@ TEST_CASE("a calibration that sets the case's own values changes nothing: the sa
     CHECK(read_file(e.path()) == read_file(ra / "vtu" / e.path().filename()));
   }
   CHECK(files > 2);
+  // ground.file = "" (--set ground.file=) names none: the case without ground.file, summary and all
+  const auto n = test::run_ryudo("run " + c.string() + " --out " + (d / "n").string() + " --threads 1 --set ground.file=");
+  INFO(n.output);
+  REQUIRE(n.rc == 0);
+  auto sn = test::summary(d / "n" / "tiny" / "summary.json"), sb2 = test::summary(d / "b" / "tiny" / "summary.json");
+  CHECK(sn["ground_file"] == "null");
+  CHECK(sn["ground_calibrated.sand"] == "false");
+  for (auto* m : {&sn, &sb2})
+    for (const char* k : {"wall_time_s", "peak_rss_bytes"}) m->erase(k);
+  CHECK(sn == sb2);
 }
 
 TEST_CASE("the example in docs/case-format.md is a ground file the reader accepts", "[ground]") {
