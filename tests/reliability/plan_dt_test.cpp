@@ -5,12 +5,14 @@
 // back from the plan's own arithmetic.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include "coupling/plan.hpp"
 #include "io/case.hpp"
+#include "io/ground.hpp"
 #include "tests/test_util.hpp"
 
 using namespace ryudo;
@@ -25,10 +27,30 @@ coupling::Plan plan_of(const std::vector<std::string>& sets) {
 }  // namespace
 
 TEST_CASE("the shake's dt estimate includes the Iwan stiffness once κ G at the force chains exceeds K_n", "[plan]") {
-  SECTION("the case's κ = 1: 5 κ G of its stiffest layer (No.5: 6.05e8 N/m) stays below K_n 1.22e9: one dt") {
-    const auto p = plan_of({});
+  SECTION("the case's own κ = 1 (no ground file): 5 κ G of its stiffest layer (No.5: 6.05e8 N/m) stays below K_n 1.22e9: one dt") {
+    const auto p = plan_of({"ground.file="});
+    CHECK(!p.ground.file);
     CHECK(p.k_es_est == Approx(5.0 * 120.91e6).epsilon(1e-12));
     CHECK(p.dt_shake == p.dt);
+  }
+  SECTION("on the case's ground.toml: 5 κ G of the stiffest calibrated layer, κ as the file sets it") {
+    const auto p = plan_of({});
+    REQUIRE(p.ground.file);
+    // the file's κ for each layer (read here by the reader alone) times the layer's G_Pa from the case
+    const io::GroundFile g = io::read_ground(test::source("cases/yodogawa_damaged/ground.toml"));
+    const auto cs = io::CaseFile::load(kDamaged, {"ground.file="});
+    double k = 0.0;
+    for (const auto& e : g.entries) {
+      const std::string law = cs.str("materials." + e.material + ".law");
+      if (law.rfind("iwan_", 0) != 0) continue;
+      double kappa = 1.0;
+      for (const auto& v : e.set)
+        if (v.key == "contact_G_factor") kappa = v.value;
+      k = std::max(k, 5.0 * kappa * cs.num("materials." + e.material + ".G_Pa"));
+    }
+    CHECK(k > 1.22e9);  // above K_n: the shake's dt is the Iwan one
+    CHECK(p.k_es_est == Approx(k).epsilon(1e-12));
+    CHECK(p.dt_shake == Approx(0.2 * std::sqrt(p.m_min / k)).epsilon(1e-12));
   }
   SECTION("κ = 20 on No.5: the shake's dt is 0.2 √(m_min / (5 κ G)), below the settle's") {
     const auto p = plan_of({"materials.No5_sand.contact_G_factor=20"});
@@ -53,7 +75,7 @@ TEST_CASE("the shake's dt estimate includes the Iwan stiffness once κ G at the 
     CHECK(p.dt_shake == 5e-5);
   }
   SECTION("a law without Iwan shear adds nothing") {
-    std::vector<std::string> sets;
+    std::vector<std::string> sets{"ground.file="};  // the file's entries are Iwan calibrations
     for (const char* m : {"No1_embankment", "No2_sand", "No3_sand", "No4_clay", "No5_sand", "No6_bearing"})
       sets.push_back(std::string("materials.") + m + ".law=linear");
     const auto p = plan_of(sets);
