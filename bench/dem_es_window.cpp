@@ -45,10 +45,11 @@ void print_memory(const dem::Model& m, const char* where) {
   const dem::Model::MemoryUse u = m.memory_use();
   const double MiB = 1048576.0, n = static_cast<double>(m.size());
   std::printf("ryudo_es_memory: %s: %zu discs, %zu candidates, %zu carried states; held %.1f MiB = discs %.1f + lists %.1f "
-              "+ states %.1f + carried %.1f + search %.1f + bonds %.1f + other %.1f; %.0f B per disc; peak RSS %.1f MiB\n",
+              "+ states %.1f + carried %.1f + search %.1f + bonds %.1f + other %.1f + turning-point overflow %.1f (%zu blocks, %zu "
+              "held); %.0f B per disc; peak RSS %.1f MiB\n",
               where, m.size(), u.candidates, u.carried_count, u.total() / MiB, u.discs / MiB, u.lists / MiB,
-              u.states / MiB, u.carried / MiB, u.search / MiB, u.bonds / MiB, u.other / MiB, u.total() / n,
-              peak_rss_bytes() / MiB);
+              u.states / MiB, u.carried / MiB, u.search / MiB, u.bonds / MiB, u.other / MiB, u.overflow / MiB,
+              u.overflow_blocks, u.overflow_held, u.total() / n, peak_rss_bytes() / MiB);
   const dem::EffectiveStressSummary es = m.effective_stress_summary();
   std::printf("ryudo_es_stacks: %s: %zu effective-stress contacts; turning points a stack: mean %.2f, max %d, > 4 in %zu, "
               "> 8 in %zu; pairs dropped %lu\n",

@@ -93,6 +93,72 @@ void StepKernels::save_copy(int t, int nt) {
   });
 }
 
+void Model::Impl::sweep_overflow(int nt) {
+  constexpr int K = contact::kClosedInlinePoints;
+  const std::uint64_t e = ++ovf.epoch;
+  for_groups([&](auto& g) {
+    g.saved.clear();  // dead after the fill: their blocks are the lists' now (capacity kept)
+    g.wsaved.clear();
+    using S = typename std::decay_t<decltype(g)>::State;
+    if constexpr (PooledState<S>) {
+      auto mark = [&](std::vector<S>& v) {
+        for (S& s : v) {
+          auto& iw = s.es.iwan;
+          if (!iw.ovf) continue;
+          if (iw.n > K) iw.ovf->mark = e;
+          else iw.ovf = nullptr;
+        }
+      };
+      mark(g.st);
+      mark(g.wst);
+    }
+  });
+  if (ovf.arenas.empty()) return;
+  ovf.ensure(nt);
+  auto& fr = ovf.scratch;
+  fr.clear();
+  for (auto& a : ovf.arenas) {
+    a->free_list().clear();
+    a->for_blocks([&](contact::TurningOverflow* b) {
+      if (b->mark != e) fr.push_back(b);
+    });
+  }
+  const std::size_t nf = fr.size();
+  for (int t = 0; t < nt; ++t) {
+    auto& fl = ovf.arena(t)->free_list();
+    fl.insert(fl.end(), fr.begin() + static_cast<std::ptrdiff_t>(nf * t / nt),
+              fr.begin() + static_cast<std::ptrdiff_t>(nf * (t + 1) / nt));
+  }
+}
+
+void Model::Impl::rehome_overflow() {
+  constexpr int K = contact::kClosedInlinePoints;
+  ovf = OverflowPool{};
+  for_groups([&](auto& g) {
+    g.saved.clear();
+    g.wsaved.clear();
+    using S = typename std::decay_t<decltype(g)>::State;
+    if constexpr (PooledState<S>) {
+      auto copy = [&](std::vector<S>& v) {
+        for (S& s : v) {
+          auto& iw = s.es.iwan;
+          if (!iw.ovf) continue;
+          if (iw.n > K) {
+            ovf.ensure(1);
+            contact::TurningOverflow* b = ovf.arena(0)->get();
+            std::copy(iw.ovf->p, iw.ovf->p + (contact::kClosedTurningPoints - K), b->p);
+            iw.ovf = b;
+          } else {
+            iw.ovf = nullptr;
+          }
+        }
+      };
+      copy(g.st);
+      copy(g.wst);
+    }
+  });
+}
+
 void Model::clear_contact_state() {
   impl_->for_groups([](auto& g) {
     for (auto& s : g.st) s = {};

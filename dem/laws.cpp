@@ -217,7 +217,7 @@ void EffectiveStressLaw<IwanT>::Params::validate(const std::string& where) const
   require(mu >= 0, where, "friction_deg", mu, "a friction angle in [0, 90) degrees");
   require(es.pore.sigma_ini > 0, where, "sigma_ini_Pa", es.pore.sigma_ini, "> 0 Pa");
 }
-template struct EffectiveStressLaw<contact::IwanClosed>;
+template struct EffectiveStressLaw<contact::IwanClosedPooled>;
 template struct EffectiveStressLaw<contact::IwanDiscrete>;
 
 double k_max(const LawParams& p) {

@@ -24,7 +24,7 @@ struct EffectiveStressLaw {
   using Shear = contact::EffectiveStressShear<IwanT>;
   static constexpr bool kEffectiveStress = true;
   static constexpr const char* kind_name =
-      std::is_same_v<IwanT, contact::IwanClosed> ? "iwan (closed form)" : "iwan (discrete)";
+      IwanT::kClosedForm ? "iwan (closed form)" : "iwan (discrete)";
   struct Params {
     typename Shear::Params es;
     double kn = 0, kt = 0, mu = 0;  // static stage (mu = tan friction_deg)
@@ -76,7 +76,7 @@ struct EffectiveStressLaw {
   static bool staged(const Coef& c, const State& s) { return c.shaking && s.mode != 0 && s.es.pore.form == 0; }
   // shear_update = slip_area on the closed form, shaking with a valid (seated) state: the staged pass runs eval()'s body in
   // place in two stages (Shear::slip_iwan_commit, then Shear::slip_pore_commit), bit for bit eval()'s.
-  static constexpr bool kStagedSlip = std::is_same_v<IwanT, contact::IwanClosed>;
+  static constexpr bool kStagedSlip = IwanT::kClosedForm;
   static bool staged_slip(const Params& P, const Coef& c, const State& s) {
     return kStagedSlip && c.shaking && s.mode != 0 && s.es.pore.form == 1 &&
            P.es.pore.shear_update == contact::ShearUpdate::slip_area;
@@ -151,10 +151,12 @@ struct EffectiveStressLaw {
   }
 };
 
-using IwanClosedLaw = EffectiveStressLaw<contact::IwanClosed>;
+// The closed form's DEM states hold 4 turning points inline and the rest in pooled overflow blocks
+// (contact::ClosedStatePooled; the model's OverflowPool owns the blocks).
+using IwanClosedLaw = EffectiveStressLaw<contact::IwanClosedPooled>;
 using IwanDiscreteLaw = EffectiveStressLaw<contact::IwanDiscrete>;
 // no implicit padding (checkpoints store the states' bytes)
-static_assert(sizeof(IwanClosedLaw::State) == 3 * 8 + sizeof(contact::SandClosed::State));
+static_assert(sizeof(IwanClosedLaw::State) == 3 * 8 + sizeof(contact::SandPooled::State));
 static_assert(sizeof(IwanDiscreteLaw::State) == 3 * 8 + sizeof(contact::SandDiscrete::State));
 
 template <class L, class = void>

@@ -45,7 +45,17 @@ Model::MemoryUse Model::memory_use() const {
     u.other += held(g.params);
     u.candidates += g.pi.size() + g.wi.size();
     u.carried_count += g.saved.size() + g.wsaved.size();
+    using S = typename std::decay_t<decltype(g)>::State;
+    if constexpr (PooledState<S>) {
+      for (const S& s : g.st) u.overflow_held += s.es.iwan.ovf != nullptr;
+      for (const S& s : g.wst) u.overflow_held += s.es.iwan.ovf != nullptr;
+    }
   });
+  u.overflow_blocks = I.ovf.blocks();
+  u.overflow = u.overflow_blocks * sizeof(contact::TurningOverflow) + held(I.ovf.scratch) +
+               I.ovf.arenas.size() * sizeof(contact::OverflowArena);
+  for (const auto& a : I.ovf.arenas)
+    u.overflow += a->free_list().capacity() * sizeof(contact::TurningOverflow*) + a->chunks() * 16;
   u.search = held_all(I.cell_begin, I.cell_end, I.order, I.csr_begin, I.csr, I.wcsr_begin, I.wcsr) +
              held_all(I.pfx, I.pfy, I.pti, I.ptj, I.wfx, I.wfy, I.wtq, I.wpow) +
              held_all(I.chunk_split, I.pair_split, I.wall_split, I.boundary, I.boundary_begin, I.interior,

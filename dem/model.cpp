@@ -33,7 +33,9 @@ Model::Model(const Model& o)
       user_dt_(o.user_dt_), fs_(o.fs_), overlap_limit_(o.overlap_limit_), time_(o.time_),
       boundary_work_(o.boundary_work_), steps_(o.steps_), rebuilds_(o.rebuilds_), threads_(o.threads_),
       parallel_min_discs_(o.parallel_min_discs_), barrier_spin_s_(o.barrier_spin_s_), quiet_(o.quiet_),
-      pre_force_(o.pre_force_), post_step_(o.post_step_), times_(o.times_) {}
+      pre_force_(o.pre_force_), post_step_(o.post_step_), times_(o.times_) {
+  impl_->rehome_overflow();  // the copied states' overflow blocks are o's: copies of their own
+}
 Model& Model::operator=(const Model& o) {
   if (this != &o) {
     Model tmp(o);

@@ -70,7 +70,7 @@ struct EffectiveStressSummary {
   double max_ratio = 0;          // max over those discs
   double max_contact_ratio = 0;  // max u/sigma_ini over the contacts
   unsigned long drops = 0;       // turning-point pairs dropped on stack overflow (closed form), summed
-  // the closed form's turning-point stacks (IwanClosed::kTurningPoints entries held inline in every state): the deepest,
+  // the closed form's turning-point stacks (4 points inline in every state, up to 32 with the pooled overflow): the deepest,
   // the mean depth over the contacts with a state, and how many hold more than 4 and more than 8 points
   int max_turning_points = 0;
   double mean_turning_points = 0;
@@ -342,9 +342,12 @@ class Model {
     std::size_t search = 0;     // grid, Morton order, gather CSR and output slots, the parallel split, rebuild scratch
     std::size_t bonds = 0;
     std::size_t other = 0;      // law tables, energy partial sums, per-id ratios, walls
+    std::size_t overflow = 0;   // the closed form's pooled turning-point blocks (every chunk) and free lists
+    std::size_t overflow_blocks = 0;  // blocks allocated (in chunks)
+    std::size_t overflow_held = 0;    // blocks a list's state holds
     std::size_t candidates = 0;      // pair and wall candidates (list entries)
     std::size_t carried_count = 0;   // carried states
-    std::size_t total() const { return discs + lists + states + carried + search + bonds + other; }
+    std::size_t total() const { return discs + lists + states + carried + search + bonds + other + overflow; }
   };
   MemoryUse memory_use() const;
   std::size_t bond_count(bool intact_only = true) const;

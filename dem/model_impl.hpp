@@ -6,6 +6,7 @@
 #include <exception>
 #include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 #include <tuple>
 #include <type_traits>
@@ -105,6 +106,52 @@ struct Bonds {
   std::size_t size() const { return id_i.size(); }
 };
 
+// A contact state whose closed-form Iwan keeps its turning points past the first four in a pooled
+// overflow block (contact::ClosedStatePooled).
+template <class S>
+concept PooledState = requires(S s) { s.es.iwan.ovf; };
+
+// The overflow blocks of the model's pooled states: one arena per thread of the step, so that a
+// thread's pass takes blocks from its own free list (the step sets contact::overflow_arena for each
+// thread, ArenaScope). The free lists are refilled at every neighbour-list rebuild (sweep_overflow):
+// a block stays with its contact while the stack holds more than 4 points; a stack back at 4 or
+// fewer gives its block back there; the free blocks are shared out evenly between the threads. A pass
+// allocates only when its thread's free list is empty (a new chunk: the warm-up). A copy of the pool
+// is empty: Model's copy gives the copied states blocks of their own (Impl::rehome_overflow).
+struct OverflowPool {
+  std::vector<std::unique_ptr<contact::OverflowArena>> arenas;  // per thread; stable addresses
+  std::uint64_t epoch = 0;                                      // the last sweep's mark
+  std::vector<contact::TurningOverflow*> scratch;               // the sweep's free blocks
+  OverflowPool() = default;
+  OverflowPool(const OverflowPool&) {}
+  OverflowPool& operator=(const OverflowPool&) {
+    arenas.clear();
+    epoch = 0;
+    return *this;
+  }
+  OverflowPool(OverflowPool&&) noexcept = default;
+  OverflowPool& operator=(OverflowPool&&) noexcept = default;
+  // arenas for threads 0 ... nt − 1 (serially, before the threads use them)
+  void ensure(int nt) {
+    while (static_cast<int>(arenas.size()) < nt) arenas.push_back(std::make_unique<contact::OverflowArena>());
+  }
+  contact::OverflowArena* arena(int t) { return arenas[static_cast<std::size_t>(t)].get(); }
+  std::size_t blocks() const {
+    std::size_t n = 0;
+    for (const auto& a : arenas) n += a->blocks();
+    return n;
+  }
+};
+
+// contact::overflow_arena set to `a` for this scope (restored after it).
+struct ArenaScope {
+  contact::OverflowArena* prev;
+  explicit ArenaScope(contact::OverflowArena* a) : prev(contact::overflow_arena) { contact::overflow_arena = a; }
+  ~ArenaScope() { contact::overflow_arena = prev; }
+  ArenaScope(const ArenaScope&) = delete;
+  ArenaScope& operator=(const ArenaScope&) = delete;
+};
+
 struct LawRef {
   int kind = -1;
   int index = -1;
@@ -154,6 +201,14 @@ struct Model::Impl {
     for_groups([&](auto& g) { f(i++, g); });
   }
   Bonds bonds;
+  OverflowPool ovf;  // the closed form's pooled turning points
+  // After the fill of a rebuild (one thread): every block a pooled state of the lists holds with more
+  // than 4 points is marked, the other states' blocks are let go, and the unmarked blocks become the
+  // free lists of threads 0 ... nt − 1, evenly. The carried states are dead by then (cleared here).
+  void sweep_overflow(int nt);
+  // After a copy of the Impl (Model's copy): each pooled state holding a block gets a block of this
+  // pool with the same points (thread 0's arena); the carried states are cleared.
+  void rehome_overflow();
   // energy accounting (set_energy_tracking): cumulative J/m, and per-block partial sums for the
   // deterministic reduction of the parallel step (3 per pair/wall block: slider, dashpot, rolling;
   // 1 per disc chunk: local damping)

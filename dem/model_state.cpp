@@ -28,7 +28,9 @@ namespace ryudo::dem {
 
 namespace {
 
-constexpr std::uint32_t kStateVersion = 2;  // 2: contact::PoreState::Ev_ref (the effective-stress states 8 B longer)
+// 2: contact::PoreState::Ev_ref (the effective-stress states 8 B longer); 3: the closed form's states hold 4 turning
+// points inline (contact::ClosedStatePooled), the rest follow each list's states; carried states are not kept
+constexpr std::uint32_t kStateVersion = 3;
 constexpr char kMagic[8] = {'R', 'Y', 'D', 'E', 'M', 'S', 'T', 'A'};
 
 // Records are written as their bytes with the padding bits cleared: a struct's padding (e.g. after
@@ -148,13 +150,74 @@ LawParams get_law_alt(In& in, std::size_t k) {
 
 LawParams get_law(In& in) { return get_law_alt(in, in.get<std::uint8_t>()); }
 
+// A list's contact states. Pooled closed-form states (contact::ClosedStatePooled) are written without their
+// overflow block's address, then, state by state in list order, each stack's points past the inline ones
+// (n − 4 points where n > 4): the points above n are not written (they are read by no step).
+template <class S>
+void put_states(Out& o, const std::vector<S>& v) {
+  if constexpr (PooledState<S>) {
+    constexpr int K = contact::kClosedInlinePoints;
+    o.put<std::uint64_t>(v.size());
+    for (const S& s : v) {
+      S c = s;
+      c.es.iwan.ovf = nullptr;
+      o.put(c);
+    }
+    for (const S& s : v)
+      for (int i = K; i < s.es.iwan.n; ++i) o.put(s.es.iwan.peek(i));
+  } else {
+    o.vec(v);
+  }
+}
+// The carried states (empty outside a rebuild: Impl::sweep_overflow clears them), a pooled state's block address zeroed.
+template <class Sv>
+void put_saved(Out& o, const std::vector<Sv>& v) {
+  if constexpr (PooledState<decltype(Sv::st)>) {
+    o.put<std::uint64_t>(v.size());
+    for (const Sv& s : v) {
+      Sv c = s;
+      c.st.es.iwan.ovf = nullptr;
+      o.put(c);
+    }
+  } else {
+    o.vec(v);
+  }
+}
+template <class S>
+std::vector<S> get_states(In& in, const char* what, OverflowPool& pool) {
+  std::vector<S> v = in.vec<S>(what);
+  if constexpr (PooledState<S>) {
+    constexpr int K = contact::kClosedInlinePoints;
+    for (S& s : v) {
+      s.es.iwan.ovf = nullptr;
+      if (s.es.iwan.n < 0 || s.es.iwan.n > contact::kClosedTurningPoints)
+        in.fail(fmt::format("a contact's turning-point stack claims {} points", s.es.iwan.n));
+    }
+    for (S& s : v) {
+      auto& iw = s.es.iwan;
+      if (iw.n <= K) continue;
+      pool.ensure(1);
+      iw.ovf = pool.arena(0)->get();
+      for (int i = K; i < iw.n; ++i) iw.ovf->p[i - K] = in.get<contact::TurningPoint>();
+    }
+  }
+  return v;
+}
+template <class Sv>
+std::vector<Sv> get_saved(In& in, const char* what) {
+  std::vector<Sv> v = in.vec<Sv>(what);
+  if constexpr (PooledState<decltype(Sv::st)>)
+    for (Sv& s : v) s.st.es.iwan.ovf = nullptr;  // dead: the next rebuild writes the carried states again
+  return v;
+}
+
 template <class G>
 void put_group(Out& o, const G& g) {
   o.tag("group");
   o.vec(g.params);
-  o.vec(g.pi); o.vec(g.pj); o.vec(g.coef); o.vec(g.st); o.vec(g.fn); o.vec(g.ft); o.vec(g.fb0);
-  o.vec(g.wi); o.vec(g.ww); o.vec(g.wcoef); o.vec(g.wst); o.vec(g.wfn); o.vec(g.wft); o.vec(g.wfb0);
-  o.vec(g.saved); o.vec(g.wsaved);
+  o.vec(g.pi); o.vec(g.pj); o.vec(g.coef); put_states(o, g.st); o.vec(g.fn); o.vec(g.ft); o.vec(g.fb0);
+  o.vec(g.wi); o.vec(g.ww); o.vec(g.wcoef); put_states(o, g.wst); o.vec(g.wfn); o.vec(g.wft); o.vec(g.wfb0);
+  put_saved(o, g.saved); put_saved(o, g.wsaved);
   // [rolling]
   o.put<std::uint8_t>(g.rolling);
   o.vec(g.rkr); o.vec(g.rcap); o.vec(g.mr); o.vec(g.wrkr); o.vec(g.wrcap); o.vec(g.wmr);
@@ -162,17 +225,17 @@ void put_group(Out& o, const G& g) {
 }
 
 template <class G>
-void get_group(In& in, G& g, std::size_t ndisc, std::size_t nwall) {
+void get_group(In& in, G& g, std::size_t ndisc, std::size_t nwall, OverflowPool& pool) {
   using Law = typename G::LawT;
   in.tag("group");
   g.params = in.vec<typename G::Params>("params");
   g.pi = in.vec<int>("pi"); g.pj = in.vec<int>("pj");
-  g.coef = in.vec<typename G::Coef>("coef"); g.st = in.vec<typename G::State>("st");
+  g.coef = in.vec<typename G::Coef>("coef"); g.st = get_states<typename G::State>(in, "st", pool);
   g.fn = in.vec<double>("fn"); g.ft = in.vec<double>("ft"); g.fb0 = in.vec<double>("fb0");
   g.wi = in.vec<int>("wi"); g.ww = in.vec<int>("ww");
-  g.wcoef = in.vec<typename G::Coef>("wcoef"); g.wst = in.vec<typename G::State>("wst");
+  g.wcoef = in.vec<typename G::Coef>("wcoef"); g.wst = get_states<typename G::State>(in, "wst", pool);
   g.wfn = in.vec<double>("wfn"); g.wft = in.vec<double>("wft"); g.wfb0 = in.vec<double>("wfb0");
-  g.saved = in.vec<Saved<Law>>("saved"); g.wsaved = in.vec<Saved<Law>>("wsaved");
+  g.saved = get_saved<Saved<Law>>(in, "saved"); g.wsaved = get_saved<Saved<Law>>(in, "wsaved");
   // [rolling]
   g.rolling = in.get<std::uint8_t>() != 0;
   g.rkr = in.vec<double>("rkr"); g.rcap = in.vec<double>("rcap"); g.mr = in.vec<double>("mr");
@@ -218,6 +281,9 @@ void get_group(In& in, G& g, std::size_t ndisc, std::size_t nwall) {
   room(g.pi, g.pj, g.coef, g.st, g.fn, g.ft, g.fb0, g.rkr, g.rcap, g.mr);
   room(g.wi, g.ww, g.wcoef, g.wst, g.wfn, g.wft, g.wfb0, g.wrkr, g.wrcap, g.wmr);
   room(g.saved, g.wsaved);
+  // the carried states are empty between rebuilds (since version 3): room for the next rebuild's
+  g.saved.reserve(np + np / 4);
+  g.wsaved.reserve(nw + nw / 4);
 }
 
 template <class T>
@@ -400,7 +466,7 @@ void Model::read_state(const std::string& bytes, const std::string& context) {
       in.fail("the material-pair table does not match its size");
   }
   in.tag("contacts");
-  I.for_groups([&](auto& g) { get_group(in, g, n, m.walls_.size()); });
+  I.for_groups([&](auto& g) { get_group(in, g, n, m.walls_.size(), I.ovf); });
   {
     std::size_t np[kLawKinds] = {};
     I.for_groups_indexed([&](int k, const auto& g) { np[k] = g.params.size(); });

@@ -279,6 +279,7 @@ void StepKernels::rebuild_end() {
     g.rolling = r;
   });
   for (auto& d : I.wall_disp_since) d = Vec2{};
+  I.sweep_overflow(nt);
   {
     Bonds& B = I.bonds;
     for (std::size_t k = 0; k < B.size(); ++k) {

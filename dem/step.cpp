@@ -92,7 +92,9 @@ struct StepBarrier {
 }  // namespace
 
 struct StepRunner : StepKernels {
-  StepRunner(Model& m, Model::Impl& i) : StepKernels(m, i) {}
+  // the pooled states' overflow blocks of the serial step (and of thread 0 until the parallel region sets each thread's)
+  StepRunner(Model& m, Model::Impl& i) : StepKernels(m, i), arena_scope_((i.ovf.ensure(1), i.ovf.arena(0))) {}
+  ArenaScope arena_scope_;
   double dt = 0, dtf = 0;
   double overlap_excess = -kInf;
   bool positions_finite = true;
@@ -415,9 +417,11 @@ struct StepRunner : StepKernels {
       I.wblk.resize(3 * nwk);
       I.dchunk.assign(static_cast<std::size_t>(nchunks), 0.0);
     };
+    I.ovf.ensure(nt);
 #pragma omp parallel num_threads(nt)
     {
       const int tid = omp_get_thread_num();
+      const ArenaScope arena_scope(I.ovf.arena(tid));  // this thread's overflow blocks
       const bool own_barrier = omp_get_num_threads() == nt;  // the same for every thread of the team
       auto timed_barrier = [&] {
         const double t0 = omp_get_wtime();

@@ -11,10 +11,12 @@
 // fixed size; a pure `step(params, committed, kinematics, dt) -> Result{T, dW, dWd, trial}`, and
 // `commit(State&, const Trial&)` that the loop calls once per step; `advanced()` = step + commit):
 //   * IwanClosed      exact closed-form hyperbolic Masing model with a turning-point stack
-//                     (theory.md §1.5); O(1) per step, one skeleton evaluation (Hyperbola::terms) per step. Stack: fixed inline
-//                     array of kTurningPoints points; on overflow the innermost pair is dropped and
+//                     (theory.md §1.5); O(1) per step, one skeleton evaluation (Hyperbola::terms) per step. Stack:
+//                     kTurningPoints points at most; on overflow the innermost pair is dropped and
 //                     counted in State::drops. Its Trial is a delta (scalars + at most one new
-//                     turning point), committed with `commit(state, trial)`.
+//                     turning point), committed with `commit(state, trial)`. IwanClosed holds the
+//                     stack inline; IwanClosedPooled (the DEM's) holds 4 points inline and the rest in
+//                     a pooled overflow block, with the same arithmetic bit for bit.
 //   * IwanDiscreteT<Cap>  M ≤ Cap Jenkins elements (linear spring G_i in series with a Coulomb
 //                     slider τ_y,i) fitted to the hyperbola by interpolation at log-spaced
 //                     breakpoints (theory.md §1.2, eq. (1) Δτ = ΔG·γ). IwanDiscrete = Cap 50.
@@ -23,8 +25,11 @@
 // Δγ = Δu^s / d_c). The models are rate independent; `dt` is accepted for the common contract.
 #include <bit>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
+#include <vector>
 #include <type_traits>
 
 #include "core/error.hpp"
@@ -127,41 +132,153 @@ struct IwanKinematics {
 };
 
 // ---------------------------------------------------------------------------------------------
-// Closed-form hyperbolic Masing model with a turning-point stack (theory.md §1.5).
-struct IwanClosed {
-  static constexpr int kTurningPoints = 32;
+// The closed form's turning-point stack: kClosedTurningPoints points at most (a full stack drops its
+// innermost pair). Two storages of the same stack, the same arithmetic (IwanClosedT below):
+//   ClosedStateInline  every point inline in the state (576 B): a value type, for drivers and tests;
+//   ClosedStatePooled  the first kClosedInlinePoints points inline and the rest in an overflow block
+//                      (TurningOverflow) that the state points to, taken from an OverflowArena when a
+//                      reversal pushes point kClosedInlinePoints (136 B a state): the DEM's contact
+//                      states, where a stack holds 2-3 points on average and more than 4 in one
+//                      contact in seven (docs/dem.md, Session 17).
+// A pooled state's copy shares its overflow block: only one copy may be stepped (the DEM carries a
+// state from list to list, never keeps two live copies; Model's copy gives the copy its own blocks).
+inline constexpr int kClosedTurningPoints = 32;
+inline constexpr int kClosedInlinePoints = 4;
+
+struct TurningPoint {
+  double gamma, T;
+};
+
+// The points kClosedInlinePoints ... kClosedTurningPoints − 1 of one pooled state; mark: the owner's
+// sweep epoch (OverflowPool in dem/model_impl.hpp), 0 while in a free list or just handed out.
+struct TurningOverflow {
+  TurningPoint p[kClosedTurningPoints - kClosedInlinePoints];
+  std::uint64_t mark = 0;
+};
+
+// Overflow blocks of one thread: a free list over chunks that never move (a block's address is
+// stable while the arena lives). get() hands out a zeroed block; it allocates only when the free
+// list is empty (a new chunk, half the arena's size or 64 blocks). Not thread-safe: one arena a thread.
+class OverflowArena {
+ public:
+  TurningOverflow* get() {
+    if (free_.empty()) grow();
+    TurningOverflow* b = free_.back();
+    free_.pop_back();
+    *b = TurningOverflow{};
+    return b;
+  }
+  std::size_t blocks() const { return total_; }
+  std::size_t chunks() const { return chunks_.size(); }
+  // every block of the arena, in chunk order (the owner's sweep)
+  template <class F>
+  void for_blocks(F&& f) {
+    for (auto& c : chunks_)
+      for (std::size_t k = 0; k < c.n; ++k) f(&c.b[k]);
+  }
+  std::vector<TurningOverflow*>& free_list() { return free_; }
+  const std::vector<TurningOverflow*>& free_list() const { return free_; }
+
+ private:
+  struct Chunk {
+    std::unique_ptr<TurningOverflow[]> b;
+    std::size_t n;
+  };
+  void grow() {
+    const std::size_t n = total_ / 2 > 64 ? total_ / 2 : 64;
+    chunks_.push_back({std::make_unique<TurningOverflow[]>(n), n});
+    TurningOverflow* b = chunks_.back().b.get();
+    free_.reserve(free_.size() + n);
+    for (std::size_t k = n; k-- > 0;) free_.push_back(&b[k]);
+    total_ += n;
+  }
+  std::vector<Chunk> chunks_;
+  std::vector<TurningOverflow*> free_;
+  std::size_t total_ = 0;
+};
+
+// The arena this thread's pooled states take their overflow blocks from (the DEM step sets it for
+// each thread, dem::ArenaScope); none set: a per-thread arena that lives as long as the thread.
+inline thread_local OverflowArena* overflow_arena = nullptr;
+inline TurningOverflow* new_overflow() {
+  OverflowArena* a = overflow_arena;
+  if (!a) {
+    static thread_local OverflowArena fallback;
+    a = &fallback;
+  }
+  return a->get();
+}
+
+// at(i): point i < n; peek(i): any i < kClosedTurningPoints (a pooled state without a block reads
+// {0, 0} above its inline points, what a fresh block holds); slot(i): point i to write (a pooled
+// state takes a block for i ≥ kClosedInlinePoints).
+struct ClosedStateInline {
+  double gamma = 0;     // current strain
+  double T = 0;         // current Iwan stress [Pa]
+  double W = 0;         // cumulative shear work [J/m³]
+  double Wd = 0;        // cumulative dissipated energy [J/m³]
+  double F_branch = 0;  // F(a) at the current position on the current branch (cache)
+  double D_branch = 0;  // D(|a|) likewise
+  std::int32_t n = 0;   // turning points on the stack
+  std::int32_t dir = 0; // direction of the last step: +1, −1, 0 (none yet)
+  std::uint32_t drops = 0;  // turning-point pairs dropped on stack overflow
+  std::uint32_t pad_ = 0;   // explicit padding (always 0; see PoreState::pad_)
+  TurningPoint stack[kClosedTurningPoints];
+  double stored_energy() const { return W - Wd; }
+  const TurningPoint& at(int i) const { return stack[i]; }
+  TurningPoint peek(int i) const { return stack[i]; }
+  TurningPoint& slot(int i) { return stack[i]; }
+};
+
+struct ClosedStatePooled {
+  double gamma = 0;     // as ClosedStateInline
+  double T = 0;
+  double W = 0;
+  double Wd = 0;
+  double F_branch = 0;
+  double D_branch = 0;
+  std::int32_t n = 0;
+  std::int32_t dir = 0;
+  std::uint32_t drops = 0;
+  std::uint32_t pad_ = 0;
+  TurningPoint stack[kClosedInlinePoints];  // points 0 ... kClosedInlinePoints − 1
+  TurningOverflow* ovf = nullptr;           // the rest; set whenever n > kClosedInlinePoints
+  double stored_energy() const { return W - Wd; }
+  const TurningPoint& at(int i) const { return i < kClosedInlinePoints ? stack[i] : ovf->p[i - kClosedInlinePoints]; }
+  TurningPoint peek(int i) const {
+    if (i < kClosedInlinePoints) return stack[i];
+    return ovf ? ovf->p[i - kClosedInlinePoints] : TurningPoint{0.0, 0.0};
+  }
+  TurningPoint& slot(int i) {
+    if (i < kClosedInlinePoints) return stack[i];
+    if (!ovf) ovf = new_overflow();
+    return ovf->p[i - kClosedInlinePoints];
+  }
+};
+
+// The trial state as a delta on the committed one: the scalars, and at most one turning point
+// pushed this step (every other stack entry of the trial is a committed entry). This keeps a
+// step's memory traffic O(1) instead of copying the whole stack.
+struct ClosedTrial {
+  double gamma, T, W, Wd, F_branch, D_branch;
+  std::int32_t n, dir;
+  std::uint32_t drops;
+  std::int32_t new_index;  // stack index of the point pushed this step, −1 if none
+  TurningPoint new_point;
+};
+
+// Closed-form hyperbolic Masing model with a turning-point stack (theory.md §1.5), on either storage.
+template <class StateT>
+struct IwanClosedT {
+  static constexpr int kTurningPoints = kClosedTurningPoints;
+  static constexpr bool kClosedForm = true;
   static constexpr const char* name = "closed";
 
   using Params = Hyperbola;
-
-  struct TurningPoint {
-    double gamma, T;
-  };
-  struct State {
-    double gamma = 0;     // current strain
-    double T = 0;         // current Iwan stress [Pa]
-    double W = 0;         // cumulative shear work [J/m³]
-    double Wd = 0;        // cumulative dissipated energy [J/m³]
-    double F_branch = 0;  // F(a) at the current position on the current branch (cache)
-    double D_branch = 0;  // D(|a|) likewise
-    std::int32_t n = 0;   // turning points on the stack
-    std::int32_t dir = 0; // direction of the last step: +1, −1, 0 (none yet)
-    std::uint32_t drops = 0;  // turning-point pairs dropped on stack overflow
-    std::uint32_t pad_ = 0;   // explicit padding (always 0; see PoreState::pad_)
-    TurningPoint stack[kTurningPoints];
-    double stored_energy() const { return W - Wd; }
-  };
+  using TurningPoint = contact::TurningPoint;
+  using State = StateT;
   using Kinematics = IwanKinematics;
-  // The trial state as a delta on the committed one: the scalars, and at most one turning point
-  // pushed this step (every other stack entry of the trial is a committed entry). This keeps a
-  // step's memory traffic O(1) instead of copying the whole stack.
-  struct Trial {
-    double gamma, T, W, Wd, F_branch, D_branch;
-    std::int32_t n, dir;
-    std::uint32_t drops;
-    std::int32_t new_index;  // stack index of the point pushed this step, −1 if none
-    TurningPoint new_point;
-  };
+  using Trial = ClosedTrial;
   struct Result {
     double T;    // Iwan stress after the step [Pa]
     double dW;   // shear work increment [J/m³]
@@ -179,7 +296,7 @@ struct IwanClosed {
     s.n = t.n;
     s.dir = t.dir;
     s.drops = t.drops;
-    if (t.new_index >= 0) s.stack[t.new_index] = t.new_point;
+    if (t.new_index >= 0) s.slot(t.new_index) = t.new_point;
   }
 
   // Moves the trial along the branch that starts at `top` (nullptr: the skeleton, along which |γ|
@@ -209,7 +326,7 @@ struct IwanClosed {
     Trial& t = r.trial;
     const double dg = k.dgamma;
     if (dg == 0.0) return r;
-    auto point = [&](int i) -> const TurningPoint* { return i == t.new_index ? &t.new_point : &s.stack[i]; };
+    auto point = [&](int i) -> const TurningPoint* { return i == t.new_index ? &t.new_point : &s.at(i); };
     const int d = dg > 0 ? 1 : -1;
     if (t.dir != 0 && d != t.dir) {  // reversal: push the current point
       if (t.n == kTurningPoints) {   // full: drop the innermost unclosed pair
@@ -277,8 +394,9 @@ struct IwanClosed {
         ++s.drops;
       }
       pushed = s.n++;
-      under = s.stack[pushed];
-      s.stack[pushed] = {s.gamma, s.T};
+      TurningPoint& e = s.slot(pushed);
+      under = e;
+      e = {s.gamma, s.T};
       s.F_branch = 0.0;
       s.D_branch = 0.0;
     }
@@ -287,15 +405,15 @@ struct IwanClosed {
     double dW = 0.0, dWd = 0.0;
     for (;;) {
       if (s.n > 0) {
-        const double gc = s.n == 1 ? -s.stack[0].gamma : s.stack[s.n - 2].gamma;
+        const double gc = s.n == 1 ? -s.at(0).gamma : s.at(s.n - 2).gamma;
         if (d * (target - gc) >= 0.0 && d * (gc - s.gamma) >= 0.0) {
-          advance(p, s, &s.stack[s.n - 1], gc, dW, dWd);
+          advance(p, s, &s.at(s.n - 1), gc, dW, dWd);
           s.n -= s.n == 1 ? 1 : 2;
           if (pushed >= s.n) {
-            s.stack[pushed] = under;
+            s.slot(pushed) = under;
             pushed = -1;
           }
-          const TurningPoint* top = s.n > 0 ? &s.stack[s.n - 1] : nullptr;
+          const TurningPoint* top = s.n > 0 ? &s.at(s.n - 1) : nullptr;
           const Hyperbola::Eval e = p.eval(top ? 0.5 * (s.gamma - top->gamma) : s.gamma);
           s.F_branch = e.F;
           s.D_branch = e.D;
@@ -303,7 +421,7 @@ struct IwanClosed {
           continue;
         }
       }
-      advance(p, s, s.n > 0 ? &s.stack[s.n - 1] : nullptr, target, dW, dWd);
+      advance(p, s, s.n > 0 ? &s.at(s.n - 1) : nullptr, target, dW, dWd);
       break;
     }
     s.W += dW;
@@ -322,7 +440,7 @@ struct IwanClosed {
     Undo u{s.gamma, s.T, s.W, s.Wd, s.F_branch, s.D_branch, s.n, s.dir, s.drops, -1, {0.0, 0.0}};
     if (dg != 0.0 && s.dir != 0 && (dg > 0 ? 1 : -1) != s.dir) {
       u.new_index = s.n == kTurningPoints ? s.n - 2 : s.n;
-      u.new_point = s.stack[u.new_index];
+      u.new_point = s.peek(u.new_index);
     }
     return u;
   }
@@ -349,6 +467,7 @@ template <int Cap>
 struct IwanDiscreteT {
   static_assert(Cap >= 2, "at least two elements");
   static constexpr int kCapacity = Cap;
+  static constexpr bool kClosedForm = false;
   static constexpr const char* name = "discrete";
 
   struct Params {
@@ -482,11 +601,15 @@ struct IwanDiscreteT {
 };
 
 using IwanDiscrete = IwanDiscreteT<50>;
+using IwanClosed = IwanClosedT<ClosedStateInline>;        // every point inline (drivers, tests)
+using IwanClosedPooled = IwanClosedT<ClosedStatePooled>;  // the DEM's contact states
 
 static_assert(std::is_trivially_copyable_v<IwanClosed::State>);
+static_assert(std::is_trivially_copyable_v<IwanClosedPooled::State>);
 static_assert(std::is_trivially_copyable_v<IwanDiscrete::State>);
 // no implicit padding (checkpoints store the states' bytes)
 static_assert(sizeof(IwanClosed::State) == 6 * 8 + 4 * 4 + IwanClosed::kTurningPoints * 16);
+static_assert(sizeof(IwanClosedPooled::State) == 6 * 8 + 4 * 4 + kClosedInlinePoints * 16 + 8);
 static_assert(sizeof(IwanDiscrete::State) == (IwanDiscrete::kCapacity + 4) * 8 + 2 * 4);
 
 }  // namespace ryudo::dem::contact

@@ -224,12 +224,17 @@ inline double dissipated_energy_for(const PoreParams& p, double u) {
 
 // ---------------------------------------------------------------------------------------------
 // The composed shear law: Iwan shear (closed form or discrete) × sand/clay/dry pore law.
+// The parameters of EffectiveStressShear<Iwan>: one type for both storages of the closed form
+// (IwanClosed, IwanClosedPooled), whose Params are the same Hyperbola.
+template <class IwanParams>
+struct ShearParams {
+  IwanParams iwan;
+  PoreParams pore;
+};
+
 template <class Iwan>
 struct EffectiveStressShear {
-  struct Params {
-    typename Iwan::Params iwan;
-    PoreParams pore;
-  };
+  using Params = ShearParams<typename Iwan::Params>;
   // The pore state first, then the Iwan state (whose turning-point stack comes last), so that a
   // step touches the leading cache lines only.
   struct State {
@@ -530,18 +535,18 @@ struct EffectiveStressShear {
   // slip_pore_commit (the rest of step_potential_rest on the state; where the shear cap binds, the Iwan step is taken back
   // and cut at the cap from the committed state, as step_potential_rest does). tests/dem/dem_iwan_inplace_test.cpp
   // compares them with step + commit.
-  static constexpr bool kSlipInPlace = std::is_same_v<Iwan, IwanClosed>;
+  static constexpr bool kSlipInPlace = Iwan::kClosedForm;
   static bool slip_in_place(const Params& p, const State& s) {
     return kSlipInPlace && p.pore.shear_update == ShearUpdate::slip_area && s.pore.form == 1;
   }
   struct SlipCommitted {
-    IwanClosed::Undo iwan;  // the committed Iwan scalars (and the stack entry the step overwrote)
+    ClosedTrial iwan;  // IwanClosedT::Undo: the committed Iwan scalars (and the stack entry the step overwrote)
     double dW, dWd;         // the step's energy increments
   };
   static SlipCommitted slip_iwan_commit(const Params& p, State& s, double dgamma) {
     SlipCommitted c;
-    c.iwan = IwanClosed::undo_point(s.iwan, dgamma);
-    IwanClosed::step_commit(p.iwan, s.iwan, dgamma, c.dW, c.dWd);
+    c.iwan = Iwan::undo_point(s.iwan, dgamma);
+    Iwan::step_commit(p.iwan, s.iwan, dgamma, c.dW, c.dWd);
     return c;
   }
   // r_out (optional): r = 1 − u/σ_ini after the step, as 1 − u (1/σ_ini) (the rolling spring's r: Law::rolling_r's value).
@@ -572,8 +577,8 @@ struct EffectiveStressShear {
         r0.dWd = c.dWd;
         const int pushed = c.iwan.new_index >= 0 && c.iwan.new_index < s.iwan.n ? c.iwan.new_index : -1;
         r0.trial = {s.iwan.gamma, s.iwan.T, s.iwan.W, s.iwan.Wd, s.iwan.F_branch, s.iwan.D_branch, s.iwan.n, s.iwan.dir,
-                    s.iwan.drops, pushed, pushed >= 0 ? s.iwan.stack[pushed] : IwanClosed::TurningPoint{0.0, 0.0}};
-        IwanClosed::undo(s.iwan, c.iwan);  // the committed Iwan state again
+                    s.iwan.drops, pushed, pushed >= 0 ? s.iwan.at(pushed) : TurningPoint{0.0, 0.0}};
+        Iwan::undo(s.iwan, c.iwan);  // the committed Iwan state again
         const typename Iwan::Result ir = iwan_to_stress(p, s.iwan, dgamma, std::copysign(lim / Sr, T1), r0);
         Iwan::commit(s.iwan, ir.trial);
         dW = ir.dW;
@@ -746,12 +751,16 @@ struct EffectiveStressShear {
 };
 
 using SandClosed = EffectiveStressShear<IwanClosed>;
+using SandPooled = EffectiveStressShear<IwanClosedPooled>;  // the DEM's
 using SandDiscrete = EffectiveStressShear<IwanDiscrete>;
 
 static_assert(std::is_trivially_copyable_v<SandClosed::State>);
 static_assert(std::is_trivially_copyable_v<SandDiscrete::State>);
+static_assert(std::is_trivially_copyable_v<SandPooled::State>);
+static_assert(std::is_same_v<SandClosed::Params, SandPooled::Params>);
 static_assert(sizeof(PoreState) == 10 * 8);  // no implicit padding (checkpoints store the states' bytes)
 static_assert(sizeof(SandClosed::State) == sizeof(PoreState) + sizeof(IwanClosed::State));
+static_assert(sizeof(SandPooled::State) == sizeof(PoreState) + sizeof(IwanClosedPooled::State));
 static_assert(sizeof(SandDiscrete::State) == sizeof(PoreState) + sizeof(IwanDiscrete::State));
 
 // Per-disc (or per-specimen) excess pore-pressure ratio, F_b0-weighted (theory.md §2.5):

@@ -25,7 +25,12 @@ using namespace ryudo::dem;
 namespace {
 
 struct Tally {
-  long steps = 0, mismatches = 0, reversals = 0, drops = 0, closures = 0, slip_capped = 0;
+  long steps = 0, mismatches = 0, reversals = 0, drops = 0, closures = 0, slip_capped = 0, over_inline = 0;
+  std::uint64_t hash = 1469598103934665603ULL;  // FNV-1a of every step's F^s, T, u and stack depth
+  void add(const void* p, std::size_t n) {
+    const auto* c = static_cast<const unsigned char*>(p);
+    for (std::size_t k = 0; k < n; ++k) hash = (hash ^ c[k]) * 1099511628211ULL;
+  }
   double u_max = 0;
 };
 
@@ -47,11 +52,16 @@ bool same(const contact::PoreState& a, const contact::PoreState& b) {
          eq(a.gamma_ref, b.gamma_ref) && eq(a.active, b.active) && eq(a.Fs, b.Fs) && eq(a.S, b.S) && eq(a.form, b.form) &&
          eq(a.Ev_ref, b.Ev_ref);
 }
-bool same(const contact::IwanClosed::State& a, const contact::IwanClosed::State& b) {
+// the closed form on either storage (inline; pooled: the points past the fourth in an overflow block, {0, 0} without one)
+template <class IS>
+  requires requires(IS s) { s.peek(0); }
+bool same(const IS& a, const IS& b) {
   bool ok = eq(a.gamma, b.gamma) && eq(a.T, b.T) && eq(a.W, b.W) && eq(a.Wd, b.Wd) && eq(a.F_branch, b.F_branch) &&
             eq(a.D_branch, b.D_branch) && eq(a.n, b.n) && eq(a.dir, b.dir) && eq(a.drops, b.drops);
-  for (int i = 0; i < contact::IwanClosed::kTurningPoints; ++i)  // the entries above n too
-    ok = ok && eq(a.stack[i].gamma, b.stack[i].gamma) && eq(a.stack[i].T, b.stack[i].T);
+  for (int i = 0; i < contact::kClosedTurningPoints; ++i) {  // the entries above n too
+    const contact::TurningPoint p = a.peek(i), q = b.peek(i);
+    ok = ok && eq(p.gamma, q.gamma) && eq(p.T, q.T);
+  }
   return ok;
 }
 bool same(const contact::IwanDiscrete::State& a, const contact::IwanDiscrete::State& b) {
@@ -60,12 +70,15 @@ bool same(const contact::IwanDiscrete::State& a, const contact::IwanDiscrete::St
   return ok;
 }
 template <class St>
+  requires requires(St s) { s.pore; }
 bool same(const St& a, const St& b) { return same(a.pore, b.pore) && same(a.iwan, b.iwan); }
 
-template <class LawP>
-void run(const LawP& P, std::uint64_t seed, Tally& t) {
-  using S = contact::EffectiveStressShear<std::conditional_t<std::is_same_v<LawP, IwanClosedLaw::Params>,
-                                                             contact::IwanClosed, contact::IwanDiscrete>>;
+// S: the shear law (the DEM's, IwanClosedLaw::Shear on the pooled stack, or contact::SandClosed on the inline one)
+template <class S>
+void run(const typename S::Params& E, std::uint64_t seed, Tally& t) {
+  struct {
+    const typename S::Params& es;
+  } P{E};
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> U(0.0, 1.0);
   const double sig = P.es.pore.sigma_ini, gr = S::skeleton(P.es).gamma_r;
@@ -98,6 +111,11 @@ void run(const LawP& P, std::uint64_t seed, Tally& t) {
                                              static_cast<unsigned long long>(seed), c, k, r.Fs, Fs);
       }
       const int n1 = stack_n(a);
+      t.add(&r.Fs, sizeof r.Fs);
+      t.add(&a.iwan.T, sizeof a.iwan.T);
+      t.add(&a.pore.u, sizeof a.pore.u);
+      t.add(&n1, sizeof n1);
+      if (n1 > contact::kClosedInlinePoints) ++t.over_inline;
       if (n1 > n0) ++t.reversals;
       if (n1 < n0) ++t.closures;
       t.u_max = std::max(t.u_max, a.pore.u / sig);
@@ -133,7 +151,7 @@ TEST_CASE("iwan in-place commit equals step + commit bit for bit", "[dem][iwan]"
       {"iwan_clay", {{"shear_update", "slip_area"}}, {{"tan_phi_max", 0.15}}},
       {"iwan_dry", {{"shear_update", "slip_area"}}, {{"tan_phi_max", 0.15}}},
   };
-  Tally closed, discrete;
+  Tally closed, inline_stack, discrete;
   std::uint64_t seed = 11;
   for (const auto& v : variants) {
     for (const char* kind : {"closed", "discrete"}) {
@@ -148,17 +166,27 @@ TEST_CASE("iwan in-place commit equals step + commit bit for bit", "[dem][iwan]"
       // name it
       if (!opt.count("shear_update")) opt["shear_update"] = "incremental";
       const LawParams lp = make_law(v.law, values, opt);
-      if (const auto* p = std::get_if<IwanClosedLaw::Params>(&lp)) run(*p, ++seed, closed);
-      if (const auto* p = std::get_if<IwanDiscreteLaw::Params>(&lp)) run(*p, ++seed, discrete);
+      if (const auto* p = std::get_if<IwanClosedLaw::Params>(&lp)) {
+        run<IwanClosedLaw::Shear>(p->es, ++seed, closed);
+        run<contact::SandClosed>(p->es, seed, inline_stack);  // the same histories on the inline stack
+      }
+      if (const auto* p = std::get_if<IwanDiscreteLaw::Params>(&lp)) run<IwanDiscreteLaw::Shear>(p->es, ++seed, discrete);
     }
   }
-  std::printf("in-place commit, closed form: %ld steps, %ld mismatches (reversals %ld, loop closures %ld, dropped pairs %ld, "
-              "max u/sigma_ini %.3f, slip_area steps at the shear cap %ld)\n",
-              closed.steps, closed.mismatches, closed.reversals, closed.closures, closed.drops, closed.u_max,
-              closed.slip_capped);
+  std::printf("in-place commit, closed form (pooled stack, the DEM's): %ld steps, %ld mismatches (reversals %ld, loop "
+              "closures %ld, dropped pairs %ld, steps ending with more than 4 points %ld, max u/sigma_ini %.3f, slip_area "
+              "steps at the shear cap %ld)\n",
+              closed.steps, closed.mismatches, closed.reversals, closed.closures, closed.drops, closed.over_inline,
+              closed.u_max, closed.slip_capped);
+  std::printf("in-place commit, closed form (inline stack): %ld steps, %ld mismatches (dropped pairs %ld)\n",
+              inline_stack.steps, inline_stack.mismatches, inline_stack.drops);
   std::printf("in-place commit, discrete: %ld steps, %ld mismatches (max u/sigma_ini %.3f)\n", discrete.steps,
               discrete.mismatches, discrete.u_max);
   CHECK(closed.mismatches == 0);
+  CHECK(inline_stack.mismatches == 0);
+  CHECK(closed.over_inline > 10000);  // the overflow block is exercised
+  CHECK(inline_stack.steps == closed.steps);
+  CHECK(inline_stack.hash == closed.hash);  // the two storages give the same forces, stresses and pore pressures
   CHECK(discrete.mismatches == 0);
   // the histories exercise what the in-place path handles differently
   CHECK(closed.reversals > 1000);

@@ -163,10 +163,11 @@ TEST_CASE("a truncated, altered or incompatible DEM state is refused and leaves 
   CHECK(tried > 250);
   CHECK(refused == tried);
   CHECK(target.write_state() == before);
-  // another version (1: the states before PoreState::Ev_ref; 3: a later one), another law table
-  for (const char ver : {'\x01', '\x03'}) {
+  // another version (1: the states before PoreState::Ev_ref; 2: the closed form's 32 inline turning points; 4: a later
+  // one), another law table
+  for (const char ver : {'\x01', '\x02', '\x04'}) {
     std::string v = blob;
-    REQUIRE(v[8] == 2);
+    REQUIRE(v[8] == 3);
     v[8] = ver;
     try {
       target.read_state(v, "v");
