@@ -1,0 +1,119 @@
+// The closed form's pooled turning points in the DEM (contact::ClosedStatePooled, Model::Impl::OverflowPool): a shaken
+// effective-stress box whose stacks pass 4 points must step the same after a copy of the model (the copy's states get
+// blocks of their own: stepping the copy leaves the original's state as it was), after its state is written and read
+// back (the points past the fourth travel with the state), and on 2 threads (each thread's own free list) as on 1;
+// every state holding more than 4 points holds a block, and a block is never held by two states.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <string>
+
+#include "dem/laws.hpp"
+#include "dem/model.hpp"
+#include "dem/pack.hpp"
+#include "dem/state_hash.hpp"
+
+using namespace ryudo;
+using namespace ryudo::dem;
+
+namespace {
+
+// the base walls shaken from t0 with a period of 150 steps and a decaying amplitude: loops inside loops, so the stacks
+// grow past 4 points
+std::function<void(Model&)> shake_from(double t0, double dt) {
+  return [t0, dt](Model& mm) {
+    const double s = (mm.time() - t0) / dt;
+    const double vx = 0.1 * std::exp(-s / 1500.0) * std::sin(2 * M_PI * s / 150.0);  // each cycle inside the last
+    mm.set_wall_group_velocity(0, {vx, 0});
+  };
+}
+
+Model shaken_box(double& t0) {
+  Model m;
+  m.set_quiet(true);
+  PackRegion a;
+  a.id = 1; a.material = 0; a.rho_t = 1900; a.r_mean = 0.15; a.porosity = 0.18;
+  a.polygon = {{0, 0}, {6, 0}, {6, 2}, {0, 2}};
+  PackParams pp;
+  pp.seed = 7;
+  pp.kn = 5e7;
+  pp.max_rescales = 2;
+  pack_regions(m, {a}, pp);
+  m.add_wall({{-1, 0}, {7, 0}, 2, 0});
+  m.add_wall({{0, -1}, {0, 5}, 2, 0});
+  m.add_wall({{6, -1}, {6, 5}, 2, 0});
+  const std::map<std::string, double> v = {{"kn_N_per_m", 5e7}, {"friction_deg", 35.0}, {"G_Pa", 2e7},
+                                           {"K_Pa", 1e8},        {"tau_max_Pa", 14e3},  {"sigma_ini_Pa", 20e3},
+                                           {"alpha", 0.5},       {"beta", 1.0}};
+  m.set_default_law(make_law("iwan_sand", v, {{"iwan", "closed"}, {"shear_update", "slip_area"}}));
+  m.set_default_rolling_friction(0.1);
+  m.set_gravity({0, -9.81});
+  m.set_local_damping(0.7);
+  m.step(1200);
+  m.set_local_damping(0.0);
+  m.store_fb0();
+  t0 = m.time();
+  m.set_pre_force_hook(shake_from(t0, m.dt()));
+  m.step(3000);
+  return m;
+}
+
+void check_blocks(const Model& m, const char* where) {
+  const Model::MemoryUse u = m.memory_use();
+  const EffectiveStressSummary es = m.effective_stress_summary();
+  std::printf("%s: %zu effective-stress contacts, %zu with more than 4 turning points (max %d); blocks held %zu of %zu\n",
+              where, es.contacts, es.turning_points_over_4, es.max_turning_points, u.overflow_held, u.overflow_blocks);
+  CHECK(u.overflow_held >= es.turning_points_over_4);  // a stack past 4 points always has its block
+  CHECK(u.overflow_held <= u.overflow_blocks);
+}
+
+}  // namespace
+
+TEST_CASE("pooled turning points: copy, checkpoint and threads step alike", "[dem][iwan][memory]") {
+  double t0 = 0;
+  Model a = shaken_box(t0);
+  a.set_threads(1);
+  const EffectiveStressSummary es0 = a.effective_stress_summary();
+  std::printf("stacks: mean %.2f max %d, more than 4 points in %zu of %zu\n", es0.mean_turning_points, es0.max_turning_points,
+              es0.turning_points_over_4, es0.contacts);
+  REQUIRE(es0.turning_points_over_4 > 20);  // the overflow blocks are in use, or the test shows nothing
+  check_blocks(a, "after 3000 shaking steps");
+
+  Model b = a;  // a copy: its states get blocks of their own
+  const std::string a_before = a.write_state();
+  b.step(600);
+  CHECK(a.write_state() == a_before);  // stepping the copy did not touch the original's turning points
+
+  Model c;
+  c.set_quiet(true);
+  c.read_state(a_before, "a");
+  CHECK(c.write_state() == a_before);
+  c.set_pre_force_hook(shake_from(t0, a.dt()));
+
+  Model d = a;
+  d.set_threads(2);
+  d.set_parallel_min_discs(0);
+
+  a.step(600);
+  c.step(600);
+  d.step(600);
+  const auto h = state_hash(a);
+  CHECK(state_hash(b) == h);
+  CHECK(state_hash(c) == h);
+  CHECK(state_hash(d) == h);
+  CHECK(c.write_state() == a.write_state());
+  // the 2-thread model's state is the 1-thread one's up to the bonds section (whose per-disc gather lists, as the
+  // contacts' later on, only threads build): the discs, walls, laws and contact states with their turning points
+  const std::string sd = d.write_state(), sa = a.write_state();
+  const std::string bonds_tag = std::string("\x05\0\0\0", 4) + "bonds";
+  const std::size_t cut = sa.rfind(bonds_tag);
+  REQUIRE(cut != std::string::npos);
+  CHECK(sd.compare(0, cut, sa, 0, cut) == 0);
+  check_blocks(a, "after 600 more");
+  check_blocks(d, "the same on 2 threads");
+  a.step(600);
+  check_blocks(a, "after 600 more");
+}
