@@ -203,12 +203,14 @@ void plan_time(Plan& p, const io::CaseFile& cs, const RunInputs* carried) {
 void plan_size(Plan& p, const io::CaseFile& cs) {
   p.est_contacts = 2.2 * p.est_discs;
   // peak resident memory of a whole run (pack, settle, shake), as measured with /usr/bin/time -v: the linear laws
-  // ≈ 57 MB + 3.5 KiB a disc (the demo box widened ×1–×64, issue #19); an effective-stress law (its contact state with
-  // the turning-point stack, ≈ 0.7 KB a candidate, and its carried copy) ≈ 48.5 MiB + 15 KiB a disc, from the reduced and
-  // the damaged Yodo-gawa sections (2,593 discs: 86.5 MiB; 10,936 discs: 198–217 MiB over seven runs), rounded up to 16 KiB
+  // ≈ 57 MB + 3.5 KiB a disc (the demo box widened ×1–×64, issue #19); an effective-stress law (its contact state,
+  // 256 B a candidate with 4 turning points inline, and the pooled overflow blocks; DEM state version 3) ≈ 48.5 MiB +
+  // 10 KiB a disc: the reduced Yodo-gawa section measured (2,593 discs: 70.7 MiB, 87.2 MiB with the 696-B states), the
+  // damaged one estimated (10,936 discs: 198–217 MiB with the 696-B states, less the reduced run's 6.5 KiB a disc:
+  // ≈ 148 MiB), rounded up (docs/dem.md "Session 17")
   bool effective_stress = false;
   for (const auto& mt : p.materials) effective_stress = effective_stress || mt.law.rfind("iwan_", 0) == 0;
-  p.est_memory_bytes = effective_stress ? 48.5 * 1048576.0 + p.est_discs * 16384.0 : 57e6 + p.est_discs * 3584.0;
+  p.est_memory_bytes = effective_stress ? 48.5 * 1048576.0 + p.est_discs * 10240.0 : 57e6 + p.est_discs * 3584.0;
   const double phys = static_cast<double>(physical_memory_bytes());
   if (phys > 0 && p.est_memory_bytes > 0.8 * phys)
     throw InputError(cs.path().string(), "", fmt::format("the case needs about {:.1f} GiB, more than 80 % of this machine's {:.1f} GiB",
