@@ -81,8 +81,8 @@ template <class Law, bool Commit, bool Per = false, bool Scatter = false>
   return ov;
 }
 
-// The effective-stress states are large records (696 bytes for the closed-form Iwan, whose
-// turning-point stack comes last) read in pair order once a step; the first read of each (the
+// The effective-stress states are large records (256 bytes for the closed-form Iwan, whose
+// 4 inline turning points come last; 696 bytes before DEM state version 3) read in pair order once a step; the first read of each (the
 // touching test's history deletion, or the fast-path check and the Iwan update) waited for memory.
 // Pass A of a block requests the leading lines of the next block's states (the static-stage
 // spring and mode, the pore state, the Iwan scalars: up to 4 lines), which a block's work (~20,000

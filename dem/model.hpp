@@ -333,7 +333,9 @@ class Model {
   std::vector<ContactRecord> contacts() const;
   // The heap bytes the model's arrays hold (each vector's capacity times its record size), by part: what a run's
   // memory per disc is made of (#19 item 3; docs/dem.md "Session 16"). states / carried: the contact-law states of the
-  // candidate lists (pairs and walls) and the copies carried across a rebuild (with their keys, F_b0 and M_r).
+  // candidate lists (pairs and walls) and the copies carried across a rebuild (with their keys, F_b0 and M_r; filled only
+  // during a rebuild since DEM state version 3, so between rebuilds this is their capacity). overflow: the closed form's
+  // pooled turning-point blocks (docs/dem.md "Session 17").
   struct MemoryUse {
     std::size_t discs = 0;      // the disc arrays (slot order) and their packed copies
     std::size_t lists = 0;      // the candidate lists without their states: ids, coefficients, forces, rolling, shifts
