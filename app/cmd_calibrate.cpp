@@ -15,6 +15,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <regex>
+#include <sstream>
 
 #include "app/calibrate_seeds.hpp"
 #include "app/commands.hpp"
@@ -58,6 +60,8 @@ struct Opts {
   // the contacts of the ground file's entry for the material and radius)
   std::string case_stage = "all";
   int alpha_seeds = 40;         // --case: seeds 1…N of the cyclic tests at R_L20 (the same for every α; the pass rule needs ≥ 40)
+  double alpha_slope = 0;       // --case: the α stage's first-step exponent, N_L ∝ α^−p (0: AlphaLognormalRule's default)
+  std::string from_log;         // --from-log: an α stage's output to estimate again (runs nothing)
   double N_se_max = 2.0;        // --case: the largest standard error of the seed-mean N_L that passes (cycles)
   int jobs = 1;                 // --case: the α stage's seeds at once, each in a child process (app/calibrate_seeds.hpp)
   std::string seed_cache;       // --case: the α stage's per-seed result cache (default <out>/calibrate/seed_cache)
@@ -483,7 +487,112 @@ void print_lognormal_step(const AlphaLognormalStep& s, int k, int cap) {
              s.pass ? "PASS" : "FAIL: " + s.why);
   fmt::print("     N_L per seed {}–{}: [{} ]\n", s.seeds.seeds.empty() ? 0 : s.seeds.seeds.front(),
              s.seeds.seeds.empty() ? 0 : s.seeds.seeds.back(), per);
+  const auto& w = s.weibull;
+  if (w.ok)
+    fmt::print("     Weibull (censored, information): mean λΓ(1 + 1/k) {:.4g} (se {:.3g}), k {:.4f}, λ {:.4g}, Weibull-plot ppcc {:.4f}; "
+               "minus the log-normal estimate {:+.3g}\n", w.mean, w.se, w.k, w.lambda, w.ppcc, f.ok ? w.mean - f.mean : NAN);
+  else
+    fmt::print("     Weibull (censored, information): no fit ({})\n", w.message);
   std::fflush(stdout);
+}
+
+// The Weibull sensitivity's α (session 17's decision 2): were the pass on the Weibull mean m_W in place of the log-normal
+// estimate m̂, N_L ∝ α^−p moves α by (m_W/m̂)^(1/p); p from the fitted step nearest `at` in ln α (the stage's own exponent),
+// else `slope` (the first-step exponent, --alpha-slope).
+struct WeibullShift {
+  double p = 0, alpha = 0;
+  std::string from;
+};
+WeibullShift weibull_alpha_shift(const std::vector<AlphaLognormalStep>& steps, const AlphaLognormalStep& at, double slope) {
+  WeibullShift r;
+  r.p = slope;
+  r.from = "assumed: one α (--alpha-slope)";
+  const AlphaLognormalStep* nb = nullptr;
+  for (const auto& st : steps)
+    if (st.fit.ok && st.alpha != at.alpha && st.fit.mean != at.fit.mean &&
+        (!nb || std::fabs(std::log(st.alpha / at.alpha)) < std::fabs(std::log(nb->alpha / at.alpha))))
+      nb = &st;
+  if (nb) {
+    r.p = std::log(nb->fit.mean / at.fit.mean) / std::log(at.alpha / nb->alpha);
+    r.from = fmt::format("from α {:.5g} and {:.5g}", nb->alpha, at.alpha);
+  }
+  r.alpha = at.alpha * std::pow(at.weibull.mean / at.fit.mean, 1 / r.p);
+  return r;
+}
+// The line that says a step is model-sensitive: the two means more than --N-tol apart.
+void print_model_sensitive(const AlphaLognormalStep& at, const WeibullShift& sh) {
+  const double d = at.weibull.mean - at.fit.mean;
+  if (std::fabs(d) > o.N_tol)
+    fmt::print("calibrate: at α {:.5g} the Weibull mean differs from the log-normal estimate by {:+.3g} cycles, more than the tolerance "
+               "{:g}: the α is model-sensitive (on the Weibull mean it would be {:.5g}, {:+.2f} %)\n", at.alpha, d, o.N_tol, sh.alpha,
+               100 * (sh.alpha / at.alpha - 1));
+}
+
+// calibrate --from-log LOG: an α stage's output read back (each "N_L per seed" line, the α of the row above it, the cycle cap
+// of its header) and every α estimated again, on the log-normal (the stage's pass) and the censored Weibull (information);
+// runs nothing. The sensitivity of session 17's decision 2 on the seeds of a stage that an earlier build ran (a seed cache is
+// readable by the build that wrote it only). The step nearest the target gets the Weibull rows and the α they would move to.
+int run_from_log() {
+  std::ifstream in(o.from_log);
+  if (!in) throw ryudo::InputError(o.from_log, "--from-log", "cannot be read", "the output of calibrate --case --stage alpha");
+  const std::regex cap_re(R"(cycle cap (\d+))"), row_re(R"(^\s*\d+\s+([0-9.]+(?:[eE][-+]?\d+)?)\s+\S)"),
+      seeds_re(R"(N_L per seed (\d+)\S+?(\d+): \[(.*)\])");
+  double cap = 0, alpha = 0;
+  std::vector<AlphaLognormalStep> steps;
+  AlphaLognormalRule rule;
+  rule.N_target = o.N20;
+  rule.tol = o.N_tol;
+  rule.se_max = o.N_se_max;
+  if (o.alpha_slope > 0) rule.slope = o.alpha_slope;
+  std::string line;
+  std::smatch m;
+  while (std::getline(in, line)) {
+    if (cap == 0 && std::regex_search(line, m, cap_re)) cap = std::stod(m[1]);
+    if (std::regex_search(line, m, row_re) && line.find("N_L per seed") == std::string::npos) alpha = std::stod(m[1]);
+    if (!std::regex_search(line, m, seeds_re)) continue;
+    if (cap == 0) throw ryudo::InputError(o.from_log, "--from-log", "no \"cycle cap N\" before the seeds", "an α stage's output");
+    if (alpha == 0) throw ryudo::InputError(o.from_log, "--from-log", "seeds without an α row above them", "an α stage's output");
+    AlphaLognormalStep st;
+    st.alpha = alpha;
+    std::istringstream ts(m[3].str());
+    std::string tok;
+    std::vector<double> N;
+    std::vector<bool> liq;
+    for (std::uint64_t seed = std::stoull(m[1]); ts >> tok; ++seed) {
+      ryudo::coupling::CyclicResult r;
+      r.liquefied = tok[0] != '>';
+      r.N_L = r.liquefied ? std::stod(tok) : cap;
+      st.seeds.seeds.push_back(seed);
+      st.seeds.runs.push_back(r);
+      N.push_back(r.N_L);
+      liq.push_back(r.liquefied);
+    }
+    st.fit = fit_lognormal_censored(N, liq, cap);
+    st.fig = seed_figures(N, liq, cap);
+    st.weibull = fit_weibull_censored(N, liq, cap);
+    st.why = alpha_step_misses(st, rule);
+    st.pass = st.why.empty();
+    steps.push_back(st);
+  }
+  if (steps.empty()) throw ryudo::InputError(o.from_log, "--from-log", "no \"N_L per seed\" line", "the output of an α stage");
+  fmt::print("calibrate --from-log {}: {} α(s), cycle cap {:g}; the pass rule {:g} ± {:g}, se ≤ {:g}, at most {:g} % censored, ≥ {} seeds\n",
+             o.from_log, steps.size(), cap, rule.N_target, rule.tol, rule.se_max, 100 * rule.censored_share, rule.min_seeds);
+  fmt::print("{:>4} {:>10} {:>9} {:>7} {:>7} {:>6} {:>8} {:>9} {:>9} {:>7} {:>7} {:>6}  {}\n", "run", "α", "N_L est", "se", "σ̂ ln",
+             "cens", "μ̂ ln", "liq mean", "lower bd", "median", "sd ln", "ppcc", "status");
+  const AlphaLognormalStep* at = nullptr;
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    print_lognormal_step(steps[k], static_cast<int>(k + 1), static_cast<int>(cap));
+    if (steps[k].fit.ok && (!at || std::fabs(steps[k].fit.mean - rule.N_target) < std::fabs(at->fit.mean - rule.N_target))) at = &steps[k];
+  }
+  if (at && at->weibull.ok) {
+    const WeibullShift sh = weibull_alpha_shift(steps, *at, rule.slope);
+    fmt::print("nearest the target: α {:.5g}, log-normal {:.4g} (se {:.3g}), Weibull {:.4g} (se {:.3g}), difference {:+.3g}; on the Weibull "
+               "mean α would be {:.5g} ({:+.2f} %, p {:.3g}, {})\n",
+               at->alpha, at->fit.mean, at->fit.se, at->weibull.mean, at->weibull.se, at->weibull.mean - at->fit.mean, sh.alpha,
+               100 * (sh.alpha / at->alpha - 1), sh.p, sh.from);
+    print_model_sensitive(*at, sh);
+  }
+  return 0;
 }
 
 // The α stage of --case (#20 item 3): the layer's sand law on the contacts the entry `e` sets (κ, K_n, μ_r, tan φ_max; the layer's
@@ -524,6 +633,7 @@ bool case_alpha_stage(const ryudo::io::ElementMaterial& em, const ryudo::io::Lay
   rule.N_target = o.N20;
   rule.tol = o.N_tol;
   rule.se_max = o.N_se_max;
+  if (o.alpha_slope > 0) rule.slope = o.alpha_slope;
   fmt::print("calibrate --case {}: α stage for {} (law iwan_sand, β {}, γ_tv {}), the cut element {} m × 6 m at σ'v = {:.6g} Pa, "
              "cycle cap {}, {} consolidation of the cut, shear_update {}\n",
              o.case_file, o.name, exact_number(beta), c.spec.material.gamma_tv ? exact_number(*c.spec.material.gamma_tv) : "default",
@@ -566,6 +676,20 @@ bool case_alpha_stage(const ryudo::io::ElementMaterial& em, const ryudo::io::Lay
     row("  median", fmt::format("{:g}", g.median), "-", "-", "-", "INFO");
     row("  sd of ln N (liquefied seeds)", fmt::format("{:.4f}", g.sd_ln), "-", "-", "-", "INFO");
     row("  probability-plot correlation (model check)", fmt::format("{:.4f}", g.ppcc), "-", "-", "-", "INFO");
+    // the sensitivity to the model (session 17's decision 2): the same seeds under a censored Weibull
+    const auto& w = at->weibull;
+    if (w.ok && f.ok) {
+      row("  Weibull mean λΓ(1 + 1/k) (censored MLE)", fmt::format("{:.4g}", w.mean), "-", fmt::format("{:+.3g}", w.mean - f.mean),
+          fmt::format("{:g}", o.N_tol), "INFO");
+      row("    its se (delta method); k, λ", fmt::format("{:.3g}; {:.4f}, {:.4g}", w.se, w.k, w.lambda), "-", "-", "-", "INFO");
+      row("    Weibull-plot correlation", fmt::format("{:.4f}", w.ppcc), "-", "-", "-", "INFO");
+      const WeibullShift sh = weibull_alpha_shift(ar.steps, *at, rule.slope);
+      row(fmt::format("    α on the Weibull mean (p {:.3g}, {})", sh.p, sh.from), fmt::format("{:.5g}", sh.alpha), "-",
+          fmt::format("{:+.2f} %", 100 * (sh.alpha / at->alpha - 1)), "-", "INFO");
+      print_model_sensitive(*at, sh);
+    } else {
+      row("  Weibull mean (censored MLE)", "no fit", "-", "-", "-", "INFO");
+    }
   }
   if (!ar.message.empty()) fmt::print("calibrate --case: {}\n", ar.message);
   fmt::print("α stage: CPU {:.1f} s ({:.1f} s this process, {:.1f} s its {} seed process(es), -j {}; {} seed run(s) from the cache, "
@@ -598,6 +722,12 @@ bool case_alpha_stage(const ryudo::io::ElementMaterial& em, const ryudo::io::Lay
   e.N_L_median = at->fig.median;
   e.N_L_sd_ln = at->fig.sd_ln;
   e.N_L_ppcc = at->fig.ppcc;
+  e.N_L_weibull_mean.reset();
+  e.N_L_weibull_ppcc.reset();
+  if (at->weibull.ok) {
+    e.N_L_weibull_mean = at->weibull.mean;
+    e.N_L_weibull_ppcc = at->weibull.ppcc;
+  }
   std::vector<long long> ns;
   for (int k = 1; k <= o.alpha_seeds; ++k) ns.push_back(k);
   e.N_L_seeds = ns == e.seeds ? std::vector<long long>{} : ns;
@@ -934,6 +1064,10 @@ ryudo::app::CommandRegistrar reg("calibrate", [](CLI::App& root) {
       ->check(CLI::IsMember({"all", "g", "alpha", "startup"}));
   sub->add_option("--alpha-seeds", o.alpha_seeds, "--case: packing seeds 1…N of the cyclic tests at R_L20 (default 40, the fewest that pass)")
       ->check(CLI::Range(1, 200));
+  sub->add_option("--alpha-slope", o.alpha_slope,
+                  "--case α stage: the exponent p of N_L ∝ α^−p for the first step, and for the Weibull sensitivity's α shift while "
+                  "the stage has one α (default 4.4)")
+      ->check(CLI::Range(1.0, 10.0));
   sub->add_option("-j,--jobs", o.jobs, "--case: the α stage's seeds at once, each in its own process (default 1)")->check(CLI::PositiveNumber);
   sub->add_option("--seed-cache", o.seed_cache,
                   "--case: the α stage's per-seed result cache (default <out>/calibrate/seed_cache; keyed by the build, the layer, "
@@ -952,7 +1086,11 @@ ryudo::app::CommandRegistrar reg("calibrate", [](CLI::App& root) {
   sub->add_option("--startup-csr", o.startup_csr, "--case --stage startup: the CSR of the first quarter cycle (default 0.02)");
   sub->add_option("--N-se-max", o.N_se_max, "--case: largest standard error of the seed-mean N_L that passes (default 2 cycles)")
       ->check(CLI::PositiveNumber);
+  sub->add_option("--from-log", o.from_log,
+                  "read an α stage's output (calibrate --case --stage alpha) back and estimate every α in it again, on the log-normal "
+                  "and the censored Weibull models (the cycle cap from its header); runs nothing");
   return []() -> int {
+    if (!o.from_log.empty()) return run_from_log();
     if (!o.case_file.empty()) return run_case();
     Material m;
     std::string name = o.name;

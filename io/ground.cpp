@@ -156,7 +156,8 @@ GroundCalibration read_entry(const SpecTable& e) {
   if (c.target_N_L && !(*c.target_N_L > 0)) bad(tg, "N_L", "found " + num_text(*c.target_N_L), "a number of cycles > 0");
   const SpecTable ac = need_table(e, "achieved", "a [calibration.achieved] table (the seed means and standard errors reached)");
   ac.allow({"G_Pa", "G_se_Pa", "tau_max_Pa", "tau_max_se_Pa", "N_L", "N_L_se", "N_L_censored", "N_L_seeds", "N_L_estimate", "N_L_cap",
-            "N_L_sigma_ln", "N_L_liquefied_mean", "N_L_lower_bound", "N_L_median", "N_L_sd_ln", "N_L_ppcc"});
+            "N_L_sigma_ln", "N_L_liquefied_mean", "N_L_lower_bound", "N_L_median", "N_L_sd_ln", "N_L_ppcc", "N_L_weibull_mean",
+            "N_L_weibull_ppcc"});
   c.G_mean = need_pos(ac, "G_Pa", "the seed-mean small-strain G reached, in Pa");
   c.G_se = need_nonneg(ac, "G_se_Pa", "its standard error over the seeds, in Pa");
   c.tau_mean = need_pos(ac, "tau_max_Pa", "the seed-mean peak τ reached, in Pa");
@@ -193,13 +194,20 @@ GroundCalibration read_entry(const SpecTable& e) {
       c.N_L_sd_ln = opt_nonneg(ac, "N_L_sd_ln", "");
       c.N_L_ppcc = ac.num("N_L_ppcc");
       if (c.N_L_ppcc && !(*c.N_L_ppcc >= -1 && *c.N_L_ppcc <= 1)) bad(ac, "N_L_ppcc", "found " + num_text(*c.N_L_ppcc), "a correlation in [−1, 1]");
+      c.N_L_weibull_mean = ac.num("N_L_weibull_mean");
+      if (c.N_L_weibull_mean && !(*c.N_L_weibull_mean > 0))
+        bad(ac, "N_L_weibull_mean", "found " + num_text(*c.N_L_weibull_mean), "the Weibull mean N_L > 0 (cycles)");
+      c.N_L_weibull_ppcc = ac.num("N_L_weibull_ppcc");
+      if (c.N_L_weibull_ppcc && !(*c.N_L_weibull_ppcc >= -1 && *c.N_L_weibull_ppcc <= 1))
+        bad(ac, "N_L_weibull_ppcc", "found " + num_text(*c.N_L_weibull_ppcc), "a correlation in [−1, 1]");
     } else {
-      for (const char* k : {"N_L_cap", "N_L_sigma_ln", "N_L_liquefied_mean", "N_L_lower_bound", "N_L_median", "N_L_sd_ln", "N_L_ppcc"})
+      for (const char* k : {"N_L_cap", "N_L_sigma_ln", "N_L_liquefied_mean", "N_L_lower_bound", "N_L_median", "N_L_sd_ln", "N_L_ppcc",
+                            "N_L_weibull_mean", "N_L_weibull_ppcc"})
         if (ac.has(k)) bad(ac, k, "given without N_L_estimate", "N_L_estimate = \"lognormal_mle\" beside it (the figures of the log-normal fit)");
     }
   } else {
     for (const char* k : {"N_L", "N_L_se", "N_L_censored", "N_L_seeds", "N_L_estimate", "N_L_cap", "N_L_sigma_ln", "N_L_liquefied_mean",
-                          "N_L_lower_bound", "N_L_median", "N_L_sd_ln", "N_L_ppcc"})
+                          "N_L_lower_bound", "N_L_median", "N_L_sd_ln", "N_L_ppcc", "N_L_weibull_mean", "N_L_weibull_ppcc"})
       if (ac.has(k)) bad(ac, k, "given without a liquefaction target", "target.R_L20 and target.N_L beside it, or no N_L here");
   }
 
@@ -354,7 +362,8 @@ std::string ground_toml(const GroundFile& g) {
     if (e.N_L_estimate) t += "N_L_estimate = " + toml_string(*e.N_L_estimate) + "\n";
     for (const auto& [k, v] : {std::pair{"N_L_cap", e.N_L_cap}, std::pair{"N_L_sigma_ln", e.N_L_sigma_ln},
                                std::pair{"N_L_liquefied_mean", e.N_L_liquefied_mean}, std::pair{"N_L_lower_bound", e.N_L_lower_bound},
-                               std::pair{"N_L_median", e.N_L_median}, std::pair{"N_L_sd_ln", e.N_L_sd_ln}, std::pair{"N_L_ppcc", e.N_L_ppcc}})
+                               std::pair{"N_L_median", e.N_L_median}, std::pair{"N_L_sd_ln", e.N_L_sd_ln}, std::pair{"N_L_ppcc", e.N_L_ppcc},
+                               std::pair{"N_L_weibull_mean", e.N_L_weibull_mean}, std::pair{"N_L_weibull_ppcc", e.N_L_weibull_ppcc}})
       if (v) t += std::string(k) + " = " + toml_number(*v) + "\n";
     if (!e.conditions.empty()) {
       t += "\n[calibration.conditions]\n";

@@ -51,6 +51,10 @@ struct GroundCalibration {
   std::optional<double> N_L_median;          // the median, censored seeds at the cap
   std::optional<double> N_L_sd_ln;           // the sample sd of ln N of the liquefied seeds
   std::optional<double> N_L_ppcc;            // the probability-plot correlation of the liquefied seeds' ln N (the model check)
+  // the same seeds under a censored Weibull (information, docs/effective-stress.md §10.21): its mean λΓ(1 + 1/k) by maximum
+  // likelihood, and the Weibull plot's correlation
+  std::optional<double> N_L_weibull_mean;
+  std::optional<double> N_L_weibull_ppcc;
   // material keys the calibration holds for besides its law and radius (absent: not checked)
   struct Condition {
     std::string key;            // materials.*.<key>

@@ -156,6 +156,15 @@ TEST_CASE("a ground file is read key by key: typed entries, and every bad key re
     expect_refused("ppcc 2", liq + est + "N_L_ppcc = 2.0\n", {"calibration[0].achieved.N_L_ppcc", "[−1, 1]"});
     expect_refused("cap without the estimator", liq + "N_L_cap = 150\n", {"calibration[0].achieved.N_L_cap", "without N_L_estimate"});
     expect_refused("estimator without censored", repl(liq, "N_L_censored = 0\n", "") + est, {"calibration[0].achieved.N_L_censored", "missing"});
+    // the Weibull sensitivity's figures (session 17): with the estimator only, a mean > 0 and a correlation
+    const io::GroundFile gw = io::parse_ground(liq + est + "N_L_weibull_mean = 21.5\nN_L_weibull_ppcc = 0.95\n", "g.toml");
+    CHECK(*gw.entries[0].N_L_weibull_mean == 21.5);
+    CHECK(*gw.entries[0].N_L_weibull_ppcc == 0.95);
+    CHECK(!gl.entries[0].N_L_weibull_mean);
+    expect_refused("weibull mean 0", liq + est + "N_L_weibull_mean = 0.0\n", {"calibration[0].achieved.N_L_weibull_mean", "> 0"});
+    expect_refused("weibull ppcc 1.5", liq + est + "N_L_weibull_ppcc = 1.5\n", {"calibration[0].achieved.N_L_weibull_ppcc", "[−1, 1]"});
+    expect_refused("weibull without the estimator", liq + "N_L_weibull_mean = 21.5\n",
+                   {"calibration[0].achieved.N_L_weibull_mean", "without N_L_estimate"});
   }
   expect_refused("empty set", replace("kn_N_per_m = 6.0e7\nfriction_deg = 25.0\n", ""), {"calibration[0].set", "empty"});
   expect_refused("date", replace("2026-12-23T21:30:00Z", "23/12/2026"), {"calibration[0].date", "YYYY-MM-DD"});
@@ -442,6 +451,8 @@ TEST_CASE("ground_toml writes what parse_ground reads back, value for value; put
   e.N_L_median = 22.5;
   e.N_L_sd_ln = 0.691;
   e.N_L_ppcc = 0.987654321;
+  e.N_L_weibull_mean = 20.123456789012345;
+  e.N_L_weibull_ppcc = 0.9531;
   io::GroundCalibration::Condition c1;
   c1.key = "porosity";
   c1.nums = {0.16};
@@ -464,7 +475,7 @@ TEST_CASE("ground_toml writes what parse_ground reads back, value for value; put
   clay.N_L_censored.reset();
   clay.N_L_estimate.reset();
   for (auto* v : {&clay.N_L_cap, &clay.N_L_sigma_ln, &clay.N_L_liquefied_mean, &clay.N_L_lower_bound, &clay.N_L_median, &clay.N_L_sd_ln,
-                  &clay.N_L_ppcc})
+                  &clay.N_L_ppcc, &clay.N_L_weibull_mean, &clay.N_L_weibull_ppcc})
     v->reset();
   clay.conditions.clear();
   io::put_calibration(g, clay);
@@ -508,6 +519,8 @@ TEST_CASE("ground_toml writes what parse_ground reads back, value for value; put
     CHECK(b.N_L_median == a.N_L_median);
     CHECK(b.N_L_sd_ln == a.N_L_sd_ln);
     CHECK(b.N_L_ppcc == a.N_L_ppcc);
+    CHECK(b.N_L_weibull_mean == a.N_L_weibull_mean);
+    CHECK(b.N_L_weibull_ppcc == a.N_L_weibull_ppcc);
     REQUIRE(b.conditions.size() == a.conditions.size());
     for (size_t i = 0; i < a.conditions.size(); ++i) {
       CHECK(b.conditions[i].key == a.conditions[i].key);

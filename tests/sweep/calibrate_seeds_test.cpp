@@ -78,6 +78,24 @@ TEST_CASE("calibrate --case's α-stage seeds: cached per seed, reused by a rerun
   const std::string res1 = results(r1.output);
   REQUIRE(res1.find("N_L per seed 1–2: [") != std::string::npos);
 
+  // the stage's output read back (calibrate --from-log): the same run line, seeds and Weibull line, nothing run
+  {
+    const auto step_lines = [](const std::string& out) {
+      std::string r;
+      std::istringstream in(out);
+      for (std::string l; std::getline(in, l);)
+        if (l.find("   1 ") == 0 || l.find("N_L per seed") != std::string::npos || l.find("Weibull (censored, information)") != std::string::npos)
+          r += l + "\n";
+      return r;
+    };
+    std::ofstream(dir / "a" / "stage.log") << r1.output;
+    const auto rl = test::run_ryudo("calibrate --from-log " + (dir / "a" / "stage.log").string());
+    INFO(rl.output);
+    CHECK(rl.rc == 0);
+    REQUIRE(step_lines(r1.output).find("Weibull (censored, information)") != std::string::npos);
+    CHECK(step_lines(rl.output) == step_lines(r1.output));
+  }
+
   // the same command again: every seed from the cache, the same α stage
   write_ground(dir / "a" / "ground.toml", kCase);
   const auto r2 = test::run_ryudo(alpha_cmd(kCase, dir / "a", 2, 1));

@@ -273,6 +273,7 @@ AlphaLognormalResult calibrate_alpha_lognormal(const coupling::SimpleShearCase& 
     for (const auto& x : st.seeds.runs) N.push_back(x.N_L), liq.push_back(x.liquefied);
     st.fit = fit_lognormal_censored(N, liq, cap);
     st.fig = seed_figures(N, liq, cap);
+    st.weibull = fit_weibull_censored(N, liq, cap);
     st.why = alpha_step_misses(st, rule);
     st.pass = st.why.empty();
     r.steps.push_back(st);

@@ -12,6 +12,7 @@
 
 #include "coupling/simple_shear.hpp"
 #include "io/ground.hpp"
+#include "verification/element/censored_weibull.hpp"
 
 namespace ryudo::verification::element {
 
@@ -69,6 +70,7 @@ struct AlphaLognormalStep {
   coupling::CyclicSeedsResult seeds;  // per seed (runs) and the arithmetic statistics (stats: censored at the cap)
   LognormalFit fit;
   SeedFigures fig;
+  WeibullFit weibull;  // the same seeds under a censored Weibull (information: the sensitivity to the model, §10.21)
   bool pass = false;
   std::string why;  // what misses, when !pass ("" when it passes)
 };
