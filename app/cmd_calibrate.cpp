@@ -591,6 +591,13 @@ int run_from_log() {
                at->alpha, at->fit.mean, at->fit.se, at->weibull.mean, at->weibull.se, at->weibull.mean - at->fit.mean, sh.alpha,
                100 * (sh.alpha / at->alpha - 1), sh.p, sh.from);
     print_model_sensitive(*at, sh);
+    // each model's PPCC against its own reference: 4000 samples of the same n and cap at the fitted parameters
+    const int n = at->fit.n;
+    const auto q = [](const std::vector<double>& v, double p) { return v.empty() ? NAN : v[static_cast<std::size_t>(p * (v.size() - 1))]; };
+    const std::vector<double> rl = lognormal_ppcc_reference(at->fit, n, 4000, 20261225), rw = weibull_ppcc_reference(at->weibull, n, 4000, 20261225);
+    fmt::print("model check at α {:.5g} (4000 samples of {} seeds censored at {:g} from each fit): log-normal PPCC {:.4f} against its 1 % "
+               "point {:.4f} (median {:.4f}); Weibull-plot PPCC {:.4f} against its 1 % point {:.4f} (median {:.4f})\n",
+               at->alpha, n, cap, at->fig.ppcc, q(rl, 0.01), q(rl, 0.5), at->weibull.ppcc, q(rw, 0.01), q(rw, 0.5));
   }
   return 0;
 }

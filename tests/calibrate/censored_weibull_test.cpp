@@ -229,6 +229,45 @@ TEST_CASE("censored Weibull: the Weibull plot is straight on Weibull quantiles",
   CHECK(g.ppcc < 0.99);
 }
 
+TEST_CASE("censored Weibull and log-normal: the PPCC references reject their own model's samples at about 1 %", "[censored_weibull]") {
+  // the references at a fitted (k, λ) and (μ, σ), n 120, cap 40: fresh samples of each model against its own 1 % point
+  WeibullFit w;
+  w.k = 1.2, w.lambda = 20, w.cap = 40;
+  LognormalFit l;
+  l.mu = std::log(15.0), l.sigma = 0.8, l.cap = 40;
+  const int n = 120;
+  const std::vector<double> rw = weibull_ppcc_reference(w, n, 4000, 11), rl = lognormal_ppcc_reference(l, n, 4000, 12);
+  REQUIRE(rw.size() == 4000);
+  REQUIRE(rl.size() == 4000);
+  CHECK(std::is_sorted(rw.begin(), rw.end()));
+  const double w1 = rw[39], l1 = rl[39];
+  std::unique_ptr<gsl_rng, decltype(&gsl_rng_free)> rng(gsl_rng_alloc(gsl_rng_mt19937), &gsl_rng_free);
+  gsl_rng_set(rng.get(), 13);
+  int rej_w = 0, rej_l = 0, rej_lw = 0, m = 1000;
+  std::vector<double> N(n);
+  std::vector<bool> liq(n);
+  for (int r = 0; r < m; ++r) {
+    for (int i = 0; i < n; ++i) {
+      const double v = gsl_ran_weibull(rng.get(), w.lambda, w.k);
+      liq[i] = v < w.cap, N[i] = liq[i] ? v : w.cap;
+    }
+    rej_w += fit_weibull_censored(N, liq, w.cap).ppcc < w1;
+    for (int i = 0; i < n; ++i) {
+      const double v = std::exp(l.mu + l.sigma * gsl_ran_ugaussian(rng.get()));
+      liq[i] = v < l.cap, N[i] = liq[i] ? v : l.cap;
+    }
+    rej_l += seed_figures(N, liq, l.cap).ppcc < l1;
+    rej_lw += fit_weibull_censored(N, liq, l.cap).ppcc < w1;  // log-normal seeds on the Weibull plot (printed)
+  }
+  std::printf("PPCC references at n %d: Weibull 1 %% point %.4f (median %.4f), log-normal %.4f (%.4f); rejected of %d: Weibull samples "
+              "%d, log-normal samples %d, log-normal samples on the Weibull plot %d\n", n, w1, rw[2000], l1, rl[2000], m, rej_w, rej_l, rej_lw);
+  // 1 % of 1000: 10 expected, sd ≈ 3.2
+  CHECK(rej_w <= 25);
+  CHECK(rej_l <= 25);
+  // (the log-normal samples on the Weibull plot: printed only; at n 120 with the top 11 % censored the plot tells them apart
+  // seldom, 19 of 1000 at seed 13)
+}
+
 TEST_CASE("censored Weibull: No.2's 120 seeds beside the log-normal estimate (printed)", "[censored_weibull]") {
   // No2_sand's α 0.232 on seeds 1–120 (docs/effective-stress.md §10.19, the α stage's "N_L per seed" in its log; 0 here: seeds
   // 30 and 104, censored at 150): the sensitivity of §10.21, printed; the checks only that both fits exist and the censored count

@@ -230,6 +230,25 @@ double bootstrap_mean_sd(const LognormalFit& f, int n, int replicates, unsigned 
   return means.size() >= 2 ? gsl_stats_sd(means.data(), 1, means.size()) : NAN;
 }
 
+std::vector<double> lognormal_ppcc_reference(const LognormalFit& f, int n, int replicates, unsigned long seed) {
+  std::unique_ptr<gsl_rng, decltype(&gsl_rng_free)> rng(gsl_rng_alloc(gsl_rng_mt19937), &gsl_rng_free);
+  gsl_rng_set(rng.get(), seed);
+  std::vector<double> r, N(static_cast<std::size_t>(n));
+  std::vector<bool> liq(static_cast<std::size_t>(n));
+  for (int k = 0; k < replicates; ++k) {
+    int nl = 0;
+    for (int i = 0; i < n; ++i) {
+      const double v = std::exp(f.mu + f.sigma * gsl_ran_ugaussian(rng.get()));
+      liq[i] = v < f.cap;
+      N[i] = liq[i] ? v : f.cap;
+      nl += liq[i];
+    }
+    if (nl >= 3) r.push_back(seed_figures(N, liq, f.cap).ppcc);
+  }
+  std::sort(r.begin(), r.end());
+  return r;
+}
+
 AlphaStepChecks alpha_step_checks(const LognormalFit& f, const AlphaLognormalRule& rule) {
   AlphaStepChecks c;
   c.fit = f.ok;

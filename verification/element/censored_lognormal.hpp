@@ -51,6 +51,10 @@ SeedFigures seed_figures(const std::vector<double>& N, const std::vector<bool>& 
 // ln N ~ Normal(f.mu, f.sigma²), censored at f.cap, each refitted (replicates whose fit fails are skipped and counted in
 // *failed). gsl_rng_mt19937 seeded with `seed`. The check of the delta-method se.
 // `means`, when given, gets the replicates' estimated means.
+// The model check's reference (as tools/ppcc_lognormal.py): seed_figures' PPCC over `replicates` samples of n seeds drawn
+// from ln N ~ Normal(f.mu, f.sigma²) (gsl_rng_mt19937 seeded with `seed`), censored at f.cap; sorted ascending.
+std::vector<double> lognormal_ppcc_reference(const LognormalFit& f, int n, int replicates, unsigned long seed);
+
 double bootstrap_mean_sd(const LognormalFit& f, int n, int replicates, unsigned long seed, int* failed = nullptr,
                          std::vector<double>* means = nullptr);
 

@@ -5,6 +5,8 @@
 #include <gsl/gsl_blas.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_multimin.h>
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
 #include <gsl/gsl_sf_gamma.h>
 #include <gsl/gsl_sf_psi.h>
 #include <gsl/gsl_statistics_double.h>
@@ -182,6 +184,25 @@ WeibullFit fit_weibull_censored(const std::vector<double>& N, const std::vector<
   const double v = r.var_u + 2 * psi * r.cov_u_b + psi * psi * r.var_b;
   r.se = r.mean * std::sqrt(std::max(v, 0.0));
   r.ok = true;
+  return r;
+}
+
+std::vector<double> weibull_ppcc_reference(const WeibullFit& f, int n, int replicates, unsigned long seed) {
+  std::unique_ptr<gsl_rng, decltype(&gsl_rng_free)> rng(gsl_rng_alloc(gsl_rng_mt19937), &gsl_rng_free);
+  gsl_rng_set(rng.get(), seed);
+  std::vector<double> r;
+  LogSample s;
+  for (int k = 0; k < replicates; ++k) {
+    s.x.clear();
+    s.censored = 0;
+    for (int i = 0; i < n; ++i) {
+      const double v = gsl_ran_weibull(rng.get(), f.lambda, f.k);
+      if (v < f.cap) s.x.push_back(std::log(v));
+      else ++s.censored;
+    }
+    if (s.x.size() >= 3) r.push_back(weibull_ppcc(s, n));
+  }
+  std::sort(r.begin(), r.end());
   return r;
 }
 

@@ -34,4 +34,9 @@ double weibull_censored_loglik(const std::vector<double>& N, const std::vector<b
 // (0, cap], or cap is not > 0.
 WeibullFit fit_weibull_censored(const std::vector<double>& N, const std::vector<bool>& liquefied, double cap);
 
+// The model check's reference: the Weibull-plot PPCC over `replicates` samples of n seeds drawn from Weibull(f.k, f.lambda)
+// (gsl_ran_weibull, gsl_rng_mt19937 seeded with `seed`), censored at f.cap as the seeds are; sorted ascending (a sample with
+// fewer than 3 liquefied seeds is skipped). Its 1 % point is the PPCC below which the fitted Weibull is rejected at 1 %.
+std::vector<double> weibull_ppcc_reference(const WeibullFit& f, int n, int replicates, unsigned long seed);
+
 }  // namespace ryudo::verification::element
