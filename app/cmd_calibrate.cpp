@@ -591,6 +591,8 @@ int run_from_log() {
                at->alpha, at->fit.mean, at->fit.se, at->weibull.mean, at->weibull.se, at->weibull.mean - at->fit.mean, sh.alpha,
                100 * (sh.alpha / at->alpha - 1), sh.p, sh.from);
     print_model_sensitive(*at, sh);
+    fmt::print("  the entry's keys (full precision): N_L_weibull_mean = {}, N_L_weibull_ppcc = {}\n", exact_number(at->weibull.mean),
+               exact_number(at->weibull.ppcc));
     // each model's PPCC against its own reference: 4000 samples of the same n and cap at the fitted parameters
     const int n = at->fit.n;
     const auto q = [](const std::vector<double>& v, double p) { return v.empty() ? NAN : v[static_cast<std::size_t>(p * (v.size() - 1))]; };
