@@ -1,5 +1,6 @@
 // The log-normal fit with censored seeds and the α search on it (verification/element/censored_lognormal.hpp).
 #include "verification/element/censored_lognormal.hpp"
+#include "verification/element/censored_fit.hpp"
 
 #include <fmt/format.h>
 #include <gsl/gsl_blas.h>
@@ -20,29 +21,10 @@
 namespace ryudo::verification::element {
 namespace {
 
-// The sample the likelihood needs: ln N of the liquefied seeds, the count censored, ln cap.
-struct LogSample {
-  std::vector<double> x;
-  int censored = 0;
-  double u = 0;
-};
+using censored::LogSample;
 
 LogSample log_sample(const std::vector<double>& N, const std::vector<bool>& liquefied, double cap) {
-  if (N.size() != liquefied.size())
-    throw std::invalid_argument(fmt::format("censored log-normal: {} N_L values, {} flags", N.size(), liquefied.size()));
-  if (!(cap > 0)) throw std::invalid_argument(fmt::format("censored log-normal: cycle cap {} (must be > 0)", cap));
-  LogSample s;
-  s.u = std::log(cap);
-  for (std::size_t i = 0; i < N.size(); ++i) {
-    if (!liquefied[i]) {
-      ++s.censored;
-      continue;
-    }
-    if (!(N[i] > 0) || N[i] > cap)
-      throw std::invalid_argument(fmt::format("censored log-normal: seed {} liquefied at N_L {} (must be in (0, cap {}])", i, N[i], cap));
-    s.x.push_back(std::log(N[i]));
-  }
-  return s;
+  return censored::log_sample(N, liquefied, cap, "log-normal");
 }
 
 // ln Q(w), Q the standard normal's upper tail, without underflow (erfc(w/√2)/2).
@@ -54,7 +36,7 @@ double loglik(const LogSample& s, double mu, double sigma) {
     const double z = (xi - mu) / sigma;
     l -= 0.5 * z * z;
   }
-  if (s.censored) l += s.censored * log_Q((s.u - mu) / sigma);
+  if (s.censored) l += s.censored * log_Q((s.log_cap - mu) / sigma);
   return l;
 }
 
@@ -68,7 +50,7 @@ void neg_loglik_grad(const LogSample& s, double mu, double sigma, double* f, dou
   const double nl = static_cast<double>(s.x.size());
   double lq = 0, lw = 0, lam = 0;
   if (s.censored) {
-    const double w = (s.u - mu) / sigma;
+    const double w = (s.log_cap - mu) / sigma;
     lam = gsl_sf_hazard(w);
     lq = log_Q(w);
     lw = lam * w;
@@ -80,62 +62,27 @@ void neg_loglik_grad(const LogSample& s, double mu, double sigma, double* f, dou
   }
 }
 
-double f_cb(const gsl_vector* v, void* p) {
-  double f = 0;
-  neg_loglik_grad(*static_cast<const LogSample*>(p), gsl_vector_get(v, 0), std::exp(gsl_vector_get(v, 1)), &f, nullptr);
-  return f;
-}
-void df_cb(const gsl_vector* v, void* p, gsl_vector* g) {
-  double gg[2];
-  neg_loglik_grad(*static_cast<const LogSample*>(p), gsl_vector_get(v, 0), std::exp(gsl_vector_get(v, 1)), nullptr, gg);
-  gsl_vector_set(g, 0, gg[0]);
-  gsl_vector_set(g, 1, gg[1]);
-}
-void fdf_cb(const gsl_vector* v, void* p, double* f, gsl_vector* g) {
-  double gg[2];
-  neg_loglik_grad(*static_cast<const LogSample*>(p), gsl_vector_get(v, 0), std::exp(gsl_vector_get(v, 1)), f, gg);
-  gsl_vector_set(g, 0, gg[0]);
-  gsl_vector_set(g, 1, gg[1]);
-}
-
 LognormalFit fit(const LogSample& s, double cap) {
   LognormalFit r;
-  r.n = static_cast<int>(s.x.size()) + s.censored;
+  r.n = s.n();
   r.censored = s.censored;
   r.cap = cap;
-  const bool distinct = s.x.size() >= 2 && *std::max_element(s.x.begin(), s.x.end()) > *std::min_element(s.x.begin(), s.x.end());
-  if (!distinct) {
+  if (!s.distinct()) {
     r.message = fmt::format("{} of {} seeds liquefied{}: the log-normal needs two with distinct N_L", s.x.size(), r.n,
                             s.x.size() >= 2 ? " at one N_L" : "");
     return r;
   }
   // start: the mean and sample sd of ln N with the censored seeds at the cap (the exact μ̂ when none is censored)
-  std::vector<double> all = s.x;
-  all.insert(all.end(), static_cast<std::size_t>(s.censored), s.u);
+  const std::vector<double> all = s.at_cap();
   const double m0 = gsl_stats_mean(all.data(), 1, all.size());
   const double s0 = std::max(gsl_stats_sd_m(all.data(), 1, all.size(), m0), 1e-3);
-  gsl_multimin_function_fdf fn{&f_cb, &df_cb, &fdf_cb, 2, const_cast<LogSample*>(&s)};
-  std::unique_ptr<gsl_vector, decltype(&gsl_vector_free)> x0(gsl_vector_alloc(2), &gsl_vector_free);
-  gsl_vector_set(x0.get(), 0, m0);
-  gsl_vector_set(x0.get(), 1, std::log(s0));
-  std::unique_ptr<gsl_multimin_fdfminimizer, decltype(&gsl_multimin_fdfminimizer_free)> mz(
-      gsl_multimin_fdfminimizer_alloc(gsl_multimin_fdfminimizer_vector_bfgs2, 2), &gsl_multimin_fdfminimizer_free);
-  gsl_error_handler_t* old = gsl_set_error_handler_off();
-  gsl_multimin_fdfminimizer_set(mz.get(), &fn, x0.get(), 0.1, 0.1);
-  // the gradient's scale: −ℓ is a sum over n seeds
-  const double gtol = 1e-11 * std::max(1, r.n);
-  int status = GSL_CONTINUE, it = 0;
-  for (; it < 1000 && status == GSL_CONTINUE; ++it) {
-    if (gsl_multimin_fdfminimizer_iterate(mz.get()) != GSL_SUCCESS) break;  // no further progress: judged by the gradient below
-    status = gsl_multimin_test_gradient(mz.get()->gradient, gtol);
-  }
-  gsl_set_error_handler(old);
-  r.iterations = it;
-  const double gnorm = gsl_blas_dnrm2(mz.get()->gradient);
-  r.mu = gsl_vector_get(mz.get()->x, 0);
-  r.sigma = std::exp(gsl_vector_get(mz.get()->x, 1));
-  if (!(gnorm <= 1e-6 * std::max(1, r.n)) || !std::isfinite(r.mu) || !std::isfinite(r.sigma)) {
-    r.message = fmt::format("the maximum was not found (gradient {:.3g} after {} iterations)", gnorm, it);
+  const auto nlg = [&s](double mu, double sigma, double* f, double g[2]) { neg_loglik_grad(s, mu, sigma, f, g); };
+  const censored::Minimum mn = censored::minimise(nlg, m0, s0, r.n);
+  r.iterations = mn.iterations;
+  r.mu = mn.a;
+  r.sigma = mn.b;
+  if (!mn.found) {
+    r.message = fmt::format("the maximum was not found (gradient {:.3g} after {} iterations)", mn.gnorm, mn.iterations);
     return r;
   }
   r.loglik = loglik(s, r.mu, r.sigma);
@@ -149,7 +96,7 @@ LognormalFit fit(const LogSample& s, double cap) {
   const double nl = static_cast<double>(s.x.size()), c = s.censored, s2 = r.sigma * r.sigma;
   double lam = 0, dlam = 0, w = 0;
   if (s.censored) {
-    w = (s.u - r.mu) / r.sigma;
+    w = (s.log_cap - r.mu) / r.sigma;
     lam = gsl_sf_hazard(w);
     dlam = lam * (lam - w);
   }

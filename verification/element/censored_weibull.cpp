@@ -1,5 +1,6 @@
 // The Weibull fit with censored seeds (verification/element/censored_weibull.hpp).
 #include "verification/element/censored_weibull.hpp"
+#include "verification/element/censored_fit.hpp"
 
 #include <fmt/format.h>
 #include <gsl/gsl_blas.h>
@@ -21,29 +22,10 @@ namespace {
 
 constexpr double kEulerGamma = 0.57721566490153286061;
 
-// ln N of the liquefied seeds, the count censored, ln cap.
-struct LogSample {
-  std::vector<double> x;
-  int censored = 0;
-  double v = 0;
-};
+using censored::LogSample;
 
 LogSample log_sample(const std::vector<double>& N, const std::vector<bool>& liquefied, double cap) {
-  if (N.size() != liquefied.size())
-    throw std::invalid_argument(fmt::format("censored Weibull: {} N_L values, {} flags", N.size(), liquefied.size()));
-  if (!(cap > 0)) throw std::invalid_argument(fmt::format("censored Weibull: cycle cap {} (must be > 0)", cap));
-  LogSample s;
-  s.v = std::log(cap);
-  for (std::size_t i = 0; i < N.size(); ++i) {
-    if (!liquefied[i]) {
-      ++s.censored;
-      continue;
-    }
-    if (!(N[i] > 0) || N[i] > cap)
-      throw std::invalid_argument(fmt::format("censored Weibull: seed {} liquefied at N_L {} (must be in (0, cap {}])", i, N[i], cap));
-    s.x.push_back(std::log(N[i]));
-  }
-  return s;
+  return censored::log_sample(N, liquefied, cap, "Weibull");
 }
 
 // The sums the likelihood and its derivatives need at (u, b): Σz, Σe^z, Σz e^z, Σz² e^z over the liquefied seeds, and the
@@ -57,7 +39,7 @@ Sums sums(const LogSample& s, double u, double b) {
     const double z = (xi - u) / b, e = std::exp(z);
     m.z += z, m.ez += e, m.zez += z * e, m.z2ez += z * z * e;
   }
-  m.w = (s.v - u) / b;
+  m.w = (s.log_cap - u) / b;
   m.ew = s.censored ? std::exp(m.w) : 0.0;
   return m;
 }
@@ -76,25 +58,6 @@ void neg_loglik_grad(const LogSample& s, double u, double b, double* f, double g
     g[0] = -(-nl + m.ez + c * m.ew) / b;
     g[1] = -(-nl - m.z + m.zez + c * m.w * m.ew);
   }
-}
-
-double f_cb(const gsl_vector* v, void* p) {
-  double f = 0;
-  neg_loglik_grad(*static_cast<const LogSample*>(p), gsl_vector_get(v, 0), std::exp(gsl_vector_get(v, 1)), &f, nullptr);
-  return std::isfinite(f) ? f : GSL_POSINF;
-}
-void df_cb(const gsl_vector* v, void* p, gsl_vector* g) {
-  double gg[2];
-  neg_loglik_grad(*static_cast<const LogSample*>(p), gsl_vector_get(v, 0), std::exp(gsl_vector_get(v, 1)), nullptr, gg);
-  gsl_vector_set(g, 0, gg[0]);
-  gsl_vector_set(g, 1, gg[1]);
-}
-void fdf_cb(const gsl_vector* v, void* p, double* f, gsl_vector* g) {
-  double gg[2];
-  neg_loglik_grad(*static_cast<const LogSample*>(p), gsl_vector_get(v, 0), std::exp(gsl_vector_get(v, 1)), f, gg);
-  if (!std::isfinite(*f)) *f = GSL_POSINF;
-  gsl_vector_set(g, 0, gg[0]);
-  gsl_vector_set(g, 1, gg[1]);
 }
 
 // The Weibull plot's correlation (the header's positions).
@@ -120,43 +83,27 @@ double weibull_censored_loglik(const std::vector<double>& N, const std::vector<b
 WeibullFit fit_weibull_censored(const std::vector<double>& N, const std::vector<bool>& liquefied, double cap) {
   const LogSample s = log_sample(N, liquefied, cap);
   WeibullFit r;
-  r.n = static_cast<int>(s.x.size()) + s.censored;
+  r.n = s.n();
   r.censored = s.censored;
   r.cap = cap;
   r.ppcc = weibull_ppcc(s, r.n);
-  const bool distinct = s.x.size() >= 2 && *std::max_element(s.x.begin(), s.x.end()) > *std::min_element(s.x.begin(), s.x.end());
-  if (!distinct) {
+  if (!s.distinct()) {
     r.message = fmt::format("{} of {} seeds liquefied{}: the Weibull needs two with distinct N_L", s.x.size(), r.n,
                             s.x.size() >= 2 ? " at one N_L" : "");
     return r;
   }
   // start: the smallest-extreme-value moments of ln N with the censored seeds at the cap (mean u − γb, sd πb/√6)
-  std::vector<double> all = s.x;
-  all.insert(all.end(), static_cast<std::size_t>(s.censored), s.v);
+  const std::vector<double> all = s.at_cap();
   const double m0 = gsl_stats_mean(all.data(), 1, all.size());
   const double b0 = std::max(gsl_stats_sd_m(all.data(), 1, all.size(), m0) * std::sqrt(6.0) / M_PI, 1e-3);
   const double u0 = m0 + kEulerGamma * b0;
-  gsl_multimin_function_fdf fn{&f_cb, &df_cb, &fdf_cb, 2, const_cast<LogSample*>(&s)};
-  std::unique_ptr<gsl_vector, decltype(&gsl_vector_free)> x0(gsl_vector_alloc(2), &gsl_vector_free);
-  gsl_vector_set(x0.get(), 0, u0);
-  gsl_vector_set(x0.get(), 1, std::log(b0));
-  std::unique_ptr<gsl_multimin_fdfminimizer, decltype(&gsl_multimin_fdfminimizer_free)> mz(
-      gsl_multimin_fdfminimizer_alloc(gsl_multimin_fdfminimizer_vector_bfgs2, 2), &gsl_multimin_fdfminimizer_free);
-  gsl_error_handler_t* old = gsl_set_error_handler_off();
-  gsl_multimin_fdfminimizer_set(mz.get(), &fn, x0.get(), 0.1, 0.1);
-  const double gtol = 1e-11 * std::max(1, r.n);  // −ℓ is a sum over n seeds
-  int status = GSL_CONTINUE, it = 0;
-  for (; it < 1000 && status == GSL_CONTINUE; ++it) {
-    if (gsl_multimin_fdfminimizer_iterate(mz.get()) != GSL_SUCCESS) break;  // no further progress: judged by the gradient below
-    status = gsl_multimin_test_gradient(mz.get()->gradient, gtol);
-  }
-  gsl_set_error_handler(old);
-  r.iterations = it;
-  const double gnorm = gsl_blas_dnrm2(mz.get()->gradient);
-  r.u = gsl_vector_get(mz.get()->x, 0);
-  r.b = std::exp(gsl_vector_get(mz.get()->x, 1));
-  if (!(gnorm <= 1e-6 * std::max(1, r.n)) || !std::isfinite(r.u) || !std::isfinite(r.b)) {
-    r.message = fmt::format("the maximum was not found (gradient {:.3g} after {} iterations)", gnorm, it);
+  const auto nlg = [&s](double u, double b, double* f, double g[2]) { neg_loglik_grad(s, u, b, f, g); };
+  const censored::Minimum mn = censored::minimise(nlg, u0, b0, r.n);
+  r.iterations = mn.iterations;
+  r.u = mn.a;
+  r.b = mn.b;
+  if (!mn.found) {
+    r.message = fmt::format("the maximum was not found (gradient {:.3g} after {} iterations)", mn.gnorm, mn.iterations);
     return r;
   }
   r.k = 1 / r.b;
