@@ -1071,8 +1071,8 @@ ryudo::app::CommandRegistrar reg("calibrate", [](CLI::App& root) {
                   "the contacts of the ground file's entry) | startup (the first quarter cycle at --startup-csr on the entry's contacts, seeds "
                   "1…--seeds; writes nothing)")
       ->check(CLI::IsMember({"all", "g", "alpha", "startup"}));
-  sub->add_option("--alpha-seeds", o.alpha_seeds, "--case: packing seeds 1…N of the cyclic tests at R_L20 (default 40, the fewest that pass)")
-      ->check(CLI::Range(1, 200));
+  sub->add_option("--alpha-seeds", o.alpha_seeds, "--case: packing seeds 1…N of the cyclic tests at R_L20 (default 40, the fewest that pass; at most 1000)")
+      ->check(CLI::Range(1, 1000));
   sub->add_option("--alpha-slope", o.alpha_slope,
                   "--case α stage: the exponent p of N_L ∝ α^−p for the first step, and for the Weibull sensitivity's α shift while "
                   "the stage has one α (default 4.4)")
