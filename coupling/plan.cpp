@@ -12,6 +12,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "dem/law_names.hpp"
 #include "io/checkpoint.hpp"
 #include "core/memory.hpp"
 #include "coupling/improve.hpp"
@@ -138,7 +139,7 @@ MaterialPlan plan_material(const Plan& p, const io::CaseFile& cs, const io::Mate
   m.est_discs = m.region ? m.region->area() * (1 - m.porosity) / (M_PI * er2) : 0.0;
   const double rho_d = m.density_bulk / (1 - m.porosity);
   m.m_min = rho_d * M_PI * a * a;
-  if (m.law.rfind("iwan_", 0) == 0 && spec.G) {
+  if (dem::is_effective_stress_law(m.law) && spec.G) {
     const double kG = spec.contact_G_factor.value_or(1.0) * *spec.G;
     m.k_es_ref = m.law == "iwan_clay" && spec.clay_area == "paper" ? kG / (2.0 * a) : kG;
   }
@@ -209,7 +210,7 @@ void plan_size(Plan& p, const io::CaseFile& cs) {
   // damaged one estimated (10,936 discs: 198–217 MiB with the 696-B states, less the reduced run's 6.5 KiB a disc:
   // ≈ 148 MiB), rounded up (docs/dem.md "Session 17")
   bool effective_stress = false;
-  for (const auto& mt : p.materials) effective_stress = effective_stress || mt.law.rfind("iwan_", 0) == 0;
+  for (const auto& mt : p.materials) effective_stress = effective_stress || dem::is_effective_stress_law(mt.law);
   p.est_memory_bytes = effective_stress ? 48.5 * 1048576.0 + p.est_discs * 10240.0 : 57e6 + p.est_discs * 3584.0;
   const double phys = static_cast<double>(physical_memory_bytes());
   if (phys > 0 && p.est_memory_bytes > 0.8 * phys)

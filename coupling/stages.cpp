@@ -11,6 +11,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "dem/law_names.hpp"
 #include "io/checkpoint.hpp"
 #include "core/log.hpp"
 #include "io/motion.hpp"
@@ -137,7 +138,7 @@ RestReport rest_report(const dem::Model& m, const Plan& plan, const std::vector<
   r.v_rms = nall ? std::sqrt(v2all / nall) : 0.0;
   for (auto& mr : r.mat) mr.v2 = mr.discs ? std::sqrt(mr.v2 / mr.discs) : 0.0;  // now the rms speed
   // the law of a pair: the weaker (smaller τ_max) effective-stress material, as build_model
-  auto es = [&](int k) { return plan.materials[k].law.rfind("iwan_", 0) == 0; };
+  auto es = [&](int k) { return dem::is_effective_stress_law(plan.materials[k].law); };
   auto tau = [&](int k) { return plan.materials[k].spec.tau_max ? *plan.materials[k].spec.tau_max : 1e300; };
   auto tan_phi = [&](int k) {
     const auto& sp = plan.materials[k].spec;
@@ -305,7 +306,7 @@ Built build_model(const Plan& plan, int threads) {
   std::vector<double> tau(nm, 1e300);
   for (int i = 0; i < nm; ++i) {
     const auto& mt = plan.materials[i];
-    if (mt.law.rfind("iwan_", 0) != 0) continue;
+    if (!dem::is_effective_stress_law(mt.law)) continue;
     es[i] = dem::make_es_law(mt.law, es_law_input(mt.spec), cs.path().string(), mt.spec.where);
     tau[i] = mt.spec.tau_max ? *mt.spec.tau_max : 1e300;
   }
@@ -483,7 +484,7 @@ SettleReport settle_stage(Built& b, const Plan& plan) {
   // (u = 0), then store F_b0 and restart every effective-stress contact from its settled Iwan force
   // with zero energies, so the shake starts from rest under the law it shakes with.
   bool any_iwan = false;
-  for (const auto& mt : plan.materials) any_iwan = any_iwan || mt.law.rfind("iwan_", 0) == 0;
+  for (const auto& mt : plan.materials) any_iwan = any_iwan || dem::is_effective_stress_law(mt.law);
   if (any_iwan && st.iwan_equilibrium) {
     dem::SettleParams ip = sp;
     ip.t_max = st.iwan_t_max_s;

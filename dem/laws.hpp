@@ -20,6 +20,7 @@
 #include <variant>
 #include <vector>
 
+#include "dem/law_names.hpp"
 #include "dem/laws_iwan.hpp"
 #include "dem/tangential.hpp"
 
@@ -160,6 +161,8 @@ struct LawInfo {
   std::vector<const char*> keys;  // parameter names (SI), in order
   const char* summary;
   LawParams (*make)(const LawInput&) = nullptr;  // validated parameters from the case's values
+  // an effective-stress law (iwan_*): the names of dem/law_names.hpp
+  bool effective_stress() const { return is_effective_stress_law(name); }
 };
 const std::vector<LawInfo>& law_registry();
 // Builds a law from its name and key/value pairs (SI). Unknown name or key, a missing required key

@@ -7,6 +7,7 @@
 #include <map>
 
 #include "core/error.hpp"
+#include "dem/law_names.hpp"
 #include "io/geometry.hpp"
 
 namespace ryudo::io {
@@ -95,7 +96,7 @@ void check_case(const CaseFile& c) {
     const std::string k = "materials." + m + ".";
     const std::string law = c.str(k + "law");
     std::vector<const char*> need;
-    if (law.rfind("iwan_", 0) == 0) need = {"G_Pa", "tau_max_Pa", "sigma_ini_Pa"};
+    if (dem::is_effective_stress_law(law)) need = {"G_Pa", "tau_max_Pa", "sigma_ini_Pa"};
     if (law == "iwan_sand") need.insert(need.end(), {"K_Pa", "alpha", "beta"});
     for (const char* key : need)
       if (!c.has(k + key)) {

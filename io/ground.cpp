@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include "core/error.hpp"
+#include "dem/law_names.hpp"
 #include "io/paths.hpp"
 #include "io/sha256.hpp"
 #include "io/spec.hpp"
@@ -85,7 +86,7 @@ bool iso_date(const std::string& s) {
 // the Iwan laws; alpha, beta and gamma_tv: the sand pore-pressure law only (iwan_clay and iwan_dry build none).
 bool law_reads(const std::string& law, const std::string& key) {
   if (key == "kn_N_per_m" || key == "ks_N_per_m" || key == "friction_deg" || key == "rolling_friction") return true;
-  if (key == "contact_G_factor" || key == "tan_phi_max") return law.rfind("iwan_", 0) == 0;
+  if (key == "contact_G_factor" || key == "tan_phi_max") return dem::is_effective_stress_law(law);
   if (key == "alpha" || key == "beta" || key == "gamma_tv") return law == "iwan_sand";
   return false;
 }
