@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """First-cycle failures of calibrate --case's α stage: a property of the seed, or a draw? (docs/effective-stress.md §10.23)
 
-    python3 tools/first_cycle.py [--max-seed N] [--band LO HI] CACHE [CACHE ...]
+    python3 tools/first_cycle.py [--max-seed N] [--band LO HI] [--halves ALPHA PREFIX [--cap 150]] CACHE [CACHE ...]
 
 Reads what the α stage leaves in its seed caches, runs nothing:
   - CACHE/*.json, one per (seed, α): N_L, liquefied, criterion (app/calibrate_seeds.cpp result_json);
