@@ -64,10 +64,13 @@ struct Minimum {
 template <class NegLogLikGrad>
 Minimum minimise(const NegLogLikGrad& nlg, double a0, double b0, int n) {
   struct Cb {
+    // a trial point where −ℓ overflows or is undefined (e^z past the double range at a tiny scale) reads +∞, so that
+    // the line search steps back from it instead of comparing with a NaN
+    static double finite_or_inf(double f) { return std::isfinite(f) ? f : GSL_POSINF; }
     static double f(const gsl_vector* v, void* p) {
       double f = 0;
       (*static_cast<const NegLogLikGrad*>(p))(gsl_vector_get(v, 0), std::exp(gsl_vector_get(v, 1)), &f, nullptr);
-      return f;
+      return finite_or_inf(f);
     }
     static void df(const gsl_vector* v, void* p, gsl_vector* g) {
       double gg[2];
@@ -78,6 +81,7 @@ Minimum minimise(const NegLogLikGrad& nlg, double a0, double b0, int n) {
     static void fdf(const gsl_vector* v, void* p, double* f, gsl_vector* g) {
       double gg[2];
       (*static_cast<const NegLogLikGrad*>(p))(gsl_vector_get(v, 0), std::exp(gsl_vector_get(v, 1)), f, gg);
+      *f = finite_or_inf(*f);
       gsl_vector_set(g, 0, gg[0]);
       gsl_vector_set(g, 1, gg[1]);
     }
