@@ -38,6 +38,7 @@ std::string key_text(const AlphaSeedTask& t, const io::LayerMaterial& lm, double
                    exact_number(t.csr), exact_number(t.frequency), t.max_cycles, exact_number(t.width), t.threads, seed);
   s += fmt::format("cut_consolidation {}\n", t.cut_consolidation);
   if (!t.shear_update.empty()) s += fmt::format("shear_update {}\n", t.shear_update);
+  if (t.pack_placement != "random") s += fmt::format("pack_placement {}\n", t.pack_placement);
   return s;
 }
 
@@ -114,6 +115,7 @@ std::vector<std::string> child_argv(const AlphaSeedTask& t, double alpha, std::u
   for (const auto& [k, v] : t.set) a.insert(a.end(), {"--set", k + "=" + exact_number(v)});
   if (!t.column_cache.empty()) a.insert(a.end(), {"--column-cache", t.column_cache});
   if (!t.shear_update.empty()) a.insert(a.end(), {"--shear-update", t.shear_update});
+  if (t.pack_placement != "random") a.insert(a.end(), {"--pack-placement", t.pack_placement});
   return a;
 }
 }  // namespace
@@ -127,6 +129,7 @@ coupling::SimpleShearCase alpha_seed_case(const AlphaSeedTask& t, const io::Laye
   c.spec.threads = t.threads;
   c.spec.seed = 1;
   c.spec.cut_consolidation = t.cut_consolidation;
+  c.spec.pack_placement = t.pack_placement;
   return c;
 }
 
@@ -208,7 +211,7 @@ coupling::CyclicSeedsResult run_alpha_seeds(const AlphaSeedTask& t, const io::La
 
 namespace {
 struct SeedOpts {
-  std::string case_file, name, alpha, key, out, column_cache, cut_consolidation = "drained", shear_update;
+  std::string case_file, name, alpha, key, out, column_cache, cut_consolidation = "drained", shear_update, pack_placement = "random";
   std::vector<std::string> set;
   double width = 24.0, csr = 0, frequency = 2.0;
   int max_cycles = 40, threads = 1;
@@ -227,6 +230,7 @@ int calibrate_seed() {
   t.threads = so.threads;
   t.cut_consolidation = so.cut_consolidation;
   t.shear_update = so.shear_update;
+  t.pack_placement = so.pack_placement;
   for (const auto& kv : so.set) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0) throw InputError("", "--set", "'" + kv + "'", "key=value");
@@ -277,6 +281,7 @@ CommandRegistrar reg("calibrate-seed", [](CLI::App& root) {
   sub->add_option("--column-cache", so.column_cache);
   sub->add_option("--cut-consolidation", so.cut_consolidation)->check(CLI::IsMember({"undrained", "drained"}));
   sub->add_option("--shear-update", so.shear_update)->check(CLI::IsMember({"total", "incremental", "potential", "slip_area"}));
+  sub->add_option("--pack-placement", so.pack_placement)->check(CLI::IsMember({"random", "stratified"}));
   return []() -> int { return calibrate_seed(); };
 });
 }  // namespace

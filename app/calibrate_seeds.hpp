@@ -33,6 +33,10 @@ struct AlphaSeedTask {
   // the layer law's tangential form (materials.*.shear_update) in place of the case's; empty: the case's (and then not in the
   // result key, so the keys of before this field stay valid)
   std::string shear_update;
+  // how the column's discs are placed before they settle (coupling::SimpleShearSpec::pack_placement: "random", the
+  // default, or "stratified", the cases' stages.pack.placement); "random" is not in the result key, so the keys of before
+  // this field stay valid
+  std::string pack_placement = "random";
   // where each seed's settled column is kept (coupling::build_specimen_prepared: everything before the cut, which no α or
   // β changes, read back for every α tried; empty: none). Not in the result key: a read-back is the fresh specimen.
   std::string column_cache;

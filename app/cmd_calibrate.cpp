@@ -72,6 +72,9 @@ struct Opts {
   // --case --shear-update: the tangential form of the layer's law on the element (materials.*.shear_update; default: the
   // case's, else the schema's). Written into the entry as the condition it holds for (docs/effective-stress.md §10.18)
   std::string shear_update;
+  // --case --pack-placement: how the column's discs are placed before they settle, in every stage (coupling::SimpleShearSpec::
+  // pack_placement): random (the default) or stratified (the cases' stages.pack.placement; docs/dem.md "Settling that scales")
+  std::string pack_placement = "random";
   // --case --stage startup: the first quarter cycle at this CSR (docs/effective-stress.md §10.16, §10.18)
   double startup_csr = 0.02;
 };
@@ -178,6 +181,7 @@ int run_case() {
     sp.rolling_friction = mu_r;
     if (set_tphi) sp.material.tan_phi_max = tphi;
     if (o.friction_deg > 0) sp.material.friction_deg = o.friction_deg;
+    sp.pack_placement = o.pack_placement;
     sp.threads = o.threads;
     sp.seed = static_cast<std::uint64_t>(s);
     ryudo::coupling::Specimen S = ryudo::coupling::build_specimen(sp);
@@ -195,10 +199,11 @@ int run_case() {
     return ryudo::coupling::sample_stats(g);
   };
   fmt::print("calibrate --case {}: {} at σ'v = {:.6g} Pa, target G_Pa {:.6g} Pa (tolerance {:g}), seeds 1–{}; column {} ({:.3g} of the "
-             "layer below the water table); static stage friction {}°; shear_update {}\n", o.case_file, o.name, sig, G_t, o.tol_G, K,
+             "layer below the water table); static stage friction {}°; shear_update {}{}\n", o.case_file, o.name, sig, G_t, o.tol_G, K,
              water.submerged ? "submerged" : "dry", water.share_below,
              o.friction_deg > 0 ? ryudo::coupling::exact_number(o.friction_deg) : fmt::format("{:g} (material's)", lm.friction_deg.value_or(30.0)),
-             lm.shear_update ? *lm.shear_update : std::string("(default)"));
+             lm.shear_update ? *lm.shear_update : std::string("(default)"),
+             o.pack_placement != "random" ? "; pack placement " + o.pack_placement : std::string());
   double kappa = o.kappa > 0 ? o.kappa : lm.contact_G_factor.value_or(1.0), k_prev = 0, g_prev = 0, p = 0.4;
   if (o.trial) {  // one trial pair (κ, μ_r): G (and τ_peak unless --trial-g-only) over seeds 1…K, nothing written
     const bool with_tau = !o.trial_g_only;
@@ -465,6 +470,7 @@ ryudo::app::AlphaSeedTask case_alpha_task(const CalibrationSet& set, double csr,
   task.threads = o.threads;
   task.cut_consolidation = o.cut_consolidation;
   task.shear_update = o.shear_update;
+  task.pack_placement = o.pack_placement;
   return task;
 }
 
@@ -644,9 +650,10 @@ bool case_alpha_stage(const ryudo::io::ElementMaterial& em, const ryudo::io::Lay
   rule.se_max = o.N_se_max;
   if (o.alpha_slope > 0) rule.slope = o.alpha_slope;
   fmt::print("calibrate --case {}: α stage for {} (law iwan_sand, β {}, γ_tv {}), the cut element {} m × 6 m at σ'v = {:.6g} Pa, "
-             "cycle cap {}, {} consolidation of the cut, shear_update {}\n",
+             "cycle cap {}, {} consolidation of the cut, shear_update {}{}\n",
              o.case_file, o.name, exact_number(beta), c.spec.material.gamma_tv ? exact_number(*c.spec.material.gamma_tv) : "default",
-             o.element_width, c.spec.sigma_v, c.max_cycles, o.cut_consolidation, c.spec.material.shear_update);
+             o.element_width, c.spec.sigma_v, c.max_cycles, o.cut_consolidation, c.spec.material.shear_update,
+             o.pack_placement != "random" ? ", pack placement " + o.pack_placement : std::string());
   fmt::print("α in DEM: cyclic CSR {:g} at {:g} Hz, κ = {:g}, μ_r = {:g}, starting at α = {:.5g}; seeds 1–{} (the same for every α). N_L: "
              "the log-normal estimate exp(μ̂ + σ̂²/2), ln N ~ Normal(μ, σ²) by maximum likelihood with a seed not liquefied in {} cycles "
              "right-censored, se by the delta method; passes at {:g} ± {:g} with se ≤ {:g}, at most {:g} % censored, ≥ {} seeds\n",
@@ -774,11 +781,12 @@ int case_startup_stage(const ryudo::io::ElementMaterial& em, const ryudo::io::La
   for (const auto& [k, v] : set)
     if (k == "friction_deg") fric = v;
   fmt::print("calibrate --case {} --stage startup: {} (σ_ini {:.6g} Pa, τ_max {:.6g} Pa), static stage {}° (tan {:.4g}; atan(τ_max/(2σ_ini)) "
-             "= {:.4g}°), shear cap tan φ_max {}, κ {}, α {}, CSR {}, shear_update {}, {} m element, seeds 1–{}\n",
+             "= {:.4g}°), shear cap tan φ_max {}, κ {}, α {}, CSR {}, shear_update {}, {} m element, seeds 1–{}{}\n",
              o.case_file, o.name, sig, tau_max, exact_number(fric), std::tan(fric * M_PI / 180.0),
              std::atan(tau_max / (2.0 * sig)) * 180.0 / M_PI, exact_number(tphi),
              exact_number(c0.spec.material.contact_G_factor.value_or(1.0)), exact_number(alpha), exact_number(o.startup_csr),
-             c0.spec.material.shear_update, o.element_width, std::max(1, o.seeds));
+             c0.spec.material.shear_update, o.element_width, std::max(1, o.seeds),
+             o.pack_placement != "random" ? ", pack placement " + o.pack_placement : std::string());
   std::vector<double> rus;
   int negative_work = 0;
   long at_cap_all = 0, above_half_all = 0;
@@ -1092,6 +1100,10 @@ ryudo::app::CommandRegistrar reg("calibrate", [](CLI::App& root) {
                   "--case: the layer law's tangential form on the element (materials.*.shear_update; default: the case's); written into "
                   "the entry as its condition, and the α and startup stages take the entry's")
       ->check(CLI::IsMember({"total", "incremental", "potential", "slip_area"}));
+  sub->add_option("--pack-placement", o.pack_placement,
+                  "--case: how the column's discs are placed before they settle, in every stage: random (default) | stratified (the "
+                  "cases' stages.pack.placement); the column and seed caches key it when not random")
+      ->check(CLI::IsMember({"random", "stratified"}));
   sub->add_option("--startup-csr", o.startup_csr, "--case --stage startup: the CSR of the first quarter cycle (default 0.02)");
   sub->add_option("--N-se-max", o.N_se_max, "--case: largest standard error of the seed-mean N_L that passes (default 2 cycles)")
       ->check(CLI::PositiveNumber);
