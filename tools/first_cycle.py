@@ -18,6 +18,13 @@ as coupling/simple_shear.cpp cut_column takes it, from LO R̄ above the lowest d
 4 and 2), its mean disc radius, the whole column's porosity, the column settle's steps (from the seed's log), the
 element's discs, FCF against the rest and by quartile, and ρ of N_L with it. p values of ranks by permutation
 (fixed generator seed), so a rerun prints the same figures.
+
+--fabric ALPHA: the seeds at ALPHA summarised for a comparison of two fabrics (e.g. calibrate --case --pack-placement random
+against stratified, each cache read alone): the FCF share; mean, sd and se over seeds of the element's solid fraction, of the
+column's porosity (the packing's) and of the settle's steps; the element's density fluctuation, the sd of the solid fraction
+over the 8 windows of W/8 = 3 m across its interior band (each seed's, then mean over seeds) and its loosest window; these
+for the FCF seeds against the rest. --log ALPHA FILE writes the seeds at ALPHA as an α-stage log for `ryudo calibrate
+--from-log` (the log-normal and Weibull fits, no runs).
 """
 import argparse
 import collections
@@ -90,7 +97,24 @@ def element_state(x, y, r, lo_R, hi_R):
 
     solid = sum(below(yy, rr, hi) - below(yy, rr, lo) for yy, rr in zip(y, r) if yy + rr > lo and yy - rr < hi)
     inside = [rr for yy, rr in zip(y, r) if yy <= y_cut]
-    return {"solid": solid / (W_ELEMENT * (hi - lo)), "rmean": sum(inside) / len(inside)}
+    # the same band in 8 windows of W/8 across (periodic in x): each disc's area in the band by 64 vertical slices
+    nw, slices = 8, 64
+    win = [0.0] * nw
+    wx = W_ELEMENT / nw
+    for xx, yy, rr in zip(x, y, r):
+        if yy + rr <= lo or yy - rr >= hi:
+            continue
+        d = 2 * rr / slices
+        for k in range(slices):
+            u = -rr + (k + 0.5) * d
+            h = math.sqrt(max(0.0, rr * rr - u * u))
+            a = max(0.0, min(hi, yy + h) - max(lo, yy - h)) * d
+            if a > 0:
+                win[int(((xx + u) % W_ELEMENT) // wx) % nw] += a
+    frac = [w / (wx * (hi - lo)) for w in win]
+    mw = sum(frac) / nw
+    return {"solid": solid / (W_ELEMENT * (hi - lo)), "rmean": sum(inside) / len(inside),
+            "window_sd": math.sqrt(sum((f - mw) ** 2 for f in frac) / (nw - 1)), "window_min": min(frac)}
 
 
 def ranks(v):
@@ -159,7 +183,10 @@ def main():
     ap.add_argument("--halves", nargs=2, metavar=("ALPHA", "PREFIX"),
                     help="write PREFIX_loose.log and PREFIX_dense.log: the seeds at ALPHA split at the median solid fraction, each "
                          "as an α-stage log for `ryudo calibrate --from-log` (the log-normal and Weibull fits per half, no runs)")
-    ap.add_argument("--cap", type=int, default=150, help="the stage's cycle cap, for --halves (default 150)")
+    ap.add_argument("--cap", type=int, default=150, help="the stage's cycle cap, for --halves and --log (default 150)")
+    ap.add_argument("--fabric", metavar="ALPHA", help="summarise the seeds at ALPHA: FCF share, the element's density and its "
+                    "fluctuation (mean, sd, se over seeds), the failing seeds against the rest")
+    ap.add_argument("--log", nargs=2, metavar=("ALPHA", "FILE"), help="write the seeds at ALPHA as an α-stage log for --from-log")
     o = ap.parse_args()
     keep = (lambda s: s <= o.max_seed) if o.max_seed else (lambda s: True)
     rows = collections.defaultdict(dict)
@@ -241,6 +268,43 @@ def main():
             r2, p2 = spearman([nl[a1][s] for s in S2], [nl[a2][s] for s in S2], rng)
             print(f"  {a1:>7} / {a2:<7}: n {len(S):3d} ρ {r1:+.3f} (p {p1:.2g}) | n {len(S2):3d} ρ {r2:+.3f} (p {p2:.2g})")
 
+    if o.log:
+        a, path = o.log
+        S = sorted(rows[a])
+        toks = [rows[a][s]["N_L"] if rows[a][s]["liquefied"] else f">{o.cap}" for s in S]
+        contiguous = S == list(range(1, len(S) + 1))
+        with open(path, "w") as f:
+            f.write(f"first_cycle.py: α {a}'s seeds from {' '.join(o.caches)}"
+                    f"{'' if contiguous else ' (seeds ' + ' '.join(map(str, S)) + ')'}: cycle cap {o.cap}\n")
+            f.write(f"   1 {a:>10} x\n")
+            f.write(f"     N_L per seed 1–{len(toks)}: [ {' '.join(toks)} ]\n")
+        print(f"\n{path}: {len(S)} seeds at α {a}{'' if contiguous else ' (not 1..n: see its header)'}")
+    if o.fabric and cols:
+        a = o.fabric
+        S = sorted(s for s in rows[a] if s in cols)
+
+        def ms(v):
+            n = len(v)
+            m = sum(v) / n
+            sd = math.sqrt(sum((t - m) ** 2 for t in v) / (n - 1)) if n > 1 else float("nan")
+            return m, sd, sd / math.sqrt(n)
+
+        F = [s for s in S if fcf[a][s]]
+        print(f"\nfabric summary at α {a}: {len(S)} seeds {S[0]}–{S[-1]}, {len(F)} failing in the first cycle "
+              f"(share {len(F) / len(S):.3f}, se {math.sqrt(len(F) / len(S) * (1 - len(F) / len(S)) / len(S)):.3f})")
+        for k, label in (("solid", "element solid fraction"), ("column_porosity", "column porosity (packing)"),
+                         ("window_sd", "element window sd (8 × 3 m)"), ("window_min", "element loosest window"),
+                         ("settle_steps", "column settle steps"), ("rmean", "element mean radius")):
+            v = [cols[s][k] for s in S if cols[s].get(k) is not None]
+            if not v:
+                continue
+            m, sd, se = ms(v)
+            line = f"  {label:<30} mean {m:.5g}  sd {sd:.4g}  se {se:.3g}  (n {len(v)})"
+            if F and len(F) < len(S) and k != "settle_steps":
+                x, y = [cols[s][k] for s in F], [cols[s][k] for s in S if not fcf[a][s]]
+                A, p = auc_perm(x, y, rng)
+                line += f";  FCF {sum(x) / len(x):.5g} vs rest {sum(y) / len(y):.5g} (P {A:.3f}, p {p:.2g})"
+            print(line)
     if not cols:
         return
     sol = [c["solid"] for c in cols.values()]
