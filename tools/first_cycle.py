@@ -24,7 +24,8 @@ against stratified, each cache read alone): the FCF share; mean, sd and se over 
 column's porosity (the packing's) and of the settle's steps; the element's density fluctuation, the sd of the solid fraction
 over the 8 windows of W/8 = 3 m across its interior band (each seed's, then mean over seeds) and its loosest window; these
 for the FCF seeds against the rest. --log ALPHA FILE writes the seeds at ALPHA as an α-stage log for `ryudo calibrate
---from-log` (the log-normal and Weibull fits, no runs).
+--from-log` (the log-normal and Weibull fits, no runs). --solid-range LO HI keeps only the seeds whose element's solid fraction
+lies in [LO, HI] (e.g. one fabric's seeds in the other's range).
 """
 import argparse
 import collections
@@ -186,6 +187,8 @@ def main():
     ap.add_argument("--cap", type=int, default=150, help="the stage's cycle cap, for --halves and --log (default 150)")
     ap.add_argument("--fabric", metavar="ALPHA", help="summarise the seeds at ALPHA: FCF share, the element's density and its "
                     "fluctuation (mean, sd, se over seeds), the failing seeds against the rest")
+    ap.add_argument("--solid-range", type=float, nargs=2, metavar=("LO", "HI"),
+                    help="keep only the seeds whose element's solid fraction lies in [LO, HI] (every figure, --log too)")
     ap.add_argument("--log", nargs=2, metavar=("ALPHA", "FILE"), help="write the seeds at ALPHA as an α-stage log for --from-log")
     o = ap.parse_args()
     keep = (lambda s: s <= o.max_seed) if o.max_seed else (lambda s: True)
@@ -220,6 +223,15 @@ def main():
     for s, n in settle_steps.items():
         if s in cols:
             cols[s]["settle_steps"] = n
+    if o.solid_range:  # only the seeds whose element's solid fraction lies in [LO, HI] (a density-matched sample)
+        lo, hi = o.solid_range
+        inside = {s for s, c in cols.items() if lo <= c["solid"] <= hi}
+        for a in list(rows):
+            rows[a] = {s: j for s, j in rows[a].items() if s in inside}
+            if not rows[a]:
+                del rows[a]
+        cols = {s: c for s, c in cols.items() if s in inside}
+        print(f"--solid-range {lo:g} {hi:g}: {len(cols)} seeds kept")
     alphas = sorted(rows, key=float)
     fcf = {a: {s: j["liquefied"] and float(j["N_L"]) <= 1.0 for s, j in rows[a].items()} for a in alphas}
     nl = {a: {s: float(j["N_L"]) if j["liquefied"] else math.inf for s, j in rows[a].items()} for a in alphas}
