@@ -14,6 +14,14 @@
 
 namespace ryudo::dem::detail {
 
+// A contact's history deleted (lost, or not yet formed): a pooled state's overflow block goes back to this thread's
+// free list first (contact::ClosedStatePooled::forget), instead of waiting for the next rebuild's sweep.
+template <class St>
+inline void forget_state(St& S) {
+  if constexpr (requires { S.es.iwan; }) contact::forget_overflow(S.es.iwan);
+  S = St{};
+}
+
 // Effective-stress groups: the same pass, one contact at a time (the Iwan step is not vectorised).
 // flatten: the law's eval and the Iwan/pore step are inlined into the loop (one call per contact
 // otherwise; measured: callgrind instruction counts in docs/dem.md). Scatter (the serial step):
@@ -38,7 +46,7 @@ template <class Law, bool Commit, bool Per = false, bool Scatter = false>
     if constexpr (Per) dx += g.psh[p];
     const double dy = di.y - dj.y, rs = di.r + dj.r;
     if (dx * dx + dy * dy >= rs * rs) {  // lost (or not yet formed): history deleted
-      if constexpr (Commit) if (S.active()) S = typename Law::State{};
+      if constexpr (Commit) if (S.active()) forget_state(S);
       if constexpr (Commit) if (g.rolling) g.mr[p] = 0.0;
       if constexpr (!Scatter) { ofx[o] = 0; ofy[o] = 0; oti[o] = 0; otj[o] = 0; }
       g.fn[p] = 0; g.ft[p] = 0;
@@ -167,7 +175,7 @@ template <class Law, bool Per = false, bool Scatter = false, bool Own = false>
   for (int u = 0; u < nu; ++u) {  // lost (or not yet formed): history deleted
     const int p = U_p[u];
     auto& S = g.st[p];
-    if (S.active()) S = typename Law::State{};
+    if (S.active()) forget_state(S);
     if (g.rolling) g.mr[p] = 0.0;
   }
   // B
@@ -279,7 +287,7 @@ template <class Law, bool Commit>
     const int o = p - b;
     auto& S = g.wst[p];
     if (!(dist < r[i])) {
-      if constexpr (Commit) if (S.active()) S = typename Law::State{};
+      if constexpr (Commit) if (S.active()) forget_state(S);
       if constexpr (Commit) if (g.rolling) g.wmr[p] = 0.0;
       ofx[o] = 0; ofy[o] = 0; otq[o] = 0; opow[o] = 0; g.wfn[p] = 0; g.wft[p] = 0;
       continue;

@@ -115,8 +115,11 @@ concept PooledState = requires(S s) { s.es.iwan.ovf; };
 // thread's pass takes blocks from its own free list (the step sets contact::overflow_arena for each
 // thread, ArenaScope). The free lists are refilled at every neighbour-list rebuild (sweep_overflow):
 // a block stays with its contact while the stack holds more than 4 points; a stack back at 4 or
-// fewer gives its block back there; the free blocks are shared out evenly between the threads. A pass
-// allocates only when its thread's free list is empty (a new chunk: the warm-up). A copy of the pool
+// fewer gives its block back there; the free blocks are shared out evenly between the threads. The
+// pass gives a block back as well, into its thread's free list, once a contact's step is final and
+// leaves the stack at 4 points or fewer, or its history is deleted (contact::ClosedStatePooled::shed,
+// forget); so between rebuilds the blocks held are the stacks past 4 points. A pass allocates only
+// when its thread's free list is empty (a new chunk: the warm-up). A copy of the pool
 // is empty: Model's copy gives the copied states blocks of their own (Impl::rehome_overflow).
 struct OverflowPool {
   std::vector<std::unique_ptr<contact::OverflowArena>> arenas;  // per thread; stable addresses

@@ -176,6 +176,9 @@ class OverflowArena {
     for (auto& c : chunks_)
       for (std::size_t k = 0; k < c.n; ++k) f(&c.b[k]);
   }
+  // b back into this arena's free list (a block the DEM's pass lets go: ClosedStatePooled::shed); b may come from
+  // another thread's arena (the owner's sweep rebuilds every free list from its own chunks)
+  void put(TurningOverflow* b) { free_.push_back(b); }
   std::vector<TurningOverflow*>& free_list() { return free_; }
   const std::vector<TurningOverflow*>& free_list() const { return free_; }
 
@@ -207,6 +210,15 @@ inline TurningOverflow* new_overflow() {
     a = &fallback;
   }
   return a->get();
+}
+// Gives b back to the arena set for this thread (the DEM step's, dem::ArenaScope); true if it did. Without one (a
+// state stepped outside a model's step: drivers, tests) the block is kept: the fallback arena above must not take in a
+// model's blocks, which that model's sweep would also hand out.
+inline bool give_back_overflow(TurningOverflow* b) {
+  OverflowArena* a = overflow_arena;
+  if (!a) return false;
+  a->put(b);
+  return true;
 }
 
 // at(i): point i < n; peek(i): any i < kClosedTurningPoints (a pooled state without a block reads
@@ -254,7 +266,27 @@ struct ClosedStatePooled {
     if (!ovf) ovf = new_overflow();
     return ovf->p[i - kClosedInlinePoints];
   }
+  // A step that is final (committed, not to be taken back) and leaves the stack inline again (n ≤ kClosedInlinePoints)
+  // gives the block back (give_back_overflow; outside a model's step it is kept). Only the entries above n go with it,
+  // which no step reads (at(i) for i < n); peek() then reads {0, 0} above the inline points, what a fresh block holds.
+  void shed() {
+    if (ovf && n <= kClosedInlinePoints && give_back_overflow(ovf)) ovf = nullptr;
+  }
+  // the state is about to be deleted (the contact's history): its block goes back as well
+  void forget() {
+    if (ovf && give_back_overflow(ovf)) ovf = nullptr;
+  }
 };
+
+// shed() / forget() of a state that has them (the pooled one); a no-op for every other Iwan state
+template <class S>
+inline void shed_overflow(S& s) {
+  if constexpr (requires { s.shed(); }) s.shed();
+}
+template <class S>
+inline void forget_overflow(S& s) {
+  if constexpr (requires { s.forget(); }) s.forget();
+}
 
 // The trial state as a delta on the committed one: the scalars, and at most one turning point
 // pushed this step (every other stack entry of the trial is a committed entry). This keeps a
@@ -297,6 +329,7 @@ struct IwanClosedT {
     s.dir = t.dir;
     s.drops = t.drops;
     if (t.new_index >= 0) s.slot(t.new_index) = t.new_point;
+    shed_overflow(s);  // a commit is final (undo() is one too: the state it restores is the committed one)
   }
 
   // Moves the trial along the branch that starts at `top` (nullptr: the skeleton, along which |γ|
@@ -381,6 +414,9 @@ struct IwanClosedT {
   // commit(s, step(p, s, {dg}).trial) done in place, bit for bit (the same operations in the same
   // order, every byte of the state the same, the stack entries above n included): the DEM loop's
   // committing pass, which saves the trial's copies. dW, dWd: the step's energy increments.
+  // A pooled state keeps its overflow block here even if the stack falls back inline: the step may
+  // still be taken back (undo_point's record restores points past the fourth); the caller sheds it
+  // once the step is final (EffectiveStressShear::iwan_commit, slip_pore_commit).
   static void step_commit(const Params& p, State& s, double dg, double& dW_out, double& dWd_out) {
     dW_out = 0.0;
     dWd_out = 0.0;

@@ -605,6 +605,7 @@ struct EffectiveStressShear {
     s.pore.Fs = Fs;
     s.pore.S = S;
     s.pore.form = 1;
+    shed_overflow(s.iwan);  // the step is final now (the cap's undo is behind): a stack inline again lets its block go
     return Fs;
   }
 
@@ -643,6 +644,7 @@ struct EffectiveStressShear {
   static Committed iwan_commit(const Params& p, State& s, double dgamma, double& dW, double& dWd) {
     const Committed c{s.iwan.gamma, s.iwan.T, s.pore.u, s.pore.Fs};
     Iwan::step_commit(p.iwan, s.iwan, dgamma, dW, dWd);
+    shed_overflow(s.iwan);  // the step is final (this path takes none back): a stack inline again lets its block go
     return c;
   }
   // r_out (optional): r = 1 − u/σ_ini after the step, as 1 − u (1/σ_ini) (the rolling spring's r).

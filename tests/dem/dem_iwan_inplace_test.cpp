@@ -5,7 +5,9 @@
 // 32 points, so pairs are dropped, and loops closed), a varying normal force, for the sand, clay
 // and dry laws and every option that changes the update path; shear_update = slip_area on the closed form goes through
 // the staged pass's in-place pair (slip_iwan_commit, slip_pore_commit; with the shear cap binding: the step taken back
-// and cut at the cap), on the discrete form through step() + commit().
+// and cut at the cap), on the discrete form through step() + commit(). The pooled stack runs with an overflow arena set,
+// as in the DEM's step, so a step that is final and leaves the stack inline gives its block back (ClosedStatePooled::shed)
+// on both paths: after every step a pooled state holds a block exactly when its stack has more than 4 points.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -26,6 +28,7 @@ namespace {
 
 struct Tally {
   long steps = 0, mismatches = 0, reversals = 0, drops = 0, closures = 0, slip_capped = 0, over_inline = 0;
+  long sheds = 0, block_mismatches = 0;  // pooled: blocks given back; states whose block ≠ (n > 4) after a step
   std::uint64_t hash = 1469598103934665603ULL;  // FNV-1a of every step's F^s, T, u and stack depth
   void add(const void* p, std::size_t n) {
     const auto* c = static_cast<const unsigned char*>(p);
@@ -38,6 +41,15 @@ struct Tally {
 template <class St>
 int stack_n(const St& s) {
   if constexpr (requires { s.iwan.n; }) return s.iwan.n; else return 0;
+}
+// a pooled state's overflow block (false for every other storage)
+template <class St>
+bool has_block(const St& s) {
+  if constexpr (requires { s.iwan.ovf; }) return s.iwan.ovf != nullptr; else return false;
+}
+template <class St>
+constexpr bool pooled() {
+  return requires(St s) { s.iwan.ovf; };
 }
 template <class St>
 long stack_drops(const St& s) {
@@ -101,6 +113,7 @@ void run(const typename S::Params& E, std::uint64_t seed, Tally& t) {
       const double Fn = Fb0 * (0.5 + U(rng)) * (U(rng) < 0.03 ? 0.0 : 1.0);
       const typename S::Kinematics kin{dg, Fn, 0.6};
       const int n0 = stack_n(a);
+      const bool had = has_block(b);
       const auto r = S::step(P.es, a, kin, 1e-4);
       S::commit(a, r.trial);
       const double Fs = S::step_commit(P.es, b, kin);
@@ -111,6 +124,11 @@ void run(const typename S::Params& E, std::uint64_t seed, Tally& t) {
                                              static_cast<unsigned long long>(seed), c, k, r.Fs, Fs);
       }
       const int n1 = stack_n(a);
+      if constexpr (pooled<typename S::State>()) {
+        const bool past = n1 > contact::kClosedInlinePoints;
+        t.block_mismatches += (has_block(a) != past) + (has_block(b) != past);
+        t.sheds += had && !has_block(b);
+      }
       t.add(&r.Fs, sizeof r.Fs);
       t.add(&a.iwan.T, sizeof a.iwan.T);
       t.add(&a.pore.u, sizeof a.pore.u);
@@ -152,6 +170,8 @@ TEST_CASE("iwan in-place commit equals step + commit bit for bit", "[dem][iwan]"
       {"iwan_dry", {{"shear_update", "slip_area"}}, {{"tan_phi_max", 0.15}}},
   };
   Tally closed, inline_stack, discrete;
+  contact::OverflowArena arena;  // the pooled states' blocks come from, and go back to, this arena (the DEM step's way)
+  contact::overflow_arena = &arena;
   std::uint64_t seed = 11;
   for (const auto& v : variants) {
     for (const char* kind : {"closed", "discrete"}) {
@@ -178,6 +198,9 @@ TEST_CASE("iwan in-place commit equals step + commit bit for bit", "[dem][iwan]"
               "steps at the shear cap %ld)\n",
               closed.steps, closed.mismatches, closed.reversals, closed.closures, closed.drops, closed.over_inline,
               closed.u_max, closed.slip_capped);
+  contact::overflow_arena = nullptr;
+  std::printf("pooled stack: %ld blocks given back, %zu blocks in the arena, %ld states whose block does not match n > 4\n",
+              closed.sheds, arena.blocks(), closed.block_mismatches);
   std::printf("in-place commit, closed form (inline stack): %ld steps, %ld mismatches (dropped pairs %ld)\n",
               inline_stack.steps, inline_stack.mismatches, inline_stack.drops);
   std::printf("in-place commit, discrete: %ld steps, %ld mismatches (max u/sigma_ini %.3f)\n", discrete.steps,
@@ -185,6 +208,8 @@ TEST_CASE("iwan in-place commit equals step + commit bit for bit", "[dem][iwan]"
   CHECK(closed.mismatches == 0);
   CHECK(inline_stack.mismatches == 0);
   CHECK(closed.over_inline > 10000);  // the overflow block is exercised
+  CHECK(closed.sheds > 1000);          // and given back
+  CHECK(closed.block_mismatches == 0);
   CHECK(inline_stack.steps == closed.steps);
   CHECK(inline_stack.hash == closed.hash);  // the two storages give the same forces, stresses and pore pressures
   CHECK(discrete.mismatches == 0);

@@ -61,12 +61,15 @@ Model shaken_box(double& t0) {
   return m;
 }
 
-void check_blocks(const Model& m, const char* where) {
+// exact: the step gives a block back once a stack is inline again (or its contact's history is deleted), so after
+// the model's own steps the blocks held are the stacks past 4 points, no more (a stale block would count here)
+void check_blocks(const Model& m, const char* where, bool exact = true) {
   const Model::MemoryUse u = m.memory_use();
   const EffectiveStressSummary es = m.effective_stress_summary();
   std::printf("%s: %zu effective-stress contacts, %zu with more than 4 turning points (max %d); blocks held %zu of %zu\n",
               where, es.contacts, es.turning_points_over_4, es.max_turning_points, u.overflow_held, u.overflow_blocks);
   CHECK(u.overflow_held >= es.turning_points_over_4);  // a stack past 4 points always has its block
+  if (exact) CHECK(u.overflow_held == es.turning_points_over_4);
   CHECK(u.overflow_held <= u.overflow_blocks);
 }
 
