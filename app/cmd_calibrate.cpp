@@ -73,8 +73,10 @@ struct Opts {
   // case's, else the schema's). Written into the entry as the condition it holds for (docs/effective-stress.md §10.18)
   std::string shear_update;
   // --case --pack-placement: how the column's discs are placed before they settle, in every stage (coupling::SimpleShearSpec::
-  // pack_placement): random (the default) or stratified (the cases' stages.pack.placement; docs/dem.md "Settling that scales")
-  std::string pack_placement = "random";
+  // pack_placement): random or stratified (docs/dem.md "Settling that scales"). Default (""): the case's own
+  // stages.pack.placement, the fabric its section runs on. Written into the entry (GroundCalibration::pack_placement); the α and
+  // startup stages take the entry's
+  std::string pack_placement;
   // --case --stage startup: the first quarter cycle at this CSR (docs/effective-stress.md §10.16, §10.18)
   double startup_csr = 0.02;
 };
@@ -135,6 +137,7 @@ ryudo::io::GroundCalibration ground_entry(const ryudo::io::ElementMaterial& em, 
   e.tau_se = T.se;
   if (lm.porosity) e.conditions.push_back({"porosity", {*lm.porosity}, std::nullopt, std::nullopt, ryudo::coupling::exact_number(*lm.porosity), 0});
   if (!o.shear_update.empty()) e.conditions.push_back({"shear_update", {}, o.shear_update, std::nullopt, "\"" + o.shear_update + "\"", 0});
+  e.pack_placement = o.pack_placement;
   return e;
 }
 
@@ -160,6 +163,12 @@ int run_case() {
   const ryudo::io::ElementMaterial em = ryudo::io::read_element_material(o.case_file, o.name);
   ryudo::io::LayerMaterial lm = ryudo::io::read_layer_material(o.case_file, o.name, "box", "iwan_dry");
   if (o.case_stage == "alpha" || o.case_stage == "startup") return run_case_alpha(em, lm);
+  // the fabric: the case's own unless --pack-placement names another (the entry then does not calibrate this case: say so)
+  const std::string case_fabric = ryudo::io::CaseFile::load(o.case_file).str("stages.pack.placement");
+  if (o.pack_placement.empty()) o.pack_placement = case_fabric;
+  else if (o.pack_placement != case_fabric)
+    fmt::print("calibrate --case: note: --pack-placement {} is not the case's stages.pack.placement ({}): the entry written holds for "
+               "the {} fabric, so {} runs uncalibrated on it in this case\n", o.pack_placement, case_fabric, o.pack_placement, o.name);
   if (!o.shear_update.empty()) lm.shear_update = o.shear_update;
   const double G_t = em.G_Pa, sig = em.sigma_ini_Pa, tau_t = em.tau_max_Pa;
   const int K = std::max(1, o.seeds);
@@ -203,7 +212,7 @@ int run_case() {
              water.submerged ? "submerged" : "dry", water.share_below,
              o.friction_deg > 0 ? ryudo::coupling::exact_number(o.friction_deg) : fmt::format("{:g} (material's)", lm.friction_deg.value_or(30.0)),
              lm.shear_update ? *lm.shear_update : std::string("(default)"),
-             o.pack_placement != "random" ? "; pack placement " + o.pack_placement : std::string());
+             "; pack placement " + o.pack_placement);
   double kappa = o.kappa > 0 ? o.kappa : lm.contact_G_factor.value_or(1.0), k_prev = 0, g_prev = 0, p = 0.4;
   if (o.trial) {  // one trial pair (κ, μ_r): G (and τ_peak unless --trial-g-only) over seeds 1…K, nothing written
     const bool with_tau = !o.trial_g_only;
@@ -653,7 +662,7 @@ bool case_alpha_stage(const ryudo::io::ElementMaterial& em, const ryudo::io::Lay
              "cycle cap {}, {} consolidation of the cut, shear_update {}{}\n",
              o.case_file, o.name, exact_number(beta), c.spec.material.gamma_tv ? exact_number(*c.spec.material.gamma_tv) : "default",
              o.element_width, c.spec.sigma_v, c.max_cycles, o.cut_consolidation, c.spec.material.shear_update,
-             o.pack_placement != "random" ? ", pack placement " + o.pack_placement : std::string());
+             ", pack placement " + o.pack_placement);
   fmt::print("α in DEM: cyclic CSR {:g} at {:g} Hz, κ = {:g}, μ_r = {:g}, starting at α = {:.5g}; seeds 1–{} (the same for every α). N_L: "
              "the log-normal estimate exp(μ̂ + σ̂²/2), ln N ~ Normal(μ, σ²) by maximum likelihood with a seed not liquefied in {} cycles "
              "right-censored, se by the delta method; passes at {:g} ± {:g} with se ≤ {:g}, at most {:g} % censored, ≥ {} seeds\n",
@@ -786,7 +795,7 @@ int case_startup_stage(const ryudo::io::ElementMaterial& em, const ryudo::io::La
              std::atan(tau_max / (2.0 * sig)) * 180.0 / M_PI, exact_number(tphi),
              exact_number(c0.spec.material.contact_G_factor.value_or(1.0)), exact_number(alpha), exact_number(o.startup_csr),
              c0.spec.material.shear_update, o.element_width, std::max(1, o.seeds),
-             o.pack_placement != "random" ? ", pack placement " + o.pack_placement : std::string());
+             ", pack placement " + o.pack_placement);
   std::vector<double> rus;
   int negative_work = 0;
   long at_cap_all = 0, above_half_all = 0;
@@ -867,6 +876,15 @@ int run_case_alpha(const ryudo::io::ElementMaterial& em, const ryudo::io::LayerM
                                 "the --shear-update " + o.shear_update + " the α stage was asked for (calibrate --case --stage g with "
                                 "--shear-update first)");
       o.shear_update = form;
+      // the fabric: the entry's (absent: random), which --pack-placement may name but not change (the startup stage, which
+      // writes nothing, takes --pack-placement when given)
+      const std::string fabric = x.pack_placement.value_or("random");
+      if (o.case_stage != "startup" && !o.pack_placement.empty() && o.pack_placement != fabric)
+        throw ryudo::InputError(gp.string(), x.where + ".pack_placement",
+                                "\"" + fabric + "\"" + (x.pack_placement ? std::string() : std::string(" (absent: random)")),
+                                "the --pack-placement " + o.pack_placement + " the α stage was asked for (calibrate --case --stage g "
+                                "with --pack-placement " + o.pack_placement + " first)");
+      if (o.pack_placement.empty()) o.pack_placement = fabric;
       ryudo::io::LayerMaterial lf = lm;
       if (!form.empty()) lf.shear_update = form;
       fmt::print("calibrate --case {} --stage {}: {} at radius {} m on {} of {} ({} set keys{})\n", o.case_file, o.case_stage, o.name, R,
@@ -1101,8 +1119,9 @@ ryudo::app::CommandRegistrar reg("calibrate", [](CLI::App& root) {
                   "the entry as its condition, and the α and startup stages take the entry's")
       ->check(CLI::IsMember({"total", "incremental", "potential", "slip_area"}));
   sub->add_option("--pack-placement", o.pack_placement,
-                  "--case: how the column's discs are placed before they settle, in every stage: random (default) | stratified (the "
-                  "cases' stages.pack.placement); the column and seed caches key it when not random")
+                  "--case: how the column's discs are placed before they settle, in every stage: random | stratified (default: the "
+                  "case's stages.pack.placement); written into the entry, which a case with another placement does not run on; the α "
+                  "stage takes the entry's; the column and seed caches key it when not random")
       ->check(CLI::IsMember({"random", "stratified"}));
   sub->add_option("--startup-csr", o.startup_csr, "--case --stage startup: the CSR of the first quarter cycle (default 0.02)");
   sub->add_option("--N-se-max", o.N_se_max, "--case: largest standard error of the seed-mean N_L that passes (default 2 cycles)")

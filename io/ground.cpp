@@ -98,8 +98,8 @@ std::vector<std::string> in_file_order(const SpecTable& t) {
 }
 
 GroundCalibration read_entry(const SpecTable& e) {
-  e.allow({"material", "law", "radius_m", "sigma_v_Pa", "seeds", "commit", "date", "cpu_s", "set", "target", "achieved",
-           "conditions"});
+  e.allow({"material", "law", "radius_m", "sigma_v_Pa", "pack_placement", "seeds", "commit", "date", "cpu_s", "set", "target",
+           "achieved", "conditions"});
   GroundCalibration c;
   c.where = e.path();
   c.line = e.line("material");
@@ -111,6 +111,13 @@ GroundCalibration read_entry(const SpecTable& e) {
   if (auto p = range_problem(*find_key_spec("materials.x.radius_m"), c.radius); p || !(c.radius > 0))
     bad(e, "radius_m", p ? p->first : "found " + num_text(c.radius), p ? p->second : "R̄ > 0 m");
   c.sigma_v = opt_nonneg(e, "sigma_v_Pa", " Pa");
+  if (e.has("pack_placement")) {
+    c.pack_placement = need_str(e, "pack_placement", "the fabric of the element, \"random\" or \"stratified\" (stages.pack.placement)");
+    const KeySpec* k = find_key_spec("stages.pack.placement");
+    if (k && std::find(k->choices.begin(), k->choices.end(), *c.pack_placement) == k->choices.end())
+      bad(e, "pack_placement", "found \"" + *c.pack_placement + "\"",
+          "\"random\" or \"stratified\": the stages.pack.placement of the element's column");
+  }
   c.seeds = e.ints("seeds");
   if (c.seeds.empty()) bad(e, "seeds", e.has("seeds") ? "an empty list" : "missing", "the packing seeds of the calibration, [1, 2, ...]");
   for (size_t i = 0; i < c.seeds.size(); ++i) {
@@ -339,6 +346,7 @@ std::string ground_toml(const GroundFile& g) {
     t += "law = " + toml_string(e.law) + "\n";
     t += "radius_m = " + toml_number(e.radius) + "\n";
     if (e.sigma_v) t += "sigma_v_Pa = " + toml_number(*e.sigma_v) + "\n";
+    if (e.pack_placement) t += "pack_placement = " + toml_string(*e.pack_placement) + "\n";
     std::string seeds;
     for (long long s : e.seeds) seeds += (seeds.empty() ? "" : ", ") + std::to_string(s);
     t += "seeds = [" + seeds + "]\n";
@@ -527,6 +535,14 @@ std::vector<MaterialGround> apply_ground(const CaseFile& cs, const GroundFile& g
       st.reason += fmt::format("{}{}.achieved.N_L_censored = {}: seed(s) that did not liquefy, so achieved.N_L = {} is a lower bound, not "
                                "a seed mean", st.reason.empty() ? "" : "; ", e.where, *e.N_L_censored,
                                e.N_L_mean ? num_text(*e.N_L_mean) : std::string("?"));
+    }
+    // the fabric: the element's column packed as the case packs its section (absent in the entry: random)
+    if (const std::string fab = e.pack_placement.value_or("random"), have = cs.str("stages.pack.placement"); fab != have) {
+      st.calibrated = false;
+      st.reason += fmt::format("{}stages.pack.placement = \"{}\" ({}) but {} was measured on the \"{}\" fabric ({}.pack_placement{}): "
+                               "the same contacts give another G and N_L on it",
+                               st.reason.empty() ? "" : "; ", have, case_origin(cs, "stages.pack.placement"), e.where, fab, e.where,
+                               e.pack_placement ? "" : ", absent: random");
     }
     for (const auto& cd : e.conditions) {
       const std::string key = m.where + "." + cd.key;

@@ -27,6 +27,12 @@ struct GroundCalibration {
   std::vector<long long> seeds;
   std::string commit, date;
   std::optional<double> cpu_s;  // CPU time of the calibration (s)
+  // The fabric of the element the entry was measured on: how its column's discs were placed before they settled
+  // (coupling::SimpleShearSpec::pack_placement, the cases' stages.pack.placement), "random" or "stratified". Absent in the
+  // file: "random" (the packer's start of every entry written before the key existed). A case whose stages.pack.placement
+  // differs runs the material uncalibrated: G and N_L of the same contacts differ between the two fabrics
+  // (docs/effective-stress.md §10.25).
+  std::optional<std::string> pack_placement;
   struct Value {
     std::string key;  // materials.*.<key>
     double value = 0;
@@ -116,7 +122,8 @@ inline constexpr const char* kNLEstimateLognormal = "lognormal_mle";
 // Applies the calibration to the materials (read_materials' order) and says, per material, whether it
 // runs on its calibration (not when: a --set of a calibrated key, a target or condition the case's layer does not
 // match, a layer with R_L20 and an entry without a liquefaction target, an achieved G or τ_max off its target, an achieved N_L
-// off its target or with censored seeds; with the log-normal estimate: more than the censored share, se or too few seeds). Refused (InputError, before any work): an entry for a material the case
+// off its target or with censored seeds; with the log-normal estimate: more than the censored share, se or too few seeds; an
+// entry measured on another fabric than the case's stages.pack.placement). Refused (InputError, before any work): an entry for a material the case
 // lacks, an entry whose law is not the case's, two entries for one (material, radius), and with
 // ground.required = true a material without a calibration for the radius it runs at.
 std::vector<MaterialGround> apply_ground(const CaseFile& cs, const GroundFile& g, std::vector<MaterialSpec>& mats);

@@ -28,7 +28,7 @@ const std::string kTiny = test::source("tests/coupling/tiny.toml").string();
 std::string ground_text(const std::string& set, double radius = 0.05, const std::string& material = "sand",
                         const std::string& law = "linear", const std::string& extra = "") {
   return "format = 1\ncase = \"tests/coupling/tiny.toml\"\n\n[[calibration]]\nmaterial = \"" + material + "\"\nlaw = \"" + law +
-         "\"\nradius_m = " + std::to_string(radius) +
+         "\"\nradius_m = " + std::to_string(radius) + "\npack_placement = \"stratified\"" +  // tiny.toml's stages.pack.placement (the default)
          "\nseeds = [1, 2, 3]\ncommit = \"420921c\"\ndate = \"2026-12-23T21:30:00Z\"\n" + extra + "\n[calibration.set]\n" + set +
          "\n[calibration.target]\nG_Pa = 2.0e7\ntau_max_Pa = 3.0e4\n\n[calibration.achieved]\nG_Pa = 1.9e7\nG_se_Pa = 1.0e6\n"
          "tau_max_Pa = 2.9e4\ntau_max_se_Pa = 1.0e3\n";
@@ -373,6 +373,48 @@ TEST_CASE("a material without a calibration for its radius, or off it by a --set
   const std::string log = read_file(d / "out" / "tiny" / "run.log");
   CHECK(log.find("ground: not calibrated for the radius it runs at: sand") != std::string::npos);
   CHECK(test::summary(d / "out" / "tiny" / "summary.json")["ground_calibrated.sand"] == "false");
+}
+
+TEST_CASE("an entry holds for the fabric it was measured on: another stages.pack.placement, or none given (random), runs "
+          "uncalibrated; a placement that is not one is refused", "[ground]") {
+  const fs::path d = folder("ground_fabric");
+  const fs::path c = tiny_case(d, "[ground]\nfile = \"ground.toml\"\n");
+  // ground_text's entry says stratified, tiny.toml's default: calibrated
+  write_file_atomic(d / "ground.toml", ground_text("kn_N_per_m = 6.0e7\n"));
+  const auto same = test::run_ryudo("info " + c.string());
+  INFO(same.output);
+  CHECK(same.output.find("sand at R̄ = 0.05 m: calibrated") != std::string::npos);
+  // the case packs random: the stratified entry does not hold for it
+  const auto other = test::run_ryudo("info " + c.string() + " --set stages.pack.placement=random");
+  INFO(other.output);
+  CHECK(other.output.find("sand at R̄ = 0.05 m: NOT calibrated") != std::string::npos);
+  CHECK(other.output.find("stages.pack.placement = \"random\" (--set stages.pack.placement=random) but calibration[0] was measured "
+                          "on the \"stratified\" fabric (calibration[0].pack_placement)") != std::string::npos);
+  // an entry without the key was measured on the random start (every entry written before the key existed)
+  std::string none = ground_text("kn_N_per_m = 6.0e7\n");
+  none.erase(none.find("pack_placement = \"stratified\"\n"), std::string("pack_placement = \"stratified\"\n").size());
+  write_file_atomic(d / "ground.toml", none);
+  const auto absent = test::run_ryudo("info " + c.string());
+  INFO(absent.output);
+  CHECK(absent.output.find("sand at R̄ = 0.05 m: NOT calibrated") != std::string::npos);
+  CHECK(absent.output.find("measured on the \"random\" fabric (calibration[0].pack_placement, absent: random)") != std::string::npos);
+  CHECK(test::run_ryudo("info " + c.string() + " --set stages.pack.placement=random").output.find("sand at R̄ = 0.05 m: calibrated") !=
+        std::string::npos);
+  // the key round-trips through the writer
+  const io::GroundFile g = io::parse_ground(ground_text("kn_N_per_m = 6.0e7\n"), "g.toml");
+  REQUIRE(g.entries.at(0).pack_placement);
+  CHECK(*g.entries[0].pack_placement == "stratified");
+  const io::GroundFile back = io::parse_ground(io::ground_toml(g), "back.toml");
+  REQUIRE(back.entries.at(0).pack_placement);
+  CHECK(*back.entries[0].pack_placement == "stratified");
+  CHECK_FALSE(io::parse_ground(none, "n.toml").entries.at(0).pack_placement);
+  CHECK(io::ground_toml(io::parse_ground(none, "n.toml")).find("pack_placement") == std::string::npos);
+  // not a placement
+  std::string bad = ground_text("kn_N_per_m = 6.0e7\n");
+  bad.replace(bad.find("\"stratified\""), 12, "\"regular\"");
+  expect_refused("pack_placement = \"regular\"", bad,
+                 {"calibration[0].pack_placement", "line " + std::to_string(line_of(bad, "pack_placement")), "\"regular\"",
+                  "\"random\" or \"stratified\""});
 }
 
 TEST_CASE("a calibration that sets the case's own values changes nothing: the same outputs as the case without ground.file",
