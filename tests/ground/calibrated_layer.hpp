@@ -32,13 +32,15 @@ struct CalibratedMeans {
   double tol_G = 0, tol_tau = 0;    // relative tolerances from the entry's scatter
 };
 
-// Seeds 1..K of the element sp; per_seed (optional) sees each built specimen before it is sheared.
+// Seeds 1..K of the element sp, packed on the entry's fabric (its pack_placement); per_seed (optional) sees each built
+// specimen before it is sheared.
 inline CalibratedMeans measure_calibrated(const io::GroundCalibration& e, const coupling::SimpleShearSpec& sp, int K,
                                           const std::function<void(const coupling::Specimen&, int)>& per_seed = {}) {
   std::vector<double> G, tau;
   for (int s = 1; s <= K; ++s) {
     coupling::SimpleShearSpec x = sp;
     x.seed = static_cast<std::uint64_t>(s);
+    x.pack_placement = e.pack_placement.value_or("random");  // the fabric the entry was measured on (absent: random)
     coupling::Specimen S = coupling::build_specimen(x);
     if (per_seed) per_seed(S, s);
     G.push_back(coupling::run_small_cycles(S, 2e-5, 3, 0.125).G_interior_median_Pa);

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "io/ground.hpp"
 #include "tests/test_util.hpp"
 
 using namespace ryudo;
@@ -59,11 +60,16 @@ TEST_CASE("verify ground's surcharged column stands at sigma_ini and its referen
   std::string df_status, method_status;
   double Gm = -1, Gm_ref = -1, beam_f1 = -1, beam_f1_ref = -1;
   int band_rows = 0;
+  double fabric = -1;  // the specimens' fabric row: stratified (1) or random (0)
   double band_err = 0;  // the mean signed relative error of the band rows
   while (std::getline(in, line)) {
     if (line.rfind("ground/", 0) != 0) continue;
     const auto c = csv_fields(line);
     REQUIRE(c.size() == 7);
+    if (c[0] == "ground/yodogawa_damaged/No2_sand" && c[1].rfind("fabric of the specimens", 0) == 0) {
+      fabric = std::stod(c[2]);
+      CHECK(c[1].find("the entry's pack_placement") != std::string::npos);  // No.2 is calibrated: its entry's fabric
+    }
     if (c[0].find("/surcharge") == std::string::npos) {
       if (c[1].find("first resonance") != std::string::npos) ++natural_rows;
       continue;
@@ -103,6 +109,13 @@ TEST_CASE("verify ground's surcharged column stands at sigma_ini and its referen
     }
   }
   CHECK(natural_rows == 0);  // the surcharge mode runs no natural column
+  // the column packs on the fabric No.2's entry was measured on (its pack_placement; absent: random), not the case's
+  const io::GroundFile g = io::read_ground(test::source("cases/yodogawa_damaged/ground.toml"));
+  std::string entry_fabric;
+  for (const auto& e : g.entries)
+    if (e.material == "No2_sand") entry_fabric = e.pack_placement.value_or("random");
+  REQUIRE(!entry_fabric.empty());
+  CHECK(fabric == (entry_fabric == "stratified" ? 1 : 0));
   const double G = 58.83e6, sig = 134.1e3, gt = 19000.0, gp = gt - 9.81e3, rho = gt / 9.81;
   REQUIRE(H > 4.5);
   REQUIRE(H < 7.0);

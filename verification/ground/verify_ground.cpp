@@ -16,6 +16,8 @@
 // transfer: between neighbouring bands the inertia above over the strain) over the interior bands, against G_Pa (10 %), with
 // the method's check (the shear beam of the measured G(z) gives f1 back, 10 %); f1 against Vs/4H is INFO: the fixed base
 // discs make the lowest interval 3–4 × stiffer than the interior and the cantilever's strain is largest there (§10.14).
+// Every specimen packs on the fabric of the entry it checks (its pack_placement, absent: random; an uncalibrated layer: the
+// case's stages.pack.placement; session 20, docs/effective-stress.md §10.27): the entry's G was measured on that fabric.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -82,6 +84,11 @@ struct Layer {
   // the element's small cycles on each surcharged specimen (RYUDO_VERIFY_GROUND_ELEMENT_CYCLES="2e-5@0.125,2e-6@0.125,…":
   // amplitude@frequency in Hz; the first is the paired ratio's): the strain amplitude and the rate against the column's
   std::vector<std::pair<double, double>> element_cycles = {{2e-5, 0.125}};
+  // the fabric of every specimen (the surcharged column, the natural columns, the element test): how the discs are placed
+  // before they settle (coupling::SimpleShearSpec::pack_placement, the cases' stages.pack.placement). A calibrated layer's:
+  // its entry's pack_placement (absent: random, the fabric of every entry written before the key), so the column is the
+  // element the entry was measured on; an uncalibrated layer's: the case's stages.pack.placement (the fabric it runs on)
+  std::string pack_placement = "stratified";
 };
 
 struct ColumnResult {
@@ -123,6 +130,8 @@ height_m = {}
 {}periodic_x = {}
 [materials.{}]
 {}
+[stages.pack]
+placement = "{}"
 [stages.settle]
 tolerance = 1e-3
 t_max_s = 30.0
@@ -142,7 +151,8 @@ vtu_interval_s = 0.0
 history_interval_s = 0.05
 )",
                                        name, seed, L.rolling, W, L.height, water,
-                                       L.periodic ? "true" : "false", L.name, mat, L.duration, std::filesystem::absolute(mfile).string());
+                                       L.periodic ? "true" : "false", L.name, mat, L.pack_placement, L.duration,
+                                       std::filesystem::absolute(mfile).string());
   const auto cfile = out / (name + ".toml");
   write_file_atomic(cfile, text);
   std::vector<std::string> ov = L.overrides;
@@ -242,7 +252,7 @@ history_interval_s = 0.05
 }
 
 // The surcharged column (issue #20 item 6: the reference at the layer's stress). The calibration's own element (the same
-// coupling::layer_element_spec, cut "column" preparation, 6 m high, the same seed: the specimen `calibrate --case` measured G
+// coupling::layer_element_spec, cut "column" preparation, 6 m high, the same seed and fabric: the specimen `calibrate --case` measured G
 // and τ_peak on, with its σ'v at mid-height brought to σ_ini by the platen), then the platen becomes a surcharge without mass:
 // its lowest layer of discs (the specimen's top) is freed and each of those discs carries an equal share of the load the
 // platen put on the specimen as extra weight (its gravity scale: the force, not the mass, grows), and the discs above the cut
@@ -278,6 +288,7 @@ SurchargeResult run_surcharge(const Layer& L, double W, int seed, const std::fil
                                    "column", L.surcharge_height, W);
   sp.submerged = L.submerged;
   sp.rolling_stiffness = L.rolling;
+  sp.pack_placement = L.pack_placement;  // the entry's fabric (Layer::pack_placement)
   sp.seed = static_cast<std::uint64_t>(seed);
   coupling::Specimen S = coupling::build_specimen(sp);
   SurchargeResult r;
@@ -694,7 +705,8 @@ struct ElementG {
   std::vector<double> overburden, height;  // column preparation: the free discs' weight above mid-height [Pa], platen − base [m]
 };
 ElementG element_G(const io::LayerMaterial& mt, const std::string& source, double sigma_v, int seeds, bool periodic, double hz,
-                   const std::string& rolling, const std::string& prep, double height, bool submerged) {
+                   const std::string& rolling, const std::string& prep, double height, bool submerged,
+                   const std::string& pack_placement) {
   // the cut element 24 m wide (its seed sd at 134.1 kPa: 6.9 % against 11.7 % at 12 m, docs/effective-stress.md §10.8);
   // RYUDO_VERIFY_GROUND_ELEMENT_WIDTH (6–96 m); the servo element stays 12 m
   double width = 24.0;
@@ -706,6 +718,7 @@ ElementG element_G(const io::LayerMaterial& mt, const std::string& source, doubl
   s.rolling_stiffness = rolling;
   s.periodic = periodic;
   s.submerged = submerged;  // the cut element's column: dry above the case's water table
+  s.pack_placement = pack_placement;  // the entry's fabric (Layer::pack_placement)
   ElementG e;
   for (int i = 0; i < seeds; ++i) {
     coupling::SimpleShearSpec si = s;
@@ -776,6 +789,9 @@ void run_layer(const Layer& L, Report& rep, const std::filesystem::path& out) {
   rep.info(cn, "lateral boundaries of the columns and the element test: periodic in x (1) or rigid frictionless walls (0)", L.periodic ? 1 : 0);
   rep.info(cn, "contacts: the ground file's calibration (1) or the case's own (0)", L.calibrated ? 1 : 0);
   if (L.calibrated) rep.info(cn, "  the calibration's seed-mean G on its element (Pa) vs G_Pa", L.G_achieved, G);
+  rep.info(cn, L.calibrated ? "fabric of the specimens: stratified (1) or random (0); the entry's pack_placement (absent: random)"
+                            : "fabric of the specimens: stratified (1) or random (0); the case's stages.pack.placement",
+           L.pack_placement == "stratified" ? 1 : 0);
   rep.info(cn, "submerged (1) or dry (0) column: the layer below or above the case's water table", L.submerged ? 1 : 0);
   rep.info(cn, "  the column's sigma'v per depth gamma' (N/m3)", L.gamma_eff);
   rep.info(cn, "columns: surcharged (1) / natural (0) / both (2) (RYUDO_VERIFY_GROUND_MODE)",
@@ -810,7 +826,7 @@ void run_layer(const Layer& L, Report& rep, const std::filesystem::path& out) {
     ElementG e;
     try {
       e = element_G(mt, L.case_file + " [materials." + L.name + "] (element test)", sigma, eseeds, L.periodic, ehz, L.rolling,
-                    L.element_prep, L.height, L.submerged);
+                    L.element_prep, L.height, L.submerged, L.pack_placement);
     } catch (const InputError& x) {  // a specimen that does not consolidate at this stress: the columns still run
       rep.check_true(cn + "/element", fmt::format("element test at sigma_v {:.4g} Pa consolidates", sigma), false, 0, 1);
       std::fprintf(stderr, "verify ground: the element test at sigma_v %.4g Pa failed: %s\n", sigma, x.what());
@@ -1034,10 +1050,12 @@ void run(Report& rep) {
       if (std::find(names.begin(), names.end(), e.material) == names.end()) names.push_back(e.material);
   }
   if (names.empty()) names = {"No2_sand"};
+  const std::string case_placement = io::CaseFile::load(L.case_file).str("stages.pack.placement");
   for (const auto& name : names) {
     Layer Li = L;
     Li.name = name;
     Li.lm = layer_material(Li);
+    Li.pack_placement = case_placement;
     const double R = Li.lm.radius_m.value_or(0.3);
     if (g)
       for (const auto& e : g->entries) {
@@ -1057,6 +1075,7 @@ void run(Report& rep) {
           Li.overrides.push_back(fmt::format("materials.{}.{}={}", name, v.key, coupling::exact_number(v.value)));
         }
         Li.calibrated = true;
+        Li.pack_placement = e.pack_placement.value_or("random");
         Li.G_achieved = e.G_mean;
         Li.G_achieved_se = e.G_se;
       }
