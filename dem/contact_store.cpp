@@ -117,8 +117,9 @@ void Model::Impl::sweep_overflow(int nt) {
   ovf.ensure(nt);
   auto& fr = ovf.scratch;
   fr.clear();
+  for (auto& a : ovf.arenas) a->free_list().clear();
+  ovf.reserve_free();  // the contacts have changed threads: any list may now take back any block
   for (auto& a : ovf.arenas) {
-    a->free_list().clear();
     a->for_blocks([&](contact::TurningOverflow* b) {
       if (b->mark != e) fr.push_back(b);
     });

@@ -52,6 +52,7 @@ Model::MemoryUse Model::memory_use() const {
     }
   });
   u.overflow_blocks = I.ovf.blocks();
+  u.overflow_put_reallocations = I.ovf.put_reallocations();
   u.overflow = u.overflow_blocks * sizeof(contact::TurningOverflow) + held(I.ovf.scratch) +
                I.ovf.arenas.size() * sizeof(contact::OverflowArena);
   for (const auto& a : I.ovf.arenas)

@@ -119,8 +119,13 @@ concept PooledState = requires(S s) { s.es.iwan.ovf; };
 // pass gives a block back as well, into its thread's free list, once a contact's step is final and
 // leaves the stack at 4 points or fewer, or its history is deleted (contact::ClosedStatePooled::shed,
 // forget); so between rebuilds the blocks held are the stacks past 4 points. A pass allocates only
-// when its thread's free list is empty (a new chunk: the warm-up). A copy of the pool
-// is empty: Model's copy gives the copied states blocks of their own (Impl::rehome_overflow).
+// when its thread's free list is empty (a new chunk: the warm-up); a give-back never allocates: a
+// thread's list holds at most the blocks that existed when the threads' contacts were last dealt
+// out (its share of the free ones and those its contacts hold) plus its own arena's new chunks, so
+// every list is reserved to the model's total block count at each step() call and at each sweep
+// (ready, reserve_free), and a new chunk adds its blocks to its own list's capacity
+// (OverflowArena::grow). A copy of the pool is empty: Model's copy gives the copied states blocks of
+// their own (Impl::rehome_overflow).
 struct OverflowPool {
   std::vector<std::unique_ptr<contact::OverflowArena>> arenas;  // per thread; stable addresses
   std::uint64_t epoch = 0;                                      // the last sweep's mark
@@ -139,6 +144,23 @@ struct OverflowPool {
     while (static_cast<int>(arenas.size()) < nt) arenas.push_back(std::make_unique<contact::OverflowArena>());
   }
   contact::OverflowArena* arena(int t) { return arenas[static_cast<std::size_t>(t)].get(); }
+  // every arena's free list can take every block of the model (capacity only; serially)
+  void reserve_free() {
+    const std::size_t n = blocks();
+    for (auto& a : arenas) a->reserve_free(n);
+  }
+  // arenas for threads 0 ... nt − 1, their free lists reserved (before a step's threads use them); thread 0's
+  contact::OverflowArena* ready(int nt) {
+    ensure(nt);
+    reserve_free();
+    return arena(0);
+  }
+  // put() calls of every arena that enlarged a free list (0 unless a capacity above falls short)
+  std::size_t put_reallocations() const {
+    std::size_t n = 0;
+    for (const auto& a : arenas) n += a->put_reallocations();
+    return n;
+  }
   std::size_t blocks() const {
     std::size_t n = 0;
     for (const auto& a : arenas) n += a->blocks();

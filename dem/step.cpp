@@ -93,7 +93,7 @@ struct StepBarrier {
 
 struct StepRunner : StepKernels {
   // the pooled states' overflow blocks of the serial step (and of thread 0 until the parallel region sets each thread's)
-  StepRunner(Model& m, Model::Impl& i) : StepKernels(m, i), arena_scope_((i.ovf.ensure(1), i.ovf.arena(0))) {}
+  StepRunner(Model& m, Model::Impl& i) : StepKernels(m, i), arena_scope_(i.ovf.ready(1)) {}
   ArenaScope arena_scope_;
   double dt = 0, dtf = 0;
   double overlap_excess = -kInf;
@@ -417,7 +417,7 @@ struct StepRunner : StepKernels {
       I.wblk.resize(3 * nwk);
       I.dchunk.assign(static_cast<std::size_t>(nchunks), 0.0);
     };
-    I.ovf.ensure(nt);
+    I.ovf.ready(nt);  // a new thread's free list reserved as well
 #pragma omp parallel num_threads(nt)
     {
       const int tid = omp_get_thread_num();

@@ -159,6 +159,9 @@ struct TurningOverflow {
 // Overflow blocks of one thread: a free list over chunks that never move (a block's address is
 // stable while the arena lives). get() hands out a zeroed block; it allocates only when the free
 // list is empty (a new chunk, half the arena's size or 64 blocks). Not thread-safe: one arena a thread.
+// put() never allocates while the free list's capacity covers every block that can come back to it:
+// grow() adds the new chunk's blocks to the capacity, and the owner reserves each thread's list to
+// the model's total block count whenever blocks can change threads (Model::Impl's OverflowPool).
 class OverflowArena {
  public:
   TurningOverflow* get() {
@@ -178,9 +181,16 @@ class OverflowArena {
   }
   // b back into this arena's free list (a block the DEM's pass lets go: ClosedStatePooled::shed); b may come from
   // another thread's arena (the owner's sweep rebuilds every free list from its own chunks)
-  void put(TurningOverflow* b) { free_.push_back(b); }
+  void put(TurningOverflow* b) {
+    reallocations_ += free_.size() == free_.capacity();  // the push_back below allocates: 0 while the owner's capacity holds
+    free_.push_back(b);
+  }
   std::vector<TurningOverflow*>& free_list() { return free_; }
   const std::vector<TurningOverflow*>& free_list() const { return free_; }
+  // the free list can take n blocks without allocating (capacity only: its order and contents unchanged)
+  void reserve_free(std::size_t n) { free_.reserve(n); }
+  // put() calls that had to enlarge the free list (a heap allocation where the pass must not allocate)
+  std::size_t put_reallocations() const { return reallocations_; }
 
  private:
   struct Chunk {
@@ -191,13 +201,14 @@ class OverflowArena {
     const std::size_t n = total_ / 2 > 64 ? total_ / 2 : 64;
     chunks_.push_back({std::make_unique<TurningOverflow[]>(n), n});
     TurningOverflow* b = chunks_.back().b.get();
-    free_.reserve(free_.size() + n);
+    free_.reserve(free_.capacity() + n);  // room for every block of the new chunk to come back as well
     for (std::size_t k = n; k-- > 0;) free_.push_back(&b[k]);
     total_ += n;
   }
   std::vector<Chunk> chunks_;
   std::vector<TurningOverflow*> free_;
   std::size_t total_ = 0;
+  std::size_t reallocations_ = 0;
 };
 
 // The arena this thread's pooled states take their overflow blocks from (the DEM step sets it for

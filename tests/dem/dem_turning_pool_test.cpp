@@ -66,11 +66,16 @@ Model shaken_box(double& t0) {
 void check_blocks(const Model& m, const char* where, bool exact = true) {
   const Model::MemoryUse u = m.memory_use();
   const EffectiveStressSummary es = m.effective_stress_summary();
-  std::printf("%s: %zu effective-stress contacts, %zu with more than 4 turning points (max %d); blocks held %zu of %zu\n",
-              where, es.contacts, es.turning_points_over_4, es.max_turning_points, u.overflow_held, u.overflow_blocks);
+  std::printf("%s: %zu effective-stress contacts, %zu with more than 4 turning points (max %d); blocks held %zu of %zu; "
+              "free-list reallocations in the pass %zu\n",
+              where, es.contacts, es.turning_points_over_4, es.max_turning_points, u.overflow_held, u.overflow_blocks,
+              u.overflow_put_reallocations);
   CHECK(u.overflow_held >= es.turning_points_over_4);  // a stack past 4 points always has its block
   if (exact) CHECK(u.overflow_held == es.turning_points_over_4);
   CHECK(u.overflow_held <= u.overflow_blocks);
+  // a block given back in the pass never enlarges its thread's free list (no heap allocation in the time loop), also
+  // when the thread takes back blocks that another thread's arena allocated (contacts change threads at a rebuild)
+  CHECK(u.overflow_put_reallocations == 0);
 }
 
 }  // namespace
