@@ -169,13 +169,7 @@ struct OverflowPool {
 };
 
 // contact::overflow_arena set to `a` for this scope (restored after it).
-struct ArenaScope {
-  contact::OverflowArena* prev;
-  explicit ArenaScope(contact::OverflowArena* a) : prev(contact::overflow_arena) { contact::overflow_arena = a; }
-  ~ArenaScope() { contact::overflow_arena = prev; }
-  ArenaScope(const ArenaScope&) = delete;
-  ArenaScope& operator=(const ArenaScope&) = delete;
-};
+using ArenaScope = contact::OverflowArenaScope;
 
 struct LawRef {
   int kind = -1;

@@ -214,6 +214,15 @@ class OverflowArena {
 // The arena this thread's pooled states take their overflow blocks from (the DEM step sets it for
 // each thread, dem::ArenaScope); none set: a per-thread arena that lives as long as the thread.
 inline thread_local OverflowArena* overflow_arena = nullptr;
+// overflow_arena set to `a` for this scope and restored after it, also when an exception leaves the scope (the DEM
+// step's threads, a test's arena on the stack)
+struct OverflowArenaScope {
+  OverflowArena* prev;
+  explicit OverflowArenaScope(OverflowArena* a) : prev(overflow_arena) { overflow_arena = a; }
+  ~OverflowArenaScope() { overflow_arena = prev; }
+  OverflowArenaScope(const OverflowArenaScope&) = delete;
+  OverflowArenaScope& operator=(const OverflowArenaScope&) = delete;
+};
 inline TurningOverflow* new_overflow() {
   OverflowArena* a = overflow_arena;
   if (!a) {

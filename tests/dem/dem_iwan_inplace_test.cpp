@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <optional>
 #include <random>
 #include <string>
 #include <variant>
@@ -171,7 +172,9 @@ TEST_CASE("iwan in-place commit equals step + commit bit for bit", "[dem][iwan]"
   };
   Tally closed, inline_stack, discrete;
   contact::OverflowArena arena;  // the pooled states' blocks come from, and go back to, this arena (the DEM step's way)
-  contact::overflow_arena = &arena;
+  // set for the loop only, and unset when the loop is left by a failed REQUIRE or an exception too: the arena lives on
+  // this stack, and a later test case in the process must not give blocks back to it
+  std::optional<contact::OverflowArenaScope> arena_scope(std::in_place, &arena);
   std::uint64_t seed = 11;
   for (const auto& v : variants) {
     for (const char* kind : {"closed", "discrete"}) {
@@ -198,7 +201,8 @@ TEST_CASE("iwan in-place commit equals step + commit bit for bit", "[dem][iwan]"
               "steps at the shear cap %ld)\n",
               closed.steps, closed.mismatches, closed.reversals, closed.closures, closed.drops, closed.over_inline,
               closed.u_max, closed.slip_capped);
-  contact::overflow_arena = nullptr;
+  arena_scope.reset();
+  REQUIRE(contact::overflow_arena == nullptr);
   std::printf("pooled stack: %ld blocks given back, %zu blocks in the arena, %ld states whose block does not match n > 4\n",
               closed.sheds, arena.blocks(), closed.block_mismatches);
   std::printf("in-place commit, closed form (inline stack): %ld steps, %ld mismatches (dropped pairs %ld)\n",
