@@ -281,9 +281,16 @@ void get_group(In& in, G& g, std::size_t ndisc, std::size_t nwall, OverflowPool&
   room(g.pi, g.pj, g.coef, g.st, g.fn, g.ft, g.fb0, g.rkr, g.rcap, g.mr);
   room(g.wi, g.ww, g.wcoef, g.wst, g.wfn, g.wft, g.wfb0, g.wrkr, g.wrcap, g.wmr);
   room(g.saved, g.wsaved);
-  // the carried states are empty between rebuilds (since version 3): room for the next rebuild's
-  g.saved.reserve(np + np / 4);
-  g.wsaved.reserve(nw + nw / 4);
+  // the carried states are empty between rebuilds (since version 3): room for the next rebuild's, which carries the
+  // contacts with a history (save_scan's test), not every candidate: a quarter above the ones that have one now
+  auto carried = [&](const auto& st, const auto& fb0, const auto& mr) {
+    std::size_t c = 0;
+    for (std::size_t p = 0; p < st.size(); ++p) c += st[p].active() || fb0[p] != 0.0 || (g.rolling && mr[p] != 0.0);
+    return c;
+  };
+  const std::size_t cp = carried(g.st, g.fb0, g.mr), cw = carried(g.wst, g.wfb0, g.wmr);
+  g.saved.reserve(cp + cp / 4);
+  g.wsaved.reserve(cw + cw / 4);
 }
 
 template <class T>
