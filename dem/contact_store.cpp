@@ -96,6 +96,8 @@ void StepKernels::save_copy(int t, int nt) {
 void Model::Impl::sweep_overflow(int nt) {
   constexpr int K = contact::kClosedInlinePoints;
   const std::uint64_t e = ++ovf.epoch;
+  auto& held = ovf.holders;
+  held.clear();
   for_groups([&](auto& g) {
     g.saved.clear();  // dead after the fill: their blocks are the lists' now (capacity kept)
     g.wsaved.clear();
@@ -105,8 +107,12 @@ void Model::Impl::sweep_overflow(int nt) {
         for (S& s : v) {
           auto& iw = s.es.iwan;
           if (!iw.ovf) continue;
-          if (iw.n > K) iw.ovf->mark = e;
-          else iw.ovf = nullptr;
+          if (iw.n > K) {
+            iw.ovf->mark = e;
+            held.push_back(&iw.ovf);
+          } else {
+            iw.ovf = nullptr;
+          }
         }
       };
       mark(g.st);
@@ -115,6 +121,7 @@ void Model::Impl::sweep_overflow(int nt) {
   });
   if (ovf.arenas.empty()) return;
   ovf.ensure(nt);
+  compact_overflow();
   auto& fr = ovf.scratch;
   fr.clear();
   for (auto& a : ovf.arenas) a->free_list().clear();
@@ -129,6 +136,69 @@ void Model::Impl::sweep_overflow(int nt) {
     auto& fl = ovf.arena(t)->free_list();
     fl.insert(fl.end(), fr.begin() + static_cast<std::ptrdiff_t>(nf * t / nt),
               fr.begin() + static_cast<std::ptrdiff_t>(nf * (t + 1) / nt));
+  }
+}
+
+// Part of the sweep (the held blocks marked with the epoch and listed in ovf.holders; the free lists about to be
+// rebuilt): when fewer than half of the blocks allocated are held, the chunks past the first ones (arena by arena,
+// chunk by chunk) that hold the held blocks with a quarter to spare (at least 16 blocks) are freed. Each held block in
+// them is first copied whole (the entries above n too, and the mark) into a free block of the chunks kept, and its
+// state points there. The blocks' addresses change, their contents do not: no step reads an address.
+void Model::Impl::compact_overflow() {
+  const std::uint64_t e = ovf.epoch;
+  const std::size_t H = ovf.holders.size(), total = ovf.blocks();
+  const std::size_t keep = H + std::max<std::size_t>(H / 4, 16);
+  if (2 * H >= total || keep >= total) return;
+  // the first chunk not kept: arena a_cut, chunk k_cut (the chunks before it hold `keep` blocks or more)
+  std::size_t cap = 0, a_cut = ovf.arenas.size(), k_cut = 0;
+  for (std::size_t a = 0; a < ovf.arenas.size() && a_cut == ovf.arenas.size(); ++a) {
+    const auto& ar = *ovf.arenas[a];
+    for (std::size_t k = 0; k < ar.chunks(); ++k) {
+      if (cap >= keep) {
+        a_cut = a;
+        k_cut = k;
+        break;
+      }
+      cap += ar.chunk_blocks(k);
+    }
+  }
+  if (a_cut == ovf.arenas.size()) return;  // every chunk is needed
+  // the free blocks of the chunks kept, in chunk order
+  auto& fr = ovf.scratch;
+  fr.clear();
+  for (std::size_t a = 0; a <= a_cut; ++a) {
+    const auto& ar = *ovf.arenas[a];
+    const std::size_t nk = a < a_cut ? ar.chunks() : k_cut;
+    for (std::size_t k = 0; k < nk; ++k) {
+      contact::TurningOverflow* b = ar.chunk_begin(k);
+      for (std::size_t q = 0; q < ar.chunk_blocks(k); ++q)
+        if (b[q].mark != e) fr.push_back(&b[q]);
+    }
+  }
+  // is p in a chunk to be freed?
+  auto released = [&](const contact::TurningOverflow* p) {
+    const auto u = reinterpret_cast<std::uintptr_t>(p);
+    for (std::size_t a = a_cut; a < ovf.arenas.size(); ++a) {
+      const auto& ar = *ovf.arenas[a];
+      for (std::size_t k = a == a_cut ? k_cut : 0; k < ar.chunks(); ++k) {
+        const auto lo = reinterpret_cast<std::uintptr_t>(ar.chunk_begin(k));
+        if (u >= lo && u < lo + ar.chunk_blocks(k) * sizeof(contact::TurningOverflow)) return true;
+      }
+    }
+    return false;
+  };
+  // the held blocks of those chunks move into the free blocks kept (there are enough: the chunks kept hold keep ≥ H)
+  std::size_t next = 0;
+  for (contact::TurningOverflow** h : ovf.holders) {
+    if (!released(*h)) continue;
+    contact::TurningOverflow* to = fr[next++];
+    *to = **h;  // every point and the mark
+    *h = to;
+    ++ovf.moved;
+  }
+  for (std::size_t a = a_cut; a < ovf.arenas.size(); ++a) {
+    ovf.arenas[a]->free_list().clear();
+    ovf.arenas[a]->release_from(a == a_cut ? k_cut : 0);
   }
 }
 

@@ -53,7 +53,8 @@ Model::MemoryUse Model::memory_use() const {
   });
   u.overflow_blocks = I.ovf.blocks();
   u.overflow_put_reallocations = I.ovf.put_reallocations();
-  u.overflow = u.overflow_blocks * sizeof(contact::TurningOverflow) + held(I.ovf.scratch) +
+  u.overflow_moved = I.ovf.moved;
+  u.overflow = u.overflow_blocks * sizeof(contact::TurningOverflow) + held(I.ovf.scratch) + held(I.ovf.holders) +
                I.ovf.arenas.size() * sizeof(contact::OverflowArena);
   for (const auto& a : I.ovf.arenas)
     u.overflow += a->free_list().capacity() * sizeof(contact::TurningOverflow*) + a->chunks() * 16;

@@ -348,6 +348,7 @@ class Model {
     std::size_t overflow_blocks = 0;  // blocks allocated (in chunks)
     std::size_t overflow_held = 0;    // blocks a list's state holds
     std::size_t overflow_put_reallocations = 0;  // give-backs that had to enlarge a free list (an allocation in the pass; 0)
+    std::size_t overflow_moved = 0;   // held blocks the rebuilds' sweeps have moved to free a chunk (so far)
     std::size_t candidates = 0;      // pair and wall candidates (list entries)
     std::size_t carried_count = 0;   // carried states
     std::size_t total() const { return discs + lists + states + carried + search + bonds + other + overflow; }

@@ -124,17 +124,22 @@ concept PooledState = requires(S s) { s.es.iwan.ovf; };
 // out (its share of the free ones and those its contacts hold) plus its own arena's new chunks, so
 // every list is reserved to the model's total block count at each step() call and at each sweep
 // (ready, reserve_free), and a new chunk adds its blocks to its own list's capacity
-// (OverflowArena::grow). A copy of the pool is empty: Model's copy gives the copied states blocks of
-// their own (Impl::rehome_overflow).
+// (OverflowArena::grow). When the blocks held fall below half of those allocated (a transient of deep
+// stacks has passed: the start of the shake), the sweep moves the held blocks into the first chunks
+// and frees the others (Impl::compact_overflow). A copy of the pool is empty: Model's copy gives the
+// copied states blocks of their own (Impl::rehome_overflow).
 struct OverflowPool {
   std::vector<std::unique_ptr<contact::OverflowArena>> arenas;  // per thread; stable addresses
   std::uint64_t epoch = 0;                                      // the last sweep's mark
   std::vector<contact::TurningOverflow*> scratch;               // the sweep's free blocks
+  std::vector<contact::TurningOverflow**> holders;              // the sweep's held blocks (the states' pointers)
+  std::size_t moved = 0;                                        // held blocks the sweeps have moved (compact_overflow)
   OverflowPool() = default;
   OverflowPool(const OverflowPool&) {}
   OverflowPool& operator=(const OverflowPool&) {
     arenas.clear();
     epoch = 0;
+    moved = 0;
     return *this;
   }
   OverflowPool(OverflowPool&&) noexcept = default;
@@ -225,6 +230,7 @@ struct Model::Impl {
   // than 4 points is marked, the other states' blocks are let go, and the unmarked blocks become the
   // free lists of threads 0 ... nt − 1, evenly. The carried states are dead by then (cleared here).
   void sweep_overflow(int nt);
+  void compact_overflow();  // part of sweep_overflow: frees the chunks a transient of deep stacks left
   // After a copy of the Impl (Model's copy): each pooled state holding a block gets a block of this
   // pool with the same points (thread 0's arena); the carried states are cleared.
   void rehome_overflow();

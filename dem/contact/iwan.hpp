@@ -191,6 +191,14 @@ class OverflowArena {
   void reserve_free(std::size_t n) { free_.reserve(n); }
   // put() calls that had to enlarge the free list (a heap allocation where the pass must not allocate)
   std::size_t put_reallocations() const { return reallocations_; }
+  // chunk k: its first block and its block count (the owner's sweep)
+  TurningOverflow* chunk_begin(std::size_t k) const { return chunks_[k].b.get(); }
+  std::size_t chunk_blocks(std::size_t k) const { return chunks_[k].n; }
+  // frees chunks k, k + 1, ... (the owner's sweep, once no state holds a block of theirs and no free list names one)
+  void release_from(std::size_t k) {
+    for (std::size_t c = k; c < chunks_.size(); ++c) total_ -= chunks_[c].n;
+    chunks_.resize(k < chunks_.size() ? k : chunks_.size());
+  }
 
  private:
   struct Chunk {

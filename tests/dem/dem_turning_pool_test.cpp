@@ -31,7 +31,8 @@ std::function<void(Model&)> shake_from(double t0, double dt) {
   };
 }
 
-Model shaken_box(double& t0) {
+// threads > 1: the model steps on that many threads from the settling on (each thread's arena its own blocks)
+Model shaken_box(double& t0, int threads = 1) {
   Model m;
   m.set_quiet(true);
   PackRegion a;
@@ -51,6 +52,8 @@ Model shaken_box(double& t0) {
   m.set_default_law(make_law("iwan_sand", v, {{"iwan", "closed"}, {"shear_update", "slip_area"}}));
   m.set_default_rolling_friction(0.1);
   m.set_gravity({0, -9.81});
+  m.set_threads(threads);
+  m.set_parallel_min_discs(0);
   m.set_local_damping(0.7);
   m.step(1200);
   m.set_local_damping(0.0);
@@ -123,5 +126,67 @@ TEST_CASE("pooled turning points: copy, checkpoint and threads step alike", "[de
   check_blocks(a, "after 600 more");
   check_blocks(d, "the same on 2 threads");
   a.step(600);
+  d.step(600);
   check_blocks(a, "after 600 more");
+  check_blocks(d, "the same on 2 threads");
+  CHECK(state_hash(d) == state_hash(a));
+
+  // the deep stacks pass (two cycles larger than every cycle before wipe the loops inside them, Masing's memory rule):
+  // once fewer than half of the blocks are held, a rebuild's sweep moves the held blocks of the chunks past the first
+  // ones into those and frees the rest. On 2 threads from the start (e) the stacks of thread 1's contacts hold blocks
+  // of thread 1's arena, all of whose chunks go: their held blocks move. A copy made before the phase (blocks of its
+  // own, another pool's history), the 2-thread copy d and e step to the same state: a moved block whose points did not
+  // go with it would not
+  double t0e = 0;
+  Model e = shaken_box(t0e, 2);
+  REQUIRE(t0e == t0);
+  e.set_threads(2);  // a rebuild where a's set_threads(1) made one
+  e.step(1200);
+  Model f = a;
+  const std::size_t blocks_before = a.memory_use().overflow_blocks, blocks_before_d = d.memory_use().overflow_blocks;
+  const double t1 = a.time(), dt = a.dt();
+  auto big = [t1, dt](Model& mm) {
+    const double s = (mm.time() - t1) / dt;
+    mm.set_wall_group_velocity(0, {s < 300 ? 0.3 * std::sin(2 * M_PI * s / 150.0) : 0.0, 0});
+  };
+  a.set_pre_force_hook(big);
+  f.set_pre_force_hook(big);
+  d.set_pre_force_hook(big);
+  e.set_pre_force_hook(big);
+  const std::size_t blocks_before_e = e.memory_use().overflow_blocks;
+  // a rebuild every 10 steps through the two cycles (set_threads forces one), so that a sweep runs while the stacks
+  // are being wiped and many are still held; the same for every model
+  auto push = [](Model& m, int nt) {
+    for (int k = 0; k < 30; ++k) {
+      m.set_threads(nt);
+      m.step(10);
+    }
+    m.step(900);
+  };
+  push(a, 1);
+  push(f, 1);
+  push(d, 2);
+  push(e, 2);
+  check_blocks(a, "after two large cycles and 900 steps at rest");
+  check_blocks(d, "the same on 2 threads (a copy)");
+  check_blocks(e, "the same on 2 threads from the start");
+  const Model::MemoryUse ua = a.memory_use(), ud = d.memory_use(), ue = e.memory_use();
+  std::printf("blocks allocated before the push / after, held blocks moved: 1 thread %zu / %zu, %zu; 2 threads (copy) "
+              "%zu / %zu, %zu; 2 threads from the start %zu / %zu, %zu\n",
+              blocks_before, ua.overflow_blocks, ua.overflow_moved, blocks_before_d, ud.overflow_blocks,
+              ud.overflow_moved, blocks_before_e, ue.overflow_blocks, ue.overflow_moved);
+  CHECK(ua.overflow_blocks < blocks_before);  // chunks freed
+  CHECK(ud.overflow_blocks < blocks_before_d);
+  CHECK(ue.overflow_blocks < blocks_before_e);
+  REQUIRE(ue.overflow_moved > 0);  // held blocks moved: the comparisons below test their copy
+  CHECK(state_hash(f) == state_hash(a));
+  CHECK(f.write_state() == a.write_state());
+  const std::string sa2 = a.write_state();
+  const std::size_t cut2 = sa2.rfind(bonds_tag);
+  REQUIRE(cut2 != std::string::npos);
+  for (const Model* m2 : {&d, &e}) {
+    CHECK(state_hash(*m2) == state_hash(a));
+    const std::string s2 = m2->write_state();
+    CHECK(s2.compare(0, cut2, sa2, 0, cut2) == 0);  // every contact state with its turning points
+  }
 }
