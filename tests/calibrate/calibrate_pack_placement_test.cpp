@@ -30,11 +30,14 @@ size_t count(const fs::path& dir, const std::string& ext) {
   return n;
 }
 
-// the ground file with `line` after the radius_m line of No5_sand's entry
+// the ground file with No5_sand's entry's own pack_placement line (if any) taken out and `line` after its radius_m line
 void mark_No5(const std::string& line) {
   std::string g = ryudo::read_file(source("cases/yodogawa_damaged/ground.toml"));
   const size_t e = g.find("material = \"No5_sand\"");
   REQUIRE(e != std::string::npos);
+  const size_t end = g.find("[[calibration]]", e);  // the entry's end (npos: the last entry)
+  if (const size_t p = g.find("\npack_placement = ", e); p != std::string::npos && p < end) g.erase(p + 1, g.find('\n', p + 1) - p);
+  REQUIRE(g.find("\npack_placement = ", e) >= end);
   const size_t r = g.find("radius_m = ", e);
   REQUIRE(r != std::string::npos);
   g.insert(g.find('\n', r) + 1, line);
