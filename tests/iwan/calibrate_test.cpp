@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "core/atomic_file.hpp"
+#include "io/ground.hpp"
 #include "tests/test_util.hpp"
 #include "verification/element/calibrate.hpp"
 
@@ -99,5 +100,32 @@ TEST_CASE("ryudo calibrate --case writes no entry when its confirmation fails", 
   CHECK(r.output.find("FAIL") != std::string::npos);
   CHECK(r.output.find("not written") != std::string::npos);
   CHECK(!std::filesystem::exists(out / "g.toml"));
+  std::filesystem::remove_all(out);
+}
+
+TEST_CASE("ryudo calibrate --case --stage g writes the fabric it measured on into the entry", "[calibrate][cli]") {
+  // one seed of a 6 m wide element of No.2, tolerances wide open so that the entry is written: the case's own fabric by default
+  // (stages.pack.placement, stratified), the named one with --pack-placement, with a note that the case does not run on it
+  const std::string cs = std::string(RYUDO_SOURCE_DIR) + "/cases/yodogawa_damaged/case.toml";
+  const auto out = std::filesystem::temp_directory_path() / "ryudo_calibrate_case_fabric_test";
+  std::filesystem::remove_all(out);
+  std::filesystem::create_directories(out);
+  const std::string cmd = "calibrate --case " + cs + " --name No2_sand --stage g --kappa 1.5 --rolling-friction 0 --tan-phi-max 0.25 "
+                          "--seeds 1 --confirm-seeds 1 --max-runs 1 --tol-G 100 --tol-tau 100 --element-width 6 --threads 1 ";
+  auto fabric = [&](const std::filesystem::path& g) {
+    for (const auto& e : ryudo::io::read_ground(g).entries)
+      if (e.material == "No2_sand") return e.pack_placement.value_or("(absent)");
+    return std::string("(no entry)");
+  };
+  const auto a = run_ryudo(cmd + "--write-ground " + (out / "a.toml").string());
+  INFO(a.output);
+  REQUIRE(a.rc == 0);
+  CHECK(a.output.find("pack placement stratified") != std::string::npos);
+  CHECK(fabric(out / "a.toml") == "stratified");
+  const auto b = run_ryudo(cmd + "--pack-placement random --write-ground " + (out / "b.toml").string());
+  INFO(b.output);
+  REQUIRE(b.rc == 0);
+  CHECK(b.output.find("is not the case's stages.pack.placement (stratified)") != std::string::npos);
+  CHECK(fabric(out / "b.toml") == "random");
   std::filesystem::remove_all(out);
 }
