@@ -878,7 +878,7 @@ int run_case_alpha(const ryudo::io::ElementMaterial& em, const ryudo::io::LayerM
       o.shear_update = form;
       // the fabric: the entry's (absent: random), which --pack-placement may name but not change (the startup stage, which
       // writes nothing, takes --pack-placement when given)
-      const std::string fabric = x.pack_placement.value_or("random");
+      const std::string fabric = x.fabric();
       if (o.case_stage != "startup" && !o.pack_placement.empty() && o.pack_placement != fabric)
         throw ryudo::InputError(gp.string(), x.where + ".pack_placement",
                                 "\"" + fabric + "\"" + (x.pack_placement ? std::string() : std::string(" (absent: random)")),

@@ -537,7 +537,7 @@ std::vector<MaterialGround> apply_ground(const CaseFile& cs, const GroundFile& g
                                e.N_L_mean ? num_text(*e.N_L_mean) : std::string("?"));
     }
     // the fabric: the element's column packed as the case packs its section (absent in the entry: random)
-    if (const std::string fab = e.pack_placement.value_or("random"), have = cs.str("stages.pack.placement"); fab != have) {
+    if (const std::string fab = e.fabric(), have = cs.str("stages.pack.placement"); fab != have) {
       st.calibrated = false;
       st.reason += fmt::format("{}stages.pack.placement = \"{}\" ({}) but {} was measured on the \"{}\" fabric ({}.pack_placement{}): "
                                "the same contacts give another G and N_L on it",

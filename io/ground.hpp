@@ -33,6 +33,7 @@ struct GroundCalibration {
   // differs runs the material uncalibrated: G and N_L of the same contacts differ between the two fabrics
   // (docs/effective-stress.md §10.25).
   std::optional<std::string> pack_placement;
+  std::string fabric() const { return pack_placement.value_or("random"); }  // the fabric, absent read as random
   struct Value {
     std::string key;  // materials.*.<key>
     double value = 0;

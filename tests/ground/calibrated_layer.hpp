@@ -40,7 +40,7 @@ inline CalibratedMeans measure_calibrated(const io::GroundCalibration& e, const 
   for (int s = 1; s <= K; ++s) {
     coupling::SimpleShearSpec x = sp;
     x.seed = static_cast<std::uint64_t>(s);
-    x.pack_placement = e.pack_placement.value_or("random");  // the fabric the entry was measured on (absent: random)
+    x.pack_placement = e.fabric();  // the fabric the entry was measured on (absent: random)
     coupling::Specimen S = coupling::build_specimen(x);
     if (per_seed) per_seed(S, s);
     G.push_back(coupling::run_small_cycles(S, 2e-5, 3, 0.125).G_interior_median_Pa);

@@ -113,7 +113,7 @@ TEST_CASE("verify ground's surcharged column stands at sigma_ini and its referen
   const io::GroundFile g = io::read_ground(test::source("cases/yodogawa_damaged/ground.toml"));
   std::string entry_fabric;
   for (const auto& e : g.entries)
-    if (e.material == "No2_sand") entry_fabric = e.pack_placement.value_or("random");
+    if (e.material == "No2_sand") entry_fabric = e.fabric();
   REQUIRE(!entry_fabric.empty());
   CHECK(fabric == (entry_fabric == "stratified" ? 1 : 0));
   const double G = 58.83e6, sig = 134.1e3, gt = 19000.0, gp = gt - 9.81e3, rho = gt / 9.81;

@@ -1075,7 +1075,7 @@ void run(Report& rep) {
           Li.overrides.push_back(fmt::format("materials.{}.{}={}", name, v.key, coupling::exact_number(v.value)));
         }
         Li.calibrated = true;
-        Li.pack_placement = e.pack_placement.value_or("random");
+        Li.pack_placement = e.fabric();
         Li.G_achieved = e.G_mean;
         Li.G_achieved_se = e.G_se;
       }
