@@ -182,7 +182,8 @@ class OverflowArena {
   // b back into this arena's free list (a block the DEM's pass lets go: ClosedStatePooled::shed); b may come from
   // another thread's arena (the owner's sweep rebuilds every free list from its own chunks)
   void put(TurningOverflow* b) {
-    reallocations_ += free_.size() == free_.capacity();  // the push_back below allocates: 0 while the owner's capacity holds
+    if (free_.size() == free_.capacity()) [[unlikely]]
+      ++reallocations_;  // the push_back below allocates: never while the owner's capacity holds
     free_.push_back(b);
   }
   std::vector<TurningOverflow*>& free_list() { return free_; }
