@@ -313,6 +313,7 @@ def seed_figure(rows, png):
                 ax.plot([i], [mean], "s", color="#b5793f", ms=5, zorder=3)
         ax.set_title(m, fontsize=8)
         ax.set_xticks(range(len(groups)))
+        ax.set_xlim(-0.5, len(groups) - 0.5)  # a group's dots beside its mean (autoscaling put them at the axis' edges)
         ax.set_xticklabels(groups, fontsize=6, rotation=30, ha="right")
         ax.grid(axis="y", alpha=0.3)
     for k in range(len(metrics), nrow * ncol):
